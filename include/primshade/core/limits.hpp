@@ -1,0 +1,19 @@
+// Resource limits: absurd inputs fail fast with a clear message instead of exhausting
+// memory. Every value is documented in docs/LIMITS.md; keep the two in step.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace primshade::limits {
+
+inline constexpr int kMaxImageSide = 16384;                     // pixels, width or height
+inline constexpr std::int64_t kMaxImagePixels = std::int64_t{1} << 26;  // 67,108,864
+inline constexpr std::size_t kMaxStyleFileBytes = 16u << 20;    // 16 MiB
+inline constexpr std::size_t kMaxLayers = 64;                   // SPEC §8
+inline constexpr std::size_t kMaxRampStops = 64;                // per ramp
+inline constexpr std::size_t kMaxCurveKeys = 4096;              // per curve or keyed ramp
+inline constexpr std::size_t kMaxJsonDepth = 64;                // nesting of a style file
+inline constexpr std::size_t kMaxNameLength = 4096;             // bytes, style and layer names
+
+}  // namespace primshade::limits

@@ -1,0 +1,160 @@
+// The style: a stack of shading primitives composited like painting layers (SPEC §2–§4,
+// §8). Plain value types: copy, compare, serialise (style_io.hpp), test.
+//
+// Units are the style file's: angles in degrees, colours sRGB-encoded in [0, 1].
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "primshade/core/param.hpp"
+
+namespace primshade {
+
+// An sRGB-encoded colour, components in [0, 1] (as picked in a painting program).
+struct Color {
+    double r = 0, g = 0, b = 0;
+    bool operator==(const Color&) const = default;
+};
+
+inline constexpr Color kWhite{1, 1, 1};
+inline constexpr Color kBlack{0, 0, 0};
+
+using Vec3d = std::array<double, 3>;
+
+struct RampStop {
+    double pos = 0;       // [0, 1], non-decreasing along the ramp
+    Color color = kWhite;
+    double alpha = 1;     // [0, 1]
+    bool operator==(const RampStop&) const = default;
+};
+
+enum class RampDomain {
+    Cutoff,  // x = u / c: the ramp spans the primitive from centre to cut-off
+    Full,    // x = u / π
+};
+
+// K(p): the colour profile of SPEC §2. p = clamp(offset + slope * x, 0, 1).
+struct Ramp {
+    std::vector<RampStop> stops{RampStop{}};  // at least one
+    Interpolation interpolation = Interpolation::Linear;
+    RampDomain domain = RampDomain::Cutoff;
+    double offset = 0;
+    double slope = 1;
+    bool operator==(const Ramp&) const = default;
+};
+
+struct RampKey {
+    double x = 0;
+    Ramp ramp;
+    bool operator==(const RampKey&) const = default;
+};
+
+// A ramp keyed on a driver (SPEC §6): every key ramp has the same stop count; pos, colour
+// and alpha interpolate stop by stop; the ramp's interpolation, domain, offset and slope
+// come from the first key. `interpolation` here is between keys (as for a Curve).
+struct RampCurve {
+    Driver driver = Driver::Time;
+    std::vector<RampKey> keys;
+    Interpolation interpolation = Interpolation::Linear;
+    bool operator==(const RampCurve&) const = default;
+};
+
+using RampParam = std::variant<Ramp, RampCurve>;
+
+enum class LightSpace {
+    View,    // fixed to the camera (the prototype's "fixed light")
+    World,   // stays put while the camera orbits
+    Object,  // turns with the model
+};
+
+// azimuth turns about +Y from +Z toward +X; elevation rises from the XZ plane toward +Y.
+struct AzimuthElevation {
+    Param azimuth{0};    // degrees
+    Param elevation{0};  // degrees, [-90, 90]
+    bool operator==(const AzimuthElevation&) const = default;
+};
+
+struct LightAnchor {
+    Vec3d point{0, 0, 0};  // object space
+    bool operator==(const LightAnchor&) const = default;
+};
+
+struct Light {
+    // As written in the file: a direction (finite, not all 0; normalised where used, see
+    // lightDirection()) or angles.
+    std::variant<Vec3d, AzimuthElevation> direction = Vec3d{0, 0, 1};
+    LightSpace space = LightSpace::World;
+    Color color = kWhite;
+    std::optional<LightAnchor> anchor;
+    bool operator==(const Light&) const = default;
+};
+
+enum class BlendMode { Over, Add, Multiply, Screen, Lighten, Darken };
+
+struct Layer {
+    std::string name;
+    bool enabled = true;
+    BlendMode blend = BlendMode::Over;
+    Param opacity{1};  // [0, 1]
+    Light light;
+
+    // The shading primitive (SPEC §2).
+    Param specularity{0};  // α, [0, 1]
+    Param extent{0};       // τ, degrees, [-180, 180]
+    Param cutoff{90};      // c, degrees, [0.01, 180]
+    Param falloff{60};     // f, degrees, [0, 180]
+    Param anisotropy{0};   // λ, [-0.999, 0.999]
+    Param enhancement{0};  // μ, degrees, [-180, 180]
+    Param transition{1};   // χ, [-1000, 1000]
+
+    RampParam ramp = Ramp{};
+    bool operator==(const Layer&) const = default;
+};
+
+enum class BlendSpace {
+    Srgb,    // colours blended as the sRGB-encoded values picked
+    Linear,  // decoded to linear light, blended, encoded for display
+};
+
+enum class CurvatureSource { Object, Screen };
+
+struct CurvatureSettings {
+    CurvatureSource source = CurvatureSource::Object;
+    double scale = 1;  // multiplies κ from either source
+    bool operator==(const CurvatureSettings&) const = default;
+};
+
+struct Background {
+    bool transparent = false;
+    Color color = kWhite;  // ignored when transparent
+    bool operator==(const Background&) const = default;
+};
+
+struct DepthRange {
+    double near = 0;  // 0 <= near < far, scene units
+    double far = 1;
+    bool operator==(const DepthRange&) const = default;
+};
+
+inline constexpr int kStyleFormatVersion = 1;
+
+struct Style {
+    std::string name;
+    Color base = kBlack;
+    Background background;
+    BlendSpace blendSpace = BlendSpace::Srgb;
+    CurvatureSettings curvature;
+    std::optional<DepthRange> depthRange;
+    std::vector<Layer> layers;  // first = bottom; at most limits::kMaxLayers
+    bool operator==(const Style&) const = default;
+};
+
+// The unit light direction of a light written as a direction, or as angles evaluated at
+// the given azimuth and elevation (degrees).
+Vec3d directionFromAngles(double azimuthDeg, double elevationDeg);
+
+}  // namespace primshade

@@ -1,0 +1,62 @@
+// The G-buffer contract of SPEC §7: what `primshade shade` consumes and
+// `render --gbuffer-out` produces.
+//
+// Memory layout: structure of arrays, one float plane per channel, row 0 at the top,
+// width * height floats each. Optional planes are empty when absent.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+namespace primshade {
+
+// A 4x4 matrix in the OpenEXR convention: row vectors, p' = p * M, m[row][col].
+using Mat4d = std::array<std::array<double, 4>, 4>;
+
+enum class Projection { Perspective, Orthographic };
+
+struct GBuffer {
+    int width = 0;
+    int height = 0;
+
+    // View space (OpenGL: camera at the origin looking down -Z, +Y up).
+    std::vector<float> nx, ny, nz;  // normal, any length > 0 (required)
+    std::vector<float> px, py, pz;  // position, scene units (optional)
+    std::vector<float> tx, ty, tz;  // tangent, any length, 0 = unknown (optional)
+    std::vector<float> k;           // curvature κ, normalised (optional, 0)
+    std::vector<float> a;           // coverage in [0, 1] (optional)
+
+    // Header attributes (EXR only).
+    std::optional<Mat4d> worldToCamera;
+    std::optional<Mat4d> objectToWorld;
+    std::optional<Projection> projection;
+    std::optional<std::array<double, 2>> depthRange;
+
+    std::size_t pixelCount() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
+    bool hasPosition() const { return !px.empty(); }
+    bool hasTangent() const { return !tx.empty(); }
+    bool hasCurvature() const { return !k.empty(); }
+    bool hasCoverage() const { return !a.empty(); }
+    // Perspective unless the header says otherwise or there is no position.
+    bool isPerspective() const {
+        return projection ? *projection == Projection::Perspective : hasPosition();
+    }
+};
+
+// Reads a G-buffer: a multi-channel OpenEXR file (channels N.X N.Y N.Z, P.*, T.*, K, A;
+// HALF or FLOAT; scanline or tiled; one part) or a folder of PFM files (normal.pfm,
+// position.pfm, tangent.pfm, curvature.pfm, coverage.pfm). Checks sizes against the
+// limits (limits.hpp), that every channel has one size, and that values are usable.
+// Throws Error with one line naming the file and the cause.
+GBuffer readGBuffer(const std::filesystem::path& path);
+
+// Writes an EXR G-buffer (FLOAT channels, every present plane, the header attributes).
+void writeGBufferExr(const std::filesystem::path& path, const GBuffer& gbuffer);
+
+// Writes a PFM folder G-buffer (every present plane) into `folder` (created if missing).
+void writeGBufferPfm(const std::filesystem::path& folder, const GBuffer& gbuffer);
+
+}  // namespace primshade

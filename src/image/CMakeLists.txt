@@ -1,0 +1,13 @@
+# primshade::image: PFM, OpenEXR and PNG files, and the G-buffer files of SPEC §7.
+add_library(primshade_image
+  pfm.cpp
+  exr.cpp
+  png.cpp
+  gbuffer_io.cpp
+)
+add_library(primshade::image ALIAS primshade_image)
+set_target_properties(primshade_image PROPERTIES EXPORT_NAME image OUTPUT_NAME primshade_image POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(primshade_image PUBLIC primshade_core PRIVATE OpenEXR::OpenEXR TBB::tbb PkgConfig::STB)
+primshade_warnings(primshade_image)
+install(TARGETS primshade_image EXPORT primshadeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
