@@ -6,6 +6,7 @@ add_library(primshade_core
   param.cpp
   style.cpp
   style_io.cpp
+  frame.cpp
   color.cpp
 )
 add_library(primshade::core ALIAS primshade_core)

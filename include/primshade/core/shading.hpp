@@ -1,0 +1,223 @@
+// The C++ reference of the shading model: SPEC §2 (one primitive) and §4 (compositing),
+// in float, one function per step, written so that the GLSL shading pass mirrors it line
+// for line (same names, same order, same constants). The SIMD engine in primshade::cpu
+// is tested against these functions.
+//
+// Paper: Vanderhaeghe, Vergne, Barla, Baxter, "Dynamic Stylized Shading Primitives",
+// NPAR 2011. Symbols: α specularity, τ extent, c cut-off, f fall-off, λ anisotropy,
+// μ enhancement, χ transition, κ curvature, γ the intensity exponent.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "primshade/core/frame.hpp"
+
+namespace primshade::shading {
+
+inline constexpr float kPi = std::numbers::pi_v<float>;
+
+struct Vec3f {
+    float x = 0, y = 0, z = 0;
+};
+
+inline Vec3f operator+(Vec3f a, Vec3f b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Vec3f operator-(Vec3f a, Vec3f b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline Vec3f operator-(Vec3f a) { return {-a.x, -a.y, -a.z}; }
+inline Vec3f operator*(float s, Vec3f a) { return {s * a.x, s * a.y, s * a.z}; }
+inline float dot(Vec3f a, Vec3f b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline float length(Vec3f a) { return std::sqrt(dot(a, a)); }
+inline Vec3f normalize(Vec3f a) { return (1.0f / length(a)) * a; }
+inline Vec3f cross(Vec3f a, Vec3f b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+// GLSL's reflect: i - 2 (m.i) m.
+inline Vec3f reflect(Vec3f i, Vec3f m) { return i - (2.0f * dot(m, i)) * m; }
+
+// SPEC §1: the tangent made orthogonal to the unit normal n. A tangent of any length is
+// normalised first; where the projected vector is shorter than 1e-4 (no tangent, or one
+// parallel to n) the fallback projects +Y (or +X where |n_y| > 0.9999).
+inline Vec3f orthonormalTangent(Vec3f n, Vec3f t) {
+    const float tLen = length(t);
+    if (tLen > 0.0f) {
+        t = (1.0f / tLen) * t;
+    }
+    const Vec3f tp = t - dot(t, n) * n;
+    const float len = length(tp);
+    if (len >= 1e-4f) {
+        return (1.0f / len) * tp;
+    }
+    const Vec3f axis = std::abs(n.y) > 0.9999f ? Vec3f{1, 0, 0} : Vec3f{0, 1, 0};
+    return normalize(axis - dot(axis, n) * n);
+}
+
+// The per-pixel geometry every layer shares: unit n, v, t, b = n x t, and κ.
+struct Surface {
+    Vec3f n;
+    Vec3f v;
+    Vec3f t;
+    Vec3f b;
+    float kappa = 0;
+};
+
+inline Surface makeSurface(Vec3f n, Vec3f v, Vec3f t, float kappa) {
+    Surface s;
+    s.n = normalize(n);
+    s.v = v;
+    s.t = orthonormalTangent(s.n, t);
+    s.b = cross(s.n, s.t);
+    s.kappa = kappa;
+    return s;
+}
+
+// The centre direction d of SPEC §2 (normal-centred for α = 0, mirror-centred for α = 1),
+// with anisotropy acting through the mirror direction.
+inline Vec3f centreDirection(const LayerUniforms& L, const Surface& s, Vec3f l) {
+    const float alpha = L.alpha;
+    if (alpha <= 0.0f) {
+        return s.n;  // d = normalize(n) exactly
+    }
+    Vec3f vp = s.v;  // v'
+    const float lambda = L.anisotropy;
+    const Vec3f lv = l + s.v;
+    const float lvLen = length(lv);
+    if (lambda != 0.0f && lvLen >= 1e-6f) {  // λ = 0 leaves h, hence v' = v, unchanged
+        const Vec3f h = (1.0f / lvLen) * lv;
+        const float eta = 0.5f + 0.5f * dot(l, s.v);
+        const float S = lambda >= 0.0f ? eta / (1.0f - lambda) + (1.0f - eta)
+                                       : 1.0f / (eta / (1.0f + lambda) + (1.0f - eta));
+        const Vec3f hp = normalize((S * dot(h, s.t)) * s.t + ((1.0f / S) * dot(h, s.b)) * s.b + dot(h, s.n) * s.n);
+        vp = reflect(-l, hp);
+    }
+    const Vec3f r = reflect(-vp, s.n);
+    const Vec3f dd = (1.0f - alpha) * s.n + alpha * r;
+    const float ddLen = length(dd);
+    return ddLen < 1e-6f ? s.n : (1.0f / ddLen) * dd;
+}
+
+// u of SPEC §2: the angle from the centre, minus the curvature-enhanced extent τκ.
+inline float angleFromCentre(const LayerUniforms& L, const Surface& s, Vec3f l) {
+    const Vec3f d = centreDirection(L, s, l);
+    const float tauKappa = L.extent + L.enhancement * std::tanh(s.kappa * L.transition);
+    const float theta = std::acos(std::clamp(dot(d, l), -1.0f, 1.0f));
+    return std::clamp(theta - tauKappa, 0.0f, kPi);
+}
+
+// log1p(-x) as SPEC §2 allows where no log1p exists (GLSL).
+inline float log1pNeg(float x) { return x < 1e-4f ? -x * (1.0f + 0.5f * x) : std::log(1.0f - x); }
+
+// I(u) of SPEC §2: q(u)^γ with q = 1 - s(u)^2, s(x) = sin(x/2) / sin(c/2); exactly 0 at
+// and beyond c; 1 on [0, c) for γ = 0 (hard step).
+inline float intensity(const LayerUniforms& L, float u) {
+    const float s = std::sin(0.5f * u) / L.sinHalfCutoff;
+    if (s >= 1.0f) {
+        return 0.0f;
+    }
+    return std::exp(L.gamma * std::log1p(-s * s));
+}
+
+// p of SPEC §2: the ramp position.
+inline float rampPosition(const LayerUniforms& L, float u) {
+    return std::clamp(L.rampOffset + L.rampSlope * (u * L.rampScale), 0.0f, 1.0f);
+}
+
+struct Rgba {
+    float r = 0, g = 0, b = 0, a = 0;
+};
+
+// K(p) of SPEC §2: constant before the first and after the last stop; between stops
+// linear, constant (the stop at or below p) or smooth (smoothstep).
+inline Rgba rampColor(const FrameUniforms& F, const LayerUniforms& L, float p) {
+    const RampStopUniform* stops = F.stops.data() + L.stopOffset;
+    const int count = L.stopCount;
+    const auto rgba = [](const RampStopUniform& s) { return Rgba{s.color[0], s.color[1], s.color[2], s.color[3]}; };
+    if (p <= stops[0].pos) {
+        return rgba(stops[0]);
+    }
+    if (p >= stops[count - 1].pos) {
+        return rgba(stops[count - 1]);
+    }
+    int i = 0;  // largest i with pos_i <= p (then pos_i <= p < pos_{i+1})
+    while (i + 1 < count && stops[i + 1].pos <= p) {
+        ++i;
+    }
+    const RampStopUniform& s0 = stops[i];
+    const RampStopUniform& s1 = stops[i + 1];
+    const auto interp = static_cast<Interpolation>(L.rampInterpolation);
+    if (interp == Interpolation::Constant) {
+        return rgba(s0);
+    }
+    float t = (p - s0.pos) / (s1.pos - s0.pos);
+    if (interp == Interpolation::Smooth) {
+        t = t * t * (3.0f - 2.0f * t);
+    }
+    return {s0.color[0] + (s1.color[0] - s0.color[0]) * t, s0.color[1] + (s1.color[1] - s0.color[1]) * t,
+            s0.color[2] + (s1.color[2] - s0.color[2]) * t, s0.color[3] + (s1.color[3] - s0.color[3]) * t};
+}
+
+// One colour channel of SPEC §4's layer blend: C blended with K at opacity a.
+inline float blendChannel(BlendMode mode, float C, float K, float a) {
+    switch (mode) {
+        case BlendMode::Over: return C * (1.0f - a) + K * a;
+        case BlendMode::Add: return C + K * a;
+        case BlendMode::Multiply: return C * (1.0f - a + a * K);
+        case BlendMode::Screen: return C + a * (K - C * K);
+        case BlendMode::Lighten: return C + a * (std::max(C, K) - C);
+        case BlendMode::Darken: return C + a * (std::min(C, K) - C);
+    }
+    return C;
+}
+
+// One layer's sample at a shaded point.
+struct LayerSample {
+    float u = kPi;         // radians
+    float intensity = 0;   // I(u)
+    float rampPos = 0;     // p
+    Rgba color;            // K = K_rgb(p) * light colour, a = I K_a opacity
+};
+
+inline LayerSample shadeLayer(const FrameUniforms& F, const LayerUniforms& L, const Surface& s) {
+    const Vec3f l{L.light[0], L.light[1], L.light[2]};
+    LayerSample out;
+    out.u = angleFromCentre(L, s, l);
+    out.intensity = intensity(L, out.u);
+    out.rampPos = rampPosition(L, out.u);
+    const Rgba k = rampColor(F, L, out.rampPos);
+    out.color = {k.r * L.lightColor[0], k.g * L.lightColor[1], k.b * L.lightColor[2], out.intensity * k.a * L.opacity};
+    return out;
+}
+
+// The composite C of SPEC §4 at a shaded point, in the blend space. `samples`, when not
+// null, receives one LayerSample per entry of F.layers.
+inline Rgba compositeLayers(const FrameUniforms& F, const Surface& s, LayerSample* samples = nullptr) {
+    float C[3] = {F.base[0], F.base[1], F.base[2]};
+    for (std::size_t i = 0; i < F.layers.size(); ++i) {
+        const LayerUniforms& L = F.layers[i];
+        const LayerSample ls = shadeLayer(F, L, s);
+        if (samples != nullptr) {
+            samples[i] = ls;
+        }
+        const auto mode = static_cast<BlendMode>(L.blend);
+        C[0] = blendChannel(mode, C[0], ls.color.r, ls.color.a);
+        C[1] = blendChannel(mode, C[1], ls.color.g, ls.color.a);
+        C[2] = blendChannel(mode, C[2], ls.color.b, ls.color.a);
+    }
+    return {C[0], C[1], C[2], 1.0f};
+}
+
+// The output of SPEC §4 for coverage A in the blend space: over an opaque background,
+// background (1-A) + C A with alpha 1; over a transparent one, straight colour C, alpha A.
+inline Rgba overBackground(const FrameUniforms& F, Rgba C, float A) {
+    if (F.transparent != 0) {
+        return A > 0.0f ? Rgba{C.r, C.g, C.b, A} : Rgba{0, 0, 0, 0};
+    }
+    return {F.background[0] * (1.0f - A) + C.r * A, F.background[1] * (1.0f - A) + C.g * A,
+            F.background[2] * (1.0f - A) + C.b * A, 1.0f};
+}
+
+// SPEC §4: a pixel is shaded only where A > 0 and |N| > 1e-6.
+inline bool isShaded(Vec3f N, float A) { return A > 0.0f && length(N) > 1e-6f; }
+
+// SPEC §1: v toward the eye from view-space position P (perspective) or (0,0,1).
+inline Vec3f viewDirection(bool perspective, Vec3f P) { return perspective ? normalize(-P) : Vec3f{0, 0, 1}; }
+
+}  // namespace primshade::shading

@@ -1,0 +1,58 @@
+// primshade::cpu: styles shaded on G-buffers on the CPU (SPEC §2–§5, §7).
+//
+// Two implementations of one model: `shade` is the engine (blocked structure-of-arrays,
+// explicit SIMD through Highway with run-time target dispatch, multi-threaded with
+// oneTBB); `shadeReference` runs core's scalar reference (shading.hpp) pixel by pixel
+// and is what the engine is tested against. Both are deterministic: every pixel is
+// computed independently of the partition.
+#pragma once
+
+#include <vector>
+
+#include "primshade/core/frame.hpp"
+#include "primshade/image/gbuffer.hpp"
+#include "primshade/image/image.hpp"
+
+namespace primshade::cpu {
+
+struct ShadeOptions {
+    bool aovs = false;  // also produce u and I per enabled layer
+    int threads = 0;    // 0: every hardware thread; 1: the calling thread only
+};
+
+struct ShadedImage {
+    // RGBA in the style's blend space. Opaque background: colour over background,
+    // alpha 1. Transparent: straight colour, alpha = coverage (0, 0, 0, 0 where uncovered).
+    ImageF color;
+    // Per enabled layer (FrameUniforms::layers order), 1 channel each, exact model
+    // values: u in radians (π where not shaded) and I(u) (0 where not shaded).
+    std::vector<ImageF> u;
+    std::vector<ImageF> intensity;
+};
+
+// Checks that `frame` can shade `gbuffer` (a perspective G-buffer needs positions).
+// Throws Error.
+void checkShadeable(const GBuffer& gbuffer, const FrameUniforms& frame);
+
+// The frame context a G-buffer's header gives (camera and object transforms).
+FrameContext frameContextFor(const GBuffer& gbuffer, double time);
+
+// κ per pixel before the style's scale: the G-buffer's K (0 where absent) for the
+// object source, the screen-space estimate of SPEC §5 for the screen source.
+std::vector<float> curvatureFor(const GBuffer& gbuffer, CurvatureSource source);
+
+// SPEC §5 screen curvature κ_s from the normal buffer (x right, y up, pixel units, times
+// H/2); neighbours not shaded or whose view depth differs by more than 1% are excluded;
+// central differences where both neighbours count, one-sided where one does, else 0.
+std::vector<float> screenCurvature(const GBuffer& gbuffer);
+
+ShadedImage shade(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
+ShadedImage shadeReference(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
+
+// Encodings for files (SPEC §4 "Files"). Display: sRGB-encoded, straight alpha (PNG).
+// Linear: linear light, premultiplied by alpha when the background is transparent
+// (EXR RGBA; PFM takes the RGB of it).
+ImageF encodeDisplay(const ShadedImage& image, const FrameUniforms& frame);
+ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame);
+
+}  // namespace primshade::cpu

@@ -1,0 +1,35 @@
+// Internal: the SIMD shading kernel of primshade::cpu (shade_kernel.cpp).
+#pragma once
+
+#include <cstddef>
+
+#include "primshade/core/frame.hpp"
+
+namespace primshade::cpu::detail {
+
+// Input planes, structure of arrays, indexed by pixel. Optional planes are null.
+struct KernelPlanes {
+    const float* nx = nullptr;
+    const float* ny = nullptr;
+    const float* nz = nullptr;
+    const float* px = nullptr;  // null: orthographic, v = (0,0,1)
+    const float* py = nullptr;
+    const float* pz = nullptr;
+    const float* tx = nullptr;  // null: no tangent (fallback frame)
+    const float* ty = nullptr;
+    const float* tz = nullptr;
+    const float* kappa = nullptr;     // κ before the style's scale; null: 0
+    const float* coverage = nullptr;  // null: 1 where |N| > 0.5, else 0
+};
+
+struct KernelOutputs {
+    float* rgba = nullptr;                  // 4 floats per pixel
+    float* const* u = nullptr;              // per enabled layer, or null
+    float* const* intensity = nullptr;      // per enabled layer, or null
+};
+
+// Shades pixels [begin, end).
+void shadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t begin,
+               std::size_t end);
+
+}  // namespace primshade::cpu::detail

@@ -1,0 +1,269 @@
+// primshade::cpu: G-buffer preparation, the threaded SIMD engine, the scalar reference
+// path and the file encodings.
+#include "primshade/cpu/shade.hpp"
+
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "primshade/core/color.hpp"
+#include "primshade/core/error.hpp"
+#include "primshade/core/shading.hpp"
+#include "src/cpu/kernel.hpp"
+
+namespace primshade::cpu {
+
+namespace {
+
+constexpr std::size_t kGrain = 8192;  // pixels per task: a fixed partition
+
+// Runs body(begin, end) over [0, count) on `threads` threads (0: all).
+template <class Body>
+void parallelPixels(std::size_t count, int threads, const Body& body) {
+    const auto run = [&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kGrain),
+                          [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); },
+                          tbb::simple_partitioner());
+    };
+    if (threads == 1) {
+        body(std::size_t{0}, count);
+    } else if (threads > 1) {
+        tbb::task_arena arena(threads);
+        arena.execute(run);
+    } else {
+        run();
+    }
+}
+
+ShadedImage allocate(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+    ShadedImage out;
+    out.color = ImageF(g.width, g.height, 4);
+    if (options.aovs) {
+        for (std::size_t i = 0; i < frame.layers.size(); ++i) {
+            out.u.emplace_back(g.width, g.height, 1);
+            out.intensity.emplace_back(g.width, g.height, 1);
+        }
+    }
+    return out;
+}
+
+Mat4d toMat(const std::array<std::array<double, 4>, 4>& m) { return m; }
+
+}  // namespace
+
+void checkShadeable(const GBuffer& g, const FrameUniforms& /*frame*/) {
+    if (g.isPerspective() && !g.hasPosition()) {
+        throw Error("the G-buffer says it is perspective but has no position (P) channels");
+    }
+}
+
+FrameContext frameContextFor(const GBuffer& g, double time) {
+    FrameContext ctx;
+    ctx.time = time;
+    if (g.worldToCamera) {
+        ctx.worldToCamera = toMat(*g.worldToCamera);
+    }
+    if (g.objectToWorld) {
+        ctx.objectToWorld = toMat(*g.objectToWorld);
+    }
+    return ctx;
+}
+
+std::vector<float> screenCurvature(const GBuffer& g) {
+    const int W = g.width;
+    const int H = g.height;
+    const std::size_t count = g.pixelCount();
+    // Slopes n_x/n_z, n_y/n_z of unit normals, and which pixels may take part.
+    std::vector<float> sx(count), sy(count);
+    std::vector<unsigned char> valid(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        const shading::Vec3f N{g.nx[i], g.ny[i], g.nz[i]};
+        const float A = g.hasCoverage() ? g.a[i] : (shading::length(N) > 0.5f ? 1.0f : 0.0f);
+        valid[i] = shading::isShaded(N, A) ? 1 : 0;
+        if (valid[i] != 0) {
+            const shading::Vec3f n = shading::normalize(N);
+            // |n_z| is kept >= 0.01 so that grazing normals give large but finite slopes.
+            const float nz = std::copysign(std::max(std::abs(n.z), 0.01f), n.z);
+            sx[i] = n.x / nz;
+            sy[i] = n.y / nz;
+        }
+    }
+    const auto depth = [&](std::size_t i) { return g.hasPosition() ? -g.pz[i] : 1.0f; };
+    const auto usable = [&](std::size_t c, std::size_t nb) {
+        if (valid[nb] == 0) {
+            return false;
+        }
+        const float zc = depth(c);
+        return std::abs(depth(nb) - zc) <= 0.01f * std::abs(zc);
+    };
+    // d/dstep of f at c with neighbours lo (step -1) and hi (step +1).
+    const auto derivative = [&](const std::vector<float>& f, std::size_t c, std::optional<std::size_t> lo,
+                                std::optional<std::size_t> hi) {
+        const bool l = lo && usable(c, *lo);
+        const bool h = hi && usable(c, *hi);
+        if (l && h) {
+            return 0.5f * (f[*hi] - f[*lo]);
+        }
+        if (h) {
+            return f[*hi] - f[c];
+        }
+        if (l) {
+            return f[c] - f[*lo];
+        }
+        return 0.0f;
+    };
+    std::vector<float> kappa(count, 0.0f);
+    const float halfH = 0.5f * static_cast<float>(H);
+    parallelPixels(static_cast<std::size_t>(H), 0, [&](std::size_t y0, std::size_t y1) {
+        for (std::size_t y = y0; y < y1; ++y) {
+            for (std::size_t x = 0; x < static_cast<std::size_t>(W); ++x) {
+                const std::size_t c = y * static_cast<std::size_t>(W) + x;
+                if (valid[c] == 0) {
+                    continue;
+                }
+                const auto left = x > 0 ? std::optional(c - 1) : std::nullopt;
+                const auto right = x + 1 < static_cast<std::size_t>(W) ? std::optional(c + 1) : std::nullopt;
+                // Row 0 is the top: +y (up) is the row above.
+                const auto up = y > 0 ? std::optional(c - static_cast<std::size_t>(W)) : std::nullopt;
+                const auto down = y + 1 < static_cast<std::size_t>(H) ? std::optional(c + static_cast<std::size_t>(W))
+                                                                      : std::nullopt;
+                const float dx = derivative(sx, c, left, right);
+                const float dy = derivative(sy, c, down, up);
+                kappa[c] = 0.5f * (dx + dy) * halfH;
+            }
+        }
+    });
+    return kappa;
+}
+
+std::vector<float> curvatureFor(const GBuffer& g, CurvatureSource source) {
+    if (source == CurvatureSource::Screen) {
+        return screenCurvature(g);
+    }
+    return g.hasCurvature() ? g.k : std::vector<float>(g.pixelCount(), 0.0f);
+}
+
+ShadedImage shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+    checkShadeable(g, frame);
+    ShadedImage out = allocate(g, frame, options);
+    std::vector<float> screenKappa;
+    const float* kappa = g.hasCurvature() ? g.k.data() : nullptr;
+    if (static_cast<CurvatureSource>(frame.curvatureSource) == CurvatureSource::Screen) {
+        screenKappa = screenCurvature(g);
+        kappa = screenKappa.data();
+    }
+    detail::KernelPlanes in;
+    in.nx = g.nx.data();
+    in.ny = g.ny.data();
+    in.nz = g.nz.data();
+    if (g.isPerspective()) {
+        in.px = g.px.data();
+        in.py = g.py.data();
+        in.pz = g.pz.data();
+    }
+    if (g.hasTangent()) {
+        in.tx = g.tx.data();
+        in.ty = g.ty.data();
+        in.tz = g.tz.data();
+    }
+    in.kappa = kappa;
+    in.coverage = g.hasCoverage() ? g.a.data() : nullptr;
+    std::vector<float*> u, I;
+    for (std::size_t i = 0; i < out.u.size(); ++i) {
+        u.push_back(out.u[i].data.data());
+        I.push_back(out.intensity[i].data.data());
+    }
+    detail::KernelOutputs o;
+    o.rgba = out.color.data.data();
+    o.u = options.aovs ? u.data() : nullptr;
+    o.intensity = options.aovs ? I.data() : nullptr;
+    parallelPixels(g.pixelCount(), options.threads,
+                   [&](std::size_t b, std::size_t e) { detail::shadeSpan(in, frame, o, b, e); });
+    return out;
+}
+
+ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+    using namespace shading;
+    checkShadeable(g, frame);
+    ShadedImage out = allocate(g, frame, options);
+    const std::vector<float> kappa = curvatureFor(g, static_cast<CurvatureSource>(frame.curvatureSource));
+    const bool perspective = g.isPerspective();
+    std::vector<LayerSample> samples(frame.layers.size());
+    parallelPixels(g.pixelCount(), options.threads, [&](std::size_t b, std::size_t e) {
+        std::vector<LayerSample> local(frame.layers.size());
+        for (std::size_t i = b; i < e; ++i) {
+            const Vec3f N{g.nx[i], g.ny[i], g.nz[i]};
+            const float A = g.hasCoverage() ? g.a[i] : (length(N) > 0.5f ? 1.0f : 0.0f);
+            Rgba result;
+            if (isShaded(N, A)) {
+                const Vec3f P = perspective ? Vec3f{g.px[i], g.py[i], g.pz[i]} : Vec3f{};
+                const Vec3f T = g.hasTangent() ? Vec3f{g.tx[i], g.ty[i], g.tz[i]} : Vec3f{};
+                const Surface s = makeSurface(N, viewDirection(perspective, P), T, kappa[i] * frame.curvatureScale);
+                result = overBackground(frame, compositeLayers(frame, s, local.data()), A);
+            } else {
+                result = overBackground(frame, Rgba{}, 0.0f);
+                std::fill(local.begin(), local.end(), LayerSample{});
+            }
+            float* px = out.color.data.data() + 4 * i;
+            px[0] = result.r;
+            px[1] = result.g;
+            px[2] = result.b;
+            px[3] = result.a;
+            for (std::size_t l = 0; l < out.u.size(); ++l) {
+                out.u[l].data[i] = local[l].u;
+                out.intensity[l].data[i] = local[l].intensity;
+            }
+        }
+    });
+    return out;
+}
+
+ImageF encodeDisplay(const ShadedImage& image, const FrameUniforms& frame) {
+    ImageF out = image.color;
+    if (static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear) {
+        parallelPixels(out.data.size() / 4, 0, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) {
+                for (int c = 0; c < 3; ++c) {
+                    float& x = out.data[4 * i + static_cast<std::size_t>(c)];
+                    x = linearToSrgb(x);
+                }
+            }
+        });
+    }
+    if (frame.transparent == 0) {
+        ImageF rgb(out.width, out.height, 3);
+        for (std::size_t i = 0; i < out.data.size() / 4; ++i) {
+            rgb.data[3 * i] = out.data[4 * i];
+            rgb.data[3 * i + 1] = out.data[4 * i + 1];
+            rgb.data[3 * i + 2] = out.data[4 * i + 2];
+        }
+        return rgb;
+    }
+    return out;
+}
+
+ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame) {
+    ImageF out = image.color;
+    const bool decode = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
+    const bool premultiply = frame.transparent != 0;
+    parallelPixels(out.data.size() / 4, 0, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            float* px = out.data.data() + 4 * i;
+            for (int c = 0; c < 3; ++c) {
+                if (decode) {
+                    px[c] = srgbToLinear(px[c]);
+                }
+                if (premultiply) {
+                    px[c] *= px[3];
+                }
+            }
+        }
+    });
+    return out;
+}
+
+}  // namespace primshade::cpu

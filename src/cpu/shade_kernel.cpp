@@ -1,0 +1,419 @@
+// The SIMD engine of primshade::cpu: SPEC §2 and §4 over blocks of pixels, structure of
+// arrays, Highway vectors with run-time target dispatch. It mirrors the scalar reference
+// in include/primshade/core/shading.hpp step by step (same formulas, same order, same
+// per-layer branches); tests compare the two.
+//
+// Per chunk of kChunk pixels: (1) prepare the geometry every layer shares (unit n, v,
+// t, b, κ, coverage) into local arrays; (2) composite the layers bottom first, each a
+// loop over vectors; (3) put the result over the background and store RGBA.
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "src/cpu/shade_kernel.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/contrib/math/math-inl.h>
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <cstring>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "src/cpu/kernel.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace primshade::cpu::detail::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+namespace {
+
+constexpr std::size_t kChunk = 256;  // pixels per block; a multiple of every lane count
+
+using D = hn::ScalableTag<float>;
+using V = hn::Vec<D>;
+
+// Loads `count` (<= Lanes) floats; lanes beyond count read `fill`.
+HWY_INLINE V loadPart(D d, const float* p, std::size_t count, float fill) {
+    if (count == hn::Lanes(d)) {
+        return hn::LoadU(d, p);
+    }
+    HWY_ALIGN float tmp[hn::MaxLanes(D())];
+    for (std::size_t i = 0; i < hn::Lanes(d); ++i) {
+        tmp[i] = i < count ? p[i] : fill;
+    }
+    return hn::Load(d, tmp);
+}
+
+HWY_INLINE void storePart(D d, V v, float* p, std::size_t count) {
+    if (count == hn::Lanes(d)) {
+        hn::StoreU(v, d, p);
+        return;
+    }
+    HWY_ALIGN float tmp[hn::MaxLanes(D())];
+    hn::Store(v, d, tmp);
+    std::memcpy(p, tmp, count * sizeof(float));
+}
+
+HWY_INLINE V dot3(V ax, V ay, V az, V bx, V by, V bz) { return hn::MulAdd(ax, bx, hn::MulAdd(ay, by, hn::Mul(az, bz))); }
+
+HWY_INLINE V clampV(V x, V lo, V hi) { return hn::Min(hn::Max(x, lo), hi); }
+
+// Per-layer constants that the vector loop needs beyond LayerUniforms.
+struct RampSegment {
+    float pos;      // start of the segment
+    float invLen;   // 1 / (pos_{i+1} - pos_i), 0 for an empty segment
+    float c0[4];    // colour and alpha at the start
+    float dc[4];    // change over the segment
+    float c1[4];    // colour and alpha at the end
+};
+
+struct LayerPlan {
+    std::vector<RampSegment> segments;  // stopCount - 1 of them
+    float first[4];                     // the first stop's colour and alpha
+};
+
+LayerPlan planLayer(const FrameUniforms& frame, const LayerUniforms& L) {
+    LayerPlan plan;
+    const RampStopUniform* stops = frame.stops.data() + L.stopOffset;
+    std::memcpy(plan.first, stops[0].color, sizeof plan.first);
+    for (int i = 0; i + 1 < L.stopCount; ++i) {
+        const RampStopUniform& a = stops[i];
+        const RampStopUniform& b = stops[i + 1];
+        RampSegment s{};
+        s.pos = a.pos;
+        const float len = b.pos - a.pos;
+        s.invLen = len > 0.0f ? 1.0f / len : 0.0f;
+        for (int c = 0; c < 4; ++c) {
+            s.c0[c] = a.color[c];
+            s.dc[c] = b.color[c] - a.color[c];
+            s.c1[c] = b.color[c];
+        }
+        plan.segments.push_back(s);
+    }
+    return plan;
+}
+
+// The shared geometry of one chunk.
+struct Chunk {
+    HWY_ALIGN float n[3][kChunk];
+    HWY_ALIGN float v[3][kChunk];
+    HWY_ALIGN float t[3][kChunk];
+    HWY_ALIGN float b[3][kChunk];
+    HWY_ALIGN float kappa[kChunk];
+    HWY_ALIGN float cov[kChunk];  // coverage, 0 where the pixel is not shaded
+    HWY_ALIGN float C[3][kChunk];
+};
+
+void prepareChunk(const KernelPlanes& in, float curvatureScale, bool needTangents, std::size_t start,
+                  std::size_t count, Chunk& ch) {
+    const D d;
+    const std::size_t N = hn::Lanes(d);
+    const V zero = hn::Zero(d);
+    const V one = hn::Set(d, 1.0f);
+    for (std::size_t o = 0; o < kChunk; o += N) {
+        const std::size_t rem = o < count ? std::min(N, count - o) : 0;
+        const std::size_t g = start + o;
+        V Nx = zero, Ny = zero, Nz = zero, A = zero;
+        if (rem > 0) {
+            Nx = loadPart(d, in.nx + g, rem, 0.0f);
+            Ny = loadPart(d, in.ny + g, rem, 0.0f);
+            Nz = loadPart(d, in.nz + g, rem, 0.0f);
+        }
+        const V len = hn::Sqrt(dot3(Nx, Ny, Nz, Nx, Ny, Nz));
+        if (rem > 0) {
+            A = in.coverage != nullptr ? loadPart(d, in.coverage + g, rem, 0.0f)
+                                       : hn::IfThenElseZero(hn::Gt(len, hn::Set(d, 0.5f)), one);
+        }
+        const auto shaded = hn::And(hn::Gt(A, zero), hn::Gt(len, hn::Set(d, 1e-6f)));
+        const V inv = hn::Div(one, hn::IfThenElse(shaded, len, one));
+        const V nx = hn::IfThenElseZero(shaded, hn::Mul(Nx, inv));
+        const V ny = hn::IfThenElseZero(shaded, hn::Mul(Ny, inv));
+        const V nz = hn::IfThenElse(shaded, hn::Mul(Nz, inv), one);
+        hn::Store(nx, d, ch.n[0] + o);
+        hn::Store(ny, d, ch.n[1] + o);
+        hn::Store(nz, d, ch.n[2] + o);
+        hn::Store(hn::IfThenElseZero(shaded, A), d, ch.cov + o);
+
+        V vx = zero, vy = zero, vz = one;
+        if (in.px != nullptr && rem > 0) {
+            const V Px = loadPart(d, in.px + g, rem, 0.0f);
+            const V Py = loadPart(d, in.py + g, rem, 0.0f);
+            const V Pz = loadPart(d, in.pz + g, rem, 1.0f);
+            const V plen = hn::Sqrt(dot3(Px, Py, Pz, Px, Py, Pz));
+            const auto ok = hn::And(shaded, hn::Gt(plen, zero));
+            const V pinv = hn::Div(hn::Set(d, -1.0f), hn::IfThenElse(ok, plen, one));
+            vx = hn::IfThenElse(ok, hn::Mul(Px, pinv), zero);
+            vy = hn::IfThenElse(ok, hn::Mul(Py, pinv), zero);
+            vz = hn::IfThenElse(ok, hn::Mul(Pz, pinv), one);
+        }
+        hn::Store(vx, d, ch.v[0] + o);
+        hn::Store(vy, d, ch.v[1] + o);
+        hn::Store(vz, d, ch.v[2] + o);
+
+        const V k = (in.kappa != nullptr && rem > 0)
+                        ? hn::Mul(loadPart(d, in.kappa + g, rem, 0.0f), hn::Set(d, curvatureScale))
+                        : zero;
+        hn::Store(hn::IfThenElseZero(shaded, k), d, ch.kappa + o);
+
+        if (needTangents) {
+            V Tx = zero, Ty = zero, Tz = zero;
+            if (in.tx != nullptr && rem > 0) {
+                Tx = loadPart(d, in.tx + g, rem, 0.0f);
+                Ty = loadPart(d, in.ty + g, rem, 0.0f);
+                Tz = loadPart(d, in.tz + g, rem, 0.0f);
+            }
+            // SPEC §1 (orthonormalTangent): normalise, project, fall back below 1e-4.
+            const V tlen = hn::Sqrt(dot3(Tx, Ty, Tz, Tx, Ty, Tz));
+            const V tinv = hn::Div(one, hn::IfThenElse(hn::Gt(tlen, zero), tlen, one));
+            Tx = hn::Mul(Tx, tinv);
+            Ty = hn::Mul(Ty, tinv);
+            Tz = hn::Mul(Tz, tinv);
+            const V tn = dot3(Tx, Ty, Tz, nx, ny, nz);
+            const V ux = hn::NegMulAdd(tn, nx, Tx);
+            const V uy = hn::NegMulAdd(tn, ny, Ty);
+            const V uz = hn::NegMulAdd(tn, nz, Tz);
+            const V ulen = hn::Sqrt(dot3(ux, uy, uz, ux, uy, uz));
+            const auto useX = hn::Gt(hn::Abs(ny), hn::Set(d, 0.9999f));
+            const V ax = hn::IfThenElseZero(useX, one);
+            const V ay = hn::IfThenZeroElse(useX, one);
+            const V an = hn::IfThenElse(useX, nx, ny);  // axis . n
+            const V fx = hn::NegMulAdd(an, nx, ax);
+            const V fy = hn::NegMulAdd(an, ny, ay);
+            const V fz = hn::NegMulAdd(an, nz, zero);
+            const V finv = hn::Div(one, hn::Sqrt(dot3(fx, fy, fz, fx, fy, fz)));
+            const auto proj = hn::Ge(ulen, hn::Set(d, 1e-4f));
+            const V uinv = hn::Div(one, hn::IfThenElse(proj, ulen, one));
+            const V tx = hn::IfThenElse(proj, hn::Mul(ux, uinv), hn::Mul(fx, finv));
+            const V ty = hn::IfThenElse(proj, hn::Mul(uy, uinv), hn::Mul(fy, finv));
+            const V tz = hn::IfThenElse(proj, hn::Mul(uz, uinv), hn::Mul(fz, finv));
+            hn::Store(tx, d, ch.t[0] + o);
+            hn::Store(ty, d, ch.t[1] + o);
+            hn::Store(tz, d, ch.t[2] + o);
+            // b = n x t
+            hn::Store(hn::Sub(hn::Mul(ny, tz), hn::Mul(nz, ty)), d, ch.b[0] + o);
+            hn::Store(hn::Sub(hn::Mul(nz, tx), hn::Mul(nx, tz)), d, ch.b[1] + o);
+            hn::Store(hn::Sub(hn::Mul(nx, ty), hn::Mul(ny, tx)), d, ch.b[2] + o);
+        }
+    }
+}
+
+// K(p) for one vector: selection over the stops (rampColor in shading.hpp).
+HWY_INLINE void rampColorV(D d, const LayerUniforms& L, const LayerPlan& plan, V p, V (&K)[4]) {
+    for (int c = 0; c < 4; ++c) {
+        K[c] = hn::Set(d, plan.first[c]);
+    }
+    const auto interp = static_cast<Interpolation>(L.rampInterpolation);
+    const V zero = hn::Zero(d);
+    const V one = hn::Set(d, 1.0f);
+    for (const RampSegment& s : plan.segments) {
+        const auto m = hn::Ge(p, hn::Set(d, s.pos));
+        if (interp == Interpolation::Constant || s.invLen == 0.0f) {
+            for (int c = 0; c < 4; ++c) {
+                K[c] = hn::IfThenElse(m, hn::Set(d, s.c1[c]), K[c]);
+            }
+            continue;
+        }
+        V t = clampV(hn::Mul(hn::Sub(p, hn::Set(d, s.pos)), hn::Set(d, s.invLen)), zero, one);
+        if (interp == Interpolation::Smooth) {
+            t = hn::Mul(hn::Mul(t, t), hn::NegMulAdd(hn::Set(d, 2.0f), t, hn::Set(d, 3.0f)));
+        }
+        for (int c = 0; c < 4; ++c) {
+            K[c] = hn::IfThenElse(m, hn::MulAdd(hn::Set(d, s.dc[c]), t, hn::Set(d, s.c0[c])), K[c]);
+        }
+    }
+}
+
+HWY_INLINE V blendV(BlendMode mode, V C, V K, V a, V one) {
+    switch (mode) {
+        case BlendMode::Over: return hn::MulAdd(K, a, hn::Mul(C, hn::Sub(one, a)));
+        case BlendMode::Add: return hn::MulAdd(K, a, C);
+        case BlendMode::Multiply: return hn::Mul(C, hn::MulAdd(a, K, hn::Sub(one, a)));
+        case BlendMode::Screen: return hn::MulAdd(a, hn::NegMulAdd(C, K, K), C);
+        case BlendMode::Lighten: return hn::MulAdd(a, hn::Sub(hn::Max(C, K), C), C);
+        case BlendMode::Darken: return hn::MulAdd(a, hn::Sub(hn::Min(C, K), C), C);
+    }
+    return C;
+}
+
+void shadeLayerChunk(const LayerUniforms& L, const LayerPlan& plan, Chunk& ch, std::size_t start, std::size_t count,
+                     float* aovU, float* aovI) {
+    const D d;
+    const std::size_t N = hn::Lanes(d);
+    const V zero = hn::Zero(d);
+    const V one = hn::Set(d, 1.0f);
+    const V pi = hn::Set(d, std::numbers::pi_v<float>);
+    const V lx = hn::Set(d, L.light[0]);
+    const V ly = hn::Set(d, L.light[1]);
+    const V lz = hn::Set(d, L.light[2]);
+    const float alpha = L.alpha;
+    const float lambda = L.anisotropy;
+    const auto mode = static_cast<BlendMode>(L.blend);
+    for (std::size_t o = 0; o < count; o += N) {
+        const V nx = hn::Load(d, ch.n[0] + o);
+        const V ny = hn::Load(d, ch.n[1] + o);
+        const V nz = hn::Load(d, ch.n[2] + o);
+        V dx = nx, dy = ny, dz = nz;
+        if (alpha > 0.0f) {  // centreDirection
+            const V vx = hn::Load(d, ch.v[0] + o);
+            const V vy = hn::Load(d, ch.v[1] + o);
+            const V vz = hn::Load(d, ch.v[2] + o);
+            V px = vx, py = vy, pz = vz;  // v'
+            if (lambda != 0.0f) {
+                const V lvx = hn::Add(lx, vx), lvy = hn::Add(ly, vy), lvz = hn::Add(lz, vz);
+                const V lvLen = hn::Sqrt(dot3(lvx, lvy, lvz, lvx, lvy, lvz));
+                const auto ok = hn::Ge(lvLen, hn::Set(d, 1e-6f));
+                const V inv = hn::Div(one, hn::IfThenElse(ok, lvLen, one));
+                const V hx = hn::Mul(lvx, inv), hy = hn::Mul(lvy, inv), hz = hn::Mul(lvz, inv);
+                const V eta = hn::MulAdd(hn::Set(d, 0.5f), dot3(lx, ly, lz, vx, vy, vz), hn::Set(d, 0.5f));
+                const V rest = hn::Sub(one, eta);
+                const V S = lambda >= 0.0f ? hn::Add(hn::Div(eta, hn::Set(d, 1.0f - lambda)), rest)
+                                           : hn::Div(one, hn::Add(hn::Div(eta, hn::Set(d, 1.0f + lambda)), rest));
+                const V tx = hn::Load(d, ch.t[0] + o), ty = hn::Load(d, ch.t[1] + o), tz = hn::Load(d, ch.t[2] + o);
+                const V bx = hn::Load(d, ch.b[0] + o), by = hn::Load(d, ch.b[1] + o), bz = hn::Load(d, ch.b[2] + o);
+                const V ht = hn::Mul(S, dot3(hx, hy, hz, tx, ty, tz));
+                const V hb = hn::Div(dot3(hx, hy, hz, bx, by, bz), S);
+                const V hn_ = dot3(hx, hy, hz, nx, ny, nz);
+                V qx = hn::MulAdd(ht, tx, hn::MulAdd(hb, bx, hn::Mul(hn_, nx)));
+                V qy = hn::MulAdd(ht, ty, hn::MulAdd(hb, by, hn::Mul(hn_, ny)));
+                V qz = hn::MulAdd(ht, tz, hn::MulAdd(hb, bz, hn::Mul(hn_, nz)));
+                const V qinv = hn::Div(one, hn::Sqrt(dot3(qx, qy, qz, qx, qy, qz)));
+                qx = hn::Mul(qx, qinv);
+                qy = hn::Mul(qy, qinv);
+                qz = hn::Mul(qz, qinv);
+                // v' = reflect(-l, h') = 2 (h'.l) h' - l
+                const V twoQl = hn::Mul(hn::Set(d, 2.0f), dot3(qx, qy, qz, lx, ly, lz));
+                px = hn::IfThenElse(ok, hn::MulSub(twoQl, qx, lx), vx);
+                py = hn::IfThenElse(ok, hn::MulSub(twoQl, qy, ly), vy);
+                pz = hn::IfThenElse(ok, hn::MulSub(twoQl, qz, lz), vz);
+            }
+            // r = reflect(-v', n) = 2 (n.v') n - v'
+            const V twoNv = hn::Mul(hn::Set(d, 2.0f), dot3(nx, ny, nz, px, py, pz));
+            const V rx = hn::MulSub(twoNv, nx, px), ry = hn::MulSub(twoNv, ny, py), rz = hn::MulSub(twoNv, nz, pz);
+            const V a = hn::Set(d, alpha);
+            const V oneMinusA = hn::Set(d, 1.0f - alpha);
+            const V ex = hn::MulAdd(oneMinusA, nx, hn::Mul(a, rx));
+            const V ey = hn::MulAdd(oneMinusA, ny, hn::Mul(a, ry));
+            const V ez = hn::MulAdd(oneMinusA, nz, hn::Mul(a, rz));
+            const V eLen = hn::Sqrt(dot3(ex, ey, ez, ex, ey, ez));
+            const auto ok = hn::Ge(eLen, hn::Set(d, 1e-6f));
+            const V einv = hn::Div(one, hn::IfThenElse(ok, eLen, one));
+            dx = hn::IfThenElse(ok, hn::Mul(ex, einv), nx);
+            dy = hn::IfThenElse(ok, hn::Mul(ey, einv), ny);
+            dz = hn::IfThenElse(ok, hn::Mul(ez, einv), nz);
+        }
+        // angleFromCentre
+        V tauKappa = hn::Set(d, L.extent);
+        if (L.enhancement != 0.0f) {
+            const V kappa = hn::Load(d, ch.kappa + o);
+            tauKappa = hn::MulAdd(hn::Set(d, L.enhancement), hn::Tanh(d, hn::Mul(kappa, hn::Set(d, L.transition))),
+                                  tauKappa);
+        }
+        const V cosTheta = clampV(dot3(dx, dy, dz, lx, ly, lz), hn::Set(d, -1.0f), one);
+        const V u = clampV(hn::Sub(hn::Acos(d, cosTheta), tauKappa), zero, pi);
+        // intensity
+        const V s = hn::Div(hn::Sin(d, hn::Mul(hn::Set(d, 0.5f), u)), hn::Set(d, L.sinHalfCutoff));
+        const auto inside = hn::Lt(s, one);
+        V I;
+        if (L.gamma == 0.0f) {
+            I = hn::IfThenElseZero(inside, one);
+        } else {
+            const V logq = hn::Log1p(d, hn::Neg(hn::Mul(s, s)));
+            const V x = hn::Max(hn::Mul(hn::Set(d, L.gamma), logq), hn::Set(d, -88.0f));
+            I = hn::IfThenElseZero(inside, hn::Exp(d, x));
+        }
+        // rampPosition and rampColor
+        const V p = clampV(hn::MulAdd(hn::Set(d, L.rampSlope), hn::Mul(u, hn::Set(d, L.rampScale)),
+                                      hn::Set(d, L.rampOffset)),
+                           zero, one);
+        V K[4];
+        rampColorV(d, L, plan, p, K);
+        const V a = hn::Mul(hn::Mul(I, K[3]), hn::Set(d, L.opacity));
+        for (int c = 0; c < 3; ++c) {
+            const V Kc = hn::Mul(K[c], hn::Set(d, L.lightColor[c]));
+            const V C = hn::Load(d, ch.C[c] + o);
+            hn::Store(blendV(mode, C, Kc, a, one), d, ch.C[c] + o);
+        }
+        if (aovU != nullptr) {
+            const auto shaded = hn::Gt(hn::Load(d, ch.cov + o), zero);
+            const std::size_t rem = std::min(N, count - o);
+            storePart(d, hn::IfThenElse(shaded, u, pi), aovU + start + o, rem);
+            storePart(d, hn::IfThenElseZero(shaded, I), aovI + start + o, rem);
+        }
+    }
+}
+
+}  // namespace
+
+void ShadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t begin,
+               std::size_t end) {
+    const D d;
+    const std::size_t N = hn::Lanes(d);
+    std::vector<LayerPlan> plans;
+    plans.reserve(frame.layers.size());
+    bool needTangents = false;
+    for (const LayerUniforms& L : frame.layers) {
+        plans.push_back(planLayer(frame, L));
+        needTangents = needTangents || (L.alpha > 0.0f && L.anisotropy != 0.0f);
+    }
+    auto chunk = std::make_unique<Chunk>();
+    Chunk& ch = *chunk;
+    const V zero = hn::Zero(d);
+    const V one = hn::Set(d, 1.0f);
+    const bool transparent = frame.transparent != 0;
+    for (std::size_t start = begin; start < end; start += kChunk) {
+        const std::size_t count = std::min(kChunk, end - start);
+        prepareChunk(in, frame.curvatureScale, needTangents, start, count, ch);
+        for (int c = 0; c < 3; ++c) {
+            std::fill_n(ch.C[c], kChunk, frame.base[c]);
+        }
+        for (std::size_t i = 0; i < frame.layers.size(); ++i) {
+            shadeLayerChunk(frame.layers[i], plans[i], ch, start, count, out.u != nullptr ? out.u[i] : nullptr,
+                            out.intensity != nullptr ? out.intensity[i] : nullptr);
+        }
+        // overBackground
+        for (std::size_t o = 0; o < count; o += N) {
+            const V A = hn::Load(d, ch.cov + o);
+            V rgb[3];
+            V alphaOut;
+            if (transparent) {
+                const auto covered = hn::Gt(A, zero);
+                for (int c = 0; c < 3; ++c) {
+                    rgb[c] = hn::IfThenElseZero(covered, hn::Load(d, ch.C[c] + o));
+                }
+                alphaOut = A;
+            } else {
+                const V notA = hn::Sub(one, A);
+                for (int c = 0; c < 3; ++c) {
+                    rgb[c] = hn::MulAdd(hn::Set(d, frame.background[c]), notA, hn::Mul(hn::Load(d, ch.C[c] + o), A));
+                }
+                alphaOut = one;
+            }
+            const std::size_t rem = std::min(N, count - o);
+            float* dst = out.rgba + 4 * (start + o);
+            if (rem == N) {
+                hn::StoreInterleaved4(rgb[0], rgb[1], rgb[2], alphaOut, d, dst);
+            } else {
+                HWY_ALIGN float tmp[4 * hn::MaxLanes(D())];
+                hn::StoreInterleaved4(rgb[0], rgb[1], rgb[2], alphaOut, d, tmp);
+                std::memcpy(dst, tmp, 4 * rem * sizeof(float));
+            }
+        }
+    }
+}
+
+}  // namespace primshade::cpu::detail::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace primshade::cpu::detail {
+
+HWY_EXPORT(ShadeSpan);
+
+void shadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t begin,
+               std::size_t end) {
+    HWY_DYNAMIC_DISPATCH(ShadeSpan)(in, frame, out, begin, end);
+}
+
+}  // namespace primshade::cpu::detail
+#endif
