@@ -1,0 +1,7 @@
+# The primshade command-line tool: thin; the work is in the libraries.
+add_executable(primshade main.cpp commands.cpp)
+target_include_directories(primshade PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(primshade PRIVATE PRIMSHADE_VERSION="${PROJECT_VERSION}")
+target_link_libraries(primshade PRIVATE primshade::core primshade::image primshade::cpu CLI11::CLI11)
+primshade_warnings(primshade)
+install(TARGETS primshade RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

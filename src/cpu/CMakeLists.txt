@@ -2,6 +2,7 @@
 add_library(primshade_cpu
   shade.cpp
   shade_kernel.cpp
+  analytic_gbuffer.cpp
 )
 add_library(primshade::cpu ALIAS primshade_cpu)
 set_target_properties(primshade_cpu PROPERTIES EXPORT_NAME cpu OUTPUT_NAME primshade_cpu POSITION_INDEPENDENT_CODE ON)

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <memory>
-#include <optional>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -93,26 +92,26 @@ std::vector<float> screenCurvature(const GBuffer& g) {
         }
     }
     const auto depth = [&](std::size_t i) { return g.hasPosition() ? -g.pz[i] : 1.0f; };
+    constexpr std::size_t kNone = static_cast<std::size_t>(-1);  // no neighbour (image border)
     const auto usable = [&](std::size_t c, std::size_t nb) {
-        if (valid[nb] == 0) {
+        if (nb == kNone || valid[nb] == 0) {
             return false;
         }
         const float zc = depth(c);
         return std::abs(depth(nb) - zc) <= 0.01f * std::abs(zc);
     };
     // d/dstep of f at c with neighbours lo (step -1) and hi (step +1).
-    const auto derivative = [&](const std::vector<float>& f, std::size_t c, std::optional<std::size_t> lo,
-                                std::optional<std::size_t> hi) {
-        const bool l = lo && usable(c, *lo);
-        const bool h = hi && usable(c, *hi);
+    const auto derivative = [&](const std::vector<float>& f, std::size_t c, std::size_t lo, std::size_t hi) {
+        const bool l = usable(c, lo);
+        const bool h = usable(c, hi);
         if (l && h) {
-            return 0.5f * (f[*hi] - f[*lo]);
+            return 0.5f * (f[hi] - f[lo]);
         }
         if (h) {
-            return f[*hi] - f[c];
+            return f[hi] - f[c];
         }
         if (l) {
-            return f[c] - f[*lo];
+            return f[c] - f[lo];
         }
         return 0.0f;
     };
@@ -125,12 +124,12 @@ std::vector<float> screenCurvature(const GBuffer& g) {
                 if (valid[c] == 0) {
                     continue;
                 }
-                const auto left = x > 0 ? std::optional(c - 1) : std::nullopt;
-                const auto right = x + 1 < static_cast<std::size_t>(W) ? std::optional(c + 1) : std::nullopt;
+                const std::size_t w = static_cast<std::size_t>(W);
+                const std::size_t left = x > 0 ? c - 1 : kNone;
+                const std::size_t right = x + 1 < w ? c + 1 : kNone;
                 // Row 0 is the top: +y (up) is the row above.
-                const auto up = y > 0 ? std::optional(c - static_cast<std::size_t>(W)) : std::nullopt;
-                const auto down = y + 1 < static_cast<std::size_t>(H) ? std::optional(c + static_cast<std::size_t>(W))
-                                                                      : std::nullopt;
+                const std::size_t up = y > 0 ? c - w : kNone;
+                const std::size_t down = y + 1 < static_cast<std::size_t>(H) ? c + w : kNone;
                 const float dx = derivative(sx, c, left, right);
                 const float dy = derivative(sy, c, down, up);
                 kappa[c] = 0.5f * (dx + dy) * halfH;

@@ -1,0 +1,36 @@
+// The CLI's commands. Each returns the exit code or throws (Error: 1, UsageError: 2).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace primshade::cli {
+
+// Command-line misuse found after parsing (exit code 2).
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct ShadeArgs {
+    std::string gbuffer;
+    std::string style;
+    std::string output;
+    std::string aovDir;
+    std::string size;
+    double time = 0;
+    int threads = 0;
+    bool reference = false;
+    bool quiet = false;
+};
+
+struct ValidateArgs {
+    std::vector<std::string> styles;
+};
+
+int runShade(const ShadeArgs& args);
+int runValidate(const ValidateArgs& args);
+int runPresets();
+
+}  // namespace primshade::cli

@@ -1,0 +1,82 @@
+// primshade: the command-line tool. Thin: parses arguments, calls the libraries, maps
+// errors to exit codes (0 ok, 1 runtime or input error, 2 usage) and one line on stderr.
+#include <exception>
+#include <iostream>
+#include <new>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/cli/commands.hpp"
+#include "primshade/core/error.hpp"
+
+namespace {
+
+constexpr const char* kVersion = PRIMSHADE_VERSION;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"primshade: dynamic stylized shading primitives (NPAR 2011) for 3D models and G-buffers"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("primshade ") + kVersion);
+    app.footer("Run 'primshade COMMAND --help' for a command's options.");
+
+    primshade::cli::ShadeArgs shadeArgs;
+    CLI::App* shadeCmd = app.add_subcommand("shade", "Shade a G-buffer (OpenEXR file or PFM folder) with a style");
+    shadeCmd->add_option("gbuffer", shadeArgs.gbuffer,
+                         "G-buffer: a .exr file, a folder of PFM files, or builtin:shapes")
+        ->required();
+    shadeCmd->add_option("-s,--style", shadeArgs.style, "Style file (.json) or builtin:<preset>")->required();
+    shadeCmd->add_option("-o,--output", shadeArgs.output, "Output image: .png (sRGB 8-bit), .exr or .pfm (linear)")
+        ->required();
+    shadeCmd->add_option("--aov-dir", shadeArgs.aovDir,
+                         "Also write layer<i>.u.pfm and layer<i>.I.pfm per enabled layer into this folder");
+    shadeCmd->add_option("--time", shadeArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
+    shadeCmd->add_option("--size", shadeArgs.size, "Size WxH of builtin:shapes")->default_val("1280x720");
+    shadeCmd->add_option("--threads", shadeArgs.threads, "Worker threads (0: all cores)")->default_val(0)
+        ->check(CLI::Range(0, 1024));
+    shadeCmd->add_flag("--reference", shadeArgs.reference, "Use the scalar C++ reference instead of the SIMD engine");
+    shadeCmd->add_flag("-q,--quiet", shadeArgs.quiet, "Print nothing on success");
+
+    primshade::cli::ValidateArgs validateArgs;
+    CLI::App* validateCmd = app.add_subcommand("validate", "Check style files; prints ok or every error");
+    validateCmd->add_option("style", validateArgs.styles, "Style files (.json) or builtin:<preset>")->required();
+
+    CLI::App* presetsCmd = app.add_subcommand("presets", "List the built-in preset styles");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) {
+            return app.exit(e);  // --help, --version
+        }
+        std::cerr << "primshade: " << e.what() << " (see primshade --help)\n";
+        return 2;
+    }
+
+    try {
+        if (*shadeCmd) {
+            return primshade::cli::runShade(shadeArgs);
+        }
+        if (*validateCmd) {
+            return primshade::cli::runValidate(validateArgs);
+        }
+        if (*presetsCmd) {
+            return primshade::cli::runPresets();
+        }
+    } catch (const primshade::cli::UsageError& e) {
+        std::cerr << "primshade: " << e.what() << "\n";
+        return 2;
+    } catch (const primshade::Error& e) {
+        std::cerr << "primshade: " << e.what() << "\n";
+        return 1;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "primshade: out of memory\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "primshade: " << e.what() << "\n";
+        return 1;
+    }
+    return 2;
+}
