@@ -62,6 +62,7 @@ HWY_INLINE V clampV(V x, V lo, V hi) { return hn::Min(hn::Max(x, lo), hi); }
 // Per-layer constants that the vector loop needs beyond LayerUniforms.
 struct RampSegment {
     float pos;      // start of the segment
+    float end;      // end of the segment (the next stop's pos)
     float invLen;   // 1 / (pos_{i+1} - pos_i), 0 for an empty segment
     float c0[4];    // colour and alpha at the start
     float dc[4];    // change over the segment
@@ -82,6 +83,7 @@ LayerPlan planLayer(const FrameUniforms& frame, const LayerUniforms& L) {
         const RampStopUniform& b = stops[i + 1];
         RampSegment s{};
         s.pos = a.pos;
+        s.end = b.pos;
         const float len = b.pos - a.pos;
         s.invLen = len > 0.0f ? 1.0f / len : 0.0f;
         for (int c = 0; c < 4; ++c) {
@@ -207,13 +209,15 @@ HWY_INLINE void rampColorV(D d, const LayerUniforms& L, const LayerPlan& plan, V
     const V zero = hn::Zero(d);
     const V one = hn::Set(d, 1.0f);
     for (const RampSegment& s : plan.segments) {
-        const auto m = hn::Ge(p, hn::Set(d, s.pos));
         if (interp == Interpolation::Constant || s.invLen == 0.0f) {
+            // the stop at or below p: the segment's end stop once p reaches it
+            const auto m = hn::Ge(p, hn::Set(d, s.end));
             for (int c = 0; c < 4; ++c) {
                 K[c] = hn::IfThenElse(m, hn::Set(d, s.c1[c]), K[c]);
             }
             continue;
         }
+        const auto m = hn::Ge(p, hn::Set(d, s.pos));
         V t = clampV(hn::Mul(hn::Sub(p, hn::Set(d, s.pos)), hn::Set(d, s.invLen)), zero, one);
         if (interp == Interpolation::Smooth) {
             t = hn::Mul(hn::Mul(t, t), hn::NegMulAdd(hn::Set(d, 2.0f), t, hn::Set(d, 3.0f)));
@@ -313,14 +317,16 @@ void shadeLayerChunk(const LayerUniforms& L, const LayerPlan& plan, Chunk& ch, s
         const V u = clampV(hn::Sub(hn::Acos(d, cosTheta), tauKappa), zero, pi);
         // intensity
         const V s = hn::Div(hn::Sin(d, hn::Mul(hn::Set(d, 0.5f), u)), hn::Set(d, L.sinHalfCutoff));
-        const auto inside = hn::Lt(s, one);
+        const auto inside = hn::And(hn::Lt(s, one), hn::Lt(u, hn::Set(d, L.cutoff)));
         V I;
         if (L.gamma == 0.0f) {
             I = hn::IfThenElseZero(inside, one);
         } else {
             const V logq = hn::Log1p(d, hn::Neg(hn::Mul(s, s)));
-            const V x = hn::Max(hn::Mul(hn::Set(d, L.gamma), logq), hn::Set(d, -88.0f));
-            I = hn::IfThenElseZero(inside, hn::Exp(d, x));
+            // exp underflows to 0 below about -87.3; keep Exp's argument in its range.
+            const V x = hn::Mul(hn::Set(d, L.gamma), logq);
+            const V lowest = hn::Set(d, -87.0f);
+            I = hn::IfThenElseZero(hn::And(inside, hn::Gt(x, lowest)), hn::Exp(d, hn::Max(x, lowest)));
         }
         // rampPosition and rampColor
         const V p = clampV(hn::MulAdd(hn::Set(d, L.rampSlope), hn::Mul(u, hn::Set(d, L.rampScale)),

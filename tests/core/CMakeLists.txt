@@ -1,1 +1,2 @@
 primshade_test(core_style_tests unit SOURCES style_io_test.cpp curve_test.cpp LIBS primshade::core)
+primshade_test(core_model_tests unit SOURCES shading_test.cpp LIBS primshade::core)

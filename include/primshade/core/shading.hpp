@@ -106,10 +106,11 @@ inline float angleFromCentre(const LayerUniforms& L, const Surface& s, Vec3f l) 
 inline float log1pNeg(float x) { return x < 1e-4f ? -x * (1.0f + 0.5f * x) : std::log(1.0f - x); }
 
 // I(u) of SPEC §2: q(u)^γ with q = 1 - s(u)^2, s(x) = sin(x/2) / sin(c/2); exactly 0 at
-// and beyond c; 1 on [0, c) for γ = 0 (hard step).
+// and beyond c (u >= c is tested too, so that rounding in s cannot leave a sliver);
+// 1 on [0, c) for γ = 0 (hard step).
 inline float intensity(const LayerUniforms& L, float u) {
     const float s = std::sin(0.5f * u) / L.sinHalfCutoff;
-    if (s >= 1.0f) {
+    if (s >= 1.0f || u >= L.cutoff) {
         return 0.0f;
     }
     return std::exp(L.gamma * std::log1p(-s * s));

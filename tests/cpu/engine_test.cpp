@@ -1,0 +1,238 @@
+// The SIMD engine against the SPEC oracle (double precision) and the scalar reference,
+// on random G-buffers and styles: the "Done when" agreement of issue 2.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "primshade/core/error.hpp"
+#include "primshade/core/frame.hpp"
+#include "primshade/cpu/analytic_gbuffer.hpp"
+#include "primshade/cpu/shade.hpp"
+#include "tests/support/oracle.hpp"
+#include "tests/support/random_scenes.hpp"
+
+namespace primshade {
+namespace {
+
+// Fraction of |a - b| > tol, and the largest difference.
+struct Agreement {
+    std::size_t total = 0;
+    std::size_t over = 0;
+    double worst = 0;
+    void add(double a, double b, double tol) {
+        const double d = std::abs(a - b);
+        ++total;
+        over += d > tol ? 1 : 0;
+        worst = std::max(worst, std::isnan(d) ? 1e30 : d);
+    }
+    double fraction() const { return total == 0 ? 0 : static_cast<double>(over) / static_cast<double>(total); }
+};
+
+oracle::D3 at(const std::vector<float>& x, const std::vector<float>& y, const std::vector<float>& z, std::size_t i) {
+    return {x[i], y[i], z[i]};
+}
+
+struct OracleComparison {
+    Agreement u, I, composite;
+};
+
+OracleComparison compareWithOracle(const GBuffer& g, const Style& style, const cpu::ShadedImage& shaded,
+                                   const FrameUniforms& frame) {
+    OracleComparison out;
+    const ImageF linear = cpu::encodeLinear(shaded, frame);
+    for (std::size_t i = 0; i < g.pixelCount(); ++i) {
+        const oracle::D3 N = at(g.nx, g.ny, g.nz, i);
+        const oracle::D3 v = g.hasPosition() ? oracle::norm(oracle::mul(-1, at(g.px, g.py, g.pz, i)))
+                                             : oracle::D3{0, 0, 1};
+        const oracle::D3 T = g.hasTangent() ? at(g.tx, g.ty, g.tz, i) : oracle::D3{0, 0, 0};
+        const double A = g.a[i];
+        const oracle::Pixel px = oracle::shadePixel(style, N, v, T, g.k[i], A);
+        for (int c = 0; c < 4; ++c) {
+            out.composite.add(linear.data[4 * i + static_cast<std::size_t>(c)], px.linearRgba[static_cast<std::size_t>(c)],
+                              2e-3);
+        }
+        if (A <= 0) {
+            continue;
+        }
+        for (std::size_t l = 0; l < frame.layers.size(); ++l) {
+            out.u.add(shaded.u[l].data[i], px.layers[l].u, 1e-3);
+            out.I.add(shaded.intensity[l].data[i], px.layers[l].I, 1e-3);
+        }
+    }
+    return out;
+}
+
+TEST(Engine, MatchesTheSpecOnRandomGBuffersAndStyles) {
+    OracleComparison all;
+    for (std::uint32_t seed = 1; seed <= 24; ++seed) {
+        const bool perspective = seed % 3 != 0;
+        const GBuffer g = test::randomGBuffer(61, 37, seed, perspective, seed % 4 != 0);
+        const Style style = test::randomStyle(1000 + seed, 1 + static_cast<int>(seed % 8));
+        const FrameUniforms frame = resolveFrame(style, {});
+        cpu::ShadeOptions options;
+        options.aovs = true;
+        const auto shaded = cpu::shade(g, frame, options);
+        const auto cmp = compareWithOracle(g, style, shaded, frame);
+        SCOPED_TRACE(::testing::Message() << "seed " << seed);
+        EXPECT_LE(cmp.u.fraction(), 0.005) << "u worst " << cmp.u.worst;
+        EXPECT_LE(cmp.u.worst, 2e-2);
+        EXPECT_LE(cmp.I.fraction(), 0.005) << "I worst " << cmp.I.worst;
+        EXPECT_LE(cmp.I.worst, 2e-2);
+        EXPECT_LE(cmp.composite.fraction(), 0.005) << "composite worst " << cmp.composite.worst;
+        for (auto [sum, part] : {std::pair{&all.u, &cmp.u}, {&all.I, &cmp.I}, {&all.composite, &cmp.composite}}) {
+            sum->total += part->total;
+            sum->over += part->over;
+            sum->worst = std::max(sum->worst, part->worst);
+        }
+    }
+    std::printf("agreement over %zu layer samples: u over 1e-3: %.4f%% (worst %.2e), I over 1e-3: %.4f%% (worst %.2e); "
+                "composite over 2e-3: %.4f%% of %zu channels (worst %.2e)\n",
+                all.u.total, 100 * all.u.fraction(), all.u.worst, 100 * all.I.fraction(), all.I.worst,
+                100 * all.composite.fraction(), all.composite.total, all.composite.worst);
+}
+
+TEST(Engine, ReferenceMatchesTheSpecToo) {
+    for (std::uint32_t seed = 1; seed <= 8; ++seed) {
+        const GBuffer g = test::randomGBuffer(40, 30, seed);
+        const Style style = test::randomStyle(2000 + seed, 6);
+        const FrameUniforms frame = resolveFrame(style, {});
+        cpu::ShadeOptions options;
+        options.aovs = true;
+        const auto cmp = compareWithOracle(g, style, cpu::shadeReference(g, frame, options), frame);
+        EXPECT_LE(cmp.u.fraction(), 0.005);
+        EXPECT_LE(cmp.I.fraction(), 0.005);
+        EXPECT_LE(cmp.composite.fraction(), 0.005);
+    }
+}
+
+TEST(Engine, AgreesWithTheScalarReference) {
+    for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+        const GBuffer g = test::randomGBuffer(97, 13, seed, seed % 2 == 0);  // odd width: vector tails
+        const Style style = test::randomStyle(3000 + seed, 8);
+        const FrameUniforms frame = resolveFrame(style, {});
+        cpu::ShadeOptions options;
+        options.aovs = true;
+        const auto a = cpu::shade(g, frame, options);
+        const auto b = cpu::shadeReference(g, frame, options);
+        Agreement color, u;
+        for (std::size_t i = 0; i < a.color.data.size(); ++i) {
+            color.add(a.color.data[i], b.color.data[i], 1e-4);
+        }
+        for (std::size_t l = 0; l < a.u.size(); ++l) {
+            for (std::size_t i = 0; i < g.pixelCount(); ++i) {
+                u.add(a.u[l].data[i], b.u[l].data[i], 1e-4);
+            }
+        }
+        EXPECT_LE(color.fraction(), 0.002) << "seed " << seed << " worst " << color.worst;
+        EXPECT_LE(u.fraction(), 0.002) << "seed " << seed << " worst " << u.worst;
+    }
+}
+
+TEST(Engine, UncoveredPixelsAreBackgroundAndNeverNaN) {
+    GBuffer g = test::randomGBuffer(33, 9, 7);
+    for (std::size_t i = 0; i < g.pixelCount(); i += 3) {
+        g.nx[i] = g.ny[i] = g.nz[i] = 0;  // degenerate normal
+    }
+    Style style = test::randomStyle(77, 8);
+    style.background.transparent = false;
+    style.background.color = Color{0.25, 0.5, 0.75};
+    style.blendSpace = BlendSpace::Srgb;
+    const FrameUniforms frame = resolveFrame(style, {});
+    cpu::ShadeOptions options;
+    options.aovs = true;
+    const auto out = cpu::shade(g, frame, options);
+    for (std::size_t i = 0; i < g.pixelCount(); ++i) {
+        for (int c = 0; c < 4; ++c) {
+            ASSERT_TRUE(std::isfinite(out.color.data[4 * i + static_cast<std::size_t>(c)]));
+        }
+        if (i % 3 == 0 || g.a[i] == 0) {
+            EXPECT_FLOAT_EQ(out.color.data[4 * i], 0.25f);
+            EXPECT_FLOAT_EQ(out.color.data[4 * i + 2], 0.75f);
+            for (std::size_t l = 0; l < out.u.size(); ++l) {
+                EXPECT_FLOAT_EQ(out.u[l].data[i], std::numbers::pi_v<float>);
+                EXPECT_EQ(out.intensity[l].data[i], 0.0f);
+            }
+        }
+    }
+}
+
+TEST(Engine, ThreadCountDoesNotChangeTheResult) {
+    const GBuffer g = test::randomGBuffer(300, 100, 9);
+    const FrameUniforms frame = resolveFrame(test::randomStyle(99, 8), {});
+    cpu::ShadeOptions one;
+    one.threads = 1;
+    cpu::ShadeOptions all;
+    EXPECT_EQ(cpu::shade(g, frame, one).color.data, cpu::shade(g, frame, all).color.data);
+}
+
+TEST(Engine, PerspectiveWithoutPositionsIsAnError) {
+    GBuffer g = test::randomGBuffer(8, 8, 1, false);
+    g.projection = Projection::Perspective;
+    EXPECT_THROW((void)cpu::shade(g, resolveFrame(test::randomStyle(1, 2), {})), Error);
+}
+
+TEST(Engine, DefaultCoverageFollowsTheNormalLength) {
+    GBuffer g = test::randomGBuffer(16, 1, 3, false, false);
+    g.a.clear();
+    for (std::size_t i = 0; i < 16; ++i) {
+        const float len = i < 8 ? 0.4f : 1.0f;
+        const float inv = len / std::sqrt(g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i]);
+        g.nx[i] *= inv, g.ny[i] *= inv, g.nz[i] *= inv;
+    }
+    Style style = test::randomStyle(5, 1);
+    style.background.transparent = true;
+    const auto out = cpu::shade(g, resolveFrame(style, {}));
+    for (std::size_t i = 0; i < 16; ++i) {
+        EXPECT_EQ(out.color.data[4 * i + 3], i < 8 ? 0.0f : 1.0f);
+    }
+}
+
+TEST(ScreenCurvature, SphereIsConvexAndScalesWithZoom) {
+    const GBuffer g = cpu::analyticGBuffer(320, 180);
+    const std::vector<float> k = cpu::screenCurvature(g);
+    // Interior of the sphere (left shape, centre around x = 0.28 W): positive and smooth.
+    double sum = 0;
+    int n = 0;
+    for (int y = 80; y < 100; ++y) {
+        for (int x = 80; x < 100; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * 320 + static_cast<std::size_t>(x);
+            ASSERT_GT(g.a[i], 0.99f);
+            EXPECT_GT(k[i], 0.0f);
+            sum += k[i];
+            ++n;
+        }
+    }
+    const double mean = sum / n;
+    // Twice the resolution: the sphere covers twice the pixels, and κ_s in pixel units
+    // times H/2 stays the same (zoom, not resolution, changes it).
+    const GBuffer g2 = cpu::analyticGBuffer(640, 360);
+    const std::vector<float> k2 = cpu::screenCurvature(g2);
+    double sum2 = 0;
+    int n2 = 0;
+    for (int y = 160; y < 200; ++y) {
+        for (int x = 160; x < 200; ++x) {
+            sum2 += k2[static_cast<std::size_t>(y) * 640 + static_cast<std::size_t>(x)];
+            ++n2;
+        }
+    }
+    EXPECT_NEAR(sum2 / n2, mean, 0.05 * mean);
+}
+
+TEST(AnalyticGBuffer, CurvatureIsNormalisedAndTangentsOrthogonal) {
+    const GBuffer g = cpu::analyticGBuffer(160, 90);
+    int concave = 0;
+    for (std::size_t i = 0; i < g.pixelCount(); ++i) {
+        if (g.a[i] == 0) {
+            continue;
+        }
+        const float dotNT = g.nx[i] * g.tx[i] + g.ny[i] * g.ty[i] + g.nz[i] * g.tz[i];
+        EXPECT_NEAR(dotNT, 0.0f, 1e-4f);
+        concave += g.k[i] < 0 ? 1 : 0;
+    }
+    EXPECT_GT(concave, 0);  // the torus's inner rim
+}
+
+}  // namespace
+}  // namespace primshade

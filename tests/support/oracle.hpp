@@ -1,0 +1,181 @@
+// A double-precision oracle of SPEC §2–§4, written straight from the SPEC text and
+// independent of primshade's frame setup and shading code: it reads the Style directly
+// (degrees, sRGB-encoded colours) and computes the naive formulas in double.
+// Test-only; supports constant parameters and plain ramps (what random styles use).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "primshade/core/style.hpp"
+
+namespace primshade::oracle {
+
+using D3 = std::array<double, 3>;
+
+inline D3 add(D3 a, D3 b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+inline D3 sub(D3 a, D3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+inline D3 mul(double s, D3 a) { return {s * a[0], s * a[1], s * a[2]}; }
+inline double dot(D3 a, D3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline double len(D3 a) { return std::sqrt(dot(a, a)); }
+inline D3 norm(D3 a) { return mul(1.0 / len(a), a); }
+inline D3 cross(D3 a, D3 b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+inline D3 reflect(D3 i, D3 m) { return sub(i, mul(2 * dot(m, i), m)); }
+
+inline double rad(double deg) { return deg * std::numbers::pi / 180.0; }
+
+inline double decode(double x) { return x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4); }
+
+struct Sample {
+    double u = std::numbers::pi;
+    double I = 0;
+};
+
+// u and I of one primitive (SPEC §2), v and t as given (t any direction).
+inline Sample primitive(const Layer& L, D3 n, D3 v, D3 t, double kappa, D3 l) {
+    const double alpha = L.specularity.constant();
+    const double lambda = L.anisotropy.constant();
+    n = norm(n);
+    // §1 tangent
+    if (len(t) > 0) {
+        t = norm(t);
+    }
+    D3 tp = sub(t, mul(dot(t, n), n));
+    if (len(tp) < 1e-4) {
+        const D3 axis = std::abs(n[1]) > 0.9999 ? D3{1, 0, 0} : D3{0, 1, 0};
+        tp = sub(axis, mul(dot(axis, n), n));
+    }
+    t = norm(tp);
+    const D3 b = cross(n, t);
+    D3 vp = v;
+    const D3 lv = add(l, v);
+    if (len(lv) >= 1e-6) {
+        const D3 h = norm(lv);
+        const double eta = 0.5 + 0.5 * dot(l, v);
+        const double S = lambda >= 0 ? eta / (1 - lambda) + (1 - eta) : 1 / (eta / (1 + lambda) + (1 - eta));
+        const D3 hp = norm(add(add(mul(S * dot(h, t), t), mul(dot(h, b) / S, b)), mul(dot(h, n), n)));
+        vp = reflect(mul(-1, l), hp);
+    }
+    const D3 r = reflect(mul(-1, vp), n);
+    const D3 dd = add(mul(1 - alpha, n), mul(alpha, r));
+    const D3 d = len(dd) < 1e-6 ? n : norm(dd);
+    const double tk = rad(L.extent.constant()) +
+                      rad(L.enhancement.constant()) * std::tanh(kappa * L.transition.constant());
+    Sample s;
+    s.u = std::clamp(std::acos(std::clamp(dot(d, l), -1.0, 1.0)) - tk, 0.0, std::numbers::pi);
+    const double c = rad(L.cutoff.constant());
+    const double f = std::max(rad(L.falloff.constant()), rad(0.01));
+    const double q = (std::cos(s.u) - std::cos(c)) / (1 - std::cos(c));
+    if (s.u >= c) {
+        s.I = 0;
+    } else if (f >= c) {
+        s.I = 1;
+    } else {
+        const double qf = (std::cos(f) - std::cos(c)) / (1 - std::cos(c));
+        const double gamma = std::log(0.5) / std::log(qf);
+        s.I = std::pow(std::max(q, 0.0), gamma);
+    }
+    return s;
+}
+
+// K(p) = (rgb, a) in the blend space.
+inline std::array<double, 4> ramp(const Ramp& R, double p, bool linear) {
+    const auto stop = [&](std::size_t i) {
+        const auto& s = R.stops[i];
+        return std::array<double, 4>{linear ? decode(s.color.r) : s.color.r, linear ? decode(s.color.g) : s.color.g,
+                                     linear ? decode(s.color.b) : s.color.b, s.alpha};
+    };
+    const std::size_t n = R.stops.size();
+    if (p < R.stops[0].pos) {
+        return stop(0);
+    }
+    if (p >= R.stops[n - 1].pos) {
+        return stop(n - 1);
+    }
+    std::size_t i = 0;
+    while (i + 1 < n && R.stops[i + 1].pos <= p) {
+        ++i;
+    }
+    if (R.interpolation == Interpolation::Constant) {
+        return stop(i);
+    }
+    double w = (p - R.stops[i].pos) / (R.stops[i + 1].pos - R.stops[i].pos);
+    if (R.interpolation == Interpolation::Smooth) {
+        w = w * w * (3 - 2 * w);
+    }
+    const auto a = stop(i), b = stop(i + 1);
+    return {a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w, a[2] + (b[2] - a[2]) * w, a[3] + (b[3] - a[3]) * w};
+}
+
+inline double blend(BlendMode m, double C, double K, double a) {
+    switch (m) {
+        case BlendMode::Over: return C * (1 - a) + K * a;
+        case BlendMode::Add: return C + K * a;
+        case BlendMode::Multiply: return C * (1 - a + a * K);
+        case BlendMode::Screen: return C + a * (K - C * K);
+        case BlendMode::Lighten: return C + a * (std::max(C, K) - C);
+        case BlendMode::Darken: return C + a * (std::min(C, K) - C);
+    }
+    return C;
+}
+
+inline D3 lightDirection(const Layer& L) { return norm(std::get<Vec3d>(L.light.direction)); }
+
+struct Pixel {
+    std::array<double, 4> linearRgba{};  // linear light; premultiplied when transparent
+    std::vector<Sample> layers;          // per enabled layer
+};
+
+// One pixel of SPEC §4 (view lights; world = view when no camera is known).
+inline Pixel shadePixel(const Style& s, D3 N, D3 v, D3 T, double kappa, double A) {
+    const bool linear = s.blendSpace == BlendSpace::Linear;
+    const auto col = [&](const Color& c) {
+        return D3{linear ? decode(c.r) : c.r, linear ? decode(c.g) : c.g, linear ? decode(c.b) : c.b};
+    };
+    Pixel out;
+    const bool shaded = A > 0 && len(N) > 1e-6;
+    D3 C = col(s.base);
+    for (const Layer& L : s.layers) {
+        if (!L.enabled) {
+            continue;
+        }
+        Sample smp;
+        if (shaded) {
+            const D3 l = lightDirection(L);
+            smp = primitive(L, N, v, T, kappa * s.curvature.scale, l);
+            const Ramp& R = std::get<Ramp>(L.ramp);
+            const double c = rad(L.cutoff.constant());
+            const double x = R.domain == RampDomain::Cutoff ? smp.u / c : smp.u / std::numbers::pi;
+            const double p = std::clamp(R.offset + R.slope * x, 0.0, 1.0);
+            const auto K = ramp(R, p, linear);
+            const D3 lc = col(L.light.color);
+            const double a = smp.I * K[3] * L.opacity.constant();
+            for (int ch = 0; ch < 3; ++ch) {
+                C[static_cast<std::size_t>(ch)] =
+                    blend(L.blend, C[static_cast<std::size_t>(ch)], K[static_cast<std::size_t>(ch)] * lc[static_cast<std::size_t>(ch)], a);
+            }
+        }
+        out.layers.push_back(smp);
+    }
+    const auto toLinear = [&](double x) { return linear ? x : decode(x); };
+    if (s.background.transparent) {
+        for (int ch = 0; ch < 3; ++ch) {
+            out.linearRgba[static_cast<std::size_t>(ch)] = shaded ? toLinear(C[static_cast<std::size_t>(ch)]) * A : 0;
+        }
+        out.linearRgba[3] = shaded ? A : 0;
+    } else {
+        const D3 bg = col(s.background.color);
+        const double cov = shaded ? A : 0;
+        for (int ch = 0; ch < 3; ++ch) {
+            const auto c = static_cast<std::size_t>(ch);
+            out.linearRgba[c] = toLinear(bg[c] * (1 - cov) + C[c] * cov);
+        }
+        out.linearRgba[3] = 1;
+    }
+    return out;
+}
+
+}  // namespace primshade::oracle
