@@ -1,1 +1,4 @@
-primshade_test(image_tests unit SOURCES pfm_test.cpp exr_test.cpp png_test.cpp gbuffer_io_test.cpp LIBS primshade::image)
+# The tests write OpenEXR files by hand (HALF, tiled, multi-part) and decode PNGs with
+# stb_image, so they link OpenEXR and stb directly too.
+primshade_test(image_tests unit SOURCES pfm_test.cpp exr_test.cpp png_test.cpp gbuffer_io_test.cpp
+  LIBS primshade::image OpenEXR::OpenEXR PkgConfig::STB)

@@ -6,10 +6,13 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <vector>
+
+#include "primshade/image/image.hpp"
 
 namespace primshade {
 
@@ -46,17 +49,43 @@ struct GBuffer {
     }
 };
 
+// Coverage of pixel i in [0, 1]: the A plane when present, else 1 where |N| > 0.5 and 0
+// elsewhere (SPEC §7). readGBuffer never fills an absent A plane.
+inline float coverageAt(const GBuffer& g, std::size_t i) {
+    if (g.hasCoverage()) {
+        return g.a[i];
+    }
+    const float n2 = g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i];
+    return n2 > 0.25f ? 1.0f : 0.0f;  // false for NaN: garbage normals are background
+}
+
+// Whether pixel i is shaded (SPEC §4): coverage > 0 and |N| > 1e-6.
+inline bool isCovered(const GBuffer& g, std::size_t i) {
+    const float n2 = g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i];
+    return coverageAt(g, i) > 0.0f && n2 > 1e-12f;
+}
+
 // Reads a G-buffer: a multi-channel OpenEXR file (channels N.X N.Y N.Z, P.*, T.*, K, A;
 // HALF or FLOAT; scanline or tiled; one part) or a folder of PFM files (normal.pfm,
 // position.pfm, tangent.pfm, curvature.pfm, coverage.pfm). Checks sizes against the
-// limits (limits.hpp), that every channel has one size, and that values are usable.
-// Throws Error with one line naming the file and the cause.
+// limits (limits.hpp), that every channel has one size, and that values are usable:
+// coverage (when present) in [0, 1] everywhere; in every covered pixel (isCovered, or
+// A > 0 with a non-finite N) N, P, T, K, A finite; in a perspective G-buffer |P| >= 1e-12
+// there. Uncovered pixels may hold anything (NaN included): renderers write garbage there.
+// An absent A plane stays empty (use coverageAt). Normals are not normalised here.
+// EXR: unknown channels are ignored; UINT or subsampled channels, deep or multi-part files
+// are errors. Throws Error with one line naming the file and the cause.
 GBuffer readGBuffer(const std::filesystem::path& path);
 
-// Writes an EXR G-buffer (FLOAT channels, every present plane, the header attributes).
+// Writes an EXR G-buffer (FLOAT channels, every present plane, the present header
+// attributes), exactly at `path`. Compression: none unless the options say otherwise.
 void writeGBufferExr(const std::filesystem::path& path, const GBuffer& gbuffer);
+void writeGBufferExr(const std::filesystem::path& path, const GBuffer& gbuffer, const ExrWriteOptions& options);
 
 // Writes a PFM folder G-buffer (every present plane) into `folder` (created if missing).
+// The files are written to temporaries and renamed together; a G-buffer file name in the
+// folder whose plane is absent (e.g. an old tangent.pfm) is removed, so reading the folder
+// back gives this G-buffer. Header attributes have no place in PFM and are not written.
 void writeGBufferPfm(const std::filesystem::path& folder, const GBuffer& gbuffer);
 
 }  // namespace primshade

@@ -1,0 +1,574 @@
+// G-buffer files (SPEC §7): a one-part OpenEXR file or a folder of PFM files, read into
+// the planar GBuffer (row 0 top, view space), checked, and written back.
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputPart.h>
+#include <ImfMatrixAttribute.h>
+#include <ImfMultiPartInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfPartType.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
+#include <ImfVecAttribute.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/task_group.h>
+
+#include "primshade/core/error.hpp"
+#include "primshade/core/file_io.hpp"
+#include "primshade/core/limits.hpp"
+#include "primshade/image/gbuffer.hpp"
+
+namespace primshade {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kAttrObjectToWorld = "primshade:objectToWorld";
+constexpr const char* kAttrProjection = "primshade:projection";
+constexpr const char* kAttrDepthRange = "primshade:depthRange";
+
+std::string firstLine(const char* what) {
+    std::string s(what != nullptr ? what : "unknown error");
+    const auto nl = s.find('\n');
+    return nl == std::string::npos ? s : s.substr(0, nl);
+}
+
+std::string sizeText(std::int64_t w, std::int64_t h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+std::string num(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
+Imf::Compression toImf(ExrCompression c) {
+    switch (c) {
+        case ExrCompression::None: return Imf::NO_COMPRESSION;
+        case ExrCompression::Zips: return Imf::ZIPS_COMPRESSION;
+        case ExrCompression::Zip: return Imf::ZIP_COMPRESSION;
+        case ExrCompression::Piz: return Imf::PIZ_COMPRESSION;
+    }
+    return Imf::NO_COMPRESSION;
+}
+
+// One named plane of a GBuffer, for the loops below.
+struct PlaneRef {
+    const char* exrName;
+    const char* pfmName;  // file of the PFM folder
+    int pfmChannel;       // channel within that file
+    std::vector<float> GBuffer::*member;
+};
+
+constexpr std::array<PlaneRef, 11> kPlanes{{
+    {"N.X", "normal.pfm", 0, &GBuffer::nx},
+    {"N.Y", "normal.pfm", 1, &GBuffer::ny},
+    {"N.Z", "normal.pfm", 2, &GBuffer::nz},
+    {"P.X", "position.pfm", 0, &GBuffer::px},
+    {"P.Y", "position.pfm", 1, &GBuffer::py},
+    {"P.Z", "position.pfm", 2, &GBuffer::pz},
+    {"T.X", "tangent.pfm", 0, &GBuffer::tx},
+    {"T.Y", "tangent.pfm", 1, &GBuffer::ty},
+    {"T.Z", "tangent.pfm", 2, &GBuffer::tz},
+    {"K", "curvature.pfm", 0, &GBuffer::k},
+    {"A", "coverage.pfm", 0, &GBuffer::a},
+}};
+
+// The PFM folder's files: name, channels, first plane index in kPlanes, required.
+struct PfmFile {
+    const char* name;
+    int channels;
+    int firstPlane;
+    bool required;
+};
+constexpr std::array<PfmFile, 5> kPfmFiles{{
+    {"normal.pfm", 3, 0, true},
+    {"position.pfm", 3, 3, false},
+    {"tangent.pfm", 3, 6, false},
+    {"curvature.pfm", 1, 9, false},
+    {"coverage.pfm", 1, 10, false},
+}};
+
+void checkSize(std::int64_t w, std::int64_t h, const std::string& name) {
+    if (w <= 0 || h <= 0) {
+        throw Error(name + ": image size " + sizeText(w, h) + " is empty");
+    }
+    if (w > limits::kMaxImageSide || h > limits::kMaxImageSide) {
+        throw Error(name + ": image is " + sizeText(w, h) + " pixels, more than the limit of " +
+                    std::to_string(limits::kMaxImageSide) + " a side (docs/LIMITS.md)");
+    }
+    if (w * h > limits::kMaxImagePixels) {
+        throw Error(name + ": image is " + sizeText(w, h) + " = " + std::to_string(w * h) +
+                    " pixels, more than the limit of " + std::to_string(limits::kMaxImagePixels) +
+                    " (docs/LIMITS.md)");
+    }
+}
+
+// ---- validation -----------------------------------------------------------------------
+
+enum class Problem { None, CoverageRange, NonFiniteN, NonFiniteP, NonFiniteT, NonFiniteK, ZeroP };
+
+bool finite3(float x, float y, float z) { return std::isfinite(x) && std::isfinite(y) && std::isfinite(z); }
+
+// The check of SPEC §4/§7 for pixel i. A pixel is checked where it is covered: A > 0 when
+// the A plane exists (then a non-finite N is an error, |N| <= 1e-6 is uncovered), else
+// |N| > 0.5 (a NaN normal then counts as uncovered background).
+Problem checkPixel(const GBuffer& g, std::size_t i, bool perspective) {
+    const float nx = g.nx[i], ny = g.ny[i], nz = g.nz[i];
+    const float n2 = nx * nx + ny * ny + nz * nz;
+    if (g.hasCoverage()) {
+        const float a = g.a[i];
+        if (!(a >= 0.0f && a <= 1.0f)) {
+            return Problem::CoverageRange;
+        }
+        if (a == 0.0f) {
+            return Problem::None;
+        }
+        if (!finite3(nx, ny, nz)) {
+            return Problem::NonFiniteN;
+        }
+        if (!(n2 > 1e-12f)) {
+            return Problem::None;
+        }
+    } else {
+        if (!(n2 > 0.25f)) {
+            return Problem::None;
+        }
+        if (!finite3(nx, ny, nz)) {
+            return Problem::NonFiniteN;
+        }
+    }
+    if (g.hasPosition()) {
+        if (!finite3(g.px[i], g.py[i], g.pz[i])) {
+            return Problem::NonFiniteP;
+        }
+        if (perspective) {
+            const double x = g.px[i], y = g.py[i], z = g.pz[i];
+            if (x * x + y * y + z * z < 1e-24) {
+                return Problem::ZeroP;
+            }
+        }
+    }
+    if (g.hasTangent() && !finite3(g.tx[i], g.ty[i], g.tz[i])) {
+        return Problem::NonFiniteT;
+    }
+    if (g.hasCurvature() && !std::isfinite(g.k[i])) {
+        return Problem::NonFiniteK;
+    }
+    return Problem::None;
+}
+
+void validate(const GBuffer& g, const std::string& name) {
+    const std::size_t n = g.pixelCount();
+    if (g.projection && *g.projection == Projection::Perspective && !g.hasPosition()) {
+        throw Error(name + ": projection is perspective but there is no position (P)");
+    }
+    const bool perspective = g.isPerspective();
+    constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+    const std::size_t first = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, n, 16384), kNone,
+        [&](const tbb::blocked_range<std::size_t>& r, std::size_t found) {
+            if (found < r.begin()) {
+                return found;
+            }
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                if (checkPixel(g, i, perspective) != Problem::None) {
+                    return std::min(found, i);
+                }
+            }
+            return found;
+        },
+        [](std::size_t a, std::size_t b) { return std::min(a, b); });
+    if (first == kNone) {
+        return;
+    }
+    const std::size_t w = static_cast<std::size_t>(g.width);
+    const std::string where = name + ": pixel (" + std::to_string(first % w) + ", " + std::to_string(first / w) + "): ";
+    const auto vec = [&](const std::vector<float>& x, const std::vector<float>& y, const std::vector<float>& z) {
+        return "(" + num(x[first]) + ", " + num(y[first]) + ", " + num(z[first]) + ")";
+    };
+    switch (checkPixel(g, first, perspective)) {
+        case Problem::CoverageRange:
+            throw Error(where + "coverage A = " + num(g.a[first]) + " is outside [0, 1]");
+        case Problem::NonFiniteN:
+            throw Error(where + "normal N = " + vec(g.nx, g.ny, g.nz) + " is not finite in a covered pixel");
+        case Problem::NonFiniteP:
+            throw Error(where + "position P = " + vec(g.px, g.py, g.pz) + " is not finite in a covered pixel");
+        case Problem::NonFiniteT:
+            throw Error(where + "tangent T = " + vec(g.tx, g.ty, g.tz) + " is not finite in a covered pixel");
+        case Problem::NonFiniteK:
+            throw Error(where + "curvature K = " + num(g.k[first]) + " is not finite in a covered pixel");
+        case Problem::ZeroP:
+            throw Error(where + "position P = " + vec(g.px, g.py, g.pz) +
+                        " is at the camera (|P| < 1e-12) in a perspective G-buffer");
+        case Problem::None: break;
+    }
+}
+
+// ---- PFM folder -----------------------------------------------------------------------
+
+GBuffer readPfmFolder(const fs::path& folder) {
+    const std::string name = folder.string();
+    std::array<std::optional<PlanarImageF>, kPfmFiles.size()> images;
+    std::array<std::exception_ptr, kPfmFiles.size()> errors;
+    {
+        tbb::task_group tasks;
+        for (std::size_t f = 0; f < kPfmFiles.size(); ++f) {
+            const fs::path file = folder / kPfmFiles[f].name;
+            std::error_code ec;
+            if (!fs::exists(file, ec)) {
+                if (kPfmFiles[f].required) {
+                    throw Error(name + ": no " + kPfmFiles[f].name +
+                                " (a PFM G-buffer folder needs normal.pfm; position, tangent, curvature and "
+                                "coverage.pfm are optional)");
+                }
+                continue;
+            }
+            tasks.run([&images, &errors, f, file] {
+                try {
+                    images[f] = readPfmPlanar(file);
+                } catch (...) {
+                    errors[f] = std::current_exception();
+                }
+            });
+        }
+        tasks.wait();
+    }
+    for (const auto& e : errors) {  // the first failing file, in a fixed order
+        if (e) {
+            std::rethrow_exception(e);
+        }
+    }
+    GBuffer g;
+    const PlanarImageF& normal = *images[0];
+    g.width = normal.width;
+    g.height = normal.height;
+    for (std::size_t f = 0; f < kPfmFiles.size(); ++f) {
+        if (!images[f]) {
+            continue;
+        }
+        PlanarImageF& img = *images[f];
+        const std::string file = (folder / kPfmFiles[f].name).string();
+        const int channels = static_cast<int>(img.planes.size());
+        if (channels != kPfmFiles[f].channels) {
+            throw Error(file + ": has " + std::to_string(channels) + (channels == 3 ? " channels (PF)" : " channel (Pf)") +
+                        ", expected " + std::to_string(kPfmFiles[f].channels) +
+                        (kPfmFiles[f].channels == 3 ? " (PF)" : " (Pf)"));
+        }
+        if (img.width != g.width || img.height != g.height) {
+            throw Error(name + ": " + kPfmFiles[f].name + " is " + sizeText(img.width, img.height) +
+                        " but normal.pfm is " + sizeText(g.width, g.height) + " (all files need one size)");
+        }
+        for (int c = 0; c < channels; ++c) {
+            g.*(kPlanes[static_cast<std::size_t>(kPfmFiles[f].firstPlane + c)].member) =
+                std::move(img.planes[static_cast<std::size_t>(c)]);
+        }
+    }
+    validate(g, name);
+    return g;
+}
+
+// ---- OpenEXR --------------------------------------------------------------------------
+
+Mat4d toMat4d(const auto& m) {
+    Mat4d out{};
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) {
+            out[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] = static_cast<double>(m[r][c]);
+        }
+    }
+    return out;
+}
+
+Imath::M44f toM44f(const Mat4d& m) {
+    Imath::M44f out;
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) {
+            out[r][c] = static_cast<float>(m[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)]);
+        }
+    }
+    return out;
+}
+
+std::string wrongType(const std::string& name, const char* attr, const Imf::Header& h, const char* expected) {
+    return name + ": attribute " + attr + " has type " + h[attr].typeName() + ", expected " + expected;
+}
+
+std::optional<Mat4d> readMatrixAttribute(const Imf::Header& h, const char* attr, const std::string& name) {
+    if (const auto* f = h.findTypedAttribute<Imf::M44fAttribute>(attr)) {
+        return toMat4d(f->value());
+    }
+    if (const auto* d = h.findTypedAttribute<Imf::M44dAttribute>(attr)) {
+        return toMat4d(d->value());
+    }
+    if (h.find(attr) != h.end()) {
+        throw Error(wrongType(name, attr, h, "m44f"));
+    }
+    return std::nullopt;
+}
+
+void readAttributes(const Imf::Header& h, GBuffer& g, const std::string& name) {
+    g.worldToCamera = readMatrixAttribute(h, "worldToCamera", name);
+    g.objectToWorld = readMatrixAttribute(h, kAttrObjectToWorld, name);
+    if (const auto* s = h.findTypedAttribute<Imf::StringAttribute>(kAttrProjection)) {
+        if (s->value() == "perspective") {
+            g.projection = Projection::Perspective;
+        } else if (s->value() == "orthographic") {
+            g.projection = Projection::Orthographic;
+        } else {
+            throw Error(name + ": attribute " + kAttrProjection + " is \"" + s->value().substr(0, 64) +
+                        "\", expected \"perspective\" or \"orthographic\"");
+        }
+    } else if (h.find(kAttrProjection) != h.end()) {
+        throw Error(wrongType(name, kAttrProjection, h, "string"));
+    }
+    if (const auto* f = h.findTypedAttribute<Imf::V2fAttribute>(kAttrDepthRange)) {
+        g.depthRange = std::array<double, 2>{f->value().x, f->value().y};
+    } else if (const auto* d = h.findTypedAttribute<Imf::V2dAttribute>(kAttrDepthRange)) {
+        g.depthRange = std::array<double, 2>{d->value().x, d->value().y};
+    } else if (h.find(kAttrDepthRange) != h.end()) {
+        throw Error(wrongType(name, kAttrDepthRange, h, "v2f"));
+    }
+}
+
+GBuffer readExrGBuffer(const fs::path& path) {
+    const std::string name = path.string();
+    const int threads = exrThreadCount();
+    try {
+        Imf::MultiPartInputFile file(path.c_str(), threads);
+        if (file.parts() != 1) {
+            throw Error(name + ": OpenEXR file has " + std::to_string(file.parts()) +
+                        " parts, a G-buffer has exactly one");
+        }
+        const Imf::Header& h = file.header(0);
+        if (h.hasType() && Imf::isDeepData(h.type())) {
+            throw Error(name + ": deep OpenEXR data is not supported, a G-buffer is flat");
+        }
+        const Imath::Box2i dw = h.dataWindow();
+        const std::int64_t w = std::int64_t{dw.max.x} - dw.min.x + 1;
+        const std::int64_t hh = std::int64_t{dw.max.y} - dw.min.y + 1;
+        checkSize(w, hh, name);
+
+        const Imf::ChannelList& channels = h.channels();
+        std::array<bool, kPlanes.size()> present{};
+        for (std::size_t p = 0; p < kPlanes.size(); ++p) {
+            const Imf::Channel* c = channels.findChannel(kPlanes[p].exrName);
+            if (c == nullptr) {
+                continue;
+            }
+            if (c->type != Imf::HALF && c->type != Imf::FLOAT) {
+                throw Error(name + ": channel " + kPlanes[p].exrName + " is UINT, expected HALF or FLOAT");
+            }
+            if (c->xSampling != 1 || c->ySampling != 1) {
+                throw Error(name + ": channel " + kPlanes[p].exrName + " is subsampled (" +
+                            std::to_string(c->xSampling) + "x" + std::to_string(c->ySampling) +
+                            "), G-buffer channels need one sample a pixel");
+            }
+            present[p] = true;
+        }
+        if (!present[0] || !present[1] || !present[2]) {
+            std::string missing;
+            for (std::size_t p = 0; p < 3; ++p) {
+                if (!present[p]) {
+                    missing += missing.empty() ? "" : " ";
+                    missing += kPlanes[p].exrName;
+                }
+            }
+            throw Error(name + ": no normal: channel" + (missing.size() > 3 ? "s " : " ") + missing +
+                        " missing (N.X N.Y N.Z are required)");
+        }
+        for (std::size_t p0 : {std::size_t{3}, std::size_t{6}}) {
+            const int count = int{present[p0]} + int{present[p0 + 1]} + int{present[p0 + 2]};
+            if (count != 0 && count != 3) {
+                std::string have;
+                for (std::size_t p = p0; p < p0 + 3; ++p) {
+                    if (present[p]) {
+                        have += have.empty() ? "" : " ";
+                        have += kPlanes[p].exrName;
+                    }
+                }
+                throw Error(name + ": partial " + (p0 == 3 ? "position" : "tangent") + ": has " + have + ", needs " +
+                            kPlanes[p0].exrName + " " + kPlanes[p0 + 1].exrName + " " + kPlanes[p0 + 2].exrName +
+                            " or none");
+            }
+        }
+
+        GBuffer g;
+        g.width = static_cast<int>(w);
+        g.height = static_cast<int>(hh);
+        readAttributes(h, g, name);
+        Imf::FrameBuffer fb;
+        const std::size_t count = g.pixelCount();
+        for (std::size_t p = 0; p < kPlanes.size(); ++p) {
+            if (!present[p]) {
+                continue;
+            }
+            std::vector<float>& plane = g.*(kPlanes[p].member);
+            plane.resize(count);
+            // Slice::Make offsets the base pointer by the data window origin safely.
+            fb.insert(kPlanes[p].exrName, Imf::Slice::Make(Imf::FLOAT, plane.data(), dw));
+        }
+        Imf::InputPart part(file, 0);
+        part.setFrameBuffer(fb);
+        part.readPixels(dw.min.y, dw.max.y);
+        validate(g, name);
+        return g;
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw Error(name + ": cannot read OpenEXR: " + firstLine(e.what()));
+    }
+}
+
+void checkWritable(const GBuffer& g, const std::string& name) {
+    if (g.width <= 0 || g.height <= 0) {
+        throw Error(name + ": cannot write an empty " + sizeText(g.width, g.height) + " G-buffer");
+    }
+    const std::size_t n = g.pixelCount();
+    for (const PlaneRef& p : kPlanes) {
+        const std::vector<float>& plane = g.*(p.member);
+        const bool required = p.member == &GBuffer::nx || p.member == &GBuffer::ny || p.member == &GBuffer::nz;
+        if ((required || !plane.empty()) && plane.size() != n) {
+            throw Error(name + ": G-buffer plane " + p.exrName + " holds " + std::to_string(plane.size()) +
+                        " values, expected " + std::to_string(n) + " (" + sizeText(g.width, g.height) + ")");
+        }
+    }
+    for (const auto& [a, b, c] : {std::array{&GBuffer::px, &GBuffer::py, &GBuffer::pz},
+                                  std::array{&GBuffer::tx, &GBuffer::ty, &GBuffer::tz}}) {
+        if ((g.*a).empty() != (g.*b).empty() || (g.*a).empty() != (g.*c).empty()) {
+            throw Error(name + ": G-buffer has a partial position or tangent (all three planes or none)");
+        }
+    }
+}
+
+}  // namespace
+
+GBuffer readGBuffer(const fs::path& path) {
+    const std::string name = path.string();
+    std::error_code ec;
+    const auto status = fs::status(path, ec);
+    if (ec || !fs::exists(status)) {
+        throw Error(name + ": no such file or folder");
+    }
+    if (fs::is_directory(status)) {
+        return readPfmFolder(path);
+    }
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext == ".exr") {
+        return readExrGBuffer(path);
+    }
+    throw Error(name + ": not a G-buffer (expected an .exr file or a folder of PFM files)");
+}
+
+void writeGBufferExr(const fs::path& path, const GBuffer& gbuffer) { writeGBufferExr(path, gbuffer, ExrWriteOptions{}); }
+
+void writeGBufferExr(const fs::path& path, const GBuffer& g, const ExrWriteOptions& options) {
+    const std::string name = path.string();
+    checkWritable(g, name);
+    const int threads = exrThreadCount();
+    try {
+        Imf::Header header(g.width, g.height);
+        header.compression() = toImf(options.compression);
+        Imf::FrameBuffer fb;
+        const std::size_t yStride = sizeof(float) * static_cast<std::size_t>(g.width);
+        for (const PlaneRef& p : kPlanes) {
+            const std::vector<float>& plane = g.*(p.member);
+            if (plane.empty()) {
+                continue;
+            }
+            header.channels().insert(p.exrName, Imf::Channel(Imf::FLOAT));
+            // OpenEXR's Slice takes a non-const pointer but only reads it when writing.
+            char* base = const_cast<char*>(reinterpret_cast<const char*>(plane.data()));
+            fb.insert(p.exrName, Imf::Slice(Imf::FLOAT, base, sizeof(float), yStride));
+        }
+        if (g.worldToCamera) {
+            Imf::addWorldToCamera(header, toM44f(*g.worldToCamera));
+        }
+        if (g.objectToWorld) {
+            header.insert(kAttrObjectToWorld, Imf::M44fAttribute(toM44f(*g.objectToWorld)));
+        }
+        if (g.projection) {
+            header.insert(kAttrProjection, Imf::StringAttribute(*g.projection == Projection::Perspective ? "perspective"
+                                                                                                        : "orthographic"));
+        }
+        if (g.depthRange) {
+            header.insert(kAttrDepthRange, Imf::V2fAttribute(Imath::V2f(static_cast<float>((*g.depthRange)[0]),
+                                                                        static_cast<float>((*g.depthRange)[1]))));
+        }
+        Imf::OutputFile out(path.c_str(), header, threads);
+        out.setFrameBuffer(fb);
+        out.writePixels(g.height);
+    } catch (const std::exception& e) {
+        std::error_code ec;
+        fs::remove(path, ec);
+        throw Error(name + ": cannot write OpenEXR: " + firstLine(e.what()));
+    }
+}
+
+void writeGBufferPfm(const fs::path& folder, const GBuffer& g) {
+    const std::string name = folder.string();
+    checkWritable(g, name);
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    if (ec || !fs::is_directory(folder)) {
+        throw Error(name + ": cannot create folder" + (ec ? ": " + ec.message() : std::string()));
+    }
+    OutputSet outputs;
+    std::array<fs::path, kPfmFiles.size()> temporaries;
+    for (std::size_t f = 0; f < kPfmFiles.size(); ++f) {
+        if (!(g.*(kPlanes[static_cast<std::size_t>(kPfmFiles[f].firstPlane)].member)).empty()) {
+            temporaries[f] = outputs.add(folder / kPfmFiles[f].name);
+        }
+    }
+    std::array<std::exception_ptr, kPfmFiles.size()> errors;
+    tbb::parallel_for(std::size_t{0}, kPfmFiles.size(), [&](std::size_t f) {
+        if (temporaries[f].empty()) {
+            return;
+        }
+        try {
+            const int channels = kPfmFiles[f].channels;
+            ImageF img(g.width, g.height, channels);
+            const std::size_t n = g.pixelCount();
+            for (int c = 0; c < channels; ++c) {
+                const std::vector<float>& plane =
+                    g.*(kPlanes[static_cast<std::size_t>(kPfmFiles[f].firstPlane + c)].member);
+                float* dst = img.data.data() + c;
+                for (std::size_t i = 0; i < n; ++i) {
+                    dst[i * static_cast<std::size_t>(channels)] = plane[i];
+                }
+            }
+            writePfm(temporaries[f], img);
+        } catch (...) {
+            errors[f] = std::current_exception();
+        }
+    });
+    for (const auto& e : errors) {
+        if (e) {
+            std::rethrow_exception(e);
+        }
+    }
+    outputs.commit();
+    for (std::size_t f = 0; f < kPfmFiles.size(); ++f) {
+        if (temporaries[f].empty()) {
+            fs::remove(folder / kPfmFiles[f].name, ec);  // a stale plane from an older G-buffer
+        }
+    }
+}
+
+}  // namespace primshade

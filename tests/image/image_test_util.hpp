@@ -1,0 +1,75 @@
+// Helpers shared by the image tests: a fresh temporary folder per test, raw file bytes,
+// and a check that a call throws primshade::Error whose message contains a substring.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include <unistd.h>
+
+#include "primshade/core/error.hpp"
+
+namespace primshade::test {
+
+// A folder unique to the running test, removed at the end.
+class TempDir {
+public:
+    TempDir() {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        path_ = std::filesystem::temp_directory_path() /
+                ("primshade_image_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
+        std::filesystem::remove_all(path_);
+        std::filesystem::create_directories(path_);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path_, ec);
+    }
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
+    std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+    const std::filesystem::path& path() const { return path_; }
+
+private:
+    std::filesystem::path path_;
+};
+
+inline void writeBytes(const std::filesystem::path& p, const std::string& bytes) {
+    std::ofstream out(p, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+inline std::string readBytes(const std::filesystem::path& p) {
+    std::string bytes(static_cast<std::size_t>(std::filesystem::file_size(p)), '\0');
+    std::ifstream in(p, std::ios::binary);
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    return bytes;
+}
+
+// The message of the primshade::Error that f throws ("" and a test failure otherwise).
+inline std::string errorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.find('\n'), std::string::npos) << "message is not one line: " << what;
+        return what;
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << "threw a non-primshade exception: " << e.what();
+        return "";
+    }
+    ADD_FAILURE() << "did not throw";
+    return "";
+}
+
+}  // namespace primshade::test
+
+#define EXPECT_ERROR_CONTAINS(statement, substring)                                            \
+    do {                                                                                       \
+        const std::string message_ = ::primshade::test::errorOf([&] { statement; });           \
+        EXPECT_NE(message_.find(substring), std::string::npos) << "message: " << message_;     \
+    } while (false)
