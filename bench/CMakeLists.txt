@@ -1,0 +1,14 @@
+# Benchmarks (not tests): see docs/PERFORMANCE.md for how to run them and the figures.
+add_executable(primshade_bench shade_bench.cpp)
+target_include_directories(primshade_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(primshade_bench PRIVATE PRIMSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(primshade_bench PRIVATE primshade::cpu benchmark::benchmark)
+
+# The straightforward scalar version, built as the issue defines it: -O2, one thread.
+add_executable(primshade_scalar_baseline scalar_baseline.cpp)
+target_compile_options(primshade_scalar_baseline PRIVATE -O2)
+target_link_libraries(primshade_scalar_baseline PRIVATE primshade::core)
+
+add_executable(primshade_make_gbuffer make_gbuffer.cpp)
+target_include_directories(primshade_make_gbuffer PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(primshade_make_gbuffer PRIVATE primshade::image)

@@ -1,0 +1,60 @@
+// Pixel-primitives per second of the CPU shading at 1920x1080 (issue 2's figure):
+// the SIMD engine on every core and on one, and the scalar reference on one, for 1, 4,
+// 8 and 16 layers of bench/styles/*_layers.json. Results: docs/PERFORMANCE.md.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "primshade/core/frame.hpp"
+#include "primshade/core/style_io.hpp"
+#include "primshade/cpu/shade.hpp"
+#include "tests/support/random_scenes.hpp"
+
+namespace {
+
+using namespace primshade;
+
+const char* styleFile(int layers) {
+    switch (layers) {
+        case 1: return PRIMSHADE_SOURCE_DIR "/bench/styles/one_layers.json";
+        case 4: return PRIMSHADE_SOURCE_DIR "/bench/styles/four_layers.json";
+        case 8: return PRIMSHADE_SOURCE_DIR "/bench/styles/eight_layers.json";
+        default: return PRIMSHADE_SOURCE_DIR "/bench/styles/sixteen_layers.json";
+    }
+}
+
+const GBuffer& fullHd() {
+    static const GBuffer g = [] {
+        GBuffer gb = test::randomGBuffer(1920, 1080, 42);
+        std::fill(gb.a.begin(), gb.a.end(), 1.0f);  // every pixel shaded
+        return gb;
+    }();
+    return g;
+}
+
+void run(benchmark::State& state, int threads, bool reference) {
+    const int layers = static_cast<int>(state.range(0));
+    const FrameUniforms frame = resolveFrame(loadStyle(styleFile(layers)), FrameContext{});
+    const GBuffer& g = fullHd();
+    cpu::ShadeOptions options;
+    options.threads = threads;
+    for (auto _ : state) {
+        auto out = reference ? cpu::shadeReference(g, frame, options) : cpu::shade(g, frame, options);
+        benchmark::DoNotOptimize(out.color.data.data());
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(g.pixelCount()) * layers);
+    state.counters["Mpix_prim/s"] = benchmark::Counter(
+        static_cast<double>(g.pixelCount()) * layers / 1e6, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_ShadeSimd(benchmark::State& state) { run(state, 0, false); }
+void BM_ShadeSimdOneThread(benchmark::State& state) { run(state, 1, false); }
+void BM_ShadeReferenceOneThread(benchmark::State& state) { run(state, 1, true); }
+
+BENCHMARK(BM_ShadeSimd)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeSimdOneThread)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeReferenceOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The main job on a fresh Debian 12 machine: installs the dependencies, builds, and shades
+# the built-in scene with the built-in default style into out/primshade.png.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/install-deps.sh
+./scripts/build.sh
+mkdir -p out
+./build/apps/cli/primshade shade builtin:shapes -s builtin:default -o out/primshade.png
+echo "open $(pwd)/out/primshade.png"
