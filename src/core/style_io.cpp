@@ -149,6 +149,35 @@ std::string describeType(const json& value) {
     return "an unsupported value";
 }
 
+// Problems found so far: the first kMaxReportedErrors messages and a count of all, so that
+// a file with a million bad keys cannot build a million messages.
+class ErrorList {
+public:
+    void add(std::string message) {
+        if (shown_.size() < kMaxReportedErrors) {
+            shown_.push_back(std::move(message));
+        }
+        ++total_;
+    }
+    std::size_t total() const { return total_; }
+    bool empty() const { return total_ == 0; }
+
+    // The messages, plus "$: N more problems not shown" when some were dropped.
+    std::vector<std::string> take() {
+        std::vector<std::string> out = std::move(shown_);
+        if (total_ > out.size()) {
+            out.push_back("$: " + std::to_string(total_ - out.size()) + " more problems not shown");
+        }
+        shown_.clear();
+        total_ = 0;
+        return out;
+    }
+
+private:
+    std::vector<std::string> shown_;
+    std::size_t total_ = 0;
+};
+
 // ---------------------------------------------------------------------------------------
 // Pass 1: strict JSON
 
@@ -158,7 +187,7 @@ public:
 
     json& result() { return root_; }
     // Problems found while reading: a lexical one (then fatal() is true) or duplicate keys.
-    std::vector<std::string>& errors() { return errors_; }
+    ErrorList& errors() { return errors_; }
     bool fatal() const { return fatal_; }
 
     // nlohmann SAX interface.
@@ -181,7 +210,7 @@ public:
         }
         Frame& top = frames_.back();
         if (top.value->contains(name)) {
-            errors_.push_back(displayPath(top.path) + ": duplicate key " + jsonQuoted(name) +
+            errors_.add(displayPath(top.path) + ": duplicate key " + jsonQuoted(name) +
                               " (RFC 8259 objects need unique names)");
             discardNext_ = true;
             return true;
@@ -257,9 +286,9 @@ private:
         if (depth_ > limits::kMaxJsonDepth) {
             // The position is not passed here; report the nesting from the path.
             fatal_ = true;
-            errors_.assign(1, displayPath(frames_.empty() ? std::string() : frames_.back().path) +
-                                  ": nesting is deeper than the limit of " + std::to_string(limits::kMaxJsonDepth) +
-                                  " levels");
+            errors_ = ErrorList();
+            errors_.add(displayPath(frames_.empty() ? std::string() : frames_.back().path) +
+                        ": nesting is deeper than the limit of " + std::to_string(limits::kMaxJsonDepth) + " levels");
             return false;
         }
         if (discardDepth_ > 0) {
@@ -304,15 +333,15 @@ private:
             where = displayPath(top.key.empty() || top.value->is_array() ? top.path : memberPath(top.path, top.key));
         }
         fatal_ = true;
-        errors_.assign(1, where + ": invalid JSON at byte " + std::to_string(position) + " (line " +
-                              std::to_string(line) + ", column " + std::to_string(position - lineStart) +
-                              "): " + message);
+        errors_ = ErrorList();
+        errors_.add(where + ": invalid JSON at byte " + std::to_string(position) + " (line " + std::to_string(line) +
+                    ", column " + std::to_string(position - lineStart) + "): " + message);
     }
 
     std::string_view input_;
     json root_;
     std::vector<Frame> frames_;
-    std::vector<std::string> errors_;
+    ErrorList errors_;
     std::size_t depth_ = 0;
     std::size_t discardDepth_ = 0;  // > 0 while skipping a duplicate key's container
     bool discardNext_ = false;      // the next value belongs to a duplicate key
@@ -365,9 +394,9 @@ std::string_view enumName(const std::array<EnumName<E>, N>& table, E value) {
 // Known keys, in the order the writer uses (SPEC §8).
 constexpr std::array<std::string_view, 8> kStyleKeys{"primshade_style", "name",        "base",       "background",
                                                      "blend_space",     "curvature",   "depth_range", "layers"};
-constexpr std::array<std::string_view, 13> kLayerKeys{"name",       "enabled",     "blend",      "opacity",  "light",
-                                                      "specularity", "extent",     "cutoff",     "falloff",  "anisotropy",
-                                                      "enhancement", "transition", "ramp"};
+constexpr std::array<std::string_view, 13> kLayerKeys{
+    "name",   "enabled", "blend",      "opacity",     "light",      "specularity", "extent",
+    "cutoff", "falloff", "anisotropy", "enhancement", "transition", "ramp"};
 constexpr std::array<std::string_view, 6> kLightKeys{"direction", "azimuth", "elevation", "space", "color", "anchor"};
 constexpr std::array<std::string_view, 1> kAnchorKeys{"point"};
 constexpr std::array<std::string_view, 2> kCurvatureKeys{"source", "scale"};
@@ -389,8 +418,8 @@ constexpr Domain kAnyFinite{-kInf, kInf};
 
 class StyleReader {
 public:
-    const std::vector<std::string>& errors() const { return errors_; }
-    std::vector<std::string>& errors() { return errors_; }
+    explicit StyleReader(ErrorList errors) : errors_(std::move(errors)) {}
+    ErrorList& errors() { return errors_; }
 
     // The root. Stops early only on a newer format version (its keys are unknown here).
     Style readStyle(const json& root) {
@@ -436,7 +465,7 @@ public:
 
 private:
     void error(const std::string& path, const std::string& message) {
-        errors_.push_back(displayPath(path) + ": " + message);
+        errors_.add(displayPath(path) + ": " + message);
     }
 
     void typeError(const json& value, const std::string& path, std::string_view expected) {
@@ -734,7 +763,7 @@ private:
             typeError(value, path, "a number or a curve object");
             return std::nullopt;
         }
-        const std::size_t before = errors_.size();
+        const std::size_t before = errors_.total();
         checkObject(value, path, kCurveKeys);
         Curve curve;
         if (const json* v = require(value, path, "driver")) {
@@ -759,14 +788,14 @@ private:
                 }
             });
         }
-        if (errors_.size() != before) {
+        if (errors_.total() != before) {
             return std::nullopt;
         }
         return Param(std::move(curve));
     }
 
     std::optional<Ramp> readRamp(const json& value, const std::string& path) {
-        const std::size_t before = errors_.size();
+        const std::size_t before = errors_.total();
         if (!checkObject(value, path, kRampKeys)) {
             return std::nullopt;
         }
@@ -791,7 +820,7 @@ private:
         if (const json* v = optionalMember(value, "slope")) {
             ramp.slope = readNumber(*v, memberPath(path, "slope")).value_or(1);
         }
-        if (errors_.size() != before) {
+        if (errors_.total() != before) {
             return std::nullopt;
         }
         return ramp;
@@ -859,7 +888,7 @@ private:
             error(path, "a ramp has either \"stops\" or \"driver\" and \"keys\" (a keyed ramp), not both");
             return std::nullopt;
         }
-        const std::size_t before = errors_.size();
+        const std::size_t before = errors_.total();
         checkObject(value, path, kCurveKeys);
         RampCurve curve;
         if (const json* v = require(value, path, "driver")) {
@@ -891,14 +920,14 @@ private:
                 curve.keys.push_back({x, std::move(*ramp)});
             });
         }
-        if (errors_.size() != before) {
+        if (errors_.total() != before) {
             return std::nullopt;
         }
         return RampParam(std::move(curve));
     }
 
     std::optional<Light> readLight(const json& value, const std::string& path) {
-        const std::size_t before = errors_.size();
+        const std::size_t before = errors_.total();
         if (!checkObject(value, path, kLightKeys)) {
             return std::nullopt;
         }
@@ -959,7 +988,7 @@ private:
                 }
             }
         }
-        if (errors_.size() != before) {
+        if (errors_.total() != before) {
             return std::nullopt;
         }
         return light;
@@ -1023,7 +1052,7 @@ private:
         }
     }
 
-    std::vector<std::string> errors_;
+    ErrorList errors_;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -1154,8 +1183,10 @@ ordered styleJson(const Style& style) {
     out["base"] = colorJson(style.base);
     out["background"] = style.background.transparent ? ordered("transparent") : colorJson(style.background.color);
     out["blend_space"] = enumName(kBlendSpaces, style.blendSpace);
-    out["curvature"] = ordered::object(
-        {{"source", enumName(kCurvatureSources, style.curvature.source)}, {"scale", numberJson(style.curvature.scale)}});
+    ordered curvature = ordered::object();
+    curvature["source"] = enumName(kCurvatureSources, style.curvature.source);
+    curvature["scale"] = numberJson(style.curvature.scale);
+    out["curvature"] = std::move(curvature);
     if (style.depthRange) {
         out["depth_range"] = ordered::array({numberJson(style.depthRange->near), numberJson(style.depthRange->far)});
     }
@@ -1248,23 +1279,16 @@ Style parseStyle(std::string_view text, const std::string& sourceName) {
     const bool parsed = json::sax_parse(text.begin(), text.end(), &reader, json::input_format_t::json,
                                         /*strict=*/true, /*ignore_comments=*/false);
     if (!parsed || reader.fatal()) {
-        std::vector<std::string> errors = std::move(reader.errors());
+        std::vector<std::string> errors = reader.errors().take();
         if (errors.empty()) {
             errors.emplace_back("$: invalid JSON");
         }
         throw StyleError(sourceName, std::move(errors));
     }
-    StyleReader styleReader;
-    styleReader.errors() = std::move(reader.errors());  // duplicate keys come first
+    StyleReader styleReader(std::move(reader.errors()));  // duplicate keys come first
     Style style = styleReader.readStyle(reader.result());
-    std::vector<std::string> errors = std::move(styleReader.errors());
-    if (!errors.empty()) {
-        if (errors.size() > kMaxReportedErrors) {
-            const std::size_t more = errors.size() - kMaxReportedErrors;
-            errors.resize(kMaxReportedErrors);
-            errors.push_back("$: " + std::to_string(more) + " more problems not shown");
-        }
-        throw StyleError(sourceName, std::move(errors));
+    if (!styleReader.errors().empty()) {
+        throw StyleError(sourceName, styleReader.errors().take());
     }
     return style;
 }

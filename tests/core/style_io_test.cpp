@@ -766,6 +766,16 @@ TEST(StrictJson, RejectsDeepNesting) {
     EXPECT_ONLY_ERROR(topStyle(atLimit), "name: expected a string, got an array");
 }
 
+TEST(StrictJson, ToleratesAByteOrderMark) {
+    EXPECT_EQ(parseStyle("\xef\xbb\xbf" + topStyle(R"("name": "bom")")).name, "bom");
+}
+
+TEST(StrictJson, SyntaxErrorNamesTheContainer) {
+    EXPECT_ONLY_ERROR("{\"primshade_style\": 1,\n \"layers\": [}",
+                      "layers: invalid JSON at byte 36 (line 2, column 13): syntax error while parsing value - "
+                      "unexpected '}'; expected '[', '{', or a literal");
+}
+
 TEST(StrictJson, RejectsNonObjectRootAndEmptyInput) {
     EXPECT_ONLY_ERROR("[]", "$: expected an object, got an array");
     EXPECT_ONLY_ERROR("1", "$: expected an object, got a number");
