@@ -1253,6 +1253,19 @@ TEST(Presets, EveryStyleLoadsAndRoundTrips) {
     EXPECT_GE(count, 4u);
 }
 
+// docs/STYLE_FORMAT.md's complete example is styles/default.json.
+TEST(Presets, DocumentedExampleIsTheDefault) {
+    const std::string doc = readAll(kSourceDir / "docs" / "STYLE_FORMAT.md");
+    const std::size_t section = doc.find("## Complete example");
+    ASSERT_NE(section, std::string::npos);
+    const std::size_t begin = doc.find("```json\n", section);
+    ASSERT_NE(begin, std::string::npos);
+    const std::size_t end = doc.find("```", begin + 8);
+    ASSERT_NE(end, std::string::npos);
+    EXPECT_EQ(parseStyle(doc.substr(begin + 8, end - begin - 8), "STYLE_FORMAT.md"),
+              loadStyle(kSourceDir / "styles" / "default.json"));
+}
+
 TEST(Presets, DefaultIsAnIllustrationLook) {
     const Style style = loadStyle(kSourceDir / "styles" / "default.json");
     ASSERT_GE(style.layers.size(), 4u);
