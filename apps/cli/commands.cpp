@@ -5,6 +5,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
@@ -101,30 +102,51 @@ void writeImage(const fs::path& path, OutputFormat format, const cpu::ShadedImag
                 const FrameUniforms& frame) {
     switch (format) {
         case OutputFormat::Png: writePng(path, cpu::encodeDisplay(shaded, frame)); return;
-        case OutputFormat::Exr: writeExr(path, cpu::encodeLinear(shaded, frame)); return;
-        case OutputFormat::Pfm: {
-            const ImageF rgba = cpu::encodeLinear(shaded, frame);
-            ImageF rgb(rgba.width, rgba.height, 3);
-            for (std::size_t i = 0; i < rgb.data.size() / 3; ++i) {
-                std::copy_n(rgba.data.data() + 4 * i, 3, rgb.data.data() + 3 * i);
-            }
-            writePfm(path, rgb);
-            return;
-        }
+        case OutputFormat::Exr: writeExr(path, cpu::encodeLinear(shaded, frame, 4)); return;
+        case OutputFormat::Pfm: writePfm(path, cpu::encodeLinear(shaded, frame, 3)); return;
     }
 }
 
 }  // namespace
 
+// Wall-clock stages of one command, printed with --timings.
+class StageClock {
+public:
+    void mark(const char* stage) {
+        const auto now = std::chrono::steady_clock::now();
+        stages_.emplace_back(stage, std::chrono::duration<double, std::milli>(now - last_).count());
+        last_ = now;
+    }
+    double totalMs() const {
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+    }
+    std::string report() const {
+        std::string s;
+        char buf[64];
+        for (const auto& [name, ms] : stages_) {
+            std::snprintf(buf, sizeof buf, "%s%s %.1f ms", s.empty() ? "" : ", ", name, ms);
+            s += buf;
+        }
+        return s;
+    }
+
+private:
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point last_ = start_;
+    std::vector<std::pair<const char*, double>> stages_;
+};
+
 int runShade(const ShadeArgs& args) {
-    const auto start = std::chrono::steady_clock::now();
+    StageClock clock;
     const fs::path output = args.output;
     const OutputFormat format = outputFormat(output);
     if (!std::isfinite(args.time)) {
         throw UsageError("--time must be a finite number of seconds");
     }
     const Style style = loadStyleArg(args.style);
+    clock.mark("style");
     const GBuffer gbuffer = loadGBufferArg(args);
+    clock.mark("read G-buffer");
     const FrameUniforms frame = resolveFrame(style, cpu::frameContextFor(gbuffer, args.time));
 
     cpu::ShadeOptions options;
@@ -132,6 +154,7 @@ int runShade(const ShadeArgs& args) {
     options.threads = args.threads;
     const cpu::ShadedImage shaded =
         args.reference ? cpu::shadeReference(gbuffer, frame, options) : cpu::shade(gbuffer, frame, options);
+    clock.mark("shade");
 
     // Every output under a temporary name; renamed at the end, the main output last.
     OutputSet outputs;
@@ -142,12 +165,15 @@ int runShade(const ShadeArgs& args) {
     }
     writeImage(outputs.add(output), format, shaded, frame);
     outputs.commit();
+    clock.mark("encode+write");
 
+    if (args.timings) {
+        std::cerr << "timings: " << clock.report() << "\n";
+    }
     if (!args.quiet) {
-        const double ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         std::cout << "wrote " << output.string() << " (" << gbuffer.width << "x" << gbuffer.height << ", "
-                  << frame.layers.size() << " layers, " << static_cast<int>(std::lround(ms)) << " ms)\n";
+                  << frame.layers.size() << " layers, " << static_cast<int>(std::lround(clock.totalMs()))
+                  << " ms)\n";
     }
     return 0;
 }

@@ -23,6 +23,7 @@ struct ShadeArgs {
     int threads = 0;
     bool reference = false;
     bool quiet = false;
+    bool timings = false;
 };
 
 struct ValidateArgs {

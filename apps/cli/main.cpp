@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 1024));
     shadeCmd->add_flag("--reference", shadeArgs.reference, "Use the scalar C++ reference instead of the SIMD engine");
     shadeCmd->add_flag("-q,--quiet", shadeArgs.quiet, "Print nothing on success");
+    shadeCmd->add_flag("--timings", shadeArgs.timings, "Print the time of each stage on stderr");
 
     primshade::cli::ValidateArgs validateArgs;
     CLI::App* validateCmd = app.add_subcommand("validate", "Check style files; prints ok or every error");

@@ -48,8 +48,13 @@ std::string readFileLimited(const fs::path& path, std::size_t maxBytes) {
 fs::path temporaryPathFor(const fs::path& finalPath) {
     static std::atomic<unsigned> counter{0};
     const fs::path parent = finalPath.has_parent_path() ? finalPath.parent_path() : fs::path(".");
-    const std::string name = "." + finalPath.filename().string() + ".primshade-" + std::to_string(::getpid()) + "-" +
-                             std::to_string(counter.fetch_add(1)) + ".tmp";
+    std::string name = ".";
+    name += finalPath.filename().string();
+    name += ".primshade-";
+    name += std::to_string(::getpid());
+    name += '-';
+    name += std::to_string(counter.fetch_add(1));
+    name += ".tmp";
     return parent / name;
 }
 

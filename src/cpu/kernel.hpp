@@ -32,4 +32,13 @@ struct KernelOutputs {
 void shadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t begin,
                std::size_t end);
 
+// Colour transfer of an encoding pass.
+enum class Transfer { None, SrgbToLinear, LinearToSrgb };
+
+// Converts pixels [begin, end) of interleaved RGBA into `channels` (3 or 4) interleaved
+// output channels: each colour value through `transfer`, then times alpha when
+// `premultiply`; alpha copied when channels == 4.
+void encodeSpan(const float* rgba, float* out, int channels, Transfer transfer, bool premultiply, std::size_t begin,
+                std::size_t end);
+
 }  // namespace primshade::cpu::detail

@@ -9,7 +9,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "primshade/core/color.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/shading.hpp"
 #include "src/cpu/kernel.hpp"
@@ -221,48 +220,28 @@ ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const S
     return out;
 }
 
-ImageF encodeDisplay(const ShadedImage& image, const FrameUniforms& frame) {
-    ImageF out = image.color;
-    if (static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear) {
-        parallelPixels(out.data.size() / 4, 0, [&](std::size_t b, std::size_t e) {
-            for (std::size_t i = b; i < e; ++i) {
-                for (int c = 0; c < 3; ++c) {
-                    float& x = out.data[4 * i + static_cast<std::size_t>(c)];
-                    x = linearToSrgb(x);
-                }
-            }
-        });
-    }
-    if (frame.transparent == 0) {
-        ImageF rgb(out.width, out.height, 3);
-        for (std::size_t i = 0; i < out.data.size() / 4; ++i) {
-            rgb.data[3 * i] = out.data[4 * i];
-            rgb.data[3 * i + 1] = out.data[4 * i + 1];
-            rgb.data[3 * i + 2] = out.data[4 * i + 2];
-        }
-        return rgb;
-    }
+namespace {
+
+ImageF convert(const ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply) {
+    ImageF out(rgba.width, rgba.height, channels);
+    parallelPixels(rgba.data.size() / 4, 0, [&](std::size_t b, std::size_t e) {
+        detail::encodeSpan(rgba.data.data(), out.data.data(), channels, transfer, premultiply, b, e);
+    });
     return out;
 }
 
-ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame) {
-    ImageF out = image.color;
-    const bool decode = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
-    const bool premultiply = frame.transparent != 0;
-    parallelPixels(out.data.size() / 4, 0, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            float* px = out.data.data() + 4 * i;
-            for (int c = 0; c < 3; ++c) {
-                if (decode) {
-                    px[c] = srgbToLinear(px[c]);
-                }
-                if (premultiply) {
-                    px[c] *= px[3];
-                }
-            }
-        }
-    });
-    return out;
+}  // namespace
+
+ImageF encodeDisplay(const ShadedImage& image, const FrameUniforms& frame) {
+    const bool linear = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear;
+    return convert(image.color, frame.transparent != 0 ? 4 : 3,
+                   linear ? detail::Transfer::LinearToSrgb : detail::Transfer::None, false);
+}
+
+ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame, int channels) {
+    const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
+    return convert(image.color, channels, srgb ? detail::Transfer::SrgbToLinear : detail::Transfer::None,
+                   frame.transparent != 0);
 }
 
 }  // namespace primshade::cpu

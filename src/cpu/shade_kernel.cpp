@@ -59,6 +59,19 @@ HWY_INLINE V dot3(V ax, V ay, V az, V bx, V by, V bz) { return hn::MulAdd(ax, bx
 
 HWY_INLINE V clampV(V x, V lo, V hi) { return hn::Min(hn::Max(x, lo), hi); }
 
+// sin(u / 2) for u in [0, π]: the Taylor series of sin to x^11 on [0, π/2] (absolute error
+// below 6e-8, relative error far smaller near 0), cheaper than a range-reducing sin.
+HWY_INLINE V sinHalf(D d, V u) {
+    const V x = hn::Mul(hn::Set(d, 0.5f), u);
+    const V x2 = hn::Mul(x, x);
+    V p = hn::Set(d, -1.0f / 39916800.0f);
+    p = hn::MulAdd(p, x2, hn::Set(d, 1.0f / 362880.0f));
+    p = hn::MulAdd(p, x2, hn::Set(d, -1.0f / 5040.0f));
+    p = hn::MulAdd(p, x2, hn::Set(d, 1.0f / 120.0f));
+    p = hn::MulAdd(p, x2, hn::Set(d, -1.0f / 6.0f));
+    return hn::MulAdd(hn::Mul(p, x2), x, x);
+}
+
 // Per-layer constants that the vector loop needs beyond LayerUniforms.
 struct RampSegment {
     float pos;      // start of the segment
@@ -316,7 +329,7 @@ void shadeLayerChunk(const LayerUniforms& L, const LayerPlan& plan, Chunk& ch, s
         const V cosTheta = clampV(dot3(dx, dy, dz, lx, ly, lz), hn::Set(d, -1.0f), one);
         const V u = clampV(hn::Sub(hn::Acos(d, cosTheta), tauKappa), zero, pi);
         // intensity
-        const V s = hn::Div(hn::Sin(d, hn::Mul(hn::Set(d, 0.5f), u)), hn::Set(d, L.sinHalfCutoff));
+        const V s = hn::Mul(sinHalf(d, u), hn::Set(d, 1.0f / L.sinHalfCutoff));
         const auto inside = hn::And(hn::Lt(s, one), hn::Lt(u, hn::Set(d, L.cutoff)));
         V I;
         if (L.gamma == 0.0f) {
@@ -408,6 +421,58 @@ void ShadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelO
     }
 }
 
+namespace {
+
+// The sRGB transfer functions of IEC 61966-2-1 (core/color.cpp), vectorised:
+// pow(x, y) as exp(y log x), within a few float ulps of std::pow.
+HWY_INLINE V transferV(D d, V x, Transfer transfer) {
+    if (transfer == Transfer::SrgbToLinear) {
+        const V curve = hn::Exp(d, hn::Mul(hn::Set(d, 2.4f), hn::Log(d, hn::Mul(hn::Add(x, hn::Set(d, 0.055f)),
+                                                                                  hn::Set(d, 1.0f / 1.055f)))));
+        return hn::IfThenElse(hn::Le(x, hn::Set(d, 0.04045f)), hn::Div(x, hn::Set(d, 12.92f)), curve);
+    }
+    if (transfer == Transfer::LinearToSrgb) {
+        const V curve = hn::MulSub(hn::Set(d, 1.055f), hn::Exp(d, hn::Mul(hn::Log(d, x), hn::Set(d, 1.0f / 2.4f))),
+                                   hn::Set(d, 0.055f));
+        return hn::IfThenElse(hn::Le(x, hn::Set(d, 0.0031308f)), hn::Mul(x, hn::Set(d, 12.92f)), curve);
+    }
+    return x;
+}
+
+}  // namespace
+
+void EncodeSpan(const float* rgba, float* out, int channels, Transfer transfer, bool premultiply, std::size_t begin,
+                std::size_t end) {
+    const D d;
+    const std::size_t N = hn::Lanes(d);
+    const auto ch = static_cast<std::size_t>(channels);
+    for (std::size_t i = begin; i < end; i += N) {
+        const std::size_t rem = std::min(N, end - i);
+        HWY_ALIGN float in[4 * hn::MaxLanes(D())] = {};
+        std::memcpy(in, rgba + 4 * i, 4 * rem * sizeof(float));
+        V r, g, b, a;
+        hn::LoadInterleaved4(d, in, r, g, b, a);
+        r = transferV(d, r, transfer);
+        g = transferV(d, g, transfer);
+        b = transferV(d, b, transfer);
+        if (premultiply) {
+            r = hn::Mul(r, a);
+            g = hn::Mul(g, a);
+            b = hn::Mul(b, a);
+        }
+        HWY_ALIGN float tmp[4 * hn::MaxLanes(D())];
+        float* dst = rem == N ? out + ch * i : tmp;
+        if (ch == 4) {
+            hn::StoreInterleaved4(r, g, b, a, d, dst);
+        } else {
+            hn::StoreInterleaved3(r, g, b, d, dst);
+        }
+        if (rem != N) {
+            std::memcpy(out + ch * i, tmp, ch * rem * sizeof(float));
+        }
+    }
+}
+
 }  // namespace primshade::cpu::detail::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -415,6 +480,12 @@ HWY_AFTER_NAMESPACE();
 namespace primshade::cpu::detail {
 
 HWY_EXPORT(ShadeSpan);
+HWY_EXPORT(EncodeSpan);
+
+void encodeSpan(const float* rgba, float* out, int channels, Transfer transfer, bool premultiply, std::size_t begin,
+                std::size_t end) {
+    HWY_DYNAMIC_DISPATCH(EncodeSpan)(rgba, out, channels, transfer, premultiply, begin, end);
+}
 
 void shadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t begin,
                std::size_t end) {

@@ -49,10 +49,11 @@ std::vector<float> screenCurvature(const GBuffer& gbuffer);
 ShadedImage shade(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
 ShadedImage shadeReference(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
 
-// Encodings for files (SPEC §4 "Files"). Display: sRGB-encoded, straight alpha (PNG).
-// Linear: linear light, premultiplied by alpha when the background is transparent
-// (EXR RGBA; PFM takes the RGB of it).
+// Encodings for files (SPEC §4 "Files"). Display: sRGB-encoded, straight alpha; RGB over
+// an opaque background, RGBA over a transparent one (PNG). Linear: linear light,
+// premultiplied by alpha when the background is transparent; `channels` 4 (EXR RGBA) or
+// 3 (PFM RGB).
 ImageF encodeDisplay(const ShadedImage& image, const FrameUniforms& frame);
-ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame);
+ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame, int channels = 4);
 
 }  // namespace primshade::cpu
