@@ -8,6 +8,8 @@ add_library(primshade_core
   style_io.cpp
   frame.cpp
   color.cpp
+  math.cpp
+  camera.cpp
   presets.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/preset_table.cpp
 )

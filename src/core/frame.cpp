@@ -53,22 +53,6 @@ double evaluateParam(const Param& p, const FrameContext& ctx, std::optional<doub
     return p.curve()->evaluate(driverValue(p.curve()->driver, ctx, lightFacing, where));
 }
 
-Vec3d normalized(const Vec3d& v) {
-    const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    return {v[0] / len, v[1] / len, v[2] / len};
-}
-
-// Direction (row vector) times the linear part of a row-vector matrix.
-Vec3d transformDirection(const Vec3d& v, const std::array<std::array<double, 4>, 4>& m) {
-    Vec3d out{};
-    for (int j = 0; j < 3; ++j) {
-        out[static_cast<std::size_t>(j)] = v[0] * m[0][static_cast<std::size_t>(j)] +
-                                           v[1] * m[1][static_cast<std::size_t>(j)] +
-                                           v[2] * m[2][static_cast<std::size_t>(j)];
-    }
-    return out;
-}
-
 std::array<float, 3> toBlendSpace(const Color& c, BlendSpace space) {
     if (space == BlendSpace::Linear) {
         return {static_cast<float>(srgbToLinear(c.r)), static_cast<float>(srgbToLinear(c.g)),

@@ -167,12 +167,8 @@ GBuffer analyticGBuffer(int width, int height) {
             g.a[i] = static_cast<float>(hits) / 4.0f;
         }
     });
-    Mat4d identity{};
-    for (int r = 0; r < 4; ++r) {
-        identity[static_cast<std::size_t>(r)][static_cast<std::size_t>(r)] = 1.0;
-    }
-    g.worldToCamera = identity;
-    g.objectToWorld = identity;
+    g.worldToCamera = identityMatrix();
+    g.objectToWorld = identityMatrix();
     g.projection = Projection::Perspective;
     g.depthRange = std::array<double, 2>{6.0 - sceneRadius, 6.0 + sceneRadius};
     return g;

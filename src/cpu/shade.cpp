@@ -49,8 +49,6 @@ ShadedImage allocate(const GBuffer& g, const FrameUniforms& frame, const ShadeOp
     return out;
 }
 
-Mat4d toMat(const std::array<std::array<double, 4>, 4>& m) { return m; }
-
 }  // namespace
 
 void checkShadeable(const GBuffer& g, const FrameUniforms& /*frame*/) {
@@ -63,10 +61,10 @@ FrameContext frameContextFor(const GBuffer& g, double time) {
     FrameContext ctx;
     ctx.time = time;
     if (g.worldToCamera) {
-        ctx.worldToCamera = toMat(*g.worldToCamera);
+        ctx.worldToCamera = *g.worldToCamera;
     }
     if (g.objectToWorld) {
-        ctx.objectToWorld = toMat(*g.objectToWorld);
+        ctx.objectToWorld = *g.objectToWorld;
     }
     return ctx;
 }

@@ -64,8 +64,8 @@ struct FrameContext {
     double time = 0;  // seconds, drives "time" curves
     // Row-vector matrices (p' = p * M), as in the OpenEXR header. Absent: no camera is
     // known, and world and object lights coincide with view lights (SPEC §3).
-    std::optional<std::array<std::array<double, 4>, 4>> worldToCamera;
-    std::optional<std::array<std::array<double, 4>, 4>> objectToWorld;
+    std::optional<Mat4d> worldToCamera;
+    std::optional<Mat4d> objectToWorld;
     std::optional<double> distance;  // camera to scene centre (renders only)
 };
 

@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "primshade/core/math.hpp"
 #include "primshade/core/param.hpp"
 
 namespace primshade {
@@ -23,7 +24,6 @@ struct Color {
 inline constexpr Color kWhite{1, 1, 1};
 inline constexpr Color kBlack{0, 0, 0};
 
-using Vec3d = std::array<double, 3>;
 
 struct RampStop {
     double pos = 0;       // [0, 1], non-decreasing along the ramp
@@ -85,7 +85,7 @@ struct LightAnchor {
 
 struct Light {
     // As written in the file: a direction (finite, not all 0; normalised where used, see
-    // lightDirection()) or angles.
+    // resolveLightDirection in frame.hpp) or angles.
     std::variant<Vec3d, AzimuthElevation> direction = Vec3d{0, 0, 1};
     LightSpace space = LightSpace::World;
     Color color = kWhite;

@@ -12,14 +12,13 @@
 #include <optional>
 #include <vector>
 
+#include "primshade/core/camera.hpp"  // Projection
+#include "primshade/core/math.hpp"  // Mat4d: row vectors, p' = p * M, as OpenEXR
 #include "primshade/image/image.hpp"
 
 namespace primshade {
 
-// A 4x4 matrix in the OpenEXR convention: row vectors, p' = p * M, m[row][col].
-using Mat4d = std::array<std::array<double, 4>, 4>;
 
-enum class Projection { Perspective, Orthographic };
 
 struct GBuffer {
     int width = 0;

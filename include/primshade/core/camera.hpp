@@ -1,0 +1,55 @@
+// Cameras: the orbit camera of `primshade render` (`--camera AZ,EL,D`, `--fov`, `--ortho`)
+// framed on the scene's bounding sphere, and the matrices the renderers need.
+//
+// View space is OpenGL's (SPEC §1): camera at the origin looking down -Z, +Y up. Angles
+// follow the light convention of SPEC §3: the camera sits in direction
+// (sin az cos el, sin el, cos az cos el) from the sphere's centre.
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include "primshade/core/math.hpp"
+
+namespace primshade {
+
+enum class Projection { Perspective, Orthographic };
+
+struct BoundingSphere {
+    Vec3d center{0, 0, 0};  // world space
+    double radius = 1;      // > 0
+};
+
+struct OrbitParams {
+    double azimuthDeg = 30;
+    double elevationDeg = 20;             // [-90, 90]
+    std::optional<double> distanceRadii;  // camera distance in bounding-sphere radii; absent: fit
+    double fovYDeg = 30;                  // vertical field of view (perspective)
+    bool orthographic = false;            // shows the sphere's diameter vertically
+};
+
+struct Camera {
+    Mat4d worldToCamera = identityMatrix();  // rigid, row vectors
+    Projection projection = Projection::Perspective;
+    double fovY = 0.5235987755982988;  // radians, vertical (perspective)
+    double orthoHeight = 2;            // visible height in world units (orthographic)
+    double aspect = 16.0 / 9.0;        // width / height
+    double near = 0.1;                 // > 0, view-space distance
+    double far = 100;
+    double distance = 1;  // camera to the sphere's centre, scene units (the "distance" driver)
+
+    // OpenGL clip-space projection (row vectors, so p_clip = p_view * M).
+    Mat4d projectionMatrix() const;
+};
+
+// The orbit camera looking at the sphere's centre with world +Y up (at the poles, +Y is
+// replaced by the direction the camera would face at azimuth `az`, so it never degenerates).
+// Auto distance fits the sphere in the vertical field of view (or, when the image is
+// taller than wide, the horizontal one). Near and far enclose the sphere with a margin.
+Camera orbitCamera(const BoundingSphere& sphere, const OrbitParams& params, double aspect);
+
+// View depths (-z) of the sphere's nearest and farthest points, near clamped at 0: the
+// default depth range of SPEC §6 for renders.
+std::array<double, 2> sphereDepthRange(const Camera& camera, const BoundingSphere& sphere);
+
+}  // namespace primshade
