@@ -1,0 +1,34 @@
+// primshade::geometry: triangle meshes for the renderer (no GL here).
+//
+// A Mesh is one indexed triangle list holding every mesh of an imported file with its
+// node transforms applied ("object space" of SPEC §1: the root node space of the file).
+// Vertices may be split where shading attributes differ (hard edges, UV seams); curvature
+// is computed on the position-welded mesh and copied to every split vertex.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "primshade/core/camera.hpp"  // BoundingSphere
+
+namespace primshade {
+
+struct Mesh {
+    std::vector<float> positions;  // xyz per vertex, object space
+    std::vector<float> normals;    // xyz per vertex, unit length
+    std::vector<float> tangents;   // xyz per vertex, unit length, orthogonal to the normal
+    std::vector<float> uvs;        // uv per vertex, or empty
+    std::vector<float> curvature;  // κ per vertex: signed mean curvature × R (SPEC §5)
+    std::vector<std::uint32_t> indices;  // 3 per triangle, counter-clockwise front faces
+
+    std::size_t vertexCount() const { return positions.size() / 3; }
+    std::size_t triangleCount() const { return indices.size() / 3; }
+};
+
+// The SPEC §5 normalisation radius R and the framing sphere: centre of the axis-aligned
+// bounding box, radius the largest distance from it to a vertex. Precondition: non-empty.
+BoundingSphere boundingSphere(const Mesh& mesh);
+
+}  // namespace primshade
