@@ -155,6 +155,38 @@ inline Rgba rampColor(const FrameUniforms& F, const LayerUniforms& L, float p) {
             s0.color[2] + (s1.color[2] - s0.color[2]) * t, s0.color[3] + (s1.color[3] - s0.color[3]) * t};
 }
 
+// SPEC §4b edge smoothing (final images only). w_u and w_p are |d/dx| + |d/dy| of u and
+// p in pixels (forward differences inside each 2x2 pixel quad, as GLSL's coarse
+// derivatives).
+
+// A hard step (γ = 0) spread over the pixel footprint of u.
+inline float smoothedStep(const LayerUniforms& L, float u, float wu) {
+    return std::clamp((L.cutoff - u) / std::max(wu, 1e-6f) + 0.5f, 0.0f, 1.0f);
+}
+
+// I(u), smoothed where γ = 0.
+inline float intensitySmoothed(const LayerUniforms& L, float u, float wu) {
+    return L.gamma == 0.0f ? smoothedStep(L, u, wu) : intensity(L, u);
+}
+
+// K(p) of a constant ramp with the jump at each stop i > 0 spread linearly over
+// |p - pos_i| < w_p / 2; other interpolations (and w_p = 0) are K(p) unchanged.
+inline Rgba rampColorSmoothed(const FrameUniforms& F, const LayerUniforms& L, float p, float wp) {
+    if (static_cast<Interpolation>(L.rampInterpolation) != Interpolation::Constant || !(wp > 1e-6f)) {
+        return rampColor(F, L, p);
+    }
+    const RampStopUniform* stops = F.stops.data() + L.stopOffset;
+    Rgba K{stops[0].color[0], stops[0].color[1], stops[0].color[2], stops[0].color[3]};
+    for (int i = 1; i < L.stopCount; ++i) {
+        const float t = std::clamp((p - stops[i].pos) / wp + 0.5f, 0.0f, 1.0f);
+        K.r += (stops[i].color[0] - stops[i - 1].color[0]) * t;
+        K.g += (stops[i].color[1] - stops[i - 1].color[1]) * t;
+        K.b += (stops[i].color[2] - stops[i - 1].color[2]) * t;
+        K.a += (stops[i].color[3] - stops[i - 1].color[3]) * t;
+    }
+    return K;
+}
+
 // One colour channel of SPEC §4's layer blend: C blended with K at opacity a.
 inline float blendChannel(BlendMode mode, float C, float K, float a) {
     switch (mode) {
