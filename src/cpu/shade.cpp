@@ -21,9 +21,9 @@ constexpr std::size_t kGrain = 8192;  // pixels per task: a fixed partition
 
 // Runs body(begin, end) over [0, count) on `threads` threads (0: all).
 template <class Body>
-void parallelPixels(std::size_t count, int threads, const Body& body) {
+void parallelPixels(std::size_t count, int threads, const Body& body, std::size_t grain = kGrain) {
     const auto run = [&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kGrain),
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, grain),
                           [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); },
                           tbb::simple_partitioner());
     };
@@ -50,6 +50,46 @@ ShadedImage allocate(const GBuffer& g, const FrameUniforms& frame, const ShadeOp
 }
 
 }  // namespace
+
+namespace detail {
+
+std::vector<Band> quadBands(std::size_t height) {
+    std::vector<Band> bands;
+    std::size_t row = 0;
+    if (height % 2 == 1) {
+        bands.push_back({0, 1});
+        row = 1;
+    }
+    for (; row + 1 < height; row += 2) {
+        bands.push_back({row, 2});
+    }
+    return bands;
+}
+
+void quadFootprints(const float* f, const float* cov, std::size_t rows, std::size_t width, float* w) {
+    const std::size_t bottom = (rows - 1) * width;  // window-space lower row of the quad
+    for (std::size_t x0 = 0; x0 < width; x0 += 2) {
+        const std::size_t base = bottom + x0;
+        float dx = 0, dy = 0;
+        if (cov[base] > 0.0f) {
+            if (x0 + 1 < width && cov[base + 1] > 0.0f) {
+                dx = f[base + 1] - f[base];
+            }
+            if (rows == 2 && cov[x0] > 0.0f) {
+                dy = f[x0] - f[base];  // the band's first memory row is the row above
+            }
+        }
+        const float footprint = std::abs(dx) + std::abs(dy);
+        for (std::size_t r = 0; r < rows; ++r) {
+            w[r * width + x0] = footprint;
+            if (x0 + 1 < width) {
+                w[r * width + x0 + 1] = footprint;
+            }
+        }
+    }
+}
+
+}  // namespace detail
 
 void checkShadeable(const GBuffer& g, const FrameUniforms& /*frame*/) {
     if (g.isPerspective() && !g.hasPosition()) {
@@ -177,8 +217,17 @@ ShadedImage shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptio
     o.rgba = out.color.data.data();
     o.u = options.aovs ? u.data() : nullptr;
     o.intensity = options.aovs ? I.data() : nullptr;
-    parallelPixels(g.pixelCount(), options.threads,
-                   [&](std::size_t b, std::size_t e) { detail::shadeSpan(in, frame, o, b, e); });
+    if (options.smooth) {
+        const std::vector<detail::Band> bands = detail::quadBands(static_cast<std::size_t>(g.height));
+        parallelPixels(bands.size(), options.threads, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) {
+                detail::shadeBand(in, frame, o, bands[i].firstRow, bands[i].rows, static_cast<std::size_t>(g.width));
+            }
+        }, 4);
+    } else {
+        parallelPixels(g.pixelCount(), options.threads,
+                       [&](std::size_t b, std::size_t e) { detail::shadeSpan(in, frame, o, b, e); });
+    }
     return out;
 }
 
@@ -188,31 +237,72 @@ ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const S
     ShadedImage out = allocate(g, frame, options);
     const std::vector<float> kappa = curvatureFor(g, static_cast<CurvatureSource>(frame.curvatureSource));
     const bool perspective = g.isPerspective();
-    std::vector<LayerSample> samples(frame.layers.size());
-    parallelPixels(g.pixelCount(), options.threads, [&](std::size_t b, std::size_t e) {
-        std::vector<LayerSample> local(frame.layers.size());
+    const std::size_t count = g.pixelCount();
+    const std::size_t layers = frame.layers.size();
+    // Per layer u and p (u = π where not shaded), and coverage (0 where not shaded).
+    std::vector<float> u(layers * count), p(layers * count), cov(count);
+    parallelPixels(count, options.threads, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
             const Vec3f N{g.nx[i], g.ny[i], g.nz[i]};
-            const float A = g.hasCoverage() ? g.a[i] : (length(N) > 0.5f ? 1.0f : 0.0f);
-            Rgba result;
-            if (isShaded(N, A)) {
+            const float A = coverageAt(g, i);
+            const bool shaded = isShaded(N, A);
+            cov[i] = shaded ? A : 0.0f;
+            Surface s;
+            if (shaded) {
                 const Vec3f P = perspective ? Vec3f{g.px[i], g.py[i], g.pz[i]} : Vec3f{};
                 const Vec3f T = g.hasTangent() ? Vec3f{g.tx[i], g.ty[i], g.tz[i]} : Vec3f{};
-                const Surface s = makeSurface(N, viewDirection(perspective, P), T, kappa[i] * frame.curvatureScale);
-                result = overBackground(frame, compositeLayers(frame, s, local.data()), A);
-            } else {
-                result = overBackground(frame, Rgba{}, 0.0f);
-                std::fill(local.begin(), local.end(), LayerSample{});
+                s = makeSurface(N, viewDirection(perspective, P), T, kappa[i] * frame.curvatureScale);
+            }
+            for (std::size_t l = 0; l < layers; ++l) {
+                const LayerUniforms& L = frame.layers[l];
+                const float ul = shaded ? angleFromCentre(L, s, Vec3f{L.light[0], L.light[1], L.light[2]}) : kPi;
+                u[l * count + i] = ul;
+                p[l * count + i] = rampPosition(L, ul);
+                if (!out.u.empty()) {
+                    out.u[l].data[i] = ul;
+                    out.intensity[l].data[i] = shaded ? intensity(L, ul) : 0.0f;
+                }
+            }
+        }
+    });
+    // SPEC §4b footprints, per quad band.
+    std::vector<float> wu(options.smooth ? layers * count : 0), wp(options.smooth ? layers * count : 0);
+    if (options.smooth) {
+        const auto W = static_cast<std::size_t>(g.width);
+        for (const detail::Band& band : detail::quadBands(static_cast<std::size_t>(g.height))) {
+            const std::size_t at = band.firstRow * W;
+            for (std::size_t l = 0; l < layers; ++l) {
+                detail::quadFootprints(u.data() + l * count + at, cov.data() + at, band.rows, W,
+                                       wu.data() + l * count + at);
+                detail::quadFootprints(p.data() + l * count + at, cov.data() + at, band.rows, W,
+                                       wp.data() + l * count + at);
+            }
+        }
+    }
+    parallelPixels(count, options.threads, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            Rgba result = overBackground(frame, Rgba{}, 0.0f);
+            if (cov[i] > 0.0f) {
+                float C[3] = {frame.base[0], frame.base[1], frame.base[2]};
+                for (std::size_t l = 0; l < layers; ++l) {
+                    const LayerUniforms& L = frame.layers[l];
+                    const float ul = u[l * count + i], pl = p[l * count + i];
+                    const float I = options.smooth ? intensitySmoothed(L, ul, wu[l * count + i]) : intensity(L, ul);
+                    const Rgba k = options.smooth ? rampColorSmoothed(frame, L, pl, wp[l * count + i])
+                                                  : rampColor(frame, L, pl);
+                    const float a = I * k.a * L.opacity;
+                    const auto mode = static_cast<BlendMode>(L.blend);
+                    C[0] = blendChannel(mode, C[0], k.r * L.lightColor[0], a);
+                    C[1] = blendChannel(mode, C[1], k.g * L.lightColor[1], a);
+                    C[2] = blendChannel(mode, C[2], k.b * L.lightColor[2], a);
+                }
+                result = overBackground(frame, Rgba{C[0], C[1], C[2], 1.0f}, cov[i]);
             }
             float* px = out.color.data.data() + 4 * i;
             px[0] = result.r;
             px[1] = result.g;
             px[2] = result.b;
             px[3] = result.a;
-            for (std::size_t l = 0; l < out.u.size(); ++l) {
-                out.u[l].data[i] = local[l].u;
-                out.intensity[l].data[i] = local[l].intensity;
-            }
         }
     });
     return out;

@@ -253,10 +253,8 @@ HWY_INLINE V blendV(BlendMode mode, V C, V K, V a, V one) {
     return C;
 }
 
-void shadeLayerChunk(const LayerUniforms& L, const LayerPlan& plan, Chunk& ch, std::size_t start, std::size_t count,
-                     float* aovU, float* aovI) {
-    const D d;
-    const std::size_t N = hn::Lanes(d);
+// u of one vector of pixels at offset o of the chunk (angleFromCentre with centreDirection).
+HWY_INLINE V angleV(D d, const LayerUniforms& L, const Chunk& ch, std::size_t o) {
     const V zero = hn::Zero(d);
     const V one = hn::Set(d, 1.0f);
     const V pi = hn::Set(d, std::numbers::pi_v<float>);
@@ -265,94 +263,115 @@ void shadeLayerChunk(const LayerUniforms& L, const LayerPlan& plan, Chunk& ch, s
     const V lz = hn::Set(d, L.light[2]);
     const float alpha = L.alpha;
     const float lambda = L.anisotropy;
+    const V nx = hn::Load(d, ch.n[0] + o);
+    const V ny = hn::Load(d, ch.n[1] + o);
+    const V nz = hn::Load(d, ch.n[2] + o);
+    V dx = nx, dy = ny, dz = nz;
+    if (alpha > 0.0f) {  // centreDirection
+        const V vx = hn::Load(d, ch.v[0] + o);
+        const V vy = hn::Load(d, ch.v[1] + o);
+        const V vz = hn::Load(d, ch.v[2] + o);
+        V px = vx, py = vy, pz = vz;  // v'
+        if (lambda != 0.0f) {
+            const V lvx = hn::Add(lx, vx), lvy = hn::Add(ly, vy), lvz = hn::Add(lz, vz);
+            const V lvLen = hn::Sqrt(dot3(lvx, lvy, lvz, lvx, lvy, lvz));
+            const auto ok = hn::Ge(lvLen, hn::Set(d, 1e-6f));
+            const V inv = hn::Div(one, hn::IfThenElse(ok, lvLen, one));
+            const V hx = hn::Mul(lvx, inv), hy = hn::Mul(lvy, inv), hz = hn::Mul(lvz, inv);
+            const V eta = hn::MulAdd(hn::Set(d, 0.5f), dot3(lx, ly, lz, vx, vy, vz), hn::Set(d, 0.5f));
+            const V rest = hn::Sub(one, eta);
+            const V S = lambda >= 0.0f ? hn::Add(hn::Div(eta, hn::Set(d, 1.0f - lambda)), rest)
+                                       : hn::Div(one, hn::Add(hn::Div(eta, hn::Set(d, 1.0f + lambda)), rest));
+            const V tx = hn::Load(d, ch.t[0] + o), ty = hn::Load(d, ch.t[1] + o), tz = hn::Load(d, ch.t[2] + o);
+            const V bx = hn::Load(d, ch.b[0] + o), by = hn::Load(d, ch.b[1] + o), bz = hn::Load(d, ch.b[2] + o);
+            const V ht = hn::Mul(S, dot3(hx, hy, hz, tx, ty, tz));
+            const V hb = hn::Div(dot3(hx, hy, hz, bx, by, bz), S);
+            const V hn_ = dot3(hx, hy, hz, nx, ny, nz);
+            V qx = hn::MulAdd(ht, tx, hn::MulAdd(hb, bx, hn::Mul(hn_, nx)));
+            V qy = hn::MulAdd(ht, ty, hn::MulAdd(hb, by, hn::Mul(hn_, ny)));
+            V qz = hn::MulAdd(ht, tz, hn::MulAdd(hb, bz, hn::Mul(hn_, nz)));
+            const V qinv = hn::Div(one, hn::Sqrt(dot3(qx, qy, qz, qx, qy, qz)));
+            qx = hn::Mul(qx, qinv);
+            qy = hn::Mul(qy, qinv);
+            qz = hn::Mul(qz, qinv);
+            // v' = reflect(-l, h') = 2 (h'.l) h' - l
+            const V twoQl = hn::Mul(hn::Set(d, 2.0f), dot3(qx, qy, qz, lx, ly, lz));
+            px = hn::IfThenElse(ok, hn::MulSub(twoQl, qx, lx), vx);
+            py = hn::IfThenElse(ok, hn::MulSub(twoQl, qy, ly), vy);
+            pz = hn::IfThenElse(ok, hn::MulSub(twoQl, qz, lz), vz);
+        }
+        // r = reflect(-v', n) = 2 (n.v') n - v'
+        const V twoNv = hn::Mul(hn::Set(d, 2.0f), dot3(nx, ny, nz, px, py, pz));
+        const V rx = hn::MulSub(twoNv, nx, px), ry = hn::MulSub(twoNv, ny, py), rz = hn::MulSub(twoNv, nz, pz);
+        const V a = hn::Set(d, alpha);
+        const V oneMinusA = hn::Set(d, 1.0f - alpha);
+        const V ex = hn::MulAdd(oneMinusA, nx, hn::Mul(a, rx));
+        const V ey = hn::MulAdd(oneMinusA, ny, hn::Mul(a, ry));
+        const V ez = hn::MulAdd(oneMinusA, nz, hn::Mul(a, rz));
+        const V eLen = hn::Sqrt(dot3(ex, ey, ez, ex, ey, ez));
+        const auto ok = hn::Ge(eLen, hn::Set(d, 1e-6f));
+        const V einv = hn::Div(one, hn::IfThenElse(ok, eLen, one));
+        dx = hn::IfThenElse(ok, hn::Mul(ex, einv), nx);
+        dy = hn::IfThenElse(ok, hn::Mul(ey, einv), ny);
+        dz = hn::IfThenElse(ok, hn::Mul(ez, einv), nz);
+    }
+    // angleFromCentre
+    V tauKappa = hn::Set(d, L.extent);
+    if (L.enhancement != 0.0f) {
+        const V kappa = hn::Load(d, ch.kappa + o);
+        tauKappa = hn::MulAdd(hn::Set(d, L.enhancement), hn::Tanh(d, hn::Mul(kappa, hn::Set(d, L.transition))),
+                              tauKappa);
+    }
+    const V cosTheta = clampV(dot3(dx, dy, dz, lx, ly, lz), hn::Set(d, -1.0f), one);
+    return clampV(hn::Sub(hn::Acos(d, cosTheta), tauKappa), zero, pi);
+}
+
+// I(u) (intensity).
+HWY_INLINE V intensityV(D d, const LayerUniforms& L, V u) {
+    const V one = hn::Set(d, 1.0f);
+    const V s = hn::Mul(sinHalf(d, u), hn::Set(d, 1.0f / L.sinHalfCutoff));
+    const auto inside = hn::And(hn::Lt(s, one), hn::Lt(u, hn::Set(d, L.cutoff)));
+    if (L.gamma == 0.0f) {
+        return hn::IfThenElseZero(inside, one);
+    }
+    const V logq = hn::Log1p(d, hn::Neg(hn::Mul(s, s)));
+    // exp underflows to 0 below about -87.3; keep Exp's argument in its range.
+    const V x = hn::Mul(hn::Set(d, L.gamma), logq);
+    const V lowest = hn::Set(d, -87.0f);
+    return hn::IfThenElseZero(hn::And(inside, hn::Gt(x, lowest)), hn::Exp(d, hn::Max(x, lowest)));
+}
+
+// p (rampPosition).
+HWY_INLINE V rampPositionV(D d, const LayerUniforms& L, V u) {
+    return clampV(hn::MulAdd(hn::Set(d, L.rampSlope), hn::Mul(u, hn::Set(d, L.rampScale)), hn::Set(d, L.rampOffset)),
+                  hn::Zero(d), hn::Set(d, 1.0f));
+}
+
+// K = K_rgb(p) * light colour, a = I K_a opacity, blended into the chunk's C at o.
+HWY_INLINE void blendLayerV(D d, const LayerUniforms& L, const V (&K)[4], V I, Chunk& ch, std::size_t o) {
+    const V one = hn::Set(d, 1.0f);
     const auto mode = static_cast<BlendMode>(L.blend);
+    const V a = hn::Mul(hn::Mul(I, K[3]), hn::Set(d, L.opacity));
+    for (int c = 0; c < 3; ++c) {
+        const V Kc = hn::Mul(K[c], hn::Set(d, L.lightColor[c]));
+        const V C = hn::Load(d, ch.C[c] + o);
+        hn::Store(blendV(mode, C, Kc, a, one), d, ch.C[c] + o);
+    }
+}
+
+// One layer over the chunk, unsmoothed (exact model values), with optional AOVs.
+void shadeLayerChunk(const LayerUniforms& L, const LayerPlan& plan, Chunk& ch, std::size_t start, std::size_t count,
+                     float* aovU, float* aovI) {
+    const D d;
+    const std::size_t N = hn::Lanes(d);
+    const V zero = hn::Zero(d);
+    const V pi = hn::Set(d, std::numbers::pi_v<float>);
     for (std::size_t o = 0; o < count; o += N) {
-        const V nx = hn::Load(d, ch.n[0] + o);
-        const V ny = hn::Load(d, ch.n[1] + o);
-        const V nz = hn::Load(d, ch.n[2] + o);
-        V dx = nx, dy = ny, dz = nz;
-        if (alpha > 0.0f) {  // centreDirection
-            const V vx = hn::Load(d, ch.v[0] + o);
-            const V vy = hn::Load(d, ch.v[1] + o);
-            const V vz = hn::Load(d, ch.v[2] + o);
-            V px = vx, py = vy, pz = vz;  // v'
-            if (lambda != 0.0f) {
-                const V lvx = hn::Add(lx, vx), lvy = hn::Add(ly, vy), lvz = hn::Add(lz, vz);
-                const V lvLen = hn::Sqrt(dot3(lvx, lvy, lvz, lvx, lvy, lvz));
-                const auto ok = hn::Ge(lvLen, hn::Set(d, 1e-6f));
-                const V inv = hn::Div(one, hn::IfThenElse(ok, lvLen, one));
-                const V hx = hn::Mul(lvx, inv), hy = hn::Mul(lvy, inv), hz = hn::Mul(lvz, inv);
-                const V eta = hn::MulAdd(hn::Set(d, 0.5f), dot3(lx, ly, lz, vx, vy, vz), hn::Set(d, 0.5f));
-                const V rest = hn::Sub(one, eta);
-                const V S = lambda >= 0.0f ? hn::Add(hn::Div(eta, hn::Set(d, 1.0f - lambda)), rest)
-                                           : hn::Div(one, hn::Add(hn::Div(eta, hn::Set(d, 1.0f + lambda)), rest));
-                const V tx = hn::Load(d, ch.t[0] + o), ty = hn::Load(d, ch.t[1] + o), tz = hn::Load(d, ch.t[2] + o);
-                const V bx = hn::Load(d, ch.b[0] + o), by = hn::Load(d, ch.b[1] + o), bz = hn::Load(d, ch.b[2] + o);
-                const V ht = hn::Mul(S, dot3(hx, hy, hz, tx, ty, tz));
-                const V hb = hn::Div(dot3(hx, hy, hz, bx, by, bz), S);
-                const V hn_ = dot3(hx, hy, hz, nx, ny, nz);
-                V qx = hn::MulAdd(ht, tx, hn::MulAdd(hb, bx, hn::Mul(hn_, nx)));
-                V qy = hn::MulAdd(ht, ty, hn::MulAdd(hb, by, hn::Mul(hn_, ny)));
-                V qz = hn::MulAdd(ht, tz, hn::MulAdd(hb, bz, hn::Mul(hn_, nz)));
-                const V qinv = hn::Div(one, hn::Sqrt(dot3(qx, qy, qz, qx, qy, qz)));
-                qx = hn::Mul(qx, qinv);
-                qy = hn::Mul(qy, qinv);
-                qz = hn::Mul(qz, qinv);
-                // v' = reflect(-l, h') = 2 (h'.l) h' - l
-                const V twoQl = hn::Mul(hn::Set(d, 2.0f), dot3(qx, qy, qz, lx, ly, lz));
-                px = hn::IfThenElse(ok, hn::MulSub(twoQl, qx, lx), vx);
-                py = hn::IfThenElse(ok, hn::MulSub(twoQl, qy, ly), vy);
-                pz = hn::IfThenElse(ok, hn::MulSub(twoQl, qz, lz), vz);
-            }
-            // r = reflect(-v', n) = 2 (n.v') n - v'
-            const V twoNv = hn::Mul(hn::Set(d, 2.0f), dot3(nx, ny, nz, px, py, pz));
-            const V rx = hn::MulSub(twoNv, nx, px), ry = hn::MulSub(twoNv, ny, py), rz = hn::MulSub(twoNv, nz, pz);
-            const V a = hn::Set(d, alpha);
-            const V oneMinusA = hn::Set(d, 1.0f - alpha);
-            const V ex = hn::MulAdd(oneMinusA, nx, hn::Mul(a, rx));
-            const V ey = hn::MulAdd(oneMinusA, ny, hn::Mul(a, ry));
-            const V ez = hn::MulAdd(oneMinusA, nz, hn::Mul(a, rz));
-            const V eLen = hn::Sqrt(dot3(ex, ey, ez, ex, ey, ez));
-            const auto ok = hn::Ge(eLen, hn::Set(d, 1e-6f));
-            const V einv = hn::Div(one, hn::IfThenElse(ok, eLen, one));
-            dx = hn::IfThenElse(ok, hn::Mul(ex, einv), nx);
-            dy = hn::IfThenElse(ok, hn::Mul(ey, einv), ny);
-            dz = hn::IfThenElse(ok, hn::Mul(ez, einv), nz);
-        }
-        // angleFromCentre
-        V tauKappa = hn::Set(d, L.extent);
-        if (L.enhancement != 0.0f) {
-            const V kappa = hn::Load(d, ch.kappa + o);
-            tauKappa = hn::MulAdd(hn::Set(d, L.enhancement), hn::Tanh(d, hn::Mul(kappa, hn::Set(d, L.transition))),
-                                  tauKappa);
-        }
-        const V cosTheta = clampV(dot3(dx, dy, dz, lx, ly, lz), hn::Set(d, -1.0f), one);
-        const V u = clampV(hn::Sub(hn::Acos(d, cosTheta), tauKappa), zero, pi);
-        // intensity
-        const V s = hn::Mul(sinHalf(d, u), hn::Set(d, 1.0f / L.sinHalfCutoff));
-        const auto inside = hn::And(hn::Lt(s, one), hn::Lt(u, hn::Set(d, L.cutoff)));
-        V I;
-        if (L.gamma == 0.0f) {
-            I = hn::IfThenElseZero(inside, one);
-        } else {
-            const V logq = hn::Log1p(d, hn::Neg(hn::Mul(s, s)));
-            // exp underflows to 0 below about -87.3; keep Exp's argument in its range.
-            const V x = hn::Mul(hn::Set(d, L.gamma), logq);
-            const V lowest = hn::Set(d, -87.0f);
-            I = hn::IfThenElseZero(hn::And(inside, hn::Gt(x, lowest)), hn::Exp(d, hn::Max(x, lowest)));
-        }
-        // rampPosition and rampColor
-        const V p = clampV(hn::MulAdd(hn::Set(d, L.rampSlope), hn::Mul(u, hn::Set(d, L.rampScale)),
-                                      hn::Set(d, L.rampOffset)),
-                           zero, one);
+        const V u = angleV(d, L, ch, o);
+        const V I = intensityV(d, L, u);
         V K[4];
-        rampColorV(d, L, plan, p, K);
-        const V a = hn::Mul(hn::Mul(I, K[3]), hn::Set(d, L.opacity));
-        for (int c = 0; c < 3; ++c) {
-            const V Kc = hn::Mul(K[c], hn::Set(d, L.lightColor[c]));
-            const V C = hn::Load(d, ch.C[c] + o);
-            hn::Store(blendV(mode, C, Kc, a, one), d, ch.C[c] + o);
-        }
+        rampColorV(d, L, plan, rampPositionV(d, L, u), K);
+        blendLayerV(d, L, K, I, ch, o);
         if (aovU != nullptr) {
             const auto shaded = hn::Gt(hn::Load(d, ch.cov + o), zero);
             const std::size_t rem = std::min(N, count - o);
@@ -362,24 +381,175 @@ void shadeLayerChunk(const LayerUniforms& L, const LayerPlan& plan, Chunk& ch, s
     }
 }
 
+// K(p) of a constant ramp smoothed over w_p (rampColorSmoothed): c0 plus each jump times
+// its spread weight; lanes with w_p <= 1e-6 take the exact step.
+HWY_INLINE void rampColorSmoothedV(D d, const LayerUniforms& L, const LayerPlan& plan, V p, V wp, V (&K)[4]) {
+    for (int c = 0; c < 4; ++c) {
+        K[c] = hn::Set(d, plan.first[c]);
+    }
+    const V zero = hn::Zero(d);
+    const V one = hn::Set(d, 1.0f);
+    const V half = hn::Set(d, 0.5f);
+    const auto spread = hn::Gt(wp, hn::Set(d, 1e-6f));
+    const V invW = hn::Div(one, hn::IfThenElse(spread, wp, one));
+    (void)L;
+    for (const RampSegment& s : plan.segments) {
+        const V pos = hn::Set(d, s.end);
+        const V linear = clampV(hn::MulAdd(hn::Sub(p, pos), invW, half), zero, one);
+        const V t = hn::IfThenElse(spread, linear, hn::IfThenElseZero(hn::Ge(p, pos), one));
+        for (int c = 0; c < 4; ++c) {
+            K[c] = hn::MulAdd(hn::Set(d, s.dc[c]), t, K[c]);
+        }
+    }
+}
+
+// Scratch of one band: per layer u and p (then their footprints), and coverage.
+struct BandScratch {
+    std::vector<float> u, p, wu, wp, cov;
+    void resize(std::size_t layers, std::size_t pixels) {
+        u.resize(layers * pixels);
+        p.resize(layers * pixels);
+        wu.resize(layers * pixels);
+        wp.resize(layers * pixels);
+        cov.resize(pixels);
+    }
+};
+
+// RGBA over the background for one vector of the chunk (overBackground).
+HWY_INLINE void storeOutputV(D d, const FrameUniforms& frame, const Chunk& ch, std::size_t o, std::size_t rem,
+                             float* dst) {
+    const V zero = hn::Zero(d);
+    const V one = hn::Set(d, 1.0f);
+    const V A = hn::Load(d, ch.cov + o);
+    V rgb[3];
+    V alphaOut;
+    if (frame.transparent != 0) {
+        const auto covered = hn::Gt(A, zero);
+        for (int c = 0; c < 3; ++c) {
+            rgb[c] = hn::IfThenElseZero(covered, hn::Load(d, ch.C[c] + o));
+        }
+        alphaOut = A;
+    } else {
+        const V notA = hn::Sub(one, A);
+        for (int c = 0; c < 3; ++c) {
+            rgb[c] = hn::MulAdd(hn::Set(d, frame.background[c]), notA, hn::Mul(hn::Load(d, ch.C[c] + o), A));
+        }
+        alphaOut = one;
+    }
+    if (rem == hn::Lanes(d)) {
+        hn::StoreInterleaved4(rgb[0], rgb[1], rgb[2], alphaOut, d, dst);
+    } else {
+        HWY_ALIGN float tmp[4 * hn::MaxLanes(D())];
+        hn::StoreInterleaved4(rgb[0], rgb[1], rgb[2], alphaOut, d, tmp);
+        std::memcpy(dst, tmp, 4 * rem * sizeof(float));
+    }
+}
+
+std::vector<LayerPlan> planLayers(const FrameUniforms& frame, bool& needTangents) {
+    std::vector<LayerPlan> plans;
+    plans.reserve(frame.layers.size());
+    needTangents = false;
+    for (const LayerUniforms& L : frame.layers) {
+        plans.push_back(planLayer(frame, L));
+        needTangents = needTangents || (L.alpha > 0.0f && L.anisotropy != 0.0f);
+    }
+    return plans;
+}
+
 }  // namespace
+
+void ShadeBand(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t firstRow,
+               std::size_t rows, std::size_t width) {
+    const D d;
+    const std::size_t N = hn::Lanes(d);
+    bool needTangents = false;
+    const std::vector<LayerPlan> plans = planLayers(frame, needTangents);
+    const std::size_t layers = frame.layers.size();
+    const std::size_t pixels = rows * width;
+    const std::size_t begin = firstRow * width;
+    BandScratch scratch;
+    scratch.resize(layers, pixels);
+    auto chunk = std::make_unique<Chunk>();
+    Chunk& ch = *chunk;
+    const V pi = hn::Set(d, std::numbers::pi_v<float>);
+    const V zero = hn::Zero(d);
+
+    // Pass 1: exact u and p per layer (u = π, p = p(π) where not shaded), AOVs.
+    for (std::size_t local = 0; local < pixels; local += kChunk) {
+        const std::size_t count = std::min(kChunk, pixels - local);
+        prepareChunk(in, frame.curvatureScale, needTangents, begin + local, count, ch);
+        std::memcpy(scratch.cov.data() + local, ch.cov, count * sizeof(float));
+        for (std::size_t l = 0; l < layers; ++l) {
+            const LayerUniforms& L = frame.layers[l];
+            float* uOut = scratch.u.data() + l * pixels + local;
+            float* pOut = scratch.p.data() + l * pixels + local;
+            for (std::size_t o = 0; o < count; o += N) {
+                const std::size_t rem = std::min(N, count - o);
+                const auto shaded = hn::Gt(hn::Load(d, ch.cov + o), zero);
+                const V u = hn::IfThenElse(shaded, angleV(d, L, ch, o), pi);
+                storePart(d, u, uOut + o, rem);
+                storePart(d, rampPositionV(d, L, u), pOut + o, rem);
+                if (out.u != nullptr) {
+                    storePart(d, u, out.u[l] + begin + local + o, rem);
+                    storePart(d, hn::IfThenElseZero(shaded, intensityV(d, L, u)), out.intensity[l] + begin + local + o,
+                              rem);
+                }
+            }
+        }
+    }
+    // Pass 2: footprints per quad.
+    for (std::size_t l = 0; l < layers; ++l) {
+        detail::quadFootprints(scratch.u.data() + l * pixels, scratch.cov.data(), rows, width, scratch.wu.data() + l * pixels);
+        detail::quadFootprints(scratch.p.data() + l * pixels, scratch.cov.data(), rows, width, scratch.wp.data() + l * pixels);
+    }
+    // Pass 3: composite with smoothed hard steps and constant ramps.
+    for (std::size_t local = 0; local < pixels; local += kChunk) {
+        const std::size_t count = std::min(kChunk, pixels - local);
+        std::fill_n(ch.cov, kChunk, 0.0f);
+        std::memcpy(ch.cov, scratch.cov.data() + local, count * sizeof(float));
+        for (int c = 0; c < 3; ++c) {
+            std::fill_n(ch.C[c], kChunk, frame.base[c]);
+        }
+        for (std::size_t l = 0; l < layers; ++l) {
+            const LayerUniforms& L = frame.layers[l];
+            const std::size_t at = l * pixels + local;
+            const bool constantRamp = static_cast<Interpolation>(L.rampInterpolation) == Interpolation::Constant;
+            for (std::size_t o = 0; o < count; o += N) {
+                const std::size_t rem = std::min(N, count - o);
+                const V u = loadPart(d, scratch.u.data() + at + o, rem, std::numbers::pi_v<float>);
+                const V p = loadPart(d, scratch.p.data() + at + o, rem, 0.0f);
+                V I;
+                if (L.gamma == 0.0f) {  // smoothedStep
+                    const V wu = hn::Max(loadPart(d, scratch.wu.data() + at + o, rem, 0.0f), hn::Set(d, 1e-6f));
+                    I = clampV(hn::MulAdd(hn::Sub(hn::Set(d, L.cutoff), u), hn::Div(hn::Set(d, 1.0f), wu),
+                                          hn::Set(d, 0.5f)),
+                               zero, hn::Set(d, 1.0f));
+                } else {
+                    I = intensityV(d, L, u);
+                }
+                V K[4];
+                if (constantRamp) {
+                    rampColorSmoothedV(d, L, plans[l], p, loadPart(d, scratch.wp.data() + at + o, rem, 0.0f), K);
+                } else {
+                    rampColorV(d, L, plans[l], p, K);
+                }
+                blendLayerV(d, L, K, I, ch, o);
+            }
+        }
+        for (std::size_t o = 0; o < count; o += N) {
+            storeOutputV(d, frame, ch, o, std::min(N, count - o), out.rgba + 4 * (begin + local + o));
+        }
+    }
+}
 
 void ShadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t begin,
                std::size_t end) {
     const D d;
     const std::size_t N = hn::Lanes(d);
-    std::vector<LayerPlan> plans;
-    plans.reserve(frame.layers.size());
     bool needTangents = false;
-    for (const LayerUniforms& L : frame.layers) {
-        plans.push_back(planLayer(frame, L));
-        needTangents = needTangents || (L.alpha > 0.0f && L.anisotropy != 0.0f);
-    }
+    const std::vector<LayerPlan> plans = planLayers(frame, needTangents);
     auto chunk = std::make_unique<Chunk>();
     Chunk& ch = *chunk;
-    const V zero = hn::Zero(d);
-    const V one = hn::Set(d, 1.0f);
-    const bool transparent = frame.transparent != 0;
     for (std::size_t start = begin; start < end; start += kChunk) {
         const std::size_t count = std::min(kChunk, end - start);
         prepareChunk(in, frame.curvatureScale, needTangents, start, count, ch);
@@ -390,33 +560,8 @@ void ShadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelO
             shadeLayerChunk(frame.layers[i], plans[i], ch, start, count, out.u != nullptr ? out.u[i] : nullptr,
                             out.intensity != nullptr ? out.intensity[i] : nullptr);
         }
-        // overBackground
         for (std::size_t o = 0; o < count; o += N) {
-            const V A = hn::Load(d, ch.cov + o);
-            V rgb[3];
-            V alphaOut;
-            if (transparent) {
-                const auto covered = hn::Gt(A, zero);
-                for (int c = 0; c < 3; ++c) {
-                    rgb[c] = hn::IfThenElseZero(covered, hn::Load(d, ch.C[c] + o));
-                }
-                alphaOut = A;
-            } else {
-                const V notA = hn::Sub(one, A);
-                for (int c = 0; c < 3; ++c) {
-                    rgb[c] = hn::MulAdd(hn::Set(d, frame.background[c]), notA, hn::Mul(hn::Load(d, ch.C[c] + o), A));
-                }
-                alphaOut = one;
-            }
-            const std::size_t rem = std::min(N, count - o);
-            float* dst = out.rgba + 4 * (start + o);
-            if (rem == N) {
-                hn::StoreInterleaved4(rgb[0], rgb[1], rgb[2], alphaOut, d, dst);
-            } else {
-                HWY_ALIGN float tmp[4 * hn::MaxLanes(D())];
-                hn::StoreInterleaved4(rgb[0], rgb[1], rgb[2], alphaOut, d, tmp);
-                std::memcpy(dst, tmp, 4 * rem * sizeof(float));
-            }
+            storeOutputV(d, frame, ch, o, std::min(N, count - o), out.rgba + 4 * (start + o));
         }
     }
 }
@@ -481,6 +626,12 @@ namespace primshade::cpu::detail {
 
 HWY_EXPORT(ShadeSpan);
 HWY_EXPORT(EncodeSpan);
+HWY_EXPORT(ShadeBand);
+
+void shadeBand(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t firstRow,
+               std::size_t rows, std::size_t width) {
+    HWY_DYNAMIC_DISPATCH(ShadeBand)(in, frame, out, firstRow, rows, width);
+}
 
 void encodeSpan(const float* rgba, float* out, int channels, Transfer transfer, bool premultiply, std::size_t begin,
                 std::size_t end) {

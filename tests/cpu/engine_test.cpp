@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <set>
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/frame.hpp"
@@ -232,6 +233,91 @@ TEST(AnalyticGBuffer, CurvatureIsNormalisedAndTangentsOrthogonal) {
         concave += g.k[i] < 0 ? 1 : 0;
     }
     EXPECT_GT(concave, 0);  // the torus's inner rim
+}
+
+}  // namespace
+}  // namespace primshade
+
+namespace primshade {
+namespace {
+
+Style hardStepStyle() {
+    Style s;
+    s.base = Color{0.1, 0.1, 0.2};
+    Layer L;
+    L.light.direction = Vec3d{0.3, 0.4, 0.9};
+    L.light.space = LightSpace::View;
+    L.cutoff = 60;
+    L.falloff = 60;  // γ = 0: a hard step
+    Ramp r;
+    r.interpolation = Interpolation::Constant;
+    r.stops = {{0, Color{1, 0.9, 0.7}, 1}, {0.5, Color{0.9, 0.4, 0.3}, 1}};
+    L.ramp = r;
+    s.layers = {L};
+    return s;
+}
+
+TEST(Smoothing, EngineMatchesTheReference) {
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+        const GBuffer g = test::randomGBuffer(37 + static_cast<int>(seed % 2), 20 + static_cast<int>(seed % 2), seed);
+        const Style style = test::randomStyle(4000 + seed, 6);
+        const FrameUniforms frame = resolveFrame(style, {});
+        cpu::ShadeOptions options;
+        options.smooth = true;
+        options.aovs = true;
+        const auto a = cpu::shade(g, frame, options);
+        const auto b = cpu::shadeReference(g, frame, options);
+        Agreement color;
+        for (std::size_t i = 0; i < a.color.data.size(); ++i) {
+            color.add(a.color.data[i], b.color.data[i], 1e-4);
+        }
+        EXPECT_LE(color.fraction(), 0.002) << "seed " << seed << " worst " << color.worst;
+    }
+}
+
+TEST(Smoothing, SpreadsHardStepsOnlyNearTheStepAndKeepsAovsExact) {
+    const GBuffer g = cpu::analyticGBuffer(320, 181);  // odd height: a lone top band
+    const FrameUniforms frame = resolveFrame(hardStepStyle(), cpu::frameContextFor(g, 0));
+    cpu::ShadeOptions exact;
+    exact.aovs = true;
+    cpu::ShadeOptions smooth = exact;
+    smooth.smooth = true;
+    const auto a = cpu::shade(g, frame, exact);
+    const auto b = cpu::shade(g, frame, smooth);
+    EXPECT_EQ(a.u[0].data, b.u[0].data);
+    EXPECT_EQ(a.intensity[0].data, b.intensity[0].data);
+    std::set<float> exactLevels, smoothLevels;
+    std::size_t changed = 0, covered = 0;
+    for (std::size_t i = 0; i < g.pixelCount(); ++i) {
+        if (g.a[i] < 1.0f) {
+            continue;
+        }
+        ++covered;
+        exactLevels.insert(a.color.data[4 * i]);
+        smoothLevels.insert(b.color.data[4 * i]);
+        if (a.color.data[4 * i] != b.color.data[4 * i]) {
+            ++changed;
+            // only where a step (u = c, or the ramp stop at u = c/2) lies within the pixel's
+            // footprint: |u - step| at most the largest change of u to a neighbour.
+            const float u = a.u[0].data[i];
+            const float c = frame.layers[0].cutoff;
+            const int x = static_cast<int>(i % 320), y = static_cast<int>(i / 320);
+            float variation = 0;
+            for (int dy = -1; dy <= 1; ++dy) {
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int nx = std::clamp(x + dx, 0, 319), ny = std::clamp(y + dy, 0, 180);
+                    variation = std::max(variation, std::abs(a.u[0].data[static_cast<std::size_t>(ny) * 320 +
+                                                                         static_cast<std::size_t>(nx)] - u));
+                }
+            }
+            const float toStep = std::min(std::abs(u - c), std::abs(u - 0.5f * c));
+            EXPECT_LE(toStep, variation + 1e-3f) << "u " << u << " at " << x << "," << y;
+        }
+    }
+    EXPECT_EQ(exactLevels.size(), 3u);  // base, two ramp colours
+    EXPECT_GT(smoothLevels.size(), 20u);
+    EXPECT_GT(changed, 100u);
+    EXPECT_LT(changed, covered / 5);
 }
 
 }  // namespace
