@@ -33,12 +33,6 @@ struct KernelOutputs {
 void shadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t begin,
                std::size_t end);
 
-// Shades rows [firstRow, firstRow + rows) of an image `width` pixels wide with the edge
-// smoothing of SPEC §4b. rows is 1 or 2: one 2x2-quad row of GL window coordinates
-// (rows pair from the bottom of the image). AOVs (if any) hold the exact values.
-void shadeBand(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t firstRow,
-               std::size_t rows, std::size_t width);
-
 // The rows of an image of height H as quad bands, top first: pairs of rows counted from the
 // bottom (GL window coordinates), so with H odd the top row is a band of its own.
 struct Band {
@@ -53,6 +47,11 @@ std::vector<Band> quadBands(std::size_t height);
 // pixel is not shaded (cov <= 0, or outside the image) counts as 0, so silhouettes stay
 // crisp (docs/SPEC_NOTES.md).
 void quadFootprints(const float* f, const float* cov, std::size_t rows, std::size_t width, float* w);
+
+// Shades the given quad bands of an image `width` pixels wide with the edge smoothing of
+// SPEC §4b. AOVs (if any) hold the exact values.
+void shadeBands(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, const Band* bands,
+                std::size_t bandCount, std::size_t width);
 
 // Colour transfer of an encoding pass.
 enum class Transfer { None, SrgbToLinear, LinearToSrgb };

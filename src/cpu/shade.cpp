@@ -220,9 +220,7 @@ ShadedImage shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptio
     if (options.smooth) {
         const std::vector<detail::Band> bands = detail::quadBands(static_cast<std::size_t>(g.height));
         parallelPixels(bands.size(), options.threads, [&](std::size_t b, std::size_t e) {
-            for (std::size_t i = b; i < e; ++i) {
-                detail::shadeBand(in, frame, o, bands[i].firstRow, bands[i].rows, static_cast<std::size_t>(g.width));
-            }
+            detail::shadeBands(in, frame, o, bands.data() + b, e - b, static_cast<std::size_t>(g.width));
         }, 4);
     } else {
         parallelPixels(g.pixelCount(), options.threads,

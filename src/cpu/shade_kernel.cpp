@@ -458,19 +458,17 @@ std::vector<LayerPlan> planLayers(const FrameUniforms& frame, bool& needTangents
 
 }  // namespace
 
-void ShadeBand(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t firstRow,
-               std::size_t rows, std::size_t width) {
+namespace {
+
+void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out,
+                  const std::vector<LayerPlan>& plans, bool needTangents, const Band& band, std::size_t width,
+                  BandScratch& scratch, Chunk& ch) {
     const D d;
     const std::size_t N = hn::Lanes(d);
-    bool needTangents = false;
-    const std::vector<LayerPlan> plans = planLayers(frame, needTangents);
     const std::size_t layers = frame.layers.size();
+    const std::size_t rows = band.rows;
     const std::size_t pixels = rows * width;
-    const std::size_t begin = firstRow * width;
-    BandScratch scratch;
-    scratch.resize(layers, pixels);
-    auto chunk = std::make_unique<Chunk>();
-    Chunk& ch = *chunk;
+    const std::size_t begin = band.firstRow * width;
     const V pi = hn::Set(d, std::numbers::pi_v<float>);
     const V zero = hn::Zero(d);
 
@@ -539,6 +537,20 @@ void ShadeBand(const KernelPlanes& in, const FrameUniforms& frame, const KernelO
         for (std::size_t o = 0; o < count; o += N) {
             storeOutputV(d, frame, ch, o, std::min(N, count - o), out.rgba + 4 * (begin + local + o));
         }
+    }
+}
+
+}  // namespace
+
+void ShadeBands(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, const Band* bands,
+                std::size_t bandCount, std::size_t width) {
+    bool needTangents = false;
+    const std::vector<LayerPlan> plans = planLayers(frame, needTangents);
+    BandScratch scratch;
+    scratch.resize(frame.layers.size(), 2 * width);
+    auto chunk = std::make_unique<Chunk>();
+    for (std::size_t i = 0; i < bandCount; ++i) {
+        shadeOneBand(in, frame, out, plans, needTangents, bands[i], width, scratch, *chunk);
     }
 }
 
@@ -626,11 +638,11 @@ namespace primshade::cpu::detail {
 
 HWY_EXPORT(ShadeSpan);
 HWY_EXPORT(EncodeSpan);
-HWY_EXPORT(ShadeBand);
+HWY_EXPORT(ShadeBands);
 
-void shadeBand(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t firstRow,
-               std::size_t rows, std::size_t width) {
-    HWY_DYNAMIC_DISPATCH(ShadeBand)(in, frame, out, firstRow, rows, width);
+void shadeBands(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, const Band* bands,
+                std::size_t bandCount, std::size_t width) {
+    HWY_DYNAMIC_DISPATCH(ShadeBands)(in, frame, out, bands, bandCount, width);
 }
 
 void encodeSpan(const float* rgba, float* out, int channels, Transfer transfer, bool premultiply, std::size_t begin,
