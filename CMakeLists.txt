@@ -31,9 +31,11 @@ find_package(TBB REQUIRED)
 find_package(hwy REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(assimp REQUIRED)
 
 add_subdirectory(src/core)
 add_subdirectory(src/image)
+add_subdirectory(src/geometry)
 add_subdirectory(src/cpu)
 add_subdirectory(apps/cli)
 

@@ -12,3 +12,7 @@ target_link_libraries(primshade_scalar_baseline PRIVATE primshade::core)
 add_executable(primshade_make_gbuffer make_gbuffer.cpp)
 target_include_directories(primshade_make_gbuffer PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(primshade_make_gbuffer PRIVATE primshade::image)
+
+# Geometry: prepareMesh on ~250k triangles and importMesh on real files.
+add_executable(primshade_geometry_bench geometry_bench.cpp)
+target_link_libraries(primshade_geometry_bench PRIVATE primshade::geometry benchmark::benchmark)

@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   nlohmann-json3-dev libcli11-dev libopenexr-dev libimath-dev libstb-dev
   libtbb-dev libhwy-dev libglm-dev
+  libassimp-dev assimp-testmodels
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev clang-tidy clang-format
 )

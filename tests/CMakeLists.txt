@@ -17,5 +17,6 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(image)
+add_subdirectory(geometry)
 add_subdirectory(cpu)
 add_subdirectory(cli)

@@ -1,0 +1,83 @@
+// primshade::gl::Renderer: the G-buffer pass (rasterising a Mesh), the screen-curvature
+// pass (SPEC §5) and the GLSL shading pass (SPEC §2–§4b) on one OpenGL 4.5 context.
+//
+// The shading pass computes what cpu::shade computes (same model, same FrameUniforms
+// bytes, std430 shader storage buffers), on a packed G-buffer of two RGBA32F texels per
+// pixel (src/shaders/packing.glsl). Read-back gives the full SPEC §7 planes.
+//
+// Errors: construction throws primshade::Error when a program does not compile or link
+// (with the first line of the info log); setGBuffer/renderGBuffer throw Error for sizes
+// the context cannot hold or an unusable G-buffer. Per-frame calls do not throw.
+#pragma once
+
+#include <memory>
+
+#include "primshade/core/camera.hpp"
+#include "primshade/core/frame.hpp"
+#include "primshade/core/math.hpp"
+#include "primshade/core/style.hpp"
+#include "primshade/geometry/mesh.hpp"
+#include "primshade/image/gbuffer.hpp"
+#include "primshade/image/image.hpp"
+
+namespace primshade::gl {
+
+class Context;
+
+class Renderer {
+public:
+    // Makes `context` current and gets its programs (compiled on the first Renderer of a
+    // context, then reused). The context must outlive the Renderer.
+    explicit Renderer(Context& context);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    // The one mesh-upload bridge: positions, normals, tangents (zeros when absent) and
+    // curvature (zeros when absent) of `mesh` into GPU buffers, replacing the last mesh.
+    void setMesh(const Mesh& mesh);
+
+    // G-buffer pass of the current mesh, width x height pixels: view-space N (back faces
+    // flip it), P, T, object κ, coverage 1 where covered and 0 elsewhere. Then, when
+    // source == Screen, the screen-curvature pass writes κ_s (SPEC §5) into K.
+    // The G-buffer keeps `camera`'s matrices for readGBuffer's header attributes.
+    void renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height,
+                       CurvatureSource source);
+
+    // The current G-buffer as SPEC §7 planes, row 0 at the top; every plane present.
+    // Uncovered pixels hold N = P = T = 0, K = 0, A = 0. After renderGBuffer the header
+    // has worldToCamera, objectToWorld, projection and depthRange (the covered pixels'
+    // view depths; absent when none is covered).
+    GBuffer readGBuffer();
+
+    // Uploads an external G-buffer (what `primshade shade` reads). Throws Error where a
+    // perspective G-buffer has no positions.
+    void setGBuffer(const GBuffer& gbuffer);
+
+    // The shading pass on the current G-buffer, read back: RGBA in the style's blend
+    // space, exactly what cpu::shade's ShadedImage::color holds (opaque: over the
+    // background, alpha 1; transparent: straight colour, alpha = coverage). κ follows
+    // frame.curvatureSource as in cpu::shade: Object uses the G-buffer's K, Screen the
+    // screen-curvature pass on its normals. smooth: SPEC §4b edge smoothing.
+    // Precondition: a G-buffer was rendered or set.
+    ImageF shade(const FrameUniforms& frame, bool smooth);
+
+    // shade() split in two: the pass alone (result kept on the GPU; waits for the GPU
+    // when `finish`), and the read-back of its last result.
+    void renderShading(const FrameUniforms& frame, bool smooth, bool finish = true);
+    ImageF readShading();
+
+    struct Timings {
+        double compileMs = 0;   // program compilation for this context (0 when cached)
+        double gbufferMs = 0;   // last renderGBuffer (incl. screen curvature), GPU finished
+        double shadeMs = 0;     // last shading pass, GPU finished
+        double readbackMs = 0;  // last readGBuffer or readShading
+    };
+    const Timings& lastTimings() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace primshade::gl

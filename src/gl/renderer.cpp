@@ -1,0 +1,518 @@
+// The G-buffer, screen-curvature and shading passes (SPEC §2–§5, §7) on OpenGL 4.5.
+#include "primshade/gl/renderer.hpp"
+
+#include <epoxy/gl.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "packing.hpp"
+#include "primshade/core/error.hpp"
+#include "primshade/gl/context.hpp"
+#include "programs.hpp"
+
+namespace primshade::gl {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// A Mat4d's 16 numbers in row-major order: GL's column-major storage (math.hpp).
+std::array<float, 16> glMatrix(const Mat4d& m) {
+    std::array<float, 16> out{};
+    for (std::size_t r = 0; r < 4; ++r) {
+        for (std::size_t c = 0; c < 4; ++c) {
+            out[4 * r + c] = static_cast<float>(m[r][c]);
+        }
+    }
+    return out;
+}
+
+GLuint makeTexture(GLenum format, int w, int h) {
+    GLuint t = 0;
+    glCreateTextures(GL_TEXTURE_2D, 1, &t);
+    glTextureStorage2D(t, 1, format, w, h);
+    glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTextureParameteri(t, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(t, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    return t;
+}
+
+void deleteTexture(GLuint& t) {
+    if (t != 0) {
+        glDeleteTextures(1, &t);
+        t = 0;
+    }
+}
+
+void deleteBuffer(GLuint& b) {
+    if (b != 0) {
+        glDeleteBuffers(1, &b);
+        b = 0;
+    }
+}
+
+void deleteFramebuffer(GLuint& f) {
+    if (f != 0) {
+        glDeleteFramebuffers(1, &f);
+        f = 0;
+    }
+}
+
+// RGBA float image of texture `t` (w x h), GL rows (row 0 bottom).
+std::vector<float> readTexture(GLuint t, int w, int h) {
+    std::vector<float> data(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glGetTextureImage(t, 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(data.size() * sizeof(float)), data.data());
+    return data;
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+    Context& context;
+    detail::ProgramCache& programs;
+    Timings timings;
+
+    // Mesh.
+    GLuint vao = 0;
+    GLuint buffers[5] = {0, 0, 0, 0, 0};  // positions, normals, tangents, curvature, indices
+    GLsizei indexCount = 0;
+    GLuint emptyVao = 0;  // full-screen triangle
+
+    // G-buffer targets (GL rows: row 0 is the image's bottom).
+    int width = 0, height = 0;
+    GLuint normalView = 0;          // texel 0: oct n, oct v
+    GLuint tangentCover[2] = {0, 0};  // texel 1: oct t, A, κ; [1] holds κ_s
+    GLuint position = 0;            // view-space P
+    GLuint depth = 0;               // renderbuffer
+    GLuint gbufferFbo = 0;
+    GLuint curvatureFbo = 0;
+    GLuint shadeTarget = 0;
+    GLuint shadeFbo = 0;
+    GLuint layerBuffer = 0;
+    GLuint stopBuffer = 0;
+
+    bool hasGBuffer = false;
+    int kTexture = 0;            // which tangentCover holds the G-buffer's K
+    bool screenReady = false;    // tangentCover[1] holds κ_s of the current normals
+    GBuffer header;              // header attributes for readGBuffer
+    bool rendered = false;       // header came from renderGBuffer
+
+    Impl(Context& c) : context(c), programs(c.programCache()) {}
+
+    ~Impl() {
+        context.makeCurrent();
+        releaseTargets();
+        if (vao != 0) {
+            glDeleteVertexArrays(1, &vao);
+        }
+        for (GLuint& b : buffers) {
+            deleteBuffer(b);
+        }
+        if (emptyVao != 0) {
+            glDeleteVertexArrays(1, &emptyVao);
+        }
+        deleteBuffer(layerBuffer);
+        deleteBuffer(stopBuffer);
+    }
+
+    void releaseTargets() {
+        deleteTexture(normalView);
+        deleteTexture(tangentCover[0]);
+        deleteTexture(tangentCover[1]);
+        deleteTexture(position);
+        deleteTexture(shadeTarget);
+        if (depth != 0) {
+            glDeleteRenderbuffers(1, &depth);
+            depth = 0;
+        }
+        deleteFramebuffer(gbufferFbo);
+        deleteFramebuffer(curvatureFbo);
+        deleteFramebuffer(shadeFbo);
+        width = height = 0;
+    }
+
+    void ensureTargets(int w, int h) {
+        GLint maxSize = 0;
+        glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
+        if (w <= 0 || h <= 0 || w > maxSize || h > maxSize) {
+            throw Error("G-buffer size " + std::to_string(w) + "x" + std::to_string(h) +
+                        " is outside what this GL context supports (1 to " + std::to_string(maxSize) + ")");
+        }
+        if (w == width && h == height) {
+            return;
+        }
+        releaseTargets();
+        width = w, height = h;
+        normalView = makeTexture(GL_RGBA32F, w, h);
+        tangentCover[0] = makeTexture(GL_RGBA32F, w, h);
+        tangentCover[1] = makeTexture(GL_RGBA32F, w, h);
+        position = makeTexture(GL_RGBA32F, w, h);
+        shadeTarget = makeTexture(GL_RGBA32F, w, h);
+        glCreateRenderbuffers(1, &depth);
+        glNamedRenderbufferStorage(depth, GL_DEPTH_COMPONENT32F, w, h);
+
+        glCreateFramebuffers(1, &gbufferFbo);
+        glNamedFramebufferTexture(gbufferFbo, GL_COLOR_ATTACHMENT0, normalView, 0);
+        glNamedFramebufferTexture(gbufferFbo, GL_COLOR_ATTACHMENT1, tangentCover[0], 0);
+        glNamedFramebufferTexture(gbufferFbo, GL_COLOR_ATTACHMENT2, position, 0);
+        glNamedFramebufferRenderbuffer(gbufferFbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+        const GLenum draw3[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+        glNamedFramebufferDrawBuffers(gbufferFbo, 3, draw3);
+
+        glCreateFramebuffers(1, &curvatureFbo);
+        glNamedFramebufferTexture(curvatureFbo, GL_COLOR_ATTACHMENT0, tangentCover[1], 0);
+        glCreateFramebuffers(1, &shadeFbo);
+        glNamedFramebufferTexture(shadeFbo, GL_COLOR_ATTACHMENT0, shadeTarget, 0);
+        for (GLuint fbo : {gbufferFbo, curvatureFbo, shadeFbo}) {
+            if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+                releaseTargets();
+                throw Error("GL framebuffer of " + std::to_string(w) + "x" + std::to_string(h) + " is incomplete");
+            }
+        }
+    }
+
+    // A full-screen pass: one triangle (0,0), (2W,0), (0,2H) in window pixels, inside a
+    // 2W x 2H viewport, so that no clipper splits it and no triangle edge crosses the
+    // image (the framebuffer keeps only W x H). An edge inside the image would split
+    // 2x2 quads, and their helper fragments break the SPEC §4b derivatives on llvmpipe.
+    void drawFullscreen(GLuint program, GLuint fbo) {
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        GLint maxViewport[2] = {0, 0};
+        glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
+        glViewport(0, 0, std::min(2 * width, maxViewport[0]), std::min(2 * height, maxViewport[1]));
+        glDisable(GL_DEPTH_TEST);
+        glDisable(GL_BLEND);
+        glDisable(GL_CULL_FACE);
+        glUseProgram(program);
+        glBindVertexArray(emptyVao);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+
+    void computeScreenCurvature() {
+        glBindTextureUnit(0, normalView);
+        glBindTextureUnit(1, tangentCover[0]);
+        glBindTextureUnit(2, position);
+        drawFullscreen(programs.screenCurvature, curvatureFbo);
+        screenReady = true;
+    }
+};
+
+Renderer::Renderer(Context& context) : impl_(std::make_unique<Impl>(context)) {
+    context.makeCurrent();
+    const bool wasCompiled = impl_->programs.compiled;
+    detail::ensurePrograms(impl_->programs);
+    impl_->timings.compileMs = wasCompiled ? 0.0 : impl_->programs.compileMs;
+    glCreateVertexArrays(1, &impl_->emptyVao);
+    glCreateBuffers(1, &impl_->layerBuffer);
+    glCreateBuffers(1, &impl_->stopBuffer);
+}
+
+Renderer::~Renderer() = default;
+
+const Renderer::Timings& Renderer::lastTimings() const { return impl_->timings; }
+
+void Renderer::setMesh(const Mesh& mesh) {
+    Impl& m = *impl_;
+    m.context.makeCurrent();
+    const std::size_t n = mesh.vertexCount();
+    if (mesh.indices.size() > static_cast<std::size_t>(std::numeric_limits<GLsizei>::max())) {
+        throw Error("mesh has too many indices for GL: " + std::to_string(mesh.indices.size()));
+    }
+    if (m.vao == 0) {
+        glCreateVertexArrays(1, &m.vao);
+        glCreateBuffers(5, m.buffers);
+    }
+    const std::vector<float> zeros3(mesh.normals.size() == 3 * n && mesh.tangents.size() == 3 * n ? 0 : 3 * n, 0.0f);
+    const std::vector<float> zeros1(mesh.curvature.size() == n ? 0 : n, 0.0f);
+    const auto upload = [](GLuint buffer, const void* data, std::size_t bytes) {
+        // A zero-sized store is valid GL; keep at least 4 bytes so the binding is usable.
+        static const float dummy = 0.0f;
+        glNamedBufferData(buffer, static_cast<GLsizeiptr>(std::max<std::size_t>(bytes, 4)),
+                          bytes > 0 ? data : &dummy, GL_STATIC_DRAW);
+    };
+    upload(m.buffers[0], mesh.positions.data(), 3 * n * sizeof(float));
+    upload(m.buffers[1], mesh.normals.size() == 3 * n ? mesh.normals.data() : zeros3.data(), 3 * n * sizeof(float));
+    upload(m.buffers[2], mesh.tangents.size() == 3 * n ? mesh.tangents.data() : zeros3.data(), 3 * n * sizeof(float));
+    upload(m.buffers[3], mesh.curvature.size() == n ? mesh.curvature.data() : zeros1.data(), n * sizeof(float));
+    upload(m.buffers[4], mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
+    const GLint sizes[4] = {3, 3, 3, 1};
+    for (GLuint i = 0; i < 4; ++i) {
+        glVertexArrayVertexBuffer(m.vao, i, m.buffers[i], 0, sizes[i] * static_cast<GLsizei>(sizeof(float)));
+        glVertexArrayAttribFormat(m.vao, i, sizes[i], GL_FLOAT, GL_FALSE, 0);
+        glVertexArrayAttribBinding(m.vao, i, i);
+        glEnableVertexArrayAttrib(m.vao, i);
+    }
+    glVertexArrayElementBuffer(m.vao, m.buffers[4]);
+    m.indexCount = static_cast<GLsizei>(mesh.indices.size());
+}
+
+void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height,
+                             CurvatureSource source) {
+    Impl& m = *impl_;
+    m.context.makeCurrent();
+    m.ensureTargets(width, height);
+    const auto start = Clock::now();
+
+    const Mat4d objectToView = multiply(objectToWorld, camera.worldToCamera);
+    // The normal matrix. Row-vector linear part L (p' = p L) is the column-vector matrix
+    // A = Lᵀ, whose normal matrix (A⁻¹)ᵀ is L⁻¹.
+    double L[3][3];
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+            L[r][c] = objectToView[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)];
+        }
+    }
+    const double det = L[0][0] * (L[1][1] * L[2][2] - L[1][2] * L[2][1]) -
+                       L[0][1] * (L[1][0] * L[2][2] - L[1][2] * L[2][0]) +
+                       L[0][2] * (L[1][0] * L[2][1] - L[1][1] * L[2][0]);
+    // inv = L⁻¹ (adjugate / det), row-major.
+    double inv[3][3];
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+            const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
+            inv[r][c] = (L[r1][c1] * L[r2][c2] - L[r1][c2] * L[r2][c1]) / det;
+        }
+    }
+    // GL takes columns: column c of L⁻¹ is inv[0..2][c].
+    float normalMatrix[9];
+    for (int c = 0; c < 3; ++c) {
+        for (int r = 0; r < 3; ++r) {
+            normalMatrix[3 * c + r] = static_cast<float>(inv[r][c]);
+        }
+    }
+    const std::array<float, 16> toView = glMatrix(objectToView);
+    const std::array<float, 16> projection = glMatrix(camera.projectionMatrix());
+
+    const GLuint program = m.programs.gbuffer;
+    glUseProgram(program);
+    glUniformMatrix4fv(glGetUniformLocation(program, "uObjectToView"), 1, GL_FALSE, toView.data());
+    glUniformMatrix3fv(glGetUniformLocation(program, "uNormalMatrix"), 1, GL_FALSE, normalMatrix);
+    glUniformMatrix4fv(glGetUniformLocation(program, "uProjection"), 1, GL_FALSE, projection.data());
+    glUniform1i(glGetUniformLocation(program, "uPerspective"), camera.projection == Projection::Perspective ? 1 : 0);
+
+    const float zero[4] = {0, 0, 0, 0};
+    const float noTangent[4] = {detail::kNoTangent, detail::kNoTangent, 0, 0};
+    glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 0, zero);
+    glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 1, noTangent);
+    glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 2, zero);
+    const float one = 1.0f;
+    glClearNamedFramebufferfv(m.gbufferFbo, GL_DEPTH, 0, &one);
+
+    glBindFramebuffer(GL_FRAMEBUFFER, m.gbufferFbo);
+    glViewport(0, 0, width, height);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glFrontFace(det < 0 ? GL_CW : GL_CCW);  // a mirroring transform flips the winding
+    if (m.vao != 0 && m.indexCount > 0) {
+        glBindVertexArray(m.vao);
+        glDrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
+    }
+    glFrontFace(GL_CCW);
+    glDisable(GL_DEPTH_TEST);
+
+    m.hasGBuffer = true;
+    m.kTexture = 0;
+    m.screenReady = false;
+    if (source == CurvatureSource::Screen) {
+        m.computeScreenCurvature();
+        m.kTexture = 1;
+    }
+    glFinish();
+    m.timings.gbufferMs = msSince(start);
+
+    m.header = GBuffer{};
+    m.header.worldToCamera = camera.worldToCamera;
+    m.header.objectToWorld = objectToWorld;
+    m.header.projection = camera.projection;
+    m.rendered = true;
+}
+
+GBuffer Renderer::readGBuffer() {
+    Impl& m = *impl_;
+    if (!m.hasGBuffer) {
+        throw Error("readGBuffer: no G-buffer was rendered or set");
+    }
+    m.context.makeCurrent();
+    const auto start = Clock::now();
+    const int W = m.width, H = m.height;
+    const std::vector<float> t0 = readTexture(m.normalView, W, H);
+    const std::vector<float> t1 = readTexture(m.tangentCover[m.kTexture], W, H);
+    const std::vector<float> tp = readTexture(m.position, W, H);
+
+    GBuffer g = m.header;
+    g.width = W, g.height = H;
+    const std::size_t n = g.pixelCount();
+    for (auto* plane : {&g.nx, &g.ny, &g.nz, &g.px, &g.py, &g.pz, &g.tx, &g.ty, &g.tz, &g.k, &g.a}) {
+        plane->assign(n, 0.0f);
+    }
+    float zMin = std::numeric_limits<float>::infinity(), zMax = -zMin;
+    for (int y = 0; y < H; ++y) {
+        const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
+        for (int x = 0; x < W; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
+            const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
+            const float A = t1[s + 2];
+            if (!(A > 0.0f)) {
+                continue;
+            }
+            float v[3];
+            detail::octDecode(t0[s], t0[s + 1], v);
+            g.nx[i] = v[0], g.ny[i] = v[1], g.nz[i] = v[2];
+            if (t1[s] < 2.0f) {
+                detail::octDecode(t1[s], t1[s + 1], v);
+                g.tx[i] = v[0], g.ty[i] = v[1], g.tz[i] = v[2];
+            }
+            g.a[i] = A;
+            g.k[i] = t1[s + 3];
+            g.px[i] = tp[s], g.py[i] = tp[s + 1], g.pz[i] = tp[s + 2];
+            zMin = std::min(zMin, -tp[s + 2]);
+            zMax = std::max(zMax, -tp[s + 2]);
+        }
+    }
+    if (m.rendered && zMin <= zMax) {
+        g.depthRange = std::array<double, 2>{std::max(0.0, static_cast<double>(zMin)), static_cast<double>(zMax)};
+    }
+    m.timings.readbackMs = msSince(start);
+    return g;
+}
+
+void Renderer::setGBuffer(const GBuffer& g) {
+    Impl& m = *impl_;
+    const std::size_t n = g.pixelCount();
+    const bool perspective = g.isPerspective();
+    if (perspective && !g.hasPosition()) {
+        throw Error("setGBuffer: a perspective G-buffer needs positions (P)");
+    }
+    const auto sized = [n](const std::vector<float>& p) { return p.empty() || p.size() == n; };
+    if (g.nx.size() != n || g.ny.size() != n || g.nz.size() != n || !sized(g.px) || !sized(g.py) ||
+        !sized(g.pz) || !sized(g.tx) || !sized(g.ty) || !sized(g.tz) || !sized(g.k) || !sized(g.a)) {
+        throw Error("setGBuffer: the planes do not match the G-buffer size");
+    }
+    m.context.makeCurrent();
+    m.hasGBuffer = false;
+    m.ensureTargets(g.width, g.height);
+    const int W = g.width, H = g.height;
+    std::vector<float> t0(4 * n), t1(4 * n), tp(4 * n, 0.0f);
+    for (int y = 0; y < H; ++y) {
+        const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
+        for (int x = 0; x < W; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
+            const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
+            const bool shaded = isCovered(g, i);
+            detail::Oct on{0, 0}, ov{0, 0}, ot{detail::kNoTangent, detail::kNoTangent};
+            if (shaded) {
+                const float nl = std::sqrt(g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i]);
+                on = detail::octEncode(g.nx[i] / nl, g.ny[i] / nl, g.nz[i] / nl);
+                if (perspective) {
+                    const float pl = std::sqrt(g.px[i] * g.px[i] + g.py[i] * g.py[i] + g.pz[i] * g.pz[i]);
+                    if (!(pl >= 1e-12f)) {
+                        throw Error("setGBuffer: covered pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                                    ") has |P| < 1e-12 in a perspective G-buffer");
+                    }
+                    ov = detail::octEncode(-g.px[i] / pl, -g.py[i] / pl, -g.pz[i] / pl);
+                }
+                if (g.hasTangent()) {
+                    const float tl = std::sqrt(g.tx[i] * g.tx[i] + g.ty[i] * g.ty[i] + g.tz[i] * g.tz[i]);
+                    if (tl > 0.0f) {
+                        ot = detail::octEncode(g.tx[i] / tl, g.ty[i] / tl, g.tz[i] / tl);
+                    }
+                }
+            }
+            t0[s] = on.x, t0[s + 1] = on.y, t0[s + 2] = ov.x, t0[s + 3] = ov.y;
+            t1[s] = ot.x, t1[s + 1] = ot.y;
+            t1[s + 2] = shaded ? coverageAt(g, i) : 0.0f;
+            t1[s + 3] = shaded && g.hasCurvature() ? g.k[i] : 0.0f;
+            if (shaded && g.hasPosition()) {
+                tp[s] = g.px[i], tp[s + 1] = g.py[i], tp[s + 2] = g.pz[i], tp[s + 3] = 1.0f;
+            }
+        }
+    }
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage2D(m.normalView, 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, t0.data());
+    glTextureSubImage2D(m.tangentCover[0], 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, t1.data());
+    glTextureSubImage2D(m.position, 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, tp.data());
+    m.hasGBuffer = true;
+    m.kTexture = 0;
+    m.screenReady = false;
+    m.header = GBuffer{};
+    m.header.worldToCamera = g.worldToCamera;
+    m.header.objectToWorld = g.objectToWorld;
+    m.header.projection = g.projection;
+    m.header.depthRange = g.depthRange;
+    m.rendered = false;
+}
+
+void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finish) {
+    Impl& m = *impl_;
+    if (!m.hasGBuffer) {
+        throw Error("shade: no G-buffer was rendered or set");
+    }
+    m.context.makeCurrent();
+    const auto start = Clock::now();
+    const bool screen = static_cast<CurvatureSource>(frame.curvatureSource) == CurvatureSource::Screen;
+    if (screen && !m.screenReady) {
+        m.computeScreenCurvature();
+    }
+    // FrameUniforms::layers and ::stops as they are (std430); never empty buffers.
+    static const LayerUniforms noLayer{};
+    static const RampStopUniform noStop{};
+    glNamedBufferData(m.layerBuffer,
+                      static_cast<GLsizeiptr>(std::max<std::size_t>(frame.layers.size(), 1) * sizeof(LayerUniforms)),
+                      frame.layers.empty() ? &noLayer : frame.layers.data(), GL_STREAM_DRAW);
+    glNamedBufferData(m.stopBuffer,
+                      static_cast<GLsizeiptr>(std::max<std::size_t>(frame.stops.size(), 1) * sizeof(RampStopUniform)),
+                      frame.stops.empty() ? &noStop : frame.stops.data(), GL_STREAM_DRAW);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m.layerBuffer);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m.stopBuffer);
+
+    const GLuint program = smooth ? m.programs.shadeSmooth : m.programs.shade;
+    glUseProgram(program);
+    glUniform1i(glGetUniformLocation(program, "uLayerCount"), static_cast<GLint>(frame.layers.size()));
+    glUniform4fv(glGetUniformLocation(program, "uBase"), 1, frame.base);
+    glUniform4fv(glGetUniformLocation(program, "uBackground"), 1, frame.background);
+    glUniform1i(glGetUniformLocation(program, "uTransparent"), frame.transparent != 0 ? 1 : 0);
+    glUniform1f(glGetUniformLocation(program, "uCurvatureScale"), frame.curvatureScale);
+    glBindTextureUnit(0, m.normalView);
+    glBindTextureUnit(1, m.tangentCover[screen ? 1 : m.kTexture]);
+    m.drawFullscreen(program, m.shadeFbo);
+    if (finish) {
+        glFinish();
+    }
+    m.timings.shadeMs = msSince(start);
+}
+
+ImageF Renderer::readShading() {
+    Impl& m = *impl_;
+    m.context.makeCurrent();
+    const auto start = Clock::now();
+    const std::vector<float> data = readTexture(m.shadeTarget, m.width, m.height);
+    ImageF out(m.width, m.height, 4);
+    const std::size_t rowFloats = 4 * static_cast<std::size_t>(m.width);
+    for (int y = 0; y < m.height; ++y) {
+        std::memcpy(out.row(y), data.data() + static_cast<std::size_t>(m.height - 1 - y) * rowFloats,
+                    rowFloats * sizeof(float));
+    }
+    m.timings.readbackMs = msSince(start);
+    return out;
+}
+
+ImageF Renderer::shade(const FrameUniforms& frame, bool smooth) {
+    renderShading(frame, smooth, true);
+    return readShading();
+}
+
+}  // namespace primshade::gl

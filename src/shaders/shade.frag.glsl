@@ -1,0 +1,33 @@
+#version 450 core
+// The shading pass: the style of shading.glsl on the packed G-buffer of packing.glsl.
+// Output: RGBA in the style's blend space (what cpu::shade's ShadedImage::color holds).
+// Defining PRIMSHADE_SMOOTH selects the SPEC §4b edge-smoothed variant.
+#include "packing.glsl"
+#include "shading.glsl"
+
+layout(binding = 0) uniform sampler2D uNormalView;    // texel 0
+layout(binding = 1) uniform sampler2D uTangentCover;  // texel 1
+
+uniform vec4 uBase;        // rgb in blend space
+uniform vec4 uBackground;  // rgba in blend space
+uniform int uTransparent;  // 1: transparent background
+uniform float uCurvatureScale;
+
+layout(location = 0) out vec4 outColor;
+
+void main() {
+    ivec2 q = ivec2(gl_FragCoord.xy);
+    vec4 t0 = texelFetch(uNormalView, q, 0);
+    vec4 t1 = texelFetch(uTangentCover, q, 0);
+    float A = t1.z;
+    bool shaded = A > 0.0;
+    vec3 T = t1.x > 2.0 ? vec3(0.0) : octDecode(t1.xy);
+    Surface s = makeSurface(octDecode(t0.xy), octDecode(t0.zw), T, t1.w * uCurvatureScale);
+#ifdef PRIMSHADE_SMOOTH
+    vec3 C = compositeLayers(uBase.rgb, s, shaded, true);
+#else
+    vec3 C = compositeLayers(uBase.rgb, s, shaded, false);
+#endif
+    outColor = shaded ? overBackground(uBackground, uTransparent != 0, C, A)
+                      : overBackground(uBackground, uTransparent != 0, vec3(0.0), 0.0);
+}

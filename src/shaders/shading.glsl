@@ -1,0 +1,274 @@
+// The GLSL mirror of include/primshade/core/shading.hpp (SPEC §2, §4, §4b): the same
+// functions in the same order with the same constants. Changes go to both files, and
+// tests/gl/gl_shading_test.cpp checks the two agree.
+//
+// Layers and ramp stops are FrameUniforms::layers and ::stops uploaded unchanged (std430);
+// every loop is bounded by a uniform count (llvmpipe runs every unrolled iteration).
+
+const float kPi = 3.14159265358979;
+
+// BlendMode and Interpolation of include/primshade/core/style.hpp and param.hpp.
+const int kBlendOver = 0;
+const int kBlendAdd = 1;
+const int kBlendMultiply = 2;
+const int kBlendScreen = 3;
+const int kBlendLighten = 4;
+const int kBlendDarken = 5;
+const int kInterpolationLinear = 0;
+const int kInterpolationSmooth = 1;
+const int kInterpolationConstant = 2;
+
+// LayerUniforms of frame.hpp: angles in radians, vectors unit length in view space.
+struct LayerUniforms {
+    vec4 light;       // l (xyz)
+    vec4 lightColor;  // rgb in blend space
+    float alpha;      // α, specularity
+    float extent;     // τ
+    float cutoff;     // c
+    float gamma;      // γ; 0 = hard step at c
+    float anisotropy; // λ
+    float enhancement;// μ
+    float transition; // χ
+    float opacity;
+    float sinHalfCutoff;
+    float rampOffset;
+    float rampSlope;
+    float rampScale;
+    int blend;
+    int stopOffset;
+    int stopCount;
+    int rampInterpolation;
+    int sourceIndex;
+    int pad0;
+    int pad1;
+    int pad2;
+};
+
+// RampStopUniform of frame.hpp.
+struct RampStopUniform {
+    vec4 color;  // rgb in blend space, a = stop alpha
+    float pos;
+    float pad0;
+    float pad1;
+    float pad2;
+};
+
+layout(std430, binding = 0) readonly restrict buffer LayerBuffer { LayerUniforms layers[]; };
+layout(std430, binding = 1) readonly restrict buffer StopBuffer { RampStopUniform stops[]; };
+
+uniform int uLayerCount;  // FrameUniforms::layers.size()
+
+// SPEC §1: the tangent made orthogonal to the unit normal n.
+vec3 orthonormalTangent(vec3 n, vec3 t) {
+    float tLen = length(t);
+    if (tLen > 0.0) {
+        t = (1.0 / tLen) * t;
+    }
+    vec3 tp = t - dot(t, n) * n;
+    float len = length(tp);
+    if (len >= 1e-4) {
+        return (1.0 / len) * tp;
+    }
+    vec3 axis = abs(n.y) > 0.9999 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
+    return normalize(axis - dot(axis, n) * n);
+}
+
+// The per-pixel geometry every layer shares.
+struct Surface {
+    vec3 n;
+    vec3 v;
+    vec3 t;
+    vec3 b;
+    float kappa;
+};
+
+Surface makeSurface(vec3 n, vec3 v, vec3 t, float kappa) {
+    Surface s;
+    s.n = normalize(n);
+    s.v = v;
+    s.t = orthonormalTangent(s.n, t);
+    s.b = cross(s.n, s.t);
+    s.kappa = kappa;
+    return s;
+}
+
+// The centre direction d of SPEC §2.
+vec3 centreDirection(LayerUniforms L, Surface s, vec3 l) {
+    float alpha = L.alpha;
+    if (alpha <= 0.0) {
+        return s.n;
+    }
+    vec3 vp = s.v;  // v'
+    float lambda = L.anisotropy;
+    vec3 lv = l + s.v;
+    float lvLen = length(lv);
+    if (lambda != 0.0 && lvLen >= 1e-6) {
+        vec3 h = (1.0 / lvLen) * lv;
+        float eta = 0.5 + 0.5 * dot(l, s.v);
+        float S = lambda >= 0.0 ? eta / (1.0 - lambda) + (1.0 - eta)
+                                : 1.0 / (eta / (1.0 + lambda) + (1.0 - eta));
+        vec3 hp = normalize((S * dot(h, s.t)) * s.t + ((1.0 / S) * dot(h, s.b)) * s.b + dot(h, s.n) * s.n);
+        vp = reflect(-l, hp);
+    }
+    vec3 r = reflect(-vp, s.n);
+    vec3 dd = (1.0 - alpha) * s.n + alpha * r;
+    float ddLen = length(dd);
+    return ddLen < 1e-6 ? s.n : (1.0 / ddLen) * dd;
+}
+
+// u of SPEC §2.
+float angleFromCentre(LayerUniforms L, Surface s, vec3 l) {
+    vec3 d = centreDirection(L, s, l);
+    float tauKappa = L.extent + L.enhancement * tanh(s.kappa * L.transition);
+    float theta = acos(clamp(dot(d, l), -1.0, 1.0));
+    return clamp(theta - tauKappa, 0.0, kPi);
+}
+
+// log1p(-x) as SPEC §2 allows where no log1p exists.
+float log1pNeg(float x) { return x < 1e-4 ? -x * (1.0 + 0.5 * x) : log(1.0 - x); }
+
+// I(u) of SPEC §2, exactly 0 at and beyond c.
+float intensity(LayerUniforms L, float u) {
+    float s = sin(0.5 * u) / L.sinHalfCutoff;
+    if (s >= 1.0 || u >= L.cutoff) {
+        return 0.0;
+    }
+    return exp(L.gamma * log1pNeg(s * s));
+}
+
+// p of SPEC §2.
+float rampPosition(LayerUniforms L, float u) {
+    return clamp(L.rampOffset + L.rampSlope * (u * L.rampScale), 0.0, 1.0);
+}
+
+// K(p) of SPEC §2. The search of shading.hpp ("largest i with pos_i <= p") is a
+// selection over the stops here, so the loop count is the same for every pixel.
+vec4 rampColor(LayerUniforms L, float p) {
+    int first = L.stopOffset;
+    int last = first + L.stopCount - 1;
+    if (p <= stops[first].pos) {
+        return stops[first].color;
+    }
+    if (p >= stops[last].pos) {
+        return stops[last].color;
+    }
+    int i = first;  // largest i with pos_i <= p (then pos_i <= p < pos_{i+1})
+    for (int j = first + 1; j < last; ++j) {
+        if (stops[j].pos <= p) {
+            i = j;
+        }
+    }
+    RampStopUniform s0 = stops[i];
+    RampStopUniform s1 = stops[i + 1];
+    if (L.rampInterpolation == kInterpolationConstant) {
+        return s0.color;
+    }
+    float t = (p - s0.pos) / (s1.pos - s0.pos);
+    if (L.rampInterpolation == kInterpolationSmooth) {
+        t = t * t * (3.0 - 2.0 * t);
+    }
+    return s0.color + (s1.color - s0.color) * t;
+}
+
+// SPEC §4b edge smoothing: w_u, w_p = |d/dx| + |d/dy| in pixels (coarse derivatives).
+
+// A hard step (γ = 0) spread over the pixel footprint of u.
+float smoothedStep(LayerUniforms L, float u, float wu) {
+    return clamp((L.cutoff - u) / max(wu, 1e-6) + 0.5, 0.0, 1.0);
+}
+
+// I(u), smoothed where γ = 0.
+float intensitySmoothed(LayerUniforms L, float u, float wu) {
+    return L.gamma == 0.0 ? smoothedStep(L, u, wu) : intensity(L, u);
+}
+
+// K(p) of a constant ramp with each jump spread over |p - pos_i| < w_p / 2.
+vec4 rampColorSmoothed(LayerUniforms L, float p, float wp) {
+    if (L.rampInterpolation != kInterpolationConstant || !(wp > 1e-6)) {
+        return rampColor(L, p);
+    }
+    int first = L.stopOffset;
+    vec4 K = stops[first].color;
+    for (int i = 1; i < L.stopCount; ++i) {
+        float t = clamp((p - stops[first + i].pos) / wp + 0.5, 0.0, 1.0);
+        K += (stops[first + i].color - stops[first + i - 1].color) * t;
+    }
+    return K;
+}
+
+// SPEC §4's layer blend, per channel (blendChannel of shading.hpp on rgb).
+vec3 blendChannel(int mode, vec3 C, vec3 K, float a) {
+    if (mode == kBlendOver) {
+        return C * (1.0 - a) + K * a;
+    }
+    if (mode == kBlendAdd) {
+        return C + K * a;
+    }
+    if (mode == kBlendMultiply) {
+        return C * (1.0 - a + a * K);
+    }
+    if (mode == kBlendScreen) {
+        return C + a * (K - C * K);
+    }
+    if (mode == kBlendLighten) {
+        return C + a * (max(C, K) - C);
+    }
+    if (mode == kBlendDarken) {
+        return C + a * (min(C, K) - C);
+    }
+    return C;
+}
+
+// One layer's sample at a shaded point.
+struct LayerSample {
+    float u;          // radians
+    float intensity;  // I(u)
+    float rampPos;    // p
+    vec4 color;       // K_rgb(p) * light colour, a = I K_a opacity
+};
+
+LayerSample shadeLayer(LayerUniforms L, Surface s) {
+    vec3 l = L.light.xyz;
+    LayerSample o;
+    o.u = angleFromCentre(L, s, l);
+    o.intensity = intensity(L, o.u);
+    o.rampPos = rampPosition(L, o.u);
+    vec4 k = rampColor(L, o.rampPos);
+    o.color = vec4(k.rgb * L.lightColor.rgb, o.intensity * k.a * L.opacity);
+    return o;
+}
+
+// shadeLayer with SPEC §4b smoothing. Every pixel runs it (derivatives need uniform
+// control flow); pixels not shaded take u = π, as their AOVs do.
+LayerSample shadeLayerSmoothed(LayerUniforms L, Surface s, bool shaded) {
+    vec3 l = L.light.xyz;
+    LayerSample o;
+    o.u = shaded ? angleFromCentre(L, s, l) : kPi;
+    o.rampPos = rampPosition(L, o.u);
+    float wu = abs(dFdxCoarse(o.u)) + abs(dFdyCoarse(o.u));
+    float wp = abs(dFdxCoarse(o.rampPos)) + abs(dFdyCoarse(o.rampPos));
+    o.intensity = intensitySmoothed(L, o.u, wu);
+    vec4 k = rampColorSmoothed(L, o.rampPos, wp);
+    o.color = vec4(k.rgb * L.lightColor.rgb, o.intensity * k.a * L.opacity);
+    return o;
+}
+
+// The composite C of SPEC §4 in the blend space.
+vec3 compositeLayers(vec3 base, Surface s, bool shaded, bool smoothed) {
+    vec3 C = base;
+    for (int i = 0; i < uLayerCount; ++i) {
+        LayerUniforms L = layers[i];
+        LayerSample ls = smoothed ? shadeLayerSmoothed(L, s, shaded) : shadeLayer(L, s);
+        C = blendChannel(L.blend, C, ls.color.rgb, ls.color.a);
+    }
+    return C;
+}
+
+// SPEC §4 output for coverage A: opaque background: background (1-A) + C A, alpha 1;
+// transparent: straight colour C, alpha A.
+vec4 overBackground(vec4 background, bool transparent, vec3 C, float A) {
+    if (transparent) {
+        return A > 0.0 ? vec4(C, A) : vec4(0.0);
+    }
+    return vec4(background.rgb * (1.0 - A) + C * A, 1.0);
+}

@@ -1,0 +1,36 @@
+# GL module tests (label "gl"): Mesa's llvmpipe through EGL, no GPU needed.
+primshade_test(gl_tests gl
+  SOURCES asan_options.cpp gl_test_support.cpp context_test.cpp gbuffer_test.cpp shading_test.cpp
+  LIBS primshade::gl primshade::cpu primshade::image PkgConfig::EPOXY)
+target_include_directories(gl_tests PRIVATE ${PROJECT_SOURCE_DIR})
+
+# The GLSL each program compiles (includes expanded), validated by glslangValidator.
+find_program(PRIMSHADE_GLSLANG_VALIDATOR glslangValidator)
+if(PRIMSHADE_GLSLANG_VALIDATOR)
+  set(stages
+    "gbuffer.vert.glsl|vert|"
+    "gbuffer.frag.glsl|frag|"
+    "fullscreen.vert.glsl|vert|"
+    "screen_curvature.frag.glsl|frag|"
+    "shade.frag.glsl|frag|"
+    "shade.frag.glsl|frag|-DPRIMSHADE_SMOOTH=1")
+  foreach(entry IN LISTS stages)
+    string(REPLACE "|" ";" parts "${entry}")
+    list(GET parts 0 file)
+    list(GET parts 1 stage)
+    list(LENGTH parts n)
+    set(define "")
+    set(suffix "")
+    if(n GREATER 2)
+      list(GET parts 2 define)
+      if(define)
+        set(suffix "_smooth")
+      endif()
+    endif()
+    add_test(NAME glsl_validate_${file}${suffix}
+      COMMAND ${PRIMSHADE_GLSLANG_VALIDATOR} -S ${stage} ${define} ${PRIMSHADE_EXPANDED_SHADER_DIR}/${file})
+    set_tests_properties(glsl_validate_${file}${suffix} PROPERTIES LABELS gl)
+  endforeach()
+else()
+  message(STATUS "glslangValidator not found: GLSL validation tests are not added")
+endif()

@@ -1,0 +1,31 @@
+// Shared helpers of the GL tests: one headless context per test program, a UV sphere
+// built here (independent of primshade::geometry), image comparison with diff images.
+#pragma once
+
+#include <string>
+
+#include "primshade/geometry/mesh.hpp"
+#include "primshade/gl/context.hpp"
+#include "primshade/image/image.hpp"
+
+namespace primshade::test {
+
+// The process's headless context (created on first use, made current).
+gl::Context& glContext();
+
+// A UV sphere of `radius` about `center` (object space): outward unit normals, unit
+// tangents along increasing longitude, κ = 1, counter-clockwise front faces.
+Mesh uvSphere(double radius, Vec3d center, int segments, int rings);
+
+struct ImageDiff {
+    double meanAbs = 0;     // mean |a - b| over every channel of every pixel
+    double fractionOver = 0;  // fraction of pixels with some channel off by more than `over`
+    double maxAbs = 0;
+};
+
+// Compares a and b (same size and channels); on `fail`, writes a.png, b.png and a diff
+// image (|a - b| x 16) named after `name` into the test's working folder.
+ImageDiff compareImages(const ImageF& a, const ImageF& b, double over);
+void writeDiffImages(const std::string& name, const ImageF& actual, const ImageF& expected);
+
+}  // namespace primshade::test
