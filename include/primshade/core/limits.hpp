@@ -16,4 +16,10 @@ inline constexpr std::size_t kMaxCurveKeys = 4096;              // per curve or 
 inline constexpr std::size_t kMaxJsonDepth = 64;                // nesting of a style file
 inline constexpr std::size_t kMaxNameLength = 4096;             // bytes, style and layer names
 
+// Meshes (primshade::geometry; docs/LIMITS.md "Meshes"). At the limits a prepared mesh
+// takes about 2^25 x 48 bytes (vertices) + 2^25 x 12 bytes (indices) = 1.9 GiB.
+inline constexpr std::size_t kMaxMeshVertices = std::size_t{1} << 25;   // 33,554,432
+inline constexpr std::size_t kMaxMeshTriangles = std::size_t{1} << 25;  // 33,554,432
+inline constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t{1} << 30;  // 1 GiB
+
 }  // namespace primshade::limits

@@ -1,0 +1,81 @@
+// Geometry benchmarks: prepareMesh (welding, normals, curvature, tangents) on ~250k
+// triangles, and importMesh on a real file. Figures: docs/PERFORMANCE.md.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "primshade/geometry/import.hpp"
+#include "primshade/geometry/preprocess.hpp"
+#include "primshade/geometry/shapes.hpp"
+
+namespace {
+
+// The mesh as an importer hands it over: positions, indices and (optionally) UVs only.
+primshade::Mesh bare(primshade::Mesh m, bool keepUvs) {
+    m.normals.clear();
+    m.tangents.clear();
+    m.curvature.clear();
+    if (!keepUvs) m.uvs.clear();
+    return m;
+}
+
+void runPrepare(benchmark::State& state, const primshade::Mesh& input) {
+    for (auto _ : state) {
+        state.PauseTiming();
+        primshade::Mesh m = input;
+        state.ResumeTiming();
+        primshade::prepareMesh(m);
+        benchmark::DoNotOptimize(m.curvature.data());
+    }
+    state.counters["triangles"] = static_cast<double>(input.triangleCount());
+    state.counters["tri/s"] = benchmark::Counter(static_cast<double>(input.triangleCount()),
+                                                 benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// 500 x 250 sphere: 249,000 triangles. No UVs: the curvature tangent field for everything.
+void BM_PrepareSphere250k(benchmark::State& state) {
+    static const primshade::Mesh input = bare(primshade::makeSphere(1.0, 500, 250), false);
+    runPrepare(state, input);
+}
+BENCHMARK(BM_PrepareSphere250k)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// 3900 x 32 torus knot: 249,600 triangles, with and without UVs.
+void BM_PrepareKnot250k(benchmark::State& state) {
+    static const primshade::Mesh input = bare(primshade::makeTorusKnot(2, 3, 1.0, 0.25, 3900, 32), false);
+    runPrepare(state, input);
+}
+BENCHMARK(BM_PrepareKnot250k)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PrepareKnot250kWithUvs(benchmark::State& state) {
+    static const primshade::Mesh input = bare(primshade::makeTorusKnot(2, 3, 1.0, 0.25, 3900, 32), true);
+    runPrepare(state, input);
+}
+BENCHMARK(BM_PrepareKnot250kWithUvs)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_DefaultScene(benchmark::State& state) {
+    for (auto _ : state) benchmark::DoNotOptimize(primshade::makeDefaultScene().curvature.data());
+}
+BENCHMARK(BM_DefaultScene)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Import of real files (Assimp + checks + prepareMesh), if assimp-testmodels is installed.
+void BM_Import(benchmark::State& state, const char* file) {
+    const std::filesystem::path path = std::filesystem::path("/usr/share/assimp/models") / file;
+    if (!std::filesystem::exists(path)) {
+        state.SkipWithError("assimp-testmodels is not installed");
+        return;
+    }
+    std::size_t tris = 0;
+    for (auto _ : state) {
+        primshade::Mesh m = primshade::importMesh(path);
+        tris = m.triangleCount();
+        benchmark::DoNotOptimize(m.positions.data());
+    }
+    state.counters["triangles"] = static_cast<double>(tris);
+}
+BENCHMARK_CAPTURE(BM_Import, wuson_ply, "PLY/Wuson.ply")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Import, spider_obj, "OBJ/spider.obj")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Import, pond_ply, "PLY/pond.0.ply")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,3 @@
+primshade_test(geometry_tests unit SOURCES preprocess_test.cpp shapes_test.cpp import_test.cpp
+  LIBS primshade::geometry)
+target_compile_definitions(geometry_tests PRIVATE PRIMSHADE_ASSIMP_MODELS="/usr/share/assimp/models")

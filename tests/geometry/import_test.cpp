@@ -1,0 +1,310 @@
+// importMesh: real files of every accepted format from Debian's assimp-testmodels, the
+// package's invalid files, header checks and bad content written by the tests.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "primshade/core/error.hpp"
+#include "primshade/geometry/import.hpp"
+#include "primshade/geometry/preprocess.hpp"
+#include "test_util.hpp"
+
+namespace primshade {
+namespace {
+
+namespace fs = std::filesystem;
+using test::at;
+using test::dot3;
+using test::len3;
+
+const fs::path kModels = PRIMSHADE_ASSIMP_MODELS;
+
+// Expects importMesh to throw Error with one line naming the file and containing `fragment`.
+std::string expectImportError(const fs::path& file, const std::string& fragment = "") {
+    try {
+        importMesh(file);
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind(file.string() + ": ", 0), 0u) << what;
+        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+        if (!fragment.empty()) {
+            EXPECT_NE(what.find(fragment), std::string::npos) << what;
+        }
+        return what;
+    }
+    ADD_FAILURE() << "no Error for " << file;
+    return {};
+}
+
+void expectPrepared(const Mesh& m) {
+    ASSERT_GT(m.triangleCount(), 0u);
+    ASSERT_EQ(m.normals.size(), m.positions.size());
+    ASSERT_EQ(m.tangents.size(), m.positions.size());
+    ASSERT_EQ(m.curvature.size(), m.vertexCount());
+    for (std::size_t i = 0; i < m.vertexCount(); ++i) {
+        ASSERT_NEAR(len3(at(m.normals, i)), 1.0, 1e-4) << i;
+        ASSERT_NEAR(len3(at(m.tangents, i)), 1.0, 1e-4) << i;
+        ASSERT_NEAR(dot3(at(m.normals, i), at(m.tangents, i)), 0.0, 1e-4) << i;
+        ASSERT_TRUE(std::isfinite(m.curvature[i])) << i;
+    }
+}
+
+struct Sample {
+    const char* file;
+    std::size_t minTriangles;
+};
+
+class RealFiles : public ::testing::TestWithParam<Sample> {};
+
+TEST_P(RealFiles, LoadPrepared) {
+    const fs::path file = kModels / GetParam().file;
+    if (!fs::exists(file)) GTEST_SKIP() << file << " is not installed (package assimp-testmodels)";
+    const Mesh m = importMesh(file);
+    expectPrepared(m);
+    EXPECT_GE(m.triangleCount(), GetParam().minTriangles);
+    std::printf("[   info   ] %s: %zu vertices, %zu triangles, uvs %s\n", GetParam().file, m.vertexCount(),
+                m.triangleCount(), m.uvs.empty() ? "no" : "yes");
+}
+
+INSTANTIATE_TEST_SUITE_P(EachFormat, RealFiles,
+                         ::testing::Values(Sample{"OBJ/spider.obj", 1000}, Sample{"OBJ/box.obj", 12},
+                                           Sample{"PLY/Wuson.ply", 1000}, Sample{"PLY/cube_binary.ply", 12},
+                                           Sample{"STL/Spider_binary.stl", 1000}, Sample{"STL/Spider_ascii.stl", 1000},
+                                           Sample{"OFF/Wuson.off", 1000}, Sample{"OFF/Cube.off", 12},
+                                           Sample{"glTF2/BoxTextured-glTF/BoxTextured.gltf", 12},
+                                           Sample{"glTF2/BoxBadNormals-glTF-Binary/BoxBadNormals.glb", 12},
+                                           Sample{"FBX/spider.fbx", 1000}, Sample{"FBX/box.fbx", 12},
+                                           Sample{"Collada/duck.dae", 1000}, Sample{"3DS/fels.3ds", 100},
+                                           Sample{"BLEND/Suzanne_248.blend", 500}, Sample{"BLEND/box.blend", 12}),
+                         [](const ::testing::TestParamInfo<Sample>& param) {
+                             std::string name = param.param.file;
+                             for (char& c : name)
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             return name;
+                         });
+
+TEST(Import, EveryInvalidTestModelIsACleanError) {
+    const fs::path dir = kModels / "invalid";
+    if (!fs::is_directory(dir)) GTEST_SKIP() << dir << " is not installed";
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(dir))
+        if (entry.is_regular_file() && entry.path().filename() != "readme.txt") files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
+    ASSERT_GE(files.size(), 10u);
+    for (const fs::path& file : files) {
+        SCOPED_TRACE(file.string());
+        if (file.filename() == "malformed2.obj") {
+            // References a material that does not exist; the geometry is fine (one empty face).
+            const Mesh m = importMesh(file);
+            expectPrepared(m);
+            continue;
+        }
+        const std::string what = expectImportError(file);
+        std::printf("[   info   ] %s\n", what.c_str());
+    }
+}
+
+TEST(Import, OutOfMemoryOffIsRejectedFromItsHeader) {
+    const fs::path file = kModels / "invalid" / "OutOfMemory.off";
+    if (!fs::exists(file)) GTEST_SKIP();
+    expectImportError(file, "353535235358 vertices");
+}
+
+TEST(Import, UnknownExtensionListsTheAcceptedOnes) {
+    test::TempDir dir;
+    const std::string what = expectImportError(dir.write("model.xyz", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                                               "unsupported mesh format \".xyz\"");
+    for (const std::string& ext : supportedMeshExtensions()) EXPECT_NE(what.find(ext), std::string::npos) << ext;
+    expectImportError(dir.write("noext", "v 0 0 0\n"), "(no extension)");
+    // A valid OFF body under an accepted but wrong extension goes to that format's loader
+    // only (no content sniffing): the OBJ loader finds no faces in it.
+    expectImportError(dir.write("really_off.obj", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+    // Upper-case extensions are accepted.
+    const Mesh m = importMesh(dir.write("TRI.OFF", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+    EXPECT_EQ(m.triangleCount(), 1u);
+}
+
+TEST(Import, MissingAndEmptyFiles) {
+    test::TempDir dir;
+    expectImportError(dir.path() / "absent.obj", "no such file");
+    expectImportError(dir.write("empty.ply", ""), "file is empty");
+}
+
+TEST(Import, OffHeaderClaimingTooManyFaces) {
+    test::TempDir dir;
+    std::string body = "OFF\n3 1000000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    body.resize(50, '\n');
+    const fs::path file = dir.write("huge.off", body);
+    ASSERT_EQ(fs::file_size(file), 50u);
+    expectImportError(file, "1000000000000 faces");
+    // Within the limits but not within the file: 10^6 faces need at least 2 MB.
+    expectImportError(dir.write("short.off", "OFF\n3 1000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                      "but the file holds");
+}
+
+std::string binaryPlyTriangle(std::uint64_t declaredVertices) {
+    std::string s = "ply\nformat binary_little_endian 1.0\ncomment written by primshade tests\nelement vertex " +
+                    std::to_string(declaredVertices) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+                    "property list uchar int vertex_indices\nend_header\n";
+    const float v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    s.append(reinterpret_cast<const char*>(v), sizeof v);
+    s.push_back(3);
+    const std::int32_t f[3] = {0, 1, 2};
+    s.append(reinterpret_cast<const char*>(f), sizeof f);
+    return s;
+}
+
+TEST(Import, PlyHeaderChecks) {
+    test::TempDir dir;
+    // The honest file loads.
+    const Mesh m = importMesh(dir.write("tri.ply", binaryPlyTriangle(3)));
+    EXPECT_EQ(m.triangleCount(), 1u);
+    // 10^6 vertices of 12 bytes cannot fit in ~200 bytes.
+    expectImportError(dir.write("binary.ply", binaryPlyTriangle(1000000)), "1000000 elements \"vertex\"");
+    // Over the vertex limit.
+    expectImportError(dir.write("limit.ply", binaryPlyTriangle(std::uint64_t{1} << 40)), "more than the limit");
+    // ASCII: at least 2 bytes per property.
+    expectImportError(dir.write("ascii.ply", "ply\nformat ascii 1.0\nelement vertex 100\nproperty float x\n"
+                                             "property float y\nproperty float z\nelement face 1\n"
+                                             "property list uchar int vertex_indices\nend_header\n0 0 0\n"),
+                      "elements \"vertex\"");
+    expectImportError(dir.write("noend.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"), "end_header");
+    expectImportError(dir.write("notply.ply", "solid x\n"), "not a PLY file");
+}
+
+TEST(Import, BinaryStlHeaderCheck) {
+    test::TempDir dir;
+    std::string s(84, '\0');
+    const std::uint32_t count = 1000000;
+    std::memcpy(&s[80], &count, 4);
+    expectImportError(dir.write("short.stl", s), "1000000 triangles");
+}
+
+TEST(Import, NanPositionIsRejected) {
+    test::TempDir dir;
+    const std::string what = expectImportError(dir.write("nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n"));
+    EXPECT_NE(what.find("non-finite"), std::string::npos) << what;
+    expectImportError(dir.write("inf.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 inf 0\n3 0 1 2\n"), "non-finite");
+}
+
+TEST(Import, OutOfRangeIndexIsRejected) {
+    test::TempDir dir;
+    expectImportError(dir.write("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n"));
+    // Assimp's OFF loader does not reject an out-of-range index: it clamps it to the last
+    // vertex (and only logs an error). The result is still a valid mesh.
+    const Mesh m = importMesh(dir.write("range.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 7\n"));
+    ASSERT_EQ(m.triangleCount(), 1u);
+    EXPECT_NO_THROW(validateMesh(m, "range.off"));
+}
+
+TEST(Import, NoTrianglesIsAnError) {
+    test::TempDir dir;
+    expectImportError(dir.write("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\np 1 2 3\nl 1 2\n"));
+}
+
+TEST(Import, HardEdgesFromObjNormalsAreKept) {
+    // A cube with one normal per face (vn) keeps its face normals: 24 vertices.
+    std::string obj = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+                      "vn 0 0 -1\nvn 0 0 1\nvn 0 -1 0\nvn 0 1 0\nvn -1 0 0\nvn 1 0 0\n"
+                      "f 1//1 4//1 3//1 2//1\nf 5//2 6//2 7//2 8//2\nf 1//3 2//3 6//3 5//3\n"
+                      "f 4//4 8//4 7//4 3//4\nf 1//5 5//5 8//5 4//5\nf 2//6 3//6 7//6 6//6\n";
+    test::TempDir dir;
+    const Mesh m = importMesh(dir.write("cube.obj", obj));
+    EXPECT_EQ(m.triangleCount(), 12u);
+    EXPECT_EQ(m.vertexCount(), 24u);
+    for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+        const auto p0 = at(m.positions, m.indices[3 * t]), p1 = at(m.positions, m.indices[3 * t + 1]),
+                   p2 = at(m.positions, m.indices[3 * t + 2]);
+        const auto fn = test::unit3(test::cross3(test::sub3(p1, p0), test::sub3(p2, p0)));
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(dot3(at(m.normals, m.indices[3 * t + k]), fn), 1.0, 1e-6);
+    }
+}
+
+std::string stlFacet(test::V a, test::V b, test::V c) {
+    auto v = [](test::V p) {
+        return "vertex " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+    };
+    return "facet normal 0 0 0\nouter loop\n" + v(a) + v(b) + v(c) + "endloop\nendfacet\n";
+}
+
+TEST(Import, StlIsWeldedAndKeepsCreases) {
+    test::TempDir dir;
+    // Icosahedron: 20 facets meeting at 41.8° (< 60°): one smooth vertex per corner.
+    const double g = (1 + std::sqrt(5.0)) / 2;
+    const std::vector<test::V> v = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0}, {0, -1, g}, {0, 1, g},
+                                    {0, -1, -g}, {0, 1, -g}, {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
+    const int f[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                          {11, 10, 2}, {10, 7, 6}, {7, 1, 8},   {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                          {3, 8, 9},  {4, 9, 5},  {2, 4, 11},  {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+    std::string ico = "solid ico\n";
+    for (const auto& t : f) ico += stlFacet(v[t[0]], v[t[1]], v[t[2]]);
+    ico += "endsolid ico\n";
+    const Mesh m = importMesh(dir.write("ico.stl", ico));
+    EXPECT_EQ(m.triangleCount(), 20u);
+    EXPECT_EQ(m.vertexCount(), 12u);
+    for (std::size_t i = 0; i < m.vertexCount(); ++i)
+        EXPECT_NEAR(dot3(at(m.normals, i), test::unit3(at(m.positions, i))), 1.0, 1e-5);
+    for (float k : m.curvature) EXPECT_GT(k, 0.0f);
+    // A real binary STL: corners shared (far fewer vertices than 3 per triangle).
+    const fs::path spider = kModels / "STL" / "Spider_binary.stl";
+    if (fs::exists(spider)) {
+        const Mesh s = importMesh(spider);
+        EXPECT_LT(s.vertexCount(), 2 * s.triangleCount());
+    }
+}
+
+// Minimal base64 for the glTF data URI.
+std::string base64(const std::string& in) {
+    static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (std::size_t i = 0; i < in.size(); i += 3) {
+        std::uint32_t n = static_cast<std::uint8_t>(in[i]) << 16;
+        if (i + 1 < in.size()) n |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(in[i + 1])) << 8;
+        if (i + 2 < in.size()) n |= static_cast<std::uint8_t>(in[i + 2]);
+        out += t[(n >> 18) & 63];
+        out += t[(n >> 12) & 63];
+        out += i + 1 < in.size() ? t[(n >> 6) & 63] : '=';
+        out += i + 2 < in.size() ? t[n & 63] : '=';
+    }
+    return out;
+}
+
+TEST(Import, NodeTransformsAreAppliedAndMirroringKeepsFrontFaces) {
+    // One triangle (z = 0, counter-clockwise seen from +z), instanced by two nodes: one
+    // translated by (10, 0, 0) and scaled 2, one mirrored in x (scale -1, 1, 1).
+    std::string bin;
+    const float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    bin.append(reinterpret_cast<const char*>(pos), sizeof pos);
+    const std::uint16_t idx[4] = {0, 1, 2, 0};
+    bin.append(reinterpret_cast<const char*>(idx), sizeof idx);
+    const std::string gltf = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,1]}],
+"nodes":[{"mesh":0,"translation":[10,0,0],"scale":[2,2,2]},{"mesh":0,"scale":[-1,1,1]}],
+"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
+{"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}],
+"bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":6}],
+"buffers":[{"byteLength":44,"uri":"data:application/octet-stream;base64,)" +
+                             base64(bin) + R"("}]})";
+    test::TempDir dir;
+    const Mesh m = importMesh(dir.write("two.gltf", gltf));
+    ASSERT_EQ(m.triangleCount(), 2u);
+    float maxX = -1e9f, minX = 1e9f;
+    for (std::size_t i = 0; i < m.vertexCount(); ++i) {
+        maxX = std::max(maxX, m.positions[3 * i]);
+        minX = std::min(minX, m.positions[3 * i]);
+    }
+    EXPECT_FLOAT_EQ(maxX, 12.0f);
+    EXPECT_FLOAT_EQ(minX, -1.0f);
+    for (std::size_t t = 0; t < 2; ++t) {
+        const auto p0 = at(m.positions, m.indices[3 * t]), p1 = at(m.positions, m.indices[3 * t + 1]),
+                   p2 = at(m.positions, m.indices[3 * t + 2]);
+        const auto fn = test::cross3(test::sub3(p1, p0), test::sub3(p2, p0));
+        EXPECT_GT(fn[2], 0.0) << "triangle " << t << " faces +z";
+        EXPECT_GT(at(m.normals, m.indices[3 * t])[2], 0.99);
+    }
+}
+
+}  // namespace
+}  // namespace primshade
