@@ -17,6 +17,8 @@ layout(location = 0) out vec4 outColor;
 
 void main() {
     ivec2 q = ivec2(gl_FragCoord.xy);
+    bool inImage = all(lessThan(q, textureSize(uNormalView, 0)));
+    q = min(q, textureSize(uNormalView, 0) - 1);  // helper pixels beyond the image
     vec4 t0 = texelFetch(uNormalView, q, 0);
     vec4 t1 = texelFetch(uTangentCover, q, 0);
     float A = t1.z;
@@ -24,9 +26,9 @@ void main() {
     vec3 T = t1.x > 2.0 ? vec3(0.0) : octDecode(t1.xy);
     Surface s = makeSurface(octDecode(t0.xy), octDecode(t0.zw), T, t1.w * uCurvatureScale);
 #ifdef PRIMSHADE_SMOOTH
-    vec3 C = compositeLayers(uBase.rgb, s, shaded, true);
+    vec3 C = compositeLayers(uBase.rgb, s, shaded, true, inImage);
 #else
-    vec3 C = compositeLayers(uBase.rgb, s, shaded, false);
+    vec3 C = compositeLayers(uBase.rgb, s, shaded, false, inImage);
 #endif
     outColor = shaded ? overBackground(uBackground, uTransparent != 0, C, A)
                       : overBackground(uBackground, uTransparent != 0, vec3(0.0), 0.0);

@@ -238,15 +238,56 @@ LayerSample shadeLayer(LayerUniforms L, Surface s) {
     return o;
 }
 
+// SPEC §4b footprints, exactly as cpu::shade computes them (src/cpu/shade.cpp,
+// quadFootprints): per 2x2 quad of GL window pixels (quads at even x and y, i.e. image
+// rows paired from the bottom), forward differences from the quad's lower-left pixel,
+// dx = f(1,0) - f(0,0) and dy = f(0,1) - f(0,0), each taken only where both pixels are
+// covered (else 0), the same footprint |dx| + |dy| for the four pixels.
+//
+// They are assembled from fine derivatives (per row and per column in every GL 4.5
+// implementation) rather than dFdxCoarse/dFdyCoarse, whose choice of row and column is
+// the driver's: llvmpipe's coarse derivatives are per row and column (= fine).
+struct Quad {
+    float qx, qy;          // this pixel's position in its quad, 0 or 1
+    bool dxOk, dyOk;       // (0,0) and (1,0) covered; (0,0) and (0,1) covered
+};
+
+// `covered`: shaded and inside the image (helper pixels beyond the image are not).
+Quad makeQuad(bool covered) {
+    Quad q;
+    ivec2 pix = ivec2(gl_FragCoord.xy);
+    q.qx = float(pix.x & 1);
+    q.qy = float(pix.y & 1);
+    float c = covered ? 1.0 : 0.0;
+    float cx = dFdxFine(c);                   // c(1,qy) - c(0,qy)
+    float c0 = c - q.qx * cx;                 // c(0,qy)
+    float c00 = c0 - q.qy * dFdyFine(c0);     // c(0,0)
+    float c10 = c00 + (cx - q.qy * dFdyFine(cx));
+    float cy = dFdyFine(c);                   // c(qx,1) - c(qx,0)
+    float c01 = c00 + (cy - q.qx * dFdxFine(cy));
+    q.dxOk = c00 > 0.5 && c10 > 0.5;
+    q.dyOk = c00 > 0.5 && c01 > 0.5;
+    return q;
+}
+
+// |∂f/∂x| + |∂f/∂y| of SPEC §4b for f evaluated at every pixel of the quad.
+float quadFootprint(float f, Quad q) {
+    float h = dFdxFine(f);                    // f(1,qy) - f(0,qy)
+    float dx = h - q.qy * dFdyFine(h);        // f(1,0) - f(0,0)
+    float k = dFdyFine(f);                    // f(qx,1) - f(qx,0)
+    float dy = k - q.qx * dFdxFine(k);        // f(0,1) - f(0,0)
+    return (q.dxOk ? abs(dx) : 0.0) + (q.dyOk ? abs(dy) : 0.0);
+}
+
 // shadeLayer with SPEC §4b smoothing. Every pixel runs it (derivatives need uniform
 // control flow); pixels not shaded take u = π, as their AOVs do.
-LayerSample shadeLayerSmoothed(LayerUniforms L, Surface s, bool shaded) {
+LayerSample shadeLayerSmoothed(LayerUniforms L, Surface s, bool shaded, Quad q) {
     vec3 l = L.light.xyz;
     LayerSample o;
     o.u = shaded ? angleFromCentre(L, s, l) : kPi;
     o.rampPos = rampPosition(L, o.u);
-    float wu = abs(dFdxCoarse(o.u)) + abs(dFdyCoarse(o.u));
-    float wp = abs(dFdxCoarse(o.rampPos)) + abs(dFdyCoarse(o.rampPos));
+    float wu = quadFootprint(o.u, q);
+    float wp = quadFootprint(o.rampPos, q);
     o.intensity = intensitySmoothed(L, o.u, wu);
     vec4 k = rampColorSmoothed(L, o.rampPos, wp);
     o.color = vec4(k.rgb * L.lightColor.rgb, o.intensity * k.a * L.opacity);
@@ -254,11 +295,16 @@ LayerSample shadeLayerSmoothed(LayerUniforms L, Surface s, bool shaded) {
 }
 
 // The composite C of SPEC §4 in the blend space.
-vec3 compositeLayers(vec3 base, Surface s, bool shaded, bool smoothed) {
+// `inImage`: the pixel is inside the image (false for helper pixels beyond it).
+vec3 compositeLayers(vec3 base, Surface s, bool shaded, bool smoothed, bool inImage) {
     vec3 C = base;
+    Quad q;
+    if (smoothed) {
+        q = makeQuad(shaded && inImage);
+    }
     for (int i = 0; i < uLayerCount; ++i) {
         LayerUniforms L = layers[i];
-        LayerSample ls = smoothed ? shadeLayerSmoothed(L, s, shaded) : shadeLayer(L, s);
+        LayerSample ls = smoothed ? shadeLayerSmoothed(L, s, shaded, q) : shadeLayer(L, s);
         C = blendChannel(L.blend, C, ls.color.rgb, ls.color.a);
     }
     return C;

@@ -1,6 +1,5 @@
-// The GLSL shading pass against the C++ shading: cpu::shade without smoothing, and a
-// test-local C++ implementation of SPEC §4b (shading.hpp's smoothed functions with the
-// quad-coarse forward differences GLSL's dFdxCoarse/dFdyCoarse use) with smoothing.
+// The GLSL shading pass against the C++ shading (cpu::shade, cpu::shadeReference), with
+// and without SPEC §4b smoothing, and what llvmpipe's coarse derivatives are.
 //
 // Tolerance (the issue's): mean |GL - CPU| <= 1/255 over all RGBA channels, and at most
 // 0.5% of pixels with a channel off by more than 8/255. Failures write actual, expected
@@ -177,98 +176,55 @@ TEST(GlShading, CoarseDerivativeQuadPixel) {
                 test::glContext().info().renderer.c_str());
 }
 
-// SPEC §4b in C++, from shading.hpp: u and p per layer and pixel (u = π where not
-// shaded), coarse forward differences inside each GL 2x2 quad with the reference pixel
-// the probe found, then the smoothed intensity and ramp. Precondition: even sizes.
-ImageF shadeSmoothedReference(const GBuffer& g, const FrameUniforms& F, QuadConvention q) {
-    using namespace shading;
-    const int W = g.width, H = g.height;
-    const std::size_t n = g.pixelCount();
-    const std::size_t layers = F.layers.size();
-    std::vector<float> u(n * layers), pp(n * layers);
-    std::vector<Surface> surf(n);
-    std::vector<float> cover(n, 0.0f);
-    const std::vector<float> kappa = cpu::curvatureFor(g, static_cast<CurvatureSource>(F.curvatureSource));
-    for (std::size_t i = 0; i < n; ++i) {
-        const Vec3f N{g.nx[i], g.ny[i], g.nz[i]};
-        const float A = coverageAt(g, i);
-        const bool shaded = isShaded(N, A);
-        cover[i] = shaded ? A : 0.0f;
-        if (shaded) {
-            const Vec3f P = g.isPerspective() ? Vec3f{g.px[i], g.py[i], g.pz[i]} : Vec3f{};
-            const Vec3f T = g.hasTangent() ? Vec3f{g.tx[i], g.ty[i], g.tz[i]} : Vec3f{};
-            surf[i] = makeSurface(N, viewDirection(g.isPerspective(), P), T, kappa[i] * F.curvatureScale);
-        }
-        for (std::size_t l = 0; l < layers; ++l) {
-            const LayerUniforms& L = F.layers[l];
-            const Vec3f lv{L.light[0], L.light[1], L.light[2]};
-            u[i * layers + l] = shaded ? angleFromCentre(L, surf[i], lv) : kPi;
-            pp[i * layers + l] = rampPosition(L, u[i * layers + l]);
-        }
-    }
-    // Image pixel (x, y) (row 0 top) is GL pixel (x, H-1-y).
-    const auto index = [W, H](int x, int yGl) { return static_cast<std::size_t>(H - 1 - yGl) * W + x; };
-    ImageF out(W, H, 4);
-    for (int yGl = 0; yGl < H; ++yGl) {
-        for (int x = 0; x < W; ++x) {
-            const int x0 = x & ~1, y0 = yGl & ~1;
-            const std::size_t i = index(x, yGl);
-            const int ry = y0 + q.rowForX[yGl - y0][x - x0], rx = x0 + q.colForY[yGl - y0][x - x0];
-            const std::size_t ax0 = index(x0, ry), ax1 = index(x0 + 1, ry);
-            const std::size_t ay0 = index(rx, y0), ay1 = index(rx, y0 + 1);
-            float C[3] = {F.base[0], F.base[1], F.base[2]};
-            for (std::size_t l = 0; l < layers; ++l) {
-                const LayerUniforms& L = F.layers[l];
-                const float wu = std::abs(u[ax1 * layers + l] - u[ax0 * layers + l]) +
-                                 std::abs(u[ay1 * layers + l] - u[ay0 * layers + l]);
-                const float wp = std::abs(pp[ax1 * layers + l] - pp[ax0 * layers + l]) +
-                                 std::abs(pp[ay1 * layers + l] - pp[ay0 * layers + l]);
-                const float uu = u[i * layers + l];
-                const float I = intensitySmoothed(L, uu, wu);
-                const Rgba k = rampColorSmoothed(F, L, pp[i * layers + l], wp);
-                const float a = I * k.a * L.opacity;
-                const auto mode = static_cast<BlendMode>(L.blend);
-                C[0] = blendChannel(mode, C[0], k.r * L.lightColor[0], a);
-                C[1] = blendChannel(mode, C[1], k.g * L.lightColor[1], a);
-                C[2] = blendChannel(mode, C[2], k.b * L.lightColor[2], a);
-            }
-            const Rgba o = cover[i] > 0 ? overBackground(F, Rgba{C[0], C[1], C[2], 1}, cover[i])
-                                        : overBackground(F, Rgba{}, 0.0f);
-            float* px = out.data.data() + 4 * i;
-            px[0] = o.r, px[1] = o.g, px[2] = o.b, px[3] = o.a;
-        }
-    }
-    return out;
-}
-
-TEST(GlShading, SmoothedMatchesCoarseDerivativeReference) {
-    const QuadConvention q = probeCoarseDerivatives();
+// SPEC §4b: the GL smoothed pass against cpu::shade with smooth = true (the SIMD engine)
+// and cpu::shadeReference (scalar), on rendered spheres of even and odd sizes (odd sizes
+// have quads cut by the image border) and on random G-buffers with partial coverage.
+TEST(GlShading, SmoothedMatchesCpu) {
     gl::Renderer r(test::glContext());
     r.setMesh(test::uvSphere(1.0, {0, 0, 0}, 96, 48));
-    OrbitParams p;
-    p.azimuthDeg = -30;
-    p.elevationDeg = 25;
-    const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, 1.0}, p, 160.0 / 120.0);
-    r.renderGBuffer(cam, identityMatrix(), 160, 120, CurvatureSource::Object);
-    const GBuffer g = r.readGBuffer();
-    r.setGBuffer(g);  // shade exactly the read-back values
-    for (std::uint32_t seed = 60; seed < 72; ++seed) {
-        Style style = parityStyle(seed);
-        for (Layer& L : style.layers) {  // hard steps and constant ramps: what §4b smooths
-            if (seed % 2 == 0) {
-                L.falloff = L.cutoff.constant();
+    cpu::ShadeOptions smooth;
+    smooth.smooth = true;
+    const int sizes[2][2] = {{160, 120}, {161, 119}};
+    for (const auto& size : sizes) {
+        OrbitParams p;
+        p.azimuthDeg = -30;
+        p.elevationDeg = 25;
+        const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, 1.0}, p, static_cast<double>(size[0]) / size[1]);
+        r.renderGBuffer(cam, identityMatrix(), size[0], size[1], CurvatureSource::Object);
+        const GBuffer g = r.readGBuffer();
+        r.setGBuffer(g);  // shade exactly the read-back values
+        for (std::uint32_t seed = 60; seed < 72; ++seed) {
+            Style style = parityStyle(seed);
+            for (Layer& L : style.layers) {  // hard steps and constant ramps: what §4b smooths
+                if (seed % 2 == 0) {
+                    L.falloff = L.cutoff.constant();
+                }
+                if (seed % 3 != 1) {
+                    std::get<Ramp>(L.ramp).interpolation = Interpolation::Constant;
+                }
             }
-            if (seed % 3 != 1) {
-                std::get<Ramp>(L.ramp).interpolation = Interpolation::Constant;
+            FrameContext fc;
+            fc.worldToCamera = cam.worldToCamera;
+            fc.objectToWorld = identityMatrix();
+            const FrameUniforms frame = resolveFrame(style, fc);
+            const ImageF gl = r.shade(frame, true);
+            const std::string name = "smooth_" + std::to_string(size[0]) + "x" + std::to_string(size[1]) + "_seed" +
+                                     std::to_string(seed);
+            expectClose(gl, cpu::shade(g, frame, smooth).color, name);
+            if (seed == 60) {
+                expectClose(gl, cpu::shadeReference(g, frame, smooth).color, name + "_reference");
             }
         }
-        FrameContext fc;
-        fc.worldToCamera = cam.worldToCamera;
-        fc.objectToWorld = identityMatrix();
-        const FrameUniforms frame = resolveFrame(style, fc);
-        const ImageF gl = r.shade(frame, true);
-        const ImageF ref = shadeSmoothedReference(g, frame, q);
-        expectClose(gl, ref, "smooth_seed" + std::to_string(seed));
+    }
+    for (std::uint32_t seed = 80; seed < 86; ++seed) {
+        Style style = parityStyle(seed);
+        for (Layer& L : style.layers) {
+            L.falloff = L.cutoff.constant() + 1;
+        }
+        const FrameUniforms frame = resolveFrame(style, FrameContext{});
+        const GBuffer g = test::randomGBuffer(97 + static_cast<int>(seed % 2), 61 + static_cast<int>(seed % 2), seed);
+        r.setGBuffer(g);
+        expectClose(r.shade(frame, true), cpu::shade(g, frame, smooth).color, "smooth_random_seed" + std::to_string(seed));
     }
 }
 
