@@ -5,8 +5,9 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  nlohmann-json3-dev libcli11-dev libopenexr-dev libimath-dev libstb-dev
+  nlohmann-json3-dev libcli11-dev libopenexr-dev libimath-dev libstb-dev libpng-dev
   libtbb-dev libhwy-dev libglm-dev
+  libegl-dev libgl-dev libepoxy-dev libegl-mesa0 libgl1-mesa-dri glslang-tools
   libassimp-dev assimp-testmodels
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev clang-tidy clang-format

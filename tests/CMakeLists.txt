@@ -11,7 +11,7 @@ function(primshade_test name label)
     PRIMSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PRIMSHADE_CLI="$<TARGET_FILE:primshade>")
   primshade_warnings(${name})
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
@@ -19,4 +19,6 @@ add_subdirectory(core)
 add_subdirectory(image)
 add_subdirectory(geometry)
 add_subdirectory(cpu)
+add_subdirectory(gl)
 add_subdirectory(cli)
+add_subdirectory(render)

@@ -2,6 +2,6 @@
 add_executable(primshade main.cpp commands.cpp)
 target_include_directories(primshade PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(primshade PRIVATE PRIMSHADE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(primshade PRIVATE primshade::core primshade::image primshade::cpu CLI11::CLI11)
+target_link_libraries(primshade PRIVATE primshade::core primshade::image primshade::cpu primshade::geometry primshade::render CLI11::CLI11)
 primshade_warnings(primshade)
 install(TARGETS primshade RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

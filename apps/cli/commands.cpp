@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <tuple>
 #include <filesystem>
 #include <iostream>
 
@@ -16,6 +18,9 @@
 #include "primshade/core/presets.hpp"
 #include "primshade/core/style_io.hpp"
 #include "primshade/cpu/analytic_gbuffer.hpp"
+#include "primshade/geometry/import.hpp"
+#include "primshade/geometry/shapes.hpp"
+#include "primshade/render/render.hpp"
 #include "primshade/cpu/shade.hpp"
 #include "primshade/image/gbuffer.hpp"
 #include "primshade/image/image.hpp"
@@ -136,13 +141,39 @@ private:
     std::vector<std::pair<const char*, double>> stages_;
 };
 
+namespace {
+
+// Writes the AOVs (into aovDir, when given), the G-buffer (when given) and the main
+// output, each under a temporary name, renamed at the end with the main output last.
+void writeOutputs(const fs::path& output, OutputFormat format, const std::string& aovDir,
+                  const cpu::ShadedImage& shaded, const FrameUniforms& frame, const GBuffer* gbuffer,
+                  const std::string& gbufferOut) {
+    OutputSet outputs;
+    for (std::size_t i = 0; i < frame.layers.size() && !aovDir.empty(); ++i) {
+        const std::string stem = "layer" + std::to_string(frame.layers[i].sourceIndex);
+        writePfm(outputs.add(fs::path(aovDir) / (stem + ".u.pfm"), true), shaded.u[i]);
+        writePfm(outputs.add(fs::path(aovDir) / (stem + ".I.pfm"), true), shaded.intensity[i]);
+    }
+    if (gbuffer != nullptr && !gbufferOut.empty()) {
+        writeGBufferExr(outputs.add(gbufferOut), *gbuffer);
+    }
+    writeImage(outputs.add(output), format, shaded, frame);
+    outputs.commit();
+}
+
+void checkTime(double time) {
+    if (!std::isfinite(time)) {
+        throw UsageError("--time must be a finite number of seconds");
+    }
+}
+
+}  // namespace
+
 int runShade(const ShadeArgs& args) {
     StageClock clock;
     const fs::path output = args.output;
     const OutputFormat format = outputFormat(output);
-    if (!std::isfinite(args.time)) {
-        throw UsageError("--time must be a finite number of seconds");
-    }
+    checkTime(args.time);
     const Style style = loadStyleArg(args.style);
     clock.mark("style");
     const GBuffer gbuffer = loadGBufferArg(args);
@@ -152,19 +183,11 @@ int runShade(const ShadeArgs& args) {
     cpu::ShadeOptions options;
     options.aovs = !args.aovDir.empty();
     options.threads = args.threads;
+    options.smooth = args.smooth;
     const cpu::ShadedImage shaded =
         args.reference ? cpu::shadeReference(gbuffer, frame, options) : cpu::shade(gbuffer, frame, options);
     clock.mark("shade");
-
-    // Every output under a temporary name; renamed at the end, the main output last.
-    OutputSet outputs;
-    for (std::size_t i = 0; i < frame.layers.size() && options.aovs; ++i) {
-        const std::string stem = "layer" + std::to_string(frame.layers[i].sourceIndex);
-        writePfm(outputs.add(fs::path(args.aovDir) / (stem + ".u.pfm"), true), shaded.u[i]);
-        writePfm(outputs.add(fs::path(args.aovDir) / (stem + ".I.pfm"), true), shaded.intensity[i]);
-    }
-    writeImage(outputs.add(output), format, shaded, frame);
-    outputs.commit();
+    writeOutputs(output, format, args.aovDir, shaded, frame, nullptr, "");
     clock.mark("encode+write");
 
     if (args.timings) {
@@ -174,6 +197,118 @@ int runShade(const ShadeArgs& args) {
         std::cout << "wrote " << output.string() << " (" << gbuffer.width << "x" << gbuffer.height << ", "
                   << frame.layers.size() << " layers, " << static_cast<int>(std::lround(clock.totalMs()))
                   << " ms)\n";
+    }
+    return 0;
+}
+
+namespace {
+
+// "AZ,EL,D" (degrees, degrees, bounding-sphere radii or "auto").
+void parseCamera(const std::string& text, OrbitParams& params) {
+    const auto c1 = text.find(',');
+    const auto c2 = c1 == std::string::npos ? std::string::npos : text.find(',', c1 + 1);
+    const auto number = [&](const std::string& part, double& out) {
+        char* end = nullptr;
+        out = std::strtod(part.c_str(), &end);
+        return !part.empty() && end == part.c_str() + part.size() && std::isfinite(out);
+    };
+    double az = 0, el = 0, dist = 0;
+    const std::string dPart = c2 == std::string::npos ? "" : text.substr(c2 + 1);
+    if (c2 == std::string::npos || !number(text.substr(0, c1), az) || !number(text.substr(c1 + 1, c2 - c1 - 1), el) ||
+        (dPart != "auto" && !number(dPart, dist))) {
+        throw UsageError("--camera \"" + text + "\": expected AZ,EL,D in degrees, degrees and radii (D may be auto)");
+    }
+    if (el < -90 || el > 90) {
+        throw UsageError("--camera: elevation " + std::to_string(el) + " is outside [-90, 90]");
+    }
+    params.azimuthDeg = az;
+    params.elevationDeg = el;
+    if (dPart == "auto") {
+        params.distanceRadii.reset();
+    } else {
+        if (!(dist > 1.0)) {
+            throw UsageError("--camera: distance " + dPart + " must be more than 1 radius (outside the scene)");
+        }
+        params.distanceRadii = dist;
+    }
+}
+
+Mesh loadScene(const std::vector<std::string>& meshes) {
+    if (meshes.empty()) {
+        return makeDefaultScene();
+    }
+    Mesh scene = importMesh(meshes.front());
+    for (std::size_t i = 1; i < meshes.size(); ++i) {
+        appendMesh(scene, importMesh(meshes[i]));
+    }
+    return scene;
+}
+
+}  // namespace
+
+int runRender(const RenderArgs& args) {
+    StageClock clock;
+    const fs::path output = args.output;
+    const OutputFormat format = outputFormat(output);
+    checkTime(args.time);
+    if (!args.gbufferOut.empty() && lower(fs::path(args.gbufferOut).extension().string()) != ".exr") {
+        throw UsageError("--gbuffer-out " + args.gbufferOut + ": the G-buffer is written as OpenEXR (.exr)");
+    }
+    RenderSettings settings;
+    std::tie(settings.width, settings.height) = parseSize(args.size);
+    parseCamera(args.camera, settings.camera);
+    if (!(args.fov > 0 && args.fov < 180)) {
+        throw UsageError("--fov must be in (0, 180) degrees");
+    }
+    settings.camera.fovYDeg = args.fov;
+    settings.camera.orthographic = args.ortho;
+    settings.up = args.up == "z" ? UpAxis::Z : UpAxis::Y;
+    settings.shading = args.shading == "gl" ? ShadingBackend::Gl
+                       : args.shading == "cpu" ? ShadingBackend::Cpu
+                                               : ShadingBackend::Auto;
+    settings.samples = args.samples;
+    settings.smooth = !args.noSmooth;
+    settings.time = args.time;
+    settings.aovs = !args.aovDir.empty();
+    settings.keepGBuffer = !args.gbufferOut.empty();
+    {
+        int k = 1;
+        try {
+            k = supersamplingGrid(args.samples);
+        } catch (const Error& e) {
+            throw UsageError(std::string("--") + e.what());
+        }
+        if (static_cast<std::int64_t>(settings.width) * k * settings.height * k > limits::kMaxImagePixels) {
+            throw UsageError("--size " + args.size + " with --samples " + std::to_string(args.samples) +
+                             " exceeds the limit of " + std::to_string(limits::kMaxImagePixels) + " pixels");
+        }
+    }
+    const Style style = args.style.empty() ? loadStyleArg("builtin:default") : loadStyleArg(args.style);
+    clock.mark("style");
+    const Mesh scene = loadScene(args.meshes);
+    clock.mark("load+preprocess");
+    SceneRenderer renderer;
+    clock.mark("GL context");
+    renderer.setMesh(scene);
+    clock.mark("upload");
+    const RenderResult result = renderer.render(style, settings);
+    clock.mark("render");
+    writeOutputs(output, format, args.aovDir, result.image, result.frame,
+                 result.gbuffer ? &*result.gbuffer : nullptr, args.gbufferOut);
+    clock.mark("encode+write");
+
+    if (args.timings) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, " (render: G-buffer %.1f ms, shading %.1f ms, readback %.1f ms, resolve %.1f ms)",
+                      result.timings.gbufferMs, result.timings.shadeMs, result.timings.readbackMs,
+                      result.timings.resolveMs);
+        std::cerr << "timings: " << clock.report() << buf << "\n";
+    }
+    if (!args.quiet) {
+        std::cout << "wrote " << output.string() << " (" << settings.width << "x" << settings.height << ", "
+                  << scene.triangleCount() << " triangles, " << result.frame.layers.size() << " layers, "
+                  << result.backend << " shading on " << renderer.rendererName() << ", "
+                  << static_cast<int>(std::lround(clock.totalMs())) << " ms)\n";
     }
     return 0;
 }

@@ -24,6 +24,26 @@ struct ShadeArgs {
     bool reference = false;
     bool quiet = false;
     bool timings = false;
+    bool smooth = false;
+};
+
+struct RenderArgs {
+    std::vector<std::string> meshes;
+    std::string style;
+    std::string output;
+    std::string size;
+    std::string camera;
+    std::string up;
+    double fov = 30;
+    bool ortho = false;
+    std::string shading;
+    int samples = 1;
+    bool noSmooth = false;
+    std::string aovDir;
+    std::string gbufferOut;
+    double time = 0;
+    bool quiet = false;
+    bool timings = false;
 };
 
 struct ValidateArgs {
@@ -31,6 +51,7 @@ struct ValidateArgs {
 };
 
 int runShade(const ShadeArgs& args);
+int runRender(const RenderArgs& args);
 int runValidate(const ValidateArgs& args);
 int runPresets();
 

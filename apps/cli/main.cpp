@@ -39,6 +39,32 @@ int main(int argc, char** argv) {
     shadeCmd->add_flag("--reference", shadeArgs.reference, "Use the scalar C++ reference instead of the SIMD engine");
     shadeCmd->add_flag("-q,--quiet", shadeArgs.quiet, "Print nothing on success");
     shadeCmd->add_flag("--timings", shadeArgs.timings, "Print the time of each stage on stderr");
+    shadeCmd->add_flag("--smooth", shadeArgs.smooth, "Smooth hard steps and constant ramps over a pixel (SPEC 4b)");
+
+    primshade::cli::RenderArgs renderArgs;
+    CLI::App* renderCmd = app.add_subcommand("render", "Render meshes with a style (headless OpenGL)");
+    renderCmd->add_option("meshes", renderArgs.meshes,
+                          "Mesh files (.obj .ply .stl .off .gltf .glb .fbx .dae .3ds .blend); none: the built-in scene");
+    renderCmd->add_option("-s,--style", renderArgs.style, "Style file (.json) or builtin:<preset>; default builtin:default");
+    renderCmd->add_option("-o,--output", renderArgs.output, "Output image: .png, .exr or .pfm")->required();
+    renderCmd->add_option("--size", renderArgs.size, "Image size WxH")->default_val("1280x720");
+    renderCmd->add_option("--camera", renderArgs.camera,
+                          "Orbit camera AZ,EL,D: degrees, degrees, bounding-sphere radii or auto")
+        ->default_val("30,20,auto");
+    renderCmd->add_option("--up", renderArgs.up, "The file's up axis")->default_val("y")->check(CLI::IsMember({"y", "z"}));
+    auto* fov = renderCmd->add_option("--fov", renderArgs.fov, "Vertical field of view in degrees")->default_val(30.0);
+    renderCmd->add_flag("--ortho", renderArgs.ortho, "Orthographic: shows the bounding sphere's diameter vertically")
+        ->excludes(fov);
+    renderCmd->add_option("--shading", renderArgs.shading, "gl, cpu or auto (the faster one here)")
+        ->default_val("auto")
+        ->check(CLI::IsMember({"gl", "cpu", "auto"}));
+    renderCmd->add_option("--samples", renderArgs.samples, "Samples per pixel: 1, 4, 9 or 16")->default_val(1);
+    renderCmd->add_flag("--no-smooth", renderArgs.noSmooth, "Turn off the edge smoothing of SPEC 4b");
+    renderCmd->add_option("--aov-dir", renderArgs.aovDir, "Also write layer<i>.u.pfm and layer<i>.I.pfm");
+    renderCmd->add_option("--gbuffer-out", renderArgs.gbufferOut, "Also write the G-buffer (SPEC 7) as OpenEXR");
+    renderCmd->add_option("--time", renderArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
+    renderCmd->add_flag("-q,--quiet", renderArgs.quiet, "Print nothing on success");
+    renderCmd->add_flag("--timings", renderArgs.timings, "Print the time of each stage on stderr");
 
     primshade::cli::ValidateArgs validateArgs;
     CLI::App* validateCmd = app.add_subcommand("validate", "Check style files; prints ok or every error");
@@ -59,6 +85,9 @@ int main(int argc, char** argv) {
     try {
         if (*shadeCmd) {
             return primshade::cli::runShade(shadeArgs);
+        }
+        if (*renderCmd) {
+            return primshade::cli::runRender(renderArgs);
         }
         if (*validateCmd) {
             return primshade::cli::runValidate(validateArgs);

@@ -1,6 +1,8 @@
-// 8-bit PNG writing through stb_image_write (display values, SPEC §4):
+// 8-bit PNG writing through libpng (display values, SPEC §4):
 // byte = floor(255 clamp(x, 0, 1) + 0.5), NaN -> 0, no dithering. The quantisation runs in
-// parallel; stb's deflate (its default level) is serial and dominates the time.
+// parallel; deflate is serial, so it runs at a fast level with the "up" filter, which
+// suits flat-shaded illustration well (stb's default level took ~5x longer for files
+// about as small).
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -9,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include <stb_image_write.h>
+#include <png.h>  // brings setjmp
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -34,9 +36,53 @@ std::uint8_t toByte(float x) {
     return static_cast<std::uint8_t>(std::floor(255.0 * static_cast<double>(x) + 0.5));
 }
 
-void appendBytes(void* context, void* data, int size) {
-    auto* out = static_cast<std::string*>(context);
-    out->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
+void appendBytes(png_structp png, png_bytep data, png_size_t size) {
+    auto* out = static_cast<std::string*>(png_get_io_ptr(png));
+    try {
+        out->append(reinterpret_cast<const char*>(data), size);
+    } catch (...) {
+        png_error(png, "out of memory");  // longjmps to encodeRows' setjmp
+    }
+}
+
+void flushNothing(png_structp /*png*/) {}
+
+// The libpng calls, C style: on a libpng error control returns here through longjmp, so
+// this function holds no object with a destructor (`out` belongs to the caller).
+bool encodeRows(png_structp png, png_infop info, const std::uint8_t* bytes, int width, int height, int channels,
+                std::string* out) {
+    if (setjmp(png_jmpbuf(png)) != 0) {
+        return false;
+    }
+    png_set_write_fn(png, out, appendBytes, flushNothing);
+    const int colorType = channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA
+                          : channels == 3 ? PNG_COLOR_TYPE_RGB
+                                          : PNG_COLOR_TYPE_GRAY;
+    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, colorType,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_compression_level(png, 2);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+    png_write_info(png, info);
+    const std::size_t stride = static_cast<std::size_t>(width) * static_cast<std::size_t>(channels);
+    for (int y = 0; y < height; ++y) {
+        png_write_row(png, bytes + stride * static_cast<std::size_t>(y));
+    }
+    png_write_end(png, nullptr);
+    return true;
+}
+
+// Encodes 8-bit rows (row 0 at the top) as a PNG in memory. Throws Error.
+std::string encodePng(const std::uint8_t* bytes, int width, int height, int channels) {
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
+    std::string out;
+    out.reserve(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) / 4);
+    const bool ok = info != nullptr && encodeRows(png, info, bytes, width, height, channels, &out);
+    png_destroy_write_struct(&png, &info);
+    if (!ok) {
+        throw Error("cannot encode PNG (libpng error)");
+    }
+    return out;
 }
 
 }  // namespace
@@ -64,11 +110,10 @@ void writePng(const fs::path& path, const ImageF& image) {
         }
     });
     std::string encoded;
-    encoded.reserve(bytes.size() / 2);
-    const int stride = static_cast<int>(rowValues);
-    if (stbi_write_png_to_func(appendBytes, &encoded, image.width, image.height, image.channels, bytes.data(),
-                               stride) == 0) {
-        throw Error(name + ": cannot encode PNG");
+    try {
+        encoded = encodePng(bytes.data(), image.width, image.height, image.channels);
+    } catch (const Error& e) {
+        throw Error(name + ": " + e.what());
     }
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (f == nullptr) {

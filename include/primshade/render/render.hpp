@@ -1,0 +1,100 @@
+// primshade::render: meshes to pictures. Frames a scene with the orbit camera, rasterises
+// the G-buffer with OpenGL (headless EGL, or any gl::Context), shades it in GLSL or with
+// the C++ engine, supersamples, and returns what `primshade render` writes. The editor
+// drives the same object.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "primshade/core/camera.hpp"
+#include "primshade/core/frame.hpp"
+#include "primshade/core/style.hpp"
+#include "primshade/cpu/shade.hpp"
+#include "primshade/geometry/mesh.hpp"
+#include "primshade/image/gbuffer.hpp"
+
+namespace primshade {
+
+namespace gl {
+class Context;
+class Renderer;
+}  // namespace gl
+
+enum class UpAxis { Y, Z };  // the file's up axis; world +Y is up
+
+enum class ShadingBackend {
+    Gl,    // the GLSL shading pass
+    Cpu,   // the C++ engine on the read-back G-buffer
+    Auto,  // the faster one for this machine: Cpu on a software rasteriser, else Gl
+};
+
+struct RenderSettings {
+    int width = 1280;
+    int height = 720;
+    OrbitParams camera;
+    UpAxis up = UpAxis::Y;
+    ShadingBackend shading = ShadingBackend::Auto;
+    int samples = 1;     // per pixel: 1, 4, 9 or 16 (a k x k grid)
+    bool smooth = true;  // SPEC §4b
+    double time = 0;     // seconds
+    bool aovs = false;   // u and I per enabled layer at the output size
+    bool keepGBuffer = false;  // return the output-size G-buffer (for --gbuffer-out)
+};
+
+struct RenderTimings {
+    double gbufferMs = 0;
+    double shadeMs = 0;
+    double readbackMs = 0;
+    double resolveMs = 0;  // supersampling resolve
+};
+
+struct RenderResult {
+    FrameUniforms frame;       // as shaded
+    cpu::ShadedImage image;    // output size; colour in the blend space (as cpu::shade)
+    std::optional<GBuffer> gbuffer;  // output size, samples 1, with header attributes
+    std::string backend;       // "gl" or "cpu"
+    RenderTimings timings;
+};
+
+// k for `samples` samples per pixel (a k x k grid): 1, 4, 9 or 16 give 1..4; else Error.
+int supersamplingGrid(int samples);
+
+// The object-to-world transform for a file's up axis (Z up: rotate -90° about X).
+Mat4d upAxisTransform(UpAxis up);
+
+class SceneRenderer {
+public:
+    // Creates a headless GL context (throws Error when none can be made).
+    SceneRenderer();
+    // Uses an existing context (the editor's window); the caller keeps it alive.
+    explicit SceneRenderer(gl::Context& context);
+    ~SceneRenderer();
+    SceneRenderer(const SceneRenderer&) = delete;
+    SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+    // Uploads the scene (once per mesh change).
+    void setMesh(const Mesh& mesh);
+
+    // Renders one frame. Throws Error for what the style cannot evaluate here (resolveFrame).
+    RenderResult render(const Style& style, const RenderSettings& settings);
+
+    // "llvmpipe (LLVM 15.0.6, 256 bits)" and whether it is a software rasteriser.
+    std::string rendererName() const;
+    bool isSoftware() const;
+
+private:
+    std::unique_ptr<gl::Context> ownedContext_;
+    gl::Context* context_ = nullptr;
+    std::unique_ptr<gl::Renderer> renderer_;
+    BoundingSphere objectSphere_;
+    bool hasMesh_ = false;
+};
+
+// Box-filters a k x k supersampled image to its output size, averaging linear light
+// (premultiplied by coverage), and returns colour in the blend space again.
+ImageF resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame);
+
+}  // namespace primshade

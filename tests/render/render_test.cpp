@@ -1,0 +1,244 @@
+// The render pipeline on Mesa's llvmpipe (headless EGL): the default scene, GL-versus-CPU
+// shading, the G-buffer round trip through `shade`, supersampling, real meshes, goldens.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include "primshade/core/presets.hpp"
+#include "primshade/core/style_io.hpp"
+#include "primshade/cpu/shade.hpp"
+#include "primshade/geometry/import.hpp"
+#include "primshade/geometry/shapes.hpp"
+#include "primshade/render/render.hpp"
+
+namespace primshade {
+namespace {
+
+namespace fs = std::filesystem;
+
+Style preset(const char* name) { return parseStyle(*presetStyleJson(name), name); }
+
+// One renderer (one GL context) for the whole test program.
+SceneRenderer& renderer() {
+    static SceneRenderer r;
+    return r;
+}
+
+const Mesh& defaultScene() {
+    static const Mesh m = makeDefaultScene();
+    return m;
+}
+
+RenderSettings small(ShadingBackend backend) {
+    RenderSettings s;
+    s.width = 320;
+    s.height = 180;
+    s.shading = backend;
+    return s;
+}
+
+struct Diff {
+    double mean = 0;         // mean abs difference over all channels, in 1/255 units
+    double fractionOver = 0; // pixels with any channel off by more than `tol`/255
+    double worst = 0;
+};
+
+// Display-encoded comparison (what a PNG would hold), in 1/255 units.
+Diff compareDisplay(const ImageF& a, const ImageF& b, double tol) {
+    Diff d;
+    const std::size_t pixels = a.data.size() / static_cast<std::size_t>(a.channels);
+    std::size_t over = 0;
+    for (std::size_t i = 0; i < pixels; ++i) {
+        bool bad = false;
+        for (int c = 0; c < a.channels; ++c) {
+            const std::size_t k = i * static_cast<std::size_t>(a.channels) + static_cast<std::size_t>(c);
+            const double x = std::abs(std::clamp(a.data[k], 0.0f, 1.0f) - std::clamp(b.data[k], 0.0f, 1.0f)) * 255.0;
+            d.mean += x;
+            d.worst = std::max(d.worst, x);
+            bad = bad || x > tol;
+        }
+        over += bad ? 1 : 0;
+    }
+    d.mean /= static_cast<double>(a.data.size());
+    d.fractionOver = static_cast<double>(over) / static_cast<double>(pixels);
+    return d;
+}
+
+TEST(Render, DefaultSceneLooksLikeAnIllustration) {
+    renderer().setMesh(defaultScene());
+    const RenderResult r = renderer().render(preset("default"), small(ShadingBackend::Cpu));
+    const ImageF png = cpu::encodeDisplay(r.image, r.frame);
+    ASSERT_EQ(png.width, 320);
+    std::size_t covered = 0;
+    std::set<std::array<int, 3>> colours;
+    for (std::size_t i = 0; i < png.data.size() / 3; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            ASSERT_TRUE(std::isfinite(png.data[3 * i + static_cast<std::size_t>(c)]));
+        }
+        const std::array<int, 3> rgb{static_cast<int>(png.data[3 * i] * 255 + 0.5f),
+                                     static_cast<int>(png.data[3 * i + 1] * 255 + 0.5f),
+                                     static_cast<int>(png.data[3 * i + 2] * 255 + 0.5f)};
+        colours.insert(rgb);
+    }
+    for (const float a : r.image.color.data) {
+        ASSERT_TRUE(std::isfinite(a));
+    }
+    // The scene fills a good part of the frame but not all of it.
+    const RenderResult withG = [&] {
+        RenderSettings s = small(ShadingBackend::Cpu);
+        s.keepGBuffer = true;
+        return renderer().render(preset("default"), s);
+    }();
+    ASSERT_TRUE(withG.gbuffer.has_value());
+    for (const float a : withG.gbuffer->a) {
+        covered += a > 0 ? 1 : 0;
+    }
+    const double coverage = static_cast<double>(covered) / (320.0 * 180.0);
+    EXPECT_GT(coverage, 0.15);
+    EXPECT_LT(coverage, 0.8);
+    EXPECT_GT(colours.size(), 30u);  // bands, highlights and smoothed edges, not flat
+}
+
+TEST(Render, GlAndCpuShadingAgree) {
+    renderer().setMesh(defaultScene());
+    for (const char* name : {"default", "comic", "wrapped", "sunset"}) {
+        for (bool smooth : {false, true}) {
+            RenderSettings s = small(ShadingBackend::Cpu);
+            s.smooth = smooth;
+            s.time = 1.5;
+            const RenderResult cpu = renderer().render(preset(name), s);
+            s.shading = ShadingBackend::Gl;
+            const RenderResult gl = renderer().render(preset(name), s);
+            EXPECT_EQ(gl.backend, "gl");
+            const Diff d = compareDisplay(cpu::encodeDisplay(cpu.image, cpu.frame),
+                                          cpu::encodeDisplay(gl.image, gl.frame), 8);
+            EXPECT_LE(d.mean, 1.0) << name << " smooth " << smooth;
+            EXPECT_LE(d.fractionOver, 0.005) << name << " smooth " << smooth << " worst " << d.worst;
+        }
+    }
+}
+
+TEST(Render, GBufferOutThenShadeReproducesTheRender) {
+    renderer().setMesh(defaultScene());
+    RenderSettings s = small(ShadingBackend::Cpu);
+    s.keepGBuffer = true;
+    const Style style = preset("default");
+    const RenderResult r = renderer().render(style, s);
+    const fs::path dir = fs::temp_directory_path() / "primshade_render_gbuffer";
+    fs::create_directories(dir);
+    writeGBufferExr(dir / "g.exr", *r.gbuffer);
+    const GBuffer g = readGBuffer(dir / "g.exr");
+    ASSERT_TRUE(g.worldToCamera.has_value());
+    ASSERT_TRUE(g.objectToWorld.has_value());
+    ASSERT_TRUE(g.depthRange.has_value());
+    cpu::ShadeOptions options;
+    options.smooth = true;
+    const FrameUniforms frame = resolveFrame(style, cpu::frameContextFor(g, 0));
+    const cpu::ShadedImage shaded = cpu::shade(g, frame, options);
+    const Diff d = compareDisplay(cpu::encodeDisplay(r.image, r.frame), cpu::encodeDisplay(shaded, frame), 8);
+    EXPECT_LE(d.mean, 1.0);
+    EXPECT_LE(d.fractionOver, 0.005);
+    fs::remove_all(dir);
+}
+
+TEST(Render, SupersamplingSoftensEdgesAndKeepsTheSize) {
+    renderer().setMesh(defaultScene());
+    RenderSettings one = small(ShadingBackend::Cpu);
+    RenderSettings four = one;
+    four.samples = 4;
+    four.aovs = true;
+    const RenderResult a = renderer().render(preset("comic"), one);
+    const RenderResult b = renderer().render(preset("comic"), four);
+    EXPECT_EQ(b.image.color.width, 320);
+    EXPECT_EQ(b.image.color.height, 180);
+    ASSERT_EQ(b.image.u.size(), b.frame.layers.size());
+    EXPECT_EQ(b.image.u[0].width, 320);
+    const Diff d = compareDisplay(cpu::encodeDisplay(a.image, a.frame), cpu::encodeDisplay(b.image, b.frame), 8);
+    EXPECT_GT(d.mean, 0.0);  // edges changed
+    EXPECT_LT(d.mean, 3.0);  // the picture did not
+}
+
+TEST(Render, SameFrameTwiceIsIdentical) {
+    renderer().setMesh(defaultScene());
+    for (ShadingBackend b : {ShadingBackend::Cpu, ShadingBackend::Gl}) {
+        const RenderResult x = renderer().render(preset("default"), small(b));
+        const RenderResult y = renderer().render(preset("default"), small(b));
+        EXPECT_EQ(x.image.color.data, y.image.color.data);
+    }
+}
+
+TEST(Render, RealMeshesFromAssimpTestModels) {
+    for (const char* file : {"OBJ/spider.obj", "PLY/Wuson.ply"}) {
+        const fs::path path = fs::path("/usr/share/assimp/models") / file;
+        if (!fs::exists(path)) {
+            GTEST_SKIP() << path << " missing (Debian package assimp-testmodels)";
+        }
+        renderer().setMesh(importMesh(path));
+        RenderSettings s = small(ShadingBackend::Auto);
+        s.keepGBuffer = true;
+        const RenderResult r = renderer().render(preset("default"), s);
+        std::size_t covered = 0;
+        for (const float a : r.gbuffer->a) {
+            covered += a > 0 ? 1 : 0;
+        }
+        EXPECT_GT(covered, 320u * 180u / 20) << file;  // framed: the model is visible
+    }
+}
+
+// Golden image: a small frame of the default scene and style, CPU shading, compared with
+// tests/data/golden/default_scene.png. Tolerance: 5/255 on at most 0.5% of pixels (the
+// rasteriser's and libm's last bits move edge pixels and band boundaries).
+TEST(Render, GoldenDefaultScene) {
+    renderer().setMesh(defaultScene());
+    const RenderResult r = renderer().render(preset("default"), small(ShadingBackend::Cpu));
+    const ImageF actual = cpu::encodeDisplay(r.image, r.frame);
+    const fs::path golden = fs::path(PRIMSHADE_SOURCE_DIR) / "tests/data/golden/default_scene.png";
+    const auto toBytes = [](const ImageF& img) {
+        std::vector<unsigned char> bytes(img.data.size());
+        for (std::size_t i = 0; i < bytes.size(); ++i) {
+            bytes[i] = static_cast<unsigned char>(std::floor(255.0f * std::clamp(img.data[i], 0.0f, 1.0f) + 0.5f));
+        }
+        return bytes;
+    };
+    const std::vector<unsigned char> got = toBytes(actual);
+    if (std::getenv("PRIMSHADE_UPDATE_GOLDEN") != nullptr) {
+        stbi_write_png(golden.c_str(), actual.width, actual.height, 3, got.data(), actual.width * 3);
+        GTEST_SKIP() << "golden updated";
+    }
+    int w = 0, h = 0, n = 0;
+    unsigned char* ref = stbi_load(golden.c_str(), &w, &h, &n, 3);
+    ASSERT_NE(ref, nullptr) << golden << " (run with PRIMSHADE_UPDATE_GOLDEN=1 to create it)";
+    ASSERT_EQ(w, actual.width);
+    ASSERT_EQ(h, actual.height);
+    std::size_t over = 0;
+    std::vector<unsigned char> diff(got.size());
+    for (std::size_t i = 0; i < got.size() / 3; ++i) {
+        int worst = 0;
+        for (int c = 0; c < 3; ++c) {
+            worst = std::max(worst, std::abs(static_cast<int>(got[3 * i + static_cast<std::size_t>(c)]) -
+                                             static_cast<int>(ref[3 * i + static_cast<std::size_t>(c)])));
+        }
+        over += worst > 5 ? 1 : 0;
+        const auto v = static_cast<unsigned char>(std::min(255, worst * 16));
+        diff[3 * i] = v, diff[3 * i + 1] = v, diff[3 * i + 2] = v;
+    }
+    stbi_image_free(ref);
+    const double fraction = static_cast<double>(over) / (static_cast<double>(got.size()) / 3);
+    if (fraction > 0.005) {
+        stbi_write_png("default_scene.actual.png", actual.width, actual.height, 3, got.data(), actual.width * 3);
+        stbi_write_png("default_scene.diff.png", actual.width, actual.height, 3, diff.data(), actual.width * 3);
+    }
+    EXPECT_LE(fraction, 0.005) << "see default_scene.actual.png and default_scene.diff.png in "
+                               << fs::current_path();
+}
+
+}  // namespace
+}  // namespace primshade
