@@ -213,12 +213,14 @@ void allocatePlane(std::vector<float>& v, std::size_t n) {
     v.clear();
     v.reserve(n);
 #ifdef MADV_HUGEPAGE
-    constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-    const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
-    const std::uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1);
-    const std::uintptr_t last = (begin + n * sizeof(float)) & ~(kHuge - 1);
-    if (last > first) {
-        ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+    // The whole 2 MiB pages inside the buffer: from the first aligned address on. Pointer
+    // arithmetic on the buffer, no integer-to-pointer cast.
+    constexpr std::size_t kHuge = std::size_t{2} << 20;
+    char* const base = reinterpret_cast<char*>(v.data());
+    const std::size_t lead = (kHuge - reinterpret_cast<std::uintptr_t>(base) % kHuge) % kHuge;
+    const std::size_t bytes = n * sizeof(float);
+    if (bytes >= lead + kHuge) {
+        ::madvise(base + lead, (bytes - lead) & ~(kHuge - 1), MADV_HUGEPAGE);
     }
 #endif
     v.resize(n);

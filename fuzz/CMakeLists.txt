@@ -1,0 +1,30 @@
+# libFuzzer targets (docs/QUALITY.md). Built only with PRIMSHADE_BUILD_FUZZERS=ON and clang;
+# use the `fuzz` preset (build-fuzz/: clang, ASan + UBSan, -fsanitize=fuzzer-no-link on the
+# libraries so libFuzzer sees their coverage). fuzz/run.sh runs them.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(WARNING "PRIMSHADE_BUILD_FUZZERS needs clang (libFuzzer); ${CMAKE_CXX_COMPILER_ID} found: no fuzzers built")
+  return()
+endif()
+
+# primshade_fuzzer(NAME LIBS...): fuzz_NAME from fuzz_NAME.cpp.
+function(primshade_fuzzer name)
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE ${ARGN})
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  primshade_warnings(fuzz_${name})
+endfunction()
+
+primshade_fuzzer(style primshade::core primshade::cpu)
+primshade_fuzzer(pfm primshade::image)
+primshade_fuzzer(exr primshade::image)
+# The geometry module is optional here until it exists in every checkout.
+if(TARGET primshade::geometry)
+  primshade_fuzzer(mesh primshade::geometry)
+endif()
+
+# Not a fuzzer: writes fuzz/corpus/exr (see fuzz/make_seeds.py for the other corpora).
+add_executable(primshade_make_exr_seeds make_exr_seeds.cpp)
+target_link_libraries(primshade_make_exr_seeds PRIVATE primshade::image)
+primshade_warnings(primshade_make_exr_seeds)

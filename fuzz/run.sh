@@ -1,0 +1,138 @@
+#!/usr/bin/env bash
+# Runs primshade's libFuzzer targets for a bounded time each (docs/QUALITY.md).
+#
+#   fuzz/run.sh [TARGET...]          default: style pfm exr mesh (those that were built)
+#
+# Environment:
+#   PRIMSHADE_FUZZ_SECONDS   seconds per target (default 60)
+#   PRIMSHADE_FUZZ_BUILD     build folder of the `fuzz` preset (default build-fuzz)
+#   PRIMSHADE_FUZZ_RSS_MB    -rss_limit_mb, also the malloc limit (default 2048)
+#   PRIMSHADE_FUZZ_TIMEOUT   -timeout per input in seconds (default 30: a loaded 2-core CI)
+#   PRIMSHADE_FUZZ_JOBS      libFuzzer -fork jobs (default 1)
+#
+# Each target runs in fork mode with -ignore_crashes, so one finding does not end the run.
+# Before fuzzing, the regression inputs in fuzz/regressions/<target>/ are replayed (each
+# must pass). Afterwards every artifact (crash, leak, timeout, OOM) is replayed alone and
+# reduced to a signature "<kind> in <function>" (the first frame outside the sanitizer,
+# C/C++ runtime and libFuzzer). A signature listed in docs/KNOWN_ISSUES.md is reported and
+# tolerated (a known bug of a library, e.g. Debian's Assimp); any other fails the run, with
+# the input kept under $PRIMSHADE_FUZZ_BUILD/fuzz-work/<target>/artifacts/ to turn into a
+# regression test. Exit status: 0 no new finding, 1 a new finding, 2 usage/build problem.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+
+seconds=${PRIMSHADE_FUZZ_SECONDS:-60}
+build=${PRIMSHADE_FUZZ_BUILD:-build-fuzz}
+rss=${PRIMSHADE_FUZZ_RSS_MB:-2048}
+timeout=${PRIMSHADE_FUZZ_TIMEOUT:-30}
+jobs=${PRIMSHADE_FUZZ_JOBS:-1}
+known="$root/docs/KNOWN_ISSUES.md"
+targets=("$@")
+((${#targets[@]})) || targets=(style pfm exr mesh)
+
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# Leak detection stays on except for the mesh importer, whose work is mostly Assimp's
+# (Debian's Assimp leaks on some malformed files: docs/KNOWN_ISSUES.md).
+asan_options() {
+    local leaks=1
+    [[ $1 == mesh ]] && leaks=0
+    echo "detect_leaks=$leaks:abort_on_error=0:symbolize=1:allocator_may_return_null=0:handle_abort=1"
+}
+
+# signature REPORT_FILE: "<kind> in <function>" of a sanitizer/libFuzzer report.
+signature() {
+    awk '
+        function fname(line,    s) {
+            s = line
+            sub(/^[ \t]*#[0-9]+ 0x[0-9a-f]+ in /, "", s)
+            gsub(/\(anonymous namespace\)/, "{anon}", s)
+            sub(/ \/.*$/, "", s); sub(/ \(.*\)$/, "", s)   # location, module+offset
+            sub(/\(.*$/, "", s)                            # parameter list
+            return s
+        }
+        function skip(f) {
+            return f ~ /^(__asan|__interceptor|__sanitizer|__lsan|__ubsan|__interception|__cxa|__cxxabiv1|__gnu_cxx|__libc|__GI_|__memcpy|__memmove|__memset|__strlen)/ ||
+                   f ~ /^(operator new|operator delete|malloc|calloc|realloc|free|posix_memalign|aligned_alloc|memcpy|memmove|memset|memcmp|strlen|strcmp|strncmp|abort|raise|gsignal|pthread_kill)$/ ||
+                   f ~ /^(std::terminate|std::__terminate|std::__throw|std::__cxx11::basic_string.*_M_|fuzzer::|LLVMFuzzerTestOneInput$)/ ||
+                   f ~ /^(std::allocator|std::__new_allocator|__gnu_cxx::new_allocator|std::vector<.*>::(_M_|reserve|resize))/
+        }
+        /SUMMARY: AddressSanitizer: [0-9]+ byte\(s\) leaked/ { kind = "memory-leak"; next }
+        /SUMMARY: [A-Za-z]+: / && kind == "" {
+            k = $0; sub(/^.*SUMMARY: [A-Za-z]+: /, "", k)
+            sub(/ \(.*$/, "", k); sub(/ \/.*$/, "", k); sub(/ in .*$/, "", k); gsub(/ /, "-", k); kind = k
+        }
+        /ERROR: libFuzzer: out-of-memory/ { kind = "out-of-memory" }
+        /^[ \t]*#[0-9]+ 0x[0-9a-f]+ in / && func == "" {
+            f = fname($0); if (!skip(f) && f != "") func = f
+        }
+        /^[ \t]*#[0-9]+ 0x[0-9a-f]+ \(/ && func == "" {   # no symbol: the module
+            m = $0; sub(/^.*\(/, "", m); sub(/\+0x.*$/, "", m); sub(/^.*\//, "", m)
+            if (m !~ /^(libc|libstdc|libgcc|ld-linux)/ ) func = m
+        }
+        END { if (kind == "") kind = "unknown"; if (func == "") func = "?"; print kind " in " func }
+    ' "$1"
+}
+
+is_known() { [[ -f $known ]] && grep -qF -- "\`$1\`" "$known"; }
+
+status=0
+for t in "${targets[@]}"; do
+    bin="$build/fuzz/fuzz_$t"
+    if [[ ! -x $bin ]]; then
+        if [[ $t == mesh ]]; then
+            echo "fuzz: fuzz_mesh not built (primshade::geometry not available): skipped"
+            continue
+        fi
+        echo "fuzz: $bin missing: cmake --preset fuzz && cmake --build --preset fuzz" >&2
+        exit 2
+    fi
+    work="$build/fuzz-work/$t"
+    mkdir -p "$work/corpus"
+    rm -rf "$work/artifacts" && mkdir -p "$work/artifacts"
+    export ASAN_OPTIONS; ASAN_OPTIONS=$(asan_options "$t")
+
+    if [[ -d fuzz/regressions/$t ]] && compgen -G "fuzz/regressions/$t/*" >/dev/null; then
+        if ! "$bin" -runs=0 -rss_limit_mb="$rss" -timeout="$timeout" fuzz/regressions/$t/* >"$work/regressions.log" 2>&1; then
+            tail -n 60 "$work/regressions.log"
+            echo "fuzz: $t: a regression input in fuzz/regressions/$t fails again" >&2
+            status=1
+        fi
+    fi
+
+    echo "== fuzz_$t: ${seconds} s (corpus $work/corpus + fuzz/corpus/$t, ASAN_OPTIONS=$ASAN_OPTIONS)"
+    started=$(date +%s)
+    "$bin" -fork="$jobs" -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1 \
+        -max_total_time="$seconds" -rss_limit_mb="$rss" -timeout="$timeout" \
+        -artifact_prefix="$work/artifacts/" -print_final_stats=1 \
+        "$work/corpus" "fuzz/corpus/$t" >"$work/fuzz.log" 2>&1 || true
+    grep -E '^#[0-9]+.*(DONE|cov:)' "$work/fuzz.log" | tail -n 1 || true
+    echo "   $(( $(date +%s) - started )) s, corpus $(find "$work/corpus" -type f | wc -l) inputs"
+
+    shopt -s nullglob
+    for a in "$work"/artifacts/*; do
+        report="$a.report"
+        "$bin" -runs=1 -rss_limit_mb="$rss" -timeout="$timeout" "$a" >"$report" 2>&1 && rc=0 || rc=$?
+        if ((rc == 0)); then
+            case $(basename "$a") in
+                timeout-*|slow-unit-*|oom-*)
+                    echo "   note: $(basename "$a") does not reproduce alone (machine load?): ignored"
+                    continue ;;
+            esac
+            sig="unreproducible $(basename "$a" | cut -d- -f1)"
+        else
+            sig=$(signature "$report")
+        fi
+        if is_known "$sig"; then
+            echo "   known issue (docs/KNOWN_ISSUES.md): $sig  [$a]"
+        else
+            echo "--- new finding in fuzz_$t: $sig"
+            grep -E 'ERROR|SUMMARY|runtime error|#[0-9]+ 0x' "$report" | head -n 30
+            echo "--- input: $a (report $report). Fix it and add the input to fuzz/regressions/$t/"
+            echo "    or a test; or, if it is in a library, list the signature in docs/KNOWN_ISSUES.md."
+            status=1
+        fi
+    done
+    shopt -u nullglob
+done
+exit "$status"
