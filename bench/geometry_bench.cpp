@@ -52,6 +52,32 @@ void BM_PrepareKnot250kWithUvs(benchmark::State& state) {
 }
 BENCHMARK(BM_PrepareKnot250kWithUvs)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The steps alone on the sphere (each builds its own welded topology).
+void BM_StepNormals(benchmark::State& state) {
+    static const primshade::Mesh input = bare(primshade::makeSphere(1.0, 500, 250), false);
+    primshade::Mesh m = input;
+    for (auto _ : state) primshade::computeNormals(m);
+}
+BENCHMARK(BM_StepNormals)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_StepCurvature(benchmark::State& state) {
+    static const primshade::Mesh input = bare(primshade::makeSphere(1.0, 500, 250), false);
+    primshade::Mesh m = input;
+    for (auto _ : state) primshade::computeCurvature(m);
+}
+BENCHMARK(BM_StepCurvature)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_StepTangentField(benchmark::State& state) {
+    static const primshade::Mesh input = [] {
+        primshade::Mesh m = bare(primshade::makeSphere(1.0, 500, 250), false);
+        primshade::computeNormals(m);
+        return m;
+    }();
+    primshade::Mesh m = input;
+    for (auto _ : state) primshade::computeTangents(m);
+}
+BENCHMARK(BM_StepTangentField)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_DefaultScene(benchmark::State& state) {
     for (auto _ : state) benchmark::DoNotOptimize(primshade::makeDefaultScene().curvature.data());
 }
@@ -74,7 +100,7 @@ void BM_Import(benchmark::State& state, const char* file) {
 }
 BENCHMARK_CAPTURE(BM_Import, wuson_ply, "PLY/Wuson.ply")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Import, spider_obj, "OBJ/spider.obj")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Import, pond_ply, "PLY/pond.0.ply")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Import, duck_dae, "Collada/duck.dae")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -174,6 +174,14 @@ TEST(Import, PlyHeaderChecks) {
     expectImportError(dir.write("notply.ply", "solid x\n"), "not a PLY file");
 }
 
+TEST(Import, TruncatedRealPlyIsRejectedFromItsHeader) {
+    // assimp-testmodels' pond.0.ply declares 70051 vertices of 31 bytes (2,171,581 bytes)
+    // but holds 2,171,512 after its header.
+    const fs::path file = kModels / "PLY" / "pond.0.ply";
+    if (!fs::exists(file)) GTEST_SKIP();
+    expectImportError(file, "70051 elements \"vertex\" (31 bytes or more each)");
+}
+
 TEST(Import, BinaryStlHeaderCheck) {
     test::TempDir dir;
     std::string s(84, '\0');
