@@ -16,3 +16,9 @@ target_link_libraries(primshade_make_gbuffer PRIVATE primshade::image)
 # Geometry: prepareMesh on ~250k triangles and importMesh on real files.
 add_executable(primshade_geometry_bench geometry_bench.cpp)
 target_link_libraries(primshade_geometry_bench PRIVATE primshade::geometry benchmark::benchmark)
+
+# The GL module (shading pass, G-buffer pass, read-backs, compilation) on the headless context.
+add_executable(primshade_gl_bench gl_bench.cpp)
+target_include_directories(primshade_gl_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(primshade_gl_bench PRIVATE PRIMSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(primshade_gl_bench PRIVATE primshade::gl benchmark::benchmark)

@@ -96,9 +96,20 @@ void ensurePrograms(ProgramCache& cache) {
         made.push_back(cache.gbuffer);
         cache.screenCurvature = linkProgram("fullscreen.vert.glsl", "screen_curvature.frag.glsl");
         made.push_back(cache.screenCurvature);
-        cache.shade = linkProgram("fullscreen.vert.glsl", "shade.frag.glsl");
-        made.push_back(cache.shade);
-        cache.shadeSmooth = linkProgram("fullscreen.vert.glsl", "shade.frag.glsl", "#define PRIMSHADE_SMOOTH 1\n");
+        GLint maxBlock = 0;
+        glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &maxBlock);
+        for (int storage = 0; storage < 2; ++storage) {
+            if (storage == 0 && maxBlock < 65536) {
+                continue;
+            }
+            for (int smooth = 0; smooth < 2; ++smooth) {
+                std::string defines;
+                defines += storage != 0 ? "#define PRIMSHADE_STORAGE_BUFFERS 1\n" : "";
+                defines += smooth != 0 ? "#define PRIMSHADE_SMOOTH 1\n" : "";
+                cache.shade[storage][smooth] = linkProgram("fullscreen.vert.glsl", "shade.frag.glsl", defines);
+                made.push_back(cache.shade[storage][smooth]);
+            }
+        }
     } catch (...) {
         for (GLuint p : made) {
             glDeleteProgram(p);

@@ -11,8 +11,11 @@ struct ProgramCache {
     bool compiled = false;
     GLuint gbuffer = 0;          // gbuffer.vert + gbuffer.frag
     GLuint screenCurvature = 0;  // fullscreen.vert + screen_curvature.frag
-    GLuint shade = 0;            // fullscreen.vert + shade.frag
-    GLuint shadeSmooth = 0;      // the same with PRIMSHADE_SMOOTH (SPEC §4b)
+    // fullscreen.vert + shade.frag: [storage][smooth], storage = PRIMSHADE_STORAGE_BUFFERS
+    // (layers and stops in shader storage buffers; else uniform blocks), smooth =
+    // PRIMSHADE_SMOOTH (SPEC §4b). The uniform-block programs are 0 where the context's
+    // GL_MAX_UNIFORM_BLOCK_SIZE is below their 64 KiB.
+    GLuint shade[2][2] = {{0, 0}, {0, 0}};
     double compileMs = 0;        // wall time of the compilation, milliseconds
 };
 

@@ -107,6 +107,7 @@ struct Renderer::Impl {
     bool screenReady = false;    // tangentCover[1] holds κ_s of the current normals
     GBuffer header;              // header attributes for readGBuffer
     bool rendered = false;       // header came from renderGBuffer
+    bool forceStorageBuffers = false;
 
     Impl(Context& c) : context(c), programs(c.programCache()) {}
 
@@ -467,19 +468,23 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
     if (screen && !m.screenReady) {
         m.computeScreenCurvature();
     }
-    // FrameUniforms::layers and ::stops as they are (std430); never empty buffers.
-    static const LayerUniforms noLayer{};
-    static const RampStopUniform noStop{};
-    glNamedBufferData(m.layerBuffer,
-                      static_cast<GLsizeiptr>(std::max<std::size_t>(frame.layers.size(), 1) * sizeof(LayerUniforms)),
-                      frame.layers.empty() ? &noLayer : frame.layers.data(), GL_STREAM_DRAW);
-    glNamedBufferData(m.stopBuffer,
-                      static_cast<GLsizeiptr>(std::max<std::size_t>(frame.stops.size(), 1) * sizeof(RampStopUniform)),
-                      frame.stops.empty() ? &noStop : frame.stops.data(), GL_STREAM_DRAW);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m.layerBuffer);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m.stopBuffer);
+    // FrameUniforms::layers and ::stops as they are (std430 bytes; std140 reads them the
+    // same), in uniform blocks where they fit (the fast path), else storage buffers.
+    const bool storage = m.forceStorageBuffers || m.programs.shade[0][0] == 0 || frame.layers.size() > 64 ||
+                         frame.stops.size() > 2048;
+    const GLenum target = storage ? GL_SHADER_STORAGE_BUFFER : GL_UNIFORM_BUFFER;
+    const std::size_t layerBytes = (storage ? std::max<std::size_t>(frame.layers.size(), 1) : 64) * sizeof(LayerUniforms);
+    const std::size_t stopBytes = (storage ? std::max<std::size_t>(frame.stops.size(), 1) : 2048) * sizeof(RampStopUniform);
+    glNamedBufferData(m.layerBuffer, static_cast<GLsizeiptr>(layerBytes), nullptr, GL_STREAM_DRAW);
+    glNamedBufferSubData(m.layerBuffer, 0, static_cast<GLsizeiptr>(frame.layers.size() * sizeof(LayerUniforms)),
+                         frame.layers.data());
+    glNamedBufferData(m.stopBuffer, static_cast<GLsizeiptr>(stopBytes), nullptr, GL_STREAM_DRAW);
+    glNamedBufferSubData(m.stopBuffer, 0, static_cast<GLsizeiptr>(frame.stops.size() * sizeof(RampStopUniform)),
+                         frame.stops.data());
+    glBindBufferBase(target, 0, m.layerBuffer);
+    glBindBufferBase(target, 1, m.stopBuffer);
 
-    const GLuint program = smooth ? m.programs.shadeSmooth : m.programs.shade;
+    const GLuint program = m.programs.shade[storage ? 1 : 0][smooth ? 1 : 0];
     glUseProgram(program);
     glUniform1i(glGetUniformLocation(program, "uLayerCount"), static_cast<GLint>(frame.layers.size()));
     glUniform4fv(glGetUniformLocation(program, "uBase"), 1, frame.base);
@@ -509,6 +514,8 @@ ImageF Renderer::readShading() {
     m.timings.readbackMs = msSince(start);
     return out;
 }
+
+void Renderer::setForceStorageBuffers(bool force) { impl_->forceStorageBuffers = force; }
 
 ImageF Renderer::shade(const FrameUniforms& frame, bool smooth) {
     renderShading(frame, smooth, true);

@@ -53,8 +53,20 @@ struct RampStopUniform {
     float pad2;
 };
 
+#ifdef PRIMSHADE_STORAGE_BUFFERS
+// Any count: shader storage buffers holding FrameUniforms::layers and ::stops as they are.
 layout(std430, binding = 0) readonly restrict buffer LayerBuffer { LayerUniforms layers[]; };
 layout(std430, binding = 1) readonly restrict buffer StopBuffer { RampStopUniform stops[]; };
+#else
+// The fast path where the stops fit (renderer.cpp picks it): the same bytes in uniform
+// blocks, whose std140 layout equals std430 for these structs (no arrays, vec4 first).
+// llvmpipe reads a uniform block at a dynamically uniform index as one scalar load, but
+// gathers a storage buffer per pixel: 8 layers at 1080p ran 2.6x faster this way.
+const int kMaxLayers = 64;           // limits.hpp kMaxLayers
+const int kMaxUniformStops = 2048;   // 64 KiB, GL_MAX_UNIFORM_BLOCK_SIZE's minimum is 16 KiB
+layout(std140, binding = 0) uniform LayerBlock { LayerUniforms layers[kMaxLayers]; };
+layout(std140, binding = 1) uniform StopBlock { RampStopUniform stops[kMaxUniformStops]; };
+#endif
 
 uniform int uLayerCount;  // FrameUniforms::layers.size()
 

@@ -13,22 +13,23 @@ if(PRIMSHADE_GLSLANG_VALIDATOR)
     "fullscreen.vert.glsl|vert|"
     "screen_curvature.frag.glsl|frag|"
     "shade.frag.glsl|frag|"
-    "shade.frag.glsl|frag|-DPRIMSHADE_SMOOTH=1")
+    "shade.frag.glsl|frag|-DPRIMSHADE_SMOOTH=1|_smooth"
+    "shade.frag.glsl|frag|-DPRIMSHADE_STORAGE_BUFFERS=1|_storage"
+    "shade.frag.glsl|frag|-DPRIMSHADE_STORAGE_BUFFERS=1 -DPRIMSHADE_SMOOTH=1|_storage_smooth")
   foreach(entry IN LISTS stages)
     string(REPLACE "|" ";" parts "${entry}")
     list(GET parts 0 file)
     list(GET parts 1 stage)
     list(LENGTH parts n)
-    set(define "")
+    set(defines "")
     set(suffix "")
-    if(n GREATER 2)
-      list(GET parts 2 define)
-      if(define)
-        set(suffix "_smooth")
-      endif()
+    if(n GREATER 3)
+      list(GET parts 2 define_text)
+      separate_arguments(defines UNIX_COMMAND "-l ${define_text}")  # -D needs -l (link)
+      list(GET parts 3 suffix)
     endif()
     add_test(NAME glsl_validate_${file}${suffix}
-      COMMAND ${PRIMSHADE_GLSLANG_VALIDATOR} -S ${stage} ${define} ${PRIMSHADE_EXPANDED_SHADER_DIR}/${file})
+      COMMAND ${PRIMSHADE_GLSLANG_VALIDATOR} -S ${stage} ${defines} ${PRIMSHADE_EXPANDED_SHADER_DIR}/${file})
     set_tests_properties(glsl_validate_${file}${suffix} PROPERTIES LABELS gl)
   endforeach()
 else()

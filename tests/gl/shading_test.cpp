@@ -57,11 +57,12 @@ TEST(GlShading, MatchesCpuShadeOnRandomGBuffers) {
         // Odd sizes catch row flips; some G-buffers orthographic or without tangents.
         const GBuffer g = test::randomGBuffer(97, 61, 100 + seed, seed % 5 != 0, seed % 4 != 0);
         r.setGBuffer(g);
+        r.setForceStorageBuffers(seed % 3 == 1);  // both ways of passing layers and stops
         const ImageF gl = r.shade(frame, false);
         const ImageF cpu = cpu::shade(g, frame).color;
         ASSERT_EQ(gl.width, cpu.width);
         ASSERT_EQ(gl.height, cpu.height);
-        expectClose(gl, cpu, "parity_seed" + std::to_string(seed));
+        expectClose(gl, cpu, "parity_seed" + std::to_string(seed) + (seed % 3 == 1 ? "_storage" : ""));
         const test::ImageDiff d = test::compareImages(gl, cpu, kOverBar);
         worstMean = std::max(worstMean, d.meanAbs);
         worstFraction = std::max(worstFraction, d.fractionOver);
@@ -224,6 +225,7 @@ TEST(GlShading, SmoothedMatchesCpu) {
         const FrameUniforms frame = resolveFrame(style, FrameContext{});
         const GBuffer g = test::randomGBuffer(97 + static_cast<int>(seed % 2), 61 + static_cast<int>(seed % 2), seed);
         r.setGBuffer(g);
+        r.setForceStorageBuffers(seed % 2 == 1);
         expectClose(r.shade(frame, true), cpu::shade(g, frame, smooth).color, "smooth_random_seed" + std::to_string(seed));
     }
 }

@@ -67,6 +67,11 @@ public:
     void renderShading(const FrameUniforms& frame, bool smooth, bool finish = true);
     ImageF readShading();
 
+    // Layers and stops go to uniform blocks where they fit (up to 64 layers and 2048 stops,
+    // the fast path on llvmpipe), else to shader storage buffers. `force`: always storage
+    // buffers (tests and benchmarks of that path).
+    void setForceStorageBuffers(bool force);
+
     struct Timings {
         double compileMs = 0;   // program compilation for this context (0 when cached)
         double gbufferMs = 0;   // last renderGBuffer (incl. screen curvature), GPU finished
