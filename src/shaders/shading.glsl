@@ -154,7 +154,8 @@ float rampPosition(LayerUniforms L, float u) {
 }
 
 // K(p) of SPEC §2. The search of shading.hpp ("largest i with pos_i <= p") is a
-// selection over the stops here, so the loop count is the same for every pixel.
+// selection over the stops here, so that every load is at a uniform index (no per-pixel
+// gathers) and the loop count is the same for every pixel.
 vec4 rampColor(LayerUniforms L, float p) {
     int first = L.stopOffset;
     int last = first + L.stopCount - 1;
@@ -164,22 +165,28 @@ vec4 rampColor(LayerUniforms L, float p) {
     if (p >= stops[last].pos) {
         return stops[last].color;
     }
-    int i = first;  // largest i with pos_i <= p (then pos_i <= p < pos_{i+1})
+    // s0 = stop i, s1 = stop i + 1 for the largest i with pos_i <= p (pos_i <= p < pos_{i+1}).
+    vec4 c0 = stops[first].color;
+    float p0 = stops[first].pos;
+    int second = min(first + 1, last);  // count >= 2 here; min keeps the read in range
+    vec4 c1 = stops[second].color;
+    float p1 = stops[second].pos;
     for (int j = first + 1; j < last; ++j) {
         if (stops[j].pos <= p) {
-            i = j;
+            c0 = stops[j].color;
+            p0 = stops[j].pos;
+            c1 = stops[j + 1].color;
+            p1 = stops[j + 1].pos;
         }
     }
-    RampStopUniform s0 = stops[i];
-    RampStopUniform s1 = stops[i + 1];
     if (L.rampInterpolation == kInterpolationConstant) {
-        return s0.color;
+        return c0;
     }
-    float t = (p - s0.pos) / (s1.pos - s0.pos);
+    float t = (p - p0) / (p1 - p0);
     if (L.rampInterpolation == kInterpolationSmooth) {
         t = t * t * (3.0 - 2.0 * t);
     }
-    return s0.color + (s1.color - s0.color) * t;
+    return c0 + (c1 - c0) * t;
 }
 
 // SPEC §4b edge smoothing: w_u, w_p = |d/dx| + |d/dy| in pixels (coarse derivatives).
