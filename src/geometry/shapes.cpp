@@ -136,14 +136,15 @@ Mesh makeTorusKnot(int p, int q, double radius, double tubeRadius, int segments,
 }
 
 Mesh makeDefaultScene() {
-    // A trefoil knot in front, a sphere to the left and a tilted torus to the right, behind
-    // it; about 3.4 x 2 x 1.6 units around the origin, +Y up, facing +Z.
-    Mesh scene = rawTorusKnot(2, 3, 0.8, 0.2, 384, 32);
-    transform(scene, 0, V3{0, 0.1, 0.35});
-    Mesh sphere = rawSphere(0.45, 64, 32);
-    transform(sphere, 0, V3{-1.2, -0.35, -0.45});
-    Mesh torus = rawTorus(0.42, 0.15, 96, 32);
-    transform(torus, 55, V3{1.2, -0.3, -0.45});
+    // A compact cluster, so that framing the bounding sphere fills the picture: a trefoil
+    // knot in the middle, a sphere behind it to the right and a tilted torus to the lower
+    // left; about 2.9 x 2.0 x 1.9 units around the origin, +Y up, facing +Z.
+    Mesh scene = rawTorusKnot(2, 3, 0.78, 0.2, 384, 32);
+    transform(scene, 0, V3{0.0, 0.1, 0});
+    Mesh sphere = rawSphere(0.52, 64, 32);
+    transform(sphere, 0, V3{1.0, 0.3, -0.75});
+    Mesh torus = rawTorus(0.42, 0.16, 96, 32);
+    transform(torus, 55, V3{-1.0, -0.5, 0.35});
     appendMesh(scene, sphere);
     appendMesh(scene, torus);
     prepareMesh(scene);  // curvature normalised by the whole scene's R (SPEC §5)
