@@ -97,7 +97,10 @@ inline Vec3f centreDirection(const LayerUniforms& L, const Surface& s, Vec3f l) 
 // u of SPEC §2: the angle from the centre, minus the curvature-enhanced extent τκ.
 inline float angleFromCentre(const LayerUniforms& L, const Surface& s, Vec3f l) {
     const Vec3f d = centreDirection(L, s, l);
-    const float tauKappa = L.extent + L.enhancement * std::tanh(s.kappa * L.transition);
+    float tauKappa = L.extent;  // τκ = τ + μ tanh(κ χ); μ = 0 skips the tanh
+    if (L.enhancement != 0.0f) {
+        tauKappa += L.enhancement * std::tanh(s.kappa * L.transition);
+    }
     const float theta = std::acos(std::clamp(dot(d, l), -1.0f, 1.0f));
     return std::clamp(theta - tauKappa, 0.0f, kPi);
 }
@@ -112,6 +115,9 @@ inline float intensity(const LayerUniforms& L, float u) {
     const float s = std::sin(0.5f * u) / L.sinHalfCutoff;
     if (s >= 1.0f || u >= L.cutoff) {
         return 0.0f;
+    }
+    if (L.gamma == 0.0f) {
+        return 1.0f;  // exp(0 log q): the hard step
     }
     return std::exp(L.gamma * std::log1p(-s * s));
 }
