@@ -70,15 +70,6 @@ layout(std140, binding = 1) uniform StopBlock { RampStopUniform stops[kMaxUnifor
 
 uniform int uLayerCount;  // FrameUniforms::layers.size()
 
-// WHEN(c) { ... } runs the block when the uniform condition c holds, like if (c). It is a
-// loop of 0 or 1 iterations because Mesa's llvmpipe executes both sides of every if under
-// a mask, but skips a loop that no pixel enters: written this way, the work a layer does
-// not need (a highlight's mirror direction, anisotropy, enhancement's tanh, a soft
-// fall-off's exp and log, the other blend modes) costs nothing there. GPUs branch on
-// uniform conditions either way. Use it only for conditions that are the same for every
-// pixel (uniforms), so that derivatives and results are those of the plain if.
-#define WHEN(c) for (int when_ = 0; when_ < ((c) ? 1 : 0); ++when_)
-
 // SPEC §1: the tangent made orthogonal to the unit normal n.
 vec3 orthonormalTangent(vec3 n, vec3 t) {
     float tLen = length(t);
@@ -116,37 +107,31 @@ Surface makeSurface(vec3 n, vec3 v, vec3 t, float kappa) {
 // The centre direction d of SPEC §2.
 vec3 centreDirection(LayerUniforms L, Surface s, vec3 l) {
     float alpha = L.alpha;
-    vec3 d = s.n;  // d = normalize(n) exactly when α = 0
-    WHEN(alpha > 0.0) {
-        vec3 vp = s.v;  // v'
-        float lambda = L.anisotropy;
-        vec3 lv = l + s.v;
-        float lvLen = length(lv);
-        WHEN(lambda != 0.0) {  // λ = 0 leaves h, hence v' = v, unchanged
-            if (lvLen >= 1e-6) {
-                vec3 h = (1.0 / lvLen) * lv;
-                float eta = 0.5 + 0.5 * dot(l, s.v);
-                float S = lambda >= 0.0 ? eta / (1.0 - lambda) + (1.0 - eta)
-                                        : 1.0 / (eta / (1.0 + lambda) + (1.0 - eta));
-                vec3 hp = normalize((S * dot(h, s.t)) * s.t + ((1.0 / S) * dot(h, s.b)) * s.b + dot(h, s.n) * s.n);
-                vp = reflect(-l, hp);
-            }
-        }
-        vec3 r = reflect(-vp, s.n);
-        vec3 dd = (1.0 - alpha) * s.n + alpha * r;
-        float ddLen = length(dd);
-        d = ddLen < 1e-6 ? s.n : (1.0 / ddLen) * dd;
+    if (alpha <= 0.0) {
+        return s.n;
     }
-    return d;
+    vec3 vp = s.v;  // v'
+    float lambda = L.anisotropy;
+    vec3 lv = l + s.v;
+    float lvLen = length(lv);
+    if (lambda != 0.0 && lvLen >= 1e-6) {
+        vec3 h = (1.0 / lvLen) * lv;
+        float eta = 0.5 + 0.5 * dot(l, s.v);
+        float S = lambda >= 0.0 ? eta / (1.0 - lambda) + (1.0 - eta)
+                                : 1.0 / (eta / (1.0 + lambda) + (1.0 - eta));
+        vec3 hp = normalize((S * dot(h, s.t)) * s.t + ((1.0 / S) * dot(h, s.b)) * s.b + dot(h, s.n) * s.n);
+        vp = reflect(-l, hp);
+    }
+    vec3 r = reflect(-vp, s.n);
+    vec3 dd = (1.0 - alpha) * s.n + alpha * r;
+    float ddLen = length(dd);
+    return ddLen < 1e-6 ? s.n : (1.0 / ddLen) * dd;
 }
 
 // u of SPEC §2.
 float angleFromCentre(LayerUniforms L, Surface s, vec3 l) {
     vec3 d = centreDirection(L, s, l);
-    float tauKappa = L.extent;  // τκ = τ + μ tanh(κ χ); μ = 0 skips the tanh
-    WHEN(L.enhancement != 0.0) {
-        tauKappa += L.enhancement * tanh(s.kappa * L.transition);
-    }
+    float tauKappa = L.extent + L.enhancement * tanh(s.kappa * L.transition);
     float theta = acos(clamp(dot(d, l), -1.0, 1.0));
     return clamp(theta - tauKappa, 0.0, kPi);
 }
@@ -157,11 +142,10 @@ float log1pNeg(float x) { return x < 1e-4 ? -x * (1.0 + 0.5 * x) : log(1.0 - x);
 // I(u) of SPEC §2, exactly 0 at and beyond c.
 float intensity(LayerUniforms L, float u) {
     float s = sin(0.5 * u) / L.sinHalfCutoff;
-    float I = (s >= 1.0 || u >= L.cutoff) ? 0.0 : 1.0;  // γ = 0: exp(0 log q), the hard step
-    WHEN(L.gamma != 0.0) {
-        I *= exp(L.gamma * log1pNeg(min(s * s, 1.0)));
+    if (s >= 1.0 || u >= L.cutoff) {
+        return 0.0;
     }
-    return I;
+    return exp(L.gamma * log1pNeg(s * s));
 }
 
 // p of SPEC §2.
@@ -233,26 +217,25 @@ vec4 rampColorSmoothed(LayerUniforms L, float p, float wp) {
 
 // SPEC §4's layer blend, per channel (blendChannel of shading.hpp on rgb).
 vec3 blendChannel(int mode, vec3 C, vec3 K, float a) {
-    vec3 result = C;
-    WHEN(mode == kBlendOver) {
-        result = C * (1.0 - a) + K * a;
+    if (mode == kBlendOver) {
+        return C * (1.0 - a) + K * a;
     }
-    WHEN(mode == kBlendAdd) {
-        result = C + K * a;
+    if (mode == kBlendAdd) {
+        return C + K * a;
     }
-    WHEN(mode == kBlendMultiply) {
-        result = C * (1.0 - a + a * K);
+    if (mode == kBlendMultiply) {
+        return C * (1.0 - a + a * K);
     }
-    WHEN(mode == kBlendScreen) {
-        result = C + a * (K - C * K);
+    if (mode == kBlendScreen) {
+        return C + a * (K - C * K);
     }
-    WHEN(mode == kBlendLighten) {
-        result = C + a * (max(C, K) - C);
+    if (mode == kBlendLighten) {
+        return C + a * (max(C, K) - C);
     }
-    WHEN(mode == kBlendDarken) {
-        result = C + a * (min(C, K) - C);
+    if (mode == kBlendDarken) {
+        return C + a * (min(C, K) - C);
     }
-    return result;
+    return C;
 }
 
 // One layer's sample at a shaded point.
