@@ -175,11 +175,16 @@ TEST(Render, SameFrameTwiceIsIdentical) {
     }
 }
 
+// One file per accepted format from Debian's assimp-testmodels.
 TEST(Render, RealMeshesFromAssimpTestModels) {
-    for (const char* file : {"OBJ/spider.obj", "PLY/Wuson.ply"}) {
+    for (const char* file :
+         {"OBJ/spider.obj", "PLY/Wuson.ply", "STL/Spider_binary.stl", "OFF/Wuson.off",
+          "glTF2/BoxTextured-glTF/BoxTextured.gltf", "glTF2/BoxBadNormals-glTF-Binary/BoxBadNormals.glb",
+          "FBX/spider.fbx", "Collada/duck.dae", "3DS/fels.3ds", "BLEND/Suzanne_248.blend"}) {
         const fs::path path = fs::path("/usr/share/assimp/models") / file;
         if (!fs::exists(path)) {
-            GTEST_SKIP() << path << " missing (Debian package assimp-testmodels)";
+            ADD_FAILURE() << path << " missing (Debian package assimp-testmodels)";
+            continue;
         }
         renderer().setMesh(importMesh(path));
         RenderSettings s = small(ShadingBackend::Auto);
