@@ -6,9 +6,13 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   return()
 endif()
 
+# All fuzzers: `cmake --build --preset fuzz` builds this target only.
+add_custom_target(primshade_fuzzers)
+
 # primshade_fuzzer(NAME LIBS...): fuzz_NAME from fuzz_NAME.cpp.
 function(primshade_fuzzer name)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
+  add_dependencies(primshade_fuzzers fuzz_${name})
   target_link_libraries(fuzz_${name} PRIVATE ${ARGN})
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)

@@ -1,18 +1,28 @@
 #!/usr/bin/env bash
-# The whole test suite on a fresh Debian 12 machine: installs the dependencies, builds,
-# runs every CTest test, then installs primshade into build/install and builds and runs
-# the examples/ program against the installed package only.
+# The whole test suite on a fresh Debian 12 machine (what CI runs, docs/QUALITY.md):
+#  1. installs the dependencies, builds Release in build/, runs every CTest test, then
+#     installs primshade into build/install and builds and runs examples/ against it;
+#  2. clang-format and clang-tidy over the project sources (zero findings);
+#  3. the sanitizer suite: the `asan` preset (ASan + UBSan) in build-asan/, every test,
+#     leak detection on except for the gl label (Mesa leaks a little at unload);
+#  4. the libFuzzer targets (the `fuzz` preset, build-fuzz/), each for a bounded time.
+#
+# Environment (defaults keep the whole run well under 30 minutes on 2 cores):
+#   PRIMSHADE_FUZZ_SECONDS  seconds per fuzz target (default 60; 0 skips fuzzing)
+#   PRIMSHADE_SKIP_ASAN=1   skip step 3;  PRIMSHADE_SKIP_LINT=1  skip step 2
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
+jobs=$(nproc 2>/dev/null || echo 2)
+stage() { echo "== $1  [$(( $(date +%s) - start )) s]"; }
+
 ./scripts/install-deps.sh
 ./scripts/build.sh
-jobs=$(nproc 2>/dev/null || echo 2)
 
-echo "== unit, cli tests (Release)"
+stage "unit, cli, gl tests (Release)"
 ctest --test-dir build --output-on-failure -j "$jobs"
 
-echo "== installed package: cmake --install and examples/"
+stage "installed package: cmake --install and examples/"
 rm -rf build/install build/examples
 cmake --install build --prefix build/install >/dev/null
 cmake -S examples -B build/examples -G Ninja -DCMAKE_PREFIX_PATH="$(pwd)/build/install" >/dev/null
@@ -21,4 +31,30 @@ cmake --build build/examples
 test -s build/examples/example.png
 ./build/install/bin/primshade --version
 
-echo "== all tests passed in $(( $(date +%s) - start )) s"
+if [[ ${PRIMSHADE_SKIP_LINT:-0} != 1 ]]; then
+    stage "clang-format"
+    ./scripts/check-format.sh
+    stage "clang-tidy (build/compile_commands.json)"
+    ./scripts/run-clang-tidy.sh
+fi
+
+if [[ ${PRIMSHADE_SKIP_ASAN:-0} != 1 ]]; then
+    stage "sanitizer build (preset asan: ASan + UBSan, build-asan/)"
+    cmake --preset asan >/dev/null
+    cmake --build --preset asan -j "$jobs"
+    # The presets set ASAN_OPTIONS: detect_leaks=1 for every label but gl, 0 for gl.
+    stage "sanitizer suite, all labels but gl (detect_leaks=1)"
+    ctest --preset asan -j "$jobs"
+    stage "sanitizer suite, gl label (detect_leaks=0: Mesa)"
+    ctest --preset asan-gl -j "$jobs" --no-tests=ignore
+fi
+
+fuzz_seconds=${PRIMSHADE_FUZZ_SECONDS:-60}
+if [[ $fuzz_seconds != 0 ]]; then
+    stage "fuzzers (preset fuzz: clang, libFuzzer, build-fuzz/), ${fuzz_seconds} s each"
+    cmake --preset fuzz >/dev/null
+    cmake --build --preset fuzz -j "$jobs"
+    PRIMSHADE_FUZZ_SECONDS=$fuzz_seconds ./fuzz/run.sh
+fi
+
+stage "all tests passed in $(( $(date +%s) - start )) s"

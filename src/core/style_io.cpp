@@ -637,7 +637,7 @@ private:
             out = Background{true, kWhite};
             return;
         }
-        if (value.is_string() && value.get_ref<const std::string&>().starts_with("#") == false) {
+        if (value.is_string() && !value.get_ref<const std::string&>().starts_with("#")) {
             error(path, jsonQuoted(value.get_ref<const std::string&>()) +
                             " is not a colour (expected \"#rrggbb\", [r, g, b] in [0, 1] or \"transparent\")");
             return;

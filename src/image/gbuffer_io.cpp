@@ -275,7 +275,7 @@ GBuffer readPfmFolder(const fs::path& folder) {
                         " but normal.pfm is " + sizeText(g.width, g.height) + " (all files need one size)");
         }
         for (int c = 0; c < channels; ++c) {
-            g.*(kPlanes[static_cast<std::size_t>(kPfmFiles[f].firstPlane + c)].member) =
+            g.*(kPlanes[static_cast<std::size_t>(kPfmFiles[f].firstPlane) + static_cast<std::size_t>(c)].member) =
                 std::move(img.planes[static_cast<std::size_t>(c)]);
         }
     }
@@ -547,7 +547,7 @@ void writeGBufferPfm(const fs::path& folder, const GBuffer& g) {
             const std::size_t n = g.pixelCount();
             for (int c = 0; c < channels; ++c) {
                 const std::vector<float>& plane =
-                    g.*(kPlanes[static_cast<std::size_t>(kPfmFiles[f].firstPlane + c)].member);
+                    g.*(kPlanes[static_cast<std::size_t>(kPfmFiles[f].firstPlane) + static_cast<std::size_t>(c)].member);
                 float* dst = img.data.data() + c;
                 for (std::size_t i = 0; i < n; ++i) {
                     dst[i * static_cast<std::size_t>(channels)] = plane[i];

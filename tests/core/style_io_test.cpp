@@ -107,7 +107,7 @@ void expectRoundTrip(const Style& style) {
 }
 
 fs::path freshTempDir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("primshade_style_test_" + name + "_" + std::to_string(::getpid()));
+    fs::path dir = fs::temp_directory_path() / ("primshade_style_test_" + name + "_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;

@@ -55,7 +55,7 @@ inline std::string errorOf(const std::function<void()>& f) {
     try {
         f();
     } catch (const Error& e) {
-        const std::string what = e.what();
+        std::string what = e.what();
         EXPECT_EQ(what.find('\n'), std::string::npos) << "message is not one line: " << what;
         return what;
     } catch (const std::exception& e) {

@@ -72,14 +72,14 @@ struct FrameContext {
 // Resolves `style` for one frame. Throws Error (naming the layer and key) for what this
 // frame cannot evaluate: a per-pixel driver (depth, facing: not supported yet), a
 // distance driver without a distance, an anchored light (needs the mesh).
-FrameUniforms resolveFrame(const Style& style, const FrameContext& context);
+FrameUniforms resolveFrame(const Style& style, const FrameContext& ctx);
 
 // γ for fall-off f and cut-off c (radians), computed in double precision (SPEC §2):
 // f_eff = max(f, 0.01°); γ = ln(1/2) / log1p(-s(f_eff)^2) when f_eff < c, else 0.
 double intensityExponent(double falloffRad, double cutoffRad);
 
 // The unit view-space light direction for `light` evaluated at `time` (before anchors).
-Vec3d resolveLightDirection(const Light& light, const FrameContext& context);
+Vec3d resolveLightDirection(const Light& light, const FrameContext& ctx);
 
 // A keyed ramp evaluated at driver value x (stop by stop); a plain ramp as it is.
 Ramp evaluateRamp(const RampParam& ramp, double x);

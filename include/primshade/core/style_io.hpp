@@ -17,7 +17,7 @@ namespace primshade {
 // Parses a style. Throws StyleError listing every problem found (each prefixed with its
 // JSON path, e.g. "layers[2].cutoff: 200 is outside [0.01, 180]"). `sourceName` names
 // the file in messages.
-Style parseStyle(std::string_view json, const std::string& sourceName = "<style>");
+Style parseStyle(std::string_view text, const std::string& sourceName = "<style>");
 
 // Reads (at most limits::kMaxStyleFileBytes) and parses a style file.
 Style loadStyle(const std::filesystem::path& path);

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# clang-tidy (.clang-tidy) over every project source in a compile database, zero findings.
+#
+#   scripts/run-clang-tidy.sh [REGEX...]     default: every project file in the database
+#
+# Environment:
+#   PRIMSHADE_TIDY_BUILD  build folder holding compile_commands.json (default build, the
+#                         Release build scripts/build.sh makes)
+#   PRIMSHADE_TIDY_JOBS   parallel clang-tidy processes (default: nproc)
+#
+# Files under a prefix listed in scripts/tidy-pending.txt (one a line, # comments) are
+# analysed too but their findings are only reported: modules whose owners are still
+# writing them. The list is meant to become empty. Exit 1 on any other finding.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+build=${PRIMSHADE_TIDY_BUILD:-build}
+jobs=${PRIMSHADE_TIDY_JOBS:-$(nproc 2>/dev/null || echo 2)}
+db="$build/compile_commands.json"
+if [[ ! -f $db ]]; then
+    echo "run-clang-tidy: $db missing: configure first (scripts/build.sh)" >&2
+    exit 2
+fi
+
+# Project files of the database (generated sources in build folders are not ours to lint).
+mapfile -t all < <(python3 - "$db" "$root" <<'PY'
+import json, os, sys
+db, root = sys.argv[1], sys.argv[2]
+seen = set()
+for entry in json.load(open(db)):
+    f = os.path.normpath(os.path.join(entry.get("directory", ""), entry["file"]))
+    rel = os.path.relpath(f, root)
+    if rel.startswith("..") or rel.split(os.sep)[0].startswith("build"):
+        continue
+    if rel not in seen:
+        seen.add(rel)
+        print(rel)
+PY
+)
+pending=()
+if [[ -f scripts/tidy-pending.txt ]]; then
+    while IFS= read -r line; do
+        line=${line%%#*}; line=${line//[[:space:]]/}
+        [[ -n $line ]] && pending+=("$line")
+    done <scripts/tidy-pending.txt
+fi
+strict=(); report=()
+for f in "${all[@]}"; do
+    if (($#)); then
+        keep=0; for r in "$@"; do [[ $f =~ $r ]] && keep=1; done
+        ((keep)) || continue
+    fi
+    p=0; for pre in "${pending[@]}"; do [[ $f == "$pre"* ]] && p=1; done
+    if ((p)); then report+=("$f"); else strict+=("$f"); fi
+done
+
+# run-clang-tidy takes regexes; anchor each file.
+regexes() { local f; for f in "$@"; do printf '^%s$\n' "$(printf '%s' "$root/$f" | sed 's/[].[^$*+?(){}|\\]/\\&/g')"; done; }
+tidy() {
+    local out=$1; shift
+    mapfile -t rx < <(regexes "$@")
+    run-clang-tidy -j "$jobs" -p "$build" -quiet "${rx[@]}" 2>&1 | sed 's/\x1b\[[0-9;]*m//g' >"$out" && return 0
+    return 1
+}
+findings() { grep -E '^/.*:[0-9]+:[0-9]+: (warning|error): ' "$1" | sort -u || true; }
+
+start=$(date +%s)
+status=0
+log="$build/clang-tidy.log"
+if ((${#strict[@]})); then
+    if ! tidy "$log" "${strict[@]}" || [[ -n $(findings "$log") ]]; then
+        findings "$log"
+        echo "run-clang-tidy: $(findings "$log" | wc -l) finding(s) (full log: $log)" >&2
+        status=1
+    fi
+fi
+if ((${#report[@]})); then
+    tidy "$build/clang-tidy-pending.log" "${report[@]}" || true
+    n=$(findings "$build/clang-tidy-pending.log" | wc -l)
+    echo "run-clang-tidy: ${#report[@]} pending file(s) (scripts/tidy-pending.txt): $n finding(s), not fatal" \
+         "(log: $build/clang-tidy-pending.log)"
+fi
+echo "run-clang-tidy: ${#strict[@]} file(s) checked strictly in $(( $(date +%s) - start )) s, -j $jobs"
+exit "$status"
