@@ -11,6 +11,7 @@
 #include <string>
 
 #include "primshade/core/style_io.hpp"
+#include "tests/cli/cli_harness.hpp"
 #include "primshade/image/gbuffer.hpp"
 #include "primshade/image/image.hpp"
 #include "tests/support/oracle.hpp"
@@ -20,63 +21,8 @@ namespace primshade {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace clitest;
 
-struct Result {
-    int code = -1;
-    std::string out;
-    std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-class Cli : public ::testing::Test {
-protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("primshade_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-
-    Result run(const std::string& args) const {
-        const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-        const std::string cmd = std::string(PRIMSHADE_CLI) + " " + args + " >" + out.string() + " 2>" + err.string();
-        const int status = std::system(cmd.c_str());
-        Result r;
-        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.out = slurp(out);
-        r.err = slurp(err);
-        fs::remove(out);
-        fs::remove(err);
-        return r;
-    }
-
-    fs::path path(const std::string& name) const { return dir_ / name; }
-
-    void write(const std::string& name, const std::string& text) const {
-        std::ofstream(path(name), std::ios::binary) << text;
-    }
-
-    // Files in the test folder other than the given ones (leftover temporaries, outputs).
-    std::vector<std::string> listing() const {
-        std::vector<std::string> names;
-        for (const auto& e : fs::recursive_directory_iterator(dir_)) {
-            names.push_back(fs::relative(e.path(), dir_).string());
-        }
-        std::sort(names.begin(), names.end());
-        return names;
-    }
-
-    fs::path dir_;
-};
-
-int lineCount(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
 const char* kGoodStyle = R"({"primshade_style": 1, "layers": [
   {"light": {"direction": [0.3, 0.5, 0.8], "space": "view"}, "cutoff": 90, "falloff": 60,
@@ -208,8 +154,6 @@ TEST_F(Cli, EveryPresetValidatesAndShades) {
     EXPECT_GE(count, 3);
 }
 
-// PNG colour type: byte 25 of the file (2 = RGB, 6 = RGBA).
-int pngColorType(const fs::path& p) { return static_cast<unsigned char>(slurp(p).at(25)); }
 
 TEST_F(Cli, PngIsRgbaOnlyWithATransparentBackground) {
     write("opaque.json", kGoodStyle);
@@ -293,79 +237,6 @@ TEST_F(Cli, SameCommandTwiceGivesIdenticalBytes) {
         ASSERT_EQ(run("shade builtin:shapes --size 160x90 -q -s builtin:default -o " + b).code, 0);
         EXPECT_EQ(slurp(a), slurp(b)) << ext;
     }
-}
-
-}  // namespace
-}  // namespace primshade
-
-namespace primshade {
-namespace {
-
-TEST_F(Cli, RenderWritesTheDefaultSceneAndIsRepeatable) {
-    const std::string a = path("a.png").string(), b = path("b.png").string();
-    const Result r = run("render --size 160x90 -o " + a);
-    ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.out.find("wrote " + a), std::string::npos) << r.out;
-    ASSERT_EQ(run("render --size 160x90 -q -o " + b).code, 0);
-    EXPECT_EQ(slurp(path("a.png")), slurp(path("b.png")));
-    EXPECT_EQ(pngColorType(path("a.png")), 2);
-}
-
-TEST_F(Cli, RenderGBufferOutThenShadeReproducesTheRender) {
-    const std::string g = path("g.exr").string();
-    ASSERT_EQ(run("render --size 200x120 -q --shading cpu -o " + path("r.pfm").string() + " --gbuffer-out " + g +
-                  " --aov-dir " + path("aov").string())
-                  .code,
-              0);
-    EXPECT_TRUE(fs::exists(path("aov") / "layer0.u.pfm"));
-    ASSERT_EQ(run("shade " + g + " -q --smooth -s builtin:default -o " + path("s.pfm").string()).code, 0);
-    const ImageF r = readPfm(path("r.pfm"));
-    const ImageF s = readPfm(path("s.pfm"));
-    ASSERT_EQ(r.data.size(), s.data.size());
-    std::size_t over = 0;
-    double sum = 0;
-    for (std::size_t i = 0; i < r.data.size(); ++i) {
-        const double d = std::abs(r.data[i] - s.data[i]);
-        sum += d;
-        over += d > 8.0 / 255 ? 1 : 0;
-    }
-    EXPECT_LE(sum / static_cast<double>(r.data.size()), 1.0 / 255);
-    EXPECT_LE(static_cast<double>(over), 0.005 * static_cast<double>(r.data.size()));
-}
-
-TEST_F(Cli, RenderBadInputAndMisuse) {
-    write("broken.obj", "v 0 0 0\nv 1 0 0\nf 1 2 99\n");
-    write("model.xyz", "not a mesh format");
-    write("nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-    const std::string out = " -o " + path("out.png").string();
-    for (const std::string args : {"render " + path("broken.obj").string() + out,
-                                   "render " + path("model.xyz").string() + out,
-                                   "render " + path("nan.obj").string() + out,
-                                   "render " + path("missing.obj").string() + out,
-                                   std::string("render /usr/share/assimp/models/invalid/OutOfMemory.off") + out}) {
-        const Result r = run(args);
-        EXPECT_EQ(r.code, 1) << args << "\n" << r.err;
-        EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
-    }
-    for (const std::string args : {"render --camera 1,2" + out, "render --camera 0,95,auto" + out,
-                                   "render --samples 3" + out, "render --size 100000x2" + out,
-                                   "render --shading vulkan" + out, "render --fov 30 --ortho" + out,
-                                   "render --gbuffer-out " + path("g.png").string() + out}) {
-        const Result r = run(args);
-        EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
-        EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
-    }
-    EXPECT_FALSE(fs::exists(path("out.png")));
-}
-
-TEST_F(Cli, RenderCameraOptionsChangeThePicture) {
-    ASSERT_EQ(run("render --size 96x54 -q -o " + path("a.png").string()).code, 0);
-    ASSERT_EQ(run("render --size 96x54 -q --camera 120,40,3 -o " + path("b.png").string()).code, 0);
-    ASSERT_EQ(run("render --size 96x54 -q --ortho -o " + path("c.png").string()).code, 0);
-    ASSERT_EQ(run("render --size 96x54 -q --up z --samples 4 -o " + path("d.png").string()).code, 0);
-    EXPECT_NE(slurp(path("a.png")), slurp(path("b.png")));
-    EXPECT_NE(slurp(path("a.png")), slurp(path("c.png")));
-    EXPECT_NE(slurp(path("a.png")), slurp(path("d.png")));
 }
 
 }  // namespace

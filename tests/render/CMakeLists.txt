@@ -1,1 +1,1 @@
-primshade_test(render_tests "render;gl" SOURCES render_test.cpp LIBS primshade::render primshade::geometry PkgConfig::STB)
+primshade_test(render_tests render SOURCES render_test.cpp LIBS primshade::render primshade::geometry PkgConfig::STB)
