@@ -37,7 +37,7 @@ add_library(primshade_gl
 add_library(primshade::gl ALIAS primshade_gl)
 set_target_properties(primshade_gl PROPERTIES EXPORT_NAME gl OUTPUT_NAME primshade_gl POSITION_INDEPENDENT_CODE ON)
 target_include_directories(primshade_gl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(primshade_gl PUBLIC primshade_core primshade_image PRIVATE PkgConfig::EPOXY OpenGL::EGL)
+target_link_libraries(primshade_gl PUBLIC primshade_core primshade_image PRIVATE PkgConfig::EPOXY OpenGL::EGL TBB::tbb)
 primshade_warnings(primshade_gl)
 install(TARGETS primshade_gl EXPORT primshadeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

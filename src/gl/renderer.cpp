@@ -3,12 +3,15 @@
 
 #include <epoxy/gl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
+
+#include <tbb/parallel_for.h>
 
 #include "packing.hpp"
 #include "primshade/core/error.hpp"
@@ -360,9 +363,13 @@ GBuffer Renderer::readGBuffer() {
     for (auto* plane : {&g.nx, &g.ny, &g.nz, &g.px, &g.py, &g.pz, &g.tx, &g.ty, &g.tz, &g.k, &g.a}) {
         plane->assign(n, 0.0f);
     }
-    float zMin = std::numeric_limits<float>::infinity(), zMax = -zMin;
-    for (int y = 0; y < H; ++y) {
+    // Unpacked in parallel, one row per task; the depth range reduces per row (min and
+    // max are exact, so the result does not depend on the partition).
+    std::vector<float> rowMin(static_cast<std::size_t>(H), std::numeric_limits<float>::infinity());
+    std::vector<float> rowMax(static_cast<std::size_t>(H), -std::numeric_limits<float>::infinity());
+    tbb::parallel_for(0, H, [&](int y) {
         const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
         for (int x = 0; x < W; ++x) {
             const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
             const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
@@ -380,10 +387,14 @@ GBuffer Renderer::readGBuffer() {
             g.a[i] = A;
             g.k[i] = t1[s + 3];
             g.px[i] = tp[s], g.py[i] = tp[s + 1], g.pz[i] = tp[s + 2];
-            zMin = std::min(zMin, -tp[s + 2]);
-            zMax = std::max(zMax, -tp[s + 2]);
+            lo = std::min(lo, -tp[s + 2]);
+            hi = std::max(hi, -tp[s + 2]);
         }
-    }
+        rowMin[static_cast<std::size_t>(y)] = lo;
+        rowMax[static_cast<std::size_t>(y)] = hi;
+    });
+    const float zMin = *std::min_element(rowMin.begin(), rowMin.end());
+    const float zMax = *std::max_element(rowMax.begin(), rowMax.end());
     if (m.rendered && zMin <= zMax) {
         g.depthRange = std::array<double, 2>{std::max(0.0, static_cast<double>(zMin)), static_cast<double>(zMax)};
     }

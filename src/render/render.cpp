@@ -139,6 +139,9 @@ RenderResult SceneRenderer::render(const Style& style, const RenderSettings& set
         result.image.intensity = std::move(exact.intensity);
     }
     if (settings.keepGBuffer) {
+        // The depth range a render's depth drivers use (SPEC §6): the bounding sphere's.
+        const auto range = sphereDepthRange(camera, sphere);
+        outputGBuffer->depthRange = std::array<double, 2>{range[0], range[1]};
         result.gbuffer = std::move(outputGBuffer);
     }
     return result;
