@@ -15,7 +15,8 @@ primshade::Mesh bare(primshade::Mesh m, bool keepUvs) {
     m.normals.clear();
     m.tangents.clear();
     m.curvature.clear();
-    if (!keepUvs) m.uvs.clear();
+    if (!keepUvs)
+        m.uvs.clear();
     return m;
 }
 
@@ -28,8 +29,8 @@ void runPrepare(benchmark::State& state, const primshade::Mesh& input) {
         benchmark::DoNotOptimize(m.curvature.data());
     }
     state.counters["triangles"] = static_cast<double>(input.triangleCount());
-    state.counters["tri/s"] = benchmark::Counter(static_cast<double>(input.triangleCount()),
-                                                 benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["tri/s"] =
+        benchmark::Counter(static_cast<double>(input.triangleCount()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 // 500 x 250 sphere: 249,000 triangles. No UVs: the curvature tangent field for everything.
@@ -56,14 +57,16 @@ BENCHMARK(BM_PrepareKnot250kWithUvs)->Unit(benchmark::kMillisecond)->UseRealTime
 void BM_StepNormals(benchmark::State& state) {
     static const primshade::Mesh input = bare(primshade::makeSphere(1.0, 500, 250), false);
     primshade::Mesh m = input;
-    for (auto _ : state) primshade::computeNormals(m);
+    for (auto _ : state)
+        primshade::computeNormals(m);
 }
 BENCHMARK(BM_StepNormals)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_StepCurvature(benchmark::State& state) {
     static const primshade::Mesh input = bare(primshade::makeSphere(1.0, 500, 250), false);
     primshade::Mesh m = input;
-    for (auto _ : state) primshade::computeCurvature(m);
+    for (auto _ : state)
+        primshade::computeCurvature(m);
 }
 BENCHMARK(BM_StepCurvature)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -74,12 +77,14 @@ void BM_StepTangentField(benchmark::State& state) {
         return m;
     }();
     primshade::Mesh m = input;
-    for (auto _ : state) primshade::computeTangents(m);
+    for (auto _ : state)
+        primshade::computeTangents(m);
 }
 BENCHMARK(BM_StepTangentField)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_DefaultScene(benchmark::State& state) {
-    for (auto _ : state) benchmark::DoNotOptimize(primshade::makeDefaultScene().curvature.data());
+    for (auto _ : state)
+        benchmark::DoNotOptimize(primshade::makeDefaultScene().curvature.data());
 }
 BENCHMARK(BM_DefaultScene)->Unit(benchmark::kMillisecond)->UseRealTime();
 

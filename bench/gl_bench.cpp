@@ -59,13 +59,15 @@ Mesh sphere(int segments, int rings) {
             const float nz = static_cast<float>(std::sin(theta) * std::cos(phi));
             m.positions.insert(m.positions.end(), {nx, ny, nz});
             m.normals.insert(m.normals.end(), {nx, ny, nz});
-            m.tangents.insert(m.tangents.end(), {static_cast<float>(std::cos(phi)), 0.0f, static_cast<float>(-std::sin(phi))});
+            m.tangents.insert(m.tangents.end(),
+                              {static_cast<float>(std::cos(phi)), 0.0f, static_cast<float>(-std::sin(phi))});
             m.curvature.push_back(1.0f);
         }
     }
     for (int r = 0; r < rings; ++r) {
         for (int s = 0; s < segments; ++s) {
-            const auto a = static_cast<std::uint32_t>(r * (segments + 1) + s), b = a + static_cast<std::uint32_t>(segments + 1);
+            const auto a = static_cast<std::uint32_t>(r * (segments + 1) + s),
+                       b = a + static_cast<std::uint32_t>(segments + 1);
             m.indices.insert(m.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
         }
     }
@@ -84,8 +86,8 @@ void shadePass(benchmark::State& state, bool smooth, bool storage = false) {
         r.renderShading(frame, smooth, true);  // glFinish inside
     }
     state.counters["fps"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
-    state.counters["Mpix_prim/s"] = benchmark::Counter(
-        static_cast<double>(g.pixelCount()) * layers / 1e6, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["Mpix_prim/s"] = benchmark::Counter(static_cast<double>(g.pixelCount()) * layers / 1e6,
+                                                       benchmark::Counter::kIsIterationInvariantRate);
     r.setForceStorageBuffers(false);
 }
 

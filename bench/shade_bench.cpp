@@ -43,8 +43,8 @@ void run(benchmark::State& state, int threads, bool reference) {
         benchmark::DoNotOptimize(out.color.data.data());
     }
     state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(g.pixelCount()) * layers);
-    state.counters["Mpix_prim/s"] = benchmark::Counter(
-        static_cast<double>(g.pixelCount()) * layers / 1e6, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["Mpix_prim/s"] = benchmark::Counter(static_cast<double>(g.pixelCount()) * layers / 1e6,
+                                                       benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_ShadeSimd(benchmark::State& state) { run(state, 0, false); }

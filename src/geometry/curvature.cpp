@@ -22,7 +22,8 @@ namespace {
 // cot of the angle between a and b; 0 for degenerate corners.
 double cotangent(V3 a, V3 b) {
     const double s = detail::length(detail::cross(a, b));
-    if (!(s > 1e-300)) return 0;
+    if (!(s > 1e-300))
+        return 0;
     return detail::dot(a, b) / s;
 }
 
@@ -34,14 +35,18 @@ bool isInteriorVertex(const detail::Topology& topo, std::uint32_t v, std::vector
     for (std::uint32_t q = topo.incidentOffset[v]; q < topo.incidentOffset[v + 1]; ++q) {
         const std::uint32_t* c = &topo.triangles[3 * topo.incident[q]];
         for (int k = 0; k < 3; ++k)
-            if (c[k] != v) scratch.push_back(c[k]);
+            if (c[k] != v)
+                scratch.push_back(c[k]);
     }
-    if (scratch.empty()) return false;
+    if (scratch.empty())
+        return false;
     std::sort(scratch.begin(), scratch.end());
     for (std::size_t s = 0; s < scratch.size();) {
         std::size_t e = s;
-        while (e < scratch.size() && scratch[e] == scratch[s]) ++e;
-        if (e - s != 2) return false;
+        while (e < scratch.size() && scratch[e] == scratch[s])
+            ++e;
+        if (e - s != 2)
+            return false;
         s = e;
     }
     return true;
@@ -59,7 +64,8 @@ std::vector<double> smoothOnce(const detail::Topology& topo, const std::vector<d
             for (std::uint32_t q = topo.incidentOffset[v]; q < topo.incidentOffset[v + 1]; ++q) {
                 const std::uint32_t* c = &topo.triangles[3 * topo.incident[q]];
                 for (int k = 0; k < 3; ++k) {
-                    if (c[k] == v) continue;
+                    if (c[k] == v)
+                        continue;
                     sum += x[c[k]];
                     ++count;
                 }
@@ -114,13 +120,15 @@ void computeCurvature(Mesh& mesh) {
     std::vector<double> fixedH = h;
     detail::parallelChunks(w, [&](std::size_t b, std::size_t e) {
         for (std::size_t v = b; v < e; ++v) {
-            if (interior[v]) continue;
+            if (interior[v])
+                continue;
             double sum = 0;
             std::size_t count = 0;
             for (std::uint32_t q = topo.incidentOffset[v]; q < topo.incidentOffset[v + 1]; ++q) {
                 const std::uint32_t* c = &topo.triangles[3 * topo.incident[q]];
                 for (int k = 0; k < 3; ++k) {
-                    if (c[k] == v || !interior[c[k]]) continue;
+                    if (c[k] == v || !interior[c[k]])
+                        continue;
                     sum += h[c[k]];
                     ++count;
                 }
@@ -133,7 +141,8 @@ void computeCurvature(Mesh& mesh) {
     const double radius = boundingSphere(mesh).radius;
     mesh.curvature.resize(mesh.vertexCount());
     detail::parallelChunks(mesh.vertexCount(), [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) mesh.curvature[i] = static_cast<float>(smooth[topo.weldOf[i]] * radius);
+        for (std::size_t i = b; i < e; ++i)
+            mesh.curvature[i] = static_cast<float>(smooth[topo.weldOf[i]] * radius);
     });
 }
 
@@ -154,10 +163,12 @@ std::vector<Sym3> shapeOperators(const Mesh& mesh, const Topology& topo, const s
             for (std::uint32_t q = topo.incidentOffset[v]; q < topo.incidentOffset[v + 1]; ++q) {
                 const std::uint32_t* c = &topo.triangles[3 * topo.incident[q]];
                 for (int k = 0; k < 3; ++k) {
-                    if (c[k] == v) continue;
+                    if (c[k] == v)
+                        continue;
                     const V3 edge = topo.position(mesh, c[k]) - p;
                     const double len2 = dot(edge, edge);
-                    if (!(len2 > 0)) continue;
+                    if (!(len2 > 0))
+                        continue;
                     const double inv = 1.0 / std::sqrt(len2);  // unit-length equations
                     const V3 dn = normals[c[k]] - n;
                     const double eu = dot(edge, u) * inv, ev = dot(edge, t) * inv;
@@ -173,13 +184,17 @@ std::vector<Sym3> shapeOperators(const Mesh& mesh, const Topology& topo, const s
                 }
             }
             // Solve the 3x3 system (Cramer's rule; m02 = 0).
-            const double det = m00 * (m11 * m22 - m12 * m12) - m01 * (m01 * m22 - m12 * m02) +
-                               m02 * (m01 * m12 - m11 * m02);
+            const double det =
+                m00 * (m11 * m22 - m12 * m12) - m01 * (m01 * m22 - m12 * m02) + m02 * (m01 * m12 - m11 * m02);
             const double scale = m00 * m11 * m22;
-            if (!(std::abs(det) > 1e-12 * scale) || !(scale > 0)) continue;
-            const double a = (r0 * (m11 * m22 - m12 * m12) - m01 * (r1 * m22 - m12 * r2) + m02 * (r1 * m12 - m11 * r2)) / det;
-            const double bb = (m00 * (r1 * m22 - m12 * r2) - r0 * (m01 * m22 - m12 * m02) + m02 * (m01 * r2 - r1 * m02)) / det;
-            const double cc = (m00 * (m11 * r2 - r1 * m12) - m01 * (m01 * r2 - r1 * m02) + r0 * (m01 * m12 - m11 * m02)) / det;
+            if (!(std::abs(det) > 1e-12 * scale) || !(scale > 0))
+                continue;
+            const double a =
+                (r0 * (m11 * m22 - m12 * m12) - m01 * (r1 * m22 - m12 * r2) + m02 * (r1 * m12 - m11 * r2)) / det;
+            const double bb =
+                (m00 * (r1 * m22 - m12 * r2) - r0 * (m01 * m22 - m12 * m02) + m02 * (m01 * r2 - r1 * m02)) / det;
+            const double cc =
+                (m00 * (m11 * r2 - r1 * m12) - m01 * (m01 * r2 - r1 * m02) + r0 * (m01 * m12 - m11 * m02)) / det;
             // S = a u u^T + b (u t^T + t u^T) + c t t^T
             Sym3& s = raw[v];
             const double U[3] = {u.x, u.y, u.z}, T[3] = {t.x, t.y, t.z};
@@ -199,8 +214,10 @@ std::vector<Sym3> shapeOperators(const Mesh& mesh, const Topology& topo, const s
             for (std::uint32_t q = topo.incidentOffset[v]; q < topo.incidentOffset[v + 1]; ++q) {
                 const std::uint32_t* c = &topo.triangles[3 * topo.incident[q]];
                 for (int k = 0; k < 3; ++k) {
-                    if (c[k] == v) continue;
-                    for (int m = 0; m < 6; ++m) sum.m[m] += raw[c[k]].m[m];
+                    if (c[k] == v)
+                        continue;
+                    for (int m = 0; m < 6; ++m)
+                        sum.m[m] += raw[c[k]].m[m];
                     ++count;
                 }
             }

@@ -17,10 +17,12 @@ constexpr std::uint64_t kHuge = ~std::uint64_t{0};
 
 // A decimal count; values beyond 2^64 - 1 saturate. nullopt if not all digits.
 std::optional<std::uint64_t> parseCount(std::string_view s) {
-    if (s.empty() || s.size() > 40) return std::nullopt;
+    if (s.empty() || s.size() > 40)
+        return std::nullopt;
     std::uint64_t v = 0;
     for (char c : s) {
-        if (c < '0' || c > '9') return std::nullopt;
+        if (c < '0' || c > '9')
+            return std::nullopt;
         const std::uint64_t d = static_cast<std::uint64_t>(c - '0');
         v = v > (kHuge - d) / 10 ? kHuge : v * 10 + d;
     }
@@ -29,7 +31,8 @@ std::optional<std::uint64_t> parseCount(std::string_view s) {
 
 // count x perElement, saturating.
 std::uint64_t product(std::uint64_t count, std::uint64_t perElement) {
-    if (perElement != 0 && count > kHuge / perElement) return kHuge;
+    if (perElement != 0 && count > kHuge / perElement)
+        return kHuge;
     return count * perElement;
 }
 
@@ -46,8 +49,8 @@ void checkFits(const std::string& what, const char* format, std::uint64_t needed
                const std::string& claim) {
     if (needed > available)
         fail(what, std::string(format) + " header declares " + claim + ", which needs at least " +
-                       (needed == kHuge ? std::string("2^64") : std::to_string(needed)) + " bytes, but the file holds " +
-                       std::to_string(available));
+                       (needed == kHuge ? std::string("2^64") : std::to_string(needed)) +
+                       " bytes, but the file holds " + std::to_string(available));
 }
 
 // Whitespace-separated tokens of `s`, skipping '#' comments to the end of their line.
@@ -59,10 +62,12 @@ std::vector<std::string_view> offTokens(std::string_view s, std::size_t maxToken
         if (std::isspace(c)) {
             ++i;
         } else if (c == '#') {
-            while (i < s.size() && s[i] != '\n') ++i;
+            while (i < s.size() && s[i] != '\n')
+                ++i;
         } else {
             const std::size_t b = i;
-            while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i])) && s[i] != '#') ++i;
+            while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i])) && s[i] != '#')
+                ++i;
             out.push_back(s.substr(b, i - b));
         }
     }
@@ -77,14 +82,19 @@ void checkOffHeader(std::string_view head, std::uintmax_t fileSize, const std::s
     if (k < tok.size() && tok[k].size() >= 3 && tok[k].substr(tok[k].size() - 3) == "OFF") {
         const bool hasDimension = tok[k].find('n') != std::string_view::npos;  // nOFF: dimension follows
         ++k;
-        if (hasDimension) ++k;
+        if (hasDimension)
+            ++k;
     }
-    if (k + 1 >= tok.size()) return;  // no counts: Assimp reports the format error
-    if (!tok[k].empty() && tok[k][0] == '-') fail(what, "OFF header declares a negative vertex count");
-    if (!tok[k + 1].empty() && tok[k + 1][0] == '-') fail(what, "OFF header declares a negative face count");
+    if (k + 1 >= tok.size())
+        return;  // no counts: Assimp reports the format error
+    if (!tok[k].empty() && tok[k][0] == '-')
+        fail(what, "OFF header declares a negative vertex count");
+    if (!tok[k + 1].empty() && tok[k + 1][0] == '-')
+        fail(what, "OFF header declares a negative face count");
     const auto vertices = parseCount(tok[k]);
     const auto faces = parseCount(tok[k + 1]);
-    if (!vertices || !faces) return;
+    if (!vertices || !faces)
+        return;
     checkLimit(what, "OFF", "vertices", *vertices, limits::kMaxMeshVertices);
     checkLimit(what, "OFF", "faces", *faces, limits::kMaxMeshTriangles);
     const std::uint64_t needed = product(*vertices, 6) + product(*faces, 2);
@@ -99,16 +109,20 @@ void checkPlyHeader(std::string_view head, std::uintmax_t fileSize, const std::s
     std::vector<std::vector<std::string_view>> lines;
     while (pos < head.size()) {
         std::size_t eol = head.find('\n', pos);
-        if (eol == std::string_view::npos) break;
+        if (eol == std::string_view::npos)
+            break;
         std::string_view line = head.substr(pos, eol - pos);
         pos = eol + 1;
         std::vector<std::string_view> words;
         std::size_t i = 0;
         while (i < line.size()) {
-            while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+            while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])))
+                ++i;
             const std::size_t b = i;
-            while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-            if (i > b) words.push_back(line.substr(b, i - b));
+            while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i])))
+                ++i;
+            if (i > b)
+                words.push_back(line.substr(b, i - b));
         }
         if (!words.empty() && words[0] == "end_header") {
             dataStart = pos;
@@ -116,9 +130,10 @@ void checkPlyHeader(std::string_view head, std::uintmax_t fileSize, const std::s
         }
         lines.push_back(std::move(words));
     }
-    if (lines.empty() || lines[0].empty() || lines[0][0] != "ply") fail(what, "not a PLY file (no \"ply\" signature)");
-    if (!dataStart) fail(what, "PLY header has no end_header line within its first " +
-                                   std::to_string(kHeaderScanBytes) + " bytes");
+    if (lines.empty() || lines[0].empty() || lines[0][0] != "ply")
+        fail(what, "not a PLY file (no \"ply\" signature)");
+    if (!dataStart)
+        fail(what, "PLY header has no end_header line within its first " + std::to_string(kHeaderScanBytes) + " bytes");
     bool ascii = true;
     struct Element {
         std::string name;
@@ -127,44 +142,56 @@ void checkPlyHeader(std::string_view head, std::uintmax_t fileSize, const std::s
     };
     std::vector<Element> elements;
     const auto scalarSize = [](std::string_view t) -> std::uint64_t {
-        if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-        if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-        if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
-        if (t == "double" || t == "float64") return 8;
+        if (t == "char" || t == "uchar" || t == "int8" || t == "uint8")
+            return 1;
+        if (t == "short" || t == "ushort" || t == "int16" || t == "uint16")
+            return 2;
+        if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32")
+            return 4;
+        if (t == "double" || t == "float64")
+            return 8;
         return 1;  // unknown type: Assimp rejects it; 1 keeps the bound conservative
     };
     for (const auto& w : lines) {
-        if (w.empty()) continue;
+        if (w.empty())
+            continue;
         if (w[0] == "format" && w.size() >= 2) {
             ascii = w[1] == "ascii";
         } else if (w[0] == "element" && w.size() >= 3) {
             if (!w[2].empty() && w[2][0] == '-')
                 fail(what, "PLY header declares a negative count for element \"" + std::string(w[1]) + "\"");
             const auto count = parseCount(w[2]);
-            if (!count) fail(what, "PLY header: element \"" + std::string(w[1]) + "\" has no valid count");
+            if (!count)
+                fail(what, "PLY header: element \"" + std::string(w[1]) + "\" has no valid count");
             elements.push_back({std::string(w[1]), *count, 0});
         } else if (w[0] == "property" && !elements.empty()) {
             std::uint64_t size = 2;  // ascii: a digit and a separator
-            if (!ascii) size = w.size() >= 3 && w[1] == "list" ? scalarSize(w[2]) : (w.size() >= 2 ? scalarSize(w[1]) : 1);
+            if (!ascii)
+                size = w.size() >= 3 && w[1] == "list" ? scalarSize(w[2]) : (w.size() >= 2 ? scalarSize(w[1]) : 1);
             elements.back().minBytes += size;
         }
     }
     const std::uintmax_t available = fileSize - std::min<std::uintmax_t>(fileSize, *dataStart);
     std::uint64_t needed = 0;
     for (const Element& e : elements) {
-        if (e.name == "vertex") checkLimit(what, "PLY", "vertices", e.count, limits::kMaxMeshVertices);
-        if (e.name == "face") checkLimit(what, "PLY", "faces", e.count, limits::kMaxMeshTriangles);
+        if (e.name == "vertex")
+            checkLimit(what, "PLY", "vertices", e.count, limits::kMaxMeshVertices);
+        if (e.name == "face")
+            checkLimit(what, "PLY", "faces", e.count, limits::kMaxMeshTriangles);
         const std::uint64_t bytes = product(e.count, std::max<std::uint64_t>(1, e.minBytes));
         needed = needed > kHuge - bytes ? kHuge : needed + bytes;
         checkFits(what, "PLY", needed, available,
-                  std::to_string(e.count) + " elements \"" + e.name + "\" (" + std::to_string(std::max<std::uint64_t>(1, e.minBytes)) +
-                      " bytes or more each" + (elements.size() > 1 ? ", with the elements before it" : "") + ")");
+                  std::to_string(e.count) + " elements \"" + e.name + "\" (" +
+                      std::to_string(std::max<std::uint64_t>(1, e.minBytes)) + " bytes or more each" +
+                      (elements.size() > 1 ? ", with the elements before it" : "") + ")");
     }
 }
 
 void checkStlHeader(std::string_view head, std::uintmax_t fileSize, const std::string& what) {
-    if (head.size() >= 5 && head.substr(0, 5) == "solid") return;  // ASCII STL
-    if (head.size() < 84) return;                                   // Assimp reports it
+    if (head.size() >= 5 && head.substr(0, 5) == "solid")
+        return;  // ASCII STL
+    if (head.size() < 84)
+        return;  // Assimp reports it
     std::uint32_t count = 0;
     const unsigned char* p = reinterpret_cast<const unsigned char*>(head.data()) + 80;
     count = static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |

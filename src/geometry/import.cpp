@@ -17,10 +17,10 @@
 #include <vector>
 
 #include <assimp/BaseImporter.h>
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include "header_check.hpp"
 #include "primshade/core/error.hpp"
@@ -38,19 +38,22 @@ constexpr double kStlCreaseAngleDeg = 60;
 
 std::string lowerExtension(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return ext;
 }
 
 std::string acceptedList() {
     std::string s;
-    for (const std::string& e : supportedMeshExtensions()) s += (s.empty() ? "" : " ") + e;
+    for (const std::string& e : supportedMeshExtensions())
+        s += (s.empty() ? "" : " ") + e;
     return s;
 }
 
 std::string readHead(const std::filesystem::path& path, std::uintmax_t size, const std::string& what) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(what + ": cannot open file");
+    if (!in)
+        throw Error(what + ": cannot open file");
     std::string head(static_cast<std::size_t>(std::min<std::uintmax_t>(size, detail::kHeaderScanBytes)), '\0');
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(in.gcount()));
@@ -65,7 +68,8 @@ struct Instance {
 // Every (mesh, accumulated node transform) of the scene, depth first, without recursion.
 std::vector<Instance> collectInstances(const aiScene& scene, const std::string& what) {
     std::vector<Instance> out;
-    if (!scene.mRootNode) return out;
+    if (!scene.mRootNode)
+        return out;
     std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene.mRootNode, scene.mRootNode->mTransformation}};
     std::size_t vertices = 0, faces = 0;
     while (!stack.empty()) {
@@ -73,9 +77,11 @@ std::vector<Instance> collectInstances(const aiScene& scene, const std::string& 
         stack.pop_back();
         for (unsigned i = 0; i < node->mNumMeshes; ++i) {
             const unsigned id = node->mMeshes[i];
-            if (id >= scene.mNumMeshes || !scene.mMeshes[id]) throw Error(what + ": node references a missing mesh");
+            if (id >= scene.mNumMeshes || !scene.mMeshes[id])
+                throw Error(what + ": node references a missing mesh");
             const aiMesh* mesh = scene.mMeshes[id];
-            if (!(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+            if (!(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE))
+                continue;
             vertices += mesh->mNumVertices;
             faces += mesh->mNumFaces;
             if (vertices > limits::kMaxMeshVertices || faces > limits::kMaxMeshTriangles)
@@ -85,7 +91,8 @@ std::vector<Instance> collectInstances(const aiScene& scene, const std::string& 
             out.push_back({mesh, m});
         }
         for (unsigned c = node->mNumChildren; c-- > 0;) {
-            if (node->mChildren[c]) stack.emplace_back(node->mChildren[c], m * node->mChildren[c]->mTransformation);
+            if (node->mChildren[c])
+                stack.emplace_back(node->mChildren[c], m * node->mChildren[c]->mTransformation);
         }
     }
     return out;
@@ -94,7 +101,8 @@ std::vector<Instance> collectInstances(const aiScene& scene, const std::string& 
 void checkFinitePositions(const aiScene& scene, const std::string& what) {
     for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
         const aiMesh* mesh = scene.mMeshes[m];
-        if (!mesh || !mesh->mVertices) continue;
+        if (!mesh || !mesh->mVertices)
+            continue;
         for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
             const aiVector3D& p = mesh->mVertices[v];
             if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
@@ -112,10 +120,12 @@ bool finiteNonZero(const aiVector3D& v) {
 Mesh mergeInstances(const std::vector<Instance>& instances, std::vector<char>& authored, const std::string& what) {
     Mesh mesh;
     bool anyUv = false;
-    for (const Instance& in : instances) anyUv = anyUv || (in.mesh->HasTextureCoords(0) && in.mesh->mNumUVComponents[0] >= 2);
+    for (const Instance& in : instances)
+        anyUv = anyUv || (in.mesh->HasTextureCoords(0) && in.mesh->mNumUVComponents[0] >= 2);
     for (const Instance& in : instances) {
         const aiMesh& m = *in.mesh;
-        if (!m.mVertices) continue;
+        if (!m.mVertices)
+            continue;
         const std::uint32_t base = static_cast<std::uint32_t>(mesh.vertexCount());
         aiMatrix3x3 normalMatrix(in.transform);
         const bool mirrored = normalMatrix.Determinant() < 0;
@@ -124,10 +134,12 @@ Mesh mergeInstances(const std::vector<Instance>& instances, std::vector<char>& a
             const aiVector3D p = in.transform * m.mVertices[v];
             mesh.positions.insert(mesh.positions.end(), {p.x, p.y, p.z});
             aiVector3D n(0, 0, 0);
-            if (m.mNormals && finiteNonZero(m.mNormals[v])) n = normalMatrix * m.mNormals[v];
+            if (m.mNormals && finiteNonZero(m.mNormals[v]))
+                n = normalMatrix * m.mNormals[v];
             const bool ok = finiteNonZero(n);
             authored.push_back(ok ? 1 : 0);
-            if (ok) n.Normalize();
+            if (ok)
+                n.Normalize();
             mesh.normals.insert(mesh.normals.end(), {n.x, n.y, n.z});
             if (anyUv) {
                 const bool has = m.HasTextureCoords(0) && m.mNumUVComponents[0] >= 2;
@@ -137,7 +149,8 @@ Mesh mergeInstances(const std::vector<Instance>& instances, std::vector<char>& a
         }
         for (unsigned f = 0; f < m.mNumFaces; ++f) {
             const aiFace& face = m.mFaces[f];
-            if (face.mNumIndices != 3 || !face.mIndices) continue;  // points and lines
+            if (face.mNumIndices != 3 || !face.mIndices)
+                continue;  // points and lines
             std::uint32_t tri[3];
             for (int k = 0; k < 3; ++k) {
                 if (face.mIndices[k] >= m.mNumVertices)
@@ -146,7 +159,8 @@ Mesh mergeInstances(const std::vector<Instance>& instances, std::vector<char>& a
                                 std::to_string(m.mNumVertices) + " vertices");
                 tri[k] = base + face.mIndices[k];
             }
-            if (mirrored) std::swap(tri[1], tri[2]);  // keep counter-clockwise front faces
+            if (mirrored)
+                std::swap(tri[1], tri[2]);  // keep counter-clockwise front faces
             mesh.indices.insert(mesh.indices.end(), tri, tri + 3);
         }
     }
@@ -182,18 +196,24 @@ Mesh importMesh(const std::filesystem::path& path) {
                     "\"; accepted: " + acceptedList());
 
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) throw Error(what + ": no such file");
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw Error(what + ": no such file");
     const std::uintmax_t size = std::filesystem::file_size(path, ec);
-    if (ec) throw Error(what + ": cannot read file size: " + ec.message());
-    if (size == 0) throw Error(what + ": file is empty");
+    if (ec)
+        throw Error(what + ": cannot read file size: " + ec.message());
+    if (size == 0)
+        throw Error(what + ": file is empty");
     if (size > limits::kMaxMeshFileBytes)
         throw Error(what + ": file is " + std::to_string(size) + " bytes, more than the limit of " +
                     std::to_string(limits::kMaxMeshFileBytes) + " (docs/LIMITS.md)");
     if (ext == ".off" || ext == ".ply" || ext == ".stl") {
         const std::string head = readHead(path, size, what);
-        if (ext == ".off") detail::checkOffHeader(head, size, what);
-        if (ext == ".ply") detail::checkPlyHeader(head, size, what);
-        if (ext == ".stl") detail::checkStlHeader(head, size, what);
+        if (ext == ".off")
+            detail::checkOffHeader(head, size, what);
+        if (ext == ".ply")
+            detail::checkPlyHeader(head, size, what);
+        if (ext == ".stl")
+            detail::checkStlHeader(head, size, what);
     }
 
     // One importer per call (no global state). Only the loaders claiming this extension
@@ -203,10 +223,12 @@ Mesh importMesh(const std::filesystem::path& path) {
     std::vector<std::unique_ptr<Assimp::BaseImporter>> removed;
     for (std::size_t i = importer.GetImporterCount(); i-- > 0;) {
         Assimp::BaseImporter* loader = importer.GetImporter(i);
-        if (!loader) continue;
+        if (!loader)
+            continue;
         std::set<std::string> exts;
         loader->GetExtensionList(exts);
-        if (exts.count(ext.substr(1))) continue;
+        if (exts.count(ext.substr(1)))
+            continue;
         importer.UnregisterLoader(loader);
         removed.emplace_back(loader);
     }
@@ -221,8 +243,10 @@ Mesh importMesh(const std::filesystem::path& path) {
     const aiScene* scene = nullptr;
     try {
         scene = importer.ReadFile(path.string(), flags);
-        if (scene) checkFinitePositions(*scene, what);
-        if (scene) scene = importer.ApplyPostProcessing(aiProcess_JoinIdenticalVertices);
+        if (scene)
+            checkFinitePositions(*scene, what);
+        if (scene)
+            scene = importer.ApplyPostProcessing(aiProcess_JoinIdenticalVertices);
     } catch (const Error&) {
         throw;
     } catch (const std::exception& e) {
@@ -250,7 +274,8 @@ Mesh importMesh(const std::filesystem::path& path) {
         const std::vector<float> given = mesh.normals;
         computeNormals(mesh);
         for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
-            if (authored[v]) std::copy_n(&given[3 * v], 3, &mesh.normals[3 * v]);
+            if (authored[v])
+                std::copy_n(&given[3 * v], 3, &mesh.normals[3 * v]);
         }
     }
     prepareMesh(mesh);

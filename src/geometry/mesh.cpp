@@ -41,7 +41,8 @@ void validateMesh(const Mesh& mesh, const std::string& what) {
     if (mesh.positions.size() % 3 != 0 || mesh.indices.size() % 3 != 0)
         fail("malformed mesh arrays (positions or indices not a multiple of 3)");
     const std::size_t n = mesh.vertexCount();
-    if (mesh.triangleCount() == 0) fail("mesh has no triangles");
+    if (mesh.triangleCount() == 0)
+        fail("mesh has no triangles");
     if (n > limits::kMaxMeshVertices)
         fail("mesh has " + std::to_string(n) + " vertices, more than the limit of " +
              std::to_string(limits::kMaxMeshVertices) + " (docs/LIMITS.md)");
@@ -67,7 +68,8 @@ void validateMesh(const Mesh& mesh, const std::string& what) {
                  ", but the mesh has " + std::to_string(n) + " vertices");
     }
     for (float f : mesh.uvs) {
-        if (!std::isfinite(f)) fail("texture coordinates contain NaN or infinity");
+        if (!std::isfinite(f))
+            fail("texture coordinates contain NaN or infinity");
     }
 }
 

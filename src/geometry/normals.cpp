@@ -19,7 +19,8 @@ void computeNormals(Mesh& mesh) {
     const std::vector<V3> welded = detail::weldedNormals(mesh, topo);
     mesh.normals.resize(mesh.positions.size());
     detail::parallelChunks(mesh.vertexCount(), [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) detail::store3(mesh.normals, i, welded[topo.weldOf[i]]);
+        for (std::size_t i = b; i < e; ++i)
+            detail::store3(mesh.normals, i, welded[topo.weldOf[i]]);
     });
 }
 
@@ -38,14 +39,16 @@ void computeNormalsWithCreases(Mesh& mesh, double creaseAngleDeg) {
             const std::uint32_t* c = &topo.triangles[3 * t];
             const V3 p0 = topo.position(mesh, c[0]), p1 = topo.position(mesh, c[1]), p2 = topo.position(mesh, c[2]);
             faceNormal[t] = detail::normalizeOr(detail::cross(p1 - p0, p2 - p0), V3{});
-            for (int k = 0; k < 3; ++k) angle[3 * t + k] = detail::cornerAngle(p0, p1, p2, k);
+            for (int k = 0; k < 3; ++k)
+                angle[3 * t + k] = detail::cornerAngle(p0, p1, p2, k);
         }
     });
     const double cosCrease = std::cos(creaseAngleDeg * std::numbers::pi / 180.0);
     // Corners of degenerate triangles (not in the incidence lists) take the smooth normal.
     const std::vector<V3> smooth = detail::weldedNormals(mesh, topo);
     std::vector<V3> cornerNormal(3 * tris);
-    for (std::size_t k = 0; k < 3 * tris; ++k) cornerNormal[k] = smooth[topo.triangles[k]];
+    for (std::size_t k = 0; k < 3 * tris; ++k)
+        cornerNormal[k] = smooth[topo.triangles[k]];
     // Around each welded vertex, faces that share an edge and meet at no more than the
     // crease angle form smoothing groups (connected components of the fan); each corner
     // gets the angle-weighted normal of its group. Each corner belongs to one vertex.
@@ -54,7 +57,8 @@ void computeNormalsWithCreases(Mesh& mesh, double creaseAngleDeg) {
         std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;  // (other corner, local face)
         std::vector<V3> groupSum;
         const auto find = [&](std::uint32_t x) {
-            while (parent[x] != x) x = parent[x] = parent[parent[x]];
+            while (parent[x] != x)
+                x = parent[x] = parent[parent[x]];
             return x;
         };
         for (std::size_t w = b; w < e; ++w) {
@@ -65,11 +69,13 @@ void computeNormalsWithCreases(Mesh& mesh, double creaseAngleDeg) {
                 parent[f] = f;
                 const std::uint32_t* c = &topo.triangles[3 * topo.incident[first + f]];
                 for (int k = 0; k < 3; ++k)
-                    if (c[k] != w) edges.emplace_back(c[k], f);
+                    if (c[k] != w)
+                        edges.emplace_back(c[k], f);
             }
             std::sort(edges.begin(), edges.end());
             for (std::size_t i = 1; i < edges.size(); ++i) {
-                if (edges[i].first != edges[i - 1].first) continue;
+                if (edges[i].first != edges[i - 1].first)
+                    continue;
                 const std::uint32_t f = edges[i - 1].second, g = edges[i].second;
                 if (detail::dot(faceNormal[topo.incident[first + f]], faceNormal[topo.incident[first + g]]) < cosCrease)
                     continue;
@@ -96,16 +102,15 @@ void computeNormalsWithCreases(Mesh& mesh, double creaseAngleDeg) {
     struct Key {
         std::uint32_t vertex;
         float n[3];
-        bool operator==(const Key& o) const {
-            return vertex == o.vertex && std::memcmp(n, o.n, sizeof n) == 0;
-        }
+        bool operator==(const Key& o) const { return vertex == o.vertex && std::memcmp(n, o.n, sizeof n) == 0; }
     };
     struct KeyHash {
         std::size_t operator()(const Key& k) const {
             std::uint32_t b[3];
             std::memcpy(b, k.n, sizeof b);
             std::size_t h = k.vertex;
-            for (std::uint32_t x : b) h = h * 1000003u ^ x;
+            for (std::uint32_t x : b)
+                h = h * 1000003u ^ x;
             return h;
         }
     };
@@ -118,15 +123,19 @@ void computeNormalsWithCreases(Mesh& mesh, double creaseAngleDeg) {
     std::vector<std::uint32_t> indices(3 * tris);
     for (std::size_t k = 0; k < 3 * tris; ++k) {
         const std::uint32_t v = mesh.indices[k];
-        Key key{v, {static_cast<float>(cornerNormal[k].x), static_cast<float>(cornerNormal[k].y),
-                    static_cast<float>(cornerNormal[k].z)}};
+        Key key{v,
+                {static_cast<float>(cornerNormal[k].x), static_cast<float>(cornerNormal[k].y),
+                 static_cast<float>(cornerNormal[k].z)}};
         auto [it, inserted] = ids.try_emplace(key, static_cast<std::uint32_t>(out.vertexCount()));
         if (inserted) {
             out.positions.insert(out.positions.end(), &mesh.positions[3 * v], &mesh.positions[3 * v] + 3);
             out.normals.insert(out.normals.end(), key.n, key.n + 3);
-            if (hasUv) out.uvs.insert(out.uvs.end(), &mesh.uvs[2 * v], &mesh.uvs[2 * v] + 2);
-            if (hasCurv) out.curvature.push_back(mesh.curvature[v]);
-            if (hasTan) out.tangents.insert(out.tangents.end(), &mesh.tangents[3 * v], &mesh.tangents[3 * v] + 3);
+            if (hasUv)
+                out.uvs.insert(out.uvs.end(), &mesh.uvs[2 * v], &mesh.uvs[2 * v] + 2);
+            if (hasCurv)
+                out.curvature.push_back(mesh.curvature[v]);
+            if (hasTan)
+                out.tangents.insert(out.tangents.end(), &mesh.tangents[3 * v], &mesh.tangents[3 * v] + 3);
         }
         indices[k] = it->second;
     }

@@ -44,8 +44,10 @@ Mesh gridMesh(int cols, int rows, Surface surface) {
         for (int j = 0; j < rows; ++j) {
             // Columns run along dP/di, rows along dP/dj; cross(dP/dj, dP/di) is outward.
             const std::uint32_t a = id(i, j), b = id(i + 1, j), c = id(i, j + 1), d = id(i + 1, j + 1);
-            if (!same(a, c) && !same(a, b) && !same(b, c)) m.indices.insert(m.indices.end(), {a, c, b});
-            if (!same(b, c) && !same(c, d) && !same(b, d)) m.indices.insert(m.indices.end(), {b, c, d});
+            if (!same(a, c) && !same(a, b) && !same(b, c))
+                m.indices.insert(m.indices.end(), {a, c, b});
+            if (!same(b, c) && !same(c, d) && !same(b, d))
+                m.indices.insert(m.indices.end(), {b, c, d});
         }
     }
     return m;
@@ -158,15 +160,18 @@ void appendMesh(Mesh& a, const Mesh& b) {
     }
     const std::uint32_t base = static_cast<std::uint32_t>(a.vertexCount());
     const auto join = [&](std::vector<float>& x, const std::vector<float>& y) {
-        if (x.empty() || y.empty()) x.clear();  // present in one only: dropped (recomputed by prepareMesh)
-        else x.insert(x.end(), y.begin(), y.end());
+        if (x.empty() || y.empty())
+            x.clear();  // present in one only: dropped (recomputed by prepareMesh)
+        else
+            x.insert(x.end(), y.begin(), y.end());
     };
     a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
     join(a.normals, b.normals);
     join(a.tangents, b.tangents);
     join(a.uvs, b.uvs);
     join(a.curvature, b.curvature);
-    for (std::uint32_t i : b.indices) a.indices.push_back(base + i);
+    for (std::uint32_t i : b.indices)
+        a.indices.push_back(base + i);
 }
 
 }  // namespace primshade

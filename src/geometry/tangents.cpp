@@ -31,7 +31,8 @@ double smoothstep(double e0, double e1, double x) {
 // vanishes) SPEC §1's x-axis fallback normalize(x - (x.n) n).
 V3 parallelAt(V3 n) {
     const V3 p = detail::cross(V3{0, 1, 0}, n);
-    if (detail::length(p) > 1e-3) return detail::normalizeOr(p, V3{1, 0, 0});
+    if (detail::length(p) > 1e-3)
+        return detail::normalizeOr(p, V3{1, 0, 0});
     return detail::normalizeOr(V3{1, 0, 0} - n.x * n, V3{0, 0, 1});
 }
 
@@ -44,10 +45,12 @@ V3 curvatureTangent(V3 n, const detail::Sym3& s, double radius) {
     const double c = detail::dot(t, s.apply(t));
     const double halfGap = std::sqrt(0.25 * (a - c) * (a - c) + b * b);  // (k1 - k2) / 2
     const double w = smoothstep(kIsotropic, kAnisotropic, 2 * halfGap * radius);
-    if (w <= 0) return par;
+    if (w <= 0)
+        return par;
     const double thetaMax = 0.5 * std::atan2(2 * b, a - c);  // direction of k1 from u
     V3 dMin = (-std::sin(thetaMax)) * u + std::cos(thetaMax) * t;
-    if (detail::dot(dMin, par) < 0) dMin = -1.0 * dMin;
+    if (detail::dot(dMin, par) < 0)
+        dMin = -1.0 * dMin;
     return detail::normalizeOr(w * dMin + (1 - w) * par, par);
 }
 
@@ -55,7 +58,8 @@ V3 curvatureTangent(V3 n, const detail::Sym3& s, double radius) {
 
 void computeTangents(Mesh& mesh) {
     const std::size_t n = mesh.vertexCount();
-    if (mesh.normals.size() != mesh.positions.size()) computeNormals(mesh);
+    if (mesh.normals.size() != mesh.positions.size())
+        computeNormals(mesh);
     const detail::Topology topo = detail::buildTopology(mesh);
     mesh.tangents.assign(3 * n, 0.0f);
     std::vector<char> done(n, 0);
@@ -69,7 +73,8 @@ void computeTangents(Mesh& mesh) {
                     const std::uint32_t tri = topo.incident[q];
                     const std::uint32_t* idx = &mesh.indices[3 * tri];
                     const int k = idx[0] == v ? 0 : (idx[1] == v ? 1 : (idx[2] == v ? 2 : -1));
-                    if (k < 0) continue;  // a split twin's triangle (other side of a seam)
+                    if (k < 0)
+                        continue;  // a split twin's triangle (other side of a seam)
                     const std::uint32_t i0 = idx[k], i1 = idx[(k + 1) % 3], i2 = idx[(k + 2) % 3];
                     const V3 e1 = detail::load3(mesh.positions, i1) - detail::load3(mesh.positions, i0);
                     const V3 e2 = detail::load3(mesh.positions, i2) - detail::load3(mesh.positions, i0);
@@ -78,7 +83,8 @@ void computeTangents(Mesh& mesh) {
                     const double du2 = double{mesh.uvs[2 * i2]} - mesh.uvs[2 * i0];
                     const double dv2 = double{mesh.uvs[2 * i2 + 1]} - mesh.uvs[2 * i0 + 1];
                     const double det = du1 * dv2 - du2 * dv1;  // 2 x signed UV area
-                    if (det == 0) continue;
+                    if (det == 0)
+                        continue;
                     // dP/du = (dv2 e1 - dv1 e2) / det, weighted by |det|.
                     sum += (det > 0 ? 1.0 : -1.0) * (dv2 * e1 - dv1 * e2);
                 }
@@ -92,14 +98,16 @@ void computeTangents(Mesh& mesh) {
             }
         });
     }
-    if (std::all_of(done.begin(), done.end(), [](char d) { return d != 0; })) return;
+    if (std::all_of(done.begin(), done.end(), [](char d) { return d != 0; }))
+        return;
 
     const std::vector<V3> normals = detail::weldedNormals(mesh, topo);
     const std::vector<detail::Sym3> shape = detail::shapeOperators(mesh, topo, normals);
     const double radius = boundingSphere(mesh).radius;
     detail::parallelChunks(n, [&](std::size_t b, std::size_t e) {
         for (std::size_t v = b; v < e; ++v) {
-            if (done[v]) continue;
+            if (done[v])
+                continue;
             const V3 nv = detail::normalizeOr(detail::load3(mesh.normals, v), V3{0, 1, 0});
             detail::store3(mesh.tangents, v, curvatureTangent(nv, shape[topo.weldOf[v]], radius));
         }

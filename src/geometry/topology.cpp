@@ -12,7 +12,8 @@ namespace primshade::detail {
 namespace {
 
 std::uint32_t floatKey(float f) {
-    if (f == 0.0f) f = 0.0f;  // -0 welds with +0
+    if (f == 0.0f)
+        f = 0.0f;  // -0 welds with +0
     std::uint32_t bits = 0;
     std::memcpy(&bits, &f, sizeof bits);
     return bits;
@@ -37,8 +38,10 @@ Topology buildTopology(const Mesh& mesh) {
     std::vector<std::uint32_t> groupFirst(n);  // vertex -> smallest vertex of its group
     for (std::size_t s = 0; s < n;) {
         std::size_t e = s + 1;
-        while (e < n && keys[e][0] == keys[s][0] && keys[e][1] == keys[s][1] && keys[e][2] == keys[s][2]) ++e;
-        for (std::size_t k = s; k < e; ++k) groupFirst[keys[k][3]] = keys[s][3];
+        while (e < n && keys[e][0] == keys[s][0] && keys[e][1] == keys[s][1] && keys[e][2] == keys[s][2])
+            ++e;
+        for (std::size_t k = s; k < e; ++k)
+            groupFirst[keys[k][3]] = keys[s][3];
         s = e;
     }
     topo.weldOf.resize(n);
@@ -53,7 +56,8 @@ Topology buildTopology(const Mesh& mesh) {
 
     const std::size_t tris = mesh.triangleCount();
     topo.triangles.resize(3 * tris);
-    for (std::size_t k = 0; k < 3 * tris; ++k) topo.triangles[k] = topo.weldOf[mesh.indices[k]];
+    for (std::size_t k = 0; k < 3 * tris; ++k)
+        topo.triangles[k] = topo.weldOf[mesh.indices[k]];
 
     const std::size_t w = topo.weldedCount();
     topo.incidentOffset.assign(w + 1, 0);
@@ -62,15 +66,19 @@ Topology buildTopology(const Mesh& mesh) {
         return c[0] != c[1] && c[1] != c[2] && c[0] != c[2];
     };
     for (std::size_t t = 0; t < tris; ++t) {
-        if (!proper(t)) continue;
-        for (int c = 0; c < 3; ++c) ++topo.incidentOffset[topo.triangles[3 * t + c] + 1];
+        if (!proper(t))
+            continue;
+        for (int c = 0; c < 3; ++c)
+            ++topo.incidentOffset[topo.triangles[3 * t + c] + 1];
     }
     std::partial_sum(topo.incidentOffset.begin(), topo.incidentOffset.end(), topo.incidentOffset.begin());
     topo.incident.resize(topo.incidentOffset[w]);
     std::vector<std::uint32_t> fill(topo.incidentOffset.begin(), topo.incidentOffset.end() - 1);
     for (std::size_t t = 0; t < tris; ++t) {
-        if (!proper(t)) continue;
-        for (int c = 0; c < 3; ++c) topo.incident[fill[topo.triangles[3 * t + c]]++] = static_cast<std::uint32_t>(t);
+        if (!proper(t))
+            continue;
+        for (int c = 0; c < 3; ++c)
+            topo.incident[fill[topo.triangles[3 * t + c]]++] = static_cast<std::uint32_t>(t);
     }
     return topo;
 }
@@ -91,11 +99,11 @@ std::vector<V3> weldedNormals(const Mesh& mesh, const Topology& topo) {
             for (std::uint32_t k = topo.incidentOffset[v]; k < topo.incidentOffset[v + 1]; ++k) {
                 const std::uint32_t t = topo.incident[k];
                 const std::uint32_t* c = &topo.triangles[3 * t];
-                const V3 p0 = topo.position(mesh, c[0]), p1 = topo.position(mesh, c[1]),
-                         p2 = topo.position(mesh, c[2]);
+                const V3 p0 = topo.position(mesh, c[0]), p1 = topo.position(mesh, c[1]), p2 = topo.position(mesh, c[2]);
                 const V3 fn = cross(p1 - p0, p2 - p0);
                 const double l = length(fn);
-                if (!(l > 0)) continue;
+                if (!(l > 0))
+                    continue;
                 const int corner = c[0] == v ? 0 : (c[1] == v ? 1 : 2);
                 sum += (cornerAngle(p0, p1, p2, corner) / l) * fn;
             }

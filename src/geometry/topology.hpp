@@ -27,9 +27,7 @@ inline V3 normalizeOr(V3 a, V3 fallback, double tiny = 1e-300) {
     return l > tiny ? (1.0 / l) * a : fallback;
 }
 
-inline V3 load3(const std::vector<float>& v, std::size_t i) {
-    return {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
-}
+inline V3 load3(const std::vector<float>& v, std::size_t i) { return {v[3 * i], v[3 * i + 1], v[3 * i + 2]}; }
 inline void store3(std::vector<float>& v, std::size_t i, V3 a) {
     v[3 * i] = static_cast<float>(a.x);
     v[3 * i + 1] = static_cast<float>(a.y);
@@ -48,9 +46,7 @@ struct Topology {
     std::vector<std::uint32_t> incident;        // triangle ids around a welded vertex, ascending
 
     std::size_t weldedCount() const { return firstVertex.size(); }
-    V3 position(const Mesh& mesh, std::uint32_t welded) const {
-        return load3(mesh.positions, firstVertex[welded]);
-    }
+    V3 position(const Mesh& mesh, std::uint32_t welded) const { return load3(mesh.positions, firstVertex[welded]); }
 };
 
 // Precondition: the mesh passed validateMesh.
@@ -93,11 +89,12 @@ template <class F>
 void parallelChunks(std::size_t n, F&& f) {
     constexpr std::size_t kGrain = 4096;
     if (n <= kGrain) {
-        if (n > 0) f(std::size_t{0}, n);
+        if (n > 0)
+            f(std::size_t{0}, n);
         return;
     }
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
-                      [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); },
-                      tbb::simple_partitioner());
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, n, kGrain),
+        [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); }, tbb::simple_partitioner());
 }
 }  // namespace primshade::detail

@@ -128,10 +128,9 @@ std::unique_ptr<Context> tryDisplay(EGLDisplay display, const std::string& platf
             return nullptr;
         }
     }
-    const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4,
-                                     EGL_CONTEXT_MINOR_VERSION, 5,
-                                     EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                     EGL_NONE};
+    const EGLint contextAttribs[] = {
+        EGL_CONTEXT_MAJOR_VERSION,           4,       EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, contextAttribs);
     if (context == EGL_NO_CONTEXT) {
         why = "no 4.5 core context (" + eglErrorName(eglGetError()) + ")";
@@ -168,7 +167,8 @@ std::unique_ptr<Context> Context::createHeadless() {
     eglGetError();  // EGL_BAD_DISPLAY where client extensions are unsupported
 
     // 1. The EGL device platform: hardware devices, then software ones.
-    if (hasWord(clientExtensions, "EGL_EXT_device_enumeration") && hasWord(clientExtensions, "EGL_EXT_platform_device")) {
+    if (hasWord(clientExtensions, "EGL_EXT_device_enumeration") &&
+        hasWord(clientExtensions, "EGL_EXT_platform_device")) {
         EGLint count = 0;
         eglQueryDevicesEXT(0, nullptr, &count);
         std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(std::max(count, 0)));

@@ -16,7 +16,7 @@ struct ProgramCache {
     // PRIMSHADE_SMOOTH (SPEC §4b). The uniform-block programs are 0 where the context's
     // GL_MAX_UNIFORM_BLOCK_SIZE is below their 64 KiB.
     GLuint shade[2][2] = {{0, 0}, {0, 0}};
-    double compileMs = 0;        // wall time of the compilation, milliseconds
+    double compileMs = 0;  // wall time of the compilation, milliseconds
 };
 
 // Compiles and links every program into `cache` unless it already holds them. Needs the

@@ -94,10 +94,10 @@ struct Renderer::Impl {
 
     // G-buffer targets (GL rows: row 0 is the image's bottom).
     int width = 0, height = 0;
-    GLuint normalView = 0;          // texel 0: oct n, oct v
+    GLuint normalView = 0;            // texel 0: oct n, oct v
     GLuint tangentCover[2] = {0, 0};  // texel 1: oct t, A, κ; [1] holds κ_s
-    GLuint position = 0;            // view-space P
-    GLuint depth = 0;               // renderbuffer
+    GLuint position = 0;              // view-space P
+    GLuint depth = 0;                 // renderbuffer
     GLuint gbufferFbo = 0;
     GLuint curvatureFbo = 0;
     GLuint shadeTarget = 0;
@@ -106,10 +106,10 @@ struct Renderer::Impl {
     GLuint stopBuffer = 0;
 
     bool hasGBuffer = false;
-    int kTexture = 0;            // which tangentCover holds the G-buffer's K
-    bool screenReady = false;    // tangentCover[1] holds κ_s of the current normals
-    GBuffer header;              // header attributes for readGBuffer
-    bool rendered = false;       // header came from renderGBuffer
+    int kTexture = 0;          // which tangentCover holds the G-buffer's K
+    bool screenReady = false;  // tangentCover[1] holds κ_s of the current normals
+    GBuffer header;            // header attributes for readGBuffer
+    bool rendered = false;     // header came from renderGBuffer
     bool forceStorageBuffers = false;
 
     Impl(Context& c) : context(c), programs(c.programCache()) {}
@@ -242,8 +242,8 @@ void Renderer::setMesh(const Mesh& mesh) {
     const auto upload = [](GLuint buffer, const void* data, std::size_t bytes) {
         // A zero-sized store is valid GL; keep at least 4 bytes so the binding is usable.
         static const float dummy = 0.0f;
-        glNamedBufferData(buffer, static_cast<GLsizeiptr>(std::max<std::size_t>(bytes, 4)),
-                          bytes > 0 ? data : &dummy, GL_STATIC_DRAW);
+        glNamedBufferData(buffer, static_cast<GLsizeiptr>(std::max<std::size_t>(bytes, 4)), bytes > 0 ? data : &dummy,
+                          GL_STATIC_DRAW);
     };
     upload(m.buffers[0], mesh.positions.data(), 3 * n * sizeof(float));
     upload(m.buffers[1], mesh.normals.size() == 3 * n ? mesh.normals.data() : zeros3.data(), 3 * n * sizeof(float));
@@ -371,7 +371,8 @@ GBuffer Renderer::readGBuffer() {
         const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
         float lo = std::numeric_limits<float>::infinity(), hi = -lo;
         for (int x = 0; x < W; ++x) {
-            const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
+            const std::size_t i =
+                static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
             const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
             const float A = t1[s + 2];
             if (!(A > 0.0f)) {
@@ -410,8 +411,8 @@ void Renderer::setGBuffer(const GBuffer& g) {
         throw Error("setGBuffer: a perspective G-buffer needs positions (P)");
     }
     const auto sized = [n](const std::vector<float>& p) { return p.empty() || p.size() == n; };
-    if (g.nx.size() != n || g.ny.size() != n || g.nz.size() != n || !sized(g.px) || !sized(g.py) ||
-        !sized(g.pz) || !sized(g.tx) || !sized(g.ty) || !sized(g.tz) || !sized(g.k) || !sized(g.a)) {
+    if (g.nx.size() != n || g.ny.size() != n || g.nz.size() != n || !sized(g.px) || !sized(g.py) || !sized(g.pz) ||
+        !sized(g.tx) || !sized(g.ty) || !sized(g.tz) || !sized(g.k) || !sized(g.a)) {
         throw Error("setGBuffer: the planes do not match the G-buffer size");
     }
     m.context.makeCurrent();
@@ -422,7 +423,8 @@ void Renderer::setGBuffer(const GBuffer& g) {
     for (int y = 0; y < H; ++y) {
         const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
         for (int x = 0; x < W; ++x) {
-            const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
+            const std::size_t i =
+                static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
             const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
             const bool shaded = isCovered(g, i);
             detail::Oct on{0, 0}, ov{0, 0}, ot{detail::kNoTangent, detail::kNoTangent};
@@ -481,11 +483,13 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
     }
     // FrameUniforms::layers and ::stops as they are (std430 bytes; std140 reads them the
     // same), in uniform blocks where they fit (the fast path), else storage buffers.
-    const bool storage = m.forceStorageBuffers || m.programs.shade[0][0] == 0 || frame.layers.size() > 64 ||
-                         frame.stops.size() > 2048;
+    const bool storage =
+        m.forceStorageBuffers || m.programs.shade[0][0] == 0 || frame.layers.size() > 64 || frame.stops.size() > 2048;
     const GLenum target = storage ? GL_SHADER_STORAGE_BUFFER : GL_UNIFORM_BUFFER;
-    const std::size_t layerBytes = (storage ? std::max<std::size_t>(frame.layers.size(), 1) : 64) * sizeof(LayerUniforms);
-    const std::size_t stopBytes = (storage ? std::max<std::size_t>(frame.stops.size(), 1) : 2048) * sizeof(RampStopUniform);
+    const std::size_t layerBytes =
+        (storage ? std::max<std::size_t>(frame.layers.size(), 1) : 64) * sizeof(LayerUniforms);
+    const std::size_t stopBytes =
+        (storage ? std::max<std::size_t>(frame.stops.size(), 1) : 2048) * sizeof(RampStopUniform);
     glNamedBufferData(m.layerBuffer, static_cast<GLsizeiptr>(layerBytes), nullptr, GL_STREAM_DRAW);
     glNamedBufferSubData(m.layerBuffer, 0, static_cast<GLsizeiptr>(frame.layers.size() * sizeof(LayerUniforms)),
                          frame.layers.data());

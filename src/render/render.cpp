@@ -1,8 +1,8 @@
 // primshade::render: the pipeline of `primshade render`.
 #include "primshade/render/render.hpp"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <tbb/parallel_for.h>

@@ -59,7 +59,8 @@ class RealFiles : public ::testing::TestWithParam<Sample> {};
 
 TEST_P(RealFiles, LoadPrepared) {
     const fs::path file = kModels / GetParam().file;
-    if (!fs::exists(file)) GTEST_SKIP() << file << " is not installed (package assimp-testmodels)";
+    if (!fs::exists(file))
+        GTEST_SKIP() << file << " is not installed (package assimp-testmodels)";
     const Mesh m = importMesh(file);
     expectPrepared(m);
     EXPECT_GE(m.triangleCount(), GetParam().minTriangles);
@@ -80,16 +81,19 @@ INSTANTIATE_TEST_SUITE_P(EachFormat, RealFiles,
                          [](const ::testing::TestParamInfo<Sample>& param) {
                              std::string name = param.param.file;
                              for (char& c : name)
-                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                                 if (!std::isalnum(static_cast<unsigned char>(c)))
+                                     c = '_';
                              return name;
                          });
 
 TEST(Import, EveryInvalidTestModelIsACleanError) {
     const fs::path dir = kModels / "invalid";
-    if (!fs::is_directory(dir)) GTEST_SKIP() << dir << " is not installed";
+    if (!fs::is_directory(dir))
+        GTEST_SKIP() << dir << " is not installed";
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(dir))
-        if (entry.is_regular_file() && entry.path().filename() != "readme.txt") files.push_back(entry.path());
+        if (entry.is_regular_file() && entry.path().filename() != "readme.txt")
+            files.push_back(entry.path());
     std::sort(files.begin(), files.end());
     ASSERT_GE(files.size(), 10u);
     for (const fs::path& file : files) {
@@ -107,7 +111,8 @@ TEST(Import, EveryInvalidTestModelIsACleanError) {
 
 TEST(Import, OutOfMemoryOffIsRejectedFromItsHeader) {
     const fs::path file = kModels / "invalid" / "OutOfMemory.off";
-    if (!fs::exists(file)) GTEST_SKIP();
+    if (!fs::exists(file))
+        GTEST_SKIP();
     expectImportError(file, "353535235358 vertices");
 }
 
@@ -115,7 +120,8 @@ TEST(Import, UnknownExtensionListsTheAcceptedOnes) {
     test::TempDir dir;
     const std::string what = expectImportError(dir.write("model.xyz", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
                                                "unsupported mesh format \".xyz\"");
-    for (const std::string& ext : supportedMeshExtensions()) EXPECT_NE(what.find(ext), std::string::npos) << ext;
+    for (const std::string& ext : supportedMeshExtensions())
+        EXPECT_NE(what.find(ext), std::string::npos) << ext;
     expectImportError(dir.write("noext", "v 0 0 0\n"), "(no extension)");
     // A valid OFF body under an accepted but wrong extension goes to that format's loader
     // only (no content sniffing): the OBJ loader finds no faces in it.
@@ -139,8 +145,7 @@ TEST(Import, OffHeaderClaimingTooManyFaces) {
     ASSERT_EQ(fs::file_size(file), 50u);
     expectImportError(file, "1000000000000 faces");
     // Within the limits but not within the file: 10^6 faces need at least 2 MB.
-    expectImportError(dir.write("short.off", "OFF\n3 1000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
-                      "but the file holds");
+    expectImportError(dir.write("short.off", "OFF\n3 1000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), "but the file holds");
 }
 
 std::string binaryPlyTriangle(std::uint64_t declaredVertices) {
@@ -166,9 +171,10 @@ TEST(Import, PlyHeaderChecks) {
     // Over the vertex limit.
     expectImportError(dir.write("limit.ply", binaryPlyTriangle(std::uint64_t{1} << 40)), "more than the limit");
     // ASCII: at least 2 bytes per property.
-    expectImportError(dir.write("ascii.ply", "ply\nformat ascii 1.0\nelement vertex 100\nproperty float x\n"
-                                             "property float y\nproperty float z\nelement face 1\n"
-                                             "property list uchar int vertex_indices\nend_header\n0 0 0\n"),
+    expectImportError(dir.write("ascii.ply",
+                                "ply\nformat ascii 1.0\nelement vertex 100\nproperty float x\n"
+                                "property float y\nproperty float z\nelement face 1\n"
+                                "property list uchar int vertex_indices\nend_header\n0 0 0\n"),
                       "elements \"vertex\"");
     expectImportError(dir.write("noend.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"), "end_header");
     expectImportError(dir.write("notply.ply", "solid x\n"), "not a PLY file");
@@ -178,7 +184,8 @@ TEST(Import, TruncatedRealPlyIsRejectedFromItsHeader) {
     // assimp-testmodels' pond.0.ply declares 70051 vertices of 31 bytes (2,171,581 bytes)
     // but holds 2,171,512 after its header.
     const fs::path file = kModels / "PLY" / "pond.0.ply";
-    if (!fs::exists(file)) GTEST_SKIP();
+    if (!fs::exists(file))
+        GTEST_SKIP();
     expectImportError(file, "70051 elements \"vertex\" (31 bytes or more each)");
 }
 
@@ -214,10 +221,11 @@ TEST(Import, NoTrianglesIsAnError) {
 
 TEST(Import, HardEdgesFromObjNormalsAreKept) {
     // A cube with one normal per face (vn) keeps its face normals: 24 vertices.
-    std::string obj = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
-                      "vn 0 0 -1\nvn 0 0 1\nvn 0 -1 0\nvn 0 1 0\nvn -1 0 0\nvn 1 0 0\n"
-                      "f 1//1 4//1 3//1 2//1\nf 5//2 6//2 7//2 8//2\nf 1//3 2//3 6//3 5//3\n"
-                      "f 4//4 8//4 7//4 3//4\nf 1//5 5//5 8//5 4//5\nf 2//6 3//6 7//6 6//6\n";
+    std::string obj =
+        "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+        "vn 0 0 -1\nvn 0 0 1\nvn 0 -1 0\nvn 0 1 0\nvn -1 0 0\nvn 1 0 0\n"
+        "f 1//1 4//1 3//1 2//1\nf 5//2 6//2 7//2 8//2\nf 1//3 2//3 6//3 5//3\n"
+        "f 4//4 8//4 7//4 3//4\nf 1//5 5//5 8//5 4//5\nf 2//6 3//6 7//6 6//6\n";
     test::TempDir dir;
     const Mesh m = importMesh(dir.write("cube.obj", obj));
     EXPECT_EQ(m.triangleCount(), 12u);
@@ -226,7 +234,8 @@ TEST(Import, HardEdgesFromObjNormalsAreKept) {
         const auto p0 = at(m.positions, m.indices[3 * t]), p1 = at(m.positions, m.indices[3 * t + 1]),
                    p2 = at(m.positions, m.indices[3 * t + 2]);
         const auto fn = test::unit3(test::cross3(test::sub3(p1, p0), test::sub3(p2, p0)));
-        for (int k = 0; k < 3; ++k) EXPECT_NEAR(dot3(at(m.normals, m.indices[3 * t + k]), fn), 1.0, 1e-6);
+        for (int k = 0; k < 3; ++k)
+            EXPECT_NEAR(dot3(at(m.normals, m.indices[3 * t + k]), fn), 1.0, 1e-6);
     }
 }
 
@@ -241,20 +250,22 @@ TEST(Import, StlIsWeldedAndKeepsCreases) {
     test::TempDir dir;
     // Icosahedron: 20 facets meeting at 41.8° (< 60°): one smooth vertex per corner.
     const double g = (1 + std::sqrt(5.0)) / 2;
-    const std::vector<test::V> v = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0}, {0, -1, g}, {0, 1, g},
-                                    {0, -1, -g}, {0, 1, -g}, {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
-    const int f[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                          {11, 10, 2}, {10, 7, 6}, {7, 1, 8},   {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                          {3, 8, 9},  {4, 9, 5},  {2, 4, 11},  {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+    const std::vector<test::V> v = {{-1, g, 0},  {1, g, 0},  {-1, -g, 0}, {1, -g, 0}, {0, -1, g},  {0, 1, g},
+                                    {0, -1, -g}, {0, 1, -g}, {g, 0, -1},  {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
+    const int f[20][3] = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                          {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                          {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
     std::string ico = "solid ico\n";
-    for (const auto& t : f) ico += stlFacet(v[t[0]], v[t[1]], v[t[2]]);
+    for (const auto& t : f)
+        ico += stlFacet(v[t[0]], v[t[1]], v[t[2]]);
     ico += "endsolid ico\n";
     const Mesh m = importMesh(dir.write("ico.stl", ico));
     EXPECT_EQ(m.triangleCount(), 20u);
     EXPECT_EQ(m.vertexCount(), 12u);
     for (std::size_t i = 0; i < m.vertexCount(); ++i)
         EXPECT_NEAR(dot3(at(m.normals, i), test::unit3(at(m.positions, i))), 1.0, 1e-5);
-    for (float k : m.curvature) EXPECT_GT(k, 0.0f);
+    for (float k : m.curvature)
+        EXPECT_GT(k, 0.0f);
     // A real binary STL: corners shared (far fewer vertices than 3 per triangle).
     const fs::path spider = kModels / "STL" / "Spider_binary.stl";
     if (fs::exists(spider)) {
@@ -269,8 +280,10 @@ std::string base64(const std::string& in) {
     std::string out;
     for (std::size_t i = 0; i < in.size(); i += 3) {
         std::uint32_t n = static_cast<std::uint8_t>(in[i]) << 16;
-        if (i + 1 < in.size()) n |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(in[i + 1])) << 8;
-        if (i + 2 < in.size()) n |= static_cast<std::uint8_t>(in[i + 2]);
+        if (i + 1 < in.size())
+            n |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(in[i + 1])) << 8;
+        if (i + 2 < in.size())
+            n |= static_cast<std::uint8_t>(in[i + 2]);
         out += t[(n >> 18) & 63];
         out += t[(n >> 12) & 63];
         out += i + 1 < in.size() ? t[(n >> 6) & 63] : '=';

@@ -88,9 +88,11 @@ TEST(Curvature, SphereIsOneAtAnyRadius) {
 
 TEST(Curvature, InwardSphereIsMinusOne) {
     Mesh m = makeSphere(3.0, 64, 32);
-    for (std::size_t t = 0; t < m.triangleCount(); ++t) std::swap(m.indices[3 * t + 1], m.indices[3 * t + 2]);
+    for (std::size_t t = 0; t < m.triangleCount(); ++t)
+        std::swap(m.indices[3 * t + 1], m.indices[3 * t + 2]);
     computeCurvature(m);
-    for (float k : m.curvature) ASSERT_NEAR(k, -1.0, 0.03);
+    for (float k : m.curvature)
+        ASSERT_NEAR(k, -1.0, 0.03);
 }
 
 TEST(Curvature, TorusMatchesAnalyticMeanCurvature) {
@@ -109,7 +111,8 @@ TEST(Curvature, TorusMatchesAnalyticMeanCurvature) {
             err += std::abs(m.curvature[i] - exact);
             ref += std::abs(exact);
             worst = std::max(worst, std::abs(m.curvature[i] - exact));
-            if (std::hypot(p[0], p[2]) < c.major - 0.99 * c.minor) innerMin = std::min(innerMin, double{m.curvature[i]});
+            if (std::hypot(p[0], p[2]) < c.major - 0.99 * c.minor)
+                innerMin = std::min(innerMin, double{m.curvature[i]});
         }
         const double meanRef = ref / static_cast<double>(m.vertexCount());
         EXPECT_LT(err / ref, 0.02) << "R " << c.major << " r " << c.minor;
@@ -147,7 +150,8 @@ TEST(Normals, AngleWeightedCubeCornersAreDiagonal) {
     prepareMesh(m);
     for (std::size_t i = 0; i < m.vertexCount(); ++i) {
         const V p = at(m.positions, i), n = at(m.normals, i);
-        for (int a = 0; a < 3; ++a) EXPECT_NEAR(n[a], p[a] / std::sqrt(3.0), 1e-6);
+        for (int a = 0; a < 3; ++a)
+            EXPECT_NEAR(n[a], p[a] / std::sqrt(3.0), 1e-6);
     }
 }
 
@@ -181,7 +185,8 @@ TEST(Normals, CreaseAngleSplitsOnlySharpEdges) {
         const V p0 = at(welded.positions, welded.indices[3 * t]), p1 = at(welded.positions, welded.indices[3 * t + 1]),
                 p2 = at(welded.positions, welded.indices[3 * t + 2]);
         const V fn = unit3(cross3(sub3(p1, p0), sub3(p2, p0)));
-        for (int k = 0; k < 3; ++k) EXPECT_NEAR(dot3(at(welded.normals, welded.indices[3 * t + k]), fn), 1.0, 1e-6);
+        for (int k = 0; k < 3; ++k)
+            EXPECT_NEAR(dot3(at(welded.normals, welded.indices[3 * t + k]), fn), 1.0, 1e-6);
     }
     // A sphere's facets meet at a few degrees: nothing splits.
     Mesh sphere = makeSphere(1, 32, 16);
@@ -210,7 +215,8 @@ TEST(Tangents, SphereFieldIsTheParallelsAndSmooth) {
     std::size_t checked = 0;
     for (std::size_t i = 0; i < m.vertexCount(); ++i) {
         const V n = at(m.normals, i);
-        if (std::abs(n[1]) > 0.95) continue;
+        if (std::abs(n[1]) > 0.95)
+            continue;
         const V par = unit3(cross3({0, 1, 0}, n));
         EXPECT_GT(std::abs(dot3(at(m.tangents, i), par)), 0.9999) << i;
         ++checked;
@@ -219,8 +225,10 @@ TEST(Tangents, SphereFieldIsTheParallelsAndSmooth) {
     // Neighbours away from the poles: tangents nearly parallel (within 8°, the cell is 5.6°).
     for (std::size_t t = 0; t < m.triangleCount(); ++t) {
         bool nearPole = false;
-        for (int k = 0; k < 3; ++k) nearPole = nearPole || std::abs(at(m.normals, m.indices[3 * t + k])[1]) > 0.95;
-        if (nearPole) continue;
+        for (int k = 0; k < 3; ++k)
+            nearPole = nearPole || std::abs(at(m.normals, m.indices[3 * t + k])[1]) > 0.95;
+        if (nearPole)
+            continue;
         for (int k = 0; k < 3; ++k) {
             const V a = at(m.tangents, m.indices[3 * t + k]), b = at(m.tangents, m.indices[3 * t + (k + 1) % 3]);
             ASSERT_GT(std::abs(dot3(a, b)), std::cos(8 * std::numbers::pi / 180)) << "triangle " << t;
@@ -250,7 +258,8 @@ TEST(Tangents, KnotFieldIsSmooth) {
         for (int k = 0; k < 3; ++k) {
             const V a = at(m.tangents, m.indices[3 * t + k]), b = at(m.tangents, m.indices[3 * t + (k + 1) % 3]);
             ++edges;
-            if (std::abs(dot3(a, b)) < std::cos(30 * std::numbers::pi / 180)) ++rough;
+            if (std::abs(dot3(a, b)) < std::cos(30 * std::numbers::pi / 180))
+                ++rough;
         }
     }
     EXPECT_LT(static_cast<double>(rough), 0.01 * static_cast<double>(edges));
@@ -264,7 +273,8 @@ TEST(Tangents, UvTangentsFollowU) {
     for (int j = 0; j <= 4; ++j) {
         for (int i = 0; i <= 4; ++i) {
             const double u = i / 4.0, v = j / 4.0;
-            for (int a = 0; a < 3; ++a) m.positions.push_back(static_cast<float>(2 * u * d[a] + 3 * v * e[a]));
+            for (int a = 0; a < 3; ++a)
+                m.positions.push_back(static_cast<float>(2 * u * d[a] + 3 * v * e[a]));
             m.uvs.insert(m.uvs.end(), {static_cast<float>(u), static_cast<float>(v)});
         }
     }
@@ -275,13 +285,15 @@ TEST(Tangents, UvTangentsFollowU) {
         }
     }
     prepareMesh(m);
-    for (std::size_t i = 0; i < m.vertexCount(); ++i) EXPECT_GT(dot3(at(m.tangents, i), d), 0.99999) << i;
+    for (std::size_t i = 0; i < m.vertexCount(); ++i)
+        EXPECT_GT(dot3(at(m.tangents, i), d), 0.99999) << i;
     // The built-in sphere's UVs: u along the parallels (within 0.8° inside, within half a cell,
     // 5.6°, on the seam where only one side's triangles contribute).
     const Mesh s = makeSphere(1.0, 32, 16);
     for (std::size_t i = 0; i < s.vertexCount(); ++i) {
         const V n = at(s.normals, i);
-        if (std::abs(n[1]) > 0.9) continue;  // rings next to the poles mix in the pole triangles
+        if (std::abs(n[1]) > 0.9)
+            continue;  // rings next to the poles mix in the pole triangles
         const double along = std::abs(dot3(at(s.tangents, i), unit3(cross3({0, 1, 0}, n))));
         const bool seam = s.uvs[2 * i] == 0.0f || s.uvs[2 * i] == 1.0f;
         EXPECT_GT(along, seam ? 0.995 : 0.9999) << i;

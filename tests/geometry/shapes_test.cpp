@@ -23,7 +23,8 @@ void expectOutwardWinding(const Mesh& m) {
         const auto fn = cross3(sub3(at(m.positions, c[1]), at(m.positions, c[0])),
                                sub3(at(m.positions, c[2]), at(m.positions, c[0])));
         ASSERT_GT(len3(fn), 0.0) << "degenerate triangle " << t;
-        for (int k = 0; k < 3; ++k) ASSERT_GT(dot3(fn, at(m.normals, c[k])), 0.0) << "triangle " << t;
+        for (int k = 0; k < 3; ++k)
+            ASSERT_GT(dot3(fn, at(m.normals, c[k])), 0.0) << "triangle " << t;
     }
 }
 
@@ -64,7 +65,8 @@ TEST(Shapes, SizesAreInSceneUnits) {
     EXPECT_NEAR(s.radius, 2.5, 1e-5);
     const BoundingSphere t = boundingSphere(makeTorus(1.0, 0.25, 64, 16));
     EXPECT_NEAR(t.radius, 1.25, 1e-5);
-    for (double c : t.center) EXPECT_NEAR(c, 0.0, 1e-6);
+    for (double c : t.center)
+        EXPECT_NEAR(c, 0.0, 1e-6);
     const BoundingSphere k = boundingSphere(makeTorusKnot(2, 3, 1.0, 0.2, 256, 16));
     EXPECT_GT(k.radius, 1.0);
     EXPECT_LT(k.radius, 1.35);  // the trefoil's bounding box is not centred on the origin
@@ -82,7 +84,8 @@ TEST(Shapes, DefaultSceneIsAPreparedCompositionAroundTheOrigin) {
     const BoundingSphere s = boundingSphere(m);
     EXPECT_GT(s.radius, 1.0);
     EXPECT_LT(s.radius, 3.0);
-    for (double c : s.center) EXPECT_LT(std::abs(c), 0.5);
+    for (double c : s.center)
+        EXPECT_LT(std::abs(c), 0.5);
     expectOutwardWinding(m);
     EXPECT_EQ(eulerCharacteristic(m), 2 + 0 + 0);  // sphere + torus + knot, disjoint
     // Three parts, convex and concave regions both present (the knot's inner side).

@@ -211,7 +211,8 @@ TEST(GlGBuffer, ScreenCurvatureMatchesCpu) {
             sum += gs.k[i];
             if (!(std::abs(gs.k[i] - expected[i]) <= 1e-3 + 1e-4 * std::abs(expected[i]))) {
                 if (++bad < 10) {
-                    ADD_FAILURE() << "pixel " << i % kW << "," << i / kW << ": GL " << gs.k[i] << " CPU " << expected[i];
+                    ADD_FAILURE() << "pixel " << i % kW << "," << i / kW << ": GL " << gs.k[i] << " CPU "
+                                  << expected[i];
                 }
             }
         }

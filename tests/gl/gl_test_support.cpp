@@ -23,7 +23,8 @@ Mesh uvSphere(double radius, Vec3d center, int segments, int rings) {
         const double theta = pi * r / rings;  // from +Y down
         for (int s = 0; s <= segments; ++s) {
             const double phi = 2 * pi * s / segments;
-            const double nx = std::sin(theta) * std::sin(phi), ny = std::cos(theta), nz = std::sin(theta) * std::cos(phi);
+            const double nx = std::sin(theta) * std::sin(phi), ny = std::cos(theta),
+                         nz = std::sin(theta) * std::cos(phi);
             m.positions.push_back(static_cast<float>(center[0] + radius * nx));
             m.positions.push_back(static_cast<float>(center[1] + radius * ny));
             m.positions.push_back(static_cast<float>(center[2] + radius * nz));

@@ -18,7 +18,7 @@ gl::Context& glContext();
 Mesh uvSphere(double radius, Vec3d center, int segments, int rings);
 
 struct ImageDiff {
-    double meanAbs = 0;     // mean |a - b| over every channel of every pixel
+    double meanAbs = 0;       // mean |a - b| over every channel of every pixel
     double fractionOver = 0;  // fraction of pixels with some channel off by more than `over`
     double maxAbs = 0;
 };

@@ -92,8 +92,9 @@ TEST(GlShading, RenderedSphereMatchesCpuShade) {
             const FrameUniforms frame = resolveFrame(style, fc);
             const ImageF gl = r.shade(frame, false);
             const ImageF cpu = cpu::shade(g, frame).color;
-            expectClose(gl, cpu, std::string("sphere_") + (source == CurvatureSource::Screen ? "screen" : "object") +
-                                     std::to_string(seed));
+            expectClose(gl, cpu,
+                        std::string("sphere_") + (source == CurvatureSource::Screen ? "screen" : "object") +
+                            std::to_string(seed));
         }
     }
 }
@@ -115,10 +116,12 @@ struct QuadConvention {
 
 QuadConvention probeCoarseDerivatives() {
     test::glContext();
-    const char* vs = "#version 450 core\nvoid main() { vec2 p = vec2(float((gl_VertexID << 1) & 2), "
-                     "float(gl_VertexID & 2)); gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0); }\n";
-    const char* fs = "#version 450 core\nout vec4 o; void main() { float f = gl_FragCoord.x * gl_FragCoord.y; "
-                     "o = vec4(dFdxCoarse(f), dFdyCoarse(f), dFdxFine(f), dFdyFine(f)); }\n";
+    const char* vs =
+        "#version 450 core\nvoid main() { vec2 p = vec2(float((gl_VertexID << 1) & 2), "
+        "float(gl_VertexID & 2)); gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0); }\n";
+    const char* fs =
+        "#version 450 core\nout vec4 o; void main() { float f = gl_FragCoord.x * gl_FragCoord.y; "
+        "o = vec4(dFdxCoarse(f), dFdyCoarse(f), dFdxFine(f), dFdyFine(f)); }\n";
     const auto compile = [](GLenum stage, const char* src) {
         GLuint s = glCreateShader(stage);
         glShaderSource(s, 1, &src, nullptr);
@@ -209,8 +212,8 @@ TEST(GlShading, SmoothedMatchesCpu) {
             fc.objectToWorld = identityMatrix();
             const FrameUniforms frame = resolveFrame(style, fc);
             const ImageF gl = r.shade(frame, true);
-            const std::string name = "smooth_" + std::to_string(size[0]) + "x" + std::to_string(size[1]) + "_seed" +
-                                     std::to_string(seed);
+            const std::string name =
+                "smooth_" + std::to_string(size[0]) + "x" + std::to_string(size[1]) + "_seed" + std::to_string(seed);
             expectClose(gl, cpu::shade(g, frame, smooth).color, name);
             if (seed == 60) {
                 expectClose(gl, cpu::shadeReference(g, frame, smooth).color, name + "_reference");
@@ -226,7 +229,8 @@ TEST(GlShading, SmoothedMatchesCpu) {
         const GBuffer g = test::randomGBuffer(97 + static_cast<int>(seed % 2), 61 + static_cast<int>(seed % 2), seed);
         r.setGBuffer(g);
         r.setForceStorageBuffers(seed % 2 == 1);
-        expectClose(r.shade(frame, true), cpu::shade(g, frame, smooth).color, "smooth_random_seed" + std::to_string(seed));
+        expectClose(r.shade(frame, true), cpu::shade(g, frame, smooth).color,
+                    "smooth_random_seed" + std::to_string(seed));
     }
 }
 

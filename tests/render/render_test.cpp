@@ -46,8 +46,8 @@ RenderSettings small(ShadingBackend backend) {
 }
 
 struct Diff {
-    double mean = 0;         // mean abs difference over all channels, in 1/255 units
-    double fractionOver = 0; // pixels with any channel off by more than `tol`/255
+    double mean = 0;          // mean abs difference over all channels, in 1/255 units
+    double fractionOver = 0;  // pixels with any channel off by more than `tol`/255
     double worst = 0;
 };
 
@@ -118,8 +118,8 @@ TEST(Render, GlAndCpuShadingAgree) {
             s.shading = ShadingBackend::Gl;
             const RenderResult gl = renderer().render(preset(name), s);
             EXPECT_EQ(gl.backend, "gl");
-            const Diff d = compareDisplay(cpu::encodeDisplay(cpu.image, cpu.frame),
-                                          cpu::encodeDisplay(gl.image, gl.frame), 8);
+            const Diff d =
+                compareDisplay(cpu::encodeDisplay(cpu.image, cpu.frame), cpu::encodeDisplay(gl.image, gl.frame), 8);
             EXPECT_LE(d.mean, 1.0) << name << " smooth " << smooth;
             EXPECT_LE(d.fractionOver, 0.005) << name << " smooth " << smooth << " worst " << d.worst;
         }
@@ -241,8 +241,7 @@ TEST(Render, GoldenDefaultScene) {
         stbi_write_png("default_scene.actual.png", actual.width, actual.height, 3, got.data(), actual.width * 3);
         stbi_write_png("default_scene.diff.png", actual.width, actual.height, 3, diff.data(), actual.width * 3);
     }
-    EXPECT_LE(fraction, 0.005) << "see default_scene.actual.png and default_scene.diff.png in "
-                               << fs::current_path();
+    EXPECT_LE(fraction, 0.005) << "see default_scene.actual.png and default_scene.diff.png in " << fs::current_path();
 }
 
 }  // namespace

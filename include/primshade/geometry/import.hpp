@@ -19,11 +19,10 @@ const std::vector<std::string>& supportedMeshExtensions();
 // (prepareMesh). Points and lines are dropped. Authored normals are kept (vertices without
 // a usable one get angle-weighted normals); STL facet normals are replaced: an STL is
 // position-welded and gets angle-weighted normals with hard edges where facets meet at
-// more than 60°. UVs: the first set; meshes without UVs in a file with some get (0, 0). Before Assimp sees the file: the extension
-// must be on the allow-list (no content sniffing), the file size within the limits, and
-// for OFF and PLY the declared element counts must fit in the file and the mesh limits.
-// Throws Error with one line "<file>: <cause>" (unsupported extension, listing the
-// accepted ones; missing or empty file; no triangles; NaN or infinite positions;
+// more than 60°. UVs: the first set; meshes without UVs in a file with some get (0, 0). Before Assimp sees the file:
+// the extension must be on the allow-list (no content sniffing), the file size within the limits, and for OFF and PLY
+// the declared element counts must fit in the file and the mesh limits. Throws Error with one line "<file>: <cause>"
+// (unsupported extension, listing the accepted ones; missing or empty file; no triangles; NaN or infinite positions;
 // out-of-range indices; a limit exceeded; Assimp's own message). Checks and limits:
 // docs/LIMITS.md, "Meshes". Thread-safe: one Assimp importer per call.
 Mesh importMesh(const std::filesystem::path& path);

@@ -16,11 +16,11 @@
 namespace primshade {
 
 struct Mesh {
-    std::vector<float> positions;  // xyz per vertex, object space
-    std::vector<float> normals;    // xyz per vertex, unit length
-    std::vector<float> tangents;   // xyz per vertex, unit length, orthogonal to the normal
-    std::vector<float> uvs;        // uv per vertex, or empty
-    std::vector<float> curvature;  // κ per vertex: signed mean curvature × R (SPEC §5)
+    std::vector<float> positions;        // xyz per vertex, object space
+    std::vector<float> normals;          // xyz per vertex, unit length
+    std::vector<float> tangents;         // xyz per vertex, unit length, orthogonal to the normal
+    std::vector<float> uvs;              // uv per vertex, or empty
+    std::vector<float> curvature;        // κ per vertex: signed mean curvature × R (SPEC §5)
     std::vector<std::uint32_t> indices;  // 3 per triangle, counter-clockwise front faces
 
     std::size_t vertexCount() const { return positions.size() / 3; }

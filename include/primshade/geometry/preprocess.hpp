@@ -20,12 +20,12 @@ namespace primshade {
 void prepareMesh(Mesh& mesh);
 
 // Each step alone (prepareMesh calls them); they overwrite their attribute.
-void computeNormals(Mesh& mesh);    // angle-weighted, smooth across the welded positions
+void computeNormals(Mesh& mesh);  // angle-weighted, smooth across the welded positions
 // Angle-weighted normals with hard edges recovered from the geometry: around each
 // position, faces sharing an edge that meet at no more than creaseAngleDeg (between their
 // normals) are smoothed together; vertices are split between such groups (indices change,
-// other attributes are copied, unused vertices are dropped). 180 or more is computeNormals. importMesh uses it for STL, whose
-// facet normals carry no vertex normals.
+// other attributes are copied, unused vertices are dropped). 180 or more is computeNormals. importMesh uses it for STL,
+// whose facet normals carry no vertex normals.
 void computeNormalsWithCreases(Mesh& mesh, double creaseAngleDeg);
 void computeCurvature(Mesh& mesh);  // SPEC §5 object curvature
 // Unit tangents orthogonal to the normals (computes normals first if absent). Per

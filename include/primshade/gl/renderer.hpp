@@ -41,8 +41,7 @@ public:
     // flip it), P, T, object κ, coverage 1 where covered and 0 elsewhere. Then, when
     // source == Screen, the screen-curvature pass writes κ_s (SPEC §5) into K.
     // The G-buffer keeps `camera`'s matrices for readGBuffer's header attributes.
-    void renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height,
-                       CurvatureSource source);
+    void renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height, CurvatureSource source);
 
     // The current G-buffer as SPEC §7 planes, row 0 at the top; every plane present.
     // Uncovered pixels hold N = P = T = 0, K = 0, A = 0. After renderGBuffer the header

@@ -37,10 +37,10 @@ struct RenderSettings {
     OrbitParams camera;
     UpAxis up = UpAxis::Y;
     ShadingBackend shading = ShadingBackend::Auto;
-    int samples = 1;     // per pixel: 1, 4, 9 or 16 (a k x k grid)
-    bool smooth = true;  // SPEC §4b
-    double time = 0;     // seconds
-    bool aovs = false;   // u and I per enabled layer at the output size
+    int samples = 1;           // per pixel: 1, 4, 9 or 16 (a k x k grid)
+    bool smooth = true;        // SPEC §4b
+    double time = 0;           // seconds
+    bool aovs = false;         // u and I per enabled layer at the output size
     bool keepGBuffer = false;  // return the output-size G-buffer (for --gbuffer-out)
 };
 
@@ -52,10 +52,10 @@ struct RenderTimings {
 };
 
 struct RenderResult {
-    FrameUniforms frame;       // as shaded
-    cpu::ShadedImage image;    // output size; colour in the blend space (as cpu::shade)
+    FrameUniforms frame;             // as shaded
+    cpu::ShadedImage image;          // output size; colour in the blend space (as cpu::shade)
     std::optional<GBuffer> gbuffer;  // output size, samples 1, with header attributes
-    std::string backend;       // "gl" or "cpu"
+    std::string backend;             // "gl" or "cpu"
     RenderTimings timings;
 };
 
