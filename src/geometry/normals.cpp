@@ -2,6 +2,7 @@
 // "Computing vertex normals from polygonal facets"), over the position-welded mesh so
 // UV seams do not show; optionally split at creases (faces meeting at a larger angle).
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -102,7 +103,12 @@ void computeNormalsWithCreases(Mesh& mesh, double creaseAngleDeg) {
     struct Key {
         std::uint32_t vertex;
         float n[3];
-        bool operator==(const Key& o) const { return vertex == o.vertex && std::memcmp(n, o.n, sizeof n) == 0; }
+        // Bitwise equality of the normals (as the hash), not float equality.
+        bool operator==(const Key& o) const {
+            return vertex == o.vertex && std::bit_cast<std::uint32_t>(n[0]) == std::bit_cast<std::uint32_t>(o.n[0]) &&
+                   std::bit_cast<std::uint32_t>(n[1]) == std::bit_cast<std::uint32_t>(o.n[1]) &&
+                   std::bit_cast<std::uint32_t>(n[2]) == std::bit_cast<std::uint32_t>(o.n[2]);
+        }
     };
     struct KeyHash {
         std::size_t operator()(const Key& k) const {

@@ -74,6 +74,10 @@ class EglContext final : public Context {
 public:
     EglContext(EGLDisplay display, EGLContext context, ContextInfo info)
         : display_(display), context_(context), info_(std::move(info)) {}
+    EglContext(const EglContext&) = delete;
+    EglContext& operator=(const EglContext&) = delete;
+    EglContext(EglContext&&) = delete;
+    EglContext& operator=(EglContext&&) = delete;
 
     ~EglContext() override {
         // The display is not terminated: EGL displays are per device and shared by every
@@ -189,14 +193,14 @@ std::unique_ptr<Context> Context::createHeadless() {
                 if (auto ctx = tryDisplay(display, platform, soft, why)) {
                     return ctx;
                 }
-                tried.push_back(platform + ": " + why);
+                tried.emplace_back(platform + ": " + why);
             }
         }
         if (devices.empty()) {
-            tried.push_back("EGL device: no devices");
+            tried.emplace_back("EGL device: no devices");
         }
     } else {
-        tried.push_back("EGL device: no EGL_EXT_device_enumeration/EGL_EXT_platform_device");
+        tried.emplace_back("EGL device: no EGL_EXT_device_enumeration/EGL_EXT_platform_device");
     }
 
     // 2. Mesa's surfaceless platform.
@@ -206,9 +210,9 @@ std::unique_ptr<Context> Context::createHeadless() {
         if (auto ctx = tryDisplay(display, "EGL surfaceless", false, why)) {
             return ctx;
         }
-        tried.push_back("EGL surfaceless: " + why);
+        tried.emplace_back("EGL surfaceless: " + why);
     } else {
-        tried.push_back("EGL surfaceless: no EGL_MESA_platform_surfaceless");
+        tried.emplace_back("EGL surfaceless: no EGL_MESA_platform_surfaceless");
     }
 
     // 3. The default display.
@@ -217,7 +221,7 @@ std::unique_ptr<Context> Context::createHeadless() {
         if (auto ctx = tryDisplay(eglGetDisplay(EGL_DEFAULT_DISPLAY), "EGL default display", false, why)) {
             return ctx;
         }
-        tried.push_back("EGL default display: " + why);
+        tried.emplace_back("EGL default display: " + why);
     }
 
     std::string message = "no OpenGL 4.5 context: ";

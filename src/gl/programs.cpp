@@ -32,8 +32,9 @@ GLuint compileShader(GLenum stage, std::string_view name, std::string_view defin
         glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &logLen);
         std::string log(static_cast<std::size_t>(std::max(logLen, 1)), '\0');
         glGetShaderInfoLog(shader, logLen, nullptr, log.data());
+        log.resize(std::char_traits<char>::length(log.data()));  // up to the NUL GL writes
         glDeleteShader(shader);
-        throw Error("GL shader " + std::string(name) + " does not compile: " + firstLine(log.c_str()));
+        throw Error("GL shader " + std::string(name) + " does not compile: " + firstLine(log));
     }
     return shader;
 }
@@ -62,9 +63,10 @@ GLuint linkProgram(std::string_view vert, std::string_view frag, std::string_vie
         glGetProgramiv(program, GL_INFO_LOG_LENGTH, &logLen);
         std::string log(static_cast<std::size_t>(std::max(logLen, 1)), '\0');
         glGetProgramInfoLog(program, logLen, nullptr, log.data());
+        log.resize(std::char_traits<char>::length(log.data()));  // up to the NUL GL writes
         glDeleteProgram(program);
         throw Error("GL program " + std::string(vert) + " + " + std::string(frag) +
-                    " does not link: " + firstLine(log.c_str()));
+                    " does not link: " + firstLine(log));
     }
     return program;
 }

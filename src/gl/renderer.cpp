@@ -114,6 +114,10 @@ struct Renderer::Impl {
 
     Impl(Context& c) : context(c), programs(c.programCache()) {}
 
+    Impl(const Impl&) = delete;
+    Impl& operator=(const Impl&) = delete;
+    Impl(Impl&&) = delete;
+    Impl& operator=(Impl&&) = delete;
     ~Impl() {
         context.makeCurrent();
         releaseTargets();
@@ -190,7 +194,7 @@ struct Renderer::Impl {
     // 2W x 2H viewport, so that no clipper splits it and no triangle edge crosses the
     // image (the framebuffer keeps only W x H). An edge inside the image would split
     // 2x2 quads, and their helper fragments break the SPEC §4b derivatives on llvmpipe.
-    void drawFullscreen(GLuint program, GLuint fbo) {
+    void drawFullscreen(GLuint program, GLuint fbo) const {
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
         GLint maxViewport[2] = {0, 0};
         glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
