@@ -10,6 +10,7 @@
 #include <memory>
 #include <numbers>
 
+#include "bench/bench_common.hpp"
 #include "primshade/core/frame.hpp"
 #include "primshade/core/style_io.hpp"
 #include "primshade/gl/context.hpp"
@@ -20,15 +21,6 @@ namespace {
 
 using namespace primshade;
 
-const char* styleFile(int layers) {
-    switch (layers) {
-        case 1: return PRIMSHADE_SOURCE_DIR "/bench/styles/one_layers.json";
-        case 4: return PRIMSHADE_SOURCE_DIR "/bench/styles/four_layers.json";
-        case 8: return PRIMSHADE_SOURCE_DIR "/bench/styles/eight_layers.json";
-        default: return PRIMSHADE_SOURCE_DIR "/bench/styles/sixteen_layers.json";
-    }
-}
-
 gl::Context& context() {
     static std::unique_ptr<gl::Context> ctx = gl::Context::createHeadless();
     ctx->makeCurrent();
@@ -38,12 +30,6 @@ gl::Context& context() {
 gl::Renderer& renderer() {
     static gl::Renderer r(context());
     return r;
-}
-
-GBuffer fullHd() {
-    GBuffer gb = test::randomGBuffer(1920, 1080, 42);
-    std::fill(gb.a.begin(), gb.a.end(), 1.0f);  // every pixel shaded
-    return gb;
 }
 
 // A UV sphere with `segments` x `rings` quads (2 triangles each).
@@ -76,9 +62,9 @@ Mesh sphere(int segments, int rings) {
 
 void shadePass(benchmark::State& state, bool smooth, bool storage = false) {
     const int layers = static_cast<int>(state.range(0));
-    const FrameUniforms frame = resolveFrame(loadStyle(styleFile(layers)), FrameContext{});
+    const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(layers)), FrameContext{});
     gl::Renderer& r = renderer();
-    static const GBuffer g = fullHd();
+    static const GBuffer& g = bench::fullHdGBuffer();
     r.setGBuffer(g);
     r.setForceStorageBuffers(storage);
     r.renderShading(frame, smooth, true);  // warm-up: llvmpipe compiles the shader variant here
@@ -96,9 +82,9 @@ void BM_GlShadeSmooth(benchmark::State& state) { shadePass(state, true); }
 void BM_GlShadeStorageBuffers(benchmark::State& state) { shadePass(state, false, true); }
 
 void BM_GlShadeReadback(benchmark::State& state) {
-    const FrameUniforms frame = resolveFrame(loadStyle(styleFile(8)), FrameContext{});
+    const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(8)), FrameContext{});
     gl::Renderer& r = renderer();
-    static const GBuffer g = fullHd();
+    static const GBuffer& g = bench::fullHdGBuffer();
     r.setGBuffer(g);
     r.renderShading(frame, false, true);
     for (auto _ : state) {
@@ -137,7 +123,7 @@ void BM_GlGBufferReadback(benchmark::State& state) {
 // shading pass, where llvmpipe JIT-compiles the fragment shader variant.
 void BM_GlCompile(benchmark::State& state) {
     double compileMs = 0, firstPassMs = 0;
-    const FrameUniforms frame = resolveFrame(loadStyle(styleFile(8)), FrameContext{});
+    const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(8)), FrameContext{});
     GBuffer g = test::randomGBuffer(64, 64, 1);
     for (auto _ : state) {
         auto ctx = gl::Context::createHeadless();

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "bench/bench_common.hpp"
 #include "primshade/core/frame.hpp"
 #include "primshade/core/style_io.hpp"
 #include "primshade/cpu/shade.hpp"
@@ -14,28 +15,10 @@ namespace {
 
 using namespace primshade;
 
-const char* styleFile(int layers) {
-    switch (layers) {
-        case 1: return PRIMSHADE_SOURCE_DIR "/bench/styles/one_layers.json";
-        case 4: return PRIMSHADE_SOURCE_DIR "/bench/styles/four_layers.json";
-        case 8: return PRIMSHADE_SOURCE_DIR "/bench/styles/eight_layers.json";
-        default: return PRIMSHADE_SOURCE_DIR "/bench/styles/sixteen_layers.json";
-    }
-}
-
-const GBuffer& fullHd() {
-    static const GBuffer g = [] {
-        GBuffer gb = test::randomGBuffer(1920, 1080, 42);
-        std::fill(gb.a.begin(), gb.a.end(), 1.0f);  // every pixel shaded
-        return gb;
-    }();
-    return g;
-}
-
 void run(benchmark::State& state, int threads, bool reference) {
     const int layers = static_cast<int>(state.range(0));
-    const FrameUniforms frame = resolveFrame(loadStyle(styleFile(layers)), FrameContext{});
-    const GBuffer& g = fullHd();
+    const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(layers)), FrameContext{});
+    const GBuffer& g = bench::fullHdGBuffer();
     cpu::ShadeOptions options;
     options.threads = threads;
     for (auto _ : state) {

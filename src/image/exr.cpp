@@ -17,6 +17,7 @@
 
 #include "primshade/core/error.hpp"
 #include "primshade/image/image.hpp"
+#include "src/image/detail.hpp"
 
 namespace primshade {
 
@@ -29,22 +30,6 @@ namespace {
 std::once_flag& exrPoolInit() {
     static std::once_flag flag;
     return flag;
-}
-
-std::string firstLine(const char* what) {
-    std::string s(what != nullptr ? what : "unknown error");
-    const auto nl = s.find('\n');
-    return nl == std::string::npos ? s : s.substr(0, nl);
-}
-
-Imf::Compression toImf(ExrCompression c) {
-    switch (c) {
-        case ExrCompression::None: return Imf::NO_COMPRESSION;
-        case ExrCompression::Zips: return Imf::ZIPS_COMPRESSION;
-        case ExrCompression::Zip: return Imf::ZIP_COMPRESSION;
-        case ExrCompression::Piz: return Imf::PIZ_COMPRESSION;
-    }
-    return Imf::NO_COMPRESSION;
 }
 
 }  // namespace
@@ -65,20 +50,12 @@ void writeExr(const fs::path& path, const ImageF& image) { writeExr(path, image,
 
 void writeExr(const fs::path& path, const ImageF& image, const ExrWriteOptions& options) {
     const std::string name = path.string();
-    if (image.channels != 1 && image.channels != 3 && image.channels != 4) {
-        throw Error(name + ": OpenEXR output holds 1, 3 or 4 channels, not " + std::to_string(image.channels));
-    }
-    if (image.width <= 0 || image.height <= 0 ||
-        image.data.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) *
-                                 static_cast<std::size_t>(image.channels)) {
-        throw Error(name + ": cannot write an empty or inconsistent " + std::to_string(image.width) + "x" +
-                    std::to_string(image.height) + " image");
-    }
+    detail::checkWritable(image, name, "OpenEXR", {1, 3, 4});
     static constexpr const char* kRgba[] = {"R", "G", "B", "A"};
     const int threads = exrThreadCount();
     try {
         Imf::Header header(image.width, image.height);
-        header.compression() = toImf(options.compression);
+        header.compression() = detail::toImf(options.compression);
         Imf::FrameBuffer fb;
         const std::size_t xStride = sizeof(float) * static_cast<std::size_t>(image.channels);
         const std::size_t yStride = xStride * static_cast<std::size_t>(image.width);
@@ -95,7 +72,7 @@ void writeExr(const fs::path& path, const ImageF& image, const ExrWriteOptions& 
     } catch (const std::exception& e) {
         std::error_code ec;
         fs::remove(path, ec);
-        throw Error(name + ": cannot write OpenEXR: " + firstLine(e.what()));
+        throw Error(name + ": cannot write OpenEXR: " + detail::firstLine(e.what()));
     }
 }
 

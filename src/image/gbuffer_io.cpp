@@ -32,6 +32,7 @@
 #include "primshade/core/file_io.hpp"
 #include "primshade/core/limits.hpp"
 #include "primshade/image/gbuffer.hpp"
+#include "src/image/detail.hpp"
 
 namespace primshade {
 
@@ -43,28 +44,12 @@ constexpr const char* kAttrObjectToWorld = "primshade:objectToWorld";
 constexpr const char* kAttrProjection = "primshade:projection";
 constexpr const char* kAttrDepthRange = "primshade:depthRange";
 
-std::string firstLine(const char* what) {
-    std::string s(what != nullptr ? what : "unknown error");
-    const auto nl = s.find('\n');
-    return nl == std::string::npos ? s : s.substr(0, nl);
-}
-
 std::string sizeText(std::int64_t w, std::int64_t h) { return std::to_string(w) + "x" + std::to_string(h); }
 
 std::string num(double v) {
     std::ostringstream s;
     s << v;
     return s.str();
-}
-
-Imf::Compression toImf(ExrCompression c) {
-    switch (c) {
-        case ExrCompression::None: return Imf::NO_COMPRESSION;
-        case ExrCompression::Zips: return Imf::ZIPS_COMPRESSION;
-        case ExrCompression::Zip: return Imf::ZIP_COMPRESSION;
-        case ExrCompression::Piz: return Imf::PIZ_COMPRESSION;
-    }
-    return Imf::NO_COMPRESSION;
 }
 
 // One named plane of a GBuffer, for the loops below.
@@ -114,8 +99,7 @@ void checkSize(std::int64_t w, std::int64_t h, const std::string& name) {
     }
     if (w * h > limits::kMaxImagePixels) {
         throw Error(name + ": image is " + sizeText(w, h) + " = " + std::to_string(w * h) +
-                    " pixels, more than the limit of " + std::to_string(limits::kMaxImagePixels) +
-                    " (docs/LIMITS.md)");
+                    " pixels, more than the limit of " + std::to_string(limits::kMaxImagePixels) + " (docs/LIMITS.md)");
     }
 }
 
@@ -203,8 +187,7 @@ void validate(const GBuffer& g, const std::string& name) {
         return "(" + num(x[first]) + ", " + num(y[first]) + ", " + num(z[first]) + ")";
     };
     switch (checkPixel(g, first, perspective)) {
-        case Problem::CoverageRange:
-            throw Error(where + "coverage A = " + num(g.a[first]) + " is outside [0, 1]");
+        case Problem::CoverageRange: throw Error(where + "coverage A = " + num(g.a[first]) + " is outside [0, 1]");
         case Problem::NonFiniteN:
             throw Error(where + "normal N = " + vec(g.nx, g.ny, g.nz) + " is not finite in a covered pixel");
         case Problem::NonFiniteP:
@@ -266,9 +249,9 @@ GBuffer readPfmFolder(const fs::path& folder) {
         const std::string file = (folder / kPfmFiles[f].name).string();
         const int channels = static_cast<int>(img.planes.size());
         if (channels != kPfmFiles[f].channels) {
-            throw Error(file + ": has " + std::to_string(channels) + (channels == 3 ? " channels (PF)" : " channel (Pf)") +
-                        ", expected " + std::to_string(kPfmFiles[f].channels) +
-                        (kPfmFiles[f].channels == 3 ? " (PF)" : " (Pf)"));
+            throw Error(file + ": has " + std::to_string(channels) +
+                        (channels == 3 ? " channels (PF)" : " channel (Pf)") + ", expected " +
+                        std::to_string(kPfmFiles[f].channels) + (kPfmFiles[f].channels == 3 ? " (PF)" : " (Pf)"));
         }
         if (img.width != g.width || img.height != g.height) {
             throw Error(name + ": " + kPfmFiles[f].name + " is " + sizeText(img.width, img.height) +
@@ -431,7 +414,7 @@ GBuffer readExrGBuffer(const fs::path& path) {
     } catch (const Error&) {
         throw;
     } catch (const std::exception& e) {
-        throw Error(name + ": cannot read OpenEXR: " + firstLine(e.what()));
+        throw Error(name + ": cannot read OpenEXR: " + detail::firstLine(e.what()));
     }
 }
 
@@ -448,8 +431,8 @@ void checkWritable(const GBuffer& g, const std::string& name) {
                         " values, expected " + std::to_string(n) + " (" + sizeText(g.width, g.height) + ")");
         }
     }
-    for (const auto& [a, b, c] : {std::array{&GBuffer::px, &GBuffer::py, &GBuffer::pz},
-                                  std::array{&GBuffer::tx, &GBuffer::ty, &GBuffer::tz}}) {
+    for (const auto& [a, b, c] :
+         {std::array{&GBuffer::px, &GBuffer::py, &GBuffer::pz}, std::array{&GBuffer::tx, &GBuffer::ty, &GBuffer::tz}}) {
         if ((g.*a).empty() != (g.*b).empty() || (g.*a).empty() != (g.*c).empty()) {
             throw Error(name + ": G-buffer has a partial position or tangent (all three planes or none)");
         }
@@ -469,14 +452,17 @@ GBuffer readGBuffer(const fs::path& path) {
         return readPfmFolder(path);
     }
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".exr") {
         return readExrGBuffer(path);
     }
     throw Error(name + ": not a G-buffer (expected an .exr file or a folder of PFM files)");
 }
 
-void writeGBufferExr(const fs::path& path, const GBuffer& gbuffer) { writeGBufferExr(path, gbuffer, ExrWriteOptions{}); }
+void writeGBufferExr(const fs::path& path, const GBuffer& gbuffer) {
+    writeGBufferExr(path, gbuffer, ExrWriteOptions{});
+}
 
 void writeGBufferExr(const fs::path& path, const GBuffer& g, const ExrWriteOptions& options) {
     const std::string name = path.string();
@@ -484,7 +470,7 @@ void writeGBufferExr(const fs::path& path, const GBuffer& g, const ExrWriteOptio
     const int threads = exrThreadCount();
     try {
         Imf::Header header(g.width, g.height);
-        header.compression() = toImf(options.compression);
+        header.compression() = detail::toImf(options.compression);
         Imf::FrameBuffer fb;
         const std::size_t yStride = sizeof(float) * static_cast<std::size_t>(g.width);
         for (const PlaneRef& p : kPlanes) {
@@ -504,8 +490,9 @@ void writeGBufferExr(const fs::path& path, const GBuffer& g, const ExrWriteOptio
             header.insert(kAttrObjectToWorld, Imf::M44fAttribute(toM44f(*g.objectToWorld)));
         }
         if (g.projection) {
-            header.insert(kAttrProjection, Imf::StringAttribute(*g.projection == Projection::Perspective ? "perspective"
-                                                                                                        : "orthographic"));
+            header.insert(
+                kAttrProjection,
+                Imf::StringAttribute(*g.projection == Projection::Perspective ? "perspective" : "orthographic"));
         }
         if (g.depthRange) {
             header.insert(kAttrDepthRange, Imf::V2fAttribute(Imath::V2f(static_cast<float>((*g.depthRange)[0]),
@@ -517,7 +504,7 @@ void writeGBufferExr(const fs::path& path, const GBuffer& g, const ExrWriteOptio
     } catch (const std::exception& e) {
         std::error_code ec;
         fs::remove(path, ec);
-        throw Error(name + ": cannot write OpenEXR: " + firstLine(e.what()));
+        throw Error(name + ": cannot write OpenEXR: " + detail::firstLine(e.what()));
     }
 }
 
@@ -547,7 +534,8 @@ void writeGBufferPfm(const fs::path& folder, const GBuffer& g) {
             const std::size_t n = g.pixelCount();
             for (int c = 0; c < channels; ++c) {
                 const std::vector<float>& plane =
-                    g.*(kPlanes[static_cast<std::size_t>(kPfmFiles[f].firstPlane) + static_cast<std::size_t>(c)].member);
+                    g.*
+                    (kPlanes[static_cast<std::size_t>(kPfmFiles[f].firstPlane) + static_cast<std::size_t>(c)].member);
                 float* dst = img.data.data() + c;
                 for (std::size_t i = 0; i < n; ++i) {
                     dst[i * static_cast<std::size_t>(channels)] = plane[i];

@@ -18,10 +18,10 @@
 #include <bit>
 #include <cerrno>
 #include <charconv>
-#include <functional>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +32,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/core/limits.hpp"
 #include "primshade/image/image.hpp"
+#include "src/image/detail.hpp"
 
 namespace primshade {
 
@@ -154,8 +155,10 @@ PfmHeader parseHeader(const char* buf, std::size_t n, std::uint64_t fileSize, co
     const auto parseSize = [&](const char* what) {
         const std::string t = token();
         std::int64_t v = 0;
-        if (t.empty() || t.size() > 12 || !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-            throw Error(name + ": PFM header: " + what + " \"" + t.substr(0, 32) + "\" is not a whole number (or too large)");
+        if (t.empty() || t.size() > 12 ||
+            !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+            throw Error(name + ": PFM header: " + what + " \"" + t.substr(0, 32) +
+                        "\" is not a whole number (or too large)");
         }
         for (char c : t) {
             v = v * 10 + (c - '0');
@@ -191,8 +194,7 @@ PfmHeader parseHeader(const char* buf, std::size_t n, std::uint64_t fileSize, co
     }
     if (w * hh > limits::kMaxImagePixels) {
         throw Error(name + ": PFM image is " + size + " = " + std::to_string(w * hh) +
-                    " pixels, more than the limit of " + std::to_string(limits::kMaxImagePixels) +
-                    " (docs/LIMITS.md)");
+                    " pixels, more than the limit of " + std::to_string(limits::kMaxImagePixels) + " (docs/LIMITS.md)");
     }
     h.width = static_cast<int>(w);
     h.height = static_cast<int>(hh);
@@ -360,15 +362,7 @@ PlanarImageF readPfmPlanar(const fs::path& path) {
 
 void writePfm(const fs::path& path, const ImageF& image) {
     const std::string name = path.string();
-    if (image.channels != 1 && image.channels != 3) {
-        throw Error(name + ": PFM holds 1 or 3 channels, not " + std::to_string(image.channels));
-    }
-    if (image.width <= 0 || image.height <= 0 ||
-        image.data.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) *
-                                 static_cast<std::size_t>(image.channels)) {
-        throw Error(name + ": cannot write an empty or inconsistent " + std::to_string(image.width) + "x" +
-                    std::to_string(image.height) + " image");
-    }
+    detail::checkWritable(image, name, "PFM", {1, 3});
     const std::string header = std::string(image.channels == 3 ? "PF" : "Pf") + "\n" + std::to_string(image.width) +
                                " " + std::to_string(image.height) + "\n-1\n";
     const int raw = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);

@@ -17,6 +17,7 @@
 
 #include "primshade/core/error.hpp"
 #include "primshade/image/image.hpp"
+#include "src/image/detail.hpp"
 
 namespace primshade {
 
@@ -55,7 +56,7 @@ bool encodeRows(png_structp png, png_infop info, const std::uint8_t* bytes, int 
         return false;
     }
     png_set_write_fn(png, out, appendBytes, flushNothing);
-    const int colorType = channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA
+    const int colorType = channels == 4   ? PNG_COLOR_TYPE_RGB_ALPHA
                           : channels == 3 ? PNG_COLOR_TYPE_RGB
                                           : PNG_COLOR_TYPE_GRAY;
     png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, colorType,
@@ -89,15 +90,7 @@ std::string encodePng(const std::uint8_t* bytes, int width, int height, int chan
 
 void writePng(const fs::path& path, const ImageF& image) {
     const std::string name = path.string();
-    if (image.channels != 1 && image.channels != 3 && image.channels != 4) {
-        throw Error(name + ": PNG output holds 1, 3 or 4 channels, not " + std::to_string(image.channels));
-    }
-    if (image.width <= 0 || image.height <= 0 ||
-        image.data.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) *
-                                 static_cast<std::size_t>(image.channels)) {
-        throw Error(name + ": cannot write an empty or inconsistent " + std::to_string(image.width) + "x" +
-                    std::to_string(image.height) + " image");
-    }
+    detail::checkWritable(image, name, "PNG", {1, 3, 4});
     std::vector<std::uint8_t> bytes(image.data.size());
     const std::size_t rowValues = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.channels);
     tbb::parallel_for(tbb::blocked_range<int>(0, image.height, 8), [&](const tbb::blocked_range<int>& r) {
