@@ -1,6 +1,7 @@
 // Helpers shared by the geometry tests.
 #pragma once
 
+#include <unistd.h>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -9,7 +10,6 @@
 #include <set>
 #include <string>
 #include <string_view>
-#include <unistd.h>
 
 #include "primshade/geometry/mesh.hpp"
 
@@ -20,9 +20,7 @@ using V = std::array<double, 3>;
 inline V at(const std::vector<float>& a, std::size_t i) { return {a[3 * i], a[3 * i + 1], a[3 * i + 2]}; }
 inline double dot3(V a, V b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 inline V sub3(V a, V b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-inline V cross3(V a, V b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
+inline V cross3(V a, V b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
 inline double len3(V a) { return std::sqrt(dot3(a, a)); }
 inline V unit3(V a) {
     const double l = len3(a);
@@ -32,6 +30,10 @@ inline V unit3(V a) {
 // A fresh folder under the system temporary folder, removed with the object.
 class TempDir {
 public:
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
+    TempDir(TempDir&&) = delete;
+    TempDir& operator=(TempDir&&) = delete;
     TempDir() {
         static int counter = 0;
         path_ = std::filesystem::temp_directory_path() /

@@ -78,14 +78,13 @@ TEST(Render, DefaultSceneLooksLikeAnIllustration) {
     const ImageF png = cpu::encodeDisplay(r.image, r.frame);
     ASSERT_EQ(png.width, 320);
     std::size_t covered = 0;
-    std::set<std::array<int, 3>> colours;
+    std::set<std::array<long, 3>> colours;
     for (std::size_t i = 0; i < png.data.size() / 3; ++i) {
         for (int c = 0; c < 3; ++c) {
             ASSERT_TRUE(std::isfinite(png.data[3 * i + static_cast<std::size_t>(c)]));
         }
-        const std::array<int, 3> rgb{static_cast<int>(png.data[3 * i] * 255 + 0.5f),
-                                     static_cast<int>(png.data[3 * i + 1] * 255 + 0.5f),
-                                     static_cast<int>(png.data[3 * i + 2] * 255 + 0.5f)};
+        const std::array<long, 3> rgb{std::lround(png.data[3 * i] * 255), std::lround(png.data[3 * i + 1] * 255),
+                                      std::lround(png.data[3 * i + 2] * 255)};
         colours.insert(rgb);
     }
     for (const float a : r.image.color.data) {
