@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   nlohmann-json3-dev libcli11-dev libopenexr-dev libimath-dev libstb-dev libpng-dev
-  libtbb-dev libhwy-dev libglm-dev
+  libtbb-dev libhwy-dev python3
   libegl-dev libgl-dev libepoxy-dev libegl-mesa0 libgl1-mesa-dri glslang-tools
   libassimp-dev assimp-testmodels
   libgtest-dev libgmock-dev libbenchmark-dev
