@@ -1,10 +1,10 @@
 // libFuzzer target: mesh import (importMesh). The first input byte picks the file's
 // extension from kExtensions (byte modulo their count: the allow-list of import.hpp, then
-// names that must be refused), the rest is the file. Only primshade::Error may escape. Findings inside Debian's Assimp are listed, with their
-// input, in docs/KNOWN_ISSUES.md; fuzz/run.sh runs this target with detect_leaks=0.
+// names that must be refused), the rest is the file. Only primshade::Error may escape. Findings inside Debian's Assimp
+// are listed, with their input, in docs/KNOWN_ISSUES.md; fuzz/run.sh runs this target with detect_leaks=0.
+#include <array>
 #include <cstddef>
 #include <cstdint>
-#include <array>
 #include <string>
 #include <string_view>
 
@@ -16,8 +16,8 @@ namespace {
 
 // Indices are part of the seed corpus (fuzz/make_seeds.py): append, never reorder.
 constexpr std::array<std::string_view, 14> kExtensions = {
-    ".obj", ".ply", ".stl", ".off", ".gltf", ".glb", ".fbx", ".dae", ".3ds", ".blend",  // allowed
-    ".ogex", ".x", "", ".OBJ",  // not on the list (or another case): refused or loaded, never a crash
+    ".obj",  ".ply", ".stl", ".off", ".gltf", ".glb", ".fbx", ".dae", ".3ds", ".blend",  // allowed
+    ".ogex", ".x",   "",     ".OBJ",  // not on the list (or another case): refused or loaded, never a crash
 };
 
 }  // namespace

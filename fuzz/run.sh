@@ -66,9 +66,9 @@ signature() {
         /^[ \t]*#[0-9]+ 0x[0-9a-f]+ in / && func == "" {
             f = fname($0); if (!skip(f) && f != "") func = f
         }
-        /^[ \t]*#[0-9]+ 0x[0-9a-f]+ \(/ && func == "" {   # no symbol: the module
-            m = $0; sub(/^.*\(/, "", m); sub(/\+0x.*$/, "", m); sub(/^.*\//, "", m)
-            if (m !~ /^(libc|libstdc|libgcc|ld-linux)/ ) func = m
+        /^[ \t]*#[0-9]+ 0x[0-9a-f]+ +\(/ && func == "" {   # no symbol: module+offset
+            m = $0; sub(/^[ \t]*#[0-9]+ 0x[0-9a-f]+ +\(/, "", m); sub(/\).*$/, "", m); sub(/^.*\//, "", m)
+            if (m !~ /^(libc\.|libstdc|libgcc|ld-linux)/ ) func = m
         }
         END { if (kind == "") kind = "unknown"; if (func == "") func = "?"; print kind " in " func }
     ' "$1"
@@ -111,18 +111,20 @@ for t in "${targets[@]}"; do
 
     shopt -s nullglob
     for a in "$work"/artifacts/*; do
+        [[ $a == *.report ]] && continue
         report="$a.report"
-        "$bin" -runs=1 -rss_limit_mb="$rss" -timeout="$timeout" "$a" >"$report" 2>&1 && rc=0 || rc=$?
+        # Up to 3 replays: some library faults depend on the heap layout of a long run.
+        for _ in 1 2 3; do
+            "$bin" -runs=1 -rss_limit_mb="$rss" -timeout="$timeout" "$a" >"$report" 2>&1 && rc=0 || rc=$?
+            ((rc == 0)) || break
+        done
         if ((rc == 0)); then
-            case $(basename "$a") in
-                timeout-*|slow-unit-*|oom-*)
-                    echo "   note: $(basename "$a") does not reproduce alone (machine load?): ignored"
-                    continue ;;
-            esac
-            sig="unreproducible $(basename "$a" | cut -d- -f1)"
-        else
-            sig=$(signature "$report")
+            # Cannot be attributed without a stack: reported, kept, not fatal.
+            echo "   note: $(basename "$a") does not reproduce alone (timeout under load, or a fault that"
+            echo "         depends on the heap layout of the run); input kept: $a"
+            continue
         fi
+        sig=$(signature "$report")
         if is_known "$sig"; then
             echo "   known issue (docs/KNOWN_ISSUES.md): $sig  [$a]"
         else

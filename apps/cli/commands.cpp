@@ -7,23 +7,23 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <tuple>
 #include <filesystem>
 #include <iostream>
+#include <tuple>
 
 #include "primshade/core/error.hpp"
-#include "primshade/core/frame.hpp"
 #include "primshade/core/file_io.hpp"
+#include "primshade/core/frame.hpp"
 #include "primshade/core/limits.hpp"
 #include "primshade/core/presets.hpp"
 #include "primshade/core/style_io.hpp"
 #include "primshade/cpu/analytic_gbuffer.hpp"
+#include "primshade/cpu/shade.hpp"
 #include "primshade/geometry/import.hpp"
 #include "primshade/geometry/shapes.hpp"
-#include "primshade/render/render.hpp"
-#include "primshade/cpu/shade.hpp"
 #include "primshade/image/gbuffer.hpp"
 #include "primshade/image/image.hpp"
+#include "primshade/render/render.hpp"
 
 namespace primshade::cli {
 
@@ -103,8 +103,7 @@ GBuffer loadGBufferArg(const ShadeArgs& args) {
     return readGBuffer(args.gbuffer);
 }
 
-void writeImage(const fs::path& path, OutputFormat format, const cpu::ShadedImage& shaded,
-                const FrameUniforms& frame) {
+void writeImage(const fs::path& path, OutputFormat format, const cpu::ShadedImage& shaded, const FrameUniforms& frame) {
     switch (format) {
         case OutputFormat::Png: writePng(path, cpu::encodeDisplay(shaded, frame)); return;
         case OutputFormat::Exr: writeExr(path, cpu::encodeLinear(shaded, frame, 4)); return;
@@ -195,8 +194,7 @@ int runShade(const ShadeArgs& args) {
     }
     if (!args.quiet) {
         std::cout << "wrote " << output.string() << " (" << gbuffer.width << "x" << gbuffer.height << ", "
-                  << frame.layers.size() << " layers, " << static_cast<int>(std::lround(clock.totalMs()))
-                  << " ms)\n";
+                  << frame.layers.size() << " layers, " << static_cast<int>(std::lround(clock.totalMs())) << " ms)\n";
     }
     return 0;
 }
@@ -263,7 +261,7 @@ int runRender(const RenderArgs& args) {
     settings.camera.fovYDeg = args.fov;
     settings.camera.orthographic = args.ortho;
     settings.up = args.up == "z" ? UpAxis::Z : UpAxis::Y;
-    settings.shading = args.shading == "gl" ? ShadingBackend::Gl
+    settings.shading = args.shading == "gl"    ? ShadingBackend::Gl
                        : args.shading == "cpu" ? ShadingBackend::Cpu
                                                : ShadingBackend::Auto;
     settings.samples = args.samples;
@@ -293,15 +291,15 @@ int runRender(const RenderArgs& args) {
     clock.mark("upload");
     const RenderResult result = renderer.render(style, settings);
     clock.mark("render");
-    writeOutputs(output, format, args.aovDir, result.image, result.frame,
-                 result.gbuffer ? &*result.gbuffer : nullptr, args.gbufferOut);
+    writeOutputs(output, format, args.aovDir, result.image, result.frame, result.gbuffer ? &*result.gbuffer : nullptr,
+                 args.gbufferOut);
     clock.mark("encode+write");
 
     if (args.timings) {
         char buf[160];
-        std::snprintf(buf, sizeof buf, " (render: G-buffer %.1f ms, shading %.1f ms, readback %.1f ms, resolve %.1f ms)",
-                      result.timings.gbufferMs, result.timings.shadeMs, result.timings.readbackMs,
-                      result.timings.resolveMs);
+        std::snprintf(
+            buf, sizeof buf, " (render: G-buffer %.1f ms, shading %.1f ms, readback %.1f ms, resolve %.1f ms)",
+            result.timings.gbufferMs, result.timings.shadeMs, result.timings.readbackMs, result.timings.resolveMs);
         std::cerr << "timings: " << clock.report() << buf << "\n";
     }
     if (!args.quiet) {

@@ -24,8 +24,8 @@ int main(int argc, char** argv) {
 
     primshade::cli::ShadeArgs shadeArgs;
     CLI::App* shadeCmd = app.add_subcommand("shade", "Shade a G-buffer (OpenEXR file or PFM folder) with a style");
-    shadeCmd->add_option("gbuffer", shadeArgs.gbuffer,
-                         "G-buffer: a .exr file, a folder of PFM files, or builtin:shapes")
+    shadeCmd
+        ->add_option("gbuffer", shadeArgs.gbuffer, "G-buffer: a .exr file, a folder of PFM files, or builtin:shapes")
         ->required();
     shadeCmd->add_option("-s,--style", shadeArgs.style, "Style file (.json) or builtin:<preset>")->required();
     shadeCmd->add_option("-o,--output", shadeArgs.output, "Output image: .png (sRGB 8-bit), .exr or .pfm (linear)")
@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
                          "Also write layer<i>.u.pfm and layer<i>.I.pfm per enabled layer into this folder");
     shadeCmd->add_option("--time", shadeArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
     shadeCmd->add_option("--size", shadeArgs.size, "Size WxH of builtin:shapes")->default_val("1280x720");
-    shadeCmd->add_option("--threads", shadeArgs.threads, "Worker threads (0: all cores)")->default_val(0)
+    shadeCmd->add_option("--threads", shadeArgs.threads, "Worker threads (0: all cores)")
+        ->default_val(0)
         ->check(CLI::Range(0, 1024));
     shadeCmd->add_flag("--reference", shadeArgs.reference, "Use the scalar C++ reference instead of the SIMD engine");
     shadeCmd->add_flag("-q,--quiet", shadeArgs.quiet, "Print nothing on success");
@@ -43,15 +44,20 @@ int main(int argc, char** argv) {
 
     primshade::cli::RenderArgs renderArgs;
     CLI::App* renderCmd = app.add_subcommand("render", "Render meshes with a style (headless OpenGL)");
-    renderCmd->add_option("meshes", renderArgs.meshes,
-                          "Mesh files (.obj .ply .stl .off .gltf .glb .fbx .dae .3ds .blend); none: the built-in scene");
-    renderCmd->add_option("-s,--style", renderArgs.style, "Style file (.json) or builtin:<preset>; default builtin:default");
+    renderCmd->add_option(
+        "meshes", renderArgs.meshes,
+        "Mesh files (.obj .ply .stl .off .gltf .glb .fbx .dae .3ds .blend); none: the built-in scene");
+    renderCmd->add_option("-s,--style", renderArgs.style,
+                          "Style file (.json) or builtin:<preset>; default builtin:default");
     renderCmd->add_option("-o,--output", renderArgs.output, "Output image: .png, .exr or .pfm")->required();
     renderCmd->add_option("--size", renderArgs.size, "Image size WxH")->default_val("1280x720");
-    renderCmd->add_option("--camera", renderArgs.camera,
-                          "Orbit camera AZ,EL,D: degrees, degrees, bounding-sphere radii or auto")
+    renderCmd
+        ->add_option("--camera", renderArgs.camera,
+                     "Orbit camera AZ,EL,D: degrees, degrees, bounding-sphere radii or auto")
         ->default_val("30,20,auto");
-    renderCmd->add_option("--up", renderArgs.up, "The file's up axis")->default_val("y")->check(CLI::IsMember({"y", "z"}));
+    renderCmd->add_option("--up", renderArgs.up, "The file's up axis")
+        ->default_val("y")
+        ->check(CLI::IsMember({"y", "z"}));
     auto* fov = renderCmd->add_option("--fov", renderArgs.fov, "Vertical field of view in degrees")->default_val(30.0);
     renderCmd->add_flag("--ortho", renderArgs.ortho, "Orthographic: shows the bounding sphere's diameter vertically")
         ->excludes(fov);

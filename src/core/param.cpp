@@ -21,18 +21,15 @@ double Curve::evaluate(double x) const {
         return keys.back().y;
     }
     // keys[i].x <= x < keys[i + 1].x
-    const auto next = std::upper_bound(keys.begin(), keys.end(), x,
-                                       [](double value, const CurveKey& key) { return value < key.x; });
+    const auto next =
+        std::upper_bound(keys.begin(), keys.end(), x, [](double value, const CurveKey& key) { return value < key.x; });
     const CurveKey& k1 = *next;
     const CurveKey& k0 = *(next - 1);
     const double t = (x - k0.x) / (k1.x - k0.x);
     switch (interpolation) {
-        case Interpolation::Constant:
-            return k0.y;
-        case Interpolation::Smooth:
-            return std::lerp(k0.y, k1.y, smoothWeight(t));
-        case Interpolation::Linear:
-            break;
+        case Interpolation::Constant: return k0.y;
+        case Interpolation::Smooth: return std::lerp(k0.y, k1.y, smoothWeight(t));
+        case Interpolation::Linear: break;
     }
     return std::lerp(k0.y, k1.y, t);
 }

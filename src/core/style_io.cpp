@@ -60,9 +60,7 @@ std::string memberPath(const std::string& path, std::string_view key) {
     return path.empty() ? std::string(key) : path + "." + std::string(key);
 }
 
-std::string elementPath(const std::string& path, std::size_t index) {
-    return path + "[" + std::to_string(index) + "]";
-}
+std::string elementPath(const std::string& path, std::size_t index) { return path + "[" + std::to_string(index) + "]"; }
 
 std::string displayPath(const std::string& path) { return path.empty() ? "$" : path; }
 
@@ -128,23 +126,16 @@ std::string joinNames(std::span<const std::string_view> names) {
 // "a number", "an object", ... as in "expected a number, got a string".
 std::string describeType(const json& value) {
     switch (value.type()) {
-        case json::value_t::null:
-            return "null";
-        case json::value_t::object:
-            return "an object";
-        case json::value_t::array:
-            return "an array";
-        case json::value_t::string:
-            return "a string";
-        case json::value_t::boolean:
-            return "a boolean";
+        case json::value_t::null: return "null";
+        case json::value_t::object: return "an object";
+        case json::value_t::array: return "an array";
+        case json::value_t::string: return "a string";
+        case json::value_t::boolean: return "a boolean";
         case json::value_t::number_integer:
         case json::value_t::number_unsigned:
-        case json::value_t::number_float:
-            return "a number";
+        case json::value_t::number_float: return "a number";
         case json::value_t::binary:
-        case json::value_t::discarded:
-            break;
+        case json::value_t::discarded: break;
     }
     return "an unsupported value";
 }
@@ -211,7 +202,7 @@ public:
         Frame& top = frames_.back();
         if (top.value->contains(name)) {
             errors_.add(displayPath(top.path) + ": duplicate key " + jsonQuoted(name) +
-                              " (RFC 8259 objects need unique names)");
+                        " (RFC 8259 objects need unique names)");
             discardNext_ = true;
             return true;
         }
@@ -368,18 +359,16 @@ constexpr std::array<EnumName<Driver>, 5> kDrivers{{{"time", Driver::Time},
                                                     {"facing", Driver::Facing},
                                                     {"light_facing", Driver::LightFacing},
                                                     {"distance", Driver::Distance}}};
-constexpr std::array<EnumName<Interpolation>, 3> kInterpolations{{{"linear", Interpolation::Linear},
-                                                                  {"smooth", Interpolation::Smooth},
-                                                                  {"constant", Interpolation::Constant}}};
-constexpr std::array<EnumName<RampDomain>, 2> kRampDomains{{{"cutoff", RampDomain::Cutoff},
-                                                            {"full", RampDomain::Full}}};
-constexpr std::array<EnumName<LightSpace>, 3> kLightSpaces{{{"view", LightSpace::View},
-                                                            {"world", LightSpace::World},
-                                                            {"object", LightSpace::Object}}};
-constexpr std::array<EnumName<BlendSpace>, 2> kBlendSpaces{{{"srgb", BlendSpace::Srgb},
-                                                            {"linear", BlendSpace::Linear}}};
-constexpr std::array<EnumName<CurvatureSource>, 2> kCurvatureSources{{{"object", CurvatureSource::Object},
-                                                                      {"screen", CurvatureSource::Screen}}};
+constexpr std::array<EnumName<Interpolation>, 3> kInterpolations{
+    {{"linear", Interpolation::Linear}, {"smooth", Interpolation::Smooth}, {"constant", Interpolation::Constant}}};
+constexpr std::array<EnumName<RampDomain>, 2> kRampDomains{
+    {{"cutoff", RampDomain::Cutoff}, {"full", RampDomain::Full}}};
+constexpr std::array<EnumName<LightSpace>, 3> kLightSpaces{
+    {{"view", LightSpace::View}, {"world", LightSpace::World}, {"object", LightSpace::Object}}};
+constexpr std::array<EnumName<BlendSpace>, 2> kBlendSpaces{
+    {{"srgb", BlendSpace::Srgb}, {"linear", BlendSpace::Linear}}};
+constexpr std::array<EnumName<CurvatureSource>, 2> kCurvatureSources{
+    {{"object", CurvatureSource::Object}, {"screen", CurvatureSource::Screen}}};
 
 template <typename E, std::size_t N>
 std::string_view enumName(const std::array<EnumName<E>, N>& table, E value) {
@@ -392,11 +381,11 @@ std::string_view enumName(const std::array<EnumName<E>, N>& table, E value) {
 }
 
 // Known keys, in the order the writer uses (SPEC §8).
-constexpr std::array<std::string_view, 8> kStyleKeys{"primshade_style", "name",        "base",       "background",
-                                                     "blend_space",     "curvature",   "depth_range", "layers"};
-constexpr std::array<std::string_view, 13> kLayerKeys{
-    "name",   "enabled", "blend",      "opacity",     "light",      "specularity", "extent",
-    "cutoff", "falloff", "anisotropy", "enhancement", "transition", "ramp"};
+constexpr std::array<std::string_view, 8> kStyleKeys{"primshade_style", "name",      "base",        "background",
+                                                     "blend_space",     "curvature", "depth_range", "layers"};
+constexpr std::array<std::string_view, 13> kLayerKeys{"name",        "enabled",    "blend",  "opacity", "light",
+                                                      "specularity", "extent",     "cutoff", "falloff", "anisotropy",
+                                                      "enhancement", "transition", "ramp"};
 constexpr std::array<std::string_view, 6> kLightKeys{"direction", "azimuth", "elevation", "space", "color", "anchor"};
 constexpr std::array<std::string_view, 1> kAnchorKeys{"point"};
 constexpr std::array<std::string_view, 2> kCurvatureKeys{"source", "scale"};
@@ -464,9 +453,7 @@ public:
     }
 
 private:
-    void error(const std::string& path, const std::string& message) {
-        errors_.add(displayPath(path) + ": " + message);
-    }
+    void error(const std::string& path, const std::string& message) { errors_.add(displayPath(path) + ": " + message); }
 
     void typeError(const json& value, const std::string& path, std::string_view expected) {
         error(path, "expected " + std::string(expected) + ", got " + describeType(value));
@@ -566,8 +553,8 @@ private:
             return std::nullopt;
         }
         if (x < domain.lo || x > domain.hi) {
-            error(path, formatNumber(x) + " is outside [" + formatNumber(domain.lo) + ", " + formatNumber(domain.hi) +
-                            "]");
+            error(path,
+                  formatNumber(x) + " is outside [" + formatNumber(domain.lo) + ", " + formatNumber(domain.hi) + "]");
             return std::nullopt;
         }
         return x;
@@ -698,8 +685,8 @@ private:
             return std::nullopt;
         }
         if (!(*nearValue < *farValue)) {
-            error(path, "near (" + formatNumber(*nearValue) + ") must be less than far (" + formatNumber(*farValue) +
-                            ")");
+            error(path,
+                  "near (" + formatNumber(*nearValue) + ") must be less than far (" + formatNumber(*farValue) + ")");
             return std::nullopt;
         }
         return DepthRange{*nearValue, *farValue};
@@ -781,12 +768,12 @@ private:
             }
         }
         if (const json* v = require(value, path, "keys")) {
-            readKeys(*v, memberPath(path, "keys"), "y", [&](std::size_t /*index*/, double x, const json& y,
-                                                                 const std::string& yPath) {
-                if (auto yValue = readNumber(y, yPath, domain)) {
-                    curve.keys.push_back({x, *yValue});
-                }
-            });
+            readKeys(*v, memberPath(path, "keys"), "y",
+                     [&](std::size_t /*index*/, double x, const json& y, const std::string& yPath) {
+                         if (auto yValue = readNumber(y, yPath, domain)) {
+                             curve.keys.push_back({x, *yValue});
+                         }
+                     });
         }
         if (errors_.total() != before) {
             return std::nullopt;
@@ -903,22 +890,22 @@ private:
         }
         if (const json* v = require(value, path, "keys")) {
             std::optional<std::size_t> firstCount;
-            readKeys(*v, memberPath(path, "keys"), "ramp", [&](std::size_t keyIndex, double x, const json& rampValue,
-                                                                const std::string& rampPath) {
-                auto ramp = readRamp(rampValue, rampPath);
-                if (!ramp) {
-                    return;
-                }
-                if (!firstCount) {
-                    firstCount = ramp->stops.size();
-                } else if (ramp->stops.size() != *firstCount) {
-                    error(memberPath(rampPath, "stops"),
-                          "key " + std::to_string(keyIndex) + " has " + std::to_string(ramp->stops.size()) +
-                              " stops, the first key has " + std::to_string(*firstCount) +
-                              " (every key ramp needs the same stop count)");
-                }
-                curve.keys.push_back({x, std::move(*ramp)});
-            });
+            readKeys(*v, memberPath(path, "keys"), "ramp",
+                     [&](std::size_t keyIndex, double x, const json& rampValue, const std::string& rampPath) {
+                         auto ramp = readRamp(rampValue, rampPath);
+                         if (!ramp) {
+                             return;
+                         }
+                         if (!firstCount) {
+                             firstCount = ramp->stops.size();
+                         } else if (ramp->stops.size() != *firstCount) {
+                             error(memberPath(rampPath, "stops"),
+                                   "key " + std::to_string(keyIndex) + " has " + std::to_string(ramp->stops.size()) +
+                                       " stops, the first key has " + std::to_string(*firstCount) +
+                                       " (every key ramp needs the same stop count)");
+                         }
+                         curve.keys.push_back({x, std::move(*ramp)});
+                     });
         }
         if (errors_.total() != before) {
             return std::nullopt;
@@ -994,8 +981,7 @@ private:
         return light;
     }
 
-    void readLayerParam(const json& layer, const std::string& path, std::string_view key, Domain domain,
-                        Param& out) {
+    void readLayerParam(const json& layer, const std::string& path, std::string_view key, Domain domain, Param& out) {
         if (const json* v = optionalMember(layer, key)) {
             if (auto p = readParam(*v, memberPath(path, key), domain)) {
                 out = std::move(*p);
@@ -1305,8 +1291,6 @@ std::string serializeStyle(const Style& style) {
     return out;
 }
 
-void saveStyle(const Style& style, const std::filesystem::path& path) {
-    writeFileAtomic(path, serializeStyle(style));
-}
+void saveStyle(const Style& style, const std::filesystem::path& path) { writeFileAtomic(path, serializeStyle(style)); }
 
 }  // namespace primshade

@@ -135,8 +135,8 @@ GBuffer analyticGBuffer(int width, int height) {
     };
     tbb::parallel_for(0, height, [&](int y) {
         for (int x = 0; x < width; ++x) {
-            const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-                                  static_cast<std::size_t>(x);
+            const std::size_t i =
+                static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
             // Coverage: a rotated-grid pattern of 4 samples.
             static constexpr std::array<std::array<double, 2>, 4> kSamples{
                 {{0.375, 0.125}, {0.875, 0.375}, {0.625, 0.875}, {0.125, 0.625}}};

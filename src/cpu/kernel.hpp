@@ -24,9 +24,9 @@ struct KernelPlanes {
 };
 
 struct KernelOutputs {
-    float* rgba = nullptr;                  // 4 floats per pixel
-    float* const* u = nullptr;              // per enabled layer, or null
-    float* const* intensity = nullptr;      // per enabled layer, or null
+    float* rgba = nullptr;              // 4 floats per pixel
+    float* const* u = nullptr;          // per enabled layer, or null
+    float* const* intensity = nullptr;  // per enabled layer, or null
 };
 
 // Shades pixels [begin, end).

@@ -23,9 +23,9 @@ constexpr std::size_t kGrain = 8192;  // pixels per task: a fixed partition
 template <class Body>
 void parallelPixels(std::size_t count, int threads, const Body& body, std::size_t grain = kGrain) {
     const auto run = [&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, grain),
-                          [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); },
-                          tbb::simple_partitioner());
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, count, grain),
+            [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); }, tbb::simple_partitioner());
     };
     if (threads == 1) {
         body(std::size_t{0}, count);
@@ -219,9 +219,12 @@ ShadedImage shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptio
     o.intensity = options.aovs ? I.data() : nullptr;
     if (options.smooth) {
         const std::vector<detail::Band> bands = detail::quadBands(static_cast<std::size_t>(g.height));
-        parallelPixels(bands.size(), options.threads, [&](std::size_t b, std::size_t e) {
-            detail::shadeBands(in, frame, o, bands.data() + b, e - b, static_cast<std::size_t>(g.width));
-        }, 4);
+        parallelPixels(
+            bands.size(), options.threads,
+            [&](std::size_t b, std::size_t e) {
+                detail::shadeBands(in, frame, o, bands.data() + b, e - b, static_cast<std::size_t>(g.width));
+            },
+            4);
     } else {
         parallelPixels(g.pixelCount(), options.threads,
                        [&](std::size_t b, std::size_t e) { detail::shadeSpan(in, frame, o, b, e); });
@@ -286,8 +289,8 @@ ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const S
                     const LayerUniforms& L = frame.layers[l];
                     const float ul = u[l * count + i], pl = p[l * count + i];
                     const float I = options.smooth ? intensitySmoothed(L, ul, wu[l * count + i]) : intensity(L, ul);
-                    const Rgba k = options.smooth ? rampColorSmoothed(frame, L, pl, wp[l * count + i])
-                                                  : rampColor(frame, L, pl);
+                    const Rgba k =
+                        options.smooth ? rampColorSmoothed(frame, L, pl, wp[l * count + i]) : rampColor(frame, L, pl);
                     const float a = I * k.a * L.opacity;
                     const auto mode = static_cast<BlendMode>(L.blend);
                     C[0] = blendChannel(mode, C[0], k.r * L.lightColor[0], a);

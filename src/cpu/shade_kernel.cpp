@@ -55,7 +55,9 @@ HWY_INLINE void storePart(D d, V v, float* p, std::size_t count) {
     std::memcpy(p, tmp, count * sizeof(float));
 }
 
-HWY_INLINE V dot3(V ax, V ay, V az, V bx, V by, V bz) { return hn::MulAdd(ax, bx, hn::MulAdd(ay, by, hn::Mul(az, bz))); }
+HWY_INLINE V dot3(V ax, V ay, V az, V bx, V by, V bz) {
+    return hn::MulAdd(ax, bx, hn::MulAdd(ay, by, hn::Mul(az, bz)));
+}
 
 HWY_INLINE V clampV(V x, V lo, V hi) { return hn::Min(hn::Max(x, lo), hi); }
 
@@ -74,12 +76,12 @@ HWY_INLINE V sinHalf(D d, V u) {
 
 // Per-layer constants that the vector loop needs beyond LayerUniforms.
 struct RampSegment {
-    float pos;      // start of the segment
-    float end;      // end of the segment (the next stop's pos)
-    float invLen;   // 1 / (pos_{i+1} - pos_i), 0 for an empty segment
-    float c0[4];    // colour and alpha at the start
-    float dc[4];    // change over the segment
-    float c1[4];    // colour and alpha at the end
+    float pos;     // start of the segment
+    float end;     // end of the segment (the next stop's pos)
+    float invLen;  // 1 / (pos_{i+1} - pos_i), 0 for an empty segment
+    float c0[4];   // colour and alpha at the start
+    float dc[4];   // change over the segment
+    float c1[4];   // colour and alpha at the end
 };
 
 struct LayerPlan {
@@ -120,8 +122,8 @@ struct Chunk {
     HWY_ALIGN float C[3][kChunk];
 };
 
-void prepareChunk(const KernelPlanes& in, float curvatureScale, bool needTangents, std::size_t start,
-                  std::size_t count, Chunk& ch) {
+void prepareChunk(const KernelPlanes& in, float curvatureScale, bool needTangents, std::size_t start, std::size_t count,
+                  Chunk& ch) {
     const D d;
     const std::size_t N = hn::Lanes(d);
     const V zero = hn::Zero(d);
@@ -319,8 +321,8 @@ HWY_INLINE V angleV(D d, const LayerUniforms& L, const Chunk& ch, std::size_t o)
     V tauKappa = hn::Set(d, L.extent);
     if (L.enhancement != 0.0f) {
         const V kappa = hn::Load(d, ch.kappa + o);
-        tauKappa = hn::MulAdd(hn::Set(d, L.enhancement), hn::Tanh(d, hn::Mul(kappa, hn::Set(d, L.transition))),
-                              tauKappa);
+        tauKappa =
+            hn::MulAdd(hn::Set(d, L.enhancement), hn::Tanh(d, hn::Mul(kappa, hn::Set(d, L.transition))), tauKappa);
     }
     const V cosTheta = clampV(dot3(dx, dy, dz, lx, ly, lz), hn::Set(d, -1.0f), one);
     return clampV(hn::Sub(hn::Acos(d, cosTheta), tauKappa), zero, pi);
@@ -497,8 +499,10 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
     }
     // Pass 2: footprints per quad.
     for (std::size_t l = 0; l < layers; ++l) {
-        detail::quadFootprints(scratch.u.data() + l * pixels, scratch.cov.data(), rows, width, scratch.wu.data() + l * pixels);
-        detail::quadFootprints(scratch.p.data() + l * pixels, scratch.cov.data(), rows, width, scratch.wp.data() + l * pixels);
+        detail::quadFootprints(scratch.u.data() + l * pixels, scratch.cov.data(), rows, width,
+                               scratch.wu.data() + l * pixels);
+        detail::quadFootprints(scratch.p.data() + l * pixels, scratch.cov.data(), rows, width,
+                               scratch.wp.data() + l * pixels);
     }
     // Pass 3: composite with smoothed hard steps and constant ramps.
     for (std::size_t local = 0; local < pixels; local += kChunk) {
@@ -519,9 +523,9 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
                 V I;
                 if (L.gamma == 0.0f) {  // smoothedStep
                     const V wu = hn::Max(loadPart(d, scratch.wu.data() + at + o, rem, 0.0f), hn::Set(d, 1e-6f));
-                    I = clampV(hn::MulAdd(hn::Sub(hn::Set(d, L.cutoff), u), hn::Div(hn::Set(d, 1.0f), wu),
-                                          hn::Set(d, 0.5f)),
-                               zero, hn::Set(d, 1.0f));
+                    I = clampV(
+                        hn::MulAdd(hn::Sub(hn::Set(d, L.cutoff), u), hn::Div(hn::Set(d, 1.0f), wu), hn::Set(d, 0.5f)),
+                        zero, hn::Set(d, 1.0f));
                 } else {
                     I = intensityV(d, L, u);
                 }
@@ -584,8 +588,9 @@ namespace {
 // pow(x, y) as exp(y log x), within a few float ulps of std::pow.
 HWY_INLINE V transferV(D d, V x, Transfer transfer) {
     if (transfer == Transfer::SrgbToLinear) {
-        const V curve = hn::Exp(d, hn::Mul(hn::Set(d, 2.4f), hn::Log(d, hn::Mul(hn::Add(x, hn::Set(d, 0.055f)),
-                                                                                  hn::Set(d, 1.0f / 1.055f)))));
+        const V curve = hn::Exp(
+            d,
+            hn::Mul(hn::Set(d, 2.4f), hn::Log(d, hn::Mul(hn::Add(x, hn::Set(d, 0.055f)), hn::Set(d, 1.0f / 1.055f)))));
         return hn::IfThenElse(hn::Le(x, hn::Set(d, 0.04045f)), hn::Div(x, hn::Set(d, 12.92f)), curve);
     }
     if (transfer == Transfer::LinearToSrgb) {

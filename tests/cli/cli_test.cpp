@@ -11,9 +11,9 @@
 #include <string>
 
 #include "primshade/core/style_io.hpp"
-#include "tests/cli/cli_harness.hpp"
 #include "primshade/image/gbuffer.hpp"
 #include "primshade/image/image.hpp"
+#include "tests/cli/cli_harness.hpp"
 #include "tests/support/oracle.hpp"
 #include "tests/support/random_scenes.hpp"
 
@@ -22,7 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace clitest;
-
 
 const char* kGoodStyle = R"({"primshade_style": 1, "layers": [
   {"light": {"direction": [0.3, 0.5, 0.8], "space": "view"}, "cutoff": 90, "falloff": 60,
@@ -41,13 +40,13 @@ TEST_F(Cli, VersionAndHelp) {
 
 TEST_F(Cli, MisuseIsExitCodeTwoWithOneLine) {
     write("s.json", kGoodStyle);
-    for (const std::string args : {std::string(""), std::string("shade builtin:shapes -o x.png"),
-                                   "shade builtin:shapes -s " + path("s.json").string(),
-                                   "shade builtin:shapes -s " + path("s.json").string() + " -o " + path("x.tiff").string(),
-                                   std::string("frobnicate"), "shade builtin:shapes --size 0x5 -s builtin:default -o " +
-                                                                  path("y.png").string(),
-                                   "shade builtin:nothing -s builtin:default -o " + path("z.png").string(),
-                                   "shade builtin:shapes -s builtin:nothing -o " + path("z.png").string()}) {
+    for (const std::string args :
+         {std::string(""), std::string("shade builtin:shapes -o x.png"),
+          "shade builtin:shapes -s " + path("s.json").string(),
+          "shade builtin:shapes -s " + path("s.json").string() + " -o " + path("x.tiff").string(),
+          std::string("frobnicate"), "shade builtin:shapes --size 0x5 -s builtin:default -o " + path("y.png").string(),
+          "shade builtin:nothing -s builtin:default -o " + path("z.png").string(),
+          "shade builtin:shapes -s builtin:nothing -o " + path("z.png").string()}) {
         const Result r = run(args);
         EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
         EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
@@ -97,8 +96,8 @@ TEST_F(Cli, BadInputIsExitCodeOneWithOneLineAndNoOutput) {
     };
     for (const Case& c : cases) {
         for (const char* ext : {".png", ".exr", ".pfm"}) {
-            const Result r = run(c.args + " -o " + path(std::string("out") + ext).string() + " --aov-dir " +
-                                 path("aovs").string());
+            const Result r =
+                run(c.args + " -o " + path(std::string("out") + ext).string() + " --aov-dir " + path("aovs").string());
             EXPECT_EQ(r.code, 1) << c.args << "\n" << r.err;
             EXPECT_EQ(lineCount(r.err), 1) << c.args << "\n" << r.err;
             EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << "\n" << r.err;
@@ -154,16 +153,15 @@ TEST_F(Cli, EveryPresetValidatesAndShades) {
     EXPECT_GE(count, 3);
 }
 
-
 TEST_F(Cli, PngIsRgbaOnlyWithATransparentBackground) {
     write("opaque.json", kGoodStyle);
     std::string transparent = kGoodStyle;
     transparent.insert(1, R"("background": "transparent", )");
     write("transparent.json", transparent);
-    ASSERT_EQ(run("shade builtin:shapes --size 64x36 -s " + path("opaque.json").string() + " -o " +
-                  path("o.png").string())
-                  .code,
-              0);
+    ASSERT_EQ(
+        run("shade builtin:shapes --size 64x36 -s " + path("opaque.json").string() + " -o " + path("o.png").string())
+            .code,
+        0);
     ASSERT_EQ(run("shade builtin:shapes --size 64x36 -s " + path("transparent.json").string() + " -o " +
                   path("t.png").string())
                   .code,
@@ -187,9 +185,10 @@ TEST_F(Cli, ShadeMatchesTheOracleEndToEnd) {
             const Result r = run("shade " + input + " -s " + path("style.json").string() + " -o " +
                                  path("out.pfm").string() + " --aov-dir " + path("aovs").string());
             ASSERT_EQ(r.code, 0) << r.err;
-            ASSERT_EQ(run("shade " + input + " -q -s " + path("style.json").string() + " -o " + path("out.exr").string())
-                          .code,
-                      0);
+            ASSERT_EQ(
+                run("shade " + input + " -q -s " + path("style.json").string() + " -o " + path("out.exr").string())
+                    .code,
+                0);
             const ImageF out = readPfm(path("out.pfm"));
             ASSERT_EQ(out.width, 47);
             ASSERT_EQ(out.channels, 3);

@@ -34,7 +34,7 @@ TEST(Curve, LinearInterpolatesBetweenNeighbours) {
 TEST(Curve, SmoothUsesSmoothstepBetweenNeighbours) {
     const Curve curve = makeCurve(Interpolation::Smooth);
     EXPECT_DOUBLE_EQ(curve.evaluate(0), 10);
-    EXPECT_DOUBLE_EQ(curve.evaluate(0.5), 15);  // smoothstep(0.5) = 0.5
+    EXPECT_DOUBLE_EQ(curve.evaluate(0.5), 15);                         // smoothstep(0.5) = 0.5
     EXPECT_DOUBLE_EQ(curve.evaluate(0.25), 10 + 10 * (0.0625 * 2.5));  // t²(3 - 2t) = 0.15625
     EXPECT_DOUBLE_EQ(curve.evaluate(0.75), 10 + 10 * (0.5625 * 1.5));  // 0.84375
     EXPECT_DOUBLE_EQ(curve.evaluate(1), 20);
@@ -55,8 +55,7 @@ TEST(Curve, ConstantTakesTheLastKeyAtOrBelow) {
 }
 
 TEST(Curve, ConstantBeyondTheEnds) {
-    for (const Interpolation interpolation :
-         {Interpolation::Linear, Interpolation::Smooth, Interpolation::Constant}) {
+    for (const Interpolation interpolation : {Interpolation::Linear, Interpolation::Smooth, Interpolation::Constant}) {
         const Curve curve = makeCurve(interpolation);
         EXPECT_DOUBLE_EQ(curve.evaluate(-1), 10);
         EXPECT_DOUBLE_EQ(curve.evaluate(-1e300), 10);
@@ -72,8 +71,7 @@ TEST(Curve, ConstantBeyondTheEnds) {
 TEST(Curve, SingleKeyIsConstant) {
     Curve curve;
     curve.keys = {{2, 7}};
-    for (const Interpolation interpolation :
-         {Interpolation::Linear, Interpolation::Smooth, Interpolation::Constant}) {
+    for (const Interpolation interpolation : {Interpolation::Linear, Interpolation::Smooth, Interpolation::Constant}) {
         curve.interpolation = interpolation;
         EXPECT_DOUBLE_EQ(curve.evaluate(-5), 7);
         EXPECT_DOUBLE_EQ(curve.evaluate(2), 7);
@@ -84,8 +82,7 @@ TEST(Curve, SingleKeyIsConstant) {
 TEST(Curve, ExactAtEveryKey) {
     Curve curve;
     curve.keys = {{-2, 0.1}, {0.3, 0.7}, {0.30000000000000004, 0.2}, {10, 1.0 / 3.0}};
-    for (const Interpolation interpolation :
-         {Interpolation::Linear, Interpolation::Smooth, Interpolation::Constant}) {
+    for (const Interpolation interpolation : {Interpolation::Linear, Interpolation::Smooth, Interpolation::Constant}) {
         curve.interpolation = interpolation;
         for (const CurveKey& key : curve.keys) {
             EXPECT_EQ(curve.evaluate(key.x), key.y);

@@ -21,7 +21,9 @@ namespace {
 const std::string kLight = R"("light": {"direction": [0, 0, 1]})";
 const std::string kStop = R"({"pos": 0, "color": "#000000"})";
 
-std::string styleWithLayers(const std::string& layers) { return R"({"primshade_style": 1, "layers": [)" + layers + "]}"; }
+std::string styleWithLayers(const std::string& layers) {
+    return R"({"primshade_style": 1, "layers": [)" + layers + "]}";
+}
 std::string styleWithLayer(const std::string& members) { return styleWithLayers("{" + members + ", " + kLight + "}"); }
 
 // The joined message of the StyleError parseStyle throws; "" when it parses.
@@ -34,9 +36,9 @@ std::string errorOf(const std::string& json) {
     return "";
 }
 
-#define EXPECT_REJECTED(json, needle)                                              \
-    do {                                                                           \
-        const std::string message_ = errorOf(json);                                \
+#define EXPECT_REJECTED(json, needle)                                                   \
+    do {                                                                                \
+        const std::string message_ = errorOf(json);                                     \
         EXPECT_NE(message_.find(needle), std::string::npos) << "message: " << message_; \
     } while (false)
 
@@ -85,12 +87,12 @@ TEST(Limits, RampStopsInsideAKeyedRamp) {
 }
 
 TEST(Limits, CurveKeys) {
-    EXPECT_EQ(errorOf(styleWithLayer(R"("cutoff": {"driver": "time", "keys": [)" + curveKeys(limits::kMaxCurveKeys) +
-                                     "]}")),
-              "");
-    EXPECT_REJECTED(styleWithLayer(R"("cutoff": {"driver": "time", "keys": [)" +
-                                   curveKeys(limits::kMaxCurveKeys + 1) + "]}"),
-                    "layers[0].cutoff.keys: has 4097 keys, more than the limit of 4096");
+    EXPECT_EQ(
+        errorOf(styleWithLayer(R"("cutoff": {"driver": "time", "keys": [)" + curveKeys(limits::kMaxCurveKeys) + "]}")),
+        "");
+    EXPECT_REJECTED(
+        styleWithLayer(R"("cutoff": {"driver": "time", "keys": [)" + curveKeys(limits::kMaxCurveKeys + 1) + "]}"),
+        "layers[0].cutoff.keys: has 4097 keys, more than the limit of 4096");
 }
 
 TEST(Limits, KeyedRampKeys) {
@@ -116,7 +118,8 @@ TEST(Limits, StyleNameLength) {
         return R"({"primshade_style": 1, "layers": [], "name": ")" + std::string(n, 'n') + "\"}";
     };
     EXPECT_EQ(parseStyle(named(limits::kMaxNameLength)).name.size(), limits::kMaxNameLength);
-    EXPECT_REJECTED(named(limits::kMaxNameLength + 1), "name: the name is 4097 bytes long, more than the limit of 4096");
+    EXPECT_REJECTED(named(limits::kMaxNameLength + 1),
+                    "name: the name is 4097 bytes long, more than the limit of 4096");
 }
 
 TEST(Limits, LayerNameLength) {
@@ -138,8 +141,8 @@ TEST(Limits, NameLengthCountsBytesNotCharacters) {
 }
 
 TEST(Limits, StyleTextSize) {
-    const std::string big = R"({"primshade_style": 1, "layers": [], "name": ")" +
-                            std::string(limits::kMaxStyleFileBytes, 'a') + "\"}";
+    const std::string big =
+        R"({"primshade_style": 1, "layers": [], "name": ")" + std::string(limits::kMaxStyleFileBytes, 'a') + "\"}";
     EXPECT_REJECTED(big, "more than the limit of 16777216");
 }
 

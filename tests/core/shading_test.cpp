@@ -223,8 +223,8 @@ TEST(Primitive, ZeroAnisotropyLeavesTheHalfVectorUnchanged) {
         EXPECT_NEAR(d.z, expected.z, 1e-5f);
         // and the full anisotropic formula with λ = 0 agrees (h' = h).
         const Vec3f h = shading::normalize(l + v);
-        const Vec3f hp = shading::normalize(shading::dot(h, s.t) * s.t + shading::dot(h, s.b) * s.b +
-                                            shading::dot(h, s.n) * s.n);
+        const Vec3f hp =
+            shading::normalize(shading::dot(h, s.t) * s.t + shading::dot(h, s.b) * s.b + shading::dot(h, s.n) * s.n);
         EXPECT_NEAR(shading::dot(h, hp), 1.0f, 1e-5f);
     }
 }
@@ -358,7 +358,8 @@ RampProbe rampProbe(Ramp ramp, BlendSpace space = BlendSpace::Srgb) {
 TEST(Ramp, ConstantRampWithNStopsGivesNColours) {
     Ramp r;
     r.interpolation = Interpolation::Constant;
-    r.stops = {{0, Color{1, 0, 0}, 1}, {0.25, Color{0, 1, 0}, 1}, {0.5, Color{0, 0, 1}, 1}, {0.75, Color{1, 1, 0}, 0.5}};
+    r.stops = {
+        {0, Color{1, 0, 0}, 1}, {0.25, Color{0, 1, 0}, 1}, {0.5, Color{0, 0, 1}, 1}, {0.75, Color{1, 1, 0}, 0.5}};
     const auto probe = rampProbe(r);
     std::set<std::array<float, 4>> colours;
     for (int i = 0; i <= 1000; ++i) {
@@ -422,8 +423,7 @@ TEST(Frame, LightsWorldAndObjectFollowTheCamera) {
     EXPECT_FLOAT_EQ(resolveFrame(s, {}).layers[0].light[2], 1.0f);
     // Camera turned 90° about Y: world +Z appears along view +X (row vectors).
     FrameContext ctx;
-    ctx.worldToCamera = std::array<std::array<double, 4>, 4>{
-        {{0, 0, -1, 0}, {0, 1, 0, 0}, {1, 0, 0, 0}, {0, 0, 0, 1}}};
+    ctx.worldToCamera = std::array<std::array<double, 4>, 4>{{{0, 0, -1, 0}, {0, 1, 0, 0}, {1, 0, 0, 0}, {0, 0, 0, 1}}};
     const auto F = resolveFrame(s, ctx);
     EXPECT_NEAR(F.layers[0].light[0], 1.0f, 1e-6f);
     EXPECT_NEAR(F.layers[0].light[2], 0.0f, 1e-6f);

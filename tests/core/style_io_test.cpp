@@ -51,22 +51,22 @@ std::string joined(const std::vector<std::string>& errors) {
 }
 
 // Expects parsing to fail with (at least) one error containing `needle`.
-#define EXPECT_STYLE_ERROR(json, needle)                                                           \
-    do {                                                                                           \
-        const auto errors_ = errorsOf(json);                                                       \
-        EXPECT_FALSE(errors_.empty()) << "parsed without errors: " << (json);                      \
-        EXPECT_TRUE(std::any_of(errors_.begin(), errors_.end(),                                    \
+#define EXPECT_STYLE_ERROR(json, needle)                                                                    \
+    do {                                                                                                    \
+        const auto errors_ = errorsOf(json);                                                                \
+        EXPECT_FALSE(errors_.empty()) << "parsed without errors: " << (json);                               \
+        EXPECT_TRUE(std::any_of(errors_.begin(), errors_.end(),                                             \
                                 [&](const std::string& e) { return e.find(needle) != std::string::npos; })) \
-            << "no error contains '" << (needle) << "'; errors:\n"                                 \
-            << joined(errors_);                                                                    \
+            << "no error contains '" << (needle) << "'; errors:\n"                                          \
+            << joined(errors_);                                                                             \
     } while (false)
 
 // Expects exactly one error, equal to `message`.
-#define EXPECT_ONLY_ERROR(json, message)                              \
-    do {                                                              \
-        const auto errors_ = errorsOf(json);                          \
-        ASSERT_EQ(errors_.size(), 1u) << joined(errors_);             \
-        EXPECT_EQ(errors_[0], message);                               \
+#define EXPECT_ONLY_ERROR(json, message)                  \
+    do {                                                  \
+        const auto errors_ = errorsOf(json);              \
+        ASSERT_EQ(errors_.size(), 1u) << joined(errors_); \
+        EXPECT_EQ(errors_[0], message);                   \
     } while (false)
 
 const std::string kLight = R"("light": {"direction": [0, 0, 1]})";
@@ -254,8 +254,8 @@ TEST(LayerField, NameEnabledBlend) {
     EXPECT_FALSE(layer.enabled);
     EXPECT_EQ(layer.blend, BlendMode::Screen);
     const std::vector<std::pair<std::string, BlendMode>> modes{
-        {"over", BlendMode::Over},       {"add", BlendMode::Add},         {"multiply", BlendMode::Multiply},
-        {"screen", BlendMode::Screen},   {"lighten", BlendMode::Lighten}, {"darken", BlendMode::Darken}};
+        {"over", BlendMode::Over},     {"add", BlendMode::Add},         {"multiply", BlendMode::Multiply},
+        {"screen", BlendMode::Screen}, {"lighten", BlendMode::Lighten}, {"darken", BlendMode::Darken}};
     for (const auto& [name, mode] : modes) {
         EXPECT_EQ(parseLayer("\"blend\": \"" + name + "\"").blend, mode) << name;
     }
@@ -385,11 +385,15 @@ TEST(RampField, StopsInterpolationDomainOffsetSlope) {
     EXPECT_EQ(ramp.domain, RampDomain::Full);
     EXPECT_EQ(ramp.offset, -0.25);
     EXPECT_EQ(ramp.slope, 2.5);
-    EXPECT_EQ(std::get<Ramp>(parseLayer(R"("ramp": {"stops": [{"pos": 0, "color": "#000000"}], "domain": "cutoff"})").ramp).domain,
-              RampDomain::Cutoff);
-    EXPECT_EQ(std::get<Ramp>(parseLayer(R"("ramp": {"stops": [{"pos": 0, "color": "#000000"}], "interpolation": "constant"})").ramp)
-                  .interpolation,
-              Interpolation::Constant);
+    EXPECT_EQ(
+        std::get<Ramp>(parseLayer(R"("ramp": {"stops": [{"pos": 0, "color": "#000000"}], "domain": "cutoff"})").ramp)
+            .domain,
+        RampDomain::Cutoff);
+    EXPECT_EQ(
+        std::get<Ramp>(
+            parseLayer(R"("ramp": {"stops": [{"pos": 0, "color": "#000000"}], "interpolation": "constant"})").ramp)
+            .interpolation,
+        Interpolation::Constant);
     Style style;
     style.layers.push_back(layer);
     expectRoundTrip(style);
@@ -412,7 +416,8 @@ TEST(RampField, KeyedRamp) {
     style.layers.push_back(layer);
     expectRoundTrip(style);
     // The key interpolation defaults to linear.
-    const Layer plain = parseLayer(R"("ramp": {"driver": "time", "keys": [[0, {"stops": [{"pos": 0, "color": "#000000"}]}]]})");
+    const Layer plain =
+        parseLayer(R"("ramp": {"driver": "time", "keys": [[0, {"stops": [{"pos": 0, "color": "#000000"}]}]]})");
     EXPECT_EQ(std::get<RampCurve>(plain.ramp).interpolation, Interpolation::Linear);
 }
 
@@ -423,15 +428,14 @@ TEST(StyleSerialize, WritesEveryKeyInSpecOrder) {
     Style style;
     style.layers.emplace_back();
     const std::string text = serializeStyle(style);
-    const std::vector<std::string> keys{"\"primshade_style\"", "\"name\"",      "\"base\"",       "\"background\"",
-                                        "\"blend_space\"",     "\"curvature\"", "\"source\"",     "\"scale\"",
-                                        "\"layers\"",          "\"name\"",      "\"enabled\"",    "\"blend\"",
-                                        "\"opacity\"",         "\"light\"",     "\"direction\"",  "\"space\"",
-                                        "\"color\"",           "\"specularity\"", "\"extent\"",   "\"cutoff\"",
-                                        "\"falloff\"",         "\"anisotropy\"", "\"enhancement\"", "\"transition\"",
-                                        "\"ramp\"",            "\"stops\"",     "\"pos\"",        "\"color\"",
-                                        "\"alpha\"",           "\"interpolation\"", "\"domain\"", "\"offset\"",
-                                        "\"slope\""};
+    const std::vector<std::string> keys{
+        "\"primshade_style\"", "\"name\"",       "\"base\"",        "\"background\"", "\"blend_space\"",
+        "\"curvature\"",       "\"source\"",     "\"scale\"",       "\"layers\"",     "\"name\"",
+        "\"enabled\"",         "\"blend\"",      "\"opacity\"",     "\"light\"",      "\"direction\"",
+        "\"space\"",           "\"color\"",      "\"specularity\"", "\"extent\"",     "\"cutoff\"",
+        "\"falloff\"",         "\"anisotropy\"", "\"enhancement\"", "\"transition\"", "\"ramp\"",
+        "\"stops\"",           "\"pos\"",        "\"color\"",       "\"alpha\"",      "\"interpolation\"",
+        "\"domain\"",          "\"offset\"",     "\"slope\""};
     std::size_t at = 0;
     for (const std::string& key : keys) {
         const std::size_t found = text.find(key, at);
@@ -512,23 +516,27 @@ private:
     // Within [lo, hi]: the ends, integers, short decimals and full-precision doubles.
     double number(double lo, double hi) {
         switch (integer(0, 5)) {
-            case 0:
-                return lo;
-            case 1:
-                return hi;
-            case 2:
-                return std::clamp(std::round(std::uniform_real_distribution<double>(lo, hi)(rng_)), lo, hi);
+            case 0: return lo;
+            case 1: return hi;
+            case 2: return std::clamp(std::round(std::uniform_real_distribution<double>(lo, hi)(rng_)), lo, hi);
             case 3:
                 return std::clamp(std::round(std::uniform_real_distribution<double>(lo, hi)(rng_) * 100) / 100, lo, hi);
-            default:
-                return std::uniform_real_distribution<double>(lo, hi)(rng_);
+            default: return std::uniform_real_distribution<double>(lo, hi)(rng_);
         }
     }
 
     std::string name() {
-        static const std::vector<std::string> parts{"", "key", "rim light", "\"quoted\"", "back\\slash", "tab\t",
-                                                    "\xc3\xa9t\xc3\xa9", "\xe6\xbc\xa2\xe5\xad\x97", "\xf0\x9f\x8e\xa8",
-                                                    "line\nbreak", "\x01"};
+        static const std::vector<std::string> parts{"",
+                                                    "key",
+                                                    "rim light",
+                                                    "\"quoted\"",
+                                                    "back\\slash",
+                                                    "tab\t",
+                                                    "\xc3\xa9t\xc3\xa9",
+                                                    "\xe6\xbc\xa2\xe5\xad\x97",
+                                                    "\xf0\x9f\x8e\xa8",
+                                                    "line\nbreak",
+                                                    "\x01"};
         std::string out;
         const int n = integer(0, 3);
         for (int i = 0; i < n; ++i) {
@@ -717,26 +725,28 @@ TEST(StrictJson, RejectsNumbersThatOverflow) {
 TEST(StrictJson, RejectsDuplicateKeys) {
     EXPECT_ONLY_ERROR(R"({"primshade_style": 1, "layers": [], "layers": []})",
                       "$: duplicate key \"layers\" (RFC 8259 objects need unique names)");
-    EXPECT_STYLE_ERROR(layerStyle(R"("cutoff": 10, "falloff": 5, "cutoff": 20)"), "layers[0]: duplicate key \"cutoff\"");
+    EXPECT_STYLE_ERROR(layerStyle(R"("cutoff": 10, "falloff": 5, "cutoff": 20)"),
+                       "layers[0]: duplicate key \"cutoff\"");
     // Nested duplicates, and a duplicate whose value is a container.
     EXPECT_STYLE_ERROR(layerStyle(R"("light": {"direction": [0, 0, 1], "color": "#ffffff", "color": "#000000"})"),
                        "layers[0].light: duplicate key \"color\"");
-    const auto errors = errorsOf(
-        layerStyle(R"("ramp": {"stops": [{"pos": 0, "color": "#000000"}], "stops": [{"pos": 0, "color": [0, 0, 0]}]})"));
+    const auto errors = errorsOf(layerStyle(
+        R"("ramp": {"stops": [{"pos": 0, "color": "#000000"}], "stops": [{"pos": 0, "color": [0, 0, 0]}]})"));
     ASSERT_EQ(errors.size(), 1u) << joined(errors);
     EXPECT_EQ(errors[0], "layers[0].ramp: duplicate key \"stops\" (RFC 8259 objects need unique names)");
     // Every duplicate is listed, with the other problems.
-    const auto many = errorsOf(R"({"primshade_style": 1, "name": "a", "name": "b", "base": "x", "base": "y", "layers": []})");
+    const auto many =
+        errorsOf(R"({"primshade_style": 1, "name": "a", "name": "b", "base": "x", "base": "y", "layers": []})");
     EXPECT_EQ(many.size(), 3u) << joined(many);
 }
 
 TEST(StrictJson, RejectsInvalidUtf8) {
     EXPECT_STYLE_ERROR(topStyle("\"name\": \"\xff\""), "invalid JSON");
-    EXPECT_STYLE_ERROR(topStyle("\"name\": \"\xc0\xaf\""), "invalid JSON");          // overlong
-    EXPECT_STYLE_ERROR(topStyle("\"name\": \"\xed\xa0\x80\""), "invalid JSON");      // surrogate
-    EXPECT_STYLE_ERROR(topStyle("\"name\": \"\xe6\xbc\""), "invalid JSON");          // truncated
-    EXPECT_STYLE_ERROR(topStyle("\"name\": \"\\ud800\""), "invalid JSON");           // lone surrogate escape
-    EXPECT_STYLE_ERROR(topStyle("\"na\xffme\": 1"), "invalid JSON");                 // in a key
+    EXPECT_STYLE_ERROR(topStyle("\"name\": \"\xc0\xaf\""), "invalid JSON");      // overlong
+    EXPECT_STYLE_ERROR(topStyle("\"name\": \"\xed\xa0\x80\""), "invalid JSON");  // surrogate
+    EXPECT_STYLE_ERROR(topStyle("\"name\": \"\xe6\xbc\""), "invalid JSON");      // truncated
+    EXPECT_STYLE_ERROR(topStyle("\"name\": \"\\ud800\""), "invalid JSON");       // lone surrogate escape
+    EXPECT_STYLE_ERROR(topStyle("\"na\xffme\": 1"), "invalid JSON");             // in a key
     EXPECT_STYLE_ERROR(std::string("{\"primshade_style\": 1, \"layers\": []}\xff"), "invalid JSON");
     // Valid multi-byte UTF-8 is fine.
     EXPECT_EQ(parseStyle(topStyle("\"name\": \"\xf0\x9f\x8e\xa8\"")).name, "\xf0\x9f\x8e\xa8");
@@ -796,8 +806,10 @@ TEST(StrictJson, RejectsOversizedInput) {
 
 TEST(StyleErrors, Version) {
     EXPECT_ONLY_ERROR(R"({"layers": []})", "$: missing required key \"primshade_style\"");
-    EXPECT_ONLY_ERROR(R"({"primshade_style": 0, "layers": []})", "primshade_style: 0 is not a format version (expected 1)");
-    EXPECT_ONLY_ERROR(R"({"primshade_style": -3, "layers": []})", "primshade_style: -3 is not a format version (expected 1)");
+    EXPECT_ONLY_ERROR(R"({"primshade_style": 0, "layers": []})",
+                      "primshade_style: 0 is not a format version (expected 1)");
+    EXPECT_ONLY_ERROR(R"({"primshade_style": -3, "layers": []})",
+                      "primshade_style: -3 is not a format version (expected 1)");
     EXPECT_ONLY_ERROR(R"({"primshade_style": 1.5, "layers": []})",
                       "primshade_style: 1.5 is not a format version (expected the integer 1)");
     EXPECT_STYLE_ERROR(R"({"primshade_style": "1", "layers": []})", "primshade_style: expected the format version 1");
@@ -837,8 +849,10 @@ TEST(StyleErrors, UnknownKeySuggestsTheClosest) {
                       "layers[0].light: unknown key \"colr\" (did you mean \"color\"?)");
     EXPECT_ONLY_ERROR(layerStyle(R"("cutof": 10)"), "layers[0]: unknown key \"cutof\" (did you mean \"cutoff\"?)");
     EXPECT_ONLY_ERROR(layerStyle(R"("lihgt": 1)"), "layers[0]: unknown key \"lihgt\" (did you mean \"light\"?)");
-    EXPECT_ONLY_ERROR(topStyle(R"("Background": "#ffffff")"), "$: unknown key \"Background\" (did you mean \"background\"?)");
-    EXPECT_ONLY_ERROR(topStyle(R"("depthrange": [0, 1])"), "$: unknown key \"depthrange\" (did you mean \"depth_range\"?)");
+    EXPECT_ONLY_ERROR(topStyle(R"("Background": "#ffffff")"),
+                      "$: unknown key \"Background\" (did you mean \"background\"?)");
+    EXPECT_ONLY_ERROR(topStyle(R"("depthrange": [0, 1])"),
+                      "$: unknown key \"depthrange\" (did you mean \"depth_range\"?)");
     EXPECT_STYLE_ERROR(layerStyle(R"("ramp": {"stops": [{"pos": 0, "colour": "#ffffff"}]})"),
                        "layers[0].ramp.stops[0]: unknown key \"colour\" (did you mean \"color\"?)");
     EXPECT_STYLE_ERROR(layerStyle(R"("cutoff": {"driver": "time", "keys": [[0, 1]], "interp": "linear"})"),
@@ -857,12 +871,15 @@ TEST(StyleErrors, BadEnumerations) {
     EXPECT_ONLY_ERROR(R"({"primshade_style": 1, "layers": [{"light": {"direction": [0, 0, 1]}},
                          {"blend": "overlay", "light": {"direction": [0, 0, 1]}}]})",
                       "layers[1].blend: \"overlay\" is not one of over, add, multiply, screen, lighten, darken");
-    EXPECT_ONLY_ERROR(layerStyle(R"("blend": "ovr")"),
-                      "layers[0].blend: \"ovr\" is not one of over, add, multiply, screen, lighten, darken (did you mean \"over\"?)");
-    EXPECT_ONLY_ERROR(layerStyle(R"("blend": 1)"),
-                      "layers[0].blend: expected a string (one of over, add, multiply, screen, lighten, darken), got a number");
+    EXPECT_ONLY_ERROR(
+        layerStyle(R"("blend": "ovr")"),
+        "layers[0].blend: \"ovr\" is not one of over, add, multiply, screen, lighten, darken (did you mean \"over\"?)");
+    EXPECT_ONLY_ERROR(
+        layerStyle(R"("blend": 1)"),
+        "layers[0].blend: expected a string (one of over, add, multiply, screen, lighten, darken), got a number");
     EXPECT_STYLE_ERROR(topStyle(R"("blend_space": "sRGB")"), "blend_space: \"sRGB\" is not one of srgb, linear");
-    EXPECT_STYLE_ERROR(topStyle(R"("curvature": {"source": "mesh"})"), "curvature.source: \"mesh\" is not one of object, screen");
+    EXPECT_STYLE_ERROR(topStyle(R"("curvature": {"source": "mesh"})"),
+                       "curvature.source: \"mesh\" is not one of object, screen");
     EXPECT_STYLE_ERROR(layerStyle(R"("light": {"direction": [0, 0, 1], "space": "camera"})"),
                        "layers[0].light.space: \"camera\" is not one of view, world, object");
     EXPECT_STYLE_ERROR(layerStyle(R"("cutoff": {"driver": "clock", "keys": [[0, 1]]})"),
@@ -877,9 +894,12 @@ TEST(StyleErrors, BadEnumerations) {
 // Types and domains
 
 TEST(StyleErrors, TypeErrors) {
-    EXPECT_ONLY_ERROR(layerStyle(R"("cutoff": "90")"), "layers[0].cutoff: expected a number or a curve object, got a string");
-    EXPECT_ONLY_ERROR(layerStyle(R"("cutoff": [90])"), "layers[0].cutoff: expected a number or a curve object, got an array");
-    EXPECT_ONLY_ERROR(layerStyle(R"("enabled": 1)"), "layers[0].enabled: expected a boolean (true or false), got a number");
+    EXPECT_ONLY_ERROR(layerStyle(R"("cutoff": "90")"),
+                      "layers[0].cutoff: expected a number or a curve object, got a string");
+    EXPECT_ONLY_ERROR(layerStyle(R"("cutoff": [90])"),
+                      "layers[0].cutoff: expected a number or a curve object, got an array");
+    EXPECT_ONLY_ERROR(layerStyle(R"("enabled": 1)"),
+                      "layers[0].enabled: expected a boolean (true or false), got a number");
     EXPECT_ONLY_ERROR(layerStyle(R"("name": null)"), "layers[0].name: expected a string, got null");
     EXPECT_ONLY_ERROR(topStyle(R"("curvature": {"scale": "2"})"), "curvature.scale: expected a number, got a string");
     EXPECT_ONLY_ERROR(topStyle(R"("curvature": 1)"), "curvature: expected an object, got a number");
@@ -925,11 +945,13 @@ TEST(StyleErrors, AllProblemsAreCollected) {
     EXPECT_EQ(errors[2], "layers[2].cutoff: 200 is outside [0.01, 180]");
     EXPECT_EQ(errors[3], "layers[2].falloff: -1 is outside [0, 180]");
     try {
-        parseStyle(R"({"primshade_style": 1, "layers": [{"light": {"direction": [0, 0, 0]}, "cutoff": 200}]})", "x.json");
+        parseStyle(R"({"primshade_style": 1, "layers": [{"light": {"direction": [0, 0, 0]}, "cutoff": 200}]})",
+                   "x.json");
         FAIL();
     } catch (const StyleError& e) {
-        EXPECT_STREQ(e.what(), "x.json: layers[0].light.direction: [0, 0, 0] is not a direction (give a non-zero vector); "
-                               "layers[0].cutoff: 200 is outside [0.01, 180]");
+        EXPECT_STREQ(e.what(),
+                     "x.json: layers[0].light.direction: [0, 0, 0] is not a direction (give a non-zero vector); "
+                     "layers[0].cutoff: 200 is outside [0.01, 180]");
     }
 }
 
@@ -954,7 +976,8 @@ TEST(StyleErrors, DepthRange) {
     EXPECT_ONLY_ERROR(topStyle(R"("depth_range": [2, 1])"), "depth_range: near (2) must be less than far (1)");
     EXPECT_ONLY_ERROR(topStyle(R"("depth_range": [1, 1])"), "depth_range: near (1) must be less than far (1)");
     EXPECT_ONLY_ERROR(topStyle(R"("depth_range": [-1, 1])"), "depth_range[0]: -1 is less than 0");
-    EXPECT_ONLY_ERROR(topStyle(R"("depth_range": [0, 1, 2])"), "depth_range: expected [near, far], got an array of 3 elements");
+    EXPECT_ONLY_ERROR(topStyle(R"("depth_range": [0, 1, 2])"),
+                      "depth_range: expected [near, far], got an array of 3 elements");
     EXPECT_ONLY_ERROR(topStyle(R"("depth_range": 5)"), "depth_range: expected an array [near, far], got a number");
 }
 
@@ -962,13 +985,16 @@ TEST(StyleErrors, DepthRange) {
 // Curves
 
 TEST(CurveErrors, Keys) {
-    EXPECT_ONLY_ERROR(layerStyle(R"("cutoff": {"driver": "time", "keys": [[0, 10], [0, 20]]})"),
-                      "layers[0].cutoff.keys[1][0]: 0 is not greater than the previous key's x (0); key x must strictly increase");
+    EXPECT_ONLY_ERROR(
+        layerStyle(R"("cutoff": {"driver": "time", "keys": [[0, 10], [0, 20]]})"),
+        "layers[0].cutoff.keys[1][0]: 0 is not greater than the previous key's x (0); key x must strictly increase");
     EXPECT_STYLE_ERROR(layerStyle(R"("cutoff": {"driver": "time", "keys": [[1, 10], [0.5, 20]]})"),
                        "layers[0].cutoff.keys[1][0]: 0.5 is not greater than the previous key's x (1)");
-    EXPECT_ONLY_ERROR(layerStyle(R"("cutoff": {"driver": "time", "keys": []})"), "layers[0].cutoff.keys: needs at least one key");
+    EXPECT_ONLY_ERROR(layerStyle(R"("cutoff": {"driver": "time", "keys": []})"),
+                      "layers[0].cutoff.keys: needs at least one key");
     EXPECT_ONLY_ERROR(layerStyle(R"("cutoff": {"driver": "time"})"), "layers[0].cutoff: missing required key \"keys\"");
-    EXPECT_ONLY_ERROR(layerStyle(R"("cutoff": {"keys": [[0, 10]]})"), "layers[0].cutoff: missing required key \"driver\"");
+    EXPECT_ONLY_ERROR(layerStyle(R"("cutoff": {"keys": [[0, 10]]})"),
+                      "layers[0].cutoff: missing required key \"driver\"");
     EXPECT_ONLY_ERROR(layerStyle(R"("cutoff": {"driver": "time", "keys": [[0, 10, 3]]})"),
                       "layers[0].cutoff.keys[0]: expected [x, y], got an array of 3 elements");
     EXPECT_ONLY_ERROR(layerStyle(R"("cutoff": {"driver": "time", "keys": [5]})"),
@@ -991,7 +1017,8 @@ TEST(CurveErrors, TooManyKeys) {
 TEST(CurveErrors, LightFacingCannotDriveTheLightsOwnAngles) {
     EXPECT_ONLY_ERROR(
         layerStyle(R"("light": {"azimuth": {"driver": "light_facing", "keys": [[0, 10]]}, "elevation": 0})"),
-        "layers[0].light.azimuth.driver: \"light_facing\" cannot drive a light's own azimuth or elevation (it depends on them)");
+        "layers[0].light.azimuth.driver: \"light_facing\" cannot drive a light's own azimuth or elevation (it depends "
+        "on them)");
     EXPECT_STYLE_ERROR(
         layerStyle(R"("light": {"azimuth": 0, "elevation": {"driver": "light_facing", "keys": [[0, 10]]}})"),
         "layers[0].light.elevation.driver: \"light_facing\" cannot drive");
@@ -1009,8 +1036,10 @@ TEST(LightErrors, DirectionForms) {
                       "layers[0].light: give either \"direction\" or \"azimuth\" and \"elevation\", not both");
     EXPECT_ONLY_ERROR(layerStyle(R"("light": {})"),
                       "layers[0].light: missing \"direction\" (or \"azimuth\" and \"elevation\")");
-    EXPECT_ONLY_ERROR(layerStyle(R"("light": {"azimuth": 10})"), "layers[0].light: \"azimuth\" needs \"elevation\" too");
-    EXPECT_ONLY_ERROR(layerStyle(R"("light": {"elevation": 10})"), "layers[0].light: \"elevation\" needs \"azimuth\" too");
+    EXPECT_ONLY_ERROR(layerStyle(R"("light": {"azimuth": 10})"),
+                      "layers[0].light: \"azimuth\" needs \"elevation\" too");
+    EXPECT_ONLY_ERROR(layerStyle(R"("light": {"elevation": 10})"),
+                      "layers[0].light: \"elevation\" needs \"azimuth\" too");
 }
 
 TEST(LightErrors, Direction) {
@@ -1050,14 +1079,15 @@ TEST(LightErrors, Anchor) {
 
 TEST(ColorErrors, BadStrings) {
     const std::string expected = " is not a colour (expected \"#rrggbb\" or [r, g, b] in [0, 1])";
-    for (const std::string bad : {"#12345g", "#123", "123456", "#1234567", "#-12345", "# 12345", "#+12345", "red", "",
-                                  "#0x1234"}) {
+    for (const std::string bad :
+         {"#12345g", "#123", "123456", "#1234567", "#-12345", "# 12345", "#+12345", "red", "", "#0x1234"}) {
         EXPECT_ONLY_ERROR(topStyle("\"base\": \"" + bad + "\""), "base: \"" + bad + "\"" + expected);
     }
     EXPECT_ONLY_ERROR(layerStyle(R"("light": {"direction": [0, 0, 1], "color": "#12345g"})"),
                       "layers[0].light.color: \"#12345g\"" + expected);
-    EXPECT_ONLY_ERROR(topStyle(R"("background": "none")"),
-                      "background: \"none\" is not a colour (expected \"#rrggbb\", [r, g, b] in [0, 1] or \"transparent\")");
+    EXPECT_ONLY_ERROR(
+        topStyle(R"("background": "none")"),
+        "background: \"none\" is not a colour (expected \"#rrggbb\", [r, g, b] in [0, 1] or \"transparent\")");
     EXPECT_ONLY_ERROR(topStyle(R"("base": "transparent")"), "base: \"transparent\"" + expected);  // only the background
     EXPECT_ONLY_ERROR(topStyle(R"("base": 7)"), "base: expected a colour (\"#rrggbb\" or [r, g, b]), got a number");
 }
@@ -1077,8 +1107,10 @@ TEST(ColorErrors, ComponentsOutsideUnitRange) {
 TEST(RampErrors, Stops) {
     EXPECT_ONLY_ERROR(layerStyle(R"("ramp": {"stops": []})"), "layers[0].ramp.stops: a ramp needs at least one stop");
     EXPECT_ONLY_ERROR(layerStyle(R"("ramp": {})"), "layers[0].ramp: missing required key \"stops\"");
-    EXPECT_ONLY_ERROR(layerStyle(R"("ramp": {"stops": [{"pos": 0.5, "color": "#000000"}, {"pos": 0.25, "color": "#000000"}]})"),
-                      "layers[0].ramp.stops[1].pos: 0.25 is less than the previous stop's pos (0.5); stop positions must not decrease");
+    EXPECT_ONLY_ERROR(
+        layerStyle(R"("ramp": {"stops": [{"pos": 0.5, "color": "#000000"}, {"pos": 0.25, "color": "#000000"}]})"),
+        "layers[0].ramp.stops[1].pos: 0.25 is less than the previous stop's pos (0.5); stop positions must not "
+        "decrease");
     EXPECT_ONLY_ERROR(layerStyle(R"("ramp": {"stops": [{"pos": 1.5, "color": "#000000"}]})"),
                       "layers[0].ramp.stops[0].pos: 1.5 is outside [0, 1]");
     EXPECT_ONLY_ERROR(layerStyle(R"("ramp": {"stops": [{"pos": 0, "color": "#000000", "alpha": 2}]})"),
@@ -1109,17 +1141,19 @@ TEST(RampErrors, KeyedRamps) {
         [2, {"stops": [{"pos": 0, "color": "#000000"}]}]]})"),
                       "layers[0].ramp.keys[2][1].stops: key 2 has 1 stops, the first key has 2 (every key ramp needs "
                       "the same stop count)");
-    EXPECT_ONLY_ERROR(layerStyle(R"("ramp": {"driver": "time", "keys": [[0, {"stops": [{"pos": 0, "color": "#000000"}]}]],
+    EXPECT_ONLY_ERROR(
+        layerStyle(R"("ramp": {"driver": "time", "keys": [[0, {"stops": [{"pos": 0, "color": "#000000"}]}]],
                                    "stops": [{"pos": 0, "color": "#000000"}]})"),
-                      "layers[0].ramp: a ramp has either \"stops\" or \"driver\" and \"keys\" (a keyed ramp), not both");
+        "layers[0].ramp: a ramp has either \"stops\" or \"driver\" and \"keys\" (a keyed ramp), not both");
     EXPECT_ONLY_ERROR(layerStyle(R"("ramp": {"driver": "time", "keys": [[0, {"stops": []}]]})"),
                       "layers[0].ramp.keys[0][1].stops: a ramp needs at least one stop");
     EXPECT_ONLY_ERROR(layerStyle(R"("ramp": {"keys": [[0, {"stops": [{"pos": 0, "color": "#000000"}]}]]})"),
                       "layers[0].ramp: missing required key \"driver\"");
     EXPECT_ONLY_ERROR(layerStyle(R"("ramp": {"driver": "time"})"), "layers[0].ramp: missing required key \"keys\"");
-    EXPECT_ONLY_ERROR(layerStyle(R"("ramp": {"driver": "time", "keys": [[1, {"stops": [{"pos": 0, "color": "#000000"}]}],
+    EXPECT_ONLY_ERROR(
+        layerStyle(R"("ramp": {"driver": "time", "keys": [[1, {"stops": [{"pos": 0, "color": "#000000"}]}],
                                                                           [1, {"stops": [{"pos": 0, "color": "#000000"}]}]]})"),
-                      "layers[0].ramp.keys[1][0]: 1 is not greater than the previous key's x (1); key x must strictly increase");
+        "layers[0].ramp.keys[1][0]: 1 is not greater than the previous key's x (1); key x must strictly increase");
     EXPECT_ONLY_ERROR(layerStyle(R"("ramp": {"driver": "time", "keys": [[0, 5]]})"),
                       "layers[0].ramp.keys[0][1]: expected an object, got a number");
 }
@@ -1186,7 +1220,8 @@ TEST(StyleFile, LoadErrorsNameTheFile) {
         FAIL();
     } catch (const StyleError& e) {
         EXPECT_EQ(e.file(), (dir / "bad.json").string());
-        EXPECT_EQ(std::string(e.what()), (dir / "bad.json").string() + ": layers[0].cutoff: 200 is outside [0.01, 180]");
+        EXPECT_EQ(std::string(e.what()),
+                  (dir / "bad.json").string() + ": layers[0].cutoff: 200 is outside [0.01, 180]");
     }
     EXPECT_THROW(loadStyle(dir / "missing.json"), Error);
     fs::remove_all(dir);

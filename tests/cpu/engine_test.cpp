@@ -45,14 +45,14 @@ OracleComparison compareWithOracle(const GBuffer& g, const Style& style, const c
     const ImageF linear = cpu::encodeLinear(shaded, frame);
     for (std::size_t i = 0; i < g.pixelCount(); ++i) {
         const oracle::D3 N = at(g.nx, g.ny, g.nz, i);
-        const oracle::D3 v = g.hasPosition() ? oracle::norm(oracle::mul(-1, at(g.px, g.py, g.pz, i)))
-                                             : oracle::D3{0, 0, 1};
+        const oracle::D3 v =
+            g.hasPosition() ? oracle::norm(oracle::mul(-1, at(g.px, g.py, g.pz, i))) : oracle::D3{0, 0, 1};
         const oracle::D3 T = g.hasTangent() ? at(g.tx, g.ty, g.tz, i) : oracle::D3{0, 0, 0};
         const double A = g.a[i];
         const oracle::Pixel px = oracle::shadePixel(style, N, v, T, g.k[i], A);
         for (int c = 0; c < 4; ++c) {
-            out.composite.add(linear.data[4 * i + static_cast<std::size_t>(c)], px.linearRgba[static_cast<std::size_t>(c)],
-                              2e-3);
+            out.composite.add(linear.data[4 * i + static_cast<std::size_t>(c)],
+                              px.linearRgba[static_cast<std::size_t>(c)], 2e-3);
         }
         if (A <= 0) {
             continue;
@@ -88,10 +88,11 @@ TEST(Engine, MatchesTheSpecOnRandomGBuffersAndStyles) {
             sum->worst = std::max(sum->worst, part->worst);
         }
     }
-    std::printf("agreement over %zu layer samples: u over 1e-3: %.4f%% (worst %.2e), I over 1e-3: %.4f%% (worst %.2e); "
-                "composite over 2e-3: %.4f%% of %zu channels (worst %.2e)\n",
-                all.u.total, 100 * all.u.fraction(), all.u.worst, 100 * all.I.fraction(), all.I.worst,
-                100 * all.composite.fraction(), all.composite.total, all.composite.worst);
+    std::printf(
+        "agreement over %zu layer samples: u over 1e-3: %.4f%% (worst %.2e), I over 1e-3: %.4f%% (worst %.2e); "
+        "composite over 2e-3: %.4f%% of %zu channels (worst %.2e)\n",
+        all.u.total, 100 * all.u.fraction(), all.u.worst, 100 * all.I.fraction(), all.I.worst,
+        100 * all.composite.fraction(), all.composite.total, all.composite.worst);
 }
 
 TEST(Engine, ReferenceMatchesTheSpecToo) {
@@ -306,8 +307,9 @@ TEST(Smoothing, SpreadsHardStepsOnlyNearTheStepAndKeepsAovsExact) {
             for (int dy = -1; dy <= 1; ++dy) {
                 for (int dx = -1; dx <= 1; ++dx) {
                     const int nx = std::clamp(x + dx, 0, 319), ny = std::clamp(y + dy, 0, 180);
-                    variation = std::max(variation, std::abs(a.u[0].data[static_cast<std::size_t>(ny) * 320 +
-                                                                         static_cast<std::size_t>(nx)] - u));
+                    variation = std::max(
+                        variation,
+                        std::abs(a.u[0].data[static_cast<std::size_t>(ny) * 320 + static_cast<std::size_t>(nx)] - u));
                 }
             }
             const float toStep = std::min(std::abs(u - c), std::abs(u - 0.5f * c));

@@ -70,9 +70,9 @@ TEST(Exr, WritesRgbAndRgbaFloat) {
 TEST(Exr, CompressionOptionIsWrittenAndLossless) {
     TempDir dir;
     const ImageF img = pattern(40, 33, 3);
-    for (auto [option, imf] : {std::pair{ExrCompression::Zips, Imf::ZIPS_COMPRESSION},
-                               std::pair{ExrCompression::Zip, Imf::ZIP_COMPRESSION},
-                               std::pair{ExrCompression::Piz, Imf::PIZ_COMPRESSION}}) {
+    for (auto [option, imf] :
+         {std::pair{ExrCompression::Zips, Imf::ZIPS_COMPRESSION}, std::pair{ExrCompression::Zip, Imf::ZIP_COMPRESSION},
+          std::pair{ExrCompression::Piz, Imf::PIZ_COMPRESSION}}) {
         writeExr(dir / "c.exr", img, ExrWriteOptions{option});
         {
             Imf::InputFile in((dir / "c.exr").c_str());

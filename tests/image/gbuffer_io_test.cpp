@@ -46,7 +46,8 @@ GBuffer makeGBuffer(int w, int h) {
     }
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-            const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+            const std::size_t i =
+                static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
             const float u = static_cast<float>(x - w / 2) / 4.0f;
             const float v = static_cast<float>(h / 2 - y) / 4.0f;
             const bool in = u * u + v * v < 1.0f;

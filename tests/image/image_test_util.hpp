@@ -68,8 +68,8 @@ inline std::string errorOf(const std::function<void()>& f) {
 
 }  // namespace primshade::test
 
-#define EXPECT_ERROR_CONTAINS(statement, substring)                                            \
-    do {                                                                                       \
-        const std::string message_ = ::primshade::test::errorOf([&] { statement; });           \
-        EXPECT_NE(message_.find(substring), std::string::npos) << "message: " << message_;     \
+#define EXPECT_ERROR_CONTAINS(statement, substring)                                        \
+    do {                                                                                   \
+        const std::string message_ = ::primshade::test::errorOf([&] { statement; });       \
+        EXPECT_NE(message_.find(substring), std::string::npos) << "message: " << message_; \
     } while (false)

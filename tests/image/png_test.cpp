@@ -35,8 +35,8 @@ Decoded decode(const std::filesystem::path& p) {
     stbi_uc* data = stbi_load(p.c_str(), &d.w, &d.h, &d.c, 0);
     EXPECT_NE(data, nullptr) << p;
     if (data != nullptr) {
-        d.bytes.assign(data, data + static_cast<std::size_t>(d.w) * static_cast<std::size_t>(d.h) *
-                                        static_cast<std::size_t>(d.c));
+        d.bytes.assign(
+            data, data + static_cast<std::size_t>(d.w) * static_cast<std::size_t>(d.h) * static_cast<std::size_t>(d.c));
         stbi_image_free(data);
     }
     return d;
@@ -44,9 +44,17 @@ Decoded decode(const std::filesystem::path& p) {
 
 // Values around every rounding boundary (k + 0.5) / 255, plus the special cases.
 std::vector<float> testValues() {
-    std::vector<float> v = {0.0f, -0.0f, -1.0f, 1.0f, 1.0001f, 2.0f, 1e30f,
-                            std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
-                            -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::denorm_min()};
+    std::vector<float> v = {0.0f,
+                            -0.0f,
+                            -1.0f,
+                            1.0f,
+                            1.0001f,
+                            2.0f,
+                            1e30f,
+                            std::numeric_limits<float>::quiet_NaN(),
+                            std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(),
+                            std::numeric_limits<float>::denorm_min()};
     for (int k = 0; k < 255; ++k) {
         const float b = static_cast<float>((k + 0.5) / 255.0);
         v.push_back(std::nextafter(b, 0.0f));

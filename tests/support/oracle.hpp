@@ -22,7 +22,9 @@ inline D3 mul(double s, D3 a) { return {s * a[0], s * a[1], s * a[2]}; }
 inline double dot(D3 a, D3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 inline double len(D3 a) { return std::sqrt(dot(a, a)); }
 inline D3 norm(D3 a) { return mul(1.0 / len(a), a); }
-inline D3 cross(D3 a, D3 b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+inline D3 cross(D3 a, D3 b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
 inline D3 reflect(D3 i, D3 m) { return sub(i, mul(2 * dot(m, i), m)); }
 
 inline double rad(double deg) { return deg * std::numbers::pi / 180.0; }
@@ -62,8 +64,8 @@ inline Sample primitive(const Layer& L, D3 n, D3 v, D3 t, double kappa, D3 l) {
     const D3 r = reflect(mul(-1, vp), n);
     const D3 dd = add(mul(1 - alpha, n), mul(alpha, r));
     const D3 d = len(dd) < 1e-6 ? n : norm(dd);
-    const double tk = rad(L.extent.constant()) +
-                      rad(L.enhancement.constant()) * std::tanh(kappa * L.transition.constant());
+    const double tk =
+        rad(L.extent.constant()) + rad(L.enhancement.constant()) * std::tanh(kappa * L.transition.constant());
     Sample s;
     s.u = std::clamp(std::acos(std::clamp(dot(d, l), -1.0, 1.0)) - tk, 0.0, std::numbers::pi);
     const double c = rad(L.cutoff.constant());
@@ -155,7 +157,8 @@ inline Pixel shadePixel(const Style& s, D3 N, D3 v, D3 T, double kappa, double A
             const double a = smp.I * K[3] * L.opacity.constant();
             for (int ch = 0; ch < 3; ++ch) {
                 C[static_cast<std::size_t>(ch)] =
-                    blend(L.blend, C[static_cast<std::size_t>(ch)], K[static_cast<std::size_t>(ch)] * lc[static_cast<std::size_t>(ch)], a);
+                    blend(L.blend, C[static_cast<std::size_t>(ch)],
+                          K[static_cast<std::size_t>(ch)] * lc[static_cast<std::size_t>(ch)], a);
             }
         }
         out.layers.push_back(smp);

@@ -74,7 +74,7 @@ inline Style randomStyle(std::uint32_t seed, int layerCount) {
         L.light.space = LightSpace::View;
         L.light.direction = Vec3d{g(rng), g(rng), std::abs(g(rng)) + 0.1};
         L.light.color = randomColor(rng);
-        const double c = 1 + 179 * uni(rng);                         // cut-off 1°–180°
+        const double c = 1 + 179 * uni(rng);  // cut-off 1°–180°
         L.cutoff = c;
         L.falloff = uni(rng) < 0.15 ? c + 10 * uni(rng) : 0.1 + (c - 0.1) * uni(rng);  // 0.1° up to c, some hard steps
         const double kind = uni(rng);

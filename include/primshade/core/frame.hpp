@@ -38,19 +38,19 @@ struct LayerUniforms {
     float sinHalfCutoff;  // sin(c / 2)
     float rampOffset;
     float rampSlope;
-    float rampScale;      // 1 / c (domain cutoff) or 1 / π (domain full)
-    std::int32_t blend;          // BlendMode
-    std::int32_t stopOffset;     // first stop in FrameUniforms::stops
-    std::int32_t stopCount;      // >= 1
+    float rampScale;                 // 1 / c (domain cutoff) or 1 / π (domain full)
+    std::int32_t blend;              // BlendMode
+    std::int32_t stopOffset;         // first stop in FrameUniforms::stops
+    std::int32_t stopCount;          // >= 1
     std::int32_t rampInterpolation;  // Interpolation
-    std::int32_t sourceIndex;    // index in Style::layers (AOV names)
+    std::int32_t sourceIndex;        // index in Style::layers (AOV names)
     std::int32_t pad[3];
 };
 static_assert(sizeof(LayerUniforms) % 16 == 0);
 
 struct FrameUniforms {
-    float base[4];        // rgb in blend space
-    float background[4];  // rgba in blend space; a = 0 when transparent
+    float base[4];                 // rgb in blend space
+    float background[4];           // rgba in blend space; a = 0 when transparent
     std::int32_t blendSpace;       // BlendSpace
     std::int32_t transparent;      // 1 when the background is transparent
     std::int32_t curvatureSource;  // CurvatureSource

@@ -7,19 +7,19 @@
 
 namespace primshade::limits {
 
-inline constexpr int kMaxImageSide = 16384;                     // pixels, width or height
+inline constexpr int kMaxImageSide = 16384;                             // pixels, width or height
 inline constexpr std::int64_t kMaxImagePixels = std::int64_t{1} << 26;  // 67,108,864
-inline constexpr std::size_t kMaxStyleFileBytes = 16u << 20;    // 16 MiB
-inline constexpr std::size_t kMaxLayers = 64;                   // SPEC §8
-inline constexpr std::size_t kMaxRampStops = 64;                // per ramp
-inline constexpr std::size_t kMaxCurveKeys = 4096;              // per curve or keyed ramp
-inline constexpr std::size_t kMaxJsonDepth = 64;                // nesting of a style file
-inline constexpr std::size_t kMaxNameLength = 4096;             // bytes, style and layer names
+inline constexpr std::size_t kMaxStyleFileBytes = 16u << 20;            // 16 MiB
+inline constexpr std::size_t kMaxLayers = 64;                           // SPEC §8
+inline constexpr std::size_t kMaxRampStops = 64;                        // per ramp
+inline constexpr std::size_t kMaxCurveKeys = 4096;                      // per curve or keyed ramp
+inline constexpr std::size_t kMaxJsonDepth = 64;                        // nesting of a style file
+inline constexpr std::size_t kMaxNameLength = 4096;                     // bytes, style and layer names
 
 // Meshes (primshade::geometry; docs/LIMITS.md "Meshes"). At the limits a prepared mesh
 // takes about 2^25 x 48 bytes (vertices) + 2^25 x 12 bytes (indices) = 1.9 GiB.
-inline constexpr std::size_t kMaxMeshVertices = std::size_t{1} << 25;   // 33,554,432
-inline constexpr std::size_t kMaxMeshTriangles = std::size_t{1} << 25;  // 33,554,432
+inline constexpr std::size_t kMaxMeshVertices = std::size_t{1} << 25;         // 33,554,432
+inline constexpr std::size_t kMaxMeshTriangles = std::size_t{1} << 25;        // 33,554,432
 inline constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t{1} << 30;  // 1 GiB
 
 }  // namespace primshade::limits

@@ -50,7 +50,7 @@ constexpr double smoothWeight(double t) { return t * t * (3.0 - 2.0 * t); }
 
 class Param {
 public:
-    Param(double value = 0) : value_(value) {}  // NOLINT(google-explicit-constructor)
+    Param(double value = 0) : value_(value) {}        // NOLINT(google-explicit-constructor)
     Param(Curve curve) : value_(std::move(curve)) {}  // NOLINT(google-explicit-constructor)
 
     bool isConstant() const { return std::holds_alternative<double>(value_); }

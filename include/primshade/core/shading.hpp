@@ -83,8 +83,8 @@ inline Vec3f centreDirection(const LayerUniforms& L, const Surface& s, Vec3f l) 
     if (lambda != 0.0f && lvLen >= 1e-6f) {  // λ = 0 leaves h, hence v' = v, unchanged
         const Vec3f h = (1.0f / lvLen) * lv;
         const float eta = 0.5f + 0.5f * dot(l, s.v);
-        const float S = lambda >= 0.0f ? eta / (1.0f - lambda) + (1.0f - eta)
-                                       : 1.0f / (eta / (1.0f + lambda) + (1.0f - eta));
+        const float S =
+            lambda >= 0.0f ? eta / (1.0f - lambda) + (1.0f - eta) : 1.0f / (eta / (1.0f + lambda) + (1.0f - eta));
         const Vec3f hp = normalize((S * dot(h, s.t)) * s.t + ((1.0f / S) * dot(h, s.b)) * s.b + dot(h, s.n) * s.n);
         vp = reflect(-l, hp);
     }
@@ -208,10 +208,10 @@ inline float blendChannel(BlendMode mode, float C, float K, float a) {
 
 // One layer's sample at a shaded point.
 struct LayerSample {
-    float u = kPi;         // radians
-    float intensity = 0;   // I(u)
-    float rampPos = 0;     // p
-    Rgba color;            // K = K_rgb(p) * light colour, a = I K_a opacity
+    float u = kPi;        // radians
+    float intensity = 0;  // I(u)
+    float rampPos = 0;    // p
+    Rgba color;           // K = K_rgb(p) * light colour, a = I K_a opacity
 };
 
 inline LayerSample shadeLayer(const FrameUniforms& F, const LayerUniforms& L, const Surface& s) {

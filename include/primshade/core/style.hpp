@@ -24,11 +24,10 @@ struct Color {
 inline constexpr Color kWhite{1, 1, 1};
 inline constexpr Color kBlack{0, 0, 0};
 
-
 struct RampStop {
-    double pos = 0;       // [0, 1], non-decreasing along the ramp
+    double pos = 0;  // [0, 1], non-decreasing along the ramp
     Color color = kWhite;
-    double alpha = 1;     // [0, 1]
+    double alpha = 1;  // [0, 1]
     bool operator==(const RampStop&) const = default;
 };
 

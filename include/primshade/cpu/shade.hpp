@@ -16,8 +16,8 @@
 namespace primshade::cpu {
 
 struct ShadeOptions {
-    bool aovs = false;  // also produce u and I per enabled layer
-    int threads = 0;    // 0: every hardware thread; 1: the calling thread only
+    bool aovs = false;    // also produce u and I per enabled layer
+    int threads = 0;      // 0: every hardware thread; 1: the calling thread only
     bool smooth = false;  // SPEC §4b edge smoothing of hard steps and constant ramps (final images)
 };
 

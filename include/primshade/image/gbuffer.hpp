@@ -13,12 +13,10 @@
 #include <vector>
 
 #include "primshade/core/camera.hpp"  // Projection
-#include "primshade/core/math.hpp"  // Mat4d: row vectors, p' = p * M, as OpenEXR
+#include "primshade/core/math.hpp"    // Mat4d: row vectors, p' = p * M, as OpenEXR
 #include "primshade/image/image.hpp"
 
 namespace primshade {
-
-
 
 struct GBuffer {
     int width = 0;
@@ -43,9 +41,7 @@ struct GBuffer {
     bool hasCurvature() const { return !k.empty(); }
     bool hasCoverage() const { return !a.empty(); }
     // Perspective unless the header says otherwise or there is no position.
-    bool isPerspective() const {
-        return projection ? *projection == Projection::Perspective : hasPosition();
-    }
+    bool isPerspective() const { return projection ? *projection == Projection::Perspective : hasPosition(); }
 };
 
 // Coverage of pixel i in [0, 1]: the A plane when present, else 1 where |N| > 0.5 and 0

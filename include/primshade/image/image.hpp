@@ -14,12 +14,14 @@ namespace primshade {
 struct ImageF {
     int width = 0;
     int height = 0;
-    int channels = 0;          // 1, 3 or 4
-    std::vector<float> data;   // width * height * channels
+    int channels = 0;         // 1, 3 or 4
+    std::vector<float> data;  // width * height * channels
 
     ImageF() = default;
     ImageF(int w, int h, int c)
-        : width(w), height(h), channels(c),
+        : width(w),
+          height(h),
+          channels(c),
           data(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(c)) {}
     float* row(int y) { return data.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width) * channels; }
     const float* row(int y) const {
