@@ -43,32 +43,43 @@ asan_options() {
 # signature REPORT_FILE: "<kind> in <function>" of a sanitizer/libFuzzer report.
 signature() {
     awk '
-        function fname(line,    s) {
+        function fname(line,    s, p) {
             s = line
             sub(/^[ \t]*#[0-9]+ 0x[0-9a-f]+ in /, "", s)
             gsub(/\(anonymous namespace\)/, "{anon}", s)
-            sub(/ \/.*$/, "", s); sub(/ \(.*\)$/, "", s)   # location, module+offset
-            sub(/\(.*$/, "", s)                            # parameter list
+            sub(/ \(BuildId: [^)]*\)/, "", s)
+            sub(/ \([^()]*\+0x[0-9a-f]+\)$/, "", s)   # (module+offset)
+            p = index(s, "(")
+            if (p > 0) s = substr(s, 1, p - 1)        # C++: the parameter list starts the tail
+            else sub(/ .*$/, "", s)                    # C: the source location
             return s
         }
+        function modframe(line,    m) {                # "#3 0x.. (/lib/libx.so+0x12)" -> libx.so+0x12
+            m = line; sub(/^[ \t]*#[0-9]+ 0x[0-9a-f]+ +\(/, "", m); sub(/\).*$/, "", m); sub(/^.*\//, "", m)
+            return m
+        }
         function skip(f) {
-            return f ~ /^(__asan|__interceptor|__sanitizer|__lsan|__ubsan|__interception|__cxa|__cxxabiv1|__gnu_cxx|__libc|__GI_|__memcpy|__memmove|__memset|__strlen)/ ||
+            return f ~ /^(__asan|__interceptor|__sanitizer|__lsan|__ubsan|__interception|__cxa|__cxxabiv1|__gnu_cxx|__libc|__GI_|__memcpy|__memmove|__memset|__strlen|__pthread_kill)/ ||
                    f ~ /^(operator new|operator delete|malloc|calloc|realloc|free|posix_memalign|aligned_alloc|memcpy|memmove|memset|memcmp|strlen|strcmp|strncmp|abort|raise|gsignal|pthread_kill)$/ ||
                    f ~ /^(std::terminate|std::__terminate|std::__throw|std::__cxx11::basic_string.*_M_|fuzzer::|LLVMFuzzerTestOneInput$)/ ||
-                   f ~ /^(std::allocator|std::__new_allocator|__gnu_cxx::new_allocator|std::vector<.*>::(_M_|reserve|resize))/
+                   f ~ /^(std::allocator|std::__new_allocator|__gnu_cxx::new_allocator|std::vector<.*>::(_M_|reserve|resize))/ ||
+                   f ~ /^(libc\.|libstdc|libgcc|ld-linux)/
         }
         /SUMMARY: AddressSanitizer: [0-9]+ byte\(s\) leaked/ { kind = "memory-leak"; next }
         /SUMMARY: [A-Za-z]+: / && kind == "" {
-            k = $0; sub(/^.*SUMMARY: [A-Za-z]+: /, "", k)
-            sub(/ \(.*$/, "", k); sub(/ \/.*$/, "", k); sub(/ in .*$/, "", k); gsub(/ /, "-", k); kind = k
+            k = $0; sub(/^.*SUMMARY: /, "", k)
+            if (k ~ /^libFuzzer: /) { sub(/^libFuzzer: /, "", k); sub(/ \(.*$/, "", k); gsub(/ /, "-", k) }
+            else { sub(/^[A-Za-z]+: /, "", k); sub(/ .*$/, "", k) }   # ASan/UBSan: one word
+            kind = k
         }
         /ERROR: libFuzzer: out-of-memory/ { kind = "out-of-memory" }
-        /^[ \t]*#[0-9]+ 0x[0-9a-f]+ in / && func == "" {
-            f = fname($0); if (!skip(f) && f != "") func = f
-        }
-        /^[ \t]*#[0-9]+ 0x[0-9a-f]+ +\(/ && func == "" {   # no symbol: module+offset
-            m = $0; sub(/^[ \t]*#[0-9]+ 0x[0-9a-f]+ +\(/, "", m); sub(/\).*$/, "", m); sub(/^.*\//, "", m)
-            if (m !~ /^(libc\.|libstdc|libgcc|ld-linux)/ ) func = m
+        # First frame outside the runtimes; a library frame without a symbol (module+offset)
+        # takes the next frame too ("a < b"), since e.g. every ai_assert aborts in one place.
+        /^[ \t]*#[0-9]+ 0x[0-9a-f]+ / && done == 0 {
+            if ($0 ~ /^[ \t]*#[0-9]+ 0x[0-9a-f]+ in /) f = fname($0); else f = modframe($0)
+            if (f == "" || skip(f)) next
+            if (func == "") { func = f; if ($0 ~ / in /) done = 1; next }
+            func = func " < " f; done = 1
         }
         END { if (kind == "") kind = "unknown"; if (func == "") func = "?"; print kind " in " func }
     ' "$1"
