@@ -98,6 +98,30 @@ std::vector<Instance> collectInstances(const aiScene& scene, const std::string& 
     return out;
 }
 
+// Every face of every mesh has at least one index and every index names a vertex of its
+// mesh; else Error. Run before Assimp's own post-processing sees the faces.
+void checkFaces(const aiScene& scene, const std::string& what) {
+    for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+        const aiMesh* mesh = scene.mMeshes[m];
+        if (mesh == nullptr || (mesh->mNumFaces > 0 && mesh->mFaces == nullptr)) {
+            throw Error(what + ": mesh " + std::to_string(m) + " has no face data");
+        }
+        for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+            const aiFace& face = mesh->mFaces[f];
+            if (face.mNumIndices == 0 || face.mIndices == nullptr) {
+                throw Error(what + ": mesh " + std::to_string(m) + " face " + std::to_string(f) + " has no vertices");
+            }
+            for (unsigned k = 0; k < face.mNumIndices; ++k) {
+                if (face.mIndices[k] >= mesh->mNumVertices) {
+                    throw Error(what + ": mesh " + std::to_string(m) + " face " + std::to_string(f) +
+                                " refers to vertex " + std::to_string(face.mIndices[k]) + " of " +
+                                std::to_string(mesh->mNumVertices));
+                }
+            }
+        }
+    }
+}
+
 void checkFinitePositions(const aiScene& scene, const std::string& what) {
     for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
         const aiMesh* mesh = scene.mMeshes[m];
@@ -239,10 +263,15 @@ Mesh importMesh(const std::filesystem::path& path) {
     importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
     // Positions are checked before welding: JoinIdenticalVertices would merge a NaN
     // vertex into another one and hide it.
-    const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
+    // Faces are checked before triangulation: Debian's Assimp asserts (and aborts) in its
+    // Triangulate step on faces that its loaders let through (docs/KNOWN_ISSUES.md).
     const aiScene* scene = nullptr;
     try {
-        scene = importer.ReadFile(path.string(), flags);
+        scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
+        if (scene)
+            checkFaces(*scene, what);
+        if (scene)
+            scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType);
         if (scene)
             checkFinitePositions(*scene, what);
         if (scene)

@@ -137,6 +137,12 @@ TEST(Import, MissingAndEmptyFiles) {
     expectImportError(dir.write("empty.ply", ""), "file is empty");
 }
 
+// Found by fuzz_mesh: a binary PLY whose loader output has a face without indices made
+// Debian's Assimp abort in its triangulation; faces are now checked first.
+TEST(Import, MalformedPlyFaceIsACleanError) {
+    expectImportError(fs::path(PRIMSHADE_SOURCE_DIR) / "tests/data/meshes/malformed_face.ply", "has no vertices");
+}
+
 TEST(Import, OffHeaderClaimingTooManyFaces) {
     test::TempDir dir;
     std::string body = "OFF\n3 1000000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
