@@ -4,7 +4,7 @@
 #     installs primshade into build/install and builds and runs examples/ against it;
 #  2. clang-format and clang-tidy over the project sources (zero findings);
 #  3. the sanitizer suite: the `asan` preset (ASan + UBSan) in build-asan/, every test,
-#     leak detection on except for the gl label (Mesa leaks a little at unload);
+#     leak detection on except for the gl and render labels (Mesa leaks a little at unload);
 #  4. the libFuzzer targets (the `fuzz` preset, build-fuzz/), each for a bounded time.
 #
 # Environment (defaults keep the whole run well under 30 minutes on 2 cores):
@@ -42,10 +42,10 @@ if [[ ${PRIMSHADE_SKIP_ASAN:-0} != 1 ]]; then
     stage "sanitizer build (preset asan: ASan + UBSan, build-asan/)"
     cmake --preset asan >/dev/null
     cmake --build --preset asan -j "$jobs"
-    # The presets set ASAN_OPTIONS: detect_leaks=1 for every label but gl, 0 for gl.
-    stage "sanitizer suite, all labels but gl (detect_leaks=1)"
+    # The presets set ASAN_OPTIONS: detect_leaks=1 for every label but gl and render, 0 for those.
+    stage "sanitizer suite, all labels but gl and render (detect_leaks=1)"
     ctest --preset asan -j "$jobs"
-    stage "sanitizer suite, gl label (detect_leaks=0: Mesa)"
+    stage "sanitizer suite, gl and render labels (detect_leaks=0: Mesa)"
     ctest --preset asan-gl -j "$jobs" --no-tests=ignore
 fi
 
