@@ -152,6 +152,37 @@ void checkPlyHeader(std::string_view head, std::uintmax_t fileSize, const std::s
             return 8;
         return 1;  // unknown type: Assimp rejects it; 1 keeps the bound conservative
     };
+    // A strict reading of the lines Assimp interprets: Debian's Assimp crashes on some
+    // malformed PLY headers that its lenient parser half-accepts (docs/KNOWN_ISSUES.md), so
+    // format, element and property lines must be well formed and no header line may hold
+    // control bytes. Other lines are free text (real files carry unmarked comments, e.g.
+    // Blender's "Created by Blender3D ...").
+    const auto knownType = [](std::string_view t) {
+        for (const char* k : {"char", "uchar", "int8", "uint8", "short", "ushort", "int16", "uint16", "int", "uint",
+                              "int32", "uint32", "float", "float32", "double", "float64"}) {
+            if (t == k)
+                return true;
+        }
+        return false;
+    };
+    const auto textual = [](std::string_view word) {
+        return std::none_of(word.begin(), word.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+    };
+    for (std::size_t n = 1; n < lines.size(); ++n) {
+        const auto& w = lines[n];
+        if (w.empty())
+            continue;
+        const bool keyword = w[0] == "format" || w[0] == "element" || w[0] == "property";
+        const bool wellFormed =
+            std::all_of(w.begin(), w.end(), textual) &&
+            (!keyword ||
+             (w[0] == "format" && w.size() == 3 &&
+              (w[1] == "ascii" || w[1] == "binary_little_endian" || w[1] == "binary_big_endian")) ||
+             (w[0] == "element" && w.size() == 3) || (w[0] == "property" && w.size() == 3 && knownType(w[1])) ||
+             (w[0] == "property" && w.size() == 5 && w[1] == "list" && knownType(w[2]) && knownType(w[3])));
+        if (!wellFormed)
+            fail(what, "PLY header line " + std::to_string(n + 1) + " is malformed");
+    }
     for (const auto& w : lines) {
         if (w.empty())
             continue;

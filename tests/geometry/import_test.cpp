@@ -143,6 +143,12 @@ TEST(Import, MalformedPlyFaceIsACleanError) {
     expectImportError(fs::path(PRIMSHADE_SOURCE_DIR) / "tests/data/meshes/malformed_face.ply", "has no vertices");
 }
 
+// Found by fuzz_mesh: a binary PLY with control bytes in its header made Debian's Assimp
+// crash in its PLY parser; such headers are refused before Assimp reads them.
+TEST(Import, MalformedPlyHeaderIsACleanError) {
+    expectImportError(fs::path(PRIMSHADE_SOURCE_DIR) / "tests/data/meshes/malformed_header.ply", "is malformed");
+}
+
 TEST(Import, OffHeaderClaimingTooManyFaces) {
     test::TempDir dir;
     std::string body = "OFF\n3 1000000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
