@@ -91,8 +91,16 @@ void checkOffHeader(std::string_view head, std::uintmax_t fileSize, const std::s
         fail(what, "OFF header declares a negative vertex count");
     if (!tok[k + 1].empty() && tok[k + 1][0] == '-')
         fail(what, "OFF header declares a negative face count");
-    const auto vertices = parseCount(tok[k]);
-    const auto faces = parseCount(tok[k + 1]);
+    // Counts as Assimp reads them (strtoul: the leading digits, trailing junk ignored), so
+    // that "155555555555555A5" is checked as the number Assimp would allocate for.
+    const auto leading = [](std::string_view t) {
+        std::size_t n = 0;
+        while (n < t.size() && t[n] >= '0' && t[n] <= '9')
+            ++n;
+        return parseCount(t.substr(0, n));
+    };
+    const auto vertices = leading(tok[k]);
+    const auto faces = leading(tok[k + 1]);
     if (!vertices || !faces)
         return;
     checkLimit(what, "OFF", "vertices", *vertices, limits::kMaxMeshVertices);
