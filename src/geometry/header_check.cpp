@@ -239,4 +239,21 @@ void checkStlHeader(std::string_view head, std::uintmax_t fileSize, const std::s
     checkFits(what, "binary STL", 84 + product(count, 50), fileSize, std::to_string(count) + " triangles");
 }
 
+void checkGlbHeader(std::string_view head, std::uintmax_t fileSize, const std::string& what) {
+    // Binary glTF: "glTF", version, total length, then chunks of (length, type, data). Debian's
+    // Assimp allocates a chunk's declared length before reading it (docs/KNOWN_ISSUES.md).
+    if (head.size() < 12 || head.substr(0, 4) != "glTF")
+        return;  // Assimp reports it
+    const auto u32 = [&](std::size_t at) {
+        const unsigned char* p = reinterpret_cast<const unsigned char*>(head.data()) + at;
+        return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+               (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+    };
+    checkFits(what, "GLB", u32(8), fileSize, "a total length of " + std::to_string(u32(8)) + " bytes");
+    if (head.size() >= 20) {
+        checkFits(what, "GLB", 20 + static_cast<std::uint64_t>(u32(12)), fileSize,
+                  "a first chunk of " + std::to_string(u32(12)) + " bytes");
+    }
+}
+
 }  // namespace primshade::detail

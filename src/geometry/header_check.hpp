@@ -21,5 +21,6 @@ inline constexpr std::size_t kHeaderScanBytes = 1u << 20;
 void checkOffHeader(std::string_view head, std::uintmax_t fileSize, const std::string& what);
 void checkPlyHeader(std::string_view head, std::uintmax_t fileSize, const std::string& what);
 void checkStlHeader(std::string_view head, std::uintmax_t fileSize, const std::string& what);
+void checkGlbHeader(std::string_view head, std::uintmax_t fileSize, const std::string& what);
 
 }  // namespace primshade::detail

@@ -230,7 +230,7 @@ Mesh importMesh(const std::filesystem::path& path) {
     if (size > limits::kMaxMeshFileBytes)
         throw Error(what + ": file is " + std::to_string(size) + " bytes, more than the limit of " +
                     std::to_string(limits::kMaxMeshFileBytes) + " (docs/LIMITS.md)");
-    if (ext == ".off" || ext == ".ply" || ext == ".stl") {
+    if (ext == ".off" || ext == ".ply" || ext == ".stl" || ext == ".glb") {
         const std::string head = readHead(path, size, what);
         if (ext == ".off")
             detail::checkOffHeader(head, size, what);
@@ -238,6 +238,8 @@ Mesh importMesh(const std::filesystem::path& path) {
             detail::checkPlyHeader(head, size, what);
         if (ext == ".stl")
             detail::checkStlHeader(head, size, what);
+        if (ext == ".glb")
+            detail::checkGlbHeader(head, size, what);
     }
 
     // One importer per call (no global state). Only the loaders claiming this extension
