@@ -118,7 +118,7 @@ std::vector<float> screenCurvature(const GBuffer& g) {
     std::vector<unsigned char> valid(count);
     for (std::size_t i = 0; i < count; ++i) {
         const shading::Vec3f N{g.nx[i], g.ny[i], g.nz[i]};
-        const float A = g.hasCoverage() ? g.a[i] : (shading::length(N) > 0.5f ? 1.0f : 0.0f);
+        const float A = coverageAt(g, i);
         valid[i] = shading::isShaded(N, A) ? 1 : 0;
         if (valid[i] != 0) {
             const shading::Vec3f n = shading::normalize(N);

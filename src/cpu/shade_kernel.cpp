@@ -385,7 +385,7 @@ void shadeLayerChunk(const LayerUniforms& L, const LayerPlan& plan, Chunk& ch, s
 
 // K(p) of a constant ramp smoothed over w_p (rampColorSmoothed): c0 plus each jump times
 // its spread weight; lanes with w_p <= 1e-6 take the exact step.
-HWY_INLINE void rampColorSmoothedV(D d, const LayerUniforms& L, const LayerPlan& plan, V p, V wp, V (&K)[4]) {
+HWY_INLINE void rampColorSmoothedV(D d, const LayerPlan& plan, V p, V wp, V (&K)[4]) {
     for (int c = 0; c < 4; ++c) {
         K[c] = hn::Set(d, plan.first[c]);
     }
@@ -394,7 +394,6 @@ HWY_INLINE void rampColorSmoothedV(D d, const LayerUniforms& L, const LayerPlan&
     const V half = hn::Set(d, 0.5f);
     const auto spread = hn::Gt(wp, hn::Set(d, 1e-6f));
     const V invW = hn::Div(one, hn::IfThenElse(spread, wp, one));
-    (void)L;
     for (const RampSegment& s : plan.segments) {
         const V pos = hn::Set(d, s.end);
         const V linear = clampV(hn::MulAdd(hn::Sub(p, pos), invW, half), zero, one);
@@ -531,7 +530,7 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
                 }
                 V K[4];
                 if (constantRamp) {
-                    rampColorSmoothedV(d, L, plans[l], p, loadPart(d, scratch.wp.data() + at + o, rem, 0.0f), K);
+                    rampColorSmoothedV(d, plans[l], p, loadPart(d, scratch.wp.data() + at + o, rem, 0.0f), K);
                 } else {
                     rampColorV(d, L, plans[l], p, K);
                 }

@@ -159,7 +159,7 @@ float rampPosition(LayerUniforms L, float u) {
 vec4 rampColor(LayerUniforms L, float p) {
     int first = L.stopOffset;
     int last = first + L.stopCount - 1;
-    if (p <= stops[first].pos) {
+    if (p < stops[first].pos) {  // at pos_0 itself: the last stop there (docs/SPEC_NOTES.md #3)
         return stops[first].color;
     }
     if (p >= stops[last].pos) {

@@ -49,7 +49,7 @@ TEST_F(Cli, RenderBadInputAndMisuse) {
     write("model.xyz", "not a mesh format");
     write("nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     const std::string out = " -o " + path("out.png").string();
-    for (const std::string args :
+    for (const std::string& args :
          {"render " + path("broken.obj").string() + out, "render " + path("model.xyz").string() + out,
           "render " + path("nan.obj").string() + out, "render " + path("missing.obj").string() + out,
           std::string("render /usr/share/assimp/models/invalid/OutOfMemory.off") + out}) {
@@ -57,7 +57,7 @@ TEST_F(Cli, RenderBadInputAndMisuse) {
         EXPECT_EQ(r.code, 1) << args << "\n" << r.err;
         EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
     }
-    for (const std::string args :
+    for (const std::string& args :
          {"render --camera 1,2" + out, "render --camera 0,95,auto" + out, "render --samples 3" + out,
           "render --size 100000x2" + out, "render --shading vulkan" + out, "render --fov 30 --ortho" + out,
           "render --gbuffer-out " + path("g.png").string() + out}) {

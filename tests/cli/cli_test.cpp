@@ -40,7 +40,7 @@ TEST_F(Cli, VersionAndHelp) {
 
 TEST_F(Cli, MisuseIsExitCodeTwoWithOneLine) {
     write("s.json", kGoodStyle);
-    for (const std::string args :
+    for (const std::string& args :
          {std::string(""), std::string("shade builtin:shapes -o x.png"),
           "shade builtin:shapes -s " + path("s.json").string(),
           "shade builtin:shapes -s " + path("s.json").string() + " -o " + path("x.tiff").string(),
@@ -180,7 +180,7 @@ TEST_F(Cli, ShadeMatchesTheOracleEndToEnd) {
         saveStyle(style, path("style.json"));
         writeGBufferExr(path("g.exr"), g);
         writeGBufferPfm(path("gpfm"), g);
-        for (const std::string input : {path("g.exr").string(), path("gpfm").string()}) {
+        for (const std::string& input : {path("g.exr").string(), path("gpfm").string()}) {
             fs::remove_all(path("aovs"));
             const Result r = run("shade " + input + " -s " + path("style.json").string() + " -o " +
                                  path("out.pfm").string() + " --aov-dir " + path("aovs").string());

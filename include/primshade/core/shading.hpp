@@ -137,7 +137,7 @@ inline Rgba rampColor(const FrameUniforms& F, const LayerUniforms& L, float p) {
     const RampStopUniform* stops = F.stops.data() + L.stopOffset;
     const int count = L.stopCount;
     const auto rgba = [](const RampStopUniform& s) { return Rgba{s.color[0], s.color[1], s.color[2], s.color[3]}; };
-    if (p <= stops[0].pos) {
+    if (p < stops[0].pos) {  // at pos_0 itself: the last stop there (docs/SPEC_NOTES.md #3)
         return rgba(stops[0]);
     }
     if (p >= stops[count - 1].pos) {
