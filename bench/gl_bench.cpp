@@ -1,6 +1,6 @@
 // The GL module on this machine's context (llvmpipe here): the GLSL shading pass at
 // 1920x1080 for 1, 4, 8 and 16 layers (bench/styles/*_layers.json) on an uploaded
-// full-coverage random G-buffer, smoothed and not; the G-buffer pass of a ~250k-triangle
+// full-coverage random G-buffer, smoothed and not, with each ShadingProgram; the G-buffer pass of a ~250k-triangle
 // sphere; the read-backs; program compilation. glFinish is inside every timed region.
 // Results: docs/PERFORMANCE.md.
 #include <benchmark/benchmark.h>
@@ -60,26 +60,28 @@ Mesh sphere(int segments, int rings) {
     return m;
 }
 
-void shadePass(benchmark::State& state, bool smooth, bool storage = false) {
+void shadePass(benchmark::State& state, bool smooth, gl::ShadingProgram kind = gl::ShadingProgram::Specialized) {
     const int layers = static_cast<int>(state.range(0));
     const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(layers)), FrameContext{});
     gl::Renderer& r = renderer();
     static const GBuffer& g = bench::fullHdGBuffer();
     r.setGBuffer(g);
-    r.setForceStorageBuffers(storage);
-    r.renderShading(frame, smooth, true);  // warm-up: llvmpipe compiles the shader variant here
+    r.setShadingProgram(kind);
+    r.renderShading(frame, smooth, true);  // warm-up: compiles the program, llvmpipe its variant
     for (auto _ : state) {
         r.renderShading(frame, smooth, true);  // glFinish inside
     }
     state.counters["fps"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
     state.counters["Mpix_prim/s"] = benchmark::Counter(static_cast<double>(g.pixelCount()) * layers / 1e6,
                                                        benchmark::Counter::kIsIterationInvariantRate);
-    r.setForceStorageBuffers(false);
+    r.setShadingProgram(gl::ShadingProgram::Specialized);
 }
 
 void BM_GlShade(benchmark::State& state) { shadePass(state, false); }
 void BM_GlShadeSmooth(benchmark::State& state) { shadePass(state, true); }
-void BM_GlShadeStorageBuffers(benchmark::State& state) { shadePass(state, false, true); }
+void BM_GlShadeUniform(benchmark::State& state) { shadePass(state, false, gl::ShadingProgram::Uniform); }
+void BM_GlShadeUniformSmooth(benchmark::State& state) { shadePass(state, true, gl::ShadingProgram::Uniform); }
+void BM_GlShadeStorage(benchmark::State& state) { shadePass(state, false, gl::ShadingProgram::Storage); }
 
 void BM_GlShadeReadback(benchmark::State& state) {
     const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(8)), FrameContext{});
@@ -119,10 +121,11 @@ void BM_GlGBufferReadback(benchmark::State& state) {
     }
 }
 
-// Program compilation on a fresh context (the cache is per context), plus the first
-// shading pass, where llvmpipe JIT-compiles the fragment shader variant.
-void BM_GlCompile(benchmark::State& state) {
-    double compileMs = 0, firstPassMs = 0;
+// Program compilation on a fresh context (the cache is per context): the G-buffer and
+// curvature programs at construction, then the first shading pass of `kind`, whose time
+// includes compiling its program and llvmpipe's JIT of the fragment shader variant.
+void glCompile(benchmark::State& state, gl::ShadingProgram kind) {
+    double compileMs = 0, shadeCompileMs = 0, firstPassMs = 0;
     const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(8)), FrameContext{});
     GBuffer g = test::randomGBuffer(64, 64, 1);
     for (auto _ : state) {
@@ -130,22 +133,31 @@ void BM_GlCompile(benchmark::State& state) {
         gl::Renderer r(*ctx);
         compileMs = r.lastTimings().compileMs;
         r.setGBuffer(g);
+        r.setShadingProgram(kind);
         const auto t0 = std::chrono::steady_clock::now();
-        r.renderShading(frame, false, true);
+        r.renderShading(frame, true, true);
         firstPassMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        shadeCompileMs = r.lastTimings().shadeCompileMs;
     }
     state.counters["compile_ms"] = compileMs;
+    state.counters["shade_compile_ms"] = shadeCompileMs;
     state.counters["first_pass_ms"] = firstPassMs;
     context().makeCurrent();
 }
 
+void BM_GlCompile(benchmark::State& state) { glCompile(state, gl::ShadingProgram::Specialized); }
+void BM_GlCompileUniform(benchmark::State& state) { glCompile(state, gl::ShadingProgram::Uniform); }
+
 BENCHMARK(BM_GlShade)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_GlShadeStorageBuffers)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GlShadeUniform)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GlShadeUniformSmooth)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GlShadeStorage)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlShadeSmooth)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlShadeReadback)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlGBufferPass)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();  // 0 object, 1 screen κ
 BENCHMARK(BM_GlGBufferReadback)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlCompile)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GlCompileUniform)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -1,6 +1,8 @@
 #include "programs.hpp"
 
 #include <algorithm>
+#include <array>
+#include <charconv>
 #include <chrono>
 #include <string>
 #include <vector>
@@ -11,6 +13,28 @@
 namespace primshade::gl::detail {
 
 namespace {
+
+// A float as a GLSL literal that reads back as the same float (9 significant digits).
+void appendFloat(std::string& out, float f) {
+    std::array<char, 32> buf{};
+    const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), f, std::chars_format::general, 9);
+    std::string_view text(buf.data(), ec == std::errc{} ? static_cast<std::size_t>(end - buf.data()) : 0);
+    out += text;
+    if (text.find_first_of(".en") == std::string_view::npos) {
+        out += ".0";  // "1" would be an int literal
+    }
+}
+
+void appendVec4(std::string& out, const float* v) {
+    out += "vec4(";
+    for (int i = 0; i < 4; ++i) {
+        if (i > 0) {
+            out += ", ";
+        }
+        appendFloat(out, v[i]);
+    }
+    out += ")";
+}
 
 std::string firstLine(const std::string& log) {
     const auto end = log.find_first_of("\r\n");
@@ -92,35 +116,108 @@ void ensurePrograms(ProgramCache& cache) {
         return;
     }
     const auto start = std::chrono::steady_clock::now();
-    std::vector<GLuint> made;
+    const GLuint gbuffer = linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl");
+    GLuint curvature = 0;
     try {
-        cache.gbuffer = linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl");
-        made.push_back(cache.gbuffer);
-        cache.screenCurvature = linkProgram("fullscreen.vert.glsl", "screen_curvature.frag.glsl");
-        made.push_back(cache.screenCurvature);
-        GLint maxBlock = 0;
-        glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &maxBlock);
-        for (int storage = 0; storage < 2; ++storage) {
-            if (storage == 0 && maxBlock < 65536) {
-                continue;
-            }
-            for (int smooth = 0; smooth < 2; ++smooth) {
-                std::string defines;
-                defines += storage != 0 ? "#define PRIMSHADE_STORAGE_BUFFERS 1\n" : "";
-                defines += smooth != 0 ? "#define PRIMSHADE_SMOOTH 1\n" : "";
-                cache.shade[storage][smooth] = linkProgram("fullscreen.vert.glsl", "shade.frag.glsl", defines);
-                made.push_back(cache.shade[storage][smooth]);
-            }
-        }
+        curvature = linkProgram("fullscreen.vert.glsl", "screen_curvature.frag.glsl");
     } catch (...) {
-        for (GLuint p : made) {
-            glDeleteProgram(p);
-        }
-        cache = ProgramCache{};
+        glDeleteProgram(gbuffer);
         throw;
     }
+    GLint maxBlock = 0;
+    glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &maxBlock);
+    cache.gbuffer = gbuffer;
+    cache.screenCurvature = curvature;
+    cache.uniformBlocksFit = maxBlock >= 65536;
     cache.compileMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     cache.compiled = true;
+}
+
+bool canSpecialize(const FrameUniforms& frame) {
+    return frame.layers.size() <= kMaxSpecializedLayers && frame.stops.size() <= kMaxSpecializedStops;
+}
+
+std::string specializedDefines(const FrameUniforms& frame, bool smooth) {
+    // GLSL arrays cannot be empty: a frame without layers or stops gets one unused zero entry.
+    const std::size_t layerCount = std::max<std::size_t>(frame.layers.size(), 1);
+    const std::size_t stopCount = std::max<std::size_t>(frame.stops.size(), 1);
+    std::string d = "#define PRIMSHADE_SPECIALIZED const int uLayerCount = " + std::to_string(frame.layers.size()) +
+                    "; const LayerUniforms layers[" + std::to_string(layerCount) + "] = LayerUniforms[](";
+    const LayerUniforms noLayer{};
+    for (std::size_t i = 0; i < layerCount; ++i) {
+        const LayerUniforms& L = i < frame.layers.size() ? frame.layers[i] : noLayer;
+        d += i == 0 ? "LayerUniforms(" : ", LayerUniforms(";
+        appendVec4(d, L.light);
+        d += ", ";
+        appendVec4(d, L.lightColor);
+        for (const float f : {L.alpha, L.extent, L.cutoff, L.gamma, L.anisotropy, L.enhancement, L.transition,
+                              L.opacity, L.sinHalfCutoff, L.rampOffset, L.rampSlope, L.rampScale}) {
+            d += ", ";
+            appendFloat(d, f);
+        }
+        for (const std::int32_t k : {L.blend, L.stopOffset, L.stopCount, L.rampInterpolation, L.sourceIndex}) {
+            d += ", " + std::to_string(k);
+        }
+        d += ", 0, 0, 0)";
+    }
+    d += "); const RampStopUniform stops[" + std::to_string(stopCount) + "] = RampStopUniform[](";
+    const RampStopUniform noStop{};
+    for (std::size_t i = 0; i < stopCount; ++i) {
+        const RampStopUniform& S = i < frame.stops.size() ? frame.stops[i] : noStop;
+        d += i == 0 ? "RampStopUniform(" : ", RampStopUniform(";
+        appendVec4(d, S.color);
+        d += ", ";
+        appendFloat(d, S.pos);
+        d += ", 0.0, 0.0, 0.0)";
+    }
+    d += ");\n#define PRIMSHADE_LAYERS";
+    for (std::size_t i = 0; i < frame.layers.size(); ++i) {
+        d += " PRIMSHADE_LAYER(" + std::to_string(i) + ")";
+    }
+    d += "\n";
+    if (smooth) {
+        d += "#define PRIMSHADE_SMOOTH 1\n";
+    }
+    return d;
+}
+
+GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniforms& frame, bool smooth,
+                    double* compileMs) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto addTime = [&] {
+        if (compileMs) {
+            *compileMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        }
+    };
+    if (kind != ShadingProgram::Specialized) {
+        const int storage = kind == ShadingProgram::Storage ? 1 : 0;
+        GLuint& program = cache.shade[storage][smooth ? 1 : 0];
+        if (program == 0) {
+            std::string defines = storage != 0 ? "#define PRIMSHADE_STORAGE_BUFFERS 1\n" : "";
+            defines += smooth ? "#define PRIMSHADE_SMOOTH 1\n" : "";
+            program = linkProgram("fullscreen.vert.glsl", "shade.frag.glsl", defines);
+            addTime();
+        }
+        return program;
+    }
+    std::string defines = specializedDefines(frame, smooth);
+    ++cache.useClock;
+    for (ProgramCache::Specialized& s : cache.specialized) {
+        if (s.defines == defines) {
+            s.lastUse = cache.useClock;
+            return s.program;
+        }
+    }
+    const GLuint program = linkProgram("fullscreen.vert.glsl", "shade.frag.glsl", defines);
+    if (cache.specialized.size() >= kMaxSpecializedPrograms) {
+        auto oldest = std::min_element(cache.specialized.begin(), cache.specialized.end(),
+                                       [](const auto& a, const auto& b) { return a.lastUse < b.lastUse; });
+        glDeleteProgram(oldest->program);
+        cache.specialized.erase(oldest);
+    }
+    cache.specialized.push_back({std::move(defines), program, cache.useClock});
+    addTime();
+    return program;
 }
 
 }  // namespace primshade::gl::detail

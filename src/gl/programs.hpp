@@ -3,26 +3,62 @@
 
 #include <epoxy/gl.h>
 
+#include <cstddef>
+#include <cstdint>
+#include <string>
 #include <string_view>
+#include <vector>
+
+#include "primshade/core/frame.hpp"
+#include "primshade/gl/renderer.hpp"  // ShadingProgram
 
 namespace primshade::gl::detail {
 
 struct ProgramCache {
     bool compiled = false;
-    GLuint gbuffer = 0;          // gbuffer.vert + gbuffer.frag
-    GLuint screenCurvature = 0;  // fullscreen.vert + screen_curvature.frag
-    // fullscreen.vert + shade.frag: [storage][smooth], storage = PRIMSHADE_STORAGE_BUFFERS
-    // (layers and stops in shader storage buffers; else uniform blocks), smooth =
-    // PRIMSHADE_SMOOTH (SPEC §4b). The uniform-block programs are 0 where the context's
-    // GL_MAX_UNIFORM_BLOCK_SIZE is below their 64 KiB.
+    GLuint gbuffer = 0;             // gbuffer.vert + gbuffer.frag
+    GLuint screenCurvature = 0;     // fullscreen.vert + screen_curvature.frag
+    double compileMs = 0;           // wall time of those two, milliseconds
+    bool uniformBlocksFit = false;  // GL_MAX_UNIFORM_BLOCK_SIZE >= 64 KiB
+    // fullscreen.vert + shade.frag for any frame, compiled on first use: [storage][smooth],
+    // storage = PRIMSHADE_STORAGE_BUFFERS (layers and stops in shader storage buffers;
+    // else uniform blocks), smooth = PRIMSHADE_SMOOTH (SPEC §4b).
     GLuint shade[2][2] = {{0, 0}, {0, 0}};
-    double compileMs = 0;  // wall time of the compilation, milliseconds
+    // Specialized programs (one frame's layers and stops compiled in), by their defines;
+    // the least recently used one is deleted beyond kMaxSpecializedPrograms.
+    struct Specialized {
+        std::string defines;
+        GLuint program = 0;
+        std::uint64_t lastUse = 0;
+    };
+    std::vector<Specialized> specialized;
+    std::uint64_t useClock = 0;
 };
 
-// Compiles and links every program into `cache` unless it already holds them. Needs the
-// cache's context current. Throws primshade::Error naming the shader and the first line
-// of the info log.
+// Specialized programs kept per context.
+inline constexpr std::size_t kMaxSpecializedPrograms = 16;
+// The largest frame compiled as constants; beyond it the uniform-block or storage-buffer
+// program is used (source size and compile time grow with the stops).
+inline constexpr std::size_t kMaxSpecializedLayers = 64;
+inline constexpr std::size_t kMaxSpecializedStops = 512;
+
+// Compiles and links the G-buffer and screen-curvature programs into `cache` unless it
+// already holds them. Needs the cache's context current. Throws primshade::Error naming the
+// shader and the first line of the info log.
 void ensurePrograms(ProgramCache& cache);
+
+// The shading program of `kind` for `frame`, compiled on first use (the wall time of any
+// compilation is added to *compileMs). Specialized needs canSpecialize(frame); Uniform needs
+// cache.uniformBlocksFit and at most 64 layers and 2048 stops.
+GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniforms& frame, bool smooth,
+                    double* compileMs);
+
+bool canSpecialize(const FrameUniforms& frame);
+
+// The #define lines of frame's specialized program: PRIMSHADE_SPECIALIZED (the layers
+// and stops as GLSL constants, every float written with 9 significant digits, so it reads
+// back as the same float) and PRIMSHADE_LAYERS, plus PRIMSHADE_SMOOTH when `smooth`.
+std::string specializedDefines(const FrameUniforms& frame, bool smooth);
 
 // The embedded source of `name` with `defines` ("#define X 1\n" lines) inserted after
 // its #version line. Throws Error for an unknown name.

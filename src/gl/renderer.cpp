@@ -110,7 +110,7 @@ struct Renderer::Impl {
     bool screenReady = false;  // tangentCover[1] holds κ_s of the current normals
     GBuffer header;            // header attributes for readGBuffer
     bool rendered = false;     // header came from renderGBuffer
-    bool forceStorageBuffers = false;
+    ShadingProgram shadingProgram = ShadingProgram::Specialized;
 
     Impl(Context& c) : context(c), programs(c.programCache()) {}
 
@@ -485,27 +485,41 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
     if (screen && !m.screenReady) {
         m.computeScreenCurvature();
     }
-    // FrameUniforms::layers and ::stops as they are (std430 bytes; std140 reads them the
-    // same), in uniform blocks where they fit (the fast path), else storage buffers.
-    const bool storage =
-        m.forceStorageBuffers || m.programs.shade[0][0] == 0 || frame.layers.size() > 64 || frame.stops.size() > 2048;
-    const GLenum target = storage ? GL_SHADER_STORAGE_BUFFER : GL_UNIFORM_BUFFER;
-    const std::size_t layerBytes =
-        (storage ? std::max<std::size_t>(frame.layers.size(), 1) : 64) * sizeof(LayerUniforms);
-    const std::size_t stopBytes =
-        (storage ? std::max<std::size_t>(frame.stops.size(), 1) : 2048) * sizeof(RampStopUniform);
-    glNamedBufferData(m.layerBuffer, static_cast<GLsizeiptr>(layerBytes), nullptr, GL_STREAM_DRAW);
-    glNamedBufferSubData(m.layerBuffer, 0, static_cast<GLsizeiptr>(frame.layers.size() * sizeof(LayerUniforms)),
-                         frame.layers.data());
-    glNamedBufferData(m.stopBuffer, static_cast<GLsizeiptr>(stopBytes), nullptr, GL_STREAM_DRAW);
-    glNamedBufferSubData(m.stopBuffer, 0, static_cast<GLsizeiptr>(frame.stops.size() * sizeof(RampStopUniform)),
-                         frame.stops.data());
-    glBindBufferBase(target, 0, m.layerBuffer);
-    glBindBufferBase(target, 1, m.stopBuffer);
-
-    const GLuint program = m.programs.shade[storage ? 1 : 0][smooth ? 1 : 0];
+    // The kind asked for where the frame allows it: Specialized where canSpecialize,
+    // uniform blocks where they fit, else storage buffers.
+    ShadingProgram kind = m.shadingProgram;
+    if (kind == ShadingProgram::Specialized && !detail::canSpecialize(frame)) {
+        kind = ShadingProgram::Uniform;
+    }
+    if (kind == ShadingProgram::Uniform &&
+        (!m.programs.uniformBlocksFit || frame.layers.size() > 64 || frame.stops.size() > 2048)) {
+        kind = ShadingProgram::Storage;
+    }
+    m.timings.shadeCompileMs = 0;
+    const GLuint program = detail::shadeProgram(m.programs, kind, frame, smooth, &m.timings.shadeCompileMs);
+    m.timings.shadingProgram = kind;
+    if (kind != ShadingProgram::Specialized) {
+        // FrameUniforms::layers and ::stops as they are (std430 bytes; std140 reads them
+        // the same).
+        const bool storage = kind == ShadingProgram::Storage;
+        const GLenum target = storage ? GL_SHADER_STORAGE_BUFFER : GL_UNIFORM_BUFFER;
+        const std::size_t layerBytes =
+            (storage ? std::max<std::size_t>(frame.layers.size(), 1) : 64) * sizeof(LayerUniforms);
+        const std::size_t stopBytes =
+            (storage ? std::max<std::size_t>(frame.stops.size(), 1) : 2048) * sizeof(RampStopUniform);
+        glNamedBufferData(m.layerBuffer, static_cast<GLsizeiptr>(layerBytes), nullptr, GL_STREAM_DRAW);
+        glNamedBufferSubData(m.layerBuffer, 0, static_cast<GLsizeiptr>(frame.layers.size() * sizeof(LayerUniforms)),
+                             frame.layers.data());
+        glNamedBufferData(m.stopBuffer, static_cast<GLsizeiptr>(stopBytes), nullptr, GL_STREAM_DRAW);
+        glNamedBufferSubData(m.stopBuffer, 0, static_cast<GLsizeiptr>(frame.stops.size() * sizeof(RampStopUniform)),
+                             frame.stops.data());
+        glBindBufferBase(target, 0, m.layerBuffer);
+        glBindBufferBase(target, 1, m.stopBuffer);
+    }
     glUseProgram(program);
-    glUniform1i(glGetUniformLocation(program, "uLayerCount"), static_cast<GLint>(frame.layers.size()));
+    if (kind != ShadingProgram::Specialized) {
+        glUniform1i(glGetUniformLocation(program, "uLayerCount"), static_cast<GLint>(frame.layers.size()));
+    }
     glUniform4fv(glGetUniformLocation(program, "uBase"), 1, frame.base);
     glUniform4fv(glGetUniformLocation(program, "uBackground"), 1, frame.background);
     glUniform1i(glGetUniformLocation(program, "uTransparent"), frame.transparent != 0 ? 1 : 0);
@@ -534,7 +548,7 @@ ImageF Renderer::readShading() {
     return out;
 }
 
-void Renderer::setForceStorageBuffers(bool force) { impl_->forceStorageBuffers = force; }
+void Renderer::setShadingProgram(ShadingProgram kind) { impl_->shadingProgram = kind; }
 
 ImageF Renderer::shade(const FrameUniforms& frame, bool smooth) {
     renderShading(frame, smooth, true);

@@ -53,22 +53,29 @@ struct RampStopUniform {
     float pad2;
 };
 
-#ifdef PRIMSHADE_STORAGE_BUFFERS
+#if defined(PRIMSHADE_SPECIALIZED)
+// The specialized program (programs.cpp, specializedDefines): the frame itself as
+// constants. PRIMSHADE_SPECIALIZED declares `const int uLayerCount`, `const LayerUniforms
+// layers[]` and `const RampStopUniform stops[]`, and PRIMSHADE_LAYERS is the layer loop
+// unrolled (PRIMSHADE_LAYER(0) ... PRIMSHADE_LAYER(n-1)), so that every parameter is a
+// constant the compiler folds into the code: 8 layers at 1080p ran 5x faster on llvmpipe.
+PRIMSHADE_SPECIALIZED
+#elif defined(PRIMSHADE_STORAGE_BUFFERS)
 // Any count: shader storage buffers holding FrameUniforms::layers and ::stops as they are.
 layout(std430, binding = 0) readonly restrict buffer LayerBuffer { LayerUniforms layers[]; };
 layout(std430, binding = 1) readonly restrict buffer StopBuffer { RampStopUniform stops[]; };
+uniform int uLayerCount;  // FrameUniforms::layers.size()
 #else
-// The fast path where the stops fit (renderer.cpp picks it): the same bytes in uniform
-// blocks, whose std140 layout equals std430 for these structs (no arrays, vec4 first).
-// llvmpipe reads a uniform block at a dynamically uniform index as one scalar load, but
-// gathers a storage buffer per pixel: 8 layers at 1080p ran 2.6x faster this way.
+// One program for every frame where the stops fit (renderer.cpp picks it): the same bytes
+// in uniform blocks, whose std140 layout equals std430 for these structs (no arrays, vec4
+// first). llvmpipe reads a uniform block at a dynamically uniform index as one scalar
+// load, but gathers a storage buffer per pixel: 8 layers at 1080p ran 2.6x faster this way.
 const int kMaxLayers = 64;           // limits.hpp kMaxLayers
 const int kMaxUniformStops = 2048;   // 64 KiB, GL_MAX_UNIFORM_BLOCK_SIZE's minimum is 16 KiB
 layout(std140, binding = 0) uniform LayerBlock { LayerUniforms layers[kMaxLayers]; };
 layout(std140, binding = 1) uniform StopBlock { RampStopUniform stops[kMaxUniformStops]; };
-#endif
-
 uniform int uLayerCount;  // FrameUniforms::layers.size()
+#endif
 
 // SPEC §1: the tangent made orthogonal to the unit normal n.
 vec3 orthonormalTangent(vec3 n, vec3 t) {
@@ -313,6 +320,12 @@ LayerSample shadeLayerSmoothed(LayerUniforms L, Surface s, bool shaded, Quad q) 
     return o;
 }
 
+// One layer of SPEC §4's loop: its sample blended over C.
+vec3 compositeLayer(vec3 C, LayerUniforms L, Surface s, bool shaded, bool smoothed, Quad q) {
+    LayerSample ls = smoothed ? shadeLayerSmoothed(L, s, shaded, q) : shadeLayer(L, s);
+    return blendChannel(L.blend, C, ls.color.rgb, ls.color.a);
+}
+
 // The composite C of SPEC §4 in the blend space.
 // `inImage`: the pixel is inside the image (false for helper pixels beyond it).
 vec3 compositeLayers(vec3 base, Surface s, bool shaded, bool smoothed, bool inImage) {
@@ -321,11 +334,15 @@ vec3 compositeLayers(vec3 base, Surface s, bool shaded, bool smoothed, bool inIm
     if (smoothed) {
         q = makeQuad(shaded && inImage);
     }
+#ifdef PRIMSHADE_SPECIALIZED
+    // Constant indices: a loop over the constant array would keep it in memory.
+#define PRIMSHADE_LAYER(i) C = compositeLayer(C, layers[i], s, shaded, smoothed, q);
+    PRIMSHADE_LAYERS
+#else
     for (int i = 0; i < uLayerCount; ++i) {
-        LayerUniforms L = layers[i];
-        LayerSample ls = smoothed ? shadeLayerSmoothed(L, s, shaded, q) : shadeLayer(L, s);
-        C = blendChannel(L.blend, C, ls.color.rgb, ls.color.a);
+        C = compositeLayer(C, layers[i], s, shaded, smoothed, q);
     }
+#endif
     return C;
 }
 

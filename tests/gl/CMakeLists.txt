@@ -1,12 +1,13 @@
 # GL module tests (label "gl"): Mesa's llvmpipe through EGL, no GPU needed.
 primshade_test(gl_tests gl
-  SOURCES asan_options.cpp gl_test_support.cpp context_test.cpp gbuffer_test.cpp shading_test.cpp
+  SOURCES asan_options.cpp gl_test_support.cpp context_test.cpp gbuffer_test.cpp programs_test.cpp shading_test.cpp
   LIBS primshade::gl primshade::cpu primshade::image PkgConfig::EPOXY)
 target_include_directories(gl_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 # The GLSL each program compiles (includes expanded), validated by glslangValidator.
 find_program(PRIMSHADE_GLSLANG_VALIDATOR glslangValidator)
 if(PRIMSHADE_GLSLANG_VALIDATOR)
+  target_compile_definitions(gl_tests PRIVATE PRIMSHADE_GLSLANG_VALIDATOR="${PRIMSHADE_GLSLANG_VALIDATOR}")
   set(stages
     "gbuffer.vert.glsl|vert|"
     "gbuffer.frag.glsl|frag|"
@@ -16,6 +17,8 @@ if(PRIMSHADE_GLSLANG_VALIDATOR)
     "shade.frag.glsl|frag|-DPRIMSHADE_SMOOTH=1|_smooth"
     "shade.frag.glsl|frag|-DPRIMSHADE_STORAGE_BUFFERS=1|_storage"
     "shade.frag.glsl|frag|-DPRIMSHADE_STORAGE_BUFFERS=1 -DPRIMSHADE_SMOOTH=1|_storage_smooth")
+  # The specialized program (the frame as constants) is validated by gl_tests
+  # (GlPrograms.SpecializedSourceValidatesWithGlslang), which generates its source.
   foreach(entry IN LISTS stages)
     string(REPLACE "|" ";" parts "${entry}")
     list(GET parts 0 file)

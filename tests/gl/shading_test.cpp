@@ -37,6 +37,17 @@ Style parityStyle(std::uint32_t seed) {
     return s;
 }
 
+gl::ShadingProgram programFor(std::uint32_t seed) { return static_cast<gl::ShadingProgram>(seed % 3); }
+
+const char* programName(gl::ShadingProgram kind) {
+    switch (kind) {
+        case gl::ShadingProgram::Specialized: return "specialized";
+        case gl::ShadingProgram::Uniform: return "uniform";
+        case gl::ShadingProgram::Storage: return "storage";
+    }
+    return "?";
+}
+
 void expectClose(const ImageF& gl, const ImageF& cpu, const std::string& name) {
     const test::ImageDiff d = test::compareImages(gl, cpu, kOverBar);
     std::printf("%s: mean %.2e (%.3f/255), over 8/255 %.3f%%, max %.3g\n", name.c_str(), d.meanAbs, d.meanAbs * 255,
@@ -57,12 +68,12 @@ TEST(GlShading, MatchesCpuShadeOnRandomGBuffers) {
         // Odd sizes catch row flips; some G-buffers orthographic or without tangents.
         const GBuffer g = test::randomGBuffer(97, 61, 100 + seed, seed % 5 != 0, seed % 4 != 0);
         r.setGBuffer(g);
-        r.setForceStorageBuffers(seed % 3 == 1);  // both ways of passing layers and stops
+        r.setShadingProgram(programFor(seed));  // every way of passing layers and stops
         const ImageF gl = r.shade(frame, false);
         const ImageF cpu = cpu::shade(g, frame).color;
         ASSERT_EQ(gl.width, cpu.width);
         ASSERT_EQ(gl.height, cpu.height);
-        expectClose(gl, cpu, "parity_seed" + std::to_string(seed) + (seed % 3 == 1 ? "_storage" : ""));
+        expectClose(gl, cpu, "parity_seed" + std::to_string(seed) + "_" + programName(programFor(seed)));
         const test::ImageDiff d = test::compareImages(gl, cpu, kOverBar);
         worstMean = std::max(worstMean, d.meanAbs);
         worstFraction = std::max(worstFraction, d.fractionOver);
@@ -211,6 +222,7 @@ TEST(GlShading, SmoothedMatchesCpu) {
             fc.worldToCamera = cam.worldToCamera;
             fc.objectToWorld = identityMatrix();
             const FrameUniforms frame = resolveFrame(style, fc);
+            r.setShadingProgram(programFor(seed));
             const ImageF gl = r.shade(frame, true);
             const std::string name =
                 "smooth_" + std::to_string(size[0]) + "x" + std::to_string(size[1]) + "_seed" + std::to_string(seed);
@@ -228,9 +240,9 @@ TEST(GlShading, SmoothedMatchesCpu) {
         const FrameUniforms frame = resolveFrame(style, FrameContext{});
         const GBuffer g = test::randomGBuffer(97 + static_cast<int>(seed % 2), 61 + static_cast<int>(seed % 2), seed);
         r.setGBuffer(g);
-        r.setForceStorageBuffers(seed % 2 == 1);
+        r.setShadingProgram(programFor(seed));
         expectClose(r.shade(frame, true), cpu::shade(g, frame, smooth).color,
-                    "smooth_random_seed" + std::to_string(seed));
+                    "smooth_random_seed" + std::to_string(seed) + "_" + programName(programFor(seed)));
     }
 }
 

@@ -2,12 +2,13 @@
 // pass (SPEC §5) and the GLSL shading pass (SPEC §2–§4b) on one OpenGL 4.5 context.
 //
 // The shading pass computes what cpu::shade computes (same model, same FrameUniforms
-// bytes, std430 shader storage buffers), on a packed G-buffer of two RGBA32F texels per
+// bytes, as constants or in uniform or storage buffers: ShadingProgram), on a packed G-buffer of two RGBA32F texels per
 // pixel (src/shaders/packing.glsl). Read-back gives the full SPEC §7 planes.
 //
 // Errors: construction throws primshade::Error when a program does not compile or link
 // (with the first line of the info log); setGBuffer/renderGBuffer throw Error for sizes
-// the context cannot hold or an unusable G-buffer. Per-frame calls do not throw.
+// the context cannot hold or an unusable G-buffer; a shading pass throws Error when the
+// program it compiles for its frame (ShadingProgram) does not compile.
 #pragma once
 
 #include <memory>
@@ -23,6 +24,22 @@
 namespace primshade::gl {
 
 class Context;
+
+// How the shading pass receives a frame's layers and ramp stops. Every kind computes the
+// same shading.glsl; they differ in speed and in when they compile.
+enum class ShadingProgram {
+    // The frame compiled into the program as constants, so that the compiler folds every
+    // parameter: the fastest pass (5x the Uniform one at 8 layers on llvmpipe), but one
+    // compilation per distinct frame (cached, 16 per context; 0.1-0.2 s on llvmpipe).
+    // For final frames. Frames beyond 64 layers or 512 stops use Uniform.
+    Specialized,
+    // One program for every frame, layers and stops in uniform blocks: a changed style
+    // costs no compilation (interactive editing). Beyond 64 layers or 2048 stops, or where
+    // the context's uniform blocks are under 64 KiB, Storage.
+    Uniform,
+    // One program for every frame, layers and stops in shader storage buffers (any count).
+    Storage,
+};
 
 class Renderer {
 public:
@@ -66,16 +83,16 @@ public:
     void renderShading(const FrameUniforms& frame, bool smooth, bool finish = true);
     ImageF readShading();
 
-    // Layers and stops go to uniform blocks where they fit (up to 64 layers and 2048 stops,
-    // the fast path on llvmpipe), else to shader storage buffers. `force`: always storage
-    // buffers (tests and benchmarks of that path).
-    void setForceStorageBuffers(bool force);
+    // How the shading pass receives the frame (ShadingProgram; default Specialized).
+    void setShadingProgram(ShadingProgram kind);
 
     struct Timings {
-        double compileMs = 0;   // program compilation for this context (0 when cached)
-        double gbufferMs = 0;   // last renderGBuffer (incl. screen curvature), GPU finished
-        double shadeMs = 0;     // last shading pass, GPU finished
-        double readbackMs = 0;  // last readGBuffer or readShading
+        double compileMs = 0;       // program compilation for this context (0 when cached)
+        double gbufferMs = 0;       // last renderGBuffer (incl. screen curvature), GPU finished
+        double shadeMs = 0;         // last shading pass, GPU finished
+        double readbackMs = 0;      // last readGBuffer or readShading
+        double shadeCompileMs = 0;  // compilation in the last shading pass (0: the program was cached)
+        ShadingProgram shadingProgram = ShadingProgram::Specialized;  // what the last shading pass used
     };
     const Timings& lastTimings() const;
 
