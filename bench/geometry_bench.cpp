@@ -2,7 +2,9 @@
 // triangles, and importMesh on a real file. Figures: docs/PERFORMANCE.md.
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 
 #include "primshade/geometry/import.hpp"
 #include "primshade/geometry/preprocess.hpp"
@@ -88,24 +90,63 @@ void BM_DefaultScene(benchmark::State& state) {
 }
 BENCHMARK(BM_DefaultScene)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Import of real files (Assimp + checks + prepareMesh), if assimp-testmodels is installed.
-void BM_Import(benchmark::State& state, const char* file) {
-    const std::filesystem::path path = std::filesystem::path("/usr/share/assimp/models") / file;
+// Import of real files (Assimp + checks + prepareMesh), if assimp-testmodels is installed,
+// with Assimp in its child process (the default) and in this process, so that the
+// difference is the cost of the isolation (fork, pipe, copy).
+void BM_Import(benchmark::State& state, const std::filesystem::path& path, bool isolate) {
     if (!std::filesystem::exists(path)) {
         state.SkipWithError("assimp-testmodels is not installed");
         return;
     }
+    primshade::ImportOptions options;
+    options.isolate = isolate;
     std::size_t tris = 0;
     for (auto _ : state) {
-        primshade::Mesh m = primshade::importMesh(path);
+        primshade::Mesh m = primshade::importMesh(path, options);
         tris = m.triangleCount();
         benchmark::DoNotOptimize(m.positions.data());
     }
     state.counters["triangles"] = static_cast<double>(tris);
 }
-BENCHMARK_CAPTURE(BM_Import, wuson_ply, "PLY/Wuson.ply")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Import, spider_obj, "OBJ/spider.obj")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Import, duck_dae, "Collada/duck.dae")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+const std::filesystem::path kModels = "/usr/share/assimp/models";
+BENCHMARK_CAPTURE(BM_Import, wuson_ply, kModels / "PLY/Wuson.ply", true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Import, wuson_ply_in_process, kModels / "PLY/Wuson.ply", false)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Import, spider_obj, kModels / "OBJ/spider.obj", true)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Import, spider_obj_in_process, kModels / "OBJ/spider.obj", false)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Import, duck_dae, kModels / "Collada/duck.dae", true)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// A 249,600-triangle binary PLY (the torus knot, written here): the pipe carries ~10 MB.
+const std::filesystem::path& largePly() {
+    static const std::filesystem::path path = [] {
+        const primshade::Mesh m = primshade::makeTorusKnot(2, 3, 1.0, 0.25, 3900, 32);
+        std::filesystem::path p = std::filesystem::temp_directory_path() / "primshade_bench_knot.ply";
+        std::ofstream out(p, std::ios::binary);
+        out << "ply\nformat binary_little_endian 1.0\nelement vertex " << m.vertexCount()
+            << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << m.triangleCount()
+            << "\nproperty list uchar int vertex_indices\nend_header\n";
+        out.write(reinterpret_cast<const char*>(m.positions.data()),
+                  static_cast<std::streamsize>(m.positions.size() * sizeof(float)));
+        for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+            const unsigned char three = 3;
+            out.write(reinterpret_cast<const char*>(&three), 1);
+            out.write(reinterpret_cast<const char*>(&m.indices[3 * t]), 3 * sizeof(std::uint32_t));
+        }
+        return p;
+    }();
+    return path;
+}
+
+void BM_ImportLargePly(benchmark::State& state) { BM_Import(state, largePly(), state.range(0) != 0); }
+BENCHMARK(BM_ImportLargePly)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();  // 1 isolated, 0 in process
 
 }  // namespace
 

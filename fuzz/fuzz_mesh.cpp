@@ -1,7 +1,10 @@
 // libFuzzer target: mesh import (importMesh). The first input byte picks the file's
 // extension from kExtensions (byte modulo their count: the allow-list of import.hpp, then
-// names that must be refused), the rest is the file. Only primshade::Error may escape. Findings inside Debian's Assimp
-// are listed, with their input, in docs/KNOWN_ISSUES.md; fuzz/run.sh runs this target with detect_leaks=0.
+// names that must be refused), the rest is the file. Only primshade::Error may escape.
+// Assimp runs in importMesh's child process, as it does for users: a fault inside Debian's
+// Assimp (docs/KNOWN_ISSUES.md) ends in an Error here, so a finding of this target is in
+// primshade's code (header checks, the parent's validation and preparation, the child's
+// answer). The child's time limit is under libFuzzer's -timeout.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -30,7 +33,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::filesystem::path file = primshade::fuzz::scratchFolder() / ("mesh" + ext);
     primshade::fuzz::writeInput(file, data + 1, size - 1);
     try {
-        (void)primshade::importMesh(file);
+        primshade::ImportOptions options;
+        options.timeoutSeconds = 10;
+        (void)primshade::importMesh(file, options);
     } catch (const primshade::Error&) {
     }
     std::error_code ec;

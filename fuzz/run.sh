@@ -32,12 +32,10 @@ targets=("$@")
 ((${#targets[@]})) || targets=(style pfm exr mesh)
 
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-# Leak detection stays on except for the mesh importer, whose work is mostly Assimp's
-# (Debian's Assimp leaks on some malformed files: docs/KNOWN_ISSUES.md).
+# Leak detection is on for every target: Assimp's leaks (docs/KNOWN_ISSUES.md) stay in
+# importMesh's child process, which ends with _exit and so is never leak-checked.
 asan_options() {
-    local leaks=1
-    [[ $1 == mesh ]] && leaks=0
-    echo "detect_leaks=$leaks:abort_on_error=0:symbolize=1:allocator_may_return_null=0:handle_abort=1"
+    echo "detect_leaks=1:abort_on_error=0:symbolize=1:allocator_may_return_null=0:handle_abort=1"
 }
 
 # signature REPORT_FILE: "<kind> in <function>" of a sanitizer/libFuzzer report.

@@ -9,6 +9,7 @@ add_library(primshade_geometry
   preprocess.cpp
   header_check.cpp
   import.cpp
+  isolate.cpp
   shapes.cpp
 )
 add_library(primshade::geometry ALIAS primshade_geometry)

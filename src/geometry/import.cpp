@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <numbers>
 #include <set>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -23,6 +25,7 @@
 #include <assimp/Importer.hpp>
 
 #include "header_check.hpp"
+#include "isolate.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/limits.hpp"
 #include "primshade/geometry/preprocess.hpp"
@@ -203,45 +206,16 @@ void weldPositions(Mesh& mesh) {
     mesh = std::move(out);
 }
 
-}  // namespace
+// What Assimp gives: the merged instances before validation and normals, and which
+// vertices have an authored normal.
+struct RawImport {
+    Mesh mesh;
+    std::vector<char> authored;
+};
 
-const std::vector<std::string>& supportedMeshExtensions() {
-    static const std::vector<std::string> kExtensions = {".obj", ".ply", ".stl", ".off", ".gltf",
-                                                         ".glb", ".fbx", ".dae", ".3ds", ".blend"};
-    return kExtensions;
-}
-
-Mesh importMesh(const std::filesystem::path& path) {
-    const std::string what = path.string();
-    const std::string ext = lowerExtension(path);
-    const auto& allowed = supportedMeshExtensions();
-    if (std::find(allowed.begin(), allowed.end(), ext) == allowed.end())
-        throw Error(what + ": unsupported mesh format \"" + (ext.empty() ? std::string("(no extension)") : ext) +
-                    "\"; accepted: " + acceptedList());
-
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw Error(what + ": no such file");
-    const std::uintmax_t size = std::filesystem::file_size(path, ec);
-    if (ec)
-        throw Error(what + ": cannot read file size: " + ec.message());
-    if (size == 0)
-        throw Error(what + ": file is empty");
-    if (size > limits::kMaxMeshFileBytes)
-        throw Error(what + ": file is " + std::to_string(size) + " bytes, more than the limit of " +
-                    std::to_string(limits::kMaxMeshFileBytes) + " (docs/LIMITS.md)");
-    if (ext == ".off" || ext == ".ply" || ext == ".stl" || ext == ".glb") {
-        const std::string head = readHead(path, size, what);
-        if (ext == ".off")
-            detail::checkOffHeader(head, size, what);
-        if (ext == ".ply")
-            detail::checkPlyHeader(head, size, what);
-        if (ext == ".stl")
-            detail::checkStlHeader(head, size, what);
-        if (ext == ".glb")
-            detail::checkGlbHeader(head, size, what);
-    }
-
+// Reads the file with Assimp, with only the loaders that claim `ext` registered. Runs in
+// the importer's child process (isolate.hpp): no TBB, no shared state.
+RawImport readWithAssimp(const std::filesystem::path& path, const std::string& ext, const std::string& what) {
     // One importer per call (no global state). Only the loaders claiming this extension
     // stay registered; the others are unregistered (which does not delete them) and
     // deleted here.
@@ -289,9 +263,124 @@ Mesh importMesh(const std::filesystem::path& path) {
         throw Error(what + ": cannot import: " + (why.empty() ? std::string("unknown Assimp error") : why));
     }
 
-    std::vector<char> authored;
-    Mesh mesh = mergeInstances(collectInstances(*scene, what), authored, what);
-    importer.FreeScene();
+    RawImport raw;
+    raw.mesh = mergeInstances(collectInstances(*scene, what), raw.authored, what);
+    return raw;
+}
+
+// RawImport through the child's pipe: for each of positions, normals, uvs, indices and
+// authored, a 64-bit element count and the elements' bytes (same process image, so the
+// same layout and byte order).
+template <typename T>
+void put(std::string& out, const std::vector<T>& v) {
+    const std::uint64_t n = v.size();
+    out.append(reinterpret_cast<const char*>(&n), sizeof n);
+    if (!v.empty()) {
+        out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    }
+}
+
+template <typename T>
+void take(std::string_view& in, std::vector<T>& v, const std::string& what) {
+    std::uint64_t n = 0;
+    if (in.size() < sizeof n) {
+        throw Error(what + ": the importer's answer is truncated");
+    }
+    std::memcpy(&n, in.data(), sizeof n);
+    in.remove_prefix(sizeof n);
+    if (n > in.size() / sizeof(T)) {
+        throw Error(what + ": the importer's answer is truncated");
+    }
+    v.resize(static_cast<std::size_t>(n));
+    if (!v.empty()) {
+        std::memcpy(v.data(), in.data(), v.size() * sizeof(T));
+    }
+    in.remove_prefix(v.size() * sizeof(T));
+}
+
+std::string serialize(const RawImport& raw) {
+    std::string out;
+    put(out, raw.mesh.positions);
+    put(out, raw.mesh.normals);
+    put(out, raw.mesh.uvs);
+    put(out, raw.mesh.indices);
+    put(out, raw.authored);
+    return out;
+}
+
+RawImport deserialize(const std::string& bytes, const std::string& what) {
+    std::string_view in(bytes);
+    RawImport raw;
+    take(in, raw.mesh.positions, what);
+    take(in, raw.mesh.normals, what);
+    take(in, raw.mesh.uvs, what);
+    take(in, raw.mesh.indices, what);
+    take(in, raw.authored, what);
+    if (!in.empty() || raw.mesh.positions.size() % 3 != 0 || raw.mesh.normals.size() != raw.mesh.positions.size() ||
+        raw.authored.size() != raw.mesh.positions.size() / 3 ||
+        (!raw.mesh.uvs.empty() && raw.mesh.uvs.size() != raw.mesh.positions.size() / 3 * 2)) {
+        throw Error(what + ": the importer's answer is inconsistent");
+    }
+    return raw;
+}
+
+// The largest answer a mesh within the limits gives (positions, normals, uvs, authored
+// per vertex; indices per triangle), with room for the counts.
+constexpr std::size_t kMaxAnswerBytes =
+    limits::kMaxMeshVertices * (3 * 4 + 3 * 4 + 2 * 4 + 1) + limits::kMaxMeshTriangles * 3 * 4 + 4096;
+
+}  // namespace
+
+const std::vector<std::string>& supportedMeshExtensions() {
+    static const std::vector<std::string> kExtensions = {".obj", ".ply", ".stl", ".off", ".gltf",
+                                                         ".glb", ".fbx", ".dae", ".3ds", ".blend"};
+    return kExtensions;
+}
+
+Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options) {
+    const std::string what = path.string();
+    const std::string ext = lowerExtension(path);
+    const auto& allowed = supportedMeshExtensions();
+    if (std::find(allowed.begin(), allowed.end(), ext) == allowed.end())
+        throw Error(what + ": unsupported mesh format \"" + (ext.empty() ? std::string("(no extension)") : ext) +
+                    "\"; accepted: " + acceptedList());
+
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw Error(what + ": no such file");
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (ec)
+        throw Error(what + ": cannot read file size: " + ec.message());
+    if (size == 0)
+        throw Error(what + ": file is empty");
+    if (size > limits::kMaxMeshFileBytes)
+        throw Error(what + ": file is " + std::to_string(size) + " bytes, more than the limit of " +
+                    std::to_string(limits::kMaxMeshFileBytes) + " (docs/LIMITS.md)");
+    if (ext == ".off" || ext == ".ply" || ext == ".stl" || ext == ".glb") {
+        const std::string head = readHead(path, size, what);
+        if (ext == ".off")
+            detail::checkOffHeader(head, size, what);
+        if (ext == ".ply")
+            detail::checkPlyHeader(head, size, what);
+        if (ext == ".stl")
+            detail::checkStlHeader(head, size, what);
+        if (ext == ".glb")
+            detail::checkGlbHeader(head, size, what);
+    }
+
+    RawImport raw;
+    if (options.isolate) {
+        detail::IsolationLimits limits;
+        limits.seconds = options.timeoutSeconds;
+        limits.memoryBytes = options.memoryBytes;
+        limits.maxAnswerBytes = kMaxAnswerBytes;
+        raw = deserialize(detail::runIsolated([&] { return serialize(readWithAssimp(path, ext, what)); }, limits, what),
+                          what);
+    } else {
+        raw = readWithAssimp(path, ext, what);
+    }
+    Mesh& mesh = raw.mesh;
+    const std::vector<char>& authored = raw.authored;
     validateMesh(mesh, what);
 
     const bool allAuthored = std::all_of(authored.begin(), authored.end(), [](char a) { return a != 0; });
@@ -310,7 +399,7 @@ Mesh importMesh(const std::filesystem::path& path) {
         }
     }
     prepareMesh(mesh);
-    return mesh;
+    return std::move(mesh);
 }
 
 }  // namespace primshade

@@ -52,7 +52,9 @@ TEST_F(Cli, RenderBadInputAndMisuse) {
     for (const std::string& args :
          {"render " + path("broken.obj").string() + out, "render " + path("model.xyz").string() + out,
           "render " + path("nan.obj").string() + out, "render " + path("missing.obj").string() + out,
-          std::string("render /usr/share/assimp/models/invalid/OutOfMemory.off") + out}) {
+          std::string("render /usr/share/assimp/models/invalid/OutOfMemory.off") + out,
+          // Debian's Assimp dereferences NULL on it (docs/KNOWN_ISSUES.md): contained in its child process.
+          "render " PRIMSHADE_SOURCE_DIR "/tests/data/meshes/collada_segv.dae" + out}) {
         const Result r = run(args);
         EXPECT_EQ(r.code, 1) << args << "\n" << r.err;
         EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;

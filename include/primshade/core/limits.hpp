@@ -21,5 +21,8 @@ inline constexpr std::size_t kMaxNameLength = 4096;                     // bytes
 inline constexpr std::size_t kMaxMeshVertices = std::size_t{1} << 25;         // 33,554,432
 inline constexpr std::size_t kMaxMeshTriangles = std::size_t{1} << 25;        // 33,554,432
 inline constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t{1} << 30;  // 1 GiB
+// Assimp reads a mesh in a child process (importMesh) within these.
+inline constexpr double kMaxImportSeconds = 300;                             // wall time
+inline constexpr std::size_t kMaxImportMemoryBytes = std::size_t{16} << 30;  // 16 GiB mapped
 
 }  // namespace primshade::limits

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "primshade/core/limits.hpp"
 #include "primshade/geometry/mesh.hpp"
 
 namespace primshade {
@@ -25,6 +26,18 @@ const std::vector<std::string>& supportedMeshExtensions();
 // (unsupported extension, listing the accepted ones; missing or empty file; no triangles; NaN or infinite positions;
 // out-of-range indices; a limit exceeded; Assimp's own message). Checks and limits:
 // docs/LIMITS.md, "Meshes". Thread-safe: one Assimp importer per call.
-Mesh importMesh(const std::filesystem::path& path);
+//
+// Assimp runs in a child process (ImportOptions::isolate), because Debian's Assimp has
+// faults that malformed files reach (docs/KNOWN_ISSUES.md): a file that crashes it, makes
+// it abort, loop or allocate beyond the limits gives an Error here, and this process goes
+// on. The child is made with fork(): call importMesh before starting threads that hold
+// locks the importer needs (the CLI imports first), or with isolate = false.
+struct ImportOptions {
+    bool isolate = true;                                      // false: Assimp in this process
+    double timeoutSeconds = limits::kMaxImportSeconds;        // the child is stopped beyond it
+    std::size_t memoryBytes = limits::kMaxImportMemoryBytes;  // the child's address space beyond the parent's
+};
+
+Mesh importMesh(const std::filesystem::path& path, const ImportOptions& options = {});
 
 }  // namespace primshade
