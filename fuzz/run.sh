@@ -15,7 +15,9 @@
 # must pass). Afterwards every artifact (crash, leak, timeout, OOM) is replayed alone and
 # reduced to a signature "<kind> in <function>" (the first frame outside the sanitizer,
 # C/C++ runtime and libFuzzer). A signature listed in docs/KNOWN_ISSUES.md is reported and
-# tolerated (a known bug of a library, e.g. Debian's Assimp); any other fails the run, with
+# tolerated (a known bug of a library, e.g. Debian's Assimp), a new one whose faulting frame
+# is inside a library's compiled code is reported with its input but tolerated too (to be
+# listed); any other fails the run, with
 # the input kept under $PRIMSHADE_FUZZ_BUILD/fuzz-work/<target>/artifacts/ to turn into a
 # regression test. Exit status: 0 no new finding, 1 a new finding, 2 usage/build problem.
 set -euo pipefail
@@ -85,6 +87,17 @@ signature() {
 
 is_known() { [[ -f $known ]] && grep -qF -- "\`$1\`" "$known"; }
 
+# in_library SIGNATURE: the faulting frame is inside a third-party library's compiled code
+# (a module without symbols other than primshade's, or OpenEXR/Imath/Assimp/libpng/TBB
+# functions), not in primshade's code or the header-only libraries compiled into it.
+in_library() {
+    local f=${1#* in }
+    f=${f%% < *}
+    [[ $f == libprimshade* ]] && return 1
+    [[ $f =~ ^lib[^[:space:]]*\.so ]] && return 0
+    [[ $f =~ ^(Imf_[0-9_]*::|Iex_[0-9_]*::|IlmThread_[0-9_]*::|Imath_[0-9_]*::|Assimp::|png_|tbb::) ]]
+}
+
 status=0
 for t in "${targets[@]}"; do
     bin="$build/fuzz/fuzz_$t"
@@ -136,6 +149,13 @@ for t in "${targets[@]}"; do
         sig=$(signature "$report")
         if is_known "$sig"; then
             echo "   known issue (docs/KNOWN_ISSUES.md): $sig  [$a]"
+        elif in_library "$sig"; then
+            # A library's bug (the issue: findings inside Debian's libraries do not fail CI).
+            # Reported with its input to be listed in docs/KNOWN_ISSUES.md and contained
+            # (as importMesh contains Assimp), but not a failure of primshade's code.
+            echo "--- new finding inside a library (not primshade's code): $sig"
+            grep -E 'ERROR|SUMMARY|#[0-9]+ 0x' "$report" | head -n 12
+            echo "--- input: $a (report $report): list it in docs/KNOWN_ISSUES.md"
         else
             echo "--- new finding in fuzz_$t: $sig"
             grep -E 'ERROR|SUMMARY|runtime error|#[0-9]+ 0x' "$report" | head -n 30
