@@ -296,10 +296,15 @@ int runRender(const RenderArgs& args) {
     clock.mark("encode+write");
 
     if (args.timings) {
-        char buf[160];
-        std::snprintf(
-            buf, sizeof buf, " (render: G-buffer %.1f ms, shading %.1f ms, readback %.1f ms, resolve %.1f ms)",
-            result.timings.gbufferMs, result.timings.shadeMs, result.timings.readbackMs, result.timings.resolveMs);
+        char compile[64] = "";
+        if (result.backend == "gl") {
+            std::snprintf(compile, sizeof compile, " incl. program compile %.1f ms", result.timings.shadeCompileMs);
+        }
+        char buf[224];
+        std::snprintf(buf, sizeof buf,
+                      " (render: G-buffer %.1f ms, shading %.1f ms%s, readback %.1f ms, resolve %.1f ms)",
+                      result.timings.gbufferMs, result.timings.shadeMs, compile, result.timings.readbackMs,
+                      result.timings.resolveMs);
         std::cerr << "timings: " << clock.report() << buf << "\n";
     }
     if (!args.quiet) {

@@ -102,6 +102,7 @@ RenderResult SceneRenderer::render(const Style& style, const RenderSettings& set
         t = std::chrono::steady_clock::now();
         color = renderer_->shade(frame, settings.smooth);
         result.timings.shadeMs = msSince(t);
+        result.timings.shadeCompileMs = renderer_->lastTimings().shadeCompileMs;
         if (k == 1 && (settings.keepGBuffer || settings.aovs)) {
             t = std::chrono::steady_clock::now();
             outputGBuffer = renderer_->readGBuffer();

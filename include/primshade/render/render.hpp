@@ -46,7 +46,8 @@ struct RenderSettings {
 
 struct RenderTimings {
     double gbufferMs = 0;
-    double shadeMs = 0;
+    double shadeMs = 0;         // GL: the pass and its read-back; CPU: cpu::shade
+    double shadeCompileMs = 0;  // GL: compiling the frame's shading program (0 when cached), part of shadeMs
     double readbackMs = 0;
     double resolveMs = 0;  // supersampling resolve
 };
