@@ -33,6 +33,7 @@
 #include "primshade/core/limits.hpp"
 #include "primshade/image/gbuffer.hpp"
 #include "src/image/detail.hpp"
+#include "src/image/exr_header_check.hpp"
 
 namespace primshade {
 
@@ -100,6 +101,45 @@ void checkSize(std::int64_t w, std::int64_t h, const std::string& name) {
     if (w * h > limits::kMaxImagePixels) {
         throw Error(name + ": image is " + sizeText(w, h) + " = " + std::to_string(w * h) +
                     " pixels, more than the limit of " + std::to_string(limits::kMaxImagePixels) + " (docs/LIMITS.md)");
+    }
+}
+
+// The most pixel bytes each OpenEXR compression can pack into one byte of file (docs/LIMITS.md,
+// "OpenEXR header checks"): exact for none, RLE (a 2-byte run of 128) and deflate (1032:1, ZIP, ZIPS and
+// PXR24's 24-bit floats); generous bounds for the lossy and wavelet codecs.
+double maxCompressionRatio(Imf::Compression c) {
+    switch (c) {
+        case Imf::NO_COMPRESSION: return 1;
+        case Imf::RLE_COMPRESSION: return 64;
+        case Imf::ZIPS_COMPRESSION:
+        case Imf::ZIP_COMPRESSION: return 1100;
+        case Imf::PXR24_COMPRESSION: return 1500;
+        case Imf::B44_COMPRESSION:
+        case Imf::B44A_COMPRESSION: return 12;
+        default:  // PIZ, DWAA, DWAB
+            return 10000;
+    }
+}
+
+// A header that claims more pixel data than its file can hold at its compression's best
+// ratio is refused before any plane (or OpenEXR's line and tile buffers) is allocated. What
+// OpenEXR allocates while it reads the header itself, checkExrHeader bounds beforehand (a
+// 938-byte file found by fuzz_exr made OpenEXR allocate 1.8 GB for one attribute).
+void checkPlausibleSize(const Imf::Header& h, std::int64_t w, std::int64_t hh, std::uintmax_t fileSize,
+                        const std::string& name) {
+    double bytes = 0;
+    for (auto c = h.channels().begin(); c != h.channels().end(); ++c) {
+        const double xs = std::max(c.channel().xSampling, 1), ys = std::max(c.channel().ySampling, 1);
+        bytes += (c.channel().type == Imf::HALF ? 2.0 : 4.0) * std::ceil(static_cast<double>(w) / xs) *
+                 std::ceil(static_cast<double>(hh) / ys);
+    }
+    const double ratio = maxCompressionRatio(h.compression());
+    if (bytes > static_cast<double>(fileSize) * ratio) {
+        std::ostringstream msg;
+        msg << name << ": header claims " << sizeText(w, hh) << " pixels (" << static_cast<std::uint64_t>(bytes)
+            << " bytes of pixel data), more than a " << fileSize << "-byte file holds at its compression's best ratio ("
+            << ratio << ":1); the file is truncated or corrupt (docs/LIMITS.md)";
+        throw Error(msg.str());
     }
 }
 
@@ -333,6 +373,8 @@ GBuffer readExrGBuffer(const fs::path& path) {
     const std::string name = path.string();
     const int threads = exrThreadCount();
     try {
+        // OpenEXR trusts the sizes and counts in a header; check them first (docs/LIMITS.md).
+        detail::checkExrHeader(path, name);
         Imf::MultiPartInputFile file(path.c_str(), threads);
         if (file.parts() != 1) {
             throw Error(name + ": OpenEXR file has " + std::to_string(file.parts()) +
@@ -346,6 +388,11 @@ GBuffer readExrGBuffer(const fs::path& path) {
         const std::int64_t w = std::int64_t{dw.max.x} - dw.min.x + 1;
         const std::int64_t hh = std::int64_t{dw.max.y} - dw.min.y + 1;
         checkSize(w, hh, name);
+        std::error_code sizeError;
+        const std::uintmax_t fileSize = fs::file_size(path, sizeError);
+        if (!sizeError) {
+            checkPlausibleSize(h, w, hh, fileSize, name);
+        }
 
         const Imf::ChannelList& channels = h.channels();
         std::array<bool, kPlanes.size()> present{};
