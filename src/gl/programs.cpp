@@ -42,6 +42,18 @@ std::string firstLine(const std::string& log) {
     return line.empty() ? std::string("(no info log)") : line;
 }
 
+// The info log of a shader or program (getiv/getLog: glGetShaderiv and glGetShaderInfoLog,
+// or the program pair).
+template <typename GetIv, typename GetLog>
+std::string infoLog(GLuint object, GetIv getiv, GetLog getLog) {
+    GLint logLen = 0;
+    getiv(object, GL_INFO_LOG_LENGTH, &logLen);
+    std::string log(static_cast<std::size_t>(std::max(logLen, 1)), '\0');
+    getLog(object, logLen, nullptr, log.data());
+    log.resize(std::char_traits<char>::length(log.data()));  // up to the NUL GL writes
+    return log;
+}
+
 GLuint compileShader(GLenum stage, std::string_view name, std::string_view defines) {
     const std::string text = shaderText(name, defines);
     const GLuint shader = glCreateShader(stage);
@@ -52,11 +64,7 @@ GLuint compileShader(GLenum stage, std::string_view name, std::string_view defin
     GLint ok = GL_FALSE;
     glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
     if (ok != GL_TRUE) {
-        GLint logLen = 0;
-        glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &logLen);
-        std::string log(static_cast<std::size_t>(std::max(logLen, 1)), '\0');
-        glGetShaderInfoLog(shader, logLen, nullptr, log.data());
-        log.resize(std::char_traits<char>::length(log.data()));  // up to the NUL GL writes
+        const std::string log = infoLog(shader, glGetShaderiv, glGetShaderInfoLog);
         glDeleteShader(shader);
         throw Error("GL shader " + std::string(name) + " does not compile: " + firstLine(log));
     }
@@ -83,11 +91,7 @@ GLuint linkProgram(std::string_view vert, std::string_view frag, std::string_vie
     GLint ok = GL_FALSE;
     glGetProgramiv(program, GL_LINK_STATUS, &ok);
     if (ok != GL_TRUE) {
-        GLint logLen = 0;
-        glGetProgramiv(program, GL_INFO_LOG_LENGTH, &logLen);
-        std::string log(static_cast<std::size_t>(std::max(logLen, 1)), '\0');
-        glGetProgramInfoLog(program, logLen, nullptr, log.data());
-        log.resize(std::char_traits<char>::length(log.data()));  // up to the NUL GL writes
+        const std::string log = infoLog(program, glGetProgramiv, glGetProgramInfoLog);
         glDeleteProgram(program);
         throw Error("GL program " + std::string(vert) + " + " + std::string(frag) +
                     " does not link: " + firstLine(log));
@@ -135,6 +139,17 @@ void ensurePrograms(ProgramCache& cache) {
 
 bool canSpecialize(const FrameUniforms& frame) {
     return frame.layers.size() <= kMaxSpecializedLayers && frame.stops.size() <= kMaxSpecializedStops;
+}
+
+ShadingProgram usableProgram(const ProgramCache& cache, ShadingProgram asked, const FrameUniforms& frame) {
+    if (asked == ShadingProgram::Specialized && !canSpecialize(frame)) {
+        asked = ShadingProgram::Uniform;
+    }
+    if (asked == ShadingProgram::Uniform &&
+        (!cache.uniformBlocksFit || frame.layers.size() > kMaxUniformLayers || frame.stops.size() > kMaxUniformStops)) {
+        asked = ShadingProgram::Storage;
+    }
+    return asked;
 }
 
 std::string specializedDefines(const FrameUniforms& frame, bool smooth) {

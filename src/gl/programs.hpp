@@ -41,6 +41,10 @@ inline constexpr std::size_t kMaxSpecializedPrograms = 16;
 // program is used (source size and compile time grow with the stops).
 inline constexpr std::size_t kMaxSpecializedLayers = 64;
 inline constexpr std::size_t kMaxSpecializedStops = 512;
+// The uniform blocks of the Uniform program (kMaxLayers and kMaxUniformStops of
+// shading.glsl: 64 KiB of stops).
+inline constexpr std::size_t kMaxUniformLayers = 64;
+inline constexpr std::size_t kMaxUniformStops = 2048;
 
 // Compiles and links the G-buffer and screen-curvature programs into `cache` unless it
 // already holds them. Needs the cache's context current. Throws primshade::Error naming the
@@ -48,12 +52,15 @@ inline constexpr std::size_t kMaxSpecializedStops = 512;
 void ensurePrograms(ProgramCache& cache);
 
 // The shading program of `kind` for `frame`, compiled on first use (the wall time of any
-// compilation is added to *compileMs). Specialized needs canSpecialize(frame); Uniform needs
-// cache.uniformBlocksFit and at most 64 layers and 2048 stops.
+// compilation is added to *compileMs). `kind` must be usableProgram's for the frame.
 GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniforms& frame, bool smooth,
                     double* compileMs);
 
 bool canSpecialize(const FrameUniforms& frame);
+
+// The kind `asked` where the frame and context allow it: Specialized where canSpecialize,
+// Uniform where the frame fits the uniform blocks, else Storage.
+ShadingProgram usableProgram(const ProgramCache& cache, ShadingProgram asked, const FrameUniforms& frame);
 
 // The #define lines of frame's specialized program: PRIMSHADE_SPECIALIZED (the layers
 // and stops as GLSL constants, every float written with 9 significant digits, so it reads

@@ -485,28 +485,22 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
     if (screen && !m.screenReady) {
         m.computeScreenCurvature();
     }
-    // The kind asked for where the frame allows it: Specialized where canSpecialize,
-    // uniform blocks where they fit, else storage buffers.
-    ShadingProgram kind = m.shadingProgram;
-    if (kind == ShadingProgram::Specialized && !detail::canSpecialize(frame)) {
-        kind = ShadingProgram::Uniform;
-    }
-    if (kind == ShadingProgram::Uniform &&
-        (!m.programs.uniformBlocksFit || frame.layers.size() > 64 || frame.stops.size() > 2048)) {
-        kind = ShadingProgram::Storage;
-    }
+    const ShadingProgram kind = detail::usableProgram(m.programs, m.shadingProgram, frame);
     m.timings.shadeCompileMs = 0;
     const GLuint program = detail::shadeProgram(m.programs, kind, frame, smooth, &m.timings.shadeCompileMs);
     m.timings.shadingProgram = kind;
+    glUseProgram(program);
     if (kind != ShadingProgram::Specialized) {
         // FrameUniforms::layers and ::stops as they are (std430 bytes; std140 reads them
-        // the same).
+        // the same); the uniform blocks are always uploaded whole.
         const bool storage = kind == ShadingProgram::Storage;
         const GLenum target = storage ? GL_SHADER_STORAGE_BUFFER : GL_UNIFORM_BUFFER;
         const std::size_t layerBytes =
-            (storage ? std::max<std::size_t>(frame.layers.size(), 1) : 64) * sizeof(LayerUniforms);
+            (storage ? std::max<std::size_t>(frame.layers.size(), 1) : detail::kMaxUniformLayers) *
+            sizeof(LayerUniforms);
         const std::size_t stopBytes =
-            (storage ? std::max<std::size_t>(frame.stops.size(), 1) : 2048) * sizeof(RampStopUniform);
+            (storage ? std::max<std::size_t>(frame.stops.size(), 1) : detail::kMaxUniformStops) *
+            sizeof(RampStopUniform);
         glNamedBufferData(m.layerBuffer, static_cast<GLsizeiptr>(layerBytes), nullptr, GL_STREAM_DRAW);
         glNamedBufferSubData(m.layerBuffer, 0, static_cast<GLsizeiptr>(frame.layers.size() * sizeof(LayerUniforms)),
                              frame.layers.data());
@@ -515,9 +509,6 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
                              frame.stops.data());
         glBindBufferBase(target, 0, m.layerBuffer);
         glBindBufferBase(target, 1, m.stopBuffer);
-    }
-    glUseProgram(program);
-    if (kind != ShadingProgram::Specialized) {
         glUniform1i(glGetUniformLocation(program, "uLayerCount"), static_cast<GLint>(frame.layers.size()));
     }
     glUniform4fv(glGetUniformLocation(program, "uBase"), 1, frame.base);

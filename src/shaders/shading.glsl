@@ -2,7 +2,8 @@
 // functions in the same order with the same constants. Changes go to both files, and
 // tests/gl/gl_shading_test.cpp checks the two agree.
 //
-// Layers and ramp stops are FrameUniforms::layers and ::stops uploaded unchanged (std430);
+// Layers and ramp stops are FrameUniforms::layers and ::stops, either compiled in as
+// constants (PRIMSHADE_SPECIALIZED) or uploaded unchanged (std430); in the generic programs
 // every loop is bounded by a uniform count (llvmpipe runs every unrolled iteration).
 
 const float kPi = 3.14159265358979;
@@ -320,7 +321,8 @@ LayerSample shadeLayerSmoothed(LayerUniforms L, Surface s, bool shaded, Quad q) 
     return o;
 }
 
-// One layer of SPEC §4's loop: its sample blended over C.
+// One layer of SPEC §4's loop: its sample blended over C (the loop body of shading.hpp's
+// compositeLayers, a function here so that the specialized program can unroll the loop).
 vec3 compositeLayer(vec3 C, LayerUniforms L, Surface s, bool shaded, bool smoothed, Quad q) {
     LayerSample ls = smoothed ? shadeLayerSmoothed(L, s, shaded, q) : shadeLayer(L, s);
     return blendChannel(L.blend, C, ls.color.rgb, ls.color.a);

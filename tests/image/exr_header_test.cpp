@@ -38,6 +38,7 @@ namespace fs = std::filesystem;
 using test::readBytes;
 using test::TempDir;
 using test::writeBytes;
+using test::writeTwoPartExr;
 
 // A w x h G-buffer with N, K and A; every pixel covered, values exact in half precision.
 GBuffer smallGBuffer(int w, int h) {
@@ -370,27 +371,7 @@ TEST(ExrHeaderCheck, OffsetTableMissing) {
 
 TEST(ExrHeaderCheck, MultiPartChunkCount) {
     TempDir dir;
-    std::vector<float> v(16, 1.0f);
-    Imf::Header headers[2] = {Imf::Header(4, 4), Imf::Header(4, 4)};
-    for (int i = 0; i < 2; ++i) {
-        headers[i].setName(i == 0 ? "a" : "b");
-        headers[i].setType(Imf::SCANLINEIMAGE);
-        for (const char* c : {"N.X", "N.Y", "N.Z"}) {
-            headers[i].channels().insert(c, Imf::Channel(Imf::FLOAT));
-        }
-    }
-    {
-        Imf::MultiPartOutputFile out((dir / "m.exr").c_str(), headers, 2);
-        for (int i = 0; i < 2; ++i) {
-            Imf::OutputPart part(out, i);
-            Imf::FrameBuffer fb;
-            for (const char* c : {"N.X", "N.Y", "N.Z"}) {
-                fb.insert(c, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(v.data()), 4, 16));
-            }
-            part.setFrameBuffer(fb);
-            part.writePixels(4);
-        }
-    }
+    writeTwoPartExr(dir / "m.exr");
     const std::string bytes = readBytes(dir / "m.exr");
     const Layout layout = layoutOf(bytes, 2);
     ASSERT_EQ(bytes[layout.headerEnd], '\0');  // the empty header after the last part

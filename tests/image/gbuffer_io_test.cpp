@@ -31,6 +31,7 @@ namespace fs = std::filesystem;
 using test::readBytes;
 using test::TempDir;
 using test::writeBytes;
+using test::writeTwoPartExr;
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
@@ -284,28 +285,7 @@ TEST(GBufferIo, ExrScanlineDataWindowOffset) {
 
 TEST(GBufferIo, ExrMultipartRejected) {
     TempDir dir;
-    const int w = 4, h = 4;
-    std::vector<float> v(16, 1.0f);
-    Imf::Header headers[2] = {Imf::Header(w, h), Imf::Header(w, h)};
-    for (int i = 0; i < 2; ++i) {
-        headers[i].setName(i == 0 ? "a" : "b");
-        headers[i].setType(Imf::SCANLINEIMAGE);
-        for (const char* c : {"N.X", "N.Y", "N.Z"}) {
-            headers[i].channels().insert(c, Imf::Channel(Imf::FLOAT));
-        }
-    }
-    {
-        Imf::MultiPartOutputFile out((dir / "m.exr").c_str(), headers, 2);
-        for (int i = 0; i < 2; ++i) {
-            Imf::OutputPart part(out, i);
-            Imf::FrameBuffer fb;
-            for (const char* c : {"N.X", "N.Y", "N.Z"}) {
-                fb.insert(c, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(v.data()), 4, 16));
-            }
-            part.setFrameBuffer(fb);
-            part.writePixels(h);
-        }
-    }
+    writeTwoPartExr(dir / "m.exr");
     EXPECT_ERROR_CONTAINS(readGBuffer(dir / "m.exr"), "m.exr: OpenEXR file has 2 parts, a G-buffer has exactly one");
 }
 

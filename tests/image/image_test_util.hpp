@@ -1,5 +1,5 @@
-// Helpers shared by the image tests: a fresh temporary folder per test, raw file bytes,
-// and a check that a call throws primshade::Error whose message contains a substring.
+// Helpers shared by the image tests: a fresh temporary folder per test, raw file bytes, a
+// two-part OpenEXR file, and a check that a call throws primshade::Error whose message contains a substring.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -8,8 +8,16 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfMultiPartOutputFile.h>
+#include <ImfOutputPart.h>
+#include <ImfPartType.h>
 
 #include "primshade/core/error.hpp"
 
@@ -64,6 +72,29 @@ inline std::string errorOf(const std::function<void()>& f) {
     }
     ADD_FAILURE() << "did not throw";
     return "";
+}
+
+// A valid two-part 4x4 scanline OpenEXR file (parts "a" and "b", FLOAT N.X N.Y N.Z = 1).
+inline void writeTwoPartExr(const std::filesystem::path& path) {
+    std::vector<float> v(16, 1.0f);
+    Imf::Header headers[2] = {Imf::Header(4, 4), Imf::Header(4, 4)};
+    for (int i = 0; i < 2; ++i) {
+        headers[i].setName(i == 0 ? "a" : "b");
+        headers[i].setType(Imf::SCANLINEIMAGE);
+        for (const char* c : {"N.X", "N.Y", "N.Z"}) {
+            headers[i].channels().insert(c, Imf::Channel(Imf::FLOAT));
+        }
+    }
+    Imf::MultiPartOutputFile out(path.c_str(), headers, 2);
+    for (int i = 0; i < 2; ++i) {
+        Imf::OutputPart part(out, i);
+        Imf::FrameBuffer fb;
+        for (const char* c : {"N.X", "N.Y", "N.Z"}) {
+            fb.insert(c, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(v.data()), 4, 16));
+        }
+        part.setFrameBuffer(fb);
+        part.writePixels(4);
+    }
 }
 
 }  // namespace primshade::test
