@@ -1,5 +1,5 @@
 # The primshade command-line tool: thin; the work is in the libraries.
-add_executable(primshade main.cpp commands.cpp sequence.cpp)
+add_executable(primshade main.cpp commands.cpp sequence.cpp render_outputs.cpp)
 target_include_directories(primshade PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(primshade PRIVATE PRIMSHADE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(primshade PRIVATE primshade::core primshade::image primshade::cpu primshade::geometry primshade::render CLI11::CLI11)

@@ -1,4 +1,5 @@
 #include "apps/cli/commands.hpp"
+#include "apps/cli/render_outputs.hpp"
 #include "apps/cli/sequence.hpp"
 
 #include <algorithm>
@@ -358,7 +359,9 @@ int runRender(const RenderArgs& args) {
     StageClock clock;
     const fs::path output = args.output;
     checkSequenceArgs(args);
-    const OutputFormat format = args.frames.empty() ? outputFormat(output) : OutputFormat::Png;
+    if (args.frames.empty()) {
+        (void)outputFormat(output);  // a usage error for an unknown extension, before any work
+    }
     checkTime(args.time);
     if (!args.gbufferOut.empty() && lower(fs::path(args.gbufferOut).extension().string()) != ".exr") {
         throw UsageError("--gbuffer-out " + args.gbufferOut + ": the G-buffer is written as OpenEXR (.exr)");
@@ -385,6 +388,9 @@ int runRender(const RenderArgs& args) {
     settings.lightTurnDeg = lightOrbitDegrees(args.time, args.lightOrbit);
     settings.aovs = !args.aovDir.empty();
     settings.keepGBuffer = !args.gbufferOut.empty();
+    if (args.maxBandPixels) {
+        settings.maxBandPixels = *args.maxBandPixels;
+    }
     {
         int k = 1;
         try {
@@ -420,11 +426,10 @@ int runRender(const RenderArgs& args) {
     clock.mark("GL context");
     renderer.setMesh(scene, input.framing());
     clock.mark("upload");
-    const RenderResult result = renderer.render(style, settings);
-    clock.mark("render");
-    writeOutputs(output, format, args.aovDir, result.image, result.frame, result.gbuffer ? &*result.gbuffer : nullptr,
-                 args.gbufferOut);
-    clock.mark("encode+write");
+    // Band by band into the files (RenderSettings::maxBandPixels): an 8K frame is never held whole.
+    double writeMs = 0;
+    const RenderResult result = renderToFiles(renderer, style, settings, output, args.aovDir, args.gbufferOut, writeMs);
+    clock.mark("render+write");
 
     if (args.timings) {
         char compile[64] = "";
@@ -433,9 +438,10 @@ int runRender(const RenderArgs& args) {
         }
         char buf[224];
         std::snprintf(buf, sizeof buf,
-                      " (render: G-buffer %.1f ms, shading %.1f ms%s, readback %.1f ms, resolve %.1f ms)",
+                      " (render: G-buffer %.1f ms, shading %.1f ms%s, readback %.1f ms, resolve %.1f ms; "
+                      "encode+write %.1f ms)",
                       result.timings.gbufferMs, result.timings.shadeMs, compile, result.timings.readbackMs,
-                      result.timings.resolveMs);
+                      result.timings.resolveMs, writeMs);
         std::cerr << "timings: " << clock.report() << buf << "\n";
     }
     if (!args.quiet) {

@@ -1,6 +1,7 @@
 // The CLI's commands. Each returns the exit code or throws (Error: 1, UsageError: 2).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -56,7 +57,8 @@ struct RenderArgs {
     double turntable = 0;
     double lightOrbit = 0;
     bool timeGiven = false;
-    bool cameraFromFile = false;  // the first file's (animated) camera instead of --camera
+    bool cameraFromFile = false;                // the first file's (animated) camera instead of --camera
+    std::optional<std::int64_t> maxBandPixels;  // --max-band-pixels (hidden): RenderSettings::maxBandPixels
 };
 
 struct ValidateArgs {

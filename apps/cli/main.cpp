@@ -124,6 +124,8 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     renderCmd->add_flag("-q,--quiet", renderArgs.quiet, "Print nothing on success (and no progress of --frames)");
     renderCmd->add_flag("--timings", renderArgs.timings, "Print the time of each stage on stderr");
+    // Hidden (tests, measurements): samples per band; 0 renders the frame in one pass.
+    renderCmd->add_option("--max-band-pixels", renderArgs.maxBandPixels)->check(CLI::NonNegativeNumber)->group("");
 
     primshade::cli::ValidateArgs validateArgs;
     CLI::App* validateCmd = app.add_subcommand("validate", "Check style files; prints ok or every error");

@@ -39,15 +39,26 @@ void parallelPixels(std::size_t count, int threads, const Body& body, std::size_
     }
 }
 
+// An image of w x h x c in `image`, reusing its memory (new values are zero).
+void resizeImage(ImageF& image, int w, int h, int c) {
+    image.width = w, image.height = h, image.channels = c;
+    image.data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(c));
+}
+
+void allocate(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out) {
+    resizeImage(out.color, g.width, g.height, 4);
+    const std::size_t layers = options.aovs ? frame.layers.size() : 0;
+    out.u.resize(layers);
+    out.intensity.resize(layers);
+    for (std::size_t i = 0; i < layers; ++i) {
+        resizeImage(out.u[i], g.width, g.height, 1);
+        resizeImage(out.intensity[i], g.width, g.height, 1);
+    }
+}
+
 ShadedImage allocate(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
     ShadedImage out;
-    out.color = ImageF(g.width, g.height, 4);
-    if (options.aovs) {
-        for (std::size_t i = 0; i < frame.layers.size(); ++i) {
-            out.u.emplace_back(g.width, g.height, 1);
-            out.intensity.emplace_back(g.width, g.height, 1);
-        }
-    }
+    allocate(g, frame, options, out);
     return out;
 }
 
@@ -233,8 +244,14 @@ std::vector<float> curvatureFor(const GBuffer& g, CurvatureSource source) {
 }
 
 ShadedImage shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+    ShadedImage out;
+    shade(g, frame, options, out);
+    return out;
+}
+
+void shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out) {
     checkShadeable(g, frame);
-    ShadedImage out = allocate(g, frame, options);
+    allocate(g, frame, options, out);
     std::vector<float> screenKappa;
     const float* kappa = g.hasCurvature() ? g.k.data() : nullptr;
     if (static_cast<CurvatureSource>(frame.curvatureSource) == CurvatureSource::Screen) {
@@ -279,7 +296,6 @@ ShadedImage shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptio
         parallelPixels(g.pixelCount(), options.threads,
                        [&](std::size_t b, std::size_t e) { detail::shadeSpan(in, frame, o, b, e); });
     }
-    return out;
 }
 
 ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
@@ -371,11 +387,16 @@ ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const S
 
 namespace {
 
-ImageF convert(const ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply) {
-    ImageF out(rgba.width, rgba.height, channels);
+void convert(const ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply, ImageF& out) {
+    resizeImage(out, rgba.width, rgba.height, channels);
     parallelPixels(rgba.data.size() / 4, 0, [&](std::size_t b, std::size_t e) {
         detail::encodeSpan(rgba.data.data(), out.data.data(), channels, transfer, premultiply, b, e);
     });
+}
+
+ImageF convert(const ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply) {
+    ImageF out;
+    convert(rgba, channels, transfer, premultiply, out);
     return out;
 }
 
@@ -391,6 +412,18 @@ ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame, int ch
     const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
     return convert(image.color, channels, srgb ? detail::Transfer::SrgbToLinear : detail::Transfer::None,
                    frame.transparent != 0);
+}
+
+void encodeDisplay(const ImageF& color, const FrameUniforms& frame, ImageF& out) {
+    const bool linear = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear;
+    convert(color, frame.transparent != 0 ? 4 : 3, linear ? detail::Transfer::LinearToSrgb : detail::Transfer::None,
+            false, out);
+}
+
+void encodeLinear(const ImageF& color, const FrameUniforms& frame, int channels, ImageF& out) {
+    const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
+    convert(color, channels, srgb ? detail::Transfer::SrgbToLinear : detail::Transfer::None, frame.transparent != 0,
+            out);
 }
 
 }  // namespace primshade::cpu

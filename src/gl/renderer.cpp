@@ -71,12 +71,13 @@ void deleteFramebuffer(GLuint& f) {
     }
 }
 
-// RGBA float image of texture `t` (w x h), GL rows (row 0 bottom).
-std::vector<float> readTexture(GLuint t, int w, int h) {
-    std::vector<float> data(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
+// RGBA float image of the lower-left w x h texels of texture `t`, GL rows (row 0 bottom),
+// into `data` (resized; its memory is reused from call to call).
+void readTexture(GLuint t, int w, int h, std::vector<float>& data) {
+    data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glGetTextureImage(t, 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(data.size() * sizeof(float)), data.data());
-    return data;
+    glGetTextureSubImage(t, 0, 0, 0, 0, w, h, 1, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(data.size() * sizeof(float)),
+                         data.data());
 }
 
 }  // namespace
@@ -92,8 +93,13 @@ struct Renderer::Impl {
     GLsizei indexCount = 0;
     GLuint emptyVao = 0;  // full-screen triangle
 
-    // G-buffer targets (GL rows: row 0 is the image's bottom).
+    // G-buffer targets (GL rows: row 0 is the image's bottom). width x height is the
+    // current G-buffer; the targets are targetWidth x targetHeight (taller for a band
+    // rendered into targets made for a taller one: FrameRows::capacity).
     int width = 0, height = 0;
+    int targetWidth = 0, targetHeight = 0;
+    int frameHeight = 0;              // the whole frame's height: H of κ_s (SPEC §5)
+    std::vector<float> readback[3];   // read-back memory, kept for the next read
     GLuint normalView = 0;            // texel 0: oct n, oct v
     GLuint tangentCover[2] = {0, 0};  // texel 1: oct t, A, κ; [1] holds κ_s
     GLuint position = 0;              // view-space P
@@ -171,20 +177,27 @@ struct Renderer::Impl {
         deleteFramebuffer(curvatureFbo);
         deleteFramebuffer(shadeFbo);
         width = height = 0;
+        targetWidth = targetHeight = 0;
     }
 
-    void ensureTargets(int w, int h) {
+    // Targets for a w x h G-buffer: exactly that size, or (capacity > 0, a band) at least
+    // w x max(h, capacity), reusing taller targets of the same width.
+    void ensureTargets(int w, int h, int capacity = 0) {
         GLint maxSize = 0;
         glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
-        if (w <= 0 || h <= 0 || w > maxSize || h > maxSize) {
-            throw Error("G-buffer size " + std::to_string(w) + "x" + std::to_string(h) +
+        const int rows = std::max(h, capacity);
+        if (w <= 0 || h <= 0 || w > maxSize || rows > maxSize) {
+            throw Error("G-buffer size " + std::to_string(w) + "x" + std::to_string(rows) +
                         " is outside what this GL context supports (1 to " + std::to_string(maxSize) + ")");
         }
-        if (w == width && h == height) {
+        if (w == targetWidth && (capacity > 0 ? rows <= targetHeight : rows == targetHeight)) {
+            width = w, height = h;
             return;
         }
         releaseTargets();
         width = w, height = h;
+        targetWidth = w, targetHeight = rows;
+        h = rows;
         normalView = makeTexture(GL_RGBA32F, w, h);
         tangentCover[0] = makeTexture(GL_RGBA32F, w, h);
         tangentCover[1] = makeTexture(GL_RGBA32F, w, h);
@@ -231,6 +244,8 @@ struct Renderer::Impl {
     }
 
     void computeScreenCurvature() {
+        glProgramUniform1f(programs.screenCurvature, glGetUniformLocation(programs.screenCurvature, "uHalfHeight"),
+                           0.5f * static_cast<float>(frameHeight));
         glBindTextureUnit(0, normalView);
         glBindTextureUnit(1, tangentCover[0]);
         glBindTextureUnit(2, position);
@@ -292,9 +307,29 @@ void Renderer::setMesh(const Mesh& mesh) {
 
 void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height,
                              CurvatureSource source) {
+    renderGBuffer(camera, objectToWorld, width, height, FrameRows{0, height, 0}, source);
+}
+
+void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height, FrameRows rows,
+                             CurvatureSource source) {
     Impl& m = *impl_;
+    if (rows.bottom < 0 || rows.count < 1 || rows.bottom + rows.count > height || rows.capacity < 0) {
+        throw Error("renderGBuffer: rows " + std::to_string(rows.bottom) + " to " +
+                    std::to_string(rows.bottom + rows.count) + " are not inside the frame's " + std::to_string(height));
+    }
     m.context.makeCurrent();
-    m.ensureTargets(width, height);
+    GLint maxViewport[2] = {0, 0};
+    GLfloat bounds[2] = {0, 0};
+    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
+    glGetFloatv(GL_VIEWPORT_BOUNDS_RANGE, bounds);
+    if (width > maxViewport[0] || height > maxViewport[1] || -static_cast<float>(rows.bottom) < bounds[0]) {
+        throw Error("a frame of " + std::to_string(width) + "x" + std::to_string(height) +
+                    " is beyond this GL context's viewport (at most " + std::to_string(maxViewport[0]) + "x" +
+                    std::to_string(maxViewport[1]) + ")");
+    }
+    m.hasGBuffer = false;
+    m.ensureTargets(width, rows.count, rows.capacity);
+    m.frameHeight = height;
     const auto start = Clock::now();
 
     const Mat4d objectToView = multiply(objectToWorld, camera.worldToCamera);
@@ -343,7 +378,15 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     glClearNamedFramebufferfv(m.gbufferFbo, GL_DEPTH, 0, &one);
 
     glBindFramebuffer(GL_FRAMEBUFFER, m.gbufferFbo);
-    glViewport(0, 0, width, height);
+    // The frame's viewport, moved down so that the band's rows land on rows 0..count-1:
+    // each pixel sees what it sees in the whole frame. Taller targets: draw the band only
+    // (the rows above it stay cleared, uncovered, as beyond the frame's edge).
+    glViewport(0, -rows.bottom, width, height);
+    const bool scissor = m.targetHeight > rows.count;
+    if (scissor) {
+        glEnable(GL_SCISSOR_TEST);
+        glScissor(0, 0, width, rows.count);
+    }
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDepthMask(GL_TRUE);
@@ -356,6 +399,9 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     }
     glFrontFace(GL_CCW);
     glDisable(GL_DEPTH_TEST);
+    if (scissor) {
+        glDisable(GL_SCISSOR_TEST);
+    }
 
     m.hasGBuffer = true;
     m.kTexture = 0;
@@ -375,6 +421,13 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
 }
 
 GBuffer Renderer::readGBuffer() {
+    GBuffer g;
+    readGBuffer(g);
+    return g;
+}
+
+void Renderer::readGBuffer(GBuffer& into) {
+    GBuffer& g = into;
     Impl& m = *impl_;
     if (!m.hasGBuffer) {
         throw Error("readGBuffer: no G-buffer was rendered or set");
@@ -382,11 +435,17 @@ GBuffer Renderer::readGBuffer() {
     m.context.makeCurrent();
     const auto start = Clock::now();
     const int W = m.width, H = m.height;
-    const std::vector<float> t0 = readTexture(m.normalView, W, H);
-    const std::vector<float> t1 = readTexture(m.tangentCover[m.kTexture], W, H);
-    const std::vector<float> tp = readTexture(m.position, W, H);
+    readTexture(m.normalView, W, H, m.readback[0]);
+    readTexture(m.tangentCover[m.kTexture], W, H, m.readback[1]);
+    readTexture(m.position, W, H, m.readback[2]);
+    const std::vector<float>& t0 = m.readback[0];
+    const std::vector<float>& t1 = m.readback[1];
+    const std::vector<float>& tp = m.readback[2];
 
-    GBuffer g = m.header;
+    g.worldToCamera = m.header.worldToCamera;
+    g.objectToWorld = m.header.objectToWorld;
+    g.projection = m.header.projection;
+    g.depthRange = m.header.depthRange;
     g.width = W, g.height = H;
     const std::size_t n = g.pixelCount();
     for (auto* plane : {&g.nx, &g.ny, &g.nz, &g.px, &g.py, &g.pz, &g.tx, &g.ty, &g.tz, &g.k, &g.a}) {
@@ -429,7 +488,6 @@ GBuffer Renderer::readGBuffer() {
         g.depthRange = std::array<double, 2>{std::max(0.0, static_cast<double>(zMin)), static_cast<double>(zMax)};
     }
     m.timings.readbackMs = msSince(start);
-    return g;
 }
 
 void Renderer::setGBuffer(const GBuffer& g) {
@@ -447,6 +505,7 @@ void Renderer::setGBuffer(const GBuffer& g) {
     m.context.makeCurrent();
     m.hasGBuffer = false;
     m.ensureTargets(g.width, g.height);
+    m.frameHeight = g.height;
     const int W = g.width, H = g.height;
     std::vector<float> t0(4 * n), t1(4 * n), tp(4 * n, 0.0f);
     for (int y = 0; y < H; ++y) {
@@ -568,18 +627,26 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
 }
 
 ImageF Renderer::readShading() {
+    ImageF out;
+    readShading(out);
+    return out;
+}
+
+void Renderer::readShading(ImageF& into) {
+    ImageF& out = into;
     Impl& m = *impl_;
     m.context.makeCurrent();
     const auto start = Clock::now();
-    const std::vector<float> data = readTexture(m.shadeTarget, m.width, m.height);
-    ImageF out(m.width, m.height, 4);
+    readTexture(m.shadeTarget, m.width, m.height, m.readback[0]);
+    const std::vector<float>& data = m.readback[0];
+    out.width = m.width, out.height = m.height, out.channels = 4;
+    out.data.resize(static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height) * 4);
     const std::size_t rowFloats = 4 * static_cast<std::size_t>(m.width);
     for (int y = 0; y < m.height; ++y) {
         std::memcpy(out.row(y), data.data() + static_cast<std::size_t>(m.height - 1 - y) * rowFloats,
                     rowFloats * sizeof(float));
     }
     m.timings.readbackMs = msSince(start);
-    return out;
 }
 
 void Renderer::displayShading(bool encodeSrgb, bool checkerboard) {

@@ -5,6 +5,7 @@
 // two cores (docs/PERFORMANCE.md). Callers that want small files pass ExrWriteOptions.
 #include <algorithm>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -13,10 +14,12 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
+#include <ImfPixelType.h>
 #include <ImfThreading.h>
 
 #include "primshade/core/error.hpp"
 #include "primshade/image/image.hpp"
+#include "primshade/image/row_writer.hpp"
 #include "src/image/detail.hpp"
 
 namespace primshade {
@@ -74,6 +77,83 @@ void writeExr(const fs::path& path, const ImageF& image, const ExrWriteOptions& 
         fs::remove(path, ec);
         throw Error(name + ": cannot write OpenEXR: " + detail::firstLine(e.what()));
     }
+}
+
+namespace {
+
+class ExrRowWriter final : public RowWriter {
+public:
+    ExrRowWriter(const fs::path& path, int width, int height, int channels, const ExrWriteOptions& options)
+        : name_(path.string()), width_(width), height_(height), channels_(channels) {
+        if (channels != 1 && channels != 3 && channels != 4) {
+            throw Error(name_ + ": OpenEXR output holds 1, 3 or 4 channels, not " + std::to_string(channels));
+        }
+        if (width <= 0 || height <= 0) {
+            throw Error(name_ + ": cannot write an empty " + std::to_string(width) + "x" + std::to_string(height) +
+                        " image");
+        }
+        const int threads = exrThreadCount();
+        try {
+            Imf::Header header(width, height);
+            header.compression() = detail::toImf(options.compression);
+            for (int c = 0; c < channels; ++c) {
+                header.channels().insert(channelName(c), Imf::Channel(Imf::FLOAT));
+            }
+            file_ = std::make_unique<Imf::OutputFile>(path.c_str(), header, threads);
+        } catch (const std::exception& e) {
+            throw Error(name_ + ": cannot write OpenEXR: " + detail::firstLine(e.what()));
+        }
+    }
+
+    void write(const ImageF& band, int first, int count) override {
+        if (band.width != width_ || band.channels != channels_ || first < 0 || count < 0 ||
+            first + count > band.height || next_ + count > height_ || !file_) {
+            throw Error(name_ + ": rows that do not fit the " + std::to_string(width_) + "x" + std::to_string(height_) +
+                        " OpenEXR image");
+        }
+        if (count == 0) {
+            return;
+        }
+        try {
+            Imf::FrameBuffer fb;
+            const std::size_t xStride = sizeof(float) * static_cast<std::size_t>(channels_);
+            const std::size_t yStride = xStride * static_cast<std::size_t>(width_);
+            for (int c = 0; c < channels_; ++c) {
+                // Pixel (0, next_) of the file is band row `first`.
+                fb.insert(channelName(c), Imf::Slice::Make(Imf::FLOAT, band.row(first) + c, Imath::V2i(0, next_),
+                                                           width_, count, xStride, yStride));
+            }
+            file_->setFrameBuffer(fb);
+            file_->writePixels(count);
+        } catch (const std::exception& e) {
+            throw Error(name_ + ": cannot write OpenEXR: " + detail::firstLine(e.what()));
+        }
+        next_ += count;
+    }
+
+    void finish() override {
+        if (next_ != height_) {
+            throw Error(name_ + ": " + std::to_string(next_) + " of " + std::to_string(height_) + " rows written");
+        }
+        file_.reset();  // writes the offset table and closes the file
+    }
+
+private:
+    const char* channelName(int c) const {
+        static constexpr const char* kRgba[] = {"R", "G", "B", "A"};
+        return channels_ == 1 ? "Y" : kRgba[c];
+    }
+    std::string name_;
+    int width_, height_, channels_;
+    std::unique_ptr<Imf::OutputFile> file_;
+    int next_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<RowWriter> openExrRows(const fs::path& path, int width, int height, int channels,
+                                       const ExrWriteOptions& options) {
+    return std::make_unique<ExrRowWriter>(path, width, height, channels, options);
 }
 
 }  // namespace primshade

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -32,6 +33,7 @@
 #include "primshade/core/file_io.hpp"
 #include "primshade/core/limits.hpp"
 #include "primshade/image/gbuffer.hpp"
+#include "primshade/image/row_writer.hpp"
 #include "src/image/detail.hpp"
 #include "src/image/exr_header_check.hpp"
 #include "src/image/layered_gbuffer.hpp"
@@ -537,48 +539,128 @@ void writeGBufferExr(const fs::path& path, const GBuffer& gbuffer) {
     writeGBufferExr(path, gbuffer, ExrWriteOptions{});
 }
 
+namespace {
+
+// The EXR header of a width x height G-buffer with g's planes (FLOAT) and attributes.
+Imf::Header gbufferHeader(const GBuffer& g, int width, int height, const ExrWriteOptions& options) {
+    Imf::Header header(width, height);
+    header.compression() = detail::toImf(options.compression);
+    for (const PlaneRef& p : kPlanes) {
+        if (!(g.*(p.member)).empty()) {
+            header.channels().insert(p.exrName, Imf::Channel(Imf::FLOAT));
+        }
+    }
+    if (g.worldToCamera) {
+        Imf::addWorldToCamera(header, toM44f(*g.worldToCamera));
+    }
+    if (g.objectToWorld) {
+        header.insert(kAttrObjectToWorld, Imf::M44fAttribute(toM44f(*g.objectToWorld)));
+    }
+    if (g.projection) {
+        header.insert(kAttrProjection,
+                      Imf::StringAttribute(*g.projection == Projection::Perspective ? "perspective" : "orthographic"));
+    }
+    if (g.depthRange) {
+        header.insert(kAttrDepthRange, Imf::V2fAttribute(Imath::V2f(static_cast<float>((*g.depthRange)[0]),
+                                                                    static_cast<float>((*g.depthRange)[1]))));
+    }
+    return header;
+}
+
+// Slices of g's present planes, rows [first, first + count) of g as file rows from y.
+Imf::FrameBuffer gbufferSlices(const GBuffer& g, int first, int count, int y) {
+    Imf::FrameBuffer fb;
+    const std::size_t yStride = sizeof(float) * static_cast<std::size_t>(g.width);
+    for (const PlaneRef& p : kPlanes) {
+        const std::vector<float>& plane = g.*(p.member);
+        if (plane.empty()) {
+            continue;
+        }
+        // OpenEXR's Slice takes a non-const pointer but only reads it when writing.
+        const float* at = plane.data() + static_cast<std::size_t>(first) * static_cast<std::size_t>(g.width);
+        fb.insert(p.exrName,
+                  Imf::Slice::Make(Imf::FLOAT, at, Imath::V2i(0, y), g.width, count, sizeof(float), yStride));
+    }
+    return fb;
+}
+
+class GBufferExrRowWriter final : public GBufferRowWriter {
+public:
+    GBufferExrRowWriter(const fs::path& path, int width, int height, const GBuffer& layout,
+                        const ExrWriteOptions& options)
+        : name_(path.string()), width_(width), height_(height) {
+        for (std::size_t p = 0; p < kPlanes.size(); ++p) {
+            present_[p] = !(layout.*(kPlanes[p].member)).empty();
+        }
+        if (width <= 0 || height <= 0 || !present_[0] || !present_[1] || !present_[2]) {
+            throw Error(name_ + ": cannot write an empty G-buffer or one without normals");
+        }
+        const int threads = exrThreadCount();
+        try {
+            file_ =
+                std::make_unique<Imf::OutputFile>(path.c_str(), gbufferHeader(layout, width, height, options), threads);
+        } catch (const std::exception& e) {
+            throw Error(name_ + ": cannot write OpenEXR: " + detail::firstLine(e.what()));
+        }
+    }
+
+    void write(const GBuffer& band, int first, int count) override {
+        bool fits = band.width == width_ && first >= 0 && count >= 0 && first + count <= band.height &&
+                    next_ + count <= height_ && file_ != nullptr;
+        for (std::size_t p = 0; p < kPlanes.size() && fits; ++p) {
+            const std::vector<float>& plane = band.*(kPlanes[p].member);
+            fits = present_[p] ? plane.size() == band.pixelCount() : plane.empty();
+        }
+        if (!fits) {
+            throw Error(name_ + ": rows that do not fit the " + sizeText(width_, height_) + " G-buffer");
+        }
+        if (count == 0) {
+            return;
+        }
+        try {
+            file_->setFrameBuffer(gbufferSlices(band, first, count, next_));
+            file_->writePixels(count);
+        } catch (const std::exception& e) {
+            throw Error(name_ + ": cannot write OpenEXR: " + detail::firstLine(e.what()));
+        }
+        next_ += count;
+    }
+
+    void finish() override {
+        if (next_ != height_) {
+            throw Error(name_ + ": " + std::to_string(next_) + " of " + std::to_string(height_) + " rows written");
+        }
+        file_.reset();  // writes the offset table and closes the file
+    }
+
+private:
+    std::string name_;
+    int width_, height_;
+    std::array<bool, kPlanes.size()> present_{};
+    std::unique_ptr<Imf::OutputFile> file_;
+    int next_ = 0;
+};
+
+}  // namespace
+
 void writeGBufferExr(const fs::path& path, const GBuffer& g, const ExrWriteOptions& options) {
     const std::string name = path.string();
     checkWritable(g, name);
     const int threads = exrThreadCount();
     try {
-        Imf::Header header(g.width, g.height);
-        header.compression() = detail::toImf(options.compression);
-        Imf::FrameBuffer fb;
-        const std::size_t yStride = sizeof(float) * static_cast<std::size_t>(g.width);
-        for (const PlaneRef& p : kPlanes) {
-            const std::vector<float>& plane = g.*(p.member);
-            if (plane.empty()) {
-                continue;
-            }
-            header.channels().insert(p.exrName, Imf::Channel(Imf::FLOAT));
-            // OpenEXR's Slice takes a non-const pointer but only reads it when writing.
-            char* base = const_cast<char*>(reinterpret_cast<const char*>(plane.data()));
-            fb.insert(p.exrName, Imf::Slice(Imf::FLOAT, base, sizeof(float), yStride));
-        }
-        if (g.worldToCamera) {
-            Imf::addWorldToCamera(header, toM44f(*g.worldToCamera));
-        }
-        if (g.objectToWorld) {
-            header.insert(kAttrObjectToWorld, Imf::M44fAttribute(toM44f(*g.objectToWorld)));
-        }
-        if (g.projection) {
-            header.insert(
-                kAttrProjection,
-                Imf::StringAttribute(*g.projection == Projection::Perspective ? "perspective" : "orthographic"));
-        }
-        if (g.depthRange) {
-            header.insert(kAttrDepthRange, Imf::V2fAttribute(Imath::V2f(static_cast<float>((*g.depthRange)[0]),
-                                                                        static_cast<float>((*g.depthRange)[1]))));
-        }
-        Imf::OutputFile out(path.c_str(), header, threads);
-        out.setFrameBuffer(fb);
+        Imf::OutputFile out(path.c_str(), gbufferHeader(g, g.width, g.height, options), threads);
+        out.setFrameBuffer(gbufferSlices(g, 0, g.height, 0));
         out.writePixels(g.height);
     } catch (const std::exception& e) {
         std::error_code ec;
         fs::remove(path, ec);
         throw Error(name + ": cannot write OpenEXR: " + detail::firstLine(e.what()));
     }
+}
+
+std::unique_ptr<GBufferRowWriter> openGBufferExrRows(const fs::path& path, int width, int height, const GBuffer& layout,
+                                                     const ExrWriteOptions& options) {
+    return std::make_unique<GBufferExrRowWriter>(path, width, height, layout, options);
 }
 
 void writeGBufferPfm(const fs::path& folder, const GBuffer& g) {

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/core/limits.hpp"
 #include "primshade/image/image.hpp"
+#include "primshade/image/row_writer.hpp"
 #include "src/image/detail.hpp"
 
 namespace primshade {
@@ -360,11 +362,117 @@ PlanarImageF readPfmPlanar(const fs::path& path) {
     return img;
 }
 
+namespace {
+
+std::string pfmHeader(int width, int height, int channels) {
+    return std::string(channels == 3 ? "PF" : "Pf") + "\n" + std::to_string(width) + " " + std::to_string(height) +
+           "\n-1\n";
+}
+
+// Writes image rows [y0, y0 + count) of a PFM of `height` rows, taken from rows
+// [first, first + count) of `src`, at their place in the file (rows bottom to top), in
+// parallel row blocks.
+void pwriteRows(int fd, std::size_t dataOffset, const ImageF& src, int first, int count, int y0, int height,
+                const fs::path& path) {
+    const std::size_t rowFloats = static_cast<std::size_t>(src.width) * static_cast<std::size_t>(src.channels);
+    const std::size_t rowBytes = rowFloats * 4;
+    const int fileBegin = height - y0 - count;  // file rows [fileBegin, fileBegin + count)
+    tbb::enumerable_thread_specific<std::vector<char>> buffers;
+    tbb::parallel_for(tbb::blocked_range<int>(0, count, kRowsPerBlock), [&](const tbb::blocked_range<int>& r) {
+        // File rows [f0, f1) hold image rows height-1-f0 down to height-f1.
+        const int f0 = fileBegin + r.begin();
+        const int f1 = fileBegin + r.end();
+        std::vector<char>& buf = buffers.local();
+        const std::size_t bytes = rowBytes * static_cast<std::size_t>(f1 - f0);
+        if (buf.size() < bytes) {
+            buf.resize(bytes);
+        }
+        for (int f = f0; f < f1; ++f) {
+            const float* rowData = src.row(first + (height - 1 - f - y0));
+            char* dst = buf.data() + rowBytes * static_cast<std::size_t>(f - f0);
+            if constexpr (std::endian::native == std::endian::little) {
+                std::memcpy(dst, rowData, rowBytes);
+            } else {
+                for (std::size_t i = 0; i < rowFloats; ++i) {
+                    const std::uint32_t u = __builtin_bswap32(std::bit_cast<std::uint32_t>(rowData[i]));
+                    std::memcpy(dst + 4 * i, &u, 4);
+                }
+            }
+        }
+        pwriteFull(fd, buf.data(), bytes, dataOffset + rowBytes * static_cast<std::uint64_t>(f0), path);
+    });
+}
+
+class PfmRowWriter final : public RowWriter {
+public:
+    PfmRowWriter(const fs::path& path, int width, int height, int channels)
+        : path_(path), width_(width), height_(height), channels_(channels) {
+        const std::string name = path.string();
+        if (channels != 1 && channels != 3) {
+            throw Error(name + ": PFM output holds 1 or 3 channels, not " + std::to_string(channels));
+        }
+        if (width <= 0 || height <= 0) {
+            throw Error(name + ": cannot write an empty " + std::to_string(width) + "x" + std::to_string(height) +
+                        " image");
+        }
+        const std::string header = pfmHeader(width, height, channels);
+        fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+        if (fd_ < 0) {
+            throw Error(name + ": cannot write: " + errnoText());
+        }
+        try {
+            pwriteFull(fd_, header.data(), header.size(), 0, path);
+        } catch (...) {
+            ::close(fd_);  // no destructor runs for a constructor that throws
+            throw;
+        }
+        dataOffset_ = header.size();
+    }
+    ~PfmRowWriter() override {
+        if (fd_ >= 0) {
+            ::close(fd_);
+        }
+    }
+    PfmRowWriter(const PfmRowWriter&) = delete;
+    PfmRowWriter& operator=(const PfmRowWriter&) = delete;
+
+    void write(const ImageF& band, int first, int count) override {
+        const std::string name = path_.string();
+        if (band.width != width_ || band.channels != channels_ || first < 0 || count < 0 ||
+            first + count > band.height || next_ + count > height_ || fd_ < 0) {
+            throw Error(name + ": rows that do not fit the " + std::to_string(width_) + "x" + std::to_string(height_) +
+                        " PFM image");
+        }
+        pwriteRows(fd_, dataOffset_, band, first, count, next_, height_, path_);
+        next_ += count;
+    }
+
+    void finish() override {
+        const std::string name = path_.string();
+        if (next_ != height_) {
+            throw Error(name + ": " + std::to_string(next_) + " of " + std::to_string(height_) + " rows written");
+        }
+        const int fd = fd_;
+        fd_ = -1;
+        if (::close(fd) != 0) {
+            throw Error(name + ": write error: " + errnoText());
+        }
+    }
+
+private:
+    fs::path path_;
+    int width_, height_, channels_;
+    int fd_ = -1;
+    std::size_t dataOffset_ = 0;
+    int next_ = 0;  // the next image row
+};
+
+}  // namespace
+
 void writePfm(const fs::path& path, const ImageF& image) {
     const std::string name = path.string();
     detail::checkWritable(image, name, "PFM", {1, 3});
-    const std::string header = std::string(image.channels == 3 ? "PF" : "Pf") + "\n" + std::to_string(image.width) +
-                               " " + std::to_string(image.height) + "\n-1\n";
+    const std::string header = pfmHeader(image.width, image.height, image.channels);
     const int raw = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (raw < 0) {
         throw Error(name + ": cannot write: " + errnoText());
@@ -372,33 +480,7 @@ void writePfm(const fs::path& path, const ImageF& image) {
     FileDescriptor fd(raw);
     try {
         pwriteFull(fd.get(), header.data(), header.size(), 0, path);
-        const std::size_t rowFloats = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.channels);
-        const std::size_t rowBytes = rowFloats * 4;
-        const int height = image.height;
-        tbb::enumerable_thread_specific<std::vector<char>> buffers;
-        tbb::parallel_for(tbb::blocked_range<int>(0, height, kRowsPerBlock), [&](const tbb::blocked_range<int>& r) {
-            // File rows [f0, f1) hold memory rows height-1-f0 down to height-f1.
-            const int f0 = r.begin();
-            const int f1 = r.end();
-            std::vector<char>& buf = buffers.local();
-            const std::size_t bytes = rowBytes * static_cast<std::size_t>(f1 - f0);
-            if (buf.size() < bytes) {
-                buf.resize(bytes);
-            }
-            for (int f = f0; f < f1; ++f) {
-                const float* src = image.row(height - 1 - f);
-                char* dst = buf.data() + rowBytes * static_cast<std::size_t>(f - f0);
-                if constexpr (std::endian::native == std::endian::little) {
-                    std::memcpy(dst, src, rowBytes);
-                } else {
-                    for (std::size_t i = 0; i < rowFloats; ++i) {
-                        const std::uint32_t u = __builtin_bswap32(std::bit_cast<std::uint32_t>(src[i]));
-                        std::memcpy(dst + 4 * i, &u, 4);
-                    }
-                }
-            }
-            pwriteFull(fd.get(), buf.data(), bytes, header.size() + rowBytes * static_cast<std::uint64_t>(f0), path);
-        });
+        pwriteRows(fd.get(), header.size(), image, 0, image.height, 0, image.height, path);
         if (!fd.close()) {
             throw Error(name + ": write error: " + errnoText());
         }
@@ -407,6 +489,10 @@ void writePfm(const fs::path& path, const ImageF& image) {
         fs::remove(path, ec);  // never leave a half-written file
         throw;
     }
+}
+
+std::unique_ptr<RowWriter> openPfmRows(const fs::path& path, int width, int height, int channels) {
+    return std::make_unique<PfmRowWriter>(path, width, height, channels);
 }
 
 }  // namespace primshade

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 
 #include "primshade/core/error.hpp"
 #include "primshade/image/image.hpp"
+#include "primshade/image/row_writer.hpp"
 #include "src/image/detail.hpp"
 
 namespace primshade {
@@ -86,22 +88,141 @@ std::string encodePng(const std::uint8_t* bytes, int width, int height, int chan
     return out;
 }
 
-}  // namespace
+// The streaming writer's libpng calls, C style as encodeRows (no object with a destructor
+// here): the header, rows, and the end. Each returns false on a libpng error.
+bool startFile(png_structp png, png_infop info, std::FILE* file, int width, int height, int channels) {
+    if (setjmp(png_jmpbuf(png)) != 0) {
+        return false;
+    }
+    png_init_io(png, file);
+    const int colorType = channels == 4   ? PNG_COLOR_TYPE_RGB_ALPHA
+                          : channels == 3 ? PNG_COLOR_TYPE_RGB
+                                          : PNG_COLOR_TYPE_GRAY;
+    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, colorType,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_compression_level(png, 2);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+    png_write_info(png, info);
+    return true;
+}
 
-void writePng(const fs::path& path, const ImageF& image) {
-    const std::string name = path.string();
-    detail::checkWritable(image, name, "PNG", {1, 3, 4});
-    std::vector<std::uint8_t> bytes(image.data.size());
+bool writeRows(png_structp png, const std::uint8_t* bytes, std::size_t stride, int rows) {
+    if (setjmp(png_jmpbuf(png)) != 0) {
+        return false;
+    }
+    for (int y = 0; y < rows; ++y) {
+        png_write_row(png, bytes + stride * static_cast<std::size_t>(y));
+    }
+    return true;
+}
+
+bool endFile(png_structp png) {
+    if (setjmp(png_jmpbuf(png)) != 0) {
+        return false;
+    }
+    png_write_end(png, nullptr);
+    return true;
+}
+
+// floor(255 clamp(x) + 0.5) of rows [first, first + count) of `image`, in parallel.
+void quantize(const ImageF& image, int first, int count, std::uint8_t* bytes) {
     const std::size_t rowValues = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.channels);
-    tbb::parallel_for(tbb::blocked_range<int>(0, image.height, 8), [&](const tbb::blocked_range<int>& r) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, count, 8), [&](const tbb::blocked_range<int>& r) {
         for (int y = r.begin(); y < r.end(); ++y) {
-            const float* src = image.row(y);
-            std::uint8_t* dst = bytes.data() + rowValues * static_cast<std::size_t>(y);
+            const float* src = image.row(first + y);
+            std::uint8_t* dst = bytes + rowValues * static_cast<std::size_t>(y);
             for (std::size_t i = 0; i < rowValues; ++i) {
                 dst[i] = toByte(src[i]);
             }
         }
     });
+}
+
+class PngRowWriter final : public RowWriter {
+public:
+    PngRowWriter(const fs::path& path, int width, int height, int channels)
+        : name_(path.string()), width_(width), height_(height), channels_(channels) {
+        if (channels != 1 && channels != 3 && channels != 4) {
+            throw Error(name_ + ": PNG output holds 1, 3 or 4 channels, not " + std::to_string(channels));
+        }
+        if (width <= 0 || height <= 0) {
+            throw Error(name_ + ": cannot write an empty " + std::to_string(width) + "x" + std::to_string(height) +
+                        " image");
+        }
+        file_ = std::fopen(path.c_str(), "wb");
+        if (file_ == nullptr) {
+            throw Error(name_ + ": cannot write: " + std::strerror(errno));
+        }
+        png_ = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+        info_ = png_ != nullptr ? png_create_info_struct(png_) : nullptr;
+        if (info_ == nullptr || !startFile(png_, info_, file_, width, height, channels)) {
+            release();
+            throw Error(name_ + ": cannot encode PNG (libpng error)");
+        }
+    }
+    ~PngRowWriter() override { release(); }
+    PngRowWriter(const PngRowWriter&) = delete;
+    PngRowWriter& operator=(const PngRowWriter&) = delete;
+
+    void write(const ImageF& band, int first, int count) override {
+        if (band.width != width_ || band.channels != channels_ || first < 0 || count < 0 ||
+            first + count > band.height || next_ + count > height_ || png_ == nullptr) {
+            throw Error(name_ + ": rows that do not fit the " + std::to_string(width_) + "x" + std::to_string(height_) +
+                        " PNG image");
+        }
+        const std::size_t stride = static_cast<std::size_t>(width_) * static_cast<std::size_t>(channels_);
+        bytes_.resize(stride * static_cast<std::size_t>(count));  // kept from band to band
+        quantize(band, first, count, bytes_.data());
+        if (!writeRows(png_, bytes_.data(), stride, count)) {
+            throw Error(name_ + ": write error (libpng): " + std::strerror(errno));
+        }
+        next_ += count;
+    }
+
+    void finish() override {
+        if (next_ != height_) {
+            throw Error(name_ + ": " + std::to_string(next_) + " of " + std::to_string(height_) + " rows written");
+        }
+        const bool ended = png_ != nullptr && endFile(png_);
+        png_destroy_write_struct(&png_, &info_);
+        std::FILE* f = file_;
+        file_ = nullptr;
+        const bool closed = std::fclose(f) == 0;
+        if (!ended || !closed) {
+            throw Error(name_ + ": write error: " + std::strerror(errno));
+        }
+    }
+
+private:
+    void release() {
+        if (png_ != nullptr) {
+            png_destroy_write_struct(&png_, &info_);
+        }
+        if (file_ != nullptr) {
+            std::fclose(file_);
+            file_ = nullptr;
+        }
+    }
+    std::string name_;
+    int width_, height_, channels_;
+    std::FILE* file_ = nullptr;
+    png_structp png_ = nullptr;
+    png_infop info_ = nullptr;
+    std::vector<std::uint8_t> bytes_;
+    int next_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<RowWriter> openPngRows(const fs::path& path, int width, int height, int channels) {
+    return std::make_unique<PngRowWriter>(path, width, height, channels);
+}
+
+void writePng(const fs::path& path, const ImageF& image) {
+    const std::string name = path.string();
+    detail::checkWritable(image, name, "PNG", {1, 3, 4});
+    std::vector<std::uint8_t> bytes(image.data.size());
+    quantize(image, 0, image.height, bytes.data());
     std::string encoded;
     try {
         encoded = encodePng(bytes.data(), image.width, image.height, image.channels);

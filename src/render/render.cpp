@@ -116,7 +116,134 @@ std::string SceneRenderer::rendererName() const { return context_->info().render
 
 bool SceneRenderer::isSoftware() const { return context_->info().software; }
 
+namespace {
+
+// Output rows of a band: GL window rows [bottom, bottom + count) (row 0 at the bottom).
+struct BandRows {
+    int bottom = 0;
+    int count = 0;
+};
+
+// Rows computed around a band for what reads neighbours (SPEC §5 κ_s: one row each side);
+// even, so that the SPEC §4b quads of the band's targets are the frame's.
+constexpr int kBandMargin = 2;
+
+// The bands of a frame, top first. Every band's bottom row is even in GL rows, so the
+// SPEC §4b 2x2 quads (pairs of GL rows from the bottom) of each band are the frame's; the
+// top band is one row short when the height is odd (its top row a quad row of its own).
+std::vector<BandRows> frameBands(int width, int height, int k, std::int64_t maxPixels) {
+    const std::int64_t perRow = static_cast<std::int64_t>(width) * k * k;
+    if (maxPixels <= 0 || perRow * height <= maxPixels) {
+        return {{0, height}};
+    }
+    std::int64_t h = std::max<std::int64_t>(2, maxPixels / perRow);
+    h -= h % 2;
+    const int rows = static_cast<int>(std::min<std::int64_t>(h, height));
+    std::vector<BandRows> bands;
+    int top = height;
+    int bottom = height - rows + height % 2;
+    while (top > 0) {
+        const int b = std::max(bottom, 0);
+        bands.push_back({b, top - b});
+        top = b;
+        bottom = b - rows;
+    }
+    return bands;
+}
+
+void resizeImage(ImageF& image, int w, int h, int c) {
+    image.width = w, image.height = h, image.channels = c;
+    image.data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(c));
+}
+
+// Copies rows [first, first + rows) of `band` to rows [top, top + rows) of `image`.
+void copyRows(const ImageF& band, int first, int rows, int top, ImageF& image) {
+    const std::size_t rowFloats = static_cast<std::size_t>(band.width) * static_cast<std::size_t>(band.channels);
+    std::copy_n(band.row(first), rowFloats * static_cast<std::size_t>(rows), image.row(top));
+}
+
+}  // namespace
+
+// The memory of one band, kept from band to band and frame to frame: page faults on fresh
+// memory cost more than the work on this machine (docs/PERFORMANCE.md).
+struct SceneRenderer::BandBuffers {
+    GBuffer gbuffer;          // the band's G-buffer as read back
+    cpu::ShadedImage shaded;  // the engine's band at the sample resolution, or the exact AOV pass
+    cpu::ShadedImage out;     // the band at the output size: colour, u, I
+};
+
 RenderResult SceneRenderer::render(const Style& style, const RenderSettings& settings) {
+    const int W = settings.width, H = settings.height;
+    bool whole = false;  // one band: its buffers become the result, without a copy
+    cpu::ShadedImage image;
+    std::optional<GBuffer> gbuffer;
+    RenderResult result = renderBands(style, settings, [&](const RenderBand& band) {
+        if (band.top == 0 && band.rows == H) {
+            whole = true;
+            return;
+        }
+        if (band.color != nullptr) {
+            if (image.color.data.empty()) {
+                resizeImage(image.color, W, H, 4);
+            }
+            copyRows(*band.color, band.first, band.rows, band.top, image.color);
+        }
+        if (band.u != nullptr && band.intensity != nullptr) {
+            if (image.u.empty()) {
+                image.u.resize(band.u->size());
+                image.intensity.resize(band.u->size());
+                for (std::size_t i = 0; i < band.u->size(); ++i) {
+                    resizeImage(image.u[i], W, H, 1);
+                    resizeImage(image.intensity[i], W, H, 1);
+                }
+            }
+            for (std::size_t i = 0; i < band.u->size(); ++i) {
+                copyRows((*band.u)[i], band.first, band.rows, band.top, image.u[i]);
+                copyRows((*band.intensity)[i], band.first, band.rows, band.top, image.intensity[i]);
+            }
+        }
+        if (band.gbuffer != nullptr) {
+            const GBuffer& g = *band.gbuffer;
+            if (!gbuffer) {
+                gbuffer = GBuffer{};
+                gbuffer->width = W, gbuffer->height = H;
+                gbuffer->worldToCamera = g.worldToCamera;
+                gbuffer->objectToWorld = g.objectToWorld;
+                gbuffer->projection = g.projection;
+                gbuffer->depthRange = g.depthRange;
+            }
+            for (auto plane : {&GBuffer::nx, &GBuffer::ny, &GBuffer::nz, &GBuffer::px, &GBuffer::py, &GBuffer::pz,
+                               &GBuffer::tx, &GBuffer::ty, &GBuffer::tz, &GBuffer::k, &GBuffer::a}) {
+                const std::vector<float>& from = g.*plane;
+                std::vector<float>& to = *gbuffer.*plane;
+                if (from.empty()) {
+                    continue;
+                }
+                to.resize(gbuffer->pixelCount());
+                const auto w = static_cast<std::size_t>(W);
+                std::copy_n(from.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(band.first) * w),
+                            static_cast<std::size_t>(band.rows) * w,
+                            to.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(band.top) * w));
+            }
+        }
+    });
+    if (whole) {
+        result.image = std::move(bands_->out);
+        if (!settings.aovs) {
+            result.image.u.clear();  // what an earlier frame with AOVs left
+            result.image.intensity.clear();
+        }
+        if (settings.keepGBuffer) {
+            result.gbuffer = std::move(bands_->gbuffer);
+        }
+    } else {
+        result.image = std::move(image);
+        result.gbuffer = std::move(gbuffer);
+    }
+    return result;
+}
+
+RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings& settings, const BandSink& sink) {
     if (!hasMesh_) {
         throw Error("render: no mesh");
     }
@@ -125,7 +252,8 @@ RenderResult SceneRenderer::render(const Style& style, const RenderSettings& set
     const Mat4d objectToWorld = upAxisTransform(settings.up);
     const BoundingSphere sphere = worldSphere(objectSphere_, settings);
     const Camera camera = sceneCamera(objectSphere_, settings);
-    FrameContext context = sceneFrameContext(camera, settings, objectSphere_);  // SPEC §6 depth range
+    // One frame for every band: the SPEC §6 depth range is the bounding sphere's.
+    FrameContext context = sceneFrameContext(camera, settings, objectSphere_);
     // Anchors without a normal: the closest mesh point's normal and tangent (SPEC §3).
     context.anchorSurface = [this, &context](const Vec3d& objectPoint,
                                              const Vec3d& /*viewPoint*/) -> std::optional<AnchorSample> {
@@ -149,70 +277,123 @@ RenderResult SceneRenderer::render(const Style& style, const RenderSettings& set
     const bool useGl = settings.shading == ShadingBackend::Gl ||
                        (settings.shading == ShadingBackend::Auto && !context_->info().software);
     result.backend = useGl ? "gl" : "cpu";
+    if (useGl) {
+        renderer_->setShadingProgram(settings.sequence ? gl::ShadingProgram::Uniform : gl::ShadingProgram::Specialized);
+    }
+    // The depth range a render's depth drivers use (SPEC §6), for --gbuffer-out.
+    const auto depthRange = sphereDepthRange(camera, sphere);
+    const bool exactPass = settings.keepGBuffer || settings.aovs;  // one sample per pixel
 
-    // The frame at k x the output size.
-    const int W = settings.width * k, H = settings.height * k;
-    auto t = std::chrono::steady_clock::now();
-    renderer_->renderGBuffer(camera, objectToWorld, W, H, curvatureSource);
-    result.timings.gbufferMs = msSince(t);
-    ImageF color;
-    std::optional<GBuffer> outputGBuffer;
+    if (!bands_) {
+        bands_ = std::make_unique<BandBuffers>();
+    }
+    BandBuffers& buf = *bands_;
+    const int W = settings.width, H = settings.height;
+    const std::vector<BandRows> bands = frameBands(W, H, k, settings.maxBandPixels);
+    const bool single = bands.size() == 1;
+    // The targets' height: the tallest band with its margins, so that every band reuses them.
+    int capacity = 0;
+    for (const BandRows& b : bands) {
+        capacity = single ? 0 : std::max(capacity, b.count + 2 * kBandMargin);
+    }
     cpu::ShadeOptions options;
     options.smooth = settings.smooth;
-    if (useGl) {
-        t = std::chrono::steady_clock::now();
-        renderer_->setShadingProgram(settings.sequence ? gl::ShadingProgram::Uniform : gl::ShadingProgram::Specialized);
-        color = renderer_->shade(frame, settings.smooth);
-        result.timings.shadeMs = msSince(t);
-        result.timings.shadeCompileMs = renderer_->lastTimings().shadeCompileMs;
-        if (k == 1 && (settings.keepGBuffer || settings.aovs)) {
-            t = std::chrono::steady_clock::now();
-            outputGBuffer = renderer_->readGBuffer();
-            result.timings.readbackMs = msSince(t);
-        }
-    } else {
-        t = std::chrono::steady_clock::now();
-        GBuffer g = renderer_->readGBuffer();
-        result.timings.readbackMs = msSince(t);
-        t = std::chrono::steady_clock::now();
-        options.aovs = settings.aovs && k == 1;
-        cpu::ShadedImage shaded = cpu::shade(g, frame, options);
-        result.timings.shadeMs = msSince(t);
-        color = std::move(shaded.color);
-        if (k == 1) {
-            result.image.u = std::move(shaded.u);
-            result.image.intensity = std::move(shaded.intensity);
-            outputGBuffer = std::move(g);
-        }
-    }
-    t = std::chrono::steady_clock::now();
-    result.image.color = k == 1 ? std::move(color) : resolveSupersampled(color, k, frame);
-    result.timings.resolveMs = msSince(t);
+    cpu::ShadeOptions aovOptions;
+    aovOptions.aovs = true;
 
-    // AOVs and the G-buffer are evaluated once per output pixel.
-    if (k > 1 && (settings.keepGBuffer || settings.aovs)) {
-        renderer_->renderGBuffer(camera, objectToWorld, settings.width, settings.height, curvatureSource);
-        outputGBuffer = renderer_->readGBuffer();
+    // The band's rows with their margins, inside the frame.
+    const auto withMargin = [&](const BandRows& b) {
+        const int lo = single ? b.bottom : std::max(0, b.bottom - kBandMargin);
+        const int hi = single ? b.bottom + b.count : std::min(H, b.bottom + b.count + kBandMargin);
+        return BandRows{lo, hi - lo};
+    };
+    const auto handOver = [&](const BandRows& b, const BandRows& m, bool color, bool exact) {
+        RenderBand band;
+        band.top = H - (b.bottom + b.count);
+        band.rows = b.count;
+        band.first = (m.bottom + m.count) - (b.bottom + b.count);
+        band.frame = &result.frame;
+        band.color = color ? &buf.out.color : nullptr;
+        if (exact && settings.aovs) {
+            band.u = &buf.out.u;
+            band.intensity = &buf.out.intensity;
+        }
+        if (exact && settings.keepGBuffer) {
+            buf.gbuffer.depthRange = std::array<double, 2>{depthRange[0], depthRange[1]};
+            band.gbuffer = &buf.gbuffer;
+        }
+        sink(band);
+    };
+    // The u and I of the band's one-sample G-buffer (buf.gbuffer) into buf.out.
+    const auto exactAovs = [&] {
+        cpu::shade(buf.gbuffer, frame, aovOptions, buf.shaded);
+        std::swap(buf.out.u, buf.shaded.u);
+        std::swap(buf.out.intensity, buf.shaded.intensity);
+    };
+
+    // The colour at k x k samples per pixel (and, at one sample, the AOVs and G-buffer).
+    for (const BandRows& b : bands) {
+        const BandRows m = withMargin(b);
+        const gl::Renderer::FrameRows rows{k * m.bottom, k * m.count, k * capacity};
+        auto t = std::chrono::steady_clock::now();
+        renderer_->renderGBuffer(camera, objectToWorld, W * k, H * k, rows, curvatureSource);
+        result.timings.gbufferMs += msSince(t);
+        ImageF& color = k == 1 ? buf.out.color : buf.shaded.color;
+        if (useGl) {
+            t = std::chrono::steady_clock::now();
+            renderer_->renderShading(frame, settings.smooth, true);
+            renderer_->readShading(color);
+            result.timings.shadeMs += msSince(t);
+            result.timings.shadeCompileMs += renderer_->lastTimings().shadeCompileMs;
+            if (k == 1 && exactPass) {
+                t = std::chrono::steady_clock::now();
+                renderer_->readGBuffer(buf.gbuffer);
+                result.timings.readbackMs += msSince(t);
+                if (settings.aovs) {
+                    exactAovs();
+                }
+            }
+        } else {
+            t = std::chrono::steady_clock::now();
+            renderer_->readGBuffer(buf.gbuffer);
+            result.timings.readbackMs += msSince(t);
+            t = std::chrono::steady_clock::now();
+            options.aovs = settings.aovs && k == 1;
+            cpu::shade(buf.gbuffer, frame, options, k == 1 ? buf.out : buf.shaded);
+            result.timings.shadeMs += msSince(t);
+        }
+        if (k > 1) {
+            t = std::chrono::steady_clock::now();
+            resolveSupersampled(buf.shaded.color, k, frame, buf.out.color);
+            result.timings.resolveMs += msSince(t);
+        }
+        handOver(b, m, true, k == 1);
     }
-    if (settings.aovs && result.image.u.empty()) {
-        cpu::ShadeOptions aovOptions;
-        aovOptions.aovs = true;
-        cpu::ShadedImage exact = cpu::shade(*outputGBuffer, frame, aovOptions);
-        result.image.u = std::move(exact.u);
-        result.image.intensity = std::move(exact.intensity);
-    }
-    if (settings.keepGBuffer) {
-        // The depth range a render's depth drivers use (SPEC §6): the bounding sphere's.
-        const auto range = sphereDepthRange(camera, sphere);
-        outputGBuffer->depthRange = std::array<double, 2>{range[0], range[1]};
-        result.gbuffer = std::move(outputGBuffer);
+    // AOVs and the G-buffer are evaluated once per output pixel: a second sweep at one sample.
+    if (k > 1 && exactPass) {
+        for (const BandRows& b : bands) {
+            const BandRows m = withMargin(b);
+            renderer_->renderGBuffer(camera, objectToWorld, W, H, gl::Renderer::FrameRows{m.bottom, m.count, capacity},
+                                     curvatureSource);
+            renderer_->readGBuffer(buf.gbuffer);
+            if (settings.aovs) {
+                exactAovs();
+            }
+            handOver(b, m, false, true);  // one band: its colour stays in buf.out for render()
+        }
     }
     return result;
 }
 
 ImageF resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame) {
+    ImageF out;
+    resolveSupersampled(color, k, frame, out);
+    return out;
+}
+
+void resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame, ImageF& out) {
     const int w = color.width / k, h = color.height / k;
-    ImageF out(w, h, 4);
+    resizeImage(out, w, h, 4);
     const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
     const bool transparent = frame.transparent != 0;
     const float inv = 1.0f / static_cast<float>(k * k);
@@ -242,7 +423,6 @@ ImageF resolveSupersampled(const ImageF& color, int k, const FrameUniforms& fram
             dst[3] = alpha;
         }
     });
-    return out;
 }
 
 }  // namespace primshade

@@ -3,12 +3,14 @@
 // (src/cpu/shade.cpp): slopes n_x/n_z, n_y/n_z of unit normals with |n_z| kept >= 0.01;
 // neighbours not shaded or whose view depth differs by more than 1% excluded; central
 // differences where both neighbours count, one-sided where one does, else 0;
-// κ_s = ½ (∂x + ∂y) · H/2. Writes texel 1 again with κ replaced by κ_s.
+// κ_s = ½ (∂x + ∂y) · H/2 (H: the frame's height, uHalfHeight). Writes texel 1 again with κ replaced by κ_s.
 #include "packing.glsl"
 
 layout(binding = 0) uniform sampler2D uNormalView;    // texel 0
 layout(binding = 1) uniform sampler2D uTangentCover;  // texel 1
 layout(binding = 2) uniform sampler2D uPosition;      // view-space P (0 when absent)
+
+uniform float uHalfHeight;  // H/2, H the whole frame's height (a band's targets are shorter)
 
 layout(location = 0) out vec4 outTangentCover;
 
@@ -59,7 +61,7 @@ void main() {
         float dx = derivative(0, c, c - ivec2(1, 0), c + ivec2(1, 0), size);
         // GL rows: +y (up) is row y + 1.
         float dy = derivative(1, c, c - ivec2(0, 1), c + ivec2(0, 1), size);
-        kappa = 0.5 * (dx + dy) * (0.5 * float(size.y));
+        kappa = 0.5 * (dx + dy) * uHalfHeight;
     }
     outTangentCover = vec4(tc.xyz, kappa);
 }

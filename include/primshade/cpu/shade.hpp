@@ -52,6 +52,10 @@ std::vector<float> curvatureFor(const GBuffer& gbuffer, CurvatureSource source);
 std::vector<float> screenCurvature(const GBuffer& gbuffer);
 
 ShadedImage shade(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
+// The same into `out`, reusing its memory (a loop over bands allocates nothing after the
+// first): every pixel of out.color, and of out.u and out.intensity with options.aovs
+// (emptied without), is written.
+void shade(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out);
 ShadedImage shadeReference(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
 
 // Encodings for files (SPEC §4 "Files"). Display: sRGB-encoded, straight alpha; RGB over
@@ -60,5 +64,8 @@ ShadedImage shadeReference(const GBuffer& gbuffer, const FrameUniforms& frame, c
 // 3 (PFM RGB).
 ImageF encodeDisplay(const ShadedImage& image, const FrameUniforms& frame);
 ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame, int channels = 4);
+// The same of a colour image (ShadedImage::color) into `out`, reusing its memory.
+void encodeDisplay(const ImageF& color, const FrameUniforms& frame, ImageF& out);
+void encodeLinear(const ImageF& color, const FrameUniforms& frame, int channels, ImageF& out);
 
 }  // namespace primshade::cpu

@@ -60,11 +60,29 @@ public:
     // The G-buffer keeps `camera`'s matrices for readGBuffer's header attributes.
     void renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height, CurvatureSource source);
 
+    // A horizontal band of a frame: `count` GL window rows from `bottom` (row 0 is the
+    // frame's bottom). `capacity` (>= count) is the height the targets are made for, so
+    // that bands of different heights reuse one set of targets (no fresh memory per band).
+    struct FrameRows {
+        int bottom = 0;
+        int count = 0;
+        int capacity = 0;
+    };
+    // renderGBuffer of the rows `rows` of the width x height frame only: the G-buffer is
+    // width x rows.count and holds the pixels the whole frame holds there (the viewport is
+    // the frame's, moved down by rows.bottom; κ_s is scaled by the frame's height). Rows
+    // outside the frame are uncovered. Throws Error where the frame is beyond the
+    // context's viewport limits.
+    void renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height, FrameRows rows,
+                       CurvatureSource source);
+
     // The current G-buffer as SPEC §7 planes, row 0 at the top; every plane present.
     // Uncovered pixels hold N = P = T = 0, K = 0, A = 0. After renderGBuffer the header
     // has worldToCamera, objectToWorld, projection and depthRange (the covered pixels'
     // view depths; absent when none is covered).
     GBuffer readGBuffer();
+    // The same into `into`, reusing its planes' memory (a band loop allocates nothing).
+    void readGBuffer(GBuffer& into);
 
     // Uploads an external G-buffer (what `primshade shade` reads). Throws Error where a
     // perspective G-buffer has no positions.
@@ -82,6 +100,7 @@ public:
     // when `finish`), and the read-back of its last result.
     void renderShading(const FrameUniforms& frame, bool smooth, bool finish = true);
     ImageF readShading();
+    void readShading(ImageF& into);  // reusing into's memory
 
     // The interactive view (the editor): an RGBA8 texture of the G-buffer's size holding
     // display values (sRGB-encoded, opaque), GL rows (row 0 at the bottom), for a host to

@@ -4,6 +4,8 @@
 // drives the same object.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,6 +33,12 @@ enum class ShadingBackend {
     Auto,  // the faster one for this machine: Cpu on a software rasteriser, else Gl
 };
 
+// Samples a render holds at once (RenderSettings::maxBandPixels): 256 Ki, about 50 MB of
+// band memory (GL targets, read-back, G-buffer, shading). Small bands are faster too on a
+// software rasteriser: they stay in cache and reuse their memory (docs/PERFORMANCE.md,
+// "Memory and time by image size").
+inline constexpr std::int64_t kDefaultMaxBandPixels = std::int64_t{1} << 18;
+
 struct RenderSettings {
     int width = 1280;
     int height = 720;
@@ -46,6 +54,11 @@ struct RenderSettings {
     std::optional<ViewParams> view;  // world space: instead of the orbit camera (a file's camera)
     Vec3d pan{0, 0, 0};              // world units added to the orbit centre (the editor's pan)
     bool sequence = false;           // one of many frames: GL shading uses one generic program (no compile per frame)
+    // A frame of more samples (width x height x samples) than this is rendered in
+    // horizontal bands of at most this many (G-buffer, shading, resolve, AOVs and outputs
+    // band by band), so memory stays bounded at any size; <= 0: one band. Bands give the
+    // whole frame's pixels (Render.BandsGiveTheWholeFramesPixels).
+    std::int64_t maxBandPixels = kDefaultMaxBandPixels;
 };
 
 struct RenderTimings {
@@ -63,6 +76,23 @@ struct RenderResult {
     std::string backend;             // "gl" or "cpu"
     RenderTimings timings;
 };
+
+// One band of a render (SceneRenderer::renderBands): output rows [top, top + rows), which
+// are rows [first, first + rows) of the band's images (a band is computed with a margin
+// of rows that screen-space curvature reads). Pointers not asked for are null; with
+// samples > 1 and AOVs or the G-buffer, the colour comes in one sweep of bands, and the
+// AOVs and G-buffer (one sample per pixel) in a second sweep.
+struct RenderBand {
+    int top = 0;
+    int rows = 0;
+    int first = 0;
+    const FrameUniforms* frame = nullptr;            // as shaded, the same for every band
+    const ImageF* color = nullptr;                   // RGBA in the blend space (as RenderResult::image.color)
+    const std::vector<ImageF>* u = nullptr;          // settings.aovs: u per enabled layer
+    const std::vector<ImageF>* intensity = nullptr;  // settings.aovs: I per enabled layer
+    const GBuffer* gbuffer = nullptr;                // settings.keepGBuffer, with header attributes
+};
+using BandSink = std::function<void(const RenderBand&)>;
 
 // k for `samples` samples per pixel (a k x k grid): 1, 4, 9 or 16 give 1..4; else Error.
 int supersamplingGrid(int samples);
@@ -101,6 +131,10 @@ public:
 
     // Renders one frame. Throws Error for what the style cannot evaluate here (resolveFrame).
     RenderResult render(const Style& style, const RenderSettings& settings);
+    // The same frame handed to `sink` band by band, top to bottom (settings.maxBandPixels),
+    // without ever holding the whole image: the result has the frame, backend and timings
+    // (summed over bands), no image. The band's buffers are reused for the next band.
+    RenderResult renderBands(const Style& style, const RenderSettings& settings, const BandSink& sink);
 
     // "llvmpipe (LLVM 15.0.6, 256 bits)" and whether it is a software rasteriser.
     std::string rendererName() const;
@@ -114,10 +148,13 @@ private:
     void keepSurface(const Mesh& mesh);
     Mesh mesh_;  // positions, normals, tangents and indices: the surface of anchored lights
     bool hasMesh_ = false;
+    struct BandBuffers;
+    std::unique_ptr<BandBuffers> bands_;  // memory of the last band, reused
 };
 
 // Box-filters a k x k supersampled image to its output size, averaging linear light
 // (premultiplied by coverage), and returns colour in the blend space again.
 ImageF resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame);
+void resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame, ImageF& out);  // reusing out
 
 }  // namespace primshade
