@@ -322,8 +322,11 @@ int main(int argc, char** argv) {
     app.add_option("--benchmark", args.benchmark, "edit: a parameter changes every frame; orbit: the camera turns")
         ->check(CLI::IsMember({"edit", "orbit"}));
     app.add_option("--size", args.size, "window size WxH (default 1600x1000)");
-    app.add_option("--show", args.show, "panels to show: profile, color, light, style, help, shape (screenshots)")
-        ->check(CLI::IsMember({"profile", "color", "light", "style", "help", "shape"}));
+    app.add_option("--show", args.show,
+                   "panels to show: profile, color, light, style, help, shape; tools: badf, badf-fs, wireframe, "
+                   "no-gizmos, sci-n, sci-k, sci-u, sci-i (screenshots)")
+        ->check(CLI::IsMember({"profile", "color", "light", "style", "help", "shape", "badf", "badf-fs", "wireframe",
+                               "no-gizmos", "sci-n", "sci-k", "sci-u", "sci-i"}));
     app.add_option("--select", args.select, "select layer N (0 = bottom) at start");
     app.add_option("--recovery", args.recovery, "the autosaved recovery file (default in ~/.config/primshade)");
     try {

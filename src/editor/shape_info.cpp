@@ -30,14 +30,30 @@ ShapeInfo shapeInfo(const Mesh& mesh, int bins) {
     const auto [lo, hi] = std::minmax_element(mesh.curvature.begin(), mesh.curvature.end());
     info.curvatureMin = *lo;
     info.curvatureMax = *hi;
-    const double span = info.curvatureMax - info.curvatureMin;
+    std::vector<float> sorted = mesh.curvature;
+    std::sort(sorted.begin(), sorted.end());
+    const auto at = [&](double q) {
+        return static_cast<double>(sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))]);
+    };
+    info.histogramMin = std::min(at(0.01), 0.0);
+    info.histogramMax = std::max(at(0.99), 0.0);
+    if (!(info.histogramMax > info.histogramMin)) {  // κ = 0 everywhere (a plane)
+        info.histogramMin = -1;
+        info.histogramMax = 1;
+    }
     for (const float k : mesh.curvature) {
-        const double t = span > 0 ? (k - info.curvatureMin) / span : 0.0;
-        const auto bin = std::min(static_cast<std::size_t>(t * static_cast<double>(info.histogram.size())),
-                                  info.histogram.size() - 1);
-        info.histogram[bin] += 1.0f;
+        info.histogram[info.binOf(k)] += 1.0f;
     }
     return info;
+}
+
+std::size_t ShapeInfo::binOf(double kappa) const {
+    if (histogram.empty()) {
+        return 0;
+    }
+    const double t = (kappa - histogramMin) / (histogramMax - histogramMin);
+    const double scaled = std::floor(t * static_cast<double>(histogram.size()));
+    return static_cast<std::size_t>(std::clamp(scaled, 0.0, static_cast<double>(histogram.size() - 1)));
 }
 
 }  // namespace primshade::editor

@@ -24,6 +24,7 @@
 #include "primshade/editor/snap.hpp"
 #include "primshade/geometry/import.hpp"
 #include "primshade/gl/context.hpp"
+#include "tools.hpp"
 
 namespace primshade::editor_ui {
 
@@ -201,6 +202,8 @@ void Editor::show(const std::string& what) {
         state_->showHelp = true;
     } else if (what == "shape") {
         state_->showShapeInfo = true;
+    } else if (showTool(what)) {
+        doc_.touchView();
     } else {
         state_->selectTab = what;
     }
@@ -220,6 +223,7 @@ void Editor::draw() {
     drawMenuBar();
     drawLayerPanel();
     drawView();
+    drawBadfWindow();
     drawDialogs();
     if (state_->showHelp) {
         drawHelp();
@@ -280,6 +284,8 @@ void Editor::handleShortcuts() {
         state_->showHelp = !state_->showHelp;
     } else if (!ctrl && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Delete))) {
         doc_.deleteLayer(doc_.selected());
+    } else if (!ctrl) {
+        handleToolShortcuts();
     }
 }
 
@@ -422,6 +428,8 @@ void Editor::drawMenuBar() {
             }
             ImGui::EndMenu();
         }
+        drawViewToolsMenu();
+        ImGui::Separator();
         if (ImGui::MenuItem("Keyboard shortcuts", "H")) {
             state_->showHelp = !state_->showHelp;
         }
@@ -883,6 +891,10 @@ void Editor::renderViewIfNeeded(int w, int h) {
     try {
         RenderSettings settings = editor::renderSettingsFor(doc_, w, h);
         ViewOptions options;
+        if (inspectingAovs()) {  // sci mode u and I: the engine's AOVs at the view's size
+            options.aovs = true;
+            settings.samples = 1;
+        }
         // Anchored lights (auto snap) solved for this camera (core/anchor.hpp).
         const FrameContext ctx = sceneFrameContext(sceneCamera(view_->objectSphere(), settings), settings);
         lastFrame_ = view_->render(editor::withAnchorsSolved(doc_.viewStyle(), ctx), settings, options);
@@ -916,6 +928,7 @@ void Editor::drawView() {
                      ImVec2(static_cast<float>(view_->width()) * scale, static_cast<float>(view_->height()) * scale),
                      ImVec2(0, 1), ImVec2(1, 0));
         ImGui::SetCursorScreenPos(origin);
+        drawViewTools(origin.x, origin.y, scale);
     }
     ImGui::InvisibleButton(
         "view area", size,
@@ -1196,6 +1209,9 @@ void Editor::drawHelp() {
         {"Ctrl+C, Ctrl+V", "copy, paste the colour profile"},
         {"Ctrl+click a layer", "select several (modif all, paste)"},
         {"double-click a layer", "rename"},
+        {"W, G", "wireframe, light gizmos"},
+        {"B", "show the BADF grids"},
+        {"I", "sci mode: n, κ, u, I, off"},
         {"H, F1", "this help"},
         {"Ctrl+Q", "quit"},
     };

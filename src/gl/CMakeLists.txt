@@ -34,6 +34,7 @@ add_library(primshade_gl
   programs.cpp
   renderer.cpp
   window.cpp
+  overlay.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders_embedded.cpp
 )
 add_library(primshade::gl ALIAS primshade_gl)

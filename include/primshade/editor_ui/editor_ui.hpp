@@ -66,11 +66,17 @@ public:
     ViewRenderer& view() { return *view_; }
     const std::string& message() const { return message_; }
 
-    // Shows a panel: "profile", "color", "light", "style" (the layer tabs), "help", "shape".
+    // Shows a panel: "profile", "color", "light", "style" (the layer tabs), "help", "shape",
+    // or a view tool: "badf", "badf-fs", "wireframe", "no-gizmos", "sci-n", "sci-k",
+    // "sci-u", "sci-i" (screenshots).
     void show(const std::string& what);
 
     // Turns the camera by `degrees` of azimuth (the orbit benchmark).
     void orbitBy(double degrees);
+
+    // How many BADF grids were computed (each is cached until the style or the selection
+    // changes): tests and the idle check.
+    int badfComputations() const;
 
 private:
     struct State;
@@ -93,6 +99,17 @@ private:
     void doSave();
     void exportImage();
     void snapAt(int px, int py);
+    // The view tools (tools.cpp): BADF window, wireframe, light gizmos, sci mode.
+    struct Tools;
+    Tools& tools();
+    void drawViewToolsMenu();
+    void handleToolShortcuts();
+    void drawViewToolbar(float x, float y);
+    void drawViewTools(float x0, float y0, float scale);
+    void drawBadfWindow();
+    bool inspecting() const;
+    bool showTool(const std::string& what);
+    bool inspectingAovs() const;
 
     gl::Context& context_;
     editor::Document& doc_;
@@ -101,6 +118,7 @@ private:
     std::unique_ptr<SceneRenderer> exporter_;
     std::uint64_t exporterMesh_ = 0;
     std::unique_ptr<State> state_;
+    std::unique_ptr<Tools> tools_;
     ViewFrameInfo lastFrame_;
     int viewFrames_ = 0;
     std::uint64_t drawnRevision_ = ~0ull, drawnView_ = ~0ull, drawnMesh_ = ~0ull;

@@ -1,0 +1,482 @@
+// The editor's view tools (prototype items "show badf" / "badf fs", "draw opt" and "sci
+// mode"): the BADF window, the wireframe overlay, the light gizmos and the inspection
+// mode. Each is computed when what it shows changed, never while the editor is idle:
+// the BADF grids when the style or the selection changed, the wireframe when the camera,
+// size or mesh changed, the inspection image when the view was drawn again.
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+
+#include "primshade/core/error.hpp"
+#include "primshade/editor/badf.hpp"
+#include "primshade/editor/gizmo.hpp"
+#include "primshade/editor/inspect.hpp"
+#include "primshade/editor_ui/editor_ui.hpp"
+#include "primshade/gl/overlay.hpp"
+#include "tools.hpp"
+
+namespace primshade::editor_ui {
+
+using editor::InspectChannel;
+
+namespace {
+
+// ImGui's OpenGL backend takes the GL texture name as its ImTextureID (a void*).
+ImTextureID textureOf(unsigned texture) {
+    // NOLINTNEXTLINE(performance-no-int-to-ptr): the backend's convention
+    return reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(texture));
+}
+
+ImU32 colourOf(const std::array<unsigned char, 3>& c, int alpha = 255) { return IM_COL32(c[0], c[1], c[2], alpha); }
+
+}  // namespace
+
+Editor::Tools& Editor::tools() {
+    if (!tools_) {
+        tools_ = std::make_unique<Tools>();
+    }
+    return *tools_;
+}
+
+int Editor::badfComputations() const { return tools_ ? tools_->badfComputations : 0; }
+
+bool Editor::inspecting() const { return doc_.view.inspect != InspectChannel::None; }
+
+bool Editor::inspectingAovs() const {
+    return doc_.view.inspect == InspectChannel::Angle || doc_.view.inspect == InspectChannel::Intensity;
+}
+
+bool Editor::showTool(const std::string& what) {
+    auto& v = doc_.view;
+    if (what == "badf" || what == "badf-fs") {
+        v.showBadf = true;
+        v.badfFullscreen = what == "badf-fs";
+    } else if (what == "wireframe") {
+        v.wireframe = true;
+    } else if (what == "no-gizmos") {
+        v.lightGizmos = false;
+    } else if (what == "sci-n") {
+        v.inspect = InspectChannel::Normal;
+    } else if (what == "sci-k") {
+        v.inspect = InspectChannel::Curvature;
+    } else if (what == "sci-u") {
+        v.inspect = InspectChannel::Angle;
+    } else if (what == "sci-i") {
+        v.inspect = InspectChannel::Intensity;
+    } else {
+        return false;
+    }
+    return true;
+}
+
+void Editor::drawViewToolsMenu() {
+    ImGui::Separator();
+    auto& v = doc_.view;
+    if (ImGui::MenuItem("Wireframe", "W", v.wireframe)) {
+        v.wireframe = !v.wireframe;
+        doc_.touchView();
+    }
+    if (ImGui::MenuItem("Light gizmos", "G", v.lightGizmos)) {
+        v.lightGizmos = !v.lightGizmos;
+        doc_.touchView();
+    }
+    if (ImGui::MenuItem("Show BADF", "B", v.showBadf)) {
+        v.showBadf = !v.showBadf;
+    }
+    if (ImGui::MenuItem("BADF full window", nullptr, v.badfFullscreen)) {
+        v.badfFullscreen = !v.badfFullscreen;
+        v.showBadf = v.showBadf || v.badfFullscreen;
+    }
+    if (ImGui::BeginMenu("Sci mode (inspect)")) {
+        for (const InspectChannel c : {InspectChannel::None, InspectChannel::Normal, InspectChannel::Curvature,
+                                       InspectChannel::Angle, InspectChannel::Intensity}) {
+            if (ImGui::MenuItem(editor::inspectChannelName(c), nullptr, v.inspect == c)) {
+                v.inspect = c;
+                doc_.touchView();
+            }
+        }
+        ImGui::EndMenu();
+    }
+}
+
+void Editor::handleToolShortcuts() {
+    auto& v = doc_.view;
+    if (ImGui::IsKeyPressed('W')) {
+        v.wireframe = !v.wireframe;
+        doc_.touchView();
+    } else if (ImGui::IsKeyPressed('G')) {
+        v.lightGizmos = !v.lightGizmos;
+        doc_.touchView();
+    } else if (ImGui::IsKeyPressed('B')) {
+        v.showBadf = !v.showBadf;
+    } else if (ImGui::IsKeyPressed('I')) {
+        v.inspect = static_cast<InspectChannel>((static_cast<int>(v.inspect) + 1) % 5);
+        doc_.touchView();
+    }
+}
+
+void Editor::drawViewToolbar(float x, float y) {
+    auto& v = doc_.view;
+    // The items on channel 1, their backdrop (sized once they are laid out) on channel 0.
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    dl->ChannelsSplit(2);
+    dl->ChannelsSetCurrent(1);
+    ImGui::SetCursorScreenPos(ImVec2(x + 8, y + 6));
+    ImGui::BeginGroup();
+    ImGui::PushStyleColor(ImGuiCol_FrameBg, ImVec4(0.32f, 0.32f, 0.38f, 1.0f));
+    ImGui::PushStyleVar(ImGuiStyleVar_FramePadding, ImVec2(3, 2));
+    if (ImGui::Checkbox("wireframe", &v.wireframe)) {
+        doc_.touchView();
+    }
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("draw opt: the mesh's triangle edges over the view (W).");
+    }
+    ImGui::SameLine();
+    if (ImGui::Checkbox("gizmos", &v.lightGizmos)) {
+        doc_.touchView();
+    }
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip(
+            "draw opt: each layer's light as a handle; drag a handle to turn that light (G).\n"
+            "Solid: the light is in front of the model; hollow: behind it.");
+    }
+    ImGui::SameLine();
+    ImGui::Checkbox("badf", &v.showBadf);
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip(
+            "show badf: the style on spheres, light turned across the rows, view across the columns (B).");
+    }
+    ImGui::SameLine();
+    if (ImGui::Checkbox("fs", &v.badfFullscreen)) {
+        v.showBadf = v.showBadf || v.badfFullscreen;
+    }
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("badf fs: the BADF grids full-window.");
+    }
+    ImGui::SameLine();
+    ImGui::TextUnformatted("sci");
+    ImGui::SameLine();
+    int channel = static_cast<int>(v.inspect);
+    ImGui::SetNextItemWidth(190);
+    if (ImGui::Combo("##sci", &channel, "off\0n (normal)\0κ (curvature)\0u (selected layer)\0I (selected layer)\0")) {
+        v.inspect = static_cast<InspectChannel>(channel);
+        doc_.touchView();
+    }
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip(
+            "sci mode: the view in false colour, with a colour bar and the value under the cursor (I).\n"
+            "n: the normal as RGB; κ: the curvature the layers see; u and I: the selected layer's\n"
+            "angle from its centre and its intensity.");
+    }
+    ImGui::PopStyleVar();
+    ImGui::PopStyleColor();
+    ImGui::EndGroup();
+    dl->ChannelsSetCurrent(0);
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    dl->AddRectFilled(ImVec2(a.x - 5, a.y - 3), ImVec2(b.x + 5, b.y + 3), IM_COL32(22, 22, 26, 200), 4.0f);
+    dl->ChannelsMerge();
+}
+
+void Editor::drawViewTools(float x0, float y0, float scale) {
+    Tools& t = tools();
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    const float w = static_cast<float>(view_->width()) * scale, h = static_cast<float>(view_->height()) * scale;
+    const ImVec2 p0(x0, y0), p1(x0 + w, y0 + h);
+    const int sel = doc_.selected();
+
+    // sci mode: the false-colour image over the shaded one.
+    if (inspecting() && view_->texture() != 0) {
+        if (t.inspectFrame != viewFrames_ || t.inspectChannel != doc_.view.inspect || t.inspectLayer != sel) {
+            if (const GBuffer* g = view_->gbuffer()) {
+                t.inspection = editor::inspect(doc_.view.inspect, *g, view_->shaded(), view_->frame(), sel);
+                if (!t.inspectTexture) {
+                    t.inspectTexture = std::make_unique<gl::Texture>(context_);
+                }
+                t.inspectTexture->upload(t.inspection.rgba.data(), t.inspection.width, t.inspection.height, false);
+            }
+            t.inspectFrame = viewFrames_;
+            t.inspectChannel = doc_.view.inspect;
+            t.inspectLayer = sel;
+        }
+        if (t.inspectTexture && t.inspectTexture->name() != 0) {
+            dl->AddImage(textureOf(t.inspectTexture->name()), p0, p1, ImVec2(0, 0), ImVec2(1, 1));
+        }
+    }
+
+    // draw opt: the wireframe, rendered again when the camera, the size or the mesh changed.
+    if (doc_.view.wireframe && doc_.mesh() != nullptr && view_->texture() != 0) {
+        try {
+            if (!t.wire) {
+                t.wire = std::make_unique<gl::WireframeOverlay>(context_);
+            }
+            if (t.wireMesh != doc_.meshRevision()) {
+                t.wire->setMesh(*doc_.mesh());
+                t.wireMesh = doc_.meshRevision();
+                t.wireW = 0;
+            }
+            const Camera& cam = view_->camera();
+            const Mat4d proj = cam.projectionMatrix();
+            if (t.wireW != view_->width() || t.wireH != view_->height() || t.wireView != cam.worldToCamera ||
+                t.wireProjection != proj) {
+                const float colour[4] = {0.05f, 0.05f, 0.08f, 0.55f};
+                t.wire->render(cam, view_->objectToWorld(), view_->width(), view_->height(), colour);
+                t.wireW = view_->width();
+                t.wireH = view_->height();
+                t.wireView = cam.worldToCamera;
+                t.wireProjection = proj;
+            }
+            dl->AddImage(textureOf(t.wire->texture()), p0, p1, ImVec2(0, 1), ImVec2(1, 0));
+        } catch (const Error& e) {
+            doc_.view.wireframe = false;
+            setError(e.what());
+        }
+    }
+
+    // sci mode: the colour bar and the value under the cursor.
+    if (inspecting() && t.inspectTexture) {
+        const editor::Inspection& in = t.inspection;
+        const ImVec2 box0(p1.x - 250, p1.y - 78), box1(p1.x - 10, p1.y - 10);
+        dl->AddRectFilled(box0, box1, IM_COL32(20, 20, 24, 220), 4.0f);
+        const float bx0 = box0.x + 10, bx1 = box1.x - 10, by0 = box0.y + 24, by1 = box0.y + 40;
+        if (in.bar.map == editor::Colormap::Normal) {
+            dl->AddText(ImVec2(bx0, box0.y + 6), IM_COL32(230, 230, 230, 255), "n: x y z in [-1, 1] as R G B");
+            const ImU32 cols[3] = {IM_COL32(255, 128, 128, 255), IM_COL32(128, 255, 128, 255),
+                                   IM_COL32(128, 128, 255, 255)};
+            const char* names[3] = {"+x", "+y", "+z"};
+            for (int i = 0; i < 3; ++i) {
+                const float cx = bx0 + 10 + 70.0f * static_cast<float>(i);
+                dl->AddRectFilled(ImVec2(cx, by0), ImVec2(cx + 16, by1), cols[i]);
+                dl->AddText(ImVec2(cx + 20, by0), IM_COL32(230, 230, 230, 255), names[i]);
+            }
+        } else {
+            dl->AddText(ImVec2(bx0, box0.y + 6), IM_COL32(230, 230, 230, 255), editor::inspectChannelName(in.channel));
+            const int steps = 48;
+            for (int i = 0; i < steps; ++i) {
+                const float a = bx0 + (bx1 - bx0) * static_cast<float>(i) / steps;
+                const float b = bx0 + (bx1 - bx0) * static_cast<float>(i + 1) / steps;
+                dl->AddRectFilled(ImVec2(a, by0), ImVec2(b + 0.5f, by1),
+                                  colourOf(editor::falseColour(in.bar.map, (i + 0.5) / steps)));
+            }
+            char lo[32], hi[32];
+            std::snprintf(lo, sizeof lo, "%.3g%s", in.bar.lo, in.bar.unit.c_str());
+            std::snprintf(hi, sizeof hi, "%.3g%s", in.bar.hi, in.bar.unit.c_str());
+            dl->AddText(ImVec2(bx0, by1 + 2), IM_COL32(200, 200, 200, 255), lo);
+            dl->AddText(ImVec2(bx1 - ImGui::CalcTextSize(hi).x, by1 + 2), IM_COL32(200, 200, 200, 255), hi);
+        }
+        const ImVec2 m = ImGui::GetIO().MousePos;
+        std::string value = in.note;
+        if (value.empty() && m.x >= p0.x && m.y >= p0.y && m.x < p1.x && m.y < p1.y) {
+            const int px = static_cast<int>((m.x - p0.x) / scale), py = static_cast<int>((m.y - p0.y) / scale);
+            value = editor::valueAt(in, px, py);
+            if (!value.empty() && in.bar.map != editor::Colormap::Normal) {
+                const float v = in.values[static_cast<std::size_t>(py) * static_cast<std::size_t>(in.width) +
+                                          static_cast<std::size_t>(px)];
+                const float mx = bx0 + (bx1 - bx0) * static_cast<float>(editor::barPosition(in.bar, v));
+                dl->AddTriangleFilled(ImVec2(mx, by0), ImVec2(mx - 5, by0 - 7), ImVec2(mx + 5, by0 - 7),
+                                      IM_COL32(255, 255, 255, 255));
+            }
+        }
+        if (!value.empty()) {
+            const ImVec2 ts = ImGui::CalcTextSize(value.c_str());
+            dl->AddRectFilled(ImVec2(box0.x, box0.y - ts.y - 10), ImVec2(box0.x + ts.x + 12, box0.y - 4),
+                              IM_COL32(20, 20, 24, 220), 4.0f);
+            dl->AddText(ImVec2(box0.x + 6, box0.y - ts.y - 7), IM_COL32(255, 255, 255, 255), value.c_str());
+        }
+    }
+
+    // draw opt: the light gizmos (buttons before the view area, so they get the clicks).
+    if (doc_.view.lightGizmos && view_->texture() != 0 && !inspecting()) {
+        const editor::GizmoFrame f = editor::gizmoFrame(view_->camera(), view_->objectToWorld(), view_->objectSphere(),
+                                                        view_->width(), view_->height());
+        const auto toScreen = [&](double px, double py) {
+            return ImVec2(x0 + static_cast<float>(px) * scale, y0 + static_cast<float>(py) * scale);
+        };
+        const ImVec2 c = toScreen(f.cx, f.cy);
+        const float r = static_cast<float>(f.radius) * scale;
+        const bool anyActive = t.dragging >= 0;
+        dl->AddCircle(c, r, IM_COL32(255, 255, 255, anyActive ? 140 : 50), 96, 1.0f);
+        const auto& layers = view_->frame().layers;
+        for (const LayerUniforms& L : layers) {
+            const int i = L.sourceIndex;
+            if (i < 0 || i >= static_cast<int>(doc_.style().layers.size())) {
+                continue;
+            }
+            const Vec3d l{L.light[0], L.light[1], L.light[2]};
+            const auto hp = editor::gizmoHandle(f, l);
+            const ImVec2 hpos = toScreen(hp[0], hp[1]);
+            const bool front = l[2] >= 0;
+            const bool selected = i == sel;
+            const float hr = selected ? 8.0f : 6.0f;
+            const Color& lc = doc_.style().layers[static_cast<std::size_t>(i)].light.color;
+            const auto byte = [](double v) { return static_cast<int>(std::lround(255.0 * std::clamp(v, 0.0, 1.0))); };
+            const ImU32 fill = IM_COL32(byte(lc.r), byte(lc.g), byte(lc.b), 255);
+            // The light's rays: a short arrow from the handle toward the model.
+            const float dx = c.x - hpos.x, dy = c.y - hpos.y;
+            const float len = std::sqrt(dx * dx + dy * dy);
+            if (len > 1e-3f) {
+                const float ux = dx / len, uy = dy / len, a = std::min(22.0f, len);
+                const ImVec2 tip(hpos.x + ux * (hr + a), hpos.y + uy * (hr + a));
+                dl->AddLine(ImVec2(hpos.x + ux * hr, hpos.y + uy * hr), tip, IM_COL32(0, 0, 0, 200), 3.0f);
+                dl->AddLine(ImVec2(hpos.x + ux * hr, hpos.y + uy * hr), tip, fill, 1.5f);
+                dl->AddTriangleFilled(tip, ImVec2(tip.x - ux * 7 - uy * 4, tip.y - uy * 7 + ux * 4),
+                                      ImVec2(tip.x - ux * 7 + uy * 4, tip.y - uy * 7 - ux * 4), fill);
+            }
+            if (front) {
+                dl->AddCircleFilled(hpos, hr, fill);
+            }
+            dl->AddCircle(hpos, hr, selected ? IM_COL32(255, 200, 40, 255) : IM_COL32(0, 0, 0, 220), 0,
+                          selected ? 2.5f : 1.5f);
+            const std::string& name = doc_.style().layers[static_cast<std::size_t>(i)].name;
+            dl->AddText(ImVec2(hpos.x + hr + 4, hpos.y - hr - 9), IM_COL32(0, 0, 0, 200), name.c_str());
+            dl->AddText(ImVec2(hpos.x + hr + 3, hpos.y - hr - 10),
+                        selected ? IM_COL32(255, 220, 120, 255) : IM_COL32(230, 230, 230, 200), name.c_str());
+            ImGui::PushID(i);
+            ImGui::SetCursorScreenPos(ImVec2(hpos.x - hr - 2, hpos.y - hr - 2));
+            ImGui::InvisibleButton("gizmo", ImVec2(2 * hr + 4, 2 * hr + 4));
+            if (ImGui::IsItemHovered() && t.dragging < 0) {
+                ImGui::SetTooltip("%s: drag to turn this light (%s)", name.c_str(),
+                                  front ? "in front of the model" : "behind the model");
+            }
+            if (ImGui::IsItemActivated()) {
+                t.dragging = i;
+                t.dragFront = front;
+                doc_.select(i);
+            }
+            if (ImGui::IsItemActive() && t.dragging == i) {
+                const ImVec2 m = ImGui::GetIO().MousePos;
+                const Vec3d dir = editor::gizmoDirection(f, (m.x - x0) / scale, (m.y - y0) / scale, t.dragFront);
+                if (ImGui::GetIO().MouseDelta.x != 0.0f || ImGui::GetIO().MouseDelta.y != 0.0f) {
+                    const RenderSettings settings = editor::renderSettingsFor(doc_, view_->width(), view_->height());
+                    editor::setLightFromView(doc_, i, dir, sceneFrameContext(view_->camera(), settings),
+                                             "gizmo:" + std::to_string(i));
+                }
+            }
+            if (ImGui::IsItemDeactivated() && t.dragging == i) {
+                doc_.endEdit();
+                t.dragging = -1;
+            }
+            ImGui::PopID();
+        }
+    }
+    drawViewToolbar(x0, y0);
+    ImGui::SetCursorScreenPos(p0);
+}
+
+void Editor::drawBadfWindow() {
+    auto& v = doc_.view;
+    if (!v.showBadf) {
+        return;
+    }
+    Tools& t = tools();
+    const ImGuiViewport* vp = ImGui::GetMainViewport();
+    const bool fs = v.badfFullscreen;
+    ImGuiWindowFlags flags = ImGuiWindowFlags_NoCollapse;
+    if (fs) {
+        ImGui::SetNextWindowPos(vp->WorkPos);
+        ImGui::SetNextWindowSize(vp->WorkSize);
+        flags |= ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize;
+    } else {
+        ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 20, vp->WorkPos.y + vp->WorkSize.y - 40),
+                                ImGuiCond_Appearing, ImVec2(1.0f, 1.0f));
+        flags |= ImGuiWindowFlags_AlwaysAutoResize;
+    }
+    bool open = true;
+    ImGui::Begin("BADF: the style over light and view directions", &open, flags);
+    if (!open) {
+        v.showBadf = false;
+        v.badfFullscreen = false;
+    }
+    ImGui::Checkbox("full window (badf fs)", &v.badfFullscreen);
+    ImGui::SameLine();
+    ImGui::TextDisabled("(?)");
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip(
+            "Unit spheres shaded by the style. Rows: every light turned up (top) or down by the\n"
+            "row's angle. Columns: the camera turned around the sphere by the column's angle,\n"
+            "the lights staying in the scene. The middle cell is the style as it is (the lights\n"
+            "seen from the front).");
+    }
+    editor::BadfSettings settings;
+    const float labelW = 44, gap = 24;
+    if (fs) {
+        const ImVec2 avail = ImGui::GetContentRegionAvail();
+        const float byW = (avail.x - 2 * labelW - gap) / (2.0f * static_cast<float>(settings.columns));
+        const float byH = (avail.y - 70) / static_cast<float>(settings.rows);
+        settings.cell = std::clamp(static_cast<int>(std::min(byW, byH)), 16, 256);
+    } else {
+        settings.cell = 44;
+    }
+    const int sel = doc_.selected();
+    const auto update = [&](BadfCache& cache, int layer) {
+        if (cache.revision == doc_.revision() && cache.layer == layer && cache.settings == settings) {
+            return;
+        }
+        cache.revision = doc_.revision();
+        cache.layer = layer;
+        cache.settings = settings;
+        cache.error.clear();
+        try {
+            if (layer == -1 || (layer >= 0 && layer < static_cast<int>(doc_.style().layers.size()))) {
+                cache.grid = editor::computeBadf(doc_.style(), settings, layer);
+                ++t.badfComputations;
+                displayBytes(cache.grid.color, cache.grid.frame, true, false, t.bytes);
+                if (!cache.texture) {
+                    cache.texture = std::make_unique<gl::Texture>(context_);
+                }
+                cache.texture->upload(t.bytes.data(), cache.grid.color.width, cache.grid.color.height);
+            } else {
+                cache.error = "no layer selected";
+            }
+        } catch (const Error& e) {
+            cache.error = e.what();
+        }
+    };
+    update(t.whole, -1);
+    update(t.layer, sel);
+    const auto drawGrid = [&](const BadfCache& cache, const std::string& title) {
+        ImGui::BeginGroup();
+        ImGui::TextUnformatted(title.c_str());
+        if (!cache.error.empty() || !cache.texture) {
+            ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.3f, 1.0f), "%s", cache.error.c_str());
+            ImGui::EndGroup();
+            return;
+        }
+        const editor::BadfGrid& g = cache.grid;
+        const auto cell = static_cast<float>(g.settings.cell);
+        ImGui::Dummy(ImVec2(labelW, ImGui::GetTextLineHeight()));
+        ImDrawList* dl = ImGui::GetWindowDrawList();
+        const ImVec2 top = ImGui::GetCursorScreenPos();
+        for (std::size_t c = 0; c < g.viewDeg.size(); ++c) {
+            char buf[16];
+            std::snprintf(buf, sizeof buf, "%+.0f°", g.viewDeg[c]);
+            const float tw = ImGui::CalcTextSize(buf).x;
+            dl->AddText(ImVec2(top.x + labelW + (static_cast<float>(c) + 0.5f) * cell - tw / 2,
+                               top.y - ImGui::GetTextLineHeight()),
+                        IM_COL32(190, 190, 190, 255), buf);
+        }
+        for (std::size_t r = 0; r < g.lightDeg.size(); ++r) {
+            char buf[16];
+            std::snprintf(buf, sizeof buf, "%+.0f°", g.lightDeg[r]);
+            dl->AddText(ImVec2(top.x + 2, top.y + (static_cast<float>(r) + 0.5f) * cell - 7),
+                        IM_COL32(190, 190, 190, 255), buf);
+        }
+        ImGui::SetCursorScreenPos(ImVec2(top.x + labelW, top.y));
+        ImGui::Image(textureOf(cache.texture->name()),
+                     ImVec2(static_cast<float>(g.color.width), static_cast<float>(g.color.height)));
+        ImGui::TextDisabled("rows: light turned up/down   columns: view turned left/right");
+        ImGui::EndGroup();
+    };
+    drawGrid(t.whole, "the whole style");
+    ImGui::SameLine(0, gap);
+    const std::string layerName =
+        sel >= 0 && sel < static_cast<int>(doc_.style().layers.size())
+            ? "the selected layer alone: " + doc_.style().layers[static_cast<std::size_t>(sel)].name
+            : std::string("the selected layer alone");
+    drawGrid(t.layer, layerName);
+    ImGui::End();
+}
+
+}  // namespace primshade::editor_ui
