@@ -17,6 +17,7 @@
 
 #include "primshade/core/camera.hpp"
 #include "primshade/core/style.hpp"
+#include "primshade/editor/animation.hpp"
 #include "primshade/editor/undo.hpp"
 #include "primshade/geometry/mesh.hpp"
 
@@ -157,6 +158,10 @@ public:
     // Incremented by changes of view settings that the panels make (redraw).
     void touchView() { ++viewRevision_; }
     std::uint64_t viewRevision() const { return viewRevision_; }
+
+    // The time the view shows, play and pause, the frame range and fps (animation.hpp):
+    // not saved with the style; renderSettingsFor renders at timeline.time().
+    Timeline timeline;
 
 private:
     void changed();

@@ -1,0 +1,135 @@
+// The editor's animation half, without any window code: the timeline (time, play and
+// pause, frame range, fps), the driver values under the cursor, and the commands that
+// key a layer's parameters on a curve (SPEC §6). Every command is one undoable edit of
+// the document's style.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "primshade/core/frame.hpp"
+#include "primshade/core/param.hpp"
+#include "primshade/image/gbuffer.hpp"
+
+namespace primshade::editor {
+
+class Document;
+enum class ParamId;
+
+// The clock of the editor's view: the time the view shows (seconds), the frame range
+// first..last (inclusive, frame n at n / fps as `primshade render --frames A:B --fps F`),
+// playing or paused.
+class Timeline {
+public:
+    double time() const { return time_; }
+    bool playing() const { return playing_; }
+    int firstFrame() const { return first_; }
+    int lastFrame() const { return last_; }
+    double fps() const { return fps_; }
+    double startTime() const { return first_ / fps_; }
+    double endTime() const { return last_ / fps_; }
+    // The frame shown: the last frame at or before the time.
+    int frame() const;
+
+    // Scrubbing: the time clamped to [startTime, endTime] (NaN: startTime).
+    void setTime(double seconds);
+    void setFrame(int frame);  // clamped to the range
+    // first and last clamped to [0, 1000000] and ordered (last >= first); the time stays in range.
+    void setRange(int first, int last);
+    // Clamped to [1, 240] (NaN: 24); the frame shown stays the same.
+    void setFps(double fps);
+
+    void play();
+    void pause();
+    void toggle() { playing_ ? pause() : play(); }
+
+    // While playing: moves the clock by `seconds` of wall time and shows the frame it
+    // reached (whole frames), wrapping past the last frame to the first. Returns true
+    // when the frame shown changed. Paused: does nothing.
+    bool advance(double seconds);
+    // While playing: the wall time until the next frame is due (seconds, >= 0).
+    double secondsToNextFrame() const;
+
+    bool operator==(const Timeline&) const = default;
+
+private:
+    double time_ = 0;
+    double clock_ = 0;  // the continuous playback position (seconds)
+    bool playing_ = false;
+    int first_ = 0;
+    int last_ = 96;
+    double fps_ = 24;
+};
+
+// The per-pixel driver values of SPEC §6 at one pixel of the view's G-buffer.
+struct CursorSample {
+    double depth = 0;   // clamp((-P.z - near) / (far - near), 0, 1); 0 without a depth range
+    double facing = 0;  // n.v, v = normalize(-P) (perspective) or (0, 0, 1)
+    bool hasDepth = false;
+};
+
+// The depth and facing at pixel (x, y) (row 0 at the top, as the view's G-buffer is read
+// back) of `g`, with the depth range of `style` or else `ctx` (SPEC §6). nullopt where the
+// pixel is outside or not covered.
+std::optional<CursorSample> sampleCursor(const GBuffer& g, int x, int y, const Style& style, const FrameContext& ctx);
+
+// The driver values that key buttons key at: the timeline's time, the depth and facing
+// last seen under the cursor on the model.
+struct DriverPositions {
+    double time = 0;
+    std::optional<CursorSample> cursor;
+};
+
+// Where a key of `driver` goes now on layer `layer`: the time, the cursor's depth or
+// facing, the layer's l.v (its light as the style writes it, before anchors) or the
+// camera distance of `ctx`. nullopt when not known (no cursor sample, no distance).
+std::optional<double> driverPosition(const Style& style, int layer, Driver driver, const DriverPositions& at,
+                                     const FrameContext& ctx);
+
+// The interval the curve editor plots for `driver`: the timeline's range (time), [0, 1]
+// (depth, facing), [-1, 1] (light_facing), [0, 2 x the camera distance] (distance),
+// widened to hold every key of `curve` (may be null).
+std::pair<double, double> driverDomain(Driver driver, const Timeline& timeline, const FrameContext& ctx,
+                                       const Curve* curve);
+
+// How close a key must be to a driver value to be "at" it: half a frame for time, 1/200
+// of the domain otherwise.
+double keyTolerance(Driver driver, const Timeline& timeline, std::pair<double, double> domain);
+
+// The index of the key of `curve` within `tolerance` of x (the nearest), or -1.
+int keyAt(const Curve& curve, double x, double tolerance);
+
+const char* driverName(Driver driver);  // the style file's name ("light_facing")
+
+// Whether the enabled layers of `style` change with time (a time curve on a parameter, a
+// light angle or a keyed ramp): playback redraws the view only then.
+bool dependsOnTime(const Style& style);
+
+// --- commands (undoable; `layer` out of range or nothing to change: no edit) -----------
+
+// A key at x with the value the parameter has there (the look does not change): a constant
+// parameter becomes a curve over `driverIfConstant` with this one key; a curve gets a key
+// (none when one is already within `tolerance`).
+void addKey(Document& doc, int layer, ParamId id, double x, Driver driverIfConstant = Driver::Time,
+            double tolerance = 0);
+// The key within `tolerance` of x gets the value y (clamped to the parameter's domain);
+// without one, a key is added at x (a constant parameter becomes a curve over
+// `driverIfConstant`). Coalesces under `coalesceKey` (a slider drag).
+void setKeyValue(Document& doc, int layer, ParamId id, double x, double y, double tolerance,
+                 Driver driverIfConstant = Driver::Time, const std::string& coalesceKey = {});
+// Moves key `key` of a curve to (x, y): x kept strictly between its neighbours, y in the
+// parameter's domain. Coalesces under `coalesceKey` (a drag in the curve editor).
+void moveKey(Document& doc, int layer, ParamId id, int key, double x, double y, const std::string& coalesceKey = {});
+// Deletes key `key`; the last key's removal leaves the parameter constant at its value.
+void deleteKey(Document& doc, int layer, ParamId id, int key);
+// Keys the parameter on another driver: the keys' x map linearly from `from` (the old
+// driver's domain) to `to`. A constant parameter becomes a curve with one key at to.first.
+void setDriver(Document& doc, int layer, ParamId id, Driver driver, std::pair<double, double> from,
+               std::pair<double, double> to);
+// The interpolation between the curve's keys.
+void setKeyInterpolation(Document& doc, int layer, ParamId id, Interpolation interpolation);
+// The parameter becomes constant at its value for driver value x (no more keys).
+void removeAnimation(Document& doc, int layer, ParamId id, double x);
+
+}  // namespace primshade::editor

@@ -1,0 +1,311 @@
+// primshade::editor's animation half: the timeline, the cursor's driver values and the key
+// commands, without a window.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "primshade/core/frame.hpp"
+#include "primshade/core/shading.hpp"
+#include "primshade/editor/animation.hpp"
+#include "primshade/editor/document.hpp"
+#include "primshade/editor/export.hpp"
+
+using namespace primshade;
+using namespace primshade::editor;
+
+namespace {
+
+constexpr double kRad = std::numbers::pi / 180.0;
+
+// A document with one plain layer "a" (cut-off 30°, fall-off 20°).
+Document oneLayer() {
+    Document doc;
+    Style s;
+    Layer a;
+    a.name = "a";
+    a.cutoff = 30.0;
+    a.falloff = 20.0;
+    s.layers.push_back(a);
+    doc.replaceStyle(s, "test");
+    doc.select(0);
+    return doc;
+}
+
+FrameContext at(double time) {
+    FrameContext ctx;
+    ctx.time = time;
+    return ctx;
+}
+
+// The parameter's curve (an empty one for a constant: the EXPECTs then fail).
+const Curve& curve(const Param& p) {
+    static const Curve none;
+    const Curve* c = p.curve();
+    return c != nullptr ? *c : none;
+}
+
+float cutoffAt(const Style& s, double time) { return resolveFrame(s, at(time)).layers.at(0).cutoff; }
+
+// The fields a cut-off changes, compared one by one (no memcmp of a padded struct). The
+// per-pixel path recomputes sin(c/2) and 1/c in float from the float c (shading.hpp's
+// layerAtPixel), the frame setup in double: there they agree to 4 ulps, not bit for bit.
+void expectSameProfile(const LayerUniforms& a, const LayerUniforms& b, bool perPixel = false) {
+    EXPECT_EQ(a.cutoff, b.cutoff);
+    EXPECT_EQ(a.falloff, b.falloff);
+    EXPECT_EQ(a.gamma, b.gamma);
+    EXPECT_EQ(a.opacity, b.opacity);
+    if (perPixel) {
+        EXPECT_FLOAT_EQ(a.sinHalfCutoff, b.sinHalfCutoff);
+        EXPECT_FLOAT_EQ(a.rampScale, b.rampScale);
+    } else {
+        EXPECT_EQ(a.sinHalfCutoff, b.sinHalfCutoff);
+        EXPECT_EQ(a.rampScale, b.rampScale);
+    }
+}
+
+}  // namespace
+
+TEST(EditorTimeline, FramesRangeFpsAndScrubbing) {
+    Timeline t;
+    t.setRange(10, 20);
+    t.setFps(10);
+    EXPECT_DOUBLE_EQ(t.startTime(), 1.0);
+    EXPECT_DOUBLE_EQ(t.endTime(), 2.0);
+    EXPECT_DOUBLE_EQ(t.time(), 1.0);  // clamped into the range
+    t.setTime(1.57);
+    EXPECT_EQ(t.frame(), 15);
+    t.setTime(99);
+    EXPECT_DOUBLE_EQ(t.time(), 2.0);
+    t.setFrame(3);
+    EXPECT_EQ(t.frame(), 10);
+    t.setFrame(12);
+    t.setFps(20);  // the frame shown stays
+    EXPECT_EQ(t.frame(), 12);
+    EXPECT_DOUBLE_EQ(t.time(), 0.6);
+    t.setRange(30, 5);  // ordered: last >= first
+    EXPECT_EQ(t.firstFrame(), 30);
+    EXPECT_EQ(t.lastFrame(), 30);
+    t.setFps(std::nan(""));
+    EXPECT_DOUBLE_EQ(t.fps(), 24.0);
+    t.setFps(1e9);
+    EXPECT_DOUBLE_EQ(t.fps(), 240.0);
+}
+
+TEST(EditorTimeline, PlaybackAdvancesWholeFramesAndWraps) {
+    Timeline t;
+    t.setFps(10);
+    t.setRange(0, 4);               // frames 0..4, 0.5 s with the last frame's own 0.1 s
+    EXPECT_FALSE(t.advance(0.25));  // paused: nothing moves
+    EXPECT_EQ(t.frame(), 0);
+    t.play();
+    EXPECT_FALSE(t.advance(0.05));  // still frame 0
+    EXPECT_NEAR(t.secondsToNextFrame(), 0.05, 1e-9);
+    EXPECT_TRUE(t.advance(0.1));  // clock 0.15: frame 1
+    EXPECT_EQ(t.frame(), 1);
+    EXPECT_DOUBLE_EQ(t.time(), 0.1);
+    EXPECT_TRUE(t.advance(0.3));  // clock 0.45: frame 4, the last
+    EXPECT_EQ(t.frame(), 4);
+    EXPECT_TRUE(t.advance(0.1));  // clock 0.55: past the end, wraps to frame 0
+    EXPECT_EQ(t.frame(), 0);
+    t.pause();
+    EXPECT_FALSE(t.playing());
+    EXPECT_FALSE(t.advance(1.0));
+    EXPECT_EQ(t.frame(), 0);
+}
+
+TEST(EditorKeys, AKeyAtATimeResolvesToThatValueAndUndoRestoresTheStyle) {
+    Document doc = oneLayer();
+    const Style original = doc.style();
+    EXPECT_FALSE(dependsOnTime(original));
+    doc.timeline.setTime(1.0);
+    addKey(doc, 0, ParamId::Cutoff, doc.timeline.time());
+    const Param& c = doc.style().layers[0].cutoff;
+    ASSERT_FALSE(c.isConstant());
+    EXPECT_EQ(curve(c).driver, Driver::Time);
+    ASSERT_EQ(curve(c).keys.size(), 1u);
+    EXPECT_EQ(curve(c).keys[0], (CurveKey{1.0, 30.0}));
+    EXPECT_FLOAT_EQ(cutoffAt(doc.style(), 1.0), static_cast<float>(30.0 * kRad));
+    EXPECT_TRUE(dependsOnTime(doc.style()));
+
+    // A second key at 2 s with 60°: 30° at 1 s, 60° at 2 s, 45° half way (linear).
+    setKeyValue(doc, 0, ParamId::Cutoff, 2.0, 60.0, 0.5 / 24);
+    EXPECT_FLOAT_EQ(cutoffAt(doc.style(), 1.0), static_cast<float>(30.0 * kRad));
+    EXPECT_FLOAT_EQ(cutoffAt(doc.style(), 2.0), static_cast<float>(60.0 * kRad));
+    EXPECT_FLOAT_EQ(cutoffAt(doc.style(), 1.5), static_cast<float>(45.0 * kRad));
+    // The render settings of the view and the export take the timeline's time.
+    doc.timeline.setTime(2.0);
+    EXPECT_DOUBLE_EQ(renderSettingsFor(doc, 64, 64).time, 2.0);
+
+    // Setting the key that is there changes it (no third key); a value beyond the domain is clamped.
+    setKeyValue(doc, 0, ParamId::Cutoff, 2.0 + 0.01, 500.0, 0.5 / 24);
+    ASSERT_EQ(curve(doc.style().layers[0].cutoff).keys.size(), 2u);
+    EXPECT_DOUBLE_EQ(curve(doc.style().layers[0].cutoff).keys[1].y, 180.0);
+    // A key where there is one already: no edit.
+    const std::size_t entries = doc.history().size();
+    addKey(doc, 0, ParamId::Cutoff, 1.0, Driver::Time, 0.01);
+    EXPECT_EQ(doc.history().size(), entries);
+
+    while (doc.history().size() > 1) {  // the replaceStyle of oneLayer() stays
+        ASSERT_TRUE(doc.undo());
+    }
+    EXPECT_EQ(doc.style(), original);
+    EXPECT_TRUE(doc.style().layers[0].cutoff.isConstant());
+}
+
+TEST(EditorKeys, ATimeDrivenParameterAtAKeyEqualsTheStaticValue) {
+    Document doc = oneLayer();
+    addKey(doc, 0, ParamId::Cutoff, 0.0);
+    setKeyValue(doc, 0, ParamId::Cutoff, 2.0, 60.0, 0.01);
+    setKeyValue(doc, 0, ParamId::Opacity, 2.0, 0.25, 0.01);
+    addKey(doc, 0, ParamId::Opacity, 0.0);
+    setKeyInterpolation(doc, 0, ParamId::Cutoff, Interpolation::Smooth);
+    Style fixed = doc.style();
+    fixed.layers[0].cutoff = 60.0;
+    fixed.layers[0].opacity = 0.25;
+    expectSameProfile(resolveFrame(doc.style(), at(2.0)).layers.at(0), resolveFrame(fixed, at(2.0)).layers.at(0));
+    fixed.layers[0].cutoff = 30.0;
+    fixed.layers[0].opacity = 0.25;  // the opacity key at 0 took the value there (0.25)
+    expectSameProfile(resolveFrame(doc.style(), at(0.0)).layers.at(0), resolveFrame(fixed, at(0.0)).layers.at(0));
+}
+
+TEST(EditorKeys, ADepthOrFacingDrivenParameterAtAKeyEqualsTheStaticValue) {
+    for (const Driver driver : {Driver::Depth, Driver::Facing}) {
+        Document doc = oneLayer();
+        addKey(doc, 0, ParamId::Cutoff, 0.25, driver);  // 30° at 0.25
+        // The second key where the test pixel is: depth 0.75, or facing n.v = 1 (n = v).
+        const double keyX = driver == Driver::Facing ? 1.0 : 0.75;
+        setKeyValue(doc, 0, ParamId::Cutoff, keyX, 80.0, 0.005);
+        ASSERT_EQ(curve(doc.style().layers[0].cutoff).driver, driver);
+        FrameContext ctx;
+        ctx.depthRange = std::array<double, 2>{1.0, 3.0};
+        const FrameUniforms F = resolveFrame(doc.style(), ctx);
+        ASSERT_TRUE(F.hasPixelDrivers());
+        Style fixed = doc.style();
+        fixed.layers[0].cutoff = 80.0;
+        const FrameUniforms S = resolveFrame(fixed, ctx);
+        ASSERT_FALSE(S.hasPixelDrivers());
+        shading::Surface s = shading::makeSurface({0, 0, 1}, {0, 0, 1}, {1, 0, 0}, 0);
+        s.depth = 0.75f;
+        shading::PixelLayer scratch;
+        const LayerUniforms& L = shading::layerAtPixel(F, F.layers.at(0), s, scratch);
+        expectSameProfile(L, S.layers.at(0), true);
+    }
+}
+
+TEST(EditorKeys, MoveDeleteDriverInterpolationAndRemoveAreUndoable) {
+    Document doc = oneLayer();
+    addKey(doc, 0, ParamId::Cutoff, 0.0);
+    setKeyValue(doc, 0, ParamId::Cutoff, 1.0, 50.0, 0.01);
+    setKeyValue(doc, 0, ParamId::Cutoff, 2.0, 70.0, 0.01);
+    const Style keyed = doc.style();
+    const auto keys = [&] { return curve(doc.style().layers[0].cutoff).keys; };
+
+    // A drag: one undo entry; x stays strictly between the neighbours, y in the domain.
+    const std::size_t entries = doc.history().size();
+    moveKey(doc, 0, ParamId::Cutoff, 1, 1.5, 55.0, "drag");
+    moveKey(doc, 0, ParamId::Cutoff, 1, 5.0, -20.0, "drag");
+    doc.endEdit();
+    EXPECT_EQ(doc.history().size(), entries + 1);
+    EXPECT_GT(keys()[1].x, 1.99);
+    EXPECT_LT(keys()[1].x, 2.0);
+    EXPECT_DOUBLE_EQ(keys()[1].y, 0.01);
+    ASSERT_TRUE(doc.undo());
+    EXPECT_EQ(doc.style(), keyed);
+
+    deleteKey(doc, 0, ParamId::Cutoff, 1);
+    ASSERT_EQ(keys().size(), 2u);
+    EXPECT_EQ(keys()[1], (CurveKey{2.0, 70.0}));
+
+    // Time over [0, 4] s onto depth [0, 1]: x maps linearly.
+    setDriver(doc, 0, ParamId::Cutoff, Driver::Depth, {0.0, 4.0}, {0.0, 1.0});
+    EXPECT_EQ(curve(doc.style().layers[0].cutoff).driver, Driver::Depth);
+    EXPECT_DOUBLE_EQ(keys()[0].x, 0.0);
+    EXPECT_DOUBLE_EQ(keys()[1].x, 0.5);
+    setKeyInterpolation(doc, 0, ParamId::Cutoff, Interpolation::Constant);
+    EXPECT_EQ(curve(doc.style().layers[0].cutoff).interpolation, Interpolation::Constant);
+
+    // The last key deleted: constant at its value.
+    deleteKey(doc, 0, ParamId::Cutoff, 1);
+    deleteKey(doc, 0, ParamId::Cutoff, 0);
+    ASSERT_TRUE(doc.style().layers[0].cutoff.isConstant());
+    EXPECT_DOUBLE_EQ(doc.style().layers[0].cutoff.constant(), 30.0);
+    for (int i = 0; i < 5; ++i) {
+        ASSERT_TRUE(doc.undo());
+    }
+    EXPECT_EQ(doc.style(), keyed);
+
+    // Remove the animation: constant at the value for that driver value.
+    removeAnimation(doc, 0, ParamId::Cutoff, 1.5);
+    EXPECT_DOUBLE_EQ(doc.style().layers[0].cutoff.constant(), 60.0);
+    // A constant parameter given a driver: one key at the domain's start, the same look.
+    setDriver(doc, 0, ParamId::Falloff, Driver::Facing, {0, 1}, {0, 1});
+    EXPECT_EQ(curve(doc.style().layers[0].falloff).keys, (std::vector<CurveKey>{{0.0, 20.0}}));
+    // Out of range: nothing happens.
+    const std::size_t n = doc.history().size();
+    addKey(doc, 3, ParamId::Cutoff, 0.0);
+    moveKey(doc, 0, ParamId::Falloff, 7, 0, 0);
+    deleteKey(doc, 0, ParamId::Cutoff, 0);  // constant: no keys
+    EXPECT_EQ(doc.history().size(), n);
+}
+
+TEST(EditorKeys, CursorSampleDepthAndFacing) {
+    GBuffer g;
+    g.width = 3;
+    g.height = 1;
+    const float s = std::sqrt(0.5f);
+    g.nx = {0, 0, s};
+    g.ny = {0, 0, 0};
+    g.nz = {0, 1, s};
+    g.px = {0, 0, 0};
+    g.py = {0, 0, 0};
+    g.pz = {0, -3, -4};
+    Style style;
+    FrameContext ctx;
+    ctx.depthRange = std::array<double, 2>{2.0, 4.0};
+    EXPECT_FALSE(sampleCursor(g, 0, 0, style, ctx));  // background
+    EXPECT_FALSE(sampleCursor(g, 3, 0, style, ctx));  // outside
+    const auto a = sampleCursor(g, 1, 0, style, ctx);
+    ASSERT_TRUE(a);
+    EXPECT_TRUE(a->hasDepth);
+    EXPECT_DOUBLE_EQ(a->depth, 0.5);
+    EXPECT_NEAR(a->facing, 1.0, 1e-6);
+    const auto b = sampleCursor(g, 2, 0, style, ctx);
+    ASSERT_TRUE(b);
+    EXPECT_DOUBLE_EQ(b->depth, 1.0);
+    EXPECT_NEAR(b->facing, std::sqrt(0.5), 1e-6);
+    // The style's depth_range wins over the frame's (SPEC §6).
+    style.depthRange = DepthRange{3.0, 5.0};
+    EXPECT_DOUBLE_EQ(sampleCursor(g, 2, 0, style, ctx)->depth, 0.5);
+    // No range at all: no depth.
+    EXPECT_FALSE(sampleCursor(g, 2, 0, Style{}, FrameContext{})->hasDepth);
+
+    // Where the key buttons key.
+    Style lit;
+    Layer l;
+    l.light.space = LightSpace::View;
+    l.light.direction = Vec3d{0, 0.6, 0.8};
+    lit.layers.push_back(l);
+    DriverPositions pos;
+    pos.time = 1.25;
+    FrameContext view;
+    view.distance = 7.0;
+    EXPECT_EQ(driverPosition(lit, 0, Driver::Time, pos, view), 1.25);
+    EXPECT_FALSE(driverPosition(lit, 0, Driver::Depth, pos, view));  // no cursor sample yet
+    pos.cursor = a;
+    EXPECT_EQ(driverPosition(lit, 0, Driver::Depth, pos, view), 0.5);
+    EXPECT_NEAR(*driverPosition(lit, 0, Driver::Facing, pos, view), 1.0, 1e-6);
+    EXPECT_NEAR(*driverPosition(lit, 0, Driver::LightFacing, pos, view), 0.8, 1e-12);
+    EXPECT_EQ(driverPosition(lit, 0, Driver::Distance, pos, view), 7.0);
+    // The curve editor's domains.
+    Timeline t;
+    t.setFps(10);
+    t.setRange(0, 40);
+    EXPECT_EQ(driverDomain(Driver::Time, t, view, nullptr), (std::pair<double, double>{0.0, 4.0}));
+    EXPECT_EQ(driverDomain(Driver::Facing, t, view, nullptr), (std::pair<double, double>{0.0, 1.0}));
+    EXPECT_EQ(driverDomain(Driver::Distance, t, view, nullptr), (std::pair<double, double>{0.0, 14.0}));
+    const Curve late{Driver::Time, {{1.0, 0.0}, {6.0, 1.0}}, Interpolation::Linear};
+    EXPECT_EQ(driverDomain(Driver::Time, t, view, &late), (std::pair<double, double>{0.0, 6.0}));
+    EXPECT_EQ(keyAt(late, 5.96, keyTolerance(Driver::Time, t, {0, 6})), 1);
+    EXPECT_EQ(keyAt(late, 5.9, keyTolerance(Driver::Time, t, {0, 6})), -1);
+}
