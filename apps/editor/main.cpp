@@ -111,6 +111,10 @@ struct Args {
     std::string recovery;
     std::vector<std::string> show;
     int select = -1;
+    bool play = false;  // start playing the timeline (screenshots: one timeline frame per drawn frame)
+    double time = 0;
+    double fps = 24;
+    std::string range;  // A:B
 };
 
 int run(const Args& args) {
@@ -169,6 +173,22 @@ int run(const Args& args) {
         ImGui_ImplOpenGL3_Init("#version 450 core");
 
         editor_ui::EditorOptions options;
+        doc.timeline.setFps(args.fps);
+        if (!args.range.empty()) {
+            int a = 0, b = 0;
+            if (std::sscanf(args.range.c_str(), "%d:%d", &a, &b) != 2 || a < 0 || b < a) {
+                std::cerr << "primshade-editor: --range " << args.range << ": expected A:B with 0 <= A <= B\n";
+                status = 2;
+            }
+            doc.timeline.setRange(a, b);
+        }
+        doc.timeline.setTime(args.time);
+        if (args.play) {
+            doc.timeline.play();
+            if (!args.screenshot.empty()) {
+                options.playbackStep = 1.0 / doc.timeline.fps();
+            }
+        }
         if (benchmark) {
             options.fixedViewSize = std::make_pair(1280, 720);
         } else {
@@ -179,7 +199,7 @@ int run(const Args& args) {
         if (benchmark) {
             doc.setRecoveryPath({});
         }
-        {
+        if (status == 0) {
             editor_ui::Editor ui(*context, doc, options);
             g_editor = &ui;
             glfwSetDropCallback(window, onDrop);
@@ -278,6 +298,7 @@ int run(const Args& args) {
             } else {
                 // The title changes once the first frames are on screen (the GUI test waits for it).
                 std::string title = "primshade editor";
+                auto lastTick = std::chrono::steady_clock::now();
                 while (!ui.shouldQuit()) {
                     frame();
                     glfwSwapBuffers(window);
@@ -287,6 +308,14 @@ int run(const Args& args) {
                     }
                     if (ui.wantsFrames()) {
                         glfwPollEvents();
+                    } else if (ui.playing()) {
+                        // Playing: woken for the timeline's next frame (or an input before it).
+                        glfwWaitEventsTimeout(std::max(ui.secondsToNextFrame(), 0.001));
+                        const auto now = std::chrono::steady_clock::now();
+                        if (now - lastTick > std::chrono::seconds(1)) {
+                            ui.tick();
+                            lastTick = now;
+                        }
                     } else {
                         // Idle: sleep until an input, waking once a second for autosave and
                         // the style file changing on disk.
@@ -322,8 +351,13 @@ int main(int argc, char** argv) {
     app.add_option("--benchmark", args.benchmark, "edit: a parameter changes every frame; orbit: the camera turns")
         ->check(CLI::IsMember({"edit", "orbit"}));
     app.add_option("--size", args.size, "window size WxH (default 1600x1000)");
-    app.add_option("--show", args.show, "panels to show: profile, color, light, style, help, shape (screenshots)")
-        ->check(CLI::IsMember({"profile", "color", "light", "style", "help", "shape"}));
+    app.add_option("--show", args.show,
+                   "panels to show: profile, color, light, style, help, shape, curves (screenshots)")
+        ->check(CLI::IsMember({"profile", "color", "light", "style", "help", "shape", "curves"}));
+    app.add_flag("--play", args.play, "start playing the timeline (with --screenshot: one frame per drawn frame)");
+    app.add_option("--time", args.time, "the timeline's time at start, seconds (default 0)");
+    app.add_option("--fps", args.fps, "the timeline's frames per second (default 24)")->check(CLI::Range(1.0, 240.0));
+    app.add_option("--range", args.range, "the timeline's frame range A:B (default 0:96)");
     app.add_option("--select", args.select, "select layer N (0 = bottom) at start");
     app.add_option("--recovery", args.recovery, "the autosaved recovery file (default in ~/.config/primshade)");
     try {

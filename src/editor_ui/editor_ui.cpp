@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cfloat>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "animation_panels.hpp"
 #include "panels.hpp"
 #include "primshade/core/color.hpp"
 #include "primshade/core/error.hpp"
@@ -59,6 +61,25 @@ const char* const kDomainNames[] = {"cut-off (u / c)", "full (u / 180°)"};
 const char* const kSpaceNames[] = {"view (fixed to the camera)", "world (fixed in the scene)",
                                    "object (turns with the model)"};
 
+// The frame context of the view as last drawn (the key buttons' and curves' drivers).
+FrameContext viewContext(const Document& doc, const ViewRenderer& view) {
+    const RenderSettings settings =
+        editor::renderSettingsFor(doc, std::max(view.width(), 1), std::max(view.height(), 1));
+    return view.hasMesh() ? sceneFrameContext(view.camera(), settings, view.objectSphere())
+                          : sceneFrameContext(view.camera(), settings);
+}
+
+// Whether a parameter of `layer` is keyed on depth or facing (the cursor's values matter).
+bool keyedPerPixel(const Layer& layer) {
+    for (const editor::ParamInfo& info : editor::paramInfos()) {
+        const Curve* c = editor::layerParam(layer, info.id).curve();
+        if (c != nullptr && isPerPixel(c->driver)) {
+            return true;
+        }
+    }
+    return false;
+}
+
 }  // namespace
 
 struct Editor::State {
@@ -82,6 +103,11 @@ struct Editor::State {
     enum class Snap { Off, Once, Auto } snapArmed = Snap::Off;  // a tab to bring to the front on the next frame
     std::optional<editor::ShapeInfo> shape;
     std::uint64_t shapeMesh = ~0ull;
+    // The animation panels (timeline.cpp, curves.cpp) and the playback clock.
+    AnimationUi anim;
+    double drawnTime = 0;
+    bool wasPlaying = false;
+    std::chrono::steady_clock::time_point lastPlayTick;
 };
 
 Editor::Editor(gl::Context& context, Document& document, EditorOptions options)
@@ -201,6 +227,17 @@ void Editor::show(const std::string& what) {
         state_->showHelp = true;
     } else if (what == "shape") {
         state_->showShapeInfo = true;
+    } else if (what == "curves") {
+        state_->anim.showCurves = true;
+        const int sel = doc_.selected();
+        if (sel >= 0 && sel < static_cast<int>(doc_.style().layers.size())) {
+            for (const editor::ParamInfo& info : editor::paramInfos()) {
+                if (!editor::layerParam(doc_.style().layers[static_cast<std::size_t>(sel)], info.id).isConstant()) {
+                    state_->anim.curveParam = info.id;
+                    break;
+                }
+            }
+        }
     } else {
         state_->selectTab = what;
     }
@@ -216,10 +253,25 @@ void Editor::draw() {
     if (framesWanted_ > 0) {
         --framesWanted_;
     }
+    // Playback: the timeline moves by the wall time since the last draw (or a fixed step).
+    if (doc_.timeline.playing()) {
+        const auto now = std::chrono::steady_clock::now();
+        if (!state_->wasPlaying) {
+            state_->lastPlayTick = now;
+        }
+        const double dt =
+            options_.playbackStep.value_or(std::chrono::duration<double>(now - state_->lastPlayTick).count());
+        state_->lastPlayTick = now;
+        doc_.timeline.advance(std::min(dt, 0.5));
+    }
+    state_->wasPlaying = doc_.timeline.playing();
     handleShortcuts();
     drawMenuBar();
     drawLayerPanel();
     drawView();
+    if (state_->anim.showCurves) {
+        drawCurveEditor(doc_, state_->anim, viewContext(doc_, *view_));  // curves.cpp
+    }
     drawDialogs();
     if (state_->showHelp) {
         drawHelp();
@@ -280,6 +332,8 @@ void Editor::handleShortcuts() {
         state_->showHelp = !state_->showHelp;
     } else if (!ctrl && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Delete))) {
         doc_.deleteLayer(doc_.selected());
+    } else if (!ctrl && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space))) {
+        doc_.timeline.toggle();
     }
 }
 
@@ -643,18 +697,18 @@ void Editor::drawProfileTab(Layer& layer) {
     const RenderSettings settings =
         editor::renderSettingsFor(doc_, std::max(view_->width(), 1), std::max(view_->height(), 1));
     drawProfilePlot(doc_, layer, sceneFrameContext(view_->camera(), settings), state_->modifyAll, state_->modifyMode);
+    const FrameContext ctx = viewContext(doc_, *view_);
     for (const editor::ParamInfo& info : editor::paramInfos()) {
-        if (info.id == ParamId::Opacity) {
-            continue;
-        }
         ImGui::PushID(info.key);
         const Param& p = editor::layerParam(layer, info.id);
-        const std::string label = std::string(info.symbol) + "  " + info.label;
+        const std::string label = std::string(info.symbol) + (info.symbol[0] != '\0' ? "  " : "") + info.label;
+        drawKeyButton(doc_, state_->anim, doc_.selected(), info.id, ctx);  // timeline.cpp
+        ImGui::SameLine();
         if (p.isConstant()) {
             double v = p.constant();
             const double lo = info.min, hi = info.max;
             const std::string format = std::string(info.id == ParamId::Transition ? "%.2f" : "%.3f") + info.unit;
-            ImGui::SetNextItemWidth(250);
+            ImGui::SetNextItemWidth(230);
             const ImGuiSliderFlags flags = info.id == ParamId::Transition ? ImGuiSliderFlags_Logarithmic : 0;
             if (ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, &v, &lo, &hi, format.c_str(), flags)) {
                 doc_.setParam(info.id, v, state_->modifyAll, state_->modifyMode,
@@ -663,12 +717,12 @@ void Editor::drawProfileTab(Layer& layer) {
             if (ImGui::IsItemDeactivatedAfterEdit()) {
                 doc_.endEdit();
             }
+            if (ImGui::IsItemHovered()) {
+                ImGui::SetTooltip("%s (%s, from %g%s to %g%s)\n%s", info.label, info.key, info.min, info.unit, info.max,
+                                  info.unit, info.help);
+            }
         } else {
-            ImGui::TextDisabled("%s: driven by a curve (edit it in the style file)", label.c_str());
-        }
-        if (ImGui::IsItemHovered()) {
-            ImGui::SetTooltip("%s (%s, from %g%s to %g%s)\n%s", info.label, info.key, info.min, info.unit, info.max,
-                              info.unit, info.help);
+            drawKeyedSlider(doc_, state_->anim, doc_.selected(), info.id, label.c_str(), ctx, 230);  // timeline.cpp
         }
         ImGui::PopID();
     }
@@ -873,9 +927,13 @@ void Editor::renderViewIfNeeded(int w, int h) {
         drawnMesh_ = doc_.meshRevision();
         drawnRevision_ = ~0ull;
     }
-    if (drawnRevision_ == doc_.revision() && drawnView_ == doc_.viewRevision() && drawnW_ == w && drawnH_ == h) {
+    // A new time redraws only a style that changes with time (playback of a static style draws nothing).
+    const bool timeMoved = state_->drawnTime != doc_.timeline.time() && editor::dependsOnTime(doc_.style());
+    if (drawnRevision_ == doc_.revision() && drawnView_ == doc_.viewRevision() && drawnW_ == w && drawnH_ == h &&
+        !timeMoved) {
         return;
     }
+    state_->drawnTime = doc_.timeline.time();
     drawnRevision_ = doc_.revision();
     drawnView_ = doc_.viewRevision();
     drawnW_ = w;
@@ -903,7 +961,7 @@ void Editor::drawView() {
     ImGui::PopStyleVar();
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const float statusHeight = ImGui::GetTextLineHeightWithSpacing() + 4;
-    const int w = static_cast<int>(avail.x), h = static_cast<int>(avail.y - statusHeight);
+    const int w = static_cast<int>(avail.x), h = static_cast<int>(avail.y - statusHeight - kTimelineHeight);
     renderViewIfNeeded(w, h);
     const ImVec2 origin = ImGui::GetCursorScreenPos();
     const ImVec2 size(static_cast<float>(std::max(w, 1)), static_cast<float>(std::max(h, 1)));
@@ -916,11 +974,38 @@ void Editor::drawView() {
                      ImVec2(static_cast<float>(view_->width()) * scale, static_cast<float>(view_->height()) * scale),
                      ImVec2(0, 1), ImVec2(1, 0));
         ImGui::SetCursorScreenPos(origin);
+        // Anchored lights as pins (curves.cpp); hidden ones hollow where the G-buffer is at hand.
+        const Style& style = doc_.style();
+        if (std::any_of(style.layers.begin(), style.layers.end(),
+                        [](const Layer& L) { return L.enabled && L.light.anchor; })) {
+            drawAnchorPins(style, view_->camera(), view_->objectToWorld(),
+                           doc_.view.samples == 1 ? view_->gbuffer() : nullptr, view_->width(), view_->height(), origin,
+                           scale, doc_.selected());
+        }
     }
     ImGui::InvisibleButton(
         "view area", size,
         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight | ImGuiButtonFlags_MouseButtonMiddle);
     const ImGuiIO& io = ImGui::GetIO();
+    // The depth and facing under the cursor, for keys on those drivers (animation.hpp).
+    const int sel = doc_.selected();
+    const bool perPixel =
+        sel >= 0 && sel < static_cast<int>(doc_.style().layers.size()) &&
+        (keyedPerPixel(doc_.style().layers[static_cast<std::size_t>(sel)]) || state_->anim.showCurves);
+    if (perPixel && ImGui::IsItemHovered() && !ImGui::IsItemActive() &&
+        (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)) {
+        const float s = options_.fixedViewSize ? std::min(std::min(size.x / static_cast<float>(view_->width()),
+                                                                   size.y / static_cast<float>(view_->height())),
+                                                          1.0f)
+                                               : 1.0f;
+        if (const GBuffer* g = view_->gbuffer()) {
+            if (auto sample = editor::sampleCursor(*g, static_cast<int>((io.MousePos.x - origin.x) / s),
+                                                   static_cast<int>((io.MousePos.y - origin.y) / s), doc_.style(),
+                                                   viewContext(doc_, *view_))) {
+                state_->anim.cursor = sample;
+            }
+        }
+    }
     if (state_->snapArmed != State::Snap::Off && ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
         const float scale = options_.fixedViewSize ? std::min(std::min(size.x / static_cast<float>(view_->width()),
                                                                        size.y / static_cast<float>(view_->height())),
@@ -962,8 +1047,15 @@ void Editor::drawView() {
                            message_.c_str());
         ImGui::SameLine();
     }
+    if (perPixel && state_->anim.cursor) {
+        ImGui::TextDisabled("depth %.3f, facing %.3f  |", state_->anim.cursor->depth, state_->anim.cursor->facing);
+        ImGui::SameLine();
+    }
     ImGui::TextDisabled("drag: orbit, right drag: pan, wheel: zoom, F: frame all, H: help  |  %s, %dx%d, %s",
                         lastFrame_.path.c_str(), view_->width(), view_->height(), view_->rendererName().c_str());
+    // The timeline strip under the status line (timeline.cpp).
+    ImGui::SetCursorScreenPos(ImVec2(origin.x + 6, origin.y + size.y + statusHeight + 2));
+    drawTimeline(doc_, state_->anim, size.x - 12);
     ImGui::End();
 }
 

@@ -14,6 +14,16 @@ if(PRIMSHADE_XVFB_RUN AND PRIMSHADE_XDOTOOL AND TARGET primshade_editor_app)
             ${CMAKE_CURRENT_SOURCE_DIR}/editor_smoke.sh $<TARGET_FILE:primshade_editor_app> ${mesh}
             ${CMAKE_CURRENT_BINARY_DIR}/smoke)
   set_tests_properties(gui_editor_smoke PROPERTIES LABELS gui TIMEOUT 300)
+  # The timeline: playing an animated style, Space to play and pause, no CPU while paused.
+  find_program(PRIMSHADE_IM_COMPARE compare)
+  find_program(PRIMSHADE_IM_IMPORT import)
+  if(PRIMSHADE_IM_COMPARE AND PRIMSHADE_IM_IMPORT)
+    add_test(NAME gui_editor_play
+      COMMAND ${PRIMSHADE_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
+              ${CMAKE_CURRENT_SOURCE_DIR}/editor_play.sh $<TARGET_FILE:primshade_editor_app>
+              ${PROJECT_SOURCE_DIR}/styles/sunset.json ${CMAKE_CURRENT_BINARY_DIR}/play)
+    set_tests_properties(gui_editor_play PROPERTIES LABELS gui TIMEOUT 300)
+  endif()
 else()
   message(STATUS "xvfb-run, xdotool or the editor missing: the GUI smoke test is not added")
 endif()

@@ -27,6 +27,9 @@ struct EditorOptions {
     // space the view panel has.
     std::optional<std::pair<int, int>> fixedViewSize;
     std::filesystem::path recentFile;  // recent style files (empty: not kept)
+    // While playing, each draw advances the timeline by this many seconds instead of the
+    // wall time (deterministic screenshots of an animation); absent: real time.
+    std::optional<double> playbackStep;
 };
 
 class Editor {
@@ -56,6 +59,10 @@ public:
 
     // True while the UI needs more frames (an animation, a frame after an input).
     bool wantsFrames() const { return framesWanted_ > 0; }
+    // The timeline is playing: the host draws again after secondsToNextFrame() (a wait
+    // with that timeout), and sleeps without a timeout's need otherwise.
+    bool playing() const { return doc_.timeline.playing(); }
+    double secondsToNextFrame() const { return doc_.timeline.secondsToNextFrame(); }
 
     // The last view frame's timing and path (benchmarks, the status bar).
     const ViewFrameInfo& lastViewFrame() const { return lastFrame_; }
@@ -66,7 +73,8 @@ public:
     ViewRenderer& view() { return *view_; }
     const std::string& message() const { return message_; }
 
-    // Shows a panel: "profile", "color", "light", "style" (the layer tabs), "help", "shape".
+    // Shows a panel: "profile", "color", "light", "style" (the layer tabs), "help", "shape",
+    // "curves" (the curve editor, on the selected layer's first keyed parameter).
     void show(const std::string& what);
 
     // Turns the camera by `degrees` of azimuth (the orbit benchmark).
