@@ -5,15 +5,19 @@
 //                      (the floor: what any frame must do).
 //   BM_SequenceFrame:  one frame of a sequence on the reused SceneRenderer (G-buffer pass,
 //                      read-back, shading, PNG), time, turntable camera and light orbit
-//                      changing every frame, as `render --frames` runs it.
+//                      changing every frame, as `render --frames` runs it: the PNG of a
+//                      frame is written while the next one renders.
 //   BM_DeformingFrame: the same with a skinned mesh re-posed and re-prepared every frame
 //                      (FBX/animation_with_skeleton.fbx), and BM_PosePrepared alone.
 // Results: docs/PERFORMANCE.md ("Sequences").
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <future>
+#include <memory>
 #include <string>
 
+#include "primshade/core/memory.hpp"
 #include "primshade/core/style_io.hpp"
 #include "primshade/cpu/shade.hpp"
 #include "primshade/geometry/animation.hpp"
@@ -70,13 +74,23 @@ void BM_SequenceFrame(benchmark::State& state) {
     RenderSettings s = settings720();
     const OrbitParams base = s.camera;
     int frame = 0;
+    // As runRenderSequence (apps/cli/sequence.cpp): frame n's PNG is encoded and written on
+    // a second thread while frame n+1 renders.
+    std::future<void> writing;
     for (auto _ : state) {
         const double t = frameTime(frame++, 24);
         s.time = t;
         s.camera = turntableCamera(base, t, 4);
         s.lightTurnDeg = lightOrbitDegrees(t, 2);
-        const RenderResult result = r.render(style(), s);
-        writePng(kOut, cpu::encodeDisplay(result.image, result.frame));
+        auto result = std::make_shared<RenderResult>(r.render(style(), s));
+        if (writing.valid()) {
+            writing.get();
+        }
+        writing = std::async(std::launch::async,
+                             [result] { writePng(kOut, cpu::encodeDisplay(result->image, result->frame)); });
+    }
+    if (writing.valid()) {
+        writing.get();
     }
     std::filesystem::remove(kOut);
 }
@@ -115,6 +129,8 @@ BENCHMARK(BM_DeformingFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace
 
 int main(int argc, char** argv) {
+    // As `render --frames` runs (apps/cli/main.cpp): freed frame buffers stay in the heap.
+    primshade::retainFreedMemory();
     (void)skinned();  // import (a forked child) before any GL thread exists
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();

@@ -11,6 +11,7 @@
 
 #include "apps/cli/commands.hpp"
 #include "primshade/core/error.hpp"
+#include "primshade/core/memory.hpp"
 
 namespace {
 
@@ -19,6 +20,8 @@ constexpr const char* kVersion = PRIMSHADE_VERSION;
 }  // namespace
 
 int main(int argc, char** argv) {
+    // A sequence frees and allocates the same frame buffers every frame: keep them.
+    primshade::retainFreedMemory();
     CLI::App app{"primshade: dynamic stylized shading primitives (NPAR 2011) for 3D models and G-buffers", "primshade"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("primshade ") + kVersion);

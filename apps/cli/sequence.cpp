@@ -2,7 +2,8 @@
 // once, programs compiled once) renders every frame; each frame goes to its own file
 // (PNG, EXR or PFM named by the '#' pattern) or into one video through ffmpeg. Progress on
 // stderr; SIGINT and SIGTERM stop after the frame being written, so only whole frames and
-// a finished video carry final names.
+// a finished video carry final names. Each frame's encode and write overlaps the next
+// frame's render (one frame in flight).
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -115,18 +117,20 @@ private:
 
 void writeFrame(const fs::path& path, const RenderResult& result) {
     OutputSet outputs;
-    const fs::path tmp = outputs.add(path);
     std::string ext = path.extension().string();
     for (char& c : ext) {
         c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     }
-    if (ext == ".png") {
-        writePng(tmp, cpu::encodeDisplay(result.image, result.frame));
-    } else if (ext == ".exr") {
-        writeExr(tmp, cpu::encodeLinear(result.image, result.frame, 4));
-    } else {
-        writePfm(tmp, cpu::encodeLinear(result.image, result.frame, 3));
-    }
+    // write(): an error names the user's file, not the temporary.
+    outputs.write(path, [&](const fs::path& tmp) {
+        if (ext == ".png") {
+            writePng(tmp, cpu::encodeDisplay(result.image, result.frame));
+        } else if (ext == ".exr") {
+            writeExr(tmp, cpu::encodeLinear(result.image, result.frame, 4));
+        } else {
+            writePfm(tmp, cpu::encodeLinear(result.image, result.frame, 3));
+        }
+    });
     outputs.commit();
 }
 
@@ -290,6 +294,15 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
     if (video) {
         writer = std::make_unique<VideoWriter>(output, *video, settings.width, settings.height, args.fps);
     }
+    // Alpha that the output cannot hold: said once, before the frames (as for a still).
+    const bool pfmFrames = !video && fs::path(output).extension() == ".pfm";
+    if ((video || pfmFrames) && style.background.transparent) {
+        std::cerr << "primshade: warning: " << output.string()
+                  << (video ? ": videos have no alpha channel; the transparent background is composited over black"
+                            : ": PFM has no alpha channel; the transparent background is written as premultiplied "
+                              "RGB (black where uncovered)")
+                  << "; use PNG or EXR frames ('#' in the name) to keep alpha\n";
+    }
     std::optional<FramePattern> pattern;
     if (!video) {
         pattern.emplace(output);
@@ -298,6 +311,44 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
     Progress progress(range.count(), args.quiet);
     const auto start = std::chrono::steady_clock::now();
     int written = 0;
+    // Frame n is encoded and written on a second thread while frame n+1 renders. At most
+    // one frame is in flight, so files (and video frames) are written in order, memory
+    // holds two frames, and a stop (Ctrl+C) waits for the frame being written: only whole
+    // frames carry final names. An error while writing ends the run as it would inline.
+    struct InFlight {
+        int frame = 0;
+        std::string name;
+        RenderTimings timings;
+        std::chrono::steady_clock::time_point started;
+        std::future<double> encodeMs;
+    };
+    // On every way out (an exception included) the frame in flight is waited for: a future
+    // of std::async blocks in its destructor, and inFlight goes before `writer`.
+    std::optional<InFlight> inFlight;
+    std::chrono::steady_clock::time_point lastDone{};
+    const auto complete = [&] {
+        if (!inFlight) {
+            return;
+        }
+        const double encodeMs = inFlight->encodeMs.get();  // rethrows the writer's Error
+        ++written;
+        // A frame's cost is the time since the previous frame was done (the pipeline's rate).
+        const auto now = std::chrono::steady_clock::now();
+        const double ms =
+            std::chrono::duration<double, std::milli>(now - std::max(lastDone, inFlight->started)).count();
+        lastDone = now;
+        if (args.timings) {
+            const RenderTimings& t = inFlight->timings;
+            char buf[240];
+            std::snprintf(buf, sizeof buf,
+                          "timings: frame %d %.1f ms (G-buffer %.1f ms, shading %.1f ms, readback %.1f ms, resolve "
+                          "%.1f ms, encode+write %.1f ms, overlapped with the next frame)\n",
+                          inFlight->frame, ms, t.gbufferMs, t.shadeMs, t.readbackMs, t.resolveMs, encodeMs);
+            std::cerr << buf;
+        }
+        progress.frameDone(inFlight->frame, inFlight->name, ms);
+        inFlight.reset();
+    };
     for (int frame = range.first; frame <= range.last && gStopSignal == 0; ++frame) {
         const auto t0 = std::chrono::steady_clock::now();
         const double time = frameTime(frame, args.fps);
@@ -313,31 +364,31 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
         if (args.cameraFromFile) {
             settings.view = input.cameraAt(time, aspect, upAxisTransform(settings.up));
         }
-        const RenderResult result = renderer.render(style, settings);
-        std::string name;
+        auto result = std::make_shared<RenderResult>(renderer.render(style, settings));
+        complete();  // the previous frame, written meanwhile
+        InFlight next;
+        next.frame = frame;
+        next.timings = result->timings;
+        next.started = t0;
         if (writer) {
-            writer->addFrame(cpu::encodeDisplay(result.image, result.frame));
-            name = output.string();
+            next.name = output.string();
+            next.encodeMs = std::async(std::launch::async, [&writer, result] {
+                const auto t = std::chrono::steady_clock::now();
+                writer->addFrame(cpu::encodeDisplay(result->image, result->frame));
+                return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+            });
         } else {
             const fs::path path = pattern->name(frame);
-            writeFrame(path, result);
-            name = path.string();
+            next.name = path.string();
+            next.encodeMs = std::async(std::launch::async, [path, result] {
+                const auto t = std::chrono::steady_clock::now();
+                writeFrame(path, *result);
+                return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+            });
         }
-        ++written;
-        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        if (args.timings) {
-            char buf[200];
-            std::snprintf(buf, sizeof buf,
-                          "timings: frame %d %.1f ms (G-buffer %.1f ms, shading %.1f ms, readback %.1f ms, resolve "
-                          "%.1f ms, encode+write %.1f ms)\n",
-                          frame, ms, result.timings.gbufferMs, result.timings.shadeMs, result.timings.readbackMs,
-                          result.timings.resolveMs,
-                          ms - result.timings.gbufferMs - result.timings.shadeMs - result.timings.readbackMs -
-                              result.timings.resolveMs);
-            std::cerr << buf;
-        }
-        progress.frameDone(frame, name, ms);
+        inFlight = std::move(next);
     }
+    complete();
     if (writer && written > 0) {
         writer->finish();  // also when interrupted: the frames so far, playable
     }

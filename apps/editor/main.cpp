@@ -19,6 +19,7 @@
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
+#include "primshade/core/memory.hpp"
 #include "primshade/core/style_io.hpp"
 #include "primshade/editor/document.hpp"
 #include "primshade/editor_ui/editor_ui.hpp"
@@ -310,6 +311,7 @@ int run(const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    primshade::retainFreedMemory();  // frame buffers are reused, not faulted in per frame
     CLI::App app{"primshade-editor: design a shading style on your own model, interactively", "primshade-editor"};
     Args args;
     app.add_option("MESH", args.meshes, "mesh files (default: the built-in scene)");

@@ -13,6 +13,7 @@ add_library(primshade_core
   anchor.cpp
   presets.cpp
   profile_plot.cpp
+  memory.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/preset_table.cpp
 )
 

@@ -97,6 +97,55 @@ TEST_F(Cli, FramesToVideos) {
     EXPECT_EQ(listing(), (std::vector<std::string>{"v.gif", "v.mp4"}));
 }
 
+TEST_F(Cli, TransparentSequencesWarnWhereAlphaIsLost) {
+    // A video (and a PFM frame) has no alpha: one warning line, even with --quiet; PNG
+    // frames keep alpha and say nothing.
+    const std::string wrapped = " -s builtin:wrapped --size 32x24 -q --frames 0:1 --fps 12 -o ";
+    const Result mp4 = run("render" + wrapped + path("w.mp4").string());
+    ASSERT_EQ(mp4.code, 0) << mp4.err;
+    EXPECT_EQ(lineCount(mp4.err), 1) << mp4.err;
+    EXPECT_NE(mp4.err.find("w.mp4: videos have no alpha channel"), std::string::npos) << mp4.err;
+    const Result pfm = run("render" + wrapped + path("w_#.pfm").string());
+    ASSERT_EQ(pfm.code, 0) << pfm.err;
+    EXPECT_EQ(lineCount(pfm.err), 1) << pfm.err;
+    EXPECT_NE(pfm.err.find("PFM has no alpha channel"), std::string::npos) << pfm.err;
+    const Result png = run("render" + wrapped + path("w_#.png").string());
+    ASSERT_EQ(png.code, 0) << png.err;
+    EXPECT_EQ(png.err, "");
+    const Result opaque = run("render -s builtin:comic --size 32x24 -q --frames 0:1 -o " + path("c.mp4").string());
+    ASSERT_EQ(opaque.code, 0) << opaque.err;
+    EXPECT_EQ(opaque.err, "");
+}
+
+TEST_F(Cli, ASequenceThatCannotWriteNamesTheUsersFile) {
+    // The frame is written on the writer thread; its error ends the run as a still's would:
+    // one line naming the frame's own name (never the temporary), exit 1, nothing left.
+    if (::geteuid() == 0) {
+        // root writes into a read-only folder: a folder in the frame's place stops it.
+        fs::create_directories(path("x_1.png"));
+        const Result r = run("render --size 16x16 -q --frames 0:2 -o " + path("x_#.png").string());
+        EXPECT_EQ(r.code, 1) << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << r.err;
+        EXPECT_NE(r.err.find(path("x_1.png").string()), std::string::npos) << r.err;
+        EXPECT_EQ(r.err.find(".tmp"), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(path("x_2.png")));
+        fs::remove(path("x_1.png"));
+        fs::remove(path("x_0.png"));
+    } else {
+        fs::create_directories(path("ro"));
+        fs::permissions(path("ro"), fs::perms::owner_read | fs::perms::owner_exec);
+        const Result r = run("render --size 16x16 -q --frames 0:2 -o " + path("ro").string() + "/x_#.png");
+        fs::permissions(path("ro"), fs::perms::owner_all);
+        EXPECT_EQ(r.code, 1) << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << r.err;
+        EXPECT_NE(r.err.find("x_0.png"), std::string::npos) << r.err;
+        EXPECT_EQ(r.err.find(".tmp"), std::string::npos) << r.err;
+        EXPECT_TRUE(fs::is_empty(path("ro")));
+        fs::remove(path("ro"));
+    }
+    EXPECT_EQ(listing(), std::vector<std::string>{});
+}
+
 TEST_F(Cli, SequenceMisuseAndMissingFfmpeg) {
     for (const std::string& args :
          {std::string("--frames 0:3 -o ") + path("a.png").string(), "--frames 3:1 -o " + path("a_#.png").string(),
