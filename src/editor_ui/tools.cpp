@@ -6,6 +6,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -47,6 +48,39 @@ bool Editor::inspecting() const { return doc_.view.inspect != InspectChannel::No
 
 bool Editor::inspectingAovs() const {
     return doc_.view.inspect == InspectChannel::Angle || doc_.view.inspect == InspectChannel::Intensity;
+}
+
+void drawCurvatureHistogram(const editor::ShapeInfo& info) {
+    const float width = std::max(ImGui::GetContentRegionAvail().x, 120.0f);
+    const float height = 90;
+    const ImVec2 top = ImGui::GetCursorScreenPos();
+    // Labels under the bars first, then the bars as the last item (the caller's tooltip).
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    const double lo = info.histogramMin, hi = info.histogramMax;
+    char left[32], right[32];
+    std::snprintf(left, sizeof left, "%.3g", lo);
+    std::snprintf(right, sizeof right, "%.3g", hi);
+    const float labelY = top.y + height + 2;
+    const ImU32 grey = IM_COL32(180, 180, 180, 255);
+    dl->AddText(ImVec2(top.x, labelY), grey, left);
+    dl->AddText(ImVec2(top.x + width - ImGui::CalcTextSize(right).x, labelY), grey, right);
+    if (hi > lo && lo < 0.0 && hi > 0.0) {
+        const float zx = top.x + width * static_cast<float>(-lo / (hi - lo));
+        dl->AddLine(ImVec2(zx, top.y), ImVec2(zx, top.y + height + 4), IM_COL32(255, 210, 90, 200), 1.0f);
+        dl->AddText(ImVec2(zx - 3, labelY), IM_COL32(255, 210, 90, 255), "0");
+    }
+    char overlay[64];
+    std::snprintf(overlay, sizeof overlay, "κ × R, %zu bins", info.histogram.size());
+    ImGui::PlotHistogram("##curvature", info.histogram.data(), static_cast<int>(info.histogram.size()), 0, overlay,
+                         0.0f, FLT_MAX, ImVec2(width, height));
+    const bool hovered = ImGui::IsItemHovered();
+    ImGui::Dummy(ImVec2(width, ImGui::GetTextLineHeight()));
+    if (hovered) {
+        ImGui::SetTooltip(
+            "Vertices per curvature value κ × R, from concave (left) to convex (right); the range\n"
+            "is the 1st to the 99th percentile, widened to include 0 (the mark), the rest in the end bars.\n"
+            "μ moves edges where |κ| is large; χ sets how much κ it takes (κ·χ near 1 saturates).");
+    }
 }
 
 bool Editor::showTool(const std::string& what) {

@@ -8,6 +8,7 @@
 
 #include "primshade/editor/badf.hpp"
 #include "primshade/editor/inspect.hpp"
+#include "primshade/editor/shape_info.hpp"
 #include "primshade/editor_ui/editor_ui.hpp"
 #include "primshade/gl/overlay.hpp"
 
@@ -42,5 +43,9 @@ struct Editor::Tools {
     editor::InspectChannel inspectChannel = editor::InspectChannel::None;
     int inspectLayer = -2;
 };
+// shape info's curvature histogram: bars over the panel's width (ImGui 1.86's
+// PlotHistogram takes a width of -1 literally: the bars were not drawn), the range's ends
+// and a mark where κ = 0 below it, with a tooltip.
+void drawCurvatureHistogram(const editor::ShapeInfo& info);
 
 }  // namespace primshade::editor_ui
