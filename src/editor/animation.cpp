@@ -406,4 +406,147 @@ void removeAnimation(Document& doc, int layer, ParamId id, double x) {
     doc.endEdit();
 }
 
+// --- keyed ramps ------------------------------------------------------------------------
+
+int rampKeyAt(const RampCurve& ramp, double x, double tolerance) {
+    int best = -1;
+    double bestDistance = 0;
+    for (std::size_t i = 0; i < ramp.keys.size(); ++i) {
+        const double d = std::abs(ramp.keys[i].x - x);
+        if (d <= tolerance && (best < 0 || d < bestDistance)) {
+            best = static_cast<int>(i);
+            bestDistance = d;
+        }
+    }
+    return best;
+}
+
+void addRampKey(Document& doc, int layer, double x, Driver driverIfPlain, double tolerance) {
+    if (layer < 0 || layer >= static_cast<int>(doc.style().layers.size()) || !std::isfinite(x)) {
+        return;
+    }
+    doc.edit("key colour profile", [&](Style& s) {
+        RampParam& r = s.layers[static_cast<std::size_t>(layer)].ramp;
+        if (const Ramp* plain = std::get_if<Ramp>(&r)) {
+            r = RampCurve{driverIfPlain, {RampKey{x, *plain}}, Interpolation::Linear};
+            return;
+        }
+        auto& rc = std::get<RampCurve>(r);
+        if (rampKeyAt(rc, x, tolerance) >= 0) {
+            return;
+        }
+        RampKey key{x, evaluateRamp(rc, x)};
+        const auto at = std::lower_bound(rc.keys.begin(), rc.keys.end(), x,
+                                         [](const RampKey& k, double value) { return k.x < value; });
+        if (at != rc.keys.end() && at->x == x) {
+            return;
+        }
+        rc.keys.insert(at, std::move(key));
+    });
+    doc.endEdit();
+}
+
+void deleteRampKey(Document& doc, int layer, int key) {
+    if (layer < 0 || layer >= static_cast<int>(doc.style().layers.size())) {
+        return;
+    }
+    const auto* rc = std::get_if<RampCurve>(&doc.style().layers[static_cast<std::size_t>(layer)].ramp);
+    if (rc == nullptr || key < 0 || key >= static_cast<int>(rc->keys.size())) {
+        return;
+    }
+    doc.edit("delete colour profile key", [&](Style& s) {
+        RampParam& r = s.layers[static_cast<std::size_t>(layer)].ramp;
+        auto& curve = std::get<RampCurve>(r);
+        if (curve.keys.size() == 1) {
+            Ramp last = curve.keys.front().ramp;
+            r = std::move(last);
+            return;
+        }
+        curve.keys.erase(curve.keys.begin() + key);
+    });
+    doc.endEdit();
+}
+
+namespace {
+
+// The stop a ramp has at `pos`: colour and alpha blended linearly between its neighbours
+// (a stop inserted there changes the look as little as a straight blend can).
+RampStop stopAt(const Ramp& r, double pos) {
+    const auto& st = r.stops;
+    if (pos <= st.front().pos) {
+        return RampStop{pos, st.front().color, st.front().alpha};
+    }
+    for (std::size_t i = 1; i < st.size(); ++i) {
+        if (pos <= st[i].pos) {
+            const double span = st[i].pos - st[i - 1].pos;
+            const double t = span > 0 ? (pos - st[i - 1].pos) / span : 0.0;
+            const auto mix = [t](double a, double b) { return a + (b - a) * t; };
+            return RampStop{pos,
+                            Color{mix(st[i - 1].color.r, st[i].color.r), mix(st[i - 1].color.g, st[i].color.g),
+                                  mix(st[i - 1].color.b, st[i].color.b)},
+                            mix(st[i - 1].alpha, st[i].alpha)};
+        }
+    }
+    return RampStop{pos, st.back().color, st.back().alpha};
+}
+
+// The first index where two stop lists differ (the stop added or deleted).
+std::size_t firstDifference(const std::vector<RampStop>& a, const std::vector<RampStop>& b) {
+    std::size_t i = 0;
+    while (i < a.size() && i < b.size() && a[i] == b[i]) {
+        ++i;
+    }
+    return i;
+}
+
+}  // namespace
+
+void editRampKey(Document& doc, int layer, int key, const std::string& label, const std::function<void(Ramp&)>& change,
+                 const std::string& coalesceKey) {
+    if (layer < 0 || layer >= static_cast<int>(doc.style().layers.size())) {
+        return;
+    }
+    const auto* rc = std::get_if<RampCurve>(&doc.style().layers[static_cast<std::size_t>(layer)].ramp);
+    if (rc == nullptr || key < 0 || key >= static_cast<int>(rc->keys.size())) {
+        return;
+    }
+    doc.edit(
+        label,
+        [&](Style& s) {
+            auto& curve = std::get<RampCurve>(s.layers[static_cast<std::size_t>(layer)].ramp);
+            const auto k = static_cast<std::size_t>(key);
+            const Ramp before = curve.keys[k].ramp;
+            Ramp after = before;
+            change(after);
+            if (after.stops.empty()) {
+                return;  // a ramp keeps at least one stop
+            }
+            for (std::size_t j = 0; j < curve.keys.size(); ++j) {
+                Ramp& r = curve.keys[j].ramp;
+                if (j == k) {
+                    r = after;
+                    continue;
+                }
+                if (after.stops.size() == before.stops.size() + 1) {
+                    const std::size_t i = std::min(firstDifference(before.stops, after.stops), r.stops.size());
+                    // At the same place in this key's order (its stops may sit elsewhere).
+                    const double lo = i > 0 ? r.stops[i - 1].pos : 0.0;
+                    const double hi = i < r.stops.size() ? r.stops[i].pos : 1.0;
+                    const RampStop added = stopAt(r, std::clamp(after.stops[i].pos, lo, std::max(lo, hi)));
+                    r.stops.insert(r.stops.begin() + static_cast<std::ptrdiff_t>(i), added);
+                } else if (after.stops.size() + 1 == before.stops.size()) {
+                    const std::size_t i = firstDifference(after.stops, before.stops);
+                    if (i < r.stops.size()) {
+                        r.stops.erase(r.stops.begin() + static_cast<std::ptrdiff_t>(i));
+                    }
+                }
+                r.interpolation = after.interpolation;
+                r.domain = after.domain;
+                r.offset = after.offset;
+                r.slope = after.slope;
+            }
+        },
+        coalesceKey);
+}
+
 }  // namespace primshade::editor

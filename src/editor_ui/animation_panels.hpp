@@ -35,6 +35,11 @@ inline constexpr float kTimelineHeight = 34.0f;
 // a key there or deletes it; a right click opens the curve editor on the parameter.
 void drawKeyButton(editor::Document& doc, AnimationUi& ui, int layer, editor::ParamId id, const FrameContext& ctx);
 
+// The colour tab's key button for the layer's ramp (as drawKeyButton), with the keys of a
+// keyed ramp as buttons that go to them (time). Returns the key at the current driver
+// value (the one the ramp editor edits), or -1.
+int drawRampKeyButton(editor::Document& doc, AnimationUi& ui, int layer, const FrameContext& ctx);
+
 // A slider for a keyed parameter: its value at the current driver value; a drag keys it
 // there. Greyed out when the driver value is not known (hover the model first).
 void drawKeyedSlider(editor::Document& doc, AnimationUi& ui, int layer, editor::ParamId id, const char* label,

@@ -728,7 +728,12 @@ void Editor::drawProfileTab(Layer& layer) {
     }
 }
 
-void Editor::drawColorTab(Layer& layer) { drawRampEditor(doc_, layer, state_->selectedStop); }
+void Editor::drawColorTab(Layer& layer) {
+    // The key button of the ramp (timeline.cpp); a keyed ramp is edited at the key there.
+    const int key = drawRampKeyButton(doc_, state_->anim, doc_.selected(), viewContext(doc_, *view_));
+    layer = doc_.style().layers[static_cast<std::size_t>(doc_.selected())];
+    drawRampEditor(doc_, layer, state_->selectedStop, key);
+}
 
 void Editor::drawLightTab(Layer& layer) {
     const int sel = doc_.selected();

@@ -117,15 +117,26 @@ void drawProfilePlot(editor::Document& doc, const Layer& layer, const FrameConte
     ImGui::TextDisabled("I(u) on K(u); drag c (red) and f (blue)");
 }
 
-void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop) {
+void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop, int rampKey) {
     const Ramp* ramp = plainRamp(layer);
+    const auto* keyed = std::get_if<RampCurve>(&layer.ramp);
+    if (keyed != nullptr && rampKey >= 0 && rampKey < static_cast<int>(keyed->keys.size())) {
+        ramp = &keyed->keys[static_cast<std::size_t>(rampKey)].ramp;  // the key being edited
+    }
     if (ramp == nullptr) {
         ImGui::TextWrapped(
-            "This layer's colour profile is keyed on a driver (a ramp curve): edit it in the style file.");
+            "The colour profile is keyed on %s: go to one of its keys (the buttons above) or add a key here "
+            "(the diamond) to edit it.",
+            editor::driverName(keyed != nullptr ? keyed->driver : Driver::Time));
         return;
     }
     const int sel = doc.selected();
     const auto edit = [&](const char* label, const std::function<void(Ramp&)>& change, const std::string& key = {}) {
+        if (keyed != nullptr) {  // every key keeps the same stops (animation.hpp)
+            editor::editRampKey(doc, sel, rampKey, label, change,
+                                key.empty() ? std::string() : key + ":" + std::to_string(sel));
+            return;
+        }
         doc.edit(
             label, [&](Style& s) { change(std::get<Ramp>(s.layers[static_cast<std::size_t>(sel)].ramp)); },
             key.empty() ? std::string() : key + ":" + std::to_string(sel));

@@ -12,7 +12,8 @@ void drawProfilePlot(editor::Document& doc, const Layer& layer, const FrameConte
                      editor::ModifyMode mode);
 
 // The colour tab: the ramp editor (stops, colour and alpha, interpolation, domain,
-// Offset and Slope). `selectedStop` is the stop being edited.
-void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop);
+// Offset and Slope). `selectedStop` is the stop being edited. A keyed ramp is edited at
+// key `rampKey` (editor::editRampKey keeps the keys' stop counts equal); -1: not editable.
+void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop, int rampKey = -1);
 
 }  // namespace primshade::editor_ui

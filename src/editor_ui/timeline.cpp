@@ -193,6 +193,73 @@ void drawKeyButton(editor::Document& doc, AnimationUi& ui, int layer, ParamId id
     }
 }
 
+int drawRampKeyButton(editor::Document& doc, AnimationUi& ui, int layer, const FrameContext& ctx) {
+    const auto keyAtNow = [&](Driver& driver, std::optional<double>& at, double& tolerance) {
+        const auto* rc = std::get_if<RampCurve>(&doc.style().layers[static_cast<std::size_t>(layer)].ramp);
+        driver = rc != nullptr ? rc->driver : Driver::Time;
+        at = editor::driverPosition(doc.style(), layer, driver, driverPositions(doc, ui), ctx);
+        tolerance =
+            editor::keyTolerance(driver, doc.timeline, editor::driverDomain(driver, doc.timeline, ctx, nullptr));
+        return rc != nullptr && at ? editor::rampKeyAt(*rc, *at, tolerance) : -1;
+    };
+    Driver driver = Driver::Time;
+    std::optional<double> at;
+    double tolerance = 0;
+    const int key = keyAtNow(driver, at, tolerance);
+    const bool keyed = std::holds_alternative<RampCurve>(doc.style().layers[static_cast<std::size_t>(layer)].ramp);
+    const float size = ImGui::GetFrameHeight();
+    const ImVec2 p = ImGui::GetCursorScreenPos();
+    ImGui::InvisibleButton("rampkey", ImVec2(size * 0.8f, size));
+    const ImVec2 c(p.x + size * 0.4f, p.y + size * 0.5f);
+    diamond(ImGui::GetWindowDrawList(), c, size * 0.3f, keyed ? kKeyColor : kOffColor, key >= 0);
+    if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
+        if (key >= 0) {
+            editor::deleteRampKey(doc, layer, key);
+        } else if (at) {
+            editor::addRampKey(doc, layer, *at, Driver::Time, tolerance);
+        }
+    }
+    if (ImGui::IsItemHovered()) {
+        if (!at) {
+            ImGui::SetTooltip("The colour profile is keyed on %s: hover the model to choose where to key.",
+                              editor::driverName(driver));
+        } else if (key >= 0) {
+            ImGui::SetTooltip("Delete the colour profile's key at %s.", describe(driver, *at).c_str());
+        } else {
+            ImGui::SetTooltip("Key the colour profile at %s (as it is there); the ramp editor then edits that key.",
+                              describe(driver, *at).c_str());
+        }
+    }
+    ImGui::SameLine();
+    const auto* rc = std::get_if<RampCurve>(&doc.style().layers[static_cast<std::size_t>(layer)].ramp);
+    if (rc == nullptr) {
+        ImGui::TextDisabled("K: not keyed");
+    } else {
+        ImGui::TextDisabled("K keyed on %s:", editor::driverName(driver));
+        for (std::size_t i = 0; i < rc->keys.size() && i < 12; ++i) {
+            ImGui::SameLine();
+            ImGui::PushID(static_cast<int>(i));
+            const bool here = static_cast<int>(i) == key;
+            if (here) {
+                ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.75f, 0.6f, 0.15f, 1.0f));
+            }
+            const std::string label = std::to_string(i + 1);
+            if (ImGui::SmallButton(label.c_str()) && driver == Driver::Time) {
+                doc.timeline.setTime(rc->keys[i].x);
+            }
+            if (here) {
+                ImGui::PopStyleColor();
+            }
+            if (ImGui::IsItemHovered()) {
+                ImGui::SetTooltip("Key %zu at %s%s", i + 1, describe(driver, rc->keys[i].x).c_str(),
+                                  driver == Driver::Time ? ": click to go there" : "");
+            }
+            ImGui::PopID();
+        }
+    }
+    return keyAtNow(driver, at, tolerance);
+}
+
 void drawKeyedSlider(editor::Document& doc, AnimationUi& ui, int layer, ParamId id, const char* label,
                      const FrameContext& ctx, float width) {
     const KeyState k = keyState(doc, ui, layer, id, ctx);

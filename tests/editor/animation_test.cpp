@@ -309,3 +309,60 @@ TEST(EditorKeys, CursorSampleDepthAndFacing) {
     EXPECT_EQ(keyAt(late, 5.96, keyTolerance(Driver::Time, t, {0, 6})), 1);
     EXPECT_EQ(keyAt(late, 5.9, keyTolerance(Driver::Time, t, {0, 6})), -1);
 }
+
+TEST(EditorKeys, KeyedRampsKeepOneStopCountAndUndo) {
+    Document doc = oneLayer();
+    Ramp plain;
+    plain.stops = {RampStop{0.0, Color{1, 0, 0}, 1}, RampStop{1.0, Color{0, 0, 1}, 1}};
+    doc.edit("ramp", [&](Style& s) { s.layers[0].ramp = plain; });
+    const Style original = doc.style();
+    const auto keyed = [&]() -> const RampCurve& { return std::get<RampCurve>(doc.style().layers[0].ramp); };
+
+    addRampKey(doc, 0, 1.0);  // one key: the same look at any time
+    ASSERT_TRUE(std::holds_alternative<RampCurve>(doc.style().layers[0].ramp));
+    EXPECT_EQ(keyed().keys.size(), 1u);
+    EXPECT_EQ(keyed().keys[0].ramp, plain);
+    EXPECT_EQ(keyed().driver, Driver::Time);
+    const auto stopsAt = [&](double t) { return resolveFrame(doc.style(), at(t)).stops; };
+    const auto plainStops = resolveFrame(original, at(0)).stops;
+    ASSERT_EQ(stopsAt(5.0).size(), plainStops.size());
+    for (std::size_t i = 0; i < plainStops.size(); ++i) {
+        EXPECT_EQ(stopsAt(5.0)[i].color[0], plainStops[i].color[0]);
+        EXPECT_EQ(stopsAt(5.0)[i].color[2], plainStops[i].color[2]);
+    }
+
+    addRampKey(doc, 0, 3.0, Driver::Time, 0.01);  // the ramp as it is at 3 s: key 0's
+    ASSERT_EQ(keyed().keys.size(), 2u);
+    EXPECT_EQ(keyed().keys[1].ramp, plain);
+    // Key 1's first stop turns green: at 3 s the frame has it, at 1 s not, at 2 s half way.
+    editRampKey(doc, 0, 1, "stop colour", [](Ramp& r) { r.stops[0].color = Color{0, 1, 0}; });
+    EXPECT_EQ(stopsAt(3.0)[0].color[1], 1.0f);
+    EXPECT_EQ(stopsAt(1.0)[0].color[1], 0.0f);
+    EXPECT_FLOAT_EQ(stopsAt(2.0)[0].color[1], 0.5f);
+
+    // A stop added on key 1 is added on key 0 too, with key 0's colour there (a blend).
+    editRampKey(doc, 0, 1, "add ramp stop", [](Ramp& r) {
+        r.stops.insert(r.stops.begin() + 1, RampStop{0.25, Color{1, 1, 1}, 1});
+    });
+    ASSERT_EQ(keyed().keys[0].ramp.stops.size(), 3u);
+    ASSERT_EQ(keyed().keys[1].ramp.stops.size(), 3u);
+    EXPECT_EQ(keyed().keys[0].ramp.stops[1], (RampStop{0.25, Color{0.75, 0, 0.25}, 1}));
+    EXPECT_EQ(keyed().keys[1].ramp.stops[1], (RampStop{0.25, Color{1, 1, 1}, 1}));
+    EXPECT_NO_THROW(resolveFrame(doc.style(), at(2.0)));
+    // Offset, slope, domain, interpolation: on every key (the first key's are the ones used).
+    editRampKey(doc, 0, 1, "ramp offset", [](Ramp& r) { r.offset = 0.5; });
+    EXPECT_EQ(keyed().keys[0].ramp.offset, 0.5);
+    // A stop deleted on key 0 goes from key 1 too.
+    editRampKey(doc, 0, 0, "delete ramp stop", [](Ramp& r) { r.stops.erase(r.stops.begin()); });
+    ASSERT_EQ(keyed().keys[1].ramp.stops.size(), 2u);
+    EXPECT_EQ(keyed().keys[1].ramp.stops[0].pos, 0.25);
+    // Deleting every key leaves the last key's ramp, plain.
+    deleteRampKey(doc, 0, 0);
+    deleteRampKey(doc, 0, 0);
+    ASSERT_TRUE(std::holds_alternative<Ramp>(doc.style().layers[0].ramp));
+    EXPECT_EQ(std::get<Ramp>(doc.style().layers[0].ramp).stops.size(), 2u);
+    for (int i = 0; i < 8; ++i) {
+        ASSERT_TRUE(doc.undo());
+    }
+    EXPECT_EQ(doc.style(), original);
+}

@@ -4,6 +4,7 @@
 // the document's style.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -131,5 +132,23 @@ void setDriver(Document& doc, int layer, ParamId id, Driver driver, std::pair<do
 void setKeyInterpolation(Document& doc, int layer, ParamId id, Interpolation interpolation);
 // The parameter becomes constant at its value for driver value x (no more keys).
 void removeAnimation(Document& doc, int layer, ParamId id, double x);
+
+// --- keyed ramps (the colour tab's key button) ------------------------------------------
+
+// The index of the key of `ramp` within `tolerance` of x (the nearest), or -1.
+int rampKeyAt(const RampCurve& ramp, double x, double tolerance);
+// A key at x holding the ramp as it is there (evaluateRamp): a plain ramp becomes a ramp
+// keyed on `driverIfPlain` with this one key; a keyed ramp gets a key (none when one is
+// within `tolerance`).
+void addRampKey(Document& doc, int layer, double x, Driver driverIfPlain = Driver::Time, double tolerance = 0);
+// Deletes key `key` of a keyed ramp; the last key's removal leaves its ramp, plain.
+void deleteRampKey(Document& doc, int layer, int key);
+// Edits key `key` of a keyed ramp with `change` (the ramp editor's edits), keeping the
+// keyed ramp valid (SPEC §6): a stop added or deleted is added (with the colour and alpha
+// each key ramp has at that position) or deleted in every key; interpolation, domain,
+// offset and slope (the first key's are used) are set on every key. Coalesces under
+// `coalesceKey`.
+void editRampKey(Document& doc, int layer, int key, const std::string& label, const std::function<void(Ramp&)>& change,
+                 const std::string& coalesceKey = {});
 
 }  // namespace primshade::editor
