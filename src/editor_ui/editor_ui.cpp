@@ -26,6 +26,7 @@
 #include "primshade/editor/snap.hpp"
 #include "primshade/geometry/import.hpp"
 #include "primshade/gl/context.hpp"
+#include "tools.hpp"
 
 namespace primshade::editor_ui {
 
@@ -238,6 +239,8 @@ void Editor::show(const std::string& what) {
                 }
             }
         }
+    } else if (showTool(what)) {
+        doc_.touchView();
     } else {
         state_->selectTab = what;
     }
@@ -272,6 +275,7 @@ void Editor::draw() {
     if (state_->anim.showCurves) {
         drawCurveEditor(doc_, state_->anim, viewContext(doc_, *view_));  // curves.cpp
     }
+    drawBadfWindow();
     drawDialogs();
     if (state_->showHelp) {
         drawHelp();
@@ -334,6 +338,8 @@ void Editor::handleShortcuts() {
         doc_.deleteLayer(doc_.selected());
     } else if (!ctrl && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space))) {
         doc_.timeline.toggle();
+    } else if (!ctrl) {
+        handleToolShortcuts();
     }
 }
 
@@ -476,6 +482,8 @@ void Editor::drawMenuBar() {
             }
             ImGui::EndMenu();
         }
+        drawViewToolsMenu();
+        ImGui::Separator();
         if (ImGui::MenuItem("Keyboard shortcuts", "H")) {
             state_->showHelp = !state_->showHelp;
         }
@@ -946,6 +954,10 @@ void Editor::renderViewIfNeeded(int w, int h) {
     try {
         RenderSettings settings = editor::renderSettingsFor(doc_, w, h);
         ViewOptions options;
+        if (inspectingAovs()) {  // sci mode u and I: the engine's AOVs at the view's size
+            options.aovs = true;
+            settings.samples = 1;
+        }
         // Anchored lights (auto snap) solved for this camera (core/anchor.hpp).
         const FrameContext ctx = sceneFrameContext(sceneCamera(view_->objectSphere(), settings), settings);
         lastFrame_ = view_->render(editor::withAnchorsSolved(doc_.viewStyle(), ctx), settings, options);
@@ -987,6 +999,7 @@ void Editor::drawView() {
                            doc_.view.samples == 1 ? view_->gbuffer() : nullptr, view_->width(), view_->height(), origin,
                            scale, doc_.selected());
         }
+        drawViewTools(origin.x, origin.y, scale);
     }
     ImGui::InvisibleButton(
         "view area", size,
@@ -1255,19 +1268,7 @@ void Editor::drawShapeInfo() {
                 info.boundsMin[2], info.boundsMax[0], info.boundsMax[1], info.boundsMax[2]);
     ImGui::Text("bounding radius R = %.4g", info.radius);
     ImGui::Text("curvature κ (× R): %.3g to %.3g", info.curvatureMin, info.curvatureMax);
-    const std::string overlay = "0 at " +
-                                std::to_string(info.curvatureMax > info.curvatureMin
-                                                   ? (0.0 - info.curvatureMin) / (info.curvatureMax - info.curvatureMin)
-                                                   : 0.0)
-                                    .substr(0, 4) +
-                                " of the range";
-    ImGui::PlotHistogram("##curvature", info.histogram.data(), static_cast<int>(info.histogram.size()), 0,
-                         overlay.c_str(), 0.0f, FLT_MAX, ImVec2(-1, 90));
-    if (ImGui::IsItemHovered()) {
-        ImGui::SetTooltip(
-            "Vertices per curvature value, from the lowest (concave) to the highest (convex).\n"
-            "μ moves edges where |κ| is large; χ sets how much κ it takes (κ·χ near 1 saturates).");
-    }
+    drawCurvatureHistogram(info);  // tools.cpp (with its tooltip)
     ImGui::Text("tangents: from %s", info.tangentSource.c_str());
     ImGui::End();
 }
@@ -1293,6 +1294,10 @@ void Editor::drawHelp() {
         {"Ctrl+C, Ctrl+V", "copy, paste the colour profile"},
         {"Ctrl+click a layer", "select several (modif all, paste)"},
         {"double-click a layer", "rename"},
+        {"W, G", "wireframe, light gizmos"},
+        {"B", "show the BADF grids"},
+        {"I", "sci mode: n, κ, u, I, off"},
+        {"Space", "play, pause the timeline"},
         {"H, F1", "this help"},
         {"Ctrl+Q", "quit"},
     };
