@@ -184,9 +184,9 @@ int run(const Args& args) {
             doc.timeline.setRange(a, b);
         }
         doc.timeline.setTime(args.time);
-        if (args.play) {
+        if (args.play || (benchmark && args.benchmark == "play")) {
             doc.timeline.play();
-            if (!args.screenshot.empty()) {
+            if (!args.screenshot.empty() || benchmark) {
                 options.playbackStep = 1.0 / doc.timeline.fps();
             }
         }
@@ -248,6 +248,8 @@ int run(const Args& args) {
                     const auto t0 = std::chrono::steady_clock::now();
                     if (orbit) {
                         ui.orbitBy(2.0);
+                    } else if (args.benchmark == "play") {
+                        // The timeline moves one frame per drawn frame (EditorOptions::playbackStep).
                     } else {
                         const Layer& L = doc.style().layers.at(0);
                         const double c = L.cutoff.isConstant() ? L.cutoff.constant() : 90.0;
@@ -350,8 +352,9 @@ int main(int argc, char** argv) {
     app.add_option("--benchmark-frames", args.benchmarkFrames,
                    "render N frames with the view at 1280x720, print the mean")
         ->check(CLI::Range(1, 100000));
-    app.add_option("--benchmark", args.benchmark, "edit: a parameter changes every frame; orbit: the camera turns")
-        ->check(CLI::IsMember({"edit", "orbit"}));
+    app.add_option("--benchmark", args.benchmark,
+                   "edit: a parameter changes every frame; orbit: the camera turns; play: the timeline plays")
+        ->check(CLI::IsMember({"edit", "orbit", "play"}));
     app.add_option("--size", args.size, "window size WxH (default 1600x1000)");
     app.add_option("--show", args.show,
                    "panels to show: profile, color, light, style, help, shape, curves; tools: badf, badf-fs, "
