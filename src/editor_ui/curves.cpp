@@ -35,10 +35,11 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
         ImGui::End();
         return;
     }
-    const Layer& L = doc.style().layers[static_cast<std::size_t>(layer)];
+    // Copies: the edits below replace the document's style.
+    const Layer L = doc.style().layers[static_cast<std::size_t>(layer)];
     const ParamId id = ui.curveParam;
     const editor::ParamInfo& info = editor::paramInfo(id);
-    const Param& p = editor::layerParam(L, id);
+    Param p = editor::layerParam(L, id);
     const Curve* c = p.curve();
 
     // The parameter, its driver and interpolation.
@@ -69,6 +70,8 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
         editor::setDriver(doc, layer, id, next, editor::driverDomain(driver, doc.timeline, ctx, c),
                           editor::driverDomain(next, doc.timeline, ctx, nullptr));
         ui.selectedKey = -1;
+        ImGui::End();  // the next frame plots the new driver
+        return;
     }
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip(
@@ -114,7 +117,8 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
                               editor::driverName(driver));
         }
     }
-    c = editor::layerParam(doc.style().layers[static_cast<std::size_t>(layer)], id).curve();  // after the edits
+    p = editor::layerParam(doc.style().layers[static_cast<std::size_t>(layer)], id);  // after the edits
+    c = p.curve();
 
     // The plot: the curve over the driver's domain, the keys, the current driver value.
     const ImVec2 avail = ImGui::GetContentRegionAvail();
@@ -219,7 +223,8 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
         editor::setKeyValue(doc, layer, id, x, yAt(io.MousePos.y), tolerance, driver);
         doc.endEdit();
     }
-    c = editor::layerParam(doc.style().layers[static_cast<std::size_t>(layer)], id).curve();
+    p = editor::layerParam(doc.style().layers[static_cast<std::size_t>(layer)], id);
+    c = p.curve();
     if (c != nullptr) {
         for (std::size_t i = 0; i < c->keys.size(); ++i) {
             const ImVec2 k(X(c->keys[i].x), Y(std::clamp(c->keys[i].y, yLo, yHi)));
