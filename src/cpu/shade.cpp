@@ -39,15 +39,27 @@ void parallelPixels(std::size_t count, int threads, const Body& body, std::size_
     }
 }
 
+// Sizes an image to w x h x c, keeping its buffer (and its contents) when it holds as many
+// values: a frame loop's later frames allocate and clear nothing.
+void fit(ImageF& image, int w, int h, int c) {
+    image.width = w, image.height = h, image.channels = c;
+    image.data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(c));
+}
+
+void fitOutputs(ShadedImage& out, const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+    fit(out.color, g.width, g.height, 4);
+    const std::size_t aovs = options.aovs ? frame.layers.size() : 0;
+    out.u.resize(aovs);
+    out.intensity.resize(aovs);
+    for (std::size_t i = 0; i < aovs; ++i) {
+        fit(out.u[i], g.width, g.height, 1);
+        fit(out.intensity[i], g.width, g.height, 1);
+    }
+}
+
 ShadedImage allocate(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
     ShadedImage out;
-    out.color = ImageF(g.width, g.height, 4);
-    if (options.aovs) {
-        for (std::size_t i = 0; i < frame.layers.size(); ++i) {
-            out.u.emplace_back(g.width, g.height, 1);
-            out.intensity.emplace_back(g.width, g.height, 1);
-        }
-    }
+    fitOutputs(out, g, frame, options);
     return out;
 }
 
@@ -233,8 +245,14 @@ std::vector<float> curvatureFor(const GBuffer& g, CurvatureSource source) {
 }
 
 ShadedImage shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+    ShadedImage out;
+    shade(g, frame, options, out);
+    return out;
+}
+
+void shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out) {
     checkShadeable(g, frame);
-    ShadedImage out = allocate(g, frame, options);
+    fitOutputs(out, g, frame, options);
     std::vector<float> screenKappa;
     const float* kappa = g.hasCurvature() ? g.k.data() : nullptr;
     if (static_cast<CurvatureSource>(frame.curvatureSource) == CurvatureSource::Screen) {
@@ -279,7 +297,6 @@ ShadedImage shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptio
         parallelPixels(g.pixelCount(), options.threads,
                        [&](std::size_t b, std::size_t e) { detail::shadeSpan(in, frame, o, b, e); });
     }
-    return out;
 }
 
 ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {

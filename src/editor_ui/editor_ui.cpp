@@ -24,6 +24,7 @@
 #include "primshade/editor/snap.hpp"
 #include "primshade/geometry/import.hpp"
 #include "primshade/gl/context.hpp"
+#include "primshade/gl/window.hpp"
 
 namespace primshade::editor_ui {
 
@@ -898,8 +899,8 @@ void Editor::drawView() {
     ImGui::SetNextWindowSize(ImVec2(vp->WorkSize.x - kPanelWidth, vp->WorkSize.y));
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
     ImGui::Begin("view", nullptr,
-                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoBringToFrontOnFocus |
-                     ImGuiWindowFlags_NoScrollWithMouse);
+                 ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
+                     ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollWithMouse);
     ImGui::PopStyleVar();
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const float statusHeight = ImGui::GetTextLineHeightWithSpacing() + 4;
@@ -912,9 +913,15 @@ void Editor::drawView() {
         const float sx =
             std::min(size.x / static_cast<float>(view_->width()), size.y / static_cast<float>(view_->height()));
         const float scale = options_.fixedViewSize ? std::min(sx, 1.0f) : 1.0f;
+        // The view is opaque (the checkerboard of a transparent background is in its pixels):
+        // drawn without blending, on a window without a background of its own, so that a
+        // software rasteriser fills those pixels once and reads none back.
+        ImDrawList* draw = ImGui::GetWindowDrawList();
+        draw->AddCallback([](const ImDrawList*, const ImDrawCmd*) { gl::setBlending(false); }, nullptr);
         ImGui::Image(textureId(view_->texture()),
                      ImVec2(static_cast<float>(view_->width()) * scale, static_cast<float>(view_->height()) * scale),
                      ImVec2(0, 1), ImVec2(1, 0));
+        draw->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
         ImGui::SetCursorScreenPos(origin);
     }
     ImGui::InvisibleButton(

@@ -3,10 +3,13 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <iterator>
+#include <vector>
 
 #include <tbb/parallel_for.h>
 
@@ -45,12 +48,37 @@ float quantiseSrgb(float x) {
 
 unsigned char byteOf(float srgb) { return static_cast<unsigned char>(std::floor(255.0f * quantiseSrgb(srgb) + 0.5f)); }
 
+// For x in (0, 1], the byte of the smallest float whose top 16 bits are those of x: the
+// search for x's byte starts there and steps over the thresholds in between (at most one:
+// a bucket spans less than the gap between two thresholds), so the byte is exact.
+constexpr std::uint32_t kOneBits = 0x3F800000u;  // 1.0f
+const std::vector<unsigned char>& linearByteBuckets() {
+    static const std::vector<unsigned char> table = [] {
+        const auto& t = linearByteThresholds();
+        std::vector<unsigned char> b((kOneBits >> 16) + 1);
+        for (std::uint32_t i = 0; i < b.size(); ++i) {
+            const float x = std::bit_cast<float>(i << 16);
+            b[i] = static_cast<unsigned char>(std::upper_bound(t.begin(), t.end(), x) - t.begin());
+        }
+        return b;
+    }();
+    return table;
+}
+
 unsigned char byteOfLinear(float linear) {
-    const auto& t = linearByteThresholds();
     if (!(linear > 0.0f)) {
         return 0;
     }
-    return static_cast<unsigned char>(std::upper_bound(t.begin(), t.end(), linear) - t.begin());
+    const std::uint32_t bits = std::bit_cast<std::uint32_t>(linear);
+    if (bits >= kOneBits) {
+        return 255;
+    }
+    const auto& t = linearByteThresholds();
+    unsigned b = linearByteBuckets()[bits >> 16];
+    while (b < t.size() && linear >= t[b]) {
+        ++b;
+    }
+    return static_cast<unsigned char>(b);
 }
 
 bool sameUniforms(const FrameUniforms& a, const FrameUniforms& b) {
@@ -188,9 +216,11 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     cpu::ShadeOptions shadeOptions;
     shadeOptions.smooth = settings.smooth;
     shadeOptions.aovs = options.aovs && k == 1;
-    shaded_ = cpu::shade(*cpuGBuffer_, frame, shadeOptions);
     if (k > 1) {
+        shaded_ = cpu::shade(*cpuGBuffer_, frame, shadeOptions);
         shaded_.color = resolveSupersampled(shaded_.color, k, frame);
+    } else {
+        cpu::shade(*cpuGBuffer_, frame, shadeOptions, shaded_);  // into last frame's buffers
     }
     info.shadeMs = msSince(t);
     t = std::chrono::steady_clock::now();

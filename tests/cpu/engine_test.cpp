@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <set>
 
@@ -271,6 +272,44 @@ TEST(Engine, ThreadCountDoesNotChangeTheResult) {
     one.threads = 1;
     cpu::ShadeOptions all;
     EXPECT_EQ(cpu::shade(g, frame, one).color.data, cpu::shade(g, frame, all).color.data);
+}
+
+TEST(Engine, ShadingIntoReusedBuffersWritesEveryValue) {
+    // shade(..., out) into buffers of the right size full of NaN, and into buffers of
+    // other sizes and AOV counts: the same values as a fresh shade(), smoothed or not.
+    const GBuffer g = test::randomGBuffer(45, 22, 17, true, true);
+    const FrameUniforms frame = resolveFrame(test::randomStyle(17, 5), {});
+    for (const bool smooth : {true, false}) {
+        cpu::ShadeOptions options;
+        options.aovs = true;
+        options.smooth = smooth;
+        const cpu::ShadedImage fresh = cpu::shade(g, frame, options);
+        cpu::ShadedImage reused = fresh;
+        const float nan = std::numeric_limits<float>::quiet_NaN();
+        std::fill(reused.color.data.begin(), reused.color.data.end(), nan);
+        for (std::size_t l = 0; l < reused.u.size(); ++l) {
+            std::fill(reused.u[l].data.begin(), reused.u[l].data.end(), nan);
+            std::fill(reused.intensity[l].data.begin(), reused.intensity[l].data.end(), nan);
+        }
+        const float* before = reused.color.data.data();
+        cpu::shade(g, frame, options, reused);
+        EXPECT_EQ(reused.color.data.data(), before) << "the buffer was reallocated";
+        EXPECT_EQ(reused.color.data, fresh.color.data) << "smooth " << smooth;
+        ASSERT_EQ(reused.u.size(), fresh.u.size());
+        for (std::size_t l = 0; l < fresh.u.size(); ++l) {
+            EXPECT_EQ(reused.u[l].data, fresh.u[l].data) << "layer " << l;
+            EXPECT_EQ(reused.intensity[l].data, fresh.intensity[l].data) << "layer " << l;
+        }
+        // Other sizes: an image of another size and no AOVs, then one without AOVs asked.
+        cpu::ShadedImage other = cpu::shade(test::randomGBuffer(7, 3, 2), frame);
+        cpu::shade(g, frame, options, other);
+        EXPECT_EQ(other.color.width, g.width);
+        EXPECT_EQ(other.color.data, fresh.color.data);
+        options.aovs = false;
+        cpu::shade(g, frame, options, other);
+        EXPECT_TRUE(other.u.empty());
+        EXPECT_EQ(other.color.data, fresh.color.data);
+    }
 }
 
 TEST(Engine, PerspectiveWithoutPositionsIsAnError) {

@@ -52,6 +52,10 @@ std::vector<float> curvatureFor(const GBuffer& gbuffer, CurvatureSource source);
 std::vector<float> screenCurvature(const GBuffer& gbuffer);
 
 ShadedImage shade(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
+// The same into `out`, reusing its buffers where their sizes fit (every value is written):
+// a loop shading frame after frame (the editor's view) allocates and clears nothing after
+// the first frame. The same values as shade().
+void shade(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out);
 ShadedImage shadeReference(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
 
 // Encodings for files (SPEC §4 "Files"). Display: sRGB-encoded, straight alpha; RGB over
