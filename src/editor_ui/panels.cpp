@@ -50,6 +50,7 @@ void drawProfilePlot(editor::Document& doc, const Layer& layer, const FrameConte
     const ImVec2 p1(p0.x + width, p0.y + height);
     ImDrawList* dl = ImGui::GetWindowDrawList();
     ImGui::InvisibleButton("profile plot", ImVec2(width, height + 14));
+    ImGui::SetItemAllowOverlap();  // the f and c handles, submitted after it, take the clicks
     // The shared plot geometry (core/profile_plot.hpp, as `primshade plot` draws it).
     ProfilePlot plot;
     try {

@@ -138,6 +138,9 @@ void Editor::drawViewToolsMenu() {
 
 void Editor::handleToolShortcuts() {
     auto& v = doc_.view;
+    if (ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId)) {
+        return;  // a dialog is open: letters are typed, not shortcuts
+    }
     if (ImGui::IsKeyPressed('W')) {
         v.wireframe = !v.wireframe;
         doc_.touchView();

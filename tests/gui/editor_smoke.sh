@@ -51,12 +51,18 @@ xdotool mousemove --window "$wid" 1002 438 mousedown 1; sleep 0.4; xdotool mouse
 sleep 0.5
 # Save: Ctrl+S opens the "Save style as" dialog with its path field focused. Under some
 # X setups xdotool's Ctrl is not in the X modifier state, so the held S also arrives as a
-# character in that field: clear it (End, BackSpace), type the name (characters are
+# character in that field: clear it (End, a held BackSpace), type the name (characters are
 # queued, not polled), Enter confirms.
 xdotool mousemove --window "$wid" 900 500
 hold ctrl s
 sleep 1
-xdotool key --delay 40 End $(printf 'BackSpace %.0s' $(seq 24))
+# BackSpace is held (Dear ImGui repeats it per frame), so slow frames cannot lose presses.
+xdotool key End
+sleep 0.5
+xdotool keydown BackSpace
+sleep 3
+xdotool keyup BackSpace
+sleep 0.5
 xdotool type --delay 40 style.json
 sleep 0.5
 hold Return
