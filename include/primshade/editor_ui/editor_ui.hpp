@@ -131,7 +131,7 @@ private:
     int viewFrames_ = 0;
     std::uint64_t drawnRevision_ = ~0ull, drawnView_ = ~0ull, drawnMesh_ = ~0ull;
     int drawnW_ = 0, drawnH_ = 0;
-    int framesWanted_ = 2;
+    int framesWanted_ = 3;
     bool quit_ = false;
     std::string message_;
     bool messageIsError_ = false;
