@@ -72,11 +72,12 @@ void deleteFramebuffer(GLuint& f) {
 }
 
 // RGBA float image of texture `t` (w x h), GL rows (row 0 bottom).
-std::vector<float> readTexture(GLuint t, int w, int h) {
-    std::vector<float> data(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
+// Reads an RGBA32F texture into `data`, whose buffer is kept from one read to the next
+// (resized, never cleared: every value is overwritten).
+void readTexture(GLuint t, int w, int h, std::vector<float>& data) {
+    data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     glGetTextureImage(t, 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(data.size() * sizeof(float)), data.data());
-    return data;
 }
 
 }  // namespace
@@ -98,6 +99,9 @@ struct Renderer::Impl {
     GLuint tangentCover[2] = {0, 0};  // texel 1: oct t, A, κ; [1] holds κ_s
     GLuint position = 0;              // view-space P
     GLuint depth = 0;                 // renderbuffer
+    // Read-back staging (GL rows), kept between frames so a sequence or the editor's view
+    // allocates and clears nothing per read.
+    std::vector<float> readBuffers[3];
     GLuint gbufferFbo = 0;
     GLuint curvatureFbo = 0;
     GLuint shadeTarget = 0;
@@ -382,9 +386,12 @@ GBuffer Renderer::readGBuffer() {
     m.context.makeCurrent();
     const auto start = Clock::now();
     const int W = m.width, H = m.height;
-    const std::vector<float> t0 = readTexture(m.normalView, W, H);
-    const std::vector<float> t1 = readTexture(m.tangentCover[m.kTexture], W, H);
-    const std::vector<float> tp = readTexture(m.position, W, H);
+    std::vector<float>& t0 = m.readBuffers[0];
+    std::vector<float>& t1 = m.readBuffers[1];
+    std::vector<float>& tp = m.readBuffers[2];
+    readTexture(m.normalView, W, H, t0);
+    readTexture(m.tangentCover[m.kTexture], W, H, t1);
+    readTexture(m.position, W, H, tp);
 
     GBuffer g = m.header;
     g.width = W, g.height = H;
@@ -571,7 +578,8 @@ ImageF Renderer::readShading() {
     Impl& m = *impl_;
     m.context.makeCurrent();
     const auto start = Clock::now();
-    const std::vector<float> data = readTexture(m.shadeTarget, m.width, m.height);
+    std::vector<float>& data = m.readBuffers[0];
+    readTexture(m.shadeTarget, m.width, m.height, data);
     ImageF out(m.width, m.height, 4);
     const std::size_t rowFloats = 4 * static_cast<std::size_t>(m.width);
     for (int y = 0; y < m.height; ++y) {
