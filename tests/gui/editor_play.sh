@@ -4,7 +4,8 @@
 #    (one per drawn frame): the view then shows exactly what `--time 0.8` shows, and not what
 #    time 0 shows;
 # 2. in a live window, Space plays and pauses: the view moved on; paused, the editor uses
-#    (almost) no CPU (nothing is redrawn while nothing changes).
+#    (almost) no CPU (nothing is redrawn while nothing changes);
+# 3. a key button, the frame slider and a keyed slider make the keys the saved file has.
 #
 #   editor_play.sh EDITOR STYLE WORKDIR
 set -euo pipefail
@@ -86,4 +87,62 @@ done
 kill -0 $pid 2>/dev/null && fail "the editor did not quit on Ctrl+Q"
 wait $pid || fail "the editor exited with status $?"
 trap - EXIT
+
+# Keys: on a copy of the style, the specularity's key button at frame 0 (a constant: it
+# becomes a time curve with a key at 0 s), a click in the middle of the frame slider
+# (about 2 s), a drag of the specularity slider (a key there), Ctrl+S, Ctrl+Q.
+cp "$style" "$work/keys.json"
+"$editor" builtin:sphere -s "$work/keys.json" --select 0 --size 1600x1000 --recovery "$work/recovery.json" \
+  >"$work/keys.log" 2>&1 &
+pid=$!
+trap 'kill $pid 2>/dev/null || true' EXIT
+xdotool search --sync --name "primshade editor" >/dev/null
+wid=$(xdotool search --name "primshade editor" | head -n1)
+title_is() {
+  for _ in $(seq 100); do
+    [[ $(xdotool getwindowname "$wid" 2>/dev/null) == $1 ]] && return 0
+    sleep 0.1
+  done
+  return 1
+}
+title_is "keys.json - *" || fail "keys: the window title is '$(xdotool getwindowname "$wid")'"
+click() { xdotool mousemove --window "$wid" "$1" "$2"; sleep 0.3; xdotool mousedown 1; sleep 0.4; xdotool mouseup 1; sleep 0.5; }
+xdotool mousemove --window "$wid" 800 400
+sleep 0.5
+click 16 440  # the diamond of α specularity (profile tab)
+title_is "\* keys.json - *" || fail "keys: the key button made no edit"
+click 890 978  # the frame slider
+xdotool mousemove --window "$wid" 60 440
+sleep 0.3
+xdotool mousedown 1
+sleep 0.3
+for x in 80 100 120 140 160 180; do
+  xdotool mousemove --window "$wid" $x 440
+  sleep 0.2
+done
+xdotool mouseup 1
+sleep 0.5
+for _ in 1 2 3; do
+  hold ctrl s
+  title_is "keys.json - *" && break
+done
+title_is "keys.json - *" || fail "keys: Ctrl+S did not save"
+hold ctrl q
+for i in $(seq 300); do
+  kill -0 $pid 2>/dev/null || break
+  ((i % 100 == 0)) && hold ctrl q
+  sleep 0.1
+done
+kill -0 $pid 2>/dev/null && fail "keys: the editor did not quit on Ctrl+Q"
+wait $pid || fail "keys: the editor exited with status $?"
+trap - EXIT
+/usr/bin/python3 - "$work/keys.json" <<'PY'
+import json, sys
+spec = json.load(open(sys.argv[1]))["layers"][0]["specularity"]
+assert isinstance(spec, dict) and spec["driver"] == "time", spec
+keys = spec["keys"]
+assert len(keys) == 2, keys
+assert keys[0] == [0, 0], keys  # the key at frame 0 with the value it had
+assert 1.5 <= keys[1][0] <= 2.5 and keys[1][1] > 0.2, keys  # the slider's key at the scrubbed time
+PY
 echo "editor_play: ok"
