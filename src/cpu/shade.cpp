@@ -39,26 +39,27 @@ void parallelPixels(std::size_t count, int threads, const Body& body, std::size_
     }
 }
 
-// An image of w x h x c in `image`, reusing its memory (new values are zero).
-void resizeImage(ImageF& image, int w, int h, int c) {
+// Sizes an image to w x h x c, keeping its buffer (and its contents) when it holds as many
+// values: a frame loop's later frames allocate and clear nothing.
+void fit(ImageF& image, int w, int h, int c) {
     image.width = w, image.height = h, image.channels = c;
     image.data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(c));
 }
 
-void allocate(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out) {
-    resizeImage(out.color, g.width, g.height, 4);
-    const std::size_t layers = options.aovs ? frame.layers.size() : 0;
-    out.u.resize(layers);
-    out.intensity.resize(layers);
-    for (std::size_t i = 0; i < layers; ++i) {
-        resizeImage(out.u[i], g.width, g.height, 1);
-        resizeImage(out.intensity[i], g.width, g.height, 1);
+void fitOutputs(ShadedImage& out, const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+    fit(out.color, g.width, g.height, 4);
+    const std::size_t aovs = options.aovs ? frame.layers.size() : 0;
+    out.u.resize(aovs);
+    out.intensity.resize(aovs);
+    for (std::size_t i = 0; i < aovs; ++i) {
+        fit(out.u[i], g.width, g.height, 1);
+        fit(out.intensity[i], g.width, g.height, 1);
     }
 }
 
 ShadedImage allocate(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
     ShadedImage out;
-    allocate(g, frame, options, out);
+    fitOutputs(out, g, frame, options);
     return out;
 }
 
@@ -251,7 +252,7 @@ ShadedImage shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptio
 
 void shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out) {
     checkShadeable(g, frame);
-    allocate(g, frame, options, out);
+    fitOutputs(out, g, frame, options);
     std::vector<float> screenKappa;
     const float* kappa = g.hasCurvature() ? g.k.data() : nullptr;
     if (static_cast<CurvatureSource>(frame.curvatureSource) == CurvatureSource::Screen) {
@@ -388,7 +389,7 @@ ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const S
 namespace {
 
 void convert(const ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply, ImageF& out) {
-    resizeImage(out, rgba.width, rgba.height, channels);
+    fit(out, rgba.width, rgba.height, channels);
     parallelPixels(rgba.data.size() / 4, 0, [&](std::size_t b, std::size_t e) {
         detail::encodeSpan(rgba.data.data(), out.data.data(), channels, transfer, premultiply, b, e);
     });

@@ -99,11 +99,13 @@ struct Renderer::Impl {
     int width = 0, height = 0;
     int targetWidth = 0, targetHeight = 0;
     int frameHeight = 0;              // the whole frame's height: H of κ_s (SPEC §5)
-    std::vector<float> readback[3];   // read-back memory, kept for the next read
     GLuint normalView = 0;            // texel 0: oct n, oct v
     GLuint tangentCover[2] = {0, 0};  // texel 1: oct t, A, κ; [1] holds κ_s
     GLuint position = 0;              // view-space P
     GLuint depth = 0;                 // renderbuffer
+    // Read-back staging (GL rows), kept between frames so a sequence or the editor's view
+    // allocates and clears nothing per read.
+    std::vector<float> readBuffers[3];
     GLuint gbufferFbo = 0;
     GLuint curvatureFbo = 0;
     GLuint shadeTarget = 0;
@@ -435,12 +437,12 @@ void Renderer::readGBuffer(GBuffer& into) {
     m.context.makeCurrent();
     const auto start = Clock::now();
     const int W = m.width, H = m.height;
-    readTexture(m.normalView, W, H, m.readback[0]);
-    readTexture(m.tangentCover[m.kTexture], W, H, m.readback[1]);
-    readTexture(m.position, W, H, m.readback[2]);
-    const std::vector<float>& t0 = m.readback[0];
-    const std::vector<float>& t1 = m.readback[1];
-    const std::vector<float>& tp = m.readback[2];
+    std::vector<float>& t0 = m.readBuffers[0];
+    std::vector<float>& t1 = m.readBuffers[1];
+    std::vector<float>& tp = m.readBuffers[2];
+    readTexture(m.normalView, W, H, t0);
+    readTexture(m.tangentCover[m.kTexture], W, H, t1);
+    readTexture(m.position, W, H, tp);
 
     g.worldToCamera = m.header.worldToCamera;
     g.objectToWorld = m.header.objectToWorld;
@@ -637,8 +639,8 @@ void Renderer::readShading(ImageF& into) {
     Impl& m = *impl_;
     m.context.makeCurrent();
     const auto start = Clock::now();
-    readTexture(m.shadeTarget, m.width, m.height, m.readback[0]);
-    const std::vector<float>& data = m.readback[0];
+    readTexture(m.shadeTarget, m.width, m.height, m.readBuffers[0]);
+    const std::vector<float>& data = m.readBuffers[0];
     out.width = m.width, out.height = m.height, out.channels = 4;
     out.data.resize(static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height) * 4);
     const std::size_t rowFloats = 4 * static_cast<std::size_t>(m.width);

@@ -52,9 +52,9 @@ std::vector<float> curvatureFor(const GBuffer& gbuffer, CurvatureSource source);
 std::vector<float> screenCurvature(const GBuffer& gbuffer);
 
 ShadedImage shade(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
-// The same into `out`, reusing its memory (a loop over bands allocates nothing after the
-// first): every pixel of out.color, and of out.u and out.intensity with options.aovs
-// (emptied without), is written.
+// The same into `out`, reusing its buffers where their sizes fit (every value is written):
+// a loop shading frame after frame (the editor's view) allocates and clears nothing after
+// the first frame. The same values as shade().
 void shade(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out);
 ShadedImage shadeReference(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
 

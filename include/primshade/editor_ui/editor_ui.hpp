@@ -27,6 +27,9 @@ struct EditorOptions {
     // space the view panel has.
     std::optional<std::pair<int, int>> fixedViewSize;
     std::filesystem::path recentFile;  // recent style files (empty: not kept)
+    // While playing, each draw advances the timeline by this many seconds instead of the
+    // wall time (deterministic screenshots of an animation); absent: real time.
+    std::optional<double> playbackStep;
 };
 
 class Editor {
@@ -56,6 +59,10 @@ public:
 
     // True while the UI needs more frames (an animation, a frame after an input).
     bool wantsFrames() const { return framesWanted_ > 0; }
+    // The timeline is playing: the host draws again after secondsToNextFrame() (a wait
+    // with that timeout), and sleeps without a timeout's need otherwise.
+    bool playing() const { return doc_.timeline.playing(); }
+    double secondsToNextFrame() const { return doc_.timeline.secondsToNextFrame(); }
 
     // The last view frame's timing and path (benchmarks, the status bar).
     const ViewFrameInfo& lastViewFrame() const { return lastFrame_; }
@@ -66,11 +73,18 @@ public:
     ViewRenderer& view() { return *view_; }
     const std::string& message() const { return message_; }
 
-    // Shows a panel: "profile", "color", "light", "style" (the layer tabs), "help", "shape".
+    // Shows a panel: "profile", "color", "light", "style" (the layer tabs), "help", "shape",
+    // "curves" (the curve editor, on the selected layer's first keyed parameter).
+    // or a view tool: "badf", "badf-fs", "wireframe", "no-gizmos", "sci-n", "sci-k",
+    // "sci-u", "sci-i" (screenshots).
     void show(const std::string& what);
 
     // Turns the camera by `degrees` of azimuth (the orbit benchmark).
     void orbitBy(double degrees);
+
+    // How many BADF grids were computed (each is cached until the style or the selection
+    // changes): tests and the idle check.
+    int badfComputations() const;
 
 private:
     struct State;
@@ -93,6 +107,17 @@ private:
     void doSave();
     void exportImage();
     void snapAt(int px, int py);
+    // The view tools (tools.cpp): BADF window, wireframe, light gizmos, sci mode.
+    struct Tools;
+    Tools& tools();
+    void drawViewToolsMenu();
+    void handleToolShortcuts();
+    void drawViewToolbar(float x, float y);
+    void drawViewTools(float x0, float y0, float scale);
+    void drawBadfWindow();
+    bool inspecting() const;
+    bool showTool(const std::string& what);
+    bool inspectingAovs() const;
 
     gl::Context& context_;
     editor::Document& doc_;
@@ -101,11 +126,12 @@ private:
     std::unique_ptr<SceneRenderer> exporter_;
     std::uint64_t exporterMesh_ = 0;
     std::unique_ptr<State> state_;
+    std::unique_ptr<Tools> tools_;
     ViewFrameInfo lastFrame_;
     int viewFrames_ = 0;
     std::uint64_t drawnRevision_ = ~0ull, drawnView_ = ~0ull, drawnMesh_ = ~0ull;
     int drawnW_ = 0, drawnH_ = 0;
-    int framesWanted_ = 2;
+    int framesWanted_ = 3;
     bool quit_ = false;
     std::string message_;
     bool messageIsError_ = false;
