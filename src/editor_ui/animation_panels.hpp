@@ -25,7 +25,8 @@ struct AnimationUi {
 editor::DriverPositions driverPositions(const editor::Document& doc, const AnimationUi& ui);
 
 // The timeline strip (play and pause, the frame slider, the range, fps, the curve editor
-// toggle), `width` wide at the cursor. Marks the selected layer's time keys on the slider.
+// toggle), `width` wide at the cursor. Marks the selected layer's time keys on the slider
+// (parameters, light angles, the keyed ramp).
 void drawTimeline(editor::Document& doc, AnimationUi& ui, float width);
 inline constexpr float kTimelineHeight = 34.0f;
 

@@ -101,18 +101,31 @@ void drawTimeline(editor::Document& doc, AnimationUi& ui, float width) {
         ImDrawList* dl = ImGui::GetWindowDrawList();
         const float grab = ImGui::GetStyle().GrabMinSize;
         const Layer& L = doc.style().layers[static_cast<std::size_t>(sel)];
-        for (const editor::ParamInfo& info : editor::paramInfos()) {
-            const Curve* c = editor::layerParam(L, info.id).curve();
-            if (c == nullptr || c->driver != Driver::Time) {
-                continue;
-            }
-            for (const CurveKey& k : c->keys) {
-                const double f = (k.x * t.fps() - t.firstFrame()) / (t.lastFrame() - t.firstFrame());
-                if (f < -1e-9 || f > 1 + 1e-9) {
-                    continue;
-                }
+        const auto tick = [&](double seconds) {
+            const double f = (seconds * t.fps() - t.firstFrame()) / (t.lastFrame() - t.firstFrame());
+            if (f >= -1e-9 && f <= 1 + 1e-9) {
                 const float x = r0.x + grab / 2 + static_cast<float>(f) * (r1.x - r0.x - grab);
                 diamond(dl, ImVec2(x, r1.y - 3), 3.0f, kKeyColor, true);
+            }
+        };
+        const auto curveTicks = [&](const Param& p) {
+            const Curve* c = p.curve();
+            if (c != nullptr && c->driver == Driver::Time) {
+                for (const CurveKey& k : c->keys) {
+                    tick(k.x);
+                }
+            }
+        };
+        for (const editor::ParamInfo& info : editor::paramInfos()) {
+            curveTicks(editor::layerParam(L, info.id));
+        }
+        if (const auto* ae = std::get_if<AzimuthElevation>(&L.light.direction)) {  // the light's angles
+            curveTicks(ae->azimuth);
+            curveTicks(ae->elevation);
+        }
+        if (const auto* rc = std::get_if<RampCurve>(&L.ramp); rc != nullptr && rc->driver == Driver::Time) {
+            for (const RampKey& k : rc->keys) {
+                tick(k.x);
             }
         }
     }

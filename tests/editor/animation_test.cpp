@@ -366,3 +366,26 @@ TEST(EditorKeys, KeyedRampsKeepOneStopCountAndUndo) {
     }
     EXPECT_EQ(doc.style(), original);
 }
+
+TEST(EditorKeys, DependsOnTimeSeesEveryTimeCurveOfTheEnabledLayers) {
+    Style s;
+    Layer L;
+    s.layers.push_back(L);
+    EXPECT_FALSE(dependsOnTime(s));
+    s.layers[0].opacity = Curve{Driver::Depth, {{0.0, 1.0}}, Interpolation::Linear};  // per pixel: not time
+    EXPECT_FALSE(dependsOnTime(s));
+    s.layers[0].light.direction = AzimuthElevation{Curve{Driver::Time, {{0.0, 10.0}}, Interpolation::Linear}, 20.0};
+    EXPECT_TRUE(dependsOnTime(s));  // a light angle
+    s.layers[0].enabled = false;
+    EXPECT_FALSE(dependsOnTime(s));  // a hidden layer draws nothing
+    Layer R;
+    R.ramp = RampCurve{Driver::Time, {RampKey{0.0, Ramp{}}}, Interpolation::Linear};
+    s.layers.push_back(R);
+    EXPECT_TRUE(dependsOnTime(s));  // a keyed ramp
+    Timeline t;
+    FrameContext ctx;
+    EXPECT_EQ(driverDomain(Driver::LightFacing, t, ctx, nullptr), (std::pair<double, double>{-1.0, 1.0}));
+    EXPECT_DOUBLE_EQ(keyTolerance(Driver::Time, t, {0, 4}), 0.5 / 24);
+    EXPECT_DOUBLE_EQ(keyTolerance(Driver::Depth, t, {0, 1}), 0.005);
+    EXPECT_STREQ(driverName(Driver::LightFacing), "light_facing");
+}
