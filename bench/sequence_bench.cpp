@@ -75,8 +75,9 @@ void BM_SequenceFrame(benchmark::State& state) {
     const OrbitParams base = s.camera;
     int frame = 0;
     // As runRenderSequence (apps/cli/sequence.cpp): frame n's PNG is encoded and written on
-    // a second thread while frame n+1 renders.
-    std::future<void> writing;
+    // the writer thread while frame n+1 renders.
+    SequenceWriter writer;
+    std::future<double> writing;
     for (auto _ : state) {
         const double t = frameTime(frame++, 24);
         s.time = t;
@@ -86,8 +87,10 @@ void BM_SequenceFrame(benchmark::State& state) {
         if (writing.valid()) {
             writing.get();
         }
-        writing = std::async(std::launch::async,
-                             [result] { writePng(kOut, cpu::encodeDisplay(result->image, result->frame)); });
+        writing = writer.submit([result] {
+            writePng(kOut, cpu::encodeDisplay(result->image, result->frame));
+            return 0.0;
+        });
     }
     if (writing.valid()) {
         writing.get();

@@ -9,18 +9,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <csignal>
 #include <cstdio>
-#include <deque>
 #include <filesystem>
-#include <functional>
 #include <future>
 #include <iostream>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <thread>
 
 #include "apps/cli/sequence.hpp"
 
@@ -65,63 +60,6 @@ public:
 private:
     struct sigaction oldInt_ {};
     struct sigaction oldTerm_ {};
-};
-
-// One long-lived thread that runs the frames' writes, one at a time, in order. A thread of
-// its own rather than one per frame (std::async): its allocations stay in one malloc
-// arena whose pages are reused frame after frame. The destructor finishes the job in
-// hand and joins.
-class WriterThread {
-public:
-    WriterThread() : thread_([this] { loop(); }) {}
-    ~WriterThread() {
-        {
-            const std::lock_guard<std::mutex> lock(mutex_);
-            quit_ = true;
-        }
-        wake_.notify_all();
-        thread_.join();
-    }
-    WriterThread(const WriterThread&) = delete;
-    WriterThread& operator=(const WriterThread&) = delete;
-    WriterThread(WriterThread&&) = delete;
-    WriterThread& operator=(WriterThread&&) = delete;
-
-    // Queues `job` (the caller waits for the previous job's future first) and returns its
-    // future: the job's result, or its exception.
-    std::future<double> submit(std::function<double()> job) {
-        std::packaged_task<double()> task(std::move(job));
-        std::future<double> result = task.get_future();
-        {
-            const std::lock_guard<std::mutex> lock(mutex_);
-            queue_.push_back(std::move(task));
-        }
-        wake_.notify_all();
-        return result;
-    }
-
-private:
-    void loop() {
-        for (;;) {
-            std::packaged_task<double()> task;
-            {
-                std::unique_lock<std::mutex> lock(mutex_);
-                wake_.wait(lock, [this] { return quit_ || !queue_.empty(); });
-                if (queue_.empty()) {
-                    return;  // quit, nothing left to write
-                }
-                task = std::move(queue_.front());
-                queue_.pop_front();
-            }
-            task();
-        }
-    }
-
-    std::mutex mutex_;
-    std::condition_variable wake_;
-    std::deque<std::packaged_task<double()>> queue_;
-    bool quit_ = false;
-    std::thread thread_;  // last: started once the members it uses exist
 };
 
 std::string clockText(double seconds) {
@@ -386,7 +324,7 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
     };
     // On every way out (an exception included) the frame in flight is finished: the
     // writer thread's destructor runs its last job, and it goes before `writer`.
-    WriterThread writerThread;
+    SequenceWriter writerThread;
     std::optional<InFlight> inFlight;
     std::chrono::steady_clock::time_point lastDone{};
     const auto complete = [&] {

@@ -90,4 +90,42 @@ double lightOrbitDegrees(double time, double periodSeconds) {
     return periodSeconds > 0 ? 360.0 * std::fmod(time / periodSeconds, 1.0) : 0.0;
 }
 
+SequenceWriter::SequenceWriter() : thread_([this] { loop(); }) {}
+
+SequenceWriter::~SequenceWriter() {
+    {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        quit_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+}
+
+std::future<double> SequenceWriter::submit(std::function<double()> job) {
+    std::packaged_task<double()> task(std::move(job));
+    std::future<double> result = task.get_future();
+    {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        queue_.push_back(std::move(task));
+    }
+    wake_.notify_all();
+    return result;
+}
+
+void SequenceWriter::loop() {
+    for (;;) {
+        std::packaged_task<double()> task;
+        {
+            std::unique_lock<std::mutex> lock(mutex_);
+            wake_.wait(lock, [this] { return quit_ || !queue_.empty(); });
+            if (queue_.empty()) {
+                return;  // asked to quit, nothing left to write
+            }
+            task = std::move(queue_.front());
+            queue_.pop_front();
+        }
+        task();
+    }
+}
+
 }  // namespace primshade

@@ -3,6 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <thread>
+#include <vector>
+
 #include "primshade/core/error.hpp"
 
 namespace primshade {
@@ -41,6 +46,41 @@ TEST(Sequence, FrameTimesAndMotions) {
     EXPECT_DOUBLE_EQ(lightOrbitDegrees(1, 4), 90);
     EXPECT_DOUBLE_EQ(lightOrbitDegrees(5, 4), 90);
     EXPECT_DOUBLE_EQ(lightOrbitDegrees(1, 0), 0);
+}
+
+TEST(SequenceWriter, RunsJobsInOrderOnOneThreadAndPassesErrorsOn) {
+    std::vector<int> order;
+    std::vector<std::thread::id> threads;
+    std::future<double> last;
+    {
+        SequenceWriter writer;
+        std::vector<std::future<double>> results;
+        for (int i = 0; i < 5; ++i) {
+            results.push_back(writer.submit([&, i] {
+                std::this_thread::sleep_for(std::chrono::milliseconds(5 - i));  // later jobs are quicker
+                order.push_back(i);
+                threads.push_back(std::this_thread::get_id());
+                return 10.0 * i;
+            }));
+        }
+        for (int i = 0; i < 5; ++i) {
+            EXPECT_EQ(results[static_cast<std::size_t>(i)].get(), 10.0 * i);
+        }
+        EXPECT_THROW(writer.submit([]() -> double { throw Error("disk full"); }).get(), Error);
+        // A job still queued when the writer goes is run, not dropped (a frame in flight).
+        last = writer.submit([&] {
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            order.push_back(99);
+            return 1.0;
+        });
+    }
+    EXPECT_EQ(last.get(), 1.0);
+    EXPECT_EQ(order, (std::vector<int>{0, 1, 2, 3, 4, 99}));
+    ASSERT_EQ(threads.size(), 5U);
+    for (const std::thread::id& id : threads) {
+        EXPECT_EQ(id, threads.front());
+        EXPECT_NE(id, std::this_thread::get_id());
+    }
 }
 
 }  // namespace

@@ -5,9 +5,15 @@
 // processes and give the same bytes.
 #pragma once
 
+#include <condition_variable>
+#include <deque>
 #include <filesystem>
+#include <functional>
+#include <future>
+#include <mutex>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "primshade/core/camera.hpp"
@@ -55,5 +61,34 @@ OrbitParams turntableCamera(const OrbitParams& base, double time, double periodS
 // The angle, degrees, that world-space lights have turned about +Y at `time` with one
 // turn every `periodSeconds` (--light-orbit); 0 when periodSeconds is 0.
 double lightOrbitDegrees(double time, double periodSeconds);
+
+// The thread that writes a sequence's frames while the next frames render: jobs run one at
+// a time in the order submitted, on one long-lived thread (not a thread per frame, so its
+// allocations stay in one malloc arena whose pages are reused frame after frame). A caller
+// keeps one frame in flight by waiting for the previous job's future before submitting
+// (`render --frames`, bench/sequence_bench.cpp). The destructor runs the jobs still queued,
+// then joins.
+class SequenceWriter {
+public:
+    SequenceWriter();
+    ~SequenceWriter();
+    SequenceWriter(const SequenceWriter&) = delete;
+    SequenceWriter& operator=(const SequenceWriter&) = delete;
+    SequenceWriter(SequenceWriter&&) = delete;
+    SequenceWriter& operator=(SequenceWriter&&) = delete;
+
+    // Queues `job`; its future holds the job's result (say, its milliseconds) or its
+    // exception.
+    std::future<double> submit(std::function<double()> job);
+
+private:
+    void loop();
+
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    std::deque<std::packaged_task<double()>> queue_;
+    bool quit_ = false;
+    std::thread thread_;  // last: started once the members it uses exist
+};
 
 }  // namespace primshade
