@@ -875,12 +875,20 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
             }
         }
     }
-    // Pass 2: footprints per quad.
+    // Pass 2: footprints per quad, where pass 3 reads them: u's for a hard step (γ = 0),
+    // the ramp position's for a constant ramp; both for a layer with per-pixel curves
+    // (its γ may be 0 at some pixels only).
     for (std::size_t l = 0; l < layers; ++l) {
-        detail::quadFootprints(scratch.u.data() + l * pixels, scratch.cov.data(), rows, width,
-                               scratch.wu.data() + l * pixels);
-        detail::quadFootprints(scratch.p.data() + l * pixels, scratch.cov.data(), rows, width,
-                               scratch.wp.data() + l * pixels);
+        const LayerUniforms& L = frame.layers[l];
+        const bool driven = L.curveCount > 0;
+        if (driven || L.gamma == 0.0f) {
+            detail::quadFootprints(scratch.u.data() + l * pixels, scratch.cov.data(), rows, width,
+                                   scratch.wu.data() + l * pixels);
+        }
+        if (static_cast<Interpolation>(L.rampInterpolation) == Interpolation::Constant) {
+            detail::quadFootprints(scratch.p.data() + l * pixels, scratch.cov.data(), rows, width,
+                                   scratch.wp.data() + l * pixels);
+        }
     }
     // Pass 3: composite with smoothed hard steps and constant ramps.
     for (std::size_t local = 0; local < pixels; local += kChunk) {
