@@ -1,12 +1,14 @@
 // The GL module on this machine's context (llvmpipe here): the GLSL shading pass at
 // 1920x1080 for 1, 4, 8 and 16 layers (bench/styles/*_layers.json) on an uploaded
 // full-coverage random G-buffer, smoothed and not, with each ShadingProgram; the G-buffer pass of a ~250k-triangle
-// sphere; the read-backs; program compilation. glFinish is inside every timed region.
-// Results: docs/PERFORMANCE.md.
+// sphere, with and without the anti-aliased coverage pass; the read-backs; program compilation. glFinish is inside
+// every timed region. Results: docs/PERFORMANCE.md.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <numbers>
 
@@ -109,6 +111,33 @@ void BM_GlGBufferPass(benchmark::State& state) {
     state.counters["triangles"] = static_cast<double>(mesh.triangleCount());
 }
 
+// The G-buffer pass with anti-aliased coverage (issue 9): range(0) coverage samples (1:
+// hard edges, no coverage pass), range(1) the sphere's segments (its rings are half as
+// many: 192 gives about the default scene's 35k triangles, 500 gives 250k), object κ.
+void BM_GlGBufferCoverage(benchmark::State& state) {
+    gl::Renderer& r = renderer();
+    const auto segments = static_cast<int>(state.range(1));
+    const Mesh mesh = sphere(segments, segments / 2);
+    r.setMesh(mesh);
+    const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, 1.0}, OrbitParams{}, 1920.0 / 1080.0);
+    const auto samples = static_cast<int>(state.range(0));
+    r.renderGBuffer(cam, identityMatrix(), 1920, 1080, CurvatureSource::Object, samples);
+    // The process's CPU time (llvmpipe's threads included): steadier than wall time on a
+    // machine others load.
+    const auto processMs = [] {
+        timespec t{};
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+        return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+    };
+    const double cpuStart = processMs();
+    for (auto _ : state) {
+        r.renderGBuffer(cam, identityMatrix(), 1920, 1080, CurvatureSource::Object, samples);  // glFinish inside
+    }
+    state.counters["process_cpu_ms"] =
+        (processMs() - cpuStart) / static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
+    state.counters["triangles"] = static_cast<double>(mesh.triangleCount());
+}
+
 void BM_GlGBufferReadback(benchmark::State& state) {
     gl::Renderer& r = renderer();
     static const Mesh mesh = sphere(500, 250);
@@ -155,6 +184,7 @@ BENCHMARK(BM_GlShadeStorage)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime
 BENCHMARK(BM_GlShadeSmooth)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlShadeReadback)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlGBufferPass)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();  // 0 object, 1 screen κ
+BENCHMARK(BM_GlGBufferCoverage)->ArgsProduct({{1, 4}, {192, 500}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlGBufferReadback)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlCompile)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlCompileUniform)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();

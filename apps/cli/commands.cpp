@@ -377,6 +377,7 @@ int runRender(const RenderArgs& args) {
                        : args.shading == "cpu" ? ShadingBackend::Cpu
                                                : ShadingBackend::Auto;
     settings.samples = args.samples;
+    settings.coverageSamples = args.coverageSamples;
     settings.smooth = !args.noSmooth;
     settings.time = args.time;
     if (args.turntable > 0) {

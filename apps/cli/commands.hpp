@@ -44,6 +44,7 @@ struct RenderArgs {
     bool ortho = false;
     std::string shading;
     int samples = 1;
+    int coverageSamples = 4;  // --coverage-samples: 1 (hard edges), 4 or 8
     bool noSmooth = false;
     std::string aovDir;
     std::string gbufferOut;

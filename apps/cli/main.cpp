@@ -95,6 +95,12 @@ int main(int argc, char** argv) {
         ->default_val("auto")
         ->check(CLI::IsMember({"gl", "cpu", "auto"}));
     renderCmd->add_option("--samples", renderArgs.samples, "Samples per pixel: 1, 4, 9 or 16")->default_val(1);
+    renderCmd
+        ->add_option("--coverage-samples", renderArgs.coverageSamples,
+                     "Anti-aliased silhouettes: coverage samples per pixel for the edge over the background, "
+                     "shading stays one sample per pixel: 4 or 8 (where the OpenGL has 8), or 1 for hard edges")
+        ->default_val(4)
+        ->check(CLI::IsMember({1, 4, 8}));
     auto* renderNoSmooth =
         renderCmd->add_flag("--no-smooth", renderArgs.noSmooth,
                             "Do not smooth hard steps and constant ramps over a pixel (on by default, as in shade)");

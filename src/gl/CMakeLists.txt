@@ -10,6 +10,8 @@ set(PRIMSHADE_SHADERS
   screen_curvature.frag.glsl
   shade.frag.glsl
   display.frag.glsl
+  coverage.frag.glsl
+  coverage_fill.frag.glsl
 )
 set(PRIMSHADE_SHADER_INCLUDES packing.glsl shading.glsl)
 set(PRIMSHADE_EXPANDED_SHADER_DIR ${CMAKE_CURRENT_BINARY_DIR}/shaders CACHE INTERNAL

@@ -144,6 +144,18 @@ GLuint displayProgram(ProgramCache& cache) {
     return cache.display;
 }
 
+void ensureCoveragePrograms(ProgramCache& cache) {
+    if (cache.coverage == 0) {
+        cache.coverage = linkProgram("gbuffer.vert.glsl", "coverage.frag.glsl");
+    }
+    if (cache.gbufferCoverage == 0) {
+        cache.gbufferCoverage = linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", "#define PRIMSHADE_COVERAGE 1\n");
+    }
+    if (cache.coverageFill == 0) {
+        cache.coverageFill = linkProgram("fullscreen.vert.glsl", "coverage_fill.frag.glsl");
+    }
+}
+
 bool canSpecialize(const FrameUniforms& frame) {
     return frame.layers.size() <= kMaxSpecializedLayers && frame.stops.size() <= kMaxSpecializedStops &&
            frame.keys.size() <= kMaxSpecializedKeys;

@@ -34,6 +34,12 @@ struct ProgramCache {
     std::vector<Specialized> specialized;
     std::uint64_t useClock = 0;
     GLuint display = 0;  // fullscreen.vert + display.frag (interactive views), on first use
+    // The anti-aliased coverage of renderGBuffer, on first use: gbuffer.vert + coverage.frag
+    // (the multisampled pass), the G-buffer program with PRIMSHADE_COVERAGE (A from it) and
+    // fullscreen.vert + coverage_fill.frag (the rim pixels).
+    GLuint coverage = 0;
+    GLuint gbufferCoverage = 0;
+    GLuint coverageFill = 0;
 };
 
 // Specialized programs kept per context.
@@ -62,6 +68,10 @@ GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniform
 
 // The display program (fullscreen.vert + display.frag), compiled on first use.
 GLuint displayProgram(ProgramCache& cache);
+
+// The coverage and coverage-resolve programs (ProgramCache::coverage, ::coverageFill),
+// compiled on first use.
+void ensureCoveragePrograms(ProgramCache& cache);
 
 bool canSpecialize(const FrameUniforms& frame);
 

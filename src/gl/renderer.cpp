@@ -97,8 +97,12 @@ struct Renderer::Impl {
     GLuint normalView = 0;            // texel 0: oct n, oct v
     GLuint tangentCover[2] = {0, 0};  // texel 1: oct t, A, κ; [1] holds κ_s
     GLuint position = 0;              // view-space P
-    GLuint depth = 0;                 // renderbuffer
+    GLuint depth = 0;                 // depth texture (the coverage resolve reads it)
     GLuint gbufferFbo = 0;
+    GLuint fillFbo = 0;         // the three G-buffer textures, no depth (coverage resolve)
+    GLuint coverageTarget = 0;  // multisampled R8 of the coverage pass
+    GLuint coverageFbo = 0;
+    int coverageTargetSamples = 0;  // as asked (0: none allocated)
     GLuint curvatureFbo = 0;
     GLuint shadeTarget = 0;
     GLuint shadeFbo = 0;
@@ -163,11 +167,12 @@ struct Renderer::Impl {
         deleteTexture(tangentCover[1]);
         deleteTexture(position);
         deleteTexture(shadeTarget);
-        if (depth != 0) {
-            glDeleteRenderbuffers(1, &depth);
-            depth = 0;
-        }
+        deleteTexture(depth);
         deleteFramebuffer(gbufferFbo);
+        deleteFramebuffer(fillFbo);
+        deleteTexture(coverageTarget);
+        deleteFramebuffer(coverageFbo);
+        coverageTargetSamples = 0;
         deleteFramebuffer(curvatureFbo);
         deleteFramebuffer(shadeFbo);
         width = height = 0;
@@ -190,22 +195,26 @@ struct Renderer::Impl {
         tangentCover[1] = makeTexture(GL_RGBA32F, w, h);
         position = makeTexture(GL_RGBA32F, w, h);
         shadeTarget = makeTexture(GL_RGBA32F, w, h);
-        glCreateRenderbuffers(1, &depth);
-        glNamedRenderbufferStorage(depth, GL_DEPTH_COMPONENT32F, w, h);
+        depth = makeTexture(GL_DEPTH_COMPONENT32F, w, h);
 
         glCreateFramebuffers(1, &gbufferFbo);
         glNamedFramebufferTexture(gbufferFbo, GL_COLOR_ATTACHMENT0, normalView, 0);
         glNamedFramebufferTexture(gbufferFbo, GL_COLOR_ATTACHMENT1, tangentCover[0], 0);
         glNamedFramebufferTexture(gbufferFbo, GL_COLOR_ATTACHMENT2, position, 0);
-        glNamedFramebufferRenderbuffer(gbufferFbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+        glNamedFramebufferTexture(gbufferFbo, GL_DEPTH_ATTACHMENT, depth, 0);
         const GLenum draw3[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
         glNamedFramebufferDrawBuffers(gbufferFbo, 3, draw3);
+        glCreateFramebuffers(1, &fillFbo);
+        glNamedFramebufferTexture(fillFbo, GL_COLOR_ATTACHMENT0, normalView, 0);
+        glNamedFramebufferTexture(fillFbo, GL_COLOR_ATTACHMENT1, tangentCover[0], 0);
+        glNamedFramebufferTexture(fillFbo, GL_COLOR_ATTACHMENT2, position, 0);
+        glNamedFramebufferDrawBuffers(fillFbo, 3, draw3);
 
         glCreateFramebuffers(1, &curvatureFbo);
         glNamedFramebufferTexture(curvatureFbo, GL_COLOR_ATTACHMENT0, tangentCover[1], 0);
         glCreateFramebuffers(1, &shadeFbo);
         glNamedFramebufferTexture(shadeFbo, GL_COLOR_ATTACHMENT0, shadeTarget, 0);
-        for (GLuint fbo : {gbufferFbo, curvatureFbo, shadeFbo}) {
+        for (GLuint fbo : {gbufferFbo, fillFbo, curvatureFbo, shadeFbo}) {
             if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
                 releaseTargets();
                 throw Error("GL framebuffer of " + std::to_string(w) + "x" + std::to_string(h) + " is incomplete");
@@ -228,6 +237,69 @@ struct Renderer::Impl {
         glUseProgram(program);
         glBindVertexArray(emptyVao);
         glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+
+    // The multisampled coverage target of the current size with `samples` samples.
+    void ensureCoverageTarget(int samples) {
+        if (coverageTargetSamples == samples && coverageTarget != 0) {
+            return;
+        }
+        deleteTexture(coverageTarget);
+        deleteFramebuffer(coverageFbo);
+        coverageTargetSamples = 0;
+        GLint maxSamples = 0, maxColorSamples = 0;
+        glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
+        glGetIntegerv(GL_MAX_COLOR_TEXTURE_SAMPLES, &maxColorSamples);
+        const int most = std::min(maxSamples, maxColorSamples);
+        if (samples > most) {
+            throw Error("coverage samples " + std::to_string(samples) + ": this OpenGL (" + context.info().renderer +
+                        ") supports at most " + std::to_string(most));
+        }
+        glCreateTextures(GL_TEXTURE_2D_MULTISAMPLE, 1, &coverageTarget);
+        glTextureStorage2DMultisample(coverageTarget, samples, GL_R8, width, height, GL_TRUE);
+        glCreateFramebuffers(1, &coverageFbo);
+        glNamedFramebufferTexture(coverageFbo, GL_COLOR_ATTACHMENT0, coverageTarget, 0);
+        if (glCheckNamedFramebufferStatus(coverageFbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+            deleteTexture(coverageTarget);
+            deleteFramebuffer(coverageFbo);
+            throw Error("GL coverage framebuffer of " + std::to_string(width) + "x" + std::to_string(height) +
+                        " with " + std::to_string(samples) + " samples is incomplete");
+        }
+        coverageTargetSamples = samples;
+    }
+
+    // The coverage pass (coverage.frag.glsl): the mesh into the multisampled coverage
+    // target with the G-buffer pass's vertex stage and uniforms, no depth test.
+    void drawCoverage(const float* toView, const float* normalMatrix, const float* projection) const {
+        const GLuint program = programs.coverage;
+        glUseProgram(program);
+        glUniformMatrix4fv(glGetUniformLocation(program, "uObjectToView"), 1, GL_FALSE, toView);
+        glUniformMatrix3fv(glGetUniformLocation(program, "uNormalMatrix"), 1, GL_FALSE, normalMatrix);
+        glUniformMatrix4fv(glGetUniformLocation(program, "uProjection"), 1, GL_FALSE, projection);
+        const float zero[4] = {0, 0, 0, 0};
+        glClearNamedFramebufferfv(coverageFbo, GL_COLOR, 0, zero);
+        glBindFramebuffer(GL_FRAMEBUFFER, coverageFbo);
+        glViewport(0, 0, width, height);
+        glDisable(GL_DEPTH_TEST);
+        glDisable(GL_BLEND);
+        glEnable(GL_MULTISAMPLE);
+        glBindVertexArray(vao);
+        glDrawElements(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr);
+    }
+
+    // The rim pixels of the anti-aliased coverage (coverage_fill.frag.glsl), in place in
+    // the G-buffer textures after the G-buffer pass.
+    void fillCoverageRim() {
+        glTextureBarrier();  // the G-buffer pass's writes, read below through samplers
+        glBindTextureUnit(0, normalView);
+        glBindTextureUnit(1, tangentCover[0]);
+        glBindTextureUnit(2, position);
+        glBindTextureUnit(3, depth);
+        glBindTextureUnit(4, coverageTarget);
+        drawFullscreen(programs.coverageFill, fillFbo);
+        glTextureBarrier();
+        glBindTextureUnit(3, 0);
+        glBindTextureUnit(4, 0);
     }
 
     void computeScreenCurvature() {
@@ -291,7 +363,7 @@ void Renderer::setMesh(const Mesh& mesh) {
 }
 
 void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height,
-                             CurvatureSource source) {
+                             CurvatureSource source, int coverageSamples) {
     Impl& m = *impl_;
     m.context.makeCurrent();
     m.ensureTargets(width, height);
@@ -327,7 +399,15 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     const std::array<float, 16> toView = glMatrix(objectToView);
     const std::array<float, 16> projection = glMatrix(camera.projectionMatrix());
 
-    const GLuint program = m.programs.gbuffer;
+    // Anti-aliased silhouettes: the coverage pass first, which the G-buffer pass reads.
+    const bool coverage = coverageSamples > 1 && m.vao != 0 && m.indexCount > 0;
+    if (coverage) {
+        detail::ensureCoveragePrograms(m.programs);
+        m.ensureCoverageTarget(coverageSamples);
+        m.drawCoverage(toView.data(), normalMatrix, projection.data());
+    }
+
+    const GLuint program = coverage ? m.programs.gbufferCoverage : m.programs.gbuffer;
     glUseProgram(program);
     glUniformMatrix4fv(glGetUniformLocation(program, "uObjectToView"), 1, GL_FALSE, toView.data());
     glUniformMatrix3fv(glGetUniformLocation(program, "uNormalMatrix"), 1, GL_FALSE, normalMatrix);
@@ -352,10 +432,16 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     glFrontFace(det < 0 ? GL_CW : GL_CCW);  // a mirroring transform flips the winding
     if (m.vao != 0 && m.indexCount > 0) {
         glBindVertexArray(m.vao);
+        if (coverage) {
+            glBindTextureUnit(4, m.coverageTarget);
+        }
         glDrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
     }
     glFrontFace(GL_CCW);
     glDisable(GL_DEPTH_TEST);
+    if (coverage) {
+        m.fillCoverageRim();
+    }
 
     m.hasGBuffer = true;
     m.kTexture = 0;

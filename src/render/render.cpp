@@ -153,7 +153,7 @@ RenderResult SceneRenderer::render(const Style& style, const RenderSettings& set
     // The frame at k x the output size.
     const int W = settings.width * k, H = settings.height * k;
     auto t = std::chrono::steady_clock::now();
-    renderer_->renderGBuffer(camera, objectToWorld, W, H, curvatureSource);
+    renderer_->renderGBuffer(camera, objectToWorld, W, H, curvatureSource, settings.coverageSamples);
     result.timings.gbufferMs = msSince(t);
     ImageF color;
     std::optional<GBuffer> outputGBuffer;
@@ -191,7 +191,8 @@ RenderResult SceneRenderer::render(const Style& style, const RenderSettings& set
 
     // AOVs and the G-buffer are evaluated once per output pixel.
     if (k > 1 && (settings.keepGBuffer || settings.aovs)) {
-        renderer_->renderGBuffer(camera, objectToWorld, settings.width, settings.height, curvatureSource);
+        renderer_->renderGBuffer(camera, objectToWorld, settings.width, settings.height, curvatureSource,
+                                 settings.coverageSamples);
         outputGBuffer = renderer_->readGBuffer();
     }
     if (settings.aovs && result.image.u.empty()) {

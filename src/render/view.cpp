@@ -140,11 +140,12 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     key.height = settings.height;
     key.k = k;
     key.curvatureSource = static_cast<int>(curvatureSource);
+    key.coverageSamples = settings.coverageSamples;
     key.mesh = meshGeneration_;
     const int W = settings.width * k, H = settings.height * k;
     if (!key_ || !(*key_ == key)) {
         auto t = std::chrono::steady_clock::now();
-        renderer_->renderGBuffer(camera, objectToWorld, W, H, curvatureSource);
+        renderer_->renderGBuffer(camera, objectToWorld, W, H, curvatureSource, settings.coverageSamples);
         info.gbufferMs = msSince(t);
         info.gbufferRendered = true;
         key_ = key;
@@ -214,10 +215,10 @@ const GBuffer* ViewRenderer::gbuffer() {
         // Supersampled view: the picking G-buffer at the view's own size, then the
         // supersampled one again for the next style-only frame.
         renderer_->renderGBuffer(camera_, objectToWorld_, key_->width, key_->height,
-                                 static_cast<CurvatureSource>(key_->curvatureSource));
+                                 static_cast<CurvatureSource>(key_->curvatureSource), key_->coverageSamples);
         viewGBuffer_ = renderer_->readGBuffer();
         renderer_->renderGBuffer(camera_, objectToWorld_, key_->width * key_->k, key_->height * key_->k,
-                                 static_cast<CurvatureSource>(key_->curvatureSource));
+                                 static_cast<CurvatureSource>(key_->curvatureSource), key_->coverageSamples);
     }
     return &*viewGBuffer_;
 }

@@ -1,8 +1,26 @@
 #version 450 core
 // G-buffer pass, fragment stage: writes the packed texels of packing.glsl and the view
 // position. Back faces flip their normal (gl_FrontFacing), so n always faces the eye side
-// of the surface it belongs to.
+// of the surface it belongs to. With PRIMSHADE_COVERAGE (anti-aliased silhouettes,
+// renderer.cpp) A is the covered fraction of the pixel's samples in the coverage pass
+// (coverage.frag), at least one sample's worth (the centre is covered).
 #include "packing.glsl"
+
+#ifdef PRIMSHADE_COVERAGE
+layout(binding = 4) uniform sampler2DMS uCoverage;
+
+float coverage() {
+    ivec2 c = ivec2(gl_FragCoord.xy);
+    int n = textureSamples(uCoverage);
+    float hits = 0.0;
+    for (int i = 0; i < n; ++i) {
+        hits += texelFetch(uCoverage, c, i).r;
+    }
+    return max(hits, 1.0) / float(n);
+}
+#else
+float coverage() { return 1.0; }
+#endif
 
 in vec3 vPosition;
 in vec3 vNormal;
@@ -24,6 +42,6 @@ void main() {
     float tLen = length(vTangent);
     vec2 t = tLen > 0.0 ? octEncode(vTangent / tLen) : vec2(kNoTangent);
     outNormalView = vec4(octEncode(n), octEncode(v));
-    outTangentCover = vec4(t, 1.0, vCurvature);
+    outTangentCover = vec4(t, coverage(), vCurvature);
     outPosition = vec4(vPosition, 1.0);
 }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "primshade/image/gbuffer.hpp"
 #include "primshade/image/image.hpp"
 #include "tests/cli/cli_harness.hpp"
 
@@ -85,6 +86,49 @@ TEST_F(Cli, RoundTripReproducesTheRenderWithDefaultsAndNoSmooth) {
     EXPECT_LE(static_cast<double>(over), 0.005 * static_cast<double>(r.data.size()));
     // --smooth with --no-smooth is misuse.
     EXPECT_EQ(run("shade " + g + " --smooth --no-smooth" + style + " -o " + path("x.png").string()).code, 2);
+}
+
+// Issue 9: anti-aliased silhouettes by default (coverage A from 4 samples, shading at one
+// sample), --coverage-samples 1 for hard edges; --gbuffer-out writes the A the render used.
+TEST_F(Cli, RenderAntiAliasesSilhouettesByDefaultAndCoverageSamplesOneIsHard) {
+    const std::string size = "render --size 160x96 -q --shading cpu";
+    ASSERT_EQ(run(size + " -o " + path("aa.pfm").string() + " --gbuffer-out " + path("aa.exr").string()).code, 0);
+    ASSERT_EQ(run(size + " --coverage-samples 1 -o " + path("hard.pfm").string() + " --gbuffer-out " +
+                  path("hard.exr").string())
+                  .code,
+              0);
+    const GBuffer aa = readGBuffer(path("aa.exr"));
+    const GBuffer hard = readGBuffer(path("hard.exr"));
+    std::size_t fractional = 0, hardFractional = 0;
+    for (std::size_t i = 0; i < aa.pixelCount(); ++i) {
+        fractional += aa.a[i] > 0 && aa.a[i] < 1 ? 1 : 0;
+        hardFractional += hard.a[i] > 0 && hard.a[i] < 1 ? 1 : 0;
+    }
+    EXPECT_GT(fractional, 120u);  // measured 234
+    EXPECT_EQ(hardFractional, 0u);
+    // The pictures differ on the silhouette only (a few percent of the pixels).
+    const ImageF a = readPfm(path("aa.pfm")), h = readPfm(path("hard.pfm"));
+    ASSERT_EQ(a.data.size(), h.data.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < a.data.size(); i += 3) {
+        differ += a.data[i] != h.data[i] || a.data[i + 1] != h.data[i + 1] || a.data[i + 2] != h.data[i + 2] ? 1 : 0;
+    }
+    EXPECT_GT(differ, fractional / 2);
+    EXPECT_LT(differ, a.data.size() / 3 / 10);
+    EXPECT_NE(run("render --help").out.find("--coverage-samples"), std::string::npos);
+    // Misuse is exit 2; more samples than this OpenGL has is one line and exit 1 (llvmpipe has 4).
+    for (const char* n : {"0", "2", "3", "16", "x"}) {
+        const Result r = run(size + " --coverage-samples " + n + " -o " + path("x.png").string());
+        EXPECT_EQ(r.code, 2) << n << "\n" << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    }
+    const Result eight = run(size + " --coverage-samples 8 -o " + path("x.png").string());
+    if (eight.code != 0) {
+        EXPECT_EQ(eight.code, 1) << eight.err;
+        EXPECT_EQ(lineCount(eight.err), 1) << eight.err;
+        EXPECT_NE(eight.err.find("coverage samples 8: this OpenGL"), std::string::npos) << eight.err;
+        EXPECT_FALSE(fs::exists(path("x.png")));
+    }
 }
 
 TEST_F(Cli, RenderBadInputAndMisuse) {

@@ -18,6 +18,9 @@ if(PRIMSHADE_GLSLANG_VALIDATOR)
     "screen_curvature.frag.glsl|frag|"
     "shade.frag.glsl|frag|"
     "display.frag.glsl|frag|"
+    "coverage.frag.glsl|frag|"
+    "coverage_fill.frag.glsl|frag|"
+    "gbuffer.frag.glsl|frag|-DPRIMSHADE_COVERAGE=1|_coverage"
     "shade.frag.glsl|frag|-DPRIMSHADE_SMOOTH=1|_smooth"
     "shade.frag.glsl|frag|-DPRIMSHADE_STORAGE_BUFFERS=1|_storage"
     "shade.frag.glsl|frag|-DPRIMSHADE_STORAGE_BUFFERS=1 -DPRIMSHADE_SMOOTH=1|_storage_smooth")

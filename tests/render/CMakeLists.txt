@@ -1,4 +1,4 @@
-primshade_test(render_tests render SOURCES render_test.cpp golden_test.cpp
+primshade_test(render_tests render SOURCES render_test.cpp golden_test.cpp coverage_test.cpp
   LIBS primshade::render primshade::geometry PkgConfig::STB)
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 primshade_test(sequence_tests unit SOURCES sequence_test.cpp LIBS primshade::render)

@@ -16,6 +16,12 @@
 // - gl_shading.png (GLSL pass): looked at: hard two-tone steps, a multiplied core shadow
 //   on the side away from the key, small hard highlights, jagged step edges (smoothing is
 //   off); against the oracle as below.
+// Re-made for anti-aliased silhouettes (the default 4 coverage samples, issue 9): 0.98% of
+// the pixels of each moved by more than 5/255 against the hard-edged baselines, all on the
+// silhouettes; looked at in 8x crops: smooth edges between the shape's colour and the
+// background (transparent.png over a checkerboard: straight colour, no fringe). Against the
+// oracle on the render's own G-buffer (fractional A included): no byte over 2/255 in
+// linear_blend and transparent; 2 pixels of gl_shading (0.005%, mean 0.007/255), within the bound.
 // The oracle bound: at most 0.2% of pixels with a channel more than 2/255 from the oracle
 // (pixels on a hard step or a ramp stop, where float and double may round to different
 // sides), mean difference at most 0.05/255. Measured when the baselines were made: no byte

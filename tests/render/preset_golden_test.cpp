@@ -5,6 +5,11 @@
 // Tolerance: a pixel differs when one channel is off by more than 5/255; at most 0.5% of
 // the pixels may differ (the rasteriser's and libm's last bits move silhouette pixels and
 // band edges), as for the default scene's golden in render_test.cpp.
+//
+// Re-made for anti-aliased silhouettes (the default 4 coverage samples; issue 9): against
+// the hard-edged goldens 1.1% to 1.7% of the pixels moved by more than 5/255, all on the
+// silhouettes, which the tolerance above catches. Looked at, before and after side by side
+// and 8x crops: the same pictures with smooth outer edges, no dark or bright fringe.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -253,7 +253,8 @@ TEST(Render, RealMeshesFromAssimpTestModels) {
 
 // Golden image: a small frame of the default scene and style, CPU shading, compared with
 // tests/data/golden/default_scene.png. Tolerance: 5/255 on at most 0.5% of pixels (the
-// rasteriser's and libm's last bits move edge pixels and band boundaries).
+// rasteriser's and libm's last bits move edge pixels and band boundaries). Re-made for the
+// anti-aliased silhouettes (issue 9): 0.78% of the pixels moved against the hard-edged one.
 TEST(Render, GoldenDefaultScene) {
     renderer().setMesh(defaultScene());
     const RenderResult r = renderer().render(preset("default"), small(ShadingBackend::Cpu));

@@ -55,10 +55,16 @@ public:
     void setMesh(const Mesh& mesh);
 
     // G-buffer pass of the current mesh, width x height pixels: view-space N (back faces
-    // flip it), P, T, object κ, coverage 1 where covered and 0 elsewhere. Then, when
-    // source == Screen, the screen-curvature pass writes κ_s (SPEC §5) into K.
+    // flip it), P, T, object κ at each pixel centre, and coverage A. coverageSamples 1: A = 1
+    // where the centre is covered, else 0 (hard edges). coverageSamples N > 1 (anti-aliased
+    // silhouettes): a multisampled pass of N samples gives A = the covered fraction of the
+    // pixel, the shading attributes staying one sample per pixel; a pixel of the outer rim
+    // (samples covered, centre not) takes the attributes of its nearest covered neighbour
+    // (coverage_fill.frag.glsl). Throws Error where the context has fewer than N samples.
+    // Then, when source == Screen, the screen-curvature pass writes κ_s (SPEC §5) into K.
     // The G-buffer keeps `camera`'s matrices for readGBuffer's header attributes.
-    void renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height, CurvatureSource source);
+    void renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height, CurvatureSource source,
+                       int coverageSamples = 1);
 
     // The current G-buffer as SPEC §7 planes, row 0 at the top; every plane present.
     // Uncovered pixels hold N = P = T = 0, K = 0, A = 0. After renderGBuffer the header

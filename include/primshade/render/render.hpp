@@ -38,6 +38,7 @@ struct RenderSettings {
     UpAxis up = UpAxis::Y;
     ShadingBackend shading = ShadingBackend::Auto;
     int samples = 1;                 // per pixel: 1, 4, 9 or 16 (a k x k grid)
+    int coverageSamples = 4;         // coverage A per G-buffer pixel: 1 = hard edges (gl::Renderer::renderGBuffer)
     bool smooth = true;              // SPEC §4b
     double time = 0;                 // seconds
     bool aovs = false;               // u and I per enabled layer at the output size

@@ -78,6 +78,7 @@ private:
         Mat4d projection{};
         int width = 0, height = 0, k = 1;
         int curvatureSource = 0;
+        int coverageSamples = 1;
         std::uint64_t mesh = 0;
         bool operator==(const GeometryKey&) const = default;
     };
