@@ -336,7 +336,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
         const BandRows m = withMargin(b);
         const gl::Renderer::FrameRows rows{k * m.bottom, k * m.count, k * capacity};
         auto t = std::chrono::steady_clock::now();
-        renderer_->renderGBuffer(camera, objectToWorld, W * k, H * k, rows, curvatureSource);
+        renderer_->renderGBuffer(camera, objectToWorld, W * k, H * k, rows, curvatureSource, settings.coverageSamples);
         result.timings.gbufferMs += msSince(t);
         ImageF& color = k == 1 ? buf.out.color : buf.shaded.color;
         if (useGl) {
@@ -374,7 +374,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
         for (const BandRows& b : bands) {
             const BandRows m = withMargin(b);
             renderer_->renderGBuffer(camera, objectToWorld, W, H, gl::Renderer::FrameRows{m.bottom, m.count, capacity},
-                                     curvatureSource);
+                                     curvatureSource, settings.coverageSamples);
             renderer_->readGBuffer(buf.gbuffer);
             if (settings.aovs) {
                 exactAovs();
