@@ -406,6 +406,38 @@ void removeAnimation(Document& doc, int layer, ParamId id, double x) {
     doc.endEdit();
 }
 
+// --- pins -------------------------------------------------------------------------------
+
+std::optional<ViewPoint> projectToView(const Vec3d& p, const Camera& camera, const Mat4d& objectToWorld, int width,
+                                       int height) {
+    const Vec3d v = transformPoint(transformPoint(p, objectToWorld), camera.worldToCamera);
+    const Mat4d proj = camera.projectionMatrix();
+    std::array<double, 4> clip{};
+    for (std::size_t j = 0; j < 4; ++j) {
+        clip[j] = v[0] * proj[0][j] + v[1] * proj[1][j] + v[2] * proj[2][j] + proj[3][j];
+    }
+    if (!(clip[3] > 0)) {
+        return std::nullopt;  // behind the camera
+    }
+    ViewPoint out;
+    out.x = (clip[0] / clip[3] * 0.5 + 0.5) * width;
+    out.y = (0.5 - clip[1] / clip[3] * 0.5) * height;
+    out.view = v;
+    if (!(out.x >= 0 && out.y >= 0 && out.x < width && out.y < height)) {
+        return std::nullopt;
+    }
+    return out;
+}
+
+bool hiddenBySurface(const GBuffer& g, const ViewPoint& p) {
+    const auto x = static_cast<int>(p.x), y = static_cast<int>(p.y);
+    if (!g.hasPosition() || x < 0 || y < 0 || x >= g.width || y >= g.height) {
+        return false;
+    }
+    const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(g.width) + static_cast<std::size_t>(x);
+    return isCovered(g, i) && g.pz[i] > p.view[2] + 0.02 * std::abs(p.view[2]);
+}
+
 // --- keyed ramps ------------------------------------------------------------------------
 
 int rampKeyAt(const RampCurve& ramp, double x, double tolerance) {

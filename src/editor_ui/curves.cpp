@@ -258,33 +258,20 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
 void drawAnchorPins(const Style& style, const Camera& camera, const Mat4d& objectToWorld, const GBuffer* g, int width,
                     int height, ImVec2 origin, float scale, int selectedLayer) {
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    const Mat4d proj = camera.projectionMatrix();
     for (std::size_t li = 0; li < style.layers.size(); ++li) {
         const Layer& L = style.layers[li];
         if (!L.enabled || !L.light.anchor) {
             continue;
         }
-        const Vec3d v = transformPoint(transformPoint(L.light.anchor->point, objectToWorld), camera.worldToCamera);
-        double clip[4] = {0, 0, 0, 0};
-        for (std::size_t j = 0; j < 4; ++j) {
-            clip[j] = v[0] * proj[0][j] + v[1] * proj[1][j] + v[2] * proj[2][j] + proj[3][j];
+        const std::optional<editor::ViewPoint> at =
+            editor::projectToView(L.light.anchor->point, camera, objectToWorld, width, height);
+        if (!at) {
+            continue;  // behind the camera or off the view
         }
-        if (!(clip[3] > 0)) {
-            continue;  // behind the camera
-        }
-        const double sx = (clip[0] / clip[3] * 0.5 + 0.5) * width;
-        const double sy = (0.5 - clip[1] / clip[3] * 0.5) * height;
-        if (sx < 0 || sy < 0 || sx >= width || sy >= height) {
-            continue;
-        }
-        // Hidden: the G-buffer's surface at that pixel is clearly in front of the point.
-        bool hidden = false;
-        if (g != nullptr && g->hasPosition() && g->width == width && g->height == height) {
-            const std::size_t i =
-                static_cast<std::size_t>(sy) * static_cast<std::size_t>(width) + static_cast<std::size_t>(sx);
-            hidden = isCovered(*g, i) && g->pz[i] > v[2] + 0.02 * std::abs(v[2]);
-        }
-        const ImVec2 tip(origin.x + static_cast<float>(sx) * scale, origin.y + static_cast<float>(sy) * scale);
+        const bool hidden =
+            g != nullptr && g->width == width && g->height == height && editor::hiddenBySurface(*g, *at);
+        const auto sx = static_cast<float>(at->x), sy = static_cast<float>(at->y);
+        const ImVec2 tip(origin.x + sx * scale, origin.y + sy * scale);
         const ImVec2 head(tip.x, tip.y - 18.0f);
         const bool selected = static_cast<int>(li) == selectedLayer;
         const ImU32 color = ImGui::ColorConvertFloat4ToU32(ImVec4(static_cast<float>(L.light.color.r),

@@ -10,6 +10,7 @@
 #include "primshade/editor/animation.hpp"
 #include "primshade/editor/document.hpp"
 #include "primshade/editor/export.hpp"
+#include "primshade/render/render.hpp"
 
 using namespace primshade;
 using namespace primshade::editor;
@@ -388,4 +389,51 @@ TEST(EditorKeys, DependsOnTimeSeesEveryTimeCurveOfTheEnabledLayers) {
     EXPECT_DOUBLE_EQ(keyTolerance(Driver::Time, t, {0, 4}), 0.5 / 24);
     EXPECT_DOUBLE_EQ(keyTolerance(Driver::Depth, t, {0, 1}), 0.005);
     EXPECT_STREQ(driverName(Driver::LightFacing), "light_facing");
+}
+
+TEST(EditorPins, AnchorsProjectOntoTheViewAndThoseBehindTheModelAreHidden) {
+    const BoundingSphere sphere{{0, 0, 0}, 1};
+    OrbitParams orbit;
+    orbit.azimuthDeg = 0;
+    orbit.elevationDeg = 0;
+    const Camera cam = orbitCamera(sphere, orbit, 2.0);
+    const Mat4d I = identityMatrix();
+    const auto centre = projectToView({0, 0, 0}, cam, I, 200, 100);
+    ASSERT_TRUE(centre);
+    EXPECT_NEAR(centre->x, 100.0, 1e-9);  // the orbit centre is the view's centre
+    EXPECT_NEAR(centre->y, 50.0, 1e-9);
+    const Vec3d eye = transformPoint({0, 0, 0}, affineInverse(cam.worldToCamera));
+    const Vec3d toEye = normalized(eye);
+    const auto front = projectToView(toEye, cam, I, 200, 100);  // the sphere's point facing the camera
+    ASSERT_TRUE(front);
+    EXPECT_NEAR(front->x, 100.0, 1e-9);
+    EXPECT_NEAR(front->view[2], centre->view[2] + 1.0, 1e-9);  // one unit nearer
+    const auto up = projectToView({0, 0.5, 0}, cam, I, 200, 100);
+    ASSERT_TRUE(up);
+    EXPECT_LT(up->y, 50.0);  // up in the scene is up in the image (rows top first)
+    EXPECT_NEAR(up->x, 100.0, 1e-9);
+    // Behind the camera, or far off to the side: no pin.
+    EXPECT_FALSE(projectToView({eye[0] * 2, eye[1] * 2, eye[2] * 2}, cam, I, 200, 100));
+    EXPECT_FALSE(projectToView({100, 0, 0}, cam, I, 200, 100));
+    // An object transform moves the point (a Z-up file turned upright).
+    const auto zUp = projectToView({0, 0, 0.5}, cam, upAxisTransform(UpAxis::Z), 200, 100);
+    ASSERT_TRUE(zUp);
+    EXPECT_NEAR(zUp->y, up->y, 1e-9);
+
+    // A G-buffer whose surface is the front point everywhere: the centre is hidden, the front
+    // point itself is not.
+    GBuffer g;
+    g.width = 200;
+    g.height = 100;
+    const std::size_t n = g.pixelCount();
+    g.nx.assign(n, 0.0f);
+    g.ny.assign(n, 0.0f);
+    g.nz.assign(n, 1.0f);
+    g.px.assign(n, 0.0f);
+    g.py.assign(n, 0.0f);
+    g.pz.assign(n, static_cast<float>(front->view[2]));
+    EXPECT_TRUE(hiddenBySurface(g, *centre));
+    EXPECT_FALSE(hiddenBySurface(g, *front));
+    g.nz.assign(n, 0.0f);  // background there: nothing hides it
+    EXPECT_FALSE(hiddenBySurface(g, *centre));
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "primshade/core/camera.hpp"
 #include "primshade/core/frame.hpp"
 #include "primshade/core/param.hpp"
 #include "primshade/image/gbuffer.hpp"
@@ -132,6 +133,21 @@ void setDriver(Document& doc, int layer, ParamId id, Driver driver, std::pair<do
 void setKeyInterpolation(Document& doc, int layer, ParamId id, Interpolation interpolation);
 // The parameter becomes constant at its value for driver value x (no more keys).
 void removeAnimation(Document& doc, int layer, ParamId id, double x);
+
+// --- pins of anchored lights ------------------------------------------------------------
+
+struct ViewPoint {
+    double x = 0, y = 0;  // view pixels: x right, y down from the top row
+    Vec3d view{0, 0, 0};  // the point in view space
+};
+
+// Object-space point `p` seen through `camera` (objectToWorld, then worldToCamera and the
+// projection) on a width x height view; nullopt behind the camera or outside the view.
+std::optional<ViewPoint> projectToView(const Vec3d& p, const Camera& camera, const Mat4d& objectToWorld, int width,
+                                       int height);
+// Whether the G-buffer's surface at the point's pixel (rows top first, the view's size)
+// is in front of it by more than 2% of its depth: the point is hidden by the model.
+bool hiddenBySurface(const GBuffer& g, const ViewPoint& p);
 
 // --- keyed ramps (the colour tab's key button) ------------------------------------------
 
