@@ -18,13 +18,19 @@ cd "$work"
 export XDG_CONFIG_HOME=$work/config
 
 fail() { echo "editor_play: $*" >&2; exit 1; }
+trap 'echo "editor_play: line $LINENO failed: $BASH_COMMAND" >&2' ERR
 
 # The view's pixels of a 1600x1000 screenshot (right of the 430 px layer panel, below the
 # menu bar, above the status line and the timeline).
 view() { convert "$1" -crop 1100x860+440+30 +repage "$2"; }
 # Pixels that differ by more than 2% (the view's GLSL and C++ paths may round a channel
 # one step apart); "differ" means more than 1000 of them.
-changed() { compare -fuzz 2% -metric AE "$1" "$2" null: 2>&1 || true; }
+changed() {
+  local n
+  n=$(compare -fuzz 2% -metric AE "$1" "$2" null: 2>&1 || true)
+  # ImageMagick may print the count as %g (1.2e+06): an integer for the shell.
+  awk -v n="$n" 'BEGIN { if (n ~ /^[0-9.e+]+$/) printf "%d\n", n + 0; else { print "compare: " n > "/dev/stderr"; print 999999999 } }'
+}
 differ() { (($(changed "$1" "$2") > 1000)); }
 
 shot() {
