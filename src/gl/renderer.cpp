@@ -4,6 +4,7 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -91,7 +92,8 @@ struct Renderer::Impl {
     GLuint vao = 0;
     GLuint buffers[5] = {0, 0, 0, 0, 0};  // positions, normals, tangents, curvature, indices
     GLsizei indexCount = 0;
-    GLuint emptyVao = 0;  // full-screen triangle
+    float boundsMin[3] = {0, 0, 0}, boundsMax[3] = {0, 0, 0};  // object-space box of the positions
+    GLuint emptyVao = 0;                                       // full-screen triangle
 
     // G-buffer targets (GL rows: row 0 is the image's bottom).
     int width = 0, height = 0;
@@ -291,16 +293,60 @@ struct Renderer::Impl {
         glDrawElements(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr);
     }
 
+    // The window rectangle {x, y, w, h} that holds the mesh: its object-space box projected
+    // (the convex hull of the corners' images when all are in front of the eye), 2 pixels
+    // of margin; the whole image where a corner is not in front of the eye.
+    std::array<int, 4> meshRect(const Mat4d& objectToView, const Mat4d& projection) const {
+        const std::array<int, 4> whole{0, 0, width, height};
+        double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+        for (int corner = 0; corner < 8; ++corner) {
+            const double p[4] = {(corner & 1) != 0 ? boundsMax[0] : boundsMin[0],
+                                 (corner & 2) != 0 ? boundsMax[1] : boundsMin[1],
+                                 (corner & 4) != 0 ? boundsMax[2] : boundsMin[2], 1.0};
+            double view[4] = {0, 0, 0, 0}, clip[4] = {0, 0, 0, 0};
+            for (std::size_t c = 0; c < 4; ++c) {
+                for (std::size_t r = 0; r < 4; ++r) {
+                    view[c] += p[r] * objectToView[r][c];  // row vectors (math.hpp)
+                }
+            }
+            for (std::size_t c = 0; c < 4; ++c) {
+                for (std::size_t r = 0; r < 4; ++r) {
+                    clip[c] += view[r] * projection[r][c];
+                }
+            }
+            if (!(clip[3] > 1e-9)) {
+                return whole;
+            }
+            const double wx = (clip[0] / clip[3] * 0.5 + 0.5) * width;
+            const double wy = (clip[1] / clip[3] * 0.5 + 0.5) * height;
+            lo[0] = std::min(lo[0], wx), hi[0] = std::max(hi[0], wx);
+            lo[1] = std::min(lo[1], wy), hi[1] = std::max(hi[1], wy);
+        }
+        const auto clampTo = [](double v, int n) {
+            return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(n)));
+        };
+        const int x0 = clampTo(std::floor(lo[0]) - 2, width), x1 = clampTo(std::ceil(hi[0]) + 2, width);
+        const int y0 = clampTo(std::floor(lo[1]) - 2, height), y1 = clampTo(std::ceil(hi[1]) + 2, height);
+        return {x0, y0, x1 - x0, y1 - y0};
+    }
+
     // The rim pixels of the anti-aliased coverage (coverage_fill.frag.glsl), in place in
-    // the G-buffer textures after the G-buffer pass.
-    void fillCoverageRim() {
+    // the G-buffer textures after the G-buffer pass, inside `rect` (meshRect: no pixel
+    // outside it has a covered sample).
+    void fillCoverageRim(const std::array<int, 4>& rect) {
+        if (rect[2] <= 0 || rect[3] <= 0) {
+            return;
+        }
         glTextureBarrier();  // the G-buffer pass's writes, read below through samplers
         glBindTextureUnit(0, normalView);
         glBindTextureUnit(1, tangentCover[0]);
         glBindTextureUnit(2, position);
         glBindTextureUnit(3, depth);
         glBindTextureUnit(4, coverageTarget);
+        glEnable(GL_SCISSOR_TEST);
+        glScissor(rect[0], rect[1], rect[2], rect[3]);
         drawFullscreen(programs.coverageFill, fillFbo);
+        glDisable(GL_SCISSOR_TEST);
         glTextureBarrier();
         glBindTextureUnit(3, 0);
         glBindTextureUnit(4, 0);
@@ -364,6 +410,16 @@ void Renderer::setMesh(const Mesh& mesh) {
     }
     glVertexArrayElementBuffer(m.vao, m.buffers[4]);
     m.indexCount = static_cast<GLsizei>(mesh.indices.size());
+    for (std::size_t c = 0; c < 3; ++c) {
+        m.boundsMin[c] = std::numeric_limits<float>::infinity();
+        m.boundsMax[c] = -std::numeric_limits<float>::infinity();
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t c = 0; c < 3; ++c) {
+            m.boundsMin[c] = std::min(m.boundsMin[c], mesh.positions[3 * i + c]);
+            m.boundsMax[c] = std::max(m.boundsMax[c], mesh.positions[3 * i + c]);
+        }
+    }
 }
 
 void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height,
@@ -444,7 +500,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     glFrontFace(GL_CCW);
     glDisable(GL_DEPTH_TEST);
     if (coverage) {
-        m.fillCoverageRim();
+        m.fillCoverageRim(m.meshRect(objectToView, camera.projectionMatrix()));
     }
 
     m.hasGBuffer = true;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "primshade/core/presets.hpp"
 #include "primshade/core/style_io.hpp"
@@ -108,6 +109,32 @@ TEST(Coverage, DefaultRenderHasFractionalSilhouetteAndTheSameInterior) {
     EXPECT_GT(interiorPixels, centres / 2);
     // The coverage integrates the same area as the pixel centres do (to 1%).
     EXPECT_NEAR(areaAa, areaHard, 0.01 * areaHard);
+}
+
+// Close up (the scene runs off the frame, box corners near the eye) and orthographic: the
+// coverage still integrates the area the pixel centres see, and the rim is filled
+// wherever it is (the rim pass is clipped to the mesh's projected box).
+TEST(Coverage, CloseUpAndOrthographicKeepTheArea) {
+    renderer().setMesh(defaultScene());
+    for (const bool ortho : {false, true}) {
+        RenderSettings aaSettings = small(ShadingBackend::Cpu, 4);
+        aaSettings.camera.distanceRadii = ortho ? std::nullopt : std::optional<double>(1.15);
+        aaSettings.camera.orthographic = ortho;
+        RenderSettings hardSettings = aaSettings;
+        hardSettings.coverageSamples = 1;
+        const RenderResult aa = renderer().render(preset("default"), aaSettings);
+        const RenderResult hard = renderer().render(preset("default"), hardSettings);
+        double areaAa = 0, areaHard = 0;
+        std::size_t rim = 0;
+        for (std::size_t i = 0; i < aa.gbuffer->pixelCount(); ++i) {
+            areaAa += aa.gbuffer->a[i];
+            areaHard += hard.gbuffer->a[i];
+            rim += hard.gbuffer->a[i] == 0.0f && aa.gbuffer->a[i] > 0.0f ? 1 : 0;
+        }
+        std::printf("ortho %d: area %.1f vs %.1f, rim %zu\n", ortho ? 1 : 0, areaAa, areaHard, rim);
+        EXPECT_GT(rim, 100u) << ortho;
+        EXPECT_NEAR(areaAa, areaHard, 0.01 * areaHard) << ortho;
+    }
 }
 
 // A rim pixel (centre missed, some sample hit) holds the attributes of its nearest covered
