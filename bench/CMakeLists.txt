@@ -27,3 +27,7 @@ target_link_libraries(primshade_gl_bench PRIVATE primshade::gl benchmark::benchm
 add_executable(primshade_sequence_bench sequence_bench.cpp)
 target_compile_definitions(primshade_sequence_bench PRIVATE PRIMSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(primshade_sequence_bench PRIVATE primshade::render primshade::geometry benchmark::benchmark)
+
+# The editor's view tools: BADF grids and the sci mode's inspection image.
+add_executable(primshade_editor_bench editor_bench.cpp)
+target_link_libraries(primshade_editor_bench PRIVATE primshade::editor benchmark::benchmark)

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <vector>
 
 #include "primshade/core/error.hpp"
 #include "primshade/editor/badf.hpp"
@@ -336,6 +337,7 @@ void Editor::drawViewTools(float x0, float y0, float scale) {
         const bool anyActive = t.dragging >= 0;
         dl->AddCircle(c, r, IM_COL32(255, 255, 255, anyActive ? 140 : 50), 96, 1.0f);
         const auto& layers = view_->frame().layers;
+        std::vector<ImVec2> labelled;  // handles already labelled: labels of coinciding ones stack
         for (const LayerUniforms& L : layers) {
             const int i = L.sourceIndex;
             if (i < 0 || i >= static_cast<int>(doc_.style().layers.size())) {
@@ -367,8 +369,15 @@ void Editor::drawViewTools(float x0, float y0, float scale) {
             dl->AddCircle(hpos, hr, selected ? IM_COL32(255, 200, 40, 255) : IM_COL32(0, 0, 0, 220), 0,
                           selected ? 2.5f : 1.5f);
             const std::string& name = doc_.style().layers[static_cast<std::size_t>(i)].name;
-            dl->AddText(ImVec2(hpos.x + hr + 4, hpos.y - hr - 9), IM_COL32(0, 0, 0, 200), name.c_str());
-            dl->AddText(ImVec2(hpos.x + hr + 3, hpos.y - hr - 10),
+            float labelY = hpos.y - hr - 10;
+            for (const ImVec2& o : labelled) {
+                if (std::abs(o.x - hpos.x) < 40 && std::abs(o.y - hpos.y) < 10) {
+                    labelY += ImGui::GetTextLineHeight();
+                }
+            }
+            labelled.push_back(hpos);
+            dl->AddText(ImVec2(hpos.x + hr + 4, labelY + 1), IM_COL32(0, 0, 0, 200), name.c_str());
+            dl->AddText(ImVec2(hpos.x + hr + 3, labelY),
                         selected ? IM_COL32(255, 220, 120, 255) : IM_COL32(230, 230, 230, 200), name.c_str());
             ImGui::PushID(i);
             ImGui::SetCursorScreenPos(ImVec2(hpos.x - hr - 2, hpos.y - hr - 2));
@@ -416,8 +425,8 @@ void Editor::drawBadfWindow() {
         ImGui::SetNextWindowSize(vp->WorkSize);
         flags |= ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize;
     } else {
-        ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 20, vp->WorkPos.y + vp->WorkSize.y - 40),
-                                ImGuiCond_Appearing, ImVec2(1.0f, 1.0f));
+        ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 12, vp->WorkPos.y + 40), ImGuiCond_Appearing,
+                                ImVec2(1.0f, 0.0f));
         flags |= ImGuiWindowFlags_AlwaysAutoResize;
     }
     bool open = true;
