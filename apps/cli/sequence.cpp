@@ -322,8 +322,9 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
         std::chrono::steady_clock::time_point started;
         std::future<double> encodeMs;
     };
-    // On every way out (an exception included) the frame in flight is waited for: a future
-    // of std::async blocks in its destructor, and inFlight goes before `writer`.
+    // On every way out (an exception included) the frame in flight is finished: the
+    // writer thread's destructor runs its last job, and it goes before `writer`.
+    SequenceWriter writerThread;
     std::optional<InFlight> inFlight;
     std::chrono::steady_clock::time_point lastDone{};
     const auto complete = [&] {
@@ -372,7 +373,7 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
         next.started = t0;
         if (writer) {
             next.name = output.string();
-            next.encodeMs = std::async(std::launch::async, [&writer, result] {
+            next.encodeMs = writerThread.submit([&writer, result] {
                 const auto t = std::chrono::steady_clock::now();
                 writer->addFrame(cpu::encodeDisplay(result->image, result->frame));
                 return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -380,7 +381,7 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
         } else {
             const fs::path path = pattern->name(frame);
             next.name = path.string();
-            next.encodeMs = std::async(std::launch::async, [path, result] {
+            next.encodeMs = writerThread.submit([path, result] {
                 const auto t = std::chrono::steady_clock::now();
                 writeFrame(path, *result);
                 return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
