@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
     renderCmd->add_option("--aov-dir", renderArgs.aovDir, "Also write layer<i>.u.pfm and layer<i>.I.pfm");
     renderCmd->add_option("--gbuffer-out", renderArgs.gbufferOut,
                           "Also write the G-buffer as OpenEXR, for shade: one sample per pixel at the output size "
-                          "(with --samples N, the pixel centres' sample)");
+                          "(with --samples N, the pixel centres' sample), A the coverage of --coverage-samples");
     auto* renderTime =
         renderCmd->add_option("--time", renderArgs.time, "Time in seconds for time-driven curves and animated files")
             ->default_val(0.0);
