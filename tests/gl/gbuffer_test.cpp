@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "gl_test_support.hpp"
@@ -219,6 +220,61 @@ TEST(GlGBuffer, ScreenCurvatureMatchesCpu) {
         }
         EXPECT_EQ(bad, 0) << (ortho ? "orthographic" : "perspective");
         EXPECT_GT(sum / covered, 0.1);  // a sphere is convex
+    }
+}
+
+// Anti-aliased coverage (renderGBuffer with 4 coverage samples) on a square whose edges and
+// corner fall inside pixels: an orthographic camera with one world unit per pixel, the
+// square covering window x, y < 8.4 of a 16 x 16 image (GL rows, row 0 at the bottom).
+TEST(GlGBuffer, CoverageSamplesGiveFractionalAAndRimAttributes) {
+    gl::Renderer r(test::glContext());
+    constexpr int kSize = 16;
+    Mesh square;
+    const float lo = -20.0f, hi = 8.4f - kSize / 2.0f, z = -5.0f;  // window = world + 8
+    square.positions = {lo, lo, z, hi, lo, z, hi, hi, z, lo, hi, z};
+    square.normals = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    square.indices = {0, 1, 2, 0, 2, 3};
+    r.setMesh(square);
+    Camera cam;
+    cam.projection = Projection::Orthographic;
+    cam.orthoHeight = kSize;
+    cam.aspect = 1;
+    for (const int samples : {1, 4}) {
+        r.renderGBuffer(cam, identityMatrix(), kSize, kSize, CurvatureSource::Object, samples);
+        const GBuffer g = r.readGBuffer();
+        // Window pixel (x, y) (GL rows) in the G-buffer's rows (row 0 at the top).
+        const auto at = [&](int x, int y) {
+            return static_cast<std::size_t>(kSize - 1 - y) * kSize + static_cast<std::size_t>(x);
+        };
+        std::printf("%d samples: A edge %.3f, corner %.3f\n", samples, g.a[at(8, 3)], g.a[at(8, 8)]);
+        for (int y = 0; y < kSize; ++y) {
+            for (int x = 0; x < kSize; ++x) {
+                const float a = g.a[at(x, y)];
+                SCOPED_TRACE(::testing::Message() << samples << " samples, pixel " << x << "," << y);
+                if (x < 8 && y < 8) {
+                    EXPECT_EQ(a, 1.0f);  // inside
+                    EXPECT_NEAR(g.px[at(x, y)], static_cast<float>(x) + 0.5f - kSize / 2.0f, 1e-4);
+                } else if (x > 8 || y > 8 || samples == 1) {
+                    EXPECT_EQ(a, 0.0f);  // outside, or the rim with hard edges
+                } else if (x == 8 && y == 8) {
+                    // The corner: a few samples (the standard pattern's (0.375, 0.125): 1/4),
+                    // fewer than on an edge; no edge neighbour is covered: the corner one's.
+                    EXPECT_GT(a, 0.0f);
+                    EXPECT_LT(a, 0.5f);
+                    EXPECT_EQ(g.px[at(x, y)], g.px[at(7, 7)]);
+                    EXPECT_EQ(g.py[at(x, y)], g.py[at(7, 7)]);
+                } else {
+                    // An edge 0.4 pixel into the pixel: 0.5 with the standard pattern; the
+                    // attributes of the covered edge neighbour (left or below).
+                    EXPECT_GT(a, 0.0f);
+                    EXPECT_LT(a, 1.0f);
+                    const std::size_t from = x == 8 ? at(7, y) : at(x, 7);
+                    EXPECT_EQ(g.px[at(x, y)], g.px[from]);
+                    EXPECT_EQ(g.py[at(x, y)], g.py[from]);
+                    EXPECT_EQ(g.nz[at(x, y)], 1.0f);
+                }
+            }
+        }
     }
 }
 
