@@ -217,4 +217,15 @@ void WireframeOverlay::render(const Camera& camera, const Mat4d& objectToWorld, 
 
 unsigned WireframeOverlay::texture() const { return impl_->color; }
 
+std::vector<unsigned char> WireframeOverlay::readPixels() const {
+    const Impl& m = *impl_;
+    m.context.makeCurrent();
+    std::vector<unsigned char> out(static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height) * 4);
+    if (m.color != 0) {
+        glPixelStorei(GL_PACK_ALIGNMENT, 4);
+        glGetTextureImage(m.color, 0, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(out.size()), out.data());
+    }
+    return out;
+}
+
 }  // namespace primshade::gl

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "primshade/core/camera.hpp"
 #include "primshade/core/math.hpp"
@@ -46,6 +47,8 @@ public:
     // (straight alpha). Precondition: a mesh was set.
     void render(const Camera& camera, const Mat4d& objectToWorld, int width, int height, const float rgba[4]);
     unsigned texture() const;
+    // The last render's pixels, RGBA8, GL rows (row 0 at the bottom): tests.
+    std::vector<unsigned char> readPixels() const;
 
 private:
     struct Impl;
