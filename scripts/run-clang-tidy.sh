@@ -7,6 +7,8 @@
 #   PRIMSHADE_TIDY_BUILD  build folder holding compile_commands.json (default build, the
 #                         Release build scripts/build.sh makes)
 #   PRIMSHADE_TIDY_JOBS   parallel clang-tidy processes (default: nproc)
+#   PRIMSHADE_TIDY_CACHE  0: analyse every file, ignoring scripts/tidy-cache.txt (default 1)
+#   PRIMSHADE_TIDY_UPDATE_CACHE  1: a run that passes updates scripts/tidy-cache.txt
 #
 # Files under a prefix listed in scripts/tidy-pending.txt (one a line, # comments) are
 # analysed too but their findings are only reported: modules whose owners are still
@@ -67,11 +69,59 @@ findings() { grep -E '^/.*:[0-9]+:[0-9]+: (warning|error): ' "$1" | sort -u || t
 start=$(date +%s)
 status=0
 log="$build/clang-tidy.log"
-if ((${#strict[@]})); then
-    if ! tidy "$log" "${strict[@]}" || [[ -n $(findings "$log") ]]; then
+
+# The cache of clean files (scripts/tidy-cache.txt, "KEY FILE" lines): a strict file whose
+# key (scripts/tidy-cache.py: its preprocessed translation unit, compile command,
+# .clang-tidy files and clang-tidy's version) is listed was analysed with zero findings on
+# exactly this input, and is not analysed again. A run that passes writes the cache with
+# its files' keys to $build/tidy-cache.txt (and, with PRIMSHADE_TIDY_UPDATE_CACHE=1, to
+# scripts/tidy-cache.txt). PRIMSHADE_TIDY_CACHE=0 analyses everything.
+cache=scripts/tidy-cache.txt
+declare -A cached=() keyOf=()
+checked=("${strict[@]}")
+hits=0
+if [[ ${PRIMSHADE_TIDY_CACHE:-1} == 1 ]] && ((${#strict[@]})); then
+    if [[ -f $cache ]]; then
+        while read -r k f; do
+            [[ -n $k && $k != \#* ]] && cached["$k $f"]=1
+        done <"$cache"
+    fi
+    while read -r k f; do
+        keyOf["$f"]=$k
+    done < <(python3 scripts/tidy-cache.py keys "$db" "$root" "${strict[@]}")
+    checked=()
+    for f in "${strict[@]}"; do
+        k=${keyOf["$f"]:-}
+        if [[ -n $k && -n ${cached["$k $f"]:-} ]]; then
+            hits=$((hits + 1))
+        else
+            checked+=("$f")
+        fi
+    done
+    echo "run-clang-tidy: ${#strict[@]} strict file(s), $hits unchanged since analysed clean ($cache)," \
+         "${#checked[@]} to analyse"
+fi
+if ((${#checked[@]})); then
+    if ! tidy "$log" "${checked[@]}" || [[ -n $(findings "$log") ]]; then
         findings "$log"
         echo "run-clang-tidy: $(findings "$log" | wc -l) finding(s) (full log: $log)" >&2
         status=1
+    fi
+fi
+if ((status == 0 && ${#keyOf[@]})); then
+    # This run's strict files with their keys, and the cache's other entries as they were.
+    {
+        echo "# clang-tidy cache (scripts/run-clang-tidy.sh): files analysed with zero findings, by input key"
+        for entry in "${!cached[@]}"; do
+            [[ -z ${keyOf["${entry#* }"]:-} ]] && echo "$entry"
+        done
+        for f in "${strict[@]}"; do
+            [[ -n ${keyOf["$f"]:-} ]] && echo "${keyOf["$f"]} $f"
+        done
+    } | sort -k2 >"$build/tidy-cache.txt"
+    if [[ ${PRIMSHADE_TIDY_UPDATE_CACHE:-0} == 1 ]]; then
+        cp "$build/tidy-cache.txt" "$cache"
+        echo "run-clang-tidy: $cache updated"
     fi
 fi
 if ((${#report[@]})); then
@@ -80,5 +130,6 @@ if ((${#report[@]})); then
     echo "run-clang-tidy: ${#report[@]} pending file(s) (scripts/tidy-pending.txt): $n finding(s), not fatal" \
          "(log: $build/clang-tidy-pending.log)"
 fi
-echo "run-clang-tidy: ${#strict[@]} file(s) checked strictly in $(( $(date +%s) - start )) s, -j $jobs"
+echo "run-clang-tidy: ${#checked[@]} file(s) analysed strictly ($hits more unchanged since analysed clean)" \
+     "in $(( $(date +%s) - start )) s, -j $jobs"
 exit "$status"
