@@ -13,7 +13,9 @@ if(PRIMSHADE_XVFB_RUN AND PRIMSHADE_XDOTOOL AND TARGET primshade_editor_app)
     COMMAND ${PRIMSHADE_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
             ${CMAKE_CURRENT_SOURCE_DIR}/editor_smoke.sh $<TARGET_FILE:primshade_editor_app> ${mesh}
             ${CMAKE_CURRENT_BINARY_DIR}/smoke)
-  set_tests_properties(gui_editor_smoke PROPERTIES LABELS gui TIMEOUT 300)
+  # RUN_SERIAL: xdotool's input reaches an editor drawing a frame every few hundred ms when
+  # the other tests of `ctest -j` load the two cores; alone it is robust and quick.
+  set_tests_properties(gui_editor_smoke PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
   # The timeline: playing an animated style, Space to play and pause, no CPU while paused.
   find_program(PRIMSHADE_IM_COMPARE compare)
   find_program(PRIMSHADE_IM_IMPORT import)
@@ -22,7 +24,7 @@ if(PRIMSHADE_XVFB_RUN AND PRIMSHADE_XDOTOOL AND TARGET primshade_editor_app)
       COMMAND ${PRIMSHADE_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
               ${CMAKE_CURRENT_SOURCE_DIR}/editor_play.sh $<TARGET_FILE:primshade_editor_app>
               ${PROJECT_SOURCE_DIR}/styles/sunset.json ${CMAKE_CURRENT_BINARY_DIR}/play)
-    set_tests_properties(gui_editor_play PROPERTIES LABELS gui TIMEOUT 300)
+    set_tests_properties(gui_editor_play PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
   endif()
 else()
   message(STATUS "xvfb-run, xdotool or the editor missing: the GUI smoke test is not added")
