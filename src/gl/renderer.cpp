@@ -317,8 +317,11 @@ struct Renderer::Impl {
 
     // The window rectangle {x, y, w, h} that holds the mesh: its object-space box projected
     // (the convex hull of the corners' images when all are in front of the eye), 2 pixels
-    // of margin; the whole image where a corner is not in front of the eye.
-    std::array<int, 4> meshRect(const Mat4d& objectToView, const Mat4d& projection) const {
+    // of margin; the whole image where a corner is not in front of the eye. In the frame's
+    // frameWidth x frameHeight window, then moved down by `bottom` and kept to the current
+    // G-buffer's rows (a band of the frame: renderGBuffer's FrameRows).
+    std::array<int, 4> meshRect(const Mat4d& objectToView, const Mat4d& projection, int frameWidth, int frameHeight,
+                                int bottom) const {
         const std::array<int, 4> whole{0, 0, width, height};
         double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
         for (int corner = 0; corner < 8; ++corner) {
@@ -339,8 +342,8 @@ struct Renderer::Impl {
             if (!(clip[3] > 1e-9)) {
                 return whole;
             }
-            const double wx = (clip[0] / clip[3] * 0.5 + 0.5) * width;
-            const double wy = (clip[1] / clip[3] * 0.5 + 0.5) * height;
+            const double wx = (clip[0] / clip[3] * 0.5 + 0.5) * frameWidth;
+            const double wy = (clip[1] / clip[3] * 0.5 + 0.5) * frameHeight - bottom;
             lo[0] = std::min(lo[0], wx), hi[0] = std::max(hi[0], wx);
             lo[1] = std::min(lo[1], wy), hi[1] = std::max(hi[1], wy);
         }
@@ -555,7 +558,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
         glDisable(GL_SCISSOR_TEST);
     }
     if (coverage) {
-        m.fillCoverageRim(m.meshRect(objectToView, camera.projectionMatrix()));
+        m.fillCoverageRim(m.meshRect(objectToView, camera.projectionMatrix(), width, height, rows.bottom));
     }
 
     m.hasGBuffer = true;

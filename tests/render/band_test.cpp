@@ -121,6 +121,8 @@ struct Case {
     int bandRows;  // output rows a band holds (maxBandPixels = width x bandRows x samples)
     ShadingBackend shading;
     bool screenCurvature;
+    double panY = 0;          // world units: the scene off the frame's centre
+    int coverageSamples = 4;  // RenderSettings::coverageSamples
 };
 
 TEST(Render, BandsGiveTheWholeFramesPixels) {
@@ -133,6 +135,11 @@ TEST(Render, BandsGiveTheWholeFramesPixels) {
         {"comic", 61, 47, 9, 4, ShadingBackend::Cpu, false},        // odd k: quads at 3x
         {"default", 97, 61, 1, 6, ShadingBackend::Gl, true},        // the GLSL shading pass
         {"wrapped", 80, 55, 4, 10, ShadingBackend::Gl, false},
+        // The scene in the lower part of the frame, bands taller than their margins: the
+        // coverage rim pass's rectangle is the frame's, moved with the band.
+        {"default", 120, 90, 1, 30, ShadingBackend::Cpu, false, 1.2},
+        {"default", 120, 90, 1, 24, ShadingBackend::Gl, true, -1.0},
+        {"comic", 97, 61, 1, 6, ShadingBackend::Cpu, true, 0.0, 1},  // hard edges (no coverage pass)
     };
     for (const Case& c : cases) {
         Style style = bandPreset(c.preset);
@@ -144,6 +151,8 @@ TEST(Render, BandsGiveTheWholeFramesPixels) {
         s.height = c.height;
         s.samples = c.samples;
         s.shading = c.shading;
+        s.pan = Vec3d{0, c.panY, 0};
+        s.coverageSamples = c.coverageSamples;
         s.aovs = true;
         s.keepGBuffer = true;
         s.maxBandPixels = 0;
