@@ -294,7 +294,9 @@ void Editor::draw() {
 
 void Editor::handleShortcuts() {
     ImGuiIO& io = ImGui::GetIO();
-    if (io.WantTextInput) {
+    // Not while typing, nor while a dialog or a menu is open (Delete in the export dialog
+    // deleted the selected layer).
+    if (io.WantTextInput || ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId)) {
         return;
     }
     const bool ctrl = io.KeyCtrl;

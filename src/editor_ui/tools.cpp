@@ -140,7 +140,7 @@ void Editor::drawViewToolsMenu() {
 void Editor::handleToolShortcuts() {
     auto& v = doc_.view;
     if (ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId)) {
-        return;  // a dialog is open: letters are typed, not shortcuts
+        return;  // a dialog is open: letters are typed, not shortcuts (handleShortcuts checks too)
     }
     if (ImGui::IsKeyPressed('W')) {
         v.wireframe = !v.wireframe;
