@@ -21,6 +21,7 @@
 #include "primshade/core/presets.hpp"
 #include "primshade/core/profile_plot.hpp"
 #include "primshade/core/style_io.hpp"
+#include "primshade/core/text.hpp"
 #include "primshade/cpu/analytic_gbuffer.hpp"
 #include "primshade/cpu/shade.hpp"
 #include "primshade/geometry/import.hpp"
@@ -45,11 +46,6 @@ constexpr double kMinFovDeg = 1;
 constexpr double kMaxFovDeg = 170;
 
 enum class OutputFormat { Png, Exr, Pfm };
-
-// "1 triangle", "2 triangles".
-std::string plural(std::size_t n, const char* one, const char* many) {
-    return std::to_string(n) + " " + (n == 1 ? one : many);
-}
 
 // A number as a user writes it: the shortest form that reads back the same (95, 0.5, 1e-07).
 std::string formatNumber(double v) {
@@ -523,9 +519,9 @@ int runPlot(const PlotArgs& args) {
         throw Error(args.style + ": the style has no layers to plot");
     }
     if (args.layer >= 0 && static_cast<std::size_t>(args.layer) >= style.layers.size()) {
+        const std::size_t n = style.layers.size();
         throw Error(args.style + ": --layer " + std::to_string(args.layer) + " does not exist (the style has " +
-                    std::to_string(style.layers.size()) + " layers, 0 to " + std::to_string(style.layers.size() - 1) +
-                    ")");
+                    plural(n, "layer", "layers") + (n == 1 ? ": 0" : ", 0 to " + std::to_string(n - 1)) + ")");
     }
     FrameContext ctx;
     ctx.time = args.time;

@@ -21,6 +21,7 @@
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
+#include "primshade/core/text.hpp"
 #include "primshade/cpu/shade.hpp"
 #include "primshade/geometry/animation.hpp"
 #include "primshade/geometry/preprocess.hpp"
@@ -89,10 +90,10 @@ public:
         if (terminal_) {
             constexpr int kWidth = 30;
             const int filled = kWidth * done_ / total_;
-            std::snprintf(buf, sizeof buf, "\r[%s%s] %d/%d frames, %.0f ms/frame, ETA %s ",
+            std::snprintf(buf, sizeof buf, "\r[%s%s] %d/%d %s, %.0f ms/frame, ETA %s ",
                           std::string(static_cast<std::size_t>(filled), '#').c_str(),
                           std::string(static_cast<std::size_t>(kWidth - filled), '.').c_str(), done_, total_,
-                          elapsed * 1000 / done_, clockText(eta).c_str());
+                          total_ == 1 ? "frame" : "frames", elapsed * 1000 / done_, clockText(eta).c_str());
             std::cerr << buf << (done_ == total_ ? "\n" : "") << std::flush;
         } else {
             std::snprintf(buf, sizeof buf, "frame %d (%d/%d) %.0f ms, ETA %s: ", frame, done_, total_, frameMs,
@@ -396,7 +397,8 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
     const double totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (gStopSignal != 0) {
         progress.interrupted();
-        std::cerr << "primshade: interrupted after " << written << " of " << range.count() << " frames"
+        std::cerr << "primshade: interrupted after " << written << " of "
+                  << plural(static_cast<std::uint64_t>(range.count()), "frame", "frames")
                   << (writer && written > 0 ? "; " + output.string() + " holds them" : std::string()) << "\n";
         return 128 + static_cast<int>(gStopSignal);
     }
@@ -405,10 +407,10 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
                   << (video ? output.string()
                             : pattern->name(range.first).string() + " .. " +
                                   pattern->name(range.last).filename().string())
-                  << " (" << written << (written == 1 ? " frame" : " frames") << " at " << args.fps << " fps, "
-                  << settings.width << "x" << settings.height << ", " << scene.triangleCount() << " triangles, "
-                  << renderer.rendererName() << ", " << static_cast<int>(std::lround(totalMs / written))
-                  << " ms per frame)\n";
+                  << " (" << plural(static_cast<std::uint64_t>(written), "frame", "frames") << " at " << args.fps
+                  << " fps, " << settings.width << "x" << settings.height << ", "
+                  << plural(scene.triangleCount(), "triangle", "triangles") << ", " << renderer.rendererName() << ", "
+                  << static_cast<int>(std::lround(totalMs / written)) << " ms per frame)\n";
     }
     return 0;
 }

@@ -10,6 +10,7 @@
 #include "primshade/core/color.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/shading.hpp"
+#include "primshade/core/text.hpp"
 
 namespace primshade {
 
@@ -77,7 +78,7 @@ ProfilePlot buildProfilePlot(const Style& style, std::size_t layerIndex, const F
                              const PlotDriverValues& pixelDrivers) {
     if (layerIndex >= style.layers.size()) {
         throw Error("layer " + std::to_string(layerIndex) + " does not exist (the style has " +
-                    std::to_string(style.layers.size()) + " layers)");
+                    plural(style.layers.size(), "layer", "layers") + ")");
     }
     const int n = std::clamp(samples, 2, 4096);
 

@@ -22,6 +22,7 @@
 #include "primshade/core/presets.hpp"
 #include "primshade/core/shading.hpp"
 #include "primshade/core/style_io.hpp"
+#include "primshade/core/text.hpp"
 #include "primshade/editor/shape_info.hpp"
 #include "primshade/editor/snap.hpp"
 #include "primshade/geometry/import.hpp"
@@ -1272,7 +1273,8 @@ void Editor::drawShapeInfo() {
     ImGui::Begin("shape info", &st.showShapeInfo);
     const std::string source = doc_.meshSources().empty() ? std::string("builtin:scene") : doc_.meshSources().front();
     ImGui::TextWrapped("%s", source.c_str());
-    ImGui::Text("%zu vertices, %zu triangles", info.vertices, info.triangles);
+    ImGui::TextUnformatted(
+        (plural(info.vertices, "vertex", "vertices") + ", " + plural(info.triangles, "triangle", "triangles")).c_str());
     ImGui::Text("bounds (%.3g, %.3g, %.3g) to (%.3g, %.3g, %.3g)", info.boundsMin[0], info.boundsMin[1],
                 info.boundsMin[2], info.boundsMax[0], info.boundsMax[1], info.boundsMax[2]);
     ImGui::Text("bounding radius R = %.4g", info.radius);

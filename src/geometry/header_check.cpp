@@ -9,6 +9,7 @@
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/limits.hpp"
+#include "primshade/core/text.hpp"
 
 namespace primshade::detail {
 namespace {
@@ -107,7 +108,7 @@ void checkOffHeader(std::string_view head, std::uintmax_t fileSize, const std::s
     checkLimit(what, "OFF", "faces", *faces, limits::kMaxMeshTriangles);
     const std::uint64_t needed = product(*vertices, 6) + product(*faces, 2);
     checkFits(what, "OFF", needed, fileSize,
-              std::to_string(*vertices) + " vertices and " + std::to_string(*faces) + " faces");
+              plural(*vertices, "vertex", "vertices") + " and " + plural(*faces, "face", "faces"));
 }
 
 void checkPlyHeader(std::string_view head, std::uintmax_t fileSize, const std::string& what) {
@@ -220,7 +221,7 @@ void checkPlyHeader(std::string_view head, std::uintmax_t fileSize, const std::s
         const std::uint64_t bytes = product(e.count, std::max<std::uint64_t>(1, e.minBytes));
         needed = needed > kHuge - bytes ? kHuge : needed + bytes;
         checkFits(what, "PLY", needed, available,
-                  std::to_string(e.count) + " elements \"" + e.name + "\" (" +
+                  plural(e.count, "element", "elements") + " \"" + e.name + "\" (" +
                       std::to_string(std::max<std::uint64_t>(1, e.minBytes)) + " bytes or more each" +
                       (elements.size() > 1 ? ", with the elements before it" : "") + ")");
     }
@@ -236,7 +237,7 @@ void checkStlHeader(std::string_view head, std::uintmax_t fileSize, const std::s
     count = static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
             (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
     checkLimit(what, "binary STL", "triangles", count, limits::kMaxMeshTriangles);
-    checkFits(what, "binary STL", 84 + product(count, 50), fileSize, std::to_string(count) + " triangles");
+    checkFits(what, "binary STL", 84 + product(count, 50), fileSize, plural(count, "triangle", "triangles"));
 }
 
 void checkGlbHeader(std::string_view head, std::uintmax_t fileSize, const std::string& what) {

@@ -30,6 +30,7 @@
 #include "isolate.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/limits.hpp"
+#include "primshade/core/text.hpp"
 #include "primshade/geometry/preprocess.hpp"
 #include "scene_import.hpp"
 #include "topology.hpp"
@@ -182,7 +183,7 @@ Mesh mergeInstances(const std::vector<Instance>& instances, std::vector<char>& a
                 if (face.mIndices[k] >= m.mNumVertices)
                     throw Error(what + ": face " + std::to_string(f) + " of mesh \"" + m.mName.C_Str() +
                                 "\" references vertex " + std::to_string(face.mIndices[k]) + ", but the mesh has " +
-                                std::to_string(m.mNumVertices) + " vertices");
+                                plural(m.mNumVertices, "vertex", "vertices"));
                 tri[k] = base + face.mIndices[k];
             }
             if (mirrored)

@@ -6,6 +6,7 @@
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/limits.hpp"
+#include "primshade/core/text.hpp"
 #include "primshade/geometry/mesh.hpp"
 #include "primshade/geometry/preprocess.hpp"
 #include "topology.hpp"
@@ -159,7 +160,7 @@ void validateMesh(const Mesh& mesh, const std::string& what) {
     for (std::size_t k = 0; k < mesh.indices.size(); ++k) {
         if (mesh.indices[k] >= n)
             fail("triangle " + std::to_string(k / 3) + " references vertex " + std::to_string(mesh.indices[k]) +
-                 ", but the mesh has " + std::to_string(n) + " vertices");
+                 ", but the mesh has " + plural(n, "vertex", "vertices"));
     }
     for (float f : mesh.uvs) {
         if (!std::isfinite(f))
