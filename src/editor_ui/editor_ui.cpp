@@ -85,6 +85,11 @@ bool keyedPerPixel(const Layer& layer) {
 }  // namespace
 
 struct Editor::State {
+    // The camera of the last view frame, and whether that frame's silhouettes still want
+    // their anti-aliased coverage (drawn hard while the camera moves).
+    OrbitParams drawnCamera;
+    Vec3d drawnPan{0, 0, 0};
+    bool edgesPending = false;
     bool showHelp = false;
     bool modifyAll = false;
     ModifyMode modifyMode = ModifyMode::Set;
@@ -943,10 +948,17 @@ void Editor::renderViewIfNeeded(int w, int h) {
     }
     // A new time redraws only a style that changes with time (playback of a static style draws nothing).
     const bool timeMoved = state_->drawnTime != doc_.timeline.time() && editor::dependsOnTime(doc_.style());
+    const OrbitParams& cam = doc_.view.camera;
+    const OrbitParams& was = state_->drawnCamera;
+    const bool cameraMoved = cam.azimuthDeg != was.azimuthDeg || cam.elevationDeg != was.elevationDeg ||
+                             cam.distanceRadii != was.distanceRadii || cam.fovYDeg != was.fovYDeg ||
+                             doc_.view.pan != state_->drawnPan;
     if (drawnRevision_ == doc_.revision() && drawnView_ == doc_.viewRevision() && drawnW_ == w && drawnH_ == h &&
-        !timeMoved) {
+        !timeMoved && !state_->edgesPending) {
         return;
     }
+    state_->drawnCamera = cam;
+    state_->drawnPan = doc_.view.pan;
     state_->drawnTime = doc_.timeline.time();
     drawnRevision_ = doc_.revision();
     drawnView_ = doc_.viewRevision();
@@ -954,6 +966,15 @@ void Editor::renderViewIfNeeded(int w, int h) {
     drawnH_ = h;
     try {
         RenderSettings settings = editor::renderSettingsFor(doc_, w, h);
+        // While the camera moves (a drag, a wheel turn, the orbit benchmark) the G-buffer is
+        // rasterised with one coverage sample: the coverage pass costs as much again as the
+        // G-buffer on a software rasteriser. The first frame after it stops draws the
+        // anti-aliased silhouettes of `render` (the same pixels as an export).
+        state_->edgesPending = cameraMoved && settings.coverageSamples > 1;
+        if (state_->edgesPending) {
+            settings.coverageSamples = 1;
+            framesWanted_ = std::max(framesWanted_, 2);
+        }
         ViewOptions options;
         if (inspectingAovs()) {  // sci mode u and I: the engine's AOVs at the view's size
             options.aovs = true;
