@@ -388,11 +388,16 @@ ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const S
 
 namespace {
 
-ImageF convert(const ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply) {
-    ImageF out(rgba.width, rgba.height, channels);
+void convert(const ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply, ImageF& out) {
+    fit(out, rgba.width, rgba.height, channels);
     parallelPixels(rgba.data.size() / 4, 0, [&](std::size_t b, std::size_t e) {
         detail::encodeSpan(rgba.data.data(), out.data.data(), channels, transfer, premultiply, b, e);
     });
+}
+
+ImageF convert(const ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply) {
+    ImageF out;
+    convert(rgba, channels, transfer, premultiply, out);
     return out;
 }
 
@@ -408,6 +413,18 @@ ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame, int ch
     const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
     return convert(image.color, channels, srgb ? detail::Transfer::SrgbToLinear : detail::Transfer::None,
                    frame.transparent != 0);
+}
+
+void encodeDisplay(const ImageF& color, const FrameUniforms& frame, ImageF& out) {
+    const bool linear = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear;
+    convert(color, frame.transparent != 0 ? 4 : 3, linear ? detail::Transfer::LinearToSrgb : detail::Transfer::None,
+            false, out);
+}
+
+void encodeLinear(const ImageF& color, const FrameUniforms& frame, int channels, ImageF& out) {
+    const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
+    convert(color, channels, srgb ? detail::Transfer::SrgbToLinear : detail::Transfer::None, frame.transparent != 0,
+            out);
 }
 
 }  // namespace primshade::cpu

@@ -72,13 +72,13 @@ void deleteFramebuffer(GLuint& f) {
     }
 }
 
-// RGBA float image of texture `t` (w x h), GL rows (row 0 bottom).
-// Reads an RGBA32F texture into `data`, whose buffer is kept from one read to the next
-// (resized, never cleared: every value is overwritten).
+// RGBA float image of the lower-left w x h texels of texture `t`, GL rows (row 0 bottom),
+// into `data` (resized; its memory is reused from call to call).
 void readTexture(GLuint t, int w, int h, std::vector<float>& data) {
     data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glGetTextureImage(t, 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(data.size() * sizeof(float)), data.data());
+    glGetTextureSubImage(t, 0, 0, 0, 0, w, h, 1, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(data.size() * sizeof(float)),
+                         data.data());
 }
 
 }  // namespace
@@ -95,8 +95,12 @@ struct Renderer::Impl {
     float boundsMin[3] = {0, 0, 0}, boundsMax[3] = {0, 0, 0};  // object-space box of the positions
     GLuint emptyVao = 0;                                       // full-screen triangle
 
-    // G-buffer targets (GL rows: row 0 is the image's bottom).
+    // G-buffer targets (GL rows: row 0 is the image's bottom). width x height is the
+    // current G-buffer; the targets are targetWidth x targetHeight (taller for a band
+    // rendered into targets made for a taller one: FrameRows::capacity).
     int width = 0, height = 0;
+    int targetWidth = 0, targetHeight = 0;
+    int frameHeight = 0;              // the whole frame's height: H of κ_s (SPEC §5)
     GLuint normalView = 0;            // texel 0: oct n, oct v
     GLuint tangentCover[2] = {0, 0};  // texel 1: oct t, A, κ; [1] holds κ_s
     GLuint position = 0;              // view-space P
@@ -182,20 +186,27 @@ struct Renderer::Impl {
         deleteFramebuffer(curvatureFbo);
         deleteFramebuffer(shadeFbo);
         width = height = 0;
+        targetWidth = targetHeight = 0;
     }
 
-    void ensureTargets(int w, int h) {
+    // Targets for a w x h G-buffer: exactly that size, or (capacity > 0, a band) at least
+    // w x max(h, capacity), reusing taller targets of the same width.
+    void ensureTargets(int w, int h, int capacity = 0) {
         GLint maxSize = 0;
         glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
-        if (w <= 0 || h <= 0 || w > maxSize || h > maxSize) {
-            throw Error("G-buffer size " + std::to_string(w) + "x" + std::to_string(h) +
+        const int rows = std::max(h, capacity);
+        if (w <= 0 || h <= 0 || w > maxSize || rows > maxSize) {
+            throw Error("G-buffer size " + std::to_string(w) + "x" + std::to_string(rows) +
                         " is outside what this GL context supports (1 to " + std::to_string(maxSize) + ")");
         }
-        if (w == width && h == height) {
+        if (w == targetWidth && (capacity > 0 ? rows <= targetHeight : rows == targetHeight)) {
+            width = w, height = h;
             return;
         }
         releaseTargets();
         width = w, height = h;
+        targetWidth = w, targetHeight = rows;
+        h = rows;
         normalView = makeTexture(GL_RGBA32F, w, h);
         tangentCover[0] = makeTexture(GL_RGBA32F, w, h);
         tangentCover[1] = makeTexture(GL_RGBA32F, w, h);
@@ -245,7 +256,7 @@ struct Renderer::Impl {
         glDrawArrays(GL_TRIANGLES, 0, 3);
     }
 
-    // The multisampled coverage target of the current size with `samples` samples.
+    // The multisampled coverage target of the targets' size with `samples` samples.
     void ensureCoverageTarget(int samples) {
         if (coverageTargetSamples == samples && coverageTarget != 0) {
             return;
@@ -262,21 +273,24 @@ struct Renderer::Impl {
                         ") supports at most " + std::to_string(most));
         }
         glCreateTextures(GL_TEXTURE_2D_MULTISAMPLE, 1, &coverageTarget);
-        glTextureStorage2DMultisample(coverageTarget, samples, GL_R8, width, height, GL_TRUE);
+        glTextureStorage2DMultisample(coverageTarget, samples, GL_R8, targetWidth, targetHeight, GL_TRUE);
         glCreateFramebuffers(1, &coverageFbo);
         glNamedFramebufferTexture(coverageFbo, GL_COLOR_ATTACHMENT0, coverageTarget, 0);
         if (glCheckNamedFramebufferStatus(coverageFbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
             deleteTexture(coverageTarget);
             deleteFramebuffer(coverageFbo);
-            throw Error("GL coverage framebuffer of " + std::to_string(width) + "x" + std::to_string(height) +
-                        " with " + std::to_string(samples) + " samples is incomplete");
+            throw Error("GL coverage framebuffer of " + std::to_string(targetWidth) + "x" +
+                        std::to_string(targetHeight) + " with " + std::to_string(samples) + " samples is incomplete");
         }
         coverageTargetSamples = samples;
     }
 
     // The coverage pass (coverage.frag.glsl): the mesh into the multisampled coverage
-    // target with the G-buffer pass's vertex stage and uniforms, no depth test.
-    void drawCoverage(const float* toView, const float* normalMatrix, const float* projection) const {
+    // target with the G-buffer pass's vertex stage and uniforms, no depth test; in the
+    // viewport of renderGBuffer (the frame's, moved down by a band's bottom row), drawing
+    // the band's `rows` only.
+    void drawCoverage(const float* toView, const float* normalMatrix, const float* projection, int bottom,
+                      int frameWidth, int frameHeight, int rows) const {
         const GLuint program = programs.coverage;
         glUseProgram(program);
         glUniformMatrix4fv(glGetUniformLocation(program, "uObjectToView"), 1, GL_FALSE, toView);
@@ -285,18 +299,29 @@ struct Renderer::Impl {
         const float zero[4] = {0, 0, 0, 0};
         glClearNamedFramebufferfv(coverageFbo, GL_COLOR, 0, zero);
         glBindFramebuffer(GL_FRAMEBUFFER, coverageFbo);
-        glViewport(0, 0, width, height);
+        glViewport(0, -bottom, frameWidth, frameHeight);
+        const bool scissor = targetHeight > rows;
+        if (scissor) {
+            glEnable(GL_SCISSOR_TEST);  // after the clear: the rows above stay uncovered
+            glScissor(0, 0, frameWidth, rows);
+        }
         glDisable(GL_DEPTH_TEST);
         glDisable(GL_BLEND);
         glEnable(GL_MULTISAMPLE);
         glBindVertexArray(vao);
         glDrawElements(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr);
+        if (scissor) {
+            glDisable(GL_SCISSOR_TEST);
+        }
     }
 
     // The window rectangle {x, y, w, h} that holds the mesh: its object-space box projected
     // (the convex hull of the corners' images when all are in front of the eye), 2 pixels
-    // of margin; the whole image where a corner is not in front of the eye.
-    std::array<int, 4> meshRect(const Mat4d& objectToView, const Mat4d& projection) const {
+    // of margin; the whole image where a corner is not in front of the eye. In the frame's
+    // frameWidth x frameHeight window, then moved down by `bottom` and kept to the current
+    // G-buffer's rows (a band of the frame: renderGBuffer's FrameRows).
+    std::array<int, 4> meshRect(const Mat4d& objectToView, const Mat4d& projection, int frameWidth, int frameHeight,
+                                int bottom) const {
         const std::array<int, 4> whole{0, 0, width, height};
         double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
         for (int corner = 0; corner < 8; ++corner) {
@@ -317,8 +342,8 @@ struct Renderer::Impl {
             if (!(clip[3] > 1e-9)) {
                 return whole;
             }
-            const double wx = (clip[0] / clip[3] * 0.5 + 0.5) * width;
-            const double wy = (clip[1] / clip[3] * 0.5 + 0.5) * height;
+            const double wx = (clip[0] / clip[3] * 0.5 + 0.5) * frameWidth;
+            const double wy = (clip[1] / clip[3] * 0.5 + 0.5) * frameHeight - bottom;
             lo[0] = std::min(lo[0], wx), hi[0] = std::max(hi[0], wx);
             lo[1] = std::min(lo[1], wy), hi[1] = std::max(hi[1], wy);
         }
@@ -353,6 +378,8 @@ struct Renderer::Impl {
     }
 
     void computeScreenCurvature() {
+        glProgramUniform1f(programs.screenCurvature, glGetUniformLocation(programs.screenCurvature, "uHalfHeight"),
+                           0.5f * static_cast<float>(frameHeight));
         glBindTextureUnit(0, normalView);
         glBindTextureUnit(1, tangentCover[0]);
         glBindTextureUnit(2, position);
@@ -424,9 +451,29 @@ void Renderer::setMesh(const Mesh& mesh) {
 
 void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height,
                              CurvatureSource source, int coverageSamples) {
+    renderGBuffer(camera, objectToWorld, width, height, FrameRows{0, height, 0}, source, coverageSamples);
+}
+
+void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height, FrameRows rows,
+                             CurvatureSource source, int coverageSamples) {
     Impl& m = *impl_;
+    if (rows.bottom < 0 || rows.count < 1 || rows.bottom + rows.count > height || rows.capacity < 0) {
+        throw Error("renderGBuffer: rows " + std::to_string(rows.bottom) + " to " +
+                    std::to_string(rows.bottom + rows.count) + " are not inside the frame's " + std::to_string(height));
+    }
     m.context.makeCurrent();
-    m.ensureTargets(width, height);
+    GLint maxViewport[2] = {0, 0};
+    GLfloat bounds[2] = {0, 0};
+    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
+    glGetFloatv(GL_VIEWPORT_BOUNDS_RANGE, bounds);
+    if (width > maxViewport[0] || height > maxViewport[1] || -static_cast<float>(rows.bottom) < bounds[0]) {
+        throw Error("a frame of " + std::to_string(width) + "x" + std::to_string(height) +
+                    " is beyond this GL context's viewport (at most " + std::to_string(maxViewport[0]) + "x" +
+                    std::to_string(maxViewport[1]) + ")");
+    }
+    m.hasGBuffer = false;
+    m.ensureTargets(width, rows.count, rows.capacity);
+    m.frameHeight = height;
     const auto start = Clock::now();
 
     const Mat4d objectToView = multiply(objectToWorld, camera.worldToCamera);
@@ -464,7 +511,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     if (coverage) {
         detail::ensureCoveragePrograms(m.programs);
         m.ensureCoverageTarget(coverageSamples);
-        m.drawCoverage(toView.data(), normalMatrix, projection.data());
+        m.drawCoverage(toView.data(), normalMatrix, projection.data(), rows.bottom, width, height, rows.count);
     }
 
     const GLuint program = coverage ? m.programs.gbufferCoverage : m.programs.gbuffer;
@@ -483,7 +530,15 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     glClearNamedFramebufferfv(m.gbufferFbo, GL_DEPTH, 0, &one);
 
     glBindFramebuffer(GL_FRAMEBUFFER, m.gbufferFbo);
-    glViewport(0, 0, width, height);
+    // The frame's viewport, moved down so that the band's rows land on rows 0..count-1:
+    // each pixel sees what it sees in the whole frame. Taller targets: draw the band only
+    // (the rows above it stay cleared, uncovered, as beyond the frame's edge).
+    glViewport(0, -rows.bottom, width, height);
+    const bool scissor = m.targetHeight > rows.count;
+    if (scissor) {
+        glEnable(GL_SCISSOR_TEST);
+        glScissor(0, 0, width, rows.count);
+    }
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDepthMask(GL_TRUE);
@@ -499,8 +554,11 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     }
     glFrontFace(GL_CCW);
     glDisable(GL_DEPTH_TEST);
+    if (scissor) {
+        glDisable(GL_SCISSOR_TEST);
+    }
     if (coverage) {
-        m.fillCoverageRim(m.meshRect(objectToView, camera.projectionMatrix()));
+        m.fillCoverageRim(m.meshRect(objectToView, camera.projectionMatrix(), width, height, rows.bottom));
     }
 
     m.hasGBuffer = true;
@@ -521,6 +579,13 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
 }
 
 GBuffer Renderer::readGBuffer() {
+    GBuffer g;
+    readGBuffer(g);
+    return g;
+}
+
+void Renderer::readGBuffer(GBuffer& into) {
+    GBuffer& g = into;
     Impl& m = *impl_;
     if (!m.hasGBuffer) {
         throw Error("readGBuffer: no G-buffer was rendered or set");
@@ -535,7 +600,10 @@ GBuffer Renderer::readGBuffer() {
     readTexture(m.tangentCover[m.kTexture], W, H, t1);
     readTexture(m.position, W, H, tp);
 
-    GBuffer g = m.header;
+    g.worldToCamera = m.header.worldToCamera;
+    g.objectToWorld = m.header.objectToWorld;
+    g.projection = m.header.projection;
+    g.depthRange = m.header.depthRange;
     g.width = W, g.height = H;
     const std::size_t n = g.pixelCount();
     for (auto* plane : {&g.nx, &g.ny, &g.nz, &g.px, &g.py, &g.pz, &g.tx, &g.ty, &g.tz, &g.k, &g.a}) {
@@ -578,7 +646,6 @@ GBuffer Renderer::readGBuffer() {
         g.depthRange = std::array<double, 2>{std::max(0.0, static_cast<double>(zMin)), static_cast<double>(zMax)};
     }
     m.timings.readbackMs = msSince(start);
-    return g;
 }
 
 void Renderer::setGBuffer(const GBuffer& g) {
@@ -596,6 +663,7 @@ void Renderer::setGBuffer(const GBuffer& g) {
     m.context.makeCurrent();
     m.hasGBuffer = false;
     m.ensureTargets(g.width, g.height);
+    m.frameHeight = g.height;
     const int W = g.width, H = g.height;
     std::vector<float> t0(4 * n), t1(4 * n), tp(4 * n, 0.0f);
     for (int y = 0; y < H; ++y) {
@@ -717,19 +785,26 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
 }
 
 ImageF Renderer::readShading() {
+    ImageF out;
+    readShading(out);
+    return out;
+}
+
+void Renderer::readShading(ImageF& into) {
+    ImageF& out = into;
     Impl& m = *impl_;
     m.context.makeCurrent();
     const auto start = Clock::now();
-    std::vector<float>& data = m.readBuffers[0];
-    readTexture(m.shadeTarget, m.width, m.height, data);
-    ImageF out(m.width, m.height, 4);
+    readTexture(m.shadeTarget, m.width, m.height, m.readBuffers[0]);
+    const std::vector<float>& data = m.readBuffers[0];
+    out.width = m.width, out.height = m.height, out.channels = 4;
+    out.data.resize(static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height) * 4);
     const std::size_t rowFloats = 4 * static_cast<std::size_t>(m.width);
     for (int y = 0; y < m.height; ++y) {
         std::memcpy(out.row(y), data.data() + static_cast<std::size_t>(m.height - 1 - y) * rowFloats,
                     rowFloats * sizeof(float));
     }
     m.timings.readbackMs = msSince(start);
-    return out;
 }
 
 void Renderer::displayShading(bool encodeSrgb, bool checkerboard) {

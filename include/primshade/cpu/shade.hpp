@@ -64,5 +64,8 @@ ShadedImage shadeReference(const GBuffer& gbuffer, const FrameUniforms& frame, c
 // 3 (PFM RGB).
 ImageF encodeDisplay(const ShadedImage& image, const FrameUniforms& frame);
 ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame, int channels = 4);
+// The same of a colour image (ShadedImage::color) into `out`, reusing its memory.
+void encodeDisplay(const ImageF& color, const FrameUniforms& frame, ImageF& out);
+void encodeLinear(const ImageF& color, const FrameUniforms& frame, int channels, ImageF& out);
 
 }  // namespace primshade::cpu
