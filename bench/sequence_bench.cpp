@@ -42,6 +42,7 @@ RenderSettings settings720() {
     s.height = 720;
     s.shading = ShadingBackend::Auto;
     s.sequence = true;
+    s.maxBandPixels = kSequenceMaxBandPixels;  // as render --frames
     return s;
 }
 

@@ -283,6 +283,9 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
     const std::optional<VideoFormat> video = videoFormatFor(output);
     const OrbitParams baseCamera = settings.camera;
     settings.sequence = true;
+    if (!args.maxBandPixels) {
+        settings.maxBandPixels = kSequenceMaxBandPixels;
+    }
 
     StopSignals signals;
     gStopSignal = 0;

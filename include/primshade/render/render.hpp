@@ -38,6 +38,12 @@ enum class ShadingBackend {
 // software rasteriser: they stay in cache and reuse their memory (docs/PERFORMANCE.md,
 // "Memory and time by image size").
 inline constexpr std::int64_t kDefaultMaxBandPixels = std::int64_t{1} << 18;
+// The band size of a sequence (`render --frames`, the sequence benchmark): 2 Mi samples, so
+// frames up to 1920x1080 are one band. A sequence reuses its band memory from frame to
+// frame (no first-touch page faults after frame 0), so what is left of a band's cost is
+// rasterising the whole mesh once more per band: at 1280x720 one band is 68 ms a frame
+// against 84 ms in four (docs/PERFORMANCE.md, "Sequences").
+inline constexpr std::int64_t kSequenceMaxBandPixels = std::int64_t{1} << 21;
 
 struct RenderSettings {
     int width = 1280;
