@@ -112,13 +112,15 @@ if ((status == 0 && ${#keyOf[@]})); then
     # This run's strict files with their keys, and the cache's other entries as they were.
     {
         echo "# clang-tidy cache (scripts/run-clang-tidy.sh): files analysed with zero findings, by input key"
-        for entry in "${!cached[@]}"; do
-            [[ -z ${keyOf["${entry#* }"]:-} ]] && echo "$entry"
-        done
-        for f in "${strict[@]}"; do
-            [[ -n ${keyOf["$f"]:-} ]] && echo "${keyOf["$f"]} $f"
-        done
-    } | sort -k2 >"$build/tidy-cache.txt"
+        {
+            for entry in "${!cached[@]}"; do
+                [[ -z ${keyOf["${entry#* }"]:-} ]] && echo "$entry"
+            done
+            for f in "${strict[@]}"; do
+                [[ -n ${keyOf["$f"]:-} ]] && echo "${keyOf["$f"]} $f"
+            done
+        } | sort -k2
+    } >"$build/tidy-cache.txt"
     if [[ ${PRIMSHADE_TIDY_UPDATE_CACHE:-0} == 1 ]]; then
         cp "$build/tidy-cache.txt" "$cache"
         echo "run-clang-tidy: $cache updated"
