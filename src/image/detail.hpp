@@ -2,9 +2,14 @@
 #pragma once
 
 #include <ImfCompression.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <initializer_list>
+#include <memory>
 #include <string>
 
 #include "primshade/core/error.hpp"
@@ -18,6 +23,48 @@ inline std::string firstLine(const char* what) {
     const auto nl = s.find('\n');
     return nl == std::string::npos ? s : s.substr(0, nl);
 }
+
+// The scanline OpenEXR file of a streaming writer (openExrRows, the G-buffer's row
+// writer), filled top to bottom; errors name the user's file.
+class ExrScanlines {
+public:
+    ExrScanlines(const std::filesystem::path& path, const Imf::Header& header, int threads)
+        : name_(path.string()), height_(header.dataWindow().max.y - header.dataWindow().min.y + 1) {
+        try {
+            file_ = std::make_unique<Imf::OutputFile>(path.c_str(), header, threads);
+        } catch (const std::exception& e) {
+            throw Error(name_ + ": cannot write OpenEXR: " + firstLine(e.what()));
+        }
+    }
+
+    // The file's next row: the slices of `rows` address it as their first row.
+    int next() const { return next_; }
+    // Room for `count` more rows before finish().
+    bool fits(int count) const { return file_ != nullptr && count >= 0 && next_ + count <= height_; }
+
+    void write(const Imf::FrameBuffer& rows, int count) {
+        try {
+            file_->setFrameBuffer(rows);
+            file_->writePixels(count);
+        } catch (const std::exception& e) {
+            throw Error(name_ + ": cannot write OpenEXR: " + firstLine(e.what()));
+        }
+        next_ += count;
+    }
+
+    void finish() {
+        if (next_ != height_) {
+            throw Error(name_ + ": " + std::to_string(next_) + " of " + std::to_string(height_) + " rows written");
+        }
+        file_.reset();  // writes the offset table and closes the file
+    }
+
+private:
+    std::string name_;
+    int height_;
+    std::unique_ptr<Imf::OutputFile> file_;
+    int next_ = 0;
+};
 
 inline Imf::Compression toImf(ExrCompression c) {
     switch (c) {

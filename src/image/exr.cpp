@@ -7,6 +7,7 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -92,51 +93,35 @@ public:
             throw Error(name_ + ": cannot write an empty " + std::to_string(width) + "x" + std::to_string(height) +
                         " image");
         }
-        const int threads = exrThreadCount();
-        try {
-            Imf::Header header(width, height);
-            header.compression() = detail::toImf(options.compression);
-            for (int c = 0; c < channels; ++c) {
-                header.channels().insert(channelName(c), Imf::Channel(Imf::FLOAT));
-            }
-            file_ = std::make_unique<Imf::OutputFile>(path.c_str(), header, threads);
-        } catch (const std::exception& e) {
-            throw Error(name_ + ": cannot write OpenEXR: " + detail::firstLine(e.what()));
+        Imf::Header header(width, height);
+        header.compression() = detail::toImf(options.compression);
+        for (int c = 0; c < channels; ++c) {
+            header.channels().insert(channelName(c), Imf::Channel(Imf::FLOAT));
         }
+        file_.emplace(path, header, exrThreadCount());
     }
 
     void write(const ImageF& band, int first, int count) override {
-        if (band.width != width_ || band.channels != channels_ || first < 0 || count < 0 ||
-            first + count > band.height || next_ + count > height_ || !file_) {
+        if (band.width != width_ || band.channels != channels_ || first < 0 || first + count > band.height ||
+            !file_->fits(count)) {
             throw Error(name_ + ": rows that do not fit the " + std::to_string(width_) + "x" + std::to_string(height_) +
                         " OpenEXR image");
         }
         if (count == 0) {
             return;
         }
-        try {
-            Imf::FrameBuffer fb;
-            const std::size_t xStride = sizeof(float) * static_cast<std::size_t>(channels_);
-            const std::size_t yStride = xStride * static_cast<std::size_t>(width_);
-            for (int c = 0; c < channels_; ++c) {
-                // Pixel (0, next_) of the file is band row `first`.
-                fb.insert(channelName(c), Imf::Slice::Make(Imf::FLOAT, band.row(first) + c, Imath::V2i(0, next_),
-                                                           width_, count, xStride, yStride));
-            }
-            file_->setFrameBuffer(fb);
-            file_->writePixels(count);
-        } catch (const std::exception& e) {
-            throw Error(name_ + ": cannot write OpenEXR: " + detail::firstLine(e.what()));
+        Imf::FrameBuffer fb;
+        const std::size_t xStride = sizeof(float) * static_cast<std::size_t>(channels_);
+        const std::size_t yStride = xStride * static_cast<std::size_t>(width_);
+        for (int c = 0; c < channels_; ++c) {
+            // Pixel (0, next) of the file is band row `first`.
+            fb.insert(channelName(c), Imf::Slice::Make(Imf::FLOAT, band.row(first) + c, Imath::V2i(0, file_->next()),
+                                                       width_, count, xStride, yStride));
         }
-        next_ += count;
+        file_->write(fb, count);
     }
 
-    void finish() override {
-        if (next_ != height_) {
-            throw Error(name_ + ": " + std::to_string(next_) + " of " + std::to_string(height_) + " rows written");
-        }
-        file_.reset();  // writes the offset table and closes the file
-    }
+    void finish() override { file_->finish(); }
 
 private:
     const char* channelName(int c) const {
@@ -145,8 +130,7 @@ private:
     }
     std::string name_;
     int width_, height_, channels_;
-    std::unique_ptr<Imf::OutputFile> file_;
-    int next_ = 0;
+    std::optional<detail::ExrScanlines> file_;
 };
 
 }  // namespace

@@ -595,18 +595,11 @@ public:
         if (width <= 0 || height <= 0 || !present_[0] || !present_[1] || !present_[2]) {
             throw Error(name_ + ": cannot write an empty G-buffer or one without normals");
         }
-        const int threads = exrThreadCount();
-        try {
-            file_ =
-                std::make_unique<Imf::OutputFile>(path.c_str(), gbufferHeader(layout, width, height, options), threads);
-        } catch (const std::exception& e) {
-            throw Error(name_ + ": cannot write OpenEXR: " + detail::firstLine(e.what()));
-        }
+        file_.emplace(path, gbufferHeader(layout, width, height, options), exrThreadCount());
     }
 
     void write(const GBuffer& band, int first, int count) override {
-        bool fits = band.width == width_ && first >= 0 && count >= 0 && first + count <= band.height &&
-                    next_ + count <= height_ && file_ != nullptr;
+        bool fits = band.width == width_ && first >= 0 && first + count <= band.height && file_->fits(count);
         for (std::size_t p = 0; p < kPlanes.size() && fits; ++p) {
             const std::vector<float>& plane = band.*(kPlanes[p].member);
             fits = present_[p] ? plane.size() == band.pixelCount() : plane.empty();
@@ -617,28 +610,16 @@ public:
         if (count == 0) {
             return;
         }
-        try {
-            file_->setFrameBuffer(gbufferSlices(band, first, count, next_));
-            file_->writePixels(count);
-        } catch (const std::exception& e) {
-            throw Error(name_ + ": cannot write OpenEXR: " + detail::firstLine(e.what()));
-        }
-        next_ += count;
+        file_->write(gbufferSlices(band, first, count, file_->next()), count);
     }
 
-    void finish() override {
-        if (next_ != height_) {
-            throw Error(name_ + ": " + std::to_string(next_) + " of " + std::to_string(height_) + " rows written");
-        }
-        file_.reset();  // writes the offset table and closes the file
-    }
+    void finish() override { file_->finish(); }
 
 private:
     std::string name_;
     int width_, height_;
     std::array<bool, kPlanes.size()> present_{};
-    std::unique_ptr<Imf::OutputFile> file_;
-    int next_ = 0;
+    std::optional<detail::ExrScanlines> file_;
 };
 
 }  // namespace

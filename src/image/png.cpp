@@ -50,14 +50,10 @@ void appendBytes(png_structp png, png_bytep data, png_size_t size) {
 
 void flushNothing(png_structp /*png*/) {}
 
-// The libpng calls, C style: on a libpng error control returns here through longjmp, so
-// this function holds no object with a destructor (`out` belongs to the caller).
-bool encodeRows(png_structp png, png_infop info, const std::uint8_t* bytes, int width, int height, int channels,
-                std::string* out) {
-    if (setjmp(png_jmpbuf(png)) != 0) {
-        return false;
-    }
-    png_set_write_fn(png, out, appendBytes, flushNothing);
+// The header both writers write (the same settings, so a streamed file is byte for byte
+// the whole-image writer's). libpng may longjmp out of it: call it under the caller's
+// setjmp, with no object with a destructor in between.
+void writeHeader(png_structp png, png_infop info, int width, int height, int channels) {
     const int colorType = channels == 4   ? PNG_COLOR_TYPE_RGB_ALPHA
                           : channels == 3 ? PNG_COLOR_TYPE_RGB
                                           : PNG_COLOR_TYPE_GRAY;
@@ -66,6 +62,17 @@ bool encodeRows(png_structp png, png_infop info, const std::uint8_t* bytes, int 
     png_set_compression_level(png, 2);
     png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
     png_write_info(png, info);
+}
+
+// The libpng calls, C style: on a libpng error control returns here through longjmp, so
+// this function holds no object with a destructor (`out` belongs to the caller).
+bool encodeRows(png_structp png, png_infop info, const std::uint8_t* bytes, int width, int height, int channels,
+                std::string* out) {
+    if (setjmp(png_jmpbuf(png)) != 0) {
+        return false;
+    }
+    png_set_write_fn(png, out, appendBytes, flushNothing);
+    writeHeader(png, info, width, height, channels);
     const std::size_t stride = static_cast<std::size_t>(width) * static_cast<std::size_t>(channels);
     for (int y = 0; y < height; ++y) {
         png_write_row(png, bytes + stride * static_cast<std::size_t>(y));
@@ -95,14 +102,7 @@ bool startFile(png_structp png, png_infop info, std::FILE* file, int width, int 
         return false;
     }
     png_init_io(png, file);
-    const int colorType = channels == 4   ? PNG_COLOR_TYPE_RGB_ALPHA
-                          : channels == 3 ? PNG_COLOR_TYPE_RGB
-                                          : PNG_COLOR_TYPE_GRAY;
-    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, colorType,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    png_set_compression_level(png, 2);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-    png_write_info(png, info);
+    writeHeader(png, info, width, height, channels);
     return true;
 }
 
