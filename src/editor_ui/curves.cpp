@@ -1,11 +1,11 @@
-// The curve editor and the pins of anchored lights (animation_panels.hpp).
+// The curve editor and the pins of anchored lights (panels.hpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
-#include "animation_panels.hpp"
+#include "panels.hpp"
 
 namespace primshade::editor_ui {
 

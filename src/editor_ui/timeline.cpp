@@ -1,10 +1,10 @@
-// The timeline strip and the key buttons (animation_panels.hpp).
+// The timeline strip and the key buttons (panels.hpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
-#include "animation_panels.hpp"
+#include "panels.hpp"
 
 namespace primshade::editor_ui {
 

@@ -1,8 +1,8 @@
-// The editor's view tools (prototype items "show badf" / "badf fs", "draw opt" and "sci
-// mode"): the BADF window, the wireframe overlay, the light gizmos and the inspection
-// mode. Each is computed when what it shows changed, never while the editor is idle:
-// the BADF grids when the style or the selection changed, the wireframe when the camera,
-// size or mesh changed, the inspection image when the view was drawn again.
+// The view tools (panels.hpp): the BADF window ("show badf", "badf fs"), the wireframe
+// overlay and the light gizmos ("draw opt") and the inspection ("sci") mode. Each is
+// computed when what it shows changed, never while the editor is idle: the BADF grids
+// when the style or the selection changed, the wireframe when the camera, size or mesh
+// changed, the inspection image when the view was drawn again.
 #include <imgui.h>
 
 #include <algorithm>
@@ -12,13 +12,12 @@
 #include <cstdio>
 #include <vector>
 
+#include "panels.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/editor/badf.hpp"
 #include "primshade/editor/gizmo.hpp"
 #include "primshade/editor/inspect.hpp"
-#include "primshade/editor_ui/editor_ui.hpp"
 #include "primshade/gl/overlay.hpp"
-#include "tools.hpp"
 
 namespace primshade::editor_ui {
 
@@ -26,66 +25,18 @@ using editor::InspectChannel;
 
 namespace {
 
-// ImGui's OpenGL backend takes the GL texture name as its ImTextureID (a void*).
-ImTextureID textureOf(unsigned texture) {
-    // NOLINTNEXTLINE(performance-no-int-to-ptr): the backend's convention
-    return reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(texture));
-}
-
 ImU32 colourOf(const std::array<unsigned char, 3>& c, int alpha = 255) { return IM_COL32(c[0], c[1], c[2], alpha); }
 
 }  // namespace
 
-Editor::Tools& Editor::tools() {
-    if (!tools_) {
-        tools_ = std::make_unique<Tools>();
-    }
-    return *tools_;
+bool inspecting(const editor::Document& doc) { return doc.view.inspect != InspectChannel::None; }
+
+bool inspectingAovs(const editor::Document& doc) {
+    return doc.view.inspect == InspectChannel::Angle || doc.view.inspect == InspectChannel::Intensity;
 }
 
-int Editor::badfComputations() const { return tools_ ? tools_->badfComputations : 0; }
-
-bool Editor::inspecting() const { return doc_.view.inspect != InspectChannel::None; }
-
-bool Editor::inspectingAovs() const {
-    return doc_.view.inspect == InspectChannel::Angle || doc_.view.inspect == InspectChannel::Intensity;
-}
-
-void drawCurvatureHistogram(const editor::ShapeInfo& info) {
-    const float width = std::max(ImGui::GetContentRegionAvail().x, 120.0f);
-    const float height = 90;
-    const ImVec2 top = ImGui::GetCursorScreenPos();
-    // Labels under the bars first, then the bars as the last item (the caller's tooltip).
-    ImDrawList* dl = ImGui::GetWindowDrawList();
-    const double lo = info.histogramMin, hi = info.histogramMax;
-    char left[32], right[32];
-    std::snprintf(left, sizeof left, "%.3g", lo);
-    std::snprintf(right, sizeof right, "%.3g", hi);
-    const float labelY = top.y + height + 2;
-    const ImU32 grey = IM_COL32(180, 180, 180, 255);
-    dl->AddText(ImVec2(top.x, labelY), grey, left);
-    dl->AddText(ImVec2(top.x + width - ImGui::CalcTextSize(right).x, labelY), grey, right);
-    if (hi > lo && lo < 0.0 && hi > 0.0) {
-        const float zx = top.x + width * static_cast<float>(-lo / (hi - lo));
-        dl->AddLine(ImVec2(zx, top.y), ImVec2(zx, top.y + height + 4), IM_COL32(255, 210, 90, 200), 1.0f);
-        dl->AddText(ImVec2(zx - 3, labelY), IM_COL32(255, 210, 90, 255), "0");
-    }
-    char overlay[64];
-    std::snprintf(overlay, sizeof overlay, "κ × R, %zu bins", info.histogram.size());
-    ImGui::PlotHistogram("##curvature", info.histogram.data(), static_cast<int>(info.histogram.size()), 0, overlay,
-                         0.0f, FLT_MAX, ImVec2(width, height));
-    const bool hovered = ImGui::IsItemHovered();
-    ImGui::Dummy(ImVec2(width, ImGui::GetTextLineHeight()));
-    if (hovered) {
-        ImGui::SetTooltip(
-            "Vertices per curvature value κ × R, from concave (left) to convex (right); the range\n"
-            "is the 1st to the 99th percentile, widened to include 0 (the mark), the rest in the end bars.\n"
-            "μ moves edges where |κ| is large; χ sets how much κ it takes (κ·χ near 1 saturates).");
-    }
-}
-
-bool Editor::showTool(const std::string& what) {
-    auto& v = doc_.view;
+bool showTool(editor::Document& doc, const std::string& what) {
+    auto& v = doc.view;
     if (what == "badf" || what == "badf-fs") {
         v.showBadf = true;
         v.badfFullscreen = what == "badf-fs";
@@ -107,16 +58,17 @@ bool Editor::showTool(const std::string& what) {
     return true;
 }
 
-void Editor::drawViewToolsMenu() {
+void drawViewToolsMenu(EditorContext& ed) {
+    editor::Document& doc = ed.doc;
     ImGui::Separator();
-    auto& v = doc_.view;
+    auto& v = doc.view;
     if (ImGui::MenuItem("Wireframe", "W", v.wireframe)) {
         v.wireframe = !v.wireframe;
-        doc_.touchView();
+        doc.touchView();
     }
     if (ImGui::MenuItem("Light gizmos", "G", v.lightGizmos)) {
         v.lightGizmos = !v.lightGizmos;
-        doc_.touchView();
+        doc.touchView();
     }
     if (ImGui::MenuItem("Show BADF", "B", v.showBadf)) {
         v.showBadf = !v.showBadf;
@@ -130,34 +82,37 @@ void Editor::drawViewToolsMenu() {
                                        InspectChannel::Angle, InspectChannel::Intensity}) {
             if (ImGui::MenuItem(editor::inspectChannelName(c), nullptr, v.inspect == c)) {
                 v.inspect = c;
-                doc_.touchView();
+                doc.touchView();
             }
         }
         ImGui::EndMenu();
     }
 }
 
-void Editor::handleToolShortcuts() {
-    auto& v = doc_.view;
+void handleToolShortcuts(EditorContext& ed) {
+    editor::Document& doc = ed.doc;
+    auto& v = doc.view;
     if (ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId)) {
         return;  // a dialog is open: letters are typed, not shortcuts (handleShortcuts checks too)
     }
     if (ImGui::IsKeyPressed('W')) {
         v.wireframe = !v.wireframe;
-        doc_.touchView();
+        doc.touchView();
     } else if (ImGui::IsKeyPressed('G')) {
         v.lightGizmos = !v.lightGizmos;
-        doc_.touchView();
+        doc.touchView();
     } else if (ImGui::IsKeyPressed('B')) {
         v.showBadf = !v.showBadf;
     } else if (ImGui::IsKeyPressed('I')) {
         v.inspect = static_cast<InspectChannel>((static_cast<int>(v.inspect) + 1) % 5);
-        doc_.touchView();
+        doc.touchView();
     }
 }
 
-void Editor::drawViewToolbar(float x, float y) {
-    auto& v = doc_.view;
+namespace {
+
+void drawViewToolbar(editor::Document& doc, float x, float y) {
+    auto& v = doc.view;
     // The items on channel 1, their backdrop (sized once they are laid out) on channel 0.
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->ChannelsSplit(2);
@@ -167,14 +122,14 @@ void Editor::drawViewToolbar(float x, float y) {
     ImGui::PushStyleColor(ImGuiCol_FrameBg, ImVec4(0.32f, 0.32f, 0.38f, 1.0f));
     ImGui::PushStyleVar(ImGuiStyleVar_FramePadding, ImVec2(3, 2));
     if (ImGui::Checkbox("wireframe", &v.wireframe)) {
-        doc_.touchView();
+        doc.touchView();
     }
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("draw opt: the mesh's triangle edges over the view (W).");
     }
     ImGui::SameLine();
     if (ImGui::Checkbox("gizmos", &v.lightGizmos)) {
-        doc_.touchView();
+        doc.touchView();
     }
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip(
@@ -201,7 +156,7 @@ void Editor::drawViewToolbar(float x, float y) {
     ImGui::SetNextItemWidth(190);
     if (ImGui::Combo("##sci", &channel, "off\0n (normal)\0κ (curvature)\0u (selected layer)\0I (selected layer)\0")) {
         v.inspect = static_cast<InspectChannel>(channel);
-        doc_.touchView();
+        doc.touchView();
     }
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip(
@@ -218,63 +173,65 @@ void Editor::drawViewToolbar(float x, float y) {
     dl->ChannelsMerge();
 }
 
-void Editor::drawViewTools(float x0, float y0, float scale) {
-    Tools& t = tools();
+}  // namespace
+
+void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float scale, int viewFrame) {
+    editor::Document& doc = ed.doc;
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    const float w = static_cast<float>(view_->width()) * scale, h = static_cast<float>(view_->height()) * scale;
+    const float w = static_cast<float>(ed.view.width()) * scale, h = static_cast<float>(ed.view.height()) * scale;
     const ImVec2 p0(x0, y0), p1(x0 + w, y0 + h);
-    const int sel = doc_.selected();
+    const int sel = doc.selected();
 
     // sci mode: the false-colour image over the shaded one.
-    if (inspecting() && view_->texture() != 0) {
-        if (t.inspectFrame != viewFrames_ || t.inspectChannel != doc_.view.inspect || t.inspectLayer != sel) {
-            if (const GBuffer* g = view_->gbuffer()) {
-                t.inspection = editor::inspect(doc_.view.inspect, *g, view_->shaded(), view_->frame(), sel);
+    if (inspecting(doc) && ed.view.texture() != 0) {
+        if (t.inspectFrame != viewFrame || t.inspectChannel != doc.view.inspect || t.inspectLayer != sel) {
+            if (const GBuffer* g = ed.view.gbuffer()) {
+                t.inspection = editor::inspect(doc.view.inspect, *g, ed.view.shaded(), ed.view.frame(), sel);
                 if (!t.inspectTexture) {
-                    t.inspectTexture = std::make_unique<gl::Texture>(context_);
+                    t.inspectTexture = std::make_unique<gl::Texture>(ed.gl);
                 }
                 t.inspectTexture->upload(t.inspection.rgba.data(), t.inspection.width, t.inspection.height, false);
             }
-            t.inspectFrame = viewFrames_;
-            t.inspectChannel = doc_.view.inspect;
+            t.inspectFrame = viewFrame;
+            t.inspectChannel = doc.view.inspect;
             t.inspectLayer = sel;
         }
         if (t.inspectTexture && t.inspectTexture->name() != 0) {
-            dl->AddImage(textureOf(t.inspectTexture->name()), p0, p1, ImVec2(0, 0), ImVec2(1, 1));
+            dl->AddImage(textureId(t.inspectTexture->name()), p0, p1, ImVec2(0, 0), ImVec2(1, 1));
         }
     }
 
     // draw opt: the wireframe, rendered again when the camera, the size or the mesh changed.
-    if (doc_.view.wireframe && doc_.mesh() != nullptr && view_->texture() != 0) {
+    if (doc.view.wireframe && doc.mesh() != nullptr && ed.view.texture() != 0) {
         try {
             if (!t.wire) {
-                t.wire = std::make_unique<gl::WireframeOverlay>(context_);
+                t.wire = std::make_unique<gl::WireframeOverlay>(ed.gl);
             }
-            if (t.wireMesh != doc_.meshRevision()) {
-                t.wire->setMesh(*doc_.mesh());
-                t.wireMesh = doc_.meshRevision();
+            if (t.wireMesh != doc.meshRevision()) {
+                t.wire->setMesh(*doc.mesh());
+                t.wireMesh = doc.meshRevision();
                 t.wireW = 0;
             }
-            const Camera& cam = view_->camera();
+            const Camera& cam = ed.view.camera();
             const Mat4d proj = cam.projectionMatrix();
-            if (t.wireW != view_->width() || t.wireH != view_->height() || t.wireView != cam.worldToCamera ||
+            if (t.wireW != ed.view.width() || t.wireH != ed.view.height() || t.wireView != cam.worldToCamera ||
                 t.wireProjection != proj) {
                 const float colour[4] = {0.05f, 0.05f, 0.08f, 0.55f};
-                t.wire->render(cam, view_->objectToWorld(), view_->width(), view_->height(), colour);
-                t.wireW = view_->width();
-                t.wireH = view_->height();
+                t.wire->render(cam, ed.view.objectToWorld(), ed.view.width(), ed.view.height(), colour);
+                t.wireW = ed.view.width();
+                t.wireH = ed.view.height();
                 t.wireView = cam.worldToCamera;
                 t.wireProjection = proj;
             }
-            dl->AddImage(textureOf(t.wire->texture()), p0, p1, ImVec2(0, 1), ImVec2(1, 0));
+            dl->AddImage(textureId(t.wire->texture()), p0, p1, ImVec2(0, 1), ImVec2(1, 0));
         } catch (const Error& e) {
-            doc_.view.wireframe = false;
-            setError(e.what());
+            doc.view.wireframe = false;
+            ed.status.error(e.what());
         }
     }
 
     // sci mode: the colour bar and the value under the cursor.
-    if (inspecting() && t.inspectTexture) {
+    if (inspecting(doc) && t.inspectTexture) {
         const editor::Inspection& in = t.inspection;
         const ImVec2 box0(p1.x - 250, p1.y - 78), box1(p1.x - 10, p1.y - 10);
         dl->AddRectFilled(box0, box1, IM_COL32(20, 20, 24, 220), 4.0f);
@@ -326,9 +283,9 @@ void Editor::drawViewTools(float x0, float y0, float scale) {
     }
 
     // draw opt: the light gizmos (buttons before the view area, so they get the clicks).
-    if (doc_.view.lightGizmos && view_->texture() != 0 && !inspecting()) {
-        const editor::GizmoFrame f = editor::gizmoFrame(view_->camera(), view_->objectToWorld(), view_->objectSphere(),
-                                                        view_->width(), view_->height());
+    if (doc.view.lightGizmos && ed.view.texture() != 0 && !inspecting(doc)) {
+        const editor::GizmoFrame f = editor::gizmoFrame(ed.view.camera(), ed.view.objectToWorld(),
+                                                        ed.view.objectSphere(), ed.view.width(), ed.view.height());
         const auto toScreen = [&](double px, double py) {
             return ImVec2(x0 + static_cast<float>(px) * scale, y0 + static_cast<float>(py) * scale);
         };
@@ -336,11 +293,11 @@ void Editor::drawViewTools(float x0, float y0, float scale) {
         const float r = static_cast<float>(f.radius) * scale;
         const bool anyActive = t.dragging >= 0;
         dl->AddCircle(c, r, IM_COL32(255, 255, 255, anyActive ? 140 : 50), 96, 1.0f);
-        const auto& layers = view_->frame().layers;
+        const auto& layers = ed.view.frame().layers;
         std::vector<ImVec2> labelled;  // handles already labelled: labels of coinciding ones stack
         for (const LayerUniforms& L : layers) {
             const int i = L.sourceIndex;
-            if (i < 0 || i >= static_cast<int>(doc_.style().layers.size())) {
+            if (i < 0 || i >= static_cast<int>(doc.style().layers.size())) {
                 continue;
             }
             const Vec3d l{L.light[0], L.light[1], L.light[2]};
@@ -349,7 +306,7 @@ void Editor::drawViewTools(float x0, float y0, float scale) {
             const bool front = l[2] >= 0;
             const bool selected = i == sel;
             const float hr = selected ? 8.0f : 6.0f;
-            const Color& lc = doc_.style().layers[static_cast<std::size_t>(i)].light.color;
+            const Color& lc = doc.style().layers[static_cast<std::size_t>(i)].light.color;
             const auto byte = [](double v) { return static_cast<int>(std::lround(255.0 * std::clamp(v, 0.0, 1.0))); };
             const ImU32 fill = IM_COL32(byte(lc.r), byte(lc.g), byte(lc.b), 255);
             // The light's rays: a short arrow from the handle toward the model.
@@ -368,7 +325,7 @@ void Editor::drawViewTools(float x0, float y0, float scale) {
             }
             dl->AddCircle(hpos, hr, selected ? IM_COL32(255, 200, 40, 255) : IM_COL32(0, 0, 0, 220), 0,
                           selected ? 2.5f : 1.5f);
-            const std::string& name = doc_.style().layers[static_cast<std::size_t>(i)].name;
+            const std::string& name = doc.style().layers[static_cast<std::size_t>(i)].name;
             float labelY = hpos.y - hr - 10;
             for (const ImVec2& o : labelled) {
                 if (std::abs(o.x - hpos.x) < 40 && std::abs(o.y - hpos.y) < 10) {
@@ -389,34 +346,34 @@ void Editor::drawViewTools(float x0, float y0, float scale) {
             if (ImGui::IsItemActivated()) {
                 t.dragging = i;
                 t.dragFront = front;
-                doc_.select(i);
+                doc.select(i);
             }
             if (ImGui::IsItemActive() && t.dragging == i) {
                 const ImVec2 m = ImGui::GetIO().MousePos;
                 const Vec3d dir = editor::gizmoDirection(f, (m.x - x0) / scale, (m.y - y0) / scale, t.dragFront);
                 if (ImGui::GetIO().MouseDelta.x != 0.0f || ImGui::GetIO().MouseDelta.y != 0.0f) {
-                    const RenderSettings settings = editor::renderSettingsFor(doc_, view_->width(), view_->height());
-                    editor::setLightFromView(doc_, i, dir, sceneFrameContext(view_->camera(), settings),
+                    const RenderSettings settings = editor::renderSettingsFor(doc, ed.view.width(), ed.view.height());
+                    editor::setLightFromView(doc, i, dir, sceneFrameContext(ed.view.camera(), settings),
                                              "gizmo:" + std::to_string(i));
                 }
             }
             if (ImGui::IsItemDeactivated() && t.dragging == i) {
-                doc_.endEdit();
+                doc.endEdit();
                 t.dragging = -1;
             }
             ImGui::PopID();
         }
     }
-    drawViewToolbar(x0, y0);
+    drawViewToolbar(doc, x0, y0);
     ImGui::SetCursorScreenPos(p0);
 }
 
-void Editor::drawBadfWindow() {
-    auto& v = doc_.view;
+void drawBadfWindow(EditorContext& ed, ViewToolsUi& t) {
+    editor::Document& doc = ed.doc;
+    auto& v = doc.view;
     if (!v.showBadf) {
         return;
     }
-    Tools& t = tools();
     const ImGuiViewport* vp = ImGui::GetMainViewport();
     const bool fs = v.badfFullscreen;
     ImGuiWindowFlags flags = ImGuiWindowFlags_NoCollapse;
@@ -455,22 +412,22 @@ void Editor::drawBadfWindow() {
     } else {
         settings.cell = 44;
     }
-    const int sel = doc_.selected();
+    const int sel = doc.selected();
     const auto update = [&](BadfCache& cache, int layer) {
-        if (cache.revision == doc_.revision() && cache.layer == layer && cache.settings == settings) {
+        if (cache.revision == doc.revision() && cache.layer == layer && cache.settings == settings) {
             return;
         }
-        cache.revision = doc_.revision();
+        cache.revision = doc.revision();
         cache.layer = layer;
         cache.settings = settings;
         cache.error.clear();
         try {
-            if (layer == -1 || (layer >= 0 && layer < static_cast<int>(doc_.style().layers.size()))) {
-                cache.grid = editor::computeBadf(doc_.style(), settings, layer);
+            if (layer == -1 || (layer >= 0 && layer < static_cast<int>(doc.style().layers.size()))) {
+                cache.grid = editor::computeBadf(doc.style(), settings, layer);
                 ++t.badfComputations;
                 displayBytes(cache.grid.color, cache.grid.frame, true, false, t.bytes);
                 if (!cache.texture) {
-                    cache.texture = std::make_unique<gl::Texture>(context_);
+                    cache.texture = std::make_unique<gl::Texture>(ed.gl);
                 }
                 cache.texture->upload(t.bytes.data(), cache.grid.color.width, cache.grid.color.height);
             } else {
@@ -510,7 +467,7 @@ void Editor::drawBadfWindow() {
                         IM_COL32(190, 190, 190, 255), buf);
         }
         ImGui::SetCursorScreenPos(ImVec2(top.x + labelW, top.y));
-        ImGui::Image(textureOf(cache.texture->name()),
+        ImGui::Image(textureId(cache.texture->name()),
                      ImVec2(static_cast<float>(g.color.width), static_cast<float>(g.color.height)));
         ImGui::TextDisabled("rows: light turned up/down   columns: view turned left/right");
         ImGui::EndGroup();
@@ -518,8 +475,8 @@ void Editor::drawBadfWindow() {
     drawGrid(t.whole, "the whole style");
     ImGui::SameLine(0, gap);
     const std::string layerName =
-        sel >= 0 && sel < static_cast<int>(doc_.style().layers.size())
-            ? "the selected layer alone: " + doc_.style().layers[static_cast<std::size_t>(sel)].name
+        sel >= 0 && sel < static_cast<int>(doc.style().layers.size())
+            ? "the selected layer alone: " + doc.style().layers[static_cast<std::size_t>(sel)].name
             : std::string("the selected layer alone");
     drawGrid(t.layer, layerName);
     ImGui::End();

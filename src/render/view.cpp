@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <iterator>
 #include <vector>
 
@@ -79,16 +78,6 @@ unsigned char byteOfLinear(float linear) {
         ++b;
     }
     return static_cast<unsigned char>(b);
-}
-
-bool sameUniforms(const FrameUniforms& a, const FrameUniforms& b) {
-    const auto bytes = [](const auto& v) { return v.size() * sizeof(v[0]); };
-    return std::equal(std::begin(a.base), std::end(a.base), std::begin(b.base)) &&
-           std::equal(std::begin(a.background), std::end(a.background), std::begin(b.background)) &&
-           a.blendSpace == b.blendSpace && a.transparent == b.transparent && a.curvatureSource == b.curvatureSource &&
-           a.curvatureScale == b.curvatureScale && a.layers.size() == b.layers.size() &&
-           a.stops.size() == b.stops.size() && std::memcmp(a.layers.data(), b.layers.data(), bytes(a.layers)) == 0 &&
-           std::memcmp(a.stops.data(), b.stops.data(), bytes(a.stops)) == 0;
 }
 
 }  // namespace
@@ -191,7 +180,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     // in (lights included): a new G-buffer whose frame is also new (a world light seen from
     // a turning camera, an edit) goes through the C++ engine instead, so no program is
     // compiled while the camera or a slider moves.
-    const bool sameFrame = lastGlFrame_ && sameUniforms(*lastGlFrame_, frame);
+    const bool sameFrame = lastGlFrame_ && *lastGlFrame_ == frame;
     const bool cpuPath =
         options.forceCpu || k > 1 || options.aovs || (software && (!info.gbufferRendered || !sameFrame));
     if (!cpuPath) {

@@ -4,13 +4,15 @@
 # runs it with detect_leaks=0).
 find_program(PRIMSHADE_XVFB_RUN xvfb-run)
 find_program(PRIMSHADE_XDOTOOL xdotool)
+# Xvfb runs with -noreset: when the editor (its last client) quits, a server reset would
+# refuse the script's next xdotool call ("Can't open display").
 if(PRIMSHADE_XVFB_RUN AND PRIMSHADE_XDOTOOL AND TARGET primshade_editor_app)
   set(mesh /usr/share/assimp/models/PLY/Wuson.ply)
   if(NOT EXISTS ${mesh})
     set(mesh builtin:sphere)
   endif()
   add_test(NAME gui_editor_smoke
-    COMMAND ${PRIMSHADE_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
+    COMMAND ${PRIMSHADE_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset"
             ${CMAKE_CURRENT_SOURCE_DIR}/editor_smoke.sh $<TARGET_FILE:primshade_editor_app> ${mesh}
             ${CMAKE_CURRENT_BINARY_DIR}/smoke)
   # RUN_SERIAL: xdotool's input reaches an editor drawing a frame every few hundred ms when
@@ -21,7 +23,7 @@ if(PRIMSHADE_XVFB_RUN AND PRIMSHADE_XDOTOOL AND TARGET primshade_editor_app)
   find_program(PRIMSHADE_IM_IMPORT import)
   if(PRIMSHADE_IM_COMPARE AND PRIMSHADE_IM_IMPORT)
     add_test(NAME gui_editor_play
-      COMMAND ${PRIMSHADE_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
+      COMMAND ${PRIMSHADE_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset"
               ${CMAKE_CURRENT_SOURCE_DIR}/editor_play.sh $<TARGET_FILE:primshade_editor_app>
               ${PROJECT_SOURCE_DIR}/styles/sunset.json ${CMAKE_CURRENT_BINARY_DIR}/play)
     set_tests_properties(gui_editor_play PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)

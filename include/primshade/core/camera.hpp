@@ -26,6 +26,7 @@ struct OrbitParams {
     std::optional<double> distanceRadii;  // camera distance in bounding-sphere radii; absent: fit
     double fovYDeg = 30;                  // vertical field of view (perspective)
     bool orthographic = false;            // shows the sphere's diameter vertically
+    bool operator==(const OrbitParams&) const = default;
 };
 
 struct Camera {

@@ -21,6 +21,7 @@ struct RampStopUniform {
     float color[4];  // rgb in blend space, a = stop alpha
     float pos;       // [0, 1]
     float pad[3];
+    bool operator==(const RampStopUniform&) const = default;
 };
 static_assert(sizeof(RampStopUniform) == 32);
 
@@ -58,6 +59,7 @@ struct LayerUniforms {
     std::int32_t rampKeyNext;
     float rampKeyWeight;
     std::int32_t pad;
+    bool operator==(const LayerUniforms&) const = default;
 };
 static_assert(sizeof(LayerUniforms) == 128);
 
@@ -85,6 +87,7 @@ struct CurveUniform {
     std::int32_t keyOffset;
     std::int32_t keyCount;  // >= 1
     std::int32_t pad[3];
+    bool operator==(const CurveUniform&) const = default;
 };
 static_assert(sizeof(CurveUniform) == 32);
 
@@ -93,6 +96,7 @@ struct CurveKeyUniform {
     float x;
     float y;
     float pad[2];
+    bool operator==(const CurveKeyUniform&) const = default;
 };
 static_assert(sizeof(CurveKeyUniform) == 16);
 
@@ -114,6 +118,9 @@ struct FrameUniforms {
     std::vector<CurveKeyUniform> keys;   // every curve's keys, concatenated
 
     bool hasPixelDrivers() const { return !curves.empty(); }
+    // Every field (a field added later is compared too): the view's "same frame as the
+    // last GL frame" test.
+    bool operator==(const FrameUniforms&) const = default;
 };
 
 // The view-space surface at an anchored light's point (FrameContext::anchorSurface).

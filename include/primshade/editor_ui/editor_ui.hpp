@@ -22,6 +22,8 @@ class Context;
 
 namespace primshade::editor_ui {
 
+struct EditorContext;
+
 struct EditorOptions {
     // The 3D view's size in pixels whatever the window's (the benchmarks); absent: the
     // space the view panel has.
@@ -51,27 +53,27 @@ public:
 
     // The window's close button: quits, or asks first when there are unsaved changes.
     void requestQuit();
-    bool shouldQuit() const { return quit_; }
+    bool shouldQuit() const;
 
     // Periodic work (autosave, the style file changed on disk). Returns true when it
     // changed something to draw.
     bool tick();
 
     // True while the UI needs more frames (an animation, a frame after an input).
-    bool wantsFrames() const { return framesWanted_ > 0; }
+    bool wantsFrames() const;
     // The timeline is playing: the host draws again after secondsToNextFrame() (a wait
     // with that timeout), and sleeps without a timeout's need otherwise.
     bool playing() const { return doc_.timeline.playing(); }
     double secondsToNextFrame() const { return doc_.timeline.secondsToNextFrame(); }
 
     // The last view frame's timing and path (benchmarks, the status bar).
-    const ViewFrameInfo& lastViewFrame() const { return lastFrame_; }
-    int viewFramesRendered() const { return viewFrames_; }
+    const ViewFrameInfo& lastViewFrame() const;
+    int viewFramesRendered() const;
 
     std::string windowTitle() const;
     editor::Document& document() { return doc_; }
     ViewRenderer& view() { return *view_; }
-    const std::string& message() const { return message_; }
+    const std::string& message() const;
 
     // Shows a panel: "profile", "color", "light", "style" (the layer tabs), "help", "shape",
     // "curves" (the curve editor, on the selected layer's first keyed parameter).
@@ -87,54 +89,15 @@ public:
     int badfComputations() const;
 
 private:
-    struct State;
-    void drawMenuBar();
-    void drawLayerPanel();
-    void drawLayerList();
-    void drawProfileTab(Layer& layer);
-    void drawColorTab(Layer& layer);
-    void drawLightTab(Layer& layer);
-    void drawStyleSettings();
-    void drawView();
-    void drawDialogs();
-    void drawHelp();
-    void drawShapeInfo();
-    void handleShortcuts();
-    void renderViewIfNeeded(int w, int h);
-    void setError(const std::string& text);
-    void setStatus(const std::string& text);
-    void saveAs();
-    void doSave();
-    void exportImage();
-    void snapAt(int px, int py);
-    // The view tools (tools.cpp): BADF window, wireframe, light gizmos, sci mode.
-    struct Tools;
-    Tools& tools();
-    void drawViewToolsMenu();
-    void handleToolShortcuts();
-    void drawViewToolbar(float x, float y);
-    void drawViewTools(float x0, float y0, float scale);
-    void drawBadfWindow();
-    bool inspecting() const;
-    bool showTool(const std::string& what);
-    bool inspectingAovs() const;
+    // The panels' state (src/editor_ui/panels.hpp), and the context they share this frame.
+    struct Panels;
+    EditorContext context();
 
     gl::Context& context_;
     editor::Document& doc_;
     EditorOptions options_;
     std::unique_ptr<ViewRenderer> view_;
-    std::unique_ptr<SceneRenderer> exporter_;
-    std::uint64_t exporterMesh_ = 0;
-    std::unique_ptr<State> state_;
-    std::unique_ptr<Tools> tools_;
-    ViewFrameInfo lastFrame_;
-    int viewFrames_ = 0;
-    std::uint64_t drawnRevision_ = ~0ull, drawnView_ = ~0ull, drawnMesh_ = ~0ull;
-    int drawnW_ = 0, drawnH_ = 0;
-    int framesWanted_ = 3;
-    bool quit_ = false;
-    std::string message_;
-    bool messageIsError_ = false;
+    std::unique_ptr<Panels> ui_;
 };
 
 }  // namespace primshade::editor_ui

@@ -1,0 +1,140 @@
+// The light tab (panels.hpp): the light's colour and space, fixed light, its direction
+// as azimuth and elevation, snap and auto snap (the next click in the view, view_panel.cpp).
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "panels.hpp"
+#include "primshade/core/error.hpp"
+#include "primshade/editor/snap.hpp"
+
+namespace primshade::editor_ui {
+
+namespace {
+
+const char* const kSpaceNames[] = {"view (fixed to the camera)", "world (fixed in the scene)",
+                                   "object (turns with the model)"};
+
+}  // namespace
+
+void drawLightTab(EditorContext& ed, const Layer& layer) {
+    editor::Document& doc = ed.doc;
+    const int sel = doc.selected();
+    float col[3] = {static_cast<float>(layer.light.color.r), static_cast<float>(layer.light.color.g),
+                    static_cast<float>(layer.light.color.b)};
+    if (ImGui::ColorEdit3("light col", col)) {
+        doc.edit(
+            "light colour",
+            [&](Style& s) {
+                s.layers[static_cast<std::size_t>(sel)].light.color = Color{col[0], col[1], col[2]};
+            },
+            "lightcol:" + std::to_string(sel));
+    }
+    if (ImGui::IsItemDeactivatedAfterEdit()) {
+        doc.endEdit();
+    }
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("The colour of this layer's light: it tints the whole colour profile.");
+    }
+    int space = static_cast<int>(layer.light.space);
+    ImGui::TextUnformatted("light space:");
+    ImGui::SameLine();
+    ImGui::TextUnformatted(kSpaceNames[space]);
+    const bool fixed = layer.light.space == LightSpace::View;
+    if (ImGui::Button(fixed ? "fixed light: on (follows the camera)" : "fixed light: off (stays in the scene)")) {
+        doc.toggleFixedLight(sel, ed.view.camera().worldToCamera, ed.view.objectToWorld());
+    }
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip(
+            "On: the light turns with the camera, so the lit side stays the same on screen.\n"
+            "Off: the light stays put in the scene while you orbit.\n"
+            "Switching keeps the direction the light has on screen now.");
+    }
+    if (ImGui::Combo("space", &space, kSpaceNames, 3)) {
+        doc.edit("light space", [&](Style& s) {
+            s.layers[static_cast<std::size_t>(sel)].light.space = static_cast<LightSpace>(space);
+        });
+        doc.endEdit();
+    }
+    // Direction as azimuth and elevation (the file keeps them as angles once edited here).
+    double az = 0, el = 0;
+    bool constant = true;
+    if (const auto* v = std::get_if<Vec3d>(&layer.light.direction)) {
+        const Vec3d d = normalized(*v);
+        el = std::asin(std::clamp(d[1], -1.0, 1.0)) * 180.0 / std::numbers::pi;
+        az = std::atan2(d[0], d[2]) * 180.0 / std::numbers::pi;
+    } else {
+        const auto& ae = std::get<AzimuthElevation>(layer.light.direction);
+        constant = ae.azimuth.isConstant() && ae.elevation.isConstant();
+        if (constant) {
+            az = ae.azimuth.constant();
+            el = ae.elevation.constant();
+        }
+    }
+    if (constant) {
+        const double azLo = -180, azHi = 180, elLo = -90, elHi = 90;
+        bool changed = ImGui::SliderScalar("azimuth", ImGuiDataType_Double, &az, &azLo, &azHi, "%.1f°");
+        const bool endA = ImGui::IsItemDeactivatedAfterEdit();
+        if (ImGui::IsItemHovered()) {
+            ImGui::SetTooltip("Turns the light around the up axis (0°: from the front, 90°: from the right).");
+        }
+        changed |= ImGui::SliderScalar("elevation", ImGuiDataType_Double, &el, &elLo, &elHi, "%.1f°");
+        const bool endE = ImGui::IsItemDeactivatedAfterEdit();
+        if (ImGui::IsItemHovered()) {
+            ImGui::SetTooltip("Raises the light above (positive) or below (negative) the horizon.");
+        }
+        if (changed) {
+            doc.edit(
+                "light direction",
+                [&](Style& s) {
+                    Light& l = s.layers[static_cast<std::size_t>(sel)].light;
+                    l.direction = directionFromAngles(az, el);
+                    l.anchor.reset();
+                },
+                "lightdir:" + std::to_string(sel));
+        }
+        if (endA || endE) {
+            doc.endEdit();
+        }
+    } else {
+        ImGui::TextDisabled("direction: driven by curves (edit them in the style file)");
+    }
+    ImGui::Separator();
+    if (ImGui::Button(ed.snap == SnapArm::Once ? "snap: click on the model..." : "snap")) {
+        ed.snap = ed.snap == SnapArm::Once ? SnapArm::Off : SnapArm::Once;
+    }
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip(
+            "Then click on the model: the light turns so that this primitive's centre\n"
+            "(its highlight, or the middle of its lit area) sits on the point you clicked.");
+    }
+    ImGui::SameLine();
+    bool autoSnap = layer.light.anchor.has_value() || ed.snap == SnapArm::Auto;
+    if (ImGui::Checkbox("auto snap", &autoSnap)) {
+        if (autoSnap) {
+            ed.snap = SnapArm::Auto;
+        } else {
+            ed.snap = SnapArm::Off;
+            try {
+                const RenderSettings settings = editor::renderSettingsFor(doc, ed.view.width(), ed.view.height());
+                editor::releaseAnchor(doc, sel, sceneFrameContext(ed.view.camera(), settings));
+            } catch (const Error& e) {
+                ed.status.error(e.what());
+            }
+        }
+    }
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip(
+            "Click on the model: the primitive stays on that surface point while the camera\n"
+            "or the object moves (the style file keeps light.anchor).");
+    }
+    if (layer.light.anchor) {
+        ImGui::Text("anchored at (%.3f, %.3f, %.3f)", layer.light.anchor->point[0], layer.light.anchor->point[1],
+                    layer.light.anchor->point[2]);
+    }
+}
+
+}  // namespace primshade::editor_ui
