@@ -16,12 +16,13 @@ namespace {
 
 using namespace primshade;
 
-void run(benchmark::State& state, int threads, bool reference) {
+void run(benchmark::State& state, int threads, bool reference, bool smooth = false) {
     const int layers = static_cast<int>(state.range(0));
     const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(layers)), FrameContext{});
     const GBuffer& g = bench::fullHdGBuffer();
     cpu::ShadeOptions options;
     options.threads = threads;
+    options.smooth = smooth;
     for (auto _ : state) {
         auto out = reference ? cpu::shadeReference(g, frame, options) : cpu::shade(g, frame, options);
         benchmark::DoNotOptimize(out.color.data.data());
@@ -33,7 +34,7 @@ void run(benchmark::State& state, int threads, bool reference) {
 
 // The same styles with SPEC §6 per-pixel drivers on every layer: the cut-off over facing
 // (3 keys, so γ, sin(c/2) and 1/c per pixel) and the opacity over depth (2 keys, smooth).
-void runDriven(benchmark::State& state, int threads) {
+void runDriven(benchmark::State& state, int threads, bool smooth = false) {
     const int layers = static_cast<int>(state.range(0));
     Style style = loadStyle(bench::styleFile(layers));
     style.depthRange = DepthRange{1, 11};
@@ -47,6 +48,7 @@ void runDriven(benchmark::State& state, int threads) {
     const GBuffer& g = bench::fullHdGBuffer();
     cpu::ShadeOptions options;
     options.threads = threads;
+    options.smooth = smooth;
     for (auto _ : state) {
         auto out = cpu::shade(g, frame, options);
         benchmark::DoNotOptimize(out.color.data.data());
@@ -61,12 +63,17 @@ void BM_ShadeSimdDriven(benchmark::State& state) { runDriven(state, 0); }
 void BM_ShadeSimdDrivenOneThread(benchmark::State& state) { runDriven(state, 1); }
 void BM_ShadeSimdOneThread(benchmark::State& state) { run(state, 1, false); }
 void BM_ShadeReferenceOneThread(benchmark::State& state) { run(state, 1, true); }
+// With SPEC §4b edge smoothing (shadeBands: the u/p pass, footprints, the composite pass).
+void BM_ShadeSimdSmoothOneThread(benchmark::State& state) { run(state, 1, false, true); }
+void BM_ShadeSimdDrivenSmoothOneThread(benchmark::State& state) { runDriven(state, 1, true); }
 
 BENCHMARK(BM_ShadeSimd)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdOneThread)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdDriven)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdDrivenOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeReferenceOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeSimdSmoothOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeSimdDrivenSmoothOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -106,22 +106,22 @@ m camera-near-plane      src/core/camera.cpp "unit|render" \
     'cam.near = std::max(distance - R + margin, cam.far * 1e-4);'
 
 # cpu: SIMD engine, footprints, encodings
-m kernel-encode-exponent src/cpu/shade_kernel.cpp "unit|cli" \
+m kernel-encode-exponent src/cpu/kernel_encode.cpp "unit|cli" \
     'const V curve = hn::MulSub(hn::Set(d, 1.055f), hn::Exp(d, hn::Mul(hn::Log(d, x), hn::Set(d, 1.0f / 2.4f))),' \
     'const V curve = hn::MulSub(hn::Set(d, 1.055f), hn::Exp(d, hn::Mul(hn::Log(d, x), hn::Set(d, 1.0f / 2.2f))),'
-m kernel-decode-slope    src/cpu/shade_kernel.cpp "unit|cli" \
+m kernel-decode-slope    src/cpu/kernel_encode.cpp "unit|cli" \
     'return hn::IfThenElse(hn::Le(x, hn::Set(d, 0.04045f)), hn::Div(x, hn::Set(d, 12.92f)), curve);' \
     'return hn::IfThenElse(hn::Le(x, hn::Set(d, 0.04045f)), hn::Div(x, hn::Set(d, 12.0f)), curve);'
-m kernel-premultiply     src/cpu/shade_kernel.cpp "unit|cli" \
+m kernel-premultiply     src/cpu/kernel_encode.cpp "unit|cli" \
     'b = hn::Mul(b, a);' \
     'b = hn::Mul(b, hn::Set(d, 1.0f));'
-m kernel-screen-swap     src/cpu/shade_kernel.cpp "unit|cli" \
+m kernel-screen-swap     src/cpu/kernel_steps-inl.h "unit|cli" \
     'case BlendMode::Screen: return hn::MulAdd(a, hn::NegMulAdd(C, K, K), C);' \
     'case BlendMode::Screen: return hn::MulAdd(a, hn::NegMulAdd(C, K, C), K);'
-m kernel-smooth-offset   src/cpu/shade_kernel.cpp "unit|cli" \
-    'hn::MulAdd(hn::Sub(hn::Set(d, L.cutoff), u), hn::Div(hn::Set(d, 1.0f), wu), hn::Set(d, 0.5f)),' \
-    'hn::MulAdd(hn::Sub(hn::Set(d, L.cutoff), u), hn::Div(hn::Set(d, 1.0f), wu), hn::Set(d, 0.4f)),'
-m kernel-ramp-spread     src/cpu/shade_kernel.cpp "unit|cli" \
+m kernel-smooth-offset   src/cpu/kernel_steps-inl.h "unit|cli" \
+    'return clampV(hn::MulAdd(hn::Sub(vec(d, L.cutoff), u), inv, hn::Set(d, 0.5f)), hn::Zero(d), hn::Set(d, 1.0f));' \
+    'return clampV(hn::MulAdd(hn::Sub(vec(d, L.cutoff), u), inv, hn::Set(d, 0.4f)), hn::Zero(d), hn::Set(d, 1.0f));'
+m kernel-ramp-spread     src/cpu/kernel_steps-inl.h "unit|cli" \
     'const V linear = clampV(hn::MulAdd(hn::Sub(p, pos), invW, half), zero, one);' \
     'const V linear = clampV(hn::MulAdd(hn::Sub(p, pos), hn::Add(invW, invW), half), zero, one);'
 m cpu-footprint-dx       src/cpu/shade.cpp "unit|cli" \

@@ -1,7 +1,9 @@
 # primshade::cpu: shading G-buffers on the CPU (SIMD engine and scalar reference).
 add_library(primshade_cpu
   shade.cpp
-  shade_kernel.cpp
+  kernel_geometry.cpp
+  kernel_bands.cpp
+  kernel_encode.cpp
   analytic_gbuffer.cpp
 )
 add_library(primshade::cpu ALIAS primshade_cpu)

@@ -1,4 +1,6 @@
-// Internal: the SIMD shading kernel of primshade::cpu (shade_kernel.cpp).
+// Internal: the SIMD shading kernel of primshade::cpu: the passes (kernel_bands.cpp) over
+// the model (kernel_steps-inl.h) and the shared geometry (kernel_geometry.cpp), and the
+// encodings (kernel_encode.cpp).
 #pragma once
 
 #include <cstddef>
@@ -53,6 +55,10 @@ void quadFootprints(const float* f, const float* cov, std::size_t rows, std::siz
 // SPEC §4b. AOVs (if any) hold the exact values.
 void shadeBands(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, const Band* bands,
                 std::size_t bandCount, std::size_t width);
+
+// γ of SPEC §2 as a driven layer evaluates it per pixel, in float (intensityExponent of
+// frame.hpp is the double one): gamma[i] for falloff[i] and cutoff[i] in radians.
+void intensityExponents(const float* falloff, const float* cutoff, float* gamma, std::size_t count);
 
 // Colour transfer of an encoding pass.
 enum class Transfer { None, SrgbToLinear, LinearToSrgb };

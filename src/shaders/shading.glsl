@@ -1,6 +1,7 @@
 // The GLSL mirror of include/primshade/core/shading.hpp (SPEC §2, §4, §4b): the same
-// functions in the same order with the same constants. Changes go to both files, and
-// tests/gl/gl_shading_test.cpp checks the two agree.
+// functions (same names, same order, same constants); the table at the top of shading.hpp
+// lists each step's C++, SIMD kernel and GLSL function and where they may differ. Changes
+// go to all three, and tests/gl/shading_test.cpp checks GLSL and C++ agree.
 //
 // Layers and ramp stops are FrameUniforms::layers and ::stops, either compiled in as
 // constants (PRIMSHADE_SPECIALIZED) or uploaded unchanged (std430); in the generic programs
@@ -185,7 +186,8 @@ float angleFromCentre(LayerUniforms L, Surface s, vec3 l) {
     return clamp(theta - tauKappa, 0.0, kPi);
 }
 
-// log1p(-x) as SPEC §2 allows where no log1p exists.
+// log1p(-x) as SPEC §2 allows where no log1p exists (the C++ reference uses std::log1p,
+// the SIMD kernel Highway's Log1p).
 float log1pNeg(float x) { return x < 1e-4 ? -x * (1.0 + 0.5 * x) : log(1.0 - x); }
 
 // I(u) of SPEC §2, exactly 0 at and beyond c.

@@ -1,7 +1,45 @@
 // The C++ reference of the shading model: SPEC §2 (one primitive) and §4 (compositing),
-// in float, one function per step, written so that the GLSL shading pass mirrors it line
-// for line (same names, same order, same constants). The SIMD engine in primshade::cpu
-// is tested against these functions.
+// in float, one function per step. The SIMD engine of primshade::cpu (one template per step
+// for static and driven layers, src/cpu/kernel_steps-inl.h) and the GLSL shading pass
+// (src/shaders/shading.glsl, the one hand-written mirror) follow it step by step; tests
+// compare all three with each other and with a double-precision oracle of the SPEC text
+// (tests/cpu/engine_test.cpp, tests/gl/shading_test.cpp).
+//
+// step                  here                  kernel (…V)                      GLSL
+// tangent frame         orthonormalTangent,   prepareChunk                     orthonormalTangent,
+//                       makeSurface           (kernel_geometry.cpp)            makeSurface
+// centre direction d    centreDirection       centreDirectionV,                centreDirection
+//                                             anisotropicViewV
+// u                     angleFromCentre       angleFromCentreV                 angleFromCentre (1)
+// I(u)                  intensity             intensityV (2)(3)                intensity (2)(4)
+// p                     rampPosition          rampPositionV                    rampPosition
+// K(p)                  rampColor             rampColorV (5)                   rampColor (5)
+// §4b hard step         smoothedStep          smoothedStepV                    smoothedStep
+// §4b I(u)              intensitySmoothed     intensitySmoothedV               intensitySmoothed
+// §4b constant ramp     rampColorSmoothed     rampColorSmoothedV               rampColorSmoothed
+// §6 curve              curveSegment,         segmentWeightV, curveValueV (6)  curveSegment,
+//                       curveValue                                             curveValue
+// §6 layer at a pixel   layerAtPixel          Lanes::evaluate                  layerAtPixel
+// §6 γ per pixel        intensityExponent     intensityExponentV (7)           intensityExponent (7)
+//                       (frame.hpp, double)
+// blend                 blendChannel          blendChannelV, blendLayerV       blendChannel
+// one layer             shadeLayer            shadeLayerV<Pass, Uniform|Lanes> shadeLayer,
+//                                                                              shadeLayerSmoothed
+// composite, output     compositeLayers,      ShadeSpan, shadeOneBand,         compositeLayers,
+//                       overBackground        storeOutputV (kernel_bands.cpp)  overBackground
+//
+// Where they may differ (the tests bound each difference):
+// (1) GLSL evaluates μ tanh(κχ) always; here and in the kernel μ = 0 skips it (it adds 0).
+// (2) sin(u/2): std::sin here, a Taylor polynomial on [0, π/2] in the kernel (sinHalf), GLSL's
+//     sin; the kernel multiplies by 1 / sin(c/2) where this divides.
+// (3) log1p(-s²): std::log1p here, Highway's Log1p in the kernel.
+// (4) GLSL has no log1p: SPEC §2's form, log1pNeg in shading.glsl.
+// (5) The ramp is found by a search here, by a selection over every segment (kernel) or stop
+//     (GLSL), so that every pixel of a vector or shader invocation reads the same stops.
+// (6) The kernel sums every segment's weighted step (the curve in closed form), no search.
+// (7) γ of a driven c or f is computed per pixel in float (kernel, GLSL), once per frame in
+//     double for a static layer (and here); tests/cpu/kernel_test.cpp bounds the float one.
+// Acos, tanh, exp and log are each implementation's own (libm, Highway, the GLSL driver).
 //
 // Paper: Vanderhaeghe, Vergne, Barla, Baxter, "Dynamic Stylized Shading Primitives",
 // NPAR 2011. Symbols: α specularity, τ extent, c cut-off, f fall-off, λ anisotropy,
@@ -106,9 +144,6 @@ inline float angleFromCentre(const LayerUniforms& L, const Surface& s, Vec3f l) 
     const float theta = std::acos(std::clamp(dot(d, l), -1.0f, 1.0f));
     return std::clamp(theta - tauKappa, 0.0f, kPi);
 }
-
-// log1p(-x) as SPEC §2 allows where no log1p exists (GLSL).
-inline float log1pNeg(float x) { return x < 1e-4f ? -x * (1.0f + 0.5f * x) : std::log(1.0f - x); }
 
 // I(u) of SPEC §2: q(u)^γ with q = 1 - s(u)^2, s(x) = sin(x/2) / sin(c/2); exactly 0 at
 // and beyond c (u >= c is tested too, so that rounding in s cannot leave a sliver);

@@ -1,0 +1,244 @@
+// The passes of the SIMD engine of primshade::cpu: SPEC §2 and §4 over blocks of pixels,
+// structure of arrays, Highway vectors with run-time target dispatch. The model itself is
+// kernel_steps-inl.h (one template per step, for static and driven layers); the shared
+// geometry is kernel_geometry.cpp.
+//
+// shadeSpan, per chunk of kChunk pixels: (1) prepare the geometry every layer shares;
+// (2) composite the layers bottom first (shadeLayer, Pass::Exact); (3) put the result over
+// the background and store RGBA. shadeBands (SPEC §4b edge smoothing), per quad band:
+// (1) u and p of every layer (Pass::Angles); (2) their footprints per quad; (3) composite
+// with smoothed hard steps and constant ramps (Pass::Composite).
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "src/cpu/kernel_bands.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include "src/cpu/kernel.hpp"
+#include "src/cpu/kernel_steps-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace primshade::cpu::detail::HWY_NAMESPACE {
+
+namespace {
+
+// Scratch of one band: per layer u and p (then their footprints), coverage, and the
+// per-pixel driver values of SPEC §6.
+struct BandScratch {
+    std::vector<float> u, p, wu, wp, cov, depth, facing;
+    void resize(std::size_t layers, std::size_t pixels) {
+        u.resize(layers * pixels);
+        p.resize(layers * pixels);
+        wu.resize(layers * pixels);
+        wp.resize(layers * pixels);
+        cov.resize(pixels);
+        depth.resize(pixels + kChunk);
+        facing.resize(pixels + kChunk);
+    }
+};
+
+// RGBA over the background for one vector of the chunk (overBackground).
+HWY_INLINE void storeOutputV(D d, const FrameUniforms& frame, const Chunk& ch, std::size_t o, std::size_t rem,
+                             float* dst) {
+    const V zero = hn::Zero(d);
+    const V one = hn::Set(d, 1.0f);
+    const V A = hn::Load(d, ch.cov + o);
+    V rgb[3];
+    V alphaOut;
+    if (frame.transparent != 0) {
+        const auto covered = hn::Gt(A, zero);
+        for (int c = 0; c < 3; ++c) {
+            rgb[c] = hn::IfThenElseZero(covered, hn::Load(d, ch.C[c] + o));
+        }
+        alphaOut = A;
+    } else {
+        const V notA = hn::Sub(one, A);
+        for (int c = 0; c < 3; ++c) {
+            rgb[c] = hn::MulAdd(hn::Set(d, frame.background[c]), notA, hn::Mul(hn::Load(d, ch.C[c] + o), A));
+        }
+        alphaOut = one;
+    }
+    if (rem == hn::Lanes(d)) {
+        hn::StoreInterleaved4(rgb[0], rgb[1], rgb[2], alphaOut, d, dst);
+    } else {
+        HWY_ALIGN float tmp[4 * hn::MaxLanes(D())];
+        hn::StoreInterleaved4(rgb[0], rgb[1], rgb[2], alphaOut, d, tmp);
+        std::memcpy(dst, tmp, 4 * rem * sizeof(float));
+    }
+}
+
+std::vector<LayerPlan> planLayers(const FrameUniforms& frame, bool& needTangents) {
+    std::vector<LayerPlan> plans;
+    plans.reserve(frame.layers.size());
+    needTangents = false;
+    for (const LayerUniforms& L : frame.layers) {
+        plans.push_back(planLayer(frame, L));
+        needTangents = needTangents || mayBeAnisotropic(plans.back().may);
+    }
+    return plans;
+}
+
+void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out,
+                  const std::vector<LayerPlan>& plans, bool needTangents, const Band& band, std::size_t width,
+                  BandScratch& scratch, Chunk& ch, Lanes& lanes) {
+    const D d;
+    const std::size_t N = hn::Lanes(d);
+    const std::size_t layers = frame.layers.size();
+    const std::size_t rows = band.rows;
+    const std::size_t pixels = rows * width;
+    const std::size_t begin = band.firstRow * width;
+
+    // Pass 1: exact u and p per layer (u = π, p = p(π) where not shaded), AOVs.
+    for (std::size_t local = 0; local < pixels; local += kChunk) {
+        const std::size_t count = std::min(kChunk, pixels - local);
+        prepareChunk(in, frame, needTangents, begin + local, count, ch);
+        std::memcpy(scratch.cov.data() + local, ch.cov, count * sizeof(float));
+        if (frame.needsDepth) {
+            std::memcpy(scratch.depth.data() + local, ch.depth, kChunk * sizeof(float));
+        }
+        if (frame.needsFacing) {
+            std::memcpy(scratch.facing.data() + local, ch.facing, kChunk * sizeof(float));
+        }
+        for (std::size_t l = 0; l < layers; ++l) {
+            LayerIo io;
+            io.depth = frame.needsDepth ? ch.depth : nullptr;
+            io.facing = frame.needsFacing ? ch.facing : nullptr;
+            io.u = scratch.u.data() + l * pixels + local;
+            io.p = scratch.p.data() + l * pixels + local;
+            if (out.u != nullptr) {
+                io.aovU = out.u[l] + begin + local;
+                io.aovI = out.intensity[l] + begin + local;
+            }
+            shadeLayer<Pass::Angles>(frame, frame.layers[l], plans[l], lanes, ch, count, io);
+        }
+    }
+    // Pass 2: footprints per quad, where pass 3 reads them: u's where γ may be 0 (a hard
+    // step; per pixel where c or f is driven), the ramp position's for a constant ramp.
+    for (std::size_t l = 0; l < layers; ++l) {
+        const LayerUniforms& L = frame.layers[l];
+        if (plans[l].may.hardStep.some) {
+            detail::quadFootprints(scratch.u.data() + l * pixels, scratch.cov.data(), rows, width,
+                                   scratch.wu.data() + l * pixels);
+        }
+        if (static_cast<Interpolation>(L.rampInterpolation) == Interpolation::Constant) {
+            detail::quadFootprints(scratch.p.data() + l * pixels, scratch.cov.data(), rows, width,
+                                   scratch.wp.data() + l * pixels);
+        }
+    }
+    // Pass 3: composite with smoothed hard steps and constant ramps.
+    for (std::size_t local = 0; local < pixels; local += kChunk) {
+        const std::size_t count = std::min(kChunk, pixels - local);
+        std::fill_n(ch.cov, kChunk, 0.0f);
+        std::memcpy(ch.cov, scratch.cov.data() + local, count * sizeof(float));
+        for (int c = 0; c < 3; ++c) {
+            std::fill_n(ch.C[c], kChunk, frame.base[c]);
+        }
+        for (std::size_t l = 0; l < layers; ++l) {
+            const std::size_t at = l * pixels + local;
+            LayerIo io;
+            io.depth = frame.needsDepth ? scratch.depth.data() + local : nullptr;
+            io.facing = frame.needsFacing ? scratch.facing.data() + local : nullptr;
+            io.u = scratch.u.data() + at;
+            io.p = scratch.p.data() + at;
+            io.wu = scratch.wu.data() + at;
+            io.wp = scratch.wp.data() + at;
+            shadeLayer<Pass::Composite>(frame, frame.layers[l], plans[l], lanes, ch, count, io);
+        }
+        for (std::size_t o = 0; o < count; o += N) {
+            storeOutputV(d, frame, ch, o, std::min(N, count - o), out.rgba + 4 * (begin + local + o));
+        }
+    }
+}
+
+}  // namespace
+
+void ShadeBands(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, const Band* bands,
+                std::size_t bandCount, std::size_t width) {
+    bool needTangents = false;
+    const std::vector<LayerPlan> plans = planLayers(frame, needTangents);
+    BandScratch scratch;
+    scratch.resize(frame.layers.size(), 2 * width);
+    auto chunk = std::make_unique<Chunk>();
+    const auto lanes = std::make_unique<Lanes>();
+    for (std::size_t i = 0; i < bandCount; ++i) {
+        shadeOneBand(in, frame, out, plans, needTangents, bands[i], width, scratch, *chunk, *lanes);
+    }
+}
+
+void ShadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t begin,
+               std::size_t end) {
+    const D d;
+    const std::size_t N = hn::Lanes(d);
+    bool needTangents = false;
+    const std::vector<LayerPlan> plans = planLayers(frame, needTangents);
+    auto chunk = std::make_unique<Chunk>();
+    Chunk& ch = *chunk;
+    const auto lanes = std::make_unique<Lanes>();
+    for (std::size_t start = begin; start < end; start += kChunk) {
+        const std::size_t count = std::min(kChunk, end - start);
+        prepareChunk(in, frame, needTangents, start, count, ch);
+        for (int c = 0; c < 3; ++c) {
+            std::fill_n(ch.C[c], kChunk, frame.base[c]);
+        }
+        for (std::size_t l = 0; l < frame.layers.size(); ++l) {
+            LayerIo io;
+            io.depth = frame.needsDepth ? ch.depth : nullptr;
+            io.facing = frame.needsFacing ? ch.facing : nullptr;
+            if (out.u != nullptr) {
+                io.aovU = out.u[l] + start;
+            }
+            if (out.intensity != nullptr) {
+                io.aovI = out.intensity[l] + start;
+            }
+            shadeLayer<Pass::Exact>(frame, frame.layers[l], plans[l], *lanes, ch, count, io);
+        }
+        for (std::size_t o = 0; o < count; o += N) {
+            storeOutputV(d, frame, ch, o, std::min(N, count - o), out.rgba + 4 * (start + o));
+        }
+    }
+}
+
+// The per-lane γ of a driven layer (intensityExponentV) over arrays, for the tests.
+void IntensityExponents(const float* falloff, const float* cutoff, float* gamma, std::size_t count) {
+    const D d;
+    const std::size_t N = hn::Lanes(d);
+    for (std::size_t i = 0; i < count; i += N) {
+        const std::size_t rem = std::min(N, count - i);
+        const V f = loadPart(d, falloff + i, rem, 1.0f);
+        const V c = loadPart(d, cutoff + i, rem, 1.0f);
+        storePart(d, intensityExponentV(d, f, c, sinHalf(d, c)), gamma + i, rem);
+    }
+}
+
+}  // namespace primshade::cpu::detail::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace primshade::cpu::detail {
+
+HWY_EXPORT(ShadeSpan);
+HWY_EXPORT(ShadeBands);
+HWY_EXPORT(IntensityExponents);
+
+void shadeBands(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, const Band* bands,
+                std::size_t bandCount, std::size_t width) {
+    HWY_DYNAMIC_DISPATCH(ShadeBands)(in, frame, out, bands, bandCount, width);
+}
+
+void shadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t begin,
+               std::size_t end) {
+    HWY_DYNAMIC_DISPATCH(ShadeSpan)(in, frame, out, begin, end);
+}
+
+void intensityExponents(const float* falloff, const float* cutoff, float* gamma, std::size_t count) {
+    HWY_DYNAMIC_DISPATCH(IntensityExponents)(falloff, cutoff, gamma, count);
+}
+
+}  // namespace primshade::cpu::detail
+#endif

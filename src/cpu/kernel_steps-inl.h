@@ -1,0 +1,777 @@
+// The model of the SIMD engine, written once: SPEC §2 and §4b steps over Highway vectors of
+// pixels, each a template over a parameter policy (the table in
+// include/primshade/core/shading.hpp names each step's reference and GLSL function).
+//
+//   Uniform  a static layer (LayerUniforms::curveCount == 0): every field is one float,
+//            broadcast with vec(); the reference's scalar branches (α > 0, λ != 0, μ != 0,
+//            γ = 0) are plain bools, so each folds into one path as in the reference.
+//   Lanes    a layer with per-pixel curves (SPEC §6): every field is a vector, evaluated per
+//            pixel from its depth or facing; each branch is a lane mask, and its DrivenFlags
+//            bits ("some lane may take it", "every lane takes it") skip the code no lane
+//            needs.
+//
+// The steps see a branch only through some(), every(), within(), select() and choose(), so
+// one template is both instantiations, and on a static layer both give the same bits
+// (tests/cpu/kernel_test.cpp). Included once per Highway target by kernel_geometry.cpp
+// (prepareChunk) and kernel_bands.cpp (the passes), through their foreach_target.h.
+
+#include <algorithm>
+#include <cstddef>
+#include <cstring>
+#include <numbers>
+#include <vector>
+
+#include "primshade/core/frame.hpp"
+#include "primshade/core/limits.hpp"
+#include "src/cpu/kernel.hpp"
+
+// Per-target include guard (Highway's -inl.h convention).
+#if defined(PRIMSHADE_CPU_KERNEL_STEPS_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef PRIMSHADE_CPU_KERNEL_STEPS_INL_H_
+#undef PRIMSHADE_CPU_KERNEL_STEPS_INL_H_
+#else
+#define PRIMSHADE_CPU_KERNEL_STEPS_INL_H_
+#endif
+
+#include <hwy/contrib/math/math-inl.h>
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace primshade::cpu::detail::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+inline constexpr std::size_t kChunk = 256;  // pixels per block; a multiple of every lane count
+
+using D = hn::ScalableTag<float>;
+using V = hn::Vec<D>;
+using M = hn::Mask<D>;
+
+// ---------------------------------------------------------------------------------------
+// Vector helpers.
+
+// Loads `count` (<= Lanes) floats; lanes beyond count read `fill`.
+HWY_INLINE V loadPart(D d, const float* p, std::size_t count, float fill) {
+    if (count == hn::Lanes(d)) {
+        return hn::LoadU(d, p);
+    }
+    HWY_ALIGN float tmp[hn::MaxLanes(D())];
+    for (std::size_t i = 0; i < hn::Lanes(d); ++i) {
+        tmp[i] = i < count ? p[i] : fill;
+    }
+    return hn::Load(d, tmp);
+}
+
+HWY_INLINE void storePart(D d, V v, float* p, std::size_t count) {
+    if (count == hn::Lanes(d)) {
+        hn::StoreU(v, d, p);
+        return;
+    }
+    HWY_ALIGN float tmp[hn::MaxLanes(D())];
+    hn::Store(v, d, tmp);
+    std::memcpy(p, tmp, count * sizeof(float));
+}
+
+HWY_INLINE V dot3(V ax, V ay, V az, V bx, V by, V bz) {
+    return hn::MulAdd(ax, bx, hn::MulAdd(ay, by, hn::Mul(az, bz)));
+}
+
+HWY_INLINE V clampV(V x, V lo, V hi) { return hn::Min(hn::Max(x, lo), hi); }
+
+HWY_INLINE V smoothstepV(D d, V t) {
+    return hn::Mul(hn::Mul(t, t), hn::NegMulAdd(hn::Set(d, 2.0f), t, hn::Set(d, 3.0f)));
+}
+
+// sin(u / 2) for u in [0, π]: the Taylor series of sin to x^11 on [0, π/2] (absolute error
+// below 6e-8, relative error far smaller near 0), cheaper than a range-reducing sin.
+HWY_INLINE V sinHalf(D d, V u) {
+    const V x = hn::Mul(hn::Set(d, 0.5f), u);
+    const V x2 = hn::Mul(x, x);
+    V p = hn::Set(d, -1.0f / 39916800.0f);
+    p = hn::MulAdd(p, x2, hn::Set(d, 1.0f / 362880.0f));
+    p = hn::MulAdd(p, x2, hn::Set(d, -1.0f / 5040.0f));
+    p = hn::MulAdd(p, x2, hn::Set(d, 1.0f / 120.0f));
+    p = hn::MulAdd(p, x2, hn::Set(d, -1.0f / 6.0f));
+    return hn::MulAdd(hn::Mul(p, x2), x, x);
+}
+
+// ---------------------------------------------------------------------------------------
+// Branches. A policy field is a float (Uniform) or a V (Lanes); a branch of the reference is
+// a bool (Uniform) or a LaneBranch (Lanes).
+
+HWY_INLINE V vec(D d, float x) { return hn::Set(d, x); }
+HWY_INLINE V vec(D /*d*/, V x) { return x; }
+
+// Which lanes of a driven layer take a branch, and what the layer's curves allow.
+struct LaneBranch {
+    bool some;  // some lane may take it
+    bool all;   // every lane takes it
+    M lanes;
+};
+
+HWY_INLINE bool some(bool taken) { return taken; }
+HWY_INLINE bool some(const LaneBranch& b) { return b.some; }
+HWY_INLINE bool every(bool taken) { return taken; }
+HWY_INLINE bool every(const LaneBranch& b) { return b.all; }
+// `m` restricted to the lanes taking the branch (code of a Uniform branch runs only where
+// it is taken, so there m itself).
+HWY_INLINE M within(bool /*taken*/, M m) { return m; }
+HWY_INLINE M within(const LaneBranch& b, M m) { return b.all ? m : hn::And(b.lanes, m); }
+HWY_INLINE V select(bool taken, V yes, V no) { return taken ? yes : no; }
+HWY_INLINE V select(const LaneBranch& b, V yes, V no) { return hn::IfThenElse(b.lanes, yes, no); }
+// yes() where the branch is taken, no() elsewhere, evaluating only what some lane needs.
+template <class B, class Yes, class No>
+HWY_INLINE V choose(const B& b, const Yes& yes, const No& no) {
+    if (every(b)) {
+        return yes();
+    }
+    if (!some(b)) {
+        return no();
+    }
+    return select(b, yes(), no());
+}
+
+// Whether some or every pixel of a layer takes a branch: its static value, unless a curve
+// drives the field it depends on.
+struct Branch {
+    bool some = false;
+    bool all = false;
+};
+inline Branch branchOf(bool staticValue, bool driven) { return {staticValue || driven, staticValue && !driven}; }
+
+inline bool drives(const FrameUniforms& frame, const LayerUniforms& L, CurveTarget target) {
+    for (int i = 0; i < L.curveCount; ++i) {
+        if (static_cast<CurveTarget>(
+                frame.curves[static_cast<std::size_t>(L.curveOffset) + static_cast<std::size_t>(i)].target) == target) {
+            return true;
+        }
+    }
+    return false;
+}
+
+// The "may" bits of a layer's branches (exact for a static layer).
+struct DrivenFlags {
+    Branch specular;          // α > 0 (centreDirection's mirror-centred path)
+    Branch anisotropic;       // λ != 0
+    Branch elongated;         // λ >= 0 (which form of S)
+    Branch hardStep;          // γ = 0
+    bool enhanced = false;    // μ != 0 somewhere (the tanh)
+    bool profile = false;     // c or f driven: γ, sin(c/2) and 1/c per pixel
+    bool rampDriven = false;  // a keyed ramp
+};
+
+inline DrivenFlags drivenFlags(const FrameUniforms& frame, const LayerUniforms& L) {
+    DrivenFlags f;
+    const bool lambda = drives(frame, L, CurveTarget::Anisotropy);
+    f.profile = drives(frame, L, CurveTarget::Cutoff) || drives(frame, L, CurveTarget::Falloff);
+    f.specular = branchOf(L.alpha > 0.0f, drives(frame, L, CurveTarget::Specularity));
+    f.anisotropic = branchOf(L.anisotropy != 0.0f, lambda);
+    f.elongated = branchOf(L.anisotropy >= 0.0f, lambda);
+    f.hardStep = branchOf(L.gamma == 0.0f, f.profile);
+    f.enhanced = L.enhancement != 0.0f || drives(frame, L, CurveTarget::Enhancement);
+    f.rampDriven = drives(frame, L, CurveTarget::Ramp);
+    return f;
+}
+
+// Whether some pixel of the layer may take the anisotropic path (needs t and b).
+inline bool mayBeAnisotropic(const DrivenFlags& f) { return f.specular.some && f.anisotropic.some; }
+
+// ---------------------------------------------------------------------------------------
+// Per-layer constants: the static ramp as segments, and the layer's flags.
+
+struct RampSegment {
+    float pos;     // start of the segment
+    float end;     // end of the segment (the next stop's pos)
+    float invLen;  // 1 / (pos_{i+1} - pos_i), 0 for an empty segment
+    float c0[4];   // colour and alpha at the start
+    float dc[4];   // change over the segment
+    float c1[4];   // colour and alpha at the end
+};
+
+struct LayerPlan {
+    std::vector<RampSegment> segments;  // stopCount - 1 of them
+    float first[4];                     // the first stop's colour and alpha
+    DrivenFlags may;
+};
+
+inline LayerPlan planLayer(const FrameUniforms& frame, const LayerUniforms& L) {
+    LayerPlan plan;
+    const RampStopUniform* stops = frame.stops.data() + L.stopOffset;
+    std::memcpy(plan.first, stops[0].color, sizeof plan.first);
+    for (int i = 0; i + 1 < L.stopCount; ++i) {
+        const RampStopUniform& a = stops[i];
+        const RampStopUniform& b = stops[i + 1];
+        RampSegment s{};
+        s.pos = a.pos;
+        s.end = b.pos;
+        const float len = b.pos - a.pos;
+        s.invLen = len > 0.0f ? 1.0f / len : 0.0f;
+        for (int c = 0; c < 4; ++c) {
+            s.c0[c] = a.color[c];
+            s.dc[c] = b.color[c] - a.color[c];
+            s.c1[c] = b.color[c];
+        }
+        plan.segments.push_back(s);
+    }
+    plan.may = drivenFlags(frame, L);
+    return plan;
+}
+
+// A static ramp (the layer's plan): every stop broadcast.
+struct StaticRamp {
+    const LayerPlan& plan;
+    int segments() const { return static_cast<int>(plan.segments.size()); }
+    V first(D d, int c) const { return hn::Set(d, plan.first[c]); }
+    V pos(D d, int i) const { return hn::Set(d, seg(i).pos); }
+    V end(D d, int i) const { return hn::Set(d, seg(i).end); }
+    V invLen(D d, int i) const { return hn::Set(d, seg(i).invLen); }
+    V c0(D d, int i, int c) const { return hn::Set(d, seg(i).c0[c]); }
+    V dc(D d, int i, int c) const { return hn::Set(d, seg(i).dc[c]); }
+    V c1(D d, int i, int c) const { return hn::Set(d, seg(i).c1[c]); }
+    // The stop at or below p is taken whole: constant interpolation or an empty segment.
+    bool held(D /*d*/, int i, Interpolation interp) const {
+        return interp == Interpolation::Constant || seg(i).invLen == 0.0f;
+    }
+    const RampSegment& seg(int i) const { return plan.segments[static_cast<std::size_t>(i)]; }
+};
+
+// ---------------------------------------------------------------------------------------
+// The shared geometry of one chunk (prepareChunk, kernel_geometry.cpp).
+
+struct Chunk {
+    HWY_ALIGN float n[3][kChunk];
+    HWY_ALIGN float v[3][kChunk];
+    HWY_ALIGN float t[3][kChunk];
+    HWY_ALIGN float b[3][kChunk];
+    HWY_ALIGN float kappa[kChunk];
+    HWY_ALIGN float cov[kChunk];  // coverage, 0 where the pixel is not shaded
+    HWY_ALIGN float C[3][kChunk];
+    HWY_ALIGN float depth[kChunk];   // SPEC §6 depth driver (FrameUniforms::needsDepth)
+    HWY_ALIGN float facing[kChunk];  // n.v (FrameUniforms::needsFacing)
+};
+
+// Unit n, v, t, b, κ, coverage (and the drivers' depth and facing) of pixels
+// [start, start + count); lanes beyond count are unshaded.
+void prepareChunk(const KernelPlanes& in, const FrameUniforms& frame, bool needTangents, std::size_t start,
+                  std::size_t count, Chunk& ch);
+
+// ---------------------------------------------------------------------------------------
+// The parameter policies.
+
+// A static layer.
+struct Uniform {
+    static constexpr bool kDriven = false;
+    const LayerUniforms* layer;
+    const LayerPlan* plan;
+    float specularity, extent, cutoff, gamma, anisotropy, enhancement, transition, opacity;
+    float invSinHalfCutoff;  // 1 / sin(c/2)
+    float rampScale;
+
+    Uniform(const LayerUniforms& L, const LayerPlan& p)
+        : layer(&L),
+          plan(&p),
+          specularity(L.alpha),
+          extent(L.extent),
+          cutoff(L.cutoff),
+          gamma(L.gamma),
+          anisotropy(L.anisotropy),
+          enhancement(L.enhancement),
+          transition(L.transition),
+          opacity(L.opacity),
+          invSinHalfCutoff(1.0f / L.sinHalfCutoff),
+          rampScale(L.rampScale) {}
+
+    bool specular() const { return specularity > 0.0f; }
+    bool anisotropic() const { return anisotropy != 0.0f; }
+    bool elongated() const { return anisotropy >= 0.0f; }
+    bool enhanced() const { return enhancement != 0.0f; }
+    bool hardStep() const { return gamma == 0.0f; }
+    template <class F>
+    HWY_INLINE void withRamp(const F& f) const {
+        f(StaticRamp{*plan});
+    }
+};
+
+// The weight t_j toward key j + 1 of segment j, per lane: the curve is
+// y_0 + sum_j (y_{j+1} - y_j) t_j(x) (curveSegment of shading.hpp in closed form).
+HWY_INLINE V segmentWeightV(D d, const CurveKeyUniform* k, int j, Interpolation interp, V x) {
+    const V one = hn::Set(d, 1.0f);
+    const V x1 = hn::Set(d, k[j + 1].x);
+    if (interp == Interpolation::Constant) {
+        return hn::IfThenElseZero(hn::Ge(x, x1), one);
+    }
+    const float inv = 1.0f / (k[j + 1].x - k[j].x);
+    V t = clampV(hn::Mul(hn::Sub(x, hn::Set(d, k[j].x)), hn::Set(d, inv)), hn::Zero(d), one);
+    // At and beyond the next key exactly 1 (the reference returns y_{j+1} there).
+    t = hn::IfThenElse(hn::Ge(x, x1), one, t);
+    if (interp == Interpolation::Smooth) {
+        t = smoothstepV(d, t);
+    }
+    return t;
+}
+
+// curveValue of shading.hpp per lane.
+HWY_INLINE V curveValueV(D d, const CurveUniform& c, const CurveKeyUniform* k, V x) {
+    V y = hn::Set(d, k[0].y);
+    const auto interp = static_cast<Interpolation>(c.interpolation);
+    for (int j = 0; j + 1 < c.keyCount; ++j) {
+        const float dy = k[j + 1].y - k[j].y;
+        if (dy != 0.0f) {
+            y = hn::MulAdd(hn::Set(d, dy), segmentWeightV(d, k, j, interp, x), y);
+        }
+    }
+    return y;
+}
+
+// γ = ln(1/2) / log1p(-s(f_eff)^2), 0 where f_eff >= c: intensityExponent of frame.cpp per
+// lane, in float (tests/cpu/kernel_test.cpp bounds it against the double one).
+HWY_INLINE V intensityExponentV(D d, V falloff, V cutoff, V sinHalfCutoff) {
+    const V fEff = hn::Max(falloff, hn::Set(d, 0.01f * std::numbers::pi_v<float> / 180.0f));
+    const V sf = hn::Div(sinHalf(d, fEff), sinHalfCutoff);
+    const V g = hn::Div(hn::Set(d, -0.69314718055994531f), hn::Log1p(d, hn::Neg(hn::Mul(sf, sf))));
+    return hn::IfThenZeroElse(hn::Ge(fEff, cutoff), g);
+}
+
+// A layer with per-pixel curves: evaluate() fills the fields for one vector of pixels
+// (layerAtPixel of shading.hpp, per lane).
+struct Lanes {
+    static constexpr bool kDriven = true;
+    const FrameUniforms* frame = nullptr;
+    const LayerUniforms* layer = nullptr;
+    const LayerPlan* plan = nullptr;
+    DrivenFlags may;
+    V specularity, extent, cutoff, falloff, gamma, anisotropy, enhancement, transition, opacity;
+    V invSinHalfCutoff;
+    V rampScale;
+    V pos[limits::kMaxRampStops];  // a driven ramp's stops at each lane
+    V col[limits::kMaxRampStops][4];
+
+    void bind(const FrameUniforms& F, const LayerUniforms& L, const LayerPlan& p) {
+        frame = &F;
+        layer = &L;
+        plan = &p;
+        may = p.may;
+    }
+
+    HWY_INLINE void evaluate(D d, V depth, V facing) {
+        const LayerUniforms& L = *layer;
+        specularity = hn::Set(d, L.alpha);
+        extent = hn::Set(d, L.extent);
+        cutoff = hn::Set(d, L.cutoff);
+        falloff = hn::Set(d, L.falloff);
+        gamma = hn::Set(d, L.gamma);
+        anisotropy = hn::Set(d, L.anisotropy);
+        enhancement = hn::Set(d, L.enhancement);
+        transition = hn::Set(d, L.transition);
+        opacity = hn::Set(d, L.opacity);
+        invSinHalfCutoff = hn::Set(d, 1.0f / L.sinHalfCutoff);
+        rampScale = hn::Set(d, L.rampScale);
+        const RampStopUniform* stops = frame->stops.data() + L.stopOffset;
+        for (int i = 0; i < L.curveCount; ++i) {
+            const CurveUniform& c =
+                frame->curves[static_cast<std::size_t>(L.curveOffset) + static_cast<std::size_t>(i)];
+            const V x = static_cast<PixelDriver>(c.driver) == PixelDriver::Depth ? depth : facing;
+            const CurveKeyUniform* k = frame->keys.data() + c.keyOffset;
+            const auto target = static_cast<CurveTarget>(c.target);
+            if (target == CurveTarget::Ramp) {
+                evaluateRamp(d, c, k, stops, x);
+                continue;
+            }
+            const V y = curveValueV(d, c, k, x);
+            switch (target) {
+                case CurveTarget::Specularity: specularity = y; break;
+                case CurveTarget::Extent: extent = y; break;
+                case CurveTarget::Cutoff: cutoff = y; break;
+                case CurveTarget::Falloff: falloff = y; break;
+                case CurveTarget::Anisotropy: anisotropy = y; break;
+                case CurveTarget::Enhancement: enhancement = y; break;
+                case CurveTarget::Transition: transition = y; break;
+                case CurveTarget::Opacity: opacity = y; break;
+                case CurveTarget::Ramp: break;
+            }
+        }
+        if (may.profile) {
+            const V sinHalfC = sinHalf(d, cutoff);
+            invSinHalfCutoff = hn::Div(hn::Set(d, 1.0f), sinHalfC);
+            gamma = intensityExponentV(d, falloff, cutoff, sinHalfC);
+            if (static_cast<RampDomain>(L.rampDomain) == RampDomain::Cutoff) {
+                rampScale = hn::Div(hn::Set(d, 1.0f), cutoff);
+            }
+        }
+    }
+
+    // The keyed ramp at each lane: key ramps interpolated stop by stop.
+    HWY_INLINE void evaluateRamp(D d, const CurveUniform& c, const CurveKeyUniform* k, const RampStopUniform* stops,
+                                 V x) {
+        const auto interp = static_cast<Interpolation>(c.interpolation);
+        const int n = layer->stopCount;
+        for (int j = 0; j < n; ++j) {
+            pos[j] = hn::Set(d, stops[j].pos);
+            for (int ch = 0; ch < 4; ++ch) {
+                col[j][ch] = hn::Set(d, stops[j].color[ch]);
+            }
+        }
+        for (int key = 0; key + 1 < c.keyCount; ++key) {
+            const V t = segmentWeightV(d, k, key, interp, x);
+            const RampStopUniform* a = stops + key * n;
+            const RampStopUniform* b = a + n;
+            for (int j = 0; j < n; ++j) {
+                pos[j] = hn::MulAdd(hn::Set(d, b[j].pos - a[j].pos), t, pos[j]);
+                for (int ch = 0; ch < 4; ++ch) {
+                    col[j][ch] = hn::MulAdd(hn::Set(d, b[j].color[ch] - a[j].color[ch]), t, col[j][ch]);
+                }
+            }
+        }
+    }
+
+    LaneBranch specular() const { return {may.specular.some, may.specular.all, hn::Gt(specularity, hn::Zero(D()))}; }
+    LaneBranch anisotropic() const {
+        return {may.anisotropic.some, may.anisotropic.all, hn::Ne(anisotropy, hn::Zero(D()))};
+    }
+    LaneBranch elongated() const { return {may.elongated.some, may.elongated.all, hn::Ge(anisotropy, hn::Zero(D()))}; }
+    bool enhanced() const { return may.enhanced; }  // μ = 0 lanes add 0 · tanh: no mask needed
+    LaneBranch hardStep() const { return {may.hardStep.some, may.hardStep.all, hn::Eq(gamma, hn::Zero(D()))}; }
+
+    template <class F>
+    HWY_INLINE void withRamp(const F& f) const;
+};
+
+// A driven ramp: each lane's stops.
+struct LaneRamp {
+    const Lanes& L;
+    int segments() const { return L.layer->stopCount - 1; }
+    V first(D /*d*/, int c) const { return L.col[0][c]; }
+    V pos(D /*d*/, int i) const { return L.pos[i]; }
+    V end(D /*d*/, int i) const { return L.pos[i + 1]; }
+    V invLen(D d, int i) const {
+        const V len = hn::Sub(L.pos[i + 1], L.pos[i]);
+        return hn::Div(hn::Set(d, 1.0f), hn::IfThenElse(hn::Le(len, hn::Zero(d)), hn::Set(d, 1.0f), len));
+    }
+    V c0(D /*d*/, int i, int c) const { return L.col[i][c]; }
+    V dc(D /*d*/, int i, int c) const { return hn::Sub(L.col[i + 1][c], L.col[i][c]); }
+    V c1(D /*d*/, int i, int c) const { return L.col[i + 1][c]; }
+    LaneBranch held(D d, int i, Interpolation interp) const {
+        const bool constant = interp == Interpolation::Constant;
+        return {true, constant, hn::Le(hn::Sub(L.pos[i + 1], L.pos[i]), hn::Zero(d))};
+    }
+};
+
+template <class F>
+HWY_INLINE void Lanes::withRamp(const F& f) const {
+    if (may.rampDriven) {
+        f(LaneRamp{*this});
+    } else {
+        f(StaticRamp{*plan});
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The steps (the names of shading.hpp with a V suffix).
+
+// v' = reflect(-l, h') = 2 (h'.l) h' - l with h' = normalize(S (h.t) t + (1/S) (h.b) b + (h.n) n),
+// for the lanes where `ok`; (px, py, pz) holds v on entry and keeps it elsewhere.
+HWY_INLINE void anisotropicViewV(D d, V S, V hx, V hy, V hz, const Chunk& ch, std::size_t o, V nx, V ny, V nz, V lx,
+                                 V ly, V lz, M ok, V& px, V& py, V& pz) {
+    const V one = hn::Set(d, 1.0f);
+    const V tx = hn::Load(d, ch.t[0] + o), ty = hn::Load(d, ch.t[1] + o), tz = hn::Load(d, ch.t[2] + o);
+    const V bx = hn::Load(d, ch.b[0] + o), by = hn::Load(d, ch.b[1] + o), bz = hn::Load(d, ch.b[2] + o);
+    const V ht = hn::Mul(S, dot3(hx, hy, hz, tx, ty, tz));
+    const V hb = hn::Div(dot3(hx, hy, hz, bx, by, bz), S);
+    const V hn_ = dot3(hx, hy, hz, nx, ny, nz);
+    V qx = hn::MulAdd(ht, tx, hn::MulAdd(hb, bx, hn::Mul(hn_, nx)));
+    V qy = hn::MulAdd(ht, ty, hn::MulAdd(hb, by, hn::Mul(hn_, ny)));
+    V qz = hn::MulAdd(ht, tz, hn::MulAdd(hb, bz, hn::Mul(hn_, nz)));
+    const V qinv = hn::Div(one, hn::Sqrt(dot3(qx, qy, qz, qx, qy, qz)));
+    qx = hn::Mul(qx, qinv);
+    qy = hn::Mul(qy, qinv);
+    qz = hn::Mul(qz, qinv);
+    const V twoQl = hn::Mul(hn::Set(d, 2.0f), dot3(qx, qy, qz, lx, ly, lz));
+    px = hn::IfThenElse(ok, hn::MulSub(twoQl, qx, lx), px);
+    py = hn::IfThenElse(ok, hn::MulSub(twoQl, qy, ly), py);
+    pz = hn::IfThenElse(ok, hn::MulSub(twoQl, qz, lz), pz);
+}
+
+// The centre direction d of SPEC §2 into (dx, dy, dz): n where α <= 0; else the mirror
+// blend, with anisotropy through v' where λ != 0 and |l + v| >= 1e-6.
+template <class P>
+HWY_INLINE void centreDirectionV(D d, const P& L, const Chunk& ch, std::size_t o, V lx, V ly, V lz, V nx, V ny, V nz,
+                                 V& dx, V& dy, V& dz) {
+    dx = nx, dy = ny, dz = nz;  // d = normalize(n) exactly
+    const auto specular = L.specular();
+    if (!some(specular)) {
+        return;
+    }
+    const V one = hn::Set(d, 1.0f);
+    const V vx = hn::Load(d, ch.v[0] + o);
+    const V vy = hn::Load(d, ch.v[1] + o);
+    const V vz = hn::Load(d, ch.v[2] + o);
+    V px = vx, py = vy, pz = vz;  // v'
+    const auto anisotropic = L.anisotropic();
+    if (some(anisotropic)) {  // λ = 0 leaves h, hence v' = v, unchanged
+        const V lvx = hn::Add(lx, vx), lvy = hn::Add(ly, vy), lvz = hn::Add(lz, vz);
+        const V lvLen = hn::Sqrt(dot3(lvx, lvy, lvz, lvx, lvy, lvz));
+        const M ok = within(anisotropic, hn::Ge(lvLen, hn::Set(d, 1e-6f)));
+        const V inv = hn::Div(one, hn::IfThenElse(ok, lvLen, one));
+        const V hx = hn::Mul(lvx, inv), hy = hn::Mul(lvy, inv), hz = hn::Mul(lvz, inv);
+        const V eta = hn::MulAdd(hn::Set(d, 0.5f), dot3(lx, ly, lz, vx, vy, vz), hn::Set(d, 0.5f));
+        const V rest = hn::Sub(one, eta);
+        const V lambda = vec(d, L.anisotropy);
+        const V S = choose(
+            L.elongated(), [&] { return hn::Add(hn::Div(eta, hn::Sub(one, lambda)), rest); },
+            [&] { return hn::Div(one, hn::Add(hn::Div(eta, hn::Add(one, lambda)), rest)); });
+        anisotropicViewV(d, S, hx, hy, hz, ch, o, nx, ny, nz, lx, ly, lz, ok, px, py, pz);
+    }
+    // r = reflect(-v', n) = 2 (n.v') n - v'
+    const V twoNv = hn::Mul(hn::Set(d, 2.0f), dot3(nx, ny, nz, px, py, pz));
+    const V rx = hn::MulSub(twoNv, nx, px), ry = hn::MulSub(twoNv, ny, py), rz = hn::MulSub(twoNv, nz, pz);
+    const V a = vec(d, L.specularity);
+    const V oneMinusA = hn::Sub(one, a);
+    const V ex = hn::MulAdd(oneMinusA, nx, hn::Mul(a, rx));
+    const V ey = hn::MulAdd(oneMinusA, ny, hn::Mul(a, ry));
+    const V ez = hn::MulAdd(oneMinusA, nz, hn::Mul(a, rz));
+    const V eLen = hn::Sqrt(dot3(ex, ey, ez, ex, ey, ez));
+    const M ok = within(specular, hn::Ge(eLen, hn::Set(d, 1e-6f)));
+    const V einv = hn::Div(one, hn::IfThenElse(ok, eLen, one));
+    dx = hn::IfThenElse(ok, hn::Mul(ex, einv), nx);
+    dy = hn::IfThenElse(ok, hn::Mul(ey, einv), ny);
+    dz = hn::IfThenElse(ok, hn::Mul(ez, einv), nz);
+}
+
+// u of SPEC §2 at offset o of the chunk: the angle from the centre minus τκ = τ + μ tanh(κ χ).
+template <class P>
+HWY_INLINE V angleFromCentreV(D d, const P& L, const Chunk& ch, std::size_t o) {
+    const LayerUniforms& U = *L.layer;
+    const V one = hn::Set(d, 1.0f);
+    const V lx = hn::Set(d, U.light[0]);
+    const V ly = hn::Set(d, U.light[1]);
+    const V lz = hn::Set(d, U.light[2]);
+    const V nx = hn::Load(d, ch.n[0] + o);
+    const V ny = hn::Load(d, ch.n[1] + o);
+    const V nz = hn::Load(d, ch.n[2] + o);
+    V dx, dy, dz;
+    centreDirectionV(d, L, ch, o, lx, ly, lz, nx, ny, nz, dx, dy, dz);
+    V tauKappa = vec(d, L.extent);
+    if (some(L.enhanced())) {  // μ = 0 skips the tanh
+        const V kappa = hn::Load(d, ch.kappa + o);
+        tauKappa = hn::MulAdd(vec(d, L.enhancement), hn::Tanh(d, hn::Mul(kappa, vec(d, L.transition))), tauKappa);
+    }
+    const V cosTheta = clampV(dot3(dx, dy, dz, lx, ly, lz), hn::Set(d, -1.0f), one);
+    return clampV(hn::Sub(hn::Acos(d, cosTheta), tauKappa), hn::Zero(d), hn::Set(d, std::numbers::pi_v<float>));
+}
+
+// I(u) of SPEC §2: exp(γ log1p(-s²)) where s = sin(u/2) / sin(c/2) < 1 and u < c, else 0;
+// 1 inside for γ = 0. No clamp of s² is needed: s < 1 in float gives s² <= 1 - 2^-23.
+template <class P>
+HWY_INLINE V intensityV(D d, const P& L, V u) {
+    const V one = hn::Set(d, 1.0f);
+    const V s = hn::Mul(sinHalf(d, u), vec(d, L.invSinHalfCutoff));
+    const M inside = hn::And(hn::Lt(s, one), hn::Lt(u, vec(d, L.cutoff)));
+    return choose(
+        L.hardStep(), [&] { return hn::IfThenElseZero(inside, one); },
+        [&] {
+            // exp underflows to 0 below about -87.3; keep Exp's argument in its range.
+            const V x = hn::Mul(vec(d, L.gamma), hn::Log1p(d, hn::Neg(hn::Mul(s, s))));
+            const V lowest = hn::Set(d, -87.0f);
+            return hn::IfThenElseZero(hn::And(inside, hn::Gt(x, lowest)), hn::Exp(d, hn::Max(x, lowest)));
+        });
+}
+
+// SPEC §4b: a hard step spread over the footprint w_u of u.
+template <class P>
+HWY_INLINE V smoothedStepV(D d, const P& L, V u, V wu) {
+    const V inv = hn::Div(hn::Set(d, 1.0f), hn::Max(wu, hn::Set(d, 1e-6f)));
+    return clampV(hn::MulAdd(hn::Sub(vec(d, L.cutoff), u), inv, hn::Set(d, 0.5f)), hn::Zero(d), hn::Set(d, 1.0f));
+}
+
+// I(u), smoothed where γ = 0; `wu()` loads the footprint, read only where some lane needs it.
+template <class P, class Wu>
+HWY_INLINE V intensitySmoothedV(D d, const P& L, V u, const Wu& wu) {
+    return choose(
+        L.hardStep(), [&] { return smoothedStepV(d, L, u, wu()); }, [&] { return intensityV(d, L, u); });
+}
+
+// p of SPEC §2: the ramp position.
+template <class P>
+HWY_INLINE V rampPositionV(D d, const P& L, V u) {
+    const LayerUniforms& U = *L.layer;
+    return clampV(hn::MulAdd(hn::Set(d, U.rampSlope), hn::Mul(u, vec(d, L.rampScale)), hn::Set(d, U.rampOffset)),
+                  hn::Zero(d), hn::Set(d, 1.0f));
+}
+
+// K(p) of SPEC §2 as a selection over the segments (rampColor's search in shading.hpp):
+// each segment p has reached replaces K by its value at p.
+template <class R>
+HWY_INLINE void rampColorV(D d, Interpolation interp, const R& ramp, V p, V (&K)[4]) {
+    for (int c = 0; c < 4; ++c) {
+        K[c] = ramp.first(d, c);
+    }
+    const V zero = hn::Zero(d);
+    const V one = hn::Set(d, 1.0f);
+    for (int i = 0; i < ramp.segments(); ++i) {
+        const auto held = ramp.held(d, i, interp);
+        V step[4] = {K[0], K[1], K[2], K[3]};
+        V lerp[4] = {K[0], K[1], K[2], K[3]};
+        if (some(held)) {  // the stop at or below p: the segment's end stop once p reaches it
+            const M m = hn::Ge(p, ramp.end(d, i));
+            for (int c = 0; c < 4; ++c) {
+                step[c] = hn::IfThenElse(m, ramp.c1(d, i, c), K[c]);
+            }
+        }
+        if (!every(held)) {
+            const V pos = ramp.pos(d, i);
+            const M m = hn::Ge(p, pos);
+            V t = clampV(hn::Mul(hn::Sub(p, pos), ramp.invLen(d, i)), zero, one);
+            if (interp == Interpolation::Smooth) {
+                t = smoothstepV(d, t);
+            }
+            for (int c = 0; c < 4; ++c) {
+                lerp[c] = hn::IfThenElse(m, hn::MulAdd(ramp.dc(d, i, c), t, ramp.c0(d, i, c)), K[c]);
+            }
+        }
+        for (int c = 0; c < 4; ++c) {
+            K[c] = every(held) ? step[c] : !some(held) ? lerp[c] : select(held, step[c], lerp[c]);
+        }
+    }
+}
+
+// K(p) of a constant ramp smoothed over w_p (rampColorSmoothed): the first stop plus each
+// jump times its spread weight; lanes with w_p <= 1e-6 take the exact step.
+template <class R>
+HWY_INLINE void rampColorSmoothedV(D d, const R& ramp, V p, V wp, V (&K)[4]) {
+    for (int c = 0; c < 4; ++c) {
+        K[c] = ramp.first(d, c);
+    }
+    const V zero = hn::Zero(d);
+    const V one = hn::Set(d, 1.0f);
+    const V half = hn::Set(d, 0.5f);
+    const M spread = hn::Gt(wp, hn::Set(d, 1e-6f));
+    const V invW = hn::Div(one, hn::IfThenElse(spread, wp, one));
+    for (int i = 0; i < ramp.segments(); ++i) {
+        const V pos = ramp.end(d, i);
+        const V linear = clampV(hn::MulAdd(hn::Sub(p, pos), invW, half), zero, one);
+        const V t = hn::IfThenElse(spread, linear, hn::IfThenElseZero(hn::Ge(p, pos), one));
+        for (int c = 0; c < 4; ++c) {
+            K[c] = hn::MulAdd(ramp.dc(d, i, c), t, K[c]);
+        }
+    }
+}
+
+// blendChannel of shading.hpp.
+HWY_INLINE V blendChannelV(BlendMode mode, V C, V K, V a, V one) {
+    switch (mode) {
+        case BlendMode::Over: return hn::MulAdd(K, a, hn::Mul(C, hn::Sub(one, a)));
+        case BlendMode::Add: return hn::MulAdd(K, a, C);
+        case BlendMode::Multiply: return hn::Mul(C, hn::MulAdd(a, K, hn::Sub(one, a)));
+        case BlendMode::Screen: return hn::MulAdd(a, hn::NegMulAdd(C, K, K), C);
+        case BlendMode::Lighten: return hn::MulAdd(a, hn::Sub(hn::Max(C, K), C), C);
+        case BlendMode::Darken: return hn::MulAdd(a, hn::Sub(hn::Min(C, K), C), C);
+    }
+    return C;
+}
+
+// K = K_rgb(p) * light colour, a = I K_a opacity, blended into the chunk's C at o.
+template <class P>
+HWY_INLINE void blendLayerV(D d, const P& L, const V (&K)[4], V I, Chunk& ch, std::size_t o) {
+    const LayerUniforms& U = *L.layer;
+    const V one = hn::Set(d, 1.0f);
+    const auto mode = static_cast<BlendMode>(U.blend);
+    const V a = hn::Mul(hn::Mul(I, K[3]), vec(d, L.opacity));
+    for (int c = 0; c < 3; ++c) {
+        const V Kc = hn::Mul(K[c], hn::Set(d, U.lightColor[c]));
+        const V C = hn::Load(d, ch.C[c] + o);
+        hn::Store(blendChannelV(mode, C, Kc, a, one), d, ch.C[c] + o);
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// One layer over one chunk.
+
+enum class Pass {
+    Exact,      // shadeSpan: u, I, p, K, blended into C; AOVs (exact values)
+    Angles,     // shadeBands pass 1: u (π where not shaded) and p to the band's scratch; AOVs
+    Composite,  // shadeBands pass 3: from u, p and their footprints, smoothed I and K, blended
+};
+
+// Where one layer reads and writes for `count` pixels of a chunk (pointers at the chunk's
+// first pixel; null where not used).
+struct LayerIo {
+    const float* depth = nullptr;   // the drivers' values (null: not needed, 0)
+    const float* facing = nullptr;  // (readable for whole vectors past count)
+    float* aovU = nullptr;          // Exact, Angles: AOVs or null
+    float* aovI = nullptr;
+    float* u = nullptr;  // Angles: written; Composite: read
+    float* p = nullptr;
+    const float* wu = nullptr;  // Composite: footprints (wu only where γ may be 0, wp for constant ramps)
+    const float* wp = nullptr;
+};
+
+HWY_INLINE V driverLanes(D d, const float* values, std::size_t o) {
+    return values != nullptr ? hn::LoadU(d, values + o) : hn::Zero(d);
+}
+
+// shadeLayer of shading.hpp (with SPEC §4b in the Composite pass) for both policies.
+template <Pass kPass, class P>
+inline void shadeLayerV(P& L, Chunk& ch, std::size_t count, const LayerIo& io) {
+    const D d;
+    const std::size_t N = hn::Lanes(d);
+    const V zero = hn::Zero(d);
+    const V pi = hn::Set(d, std::numbers::pi_v<float>);
+    const auto interp = static_cast<Interpolation>(L.layer->rampInterpolation);
+    for (std::size_t o = 0; o < count; o += N) {
+        const std::size_t rem = std::min(N, count - o);
+        if constexpr (P::kDriven) {
+            L.evaluate(d, driverLanes(d, io.depth, o), driverLanes(d, io.facing, o));
+        }
+        if constexpr (kPass == Pass::Composite) {
+            const V u = loadPart(d, io.u + o, rem, std::numbers::pi_v<float>);
+            const V p = loadPart(d, io.p + o, rem, 0.0f);
+            const V I = intensitySmoothedV(d, L, u, [&] { return loadPart(d, io.wu + o, rem, 0.0f); });
+            V K[4];
+            if (interp == Interpolation::Constant) {
+                const V wp = loadPart(d, io.wp + o, rem, 0.0f);
+                L.withRamp([&](const auto& ramp) { rampColorSmoothedV(d, ramp, p, wp, K); });
+            } else {
+                L.withRamp([&](const auto& ramp) { rampColorV(d, interp, ramp, p, K); });
+            }
+            blendLayerV(d, L, K, I, ch, o);
+        } else if constexpr (kPass == Pass::Angles) {
+            const M shaded = hn::Gt(hn::Load(d, ch.cov + o), zero);
+            const V u = hn::IfThenElse(shaded, angleFromCentreV(d, L, ch, o), pi);
+            storePart(d, u, io.u + o, rem);
+            storePart(d, rampPositionV(d, L, u), io.p + o, rem);
+            if (io.aovU != nullptr) {
+                storePart(d, u, io.aovU + o, rem);
+                storePart(d, hn::IfThenElseZero(shaded, intensityV(d, L, u)), io.aovI + o, rem);
+            }
+        } else {
+            const V u = angleFromCentreV(d, L, ch, o);
+            const V I = intensityV(d, L, u);
+            V K[4];
+            const V p = rampPositionV(d, L, u);
+            L.withRamp([&](const auto& ramp) { rampColorV(d, interp, ramp, p, K); });
+            blendLayerV(d, L, K, I, ch, o);
+            if (io.aovU != nullptr) {
+                const M shaded = hn::Gt(hn::Load(d, ch.cov + o), zero);
+                storePart(d, hn::IfThenElse(shaded, u, pi), io.aovU + o, rem);
+                storePart(d, hn::IfThenElseZero(shaded, I), io.aovI + o, rem);
+            }
+        }
+    }
+}
+
+// One layer by its policy: Uniform for a static layer, Lanes (bound here) for a driven one.
+template <Pass kPass>
+inline void shadeLayer(const FrameUniforms& frame, const LayerUniforms& layer, const LayerPlan& plan, Lanes& lanes,
+                       Chunk& ch, std::size_t count, const LayerIo& io) {
+    if (layer.curveCount > 0) {
+        lanes.bind(frame, layer, plan);
+        shadeLayerV<kPass>(lanes, ch, count, io);
+    } else {
+        Uniform uniform(layer, plan);
+        shadeLayerV<kPass>(uniform, ch, count, io);
+    }
+}
+
+}  // namespace primshade::cpu::detail::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // per-target include guard

@@ -1,0 +1,142 @@
+// The SIMD kernel's model is written once (src/cpu/kernel_steps-inl.h) as templates over a
+// Uniform policy (static layers) and a Lanes policy (layers with per-pixel curves). These
+// tests hold the two instantiations to each other bit for bit on static values, and the
+// per-lane γ to the double one of frame.cpp.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <vector>
+
+#include "primshade/core/frame.hpp"
+#include "primshade/cpu/shade.hpp"
+#include "src/cpu/kernel.hpp"
+#include "tests/support/random_scenes.hpp"
+
+namespace primshade {
+namespace {
+
+// The frame with every layer sent through the Lanes policy on its own static values: one
+// single-key curve per target that does not touch γ (a curve holds its one key's value
+// everywhere), and a keyed ramp of one key (the layer's own stops). Cut-off and fall-off
+// stay static: driving them computes γ per pixel in float instead of once in double.
+FrameUniforms throughLanes(const FrameUniforms& frame) {
+    FrameUniforms out = frame;
+    out.curves.clear();
+    out.keys.clear();
+    for (LayerUniforms& L : out.layers) {
+        const std::pair<CurveTarget, float> fields[] = {
+            {CurveTarget::Specularity, L.alpha},
+            {CurveTarget::Extent, L.extent},
+            {CurveTarget::Anisotropy, L.anisotropy},
+            {CurveTarget::Enhancement, L.enhancement},
+            {CurveTarget::Transition, L.transition},
+            {CurveTarget::Opacity, L.opacity},
+            {CurveTarget::Ramp, 0.0f},
+        };
+        L.curveOffset = static_cast<std::int32_t>(out.curves.size());
+        L.curveCount = 0;
+        for (const auto& [target, value] : fields) {
+            CurveUniform c{};
+            c.target = static_cast<std::int32_t>(target);
+            c.driver = static_cast<std::int32_t>(PixelDriver::Facing);
+            c.interpolation = static_cast<std::int32_t>(Interpolation::Linear);
+            c.keyOffset = static_cast<std::int32_t>(out.keys.size());
+            c.keyCount = 1;
+            out.keys.push_back({0.5f, value, {0, 0}});
+            out.curves.push_back(c);
+            ++L.curveCount;
+        }
+    }
+    out.needsFacing = true;
+    return out;
+}
+
+std::size_t bitDifferences(const std::vector<float>& a, const std::vector<float>& b) {
+    EXPECT_EQ(a.size(), b.size());
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+        n += std::bit_cast<std::uint32_t>(a[i]) != std::bit_cast<std::uint32_t>(b[i]) ? 1 : 0;
+    }
+    return n;
+}
+
+TEST(Kernel, UniformAndLanesAgreeBitForBitOnStaticLayers) {
+    std::size_t compared = 0;
+    for (std::uint32_t seed = 1; seed <= 24; ++seed) {
+        const bool perspective = seed % 3 != 0;
+        // odd sizes: vector tails, a lone top band
+        const GBuffer g = test::randomGBuffer(61, 37, seed, perspective, seed % 4 != 0);
+        const FrameUniforms frame = resolveFrame(test::randomStyle(7000 + seed, 1 + static_cast<int>(seed % 8)), {});
+        const FrameUniforms lanes = throughLanes(frame);
+        ASSERT_TRUE(lanes.hasPixelDrivers() || lanes.layers.empty());
+        for (const bool smooth : {false, true}) {
+            cpu::ShadeOptions options;
+            options.aovs = true;
+            options.smooth = smooth;
+            const cpu::ShadedImage a = cpu::shade(g, frame, options);
+            const cpu::ShadedImage b = cpu::shade(g, lanes, options);
+            SCOPED_TRACE(::testing::Message() << "seed " << seed << " smooth " << smooth);
+            EXPECT_EQ(bitDifferences(a.color.data, b.color.data), 0u);
+            ASSERT_EQ(a.u.size(), b.u.size());
+            for (std::size_t l = 0; l < a.u.size(); ++l) {
+                EXPECT_EQ(bitDifferences(a.u[l].data, b.u[l].data), 0u) << "layer " << l;
+                EXPECT_EQ(bitDifferences(a.intensity[l].data, b.intensity[l].data), 0u) << "layer " << l;
+            }
+            compared += a.color.data.size();
+        }
+    }
+    EXPECT_GT(compared, 100000u);
+}
+
+// γ per pixel (a driven cut-off or fall-off) against intensityExponent in double, over
+// f and c from 0 to 180° in quarter degrees: exactly 0 where f_eff >= c; elsewhere the
+// float 1 - s(f)^2 bounds the agreement: relative 2e-5 where 1 - s(f)^2 >= 0.01 (measured
+// 6.1e-6), 1.5e-3 everywhere (5.9e-4, with f a fraction of a degree below c near 180°,
+// where 1 - s^2 is below 1e-4), and what γ is for, I(f) = 1/2, within 4e-4 (2.0e-4; the
+// engine's bar on I is 1e-3).
+TEST(Kernel, PerLaneGammaMatchesTheDoubleOne) {
+    constexpr double kDeg = std::numbers::pi / 180.0;
+    std::vector<float> falloff, cutoff;
+    for (int c = 1; c <= 720; ++c) {
+        for (int f = 0; f <= 720; ++f) {
+            falloff.push_back(static_cast<float>(0.25 * f * kDeg));
+            cutoff.push_back(static_cast<float>(0.25 * c * kDeg));
+        }
+    }
+    std::vector<float> gamma(falloff.size());
+    cpu::detail::intensityExponents(falloff.data(), cutoff.data(), gamma.data(), falloff.size());
+    double worstWellConditioned = 0, worstRelative = 0, worstHalf = 0;
+    std::size_t soft = 0;
+    for (std::size_t i = 0; i < gamma.size(); ++i) {
+        const double f = falloff[i], c = cutoff[i];
+        const double expected = intensityExponent(f, c);
+        if (expected == 0.0) {
+            EXPECT_EQ(gamma[i], 0.0f) << "f " << f / kDeg << " c " << c / kDeg;
+            continue;
+        }
+        ++soft;
+        ASSERT_GT(gamma[i], 0.0f) << "f " << f / kDeg << " c " << c / kDeg;
+        const double fEff = std::max(f, 0.01 * kDeg);
+        const double s = std::sin(fEff / 2) / std::sin(c / 2);
+        const double relative = std::abs(gamma[i] / expected - 1.0);
+        worstRelative = std::max(worstRelative, relative);
+        if (1 - s * s >= 0.01) {
+            worstWellConditioned = std::max(worstWellConditioned, relative);
+        }
+        // I(f_eff) with this γ, in double: 1/2 for the exact γ.
+        worstHalf = std::max(worstHalf, std::abs(std::exp(gamma[i] * std::log1p(-s * s)) - 0.5));
+    }
+    EXPECT_GT(soft, 200000u);
+    EXPECT_LE(worstWellConditioned, 2e-5);
+    EXPECT_LE(worstRelative, 1.5e-3);
+    EXPECT_LE(worstHalf, 4e-4);
+    std::printf("per-lane γ: relative error %.2e where 1 - s(f)^2 >= 0.01, %.2e everywhere; |I(f) - 1/2| %.2e\n",
+                worstWellConditioned, worstRelative, worstHalf);
+}
+
+}  // namespace
+}  // namespace primshade
