@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstring>
 #include <numbers>
+#include <type_traits>
 #include <vector>
 
 #include "primshade/core/frame.hpp"
@@ -257,19 +258,15 @@ void prepareChunk(const KernelPlanes& in, const FrameUniforms& frame, bool needT
 // ---------------------------------------------------------------------------------------
 // The parameter policies.
 
-// A static layer.
+// A static layer (passed by value, so that its fields live in registers).
 struct Uniform {
     static constexpr bool kDriven = false;
-    const LayerUniforms* layer;
-    const LayerPlan* plan;
     float specularity, extent, cutoff, gamma, anisotropy, enhancement, transition, opacity;
     float invSinHalfCutoff;  // 1 / sin(c/2)
     float rampScale;
 
-    Uniform(const LayerUniforms& L, const LayerPlan& p)
-        : layer(&L),
-          plan(&p),
-          specularity(L.alpha),
+    explicit Uniform(const LayerUniforms& L)
+        : specularity(L.alpha),
           extent(L.extent),
           cutoff(L.cutoff),
           gamma(L.gamma),
@@ -286,8 +283,8 @@ struct Uniform {
     bool enhanced() const { return enhancement != 0.0f; }
     bool hardStep() const { return gamma == 0.0f; }
     template <class F>
-    HWY_INLINE void withRamp(const F& f) const {
-        f(StaticRamp{*plan});
+    HWY_INLINE void withRamp(const LayerPlan& plan, const F& f) const {
+        f(StaticRamp{plan});
     }
 };
 
@@ -337,7 +334,6 @@ struct Lanes {
     static constexpr bool kDriven = true;
     const FrameUniforms* frame = nullptr;
     const LayerUniforms* layer = nullptr;
-    const LayerPlan* plan = nullptr;
     DrivenFlags may;
     V specularity, extent, cutoff, falloff, gamma, anisotropy, enhancement, transition, opacity;
     V invSinHalfCutoff;
@@ -348,7 +344,6 @@ struct Lanes {
     void bind(const FrameUniforms& F, const LayerUniforms& L, const LayerPlan& p) {
         frame = &F;
         layer = &L;
-        plan = &p;
         may = p.may;
     }
 
@@ -432,7 +427,7 @@ struct Lanes {
     LaneBranch hardStep() const { return {may.hardStep.some, may.hardStep.all, hn::Eq(gamma, hn::Zero(D()))}; }
 
     template <class F>
-    HWY_INLINE void withRamp(const F& f) const;
+    HWY_INLINE void withRamp(const LayerPlan& plan, const F& f) const;
 };
 
 // A driven ramp: each lane's stops.
@@ -456,11 +451,11 @@ struct LaneRamp {
 };
 
 template <class F>
-HWY_INLINE void Lanes::withRamp(const F& f) const {
+HWY_INLINE void Lanes::withRamp(const LayerPlan& plan, const F& f) const {
     if (may.rampDriven) {
         f(LaneRamp{*this});
     } else {
-        f(StaticRamp{*plan});
+        f(StaticRamp{plan});
     }
 }
 
@@ -538,8 +533,7 @@ HWY_INLINE void centreDirectionV(D d, const P& L, const Chunk& ch, std::size_t o
 
 // u of SPEC §2 at offset o of the chunk: the angle from the centre minus τκ = τ + μ tanh(κ χ).
 template <class P>
-HWY_INLINE V angleFromCentreV(D d, const P& L, const Chunk& ch, std::size_t o) {
-    const LayerUniforms& U = *L.layer;
+HWY_INLINE V angleFromCentreV(D d, const P& L, const LayerUniforms& U, const Chunk& ch, std::size_t o) {
     const V one = hn::Set(d, 1.0f);
     const V lx = hn::Set(d, U.light[0]);
     const V ly = hn::Set(d, U.light[1]);
@@ -591,8 +585,7 @@ HWY_INLINE V intensitySmoothedV(D d, const P& L, V u, const Wu& wu) {
 
 // p of SPEC §2: the ramp position.
 template <class P>
-HWY_INLINE V rampPositionV(D d, const P& L, V u) {
-    const LayerUniforms& U = *L.layer;
+HWY_INLINE V rampPositionV(D d, const P& L, const LayerUniforms& U, V u) {
     return clampV(hn::MulAdd(hn::Set(d, U.rampSlope), hn::Mul(u, vec(d, L.rampScale)), hn::Set(d, U.rampOffset)),
                   hn::Zero(d), hn::Set(d, 1.0f));
 }
@@ -608,27 +601,23 @@ HWY_INLINE void rampColorV(D d, Interpolation interp, const R& ramp, V p, V (&K)
     const V one = hn::Set(d, 1.0f);
     for (int i = 0; i < ramp.segments(); ++i) {
         const auto held = ramp.held(d, i, interp);
-        V step[4] = {K[0], K[1], K[2], K[3]};
-        V lerp[4] = {K[0], K[1], K[2], K[3]};
-        if (some(held)) {  // the stop at or below p: the segment's end stop once p reaches it
-            const M m = hn::Ge(p, ramp.end(d, i));
+        // held: the stop at or below p, i.e. the segment's end stop once p reaches it
+        const auto heldK = [&](int c) { return hn::IfThenElse(hn::Ge(p, ramp.end(d, i)), ramp.c1(d, i, c), K[c]); };
+        if (every(held)) {
             for (int c = 0; c < 4; ++c) {
-                step[c] = hn::IfThenElse(m, ramp.c1(d, i, c), K[c]);
+                K[c] = heldK(c);
             }
+            continue;
         }
-        if (!every(held)) {
-            const V pos = ramp.pos(d, i);
-            const M m = hn::Ge(p, pos);
-            V t = clampV(hn::Mul(hn::Sub(p, pos), ramp.invLen(d, i)), zero, one);
-            if (interp == Interpolation::Smooth) {
-                t = smoothstepV(d, t);
-            }
-            for (int c = 0; c < 4; ++c) {
-                lerp[c] = hn::IfThenElse(m, hn::MulAdd(ramp.dc(d, i, c), t, ramp.c0(d, i, c)), K[c]);
-            }
+        const V pos = ramp.pos(d, i);
+        const M inSegment = hn::Ge(p, pos);
+        V t = clampV(hn::Mul(hn::Sub(p, pos), ramp.invLen(d, i)), zero, one);
+        if (interp == Interpolation::Smooth) {
+            t = smoothstepV(d, t);
         }
         for (int c = 0; c < 4; ++c) {
-            K[c] = every(held) ? step[c] : !some(held) ? lerp[c] : select(held, step[c], lerp[c]);
+            const V lerp = hn::IfThenElse(inSegment, hn::MulAdd(ramp.dc(d, i, c), t, ramp.c0(d, i, c)), K[c]);
+            K[c] = some(held) ? select(held, heldK(c), lerp) : lerp;
         }
     }
 }
@@ -670,8 +659,7 @@ HWY_INLINE V blendChannelV(BlendMode mode, V C, V K, V a, V one) {
 
 // K = K_rgb(p) * light colour, a = I K_a opacity, blended into the chunk's C at o.
 template <class P>
-HWY_INLINE void blendLayerV(D d, const P& L, const V (&K)[4], V I, Chunk& ch, std::size_t o) {
-    const LayerUniforms& U = *L.layer;
+HWY_INLINE void blendLayerV(D d, const P& L, const LayerUniforms& U, const V (&K)[4], V I, Chunk& ch, std::size_t o) {
     const V one = hn::Set(d, 1.0f);
     const auto mode = static_cast<BlendMode>(U.blend);
     const V a = hn::Mul(hn::Mul(I, K[3]), vec(d, L.opacity));
@@ -708,17 +696,20 @@ HWY_INLINE V driverLanes(D d, const float* values, std::size_t o) {
     return values != nullptr ? hn::LoadU(d, values + o) : hn::Zero(d);
 }
 
-// shadeLayer of shading.hpp (with SPEC §4b in the Composite pass) for both policies.
+// shadeLayer of shading.hpp (with SPEC §4b in the Composite pass) for both policies: P is
+// Uniform (by value) or Lanes&. U holds the fields no curve drives (light, ramp mapping,
+// blend), `plan` the static ramp.
 template <Pass kPass, class P>
-inline void shadeLayerV(P& L, Chunk& ch, std::size_t count, const LayerIo& io) {
+inline void shadeLayerV(P L, const LayerUniforms& U, const LayerPlan& plan, Chunk& ch, std::size_t count,
+                        const LayerIo& io) {
     const D d;
     const std::size_t N = hn::Lanes(d);
     const V zero = hn::Zero(d);
     const V pi = hn::Set(d, std::numbers::pi_v<float>);
-    const auto interp = static_cast<Interpolation>(L.layer->rampInterpolation);
+    const auto interp = static_cast<Interpolation>(U.rampInterpolation);
     for (std::size_t o = 0; o < count; o += N) {
         const std::size_t rem = std::min(N, count - o);
-        if constexpr (P::kDriven) {
+        if constexpr (std::remove_reference_t<P>::kDriven) {
             L.evaluate(d, driverLanes(d, io.depth, o), driverLanes(d, io.facing, o));
         }
         if constexpr (kPass == Pass::Composite) {
@@ -728,27 +719,27 @@ inline void shadeLayerV(P& L, Chunk& ch, std::size_t count, const LayerIo& io) {
             V K[4];
             if (interp == Interpolation::Constant) {
                 const V wp = loadPart(d, io.wp + o, rem, 0.0f);
-                L.withRamp([&](const auto& ramp) { rampColorSmoothedV(d, ramp, p, wp, K); });
+                L.withRamp(plan, [&](const auto& ramp) { rampColorSmoothedV(d, ramp, p, wp, K); });
             } else {
-                L.withRamp([&](const auto& ramp) { rampColorV(d, interp, ramp, p, K); });
+                L.withRamp(plan, [&](const auto& ramp) { rampColorV(d, interp, ramp, p, K); });
             }
-            blendLayerV(d, L, K, I, ch, o);
+            blendLayerV(d, L, U, K, I, ch, o);
         } else if constexpr (kPass == Pass::Angles) {
             const M shaded = hn::Gt(hn::Load(d, ch.cov + o), zero);
-            const V u = hn::IfThenElse(shaded, angleFromCentreV(d, L, ch, o), pi);
+            const V u = hn::IfThenElse(shaded, angleFromCentreV(d, L, U, ch, o), pi);
             storePart(d, u, io.u + o, rem);
-            storePart(d, rampPositionV(d, L, u), io.p + o, rem);
+            storePart(d, rampPositionV(d, L, U, u), io.p + o, rem);
             if (io.aovU != nullptr) {
                 storePart(d, u, io.aovU + o, rem);
                 storePart(d, hn::IfThenElseZero(shaded, intensityV(d, L, u)), io.aovI + o, rem);
             }
         } else {
-            const V u = angleFromCentreV(d, L, ch, o);
+            const V u = angleFromCentreV(d, L, U, ch, o);
             const V I = intensityV(d, L, u);
             V K[4];
-            const V p = rampPositionV(d, L, u);
-            L.withRamp([&](const auto& ramp) { rampColorV(d, interp, ramp, p, K); });
-            blendLayerV(d, L, K, I, ch, o);
+            const V p = rampPositionV(d, L, U, u);
+            L.withRamp(plan, [&](const auto& ramp) { rampColorV(d, interp, ramp, p, K); });
+            blendLayerV(d, L, U, K, I, ch, o);
             if (io.aovU != nullptr) {
                 const M shaded = hn::Gt(hn::Load(d, ch.cov + o), zero);
                 storePart(d, hn::IfThenElse(shaded, u, pi), io.aovU + o, rem);
@@ -764,10 +755,9 @@ inline void shadeLayer(const FrameUniforms& frame, const LayerUniforms& layer, c
                        Chunk& ch, std::size_t count, const LayerIo& io) {
     if (layer.curveCount > 0) {
         lanes.bind(frame, layer, plan);
-        shadeLayerV<kPass>(lanes, ch, count, io);
+        shadeLayerV<kPass, Lanes&>(lanes, layer, plan, ch, count, io);
     } else {
-        Uniform uniform(layer, plan);
-        shadeLayerV<kPass>(uniform, ch, count, io);
+        shadeLayerV<kPass, Uniform>(Uniform(layer), layer, plan, ch, count, io);
     }
 }
 
