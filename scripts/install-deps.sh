@@ -1,22 +1,41 @@
 #!/usr/bin/env bash
-# Installs primshade's build and test dependencies from Debian 12 packages.
+# Installs primshade's dependencies from Debian 12 packages.
+#
+#   scripts/install-deps.sh           what the whole test suite needs (scripts/run-tests.sh, CI)
+#   scripts/install-deps.sh --demo    what building primshade and primshade-editor and
+#                                     rendering needs (scripts/run-demo.sh): no test, lint,
+#                                     Python, Blender or GUI-test tools
+#
 # Idempotent: when every package is already present it only checks and returns.
 set -euo pipefail
 
-packages=(
-  build-essential cmake ninja-build pkg-config git
+# Building the libraries, `primshade` and `primshade-editor`, and rendering headless.
+demo=(
+  build-essential cmake ninja-build pkg-config
   nlohmann-json3-dev libcli11-dev libopenexr-dev libimath-dev libstb-dev libpng-dev
-  libtbb-dev libhwy-dev python3
-  libegl-dev libgl-dev libepoxy-dev libegl-mesa0 libgl1-mesa-dri glslang-tools
-  libassimp-dev assimp-testmodels
-  ffmpeg
+  libtbb-dev libhwy-dev
+  libegl-dev libgl-dev libepoxy-dev libegl-mesa0 libgl1-mesa-dri
+  libassimp-dev
+  libglfw3-dev libimgui-dev
+)
+# The test suite on top: test frameworks, GLSL validation, test meshes, videos, the Python
+# module and its tests, lint, sanitizers and fuzzers, the GUI and Blender tests.
+tests=(
+  git python3 glslang-tools assimp-testmodels
+  ffmpeg  # render --frames to .mp4/.gif (Cli.FramesToVideos)
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
   clang libclang-rt-14-dev clang-tidy clang-format
-  libglfw3-dev libimgui-dev xvfb xauth xdotool fonts-dejavu-core
-  imagemagick  # scripts/make-gallery.sh (montage)
+  xvfb xauth xdotool fonts-dejavu-core
+  imagemagick  # scripts/make-gallery.sh (montage), tests/gui (compare, import)
   blender  # tests/blender: Blender renders the passes headless (docs/blender.md)
 )
+
+case ${1:-} in
+  --demo) packages=("${demo[@]}") ;;
+  "") packages=("${demo[@]}" "${tests[@]}") ;;
+  *) echo "usage: scripts/install-deps.sh [--demo]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

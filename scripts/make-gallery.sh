@@ -3,7 +3,7 @@
 # models, its profile plot, frame strips of the dynamic ones, the contact sheet the
 # README opens with) and docs/images/model/ (the parameter pictures of docs/MODEL.md).
 #
-#   scripts/make-gallery.sh [BUILD_DIR]      (default: build; needs apps/cli/primshade)
+#   scripts/make-gallery.sh [BUILD_DIR]      (default: build; needs BUILD_DIR/apps/cli/primshade)
 #
 # Needs ImageMagick (montage, convert) and the Debian package assimp-testmodels.
 set -euo pipefail

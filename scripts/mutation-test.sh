@@ -11,7 +11,7 @@
 # Environment:
 #   PRIMSHADE_MUTATION_DIR   work folder (default /tmp/primshade-mutation): src/ is the copy
 #                            of the working tree (tracked and untracked, not ignored files),
-#                            src/build/ its Release build, laid out as a checkout's build/ so
+#                            <work>/src/build/ its Release build, laid out as a checkout's build/ so
 #                            that ccache (CCACHE_BASEDIR set to the work folder) reuses what
 #                            the checkout's build compiled
 #   PRIMSHADE_MUTATION_JOBS  build and test jobs (default 2)

@@ -65,7 +65,7 @@ run_ctest() {
 stage "install dependencies"
 ./scripts/install-deps.sh
 stage "Release build"
-./scripts/build.sh -DPRIMSHADE_REQUIRE_GLSLANG=ON
+./scripts/build.sh -DPRIMSHADE_REQUIRE_GLSLANG=ON -DPRIMSHADE_BUILD_TESTS=ON -DPRIMSHADE_BUILD_BENCH=ON -DPRIMSHADE_BUILD_PYTHON=ON
 
 stage "unit, cli, gl, render tests (Release)"
 run_ctest build/ctest-release.log --test-dir build --output-on-failure -j "$jobs"

@@ -16,7 +16,32 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
-from . import _primshade
+
+def _explain_failed_import(error: ImportError) -> ImportError:
+    """An ImportError that says which interpreter the compiled module needs, when the one
+    running is another (the extension is built for one CPython: docs/python.md)."""
+    import glob
+    import sys
+    here = os.path.dirname(os.path.abspath(__file__))
+    built = sorted(os.path.basename(f) for f in glob.glob(os.path.join(here, "_primshade*.so")))
+    running = f"{sys.version_info.major}.{sys.version_info.minor}"
+    if not built:
+        return ImportError(f"primshade: the compiled module _primshade is missing from {here}: build the "
+                           "project (scripts/build.sh) and use PYTHONPATH=build/python, or install it "
+                           f"(cmake --install build --prefix ~/.local) ({error})")
+    tags = [t for f in built for t in f.split(".") if t.startswith("cpython-")]
+    wanted = sorted({f"{t.split('-')[1][0]}.{t.split('-')[1][1:]}" for t in tags if len(t.split("-")) > 1})
+    if wanted and running not in wanted:
+        return ImportError(f"primshade was built for Python {' or '.join(wanted)} ({built[0]}), but this is Python "
+                           f"{running} ({sys.executable}): run it with python{wanted[0]} (Debian's /usr/bin/python3), "
+                           "or rebuild primshade with this interpreter's development files")
+    return ImportError(f"primshade: the compiled module {built[0]} did not load: {error}")
+
+
+try:
+    from . import _primshade
+except ImportError as _error:
+    raise _explain_failed_import(_error) from _error
 from ._images import Image, Result, linear_to_srgb, srgb_to_linear
 from ._style import (Anchor, Curvature, Curve, Layer, LayerList, Light, Ramp, RampCurve, Stop, StopList, Style,
                      StyleError, as_style, presets)

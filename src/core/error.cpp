@@ -1,6 +1,10 @@
 #include "primshade/core/error.hpp"
 
+#include <cstdio>
+#include <cstdlib>
 #include <utility>
+
+#include "primshade/core/assert.hpp"
 
 namespace primshade {
 
@@ -22,5 +26,15 @@ std::string joinStyleErrors(const std::string& file, const std::vector<std::stri
 
 StyleError::StyleError(std::string file, std::vector<std::string> errors)
     : Error(joinStyleErrors(file, errors)), file_(std::move(file)), errors_(std::move(errors)) {}
+
+namespace detail {
+
+void preconditionFailed(const char* expression, const char* what, const char* file, int line) noexcept {
+    std::fprintf(stderr, "primshade: precondition failed: %s (%s) at %s:%d\n", what, expression, file, line);
+    std::fflush(stderr);
+    std::abort();
+}
+
+}  // namespace detail
 
 }  // namespace primshade

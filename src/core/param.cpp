@@ -2,15 +2,16 @@
 #include "primshade/core/param.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
+
+#include "primshade/core/assert.hpp"
 
 namespace primshade {
 
 // Contract: keys non-empty with strictly increasing x (parseStyle guarantees it). Beyond
 // the first and last key the curve is constant; a NaN driver value gives the first key.
 double Curve::evaluate(double x) const {
-    assert(!keys.empty());
+    PRIMSHADE_EXPECTS(!keys.empty(), "a curve has at least one key");
     if (keys.empty()) {
         return 0;
     }

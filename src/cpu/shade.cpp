@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "primshade/core/assert.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/shading.hpp"
 #include "src/cpu/kernel.hpp"
@@ -106,6 +107,16 @@ void quadFootprints(const float* f, const float* cov, std::size_t rows, std::siz
 }  // namespace detail
 
 void checkShadeable(const GBuffer& g, const FrameUniforms& frame) {
+    const auto planeFits = [&](const std::vector<float>& plane, bool required) {
+        return plane.size() == g.pixelCount() || (!required && plane.empty());
+    };
+    PRIMSHADE_EXPECTS(g.width >= 0 && g.height >= 0, "a G-buffer's size is not negative");
+    PRIMSHADE_EXPECTS(planeFits(g.nx, true) && planeFits(g.ny, true) && planeFits(g.nz, true),
+                      "a G-buffer's normal planes hold width x height values");
+    PRIMSHADE_EXPECTS(planeFits(g.px, false) && planeFits(g.py, false) && planeFits(g.pz, false) &&
+                          planeFits(g.tx, false) && planeFits(g.ty, false) && planeFits(g.tz, false) &&
+                          planeFits(g.k, false) && planeFits(g.a, false),
+                      "a G-buffer's optional planes are empty or hold width x height values");
     if (g.isPerspective() && !g.hasPosition()) {
         throw Error("the G-buffer says it is perspective but has no position (P) channels");
     }

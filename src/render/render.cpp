@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "primshade/core/anchor.hpp"
+#include "primshade/core/assert.hpp"
 #include "primshade/core/color.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/gl/context.hpp"
@@ -392,6 +393,8 @@ ImageF resolveSupersampled(const ImageF& color, int k, const FrameUniforms& fram
 }
 
 void resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame, ImageF& out) {
+    PRIMSHADE_EXPECTS(k >= 1 && color.width % k == 0 && color.height % k == 0 && color.channels == 4,
+                      "a supersampled RGBA image is k x k samples per output pixel");
     const int w = color.width / k, h = color.height / k;
     resizeImage(out, w, h, 4);
     const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;

@@ -1,6 +1,6 @@
 // The GLSL mirror of include/primshade/core/shading.hpp (SPEC §2, §4, §4b): the same
 // functions in the same order with the same constants. Changes go to both files, and
-// tests/gl/gl_shading_test.cpp checks the two agree.
+// tests/gl/shading_test.cpp checks the two agree.
 //
 // Layers and ramp stops are FrameUniforms::layers and ::stops, either compiled in as
 // constants (PRIMSHADE_SPECIALIZED) or uploaded unchanged (std430); in the generic programs

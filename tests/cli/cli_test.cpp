@@ -284,7 +284,7 @@ TEST_F(Cli, SameCommandTwiceGivesIdenticalBytes) {
     }
 }
 
-// Output files (docs/README "Output files"): two outputs naming one file are misuse.
+// Output files (README.md, "Output files"): two outputs naming one file are misuse.
 TEST_F(Cli, TwoOutputsNamingOneFileAreMisuse) {
     const std::string g = path("g.exr").string();
     fs::create_directories(path("aov"));

@@ -32,7 +32,10 @@ struct ShadedImage {
 };
 
 // Checks that `frame` can shade `gbuffer` (a perspective G-buffer, and a depth-driven
-// style, need positions). Throws Error.
+// style, need positions). Throws Error. Precondition (PRIMSHADE_EXPECTS, as for every
+// function here that takes a G-buffer): the normal planes hold width x height values, and
+// each optional plane is empty or holds as many (readGBuffer and the Python GBuffer give
+// no other).
 void checkShadeable(const GBuffer& gbuffer, const FrameUniforms& frame);
 
 // The frame context a G-buffer gives: its header's camera and object transforms and

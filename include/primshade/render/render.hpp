@@ -41,8 +41,8 @@ inline constexpr std::int64_t kDefaultMaxBandPixels = std::int64_t{1} << 18;
 // The band size of a sequence (`render --frames`, the sequence benchmark): 2 Mi samples, so
 // frames up to 1920x1080 are one band. A sequence reuses its band memory from frame to
 // frame (no first-touch page faults after frame 0), so what is left of a band's cost is
-// rasterising the whole mesh once more per band: at 1280x720 one band is 68 ms a frame
-// against 84 ms in four (docs/PERFORMANCE.md, "Sequences").
+// rasterising the whole mesh once more per band; the measured times are in
+// docs/PERFORMANCE.md, "Sequences and animated scenes".
 inline constexpr std::int64_t kSequenceMaxBandPixels = std::int64_t{1} << 21;
 
 struct RenderSettings {
@@ -161,6 +161,7 @@ private:
 
 // Box-filters a k x k supersampled image to its output size, averaging linear light
 // (premultiplied by coverage), and returns colour in the blend space again.
+// Precondition: `color` is RGBA, k >= 1, and its width and height are multiples of k.
 ImageF resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame);
 void resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame, ImageF& out);  // reusing out
 

@@ -24,7 +24,11 @@ from bpy.props import BoolProperty, EnumProperty, PointerProperty, StringPropert
 
 from . import pipeline
 
-_FALLBACK_PRESETS = ("default", "comic", "sunset", "wrapped")
+_FALLBACK_PRESETS = (
+    "brushed-metal", "cel", "chalk", "comic", "default", "facing-rim",
+    "hair-sheen", "light-sweep", "plastic", "scientific", "sculpture", "sunset",
+    "two-tone", "wrapped", "xtoon-depth",
+)
 _preset_items = []
 
 
