@@ -145,7 +145,7 @@ void BM_GlGBufferReadback(benchmark::State& state) {
     const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, 1.0}, OrbitParams{}, 1920.0 / 1080.0);
     r.renderGBuffer(cam, identityMatrix(), 1920, 1080, CurvatureSource::Object);
     for (auto _ : state) {
-        GBuffer g = r.readGBuffer();
+        GBuffer g = r.readBackGBuffer();
         benchmark::DoNotOptimize(g.nx.data());
     }
 }

@@ -118,12 +118,7 @@ bool castRay(V3 dir, Hit& hit) {
 
 GBuffer analyticGBuffer(int width, int height) {
     GBuffer g;
-    g.width = width;
-    g.height = height;
-    const std::size_t count = g.pixelCount();
-    for (auto* plane : {&g.nx, &g.ny, &g.nz, &g.px, &g.py, &g.pz, &g.tx, &g.ty, &g.tz, &g.k, &g.a}) {
-        plane->assign(count, 0.0f);
-    }
+    g.allocate(width, height);
     const double tanHalf = std::tan(15.0 * std::numbers::pi / 180.0);
     const double aspect = static_cast<double>(width) / height;
     // Scene radius: the largest distance from the bounding-box centre to the surface.

@@ -39,12 +39,7 @@ GBuffer badfSphere(int size) {
         throw Error("badf: the cell size must be at least 1 pixel");
     }
     GBuffer g;
-    g.width = size;
-    g.height = size;
-    const std::size_t count = g.pixelCount();
-    for (auto* plane : {&g.nx, &g.ny, &g.nz, &g.px, &g.py, &g.pz, &g.tx, &g.ty, &g.tz, &g.k, &g.a}) {
-        plane->assign(count, 0.0f);
-    }
+    g.allocate(size, size);
     const double radius = 0.45 * size;
     const double half = 0.5 * size;
     static constexpr std::array<std::array<double, 2>, 4> kSamples{

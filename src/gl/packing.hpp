@@ -1,5 +1,5 @@
 // C++ side of src/shaders/packing.glsl (internal): the same octahedral code, so that
-// setGBuffer packs and readGBuffer unpacks exactly what the shaders write and read.
+// setGBuffer packs and readBackGBuffer unpacks exactly what the shaders write and read.
 #pragma once
 
 #include <algorithm>

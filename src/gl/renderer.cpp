@@ -127,7 +127,7 @@ struct Renderer::Impl {
     bool hasGBuffer = false;
     int kTexture = 0;          // which tangentCover holds the G-buffer's K
     bool screenReady = false;  // tangentCover[1] holds κ_s of the current normals
-    GBuffer header;            // header attributes for readGBuffer
+    GBuffer header;            // header attributes for readBackGBuffer
     bool rendered = false;     // header came from renderGBuffer
     ShadingProgram shadingProgram = ShadingProgram::Specialized;
 
@@ -578,17 +578,17 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     m.rendered = true;
 }
 
-GBuffer Renderer::readGBuffer() {
+GBuffer Renderer::readBackGBuffer() {
     GBuffer g;
-    readGBuffer(g);
+    readBackGBuffer(g);
     return g;
 }
 
-void Renderer::readGBuffer(GBuffer& into) {
+void Renderer::readBackGBuffer(GBuffer& into) {
     GBuffer& g = into;
     Impl& m = *impl_;
     if (!m.hasGBuffer) {
-        throw Error("readGBuffer: no G-buffer was rendered or set");
+        throw Error("readBackGBuffer: no G-buffer was rendered or set");
     }
     m.context.makeCurrent();
     const auto start = Clock::now();
@@ -604,11 +604,7 @@ void Renderer::readGBuffer(GBuffer& into) {
     g.objectToWorld = m.header.objectToWorld;
     g.projection = m.header.projection;
     g.depthRange = m.header.depthRange;
-    g.width = W, g.height = H;
-    const std::size_t n = g.pixelCount();
-    for (auto* plane : {&g.nx, &g.ny, &g.nz, &g.px, &g.py, &g.pz, &g.tx, &g.ty, &g.tz, &g.k, &g.a}) {
-        plane->assign(n, 0.0f);
-    }
+    g.allocate(W, H);
     // Unpacked in parallel, one row per task; the depth range reduces per row (min and
     // max are exact, so the result does not depend on the partition).
     std::vector<float> rowMin(static_cast<std::size_t>(H), std::numeric_limits<float>::infinity());

@@ -348,7 +348,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
             result.timings.shadeCompileMs += renderer_->lastTimings().shadeCompileMs;
             if (k == 1 && exactPass) {
                 t = std::chrono::steady_clock::now();
-                renderer_->readGBuffer(buf.gbuffer);
+                renderer_->readBackGBuffer(buf.gbuffer);
                 result.timings.readbackMs += msSince(t);
                 if (settings.aovs) {
                     exactAovs();
@@ -356,7 +356,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
             }
         } else {
             t = std::chrono::steady_clock::now();
-            renderer_->readGBuffer(buf.gbuffer);
+            renderer_->readBackGBuffer(buf.gbuffer);
             result.timings.readbackMs += msSince(t);
             t = std::chrono::steady_clock::now();
             options.aovs = settings.aovs && k == 1;
@@ -376,7 +376,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
             const BandRows m = withMargin(b);
             renderer_->renderGBuffer(camera, objectToWorld, W, H, gl::Renderer::FrameRows{m.bottom, m.count, capacity},
                                      curvatureSource, settings.coverageSamples);
-            renderer_->readGBuffer(buf.gbuffer);
+            renderer_->readBackGBuffer(buf.gbuffer);
             if (settings.aovs) {
                 exactAovs();
             }

@@ -210,7 +210,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     lastGlFrame_ = frame;  // the next frame with a new G-buffer and this frame may use GLSL
     if (!cpuGBuffer_) {
         auto t = std::chrono::steady_clock::now();
-        cpuGBuffer_ = renderer_->readGBuffer();
+        cpuGBuffer_ = renderer_->readBackGBuffer();
         info.readbackMs = msSince(t);
     }
     auto t = std::chrono::steady_clock::now();
@@ -237,7 +237,7 @@ const GBuffer* ViewRenderer::gbuffer() {
     }
     if (key_->k == 1) {
         if (!cpuGBuffer_) {
-            cpuGBuffer_ = renderer_->readGBuffer();
+            cpuGBuffer_ = renderer_->readBackGBuffer();
         }
         return &*cpuGBuffer_;
     }
@@ -246,7 +246,7 @@ const GBuffer* ViewRenderer::gbuffer() {
         // supersampled one again for the next style-only frame.
         renderer_->renderGBuffer(camera_, objectToWorld_, key_->width, key_->height,
                                  static_cast<CurvatureSource>(key_->curvatureSource), key_->coverageSamples);
-        viewGBuffer_ = renderer_->readGBuffer();
+        viewGBuffer_ = renderer_->readBackGBuffer();
         renderer_->renderGBuffer(camera_, objectToWorld_, key_->width * key_->k, key_->height * key_->k,
                                  static_cast<CurvatureSource>(key_->curvatureSource), key_->coverageSamples);
     }

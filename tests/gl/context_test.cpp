@@ -41,7 +41,7 @@ TEST(GlContext, ProgramsCompileOncePerContext) {
 TEST(GlContext, ShadingWithoutGBufferIsAnError) {
     gl::Renderer r(test::glContext());
     EXPECT_THROW(r.shade(FrameUniforms{}, false), Error);
-    EXPECT_THROW(r.readGBuffer(), Error);
+    EXPECT_THROW(r.readBackGBuffer(), Error);
 }
 
 TEST(GlContext, PerspectiveGBufferWithoutPositionsIsAnError) {

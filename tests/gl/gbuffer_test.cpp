@@ -48,7 +48,7 @@ Vec3d pixelRay(const Camera& cam, int x, int y) {
 GBuffer renderSphere(gl::Renderer& r, const Scene& s, CurvatureSource source) {
     r.setMesh(test::uvSphere(kRadius, {0, 0, 0}, 128, 64));
     r.renderGBuffer(s.camera, s.objectToWorld, kW, kH, source);
-    return r.readGBuffer();
+    return r.readBackGBuffer();
 }
 
 TEST(GlGBuffer, SphereMatchesRaySphereIntersection) {
@@ -154,7 +154,7 @@ TEST(GlGBuffer, BackFacesFlipTheirNormal) {
     m.indices = {0, 1, 2, 0, 2, 3, 4, 6, 5, 4, 7, 6};
     r.setMesh(m);
     r.renderGBuffer(s.camera, identityMatrix(), kW, kH, CurvatureSource::Object);
-    const GBuffer g = r.readGBuffer();
+    const GBuffer g = r.readBackGBuffer();
     const std::size_t row = kH / 2;
     const std::size_t left = row * kW + kW / 4, right = row * kW + 3 * kW / 4;
     ASSERT_EQ(g.a[left], 1.0f);
@@ -168,7 +168,7 @@ TEST(GlGBuffer, BackFacesFlipTheirNormal) {
     p.elevationDeg = 0;
     const Camera behind = orbitCamera(BoundingSphere{{0, 0, 0}, 1.5}, p, static_cast<double>(kW) / kH);
     r.renderGBuffer(behind, identityMatrix(), kW, kH, CurvatureSource::Object);
-    const GBuffer h = r.readGBuffer();
+    const GBuffer h = r.readBackGBuffer();
     // From behind, the world-left quad is on the image's right; its view-space normal is
     // world (0,0,1) -> view (0,0,-1), flipped to +1.
     EXPECT_NEAR(h.nz[row * kW + 3 * kW / 4], 1.0f, 1e-5);
@@ -201,7 +201,7 @@ TEST(GlGBuffer, ScreenCurvatureMatchesCpu) {
         const GBuffer g = renderSphere(r, s, CurvatureSource::Object);
         const std::vector<float> expected = cpu::screenCurvature(g);
         r.renderGBuffer(s.camera, s.objectToWorld, kW, kH, CurvatureSource::Screen);
-        const GBuffer gs = r.readGBuffer();
+        const GBuffer gs = r.readBackGBuffer();
         int bad = 0, covered = 0;
         double sum = 0;
         for (std::size_t i = 0; i < g.pixelCount(); ++i) {
@@ -241,7 +241,7 @@ TEST(GlGBuffer, CoverageSamplesGiveFractionalAAndRimAttributes) {
     cam.aspect = 1;
     for (const int samples : {1, 4}) {
         r.renderGBuffer(cam, identityMatrix(), kSize, kSize, CurvatureSource::Object, samples);
-        const GBuffer g = r.readGBuffer();
+        const GBuffer g = r.readBackGBuffer();
         // Window pixel (x, y) (GL rows) in the G-buffer's rows (row 0 at the top).
         const auto at = [&](int x, int y) {
             return static_cast<std::size_t>(kSize - 1 - y) * kSize + static_cast<std::size_t>(x);

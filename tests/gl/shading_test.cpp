@@ -152,7 +152,7 @@ TEST(GlShading, RenderedSphereMatchesCpuShade) {
     const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, 1.0}, p, 128.0 / 96.0);
     for (CurvatureSource source : {CurvatureSource::Object, CurvatureSource::Screen}) {
         r.renderGBuffer(cam, identityMatrix(), 128, 96, source);
-        const GBuffer g = r.readGBuffer();
+        const GBuffer g = r.readBackGBuffer();
         for (std::uint32_t seed = 40; seed < 44; ++seed) {
             Style style = parityStyle(seed);
             style.curvature.source = source;
@@ -286,7 +286,7 @@ TEST(GlShading, SmoothedMatchesCpu) {
         p.elevationDeg = 25;
         const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, 1.0}, p, static_cast<double>(size[0]) / size[1]);
         r.renderGBuffer(cam, identityMatrix(), size[0], size[1], CurvatureSource::Object);
-        const GBuffer g = r.readGBuffer();
+        const GBuffer g = r.readBackGBuffer();
         r.setGBuffer(g);  // shade exactly the read-back values
         for (std::uint32_t seed = 60; seed < 72; ++seed) {
             Style style = parityStyle(seed);

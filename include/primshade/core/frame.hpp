@@ -1,6 +1,6 @@
 // Frame setup: a Style (file values, degrees, curves) resolved for one frame into the
 // float uniforms that every shading implementation consumes: the C++ reference
-// (shading.hpp), the SIMD CPU engine (primshade::cpu) and, later, the GLSL shaders.
+// (shading.hpp), the SIMD CPU engine (primshade::cpu) and the GLSL shaders (src/shaders).
 //
 // The layout is the GPU one (std430: vec4-aligned, no bool, no padding surprises), so the
 // same bytes can be uploaded to a shader storage buffer unchanged.

@@ -62,7 +62,7 @@ public:
     // (samples covered, centre not) takes the attributes of its nearest covered neighbour
     // (coverage_fill.frag.glsl). Throws Error where the context has fewer than N samples.
     // Then, when source == Screen, the screen-curvature pass writes κ_s (SPEC §5) into K.
-    // The G-buffer keeps `camera`'s matrices for readGBuffer's header attributes.
+    // The G-buffer keeps `camera`'s matrices for readBackGBuffer's header attributes.
     void renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height, CurvatureSource source,
                        int coverageSamples = 1);
 
@@ -88,9 +88,9 @@ public:
     // Uncovered pixels hold N = P = T = 0, K = 0, A = 0. After renderGBuffer the header
     // has worldToCamera, objectToWorld, projection and depthRange (the covered pixels'
     // view depths; absent when none is covered).
-    GBuffer readGBuffer();
+    GBuffer readBackGBuffer();
     // The same into `into`, reusing its planes' memory (a band loop allocates nothing).
-    void readGBuffer(GBuffer& into);
+    void readBackGBuffer(GBuffer& into);
 
     // Uploads an external G-buffer (what `primshade shade` reads). Throws Error where a
     // perspective G-buffer has no positions.
@@ -128,7 +128,7 @@ public:
         double compileMs = 0;       // program compilation for this context (0 when cached)
         double gbufferMs = 0;       // last renderGBuffer (incl. screen curvature), GPU finished
         double shadeMs = 0;         // last shading pass, GPU finished
-        double readbackMs = 0;      // last readGBuffer or readShading
+        double readbackMs = 0;      // last readBackGBuffer or readShading
         double shadeCompileMs = 0;  // compilation in the last shading pass (0: the program was cached)
         ShadingProgram shadingProgram = ShadingProgram::Specialized;  // what the last shading pass used
     };

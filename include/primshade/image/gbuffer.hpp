@@ -38,6 +38,17 @@ struct GBuffer {
     std::optional<std::array<double, 2>> depthRange;
 
     std::size_t pixelCount() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
+    // Every plane, required and optional, in one order (N, P, T, K, A).
+    std::array<std::vector<float>*, 11> planes() { return {&nx, &ny, &nz, &px, &py, &pz, &tx, &ty, &tz, &k, &a}; }
+    // Sets the size and gives every plane width x height zeros (the header is kept): a
+    // G-buffer about to be filled pixel by pixel (analytic shapes, read-backs).
+    void allocate(int w, int h) {
+        width = w;
+        height = h;
+        for (std::vector<float>* plane : planes()) {
+            plane->assign(pixelCount(), 0.0f);
+        }
+    }
     bool hasPosition() const { return !px.empty(); }
     bool hasTangent() const { return !tx.empty(); }
     bool hasCurvature() const { return !k.empty(); }
