@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Configures and builds primshade (Release) in build/. Usage: scripts/build.sh [extra cmake args]
+# Configures and builds primshade with the `release` preset (CMakePresets.json: Release,
+# Ninja, build/). Usage: scripts/build.sh [extra cmake -D arguments]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-cmake --build build -j "$jobs"
+cmake --preset release "$@" >/dev/null
+cmake --build --preset release -j "$jobs"

@@ -10,9 +10,7 @@
 #   PRIMSHADE_TIDY_CACHE  0: analyse every file, ignoring scripts/tidy-cache.txt (default 1)
 #   PRIMSHADE_TIDY_UPDATE_CACHE  1: a run that passes updates scripts/tidy-cache.txt
 #
-# Files under a prefix listed in scripts/tidy-pending.txt (one a line, # comments) are
-# analysed too but their findings are only reported: modules whose owners are still
-# writing them. The list is meant to become empty. Exit 1 on any other finding.
+# Exit 1 on any finding.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -39,21 +37,13 @@ for entry in json.load(open(db)):
         print(rel)
 PY
 )
-pending=()
-if [[ -f scripts/tidy-pending.txt ]]; then
-    while IFS= read -r line; do
-        line=${line%%#*}; line=${line//[[:space:]]/}
-        [[ -n $line ]] && pending+=("$line")
-    done <scripts/tidy-pending.txt
-fi
-strict=(); report=()
+strict=()
 for f in "${all[@]}"; do
     if (($#)); then
         keep=0; for r in "$@"; do [[ $f =~ $r ]] && keep=1; done
         ((keep)) || continue
     fi
-    p=0; for pre in "${pending[@]}"; do [[ $f == "$pre"* ]] && p=1; done
-    if ((p)); then report+=("$f"); else strict+=("$f"); fi
+    strict+=("$f")
 done
 
 # run-clang-tidy takes regexes; anchor each file.
@@ -125,12 +115,6 @@ if ((status == 0 && ${#keyOf[@]})); then
         cp "$build/tidy-cache.txt" "$cache"
         echo "run-clang-tidy: $cache updated"
     fi
-fi
-if ((${#report[@]})); then
-    tidy "$build/clang-tidy-pending.log" "${report[@]}" || true
-    n=$(findings "$build/clang-tidy-pending.log" | wc -l)
-    echo "run-clang-tidy: ${#report[@]} pending file(s) (scripts/tidy-pending.txt): $n finding(s), not fatal" \
-         "(log: $build/clang-tidy-pending.log)"
 fi
 echo "run-clang-tidy: ${#checked[@]} file(s) analysed strictly ($hits more unchanged since analysed clean)" \
      "in $(( $(date +%s) - start )) s, -j $jobs"
