@@ -23,7 +23,8 @@ def _copy_package(tmp_path, so_name):
 
 def _import_in(path):
     env = dict(os.environ, PYTHONPATH=str(path))
-    return subprocess.run([sys.executable, "-c", "import primshade"], capture_output=True, text=True, env=env)
+    return subprocess.run([sys.executable, "-c", "import primshade"], capture_output=True, text=True, env=env,
+                          cwd=path)
 
 
 def test_a_module_built_for_another_python_names_both_versions(tmp_path):
