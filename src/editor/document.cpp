@@ -69,6 +69,11 @@ Param& layerParam(Layer& layer, ParamId id) {
 
 const Param& layerParam(const Layer& layer, ParamId id) { return layerParam(const_cast<Layer&>(layer), id); }
 
+const char* newLayerDescription() {
+    return "a white light from the current view direction (fixed in the scene), blended with screen at "
+           "opacity 0.5 over the layers below, so they still show";
+}
+
 std::vector<std::string> builtinShapeNames() {
     return {"builtin:scene", "builtin:sphere", "builtin:torus", "builtin:knot"};
 }
@@ -160,6 +165,46 @@ void Document::replaceStyle(const Style& style, const std::string& label) {
     undo_.closeCoalescing();
 }
 
+std::string Document::displayName() const {
+    return stylePath_.empty() ? std::string("untitled") : stylePath_.filename().string();
+}
+
+void Document::becomeUntitled() {
+    savedStyle_ = style_;
+    stylePath_.clear();
+    diskTime_.reset();
+    diskSize_ = 0;
+    selectedSet_.assign(style_.layers.size(), false);
+    selected_ = -1;
+    solo_ = -1;
+    clampSelection();
+}
+
+void Document::newStyle() {
+    Style fresh;
+    fresh.name = "untitled";
+    Layer layer;
+    layer.name = "layer 1";
+    layer.ramp = Ramp{{RampStop{0, kWhite, 1}}, Interpolation::Linear, RampDomain::Cutoff, 0, 1};
+    layer.light.direction = directionFromAngles(view.camera.azimuthDeg, view.camera.elevationDeg);
+    fresh.layers.push_back(layer);
+    undo_.record(style_, "new style", {});
+    undo_.closeCoalescing();
+    style_ = std::move(fresh);
+    becomeUntitled();
+    changed();
+}
+
+void Document::setStyleName(const std::string& name) {
+    edit(
+        "style name", [&](Style& s) { s.name = name; }, "style-name");
+}
+
+void Document::setStyleDescription(const std::string& description) {
+    edit(
+        "style description", [&](Style& s) { s.description = description; }, "style-description");
+}
+
 void Document::open(const fs::path& path) {
     const std::string text = path.string();
     if (text.rfind("builtin:", 0) == 0) {
@@ -167,7 +212,13 @@ void Document::open(const fs::path& path) {
         if (!json) {
             throw Error("unknown preset \"" + text + "\" (primshade presets lists them)");
         }
-        replaceStyle(parseStyle(*json, text), "preset " + text.substr(8));
+        Style preset = parseStyle(*json, text);  // throws: nothing changed
+        // Never the open file's name: Ctrl+S would write the preset over the user's style.
+        undo_.record(style_, "preset " + text.substr(8), {});
+        undo_.closeCoalescing();
+        style_ = std::move(preset);
+        becomeUntitled();
+        changed();
         return;
     }
     Style loaded = loadStyle(path);  // throws: nothing changed
@@ -190,7 +241,7 @@ void Document::open(const fs::path& path) {
 void Document::save(const fs::path& path) {
     const fs::path target = path.empty() ? stylePath_ : path;
     if (target.empty()) {
-        throw Error("save: no file name");
+        throw Error("save: the style is untitled: choose a file name (Save as)");
     }
     saveStyle(style_, target);
     savedStyle_ = style_;
@@ -294,6 +345,15 @@ void Document::addLayer() {
         Layer layer;
         layer.name = "layer " + std::to_string(s.layers.size() + 1);
         layer.ramp = Ramp{{RampStop{0, kWhite, 1}}, Interpolation::Linear, RampDomain::Cutoff, 0, 1};
+        // Lit from where the camera looks now, and kept in the scene (world space).
+        layer.light.space = LightSpace::World;
+        layer.light.direction = directionFromAngles(view.camera.azimuthDeg, view.camera.elevationDeg);
+        if (at > 0) {
+            // Over other layers: a brightening that lets them show (an opaque white `over`
+            // layer hid everything below it where it was lit).
+            layer.blend = BlendMode::Screen;
+            layer.opacity = 0.5;
+        }
         s.layers.insert(s.layers.begin() + at, layer);
     });
     undo_.closeCoalescing();
@@ -499,6 +559,10 @@ void RecentFiles::store() const {
     } catch (const Error&) {
         // Recent files are a convenience: a read-only home keeps them for this session only.
     }
+}
+
+std::string windowTitle(const Document& doc) {
+    return (doc.dirty() ? "* " : "") + doc.displayName() + " - primshade editor";
 }
 
 fs::path configFolder() {

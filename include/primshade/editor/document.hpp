@@ -69,6 +69,9 @@ std::vector<std::string> builtinShapeNames();
 // Loads mesh files (merged, as `primshade render` does) or a built-in shape. Throws Error.
 Mesh loadScene(const std::vector<std::string>& sources);
 
+// What addLayer makes, in a sentence (the editor's tooltip and status line).
+const char* newLayerDescription();
+
 class Document {
 public:
     Document();
@@ -84,19 +87,36 @@ public:
     bool redo();
     const UndoStack& history() const { return undo_; }
 
-    // Replaces the style (a new document or a preset): undoable.
+    // Replaces the style as one undoable edit; the file name and saved state stay (see
+    // newStyle and open("builtin:...") for a new, untitled document).
     void replaceStyle(const Style& style, const std::string& label);
+
+    // File > New: a style of one plain layer, untitled (Save asks for a file name) and
+    // clean. Undoable: the style before comes back (with no file name, unsaved).
+    void newStyle();
+
+    // The style's own name and description (style.name, style.description): undoable, a
+    // run of typing is one step.
+    void setStyleName(const std::string& name);
+    void setStyleDescription(const std::string& description);
 
     // Incremented by every change of the style: the view redraws when it moved.
     std::uint64_t revision() const { return revision_; }
 
     // --- files ------------------------------------------------------------------------------
+    // The file Save writes; empty for an untitled document (a preset, File > New).
     const std::filesystem::path& stylePath() const { return stylePath_; }
+    bool untitled() const { return stylePath_.empty(); }
     bool dirty() const { return style_ != savedStyle_; }
-    // Loads a style file, or a preset as "builtin:<name>" (an untitled, unsaved style).
-    // The document is unchanged when it throws Error.
+    // What Save would write, as the window title shows it: the file's name, or "untitled".
+    std::string displayName() const;
+    // Loads a style file (the document's file from then on), or a preset as
+    // "builtin:<name>": an untitled document (Save asks for a name, so a preset never
+    // overwrites the file that was open), clean until edited. Both are undoable (the
+    // style comes back, not the file name). The document is unchanged when it throws Error.
     void open(const std::filesystem::path& path);
     // Saves atomically to `path` (or the current file); the document is then clean.
+    // An untitled document without `path` throws Error (the editor asks for a name).
     void save(const std::filesystem::path& path = {});
     // The style file changed on disk since it was opened or saved (mtime or size).
     bool changedOnDisk() const;
@@ -117,7 +137,10 @@ public:
     std::vector<int> selection() const;  // ascending
     void selectAll();
 
-    void addLayer();                 // a new layer above the selected one (or on top)
+    // A new layer above the selected one (or on top), selected: a white light from the
+    // view's current camera direction (world space). Over layers below it, it is blended
+    // with `screen` at opacity 0.5, so they still show through (newLayerDescription()).
+    void addLayer();
     void duplicateLayer(int index);  // the copy goes above it and is selected
     void deleteLayer(int index);
     void renameLayer(int index, const std::string& name);
@@ -166,6 +189,7 @@ public:
 private:
     void changed();
     void clampSelection();
+    void becomeUntitled();  // a new document: no file, clean, no selection carried over
 
     Style style_;
     Style savedStyle_;
@@ -199,6 +223,10 @@ private:
     std::size_t limit_;
     std::vector<std::string> items_;
 };
+
+// The window title: what Save would write, with "* " in front while there are unsaved
+// changes ("* untitled - primshade editor", "look.json - primshade editor").
+std::string windowTitle(const Document& doc);
 
 // Where the editor keeps its files: $XDG_CONFIG_HOME/primshade (or ~/.config/primshade;
 // the current folder when neither exists).
