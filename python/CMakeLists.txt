@@ -43,7 +43,7 @@ set(PRIMSHADE_PYTHON_INSTALL_DIR
 
 # NO_EXTRAS: no LTO (it multiplies the link time on 2 cores for nothing measurable: the
 # bindings only call into the libraries).
-pybind11_add_module(primshade_python MODULE NO_EXTRAS src/module.cpp src/arrays.cpp)
+pybind11_add_module(primshade_python MODULE NO_EXTRAS src/module.cpp src/arrays.cpp src/bind_scene.cpp)
 set_target_properties(primshade_python PROPERTIES
   OUTPUT_NAME _primshade
   LIBRARY_OUTPUT_DIRECTORY ${PRIMSHADE_PYTHON_DIR}/primshade

@@ -32,6 +32,7 @@
 #include "primshade/image/plot_raster.hpp"
 #include "primshade/render/render.hpp"
 #include "primshade/render/sequence.hpp"
+#include "primshade/render/validate.hpp"
 
 namespace primshade::cli {
 
@@ -40,19 +41,8 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr std::string_view kBuiltin = "builtin:";
-// --fov: narrower is a telescope without depth precision to match, wider is no longer a
-// perspective anyone means (180 is degenerate).
-constexpr double kMinFovDeg = 1;
-constexpr double kMaxFovDeg = 170;
 
 enum class OutputFormat { Png, Exr, Pfm };
-
-// A number as a user writes it: the shortest form that reads back the same (95, 0.5, 1e-07).
-std::string formatNumber(double v) {
-    char buf[32];
-    const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-    return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
-}
 
 std::string lower(std::string s) {
     std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -74,20 +64,13 @@ OutputFormat outputFormat(const fs::path& path) {
                      "\" (use .png, .exr or .pfm)");
 }
 
+// -s: a style file or builtin:<preset>; an unknown preset is misuse.
 Style loadStyleArg(const std::string& arg) {
-    if (arg.starts_with(kBuiltin)) {
-        const std::string name = arg.substr(kBuiltin.size());
-        const auto json = presetStyleJson(name);
-        if (!json) {
-            std::string names;
-            for (const auto& n : presetStyleNames()) {
-                names += (names.empty() ? "" : ", ") + n;
-            }
-            throw UsageError("unknown preset \"" + name + "\" (presets: " + names + ")");
-        }
-        return parseStyle(*json, arg);
+    try {
+        return loadStyleOrPreset(arg);
+    } catch (const UnknownPresetError& e) {
+        throw UsageError(e.what());
     }
-    return loadStyle(arg);
 }
 
 // "WxH" with both sides in [1, kMaxImageSide] and the product within the pixel limit.
@@ -334,19 +317,26 @@ void parseCamera(const std::string& text, OrbitParams& params) {
         (dPart != "auto" && !number(dPart, dist))) {
         throw UsageError("--camera \"" + text + "\": expected AZ,EL,D in degrees, degrees and radii (D may be auto)");
     }
-    if (el < -90 || el > 90) {
-        throw UsageError("--camera: elevation " + formatNumber(el) + " is outside [-90, 90]");
-    }
     params.azimuthDeg = az;
-    params.elevationDeg = el;
+    params.elevationDeg = el;  // the domains: render::validate
     if (dPart == "auto") {
         params.distanceRadii.reset();
     } else {
-        if (!(dist > 1.0)) {
-            throw UsageError("--camera: distance " + dPart + " must be more than 1 radius (outside the scene)");
-        }
         params.distanceRadii = dist;
     }
+}
+
+// validate(RenderSettings)'s error as the command line's misuse, naming the option
+// ("fov 175: ..." becomes "--fov 175: ...").
+UsageError usageError(const SettingError& e) {
+    std::string option = e.setting();
+    std::replace(option.begin(), option.end(), '_', '-');
+    std::string what = e.what();
+    what = "--" + option + what.substr(std::min(what.size(), e.setting().size()));
+    if (const auto at = what.find(" with samples "); at != std::string::npos) {
+        what.replace(at, 14, " with --samples ");  // the pixel budget names both options
+    }
+    return UsageError(what);
 }
 
 }  // namespace
@@ -358,7 +348,6 @@ int runRender(const RenderArgs& args) {
     if (args.frames.empty()) {
         (void)outputFormat(output);  // a usage error for an unknown extension, before any work
     }
-    checkTime(args.time);
     if (!args.gbufferOut.empty() && lower(fs::path(args.gbufferOut).extension().string()) != ".exr") {
         throw UsageError("--gbuffer-out " + args.gbufferOut + ": the G-buffer is written as OpenEXR (.exr)");
     }
@@ -366,10 +355,6 @@ int runRender(const RenderArgs& args) {
     RenderSettings settings;
     std::tie(settings.width, settings.height) = parseSize(args.size);
     parseCamera(args.camera, settings.camera);
-    if (!(args.fov >= kMinFovDeg && args.fov <= kMaxFovDeg)) {
-        throw UsageError("--fov " + formatNumber(args.fov) + ": the field of view must be " + formatNumber(kMinFovDeg) +
-                         " to " + formatNumber(kMaxFovDeg) + " degrees");
-    }
     settings.camera.fovYDeg = args.fov;
     settings.camera.orthographic = args.ortho;
     settings.shading = args.shading == "gl"    ? ShadingBackend::Gl
@@ -388,17 +373,10 @@ int runRender(const RenderArgs& args) {
     if (args.maxBandPixels) {
         settings.maxBandPixels = *args.maxBandPixels;
     }
-    {
-        int k = 1;
-        try {
-            k = supersamplingGrid(args.samples);
-        } catch (const Error& e) {
-            throw UsageError(std::string("--") + e.what());
-        }
-        if (static_cast<std::int64_t>(settings.width) * k * settings.height * k > limits::kMaxImagePixels) {
-            throw UsageError("--size " + args.size + " with --samples " + std::to_string(args.samples) +
-                             " exceeds the limit of " + std::to_string(limits::kMaxImagePixels) + " pixels");
-        }
+    try {
+        validate(settings);
+    } catch (const SettingError& e) {
+        throw usageError(e);
     }
     const Style style = args.style.empty() ? loadStyleArg("builtin:default") : loadStyleArg(args.style);
     clock.mark("style");
@@ -408,8 +386,12 @@ int runRender(const RenderArgs& args) {
     } else if (args.creaseAngle) {
         importOptions.creaseAngleDeg = *args.creaseAngle;
     }
-    const SceneInput input(args.meshes, importOptions, args.up);
+    const SceneSource input(args.meshes, importOptions, parseSceneUp(args.up, "--up"),
+                            [](const std::string& w) { std::cerr << "primshade: warning: " << w << "\n"; });
     settings.up = input.up();
+    if (args.cameraFromFile && !input.hasCamera()) {
+        throw Error(input.name() + ": --camera-from-file: the file has no camera");
+    }
     if (!args.frames.empty()) {
         return runRenderSequence(args, settings, style, input);
     }

@@ -38,7 +38,7 @@ struct RenderArgs {
     std::string output;
     std::string size;
     std::string camera;
-    std::string up;                     // "auto" (the file's own), "y" or "z"
+    std::string up = "auto";            // "auto" (the file's own), "y" or "z"
     std::optional<double> creaseAngle;  // --crease-angle DEG
     bool flat = false;                  // --flat
     double fov = 30;

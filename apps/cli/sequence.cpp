@@ -23,9 +23,6 @@
 #include "primshade/core/file_io.hpp"
 #include "primshade/core/text.hpp"
 #include "primshade/cpu/shade.hpp"
-#include "primshade/geometry/animation.hpp"
-#include "primshade/geometry/preprocess.hpp"
-#include "primshade/geometry/shapes.hpp"
 #include "primshade/image/image.hpp"
 #include "primshade/image/video.hpp"
 #include "primshade/render/sequence.hpp"
@@ -135,102 +132,7 @@ void writeFrame(const fs::path& path, const RenderResult& result) {
     outputs.commit();
 }
 
-// The smallest sphere of this simple kind holding both.
-BoundingSphere enclose(const BoundingSphere& a, const BoundingSphere& b) {
-    const Vec3d d{b.center[0] - a.center[0], b.center[1] - a.center[1], b.center[2] - a.center[2]};
-    const double dist = std::sqrt(dot(d, d));
-    if (dist + b.radius <= a.radius) {
-        return a;
-    }
-    if (dist + a.radius <= b.radius) {
-        return b;
-    }
-    BoundingSphere s;
-    s.radius = 0.5 * (dist + a.radius + b.radius);
-    const double k = (s.radius - a.radius) / dist;
-    s.center = {a.center[0] + k * d[0], a.center[1] + k * d[1], a.center[2] + k * d[2]};
-    return s;
-}
-
 }  // namespace
-
-SceneInput::SceneInput(const std::vector<std::string>& meshes, const ImportOptions& options, const std::string& up)
-    : names_(meshes), up_(up == "z" ? UpAxis::Z : UpAxis::Y) {
-    if (meshes.empty()) {
-        builtin_ = makeDefaultScene();
-        return;
-    }
-    for (const std::string& m : meshes) {
-        ImportReport report;
-        files_.push_back(importScene(m, options, &report));
-        for (const std::string& w : report.warnings) {
-            std::cerr << "primshade: warning: " << w << "\n";
-        }
-        fileUp_.push_back(up != "auto" ? up_ : (report.up == FileUpAxis::Z ? UpAxis::Z : UpAxis::Y));
-    }
-    up_ = fileUp_.front();
-}
-
-bool SceneInput::animated() const {
-    return std::any_of(files_.begin(), files_.end(), [](const SceneImport& f) { return f.scene.animated(); });
-}
-
-double SceneInput::duration() const {
-    double d = 0;
-    for (const SceneImport& f : files_) {
-        d = std::max(d, f.scene.duration);
-    }
-    return d;
-}
-
-Mesh SceneInput::meshAt(double time) const {
-    if (files_.empty()) {
-        return builtin_;
-    }
-    Mesh out;
-    for (std::size_t i = 0; i < files_.size(); ++i) {
-        const SceneImport& f = files_[i];
-        if (i == 0) {
-            out = f.scene.animated() ? posePrepared(f.scene, time) : f.mesh;
-        } else {
-            // One object space, the first file's: a file with another up axis is turned to it.
-            Mesh part = f.scene.animated() ? posePrepared(f.scene, time) : f.mesh;
-            if (fileUp_[i] != up_) {
-                turnZUpToYUp(part, up_ == UpAxis::Z);
-            }
-            appendMesh(out, part);
-        }
-    }
-    if (files_.size() > 1) {
-        computeCurvature(out);  // κ normalised by the whole scene's R (SPEC §5)
-        prepareMesh(out);       // attributes appendMesh cleared
-    }
-    return out;
-}
-
-BoundingSphere SceneInput::framing() const {
-    if (files_.empty()) {
-        return boundingSphere(builtin_);
-    }
-    std::optional<BoundingSphere> s;
-    for (const SceneImport& f : files_) {
-        const BoundingSphere b = f.scene.animated() ? animationBounds(f.scene) : boundingSphere(f.mesh);
-        s = s ? enclose(*s, b) : b;
-    }
-    return *s;
-}
-
-ViewParams SceneInput::cameraAt(double time, double aspect, const Mat4d& objectToWorld) const {
-    if (files_.empty() || files_.front().scene.cameras.empty()) {
-        throw Error((names_.empty() ? std::string("the built-in scene") : names_.front()) +
-                    ": --camera-from-file: the file has no camera");
-    }
-    ViewParams v = sceneCameraAt(files_.front().scene, 0, time, aspect);
-    v.eye = transformPoint(v.eye, objectToWorld);
-    v.forward = normalized(transformDirection(v.forward, objectToWorld));
-    v.up = transformDirection(v.up, objectToWorld);
-    return v;
-}
 
 void checkSequenceArgs(const RenderArgs& args) {
     const fs::path output = args.output;
@@ -277,7 +179,7 @@ void checkSequenceArgs(const RenderArgs& args) {
     }
 }
 
-int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Style& style, const SceneInput& input) {
+int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Style& style, const SceneSource& input) {
     const FrameRange range = parseFrameRange(args.frames);
     const fs::path output = args.output;
     const std::optional<VideoFormat> video = videoFormatFor(output);

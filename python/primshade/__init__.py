@@ -9,40 +9,48 @@ numpy array that shows itself in notebooks.
 
 from __future__ import annotations
 
-import math
-import os
-import threading
-from typing import Any, Iterable, Sequence
+# The standard library and numpy under private names: `dir(primshade)` lists primshade's
+# own names only (test_namespace_holds_only_primshades_names).
+import math as _math
+import os as _os
+import threading as _threading
+import typing as _typing
 
-import numpy as np
+import numpy as _np
 
 from . import _primshade
 from ._images import Image, Result, linear_to_srgb, srgb_to_linear
 from ._style import (Anchor, Curvature, Curve, Layer, LayerList, Light, Ramp, RampCurve, Stop, StopList, Style,
                      StyleError, as_style, presets)
 
+if _typing.TYPE_CHECKING:
+    from typing import Any, Iterable, Sequence
+
 __version__: str = _primshade.__version__
 Error = _primshade.Error
+SettingError = _primshade.SettingError
 GBuffer = _primshade.GBuffer
 Mesh = _primshade.Mesh
+Scene = _primshade.Scene
 Renderer = _primshade.Renderer
 
 __all__ = [
-    "Error", "StyleError", "Style", "Layer", "Light", "Ramp", "Stop", "Curve", "RampCurve", "Curvature",
-    "GBuffer", "Mesh", "Renderer", "Image", "Result", "shade", "render", "contact_sheet", "read_gbuffer",
-    "analytic_gbuffer", "load_mesh", "default_scene", "presets", "srgb_to_linear", "linear_to_srgb",
+    "Error", "StyleError", "SettingError", "Style", "Layer", "Light", "Ramp", "Stop", "Curve", "RampCurve",
+    "Curvature", "Anchor", "LayerList", "StopList", "GBuffer", "Mesh", "Scene", "Renderer", "Image", "Result",
+    "shade", "render", "contact_sheet", "read_gbuffer", "analytic_gbuffer", "load_mesh", "load_scene",
+    "default_scene", "presets", "srgb_to_linear", "linear_to_srgb", "as_style", "as_gbuffer", "as_mesh",
 ]
 
 _GBUFFER_KEYS = ("normal", "position", "tangent", "curvature", "coverage", "world_to_camera", "object_to_world",
                  "projection", "depth_range")
 
 
-def read_gbuffer(path: str | os.PathLike) -> GBuffer:
+def read_gbuffer(path: str | _os.PathLike) -> GBuffer:
     """Reads a G-buffer: a multi-channel OpenEXR file (N.X N.Y N.Z, optional P.*, T.*, K, A)
     or a folder of PFM files (normal.pfm, position.pfm, tangent.pfm, curvature.pfm,
     coverage.pfm), with the checks of ``primshade shade``. ``"builtin:shapes"`` is not a
     path: use ``analytic_gbuffer(w, h)``."""
-    return _primshade.read_gbuffer(os.fspath(path))
+    return _primshade.read_gbuffer(_os.fspath(path))
 
 
 def analytic_gbuffer(width: int, height: int) -> GBuffer:
@@ -61,7 +69,7 @@ def as_gbuffer(gbuffer: Any) -> GBuffer:
         if "normal" not in gbuffer:
             raise ValueError("gbuffer: the normal array is required")
         return GBuffer(**gbuffer)
-    if isinstance(gbuffer, (str, os.PathLike)):
+    if isinstance(gbuffer, (str, _os.PathLike)):
         return read_gbuffer(gbuffer)
     raise TypeError(f"gbuffer: expected a GBuffer, a dict of arrays or a path, got {type(gbuffer).__name__}")
 
@@ -104,7 +112,7 @@ def shade(gbuffer: Any, style: Any, time: float = 0.0, aovs: bool = False, threa
 
 
 _default_scene: Mesh | None = None
-_local = threading.local()
+_local = _threading.local()
 
 
 def default_scene() -> Mesh:
@@ -115,29 +123,42 @@ def default_scene() -> Mesh:
     return _default_scene
 
 
-def load_mesh(*paths: str | os.PathLike) -> Mesh:
-    """Imports mesh files (OBJ, PLY, STL, OFF, glTF/GLB, FBX, Collada, 3DS, Blender) into one
-    prepared Mesh (normals, tangents, curvature), as ``primshade render MESH...``."""
-    return _primshade.load_meshes([os.fspath(p) for p in paths])
+def load_scene(*paths: str | _os.PathLike, up: str = "auto") -> Scene:
+    """Imports mesh files (OBJ, PLY, STL, OFF, glTF/GLB, FBX, Collada, 3DS, Blender) as one
+    Scene, as ``primshade render MESH... --up UP`` reads them: each file's own up axis
+    (``up="auto"``; ``"y"`` or ``"z"`` reads every file so), one object space, curvature over
+    the whole scene, and the files' animation, which ``render(scene, time=t)`` poses."""
+    return _primshade.load_scene([_os.fspath(p) for p in paths], up)
 
 
-def as_mesh(scene: Any) -> Mesh:
-    """A Mesh from None (the default scene), a Mesh, a path, a list of paths or a
-    (positions N x 3, triangles M x 3) pair / dict with optional normals."""
+def load_mesh(*paths: str | _os.PathLike, up: str = "auto") -> Mesh:
+    """The rest pose (time 0) of ``load_scene(*paths, up=up)`` as one prepared Mesh (normals,
+    tangents, curvature over the whole scene), in the first file's object space."""
+    return load_scene(*paths, up=up).mesh_at(0.0)
+
+
+def as_mesh(scene: Any) -> Mesh | Scene:
+    """A Mesh or Scene from None (the default scene), a Mesh, a Scene, a path, a list of
+    paths (a Scene, up="auto") or a (positions N x 3, triangles M x 3) pair / dict with
+    optional normals."""
+    return _as_scene(scene, "auto")
+
+
+def _as_scene(scene: Any, up: str) -> Mesh | Scene:
     if scene is None:
         return default_scene()
-    if isinstance(scene, Mesh):
+    if isinstance(scene, (Mesh, Scene)):
         return scene
-    if isinstance(scene, (str, os.PathLike)):
-        return load_mesh(scene)
+    if isinstance(scene, (str, _os.PathLike)):
+        return load_scene(scene, up=up)
     if isinstance(scene, dict):
         return Mesh(scene["positions"], scene["triangles"], scene.get("normals"))
     if isinstance(scene, (list, tuple)):
-        if scene and all(isinstance(p, (str, os.PathLike)) for p in scene):
-            return load_mesh(*scene)
+        if scene and all(isinstance(p, (str, _os.PathLike)) for p in scene):
+            return load_scene(*scene, up=up)
         if len(scene) in (2, 3):
             return Mesh(*scene)
-    raise TypeError("scene: expected None, a Mesh, mesh file path(s) or (positions, triangles) arrays")
+    raise TypeError("scene: expected None, a Mesh, a Scene, mesh file path(s) or (positions, triangles) arrays")
 
 
 def _renderer() -> Renderer:
@@ -148,32 +169,48 @@ def _renderer() -> Renderer:
 
 
 def render(scene: Any = None, style: Any = "builtin:default", size: Sequence[int] = (640, 360),
-           camera: Sequence[float | None] = (30.0, 20.0), fov: float = 30.0, ortho: bool = False, up: str = "y",
+           camera: Sequence[float | None] = (30.0, 20.0), fov: float = 30.0, ortho: bool = False, up: str = "auto",
            samples: int = 1, time: float = 0.0, smooth: bool = True, shading: str = "auto", light_turn: float = 0.0,
-           aovs: bool = False, gbuffer: bool = False, encoding: str = "linear",
+           aovs: bool = False, gbuffer: bool = False, encoding: str = "linear", coverage_samples: int = 4,
            renderer: Renderer | None = None) -> Image | Result:
     """Renders a scene with a style through the headless renderer (``primshade render``).
 
-    scene: None (the built-in scene), a Mesh, mesh file path(s) or (positions, triangles)
-    arrays. size: (width, height). camera: (azimuth, elevation) in degrees, or with a third
-    value the distance in bounding-sphere radii (None: fit the scene); world +Y is up (up="z"
-    for Z-up files). fov: vertical degrees; ortho: orthographic. samples: 1, 4, 9 or 16 per
-    pixel. shading: "gl", "cpu" or "auto" (the faster one here). light_turn: degrees that
-    world-space lights turn about world +Y (one frame of --light-orbit). encoding: as in
-    ``shade``.
+    scene: None (the built-in scene), a Mesh, a Scene (``load_scene``), mesh file path(s) or
+    (positions, triangles) arrays. size: (width, height). camera: (azimuth, elevation) in
+    degrees, or with a third value the distance in bounding-sphere radii (None: fit the
+    scene). up: "auto" (default: each file's own up axis, as ``--up auto``; Y for a Mesh),
+    "y" or "z"; world +Y is up. fov: vertical degrees, 1 to 170; ortho: orthographic.
+    samples: 1, 4, 9 or 16 per pixel; coverage_samples: 1 (hard edges), 4 or 8. time:
+    seconds, for time curves and the files' own animation (bones, morphs, node tracks:
+    posed as ``render --time``). shading: "gl", "cpu" or "auto" (the faster one here).
+    light_turn: degrees that world-space lights turn about world +Y (one frame of
+    --light-orbit). encoding: as in ``shade``. Settings outside their domain raise
+    SettingError (a ValueError and an Error), with the rules of the CLI.
 
     Returns an Image; with aovs=True or gbuffer=True a Result, whose ``gbuffer`` (output
     size, with the camera in its header) can be edited and given to ``shade``: render ->
     edit -> shade reproduces the render's pixels. One Renderer (a GL context) is kept per
     thread; pass ``renderer=`` to use your own. The GIL is released while rendering.
     """
-    mesh = as_mesh(scene)
+    source = _as_scene(scene, up)
     st = as_style(style)
-    w, h = (int(v) for v in size)
-    cam = [float("nan") if v is None else float(v) for v in camera]
+    options = _primshade.RenderOptions()
+    options.width, options.height = (int(v) for v in size)
+    options.camera = [float("nan") if v is None else float(v) for v in camera]
+    options.fov = float(fov)
+    options.ortho = bool(ortho)
+    options.up = up
+    options.shading = shading
+    options.samples = int(samples)
+    options.coverage_samples = int(coverage_samples)
+    options.smooth = bool(smooth)
+    options.time = float(time)
+    options.light_turn = float(light_turn)
+    options.aovs = bool(aovs)
+    options.keep_gbuffer = bool(gbuffer)
+    options.encoding = encoding
     r = renderer if renderer is not None else _renderer()
-    raw = r.render(mesh, st.to_json(), w, h, cam, float(fov), bool(ortho), up, shading, int(samples), bool(smooth),
-                   float(time), float(light_turn), bool(aovs), bool(gbuffer), encoding)
+    raw = r.render(source, st.to_json(), options)
     return _result(raw, st, encoding, aovs or gbuffer, gbuffer=raw["gbuffer"], backend=raw["backend"],
                    timings=raw["timings"])
 
@@ -190,11 +227,11 @@ def contact_sheet(styles: Iterable[Any] | dict, mesh: Any = None, size: Sequence
         raise ValueError("contact_sheet: give at least one style")
     loaded = [as_style(s) for s in items]
     labels = list(styles.keys()) if isinstance(styles, dict) else [s.name for s in loaded]
-    m = as_mesh(mesh)
+    m = _as_scene(mesh, render_options.get("up", "auto"))
     w, h = (int(v) for v in size)
-    cols = columns if columns else math.ceil(math.sqrt(len(loaded)))
-    rows = math.ceil(len(loaded) / cols)
-    sheet = np.zeros((rows * h, cols * w, 4), dtype=np.float32)
+    cols = columns if columns else _math.ceil(_math.sqrt(len(loaded)))
+    rows = _math.ceil(len(loaded) / cols)
+    sheet = _np.zeros((rows * h, cols * w, 4), dtype=_np.float32)
     transparent = False
     for i, st in enumerate(loaded):
         tile = render(m, st, size=(w, h), **render_options)
@@ -205,3 +242,6 @@ def contact_sheet(styles: Iterable[Any] | dict, mesh: Any = None, size: Sequence
     out = Image(sheet, "linear", transparent or len(loaded) < rows * cols)
     out.labels = labels  # type: ignore[attr-defined]
     return out
+
+
+del annotations  # the __future__ import's name: not primshade's

@@ -533,7 +533,8 @@ class Style(_Node):
         """Reads a style file (or ``"builtin:<preset>"``); raises StyleError / Error."""
         path = os.fspath(path)
         text = _primshade.load_style(path)
-        return cls._of(_Document(json.loads(text), path))
+        # A preset is no file the user has: errors of later edits name "<style>", not it.
+        return cls._of(_Document(json.loads(text), "<style>" if path.startswith("builtin:") else path))
 
     @classmethod
     def preset(cls, name: str) -> "Style":

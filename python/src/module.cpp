@@ -20,6 +20,7 @@
 #include <shared_mutex>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -41,7 +42,10 @@
 #include "primshade/image/gbuffer.hpp"
 #include "primshade/image/image.hpp"
 #include "primshade/render/render.hpp"
+#include "primshade/render/scene_source.hpp"
+#include "primshade/render/validate.hpp"
 #include "python/src/arrays.hpp"
+#include "python/src/bind_scene.hpp"
 
 namespace primshade::python {
 
@@ -49,31 +53,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace pybind11::literals;
-
-constexpr std::string_view kBuiltin = "builtin:";
-
-// ---- styles ----------------------------------------------------------------------------
-
-std::string presetNames() {
-    std::string names;
-    for (const auto& n : presetStyleNames()) {
-        names += (names.empty() ? "" : ", ") + n;
-    }
-    return names;
-}
-
-// A style file, or builtin:<preset> as on the command line.
-Style loadStyleArg(const std::string& arg) {
-    if (arg.starts_with(kBuiltin)) {
-        const std::string name = arg.substr(kBuiltin.size());
-        const auto json = presetStyleJson(name);
-        if (!json) {
-            throw Error("unknown preset \"" + name + "\" (presets: " + presetNames() + ")");
-        }
-        return parseStyle(*json, arg);
-    }
-    return loadStyle(arg);
-}
 
 // ---- G-buffers ---------------------------------------------------------------------------
 
@@ -411,62 +390,61 @@ py::dict shadeGBuffer(const GBufferPtr& gbuffer, const std::string& styleJson, d
 
 // ---- meshes and rendering ------------------------------------------------------------------
 
-using MeshPtr = std::shared_ptr<Mesh>;
+// What Renderer.render takes besides the scene and the style: primshade.render's keyword
+// arguments, checked by render::validate (the CLI's rules) once they are RenderSettings.
+struct RenderOptions {
+    int width = 640;
+    int height = 360;
+    std::vector<double> camera{30.0, 20.0};  // (azimuth, elevation[, distance]); NaN distance: fit
+    double fov = 30;
+    bool ortho = false;
+    std::string up = "auto";  // "auto" (the scene's own), "y" or "z"
+    std::string shading = "auto";
+    int samples = 1;
+    int coverageSamples = 4;
+    bool smooth = true;
+    double time = 0;
+    double lightTurn = 0;
+    bool aovs = false;
+    bool keepGBuffer = false;
+    std::string encoding = "linear";
 
-MeshPtr meshFromArrays(const py::object& positions, const py::object& indices, const py::object& normals) {
-    const auto p = FloatArray::ensure(positions);
-    if (!p || p.ndim() != 2 || p.shape(1) != 3) {
-        throw py::value_error("positions: expected an array of shape (N, 3)");
-    }
-    const auto i = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(indices);
-    if (!i || i.ndim() != 2 || i.shape(1) != 3) {
-        throw py::value_error("triangles: expected an integer array of shape (M, 3)");
-    }
-    auto mesh = std::make_shared<Mesh>();
-    mesh->positions.assign(p.data(), p.data() + p.size());
-    const auto vertices = static_cast<std::int64_t>(p.shape(0));
-    mesh->indices.reserve(static_cast<std::size_t>(i.size()));
-    for (py::ssize_t k = 0; k < i.size(); ++k) {
-        const std::int64_t v = i.data()[k];
-        if (v < 0 || v >= vertices) {
-            throw Error("mesh: triangle index " + std::to_string(v) + " is outside [0, " + std::to_string(vertices) +
-                        ")");
+    // The settings (up left to Renderer.render for "auto"). ValueError for a malformed
+    // camera, up or shading; the domains are validate's.
+    RenderSettings settings() const {
+        RenderSettings s;
+        s.width = width;
+        s.height = height;
+        if (camera.size() < 2 || camera.size() > 3) {
+            throw py::value_error("camera: expected (azimuth, elevation) or (azimuth, elevation, distance)");
         }
-        mesh->indices.push_back(static_cast<std::uint32_t>(v));
-    }
-    if (!normals.is_none()) {
-        const auto n = FloatArray::ensure(normals);
-        if (!n || n.ndim() != 2 || n.shape(0) != p.shape(0) || n.shape(1) != 3) {
-            throw py::value_error("normals: expected an array of shape (N, 3) like positions");
+        s.camera.azimuthDeg = camera[0];
+        s.camera.elevationDeg = camera[1];
+        if (camera.size() == 3 && !std::isnan(camera[2])) {
+            s.camera.distanceRadii = camera[2];
         }
-        mesh->normals.assign(n.data(), n.data() + n.size());
+        s.camera.fovYDeg = fov;
+        s.camera.orthographic = ortho;
+        if (up != "auto" && up != "y" && up != "z") {
+            throw py::value_error("up: \"" + up + "\" is not one of auto, y, z");
+        }
+        s.up = up == "z" ? UpAxis::Z : UpAxis::Y;
+        if (shading != "gl" && shading != "cpu" && shading != "auto") {
+            throw py::value_error("shading: \"" + shading + "\" is not one of gl, cpu, auto");
+        }
+        s.shading = shading == "gl"    ? ShadingBackend::Gl
+                    : shading == "cpu" ? ShadingBackend::Cpu
+                                       : ShadingBackend::Auto;
+        s.samples = samples;
+        s.coverageSamples = coverageSamples;
+        s.smooth = smooth;
+        s.time = time;
+        s.lightTurnDeg = lightTurn;
+        s.aovs = aovs;
+        s.keepGBuffer = keepGBuffer;
+        return s;
     }
-    validateMesh(*mesh, "mesh");
-    {
-        py::gil_scoped_release release;
-        prepareMesh(*mesh);
-    }
-    return mesh;
-}
-
-MeshPtr loadMeshes(const std::vector<fs::path>& paths) {
-    if (paths.empty()) {
-        throw py::value_error("load: give at least one mesh file");
-    }
-    py::gil_scoped_release release;
-    auto scene = std::make_shared<Mesh>(importMesh(paths.front()));
-    for (std::size_t i = 1; i < paths.size(); ++i) {
-        appendMesh(*scene, importMesh(paths[i]));
-    }
-    return scene;
-}
-
-// A copy of a per-vertex attribute as rows of `width` values.
-py::array_t<float> vertexArray(const std::vector<float>& v, py::ssize_t width) {
-    py::array_t<float> a({static_cast<py::ssize_t>(v.size()) / width, width});
-    std::copy(v.begin(), v.end(), a.mutable_data());
-    return a;
-}
+};
 
 // One headless GL context and renderer; one thread at a time (the mutex), without the GIL.
 class PyRenderer {
@@ -476,59 +454,17 @@ public:
         renderer_ = std::make_unique<SceneRenderer>();
     }
 
-    py::dict render(const MeshPtr& mesh, const std::string& styleJson, int width, int height,
-                    const std::vector<double>& camera, double fov, bool ortho, const std::string& up,
-                    const std::string& shading, int samples, bool smooth, double time, double lightTurn, bool aovs,
-                    bool keepGBuffer, const std::string& encodingName) {
-        checkTime(time);
-        if (!std::isfinite(lightTurn)) {
-            throw py::value_error("light_turn must be a finite number of degrees");
+    // A Mesh as given (Y up unless options.up says z), or a Scene posed at options.time
+    // (up "auto": the scene's own axis) and framed over every pose, as `primshade render`.
+    py::dict render(const std::variant<MeshPtr, ScenePtr>& scene, const std::string& styleJson,
+                    const RenderOptions& options) {
+        RenderSettings s = options.settings();
+        const ScenePtr* source = std::get_if<ScenePtr>(&scene);
+        if (options.up == "auto") {
+            s.up = source != nullptr ? (*source)->up() : UpAxis::Y;
         }
-        checkSize(width, height);
-        RenderSettings s;
-        s.width = width;
-        s.height = height;
-        if (camera.size() < 2 || camera.size() > 3 || !std::isfinite(camera[0]) || !std::isfinite(camera[1])) {
-            throw py::value_error("camera: expected (azimuth, elevation) or (azimuth, elevation, distance)");
-        }
-        if (camera[1] < -90 || camera[1] > 90) {
-            throw py::value_error("camera: elevation " + std::to_string(camera[1]) + " is outside [-90, 90]");
-        }
-        s.camera.azimuthDeg = camera[0];
-        s.camera.elevationDeg = camera[1];
-        if (camera.size() == 3 && !std::isnan(camera[2])) {
-            if (!(camera[2] > 1.0) || !std::isfinite(camera[2])) {
-                throw py::value_error("camera: distance must be more than 1 radius (outside the scene), or None");
-            }
-            s.camera.distanceRadii = camera[2];
-        }
-        if (!(fov > 0 && fov < 180)) {
-            throw py::value_error("fov must be in (0, 180) degrees");
-        }
-        s.camera.fovYDeg = fov;
-        s.camera.orthographic = ortho;
-        if (up != "y" && up != "z") {
-            throw py::value_error("up: \"" + up + "\" is not one of y, z");
-        }
-        s.up = up == "z" ? UpAxis::Z : UpAxis::Y;
-        if (shading != "gl" && shading != "cpu" && shading != "auto") {
-            throw py::value_error("shading: \"" + shading + "\" is not one of gl, cpu, auto");
-        }
-        s.shading = shading == "gl"    ? ShadingBackend::Gl
-                    : shading == "cpu" ? ShadingBackend::Cpu
-                                       : ShadingBackend::Auto;
-        const int k = supersamplingGrid(samples);
-        if (static_cast<std::int64_t>(width) * k * height * k > limits::kMaxImagePixels) {
-            throw py::value_error("size with samples " + std::to_string(samples) + " exceeds the limit of " +
-                                  std::to_string(limits::kMaxImagePixels) + " pixels");
-        }
-        s.samples = samples;
-        s.smooth = smooth;
-        s.time = time;
-        s.lightTurnDeg = lightTurn;
-        s.aovs = aovs;
-        s.keepGBuffer = keepGBuffer;
-        const Encoding encoding = toEncoding(encodingName);
+        validate(s);
+        const Encoding encoding = toEncoding(options.encoding);
         const Style style = parseStyle(styleJson);
 
         RenderResult result;
@@ -536,9 +472,21 @@ public:
         {
             py::gil_scoped_release release;
             const std::lock_guard lock(mutex_);
-            if (mesh != mesh_) {
-                renderer_->setMesh(*mesh);
-                mesh_ = mesh;
+            if (source == nullptr) {
+                const MeshPtr& mesh = std::get<MeshPtr>(scene);
+                if (mesh != mesh_ || scene_) {
+                    renderer_->setMesh(*mesh);
+                    mesh_ = mesh;
+                    scene_.reset();
+                }
+            } else if (*source != scene_) {
+                renderer_->setMesh((*source)->meshAt(s.time), (*source)->framing());
+                scene_ = *source;
+                posedTime_ = s.time;
+                mesh_.reset();
+            } else if ((*source)->animated() && s.time != posedTime_) {
+                renderer_->updateMesh((*source)->meshAt(s.time));  // a new pose, the same framing
+                posedTime_ = s.time;
             }
             result = renderer_->render(style, s);
             color = encode(result.image, result.frame, encoding);
@@ -564,7 +512,9 @@ public:
 
 private:
     std::unique_ptr<SceneRenderer> renderer_;
-    MeshPtr mesh_;  // the mesh uploaded last
+    MeshPtr mesh_;    // the mesh uploaded last, or
+    ScenePtr scene_;  // the scene uploaded last, posed at posedTime_
+    double posedTime_ = 0;
     std::mutex mutex_;
 };
 
@@ -624,6 +574,12 @@ PYBIND11_MODULE(_primshade, m) {
     // problems: .errors lists them, each "json.path: message"; .file names the source).
     static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
     static py::exception<StyleError> styleError(m, "StyleError", error.ptr());
+    // primshade.SettingError: a render setting outside its domain (render::validate), both a
+    // primshade.Error and a ValueError (a bad argument); its message starts with the setting.
+    static py::handle settingError = PyErr_NewExceptionWithDoc(
+        "_primshade.SettingError", "A render setting outside its domain (size, fov, camera, samples, time, ...).",
+        py::make_tuple(error, py::handle(PyExc_ValueError)).release().ptr(), nullptr);
+    m.attr("SettingError") = settingError;
     // pybind11 takes a plain function pointer void(std::exception_ptr): the by-value parameter is its signature.
     py::register_exception_translator([](std::exception_ptr p) {  // NOLINT(performance-unnecessary-value-param)
         try {
@@ -635,6 +591,8 @@ PYBIND11_MODULE(_primshade, m) {
             exc.attr("errors") = py::cast(e.errors());
             exc.attr("file") = py::str(e.file());
             PyErr_SetObject(styleError.ptr(), exc.ptr());
+        } catch (const SettingError& e) {
+            PyErr_SetString(settingError.ptr(), e.what());
         } catch (const Error& e) {
             PyErr_SetString(error.ptr(), e.what());
         }
@@ -646,7 +604,7 @@ PYBIND11_MODULE(_primshade, m) {
         [](const std::string& text, const std::string& source) { return serializeStyle(parseStyle(text, source)); },
         "text"_a, "source"_a = "<style>", "parseStyle then serializeStyle; raises StyleError as a file would.");
     m.def(
-        "load_style", [](const std::string& path) { return serializeStyle(loadStyleArg(path)); }, "path"_a,
+        "load_style", [](const std::string& path) { return serializeStyle(loadStyleOrPreset(path)); }, "path"_a,
         "A style file or builtin:<preset>, as canonical JSON.");
     m.def(
         "save_style", [](const std::string& text, const fs::path& path) { saveStyle(parseStyle(text), path); },
@@ -782,58 +740,27 @@ to change a plane (checked again; a rejected plane leaves the G-buffer unchanged
     m.def("shade", &shadeGBuffer, "gbuffer"_a, "style_json"_a, "time"_a, "aovs"_a, "threads"_a, "smooth"_a,
           "reference"_a, "encoding"_a);
 
-    py::class_<Mesh, MeshPtr>(m, "Mesh", R"(A prepared triangle mesh for render (object space, +Y up).
+    bindScene(m);  // Mesh, Scene, load_scene and the built-in shapes (bind_scene.cpp)
 
-Mesh(positions, triangles, normals=None): positions N x 3, triangles M x 3 vertex indices
-(counter-clockwise front faces), optional normals N x 3. Checked (Error) and prepared as an
-imported mesh: normals where missing or unusable, tangents, curvature (SPEC §5). Read-only;
-the properties return copies.)")
-        .def(py::init(&meshFromArrays), "positions"_a, "triangles"_a, "normals"_a = py::none())
-        .def_property_readonly("vertex_count", &Mesh::vertexCount)
-        .def_property_readonly("triangle_count", &Mesh::triangleCount)
-        .def_property_readonly("positions", [](const Mesh& mm) { return vertexArray(mm.positions, 3); })
-        .def_property_readonly("normals", [](const Mesh& mm) { return vertexArray(mm.normals, 3); })
-        .def_property_readonly("tangents", [](const Mesh& mm) { return vertexArray(mm.tangents, 3); })
-        .def_property_readonly("curvature",
-                               [](const Mesh& mm) {
-                                   py::array_t<float> a(static_cast<py::ssize_t>(mm.curvature.size()));
-                                   std::copy(mm.curvature.begin(), mm.curvature.end(), a.mutable_data());
-                                   return a;
-                               })
-        .def_property_readonly(
-            "triangles",
-            [](const Mesh& mm) {
-                py::array_t<std::uint32_t> a({static_cast<py::ssize_t>(mm.triangleCount()), py::ssize_t{3}});
-                std::copy(mm.indices.begin(), mm.indices.end(), a.mutable_data());
-                return a;
-            })
-        .def_property_readonly("bounding_sphere", [](const Mesh& mm) {
-            const BoundingSphere b = boundingSphere(mm);
-            return py::make_tuple(py::make_tuple(b.center[0], b.center[1], b.center[2]), b.radius);
-        });
-    m.def("load_meshes", &loadMeshes, "paths"_a);
-    m.def("default_scene", [] {
-        py::gil_scoped_release release;
-        return std::make_shared<Mesh>(makeDefaultScene());
-    });
-    m.def(
-        "sphere",
-        [](double radius, int segments, int rings) {
-            return std::make_shared<Mesh>(makeSphere(radius, segments, rings));
-        },
-        "radius"_a, "segments"_a, "rings"_a);
-    m.def(
-        "torus",
-        [](double major, double minor, int majorSegments, int minorSegments) {
-            return std::make_shared<Mesh>(makeTorus(major, minor, majorSegments, minorSegments));
-        },
-        "major_radius"_a, "minor_radius"_a, "major_segments"_a, "minor_segments"_a);
-    m.def(
-        "torus_knot",
-        [](int p, int q, double radius, double tube, int segments, int tubeSegments) {
-            return std::make_shared<Mesh>(makeTorusKnot(p, q, radius, tube, segments, tubeSegments));
-        },
-        "p"_a, "q"_a, "radius"_a, "tube_radius"_a, "segments"_a, "tube_segments"_a);
+    py::class_<RenderOptions>(m, "RenderOptions",
+                              "Renderer.render's settings: primshade.render's keyword arguments, checked as "
+                              "`primshade render` checks its options.")
+        .def(py::init<>())
+        .def_readwrite("width", &RenderOptions::width)
+        .def_readwrite("height", &RenderOptions::height)
+        .def_readwrite("camera", &RenderOptions::camera)
+        .def_readwrite("fov", &RenderOptions::fov)
+        .def_readwrite("ortho", &RenderOptions::ortho)
+        .def_readwrite("up", &RenderOptions::up)
+        .def_readwrite("shading", &RenderOptions::shading)
+        .def_readwrite("samples", &RenderOptions::samples)
+        .def_readwrite("coverage_samples", &RenderOptions::coverageSamples)
+        .def_readwrite("smooth", &RenderOptions::smooth)
+        .def_readwrite("time", &RenderOptions::time)
+        .def_readwrite("light_turn", &RenderOptions::lightTurn)
+        .def_readwrite("aovs", &RenderOptions::aovs)
+        .def_readwrite("keep_gbuffer", &RenderOptions::keepGBuffer)
+        .def_readwrite("encoding", &RenderOptions::encoding);
 
     py::class_<PyRenderer>(m, "Renderer",
                            R"(A headless OpenGL 4.5 context and renderer (EGL: a GPU, else Mesa's llvmpipe).
@@ -842,9 +769,7 @@ primshade.render(..., renderer=r) uses it; one thread at a time (calls from seve
 are serialised). The last mesh rendered stays uploaded. Raises Error when no context can be
 made.)")
         .def(py::init<>())
-        .def("render", &PyRenderer::render, "mesh"_a, "style_json"_a, "width"_a, "height"_a, "camera"_a, "fov"_a,
-             "ortho"_a, "up"_a, "shading"_a, "samples"_a, "smooth"_a, "time"_a, "light_turn"_a, "aovs"_a,
-             "keep_gbuffer"_a, "encoding"_a)
+        .def("render", &PyRenderer::render, "scene"_a, "style_json"_a, "options"_a)
         .def_property_readonly("renderer_name", &PyRenderer::rendererName)
         .def_property_readonly("is_software", &PyRenderer::isSoftware);
 

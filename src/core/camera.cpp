@@ -12,6 +12,22 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 }  // namespace
 
+BoundingSphere enclose(const BoundingSphere& a, const BoundingSphere& b) {
+    const Vec3d d{b.center[0] - a.center[0], b.center[1] - a.center[1], b.center[2] - a.center[2]};
+    const double dist = std::sqrt(dot(d, d));
+    if (dist + b.radius <= a.radius) {
+        return a;
+    }
+    if (dist + a.radius <= b.radius) {
+        return b;
+    }
+    BoundingSphere s;
+    s.radius = 0.5 * (dist + a.radius + b.radius);
+    const double k = (s.radius - a.radius) / dist;
+    s.center = {a.center[0] + k * d[0], a.center[1] + k * d[1], a.center[2] + k * d[2]};
+    return s;
+}
+
 Mat4d Camera::projectionMatrix() const {
     Mat4d m{};
     const double n = near, f = far;

@@ -1,5 +1,9 @@
 #include "primshade/core/presets.hpp"
 
+#include <filesystem>
+#include <system_error>
+
+#include "primshade/core/style_io.hpp"
 #include "src/core/preset_table.hpp"
 
 namespace primshade {
@@ -19,6 +23,26 @@ std::vector<std::string> presetStyleNames() {
         names.emplace_back(entry.name);
     }
     return names;
+}
+
+Style loadStyleOrPreset(const std::string& arg) {
+    if (arg.starts_with(kPresetPrefix)) {
+        const std::string name = arg.substr(kPresetPrefix.size());
+        const auto json = presetStyleJson(name);
+        if (!json) {
+            std::string names;
+            for (const auto& n : presetStyleNames()) {
+                names += (names.empty() ? "" : ", ") + n;
+            }
+            throw UnknownPresetError("unknown preset \"" + name + "\" (presets: " + names + ")");
+        }
+        return parseStyle(*json, arg);
+    }
+    std::error_code ec;
+    if (!arg.empty() && !std::filesystem::exists(arg, ec) && presetStyleJson(arg)) {
+        throw Error(arg + ": no such file (did you mean builtin:" + arg + "?)");
+    }
+    return loadStyle(arg);
 }
 
 }  // namespace primshade

@@ -69,34 +69,6 @@ Param& layerParam(Layer& layer, ParamId id) {
 
 const Param& layerParam(const Layer& layer, ParamId id) { return layerParam(const_cast<Layer&>(layer), id); }
 
-std::vector<std::string> builtinShapeNames() {
-    return {"builtin:scene", "builtin:sphere", "builtin:torus", "builtin:knot"};
-}
-
-Mesh loadScene(const std::vector<std::string>& sources) {
-    if (sources.empty() || sources.front() == "builtin:scene") {
-        return makeDefaultScene();
-    }
-    if (sources.front() == "builtin:sphere") {
-        return makeSphere(1.0, 96, 48);
-    }
-    if (sources.front() == "builtin:torus") {
-        return makeTorus(1.0, 0.4, 128, 48);
-    }
-    if (sources.front() == "builtin:knot") {
-        return makeTorusKnot(2, 3, 1.5, 0.35, 512, 32);
-    }
-    Mesh scene = importMesh(sources.front());
-    for (std::size_t i = 1; i < sources.size(); ++i) {
-        appendMesh(scene, importMesh(sources[i]));
-    }
-    if (sources.size() > 1) {
-        scene.curvature.clear();
-        prepareMesh(scene);
-    }
-    return scene;
-}
-
 Document::Document() : style_(parseStyle(*presetStyleJson("default"), "builtin:default")), savedStyle_(style_) {
     clampSelection();
 }
@@ -162,15 +134,11 @@ void Document::replaceStyle(const Style& style, const std::string& label) {
 
 void Document::open(const fs::path& path) {
     const std::string text = path.string();
-    if (text.rfind("builtin:", 0) == 0) {
-        const auto json = presetStyleJson(text.substr(8));
-        if (!json) {
-            throw Error("unknown preset \"" + text + "\" (primshade presets lists them)");
-        }
-        replaceStyle(parseStyle(*json, text), "preset " + text.substr(8));
+    if (text.starts_with(kPresetPrefix)) {
+        replaceStyle(loadStyleOrPreset(text), "preset " + text.substr(kPresetPrefix.size()));
         return;
     }
-    Style loaded = loadStyle(path);  // throws: nothing changed
+    Style loaded = loadStyleOrPreset(text);  // throws: nothing changed
     std::error_code ec;
     const auto time = fs::last_write_time(path, ec);
     const auto size = fs::file_size(path, ec);
@@ -453,13 +421,6 @@ void Document::toggleFixedLight(int index, const Mat4d& worldToCamera, const Mat
         l.anchor.reset();
     });
     undo_.closeCoalescing();
-}
-
-void Document::openMeshes(const std::vector<std::string>& sources) {
-    auto mesh = std::make_shared<const Mesh>(loadScene(sources));
-    mesh_ = std::move(mesh);
-    meshSources_ = sources;
-    ++meshRevision_;
 }
 
 RecentFiles::RecentFiles(fs::path file, std::size_t limit) : file_(std::move(file)), limit_(limit) {

@@ -1,11 +1,12 @@
+// The editor's Export: `primshade render`'s settings, checks and PNG (export.hpp).
 #include "primshade/editor/export.hpp"
 
 #include "primshade/editor/snap.hpp"
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
-#include "primshade/core/limits.hpp"
 #include "primshade/image/image.hpp"
+#include "primshade/render/validate.hpp"
 
 namespace primshade::editor {
 
@@ -23,16 +24,16 @@ RenderSettings renderSettingsFor(const Document& doc, int width, int height) {
 }
 
 void exportPng(SceneRenderer& renderer, const Document& doc, const std::filesystem::path& path, int width, int height) {
-    if (width < 1 || height < 1 ||
-        static_cast<std::int64_t>(width) * height * doc.view.samples > limits::kMaxImagePixels) {
-        throw Error("export: " + std::to_string(width) + "x" + std::to_string(height) + " is outside 1 to " +
-                    std::to_string(limits::kMaxImagePixels) + " pixels");
-    }
     const RenderSettings settings = renderSettingsFor(doc, width, height);
+    try {
+        validate(settings);  // the checks of `primshade render` and Python
+    } catch (const Error& e) {
+        throw Error(std::string("export: ") + e.what());
+    }
     Style style = doc.style();
     if (doc.mesh() != nullptr) {
         // Anchored lights solved for this camera, as the view shows them (core/anchor.hpp).
-        const Camera camera = sceneCamera(boundingSphere(*doc.mesh()), settings);
+        const Camera camera = sceneCamera(doc.framing(), settings);
         style = withAnchorsSolved(style, sceneFrameContext(camera, settings));
     }
     const RenderResult result = renderer.render(style, settings);

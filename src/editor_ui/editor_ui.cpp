@@ -942,7 +942,7 @@ void Editor::renderViewIfNeeded(int w, int h) {
     }
     if (drawnMesh_ != doc_.meshRevision()) {
         try {
-            view_->setMesh(*doc_.mesh());
+            view_->setMesh(*doc_.mesh(), doc_.framing());
         } catch (const Error& e) {
             setError(e.what());
         }
@@ -1256,7 +1256,7 @@ void Editor::drawDialogs() {
                         exporter_ = std::make_unique<SceneRenderer>(context_);
                     }
                     if (exporterMesh_ != doc_.meshRevision()) {
-                        exporter_->setMesh(*doc_.mesh());
+                        exporter_->setMesh(*doc_.mesh(), doc_.framing());
                         exporterMesh_ = doc_.meshRevision();
                     }
                     editor::exportPng(*exporter_, doc_, st.exportBuf.data(), st.exportSize[0], st.exportSize[1]);

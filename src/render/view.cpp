@@ -131,9 +131,11 @@ ViewRenderer::ViewRenderer(gl::Context& context) : context_(&context) {
 
 ViewRenderer::~ViewRenderer() = default;
 
-void ViewRenderer::setMesh(const Mesh& mesh) {
+void ViewRenderer::setMesh(const Mesh& mesh) { setMesh(mesh, boundingSphere(mesh)); }
+
+void ViewRenderer::setMesh(const Mesh& mesh, const BoundingSphere& framing) {
     renderer_->setMesh(mesh);
-    objectSphere_ = boundingSphere(mesh);
+    objectSphere_ = framing;
     hasMesh_ = true;
     ++meshGeneration_;
     key_.reset();

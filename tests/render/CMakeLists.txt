@@ -4,3 +4,5 @@ target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 primshade_test(sequence_tests unit SOURCES sequence_test.cpp LIBS primshade::render)
 # Every preset against its small golden image (tests/data/golden/presets).
 primshade_test(preset_golden_tests render SOURCES preset_golden_test.cpp LIBS primshade::render primshade::geometry primshade::cpu PkgConfig::STB)
+# render::SceneSource, the scene loader of every front-end (no GL context).
+primshade_test(scene_source_tests unit SOURCES scene_source_test.cpp LIBS primshade::render primshade::geometry)

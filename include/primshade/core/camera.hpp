@@ -20,6 +20,10 @@ struct BoundingSphere {
     double radius = 1;      // > 0
 };
 
+// The smallest sphere centred on the line through both centres that holds both (a or b
+// when one holds the other): the framing of a scene of several parts.
+BoundingSphere enclose(const BoundingSphere& a, const BoundingSphere& b);
+
 struct OrbitParams {
     double azimuthDeg = 30;
     double elevationDeg = 20;             // [-90, 90]

@@ -20,6 +20,7 @@
 #include "primshade/editor/animation.hpp"
 #include "primshade/editor/undo.hpp"
 #include "primshade/geometry/mesh.hpp"
+#include "primshade/render/scene_source.hpp"
 
 namespace primshade::editor {
 
@@ -53,7 +54,7 @@ enum class InspectChannel { None, Normal, Curvature, Angle, Intensity };
 struct ViewSettings {
     OrbitParams camera;      // azimuth, elevation, distance (absent: fit), fov
     Vec3d pan{0, 0, 0};      // world units
-    bool upZ = false;        // the files' up axis is Z
+    bool upZ = false;        // the scene's up axis is Z (set by openMeshes from the files, as `render --up auto`)
     int samples = 1;         // viewport supersampling: 1, 4, 9, 16
     bool smooth = true;      // SPEC §4b edge smoothing
     bool wireframe = false;  // wireframe overlay
@@ -66,8 +67,10 @@ struct ViewSettings {
 // A scene source: mesh files, or a built-in shape ("builtin:scene", "builtin:sphere",
 // "builtin:torus", "builtin:knot").
 std::vector<std::string> builtinShapeNames();
-// Loads mesh files (merged, as `primshade render` does) or a built-in shape. Throws Error.
-Mesh loadScene(const std::vector<std::string>& sources);
+// Loads mesh files with SceneSource, as `primshade render` does (each file's own up axis,
+// one object space, κ over the whole scene, the files' animation), or a built-in shape
+// (the first source). Throws Error.
+SceneSource loadScene(const std::vector<std::string>& sources);
 
 class Document {
 public:
@@ -149,9 +152,18 @@ public:
 
     // --- scene ---------------------------------------------------------------------------
     const std::vector<std::string>& meshSources() const { return meshSources_; }
-    const Mesh* mesh() const { return mesh_.get(); }
-    std::uint64_t meshRevision() const { return meshRevision_; }
-    // Loads the scene; on Error the current scene stays and the error is rethrown.
+    // The scene's files (loadScene); null before openMeshes.
+    const SceneSource* scene() const { return scene_.get(); }
+    // The scene at timeline.time(): an animated file is posed again when the time moved
+    // (only then), as `primshade render --time T` poses it. Null before openMeshes.
+    const Mesh* mesh() const;
+    // The framing sphere (object space) over every pose: the view, Export and the camera
+    // frame on it, so a pose does not move the camera.
+    const BoundingSphere& framing() const { return framing_; }
+    // Incremented by every new scene and every new pose (upload it again).
+    std::uint64_t meshRevision() const;
+    // Loads the scene and sets view.upZ to its up axis; the timeline's range grows to hold
+    // the file's animation. On Error the current scene stays and the error is rethrown.
     void openMeshes(const std::vector<std::string>& sources);
 
     ViewSettings view;
@@ -181,9 +193,15 @@ private:
     std::vector<bool> selectedSet_;
     int solo_ = -1;
     std::optional<RampParam> copiedRamp_;
+    void poseAtTimeline() const;
+
     std::vector<std::string> meshSources_;
-    std::shared_ptr<const Mesh> mesh_;
-    std::uint64_t meshRevision_ = 0;
+    std::shared_ptr<const SceneSource> scene_;
+    BoundingSphere framing_;
+    // The pose shown: a cache of scene_->meshAt(posedTime_), refreshed by mesh() and meshRevision().
+    mutable std::shared_ptr<const Mesh> mesh_;
+    mutable double posedTime_ = 0;
+    mutable std::uint64_t meshRevision_ = 0;
 };
 
 // Recent files, most recent first, at most `limit`, kept in a text file (one path a line).

@@ -13,8 +13,9 @@ namespace primshade::editor {
 RenderSettings renderSettingsFor(const Document& doc, int width, int height);
 
 // Renders the document's style (not the solo view) at width x height with `renderer`
-// (its mesh set to the document's) and writes a PNG atomically, as `primshade render`
-// writes one. Throws Error.
+// (its mesh set to the document's pose: setMesh(*doc.mesh(), doc.framing())) and writes a
+// PNG atomically, as `primshade render --time <the timeline's time>` writes one. The
+// settings are checked by render::validate (Error "export: <setting>...").
 void exportPng(SceneRenderer& renderer, const Document& doc, const std::filesystem::path& path, int width, int height);
 
 }  // namespace primshade::editor

@@ -44,7 +44,10 @@ public:
     ViewRenderer(const ViewRenderer&) = delete;
     ViewRenderer& operator=(const ViewRenderer&) = delete;
 
+    // Uploads the scene, framed on its bounding sphere or on `framing` (object space: an
+    // animation's bounds over every pose, SceneSource::framing, so a new pose keeps the camera).
     void setMesh(const Mesh& mesh);
+    void setMesh(const Mesh& mesh, const BoundingSphere& framing);
     bool hasMesh() const { return hasMesh_; }
     const BoundingSphere& objectSphere() const { return objectSphere_; }
 
