@@ -94,7 +94,12 @@ RenderCommand renderCommandFor(const Document& doc, int width, int height, const
     c.height = height;
     c.camera = s.camera;
     c.pan = s.pan;
-    c.up.assign(1, s.up == UpAxis::Z ? 'z' : 'y');
+    // The files are read with their own up axes (`--up auto`, the CLI's default); --up only
+    // where the view's "Z is up" differs from the scene's (the first file's) axis.
+    const UpAxis sceneUp = doc.scene() != nullptr ? doc.scene()->up() : UpAxis::Y;
+    if (s.up != sceneUp) {
+        c.up.assign(1, s.up == UpAxis::Z ? 'z' : 'y');
+    }
     c.samples = s.samples;
     c.smooth = s.smooth;
     c.time = s.time;

@@ -43,8 +43,8 @@ std::string shellQuote(const std::string& text);
 std::string shortestNumber(double value);
 
 // The command for the document at width x height, writing `output`: its mesh files
-// (absolute) or the built-in scene, its style file (absolute), or builtin:<name> when the
-// style is that preset as it is. `warning` (may be null) is set when the command would not
+// (absolute) or the built-in scene, --up where the view's up axis is not the scene's own, its style file (absolute), or
+// builtin:<name> when the style is that preset as it is. `warning` (may be null) is set when the command would not
 // render what the view shows: the style has unsaved changes or no file, or the scene is a
 // built-in shape that `primshade render` does not have (it is then left out, giving the
 // built-in scene).
