@@ -42,3 +42,15 @@ def test_a_missing_compiled_module_says_how_to_build_it(tmp_path):
     assert result.returncode != 0
     assert "the compiled module _primshade is missing" in result.stderr
     assert "cmake --install build" in result.stderr
+
+
+def test_a_python_without_numpy_is_told_how_to_get_it(tmp_path):
+    # numpy blocked in sys.modules: the import of numpy fails as it does in a virtualenv or
+    # pyenv interpreter without it (the first thing a wrong interpreter usually hits).
+    src = pathlib.Path(primshade.__file__).resolve().parent.parent
+    env = dict(os.environ, PYTHONPATH=str(src))
+    result = subprocess.run([sys.executable, "-c", "import sys; sys.modules['numpy'] = None; import primshade"],
+                            capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert result.returncode != 0
+    assert "primshade needs numpy, which this Python" in result.stderr
+    assert "apt-get install python3-numpy" in result.stderr
