@@ -246,7 +246,7 @@ void drawDialogs(EditorContext& ed) {
                         st.exporter = std::make_unique<SceneRenderer>(ed.gl);
                     }
                     if (st.exporterMesh != doc.meshRevision()) {
-                        st.exporter->setMesh(*doc.mesh());
+                        st.exporter->setMesh(*doc.mesh(), doc.framing());
                         st.exporterMesh = doc.meshRevision();
                     }
                     editor::exportPng(*st.exporter, doc, st.exportPath.data(), st.exportSize[0], st.exportSize[1]);

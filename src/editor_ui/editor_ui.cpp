@@ -80,12 +80,7 @@ int Editor::viewFramesRendered() const { return ui_->view.frames; }
 const std::string& Editor::message() const { return ui_->status.message; }
 int Editor::badfComputations() const { return ui_->view.tools.badfComputations; }
 
-std::string windowTitle(const Document& doc) {
-    std::string name = doc.stylePath().empty() ? std::string("untitled") : doc.stylePath().filename().string();
-    return (doc.dirty() ? "* " : "") + name + " - primshade editor";
-}
-
-std::string Editor::windowTitle() const { return editor_ui::windowTitle(doc_); }
+std::string Editor::windowTitle() const { return editor::windowTitle(doc_); }
 
 void Editor::openStyle(const std::string& path) {
     EditorContext ed = context();

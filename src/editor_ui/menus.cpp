@@ -184,7 +184,7 @@ void drawMenuBar(EditorContext& ed) {
         ImGui::EndMenu();
     }
     ImGui::TextDisabled("|");
-    ImGui::TextUnformatted(windowTitle(doc).c_str());
+    ImGui::TextUnformatted(editor::windowTitle(doc).c_str());
     ImGui::EndMainMenuBar();
 }
 

@@ -127,9 +127,6 @@ struct EditorContext {
     FrameContext frame;
 };
 
-// "* name - primshade editor" (the window's title and the menu bar's).
-std::string windowTitle(const editor::Document& doc);
-
 // The frame context of the view as last drawn (with the scene's depth range once a mesh is set).
 FrameContext viewFrameContext(const editor::Document& doc, const ViewRenderer& view);
 

@@ -58,7 +58,7 @@ void renderViewIfNeeded(EditorContext& ed, ViewPanelUi& ui, const EditorOptions&
     }
     if (ui.meshOnGpu != doc.meshRevision()) {
         try {
-            ed.view.setMesh(*doc.mesh());
+            ed.view.setMesh(*doc.mesh(), doc.framing());
         } catch (const Error& e) {
             ed.status.error(e.what());
         }

@@ -120,9 +120,11 @@ ViewRenderer::ViewRenderer(gl::Context& context) : context_(&context) {
 
 ViewRenderer::~ViewRenderer() = default;
 
-void ViewRenderer::setMesh(const Mesh& mesh) {
+void ViewRenderer::setMesh(const Mesh& mesh) { setMesh(mesh, boundingSphere(mesh)); }
+
+void ViewRenderer::setMesh(const Mesh& mesh, const BoundingSphere& framing) {
     renderer_->setMesh(mesh);
-    objectSphere_ = boundingSphere(mesh);
+    objectSphere_ = framing;
     hasMesh_ = true;
     ++meshGeneration_;
     key_.reset();
@@ -199,7 +201,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     lastGlFrame_ = frame;  // the next frame with a new G-buffer and this frame may use GLSL
     if (!cpuGBuffer_) {
         auto t = std::chrono::steady_clock::now();
-        cpuGBuffer_ = renderer_->readGBuffer();
+        cpuGBuffer_ = renderer_->readBackGBuffer();
         info.readbackMs = msSince(t);
     }
     auto t = std::chrono::steady_clock::now();
@@ -226,7 +228,7 @@ const GBuffer* ViewRenderer::gbuffer() {
     }
     if (key_->k == 1) {
         if (!cpuGBuffer_) {
-            cpuGBuffer_ = renderer_->readGBuffer();
+            cpuGBuffer_ = renderer_->readBackGBuffer();
         }
         return &*cpuGBuffer_;
     }
@@ -235,7 +237,7 @@ const GBuffer* ViewRenderer::gbuffer() {
         // supersampled one again for the next style-only frame.
         renderer_->renderGBuffer(camera_, objectToWorld_, key_->width, key_->height,
                                  static_cast<CurvatureSource>(key_->curvatureSource), key_->coverageSamples);
-        viewGBuffer_ = renderer_->readGBuffer();
+        viewGBuffer_ = renderer_->readBackGBuffer();
         renderer_->renderGBuffer(camera_, objectToWorld_, key_->width * key_->k, key_->height * key_->k,
                                  static_cast<CurvatureSource>(key_->curvatureSource), key_->coverageSamples);
     }
