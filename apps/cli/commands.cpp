@@ -27,9 +27,11 @@
 #include "primshade/geometry/import.hpp"
 #include "primshade/geometry/preprocess.hpp"
 #include "primshade/geometry/shapes.hpp"
+#include "primshade/image/format.hpp"
 #include "primshade/image/gbuffer.hpp"
 #include "primshade/image/image.hpp"
 #include "primshade/image/plot_raster.hpp"
+#include "primshade/image/video.hpp"
 #include "primshade/render/render.hpp"
 #include "primshade/render/sequence.hpp"
 
@@ -45,8 +47,6 @@ constexpr std::string_view kBuiltin = "builtin:";
 constexpr double kMinFovDeg = 1;
 constexpr double kMaxFovDeg = 170;
 
-enum class OutputFormat { Png, Exr, Pfm };
-
 // A number as a user writes it: the shortest form that reads back the same (95, 0.5, 1e-07).
 std::string formatNumber(double v) {
     char buf[32];
@@ -54,24 +54,27 @@ std::string formatNumber(double v) {
     return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
 }
 
-std::string lower(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return s;
+// The image format of an output name: a usage error for a folder or an unknown extension.
+ImageFormat outputFormat(const fs::path& path) {
+    try {
+        return formatFor(path);
+    } catch (const Error& e) {
+        throw UsageError(e.what());
+    }
 }
 
-OutputFormat outputFormat(const fs::path& path) {
-    const std::string ext = lower(path.extension().string());
-    if (ext == ".png") {
-        return OutputFormat::Png;
+AovFormat aovFormatArg(const std::string& aovDir, const std::string& aovFormat) {
+    if (aovFormat != "pfm" && aovDir.empty()) {
+        throw UsageError("--aov-format " + aovFormat + " is the format of --aov-dir's files: give --aov-dir DIR");
     }
-    if (ext == ".exr") {
-        return OutputFormat::Exr;
+    return aovFormat == "exr" ? AovFormat::Exr : AovFormat::Pfm;
+}
+
+// --quality applies to JPEG: anything else is misuse (it would be ignored).
+void checkQuality(bool given, std::optional<ImageFormat> format) {
+    if (given && format != ImageFormat::Jpeg) {
+        throw UsageError("--quality is the JPEG quality: give an output name ending in .jpg");
     }
-    if (ext == ".pfm") {
-        return OutputFormat::Pfm;
-    }
-    throw UsageError(path.string() + ": unknown output extension \"" + path.extension().string() +
-                     "\" (use .png, .exr or .pfm)");
 }
 
 Style loadStyleArg(const std::string& arg) {
@@ -87,12 +90,17 @@ Style loadStyleArg(const std::string& arg) {
         }
         return parseStyle(*json, arg);
     }
+    // "-s comic": no such file, but a preset of that name.
+    std::error_code ec;
+    if (!fs::exists(arg, ec) && presetStyleJson(arg)) {
+        throw Error(arg + ": no such style file; for the preset, use builtin:" + arg);
+    }
     return loadStyle(arg);
 }
 
-// "WxH" with both sides in [1, kMaxImageSide] and the product within the pixel limit.
+// "WxH" (or "WXH") with both sides in [1, kMaxImageSide] and the product within the pixel limit.
 std::pair<int, int> parseSize(const std::string& text) {
-    const auto x = text.find('x');
+    const auto x = text.find_first_of("xX");
     int w = 0, h = 0;
     const auto parse = [](std::string_view s, int& v) {
         const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -171,14 +179,6 @@ GBuffer loadGBufferArg(const ShadeArgs& args) {
     return readGBuffer(args.gbuffer, options);
 }
 
-void writeImage(const fs::path& path, OutputFormat format, const cpu::ShadedImage& shaded, const FrameUniforms& frame) {
-    switch (format) {
-        case OutputFormat::Png: writePng(path, cpu::encodeDisplay(shaded, frame)); return;
-        case OutputFormat::Exr: writeExr(path, cpu::encodeLinear(shaded, frame, 4)); return;
-        case OutputFormat::Pfm: writePfm(path, cpu::encodeLinear(shaded, frame, 3)); return;
-    }
-}
-
 }  // namespace
 
 // Wall-clock stages of one command, printed with --timings.
@@ -210,35 +210,10 @@ private:
 
 namespace {
 
-// Writes the AOVs (into aovDir, when given), the G-buffer (when given) and the main
-// output, each under a temporary name, renamed at the end with the main output last.
-void writeOutputs(const fs::path& output, OutputFormat format, const std::string& aovDir,
-                  const cpu::ShadedImage& shaded, const FrameUniforms& frame, const GBuffer* gbuffer,
-                  const std::string& gbufferOut) {
-    if (format == OutputFormat::Pfm && frame.transparent != 0) {
-        std::cerr << "primshade: warning: " << output.string()
-                  << ": PFM has no alpha channel; the transparent background is written as premultiplied RGB "
-                     "(black where uncovered); use .exr or .png to keep alpha\n";
-    }
-    OutputSet outputs;
-    for (std::size_t i = 0; i < frame.layers.size() && !aovDir.empty(); ++i) {
-        const std::string stem = "layer" + std::to_string(frame.layers[i].sourceIndex);
-        outputs.write(
-            fs::path(aovDir) / (stem + ".u.pfm"), [&](const fs::path& tmp) { writePfm(tmp, shaded.u[i]); }, true);
-        outputs.write(
-            fs::path(aovDir) / (stem + ".I.pfm"), [&](const fs::path& tmp) { writePfm(tmp, shaded.intensity[i]); },
-            true);
-    }
-    if (gbuffer != nullptr && !gbufferOut.empty()) {
-        outputs.write(gbufferOut, [&](const fs::path& tmp) { writeGBufferExr(tmp, *gbuffer); });
-    }
-    outputs.write(output, [&](const fs::path& tmp) { writeImage(tmp, format, shaded, frame); });
-    outputs.commit();
-}
-
 // The same file named by two outputs (-o, --gbuffer-out, an AOV in --aov-dir) is misuse:
 // one would silently replace the other. Paths are compared after following links.
-void checkDistinctOutputs(const fs::path& output, const std::string& gbufferOut, const std::string& aovDir) {
+void checkDistinctOutputs(const fs::path& output, const std::string& gbufferOut, const std::string& aovDir,
+                          AovFormat aovFormat) {
     const auto canonical = [](const fs::path& p) {
         std::error_code ec;
         const fs::path c = fs::weakly_canonical(resolveOutputPath(p), ec);
@@ -252,21 +227,9 @@ void checkDistinctOutputs(const fs::path& output, const std::string& gbufferOut,
         return;
     }
     const fs::path dir = canonical(aovDir);
-    const auto isAovName = [](const std::string& name) {
-        // layer<i>.u.pfm or layer<i>.I.pfm
-        if (!name.starts_with("layer") || name.size() < 12) {
-            return false;
-        }
-        std::size_t i = 5;
-        while (i < name.size() && std::isdigit(static_cast<unsigned char>(name[i]))) {
-            ++i;
-        }
-        const std::string rest = name.substr(i);
-        return i > 5 && (rest == ".u.pfm" || rest == ".I.pfm");
-    };
     const auto check = [&](const fs::path& p, const char* option) {
         const fs::path c = canonical(p);
-        if (c.parent_path() == dir && isAovName(c.filename().string())) {
+        if (c.parent_path() == dir && isAovFileName(c.filename().string(), aovFormat)) {
             throw UsageError(std::string(option) + " " + p.string() + " is also an AOV file of --aov-dir " + aovDir);
         }
     };
@@ -287,9 +250,15 @@ void checkTime(double time) {
 int runShade(const ShadeArgs& args) {
     StageClock clock;
     const fs::path output = args.output;
-    const OutputFormat format = outputFormat(output);
+    FrameFileSpec spec;
+    spec.output = output;
+    spec.format = outputFormat(output);
+    checkQuality(args.qualityGiven, spec.format);
+    spec.options.jpegQuality = args.quality;
+    spec.aovDir = args.aovDir;
+    spec.aovFormat = aovFormatArg(args.aovDir, args.aovFormat);
     checkTime(args.time);
-    checkDistinctOutputs(output, "", args.aovDir);
+    checkDistinctOutputs(output, "", args.aovDir, spec.aovFormat);
     const Style style = loadStyleArg(args.style.empty() ? "builtin:default" : args.style);
     clock.mark("style");
     const GBuffer gbuffer = loadGBufferArg(args);
@@ -303,7 +272,16 @@ int runShade(const ShadeArgs& args) {
     const cpu::ShadedImage shaded =
         args.reference ? cpu::shadeReference(gbuffer, frame, options) : cpu::shade(gbuffer, frame, options);
     clock.mark("shade");
-    writeOutputs(output, format, args.aovDir, shaded, frame, nullptr, "");
+    // The whole image as one band (render writes many).
+    RenderBand band;
+    band.rows = gbuffer.height;
+    band.frame = &frame;
+    band.color = &shaded.color;
+    band.u = &shaded.u;
+    band.intensity = &shaded.intensity;
+    FrameFiles files(spec, gbuffer.width, gbuffer.height);
+    files.band(band);
+    files.commit();
     clock.mark("encode+write");
 
     if (args.timings) {
@@ -319,34 +297,70 @@ int runShade(const ShadeArgs& args) {
 
 namespace {
 
-// "AZ,EL,D" (degrees, degrees, bounding-sphere radii or "auto").
-void parseCamera(const std::string& text, OrbitParams& params) {
+// Comma-separated finite numbers ("1,2.5,-3"); nothing when a part is not one.
+std::optional<std::vector<double>> parseNumbers(const std::string& text) {
+    std::vector<double> out;
+    std::size_t pos = 0;
+    while (true) {
+        const std::size_t end = std::min(text.find(',', pos), text.size());
+        const std::string part = text.substr(pos, end - pos);
+        char* stop = nullptr;
+        const double v = std::strtod(part.c_str(), &stop);
+        if (part.empty() || stop != part.c_str() + part.size() || !std::isfinite(v)) {
+            return std::nullopt;
+        }
+        out.push_back(v);
+        if (end == text.size()) {
+            return out;
+        }
+        pos = end + 1;
+    }
+}
+
+// "AZ,EL" or "AZ,EL,D" (degrees, degrees, bounding-sphere radii or "auto"; omitted: auto).
+// A perspective camera may be inside the bounding sphere (D <= 1: a close-up); an
+// orthographic one sees the whole sphere, so its D is outside it.
+void parseCamera(const std::string& text, bool orthographic, OrbitParams& params) {
     const auto c1 = text.find(',');
     const auto c2 = c1 == std::string::npos ? std::string::npos : text.find(',', c1 + 1);
-    const auto number = [&](const std::string& part, double& out) {
-        char* end = nullptr;
-        out = std::strtod(part.c_str(), &end);
-        return !part.empty() && end == part.c_str() + part.size() && std::isfinite(out);
-    };
-    double az = 0, el = 0, dist = 0;
-    const std::string dPart = c2 == std::string::npos ? "" : text.substr(c2 + 1);
-    if (c2 == std::string::npos || !number(text.substr(0, c1), az) || !number(text.substr(c1 + 1, c2 - c1 - 1), el) ||
-        (dPart != "auto" && !number(dPart, dist))) {
-        throw UsageError("--camera \"" + text + "\": expected AZ,EL,D in degrees, degrees and radii (D may be auto)");
+    const std::string dPart = c2 == std::string::npos ? "auto" : text.substr(c2 + 1);
+    const auto angles = parseNumbers(text.substr(0, c2));
+    const auto dist = dPart == "auto" ? std::optional<std::vector<double>>() : parseNumbers(dPart);
+    if (!angles || angles->size() != 2 || (dPart != "auto" && (!dist || dist->size() != 1))) {
+        throw UsageError("--camera \"" + text +
+                         "\": expected AZ,EL or AZ,EL,D in degrees, degrees and radii (D may be auto)");
     }
+    const double el = (*angles)[1];
     if (el < -90 || el > 90) {
         throw UsageError("--camera: elevation " + formatNumber(el) + " is outside [-90, 90]");
     }
-    params.azimuthDeg = az;
+    params.azimuthDeg = (*angles)[0];
     params.elevationDeg = el;
-    if (dPart == "auto") {
+    if (!dist) {
         params.distanceRadii.reset();
-    } else {
-        if (!(dist > 1.0)) {
-            throw UsageError("--camera: distance " + dPart + " must be more than 1 radius (outside the scene)");
-        }
-        params.distanceRadii = dist;
+        return;
     }
+    const double d = dist->front();
+    if (orthographic && !(d > 1.0)) {
+        throw UsageError("--camera: distance " + dPart +
+                         ": an --ortho camera sees the whole scene from outside it (more than 1 radius); for a "
+                         "close-up, leave out --ortho and give a distance of 1 or less, or a narrower --fov");
+    }
+    if (!(d > 0.0)) {
+        throw UsageError("--camera: distance " + dPart +
+                         " must be more than 0 radii (1 is the bounding sphere's surface; less is a close-up from "
+                         "inside it)");
+    }
+    params.distanceRadii = d;
+}
+
+// "X,Y,Z" in world units.
+Vec3d parsePan(const std::string& text) {
+    const auto v = parseNumbers(text);
+    if (!v || v->size() != 3) {
+        throw UsageError("--pan \"" + text + "\": expected X,Y,Z in world units (added to the orbit centre)");
+    }
+    return {(*v)[0], (*v)[1], (*v)[2]};
 }
 
 }  // namespace
@@ -354,18 +368,33 @@ void parseCamera(const std::string& text, OrbitParams& params) {
 int runRender(const RenderArgs& args) {
     StageClock clock;
     const fs::path output = args.output;
+    // An image (a still or a sequence's frames) of a known format, before any work; a
+    // video's name is checkSequenceArgs'.
+    const std::optional<VideoFormat> video = videoFormatFor(output);
+    std::optional<ImageFormat> format;
+    if (!video) {
+        format = outputFormat(output);
+    }
     checkSequenceArgs(args);
-    if (args.frames.empty()) {
-        (void)outputFormat(output);  // a usage error for an unknown extension, before any work
+    checkQuality(args.qualityGiven, format);
+    if (args.crf && video != VideoFormat::Mp4) {
+        throw UsageError("--crf is the H.264 quality of an MP4 video: give -o NAME.mp4 with --frames");
     }
     checkTime(args.time);
-    if (!args.gbufferOut.empty() && lower(fs::path(args.gbufferOut).extension().string()) != ".exr") {
+    if (!args.gbufferOut.empty() && toLower(fs::path(args.gbufferOut).extension().string()) != ".exr") {
         throw UsageError("--gbuffer-out " + args.gbufferOut + ": the G-buffer is written as OpenEXR (.exr)");
     }
-    checkDistinctOutputs(output, args.gbufferOut, args.aovDir);
+    const AovFormat aovFormat = aovFormatArg(args.aovDir, args.aovFormat);
+    checkDistinctOutputs(output, args.gbufferOut, args.aovDir, aovFormat);
     RenderSettings settings;
     std::tie(settings.width, settings.height) = parseSize(args.size);
-    parseCamera(args.camera, settings.camera);
+    parseCamera(args.camera, args.ortho, settings.camera);
+    if (!args.pan.empty()) {
+        if (args.cameraFromFile) {
+            throw UsageError("--pan moves the orbit camera's centre: not with --camera-from-file");
+        }
+        settings.pan = parsePan(args.pan);
+    }
     if (!(args.fov >= kMinFovDeg && args.fov <= kMaxFovDeg)) {
         throw UsageError("--fov " + formatNumber(args.fov) + ": the field of view must be " + formatNumber(kMinFovDeg) +
                          " to " + formatNumber(kMaxFovDeg) + " degrees");
@@ -416,8 +445,8 @@ int runRender(const RenderArgs& args) {
     const Mesh scene = input.meshAt(args.time);
     clock.mark("load+preprocess");
     if (args.cameraFromFile) {
-        settings.view = input.cameraAt(args.time, static_cast<double>(settings.width) / settings.height,
-                                       upAxisTransform(settings.up));
+        settings.view = fileCamera(input, args.meshes, args.time, static_cast<double>(settings.width) / settings.height,
+                                   settings.up);
     }
     SceneRenderer renderer;
     clock.mark("GL context");
@@ -425,7 +454,14 @@ int runRender(const RenderArgs& args) {
     clock.mark("upload");
     // Band by band into the files (RenderSettings::maxBandPixels): an 8K frame is never held whole.
     double writeMs = 0;
-    const RenderResult result = renderToFiles(renderer, style, settings, output, args.aovDir, args.gbufferOut, writeMs);
+    FrameFileSpec spec;
+    spec.output = output;
+    spec.format = *format;
+    spec.options.jpegQuality = args.quality;
+    spec.aovDir = args.aovDir;
+    spec.aovFormat = aovFormat;
+    spec.gbufferOut = args.gbufferOut;
+    const RenderResult result = renderToFiles(renderer, style, settings, spec, writeMs);
     clock.mark("render+write");
 
     if (args.timings) {
@@ -506,7 +542,7 @@ int runPresets(const PresetsArgs& args) {
 
 int runPlot(const PlotArgs& args) {
     const fs::path output = args.output;
-    if (outputFormat(output) != OutputFormat::Png) {
+    if (outputFormat(output) != ImageFormat::Png) {
         throw UsageError(output.string() + ": plot writes a PNG image (.png)");
     }
     checkTime(args.time);

@@ -20,6 +20,9 @@ struct ShadeArgs {
     std::string style;
     std::string output;
     std::string aovDir;
+    std::string aovFormat = "pfm";  // --aov-format: pfm (a file per layer and plane) or exr (one multilayer file)
+    int quality = 90;               // --quality: JPEG output, 1-100
+    bool qualityGiven = false;
     std::string size;
     double time = 0;
     int threads = 0;
@@ -38,6 +41,7 @@ struct RenderArgs {
     std::string output;
     std::string size;
     std::string camera;
+    std::string pan;                    // --pan X,Y,Z: world units added to the orbit centre (RenderSettings::pan)
     std::string up;                     // "auto" (the file's own), "y" or "z"
     std::optional<double> creaseAngle;  // --crease-angle DEG
     bool flat = false;                  // --flat
@@ -48,7 +52,11 @@ struct RenderArgs {
     int coverageSamples = 4;  // --coverage-samples: 1 (hard edges), 4 or 8
     bool noSmooth = false;
     std::string aovDir;
+    std::string aovFormat = "pfm";  // --aov-format
     std::string gbufferOut;
+    int quality = 90;  // --quality: JPEG stills and frames, 1-100
+    bool qualityGiven = false;
+    std::optional<int> crf;  // --crf: MP4 videos (libx264), 0-51
     double time = 0;
     bool quiet = false;
     bool timings = false;

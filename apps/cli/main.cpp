@@ -35,10 +35,21 @@ int main(int argc, char** argv) {
         ->required();
     shadeCmd->add_option("-s,--style", shadeArgs.style,
                          "Style file (.json) or builtin:<preset>; default builtin:default");
-    shadeCmd->add_option("-o,--output", shadeArgs.output, "Output image: .png (sRGB 8-bit), .exr or .pfm (linear)")
+    shadeCmd
+        ->add_option("-o,--output", shadeArgs.output, "Output image: .png or .jpg (sRGB 8-bit), .exr or .pfm (linear)")
         ->required();
+    auto* shadeQuality = shadeCmd->add_option("--quality", shadeArgs.quality, "JPEG quality of a .jpg output, 1-100")
+                             ->default_val(90)
+                             ->check(CLI::Range(1, 100));
     shadeCmd->add_option("--aov-dir", shadeArgs.aovDir,
-                         "Also write layer<i>.u.pfm and layer<i>.I.pfm per enabled layer into this folder");
+                         "Also write the AOVs (u and I per enabled layer) into this folder: layer<i>.u.pfm and "
+                         "layer<i>.I.pfm, or with --aov-format exr one aovs.exr");
+    shadeCmd
+        ->add_option("--aov-format", shadeArgs.aovFormat,
+                     "pfm (a file per layer and plane) or exr (one multilayer OpenEXR, channels layer<i>.u and "
+                     "layer<i>.I, for compositors)")
+        ->default_val("pfm")
+        ->check(CLI::IsMember({"pfm", "exr"}));
     shadeCmd->add_option("--time", shadeArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
     shadeCmd->add_option("--size", shadeArgs.size, "Size WxH of builtin:shapes (a G-buffer file has its own)")
         ->default_val("1280x720");
@@ -70,15 +81,26 @@ int main(int argc, char** argv) {
     renderCmd->add_option("-s,--style", renderArgs.style,
                           "Style file (.json) or builtin:<preset>; default builtin:default");
     renderCmd
-        ->add_option(
-            "-o,--output", renderArgs.output,
-            "Output image: .png, .exr or .pfm; with --frames a name with # (out_####.png) or a video (.mp4, .gif)")
+        ->add_option("-o,--output", renderArgs.output,
+                     "Output image: .png, .jpg, .exr or .pfm; with --frames a name with # (out_####.png) or a video "
+                     "(.mp4, .gif)")
         ->required();
-    renderCmd->add_option("--size", renderArgs.size, "Image size WxH")->default_val("1280x720");
+    auto* renderQuality =
+        renderCmd->add_option("--quality", renderArgs.quality, "JPEG quality of .jpg images and frames, 1-100")
+            ->default_val(90)
+            ->check(CLI::Range(1, 100));
+    renderCmd
+        ->add_option("--crf", renderArgs.crf,
+                     "H.264 constant rate factor of an .mp4 video: 0 (lossless) to 51 (smallest); default 18")
+        ->check(CLI::Range(0, 51));
+    renderCmd->add_option("--size", renderArgs.size, "Image size WxH (or WXH)")->default_val("1280x720");
     renderCmd
         ->add_option("--camera", renderArgs.camera,
-                     "Orbit camera AZ,EL,D: degrees, degrees, bounding-sphere radii or auto")
+                     "Orbit camera AZ,EL[,D]: degrees, degrees, distance in bounding-sphere radii or auto (omitted: "
+                     "auto, the scene fits); a D of 1 or less puts the camera inside the sphere, for close-ups")
         ->default_val("30,20,auto");
+    renderCmd->add_option("--pan", renderArgs.pan,
+                          "X,Y,Z: world units added to the orbit centre (the editor's pan; the camera moves with it)");
     renderCmd
         ->add_option("--up", renderArgs.up,
                      "The files' up axis: auto (what the file says: FBX metadata, Blender Z, else Y), y or z")
@@ -109,16 +131,25 @@ int main(int argc, char** argv) {
                             "Do not smooth hard steps and constant ramps over a pixel (on by default, as in shade)");
     renderCmd->add_flag("--smooth", smoothAlias, "Accepted for compatibility: smoothing is on by default")
         ->excludes(renderNoSmooth);
-    renderCmd->add_option("--aov-dir", renderArgs.aovDir, "Also write layer<i>.u.pfm and layer<i>.I.pfm");
+    renderCmd->add_option("--aov-dir", renderArgs.aovDir,
+                          "Also write the AOVs (u and I per enabled layer) into this folder: layer<i>.u.pfm and "
+                          "layer<i>.I.pfm, or with --aov-format exr one aovs.exr");
+    renderCmd
+        ->add_option("--aov-format", renderArgs.aovFormat,
+                     "pfm (a file per layer and plane) or exr (one multilayer OpenEXR, channels layer<i>.u and "
+                     "layer<i>.I, for compositors)")
+        ->default_val("pfm")
+        ->check(CLI::IsMember({"pfm", "exr"}));
     renderCmd->add_option("--gbuffer-out", renderArgs.gbufferOut,
                           "Also write the G-buffer as OpenEXR, for shade: one sample per pixel at the output size "
                           "(with --samples N, the pixel centres' sample), A the coverage of --coverage-samples");
     auto* renderTime =
         renderCmd->add_option("--time", renderArgs.time, "Time in seconds for time-driven curves and animated files")
             ->default_val(0.0);
-    renderCmd->add_option("--frames", renderArgs.frames,
-                          "Render frames FIRST:LAST (inclusive) at time frame/fps; -o names a sequence with '#' for "
-                          "the zero-padded frame number (out_####.png, .exr, .pfm) or a video (.mp4, .gif, by ffmpeg)");
+    renderCmd->add_option(
+        "--frames", renderArgs.frames,
+        "Render frames FIRST:LAST (inclusive) at time frame/fps; -o names a sequence with '#' for "
+        "the zero-padded frame number (out_####.png, .jpg, .exr, .pfm) or a video (.mp4, .gif, by ffmpeg)");
     renderCmd->add_option("--fps", renderArgs.fps, "Frames per second of --frames")->default_val(24.0);
     renderCmd
         ->add_option("--turntable", renderArgs.turntable,
@@ -175,6 +206,8 @@ int main(int argc, char** argv) {
     }
 
     shadeArgs.sizeGiven = shadeCmd->count("--size") > 0;
+    shadeArgs.qualityGiven = shadeQuality->count() > 0;
+    renderArgs.qualityGiven = renderQuality->count() > 0;
     try {
         if (*shadeCmd) {
             return primshade::cli::runShade(shadeArgs);

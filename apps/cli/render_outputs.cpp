@@ -1,17 +1,10 @@
 #include "apps/cli/render_outputs.hpp"
 
-#include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <iostream>
-#include <memory>
-#include <utility>
-#include <vector>
 
 #include "primshade/core/error.hpp"
-#include "primshade/core/file_io.hpp"
 #include "primshade/cpu/shade.hpp"
-#include "primshade/image/row_writer.hpp"
 
 namespace primshade::cli {
 
@@ -19,115 +12,153 @@ namespace fs = std::filesystem;
 
 namespace {
 
-enum class Kind { Png, Exr, Pfm };
-
-Kind kindOf(const fs::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext == ".exr" ? Kind::Exr : ext == ".pfm" ? Kind::Pfm : Kind::Png;
+double msSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace
 
-RenderResult renderToFiles(SceneRenderer& renderer, const Style& style, const RenderSettings& settings,
-                           const fs::path& output, const std::string& aovDir, const std::string& gbufferOut,
-                           double& writeMs) {
-    const Kind kind = kindOf(output);
-    const int W = settings.width, H = settings.height;
-    // Declared before the writers: destroyed after them, so a failure closes every file
-    // before its temporary is removed.
-    OutputSet outputs;
-    std::vector<std::pair<std::string, std::string>> names;  // temporary, the user's name
-    std::vector<std::unique_ptr<RowWriter>> aovU, aovI;
-    fs::path gbufferTemporary, imageTemporary;
-    std::unique_ptr<GBufferRowWriter> gbuffer;
-    std::unique_ptr<RowWriter> image;
-    ImageF encoded;  // one band's file values, reused
+void encodeFor(ImageFormat format, const ImageF& color, const FrameUniforms& frame, ImageF& out) {
+    if (storesDisplayValues(format)) {
+        cpu::encodeDisplay(color, frame, out);
+    } else {
+        cpu::encodeLinear(color, frame, format == ImageFormat::Pfm ? 3 : 4, out);
+    }
+}
 
+FrameFiles::FrameFiles(FrameFileSpec spec, int width, int height)
+    : spec_(std::move(spec)), width_(width), height_(height) {}
+
+FrameFiles::~FrameFiles() = default;
+
+void FrameFiles::rethrowWithUserNames(const std::exception& e) const {
+    // The user's names for the temporaries in the message.
+    std::string message = e.what();
+    for (const auto& [from, to] : names_) {
+        for (std::size_t at = message.find(from); at != std::string::npos; at = message.find(from, at + to.size())) {
+            message.replace(at, from.size(), to);
+        }
+    }
+    throw Error(message);
+}
+
+// On the first band, when the frame is known: every output is registered, in the order
+// they are renamed (AOVs, G-buffer, the image last).
+void FrameFiles::open(const FrameUniforms& frame) {
     const auto add = [&](const fs::path& finalPath, bool createParent) {
-        fs::path tmp = outputs.add(finalPath, createParent);
-        names.emplace_back(tmp.string(), finalPath.string());
+        fs::path tmp = outputs_.add(finalPath, createParent);
+        names_.emplace_back(tmp.string(), finalPath.string());
         return tmp;
     };
-    // On the first band, when the frame is known: every output is registered, in the
-    // order they are renamed (AOVs, G-buffer, the image last).
-    const auto open = [&](const FrameUniforms& frame) {
-        if (kind == Kind::Pfm && frame.transparent != 0) {
-            std::cerr << "primshade: warning: " << output.string()
-                      << ": PFM has no alpha channel; the transparent background is written as premultiplied RGB "
-                         "(black where uncovered); use .exr or .png to keep alpha\n";
+    if (spec_.warnNoAlpha && frame.transparent != 0) {
+        if (const std::string w = noAlphaWarning(spec_.output); !w.empty()) {
+            std::cerr << "primshade: warning: " << w << "\n";
         }
-        for (std::size_t i = 0; i < frame.layers.size() && !aovDir.empty(); ++i) {
-            const std::string stem = "layer" + std::to_string(frame.layers[i].sourceIndex);
-            aovU.push_back(openPfmRows(add(fs::path(aovDir) / (stem + ".u.pfm"), true), W, H, 1));
-            aovI.push_back(openPfmRows(add(fs::path(aovDir) / (stem + ".I.pfm"), true), W, H, 1));
+    }
+    if (!spec_.aovDir.empty() && spec_.aovFormat == AovFormat::Pfm) {
+        for (const LayerUniforms& layer : frame.layers) {
+            for (const AovPlane plane : {AovPlane::U, AovPlane::Intensity}) {
+                aovPfm_.push_back(openPfmRows(
+                    add(fs::path(spec_.aovDir) / aovPfmFileName(layer.sourceIndex, plane), true), width_, height_, 1));
+            }
         }
-        if (!gbufferOut.empty()) {
-            gbufferTemporary = add(gbufferOut, false);  // opened with the first G-buffer band
+    } else if (!spec_.aovDir.empty() && !frame.layers.empty()) {
+        std::vector<std::string> channels;
+        for (const LayerUniforms& layer : frame.layers) {
+            channels.push_back(aovChannelName(layer.sourceIndex, AovPlane::U));
+            channels.push_back(aovChannelName(layer.sourceIndex, AovPlane::Intensity));
         }
-        imageTemporary = add(output, false);
-        const int channels = kind == Kind::Pfm ? 3 : kind == Kind::Exr || frame.transparent != 0 ? 4 : 3;
-        image = kind == Kind::Png   ? openPngRows(imageTemporary, W, H, channels)
-                : kind == Kind::Exr ? openExrRows(imageTemporary, W, H, channels)
-                                    : openPfmRows(imageTemporary, W, H, channels);
-    };
-    writeMs = 0;
-    const auto band = [&](const RenderBand& b) {
-        const auto start = std::chrono::steady_clock::now();
+        aovExr_ = openExrRows(add(fs::path(spec_.aovDir) / kAovExrFileName, true), width_, height_, channels);
+    }
+    if (!spec_.gbufferOut.empty()) {
+        gbufferTemporary_ = add(spec_.gbufferOut, false);  // opened with the first G-buffer band
+    }
+    const bool transparent = frame.transparent != 0;
+    const int channels = storesDisplayValues(spec_.format) ? (transparent ? 4 : 3) : fileChannels(spec_.format, true);
+    image_ = openImageRows(add(spec_.output, false), spec_.format, width_, height_, channels, spec_.options);
+}
+
+void FrameFiles::band(const RenderBand& b) {
+    const auto start = std::chrono::steady_clock::now();
+    try {
         const FrameUniforms& frame = *b.frame;
-        if (!image) {
+        if (!image_) {
             open(frame);
         }
         if (b.u != nullptr && b.intensity != nullptr) {
-            for (std::size_t i = 0; i < aovU.size() && i < b.u->size(); ++i) {
-                aovU[i]->write((*b.u)[i], b.first, b.rows);
-                aovI[i]->write((*b.intensity)[i], b.first, b.rows);
+            const std::size_t layers = std::min(b.u->size(), b.intensity->size());
+            for (std::size_t i = 0; i < aovPfm_.size() / 2 && i < layers; ++i) {
+                aovPfm_[2 * i]->write((*b.u)[i], b.first, b.rows);
+                aovPfm_[2 * i + 1]->write((*b.intensity)[i], b.first, b.rows);
+            }
+            if (aovExr_ && layers > 0) {
+                // Interleaved: layer<i>.u, layer<i>.I, ... in the order the writer was opened with.
+                const int ch = static_cast<int>(2 * layers);
+                if (aovBand_.width != width_ || aovBand_.height != b.rows || aovBand_.channels != ch) {
+                    aovBand_ = ImageF(width_, b.rows, ch);
+                }
+                for (int y = 0; y < b.rows; ++y) {
+                    float* dst = aovBand_.row(y);
+                    for (std::size_t i = 0; i < layers; ++i) {
+                        const float* u = (*b.u)[i].row(b.first + y);
+                        const float* in = (*b.intensity)[i].row(b.first + y);
+                        for (int x = 0; x < width_; ++x) {
+                            dst[static_cast<std::size_t>(x) * ch + 2 * i] = u[x];
+                            dst[static_cast<std::size_t>(x) * ch + 2 * i + 1] = in[x];
+                        }
+                    }
+                }
+                aovExr_->write(aovBand_, 0, b.rows);
             }
         }
-        if (b.gbuffer != nullptr && !gbufferTemporary.empty()) {
-            if (!gbuffer) {
-                gbuffer = openGBufferExrRows(gbufferTemporary, W, H, *b.gbuffer);
+        if (b.gbuffer != nullptr && !gbufferTemporary_.empty()) {
+            if (!gbuffer_) {
+                gbuffer_ = openGBufferExrRows(gbufferTemporary_, width_, height_, *b.gbuffer);
             }
-            gbuffer->write(*b.gbuffer, b.first, b.rows);
+            gbuffer_->write(*b.gbuffer, b.first, b.rows);
         }
         if (b.color != nullptr) {
-            switch (kind) {
-                case Kind::Png: cpu::encodeDisplay(*b.color, frame, encoded); break;
-                case Kind::Exr: cpu::encodeLinear(*b.color, frame, 4, encoded); break;
-                case Kind::Pfm: cpu::encodeLinear(*b.color, frame, 3, encoded); break;
-            }
-            image->write(encoded, b.first, b.rows);
+            encodeFor(spec_.format, *b.color, frame, encoded_);
+            image_->write(encoded_, b.first, b.rows);
         }
-        writeMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    };
-    try {
-        RenderResult result = renderer.renderBands(style, settings, band);
-        const auto start = std::chrono::steady_clock::now();
-        for (std::size_t i = 0; i < aovU.size(); ++i) {
-            aovU[i]->finish();
-            aovI[i]->finish();
-        }
-        if (gbuffer) {
-            gbuffer->finish();
-        }
-        image->finish();
-        outputs.commit();
-        writeMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-        return result;
     } catch (const StyleError&) {
         throw;
     } catch (const Error& e) {
-        // The user's names for the temporaries in the message.
-        std::string message = e.what();
-        for (const auto& [from, to] : names) {
-            for (std::size_t at = message.find(from); at != std::string::npos;
-                 at = message.find(from, at + to.size())) {
-                message.replace(at, from.size(), to);
-            }
-        }
-        throw Error(message);
+        rethrowWithUserNames(e);
     }
+    writeMs_ += msSince(start);
+}
+
+void FrameFiles::commit() {
+    const auto start = std::chrono::steady_clock::now();
+    try {
+        if (!image_) {
+            throw Error(spec_.output.string() + ": no rows were rendered");
+        }
+        for (const auto& w : aovPfm_) {
+            w->finish();
+        }
+        if (aovExr_) {
+            aovExr_->finish();
+        }
+        if (gbuffer_) {
+            gbuffer_->finish();
+        }
+        image_->finish();
+        outputs_.commit();
+    } catch (const Error& e) {
+        rethrowWithUserNames(e);
+    }
+    writeMs_ += msSince(start);
+}
+
+RenderResult renderToFiles(SceneRenderer& renderer, const Style& style, const RenderSettings& settings,
+                           const FrameFileSpec& spec, double& writeMs) {
+    FrameFiles files(spec, settings.width, settings.height);
+    RenderResult result = renderer.renderBands(style, settings, [&](const RenderBand& b) { files.band(b); });
+    files.commit();
+    writeMs = files.writeMs();
+    return result;
 }
 
 }  // namespace primshade::cli

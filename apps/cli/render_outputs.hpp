@@ -1,23 +1,76 @@
-// `primshade render`'s files written band by band as the frame is rendered
-// (SceneRenderer::renderBands), so that no output is ever held whole in memory.
+// The files of one frame (the image, its AOVs and its G-buffer), written band by band as
+// the frame is rendered (SceneRenderer::renderBands), so that no output is ever held
+// whole in memory. `shade` writes its one band, `render` many, a sequence one per frame.
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "primshade/core/file_io.hpp"
 #include "primshade/core/style.hpp"
+#include "primshade/image/format.hpp"
+#include "primshade/image/row_writer.hpp"
 #include "primshade/render/render.hpp"
 
 namespace primshade::cli {
 
-// Renders one frame into the AOVs (into aovDir, when not empty: layer<i>.u.pfm and
-// layer<i>.I.pfm), the G-buffer (gbufferOut, when not empty) and the image `output`
-// (.png, .exr or .pfm, checked by the caller), each written to a temporary and renamed at
-// the end, the image last; a failure leaves none of them. Errors name the user's paths.
-// The result has the frame, backend and timings (no image); writeMs: the time spent encoding and
-// writing.
+// What one frame writes.
+struct FrameFileSpec {
+    std::filesystem::path output;  // the image, of `format`
+    ImageFormat format = ImageFormat::Png;
+    ImageWriteOptions options;
+    std::string aovDir;  // not empty: the AOVs of every enabled layer into this folder
+    AovFormat aovFormat = AovFormat::Pfm;
+    std::string gbufferOut;   // not empty: the G-buffer as OpenEXR
+    bool warnNoAlpha = true;  // print noAlphaWarning for a transparent frame in a format without alpha
+};
+
+// Each file is written to a temporary and renamed by commit(), the image last; a failure
+// (or destruction before commit) leaves none of them. Errors name the user's paths.
+class FrameFiles {
+public:
+    FrameFiles(FrameFileSpec spec, int width, int height);
+    ~FrameFiles();
+    FrameFiles(const FrameFiles&) = delete;
+    FrameFiles& operator=(const FrameFiles&) = delete;
+
+    // A band of the frame (its rows in order); the first one registers and opens the files.
+    void band(const RenderBand& band);
+    // Completes every file and renames them onto their names.
+    void commit();
+    double writeMs() const { return writeMs_; }
+
+private:
+    void open(const FrameUniforms& frame);
+    [[noreturn]] void rethrowWithUserNames(const std::exception& e) const;
+
+    FrameFileSpec spec_;
+    int width_, height_;
+    // Declared before the writers: destroyed after them, so a failure closes every file
+    // before its temporary is removed.
+    OutputSet outputs_;
+    std::vector<std::pair<std::string, std::string>> names_;  // temporary, the user's name
+    std::vector<std::unique_ptr<RowWriter>> aovPfm_;          // u, I per layer (AovFormat::Pfm)
+    std::unique_ptr<RowWriter> aovExr_;                       // every layer's u and I (AovFormat::Exr)
+    std::filesystem::path gbufferTemporary_;
+    std::unique_ptr<GBufferRowWriter> gbuffer_;
+    std::unique_ptr<RowWriter> image_;
+    ImageF encoded_;  // one band's file values, reused
+    ImageF aovBand_;  // one band of the multilayer AOV file, reused
+    double writeMs_ = 0;
+};
+
+// The colour of a frame (RenderBand::color, ShadedImage::color: the blend space) as a file
+// of `format` stores it, into `out`: display values for PNG and JPEG (RGBA over a
+// transparent background), linear RGBA for EXR, linear RGB for PFM.
+void encodeFor(ImageFormat format, const ImageF& color, const FrameUniforms& frame, ImageF& out);
+
+// Renders one frame into the files of `spec`. The result has the frame, backend and
+// timings (no image); writeMs: the time spent encoding and writing.
 RenderResult renderToFiles(SceneRenderer& renderer, const Style& style, const RenderSettings& settings,
-                           const std::filesystem::path& output, const std::string& aovDir,
-                           const std::string& gbufferOut, double& writeMs);
+                           const FrameFileSpec& spec, double& writeMs);
 
 }  // namespace primshade::cli

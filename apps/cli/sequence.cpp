@@ -1,6 +1,6 @@
 // `primshade render --frames A:B`: one SceneRenderer (one GL context, the mesh uploaded
 // once, programs compiled once) renders every frame; each frame goes to its own file
-// (PNG, EXR or PFM named by the '#' pattern) or into one video through ffmpeg. Progress on
+// (PNG, JPEG, EXR or PFM named by the '#' pattern) or into one video through ffmpeg. Progress on
 // stderr; SIGINT and SIGTERM stop after the frame being written, so only whole frames and
 // a finished video carry final names. Each frame's encode and write overlaps the next
 // frame's render (one frame in flight).
@@ -15,8 +15,10 @@
 #include <future>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <optional>
 
+#include "apps/cli/render_outputs.hpp"
 #include "apps/cli/sequence.hpp"
 
 #include "primshade/core/error.hpp"
@@ -26,6 +28,7 @@
 #include "primshade/geometry/animation.hpp"
 #include "primshade/geometry/preprocess.hpp"
 #include "primshade/geometry/shapes.hpp"
+#include "primshade/image/format.hpp"
 #include "primshade/image/image.hpp"
 #include "primshade/image/video.hpp"
 #include "primshade/render/sequence.hpp"
@@ -116,23 +119,16 @@ private:
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-void writeFrame(const fs::path& path, const RenderResult& result) {
-    OutputSet outputs;
-    std::string ext = path.extension().string();
-    for (char& c : ext) {
-        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    }
-    // write(): an error names the user's file, not the temporary.
-    outputs.write(path, [&](const fs::path& tmp) {
-        if (ext == ".png") {
-            writePng(tmp, cpu::encodeDisplay(result.image, result.frame));
-        } else if (ext == ".exr") {
-            writeExr(tmp, cpu::encodeLinear(result.image, result.frame, 4));
-        } else {
-            writePfm(tmp, cpu::encodeLinear(result.image, result.frame, 3));
-        }
-    });
-    outputs.commit();
+// One frame's image, written as one band through the outputs of a still (atomic; errors
+// name the user's file).
+void writeFrame(FrameFileSpec spec, const RenderResult& result) {
+    RenderBand band;
+    band.rows = result.image.color.height;
+    band.frame = &result.frame;
+    band.color = &result.image.color;
+    FrameFiles files(std::move(spec), result.image.color.width, result.image.color.height);
+    files.band(band);
+    files.commit();
 }
 
 // The smallest sphere of this simple kind holding both.
@@ -232,6 +228,42 @@ ViewParams SceneInput::cameraAt(double time, double aspect, const Mat4d& objectT
     return v;
 }
 
+ViewParams fileCamera(const SceneInput& input, const std::vector<std::string>& meshes, double time, double aspect,
+                      UpAxis up) {
+    const Mat4d toWorld = upAxisTransform(up);
+    const ViewParams v = input.cameraAt(time, aspect, toWorld);
+    const BoundingSphere object = input.framing();
+    const Vec3d centre = transformPoint(object.center, toWorld);
+    const auto finite = [](const Vec3d& p) {
+        return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+    };
+    char at[32];
+    std::snprintf(at, sizeof at, "%g s", time);
+    const std::string where = (meshes.empty() ? std::string("the built-in scene") : meshes.front()) +
+                              ": --camera-from-file: the file's camera at " + at;
+    if (!finite(v.eye) || !finite(v.forward) || !finite(v.up) || !(v.fovY > 0 && v.fovY < std::numbers::pi)) {
+        throw Error(where +
+                    " is not a usable camera (its position, direction or field of view is not finite); "
+                    "use --camera AZ,EL,D instead");
+    }
+    const Vec3d d{centre[0] - v.eye[0], centre[1] - v.eye[1], centre[2] - v.eye[2]};
+    const double dist = std::sqrt(dot(d, d));
+    if (dist > object.radius) {
+        // The angle from the view direction to the sphere's nearest edge against the
+        // half-angle of the image's diagonal.
+        const double tanY = std::tan(v.fovY / 2);
+        const double halfDiagonal = std::atan(std::sqrt(tanY * tanY * (1 + aspect * aspect)));
+        const double toCentre = std::acos(std::clamp(dot(d, v.forward) / dist, -1.0, 1.0));
+        if (toCentre - std::asin(object.radius / dist) > halfDiagonal) {
+            char away[32];
+            std::snprintf(away, sizeof away, "%.0f", toCentre * 180 / std::numbers::pi);
+            throw Error(where + " does not see the scene (it looks " + away +
+                        " degrees away from it), so the picture would be blank; use --camera AZ,EL,D instead");
+        }
+    }
+    return v;
+}
+
 void checkSequenceArgs(const RenderArgs& args) {
     const fs::path output = args.output;
     const bool video = videoFormatFor(output).has_value();
@@ -295,17 +327,30 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
     renderer.setMesh(scene, input.framing());
     const double aspect = static_cast<double>(settings.width) / settings.height;
     std::unique_ptr<VideoWriter> writer;
+    // A file's camera that sees nothing is an error before any frame (not blank frames).
+    if (args.cameraFromFile) {
+        for (int frame = range.first; frame <= range.last; ++frame) {
+            (void)fileCamera(input, args.meshes, frameTime(frame, args.fps), aspect, settings.up);
+        }
+    }
     if (video) {
-        writer = std::make_unique<VideoWriter>(output, *video, settings.width, settings.height, args.fps);
+        VideoOptions videoOptions;
+        if (args.crf) {
+            videoOptions.crf = *args.crf;
+        }
+        writer = std::make_unique<VideoWriter>(output, *video, settings.width, settings.height, args.fps, videoOptions);
     }
     // Alpha that the output cannot hold: said once, before the frames (as for a still).
-    const bool pfmFrames = !video && fs::path(output).extension() == ".pfm";
-    if ((video || pfmFrames) && style.background.transparent) {
-        std::cerr << "primshade: warning: " << output.string()
-                  << (video ? ": videos have no alpha channel; the transparent background is composited over black"
-                            : ": PFM has no alpha channel; the transparent background is written as premultiplied "
-                              "RGB (black where uncovered)")
-                  << "; use PNG or EXR frames ('#' in the name) to keep alpha\n";
+    if (style.background.transparent) {
+        if (const std::string w = noAlphaWarning(output); !w.empty()) {
+            std::cerr << "primshade: warning: " << w << "\n";
+        }
+    }
+    FrameFileSpec frameSpec;
+    if (!video) {
+        frameSpec.format = formatFor(output);
+        frameSpec.options.jpegQuality = args.quality;
+        frameSpec.warnNoAlpha = false;
     }
     std::optional<FramePattern> pattern;
     if (!video) {
@@ -367,7 +412,7 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
             renderer.updateMesh(scene);
         }
         if (args.cameraFromFile) {
-            settings.view = input.cameraAt(time, aspect, upAxisTransform(settings.up));
+            settings.view = fileCamera(input, args.meshes, time, aspect, settings.up);
         }
         auto result = std::make_shared<RenderResult>(renderer.render(style, settings));
         complete();  // the previous frame, written meanwhile
@@ -385,9 +430,11 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
         } else {
             const fs::path path = pattern->name(frame);
             next.name = path.string();
-            next.encodeMs = writerThread.submit([path, result] {
+            FrameFileSpec spec = frameSpec;
+            spec.output = path;
+            next.encodeMs = writerThread.submit([spec = std::move(spec), result] {
                 const auto t = std::chrono::steady_clock::now();
-                writeFrame(path, *result);
+                writeFrame(spec, *result);
                 return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
             });
         }

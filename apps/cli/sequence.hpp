@@ -43,6 +43,13 @@ private:
     Mesh builtin_;
 };
 
+// The first file's camera at `time` for --camera-from-file (SceneInput::cameraAt), checked:
+// Error (naming the file and the time) when it cannot be used, because its position or
+// direction is not finite or the scene's framing sphere lies wholly outside its view (a
+// render would be blank).
+ViewParams fileCamera(const SceneInput& input, const std::vector<std::string>& meshes, double time, double aspect,
+                      UpAxis up);
+
 // UsageError for a sequence's misuse: a video or '#' pattern without --frames, a bad
 // range or rate, --time with --frames, per-frame extras (--aov-dir, --gbuffer-out), a
 // sequence name without '#'. Nothing to check without --frames and a plain output name.

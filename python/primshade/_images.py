@@ -126,11 +126,12 @@ class Image(np.ndarray):
         return self.png_bytes()
 
     def save(self, path: str | os.PathLike) -> None:
-        """Writes .png (8-bit sRGB; RGBA when transparent), .exr (float RGBA, linear light)
-        or .pfm (float RGB, linear light), atomically, as the command-line tool does."""
+        """Writes .png (8-bit sRGB; RGBA when transparent), .jpg (8-bit sRGB JPEG, quality 90;
+        a transparent image over black), .exr (float RGBA, linear light) or .pfm (float RGB,
+        linear light), atomically, as the command-line tool does."""
         path = os.fspath(path)
         ext = os.path.splitext(path)[1].lower()
-        if ext == ".png":
+        if ext in (".png", ".jpg", ".jpeg"):
             d = np.asarray(self.to_display())
             _primshade.write_image(path, d if self.transparent else d[..., :3])
         else:

@@ -38,6 +38,7 @@
 #include "primshade/geometry/import.hpp"
 #include "primshade/geometry/preprocess.hpp"
 #include "primshade/geometry/shapes.hpp"
+#include "primshade/image/format.hpp"
 #include "primshade/image/gbuffer.hpp"
 #include "primshade/image/image.hpp"
 #include "primshade/render/render.hpp"
@@ -570,40 +571,19 @@ private:
 
 // ---- images --------------------------------------------------------------------------------
 
-// Writes an H x W x C float array: .png (display values, 8-bit), .exr or .pfm (linear
-// values; PFM keeps RGB), atomically (OutputSet).
-void writeImage(const fs::path& path, const FloatArray& array) {
+// Writes an H x W x C float array: .png or .jpg (display values, 8-bit), .exr or .pfm
+// (linear values; PFM keeps RGB), atomically (OutputSet).
+void writeImageArray(const fs::path& path, const FloatArray& array) {
     if (array.ndim() != 3 || (array.shape(2) != 3 && array.shape(2) != 4 && array.shape(2) != 1)) {
         throw py::value_error("write_image: expected an array of shape (H, W, 1|3|4), got " + shapeText(array));
     }
     ImageF image(static_cast<int>(array.shape(1)), static_cast<int>(array.shape(0)), static_cast<int>(array.shape(2)));
     checkSize(image.width, image.height);
     std::copy(array.data(), array.data() + array.size(), image.data.begin());
-    std::string ext = path.extension().string();
-    for (char& c : ext) {
-        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    }
+    const ImageFormat format = formatFor(path);  // Error for an unknown extension
     py::gil_scoped_release release;
     OutputSet outputs;
-    if (ext == ".png") {
-        writePng(outputs.add(path), image);
-    } else if (ext == ".exr") {
-        writeExr(outputs.add(path), image);
-    } else if (ext == ".pfm") {
-        if (image.channels == 4) {
-            ImageF rgb(image.width, image.height, 3);
-            for (std::size_t i = 0; i < rgb.data.size() / 3; ++i) {
-                for (std::size_t c = 0; c < 3; ++c) {
-                    rgb.data[3 * i + c] = image.data[4 * i + c];
-                }
-            }
-            image = std::move(rgb);
-        }
-        writePfm(outputs.add(path), image);
-    } else {
-        throw Error(path.string() + ": unknown image extension \"" + path.extension().string() +
-                    "\" (use .png, .exr or .pfm)");
-    }
+    writeImage(outputs.add(path), image, format);  // PFM keeps RGB of RGBA
     outputs.commit();
 }
 
@@ -848,5 +828,5 @@ made.)")
         .def_property_readonly("renderer_name", &PyRenderer::rendererName)
         .def_property_readonly("is_software", &PyRenderer::isSoftware);
 
-    m.def("write_image", &writeImage, "path"_a, "array"_a);
+    m.def("write_image", &writeImageArray, "path"_a, "array"_a);
 }

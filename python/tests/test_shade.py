@@ -165,9 +165,11 @@ def test_images_show_and_save_themselves(tmp_path, cli):
     assert np.array_equal(read_pfm(tmp_path / "a.pfm"), np.asarray(image)[..., :3])
     image.save(tmp_path / "a.png")
     assert (tmp_path / "a.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    image.save(tmp_path / "a.jpg")
+    assert (tmp_path / "a.jpg").read_bytes()[:3] == b"\xff\xd8\xff"
     with pytest.raises(ps.Error, match="unknown image extension"):
-        image.save(tmp_path / "a.jpg")
-    assert not (tmp_path / "a.jpg").exists()
+        image.save(tmp_path / "a.tif")
+    assert not (tmp_path / "a.tif").exists()
 
 
 def test_outputs_are_the_engines_buffers_without_a_copy():

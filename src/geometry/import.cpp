@@ -39,12 +39,7 @@ namespace primshade {
 
 namespace {
 
-std::string lowerExtension(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
+std::string lowerExtension(const std::filesystem::path& path) { return toLower(path.extension().string()); }
 
 std::string acceptedList() {
     std::string s;
@@ -272,7 +267,7 @@ private:
 // Assimp's wordings of "nothing to render" (validation, OFF, OptimizeMeshes, SortByPType).
 bool isNoFacesMessage(const std::string& why) {
     for (const char* m : {"contains no faces", "contains no vertices", "No meshes remaining", "no valid faces",
-                          "no meshes", "No meshes"}) {
+                          "no meshes", "No meshes", "mNumMeshes is 0"}) {
         if (why.find(m) != std::string::npos) {
             return true;
         }
@@ -348,8 +343,8 @@ RawImport readWithAssimp(const std::filesystem::path& path, const std::string& e
             scene = importer.ApplyPostProcessing(aiProcess_JoinIdenticalVertices);
     } catch (const Error&) {
         throw;
-    } catch (const std::exception& e) {
-        throw Error(what + ": cannot import: " + e.what());
+    } catch (const std::exception&) {
+        throw Error(what + ": not a readable " + ext + " file (damaged, truncated or in another format)");
     }
     if (!scene) {
         std::string why = importer.GetErrorString();
@@ -357,7 +352,9 @@ RawImport readWithAssimp(const std::filesystem::path& path, const std::string& e
         if (isNoFacesMessage(why)) {
             throw Error(noTrianglesMessage(what));
         }
-        throw Error(what + ": cannot import: " + (why.empty() ? std::string("unknown Assimp error") : why));
+        // The loader's own words (a parser's token names, Assimp's structure checks) mean
+        // nothing to the user: the file is not what its extension says, or it is damaged.
+        throw Error(what + ": not a readable " + ext + " file (damaged, truncated or in another format)");
     }
 
     RawImport raw;

@@ -1,8 +1,10 @@
-# primshade::image: PFM, OpenEXR and PNG files, and the G-buffer files of SPEC §7.
+# primshade::image: PFM, OpenEXR, PNG and JPEG files (one format dispatch: format.hpp), and the G-buffer files of SPEC §7.
 add_library(primshade_image
   pfm.cpp
   exr.cpp
   png.cpp
+  jpeg.cpp
+  format.cpp
   plot_raster.cpp
   gbuffer_io.cpp
   exr_header_check.cpp

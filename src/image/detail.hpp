@@ -7,6 +7,8 @@
 #include <ImfOutputFile.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <memory>
@@ -22,6 +24,19 @@ inline std::string firstLine(const char* what) {
     std::string s(what != nullptr ? what : "unknown error");
     const auto nl = s.find('\n');
     return nl == std::string::npos ? s : s.substr(0, nl);
+}
+
+// The 8-bit value of a display value (PNG, JPEG): floor(255 clamp(x, 0, 1) + 0.5), NaN -> 0.
+inline std::uint8_t toByte(float x) {
+    // !(x > 0) also catches NaN.
+    if (!(x > 0.0f)) {
+        return 0;
+    }
+    if (x >= 1.0f) {
+        return 255;
+    }
+    // In double, 255 x + 0.5 is exact for every float x, so the floor is the exact one.
+    return static_cast<std::uint8_t>(std::floor(255.0 * static_cast<double>(x) + 0.5));
 }
 
 // The scanline OpenEXR file of a streaming writer (openExrRows, the G-buffer's row

@@ -10,6 +10,8 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -82,21 +84,35 @@ void writeExr(const fs::path& path, const ImageF& image, const ExrWriteOptions& 
 
 namespace {
 
+// The channel names of an image of 1, 3 or 4 channels: Y, or R G B (A).
+std::vector<std::string> defaultChannelNames(int channels) {
+    static constexpr const char* kRgba[] = {"R", "G", "B", "A"};
+    if (channels == 1) {
+        return {"Y"};
+    }
+    return {kRgba, kRgba + std::clamp(channels, 0, 4)};
+}
+
 class ExrRowWriter final : public RowWriter {
 public:
-    ExrRowWriter(const fs::path& path, int width, int height, int channels, const ExrWriteOptions& options)
-        : name_(path.string()), width_(width), height_(height), channels_(channels) {
-        if (channels != 1 && channels != 3 && channels != 4) {
-            throw Error(name_ + ": OpenEXR output holds 1, 3 or 4 channels, not " + std::to_string(channels));
-        }
+    ExrRowWriter(const fs::path& path, int width, int height, std::vector<std::string> names,
+                 const ExrWriteOptions& options)
+        : name_(path.string()),
+          width_(width),
+          height_(height),
+          channels_(static_cast<int>(names.size())),
+          names_(std::move(names)) {
         if (width <= 0 || height <= 0) {
             throw Error(name_ + ": cannot write an empty " + std::to_string(width) + "x" + std::to_string(height) +
                         " image");
         }
         Imf::Header header(width, height);
         header.compression() = detail::toImf(options.compression);
-        for (int c = 0; c < channels; ++c) {
-            header.channels().insert(channelName(c), Imf::Channel(Imf::FLOAT));
+        for (const std::string& n : names_) {
+            if (n.empty() || header.channels().findChannel(n) != nullptr) {
+                throw Error(name_ + ": OpenEXR channel names must be distinct and not empty (\"" + n + "\")");
+            }
+            header.channels().insert(n, Imf::Channel(Imf::FLOAT));
         }
         file_.emplace(path, header, exrThreadCount());
     }
@@ -115,8 +131,9 @@ public:
         const std::size_t yStride = xStride * static_cast<std::size_t>(width_);
         for (int c = 0; c < channels_; ++c) {
             // Pixel (0, next) of the file is band row `first`.
-            fb.insert(channelName(c), Imf::Slice::Make(Imf::FLOAT, band.row(first) + c, Imath::V2i(0, file_->next()),
-                                                       width_, count, xStride, yStride));
+            fb.insert(names_[static_cast<std::size_t>(c)],
+                      Imf::Slice::Make(Imf::FLOAT, band.row(first) + c, Imath::V2i(0, file_->next()), width_, count,
+                                       xStride, yStride));
         }
         file_->write(fb, count);
     }
@@ -124,12 +141,9 @@ public:
     void finish() override { file_->finish(); }
 
 private:
-    const char* channelName(int c) const {
-        static constexpr const char* kRgba[] = {"R", "G", "B", "A"};
-        return channels_ == 1 ? "Y" : kRgba[c];
-    }
     std::string name_;
     int width_, height_, channels_;
+    std::vector<std::string> names_;
     std::optional<detail::ExrScanlines> file_;
 };
 
@@ -137,7 +151,18 @@ private:
 
 std::unique_ptr<RowWriter> openExrRows(const fs::path& path, int width, int height, int channels,
                                        const ExrWriteOptions& options) {
-    return std::make_unique<ExrRowWriter>(path, width, height, channels, options);
+    if (channels != 1 && channels != 3 && channels != 4) {
+        throw Error(path.string() + ": OpenEXR output holds 1, 3 or 4 channels, not " + std::to_string(channels));
+    }
+    return std::make_unique<ExrRowWriter>(path, width, height, defaultChannelNames(channels), options);
+}
+
+std::unique_ptr<RowWriter> openExrRows(const fs::path& path, int width, int height,
+                                       const std::vector<std::string>& channelNames, const ExrWriteOptions& options) {
+    if (channelNames.empty()) {
+        throw Error(path.string() + ": an OpenEXR file needs at least one channel");
+    }
+    return std::make_unique<ExrRowWriter>(path, width, height, channelNames, options);
 }
 
 }  // namespace primshade

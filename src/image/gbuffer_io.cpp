@@ -32,6 +32,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
 #include "primshade/core/limits.hpp"
+#include "primshade/core/text.hpp"
 #include "primshade/image/gbuffer.hpp"
 #include "primshade/image/row_writer.hpp"
 #include "src/image/detail.hpp"
@@ -526,9 +527,7 @@ GBuffer readGBuffer(const fs::path& path, const GBufferReadOptions& options) {
         }
         return readPfmFolder(path);
     }
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string ext = toLower(path.extension().string());
     if (ext == ".exr") {
         return readExrGBuffer(path, options);
     }

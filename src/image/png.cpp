@@ -27,18 +27,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::uint8_t toByte(float x) {
-    // !(x > 0) also catches NaN.
-    if (!(x > 0.0f)) {
-        return 0;
-    }
-    if (x >= 1.0f) {
-        return 255;
-    }
-    // In double, 255 x + 0.5 is exact for every float x, so the floor is the exact one.
-    return static_cast<std::uint8_t>(std::floor(255.0 * static_cast<double>(x) + 0.5));
-}
-
 void appendBytes(png_structp png, png_bytep data, png_size_t size) {
     auto* out = static_cast<std::string*>(png_get_io_ptr(png));
     try {
@@ -132,7 +120,7 @@ void quantize(const ImageF& image, int first, int count, std::uint8_t* bytes) {
             const float* src = image.row(first + y);
             std::uint8_t* dst = bytes + rowValues * static_cast<std::size_t>(y);
             for (std::size_t i = 0; i < rowValues; ++i) {
-                dst[i] = toByte(src[i]);
+                dst[i] = detail::toByte(src[i]);
             }
         }
     });

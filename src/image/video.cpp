@@ -18,6 +18,7 @@
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
+#include "primshade/core/text.hpp"
 
 extern char** environ;  // NOLINT(readability-redundant-declaration): POSIX, for posix_spawnp
 
@@ -26,9 +27,7 @@ namespace primshade {
 namespace fs = std::filesystem;
 
 std::optional<VideoFormat> videoFormatFor(const fs::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string ext = toLower(path.extension().string());
     if (ext == ".mp4") {
         return VideoFormat::Mp4;
     }
@@ -112,7 +111,8 @@ std::string fpsText(double fps) {
 
 }  // namespace
 
-VideoWriter::VideoWriter(const fs::path& path, VideoFormat format, int width, int height, double fps)
+VideoWriter::VideoWriter(const fs::path& path, VideoFormat format, int width, int height, double fps,
+                         const VideoOptions& options)
     : impl_(std::make_unique<Impl>()) {
     Impl& d = *impl_;
     d.path = path;
@@ -120,6 +120,9 @@ VideoWriter::VideoWriter(const fs::path& path, VideoFormat format, int width, in
     d.height = height;
     if (!(fps > 0 && fps <= 1000 && std::isfinite(fps))) {
         throw Error(path.string() + ": the frame rate must be in (0, 1000] frames per second");
+    }
+    if (options.crf < 0 || options.crf > 51) {
+        throw Error(path.string() + ": the CRF must be 0 to 51, not " + std::to_string(options.crf));
     }
     d.temporary = d.outputs.add(path);
     // A broken pipe (ffmpeg gone) is an error from write(), not a signal that ends us.
@@ -142,8 +145,9 @@ VideoWriter::VideoWriter(const fs::path& path, VideoFormat format, int width, in
                                      "-f",         "rawvideo",   "-pix_fmt",     "rgb24",     "-s",    size,
                                      "-framerate", fpsText(fps), "-i",           "pipe:0"};
     if (format == VideoFormat::Mp4) {
-        args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset", "medium", "-crf",
-                                 "18", "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"});
+        args.insert(args.end(),
+                    {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset", "medium", "-crf",
+                     std::to_string(options.crf), "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"});
     } else {
         args.insert(args.end(), {"-vf", "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=none",
                                  "-loop", "0", "-f", "gif"});

@@ -147,9 +147,10 @@ TEST_F(Cli, RenderBadInputAndMisuse) {
         EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
     }
     for (const std::string& args :
-         {"render --camera 1,2" + out, "render --camera 0,95,auto" + out, "render --samples 3" + out,
-          "render --size 100000x2" + out, "render --shading vulkan" + out, "render --fov 30 --ortho" + out,
-          "render --gbuffer-out " + path("g.png").string() + out}) {
+         {"render --camera 1" + out, "render --camera 1,2,3,4" + out, "render --camera 0,95,auto" + out,
+          "render --camera 0,20,0" + out, "render --camera 0,20,0.5 --ortho" + out, "render --pan 1,2" + out,
+          "render --samples 3" + out, "render --size 100000x2" + out, "render --shading vulkan" + out,
+          "render --fov 30 --ortho" + out, "render --gbuffer-out " + path("g.png").string() + out}) {
         const Result r = run(args);
         EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
         EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;

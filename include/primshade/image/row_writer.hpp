@@ -10,6 +10,8 @@
 
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "primshade/image/gbuffer.hpp"
 #include "primshade/image/image.hpp"
@@ -34,6 +36,12 @@ public:
 std::unique_ptr<RowWriter> openPngRows(const std::filesystem::path& path, int width, int height, int channels);
 // OpenEXR, FLOAT channels (as writeExr): 1, 3 or 4 channels; a scanline file.
 std::unique_ptr<RowWriter> openExrRows(const std::filesystem::path& path, int width, int height, int channels,
+                                       const ExrWriteOptions& options = {});
+// OpenEXR with one FLOAT channel per name, in the band's channel order (a band has
+// channelNames.size() channels): a multilayer file when the names are "layer.channel"
+// (the AOVs' layer0.u, layer0.I). Names must be distinct.
+std::unique_ptr<RowWriter> openExrRows(const std::filesystem::path& path, int width, int height,
+                                       const std::vector<std::string>& channelNames,
                                        const ExrWriteOptions& options = {});
 // PFM (as writePfm): 1 or 3 channels. PFM stores rows bottom to top, so each band is
 // written at its place in the file.

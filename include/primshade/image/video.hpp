@@ -18,19 +18,25 @@
 namespace primshade {
 
 enum class VideoFormat {
-    Mp4,  // H.264 (libx264), yuv420p, CRF 18; odd sizes padded by one black row or column
+    Mp4,  // H.264 (libx264), yuv420p, CRF 18 by default; odd sizes padded by one black row or column
     Gif,  // one palette for the whole video (palettegen), loops forever
 };
 
 // The video format for a file name's extension (.mp4, .gif; any case), or nothing.
 std::optional<VideoFormat> videoFormatFor(const std::filesystem::path& path);
 
+struct VideoOptions {
+    int crf = 18;  // MP4: libx264's constant rate factor, 0 (lossless) to 51 (smallest); 18 looks lossless
+};
+
 class VideoWriter {
 public:
     // Starts ffmpeg writing `path` (through a temporary name) at `fps` frames per second.
     // Throws Error when ffmpeg cannot be started ("ffmpeg is not installed ..."), when the
     // folder does not exist, or for sizes or rates ffmpeg cannot take.
-    VideoWriter(const std::filesystem::path& path, VideoFormat format, int width, int height, double fps);
+    // Throws Error for a CRF outside 0 to 51.
+    VideoWriter(const std::filesystem::path& path, VideoFormat format, int width, int height, double fps,
+                const VideoOptions& options = {});
     ~VideoWriter();  // abandons an unfinished video (ffmpeg stopped, temporary removed)
     VideoWriter(const VideoWriter&) = delete;
     VideoWriter& operator=(const VideoWriter&) = delete;

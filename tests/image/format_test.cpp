@@ -1,0 +1,218 @@
+// The one output-format dispatch (format.hpp): names to formats, what each stores, the
+// no-alpha warning, the JPEG writers (whole image and rows), OpenEXR with named channels,
+// and the AOV names.
+#include <gtest/gtest.h>
+
+#include <stb_image.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+
+#include "image_test_util.hpp"
+#include "primshade/core/text.hpp"
+#include "primshade/image/format.hpp"
+#include "primshade/image/image.hpp"
+#include "primshade/image/row_writer.hpp"
+
+namespace primshade {
+namespace {
+
+TEST(ImageFormat, ExtensionsInAnyCase) {
+    EXPECT_EQ(imageFormatFor("a.png"), ImageFormat::Png);
+    EXPECT_EQ(imageFormatFor("dir.x/A.JPG"), ImageFormat::Jpeg);
+    EXPECT_EQ(imageFormatFor("a.jpeg"), ImageFormat::Jpeg);
+    EXPECT_EQ(imageFormatFor("a.Exr"), ImageFormat::Exr);
+    EXPECT_EQ(imageFormatFor("out_####.pfm"), ImageFormat::Pfm);
+    EXPECT_FALSE(imageFormatFor("a.tif"));
+    EXPECT_FALSE(imageFormatFor("a"));
+    EXPECT_FALSE(imageFormatFor("a.png/"));
+    EXPECT_FALSE(imageFormatFor("a.mp4"));
+    EXPECT_EQ(toLower("Out.PNG"), "out.png");
+}
+
+TEST(ImageFormat, NamesThatAreNoImageSayWhy) {
+    test::TempDir dir;
+    EXPECT_EQ(notAnImageFileMessage("a.tif"), "a.tif: unknown image extension \".tif\" (use .png, .jpg, .exr or .pfm)");
+    EXPECT_EQ(notAnImageFileMessage("out"), "out: unknown image extension (none) (use .png, .jpg, .exr or .pfm)");
+    EXPECT_EQ(notAnImageFileMessage("some/folder/"),
+              "some/folder/: is a folder; give an image file name in it, e.g. "
+              "some/folder/out.png");
+    const std::string folder = (dir.path() / "sub").string();
+    std::filesystem::create_directories(folder);
+    EXPECT_NE(notAnImageFileMessage(folder).find("is a folder"), std::string::npos);
+    EXPECT_NE(test::errorOf([] { (void)formatFor("x.webp"); }).find("unknown image extension \".webp\""),
+              std::string::npos);
+    EXPECT_NE(test::errorOf([] { (void)formatFor("x/"); }).find("is a folder"), std::string::npos);
+    EXPECT_EQ(formatFor("x.jpg"), ImageFormat::Jpeg);
+}
+
+TEST(ImageFormat, WhatEachFormatStores) {
+    EXPECT_TRUE(storesDisplayValues(ImageFormat::Png));
+    EXPECT_TRUE(storesDisplayValues(ImageFormat::Jpeg));
+    EXPECT_FALSE(storesDisplayValues(ImageFormat::Exr));
+    EXPECT_FALSE(storesDisplayValues(ImageFormat::Pfm));
+    EXPECT_TRUE(storesAlpha(ImageFormat::Png));
+    EXPECT_TRUE(storesAlpha(ImageFormat::Exr));
+    EXPECT_FALSE(storesAlpha(ImageFormat::Jpeg));
+    EXPECT_FALSE(storesAlpha(ImageFormat::Pfm));
+    EXPECT_EQ(fileChannels(ImageFormat::Png, true), 4);
+    EXPECT_EQ(fileChannels(ImageFormat::Png, false), 3);
+    EXPECT_EQ(fileChannels(ImageFormat::Exr, false), 4);
+    EXPECT_EQ(fileChannels(ImageFormat::Pfm, true), 3);
+    EXPECT_EQ(fileChannels(ImageFormat::Jpeg, true), 3);
+    EXPECT_EQ(noAlphaWarning("a.png"), "");
+    EXPECT_EQ(noAlphaWarning("a.exr"), "");
+    EXPECT_EQ(noAlphaWarning("a.pfm"),
+              "a.pfm: PFM has no alpha channel; the transparent background is written as premultiplied RGB (black "
+              "where uncovered); use .png or .exr to keep alpha");
+    EXPECT_NE(noAlphaWarning("a.jpg").find("JPEG has no alpha channel; the transparent background is composited over "
+                                           "black"),
+              std::string::npos);
+    EXPECT_NE(noAlphaWarning("v.mp4").find("videos have no alpha channel"), std::string::npos);
+}
+
+TEST(ImageFormat, AovNames) {
+    EXPECT_EQ(aovChannelName(3, AovPlane::U), "layer3.u");
+    EXPECT_EQ(aovChannelName(0, AovPlane::Intensity), "layer0.I");
+    EXPECT_EQ(aovPfmFileName(12, AovPlane::Intensity), "layer12.I.pfm");
+    EXPECT_TRUE(isAovFileName("layer12.I.pfm", AovFormat::Pfm));
+    EXPECT_TRUE(isAovFileName("layer0.u.pfm", AovFormat::Pfm));
+    EXPECT_FALSE(isAovFileName("layer.u.pfm", AovFormat::Pfm));
+    EXPECT_FALSE(isAovFileName("layer0.x.pfm", AovFormat::Pfm));
+    EXPECT_FALSE(isAovFileName("aovs.exr", AovFormat::Pfm));
+    EXPECT_TRUE(isAovFileName("aovs.exr", AovFormat::Exr));
+    EXPECT_FALSE(isAovFileName("layer0.u.pfm", AovFormat::Exr));
+}
+
+// A gradient with every byte value and a flat region (JPEG's error is small there).
+ImageF gradient(int w, int h, int c) {
+    ImageF image(w, h, c);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            for (int k = 0; k < c; ++k) {
+                image.row(y)[x * c + k] = k == 3 ? 1.0f : static_cast<float>(x) / static_cast<float>(w - 1);
+            }
+        }
+    }
+    return image;
+}
+
+struct Rgb8 {
+    int width = 0, height = 0;
+    std::vector<unsigned char> bytes;
+};
+
+Rgb8 decode(const std::filesystem::path& file) {
+    Rgb8 out;
+    int channels = 0;
+    unsigned char* p = stbi_load(file.c_str(), &out.width, &out.height, &channels, 3);
+    if (p != nullptr) {
+        out.bytes.assign(p, p + static_cast<std::size_t>(out.width) * out.height * 3);
+        stbi_image_free(p);
+    }
+    return out;
+}
+
+TEST(ImageFormat, JpegWholeAndByRowsAreTheSameFile) {
+    test::TempDir dir;
+    const ImageF image = gradient(64, 40, 3);
+    writeImage(dir.path() / "whole.jpg", image, ImageFormat::Jpeg);
+    auto rows = openImageRows(dir.path() / "rows.jpg", ImageFormat::Jpeg, 64, 40, 3);
+    rows->write(image, 0, 17);
+    rows->write(image, 17, 23);
+    rows->finish();
+    EXPECT_TRUE(test::readBytes(dir.path() / "whole.jpg") == test::readBytes(dir.path() / "rows.jpg"));
+    const Rgb8 d = decode(dir.path() / "whole.jpg");
+    ASSERT_EQ(d.width, 64);
+    ASSERT_EQ(d.height, 40);
+    // Quantised as PNG is, then JPEG's loss: the gradient's bytes within a few levels.
+    for (int x = 0; x < 64; x += 9) {
+        const int expected = static_cast<int>(std::floor(255.0 * x / 63.0 + 0.5));
+        EXPECT_NEAR(d.bytes[static_cast<std::size_t>(20 * 64 + x) * 3], expected, 6) << x;
+    }
+    // Lower quality, smaller file.
+    ImageWriteOptions low;
+    low.jpegQuality = 5;
+    writeImage(dir.path() / "low.jpg", image, ImageFormat::Jpeg, low);
+    EXPECT_LT(std::filesystem::file_size(dir.path() / "low.jpg"), std::filesystem::file_size(dir.path() / "whole.jpg"));
+}
+
+TEST(ImageFormat, JpegCompositesAlphaOverBlackAndRefusesBadInput) {
+    test::TempDir dir;
+    ImageF rgba = gradient(16, 16, 4);
+    for (int y = 0; y < 16; ++y) {
+        for (int x = 0; x < 16; ++x) {
+            float* px = rgba.row(y) + x * 4;
+            px[0] = px[1] = px[2] = 1.0f;
+            px[3] = x < 8 ? 0.0f : 1.0f;
+        }
+    }
+    writeImage(dir.path() / "a.jpg", rgba, ImageFormat::Jpeg);
+    const Rgb8 d = decode(dir.path() / "a.jpg");
+    ASSERT_EQ(d.width, 16);
+    EXPECT_LT(d.bytes[static_cast<std::size_t>(8 * 16 + 1) * 3], 20);    // transparent: black
+    EXPECT_GT(d.bytes[static_cast<std::size_t>(8 * 16 + 14) * 3], 235);  // opaque: white
+    ImageWriteOptions bad;
+    bad.jpegQuality = 0;
+    EXPECT_NE(test::errorOf([&] { writeImage(dir.path() / "q.jpg", rgba, ImageFormat::Jpeg, bad); }).find("quality"),
+              std::string::npos);
+    EXPECT_NE(test::errorOf([&] { (void)openJpegRows(dir.path() / "c.jpg", 4, 4, 2); }).find("1, 3 or 4 channels"),
+              std::string::npos);
+    EXPECT_NE(test::errorOf([&] { writeJpeg(dir.path() / "no/such/folder/x.jpg", rgba); }).find("cannot write"),
+              std::string::npos);
+    auto rows = openJpegRows(dir.path() / "short.jpg", 16, 16, 4);
+    rows->write(rgba, 0, 8);
+    EXPECT_NE(test::errorOf([&] { rows->finish(); }).find("8 of 16 rows"), std::string::npos);
+}
+
+// PFM through writeImage drops an RGBA image's alpha (it holds RGB).
+TEST(ImageFormat, PfmDropsAlpha) {
+    test::TempDir dir;
+    const ImageF rgba = gradient(5, 3, 4);
+    writeImage(dir.path() / "a.pfm", rgba, ImageFormat::Pfm);
+    const ImageF back = readPfm(dir.path() / "a.pfm");
+    ASSERT_EQ(back.channels, 3);
+    for (std::size_t i = 0; i < 15; ++i) {
+        EXPECT_EQ(back.data[3 * i], rgba.data[4 * i]);
+    }
+}
+
+// openExrRows with names: one FLOAT channel per name (a multilayer file), values exact.
+TEST(ImageFormat, ExrWithNamedChannels) {
+    test::TempDir dir;
+    ImageF band(6, 4, 2);
+    for (std::size_t i = 0; i < band.data.size(); ++i) {
+        band.data[i] = static_cast<float>(i) * 0.25f - 1.0f;
+    }
+    const auto path = dir.path() / "aovs.exr";
+    auto w = openExrRows(path, 6, 4, std::vector<std::string>{"layer0.u", "layer0.I"});
+    w->write(band, 0, 1);
+    w->write(band, 1, 3);
+    w->finish();
+    Imf::InputFile in(path.c_str());
+    std::vector<float> u(24), intensity(24);
+    Imf::FrameBuffer fb;
+    fb.insert("layer0.u", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(u.data()), sizeof(float), 6 * sizeof(float)));
+    fb.insert("layer0.I",
+              Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(intensity.data()), sizeof(float), 6 * sizeof(float)));
+    in.setFrameBuffer(fb);
+    in.readPixels(0, 3);
+    for (std::size_t i = 0; i < 24; ++i) {
+        EXPECT_EQ(u[i], band.data[2 * i]);
+        EXPECT_EQ(intensity[i], band.data[2 * i + 1]);
+    }
+    EXPECT_NE(test::errorOf([&] {
+                  (void)openExrRows(dir.path() / "d.exr", 2, 2, std::vector<std::string>{"a", "a"});
+              }).find("distinct"),
+              std::string::npos);
+}
+
+}  // namespace
+}  // namespace primshade
