@@ -7,9 +7,10 @@
 #include <ImfInputFile.h>
 #include <stb_image.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -142,7 +143,8 @@ TEST_F(CliFormats, AovsAsOneMultilayerExr) {
         const ImageF pfm = readPfm(path("pfm") / (name + ".pfm"));
         ASSERT_EQ(pfm.data.size(), values.size()) << name;
         for (std::size_t i = 0; i < values.size(); ++i) {
-            ASSERT_EQ(std::memcmp(&pfm.data[i], &values[i], sizeof(float)), 0) << name << " value " << i;
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(pfm.data[i]), std::bit_cast<std::uint32_t>(values[i]))
+                << name << " value " << i;
         }
     }
     // The multilayer file is an AOV output: -o may not name it.

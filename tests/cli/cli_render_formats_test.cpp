@@ -8,8 +8,9 @@
 #include <ImfInputFile.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -115,7 +116,10 @@ TEST_F(CliRenderFormats, RenderAovsAsOneMultilayerExr) {
         ASSERT_TRUE(fs::exists(pfm)) << name;
         const ImageF expected = readPfm(pfm);
         ASSERT_EQ(expected.data.size(), values.size());
-        EXPECT_EQ(std::memcmp(expected.data.data(), values.data(), values.size() * sizeof(float)), 0) << name;
+        for (std::size_t i = 0; i < values.size(); ++i) {
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(expected.data[i]), std::bit_cast<std::uint32_t>(values[i]))
+                << name << " value " << i;
+        }
     }
 }
 
