@@ -34,6 +34,7 @@
 #include "primshade/image/video.hpp"
 #include "primshade/render/render.hpp"
 #include "primshade/render/sequence.hpp"
+#include "primshade/render/validate.hpp"
 
 namespace primshade::cli {
 
@@ -42,17 +43,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr std::string_view kBuiltin = "builtin:";
-// --fov: narrower is a telescope without depth precision to match, wider is no longer a
-// perspective anyone means (180 is degenerate).
-constexpr double kMinFovDeg = 1;
-constexpr double kMaxFovDeg = 170;
-
-// A number as a user writes it: the shortest form that reads back the same (95, 0.5, 1e-07).
-std::string formatNumber(double v) {
-    char buf[32];
-    const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-    return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
-}
 
 // The image format of an output name: a usage error for a folder or an unknown extension.
 ImageFormat outputFormat(const fs::path& path) {
@@ -77,25 +67,13 @@ void checkQuality(bool given, std::optional<ImageFormat> format) {
     }
 }
 
+// -s: a style file or builtin:<preset>; an unknown preset is misuse.
 Style loadStyleArg(const std::string& arg) {
-    if (arg.starts_with(kBuiltin)) {
-        const std::string name = arg.substr(kBuiltin.size());
-        const auto json = presetStyleJson(name);
-        if (!json) {
-            std::string names;
-            for (const auto& n : presetStyleNames()) {
-                names += (names.empty() ? "" : ", ") + n;
-            }
-            throw UsageError("unknown preset \"" + name + "\" (presets: " + names + ")");
-        }
-        return parseStyle(*json, arg);
+    try {
+        return loadStyleOrPreset(arg);
+    } catch (const UnknownPresetError& e) {
+        throw UsageError(e.what());
     }
-    // "-s comic": no such file, but a preset of that name.
-    std::error_code ec;
-    if (!fs::exists(arg, ec) && presetStyleJson(arg)) {
-        throw Error(arg + ": no such style file; for the preset, use builtin:" + arg);
-    }
-    return loadStyle(arg);
 }
 
 // "WxH" (or "WXH") with both sides in [1, kMaxImageSide] and the product within the pixel limit.
@@ -318,9 +296,7 @@ std::optional<std::vector<double>> parseNumbers(const std::string& text) {
 }
 
 // "AZ,EL" or "AZ,EL,D" (degrees, degrees, bounding-sphere radii or "auto"; omitted: auto).
-// A perspective camera may be inside the bounding sphere (D <= 1: a close-up); an
-// orthographic one sees the whole sphere, so its D is outside it.
-void parseCamera(const std::string& text, bool orthographic, OrbitParams& params) {
+void parseCamera(const std::string& text, OrbitParams& params) {
     const auto c1 = text.find(',');
     const auto c2 = c1 == std::string::npos ? std::string::npos : text.find(',', c1 + 1);
     const std::string dPart = c2 == std::string::npos ? "auto" : text.substr(c2 + 1);
@@ -330,28 +306,13 @@ void parseCamera(const std::string& text, bool orthographic, OrbitParams& params
         throw UsageError("--camera \"" + text +
                          "\": expected AZ,EL or AZ,EL,D in degrees, degrees and radii (D may be auto)");
     }
-    const double el = (*angles)[1];
-    if (el < -90 || el > 90) {
-        throw UsageError("--camera: elevation " + formatNumber(el) + " is outside [-90, 90]");
-    }
     params.azimuthDeg = (*angles)[0];
-    params.elevationDeg = el;
-    if (!dist) {
+    params.elevationDeg = (*angles)[1];  // the domains (and close-ups inside the sphere): render::validate
+    if (dist) {
+        params.distanceRadii = dist->front();
+    } else {
         params.distanceRadii.reset();
-        return;
     }
-    const double d = dist->front();
-    if (orthographic && !(d > 1.0)) {
-        throw UsageError("--camera: distance " + dPart +
-                         ": an --ortho camera sees the whole scene from outside it (more than 1 radius); for a "
-                         "close-up, leave out --ortho and give a distance of 1 or less, or a narrower --fov");
-    }
-    if (!(d > 0.0)) {
-        throw UsageError("--camera: distance " + dPart +
-                         " must be more than 0 radii (1 is the bounding sphere's surface; less is a close-up from "
-                         "inside it)");
-    }
-    params.distanceRadii = d;
 }
 
 // "X,Y,Z" in world units.
@@ -361,6 +322,19 @@ Vec3d parsePan(const std::string& text) {
         throw UsageError("--pan \"" + text + "\": expected X,Y,Z in world units (added to the orbit centre)");
     }
     return {(*v)[0], (*v)[1], (*v)[2]};
+}
+
+// validate(RenderSettings)'s error as the command line's misuse, naming the option
+// ("fov 175: ..." becomes "--fov 175: ...").
+UsageError usageError(const SettingError& e) {
+    std::string option = e.setting();
+    std::replace(option.begin(), option.end(), '_', '-');
+    std::string what = e.what();
+    what = "--" + option + what.substr(std::min(what.size(), e.setting().size()));
+    if (const auto at = what.find(" with samples "); at != std::string::npos) {
+        what.replace(at, 14, " with --samples ");  // the pixel budget names both options
+    }
+    return UsageError(what);
 }
 
 }  // namespace
@@ -380,7 +354,6 @@ int runRender(const RenderArgs& args) {
     if (args.crf && video != VideoFormat::Mp4) {
         throw UsageError("--crf is the H.264 quality of an MP4 video: give -o NAME.mp4 with --frames");
     }
-    checkTime(args.time);
     if (!args.gbufferOut.empty() && toLower(fs::path(args.gbufferOut).extension().string()) != ".exr") {
         throw UsageError("--gbuffer-out " + args.gbufferOut + ": the G-buffer is written as OpenEXR (.exr)");
     }
@@ -388,16 +361,12 @@ int runRender(const RenderArgs& args) {
     checkDistinctOutputs(output, args.gbufferOut, args.aovDir, aovFormat);
     RenderSettings settings;
     std::tie(settings.width, settings.height) = parseSize(args.size);
-    parseCamera(args.camera, args.ortho, settings.camera);
+    parseCamera(args.camera, settings.camera);
     if (!args.pan.empty()) {
         if (args.cameraFromFile) {
             throw UsageError("--pan moves the orbit camera's centre: not with --camera-from-file");
         }
         settings.pan = parsePan(args.pan);
-    }
-    if (!(args.fov >= kMinFovDeg && args.fov <= kMaxFovDeg)) {
-        throw UsageError("--fov " + formatNumber(args.fov) + ": the field of view must be " + formatNumber(kMinFovDeg) +
-                         " to " + formatNumber(kMaxFovDeg) + " degrees");
     }
     settings.camera.fovYDeg = args.fov;
     settings.camera.orthographic = args.ortho;
@@ -417,17 +386,10 @@ int runRender(const RenderArgs& args) {
     if (args.maxBandPixels) {
         settings.maxBandPixels = *args.maxBandPixels;
     }
-    {
-        int k = 1;
-        try {
-            k = supersamplingGrid(args.samples);
-        } catch (const Error& e) {
-            throw UsageError(std::string("--") + e.what());
-        }
-        if (static_cast<std::int64_t>(settings.width) * k * settings.height * k > limits::kMaxImagePixels) {
-            throw UsageError("--size " + args.size + " with --samples " + std::to_string(args.samples) +
-                             " exceeds the limit of " + std::to_string(limits::kMaxImagePixels) + " pixels");
-        }
+    try {
+        validate(settings);
+    } catch (const SettingError& e) {
+        throw usageError(e);
     }
     const Style style = args.style.empty() ? loadStyleArg("builtin:default") : loadStyleArg(args.style);
     clock.mark("style");
@@ -437,15 +399,19 @@ int runRender(const RenderArgs& args) {
     } else if (args.creaseAngle) {
         importOptions.creaseAngleDeg = *args.creaseAngle;
     }
-    const SceneInput input(args.meshes, importOptions, args.up);
+    const SceneSource input(args.meshes, importOptions, parseSceneUp(args.up, "--up"),
+                            [](const std::string& w) { std::cerr << "primshade: warning: " << w << "\n"; });
     settings.up = input.up();
+    if (args.cameraFromFile && !input.hasCamera()) {
+        throw Error(input.name() + ": --camera-from-file: the file has no camera");
+    }
     if (!args.frames.empty()) {
         return runRenderSequence(args, settings, style, input);
     }
     const Mesh scene = input.meshAt(args.time);
     clock.mark("load+preprocess");
     if (args.cameraFromFile) {
-        settings.view = fileCamera(input, args.meshes, args.time, static_cast<double>(settings.width) / settings.height,
+        settings.view = fileCamera(input, args.time, static_cast<double>(settings.width) / settings.height,
                                    settings.up);
     }
     SceneRenderer renderer;

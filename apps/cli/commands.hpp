@@ -42,7 +42,7 @@ struct RenderArgs {
     std::string size;
     std::string camera;
     std::string pan;                    // --pan X,Y,Z: world units added to the orbit centre (RenderSettings::pan)
-    std::string up;                     // "auto" (the file's own), "y" or "z"
+    std::string up = "auto";            // "auto" (the file's own), "y" or "z"
     std::optional<double> creaseAngle;  // --crease-angle DEG
     bool flat = false;                  // --flat
     double fov = 30;

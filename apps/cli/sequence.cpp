@@ -25,9 +25,6 @@
 #include "primshade/core/file_io.hpp"
 #include "primshade/core/text.hpp"
 #include "primshade/cpu/shade.hpp"
-#include "primshade/geometry/animation.hpp"
-#include "primshade/geometry/preprocess.hpp"
-#include "primshade/geometry/shapes.hpp"
 #include "primshade/image/format.hpp"
 #include "primshade/image/image.hpp"
 #include "primshade/image/video.hpp"
@@ -131,105 +128,9 @@ void writeFrame(FrameFileSpec spec, const RenderResult& result) {
     files.commit();
 }
 
-// The smallest sphere of this simple kind holding both.
-BoundingSphere enclose(const BoundingSphere& a, const BoundingSphere& b) {
-    const Vec3d d{b.center[0] - a.center[0], b.center[1] - a.center[1], b.center[2] - a.center[2]};
-    const double dist = std::sqrt(dot(d, d));
-    if (dist + b.radius <= a.radius) {
-        return a;
-    }
-    if (dist + a.radius <= b.radius) {
-        return b;
-    }
-    BoundingSphere s;
-    s.radius = 0.5 * (dist + a.radius + b.radius);
-    const double k = (s.radius - a.radius) / dist;
-    s.center = {a.center[0] + k * d[0], a.center[1] + k * d[1], a.center[2] + k * d[2]};
-    return s;
-}
-
 }  // namespace
 
-SceneInput::SceneInput(const std::vector<std::string>& meshes, const ImportOptions& options, const std::string& up)
-    : names_(meshes), up_(up == "z" ? UpAxis::Z : UpAxis::Y) {
-    if (meshes.empty()) {
-        builtin_ = makeDefaultScene();
-        return;
-    }
-    for (const std::string& m : meshes) {
-        ImportReport report;
-        files_.push_back(importScene(m, options, &report));
-        for (const std::string& w : report.warnings) {
-            std::cerr << "primshade: warning: " << w << "\n";
-        }
-        fileUp_.push_back(up != "auto" ? up_ : (report.up == FileUpAxis::Z ? UpAxis::Z : UpAxis::Y));
-    }
-    up_ = fileUp_.front();
-}
-
-bool SceneInput::animated() const {
-    return std::any_of(files_.begin(), files_.end(), [](const SceneImport& f) { return f.scene.animated(); });
-}
-
-double SceneInput::duration() const {
-    double d = 0;
-    for (const SceneImport& f : files_) {
-        d = std::max(d, f.scene.duration);
-    }
-    return d;
-}
-
-Mesh SceneInput::meshAt(double time) const {
-    if (files_.empty()) {
-        return builtin_;
-    }
-    Mesh out;
-    for (std::size_t i = 0; i < files_.size(); ++i) {
-        const SceneImport& f = files_[i];
-        if (i == 0) {
-            out = f.scene.animated() ? posePrepared(f.scene, time) : f.mesh;
-        } else {
-            // One object space, the first file's: a file with another up axis is turned to it.
-            Mesh part = f.scene.animated() ? posePrepared(f.scene, time) : f.mesh;
-            if (fileUp_[i] != up_) {
-                turnZUpToYUp(part, up_ == UpAxis::Z);
-            }
-            appendMesh(out, part);
-        }
-    }
-    if (files_.size() > 1) {
-        computeCurvature(out);  // κ normalised by the whole scene's R (SPEC §5)
-        prepareMesh(out);       // attributes appendMesh cleared
-    }
-    return out;
-}
-
-BoundingSphere SceneInput::framing() const {
-    if (files_.empty()) {
-        return boundingSphere(builtin_);
-    }
-    std::optional<BoundingSphere> s;
-    for (const SceneImport& f : files_) {
-        const BoundingSphere b = f.scene.animated() ? animationBounds(f.scene) : boundingSphere(f.mesh);
-        s = s ? enclose(*s, b) : b;
-    }
-    return *s;
-}
-
-ViewParams SceneInput::cameraAt(double time, double aspect, const Mat4d& objectToWorld) const {
-    if (files_.empty() || files_.front().scene.cameras.empty()) {
-        throw Error((names_.empty() ? std::string("the built-in scene") : names_.front()) +
-                    ": --camera-from-file: the file has no camera");
-    }
-    ViewParams v = sceneCameraAt(files_.front().scene, 0, time, aspect);
-    v.eye = transformPoint(v.eye, objectToWorld);
-    v.forward = normalized(transformDirection(v.forward, objectToWorld));
-    v.up = transformDirection(v.up, objectToWorld);
-    return v;
-}
-
-ViewParams fileCamera(const SceneInput& input, const std::vector<std::string>& meshes, double time, double aspect,
-                      UpAxis up) {
+ViewParams fileCamera(const SceneSource& input, double time, double aspect, UpAxis up) {
     const Mat4d toWorld = upAxisTransform(up);
     const ViewParams v = input.cameraAt(time, aspect, toWorld);
     const BoundingSphere object = input.framing();
@@ -239,7 +140,7 @@ ViewParams fileCamera(const SceneInput& input, const std::vector<std::string>& m
     };
     char at[32];
     std::snprintf(at, sizeof at, "%g s", time);
-    const std::string where = (meshes.empty() ? std::string("the built-in scene") : meshes.front()) +
+    const std::string where = input.name() +
                               ": --camera-from-file: the file's camera at " + at;
     if (!finite(v.eye) || !finite(v.forward) || !finite(v.up) || !(v.fovY > 0 && v.fovY < std::numbers::pi)) {
         throw Error(where +
@@ -309,7 +210,7 @@ void checkSequenceArgs(const RenderArgs& args) {
     }
 }
 
-int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Style& style, const SceneInput& input) {
+int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Style& style, const SceneSource& input) {
     const FrameRange range = parseFrameRange(args.frames);
     const fs::path output = args.output;
     const std::optional<VideoFormat> video = videoFormatFor(output);
@@ -330,7 +231,7 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
     // A file's camera that sees nothing is an error before any frame (not blank frames).
     if (args.cameraFromFile) {
         for (int frame = range.first; frame <= range.last; ++frame) {
-            (void)fileCamera(input, args.meshes, frameTime(frame, args.fps), aspect, settings.up);
+            (void)fileCamera(input, frameTime(frame, args.fps), aspect, settings.up);
         }
     }
     if (video) {
@@ -412,7 +313,7 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
             renderer.updateMesh(scene);
         }
         if (args.cameraFromFile) {
-            settings.view = fileCamera(input, args.meshes, time, aspect, settings.up);
+            settings.view = fileCamera(input, time, aspect, settings.up);
         }
         auto result = std::make_shared<RenderResult>(renderer.render(style, settings));
         complete();  // the previous frame, written meanwhile

@@ -69,32 +69,9 @@ Param& layerParam(Layer& layer, ParamId id) {
 
 const Param& layerParam(const Layer& layer, ParamId id) { return layerParam(const_cast<Layer&>(layer), id); }
 
-std::vector<std::string> builtinShapeNames() {
-    return {"builtin:scene", "builtin:sphere", "builtin:torus", "builtin:knot"};
-}
-
-Mesh loadScene(const std::vector<std::string>& sources) {
-    if (sources.empty() || sources.front() == "builtin:scene") {
-        return makeDefaultScene();
-    }
-    if (sources.front() == "builtin:sphere") {
-        return makeSphere(1.0, 96, 48);
-    }
-    if (sources.front() == "builtin:torus") {
-        return makeTorus(1.0, 0.4, 128, 48);
-    }
-    if (sources.front() == "builtin:knot") {
-        return makeTorusKnot(2, 3, 1.5, 0.35, 512, 32);
-    }
-    Mesh scene = importMesh(sources.front());
-    for (std::size_t i = 1; i < sources.size(); ++i) {
-        appendMesh(scene, importMesh(sources[i]));
-    }
-    if (sources.size() > 1) {
-        scene.curvature.clear();
-        prepareMesh(scene);
-    }
-    return scene;
+const char* newLayerDescription() {
+    return "a white light from the current view direction (fixed in the scene), blended with screen at "
+           "opacity 0.5 over the layers below, so they still show";
 }
 
 Document::Document() : style_(parseStyle(*presetStyleJson("default"), "builtin:default")), savedStyle_(style_) {
@@ -160,17 +137,59 @@ void Document::replaceStyle(const Style& style, const std::string& label) {
     undo_.closeCoalescing();
 }
 
+std::string Document::displayName() const {
+    return stylePath_.empty() ? std::string("untitled") : stylePath_.filename().string();
+}
+
+void Document::becomeUntitled() {
+    savedStyle_ = style_;
+    stylePath_.clear();
+    diskTime_.reset();
+    diskSize_ = 0;
+    selectedSet_.assign(style_.layers.size(), false);
+    selected_ = -1;
+    solo_ = -1;
+    clampSelection();
+}
+
+void Document::newStyle() {
+    Style fresh;
+    fresh.name = "untitled";
+    Layer layer;
+    layer.name = "layer 1";
+    layer.ramp = Ramp{{RampStop{0, kWhite, 1}}, Interpolation::Linear, RampDomain::Cutoff, 0, 1};
+    layer.light.direction = directionFromAngles(view.camera.azimuthDeg, view.camera.elevationDeg);
+    fresh.layers.push_back(layer);
+    undo_.record(style_, "new style", {});
+    undo_.closeCoalescing();
+    style_ = std::move(fresh);
+    becomeUntitled();
+    changed();
+}
+
+void Document::setStyleName(const std::string& name) {
+    edit(
+        "style name", [&](Style& s) { s.name = name; }, "style-name");
+}
+
+void Document::setStyleDescription(const std::string& description) {
+    edit(
+        "style description", [&](Style& s) { s.description = description; }, "style-description");
+}
+
 void Document::open(const fs::path& path) {
     const std::string text = path.string();
-    if (text.rfind("builtin:", 0) == 0) {
-        const auto json = presetStyleJson(text.substr(8));
-        if (!json) {
-            throw Error("unknown preset \"" + text + "\" (primshade presets lists them)");
-        }
-        replaceStyle(parseStyle(*json, text), "preset " + text.substr(8));
+    if (text.starts_with(kPresetPrefix)) {
+        Style preset = loadStyleOrPreset(text);  // throws: nothing changed
+        // Never the open file's name: Ctrl+S would write the preset over the user's style.
+        undo_.record(style_, "preset " + text.substr(kPresetPrefix.size()), {});
+        undo_.closeCoalescing();
+        style_ = std::move(preset);
+        becomeUntitled();
+        changed();
         return;
     }
-    Style loaded = loadStyle(path);  // throws: nothing changed
+    Style loaded = loadStyleOrPreset(text);  // throws: nothing changed
     std::error_code ec;
     const auto time = fs::last_write_time(path, ec);
     const auto size = fs::file_size(path, ec);
@@ -190,7 +209,7 @@ void Document::open(const fs::path& path) {
 void Document::save(const fs::path& path) {
     const fs::path target = path.empty() ? stylePath_ : path;
     if (target.empty()) {
-        throw Error("save: no file name");
+        throw Error("save: the style is untitled: choose a file name (Save as)");
     }
     saveStyle(style_, target);
     savedStyle_ = style_;
@@ -294,6 +313,15 @@ void Document::addLayer() {
         Layer layer;
         layer.name = "layer " + std::to_string(s.layers.size() + 1);
         layer.ramp = Ramp{{RampStop{0, kWhite, 1}}, Interpolation::Linear, RampDomain::Cutoff, 0, 1};
+        // Lit from where the camera looks now, and kept in the scene (world space).
+        layer.light.space = LightSpace::World;
+        layer.light.direction = directionFromAngles(view.camera.azimuthDeg, view.camera.elevationDeg);
+        if (at > 0) {
+            // Over other layers: a brightening that lets them show (an opaque white `over`
+            // layer hid everything below it where it was lit).
+            layer.blend = BlendMode::Screen;
+            layer.opacity = 0.5;
+        }
         s.layers.insert(s.layers.begin() + at, layer);
     });
     undo_.closeCoalescing();
@@ -455,13 +483,6 @@ void Document::toggleFixedLight(int index, const Mat4d& worldToCamera, const Mat
     undo_.closeCoalescing();
 }
 
-void Document::openMeshes(const std::vector<std::string>& sources) {
-    auto mesh = std::make_shared<const Mesh>(loadScene(sources));
-    mesh_ = std::move(mesh);
-    meshSources_ = sources;
-    ++meshRevision_;
-}
-
 RecentFiles::RecentFiles(fs::path file, std::size_t limit) : file_(std::move(file)), limit_(limit) {
     std::ifstream in(file_);
     std::string line;
@@ -499,6 +520,10 @@ void RecentFiles::store() const {
     } catch (const Error&) {
         // Recent files are a convenience: a read-only home keeps them for this session only.
     }
+}
+
+std::string windowTitle(const Document& doc) {
+    return (doc.dirty() ? "* " : "") + doc.displayName() + " - primshade editor";
 }
 
 fs::path configFolder() {
