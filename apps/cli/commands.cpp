@@ -411,8 +411,8 @@ int runRender(const RenderArgs& args) {
     const Mesh scene = input.meshAt(args.time);
     clock.mark("load+preprocess");
     if (args.cameraFromFile) {
-        settings.view = fileCamera(input, args.time, static_cast<double>(settings.width) / settings.height,
-                                   settings.up);
+        settings.view =
+            fileCamera(input, args.time, static_cast<double>(settings.width) / settings.height, settings.up);
     }
     SceneRenderer renderer;
     clock.mark("GL context");

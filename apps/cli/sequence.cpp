@@ -140,8 +140,7 @@ ViewParams fileCamera(const SceneSource& input, double time, double aspect, UpAx
     };
     char at[32];
     std::snprintf(at, sizeof at, "%g s", time);
-    const std::string where = input.name() +
-                              ": --camera-from-file: the file's camera at " + at;
+    const std::string where = input.name() + ": --camera-from-file: the file's camera at " + at;
     if (!finite(v.eye) || !finite(v.forward) || !finite(v.up) || !(v.fovY > 0 && v.fovY < std::numbers::pi)) {
         throw Error(where +
                     " is not a usable camera (its position, direction or field of view is not finite); "
