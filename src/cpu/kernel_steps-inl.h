@@ -553,7 +553,8 @@ HWY_INLINE V angleFromCentreV(D d, const P& L, const LayerUniforms& U, const Chu
 }
 
 // I(u) of SPEC §2: exp(γ log1p(-s²)) where s = sin(u/2) / sin(c/2) < 1 and u < c, else 0;
-// 1 inside for γ = 0. No clamp of s² is needed: s < 1 in float gives s² <= 1 - 2^-23.
+// 1 inside for γ = 0. s² is not clamped, as in the reference and the SPEC: s < 1 in float
+// gives s² <= 1 - 2^-23, and lanes with s >= 1 (log1p of -1 or less) are masked out.
 template <class P>
 HWY_INLINE V intensityV(D d, const P& L, V u) {
     const V one = hn::Set(d, 1.0f);
