@@ -137,11 +137,12 @@ def load_mesh(*paths: str | _os.PathLike, up: str = "auto") -> Mesh:
     return load_scene(*paths, up=up).mesh_at(0.0)
 
 
-def as_mesh(scene: Any) -> Mesh | Scene:
-    """A Mesh or Scene from None (the default scene), a Mesh, a Scene, a path, a list of
-    paths (a Scene, up="auto") or a (positions N x 3, triangles M x 3) pair / dict with
+def as_mesh(scene: Any) -> Mesh:
+    """A Mesh from None (the default scene), a Mesh, a Scene (its rest pose), a path, a list
+    of paths (``load_mesh``) or a (positions N x 3, triangles M x 3) pair / dict with
     optional normals."""
-    return _as_scene(scene, "auto")
+    source = _as_scene(scene, "auto")
+    return source.mesh_at(0.0) if isinstance(source, Scene) else source
 
 
 def _as_scene(scene: Any, up: str) -> Mesh | Scene:

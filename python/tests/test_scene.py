@@ -137,3 +137,10 @@ def test_nan_normals_are_judged_as_in_a_file(tmp_path):
         ps.read_gbuffer(tmp_path)
     with pytest.raises(ps.Error, match=r"pixel \(2, 1\): normal N = \(nan, nan, nan\) is not finite"):
         ps.GBuffer(normal, coverage=np.ones((4, 4)))
+
+
+def test_as_mesh_still_gives_a_mesh(tmp_path):
+    a = sphere_obj(tmp_path / "m.obj", 0, 1)
+    mesh = ps.as_mesh(a)
+    assert isinstance(mesh, ps.Mesh) and mesh.triangle_count == ps.load_mesh(a).triangle_count
+    assert isinstance(ps.as_mesh(ps.load_scene(a)), ps.Mesh)

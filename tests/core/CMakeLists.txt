@@ -4,3 +4,4 @@ primshade_test(core_model_tests unit SOURCES shading_test.cpp anchor_test.cpp pr
 primshade_test(core_limits_tests unit SOURCES limits_test.cpp file_io_test.cpp memory_test.cpp text_test.cpp LIBS primshade::core)
 primshade_test(core_schema_tests unit SOURCES schema_test.cpp LIBS primshade::core nlohmann_json::nlohmann_json)
 primshade_test(core_camera_fit_tests unit SOURCES camera_fit_test.cpp LIBS primshade::core)
+primshade_test(core_preset_tests unit SOURCES presets_test.cpp LIBS primshade::core)
