@@ -1,8 +1,9 @@
 // The SIMD kernel's model is written once (src/cpu/kernel_steps-inl.h) as templates over a
 // Uniform policy (static layers) and a Lanes policy (layers with per-pixel curves). These
 // tests hold the two instantiations to each other bit for bit on static values, and the
-// per-lane γ to the double one of frame.cpp.
+// per-lane γ to the double one of frame.cpp, on every Highway target this machine runs.
 #include <gtest/gtest.h>
+#include <hwy/targets.h>
 
 #include <algorithm>
 #include <bit>
@@ -55,6 +56,18 @@ FrameUniforms throughLanes(const FrameUniforms& frame) {
     return out;
 }
 
+// Runs body() once per Highway target compiled in and supported here (the engine's dynamic
+// dispatch follows the mock), then restores the normal choice.
+template <class Body>
+void forEachTarget(const Body& body) {
+    for (const std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
+        hwy::SetSupportedTargetsForTest(target);
+        SCOPED_TRACE(hwy::TargetName(target));
+        body();
+    }
+    hwy::SetSupportedTargetsForTest(0);
+}
+
 std::size_t bitDifferences(const std::vector<float>& a, const std::vector<float>& b) {
     EXPECT_EQ(a.size(), b.size());
     std::size_t n = 0;
@@ -66,29 +79,32 @@ std::size_t bitDifferences(const std::vector<float>& a, const std::vector<float>
 
 TEST(Kernel, UniformAndLanesAgreeBitForBitOnStaticLayers) {
     std::size_t compared = 0;
-    for (std::uint32_t seed = 1; seed <= 24; ++seed) {
-        const bool perspective = seed % 3 != 0;
-        // odd sizes: vector tails, a lone top band
-        const GBuffer g = test::randomGBuffer(61, 37, seed, perspective, seed % 4 != 0);
-        const FrameUniforms frame = resolveFrame(test::randomStyle(7000 + seed, 1 + static_cast<int>(seed % 8)), {});
-        const FrameUniforms lanes = throughLanes(frame);
-        ASSERT_TRUE(lanes.hasPixelDrivers() || lanes.layers.empty());
-        for (const bool smooth : {false, true}) {
-            cpu::ShadeOptions options;
-            options.aovs = true;
-            options.smooth = smooth;
-            const cpu::ShadedImage a = cpu::shade(g, frame, options);
-            const cpu::ShadedImage b = cpu::shade(g, lanes, options);
-            SCOPED_TRACE(::testing::Message() << "seed " << seed << " smooth " << smooth);
-            EXPECT_EQ(bitDifferences(a.color.data, b.color.data), 0u);
-            ASSERT_EQ(a.u.size(), b.u.size());
-            for (std::size_t l = 0; l < a.u.size(); ++l) {
-                EXPECT_EQ(bitDifferences(a.u[l].data, b.u[l].data), 0u) << "layer " << l;
-                EXPECT_EQ(bitDifferences(a.intensity[l].data, b.intensity[l].data), 0u) << "layer " << l;
+    forEachTarget([&] {
+        for (std::uint32_t seed = 1; seed <= 24; ++seed) {
+            const bool perspective = seed % 3 != 0;
+            // odd sizes: vector tails, a lone top band
+            const GBuffer g = test::randomGBuffer(61, 37, seed, perspective, seed % 4 != 0);
+            const FrameUniforms frame =
+                resolveFrame(test::randomStyle(7000 + seed, 1 + static_cast<int>(seed % 8)), {});
+            const FrameUniforms lanes = throughLanes(frame);
+            ASSERT_TRUE(lanes.hasPixelDrivers() || lanes.layers.empty());
+            for (const bool smooth : {false, true}) {
+                cpu::ShadeOptions options;
+                options.aovs = true;
+                options.smooth = smooth;
+                const cpu::ShadedImage a = cpu::shade(g, frame, options);
+                const cpu::ShadedImage b = cpu::shade(g, lanes, options);
+                SCOPED_TRACE(::testing::Message() << "seed " << seed << " smooth " << smooth);
+                EXPECT_EQ(bitDifferences(a.color.data, b.color.data), 0u);
+                ASSERT_EQ(a.u.size(), b.u.size());
+                for (std::size_t l = 0; l < a.u.size(); ++l) {
+                    EXPECT_EQ(bitDifferences(a.u[l].data, b.u[l].data), 0u) << "layer " << l;
+                    EXPECT_EQ(bitDifferences(a.intensity[l].data, b.intensity[l].data), 0u) << "layer " << l;
+                }
+                compared += a.color.data.size();
             }
-            compared += a.color.data.size();
         }
-    }
+    });
     EXPECT_GT(compared, 100000u);
 }
 
@@ -107,35 +123,38 @@ TEST(Kernel, PerLaneGammaMatchesTheDoubleOne) {
             cutoff.push_back(static_cast<float>(0.25 * c * kDeg));
         }
     }
-    std::vector<float> gamma(falloff.size());
-    cpu::detail::intensityExponents(falloff.data(), cutoff.data(), gamma.data(), falloff.size());
-    double worstWellConditioned = 0, worstRelative = 0, worstHalf = 0;
-    std::size_t soft = 0;
-    for (std::size_t i = 0; i < gamma.size(); ++i) {
-        const double f = falloff[i], c = cutoff[i];
-        const double expected = intensityExponent(f, c);
-        if (expected == 0.0) {
-            EXPECT_EQ(gamma[i], 0.0f) << "f " << f / kDeg << " c " << c / kDeg;
-            continue;
+    forEachTarget([&] {
+        std::vector<float> gamma(falloff.size());
+        cpu::detail::intensityExponents(falloff.data(), cutoff.data(), gamma.data(), falloff.size());
+        double worstWellConditioned = 0, worstRelative = 0, worstHalf = 0;
+        std::size_t soft = 0;
+        for (std::size_t i = 0; i < gamma.size(); ++i) {
+            const double f = falloff[i], c = cutoff[i];
+            const double expected = intensityExponent(f, c);
+            if (expected == 0.0) {
+                EXPECT_EQ(gamma[i], 0.0f) << "f " << f / kDeg << " c " << c / kDeg;
+                continue;
+            }
+            ++soft;
+            ASSERT_GT(gamma[i], 0.0f) << "f " << f / kDeg << " c " << c / kDeg;
+            const double fEff = std::max(f, 0.01 * kDeg);
+            const double s = std::sin(fEff / 2) / std::sin(c / 2);
+            const double relative = std::abs(gamma[i] / expected - 1.0);
+            worstRelative = std::max(worstRelative, relative);
+            if (1 - s * s >= 0.01) {
+                worstWellConditioned = std::max(worstWellConditioned, relative);
+            }
+            // I(f_eff) with this γ, in double: 1/2 for the exact γ.
+            worstHalf = std::max(worstHalf, std::abs(std::exp(gamma[i] * std::log1p(-s * s)) - 0.5));
         }
-        ++soft;
-        ASSERT_GT(gamma[i], 0.0f) << "f " << f / kDeg << " c " << c / kDeg;
-        const double fEff = std::max(f, 0.01 * kDeg);
-        const double s = std::sin(fEff / 2) / std::sin(c / 2);
-        const double relative = std::abs(gamma[i] / expected - 1.0);
-        worstRelative = std::max(worstRelative, relative);
-        if (1 - s * s >= 0.01) {
-            worstWellConditioned = std::max(worstWellConditioned, relative);
-        }
-        // I(f_eff) with this γ, in double: 1/2 for the exact γ.
-        worstHalf = std::max(worstHalf, std::abs(std::exp(gamma[i] * std::log1p(-s * s)) - 0.5));
-    }
-    EXPECT_GT(soft, 200000u);
-    EXPECT_LE(worstWellConditioned, 2e-5);
-    EXPECT_LE(worstRelative, 1.5e-3);
-    EXPECT_LE(worstHalf, 4e-4);
-    std::printf("per-lane γ: relative error %.2e where 1 - s(f)^2 >= 0.01, %.2e everywhere; |I(f) - 1/2| %.2e\n",
-                worstWellConditioned, worstRelative, worstHalf);
+        EXPECT_GT(soft, 200000u);
+        EXPECT_LE(worstWellConditioned, 2e-5);
+        EXPECT_LE(worstRelative, 1.5e-3);
+        EXPECT_LE(worstHalf, 4e-4);
+        std::printf("%s per-lane γ: relative error %.2e where 1 - s(f)^2 >= 0.01, %.2e everywhere; |I(f) - 1/2| %.2e\n",
+                    hwy::TargetName(hwy::SupportedTargets() & -hwy::SupportedTargets()), worstWellConditioned,
+                    worstRelative, worstHalf);
+    });
 }
 
 }  // namespace
