@@ -84,7 +84,8 @@ def test_render_poses_the_files_animation_at_time(tmp_path, cli):
     ({"fov": 175}, r"fov 175: the field of view must be 1 to 170 degrees"),
     ({"fov": 0.5}, r"fov 0.5: the field of view must be 1 to 170 degrees"),
     ({"camera": (0, 95)}, r"camera: elevation 95 is outside \[-90, 90\]"),
-    ({"camera": (0, 10, 0.5)}, r"camera: distance 0.5 must be more than 1 radius"),
+    ({"camera": (0, 10, 0)}, r"camera: distance 0 must be more than 0 radii"),
+    ({"camera": (0, 10, 0.5), "ortho": True}, r"camera: distance 0.5: an orthographic camera .* for a close-up"),
     ({"samples": 3}, r"samples 3: use 1, 4, 9 or 16"),
     ({"coverage_samples": 3}, r"coverage_samples 3"),
     ({"time": float("nan")}, r"time must be a finite number of seconds"),
@@ -137,3 +138,10 @@ def test_nan_normals_are_judged_as_in_a_file(tmp_path):
         ps.read_gbuffer(tmp_path)
     with pytest.raises(ps.Error, match=r"pixel \(2, 1\): normal N = \(nan, nan, nan\) is not finite"):
         ps.GBuffer(normal, coverage=np.ones((4, 4)))
+
+
+def test_as_mesh_still_gives_a_mesh(tmp_path):
+    a = sphere_obj(tmp_path / "m.obj", 0, 1)
+    mesh = ps.as_mesh(a)
+    assert isinstance(mesh, ps.Mesh) and mesh.triangle_count == ps.load_mesh(a).triangle_count
+    assert isinstance(ps.as_mesh(ps.load_scene(a)), ps.Mesh)
