@@ -100,6 +100,20 @@ void Document::clampSelection() {
     }
 }
 
+Snapshot Document::snapshot() const { return Snapshot{style_, selected_, selectedSet_, solo_}; }
+
+void Document::restore(Snapshot state) {
+    const bool soloChanged = state.solo != solo_;
+    style_ = std::move(state.style);
+    selected_ = state.selected;
+    selectedSet_ = std::move(state.selectedSet);
+    solo_ = state.solo;
+    if (soloChanged) {
+        ++viewRevision_;
+    }
+    changed();
+}
+
 void Document::edit(const std::string& label, const std::function<void(Style&)>& change,
                     const std::string& coalesceKey) {
     Style next = style_;
@@ -107,28 +121,61 @@ void Document::edit(const std::string& label, const std::function<void(Style&)>&
     if (next == style_) {
         return;
     }
-    undo_.record(style_, label, coalesceKey);
+    if (!interaction_) {  // inside an interaction the edit is a preview: commit() records it
+        undo_.record(snapshot(), label, coalesceKey);
+    }
     style_ = std::move(next);
     changed();
 }
 
 void Document::endEdit() { undo_.closeCoalescing(); }
 
+void Document::beginInteraction(const std::string& label) {
+    commit();
+    undo_.closeCoalescing();
+    interaction_ = Interaction{snapshot(), label};
+}
+
+void Document::preview(const std::function<void(Style&)>& change) {
+    edit(interaction_ ? interaction_->label : std::string("edit"), change);
+}
+
+void Document::commit() {
+    if (!interaction_) {
+        return;
+    }
+    Interaction done = std::move(*interaction_);
+    interaction_.reset();
+    if (done.before.style != style_) {
+        undo_.record(done.before, done.label, {});
+        undo_.closeCoalescing();
+    }
+}
+
+void Document::cancel() {
+    if (!interaction_) {
+        return;
+    }
+    Snapshot before = std::move(interaction_->before);
+    interaction_.reset();
+    restore(std::move(before));
+}
+
 bool Document::undo() {
+    commit();
     if (!undo_.canUndo()) {
         return false;
     }
-    style_ = undo_.undo(style_);
-    changed();
+    restore(undo_.undo(snapshot()));
     return true;
 }
 
 bool Document::redo() {
+    commit();
     if (!undo_.canRedo()) {
         return false;
     }
-    style_ = undo_.redo(style_);
-    changed();
+    restore(undo_.redo(snapshot()));
     return true;
 }
 
@@ -160,7 +207,7 @@ void Document::newStyle() {
     layer.ramp = Ramp{{RampStop{0, kWhite, 1}}, Interpolation::Linear, RampDomain::Cutoff, 0, 1};
     layer.light.direction = directionFromAngles(view.camera.azimuthDeg, view.camera.elevationDeg);
     fresh.layers.push_back(layer);
-    undo_.record(style_, "new style", {});
+    undo_.record(snapshot(), "new style", {});
     undo_.closeCoalescing();
     style_ = std::move(fresh);
     becomeUntitled();
@@ -182,7 +229,7 @@ void Document::open(const fs::path& path) {
     if (text.starts_with(kPresetPrefix)) {
         Style preset = loadStyleOrPreset(text);  // throws: nothing changed
         // Never the open file's name: Ctrl+S would write the preset over the user's style.
-        undo_.record(style_, "preset " + text.substr(kPresetPrefix.size()), {});
+        undo_.record(snapshot(), "preset " + text.substr(kPresetPrefix.size()), {});
         undo_.closeCoalescing();
         style_ = std::move(preset);
         becomeUntitled();
@@ -193,7 +240,7 @@ void Document::open(const fs::path& path) {
     std::error_code ec;
     const auto time = fs::last_write_time(path, ec);
     const auto size = fs::file_size(path, ec);
-    undo_.record(style_, "open " + path.filename().string(), {});
+    undo_.record(snapshot(), "open " + path.filename().string(), {});
     undo_.closeCoalescing();
     style_ = std::move(loaded);
     savedStyle_ = style_;

@@ -1,33 +1,38 @@
+// The undo stack of the editor's document (include/primshade/editor/undo.hpp).
 #include "primshade/editor/undo.hpp"
+
+#include "primshade/core/assert.hpp"
 
 namespace primshade::editor {
 
-void UndoStack::record(const Style& before, const std::string& label, const std::string& coalesceKey) {
+void UndoStack::record(const Snapshot& before, const std::string& label, const std::string& coalesceKey) {
     redo_.clear();
     if (!coalesceKey.empty() && coalesceKey == openKey_ && !undo_.empty()) {
-        return;  // the open entry already holds the style before the drag began
+        return;  // the open entry already holds the state before the drag began
     }
     undo_.push_back({before, label});
     if (undo_.size() > kLimit) {
-        undo_.erase(undo_.begin());
+        undo_.pop_front();
     }
     openKey_ = coalesceKey;
 }
 
-Style UndoStack::undo(const Style& current) {
+Snapshot UndoStack::undo(const Snapshot& current) {
+    PRIMSHADE_EXPECTS(canUndo(), "UndoStack::undo: nothing to undo");
     Entry e = std::move(undo_.back());
     undo_.pop_back();
     redo_.push_back({current, e.label});
     openKey_.clear();
-    return std::move(e.style);
+    return std::move(e.state);
 }
 
-Style UndoStack::redo(const Style& current) {
+Snapshot UndoStack::redo(const Snapshot& current) {
+    PRIMSHADE_EXPECTS(canRedo(), "UndoStack::redo: nothing to redo");
     Entry e = std::move(redo_.back());
     redo_.pop_back();
     undo_.push_back({current, e.label});
     openKey_.clear();
-    return std::move(e.style);
+    return std::move(e.state);
 }
 
 const std::string& UndoStack::undoLabel() const {
@@ -38,12 +43,6 @@ const std::string& UndoStack::undoLabel() const {
 const std::string& UndoStack::redoLabel() const {
     static const std::string none;
     return redo_.empty() ? none : redo_.back().label;
-}
-
-void UndoStack::clear() {
-    undo_.clear();
-    redo_.clear();
-    openKey_.clear();
 }
 
 }  // namespace primshade::editor

@@ -51,16 +51,16 @@ void drawCurvatureHistogram(const editor::ShapeInfo& info) {
 }
 }  // namespace
 
-void drawShapeInfo(EditorContext& ed, ShapeInfoUi& st) {
+void drawShapeInfo(EditorContext& ed, ShapeInfoUi& ui) {
     editor::Document& doc = ed.doc;
     if (doc.mesh() == nullptr) {
         return;
     }
-    if (st.mesh != doc.meshRevision()) {
-        st.shape = editor::shapeInfo(*doc.mesh(), 40);
-        st.mesh = doc.meshRevision();
+    if (ui.mesh != doc.meshRevision()) {
+        ui.shape = editor::shapeInfo(*doc.mesh(), 40);
+        ui.mesh = doc.meshRevision();
     }
-    const editor::ShapeInfo& info = *st.shape;
+    const editor::ShapeInfo& info = *ui.shape;
     const ImGuiViewport* vp = ImGui::GetMainViewport();
     ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + kPanelWidth + 20, vp->WorkPos.y + 20), ImGuiCond_Appearing);
     ImGui::SetNextWindowSize(ImVec2(420, 0), ImGuiCond_Appearing);

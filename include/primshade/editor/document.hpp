@@ -86,6 +86,19 @@ public:
     // endEdit(). No entry is made when the style did not change.
     void edit(const std::string& label, const std::function<void(Style&)>& change, const std::string& coalesceKey = {});
     void endEdit();  // the drag ended: the next edit starts a new undo entry
+
+    // An interaction (a slider or handle drag, Blender's modal confirm and cancel): between
+    // beginInteraction and commit, edits (preview, edit and the commands that edit) change
+    // the style live but make no undo entry; commit makes one entry named `label` (none
+    // when nothing changed), cancel returns to the state at beginInteraction. A new
+    // beginInteraction, undo and redo commit an open one first.
+    void beginInteraction(const std::string& label);
+    void preview(const std::function<void(Style&)>& change);
+    void commit();
+    void cancel();
+    bool interacting() const { return interaction_.has_value(); }
+
+    // Undo and redo restore the style, the selection and solo as they were.
     bool undo();
     bool redo();
     const UndoStack& history() const { return undo_; }
@@ -199,6 +212,12 @@ public:
     Timeline timeline;
 
 private:
+    struct Interaction {
+        Snapshot before;
+        std::string label;
+    };
+    Snapshot snapshot() const;
+    void restore(Snapshot state);
     void changed();
     void clampSelection();
     void becomeUntitled();  // a new document: no file, clean, no selection carried over
@@ -206,6 +225,7 @@ private:
     Style style_;
     Style savedStyle_;
     UndoStack undo_;
+    std::optional<Interaction> interaction_;
     std::uint64_t revision_ = 0;
     std::uint64_t viewRevision_ = 0;
     std::uint64_t autosavedRevision_ = 0;

@@ -1,6 +1,8 @@
-// Snapshot undo of a Style: each entry keeps the style before an edit.
+// Snapshot undo of the document: each entry keeps the style, the layer selection and solo
+// as they were before an edit, so that undo and the selection cannot disagree.
 #pragma once
 
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -8,31 +10,38 @@
 
 namespace primshade::editor {
 
+// What one undo step restores.
+struct Snapshot {
+    Style style;
+    int selected = -1;              // the active layer (-1: none)
+    std::vector<bool> selectedSet;  // the selected layers, one flag per layer
+    int solo = -1;                  // the soloed layer (-1: off)
+};
+
 class UndoStack {
 public:
     // Records `before` as the state to return to. An edit whose coalesceKey equals the
     // open entry's (non-empty) extends that entry instead (one entry per slider drag).
-    void record(const Style& before, const std::string& label, const std::string& coalesceKey);
+    void record(const Snapshot& before, const std::string& label, const std::string& coalesceKey);
     void closeCoalescing() { openKey_.clear(); }
 
     bool canUndo() const { return !undo_.empty(); }
     bool canRedo() const { return !redo_.empty(); }
-    // The style to return to (current goes on the other stack). Precondition: canUndo/canRedo.
-    Style undo(const Style& current);
-    Style redo(const Style& current);
+    // The state to return to (current goes on the other stack). Precondition: canUndo/canRedo.
+    Snapshot undo(const Snapshot& current);
+    Snapshot redo(const Snapshot& current);
     const std::string& undoLabel() const;
     const std::string& redoLabel() const;
     std::size_t size() const { return undo_.size(); }
-    void clear();
 
     static constexpr std::size_t kLimit = 500;
 
 private:
     struct Entry {
-        Style style;
+        Snapshot state;
         std::string label;
     };
-    std::vector<Entry> undo_;
+    std::deque<Entry> undo_;  // oldest first: the oldest is dropped past kLimit
     std::vector<Entry> redo_;
     std::string openKey_;
 };
