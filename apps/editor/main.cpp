@@ -76,6 +76,19 @@ struct KeyEvent {
 std::vector<KeyEvent> g_heldReleases;
 std::vector<int> g_pressedThisFrame;
 
+// The editor's shortcut keys as GLFW key codes (editor_ui::EditorOptions::keyCode).
+int glfwKeyOf(editor::Key key) {
+    if (key >= editor::Key::A && key <= editor::Key::Z) {
+        return GLFW_KEY_A + (static_cast<int>(key) - static_cast<int>(editor::Key::A));
+    }
+    switch (key) {
+        case editor::Key::F1: return GLFW_KEY_F1;
+        case editor::Key::Delete: return GLFW_KEY_DELETE;
+        case editor::Key::Space: return GLFW_KEY_SPACE;
+        default: return -1;
+    }
+}
+
 void onKey(GLFWwindow* window, int key, int scancode, int action, int mods) {
     if (action == GLFW_RELEASE &&
         std::find(g_pressedThisFrame.begin(), g_pressedThisFrame.end(), key) != g_pressedThisFrame.end()) {
@@ -174,6 +187,7 @@ int run(const Args& args) {
         ImGui_ImplOpenGL3_Init("#version 450 core");
 
         editor_ui::EditorOptions options;
+        options.keyCode = glfwKeyOf;
         doc.timeline.setFps(args.fps);
         if (!args.range.empty()) {
             int a = 0, b = 0;

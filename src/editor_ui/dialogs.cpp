@@ -59,9 +59,7 @@ void openMeshFiles(EditorContext& ed, const std::vector<std::string>& paths) {
     editor::Document& doc = ed.doc;
     try {
         doc.openMeshes(paths);
-        doc.view.camera.distanceRadii.reset();
-        doc.view.pan = {0, 0, 0};
-        doc.touchView();
+        editor::frameAll(doc);
         ed.status.info("opened " + (paths.empty() ? std::string("the built-in scene") : paths.front()));
     } catch (const Error& e) {
         ed.status.error(e.what());

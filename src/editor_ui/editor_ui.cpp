@@ -48,7 +48,12 @@ struct Editor::Panels {
 };
 
 Editor::Editor(gl::Context& context, Document& document, EditorOptions options)
-    : context_(context), doc_(document), options_(std::move(options)), ui_(std::make_unique<Panels>()) {
+    : context_(context),
+      doc_(document),
+      options_(std::move(options)),
+      ui_(std::make_unique<Panels>()),
+      commands_(editor::documentCommands()) {
+    addCommands();
     view_ = std::make_unique<ViewRenderer>(context_);
     ui_->recent = std::make_unique<editor::RecentFiles>(options_.recentFile);
     if (!doc_.mesh()) {
@@ -63,6 +68,8 @@ EditorContext Editor::context() {
     return EditorContext{doc_,
                          *view_,
                          context_,
+                         commands_,
+                         options_,
                          p.status,
                          *p.recent,
                          p.dialogs,
@@ -71,6 +78,50 @@ EditorContext Editor::context() {
                          p.modify,
                          p.snap,
                          viewFrameContext(doc_, *view_)};
+}
+
+void Editor::addCommands() {
+    using editor::Key;
+    // Each runs on the editor's panels (the Editor outlives its registry).
+    const auto ui = [this](void (*action)(EditorContext&)) {
+        return [this, action](Document&) {
+            EditorContext ed = context();
+            action(ed);
+        };
+    };
+    commands_.add({.id = "file.open",
+                   .label = "Open style...",
+                   .shortcuts = {{Key::O, true}},
+                   .help = "open a style",
+                   .run = ui([](EditorContext& ed) { ed.dialogs.show(Dialogs::Kind::OpenStyle); })});
+    commands_.add({.id = "file.save", .label = "Save", .shortcuts = {{Key::S, true}}, .help = "save", .run = ui(save)});
+    commands_.add({.id = "file.save-as",
+                   .label = "Save as...",
+                   .shortcuts = {{Key::S, true, true}},
+                   .help = "save as",
+                   .run = ui(saveAs)});
+    commands_.add({.id = "file.open-mesh", .label = "Open mesh...", .run = ui([](EditorContext& ed) {
+                                                                        ed.dialogs.show(Dialogs::Kind::OpenMesh);
+                                                                    })});
+    commands_.add({.id = "file.export",
+                   .label = "Export PNG...",
+                   .shortcuts = {{Key::E, true}},
+                   .help = "export PNG",
+                   .run = ui(exportImage)});
+    commands_.add({.id = "file.quit",
+                   .label = "Quit",
+                   .shortcuts = {{Key::Q, true}},
+                   .help = "quit",
+                   .run = ui(editor_ui::requestQuit)});
+    commands_.add({.id = "help.shortcuts",
+                   .label = "Keyboard shortcuts",
+                   .shortcuts = {{Key::H}, {Key::F1}},
+                   .help = "this help",
+                   .run = ui([](EditorContext& ed) { ed.windows.help = !ed.windows.help; })});
+    commands_.add({.id = "scene.shape-info",
+                   .label = "Shape info",
+                   .run = ui([](EditorContext& ed) { ed.windows.shapeInfo = !ed.windows.shapeInfo; }),
+                   .checked = [this](const Document&) { return ui_->windows.shapeInfo; }});
 }
 
 bool Editor::shouldQuit() const { return ui_->status.quit; }

@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include "primshade/editor/commands.hpp"
+
 #include "panels.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/presets.hpp"
@@ -10,57 +12,78 @@
 
 namespace primshade::editor_ui {
 
+namespace {
+
+// The editor's keys, each tried once per frame by the shortcut handler.
+constexpr editor::Key kKeys[] = {
+    editor::Key::A, editor::Key::B, editor::Key::C,  editor::Key::D,      editor::Key::E,     editor::Key::F,
+    editor::Key::G, editor::Key::H, editor::Key::I,  editor::Key::J,      editor::Key::K,     editor::Key::L,
+    editor::Key::M, editor::Key::N, editor::Key::O,  editor::Key::P,      editor::Key::Q,     editor::Key::R,
+    editor::Key::S, editor::Key::T, editor::Key::U,  editor::Key::V,      editor::Key::W,     editor::Key::X,
+    editor::Key::Y, editor::Key::Z, editor::Key::F1, editor::Key::Delete, editor::Key::Space,
+};
+
+// The host's code of `key` for ImGui::IsKeyPressed (EditorOptions::keyCode); without one,
+// letters are their upper-case ASCII codes and Delete and Space come from ImGui's key map.
+int keyCode(const EditorContext& ed, editor::Key key) {
+    if (ed.options.keyCode) {
+        return ed.options.keyCode(key);
+    }
+    if (key >= editor::Key::A && key <= editor::Key::Z) {
+        return 'A' + (static_cast<int>(key) - static_cast<int>(editor::Key::A));
+    }
+    switch (key) {
+        case editor::Key::Delete: return ImGui::GetKeyIndex(ImGuiKey_Delete);
+        case editor::Key::Space: return ImGui::GetKeyIndex(ImGuiKey_Space);
+        default: return -1;
+    }
+}
+
+// The command's first shortcut as the menu shows it ("Ctrl+Z"), or "".
+std::string menuShortcut(const editor::Command& c) {
+    return c.shortcuts.empty() ? std::string() : editor::shortcutText(c.shortcuts.front());
+}
+
+}  // namespace
+
+// A menu item drawn from the registry: its label, shortcut, check mark and poll.
+void commandItem(EditorContext& ed, const char* id) {
+    const editor::Command* c = ed.commands.find(id);
+    if (c == nullptr) {
+        return;
+    }
+    const std::string label = c->menuLabel ? c->menuLabel(ed.doc) : c->label;
+    const std::string keys = menuShortcut(*c);
+    if (ImGui::MenuItem(label.c_str(), keys.empty() ? nullptr : keys.c_str(), c->checked && c->checked(ed.doc),
+                        editor::Commands::enabled(*c, ed.doc))) {
+        runCommand(ed, *c);
+    }
+}
+
+void runCommand(EditorContext& ed, const editor::Command& command) {
+    try {
+        editor::Commands::run(command, ed.doc);
+    } catch (const Error& e) {
+        ed.status.error(e.what());
+    }
+}
+
 void handleShortcuts(EditorContext& ed) {
-    editor::Document& doc = ed.doc;
-    ImGuiIO& io = ImGui::GetIO();
+    const ImGuiIO& io = ImGui::GetIO();
     // Not while typing, nor while a dialog or a menu is open (Delete in the export dialog
     // deleted the selected layer).
     if (io.WantTextInput || ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId)) {
         return;
     }
-    const bool ctrl = io.KeyCtrl;
-    if (ctrl && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Z))) {
-        if (io.KeyShift) {
-            doc.redo();
-        } else {
-            doc.undo();
+    for (const editor::Key key : kKeys) {
+        const int code = keyCode(ed, key);
+        if (code >= 0 && ImGui::IsKeyPressed(code)) {
+            // poll blocks a disabled command's shortcut (Commands::run).
+            if (const editor::Command* c = ed.commands.forShortcut({key, io.KeyCtrl, io.KeyShift})) {
+                runCommand(ed, *c);
+            }
+            return;  // one shortcut a frame
         }
-    } else if (ctrl && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Y))) {
-        doc.redo();
-    } else if (ctrl && ImGui::IsKeyPressed('S')) {
-        if (io.KeyShift || doc.stylePath().empty()) {
-            saveAs(ed);
-        } else {
-            save(ed);
-        }
-    } else if (ctrl && ImGui::IsKeyPressed('O')) {
-        ed.dialogs.show(Dialogs::Kind::OpenStyle);
-    } else if (ctrl && ImGui::IsKeyPressed('E')) {
-        exportImage(ed);
-    } else if (ctrl && ImGui::IsKeyPressed('D')) {
-        try {
-            doc.duplicateLayer(doc.selected());
-        } catch (const Error& e) {
-            ed.status.error(e.what());
-        }
-    } else if (ctrl && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_C))) {
-        doc.copyRamp();
-    } else if (ctrl && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_V))) {
-        doc.pasteRamp();
-    } else if (ctrl && ImGui::IsKeyPressed('Q')) {
-        requestQuit(ed);
-    } else if (!ctrl && ImGui::IsKeyPressed('F')) {
-        doc.view.camera.distanceRadii.reset();
-        doc.view.pan = {0, 0, 0};
-        doc.touchView();
-    } else if (!ctrl && (ImGui::IsKeyPressed('H') || ImGui::IsKeyPressed(290 /* GLFW_KEY_F1 */))) {
-        ed.windows.help = !ed.windows.help;
-    } else if (!ctrl && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Delete))) {
-        doc.deleteLayer(doc.selected());
-    } else if (!ctrl && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space))) {
-        doc.timeline.toggle();
-    } else if (!ctrl) {
-        handleToolShortcuts(ed);
     }
 }
 
@@ -70,9 +93,7 @@ void drawMenuBar(EditorContext& ed) {
         return;
     }
     if (ImGui::BeginMenu("File")) {
-        if (ImGui::MenuItem("Open style...", "Ctrl+O")) {
-            ed.dialogs.show(Dialogs::Kind::OpenStyle);
-        }
+        commandItem(ed, "file.open");
         if (ImGui::BeginMenu("Open recent", !ed.recent.items().empty())) {
             for (const std::string& r : ed.recent.items()) {
                 if (ImGui::MenuItem(r.c_str())) {
@@ -81,48 +102,22 @@ void drawMenuBar(EditorContext& ed) {
             }
             ImGui::EndMenu();
         }
-        if (ImGui::MenuItem("Save", "Ctrl+S")) {
-            if (doc.stylePath().empty()) {
-                saveAs(ed);
-            } else {
-                save(ed);
-            }
-        }
-        if (ImGui::MenuItem("Save as...", "Ctrl+Shift+S")) {
-            saveAs(ed);
-        }
+        commandItem(ed, "file.save");
+        commandItem(ed, "file.save-as");
         ImGui::Separator();
-        if (ImGui::MenuItem("Open mesh...")) {
-            ed.dialogs.show(Dialogs::Kind::OpenMesh);
-        }
-        if (ImGui::MenuItem("Export PNG...", "Ctrl+E")) {
-            exportImage(ed);
-        }
+        commandItem(ed, "file.open-mesh");
+        commandItem(ed, "file.export");
         ImGui::Separator();
-        if (ImGui::MenuItem("Quit", "Ctrl+Q")) {
-            requestQuit(ed);
-        }
+        commandItem(ed, "file.quit");
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Edit")) {
-        const std::string undoLabel = "Undo " + doc.history().undoLabel();
-        const std::string redoLabel = "Redo " + doc.history().redoLabel();
-        if (ImGui::MenuItem(undoLabel.c_str(), "Ctrl+Z", false, doc.history().canUndo())) {
-            doc.undo();
-        }
-        if (ImGui::MenuItem(redoLabel.c_str(), "Ctrl+Shift+Z", false, doc.history().canRedo())) {
-            doc.redo();
-        }
+        commandItem(ed, "edit.undo");
+        commandItem(ed, "edit.redo");
         ImGui::Separator();
-        if (ImGui::MenuItem("Copy colour profile", "Ctrl+C", false, doc.selected() >= 0)) {
-            doc.copyRamp();
-        }
-        if (ImGui::MenuItem("Paste colour profile", "Ctrl+V", false, doc.hasCopiedRamp())) {
-            doc.pasteRamp();
-        }
-        if (ImGui::MenuItem("Select all layers")) {
-            doc.selectAll();
-        }
+        commandItem(ed, "edit.copy-ramp");
+        commandItem(ed, "edit.paste-ramp");
+        commandItem(ed, "edit.select-all");
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Scene")) {
@@ -134,13 +129,8 @@ void drawMenuBar(EditorContext& ed) {
             }
         }
         ImGui::Separator();
-        if (ImGui::MenuItem("Shape info", nullptr, ed.windows.shapeInfo)) {
-            ed.windows.shapeInfo = !ed.windows.shapeInfo;
-        }
-        if (ImGui::MenuItem("Z is up", nullptr, doc.view.upZ)) {
-            doc.view.upZ = !doc.view.upZ;
-            doc.touchView();
-        }
+        commandItem(ed, "scene.shape-info");
+        commandItem(ed, "scene.z-up");
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Presets")) {
@@ -157,15 +147,8 @@ void drawMenuBar(EditorContext& ed) {
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("View")) {
-        if (ImGui::MenuItem("Frame all", "F")) {
-            doc.view.camera.distanceRadii.reset();
-            doc.view.pan = {0, 0, 0};
-            doc.touchView();
-        }
-        if (ImGui::MenuItem("Smoothing", nullptr, doc.view.smooth)) {
-            doc.view.smooth = !doc.view.smooth;
-            doc.touchView();
-        }
+        commandItem(ed, "view.frame-all");
+        commandItem(ed, "view.smooth");
         if (ImGui::BeginMenu("Supersampling")) {
             for (const int s : {1, 4, 9, 16}) {
                 const std::string label = std::to_string(s) + (s == 1 ? " sample" : " samples") + " per pixel";
@@ -178,9 +161,7 @@ void drawMenuBar(EditorContext& ed) {
         }
         drawViewToolsMenu(ed);
         ImGui::Separator();
-        if (ImGui::MenuItem("Keyboard shortcuts", "H")) {
-            ed.windows.help = !ed.windows.help;
-        }
+        commandItem(ed, "help.shortcuts");
         ImGui::EndMenu();
     }
     ImGui::TextDisabled("|");
@@ -194,34 +175,33 @@ void drawHelp(EditorContext& ed) {
                             ImVec2(1.0f, 0.0f));
     ImGui::SetNextWindowBgAlpha(0.9f);
     ImGui::Begin("keyboard shortcuts", &ed.windows.help, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
-    const char* const rows[][2] = {
+    // The mouse, then every command with a help line and its shortcuts (the registry).
+    const char* const mouse[][2] = {
         {"drag in the view", "orbit"},
         {"right drag, Shift+drag", "pan"},
         {"mouse wheel", "zoom"},
-        {"F, double-click", "frame all"},
-        {"Ctrl+Z", "undo"},
-        {"Ctrl+Shift+Z, Ctrl+Y", "redo"},
-        {"Ctrl+O", "open a style"},
-        {"Ctrl+S, Ctrl+Shift+S", "save, save as"},
-        {"Ctrl+E", "export PNG"},
-        {"Ctrl+D", "duplicate the layer"},
-        {"Delete", "delete the layer"},
-        {"Ctrl+C, Ctrl+V", "copy, paste the colour profile"},
         {"Ctrl+click a layer", "select several (modif all, paste)"},
         {"double-click a layer", "rename"},
-        {"W, G", "wireframe, light gizmos"},
-        {"B", "show the BADF grids"},
-        {"I", "sci mode: n, κ, u, I, off"},
-        {"Space", "play, pause the timeline"},
-        {"H, F1", "this help"},
-        {"Ctrl+Q", "quit"},
+    };
+    const auto row = [](const char* keys, const char* what) {
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(keys);
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(what);
     };
     if (ImGui::BeginTable("keys", 2)) {
-        for (const auto& r : rows) {
-            ImGui::TableNextColumn();
-            ImGui::TextUnformatted(r[0]);
-            ImGui::TableNextColumn();
-            ImGui::TextUnformatted(r[1]);
+        for (const auto& r : mouse) {
+            row(r[0], r[1]);
+        }
+        for (const editor::Command& c : ed.commands.all()) {
+            if (c.help.empty() || c.shortcuts.empty()) {
+                continue;
+            }
+            std::string keys;
+            for (const editor::Shortcut& s : c.shortcuts) {
+                keys += (keys.empty() ? "" : ", ") + editor::shortcutText(s);
+            }
+            row(keys.c_str(), c.help.c_str());
         }
         ImGui::EndTable();
     }

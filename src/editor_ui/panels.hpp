@@ -31,6 +31,7 @@
 #include "primshade/core/frame.hpp"
 #include "primshade/editor/animation.hpp"
 #include "primshade/editor/badf.hpp"
+#include "primshade/editor/commands.hpp"
 #include "primshade/editor/document.hpp"
 #include "primshade/editor/inspect.hpp"
 #include "primshade/editor/shape_info.hpp"
@@ -115,6 +116,8 @@ struct EditorContext {
     editor::Document& doc;
     ViewRenderer& view;
     gl::Context& gl;
+    const editor::Commands& commands;  // the menus, the shortcuts and the help draw from it
+    const EditorOptions& options;
     Status& status;
     editor::RecentFiles& recent;
     Dialogs& dialogs;
@@ -191,7 +194,6 @@ bool inspectingAovs(const editor::Document& doc);  // sci mode u or I: the view 
 // A view tool by the name the host's --show uses ("badf", "sci-n", ...): false when unknown.
 bool showTool(editor::Document& doc, const std::string& what);
 void drawViewToolsMenu(EditorContext& ed);
-void handleToolShortcuts(EditorContext& ed);
 // Over the view image at (x0, y0), `scale` screen pixels per view pixel; `viewFrame`
 // counts the view's renders (the inspection image follows them).
 void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float scale, int viewFrame);
@@ -261,7 +263,13 @@ void drawAnchorPins(const Style& style, const Camera& camera, const Mat4d& objec
 
 // --- menus.cpp -----------------------------------------------------------------------------
 void drawMenuBar(EditorContext& ed);
+// The shortcut handler: the key pressed this frame runs its command (editor/commands.hpp)
+// when the command's poll allows it.
 void handleShortcuts(EditorContext& ed);
+// Runs a command (menu, shortcut, button): its Error goes to the status bar.
+void runCommand(EditorContext& ed, const editor::Command& command);
+// A menu item for registered command `id`: label, shortcut, check mark, greyed out by poll.
+void commandItem(EditorContext& ed, const char* id);
 void drawHelp(EditorContext& ed);
 
 // --- dialogs.cpp ---------------------------------------------------------------------------

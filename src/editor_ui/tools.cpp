@@ -62,17 +62,9 @@ void drawViewToolsMenu(EditorContext& ed) {
     editor::Document& doc = ed.doc;
     ImGui::Separator();
     auto& v = doc.view;
-    if (ImGui::MenuItem("Wireframe", "W", v.wireframe)) {
-        v.wireframe = !v.wireframe;
-        doc.touchView();
-    }
-    if (ImGui::MenuItem("Light gizmos", "G", v.lightGizmos)) {
-        v.lightGizmos = !v.lightGizmos;
-        doc.touchView();
-    }
-    if (ImGui::MenuItem("Show BADF", "B", v.showBadf)) {
-        v.showBadf = !v.showBadf;
-    }
+    commandItem(ed, "view.wireframe");
+    commandItem(ed, "view.gizmos");
+    commandItem(ed, "view.badf");
     if (ImGui::MenuItem("BADF full window", nullptr, v.badfFullscreen)) {
         v.badfFullscreen = !v.badfFullscreen;
         v.showBadf = v.showBadf || v.badfFullscreen;
@@ -86,26 +78,6 @@ void drawViewToolsMenu(EditorContext& ed) {
             }
         }
         ImGui::EndMenu();
-    }
-}
-
-void handleToolShortcuts(EditorContext& ed) {
-    editor::Document& doc = ed.doc;
-    auto& v = doc.view;
-    if (ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId)) {
-        return;  // a dialog is open: letters are typed, not shortcuts (handleShortcuts checks too)
-    }
-    if (ImGui::IsKeyPressed('W')) {
-        v.wireframe = !v.wireframe;
-        doc.touchView();
-    } else if (ImGui::IsKeyPressed('G')) {
-        v.lightGizmos = !v.lightGizmos;
-        doc.touchView();
-    } else if (ImGui::IsKeyPressed('B')) {
-        v.showBadf = !v.showBadf;
-    } else if (ImGui::IsKeyPressed('I')) {
-        v.inspect = static_cast<InspectChannel>((static_cast<int>(v.inspect) + 1) % 5);
-        doc.touchView();
     }
 }
 

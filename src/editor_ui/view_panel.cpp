@@ -224,9 +224,7 @@ void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& opti
         doc.touchView();
     }
     if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
-        doc.view.camera.distanceRadii.reset();
-        doc.view.pan = {0, 0, 0};
-        doc.touchView();
+        runCommand(ed, *ed.commands.find("view.frame-all"));
     }
     // Status bar.
     ImGui::SetCursorScreenPos(ImVec2(origin.x + 6, origin.y + size.y + 2));

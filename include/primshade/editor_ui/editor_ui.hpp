@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "primshade/editor/commands.hpp"
 #include "primshade/editor/document.hpp"
 #include "primshade/editor/export.hpp"
 #include "primshade/render/view.hpp"
@@ -32,6 +33,10 @@ struct EditorOptions {
     // While playing, each draw advances the timeline by this many seconds instead of the
     // wall time (deterministic screenshots of an animation); absent: real time.
     std::optional<double> playbackStep;
+    // The host's key code (what ImGui::IsKeyPressed takes) of each shortcut key, e.g. the
+    // GLFW_KEY_* of a GLFW host; -1: the host has no such key. Empty: letters as their
+    // upper-case ASCII codes, Delete and Space from ImGui's key map, no F1.
+    std::function<int(editor::Key)> keyCode;
 };
 
 class Editor {
@@ -92,12 +97,14 @@ private:
     // The panels' state (src/editor_ui/panels.hpp), and the context they share this frame.
     struct Panels;
     EditorContext context();
+    void addCommands();  // the window's commands (files, help) beside the document's
 
     gl::Context& context_;
     editor::Document& doc_;
     EditorOptions options_;
     std::unique_ptr<ViewRenderer> view_;
     std::unique_ptr<Panels> ui_;
+    editor::Commands commands_;
 };
 
 }  // namespace primshade::editor_ui
