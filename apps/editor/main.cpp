@@ -357,10 +357,10 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"edit", "orbit", "play"}));
     app.add_option("--size", args.size, "window size WxH (default 1600x1000)");
     app.add_option("--show", args.show,
-                   "panels to show: profile, color, light, style, help, shape, curves; tools: badf, badf-fs, "
+                   "panels to show: profile, color, light, style, help, shape, curves, camera; tools: badf, badf-fs, "
                    "wireframe, no-gizmos, sci-n, sci-k, sci-u, sci-i (screenshots)")
-        ->check(CLI::IsMember({"profile", "color", "light", "style", "help", "shape", "curves", "badf", "badf-fs",
-                               "wireframe", "no-gizmos", "sci-n", "sci-k", "sci-u", "sci-i"}));
+        ->check(CLI::IsMember({"profile", "color", "light", "style", "help", "shape", "curves", "camera", "badf",
+                               "badf-fs", "wireframe", "no-gizmos", "sci-n", "sci-k", "sci-u", "sci-i"}));
     app.add_flag("--play", args.play, "start playing the timeline (with --screenshot: one frame per drawn frame)");
     app.add_option("--time", args.time, "the timeline's time at start, seconds (default 0)");
     app.add_option("--fps", args.fps, "the timeline's frames per second (default 24)")->check(CLI::Range(1.0, 240.0));

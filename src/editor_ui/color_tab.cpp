@@ -12,6 +12,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/core/frame.hpp"
 #include "primshade/core/shading.hpp"
+#include "widgets.hpp"
 
 namespace primshade::editor_ui {
 
@@ -167,8 +168,7 @@ void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop
         ImGui::SetTooltip("The stop's colour (sRGB, as picked) and alpha (how much it covers what is below).");
     }
     double pos = stop.pos;
-    const double zero = 0, one1 = 1;
-    if (ImGui::SliderScalar("position", ImGuiDataType_Double, &pos, &zero, &one1, "%.3f")) {
+    if (valueSlider("position", &pos, 0.0, 1.0, "%.3f")) {
         const int at = selectedStop;
         edit(
             "move ramp stop", [&](Ramp& r) { moveStop(r, static_cast<std::size_t>(at), pos); },
@@ -177,6 +177,7 @@ void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop
     if (ImGui::IsItemDeactivatedAfterEdit()) {
         doc.endEdit();
     }
+    sliderTooltip("Where the stop sits on the ramp, from 0 (the centre) to 1.");
     int interp = static_cast<int>(ramp->interpolation);
     if (ImGui::Combo("interpolation", &interp, "linear\0smooth\0constant (bands)\0")) {
         edit("ramp interpolation", [&](Ramp& r) { r.interpolation = static_cast<Interpolation>(interp); });
@@ -194,29 +195,23 @@ void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop
         ImGui::SetTooltip("What the ramp spans: from the primitive's centre to its cut-off c, or to 180°.");
     }
     double offset = ramp->offset, slope = ramp->slope;
-    const double oLo = -10, oHi = 10, sLo = -10, sHi = 10;
-    if (ImGui::SliderScalar("Offset", ImGuiDataType_Double, &offset, &oLo, &oHi, "%.3f")) {
+    if (valueSlider("Offset", &offset, -10.0, 10.0, "%.3f")) {
         edit(
             "ramp offset", [&](Ramp& r) { r.offset = offset; }, "rampoffset");
     }
     if (ImGui::IsItemDeactivatedAfterEdit()) {
         doc.endEdit();
     }
-    if (ImGui::IsItemHovered()) {
-        ImGui::SetTooltip(
-            "p = Offset + Slope * u / c: shifts where the ramp starts (positive: later colours at the centre).");
-    }
-    if (ImGui::SliderScalar("Slope", ImGuiDataType_Double, &slope, &sLo, &sHi, "%.3f")) {
+    sliderTooltip("p = Offset + Slope * u / c: shifts where the ramp starts (positive: later colours at the centre).");
+    if (valueSlider("Slope", &slope, -10.0, 10.0, "%.3f")) {
         edit(
             "ramp slope", [&](Ramp& r) { r.slope = slope; }, "rampslope");
     }
     if (ImGui::IsItemDeactivatedAfterEdit()) {
         doc.endEdit();
     }
-    if (ImGui::IsItemHovered()) {
-        ImGui::SetTooltip(
-            "p = Offset + Slope * u / c: stretches (below 1) or squeezes (above 1) the ramp; negative reverses it.");
-    }
+    sliderTooltip(
+        "p = Offset + Slope * u / c: stretches (below 1) or squeezes (above 1) the ramp; negative reverses it.");
 }
 
 void drawColorTab(EditorContext& ed, int& selectedStop) {

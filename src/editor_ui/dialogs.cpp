@@ -10,8 +10,11 @@
 
 #include "panels.hpp"
 #include "primshade/core/error.hpp"
+#include "primshade/core/presets.hpp"
 #include "primshade/editor/export.hpp"
+#include "primshade/editor/folder.hpp"
 #include "primshade/geometry/import.hpp"
+#include "widgets.hpp"
 
 namespace primshade::editor_ui {
 
@@ -42,7 +45,53 @@ void saveToFile(EditorContext& ed) {
     }
 }
 
+// The files a dialog lists.
+std::vector<std::string> extensionsFor(Dialogs::Kind kind) {
+    switch (kind) {
+        case Dialogs::Kind::OpenStyle:
+        case Dialogs::Kind::SaveAs: return {".json"};
+        case Dialogs::Kind::OpenMesh: return supportedMeshExtensions();
+        case Dialogs::Kind::Export: return {".png"};
+        default: return {};
+    }
+}
+
+void applyPreset(EditorContext& ed, const std::string& name) {
+    try {
+        ed.doc.open(std::string(kPresetPrefix) + name);
+        ed.status.info("preset " + name + ": untitled (Save asks for a file name)");
+    } catch (const Error& e) {
+        ed.status.error(e.what());
+    }
+}
+
+void applyNew(EditorContext& ed) {
+    ed.doc.newStyle();
+    ed.status.info("new style: untitled (Save asks for a file name)");
+}
+
 }  // namespace
+
+void newStyle(EditorContext& ed) {
+    if (ed.doc.dirty()) {
+        ed.dialogs.after = Dialogs::After::New;
+        ed.dialogs.show(Dialogs::Kind::Unsaved);
+        ed.status.wantFrames();
+    } else {
+        applyNew(ed);
+    }
+}
+
+void openPreset(EditorContext& ed, const std::string& name) {
+    if (ed.doc.dirty()) {
+        ed.dialogs.after = Dialogs::After::Preset;
+        ed.dialogs.afterPath = name;
+        ed.dialogs.show(Dialogs::Kind::Unsaved);
+        ed.status.wantFrames();
+    } else {
+        applyPreset(ed, name);
+    }
+}
 
 void openStyleFile(EditorContext& ed, const std::string& path) {
     editor::Document& doc = ed.doc;
@@ -112,7 +161,8 @@ void save(EditorContext& ed) {
 
 void saveAs(EditorContext& ed) {
     editor::Document& doc = ed.doc;
-    const std::string current = doc.stylePath().empty() ? std::string("style.json") : doc.stylePath().string();
+    // The name in the folder the dialog shows (the style's own).
+    const std::string current = doc.untitled() ? std::string("style.json") : doc.stylePath().filename().string();
     std::snprintf(ed.dialogs.path.data(), ed.dialogs.path.size(), "%s", current.c_str());
     ed.dialogs.show(Dialogs::Kind::SaveAs);
 }
@@ -144,6 +194,11 @@ void drawDialogs(EditorContext& ed) {
         if (st.shown == Dialogs::Kind::OpenStyle || st.shown == Dialogs::Kind::OpenMesh) {
             st.path[0] = '\0';
         }
+        if (st.shown != Dialogs::Kind::Unsaved) {
+            // The style's folder (untitled: the one last used), not the working directory.
+            st.browser =
+                editor::FileBrowser(editor::dialogFolder(doc.stylePath(), st.lastFolder), extensionsFor(st.shown));
+        }
     }
     const ImGuiViewport* vp = ImGui::GetMainViewport();
     ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x / 2, vp->WorkPos.y + vp->WorkSize.y / 3),
@@ -165,6 +220,10 @@ void drawDialogs(EditorContext& ed) {
                 ed.status.quit = true;
             } else if (st.after == Dialogs::After::OpenStyle) {
                 openStyleFile(ed, st.afterPath);
+            } else if (st.after == Dialogs::After::New) {
+                applyNew(ed);
+            } else if (st.after == Dialogs::After::Preset) {
+                applyPreset(ed, st.afterPath);
             }
             st.after = Dialogs::After::Nothing;
         };
@@ -192,16 +251,26 @@ void drawDialogs(EditorContext& ed) {
         ImGui::EndPopup();
         return;
     }
+    bool picked = false;  // a file double-clicked in the list
     if (st.shown == Dialogs::Kind::Export) {
+        if (ImGui::IsWindowAppearing()) {
+            ImGui::SetKeyboardFocusHere();  // type a name, Enter
+        }
+        ImGui::SetNextItemWidth(520);
         ImGui::InputText("file", st.exportPath.data(), st.exportPath.size());
         ImGui::InputInt2("size", st.exportSize);
         ImGui::TextDisabled("the view's camera, through primshade render's code path");
+        picked = drawFileList(st.browser, st.exportPath, 140.0f);
     } else {
         if (ImGui::IsWindowAppearing()) {
             ImGui::SetKeyboardFocusHere();
         }
         ImGui::SetNextItemWidth(520);
         ImGui::InputText("path", st.path.data(), st.path.size());
+        if (ImGui::IsItemHovered()) {
+            ImGui::SetTooltip("A name in the folder shown, a path from it (sub/look.json), or an absolute path.");
+        }
+        picked = drawFileList(st.browser, st.path);
         if (st.shown == Dialogs::Kind::OpenStyle && !ed.recent.items().empty()) {
             ImGui::TextDisabled("recent:");
             for (const std::string& r : ed.recent.items()) {
@@ -216,8 +285,14 @@ void drawDialogs(EditorContext& ed) {
         }
     }
     const bool enter = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter));
-    if (ImGui::Button("OK") || enter) {
-        const std::string path = st.path.data();
+    const bool ok = ImGui::Button("OK");
+    if (ok || enter || picked) {
+        // What the field names, relative to the folder shown (the style's).
+        const std::string typed = st.shown == Dialogs::Kind::Export ? st.exportPath.data() : st.path.data();
+        const std::string path = typed.empty() ? std::string() : st.browser.resolve(typed).string();
+        if (!typed.empty()) {
+            st.lastFolder = fs::path(path).parent_path();
+        }
         switch (st.shown) {
             case Dialogs::Kind::OpenStyle:
                 close();
@@ -233,9 +308,17 @@ void drawDialogs(EditorContext& ed) {
                     ed.recent.add(path);
                     ed.status.info("saved " + path);
                     close();
+                    // Saved from "Unsaved changes": what was asked for goes on.
                     if (st.after == Dialogs::After::Quit) {
                         ed.status.quit = true;
+                    } else if (st.after == Dialogs::After::OpenStyle) {
+                        openStyleFile(ed, st.afterPath);
+                    } else if (st.after == Dialogs::After::New) {
+                        applyNew(ed);
+                    } else if (st.after == Dialogs::After::Preset) {
+                        applyPreset(ed, st.afterPath);
                     }
+                    st.after = Dialogs::After::Nothing;
                 } catch (const Error& e) {
                     ed.status.error(e.what());
                 }
@@ -249,8 +332,11 @@ void drawDialogs(EditorContext& ed) {
                         st.exporter->setMesh(*doc.mesh(), doc.framing());
                         st.exporterMesh = doc.meshRevision();
                     }
-                    editor::exportPng(*st.exporter, doc, st.exportPath.data(), st.exportSize[0], st.exportSize[1]);
-                    ed.status.info(std::string("exported ") + st.exportPath.data());
+                    if (path.empty()) {
+                        throw Error("export: type a file name");
+                    }
+                    editor::exportPng(*st.exporter, doc, path, st.exportSize[0], st.exportSize[1]);
+                    ed.status.info("exported " + path);
                     close();
                 } catch (const Error& e) {
                     ed.status.error(e.what());

@@ -80,12 +80,7 @@ int Editor::viewFramesRendered() const { return ui_->view.frames; }
 const std::string& Editor::message() const { return ui_->status.message; }
 int Editor::badfComputations() const { return ui_->view.tools.badfComputations; }
 
-std::string windowTitle(const Document& doc) {
-    std::string name = doc.stylePath().empty() ? std::string("untitled") : doc.stylePath().filename().string();
-    return (doc.dirty() ? "* " : "") + name + " - primshade editor";
-}
-
-std::string Editor::windowTitle() const { return editor_ui::windowTitle(doc_); }
+std::string Editor::windowTitle() const { return editor::windowTitle(doc_); }
 
 void Editor::openStyle(const std::string& path) {
     EditorContext ed = context();
@@ -139,6 +134,8 @@ bool Editor::tick() {
 void Editor::show(const std::string& what) {
     if (what == "help") {
         ui_->windows.help = true;
+    } else if (what == "camera") {
+        ui_->windows.camera = true;
     } else if (what == "shape") {
         ui_->windows.shapeInfo = true;
     } else if (what == "curves") {
@@ -196,6 +193,9 @@ void Editor::draw() {
     }
     if (p.windows.shapeInfo) {
         drawShapeInfo(ed, p.shape);
+    }
+    if (p.windows.camera) {
+        drawCameraWindow(ed);
     }
     // Input this frame may change what the next one draws (ImGui settles in two frames).
     const ImGuiIO& io = ImGui::GetIO();

@@ -1,6 +1,7 @@
 // The "shading layers" window (panels.hpp): the layer list (add, duplicate, delete, copy
-// and paste the colour profile, modif all; per layer: enabled, solo, name, blend mode,
-// opacity) and the selected layer's tabs.
+// and paste the colours, edit all selected; per layer: enabled, solo, name, blend mode,
+// opacity) and the selected layer's tabs. Plain labels; the prototype's names ("copy col",
+// "modif all", "S") are in the tooltips.
 #include <imgui.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 
 #include "panels.hpp"
 #include "primshade/core/error.hpp"
+#include "widgets.hpp"
 
 namespace primshade::editor_ui {
 
@@ -26,12 +28,17 @@ void drawLayerList(EditorContext& ed, LayerPanelUi& ui) {
     if (ImGui::Button("add")) {
         try {
             doc.addLayer();
+            ed.status.info("added " + doc.style().layers[static_cast<std::size_t>(doc.selected())].name + ": " +
+                           editor::newLayerDescription());
         } catch (const Error& e) {
             ed.status.error(e.what());
         }
     }
     if (ImGui::IsItemHovered()) {
-        ImGui::SetTooltip("A new layer above the selected one.");
+        ImGui::SetTooltip(
+            "A new layer above the selected one: a white light from where the camera looks now\n"
+            "(fixed in the scene). Over other layers it is blended with screen at opacity 0.5,\n"
+            "so the layers below still show through.");
     }
     ImGui::SameLine();
     if (ImGui::Button("duplicate") && doc.selected() >= 0) {
@@ -46,30 +53,30 @@ void drawLayerList(EditorContext& ed, LayerPanelUi& ui) {
         doc.deleteLayer(doc.selected());
     }
     ImGui::SameLine();
-    if (ImGui::Button("copy col") && doc.selected() >= 0) {
+    if (ImGui::Button("copy colours") && doc.selected() >= 0) {
         doc.copyRamp();
         ed.status.info("copied the colour profile of " +
                        doc.style().layers[static_cast<std::size_t>(doc.selected())].name);
     }
     if (ImGui::IsItemHovered()) {
-        ImGui::SetTooltip("Copy the selected layer's colour profile (ramp, offset, slope).");
+        ImGui::SetTooltip("Copy the selected layer's colour profile (ramp, offset, slope): \"copy col\".");
     }
     ImGui::SameLine();
     ImGui::BeginDisabled(!doc.hasCopiedRamp());
-    if (ImGui::Button("paste")) {
+    if (ImGui::Button("paste colours")) {
         doc.pasteRamp();
     }
     ImGui::EndDisabled();
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
         ImGui::SetTooltip("Paste the copied colour profile onto every selected layer (Ctrl+click to select several).");
     }
-    ImGui::Checkbox("modif all", &ed.modify.all);
+    ImGui::Checkbox("Edit all selected", &ed.modify.all);
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip(ed.modify.mode == ModifyMode::Set
-                              ? "While on, a parameter edited on the selected layer is SET to the same value on\n"
-                                "every selected layer (Ctrl+click layers to select several)."
-                              : "While on, a parameter edited on the selected layer changes every selected layer\n"
-                                "by the same amount: the change is ADDED to each layer's own value.");
+                              ? "\"modif all\": while on, a parameter edited on the selected layer is SET to the\n"
+                                "same value on every selected layer (Ctrl+click layers to select several)."
+                              : "\"modif all\": while on, a parameter edited on the selected layer changes every\n"
+                                "selected layer by the same amount: the change is ADDED to each layer's own value.");
     }
     ImGui::SameLine();
     int mode = ed.modify.mode == ModifyMode::Set ? 0 : 1;
@@ -102,18 +109,18 @@ void drawLayerList(EditorContext& ed, LayerPanelUi& ui) {
         if (solo) {
             ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.8f, 0.55f, 0.1f, 1.0f));
         }
-        if (ImGui::SmallButton("S")) {
+        if (ImGui::SmallButton("solo")) {
             doc.setSolo(i);
         }
         if (solo) {
             ImGui::PopStyleColor();
         }
         if (ImGui::IsItemHovered()) {
-            ImGui::SetTooltip("Solo: show only this layer in the view (not saved).");
+            ImGui::SetTooltip("Solo (\"S\"): show only this layer in the view (not saved).");
         }
         ImGui::SameLine();
         if (ui.renaming == i) {
-            ImGui::SetNextItemWidth(150);
+            ImGui::SetNextItemWidth(130);
             ImGui::SetKeyboardFocusHere();
             if (ImGui::InputText("##rename", ui.renameBuf.data(), ui.renameBuf.size(),
                                  ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll)) {
@@ -126,7 +133,7 @@ void drawLayerList(EditorContext& ed, LayerPanelUi& ui) {
         } else {
             const std::string label = (L.name.empty() ? std::string("(unnamed)") : L.name) + "##name";
             if (ImGui::Selectable(label.c_str(), doc.isSelected(i), ImGuiSelectableFlags_AllowDoubleClick,
-                                  ImVec2(150, 0))) {
+                                  ImVec2(130, 0))) {
                 doc.select(i, ImGui::GetIO().KeyCtrl);
                 if (ImGui::IsMouseDoubleClicked(0)) {
                     ui.renaming = i;
@@ -165,18 +172,16 @@ void drawLayerList(EditorContext& ed, LayerPanelUi& ui) {
         }
         ImGui::SameLine();
         if (L.opacity.isConstant()) {
-            float op = static_cast<float>(L.opacity.constant());
+            double op = L.opacity.constant();
             ImGui::SetNextItemWidth(-1);
-            if (ImGui::SliderFloat("##opacity", &op, 0.0f, 1.0f, "%.2f")) {
+            if (valueSlider("##opacity", &op, 0.0, 1.0, "%.2f")) {
                 doc.select(i, doc.isSelected(i) && ed.modify.all);
                 doc.setParam(ParamId::Opacity, op, ed.modify.all, ed.modify.mode, "opacity:" + std::to_string(i));
             }
             if (ImGui::IsItemDeactivatedAfterEdit()) {
                 doc.endEdit();
             }
-            if (ImGui::IsItemHovered()) {
-                ImGui::SetTooltip("%s", editor::paramInfo(ParamId::Opacity).help);
-            }
+            sliderTooltip(editor::paramInfo(ParamId::Opacity).help);
         } else {
             ImGui::TextDisabled("opacity: curve");
         }

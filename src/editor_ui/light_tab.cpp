@@ -10,6 +10,7 @@
 #include "panels.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/editor/snap.hpp"
+#include "widgets.hpp"
 
 namespace primshade::editor_ui {
 
@@ -25,7 +26,7 @@ void drawLightTab(EditorContext& ed, const Layer& layer) {
     const int sel = doc.selected();
     float col[3] = {static_cast<float>(layer.light.color.r), static_cast<float>(layer.light.color.g),
                     static_cast<float>(layer.light.color.b)};
-    if (ImGui::ColorEdit3("light col", col)) {
+    if (ImGui::ColorEdit3("light colour", col)) {
         doc.edit(
             "light colour",
             [&](Style& s) {
@@ -37,7 +38,7 @@ void drawLightTab(EditorContext& ed, const Layer& layer) {
         doc.endEdit();
     }
     if (ImGui::IsItemHovered()) {
-        ImGui::SetTooltip("The colour of this layer's light: it tints the whole colour profile.");
+        ImGui::SetTooltip("\"light col\": the colour of this layer's light; it tints the whole colour profile.");
     }
     int space = static_cast<int>(layer.light.space);
     ImGui::TextUnformatted("light space:");
@@ -75,17 +76,12 @@ void drawLightTab(EditorContext& ed, const Layer& layer) {
         }
     }
     if (constant) {
-        const double azLo = -180, azHi = 180, elLo = -90, elHi = 90;
-        bool changed = ImGui::SliderScalar("azimuth", ImGuiDataType_Double, &az, &azLo, &azHi, "%.1f°");
+        bool changed = valueSlider("azimuth", &az, -180.0, 180.0, "%.1f°");
         const bool endA = ImGui::IsItemDeactivatedAfterEdit();
-        if (ImGui::IsItemHovered()) {
-            ImGui::SetTooltip("Turns the light around the up axis (0°: from the front, 90°: from the right).");
-        }
-        changed |= ImGui::SliderScalar("elevation", ImGuiDataType_Double, &el, &elLo, &elHi, "%.1f°");
+        sliderTooltip("Turns the light around the up axis (0°: from the front, 90°: from the right).");
+        changed |= valueSlider("elevation", &el, -90.0, 90.0, "%.1f°");
         const bool endE = ImGui::IsItemDeactivatedAfterEdit();
-        if (ImGui::IsItemHovered()) {
-            ImGui::SetTooltip("Raises the light above (positive) or below (negative) the horizon.");
-        }
+        sliderTooltip("Raises the light above (positive) or below (negative) the horizon.");
         if (changed) {
             doc.edit(
                 "light direction",

@@ -6,7 +6,6 @@
 #include "panels.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/presets.hpp"
-#include "primshade/core/style_io.hpp"
 
 namespace primshade::editor_ui {
 
@@ -33,6 +32,8 @@ void handleShortcuts(EditorContext& ed) {
         } else {
             save(ed);
         }
+    } else if (ctrl && ImGui::IsKeyPressed('N')) {
+        newStyle(ed);
     } else if (ctrl && ImGui::IsKeyPressed('O')) {
         ed.dialogs.show(Dialogs::Kind::OpenStyle);
     } else if (ctrl && ImGui::IsKeyPressed('E')) {
@@ -70,6 +71,12 @@ void drawMenuBar(EditorContext& ed) {
         return;
     }
     if (ImGui::BeginMenu("File")) {
+        if (ImGui::MenuItem("New", "Ctrl+N")) {
+            newStyle(ed);
+        }
+        if (ImGui::IsItemHovered()) {
+            ImGui::SetTooltip("A style of one plain layer, untitled (Save asks for a file name).");
+        }
         if (ImGui::MenuItem("Open style...", "Ctrl+O")) {
             ed.dialogs.show(Dialogs::Kind::OpenStyle);
         }
@@ -146,12 +153,7 @@ void drawMenuBar(EditorContext& ed) {
     if (ImGui::BeginMenu("Presets")) {
         for (const std::string& name : presetStyleNames()) {
             if (ImGui::MenuItem(name.c_str())) {
-                try {
-                    doc.replaceStyle(parseStyle(*presetStyleJson(name), "builtin:" + name), "preset " + name);
-                    ed.status.info("preset " + name + " (Save as... to keep it)");
-                } catch (const Error& e) {
-                    ed.status.error(e.what());
-                }
+                openPreset(ed, name);  // an untitled document: Save never writes it over the open file
             }
         }
         ImGui::EndMenu();
@@ -178,13 +180,23 @@ void drawMenuBar(EditorContext& ed) {
         }
         drawViewToolsMenu(ed);
         ImGui::Separator();
+        if (ImGui::MenuItem("Camera", nullptr, ed.windows.camera)) {
+            ed.windows.camera = !ed.windows.camera;
+        }
+        if (ImGui::MenuItem("Copy render command")) {
+            copyRenderCommand(ed);
+        }
+        if (ImGui::IsItemHovered()) {
+            ImGui::SetTooltip("The primshade render command line of this view, to the clipboard.");
+        }
+        ImGui::Separator();
         if (ImGui::MenuItem("Keyboard shortcuts", "H")) {
             ed.windows.help = !ed.windows.help;
         }
         ImGui::EndMenu();
     }
     ImGui::TextDisabled("|");
-    ImGui::TextUnformatted(windowTitle(doc).c_str());
+    ImGui::TextUnformatted(editor::windowTitle(doc).c_str());
     ImGui::EndMainMenuBar();
 }
 
@@ -201,17 +213,19 @@ void drawHelp(EditorContext& ed) {
         {"F, double-click", "frame all"},
         {"Ctrl+Z", "undo"},
         {"Ctrl+Shift+Z, Ctrl+Y", "redo"},
+        {"Ctrl+N", "new style (untitled)"},
         {"Ctrl+O", "open a style"},
         {"Ctrl+S, Ctrl+Shift+S", "save, save as"},
         {"Ctrl+E", "export PNG"},
         {"Ctrl+D", "duplicate the layer"},
         {"Delete", "delete the layer"},
         {"Ctrl+C, Ctrl+V", "copy, paste the colour profile"},
-        {"Ctrl+click a layer", "select several (modif all, paste)"},
+        {"Ctrl+click a layer", "select several (edit all selected, paste)"},
+        {"Ctrl+click, double-click a slider", "type an exact value"},
         {"double-click a layer", "rename"},
         {"W, G", "wireframe, light gizmos"},
-        {"B", "show the BADF grids"},
-        {"I", "sci mode: n, κ, u, I, off"},
+        {"B", "sphere grid (show badf)"},
+        {"I", "inspect (sci mode): n, κ, u, I, off"},
         {"Space", "play, pause the timeline"},
         {"H, F1", "this help"},
         {"Ctrl+Q", "quit"},

@@ -32,6 +32,7 @@
 #include "primshade/editor/animation.hpp"
 #include "primshade/editor/badf.hpp"
 #include "primshade/editor/document.hpp"
+#include "primshade/editor/folder.hpp"
 #include "primshade/editor/inspect.hpp"
 #include "primshade/editor/shape_info.hpp"
 #include "primshade/editor_ui/editor_ui.hpp"
@@ -88,16 +89,21 @@ struct AnimationUi {
 struct Windows {
     bool help = false;
     bool shapeInfo = false;
+    bool camera = false;  // View > Camera (camera_window.cpp)
 };
 
 // The modal dialog shown (one at a time) and what happens after "Unsaved changes".
 struct Dialogs {
     enum class Kind { None, OpenStyle, SaveAs, OpenMesh, Export, Unsaved };
-    enum class After { Nothing, Quit, OpenStyle };
+    enum class After { Nothing, Quit, OpenStyle, New, Preset };
     Kind shown = Kind::None;
     bool opened = false;  // ImGui::OpenPopup was called for it
     After after = After::Nothing;
-    std::string afterPath;  // After::OpenStyle's file
+    std::string afterPath;  // After::OpenStyle's file, After::Preset's preset
+    // The folder the file dialogs show (editor/folder.hpp): the style file's, or the one
+    // last used while the style is untitled. Names typed are relative to it.
+    editor::FileBrowser browser;
+    std::filesystem::path lastFolder;
     std::array<char, 1024> path{};
     std::array<char, 1024> exportPath{};
     int exportSize[2] = {1920, 1080};
@@ -126,9 +132,6 @@ struct EditorContext {
     // profile plot, the key buttons, the curve editor and the cursor sample all use it.
     FrameContext frame;
 };
-
-// "* name - primshade editor" (the window's title and the menu bar's).
-std::string windowTitle(const editor::Document& doc);
 
 // The frame context of the view as last drawn (with the scene's depth range once a mesh is set).
 FrameContext viewFrameContext(const editor::Document& doc, const ViewRenderer& view);
@@ -277,6 +280,18 @@ void requestQuit(EditorContext& ed);
 void save(EditorContext& ed);    // Save (Save as... for an untitled style)
 void saveAs(EditorContext& ed);  // the Save as dialog
 void exportImage(EditorContext& ed);
+// File > New and a preset: an untitled document (asking first when there are unsaved changes).
+void newStyle(EditorContext& ed);
+void openPreset(EditorContext& ed, const std::string& name);
+
+// --- camera_window.cpp -----------------------------------------------------------------------
+// View > Camera: the view's camera (editable) and its `primshade render` command line.
+void drawCameraWindow(EditorContext& ed);
+// The command line at the export dialog's size to the clipboard (status: it, or why it
+// would not render the view).
+void copyRenderCommand(EditorContext& ed);
+// "camera 30.0°, 20.0°, 2.85 R (fit), pan 0, 0, 0": the status line's.
+std::string cameraSummary(const EditorContext& ed);
 
 // --- shape_info.cpp ------------------------------------------------------------------------
 struct ShapeInfoUi {

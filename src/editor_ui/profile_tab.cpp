@@ -9,6 +9,7 @@
 #include "panels.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/profile_plot.hpp"
+#include "widgets.hpp"
 
 namespace primshade::editor_ui {
 
@@ -103,11 +104,10 @@ void drawProfileTab(EditorContext& ed, const Layer& layer) {
         ImGui::SameLine();
         if (p.isConstant()) {
             double v = p.constant();
-            const double lo = info.min, hi = info.max;
             const std::string format = std::string(info.id == ParamId::Transition ? "%.2f" : "%.3f") + info.unit;
             ImGui::SetNextItemWidth(230);
             const ImGuiSliderFlags flags = info.id == ParamId::Transition ? ImGuiSliderFlags_Logarithmic : 0;
-            if (ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, &v, &lo, &hi, format.c_str(), flags)) {
+            if (valueSlider(label.c_str(), &v, info.min, info.max, format.c_str(), flags)) {
                 doc.setParam(info.id, v, ed.modify.all, ed.modify.mode,
                              std::string("param:") + info.key + ":" + std::to_string(doc.selected()));
             }
@@ -115,8 +115,8 @@ void drawProfileTab(EditorContext& ed, const Layer& layer) {
                 doc.endEdit();
             }
             if (ImGui::IsItemHovered()) {
-                ImGui::SetTooltip("%s (%s, from %g%s to %g%s)\n%s", info.label, info.key, info.min, info.unit, info.max,
-                                  info.unit, info.help);
+                ImGui::SetTooltip("%s (%s, from %g%s to %g%s)\n%s\n%s", info.label, info.key, info.min, info.unit,
+                                  info.max, info.unit, info.help, kSliderHint);
             }
         } else {
             drawKeyedSlider(doc, ed.anim, doc.selected(), info.id, label.c_str(), ed.frame, 230);  // timeline.cpp

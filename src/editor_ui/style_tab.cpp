@@ -1,17 +1,46 @@
-// The style tab (panels.hpp): what belongs to the whole style (background, base colour,
-// blend space, curvature source and scale).
+// The style tab (panels.hpp): what belongs to the whole style (its name and description,
+// background, base colour, blend space, curvature source and scale). Plain labels; the
+// prototype's names ("bg col", "trans bg") are in the tooltips.
 #include <imgui.h>
 
+#include <array>
+#include <cstdio>
+
 #include "panels.hpp"
+#include "widgets.hpp"
 
 namespace primshade::editor_ui {
 
 void drawStyleTab(EditorContext& ed) {
     editor::Document& doc = ed.doc;
     const Style& s = doc.style();
+    // The name and description: a run of typing is one undo step (closed when the field
+    // loses focus).
+    std::array<char, 256> name{};
+    std::snprintf(name.data(), name.size(), "%s", s.name.c_str());
+    if (ImGui::InputText("name", name.data(), name.size())) {
+        doc.setStyleName(name.data());
+    }
+    if (ImGui::IsItemDeactivated()) {
+        doc.endEdit();
+    }
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("The style's name (\"name\" in the file).");
+    }
+    std::array<char, 1024> description{};
+    std::snprintf(description.data(), description.size(), "%s", s.description.c_str());
+    if (ImGui::InputText("description", description.data(), description.size())) {
+        doc.setStyleDescription(description.data());
+    }
+    if (ImGui::IsItemDeactivated()) {
+        doc.endEdit();
+    }
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("One line about the look, as primshade presets and the galleries show it.");
+    }
     float bg[3] = {static_cast<float>(s.background.color.r), static_cast<float>(s.background.color.g),
                    static_cast<float>(s.background.color.b)};
-    if (ImGui::ColorEdit3("bg col", bg)) {
+    if (ImGui::ColorEdit3("background", bg)) {
         doc.edit(
             "background colour",
             [&](Style& st) {
@@ -23,18 +52,18 @@ void drawStyleTab(EditorContext& ed) {
         doc.endEdit();
     }
     if (ImGui::IsItemHovered()) {
-        ImGui::SetTooltip("The colour behind the model.");
+        ImGui::SetTooltip("\"bg col\": the colour behind the model.");
     }
     bool trans = s.background.transparent;
-    if (ImGui::Checkbox("trans bg", &trans)) {
+    if (ImGui::Checkbox("transparent background", &trans)) {
         doc.edit("transparent background", [&](Style& st) { st.background.transparent = trans; });
         doc.endEdit();
     }
     if (ImGui::IsItemHovered()) {
-        ImGui::SetTooltip("A transparent background: checkers in the view, an RGBA PNG when exported.");
+        ImGui::SetTooltip("\"trans bg\": a transparent background, checkers in the view, an RGBA PNG when exported.");
     }
     float base[3] = {static_cast<float>(s.base.r), static_cast<float>(s.base.g), static_cast<float>(s.base.b)};
-    if (ImGui::ColorEdit3("base col", base)) {
+    if (ImGui::ColorEdit3("base colour", base)) {
         doc.edit(
             "base colour",
             [&](Style& st) {
@@ -59,14 +88,14 @@ void drawStyleTab(EditorContext& ed) {
         doc.endEdit();
     }
     double scale = s.curvature.scale;
-    const double lo = 0, hi = 10;
-    if (ImGui::SliderScalar("curvature scale", ImGuiDataType_Double, &scale, &lo, &hi, "%.2f")) {
+    if (valueSlider("curvature scale", &scale, 0.0, 10.0, "%.2f")) {
         doc.edit(
             "curvature scale", [&](Style& st) { st.curvature.scale = scale; }, "curvscale");
     }
     if (ImGui::IsItemDeactivatedAfterEdit()) {
         doc.endEdit();
     }
+    sliderTooltip("Multiplies the curvature κ the layers see (μ and χ act on it).");
 }
 
 }  // namespace primshade::editor_ui

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "panels.hpp"
+#include "widgets.hpp"
 
 namespace primshade::editor_ui {
 
@@ -280,13 +281,12 @@ void drawKeyedSlider(editor::Document& doc, AnimationUi& ui, int layer, ParamId 
     const Curve* c = p.curve();
     const editor::ParamInfo& info = editor::paramInfo(id);
     double v = c == nullptr ? p.evaluate(0) : c->evaluate(k.at.value_or(c->keys.front().x));
-    const double lo = info.min, hi = info.max;
     const std::string format = std::string(id == ParamId::Transition ? "%.2f" : "%.3f") + info.unit + " (" +
                                editor::driverName(k.driver) + ")";
     ImGui::SetNextItemWidth(width);
     ImGui::BeginDisabled(!k.at);
     const ImGuiSliderFlags flags = id == ParamId::Transition ? ImGuiSliderFlags_Logarithmic : 0;
-    if (ImGui::SliderScalar(label, ImGuiDataType_Double, &v, &lo, &hi, format.c_str(), flags) && k.at) {
+    if (valueSlider(label, &v, info.min, info.max, format.c_str(), flags) && k.at) {
         editor::setKeyValue(doc, layer, id, *k.at, v, k.tolerance, k.driver,
                             std::string("keyslider:") + info.key + ":" + std::to_string(layer));
     }
@@ -296,8 +296,8 @@ void drawKeyedSlider(editor::Document& doc, AnimationUi& ui, int layer, ParamId 
     ImGui::EndDisabled();
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
         if (k.at) {
-            ImGui::SetTooltip("%s, keyed on %s: the value at %s; dragging keys it there.\n%s", info.label,
-                              editor::driverName(k.driver), describe(k.driver, *k.at).c_str(), info.help);
+            ImGui::SetTooltip("%s, keyed on %s: the value at %s; dragging keys it there.\n%s\n%s", info.label,
+                              editor::driverName(k.driver), describe(k.driver, *k.at).c_str(), info.help, kSliderHint);
         } else {
             ImGui::SetTooltip("%s, keyed on %s: hover the model to choose the %s to edit.\n%s", info.label,
                               editor::driverName(k.driver), editor::driverName(k.driver), info.help);

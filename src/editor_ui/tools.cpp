@@ -70,14 +70,14 @@ void drawViewToolsMenu(EditorContext& ed) {
         v.lightGizmos = !v.lightGizmos;
         doc.touchView();
     }
-    if (ImGui::MenuItem("Show BADF", "B", v.showBadf)) {
+    if (ImGui::MenuItem("Sphere grid (show badf)", "B", v.showBadf)) {
         v.showBadf = !v.showBadf;
     }
-    if (ImGui::MenuItem("BADF full window", nullptr, v.badfFullscreen)) {
+    if (ImGui::MenuItem("Sphere grid full window (badf fs)", nullptr, v.badfFullscreen)) {
         v.badfFullscreen = !v.badfFullscreen;
         v.showBadf = v.showBadf || v.badfFullscreen;
     }
-    if (ImGui::BeginMenu("Sci mode (inspect)")) {
+    if (ImGui::BeginMenu("Inspect (sci mode)")) {
         for (const InspectChannel c : {InspectChannel::None, InspectChannel::Normal, InspectChannel::Curvature,
                                        InspectChannel::Angle, InspectChannel::Intensity}) {
             if (ImGui::MenuItem(editor::inspectChannelName(c), nullptr, v.inspect == c)) {
@@ -137,20 +137,21 @@ void drawViewToolbar(editor::Document& doc, float x, float y) {
             "Solid: the light is in front of the model; hollow: behind it.");
     }
     ImGui::SameLine();
-    ImGui::Checkbox("badf", &v.showBadf);
+    ImGui::Checkbox("sphere grid", &v.showBadf);
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip(
-            "show badf: the style on spheres, light turned across the rows, view across the columns (B).");
+            "\"show badf\": the style on spheres, the light turned across the rows, the view across\n"
+            "the columns (B).");
     }
     ImGui::SameLine();
-    if (ImGui::Checkbox("fs", &v.badfFullscreen)) {
+    if (ImGui::Checkbox("full window", &v.badfFullscreen)) {
         v.showBadf = v.showBadf || v.badfFullscreen;
     }
     if (ImGui::IsItemHovered()) {
-        ImGui::SetTooltip("badf fs: the BADF grids full-window.");
+        ImGui::SetTooltip("\"badf fs\": the sphere grids over the whole window.");
     }
     ImGui::SameLine();
-    ImGui::TextUnformatted("sci");
+    ImGui::TextUnformatted("inspect");
     ImGui::SameLine();
     int channel = static_cast<int>(v.inspect);
     ImGui::SetNextItemWidth(190);
@@ -160,7 +161,7 @@ void drawViewToolbar(editor::Document& doc, float x, float y) {
     }
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip(
-            "sci mode: the view in false colour, with a colour bar and the value under the cursor (I).\n"
+            "\"sci mode\": the view in false colour, with a colour bar and the value under the cursor (I).\n"
             "n: the normal as RGB; κ: the curvature the layers see; u and I: the selected layer's\n"
             "angle from its centre and its intensity.");
     }
@@ -387,7 +388,7 @@ void drawBadfWindow(EditorContext& ed, ViewToolsUi& t) {
         flags |= ImGuiWindowFlags_AlwaysAutoResize;
     }
     bool open = true;
-    ImGui::Begin("BADF: the style over light and view directions", &open, flags);
+    ImGui::Begin("sphere grid (BADF): the style over light and view directions", &open, flags);
     if (!open) {
         v.showBadf = false;
         v.badfFullscreen = false;

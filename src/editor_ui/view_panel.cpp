@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "panels.hpp"
 #include "primshade/core/error.hpp"
@@ -171,6 +172,14 @@ void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& opti
                            origin, scale, doc.selected());
         }
         drawViewTools(ed, ui.tools, origin.x, origin.y, scale, ui.frames);
+        // The camera, bottom left (View > Camera edits it and gives its render command line).
+        const std::string camera = cameraSummary(ed);
+        const ImVec2 at(origin.x + 8,
+                        origin.y + static_cast<float>(ed.view.height()) * scale - ImGui::GetTextLineHeight() - 6);
+        const ImVec2 extent = ImGui::CalcTextSize(camera.c_str());
+        draw->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + extent.x + 4, at.y + extent.y + 2),
+                            IM_COL32(22, 22, 26, 170), 3.0f);
+        draw->AddText(at, IM_COL32(200, 200, 205, 255), camera.c_str());
     }
     ImGui::InvisibleButton(
         "view area", size,
