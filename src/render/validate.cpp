@@ -58,9 +58,19 @@ void validate(const RenderSettings& s) {
     if (!(c.elevationDeg >= -90 && c.elevationDeg <= 90)) {
         throw SettingError("camera", "camera: elevation " + number(c.elevationDeg) + " is outside [-90, 90]");
     }
-    if (c.distanceRadii && !(*c.distanceRadii > 1.0 && std::isfinite(*c.distanceRadii))) {
+    // A perspective camera may be inside the bounding sphere (a distance of 1 or less: a
+    // close-up; the near plane follows, camera.hpp); an orthographic one shows the whole
+    // sphere, so it looks from outside.
+    if (c.distanceRadii && !(*c.distanceRadii > 0.0 && std::isfinite(*c.distanceRadii))) {
         throw SettingError("camera", "camera: distance " + number(*c.distanceRadii) +
-                                         " must be more than 1 radius (outside the scene)");
+                                         " must be more than 0 radii (1 is the bounding sphere's surface, less a "
+                                         "close-up from inside it)");
+    }
+    if (c.distanceRadii && c.orthographic && !(*c.distanceRadii > 1.0)) {
+        throw SettingError("camera", "camera: distance " + number(*c.distanceRadii) +
+                                         ": an orthographic camera shows the whole scene from outside it (more than "
+                                         "1 radius); for a close-up use a perspective camera at a distance of 1 or "
+                                         "less, or a narrower field of view");
     }
     if (!std::isfinite(s.lightTurnDeg)) {
         throw SettingError("light_turn", "light_turn must be a finite number of degrees");

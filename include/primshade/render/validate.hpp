@@ -31,7 +31,8 @@ private:
 // Throws SettingError for the first setting outside its domain: the image size (each side
 // 1 to limits::kMaxImageSide, at most limits::kMaxImagePixels pixels, also with the
 // supersampling grid), the field of view (kMinFovDeg to kMaxFovDeg), the orbit camera
-// (finite azimuth, elevation in [-90, 90], distance more than 1 radius), samples (1, 4, 9,
+// (finite azimuth, elevation in [-90, 90], distance more than 0 radii: 1 or less is a
+// perspective close-up inside the bounding sphere; orthographic: more than 1), samples (1, 4, 9,
 // 16), coverage samples (1, 4, 8), a finite time, light turn and pan, a finite file camera
 // (settings.view).
 void validate(const RenderSettings& settings);
