@@ -151,13 +151,14 @@ Commands documentCommands() {
     r.add(toggle("scene.z-up", "Z is up", Key::None, "", &ViewSettings::upZ));
     r.add(toggle("view.wireframe", "Wireframe", Key::W, "wireframe", &ViewSettings::wireframe));
     r.add(toggle("view.gizmos", "Light gizmos", Key::G, "light gizmos", &ViewSettings::lightGizmos));
-    Command badf = toggle("view.badf", "Show BADF", Key::B, "show the BADF grids", &ViewSettings::showBadf);
+    Command badf =
+        toggle("view.badf", "Sphere grid (show badf)", Key::B, "sphere grid (show badf)", &ViewSettings::showBadf);
     badf.run = [](Document& doc) { doc.view.showBadf = !doc.view.showBadf; };  // a window: the view is unchanged
     r.add(std::move(badf));
     r.add({.id = "view.sci",
            .label = "Next sci mode",
            .shortcuts = {{Key::I}},
-           .help = "sci mode: n, κ, u, I, off",
+           .help = "inspect (sci mode): n, κ, u, I, off",
            .run = [](Document& doc) {
                doc.view.inspect = static_cast<InspectChannel>((static_cast<int>(doc.view.inspect) + 1) % 5);
                doc.touchView();

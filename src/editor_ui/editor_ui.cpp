@@ -89,6 +89,11 @@ void Editor::addCommands() {
             action(ed);
         };
     };
+    commands_.add({.id = "file.new",
+                   .label = "New",
+                   .shortcuts = {{Key::N, true}},
+                   .help = "new style (untitled)",
+                   .run = ui(newStyle)});
     commands_.add({.id = "file.open",
                    .label = "Open style...",
                    .shortcuts = {{Key::O, true}},
@@ -185,6 +190,8 @@ bool Editor::tick() {
 void Editor::show(const std::string& what) {
     if (what == "help") {
         ui_->windows.help = true;
+    } else if (what == "camera") {
+        ui_->windows.camera = true;
     } else if (what == "shape") {
         ui_->windows.shapeInfo = true;
     } else if (what == "curves") {
@@ -242,6 +249,9 @@ void Editor::draw() {
     }
     if (p.windows.shapeInfo) {
         drawShapeInfo(ed, p.shape);
+    }
+    if (p.windows.camera) {
+        drawCameraWindow(ed);
     }
     // Input this frame may change what the next one draws (ImGui settles in two frames).
     const ImGuiIO& io = ImGui::GetIO();

@@ -8,7 +8,6 @@
 #include "panels.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/presets.hpp"
-#include "primshade/core/style_io.hpp"
 
 namespace primshade::editor_ui {
 
@@ -93,6 +92,10 @@ void drawMenuBar(EditorContext& ed) {
         return;
     }
     if (ImGui::BeginMenu("File")) {
+        commandItem(ed, "file.new");
+        if (ImGui::IsItemHovered()) {
+            ImGui::SetTooltip("A style of one plain layer, untitled (Save asks for a file name).");
+        }
         commandItem(ed, "file.open");
         if (ImGui::BeginMenu("Open recent", !ed.recent.items().empty())) {
             for (const std::string& r : ed.recent.items()) {
@@ -136,12 +139,7 @@ void drawMenuBar(EditorContext& ed) {
     if (ImGui::BeginMenu("Presets")) {
         for (const std::string& name : presetStyleNames()) {
             if (ImGui::MenuItem(name.c_str())) {
-                try {
-                    doc.replaceStyle(parseStyle(*presetStyleJson(name), "builtin:" + name), "preset " + name);
-                    ed.status.info("preset " + name + " (Save as... to keep it)");
-                } catch (const Error& e) {
-                    ed.status.error(e.what());
-                }
+                openPreset(ed, name);  // an untitled document: Save never writes it over the open file
             }
         }
         ImGui::EndMenu();
@@ -160,6 +158,16 @@ void drawMenuBar(EditorContext& ed) {
             ImGui::EndMenu();
         }
         drawViewToolsMenu(ed);
+        ImGui::Separator();
+        if (ImGui::MenuItem("Camera", nullptr, ed.windows.camera)) {
+            ed.windows.camera = !ed.windows.camera;
+        }
+        if (ImGui::MenuItem("Copy render command")) {
+            copyRenderCommand(ed);
+        }
+        if (ImGui::IsItemHovered()) {
+            ImGui::SetTooltip("The primshade render command line of this view, to the clipboard.");
+        }
         ImGui::Separator();
         commandItem(ed, "help.shortcuts");
         ImGui::EndMenu();
@@ -180,7 +188,8 @@ void drawHelp(EditorContext& ed) {
         {"drag in the view", "orbit"},
         {"right drag, Shift+drag", "pan"},
         {"mouse wheel", "zoom"},
-        {"Ctrl+click a layer", "select several (modif all, paste)"},
+        {"Ctrl+click a layer", "select several (edit all selected, paste)"},
+        {"Ctrl+click, double-click a slider", "type an exact value"},
         {"double-click a layer", "rename"},
     };
     const auto row = [](const char* keys, const char* what) {
