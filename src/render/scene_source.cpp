@@ -25,9 +25,11 @@ SceneUp parseSceneUp(std::string_view text, std::string_view setting) {
     throw Error(std::string(setting) + ": \"" + std::string(text) + "\" is not one of auto, y, z");
 }
 
-SceneSource::SceneSource() : name_("the built-in scene"), still_(makeDefaultScene()) {}
+SceneSource::SceneSource() : name_("the built-in scene"), still_(makeDefaultScene()) { framing_ = computeFraming(); }
 
-SceneSource::SceneSource(Mesh mesh, std::string name) : name_(std::move(name)), still_(std::move(mesh)) {}
+SceneSource::SceneSource(Mesh mesh, std::string name) : name_(std::move(name)), still_(std::move(mesh)) {
+    framing_ = computeFraming();
+}
 
 SceneSource::SceneSource(const std::vector<std::string>& files, const ImportOptions& options, SceneUp up,
                          const WarningSink& warnings)
@@ -35,6 +37,7 @@ SceneSource::SceneSource(const std::vector<std::string>& files, const ImportOpti
     if (files.empty()) {
         name_ = "the built-in scene";
         still_ = makeDefaultScene();
+        framing_ = computeFraming();
         return;
     }
     name_ = files.front();
@@ -49,6 +52,7 @@ SceneSource::SceneSource(const std::vector<std::string>& files, const ImportOpti
         fileUp_.push_back(up != SceneUp::Auto ? up_ : (report.up == FileUpAxis::Z ? UpAxis::Z : UpAxis::Y));
     }
     up_ = fileUp_.front();
+    framing_ = computeFraming();  // once: an animation's bounds pose it many times
 }
 
 bool SceneSource::animated() const {
@@ -88,7 +92,7 @@ Mesh SceneSource::meshAt(double time) const {
     return out;
 }
 
-BoundingSphere SceneSource::framing() const {
+BoundingSphere SceneSource::computeFraming() const {
     if (imports_.empty()) {
         return boundingSphere(still_);
     }

@@ -58,8 +58,9 @@ public:
     // imported, appended in order; with several files κ is computed over the whole scene
     // and the attributes appendMesh cleared are prepared again.
     Mesh meshAt(double time) const;
-    // The framing sphere (object space): over every pose of the animation.
-    BoundingSphere framing() const;
+    // The framing sphere (object space): over every pose of the animation (computed once,
+    // when the scene is loaded).
+    const BoundingSphere& framing() const { return framing_; }
 
     // Whether the first file has a camera (cameraAt).
     bool hasCamera() const;
@@ -68,12 +69,15 @@ public:
     ViewParams cameraAt(double time, double aspect, const Mat4d& objectToWorld) const;
 
 private:
+    BoundingSphere computeFraming() const;
+
     std::vector<std::string> files_;
     std::string name_;
     std::vector<SceneImport> imports_;
     std::vector<UpAxis> fileUp_;  // per file
     UpAxis up_ = UpAxis::Y;
     Mesh still_;  // the built-in scene or the given mesh (no files)
+    BoundingSphere framing_;
 };
 
 }  // namespace primshade
