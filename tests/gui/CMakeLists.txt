@@ -18,6 +18,12 @@ if(PRIMSHADE_XVFB_RUN AND PRIMSHADE_XDOTOOL AND TARGET primshade_editor_app)
   # RUN_SERIAL: xdotool's input reaches an editor drawing a frame every few hundred ms when
   # the other tests of `ctest -j` load the two cores; alone it is robust and quick.
   set_tests_properties(gui_editor_smoke PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
+  # The value sliders: a plain click does not jump a slider, Ctrl+click types a value.
+  add_test(NAME gui_editor_sliders
+    COMMAND ${PRIMSHADE_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset"
+            ${CMAKE_CURRENT_SOURCE_DIR}/editor_sliders.sh $<TARGET_FILE:primshade_editor_app>
+            ${CMAKE_CURRENT_BINARY_DIR}/sliders)
+  set_tests_properties(gui_editor_sliders PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
   # The timeline: playing an animated style, Space to play and pause, no CPU while paused.
   find_program(PRIMSHADE_IM_COMPARE compare)
   find_program(PRIMSHADE_IM_IMPORT import)
