@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
     app.footer("Run 'primshade COMMAND --help' for a command's options.");
 
     bool smoothAlias = false;  // --smooth: a no-op (smoothing is on by default)
+    // Options parsed into typed values after CLI11 (args.hpp), as their text first.
+    std::string shadeSize, renderSize, renderCamera, renderPan, renderUp, renderShading, renderFrames, plotSize;
     primshade::cli::ShadeArgs shadeArgs;
     CLI::App* shadeCmd = app.add_subcommand("shade", "Shade a G-buffer (OpenEXR file or PFM folder) with a style");
     shadeCmd
@@ -51,7 +53,7 @@ int main(int argc, char** argv) {
         ->default_val("pfm")
         ->check(CLI::IsMember({"pfm", "exr"}));
     shadeCmd->add_option("--time", shadeArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
-    shadeCmd->add_option("--size", shadeArgs.size, "Size WxH of builtin:shapes (a G-buffer file has its own)")
+    shadeCmd->add_option("--size", shadeSize, "Size WxH of builtin:shapes (a G-buffer file has its own)")
         ->default_val("1280x720");
     shadeCmd->add_option("--threads", shadeArgs.threads, "Worker threads (0: all cores)")
         ->default_val(0)
@@ -93,16 +95,16 @@ int main(int argc, char** argv) {
         ->add_option("--crf", renderArgs.crf,
                      "H.264 constant rate factor of an .mp4 video: 0 (lossless) to 51 (smallest); default 18")
         ->check(CLI::Range(0, 51));
-    renderCmd->add_option("--size", renderArgs.size, "Image size WxH (or WXH)")->default_val("1280x720");
+    renderCmd->add_option("--size", renderSize, "Image size WxH (or WXH)")->default_val("1280x720");
     renderCmd
-        ->add_option("--camera", renderArgs.camera,
+        ->add_option("--camera", renderCamera,
                      "Orbit camera AZ,EL[,D]: degrees, degrees, distance in bounding-sphere radii or auto (omitted: "
                      "auto, the scene fits); a D of 1 or less puts the camera inside the sphere, for close-ups")
         ->default_val("30,20,auto");
-    renderCmd->add_option("--pan", renderArgs.pan,
+    renderCmd->add_option("--pan", renderPan,
                           "X,Y,Z: world units added to the orbit centre (the editor's pan; the camera moves with it)");
     renderCmd
-        ->add_option("--up", renderArgs.up,
+        ->add_option("--up", renderUp,
                      "The files' up axis: auto (what the file says: FBX metadata, Blender Z, else Y), y or z")
         ->default_val("auto")
         ->check(CLI::IsMember({"auto", "y", "z"}));
@@ -116,7 +118,7 @@ int main(int argc, char** argv) {
     auto* fov = renderCmd->add_option("--fov", renderArgs.fov, "Vertical field of view in degrees")->default_val(30.0);
     renderCmd->add_flag("--ortho", renderArgs.ortho, "Orthographic: shows the bounding sphere's diameter vertically")
         ->excludes(fov);
-    renderCmd->add_option("--shading", renderArgs.shading, "gl, cpu or auto (the faster one here)")
+    renderCmd->add_option("--shading", renderShading, "gl, cpu or auto (the faster one here)")
         ->default_val("auto")
         ->check(CLI::IsMember({"gl", "cpu", "auto"}));
     renderCmd->add_option("--samples", renderArgs.samples, "Samples per pixel: 1, 4, 9 or 16")->default_val(1);
@@ -147,7 +149,7 @@ int main(int argc, char** argv) {
         renderCmd->add_option("--time", renderArgs.time, "Time in seconds for time-driven curves and animated files")
             ->default_val(0.0);
     renderCmd->add_option(
-        "--frames", renderArgs.frames,
+        "--frames", renderFrames,
         "Render frames FIRST:LAST (inclusive) at time frame/fps; -o names a sequence with '#' for "
         "the zero-padded frame number (out_####.png, .jpg, .exr, .pfm) or a video (.mp4, .gif, by ffmpeg)");
     renderCmd->add_option("--fps", renderArgs.fps, "Frames per second of --frames")->default_val(24.0);
@@ -183,7 +185,7 @@ int main(int argc, char** argv) {
     plotCmd->add_option("-o,--output", plotArgs.output, "Output image (.png)")->required();
     plotCmd->add_option("--layer", plotArgs.layer, "Plot only layer N (0 = bottom); default every layer, stacked")
         ->check(CLI::NonNegativeNumber);
-    plotCmd->add_option("--size", plotArgs.size, "Size WxH of each layer's plot")->default_val("480x200");
+    plotCmd->add_option("--size", plotSize, "Size WxH of each layer's plot")->default_val("480x200");
     plotCmd->add_option("--time", plotArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
     plotCmd->add_flag("-q,--quiet", plotArgs.quiet, "Print nothing on success");
 
@@ -209,12 +211,26 @@ int main(int argc, char** argv) {
     shadeArgs.qualityGiven = shadeQuality->count() > 0;
     renderArgs.qualityGiven = renderQuality->count() > 0;
     try {
+        namespace cli = primshade::cli;
         if (*shadeCmd) {
-            return primshade::cli::runShade(shadeArgs);
+            shadeArgs.size = cli::parseSize(shadeSize);
+            return cli::runShade(shadeArgs);
         }
         if (*renderCmd) {
             renderArgs.timeGiven = renderTime->count() > 0;
-            return primshade::cli::runRender(renderArgs);
+            renderArgs.size = cli::parseSize(renderSize);
+            renderArgs.camera = cli::parseCamera(renderCamera);
+            if (!renderPan.empty()) {
+                renderArgs.pan = cli::parsePan(renderPan);
+            }
+            renderArgs.up = primshade::parseSceneUp(renderUp, "--up");  // CLI11 checked the value
+            renderArgs.shading = renderShading == "gl"    ? primshade::ShadingBackend::Gl
+                                 : renderShading == "cpu" ? primshade::ShadingBackend::Cpu
+                                                          : primshade::ShadingBackend::Auto;
+            if (!renderFrames.empty()) {
+                renderArgs.frames = cli::parseFrames(renderFrames);
+            }
+            return cli::runRender(renderArgs);
         }
         if (*validateCmd) {
             return primshade::cli::runValidate(validateArgs);
@@ -223,6 +239,7 @@ int main(int argc, char** argv) {
             return primshade::cli::runPresets(presetsArgs);
         }
         if (*plotCmd) {
+            plotArgs.size = cli::parseSize(plotSize);
             return primshade::cli::runPlot(plotArgs);
         }
     } catch (const primshade::cli::UsageError& e) {

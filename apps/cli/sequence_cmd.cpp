@@ -18,8 +18,9 @@
 #include <numbers>
 #include <optional>
 
+#include "apps/cli/common.hpp"
 #include "apps/cli/render_outputs.hpp"
-#include "apps/cli/sequence.hpp"
+#include "apps/cli/sequence_cmd.hpp"
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
@@ -170,7 +171,7 @@ void checkSequenceArgs(const RenderArgs& args) {
     if (args.cameraFromFile && (args.turntable > 0 || args.ortho)) {
         throw UsageError("--camera-from-file looks through the file's camera: no --turntable or --ortho with it");
     }
-    if (args.frames.empty()) {
+    if (!args.frames) {
         if (video) {
             throw UsageError(args.output + ": a video needs the frames to render: --frames FIRST:LAST (and --fps)");
         }
@@ -179,11 +180,6 @@ void checkSequenceArgs(const RenderArgs& args) {
                              "--frames FIRST:LAST");
         }
         return;
-    }
-    try {
-        (void)parseFrameRange(args.frames);
-    } catch (const Error& e) {
-        throw UsageError(e.what());
     }
     if (!(args.fps > 0 && args.fps <= 1000)) {
         throw UsageError("--fps must be in (0, 1000] frames per second");
@@ -210,7 +206,7 @@ void checkSequenceArgs(const RenderArgs& args) {
 }
 
 int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Style& style, const SceneSource& input) {
-    const FrameRange range = parseFrameRange(args.frames);
+    const FrameRange range = *args.frames;
     const fs::path output = args.output;
     const std::optional<VideoFormat> video = videoFormatFor(output);
     const OrbitParams baseCamera = settings.camera;

@@ -1,9 +1,8 @@
-// `primshade render --frames A:B`: frame sequences and videos (sequence.cpp).
+// `primshade render --frames A:B`: frame sequences and videos (sequence_cmd.cpp), called
+// by render_cmd.cpp. Includes only the leaf args.hpp: no circle between the commands.
 #pragma once
 
-#include <string>
-#include <vector>
-#include "apps/cli/commands.hpp"
+#include "apps/cli/args.hpp"
 
 #include "primshade/core/style.hpp"
 #include "primshade/render/render.hpp"

@@ -1,0 +1,116 @@
+// The command line as typed values: what main.cpp's CLI11 table parses into, once, before
+// any command runs. A leaf of the CLI (no other apps/cli header): the command files
+// (shade_cmd.cpp, render_cmd.cpp, sequence_cmd.cpp, plot_cmd.cpp, presets_cmd.cpp) take
+// these and call the libraries.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "primshade/core/camera.hpp"
+#include "primshade/core/math.hpp"
+#include "primshade/render/render.hpp"
+#include "primshade/render/scene_source.hpp"
+#include "primshade/render/sequence.hpp"
+
+namespace primshade::cli {
+
+// Command-line misuse (exit code 2).
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct ImageSize {
+    int width = 0;
+    int height = 0;
+    std::string text() const { return std::to_string(width) + "x" + std::to_string(height); }
+};
+
+// "WxH" (or "WXH") with both sides in [1, kMaxImageSide] and the product within the pixel
+// limit; UsageError naming --size otherwise.
+ImageSize parseSize(const std::string& text);
+// "AZ,EL" or "AZ,EL,D" (degrees, degrees, bounding-sphere radii or "auto"; omitted: auto)
+// into the orbit part of `params`; the domains are render::validate's.
+OrbitParams parseCamera(const std::string& text);
+// "X,Y,Z" in world units (RenderSettings::pan).
+Vec3d parsePan(const std::string& text);
+// "A:B" or "N" (render's parseFrameRange) as misuse.
+FrameRange parseFrames(const std::string& text);
+
+struct ShadeArgs {
+    std::string gbuffer;
+    std::string style;
+    std::string output;
+    std::string aovDir;
+    std::string aovFormat = "pfm";  // --aov-format: pfm (a file per layer and plane) or exr (one multilayer file)
+    int quality = 90;               // --quality: JPEG output, 1-100
+    bool qualityGiven = false;
+    ImageSize size{1280, 720};  // of builtin:shapes
+    bool sizeGiven = false;     // --size was on the command line
+    double time = 0;
+    int threads = 0;
+    bool reference = false;
+    bool quiet = false;
+    bool timings = false;
+    bool noSmooth = false;              // SPEC §4b smoothing is on unless --no-smooth
+    std::vector<std::string> channels;  // --channel KEY=NAME (layered EXR: Blender's passes)
+    std::string worldToCamera;          // --world-to-camera m00,...,m33
+};
+
+struct RenderArgs {
+    std::vector<std::string> meshes;
+    std::string style;
+    std::string output;
+    ImageSize size{1280, 720};
+    OrbitParams camera;                 // --camera AZ,EL[,D] (fov and ortho: below)
+    std::optional<Vec3d> pan;           // --pan X,Y,Z: world units added to the orbit centre (RenderSettings::pan)
+    SceneUp up = SceneUp::Auto;         // --up auto|y|z
+    std::optional<double> creaseAngle;  // --crease-angle DEG
+    bool flat = false;                  // --flat
+    double fov = 30;
+    bool ortho = false;
+    ShadingBackend shading = ShadingBackend::Auto;
+    int samples = 1;
+    int coverageSamples = 4;  // --coverage-samples: 1 (hard edges), 4 or 8
+    bool noSmooth = false;
+    std::string aovDir;
+    std::string aovFormat = "pfm";  // --aov-format
+    std::string gbufferOut;
+    int quality = 90;  // --quality: JPEG stills and frames, 1-100
+    bool qualityGiven = false;
+    std::optional<int> crf;  // --crf: MP4 videos (libx264), 0-51
+    double time = 0;
+    bool timeGiven = false;
+    bool quiet = false;
+    bool timings = false;
+    // Sequences (sequence_cmd.hpp): --frames A:B at fps; one camera turn / light turn per period (0: none).
+    std::optional<FrameRange> frames;
+    double fps = 24;
+    double turntable = 0;
+    double lightOrbit = 0;
+    bool cameraFromFile = false;                // the first file's (animated) camera instead of --camera
+    std::optional<std::int64_t> maxBandPixels;  // --max-band-pixels (hidden): RenderSettings::maxBandPixels
+};
+
+struct ValidateArgs {
+    std::vector<std::string> styles;
+};
+
+struct PresetsArgs {
+    std::string show;  // --show NAME: print the preset's style file
+};
+
+struct PlotArgs {
+    std::string style;
+    std::string output;
+    int layer = -1;  // -1: every layer
+    ImageSize size{480, 200};
+    double time = 0;
+    bool quiet = false;
+};
+
+}  // namespace primshade::cli

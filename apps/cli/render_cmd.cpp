@@ -1,0 +1,137 @@
+// `primshade render`: meshes (or the built-in scene) rendered with a style into an image,
+// its AOVs and its G-buffer, band by band (FrameFiles); --frames hands over to
+// runRenderSequence (sequence_cmd.hpp).
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "apps/cli/commands.hpp"
+#include "apps/cli/common.hpp"
+#include "apps/cli/render_outputs.hpp"
+#include "apps/cli/sequence_cmd.hpp"
+#include "primshade/core/error.hpp"
+#include "primshade/core/text.hpp"
+#include "primshade/geometry/import.hpp"
+#include "primshade/image/video.hpp"
+#include "primshade/render/render.hpp"
+#include "primshade/render/scene_source.hpp"
+#include "primshade/render/sequence.hpp"
+#include "primshade/render/validate.hpp"
+
+namespace primshade::cli {
+
+namespace fs = std::filesystem;
+
+int runRender(const RenderArgs& args) {
+    StageClock clock;
+    const fs::path output = args.output;
+    // An image (a still or a sequence's frames) of a known format, before any work; a
+    // video's name is checkSequenceArgs'.
+    const std::optional<VideoFormat> video = videoFormatFor(output);
+    std::optional<ImageFormat> format;
+    if (!video) {
+        format = outputFormat(output);
+    }
+    checkSequenceArgs(args);
+    checkQuality(args.qualityGiven, format);
+    if (args.crf && video != VideoFormat::Mp4) {
+        throw UsageError("--crf is the H.264 quality of an MP4 video: give -o NAME.mp4 with --frames");
+    }
+    if (!args.gbufferOut.empty() && toLower(fs::path(args.gbufferOut).extension().string()) != ".exr") {
+        throw UsageError("--gbuffer-out " + args.gbufferOut + ": the G-buffer is written as OpenEXR (.exr)");
+    }
+    const AovFormat aovFormat = aovFormatArg(args.aovDir, args.aovFormat);
+    checkDistinctOutputs(output, args.gbufferOut, args.aovDir, aovFormat);
+    RenderSettings settings;
+    settings.width = args.size.width;
+    settings.height = args.size.height;
+    settings.camera = args.camera;
+    if (args.pan) {
+        if (args.cameraFromFile) {
+            throw UsageError("--pan moves the orbit camera's centre: not with --camera-from-file");
+        }
+        settings.pan = *args.pan;
+    }
+    settings.camera.fovYDeg = args.fov;
+    settings.camera.orthographic = args.ortho;
+    settings.shading = args.shading;
+    settings.samples = args.samples;
+    settings.coverageSamples = args.coverageSamples;
+    settings.smooth = !args.noSmooth;
+    settings.time = args.time;
+    if (args.turntable > 0) {
+        settings.camera = turntableCamera(settings.camera, args.time, args.turntable);
+    }
+    settings.lightTurnDeg = lightOrbitDegrees(args.time, args.lightOrbit);
+    settings.aovs = !args.aovDir.empty();
+    settings.keepGBuffer = !args.gbufferOut.empty();
+    if (args.maxBandPixels) {
+        settings.maxBandPixels = *args.maxBandPixels;
+    }
+    try {
+        validate(settings);
+    } catch (const SettingError& e) {
+        throw usageError(e);
+    }
+    const Style style = args.style.empty() ? loadStyleArg("builtin:default") : loadStyleArg(args.style);
+    clock.mark("style");
+    ImportOptions importOptions;
+    if (args.flat) {
+        importOptions.creaseAngleDeg = 0.0;
+    } else if (args.creaseAngle) {
+        importOptions.creaseAngleDeg = *args.creaseAngle;
+    }
+    const SceneSource input(args.meshes, importOptions, args.up,
+                            [](const std::string& w) { std::cerr << "primshade: warning: " << w << "\n"; });
+    settings.up = input.up();
+    if (args.cameraFromFile && !input.hasCamera()) {
+        throw Error(input.name() + ": --camera-from-file: the file has no camera");
+    }
+    if (args.frames) {
+        return runRenderSequence(args, settings, style, input);
+    }
+    const Mesh scene = input.meshAt(args.time);
+    clock.mark("load+preprocess");
+    if (args.cameraFromFile) {
+        settings.view =
+            fileCamera(input, args.time, static_cast<double>(settings.width) / settings.height, settings.up);
+    }
+    SceneRenderer renderer;
+    clock.mark("GL context");
+    renderer.setMesh(scene, input.framing());
+    clock.mark("upload");
+    // Band by band into the files (RenderSettings::maxBandPixels): an 8K frame is never held whole.
+    double writeMs = 0;
+    FrameFileSpec spec;
+    spec.output = output;
+    spec.format = *format;
+    spec.options.jpegQuality = args.quality;
+    spec.aovDir = args.aovDir;
+    spec.aovFormat = aovFormat;
+    spec.gbufferOut = args.gbufferOut;
+    const RenderResult result = renderToFiles(renderer, style, settings, spec, writeMs);
+    clock.mark("render+write");
+
+    if (args.timings) {
+        char compile[64] = "";
+        if (result.backend == "gl") {
+            std::snprintf(compile, sizeof compile, " incl. program compile %.1f ms", result.timings.shadeCompileMs);
+        }
+        char buf[224];
+        std::snprintf(buf, sizeof buf,
+                      " (render: G-buffer %.1f ms, shading %.1f ms%s, readback %.1f ms, resolve %.1f ms; "
+                      "encode+write %.1f ms)",
+                      result.timings.gbufferMs, result.timings.shadeMs, compile, result.timings.readbackMs,
+                      result.timings.resolveMs, writeMs);
+        std::cerr << "timings: " << clock.report() << buf << "\n";
+    }
+    if (!args.quiet) {
+        std::cout << "wrote " << output.string() << " (" << settings.width << "x" << settings.height << ", "
+                  << plural(scene.triangleCount(), "triangle", "triangles") << ", "
+                  << plural(result.frame.layers.size(), "layer", "layers") << ", " << result.backend << " shading on "
+                  << renderer.rendererName() << ", " << static_cast<int>(std::lround(clock.totalMs())) << " ms)\n";
+    }
+    return 0;
+}
+
+}  // namespace primshade::cli
