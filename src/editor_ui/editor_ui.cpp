@@ -134,6 +134,8 @@ bool Editor::tick() {
 void Editor::show(const std::string& what) {
     if (what == "help") {
         ui_->windows.help = true;
+    } else if (what == "camera") {
+        ui_->windows.camera = true;
     } else if (what == "shape") {
         ui_->windows.shapeInfo = true;
     } else if (what == "curves") {
@@ -191,6 +193,9 @@ void Editor::draw() {
     }
     if (p.windows.shapeInfo) {
         drawShapeInfo(ed, p.shape);
+    }
+    if (p.windows.camera) {
+        drawCameraWindow(ed);
     }
     // Input this frame may change what the next one draws (ImGui settles in two frames).
     const ImGuiIO& io = ImGui::GetIO();
