@@ -2,9 +2,10 @@
 #include "primshade/editor/folder.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cstdlib>
 #include <system_error>
+
+#include "primshade/core/text.hpp"
 
 namespace primshade::editor {
 
@@ -12,13 +13,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string lowerCase(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return s;
-}
-
 bool byName(const FolderEntry& a, const FolderEntry& b) {
-    const std::string la = lowerCase(a.name), lb = lowerCase(b.name);
+    const std::string la = toLower(a.name), lb = toLower(b.name);
     return la != lb ? la < lb : a.name < b.name;
 }
 
@@ -35,7 +31,7 @@ FolderListing listFolder(const fs::path& folder, const std::vector<std::string>&
     std::vector<std::string> exts;
     exts.reserve(extensions.size());
     for (const std::string& e : extensions) {
-        exts.push_back(lowerCase(e));
+        exts.push_back(toLower(e));
     }
     std::vector<FolderEntry> folders, files;
     for (const fs::directory_entry& entry : it) {
@@ -47,7 +43,7 @@ FolderListing listFolder(const fs::path& folder, const std::vector<std::string>&
         if (entry.is_directory(typeError)) {
             folders.push_back({name, true});
         } else if (entry.is_regular_file(typeError)) {
-            const std::string ext = lowerCase(entry.path().extension().string());
+            const std::string ext = toLower(entry.path().extension().string());
             if (exts.empty() || std::find(exts.begin(), exts.end(), ext) != exts.end()) {
                 files.push_back({name, false});
             }

@@ -11,6 +11,7 @@
 #include "panels.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/presets.hpp"
+#include "primshade/core/text.hpp"
 #include "primshade/editor/export.hpp"
 #include "primshade/editor/folder.hpp"
 #include "primshade/geometry/import.hpp"
@@ -22,13 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string lower(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return s;
-}
-
 bool isMeshFile(const std::string& path) {
-    const std::string ext = lower(fs::path(path).extension().string());
+    const std::string ext = toLower(fs::path(path).extension().string());
     const auto& exts = supportedMeshExtensions();
     return std::find(exts.begin(), exts.end(), ext) != exts.end();
 }
@@ -121,7 +117,7 @@ void dropFiles(EditorContext& ed, const std::vector<std::string>& paths) {
     editor::Document& doc = ed.doc;
     std::vector<std::string> meshes;
     for (const std::string& p : paths) {
-        if (lower(fs::path(p).extension().string()) == ".json") {
+        if (toLower(fs::path(p).extension().string()) == ".json") {
             if (doc.dirty()) {
                 ed.dialogs.after = Dialogs::After::OpenStyle;
                 ed.dialogs.afterPath = p;
