@@ -12,7 +12,6 @@
 #include "primshade/core/error.hpp"
 #include "primshade/editor/snap.hpp"
 #include "primshade/gl/context.hpp"
-#include "primshade/gl/window.hpp"
 
 namespace primshade::editor_ui {
 

@@ -228,4 +228,12 @@ std::vector<unsigned char> WireframeOverlay::readPixels() const {
     return out;
 }
 
+void setBlending(bool on) {
+    if (on) {
+        glEnable(GL_BLEND);
+    } else {
+        glDisable(GL_BLEND);
+    }
+}
+
 }  // namespace primshade::gl

@@ -42,14 +42,6 @@ void beginWindowFrame(int width, int height, float r, float g, float b) {
     glClear(GL_COLOR_BUFFER_BIT);
 }
 
-void setBlending(bool on) {
-    if (on) {
-        glEnable(GL_BLEND);
-    } else {
-        glDisable(GL_BLEND);
-    }
-}
-
 std::vector<unsigned char> readWindowPixels(int width, int height) {
     const std::size_t row = 4 * static_cast<std::size_t>(width);
     std::vector<unsigned char> gl(row * static_cast<std::size_t>(height));

@@ -55,4 +55,10 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
+// Blending off or on in the current context: a UI draws an opaque image (the editor's view)
+// without blending, which on a software rasteriser (llvmpipe) saves reading back every
+// pixel it covers. Dear ImGui's OpenGL backend turns blending on again for what follows
+// (ImDrawCallback_ResetRenderState).
+void setBlending(bool on);
+
 }  // namespace primshade::gl

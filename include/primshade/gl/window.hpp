@@ -18,12 +18,6 @@ ContextInfo describeCurrentContext(const std::string& platform);
 // (r, g, b): the start of a window frame, before the host draws its UI.
 void beginWindowFrame(int width, int height, float r, float g, float b);
 
-// Blending off or on in the current context: hosts draw an opaque image (the editor's view)
-// without blending, which on a software rasteriser (llvmpipe) saves reading back every
-// pixel it covers. Dear ImGui's OpenGL backend turns blending on again for what follows
-// (ImDrawCallback_ResetRenderState).
-void setBlending(bool on);
-
 // The window's framebuffer (the back buffer, after drawing and before swapping) as
 // 8-bit RGBA, width x height, row 0 at the top.
 std::vector<unsigned char> readWindowPixels(int width, int height);
