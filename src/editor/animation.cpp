@@ -184,11 +184,16 @@ double keyTolerance(Driver driver, const Timeline& timeline, std::pair<double, d
     return (domain.second - domain.first) / 200.0;
 }
 
-int keyAt(const Curve& curve, double x, double tolerance) {
+namespace {
+
+// The index of the key (anything with an x) nearest x within tolerance, or -1: the keys
+// of parameter curves and of keyed ramps alike.
+template <class Keys>
+int nearestKey(const Keys& keys, double x, double tolerance) {
     int best = -1;
     double bestDistance = 0;
-    for (std::size_t i = 0; i < curve.keys.size(); ++i) {
-        const double d = std::abs(curve.keys[i].x - x);
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        const double d = std::abs(keys[i].x - x);
         if (d <= tolerance && (best < 0 || d < bestDistance)) {
             best = static_cast<int>(i);
             bestDistance = d;
@@ -196,6 +201,10 @@ int keyAt(const Curve& curve, double x, double tolerance) {
     }
     return best;
 }
+
+}  // namespace
+
+int keyAt(const Curve& curve, double x, double tolerance) { return nearestKey(curve.keys, x, tolerance); }
 
 const char* driverName(Driver driver) {
     switch (driver) {
@@ -440,18 +449,7 @@ bool hiddenBySurface(const GBuffer& g, const ViewPoint& p) {
 
 // --- keyed ramps ------------------------------------------------------------------------
 
-int rampKeyAt(const RampCurve& ramp, double x, double tolerance) {
-    int best = -1;
-    double bestDistance = 0;
-    for (std::size_t i = 0; i < ramp.keys.size(); ++i) {
-        const double d = std::abs(ramp.keys[i].x - x);
-        if (d <= tolerance && (best < 0 || d < bestDistance)) {
-            best = static_cast<int>(i);
-            bestDistance = d;
-        }
-    }
-    return best;
-}
+int rampKeyAt(const RampCurve& ramp, double x, double tolerance) { return nearestKey(ramp.keys, x, tolerance); }
 
 void addRampKey(Document& doc, int layer, double x, Driver driverIfPlain, double tolerance) {
     if (layer < 0 || layer >= static_cast<int>(doc.style().layers.size()) || !std::isfinite(x)) {

@@ -13,6 +13,7 @@
 #include "panels.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/gl/context.hpp"
+#include "widgets.hpp"
 
 namespace primshade::editor_ui {
 
@@ -21,6 +22,30 @@ using editor::Document;
 ImTextureID textureId(unsigned texture) {
     // NOLINTNEXTLINE(performance-no-int-to-ptr): the backend's convention
     return reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(texture));
+}
+
+bool editSlider(Document& doc, const char* undoLabel, const char* label, double* value, double lo, double hi,
+                const char* format, ImGuiSliderFlags flags, const std::function<void(double)>& apply) {
+    const bool changed = valueSlider(label, value, lo, hi, format, flags);
+    if (ImGui::IsItemActivated()) {
+        doc.beginInteraction(undoLabel);
+    }
+    if (changed) {
+        apply(*value);
+    }
+    if (ImGui::IsItemDeactivated()) {
+        doc.commit();
+    }
+    return changed;
+}
+
+void trackInteraction(Document& doc, const char* undoLabel) {
+    if (ImGui::IsItemActivated()) {
+        doc.beginInteraction(undoLabel);
+    }
+    if (ImGui::IsItemDeactivated()) {
+        doc.commit();
+    }
 }
 
 FrameContext viewFrameContext(const Document& doc, const ViewRenderer& view) {

@@ -76,25 +76,17 @@ void drawLightTab(EditorContext& ed, const Layer& layer) {
         }
     }
     if (constant) {
-        bool changed = valueSlider("azimuth", &az, -180.0, 180.0, "%.1f°");
-        const bool endA = ImGui::IsItemDeactivatedAfterEdit();
+        const auto turn = [&](double) {
+            doc.preview([&](Style& s) {
+                Light& l = s.layers[static_cast<std::size_t>(sel)].light;
+                l.direction = directionFromAngles(az, el);
+                l.anchor.reset();
+            });
+        };
+        editSlider(doc, "light direction", "azimuth", &az, -180.0, 180.0, "%.1f°", 0, turn);
         sliderTooltip("Turns the light around the up axis (0°: from the front, 90°: from the right).");
-        changed |= valueSlider("elevation", &el, -90.0, 90.0, "%.1f°");
-        const bool endE = ImGui::IsItemDeactivatedAfterEdit();
+        editSlider(doc, "light direction", "elevation", &el, -90.0, 90.0, "%.1f°", 0, turn);
         sliderTooltip("Raises the light above (positive) or below (negative) the horizon.");
-        if (changed) {
-            doc.edit(
-                "light direction",
-                [&](Style& s) {
-                    Light& l = s.layers[static_cast<std::size_t>(sel)].light;
-                    l.direction = directionFromAngles(az, el);
-                    l.anchor.reset();
-                },
-                "lightdir:" + std::to_string(sel));
-        }
-        if (endA || endE) {
-            doc.endEdit();
-        }
     } else {
         ImGui::TextDisabled("direction: driven by curves (edit them in the style file)");
     }

@@ -22,6 +22,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -138,6 +139,15 @@ struct EditorContext {
 
 // The frame context of the view as last drawn (with the scene's depth range once a mesh is set).
 FrameContext viewFrameContext(const editor::Document& doc, const ViewRenderer& view);
+
+// A value slider (widgets.hpp) as one document interaction (Document::beginInteraction):
+// activating it begins the interaction named `undoLabel`, each change calls apply(value)
+// (a live preview, no undo entry) and deactivating it commits one undo step (none when
+// nothing changed). Returns true when the value changed this frame.
+bool editSlider(editor::Document& doc, const char* undoLabel, const char* label, double* value, double lo, double hi,
+                const char* format, ImGuiSliderFlags flags, const std::function<void(double)>& apply);
+// The same for the ImGui item just drawn (a handle: an InvisibleButton dragged).
+void trackInteraction(editor::Document& doc, const char* undoLabel);
 
 // --- layer_list.cpp --------------------------------------------------------------------
 struct LayerPanelUi {

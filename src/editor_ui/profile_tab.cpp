@@ -77,13 +77,10 @@ void drawProfilePlot(EditorContext& ed, const Layer& layer) {
         if (ImGui::IsItemHovered() || ImGui::IsItemActive()) {
             ImGui::SetTooltip("%s: drag along u", m.label.c_str());
         }
+        trackInteraction(doc, param == ParamId::Cutoff ? "drag c" : "drag f");
         if (ImGui::IsItemActive() && io.MouseDelta.x != 0.0f) {
             const double v = std::clamp(static_cast<double>(io.MousePos.x - p0.x) / width * 180.0, 0.0, 180.0);
-            doc.setParam(param, v, ed.modify.all, ed.modify.mode,
-                         std::string("plot:") + id + ":" + std::to_string(doc.selected()));
-        }
-        if (ImGui::IsItemDeactivated()) {
-            doc.endEdit();
+            doc.setParam(param, v, ed.modify.all, ed.modify.mode);
         }
     };
     const ImVec2 after = ImGui::GetCursorScreenPos();
@@ -107,13 +104,9 @@ void drawProfileTab(EditorContext& ed, const Layer& layer) {
             const std::string format = std::string(info.id == ParamId::Transition ? "%.2f" : "%.3f") + info.unit;
             ImGui::SetNextItemWidth(230);
             const ImGuiSliderFlags flags = info.id == ParamId::Transition ? ImGuiSliderFlags_Logarithmic : 0;
-            if (valueSlider(label.c_str(), &v, info.min, info.max, format.c_str(), flags)) {
-                doc.setParam(info.id, v, ed.modify.all, ed.modify.mode,
-                             std::string("param:") + info.key + ":" + std::to_string(doc.selected()));
-            }
-            if (ImGui::IsItemDeactivatedAfterEdit()) {
-                doc.endEdit();
-            }
+            const std::string undoLabel = std::string("set ") + info.label;
+            editSlider(doc, undoLabel.c_str(), label.c_str(), &v, info.min, info.max, format.c_str(), flags,
+                       [&](double value) { doc.setParam(info.id, value, ed.modify.all, ed.modify.mode); });
             if (ImGui::IsItemHovered()) {
                 ImGui::SetTooltip("%s (%s, from %g%s to %g%s)\n%s\n%s", info.label, info.key, info.min, info.unit,
                                   info.max, info.unit, info.help, kSliderHint);

@@ -88,13 +88,8 @@ void drawStyleTab(EditorContext& ed) {
         doc.endEdit();
     }
     double scale = s.curvature.scale;
-    if (valueSlider("curvature scale", &scale, 0.0, 10.0, "%.2f")) {
-        doc.edit(
-            "curvature scale", [&](Style& st) { st.curvature.scale = scale; }, "curvscale");
-    }
-    if (ImGui::IsItemDeactivatedAfterEdit()) {
-        doc.endEdit();
-    }
+    editSlider(doc, "curvature scale", "curvature scale", &scale, 0.0, 10.0, "%.2f", 0,
+               [&](double value) { doc.preview([&](Style& st) { st.curvature.scale = value; }); });
     sliderTooltip("Multiplies the curvature κ the layers see (μ and χ act on it).");
 }
 
