@@ -77,19 +77,19 @@ m frame-light-view-space src/core/frame.cpp "unit|cli" \
 m frame-ramp-domain      src/core/frame.cpp "unit|cli" \
     'u.rampScale = static_cast<float>(ramp.domain == RampDomain::Cutoff ? 1.0 / cutoff : 1.0 / std::numbers::pi);' \
     'u.rampScale = static_cast<float>(ramp.domain == RampDomain::Cutoff ? 1.0 / std::numbers::pi : 1.0 / cutoff);'
-m style-curvature-keys   src/core/style_io.cpp unit \
+m style-curvature-keys   src/core/style_read.cpp unit \
     'if (!checkObject(value, path, SchemaObject::Curvature)) {' \
     'if (!value.is_object() && !checkObject(value, path, SchemaObject::Curvature)) {'
-m style-ramp-keys        src/core/style_io.cpp unit \
+m style-ramp-keys        src/core/style_read.cpp unit \
     'if (!checkObject(value, path, SchemaObject::Ramp)) {' \
     'if (!value.is_object() && !checkObject(value, path, SchemaObject::Ramp)) {'
-m style-stop-order       src/core/style_io.cpp unit \
+m style-stop-order       src/core/style_read.cpp unit \
     'if (previous && *pos < *previous) {' \
     'if (previous && *pos < *previous - 0.5) {'
-m style-elevation-domain src/core/style_io.cpp unit \
+m style-elevation-domain src/core/style_read.cpp unit \
     'if (auto p = readParam(*elevation, memberPath(path, "elevation"), {-90, 90}, false)) {' \
     'if (auto p = readParam(*elevation, memberPath(path, "elevation"), {-90, 180}, false)) {'
-m style-suggest-distance src/core/style_io.cpp unit \
+m style-suggest-distance src/core/strict_json.cpp unit \
     'const std::size_t allowed = std::max<std::size_t>(1, std::max(word.size(), candidate.size()) / 3);' \
     'const std::size_t allowed = std::max<std::size_t>(1, std::max(word.size(), candidate.size()) / 1);'
 m file-cleanup-removed   src/core/file_io.cpp "unit|cli" \

@@ -27,8 +27,9 @@ from . import _primshade
 
 StyleError = _primshade.StyleError
 
-# The keys of a layer that are params (a number or a curve), SPEC §2 plus opacity.
-_PARAM_KEYS = ("opacity", "specularity", "extent", "cutoff", "falloff", "anisotropy", "enhancement", "transition")
+# The keys of a layer that are params (a number or a curve), SPEC §2 plus opacity: core's
+# description of a layer (include/primshade/core/layer_schema.hpp), through the binding.
+_PARAM_KEYS = tuple(_primshade.layer_param_keys)
 _DIRECTION_LIGHT = {"direction": [0, 0, 1]}
 
 

@@ -30,6 +30,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
 #include "primshade/core/frame.hpp"
+#include "primshade/core/layer_schema.hpp"
 #include "primshade/core/limits.hpp"
 #include "primshade/core/presets.hpp"
 #include "primshade/core/style_io.hpp"
@@ -652,6 +653,11 @@ PYBIND11_MODULE(_primshade, m) {
         "save_style", [](const std::string& text, const fs::path& path) { saveStyle(parseStyle(text), path); },
         "text"_a, "path"_a, "Writes the style atomically (temporary file + rename).");
     m.def("preset_names", &presetStyleNames, "The built-in preset names, sorted.");
+    py::tuple paramKeys(kLayerParamCount);  // the layer keys that are params (layer_schema.hpp)
+    for (std::size_t i = 0; i < kLayerParamCount; ++i) {
+        paramKeys[i] = kLayerParams[i].key;
+    }
+    m.attr("layer_param_keys") = paramKeys;
 
     py::class_<GBufferHandle, GBufferPtr>(m, "GBuffer",
                                           R"(A G-buffer (SPEC §7): what shade consumes and render(gbuffer=True) returns.

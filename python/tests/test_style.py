@@ -137,6 +137,20 @@ def test_curves():
     assert layer.cutoff == 80
 
 
+def test_every_layer_param_key_of_core_reads_as_a_curve():
+    # The keys come from core's description of a layer (layer_schema.hpp), not a Python copy.
+    from primshade import _primshade
+    keys = _primshade.layer_param_keys
+    assert set(keys) == {"opacity", "specularity", "extent", "cutoff", "falloff", "anisotropy", "enhancement",
+                         "transition"}
+    style = comic()
+    layer = style.layers[0]
+    for key in keys:
+        setattr(layer, key, ps.Curve("time", [(0, 0.25), (1, 0.5)]))
+        assert isinstance(getattr(layer, key), ps.Curve), key
+        assert getattr(layer, key).keys == ((0, 0.25), (1, 0.5)), key
+
+
 def test_ramps_and_keyed_ramps():
     style = comic()
     layer = style.layers[0]

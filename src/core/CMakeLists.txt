@@ -5,7 +5,9 @@ add_library(primshade_core
   file_io.cpp
   param.cpp
   style.cpp
-  style_io.cpp
+  strict_json.cpp
+  style_read.cpp
+  style_write.cpp
   frame.cpp
   color.cpp
   math.cpp

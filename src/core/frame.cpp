@@ -2,6 +2,7 @@
 #include "primshade/core/frame.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -9,23 +10,13 @@
 #include "primshade/core/anchor.hpp"
 #include "primshade/core/color.hpp"
 #include "primshade/core/error.hpp"
+#include "primshade/core/layer_schema.hpp"
 
 namespace primshade {
 
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-
-const char* driverName(Driver d) {
-    switch (d) {
-        case Driver::Time: return "time";
-        case Driver::Depth: return "depth";
-        case Driver::Facing: return "facing";
-        case Driver::LightFacing: return "light_facing";
-        case Driver::Distance: return "distance";
-    }
-    return "?";
-}
+constexpr double kDegToRad = kDegreesToRadians;
 
 // The value of driver `d` for this frame; lightFacing is l.v with v = (0,0,1), when known.
 double driverValue(Driver d, const FrameContext& ctx, std::optional<double> lightFacing, const std::string& where) {
@@ -44,7 +35,7 @@ double driverValue(Driver d, const FrameContext& ctx, std::optional<double> ligh
         case Driver::Depth:
         case Driver::Facing: break;
     }
-    throw Error(where + ": a light's direction is one per layer: the per-pixel driver \"" + std::string(driverName(d)) +
+    throw Error(where + ": a light's direction is one per layer: the per-pixel driver \"" + std::string(enumName(d)) +
                 "\" cannot drive it");
 }
 
@@ -170,9 +161,8 @@ bool usesDepth(const Param& p) { return p.curve() != nullptr && p.curve()->drive
 
 bool layerUsesDepth(const Layer& layer) {
     const auto* keyed = std::get_if<RampCurve>(&layer.ramp);
-    return usesDepth(layer.opacity) || usesDepth(layer.specularity) || usesDepth(layer.extent) ||
-           usesDepth(layer.cutoff) || usesDepth(layer.falloff) || usesDepth(layer.anisotropy) ||
-           usesDepth(layer.enhancement) || usesDepth(layer.transition) ||
+    return std::any_of(kLayerParams.begin(), kLayerParams.end(),
+                       [&](const LayerParamInfo& p) { return usesDepth(layer.*p.member); }) ||
            (keyed != nullptr && keyed->driver == Driver::Depth);
 }
 
@@ -333,18 +323,23 @@ FrameUniforms resolveFrame(const Style& style, const FrameContext& ctx) {
         u.lightColor[1] = lc[1];
         u.lightColor[2] = lc[2];
 
-        const double cutoff = param(layer.cutoff, "cutoff", CurveTarget::Cutoff, kDegToRad);
-        const double falloff = param(layer.falloff, "falloff", CurveTarget::Falloff, kDegToRad);
-        u.alpha = static_cast<float>(param(layer.specularity, "specularity", CurveTarget::Specularity, 1));
-        u.extent = static_cast<float>(param(layer.extent, "extent", CurveTarget::Extent, kDegToRad));
+        // Every parameter in the uniforms' unit (kLayerParams: key, curve target, scale).
+        std::array<double, kLayerParamCount> value{};
+        for (const LayerParamInfo& p : kLayerParams) {
+            value[static_cast<std::size_t>(p.id)] = param(layer.*p.member, p.key, p.target, p.toUniform);
+        }
+        const auto at = [&](LayerParamId id) { return value[static_cast<std::size_t>(id)]; };
+        const double cutoff = at(LayerParamId::Cutoff);
+        const double falloff = at(LayerParamId::Falloff);
+        u.alpha = static_cast<float>(at(LayerParamId::Specularity));
+        u.extent = static_cast<float>(at(LayerParamId::Extent));
         u.cutoff = static_cast<float>(cutoff);
         u.falloff = static_cast<float>(falloff);
         u.gamma = static_cast<float>(intensityExponent(falloff, cutoff));
-        u.anisotropy = static_cast<float>(param(layer.anisotropy, "anisotropy", CurveTarget::Anisotropy, 1));
-        u.enhancement =
-            static_cast<float>(param(layer.enhancement, "enhancement", CurveTarget::Enhancement, kDegToRad));
-        u.transition = static_cast<float>(param(layer.transition, "transition", CurveTarget::Transition, 1));
-        u.opacity = static_cast<float>(param(layer.opacity, "opacity", CurveTarget::Opacity, 1));
+        u.anisotropy = static_cast<float>(at(LayerParamId::Anisotropy));
+        u.enhancement = static_cast<float>(at(LayerParamId::Enhancement));
+        u.transition = static_cast<float>(at(LayerParamId::Transition));
+        u.opacity = static_cast<float>(at(LayerParamId::Opacity));
         u.sinHalfCutoff = static_cast<float>(std::sin(cutoff / 2));
         u.blend = static_cast<std::int32_t>(layer.blend);
         u.sourceIndex = static_cast<std::int32_t>(i);
@@ -393,7 +388,6 @@ FrameUniforms resolveFrame(const Style& style, const FrameContext& ctx) {
         u.rampDomain = static_cast<std::int32_t>(ramp.domain);
         u.rampInterpolation = static_cast<std::int32_t>(ramp.interpolation);
         u.stopOffset = static_cast<std::int32_t>(frame.stops.size());
-        u.rampKeyNext = u.stopOffset;
         u.stopCount = static_cast<std::int32_t>(ramp.stops.size());
         for (const Ramp& r : keyRamps) {
             for (const RampStop& stop : r.stops) {

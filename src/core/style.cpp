@@ -1,7 +1,10 @@
 #include "primshade/core/style.hpp"
 
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <numbers>
+#include <system_error>
 
 namespace primshade {
 
@@ -33,6 +36,26 @@ SinCos sinCosDegrees(double degrees) {
 }
 
 }  // namespace
+
+double pickedChannel(float picked) {
+    if (!std::isfinite(picked)) {
+        return picked;
+    }
+    const double k = std::round(static_cast<double>(picked) * 255.0);
+    if (k >= 0 && k <= 255 && static_cast<float>(k / 255.0) == picked) {
+        return k / 255.0;
+    }
+    std::array<char, 32> text{};
+    const auto written = std::to_chars(text.data(), text.data() + text.size(), picked);  // shortest for a float
+    double value = 0;
+    const auto read = std::from_chars(text.data(), written.ptr, value);
+    if (written.ec != std::errc() || read.ec != std::errc() || static_cast<float>(value) != picked) {
+        return picked;  // not reached for finite floats; kept as a guard
+    }
+    return value;
+}
+
+Color pickedColor(float r, float g, float b) { return {pickedChannel(r), pickedChannel(g), pickedChannel(b)}; }
 
 // direction = (sin az cos el, sin el, cos az cos el), SPEC §3. Unit length by construction.
 Vec3d directionFromAngles(double azimuthDeg, double elevationDeg) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "primshade/core/layer_schema.hpp"
 #include "primshade/editor/document.hpp"
 
 namespace primshade::editor {
@@ -197,16 +198,7 @@ int keyAt(const Curve& curve, double x, double tolerance) {
     return best;
 }
 
-const char* driverName(Driver driver) {
-    switch (driver) {
-        case Driver::Time: return "time";
-        case Driver::Depth: return "depth";
-        case Driver::Facing: return "facing";
-        case Driver::LightFacing: return "light_facing";
-        case Driver::Distance: return "distance";
-    }
-    return "time";
-}
+const char* driverName(Driver driver) { return enumName(driver); }
 
 bool dependsOnTime(const Style& style) {
     const auto timed = [](const Param& p) {

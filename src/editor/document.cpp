@@ -21,53 +21,9 @@ namespace primshade::editor {
 
 namespace fs = std::filesystem;
 
-const std::vector<ParamInfo>& paramInfos() {
-    static const std::vector<ParamInfo> infos = {
-        {ParamId::Specularity, "specularity", "α", "specularity", "", 0, 1,
-         "0: a matte light, centred on the surface normal (a diffuse look).\n"
-         "1: a shiny highlight around the mirror direction, sliding as the view turns.\n"
-         "Between: the centre moves from one to the other."},
-        {ParamId::Extent, "extent", "τ", "extent", "°", -180, 180,
-         "Wraps the light around the object: positive values grow the lit area past the\n"
-         "terminator, negative values shrink it toward the centre."},
-        {ParamId::Cutoff, "cutoff", "c", "cut-off", "°", 0.01, 180,
-         "Where the primitive ends: beyond this angle from its centre it paints nothing.\n"
-         "90° lights half a sphere; small values make a small spot."},
-        {ParamId::Falloff, "falloff", "f", "fall-off", "°", 0, 180,
-         "Where the intensity drops to half. Close to the cut-off: a crisp comic edge.\n"
-         "Small: a soft gradient that starts right at the centre."},
-        {ParamId::Anisotropy, "anisotropy", "λ", "anisotropy", "", -0.999, 0.999,
-         "Stretches the shape along the surface's tangents (positive) or across them\n"
-         "(negative): brushed metal, hair, satin."},
-        {ParamId::Enhancement, "enhancement", "μ", "enhancement", "°", -180, 180,
-         "Lets the shape of the surface move the edge: positive grows the primitive on\n"
-         "bumps and shrinks it in hollows, so details read better. 0: curvature is ignored."},
-        {ParamId::Transition, "transition", "χ", "transition", "", -1000, 1000,
-         "How fast the curvature effect saturates: large values switch it fully on at\n"
-         "gentle curvature; small values need strong curvature. See the shape info."},
-        {ParamId::Opacity, "opacity", "", "opacity", "", 0, 1,
-         "How much of this layer shows over the layers below it (0: none)."},
-    };
-    return infos;
-}
+std::span<const ParamInfo> paramInfos() { return kLayerParams; }
 
-const ParamInfo& paramInfo(ParamId id) { return paramInfos()[static_cast<std::size_t>(id)]; }
-
-Param& layerParam(Layer& layer, ParamId id) {
-    switch (id) {
-        case ParamId::Specularity: return layer.specularity;
-        case ParamId::Extent: return layer.extent;
-        case ParamId::Cutoff: return layer.cutoff;
-        case ParamId::Falloff: return layer.falloff;
-        case ParamId::Anisotropy: return layer.anisotropy;
-        case ParamId::Enhancement: return layer.enhancement;
-        case ParamId::Transition: return layer.transition;
-        case ParamId::Opacity: return layer.opacity;
-    }
-    return layer.opacity;
-}
-
-const Param& layerParam(const Layer& layer, ParamId id) { return layerParam(const_cast<Layer&>(layer), id); }
+const ParamInfo& paramInfo(ParamId id) { return layerParamInfo(id); }
 
 std::vector<std::string> builtinShapeNames() {
     return {"builtin:scene", "builtin:sphere", "builtin:torus", "builtin:knot"};

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "animation_panels.hpp"
+#include "primshade/core/layer_schema.hpp"
 
 namespace primshade::editor_ui {
 
@@ -13,8 +14,8 @@ using editor::ParamId;
 
 namespace {
 
-const char* const kDriverNames[] = {"time (s)", "depth", "facing (n·v)", "light_facing (l·v)", "distance"};
-const char* const kInterpolationNames[] = {"linear", "smooth", "constant"};
+constexpr auto kDriverNames = enumLabels<Driver>();  // layer_schema.hpp
+constexpr auto kInterpolationNames = enumLabels<Interpolation>();
 
 }  // namespace
 
@@ -65,7 +66,8 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
     const Driver driver = c != nullptr ? c->driver : Driver::Time;
     int d = static_cast<int>(driver);
     ImGui::SetNextItemWidth(150);
-    if (ImGui::Combo("driver", &d, kDriverNames, 5) && d != static_cast<int>(driver)) {
+    if (ImGui::Combo("driver", &d, kDriverNames.data(), static_cast<int>(kDriverNames.size())) &&
+        d != static_cast<int>(driver)) {
         const auto next = static_cast<Driver>(d);
         editor::setDriver(doc, layer, id, next, editor::driverDomain(driver, doc.timeline, ctx, c),
                           editor::driverDomain(next, doc.timeline, ctx, nullptr));
@@ -82,7 +84,8 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
         ImGui::SameLine();
         int interp = static_cast<int>(c->interpolation);
         ImGui::SetNextItemWidth(100);
-        if (ImGui::Combo("##interp", &interp, kInterpolationNames, 3)) {
+        if (ImGui::Combo("##interp", &interp, kInterpolationNames.data(),
+                         static_cast<int>(kInterpolationNames.size()))) {
             editor::setKeyInterpolation(doc, layer, id, static_cast<Interpolation>(interp));
         }
         if (ImGui::IsItemHovered()) {

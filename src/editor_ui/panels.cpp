@@ -11,6 +11,7 @@
 #include "primshade/core/color.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/frame.hpp"
+#include "primshade/core/layer_schema.hpp"
 #include "primshade/core/profile_plot.hpp"
 #include "primshade/core/shading.hpp"
 
@@ -234,8 +235,8 @@ void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop
             "stop colour",
             [&](Ramp& r) {
                 RampStop& s = r.stops[static_cast<std::size_t>(at)];
-                s.color = Color{rgba[0], rgba[1], rgba[2]};
-                s.alpha = std::clamp(static_cast<double>(rgba[3]), 0.0, 1.0);
+                s.color = pickedColor(rgba[0], rgba[1], rgba[2]);  // "#rrggbb" stays so
+                s.alpha = std::clamp(pickedChannel(rgba[3]), 0.0, 1.0);
             },
             "stopcolor" + std::to_string(at));
     }
@@ -257,7 +258,8 @@ void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop
         doc.endEdit();
     }
     int interp = static_cast<int>(ramp->interpolation);
-    if (ImGui::Combo("interpolation", &interp, "linear\0smooth\0constant (bands)\0")) {
+    static constexpr auto kInterpolations = enumLabels<Interpolation>();  // layer_schema.hpp
+    if (ImGui::Combo("interpolation", &interp, kInterpolations.data(), static_cast<int>(kInterpolations.size()))) {
         edit("ramp interpolation", [&](Ramp& r) { r.interpolation = static_cast<Interpolation>(interp); });
         doc.endEdit();
     }
@@ -265,7 +267,8 @@ void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop
         ImGui::SetTooltip("Between stops: a linear blend, a smooth (eased) blend, or flat bands (toon steps).");
     }
     int domain = static_cast<int>(ramp->domain);
-    if (ImGui::Combo("domain", &domain, "cut-off (centre to c)\0full (centre to 180°)\0")) {
+    static constexpr auto kDomains = enumLabels<RampDomain>();
+    if (ImGui::Combo("domain", &domain, kDomains.data(), static_cast<int>(kDomains.size()))) {
         edit("ramp domain", [&](Ramp& r) { r.domain = static_cast<RampDomain>(domain); });
         doc.endEdit();
     }

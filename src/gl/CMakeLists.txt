@@ -34,6 +34,7 @@ add_custom_command(
 add_library(primshade_gl
   context.cpp
   programs.cpp
+  prelude.cpp
   renderer.cpp
   window.cpp
   overlay.cpp

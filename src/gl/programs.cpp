@@ -1,3 +1,5 @@
+// The GL programs: compiling, linking and caching them, and the source of each (the embedded
+// GLSL with its defines and the generated prelude, prelude.hpp).
 #include "programs.hpp"
 
 #include <algorithm>
@@ -5,36 +7,16 @@
 #include <charconv>
 #include <chrono>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "prelude.hpp"
 #include "primshade/core/error.hpp"
 #include "shader_sources.hpp"
 
 namespace primshade::gl::detail {
 
 namespace {
-
-// A float as a GLSL literal that reads back as the same float (9 significant digits).
-void appendFloat(std::string& out, float f) {
-    std::array<char, 32> buf{};
-    const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), f, std::chars_format::general, 9);
-    std::string_view text(buf.data(), ec == std::errc{} ? static_cast<std::size_t>(end - buf.data()) : 0);
-    out += text;
-    if (text.find_first_of(".en") == std::string_view::npos) {
-        out += ".0";  // "1" would be an int literal
-    }
-}
-
-void appendVec4(std::string& out, const float* v) {
-    out += "vec4(";
-    for (int i = 0; i < 4; ++i) {
-        if (i > 0) {
-            out += ", ";
-        }
-        appendFloat(out, v[i]);
-    }
-    out += ")";
-}
 
 std::string firstLine(const std::string& log) {
     const auto end = log.find_first_of("\r\n");
@@ -105,6 +87,9 @@ std::string shaderText(std::string_view name, std::string_view defines) {
     for (const ShaderSource& s : shaderSources()) {
         if (s.name == name) {
             std::string text(s.text);
+            if (const auto marker = text.find(kPreludeMarker); marker != std::string::npos) {
+                text.replace(marker, kPreludeMarker.size(), glslPrelude());
+            }
             if (!defines.empty()) {
                 const auto eol = text.find('\n');
                 text.insert(eol == std::string::npos ? text.size() : eol + 1, defines);
@@ -179,59 +164,25 @@ std::string specializedDefines(const FrameUniforms& frame, bool smooth) {
     const std::size_t stopCount = std::max<std::size_t>(frame.stops.size(), 1);
     std::string d = "#define PRIMSHADE_SPECIALIZED const int uLayerCount = " + std::to_string(frame.layers.size()) +
                     "; const LayerUniforms layers[" + std::to_string(layerCount) + "] = LayerUniforms[](";
-    const LayerUniforms noLayer{};
-    for (std::size_t i = 0; i < layerCount; ++i) {
-        const LayerUniforms& L = i < frame.layers.size() ? frame.layers[i] : noLayer;
-        d += i == 0 ? "LayerUniforms(" : ", LayerUniforms(";
-        appendVec4(d, L.light);
-        d += ", ";
-        appendVec4(d, L.lightColor);
-        for (const float f : {L.alpha, L.extent, L.cutoff, L.gamma, L.anisotropy, L.enhancement, L.transition,
-                              L.opacity, L.sinHalfCutoff, L.rampOffset, L.rampSlope, L.rampScale}) {
-            d += ", ";
-            appendFloat(d, f);
+    // Every array as GLSL constructors of the structs' generated declarations (prelude.hpp).
+    const auto appendArray = [&](const GlslStruct& type, const auto& items, std::size_t count) {
+        using Item = typename std::decay_t<decltype(items)>::value_type;
+        const Item none{};
+        for (std::size_t i = 0; i < count; ++i) {
+            d += i == 0 ? "" : ", ";
+            appendConstructor(d, type, i < items.size() ? &items[i] : &none);
         }
-        for (const std::int32_t k :
-             {L.blend, L.stopOffset, L.stopCount, L.rampInterpolation, L.sourceIndex, L.curveOffset, L.curveCount}) {
-            d += ", " + std::to_string(k);
-        }
-        d += ", ";
-        appendFloat(d, L.falloff);
-        d += ", " + std::to_string(L.rampDomain) + ", " + std::to_string(L.rampKeyNext) + ", ";
-        appendFloat(d, L.rampKeyWeight);
-        d += ", 0)";
-    }
+    };
+    appendArray(layerUniformsStruct(), frame.layers, layerCount);
     d += "); const RampStopUniform stops[" + std::to_string(stopCount) + "] = RampStopUniform[](";
-    const RampStopUniform noStop{};
-    for (std::size_t i = 0; i < stopCount; ++i) {
-        const RampStopUniform& S = i < frame.stops.size() ? frame.stops[i] : noStop;
-        d += i == 0 ? "RampStopUniform(" : ", RampStopUniform(";
-        appendVec4(d, S.color);
-        d += ", ";
-        appendFloat(d, S.pos);
-        d += ", 0.0, 0.0, 0.0)";
-    }
+    appendArray(rampStopStruct(), frame.stops, stopCount);
     // Per-pixel curves and their keys (SPEC §6).
     const std::size_t curveCount = std::max<std::size_t>(frame.curves.size(), 1);
     d += "); const CurveUniform curves[" + std::to_string(curveCount) + "] = CurveUniform[](";
-    const CurveUniform noCurve{};
-    for (std::size_t i = 0; i < curveCount; ++i) {
-        const CurveUniform& C = i < frame.curves.size() ? frame.curves[i] : noCurve;
-        d += i == 0 ? "CurveUniform(" : ", CurveUniform(";
-        d += std::to_string(C.target) + ", " + std::to_string(C.driver) + ", " + std::to_string(C.interpolation) +
-             ", " + std::to_string(C.keyOffset) + ", " + std::to_string(C.keyCount) + ", 0, 0, 0)";
-    }
+    appendArray(curveStruct(), frame.curves, curveCount);
     const std::size_t keyCount = std::max<std::size_t>(frame.keys.size(), 1);
     d += "); const CurveKeyUniform keys[" + std::to_string(keyCount) + "] = CurveKeyUniform[](";
-    const CurveKeyUniform noKey{};
-    for (std::size_t i = 0; i < keyCount; ++i) {
-        const CurveKeyUniform& K = i < frame.keys.size() ? frame.keys[i] : noKey;
-        d += i == 0 ? "CurveKeyUniform(" : ", CurveKeyUniform(";
-        appendFloat(d, K.x);
-        d += ", ";
-        appendFloat(d, K.y);
-        d += ", 0.0, 0.0)";
-    }
+    appendArray(curveKeyStruct(), frame.keys, keyCount);
     d += ");\n#define PRIMSHADE_LAYERS";
     for (std::size_t i = 0; i < frame.layers.size(); ++i) {
         d += " PRIMSHADE_LAYER(" + std::to_string(i) + ")";

@@ -1,6 +1,6 @@
 // The GLSL mirror of include/primshade/core/shading.hpp (SPEC §2, §4, §4b): the same
 // functions in the same order with the same constants. Changes go to both files, and
-// tests/gl/gl_shading_test.cpp checks the two agree.
+// tests/gl/shading_test.cpp checks the two agree.
 //
 // Layers and ramp stops are FrameUniforms::layers and ::stops, either compiled in as
 // constants (PRIMSHADE_SPECIALIZED) or uploaded unchanged (std430); in the generic programs
@@ -8,84 +8,10 @@
 
 const float kPi = 3.14159265358979;
 
-// BlendMode and Interpolation of include/primshade/core/style.hpp and param.hpp.
-const int kBlendOver = 0;
-const int kBlendAdd = 1;
-const int kBlendMultiply = 2;
-const int kBlendScreen = 3;
-const int kBlendLighten = 4;
-const int kBlendDarken = 5;
-const int kInterpolationLinear = 0;
-const int kInterpolationSmooth = 1;
-const int kInterpolationConstant = 2;
-
-// LayerUniforms of frame.hpp: angles in radians, vectors unit length in view space.
-struct LayerUniforms {
-    vec4 light;       // l (xyz)
-    vec4 lightColor;  // rgb in blend space
-    float alpha;      // α, specularity
-    float extent;     // τ
-    float cutoff;     // c
-    float gamma;      // γ; 0 = hard step at c
-    float anisotropy; // λ
-    float enhancement;// μ
-    float transition; // χ
-    float opacity;
-    float sinHalfCutoff;
-    float rampOffset;
-    float rampSlope;
-    float rampScale;
-    int blend;
-    int stopOffset;
-    int stopCount;
-    int rampInterpolation;
-    int sourceIndex;
-    int curveOffset;   // per-pixel curves (SPEC §6): curves[curveOffset .. + curveCount)
-    int curveCount;    // 0: a static layer
-    float falloff;     // f (per-pixel γ)
-    int rampDomain;    // 0 cutoff, 1 full
-    int rampKeyNext;   // a driven ramp at this pixel: the next key ramp's first stop
-    float rampKeyWeight;  // ... and the weight toward it (0: the stops at stopOffset)
-    int pad0;
-};
-
-// CurveUniform and CurveKeyUniform of frame.hpp.
-struct CurveUniform {
-    int target;         // CurveTarget
-    int driver;         // 0 depth, 1 facing
-    int interpolation;
-    int keyOffset;
-    int keyCount;
-    int pad0;
-    int pad1;
-    int pad2;
-};
-
-struct CurveKeyUniform {
-    float x;
-    float y;
-    float pad0;
-    float pad1;
-};
-
-const int kTargetSpecularity = 0;
-const int kTargetExtent = 1;
-const int kTargetCutoff = 2;
-const int kTargetFalloff = 3;
-const int kTargetAnisotropy = 4;
-const int kTargetEnhancement = 5;
-const int kTargetTransition = 6;
-const int kTargetOpacity = 7;
-const int kTargetRamp = 8;
-
-// RampStopUniform of frame.hpp.
-struct RampStopUniform {
-    vec4 color;  // rgb in blend space, a = stop alpha
-    float pos;
-    float pad0;
-    float pad1;
-    float pad2;
-};
+// The structs of frame.hpp (LayerUniforms, CurveUniform, CurveKeyUniform, RampStopUniform),
+// the enumeration constants (kTarget*, kBlend*, kInterpolation*, kRampDomain*, kDriver*)
+// and the limits (kMax*): generated from the C++ side by src/gl/prelude.cpp.
+#pragma primshade_prelude
 
 #if defined(PRIMSHADE_SPECIALIZED)
 // The specialized program (programs.cpp, specializedDefines): the frame itself as
@@ -106,12 +32,9 @@ uniform int uLayerCount;  // FrameUniforms::layers.size()
 // in uniform blocks, whose std140 layout equals std430 for these structs (no arrays, vec4
 // first). llvmpipe reads a uniform block at a dynamically uniform index as one scalar
 // load, but gathers a storage buffer per pixel: 8 layers at 1080p ran 2.6x faster this way.
-const int kMaxLayers = 64;           // limits.hpp kMaxLayers
-const int kMaxUniformStops = 2048;   // 64 KiB, GL_MAX_UNIFORM_BLOCK_SIZE's minimum is 16 KiB
-layout(std140, binding = 0) uniform LayerBlock { LayerUniforms layers[kMaxLayers]; };
+// The sizes are programs.hpp's kMaxUniform* (stops and keys: 64 KiB each).
+layout(std140, binding = 0) uniform LayerBlock { LayerUniforms layers[kMaxUniformLayers]; };
 layout(std140, binding = 1) uniform StopBlock { RampStopUniform stops[kMaxUniformStops]; };
-const int kMaxUniformCurves = 576;   // 64 layers x 9 driven fields
-const int kMaxUniformKeys = 4096;    // 64 KiB
 layout(std140, binding = 2) uniform CurveBlock { CurveUniform curves[kMaxUniformCurves]; };
 layout(std140, binding = 3) uniform KeyBlock { CurveKeyUniform keys[kMaxUniformKeys]; };
 uniform int uLayerCount;  // FrameUniforms::layers.size()
@@ -336,7 +259,7 @@ LayerUniforms layerAtPixel(LayerUniforms L, Surface s) {
     bool profile = false;
     for (int i = 0; i < L.curveCount; ++i) {
         CurveUniform c = curves[L.curveOffset + i];
-        float x = c.driver == 0 ? s.depth : facing;
+        float x = c.driver == kDriverDepth ? s.depth : facing;
         if (c.target == kTargetRamp) {
             int key;
             float t;
@@ -370,7 +293,7 @@ LayerUniforms layerAtPixel(LayerUniforms L, Surface s) {
     if (profile) {
         L.gamma = intensityExponent(L.falloff, L.cutoff);
         L.sinHalfCutoff = sin(0.5 * L.cutoff);
-        if (L.rampDomain == 0) {
+        if (L.rampDomain == kRampDomainCutoff) {
             L.rampScale = 1.0 / L.cutoff;
         }
     }

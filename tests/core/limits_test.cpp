@@ -1,6 +1,6 @@
 // Every style limit of limits.hpp, checked at the limit (accepted) and one past it
 // (rejected with the documented message), in one place: the contract of docs/LIMITS.md.
-// Some limits are also covered next to their feature in style_io_test.cpp; this file is
+// Some limits are also covered next to their feature in tests/core/style_errors_test.cpp; this file is
 // the checklist that each constant is enforced where the table says.
 #include <gtest/gtest.h>
 

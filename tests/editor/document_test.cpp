@@ -314,17 +314,6 @@ TEST(EditorRecentFiles, MostRecentFirstWithoutDuplicatesAndKept) {
     EXPECT_EQ(again.items()[1], (dir / "c.json").string());
 }
 
-TEST(EditorParams, DomainsMatchTheStyleFormat) {
-    EXPECT_EQ(paramInfo(ParamId::Cutoff).min, 0.01);
-    EXPECT_EQ(paramInfo(ParamId::Cutoff).max, 180.0);
-    EXPECT_EQ(paramInfo(ParamId::Transition).max, 1000.0);
-    for (const ParamInfo& p : paramInfos()) {
-        EXPECT_EQ(&paramInfo(p.id), &p);
-        EXPECT_LT(p.min, p.max);
-        EXPECT_GT(std::string(p.help).size(), 20u);
-    }
-}
-
 TEST(EditorShapeInfo, SphereCountsBoundsCurvatureAndTangents) {
     Document doc;
     doc.openMeshes({"builtin:sphere"});

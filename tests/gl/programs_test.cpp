@@ -1,16 +1,21 @@
 // The shading programs of ShadingProgram: specialized programs compile once per distinct
 // frame and stay bounded per context; frames too large to specialize fall back; the
-// specialized source is valid GLSL for glslangValidator as well as for the driver.
+// specialized source is valid GLSL for glslangValidator as well as for the driver; the
+// generated prelude has the C++ layout and values.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "gl_test_support.hpp"
+#include "primshade/core/layer_schema.hpp"
+#include "primshade/core/limits.hpp"
 #include "primshade/gl/renderer.hpp"
+#include "src/gl/prelude.hpp"
 #include "src/gl/programs.hpp"
 #include "tests/support/random_scenes.hpp"
 
@@ -91,18 +96,132 @@ TEST(GlPrograms, SpecializedFrameWithoutLayers) {
     }
 }
 
+// The generated prelude declares frame.hpp's structs with the C++ byte layout: every
+// member's offset in the uniform-block (std140) and storage-buffer (std430) programs, as
+// the driver reports it, is the C++ offset, and the array stride is the C++ size.
+TEST(GlPrograms, PreludeStructsHaveTheCppLayout) {
+    auto& cache = test::glContext().programCache();
+    const FrameUniforms frame = frameOf(31, 2);
+    struct Block {
+        const char* array;
+        const gl::detail::GlslStruct* type;
+    };
+    const Block blocks[] = {{"layers", &gl::detail::layerUniformsStruct()},
+                            {"stops", &gl::detail::rampStopStruct()},
+                            {"curves", &gl::detail::curveStruct()},
+                            {"keys", &gl::detail::curveKeyStruct()}};
+    int checked = 0;
+    for (const auto kind : {gl::ShadingProgram::Uniform, gl::ShadingProgram::Storage}) {
+        const GLuint program = gl::detail::shadeProgram(cache, kind, frame, false, nullptr);
+        const GLenum iface = kind == gl::ShadingProgram::Storage ? GL_BUFFER_VARIABLE : GL_UNIFORM;
+        for (const Block& b : blocks) {
+            for (const gl::detail::GlslField& f : b.type->fields) {
+                const std::string name = std::string(b.array) + "[0]." + f.name;
+                const GLuint index = glGetProgramResourceIndex(program, iface, name.c_str());
+                ASSERT_NE(index, GL_INVALID_INDEX) << name << " is not in the program";
+                const GLenum props[] = {GL_OFFSET, GL_ARRAY_STRIDE, GL_TOP_LEVEL_ARRAY_STRIDE};
+                GLint values[3] = {-1, -1, -1};
+                glGetProgramResourceiv(program, iface, index, kind == gl::ShadingProgram::Storage ? 3 : 1, props, 3,
+                                       nullptr, values);
+                EXPECT_EQ(values[0], static_cast<GLint>(f.offset)) << name;
+                if (kind == gl::ShadingProgram::Storage) {
+                    EXPECT_EQ(values[2], static_cast<GLint>(b.type->size)) << name << ": the array stride";
+                }
+                ++checked;
+            }
+        }
+    }
+    EXPECT_GT(checked, 80);
+}
+
+// The prelude's constants are the C++ enumerators and limits.
+TEST(GlPrograms, PreludeConstantsAreTheCppValues) {
+    const std::string& prelude = gl::detail::glslPrelude();
+    const auto has = [&](const std::string& name, long long value) {
+        return prelude.find("const int " + name + " = " + std::to_string(value) + ";\n") != std::string::npos;
+    };
+    EXPECT_TRUE(has("kTargetCutoff", static_cast<int>(CurveTarget::Cutoff)));
+    EXPECT_TRUE(has("kTargetOpacity", static_cast<int>(CurveTarget::Opacity)));
+    EXPECT_TRUE(has("kTargetRamp", static_cast<int>(CurveTarget::Ramp)));
+    EXPECT_TRUE(has("kBlendOver", static_cast<int>(BlendMode::Over)));
+    EXPECT_TRUE(has("kBlendDarken", static_cast<int>(BlendMode::Darken)));
+    EXPECT_TRUE(has("kInterpolationConstant", static_cast<int>(Interpolation::Constant)));
+    EXPECT_TRUE(has("kRampDomainCutoff", static_cast<int>(RampDomain::Cutoff)));
+    EXPECT_TRUE(has("kDriverDepth", static_cast<int>(PixelDriver::Depth)));
+    EXPECT_TRUE(has("kMaxUniformStops", static_cast<long long>(gl::detail::kMaxUniformStops)));
+    EXPECT_TRUE(has("kMaxLayers", static_cast<long long>(limits::kMaxLayers)));
+    for (const LayerParamInfo& p : kLayerParams) {
+        std::string name = std::string("kTarget") + p.key;
+        name[7] = static_cast<char>(name[7] - 'a' + 'A');
+        EXPECT_TRUE(has(name, static_cast<int>(p.target))) << name;
+    }
+    for (const EnumName<BlendMode>& e : enumNames<BlendMode>()) {
+        std::string name = std::string("kBlend") + e.name;
+        name[6] = static_cast<char>(name[6] - 'a' + 'A');
+        EXPECT_TRUE(has(name, static_cast<int>(e.value))) << name;
+    }
+    // No hand-written copy of the layout is left in the sources.
+    EXPECT_EQ(gl::detail::shaderText("shade.frag.glsl").find(std::string(gl::detail::kPreludeMarker)),
+              std::string::npos);
+    EXPECT_EQ(gl::detail::shaderText("shade.frag.glsl").find("struct LayerUniforms"),
+              gl::detail::shaderText("shade.frag.glsl").rfind("struct LayerUniforms"));
+}
+
 #ifdef PRIMSHADE_GLSLANG_VALIDATOR
-// What the driver compiles for an 8-layer frame, smoothed and not, through glslang's
-// reference front end (stricter than Mesa in places), so that other drivers take it too.
+// Runs glslangValidator on `text` (written under the test's temporary folder); "" when it
+// accepts it, else its log.
+std::string glslangErrors(const std::string& text, const std::string& name, const char* stage) {
+    const std::filesystem::path file = std::filesystem::path(testing::TempDir()) / name;
+    std::ofstream(file) << text;
+    const std::filesystem::path log = file.string() + ".log";
+    const std::string command = std::string(PRIMSHADE_GLSLANG_VALIDATOR) + " -S " + stage + " " + file.string() +
+                                " > " + log.string() + " 2>&1";
+    if (std::system(command.c_str()) == 0) {
+        return {};
+    }
+    std::ifstream in(log);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// What the driver compiles, for every program and define set the renderer uses, through
+// glslang's reference front end (stricter than Mesa in places), so that other drivers
+// take it too.
+TEST(GlPrograms, EveryProgramSourceValidatesWithGlslang) {
+    struct Case {
+        const char* name;
+        const char* stage;
+        const char* defines;
+        const char* suffix;
+    };
+    const Case cases[] = {
+        {"gbuffer.vert.glsl", "vert", "", ""},
+        {"gbuffer.frag.glsl", "frag", "", ""},
+        {"fullscreen.vert.glsl", "vert", "", ""},
+        {"screen_curvature.frag.glsl", "frag", "", ""},
+        {"shade.frag.glsl", "frag", "", ""},
+        {"display.frag.glsl", "frag", "", ""},
+        {"coverage.frag.glsl", "frag", "", ""},
+        {"coverage_fill.frag.glsl", "frag", "", ""},
+        {"gbuffer.frag.glsl", "frag", "#define PRIMSHADE_COVERAGE 1\n", "_coverage"},
+        {"shade.frag.glsl", "frag", "#define PRIMSHADE_SMOOTH 1\n", "_smooth"},
+        {"shade.frag.glsl", "frag", "#define PRIMSHADE_STORAGE_BUFFERS 1\n", "_storage"},
+        {"shade.frag.glsl", "frag", "#define PRIMSHADE_STORAGE_BUFFERS 1\n#define PRIMSHADE_SMOOTH 1\n",
+         "_storage_smooth"},
+    };
+    for (const Case& c : cases) {
+        const std::string text = gl::detail::shaderText(c.name, c.defines);
+        EXPECT_EQ(glslangErrors(text, std::string(c.name) + c.suffix + "." + c.stage, c.stage), "")
+            << c.name << c.suffix;
+    }
+}
+
+// The specialized program for an 8-layer frame, smoothed and not.
 TEST(GlPrograms, SpecializedSourceValidatesWithGlslang) {
     for (const bool smooth : {false, true}) {
         const std::string text =
             gl::detail::shaderText("shade.frag.glsl", gl::detail::specializedDefines(frameOf(21, 8), smooth));
-        const std::filesystem::path file = std::string("specialized_shade") + (smooth ? "_smooth" : "") + ".frag";
-        std::ofstream(file) << text;
-        const std::string command = std::string(PRIMSHADE_GLSLANG_VALIDATOR) + " -S frag " + file.string() + " > " +
-                                    file.string() + ".log 2>&1";
-        EXPECT_EQ(std::system(command.c_str()), 0) << "glslangValidator rejects " << file << " (see its .log)";
+        const std::string name = std::string("specialized_shade") + (smooth ? "_smooth" : "") + ".frag";
+        EXPECT_EQ(glslangErrors(text, name, "frag"), "") << name;
     }
 }
 #endif

@@ -1,6 +1,7 @@
 // Frame setup: a Style (file values, degrees, curves) resolved for one frame into the
 // float uniforms that every shading implementation consumes: the C++ reference
-// (shading.hpp), the SIMD CPU engine (primshade::cpu) and, later, the GLSL shaders.
+// (shading.hpp), the SIMD CPU engine (primshade::cpu) and the GLSL shaders, whose struct
+// declarations are generated from these (src/gl/prelude.cpp).
 //
 // The layout is the GPU one (std430: vec4-aligned, no bool, no padding surprises), so the
 // same bytes can be uploaded to a shader storage buffer unchanged.
@@ -12,6 +13,7 @@
 #include <optional>
 #include <vector>
 
+#include "primshade/core/layer_schema.hpp"
 #include "primshade/core/style.hpp"
 
 namespace primshade {
@@ -53,26 +55,9 @@ struct LayerUniforms {
     std::int32_t curveCount;
     float falloff;            // f, radians (per-pixel γ where c or f is driven)
     std::int32_t rampDomain;  // RampDomain (per-pixel 1/c where c is driven)
-    // GLSL scratch for a driven ramp at one pixel (the next key's first stop and the
-    // weight toward it); stopOffset and 0 in the uniforms.
-    std::int32_t rampKeyNext;
-    float rampKeyWeight;
-    std::int32_t pad;
+    std::int32_t pad[3];      // to 128 bytes (the GLSL prelude keeps its per-pixel scratch here)
 };
 static_assert(sizeof(LayerUniforms) == 128);
-
-// What a per-pixel curve drives (CurveUniform::target).
-enum class CurveTarget : std::int32_t {
-    Specularity,
-    Extent,
-    Cutoff,
-    Falloff,
-    Anisotropy,
-    Enhancement,
-    Transition,
-    Opacity,
-    Ramp,  // the keys' y are unused; key k selects the layer's k-th key ramp
-};
 
 // The per-pixel drivers of SPEC §6 (CurveUniform::driver).
 enum class PixelDriver : std::int32_t { Depth, Facing };

@@ -24,6 +24,14 @@ struct Color {
 inline constexpr Color kWhite{1, 1, 1};
 inline constexpr Color kBlack{0, 0, 0};
 
+// A channel picked in single precision (a colour picker's float, ImGui's): exactly k / 255
+// where the float is the float of k / 255 (so a colour picked as 8-bit stays "#rrggbb" in
+// the file), else the shortest decimal that reads back as the same float (so the file
+// holds 0.6039216, not 0.6039215922355652). The float of the result is `picked`, so the
+// picture is the same either way; non-finite values pass through.
+double pickedChannel(float picked);
+Color pickedColor(float r, float g, float b);  // pickedChannel of each
+
 struct RampStop {
     double pos = 0;  // [0, 1], non-decreasing along the ramp
     Color color = kWhite;

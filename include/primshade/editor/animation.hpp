@@ -11,13 +11,14 @@
 
 #include "primshade/core/camera.hpp"
 #include "primshade/core/frame.hpp"
+#include "primshade/core/layer_schema.hpp"
 #include "primshade/core/param.hpp"
 #include "primshade/image/gbuffer.hpp"
 
 namespace primshade::editor {
 
 class Document;
-enum class ParamId;
+using ParamId = LayerParamId;  // layer_schema.hpp
 
 // The clock of the editor's view: the time the view shows (seconds), the frame range
 // first..last (inclusive, frame n at n / fps as `primshade render --frames A:B --fps F`),

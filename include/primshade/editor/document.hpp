@@ -12,10 +12,12 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "primshade/core/camera.hpp"
+#include "primshade/core/layer_schema.hpp"
 #include "primshade/core/style.hpp"
 #include "primshade/editor/animation.hpp"
 #include "primshade/editor/undo.hpp"
@@ -23,23 +25,14 @@
 
 namespace primshade::editor {
 
-// The numeric parameters of a layer that the profile tab edits (Layer's Params).
-enum class ParamId { Specularity, Extent, Cutoff, Falloff, Anisotropy, Enhancement, Transition, Opacity };
+// The numeric parameters of a layer that the profile tab edits: core's description of a
+// layer (layer_schema.hpp: key, symbol, label, unit, domain, help).
+using ParamId = LayerParamId;
+using ParamInfo = LayerParamInfo;
 
-struct ParamInfo {
-    ParamId id;
-    const char* key;     // the style file's key ("cutoff")
-    const char* symbol;  // the paper's symbol ("c")
-    const char* label;   // what the panel calls it
-    const char* unit;    // "°" or ""
-    double min, max;     // the style file's domain (SPEC §8)
-    const char* help;    // a tooltip in an artist's words
-};
-
-const std::vector<ParamInfo>& paramInfos();
+std::span<const ParamInfo> paramInfos();  // kLayerParams
 const ParamInfo& paramInfo(ParamId id);
-Param& layerParam(Layer& layer, ParamId id);
-const Param& layerParam(const Layer& layer, ParamId id);
+using primshade::layerParam;
 
 // How "modif all" applies an edit made on the selected layer to the other selected layers.
 enum class ModifyMode {

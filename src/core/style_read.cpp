@@ -1,15 +1,7 @@
-// Style files (SPEC §8): strict JSON reading with JSON-path error messages, and the
-// canonical writer. docs/STYLE_FORMAT.md documents every key; keep the two in step.
-//
-// Reading happens in two passes:
-//  1. StrictJsonReader, a SAX handler, builds the JSON value while enforcing what
-//     nlohmann::json does not: no duplicate keys, a nesting limit. nlohmann's strict
-//     parser already rejects comments, trailing commas, NaN/Infinity literals, numbers
-//     that overflow a double and ill-formed UTF-8. Lexical problems stop the read with
-//     one error giving the byte position; duplicate keys are collected.
-//  2. StyleReader walks the value, collecting every problem as "path: message".
-#include "primshade/core/style_io.hpp"
-
+// Style files (SPEC §8), pass 2: the style read from the strict JSON value (pass 1,
+// strict_json.cpp), every problem collected as "path: message". docs/STYLE_FORMAT.md
+// documents every key; keep the two in step. The layer parameters and enumerations are
+// layer_schema.hpp's.
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -26,367 +18,46 @@
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
+#include "primshade/core/layer_schema.hpp"
 #include "primshade/core/limits.hpp"
+#include "primshade/core/style_io.hpp"
+#include "src/core/strict_json.hpp"
 
 namespace primshade {
 
 namespace {
 
 using nlohmann::json;
-
-// At most this many problems are listed; the rest are summarised in one last entry, so
-// that a large broken file still gives a readable message.
-constexpr std::size_t kMaxReportedErrors = 100;
+using namespace style_json;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// ---------------------------------------------------------------------------------------
-// Small text helpers
-
-// Shortest text that reads back as the same double ("200", "0.01", "1e+100").
-std::string formatNumber(double value) {
-    std::array<char, 64> buffer{};
-    const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-    return std::string(buffer.data(), result.ptr);
-}
-
-std::string jsonQuoted(std::string_view text) {
-    // dump() escapes control characters and quotes; replace keeps ill-formed bytes printable.
-    return json(std::string(text)).dump(-1, ' ', false, json::error_handler_t::replace);
-}
-
-// Path of a member: "layers[0]" + "light" = "layers[0].light"; the root path is "".
-std::string memberPath(const std::string& path, std::string_view key) {
-    return path.empty() ? std::string(key) : path + "." + std::string(key);
-}
-
-std::string elementPath(const std::string& path, std::size_t index) { return path + "[" + std::to_string(index) + "]"; }
-
-std::string displayPath(const std::string& path) { return path.empty() ? "$" : path; }
-
-char asciiLower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
-
-// Optimal-string-alignment distance (Levenshtein plus adjacent transpositions), ASCII
-// case-insensitive.
-std::size_t editDistance(std::string_view a, std::string_view b) {
-    const std::size_t n = a.size();
-    const std::size_t m = b.size();
-    std::vector<std::size_t> d((n + 1) * (m + 1));
-    const auto at = [m, &d](std::size_t i, std::size_t j) -> std::size_t& { return d[i * (m + 1) + j]; };
-    for (std::size_t i = 0; i <= n; ++i) {
-        at(i, 0) = i;
-    }
-    for (std::size_t j = 0; j <= m; ++j) {
-        at(0, j) = j;
-    }
-    for (std::size_t i = 1; i <= n; ++i) {
-        for (std::size_t j = 1; j <= m; ++j) {
-            const std::size_t cost = asciiLower(a[i - 1]) == asciiLower(b[j - 1]) ? 0 : 1;
-            std::size_t best = std::min({at(i - 1, j) + 1, at(i, j - 1) + 1, at(i - 1, j - 1) + cost});
-            if (i > 1 && j > 1 && asciiLower(a[i - 1]) == asciiLower(b[j - 2]) &&
-                asciiLower(a[i - 2]) == asciiLower(b[j - 1])) {
-                best = std::min(best, at(i - 2, j - 2) + 1);
-            }
-            at(i, j) = best;
-        }
-    }
-    return at(n, m);
-}
-
-// The closest candidate when it is reasonably close: at most max(1, longer length / 3)
-// edits away. Empty when nothing is close.
-std::string closestMatch(std::string_view word, std::span<const std::string_view> candidates) {
-    if (word.size() > 64) {
-        return {};
-    }
-    std::string best;
-    std::size_t bestDistance = std::numeric_limits<std::size_t>::max();
-    for (const std::string_view candidate : candidates) {
-        const std::size_t distance = editDistance(word, candidate);
-        const std::size_t allowed = std::max<std::size_t>(1, std::max(word.size(), candidate.size()) / 3);
-        if (distance <= allowed && distance < bestDistance) {
-            best = std::string(candidate);
-            bestDistance = distance;
-        }
-    }
-    return best;
-}
-
-std::string joinNames(std::span<const std::string_view> names) {
-    std::string text;
-    for (std::size_t i = 0; i < names.size(); ++i) {
-        if (i > 0) {
-            text += ", ";
-        }
-        text += names[i];
-    }
-    return text;
-}
-
-// "a number", "an object", ... as in "expected a number, got a string".
-std::string describeType(const json& value) {
-    switch (value.type()) {
-        case json::value_t::null: return "null";
-        case json::value_t::object: return "an object";
-        case json::value_t::array: return "an array";
-        case json::value_t::string: return "a string";
-        case json::value_t::boolean: return "a boolean";
-        case json::value_t::number_integer:
-        case json::value_t::number_unsigned:
-        case json::value_t::number_float: return "a number";
-        case json::value_t::binary:
-        case json::value_t::discarded: break;
-    }
-    return "an unsupported value";
-}
-
-// Problems found so far: the first kMaxReportedErrors messages and a count of all, so that
-// a file with a million bad keys cannot build a million messages.
-class ErrorList {
-public:
-    void add(std::string message) {
-        if (shown_.size() < kMaxReportedErrors) {
-            shown_.push_back(std::move(message));
-        }
-        ++total_;
-    }
-    std::size_t total() const { return total_; }
-    bool empty() const { return total_ == 0; }
-
-    // The messages, plus "$: N more problems not shown" when some were dropped.
-    std::vector<std::string> take() {
-        std::vector<std::string> out = std::move(shown_);
-        if (total_ > out.size()) {
-            out.push_back("$: " + std::to_string(total_ - out.size()) + " more problems not shown");
-        }
-        shown_.clear();
-        total_ = 0;
-        return out;
-    }
-
-private:
-    std::vector<std::string> shown_;
-    std::size_t total_ = 0;
-};
-
-// ---------------------------------------------------------------------------------------
-// Pass 1: strict JSON
-
-class StrictJsonReader {
-public:
-    explicit StrictJsonReader(std::string_view input) : input_(input) {}
-
-    json& result() { return root_; }
-    // Problems found while reading: a lexical one (then fatal() is true) or duplicate keys.
-    ErrorList& errors() { return errors_; }
-    bool fatal() const { return fatal_; }
-
-    // nlohmann SAX interface.
-    bool null() { return addScalar(json(nullptr)); }
-    bool boolean(bool value) { return addScalar(json(value)); }
-    bool number_integer(json::number_integer_t value) { return addScalar(json(value)); }
-    bool number_unsigned(json::number_unsigned_t value) { return addScalar(json(value)); }
-    bool number_float(json::number_float_t value, const std::string& /*text*/) { return addScalar(json(value)); }
-    bool string(std::string& value) { return addScalar(json(std::move(value))); }
-    bool binary(json::binary_t& /*value*/) { return addScalar(json(nullptr)); }  // not produced by JSON input
-
-    bool start_object(std::size_t /*elements*/) { return startContainer(json::object()); }
-    bool start_array(std::size_t /*elements*/) { return startContainer(json::array()); }
-    bool end_object() { return endContainer(); }
-    bool end_array() { return endContainer(); }
-
-    bool key(std::string& name) {
-        if (discardDepth_ > 0) {
-            return true;
-        }
-        Frame& top = frames_.back();
-        if (top.value->contains(name)) {
-            errors_.add(displayPath(top.path) + ": duplicate key " + jsonQuoted(name) +
-                        " (RFC 8259 objects need unique names)");
-            discardNext_ = true;
-            return true;
-        }
-        top.key = std::move(name);
-        return true;
-    }
-
-    bool parse_error(std::size_t position, const std::string& /*lastToken*/, const nlohmann::detail::exception& ex) {
-        std::string message = ex.what();
-        if (ex.id == 406) {  // out_of_range.406: a number that overflows a double
-            const auto quote = message.find('\'');
-            const std::string number =
-                quote == std::string::npos ? std::string() : message.substr(quote + 1, message.size() - quote - 2);
-            message = number + " is not a finite number (it overflows a double)";
-        } else {
-            // "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error ..."
-            const auto colon = message.find(": ");
-            const auto bracket = message.find("] ");
-            if (colon != std::string::npos) {
-                message = message.substr(colon + 2);
-            } else if (bracket != std::string::npos) {
-                message = message.substr(bracket + 2);
-            }
-        }
-        fail(position, message);
-        return false;
-    }
-
-private:
-    struct Frame {
-        json* value;       // the container being filled (owned by root_)
-        std::string path;  // its JSON path
-        std::string key;   // the member name just read (objects)
-    };
-
-    std::string childPath() const {
-        const Frame& top = frames_.back();
-        return top.value->is_array() ? elementPath(top.path, top.value->size()) : memberPath(top.path, top.key);
-    }
-
-    // Stores `value` in the container being read and returns where it went (nullptr: the
-    // value is discarded, being a duplicate key's).
-    json* place(json&& value) {
-        if (discardNext_) {
-            discardNext_ = false;
-            return nullptr;
-        }
-        if (frames_.empty()) {
-            root_ = std::move(value);
-            return &root_;
-        }
-        Frame& top = frames_.back();
-        if (top.value->is_array()) {
-            top.value->push_back(std::move(value));
-            return &top.value->back();
-        }
-        json& slot = (*top.value)[top.key];
-        slot = std::move(value);
-        top.key.clear();
-        return &slot;
-    }
-
-    bool addScalar(json&& value) {
-        if (discardDepth_ == 0) {
-            place(std::move(value));
-        }
-        return true;
-    }
-
-    bool startContainer(json&& empty) {
-        ++depth_;
-        if (depth_ > limits::kMaxJsonDepth) {
-            // The position is not passed here; report the nesting from the path.
-            fatal_ = true;
-            errors_ = ErrorList();
-            errors_.add(displayPath(frames_.empty() ? std::string() : frames_.back().path) +
-                        ": nesting is deeper than the limit of " + std::to_string(limits::kMaxJsonDepth) + " levels");
-            return false;
-        }
-        if (discardDepth_ > 0) {
-            ++discardDepth_;
-            return true;
-        }
-        const bool discard = discardNext_;
-        const std::string path = frames_.empty() || discard ? std::string() : childPath();
-        json* slot = place(std::move(empty));
-        if (slot == nullptr || discard) {
-            discardDepth_ = 1;
-            return true;
-        }
-        frames_.push_back({slot, path, {}});
-        return true;
-    }
-
-    bool endContainer() {
-        --depth_;
-        if (discardDepth_ > 0) {
-            --discardDepth_;
-            return true;
-        }
-        frames_.pop_back();
-        return true;
-    }
-
-    void fail(std::size_t position, const std::string& message) {
-        // Line and column (1-based, in bytes) of the byte position, for editors.
-        const std::size_t end = std::min(position, input_.size());
-        std::size_t line = 1;
-        std::size_t lineStart = 0;
-        for (std::size_t i = 0; i < end; ++i) {
-            if (input_[i] == '\n') {
-                ++line;
-                lineStart = i + 1;
-            }
-        }
-        std::string where = "$";
-        if (!frames_.empty() && discardDepth_ == 0) {
-            const Frame& top = frames_.back();
-            where = displayPath(top.key.empty() || top.value->is_array() ? top.path : memberPath(top.path, top.key));
-        }
-        fatal_ = true;
-        errors_ = ErrorList();
-        errors_.add(where + ": invalid JSON at byte " + std::to_string(position) + " (line " + std::to_string(line) +
-                    ", column " + std::to_string(position - lineStart) + "): " + message);
-    }
-
-    std::string_view input_;
-    json root_;
-    std::vector<Frame> frames_;
-    ErrorList errors_;
-    std::size_t depth_ = 0;
-    std::size_t discardDepth_ = 0;  // > 0 while skipping a duplicate key's container
-    bool discardNext_ = false;      // the next value belongs to a duplicate key
-    bool fatal_ = false;
-};
-
-// ---------------------------------------------------------------------------------------
-// Enumerations: file names in one table per type (also used by the writer).
-
-template <typename E>
-struct EnumName {
-    std::string_view name;
-    E value;
-};
-
-constexpr std::array<EnumName<BlendMode>, 6> kBlendModes{{{"over", BlendMode::Over},
-                                                          {"add", BlendMode::Add},
-                                                          {"multiply", BlendMode::Multiply},
-                                                          {"screen", BlendMode::Screen},
-                                                          {"lighten", BlendMode::Lighten},
-                                                          {"darken", BlendMode::Darken}}};
-constexpr std::array<EnumName<Driver>, 5> kDrivers{{{"time", Driver::Time},
-                                                    {"depth", Driver::Depth},
-                                                    {"facing", Driver::Facing},
-                                                    {"light_facing", Driver::LightFacing},
-                                                    {"distance", Driver::Distance}}};
-constexpr std::array<EnumName<Interpolation>, 3> kInterpolations{
-    {{"linear", Interpolation::Linear}, {"smooth", Interpolation::Smooth}, {"constant", Interpolation::Constant}}};
-constexpr std::array<EnumName<RampDomain>, 2> kRampDomains{
-    {{"cutoff", RampDomain::Cutoff}, {"full", RampDomain::Full}}};
-constexpr std::array<EnumName<LightSpace>, 3> kLightSpaces{
-    {{"view", LightSpace::View}, {"world", LightSpace::World}, {"object", LightSpace::Object}}};
-constexpr std::array<EnumName<BlendSpace>, 2> kBlendSpaces{
-    {{"srgb", BlendSpace::Srgb}, {"linear", BlendSpace::Linear}}};
-constexpr std::array<EnumName<CurvatureSource>, 2> kCurvatureSources{
-    {{"object", CurvatureSource::Object}, {"screen", CurvatureSource::Screen}}};
-
-template <typename E, std::size_t N>
-std::string_view enumName(const std::array<EnumName<E>, N>& table, E value) {
-    for (const auto& entry : table) {
-        if (entry.value == value) {
-            return entry.name;
-        }
-    }
-    return table.front().name;  // unreachable for valid enumerators
-}
 
 // Known keys, in the order the writer uses (SPEC §8).
 constexpr std::array<std::string_view, 9> kStyleKeys{"primshade_style", "name",        "description", "base",
                                                      "background",      "blend_space", "curvature",   "depth_range",
                                                      "layers"};
-constexpr std::array<std::string_view, 13> kLayerKeys{"name",        "enabled",    "blend",  "opacity", "light",
-                                                      "specularity", "extent",     "cutoff", "falloff", "anisotropy",
-                                                      "enhancement", "transition", "ramp"};
+// A layer's: name, enabled, blend, opacity (kLayerParams' rows that are no SPEC §2
+// primitive), light, the SPEC §2 parameters, ramp.
+constexpr std::array<std::string_view, 5 + kLayerParamCount> kLayerKeys = [] {
+    std::array<std::string_view, 5 + kLayerParamCount> keys{};
+    std::size_t n = 0;
+    for (const char* key : {"name", "enabled", "blend"}) {
+        keys[n++] = key;
+    }
+    for (const LayerParamInfo& p : kLayerParams) {
+        if (!p.primitive) {
+            keys[n++] = p.key;
+        }
+    }
+    keys[n++] = "light";
+    for (const LayerParamInfo& p : kLayerParams) {
+        if (p.primitive) {
+            keys[n++] = p.key;
+        }
+    }
+    keys[n++] = "ramp";
+    return keys;
+}();
 constexpr std::array<std::string_view, 6> kLightKeys{"direction", "azimuth", "elevation", "space", "color", "anchor"};
 constexpr std::array<std::string_view, 3> kAnchorKeys{"point", "normal", "tangent"};
 constexpr std::array<std::string_view, 2> kCurvatureKeys{"source", "scale"};
@@ -466,7 +137,7 @@ public:
             readBackground(*v, "background", style.background);
         }
         if (const json* v = optionalMember(root, "blend_space")) {
-            if (auto e = readEnum(*v, "blend_space", kBlendSpaces)) {
+            if (auto e = readEnum<BlendSpace>(*v, "blend_space")) {
                 style.blendSpace = *e;
             }
         }
@@ -597,10 +268,12 @@ private:
         return x;
     }
 
-    template <typename E, std::size_t N>
-    std::optional<E> readEnum(const json& value, const std::string& path, const std::array<EnumName<E>, N>& table) {
-        std::array<std::string_view, N> names{};
-        for (std::size_t i = 0; i < N; ++i) {
+    // One of enumNames<E>()' file names.
+    template <typename E>
+    std::optional<E> readEnum(const json& value, const std::string& path) {
+        constexpr auto table = enumNames<E>();
+        std::array<std::string_view, EnumNameTable<E>::names.size()> names{};
+        for (std::size_t i = 0; i < names.size(); ++i) {
             names[i] = table[i].name;
         }
         if (!value.is_string()) {
@@ -696,7 +369,7 @@ private:
             return;
         }
         if (const json* v = optionalMember(value, "source")) {
-            if (auto e = readEnum(*v, memberPath(path, "source"), kCurvatureSources)) {
+            if (auto e = readEnum<CurvatureSource>(*v, memberPath(path, "source"))) {
                 out.source = *e;
             }
         }
@@ -791,7 +464,7 @@ private:
         checkObject(value, path, SchemaObject::Curve);
         Curve curve;
         if (const json* v = require(value, path, "driver")) {
-            if (auto d = readEnum(*v, memberPath(path, "driver"), kDrivers)) {
+            if (auto d = readEnum<Driver>(*v, memberPath(path, "driver"))) {
                 curve.driver = *d;
                 if (*d == Driver::LightFacing && !allowLightFacing) {
                     error(memberPath(path, "driver"),
@@ -800,7 +473,7 @@ private:
             }
         }
         if (const json* v = optionalMember(value, "interpolation")) {
-            if (auto e = readEnum(*v, memberPath(path, "interpolation"), kInterpolations)) {
+            if (auto e = readEnum<Interpolation>(*v, memberPath(path, "interpolation"))) {
                 curve.interpolation = *e;
             }
         }
@@ -829,12 +502,12 @@ private:
             readStops(*stops, memberPath(path, "stops"), ramp.stops);
         }
         if (const json* v = optionalMember(value, "interpolation")) {
-            if (auto e = readEnum(*v, memberPath(path, "interpolation"), kInterpolations)) {
+            if (auto e = readEnum<Interpolation>(*v, memberPath(path, "interpolation"))) {
                 ramp.interpolation = *e;
             }
         }
         if (const json* v = optionalMember(value, "domain")) {
-            if (auto e = readEnum(*v, memberPath(path, "domain"), kRampDomains)) {
+            if (auto e = readEnum<RampDomain>(*v, memberPath(path, "domain"))) {
                 ramp.domain = *e;
             }
         }
@@ -916,12 +589,12 @@ private:
         checkObject(value, path, SchemaObject::KeyedRamp);
         RampCurve curve;
         if (const json* v = require(value, path, "driver")) {
-            if (auto d = readEnum(*v, memberPath(path, "driver"), kDrivers)) {
+            if (auto d = readEnum<Driver>(*v, memberPath(path, "driver"))) {
                 curve.driver = *d;
             }
         }
         if (const json* v = optionalMember(value, "interpolation")) {
-            if (auto e = readEnum(*v, memberPath(path, "interpolation"), kInterpolations)) {
+            if (auto e = readEnum<Interpolation>(*v, memberPath(path, "interpolation"))) {
                 curve.interpolation = *e;
             }
         }
@@ -993,7 +666,7 @@ private:
             error(path, "missing \"direction\" (or \"azimuth\" and \"elevation\")");
         }
         if (const json* v = optionalMember(value, "space")) {
-            if (auto e = readEnum(*v, memberPath(path, "space"), kLightSpaces)) {
+            if (auto e = readEnum<LightSpace>(*v, memberPath(path, "space"))) {
                 light.space = *e;
             }
         }
@@ -1069,21 +742,23 @@ private:
             layer.enabled = readBool(*v, memberPath(path, "enabled")).value_or(true);
         }
         if (const json* v = optionalMember(value, "blend")) {
-            layer.blend = readEnum(*v, memberPath(path, "blend"), kBlendModes).value_or(BlendMode::Over);
+            layer.blend = readEnum<BlendMode>(*v, memberPath(path, "blend")).value_or(BlendMode::Over);
         }
-        readLayerParam(value, path, "opacity", kUnit, layer.opacity);
+        // kLayerParams in the file's order: opacity before the light, SPEC §2's after it.
+        const auto readParams = [&](bool primitive) {
+            for (const LayerParamInfo& p : kLayerParams) {
+                if (p.primitive == primitive) {
+                    readLayerParam(value, path, p.key, {p.min, p.max}, layer.*p.member);
+                }
+            }
+        };
+        readParams(false);
         if (const json* v = require(value, path, "light")) {
             if (auto light = readLight(*v, memberPath(path, "light"))) {
                 layer.light = std::move(*light);
             }
         }
-        readLayerParam(value, path, "specularity", kUnit, layer.specularity);
-        readLayerParam(value, path, "extent", {-180, 180}, layer.extent);
-        readLayerParam(value, path, "cutoff", {0.01, 180}, layer.cutoff);
-        readLayerParam(value, path, "falloff", {0, 180}, layer.falloff);
-        readLayerParam(value, path, "anisotropy", {-0.999, 0.999}, layer.anisotropy);
-        readLayerParam(value, path, "enhancement", {-180, 180}, layer.enhancement);
-        readLayerParam(value, path, "transition", {-1000, 1000}, layer.transition);
+        readParams(true);
         if (const json* v = optionalMember(value, "ramp")) {
             if (auto ramp = readRampParam(*v, memberPath(path, "ramp"))) {
                 layer.ramp = std::move(*ramp);
@@ -1109,225 +784,6 @@ private:
 
     ErrorList errors_;
 };
-
-// ---------------------------------------------------------------------------------------
-// Writing
-
-using ordered = nlohmann::ordered_json;
-
-// Integral values print without ".0"; everything else with the shortest digits that read
-// back as the same double (nlohmann's dtoa). -0.0 stays a float so its sign survives.
-ordered numberJson(double x) {
-    constexpr double kExactInteger = 9007199254740992.0;  // 2^53
-    if (std::isfinite(x) && x == std::trunc(x) && std::fabs(x) <= kExactInteger && !(x == 0 && std::signbit(x))) {
-        return ordered(static_cast<std::int64_t>(x));
-    }
-    return ordered(x);
-}
-
-// "#rrggbb" when every channel is exactly k / 255.0 (so reading reproduces the double),
-// else [r, g, b].
-ordered colorJson(const Color& color) {
-    const std::array<double, 3> channels{color.r, color.g, color.b};
-    std::string hex = "#";
-    constexpr std::string_view kDigits = "0123456789abcdef";
-    for (const double c : channels) {
-        const double scaled = std::round(c * 255.0);
-        if (!(scaled >= 0 && scaled <= 255) || static_cast<int>(scaled) / 255.0 != c) {
-            return ordered::array({numberJson(color.r), numberJson(color.g), numberJson(color.b)});
-        }
-        const int k = static_cast<int>(scaled);
-        hex += kDigits[static_cast<std::size_t>(k / 16)];
-        hex += kDigits[static_cast<std::size_t>(k % 16)];
-    }
-    return ordered(hex);
-}
-
-ordered vec3Json(const Vec3d& v) { return ordered::array({numberJson(v[0]), numberJson(v[1]), numberJson(v[2])}); }
-
-ordered paramJson(const Param& param) {
-    const Curve* curvePointer = param.curve();
-    if (curvePointer == nullptr) {
-        return numberJson(param.constant());
-    }
-    const Curve& curve = *curvePointer;
-    ordered keys = ordered::array();
-    for (const CurveKey& key : curve.keys) {
-        keys.push_back(ordered::array({numberJson(key.x), numberJson(key.y)}));
-    }
-    ordered out = ordered::object();
-    out["driver"] = enumName(kDrivers, curve.driver);
-    out["keys"] = std::move(keys);
-    out["interpolation"] = enumName(kInterpolations, curve.interpolation);
-    return out;
-}
-
-ordered rampJson(const Ramp& ramp) {
-    ordered stops = ordered::array();
-    for (const RampStop& stop : ramp.stops) {
-        ordered s = ordered::object();
-        s["pos"] = numberJson(stop.pos);
-        s["color"] = colorJson(stop.color);
-        s["alpha"] = numberJson(stop.alpha);
-        stops.push_back(std::move(s));
-    }
-    ordered out = ordered::object();
-    out["stops"] = std::move(stops);
-    out["interpolation"] = enumName(kInterpolations, ramp.interpolation);
-    out["domain"] = enumName(kRampDomains, ramp.domain);
-    out["offset"] = numberJson(ramp.offset);
-    out["slope"] = numberJson(ramp.slope);
-    return out;
-}
-
-ordered rampParamJson(const RampParam& param) {
-    if (const Ramp* ramp = std::get_if<Ramp>(&param)) {
-        return rampJson(*ramp);
-    }
-    const RampCurve& curve = std::get<RampCurve>(param);
-    ordered keys = ordered::array();
-    for (const RampKey& key : curve.keys) {
-        keys.push_back(ordered::array({numberJson(key.x), rampJson(key.ramp)}));
-    }
-    ordered out = ordered::object();
-    out["driver"] = enumName(kDrivers, curve.driver);
-    out["keys"] = std::move(keys);
-    out["interpolation"] = enumName(kInterpolations, curve.interpolation);
-    return out;
-}
-
-ordered lightJson(const Light& light) {
-    ordered out = ordered::object();
-    if (const Vec3d* direction = std::get_if<Vec3d>(&light.direction)) {
-        out["direction"] = vec3Json(*direction);
-    } else {
-        const AzimuthElevation& angles = std::get<AzimuthElevation>(light.direction);
-        out["azimuth"] = paramJson(angles.azimuth);
-        out["elevation"] = paramJson(angles.elevation);
-    }
-    out["space"] = enumName(kLightSpaces, light.space);
-    out["color"] = colorJson(light.color);
-    if (light.anchor) {
-        ordered anchor = ordered::object({{"point", vec3Json(light.anchor->point)}});
-        if (light.anchor->normal) {
-            anchor["normal"] = vec3Json(*light.anchor->normal);
-        }
-        if (light.anchor->tangent) {
-            anchor["tangent"] = vec3Json(*light.anchor->tangent);
-        }
-        out["anchor"] = std::move(anchor);
-    }
-    return out;
-}
-
-ordered layerJson(const Layer& layer) {
-    ordered out = ordered::object();
-    out["name"] = layer.name;
-    out["enabled"] = layer.enabled;
-    out["blend"] = enumName(kBlendModes, layer.blend);
-    out["opacity"] = paramJson(layer.opacity);
-    out["light"] = lightJson(layer.light);
-    out["specularity"] = paramJson(layer.specularity);
-    out["extent"] = paramJson(layer.extent);
-    out["cutoff"] = paramJson(layer.cutoff);
-    out["falloff"] = paramJson(layer.falloff);
-    out["anisotropy"] = paramJson(layer.anisotropy);
-    out["enhancement"] = paramJson(layer.enhancement);
-    out["transition"] = paramJson(layer.transition);
-    out["ramp"] = rampParamJson(layer.ramp);
-    return out;
-}
-
-ordered styleJson(const Style& style) {
-    ordered out = ordered::object();
-    out["primshade_style"] = kStyleFormatVersion;
-    out["name"] = style.name;
-    if (!style.description.empty()) {
-        out["description"] = style.description;
-    }
-    out["base"] = colorJson(style.base);
-    out["background"] = style.background.transparent ? ordered("transparent") : colorJson(style.background.color);
-    out["blend_space"] = enumName(kBlendSpaces, style.blendSpace);
-    ordered curvature = ordered::object();
-    curvature["source"] = enumName(kCurvatureSources, style.curvature.source);
-    curvature["scale"] = numberJson(style.curvature.scale);
-    out["curvature"] = std::move(curvature);
-    if (style.depthRange) {
-        out["depth_range"] = ordered::array({numberJson(style.depthRange->near), numberJson(style.depthRange->far)});
-    }
-    ordered layers = ordered::array();
-    for (const Layer& layer : style.layers) {
-        layers.push_back(layerJson(layer));
-    }
-    out["layers"] = std::move(layers);
-    return out;
-}
-
-std::string scalarText(const ordered& value) { return value.dump(-1, ' ', false, ordered::error_handler_t::replace); }
-
-// One-line form: {"pos": 0, "color": "#ffffff", "alpha": 1}, [0.4, 0.6, 0.7].
-std::string compactText(const ordered& value) {
-    if (value.is_object()) {
-        std::string out = "{";
-        bool first = true;
-        for (const auto& item : value.items()) {
-            out += (first ? "" : ", ") + scalarText(ordered(item.key())) + ": " + compactText(item.value());
-            first = false;
-        }
-        return out + "}";
-    }
-    if (value.is_array()) {
-        std::string out = "[";
-        for (std::size_t i = 0; i < value.size(); ++i) {
-            out += (i > 0 ? ", " : "") + compactText(value[i]);
-        }
-        return out + "]";
-    }
-    return scalarText(value);
-}
-
-// True when no object lies inside `value` (`value` itself may be one).
-bool holdsNoObject(const ordered& value) {
-    return std::all_of(value.begin(), value.end(),
-                       [](const ordered& v) { return !v.is_object() && (v.is_primitive() || holdsNoObject(v)); });
-}
-
-constexpr std::size_t kMaxInlineWidth = 72;
-
-// Pretty printing with a 2-space indent; a container holding no object whose one-line
-// form is short (colours, vectors, curve keys, ramp stops) stays on one line.
-void writePretty(const ordered& value, std::size_t indent, std::string& out) {
-    if (value.is_primitive()) {
-        out += scalarText(value);
-        return;
-    }
-    if (indent > 0 && holdsNoObject(value)) {
-        const std::string inlineText = compactText(value);
-        if (inlineText.size() <= kMaxInlineWidth) {
-            out += inlineText;
-            return;
-        }
-    }
-    const std::string inner(indent + 2, ' ');
-    const bool object = value.is_object();
-    if (value.empty()) {
-        out += object ? "{}" : "[]";
-        return;
-    }
-    out += object ? "{\n" : "[\n";
-    bool first = true;
-    for (const auto& item : value.items()) {
-        out += first ? "" : ",\n";
-        first = false;
-        out += inner;
-        if (object) {
-            out += scalarText(ordered(item.key())) + ": ";
-        }
-        writePretty(item.value(), indent + 2, out);
-    }
-    out += "\n" + std::string(indent, ' ') + (object ? "}" : "]");
-}
-
 }  // namespace
 
 std::string_view schemaObjectName(SchemaObject object) { return kSchema.at(static_cast<std::size_t>(object)).name; }
@@ -1337,32 +793,10 @@ std::span<const std::string_view> schemaKeys(SchemaObject object) {
 }
 
 Style parseStyle(std::string_view text, const std::string& sourceName) {
-    if (text.size() > limits::kMaxStyleFileBytes) {
-        throw StyleError(sourceName, {"$: the style is " + std::to_string(text.size()) +
-                                      " bytes, more than the limit of " + std::to_string(limits::kMaxStyleFileBytes)});
-    }
-    // nlohmann takes a NUL byte for the end of the input; JSON text never holds one raw.
-    if (const auto nul = text.find('\0'); nul != std::string_view::npos) {
-        throw StyleError(sourceName, {"$: invalid JSON at byte " + std::to_string(nul + 1) +
-                                      ": a NUL byte (JSON text is UTF-8 without raw control characters)"});
-    }
-    if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
-        throw StyleError(sourceName,
-                         {std::string("$: ") + (text.empty() ? "empty file" : "the file holds only white space") +
-                          " (expected a JSON object such as {\"primshade_style\": 1, \"layers\": []})"});
-    }
-    StrictJsonReader reader(text);
-    const bool parsed = json::sax_parse(text.begin(), text.end(), &reader, json::input_format_t::json,
-                                        /*strict=*/true, /*ignore_comments=*/false);
-    if (!parsed || reader.fatal()) {
-        std::vector<std::string> errors = reader.errors().take();
-        if (errors.empty()) {
-            errors.emplace_back("$: invalid JSON");
-        }
-        throw StyleError(sourceName, std::move(errors));
-    }
-    StyleReader styleReader(std::move(reader.errors()));  // duplicate keys come first
-    Style style = styleReader.readStyle(reader.result());
+    ErrorList errors;
+    const json root = readStrictJson(text, sourceName, errors);
+    StyleReader styleReader(std::move(errors));  // duplicate keys come first
+    Style style = styleReader.readStyle(root);
     if (!styleReader.errors().empty()) {
         throw StyleError(sourceName, styleReader.errors().take());
     }
@@ -1373,14 +807,5 @@ Style loadStyle(const std::filesystem::path& path) {
     const std::string bytes = readFileLimited(path, limits::kMaxStyleFileBytes);
     return parseStyle(bytes, path.string());
 }
-
-std::string serializeStyle(const Style& style) {
-    std::string out;
-    writePretty(styleJson(style), 0, out);
-    out += "\n";
-    return out;
-}
-
-void saveStyle(const Style& style, const std::filesystem::path& path) { writeFileAtomic(path, serializeStyle(style)); }
 
 }  // namespace primshade
