@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "primshade/core/anchor.hpp"
+#include "primshade/core/assert.hpp"
 #include "primshade/core/color.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/gl/context.hpp"
@@ -347,7 +348,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
             result.timings.shadeCompileMs += renderer_->lastTimings().shadeCompileMs;
             if (k == 1 && exactPass) {
                 t = std::chrono::steady_clock::now();
-                renderer_->readGBuffer(buf.gbuffer);
+                renderer_->readBackGBuffer(buf.gbuffer);
                 result.timings.readbackMs += msSince(t);
                 if (settings.aovs) {
                     exactAovs();
@@ -355,7 +356,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
             }
         } else {
             t = std::chrono::steady_clock::now();
-            renderer_->readGBuffer(buf.gbuffer);
+            renderer_->readBackGBuffer(buf.gbuffer);
             result.timings.readbackMs += msSince(t);
             t = std::chrono::steady_clock::now();
             options.aovs = settings.aovs && k == 1;
@@ -375,7 +376,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
             const BandRows m = withMargin(b);
             renderer_->renderGBuffer(camera, objectToWorld, W, H, gl::Renderer::FrameRows{m.bottom, m.count, capacity},
                                      curvatureSource, settings.coverageSamples);
-            renderer_->readGBuffer(buf.gbuffer);
+            renderer_->readBackGBuffer(buf.gbuffer);
             if (settings.aovs) {
                 exactAovs();
             }
@@ -392,6 +393,8 @@ ImageF resolveSupersampled(const ImageF& color, int k, const FrameUniforms& fram
 }
 
 void resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame, ImageF& out) {
+    PRIMSHADE_EXPECTS(k >= 1 && color.width % k == 0 && color.height % k == 0 && color.channels == 4,
+                      "a supersampled RGBA image is k x k samples per output pixel");
     const int w = color.width / k, h = color.height / k;
     resizeImage(out, w, h, 4);
     const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;

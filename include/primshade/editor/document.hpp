@@ -22,6 +22,7 @@
 #include "primshade/editor/animation.hpp"
 #include "primshade/editor/undo.hpp"
 #include "primshade/geometry/mesh.hpp"
+#include "primshade/render/scene_source.hpp"
 
 namespace primshade::editor {
 
@@ -46,7 +47,7 @@ enum class InspectChannel { None, Normal, Curvature, Angle, Intensity };
 struct ViewSettings {
     OrbitParams camera;      // azimuth, elevation, distance (absent: fit), fov
     Vec3d pan{0, 0, 0};      // world units
-    bool upZ = false;        // the files' up axis is Z
+    bool upZ = false;        // the scene's up axis is Z (set by openMeshes from the files, as `render --up auto`)
     int samples = 1;         // viewport supersampling: 1, 4, 9, 16
     bool smooth = true;      // SPEC §4b edge smoothing
     bool wireframe = false;  // wireframe overlay
@@ -59,8 +60,13 @@ struct ViewSettings {
 // A scene source: mesh files, or a built-in shape ("builtin:scene", "builtin:sphere",
 // "builtin:torus", "builtin:knot").
 std::vector<std::string> builtinShapeNames();
-// Loads mesh files (merged, as `primshade render` does) or a built-in shape. Throws Error.
-Mesh loadScene(const std::vector<std::string>& sources);
+// Loads mesh files with SceneSource, as `primshade render` does (each file's own up axis,
+// one object space, κ over the whole scene, the files' animation), or a built-in shape
+// (the first source). Throws Error.
+SceneSource loadScene(const std::vector<std::string>& sources);
+
+// What addLayer makes, in a sentence (the editor's tooltip and status line).
+const char* newLayerDescription();
 
 class Document {
 public:
@@ -77,19 +83,36 @@ public:
     bool redo();
     const UndoStack& history() const { return undo_; }
 
-    // Replaces the style (a new document or a preset): undoable.
+    // Replaces the style as one undoable edit; the file name and saved state stay (see
+    // newStyle and open("builtin:...") for a new, untitled document).
     void replaceStyle(const Style& style, const std::string& label);
+
+    // File > New: a style of one plain layer, untitled (Save asks for a file name) and
+    // clean. Undoable: the style before comes back (with no file name, unsaved).
+    void newStyle();
+
+    // The style's own name and description (style.name, style.description): undoable, a
+    // run of typing is one step.
+    void setStyleName(const std::string& name);
+    void setStyleDescription(const std::string& description);
 
     // Incremented by every change of the style: the view redraws when it moved.
     std::uint64_t revision() const { return revision_; }
 
     // --- files ------------------------------------------------------------------------------
+    // The file Save writes; empty for an untitled document (a preset, File > New).
     const std::filesystem::path& stylePath() const { return stylePath_; }
+    bool untitled() const { return stylePath_.empty(); }
     bool dirty() const { return style_ != savedStyle_; }
-    // Loads a style file, or a preset as "builtin:<name>" (an untitled, unsaved style).
-    // The document is unchanged when it throws Error.
+    // What Save would write, as the window title shows it: the file's name, or "untitled".
+    std::string displayName() const;
+    // Loads a style file (the document's file from then on), or a preset as
+    // "builtin:<name>": an untitled document (Save asks for a name, so a preset never
+    // overwrites the file that was open), clean until edited. Both are undoable (the
+    // style comes back, not the file name). The document is unchanged when it throws Error.
     void open(const std::filesystem::path& path);
     // Saves atomically to `path` (or the current file); the document is then clean.
+    // An untitled document without `path` throws Error (the editor asks for a name).
     void save(const std::filesystem::path& path = {});
     // The style file changed on disk since it was opened or saved (mtime or size).
     bool changedOnDisk() const;
@@ -110,7 +133,10 @@ public:
     std::vector<int> selection() const;  // ascending
     void selectAll();
 
-    void addLayer();                 // a new layer above the selected one (or on top)
+    // A new layer above the selected one (or on top), selected: a white light from the
+    // view's current camera direction (world space). Over layers below it, it is blended
+    // with `screen` at opacity 0.5, so they still show through (newLayerDescription()).
+    void addLayer();
     void duplicateLayer(int index);  // the copy goes above it and is selected
     void deleteLayer(int index);
     void renameLayer(int index, const std::string& name);
@@ -142,9 +168,18 @@ public:
 
     // --- scene ---------------------------------------------------------------------------
     const std::vector<std::string>& meshSources() const { return meshSources_; }
-    const Mesh* mesh() const { return mesh_.get(); }
-    std::uint64_t meshRevision() const { return meshRevision_; }
-    // Loads the scene; on Error the current scene stays and the error is rethrown.
+    // The scene's files (loadScene); null before openMeshes.
+    const SceneSource* scene() const { return scene_.get(); }
+    // The scene at timeline.time(): an animated file is posed again when the time moved
+    // (only then), as `primshade render --time T` poses it. Null before openMeshes.
+    const Mesh* mesh() const;
+    // The framing sphere (object space) over every pose: the view, Export and the camera
+    // frame on it, so a pose does not move the camera.
+    const BoundingSphere& framing() const { return framing_; }
+    // Incremented by every new scene and every new pose (upload it again).
+    std::uint64_t meshRevision() const;
+    // Loads the scene and sets view.upZ to its up axis; the timeline's range grows to hold
+    // the file's animation. On Error the current scene stays and the error is rethrown.
     void openMeshes(const std::vector<std::string>& sources);
 
     ViewSettings view;
@@ -159,6 +194,7 @@ public:
 private:
     void changed();
     void clampSelection();
+    void becomeUntitled();  // a new document: no file, clean, no selection carried over
 
     Style style_;
     Style savedStyle_;
@@ -174,9 +210,15 @@ private:
     std::vector<bool> selectedSet_;
     int solo_ = -1;
     std::optional<RampParam> copiedRamp_;
+    void poseAtTimeline() const;
+
     std::vector<std::string> meshSources_;
-    std::shared_ptr<const Mesh> mesh_;
-    std::uint64_t meshRevision_ = 0;
+    std::shared_ptr<const SceneSource> scene_;
+    BoundingSphere framing_;
+    // The pose shown: a cache of scene_->meshAt(posedTime_), refreshed by mesh() and meshRevision().
+    mutable std::shared_ptr<const Mesh> mesh_;
+    mutable double posedTime_ = 0;
+    mutable std::uint64_t meshRevision_ = 0;
 };
 
 // Recent files, most recent first, at most `limit`, kept in a text file (one path a line).
@@ -192,6 +234,10 @@ private:
     std::size_t limit_;
     std::vector<std::string> items_;
 };
+
+// The window title: what Save would write, with "* " in front while there are unsaved
+// changes ("* untitled - primshade editor", "look.json - primshade editor").
+std::string windowTitle(const Document& doc);
 
 // Where the editor keeps its files: $XDG_CONFIG_HOME/primshade (or ~/.config/primshade;
 // the current folder when neither exists).
