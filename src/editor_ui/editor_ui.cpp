@@ -19,6 +19,7 @@
 #include "primshade/core/color.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/frame.hpp"
+#include "primshade/core/layer_schema.hpp"
 #include "primshade/core/presets.hpp"
 #include "primshade/core/shading.hpp"
 #include "primshade/core/style_io.hpp"
@@ -58,11 +59,11 @@ ImTextureID textureId(unsigned texture) {
     return reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(texture));
 }
 
-const char* const kBlendNames[] = {"over", "add", "multiply", "screen", "lighten", "darken"};
-const char* const kInterpolationNames[] = {"linear", "smooth", "constant"};
-const char* const kDomainNames[] = {"cut-off (u / c)", "full (u / 180°)"};
-const char* const kSpaceNames[] = {"view (fixed to the camera)", "world (fixed in the scene)",
-                                   "object (turns with the model)"};
+// The combos' labels, in the enumerators' order (layer_schema.hpp).
+constexpr auto kBlendNames = enumLabels<BlendMode>();
+constexpr auto kSpaceNames = enumLabels<LightSpace>();
+constexpr auto kBlendSpaceNames = enumLabels<BlendSpace>();
+constexpr auto kCurvatureNames = enumLabels<CurvatureSource>();
 
 // The frame context of the view as last drawn (the key buttons' and curves' drivers).
 FrameContext viewContext(const Document& doc, const ViewRenderer& view) {
@@ -679,7 +680,7 @@ void Editor::drawLayerList() {
         ImGui::SameLine();
         int blend = static_cast<int>(L.blend);
         ImGui::SetNextItemWidth(82);
-        if (ImGui::Combo("##blend", &blend, kBlendNames, 6)) {
+        if (ImGui::Combo("##blend", &blend, kBlendNames.data(), static_cast<int>(kBlendNames.size()))) {
             doc_.edit("blend mode",
                       [&](Style& s) { s.layers[static_cast<std::size_t>(i)].blend = static_cast<BlendMode>(blend); });
             doc_.endEdit();
@@ -760,7 +761,7 @@ void Editor::drawLightTab(Layer& layer) {
         doc_.edit(
             "light colour",
             [&](Style& s) {
-                s.layers[static_cast<std::size_t>(sel)].light.color = Color{col[0], col[1], col[2]};
+                s.layers[static_cast<std::size_t>(sel)].light.color = pickedColor(col[0], col[1], col[2]);
             },
             "lightcol:" + std::to_string(sel));
     }
@@ -784,7 +785,7 @@ void Editor::drawLightTab(Layer& layer) {
             "Off: the light stays put in the scene while you orbit.\n"
             "Switching keeps the direction the light has on screen now.");
     }
-    if (ImGui::Combo("space", &space, kSpaceNames, 3)) {
+    if (ImGui::Combo("space", &space, kSpaceNames.data(), static_cast<int>(kSpaceNames.size()))) {
         doc_.edit("light space", [&](Style& s) {
             s.layers[static_cast<std::size_t>(sel)].light.space = static_cast<LightSpace>(space);
         });
@@ -874,11 +875,7 @@ void Editor::drawStyleSettings() {
                    static_cast<float>(s.background.color.b)};
     if (ImGui::ColorEdit3("bg col", bg)) {
         doc_.edit(
-            "background colour",
-            [&](Style& st) {
-                st.background.color = Color{bg[0], bg[1], bg[2]};
-            },
-            "bgcol");
+            "background colour", [&](Style& st) { st.background.color = pickedColor(bg[0], bg[1], bg[2]); }, "bgcol");
     }
     if (ImGui::IsItemDeactivatedAfterEdit()) {
         doc_.endEdit();
@@ -897,11 +894,7 @@ void Editor::drawStyleSettings() {
     float base[3] = {static_cast<float>(s.base.r), static_cast<float>(s.base.g), static_cast<float>(s.base.b)};
     if (ImGui::ColorEdit3("base col", base)) {
         doc_.edit(
-            "base colour",
-            [&](Style& st) {
-                st.base = Color{base[0], base[1], base[2]};
-            },
-            "basecol");
+            "base colour", [&](Style& st) { st.base = pickedColor(base[0], base[1], base[2]); }, "basecol");
     }
     if (ImGui::IsItemDeactivatedAfterEdit()) {
         doc_.endEdit();
@@ -910,12 +903,12 @@ void Editor::drawStyleSettings() {
         ImGui::SetTooltip("The colour under the first layer.");
     }
     int space = static_cast<int>(s.blendSpace);
-    if (ImGui::Combo("blend space", &space, "sRGB (as picked)\0linear light\0")) {
+    if (ImGui::Combo("blend space", &space, kBlendSpaceNames.data(), static_cast<int>(kBlendSpaceNames.size()))) {
         doc_.edit("blend space", [&](Style& st) { st.blendSpace = static_cast<BlendSpace>(space); });
         doc_.endEdit();
     }
     int source = static_cast<int>(s.curvature.source);
-    if (ImGui::Combo("curvature", &source, "object (mesh)\0screen (image)\0")) {
+    if (ImGui::Combo("curvature", &source, kCurvatureNames.data(), static_cast<int>(kCurvatureNames.size()))) {
         doc_.edit("curvature source", [&](Style& st) { st.curvature.source = static_cast<CurvatureSource>(source); });
         doc_.endEdit();
     }
