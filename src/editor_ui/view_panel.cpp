@@ -12,7 +12,6 @@
 #include "primshade/core/error.hpp"
 #include "primshade/editor/snap.hpp"
 #include "primshade/gl/context.hpp"
-#include "primshade/gl/window.hpp"
 
 namespace primshade::editor_ui {
 
@@ -233,9 +232,7 @@ void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& opti
         doc.touchView();
     }
     if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
-        doc.view.camera.distanceRadii.reset();
-        doc.view.pan = {0, 0, 0};
-        doc.touchView();
+        runCommand(ed, *ed.commands.find("view.frame-all"));
     }
     // Status bar.
     ImGui::SetCursorScreenPos(ImVec2(origin.x + 6, origin.y + size.y + 2));
