@@ -11,6 +11,7 @@
 
 #include "panels.hpp"
 #include "primshade/core/error.hpp"
+#include "primshade/core/layer_schema.hpp"
 #include "widgets.hpp"
 
 namespace primshade::editor_ui {
@@ -20,7 +21,7 @@ using editor::ParamId;
 
 namespace {
 
-const char* const kBlendNames[] = {"over", "add", "multiply", "screen", "lighten", "darken"};
+constexpr auto kBlendNames = enumLabels<BlendMode>();  // layer_schema.hpp
 
 void drawLayerList(EditorContext& ed, LayerPanelUi& ui) {
     editor::Document& doc = ed.doc;
@@ -162,7 +163,7 @@ void drawLayerList(EditorContext& ed, LayerPanelUi& ui) {
         ImGui::SameLine();
         int blend = static_cast<int>(L.blend);
         ImGui::SetNextItemWidth(82);
-        if (ImGui::Combo("##blend", &blend, kBlendNames, 6)) {
+        if (ImGui::Combo("##blend", &blend, kBlendNames.data(), static_cast<int>(kBlendNames.size()))) {
             doc.edit("blend mode",
                      [&](Style& s) { s.layers[static_cast<std::size_t>(i)].blend = static_cast<BlendMode>(blend); });
             doc.endEdit();

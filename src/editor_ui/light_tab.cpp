@@ -9,6 +9,7 @@
 
 #include "panels.hpp"
 #include "primshade/core/error.hpp"
+#include "primshade/core/layer_schema.hpp"
 #include "primshade/editor/snap.hpp"
 #include "widgets.hpp"
 
@@ -16,8 +17,7 @@ namespace primshade::editor_ui {
 
 namespace {
 
-const char* const kSpaceNames[] = {"view (fixed to the camera)", "world (fixed in the scene)",
-                                   "object (turns with the model)"};
+constexpr auto kSpaceNames = enumLabels<LightSpace>();  // layer_schema.hpp
 
 }  // namespace
 
@@ -30,7 +30,7 @@ void drawLightTab(EditorContext& ed, const Layer& layer) {
         doc.edit(
             "light colour",
             [&](Style& s) {
-                s.layers[static_cast<std::size_t>(sel)].light.color = Color{col[0], col[1], col[2]};
+                s.layers[static_cast<std::size_t>(sel)].light.color = pickedColor(col[0], col[1], col[2]);
             },
             "lightcol:" + std::to_string(sel));
     }
@@ -54,7 +54,7 @@ void drawLightTab(EditorContext& ed, const Layer& layer) {
             "Off: the light stays put in the scene while you orbit.\n"
             "Switching keeps the direction the light has on screen now.");
     }
-    if (ImGui::Combo("space", &space, kSpaceNames, 3)) {
+    if (ImGui::Combo("space", &space, kSpaceNames.data(), static_cast<int>(kSpaceNames.size()))) {
         doc.edit("light space", [&](Style& s) {
             s.layers[static_cast<std::size_t>(sel)].light.space = static_cast<LightSpace>(space);
         });

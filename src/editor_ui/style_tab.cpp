@@ -7,9 +7,15 @@
 #include <cstdio>
 
 #include "panels.hpp"
+#include "primshade/core/layer_schema.hpp"
 #include "widgets.hpp"
 
 namespace primshade::editor_ui {
+
+namespace {
+constexpr auto kBlendSpaceNames = enumLabels<BlendSpace>();  // layer_schema.hpp
+constexpr auto kCurvatureNames = enumLabels<CurvatureSource>();
+}  // namespace
 
 void drawStyleTab(EditorContext& ed) {
     editor::Document& doc = ed.doc;
@@ -42,11 +48,7 @@ void drawStyleTab(EditorContext& ed) {
                    static_cast<float>(s.background.color.b)};
     if (ImGui::ColorEdit3("background", bg)) {
         doc.edit(
-            "background colour",
-            [&](Style& st) {
-                st.background.color = Color{bg[0], bg[1], bg[2]};
-            },
-            "bgcol");
+            "background colour", [&](Style& st) { st.background.color = pickedColor(bg[0], bg[1], bg[2]); }, "bgcol");
     }
     if (ImGui::IsItemDeactivatedAfterEdit()) {
         doc.endEdit();
@@ -65,11 +67,7 @@ void drawStyleTab(EditorContext& ed) {
     float base[3] = {static_cast<float>(s.base.r), static_cast<float>(s.base.g), static_cast<float>(s.base.b)};
     if (ImGui::ColorEdit3("base colour", base)) {
         doc.edit(
-            "base colour",
-            [&](Style& st) {
-                st.base = Color{base[0], base[1], base[2]};
-            },
-            "basecol");
+            "base colour", [&](Style& st) { st.base = pickedColor(base[0], base[1], base[2]); }, "basecol");
     }
     if (ImGui::IsItemDeactivatedAfterEdit()) {
         doc.endEdit();
@@ -78,12 +76,12 @@ void drawStyleTab(EditorContext& ed) {
         ImGui::SetTooltip("The colour under the first layer.");
     }
     int space = static_cast<int>(s.blendSpace);
-    if (ImGui::Combo("blend space", &space, "sRGB (as picked)\0linear light\0")) {
+    if (ImGui::Combo("blend space", &space, kBlendSpaceNames.data(), static_cast<int>(kBlendSpaceNames.size()))) {
         doc.edit("blend space", [&](Style& st) { st.blendSpace = static_cast<BlendSpace>(space); });
         doc.endEdit();
     }
     int source = static_cast<int>(s.curvature.source);
-    if (ImGui::Combo("curvature", &source, "object (mesh)\0screen (image)\0")) {
+    if (ImGui::Combo("curvature", &source, kCurvatureNames.data(), static_cast<int>(kCurvatureNames.size()))) {
         doc.edit("curvature source", [&](Style& st) { st.curvature.source = static_cast<CurvatureSource>(source); });
         doc.endEdit();
     }
