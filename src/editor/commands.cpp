@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "primshade/core/error.hpp"
+#include "primshade/editor/camera_control.hpp"
 
 namespace primshade::editor {
 
@@ -67,12 +68,6 @@ bool Commands::run(std::string_view id, Document& doc) const {
 bool Commands::runShortcut(const Shortcut& pressed, Document& doc) const {
     const Command* c = forShortcut(pressed);
     return c != nullptr && run(*c, doc);
-}
-
-void frameAll(Document& doc) {
-    doc.view.camera.distanceRadii.reset();
-    doc.view.pan = {0, 0, 0};
-    doc.touchView();
 }
 
 namespace {

@@ -12,6 +12,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/core/presets.hpp"
 #include "primshade/core/text.hpp"
+#include "primshade/editor/camera_control.hpp"
 #include "primshade/editor/export.hpp"
 #include "primshade/editor/folder.hpp"
 #include "primshade/geometry/import.hpp"

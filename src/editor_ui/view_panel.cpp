@@ -10,6 +10,7 @@
 
 #include "panels.hpp"
 #include "primshade/core/error.hpp"
+#include "primshade/editor/camera_control.hpp"
 #include "primshade/editor/snap.hpp"
 #include "primshade/gl/context.hpp"
 
@@ -211,25 +212,14 @@ void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& opti
                static_cast<int>((io.MousePos.y - origin.y) / scale));
     } else if (ImGui::IsItemActive() && (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)) {
         if (ImGui::IsMouseDown(ImGuiMouseButton_Left) && !io.KeyShift) {
-            doc.view.camera.azimuthDeg = std::fmod(doc.view.camera.azimuthDeg - 0.4 * io.MouseDelta.x, 360.0);
-            doc.view.camera.elevationDeg =
-                std::clamp(doc.view.camera.elevationDeg + 0.4 * io.MouseDelta.y, -89.0, 89.0);
+            editor::orbit(doc, io.MouseDelta.x, io.MouseDelta.y);
         } else {
-            // Pan in the view plane: one pixel moves the orbit centre by one pixel's size there.
-            const Camera& cam = ed.view.camera();
-            const double pixel = 2.0 * cam.distance * std::tan(cam.fovY / 2) / std::max(size.y, 1.0f);
-            const Mat4d& m = cam.worldToCamera;
-            for (std::size_t i = 0; i < 3; ++i) {
-                doc.view.pan[i] += -io.MouseDelta.x * pixel * m[i][0] + io.MouseDelta.y * pixel * m[i][1];
-            }
+            editor::pan(doc, ed.view.camera(), io.MouseDelta.x, io.MouseDelta.y, size.y);
         }
-        doc.touchView();
     }
     if (ImGui::IsItemHovered() && io.MouseWheel != 0.0f) {
         const double radius = std::max(ed.view.objectSphere().radius, 1e-9);
-        const double d = doc.view.camera.distanceRadii.value_or(ed.view.camera().distance / radius);
-        doc.view.camera.distanceRadii = std::clamp(d * std::pow(0.9, io.MouseWheel), 1.05, 1000.0);
-        doc.touchView();
+        editor::zoom(doc, io.MouseWheel, ed.view.camera().distance / radius);
     }
     if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
         runCommand(ed, *ed.commands.find("view.frame-all"));

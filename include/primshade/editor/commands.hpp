@@ -97,7 +97,4 @@ private:
 // toggles (smoothing, Z up, wireframe, light gizmos, BADF, sci mode); play and pause.
 Commands documentCommands();
 
-// "Frame all": the camera's distance fits the scene again and the pan is reset.
-void frameAll(Document& doc);
-
 }  // namespace primshade::editor
