@@ -75,7 +75,7 @@ void BM_SequenceFrame(benchmark::State& state) {
     RenderSettings s = settings720();
     const OrbitParams base = s.camera;
     int frame = 0;
-    // As runRenderSequence (apps/cli/sequence.cpp): frame n's PNG is encoded and written on
+    // As runRenderSequence (apps/cli/sequence_cmd.cpp): frame n's PNG is encoded and written on
     // the writer thread while frame n+1 renders.
     SequenceWriter writer;
     std::future<double> writing;
