@@ -106,17 +106,26 @@ void quadFootprints(const float* f, const float* cov, std::size_t rows, std::siz
 
 }  // namespace detail
 
-void checkShadeable(const GBuffer& g, const FrameUniforms& frame) {
-    const auto planeFits = [&](const std::vector<float>& plane, bool required) {
+namespace {
+
+// The precondition of every function taking a G-buffer (shade.hpp): the normal planes hold
+// width x height values, each optional plane none or as many. Unused where NDEBUG compiles
+// PRIMSHADE_EXPECTS out.
+[[maybe_unused]] bool planesFit(const GBuffer& g) {
+    const auto fits = [&](const std::vector<float>& plane, bool required) {
         return plane.size() == g.pixelCount() || (!required && plane.empty());
     };
-    PRIMSHADE_EXPECTS(g.width >= 0 && g.height >= 0, "a G-buffer's size is not negative");
-    PRIMSHADE_EXPECTS(planeFits(g.nx, true) && planeFits(g.ny, true) && planeFits(g.nz, true),
-                      "a G-buffer's normal planes hold width x height values");
-    PRIMSHADE_EXPECTS(planeFits(g.px, false) && planeFits(g.py, false) && planeFits(g.pz, false) &&
-                          planeFits(g.tx, false) && planeFits(g.ty, false) && planeFits(g.tz, false) &&
-                          planeFits(g.k, false) && planeFits(g.a, false),
-                      "a G-buffer's optional planes are empty or hold width x height values");
+    return g.width >= 0 && g.height >= 0 && fits(g.nx, true) && fits(g.ny, true) && fits(g.nz, true) &&
+           fits(g.px, false) && fits(g.py, false) && fits(g.pz, false) && fits(g.tx, false) && fits(g.ty, false) &&
+           fits(g.tz, false) && fits(g.k, false) && fits(g.a, false);
+}
+
+}  // namespace
+
+void checkShadeable(const GBuffer& g, const FrameUniforms& frame) {
+    PRIMSHADE_EXPECTS(planesFit(g),
+                      "a G-buffer's normal planes hold width x height values and each optional "
+                      "plane is empty or holds as many");
     if (g.isPerspective() && !g.hasPosition()) {
         throw Error("the G-buffer says it is perspective but has no position (P) channels");
     }
