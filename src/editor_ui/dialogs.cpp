@@ -171,6 +171,25 @@ void exportImage(EditorContext& ed) {
     ed.dialogs.show(Dialogs::Kind::Export);
 }
 
+namespace {
+
+// What "Unsaved changes" interrupted goes on (after Save or Discard), once.
+void continueAfter(EditorContext& ed, Dialogs& st) {
+    const Dialogs::After after = st.after;
+    st.after = Dialogs::After::Nothing;
+    if (after == Dialogs::After::Quit) {
+        ed.status.quit = true;
+    } else if (after == Dialogs::After::OpenStyle) {
+        openStyleFile(ed, st.afterPath);
+    } else if (after == Dialogs::After::New) {
+        applyNew(ed);
+    } else if (after == Dialogs::After::Preset) {
+        applyPreset(ed, st.afterPath);
+    }
+}
+
+}  // namespace
+
 void drawDialogs(EditorContext& ed) {
     editor::Document& doc = ed.doc;
     Dialogs& st = ed.dialogs;
@@ -211,16 +230,7 @@ void drawDialogs(EditorContext& ed) {
                     doc.stylePath().empty() ? "The style" : doc.stylePath().filename().string().c_str());
         const auto proceed = [&] {
             close();
-            if (st.after == Dialogs::After::Quit) {
-                ed.status.quit = true;
-            } else if (st.after == Dialogs::After::OpenStyle) {
-                openStyleFile(ed, st.afterPath);
-            } else if (st.after == Dialogs::After::New) {
-                applyNew(ed);
-            } else if (st.after == Dialogs::After::Preset) {
-                applyPreset(ed, st.afterPath);
-            }
-            st.after = Dialogs::After::Nothing;
+            continueAfter(ed, st);
         };
         if (ImGui::Button("Save")) {
             if (doc.stylePath().empty()) {
@@ -304,16 +314,7 @@ void drawDialogs(EditorContext& ed) {
                     ed.status.info("saved " + path);
                     close();
                     // Saved from "Unsaved changes": what was asked for goes on.
-                    if (st.after == Dialogs::After::Quit) {
-                        ed.status.quit = true;
-                    } else if (st.after == Dialogs::After::OpenStyle) {
-                        openStyleFile(ed, st.afterPath);
-                    } else if (st.after == Dialogs::After::New) {
-                        applyNew(ed);
-                    } else if (st.after == Dialogs::After::Preset) {
-                        applyPreset(ed, st.afterPath);
-                    }
-                    st.after = Dialogs::After::Nothing;
+                    continueAfter(ed, st);
                 } catch (const Error& e) {
                     ed.status.error(e.what());
                 }
