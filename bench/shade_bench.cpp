@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "bench/bench_common.hpp"
 #include "primshade/core/frame.hpp"
@@ -58,7 +59,55 @@ void runDriven(benchmark::State& state, int threads, bool smooth = false) {
                                                        benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// SPEC §4c: the same styles with "base": "material" and a tint of 0.5 on every layer, on
+// the G-buffer with an albedo; with `materials`, half of the pixels (alternate 64-pixel
+// columns) are a second material whose style is the same style again (so the pixels are
+// those of one style, at the cost of two).
+void runAlbedo(benchmark::State& state, int threads, bool smooth, bool materials) {
+    const int layers = static_cast<int>(state.range(0));
+    Style style = loadStyle(bench::styleFile(layers));
+    style.baseFromMaterial = true;
+    for (Layer& L : style.layers) {
+        L.tint = 0.5;
+    }
+    GBuffer g = bench::fullHdGBuffer();
+    const std::size_t n = g.pixelCount();
+    g.cr.resize(n), g.cg.resize(n), g.cb.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        g.cr[i] = static_cast<float>(i % 251) / 250.0f;
+        g.cg[i] = static_cast<float>(i % 241) / 240.0f;
+        g.cb[i] = 0.5f;
+    }
+    std::vector<std::string> names;
+    if (materials) {
+        g.m.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            g.m[i] = static_cast<float>((i % 1920) / 64 % 2);
+        }
+        names = {"a", "b"};
+        MaterialStyle b;
+        b.pattern = "b";
+        b.style = style;
+        style.materials.push_back(b);
+    }
+    const FrameSet frames = resolveFrames(style, names, FrameContext{});
+    cpu::ShadeOptions options;
+    options.threads = threads;
+    options.smooth = smooth;
+    cpu::ShadedImage out;
+    for (auto _ : state) {
+        cpu::shade(g, frames, options, out);
+        benchmark::DoNotOptimize(out.color.data.data());
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n) * layers);
+    state.counters["Mpix_prim/s"] =
+        benchmark::Counter(static_cast<double>(n) * layers / 1e6, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void BM_ShadeSimd(benchmark::State& state) { run(state, 0, false); }
+void BM_ShadeSimdAlbedo(benchmark::State& state) { runAlbedo(state, 0, false, false); }
+void BM_ShadeSimdAlbedoSmoothOneThread(benchmark::State& state) { runAlbedo(state, 1, true, false); }
+void BM_ShadeSimdTwoMaterials(benchmark::State& state) { runAlbedo(state, 0, false, true); }
 void BM_ShadeSimdDriven(benchmark::State& state) { runDriven(state, 0); }
 void BM_ShadeSimdDrivenOneThread(benchmark::State& state) { runDriven(state, 1); }
 void BM_ShadeSimdOneThread(benchmark::State& state) { run(state, 1, false); }
@@ -68,6 +117,9 @@ void BM_ShadeSimdSmoothOneThread(benchmark::State& state) { run(state, 1, false,
 void BM_ShadeSimdDrivenSmoothOneThread(benchmark::State& state) { runDriven(state, 1, true); }
 
 BENCHMARK(BM_ShadeSimd)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeSimdAlbedo)->Arg(1)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeSimdAlbedoSmoothOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeSimdTwoMaterials)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdOneThread)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdDriven)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdDrivenOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
     shadeCmd
         ->add_option("--channel", shadeArgs.channels,
                      "KEY=NAME: which pass of a layered EXR (Blender's) is what; KEY: layer, normal, position, "
-                     "tangent, coverage, curvature (docs/blender.md); repeatable")
+                     "tangent, coverage, curvature, albedo, material (docs/blender.md); repeatable")
         ->allow_extra_args(false);
     shadeCmd->add_option("--world-to-camera", shadeArgs.worldToCamera,
                          "m00,...,m33: the camera of a layered EXR without a worldToCamera attribute (OpenEXR's "

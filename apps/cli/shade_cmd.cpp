@@ -31,7 +31,8 @@ GBufferReadOptions gbufferReadOptions(const ShadeArgs& args) {
         if (eq == std::string::npos || eq + 1 == c.size() ||
             std::find(kGBufferChannelKeys.begin(), kGBufferChannelKeys.end(), key) == kGBufferChannelKeys.end()) {
             throw UsageError("--channel \"" + c +
-                             "\": expected KEY=NAME with KEY layer, normal, position, tangent, coverage or curvature");
+                             "\": expected KEY=NAME with KEY layer, normal, position, tangent, coverage, curvature, "
+                             "albedo or material");
         }
         if (!options.channels.emplace(key, c.substr(eq + 1)).second) {
             throw UsageError("--channel " + key + " is given twice");
@@ -101,14 +102,21 @@ int runShade(const ShadeArgs& args) {
     clock.mark("style");
     const GBuffer gbuffer = loadGBufferArg(args);
     clock.mark("read G-buffer");
-    const FrameUniforms frame = resolveFrame(style, cpu::frameContextFor(gbuffer, args.time));
+    // SPEC §4c: each material's style (by the G-buffer's names) and the albedo.
+    const FrameSet frames = resolveFrames(style, gbuffer.materials, cpu::frameContextFor(gbuffer, args.time));
+    const FrameUniforms& frame = frames.styles.front();
+    if (!gbuffer.hasAlbedo() &&
+        std::any_of(frames.styles.begin(), frames.styles.end(), [](const FrameUniforms& f) { return f.needsAlbedo; })) {
+        std::cerr << "primshade: warning: " << args.gbuffer
+                  << " has no albedo (C.R C.G C.B): \"base\": \"material\" and tints use an albedo of 1\n";
+    }
 
     cpu::ShadeOptions options;
     options.aovs = !args.aovDir.empty();
     options.threads = args.threads;
     options.smooth = !args.noSmooth;
     const cpu::ShadedImage shaded =
-        args.reference ? cpu::shadeReference(gbuffer, frame, options) : cpu::shade(gbuffer, frame, options);
+        args.reference ? cpu::shadeReference(gbuffer, frames, options) : cpu::shade(gbuffer, frames, options);
     clock.mark("shade");
     // The whole image as one band (render writes many).
     RenderBand band;

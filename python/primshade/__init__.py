@@ -72,7 +72,7 @@ __all__ = [
 ]
 
 _GBUFFER_KEYS = ("normal", "position", "tangent", "curvature", "coverage", "world_to_camera", "object_to_world",
-                 "projection", "depth_range")
+                 "projection", "depth_range", "albedo", "material", "materials")
 
 
 def read_gbuffer(path: str | _os.PathLike) -> GBuffer:
@@ -112,8 +112,37 @@ def _result(raw: dict, style: Style, encoding: str, want_result: bool, **extra: 
     return Result(image, list(raw["u"]), list(raw["intensity"]), list(raw["layers"]), **extra)
 
 
+def _with_materials(style: Style, materials: dict | None) -> Style:
+    """``style`` with per-material styles (SPEC §4c) added after its own "materials" (a glob
+    given again replaces the style's entry). A value is a Style or a dict (its background,
+    blend_space and materials are the top level's and dropped), "builtin:<preset>", or a
+    style file path (relative to the current folder)."""
+    if not materials:
+        return style
+    if not isinstance(materials, dict):
+        raise TypeError(f"materials: expected a dict {{glob: style}}, got {type(materials).__name__}")
+    data = style.to_dict()
+    merged = dict(data.get("materials", {}))
+    for glob, value in materials.items():
+        if isinstance(value, str) and value.startswith("builtin:"):
+            value = Style.load(value)
+        if isinstance(value, Style):
+            value = value.to_dict()
+        if isinstance(value, dict):
+            value = {k: v for k, v in value.items() if k not in ("background", "blend_space", "materials")}
+        elif isinstance(value, (str, _os.PathLike)):
+            value = _os.path.abspath(_os.fspath(value))
+        else:
+            raise TypeError(f"materials[{glob!r}]: expected a Style, a dict or a style file path, "
+                            f"got {type(value).__name__}")
+        merged.pop(glob, None)
+        merged[glob] = value
+    data["materials"] = merged
+    return Style.from_dict(data, style._doc.file)
+
+
 def shade(gbuffer: Any, style: Any, time: float = 0.0, aovs: bool = False, threads: int = 0, smooth: bool = True,
-          encoding: str = "linear", reference: bool = False) -> Image | Result:
+          encoding: str = "linear", reference: bool = False, materials: dict | None = None) -> Image | Result:
     """Shades a G-buffer with a style on the CPU (the engine of ``primshade shade``).
 
     gbuffer: a GBuffer, a dict of numpy arrays (normal, position, tangent: H x W x 3;
@@ -122,7 +151,10 @@ def shade(gbuffer: Any, style: Any, time: float = 0.0, aovs: bool = False, threa
     time: seconds, for time curves. threads: 0 uses every core, 1 the calling thread only
     (as --threads). smooth: the edge smoothing of hard steps and constant ramps (on by
     default, as in render; AOVs are always exact). reference: the scalar C++ reference
-    instead of the SIMD engine.
+    instead of the SIMD engine. materials: per-material styles ``{glob: style}`` added to
+    the style's own "materials" (SPEC §4c; a Style, a dict, "builtin:<preset>" or a file),
+    matched against the G-buffer's ``materials`` names through its ``material`` indices;
+    the G-buffer's ``albedo`` feeds ``"base": "material"`` and tints.
 
     Returns an Image (H x W x 4 float32) in ``encoding``: "linear" (default: linear light,
     premultiplied when the background is transparent: what the CLI writes to EXR),
@@ -135,9 +167,9 @@ def shade(gbuffer: Any, style: Any, time: float = 0.0, aovs: bool = False, threa
     The GIL is released while shading.
     """
     gb = as_gbuffer(gbuffer)
-    st = as_style(style)
+    st = _with_materials(as_style(style), materials)
     raw = _primshade.shade(gb, st.to_json(), float(time), bool(aovs), int(threads), bool(smooth), bool(reference),
-                           encoding)
+                           encoding, st._doc.file)
     return _result(raw, st, encoding, aovs, timings=raw["timings"])
 
 
@@ -203,7 +235,7 @@ def render(scene: Any = None, style: Any = "builtin:default", size: Sequence[int
            camera: Sequence[float | None] = (30.0, 20.0), fov: float = 30.0, ortho: bool = False, up: str = "auto",
            samples: int = 1, time: float = 0.0, smooth: bool = True, shading: str = "auto", light_turn: float = 0.0,
            aovs: bool = False, gbuffer: bool = False, encoding: str = "linear", coverage_samples: int = 4,
-           renderer: Renderer | None = None) -> Image | Result:
+           renderer: Renderer | None = None, materials: dict | None = None) -> Image | Result:
     """Renders a scene with a style through the headless renderer (``primshade render``).
 
     scene: None (the built-in scene), a Mesh, a Scene (``load_scene``), mesh file path(s) or
@@ -215,17 +247,20 @@ def render(scene: Any = None, style: Any = "builtin:default", size: Sequence[int
     seconds, for time curves and the files' own animation (bones, morphs, node tracks:
     posed as ``render --time``). shading: "gl", "cpu" or "auto" (the faster one here).
     light_turn: degrees that world-space lights turn about world +Y (one frame of
-    --light-orbit). encoding: as in ``shade``. Settings outside their domain raise
+    --light-orbit). encoding: as in ``shade``. materials: per-material styles, as in
+    ``shade``, matched against the scene's material names. Settings outside their domain raise
     SettingError (a ValueError and an Error), with the rules of the CLI.
 
     Returns an Image; with aovs=True or gbuffer=True a Result, whose ``gbuffer`` (output
-    size, with the camera in its header) can be edited and given to ``shade``: render ->
+    size, with the camera in its header, and the albedo, material indices and names where
+    the scene has them) can be edited and given to ``shade``: render ->
     edit -> shade reproduces the render's pixels. One Renderer (a GL context) is kept per
     thread; pass ``renderer=`` to use your own. The GIL is released while rendering.
     """
     source = _as_scene(scene, up)
-    st = as_style(style)
+    st = _with_materials(as_style(style), materials)
     options = _primshade.RenderOptions()
+    options.style_source = st._doc.file
     options.width, options.height = (int(v) for v in size)
     options.camera = [float("nan") if v is None else float(v) for v in camera]
     options.fov = float(fov)

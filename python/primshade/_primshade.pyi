@@ -35,6 +35,9 @@ class GBuffer:
         object_to_world: npt.ArrayLike | None = None,
         projection: str | None = None,
         depth_range: Sequence[float] | None = None,
+        albedo: npt.ArrayLike | None = None,
+        material: npt.ArrayLike | None = None,
+        materials: Sequence[str] | None = None,
     ) -> None: ...
     @property
     def width(self) -> int: ...
@@ -45,6 +48,9 @@ class GBuffer:
     tangent: npt.NDArray[np.float32] | None
     curvature: npt.NDArray[np.float32] | None
     coverage: npt.NDArray[np.float32] | None
+    albedo: npt.NDArray[np.float32] | None
+    material: npt.NDArray[np.float32] | None
+    materials: list[str]
     world_to_camera: npt.NDArray[np.float64] | None
     object_to_world: npt.NDArray[np.float64] | None
     projection: str | None
@@ -58,7 +64,7 @@ def read_gbuffer(path: str | PathLike[str]) -> GBuffer: ...
 def analytic_gbuffer(width: int, height: int) -> GBuffer: ...
 def shade(
     gbuffer: GBuffer, style_json: str, time: float, aovs: bool, threads: int, smooth: bool, reference: bool,
-    encoding: str
+    encoding: str, style_source: str = "<style>"
 ) -> dict[str, Any]: ...
 
 class Mesh:
@@ -119,6 +125,7 @@ class RenderOptions:
     aovs: bool
     keep_gbuffer: bool
     encoding: str
+    style_source: str
 
 class Renderer:
     def __init__(self) -> None: ...

@@ -152,7 +152,8 @@ std::optional<std::array<double, 2>> toDepthRange(const py::object& value) {
     return std::array<double, 2>{v[0], v[1]};
 }
 
-enum class Vec3Plane { Normal, Position, Tangent };
+enum class Vec3Plane { Normal, Position, Tangent, Albedo };
+enum class ScalarPlane { Curvature, Coverage, Material };
 
 // Replaces planes under the write lock; with `check`, validates the result (as readGBuffer
 // checks a file) and restores the old planes when it fails.
@@ -183,8 +184,12 @@ void setVector(GBufferHandle& h, Vec3Plane which, const py::object& value, bool 
     GBuffer& g = h.g;
     auto planes = which == Vec3Plane::Normal     ? std::array{&g.nx, &g.ny, &g.nz}
                   : which == Vec3Plane::Position ? std::array{&g.px, &g.py, &g.pz}
-                                                 : std::array{&g.tx, &g.ty, &g.tz};
-    const char* what = which == Vec3Plane::Normal ? "normal" : which == Vec3Plane::Position ? "position" : "tangent";
+                  : which == Vec3Plane::Tangent  ? std::array{&g.tx, &g.ty, &g.tz}
+                                                 : std::array{&g.cr, &g.cg, &g.cb};
+    const char* what = which == Vec3Plane::Normal     ? "normal"
+                       : which == Vec3Plane::Position ? "position"
+                       : which == Vec3Plane::Tangent  ? "tangent"
+                                                      : "albedo";
     if (value.is_none()) {
         if (which == Vec3Plane::Normal) {
             throw py::value_error("normal is required");
@@ -209,9 +214,15 @@ void setVector(GBufferHandle& h, Vec3Plane which, const py::object& value, bool 
     });
 }
 
-void setScalar(GBufferHandle& h, bool curvature, const py::object& value, bool check = true) {
-    const char* what = curvature ? "curvature" : "coverage";
-    std::vector<float>& plane = curvature ? h.g.k : h.g.a;
+std::vector<float>& scalarPlane(GBuffer& g, ScalarPlane which) {
+    return which == ScalarPlane::Curvature ? g.k : which == ScalarPlane::Coverage ? g.a : g.m;
+}
+
+void setScalar(GBufferHandle& h, ScalarPlane which, const py::object& value, bool check = true) {
+    const char* what = which == ScalarPlane::Curvature  ? "curvature"
+                       : which == ScalarPlane::Coverage ? "coverage"
+                                                        : "material";
+    std::vector<float>& plane = scalarPlane(h.g, which);
     if (value.is_none()) {
         changePlanes(h, check, {&plane}, [&] { plane.clear(); });
         return;
@@ -234,13 +245,15 @@ py::object getVector(const GBufferHandle& h, Vec3Plane which) {
             return g.hasPosition() ? py::object(interleave(g.px, g.py, g.pz, g.width, g.height)) : py::none();
         case Vec3Plane::Tangent:
             return g.hasTangent() ? py::object(interleave(g.tx, g.ty, g.tz, g.width, g.height)) : py::none();
+        case Vec3Plane::Albedo:
+            return g.hasAlbedo() ? py::object(interleave(g.cr, g.cg, g.cb, g.width, g.height)) : py::none();
     }
     return py::none();
 }
 
-py::object getScalar(const GBufferHandle& h, bool curvature) {
+py::object getScalar(GBufferHandle& h, ScalarPlane which) {
     const std::shared_lock lock(h.mutex);
-    const std::vector<float>& plane = curvature ? h.g.k : h.g.a;
+    const std::vector<float>& plane = scalarPlane(h.g, which);
     if (plane.empty()) {
         return py::none();
     }
@@ -250,7 +263,8 @@ py::object getScalar(const GBufferHandle& h, bool curvature) {
 
 GBufferPtr makeGBuffer(const py::object& normal, const py::object& position, const py::object& tangent,
                        const py::object& curvature, const py::object& coverage, const py::object& worldToCamera,
-                       const py::object& objectToWorld, const py::object& projection, const py::object& depthRange) {
+                       const py::object& objectToWorld, const py::object& projection, const py::object& depthRange,
+                       const py::object& albedo, const py::object& material, const py::object& materials) {
     const auto n = FloatArray::ensure(normal);
     if (!n || n.ndim() != 3 || n.shape(2) != 3) {
         throw py::value_error("normal: expected an array of shape (H, W, 3)" +
@@ -266,8 +280,13 @@ GBufferPtr makeGBuffer(const py::object& normal, const py::object& position, con
     setVector(*h, Vec3Plane::Normal, n, false);
     setVector(*h, Vec3Plane::Position, position, false);
     setVector(*h, Vec3Plane::Tangent, tangent, false);
-    setScalar(*h, true, curvature, false);
-    setScalar(*h, false, coverage, false);
+    setScalar(*h, ScalarPlane::Curvature, curvature, false);
+    setScalar(*h, ScalarPlane::Coverage, coverage, false);
+    setVector(*h, Vec3Plane::Albedo, albedo, false);
+    setScalar(*h, ScalarPlane::Material, material, false);
+    if (!materials.is_none()) {
+        h->g.materials = materials.cast<std::vector<std::string>>();
+    }
     h->g.worldToCamera = toMatrix(worldToCamera, "world_to_camera");
     h->g.objectToWorld = toMatrix(objectToWorld, "object_to_world");
     h->g.projection = toProjection(projection);
@@ -280,6 +299,18 @@ GBufferPtr makeGBuffer(const py::object& normal, const py::object& position, con
 }
 
 // ---- shading -----------------------------------------------------------------------------
+
+// A style's text parsed as its file would be: "materials" files (SPEC §4c) relative to the
+// folder of `source` when it names a file; otherwise ("<style>", "builtin:...") relative to
+// the current folder.
+Style parseStyleOf(const std::string& text, const std::string& source) {
+    std::error_code ec;
+    const fs::path file(source);
+    if (!source.empty() && source.front() != '<' && !source.starts_with("builtin:") && fs::is_regular_file(file, ec)) {
+        return parseStyle(text, source, file.parent_path().empty() ? fs::path(".") : file.parent_path());
+    }
+    return parseStyle(text, source);
+}
 
 enum class Encoding { Linear, Display, Blend };
 
@@ -354,7 +385,7 @@ void checkTime(double time) {
 }
 
 py::dict shadeGBuffer(const GBufferPtr& gbuffer, const std::string& styleJson, double time, bool aovs, int threads,
-                      bool smooth, bool reference, const std::string& encodingName) {
+                      bool smooth, bool reference, const std::string& encodingName, const std::string& styleSource) {
     checkTime(time);
     if (threads < 0 || threads > 1024) {
         throw py::value_error("threads must be 0 (every core) to 1024");
@@ -367,17 +398,21 @@ py::dict shadeGBuffer(const GBufferPtr& gbuffer, const std::string& styleJson, d
     {
         py::gil_scoped_release release;
         auto t = Clock::now();
-        const Style style = parseStyle(styleJson);
+        const Style style = parseStyleOf(styleJson, styleSource);
         const std::shared_lock lock(gbuffer->mutex);
-        frame = resolveFrame(style, cpu::frameContextFor(gbuffer->g, time));
-        cpu::checkShadeable(gbuffer->g, frame);
+        // SPEC §4c: each material's style, by the G-buffer's material names.
+        const FrameSet frames = resolveFrames(style, gbuffer->g.materials, cpu::frameContextFor(gbuffer->g, time));
+        frame = frames.styles.front();
+        for (const FrameUniforms& f : frames.styles) {
+            cpu::checkShadeable(gbuffer->g, f);
+        }
         frameMs = msSince(t);
         t = Clock::now();
         cpu::ShadeOptions options;
         options.aovs = aovs;
         options.threads = threads;
         options.smooth = smooth;
-        shaded = reference ? cpu::shadeReference(gbuffer->g, frame, options) : cpu::shade(gbuffer->g, frame, options);
+        shaded = reference ? cpu::shadeReference(gbuffer->g, frames, options) : cpu::shade(gbuffer->g, frames, options);
         shadeMs = msSince(t);
         t = Clock::now();
         color = encode(shaded, frame, encoding);
@@ -410,6 +445,7 @@ struct RenderOptions {
     bool aovs = false;
     bool keepGBuffer = false;
     std::string encoding = "linear";
+    std::string styleSource = "<style>";  // where the style came from ("materials" files are relative to it)
 
     // The settings (up left to Renderer.render for "auto"). ValueError for a malformed
     // camera, up or shading; the domains are validate's.
@@ -467,7 +503,7 @@ public:
         }
         validate(s);
         const Encoding encoding = toEncoding(options.encoding);
-        const Style style = parseStyle(styleJson);
+        const Style style = parseStyleOf(styleJson, options.styleSource);
 
         RenderResult result;
         ImageF color;
@@ -582,7 +618,7 @@ PYBIND11_MODULE(_primshade, m) {
     // Styles as canonical JSON text (serializeStyle: every key, defaults included).
     m.def(
         "canonical_style",
-        [](const std::string& text, const std::string& source) { return serializeStyle(parseStyle(text, source)); },
+        [](const std::string& text, const std::string& source) { return serializeStyle(parseStyleOf(text, source)); },
         "text"_a, "source"_a = "<style>", "parseStyle then serializeStyle; raises StyleError as a file would.");
     m.def(
         "load_style", [](const std::string& path) { return serializeStyle(loadStyleOrPreset(path)); }, "path"_a,
@@ -601,12 +637,15 @@ PYBIND11_MODULE(_primshade, m) {
                                           R"(A G-buffer (SPEC §7): what shade consumes and render(gbuffer=True) returns.
 
 GBuffer(normal, position=None, tangent=None, curvature=None, coverage=None, *,
-        world_to_camera=None, object_to_world=None, projection=None, depth_range=None)
+        world_to_camera=None, object_to_world=None, projection=None, depth_range=None,
+        albedo=None, material=None, materials=None)
 
 View space (camera at the origin looking down -Z, +Y up), row 0 at the top. normal
 H x W x 3 (required; any length > 0; |N| = 0 is background), position H x W x 3 (scene
 units; absent: orthographic), tangent H x W x 3 (any length; 0 = unknown), curvature H x W
-(kappa, normalised), coverage H x W in [0, 1] (absent: 1 where |N| > 0.5). Header:
+(kappa, normalised), coverage H x W in [0, 1] (absent: 1 where |N| > 0.5), albedo H x W x 3
+(SPEC §4c, linear RGB; absent: 1), material H x W (material index, integers as floats;
+absent: 0), materials (the names, a list of str). Header:
 world_to_camera and object_to_world 4 x 4 row-vector matrices (p' = p M), projection
 "perspective" | "orthographic", depth_range (near, far). Arrays of any float dtype and
 layout are copied into the engine's float32 planes once; the values are checked as
@@ -614,7 +653,8 @@ layout are copied into the engine's float32 planes once; the values are checked 
 to change a plane (checked again; a rejected plane leaves the G-buffer unchanged).)")
         .def(py::init(&makeGBuffer), "normal"_a, "position"_a = py::none(), "tangent"_a = py::none(),
              "curvature"_a = py::none(), "coverage"_a = py::none(), "world_to_camera"_a = py::none(),
-             "object_to_world"_a = py::none(), "projection"_a = py::none(), "depth_range"_a = py::none())
+             "object_to_world"_a = py::none(), "projection"_a = py::none(), "depth_range"_a = py::none(),
+             "albedo"_a = py::none(), "material"_a = py::none(), "materials"_a = py::none())
         .def_property_readonly("width", [](const GBufferHandle& h) { return h.g.width; })
         .def_property_readonly("height", [](const GBufferHandle& h) { return h.g.height; })
         .def_property(
@@ -627,11 +667,35 @@ to change a plane (checked again; a rejected plane leaves the G-buffer unchanged
             "tangent", [](const GBufferHandle& h) { return getVector(h, Vec3Plane::Tangent); },
             [](GBufferHandle& h, const py::object& v) { setVector(h, Vec3Plane::Tangent, v); })
         .def_property(
-            "curvature", [](const GBufferHandle& h) { return getScalar(h, true); },
-            [](GBufferHandle& h, const py::object& v) { setScalar(h, true, v); })
+            "curvature", [](GBufferHandle& h) { return getScalar(h, ScalarPlane::Curvature); },
+            [](GBufferHandle& h, const py::object& v) { setScalar(h, ScalarPlane::Curvature, v); })
         .def_property(
-            "coverage", [](const GBufferHandle& h) { return getScalar(h, false); },
-            [](GBufferHandle& h, const py::object& v) { setScalar(h, false, v); })
+            "coverage", [](GBufferHandle& h) { return getScalar(h, ScalarPlane::Coverage); },
+            [](GBufferHandle& h, const py::object& v) { setScalar(h, ScalarPlane::Coverage, v); })
+        .def_property(
+            "albedo", [](const GBufferHandle& h) { return getVector(h, Vec3Plane::Albedo); },
+            [](GBufferHandle& h, const py::object& v) { setVector(h, Vec3Plane::Albedo, v); })
+        .def_property(
+            "material", [](GBufferHandle& h) { return getScalar(h, ScalarPlane::Material); },
+            [](GBufferHandle& h, const py::object& v) { setScalar(h, ScalarPlane::Material, v); })
+        .def_property(
+            "materials",
+            [](const GBufferHandle& h) {
+                const std::shared_lock lock(h.mutex);
+                return h.g.materials;
+            },
+            [](GBufferHandle& h, const std::vector<std::string>& names) {
+                const WriteLock lock(h);
+                const std::vector<std::string> old = h.g.materials;
+                h.g.materials = names;
+                try {
+                    py::gil_scoped_release release;
+                    validateGBuffer(h.g, "GBuffer");
+                } catch (const Error&) {
+                    h.g.materials = old;
+                    throw;
+                }
+            })
         .def_property(
             "world_to_camera", [](const GBufferHandle& h) { return fromMatrix(h.g.worldToCamera); },
             [](GBufferHandle& h, const py::object& v) {
@@ -724,7 +788,7 @@ to change a plane (checked again; a rejected plane leaves the G-buffer unchanged
         "width"_a, "height"_a);
 
     m.def("shade", &shadeGBuffer, "gbuffer"_a, "style_json"_a, "time"_a, "aovs"_a, "threads"_a, "smooth"_a,
-          "reference"_a, "encoding"_a);
+          "reference"_a, "encoding"_a, "style_source"_a = "<style>");
 
     bindScene(m);  // Mesh, Scene, load_scene and the built-in shapes (bind_scene.cpp)
 
@@ -740,6 +804,7 @@ to change a plane (checked again; a rejected plane leaves the G-buffer unchanged
         .def_readwrite("up", &RenderOptions::up)
         .def_readwrite("shading", &RenderOptions::shading)
         .def_readwrite("samples", &RenderOptions::samples)
+        .def_readwrite("style_source", &RenderOptions::styleSource)
         .def_readwrite("coverage_samples", &RenderOptions::coverageSamples)
         .def_readwrite("smooth", &RenderOptions::smooth)
         .def_readwrite("time", &RenderOptions::time)

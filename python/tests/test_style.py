@@ -141,8 +141,8 @@ def test_every_layer_param_key_of_core_reads_as_a_curve():
     # The keys come from core's description of a layer (layer_schema.hpp), not a Python copy.
     from primshade import _primshade
     keys = _primshade.layer_param_keys
-    assert set(keys) == {"opacity", "specularity", "extent", "cutoff", "falloff", "anisotropy", "enhancement",
-                         "transition"}
+    assert set(keys) == {"opacity", "tint", "specularity", "extent", "cutoff", "falloff", "anisotropy",
+                         "enhancement", "transition"}
     style = comic()
     layer = style.layers[0]
     for key in keys:

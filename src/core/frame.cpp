@@ -251,6 +251,8 @@ FrameUniforms resolveFrame(const Style& style, const FrameContext& ctx) {
     frame.blendSpace = static_cast<std::int32_t>(space);
     frame.curvatureSource = static_cast<std::int32_t>(style.curvature.source);
     frame.curvatureScale = static_cast<float>(style.curvature.scale);
+    frame.baseFromAlbedo = style.baseFromMaterial ? 1 : 0;
+    frame.needsAlbedo = style.baseFromMaterial;
 
     // SPEC §6 depth range, checked where some enabled layer is depth-driven.
     const std::optional<std::array<double, 2>> range = depthRangeFor(style, ctx);
@@ -340,6 +342,10 @@ FrameUniforms resolveFrame(const Style& style, const FrameContext& ctx) {
         u.enhancement = static_cast<float>(at(LayerParamId::Enhancement));
         u.transition = static_cast<float>(at(LayerParamId::Transition));
         u.opacity = static_cast<float>(at(LayerParamId::Opacity));
+        u.tint = static_cast<float>(at(LayerParamId::Tint));
+        const Curve* tintCurve = layer.tint.curve();
+        frame.needsAlbedo =
+            frame.needsAlbedo || u.tint != 0.0f || (tintCurve != nullptr && isPerPixel(tintCurve->driver));
         u.sinHalfCutoff = static_cast<float>(std::sin(cutoff / 2));
         u.blend = static_cast<std::int32_t>(layer.blend);
         u.sourceIndex = static_cast<std::int32_t>(i);
@@ -403,6 +409,38 @@ FrameUniforms resolveFrame(const Style& style, const FrameContext& ctx) {
         frame.layers.push_back(u);
     }
     return frame;
+}
+
+FrameSet resolveFrames(const Style& style, const std::vector<std::string>& materialNames, const FrameContext& ctx) {
+    FrameSet set;
+    set.styles.push_back(resolveFrame(style, ctx));
+    if (style.materials.empty()) {
+        return set;
+    }
+    // One FrameUniforms per material style some material uses, in the style's order.
+    std::vector<std::int32_t> styleOfEntry(style.materials.size(), -1);
+    set.styleOfMaterial.assign(materialNames.size(), 0);
+    for (std::size_t m = 0; m < materialNames.size(); ++m) {
+        const MaterialStyle* entry = materialStyleFor(style, materialNames[m]);
+        if (entry == nullptr) {
+            continue;
+        }
+        const auto e = static_cast<std::size_t>(entry - style.materials.data());
+        if (styleOfEntry[e] < 0) {
+            Style own = entry->style;
+            own.background = style.background;
+            own.blendSpace = style.blendSpace;
+            own.materials.clear();
+            try {
+                set.styles.push_back(resolveFrame(own, ctx));
+            } catch (const Error& err) {
+                throw Error("materials." + entry->pattern + "." + err.what());
+            }
+            styleOfEntry[e] = static_cast<std::int32_t>(set.styles.size() - 1);
+        }
+        set.styleOfMaterial[m] = styleOfEntry[e];
+    }
+    return set;
 }
 
 }  // namespace primshade

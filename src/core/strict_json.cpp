@@ -129,7 +129,8 @@ namespace {
 
 class StrictJsonReader {
 public:
-    explicit StrictJsonReader(std::string_view input) : input_(input) {}
+    StrictJsonReader(std::string_view input, std::string_view orderedPath, std::vector<std::string>* order)
+        : input_(input), orderedPath_(orderedPath), order_(order) {}
 
     json& result() { return root_; }
     // Problems found while reading: a lexical one (then fatal() is true) or duplicate keys.
@@ -160,6 +161,9 @@ public:
                         " (RFC 8259 objects need unique names)");
             discardNext_ = true;
             return true;
+        }
+        if (order_ != nullptr && top.value->is_object() && top.path == orderedPath_) {
+            order_->push_back(name);
         }
         top.key = std::move(name);
         return true;
@@ -285,6 +289,8 @@ private:
     }
 
     std::string_view input_;
+    std::string_view orderedPath_;     // the object whose member order is kept
+    std::vector<std::string>* order_;  // where (null: none)
     json root_;
     std::vector<Frame> frames_;
     ErrorList errors_;
@@ -296,7 +302,8 @@ private:
 
 }  // namespace
 
-json readStrictJson(std::string_view text, const std::string& sourceName, ErrorList& errors) {
+json readStrictJson(std::string_view text, const std::string& sourceName, ErrorList& errors,
+                    std::string_view orderedPath, std::vector<std::string>* order) {
     if (text.size() > limits::kMaxStyleFileBytes) {
         throw StyleError(sourceName, {"$: the style is " + std::to_string(text.size()) +
                                       " bytes, more than the limit of " + std::to_string(limits::kMaxStyleFileBytes)});
@@ -311,7 +318,7 @@ json readStrictJson(std::string_view text, const std::string& sourceName, ErrorL
                          {std::string("$: ") + (text.empty() ? "empty file" : "the file holds only white space") +
                           " (expected a JSON object such as {\"primshade_style\": 1, \"layers\": []})"});
     }
-    StrictJsonReader reader(text);
+    StrictJsonReader reader(text, orderedPath, order);
     const bool parsed = json::sax_parse(text.begin(), text.end(), &reader, json::input_format_t::json,
                                         /*strict=*/true, /*ignore_comments=*/false);
     if (!parsed || reader.fatal()) {

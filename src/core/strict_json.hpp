@@ -72,6 +72,9 @@ private:
 // empty). Throws StyleError naming `sourceName` for a lexical problem (one error with its
 // byte, line and column); duplicate keys are returned in `errors` (the value keeps the
 // first of each).
-nlohmann::json readStrictJson(std::string_view text, const std::string& sourceName, ErrorList& errors);
+// `order`, when not null, receives the member names of the object at JSON path `orderedPath`
+// in the file's order (nlohmann::json keeps them sorted).
+nlohmann::json readStrictJson(std::string_view text, const std::string& sourceName, ErrorList& errors,
+                              std::string_view orderedPath = {}, std::vector<std::string>* order = nullptr);
 
 }  // namespace primshade::style_json

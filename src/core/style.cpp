@@ -57,6 +57,39 @@ double pickedChannel(float picked) {
 
 Color pickedColor(float r, float g, float b) { return {pickedChannel(r), pickedChannel(g), pickedChannel(b)}; }
 
+bool materialGlobMatch(std::string_view pattern, std::string_view name) {
+    // Iterative wildcard matching with one backtrack point (the last `*`): O(|p| |n|).
+    std::size_t p = 0, n = 0;
+    std::size_t star = std::string_view::npos, resume = 0;
+    while (n < name.size()) {
+        if (p < pattern.size() && pattern[p] == '*') {
+            star = p++;
+            resume = n;
+        } else if (p < pattern.size() && (pattern[p] == '?' || pattern[p] == name[n])) {
+            ++p;
+            ++n;
+        } else if (star != std::string_view::npos) {
+            p = star + 1;
+            n = ++resume;
+        } else {
+            return false;
+        }
+    }
+    while (p < pattern.size() && pattern[p] == '*') {
+        ++p;
+    }
+    return p == pattern.size();
+}
+
+const MaterialStyle* materialStyleFor(const Style& style, std::string_view name) {
+    for (const MaterialStyle& m : style.materials) {
+        if (materialGlobMatch(m.pattern, name)) {
+            return &m;
+        }
+    }
+    return nullptr;
+}
+
 // direction = (sin az cos el, sin el, cos az cos el), SPEC §3. Unit length by construction.
 Vec3d directionFromAngles(double azimuthDeg, double elevationDeg) {
     const SinCos az = sinCosDegrees(azimuthDeg);

@@ -7,6 +7,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <initializer_list>
 #include <limits>
 #include <optional>
 #include <span>
@@ -32,65 +34,6 @@ using namespace style_json;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Known keys, in the order the writer uses (SPEC §8).
-constexpr std::array<std::string_view, 9> kStyleKeys{"primshade_style", "name",        "description", "base",
-                                                     "background",      "blend_space", "curvature",   "depth_range",
-                                                     "layers"};
-// A layer's: name, enabled, blend, opacity (kLayerParams' rows that are no SPEC §2
-// primitive), light, the SPEC §2 parameters, ramp.
-constexpr std::array<std::string_view, 5 + kLayerParamCount> kLayerKeys = [] {
-    std::array<std::string_view, 5 + kLayerParamCount> keys{};
-    std::size_t n = 0;
-    for (const char* key : {"name", "enabled", "blend"}) {
-        keys[n++] = key;
-    }
-    for (const LayerParamInfo& p : kLayerParams) {
-        if (!p.primitive) {
-            keys[n++] = p.key;
-        }
-    }
-    keys[n++] = "light";
-    for (const LayerParamInfo& p : kLayerParams) {
-        if (p.primitive) {
-            keys[n++] = p.key;
-        }
-    }
-    keys[n++] = "ramp";
-    return keys;
-}();
-constexpr std::array<std::string_view, 6> kLightKeys{"direction", "azimuth", "elevation", "space", "color", "anchor"};
-constexpr std::array<std::string_view, 3> kAnchorKeys{"point", "normal", "tangent"};
-constexpr std::array<std::string_view, 2> kCurvatureKeys{"source", "scale"};
-constexpr std::array<std::string_view, 3> kCurveKeys{"driver", "keys", "interpolation"};
-constexpr std::array<std::string_view, 5> kRampKeys{"stops", "interpolation", "domain", "offset", "slope"};
-constexpr std::array<std::string_view, 3> kStopKeys{"pos", "color", "alpha"};
-
-struct SchemaEntry {
-    SchemaObject object;
-    std::string_view name;
-    std::span<const std::string_view> keys;
-};
-// Indexed by SchemaObject.
-constexpr std::array<SchemaEntry, kSchemaObjectCount> kSchema{{
-    {SchemaObject::Style, "style", kStyleKeys},
-    {SchemaObject::Curvature, "curvature", kCurvatureKeys},
-    {SchemaObject::Layer, "layer", kLayerKeys},
-    {SchemaObject::Light, "light", kLightKeys},
-    {SchemaObject::Anchor, "anchor", kAnchorKeys},
-    {SchemaObject::Curve, "curve", kCurveKeys},
-    {SchemaObject::Ramp, "ramp", kRampKeys},
-    {SchemaObject::KeyedRamp, "keyed ramp", kCurveKeys},
-    {SchemaObject::Stop, "stop", kStopKeys},
-}};
-static_assert([] {
-    for (std::size_t i = 0; i < kSchema.size(); ++i) {
-        if (static_cast<std::size_t>(kSchema[i].object) != i) {
-            return false;
-        }
-    }
-    return true;
-}());
-
 // A parameter's domain in file units, inclusive.
 struct Domain {
     double lo;
@@ -103,9 +46,19 @@ constexpr Domain kAnyFinite{-kInf, kInf};
 // ---------------------------------------------------------------------------------------
 // Pass 2: the style
 
+// Where a style's text came from, for its "materials" file references.
+struct StyleSource {
+    std::filesystem::path folder;             // references are relative to it
+    std::vector<std::string> materialsOrder;  // the keys of "materials" in file order
+    bool referenced = false;                  // a material's style file: no "materials" of its own
+};
+
+Style parseStyleFrom(std::string_view text, const std::string& sourceName, const std::filesystem::path& folder,
+                     bool referenced);
+
 class StyleReader {
 public:
-    explicit StyleReader(ErrorList errors) : errors_(std::move(errors)) {}
+    StyleReader(ErrorList errors, StyleSource source) : errors_(std::move(errors)), source_(std::move(source)) {}
     ErrorList& errors() { return errors_; }
 
     // The root. Stops early only on a newer format version (its keys are unknown here).
@@ -122,17 +75,7 @@ public:
             }
         }
         checkObject(root, "", SchemaObject::Style);
-        if (const json* v = optionalMember(root, "name")) {
-            readName(*v, "name", style.name);
-        }
-        if (const json* v = optionalMember(root, "description")) {
-            readName(*v, "description", style.description, "description");
-        }
-        if (const json* v = optionalMember(root, "base")) {
-            if (auto c = readColor(*v, "base")) {
-                style.base = *c;
-            }
-        }
+        readStyleMembers(root, "", style);
         if (const json* v = optionalMember(root, "background")) {
             readBackground(*v, "background", style.background);
         }
@@ -141,19 +84,147 @@ public:
                 style.blendSpace = *e;
             }
         }
-        if (const json* v = optionalMember(root, "curvature")) {
-            readCurvature(*v, "curvature", style.curvature);
-        }
-        if (const json* v = optionalMember(root, "depth_range")) {
-            style.depthRange = readDepthRange(*v, "depth_range");
-        }
-        if (const json* layers = require(root, "", "layers")) {
-            readLayers(*layers, "layers", style.layers);
+        if (const json* v = optionalMember(root, "materials")) {
+            if (source_.referenced) {
+                error("materials", "a material's style file cannot have per-material styles of its own");
+            } else {
+                readMaterials(*v, "materials", style.materials);
+            }
         }
         return style;
     }
 
 private:
+    // The members a material's inline style shares with the root (all but the version,
+    // background, blend_space and materials).
+    void readStyleMembers(const json& object, const std::string& path, Style& style) {
+        if (const json* v = optionalMember(object, "name")) {
+            readName(*v, memberPath(path, "name"), style.name);
+        }
+        if (const json* v = optionalMember(object, "description")) {
+            readName(*v, memberPath(path, "description"), style.description, "description");
+        }
+        if (const json* v = optionalMember(object, "base")) {
+            const std::string basePath = memberPath(path, "base");
+            if (v->is_string() && v->get_ref<const std::string&>() == "material") {
+                style.baseFromMaterial = true;
+            } else if (auto c = readColor(*v, basePath, "\"material\"")) {
+                style.base = *c;
+            }
+        }
+        if (const json* v = optionalMember(object, "curvature")) {
+            readCurvature(*v, memberPath(path, "curvature"), style.curvature);
+        }
+        if (const json* v = optionalMember(object, "depth_range")) {
+            style.depthRange = readDepthRange(*v, memberPath(path, "depth_range"));
+        }
+        if (const json* layers = require(object, path, "layers")) {
+            readLayers(*layers, memberPath(path, "layers"), style.layers);
+        }
+    }
+
+    // SPEC §4c "materials": {"GLOB": STYLE_OR_PATH, ...}, in the file's order.
+    void readMaterials(const json& value, const std::string& path, std::vector<MaterialStyle>& out) {
+        if (!value.is_object()) {
+            typeError(value, path, "an object {\"GLOB\": a style or a style file, ...}");
+            return;
+        }
+        if (value.size() > limits::kMaxMaterials) {
+            error(path, "has " + std::to_string(value.size()) + " entries, more than the limit of " +
+                            std::to_string(limits::kMaxMaterials));
+            return;
+        }
+        std::vector<std::string> order = source_.materialsOrder;
+        if (order.size() != value.size()) {  // not read by readStrictJson (a caller's json): its own order
+            order.clear();
+            for (const auto& item : value.items()) {
+                order.push_back(item.key());
+            }
+        }
+        for (const std::string& pattern : order) {
+            const auto it = value.find(pattern);
+            if (it == value.end()) {
+                continue;
+            }
+            const std::string entryPath = memberPath(path, pattern);
+            MaterialStyle entry;
+            entry.pattern = pattern;
+            if (pattern.empty()) {
+                error(entryPath, "an empty glob matches no material name (use \"*\" for every material)");
+                continue;
+            }
+            if (pattern.size() > limits::kMaxNameLength) {
+                error(entryPath, "the glob is " + std::to_string(pattern.size()) +
+                                     " bytes long, more than the limit of " + std::to_string(limits::kMaxNameLength));
+                continue;
+            }
+            if (it->is_string()) {
+                if (!readMaterialFile(it->get_ref<const std::string&>(), entryPath, entry)) {
+                    continue;
+                }
+            } else if (it->is_object()) {
+                const std::size_t before = errors_.total();
+                readInlineStyle(*it, entryPath, entry.style);
+                if (errors_.total() != before) {
+                    continue;
+                }
+            } else {
+                typeError(*it, entryPath, "a style object or a style file path (a string)");
+                continue;
+            }
+            out.push_back(std::move(entry));
+        }
+    }
+
+    // A material's style file, relative to this style's folder.
+    bool readMaterialFile(const std::string& file, const std::string& path, MaterialStyle& entry) {
+        if (file.empty()) {
+            error(path, "an empty file name (give a style file path relative to this style, or a style object)");
+            return false;
+        }
+        if (file.size() > limits::kMaxNameLength) {
+            error(path, "the file name is " + std::to_string(file.size()) + " bytes long, more than the limit of " +
+                            std::to_string(limits::kMaxNameLength));
+            return false;
+        }
+        entry.path = file;
+        const std::filesystem::path full = source_.folder / std::filesystem::path(file);
+        try {
+            const std::string bytes = readFileLimited(full, limits::kMaxStyleFileBytes);
+            entry.style = parseStyleFrom(bytes, full.string(), full.parent_path(), true);
+        } catch (const StyleError& e) {  // what(): "FILE: first; second; ..."
+            error(path, "in " + jsonQuoted(file) + ": " + std::string(e.what()).substr(e.file().size() + 2));
+            return false;
+        } catch (const Error& e) {
+            error(path, e.what());
+            return false;
+        }
+        return true;
+    }
+
+    void readInlineStyle(const json& value, const std::string& path, Style& style) {
+        if (!value.is_object()) {
+            typeError(value, path, "a style object");
+            return;
+        }
+        for (const char* key : {"background", "blend_space"}) {
+            if (value.contains(key)) {
+                error(memberPath(path, key),
+                      "a material's style takes the top-level style's background and blend_space (remove it here)");
+            }
+        }
+        if (value.contains("materials")) {
+            error(memberPath(path, "materials"), "a material's style cannot have per-material styles of its own");
+        }
+        if (const json* version = optionalMember(value, "primshade_style")) {
+            if (!readVersion(*version, memberPath(path, "primshade_style"))) {
+                return;
+            }
+        }
+        checkObject(value, path, SchemaObject::MaterialStyle, {"background", "blend_space", "materials"});
+        readStyleMembers(value, path, style);
+    }
+
     void error(const std::string& path, const std::string& message) { errors_.add(displayPath(path) + ": " + message); }
 
     void typeError(const json& value, const std::string& path, std::string_view expected) {
@@ -174,7 +245,9 @@ private:
     }
 
     // True when `value` is an object; reports every unknown key.
-    bool checkObject(const json& value, const std::string& path, SchemaObject object) {
+    // `reported`: keys already reported by the caller (not repeated as unknown).
+    bool checkObject(const json& value, const std::string& path, SchemaObject object,
+                     std::initializer_list<std::string_view> reported = {}) {
         const std::span<const std::string_view> known = schemaKeys(object);
         if (!value.is_object()) {
             typeError(value, path, "an object");
@@ -182,7 +255,8 @@ private:
         }
         for (const auto& item : value.items()) {
             const std::string& key = item.key();
-            if (std::find(known.begin(), known.end(), key) != known.end()) {
+            if (std::find(known.begin(), known.end(), key) != known.end() ||
+                std::find(reported.begin(), reported.end(), key) != reported.end()) {
                 continue;
             }
             const std::string suggestion = closestMatch(key, known);
@@ -295,8 +369,13 @@ private:
         return std::nullopt;
     }
 
-    // "#rrggbb" (either case) or [r, g, b] in [0, 1].
-    std::optional<Color> readColor(const json& value, const std::string& path) {
+    // "#rrggbb" (either case) or [r, g, b] in [0, 1]. `orElse`: the other value the key takes
+    // (named in the messages).
+    std::optional<Color> readColor(const json& value, const std::string& path, const char* orElse = nullptr) {
+        const std::string alternatives =
+            orElse == nullptr ? "\"#rrggbb\" or [r, g, b]" : "\"#rrggbb\", [r, g, b] or " + std::string(orElse);
+        const std::string inUnit = orElse == nullptr ? "\"#rrggbb\" or [r, g, b] in [0, 1]"
+                                                     : "\"#rrggbb\", [r, g, b] in [0, 1] or " + std::string(orElse);
         if (value.is_string()) {
             const auto& text = value.get_ref<const std::string&>();
             std::array<int, 3> channels{};
@@ -307,7 +386,7 @@ private:
                 ok = result.ec == std::errc() && result.ptr == first + 2 && first[0] != '-' && first[0] != '+';
             }
             if (!ok) {
-                error(path, jsonQuoted(text) + " is not a colour (expected \"#rrggbb\" or [r, g, b] in [0, 1])");
+                error(path, jsonQuoted(text) + " is not a colour (expected " + inUnit + ")");
                 return std::nullopt;
             }
             return Color{channels[0] / 255.0, channels[1] / 255.0, channels[2] / 255.0};
@@ -325,7 +404,7 @@ private:
             }
             return Color{*r, *g, *b};
         }
-        typeError(value, path, "a colour (\"#rrggbb\" or [r, g, b])");
+        typeError(value, path, "a colour (" + alternatives + ")");
         return std::nullopt;
     }
 
@@ -783,19 +862,17 @@ private:
     }
 
     ErrorList errors_;
+    StyleSource source_;
 };
-}  // namespace
 
-std::string_view schemaObjectName(SchemaObject object) { return kSchema.at(static_cast<std::size_t>(object)).name; }
-
-std::span<const std::string_view> schemaKeys(SchemaObject object) {
-    return kSchema.at(static_cast<std::size_t>(object)).keys;
-}
-
-Style parseStyle(std::string_view text, const std::string& sourceName) {
+Style parseStyleFrom(std::string_view text, const std::string& sourceName, const std::filesystem::path& folder,
+                     bool referenced) {
     ErrorList errors;
-    const json root = readStrictJson(text, sourceName, errors);
-    StyleReader styleReader(std::move(errors));  // duplicate keys come first
+    StyleSource source;
+    source.folder = folder;
+    source.referenced = referenced;
+    const json root = readStrictJson(text, sourceName, errors, "materials", &source.materialsOrder);
+    StyleReader styleReader(std::move(errors), std::move(source));  // duplicate keys come first
     Style style = styleReader.readStyle(root);
     if (!styleReader.errors().empty()) {
         throw StyleError(sourceName, styleReader.errors().take());
@@ -803,9 +880,20 @@ Style parseStyle(std::string_view text, const std::string& sourceName) {
     return style;
 }
 
+}  // namespace
+
+Style parseStyle(std::string_view text, const std::string& sourceName) {
+    return parseStyleFrom(text, sourceName, std::filesystem::path("."), false);
+}
+
+Style parseStyle(std::string_view text, const std::string& sourceName, const std::filesystem::path& folder) {
+    return parseStyleFrom(text, sourceName, folder, false);
+}
+
 Style loadStyle(const std::filesystem::path& path) {
     const std::string bytes = readFileLimited(path, limits::kMaxStyleFileBytes);
-    return parseStyle(bytes, path.string());
+    return parseStyle(bytes, path.string(),
+                      path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
 }
 
 }  // namespace primshade

@@ -146,16 +146,22 @@ ordered layerJson(const Layer& layer) {
     return out;
 }
 
-ordered styleJson(const Style& style) {
+// The style's keys; `inlineMaterial`: a material's inline style (SPEC §4c), without the
+// version, background, blend_space and materials.
+ordered styleJson(const Style& style, bool inlineMaterial = false) {
     ordered out = ordered::object();
-    out["primshade_style"] = kStyleFormatVersion;
+    if (!inlineMaterial) {
+        out["primshade_style"] = kStyleFormatVersion;
+    }
     out["name"] = style.name;
     if (!style.description.empty()) {
         out["description"] = style.description;
     }
-    out["base"] = colorJson(style.base);
-    out["background"] = style.background.transparent ? ordered("transparent") : colorJson(style.background.color);
-    out["blend_space"] = enumName(style.blendSpace);
+    out["base"] = style.baseFromMaterial ? ordered("material") : colorJson(style.base);
+    if (!inlineMaterial) {
+        out["background"] = style.background.transparent ? ordered("transparent") : colorJson(style.background.color);
+        out["blend_space"] = enumName(style.blendSpace);
+    }
     ordered curvature = ordered::object();
     curvature["source"] = enumName(style.curvature.source);
     curvature["scale"] = numberJson(style.curvature.scale);
@@ -168,6 +174,13 @@ ordered styleJson(const Style& style) {
         layers.push_back(layerJson(layer));
     }
     out["layers"] = std::move(layers);
+    if (!inlineMaterial && !style.materials.empty()) {
+        ordered materials = ordered::object();
+        for (const MaterialStyle& m : style.materials) {
+            materials[m.pattern] = m.path.empty() ? styleJson(m.style, true) : ordered(m.path);
+        }
+        out["materials"] = std::move(materials);
+    }
     return out;
 }
 

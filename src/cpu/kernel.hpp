@@ -24,6 +24,9 @@ struct KernelPlanes {
     const float* kappa = nullptr;     // κ before the style's scale; null: 0
     const float* coverage = nullptr;  // null: 1 where |N| > 0.5, else 0
     const float* depthZ = nullptr;    // P.z for the SPEC §6 depth driver (also orthographic); null: no P
+    const float* cr = nullptr;        // SPEC §4c albedo, linear RGB (read where FrameUniforms::needsAlbedo);
+    const float* cg = nullptr;        // null: 1
+    const float* cb = nullptr;
 };
 
 struct KernelOutputs {

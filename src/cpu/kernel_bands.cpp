@@ -32,7 +32,8 @@ namespace {
 // per-pixel driver values of SPEC §6.
 struct BandScratch {
     std::vector<float> u, p, wu, wp, cov, depth, facing;
-    void resize(std::size_t layers, std::size_t pixels) {
+    std::vector<float> albedo[3];  // SPEC §4c a in the blend space (FrameUniforms::needsAlbedo)
+    void resize(std::size_t layers, std::size_t pixels, bool needsAlbedo) {
         u.resize(layers * pixels);
         p.resize(layers * pixels);
         wu.resize(layers * pixels);
@@ -40,6 +41,9 @@ struct BandScratch {
         cov.resize(pixels);
         depth.resize(pixels + kChunk);
         facing.resize(pixels + kChunk);
+        for (std::vector<float>& a : albedo) {
+            a.resize(needsAlbedo ? pixels + kChunk : 0);
+        }
     }
 };
 
@@ -105,6 +109,11 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
         if (frame.needsFacing) {
             std::memcpy(scratch.facing.data() + local, ch.facing, kChunk * sizeof(float));
         }
+        if (frame.needsAlbedo) {
+            for (int c = 0; c < 3; ++c) {
+                std::memcpy(scratch.albedo[c].data() + local, ch.albedo[c], kChunk * sizeof(float));
+            }
+        }
         for (std::size_t l = 0; l < layers; ++l) {
             LayerIo io;
             io.depth = frame.needsDepth ? ch.depth : nullptr;
@@ -136,9 +145,12 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
         const std::size_t count = std::min(kChunk, pixels - local);
         std::fill_n(ch.cov, kChunk, 0.0f);
         std::memcpy(ch.cov, scratch.cov.data() + local, count * sizeof(float));
-        for (int c = 0; c < 3; ++c) {
-            std::fill_n(ch.C[c], kChunk, frame.base[c]);
+        if (frame.needsAlbedo) {
+            for (int c = 0; c < 3; ++c) {
+                std::memcpy(ch.albedo[c], scratch.albedo[c].data() + local, kChunk * sizeof(float));
+            }
         }
+        startCompositeV(frame, ch);
         for (std::size_t l = 0; l < layers; ++l) {
             const std::size_t at = l * pixels + local;
             LayerIo io;
@@ -163,7 +175,7 @@ void ShadeBands(const KernelPlanes& in, const FrameUniforms& frame, const Kernel
     bool needTangents = false;
     const std::vector<LayerPlan> plans = planLayers(frame, needTangents);
     BandScratch scratch;
-    scratch.resize(frame.layers.size(), 2 * width);
+    scratch.resize(frame.layers.size(), 2 * width, frame.needsAlbedo);
     auto chunk = std::make_unique<Chunk>();
     const auto lanes = std::make_unique<Lanes>();
     for (std::size_t i = 0; i < bandCount; ++i) {
@@ -183,9 +195,7 @@ void ShadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelO
     for (std::size_t start = begin; start < end; start += kChunk) {
         const std::size_t count = std::min(kChunk, end - start);
         prepareChunk(in, frame, needTangents, start, count, ch);
-        for (int c = 0; c < 3; ++c) {
-            std::fill_n(ch.C[c], kChunk, frame.base[c]);
-        }
+        startCompositeV(frame, ch);
         for (std::size_t l = 0; l < frame.layers.size(); ++l) {
             LayerIo io;
             io.depth = frame.needsDepth ? ch.depth : nullptr;

@@ -1,6 +1,6 @@
 // The geometry of the SIMD engine (SPEC §1, §4): per chunk of pixels, the unit n, v, t,
-// b = n x t, κ and coverage that every layer shares, and the depth and facing values of
-// the per-pixel drivers (SPEC §6). One definition per Highway target; the passes in
+// b = n x t, κ and coverage that every layer shares, the depth and facing values of
+// the per-pixel drivers (SPEC §6) and the albedo (SPEC §4c). One definition per Highway target; the passes in
 // kernel_bands.cpp call the one of their own target.
 
 #undef HWY_TARGET_INCLUDE
@@ -71,6 +71,19 @@ void prepareChunk(const KernelPlanes& in, const FrameUniforms& frame, bool needT
                                zero, one);
             }
             hn::Store(depth, d, ch.depth + o);
+        }
+
+        if (frame.needsAlbedo) {  // SPEC §4c: a in the blend space; 1 where absent
+            const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
+            const float* planes[3] = {in.cr, in.cg, in.cb};
+            for (int c = 0; c < 3; ++c) {
+                V a = one;
+                if (planes[c] != nullptr && rem > 0) {
+                    a = loadPart(d, planes[c] + g, rem, 1.0f);
+                    a = srgb ? linearToSrgbV(d, a) : a;
+                }
+                hn::Store(a, d, ch.albedo[c] + o);
+            }
         }
 
         const V k = (in.kappa != nullptr && rem > 0)

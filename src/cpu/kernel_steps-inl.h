@@ -78,6 +78,14 @@ HWY_INLINE V dot3(V ax, V ay, V az, V bx, V by, V bz) {
 
 HWY_INLINE V clampV(V x, V lo, V hi) { return hn::Min(hn::Max(x, lo), hi); }
 
+// linearToSrgb of core/color.cpp (IEC 61966-2-1), vectorised: pow(x, 1/2.4) as
+// exp(log(x) / 2.4), within a few float ulps of std::pow (kernel_encode.cpp's transfer).
+HWY_INLINE V linearToSrgbV(D d, V x) {
+    const V curve =
+        hn::MulSub(hn::Set(d, 1.055f), hn::Exp(d, hn::Mul(hn::Log(d, x), hn::Set(d, 1.0f / 2.4f))), hn::Set(d, 0.055f));
+    return hn::IfThenElse(hn::Le(x, hn::Set(d, 0.0031308f)), hn::Mul(x, hn::Set(d, 12.92f)), curve);
+}
+
 HWY_INLINE V smoothstepV(D d, V t) {
     return hn::Mul(hn::Mul(t, t), hn::NegMulAdd(hn::Set(d, 2.0f), t, hn::Set(d, 3.0f)));
 }
@@ -156,6 +164,7 @@ struct DrivenFlags {
     Branch elongated;         // λ >= 0 (which form of S)
     Branch hardStep;          // γ = 0
     bool enhanced = false;    // μ != 0 somewhere (the tanh)
+    bool tinted = false;      // t != 0 somewhere (SPEC §4c tint)
     bool profile = false;     // c or f driven: γ, sin(c/2) and 1/c per pixel
     bool rampDriven = false;  // a keyed ramp
 };
@@ -169,6 +178,7 @@ inline DrivenFlags drivenFlags(const FrameUniforms& frame, const LayerUniforms& 
     f.elongated = branchOf(L.anisotropy >= 0.0f, lambda);
     f.hardStep = branchOf(L.gamma == 0.0f, f.profile);
     f.enhanced = L.enhancement != 0.0f || drives(frame, L, CurveTarget::Enhancement);
+    f.tinted = L.tint != 0.0f || drives(frame, L, CurveTarget::Tint);
     f.rampDriven = drives(frame, L, CurveTarget::Ramp);
     return f;
 }
@@ -246,12 +256,13 @@ struct Chunk {
     HWY_ALIGN float kappa[kChunk];
     HWY_ALIGN float cov[kChunk];  // coverage, 0 where the pixel is not shaded
     HWY_ALIGN float C[3][kChunk];
-    HWY_ALIGN float depth[kChunk];   // SPEC §6 depth driver (FrameUniforms::needsDepth)
-    HWY_ALIGN float facing[kChunk];  // n.v (FrameUniforms::needsFacing)
+    HWY_ALIGN float depth[kChunk];      // SPEC §6 depth driver (FrameUniforms::needsDepth)
+    HWY_ALIGN float facing[kChunk];     // n.v (FrameUniforms::needsFacing)
+    HWY_ALIGN float albedo[3][kChunk];  // SPEC §4c a in the blend space (FrameUniforms::needsAlbedo)
 };
 
-// Unit n, v, t, b, κ, coverage (and the drivers' depth and facing) of pixels
-// [start, start + count); lanes beyond count are unshaded.
+// Unit n, v, t, b, κ, coverage (and the drivers' depth and facing, and the albedo) of
+// pixels [start, start + count); lanes beyond count are unshaded.
 void prepareChunk(const KernelPlanes& in, const FrameUniforms& frame, bool needTangents, std::size_t start,
                   std::size_t count, Chunk& ch);
 
@@ -261,7 +272,7 @@ void prepareChunk(const KernelPlanes& in, const FrameUniforms& frame, bool needT
 // A static layer (passed by value, so that its fields live in registers).
 struct Uniform {
     static constexpr bool kDriven = false;
-    float specularity, extent, cutoff, gamma, anisotropy, enhancement, transition, opacity;
+    float specularity, extent, cutoff, gamma, anisotropy, enhancement, transition, opacity, tint;
     float invSinHalfCutoff;  // 1 / sin(c/2)
     float rampScale;
 
@@ -274,6 +285,7 @@ struct Uniform {
           enhancement(L.enhancement),
           transition(L.transition),
           opacity(L.opacity),
+          tint(L.tint),
           invSinHalfCutoff(1.0f / L.sinHalfCutoff),
           rampScale(L.rampScale) {}
 
@@ -282,6 +294,7 @@ struct Uniform {
     bool elongated() const { return anisotropy >= 0.0f; }
     bool enhanced() const { return enhancement != 0.0f; }
     bool hardStep() const { return gamma == 0.0f; }
+    bool tinted() const { return tint != 0.0f; }
     template <class F>
     HWY_INLINE void withRamp(const LayerPlan& plan, const F& f) const {
         f(StaticRamp{plan});
@@ -335,7 +348,7 @@ struct Lanes {
     const FrameUniforms* frame = nullptr;
     const LayerUniforms* layer = nullptr;
     DrivenFlags may;
-    V specularity, extent, cutoff, falloff, gamma, anisotropy, enhancement, transition, opacity;
+    V specularity, extent, cutoff, falloff, gamma, anisotropy, enhancement, transition, opacity, tint;
     V invSinHalfCutoff;
     V rampScale;
     V pos[limits::kMaxRampStops];  // a driven ramp's stops at each lane
@@ -358,6 +371,7 @@ struct Lanes {
         enhancement = hn::Set(d, L.enhancement);
         transition = hn::Set(d, L.transition);
         opacity = hn::Set(d, L.opacity);
+        tint = hn::Set(d, L.tint);
         invSinHalfCutoff = hn::Set(d, 1.0f / L.sinHalfCutoff);
         rampScale = hn::Set(d, L.rampScale);
         const RampStopUniform* stops = frame->stops.data() + L.stopOffset;
@@ -381,6 +395,7 @@ struct Lanes {
                 case CurveTarget::Enhancement: enhancement = y; break;
                 case CurveTarget::Transition: transition = y; break;
                 case CurveTarget::Opacity: opacity = y; break;
+                case CurveTarget::Tint: tint = y; break;
                 case CurveTarget::Ramp: break;
             }
         }
@@ -424,6 +439,7 @@ struct Lanes {
     }
     LaneBranch elongated() const { return {may.elongated.some, may.elongated.all, hn::Ge(anisotropy, hn::Zero(D()))}; }
     bool enhanced() const { return may.enhanced; }  // μ = 0 lanes add 0 · tanh: no mask needed
+    bool tinted() const { return may.tinted; }      // t = 0 lanes multiply by exactly 1
     LaneBranch hardStep() const { return {may.hardStep.some, may.hardStep.all, hn::Eq(gamma, hn::Zero(D()))}; }
 
     template <class F>
@@ -658,16 +674,34 @@ HWY_INLINE V blendChannelV(BlendMode mode, V C, V K, V a, V one) {
     return C;
 }
 
-// K = K_rgb(p) * light colour, a = I K_a opacity, blended into the chunk's C at o.
+// K = K_rgb(p) * light colour (SPEC §4c: times (1 - t) + t a where the layer is tinted),
+// a = I K_a opacity, blended into the chunk's C at o.
 template <class P>
 HWY_INLINE void blendLayerV(D d, const P& L, const LayerUniforms& U, const V (&K)[4], V I, Chunk& ch, std::size_t o) {
     const V one = hn::Set(d, 1.0f);
     const auto mode = static_cast<BlendMode>(U.blend);
     const V a = hn::Mul(hn::Mul(I, K[3]), vec(d, L.opacity));
+    const bool tinted = L.tinted();
+    const V t = vec(d, L.tint);
+    const V oneMinusT = hn::Sub(one, t);
     for (int c = 0; c < 3; ++c) {
-        const V Kc = hn::Mul(K[c], hn::Set(d, U.lightColor[c]));
+        V Kc = hn::Mul(K[c], hn::Set(d, U.lightColor[c]));
+        if (tinted) {
+            Kc = hn::Mul(Kc, hn::Add(oneMinusT, hn::Mul(t, hn::Load(d, ch.albedo[c] + o))));
+        }
         const V C = hn::Load(d, ch.C[c] + o);
         hn::Store(blendChannelV(mode, C, Kc, a, one), d, ch.C[c] + o);
+    }
+}
+
+// The composite's start (compositeStart of shading.hpp): the base colour, or the albedo.
+HWY_INLINE void startCompositeV(const FrameUniforms& frame, Chunk& ch) {
+    for (int c = 0; c < 3; ++c) {
+        if (frame.baseFromAlbedo != 0) {
+            std::memcpy(ch.C[c], ch.albedo[c], sizeof ch.C[c]);
+        } else {
+            std::fill_n(ch.C[c], kChunk, frame.base[c]);
+        }
     }
 }
 

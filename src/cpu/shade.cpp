@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 
@@ -117,7 +118,20 @@ namespace {
     };
     return g.width >= 0 && g.height >= 0 && fits(g.nx, true) && fits(g.ny, true) && fits(g.nz, true) &&
            fits(g.px, false) && fits(g.py, false) && fits(g.pz, false) && fits(g.tx, false) && fits(g.ty, false) &&
-           fits(g.tz, false) && fits(g.k, false) && fits(g.a, false);
+           fits(g.tz, false) && fits(g.k, false) && fits(g.a, false) && fits(g.cr, false) && fits(g.cg, false) &&
+           fits(g.cb, false) && fits(g.m, false) && g.cr.size() == g.cg.size() && g.cr.size() == g.cb.size();
+}
+
+// FrameUniforms::needsAlbedo is set wherever the albedo is read (resolveFrame sets it so).
+[[maybe_unused]] bool albedoFlagged(const FrameUniforms& frame) {
+    bool reads = frame.baseFromAlbedo != 0;
+    for (const LayerUniforms& L : frame.layers) {
+        reads = reads || L.tint != 0.0f;
+    }
+    for (const CurveUniform& c : frame.curves) {
+        reads = reads || static_cast<CurveTarget>(c.target) == CurveTarget::Tint;
+    }
+    return frame.needsAlbedo || !reads;
 }
 
 }  // namespace
@@ -126,6 +140,7 @@ void checkShadeable(const GBuffer& g, const FrameUniforms& frame) {
     PRIMSHADE_EXPECTS(planesFit(g),
                       "a G-buffer's normal planes hold width x height values and each optional "
                       "plane is empty or holds as many");
+    PRIMSHADE_EXPECTS(albedoFlagged(frame), "FrameUniforms::needsAlbedo is set where the albedo is read");
     if (g.isPerspective() && !g.hasPosition()) {
         throw Error("the G-buffer says it is perspective but has no position (P) channels");
     }
@@ -270,15 +285,11 @@ ShadedImage shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptio
     return out;
 }
 
-void shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out) {
-    checkShadeable(g, frame);
-    fitOutputs(out, g, frame, options);
-    std::vector<float> screenKappa;
-    const float* kappa = g.hasCurvature() ? g.k.data() : nullptr;
-    if (static_cast<CurvatureSource>(frame.curvatureSource) == CurvatureSource::Screen) {
-        screenKappa = screenCurvature(g);
-        kappa = screenKappa.data();
-    }
+namespace {
+
+// The kernel's input planes for `frame`; `screenKappa` holds the SPEC §5 screen estimate,
+// computed here the first time a frame asks for it.
+detail::KernelPlanes kernelPlanes(const GBuffer& g, const FrameUniforms& frame, std::vector<float>& screenKappa) {
     detail::KernelPlanes in;
     in.nx = g.nx.data();
     in.ny = g.ny.data();
@@ -293,9 +304,104 @@ void shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& opt
         in.ty = g.ty.data();
         in.tz = g.tz.data();
     }
-    in.kappa = kappa;
+    in.kappa = g.hasCurvature() ? g.k.data() : nullptr;
+    if (static_cast<CurvatureSource>(frame.curvatureSource) == CurvatureSource::Screen) {
+        if (screenKappa.empty()) {
+            screenKappa = screenCurvature(g);
+        }
+        in.kappa = screenKappa.data();
+    }
     in.depthZ = g.hasPosition() ? g.pz.data() : nullptr;
     in.coverage = g.hasCoverage() ? g.a.data() : nullptr;
+    if (g.hasAlbedo()) {
+        in.cr = g.cr.data();
+        in.cg = g.cg.data();
+        in.cb = g.cb.data();
+    }
+    return in;
+}
+
+// Runs the kernel for `frame` over the whole image, or (rows not null) over the rows
+// listed (ascending) with, when smoothing, the quad bands holding them.
+void runKernel(const GBuffer& g, const detail::KernelPlanes& in, const FrameUniforms& frame,
+               const detail::KernelOutputs& o, const ShadeOptions& options, const std::vector<std::size_t>* rows) {
+    const auto W = static_cast<std::size_t>(g.width);
+    if (options.smooth) {
+        std::vector<detail::Band> bands = detail::quadBands(static_cast<std::size_t>(g.height));
+        if (rows != nullptr) {
+            std::vector<detail::Band> used;
+            std::size_t r = 0;
+            for (const detail::Band& b : bands) {
+                while (r < rows->size() && (*rows)[r] < b.firstRow) {
+                    ++r;
+                }
+                if (r < rows->size() && (*rows)[r] < b.firstRow + b.rows) {
+                    used.push_back(b);
+                }
+            }
+            bands = std::move(used);
+        }
+        parallelPixels(
+            bands.size(), options.threads,
+            [&](std::size_t b, std::size_t e) { detail::shadeBands(in, frame, o, bands.data() + b, e - b, W); }, 4);
+    } else if (rows != nullptr) {
+        parallelPixels(
+            rows->size(), options.threads,
+            [&](std::size_t b, std::size_t e) {
+                for (std::size_t i = b; i < e; ++i) {
+                    detail::shadeSpan(in, frame, o, (*rows)[i] * W, ((*rows)[i] + 1) * W);
+                }
+            },
+            std::max<std::size_t>(1, kGrain / std::max<std::size_t>(W, 1)));
+    } else {
+        parallelPixels(g.pixelCount(), options.threads,
+                       [&](std::size_t b, std::size_t e) { detail::shadeSpan(in, frame, o, b, e); });
+    }
+}
+
+// SPEC §4c: each covered pixel's style index in `set` (0 where not covered), and the rows
+// holding pixels of each style k > 0.
+std::vector<std::vector<std::size_t>> rowsOfStyles(const GBuffer& g, const FrameSet& set,
+                                                   std::vector<std::uint16_t>& styleOf) {
+    const std::size_t n = g.pixelCount();
+    const auto W = static_cast<std::size_t>(g.width);
+    styleOf.assign(n, 0);
+    std::vector<std::vector<std::size_t>> rows(set.styles.size());
+    for (std::size_t y = 0; y < static_cast<std::size_t>(g.height); ++y) {
+        for (std::size_t x = 0; x < W; ++x) {
+            const std::size_t i = y * W + x;
+            if (!isCovered(g, i)) {
+                continue;
+            }
+            const std::size_t k = set.styleFor(materialAt(g, i));
+            styleOf[i] = static_cast<std::uint16_t>(k);
+            if (k > 0 && (rows[k].empty() || rows[k].back() != y)) {
+                rows[k].push_back(y);
+            }
+        }
+    }
+    return rows;
+}
+
+// Copies the RGBA of the pixels of style k in rows `rows` from `from` into `to`.
+void keepStyle(const std::vector<std::uint16_t>& styleOf, std::size_t k, const std::vector<std::size_t>& rows,
+               std::size_t width, const ImageF& from, ImageF& to) {
+    for (const std::size_t y : rows) {
+        for (std::size_t i = y * width; i < (y + 1) * width; ++i) {
+            if (styleOf[i] == k) {
+                std::copy_n(from.data.data() + 4 * i, 4, to.data.data() + 4 * i);
+            }
+        }
+    }
+}
+
+}  // namespace
+
+void shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out) {
+    checkShadeable(g, frame);
+    fitOutputs(out, g, frame, options);
+    std::vector<float> screenKappa;
+    const detail::KernelPlanes in = kernelPlanes(g, frame, screenKappa);
     std::vector<float*> u, I;
     for (std::size_t i = 0; i < out.u.size(); ++i) {
         u.push_back(out.u[i].data.data());
@@ -305,18 +411,57 @@ void shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& opt
     o.rgba = out.color.data.data();
     o.u = options.aovs ? u.data() : nullptr;
     o.intensity = options.aovs ? I.data() : nullptr;
-    if (options.smooth) {
-        const std::vector<detail::Band> bands = detail::quadBands(static_cast<std::size_t>(g.height));
-        parallelPixels(
-            bands.size(), options.threads,
-            [&](std::size_t b, std::size_t e) {
-                detail::shadeBands(in, frame, o, bands.data() + b, e - b, static_cast<std::size_t>(g.width));
-            },
-            4);
-    } else {
-        parallelPixels(g.pixelCount(), options.threads,
-                       [&](std::size_t b, std::size_t e) { detail::shadeSpan(in, frame, o, b, e); });
+    runKernel(g, in, frame, o, options, nullptr);
+}
+
+ShadedImage shade(const GBuffer& g, const FrameSet& set, const ShadeOptions& options) {
+    ShadedImage out;
+    shade(g, set, options, out);
+    return out;
+}
+
+void shade(const GBuffer& g, const FrameSet& set, const ShadeOptions& options, ShadedImage& out) {
+    PRIMSHADE_EXPECTS(!set.styles.empty(), "a FrameSet holds the top-level style");
+    shade(g, set.styles[0], options, out);  // every pixel: the background, the AOVs
+    if (set.single()) {
+        return;
     }
+    std::vector<std::uint16_t> styleOf;
+    const std::vector<std::vector<std::size_t>> rows = rowsOfStyles(g, set, styleOf);
+    std::vector<float> screenKappa;
+    ImageF scratch;
+    for (std::size_t k = 1; k < set.styles.size(); ++k) {
+        if (rows[k].empty()) {
+            continue;
+        }
+        const FrameUniforms& frame = set.styles[k];
+        checkShadeable(g, frame);
+        fit(scratch, g.width, g.height, 4);
+        const detail::KernelPlanes in = kernelPlanes(g, frame, screenKappa);
+        detail::KernelOutputs o;
+        o.rgba = scratch.data.data();
+        runKernel(g, in, frame, o, options, &rows[k]);
+        keepStyle(styleOf, k, rows[k], static_cast<std::size_t>(g.width), scratch, out.color);
+    }
+}
+
+ShadedImage shadeReference(const GBuffer& g, const FrameSet& set, const ShadeOptions& options) {
+    PRIMSHADE_EXPECTS(!set.styles.empty(), "a FrameSet holds the top-level style");
+    ShadedImage out = shadeReference(g, set.styles[0], options);
+    if (set.single()) {
+        return out;
+    }
+    std::vector<std::uint16_t> styleOf;
+    const std::vector<std::vector<std::size_t>> rows = rowsOfStyles(g, set, styleOf);
+    ShadeOptions own = options;
+    own.aovs = false;
+    for (std::size_t k = 1; k < set.styles.size(); ++k) {
+        if (!rows[k].empty()) {  // the whole image in this style, its pixels kept
+            const ShadedImage shaded = shadeReference(g, set.styles[k], own);
+            keepStyle(styleOf, k, rows[k], static_cast<std::size_t>(g.width), shaded.color, out.color);
+        }
+    }
+    return out;
 }
 
 ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
@@ -330,7 +475,9 @@ ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const S
     // Per layer u and p (u = π where not shaded), and coverage (0 where not shaded).
     std::vector<float> u(layers * count), p(layers * count), cov(count);
     const bool driven = frame.hasPixelDrivers();
-    std::vector<Surface> surfaces(driven ? count : 0);  // per-pixel layers are evaluated again below
+    // Per-pixel layers are evaluated again below, and the albedo is read there.
+    const bool keepSurfaces = driven || frame.needsAlbedo;
+    std::vector<Surface> surfaces(keepSurfaces ? count : 0);
     parallelPixels(count, options.threads, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
             const Vec3f N{g.nx[i], g.ny[i], g.nz[i]};
@@ -345,8 +492,11 @@ ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const S
                 if (frame.needsDepth) {
                     s.depth = depthDriver(frame, g.pz[i]);
                 }
+                if (g.hasAlbedo()) {
+                    s.albedo = albedoInBlendSpace(frame, Vec3f{g.cr[i], g.cg[i], g.cb[i]});
+                }
             }
-            if (driven) {
+            if (keepSurfaces) {
                 surfaces[i] = s;
             }
             PixelLayer px;
@@ -380,19 +530,23 @@ ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const S
         for (std::size_t i = b; i < e; ++i) {
             Rgba result = overBackground(frame, Rgba{}, 0.0f);
             if (cov[i] > 0.0f) {
-                float C[3] = {frame.base[0], frame.base[1], frame.base[2]};
+                const Surface& s = keepSurfaces ? surfaces[i] : Surface{};
+                float C[3];
+                compositeStart(frame, s, C);
                 PixelLayer px;
                 for (std::size_t l = 0; l < layers; ++l) {
-                    const LayerUniforms& L = layerAtPixel(frame, frame.layers[l], driven ? surfaces[i] : Surface{}, px);
+                    const LayerUniforms& L = layerAtPixel(frame, frame.layers[l], s, px);
                     const float ul = u[l * count + i], pl = p[l * count + i];
                     const float I = options.smooth ? intensitySmoothed(L, ul, wu[l * count + i]) : intensity(L, ul);
                     const Rgba k = options.smooth ? rampColorSmoothed(px.stops, L, pl, wp[l * count + i])
                                                   : rampColor(px.stops, L, pl);
                     const float a = I * k.a * L.opacity;
+                    Rgba K{k.r * L.lightColor[0], k.g * L.lightColor[1], k.b * L.lightColor[2], a};
+                    tintColor(L, s, K);
                     const auto mode = static_cast<BlendMode>(L.blend);
-                    C[0] = blendChannel(mode, C[0], k.r * L.lightColor[0], a);
-                    C[1] = blendChannel(mode, C[1], k.g * L.lightColor[1], a);
-                    C[2] = blendChannel(mode, C[2], k.b * L.lightColor[2], a);
+                    C[0] = blendChannel(mode, C[0], K.r, a);
+                    C[1] = blendChannel(mode, C[1], K.g, a);
+                    C[2] = blendChannel(mode, C[2], K.b, a);
                 }
                 result = overBackground(frame, Rgba{C[0], C[1], C[2], 1.0f}, cov[i]);
             }

@@ -48,7 +48,7 @@ constexpr std::array kLayerFields{
     GlslField{T::Int, "rampDomain", offsetof(LayerUniforms, rampDomain)},
     GlslField{T::Int, "rampKeyNext", offsetof(LayerUniforms, pad)},
     GlslField{T::Float, "rampKeyWeight", offsetof(LayerUniforms, pad) + 4},
-    GlslField{T::Int, "pad0", offsetof(LayerUniforms, pad) + 8},
+    GlslField{T::Float, "tint", offsetof(LayerUniforms, tint)},
 };
 
 constexpr std::array kStopFields{

@@ -14,7 +14,8 @@ add_library(primshade_image
 add_library(primshade::image ALIAS primshade_image)
 set_target_properties(primshade_image PROPERTIES EXPORT_NAME image OUTPUT_NAME primshade_image POSITION_INDEPENDENT_CODE ON)
 target_include_directories(primshade_image PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(primshade_image PUBLIC primshade_core PRIVATE OpenEXR::OpenEXR TBB::tbb PNG::PNG PkgConfig::STB)
+target_link_libraries(primshade_image PUBLIC primshade_core PRIVATE OpenEXR::OpenEXR TBB::tbb PNG::PNG PkgConfig::STB
+                                                            nlohmann_json::nlohmann_json)
 primshade_warnings(primshade_image)
 install(TARGETS primshade_image EXPORT primshadeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

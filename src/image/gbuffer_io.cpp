@@ -23,11 +23,13 @@
 #include <ImfPartType.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
+#include <ImfStringVectorAttribute.h>
 #include <ImfVecAttribute.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/task_group.h>
+#include <nlohmann/json.hpp>
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
@@ -65,7 +67,7 @@ struct PlaneRef {
     std::vector<float> GBuffer::*member;
 };
 
-constexpr std::array<PlaneRef, 11> kPlanes{{
+constexpr std::array<PlaneRef, 15> kPlanes{{
     {"N.X", "normal.pfm", 0, &GBuffer::nx},
     {"N.Y", "normal.pfm", 1, &GBuffer::ny},
     {"N.Z", "normal.pfm", 2, &GBuffer::nz},
@@ -77,7 +79,14 @@ constexpr std::array<PlaneRef, 11> kPlanes{{
     {"T.Z", "tangent.pfm", 2, &GBuffer::tz},
     {"K", "curvature.pfm", 0, &GBuffer::k},
     {"A", "coverage.pfm", 0, &GBuffer::a},
+    {"C.R", "albedo.pfm", 0, &GBuffer::cr},
+    {"C.G", "albedo.pfm", 1, &GBuffer::cg},
+    {"C.B", "albedo.pfm", 2, &GBuffer::cb},
+    {"M", "material.pfm", 0, &GBuffer::m},
 }};
+// The first plane of each three-plane group (position, tangent, albedo: all three or none).
+constexpr std::array<std::size_t, 3> kTriples{3, 6, 11};
+constexpr std::array<const char*, 3> kTripleNames{"position", "tangent", "albedo"};
 
 // The PFM folder's files: name, channels, first plane index in kPlanes, required.
 struct PfmFile {
@@ -86,13 +95,18 @@ struct PfmFile {
     int firstPlane;
     bool required;
 };
-constexpr std::array<PfmFile, 5> kPfmFiles{{
+constexpr std::array<PfmFile, 7> kPfmFiles{{
     {"normal.pfm", 3, 0, true},
     {"position.pfm", 3, 3, false},
     {"tangent.pfm", 3, 6, false},
     {"curvature.pfm", 1, 9, false},
     {"coverage.pfm", 1, 10, false},
+    {"albedo.pfm", 3, 11, false},
+    {"material.pfm", 1, 14, false},
 }};
+// The material names of a PFM folder (SPEC §4c): a JSON array of strings.
+constexpr const char* kMaterialsFile = "materials.json";
+constexpr const char* kAttrMaterials = "primshade:materials";
 
 void checkSize(std::int64_t w, std::int64_t h, const std::string& name) {
     if (w <= 0 || h <= 0) {
@@ -149,7 +163,10 @@ void checkPlausibleSize(const Imf::Header& h, std::int64_t w, std::int64_t hh, s
 
 // ---- validation -----------------------------------------------------------------------
 
-enum class Problem { None, CoverageRange, NonFiniteN, NonFiniteP, NonFiniteT, NonFiniteK, ZeroP };
+enum class Problem { None, CoverageRange, NonFiniteN, NonFiniteP, NonFiniteT, NonFiniteK, ZeroP, NonFiniteC, BadM };
+
+// A material index: an integer as a float, exactly representable (|M| <= 2^24).
+bool integralIndex(float m) { return std::isfinite(m) && std::trunc(m) == m && std::abs(m) <= 16777216.0f; }
 
 bool finite3(float x, float y, float z) { return std::isfinite(x) && std::isfinite(y) && std::isfinite(z); }
 
@@ -198,10 +215,30 @@ Problem checkPixel(const GBuffer& g, std::size_t i, bool perspective) {
     if (g.hasCurvature() && !std::isfinite(g.k[i])) {
         return Problem::NonFiniteK;
     }
+    if (g.hasAlbedo() && !finite3(g.cr[i], g.cg[i], g.cb[i])) {
+        return Problem::NonFiniteC;
+    }
+    if (g.hasMaterial() && !integralIndex(g.m[i])) {
+        return Problem::BadM;
+    }
     return Problem::None;
 }
 
+void checkMaterialNames(const std::vector<std::string>& names, const std::string& name) {
+    if (names.size() > limits::kMaxMaterials) {
+        throw Error(name + ": names " + std::to_string(names.size()) + " materials, more than the limit of " +
+                    std::to_string(limits::kMaxMaterials) + " (docs/LIMITS.md)");
+    }
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        if (names[i].size() > limits::kMaxNameLength) {
+            throw Error(name + ": material name " + std::to_string(i) + " is " + std::to_string(names[i].size()) +
+                        " bytes long, more than the limit of " + std::to_string(limits::kMaxNameLength));
+        }
+    }
+}
+
 void validate(const GBuffer& g, const std::string& name) {
+    checkMaterialNames(g.materials, name);
     const std::size_t n = g.pixelCount();
     if (g.projection && *g.projection == Projection::Perspective && !g.hasPosition()) {
         throw Error(name + ": projection is perspective but there is no position (P)");
@@ -240,6 +277,11 @@ void validate(const GBuffer& g, const std::string& name) {
             throw Error(where + "tangent T = " + vec(g.tx, g.ty, g.tz) + " is not finite in a covered pixel");
         case Problem::NonFiniteK:
             throw Error(where + "curvature K = " + num(g.k[first]) + " is not finite in a covered pixel");
+        case Problem::NonFiniteC:
+            throw Error(where + "albedo C = " + vec(g.cr, g.cg, g.cb) + " is not finite in a covered pixel");
+        case Problem::BadM:
+            throw Error(where + "material index M = " + num(g.m[first]) +
+                        " is not an integer (|M| <= 2^24) in a covered pixel");
         case Problem::ZeroP:
             throw Error(where + "position P = " + vec(g.px, g.py, g.pz) +
                         " is at the camera (|P| < 1e-12) in a perspective G-buffer");
@@ -248,6 +290,46 @@ void validate(const GBuffer& g, const std::string& name) {
 }
 
 // ---- PFM folder -----------------------------------------------------------------------
+
+// materials.json: a JSON array of strings (none when the file is absent).
+std::vector<std::string> readMaterialNames(const fs::path& file) {
+    std::error_code ec;
+    if (!fs::exists(file, ec)) {
+        return {};
+    }
+    const std::string name = file.string();
+    const std::string text = readFileLimited(file, limits::kMaxStyleFileBytes);
+    nlohmann::json value;
+    try {
+        value = nlohmann::json::parse(text);
+    } catch (const std::exception& e) {
+        throw Error(name + ": not JSON: " + detail::firstLine(e.what()));
+    }
+    if (!value.is_array()) {
+        throw Error(name + ": expected a JSON array of material names (strings)");
+    }
+    if (value.size() > limits::kMaxMaterials) {
+        throw Error(name + ": names " + std::to_string(value.size()) + " materials, more than the limit of " +
+                    std::to_string(limits::kMaxMaterials) + " (docs/LIMITS.md)");
+    }
+    std::vector<std::string> names;
+    names.reserve(value.size());
+    for (std::size_t i = 0; i < value.size(); ++i) {
+        if (!value[i].is_string()) {
+            throw Error(name + ": element " + std::to_string(i) + " is not a string (material names are strings)");
+        }
+        names.push_back(value[i].get<std::string>());
+    }
+    return names;
+}
+
+std::string materialNamesJson(const std::vector<std::string>& names) {
+    nlohmann::json value = nlohmann::json::array();
+    for (const std::string& n : names) {
+        value.push_back(n);
+    }
+    return value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
 
 GBuffer readPfmFolder(const fs::path& folder) {
     const std::string name = folder.string();
@@ -261,8 +343,8 @@ GBuffer readPfmFolder(const fs::path& folder) {
             if (!fs::exists(file, ec)) {
                 if (kPfmFiles[f].required) {
                     throw Error(name + ": no " + kPfmFiles[f].name +
-                                " (a PFM G-buffer folder needs normal.pfm; position, tangent, curvature and "
-                                "coverage.pfm are optional)");
+                                " (a PFM G-buffer folder needs normal.pfm; position, tangent, curvature, "
+                                "coverage, albedo and material.pfm and materials.json are optional)");
                 }
                 continue;
             }
@@ -306,6 +388,7 @@ GBuffer readPfmFolder(const fs::path& folder) {
                 std::move(img.planes[static_cast<std::size_t>(c)]);
         }
     }
+    g.materials = readMaterialNames(folder / kMaterialsFile);
     validate(g, name);
     return g;
 }
@@ -370,6 +453,11 @@ void readAttributes(const Imf::Header& h, GBuffer& g, const std::string& name) {
         g.depthRange = std::array<double, 2>{d->value().x, d->value().y};
     } else if (h.find(kAttrDepthRange) != h.end()) {
         throw Error(wrongType(name, kAttrDepthRange, h, "v2f"));
+    }
+    if (const auto* m = h.findTypedAttribute<Imf::StringVectorAttribute>(kAttrMaterials)) {
+        g.materials = m->value();
+    } else if (h.find(kAttrMaterials) != h.end()) {
+        throw Error(wrongType(name, kAttrMaterials, h, "stringvector"));
     }
 }
 
@@ -440,7 +528,8 @@ GBuffer readExrGBuffer(const fs::path& path, const GBufferReadOptions& options) 
             throw Error(name + ": no normal: channel" + (missing.size() > 3 ? "s " : " ") + missing +
                         " missing (N.X N.Y N.Z are required)");
         }
-        for (std::size_t p0 : {std::size_t{3}, std::size_t{6}}) {
+        for (std::size_t t = 0; t < kTriples.size(); ++t) {
+            const std::size_t p0 = kTriples[t];
             const int count = int{present[p0]} + int{present[p0 + 1]} + int{present[p0 + 2]};
             if (count != 0 && count != 3) {
                 std::string have;
@@ -450,9 +539,8 @@ GBuffer readExrGBuffer(const fs::path& path, const GBufferReadOptions& options) 
                         have += kPlanes[p].exrName;
                     }
                 }
-                throw Error(name + ": partial " + (p0 == 3 ? "position" : "tangent") + ": has " + have + ", needs " +
-                            kPlanes[p0].exrName + " " + kPlanes[p0 + 1].exrName + " " + kPlanes[p0 + 2].exrName +
-                            " or none");
+                throw Error(name + ": partial " + kTripleNames[t] + ": has " + have + ", needs " + kPlanes[p0].exrName +
+                            " " + kPlanes[p0 + 1].exrName + " " + kPlanes[p0 + 2].exrName + " or none");
             }
         }
 
@@ -497,9 +585,10 @@ void checkWritable(const GBuffer& g, const std::string& name) {
         }
     }
     for (const auto& [a, b, c] :
-         {std::array{&GBuffer::px, &GBuffer::py, &GBuffer::pz}, std::array{&GBuffer::tx, &GBuffer::ty, &GBuffer::tz}}) {
+         {std::array{&GBuffer::px, &GBuffer::py, &GBuffer::pz}, std::array{&GBuffer::tx, &GBuffer::ty, &GBuffer::tz},
+          std::array{&GBuffer::cr, &GBuffer::cg, &GBuffer::cb}}) {
         if ((g.*a).empty() != (g.*b).empty() || (g.*a).empty() != (g.*c).empty()) {
-            throw Error(name + ": G-buffer has a partial position or tangent (all three planes or none)");
+            throw Error(name + ": G-buffer has a partial position, tangent or albedo (all three planes or none)");
         }
     }
 }
@@ -562,6 +651,9 @@ Imf::Header gbufferHeader(const GBuffer& g, int width, int height, const ExrWrit
     if (g.depthRange) {
         header.insert(kAttrDepthRange, Imf::V2fAttribute(Imath::V2f(static_cast<float>((*g.depthRange)[0]),
                                                                     static_cast<float>((*g.depthRange)[1]))));
+    }
+    if (!g.materials.empty()) {
+        header.insert(kAttrMaterials, Imf::StringVectorAttribute(g.materials));
     }
     return header;
 }
@@ -658,6 +750,10 @@ void writeGBufferPfm(const fs::path& folder, const GBuffer& g) {
             temporaries[f] = outputs.add(folder / kPfmFiles[f].name);
         }
     }
+    if (!g.materials.empty()) {
+        const fs::path names = outputs.add(folder / kMaterialsFile);
+        writeFileAtomic(names, materialNamesJson(g.materials));
+    }
     std::array<std::exception_ptr, kPfmFiles.size()> errors;
     tbb::parallel_for(std::size_t{0}, kPfmFiles.size(), [&](std::size_t f) {
         if (temporaries[f].empty()) {
@@ -691,6 +787,9 @@ void writeGBufferPfm(const fs::path& folder, const GBuffer& g) {
         if (temporaries[f].empty()) {
             fs::remove(folder / kPfmFiles[f].name, ec);  // a stale plane from an older G-buffer
         }
+    }
+    if (g.materials.empty()) {
+        fs::remove(folder / kMaterialsFile, ec);
     }
 }
 

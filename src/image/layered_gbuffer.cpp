@@ -145,7 +145,7 @@ void readLayeredExr(Imf::MultiPartInputFile& file, const Imf::Header& header, co
         const std::string& key = entry.first;
         if (std::find(kGBufferChannelKeys.begin(), kGBufferChannelKeys.end(), key) == kGBufferChannelKeys.end()) {
             throw Error(name + ": unknown channel key \"" + key.substr(0, 32) +
-                        "\" (layer, normal, position, tangent, coverage, curvature)");
+                        "\" (layer, normal, position, tangent, coverage, curvature, albedo, material)");
         }
     }
     const auto mapped = [&](const char* key) -> std::optional<std::string> {
@@ -195,6 +195,8 @@ void readLayeredExr(Imf::MultiPartInputFile& file, const Imf::Header& header, co
     const auto tangent = vector("tangent", "Tangent");
     const auto coverage = scalar("coverage", "Combined.A");
     const auto curvature = scalar("curvature", "Curvature");
+    const auto albedo = vector("albedo", "DiffCol");      // Blender's Diffuse Color pass
+    const auto material = scalar("material", "IndexMA");  // Blender's Material Index pass
 
     // The camera: Blender writes none; the add-on adds OpenEXR's worldToCamera.
     const std::optional<Mat4d> camera = options.worldToCamera ? options.worldToCamera : g.worldToCamera;
@@ -216,14 +218,14 @@ void readLayeredExr(Imf::MultiPartInputFile& file, const Imf::Header& header, co
     const Imath::Box2i& dw = header.dataWindow();
     Imf::FrameBuffer fb;
     std::vector<std::vector<float>> planes;
-    planes.reserve(11);
+    planes.reserve(15);
     const auto plane = [&](const std::string& c) -> std::vector<float>& {
         checkChannel(channels, c, name);
         planes.emplace_back(n, 0.0f);
         fb.insert(c, Imf::Slice::Make(Imf::FLOAT, planes.back().data(), dw));
         return planes.back();
     };
-    std::array<std::vector<float>*, 3> N{}, P{}, T{};
+    std::array<std::vector<float>*, 3> N{}, P{}, T{}, C{};
     for (std::size_t i = 0; i < 3; ++i) {
         N[i] = &plane((*normal)[i]);
         if (position) {
@@ -232,9 +234,13 @@ void readLayeredExr(Imf::MultiPartInputFile& file, const Imf::Header& header, co
         if (tangent) {
             T[i] = &plane((*tangent)[i]);
         }
+        if (albedo) {
+            C[i] = &plane((*albedo)[i]);
+        }
     }
     std::vector<float>* A = coverage ? &plane(*coverage) : nullptr;
     std::vector<float>* K = curvature ? &plane(*curvature) : nullptr;
+    std::vector<float>* MA = material ? &plane(*material) : nullptr;
     Imf::InputPart part(file, 0);
     part.setFrameBuffer(fb);
     part.readPixels(dw.min.y, dw.max.y);
@@ -264,6 +270,14 @@ void readLayeredExr(Imf::MultiPartInputFile& file, const Imf::Header& header, co
     }
     if (K != nullptr) {
         g.k.assign(n, 0.0f);
+    }
+    if (albedo) {
+        g.cr.assign(n, 1.0f);
+        g.cg.assign(n, 1.0f);
+        g.cb.assign(n, 1.0f);
+    }
+    if (MA != nullptr) {
+        g.m.assign(n, 0.0f);
     }
     std::vector<unsigned char> missingP(position ? n : 0, 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -311,6 +325,15 @@ void readLayeredExr(Imf::MultiPartInputFile& file, const Imf::Header& header, co
             if (K != nullptr) {
                 // A filtered AOV is premultiplied by coverage.
                 g.k[i] = A != nullptr && a > 0.0f ? (*K)[i] / a : (*K)[i];
+            }
+            if (albedo) {  // DiffCol is filtered too
+                const float scale = A != nullptr && a > 0.0f ? 1.0f / a : 1.0f;
+                g.cr[i] = (*C[0])[i] * scale;
+                g.cg[i] = (*C[1])[i] * scale;
+                g.cb[i] = (*C[2])[i] * scale;
+            }
+            if (MA != nullptr) {  // an index pass: the nearest integer (NaN stays to be refused)
+                g.m[i] = std::nearbyint((*MA)[i]);
             }
         }
     });

@@ -38,7 +38,7 @@ constexpr const char* kTemplate = R"({
   "background": "#ffffff",
   "blend_space": "srgb", "curvature": {"source": "object", "scale": 1}, "depth_range": [0, 10],
   "layers": [
-    {"name": "a", "enabled": true, "blend": "over", "opacity": 1,
+    {"name": "a", "enabled": true, "blend": "over", "opacity": 1, "tint": 0,
      "light": {"direction": [0, 0, 1], "space": "world", "color": "#ffffff", "anchor": {"point": [0, 0, 0], "normal": [0, 1, 0], "tangent": [1, 0, 0]}},
      "specularity": 0, "extent": 0, "cutoff": 90, "falloff": 45, "anisotropy": 0, "enhancement": 0,
      "transition": 1,
@@ -48,7 +48,12 @@ constexpr const char* kTemplate = R"({
      "cutoff": {"driver": "time", "keys": [[0, 90], [1, 45]], "interpolation": "linear"},
      "ramp": {"driver": "time", "interpolation": "linear",
               "keys": [[0, {"stops": [{"pos": 0, "color": "#000000"}]}], [1, {"stops": [{"pos": 0, "color": "#ffffff"}]}]]}}
-  ]
+  ],
+  "materials": {
+    "Hair*": {"primshade_style": 1, "name": "hair", "description": "per material", "base": "material",
+              "curvature": {"source": "object", "scale": 1}, "depth_range": [0, 10],
+              "layers": [{"light": {"direction": [0, 1, 0]}, "tint": 1}]}
+  }
 })";
 
 // Where each schema object occurs in the template (JSON pointers).
@@ -63,6 +68,7 @@ const std::map<SchemaObject, std::vector<std::string>>& instances() {
         {SchemaObject::Ramp, {"/layers/0/ramp", "/layers/1/ramp/keys/0/1"}},
         {SchemaObject::KeyedRamp, {"/layers/1/ramp"}},
         {SchemaObject::Stop, {"/layers/0/ramp/stops/0", "/layers/1/ramp/keys/0/1/stops/0"}},
+        {SchemaObject::MaterialStyle, {"/materials/Hair*"}},
     };
     return map;
 }
@@ -205,9 +211,9 @@ std::string layerWith(const std::string& key, const std::string& value) {
 }
 
 TEST(LayerSchema, LayerKeysAreTheRowsInTheFilesOrder) {
-    const std::vector<std::string> expected{"name",        "enabled",    "blend",  "opacity", "light",
-                                            "specularity", "extent",     "cutoff", "falloff", "anisotropy",
-                                            "enhancement", "transition", "ramp"};
+    const std::vector<std::string> expected{"name",       "enabled",     "blend",      "opacity", "tint",
+                                            "light",      "specularity", "extent",     "cutoff",  "falloff",
+                                            "anisotropy", "enhancement", "transition", "ramp"};
     const auto keys = schemaKeys(SchemaObject::Layer);
     EXPECT_EQ(std::vector<std::string>(keys.begin(), keys.end()), expected);
     Layer layer;

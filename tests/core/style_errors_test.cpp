@@ -205,7 +205,7 @@ TEST(StyleErrors, UnknownKeySuggestsTheClosest) {
 TEST(StyleErrors, UnknownKeyFarFromAnyKnownListsThem) {
     EXPECT_ONLY_ERROR(topStyle(R"("zzzzzz": 1)"),
                       "$: unknown key \"zzzzzz\" (known keys: primshade_style, name, description, base, background, "
-                      "blend_space, curvature, depth_range, layers)");
+                      "blend_space, curvature, depth_range, layers, materials)");
     EXPECT_STYLE_ERROR(layerStyle(R"("light": {"direction": [0, 0, 1], "anchor": {"pt": [0, 0, 0]}})"),
                        "layers[0].light.anchor: unknown key \"pt\" (known keys: point, normal, tangent)");
 }
@@ -434,17 +434,23 @@ TEST(LightErrors, Anchor) {
 
 TEST(ColorErrors, BadStrings) {
     const std::string expected = " is not a colour (expected \"#rrggbb\" or [r, g, b] in [0, 1])";
-    for (const std::string bad :
-         {"#12345g", "#123", "123456", "#1234567", "#-12345", "# 12345", "#+12345", "red", "", "#0x1234"}) {
-        EXPECT_ONLY_ERROR(topStyle("\"base\": \"" + bad + "\""), "base: \"" + bad + "\"" + expected);
+    const std::string expectedBase = " is not a colour (expected \"#rrggbb\", [r, g, b] in [0, 1] or \"material\")";
+    for (const std::string bad : {"#12345g", "#123", "123456", "#1234567", "#-12345", "# 12345", "#+12345", "red", "",
+                                  "#0x1234", "Material", "materials"}) {
+        EXPECT_ONLY_ERROR(topStyle("\"base\": \"" + bad + "\""), "base: \"" + bad + "\"" + expectedBase);
     }
     EXPECT_ONLY_ERROR(layerStyle(R"("light": {"direction": [0, 0, 1], "color": "#12345g"})"),
                       "layers[0].light.color: \"#12345g\"" + expected);
     EXPECT_ONLY_ERROR(
         topStyle(R"("background": "none")"),
         "background: \"none\" is not a colour (expected \"#rrggbb\", [r, g, b] in [0, 1] or \"transparent\")");
-    EXPECT_ONLY_ERROR(topStyle(R"("base": "transparent")"), "base: \"transparent\"" + expected);  // only the background
-    EXPECT_ONLY_ERROR(topStyle(R"("base": 7)"), "base: expected a colour (\"#rrggbb\" or [r, g, b]), got a number");
+    EXPECT_ONLY_ERROR(topStyle(R"("base": "transparent")"),
+                      "base: \"transparent\"" + expectedBase);  // the background's
+    EXPECT_ONLY_ERROR(topStyle(R"("base": 7)"),
+                      "base: expected a colour (\"#rrggbb\", [r, g, b] or \"material\"), got a number");
+    EXPECT_ONLY_ERROR(topStyle(R"("background": "material")"),
+                      "background: \"material\" is not a colour (expected \"#rrggbb\", [r, g, b] in [0, 1] or "
+                      "\"transparent\")");  // only the base
 }
 
 TEST(ColorErrors, ComponentsOutsideUnitRange) {

@@ -123,6 +123,7 @@ struct NumericField {
 
 inline const std::vector<NumericField> kNumericFields{
     {"opacity", 0, 1, &Layer::opacity},
+    {"tint", 0, 1, &Layer::tint},
     {"specularity", 0, 1, &Layer::specularity},
     {"extent", -180, 180, &Layer::extent},
     {"cutoff", 0.01, 180, &Layer::cutoff},

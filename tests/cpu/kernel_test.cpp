@@ -36,6 +36,7 @@ FrameUniforms throughLanes(const FrameUniforms& frame) {
             {CurveTarget::Enhancement, L.enhancement},
             {CurveTarget::Transition, L.transition},
             {CurveTarget::Opacity, L.opacity},
+            {CurveTarget::Tint, L.tint},  // a driven tint reads the albedo (1 here: a weight of exactly 1)
             {CurveTarget::Ramp, 0.0f},
         };
         L.curveOffset = static_cast<std::int32_t>(out.curves.size());
@@ -53,6 +54,7 @@ FrameUniforms throughLanes(const FrameUniforms& frame) {
         }
     }
     out.needsFacing = true;
+    out.needsAlbedo = true;
     return out;
 }
 

@@ -473,7 +473,7 @@ TEST(GBufferIo, WriteRejectsInconsistentGBuffers) {
     EXPECT_ERROR_CONTAINS(writeGBufferExr(dir / "a.exr", g), "plane K holds 3 values, expected 16");
     g = makeGBuffer(4, 4);
     g.pz.clear();
-    EXPECT_ERROR_CONTAINS(writeGBufferPfm(dir / "gb", g), "partial position or tangent");
+    EXPECT_ERROR_CONTAINS(writeGBufferPfm(dir / "gb", g), "partial position, tangent or albedo");
     EXPECT_ERROR_CONTAINS(writeGBufferExr(dir / "b.exr", GBuffer{}), "empty");
 }
 

@@ -8,9 +8,11 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "primshade/core/layer_schema.hpp"
@@ -56,10 +58,12 @@ struct LayerUniforms {
     std::int32_t curveCount;
     float falloff;            // f, radians (per-pixel γ where c or f is driven)
     std::int32_t rampDomain;  // RampDomain (per-pixel 1/c where c is driven)
-    std::int32_t pad[3];      // to 128 bytes (the GLSL prelude keeps its per-pixel scratch here)
+    std::int32_t pad[2];      // the GLSL prelude keeps its per-pixel scratch here
+    float tint;               // t of SPEC §4c, [0, 1]: K.rgb *= (1 - t) + t a; 0 = untinted
     bool operator==(const LayerUniforms&) const = default;
 };
 static_assert(sizeof(LayerUniforms) == 128);
+static_assert(offsetof(LayerUniforms, tint) == 124);
 
 // The per-pixel drivers of SPEC §6 (CurveUniform::driver).
 enum class PixelDriver : std::int32_t { Depth, Facing };
@@ -92,11 +96,14 @@ struct FrameUniforms {
     std::int32_t transparent;      // 1 when the background is transparent
     std::int32_t curvatureSource;  // CurvatureSource
     float curvatureScale;
+    // SPEC §4c: 1 when the composite starts from the albedo ("base": "material"), else 0.
+    std::int32_t baseFromAlbedo = 0;
     // SPEC §6 depth = clamp((-P.z - depthNear) * depthScale, 0, 1), depthScale = 1/(far - near).
     float depthNear = 0;
     float depthScale = 0;
     bool needsDepth = false;             // some layer has a depth-driven curve (needs P)
     bool needsFacing = false;            // some layer has a facing-driven curve
+    bool needsAlbedo = false;            // baseFromAlbedo, or some layer's tint may be != 0 (SPEC §4c)
     std::vector<LayerUniforms> layers;   // enabled layers only, bottom first
     std::vector<RampStopUniform> stops;  // every layer's stops, concatenated
     std::vector<CurveUniform> curves;    // every layer's per-pixel curves, concatenated
@@ -132,6 +139,27 @@ struct FrameContext {
     std::function<std::optional<AnchorSample>(const Vec3d& objectPoint, const Vec3d& viewPoint)> anchorSurface;
     double worldLightTurnDeg = 0;  // world-space lights turned about world +Y, degrees (render --light-orbit)
 };
+
+// SPEC §4c: a style with per-material styles, resolved for one frame and one G-buffer's
+// material names. styles[0] is the top-level style (background, blend space, AOVs and every
+// pixel whose material has no style of its own); styles[k > 0] the material styles that
+// some material uses, resolved with the top-level blend space and background.
+struct FrameSet {
+    std::vector<FrameUniforms> styles;          // at least one
+    std::vector<std::int32_t> styleOfMaterial;  // per material index: an index into styles
+    // The style index of material index `material` (0 outside styleOfMaterial).
+    std::size_t styleFor(int material) const {
+        return material >= 0 && static_cast<std::size_t>(material) < styleOfMaterial.size()
+                   ? static_cast<std::size_t>(styleOfMaterial[static_cast<std::size_t>(material)])
+                   : 0;
+    }
+    bool single() const { return styles.size() == 1; }
+};
+
+// Resolves `style` and its per-material styles (Style::materials, matched against
+// `materialNames` by materialStyleFor) for one frame. Errors as resolveFrame's, a material
+// style's prefixed with "materials.GLOB.".
+FrameSet resolveFrames(const Style& style, const std::vector<std::string>& materialNames, const FrameContext& ctx);
 
 // Resolves `style` for one frame. Per-frame drivers (time, distance, light_facing) are
 // evaluated here; per-pixel ones (depth, facing) become FrameUniforms::curves. Anchored

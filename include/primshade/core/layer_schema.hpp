@@ -29,9 +29,10 @@ enum class LayerParamId : std::int32_t {
     Anisotropy,
     Enhancement,
     Transition,
-    Opacity
+    Opacity,
+    Tint,
 };
-inline constexpr std::size_t kLayerParamCount = 8;
+inline constexpr std::size_t kLayerParamCount = 9;
 
 // What a per-pixel curve drives (CurveUniform::target, frame.hpp): a parameter, in
 // LayerParamId's order, or the layer's keyed ramp.
@@ -44,6 +45,7 @@ enum class CurveTarget : std::int32_t {
     Enhancement,
     Transition,
     Opacity,
+    Tint,
     Ramp,  // the keys' y are unused; key k selects the layer's k-th key ramp
 };
 
@@ -59,7 +61,7 @@ struct LayerParamInfo {
     double toUniform;    // file unit to LayerUniforms' (radians for angles)
     CurveTarget target;  // what a per-pixel curve of it drives
     Param Layer::*member;
-    bool primitive;    // a SPEC §2 parameter (the file lists it after "light"); false: opacity
+    bool primitive;    // a SPEC §2 parameter (the file lists it after "light"); false: opacity, tint
     const char* help;  // a tooltip in an artist's words
 };
 
@@ -95,6 +97,9 @@ inline constexpr std::array<LayerParamInfo, kLayerParamCount> kLayerParams{{
      "gentle curvature; small values need strong curvature. See the shape info."},
     {LayerParamId::Opacity, "opacity", "", "opacity", "", 0, 1, 1, CurveTarget::Opacity, &Layer::opacity, false,
      "How much of this layer shows over the layers below it (0: none)."},
+    {LayerParamId::Tint, "tint", "t", "tint", "", 0, 1, 1, CurveTarget::Tint, &Layer::tint, false,
+     "How much the model's own colour (its texture, vertex colours, material colour)\n"
+     "tints this layer's colour: 0 ignores it, 1 multiplies the colour by it."},
 }};
 
 static_assert(

@@ -27,6 +27,9 @@
 //                                                                              shadeLayerSmoothed
 // composite, output     compositeLayers,      ShadeSpan, shadeOneBand,         compositeLayers,
 //                       overBackground        storeOutputV (kernel_bands.cpp)  overBackground
+// §4c albedo a          albedoInBlendSpace    prepareChunk (linearToSrgbV)     (assets: GL side)
+// §4c base, tint        compositeStart,       startCompositeV, blendLayerV     (assets: GL side)
+//                       tintColor
 //
 // Where they may differ (the tests bound each difference):
 // (1) GLSL evaluates μ tanh(κχ) always; here and in the kernel μ = 0 skips it (it adds 0).
@@ -50,6 +53,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "primshade/core/color.hpp"
 #include "primshade/core/frame.hpp"
 #include "primshade/core/limits.hpp"
 
@@ -96,8 +100,21 @@ struct Surface {
     Vec3f t;
     Vec3f b;
     float kappa = 0;
-    float depth = 0;  // SPEC §6 depth driver value in [0, 1] (set where FrameUniforms::needsDepth)
+    float depth = 0;                 // SPEC §6 depth driver value in [0, 1] (set where FrameUniforms::needsDepth)
+    Vec3f albedo{1.0f, 1.0f, 1.0f};  // SPEC §4c a, in the blend space (albedoInBlendSpace)
 };
+
+// SPEC §4c: the albedo a (linear RGB, as the G-buffer holds it) in the frame's blend space:
+// sRGB-encoded in the sRGB blend space (like every colour), as it is in the linear one.
+inline Vec3f albedoInBlendSpace(const FrameUniforms& F, Vec3f linear) {
+    if (static_cast<BlendSpace>(F.blendSpace) == BlendSpace::Linear) {
+        return linear;
+    }
+    return {linearToSrgb(linear.x), linearToSrgb(linear.y), linearToSrgb(linear.z)};
+}
+
+// SPEC §4c: the tint weight of one channel, (1 - t) + t a.
+inline float tintWeight(float t, float a) { return (1.0f - t) + t * a; }
 
 inline Surface makeSurface(Vec3f n, Vec3f v, Vec3f t, float kappa) {
     Surface s;
@@ -330,6 +347,7 @@ inline const LayerUniforms& layerAtPixel(const FrameUniforms& F, const LayerUnif
             case CurveTarget::Enhancement: P.enhancement = y; break;
             case CurveTarget::Transition: P.transition = y; break;
             case CurveTarget::Opacity: P.opacity = y; break;
+            case CurveTarget::Tint: P.tint = y; break;
             case CurveTarget::Ramp: break;
         }
     }
@@ -363,6 +381,24 @@ inline float blendChannel(BlendMode mode, float C, float K, float a) {
     return C;
 }
 
+// SPEC §4c: K.rgb *= (1 - t) + t a where the layer's tint t != 0 (t = 0 leaves K as it is).
+inline void tintColor(const LayerUniforms& L, const Surface& s, Rgba& K) {
+    if (L.tint != 0.0f) {
+        K.r *= tintWeight(L.tint, s.albedo.x);
+        K.g *= tintWeight(L.tint, s.albedo.y);
+        K.b *= tintWeight(L.tint, s.albedo.z);
+    }
+}
+
+// SPEC §4c: the composite's start, the base colour or ("base": "material") the albedo.
+inline void compositeStart(const FrameUniforms& F, const Surface& s, float (&C)[3]) {
+    if (F.baseFromAlbedo != 0) {
+        C[0] = s.albedo.x, C[1] = s.albedo.y, C[2] = s.albedo.z;
+    } else {
+        C[0] = F.base[0], C[1] = F.base[1], C[2] = F.base[2];
+    }
+}
+
 // One layer's sample at a shaded point.
 struct LayerSample {
     float u = kPi;        // radians
@@ -381,13 +417,15 @@ inline LayerSample shadeLayer(const FrameUniforms& F, const LayerUniforms& layer
     out.rampPos = rampPosition(L, out.u);
     const Rgba k = rampColor(px.stops, L, out.rampPos);
     out.color = {k.r * L.lightColor[0], k.g * L.lightColor[1], k.b * L.lightColor[2], out.intensity * k.a * L.opacity};
+    tintColor(L, s, out.color);
     return out;
 }
 
 // The composite C of SPEC §4 at a shaded point, in the blend space. `samples`, when not
 // null, receives one LayerSample per entry of F.layers.
 inline Rgba compositeLayers(const FrameUniforms& F, const Surface& s, LayerSample* samples = nullptr) {
-    float C[3] = {F.base[0], F.base[1], F.base[2]};
+    float C[3];
+    compositeStart(F, s, C);
     for (std::size_t i = 0; i < F.layers.size(); ++i) {
         const LayerUniforms& L = F.layers[i];
         const LayerSample ls = shadeLayer(F, L, s);

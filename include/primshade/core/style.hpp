@@ -7,6 +7,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -113,6 +114,7 @@ struct Layer {
     bool enabled = true;
     BlendMode blend = BlendMode::Over;
     Param opacity{1};  // [0, 1]
+    Param tint{0};     // t, [0, 1] (SPEC §4c): K becomes K ((1 - t) + t a), a the albedo
     Light light;
 
     // The shading primitive (SPEC §2).
@@ -155,17 +157,45 @@ struct DepthRange {
 
 inline constexpr int kStyleFormatVersion = 1;
 
+struct MaterialStyle;
+
 struct Style {
     std::string name;
     std::string description;  // one line for preset lists and galleries; may be empty
     Color base = kBlack;
+    // SPEC §4c "base": "material": the composite starts from the albedo a, and `base` is
+    // unused (the file holds "material" alone: a style read from a file has base black then,
+    // so keep it black for an exact round trip).
+    bool baseFromMaterial = false;
     Background background;
     BlendSpace blendSpace = BlendSpace::Srgb;
     CurvatureSettings curvature;
     std::optional<DepthRange> depthRange;
     std::vector<Layer> layers;  // first = bottom; at most limits::kMaxLayers
+    // SPEC §4c per-material styles, in the file's order (the first whose glob matches a
+    // material's name wins; unmatched materials use this style). At most
+    // limits::kMaxMaterials; empty in a material's own style.
+    std::vector<MaterialStyle> materials;
     bool operator==(const Style&) const = default;
 };
+
+// One entry of "materials": {"GLOB": STYLE_OR_PATH}.
+struct MaterialStyle {
+    std::string pattern;  // a glob over material names: `*` any run, `?` one character; case-sensitive
+    std::string path;     // as written, relative to the style file's folder; empty: written inline
+    // The material's style, read from `path` or inline. Its `materials` is empty; its
+    // background and blend_space are not used (the top-level style's are).
+    Style style;
+    bool operator==(const MaterialStyle&) const = default;
+};
+
+// Whether `name` matches the glob `pattern` (`*` any run of characters, `?` one byte;
+// every other byte itself, case-sensitive).
+bool materialGlobMatch(std::string_view pattern, std::string_view name);
+
+// The style of a material named `name`: the first entry of style.materials whose pattern
+// matches, or nullptr (the top-level style).
+const MaterialStyle* materialStyleFor(const Style& style, std::string_view name);
 
 // The unit light direction of a light written as a direction, or as angles evaluated at
 // the given azimuth and elevation (degrees).

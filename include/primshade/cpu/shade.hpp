@@ -61,6 +61,14 @@ ShadedImage shade(const GBuffer& gbuffer, const FrameUniforms& frame, const Shad
 void shade(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out);
 ShadedImage shadeReference(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
 
+// SPEC §4c per-material styles: each covered pixel shaded with the style of its material
+// (FrameSet::styleFor of its M, materialAt), evaluated as if the whole image had that style
+// (so SPEC §4b footprints reach across material edges); the background and the AOVs are
+// the top-level style's (styles[0]), at every pixel. One style: shade(gbuffer, styles[0]).
+ShadedImage shade(const GBuffer& gbuffer, const FrameSet& frames, const ShadeOptions& options = {});
+void shade(const GBuffer& gbuffer, const FrameSet& frames, const ShadeOptions& options, ShadedImage& out);
+ShadedImage shadeReference(const GBuffer& gbuffer, const FrameSet& frames, const ShadeOptions& options = {});
+
 // Encodings for files (SPEC §4 "Files"). Display: sRGB-encoded, straight alpha; RGB over
 // an opaque background, RGBA over a transparent one (PNG). Linear: linear light,
 // premultiplied by alpha when the background is transparent; `channels` 4 (EXR RGBA) or

@@ -30,29 +30,44 @@ struct GBuffer {
     std::vector<float> tx, ty, tz;  // tangent, any length, 0 = unknown (optional)
     std::vector<float> k;           // curvature κ, normalised (optional, 0)
     std::vector<float> a;           // coverage in [0, 1] (optional)
+    // SPEC §4c (optional): the albedo, linear RGB (absent: 1, 1, 1), and the material index,
+    // an integer as a float (absent: 0 everywhere), naming materials[index].
+    std::vector<float> cr, cg, cb;
+    std::vector<float> m;
 
     // Header attributes (EXR only).
     std::optional<Mat4d> worldToCamera;
     std::optional<Mat4d> objectToWorld;
     std::optional<Projection> projection;
     std::optional<std::array<double, 2>> depthRange;
+    // Material names by index (EXR: primshade:materials; PFM: materials.json). A pixel's
+    // index outside [0, size) names no material.
+    std::vector<std::string> materials;
 
     std::size_t pixelCount() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
-    // Every plane, required and optional, in one order (N, P, T, K, A).
-    std::array<std::vector<float>*, 11> planes() { return {&nx, &ny, &nz, &px, &py, &pz, &tx, &ty, &tz, &k, &a}; }
-    // Sets the size and gives every plane width x height zeros (the header is kept): a
-    // G-buffer about to be filled pixel by pixel (analytic shapes, read-backs).
+    // Every plane, required and optional, in one order (N, P, T, K, A, then SPEC §4c's C, M).
+    std::array<std::vector<float>*, 15> planes() {
+        return {&nx, &ny, &nz, &px, &py, &pz, &tx, &ty, &tz, &k, &a, &cr, &cg, &cb, &m};
+    }
+    // The geometry planes (N, P, T, K, A): the first kGeometryPlanes of planes().
+    static constexpr std::size_t kGeometryPlanes = 11;
+    // Sets the size and gives every geometry plane width x height zeros (the header is kept;
+    // the albedo and material planes are left as they are: fill them where the source has
+    // them): a G-buffer about to be filled pixel by pixel (analytic shapes, read-backs).
     void allocate(int w, int h) {
         width = w;
         height = h;
-        for (std::vector<float>* plane : planes()) {
-            plane->assign(pixelCount(), 0.0f);
+        const auto all = planes();
+        for (std::size_t i = 0; i < kGeometryPlanes; ++i) {
+            all[i]->assign(pixelCount(), 0.0f);
         }
     }
     bool hasPosition() const { return !px.empty(); }
     bool hasTangent() const { return !tx.empty(); }
     bool hasCurvature() const { return !k.empty(); }
     bool hasCoverage() const { return !a.empty(); }
+    bool hasAlbedo() const { return !cr.empty(); }
+    bool hasMaterial() const { return !m.empty(); }
     // Perspective unless the header says otherwise or there is no position.
     bool isPerspective() const { return projection ? *projection == Projection::Perspective : hasPosition(); }
 };
@@ -67,19 +82,31 @@ inline float coverageAt(const GBuffer& g, std::size_t i) {
     return n2 > 0.25f ? 1.0f : 0.0f;  // false for NaN: garbage normals are background
 }
 
+// The material index of pixel i (SPEC §4c): M, 0 where the plane is absent, -1 where M is
+// not a usable integer (uncovered pixels may hold anything).
+inline int materialAt(const GBuffer& g, std::size_t i) {
+    if (!g.hasMaterial()) {
+        return 0;
+    }
+    const float v = g.m[i];
+    return v >= -16777216.0f && v <= 16777216.0f ? static_cast<int>(v) : -1;  // false for NaN
+}
+
 // Whether pixel i is shaded (SPEC §4): coverage > 0 and |N| > 1e-6.
 inline bool isCovered(const GBuffer& g, std::size_t i) {
     const float n2 = g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i];
     return coverageAt(g, i) > 0.0f && n2 > 1e-12f;
 }
 
-// Reads a G-buffer: a multi-channel OpenEXR file (channels N.X N.Y N.Z, P.*, T.*, K, A;
-// HALF or FLOAT; scanline or tiled; one part) or a folder of PFM files (normal.pfm,
-// position.pfm, tangent.pfm, curvature.pfm, coverage.pfm). Checks sizes against the
+// Reads a G-buffer: a multi-channel OpenEXR file (channels N.X N.Y N.Z, P.*, T.*, K, A,
+// C.R C.G C.B, M; HALF or FLOAT; scanline or tiled; one part; material names in the
+// stringvector attribute primshade:materials) or a folder of PFM files (normal.pfm,
+// position.pfm, tangent.pfm, curvature.pfm, coverage.pfm, albedo.pfm, material.pfm, and
+// the names in materials.json, a JSON array of strings). Checks sizes against the
 // limits (limits.hpp), that every channel has one size, and that values are usable:
 // coverage (when present) in [0, 1] everywhere; in every covered pixel (isCovered, or
-// A > 0 with a non-finite N) N, P, T, K, A finite; in a perspective G-buffer |P| >= 1e-12
-// there. Uncovered pixels may hold anything (NaN included): renderers write garbage there.
+// A > 0 with a non-finite N) N, P, T, K, A, C finite and M an integer; in a perspective
+// G-buffer |P| >= 1e-12 there. Uncovered pixels may hold anything (NaN included): renderers write garbage there.
 // An absent A plane stays empty (use coverageAt). Normals are not normalised here.
 // EXR: unknown channels are ignored; UINT or subsampled channels, deep or multi-part files
 // are errors. Throws Error with one line naming the file and the cause.
@@ -90,7 +117,10 @@ GBuffer readGBuffer(const std::filesystem::path& path);
 struct GBufferReadOptions {
     // KEY -> NAME (`shade --channel KEY=NAME`). KEY: layer (the view layer, when a file has
     // several), normal, position, tangent (passes: NAME.X .Y .Z or NAME.R .G .B), coverage,
-    // curvature (a channel, or a pass of one channel, e.g. ViewLayer.Pointiness -> .X).
+    // curvature (a channel, or a pass of one channel, e.g. ViewLayer.Pointiness -> .X),
+    // albedo (a colour pass, linear; Blender's DiffCol by default, divided by coverage as a
+    // filtered pass), material (a one-channel index pass; Blender's IndexMA by default,
+    // rounded to the nearest integer).
     std::map<std::string, std::string> channels;
     // The camera: world to camera in OpenEXR's worldToCamera convention (row vectors, the
     // camera looking down +Z, x right, y up), instead of the file's worldToCamera.
@@ -99,8 +129,8 @@ struct GBufferReadOptions {
 };
 
 // The keys GBufferReadOptions::channels takes.
-inline constexpr std::array<const char*, 6> kGBufferChannelKeys{"layer",   "normal",   "position",
-                                                                "tangent", "coverage", "curvature"};
+inline constexpr std::array<const char*, 8> kGBufferChannelKeys{"layer",    "normal",    "position", "tangent",
+                                                                "coverage", "curvature", "albedo",   "material"};
 
 // readGBuffer with options. A layered file (a channel <layer>.Normal.X, or options naming
 // the normal) is read in world space and brought into view space with its camera:
@@ -120,10 +150,12 @@ void validateGBuffer(const GBuffer& gbuffer, const std::string& name);
 void writeGBufferExr(const std::filesystem::path& path, const GBuffer& gbuffer);
 void writeGBufferExr(const std::filesystem::path& path, const GBuffer& gbuffer, const ExrWriteOptions& options);
 
-// Writes a PFM folder G-buffer (every present plane) into `folder` (created if missing).
+// Writes a PFM folder G-buffer (every present plane, and materials.json when there are
+// material names) into `folder` (created if missing).
 // The files are written to temporaries and renamed together; a G-buffer file name in the
 // folder whose plane is absent (e.g. an old tangent.pfm) is removed, so reading the folder
-// back gives this G-buffer. Header attributes have no place in PFM and are not written.
+// back gives this G-buffer. Header attributes other than the material names have no place
+// in PFM and are not written.
 void writeGBufferPfm(const std::filesystem::path& folder, const GBuffer& gbuffer);
 
 }  // namespace primshade
