@@ -107,7 +107,9 @@ void runAlbedo(benchmark::State& state, int threads, bool smooth, bool materials
 void BM_ShadeSimd(benchmark::State& state) { run(state, 0, false); }
 void BM_ShadeSimdAlbedo(benchmark::State& state) { runAlbedo(state, 0, false, false); }
 void BM_ShadeSimdAlbedoSmoothOneThread(benchmark::State& state) { runAlbedo(state, 1, true, false); }
+void BM_ShadeSimdAlbedoOneThread(benchmark::State& state) { runAlbedo(state, 1, false, false); }
 void BM_ShadeSimdTwoMaterials(benchmark::State& state) { runAlbedo(state, 0, false, true); }
+void BM_ShadeSimdTwoMaterialsOneThread(benchmark::State& state) { runAlbedo(state, 1, false, true); }
 void BM_ShadeSimdDriven(benchmark::State& state) { runDriven(state, 0); }
 void BM_ShadeSimdDrivenOneThread(benchmark::State& state) { runDriven(state, 1); }
 void BM_ShadeSimdOneThread(benchmark::State& state) { run(state, 1, false); }
@@ -119,7 +121,9 @@ void BM_ShadeSimdDrivenSmoothOneThread(benchmark::State& state) { runDriven(stat
 BENCHMARK(BM_ShadeSimd)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdAlbedo)->Arg(1)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdAlbedoSmoothOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeSimdAlbedoOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdTwoMaterials)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeSimdTwoMaterialsOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdOneThread)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdDriven)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdDrivenOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -32,8 +32,7 @@ namespace {
 // per-pixel driver values of SPEC §6.
 struct BandScratch {
     std::vector<float> u, p, wu, wp, cov, depth, facing;
-    std::vector<float> albedo[3];  // SPEC §4c a in the blend space (FrameUniforms::needsAlbedo)
-    void resize(std::size_t layers, std::size_t pixels, bool needsAlbedo) {
+    void resize(std::size_t layers, std::size_t pixels) {
         u.resize(layers * pixels);
         p.resize(layers * pixels);
         wu.resize(layers * pixels);
@@ -41,9 +40,6 @@ struct BandScratch {
         cov.resize(pixels);
         depth.resize(pixels + kChunk);
         facing.resize(pixels + kChunk);
-        for (std::vector<float>& a : albedo) {
-            a.resize(needsAlbedo ? pixels + kChunk : 0);
-        }
     }
 };
 
@@ -109,11 +105,6 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
         if (frame.needsFacing) {
             std::memcpy(scratch.facing.data() + local, ch.facing, kChunk * sizeof(float));
         }
-        if (frame.needsAlbedo) {
-            for (int c = 0; c < 3; ++c) {
-                std::memcpy(scratch.albedo[c].data() + local, ch.albedo[c], kChunk * sizeof(float));
-            }
-        }
         for (std::size_t l = 0; l < layers; ++l) {
             LayerIo io;
             io.depth = frame.needsDepth ? ch.depth : nullptr;
@@ -145,10 +136,8 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
         const std::size_t count = std::min(kChunk, pixels - local);
         std::fill_n(ch.cov, kChunk, 0.0f);
         std::memcpy(ch.cov, scratch.cov.data() + local, count * sizeof(float));
-        if (frame.needsAlbedo) {
-            for (int c = 0; c < 3; ++c) {
-                std::memcpy(ch.albedo[c], scratch.albedo[c].data() + local, kChunk * sizeof(float));
-            }
+        if (frame.needsAlbedo) {  // read again (pass 1's chunk is gone)
+            prepareAlbedo(in, frame, begin + local, count, ch);
         }
         startCompositeV(frame, ch);
         for (std::size_t l = 0; l < layers; ++l) {
@@ -175,7 +164,7 @@ void ShadeBands(const KernelPlanes& in, const FrameUniforms& frame, const Kernel
     bool needTangents = false;
     const std::vector<LayerPlan> plans = planLayers(frame, needTangents);
     BandScratch scratch;
-    scratch.resize(frame.layers.size(), 2 * width, frame.needsAlbedo);
+    scratch.resize(frame.layers.size(), 2 * width);
     auto chunk = std::make_unique<Chunk>();
     const auto lanes = std::make_unique<Lanes>();
     for (std::size_t i = 0; i < bandCount; ++i) {

@@ -14,6 +14,26 @@
 HWY_BEFORE_NAMESPACE();
 namespace primshade::cpu::detail::HWY_NAMESPACE {
 
+void prepareAlbedo(const KernelPlanes& in, const FrameUniforms& frame, std::size_t start, std::size_t count,
+                   Chunk& ch) {
+    const D d;
+    const std::size_t N = hn::Lanes(d);
+    const V one = hn::Set(d, 1.0f);
+    const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
+    const float* planes[3] = {in.cr, in.cg, in.cb};
+    for (std::size_t o = 0; o < kChunk; o += N) {
+        const std::size_t rem = o < count ? std::min(N, count - o) : 0;
+        for (int c = 0; c < 3; ++c) {
+            V a = one;  // 1 where absent (and past count)
+            if (planes[c] != nullptr && rem > 0) {
+                a = loadPart(d, planes[c] + start + o, rem, 1.0f);
+                a = srgb ? linearToSrgbV(d, a) : a;
+            }
+            hn::Store(a, d, ch.albedo[c] + o);
+        }
+    }
+}
+
 void prepareChunk(const KernelPlanes& in, const FrameUniforms& frame, bool needTangents, std::size_t start,
                   std::size_t count, Chunk& ch) {
     const float curvatureScale = frame.curvatureScale;
@@ -73,19 +93,6 @@ void prepareChunk(const KernelPlanes& in, const FrameUniforms& frame, bool needT
             hn::Store(depth, d, ch.depth + o);
         }
 
-        if (frame.needsAlbedo) {  // SPEC §4c: a in the blend space; 1 where absent
-            const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
-            const float* planes[3] = {in.cr, in.cg, in.cb};
-            for (int c = 0; c < 3; ++c) {
-                V a = one;
-                if (planes[c] != nullptr && rem > 0) {
-                    a = loadPart(d, planes[c] + g, rem, 1.0f);
-                    a = srgb ? linearToSrgbV(d, a) : a;
-                }
-                hn::Store(a, d, ch.albedo[c] + o);
-            }
-        }
-
         const V k = (in.kappa != nullptr && rem > 0)
                         ? hn::Mul(loadPart(d, in.kappa + g, rem, 0.0f), hn::Set(d, curvatureScale))
                         : zero;
@@ -130,6 +137,9 @@ void prepareChunk(const KernelPlanes& in, const FrameUniforms& frame, bool needT
             hn::Store(hn::Sub(hn::Mul(nz, tx), hn::Mul(nx, tz)), d, ch.b[1] + o);
             hn::Store(hn::Sub(hn::Mul(nx, ty), hn::Mul(ny, tx)), d, ch.b[2] + o);
         }
+    }
+    if (frame.needsAlbedo) {
+        prepareAlbedo(in, frame, start, count, ch);
     }
 }
 

@@ -265,6 +265,9 @@ struct Chunk {
 // pixels [start, start + count); lanes beyond count are unshaded.
 void prepareChunk(const KernelPlanes& in, const FrameUniforms& frame, bool needTangents, std::size_t start,
                   std::size_t count, Chunk& ch);
+// SPEC §4c: the albedo of pixels [start, start + count) in the blend space (1 where the
+// G-buffer has none), into ch.albedo; prepareChunk calls it where FrameUniforms::needsAlbedo.
+void prepareAlbedo(const KernelPlanes& in, const FrameUniforms& frame, std::size_t start, std::size_t count, Chunk& ch);
 
 // ---------------------------------------------------------------------------------------
 // The parameter policies.
@@ -294,11 +297,18 @@ struct Uniform {
     bool elongated() const { return anisotropy >= 0.0f; }
     bool enhanced() const { return enhancement != 0.0f; }
     bool hardStep() const { return gamma == 0.0f; }
-    bool tinted() const { return tint != 0.0f; }
+    // SPEC §4c: an untinted static layer (t = 0) compiles without the tint; TintedUniform
+    // is the same policy with it.
+    static constexpr bool tinted() { return false; }
     template <class F>
     HWY_INLINE void withRamp(const LayerPlan& plan, const F& f) const {
         f(StaticRamp{plan});
     }
+};
+
+struct TintedUniform : Uniform {
+    using Uniform::Uniform;
+    static constexpr bool tinted() { return true; }
 };
 
 // The weight t_j toward key j + 1 of segment j, per lane: the curve is
@@ -681,14 +691,19 @@ HWY_INLINE void blendLayerV(D d, const P& L, const LayerUniforms& U, const V (&K
     const V one = hn::Set(d, 1.0f);
     const auto mode = static_cast<BlendMode>(U.blend);
     const V a = hn::Mul(hn::Mul(I, K[3]), vec(d, L.opacity));
-    const bool tinted = L.tinted();
-    const V t = vec(d, L.tint);
-    const V oneMinusT = hn::Sub(one, t);
-    for (int c = 0; c < 3; ++c) {
-        V Kc = hn::Mul(K[c], hn::Set(d, U.lightColor[c]));
-        if (tinted) {
-            Kc = hn::Mul(Kc, hn::Add(oneMinusT, hn::Mul(t, hn::Load(d, ch.albedo[c] + o))));
+    if (L.tinted()) {  // SPEC §4c; an untinted layer runs the loop below, as before tints
+        const V t = vec(d, L.tint);
+        const V oneMinusT = hn::Sub(one, t);
+        for (int c = 0; c < 3; ++c) {
+            const V w = hn::Add(oneMinusT, hn::Mul(t, hn::Load(d, ch.albedo[c] + o)));
+            const V Kc = hn::Mul(hn::Mul(K[c], hn::Set(d, U.lightColor[c])), w);
+            const V C = hn::Load(d, ch.C[c] + o);
+            hn::Store(blendChannelV(mode, C, Kc, a, one), d, ch.C[c] + o);
         }
+        return;
+    }
+    for (int c = 0; c < 3; ++c) {
+        const V Kc = hn::Mul(K[c], hn::Set(d, U.lightColor[c]));
         const V C = hn::Load(d, ch.C[c] + o);
         hn::Store(blendChannelV(mode, C, Kc, a, one), d, ch.C[c] + o);
     }
@@ -784,13 +799,23 @@ inline void shadeLayerV(P L, const LayerUniforms& U, const LayerPlan& plan, Chun
     }
 }
 
-// One layer by its policy: Uniform for a static layer, Lanes (bound here) for a driven one.
+// A tinted static layer, kept out of line so that the untinted passes inline as before.
+template <Pass kPass>
+HWY_NOINLINE void shadeTintedLayer(const LayerUniforms& layer, const LayerPlan& plan, Chunk& ch, std::size_t count,
+                                   const LayerIo& io) {
+    shadeLayerV<kPass, TintedUniform>(TintedUniform(layer), layer, plan, ch, count, io);
+}
+
+// One layer by its policy: Uniform (TintedUniform where t != 0) for a static layer, Lanes
+// (bound here) for a driven one.
 template <Pass kPass>
 inline void shadeLayer(const FrameUniforms& frame, const LayerUniforms& layer, const LayerPlan& plan, Lanes& lanes,
                        Chunk& ch, std::size_t count, const LayerIo& io) {
     if (layer.curveCount > 0) {
         lanes.bind(frame, layer, plan);
         shadeLayerV<kPass, Lanes&>(lanes, layer, plan, ch, count, io);
+    } else if (layer.tint != 0.0f) {
+        shadeTintedLayer<kPass>(layer, plan, ch, count, io);
     } else {
         shadeLayerV<kPass, Uniform>(Uniform(layer), layer, plan, ch, count, io);
     }
