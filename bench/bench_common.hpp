@@ -23,9 +23,9 @@ inline const char* styleFile(int layers) {
 inline FrameUniforms benchFrame(int layers) { return resolveFrame(loadStyle(styleFile(layers)), FrameContext{}); }
 
 // A fully covered random 1920x1080 G-buffer (perspective, tangents, curvature).
-inline const GBuffer& fullHdGBuffer() {
-    static const GBuffer g = [] {
-        GBuffer gb = test::randomGBuffer(1920, 1080, 42);
+inline const image::GBuffer& fullHdGBuffer() {
+    static const image::GBuffer g = [] {
+        image::GBuffer gb = test::randomGBuffer(1920, 1080, 42);
         std::fill(gb.a.begin(), gb.a.end(), 1.0f);  // every pixel shaded
         return gb;
     }();

@@ -30,7 +30,7 @@ BENCHMARK(BM_BadfBothGrids)->Arg(44)->Arg(110)->Unit(benchmark::kMillisecond);
 
 // The κ inspection of a 1280x720 view (false colour, the 98th-percentile bar).
 void BM_InspectCurvature(benchmark::State& state) {
-    const GBuffer g = cpu::analyticGBuffer(1280, 720);
+    const image::GBuffer g = cpu::analyticGBuffer(1280, 720);
     FrameUniforms frame{};
     frame.curvatureScale = 1.0f;
     for (auto _ : state) {

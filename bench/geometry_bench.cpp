@@ -13,7 +13,7 @@
 namespace {
 
 // The mesh as an importer hands it over: positions, indices and (optionally) UVs only.
-primshade::Mesh bare(primshade::Mesh m, bool keepUvs) {
+primshade::geometry::Mesh bare(primshade::geometry::Mesh m, bool keepUvs) {
     m.normals.clear();
     m.tangents.clear();
     m.curvature.clear();
@@ -22,12 +22,12 @@ primshade::Mesh bare(primshade::Mesh m, bool keepUvs) {
     return m;
 }
 
-void runPrepare(benchmark::State& state, const primshade::Mesh& input) {
+void runPrepare(benchmark::State& state, const primshade::geometry::Mesh& input) {
     for (auto _ : state) {
         state.PauseTiming();
-        primshade::Mesh m = input;
+        primshade::geometry::Mesh m = input;
         state.ResumeTiming();
-        primshade::prepareMesh(m);
+        primshade::geometry::prepareMesh(m);
         benchmark::DoNotOptimize(m.curvature.data());
     }
     state.counters["triangles"] = static_cast<double>(input.triangleCount());
@@ -37,56 +37,58 @@ void runPrepare(benchmark::State& state, const primshade::Mesh& input) {
 
 // 500 x 250 sphere: 249,000 triangles. No UVs: the curvature tangent field for everything.
 void BM_PrepareSphere250k(benchmark::State& state) {
-    static const primshade::Mesh input = bare(primshade::makeSphere(1.0, 500, 250), false);
+    static const primshade::geometry::Mesh input = bare(primshade::geometry::makeSphere(1.0, 500, 250), false);
     runPrepare(state, input);
 }
 BENCHMARK(BM_PrepareSphere250k)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // 3900 x 32 torus knot: 249,600 triangles, with and without UVs.
 void BM_PrepareKnot250k(benchmark::State& state) {
-    static const primshade::Mesh input = bare(primshade::makeTorusKnot(2, 3, 1.0, 0.25, 3900, 32), false);
+    static const primshade::geometry::Mesh input =
+        bare(primshade::geometry::makeTorusKnot(2, 3, 1.0, 0.25, 3900, 32), false);
     runPrepare(state, input);
 }
 BENCHMARK(BM_PrepareKnot250k)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PrepareKnot250kWithUvs(benchmark::State& state) {
-    static const primshade::Mesh input = bare(primshade::makeTorusKnot(2, 3, 1.0, 0.25, 3900, 32), true);
+    static const primshade::geometry::Mesh input =
+        bare(primshade::geometry::makeTorusKnot(2, 3, 1.0, 0.25, 3900, 32), true);
     runPrepare(state, input);
 }
 BENCHMARK(BM_PrepareKnot250kWithUvs)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The steps alone on the sphere (each builds its own welded topology).
 void BM_StepNormals(benchmark::State& state) {
-    static const primshade::Mesh input = bare(primshade::makeSphere(1.0, 500, 250), false);
-    primshade::Mesh m = input;
+    static const primshade::geometry::Mesh input = bare(primshade::geometry::makeSphere(1.0, 500, 250), false);
+    primshade::geometry::Mesh m = input;
     for (auto _ : state)
-        primshade::computeNormals(m);
+        primshade::geometry::computeNormals(m);
 }
 BENCHMARK(BM_StepNormals)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_StepCurvature(benchmark::State& state) {
-    static const primshade::Mesh input = bare(primshade::makeSphere(1.0, 500, 250), false);
-    primshade::Mesh m = input;
+    static const primshade::geometry::Mesh input = bare(primshade::geometry::makeSphere(1.0, 500, 250), false);
+    primshade::geometry::Mesh m = input;
     for (auto _ : state)
-        primshade::computeCurvature(m);
+        primshade::geometry::computeCurvature(m);
 }
 BENCHMARK(BM_StepCurvature)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_StepTangentField(benchmark::State& state) {
-    static const primshade::Mesh input = [] {
-        primshade::Mesh m = bare(primshade::makeSphere(1.0, 500, 250), false);
-        primshade::computeNormals(m);
+    static const primshade::geometry::Mesh input = [] {
+        primshade::geometry::Mesh m = bare(primshade::geometry::makeSphere(1.0, 500, 250), false);
+        primshade::geometry::computeNormals(m);
         return m;
     }();
-    primshade::Mesh m = input;
+    primshade::geometry::Mesh m = input;
     for (auto _ : state)
-        primshade::computeTangents(m);
+        primshade::geometry::computeTangents(m);
 }
 BENCHMARK(BM_StepTangentField)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_DefaultScene(benchmark::State& state) {
     for (auto _ : state)
-        benchmark::DoNotOptimize(primshade::makeDefaultScene().curvature.data());
+        benchmark::DoNotOptimize(primshade::geometry::makeDefaultScene().curvature.data());
 }
 BENCHMARK(BM_DefaultScene)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -98,11 +100,11 @@ void BM_Import(benchmark::State& state, const std::filesystem::path& path, bool 
         state.SkipWithError("assimp-testmodels is not installed");
         return;
     }
-    primshade::ImportOptions options;
+    primshade::geometry::ImportOptions options;
     options.isolate = isolate;
     std::size_t tris = 0;
     for (auto _ : state) {
-        primshade::Mesh m = primshade::importMesh(path, options);
+        primshade::geometry::Mesh m = primshade::geometry::importMesh(path, options);
         tris = m.triangleCount();
         benchmark::DoNotOptimize(m.positions.data());
     }
@@ -127,7 +129,7 @@ BENCHMARK_CAPTURE(BM_Import, duck_dae, kModels / "Collada/duck.dae", true)
 // A 249,600-triangle binary PLY (the torus knot, written here): the pipe carries ~10 MB.
 const std::filesystem::path& largePly() {
     static const std::filesystem::path path = [] {
-        const primshade::Mesh m = primshade::makeTorusKnot(2, 3, 1.0, 0.25, 3900, 32);
+        const primshade::geometry::Mesh m = primshade::geometry::makeTorusKnot(2, 3, 1.0, 0.25, 3900, 32);
         std::filesystem::path p = std::filesystem::temp_directory_path() / "primshade_bench_knot.ply";
         std::ofstream out(p, std::ios::binary);
         out << "ply\nformat binary_little_endian 1.0\nelement vertex " << m.vertexCount()

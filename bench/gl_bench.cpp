@@ -35,8 +35,8 @@ gl::Renderer& renderer() {
 }
 
 // A UV sphere with `segments` x `rings` quads (2 triangles each).
-Mesh sphere(int segments, int rings) {
-    Mesh m;
+geometry::Mesh sphere(int segments, int rings) {
+    geometry::Mesh m;
     const double pi = std::numbers::pi;
     for (int r = 0; r <= rings; ++r) {
         const double theta = pi * r / rings;
@@ -66,7 +66,7 @@ void shadePass(benchmark::State& state, bool smooth, gl::ShadingProgram kind = g
     const int layers = static_cast<int>(state.range(0));
     const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(layers)), FrameContext{});
     gl::Renderer& r = renderer();
-    static const GBuffer& g = bench::fullHdGBuffer();
+    static const image::GBuffer& g = bench::fullHdGBuffer();
     r.setGBuffer(g);
     r.setShadingProgram(kind);
     r.renderShading(frame, smooth, true);  // warm-up: compiles the program, llvmpipe its variant
@@ -88,18 +88,18 @@ void BM_GlShadeStorage(benchmark::State& state) { shadePass(state, false, gl::Sh
 void BM_GlShadeReadback(benchmark::State& state) {
     const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(8)), FrameContext{});
     gl::Renderer& r = renderer();
-    static const GBuffer& g = bench::fullHdGBuffer();
+    static const image::GBuffer& g = bench::fullHdGBuffer();
     r.setGBuffer(g);
     r.renderShading(frame, false, true);
     for (auto _ : state) {
-        ImageF img = r.readShading();
+        image::ImageF img = r.readShading();
         benchmark::DoNotOptimize(img.data.data());
     }
 }
 
 void BM_GlGBufferPass(benchmark::State& state) {
     gl::Renderer& r = renderer();
-    static const Mesh mesh = sphere(500, 250);  // 250,000 triangles
+    static const geometry::Mesh mesh = sphere(500, 250);  // 250,000 triangles
     r.setMesh(mesh);
     OrbitParams p;
     const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, 1.0}, p, 1920.0 / 1080.0);
@@ -117,7 +117,7 @@ void BM_GlGBufferPass(benchmark::State& state) {
 void BM_GlGBufferCoverage(benchmark::State& state) {
     gl::Renderer& r = renderer();
     const auto segments = static_cast<int>(state.range(1));
-    const Mesh mesh = sphere(segments, segments / 2);
+    const geometry::Mesh mesh = sphere(segments, segments / 2);
     r.setMesh(mesh);
     const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, 1.0}, OrbitParams{}, 1920.0 / 1080.0);
     const auto samples = static_cast<int>(state.range(0));
@@ -140,12 +140,12 @@ void BM_GlGBufferCoverage(benchmark::State& state) {
 
 void BM_GlGBufferReadback(benchmark::State& state) {
     gl::Renderer& r = renderer();
-    static const Mesh mesh = sphere(500, 250);
+    static const geometry::Mesh mesh = sphere(500, 250);
     r.setMesh(mesh);
     const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, 1.0}, OrbitParams{}, 1920.0 / 1080.0);
     r.renderGBuffer(cam, identityMatrix(), 1920, 1080, CurvatureSource::Object);
     for (auto _ : state) {
-        GBuffer g = r.readBackGBuffer();
+        image::GBuffer g = r.readBackGBuffer();
         benchmark::DoNotOptimize(g.nx.data());
     }
 }
@@ -156,7 +156,7 @@ void BM_GlGBufferReadback(benchmark::State& state) {
 void glCompile(benchmark::State& state, gl::ShadingProgram kind) {
     double compileMs = 0, shadeCompileMs = 0, firstPassMs = 0;
     const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(8)), FrameContext{});
-    GBuffer g = test::randomGBuffer(64, 64, 1);
+    image::GBuffer g = test::randomGBuffer(64, 64, 1);
     for (auto _ : state) {
         auto ctx = gl::Context::createHeadless();
         gl::Renderer r(*ctx);

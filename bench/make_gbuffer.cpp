@@ -19,9 +19,9 @@ int main(int argc, char** argv) {
         std::cerr << "bad size " << argv[2] << "\n";
         return 2;
     }
-    primshade::GBuffer g = primshade::test::randomGBuffer(w, h, 42);
+    primshade::image::GBuffer g = primshade::test::randomGBuffer(w, h, 42);
     std::fill(g.a.begin(), g.a.end(), 1.0f);
     g.projection.reset();
-    primshade::writeGBufferPfm(argv[1], g);
+    primshade::image::writeGBufferPfm(argv[1], g);
     return 0;
 }

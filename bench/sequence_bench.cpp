@@ -36,60 +36,60 @@ const Style& style() {
     return s;
 }
 
-RenderSettings settings720() {
-    RenderSettings s;
+render::RenderSettings settings720() {
+    render::RenderSettings s;
     s.width = 1280;
     s.height = 720;
-    s.shading = ShadingBackend::Auto;
+    s.shading = render::ShadingBackend::Auto;
     s.sequence = true;
-    s.maxBandPixels = kSequenceMaxBandPixels;  // as render --frames
+    s.maxBandPixels = render::kSequenceMaxBandPixels;  // as render --frames
     return s;
 }
 
-SceneRenderer& renderer() {
-    static SceneRenderer r;
+render::SceneRenderer& renderer() {
+    static render::SceneRenderer r;
     return r;
 }
 
 const std::filesystem::path kOut = std::filesystem::temp_directory_path() / "primshade_sequence_bench.png";
 
 void BM_ShadePlusPng(benchmark::State& state) {
-    SceneRenderer& r = renderer();
-    r.setMesh(makeDefaultScene());
-    RenderSettings s = settings720();
+    render::SceneRenderer& r = renderer();
+    r.setMesh(geometry::makeDefaultScene());
+    render::RenderSettings s = settings720();
     s.keepGBuffer = true;
-    const RenderResult once = r.render(style(), s);
-    const GBuffer& g = *once.gbuffer;
+    const render::RenderResult once = r.render(style(), s);
+    const image::GBuffer& g = *once.gbuffer;
     cpu::ShadeOptions options;
     for (auto _ : state) {
         const cpu::ShadedImage shaded = cpu::shade(g, once.frame, options);
-        writePng(kOut, cpu::encodeDisplay(shaded, once.frame));
+        image::writePng(kOut, cpu::encodeDisplay(shaded, once.frame));
     }
     std::filesystem::remove(kOut);
 }
 BENCHMARK(BM_ShadePlusPng)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_SequenceFrame(benchmark::State& state) {
-    SceneRenderer& r = renderer();
-    r.setMesh(makeDefaultScene());
-    RenderSettings s = settings720();
+    render::SceneRenderer& r = renderer();
+    r.setMesh(geometry::makeDefaultScene());
+    render::RenderSettings s = settings720();
     const OrbitParams base = s.camera;
     int frame = 0;
     // As runRenderSequence (apps/cli/sequence_cmd.cpp): frame n's PNG is encoded and written on
     // the writer thread while frame n+1 renders.
-    SequenceWriter writer;
+    render::SequenceWriter writer;
     std::future<double> writing;
     for (auto _ : state) {
-        const double t = frameTime(frame++, 24);
+        const double t = render::frameTime(frame++, 24);
         s.time = t;
-        s.camera = turntableCamera(base, t, 4);
-        s.lightTurnDeg = lightOrbitDegrees(t, 2);
-        auto result = std::make_shared<RenderResult>(r.render(style(), s));
+        s.camera = render::turntableCamera(base, t, 4);
+        s.lightTurnDeg = render::lightOrbitDegrees(t, 2);
+        auto result = std::make_shared<render::RenderResult>(r.render(style(), s));
         if (writing.valid()) {
             writing.get();
         }
         writing = writer.submit([result] {
-            writePng(kOut, cpu::encodeDisplay(result->image, result->frame));
+            image::writePng(kOut, cpu::encodeDisplay(result->image, result->frame));
             return 0.0;
         });
     }
@@ -100,31 +100,32 @@ void BM_SequenceFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_SequenceFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-const AnimatedScene& skinned() {
-    static const AnimatedScene s = importScene("/usr/share/assimp/models/FBX/animation_with_skeleton.fbx").scene;
+const geometry::AnimatedScene& skinned() {
+    static const geometry::AnimatedScene s =
+        geometry::importScene("/usr/share/assimp/models/FBX/animation_with_skeleton.fbx").scene;
     return s;
 }
 
 void BM_PosePrepared(benchmark::State& state) {
     int frame = 0;
     for (auto _ : state) {
-        benchmark::DoNotOptimize(posePrepared(skinned(), frameTime(frame++ % 20, 24)));
+        benchmark::DoNotOptimize(geometry::posePrepared(skinned(), render::frameTime(frame++ % 20, 24)));
     }
     state.counters["vertices"] = static_cast<double>(skinned().bindMesh.vertexCount());
 }
 BENCHMARK(BM_PosePrepared)->Unit(benchmark::kMillisecond);
 
 void BM_DeformingFrame(benchmark::State& state) {
-    SceneRenderer& r = renderer();
-    r.setMesh(posePrepared(skinned(), 0), animationBounds(skinned()));
-    RenderSettings s = settings720();
+    render::SceneRenderer& r = renderer();
+    r.setMesh(geometry::posePrepared(skinned(), 0), geometry::animationBounds(skinned()));
+    render::RenderSettings s = settings720();
     int frame = 0;
     for (auto _ : state) {
-        const double t = frameTime(frame++ % 20, 24);
+        const double t = render::frameTime(frame++ % 20, 24);
         s.time = t;
-        r.updateMesh(posePrepared(skinned(), t));
-        const RenderResult result = r.render(style(), s);
-        writePng(kOut, cpu::encodeDisplay(result.image, result.frame));
+        r.updateMesh(geometry::posePrepared(skinned(), t));
+        const render::RenderResult result = r.render(style(), s);
+        image::writePng(kOut, cpu::encodeDisplay(result.image, result.frame));
     }
     std::filesystem::remove(kOut);
 }

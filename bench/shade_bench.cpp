@@ -19,7 +19,7 @@ using namespace primshade;
 void run(benchmark::State& state, int threads, bool reference, bool smooth = false) {
     const int layers = static_cast<int>(state.range(0));
     const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(layers)), FrameContext{});
-    const GBuffer& g = bench::fullHdGBuffer();
+    const image::GBuffer& g = bench::fullHdGBuffer();
     cpu::ShadeOptions options;
     options.threads = threads;
     options.smooth = smooth;
@@ -45,7 +45,7 @@ void runDriven(benchmark::State& state, int threads, bool smooth = false) {
         L.opacity = Param(Curve{Driver::Depth, {{0, o}, {1, 0.3 * o}}, Interpolation::Smooth});
     }
     const FrameUniforms frame = resolveFrame(style, FrameContext{});
-    const GBuffer& g = bench::fullHdGBuffer();
+    const image::GBuffer& g = bench::fullHdGBuffer();
     cpu::ShadeOptions options;
     options.threads = threads;
     options.smooth = smooth;

@@ -46,11 +46,11 @@ int main(int argc, char** argv) {
             return 1;
         }
 
-        const GBuffer gbuffer = cpu::analyticGBuffer(480, 270);
+        const image::GBuffer gbuffer = cpu::analyticGBuffer(480, 270);
         const FrameUniforms frame = resolveFrame(style, cpu::frameContextFor(gbuffer, 0.0));
         const cpu::ShadedImage shaded = cpu::shade(gbuffer, frame);
         OutputSet out;
-        writePng(out.add(argv[1]), cpu::encodeDisplay(shaded, frame));
+        image::writePng(out.add(argv[1]), cpu::encodeDisplay(shaded, frame));
         out.commit();
         std::cout << "wrote " << argv[1] << "\n";
         return 0;

@@ -10,7 +10,7 @@
 #include "primshade/image/image.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-    primshade::setExrThreadCount(0);
+    primshade::image::setExrThreadCount(0);
     return 0;
 }
 
@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     static const std::filesystem::path file = primshade::fuzz::scratchFolder() / "g.exr";
     primshade::fuzz::writeInput(file, data, size);
     try {
-        (void)primshade::readGBuffer(file);
+        (void)primshade::image::readGBuffer(file);
     } catch (const primshade::Error&) {
     }
     return 0;

@@ -33,9 +33,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::filesystem::path file = primshade::fuzz::scratchFolder() / ("mesh" + ext);
     primshade::fuzz::writeInput(file, data + 1, size - 1);
     try {
-        primshade::ImportOptions options;
+        primshade::geometry::ImportOptions options;
         options.timeoutSeconds = 10;
-        (void)primshade::importMesh(file, options);
+        (void)primshade::geometry::importMesh(file, options);
     } catch (const primshade::Error&) {
     }
     std::error_code ec;

@@ -18,15 +18,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::filesystem::path file = folder / "normal.pfm";
     primshade::fuzz::writeInput(file, data, size);
     try {
-        (void)primshade::readPfm(file);
+        (void)primshade::image::readPfm(file);
     } catch (const primshade::Error&) {
     }
     try {
-        (void)primshade::readPfmPlanar(file);
+        (void)primshade::image::readPfmPlanar(file);
     } catch (const primshade::Error&) {
     }
     try {
-        (void)primshade::readGBuffer(folder);
+        (void)primshade::image::readGBuffer(folder);
     } catch (const primshade::Error&) {
     }
     return 0;

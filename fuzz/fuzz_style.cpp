@@ -16,7 +16,7 @@
 #include "primshade/cpu/shade.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static const primshade::GBuffer gbuffer = primshade::cpu::analyticGBuffer(8, 6);
+    static const primshade::image::GBuffer gbuffer = primshade::cpu::analyticGBuffer(8, 6);
     const std::string_view text(reinterpret_cast<const char*>(data), size);
     primshade::Style style;
     try {

@@ -11,8 +11,8 @@
 
 namespace {
 
-primshade::GBuffer tiny(int w, int h, bool allPlanes) {
-    primshade::GBuffer g;
+primshade::image::GBuffer tiny(int w, int h, bool allPlanes) {
+    primshade::image::GBuffer g;
     g.width = w;
     g.height = h;
     const std::size_t n = g.pixelCount();
@@ -43,16 +43,16 @@ int main(int argc, char** argv) {
     }
     const std::filesystem::path dir = argv[1];
     std::filesystem::create_directories(dir);
-    using primshade::ExrCompression;
-    primshade::writeGBufferExr(dir / "n_only_2x2.exr", tiny(2, 2, false));
-    primshade::GBuffer all = tiny(3, 2, true);
-    primshade::writeGBufferExr(dir / "all_3x2.exr", all);
+    using primshade::image::ExrCompression;
+    primshade::image::writeGBufferExr(dir / "n_only_2x2.exr", tiny(2, 2, false));
+    primshade::image::GBuffer all = tiny(3, 2, true);
+    primshade::image::writeGBufferExr(dir / "all_3x2.exr", all);
     all.worldToCamera = primshade::identityMatrix();
     all.projection = primshade::Projection::Perspective;
     all.depthRange = std::array<double, 2>{0.1, 100.0};
-    primshade::writeGBufferExr(dir / "all_header_3x2.exr", all);
-    primshade::writeGBufferExr(dir / "zips_2x3.exr", tiny(2, 3, true), {ExrCompression::Zips});
-    primshade::writeGBufferExr(dir / "zip_4x4.exr", tiny(4, 4, false), {ExrCompression::Zip});
-    primshade::writeGBufferExr(dir / "piz_4x2.exr", tiny(4, 2, true), {ExrCompression::Piz});
+    primshade::image::writeGBufferExr(dir / "all_header_3x2.exr", all);
+    primshade::image::writeGBufferExr(dir / "zips_2x3.exr", tiny(2, 3, true), {image::ExrCompression::Zips});
+    primshade::image::writeGBufferExr(dir / "zip_4x4.exr", tiny(4, 4, false), {image::ExrCompression::Zip});
+    primshade::image::writeGBufferExr(dir / "piz_4x2.exr", tiny(4, 2, true), {image::ExrCompression::Piz});
     return 0;
 }

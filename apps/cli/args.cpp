@@ -80,9 +80,9 @@ Vec3d parsePan(const std::string& text) {
     return {(*v)[0], (*v)[1], (*v)[2]};
 }
 
-FrameRange parseFrames(const std::string& text) {
+render::FrameRange parseFrames(const std::string& text) {
     try {
-        return parseFrameRange(text);
+        return render::parseFrameRange(text);
     } catch (const Error& e) {
         throw UsageError(e.what());
     }

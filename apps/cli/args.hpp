@@ -39,7 +39,7 @@ OrbitParams parseCamera(const std::string& text);
 // "X,Y,Z" in world units (RenderSettings::pan).
 Vec3d parsePan(const std::string& text);
 // "A:B" or "N" (render's parseFrameRange) as misuse.
-FrameRange parseFrames(const std::string& text);
+render::FrameRange parseFrames(const std::string& text);
 
 struct ShadeArgs {
     std::string gbuffer;
@@ -66,14 +66,14 @@ struct RenderArgs {
     std::string style;
     std::string output;
     ImageSize size{1280, 720};
-    OrbitParams camera;                 // --camera AZ,EL[,D] (fov and ortho: below)
-    std::optional<Vec3d> pan;           // --pan X,Y,Z: world units added to the orbit centre (RenderSettings::pan)
-    SceneUp up = SceneUp::Auto;         // --up auto|y|z
-    std::optional<double> creaseAngle;  // --crease-angle DEG
-    bool flat = false;                  // --flat
+    OrbitParams camera;        // --camera AZ,EL[,D] (fov and ortho: below)
+    std::optional<Vec3d> pan;  // --pan X,Y,Z: world units added to the orbit centre (RenderSettings::pan)
+    render::SceneUp up = render::SceneUp::Auto;  // --up auto|y|z
+    std::optional<double> creaseAngle;           // --crease-angle DEG
+    bool flat = false;                           // --flat
     double fov = 30;
     bool ortho = false;
-    ShadingBackend shading = ShadingBackend::Auto;
+    render::ShadingBackend shading = render::ShadingBackend::Auto;
     int samples = 1;
     int coverageSamples = 4;  // --coverage-samples: 1 (hard edges), 4 or 8
     bool noSmooth = false;
@@ -88,7 +88,7 @@ struct RenderArgs {
     bool quiet = false;
     bool timings = false;
     // Sequences (sequence_cmd.hpp): --frames A:B at fps; one camera turn / light turn per period (0: none).
-    std::optional<FrameRange> frames;
+    std::optional<render::FrameRange> frames;
     double fps = 24;
     double turntable = 0;
     double lightOrbit = 0;

@@ -12,23 +12,23 @@ namespace primshade::cli {
 
 namespace fs = std::filesystem;
 
-ImageFormat outputFormat(const fs::path& path) {
+image::ImageFormat outputFormat(const fs::path& path) {
     try {
-        return formatFor(path);
+        return image::formatFor(path);
     } catch (const Error& e) {
         throw UsageError(e.what());
     }
 }
 
-AovFormat aovFormatArg(const std::string& aovDir, const std::string& aovFormat) {
+image::AovFormat aovFormatArg(const std::string& aovDir, const std::string& aovFormat) {
     if (aovFormat != "pfm" && aovDir.empty()) {
         throw UsageError("--aov-format " + aovFormat + " is the format of --aov-dir's files: give --aov-dir DIR");
     }
-    return aovFormat == "exr" ? AovFormat::Exr : AovFormat::Pfm;
+    return aovFormat == "exr" ? image::AovFormat::Exr : image::AovFormat::Pfm;
 }
 
-void checkQuality(bool given, std::optional<ImageFormat> format) {
-    if (given && format != ImageFormat::Jpeg) {
+void checkQuality(bool given, std::optional<image::ImageFormat> format) {
+    if (given && format != image::ImageFormat::Jpeg) {
         throw UsageError("--quality is the JPEG quality: give an output name ending in .jpg");
     }
 }
@@ -42,7 +42,7 @@ Style loadStyleArg(const std::string& arg) {
 }
 
 void checkDistinctOutputs(const fs::path& output, const std::string& gbufferOut, const std::string& aovDir,
-                          AovFormat aovFormat) {
+                          image::AovFormat aovFormat) {
     const auto canonical = [](const fs::path& p) {
         std::error_code ec;
         const fs::path c = fs::weakly_canonical(resolveOutputPath(p), ec);
@@ -58,7 +58,7 @@ void checkDistinctOutputs(const fs::path& output, const std::string& gbufferOut,
     const fs::path dir = canonical(aovDir);
     const auto check = [&](const fs::path& p, const char* option) {
         const fs::path c = canonical(p);
-        if (c.parent_path() == dir && isAovFileName(c.filename().string(), aovFormat)) {
+        if (c.parent_path() == dir && image::isAovFileName(c.filename().string(), aovFormat)) {
             throw UsageError(std::string(option) + " " + p.string() + " is also an AOV file of --aov-dir " + aovDir);
         }
     };
@@ -74,7 +74,7 @@ void checkTime(double time) {
     }
 }
 
-UsageError usageError(const SettingError& e) {
+UsageError usageError(const render::SettingError& e) {
     std::string option = e.setting();
     std::replace(option.begin(), option.end(), '_', '-');
     std::string what = e.what();

@@ -23,23 +23,23 @@ inline constexpr std::string_view kBuiltin = "builtin:";
 Style loadStyleArg(const std::string& arg);
 
 // The image format of an output name: a usage error for a folder or an unknown extension.
-ImageFormat outputFormat(const std::filesystem::path& path);
+image::ImageFormat outputFormat(const std::filesystem::path& path);
 // --aov-format (pfm or exr); misuse without --aov-dir.
-AovFormat aovFormatArg(const std::string& aovDir, const std::string& aovFormat);
+image::AovFormat aovFormatArg(const std::string& aovDir, const std::string& aovFormat);
 // --quality applies to JPEG: anything else is misuse (it would be ignored).
-void checkQuality(bool given, std::optional<ImageFormat> format);
+void checkQuality(bool given, std::optional<image::ImageFormat> format);
 
 // The same file named by two outputs (-o, --gbuffer-out, an AOV in --aov-dir) is misuse:
 // one would silently replace the other. Paths are compared after following links.
 void checkDistinctOutputs(const std::filesystem::path& output, const std::string& gbufferOut, const std::string& aovDir,
-                          AovFormat aovFormat);
+                          image::AovFormat aovFormat);
 
 // --time: a finite number of seconds.
 void checkTime(double time);
 
 // validate(RenderSettings)'s error as the command line's misuse, naming the option
 // ("fov 175: ..." becomes "--fov 175: ...").
-UsageError usageError(const SettingError& e);
+UsageError usageError(const render::SettingError& e);
 
 // Wall-clock stages of one command, printed with --timings.
 class StageClock {

@@ -223,10 +223,10 @@ int main(int argc, char** argv) {
             if (!renderPan.empty()) {
                 renderArgs.pan = cli::parsePan(renderPan);
             }
-            renderArgs.up = primshade::parseSceneUp(renderUp, "--up");  // CLI11 checked the value
-            renderArgs.shading = renderShading == "gl"    ? primshade::ShadingBackend::Gl
-                                 : renderShading == "cpu" ? primshade::ShadingBackend::Cpu
-                                                          : primshade::ShadingBackend::Auto;
+            renderArgs.up = primshade::render::parseSceneUp(renderUp, "--up");  // CLI11 checked the value
+            renderArgs.shading = renderShading == "gl"    ? primshade::render::ShadingBackend::Gl
+                                 : renderShading == "cpu" ? primshade::render::ShadingBackend::Cpu
+                                                          : primshade::render::ShadingBackend::Auto;
             if (!renderFrames.empty()) {
                 renderArgs.frames = cli::parseFrames(renderFrames);
             }

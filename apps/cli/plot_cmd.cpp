@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 int runPlot(const PlotArgs& args) {
     const fs::path output = args.output;
-    if (outputFormat(output) != ImageFormat::Png) {
+    if (outputFormat(output) != image::ImageFormat::Png) {
         throw UsageError(output.string() + ": plot writes a PNG image (.png)");
     }
     checkTime(args.time);
@@ -43,9 +43,9 @@ int runPlot(const PlotArgs& args) {
             plots.push_back(buildProfilePlot(style, i, ctx, width));
         }
     }
-    const ImageF image = rasterizeProfilePlots(plots, width, height);
+    const image::ImageF image = image::rasterizeProfilePlots(plots, width, height);
     OutputSet outputs;
-    writePng(outputs.add(output), image);
+    image::writePng(outputs.add(output), image);
     outputs.commit();
     if (!args.quiet) {
         std::cout << "wrote " << output.string() << " (" << plots.size()

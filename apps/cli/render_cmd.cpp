@@ -27,22 +27,22 @@ int runRender(const RenderArgs& args) {
     const fs::path output = args.output;
     // An image (a still or a sequence's frames) of a known format, before any work; a
     // video's name is checkSequenceArgs'.
-    const std::optional<VideoFormat> video = videoFormatFor(output);
-    std::optional<ImageFormat> format;
+    const std::optional<image::VideoFormat> video = image::videoFormatFor(output);
+    std::optional<image::ImageFormat> format;
     if (!video) {
         format = outputFormat(output);
     }
     checkSequenceArgs(args);
     checkQuality(args.qualityGiven, format);
-    if (args.crf && video != VideoFormat::Mp4) {
+    if (args.crf && video != image::VideoFormat::Mp4) {
         throw UsageError("--crf is the H.264 quality of an MP4 video: give -o NAME.mp4 with --frames");
     }
     if (!args.gbufferOut.empty() && toLower(fs::path(args.gbufferOut).extension().string()) != ".exr") {
         throw UsageError("--gbuffer-out " + args.gbufferOut + ": the G-buffer is written as OpenEXR (.exr)");
     }
-    const AovFormat aovFormat = aovFormatArg(args.aovDir, args.aovFormat);
+    const image::AovFormat aovFormat = aovFormatArg(args.aovDir, args.aovFormat);
     checkDistinctOutputs(output, args.gbufferOut, args.aovDir, aovFormat);
-    RenderSettings settings;
+    render::RenderSettings settings;
     settings.width = args.size.width;
     settings.height = args.size.height;
     settings.camera = args.camera;
@@ -60,29 +60,29 @@ int runRender(const RenderArgs& args) {
     settings.smooth = !args.noSmooth;
     settings.time = args.time;
     if (args.turntable > 0) {
-        settings.camera = turntableCamera(settings.camera, args.time, args.turntable);
+        settings.camera = render::turntableCamera(settings.camera, args.time, args.turntable);
     }
-    settings.lightTurnDeg = lightOrbitDegrees(args.time, args.lightOrbit);
+    settings.lightTurnDeg = render::lightOrbitDegrees(args.time, args.lightOrbit);
     settings.aovs = !args.aovDir.empty();
     settings.keepGBuffer = !args.gbufferOut.empty();
     if (args.maxBandPixels) {
         settings.maxBandPixels = *args.maxBandPixels;
     }
     try {
-        validate(settings);
-    } catch (const SettingError& e) {
+        render::validate(settings);
+    } catch (const render::SettingError& e) {
         throw usageError(e);
     }
     const Style style = args.style.empty() ? loadStyleArg("builtin:default") : loadStyleArg(args.style);
     clock.mark("style");
-    ImportOptions importOptions;
+    geometry::ImportOptions importOptions;
     if (args.flat) {
         importOptions.creaseAngleDeg = 0.0;
     } else if (args.creaseAngle) {
         importOptions.creaseAngleDeg = *args.creaseAngle;
     }
-    const SceneSource input(args.meshes, importOptions, args.up,
-                            [](const std::string& w) { std::cerr << "primshade: warning: " << w << "\n"; });
+    const render::SceneSource input(args.meshes, importOptions, args.up,
+                                    [](const std::string& w) { std::cerr << "primshade: warning: " << w << "\n"; });
     settings.up = input.up();
     if (args.cameraFromFile && !input.hasCamera()) {
         throw Error(input.name() + ": --camera-from-file: the file has no camera");
@@ -90,13 +90,13 @@ int runRender(const RenderArgs& args) {
     if (args.frames) {
         return runRenderSequence(args, settings, style, input);
     }
-    const Mesh scene = input.meshAt(args.time);
+    const geometry::Mesh scene = input.meshAt(args.time);
     clock.mark("load+preprocess");
     if (args.cameraFromFile) {
         settings.view =
             fileCamera(input, args.time, static_cast<double>(settings.width) / settings.height, settings.up);
     }
-    SceneRenderer renderer;
+    render::SceneRenderer renderer;
     clock.mark("GL context");
     renderer.setMesh(scene, input.framing());
     clock.mark("upload");
@@ -109,7 +109,7 @@ int runRender(const RenderArgs& args) {
     spec.aovDir = args.aovDir;
     spec.aovFormat = aovFormat;
     spec.gbufferOut = args.gbufferOut;
-    const RenderResult result = renderToFiles(renderer, style, settings, spec, writeMs);
+    const render::RenderResult result = renderToFiles(renderer, style, settings, spec, writeMs);
     clock.mark("render+write");
 
     if (args.timings) {

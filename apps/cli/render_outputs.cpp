@@ -18,11 +18,11 @@ double msSince(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
-void encodeFor(ImageFormat format, const ImageF& color, const FrameUniforms& frame, ImageF& out) {
-    if (storesDisplayValues(format)) {
+void encodeFor(image::ImageFormat format, const image::ImageF& color, const FrameUniforms& frame, image::ImageF& out) {
+    if (image::storesDisplayValues(format)) {
         cpu::encodeDisplay(color, frame, out);
     } else {
-        cpu::encodeLinear(color, frame, format == ImageFormat::Pfm ? 3 : 4, out);
+        cpu::encodeLinear(color, frame, format == image::ImageFormat::Pfm ? 3 : 4, out);
     }
 }
 
@@ -51,34 +51,37 @@ void FrameFiles::open(const FrameUniforms& frame) {
         return tmp;
     };
     if (spec_.warnNoAlpha && frame.transparent != 0) {
-        if (const std::string w = noAlphaWarning(spec_.output); !w.empty()) {
+        if (const std::string w = image::noAlphaWarning(spec_.output); !w.empty()) {
             std::cerr << "primshade: warning: " << w << "\n";
         }
     }
-    if (!spec_.aovDir.empty() && spec_.aovFormat == AovFormat::Pfm) {
+    if (!spec_.aovDir.empty() && spec_.aovFormat == image::AovFormat::Pfm) {
         for (const LayerUniforms& layer : frame.layers) {
-            for (const AovPlane plane : {AovPlane::U, AovPlane::Intensity}) {
-                aovPfm_.push_back(openPfmRows(
-                    add(fs::path(spec_.aovDir) / aovPfmFileName(layer.sourceIndex, plane), true), width_, height_, 1));
+            for (const image::AovPlane plane : {image::AovPlane::U, image::AovPlane::Intensity}) {
+                aovPfm_.push_back(image::openPfmRows(
+                    add(fs::path(spec_.aovDir) / image::aovPfmFileName(layer.sourceIndex, plane), true), width_,
+                    height_, 1));
             }
         }
     } else if (!spec_.aovDir.empty() && !frame.layers.empty()) {
         std::vector<std::string> channels;
         for (const LayerUniforms& layer : frame.layers) {
-            channels.push_back(aovChannelName(layer.sourceIndex, AovPlane::U));
-            channels.push_back(aovChannelName(layer.sourceIndex, AovPlane::Intensity));
+            channels.push_back(image::aovChannelName(layer.sourceIndex, image::AovPlane::U));
+            channels.push_back(image::aovChannelName(layer.sourceIndex, image::AovPlane::Intensity));
         }
-        aovExr_ = openExrRows(add(fs::path(spec_.aovDir) / kAovExrFileName, true), width_, height_, channels);
+        aovExr_ =
+            image::openExrRows(add(fs::path(spec_.aovDir) / image::kAovExrFileName, true), width_, height_, channels);
     }
     if (!spec_.gbufferOut.empty()) {
         gbufferTemporary_ = add(spec_.gbufferOut, false);  // opened with the first G-buffer band
     }
     const bool transparent = frame.transparent != 0;
-    const int channels = storesDisplayValues(spec_.format) ? (transparent ? 4 : 3) : fileChannels(spec_.format, true);
-    image_ = openImageRows(add(spec_.output, false), spec_.format, width_, height_, channels, spec_.options);
+    const int channels =
+        image::storesDisplayValues(spec_.format) ? (transparent ? 4 : 3) : image::fileChannels(spec_.format, true);
+    image_ = image::openImageRows(add(spec_.output, false), spec_.format, width_, height_, channels, spec_.options);
 }
 
-void FrameFiles::band(const RenderBand& b) {
+void FrameFiles::band(const render::RenderBand& b) {
     const auto start = std::chrono::steady_clock::now();
     try {
         const FrameUniforms& frame = *b.frame;
@@ -95,7 +98,7 @@ void FrameFiles::band(const RenderBand& b) {
                 // Interleaved: layer<i>.u, layer<i>.I, ... in the order the writer was opened with.
                 const int ch = static_cast<int>(2 * layers);
                 if (aovBand_.width != width_ || aovBand_.height != b.rows || aovBand_.channels != ch) {
-                    aovBand_ = ImageF(width_, b.rows, ch);
+                    aovBand_ = image::ImageF(width_, b.rows, ch);
                 }
                 for (int y = 0; y < b.rows; ++y) {
                     float* dst = aovBand_.row(y);
@@ -113,7 +116,7 @@ void FrameFiles::band(const RenderBand& b) {
         }
         if (b.gbuffer != nullptr && !gbufferTemporary_.empty()) {
             if (!gbuffer_) {
-                gbuffer_ = openGBufferExrRows(gbufferTemporary_, width_, height_, *b.gbuffer);
+                gbuffer_ = image::openGBufferExrRows(gbufferTemporary_, width_, height_, *b.gbuffer);
             }
             gbuffer_->write(*b.gbuffer, b.first, b.rows);
         }
@@ -152,10 +155,11 @@ void FrameFiles::commit() {
     writeMs_ += msSince(start);
 }
 
-RenderResult renderToFiles(SceneRenderer& renderer, const Style& style, const RenderSettings& settings,
-                           const FrameFileSpec& spec, double& writeMs) {
+render::RenderResult renderToFiles(render::SceneRenderer& renderer, const Style& style,
+                                   const render::RenderSettings& settings, const FrameFileSpec& spec, double& writeMs) {
     FrameFiles files(spec, settings.width, settings.height);
-    RenderResult result = renderer.renderBands(style, settings, [&](const RenderBand& b) { files.band(b); });
+    render::RenderResult result =
+        renderer.renderBands(style, settings, [&](const render::RenderBand& b) { files.band(b); });
     files.commit();
     writeMs = files.writeMs();
     return result;

@@ -20,10 +20,10 @@ namespace primshade::cli {
 // What one frame writes.
 struct FrameFileSpec {
     std::filesystem::path output;  // the image, of `format`
-    ImageFormat format = ImageFormat::Png;
-    ImageWriteOptions options;
+    image::ImageFormat format = image::ImageFormat::Png;
+    image::ImageWriteOptions options;
     std::string aovDir;  // not empty: the AOVs of every enabled layer into this folder
-    AovFormat aovFormat = AovFormat::Pfm;
+    image::AovFormat aovFormat = image::AovFormat::Pfm;
     std::string gbufferOut;   // not empty: the G-buffer as OpenEXR
     bool warnNoAlpha = true;  // print noAlphaWarning for a transparent frame in a format without alpha
 };
@@ -38,7 +38,7 @@ public:
     FrameFiles& operator=(const FrameFiles&) = delete;
 
     // A band of the frame (its rows in order); the first one registers and opens the files.
-    void band(const RenderBand& band);
+    void band(const render::RenderBand& band);
     // Completes every file and renames them onto their names.
     void commit();
     double writeMs() const { return writeMs_; }
@@ -53,24 +53,24 @@ private:
     // before its temporary is removed.
     OutputSet outputs_;
     std::vector<std::pair<std::string, std::string>> names_;  // temporary, the user's name
-    std::vector<std::unique_ptr<RowWriter>> aovPfm_;          // u, I per layer (AovFormat::Pfm)
-    std::unique_ptr<RowWriter> aovExr_;                       // every layer's u and I (AovFormat::Exr)
+    std::vector<std::unique_ptr<image::RowWriter>> aovPfm_;   // u, I per layer (AovFormat::Pfm)
+    std::unique_ptr<image::RowWriter> aovExr_;                // every layer's u and I (AovFormat::Exr)
     std::filesystem::path gbufferTemporary_;
-    std::unique_ptr<GBufferRowWriter> gbuffer_;
-    std::unique_ptr<RowWriter> image_;
-    ImageF encoded_;  // one band's file values, reused
-    ImageF aovBand_;  // one band of the multilayer AOV file, reused
+    std::unique_ptr<image::GBufferRowWriter> gbuffer_;
+    std::unique_ptr<image::RowWriter> image_;
+    image::ImageF encoded_;  // one band's file values, reused
+    image::ImageF aovBand_;  // one band of the multilayer AOV file, reused
     double writeMs_ = 0;
 };
 
 // The colour of a frame (RenderBand::color, ShadedImage::color: the blend space) as a file
 // of `format` stores it, into `out`: display values for PNG and JPEG (RGBA over a
 // transparent background), linear RGBA for EXR, linear RGB for PFM.
-void encodeFor(ImageFormat format, const ImageF& color, const FrameUniforms& frame, ImageF& out);
+void encodeFor(image::ImageFormat format, const image::ImageF& color, const FrameUniforms& frame, image::ImageF& out);
 
 // Renders one frame into the files of `spec`. The result has the frame, backend and
 // timings (no image); writeMs: the time spent encoding and writing.
-RenderResult renderToFiles(SceneRenderer& renderer, const Style& style, const RenderSettings& settings,
-                           const FrameFileSpec& spec, double& writeMs);
+render::RenderResult renderToFiles(render::SceneRenderer& renderer, const Style& style,
+                                   const render::RenderSettings& settings, const FrameFileSpec& spec, double& writeMs);
 
 }  // namespace primshade::cli

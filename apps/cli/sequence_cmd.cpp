@@ -119,8 +119,8 @@ private:
 
 // One frame's image, written as one band through the outputs of a still (atomic; errors
 // name the user's file).
-void writeFrame(FrameFileSpec spec, const RenderResult& result) {
-    RenderBand band;
+void writeFrame(FrameFileSpec spec, const render::RenderResult& result) {
+    render::RenderBand band;
     band.rows = result.image.color.height;
     band.frame = &result.frame;
     band.color = &result.image.color;
@@ -131,8 +131,8 @@ void writeFrame(FrameFileSpec spec, const RenderResult& result) {
 
 }  // namespace
 
-ViewParams fileCamera(const SceneSource& input, double time, double aspect, UpAxis up) {
-    const Mat4d toWorld = upAxisTransform(up);
+ViewParams fileCamera(const render::SceneSource& input, double time, double aspect, render::UpAxis up) {
+    const Mat4d toWorld = render::upAxisTransform(up);
     const ViewParams v = input.cameraAt(time, aspect, toWorld);
     const BoundingSphere object = input.framing();
     const Vec3d centre = transformPoint(object.center, toWorld);
@@ -167,7 +167,7 @@ ViewParams fileCamera(const SceneSource& input, double time, double aspect, UpAx
 
 void checkSequenceArgs(const RenderArgs& args) {
     const fs::path output = args.output;
-    const bool video = videoFormatFor(output).has_value();
+    const bool video = image::videoFormatFor(output).has_value();
     if (args.cameraFromFile && (args.turntable > 0 || args.ortho)) {
         throw UsageError("--camera-from-file looks through the file's camera: no --turntable or --ortho with it");
     }
@@ -175,7 +175,7 @@ void checkSequenceArgs(const RenderArgs& args) {
         if (video) {
             throw UsageError(args.output + ": a video needs the frames to render: --frames FIRST:LAST (and --fps)");
         }
-        if (FramePattern::isPattern(output)) {
+        if (render::FramePattern::isPattern(output)) {
             throw UsageError(args.output + ": '#' in the output name is the frame number of a sequence; give " +
                              "--frames FIRST:LAST");
         }
@@ -191,7 +191,7 @@ void checkSequenceArgs(const RenderArgs& args) {
         throw UsageError("--aov-dir and --gbuffer-out write one frame; render them without --frames (at --time T)");
     }
     if (!video) {
-        if (!FramePattern::isPattern(output)) {
+        if (!render::FramePattern::isPattern(output)) {
             throw UsageError(
                 args.output + ": a sequence needs '#' in the file name for the frame number, e.g. " +
                 (output.parent_path() / (output.stem().string() + "_####" + output.extension().string())).string() +
@@ -200,55 +200,57 @@ void checkSequenceArgs(const RenderArgs& args) {
         if (args.output.find('#') < args.output.size() - output.filename().string().size()) {
             throw UsageError(args.output + ": '#' may only appear in the file name, not in its folders");
         }
-    } else if (FramePattern::isPattern(output)) {
+    } else if (render::FramePattern::isPattern(output)) {
         throw UsageError(args.output + ": a video is one file; '#' is for image sequences");
     }
 }
 
-int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Style& style, const SceneSource& input) {
-    const FrameRange range = *args.frames;
+int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, const Style& style,
+                      const render::SceneSource& input) {
+    const render::FrameRange range = *args.frames;
     const fs::path output = args.output;
-    const std::optional<VideoFormat> video = videoFormatFor(output);
+    const std::optional<image::VideoFormat> video = image::videoFormatFor(output);
     const OrbitParams baseCamera = settings.camera;
     settings.sequence = true;
     if (!args.maxBandPixels) {
-        settings.maxBandPixels = kSequenceMaxBandPixels;
+        settings.maxBandPixels = render::kSequenceMaxBandPixels;
     }
 
     StopSignals signals;
     gStopSignal = 0;
-    SceneRenderer renderer;
+    render::SceneRenderer renderer;
     const bool moving = input.animated();
-    Mesh scene = input.meshAt(frameTime(range.first, args.fps));
+    geometry::Mesh scene = input.meshAt(render::frameTime(range.first, args.fps));
     renderer.setMesh(scene, input.framing());
     const double aspect = static_cast<double>(settings.width) / settings.height;
-    std::unique_ptr<VideoWriter> writer;
+    std::unique_ptr<image::VideoWriter> writer;
     // A file's camera that sees nothing is an error before any frame (not blank frames).
     if (args.cameraFromFile) {
         for (int frame = range.first; frame <= range.last; ++frame) {
-            (void)fileCamera(input, frameTime(frame, args.fps), aspect, settings.up);
+            (void)fileCamera(input, render::frameTime(frame, args.fps), aspect, settings.up);
         }
     }
     if (video) {
-        VideoOptions videoOptions;
+        image::VideoOptions videoOptions;
         if (args.crf) {
             videoOptions.crf = *args.crf;
         }
-        writer = std::make_unique<VideoWriter>(output, *video, settings.width, settings.height, args.fps, videoOptions);
+        writer = std::make_unique<image::VideoWriter>(output, *video, settings.width, settings.height, args.fps,
+                                                      videoOptions);
     }
     // Alpha that the output cannot hold: said once, before the frames (as for a still).
     if (style.background.transparent) {
-        if (const std::string w = noAlphaWarning(output); !w.empty()) {
+        if (const std::string w = image::noAlphaWarning(output); !w.empty()) {
             std::cerr << "primshade: warning: " << w << "\n";
         }
     }
     FrameFileSpec frameSpec;
     if (!video) {
-        frameSpec.format = formatFor(output);
+        frameSpec.format = image::formatFor(output);
         frameSpec.options.jpegQuality = args.quality;
         frameSpec.warnNoAlpha = false;
     }
-    std::optional<FramePattern> pattern;
+    std::optional<render::FramePattern> pattern;
     if (!video) {
         pattern.emplace(output);
     }
@@ -263,13 +265,13 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
     struct InFlight {
         int frame = 0;
         std::string name;
-        RenderTimings timings;
+        render::RenderTimings timings;
         std::chrono::steady_clock::time_point started;
         std::future<double> encodeMs;
     };
     // On every way out (an exception included) the frame in flight is finished: the
     // writer thread's destructor runs its last job, and it goes before `writer`.
-    SequenceWriter writerThread;
+    render::SequenceWriter writerThread;
     std::optional<InFlight> inFlight;
     std::chrono::steady_clock::time_point lastDone{};
     const auto complete = [&] {
@@ -284,7 +286,7 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
             std::chrono::duration<double, std::milli>(now - std::max(lastDone, inFlight->started)).count();
         lastDone = now;
         if (args.timings) {
-            const RenderTimings& t = inFlight->timings;
+            const render::RenderTimings& t = inFlight->timings;
             char buf[240];
             std::snprintf(buf, sizeof buf,
                           "timings: frame %d %.1f ms (G-buffer %.1f ms, shading %.1f ms, readback %.1f ms, resolve "
@@ -297,12 +299,12 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
     };
     for (int frame = range.first; frame <= range.last && gStopSignal == 0; ++frame) {
         const auto t0 = std::chrono::steady_clock::now();
-        const double time = frameTime(frame, args.fps);
+        const double time = render::frameTime(frame, args.fps);
         settings.time = time;
         if (args.turntable > 0) {
-            settings.camera = turntableCamera(baseCamera, time, args.turntable);
+            settings.camera = render::turntableCamera(baseCamera, time, args.turntable);
         }
-        settings.lightTurnDeg = lightOrbitDegrees(time, args.lightOrbit);
+        settings.lightTurnDeg = render::lightOrbitDegrees(time, args.lightOrbit);
         if (moving && frame != range.first) {
             scene = input.meshAt(time);
             renderer.updateMesh(scene);
@@ -310,7 +312,7 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
         if (args.cameraFromFile) {
             settings.view = fileCamera(input, time, aspect, settings.up);
         }
-        auto result = std::make_shared<RenderResult>(renderer.render(style, settings));
+        auto result = std::make_shared<render::RenderResult>(renderer.render(style, settings));
         complete();  // the previous frame, written meanwhile
         InFlight next;
         next.frame = frame;

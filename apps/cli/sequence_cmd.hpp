@@ -14,7 +14,7 @@ namespace primshade::cli {
 // checked: Error (naming the file and the time) when it cannot be used, because its
 // position or direction is not finite or the scene's framing sphere lies wholly outside
 // its view (a render would be blank).
-ViewParams fileCamera(const SceneSource& input, double time, double aspect, UpAxis up);
+ViewParams fileCamera(const render::SceneSource& input, double time, double aspect, render::UpAxis up);
 
 // UsageError for a sequence's misuse: a video or '#' pattern without --frames, a bad
 // range or rate, --time with --frames, per-frame extras (--aov-dir, --gbuffer-out), a
@@ -23,6 +23,7 @@ void checkSequenceArgs(const RenderArgs& args);
 
 // Renders frames A..B of args.frames with `settings` (time, turntable camera and light
 // orbit per frame). Returns the exit code: 0, or 128 + the signal after SIGINT/SIGTERM.
-int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Style& style, const SceneSource& input);
+int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, const Style& style,
+                      const render::SceneSource& input);
 
 }  // namespace primshade::cli

@@ -23,13 +23,14 @@ namespace fs = std::filesystem;
 namespace {
 
 // --channel KEY=NAME and --world-to-camera m00,...,m33 (docs/blender.md).
-GBufferReadOptions gbufferReadOptions(const ShadeArgs& args) {
-    GBufferReadOptions options;
+image::GBufferReadOptions gbufferReadOptions(const ShadeArgs& args) {
+    image::GBufferReadOptions options;
     for (const std::string& c : args.channels) {
         const auto eq = c.find('=');
         const std::string key = c.substr(0, eq);
         if (eq == std::string::npos || eq + 1 == c.size() ||
-            std::find(kGBufferChannelKeys.begin(), kGBufferChannelKeys.end(), key) == kGBufferChannelKeys.end()) {
+            std::find(image::kGBufferChannelKeys.begin(), image::kGBufferChannelKeys.end(), key) ==
+                image::kGBufferChannelKeys.end()) {
             throw UsageError("--channel \"" + c +
                              "\": expected KEY=NAME with KEY layer, normal, position, tangent, coverage or curvature");
         }
@@ -64,8 +65,8 @@ GBufferReadOptions gbufferReadOptions(const ShadeArgs& args) {
     return options;
 }
 
-GBuffer loadGBufferArg(const ShadeArgs& args) {
-    const GBufferReadOptions options = gbufferReadOptions(args);
+image::GBuffer loadGBufferArg(const ShadeArgs& args) {
+    const image::GBufferReadOptions options = gbufferReadOptions(args);
     if (args.gbuffer.starts_with(kBuiltin)) {
         if (!options.empty()) {
             throw UsageError("--channel and --world-to-camera apply to a G-buffer file, not " + args.gbuffer);
@@ -80,7 +81,7 @@ GBuffer loadGBufferArg(const ShadeArgs& args) {
         throw UsageError("--size " + args.size.text() +
                          ": a G-buffer file has its own size; --size is for builtin:shapes");
     }
-    return readGBuffer(args.gbuffer, options);
+    return image::readGBuffer(args.gbuffer, options);
 }
 
 }  // namespace
@@ -99,7 +100,7 @@ int runShade(const ShadeArgs& args) {
     checkDistinctOutputs(output, "", args.aovDir, spec.aovFormat);
     const Style style = loadStyleArg(args.style.empty() ? "builtin:default" : args.style);
     clock.mark("style");
-    const GBuffer gbuffer = loadGBufferArg(args);
+    const image::GBuffer gbuffer = loadGBufferArg(args);
     clock.mark("read G-buffer");
     const FrameUniforms frame = resolveFrame(style, cpu::frameContextFor(gbuffer, args.time));
 
@@ -111,7 +112,7 @@ int runShade(const ShadeArgs& args) {
         args.reference ? cpu::shadeReference(gbuffer, frame, options) : cpu::shade(gbuffer, frame, options);
     clock.mark("shade");
     // The whole image as one band (render writes many).
-    RenderBand band;
+    render::RenderBand band;
     band.rows = gbuffer.height;
     band.frame = &frame;
     band.color = &shaded.color;

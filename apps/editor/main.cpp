@@ -275,7 +275,7 @@ int run(const Args& args) {
                     glfwPollEvents();
                     sum += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
                 }
-                const ViewFrameInfo& last = ui.lastViewFrame();
+                const render::ViewFrameInfo& last = ui.lastViewFrame();
                 std::printf("last view frame: G-buffer %.1f ms, read-back %.1f ms, shading %.1f ms, display %.1f ms\n",
                             last.gbufferMs, last.readbackMs, last.shadeMs, last.displayMs);
                 std::printf("view %dx%d, %s, %s, last frame path: %s\n", ui.view().width(), ui.view().height(),
@@ -295,7 +295,7 @@ int run(const Args& args) {
                 int fbW = 0, fbH = 0;
                 glfwGetFramebufferSize(window, &fbW, &fbH);
                 const std::vector<unsigned char> px = gl::readWindowPixels(fbW, fbH);
-                ImageF img(fbW, fbH, 3);
+                image::ImageF img(fbW, fbH, 3);
                 for (std::size_t i = 0, n = static_cast<std::size_t>(fbW) * static_cast<std::size_t>(fbH); i < n; ++i) {
                     for (std::size_t c = 0; c < 3; ++c) {
                         img.data[3 * i + c] = static_cast<float>(px[4 * i + c]) / 255.0f;
@@ -303,7 +303,7 @@ int run(const Args& args) {
                 }
                 try {
                     OutputSet out;
-                    writePng(out.add(args.screenshot), img);
+                    image::writePng(out.add(args.screenshot), img);
                     out.commit();
                 } catch (const Error& e) {
                     std::cerr << "primshade-editor: " << e.what() << "\n";

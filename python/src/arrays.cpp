@@ -28,9 +28,9 @@ std::string shapeText(const py::array& array) {
     return s + (array.ndim() == 1 ? ",)" : ")");
 }
 
-py::array_t<float> toArray(ImageF&& image) {
-    auto owner = std::make_unique<ImageF>(std::move(image));
-    const ImageF& im = *owner;
+py::array_t<float> toArray(image::ImageF&& image) {
+    auto owner = std::make_unique<image::ImageF>(std::move(image));
+    const image::ImageF& im = *owner;
     float* data = owner->data.data();
     const py::ssize_t f = sizeof(float);
     const py::ssize_t c = im.channels;

@@ -22,7 +22,7 @@ namespace py = pybind11;
 using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
 // Zero-copy views: the array owns the moved buffer.
-py::array_t<float> toArray(ImageF&& image);                                     // H x W x C (C > 1) or H x W (C = 1)
+py::array_t<float> toArray(image::ImageF&& image);                              // H x W x C (C > 1) or H x W (C = 1)
 py::array_t<float> toArray(std::vector<float>&& plane, int width, int height);  // H x W
 
 // H x W x 3 interleaved from three planes (a copy).

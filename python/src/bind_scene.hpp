@@ -12,8 +12,8 @@
 
 namespace primshade::python {
 
-using MeshPtr = std::shared_ptr<Mesh>;
-using ScenePtr = std::shared_ptr<SceneSource>;
+using MeshPtr = std::shared_ptr<geometry::Mesh>;
+using ScenePtr = std::shared_ptr<render::SceneSource>;
 
 // Registers Mesh, Scene, load_scene, default_scene, sphere, torus and torus_knot on `m`.
 void bindScene(pybind11::module_& m);

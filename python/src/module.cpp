@@ -61,7 +61,7 @@ using namespace pybind11::literals;
 // A GBuffer shared with Python: read-locked while shaded (without the GIL), write-locked
 // while a plane or attribute changes.
 struct GBufferHandle {
-    GBuffer g;
+    image::GBuffer g;
     mutable std::shared_mutex mutex;
 };
 using GBufferPtr = std::shared_ptr<GBufferHandle>;
@@ -169,7 +169,7 @@ void changePlanes(GBufferHandle& h, bool check, std::vector<std::vector<float>*>
     if (check) {
         try {
             py::gil_scoped_release release;
-            validateGBuffer(h.g, "GBuffer");
+            image::validateGBuffer(h.g, "GBuffer");
         } catch (const Error&) {
             for (std::size_t i = 0; i < planes.size(); ++i) {
                 *planes[i] = std::move(old[i]);
@@ -180,7 +180,7 @@ void changePlanes(GBufferHandle& h, bool check, std::vector<std::vector<float>*>
 }
 
 void setVector(GBufferHandle& h, Vec3Plane which, const py::object& value, bool check = true) {
-    GBuffer& g = h.g;
+    image::GBuffer& g = h.g;
     auto planes = which == Vec3Plane::Normal     ? std::array{&g.nx, &g.ny, &g.nz}
                   : which == Vec3Plane::Position ? std::array{&g.px, &g.py, &g.pz}
                                                  : std::array{&g.tx, &g.ty, &g.tz};
@@ -227,7 +227,7 @@ void setScalar(GBufferHandle& h, bool curvature, const py::object& value, bool c
 
 py::object getVector(const GBufferHandle& h, Vec3Plane which) {
     const std::shared_lock lock(h.mutex);
-    const GBuffer& g = h.g;
+    const image::GBuffer& g = h.g;
     switch (which) {
         case Vec3Plane::Normal: return interleave(g.nx, g.ny, g.nz, g.width, g.height);
         case Vec3Plane::Position:
@@ -274,7 +274,7 @@ GBufferPtr makeGBuffer(const py::object& normal, const py::object& position, con
     h->g.depthRange = toDepthRange(depthRange);
     {
         py::gil_scoped_release release;
-        validateGBuffer(h->g, "GBuffer");
+        image::validateGBuffer(h->g, "GBuffer");
     }
     return h;
 }
@@ -297,15 +297,15 @@ Encoding toEncoding(const std::string& s) {
 }
 
 // RGBA in the requested encoding (display: RGB + alpha 1 over an opaque background).
-ImageF encode(cpu::ShadedImage& shaded, const FrameUniforms& frame, Encoding encoding) {
+image::ImageF encode(cpu::ShadedImage& shaded, const FrameUniforms& frame, Encoding encoding) {
     switch (encoding) {
         case Encoding::Linear: return cpu::encodeLinear(shaded, frame, 4);
         case Encoding::Display: {
-            ImageF d = cpu::encodeDisplay(shaded, frame);
+            image::ImageF d = cpu::encodeDisplay(shaded, frame);
             if (d.channels == 4) {
                 return d;
             }
-            ImageF rgba(d.width, d.height, 4);
+            image::ImageF rgba(d.width, d.height, 4);
             const std::size_t n = static_cast<std::size_t>(d.width) * static_cast<std::size_t>(d.height);
             for (std::size_t i = 0; i < n; ++i) {
                 rgba.data[4 * i] = d.data[3 * i];
@@ -329,7 +329,7 @@ double msSince(Clock::time_point start) {
 }
 
 // `color` is the encoded image (encode, run without the GIL); the AOVs move out of `shaded`.
-py::dict shadedResult(ImageF&& color, cpu::ShadedImage&& shaded, const FrameUniforms& frame) {
+py::dict shadedResult(image::ImageF&& color, cpu::ShadedImage&& shaded, const FrameUniforms& frame) {
     py::dict out;
     out["image"] = toArray(std::move(color));
     out["transparent"] = frame.transparent != 0;
@@ -362,7 +362,7 @@ py::dict shadeGBuffer(const GBufferPtr& gbuffer, const std::string& styleJson, d
     const Encoding encoding = toEncoding(encodingName);
     cpu::ShadedImage shaded;
     FrameUniforms frame;
-    ImageF color;
+    image::ImageF color;
     double frameMs = 0, shadeMs = 0, encodeMs = 0;
     {
         py::gil_scoped_release release;
@@ -413,8 +413,8 @@ struct RenderOptions {
 
     // The settings (up left to Renderer.render for "auto"). ValueError for a malformed
     // camera, up or shading; the domains are validate's.
-    RenderSettings settings() const {
-        RenderSettings s;
+    render::RenderSettings settings() const {
+        render::RenderSettings s;
         s.width = width;
         s.height = height;
         if (camera.size() < 2 || camera.size() > 3) {
@@ -430,13 +430,13 @@ struct RenderOptions {
         if (up != "auto" && up != "y" && up != "z") {
             throw py::value_error("up: \"" + up + "\" is not one of auto, y, z");
         }
-        s.up = up == "z" ? UpAxis::Z : UpAxis::Y;
+        s.up = up == "z" ? render::UpAxis::Z : render::UpAxis::Y;
         if (shading != "gl" && shading != "cpu" && shading != "auto") {
             throw py::value_error("shading: \"" + shading + "\" is not one of gl, cpu, auto");
         }
-        s.shading = shading == "gl"    ? ShadingBackend::Gl
-                    : shading == "cpu" ? ShadingBackend::Cpu
-                                       : ShadingBackend::Auto;
+        s.shading = shading == "gl"    ? render::ShadingBackend::Gl
+                    : shading == "cpu" ? render::ShadingBackend::Cpu
+                                       : render::ShadingBackend::Auto;
         s.samples = samples;
         s.coverageSamples = coverageSamples;
         s.smooth = smooth;
@@ -453,24 +453,24 @@ class PyRenderer {
 public:
     PyRenderer() {
         py::gil_scoped_release release;
-        renderer_ = std::make_unique<SceneRenderer>();
+        renderer_ = std::make_unique<render::SceneRenderer>();
     }
 
     // A Mesh as given (Y up unless options.up says z), or a Scene posed at options.time
     // (up "auto": the scene's own axis) and framed over every pose, as `primshade render`.
     py::dict render(const std::variant<MeshPtr, ScenePtr>& scene, const std::string& styleJson,
                     const RenderOptions& options) {
-        RenderSettings s = options.settings();
+        render::RenderSettings s = options.settings();
         const ScenePtr* source = std::get_if<ScenePtr>(&scene);
         if (options.up == "auto") {
-            s.up = source != nullptr ? (*source)->up() : UpAxis::Y;
+            s.up = source != nullptr ? (*source)->up() : render::UpAxis::Y;
         }
-        validate(s);
+        render::validate(s);
         const Encoding encoding = toEncoding(options.encoding);
         const Style style = parseStyle(styleJson);
 
-        RenderResult result;
-        ImageF color;
+        render::RenderResult result;
+        image::ImageF color;
         {
             py::gil_scoped_release release;
             const std::lock_guard lock(mutex_);
@@ -513,7 +513,7 @@ public:
     bool isSoftware() const { return renderer_->isSoftware(); }
 
 private:
-    std::unique_ptr<SceneRenderer> renderer_;
+    std::unique_ptr<render::SceneRenderer> renderer_;
     MeshPtr mesh_;    // the mesh uploaded last, or
     ScenePtr scene_;  // the scene uploaded last, posed at posedTime_
     double posedTime_ = 0;
@@ -528,13 +528,14 @@ void writeImageArray(const fs::path& path, const FloatArray& array) {
     if (array.ndim() != 3 || (array.shape(2) != 3 && array.shape(2) != 4 && array.shape(2) != 1)) {
         throw py::value_error("write_image: expected an array of shape (H, W, 1|3|4), got " + shapeText(array));
     }
-    ImageF image(static_cast<int>(array.shape(1)), static_cast<int>(array.shape(0)), static_cast<int>(array.shape(2)));
+    image::ImageF image(static_cast<int>(array.shape(1)), static_cast<int>(array.shape(0)),
+                        static_cast<int>(array.shape(2)));
     checkSize(image.width, image.height);
     std::copy(array.data(), array.data() + array.size(), image.data.begin());
-    const ImageFormat format = formatFor(path);  // Error for an unknown extension
+    const image::ImageFormat format = image::formatFor(path);  // Error for an unknown extension
     py::gil_scoped_release release;
     OutputSet outputs;
-    writeImage(outputs.add(path), image, format);  // PFM keeps RGB of RGBA
+    image::writeImage(outputs.add(path), image, format);  // PFM keeps RGB of RGBA
     outputs.commit();
 }
 
@@ -572,7 +573,7 @@ PYBIND11_MODULE(_primshade, m) {
             exc.attr("errors") = py::cast(e.errors());
             exc.attr("file") = py::str(e.file());
             PyErr_SetObject(styleError.ptr(), exc.ptr());
-        } catch (const SettingError& e) {
+        } catch (const render::SettingError& e) {
             PyErr_SetString(settingError.ptr(), e.what());
         } catch (const Error& e) {
             PyErr_SetString(error.ptr(), e.what());
@@ -671,7 +672,7 @@ to change a plane (checked again; a rejected plane leaves the G-buffer unchanged
             [](const GBufferHandle& h, const std::string& name) {
                 py::gil_scoped_release release;
                 const std::shared_lock lock(h.mutex);
-                validateGBuffer(h.g, name);
+                image::validateGBuffer(h.g, name);
             },
             "name"_a = "gbuffer",
             "Checks the G-buffer as readGBuffer checks a file; raises Error naming `name` and the pixel.")
@@ -681,7 +682,7 @@ to change a plane (checked again; a rejected plane leaves the G-buffer unchanged
                 py::gil_scoped_release release;
                 const std::shared_lock lock(h.mutex);
                 OutputSet outputs;
-                writeGBufferExr(outputs.add(path), h.g);
+                image::writeGBufferExr(outputs.add(path), h.g);
                 outputs.commit();
             },
             "path"_a, "Writes an OpenEXR G-buffer (FLOAT channels, the header attributes), atomically.")
@@ -690,7 +691,7 @@ to change a plane (checked again; a rejected plane leaves the G-buffer unchanged
             [](const GBufferHandle& h, const fs::path& folder) {
                 py::gil_scoped_release release;
                 const std::shared_lock lock(h.mutex);
-                writeGBufferPfm(folder, h.g);
+                image::writeGBufferPfm(folder, h.g);
             },
             "folder"_a, "Writes a folder of PFM files (normal.pfm, ...; no header attributes).")
         .def(
@@ -708,7 +709,7 @@ to change a plane (checked again; a rejected plane leaves the G-buffer unchanged
         [](const fs::path& path) {
             auto h = std::make_shared<GBufferHandle>();
             py::gil_scoped_release release;
-            h->g = readGBuffer(path);
+            h->g = image::readGBuffer(path);
             return h;
         },
         "path"_a);

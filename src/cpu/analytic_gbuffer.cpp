@@ -116,8 +116,8 @@ bool castRay(V3 dir, Hit& hit) {
 
 }  // namespace
 
-GBuffer analyticGBuffer(int width, int height) {
-    GBuffer g;
+image::GBuffer analyticGBuffer(int width, int height) {
+    image::GBuffer g;
     g.allocate(width, height);
     const double tanHalf = std::tan(15.0 * std::numbers::pi / 180.0);
     const double aspect = static_cast<double>(width) / height;

@@ -42,12 +42,12 @@ void parallelPixels(std::size_t count, int threads, const Body& body, std::size_
 
 // Sizes an image to w x h x c, keeping its buffer (and its contents) when it holds as many
 // values: a frame loop's later frames allocate and clear nothing.
-void fit(ImageF& image, int w, int h, int c) {
+void fit(image::ImageF& image, int w, int h, int c) {
     image.width = w, image.height = h, image.channels = c;
     image.data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(c));
 }
 
-void fitOutputs(ShadedImage& out, const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+void fitOutputs(ShadedImage& out, const image::GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
     fit(out.color, g.width, g.height, 4);
     const std::size_t aovs = options.aovs ? frame.layers.size() : 0;
     out.u.resize(aovs);
@@ -58,7 +58,7 @@ void fitOutputs(ShadedImage& out, const GBuffer& g, const FrameUniforms& frame, 
     }
 }
 
-ShadedImage allocate(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+ShadedImage allocate(const image::GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
     ShadedImage out;
     fitOutputs(out, g, frame, options);
     return out;
@@ -111,7 +111,7 @@ namespace {
 // The precondition of every function taking a G-buffer (shade.hpp): the normal planes hold
 // width x height values, each optional plane none or as many. Unused where NDEBUG compiles
 // PRIMSHADE_EXPECTS out.
-[[maybe_unused]] bool planesFit(const GBuffer& g) {
+[[maybe_unused]] bool planesFit(const image::GBuffer& g) {
     const auto fits = [&](const std::vector<float>& plane, bool required) {
         return plane.size() == g.pixelCount() || (!required && plane.empty());
     };
@@ -122,7 +122,7 @@ namespace {
 
 }  // namespace
 
-void checkShadeable(const GBuffer& g, const FrameUniforms& frame) {
+void checkShadeable(const image::GBuffer& g, const FrameUniforms& frame) {
     PRIMSHADE_EXPECTS(planesFit(g),
                       "a G-buffer's normal planes hold width x height values and each optional "
                       "plane is empty or holds as many");
@@ -134,7 +134,7 @@ void checkShadeable(const GBuffer& g, const FrameUniforms& frame) {
     }
 }
 
-FrameContext frameContextFor(const GBuffer& g, double time) {
+FrameContext frameContextFor(const image::GBuffer& g, double time) {
     FrameContext ctx;
     ctx.time = time;
     if (g.worldToCamera) {
@@ -150,7 +150,7 @@ FrameContext frameContextFor(const GBuffer& g, double time) {
     } else if (g.hasPosition()) {
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
         for (std::size_t i = 0; i < g.pixelCount(); ++i) {
-            if (isCovered(g, i)) {
+            if (image::isCovered(g, i)) {
                 lo = std::min(lo, -static_cast<double>(g.pz[i]));
                 hi = std::max(hi, -static_cast<double>(g.pz[i]));
             }
@@ -166,7 +166,7 @@ FrameContext frameContextFor(const GBuffer& g, double time) {
             double best = std::numeric_limits<double>::infinity();
             std::size_t at = 0;
             for (std::size_t i = 0; i < g.pixelCount(); ++i) {
-                if (!isCovered(g, i)) {
+                if (!image::isCovered(g, i)) {
                     continue;
                 }
                 const double dx = g.px[i] - p[0], dy = g.py[i] - p[1], dz = g.pz[i] - p[2];
@@ -190,7 +190,7 @@ FrameContext frameContextFor(const GBuffer& g, double time) {
     return ctx;
 }
 
-std::vector<float> screenCurvature(const GBuffer& g) {
+std::vector<float> screenCurvature(const image::GBuffer& g) {
     const int W = g.width;
     const int H = g.height;
     const std::size_t count = g.pixelCount();
@@ -199,7 +199,7 @@ std::vector<float> screenCurvature(const GBuffer& g) {
     std::vector<unsigned char> valid(count);
     for (std::size_t i = 0; i < count; ++i) {
         const shading::Vec3f N{g.nx[i], g.ny[i], g.nz[i]};
-        const float A = coverageAt(g, i);
+        const float A = image::coverageAt(g, i);
         valid[i] = shading::isShaded(N, A) ? 1 : 0;
         if (valid[i] != 0) {
             const shading::Vec3f n = shading::normalize(N);
@@ -257,20 +257,20 @@ std::vector<float> screenCurvature(const GBuffer& g) {
     return kappa;
 }
 
-std::vector<float> curvatureFor(const GBuffer& g, CurvatureSource source) {
+std::vector<float> curvatureFor(const image::GBuffer& g, CurvatureSource source) {
     if (source == CurvatureSource::Screen) {
         return screenCurvature(g);
     }
     return g.hasCurvature() ? g.k : std::vector<float>(g.pixelCount(), 0.0f);
 }
 
-ShadedImage shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+ShadedImage shade(const image::GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
     ShadedImage out;
     shade(g, frame, options, out);
     return out;
 }
 
-void shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out) {
+void shade(const image::GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out) {
     checkShadeable(g, frame);
     fitOutputs(out, g, frame, options);
     std::vector<float> screenKappa;
@@ -319,7 +319,7 @@ void shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& opt
     }
 }
 
-ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+ShadedImage shadeReference(const image::GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
     using namespace shading;
     checkShadeable(g, frame);
     ShadedImage out = allocate(g, frame, options);
@@ -334,7 +334,7 @@ ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const S
     parallelPixels(count, options.threads, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
             const Vec3f N{g.nx[i], g.ny[i], g.nz[i]};
-            const float A = coverageAt(g, i);
+            const float A = image::coverageAt(g, i);
             const bool shaded = isShaded(N, A);
             cov[i] = shaded ? A : 0.0f;
             Surface s;
@@ -408,40 +408,40 @@ ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const S
 
 namespace {
 
-void convert(const ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply, ImageF& out) {
+void convert(const image::ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply, image::ImageF& out) {
     fit(out, rgba.width, rgba.height, channels);
     parallelPixels(rgba.data.size() / 4, 0, [&](std::size_t b, std::size_t e) {
         detail::encodeSpan(rgba.data.data(), out.data.data(), channels, transfer, premultiply, b, e);
     });
 }
 
-ImageF convert(const ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply) {
-    ImageF out;
+image::ImageF convert(const image::ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply) {
+    image::ImageF out;
     convert(rgba, channels, transfer, premultiply, out);
     return out;
 }
 
 }  // namespace
 
-ImageF encodeDisplay(const ShadedImage& image, const FrameUniforms& frame) {
+image::ImageF encodeDisplay(const ShadedImage& image, const FrameUniforms& frame) {
     const bool linear = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear;
     return convert(image.color, frame.transparent != 0 ? 4 : 3,
                    linear ? detail::Transfer::LinearToSrgb : detail::Transfer::None, false);
 }
 
-ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame, int channels) {
+image::ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame, int channels) {
     const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
     return convert(image.color, channels, srgb ? detail::Transfer::SrgbToLinear : detail::Transfer::None,
                    frame.transparent != 0);
 }
 
-void encodeDisplay(const ImageF& color, const FrameUniforms& frame, ImageF& out) {
+void encodeDisplay(const image::ImageF& color, const FrameUniforms& frame, image::ImageF& out) {
     const bool linear = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear;
     convert(color, frame.transparent != 0 ? 4 : 3, linear ? detail::Transfer::LinearToSrgb : detail::Transfer::None,
             false, out);
 }
 
-void encodeLinear(const ImageF& color, const FrameUniforms& frame, int channels, ImageF& out) {
+void encodeLinear(const image::ImageF& color, const FrameUniforms& frame, int channels, image::ImageF& out) {
     const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
     convert(color, channels, srgb ? detail::Transfer::SrgbToLinear : detail::Transfer::None, frame.transparent != 0,
             out);

@@ -101,12 +101,13 @@ double Timeline::secondsToNextFrame() const {
 
 // --- driver values ----------------------------------------------------------------------
 
-std::optional<CursorSample> sampleCursor(const GBuffer& g, int x, int y, const Style& style, const FrameContext& ctx) {
+std::optional<CursorSample> sampleCursor(const image::GBuffer& g, int x, int y, const Style& style,
+                                         const FrameContext& ctx) {
     if (x < 0 || y < 0 || x >= g.width || y >= g.height) {
         return std::nullopt;
     }
     const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(g.width) + static_cast<std::size_t>(x);
-    if (!isCovered(g, i)) {
+    if (!image::isCovered(g, i)) {
         return std::nullopt;
     }
     const Vec3d n = normalized(Vec3d{g.nx[i], g.ny[i], g.nz[i]});
@@ -430,13 +431,13 @@ std::optional<ViewPoint> projectToView(const Vec3d& p, const Camera& camera, con
     return out;
 }
 
-bool hiddenBySurface(const GBuffer& g, const ViewPoint& p) {
+bool hiddenBySurface(const image::GBuffer& g, const ViewPoint& p) {
     const auto x = static_cast<int>(p.x), y = static_cast<int>(p.y);
     if (!g.hasPosition() || x < 0 || y < 0 || x >= g.width || y >= g.height) {
         return false;
     }
     const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(g.width) + static_cast<std::size_t>(x);
-    return isCovered(g, i) && g.pz[i] > p.view[2] + 0.02 * std::abs(p.view[2]);
+    return image::isCovered(g, i) && g.pz[i] > p.view[2] + 0.02 * std::abs(p.view[2]);
 }
 
 // --- keyed ramps ------------------------------------------------------------------------

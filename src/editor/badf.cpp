@@ -34,11 +34,11 @@ Vec3d raised(const Vec3d& l, double deg) {
 
 }  // namespace
 
-GBuffer badfSphere(int size) {
+image::GBuffer badfSphere(int size) {
     if (size < 1) {
         throw Error("badf: the cell size must be at least 1 pixel");
     }
-    GBuffer g;
+    image::GBuffer g;
     g.allocate(size, size);
     const double radius = 0.45 * size;
     const double half = 0.5 * size;
@@ -130,7 +130,7 @@ BadfGrid computeBadf(const Style& style, const BadfSettings& settings, int onlyL
     grid.lightDeg = sweep(settings.rows, settings.lightSweepDeg, -settings.lightSweepDeg);
     grid.viewDeg = sweep(settings.columns, -settings.viewSweepDeg, settings.viewSweepDeg);
     const int cell = settings.cell;
-    grid.color = ImageF(settings.columns * cell, settings.rows * cell, 4);
+    grid.color = image::ImageF(settings.columns * cell, settings.rows * cell, 4);
 
     // Each layer's light in the reference camera's world (anchors: their direction now).
     FrameContext reference = badfCamera(0);
@@ -141,7 +141,7 @@ BadfGrid computeBadf(const Style& style, const BadfSettings& settings, int onlyL
         l.anchor.reset();
         lights.push_back(resolveLightDirection(l, reference));
     }
-    const GBuffer sphere = badfSphere(cell);
+    const image::GBuffer sphere = badfSphere(cell);
     cpu::ShadeOptions options;
     options.smooth = settings.smooth;
     Style cellStyle = source;

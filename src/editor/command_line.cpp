@@ -88,7 +88,7 @@ std::string renderCommandLine(const RenderCommand& c) {
 
 RenderCommand renderCommandFor(const Document& doc, int width, int height, const std::string& output,
                                std::string* warning) {
-    const RenderSettings s = renderSettingsFor(doc, width, height);
+    const render::RenderSettings s = renderSettingsFor(doc, width, height);
     RenderCommand c;
     c.width = width;
     c.height = height;
@@ -96,9 +96,9 @@ RenderCommand renderCommandFor(const Document& doc, int width, int height, const
     c.pan = s.pan;
     // The files are read with their own up axes (`--up auto`, the CLI's default); --up only
     // where the view's "Z is up" differs from the scene's (the first file's) axis.
-    const UpAxis sceneUp = doc.scene() != nullptr ? doc.scene()->up() : UpAxis::Y;
+    const render::UpAxis sceneUp = doc.scene() != nullptr ? doc.scene()->up() : render::UpAxis::Y;
     if (s.up != sceneUp) {
-        c.up.assign(1, s.up == UpAxis::Z ? 'z' : 'y');
+        c.up.assign(1, s.up == render::UpAxis::Z ? 'z' : 'y');
     }
     c.samples = s.samples;
     c.smooth = s.smooth;

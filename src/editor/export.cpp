@@ -10,12 +10,12 @@
 
 namespace primshade::editor {
 
-RenderSettings renderSettingsFor(const Document& doc, int width, int height) {
-    RenderSettings s;
+render::RenderSettings renderSettingsFor(const Document& doc, int width, int height) {
+    render::RenderSettings s;
     s.width = width;
     s.height = height;
     s.camera = doc.view.camera;
-    s.up = doc.view.upZ ? UpAxis::Z : UpAxis::Y;
+    s.up = doc.view.upZ ? render::UpAxis::Z : render::UpAxis::Y;
     s.pan = doc.view.pan;
     s.samples = doc.view.samples;
     s.smooth = doc.view.smooth;
@@ -23,22 +23,23 @@ RenderSettings renderSettingsFor(const Document& doc, int width, int height) {
     return s;
 }
 
-void exportPng(SceneRenderer& renderer, const Document& doc, const std::filesystem::path& path, int width, int height) {
-    const RenderSettings settings = renderSettingsFor(doc, width, height);
+void exportPng(render::SceneRenderer& renderer, const Document& doc, const std::filesystem::path& path, int width,
+               int height) {
+    const render::RenderSettings settings = renderSettingsFor(doc, width, height);
     try {
-        validate(settings);  // the checks of `primshade render` and Python
+        render::validate(settings);  // the checks of `primshade render` and Python
     } catch (const Error& e) {
         throw Error(std::string("export: ") + e.what());
     }
     Style style = doc.style();
     if (doc.mesh() != nullptr) {
         // Anchored lights solved for this camera, as the view shows them (core/anchor.hpp).
-        const Camera camera = sceneCamera(doc.framing(), settings);
-        style = withAnchorsSolved(style, sceneFrameContext(camera, settings));
+        const Camera camera = render::sceneCamera(doc.framing(), settings);
+        style = withAnchorsSolved(style, render::sceneFrameContext(camera, settings));
     }
-    const RenderResult result = renderer.render(style, settings);
+    const render::RenderResult result = renderer.render(style, settings);
     OutputSet outputs;
-    writePng(outputs.add(path), cpu::encodeDisplay(result.image, result.frame));
+    image::writePng(outputs.add(path), cpu::encodeDisplay(result.image, result.frame));
     outputs.commit();
 }
 

@@ -61,7 +61,7 @@ const char* inspectChannelName(InspectChannel channel) {
     return "";
 }
 
-Inspection inspect(InspectChannel channel, const GBuffer& gbuffer, const cpu::ShadedImage& shaded,
+Inspection inspect(InspectChannel channel, const image::GBuffer& gbuffer, const cpu::ShadedImage& shaded,
                    const FrameUniforms& frame, int layer) {
     Inspection out;
     out.channel = channel;
@@ -74,7 +74,7 @@ Inspection inspect(InspectChannel channel, const GBuffer& gbuffer, const cpu::Sh
     for (std::size_t i = 0; i < n; ++i) {
         std::copy(kUncovered.begin(), kUncovered.end(), out.rgba.begin() + static_cast<std::ptrdiff_t>(4 * i));
     }
-    const ImageF* aov = nullptr;
+    const image::ImageF* aov = nullptr;
     if (channel == InspectChannel::Angle || channel == InspectChannel::Intensity) {
         const auto& planes = channel == InspectChannel::Angle ? shaded.u : shaded.intensity;
         for (std::size_t j = 0; j < frame.layers.size() && j < planes.size(); ++j) {
@@ -96,7 +96,7 @@ Inspection inspect(InspectChannel channel, const GBuffer& gbuffer, const cpu::Sh
     }
     std::vector<float> magnitudes;
     for (std::size_t i = 0; i < n; ++i) {
-        if (!isCovered(gbuffer, i)) {
+        if (!image::isCovered(gbuffer, i)) {
             continue;
         }
         if (channel == InspectChannel::Normal) {

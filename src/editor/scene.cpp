@@ -13,32 +13,32 @@ std::vector<std::string> builtinShapeNames() {
     return {"builtin:scene", "builtin:sphere", "builtin:torus", "builtin:knot"};
 }
 
-SceneSource loadScene(const std::vector<std::string>& sources) {
+render::SceneSource loadScene(const std::vector<std::string>& sources) {
     if (sources.empty() || sources.front() == "builtin:scene") {
-        return SceneSource();
+        return render::SceneSource();
     }
     const std::string& first = sources.front();
     if (first == "builtin:sphere") {
-        return {makeSphere(1.0, 96, 48), first};
+        return {geometry::makeSphere(1.0, 96, 48), first};
     }
     if (first == "builtin:torus") {
-        return {makeTorus(1.0, 0.4, 128, 48), first};
+        return {geometry::makeTorus(1.0, 0.4, 128, 48), first};
     }
     if (first == "builtin:knot") {
-        return {makeTorusKnot(2, 3, 1.5, 0.35, 512, 32), first};
+        return {geometry::makeTorusKnot(2, 3, 1.5, 0.35, 512, 32), first};
     }
-    return SceneSource(sources);
+    return render::SceneSource(sources);
 }
 
 void Document::openMeshes(const std::vector<std::string>& sources) {
-    auto scene = std::make_shared<const SceneSource>(loadScene(sources));  // throws: nothing changed
-    mesh_ = std::make_shared<const Mesh>(scene->meshAt(timeline.time()));
+    auto scene = std::make_shared<const render::SceneSource>(loadScene(sources));  // throws: nothing changed
+    mesh_ = std::make_shared<const geometry::Mesh>(scene->meshAt(timeline.time()));
     posedTime_ = timeline.time();
     framing_ = scene->framing();
     scene_ = std::move(scene);
     meshSources_ = sources;
     ++meshRevision_;
-    view.upZ = scene_->up() == UpAxis::Z;
+    view.upZ = scene_->up() == render::UpAxis::Z;
     if (scene_->animated() && scene_->duration() > timeline.endTime()) {
         timeline.setRange(timeline.firstFrame(), static_cast<int>(std::ceil(scene_->duration() * timeline.fps())));
     }
@@ -47,13 +47,13 @@ void Document::openMeshes(const std::vector<std::string>& sources) {
 
 void Document::poseAtTimeline() const {
     if (scene_ && scene_->animated() && timeline.time() != posedTime_) {
-        mesh_ = std::make_shared<const Mesh>(scene_->meshAt(timeline.time()));
+        mesh_ = std::make_shared<const geometry::Mesh>(scene_->meshAt(timeline.time()));
         posedTime_ = timeline.time();
         ++meshRevision_;
     }
 }
 
-const Mesh* Document::mesh() const {
+const geometry::Mesh* Document::mesh() const {
     poseAtTimeline();
     return mesh_.get();
 }

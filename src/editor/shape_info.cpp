@@ -5,7 +5,7 @@
 
 namespace primshade::editor {
 
-ShapeInfo shapeInfo(const Mesh& mesh, int bins) {
+ShapeInfo shapeInfo(const geometry::Mesh& mesh, int bins) {
     ShapeInfo info;
     info.vertices = mesh.vertexCount();
     info.triangles = mesh.triangleCount();
@@ -22,7 +22,7 @@ ShapeInfo shapeInfo(const Mesh& mesh, int bins) {
             info.boundsMax[c] = std::max(info.boundsMax[c], x);
         }
     }
-    info.radius = boundingSphere(mesh).radius;
+    info.radius = geometry::boundingSphere(mesh).radius;
     info.histogram.assign(static_cast<std::size_t>(std::max(bins, 1)), 0.0f);
     if (mesh.curvature.empty()) {
         return info;

@@ -258,8 +258,8 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
     ImGui::End();
 }
 
-void drawAnchorPins(const Style& style, const Camera& camera, const Mat4d& objectToWorld, const GBuffer* g, int width,
-                    int height, ImVec2 origin, float scale, int selectedLayer) {
+void drawAnchorPins(const Style& style, const Camera& camera, const Mat4d& objectToWorld, const image::GBuffer* g,
+                    int width, int height, ImVec2 origin, float scale, int selectedLayer) {
     ImDrawList* dl = ImGui::GetWindowDrawList();
     for (std::size_t li = 0; li < style.layers.size(); ++li) {
         const Layer& L = style.layers[li];

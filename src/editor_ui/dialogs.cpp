@@ -26,7 +26,7 @@ namespace {
 
 bool isMeshFile(const std::string& path) {
     const std::string ext = toLower(fs::path(path).extension().string());
-    const auto& exts = supportedMeshExtensions();
+    const auto& exts = geometry::supportedMeshExtensions();
     return std::find(exts.begin(), exts.end(), ext) != exts.end();
 }
 
@@ -47,7 +47,7 @@ std::vector<std::string> extensionsFor(Dialogs::Kind kind) {
     switch (kind) {
         case Dialogs::Kind::OpenStyle:
         case Dialogs::Kind::SaveAs: return {".json"};
-        case Dialogs::Kind::OpenMesh: return supportedMeshExtensions();
+        case Dialogs::Kind::OpenMesh: return geometry::supportedMeshExtensions();
         case Dialogs::Kind::Export: return {".png"};
         default: return {};
     }
@@ -322,7 +322,7 @@ void drawDialogs(EditorContext& ed) {
             case Dialogs::Kind::Export:
                 try {
                     if (!st.exporter) {
-                        st.exporter = std::make_unique<SceneRenderer>(ed.gl);
+                        st.exporter = std::make_unique<render::SceneRenderer>(ed.gl);
                     }
                     if (st.exporterMesh != doc.meshRevision()) {
                         st.exporter->setMesh(*doc.mesh(), doc.framing());

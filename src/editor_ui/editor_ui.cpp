@@ -48,11 +48,11 @@ void trackInteraction(Document& doc, const char* undoLabel) {
     }
 }
 
-FrameContext viewFrameContext(const Document& doc, const ViewRenderer& view) {
-    const RenderSettings settings =
+FrameContext viewFrameContext(const Document& doc, const render::ViewRenderer& view) {
+    const render::RenderSettings settings =
         editor::renderSettingsFor(doc, std::max(view.width(), 1), std::max(view.height(), 1));
-    return view.hasMesh() ? sceneFrameContext(view.camera(), settings, view.objectSphere())
-                          : sceneFrameContext(view.camera(), settings);
+    return view.hasMesh() ? render::sceneFrameContext(view.camera(), settings, view.objectSphere())
+                          : render::sceneFrameContext(view.camera(), settings);
 }
 
 struct Editor::Panels {
@@ -79,7 +79,7 @@ Editor::Editor(gl::Context& context, Document& document, EditorOptions options)
       ui_(std::make_unique<Panels>()),
       commands_(editor::documentCommands()) {
     addCommands();
-    view_ = std::make_unique<ViewRenderer>(context_);
+    view_ = std::make_unique<render::ViewRenderer>(context_);
     ui_->recent = std::make_unique<editor::RecentFiles>(options_.recentFile);
     if (!doc_.mesh()) {
         doc_.openMeshes({});
@@ -156,7 +156,7 @@ void Editor::addCommands() {
 
 bool Editor::shouldQuit() const { return ui_->status.quit; }
 bool Editor::wantsFrames() const { return ui_->status.framesWanted > 0; }
-const ViewFrameInfo& Editor::lastViewFrame() const { return ui_->view.lastFrame; }
+const render::ViewFrameInfo& Editor::lastViewFrame() const { return ui_->view.lastFrame; }
 int Editor::viewFramesRendered() const { return ui_->view.frames; }
 const std::string& Editor::message() const { return ui_->status.message; }
 int Editor::badfComputations() const { return ui_->view.tools.badfComputations; }

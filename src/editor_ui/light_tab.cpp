@@ -107,8 +107,9 @@ void drawLightTab(EditorContext& ed, const Layer& layer) {
         } else {
             ed.snap = SnapArm::Off;
             try {
-                const RenderSettings settings = editor::renderSettingsFor(doc, ed.view.width(), ed.view.height());
-                editor::releaseAnchor(doc, sel, sceneFrameContext(ed.view.camera(), settings));
+                const render::RenderSettings settings =
+                    editor::renderSettingsFor(doc, ed.view.width(), ed.view.height());
+                editor::releaseAnchor(doc, sel, render::sceneFrameContext(ed.view.camera(), settings));
             } catch (const Error& e) {
                 ed.status.error(e.what());
             }

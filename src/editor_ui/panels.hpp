@@ -109,7 +109,7 @@ struct Dialogs {
     std::array<char, 1024> path{};
     std::array<char, 1024> exportPath{};
     int exportSize[2] = {1920, 1080};
-    std::unique_ptr<SceneRenderer> exporter;  // made on the first export
+    std::unique_ptr<render::SceneRenderer> exporter;  // made on the first export
     std::uint64_t exporterMesh = ~0ull;
 
     void show(Kind kind) {
@@ -121,7 +121,7 @@ struct Dialogs {
 // What the panels share for one frame, built once per frame by Editor (editor_ui.cpp).
 struct EditorContext {
     editor::Document& doc;
-    ViewRenderer& view;
+    render::ViewRenderer& view;
     gl::Context& gl;
     const editor::Commands& commands;  // the menus, the shortcuts and the help draw from it
     const EditorOptions& options;
@@ -138,7 +138,7 @@ struct EditorContext {
 };
 
 // The frame context of the view as last drawn (with the scene's depth range once a mesh is set).
-FrameContext viewFrameContext(const editor::Document& doc, const ViewRenderer& view);
+FrameContext viewFrameContext(const editor::Document& doc, const render::ViewRenderer& view);
 
 // A value slider (widgets.hpp) as one document interaction (Document::beginInteraction):
 // activating it begins the interaction named `undoLabel`, each change calls apply(value)
@@ -234,7 +234,7 @@ struct ViewPanelUi {
     // The last frame's silhouettes were drawn hard (the camera moved): the next frame
     // draws their anti-aliased coverage.
     bool edgesPending = false;
-    ViewFrameInfo lastFrame;
+    render::ViewFrameInfo lastFrame;
     int frames = 0;
     ViewToolsUi tools;
 };
@@ -274,8 +274,8 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
 // through `camera` (objectToWorld, then worldToCamera) on the view image at `origin`
 // (`scale` image pixels per view pixel, `width` x `height` view pixels). With `g` (the view's
 // G-buffer, rows top first) a point behind the surface is drawn hollow.
-void drawAnchorPins(const Style& style, const Camera& camera, const Mat4d& objectToWorld, const GBuffer* g, int width,
-                    int height, ImVec2 origin, float scale, int selectedLayer);
+void drawAnchorPins(const Style& style, const Camera& camera, const Mat4d& objectToWorld, const image::GBuffer* g,
+                    int width, int height, ImVec2 origin, float scale, int selectedLayer);
 
 // --- menus.cpp -----------------------------------------------------------------------------
 void drawMenuBar(EditorContext& ed);

@@ -158,7 +158,7 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
     // sci mode: the false-colour image over the shaded one.
     if (inspecting(doc) && ed.view.texture() != 0) {
         if (t.inspectFrame != viewFrame || t.inspectChannel != doc.view.inspect || t.inspectLayer != sel) {
-            if (const GBuffer* g = ed.view.gbuffer()) {
+            if (const image::GBuffer* g = ed.view.gbuffer()) {
                 t.inspection = editor::inspect(doc.view.inspect, *g, ed.view.shaded(), ed.view.frame(), sel);
                 if (!t.inspectTexture) {
                     t.inspectTexture = std::make_unique<gl::Texture>(ed.gl);
@@ -325,8 +325,9 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
                 const ImVec2 m = ImGui::GetIO().MousePos;
                 const Vec3d dir = editor::gizmoDirection(f, (m.x - x0) / scale, (m.y - y0) / scale, t.dragFront);
                 if (ImGui::GetIO().MouseDelta.x != 0.0f || ImGui::GetIO().MouseDelta.y != 0.0f) {
-                    const RenderSettings settings = editor::renderSettingsFor(doc, ed.view.width(), ed.view.height());
-                    editor::setLightFromView(doc, i, dir, sceneFrameContext(ed.view.camera(), settings),
+                    const render::RenderSettings settings =
+                        editor::renderSettingsFor(doc, ed.view.width(), ed.view.height());
+                    editor::setLightFromView(doc, i, dir, render::sceneFrameContext(ed.view.camera(), settings),
                                              "gizmo:" + std::to_string(i));
                 }
             }
@@ -398,7 +399,7 @@ void drawBadfWindow(EditorContext& ed, ViewToolsUi& t) {
             if (layer == -1 || (layer >= 0 && layer < static_cast<int>(doc.style().layers.size()))) {
                 cache.grid = editor::computeBadf(doc.style(), settings, layer);
                 ++t.badfComputations;
-                displayBytes(cache.grid.color, cache.grid.frame, true, false, t.bytes);
+                render::displayBytes(cache.grid.color, cache.grid.frame, true, false, t.bytes);
                 if (!cache.texture) {
                     cache.texture = std::make_unique<gl::Texture>(ed.gl);
                 }

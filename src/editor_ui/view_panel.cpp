@@ -76,7 +76,7 @@ void renderViewIfNeeded(EditorContext& ed, ViewPanelUi& ui, const EditorOptions&
     const bool cameraMoved = ui.drawn.camera != key.camera || ui.drawn.pan != key.pan;
     ui.drawn = key;
     try {
-        RenderSettings settings = editor::renderSettingsFor(doc, w, h);
+        render::RenderSettings settings = editor::renderSettingsFor(doc, w, h);
         // While the camera moves (a drag, a wheel turn, the orbit benchmark) the G-buffer is
         // rasterised with one coverage sample: the coverage pass costs as much again as the
         // G-buffer on a software rasteriser. The first frame after it stops draws the
@@ -86,13 +86,14 @@ void renderViewIfNeeded(EditorContext& ed, ViewPanelUi& ui, const EditorOptions&
             settings.coverageSamples = 1;
             ed.status.wantFrames();
         }
-        ViewOptions viewOptions;
+        render::ViewOptions viewOptions;
         if (inspectingAovs(doc)) {  // sci mode u and I: the engine's AOVs at the view's size
             viewOptions.aovs = true;
             settings.samples = 1;
         }
         // Anchored lights (auto snap) solved for this camera (core/anchor.hpp).
-        const FrameContext ctx = sceneFrameContext(sceneCamera(ed.view.objectSphere(), settings), settings);
+        const FrameContext ctx =
+            render::sceneFrameContext(render::sceneCamera(ed.view.objectSphere(), settings), settings);
         ui.lastFrame = ed.view.render(editor::withAnchorsSolved(doc.viewStyle(), ctx), settings, viewOptions);
         ++ui.frames;
     } catch (const Error& e) {
@@ -104,7 +105,7 @@ void snapAt(EditorContext& ed, int px, int py) {
     editor::Document& doc = ed.doc;
     const bool keep = ed.snap == SnapArm::Auto;
     ed.snap = SnapArm::Off;
-    const GBuffer* g = ed.view.gbuffer();
+    const image::GBuffer* g = ed.view.gbuffer();
     if (g == nullptr || px < 0 || py < 0 || px >= g->width || py >= g->height) {
         ed.status.error("snap: click on the model");
         return;
@@ -116,8 +117,8 @@ void snapAt(EditorContext& ed, int px, int py) {
         return;
     }
     try {
-        const RenderSettings settings = editor::renderSettingsFor(doc, ed.view.width(), ed.view.height());
-        const FrameContext ctx = sceneFrameContext(ed.view.camera(), settings);
+        const render::RenderSettings settings = editor::renderSettingsFor(doc, ed.view.width(), ed.view.height());
+        const FrameContext ctx = render::sceneFrameContext(ed.view.camera(), settings);
         const Vec3d T = g->hasTangent() ? Vec3d{g->tx[i], g->ty[i], g->tz[i]} : Vec3d{0, 0, 0};
         const SnapResult r = editor::snapLayer(doc, doc.selected(), ctx, {g->px[i], g->py[i], g->pz[i]},
                                                {g->nx[i], g->ny[i], g->nz[i]}, T, keep);
@@ -195,7 +196,7 @@ void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& opti
                                                                   size.y / static_cast<float>(ed.view.height())),
                                                          1.0f)
                                               : 1.0f;
-        if (const GBuffer* g = ed.view.gbuffer()) {
+        if (const image::GBuffer* g = ed.view.gbuffer()) {
             if (auto sample =
                     editor::sampleCursor(*g, static_cast<int>((io.MousePos.x - origin.x) / s),
                                          static_cast<int>((io.MousePos.y - origin.y) / s), doc.style(), ed.frame)) {

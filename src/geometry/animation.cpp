@@ -9,7 +9,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/geometry/preprocess.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 namespace {
 
@@ -349,4 +349,4 @@ ViewParams sceneCameraAt(const AnimatedScene& scene, std::size_t index, double t
     return view;
 }
 
-}  // namespace primshade
+}  // namespace primshade::geometry

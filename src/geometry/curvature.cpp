@@ -13,7 +13,7 @@
 #include "primshade/geometry/preprocess.hpp"
 #include "topology.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 using detail::V3;
 
@@ -229,4 +229,4 @@ std::vector<Sym3> shapeOperators(const Mesh& mesh, const Topology& topo, const s
 }
 
 }  // namespace detail
-}  // namespace primshade
+}  // namespace primshade::geometry

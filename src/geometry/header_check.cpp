@@ -11,7 +11,7 @@
 #include "primshade/core/limits.hpp"
 #include "primshade/core/text.hpp"
 
-namespace primshade::detail {
+namespace primshade::geometry::detail {
 namespace {
 
 constexpr std::uint64_t kHuge = ~std::uint64_t{0};
@@ -257,4 +257,4 @@ void checkGlbHeader(std::string_view head, std::uintmax_t fileSize, const std::s
     }
 }
 
-}  // namespace primshade::detail
+}  // namespace primshade::geometry::detail

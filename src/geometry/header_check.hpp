@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-namespace primshade::detail {
+namespace primshade::geometry::detail {
 
 // `head`: the first bytes of the file (at most kHeaderScanBytes), `fileSize`: its size in
 // bytes, `what`: the file name for messages. Each throws Error("<what>: ...") when the
@@ -23,4 +23,4 @@ void checkPlyHeader(std::string_view head, std::uintmax_t fileSize, const std::s
 void checkStlHeader(std::string_view head, std::uintmax_t fileSize, const std::string& what);
 void checkGlbHeader(std::string_view head, std::uintmax_t fileSize, const std::string& what);
 
-}  // namespace primshade::detail
+}  // namespace primshade::geometry::detail

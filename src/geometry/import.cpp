@@ -35,7 +35,7 @@
 #include "scene_import.hpp"
 #include "topology.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 namespace {
 
@@ -557,4 +557,4 @@ SceneImport importScene(const std::filesystem::path& path, const ImportOptions& 
     return out;
 }
 
-}  // namespace primshade
+}  // namespace primshade::geometry

@@ -25,7 +25,7 @@
 #endif
 #endif
 
-namespace primshade::detail {
+namespace primshade::geometry::detail {
 
 namespace {
 
@@ -197,4 +197,4 @@ std::string runIsolated(const std::function<std::string()>& work, const Isolatio
     return answer;
 }
 
-}  // namespace primshade::detail
+}  // namespace primshade::geometry::detail

@@ -10,7 +10,7 @@
 #include <functional>
 #include <string>
 
-namespace primshade::detail {
+namespace primshade::geometry::detail {
 
 struct IsolationLimits {
     double seconds = 300;  // wall time; the child is killed beyond it
@@ -32,4 +32,4 @@ struct IsolationLimits {
 std::string runIsolated(const std::function<std::string()>& work, const IsolationLimits& limits,
                         const std::string& what);
 
-}  // namespace primshade::detail
+}  // namespace primshade::geometry::detail

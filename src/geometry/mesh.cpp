@@ -11,7 +11,7 @@
 #include "primshade/geometry/preprocess.hpp"
 #include "topology.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 BoundingSphere boundingSphere(const Mesh& mesh) {
     const std::size_t n = mesh.vertexCount();
@@ -168,4 +168,4 @@ void validateMesh(const Mesh& mesh, const std::string& what) {
     }
 }
 
-}  // namespace primshade
+}  // namespace primshade::geometry

@@ -11,7 +11,7 @@
 #include "primshade/geometry/preprocess.hpp"
 #include "topology.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 using detail::V3;
 
@@ -149,4 +149,4 @@ void computeNormalsWithCreases(Mesh& mesh, double creaseAngleDeg) {
     mesh = std::move(out);
 }
 
-}  // namespace primshade
+}  // namespace primshade::geometry

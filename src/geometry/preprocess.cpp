@@ -5,7 +5,7 @@
 
 #include "topology.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 namespace {
 
@@ -36,4 +36,4 @@ void prepareMesh(Mesh& mesh) {
         computeTangents(mesh);
 }
 
-}  // namespace primshade
+}  // namespace primshade::geometry

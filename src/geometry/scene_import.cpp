@@ -14,7 +14,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/core/limits.hpp"
 
-namespace primshade::detail {
+namespace primshade::geometry::detail {
 
 namespace {
 
@@ -516,4 +516,4 @@ AnimatedScene deserializeAnimatedScene(std::string_view bytes, const std::string
     return s;
 }
 
-}  // namespace primshade::detail
+}  // namespace primshade::geometry::detail

@@ -9,7 +9,7 @@
 
 struct aiScene;
 
-namespace primshade::detail {
+namespace primshade::geometry::detail {
 
 // Nodes, mesh parts in their own spaces (bones, weights, morph targets), the first
 // animation's tracks and morph tracks, and the cameras. Throws Error beyond the limits.
@@ -21,4 +21,4 @@ std::string serializeAnimatedScene(const AnimatedScene& scene);
 // of bounds.
 AnimatedScene deserializeAnimatedScene(std::string_view bytes, const std::string& what);
 
-}  // namespace primshade::detail
+}  // namespace primshade::geometry::detail

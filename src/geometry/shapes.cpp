@@ -10,7 +10,7 @@
 #include "primshade/geometry/preprocess.hpp"
 #include "topology.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 using detail::V3;
 
@@ -174,4 +174,4 @@ void appendMesh(Mesh& a, const Mesh& b) {
         a.indices.push_back(base + i);
 }
 
-}  // namespace primshade
+}  // namespace primshade::geometry

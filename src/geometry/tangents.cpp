@@ -11,7 +11,7 @@
 #include "primshade/geometry/preprocess.hpp"
 #include "topology.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 using detail::V3;
 
@@ -114,4 +114,4 @@ void computeTangents(Mesh& mesh) {
     });
 }
 
-}  // namespace primshade
+}  // namespace primshade::geometry

@@ -8,7 +8,7 @@
 
 #include <tbb/parallel_sort.h>
 
-namespace primshade::detail {
+namespace primshade::geometry::detail {
 namespace {
 
 std::uint32_t floatKey(float f) {
@@ -131,4 +131,4 @@ std::vector<V3> weldedNormals(const Mesh& mesh, const Topology& topo) {
     return out;
 }
 
-}  // namespace primshade::detail
+}  // namespace primshade::geometry::detail

@@ -9,7 +9,7 @@
 
 #include "primshade/geometry/mesh.hpp"
 
-namespace primshade::detail {
+namespace primshade::geometry::detail {
 
 struct V3 {
     double x = 0, y = 0, z = 0;
@@ -85,12 +85,12 @@ double cornerAngle(V3 p0, V3 p1, V3 p2, int c);
 template <class F>
 void parallelChunks(std::size_t n, F&& f);
 
-}  // namespace primshade::detail
+}  // namespace primshade::geometry::detail
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-namespace primshade::detail {
+namespace primshade::geometry::detail {
 template <class F>
 void parallelChunks(std::size_t n, F&& f) {
     constexpr std::size_t kGrain = 4096;
@@ -103,4 +103,4 @@ void parallelChunks(std::size_t n, F&& f) {
         tbb::blocked_range<std::size_t>(0, n, kGrain),
         [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); }, tbb::simple_partitioner());
 }
-}  // namespace primshade::detail
+}  // namespace primshade::geometry::detail

@@ -138,7 +138,7 @@ WireframeOverlay::~WireframeOverlay() {
     }
 }
 
-void WireframeOverlay::setMesh(const Mesh& mesh) {
+void WireframeOverlay::setMesh(const geometry::Mesh& mesh) {
     Impl& m = *impl_;
     m.context.makeCurrent();
     glNamedBufferData(m.buffers[0], static_cast<GLsizeiptr>(mesh.positions.size() * sizeof(float)),

@@ -127,7 +127,7 @@ struct Renderer::Impl {
     bool hasGBuffer = false;
     int kTexture = 0;          // which tangentCover holds the G-buffer's K
     bool screenReady = false;  // tangentCover[1] holds κ_s of the current normals
-    GBuffer header;            // header attributes for readBackGBuffer
+    image::GBuffer header;     // header attributes for readBackGBuffer
     bool rendered = false;     // header came from renderGBuffer
     ShadingProgram shadingProgram = ShadingProgram::Specialized;
 
@@ -404,7 +404,7 @@ Renderer::~Renderer() = default;
 
 const Renderer::Timings& Renderer::lastTimings() const { return impl_->timings; }
 
-void Renderer::setMesh(const Mesh& mesh) {
+void Renderer::setMesh(const geometry::Mesh& mesh) {
     Impl& m = *impl_;
     m.context.makeCurrent();
     const std::size_t n = mesh.vertexCount();
@@ -571,21 +571,21 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     glFinish();
     m.timings.gbufferMs = msSince(start);
 
-    m.header = GBuffer{};
+    m.header = image::GBuffer{};
     m.header.worldToCamera = camera.worldToCamera;
     m.header.objectToWorld = objectToWorld;
     m.header.projection = camera.projection;
     m.rendered = true;
 }
 
-GBuffer Renderer::readBackGBuffer() {
-    GBuffer g;
+image::GBuffer Renderer::readBackGBuffer() {
+    image::GBuffer g;
     readBackGBuffer(g);
     return g;
 }
 
-void Renderer::readBackGBuffer(GBuffer& into) {
-    GBuffer& g = into;
+void Renderer::readBackGBuffer(image::GBuffer& into) {
+    image::GBuffer& g = into;
     Impl& m = *impl_;
     if (!m.hasGBuffer) {
         throw Error("readBackGBuffer: no G-buffer was rendered or set");
@@ -644,7 +644,7 @@ void Renderer::readBackGBuffer(GBuffer& into) {
     m.timings.readbackMs = msSince(start);
 }
 
-void Renderer::setGBuffer(const GBuffer& g) {
+void Renderer::setGBuffer(const image::GBuffer& g) {
     Impl& m = *impl_;
     const std::size_t n = g.pixelCount();
     const bool perspective = g.isPerspective();
@@ -668,7 +668,7 @@ void Renderer::setGBuffer(const GBuffer& g) {
             const std::size_t i =
                 static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
             const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
-            const bool shaded = isCovered(g, i);
+            const bool shaded = image::isCovered(g, i);
             detail::Oct on{0, 0}, ov{0, 0}, ot{detail::kNoTangent, detail::kNoTangent};
             if (shaded) {
                 const float nl = std::sqrt(g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i]);
@@ -690,7 +690,7 @@ void Renderer::setGBuffer(const GBuffer& g) {
             }
             t0[s] = on.x, t0[s + 1] = on.y, t0[s + 2] = ov.x, t0[s + 3] = ov.y;
             t1[s] = ot.x, t1[s + 1] = ot.y;
-            t1[s + 2] = shaded ? coverageAt(g, i) : 0.0f;
+            t1[s + 2] = shaded ? image::coverageAt(g, i) : 0.0f;
             t1[s + 3] = shaded && g.hasCurvature() ? g.k[i] : 0.0f;
             if (shaded && g.hasPosition()) {
                 tp[s] = g.px[i], tp[s + 1] = g.py[i], tp[s + 2] = g.pz[i], tp[s + 3] = 1.0f;
@@ -704,7 +704,7 @@ void Renderer::setGBuffer(const GBuffer& g) {
     m.hasGBuffer = true;
     m.kTexture = 0;
     m.screenReady = false;
-    m.header = GBuffer{};
+    m.header = image::GBuffer{};
     m.header.worldToCamera = g.worldToCamera;
     m.header.objectToWorld = g.objectToWorld;
     m.header.projection = g.projection;
@@ -780,14 +780,14 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
     m.timings.shadeMs = msSince(start);
 }
 
-ImageF Renderer::readShading() {
-    ImageF out;
+image::ImageF Renderer::readShading() {
+    image::ImageF out;
     readShading(out);
     return out;
 }
 
-void Renderer::readShading(ImageF& into) {
-    ImageF& out = into;
+void Renderer::readShading(image::ImageF& into) {
+    image::ImageF& out = into;
     Impl& m = *impl_;
     m.context.makeCurrent();
     const auto start = Clock::now();
@@ -833,7 +833,7 @@ unsigned Renderer::displayTexture() const { return impl_->displayTarget; }
 
 void Renderer::setShadingProgram(ShadingProgram kind) { impl_->shadingProgram = kind; }
 
-ImageF Renderer::shade(const FrameUniforms& frame, bool smooth) {
+image::ImageF Renderer::shade(const FrameUniforms& frame, bool smooth) {
     renderShading(frame, smooth, true);
     return readShading();
 }

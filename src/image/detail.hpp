@@ -17,7 +17,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/image/image.hpp"
 
-namespace primshade::detail {
+namespace primshade::image::detail {
 
 // The first line of an exception message (OpenEXR's can span several).
 inline std::string firstLine(const char* what) {
@@ -112,4 +112,4 @@ inline void checkWritable(const ImageF& image, const std::string& name, const ch
     }
 }
 
-}  // namespace primshade::detail
+}  // namespace primshade::image::detail

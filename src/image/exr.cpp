@@ -25,7 +25,7 @@
 #include "primshade/image/row_writer.hpp"
 #include "src/image/detail.hpp"
 
-namespace primshade {
+namespace primshade::image {
 
 namespace fs = std::filesystem;
 
@@ -165,4 +165,4 @@ std::unique_ptr<RowWriter> openExrRows(const fs::path& path, int width, int heig
     return std::make_unique<ExrRowWriter>(path, width, height, channelNames, options);
 }
 
-}  // namespace primshade
+}  // namespace primshade::image

@@ -17,7 +17,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/core/limits.hpp"
 
-namespace primshade::detail {
+namespace primshade::image::detail {
 namespace {
 
 namespace fs = std::filesystem;
@@ -500,4 +500,4 @@ void checkExrHeader(const fs::path& path, const std::string& what) {
     Walk(in, fileSize, what).run();
 }
 
-}  // namespace primshade::detail
+}  // namespace primshade::image::detail

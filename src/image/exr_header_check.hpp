@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <string>
 
-namespace primshade::detail {
+namespace primshade::image::detail {
 
 // Walks the file at `path` per the OpenEXR file layout and throws Error("<what>: ...") when
 //  - the file ends inside a header, an attribute name or type name is not NUL-terminated
@@ -26,4 +26,4 @@ namespace primshade::detail {
 // header.
 void checkExrHeader(const std::filesystem::path& path, const std::string& what);
 
-}  // namespace primshade::detail
+}  // namespace primshade::image::detail

@@ -11,7 +11,7 @@
 #include "primshade/core/text.hpp"
 #include "primshade/image/video.hpp"
 
-namespace primshade {
+namespace primshade::image {
 
 namespace fs = std::filesystem;
 
@@ -157,4 +157,4 @@ bool isAovFileName(const std::string& name, AovFormat format) {
     return i > 5 && (rest == ".u.pfm" || rest == ".I.pfm");
 }
 
-}  // namespace primshade
+}  // namespace primshade::image

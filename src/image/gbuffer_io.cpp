@@ -39,7 +39,7 @@
 #include "src/image/exr_header_check.hpp"
 #include "src/image/layered_gbuffer.hpp"
 
-namespace primshade {
+namespace primshade::image {
 
 namespace fs = std::filesystem;
 
@@ -694,4 +694,4 @@ void writeGBufferPfm(const fs::path& folder, const GBuffer& g) {
     }
 }
 
-}  // namespace primshade
+}  // namespace primshade::image

@@ -18,7 +18,7 @@
 #include "primshade/image/row_writer.hpp"
 #include "src/image/detail.hpp"
 
-namespace primshade {
+namespace primshade::image {
 
 namespace fs = std::filesystem;
 
@@ -150,4 +150,4 @@ std::unique_ptr<RowWriter> openJpegRows(const fs::path& path, int width, int hei
     return std::make_unique<JpegRowWriter>(path, width, height, channels, quality);
 }
 
-}  // namespace primshade
+}  // namespace primshade::image

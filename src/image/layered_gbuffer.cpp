@@ -22,7 +22,7 @@
 
 #include "primshade/core/error.hpp"
 
-namespace primshade::detail {
+namespace primshade::image::detail {
 
 namespace {
 
@@ -356,4 +356,4 @@ void readLayeredExr(Imf::MultiPartInputFile& file, const Imf::Header& header, co
     }
 }
 
-}  // namespace primshade::detail
+}  // namespace primshade::image::detail

@@ -10,7 +10,7 @@
 
 #include "primshade/image/gbuffer.hpp"
 
-namespace primshade::detail {
+namespace primshade::image::detail {
 
 // Whether the file is read as layered: it has no N.X channel and either a channel
 // <layer>.Normal.X (or Normal.X) or options naming the normal pass.
@@ -22,4 +22,4 @@ bool isLayeredExr(const Imf::ChannelList& channels, const GBufferReadOptions& op
 void readLayeredExr(Imf::MultiPartInputFile& file, const Imf::Header& header, const GBufferReadOptions& options,
                     const std::string& name, GBuffer& g);
 
-}  // namespace primshade::detail
+}  // namespace primshade::image::detail

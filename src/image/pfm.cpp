@@ -36,7 +36,7 @@
 #include "primshade/image/row_writer.hpp"
 #include "src/image/detail.hpp"
 
-namespace primshade {
+namespace primshade::image {
 
 namespace fs = std::filesystem;
 
@@ -495,4 +495,4 @@ std::unique_ptr<RowWriter> openPfmRows(const fs::path& path, int width, int heig
     return std::make_unique<PfmRowWriter>(path, width, height, channels);
 }
 
-}  // namespace primshade
+}  // namespace primshade::image

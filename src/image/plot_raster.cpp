@@ -14,7 +14,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/core/limits.hpp"
 
-namespace primshade {
+namespace primshade::image {
 
 namespace {
 
@@ -318,4 +318,4 @@ ImageF rasterizeProfilePlots(const std::vector<ProfilePlot>& plots, int width, i
     return image;
 }
 
-}  // namespace primshade
+}  // namespace primshade::image

@@ -21,7 +21,7 @@
 #include "primshade/image/row_writer.hpp"
 #include "src/image/detail.hpp"
 
-namespace primshade {
+namespace primshade::image {
 
 namespace fs = std::filesystem;
 
@@ -230,4 +230,4 @@ void writePng(const fs::path& path, const ImageF& image) {
     }
 }
 
-}  // namespace primshade
+}  // namespace primshade::image

@@ -22,7 +22,7 @@
 
 extern char** environ;  // NOLINT(readability-redundant-declaration): POSIX, for posix_spawnp
 
-namespace primshade {
+namespace primshade::image {
 
 namespace fs = std::filesystem;
 
@@ -251,4 +251,4 @@ void VideoWriter::finish() {
     d.finished = true;
 }
 
-}  // namespace primshade
+}  // namespace primshade::image

@@ -14,7 +14,7 @@
 #include "primshade/gl/context.hpp"
 #include "primshade/gl/renderer.hpp"
 
-namespace primshade {
+namespace primshade::render {
 
 namespace {
 
@@ -88,23 +88,23 @@ SceneRenderer::SceneRenderer(gl::Context& context) : context_(&context) {
 
 SceneRenderer::~SceneRenderer() = default;
 
-void SceneRenderer::setMesh(const Mesh& mesh) { setMesh(mesh, boundingSphere(mesh)); }
+void SceneRenderer::setMesh(const geometry::Mesh& mesh) { setMesh(mesh, geometry::boundingSphere(mesh)); }
 
-void SceneRenderer::setMesh(const Mesh& mesh, const BoundingSphere& framing) {
+void SceneRenderer::setMesh(const geometry::Mesh& mesh, const BoundingSphere& framing) {
     renderer_->setMesh(mesh);
     objectSphere_ = framing;
     keepSurface(mesh);
     hasMesh_ = true;
 }
 
-void SceneRenderer::keepSurface(const Mesh& mesh) {
+void SceneRenderer::keepSurface(const geometry::Mesh& mesh) {
     mesh_.positions = mesh.positions;  // for anchored lights (closestSurfacePoint)
     mesh_.normals = mesh.normals;
     mesh_.tangents = mesh.tangents;
     mesh_.indices = mesh.indices;
 }
 
-void SceneRenderer::updateMesh(const Mesh& mesh) {
+void SceneRenderer::updateMesh(const geometry::Mesh& mesh) {
     if (!hasMesh_) {
         setMesh(mesh);
         return;
@@ -152,13 +152,13 @@ std::vector<BandRows> frameBands(int width, int height, int k, std::int64_t maxP
     return bands;
 }
 
-void resizeImage(ImageF& image, int w, int h, int c) {
+void resizeImage(image::ImageF& image, int w, int h, int c) {
     image.width = w, image.height = h, image.channels = c;
     image.data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(c));
 }
 
 // Copies rows [first, first + rows) of `band` to rows [top, top + rows) of `image`.
-void copyRows(const ImageF& band, int first, int rows, int top, ImageF& image) {
+void copyRows(const image::ImageF& band, int first, int rows, int top, image::ImageF& image) {
     const std::size_t rowFloats = static_cast<std::size_t>(band.width) * static_cast<std::size_t>(band.channels);
     std::copy_n(band.row(first), rowFloats * static_cast<std::size_t>(rows), image.row(top));
 }
@@ -168,7 +168,7 @@ void copyRows(const ImageF& band, int first, int rows, int top, ImageF& image) {
 // The memory of one band, kept from band to band and frame to frame: page faults on fresh
 // memory cost more than the work on this machine (docs/PERFORMANCE.md).
 struct SceneRenderer::BandBuffers {
-    GBuffer gbuffer;          // the band's G-buffer as read back
+    image::GBuffer gbuffer;   // the band's G-buffer as read back
     cpu::ShadedImage shaded;  // the engine's band at the sample resolution, or the exact AOV pass
     cpu::ShadedImage out;     // the band at the output size: colour, u, I
 };
@@ -177,7 +177,7 @@ RenderResult SceneRenderer::render(const Style& style, const RenderSettings& set
     const int W = settings.width, H = settings.height;
     bool whole = false;  // one band: its buffers become the result, without a copy
     cpu::ShadedImage image;
-    std::optional<GBuffer> gbuffer;
+    std::optional<image::GBuffer> gbuffer;
     RenderResult result = renderBands(style, settings, [&](const RenderBand& band) {
         if (band.top == 0 && band.rows == H) {
             whole = true;
@@ -204,17 +204,18 @@ RenderResult SceneRenderer::render(const Style& style, const RenderSettings& set
             }
         }
         if (band.gbuffer != nullptr) {
-            const GBuffer& g = *band.gbuffer;
+            const image::GBuffer& g = *band.gbuffer;
             if (!gbuffer) {
-                gbuffer = GBuffer{};
+                gbuffer = image::GBuffer{};
                 gbuffer->width = W, gbuffer->height = H;
                 gbuffer->worldToCamera = g.worldToCamera;
                 gbuffer->objectToWorld = g.objectToWorld;
                 gbuffer->projection = g.projection;
                 gbuffer->depthRange = g.depthRange;
             }
-            for (auto plane : {&GBuffer::nx, &GBuffer::ny, &GBuffer::nz, &GBuffer::px, &GBuffer::py, &GBuffer::pz,
-                               &GBuffer::tx, &GBuffer::ty, &GBuffer::tz, &GBuffer::k, &GBuffer::a}) {
+            for (auto plane : {&image::GBuffer::nx, &image::GBuffer::ny, &image::GBuffer::nz, &image::GBuffer::px,
+                               &image::GBuffer::py, &image::GBuffer::pz, &image::GBuffer::tx, &image::GBuffer::ty,
+                               &image::GBuffer::tz, &image::GBuffer::k, &image::GBuffer::a}) {
                 const std::vector<float>& from = g.*plane;
                 std::vector<float>& to = *gbuffer.*plane;
                 if (from.empty()) {
@@ -258,7 +259,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
     // Anchors without a normal: the closest mesh point's normal and tangent (SPEC §3).
     context.anchorSurface = [this, &context](const Vec3d& objectPoint,
                                              const Vec3d& /*viewPoint*/) -> std::optional<AnchorSample> {
-        const std::optional<SurfacePoint> sp = closestSurfacePoint(mesh_, objectPoint);
+        const std::optional<geometry::SurfacePoint> sp = geometry::closestSurfacePoint(mesh_, objectPoint);
         if (!sp || !(dot(sp->normal, sp->normal) > 0)) {
             return std::nullopt;
         }
@@ -339,7 +340,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
         auto t = std::chrono::steady_clock::now();
         renderer_->renderGBuffer(camera, objectToWorld, W * k, H * k, rows, curvatureSource, settings.coverageSamples);
         result.timings.gbufferMs += msSince(t);
-        ImageF& color = k == 1 ? buf.out.color : buf.shaded.color;
+        image::ImageF& color = k == 1 ? buf.out.color : buf.shaded.color;
         if (useGl) {
             t = std::chrono::steady_clock::now();
             renderer_->renderShading(frame, settings.smooth, true);
@@ -386,13 +387,13 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
     return result;
 }
 
-ImageF resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame) {
-    ImageF out;
+image::ImageF resolveSupersampled(const image::ImageF& color, int k, const FrameUniforms& frame) {
+    image::ImageF out;
     resolveSupersampled(color, k, frame, out);
     return out;
 }
 
-void resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame, ImageF& out) {
+void resolveSupersampled(const image::ImageF& color, int k, const FrameUniforms& frame, image::ImageF& out) {
     PRIMSHADE_EXPECTS(k >= 1 && color.width % k == 0 && color.height % k == 0 && color.channels == 4,
                       "a supersampled RGBA image is k x k samples per output pixel");
     const int w = color.width / k, h = color.height / k;
@@ -428,4 +429,4 @@ void resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame,
     });
 }
 
-}  // namespace primshade
+}  // namespace primshade::render

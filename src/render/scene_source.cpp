@@ -10,7 +10,7 @@
 #include "primshade/geometry/preprocess.hpp"
 #include "primshade/geometry/shapes.hpp"
 
-namespace primshade {
+namespace primshade::render {
 
 SceneUp parseSceneUp(std::string_view text, std::string_view setting) {
     if (text == "auto") {
@@ -25,80 +25,84 @@ SceneUp parseSceneUp(std::string_view text, std::string_view setting) {
     throw Error(std::string(setting) + ": \"" + std::string(text) + "\" is not one of auto, y, z");
 }
 
-SceneSource::SceneSource() : name_("the built-in scene"), still_(makeDefaultScene()) { framing_ = computeFraming(); }
-
-SceneSource::SceneSource(Mesh mesh, std::string name) : name_(std::move(name)), still_(std::move(mesh)) {
+SceneSource::SceneSource() : name_("the built-in scene"), still_(geometry::makeDefaultScene()) {
     framing_ = computeFraming();
 }
 
-SceneSource::SceneSource(const std::vector<std::string>& files, const ImportOptions& options, SceneUp up,
+SceneSource::SceneSource(geometry::Mesh mesh, std::string name) : name_(std::move(name)), still_(std::move(mesh)) {
+    framing_ = computeFraming();
+}
+
+SceneSource::SceneSource(const std::vector<std::string>& files, const geometry::ImportOptions& options, SceneUp up,
                          const WarningSink& warnings)
     : files_(files), up_(up == SceneUp::Z ? UpAxis::Z : UpAxis::Y) {
     if (files.empty()) {
         name_ = "the built-in scene";
-        still_ = makeDefaultScene();
+        still_ = geometry::makeDefaultScene();
         framing_ = computeFraming();
         return;
     }
     name_ = files.front();
     for (const std::string& file : files) {
-        ImportReport report;
-        imports_.push_back(importScene(file, options, &report));
+        geometry::ImportReport report;
+        imports_.push_back(geometry::importScene(file, options, &report));
         if (warnings) {
             for (const std::string& w : report.warnings) {
                 warnings(w);
             }
         }
-        fileUp_.push_back(up != SceneUp::Auto ? up_ : (report.up == FileUpAxis::Z ? UpAxis::Z : UpAxis::Y));
+        fileUp_.push_back(up != SceneUp::Auto ? up_ : (report.up == geometry::FileUpAxis::Z ? UpAxis::Z : UpAxis::Y));
     }
     up_ = fileUp_.front();
     framing_ = computeFraming();  // once: an animation's bounds pose it many times
 }
 
 bool SceneSource::animated() const {
-    return std::any_of(imports_.begin(), imports_.end(), [](const SceneImport& f) { return f.scene.animated(); });
+    return std::any_of(imports_.begin(), imports_.end(),
+                       [](const geometry::SceneImport& f) { return f.scene.animated(); });
 }
 
 double SceneSource::duration() const {
     double d = 0;
-    for (const SceneImport& f : imports_) {
+    for (const geometry::SceneImport& f : imports_) {
         d = std::max(d, f.scene.duration);
     }
     return d;
 }
 
-Mesh SceneSource::meshAt(double time) const {
+geometry::Mesh SceneSource::meshAt(double time) const {
     if (imports_.empty()) {
         return still_;
     }
-    Mesh out;
+    geometry::Mesh out;
     for (std::size_t i = 0; i < imports_.size(); ++i) {
-        const SceneImport& f = imports_[i];
+        const geometry::SceneImport& f = imports_[i];
         if (i == 0) {
-            out = f.scene.animated() ? posePrepared(f.scene, time) : f.mesh;
+            out = f.scene.animated() ? geometry::posePrepared(f.scene, time) : f.mesh;
         } else {
             // One object space, the first file's: a file with another up axis is turned to it.
-            Mesh part = f.scene.animated() ? posePrepared(f.scene, time) : f.mesh;
+            geometry::Mesh part = f.scene.animated() ? geometry::posePrepared(f.scene, time) : f.mesh;
             if (fileUp_[i] != up_) {
-                turnZUpToYUp(part, up_ == UpAxis::Z);
+                geometry::turnZUpToYUp(part, up_ == UpAxis::Z);
             }
-            appendMesh(out, part);
+            geometry::appendMesh(out, part);
         }
     }
     if (imports_.size() > 1) {
-        computeCurvature(out);  // κ normalised by the whole scene's R (SPEC §5)
-        prepareMesh(out);       // attributes appendMesh cleared
+        geometry::computeCurvature(out);  // κ normalised by the whole scene's R (SPEC §5)
+        geometry::prepareMesh(out);       // attributes appendMesh cleared
     }
     return out;
 }
 
 BoundingSphere SceneSource::computeFraming() const {
     if (imports_.empty()) {
-        return boundingSphere(still_);
+        return geometry::boundingSphere(still_);
     }
     std::optional<BoundingSphere> s;
-    for (const SceneImport& f : imports_) {
-        const BoundingSphere b = f.scene.animated() ? animationBounds(f.scene) : boundingSphere(f.mesh);
+    for (const geometry::SceneImport& f : imports_) {
+        const BoundingSphere b =
+            f.scene.animated() ? geometry::animationBounds(f.scene) : geometry::boundingSphere(f.mesh);
         s = s ? enclose(*s, b) : b;
     }
     return *s;
@@ -110,11 +114,11 @@ ViewParams SceneSource::cameraAt(double time, double aspect, const Mat4d& object
     if (!hasCamera()) {
         throw Error(name_ + ": the file has no camera");
     }
-    ViewParams v = sceneCameraAt(imports_.front().scene, 0, time, aspect);
+    ViewParams v = geometry::sceneCameraAt(imports_.front().scene, 0, time, aspect);
     v.eye = transformPoint(v.eye, objectToWorld);
     v.forward = normalized(transformDirection(v.forward, objectToWorld));
     v.up = transformDirection(v.up, objectToWorld);
     return v;
 }
 
-}  // namespace primshade
+}  // namespace primshade::render

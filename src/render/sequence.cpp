@@ -5,7 +5,7 @@
 
 #include "primshade/core/error.hpp"
 
-namespace primshade {
+namespace primshade::render {
 
 namespace {
 
@@ -128,4 +128,4 @@ void SequenceWriter::loop() {
     }
 }
 
-}  // namespace primshade
+}  // namespace primshade::render

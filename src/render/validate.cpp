@@ -7,7 +7,7 @@
 
 #include "primshade/core/limits.hpp"
 
-namespace primshade {
+namespace primshade::render {
 
 namespace {
 
@@ -83,4 +83,4 @@ void validate(const RenderSettings& s) {
     }
 }
 
-}  // namespace primshade
+}  // namespace primshade::render

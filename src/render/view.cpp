@@ -17,7 +17,7 @@
 #include "primshade/gl/context.hpp"
 #include "primshade/gl/renderer.hpp"
 
-namespace primshade {
+namespace primshade::render {
 
 namespace {
 
@@ -82,7 +82,7 @@ unsigned char byteOfLinear(float linear) {
 
 }  // namespace
 
-void displayBytes(const ImageF& color, const FrameUniforms& frame, bool checkerboard, bool bottomUp,
+void displayBytes(const image::ImageF& color, const FrameUniforms& frame, bool checkerboard, bool bottomUp,
                   std::vector<unsigned char>& out) {
     const int w = color.width, h = color.height;
     out.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
@@ -120,9 +120,9 @@ ViewRenderer::ViewRenderer(gl::Context& context) : context_(&context) {
 
 ViewRenderer::~ViewRenderer() = default;
 
-void ViewRenderer::setMesh(const Mesh& mesh) { setMesh(mesh, boundingSphere(mesh)); }
+void ViewRenderer::setMesh(const geometry::Mesh& mesh) { setMesh(mesh, geometry::boundingSphere(mesh)); }
 
-void ViewRenderer::setMesh(const Mesh& mesh, const BoundingSphere& framing) {
+void ViewRenderer::setMesh(const geometry::Mesh& mesh, const BoundingSphere& framing) {
     renderer_->setMesh(mesh);
     objectSphere_ = framing;
     hasMesh_ = true;
@@ -222,7 +222,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     return info;
 }
 
-const GBuffer* ViewRenderer::gbuffer() {
+const image::GBuffer* ViewRenderer::gbuffer() {
     if (!key_) {
         return nullptr;
     }
@@ -244,4 +244,4 @@ const GBuffer* ViewRenderer::gbuffer() {
     return &*viewGBuffer_;
 }
 
-}  // namespace primshade
+}  // namespace primshade::render

@@ -61,14 +61,14 @@ bool haveRenders() {
 // Pixels at least `margin` pixels from any pixel of partial coverage (in either G-buffer)
 // and from any crease (a neighbour's render normal more than 11.5 degrees away): Blender
 // averages normals over its pixel filter (1.5 px wide), primshade samples the pixel centre.
-std::vector<unsigned char> interior(const GBuffer& ref, const GBuffer& blender, int margin) {
+std::vector<unsigned char> interior(const image::GBuffer& ref, const image::GBuffer& blender, int margin) {
     const int W = ref.width, H = ref.height;
     const auto idx = [W](int x, int y) {
         return static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
     };
     std::vector<unsigned char> full(ref.pixelCount());
     for (std::size_t i = 0; i < full.size(); ++i) {
-        full[i] = coverageAt(ref, i) == 1.0f && blender.a[i] == 1.0f ? 1 : 0;
+        full[i] = image::coverageAt(ref, i) == 1.0f && blender.a[i] == 1.0f ? 1 : 0;
     }
     std::vector<unsigned char> mask(full.size(), 0);
     for (int y = margin; y < H - margin; ++y) {
@@ -92,8 +92,8 @@ std::vector<unsigned char> interior(const GBuffer& ref, const GBuffer& blender, 
 
 TEST(BlenderParity, ShadeOnPassesEqualsRender) {
     ASSERT_TRUE(haveRenders()) << "no renders in " << kOut << ": the fixture test blender.parity_renders failed";
-    const GBuffer ref = readGBuffer(kOut / "ref_gbuffer.exr");
-    const GBuffer blender = readGBuffer(kOut / "blender/0001_passes.exr");
+    const image::GBuffer ref = image::readGBuffer(kOut / "ref_gbuffer.exr");
+    const image::GBuffer blender = image::readGBuffer(kOut / "blender/0001_passes.exr");
     ASSERT_EQ(ref.width, blender.width);
     ASSERT_EQ(ref.height, blender.height);
     const std::vector<std::string> rgb{"R", "G", "B"};
@@ -131,7 +131,7 @@ TEST(BlenderParity, LayerIntensityIsTheModelOnBlendersNormals) {
                    {"ViewLayer.Normal.X", "ViewLayer.Normal.Y", "ViewLayer.Normal.Z", "ViewLayer.Position.X",
                     "ViewLayer.Position.Y", "ViewLayer.Position.Z", "ViewLayer.Combined.A"});
     // The camera Blender rendered with: primshade render's own (object = Blender world).
-    const GBuffer ref = readGBuffer(kOut / "ref_gbuffer.exr");
+    const image::GBuffer ref = image::readGBuffer(kOut / "ref_gbuffer.exr");
     ASSERT_TRUE(ref.worldToCamera && ref.objectToWorld);
     const Mat4d objectToView = multiply(*ref.objectToWorld, *ref.worldToCamera);
     const Style style = loadStyle(kStyle);
@@ -139,7 +139,7 @@ TEST(BlenderParity, LayerIntensityIsTheModelOnBlendersNormals) {
     double worst = 0;
     for (std::size_t layer = 0; layer < style.layers.size(); ++layer) {
         const Layer& L = style.layers[layer];
-        const ImageF I = readPfm(kOut / ("blender/0001_aov/layer" + std::to_string(layer) + ".I.pfm"));
+        const image::ImageF I = image::readPfm(kOut / ("blender/0001_aov/layer" + std::to_string(layer) + ".I.pfm"));
         ASSERT_EQ(I.width, raw.width);
         oracle::D3 l = oracle::lightDirection(L);
         if (L.light.space == LightSpace::World) {

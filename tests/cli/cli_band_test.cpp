@@ -68,7 +68,7 @@ TEST_F(Cli, RenderInBandsWritesEveryOutputAsOnePass) {
         ASSERT_EQ(run("render" + common + " --max-band-pixels " + bands + " -o " + path(tag + ".png").string()).code,
                   0);
     }
-    EXPECT_LE(shareOff(readPfm(path("one.pfm")).data, readPfm(path("bands.pfm")).data, 1e-3f), 1e-3);
+    EXPECT_LE(shareOff(image::readPfm(path("one.pfm")).data, image::readPfm(path("bands.pfm")).data, 1e-3f), 1e-3);
     EXPECT_LE(shareOff(exrRgba(path("one.exr")), exrRgba(path("bands.exr")), 1e-3f), 1e-3);
     std::vector<std::string> aovs;
     for (const auto& e : fs::directory_iterator(path("one_aov"))) {
@@ -76,12 +76,12 @@ TEST_F(Cli, RenderInBandsWritesEveryOutputAsOnePass) {
     }
     EXPECT_EQ(aovs.size(), 6u);  // u and I of the style's three layers
     for (const std::string& name : aovs) {
-        const ImageF a = readPfm(path("one_aov") / name), b = readPfm(path("bands_aov") / name);
+        const image::ImageF a = image::readPfm(path("one_aov") / name), b = image::readPfm(path("bands_aov") / name);
         EXPECT_EQ(b.width, 161);
         EXPECT_EQ(b.height, 97);
         EXPECT_LE(shareOff(a.data, b.data, 1e-3f), 1e-3) << name;
     }
-    const GBuffer g = readGBuffer(path("one_g.exr")), h = readGBuffer(path("bands_g.exr"));
+    const image::GBuffer g = image::readGBuffer(path("one_g.exr")), h = image::readGBuffer(path("bands_g.exr"));
     EXPECT_EQ(h.width, 161);
     EXPECT_EQ(h.height, 97);
     EXPECT_LE(shareOff(g.nz, h.nz, 1e-4f), 1e-3);

@@ -140,7 +140,7 @@ TEST_F(CliFormats, AovsAsOneMultilayerExr) {
     ASSERT_EQ(channels.size(), pfmCount);
     for (const auto& [name, values] : channels) {
         ASSERT_TRUE(fs::exists(path("pfm") / (name + ".pfm"))) << name;
-        const ImageF pfm = readPfm(path("pfm") / (name + ".pfm"));
+        const image::ImageF pfm = image::readPfm(path("pfm") / (name + ".pfm"));
         ASSERT_EQ(pfm.data.size(), values.size()) << name;
         for (std::size_t i = 0; i < values.size(); ++i) {
             ASSERT_EQ(std::bit_cast<std::uint32_t>(pfm.data[i]), std::bit_cast<std::uint32_t>(values[i]))

@@ -42,7 +42,7 @@ std::string styleJson(const std::string& blendSpace, bool transparent) {
 
 // A 4x1 orthographic PFM G-buffer: N = +Z (u = 0 for the view light: I = 1), A as above.
 void writeFlatGBuffer(const fs::path& folder) {
-    GBuffer g;
+    image::GBuffer g;
     g.width = 4;
     g.height = 1;
     g.nx.assign(4, 0.0f);
@@ -51,7 +51,7 @@ void writeFlatGBuffer(const fs::path& folder) {
     for (double a : kCoverage) {
         g.a.push_back(static_cast<float>(a));
     }
-    writeGBufferPfm(folder, g);
+    image::writeGBufferPfm(folder, g);
 }
 
 // What SPEC §4 says pixel i is: rgb in linear light, straight (before premultiplication),
@@ -138,7 +138,7 @@ TEST_F(CliOutputs, PngExrAndPfmHoldTheIecEncodedComposite) {
 
             if (!transparent) {  // PFM has no alpha: opaque styles only (docs: a transparent one warns)
                 ASSERT_EQ(run(common + " -o " + pfm.string()).code, 0);
-                const ImageF img = readPfm(pfm);
+                const image::ImageF img = image::readPfm(pfm);
                 ASSERT_EQ(img.channels, 3);
                 for (std::size_t i = 0; i < 4; ++i) {
                     const Expected e = expected(space, false, i);

@@ -114,7 +114,7 @@ TEST_F(CliRenderFormats, RenderAovsAsOneMultilayerExr) {
     for (const auto& [name, values] : channels) {
         const fs::path pfm = path("pfm") / (name + ".pfm");
         ASSERT_TRUE(fs::exists(pfm)) << name;
-        const ImageF expected = readPfm(pfm);
+        const image::ImageF expected = image::readPfm(pfm);
         ASSERT_EQ(expected.data.size(), values.size());
         for (std::size_t i = 0; i < values.size(); ++i) {
             ASSERT_EQ(std::bit_cast<std::uint32_t>(expected.data[i]), std::bit_cast<std::uint32_t>(values[i]))

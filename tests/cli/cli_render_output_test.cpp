@@ -28,23 +28,23 @@ Vec column(const Mat4d& m, std::size_t j) { return {m[0][j], m[1][j], m[2][j]}; 
 
 class CliRenderOutputs : public Cli {
 protected:
-    GBuffer renderGBuffer(const std::string& options, const std::string& name) {
+    image::GBuffer renderGBuffer(const std::string& options, const std::string& name) {
         const Result r = run("render --size 64x36 -q " + options + " --gbuffer-out " + path(name + ".exr").string() +
                              " -o " + path(name + ".png").string());
         EXPECT_EQ(r.code, 0) << r.err;
-        return readGBuffer(path(name + ".exr"));
+        return image::readGBuffer(path(name + ".exr"));
     }
 };
 
 // --camera AZ,EL,D: the camera looks at the scene from azimuth AZ (about +Y, from +Z toward
 // +X, as for lights), elevation EL, at D bounding-sphere radii from its centre, no roll.
 TEST_F(CliRenderOutputs, CameraOptionSetsTheViewItNames) {
-    const GBuffer near = renderGBuffer("--camera 120,40,3", "near");
-    const GBuffer far = renderGBuffer("--camera 120,40,6", "far");
+    const image::GBuffer near = renderGBuffer("--camera 120,40,3", "near");
+    const image::GBuffer far = renderGBuffer("--camera 120,40,6", "far");
     ASSERT_TRUE(near.worldToCamera && far.worldToCamera && near.depthRange && far.depthRange);
     const Vec toCamera{std::sin(rad(120)) * std::cos(rad(40)), std::sin(rad(40)),
                        std::cos(rad(120)) * std::cos(rad(40))};
-    for (const GBuffer* g : {&near, &far}) {
+    for (const image::GBuffer* g : {&near, &far}) {
         const Vec z = column(*g->worldToCamera, 2), x = column(*g->worldToCamera, 0), y = column(*g->worldToCamera, 1);
         for (std::size_t i = 0; i < 3; ++i) {
             EXPECT_NEAR(z[i], toCamera[i], 1e-6) << "camera +Z (toward the eye), component " << i;
@@ -64,15 +64,15 @@ TEST_F(CliRenderOutputs, CameraOptionSetsTheViewItNames) {
 }
 
 TEST_F(CliRenderOutputs, OrthoAndUpOptionsSetTheProjectionAndTheObjectTransform) {
-    const GBuffer persp = renderGBuffer("", "persp");
-    const GBuffer ortho = renderGBuffer("--ortho", "ortho");
+    const image::GBuffer persp = renderGBuffer("", "persp");
+    const image::GBuffer ortho = renderGBuffer("--ortho", "ortho");
     ASSERT_TRUE(persp.projection && ortho.projection);
     EXPECT_EQ(*persp.projection, Projection::Perspective);
     EXPECT_EQ(*ortho.projection, Projection::Orthographic);
 
     // --up z: the file's +Z becomes world +Y (a -90 degree turn about X): rows of the
     // row-vector matrix are the images of the object axes.
-    const GBuffer zUp = renderGBuffer("--up z", "zup");
+    const image::GBuffer zUp = renderGBuffer("--up z", "zup");
     ASSERT_TRUE(zUp.objectToWorld && persp.objectToWorld);
     const Mat4d& m = *zUp.objectToWorld;
     const std::array<Vec, 3> images{Vec{1, 0, 0}, Vec{0, 0, -1}, Vec{0, 1, 0}};
@@ -88,7 +88,7 @@ TEST_F(CliRenderOutputs, OrthoAndUpOptionsSetTheProjectionAndTheObjectTransform)
 TEST_F(CliRenderOutputs, SamplesAreABoxFilterOfTheLargerFrame) {
     ASSERT_EQ(run("render --size 48x32 -q --samples 4 -o " + path("ss.pfm").string()).code, 0);
     ASSERT_EQ(run("render --size 96x64 -q -o " + path("big.pfm").string()).code, 0);
-    const ImageF ss = readPfm(path("ss.pfm")), big = readPfm(path("big.pfm"));
+    const image::ImageF ss = image::readPfm(path("ss.pfm")), big = image::readPfm(path("big.pfm"));
     ASSERT_EQ(ss.width, 48);
     ASSERT_EQ(big.width, 96);
     double worst = 0;

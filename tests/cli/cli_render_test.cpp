@@ -31,8 +31,8 @@ TEST_F(Cli, RenderGBufferOutThenShadeReproducesTheRender) {
               0);
     EXPECT_TRUE(fs::exists(path("aov") / "layer0.u.pfm"));
     ASSERT_EQ(run("shade " + g + " -q -s builtin:default -o " + path("s.pfm").string()).code, 0);
-    const ImageF r = readPfm(path("r.pfm"));
-    const ImageF s = readPfm(path("s.pfm"));
+    const image::ImageF r = image::readPfm(path("r.pfm"));
+    const image::ImageF s = image::readPfm(path("s.pfm"));
     ASSERT_EQ(r.data.size(), s.data.size());
     std::size_t over = 0;
     double sum = 0;
@@ -72,8 +72,8 @@ TEST_F(Cli, RoundTripReproducesTheRenderWithDefaultsAndNoSmooth) {
     // The GLSL pass on the same G-buffer: within the parity bar (1/255 mean, 8/255 on 0.5%).
     ASSERT_EQ(run("render --size 160x96 -q --shading gl" + style + " -o " + path("rg.pfm").string()).code, 0);
     ASSERT_EQ(run("shade " + g + " -q" + style + " -o " + path("sg.pfm").string()).code, 0);
-    const ImageF r = readPfm(path("rg.pfm"));
-    const ImageF s = readPfm(path("sg.pfm"));
+    const image::ImageF r = image::readPfm(path("rg.pfm"));
+    const image::ImageF s = image::readPfm(path("sg.pfm"));
     ASSERT_EQ(r.data.size(), s.data.size());
     std::size_t over = 0;
     double sum = 0;
@@ -97,8 +97,8 @@ TEST_F(Cli, RenderAntiAliasesSilhouettesByDefaultAndCoverageSamplesOneIsHard) {
                   path("hard.exr").string())
                   .code,
               0);
-    const GBuffer aa = readGBuffer(path("aa.exr"));
-    const GBuffer hard = readGBuffer(path("hard.exr"));
+    const image::GBuffer aa = image::readGBuffer(path("aa.exr"));
+    const image::GBuffer hard = image::readGBuffer(path("hard.exr"));
     std::size_t fractional = 0, hardFractional = 0;
     for (std::size_t i = 0; i < aa.pixelCount(); ++i) {
         fractional += aa.a[i] > 0 && aa.a[i] < 1 ? 1 : 0;
@@ -107,7 +107,7 @@ TEST_F(Cli, RenderAntiAliasesSilhouettesByDefaultAndCoverageSamplesOneIsHard) {
     EXPECT_GT(fractional, 120u);  // measured 234
     EXPECT_EQ(hardFractional, 0u);
     // The pictures differ on the silhouette only (a few percent of the pixels).
-    const ImageF a = readPfm(path("aa.pfm")), h = readPfm(path("hard.pfm"));
+    const image::ImageF a = image::readPfm(path("aa.pfm")), h = image::readPfm(path("hard.pfm"));
     ASSERT_EQ(a.data.size(), h.data.size());
     std::size_t differ = 0;
     for (std::size_t i = 0; i < a.data.size(); i += 3) {
@@ -261,7 +261,7 @@ TEST_F(Cli, DynamicStyleRoundTripsThroughTheGBuffer) {
     const Result s = run("shade " + g + " -q" + style + " -o " + path("s.pfm").string());
     ASSERT_EQ(s.code, 0) << s.err;
     // The file's matrices and depth range are M44f and V2f: equal up to float rounding.
-    const ImageF r = readPfm(path("r.pfm")), sh = readPfm(path("s.pfm"));
+    const image::ImageF r = image::readPfm(path("r.pfm")), sh = image::readPfm(path("s.pfm"));
     ASSERT_EQ(r.data.size(), sh.data.size());
     float worst = 0;
     for (std::size_t i = 0; i < r.data.size(); ++i) {

@@ -71,12 +71,12 @@ TEST_F(Cli, BadInputIsExitCodeOneWithOneLineAndNoOutput) {
     write("garbage/normal.pfm", "this is not an image at all");
     write("empty.exr", "");
     fs::create_directories(path("mismatch"));
-    GBuffer small = test::randomGBuffer(8, 8, 1, false, false);
+    image::GBuffer small = test::randomGBuffer(8, 8, 1, false, false);
     small.k.clear();
     small.a.clear();
-    writeGBufferPfm(path("mismatch"), small);
-    ImageF cov(9, 8, 1);
-    writePfm(path("mismatch") / "coverage.pfm", cov);
+    image::writeGBufferPfm(path("mismatch"), small);
+    image::ImageF cov(9, 8, 1);
+    image::writePfm(path("mismatch") / "coverage.pfm", cov);
     fs::create_directories(path("nogbuffer"));
     const std::string style = " -s " + path("s.json").string();
     struct Case {
@@ -116,9 +116,9 @@ TEST_F(Cli, BadInputIsExitCodeOneWithOneLineAndNoOutput) {
 // SPEC §3 and §6 in `shade`: what a G-buffer cannot give is one line, exit 1, no output.
 TEST_F(Cli, DynamicStylesNeedWhatTheGBufferHas) {
     fs::create_directories(path("flat"));
-    writeGBufferPfm(path("flat"), test::randomGBuffer(16, 12, 3, false, false));  // no P, no matrices
+    image::writeGBufferPfm(path("flat"), test::randomGBuffer(16, 12, 3, false, false));  // no P, no matrices
     fs::create_directories(path("persp"));
-    writeGBufferPfm(path("persp"), test::randomGBuffer(16, 12, 4, true, true));  // P, no matrices
+    image::writeGBufferPfm(path("persp"), test::randomGBuffer(16, 12, 4, true, true));  // P, no matrices
     write("anchor.json", R"({"primshade_style": 1, "layers": [{"light": {"direction": [0, 0, 1],
         "anchor": {"point": [0, 0, -5], "normal": [0, 0, 1]}}, "specularity": 0.5}]})");
     write("depth.json", R"({"primshade_style": 1, "layers": [{"light": {"direction": [0, 0, 1]},
@@ -147,7 +147,7 @@ TEST_F(Cli, DynamicStylesNeedWhatTheGBufferHas) {
         EXPECT_EQ(r.code, 0) << style << "\n" << r.err;
     }
     // The facing-driven opacity follows n.v: the image has many levels.
-    const ImageF img = readPfm(path("ok.pfm"));
+    const image::ImageF img = image::readPfm(path("ok.pfm"));
     std::set<float> levels(img.data.begin(), img.data.end());
     EXPECT_GT(levels.size(), 10u);
 }
@@ -219,12 +219,12 @@ TEST_F(Cli, PngIsRgbaOnlyWithATransparentBackground) {
 // `primshade shade` to PFM and EXR with AOVs, compared with the SPEC oracle.
 TEST_F(Cli, ShadeMatchesTheOracleEndToEnd) {
     for (std::uint32_t seed : {3u, 4u, 5u}) {
-        GBuffer g = test::randomGBuffer(47, 29, seed);
+        image::GBuffer g = test::randomGBuffer(47, 29, seed);
         Style style = test::randomStyle(500 + seed, 5);
         style.layers[1].enabled = false;  // AOV names keep the style's indices
         saveStyle(style, path("style.json"));
-        writeGBufferExr(path("g.exr"), g);
-        writeGBufferPfm(path("gpfm"), g);
+        image::writeGBufferExr(path("g.exr"), g);
+        image::writeGBufferPfm(path("gpfm"), g);
         for (const std::string& input : {path("g.exr").string(), path("gpfm").string()}) {
             fs::remove_all(path("aovs"));
             // The oracle is the exact model: --no-smooth (SPEC §4b smoothing is on by default).
@@ -235,7 +235,7 @@ TEST_F(Cli, ShadeMatchesTheOracleEndToEnd) {
                           path("out.exr").string())
                           .code,
                       0);
-            const ImageF out = readPfm(path("out.pfm"));
+            const image::ImageF out = image::readPfm(path("out.pfm"));
             ASSERT_EQ(out.width, 47);
             ASSERT_EQ(out.channels, 3);
             EXPECT_FALSE(fs::exists(path("aovs") / "layer1.u.pfm"));
@@ -244,8 +244,8 @@ TEST_F(Cli, ShadeMatchesTheOracleEndToEnd) {
                 if (!style.layers[layer].enabled) {
                     continue;
                 }
-                const ImageF u = readPfm(path("aovs") / ("layer" + std::to_string(layer) + ".u.pfm"));
-                const ImageF I = readPfm(path("aovs") / ("layer" + std::to_string(layer) + ".I.pfm"));
+                const image::ImageF u = image::readPfm(path("aovs") / ("layer" + std::to_string(layer) + ".u.pfm"));
+                const image::ImageF I = image::readPfm(path("aovs") / ("layer" + std::to_string(layer) + ".I.pfm"));
                 for (std::size_t i = 0; i < g.pixelCount(); ++i) {
                     const auto px = oracle::shadePixel(style, {g.nx[i], g.ny[i], g.nz[i]},
                                                        oracle::norm({-g.px[i], -g.py[i], -g.pz[i]}),
@@ -458,7 +458,7 @@ TEST_F(Cli, HelpUsageAndPresets) {
 }
 
 TEST_F(Cli, ShadeSizeOnAFileIsMisuseAndTheDefaultStyleIsUsed) {
-    writeGBufferExr(path("g.exr"), test::randomGBuffer(16, 8, 2));
+    image::writeGBufferExr(path("g.exr"), test::randomGBuffer(16, 8, 2));
     const Result r = run("shade " + path("g.exr").string() + " --size 64x64 -o " + path("x.png").string());
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("a G-buffer file has its own size"), std::string::npos) << r.err;

@@ -51,7 +51,7 @@ FrameUniforms frameFor(const std::string& blendSpace, bool transparent) {
 // = coverage over a transparent background, alpha 1 over an opaque one.
 cpu::ShadedImage shadedImage(bool transparent) {
     cpu::ShadedImage s;
-    s.color = ImageF(static_cast<int>(kKnown.size()), 1, 4);
+    s.color = image::ImageF(static_cast<int>(kKnown.size()), 1, 4);
     for (std::size_t i = 0; i < kKnown.size(); ++i) {
         for (std::size_t c = 0; c < 3; ++c) {
             s.color.data[4 * i + c] = static_cast<float>(kKnown[valueIndex(i, c)].x);
@@ -79,7 +79,7 @@ double want(const Known& k, Want w) {
 
 // Checks `image` (channels 3 or 4): rgb = want(value) (times alpha when premultiplied),
 // alpha channel = the pixel's alpha (1 when opaque).
-void expectEncoded(const ImageF& image, int channels, Want w, bool transparent, bool premultiplied,
+void expectEncoded(const image::ImageF& image, int channels, Want w, bool transparent, bool premultiplied,
                    const std::string& name) {
     ASSERT_EQ(image.channels, channels) << name;
     ASSERT_EQ(image.width, static_cast<int>(kKnown.size())) << name;
@@ -150,14 +150,14 @@ TEST(Encode, LongRowsTakeTheVectorPathEverywhere) {
     // 9 values repeated over 1000 pixels: every SIMD lane and the partial last vector.
     const FrameUniforms frame = frameFor("linear", false);
     cpu::ShadedImage s;
-    s.color = ImageF(1000, 1, 4);
+    s.color = image::ImageF(1000, 1, 4);
     for (std::size_t i = 0; i < 1000; ++i) {
         for (std::size_t c = 0; c < 3; ++c) {
             s.color.data[4 * i + c] = static_cast<float>(kKnown[valueIndex(i, c)].x);
         }
         s.color.data[4 * i + 3] = 1.0f;
     }
-    const ImageF png = cpu::encodeDisplay(s, frame);
+    const image::ImageF png = cpu::encodeDisplay(s, frame);
     for (std::size_t i = 0; i < 1000; ++i) {
         for (std::size_t c = 0; c < 3; ++c) {
             expectNear(png.data[3 * i + c], kKnown[valueIndex(i, c)].encoded, "pixel " + std::to_string(i));

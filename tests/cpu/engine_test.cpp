@@ -42,10 +42,10 @@ struct OracleComparison {
     double compositeWorstOffStep = 0;  // the largest composite difference off the model's steps
 };
 
-OracleComparison compareWithOracle(const GBuffer& g, const Style& style, const cpu::ShadedImage& shaded,
+OracleComparison compareWithOracle(const image::GBuffer& g, const Style& style, const cpu::ShadedImage& shaded,
                                    const FrameUniforms& frame) {
     OracleComparison out;
-    const ImageF linear = cpu::encodeLinear(shaded, frame);
+    const image::ImageF linear = cpu::encodeLinear(shaded, frame);
     const std::vector<bool> step = test::stepPixels(frame, shaded.u);
     for (std::size_t i = 0; i < g.pixelCount(); ++i) {
         const oracle::D3 N = at(g.nx, g.ny, g.nz, i);
@@ -89,7 +89,7 @@ TEST(Engine, MatchesTheSpecOnRandomGBuffersAndStyles) {
     double worstOffStep = 0;
     for (std::uint32_t seed = 1; seed <= 24; ++seed) {
         const bool perspective = seed % 3 != 0;
-        const GBuffer g = test::randomGBuffer(61, 37, seed, perspective, seed % 4 != 0);
+        const image::GBuffer g = test::randomGBuffer(61, 37, seed, perspective, seed % 4 != 0);
         const Style style = test::randomStyle(1000 + seed, 1 + static_cast<int>(seed % 8));
         const FrameUniforms frame = resolveFrame(style, {});
         cpu::ShadeOptions options;
@@ -120,7 +120,7 @@ TEST(Engine, MatchesTheSpecOnRandomGBuffersAndStyles) {
 
 TEST(Engine, ReferenceMatchesTheSpecToo) {
     for (std::uint32_t seed = 1; seed <= 8; ++seed) {
-        const GBuffer g = test::randomGBuffer(40, 30, seed);
+        const image::GBuffer g = test::randomGBuffer(40, 30, seed);
         const Style style = test::randomStyle(2000 + seed, 6);
         const FrameUniforms frame = resolveFrame(style, {});
         cpu::ShadeOptions options;
@@ -135,7 +135,7 @@ TEST(Engine, ReferenceMatchesTheSpecToo) {
 
 TEST(Engine, AgreesWithTheScalarReference) {
     for (std::uint32_t seed = 1; seed <= 12; ++seed) {
-        const GBuffer g = test::randomGBuffer(97, 13, seed, seed % 2 == 0);  // odd width: vector tails
+        const image::GBuffer g = test::randomGBuffer(97, 13, seed, seed % 2 == 0);  // odd width: vector tails
         const Style style = test::randomStyle(3000 + seed, 8);
         const FrameUniforms frame = resolveFrame(style, {});
         cpu::ShadeOptions options;
@@ -160,7 +160,7 @@ TEST(Engine, AgreesWithTheScalarReference) {
 // engine against the reference (exact and smoothed), on random G-buffers and styles.
 TEST(Drivers, EngineAndReferenceMatchTheSpecOnRandomGBuffers) {
     for (std::uint32_t seed = 1; seed <= 16; ++seed) {
-        const GBuffer g = test::randomGBuffer(53, 29, seed, true, seed % 4 != 0);
+        const image::GBuffer g = test::randomGBuffer(53, 29, seed, true, seed % 4 != 0);
         const Style style = test::drivenStyle(5000 + seed, 1 + static_cast<int>(seed % 8));
         const FrameUniforms frame = resolveFrame(style, cpu::frameContextFor(g, 0));
         ASSERT_TRUE(frame.hasPixelDrivers() || frame.layers.empty()) << "seed " << seed;
@@ -179,7 +179,7 @@ TEST(Drivers, EngineAndReferenceMatchTheSpecOnRandomGBuffers) {
 
 TEST(Drivers, EngineAgreesWithTheReference) {
     for (std::uint32_t seed = 1; seed <= 12; ++seed) {
-        const GBuffer g = test::randomGBuffer(97, 14, seed, true);  // odd width: vector tails
+        const image::GBuffer g = test::randomGBuffer(97, 14, seed, true);  // odd width: vector tails
         const Style style = test::drivenStyle(6000 + seed, 8);
         const FrameUniforms frame = resolveFrame(style, cpu::frameContextFor(g, 0));
         for (const bool smooth : {false, true}) {
@@ -206,7 +206,7 @@ TEST(Drivers, EngineAgreesWithTheReference) {
 TEST(Drivers, ConstantCurvesGiveTheStaticImage) {
     // A per-pixel curve whose keys all hold the static value shades as the static layer
     // (γ per pixel in float: within 1e-5 of the static float image).
-    const GBuffer g = test::randomGBuffer(64, 32, 9);
+    const image::GBuffer g = test::randomGBuffer(64, 32, 9);
     Style stat = test::randomStyle(77, 6);
     for (Layer& L : stat.layers) {
         L.anisotropy = 0.0;  // keep the comparison away from the anisotropic branch's rounding
@@ -229,7 +229,7 @@ TEST(Drivers, ConstantCurvesGiveTheStaticImage) {
 }
 
 TEST(Drivers, DepthWithoutPositionsIsAnError) {
-    const GBuffer g = test::randomGBuffer(8, 8, 1, false);
+    const image::GBuffer g = test::randomGBuffer(8, 8, 1, false);
     Style s = test::drivenStyle(1, 1);
     s.layers[0].enabled = true;
     s.layers[0].extent = Param(Curve{Driver::Depth, {{0, 1}, {1, 2}}, Interpolation::Linear});
@@ -238,7 +238,7 @@ TEST(Drivers, DepthWithoutPositionsIsAnError) {
 }
 
 TEST(Engine, UncoveredPixelsAreBackgroundAndNeverNaN) {
-    GBuffer g = test::randomGBuffer(33, 9, 7);
+    image::GBuffer g = test::randomGBuffer(33, 9, 7);
     for (std::size_t i = 0; i < g.pixelCount(); i += 3) {
         g.nx[i] = g.ny[i] = g.nz[i] = 0;  // degenerate normal
     }
@@ -266,7 +266,7 @@ TEST(Engine, UncoveredPixelsAreBackgroundAndNeverNaN) {
 }
 
 TEST(Engine, ThreadCountDoesNotChangeTheResult) {
-    const GBuffer g = test::randomGBuffer(300, 100, 9);
+    const image::GBuffer g = test::randomGBuffer(300, 100, 9);
     const FrameUniforms frame = resolveFrame(test::randomStyle(99, 8), {});
     cpu::ShadeOptions one;
     one.threads = 1;
@@ -277,7 +277,7 @@ TEST(Engine, ThreadCountDoesNotChangeTheResult) {
 TEST(Engine, ShadingIntoReusedBuffersWritesEveryValue) {
     // shade(..., out) into buffers of the right size full of NaN, and into buffers of
     // other sizes and AOV counts: the same values as a fresh shade(), smoothed or not.
-    const GBuffer g = test::randomGBuffer(45, 22, 17, true, true);
+    const image::GBuffer g = test::randomGBuffer(45, 22, 17, true, true);
     const FrameUniforms frame = resolveFrame(test::randomStyle(17, 5), {});
     for (const bool smooth : {true, false}) {
         cpu::ShadeOptions options;
@@ -313,13 +313,13 @@ TEST(Engine, ShadingIntoReusedBuffersWritesEveryValue) {
 }
 
 TEST(Engine, PerspectiveWithoutPositionsIsAnError) {
-    GBuffer g = test::randomGBuffer(8, 8, 1, false);
+    image::GBuffer g = test::randomGBuffer(8, 8, 1, false);
     g.projection = Projection::Perspective;
     EXPECT_THROW((void)cpu::shade(g, resolveFrame(test::randomStyle(1, 2), {})), Error);
 }
 
 TEST(Engine, DefaultCoverageFollowsTheNormalLength) {
-    GBuffer g = test::randomGBuffer(16, 1, 3, false, false);
+    image::GBuffer g = test::randomGBuffer(16, 1, 3, false, false);
     g.a.clear();
     for (std::size_t i = 0; i < 16; ++i) {
         const float len = i < 8 ? 0.4f : 1.0f;
@@ -335,7 +335,7 @@ TEST(Engine, DefaultCoverageFollowsTheNormalLength) {
 }
 
 TEST(ScreenCurvature, SphereIsConvexAndScalesWithZoom) {
-    const GBuffer g = cpu::analyticGBuffer(320, 180);
+    const image::GBuffer g = cpu::analyticGBuffer(320, 180);
     const std::vector<float> k = cpu::screenCurvature(g);
     // Interior of the sphere (left shape, centre around x = 0.28 W): positive and smooth.
     double sum = 0;
@@ -352,7 +352,7 @@ TEST(ScreenCurvature, SphereIsConvexAndScalesWithZoom) {
     const double mean = sum / n;
     // Twice the resolution: the sphere covers twice the pixels, and κ_s in pixel units
     // times H/2 stays the same (zoom, not resolution, changes it).
-    const GBuffer g2 = cpu::analyticGBuffer(640, 360);
+    const image::GBuffer g2 = cpu::analyticGBuffer(640, 360);
     const std::vector<float> k2 = cpu::screenCurvature(g2);
     double sum2 = 0;
     int n2 = 0;
@@ -366,7 +366,7 @@ TEST(ScreenCurvature, SphereIsConvexAndScalesWithZoom) {
 }
 
 TEST(AnalyticGBuffer, CurvatureIsNormalisedAndTangentsOrthogonal) {
-    const GBuffer g = cpu::analyticGBuffer(160, 90);
+    const image::GBuffer g = cpu::analyticGBuffer(160, 90);
     int concave = 0;
     for (std::size_t i = 0; i < g.pixelCount(); ++i) {
         if (g.a[i] == 0) {
@@ -403,7 +403,8 @@ Style hardStepStyle() {
 
 TEST(Smoothing, EngineMatchesTheReference) {
     for (std::uint32_t seed = 1; seed <= 6; ++seed) {
-        const GBuffer g = test::randomGBuffer(37 + static_cast<int>(seed % 2), 20 + static_cast<int>(seed % 2), seed);
+        const image::GBuffer g =
+            test::randomGBuffer(37 + static_cast<int>(seed % 2), 20 + static_cast<int>(seed % 2), seed);
         const Style style = test::randomStyle(4000 + seed, 6);
         const FrameUniforms frame = resolveFrame(style, {});
         cpu::ShadeOptions options;
@@ -420,7 +421,7 @@ TEST(Smoothing, EngineMatchesTheReference) {
 }
 
 TEST(Smoothing, SpreadsHardStepsOnlyNearTheStepAndKeepsAovsExact) {
-    const GBuffer g = cpu::analyticGBuffer(320, 181);  // odd height: a lone top band
+    const image::GBuffer g = cpu::analyticGBuffer(320, 181);  // odd height: a lone top band
     const FrameUniforms frame = resolveFrame(hardStepStyle(), cpu::frameContextFor(g, 0));
     cpu::ShadeOptions exact;
     exact.aovs = true;

@@ -83,7 +83,7 @@ TEST(Kernel, UniformAndLanesAgreeBitForBitOnStaticLayers) {
         for (std::uint32_t seed = 1; seed <= 24; ++seed) {
             const bool perspective = seed % 3 != 0;
             // odd sizes: vector tails, a lone top band
-            const GBuffer g = test::randomGBuffer(61, 37, seed, perspective, seed % 4 != 0);
+            const image::GBuffer g = test::randomGBuffer(61, 37, seed, perspective, seed % 4 != 0);
             const FrameUniforms frame =
                 resolveFrame(test::randomStyle(7000 + seed, 1 + static_cast<int>(seed % 8)), {});
             const FrameUniforms lanes = throughLanes(frame);

@@ -15,9 +15,9 @@ namespace {
 // 6x2, orthographic, both rows equal (so ∂/∂y = 0), H/2 = 1. Slopes n_x/n_z per column:
 // 0, 0.1, 0.2 at depth 5 (a curving surface), then 0.5, 0.5, 0.5 at depth 6 (a flat surface
 // 20% farther, behind the first one's edge).
-GBuffer twoSurfaces() {
+image::GBuffer twoSurfaces() {
     constexpr std::array<float, 6> kSlope{0.0f, 0.1f, 0.2f, 0.5f, 0.5f, 0.5f};
-    GBuffer g;
+    image::GBuffer g;
     g.width = 6;
     g.height = 2;
     g.projection = Projection::Orthographic;

@@ -26,7 +26,7 @@ void expectColors(const cpu::ShadedImage& shaded, const std::array<double, kW * 
 
 TEST(SmoothingKnownAnswer, HandBuiltGBufferHasTheWorkedU) {
     // The premise: u is θ (exact AOVs), π where not shaded.
-    const GBuffer g = handBuiltGBuffer();
+    const image::GBuffer g = handBuiltGBuffer();
     cpu::ShadeOptions options;
     options.aovs = true;
     const auto shaded = cpu::shade(g, frameFor(kHardStep), options);
@@ -37,7 +37,7 @@ TEST(SmoothingKnownAnswer, HandBuiltGBufferHasTheWorkedU) {
 }
 
 TEST(SmoothingKnownAnswer, HardStepEngineAndReference) {
-    const GBuffer g = handBuiltGBuffer();
+    const image::GBuffer g = handBuiltGBuffer();
     const FrameUniforms frame = frameFor(kHardStep);
     cpu::ShadeOptions options;
     options.smooth = true;
@@ -46,7 +46,7 @@ TEST(SmoothingKnownAnswer, HardStepEngineAndReference) {
 }
 
 TEST(SmoothingKnownAnswer, ConstantRampJumpEngineAndReference) {
-    const GBuffer g = handBuiltGBuffer();
+    const image::GBuffer g = handBuiltGBuffer();
     const FrameUniforms frame = frameFor(kRampJump);
     cpu::ShadeOptions options;
     options.smooth = true;
@@ -55,7 +55,7 @@ TEST(SmoothingKnownAnswer, ConstantRampJumpEngineAndReference) {
 }
 
 TEST(SmoothingKnownAnswer, WithoutSmoothingTheStepIsExact) {
-    const GBuffer g = handBuiltGBuffer();
+    const image::GBuffer g = handBuiltGBuffer();
     const FrameUniforms frame = frameFor(kHardStep);
     std::array<double, kW * kH> exact{};
     for (std::size_t i = 0; i < exact.size(); ++i) {

@@ -251,7 +251,7 @@ TEST(EditorKeys, MoveDeleteDriverInterpolationAndRemoveAreUndoable) {
 }
 
 TEST(EditorKeys, CursorSampleDepthAndFacing) {
-    GBuffer g;
+    image::GBuffer g;
     g.width = 3;
     g.height = 1;
     const float s = std::sqrt(0.5f);
@@ -416,13 +416,13 @@ TEST(EditorPins, AnchorsProjectOntoTheViewAndThoseBehindTheModelAreHidden) {
     EXPECT_FALSE(projectToView({eye[0] * 2, eye[1] * 2, eye[2] * 2}, cam, I, 200, 100));
     EXPECT_FALSE(projectToView({100, 0, 0}, cam, I, 200, 100));
     // An object transform moves the point (a Z-up file turned upright).
-    const auto zUp = projectToView({0, 0, 0.5}, cam, upAxisTransform(UpAxis::Z), 200, 100);
+    const auto zUp = projectToView({0, 0, 0.5}, cam, render::upAxisTransform(render::UpAxis::Z), 200, 100);
     ASSERT_TRUE(zUp);
     EXPECT_NEAR(zUp->y, up->y, 1e-9);
 
     // A G-buffer whose surface is the front point everywhere: the centre is hidden, the front
     // point itself is not.
-    GBuffer g;
+    image::GBuffer g;
     g.width = 200;
     g.height = 100;
     const std::size_t n = g.pixelCount();

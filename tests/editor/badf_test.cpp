@@ -38,7 +38,7 @@ Style oneHighlight() {
     return s;
 }
 
-float luminance(const ImageF& img, int x, int y) {
+float luminance(const image::ImageF& img, int x, int y) {
     const float* p = img.row(y) + static_cast<std::size_t>(4 * x);
     return p[0] + p[1] + p[2];
 }
@@ -63,7 +63,7 @@ std::pair<int, int> brightest(const BadfGrid& g, int row, int col) {
 }  // namespace
 
 TEST(EditorBadf, TheSphereIsTheUnitSphereSeenOrthographically) {
-    const GBuffer g = badfSphere(40);
+    const image::GBuffer g = badfSphere(40);
     ASSERT_EQ(g.width, 40);
     ASSERT_TRUE(g.projection && *g.projection == Projection::Orthographic);
     // Centre pixel (19.5 from the middle is half a pixel off): n almost (0, 0, 1), κ = 1.

@@ -35,7 +35,7 @@ TEST(EditorExport, SamePixelsAsTheCli) {
     doc.view.camera.distanceRadii = 3.5;
     doc.save(dir / "comic.json");
 
-    SceneRenderer renderer;
+    render::SceneRenderer renderer;
     renderer.setMesh(*doc.mesh());
     editor::exportPng(renderer, doc, dir / "editor.png", 160, 90);
 
@@ -63,7 +63,7 @@ TEST(EditorExport, TheCopiedRenderCommandWritesTheSamePixels) {
     doc.view.pan = {0.13, -0.05, 1.0 / 3.0};
     doc.timeline.setTime(0.75);
 
-    SceneRenderer renderer;
+    render::SceneRenderer renderer;
     renderer.setMesh(*doc.mesh());
     editor::exportPng(renderer, doc, dir / "editor.png", 160, 90);
 
@@ -83,7 +83,7 @@ TEST(EditorExport, TheCopiedRenderCommandWritesTheSamePixels) {
 TEST(EditorExport, RefusesSizesBeyondTheLimits) {
     editor::Document doc;
     doc.openMeshes({"builtin:sphere"});
-    SceneRenderer renderer;
+    render::SceneRenderer renderer;
     renderer.setMesh(*doc.mesh());
     const fs::path out = fs::temp_directory_path() / "primshade_editor_export_none.png";
     fs::remove(out);

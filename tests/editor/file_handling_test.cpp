@@ -171,9 +171,9 @@ TEST(EditorFiles, ANewLayerLetsTheLayersBelowShowAndIsLitFromTheView) {
     turned.addLayer();
     const Layer& lit = turned.style().layers[static_cast<std::size_t>(turned.selected())];
     EXPECT_EQ(lit.light.space, LightSpace::World);
-    RenderSettings rs;
+    render::RenderSettings rs;
     rs.camera = turned.view.camera;
-    const Camera cam = sceneCamera(BoundingSphere{}, rs);
+    const Camera cam = render::sceneCamera(BoundingSphere{}, rs);
     const Vec3d toCamera = transformDirection(Vec3d{0, 0, 1}, affineInverse(cam.worldToCamera));
     const Vec3d d = std::get<Vec3d>(lit.light.direction);
     EXPECT_NEAR(dot(normalized(d), normalized(toCamera)), 1.0, 1e-9);

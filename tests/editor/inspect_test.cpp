@@ -19,8 +19,8 @@ namespace {
 using Rgb8 = std::array<unsigned char, 3>;
 
 // A 4x1 G-buffer: three covered pixels (κ = -2, 0.5, 2) and one uncovered.
-GBuffer strip() {
-    GBuffer g;
+image::GBuffer strip() {
+    image::GBuffer g;
     g.width = 4;
     g.height = 1;
     g.nx = {0, 0.6f, 0, 0};
@@ -72,7 +72,7 @@ TEST(EditorInspect, CurvatureIsSymmetricAroundZeroWithTheStylesScale) {
 }
 
 TEST(EditorInspect, NormalsAreRgbAndUAndIComeFromTheSelectedLayersAovs) {
-    const GBuffer g = strip();
+    const image::GBuffer g = strip();
     const Inspection n = inspect(InspectChannel::Normal, g, {}, FrameUniforms{}, 0);
     EXPECT_EQ(pixel(n, 1), (Rgb8{204, 128, 230}));  // (0.6, 0, 0.8) / 2 + 1/2
     EXPECT_EQ(valueAt(n, 2, 0), "n = (0.000, 0.000, 1.000)");
@@ -84,7 +84,7 @@ TEST(EditorInspect, NormalsAreRgbAndUAndIComeFromTheSelectedLayersAovs) {
     frame.layers[1].sourceIndex = 2;
     cpu::ShadedImage shaded;
     for (int j = 0; j < 2; ++j) {
-        ImageF u(4, 1, 1), I(4, 1, 1);
+        image::ImageF u(4, 1, 1), I(4, 1, 1);
         u.data = {0.0f, std::numbers::pi_v<float> / 2, std::numbers::pi_v<float>, std::numbers::pi_v<float>};
         if (j == 0) {
             u.data = {1, 1, 1, 1};

@@ -30,7 +30,7 @@ void runCli(const std::string& args) {
 }
 
 std::string sphereObj(const std::string& name, double dx, double r) {
-    const Mesh m = makeSphere(r, 32, 16);
+    const geometry::Mesh m = geometry::makeSphere(r, 32, 16);
     const fs::path path = dir() / name;
     std::ofstream out(path);
     for (std::size_t v = 0; v < m.vertexCount(); ++v) {
@@ -43,7 +43,7 @@ std::string sphereObj(const std::string& name, double dx, double r) {
     return path.string();
 }
 
-void exportAt(SceneRenderer& renderer, const editor::Document& doc, const fs::path& path) {
+void exportAt(render::SceneRenderer& renderer, const editor::Document& doc, const fs::path& path) {
     renderer.setMesh(*doc.mesh(), doc.framing());
     editor::exportPng(renderer, doc, path, 96, 64);
 }
@@ -58,7 +58,7 @@ TEST(EditorExportScene, PosesTheFileAsRenderTimeDoes) {
     }
     editor::Document doc;
     doc.openMeshes({file});
-    SceneRenderer renderer;
+    render::SceneRenderer renderer;
     doc.timeline.setTime(1.5);
     exportAt(renderer, doc, dir() / "arm_editor.png");
     doc.timeline.setTime(0);
@@ -76,18 +76,18 @@ TEST(EditorExportScene, TwoFilesGiveTheCliPixelsAndCurvature) {
     editor::Document doc;
     doc.openMeshes({a, b});
     doc.view.camera.azimuthDeg = 40;
-    SceneRenderer renderer;
+    render::SceneRenderer renderer;
     exportAt(renderer, doc, dir() / "two_editor.png");
     const fs::path cliGBuffer = dir() / "two_cli.exr";
     runCli(a + " " + b + " --size 96x64 --camera 40,20,auto -o " + (dir() / "two_cli.png").string() +
            " --gbuffer-out " + cliGBuffer.string());
     EXPECT_EQ(readBytes(dir() / "two_editor.png"), readBytes(dir() / "two_cli.png"));
 
-    RenderSettings settings = editor::renderSettingsFor(doc, 96, 64);
+    render::RenderSettings settings = editor::renderSettingsFor(doc, 96, 64);
     settings.keepGBuffer = true;
-    const RenderResult result = renderer.render(doc.style(), settings);
+    const render::RenderResult result = renderer.render(doc.style(), settings);
     ASSERT_TRUE(result.gbuffer.has_value());
-    const GBuffer cli = readGBuffer(cliGBuffer);
+    const image::GBuffer cli = image::readGBuffer(cliGBuffer);
     ASSERT_EQ(cli.k.size(), result.gbuffer->k.size());
     EXPECT_EQ(cli.k, result.gbuffer->k);
     float kMax = 0;
@@ -100,7 +100,7 @@ TEST(EditorExportScene, TwoFilesGiveTheCliPixelsAndCurvature) {
 TEST(EditorExportScene, ChecksTheSettingsAsRenderDoes) {
     editor::Document doc;
     doc.openMeshes({"builtin:sphere"});
-    SceneRenderer renderer;
+    render::SceneRenderer renderer;
     renderer.setMesh(*doc.mesh(), doc.framing());
     doc.view.camera.fovYDeg = 175;
     const fs::path out = dir() / "refused.png";

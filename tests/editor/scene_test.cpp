@@ -22,7 +22,7 @@ const std::string kModels = "/usr/share/assimp/models";
 
 // A sphere of radius r at (dx, 0, 0) as an OBJ file under the test's temporary folder.
 std::string sphereObj(const std::string& name, double dx, double r) {
-    const Mesh m = makeSphere(r, 32, 16);
+    const geometry::Mesh m = geometry::makeSphere(r, 32, 16);
     const fs::path path = fs::path(testing::TempDir()) / name;
     std::ofstream out(path);
     for (std::size_t v = 0; v < m.vertexCount(); ++v) {
@@ -48,7 +48,7 @@ TEST(EditorScene, PosesTheFilesAnimationAtTheTimelinesTime) {
     ASSERT_NE(doc.scene(), nullptr);
     ASSERT_TRUE(doc.scene()->animated());
     EXPECT_GE(doc.timeline.endTime() + 1e-9, doc.scene()->duration());  // the timeline holds the animation
-    const SceneSource reference({file});
+    const render::SceneSource reference({file});
     EXPECT_EQ(doc.mesh()->positions, reference.meshAt(0).positions);
     const std::uint64_t rest = doc.meshRevision();
     EXPECT_EQ(doc.meshRevision(), rest);  // nothing moved: no new pose
@@ -67,7 +67,7 @@ TEST(EditorScene, PosesTheFilesAnimationAtTheTimelinesTime) {
 TEST(EditorScene, AStillSceneIsNotPosedAgainWhenTheTimeMoves) {
     Document doc;
     doc.openMeshes({"builtin:torus"});
-    const Mesh* mesh = doc.mesh();
+    const geometry::Mesh* mesh = doc.mesh();
     const std::uint64_t revision = doc.meshRevision();
     doc.timeline.setTime(2.0);
     EXPECT_EQ(doc.meshRevision(), revision);
@@ -86,7 +86,7 @@ TEST(EditorScene, TakesEachFilesUpAxis) {
     doc.openMeshes({blend, obj});
     EXPECT_TRUE(doc.view.upZ);
     // The OBJ (Y up) is turned into the Blender file's Z-up space, as the CLI does.
-    EXPECT_EQ(doc.mesh()->positions, SceneSource({blend, obj}).meshAt(0).positions);
+    EXPECT_EQ(doc.mesh()->positions, render::SceneSource({blend, obj}).meshAt(0).positions);
     doc.openMeshes({obj});
     EXPECT_FALSE(doc.view.upZ);
 }
@@ -96,7 +96,7 @@ TEST(EditorScene, TwoFilesHaveTheWholeScenesCurvature) {
     const std::string a = sphereObj("editor_a.obj", 0, 1), b = sphereObj("editor_b.obj", 3, 0.7);
     Document doc;
     doc.openMeshes({a, b});
-    const SceneSource cli({a, b});
+    const render::SceneSource cli({a, b});
     EXPECT_EQ(doc.mesh()->curvature, cli.meshAt(0).curvature);
     EXPECT_EQ(doc.mesh()->normals, cli.meshAt(0).normals);
     EXPECT_EQ(doc.framing().radius, cli.framing().radius);

@@ -166,13 +166,13 @@ double expectPoseMatches(const std::string& file, double ticks) {
     if (s == nullptr) {
         return 0;
     }
-    const SceneImport imported = importScene(file);
-    const AnimatedScene& scene = imported.scene;
+    const geometry::SceneImport imported = geometry::importScene(file);
+    const geometry::AnimatedScene& scene = imported.scene;
     const double seconds = ticks / ticksPerSecond(*s->mAnimations[0]);
-    const Mesh posed = poseMesh(scene, seconds);
-    const Mesh rest = poseMesh(scene, -1e9);
+    const geometry::Mesh posed = geometry::poseMesh(scene, seconds);
+    const geometry::Mesh rest = geometry::poseMesh(scene, -1e9);
     const auto expected = Oracle{s, ticks}.pose();
-    const double size = animationBounds(scene).radius;
+    const double size = geometry::animationBounds(scene).radius;
     double moved = 0;
     std::size_t checked = 0;
     for (std::size_t v = 0; v < scene.bindMesh.vertexCount(); ++v) {
@@ -204,7 +204,7 @@ double expectPoseMatches(const std::string& file, double ticks) {
 
 TEST(Animation, ColladaNodeAnimationMovesAsTheKeysSay) {
     const std::string file = kModels + "/Collada/box_nested_animation.dae";
-    const SceneImport imported = importScene(file);
+    const geometry::SceneImport imported = geometry::importScene(file);
     ASSERT_TRUE(imported.scene.animated());
     EXPECT_TRUE(imported.scene.deforms());  // the box is bound to the bone it moves with
     EXPECT_NEAR(imported.scene.duration, 1.6666, 1e-3);
@@ -219,7 +219,7 @@ TEST(Animation, ColladaNodeAnimationMovesAsTheKeysSay) {
 
 TEST(Animation, FbxSkinnedMeshFollowsItsBones) {
     const std::string file = kModels + "/FBX/animation_with_skeleton.fbx";
-    const SceneImport imported = importScene(file);
+    const geometry::SceneImport imported = geometry::importScene(file);
     ASSERT_TRUE(imported.scene.deforms());
     EXPECT_GT(imported.scene.parts.at(0).bones.size(), 10u);
     double moved = 0;
@@ -230,16 +230,16 @@ TEST(Animation, FbxSkinnedMeshFollowsItsBones) {
     }
     EXPECT_GT(moved, 0.01);
     // A deforming mesh is prepared per pose: curvature and tangents follow it.
-    const Mesh a = posePrepared(imported.scene, 0), b = posePrepared(imported.scene, 0.5);
+    const geometry::Mesh a = geometry::posePrepared(imported.scene, 0), b = geometry::posePrepared(imported.scene, 0.5);
     ASSERT_EQ(a.curvature.size(), a.vertexCount());
     ASSERT_EQ(b.tangents.size(), b.positions.size());
     EXPECT_NE(a.normals, b.normals);
     // This file's mesh is faceted (every edge a crease), so κ is 0 at every pose (crease
     // edges split curvature, docs/SPEC_NOTES #23); the smooth skinned arm of huesitos.fbx
     // shows κ following the bones.
-    const SceneImport arm = importScene(kModels + "/FBX/huesitos.fbx");
+    const geometry::SceneImport arm = geometry::importScene(kModels + "/FBX/huesitos.fbx");
     ASSERT_TRUE(arm.scene.deforms());
-    const Mesh c = posePrepared(arm.scene, 0), d = posePrepared(arm.scene, 1.0);
+    const geometry::Mesh c = geometry::posePrepared(arm.scene, 0), d = geometry::posePrepared(arm.scene, 1.0);
     ASSERT_EQ(c.curvature.size(), c.vertexCount());
     EXPECT_GT(*std::max_element(c.curvature.begin(), c.curvature.end()), 0.1f);
     EXPECT_NE(c.curvature, d.curvature);
@@ -248,7 +248,7 @@ TEST(Animation, FbxSkinnedMeshFollowsItsBones) {
 
 TEST(Animation, GltfMorphTargetsFollowTheirWeights) {
     const std::string file = kModels + "/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf";
-    const SceneImport imported = importScene(file);
+    const geometry::SceneImport imported = geometry::importScene(file);
     ASSERT_TRUE(imported.scene.animated());
     ASSERT_EQ(imported.scene.parts.at(0).morphTargets, 2);
     double moved = 0;
@@ -265,7 +265,7 @@ TEST(Animation, ThreeDsCameraMovesAsItsKeysSay) {
     Assimp::Importer importer;
     const aiScene* s = readForOracle(importer, file);
     ASSERT_NE(s, nullptr);
-    const SceneImport imported = importScene(file);
+    const geometry::SceneImport imported = geometry::importScene(file);
     ASSERT_EQ(imported.scene.cameras.size(), 1u);
     const aiAnimation& anim = *s->mAnimations[0];
     const aiCamera& cam = *s->mCameras[0];
@@ -274,14 +274,15 @@ TEST(Animation, ThreeDsCameraMovesAsItsKeysSay) {
     for (unsigned k = 0; k < anim.mChannels[0]->mNumPositionKeys; ++k) {
         const double ticks = anim.mChannels[0]->mPositionKeys[k].mTime;
         const aiVector3D eye = Oracle{s, ticks}.global(node) * cam.mPosition;
-        const ViewParams view = sceneCameraAt(imported.scene, 0, ticks / ticksPerSecond(anim), 4.0 / 3.0);
+        const ViewParams view = geometry::sceneCameraAt(imported.scene, 0, ticks / ticksPerSecond(anim), 4.0 / 3.0);
         EXPECT_NEAR(view.eye[0], eye.x, 1e-3) << "key " << k;
         EXPECT_NEAR(view.eye[1], eye.y, 1e-3) << "key " << k;
         EXPECT_NEAR(view.eye[2], eye.z, 1e-3) << "key " << k;
     }
     // Between keys 0 (t = 0) and 1 (30 ticks) the position moves linearly.
-    const ViewParams a = sceneCameraAt(imported.scene, 0, 0, 1), b = sceneCameraAt(imported.scene, 0, 0.6, 1),
-                     c = sceneCameraAt(imported.scene, 0, 1.2, 1);
+    const ViewParams a = geometry::sceneCameraAt(imported.scene, 0, 0, 1),
+                     b = geometry::sceneCameraAt(imported.scene, 0, 0.6, 1),
+                     c = geometry::sceneCameraAt(imported.scene, 0, 1.2, 1);
     for (int i = 0; i < 3; ++i) {
         EXPECT_NEAR(b.eye[i], 0.5 * (a.eye[i] + c.eye[i]), 1e-6);
     }
@@ -289,32 +290,32 @@ TEST(Animation, ThreeDsCameraMovesAsItsKeysSay) {
 }
 
 TEST(Animation, StillFilesAreNotAnimatedAndKeepTheirMesh) {
-    const SceneImport still = importScene(kModels + "/OBJ/spider.obj");
+    const geometry::SceneImport still = geometry::importScene(kModels + "/OBJ/spider.obj");
     EXPECT_FALSE(still.scene.animated());
-    EXPECT_EQ(still.mesh.positions, importMesh(kModels + "/OBJ/spider.obj").positions);
+    EXPECT_EQ(still.mesh.positions, geometry::importMesh(kModels + "/OBJ/spider.obj").positions);
 }
 
 TEST(Animation, PosesBetweenKeysInterpolateAndHoldAtTheEnds) {
-    AnimatedScene s;
+    geometry::AnimatedScene s;
     s.bindMesh.positions = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     s.bindMesh.indices = {0, 1, 2};
     s.nodes.resize(1);
-    ScenePart part;
+    geometry::ScenePart part;
     part.vertexCount = 3;
     part.indexCount = 3;
     s.parts.push_back(part);
-    NodeTrack t;
+    geometry::NodeTrack t;
     t.positions = {{1.0, {0, 0, 0}}, {3.0, {4, 0, 0}}};
     const double h = std::sqrt(0.5);
     t.rotations = {{1.0, {1, 0, 0, 0}}, {3.0, {h, 0, h, 0}}};  // 90 degrees about +Y
     s.tracks.push_back(t);
     s.duration = 3;
-    const Mesh mid = poseMesh(s, 2.0);  // halfway: translated by 2, turned by 45 degrees
+    const geometry::Mesh mid = geometry::poseMesh(s, 2.0);  // halfway: translated by 2, turned by 45 degrees
     EXPECT_NEAR(mid.positions[0], 2 + h, 1e-6);
     EXPECT_NEAR(mid.positions[2], -h, 1e-6);
-    const Mesh before = poseMesh(s, 0.0), first = poseMesh(s, 1.0);
+    const geometry::Mesh before = geometry::poseMesh(s, 0.0), first = geometry::poseMesh(s, 1.0);
     EXPECT_EQ(before.positions, first.positions);
-    const Mesh after = poseMesh(s, 10.0), last = poseMesh(s, 3.0);
+    const geometry::Mesh after = geometry::poseMesh(s, 10.0), last = geometry::poseMesh(s, 3.0);
     EXPECT_EQ(after.positions, last.positions);
     EXPECT_NEAR(last.positions[0], 4, 1e-6);
     EXPECT_NEAR(last.positions[2], -1, 1e-6);

@@ -36,7 +36,7 @@ const fs::path kModels = PRIMSHADE_ASSIMP_MODELS;
 // Expects importMesh to throw Error with one line naming the file and containing `fragment`.
 std::string expectImportError(const fs::path& file, const std::string& fragment = "") {
     try {
-        importMesh(file);
+        geometry::importMesh(file);
     } catch (const Error& e) {
         const std::string what = e.what();
         EXPECT_EQ(what.rfind(file.string() + ": ", 0), 0u) << what;
@@ -50,7 +50,7 @@ std::string expectImportError(const fs::path& file, const std::string& fragment 
     return {};
 }
 
-void expectPrepared(const Mesh& m) {
+void expectPrepared(const geometry::Mesh& m) {
     ASSERT_GT(m.triangleCount(), 0u);
     ASSERT_EQ(m.normals.size(), m.positions.size());
     ASSERT_EQ(m.tangents.size(), m.positions.size());
@@ -73,7 +73,7 @@ class RealFiles : public ::testing::TestWithParam<Sample> {};
 TEST_P(RealFiles, LoadPrepared) {
     const fs::path file = kModels / GetParam().file;
     ASSERT_TRUE(testModelInstalled(file));
-    const Mesh m = importMesh(file);
+    const geometry::Mesh m = geometry::importMesh(file);
     expectPrepared(m);
     EXPECT_GE(m.triangleCount(), GetParam().minTriangles);
     std::printf("[   info   ] %s: %zu vertices, %zu triangles, uvs %s\n", GetParam().file, m.vertexCount(),
@@ -111,7 +111,7 @@ TEST(Import, EveryInvalidTestModelIsACleanError) {
         SCOPED_TRACE(file.string());
         if (file.filename() == "malformed2.obj") {
             // References a material that does not exist; the geometry is fine (one empty face).
-            const Mesh m = importMesh(file);
+            const geometry::Mesh m = geometry::importMesh(file);
             expectPrepared(m);
             continue;
         }
@@ -130,14 +130,14 @@ TEST(Import, UnknownExtensionListsTheAcceptedOnes) {
     test::TempDir dir;
     const std::string what = expectImportError(dir.write("model.xyz", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
                                                "unsupported mesh format \".xyz\"");
-    for (const std::string& ext : supportedMeshExtensions())
+    for (const std::string& ext : geometry::supportedMeshExtensions())
         EXPECT_NE(what.find(ext), std::string::npos) << ext;
     expectImportError(dir.write("noext", "v 0 0 0\n"), "(no extension)");
     // A valid OFF body under an accepted but wrong extension goes to that format's loader
     // only (no content sniffing): the OBJ loader finds no faces in it.
     expectImportError(dir.write("really_off.obj", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
     // Upper-case extensions are accepted.
-    const Mesh m = importMesh(dir.write("TRI.OFF", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+    const geometry::Mesh m = geometry::importMesh(dir.write("TRI.OFF", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
     EXPECT_EQ(m.triangleCount(), 1u);
 }
 
@@ -186,7 +186,7 @@ std::string binaryPlyTriangle(std::uint64_t declaredVertices) {
 TEST(Import, PlyHeaderChecks) {
     test::TempDir dir;
     // The honest file loads.
-    const Mesh m = importMesh(dir.write("tri.ply", binaryPlyTriangle(3)));
+    const geometry::Mesh m = geometry::importMesh(dir.write("tri.ply", binaryPlyTriangle(3)));
     EXPECT_EQ(m.triangleCount(), 1u);
     // 10^6 vertices of 12 bytes cannot fit in ~200 bytes.
     expectImportError(dir.write("binary.ply", binaryPlyTriangle(1000000)), "1000000 elements \"vertex\"");
@@ -230,9 +230,10 @@ TEST(Import, OutOfRangeIndexIsRejected) {
     expectImportError(dir.write("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n"));
     // Assimp's OFF loader does not reject an out-of-range index: it clamps it to the last
     // vertex (and only logs an error). The result is still a valid mesh.
-    const Mesh m = importMesh(dir.write("range.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 7\n"));
+    const geometry::Mesh m =
+        geometry::importMesh(dir.write("range.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 7\n"));
     ASSERT_EQ(m.triangleCount(), 1u);
-    EXPECT_NO_THROW(validateMesh(m, "range.off"));
+    EXPECT_NO_THROW(geometry::validateMesh(m, "range.off"));
 }
 
 TEST(Import, NoTrianglesIsAnError) {
@@ -248,7 +249,7 @@ TEST(Import, HardEdgesFromObjNormalsAreKept) {
         "f 1//1 4//1 3//1 2//1\nf 5//2 6//2 7//2 8//2\nf 1//3 2//3 6//3 5//3\n"
         "f 4//4 8//4 7//4 3//4\nf 1//5 5//5 8//5 4//5\nf 2//6 3//6 7//6 6//6\n";
     test::TempDir dir;
-    const Mesh m = importMesh(dir.write("cube.obj", obj));
+    const geometry::Mesh m = geometry::importMesh(dir.write("cube.obj", obj));
     EXPECT_EQ(m.triangleCount(), 12u);
     EXPECT_EQ(m.vertexCount(), 24u);
     for (std::size_t t = 0; t < m.triangleCount(); ++t) {
@@ -280,7 +281,7 @@ TEST(Import, StlIsWeldedAndKeepsCreases) {
     for (const auto& t : f)
         ico += stlFacet(v[t[0]], v[t[1]], v[t[2]]);
     ico += "endsolid ico\n";
-    const Mesh m = importMesh(dir.write("ico.stl", ico));
+    const geometry::Mesh m = geometry::importMesh(dir.write("ico.stl", ico));
     EXPECT_EQ(m.triangleCount(), 20u);
     EXPECT_EQ(m.vertexCount(), 12u);
     for (std::size_t i = 0; i < m.vertexCount(); ++i)
@@ -290,7 +291,7 @@ TEST(Import, StlIsWeldedAndKeepsCreases) {
     // A real binary STL: corners shared (far fewer vertices than 3 per triangle).
     const fs::path spider = kModels / "STL" / "Spider_binary.stl";
     if (fs::exists(spider)) {
-        const Mesh s = importMesh(spider);
+        const geometry::Mesh s = geometry::importMesh(spider);
         EXPECT_LT(s.vertexCount(), 2 * s.triangleCount());
     }
 }
@@ -330,7 +331,7 @@ TEST(Import, NodeTransformsAreAppliedAndMirroringKeepsFrontFaces) {
 "buffers":[{"byteLength":44,"uri":"data:application/octet-stream;base64,)" +
                              base64(bin) + R"("}]})";
     test::TempDir dir;
-    const Mesh m = importMesh(dir.write("two.gltf", gltf));
+    const geometry::Mesh m = geometry::importMesh(dir.write("two.gltf", gltf));
     ASSERT_EQ(m.triangleCount(), 2u);
     float maxX = -1e9f, minX = 1e9f;
     for (std::size_t i = 0; i < m.vertexCount(); ++i) {
@@ -351,7 +352,7 @@ TEST(Import, NodeTransformsAreAppliedAndMirroringKeepsFrontFaces) {
 // Issue 9, "Geometry as users bring it".
 
 // Every normal of a mesh is one of the six axis directions.
-bool axisAlignedNormals(const Mesh& m) {
+bool axisAlignedNormals(const geometry::Mesh& m) {
     for (std::size_t i = 0; i < m.vertexCount(); ++i) {
         const auto n = at(m.normals, i);
         const double big = std::max({std::abs(n[0]), std::abs(n[1]), std::abs(n[2])});
@@ -366,7 +367,7 @@ TEST(Import, MeshesWithoutNormalsKeepTheirCreases) {
         const fs::path path = kModels / file;
         if (!fs::exists(path))
             GTEST_SKIP() << path << " is not installed (package assimp-testmodels)";
-        const Mesh m = importMesh(path);
+        const geometry::Mesh m = geometry::importMesh(path);
         expectPrepared(m);
         EXPECT_TRUE(axisAlignedNormals(m)) << file << ": a cube's faces are flat";
         for (std::size_t i = 0; i < m.vertexCount(); ++i) {
@@ -374,9 +375,9 @@ TEST(Import, MeshesWithoutNormalsKeepTheirCreases) {
             EXPECT_NEAR(m.curvature[i], 0.0f, 1e-5) << file << " vertex " << i;
         }
         // Smooth everywhere on request: the pillow (no normal is axis-aligned).
-        ImportOptions smooth;
+        geometry::ImportOptions smooth;
         smooth.creaseAngleDeg = 180;
-        const Mesh p = importMesh(path, smooth);
+        const geometry::Mesh p = geometry::importMesh(path, smooth);
         EXPECT_EQ(p.vertexCount(), 8u) << file;
         EXPECT_FALSE(axisAlignedNormals(p)) << file;
         EXPECT_GT(p.curvature[0], 0.1f) << file;
@@ -386,7 +387,7 @@ TEST(Import, MeshesWithoutNormalsKeepTheirCreases) {
 // A sphere written without normals comes back smooth by default and faceted with --flat
 // (crease angle 0); normals in the file are kept as they are.
 TEST(Import, CreaseAngleKeepsASphereSmoothAndFlatFacetsIt) {
-    const Mesh sphere = makeSphere(1.0, 24, 12);
+    const geometry::Mesh sphere = geometry::makeSphere(1.0, 24, 12);
     std::string obj, objWithNormals;
     for (std::size_t i = 0; i < sphere.vertexCount(); ++i) {
         const auto p = at(sphere.positions, i);
@@ -405,7 +406,7 @@ TEST(Import, CreaseAngleKeepsASphereSmoothAndFlatFacetsIt) {
     }
     test::TempDir dir;
     const fs::path file = dir.write("sphere.obj", obj);
-    const Mesh m = importMesh(file);
+    const geometry::Mesh m = geometry::importMesh(file);
     expectPrepared(m);
     double worst = 1;
     for (std::size_t i = 0; i < m.vertexCount(); ++i)
@@ -413,9 +414,9 @@ TEST(Import, CreaseAngleKeepsASphereSmoothAndFlatFacetsIt) {
     EXPECT_GT(worst, 0.99) << "smooth: vertex normals follow the sphere";
     EXPECT_EQ(m.vertexCount(), test::distinctPositions(m)) << "no crease split on a sphere";
 
-    ImportOptions flat;
+    geometry::ImportOptions flat;
     flat.creaseAngleDeg = 0;
-    const Mesh f = importMesh(file, flat);
+    const geometry::Mesh f = geometry::importMesh(file, flat);
     expectPrepared(f);
     EXPECT_GT(f.vertexCount(), 2 * test::distinctPositions(f)) << "flat: split per face";
     for (std::size_t t = 0; t < f.triangleCount(); ++t) {
@@ -426,7 +427,7 @@ TEST(Import, CreaseAngleKeepsASphereSmoothAndFlatFacetsIt) {
             EXPECT_NEAR(dot3(fn, at(f.normals, f.indices[3 * t + static_cast<std::size_t>(k)])), 1.0, 1e-5);
     }
 
-    const Mesh kept = importMesh(dir.write("sphere_n.obj", objWithNormals));
+    const geometry::Mesh kept = geometry::importMesh(dir.write("sphere_n.obj", objWithNormals));
     for (std::size_t i = 0; i < kept.vertexCount(); ++i)
         EXPECT_NEAR(at(kept.normals, i)[2], 1.0, 1e-6) << "the file's normal (0, 0, 1) is kept";
 }
@@ -458,30 +459,30 @@ TEST(Import, NothingToRenderHasOnePrimshadeMessage) {
 
 TEST(Import, AFaceWithAVertexOutOfRangeIsAWarning) {
     test::TempDir dir;
-    ImportReport report;
+    geometry::ImportReport report;
     const fs::path file = dir.write("drop.off", "OFF\n5 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n3 0 1 2\n3 1 3 9\n");
-    const Mesh m = importMesh(file, {}, &report);
+    const geometry::Mesh m = geometry::importMesh(file, {}, &report);
     EXPECT_GE(m.triangleCount(), 1u);
     ASSERT_EQ(report.warnings.size(), 1u);
     EXPECT_EQ(report.warnings[0].rfind(file.string() + ": faces with a vertex index out of range", 0), 0u)
         << report.warnings[0];
-    ImportReport clean;
-    importMesh(dir.write("fine.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), {}, &clean);
+    geometry::ImportReport clean;
+    geometry::importMesh(dir.write("fine.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), {}, &clean);
     EXPECT_TRUE(clean.warnings.empty());
 }
 
 TEST(Import, TheFilesOwnUpAxis) {
-    ImportReport obj, blend, fbx, fbxZ;
+    geometry::ImportReport obj, blend, fbx, fbxZ;
     test::TempDir dir;
-    importMesh(dir.write("t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), {}, &obj);
-    EXPECT_EQ(obj.up, FileUpAxis::Unknown);
+    geometry::importMesh(dir.write("t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), {}, &obj);
+    EXPECT_EQ(obj.up, geometry::FileUpAxis::Unknown);
     const fs::path blendFile = kModels / "BLEND/box.blend", fbxFile = kModels / "FBX/cubes_with_names.fbx";
     if (!fs::exists(blendFile) || !fs::exists(fbxFile))
         GTEST_SKIP() << "assimp-testmodels is not installed";
-    importMesh(blendFile, {}, &blend);
-    EXPECT_EQ(blend.up, FileUpAxis::Z);
-    importMesh(fbxFile, {}, &fbx);
-    EXPECT_EQ(fbx.up, FileUpAxis::Y);
+    geometry::importMesh(blendFile, {}, &blend);
+    EXPECT_EQ(blend.up, geometry::FileUpAxis::Z);
+    geometry::importMesh(fbxFile, {}, &fbx);
+    EXPECT_EQ(fbx.up, geometry::FileUpAxis::Y);
     // The same ASCII FBX saying Z up.
     std::ifstream in(fbxFile, std::ios::binary);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -489,8 +490,8 @@ TEST(Import, TheFilesOwnUpAxis) {
     const auto pos = text.find(from);
     ASSERT_NE(pos, std::string::npos);
     text.replace(pos, from.size(), "\"UpAxis\", \"int\", \"Integer\", \"\",2");
-    importMesh(dir.write("z.fbx", text), {}, &fbxZ);
-    EXPECT_EQ(fbxZ.up, FileUpAxis::Z);
+    geometry::importMesh(dir.write("z.fbx", text), {}, &fbxZ);
+    EXPECT_EQ(fbxZ.up, geometry::FileUpAxis::Z);
 }
 
 }  // namespace

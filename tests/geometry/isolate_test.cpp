@@ -33,8 +33,8 @@ namespace {
 
 constexpr bool kAsan = PRIMSHADE_TEST_ASAN != 0;
 
-using detail::IsolationLimits;
-using detail::runIsolated;
+using geometry::detail::IsolationLimits;
+using geometry::detail::runIsolated;
 
 // The Error message of running `work` in the child, or "" with a failure when none.
 std::string isolatedError(const std::function<std::string()>& work, IsolationLimits limits = {}) {
@@ -128,7 +128,7 @@ TEST(Isolate, AssimpCrashOnAColladaFileIsAnError) {
     const std::filesystem::path file =
         std::filesystem::path(PRIMSHADE_SOURCE_DIR) / "tests/data/meshes/collada_segv.dae";
     try {
-        importMesh(file);
+        geometry::importMesh(file);
         ADD_FAILURE() << "the file loaded";
     } catch (const Error& e) {
         const std::string what = e.what();

@@ -29,7 +29,7 @@ double torusMeanCurvature(double major, double minor, V p) {
     return (major + 2 * minor * cv) / (2 * minor * (major + minor * cv));
 }
 
-void expectFrames(const Mesh& m, double tol) {
+void expectFrames(const geometry::Mesh& m, double tol) {
     ASSERT_EQ(m.normals.size(), m.positions.size());
     ASSERT_EQ(m.tangents.size(), m.positions.size());
     for (std::size_t i = 0; i < m.vertexCount(); ++i) {
@@ -41,8 +41,8 @@ void expectFrames(const Mesh& m, double tol) {
 }
 
 // A unit cube with 24 vertices (4 per face, face normals): hard edges everywhere.
-Mesh splitCube() {
-    Mesh m;
+geometry::Mesh splitCube() {
+    geometry::Mesh m;
     const int axes[6][3] = {{0, 1, 2}, {0, 1, 2}, {1, 2, 0}, {1, 2, 0}, {2, 0, 1}, {2, 0, 1}};
     for (int f = 0; f < 6; ++f) {
         const double s = f % 2 ? -1 : 1;
@@ -73,7 +73,7 @@ Mesh splitCube() {
 TEST(Curvature, SphereIsOneAtAnyRadius) {
     // Tolerance: every vertex within 2% of 1 on a 96 x 48 UV sphere (poles included).
     for (double radius : {0.01, 1.0, 250.0}) {
-        const Mesh m = makeSphere(radius, 96, 48);
+        const geometry::Mesh m = geometry::makeSphere(radius, 96, 48);
         ASSERT_EQ(m.curvature.size(), m.vertexCount());
         double worst = 0, mean = 0;
         for (float k : m.curvature) {
@@ -87,10 +87,10 @@ TEST(Curvature, SphereIsOneAtAnyRadius) {
 }
 
 TEST(Curvature, InwardSphereIsMinusOne) {
-    Mesh m = makeSphere(3.0, 64, 32);
+    geometry::Mesh m = geometry::makeSphere(3.0, 64, 32);
     for (std::size_t t = 0; t < m.triangleCount(); ++t)
         std::swap(m.indices[3 * t + 1], m.indices[3 * t + 2]);
-    computeCurvature(m);
+    geometry::computeCurvature(m);
     for (float k : m.curvature)
         ASSERT_NEAR(k, -1.0, 0.03);
 }
@@ -102,7 +102,7 @@ TEST(Curvature, TorusMatchesAnalyticMeanCurvature) {
         double major, minor;
     };
     for (const Case c : {Case{1.0, 0.6}, Case{2.0, 0.5}}) {
-        const Mesh m = makeTorus(c.major, c.minor, 192, 96);
+        const geometry::Mesh m = geometry::makeTorus(c.major, c.minor, 192, 96);
         const double scene = c.major + c.minor;
         double err = 0, ref = 0, worst = 0, innerMin = 1e9;
         for (std::size_t i = 0; i < m.vertexCount(); ++i) {
@@ -130,7 +130,7 @@ TEST(Curvature, TorusMatchesAnalyticMeanCurvature) {
 
 TEST(Curvature, SplitVerticesShareTheWeldedValue) {
     // The UV seam duplicates positions; both copies get the same κ.
-    const Mesh m = makeTorus(1.0, 0.3, 32, 16);
+    const geometry::Mesh m = geometry::makeTorus(1.0, 0.3, 32, 16);
     std::map<std::array<float, 3>, float> first;
     for (std::size_t i = 0; i < m.vertexCount(); ++i) {
         const std::array<float, 3> key{m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]};
@@ -145,9 +145,9 @@ TEST(Curvature, SplitVerticesShareTheWeldedValue) {
 TEST(Normals, AngleWeightedCubeCornersAreDiagonal) {
     // Angle weighting gives each face 90° at a cube corner whatever the triangulation, so
     // smooth corner normals are exactly (±1, ±1, ±1)/√3 (area weighting would not be).
-    Mesh m = splitCube();
+    geometry::Mesh m = splitCube();
     m.normals.clear();
-    prepareMesh(m);
+    geometry::prepareMesh(m);
     for (std::size_t i = 0; i < m.vertexCount(); ++i) {
         const V p = at(m.positions, i), n = at(m.normals, i);
         for (int a = 0; a < 3; ++a)
@@ -156,18 +156,18 @@ TEST(Normals, AngleWeightedCubeCornersAreDiagonal) {
 }
 
 TEST(Normals, AuthoredHardEdgesAreKept) {
-    Mesh m = splitCube();
+    geometry::Mesh m = splitCube();
     const std::vector<float> given = m.normals;
-    prepareMesh(m);
+    geometry::prepareMesh(m);
     EXPECT_EQ(m.normals, given);
     expectFrames(m, 1e-5);
 }
 
 TEST(Normals, CreaseAngleSplitsOnlySharpEdges) {
-    Mesh cube = splitCube();
+    geometry::Mesh cube = splitCube();
     cube.normals.clear();
     // Weld the cube to 8 vertices first, then split at creases over 60°.
-    Mesh welded;
+    geometry::Mesh welded;
     std::map<std::array<float, 3>, std::uint32_t> ids;
     for (std::size_t i = 0; i < cube.vertexCount(); ++i) {
         const std::array<float, 3> key{cube.positions[3 * i], cube.positions[3 * i + 1], cube.positions[3 * i + 2]};
@@ -179,7 +179,7 @@ TEST(Normals, CreaseAngleSplitsOnlySharpEdges) {
         welded.indices.push_back(ids[key]);
     }
     ASSERT_EQ(welded.vertexCount(), 8u);
-    computeNormalsWithCreases(welded, 60);
+    geometry::computeNormalsWithCreases(welded, 60);
     EXPECT_EQ(welded.vertexCount(), 24u);
     for (std::size_t t = 0; t < welded.triangleCount(); ++t) {
         const V p0 = at(welded.positions, welded.indices[3 * t]), p1 = at(welded.positions, welded.indices[3 * t + 1]),
@@ -189,29 +189,29 @@ TEST(Normals, CreaseAngleSplitsOnlySharpEdges) {
             EXPECT_NEAR(dot3(at(welded.normals, welded.indices[3 * t + k]), fn), 1.0, 1e-6);
     }
     // A sphere's facets meet at a few degrees: nothing splits.
-    Mesh sphere = makeSphere(1, 32, 16);
+    geometry::Mesh sphere = geometry::makeSphere(1, 32, 16);
     const std::size_t before = std::set<std::uint32_t>(sphere.indices.begin(), sphere.indices.end()).size();
-    computeNormalsWithCreases(sphere, 60);
+    geometry::computeNormalsWithCreases(sphere, 60);
     EXPECT_EQ(sphere.vertexCount(), before);
 }
 
 TEST(Tangents, FramesAreUnitAndOrthogonal) {
-    Mesh knot = makeTorusKnot(2, 3, 1.0, 0.25, 256, 24);
+    geometry::Mesh knot = geometry::makeTorusKnot(2, 3, 1.0, 0.25, 256, 24);
     expectFrames(knot, 1e-5);
     knot.uvs.clear();
-    computeTangents(knot);
+    geometry::computeTangents(knot);
     expectFrames(knot, 1e-5);
-    Mesh sphere = makeSphere(2.0, 48, 24);
+    geometry::Mesh sphere = geometry::makeSphere(2.0, 48, 24);
     sphere.uvs.clear();
-    computeTangents(sphere);
+    geometry::computeTangents(sphere);
     expectFrames(sphere, 1e-5);  // poles included
 }
 
 TEST(Tangents, SphereFieldIsTheParallelsAndSmooth) {
     // No UVs: the sphere is umbilic everywhere, so the field is normalize(Y x n).
-    Mesh m = makeSphere(5.0, 64, 32);
+    geometry::Mesh m = geometry::makeSphere(5.0, 64, 32);
     m.uvs.clear();
-    computeTangents(m);
+    geometry::computeTangents(m);
     std::size_t checked = 0;
     for (std::size_t i = 0; i < m.vertexCount(); ++i) {
         const V n = at(m.normals, i);
@@ -238,9 +238,9 @@ TEST(Tangents, SphereFieldIsTheParallelsAndSmooth) {
 
 TEST(Tangents, TorusFieldFollowsTheMinimumCurvatureDirection) {
     // On a torus the smaller principal curvature is along the parallels (around Y).
-    Mesh m = makeTorus(1.0, 0.35, 128, 48);
+    geometry::Mesh m = geometry::makeTorus(1.0, 0.35, 128, 48);
     m.uvs.clear();
-    computeTangents(m);
+    geometry::computeTangents(m);
     for (std::size_t i = 0; i < m.vertexCount(); ++i) {
         const V p = at(m.positions, i);
         const V around = unit3({-p[2], 0, p[0]});
@@ -250,9 +250,9 @@ TEST(Tangents, TorusFieldFollowsTheMinimumCurvatureDirection) {
 
 TEST(Tangents, KnotFieldIsSmooth) {
     // Torus knot without UVs: neighbouring tangents within 30° on 99% of edges.
-    Mesh m = makeTorusKnot(2, 3, 1.0, 0.25, 384, 32);
+    geometry::Mesh m = geometry::makeTorusKnot(2, 3, 1.0, 0.25, 384, 32);
     m.uvs.clear();
-    computeTangents(m);
+    geometry::computeTangents(m);
     std::size_t edges = 0, rough = 0;
     for (std::size_t t = 0; t < m.triangleCount(); ++t) {
         for (int k = 0; k < 3; ++k) {
@@ -267,7 +267,7 @@ TEST(Tangents, KnotFieldIsSmooth) {
 
 TEST(Tangents, UvTangentsFollowU) {
     // A tilted plane whose u runs along d = (cos 30°, 0.5, sin 30°) (not a grid axis).
-    Mesh m;
+    geometry::Mesh m;
     const V d = unit3({std::cos(0.5236), 0.5, std::sin(0.5236)});
     const V e = unit3(cross3(d, {0, 1, 0}));
     for (int j = 0; j <= 4; ++j) {
@@ -284,12 +284,12 @@ TEST(Tangents, UvTangentsFollowU) {
             m.indices.insert(m.indices.end(), {a, a + 1, a + 6, a, a + 6, a + 5});
         }
     }
-    prepareMesh(m);
+    geometry::prepareMesh(m);
     for (std::size_t i = 0; i < m.vertexCount(); ++i)
         EXPECT_GT(dot3(at(m.tangents, i), d), 0.99999) << i;
     // The built-in sphere's UVs: u along the parallels (within 0.8° inside, within half a cell,
     // 5.6°, on the seam where only one side's triangles contribute).
-    const Mesh s = makeSphere(1.0, 32, 16);
+    const geometry::Mesh s = geometry::makeSphere(1.0, 32, 16);
     for (std::size_t i = 0; i < s.vertexCount(); ++i) {
         const V n = at(s.normals, i);
         if (std::abs(n[1]) > 0.9)
@@ -301,25 +301,25 @@ TEST(Tangents, UvTangentsFollowU) {
 }
 
 TEST(Preprocess, IsDeterministic) {
-    Mesh a = makeTorusKnot(3, 5, 1.0, 0.2, 512, 32);
+    geometry::Mesh a = geometry::makeTorusKnot(3, 5, 1.0, 0.2, 512, 32);
     a.normals.clear();
     a.tangents.clear();
     a.curvature.clear();
     a.uvs.clear();
-    Mesh b = a;
-    prepareMesh(a);
-    prepareMesh(b);
+    geometry::Mesh b = a;
+    geometry::prepareMesh(a);
+    geometry::prepareMesh(b);
     EXPECT_EQ(a.normals, b.normals);
     EXPECT_EQ(a.tangents, b.tangents);
     EXPECT_EQ(a.curvature, b.curvature);
 }
 
 TEST(Validate, RejectsUnusableMeshes) {
-    const Mesh good = makeSphere(1, 8, 4);
-    EXPECT_NO_THROW(validateMesh(good, "good"));
-    const auto expectError = [](const Mesh& m, const std::string& fragment) {
+    const geometry::Mesh good = geometry::makeSphere(1, 8, 4);
+    EXPECT_NO_THROW(geometry::validateMesh(good, "good"));
+    const auto expectError = [](const geometry::Mesh& m, const std::string& fragment) {
         try {
-            validateMesh(m, "mesh.obj");
+            geometry::validateMesh(m, "mesh.obj");
             ADD_FAILURE() << "no error for " << fragment;
         } catch (const Error& e) {
             const std::string what = e.what();
@@ -328,7 +328,7 @@ TEST(Validate, RejectsUnusableMeshes) {
             EXPECT_EQ(what.find('\n'), std::string::npos) << what;
         }
     };
-    Mesh m = good;
+    geometry::Mesh m = good;
     m.positions[4] = std::numeric_limits<float>::quiet_NaN();
     expectError(m, "vertex 1 has a non-finite position");
     m = good;

@@ -56,7 +56,7 @@ private:
 };
 
 // Number of distinct positions (the position-welded vertex count).
-inline std::size_t distinctPositions(const Mesh& m) {
+inline std::size_t distinctPositions(const geometry::Mesh& m) {
     std::map<std::array<float, 3>, int> seen;
     for (std::size_t i = 0; i < m.vertexCount(); ++i)
         seen[{m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]}] = 1;

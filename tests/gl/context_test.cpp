@@ -46,7 +46,7 @@ TEST(GlContext, ShadingWithoutGBufferIsAnError) {
 
 TEST(GlContext, PerspectiveGBufferWithoutPositionsIsAnError) {
     gl::Renderer r(test::glContext());
-    GBuffer g;
+    image::GBuffer g;
     g.width = g.height = 2;
     g.nx.assign(4, 0), g.ny.assign(4, 0), g.nz.assign(4, 1);
     g.projection = Projection::Perspective;

@@ -45,7 +45,7 @@ Vec3d pixelRay(const Camera& cam, int x, int y) {
     return normalized({ndcX * t * cam.aspect, ndcY * t, -1.0});
 }
 
-GBuffer renderSphere(gl::Renderer& r, const Scene& s, CurvatureSource source) {
+image::GBuffer renderSphere(gl::Renderer& r, const Scene& s, CurvatureSource source) {
     r.setMesh(test::uvSphere(kRadius, {0, 0, 0}, 128, 64));
     r.renderGBuffer(s.camera, s.objectToWorld, kW, kH, source);
     return r.readBackGBuffer();
@@ -54,7 +54,7 @@ GBuffer renderSphere(gl::Renderer& r, const Scene& s, CurvatureSource source) {
 TEST(GlGBuffer, SphereMatchesRaySphereIntersection) {
     gl::Renderer r(test::glContext());
     const Scene s = makeScene();
-    const GBuffer g = renderSphere(r, s, CurvatureSource::Object);
+    const image::GBuffer g = renderSphere(r, s, CurvatureSource::Object);
     ASSERT_EQ(g.width, kW);
     ASSERT_EQ(g.height, kH);
     ASSERT_TRUE(g.worldToCamera && g.objectToWorld && g.projection && g.depthRange);
@@ -125,7 +125,7 @@ TEST(GlGBuffer, SphereMatchesRaySphereIntersection) {
 TEST(GlGBuffer, OrthographicGivesParallelView) {
     gl::Renderer r(test::glContext());
     const Scene s = makeScene(true);
-    const GBuffer g = renderSphere(r, s, CurvatureSource::Object);
+    const image::GBuffer g = renderSphere(r, s, CurvatureSource::Object);
     EXPECT_EQ(*g.projection, Projection::Orthographic);
     int covered = 0;
     for (std::size_t i = 0; i < g.pixelCount(); ++i) {
@@ -142,7 +142,7 @@ TEST(GlGBuffer, BackFacesFlipTheirNormal) {
     const Scene s = makeScene();
     // Two quads in the plane z = 0.2 (world), normals (0,0,1): the left one wound
     // counter-clockwise as seen from the camera (front), the right one clockwise (back).
-    Mesh m;
+    geometry::Mesh m;
     const auto vertex = [&m](float x, float y) {
         m.positions.insert(m.positions.end(), {x, y, 0.2f});
         m.normals.insert(m.normals.end(), {0, 0, 1});
@@ -154,7 +154,7 @@ TEST(GlGBuffer, BackFacesFlipTheirNormal) {
     m.indices = {0, 1, 2, 0, 2, 3, 4, 6, 5, 4, 7, 6};
     r.setMesh(m);
     r.renderGBuffer(s.camera, identityMatrix(), kW, kH, CurvatureSource::Object);
-    const GBuffer g = r.readBackGBuffer();
+    const image::GBuffer g = r.readBackGBuffer();
     const std::size_t row = kH / 2;
     const std::size_t left = row * kW + kW / 4, right = row * kW + 3 * kW / 4;
     ASSERT_EQ(g.a[left], 1.0f);
@@ -168,7 +168,7 @@ TEST(GlGBuffer, BackFacesFlipTheirNormal) {
     p.elevationDeg = 0;
     const Camera behind = orbitCamera(BoundingSphere{{0, 0, 0}, 1.5}, p, static_cast<double>(kW) / kH);
     r.renderGBuffer(behind, identityMatrix(), kW, kH, CurvatureSource::Object);
-    const GBuffer h = r.readBackGBuffer();
+    const image::GBuffer h = r.readBackGBuffer();
     // From behind, the world-left quad is on the image's right; its view-space normal is
     // world (0,0,1) -> view (0,0,-1), flipped to +1.
     EXPECT_NEAR(h.nz[row * kW + 3 * kW / 4], 1.0f, 1e-5);
@@ -179,7 +179,7 @@ TEST(GlGBuffer, MirroringTransformKeepsOutwardNormals) {
     gl::Renderer r(test::glContext());
     Scene s = makeScene();
     s.objectToWorld[0][0] = -1;  // mirror x: windings flip, normals stay outward
-    const GBuffer g = renderSphere(r, s, CurvatureSource::Object);
+    const image::GBuffer g = renderSphere(r, s, CurvatureSource::Object);
     int covered = 0;
     for (std::size_t i = 0; i < g.pixelCount(); ++i) {
         if (g.a[i] > 0) {
@@ -198,10 +198,10 @@ TEST(GlGBuffer, ScreenCurvatureMatchesCpu) {
     gl::Renderer r(test::glContext());
     for (bool ortho : {false, true}) {
         const Scene s = makeScene(ortho);
-        const GBuffer g = renderSphere(r, s, CurvatureSource::Object);
+        const image::GBuffer g = renderSphere(r, s, CurvatureSource::Object);
         const std::vector<float> expected = cpu::screenCurvature(g);
         r.renderGBuffer(s.camera, s.objectToWorld, kW, kH, CurvatureSource::Screen);
-        const GBuffer gs = r.readBackGBuffer();
+        const image::GBuffer gs = r.readBackGBuffer();
         int bad = 0, covered = 0;
         double sum = 0;
         for (std::size_t i = 0; i < g.pixelCount(); ++i) {
@@ -229,7 +229,7 @@ TEST(GlGBuffer, ScreenCurvatureMatchesCpu) {
 TEST(GlGBuffer, CoverageSamplesGiveFractionalAAndRimAttributes) {
     gl::Renderer r(test::glContext());
     constexpr int kSize = 16;
-    Mesh square;
+    geometry::Mesh square;
     const float lo = -20.0f, hi = 8.4f - kSize / 2.0f, z = -5.0f;  // window = world + 8
     square.positions = {lo, lo, z, hi, lo, z, hi, hi, z, lo, hi, z};
     square.normals = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
@@ -241,7 +241,7 @@ TEST(GlGBuffer, CoverageSamplesGiveFractionalAAndRimAttributes) {
     cam.aspect = 1;
     for (const int samples : {1, 4}) {
         r.renderGBuffer(cam, identityMatrix(), kSize, kSize, CurvatureSource::Object, samples);
-        const GBuffer g = r.readBackGBuffer();
+        const image::GBuffer g = r.readBackGBuffer();
         // Window pixel (x, y) (GL rows) in the G-buffer's rows (row 0 at the top).
         const auto at = [&](int x, int y) {
             return static_cast<std::size_t>(kSize - 1 - y) * kSize + static_cast<std::size_t>(x);

@@ -16,8 +16,8 @@ gl::Context& glContext() {
     return *context;
 }
 
-Mesh uvSphere(double radius, Vec3d center, int segments, int rings) {
-    Mesh m;
+geometry::Mesh uvSphere(double radius, Vec3d center, int segments, int rings) {
+    geometry::Mesh m;
     const double pi = std::numbers::pi;
     for (int r = 0; r <= rings; ++r) {
         const double theta = pi * r / rings;  // from +Y down
@@ -53,7 +53,7 @@ Mesh uvSphere(double radius, Vec3d center, int segments, int rings) {
     return m;
 }
 
-ImageDiff compareImages(const ImageF& a, const ImageF& b, double over) {
+ImageDiff compareImages(const image::ImageF& a, const image::ImageF& b, double over) {
     ImageDiff d;
     const std::size_t pixels = static_cast<std::size_t>(a.width) * static_cast<std::size_t>(a.height);
     const std::size_t ch = static_cast<std::size_t>(a.channels);
@@ -75,9 +75,9 @@ ImageDiff compareImages(const ImageF& a, const ImageF& b, double over) {
     return d;
 }
 
-void writeDiffImages(const std::string& name, const ImageF& actual, const ImageF& expected) {
-    const auto rgb = [](const ImageF& img) {
-        ImageF out(img.width, img.height, 3);
+void writeDiffImages(const std::string& name, const image::ImageF& actual, const image::ImageF& expected) {
+    const auto rgb = [](const image::ImageF& img) {
+        image::ImageF out(img.width, img.height, 3);
         for (std::size_t i = 0; i < out.data.size() / 3; ++i) {
             for (std::size_t c = 0; c < 3; ++c) {
                 out.data[3 * i + c] = img.data[i * static_cast<std::size_t>(img.channels) + c];
@@ -85,16 +85,16 @@ void writeDiffImages(const std::string& name, const ImageF& actual, const ImageF
         }
         return out;
     };
-    ImageF diff(actual.width, actual.height, 3);
+    image::ImageF diff(actual.width, actual.height, 3);
     for (std::size_t i = 0; i < diff.data.size() / 3; ++i) {
         for (std::size_t c = 0; c < 3; ++c) {
             const std::size_t k = i * static_cast<std::size_t>(actual.channels) + c;
             diff.data[3 * i + c] = 16.0f * std::abs(actual.data[k] - expected.data[k]);
         }
     }
-    writePng(name + "_actual.png", rgb(actual));
-    writePng(name + "_expected.png", rgb(expected));
-    writePng(name + "_diff.png", diff);
+    image::writePng(name + "_actual.png", rgb(actual));
+    image::writePng(name + "_expected.png", rgb(expected));
+    image::writePng(name + "_diff.png", diff);
 }
 
 }  // namespace primshade::test

@@ -15,7 +15,7 @@ gl::Context& glContext();
 
 // A UV sphere of `radius` about `center` (object space): outward unit normals, unit
 // tangents along increasing longitude, κ = 1, counter-clockwise front faces.
-Mesh uvSphere(double radius, Vec3d center, int segments, int rings);
+geometry::Mesh uvSphere(double radius, Vec3d center, int segments, int rings);
 
 struct ImageDiff {
     double meanAbs = 0;       // mean |a - b| over every channel of every pixel
@@ -25,7 +25,7 @@ struct ImageDiff {
 
 // Compares a and b (same size and channels); on `fail`, writes a.png, b.png and a diff
 // image (|a - b| x 16) named after `name` into the test's working folder.
-ImageDiff compareImages(const ImageF& a, const ImageF& b, double over);
-void writeDiffImages(const std::string& name, const ImageF& actual, const ImageF& expected);
+ImageDiff compareImages(const image::ImageF& a, const image::ImageF& b, double over);
+void writeDiffImages(const std::string& name, const image::ImageF& actual, const image::ImageF& expected);
 
 }  // namespace primshade::test

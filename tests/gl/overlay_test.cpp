@@ -14,7 +14,7 @@ namespace {
 constexpr int kSize = 100;
 
 // Quads facing +Z (two triangles each, the diagonal from (lo, lo) to (hi, hi)) at depth z.
-void addQuad(Mesh& m, float lo, float hi, float z) {
+void addQuad(geometry::Mesh& m, float lo, float hi, float z) {
     const auto base = static_cast<std::uint32_t>(m.vertexCount());
     for (const float y : {lo, hi}) {
         for (const float x : {lo, hi}) {
@@ -53,9 +53,9 @@ int maxAlpha(const std::vector<unsigned char>& px, int x0, int x1, int y0, int y
 }
 
 TEST(GlOverlay, EdgesShowAndHiddenEdgesDoNot) {
-    Mesh back;
+    geometry::Mesh back;
     addQuad(back, -0.3f, 0.3f, -0.5f);  // its left edge at x = -0.3: pixel column 35
-    Mesh both = back;
+    geometry::Mesh both = back;
     addQuad(both, -0.6f, 0.6f, 0.5f);  // in front, covering it; its left edge at column 20
     const float colour[4] = {1, 0, 0, 1};
     gl::WireframeOverlay overlay(test::glContext());

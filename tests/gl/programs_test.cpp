@@ -82,12 +82,12 @@ TEST(GlPrograms, FramesBeyondTheLimitsFallBack) {
 
 TEST(GlPrograms, SpecializedFrameWithoutLayers) {
     gl::Renderer r(test::glContext());
-    const GBuffer g = test::randomGBuffer(8, 6, 6);
+    const image::GBuffer g = test::randomGBuffer(8, 6, 6);
     r.setGBuffer(g);
     FrameUniforms none = frameOf(12, 1);
     none.layers.clear();
     none.stops.clear();
-    const ImageF img = r.shade(none, true);
+    const image::ImageF img = r.shade(none, true);
     EXPECT_EQ(r.lastTimings().shadingProgram, gl::ShadingProgram::Specialized);
     for (std::size_t i = 0; i < g.a.size(); ++i) {
         if (g.a[i] > 0) {  // the base colour over the background

@@ -59,7 +59,8 @@ const char* programName(gl::ShadingProgram kind) {
 // The largest channel difference over pixels not on a step of the model (steps.hpp):
 // there GL and CPU compute the same continuous function in float, so the difference is
 // rounding (and the GPU's transcendental functions), never a wrong branch.
-double worstOffStep(const ImageF& gl, const ImageF& cpu, const GBuffer& g, const FrameUniforms& frame, bool smooth) {
+double worstOffStep(const image::ImageF& gl, const image::ImageF& cpu, const image::GBuffer& g,
+                    const FrameUniforms& frame, bool smooth) {
     cpu::ShadeOptions options;
     options.aovs = true;
     options.smooth = smooth;
@@ -74,7 +75,7 @@ double worstOffStep(const ImageF& gl, const ImageF& cpu, const GBuffer& g, const
 }
 
 // Mean and fraction bars over every pixel, and a worst case off the model's steps.
-void expectClose(const ImageF& gl, const ImageF& cpu, const std::string& name, const GBuffer& g,
+void expectClose(const image::ImageF& gl, const image::ImageF& cpu, const std::string& name, const image::GBuffer& g,
                  const FrameUniforms& frame, bool smooth) {
     const test::ImageDiff d = test::compareImages(gl, cpu, kOverBar);
     const double worst = worstOffStep(gl, cpu, g, frame, smooth);
@@ -95,11 +96,11 @@ TEST(GlShading, MatchesCpuShadeOnRandomGBuffers) {
         const Style style = parityStyle(seed);
         const FrameUniforms frame = resolveFrame(style, FrameContext{});
         // Odd sizes catch row flips; some G-buffers orthographic or without tangents.
-        const GBuffer g = test::randomGBuffer(97, 61, 100 + seed, seed % 5 != 0, seed % 4 != 0);
+        const image::GBuffer g = test::randomGBuffer(97, 61, 100 + seed, seed % 5 != 0, seed % 4 != 0);
         r.setGBuffer(g);
         r.setShadingProgram(programFor(seed));  // every way of passing layers and stops
-        const ImageF gl = r.shade(frame, false);
-        const ImageF cpu = cpu::shade(g, frame).color;
+        const image::ImageF gl = r.shade(frame, false);
+        const image::ImageF cpu = cpu::shade(g, frame).color;
         ASSERT_EQ(gl.width, cpu.width);
         ASSERT_EQ(gl.height, cpu.height);
         expectClose(gl, cpu, "parity_seed" + std::to_string(seed) + "_" + programName(programFor(seed)), g, frame,
@@ -119,16 +120,16 @@ TEST(GlShading, PerPixelDriversMatchCpuShade) {
     for (std::uint32_t seed = 1; seed <= 12; ++seed) {
         Style style = test::drivenStyle(7000 + seed, 1 + static_cast<int>(seed % 8));
         style.blendSpace = seed % 2 == 0 ? BlendSpace::Srgb : BlendSpace::Linear;
-        const GBuffer g = test::randomGBuffer(67, 41, 300 + seed, true, seed % 4 != 0);
+        const image::GBuffer g = test::randomGBuffer(67, 41, 300 + seed, true, seed % 4 != 0);
         const FrameUniforms frame = resolveFrame(style, cpu::frameContextFor(g, 0));
         r.setGBuffer(g);
         const gl::ShadingProgram kind = programFor(seed);
         r.setShadingProgram(kind);
         const bool smooth = seed % 2 == 1;
-        const ImageF gl = r.shade(frame, smooth);
+        const image::ImageF gl = r.shade(frame, smooth);
         cpu::ShadeOptions options;
         options.smooth = smooth;
-        const ImageF cpu = cpu::shade(g, frame, options).color;
+        const image::ImageF cpu = cpu::shade(g, frame, options).color;
         // The mean and fraction bars: test::stepPixels finds a layer's steps from its static
         // cut-off, not from a per-pixel one, so the off-step worst case does not apply here.
         const std::string name =
@@ -152,7 +153,7 @@ TEST(GlShading, RenderedSphereMatchesCpuShade) {
     const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, 1.0}, p, 128.0 / 96.0);
     for (CurvatureSource source : {CurvatureSource::Object, CurvatureSource::Screen}) {
         r.renderGBuffer(cam, identityMatrix(), 128, 96, source);
-        const GBuffer g = r.readBackGBuffer();
+        const image::GBuffer g = r.readBackGBuffer();
         for (std::uint32_t seed = 40; seed < 44; ++seed) {
             Style style = parityStyle(seed);
             style.curvature.source = source;
@@ -160,8 +161,8 @@ TEST(GlShading, RenderedSphereMatchesCpuShade) {
             fc.worldToCamera = cam.worldToCamera;
             fc.objectToWorld = identityMatrix();
             const FrameUniforms frame = resolveFrame(style, fc);
-            const ImageF gl = r.shade(frame, false);
-            const ImageF cpu = cpu::shade(g, frame).color;
+            const image::ImageF gl = r.shade(frame, false);
+            const image::ImageF cpu = cpu::shade(g, frame).color;
             expectClose(gl, cpu,
                         std::string("sphere_") + (source == CurvatureSource::Screen ? "screen" : "object") +
                             std::to_string(seed),
@@ -286,7 +287,7 @@ TEST(GlShading, SmoothedMatchesCpu) {
         p.elevationDeg = 25;
         const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, 1.0}, p, static_cast<double>(size[0]) / size[1]);
         r.renderGBuffer(cam, identityMatrix(), size[0], size[1], CurvatureSource::Object);
-        const GBuffer g = r.readBackGBuffer();
+        const image::GBuffer g = r.readBackGBuffer();
         r.setGBuffer(g);  // shade exactly the read-back values
         for (std::uint32_t seed = 60; seed < 72; ++seed) {
             Style style = parityStyle(seed);
@@ -303,7 +304,7 @@ TEST(GlShading, SmoothedMatchesCpu) {
             fc.objectToWorld = identityMatrix();
             const FrameUniforms frame = resolveFrame(style, fc);
             r.setShadingProgram(programFor(seed));
-            const ImageF gl = r.shade(frame, true);
+            const image::ImageF gl = r.shade(frame, true);
             const std::string name =
                 "smooth_" + std::to_string(size[0]) + "x" + std::to_string(size[1]) + "_seed" + std::to_string(seed);
             expectClose(gl, cpu::shade(g, frame, smooth).color, name, g, frame, true);
@@ -318,7 +319,8 @@ TEST(GlShading, SmoothedMatchesCpu) {
             L.falloff = L.cutoff.constant() + 1;
         }
         const FrameUniforms frame = resolveFrame(style, FrameContext{});
-        const GBuffer g = test::randomGBuffer(97 + static_cast<int>(seed % 2), 61 + static_cast<int>(seed % 2), seed);
+        const image::GBuffer g =
+            test::randomGBuffer(97 + static_cast<int>(seed % 2), 61 + static_cast<int>(seed % 2), seed);
         r.setGBuffer(g);
         r.setShadingProgram(programFor(seed));
         expectClose(r.shade(frame, true), cpu::shade(g, frame, smooth).color,
@@ -338,7 +340,7 @@ TEST(GlShading, SmoothingKnownAnswer) {
         const FrameUniforms frame = ka::frameFor(layer);
         for (std::uint32_t kind = 0; kind < 3; ++kind) {
             r.setShadingProgram(static_cast<gl::ShadingProgram>(kind));
-            const ImageF img = r.shade(frame, true);
+            const image::ImageF img = r.shade(frame, true);
             ASSERT_EQ(img.width, ka::kW);
             ASSERT_EQ(img.height, ka::kH);
             for (std::size_t i = 0; i < expected->size(); ++i) {

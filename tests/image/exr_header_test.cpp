@@ -41,8 +41,8 @@ using test::writeBytes;
 using test::writeTwoPartExr;
 
 // A w x h G-buffer with N, K and A; every pixel covered, values exact in half precision.
-GBuffer smallGBuffer(int w, int h) {
-    GBuffer g;
+image::GBuffer smallGBuffer(int w, int h) {
+    image::GBuffer g;
     g.width = w;
     g.height = h;
     const std::size_t n = g.pixelCount();
@@ -60,7 +60,7 @@ GBuffer smallGBuffer(int w, int h) {
 }
 
 // N.X N.Y N.Z of `g` as FLOAT channels of `header` and slices of `fb`.
-void addNormals(Imf::Header& header, Imf::FrameBuffer& fb, const GBuffer& g) {
+void addNormals(Imf::Header& header, Imf::FrameBuffer& fb, const image::GBuffer& g) {
     const std::array<std::pair<const char*, const std::vector<float>*>, 3> planes{
         {{"N.X", &g.nx}, {"N.Y", &g.ny}, {"N.Z", &g.nz}}};
     for (const auto& [name, plane] : planes) {
@@ -128,17 +128,18 @@ Layout layoutOf(const std::string& b, int headers = 1) {
 }
 
 std::string messageOf(const fs::path& p) {
-    return test::errorOf([&] { readGBuffer(p); });
+    return test::errorOf([&] { image::readGBuffer(p); });
 }
 
 // ---- files that must still read -------------------------------------------------------
 
 TEST(ExrHeaderCheck, ScanlineFilesInEveryCompressionRead) {
     TempDir dir;
-    const GBuffer g = smallGBuffer(37, 70);  // 70 rows: several ZIP (16) and PIZ (32) blocks
-    for (ExrCompression c : {ExrCompression::None, ExrCompression::Zips, ExrCompression::Zip, ExrCompression::Piz}) {
-        writeGBufferExr(dir / "g.exr", g, ExrWriteOptions{c});
-        const GBuffer back = readGBuffer(dir / "g.exr");
+    const image::GBuffer g = smallGBuffer(37, 70);  // 70 rows: several ZIP (16) and PIZ (32) blocks
+    for (image::ExrCompression c : {image::ExrCompression::None, image::ExrCompression::Zips,
+                                    image::ExrCompression::Zip, image::ExrCompression::Piz}) {
+        image::writeGBufferExr(dir / "g.exr", g, image::ExrWriteOptions{c});
+        const image::GBuffer back = image::readGBuffer(dir / "g.exr");
         EXPECT_EQ(back.nx, g.nx) << static_cast<int>(c);
         EXPECT_EQ(back.k, g.k) << static_cast<int>(c);
         EXPECT_EQ(back.a, g.a) << static_cast<int>(c);
@@ -166,7 +167,7 @@ TEST(ExrHeaderCheck, EveryOpenExrCompressionReads) {
             out.setFrameBuffer(fb);
             out.writePixels(h);
         }
-        const GBuffer back = readGBuffer(dir / "c.exr");
+        const image::GBuffer back = image::readGBuffer(dir / "c.exr");
         EXPECT_EQ(back.height, h) << "compression " << c;
         EXPECT_EQ(back.nz.at(5), 1.0f) << "compression " << c;
     }
@@ -176,7 +177,7 @@ TEST(ExrHeaderCheck, EveryOpenExrCompressionReads) {
 // compression. The reader takes level 0; the check counts the tiles of every level.
 TEST(ExrHeaderCheck, TiledFilesRead) {
     TempDir dir;
-    const GBuffer g = smallGBuffer(23, 13);
+    const image::GBuffer g = smallGBuffer(23, 13);
     for (Imf::LevelMode mode : {Imf::ONE_LEVEL, Imf::MIPMAP_LEVELS, Imf::RIPMAP_LEVELS}) {
         for (Imf::LevelRoundingMode rounding : {Imf::ROUND_DOWN, Imf::ROUND_UP}) {
             for (Imf::Compression c : {Imf::NO_COMPRESSION, Imf::ZIP_COMPRESSION, Imf::PIZ_COMPRESSION}) {
@@ -199,7 +200,7 @@ TEST(ExrHeaderCheck, TiledFilesRead) {
                         }
                     }
                 }
-                const GBuffer back = readGBuffer(dir / "t.exr");
+                const image::GBuffer back = image::readGBuffer(dir / "t.exr");
                 EXPECT_EQ(back.nx, g.nx) << mode << " " << rounding << " " << c;
                 EXPECT_EQ(back.nz, g.nz) << mode << " " << rounding << " " << c;
             }
@@ -211,7 +212,7 @@ TEST(ExrHeaderCheck, TiledFilesRead) {
 // variable-size attributes the check walks through.
 TEST(ExrHeaderCheck, HeaderWithLongNamesPreviewAndStringVectorReads) {
     TempDir dir;
-    const GBuffer g = smallGBuffer(8, 6);
+    const image::GBuffer g = smallGBuffer(8, 6);
     Imf::Header header(g.width, g.height);
     header.insert(std::string(200, 'n'), Imf::StringAttribute("a long name"));
     header.insert("comments", Imf::StringAttribute(std::string(5000, 'c')));
@@ -227,7 +228,7 @@ TEST(ExrHeaderCheck, HeaderWithLongNamesPreviewAndStringVectorReads) {
     }
     const std::string bytes = readBytes(dir / "l.exr");
     ASSERT_NE(getI32(bytes, 4) & 0x400, 0) << "OpenEXR did not set the long-names flag";
-    EXPECT_EQ(readGBuffer(dir / "l.exr").nx, g.nx);
+    EXPECT_EQ(image::readGBuffer(dir / "l.exr").nx, g.nx);
 }
 
 // ---- files that must not ----------------------------------------------------------------
@@ -250,7 +251,7 @@ TEST(ExrHeaderCheck, FuzzedHugeAttributeFailsWithoutAllocating) {
 
 TEST(ExrHeaderCheck, TruncatedInsideTheHeader) {
     TempDir dir;
-    writeGBufferExr(dir / "full.exr", smallGBuffer(16, 12));
+    image::writeGBufferExr(dir / "full.exr", smallGBuffer(16, 12));
     const std::string bytes = readBytes(dir / "full.exr");
     const Layout layout = layoutOf(bytes);
     ASSERT_GT(layout.headerEnd, 100u);
@@ -261,57 +262,57 @@ TEST(ExrHeaderCheck, TruncatedInsideTheHeader) {
         EXPECT_NE(message.find("truncated"), std::string::npos) << len << ": " << message;
     }
     writeBytes(dir / "cut.exr", bytes.substr(0, layout["compression"].sizeAt + 2));
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "cut.exr"),
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "cut.exr"),
                           "cut.exr: OpenEXR header: the file (" + std::to_string(layout["compression"].sizeAt + 2) +
                               " bytes) ends inside the size of attribute \"compression\"; it is truncated");
 }
 
 TEST(ExrHeaderCheck, AttributeSizeBeyondTheFile) {
     TempDir dir;
-    writeGBufferExr(dir / "full.exr", smallGBuffer(16, 12));
+    image::writeGBufferExr(dir / "full.exr", smallGBuffer(16, 12));
     const std::string bytes = readBytes(dir / "full.exr");
     const Layout layout = layoutOf(bytes);
     for (const char* name : {"channels", "screenWindowWidth", "dataWindow"}) {
         std::string patched = bytes;
         putI32(patched, layout[name].sizeAt, 0x7fffffff);
         writeBytes(dir / "big.exr", patched);
-        EXPECT_ERROR_CONTAINS(readGBuffer(dir / "big.exr"), std::string("big.exr: OpenEXR header: attribute \"") +
-                                                                name + "\" (" + layout[name].type +
-                                                                ") declares a value of 2147483647 bytes, but only ");
+        EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "big.exr"),
+                              std::string("big.exr: OpenEXR header: attribute \"") + name + "\" (" + layout[name].type +
+                                  ") declares a value of 2147483647 bytes, but only ");
         putI32(patched, layout[name].sizeAt, -1);
         writeBytes(dir / "neg.exr", patched);
-        EXPECT_ERROR_CONTAINS(readGBuffer(dir / "neg.exr"), std::string("neg.exr: OpenEXR header: attribute \"") +
-                                                                name + "\" (" + layout[name].type +
-                                                                ") declares a negative size (-1)");
+        EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "neg.exr"),
+                              std::string("neg.exr: OpenEXR header: attribute \"") + name + "\" (" + layout[name].type +
+                                  ") declares a negative size (-1)");
     }
 }
 
 TEST(ExrHeaderCheck, AttributeSizeThatContradictsItsType) {
     TempDir dir;
-    writeGBufferExr(dir / "full.exr", smallGBuffer(16, 12));
+    image::writeGBufferExr(dir / "full.exr", smallGBuffer(16, 12));
     const std::string bytes = readBytes(dir / "full.exr");
     const Layout layout = layoutOf(bytes);
     std::string patched = bytes;
     putI32(patched, layout["compression"].sizeAt, 2);
     writeBytes(dir / "c.exr", patched);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "c.exr"),
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "c.exr"),
                           "attribute \"compression\" (compression) has size 2, but a compression value is 1 byte");
     // A channel list is read to its empty name: it must end where its size says.
     for (const int delta : {-1, 1}) {
         patched = bytes;
         putI32(patched, layout["channels"].sizeAt, layout["channels"].size + delta);
         writeBytes(dir / "l.exr", patched);
-        EXPECT_ERROR_CONTAINS(readGBuffer(dir / "l.exr"), "attribute \"channels\" (chlist): the channel list ");
+        EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "l.exr"), "attribute \"channels\" (chlist): the channel list ");
     }
     // Names: NUL-terminated within 255 bytes.
     writeBytes(dir / "n.exr", bytes.substr(0, 8) + std::string(300, 'a'));
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "n.exr"), "n.exr: OpenEXR header: attribute name \"aaaa");
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "n.exr"), "is not NUL-terminated within 255 bytes");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "n.exr"), "n.exr: OpenEXR header: attribute name \"aaaa");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "n.exr"), "is not NUL-terminated within 255 bytes");
 }
 
 TEST(ExrHeaderCheck, DataWindowBeyondTheLimits) {
     TempDir dir;
-    writeGBufferExr(dir / "full.exr", smallGBuffer(16, 12));
+    image::writeGBufferExr(dir / "full.exr", smallGBuffer(16, 12));
     const std::string bytes = readBytes(dir / "full.exr");
     const std::size_t dw = layoutOf(bytes)["dataWindow"].sizeAt + 4;  // xMin yMin xMax yMax
     const auto patch = [&](std::int32_t xMin, std::int32_t yMin, std::int32_t xMax, std::int32_t yMax) {
@@ -337,23 +338,23 @@ TEST(ExrHeaderCheck, DataWindowBeyondTheLimits) {
 
 TEST(ExrHeaderCheck, OffsetTableMissing) {
     TempDir dir;
-    const GBuffer g = smallGBuffer(16, 40);
-    writeGBufferExr(dir / "none.exr", g);
+    const image::GBuffer g = smallGBuffer(16, 40);
+    image::writeGBufferExr(dir / "none.exr", g);
     std::string bytes = readBytes(dir / "none.exr");
     std::size_t end = layoutOf(bytes).headerEnd;
     writeBytes(dir / "cut.exr", bytes.substr(0, end));
     EXPECT_ERROR_CONTAINS(
-        readGBuffer(dir / "cut.exr"),
+        image::readGBuffer(dir / "cut.exr"),
         "cut.exr: OpenEXR header: the chunk offset table of 40 chunks (40 blocks of 1 scanline "
         "(compression NONE) for 16x40) needs 320 bytes, 8 a chunk, but only 0 bytes follow the header");
     writeBytes(dir / "cut.exr", bytes.substr(0, end + 319));
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "cut.exr"), "but only 319 bytes follow the header");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "cut.exr"), "but only 319 bytes follow the header");
 
-    writeGBufferExr(dir / "zip.exr", g, ExrWriteOptions{ExrCompression::Zip});
+    image::writeGBufferExr(dir / "zip.exr", g, image::ExrWriteOptions{image::ExrCompression::Zip});
     bytes = readBytes(dir / "zip.exr");
     end = layoutOf(bytes).headerEnd;
     writeBytes(dir / "cut.exr", bytes.substr(0, end + 4));
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "cut.exr"),
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "cut.exr"),
                           "of 3 chunks (3 blocks of 16 scanlines (compression ZIP) for 16x40) needs 24 bytes");
 
     // Tiled: 16x40 in 5x4 tiles is 4 x 10 tiles at level 0; mipmaps 8x20, 4x10, 2x5, 1x2 and
@@ -365,7 +366,7 @@ TEST(ExrHeaderCheck, OffsetTableMissing) {
     bytes = readBytes(dir / "tiled.exr");
     end = layoutOf(bytes).headerEnd;
     writeBytes(dir / "cut.exr", bytes.substr(0, end + 8));
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "cut.exr"),
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "cut.exr"),
                           "of 57 chunks (57 tiles of 5x4 over all mipmap levels for 16x40) needs 456 bytes");
 }
 
@@ -376,19 +377,21 @@ TEST(ExrHeaderCheck, MultiPartChunkCount) {
     const Layout layout = layoutOf(bytes, 2);
     ASSERT_EQ(bytes[layout.headerEnd], '\0');  // the empty header after the last part
     // Valid: the header checks pass and the part count is the error.
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "m.exr"), "m.exr: OpenEXR file has 2 parts, a G-buffer has exactly one");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "m.exr"),
+                          "m.exr: OpenEXR file has 2 parts, a G-buffer has exactly one");
     std::string patched = bytes;
     putI32(patched, layout["chunkCount"].sizeAt + 4, 1 << 28);  // part 0's
     writeBytes(dir / "c.exr", patched);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "c.exr"),
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "c.exr"),
                           "c.exr: OpenEXR header: the chunk offset tables of 268435457 chunks (part 0: chunkCount "
                           "268435456, part 1: 1 block of 16 scanlines (compression ZIP) for 4x4) need 2147483656 "
                           "bytes, 8 a chunk, but only 72 bytes follow the header");
     putI32(patched, layout["chunkCount"].sizeAt + 4, -3);
     writeBytes(dir / "c.exr", patched);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "c.exr"), "c.exr: OpenEXR header: part 0: chunkCount is negative (-3)");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "c.exr"),
+                          "c.exr: OpenEXR header: part 0: chunkCount is negative (-3)");
     writeBytes(dir / "c.exr", bytes.substr(0, layout.headerEnd));
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "c.exr"),
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "c.exr"),
                           "ends before the empty header that ends a multi-part file's headers; it is truncated");
 }
 
@@ -396,12 +399,12 @@ TEST(ExrHeaderCheck, MultiPartChunkCount) {
 // bytes than its data window's pixels need (checkPlausibleSize in gbuffer_io.cpp).
 TEST(ExrHeaderCheck, PixelDataCutOff) {
     TempDir dir;
-    const GBuffer g = smallGBuffer(64, 48);  // 5 float planes: 61440 bytes of pixels
-    writeGBufferExr(dir / "full.exr", g);
+    const image::GBuffer g = smallGBuffer(64, 48);  // 5 float planes: 61440 bytes of pixels
+    image::writeGBufferExr(dir / "full.exr", g);
     const std::string bytes = readBytes(dir / "full.exr");
     const std::size_t keep = layoutOf(bytes).headerEnd + 48 * 8 + 1000;  // header, table, some pixels
     writeBytes(dir / "cut.exr", bytes.substr(0, keep));
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "cut.exr"),
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "cut.exr"),
                           "cut.exr: header claims 64x48 pixels (61440 bytes of pixel data), more than a " +
                               std::to_string(keep) +
                               "-byte file holds at its compression's best ratio (1:1); the file is truncated or "

@@ -16,8 +16,8 @@ namespace {
 
 using test::TempDir;
 
-ImageF pattern(int w, int h, int c) {
-    ImageF img(w, h, c);
+image::ImageF pattern(int w, int h, int c) {
+    image::ImageF img(w, h, c);
     for (std::size_t i = 0; i < img.data.size(); ++i) {
         img.data[i] = static_cast<float>(i) * 0.125f - 3.0f;
     }
@@ -41,8 +41,8 @@ std::vector<float> readChannel(const std::filesystem::path& p, const char* name,
 TEST(Exr, WritesRgbAndRgbaFloat) {
     TempDir dir;
     for (int c : {3, 4}) {
-        const ImageF img = pattern(13, 7, c);
-        writeExr(dir / "a.exr", img);
+        const image::ImageF img = pattern(13, 7, c);
+        image::writeExr(dir / "a.exr", img);
         {
             Imf::InputFile in((dir / "a.exr").c_str());
             int count = 0;
@@ -69,11 +69,11 @@ TEST(Exr, WritesRgbAndRgbaFloat) {
 
 TEST(Exr, CompressionOptionIsWrittenAndLossless) {
     TempDir dir;
-    const ImageF img = pattern(40, 33, 3);
-    for (auto [option, imf] :
-         {std::pair{ExrCompression::Zips, Imf::ZIPS_COMPRESSION}, std::pair{ExrCompression::Zip, Imf::ZIP_COMPRESSION},
-          std::pair{ExrCompression::Piz, Imf::PIZ_COMPRESSION}}) {
-        writeExr(dir / "c.exr", img, ExrWriteOptions{option});
+    const image::ImageF img = pattern(40, 33, 3);
+    for (auto [option, imf] : {std::pair{image::ExrCompression::Zips, Imf::ZIPS_COMPRESSION},
+                               std::pair{image::ExrCompression::Zip, Imf::ZIP_COMPRESSION},
+                               std::pair{image::ExrCompression::Piz, Imf::PIZ_COMPRESSION}}) {
+        image::writeExr(dir / "c.exr", img, image::ExrWriteOptions{option});
         {
             Imf::InputFile in((dir / "c.exr").c_str());
             EXPECT_EQ(in.header().compression(), imf);
@@ -86,28 +86,29 @@ TEST(Exr, CompressionOptionIsWrittenAndLossless) {
 
 TEST(Exr, OneChannelIsY) {
     TempDir dir;
-    const ImageF img = pattern(4, 4, 1);
-    writeExr(dir / "y.exr", img);
+    const image::ImageF img = pattern(4, 4, 1);
+    image::writeExr(dir / "y.exr", img);
     int w = 0, h = 0;
     EXPECT_EQ(readChannel(dir / "y.exr", "Y", w, h), img.data);
 }
 
 TEST(Exr, WriteErrors) {
     TempDir dir;
-    EXPECT_ERROR_CONTAINS(writeExr(dir / "a.exr", ImageF(2, 2, 2)), "1, 3 or 4 channels, not 2");
-    EXPECT_ERROR_CONTAINS(writeExr(dir / "a.exr", ImageF(0, 0, 3)), "empty");
-    EXPECT_ERROR_CONTAINS(writeExr(dir / "no/such/a.exr", ImageF(2, 2, 3)), "a.exr: cannot write OpenEXR: ");
+    EXPECT_ERROR_CONTAINS(image::writeExr(dir / "a.exr", image::ImageF(2, 2, 2)), "1, 3 or 4 channels, not 2");
+    EXPECT_ERROR_CONTAINS(image::writeExr(dir / "a.exr", image::ImageF(0, 0, 3)), "empty");
+    EXPECT_ERROR_CONTAINS(image::writeExr(dir / "no/such/a.exr", image::ImageF(2, 2, 3)),
+                          "a.exr: cannot write OpenEXR: ");
 }
 
 TEST(Exr, ThreadCountIsExplicit) {
-    EXPECT_GE(exrThreadCount(), 0);
-    const int before = exrThreadCount();
-    setExrThreadCount(0);
-    EXPECT_EQ(exrThreadCount(), 0);
+    EXPECT_GE(image::exrThreadCount(), 0);
+    const int before = image::exrThreadCount();
+    image::setExrThreadCount(0);
+    EXPECT_EQ(image::exrThreadCount(), 0);
     TempDir dir;
-    writeExr(dir / "serial.exr", pattern(8, 8, 3));  // works on the calling thread too
-    setExrThreadCount(before);
-    EXPECT_EQ(exrThreadCount(), before);
+    image::writeExr(dir / "serial.exr", pattern(8, 8, 3));  // works on the calling thread too
+    image::setExrThreadCount(before);
+    EXPECT_EQ(image::exrThreadCount(), before);
 }
 
 }  // namespace

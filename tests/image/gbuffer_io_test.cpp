@@ -37,8 +37,8 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 // A w x h G-buffer: a disc (radius 4 pixels) of covered pixels (A = 1) on an uncovered background, every
 // plane present, values exactly representable in half precision.
-GBuffer makeGBuffer(int w, int h) {
-    GBuffer g;
+image::GBuffer makeGBuffer(int w, int h) {
+    image::GBuffer g;
     g.width = w;
     g.height = h;
     const std::size_t n = g.pixelCount();
@@ -68,7 +68,7 @@ GBuffer makeGBuffer(int w, int h) {
     return g;
 }
 
-void expectSamePlanes(const GBuffer& a, const GBuffer& b) {
+void expectSamePlanes(const image::GBuffer& a, const image::GBuffer& b) {
     EXPECT_EQ(a.width, b.width);
     EXPECT_EQ(a.height, b.height);
     EXPECT_EQ(a.nx, b.nx);
@@ -132,7 +132,7 @@ void writeRawExr(const fs::path& p, int w, int h, const std::vector<ExrChannel>&
     }
 }
 
-std::vector<ExrChannel> normalChannels(const GBuffer& g, Imf::PixelType type) {
+std::vector<ExrChannel> normalChannels(const image::GBuffer& g, Imf::PixelType type) {
     return {{"N.X", type, g.nx}, {"N.Y", type, g.ny}, {"N.Z", type, g.nz}};
 }
 
@@ -150,13 +150,13 @@ Mat4d testMatrix(double s) {
 
 TEST(GBufferIo, ExrRoundTripWithAttributes) {
     TempDir dir;
-    GBuffer g = makeGBuffer(37, 23);
+    image::GBuffer g = makeGBuffer(37, 23);
     g.worldToCamera = testMatrix(0.25);
     g.objectToWorld = testMatrix(2.0);
     g.projection = Projection::Perspective;
     g.depthRange = std::array<double, 2>{0.5, 12.25};
-    writeGBufferExr(dir / "g.exr", g);
-    const GBuffer back = readGBuffer(dir / "g.exr");
+    image::writeGBufferExr(dir / "g.exr", g);
+    const image::GBuffer back = image::readGBuffer(dir / "g.exr");
     expectSamePlanes(back, g);
     EXPECT_EQ(back.worldToCamera, g.worldToCamera);
     EXPECT_EQ(back.objectToWorld, g.objectToWorld);
@@ -164,46 +164,46 @@ TEST(GBufferIo, ExrRoundTripWithAttributes) {
     EXPECT_EQ(back.depthRange, g.depthRange);
 
     g.projection = Projection::Orthographic;
-    writeGBufferExr(dir / "o.exr", g, ExrWriteOptions{ExrCompression::Zip});
-    EXPECT_EQ(readGBuffer(dir / "o.exr").projection, Projection::Orthographic);
+    image::writeGBufferExr(dir / "o.exr", g, image::ExrWriteOptions{image::ExrCompression::Zip});
+    EXPECT_EQ(image::readGBuffer(dir / "o.exr").projection, Projection::Orthographic);
 }
 
 TEST(GBufferIo, ExrRoundTripMinimal) {
     TempDir dir;
-    GBuffer g = makeGBuffer(8, 6);
+    image::GBuffer g = makeGBuffer(8, 6);
     g.px.clear(), g.py.clear(), g.pz.clear(), g.tx.clear(), g.ty.clear(), g.tz.clear(), g.k.clear(), g.a.clear();
-    writeGBufferExr(dir / "n.exr", g);
-    const GBuffer back = readGBuffer(dir / "n.exr");
+    image::writeGBufferExr(dir / "n.exr", g);
+    const image::GBuffer back = image::readGBuffer(dir / "n.exr");
     expectSamePlanes(back, g);
     EXPECT_FALSE(back.hasCoverage());  // an absent A stays absent
     EXPECT_FALSE(back.worldToCamera || back.objectToWorld || back.projection || back.depthRange);
     EXPECT_FALSE(back.isPerspective());
-    EXPECT_EQ(coverageAt(back, 4 * 8 + 4), 1.0f);  // centre: |N| > 0.5
-    EXPECT_EQ(coverageAt(back, 0), 0.0f);          // corner: N = 0
-    EXPECT_TRUE(isCovered(back, 4 * 8 + 4));
-    EXPECT_FALSE(isCovered(back, 0));
+    EXPECT_EQ(image::coverageAt(back, 4 * 8 + 4), 1.0f);  // centre: |N| > 0.5
+    EXPECT_EQ(image::coverageAt(back, 0), 0.0f);          // corner: N = 0
+    EXPECT_TRUE(image::isCovered(back, 4 * 8 + 4));
+    EXPECT_FALSE(image::isCovered(back, 0));
 }
 
 TEST(GBufferIo, PfmFolderRoundTrip) {
     TempDir dir;
-    const GBuffer g = makeGBuffer(41, 19);
-    writeGBufferPfm(dir / "gb", g);
+    const image::GBuffer g = makeGBuffer(41, 19);
+    image::writeGBufferPfm(dir / "gb", g);
     for (const char* f : {"normal.pfm", "position.pfm", "tangent.pfm", "curvature.pfm", "coverage.pfm"}) {
         EXPECT_TRUE(fs::exists(dir / "gb" / f)) << f;
     }
     EXPECT_EQ(readBytes(dir / "gb" / "curvature.pfm").substr(0, 2), "Pf");
     EXPECT_EQ(readBytes(dir / "gb" / "position.pfm").substr(0, 2), "PF");
-    const GBuffer back = readGBuffer(dir / "gb");
+    const image::GBuffer back = image::readGBuffer(dir / "gb");
     expectSamePlanes(back, g);
     EXPECT_TRUE(back.isPerspective());
 
     // Rewriting with fewer planes leaves no stale files behind.
-    GBuffer fewer = g;
+    image::GBuffer fewer = g;
     fewer.tx.clear(), fewer.ty.clear(), fewer.tz.clear(), fewer.a.clear();
-    writeGBufferPfm(dir / "gb", fewer);
+    image::writeGBufferPfm(dir / "gb", fewer);
     EXPECT_FALSE(fs::exists(dir / "gb" / "tangent.pfm"));
     EXPECT_FALSE(fs::exists(dir / "gb" / "coverage.pfm"));
-    expectSamePlanes(readGBuffer(dir / "gb"), fewer);
+    expectSamePlanes(image::readGBuffer(dir / "gb"), fewer);
     for (const auto& e : fs::directory_iterator(dir / "gb")) {
         EXPECT_EQ(e.path().extension(), ".pfm") << "left a temporary: " << e.path();
     }
@@ -224,7 +224,7 @@ TEST(GBufferIo, PfmFolderRowOrderAndBigEndian) {
     bytes += be(0) + be(0) + be(1);
     bytes += be(1) + be(0) + be(0);
     writeBytes(dir / "gb" / "normal.pfm", bytes);
-    const GBuffer g = readGBuffer(dir / "gb");
+    const image::GBuffer g = image::readGBuffer(dir / "gb");
     ASSERT_EQ(g.width, 1);
     ASSERT_EQ(g.height, 2);
     EXPECT_EQ(g.nx[0], 1.0f);  // row 0 = top = last in the file
@@ -236,7 +236,7 @@ TEST(GBufferIo, PfmFolderRowOrderAndBigEndian) {
 
 TEST(GBufferIo, ExrHalfChannelsReadAsFloat) {
     TempDir dir;
-    const GBuffer g = makeGBuffer(16, 9);
+    const image::GBuffer g = makeGBuffer(16, 9);
     std::vector<ExrChannel> ch = normalChannels(g, Imf::HALF);
     ch.push_back({"P.X", Imf::HALF, g.px});
     ch.push_back({"P.Y", Imf::FLOAT, g.py});  // mixed types are fine
@@ -245,7 +245,7 @@ TEST(GBufferIo, ExrHalfChannelsReadAsFloat) {
     ch.push_back({"A", Imf::HALF, g.a});
     ch.push_back({"RGB.R", Imf::UINT, g.a});  // unknown channels are ignored, even UINT
     writeRawExr(dir / "h.exr", 16, 9, ch);
-    const GBuffer back = readGBuffer(dir / "h.exr");
+    const image::GBuffer back = image::readGBuffer(dir / "h.exr");
     EXPECT_EQ(back.nx, g.nx);
     EXPECT_EQ(back.nz, g.nz);
     EXPECT_EQ(back.px, g.px);
@@ -258,11 +258,11 @@ TEST(GBufferIo, ExrHalfChannelsReadAsFloat) {
 
 TEST(GBufferIo, ExrTiledWithDataWindowOffset) {
     TempDir dir;
-    const GBuffer g = makeGBuffer(17, 11);
+    const image::GBuffer g = makeGBuffer(17, 11);
     std::vector<ExrChannel> ch = normalChannels(g, Imf::FLOAT);
     ch.push_back({"A", Imf::FLOAT, g.a});
     writeRawExr(dir / "t.exr", 17, 11, ch, Imath::V2i(-7, 30), true);
-    const GBuffer back = readGBuffer(dir / "t.exr");
+    const image::GBuffer back = image::readGBuffer(dir / "t.exr");
     EXPECT_EQ(back.width, 17);
     EXPECT_EQ(back.height, 11);
     EXPECT_EQ(back.nx, g.nx);
@@ -272,9 +272,9 @@ TEST(GBufferIo, ExrTiledWithDataWindowOffset) {
 
 TEST(GBufferIo, ExrScanlineDataWindowOffset) {
     TempDir dir;
-    const GBuffer g = makeGBuffer(12, 10);
+    const image::GBuffer g = makeGBuffer(12, 10);
     writeRawExr(dir / "o.exr", 12, 10, normalChannels(g, Imf::FLOAT), Imath::V2i(100, 2000));
-    const GBuffer back = readGBuffer(dir / "o.exr");
+    const image::GBuffer back = image::readGBuffer(dir / "o.exr");
     EXPECT_EQ(back.width, 12);
     EXPECT_EQ(back.height, 10);
     EXPECT_EQ(back.nx, g.nx);  // the data window's first pixel is pixel (0, 0)
@@ -286,61 +286,63 @@ TEST(GBufferIo, ExrScanlineDataWindowOffset) {
 TEST(GBufferIo, ExrMultipartRejected) {
     TempDir dir;
     writeTwoPartExr(dir / "m.exr");
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "m.exr"), "m.exr: OpenEXR file has 2 parts, a G-buffer has exactly one");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "m.exr"),
+                          "m.exr: OpenEXR file has 2 parts, a G-buffer has exactly one");
 }
 
 TEST(GBufferIo, ExrMissingOrPartialChannels) {
     TempDir dir;
-    const GBuffer g = makeGBuffer(6, 5);
+    const image::GBuffer g = makeGBuffer(6, 5);
     writeRawExr(dir / "n.exr", 6, 5, {{"N.X", Imf::FLOAT, g.nx}, {"N.Y", Imf::FLOAT, g.ny}});
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "n.exr"), "n.exr: no normal: channel N.Z missing");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "n.exr"), "n.exr: no normal: channel N.Z missing");
     writeRawExr(dir / "rgb.exr", 6, 5, {{"R", Imf::FLOAT, g.nx}, {"G", Imf::FLOAT, g.ny}, {"B", Imf::FLOAT, g.nz}});
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "rgb.exr"), "channels N.X N.Y N.Z missing");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "rgb.exr"), "channels N.X N.Y N.Z missing");
 
     std::vector<ExrChannel> ch = normalChannels(g, Imf::FLOAT);
     ch.push_back({"P.X", Imf::FLOAT, g.px});
     ch.push_back({"P.Z", Imf::FLOAT, g.pz});
     writeRawExr(dir / "p.exr", 6, 5, ch);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "p.exr"), "partial position: has P.X P.Z, needs P.X P.Y P.Z or none");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "p.exr"),
+                          "partial position: has P.X P.Z, needs P.X P.Y P.Z or none");
 
     ch = normalChannels(g, Imf::FLOAT);
     ch.push_back({"T.Y", Imf::HALF, g.ty});
     writeRawExr(dir / "t.exr", 6, 5, ch);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "t.exr"), "partial tangent");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "t.exr"), "partial tangent");
 
     ch = normalChannels(g, Imf::FLOAT);
     ch[1].type = Imf::UINT;
     writeRawExr(dir / "u.exr", 6, 5, ch);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "u.exr"), "channel N.Y is UINT, expected HALF or FLOAT");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "u.exr"), "channel N.Y is UINT, expected HALF or FLOAT");
 }
 
 TEST(GBufferIo, ExrBadAttributes) {
     TempDir dir;
-    const GBuffer g = makeGBuffer(6, 5);
+    const image::GBuffer g = makeGBuffer(6, 5);
     writeRawExr(dir / "f.exr", 6, 5, normalChannels(g, Imf::FLOAT), {0, 0}, false, "fisheye");
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "f.exr"),
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "f.exr"),
                           "primshade:projection is \"fisheye\", expected \"perspective\" or \"orthographic\"");
     writeRawExr(dir / "p.exr", 6, 5, normalChannels(g, Imf::FLOAT), {0, 0}, false, "perspective");
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "p.exr"), "projection is perspective but there is no position");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "p.exr"), "projection is perspective but there is no position");
 }
 
 TEST(GBufferIo, ExrTruncatedFilesNeverCrash) {
     TempDir dir;
-    const GBuffer g = makeGBuffer(64, 48);
-    for (ExrCompression c : {ExrCompression::None, ExrCompression::Zip}) {
-        writeGBufferExr(dir / "full.exr", g, ExrWriteOptions{c});
+    const image::GBuffer g = makeGBuffer(64, 48);
+    for (image::ExrCompression c : {image::ExrCompression::None, image::ExrCompression::Zip}) {
+        image::writeGBufferExr(dir / "full.exr", g, image::ExrWriteOptions{c});
         const std::string bytes = readBytes(dir / "full.exr");
         for (std::size_t len : {std::size_t{0}, std::size_t{3}, std::size_t{40}, std::size_t{300}, bytes.size() / 4,
                                 bytes.size() / 2, bytes.size() - 100, bytes.size() - 1}) {
             writeBytes(dir / "cut.exr", bytes.substr(0, len));
-            const std::string message = test::errorOf([&] { readGBuffer(dir / "cut.exr"); });
+            const std::string message = test::errorOf([&] { image::readGBuffer(dir / "cut.exr"); });
             EXPECT_NE(message.find("cut.exr: "), std::string::npos) << len << ": " << message;
         }
     }
     writeBytes(dir / "garbage.exr", std::string(5000, 'x'));
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "garbage.exr"), "garbage.exr: cannot read OpenEXR: ");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "garbage.exr"), "garbage.exr: cannot read OpenEXR: ");
     writeBytes(dir / "empty.exr", "");
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "empty.exr"), "empty.exr: cannot read OpenEXR: ");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "empty.exr"), "empty.exr: cannot read OpenEXR: ");
 }
 
 TEST(GBufferIo, ExrAbsurdDataWindowFailsBeforeReadingPixels) {
@@ -353,7 +355,7 @@ TEST(GBufferIo, ExrAbsurdDataWindowFailsBeforeReadingPixels) {
         }
         Imf::OutputFile out((dir / "big.exr").c_str(), header);  // no pixels written
     }
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "big.exr"), "100000x20 pixels, more than the limit of 16384 a side");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "big.exr"), "100000x20 pixels, more than the limit of 16384 a side");
 }
 
 // ---- rejected PFM folders -------------------------------------------------------------
@@ -361,120 +363,121 @@ TEST(GBufferIo, ExrAbsurdDataWindowFailsBeforeReadingPixels) {
 TEST(GBufferIo, PfmFolderErrors) {
     TempDir dir;
     fs::create_directories(dir / "empty");
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "empty"), "empty: no normal.pfm");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "empty"), "empty: no normal.pfm");
 
-    const GBuffer g = makeGBuffer(4, 3);
-    writeGBufferPfm(dir / "gb", g);
-    const GBuffer other = makeGBuffer(4, 4);
-    writeGBufferPfm(dir / "other", other);
+    const image::GBuffer g = makeGBuffer(4, 3);
+    image::writeGBufferPfm(dir / "gb", g);
+    const image::GBuffer other = makeGBuffer(4, 4);
+    image::writeGBufferPfm(dir / "other", other);
     fs::copy_file(dir / "other" / "position.pfm", dir / "gb" / "position.pfm", fs::copy_options::overwrite_existing);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "gb"), "position.pfm is 4x4 but normal.pfm is 4x3");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "gb"), "position.pfm is 4x4 but normal.pfm is 4x3");
 
-    writeGBufferPfm(dir / "gb", g);
+    image::writeGBufferPfm(dir / "gb", g);
     fs::copy_file(dir / "gb" / "tangent.pfm", dir / "gb" / "curvature.pfm", fs::copy_options::overwrite_existing);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "gb"), "curvature.pfm: has 3 channels (PF), expected 1 (Pf)");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "gb"), "curvature.pfm: has 3 channels (PF), expected 1 (Pf)");
 
-    writeGBufferPfm(dir / "gb", g);
+    image::writeGBufferPfm(dir / "gb", g);
     fs::copy_file(dir / "gb" / "coverage.pfm", dir / "gb" / "normal.pfm", fs::copy_options::overwrite_existing);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "gb"), "normal.pfm: has 1 channel (Pf), expected 3 (PF)");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "gb"), "normal.pfm: has 1 channel (Pf), expected 3 (PF)");
 
-    writeGBufferPfm(dir / "gb", g);
+    image::writeGBufferPfm(dir / "gb", g);
     writeBytes(dir / "gb" / "tangent.pfm", "PF\n4 3\n-1\n" + std::string(10, '\0'));
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "gb"), "tangent.pfm: truncated");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "gb"), "tangent.pfm: truncated");
 
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "nothing"), "nothing: no such file or folder");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "nothing"), "nothing: no such file or folder");
     writeBytes(dir / "g.txt", "hello");
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "g.txt"), "not a G-buffer");
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "g.txt"), "not a G-buffer");
 }
 
 // ---- value checks ---------------------------------------------------------------------
 
 TEST(GBufferIo, NaNInCoveredPixelIsAnErrorNamingIt) {
     TempDir dir;
-    GBuffer g = makeGBuffer(16, 16);
+    image::GBuffer g = makeGBuffer(16, 16);
     const std::size_t i = 7 * 16 + 9;  // covered: inside the disc
     ASSERT_EQ(g.a[i], 1.0f);
     g.ty[i] = kNaN;
-    writeGBufferExr(dir / "t.exr", g);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "t.exr"), "t.exr: pixel (9, 7): tangent T = (1, nan, 0) is not finite");
+    image::writeGBufferExr(dir / "t.exr", g);
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "t.exr"),
+                          "t.exr: pixel (9, 7): tangent T = (1, nan, 0) is not finite");
     g.ty[i] = 0.0f;
     g.nx[i] = std::numeric_limits<float>::infinity();
-    writeGBufferPfm(dir / "gb", g);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "gb"), "pixel (9, 7): normal N = (inf, ");
+    image::writeGBufferPfm(dir / "gb", g);
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "gb"), "pixel (9, 7): normal N = (inf, ");
     g.nx[i] = 0.0f;
     g.k[i + 1] = kNaN;
-    writeGBufferExr(dir / "k.exr", g);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "k.exr"), "pixel (10, 7): curvature K = nan");
+    image::writeGBufferExr(dir / "k.exr", g);
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "k.exr"), "pixel (10, 7): curvature K = nan");
     g.k[i + 1] = 0.0f;
     g.pz[i + 2] = -kNaN;
-    writeGBufferExr(dir / "p.exr", g);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "p.exr"), "pixel (11, 7): position P");
+    image::writeGBufferExr(dir / "p.exr", g);
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "p.exr"), "pixel (11, 7): position P");
 }
 
 TEST(GBufferIo, NaNInUncoveredPixelsIsIgnored) {
     TempDir dir;
-    GBuffer g = makeGBuffer(16, 16);
+    image::GBuffer g = makeGBuffer(16, 16);
     ASSERT_EQ(g.a[0], 0.0f);
     for (auto* plane : {&g.nx, &g.px, &g.tz, &g.k}) {
         (*plane)[0] = kNaN;
     }
-    writeGBufferExr(dir / "a.exr", g);
-    EXPECT_NO_THROW(readGBuffer(dir / "a.exr"));
+    image::writeGBufferExr(dir / "a.exr", g);
+    EXPECT_NO_THROW(image::readGBuffer(dir / "a.exr"));
     // Without a coverage plane a NaN normal is background (|N| > 0.5 is false).
     g.a.clear();
-    writeGBufferPfm(dir / "gb", g);
-    EXPECT_TRUE(std::isnan(readGBuffer(dir / "gb").nx[0]));
+    image::writeGBufferPfm(dir / "gb", g);
+    EXPECT_TRUE(std::isnan(image::readGBuffer(dir / "gb").nx[0]));
     // A > 0 with |N| = 0 is uncovered too (SPEC §4).
     g = makeGBuffer(16, 16);
     g.a[0] = 1.0f;
     g.px[0] = kNaN;
-    writeGBufferExr(dir / "b.exr", g);
-    EXPECT_NO_THROW(readGBuffer(dir / "b.exr"));
+    image::writeGBufferExr(dir / "b.exr", g);
+    EXPECT_NO_THROW(image::readGBuffer(dir / "b.exr"));
 }
 
 TEST(GBufferIo, CoverageOutsideZeroOneIsAnError) {
     TempDir dir;
-    GBuffer g = makeGBuffer(8, 8);
+    image::GBuffer g = makeGBuffer(8, 8);
     g.a[3] = 1.5f;
-    writeGBufferExr(dir / "a.exr", g);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "a.exr"), "pixel (3, 0): coverage A = 1.5 is outside [0, 1]");
+    image::writeGBufferExr(dir / "a.exr", g);
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "a.exr"), "pixel (3, 0): coverage A = 1.5 is outside [0, 1]");
     g.a[3] = -0.25f;
-    writeGBufferPfm(dir / "gb", g);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "gb"), "coverage A = -0.25 is outside [0, 1]");
+    image::writeGBufferPfm(dir / "gb", g);
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "gb"), "coverage A = -0.25 is outside [0, 1]");
     g.a[3] = kNaN;
-    writeGBufferPfm(dir / "gb", g);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "gb"), "coverage A = nan is outside [0, 1]");
+    image::writeGBufferPfm(dir / "gb", g);
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "gb"), "coverage A = nan is outside [0, 1]");
 }
 
 TEST(GBufferIo, PositionAtCameraInPerspectiveIsAnError) {
     TempDir dir;
-    GBuffer g = makeGBuffer(16, 16);
+    image::GBuffer g = makeGBuffer(16, 16);
     const std::size_t i = 8 * 16 + 8;
     g.px[i] = g.py[i] = g.pz[i] = 0.0f;
-    writeGBufferPfm(dir / "gb", g);  // P present: perspective
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "gb"), "pixel (8, 8): position P = (0, 0, 0) is at the camera");
+    image::writeGBufferPfm(dir / "gb", g);  // P present: perspective
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "gb"), "pixel (8, 8): position P = (0, 0, 0) is at the camera");
     g.pz[i] = 1e-13f;
-    writeGBufferExr(dir / "p.exr", g);
-    EXPECT_ERROR_CONTAINS(readGBuffer(dir / "p.exr"), "|P| < 1e-12");
+    image::writeGBufferExr(dir / "p.exr", g);
+    EXPECT_ERROR_CONTAINS(image::readGBuffer(dir / "p.exr"), "|P| < 1e-12");
     g.pz[i] = 0.0f;
     g.projection = Projection::Orthographic;  // the header overrides the P rule
-    writeGBufferExr(dir / "o.exr", g);
-    EXPECT_NO_THROW(readGBuffer(dir / "o.exr"));
+    image::writeGBufferExr(dir / "o.exr", g);
+    EXPECT_NO_THROW(image::readGBuffer(dir / "o.exr"));
     g.projection.reset();
     g.a[i] = 0.0f;  // uncovered: anything goes
-    writeGBufferExr(dir / "u.exr", g);
-    EXPECT_NO_THROW(readGBuffer(dir / "u.exr"));
+    image::writeGBufferExr(dir / "u.exr", g);
+    EXPECT_NO_THROW(image::readGBuffer(dir / "u.exr"));
 }
 
 TEST(GBufferIo, WriteRejectsInconsistentGBuffers) {
     TempDir dir;
-    GBuffer g = makeGBuffer(4, 4);
+    image::GBuffer g = makeGBuffer(4, 4);
     g.k.resize(3);
-    EXPECT_ERROR_CONTAINS(writeGBufferExr(dir / "a.exr", g), "plane K holds 3 values, expected 16");
+    EXPECT_ERROR_CONTAINS(image::writeGBufferExr(dir / "a.exr", g), "plane K holds 3 values, expected 16");
     g = makeGBuffer(4, 4);
     g.pz.clear();
-    EXPECT_ERROR_CONTAINS(writeGBufferPfm(dir / "gb", g), "partial position or tangent");
-    EXPECT_ERROR_CONTAINS(writeGBufferExr(dir / "b.exr", GBuffer{}), "empty");
+    EXPECT_ERROR_CONTAINS(image::writeGBufferPfm(dir / "gb", g), "partial position or tangent");
+    EXPECT_ERROR_CONTAINS(image::writeGBufferExr(dir / "b.exr", image::GBuffer{}), "empty");
 }
 
 }  // namespace

@@ -103,7 +103,7 @@ TEST(LayeredGBuffer, BlenderPassesComeIntoViewSpace) {
     TempDir dir;
     const fs::path file = dir / "blender.exr";
     writeLayered(file, blenderPlanes("View Layer.001"), frontCamera());
-    const GBuffer g = readGBuffer(file);
+    const image::GBuffer g = image::readGBuffer(file);
     ASSERT_EQ(g.width, kW);
     ASSERT_EQ(g.height, kH);
     ASSERT_TRUE(g.hasPosition() && g.hasCoverage() && g.hasCurvature() && g.hasTangent());
@@ -133,7 +133,7 @@ TEST(LayeredGBuffer, BlenderPassesComeIntoViewSpace) {
     EXPECT_NEAR(g.ny[at(3, 0)], 1.0f, 1e-6f);
     // Background stays uncovered.
     EXPECT_EQ(g.a[at(0, 2)], 0.0f);
-    EXPECT_FALSE(isCovered(g, at(0, 2)));
+    EXPECT_FALSE(image::isCovered(g, at(0, 2)));
     // Header: primshade's world is +Y up (Blender's +Z up turned as `render --up z`), and
     // object -> world -> view is the camera.
     ASSERT_TRUE(g.worldToCamera && g.objectToWorld);
@@ -156,13 +156,13 @@ TEST(LayeredGBuffer, PixelWithoutAnyPositionNearbyIsLeftUncovered) {
     p["ViewLayer.Normal.Y"][at(3, 2)] = -0.2f;
     p["ViewLayer.Combined.A"][at(3, 2)] = 0.2f;
     writeLayered(dir / "b.exr", p, frontCamera());
-    const GBuffer g = readGBuffer(dir / "b.exr");
+    const image::GBuffer g = image::readGBuffer(dir / "b.exr");
     EXPECT_EQ(g.a[at(3, 2)], 0.0f);
 }
 
-std::string readError(const fs::path& p, const GBufferReadOptions& options = {}) {
+std::string readError(const fs::path& p, const image::GBufferReadOptions& options = {}) {
     try {
-        (void)readGBuffer(p, options);
+        (void)image::readGBuffer(p, options);
     } catch (const Error& e) {
         return e.what();
     }
@@ -176,9 +176,9 @@ TEST(LayeredGBuffer, NoCameraSaysHowToGiveOne) {
     const std::string e = readError(file);
     EXPECT_NE(e.find("no worldToCamera attribute"), std::string::npos) << e;
     EXPECT_NE(e.find("--world-to-camera"), std::string::npos) << e;
-    GBufferReadOptions options;
+    image::GBufferReadOptions options;
     options.worldToCamera = frontCamera();
-    const GBuffer g = readGBuffer(file, options);
+    const image::GBuffer g = image::readGBuffer(file, options);
     EXPECT_NEAR(g.nz[at(1, 1)], 0.8f, 1e-6f);
     options.worldToCamera = Mat4d{};  // singular
     EXPECT_NE(readError(file, options).find("not an invertible affine"), std::string::npos);
@@ -195,9 +195,9 @@ TEST(LayeredGBuffer, ViewLayersAndChannelMapping) {
     EXPECT_NE(e.find("\"A\", \"B\""), std::string::npos) << e;
     EXPECT_NE(e.find("--channel layer=NAME"), std::string::npos) << e;
 
-    GBufferReadOptions options;
+    image::GBufferReadOptions options;
     options.channels = {{"layer", "B"}, {"curvature", "B.Pointiness"}, {"tangent", "B.Tangent"}};
-    const GBuffer g = readGBuffer(file, options);
+    const image::GBuffer g = image::readGBuffer(file, options);
     EXPECT_FLOAT_EQ(g.k[at(1, 1)], 0.5f);
     EXPECT_FLOAT_EQ(g.k[at(2, 1)], 0.6f);  // 0.3 / A
     EXPECT_NEAR(g.tx[at(1, 1)], 2.0f, 1e-6f);
@@ -214,17 +214,17 @@ TEST(LayeredGBuffer, ViewLayersAndChannelMapping) {
 
 TEST(LayeredGBuffer, OptionsOnPrimshadeChannelsAreRefused) {
     TempDir dir;
-    GBuffer g;
+    image::GBuffer g;
     g.width = kW;
     g.height = kH;
     g.nx.assign(kW * kH, 0.0f);
     g.ny.assign(kW * kH, 0.0f);
     g.nz.assign(kW * kH, 1.0f);
-    writeGBufferExr(dir / "native.exr", g);
-    GBufferReadOptions options;
+    image::writeGBufferExr(dir / "native.exr", g);
+    image::GBufferReadOptions options;
     options.channels = {{"curvature", "K"}};
     EXPECT_NE(readError(dir / "native.exr", options).find("primshade's own channels"), std::string::npos);
-    EXPECT_EQ(readGBuffer(dir / "native.exr").nz, g.nz);
+    EXPECT_EQ(image::readGBuffer(dir / "native.exr").nz, g.nz);
 }
 
 }  // namespace

@@ -31,18 +31,18 @@ struct Px {
     float r, g, b, a;
 };
 
-Px at(const ImageF& img, float x, float y) {
+Px at(const image::ImageF& img, float x, float y) {
     const float* p = img.row(static_cast<int>(y)) + static_cast<std::ptrdiff_t>(static_cast<int>(x)) * 4;
     return {p[0], p[1], p[2], p[3]};
 }
 
 TEST(PlotRaster, BandsCurveAndMarkersWhereThePlotSays) {
     const ProfilePlot plot = hardStepPlot();
-    const ImageF img = rasterizeProfilePlots({plot}, 400, 200);
+    const image::ImageF img = image::rasterizeProfilePlots({plot}, 400, 200);
     ASSERT_EQ(img.width, 400);
     ASSERT_EQ(img.height, 200);
     ASSERT_EQ(img.channels, 4);
-    const PlotArea a = profilePlotArea(0, 0, 400, 200);
+    const image::PlotArea a = image::profilePlotArea(0, 0, 400, 200);
     ASSERT_LT(a.left, a.right);
     ASSERT_LT(a.top, a.bottom);
     const auto X = [&](float x) { return a.left + x * (a.right - a.left); };
@@ -71,7 +71,7 @@ TEST(PlotRaster, BandsCurveAndMarkersWhereThePlotSays) {
     smooth.layers[0].cutoff = 120;
     smooth.layers[0].falloff = 40;
     const ProfilePlot sp = buildProfilePlot(smooth, 0, FrameContext{}, 128);
-    const ImageF simg = rasterizeProfilePlots({sp}, 400, 200);
+    const image::ImageF simg = image::rasterizeProfilePlots({sp}, 400, 200);
     const Px f = at(simg, X(sp.falloff.x), Y(0.9f));
     EXPECT_GT(f.b, 0.7f);
     EXPECT_LT(f.r, 0.3f);
@@ -92,8 +92,8 @@ TEST(PlotRaster, BandsCurveAndMarkersWhereThePlotSays) {
 
 TEST(PlotRaster, LabelsAreDrawn) {
     const ProfilePlot plot = hardStepPlot();
-    const ImageF img = rasterizeProfilePlots({plot}, 400, 200);
-    const PlotArea a = profilePlotArea(0, 0, 400, 200);
+    const image::ImageF img = image::rasterizeProfilePlots({plot}, 400, 200);
+    const image::PlotArea a = image::profilePlotArea(0, 0, 400, 200);
     // Title row (above the plot area) and the u axis labels (below it) contain ink.
     const auto inkIn = [&](int y0, int y1) {
         int dark = 0;
@@ -111,7 +111,7 @@ TEST(PlotRaster, LabelsAreDrawn) {
 
 TEST(PlotRaster, StacksPlotsAndRejectsBadSizes) {
     const ProfilePlot plot = hardStepPlot();
-    const ImageF img = rasterizeProfilePlots({plot, plot, plot}, 300, 120);
+    const image::ImageF img = image::rasterizeProfilePlots({plot, plot, plot}, 300, 120);
     EXPECT_EQ(img.height, 360);
     // The three plots are identical, so are their pixels.
     for (int y = 0; y < 120; ++y) {
@@ -119,9 +119,9 @@ TEST(PlotRaster, StacksPlotsAndRejectsBadSizes) {
             ASSERT_EQ(img.row(y)[x], img.row(y + 240)[x]);
         }
     }
-    EXPECT_THROW(rasterizeProfilePlots({plot}, 10, 120), Error);
-    EXPECT_THROW(rasterizeProfilePlots({plot}, 300, 20), Error);
-    EXPECT_THROW(rasterizeProfilePlots(std::vector<ProfilePlot>(200, plot), 300, 120), Error);
+    EXPECT_THROW(image::rasterizeProfilePlots({plot}, 10, 120), Error);
+    EXPECT_THROW(image::rasterizeProfilePlots({plot}, 300, 20), Error);
+    EXPECT_THROW(image::rasterizeProfilePlots(std::vector<ProfilePlot>(200, plot), 300, 120), Error);
 }
 
 }  // namespace

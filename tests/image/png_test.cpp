@@ -71,9 +71,9 @@ std::vector<float> testValues() {
 TEST(Png, BytesAreExactlyFloor255XPlusHalf) {
     TempDir dir;
     const std::vector<float> values = testValues();
-    ImageF img(static_cast<int>(values.size() / 3), 1, 3);
+    image::ImageF img(static_cast<int>(values.size() / 3), 1, 3);
     img.data = values;
-    writePng(dir / "q.png", img);
+    image::writePng(dir / "q.png", img);
     const Decoded d = decode(dir / "q.png");
     ASSERT_EQ(d.w, img.width);
     ASSERT_EQ(d.h, 1);
@@ -85,7 +85,7 @@ TEST(Png, BytesAreExactlyFloor255XPlusHalf) {
 
 TEST(Png, RgbaKeepsStraightAlphaAndRowOrder) {
     TempDir dir;
-    ImageF img(3, 2, 4);
+    image::ImageF img(3, 2, 4);
     for (int y = 0; y < 2; ++y) {
         for (int x = 0; x < 3; ++x) {
             float* p = img.row(y) + x * 4;
@@ -95,7 +95,7 @@ TEST(Png, RgbaKeepsStraightAlphaAndRowOrder) {
             p[3] = static_cast<float>(x) / 2.0f;  // 0, 0.5, 1
         }
     }
-    writePng(dir / "a.png", img);
+    image::writePng(dir / "a.png", img);
     const Decoded d = decode(dir / "a.png");
     ASSERT_EQ(d.c, 4);
     ASSERT_EQ(d.w, 3);
@@ -112,11 +112,11 @@ TEST(Png, RgbaKeepsStraightAlphaAndRowOrder) {
 
 TEST(Png, GreyAndLargerImage) {
     TempDir dir;
-    ImageF img(300, 70, 1);
+    image::ImageF img(300, 70, 1);
     for (std::size_t i = 0; i < img.data.size(); ++i) {
         img.data[i] = static_cast<float>(i % 511) / 510.0f;
     }
-    writePng(dir / "g.png", img);
+    image::writePng(dir / "g.png", img);
     const Decoded d = decode(dir / "g.png");
     ASSERT_EQ(d.c, 1);
     ASSERT_EQ(d.bytes.size(), img.data.size());
@@ -127,9 +127,9 @@ TEST(Png, GreyAndLargerImage) {
 
 TEST(Png, WriteErrors) {
     TempDir dir;
-    EXPECT_ERROR_CONTAINS(writePng(dir / "a.png", ImageF(2, 2, 2)), "1, 3 or 4 channels, not 2");
-    EXPECT_ERROR_CONTAINS(writePng(dir / "a.png", ImageF(0, 0, 3)), "empty");
-    EXPECT_ERROR_CONTAINS(writePng(dir / "no/such/a.png", ImageF(2, 2, 3)), "a.png: cannot write");
+    EXPECT_ERROR_CONTAINS(image::writePng(dir / "a.png", image::ImageF(2, 2, 2)), "1, 3 or 4 channels, not 2");
+    EXPECT_ERROR_CONTAINS(image::writePng(dir / "a.png", image::ImageF(0, 0, 3)), "empty");
+    EXPECT_ERROR_CONTAINS(image::writePng(dir / "no/such/a.png", image::ImageF(2, 2, 3)), "a.png: cannot write");
 }
 
 }  // namespace

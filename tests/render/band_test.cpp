@@ -19,10 +19,10 @@ namespace {
 
 Style bandPreset(const char* name) { return parseStyle(*presetStyleJson(name), name); }
 
-SceneRenderer& bandRenderer() {
-    static SceneRenderer r;
+render::SceneRenderer& bandRenderer() {
+    static render::SceneRenderer r;
     static const bool meshSet = [] {
-        r.setMesh(makeDefaultScene());
+        r.setMesh(geometry::makeDefaultScene());
         return true;
     }();
     (void)meshSet;
@@ -58,13 +58,13 @@ double worstRelative(const std::vector<float>& a, const std::vector<float>& b, c
 // 1e-3 of them, with a mean difference under 0.02 levels. A band edge without its margin,
 // a misaligned quad or κ_s at the band's height instead of the frame's break these by
 // orders of magnitude (each was tried).
-void expectSameRender(const RenderResult& whole, const RenderResult& banded, bool screenCurvature,
+void expectSameRender(const render::RenderResult& whole, const render::RenderResult& banded, bool screenCurvature,
                       const std::string& what) {
     SCOPED_TRACE(what);
     ASSERT_EQ(whole.image.color.width, banded.image.color.width);
     ASSERT_EQ(whole.image.color.height, banded.image.color.height);
-    const ImageF a = cpu::encodeDisplay(whole.image, whole.frame);
-    const ImageF b = cpu::encodeDisplay(banded.image, banded.frame);
+    const image::ImageF a = cpu::encodeDisplay(whole.image, whole.frame);
+    const image::ImageF b = cpu::encodeDisplay(banded.image, banded.frame);
     ASSERT_EQ(a.data.size(), b.data.size());
     std::size_t differ = 0;
     double sum = 0;
@@ -93,8 +93,8 @@ void expectSameRender(const RenderResult& whole, const RenderResult& banded, boo
 
     ASSERT_EQ(whole.gbuffer.has_value(), banded.gbuffer.has_value());
     if (whole.gbuffer) {
-        const GBuffer& g = *whole.gbuffer;
-        const GBuffer& h = *banded.gbuffer;
+        const image::GBuffer& g = *whole.gbuffer;
+        const image::GBuffer& h = *banded.gbuffer;
         EXPECT_EQ(g.width, h.width);
         EXPECT_EQ(g.height, h.height);
         ASSERT_EQ(g.a.size(), h.a.size());
@@ -105,8 +105,9 @@ void expectSameRender(const RenderResult& whole, const RenderResult& banded, boo
             flipped += same[i] ? 0 : 1;
         }
         EXPECT_LE(static_cast<double>(flipped), 1e-3 * static_cast<double>(g.a.size())) << "coverage";
-        for (auto plane : {&GBuffer::nx, &GBuffer::ny, &GBuffer::nz, &GBuffer::px, &GBuffer::py, &GBuffer::pz,
-                           &GBuffer::tx, &GBuffer::ty, &GBuffer::tz}) {
+        for (auto plane :
+             {&image::GBuffer::nx, &image::GBuffer::ny, &image::GBuffer::nz, &image::GBuffer::px, &image::GBuffer::py,
+              &image::GBuffer::pz, &image::GBuffer::tx, &image::GBuffer::ty, &image::GBuffer::tz}) {
             EXPECT_LE(worstRelative(g.*plane, h.*plane, same), 1e-4);
         }
         EXPECT_LE(worstRelative(g.k, h.k, same), screenCurvature ? 1e-2 : 1e-4) << "curvature";
@@ -119,7 +120,7 @@ struct Case {
     const char* preset;
     int width, height, samples;
     int bandRows;  // output rows a band holds (maxBandPixels = width x bandRows x samples)
-    ShadingBackend shading;
+    render::ShadingBackend shading;
     bool screenCurvature;
     double panY = 0;          // world units: the scene off the frame's centre
     int coverageSamples = 4;  // RenderSettings::coverageSamples
@@ -127,26 +128,26 @@ struct Case {
 
 TEST(Render, BandsGiveTheWholeFramesPixels) {
     const Case cases[] = {
-        {"default", 96, 64, 1, 6, ShadingBackend::Cpu, false},      // even height
-        {"default", 97, 61, 1, 6, ShadingBackend::Cpu, true},       // odd sizes, κ_s across band edges
-        {"default", 97, 61, 1, 2, ShadingBackend::Cpu, true},       // the thinnest bands
-        {"xtoon-depth", 80, 55, 1, 8, ShadingBackend::Cpu, false},  // SPEC §6 depth: one range for all bands
-        {"wrapped", 80, 55, 4, 6, ShadingBackend::Cpu, true},       // transparent, supersampled
-        {"comic", 61, 47, 9, 4, ShadingBackend::Cpu, false},        // odd k: quads at 3x
-        {"default", 97, 61, 1, 6, ShadingBackend::Gl, true},        // the GLSL shading pass
-        {"wrapped", 80, 55, 4, 10, ShadingBackend::Gl, false},
+        {"default", 96, 64, 1, 6, render::ShadingBackend::Cpu, false},      // even height
+        {"default", 97, 61, 1, 6, render::ShadingBackend::Cpu, true},       // odd sizes, κ_s across band edges
+        {"default", 97, 61, 1, 2, render::ShadingBackend::Cpu, true},       // the thinnest bands
+        {"xtoon-depth", 80, 55, 1, 8, render::ShadingBackend::Cpu, false},  // SPEC §6 depth: one range for all bands
+        {"wrapped", 80, 55, 4, 6, render::ShadingBackend::Cpu, true},       // transparent, supersampled
+        {"comic", 61, 47, 9, 4, render::ShadingBackend::Cpu, false},        // odd k: quads at 3x
+        {"default", 97, 61, 1, 6, render::ShadingBackend::Gl, true},        // the GLSL shading pass
+        {"wrapped", 80, 55, 4, 10, render::ShadingBackend::Gl, false},
         // The scene in the lower part of the frame, bands taller than their margins: the
         // coverage rim pass's rectangle is the frame's, moved with the band.
-        {"default", 120, 90, 1, 30, ShadingBackend::Cpu, false, 1.2},
-        {"default", 120, 90, 1, 24, ShadingBackend::Gl, true, -1.0},
-        {"comic", 97, 61, 1, 6, ShadingBackend::Cpu, true, 0.0, 1},  // hard edges (no coverage pass)
+        {"default", 120, 90, 1, 30, render::ShadingBackend::Cpu, false, 1.2},
+        {"default", 120, 90, 1, 24, render::ShadingBackend::Gl, true, -1.0},
+        {"comic", 97, 61, 1, 6, render::ShadingBackend::Cpu, true, 0.0, 1},  // hard edges (no coverage pass)
     };
     for (const Case& c : cases) {
         Style style = bandPreset(c.preset);
         if (c.screenCurvature) {
             style.curvature.source = CurvatureSource::Screen;
         }
-        RenderSettings s;
+        render::RenderSettings s;
         s.width = c.width;
         s.height = c.height;
         s.samples = c.samples;
@@ -156,13 +157,13 @@ TEST(Render, BandsGiveTheWholeFramesPixels) {
         s.aovs = true;
         s.keepGBuffer = true;
         s.maxBandPixels = 0;
-        const RenderResult whole = bandRenderer().render(style, s);
+        const render::RenderResult whole = bandRenderer().render(style, s);
         s.maxBandPixels = static_cast<std::int64_t>(c.width) * c.bandRows * c.samples;
-        const RenderResult banded = bandRenderer().render(style, s);
+        const render::RenderResult banded = bandRenderer().render(style, s);
         expectSameRender(whole, banded, c.screenCurvature,
                          std::string(c.preset) + " " + std::to_string(c.width) + "x" + std::to_string(c.height) +
                              " samples " + std::to_string(c.samples) + " bands of " + std::to_string(c.bandRows) +
-                             (c.shading == ShadingBackend::Gl ? " gl" : " cpu"));
+                             (c.shading == render::ShadingBackend::Gl ? " gl" : " cpu"));
     }
 }
 
@@ -175,14 +176,14 @@ TEST(Render, ABandedRenderIsItsGBufferShadedWhole) {
             for (const char* name : {"default", "comic", "xtoon-depth", "wrapped"}) {
                 SCOPED_TRACE(std::string(name) + " height " + std::to_string(height) + " bands of " +
                              std::to_string(bandRows));
-                RenderSettings s;
+                render::RenderSettings s;
                 s.width = 67;
                 s.height = height;
-                s.shading = ShadingBackend::Cpu;
+                s.shading = render::ShadingBackend::Cpu;
                 s.aovs = true;
                 s.keepGBuffer = true;
                 s.maxBandPixels = 67 * bandRows;
-                const RenderResult r = bandRenderer().render(bandPreset(name), s);
+                const render::RenderResult r = bandRenderer().render(bandPreset(name), s);
                 ASSERT_TRUE(r.gbuffer.has_value());
                 FrameUniforms frame = r.frame;
                 frame.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);  // κ is in K
@@ -204,17 +205,17 @@ TEST(Render, ABandedRenderIsItsGBufferShadedWhole) {
 // renderBands hands every output row over once, top to bottom, in bands of the size asked
 // (even GL bottoms: the top band of an odd height is one row short), and holds no more.
 TEST(Render, BandsComeTopToBottomOnceEach) {
-    RenderSettings s;
+    render::RenderSettings s;
     s.width = 64;
     s.height = 45;
     s.samples = 4;
-    s.shading = ShadingBackend::Cpu;
+    s.shading = render::ShadingBackend::Cpu;
     s.aovs = true;
     s.maxBandPixels = 64 * 10 * 4;
     std::vector<int> colorRows, aovRows;
     std::vector<int> heights;
     int maxBuffer = 0;
-    bandRenderer().renderBands(bandPreset("default"), s, [&](const RenderBand& b) {
+    bandRenderer().renderBands(bandPreset("default"), s, [&](const render::RenderBand& b) {
         ASSERT_NE(b.frame, nullptr);
         if (b.color != nullptr) {
             EXPECT_EQ(b.color->width, 64);

@@ -20,18 +20,18 @@ namespace {
 
 Style preset(const char* name) { return parseStyle(*presetStyleJson(name), name); }
 
-SceneRenderer& renderer() {
-    static SceneRenderer r;
+render::SceneRenderer& renderer() {
+    static render::SceneRenderer r;
     return r;
 }
 
-const Mesh& defaultScene() {
-    static const Mesh m = makeDefaultScene();
+const geometry::Mesh& defaultScene() {
+    static const geometry::Mesh m = geometry::makeDefaultScene();
     return m;
 }
 
-RenderSettings small(ShadingBackend backend, int coverageSamples) {
-    RenderSettings s;
+render::RenderSettings small(render::ShadingBackend backend, int coverageSamples) {
+    render::RenderSettings s;
     s.width = 320;
     s.height = 180;
     s.shading = backend;
@@ -40,17 +40,17 @@ RenderSettings small(ShadingBackend backend, int coverageSamples) {
     return s;
 }
 
-std::size_t at(const GBuffer& g, int x, int y) {
+std::size_t at(const image::GBuffer& g, int x, int y) {
     return static_cast<std::size_t>(y) * static_cast<std::size_t>(g.width) + static_cast<std::size_t>(x);
 }
 
-bool sameAttributes(const GBuffer& a, std::size_t i, const GBuffer& b, std::size_t j) {
+bool sameAttributes(const image::GBuffer& a, std::size_t i, const image::GBuffer& b, std::size_t j) {
     return a.nx[i] == b.nx[j] && a.ny[i] == b.ny[j] && a.nz[i] == b.nz[j] && a.px[i] == b.px[j] && a.py[i] == b.py[j] &&
            a.pz[i] == b.pz[j] && a.tx[i] == b.tx[j] && a.ty[i] == b.ty[j] && a.tz[i] == b.tz[j] && a.k[i] == b.k[j];
 }
 
 // Every pixel of `g` within `r` pixels of (x, y) (clipped to the image) is covered (A = 1).
-bool interior(const GBuffer& g, int x, int y, int r) {
+bool interior(const image::GBuffer& g, int x, int y, int r) {
     for (int dy = -r; dy <= r; ++dy) {
         for (int dx = -r; dx <= r; ++dx) {
             const int xx = std::clamp(x + dx, 0, g.width - 1), yy = std::clamp(y + dy, 0, g.height - 1);
@@ -65,13 +65,13 @@ bool interior(const GBuffer& g, int x, int y, int r) {
 TEST(Coverage, DefaultRenderHasFractionalSilhouetteAndTheSameInterior) {
     renderer().setMesh(defaultScene());
     const Style style = preset("default");
-    RenderSettings defaults;
+    render::RenderSettings defaults;
     EXPECT_EQ(defaults.coverageSamples, 4);  // anti-aliased by default
-    const RenderResult aa = renderer().render(style, small(ShadingBackend::Cpu, 4));
-    const RenderResult hard = renderer().render(style, small(ShadingBackend::Cpu, 1));
+    const render::RenderResult aa = renderer().render(style, small(render::ShadingBackend::Cpu, 4));
+    const render::RenderResult hard = renderer().render(style, small(render::ShadingBackend::Cpu, 1));
     ASSERT_EQ(aa.frame.curvatureSource, static_cast<std::int32_t>(CurvatureSource::Object));
-    const GBuffer& g = *aa.gbuffer;
-    const GBuffer& h = *hard.gbuffer;
+    const image::GBuffer& g = *aa.gbuffer;
+    const image::GBuffer& h = *hard.gbuffer;
     std::size_t fractional = 0, rim = 0, interiorPixels = 0, centres = 0;
     double areaAa = 0, areaHard = 0;
     for (int y = 0; y < g.height; ++y) {
@@ -117,13 +117,13 @@ TEST(Coverage, DefaultRenderHasFractionalSilhouetteAndTheSameInterior) {
 TEST(Coverage, CloseUpAndOrthographicKeepTheArea) {
     renderer().setMesh(defaultScene());
     for (const bool ortho : {false, true}) {
-        RenderSettings aaSettings = small(ShadingBackend::Cpu, 4);
+        render::RenderSettings aaSettings = small(render::ShadingBackend::Cpu, 4);
         aaSettings.camera.distanceRadii = ortho ? std::nullopt : std::optional<double>(1.15);
         aaSettings.camera.orthographic = ortho;
-        RenderSettings hardSettings = aaSettings;
+        render::RenderSettings hardSettings = aaSettings;
         hardSettings.coverageSamples = 1;
-        const RenderResult aa = renderer().render(preset("default"), aaSettings);
-        const RenderResult hard = renderer().render(preset("default"), hardSettings);
+        const render::RenderResult aa = renderer().render(preset("default"), aaSettings);
+        const render::RenderResult hard = renderer().render(preset("default"), hardSettings);
         double areaAa = 0, areaHard = 0;
         std::size_t rim = 0;
         for (std::size_t i = 0; i < aa.gbuffer->pixelCount(); ++i) {
@@ -143,10 +143,10 @@ TEST(Coverage, CloseUpAndOrthographicKeepTheArea) {
 TEST(Coverage, RimPixelsTakeTheNearestCoveredNeighboursAttributes) {
     renderer().setMesh(defaultScene());
     const Style style = preset("default");
-    const RenderResult aa = renderer().render(style, small(ShadingBackend::Cpu, 4));
-    const RenderResult hard = renderer().render(style, small(ShadingBackend::Cpu, 1));
-    const GBuffer& g = *aa.gbuffer;
-    const GBuffer& h = *hard.gbuffer;
+    const render::RenderResult aa = renderer().render(style, small(render::ShadingBackend::Cpu, 4));
+    const render::RenderResult hard = renderer().render(style, small(render::ShadingBackend::Cpu, 1));
+    const image::GBuffer& g = *aa.gbuffer;
+    const image::GBuffer& h = *hard.gbuffer;
     std::size_t rim = 0, fromCorner = 0;
     for (int y = 0; y < g.height; ++y) {
         for (int x = 0; x < g.width; ++x) {
@@ -196,10 +196,10 @@ TEST(Coverage, GlAndCpuAgreeOnTheAntiAliasedSilhouette) {
         if (transparent) {
             style.background.transparent = true;
         }
-        const RenderResult cpu = renderer().render(style, small(ShadingBackend::Cpu, 4));
-        const RenderResult gl = renderer().render(style, small(ShadingBackend::Gl, 4));
+        const render::RenderResult cpu = renderer().render(style, small(render::ShadingBackend::Cpu, 4));
+        const render::RenderResult gl = renderer().render(style, small(render::ShadingBackend::Gl, 4));
         ASSERT_EQ(gl.backend, "gl");
-        const GBuffer& g = *cpu.gbuffer;
+        const image::GBuffer& g = *cpu.gbuffer;
         ASSERT_EQ(g.a, gl.gbuffer->a);  // one G-buffer pass: the same coverage
         std::size_t edge = 0, over = 0;
         double sum = 0, worst = 0;
@@ -238,10 +238,10 @@ TEST(Coverage, GlAndCpuAgreeOnTheAntiAliasedSilhouette) {
 TEST(Coverage, SilhouetteIsTheStraightColourOverTheBackgroundByA) {
     renderer().setMesh(defaultScene());
     const Style style = preset("comic");
-    RenderSettings s = small(ShadingBackend::Cpu, 4);
+    render::RenderSettings s = small(render::ShadingBackend::Cpu, 4);
     s.smooth = false;
-    const RenderResult r = renderer().render(style, s);
-    GBuffer opaque = *r.gbuffer;
+    const render::RenderResult r = renderer().render(style, s);
+    image::GBuffer opaque = *r.gbuffer;
     for (float& a : opaque.a) {
         a = a > 0.0f ? 1.0f : 0.0f;
     }

@@ -50,13 +50,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-SceneRenderer& renderer() {
-    static SceneRenderer r;
+render::SceneRenderer& renderer() {
+    static render::SceneRenderer r;
     return r;
 }
 
-const Mesh& defaultScene() {
-    static const Mesh m = makeDefaultScene();
+const geometry::Mesh& defaultScene() {
+    static const geometry::Mesh m = geometry::makeDefaultScene();
     return m;
 }
 
@@ -103,25 +103,25 @@ constexpr const char* kGlStyle = R"({
 struct Rendered {
     std::vector<unsigned char> bytes;  // PNG bytes: RGB, or RGBA with straight alpha
     int width = 0, height = 0, channels = 0;
-    GBuffer gbuffer;
+    image::GBuffer gbuffer;
     Style style;
 };
 
 unsigned char toByte(double x) { return static_cast<unsigned char>(std::floor(255 * std::clamp(x, 0.0, 1.0) + 0.5)); }
 
-Rendered render(const char* json, ShadingBackend backend) {
+Rendered render(const char* json, render::ShadingBackend backend) {
     Rendered out;
     out.style = parseStyle(json, "golden");
     renderer().setMesh(defaultScene());
-    RenderSettings s;
+    render::RenderSettings s;
     s.width = 240;
     s.height = 160;
     s.shading = backend;
     s.smooth = false;  // the oracle has no §4b smoothing (SmoothingKnownAnswer pins that)
     s.keepGBuffer = true;
-    const RenderResult r = renderer().render(out.style, s);
-    EXPECT_EQ(r.backend, backend == ShadingBackend::Gl ? "gl" : "cpu");
-    const ImageF display = cpu::encodeDisplay(r.image, r.frame);
+    const render::RenderResult r = renderer().render(out.style, s);
+    EXPECT_EQ(r.backend, backend == render::ShadingBackend::Gl ? "gl" : "cpu");
+    const image::ImageF display = cpu::encodeDisplay(r.image, r.frame);
     out.width = display.width;
     out.height = display.height;
     out.channels = display.channels;
@@ -135,7 +135,7 @@ Rendered render(const char* json, ShadingBackend backend) {
 
 // The oracle's PNG bytes for every pixel of the render's G-buffer.
 std::vector<unsigned char> oracleBytes(const Rendered& r) {
-    const GBuffer& g = r.gbuffer;
+    const image::GBuffer& g = r.gbuffer;
     const auto ch = static_cast<std::size_t>(r.channels);
     std::vector<unsigned char> out(g.pixelCount() * ch);
     for (std::size_t i = 0; i < g.pixelCount(); ++i) {
@@ -144,7 +144,7 @@ std::vector<unsigned char> oracleBytes(const Rendered& r) {
             g.hasPosition() ? oracle::norm(oracle::D3{-g.px[i], -g.py[i], -g.pz[i]}) : oracle::D3{0, 0, 1};
         const oracle::D3 T = g.hasTangent() ? oracle::D3{g.tx[i], g.ty[i], g.tz[i]} : oracle::D3{0, 0, 0};
         const double k = g.hasCurvature() ? g.k[i] : 0.0;
-        const oracle::Pixel px = oracle::shadePixel(r.style, N, v, T, k, coverageAt(g, i));
+        const oracle::Pixel px = oracle::shadePixel(r.style, N, v, T, k, image::coverageAt(g, i));
         const double alpha = px.linearRgba[3];
         for (std::size_t c = 0; c < 3; ++c) {
             // PNG: display values; straight colour over a transparent background.
@@ -218,17 +218,17 @@ void expectGolden(const std::string& name, const Rendered& r) {
 }
 
 TEST(Golden, LinearBlendSpace) {
-    const Rendered r = render(kLinearStyle, ShadingBackend::Cpu);
+    const Rendered r = render(kLinearStyle, render::ShadingBackend::Cpu);
     EXPECT_EQ(r.channels, 3);
     expectGolden("linear_blend", r);
 }
 
 TEST(Golden, TransparentBackground) {
-    const Rendered r = render(kTransparentStyle, ShadingBackend::Cpu);
+    const Rendered r = render(kTransparentStyle, render::ShadingBackend::Cpu);
     ASSERT_EQ(r.channels, 4);
     // Straight alpha: uncovered pixels are (0, 0, 0, 0), covered ones have alpha = coverage.
     for (std::size_t i = 0; i < r.gbuffer.pixelCount(); ++i) {
-        const float a = coverageAt(r.gbuffer, i);
+        const float a = image::coverageAt(r.gbuffer, i);
         ASSERT_EQ(r.bytes[4 * i + 3], toByte(a)) << i;
         if (a == 0.0f) {
             ASSERT_EQ(r.bytes[4 * i] + r.bytes[4 * i + 1] + r.bytes[4 * i + 2], 0) << i;
@@ -238,7 +238,7 @@ TEST(Golden, TransparentBackground) {
 }
 
 TEST(Golden, GlShading) {
-    const Rendered r = render(kGlStyle, ShadingBackend::Gl);
+    const Rendered r = render(kGlStyle, render::ShadingBackend::Gl);
     expectGolden("gl_shading", r);
 }
 

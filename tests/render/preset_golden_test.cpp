@@ -36,7 +36,7 @@ namespace fs = std::filesystem;
 constexpr int kMaxChannelDiff = 5;
 constexpr double kMaxDifferingFraction = 0.005;
 
-std::vector<unsigned char> toBytes(const ImageF& img) {
+std::vector<unsigned char> toBytes(const image::ImageF& img) {
     std::vector<unsigned char> bytes(img.data.size());
     for (std::size_t i = 0; i < bytes.size(); ++i) {
         bytes[i] = static_cast<unsigned char>(std::floor(255.0f * std::clamp(img.data[i], 0.0f, 1.0f) + 0.5f));
@@ -45,12 +45,12 @@ std::vector<unsigned char> toBytes(const ImageF& img) {
 }
 
 TEST(PresetGolden, EveryPresetMatchesItsGolden) {
-    SceneRenderer renderer;
-    renderer.setMesh(makeDefaultScene());
-    RenderSettings settings;
+    render::SceneRenderer renderer;
+    renderer.setMesh(geometry::makeDefaultScene());
+    render::RenderSettings settings;
     settings.width = 160;
     settings.height = 120;
-    settings.shading = ShadingBackend::Cpu;
+    settings.shading = render::ShadingBackend::Cpu;
     const fs::path dir = fs::path(PRIMSHADE_SOURCE_DIR) / "tests/data/golden/presets";
     const bool update = std::getenv("PRIMSHADE_UPDATE_GOLDEN") != nullptr;
     const std::vector<std::string> names = presetStyleNames();
@@ -62,8 +62,8 @@ TEST(PresetGolden, EveryPresetMatchesItsGolden) {
         EXPECT_GT(style.description.size(), 20u) << "a one-line description";
         EXPECT_EQ(style.description.find('\n'), std::string::npos);
 
-        const RenderResult r = renderer.render(style, settings);
-        const ImageF display = cpu::encodeDisplay(r.image, r.frame);
+        const render::RenderResult r = renderer.render(style, settings);
+        const image::ImageF display = cpu::encodeDisplay(r.image, r.frame);
         const int channels = display.channels;
         const std::vector<unsigned char> got = toBytes(display);
         const fs::path golden = dir / (name + ".png");

@@ -29,18 +29,18 @@ namespace fs = std::filesystem;
 Style preset(const char* name) { return parseStyle(*presetStyleJson(name), name); }
 
 // One renderer (one GL context) for the whole test program.
-SceneRenderer& renderer() {
-    static SceneRenderer r;
+render::SceneRenderer& renderer() {
+    static render::SceneRenderer r;
     return r;
 }
 
-const Mesh& defaultScene() {
-    static const Mesh m = makeDefaultScene();
+const geometry::Mesh& defaultScene() {
+    static const geometry::Mesh m = geometry::makeDefaultScene();
     return m;
 }
 
-RenderSettings small(ShadingBackend backend) {
-    RenderSettings s;
+render::RenderSettings small(render::ShadingBackend backend) {
+    render::RenderSettings s;
     s.width = 320;
     s.height = 180;
     s.shading = backend;
@@ -54,7 +54,7 @@ struct Diff {
 };
 
 // Display-encoded comparison (what a PNG would hold), in 1/255 units.
-Diff compareDisplay(const ImageF& a, const ImageF& b, double tol) {
+Diff compareDisplay(const image::ImageF& a, const image::ImageF& b, double tol) {
     Diff d;
     const std::size_t pixels = a.data.size() / static_cast<std::size_t>(a.channels);
     std::size_t over = 0;
@@ -76,8 +76,8 @@ Diff compareDisplay(const ImageF& a, const ImageF& b, double tol) {
 
 TEST(Render, DefaultSceneLooksLikeAnIllustration) {
     renderer().setMesh(defaultScene());
-    const RenderResult r = renderer().render(preset("default"), small(ShadingBackend::Cpu));
-    const ImageF png = cpu::encodeDisplay(r.image, r.frame);
+    const render::RenderResult r = renderer().render(preset("default"), small(render::ShadingBackend::Cpu));
+    const image::ImageF png = cpu::encodeDisplay(r.image, r.frame);
     ASSERT_EQ(png.width, 320);
     std::size_t covered = 0;
     std::set<std::array<long, 3>> colours;
@@ -93,8 +93,8 @@ TEST(Render, DefaultSceneLooksLikeAnIllustration) {
         ASSERT_TRUE(std::isfinite(a));
     }
     // The scene fills a good part of the frame but not all of it.
-    const RenderResult withG = [&] {
-        RenderSettings s = small(ShadingBackend::Cpu);
+    const render::RenderResult withG = [&] {
+        render::RenderSettings s = small(render::ShadingBackend::Cpu);
         s.keepGBuffer = true;
         return renderer().render(preset("default"), s);
     }();
@@ -115,15 +115,16 @@ TEST(Render, GlAndCpuShadingAgree) {
     renderer().setMesh(defaultScene());
     for (const char* name : {"default", "comic", "wrapped", "sunset"}) {
         for (bool smooth : {false, true}) {
-            RenderSettings s = small(ShadingBackend::Cpu);
+            render::RenderSettings s = small(render::ShadingBackend::Cpu);
             s.smooth = smooth;
             s.time = 1.5;
             s.aovs = true;  // u per layer, to find the pixels on a step of the model
-            const RenderResult cpu = renderer().render(preset(name), s);
-            s.shading = ShadingBackend::Gl;
-            const RenderResult gl = renderer().render(preset(name), s);
+            const render::RenderResult cpu = renderer().render(preset(name), s);
+            s.shading = render::ShadingBackend::Gl;
+            const render::RenderResult gl = renderer().render(preset(name), s);
             EXPECT_EQ(gl.backend, "gl");
-            const ImageF a = cpu::encodeDisplay(cpu.image, cpu.frame), b = cpu::encodeDisplay(gl.image, gl.frame);
+            const image::ImageF a = cpu::encodeDisplay(cpu.image, cpu.frame),
+                                b = cpu::encodeDisplay(gl.image, gl.frame);
             const Diff d = compareDisplay(a, b, 8);
             EXPECT_LE(d.mean, 1.0) << name << " smooth " << smooth;
             EXPECT_LE(d.fractionOver, 0.005) << name << " smooth " << smooth << " worst " << d.worst;
@@ -145,14 +146,14 @@ TEST(Render, GlAndCpuShadingAgree) {
 
 TEST(Render, GBufferOutThenShadeReproducesTheRender) {
     renderer().setMesh(defaultScene());
-    RenderSettings s = small(ShadingBackend::Cpu);
+    render::RenderSettings s = small(render::ShadingBackend::Cpu);
     s.keepGBuffer = true;
     const Style style = preset("default");
-    const RenderResult r = renderer().render(style, s);
+    const render::RenderResult r = renderer().render(style, s);
     const fs::path dir = fs::temp_directory_path() / ("primshade_render_gbuffer_" + std::to_string(::getpid()));
     fs::create_directories(dir);
-    writeGBufferExr(dir / "g.exr", *r.gbuffer);
-    const GBuffer g = readGBuffer(dir / "g.exr");
+    image::writeGBufferExr(dir / "g.exr", *r.gbuffer);
+    const image::GBuffer g = image::readGBuffer(dir / "g.exr");
     ASSERT_TRUE(g.worldToCamera.has_value());
     ASSERT_TRUE(g.objectToWorld.has_value());
     ASSERT_TRUE(g.depthRange.has_value());
@@ -168,22 +169,22 @@ TEST(Render, GBufferOutThenShadeReproducesTheRender) {
 
 TEST(Render, SupersamplingSoftensEdgesAndKeepsTheSize) {
     renderer().setMesh(defaultScene());
-    RenderSettings one = small(ShadingBackend::Cpu);
-    RenderSettings four = one;
+    render::RenderSettings one = small(render::ShadingBackend::Cpu);
+    render::RenderSettings four = one;
     four.samples = 4;
     four.aovs = true;
-    const RenderResult a = renderer().render(preset("comic"), one);
-    const RenderResult b = renderer().render(preset("comic"), four);
+    const render::RenderResult a = renderer().render(preset("comic"), one);
+    const render::RenderResult b = renderer().render(preset("comic"), four);
     EXPECT_EQ(b.image.color.width, 320);
     EXPECT_EQ(b.image.color.height, 180);
     ASSERT_EQ(b.image.u.size(), b.frame.layers.size());
     EXPECT_EQ(b.image.u[0].width, 320);
     // Expected values: 4 samples are the 2x2 box filter, in linear light, of the same frame
     // rendered at twice the size (comic blends in sRGB: decode, average, encode).
-    RenderSettings twice = one;
+    render::RenderSettings twice = one;
     twice.width = 640;
     twice.height = 360;
-    const RenderResult big = renderer().render(preset("comic"), twice);
+    const render::RenderResult big = renderer().render(preset("comic"), twice);
     ASSERT_EQ(b.frame.blendSpace, static_cast<std::int32_t>(BlendSpace::Srgb));
     const auto decode = [](double x) { return x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4); };
     const auto encode = [](double x) { return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1 / 2.4) - 0.055; };
@@ -221,9 +222,9 @@ TEST(Render, SupersamplingSoftensEdgesAndKeepsTheSize) {
 
 TEST(Render, SameFrameTwiceIsIdentical) {
     renderer().setMesh(defaultScene());
-    for (ShadingBackend b : {ShadingBackend::Cpu, ShadingBackend::Gl}) {
-        const RenderResult x = renderer().render(preset("default"), small(b));
-        const RenderResult y = renderer().render(preset("default"), small(b));
+    for (render::ShadingBackend b : {render::ShadingBackend::Cpu, render::ShadingBackend::Gl}) {
+        const render::RenderResult x = renderer().render(preset("default"), small(b));
+        const render::RenderResult y = renderer().render(preset("default"), small(b));
         EXPECT_EQ(x.image.color.data, y.image.color.data);
     }
 }
@@ -239,10 +240,10 @@ TEST(Render, RealMeshesFromAssimpTestModels) {
             ADD_FAILURE() << path << " missing (Debian package assimp-testmodels)";
             continue;
         }
-        renderer().setMesh(importMesh(path));
-        RenderSettings s = small(ShadingBackend::Auto);
+        renderer().setMesh(geometry::importMesh(path));
+        render::RenderSettings s = small(render::ShadingBackend::Auto);
         s.keepGBuffer = true;
-        const RenderResult r = renderer().render(preset("default"), s);
+        const render::RenderResult r = renderer().render(preset("default"), s);
         std::size_t covered = 0;
         for (const float a : r.gbuffer->a) {
             covered += a > 0 ? 1 : 0;
@@ -257,10 +258,10 @@ TEST(Render, RealMeshesFromAssimpTestModels) {
 // anti-aliased silhouettes (issue 9): 0.78% of the pixels moved against the hard-edged one.
 TEST(Render, GoldenDefaultScene) {
     renderer().setMesh(defaultScene());
-    const RenderResult r = renderer().render(preset("default"), small(ShadingBackend::Cpu));
-    const ImageF actual = cpu::encodeDisplay(r.image, r.frame);
+    const render::RenderResult r = renderer().render(preset("default"), small(render::ShadingBackend::Cpu));
+    const image::ImageF actual = cpu::encodeDisplay(r.image, r.frame);
     const fs::path golden = fs::path(PRIMSHADE_SOURCE_DIR) / "tests/data/golden/default_scene.png";
-    const auto toBytes = [](const ImageF& img) {
+    const auto toBytes = [](const image::ImageF& img) {
         std::vector<unsigned char> bytes(img.data.size());
         for (std::size_t i = 0; i < bytes.size(); ++i) {
             bytes[i] = static_cast<unsigned char>(std::floor(255.0f * std::clamp(img.data[i], 0.0f, 1.0f) + 0.5f));
@@ -302,16 +303,16 @@ TEST(Render, GoldenDefaultScene) {
 // and --ortho), and at a narrow field of view every covered pixel is on the sphere's front
 // (no depth fighting with the back).
 TEST(Render, AutoFitMarginAndNoDepthFightingAtNarrowFov) {
-    static const Mesh sphere = makeSphere(1.0, 96, 48);
+    static const geometry::Mesh sphere = geometry::makeSphere(1.0, 96, 48);
     renderer().setMesh(sphere);
     for (const auto& [fov, ortho] : std::vector<std::pair<double, bool>>{{30, false}, {1, false}, {30, true}}) {
-        RenderSettings s = small(ShadingBackend::Cpu);
+        render::RenderSettings s = small(render::ShadingBackend::Cpu);
         s.width = 160, s.height = 100;
         s.camera.fovYDeg = fov;
         s.camera.orthographic = ortho;
         s.keepGBuffer = true;
-        const RenderResult r = renderer().render(preset("default"), s);
-        const GBuffer& g = *r.gbuffer;
+        const render::RenderResult r = renderer().render(preset("default"), s);
+        const image::GBuffer& g = *r.gbuffer;
         int top = g.height, bottom = -1;
         std::size_t back = 0, covered = 0;
         // The sphere's centre (the world origin) in view space.
@@ -320,7 +321,7 @@ TEST(Render, AutoFitMarginAndNoDepthFightingAtNarrowFov) {
             for (int x = 0; x < g.width; ++x) {
                 const std::size_t i =
                     static_cast<std::size_t>(y) * static_cast<std::size_t>(g.width) + static_cast<std::size_t>(x);
-                if (!isCovered(g, i)) {
+                if (!image::isCovered(g, i)) {
                     continue;
                 }
                 ++covered;
@@ -351,8 +352,8 @@ namespace {
 // the camera moves: u's minimum over the image stays at the point's pixel (its value
 // about 0), with the normal from the anchor and from the closest mesh point alike.
 TEST(Anchors, CentreStaysOnThePointUnderCameraMotion) {
-    SceneRenderer& r = renderer();
-    const Mesh sphere = makeSphere(1.0, 96, 48);  // centred at the origin
+    render::SceneRenderer& r = renderer();
+    const geometry::Mesh sphere = geometry::makeSphere(1.0, 96, 48);  // centred at the origin
     r.setMesh(sphere);
     const Vec3d point = normalized(Vec3d{0.35, 0.45, 0.8});
     for (const bool withNormal : {true, false}) {
@@ -366,21 +367,21 @@ TEST(Anchors, CentreStaysOnThePointUnderCameraMotion) {
         L.light.anchor = LightAnchor{point, withNormal ? std::optional<Vec3d>(point) : std::nullopt, std::nullopt};
         style.layers = {L};
         for (const double az : {-10.0, 20.0, 45.0}) {
-            RenderSettings s = small(ShadingBackend::Cpu);
+            render::RenderSettings s = small(render::ShadingBackend::Cpu);
             s.camera.azimuthDeg = az;
             s.camera.elevationDeg = 15;
             s.aovs = true;
-            const RenderResult res = r.render(style, s);
+            const render::RenderResult res = r.render(style, s);
             ASSERT_EQ(res.image.u.size(), 1u);
             // The point's pixel, projected with the frame's camera.
-            const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, boundingSphere(sphere).radius}, s.camera,
+            const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, geometry::boundingSphere(sphere).radius}, s.camera,
                                            static_cast<double>(s.width) / s.height);
             const Vec3d pv = transformPoint(point, cam.worldToCamera);
             const double ndcX = -pv[0] / pv[2] / std::tan(cam.fovY / 2) / cam.aspect;
             const double ndcY = -pv[1] / pv[2] / std::tan(cam.fovY / 2);
             const int px = static_cast<int>((ndcX * 0.5 + 0.5) * s.width);
             const int py = static_cast<int>((0.5 - ndcY * 0.5) * s.height);  // row 0 at the top
-            const ImageF& u = res.image.u[0];
+            const image::ImageF& u = res.image.u[0];
             std::size_t best = 0;
             for (std::size_t i = 1; i < u.data.size(); ++i) {
                 best = u.data[i] < u.data[best] ? i : best;
@@ -398,15 +399,15 @@ TEST(Anchors, CentreStaysOnThePointUnderCameraMotion) {
 
 // SPEC §6 depth and facing drivers in a render, GL against the C++ engine.
 TEST(Drivers, GlAndCpuRendersAgree) {
-    SceneRenderer& r = renderer();
+    render::SceneRenderer& r = renderer();
     r.setMesh(defaultScene());
     Style style = preset("default");
     for (Layer& L : style.layers) {
         L.cutoff = Param(Curve{Driver::Facing, {{0, 30}, {1, 100}}, Interpolation::Smooth});
         L.opacity = Param(Curve{Driver::Depth, {{0, 1}, {1, 0.2}}, Interpolation::Linear});
     }
-    const RenderResult gl = r.render(style, small(ShadingBackend::Gl));
-    const RenderResult cpu = r.render(style, small(ShadingBackend::Cpu));
+    const render::RenderResult gl = r.render(style, small(render::ShadingBackend::Gl));
+    const render::RenderResult cpu = r.render(style, small(render::ShadingBackend::Cpu));
     ASSERT_TRUE(gl.frame.needsDepth);
     const Diff d = compareDisplay(gl.image.color, cpu.image.color, 8);
     EXPECT_LE(d.mean, 1.0);

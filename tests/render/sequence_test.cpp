@@ -13,47 +13,47 @@
 namespace primshade {
 namespace {
 
-TEST(FrameRange, ParsesRangesAndSingleFrames) {
-    const FrameRange r = parseFrameRange("3:47");
+TEST(render::FrameRange, ParsesRangesAndSingleFrames) {
+    const render::FrameRange r = render::parseFrameRange("3:47");
     EXPECT_EQ(r.first, 3);
     EXPECT_EQ(r.last, 47);
     EXPECT_EQ(r.count(), 45);
-    EXPECT_EQ(parseFrameRange("12").count(), 1);
-    EXPECT_EQ(parseFrameRange("12").first, 12);
+    EXPECT_EQ(render::parseFrameRange("12").count(), 1);
+    EXPECT_EQ(render::parseFrameRange("12").first, 12);
     for (const char* bad : {"", ":", "1:", ":2", "a:b", "2:1", "-1:3", "1.5:3", "0:10000000", "1:2:3", " 1:2"}) {
-        EXPECT_THROW((void)parseFrameRange(bad), Error) << bad;
+        EXPECT_THROW((void)render::parseFrameRange(bad), Error) << bad;
     }
 }
 
-TEST(FramePattern, EveryRunOfHashesIsTheZeroPaddedNumber) {
-    EXPECT_EQ(FramePattern("out/f_####.png").name(7), std::filesystem::path("out/f_0007.png"));
-    EXPECT_EQ(FramePattern("f#.exr").name(123), std::filesystem::path("f123.exr"));
-    EXPECT_EQ(FramePattern("a##_b###.png").name(5), std::filesystem::path("a05_b005.png"));
-    EXPECT_EQ(FramePattern("##.png").name(12345), std::filesystem::path("12345.png"));
-    EXPECT_TRUE(FramePattern::isPattern("x/a#.png"));
-    EXPECT_FALSE(FramePattern::isPattern("x#/a.png"));
-    EXPECT_THROW(FramePattern("plain.png"), Error);
+TEST(render::FramePattern, EveryRunOfHashesIsTheZeroPaddedNumber) {
+    EXPECT_EQ(render::FramePattern("out/f_####.png").name(7), std::filesystem::path("out/f_0007.png"));
+    EXPECT_EQ(render::FramePattern("f#.exr").name(123), std::filesystem::path("f123.exr"));
+    EXPECT_EQ(render::FramePattern("a##_b###.png").name(5), std::filesystem::path("a05_b005.png"));
+    EXPECT_EQ(render::FramePattern("##.png").name(12345), std::filesystem::path("12345.png"));
+    EXPECT_TRUE(render::FramePattern::isPattern("x/a#.png"));
+    EXPECT_FALSE(render::FramePattern::isPattern("x#/a.png"));
+    EXPECT_THROW(render::FramePattern("plain.png"), Error);
 }
 
 TEST(Sequence, FrameTimesAndMotions) {
-    EXPECT_DOUBLE_EQ(frameTime(36, 24), 1.5);
+    EXPECT_DOUBLE_EQ(render::frameTime(36, 24), 1.5);
     OrbitParams base;
     base.azimuthDeg = 30;
-    EXPECT_DOUBLE_EQ(turntableCamera(base, 0.5, 2).azimuthDeg, 120);
-    EXPECT_DOUBLE_EQ(turntableCamera(base, 2, 2).azimuthDeg, 30);  // one whole turn
-    EXPECT_DOUBLE_EQ(turntableCamera(base, 3, 2).azimuthDeg, 210);
-    EXPECT_DOUBLE_EQ(turntableCamera(base, 3, 2).elevationDeg, base.elevationDeg);
-    EXPECT_DOUBLE_EQ(lightOrbitDegrees(1, 4), 90);
-    EXPECT_DOUBLE_EQ(lightOrbitDegrees(5, 4), 90);
-    EXPECT_DOUBLE_EQ(lightOrbitDegrees(1, 0), 0);
+    EXPECT_DOUBLE_EQ(render::turntableCamera(base, 0.5, 2).azimuthDeg, 120);
+    EXPECT_DOUBLE_EQ(render::turntableCamera(base, 2, 2).azimuthDeg, 30);  // one whole turn
+    EXPECT_DOUBLE_EQ(render::turntableCamera(base, 3, 2).azimuthDeg, 210);
+    EXPECT_DOUBLE_EQ(render::turntableCamera(base, 3, 2).elevationDeg, base.elevationDeg);
+    EXPECT_DOUBLE_EQ(render::lightOrbitDegrees(1, 4), 90);
+    EXPECT_DOUBLE_EQ(render::lightOrbitDegrees(5, 4), 90);
+    EXPECT_DOUBLE_EQ(render::lightOrbitDegrees(1, 0), 0);
 }
 
-TEST(SequenceWriter, RunsJobsInOrderOnOneThreadAndPassesErrorsOn) {
+TEST(render::SequenceWriter, RunsJobsInOrderOnOneThreadAndPassesErrorsOn) {
     std::vector<int> order;
     std::vector<std::thread::id> threads;
     std::future<double> last;
     {
-        SequenceWriter writer;
+        render::SequenceWriter writer;
         std::vector<std::future<double>> results;
         for (int i = 0; i < 5; ++i) {
             results.push_back(writer.submit([&, i] {

@@ -51,7 +51,7 @@ TEST(DisplayBytes, LinearBytesAreTheCountOfSrgbStepsBelow) {
         values.push_back(std::nextafter(t, 0.0f));
         values.push_back(std::nextafter(t, 2.0f));
     }
-    ImageF color(static_cast<int>(values.size()), 1, 4);
+    image::ImageF color(static_cast<int>(values.size()), 1, 4);
     for (std::size_t i = 0; i < values.size(); ++i) {
         color.data[4 * i] = color.data[4 * i + 1] = color.data[4 * i + 2] = values[i];
         color.data[4 * i + 3] = 1.0f;
@@ -59,7 +59,7 @@ TEST(DisplayBytes, LinearBytesAreTheCountOfSrgbStepsBelow) {
     FrameUniforms frame{};
     frame.blendSpace = static_cast<std::int32_t>(BlendSpace::Linear);
     std::vector<unsigned char> bytes;
-    displayBytes(color, frame, false, false, bytes);
+    render::displayBytes(color, frame, false, false, bytes);
     ASSERT_EQ(bytes.size(), 4 * values.size());
     for (std::size_t i = 0; i < values.size(); ++i) {
         const float x = values[i];
@@ -74,25 +74,25 @@ TEST(DisplayBytes, LinearBytesAreTheCountOfSrgbStepsBelow) {
     }
 }
 
-TEST(ViewRenderer, PixelsAreTheRendersPixels) {
+TEST(render::ViewRenderer, PixelsAreTheRendersPixels) {
     // The view on the default scene, shaded by the C++ engine, against SceneRenderer::render
     // with the same settings and style: the same colour floats, and display bytes equal
     // to the PNG `render` writes (rows bottom first, as GL's texture).
     const std::unique_ptr<gl::Context> context = gl::Context::createHeadless();
-    SceneRenderer scene(*context);
-    ViewRenderer view(*context);
-    const Mesh mesh = makeDefaultScene();
+    render::SceneRenderer scene(*context);
+    render::ViewRenderer view(*context);
+    const geometry::Mesh mesh = geometry::makeDefaultScene();
     scene.setMesh(mesh);
     view.setMesh(mesh);
-    RenderSettings settings;
+    render::RenderSettings settings;
     settings.width = 96;
     settings.height = 64;
-    settings.shading = ShadingBackend::Cpu;
+    settings.shading = render::ShadingBackend::Cpu;
     for (const char* name : {"comic", "wrapped"}) {
         SCOPED_TRACE(name);
         const Style style = preset(name);
-        const RenderResult render = scene.render(style, settings);
-        ViewOptions options;
+        const render::RenderResult render = scene.render(style, settings);
+        render::ViewOptions options;
         options.forceCpu = true;
         options.checkerboard = false;
         (void)view.render(style, settings, options);
@@ -100,8 +100,8 @@ TEST(ViewRenderer, PixelsAreTheRendersPixels) {
         ASSERT_EQ(view.height(), 64);
         ASSERT_EQ(view.shaded().color.data, render.image.color.data);
         std::vector<unsigned char> bytes;
-        displayBytes(view.shaded().color, view.frame(), false, true, bytes);
-        const ImageF display = cpu::encodeDisplay(render.image, render.frame);
+        render::displayBytes(view.shaded().color, view.frame(), false, true, bytes);
+        const image::ImageF display = cpu::encodeDisplay(render.image, render.frame);
         const int channels = display.channels;
         int differing = 0;
         for (int y = 0; y < 64; ++y) {

@@ -9,11 +9,11 @@
 
 namespace primshade::test {
 
-inline GBuffer randomGBuffer(int w, int h, std::uint32_t seed, bool perspective = true, bool tangents = true) {
+inline image::GBuffer randomGBuffer(int w, int h, std::uint32_t seed, bool perspective = true, bool tangents = true) {
     std::mt19937 rng(seed);
     std::normal_distribution<float> g;
     std::uniform_real_distribution<float> uni(0, 1);
-    GBuffer gb;
+    image::GBuffer gb;
     gb.width = w;
     gb.height = h;
     const std::size_t n = gb.pixelCount();

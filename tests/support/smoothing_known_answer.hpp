@@ -43,8 +43,8 @@ inline constexpr std::array<double, kW * kH> kTheta{
     20, 28, 32,   40,          //
 };
 
-inline GBuffer handBuiltGBuffer() {
-    GBuffer g;
+inline image::GBuffer handBuiltGBuffer() {
+    image::GBuffer g;
     g.width = kW;
     g.height = kH;
     const std::size_t n = g.pixelCount();

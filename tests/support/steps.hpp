@@ -18,7 +18,7 @@ namespace primshade::test {
 // cut-off (the hard step of γ = 0, or the cusp of I where γ < 1), or when a stop of a
 // constant ramp lies between p(u - du) and p(u + du). `u` holds one plane per frame layer
 // (the AOVs of cpu::shade with aovs = true).
-inline std::vector<bool> stepPixels(const FrameUniforms& frame, const std::vector<ImageF>& u, double du = 2e-3) {
+inline std::vector<bool> stepPixels(const FrameUniforms& frame, const std::vector<image::ImageF>& u, double du = 2e-3) {
     const std::size_t pixels = u.empty() ? 0 : u[0].data.size();
     std::vector<bool> out(pixels, false);
     for (std::size_t l = 0; l < frame.layers.size() && l < u.size(); ++l) {

@@ -12,6 +12,6 @@ namespace primshade::cpu {
 // perspective (vertical field of view 30°), with positions, tangents along the parallels,
 // analytic mean curvature normalised as SPEC §5 says (times the scene radius), and
 // coverage from 4 samples per pixel. World = view (worldToCamera is the identity).
-GBuffer analyticGBuffer(int width, int height);
+image::GBuffer analyticGBuffer(int width, int height);
 
 }  // namespace primshade::cpu

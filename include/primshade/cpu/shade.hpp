@@ -24,11 +24,11 @@ struct ShadeOptions {
 struct ShadedImage {
     // RGBA in the style's blend space. Opaque background: colour over background,
     // alpha 1. Transparent: straight colour, alpha = coverage (0, 0, 0, 0 where uncovered).
-    ImageF color;
+    image::ImageF color;
     // Per enabled layer (FrameUniforms::layers order), 1 channel each, exact model
     // values: u in radians (π where not shaded) and I(u) (0 where not shaded).
-    std::vector<ImageF> u;
-    std::vector<ImageF> intensity;
+    std::vector<image::ImageF> u;
+    std::vector<image::ImageF> intensity;
 };
 
 // Checks that `frame` can shade `gbuffer` (a perspective G-buffer, and a depth-driven
@@ -36,39 +36,39 @@ struct ShadedImage {
 // function here that takes a G-buffer): the normal planes hold width x height values, and
 // each optional plane is empty or holds as many (readGBuffer and the Python GBuffer give
 // no other).
-void checkShadeable(const GBuffer& gbuffer, const FrameUniforms& frame);
+void checkShadeable(const image::GBuffer& gbuffer, const FrameUniforms& frame);
 
 // The frame context a G-buffer gives: its header's camera and object transforms and
 // projection, the SPEC §6 depth range (primshade:depthRange, else the covered pixels'
 // view depths), and the surface for anchors without a normal (the covered pixel whose P is
 // closest to the point, within 1% of its view depth). The context refers to `gbuffer`:
 // use it (resolveFrame) while the G-buffer lives.
-FrameContext frameContextFor(const GBuffer& gbuffer, double time);
+FrameContext frameContextFor(const image::GBuffer& gbuffer, double time);
 
 // κ per pixel before the style's scale: the G-buffer's K (0 where absent) for the
 // object source, the screen-space estimate of SPEC §5 for the screen source.
-std::vector<float> curvatureFor(const GBuffer& gbuffer, CurvatureSource source);
+std::vector<float> curvatureFor(const image::GBuffer& gbuffer, CurvatureSource source);
 
 // SPEC §5 screen curvature κ_s from the normal buffer (x right, y up, pixel units, times
 // H/2); neighbours not shaded or whose view depth differs by more than 1% are excluded;
 // central differences where both neighbours count, one-sided where one does, else 0.
-std::vector<float> screenCurvature(const GBuffer& gbuffer);
+std::vector<float> screenCurvature(const image::GBuffer& gbuffer);
 
-ShadedImage shade(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
+ShadedImage shade(const image::GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
 // The same into `out`, reusing its buffers where their sizes fit (every value is written):
 // a loop shading frame after frame (the editor's view) allocates and clears nothing after
 // the first frame. The same values as shade().
-void shade(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out);
-ShadedImage shadeReference(const GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
+void shade(const image::GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out);
+ShadedImage shadeReference(const image::GBuffer& gbuffer, const FrameUniforms& frame, const ShadeOptions& options = {});
 
 // Encodings for files (SPEC §4 "Files"). Display: sRGB-encoded, straight alpha; RGB over
 // an opaque background, RGBA over a transparent one (PNG). Linear: linear light,
 // premultiplied by alpha when the background is transparent; `channels` 4 (EXR RGBA) or
 // 3 (PFM RGB).
-ImageF encodeDisplay(const ShadedImage& image, const FrameUniforms& frame);
-ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame, int channels = 4);
+image::ImageF encodeDisplay(const ShadedImage& image, const FrameUniforms& frame);
+image::ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame, int channels = 4);
 // The same of a colour image (ShadedImage::color) into `out`, reusing its memory.
-void encodeDisplay(const ImageF& color, const FrameUniforms& frame, ImageF& out);
-void encodeLinear(const ImageF& color, const FrameUniforms& frame, int channels, ImageF& out);
+void encodeDisplay(const image::ImageF& color, const FrameUniforms& frame, image::ImageF& out);
+void encodeLinear(const image::ImageF& color, const FrameUniforms& frame, int channels, image::ImageF& out);
 
 }  // namespace primshade::cpu

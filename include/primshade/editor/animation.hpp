@@ -75,7 +75,8 @@ struct CursorSample {
 // The depth and facing at pixel (x, y) (row 0 at the top, as the view's G-buffer is read
 // back) of `g`, with the depth range of `style` or else `ctx` (SPEC §6). nullopt where the
 // pixel is outside or not covered.
-std::optional<CursorSample> sampleCursor(const GBuffer& g, int x, int y, const Style& style, const FrameContext& ctx);
+std::optional<CursorSample> sampleCursor(const image::GBuffer& g, int x, int y, const Style& style,
+                                         const FrameContext& ctx);
 
 // The driver values that key buttons key at: the timeline's time, the depth and facing
 // last seen under the cursor on the model.
@@ -148,7 +149,7 @@ std::optional<ViewPoint> projectToView(const Vec3d& p, const Camera& camera, con
                                        int height);
 // Whether the G-buffer's surface at the point's pixel (rows top first, the view's size)
 // is in front of it by more than 2% of its depth: the point is hidden by the model.
-bool hiddenBySurface(const GBuffer& g, const ViewPoint& p);
+bool hiddenBySurface(const image::GBuffer& g, const ViewPoint& p);
 
 // --- keyed ramps (the colour tab's key button) ------------------------------------------
 

@@ -39,13 +39,13 @@ struct BadfGrid {
     std::vector<double> viewDeg;   // per column, degrees
     // RGBA in the style's blend space (cpu::ShadedImage::color), columns x rows cells,
     // row 0 at the top.
-    ImageF color;
+    image::ImageF color;
     FrameUniforms frame;  // the centre cell's frame (blend space, background: displayBytes)
 };
 
 // The unit sphere filling `size` x `size` pixels with a margin (radius 0.45 size),
 // orthographic, view space with the sphere's centre at (0, 0, -3).
-GBuffer badfSphere(int size);
+image::GBuffer badfSphere(int size);
 
 // The camera of column angle `viewDeg` (the sphere at the world origin, 3 units away).
 FrameContext badfCamera(double viewDeg);

@@ -63,7 +63,7 @@ std::vector<std::string> builtinShapeNames();
 // Loads mesh files with SceneSource, as `primshade render` does (each file's own up axis,
 // one object space, κ over the whole scene, the files' animation), or a built-in shape
 // (the first source). Throws Error.
-SceneSource loadScene(const std::vector<std::string>& sources);
+render::SceneSource loadScene(const std::vector<std::string>& sources);
 
 // What addLayer makes, in a sentence (the editor's tooltip and status line).
 const char* newLayerDescription();
@@ -182,10 +182,10 @@ public:
     // --- scene ---------------------------------------------------------------------------
     const std::vector<std::string>& meshSources() const { return meshSources_; }
     // The scene's files (loadScene); null before openMeshes.
-    const SceneSource* scene() const { return scene_.get(); }
+    const render::SceneSource* scene() const { return scene_.get(); }
     // The scene at timeline.time(): an animated file is posed again when the time moved
     // (only then), as `primshade render --time T` poses it. Null before openMeshes.
-    const Mesh* mesh() const;
+    const geometry::Mesh* mesh() const;
     // The framing sphere (object space) over every pose: the view, Export and the camera
     // frame on it, so a pose does not move the camera.
     const BoundingSphere& framing() const { return framing_; }
@@ -233,10 +233,10 @@ private:
     void poseAtTimeline() const;
 
     std::vector<std::string> meshSources_;
-    std::shared_ptr<const SceneSource> scene_;
+    std::shared_ptr<const render::SceneSource> scene_;
     BoundingSphere framing_;
     // The pose shown: a cache of scene_->meshAt(posedTime_), refreshed by mesh() and meshRevision().
-    mutable std::shared_ptr<const Mesh> mesh_;
+    mutable std::shared_ptr<const geometry::Mesh> mesh_;
     mutable double posedTime_ = 0;
     mutable std::uint64_t meshRevision_ = 0;
 };

@@ -58,7 +58,7 @@ struct Inspection {
 // The inspection of `channel` on the view's G-buffer and its shaded frame (with AOVs for
 // u and I). `layer` is the selected layer (an index in Style::layers); frame.layers'
 // sourceIndex finds its AOV. The G-buffer and the AOVs must have one size.
-Inspection inspect(InspectChannel channel, const GBuffer& gbuffer, const cpu::ShadedImage& shaded,
+Inspection inspect(InspectChannel channel, const image::GBuffer& gbuffer, const cpu::ShadedImage& shaded,
                    const FrameUniforms& frame, int layer);
 
 // "κ = 0.52", "u = 37.5°", "I = 0.81", "n = (0.10, -0.32, 0.94)"; "" outside or uncovered.

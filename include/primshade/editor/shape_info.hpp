@@ -25,6 +25,6 @@ struct ShapeInfo {
     std::string tangentSource;  // "UVs" or "the fallback field (principal directions, parallels)"
 };
 
-ShapeInfo shapeInfo(const Mesh& mesh, int bins = 32);
+ShapeInfo shapeInfo(const geometry::Mesh& mesh, int bins = 32);
 
 }  // namespace primshade::editor

@@ -72,12 +72,12 @@ public:
     double secondsToNextFrame() const { return doc_.timeline.secondsToNextFrame(); }
 
     // The last view frame's timing and path (benchmarks, the status bar).
-    const ViewFrameInfo& lastViewFrame() const;
+    const render::ViewFrameInfo& lastViewFrame() const;
     int viewFramesRendered() const;
 
     std::string windowTitle() const;
     editor::Document& document() { return doc_; }
-    ViewRenderer& view() { return *view_; }
+    render::ViewRenderer& view() { return *view_; }
     const std::string& message() const;
 
     // Shows a panel: "profile", "color", "light", "style" (the layer tabs), "help", "shape",
@@ -102,7 +102,7 @@ private:
     gl::Context& context_;
     editor::Document& doc_;
     EditorOptions options_;
-    std::unique_ptr<ViewRenderer> view_;
+    std::unique_ptr<render::ViewRenderer> view_;
     std::unique_ptr<Panels> ui_;
     editor::Commands commands_;
 };

@@ -18,7 +18,7 @@
 #include "primshade/core/math.hpp"
 #include "primshade/geometry/mesh.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 struct SceneNode {
     std::int32_t parent = -1;        // index in AnimatedScene::nodes (< this node's), -1 for the root
@@ -135,4 +135,4 @@ BoundingSphere animationBounds(const AnimatedScene& scene);
 // horizontal one. Precondition: index < cameras.size().
 ViewParams sceneCameraAt(const AnimatedScene& scene, std::size_t index, double time, double aspect);
 
-}  // namespace primshade
+}  // namespace primshade::geometry

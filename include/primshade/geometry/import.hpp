@@ -10,7 +10,7 @@
 #include "primshade/geometry/animation.hpp"
 #include "primshade/geometry/mesh.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 // Extensions accepted by importMesh (lower case, with the dot): .obj .ply .stl .off
 // .gltf .glb .fbx .dae .3ds .blend
@@ -80,4 +80,4 @@ struct SceneImport {
 SceneImport importScene(const std::filesystem::path& path, const ImportOptions& options = {},
                         ImportReport* report = nullptr);
 
-}  // namespace primshade
+}  // namespace primshade::geometry

@@ -14,7 +14,7 @@
 
 #include "primshade/core/camera.hpp"  // BoundingSphere
 
-namespace primshade {
+namespace primshade::geometry {
 
 struct Mesh {
     std::vector<float> positions;        // xyz per vertex, object space
@@ -46,4 +46,4 @@ std::optional<SurfacePoint> closestSurfacePoint(const Mesh& mesh, const Vec3d& p
 // positions, normals and tangents (a rotation: κ and UVs are unchanged).
 void turnZUpToYUp(Mesh& mesh, bool inverse = false);
 
-}  // namespace primshade
+}  // namespace primshade::geometry

@@ -5,7 +5,7 @@
 
 #include "primshade/geometry/mesh.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 // Computes what is missing, in this order:
 // - normals, angle-weighted, where the mesh has none or any is unusable (NaN, infinite or
@@ -40,4 +40,4 @@ void computeTangents(Mesh& mesh);
 // mesh that passes.
 void validateMesh(const Mesh& mesh, const std::string& what);
 
-}  // namespace primshade
+}  // namespace primshade::geometry

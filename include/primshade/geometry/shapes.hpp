@@ -8,7 +8,7 @@
 
 #include "primshade/geometry/mesh.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 // UV sphere: `segments` around Y, `rings` from pole to pole.
 Mesh makeSphere(double radius, int segments, int rings);
@@ -28,4 +28,4 @@ Mesh makeDefaultScene();
 // normalised by each part's own R, so call computeCurvature on the result for SPEC §5.
 void appendMesh(Mesh& a, const Mesh& b);
 
-}  // namespace primshade
+}  // namespace primshade::geometry

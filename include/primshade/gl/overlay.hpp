@@ -42,7 +42,7 @@ public:
     WireframeOverlay(const WireframeOverlay&) = delete;
     WireframeOverlay& operator=(const WireframeOverlay&) = delete;
 
-    void setMesh(const Mesh& mesh);
+    void setMesh(const geometry::Mesh& mesh);
     // Draws the mesh seen by `camera` (objectToWorld first) at width x height in `rgba`
     // (straight alpha). Precondition: a mesh was set.
     void render(const Camera& camera, const Mat4d& objectToWorld, int width, int height, const float rgba[4]);

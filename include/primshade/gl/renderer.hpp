@@ -52,7 +52,7 @@ public:
 
     // The one mesh-upload bridge: positions, normals, tangents (zeros when absent) and
     // curvature (zeros when absent) of `mesh` into GPU buffers, replacing the last mesh.
-    void setMesh(const Mesh& mesh);
+    void setMesh(const geometry::Mesh& mesh);
 
     // G-buffer pass of the current mesh, width x height pixels: view-space N (back faces
     // flip it), P, T, object κ at each pixel centre, and coverage A. coverageSamples 1: A = 1
@@ -88,13 +88,13 @@ public:
     // Uncovered pixels hold N = P = T = 0, K = 0, A = 0. After renderGBuffer the header
     // has worldToCamera, objectToWorld, projection and depthRange (the covered pixels'
     // view depths; absent when none is covered).
-    GBuffer readBackGBuffer();
+    image::GBuffer readBackGBuffer();
     // The same into `into`, reusing its planes' memory (a band loop allocates nothing).
-    void readBackGBuffer(GBuffer& into);
+    void readBackGBuffer(image::GBuffer& into);
 
     // Uploads an external G-buffer (what `primshade shade` reads). Throws Error where a
     // perspective G-buffer has no positions.
-    void setGBuffer(const GBuffer& gbuffer);
+    void setGBuffer(const image::GBuffer& gbuffer);
 
     // The shading pass on the current G-buffer, read back: RGBA in the style's blend
     // space, exactly what cpu::shade's ShadedImage::color holds (opaque: over the
@@ -102,13 +102,13 @@ public:
     // frame.curvatureSource as in cpu::shade: Object uses the G-buffer's K, Screen the
     // screen-curvature pass on its normals. smooth: SPEC §4b edge smoothing.
     // Precondition: a G-buffer was rendered or set.
-    ImageF shade(const FrameUniforms& frame, bool smooth);
+    image::ImageF shade(const FrameUniforms& frame, bool smooth);
 
     // shade() split in two: the pass alone (result kept on the GPU; waits for the GPU
     // when `finish`), and the read-back of its last result.
     void renderShading(const FrameUniforms& frame, bool smooth, bool finish = true);
-    ImageF readShading();
-    void readShading(ImageF& into);  // reusing into's memory
+    image::ImageF readShading();
+    void readShading(image::ImageF& into);  // reusing into's memory
 
     // The interactive view (the editor): an RGBA8 texture of the G-buffer's size holding
     // display values (sRGB-encoded, opaque), GL rows (row 0 at the bottom), for a host to

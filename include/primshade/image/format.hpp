@@ -13,7 +13,7 @@
 #include "primshade/image/image.hpp"
 #include "primshade/image/row_writer.hpp"
 
-namespace primshade {
+namespace primshade::image {
 
 enum class ImageFormat {
     Png,   // 8-bit, display (sRGB-encoded) values, RGB or RGBA (straight alpha)
@@ -96,4 +96,4 @@ inline constexpr const char* kAovExrFileName = "aovs.exr";
 // Whether a file name is one the AOV writers of `format` write into their folder.
 bool isAovFileName(const std::string& name, AovFormat format);
 
-}  // namespace primshade
+}  // namespace primshade::image

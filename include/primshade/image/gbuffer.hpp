@@ -18,7 +18,7 @@
 #include "primshade/core/math.hpp"    // Mat4d: row vectors, p' = p * M, as OpenEXR
 #include "primshade/image/image.hpp"
 
-namespace primshade {
+namespace primshade::image {
 
 struct GBuffer {
     int width = 0;
@@ -126,4 +126,4 @@ void writeGBufferExr(const std::filesystem::path& path, const GBuffer& gbuffer, 
 // back gives this G-buffer. Header attributes have no place in PFM and are not written.
 void writeGBufferPfm(const std::filesystem::path& folder, const GBuffer& gbuffer);
 
-}  // namespace primshade
+}  // namespace primshade::image

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <vector>
 
-namespace primshade {
+namespace primshade::image {
 
 struct ImageF {
     int width = 0;
@@ -67,4 +67,4 @@ int exrThreadCount();  // the pool size in use (initialising it as above)
 // byte = floor(255 clamp(x,0,1) + 0.5), NaN -> 0, no dithering.
 void writePng(const std::filesystem::path& path, const ImageF& image);
 
-}  // namespace primshade
+}  // namespace primshade::image

@@ -10,7 +10,7 @@
 #include "primshade/core/profile_plot.hpp"
 #include "primshade/image/image.hpp"
 
-namespace primshade {
+namespace primshade::image {
 
 // The marker colours (display sRGB), for legends.
 inline constexpr PlotColor kPlotFalloffColor{0.10f, 0.42f, 0.85f, 1.0f};
@@ -34,4 +34,4 @@ void drawProfilePlot(ImageF& image, const ProfilePlot& plot, int x, int y, int w
 // Throws Error for sizes below 64 x 48 or above the image limits.
 ImageF rasterizeProfilePlots(const std::vector<ProfilePlot>& plots, int width, int heightEach);
 
-}  // namespace primshade
+}  // namespace primshade::image

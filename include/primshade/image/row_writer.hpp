@@ -16,7 +16,7 @@
 #include "primshade/image/gbuffer.hpp"
 #include "primshade/image/image.hpp"
 
-namespace primshade {
+namespace primshade::image {
 
 class RowWriter {
 public:
@@ -64,4 +64,4 @@ public:
 std::unique_ptr<GBufferRowWriter> openGBufferExrRows(const std::filesystem::path& path, int width, int height,
                                                      const GBuffer& layout, const ExrWriteOptions& options = {});
 
-}  // namespace primshade
+}  // namespace primshade::image

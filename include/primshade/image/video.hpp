@@ -15,7 +15,7 @@
 
 #include "primshade/image/image.hpp"
 
-namespace primshade {
+namespace primshade::image {
 
 enum class VideoFormat {
     Mp4,  // H.264 (libx264), yuv420p, CRF 18 by default; odd sizes padded by one black row or column
@@ -57,4 +57,4 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace primshade
+}  // namespace primshade::image

@@ -18,12 +18,12 @@
 #include "primshade/geometry/mesh.hpp"
 #include "primshade/image/gbuffer.hpp"
 
-namespace primshade {
-
-namespace gl {
+namespace primshade::gl {
 class Context;
 class Renderer;
-}  // namespace gl
+}  // namespace primshade::gl
+
+namespace primshade::render {
 
 enum class UpAxis { Y, Z };  // the file's up axis; world +Y is up
 
@@ -77,10 +77,10 @@ struct RenderTimings {
 };
 
 struct RenderResult {
-    FrameUniforms frame;             // as shaded
-    cpu::ShadedImage image;          // output size; colour in the blend space (as cpu::shade)
-    std::optional<GBuffer> gbuffer;  // output size, samples 1, with header attributes
-    std::string backend;             // "gl" or "cpu"
+    FrameUniforms frame;                    // as shaded
+    cpu::ShadedImage image;                 // output size; colour in the blend space (as cpu::shade)
+    std::optional<image::GBuffer> gbuffer;  // output size, samples 1, with header attributes
+    std::string backend;                    // "gl" or "cpu"
     RenderTimings timings;
 };
 
@@ -93,11 +93,11 @@ struct RenderBand {
     int top = 0;
     int rows = 0;
     int first = 0;
-    const FrameUniforms* frame = nullptr;            // as shaded, the same for every band
-    const ImageF* color = nullptr;                   // RGBA in the blend space (as RenderResult::image.color)
-    const std::vector<ImageF>* u = nullptr;          // settings.aovs: u per enabled layer
-    const std::vector<ImageF>* intensity = nullptr;  // settings.aovs: I per enabled layer
-    const GBuffer* gbuffer = nullptr;                // settings.keepGBuffer, with header attributes
+    const FrameUniforms* frame = nullptr;                   // as shaded, the same for every band
+    const image::ImageF* color = nullptr;                   // RGBA in the blend space (as RenderResult::image.color)
+    const std::vector<image::ImageF>* u = nullptr;          // settings.aovs: u per enabled layer
+    const std::vector<image::ImageF>* intensity = nullptr;  // settings.aovs: I per enabled layer
+    const image::GBuffer* gbuffer = nullptr;                // settings.keepGBuffer, with header attributes
 };
 using BandSink = std::function<void(const RenderBand&)>;
 
@@ -130,11 +130,11 @@ public:
     SceneRenderer& operator=(const SceneRenderer&) = delete;
 
     // Uploads the scene (once per mesh change) and frames the camera on its bounding sphere.
-    void setMesh(const Mesh& mesh);
+    void setMesh(const geometry::Mesh& mesh);
     // The same, framed on `framing` (object space; an animation's bounds over all its poses).
-    void setMesh(const Mesh& mesh, const BoundingSphere& framing);
+    void setMesh(const geometry::Mesh& mesh, const BoundingSphere& framing);
     // Uploads a new pose of the scene and keeps the framing (a deforming or moving mesh).
-    void updateMesh(const Mesh& mesh);
+    void updateMesh(const geometry::Mesh& mesh);
 
     // Renders one frame. Throws Error for what the style cannot evaluate here (resolveFrame).
     RenderResult render(const Style& style, const RenderSettings& settings);
@@ -152,8 +152,8 @@ private:
     gl::Context* context_ = nullptr;
     std::unique_ptr<gl::Renderer> renderer_;
     BoundingSphere objectSphere_;
-    void keepSurface(const Mesh& mesh);
-    Mesh mesh_;  // positions, normals, tangents and indices: the surface of anchored lights
+    void keepSurface(const geometry::Mesh& mesh);
+    geometry::Mesh mesh_;  // positions, normals, tangents and indices: the surface of anchored lights
     bool hasMesh_ = false;
     struct BandBuffers;
     std::unique_ptr<BandBuffers> bands_;  // memory of the last band, reused
@@ -162,7 +162,8 @@ private:
 // Box-filters a k x k supersampled image to its output size, averaging linear light
 // (premultiplied by coverage), and returns colour in the blend space again.
 // Precondition: `color` is RGBA, k >= 1, and its width and height are multiples of k.
-ImageF resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame);
-void resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame, ImageF& out);  // reusing out
+image::ImageF resolveSupersampled(const image::ImageF& color, int k, const FrameUniforms& frame);
+void resolveSupersampled(const image::ImageF& color, int k, const FrameUniforms& frame,
+                         image::ImageF& out);  // reusing out
 
-}  // namespace primshade
+}  // namespace primshade::render

@@ -18,7 +18,7 @@
 #include "primshade/geometry/mesh.hpp"
 #include "primshade/render/render.hpp"
 
-namespace primshade {
+namespace primshade::render {
 
 // The up axis asked for: each file's own (Auto: what the file declares, Y when it says
 // none), or every file read as Y up or Z up.
@@ -35,11 +35,11 @@ public:
     SceneSource();
     // One still mesh (a built-in shape, a mesh made in Python) named `name`, Y up. It is
     // used as given: prepare it first (prepareMesh).
-    SceneSource(Mesh mesh, std::string name);
+    SceneSource(geometry::Mesh mesh, std::string name);
     // Imports every file with importScene (one child process each), in order; empty: the
     // built-in scene. `warnings` gets each file's ImportReport warnings as it is read
     // (null: dropped). Throws Error naming the file.
-    explicit SceneSource(const std::vector<std::string>& files, const ImportOptions& options = {},
+    explicit SceneSource(const std::vector<std::string>& files, const geometry::ImportOptions& options = {},
                          SceneUp up = SceneUp::Auto, const WarningSink& warnings = {});
 
     // The files, or {} for the built-in scene and a given mesh.
@@ -57,7 +57,7 @@ public:
     // The scene at `time` (seconds): animated files posed (posePrepared), still ones as
     // imported, appended in order; with several files κ is computed over the whole scene
     // and the attributes appendMesh cleared are prepared again.
-    Mesh meshAt(double time) const;
+    geometry::Mesh meshAt(double time) const;
     // The framing sphere (object space): over every pose of the animation (computed once,
     // when the scene is loaded).
     const BoundingSphere& framing() const { return framing_; }
@@ -73,11 +73,11 @@ private:
 
     std::vector<std::string> files_;
     std::string name_;
-    std::vector<SceneImport> imports_;
+    std::vector<geometry::SceneImport> imports_;
     std::vector<UpAxis> fileUp_;  // per file
     UpAxis up_ = UpAxis::Y;
-    Mesh still_;  // the built-in scene or the given mesh (no files)
+    geometry::Mesh still_;  // the built-in scene or the given mesh (no files)
     BoundingSphere framing_;
 };
 
-}  // namespace primshade
+}  // namespace primshade::render

@@ -18,7 +18,7 @@
 
 #include "primshade/core/camera.hpp"
 
-namespace primshade {
+namespace primshade::render {
 
 // Frames first..last inclusive, 0 <= first <= last.
 struct FrameRange {
@@ -91,4 +91,4 @@ private:
     std::thread thread_;  // last: started once the members it uses exist
 };
 
-}  // namespace primshade
+}  // namespace primshade::render

@@ -9,7 +9,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/render/render.hpp"
 
-namespace primshade {
+namespace primshade::render {
 
 // --fov / fov=: narrower is a telescope without depth precision to match, wider is no
 // longer a perspective anyone means (180 is degenerate).
@@ -37,4 +37,4 @@ private:
 // (settings.view).
 void validate(const RenderSettings& settings);
 
-}  // namespace primshade
+}  // namespace primshade::render

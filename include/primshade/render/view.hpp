@@ -22,7 +22,7 @@
 
 #include "primshade/render/render.hpp"
 
-namespace primshade {
+namespace primshade::render {
 
 struct ViewOptions {
     bool checkerboard = true;  // a transparent background shows checkers
@@ -46,8 +46,8 @@ public:
 
     // Uploads the scene, framed on its bounding sphere or on `framing` (object space: an
     // animation's bounds over every pose, SceneSource::framing, so a new pose keeps the camera).
-    void setMesh(const Mesh& mesh);
-    void setMesh(const Mesh& mesh, const BoundingSphere& framing);
+    void setMesh(const geometry::Mesh& mesh);
+    void setMesh(const geometry::Mesh& mesh, const BoundingSphere& framing);
     bool hasMesh() const { return hasMesh_; }
     const BoundingSphere& objectSphere() const { return objectSphere_; }
 
@@ -68,7 +68,7 @@ public:
 
     // The view's G-buffer on the CPU at the view's size (read back on first use after it
     // was rasterised; nullptr before any frame): picking and the inspection mode.
-    const GBuffer* gbuffer();
+    const image::GBuffer* gbuffer();
     // u and I of the last frame shaded with ViewOptions::aovs (else empty).
     const cpu::ShadedImage& shaded() const { return shaded_; }
 
@@ -86,7 +86,7 @@ private:
         bool operator==(const GeometryKey&) const = default;
     };
 
-    void uploadCpuImage(const ImageF& color, const FrameUniforms& frame, bool checkerboard);
+    void uploadCpuImage(const image::ImageF& color, const FrameUniforms& frame, bool checkerboard);
 
     gl::Context* context_ = nullptr;
     std::unique_ptr<gl::Renderer> renderer_;
@@ -94,8 +94,8 @@ private:
     bool hasMesh_ = false;
     std::uint64_t meshGeneration_ = 0;
     std::optional<GeometryKey> key_;
-    std::optional<GBuffer> cpuGBuffer_;   // read back at k x the view size
-    std::optional<GBuffer> viewGBuffer_;  // at the view size (k == 1: the same as cpuGBuffer_)
+    std::optional<image::GBuffer> cpuGBuffer_;   // read back at k x the view size
+    std::optional<image::GBuffer> viewGBuffer_;  // at the view size (k == 1: the same as cpuGBuffer_)
     Camera camera_;
     Mat4d objectToWorld_ = identityMatrix();
     FrameUniforms frame_;
@@ -109,7 +109,7 @@ private:
 // space): sRGB-encoded 8-bit as writePng quantises (floor(255 x + 0.5)), opaque, a
 // checkerboard under a transparent background when `checkerboard`, rows bottom first
 // (GL's order) when `bottomUp`.
-void displayBytes(const ImageF& color, const FrameUniforms& frame, bool checkerboard, bool bottomUp,
+void displayBytes(const image::ImageF& color, const FrameUniforms& frame, bool checkerboard, bool bottomUp,
                   std::vector<unsigned char>& out);
 
-}  // namespace primshade
+}  // namespace primshade::render
