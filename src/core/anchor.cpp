@@ -24,7 +24,7 @@ double angleBetween(const Vec3d& a, const Vec3d& b) { return std::atan2(length(c
 
 LayerUniforms primitive(double specularity, double anisotropy) {
     LayerUniforms L{};
-    L.alpha = static_cast<float>(specularity);
+    L.specularity = static_cast<float>(specularity);
     L.anisotropy = static_cast<float>(anisotropy);
     return L;
 }
@@ -213,11 +213,11 @@ SnapResult snapLight(Layer& layer, const FrameContext& ctx, const Vec3d& viewPoi
     const AnchorSurface at = anchorSurfaceAt(viewPoint, viewNormal, viewTangent, ctx.orthographic);
     const double facing = dot(normalized(viewNormal), at.view);
     const double lightFacing = resolveLightDirection(layer.light, ctx)[2];
-    const double alpha = paramAt(layer.specularity, ctx, facing, depth, lightFacing, "specularity");
-    const double lambda = paramAt(layer.anisotropy, ctx, facing, depth, lightFacing, "anisotropy");
+    const double specularity = paramAt(layer.specularity, ctx, facing, depth, lightFacing, "specularity");
+    const double anisotropy = paramAt(layer.anisotropy, ctx, facing, depth, lightFacing, "anisotropy");
 
     SnapResult result;
-    result.solution = solveAnchorLight(at, alpha, lambda);
+    result.solution = solveAnchorLight(at, specularity, anisotropy);
     result.direction = viewDirectionToLightSpace(result.solution.light, layer.light.space, ctx);
     result.anchor.point = viewPointToObject(viewPoint, ctx);
     result.anchor.normal = viewNormalToObject(viewNormal, ctx);

@@ -331,7 +331,7 @@ FrameUniforms resolveFrame(const Style& style, const FrameContext& ctx) {
         const auto at = [&](LayerParamId id) { return value[static_cast<std::size_t>(id)]; };
         const double cutoff = at(LayerParamId::Cutoff);
         const double falloff = at(LayerParamId::Falloff);
-        u.alpha = static_cast<float>(at(LayerParamId::Specularity));
+        u.specularity = static_cast<float>(at(LayerParamId::Specularity));
         u.extent = static_cast<float>(at(LayerParamId::Extent));
         u.cutoff = static_cast<float>(cutoff);
         u.falloff = static_cast<float>(falloff);

@@ -162,11 +162,11 @@ struct DrivenFlags {
 
 inline DrivenFlags drivenFlags(const FrameUniforms& frame, const LayerUniforms& L) {
     DrivenFlags f;
-    const bool lambda = drives(frame, L, CurveTarget::Anisotropy);
+    const bool anisotropyDriven = drives(frame, L, CurveTarget::Anisotropy);
     f.profile = drives(frame, L, CurveTarget::Cutoff) || drives(frame, L, CurveTarget::Falloff);
-    f.specular = branchOf(L.alpha > 0.0f, drives(frame, L, CurveTarget::Specularity));
-    f.anisotropic = branchOf(L.anisotropy != 0.0f, lambda);
-    f.elongated = branchOf(L.anisotropy >= 0.0f, lambda);
+    f.specular = branchOf(L.specularity > 0.0f, drives(frame, L, CurveTarget::Specularity));
+    f.anisotropic = branchOf(L.anisotropy != 0.0f, anisotropyDriven);
+    f.elongated = branchOf(L.anisotropy >= 0.0f, anisotropyDriven);
     f.hardStep = branchOf(L.gamma == 0.0f, f.profile);
     f.enhanced = L.enhancement != 0.0f || drives(frame, L, CurveTarget::Enhancement);
     f.rampDriven = drives(frame, L, CurveTarget::Ramp);
@@ -266,7 +266,7 @@ struct Uniform {
     float rampScale;
 
     explicit Uniform(const LayerUniforms& L)
-        : specularity(L.alpha),
+        : specularity(L.specularity),
           extent(L.extent),
           cutoff(L.cutoff),
           gamma(L.gamma),
@@ -349,7 +349,7 @@ struct Lanes {
 
     HWY_INLINE void evaluate(D d, V depth, V facing) {
         const LayerUniforms& L = *layer;
-        specularity = hn::Set(d, L.alpha);
+        specularity = hn::Set(d, L.specularity);
         extent = hn::Set(d, L.extent);
         cutoff = hn::Set(d, L.cutoff);
         falloff = hn::Set(d, L.falloff);

@@ -13,9 +13,9 @@ Vec3d solvedDirection(const Layer& layer, const FrameContext& ctx) {
     const Vec3d n = anchor.normal ? objectNormalToView(*anchor.normal, ctx) : Vec3d{0, 0, 1};
     const Vec3d t = anchor.tangent ? objectDirectionToView(*anchor.tangent, ctx) : Vec3d{0, 0, 0};
     const AnchorSurface at = anchorSurfaceAt(p, n, t, ctx.orthographic);
-    const double alpha = layer.specularity.isConstant() ? layer.specularity.constant() : 0.0;
-    const double lambda = layer.anisotropy.isConstant() ? layer.anisotropy.constant() : 0.0;
-    const AnchorSolution s = solveAnchorLight(at, alpha, lambda);
+    const double specularity = layer.specularity.isConstant() ? layer.specularity.constant() : 0.0;
+    const double anisotropy = layer.anisotropy.isConstant() ? layer.anisotropy.constant() : 0.0;
+    const AnchorSolution s = solveAnchorLight(at, specularity, anisotropy);
     return viewDirectionToLightSpace(s.light, layer.light.space, ctx);
 }
 

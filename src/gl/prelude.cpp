@@ -25,7 +25,7 @@ using T = GlslField::Type;
 constexpr std::array kLayerFields{
     GlslField{T::Vec4, "light", offsetof(LayerUniforms, light)},
     GlslField{T::Vec4, "lightColor", offsetof(LayerUniforms, lightColor)},
-    GlslField{T::Float, "alpha", offsetof(LayerUniforms, alpha)},
+    GlslField{T::Float, "alpha", offsetof(LayerUniforms, specularity)},  // shading.glsl keeps the symbol α
     GlslField{T::Float, "extent", offsetof(LayerUniforms, extent)},
     GlslField{T::Float, "cutoff", offsetof(LayerUniforms, cutoff)},
     GlslField{T::Float, "gamma", offsetof(LayerUniforms, gamma)},

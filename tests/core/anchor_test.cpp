@@ -31,10 +31,10 @@ AnchorSurface randomSurface(std::mt19937& rng) {
 }
 
 // u of the reference (shading.hpp) at the surface for light l, extent 0.
-float referenceU(const AnchorSurface& at, double alpha, double lambda, const Vec3d& l) {
+float referenceU(const AnchorSurface& at, double specularity, double anisotropy, const Vec3d& l) {
     LayerUniforms L{};
-    L.alpha = static_cast<float>(alpha);
-    L.anisotropy = static_cast<float>(lambda);
+    L.specularity = static_cast<float>(specularity);
+    L.anisotropy = static_cast<float>(anisotropy);
     const auto f = [](const Vec3d& v) {
         return shading::Vec3f{static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
     };
@@ -91,21 +91,21 @@ TEST(Anchor, AnisotropicSnapRefinesWithDampedSteps) {
     at.normal = normalized(Vec3d{0.3, 0.2, 1});
     at.view = normalized(Vec3d{-0.4, 0.3, 1});
     at.tangent = {1, 0, 0};
-    const double alpha = 0.6, lambda = 0.8;
+    const double specularity = 0.6, anisotropy = 0.8;
     // l = d with λ = 0 is not the centre once λ acts: the damped steps are needed.
-    const AnchorSolution isotropic = solveAnchorLight(at, alpha, 0.0);
-    EXPECT_GT(anchorAngle(at, alpha, lambda, isotropic.light), 10 * kAnchorTolerance);
-    const AnchorSolution s = solveAnchorLight(at, alpha, lambda);
+    const AnchorSolution isotropic = solveAnchorLight(at, specularity, 0.0);
+    EXPECT_GT(anchorAngle(at, specularity, anisotropy, isotropic.light), 10 * kAnchorTolerance);
+    const AnchorSolution s = solveAnchorLight(at, specularity, anisotropy);
     EXPECT_TRUE(s.converged);
     EXPECT_GT(s.steps, 0);
     EXPECT_LE(s.steps, kAnchorMaxSteps);
     EXPECT_LT(s.angle, kAnchorTolerance);
     EXPECT_NEAR(std::sqrt(dot(s.light, s.light)), 1.0, 1e-12);
     // The reference puts the centre there: u = 0 up to float acos near 1 (acos(1 - 2 ulp) = 6e-4).
-    EXPECT_LT(referenceU(at, alpha, lambda, s.light), 1e-3f);
+    EXPECT_LT(referenceU(at, specularity, anisotropy, s.light), 1e-3f);
     // Moving the light away from the solution moves the centre off the point.
     const Vec3d off = normalized(Vec3d{s.light[0] + 0.05, s.light[1], s.light[2]});
-    EXPECT_GT(referenceU(at, alpha, lambda, off), 0.01f);
+    EXPECT_GT(referenceU(at, specularity, anisotropy, off), 0.01f);
 }
 
 TEST(Anchor, DampedStepsConvergeOnRandomSurfaces) {

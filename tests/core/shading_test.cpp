@@ -233,14 +233,14 @@ TEST(Primitive, ZeroAnisotropyLeavesTheHalfVectorUnchanged) {
 }
 
 // I of a mirror-centred highlight when the light turns by `deg` toward `axis`.
-float highlightAfterTurn(float lambda, Vec3f axis, float deg, float alpha = 1) {
+float highlightAfterTurn(float anisotropy, Vec3f axis, float deg, float specularity = 1) {
     const Vec3f n{0, 0, 1};
     const Vec3f v{0, 0, 1};
     const float a = deg * static_cast<float>(kPi / 180);
     const Vec3f l = shading::normalize(std::cos(a) * n + std::sin(a) * axis);
     Layer L = viewLayer({l.x, l.y, l.z});
-    L.specularity = alpha;
-    L.anisotropy = lambda;
+    L.specularity = specularity;
+    L.anisotropy = anisotropy;
     L.cutoff = 40;
     L.falloff = 20;
     const auto F = frameOf({L});
@@ -262,9 +262,9 @@ TEST(Primitive, NegativeAnisotropyElongatesAlongT) {
 
 TEST(Primitive, AnisotropyLeavesDiffusePrimitivesUntouched) {
     const Vec3f t{1, 0, 0}, b{0, 1, 0};
-    for (float lambda : {-0.9f, -0.3f, 0.4f, 0.9f}) {
-        EXPECT_EQ(highlightAfterTurn(lambda, b, 30, 0), highlightAfterTurn(0, b, 30, 0));
-        EXPECT_EQ(highlightAfterTurn(lambda, t, 30, 0), highlightAfterTurn(0, t, 30, 0));
+    for (float anisotropy : {-0.9f, -0.3f, 0.4f, 0.9f}) {
+        EXPECT_EQ(highlightAfterTurn(anisotropy, b, 30, 0), highlightAfterTurn(0, b, 30, 0));
+        EXPECT_EQ(highlightAfterTurn(anisotropy, t, 30, 0), highlightAfterTurn(0, t, 30, 0));
     }
 }
 

@@ -30,7 +30,7 @@ FrameUniforms throughLanes(const FrameUniforms& frame) {
     out.keys.clear();
     for (LayerUniforms& L : out.layers) {
         const std::pair<CurveTarget, float> fields[] = {
-            {CurveTarget::Specularity, L.alpha},
+            {CurveTarget::Specularity, L.specularity},
             {CurveTarget::Extent, L.extent},
             {CurveTarget::Anisotropy, L.anisotropy},
             {CurveTarget::Enhancement, L.enhancement},

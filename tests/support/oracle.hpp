@@ -128,8 +128,8 @@ inline Ramp rampAt(const RampParam& r, const Drivers& px, bool linear) {
 
 // u and I of one primitive (SPEC §2), v and t as given (t any direction).
 inline Sample primitive(const Layer& L, D3 n, D3 v, D3 t, double kappa, D3 l, const Drivers& px = {}) {
-    const double alpha = value(L.specularity, px);
-    const double lambda = value(L.anisotropy, px);
+    const double specularity = value(L.specularity, px);
+    const double anisotropy = value(L.anisotropy, px);
     n = norm(n);
     // §1 tangent
     if (len(t) > 0) {
@@ -147,12 +147,13 @@ inline Sample primitive(const Layer& L, D3 n, D3 v, D3 t, double kappa, D3 l, co
     if (len(lv) >= 1e-6) {
         const D3 h = norm(lv);
         const double eta = 0.5 + 0.5 * dot(l, v);
-        const double S = lambda >= 0 ? eta / (1 - lambda) + (1 - eta) : 1 / (eta / (1 + lambda) + (1 - eta));
+        const double S =
+            anisotropy >= 0 ? eta / (1 - anisotropy) + (1 - eta) : 1 / (eta / (1 + anisotropy) + (1 - eta));
         const D3 hp = norm(add(add(mul(S * dot(h, t), t), mul(dot(h, b) / S, b)), mul(dot(h, n), n)));
         vp = reflect(mul(-1, l), hp);
     }
     const D3 r = reflect(mul(-1, vp), n);
-    const D3 dd = add(mul(1 - alpha, n), mul(alpha, r));
+    const D3 dd = add(mul(1 - specularity, n), mul(specularity, r));
     const D3 d = len(dd) < 1e-6 ? n : norm(dd);
     const double tk =
         rad(value(L.extent, px)) + rad(value(L.enhancement, px)) * std::tanh(kappa * value(L.transition, px));

@@ -12,7 +12,7 @@
 //
 //     FrameContext ctx = ...;                         // the frame's camera and matrices
 //     const AnchorSurface at = anchorSurfaceAt(P, N, T, ctx.orthographic);
-//     const AnchorSolution s = solveAnchorLight(at, alpha, lambda);   // view space
+//     const AnchorSolution s = solveAnchorLight(at, specularity, anisotropy);   // view space
 //     setLightDirection(layer.light, viewDirectionToLightSpace(s.light, layer.light.space, ctx));
 //     layer.light.anchor = LightAnchor{viewPointToObject(P, ctx), viewNormalToObject(N, ctx)};
 //

@@ -31,7 +31,7 @@ static_assert(sizeof(RampStopUniform) == 32);
 struct LayerUniforms {
     float light[4];       // l (xyz), w unused
     float lightColor[4];  // rgb in blend space, w unused
-    float alpha;          // α, specularity
+    float specularity;    // α
     float extent;         // τ, radians
     float cutoff;         // c, radians
     float gamma;          // γ of the intensity profile; 0 = hard step at c

@@ -112,24 +112,24 @@ inline Surface makeSurface(Vec3f n, Vec3f v, Vec3f t, float kappa) {
 // The centre direction d of SPEC §2 (normal-centred for α = 0, mirror-centred for α = 1),
 // with anisotropy acting through the mirror direction.
 inline Vec3f centreDirection(const LayerUniforms& L, const Surface& s, Vec3f l) {
-    const float alpha = L.alpha;
-    if (alpha <= 0.0f) {
+    const float specularity = L.specularity;
+    if (specularity <= 0.0f) {
         return s.n;  // d = normalize(n) exactly
     }
     Vec3f vp = s.v;  // v'
-    const float lambda = L.anisotropy;
+    const float anisotropy = L.anisotropy;
     const Vec3f lv = l + s.v;
     const float lvLen = length(lv);
-    if (lambda != 0.0f && lvLen >= 1e-6f) {  // λ = 0 leaves h, hence v' = v, unchanged
+    if (anisotropy != 0.0f && lvLen >= 1e-6f) {  // λ = 0 leaves h, hence v' = v, unchanged
         const Vec3f h = (1.0f / lvLen) * lv;
         const float eta = 0.5f + 0.5f * dot(l, s.v);
-        const float S =
-            lambda >= 0.0f ? eta / (1.0f - lambda) + (1.0f - eta) : 1.0f / (eta / (1.0f + lambda) + (1.0f - eta));
+        const float S = anisotropy >= 0.0f ? eta / (1.0f - anisotropy) + (1.0f - eta)
+                                           : 1.0f / (eta / (1.0f + anisotropy) + (1.0f - eta));
         const Vec3f hp = normalize((S * dot(h, s.t)) * s.t + ((1.0f / S) * dot(h, s.b)) * s.b + dot(h, s.n) * s.n);
         vp = reflect(-l, hp);
     }
     const Vec3f r = reflect(-vp, s.n);
-    const Vec3f dd = (1.0f - alpha) * s.n + alpha * r;
+    const Vec3f dd = (1.0f - specularity) * s.n + specularity * r;
     const float ddLen = length(dd);
     return ddLen < 1e-6f ? s.n : (1.0f / ddLen) * dd;
 }
@@ -316,7 +316,7 @@ inline const LayerUniforms& layerAtPixel(const FrameUniforms& F, const LayerUnif
         }
         const float y = curveValue(keys, c.keyCount, c.interpolation, x);
         switch (static_cast<CurveTarget>(c.target)) {
-            case CurveTarget::Specularity: P.alpha = y; break;
+            case CurveTarget::Specularity: P.specularity = y; break;
             case CurveTarget::Extent: P.extent = y; break;
             case CurveTarget::Cutoff:
                 P.cutoff = y;
