@@ -24,7 +24,7 @@
 namespace primshade {
 namespace {
 
-TEST(image::ImageFormat, ExtensionsInAnyCase) {
+TEST(ImageFormat, ExtensionsInAnyCase) {
     EXPECT_EQ(image::imageFormatFor("a.png"), image::ImageFormat::Png);
     EXPECT_EQ(image::imageFormatFor("dir.x/A.JPG"), image::ImageFormat::Jpeg);
     EXPECT_EQ(image::imageFormatFor("a.jpeg"), image::ImageFormat::Jpeg);
@@ -37,7 +37,7 @@ TEST(image::ImageFormat, ExtensionsInAnyCase) {
     EXPECT_EQ(toLower("Out.PNG"), "out.png");
 }
 
-TEST(image::ImageFormat, NamesThatAreNoImageSayWhy) {
+TEST(ImageFormat, NamesThatAreNoImageSayWhy) {
     test::TempDir dir;
     EXPECT_EQ(image::notAnImageFileMessage("a.tif"),
               "a.tif: unknown image extension \".tif\" (use .png, .jpg, .exr or .pfm)");
@@ -55,7 +55,7 @@ TEST(image::ImageFormat, NamesThatAreNoImageSayWhy) {
     EXPECT_EQ(image::formatFor("x.jpg"), image::ImageFormat::Jpeg);
 }
 
-TEST(image::ImageFormat, WhatEachFormatStores) {
+TEST(ImageFormat, WhatEachFormatStores) {
     EXPECT_TRUE(image::storesDisplayValues(image::ImageFormat::Png));
     EXPECT_TRUE(image::storesDisplayValues(image::ImageFormat::Jpeg));
     EXPECT_FALSE(image::storesDisplayValues(image::ImageFormat::Exr));
@@ -81,7 +81,7 @@ TEST(image::ImageFormat, WhatEachFormatStores) {
     EXPECT_NE(image::noAlphaWarning("v.mp4").find("videos have no alpha channel"), std::string::npos);
 }
 
-TEST(image::ImageFormat, AovNames) {
+TEST(ImageFormat, AovNames) {
     EXPECT_EQ(image::aovChannelName(3, image::AovPlane::U), "layer3.u");
     EXPECT_EQ(image::aovChannelName(0, image::AovPlane::Intensity), "layer0.I");
     EXPECT_EQ(image::aovPfmFileName(12, image::AovPlane::Intensity), "layer12.I.pfm");
@@ -123,7 +123,7 @@ Rgb8 decode(const std::filesystem::path& file) {
     return out;
 }
 
-TEST(image::ImageFormat, JpegWholeAndByRowsAreTheSameFile) {
+TEST(ImageFormat, JpegWholeAndByRowsAreTheSameFile) {
     test::TempDir dir;
     const image::ImageF image = gradient(64, 40, 3);
     image::writeImage(dir.path() / "whole.jpg", image, image::ImageFormat::Jpeg);
@@ -147,7 +147,7 @@ TEST(image::ImageFormat, JpegWholeAndByRowsAreTheSameFile) {
     EXPECT_LT(std::filesystem::file_size(dir.path() / "low.jpg"), std::filesystem::file_size(dir.path() / "whole.jpg"));
 }
 
-TEST(image::ImageFormat, JpegCompositesAlphaOverBlackAndRefusesBadInput) {
+TEST(ImageFormat, JpegCompositesAlphaOverBlackAndRefusesBadInput) {
     test::TempDir dir;
     image::ImageF rgba = gradient(16, 16, 4);
     for (int y = 0; y < 16; ++y) {
@@ -179,7 +179,7 @@ TEST(image::ImageFormat, JpegCompositesAlphaOverBlackAndRefusesBadInput) {
 }
 
 // PFM through writeImage drops an RGBA image's alpha (it holds RGB).
-TEST(image::ImageFormat, PfmDropsAlpha) {
+TEST(ImageFormat, PfmDropsAlpha) {
     test::TempDir dir;
     const image::ImageF rgba = gradient(5, 3, 4);
     image::writeImage(dir.path() / "a.pfm", rgba, image::ImageFormat::Pfm);
@@ -191,7 +191,7 @@ TEST(image::ImageFormat, PfmDropsAlpha) {
 }
 
 // openExrRows with names: one FLOAT channel per name (a multilayer file), values exact.
-TEST(image::ImageFormat, ExrWithNamedChannels) {
+TEST(ImageFormat, ExrWithNamedChannels) {
     test::TempDir dir;
     image::ImageF band(6, 4, 2);
     for (std::size_t i = 0; i < band.data.size(); ++i) {

@@ -48,7 +48,7 @@ void writeInBands(image::RowWriter& writer, const image::ImageF& image, const st
     writer.finish();
 }
 
-TEST(image::RowWriter, FilesAreTheWholeImageWritersFiles) {
+TEST(RowWriter, FilesAreTheWholeImageWritersFiles) {
     const test::TempDir dir;
     const std::vector<int> bands{1, 6, 2, 10, 4};  // 23 rows
     for (const int channels : {1, 3, 4}) {
@@ -74,7 +74,7 @@ TEST(image::RowWriter, FilesAreTheWholeImageWritersFiles) {
     }
 }
 
-TEST(image::RowWriter, GBufferFileIsTheWholeWritersFile) {
+TEST(RowWriter, GBufferFileIsTheWholeWritersFile) {
     const test::TempDir dir;
     image::GBuffer g;
     g.width = 9;
@@ -121,7 +121,7 @@ TEST(image::RowWriter, GBufferFileIsTheWholeWritersFile) {
     EXPECT_EQ(back.depthRange, g.depthRange);
 }
 
-TEST(image::RowWriter, RowsThatDoNotFitAreErrors) {
+TEST(RowWriter, RowsThatDoNotFitAreErrors) {
     const test::TempDir dir;
     const image::ImageF image = pattern(8, 4, 3);
     for (const char* name : {"x.png", "x.exr", "x.pfm"}) {

@@ -39,7 +39,7 @@ std::string writeObj(const geometry::Mesh& mesh, const std::string& name, double
 
 double mean(const std::vector<float>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); }
 
-TEST(render::SceneSource, EncloseHoldsBothSpheres) {
+TEST(SceneSource, EncloseHoldsBothSpheres) {
     const BoundingSphere a{{0, 0, 0}, 1}, b{{3, 0, 0}, 1}, inside{{0.2, 0, 0}, 0.5};
     const BoundingSphere s = enclose(a, b);
     EXPECT_NEAR(s.radius, 2.5, 1e-12);
@@ -49,7 +49,7 @@ TEST(render::SceneSource, EncloseHoldsBothSpheres) {
     EXPECT_EQ(enclose(inside, a).radius, a.radius);
 }
 
-TEST(render::SceneSource, ParsesTheUpAxisAsTheCliDoes) {
+TEST(SceneSource, ParsesTheUpAxisAsTheCliDoes) {
     EXPECT_EQ(render::parseSceneUp("auto"), render::SceneUp::Auto);
     EXPECT_EQ(render::parseSceneUp("y"), render::SceneUp::Y);
     EXPECT_EQ(render::parseSceneUp("z"), render::SceneUp::Z);
@@ -61,7 +61,7 @@ TEST(render::SceneSource, ParsesTheUpAxisAsTheCliDoes) {
     }
 }
 
-TEST(render::SceneSource, WithoutFilesIsTheBuiltInScene) {
+TEST(SceneSource, WithoutFilesIsTheBuiltInScene) {
     const render::SceneSource source;
     const geometry::Mesh scene = geometry::makeDefaultScene();
     EXPECT_EQ(source.meshAt(0).positions, scene.positions);
@@ -74,7 +74,7 @@ TEST(render::SceneSource, WithoutFilesIsTheBuiltInScene) {
 }
 
 // SPEC §5: κ is normalised by the radius of the whole scene, not of each file.
-TEST(render::SceneSource, TwoFilesNormaliseCurvatureOverTheWholeScene) {
+TEST(SceneSource, TwoFilesNormaliseCurvatureOverTheWholeScene) {
     const geometry::Mesh sphere = geometry::makeSphere(1.0, 48, 24);
     const std::string a = writeObj(sphere, "scene_a.obj"), b = writeObj(sphere, "scene_b.obj", 3.0);
     const geometry::Mesh one = render::SceneSource({a}).meshAt(0);
@@ -98,7 +98,7 @@ TEST(render::SceneSource, TwoFilesNormaliseCurvatureOverTheWholeScene) {
 }
 
 // --up auto: each file's own axis; later files turned to the first's.
-TEST(render::SceneSource, AutoTurnsEachFileToTheFirstFilesUpAxis) {
+TEST(SceneSource, AutoTurnsEachFileToTheFirstFilesUpAxis) {
     const std::string blend = kModels + "/BLEND/Suzanne_248.blend";
     if (!fs::exists(blend)) {
         GTEST_SKIP() << "assimp-testmodels is not installed";
@@ -127,7 +127,7 @@ TEST(render::SceneSource, AutoTurnsEachFileToTheFirstFilesUpAxis) {
 }
 
 // A skinned FBX: posed at the time asked, framed over every pose.
-TEST(render::SceneSource, PosesTheFilesAnimationAtTheTime) {
+TEST(SceneSource, PosesTheFilesAnimationAtTheTime) {
     const std::string file = kModels + "/FBX/huesitos.fbx";
     if (!fs::exists(file)) {
         GTEST_SKIP() << "assimp-testmodels is not installed";

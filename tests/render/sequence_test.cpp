@@ -13,7 +13,7 @@
 namespace primshade {
 namespace {
 
-TEST(render::FrameRange, ParsesRangesAndSingleFrames) {
+TEST(FrameRange, ParsesRangesAndSingleFrames) {
     const render::FrameRange r = render::parseFrameRange("3:47");
     EXPECT_EQ(r.first, 3);
     EXPECT_EQ(r.last, 47);
@@ -25,7 +25,7 @@ TEST(render::FrameRange, ParsesRangesAndSingleFrames) {
     }
 }
 
-TEST(render::FramePattern, EveryRunOfHashesIsTheZeroPaddedNumber) {
+TEST(FramePattern, EveryRunOfHashesIsTheZeroPaddedNumber) {
     EXPECT_EQ(render::FramePattern("out/f_####.png").name(7), std::filesystem::path("out/f_0007.png"));
     EXPECT_EQ(render::FramePattern("f#.exr").name(123), std::filesystem::path("f123.exr"));
     EXPECT_EQ(render::FramePattern("a##_b###.png").name(5), std::filesystem::path("a05_b005.png"));
@@ -48,7 +48,7 @@ TEST(Sequence, FrameTimesAndMotions) {
     EXPECT_DOUBLE_EQ(render::lightOrbitDegrees(1, 0), 0);
 }
 
-TEST(render::SequenceWriter, RunsJobsInOrderOnOneThreadAndPassesErrorsOn) {
+TEST(SequenceWriter, RunsJobsInOrderOnOneThreadAndPassesErrorsOn) {
     std::vector<int> order;
     std::vector<std::thread::id> threads;
     std::future<double> last;

@@ -74,7 +74,7 @@ TEST(DisplayBytes, LinearBytesAreTheCountOfSrgbStepsBelow) {
     }
 }
 
-TEST(render::ViewRenderer, PixelsAreTheRendersPixels) {
+TEST(ViewRenderer, PixelsAreTheRendersPixels) {
     // The view on the default scene, shaded by the C++ engine, against SceneRenderer::render
     // with the same settings and style: the same colour floats, and display bytes equal
     // to the PNG `render` writes (rows bottom first, as GL's texture).
