@@ -104,6 +104,17 @@ struct PresetsArgs {
     std::string show;  // --show NAME: print the preset's style file
 };
 
+// `primshade export gltf`: the prepared scene as a GLB with κ and tangents (export_gltf_cmd.cpp).
+struct ExportGltfArgs {
+    std::vector<std::string> meshes;
+    std::string output;
+    SceneUp up = SceneUp::Auto;         // --up auto|y|z, as render's
+    std::optional<double> creaseAngle;  // --crease-angle DEG, as render's
+    bool flat = false;                  // --flat, as render's
+    double time = 0;                    // --time: the pose of animated files
+    bool quiet = false;
+};
+
 struct PlotArgs {
     std::string style;
     std::string output;

@@ -1,5 +1,5 @@
 // The CLI's commands, one file each (shade_cmd.cpp, render_cmd.cpp, plot_cmd.cpp,
-// presets_cmd.cpp; sequences: sequence_cmd.hpp). Each returns the exit code or throws
+// presets_cmd.cpp, export_gltf_cmd.cpp; sequences: sequence_cmd.hpp). Each returns the exit code or throws
 // (Error: 1, UsageError: 2).
 #pragma once
 
@@ -12,5 +12,6 @@ int runRender(const RenderArgs& args);
 int runValidate(const ValidateArgs& args);
 int runPresets(const PresetsArgs& args);
 int runPlot(const PlotArgs& args);
+int runExportGltf(const ExportGltfArgs& args);
 
 }  // namespace primshade::cli

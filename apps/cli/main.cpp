@@ -189,6 +189,27 @@ int main(int argc, char** argv) {
     plotCmd->add_option("--time", plotArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
     plotCmd->add_flag("-q,--quiet", plotArgs.quiet, "Print nothing on success");
 
+    // `export`: a look or a scene for hosts without primshade (export gltf: export_gltf_cmd.cpp).
+    CLI::App* exportCmd = app.add_subcommand("export", "Export for other hosts: gltf (the scene with κ and tangents)");
+    exportCmd->require_subcommand(1);
+    primshade::cli::ExportGltfArgs gltfArgs;
+    std::string gltfUp;
+    CLI::App* gltfCmd = exportCmd->add_subcommand(
+        "gltf",
+        "Write the prepared scene as binary glTF (.glb) with κ and tangents per vertex (the web viewer's input)");
+    gltfCmd->add_option("meshes", gltfArgs.meshes, "Mesh files, as render takes them")->required();
+    gltfCmd->add_option("-o,--output", gltfArgs.output, "Output file (.glb)")->required();
+    gltfCmd->add_option("--up", gltfUp, "The files' up axis: auto, y or z (as render's --up)")
+        ->default_val("auto")
+        ->check(CLI::IsMember({"auto", "y", "z"}));
+    auto* gltfCrease = gltfCmd
+                           ->add_option("--crease-angle", gltfArgs.creaseAngle,
+                                        "Recompute every normal with hard edges above DEG degrees (as render's)")
+                           ->check(CLI::Range(0.0, 180.0));
+    gltfCmd->add_flag("--flat", gltfArgs.flat, "Every face its own normal (as render's --flat)")->excludes(gltfCrease);
+    gltfCmd->add_option("--time", gltfArgs.time, "Time in seconds: the pose of animated files")->default_val(0.0);
+    gltfCmd->add_flag("-q,--quiet", gltfArgs.quiet, "Print nothing on success");
+
     // "primshade help [COMMAND]" is "primshade [COMMAND] --help".
     std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "help") {
@@ -237,6 +258,10 @@ int main(int argc, char** argv) {
         }
         if (*presetsCmd) {
             return primshade::cli::runPresets(presetsArgs);
+        }
+        if (*gltfCmd) {
+            gltfArgs.up = primshade::parseSceneUp(gltfUp, "--up");  // CLI11 checked the value
+            return cli::runExportGltf(gltfArgs);
         }
         if (*plotCmd) {
             plotArgs.size = cli::parseSize(plotSize);

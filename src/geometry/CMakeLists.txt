@@ -13,6 +13,7 @@ add_library(primshade_geometry
   shapes.cpp
   animation.cpp
   scene_import.cpp
+  gltf_write.cpp
 )
 add_library(primshade::geometry ALIAS primshade_geometry)
 set_target_properties(primshade_geometry PROPERTIES EXPORT_NAME geometry OUTPUT_NAME primshade_geometry
