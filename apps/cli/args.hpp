@@ -113,4 +113,15 @@ struct PlotArgs {
     bool quiet = false;
 };
 
+// `export glsl STYLE -o look.glsl [--es] [--uniforms] [--json PATH] [--no-smooth]`.
+struct ExportGlslArgs {
+    std::string style;
+    std::string output;     // .glsl or .frag
+    std::string json;       // --uniforms: the JSON's path (default: output with .json)
+    bool es = false;        // GLSL ES 3.00
+    bool uniforms = false;  // the generic program and its JSON
+    bool noSmooth = false;
+    bool quiet = false;
+};
+
 }  // namespace primshade::cli

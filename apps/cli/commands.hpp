@@ -12,5 +12,6 @@ int runRender(const RenderArgs& args);
 int runValidate(const ValidateArgs& args);
 int runPresets(const PresetsArgs& args);
 int runPlot(const PlotArgs& args);
+int runExportGlsl(const ExportGlslArgs& args);  // export_cmd.cpp
 
 }  // namespace primshade::cli

@@ -189,6 +189,26 @@ int main(int argc, char** argv) {
     plotCmd->add_option("--time", plotArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
     plotCmd->add_flag("-q,--quiet", plotArgs.quiet, "Print nothing on success");
 
+    primshade::cli::ExportGlslArgs exportGlslArgs;
+    CLI::App* exportCmd = app.add_subcommand("export", "Export a look for other programs (export glsl)");
+    exportCmd->allow_extras();  // an unknown format is named below, after the formats' subcommands
+    CLI::App* exportGlslCmd = exportCmd->add_subcommand(
+        "glsl", "The style as fragment-shader code: vec4 primshade_shade(position, normal, tangent, curvature, time)");
+    exportGlslCmd->add_option("style", exportGlslArgs.style, "Style file (.json) or builtin:<preset>")->required();
+    exportGlslCmd->add_option("-o,--output", exportGlslArgs.output, "Output GLSL (.glsl or .frag), no #version")
+        ->required();
+    exportGlslCmd->add_flag("--es", exportGlslArgs.es, "GLSL ES 3.00 (WebGL2) instead of GLSL 4.50 core");
+    auto* exportUniforms = exportGlslCmd->add_flag(
+        "--uniforms", exportGlslArgs.uniforms,
+        "The generic program: the frame's layers, stops and curves in uniform blocks the host fills, described by a "
+        "JSON file beside the output (default: the style's constants inlined)");
+    exportGlslCmd
+        ->add_option("--json", exportGlslArgs.json,
+                     "With --uniforms: the JSON's path (default: the output's name, .json)")
+        ->needs(exportUniforms);
+    exportGlslCmd->add_flag("--no-smooth", exportGlslArgs.noSmooth, "Without the edge smoothing of hard steps");
+    exportGlslCmd->add_flag("-q,--quiet", exportGlslArgs.quiet, "Print nothing on success");
+
     // "primshade help [COMMAND]" is "primshade [COMMAND] --help".
     std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "help") {
@@ -237,6 +257,14 @@ int main(int argc, char** argv) {
         }
         if (*presetsCmd) {
             return primshade::cli::runPresets(presetsArgs);
+        }
+        if (*exportGlslCmd) {
+            return primshade::cli::runExportGlsl(exportGlslArgs);
+        }
+        if (*exportCmd) {
+            const std::vector<std::string> rest = exportCmd->remaining();
+            throw cli::UsageError(rest.empty() ? "export: which format? (export glsl)"
+                                               : "export " + rest.front() + ": unknown format (export glsl)");
         }
         if (*plotCmd) {
             plotArgs.size = cli::parseSize(plotSize);

@@ -67,6 +67,17 @@ void toBlendSpace(Ramp& ramp, BlendSpace space) {
 
 double lerp(double a, double b, double t) { return a + (b - a) * t; }
 
+PixelDriver pixelDriver(Driver d) {
+    switch (d) {
+        case Driver::Depth: return PixelDriver::Depth;
+        case Driver::Facing: return PixelDriver::Facing;
+        case Driver::Time: return PixelDriver::Time;
+        case Driver::LightFacing: return PixelDriver::LightFacing;
+        case Driver::Distance: return PixelDriver::Distance;
+    }
+    return PixelDriver::Facing;
+}
+
 }  // namespace
 
 double intensityExponent(double falloffRad, double cutoffRad) {
@@ -252,6 +263,9 @@ FrameUniforms resolveFrame(const Style& style, const FrameContext& ctx) {
     frame.curvatureSource = static_cast<std::int32_t>(style.curvature.source);
     frame.curvatureScale = static_cast<float>(style.curvature.scale);
 
+    // Drivers kept as curves: the per-pixel ones, and with frameDriversAsCurves every one.
+    const auto asCurve = [&](Driver d) { return isPerPixel(d) || ctx.frameDriversAsCurves; };
+
     // SPEC §6 depth range, checked where some enabled layer is depth-driven.
     const std::optional<std::array<double, 2>> range = depthRangeFor(style, ctx);
     for (std::size_t i = 0; i < style.layers.size(); ++i) {
@@ -298,13 +312,12 @@ FrameUniforms resolveFrame(const Style& style, const FrameContext& ctx) {
         // uniform field is then replaced per pixel) and its curve in frame.curves.
         const auto param = [&](const Param& p, const char* key, CurveTarget target, double scale) {
             const Curve* c = p.curve();
-            if (c == nullptr || !isPerPixel(c->driver)) {
+            if (c == nullptr || !asCurve(c->driver)) {
                 return evaluateParam(p, ctx, lightFacing, where + "." + key) * scale;
             }
             CurveUniform cu{};
             cu.target = static_cast<std::int32_t>(target);
-            cu.driver =
-                static_cast<std::int32_t>(c->driver == Driver::Depth ? PixelDriver::Depth : PixelDriver::Facing);
+            cu.driver = static_cast<std::int32_t>(pixelDriver(c->driver));
             cu.interpolation = static_cast<std::int32_t>(c->interpolation);
             cu.keyOffset = static_cast<std::int32_t>(frame.keys.size());
             cu.keyCount = static_cast<std::int32_t>(c->keys.size());
@@ -352,12 +365,11 @@ FrameUniforms resolveFrame(const Style& style, const FrameContext& ctx) {
             for (RampKey& key : inSpace.keys) {
                 toBlendSpace(key.ramp, space);
             }
-            if (isPerPixel(keyed->driver)) {
+            if (asCurve(keyed->driver)) {
                 ramp = inSpace.keys.front().ramp;
                 CurveUniform cu{};
                 cu.target = static_cast<std::int32_t>(CurveTarget::Ramp);
-                cu.driver = static_cast<std::int32_t>(keyed->driver == Driver::Depth ? PixelDriver::Depth
-                                                                                     : PixelDriver::Facing);
+                cu.driver = static_cast<std::int32_t>(pixelDriver(keyed->driver));
                 cu.interpolation = static_cast<std::int32_t>(keyed->interpolation);
                 cu.keyOffset = static_cast<std::int32_t>(frame.keys.size());
                 cu.keyCount = static_cast<std::int32_t>(inSpace.keys.size());

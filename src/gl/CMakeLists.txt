@@ -12,6 +12,7 @@ set(PRIMSHADE_SHADERS
   display.frag.glsl
   coverage.frag.glsl
   coverage_fill.frag.glsl
+  export.glsl
 )
 set(PRIMSHADE_SHADER_INCLUDES packing.glsl shading.glsl)
 set(PRIMSHADE_EXPANDED_SHADER_DIR ${CMAKE_CURRENT_BINARY_DIR}/shaders CACHE INTERNAL
@@ -38,12 +39,15 @@ add_library(primshade_gl
   renderer.cpp
   window.cpp
   overlay.cpp
+  export.cpp
+  export_json.cpp
+  export_text.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders_embedded.cpp
 )
 add_library(primshade::gl ALIAS primshade_gl)
 set_target_properties(primshade_gl PROPERTIES EXPORT_NAME gl OUTPUT_NAME primshade_gl POSITION_INDEPENDENT_CODE ON)
 target_include_directories(primshade_gl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(primshade_gl PUBLIC primshade_core primshade_image PRIVATE PkgConfig::EPOXY OpenGL::EGL TBB::tbb)
+target_link_libraries(primshade_gl PUBLIC primshade_core primshade_image PRIVATE PkgConfig::EPOXY OpenGL::EGL TBB::tbb nlohmann_json::nlohmann_json)
 primshade_warnings(primshade_gl)
 install(TARGETS primshade_gl EXPORT primshadeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

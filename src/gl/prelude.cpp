@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "primshade/core/frame.hpp"
 #include "primshade/core/layer_schema.hpp"
@@ -23,56 +24,60 @@ using T = GlslField::Type;
 // per-pixel scratch (a driven ramp at one pixel: the next key ramp's first stop and the
 // weight toward it, layerAtPixel in shading.glsl); the uniforms hold 0 there.
 constexpr std::array kLayerFields{
-    GlslField{T::Vec4, "light", offsetof(LayerUniforms, light)},
-    GlslField{T::Vec4, "lightColor", offsetof(LayerUniforms, lightColor)},
-    GlslField{T::Float, "alpha", offsetof(LayerUniforms, alpha)},
-    GlslField{T::Float, "extent", offsetof(LayerUniforms, extent)},
-    GlslField{T::Float, "cutoff", offsetof(LayerUniforms, cutoff)},
-    GlslField{T::Float, "gamma", offsetof(LayerUniforms, gamma)},
-    GlslField{T::Float, "anisotropy", offsetof(LayerUniforms, anisotropy)},
-    GlslField{T::Float, "enhancement", offsetof(LayerUniforms, enhancement)},
-    GlslField{T::Float, "transition", offsetof(LayerUniforms, transition)},
-    GlslField{T::Float, "opacity", offsetof(LayerUniforms, opacity)},
-    GlslField{T::Float, "sinHalfCutoff", offsetof(LayerUniforms, sinHalfCutoff)},
-    GlslField{T::Float, "rampOffset", offsetof(LayerUniforms, rampOffset)},
-    GlslField{T::Float, "rampSlope", offsetof(LayerUniforms, rampSlope)},
-    GlslField{T::Float, "rampScale", offsetof(LayerUniforms, rampScale)},
-    GlslField{T::Int, "blend", offsetof(LayerUniforms, blend)},
-    GlslField{T::Int, "stopOffset", offsetof(LayerUniforms, stopOffset)},
-    GlslField{T::Int, "stopCount", offsetof(LayerUniforms, stopCount)},
-    GlslField{T::Int, "rampInterpolation", offsetof(LayerUniforms, rampInterpolation)},
-    GlslField{T::Int, "sourceIndex", offsetof(LayerUniforms, sourceIndex)},
-    GlslField{T::Int, "curveOffset", offsetof(LayerUniforms, curveOffset)},
-    GlslField{T::Int, "curveCount", offsetof(LayerUniforms, curveCount)},
-    GlslField{T::Float, "falloff", offsetof(LayerUniforms, falloff)},
-    GlslField{T::Int, "rampDomain", offsetof(LayerUniforms, rampDomain)},
-    GlslField{T::Int, "rampKeyNext", offsetof(LayerUniforms, pad)},
-    GlslField{T::Float, "rampKeyWeight", offsetof(LayerUniforms, pad) + 4},
+    GlslField{T::Vec4, "light", offsetof(LayerUniforms, light), "l: unit vector, view space (xyz; w unused)"},
+    GlslField{T::Vec4, "lightColor", offsetof(LayerUniforms, lightColor),
+              "light colour, rgb in the blend space (w unused)"},
+    GlslField{T::Float, "alpha", offsetof(LayerUniforms, alpha), "α specularity, [0, 1] (style key specularity)"},
+    GlslField{T::Float, "extent", offsetof(LayerUniforms, extent), "τ extent, radians"},
+    GlslField{T::Float, "cutoff", offsetof(LayerUniforms, cutoff), "c cut-off, radians"},
+    GlslField{T::Float, "gamma", offsetof(LayerUniforms, gamma), "γ of SPEC §2 from f and c (0: hard step at c)"},
+    GlslField{T::Float, "anisotropy", offsetof(LayerUniforms, anisotropy), "λ anisotropy, [-0.999, 0.999]"},
+    GlslField{T::Float, "enhancement", offsetof(LayerUniforms, enhancement), "μ enhancement, radians"},
+    GlslField{T::Float, "transition", offsetof(LayerUniforms, transition), "χ transition"},
+    GlslField{T::Float, "opacity", offsetof(LayerUniforms, opacity), "opacity, [0, 1]"},
+    GlslField{T::Float, "sinHalfCutoff", offsetof(LayerUniforms, sinHalfCutoff), "sin(c / 2)"},
+    GlslField{T::Float, "rampOffset", offsetof(LayerUniforms, rampOffset), "ramp offset"},
+    GlslField{T::Float, "rampSlope", offsetof(LayerUniforms, rampSlope), "ramp slope"},
+    GlslField{T::Float, "rampScale", offsetof(LayerUniforms, rampScale),
+              "1 / c (domain cutoff) or 1 / π (domain full)"},
+    GlslField{T::Int, "blend", offsetof(LayerUniforms, blend), "kBlend*"},
+    GlslField{T::Int, "stopOffset", offsetof(LayerUniforms, stopOffset), "first stop of the layer in stops[]"},
+    GlslField{T::Int, "stopCount", offsetof(LayerUniforms, stopCount), "stops per ramp (>= 1)"},
+    GlslField{T::Int, "rampInterpolation", offsetof(LayerUniforms, rampInterpolation), "kInterpolation*"},
+    GlslField{T::Int, "sourceIndex", offsetof(LayerUniforms, sourceIndex),
+              "index of the layer in the style (disabled ones counted)"},
+    GlslField{T::Int, "curveOffset", offsetof(LayerUniforms, curveOffset), "first curve of the layer in curves[]"},
+    GlslField{T::Int, "curveCount", offsetof(LayerUniforms, curveCount), "curves of the layer (0: static)"},
+    GlslField{T::Float, "falloff", offsetof(LayerUniforms, falloff), "f fall-off, radians"},
+    GlslField{T::Int, "rampDomain", offsetof(LayerUniforms, rampDomain), "kRampDomain*"},
+    GlslField{T::Int, "rampKeyNext", offsetof(LayerUniforms, pad), "GLSL scratch: 0"},
+    GlslField{T::Float, "rampKeyWeight", offsetof(LayerUniforms, pad) + 4, "GLSL scratch: 0"},
     GlslField{T::Int, "pad0", offsetof(LayerUniforms, pad) + 8},
 };
 
 constexpr std::array kStopFields{
-    GlslField{T::Vec4, "color", offsetof(RampStopUniform, color)},
-    GlslField{T::Float, "pos", offsetof(RampStopUniform, pos)},
+    GlslField{T::Vec4, "color", offsetof(RampStopUniform, color), "rgb in the blend space, a = the stop alpha"},
+    GlslField{T::Float, "pos", offsetof(RampStopUniform, pos), "[0, 1], non-decreasing"},
     GlslField{T::Float, "pad0", offsetof(RampStopUniform, pad)},
     GlslField{T::Float, "pad1", offsetof(RampStopUniform, pad) + 4},
     GlslField{T::Float, "pad2", offsetof(RampStopUniform, pad) + 8},
 };
 
 constexpr std::array kCurveFields{
-    GlslField{T::Int, "target", offsetof(CurveUniform, target)},
-    GlslField{T::Int, "driver", offsetof(CurveUniform, driver)},
-    GlslField{T::Int, "interpolation", offsetof(CurveUniform, interpolation)},
-    GlslField{T::Int, "keyOffset", offsetof(CurveUniform, keyOffset)},
-    GlslField{T::Int, "keyCount", offsetof(CurveUniform, keyCount)},
+    GlslField{T::Int, "target", offsetof(CurveUniform, target), "kTarget*: the field it replaces"},
+    GlslField{T::Int, "driver", offsetof(CurveUniform, driver), "kDriver*"},
+    GlslField{T::Int, "interpolation", offsetof(CurveUniform, interpolation), "kInterpolation*"},
+    GlslField{T::Int, "keyOffset", offsetof(CurveUniform, keyOffset), "first key in keys[]"},
+    GlslField{T::Int, "keyCount", offsetof(CurveUniform, keyCount), ">= 1, x strictly increasing"},
     GlslField{T::Int, "pad0", offsetof(CurveUniform, pad)},
     GlslField{T::Int, "pad1", offsetof(CurveUniform, pad) + 4},
     GlslField{T::Int, "pad2", offsetof(CurveUniform, pad) + 8},
 };
 
 constexpr std::array kKeyFields{
-    GlslField{T::Float, "x", offsetof(CurveKeyUniform, x)},
-    GlslField{T::Float, "y", offsetof(CurveKeyUniform, y)},
+    GlslField{T::Float, "x", offsetof(CurveKeyUniform, x), "driver value"},
+    GlslField{T::Float, "y", offsetof(CurveKeyUniform, y),
+              "value in the field's unit (radians for angles); kTargetRamp: the key ramp's index"},
     GlslField{T::Float, "pad0", offsetof(CurveKeyUniform, pad)},
     GlslField{T::Float, "pad1", offsetof(CurveKeyUniform, pad) + 4},
 };
@@ -144,15 +149,10 @@ void appendConstant(std::string& out, std::string_view name, std::int64_t value)
     out += ";\n";
 }
 
-template <typename E>
-void appendEnumConstants(std::string& out, std::string_view prefix) {
-    for (const EnumName<E>& e : enumNames<E>()) {
-        appendConstant(out, std::string(prefix) + camelCase(e.name), static_cast<std::int64_t>(e.value));
-    }
-}
+}  // namespace
 
 // A float as a GLSL literal that reads back as the same float (9 significant digits).
-void appendFloat(std::string& out, float f) {
+void appendFloatLiteral(std::string& out, float f) {
     std::array<char, 32> buf{};
     const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), f, std::chars_format::general, 9);
     std::string_view text(buf.data(), ec == std::errc{} ? static_cast<std::size_t>(end - buf.data()) : 0);
@@ -161,8 +161,6 @@ void appendFloat(std::string& out, float f) {
         out += ".0";  // "1" would be an int literal
     }
 }
-
-}  // namespace
 
 const GlslStruct& layerUniformsStruct() {
     static constexpr GlslStruct s{"LayerUniforms", sizeof(LayerUniforms), kLayerFields};
@@ -184,27 +182,48 @@ const GlslStruct& curveKeyStruct() {
     return s;
 }
 
+const std::vector<GlslConstant>& glslConstants() {
+    static const std::vector<GlslConstant> constants = [] {
+        std::vector<GlslConstant> out;
+        const auto add = [&](std::string name, std::int64_t value) { out.push_back({std::move(name), value}); };
+        const auto addEnum = [&]<typename E>(std::string_view prefix, E) {
+            for (const EnumName<E>& e : enumNames<E>()) {
+                add(std::string(prefix) + camelCase(e.name), static_cast<std::int64_t>(e.value));
+            }
+        };
+        for (const LayerParamInfo& p : kLayerParams) {
+            add("kTarget" + camelCase(p.key), static_cast<std::int64_t>(p.target));
+        }
+        add("kTargetRamp", static_cast<std::int64_t>(CurveTarget::Ramp));
+        addEnum("kBlend", BlendMode{});
+        addEnum("kInterpolation", Interpolation{});
+        addEnum("kRampDomain", RampDomain{});
+        addEnum("kBlendSpace", BlendSpace{});
+        add("kDriverDepth", static_cast<std::int64_t>(PixelDriver::Depth));
+        add("kDriverFacing", static_cast<std::int64_t>(PixelDriver::Facing));
+        add("kDriverTime", static_cast<std::int64_t>(PixelDriver::Time));
+        add("kDriverLightFacing", static_cast<std::int64_t>(PixelDriver::LightFacing));
+        add("kDriverDistance", static_cast<std::int64_t>(PixelDriver::Distance));
+        add("kMaxLayers", static_cast<std::int64_t>(limits::kMaxLayers));
+        add("kMaxRampStops", static_cast<std::int64_t>(limits::kMaxRampStops));
+        add("kMaxUniformLayers", static_cast<std::int64_t>(kMaxUniformLayers));
+        add("kMaxUniformStops", static_cast<std::int64_t>(kMaxUniformStops));
+        add("kMaxUniformCurves", static_cast<std::int64_t>(kMaxUniformCurves));
+        add("kMaxUniformKeys", static_cast<std::int64_t>(kMaxUniformKeys));
+        return out;
+    }();
+    return constants;
+}
+
 const std::string& glslPrelude() {
     static const std::string text = [] {
         std::string out = "// ---- begin the prelude generated by src/gl/prelude.cpp (frame.hpp, layer_schema.hpp)\n";
         for (const GlslStruct* s : {&layerUniformsStruct(), &curveStruct(), &curveKeyStruct(), &rampStopStruct()}) {
             appendStructDeclaration(out, *s);
         }
-        for (const LayerParamInfo& p : kLayerParams) {
-            appendConstant(out, "kTarget" + camelCase(p.key), static_cast<std::int64_t>(p.target));
+        for (const GlslConstant& c : glslConstants()) {
+            appendConstant(out, c.name, c.value);
         }
-        appendConstant(out, "kTargetRamp", static_cast<std::int64_t>(CurveTarget::Ramp));
-        appendEnumConstants<BlendMode>(out, "kBlend");
-        appendEnumConstants<Interpolation>(out, "kInterpolation");
-        appendEnumConstants<RampDomain>(out, "kRampDomain");
-        appendConstant(out, "kDriverDepth", static_cast<std::int64_t>(PixelDriver::Depth));
-        appendConstant(out, "kDriverFacing", static_cast<std::int64_t>(PixelDriver::Facing));
-        appendConstant(out, "kMaxLayers", static_cast<std::int64_t>(limits::kMaxLayers));
-        appendConstant(out, "kMaxRampStops", static_cast<std::int64_t>(limits::kMaxRampStops));
-        appendConstant(out, "kMaxUniformLayers", static_cast<std::int64_t>(kMaxUniformLayers));
-        appendConstant(out, "kMaxUniformStops", static_cast<std::int64_t>(kMaxUniformStops));
-        appendConstant(out, "kMaxUniformCurves", static_cast<std::int64_t>(kMaxUniformCurves));
-        appendConstant(out, "kMaxUniformKeys", static_cast<std::int64_t>(kMaxUniformKeys));
         out += "// ---- end the prelude\n";
         return out;
     }();
@@ -226,14 +245,14 @@ void appendConstructor(std::string& out, const GlslStruct& s, const void* object
         } else if (f.type == T::Float) {
             float x = 0;
             std::memcpy(&x, bytes + f.offset, sizeof x);
-            appendFloat(out, x);
+            appendFloatLiteral(out, x);
         } else {
             std::array<float, 4> v{};
             std::memcpy(v.data(), bytes + f.offset, sizeof v);
             out += "vec4(";
             for (std::size_t i = 0; i < 4; ++i) {
                 out += i > 0 ? ", " : "";
-                appendFloat(out, v[i]);
+                appendFloatLiteral(out, v[i]);
             }
             out += ')';
         }

@@ -6,9 +6,11 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace primshade::gl::detail {
 
@@ -22,6 +24,7 @@ struct GlslField {
     Type type;
     const char* name;
     std::size_t offset;
+    const char* meaning = "";  // unit and range, for the JSON of `export glsl --uniforms`
 };
 
 // A uniform struct: its GLSL name, C++ size and members in order (they tile the C++
@@ -38,10 +41,23 @@ const GlslStruct& rampStopStruct();
 const GlslStruct& curveStruct();
 const GlslStruct& curveKeyStruct();
 
+// One `const int` of the prelude: kTarget* (CurveTarget), kBlend* (BlendMode),
+// kInterpolation* (Interpolation), kRampDomain* (RampDomain), kDriver* (PixelDriver) and
+// the kMax* limits, in the prelude's order.
+struct GlslConstant {
+    std::string name;
+    std::int64_t value;
+};
+const std::vector<GlslConstant>& glslConstants();
+
 // The prelude's text: the four structs, then `const int` lines for kTarget* (CurveTarget),
 // kBlend* (BlendMode), kInterpolation* (Interpolation), kDriver* (PixelDriver),
 // kRampDomain* (RampDomain) and the kMax* limits.
 const std::string& glslPrelude();
+
+// A float as a GLSL literal that reads back as the same float (9 significant digits; "1.0",
+// never the int "1").
+void appendFloatLiteral(std::string& out, float f);
 
 // `object`'s bytes (a `s`) as a GLSL constructor: "LayerUniforms(vec4(...), 0.5, ...)", every
 // float with 9 significant digits (so it reads back as the same float).

@@ -158,32 +158,34 @@ ShadingProgram usableProgram(const ProgramCache& cache, ShadingProgram asked, co
     return asked;
 }
 
-std::string specializedDefines(const FrameUniforms& frame, bool smooth) {
+std::string specializedConstants(const FrameUniforms& frame, std::string_view separator) {
     // GLSL arrays cannot be empty: a frame without layers or stops gets one unused zero entry.
-    const std::size_t layerCount = std::max<std::size_t>(frame.layers.size(), 1);
-    const std::size_t stopCount = std::max<std::size_t>(frame.stops.size(), 1);
-    std::string d = "#define PRIMSHADE_SPECIALIZED const int uLayerCount = " + std::to_string(frame.layers.size()) +
-                    "; const LayerUniforms layers[" + std::to_string(layerCount) + "] = LayerUniforms[](";
+    std::string d = "const int uLayerCount = " + std::to_string(frame.layers.size()) + ";";
     // Every array as GLSL constructors of the structs' generated declarations (prelude.hpp).
-    const auto appendArray = [&](const GlslStruct& type, const auto& items, std::size_t count) {
+    const auto appendArray = [&](const GlslStruct& type, const char* name, const auto& items) {
         using Item = typename std::decay_t<decltype(items)>::value_type;
         const Item none{};
+        const std::size_t count = std::max<std::size_t>(items.size(), 1);
+        d += separator;
+        d += "const " + std::string(type.name) + " " + name + "[" + std::to_string(count) + "] = " + type.name + "[](";
         for (std::size_t i = 0; i < count; ++i) {
-            d += i == 0 ? "" : ", ";
+            d += i == 0 ? "" : ",";
+            d += separator;
+            d += separator.empty() || separator == " " ? "" : "    ";
             appendConstructor(d, type, i < items.size() ? &items[i] : &none);
         }
+        d += ");";
     };
-    appendArray(layerUniformsStruct(), frame.layers, layerCount);
-    d += "); const RampStopUniform stops[" + std::to_string(stopCount) + "] = RampStopUniform[](";
-    appendArray(rampStopStruct(), frame.stops, stopCount);
+    appendArray(layerUniformsStruct(), "layers", frame.layers);
+    appendArray(rampStopStruct(), "stops", frame.stops);
     // Per-pixel curves and their keys (SPEC §6).
-    const std::size_t curveCount = std::max<std::size_t>(frame.curves.size(), 1);
-    d += "); const CurveUniform curves[" + std::to_string(curveCount) + "] = CurveUniform[](";
-    appendArray(curveStruct(), frame.curves, curveCount);
-    const std::size_t keyCount = std::max<std::size_t>(frame.keys.size(), 1);
-    d += "); const CurveKeyUniform keys[" + std::to_string(keyCount) + "] = CurveKeyUniform[](";
-    appendArray(curveKeyStruct(), frame.keys, keyCount);
-    d += ");\n#define PRIMSHADE_LAYERS";
+    appendArray(curveStruct(), "curves", frame.curves);
+    appendArray(curveKeyStruct(), "keys", frame.keys);
+    return d;
+}
+
+std::string specializedDefines(const FrameUniforms& frame, bool smooth) {
+    std::string d = "#define PRIMSHADE_SPECIALIZED " + specializedConstants(frame, " ") + "\n#define PRIMSHADE_LAYERS";
     for (std::size_t i = 0; i < frame.layers.size(); ++i) {
         d += " PRIMSHADE_LAYER(" + std::to_string(i) + ")";
     }

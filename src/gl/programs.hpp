@@ -84,6 +84,12 @@ ShadingProgram usableProgram(const ProgramCache& cache, ShadingProgram asked, co
 // back as the same float) and PRIMSHADE_LAYERS, plus PRIMSHADE_SMOOTH when `smooth`.
 std::string specializedDefines(const FrameUniforms& frame, bool smooth);
 
+// The declarations that PRIMSHADE_SPECIALIZED stands for: `const int uLayerCount` and the
+// const arrays layers[], stops[], curves[] and keys[] (one zero entry where empty), each
+// declaration and element preceded by `separator` (" " inside a #define line; "\n" for
+// readable text, elements then indented).
+std::string specializedConstants(const FrameUniforms& frame, std::string_view separator);
+
 // The embedded source of `name` with `defines` ("#define X 1\n" lines) inserted after
 // its #version line. Throws Error for an unknown name.
 std::string shaderText(std::string_view name, std::string_view defines = {});

@@ -63,7 +63,9 @@ struct Surface {
     vec3 t;
     vec3 b;
     float kappa;
-    float depth;  // SPEC §6 depth driver value
+    float depth;     // SPEC §6 depth driver value
+    float time;      // seconds; drives kDriverTime curves (exported code only, gl/export.hpp)
+    float distance;  // camera to scene centre; drives kDriverDistance curves (exported code only)
 };
 
 Surface makeSurface(vec3 n, vec3 v, vec3 t, float kappa) {
@@ -74,6 +76,8 @@ Surface makeSurface(vec3 n, vec3 v, vec3 t, float kappa) {
     s.b = cross(s.n, s.t);
     s.kappa = kappa;
     s.depth = 0.0;
+    s.time = 0.0;
+    s.distance = 0.0;
     return s;
 }
 
@@ -254,6 +258,22 @@ float intensityExponent(float falloff, float cutoff) {
     return log(0.5) / log1pNeg(s * s);
 }
 
+// The value of a curve's driver at this pixel: depth or facing n.v, or in exported code
+// (gl/export.hpp, frames resolved with FrameContext::frameDriversAsCurves) the frame's
+// time, the layer's light_facing l.z or the distance.
+float curveDriverValue(int driver, LayerUniforms L, Surface s, float facing) {
+    if (driver == kDriverDepth) {
+        return s.depth;
+    }
+    if (driver == kDriverFacing) {
+        return facing;
+    }
+    if (driver == kDriverTime) {
+        return s.time;
+    }
+    return driver == kDriverLightFacing ? L.light.z : s.distance;
+}
+
 // The layer at this pixel: every driven field replaced by its curve at the pixel's depth
 // or facing n.v; γ, sin(c/2) and 1/c again where c or f is driven.
 LayerUniforms layerAtPixel(LayerUniforms L, Surface s) {
@@ -261,7 +281,7 @@ LayerUniforms layerAtPixel(LayerUniforms L, Surface s) {
     bool profile = false;
     for (int i = 0; i < L.curveCount; ++i) {
         CurveUniform c = curves[L.curveOffset + i];
-        float x = c.driver == kDriverDepth ? s.depth : facing;
+        float x = curveDriverValue(c.driver, L, s, facing);
         if (c.target == kTargetRamp) {
             int key;
             float t;
@@ -420,7 +440,11 @@ vec3 compositeLayers(vec3 base, Surface s, bool shaded, bool smoothed, bool inIm
     }
 #ifdef PRIMSHADE_SPECIALIZED
     // Constant indices: a loop over the constant array would keep it in memory.
-#define PRIMSHADE_LAYER(i) C = compositeLayer(C, layers[i], s, shaded, smoothed, q);
+    // PRIMSHADE_FRAME_LAYER(i): layer i for this frame (exported code resolves lights there).
+#ifndef PRIMSHADE_FRAME_LAYER
+#define PRIMSHADE_FRAME_LAYER(i) layers[i]
+#endif
+#define PRIMSHADE_LAYER(i) C = compositeLayer(C, PRIMSHADE_FRAME_LAYER(i), s, shaded, smoothed, q);
     PRIMSHADE_LAYERS
 #else
     for (int i = 0; i < uLayerCount; ++i) {

@@ -1,9 +1,18 @@
 # GL module tests (label "gl"): Mesa's llvmpipe through EGL, no GPU needed.
 primshade_test(gl_tests gl
   SOURCES asan_options.cpp gl_test_support.cpp context_test.cpp gbuffer_test.cpp programs_test.cpp shading_test.cpp
-          overlay_test.cpp
-  LIBS primshade::gl primshade::cpu primshade::image PkgConfig::EPOXY)
+          overlay_test.cpp export_test.cpp
+  LIBS primshade::gl primshade::cpu primshade::image PkgConfig::EPOXY nlohmann_json::nlohmann_json)
 target_include_directories(gl_tests PRIVATE ${PROJECT_SOURCE_DIR})
+
+# The exported GLSL (export glsl) drawn by a minimal GL program of its own on the G-buffers
+# of `primshade render` (foreign meshes from assimp-testmodels), against render's images:
+# GLSL 4.50 on the 4.5 core context, GLSL ES 3.00 on an ES 3.0 context from EGL.
+primshade_test(gl_export_tests gl
+  SOURCES asan_options.cpp gl_test_support.cpp export_harness_test.cpp
+  LIBS primshade::gl primshade::cpu primshade::image PkgConfig::EPOXY)
+target_include_directories(gl_export_tests PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(gl_export_tests primshade)
 
 # The GLSL each program compiles (includes expanded, the generated prelude and defines
 # inserted: gl::detail::shaderText) is validated by glslangValidator inside gl_tests

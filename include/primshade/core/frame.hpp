@@ -61,8 +61,11 @@ struct LayerUniforms {
 };
 static_assert(sizeof(LayerUniforms) == 128);
 
-// The per-pixel drivers of SPEC §6 (CurveUniform::driver).
-enum class PixelDriver : std::int32_t { Depth, Facing };
+// The per-pixel drivers of SPEC §6 (CurveUniform::driver). Time, LightFacing and Distance
+// are per-frame drivers kept as curves only with FrameContext::frameDriversAsCurves, for
+// the exported GLSL (gl/export.hpp), which evaluates them per pixel; the engines of
+// primshade::cpu and gl::Renderer never see them.
+enum class PixelDriver : std::int32_t { Depth, Facing, Time, LightFacing, Distance };
 
 // One per-pixel curve: keys [keyOffset, keyOffset + keyCount) of FrameUniforms::keys.
 struct CurveUniform {
@@ -131,6 +134,11 @@ struct FrameContext {
     // view space. Empty function or nullopt: no surface there (an error for that anchor).
     std::function<std::optional<AnchorSample>(const Vec3d& objectPoint, const Vec3d& viewPoint)> anchorSurface;
     double worldLightTurnDeg = 0;  // world-space lights turned about world +Y, degrees (render --light-orbit)
+    // Export only (gl/export.hpp): layer parameters and ramps driven by time, light_facing or
+    // distance become FrameUniforms::curves (PixelDriver::Time, ::LightFacing, ::Distance)
+    // like the per-pixel ones, instead of being evaluated here; a distance driver then needs
+    // no `distance`. Lights are resolved as without it. Not for cpu::shade or gl::Renderer.
+    bool frameDriversAsCurves = false;
 };
 
 // Resolves `style` for one frame. Per-frame drivers (time, distance, light_facing) are
