@@ -124,4 +124,14 @@ struct ExportGlslArgs {
     bool quiet = false;
 };
 
+// `bake xtoon STYLE -o lut.png --axis depth|facing [--size WxH] [--time T]`.
+struct BakeXtoonArgs {
+    std::string style;
+    std::string output;  // .png (display values) or .exr (linear)
+    std::string axis;    // "depth" or "facing" (CLI11 checked)
+    ImageSize size{256, 128};
+    double time = 0;
+    bool quiet = false;
+};
+
 }  // namespace primshade::cli

@@ -13,5 +13,6 @@ int runValidate(const ValidateArgs& args);
 int runPresets(const PresetsArgs& args);
 int runPlot(const PlotArgs& args);
 int runExportGlsl(const ExportGlslArgs& args);  // export_cmd.cpp
+int runBakeXtoon(const BakeXtoonArgs& args);    // bake_xtoon_cmd.cpp
 
 }  // namespace primshade::cli

@@ -49,15 +49,15 @@ int runExportGlsl(const ExportGlslArgs& args) {
     options.uniforms = args.uniforms;
     options.smooth = !args.noSmooth;
     const gl::GlslExport exported = gl::exportGlsl(style, options);
-    for (const std::string& w : exported.warnings) {
-        std::cerr << "primshade: warning: " << w << "\n";
-    }
     OutputSet outputs;
     outputs.write(output, [&](const fs::path& tmp) { writeText(tmp, exported.glsl); });
     if (args.uniforms) {
         outputs.write(json, [&](const fs::path& tmp) { writeText(tmp, exported.json); });
     }
     outputs.commit();
+    for (const std::string& w : exported.warnings) {
+        std::cerr << "primshade: warning: " << w << "\n";
+    }
     if (!args.quiet) {
         std::cout << "wrote " << output.string() << (args.uniforms ? " and " + json.string() : std::string()) << " ("
                   << (args.es ? "GLSL ES 3.00" : "GLSL 4.50") << ", " << (args.uniforms ? "uniform blocks" : "inlined")

@@ -209,6 +209,24 @@ int main(int argc, char** argv) {
     exportGlslCmd->add_flag("--no-smooth", exportGlslArgs.noSmooth, "Without the edge smoothing of hard steps");
     exportGlslCmd->add_flag("-q,--quiet", exportGlslArgs.quiet, "Print nothing on success");
 
+    primshade::cli::BakeXtoonArgs bakeXtoonArgs;
+    std::string bakeXtoonSize;
+    CLI::App* bakeCmd =
+        app.add_subcommand("bake", "Bake a look into a texture for single-texture engines (bake xtoon)");
+    bakeCmd->allow_extras();  // an unknown bake is named below
+    CLI::App* bakeXtoonCmd =
+        bakeCmd->add_subcommand("xtoon", "An X-Toon 2D lookup texture: the style by n.l across and depth or facing up");
+    bakeXtoonCmd->add_option("style", bakeXtoonArgs.style, "Style file (.json) or builtin:<preset>")->required();
+    bakeXtoonCmd->add_option("-o,--output", bakeXtoonArgs.output, "Output image: .png (sRGB 8-bit) or .exr (linear)")
+        ->required();
+    bakeXtoonCmd
+        ->add_option("--axis", bakeXtoonArgs.axis, "The LUT's vertical axis: depth (SPEC §6 depth) or facing (n.v)")
+        ->required()
+        ->check(CLI::IsMember({"depth", "facing"}));
+    bakeXtoonCmd->add_option("--size", bakeXtoonSize, "Size WxH, at most 4096x4096")->default_val("256x128");
+    bakeXtoonCmd->add_option("--time", bakeXtoonArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
+    bakeXtoonCmd->add_flag("-q,--quiet", bakeXtoonArgs.quiet, "Print nothing on success (warnings still)");
+
     // "primshade help [COMMAND]" is "primshade [COMMAND] --help".
     std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "help") {
@@ -260,6 +278,15 @@ int main(int argc, char** argv) {
         }
         if (*exportGlslCmd) {
             return primshade::cli::runExportGlsl(exportGlslArgs);
+        }
+        if (*bakeXtoonCmd) {
+            bakeXtoonArgs.size = cli::parseSize(bakeXtoonSize);
+            return cli::runBakeXtoon(bakeXtoonArgs);
+        }
+        if (*bakeCmd) {
+            const std::vector<std::string> rest = bakeCmd->remaining();
+            throw cli::UsageError(rest.empty() ? "bake: which texture? (bake xtoon)"
+                                               : "bake " + rest.front() + ": unknown bake (bake xtoon)");
         }
         if (*exportCmd) {
             const std::vector<std::string> rest = exportCmd->remaining();

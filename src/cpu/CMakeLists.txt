@@ -5,6 +5,7 @@ add_library(primshade_cpu
   kernel_bands.cpp
   kernel_encode.cpp
   analytic_gbuffer.cpp
+  xtoon.cpp
 )
 add_library(primshade::cpu ALIAS primshade_cpu)
 set_target_properties(primshade_cpu PROPERTIES EXPORT_NAME cpu OUTPUT_NAME primshade_cpu POSITION_INDEPENDENT_CODE ON)

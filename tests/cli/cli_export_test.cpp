@@ -90,5 +90,63 @@ TEST_F(Cli, ExportGlslErrorsAreOneLineAndLeaveNoFile) {
     EXPECT_EQ(listing(), (std::vector<std::string>{"bad.json", "dir.glsl", "ro.glsl"}));
 }
 
+TEST_F(Cli, BakeXtoonWritesTheLut) {
+    write("d.json", R"({"primshade_style": 1, "depth_range": [1, 3], "layers": [{"name": "tones",
+      "light": {"direction": [0.6, 0.6, 0.5], "space": "view"}, "cutoff": 180, "falloff": 180,
+      "ramp": {"driver": "depth", "keys": [[0.2, {"stops": [{"pos": 0, "color": "#ffe3ba"}, {"pos": 0.5, "color": "#6e3f63"}],
+               "interpolation": "constant", "domain": "full"}], [0.8, {"stops": [{"pos": 0, "color": "#efe3d6"},
+               {"pos": 0.5, "color": "#c4b3b8"}]}]]}}]})");
+    const Result r =
+        run("bake xtoon " + path("d.json").string() + " --axis depth --size 64x32 -o " + path("lut.png").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out, "wrote " + path("lut.png").string() + " (X-Toon LUT 64x32, n.l across, depth up, exact)\n");
+    EXPECT_EQ(r.err, "");
+    EXPECT_EQ(pngColorType(path("lut.png")), 2);  // RGB
+    const Result exr =
+        run("bake xtoon " + path("d.json").string() + " --axis facing -q -o " + path("lut.exr").string());
+    ASSERT_EQ(exr.code, 0) << exr.err;
+    EXPECT_EQ(exr.out, "");
+    EXPECT_NE(exr.err.find("warning: layers[0] (tones): its depth-driven curves are baked at depth 0"),
+              std::string::npos)
+        << exr.err;
+    const Result preset = run("bake xtoon builtin:xtoon-depth --axis depth -o " + path("p.png").string());
+    ASSERT_EQ(preset.code, 0) << preset.err;
+    EXPECT_NE(preset.err.find("layers[1] (highlight): specularity > 0"), std::string::npos) << preset.err;
+    EXPECT_NE(preset.out.find("approximate"), std::string::npos) << preset.out;
+}
+
+TEST_F(Cli, BakeXtoonErrorsAreOneLineAndLeaveNoFile) {
+    write("ro.png", "keep me");
+    ::chmod(path("ro.png").c_str(), 0444);
+    const std::string x = " -o " + path("x.png").string();
+    struct Case {
+        std::string args;
+        int code;
+        std::string expect;
+    };
+    const std::vector<Case> cases{
+        {"bake", 2, "which texture"},
+        {"bake toon builtin:comic --axis depth" + x, 2, "bake toon: unknown bake"},
+        {"bake xtoon builtin:comic" + x, 2, "axis"},
+        {"bake xtoon builtin:comic --axis height" + x, 2, "axis"},
+        {"bake xtoon builtin:comic --axis depth -o " + path("x.jpg").string(), 2, ".png (sRGB 8-bit) or .exr"},
+        {"bake xtoon builtin:comic --axis depth -o " + path("x.tga").string(), 2, "x.tga"},
+        {"bake xtoon builtin:comic --axis depth --size 8192x16" + x, 2, "at most 4096x4096"},
+        {"bake xtoon builtin:comic --axis depth --size 0x16" + x, 2, "--size"},
+        {"bake xtoon builtin:comic --axis depth --time inf" + x, 2, "time"},
+        {"bake xtoon builtin:nothing --axis depth" + x, 2, "unknown preset"},
+        {"bake xtoon builtin:comic --axis depth -o " + path("ro.png").string(), 1, "read-only"},
+        {"bake xtoon builtin:comic --axis depth -o " + path("no/x.png").string(), 1, "no"},
+    };
+    for (const Case& c : cases) {
+        const Result r = run(c.args);
+        EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << "\n" << r.err;
+    }
+    EXPECT_EQ(slurp(path("ro.png")), "keep me");
+    EXPECT_EQ(listing(), std::vector<std::string>{"ro.png"});
+}
+
 }  // namespace
 }  // namespace primshade

@@ -455,6 +455,19 @@ void runHarness(bool es, bool uniforms) {
             worstFraction = std::max(worstFraction, d.fractionOver);
             EXPECT_LE(d.mean, kMeanBar) << c.preset << " on " << m.name;
             EXPECT_LE(d.fractionOver, kOverFraction) << c.preset << " on " << m.name;
+            // PRIMSHADE_EXPORT_HARNESS_IMAGES=DIR: both pictures as PNGs (docs/export.md's).
+            if (const char* images = std::getenv("PRIMSHADE_EXPORT_HARNESS_IMAGES")) {
+                const std::string base = std::string(images) + "/" + c.preset + "_" + m.name +
+                                         (c.time > 0 ? "_t" + std::to_string(static_cast<int>(c.time)) : "");
+                const auto display = [](ImageF im) {
+                    for (float& x : im.data) {
+                        x = linearToSrgb(std::max(x, 0.0f));
+                    }
+                    return im;
+                };
+                writePng(base + (es ? "_es" : "") + (uniforms ? "_uniforms" : "") + "_export.png", display(mine));
+                writePng(base + "_render.png", display(rendered));
+            }
             if (d.mean > kMeanBar || d.fractionOver > kOverFraction) {
                 test::writeDiffImages(c.preset + "_" + m.name + (es ? "_es" : "") + (uniforms ? "_u" : ""), mine,
                                       rendered);
