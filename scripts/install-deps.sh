@@ -19,7 +19,7 @@ demo=(
   libglfw3-dev libimgui-dev
 )
 # The test suite on top: test frameworks, GLSL validation, test meshes, videos, the Python
-# module and its tests, lint, sanitizers and fuzzers, the GUI and Blender tests.
+# module and its tests, lint, sanitizers and fuzzers, the GUI, Blender and Slurm tests.
 tests=(
   git python3 glslang-tools assimp-testmodels
   ffmpeg  # render --frames to .mp4/.gif (Cli.FramesToVideos)
@@ -29,6 +29,7 @@ tests=(
   xvfb xauth xdotool fonts-dejavu-core
   imagemagick  # scripts/make-gallery.sh (montage), tests/gui (compare, import)
   blender  # tests/blender: Blender renders the passes headless (docs/blender.md)
+  slurm-wlm munge  # tests/farm: a one-node Slurm cluster for `primshade submit slurm` (docs/farm.md)
 )
 
 case ${1:-} in

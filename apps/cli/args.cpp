@@ -88,4 +88,12 @@ FrameRange parseFrames(const std::string& text) {
     }
 }
 
+Shard parseShardArg(const std::string& text) {
+    try {
+        return parseShard(text);
+    } catch (const Error& e) {
+        throw UsageError(e.what());
+    }
+}
+
 }  // namespace primshade::cli

@@ -40,6 +40,8 @@ OrbitParams parseCamera(const std::string& text);
 Vec3d parsePan(const std::string& text);
 // "A:B" or "N" (render's parseFrameRange) as misuse.
 FrameRange parseFrames(const std::string& text);
+// "I/N" (render's parseShard) as misuse.
+Shard parseShardArg(const std::string& text);
 
 struct ShadeArgs {
     std::string gbuffer;
@@ -93,7 +95,30 @@ struct RenderArgs {
     double turntable = 0;
     double lightOrbit = 0;
     bool cameraFromFile = false;                // the first file's (animated) camera instead of --camera
+    std::optional<Shard> shard;                 // --shard I/N: only the I-th of N chunks of --frames
+    bool skipExisting = false;                  // --skip-existing: frames whose file is there are not rendered
     std::optional<std::int64_t> maxBandPixels;  // --max-band-pixels (hidden): RenderSettings::maxBandPixels
+};
+
+// One word of the render command line after `submit slurm --`, as the CLI table reads it
+// (main.cpp): an option's name, the value of an option, or a positional (a mesh). A value
+// written as --output=X or -oX comes as two words, the name and the value.
+struct RenderWord {
+    enum class Kind { Name, Value, Positional };
+    std::string text;
+    Kind kind = Kind::Positional;
+    std::string option;  // Name and Value: the option's first long name ("--output")
+};
+
+struct SubmitSlurmArgs {
+    std::optional<int> chunk;  // --chunk K: frames per array task; default: the largest divisor of the count <= 10
+    std::string partition;
+    std::string time;                     // --time: sbatch's time limit of each task (and of the encode job)
+    std::optional<int> gpusPerTask;       // --gpus-per-task G
+    std::vector<std::string> sbatchArgs;  // --sbatch-arg ARG: one more #SBATCH line each
+    bool dryRun = false;
+    RenderArgs render;              // the render command, parsed
+    std::vector<RenderWord> words;  // ... and as typed, without the word "render"
 };
 
 struct ValidateArgs {

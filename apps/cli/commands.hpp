@@ -1,5 +1,5 @@
 // The CLI's commands, one file each (shade_cmd.cpp, render_cmd.cpp, plot_cmd.cpp,
-// presets_cmd.cpp; sequences: sequence_cmd.hpp). Each returns the exit code or throws
+// presets_cmd.cpp, submit_cmd.cpp; sequences: sequence_cmd.hpp). Each returns the exit code or throws
 // (Error: 1, UsageError: 2).
 #pragma once
 
@@ -9,6 +9,10 @@ namespace primshade::cli {
 
 int runShade(const ShadeArgs& args);
 int runRender(const RenderArgs& args);
+// The settings of a render command line with every check of its options done (UsageError
+// for misuse): what runRender starts from and what `submit slurm` checks before submitting.
+RenderSettings checkedRenderSettings(const RenderArgs& args);
+int runSubmitSlurm(const SubmitSlurmArgs& args);
 int runValidate(const ValidateArgs& args);
 int runPresets(const PresetsArgs& args);
 int runPlot(const PlotArgs& args);

@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,173 @@ namespace {
 
 constexpr const char* kVersion = PRIMSHADE_VERSION;
 
+// The `render` command's table (and that of the render command line `submit slurm --`
+// takes): options as text first, typed by renderArgsOf once parsed.
+struct RenderCli {
+    primshade::cli::RenderArgs args;
+    std::string size, camera, pan, up, shading, frames, shard;
+    CLI::Option* quality = nullptr;
+    CLI::Option* time = nullptr;
+    bool smoothAlias = false;  // --smooth: a no-op (smoothing is on by default)
+};
+
+CLI::App* addRenderCommand(CLI::App& app, RenderCli& r) {
+    CLI::App* cmd = app.add_subcommand("render", "Render meshes with a style (headless OpenGL)");
+    cmd->add_option("meshes", r.args.meshes,
+                    "Mesh files (.obj .ply .stl .off .gltf .glb .fbx .dae .3ds .blend); none: the built-in scene");
+    cmd->add_option("-s,--style", r.args.style, "Style file (.json) or builtin:<preset>; default builtin:default");
+    cmd->add_option("-o,--output", r.args.output,
+                    "Output image: .png, .jpg, .exr or .pfm; with --frames a name with # (out_####.png) or a video "
+                    "(.mp4, .gif)")
+        ->required();
+    r.quality = cmd->add_option("--quality", r.args.quality, "JPEG quality of .jpg images and frames, 1-100")
+                    ->default_val(90)
+                    ->check(CLI::Range(1, 100));
+    cmd->add_option("--crf", r.args.crf,
+                    "H.264 constant rate factor of an .mp4 video: 0 (lossless) to 51 (smallest); default 18")
+        ->check(CLI::Range(0, 51));
+    cmd->add_option("--size", r.size, "Image size WxH (or WXH)")->default_val("1280x720");
+    cmd->add_option("--camera", r.camera,
+                    "Orbit camera AZ,EL[,D]: degrees, degrees, distance in bounding-sphere radii or auto (omitted: "
+                    "auto, the scene fits); a D of 1 or less puts the camera inside the sphere, for close-ups")
+        ->default_val("30,20,auto");
+    cmd->add_option("--pan", r.pan,
+                    "X,Y,Z: world units added to the orbit centre (the editor's pan; the camera moves with it)");
+    cmd->add_option("--up", r.up,
+                    "The files' up axis: auto (what the file says: FBX metadata, Blender Z, else Y), y or z")
+        ->default_val("auto")
+        ->check(CLI::IsMember({"auto", "y", "z"}));
+    auto* crease = cmd->add_option("--crease-angle", r.args.creaseAngle,
+                                   "Recompute every normal, with hard edges where faces meet at more than DEG "
+                                   "degrees (default: keep the file's normals; 60 where it has none)")
+                       ->check(CLI::Range(0.0, 180.0));
+    cmd->add_flag("--flat", r.args.flat, "Flat shading: every face its own normal (--crease-angle 0)")
+        ->excludes(crease);
+    auto* fov = cmd->add_option("--fov", r.args.fov, "Vertical field of view in degrees")->default_val(30.0);
+    cmd->add_flag("--ortho", r.args.ortho, "Orthographic: shows the bounding sphere's diameter vertically")
+        ->excludes(fov);
+    cmd->add_option("--shading", r.shading, "gl, cpu or auto (the faster one here)")
+        ->default_val("auto")
+        ->check(CLI::IsMember({"gl", "cpu", "auto"}));
+    cmd->add_option("--samples", r.args.samples, "Samples per pixel: 1, 4, 9 or 16")->default_val(1);
+    cmd->add_option("--coverage-samples", r.args.coverageSamples,
+                    "Anti-aliased silhouettes: coverage samples per pixel for the edge over the background, "
+                    "shading stays one sample per pixel: 4 or 8 (where the OpenGL has 8), or 1 for hard edges")
+        ->default_val(4)
+        ->check(CLI::IsMember({1, 4, 8}));
+    auto* noSmooth =
+        cmd->add_flag("--no-smooth", r.args.noSmooth,
+                      "Do not smooth hard steps and constant ramps over a pixel (on by default, as in shade)");
+    cmd->add_flag("--smooth", r.smoothAlias, "Accepted for compatibility: smoothing is on by default")
+        ->excludes(noSmooth);
+    cmd->add_option("--aov-dir", r.args.aovDir,
+                    "Also write the AOVs (u and I per enabled layer) into this folder: layer<i>.u.pfm and "
+                    "layer<i>.I.pfm, or with --aov-format exr one aovs.exr");
+    cmd->add_option("--aov-format", r.args.aovFormat,
+                    "pfm (a file per layer and plane) or exr (one multilayer OpenEXR, channels layer<i>.u and "
+                    "layer<i>.I, for compositors)")
+        ->default_val("pfm")
+        ->check(CLI::IsMember({"pfm", "exr"}));
+    cmd->add_option("--gbuffer-out", r.args.gbufferOut,
+                    "Also write the G-buffer as OpenEXR, for shade: one sample per pixel at the output size "
+                    "(with --samples N, the pixel centres' sample), A the coverage of --coverage-samples");
+    r.time = cmd->add_option("--time", r.args.time, "Time in seconds for time-driven curves and animated files")
+                 ->default_val(0.0);
+    cmd->add_option("--frames", r.frames,
+                    "Render frames FIRST:LAST (inclusive) at time frame/fps; -o names a sequence with '#' for "
+                    "the zero-padded frame number (out_####.png, .jpg, .exr, .pfm) or a video (.mp4, .gif, by ffmpeg)");
+    cmd->add_option("--fps", r.args.fps, "Frames per second of --frames")->default_val(24.0);
+    cmd->add_option("--shard", r.shard,
+                    "I/N: render only the I-th (from 0) of N contiguous chunks of --frames, named as in the whole "
+                    "range (a job array's task: --shard $SLURM_ARRAY_TASK_ID/N; docs/farm.md)");
+    cmd->add_flag("--skip-existing", r.args.skipExisting,
+                  "Do not render frames whose file is already there (frames are written whole, so a file there is "
+                  "complete): a rerun resumes");
+    cmd->add_option("--turntable", r.args.turntable,
+                    "The camera orbits once about the up axis every SECONDS (from --camera's azimuth at time 0)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_flag("--camera-from-file", r.args.cameraFromFile,
+                  "Look through the first mesh file's first camera (animated when the file animates it) "
+                  "instead of --camera");
+    cmd->add_option("--light-orbit", r.args.lightOrbit, "World-space lights turn once about the up axis every SECONDS")
+        ->check(CLI::PositiveNumber);
+    cmd->add_flag("-q,--quiet", r.args.quiet, "Print nothing on success (and no progress of --frames)");
+    cmd->add_flag("--timings", r.args.timings, "Print the time of each stage on stderr");
+    // Hidden (tests, measurements): samples per band; 0 renders the frame in one pass.
+    cmd->add_option("--max-band-pixels", r.args.maxBandPixels)->check(CLI::NonNegativeNumber)->group("");
+    return cmd;
+}
+
+primshade::cli::RenderArgs renderArgsOf(RenderCli& r) {
+    namespace cli = primshade::cli;
+    r.args.qualityGiven = r.quality->count() > 0;
+    r.args.timeGiven = r.time->count() > 0;
+    r.args.size = cli::parseSize(r.size);
+    r.args.camera = cli::parseCamera(r.camera);
+    if (!r.pan.empty()) {
+        r.args.pan = cli::parsePan(r.pan);
+    }
+    r.args.up = primshade::parseSceneUp(r.up, "--up");  // CLI11 checked the value
+    r.args.shading = r.shading == "gl"    ? primshade::ShadingBackend::Gl
+                     : r.shading == "cpu" ? primshade::ShadingBackend::Cpu
+                                          : primshade::ShadingBackend::Auto;
+    if (!r.frames.empty()) {
+        r.args.frames = cli::parseFrames(r.frames);
+    }
+    if (!r.shard.empty()) {
+        r.args.shard = cli::parseShardArg(r.shard);
+    }
+    return r.args;
+}
+
+// The words of a render command line that `table` parsed, each as the table read it: an
+// option's name, its value (split off --name=VALUE and -xVALUE), or a positional.
+std::vector<primshade::cli::RenderWord> renderWords(const CLI::App& table, const std::vector<std::string>& words) {
+    using Kind = primshade::cli::RenderWord::Kind;
+    std::vector<primshade::cli::RenderWord> out;
+    bool positionalOnly = false;
+    for (std::size_t i = 0; i < words.size(); ++i) {
+        const std::string& w = words[i];
+        if (positionalOnly || w.size() < 2 || w[0] != '-') {
+            out.push_back({w, Kind::Positional, ""});
+            continue;
+        }
+        if (w == "--") {
+            positionalOnly = true;
+            out.push_back({w, Kind::Name, "--"});
+            continue;
+        }
+        std::string name = w;
+        std::optional<std::string> attached;
+        if (w.rfind("--", 0) == 0) {
+            if (const auto eq = w.find('='); eq != std::string::npos) {
+                name = w.substr(0, eq);
+                attached = w.substr(eq + 1);
+            }
+        } else if (w.size() > 2) {
+            name = w.substr(0, 2);
+            attached = w.substr(2);
+        }
+        const CLI::Option* opt = table.get_option_no_throw(name);
+        if (opt == nullptr) {  // what CLI11 took as a value of no option (a negative number)
+            out.push_back({w, Kind::Positional, ""});
+            continue;
+        }
+        const std::string longName = opt->get_lnames().empty() ? name : "--" + opt->get_lnames().front();
+        if (opt->get_type_size_max() == 0) {  // a flag (or flags run together, -qx)
+            out.push_back({w, Kind::Name, attached && w[1] != '-' ? "" : longName});
+            continue;
+        }
+        out.push_back({name, Kind::Name, longName});
+        if (attached) {
+            out.push_back({*attached, Kind::Value, longName});
+        } else if (i + 1 < words.size()) {
+            out.push_back({words[++i], Kind::Value, longName});
+        }
+    }
+    return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -29,7 +197,7 @@ int main(int argc, char** argv) {
 
     bool smoothAlias = false;  // --smooth: a no-op (smoothing is on by default)
     // Options parsed into typed values after CLI11 (args.hpp), as their text first.
-    std::string shadeSize, renderSize, renderCamera, renderPan, renderUp, renderShading, renderFrames, plotSize;
+    std::string shadeSize, plotSize;
     primshade::cli::ShadeArgs shadeArgs;
     CLI::App* shadeCmd = app.add_subcommand("shade", "Shade a G-buffer (OpenEXR file or PFM folder) with a style");
     shadeCmd
@@ -75,99 +243,8 @@ int main(int argc, char** argv) {
                          "m00,...,m33: the camera of a layered EXR without a worldToCamera attribute (OpenEXR's "
                          "convention: row vectors, camera looking down +Z)");
 
-    primshade::cli::RenderArgs renderArgs;
-    CLI::App* renderCmd = app.add_subcommand("render", "Render meshes with a style (headless OpenGL)");
-    renderCmd->add_option(
-        "meshes", renderArgs.meshes,
-        "Mesh files (.obj .ply .stl .off .gltf .glb .fbx .dae .3ds .blend); none: the built-in scene");
-    renderCmd->add_option("-s,--style", renderArgs.style,
-                          "Style file (.json) or builtin:<preset>; default builtin:default");
-    renderCmd
-        ->add_option("-o,--output", renderArgs.output,
-                     "Output image: .png, .jpg, .exr or .pfm; with --frames a name with # (out_####.png) or a video "
-                     "(.mp4, .gif)")
-        ->required();
-    auto* renderQuality =
-        renderCmd->add_option("--quality", renderArgs.quality, "JPEG quality of .jpg images and frames, 1-100")
-            ->default_val(90)
-            ->check(CLI::Range(1, 100));
-    renderCmd
-        ->add_option("--crf", renderArgs.crf,
-                     "H.264 constant rate factor of an .mp4 video: 0 (lossless) to 51 (smallest); default 18")
-        ->check(CLI::Range(0, 51));
-    renderCmd->add_option("--size", renderSize, "Image size WxH (or WXH)")->default_val("1280x720");
-    renderCmd
-        ->add_option("--camera", renderCamera,
-                     "Orbit camera AZ,EL[,D]: degrees, degrees, distance in bounding-sphere radii or auto (omitted: "
-                     "auto, the scene fits); a D of 1 or less puts the camera inside the sphere, for close-ups")
-        ->default_val("30,20,auto");
-    renderCmd->add_option("--pan", renderPan,
-                          "X,Y,Z: world units added to the orbit centre (the editor's pan; the camera moves with it)");
-    renderCmd
-        ->add_option("--up", renderUp,
-                     "The files' up axis: auto (what the file says: FBX metadata, Blender Z, else Y), y or z")
-        ->default_val("auto")
-        ->check(CLI::IsMember({"auto", "y", "z"}));
-    auto* crease = renderCmd
-                       ->add_option("--crease-angle", renderArgs.creaseAngle,
-                                    "Recompute every normal, with hard edges where faces meet at more than DEG "
-                                    "degrees (default: keep the file's normals; 60 where it has none)")
-                       ->check(CLI::Range(0.0, 180.0));
-    renderCmd->add_flag("--flat", renderArgs.flat, "Flat shading: every face its own normal (--crease-angle 0)")
-        ->excludes(crease);
-    auto* fov = renderCmd->add_option("--fov", renderArgs.fov, "Vertical field of view in degrees")->default_val(30.0);
-    renderCmd->add_flag("--ortho", renderArgs.ortho, "Orthographic: shows the bounding sphere's diameter vertically")
-        ->excludes(fov);
-    renderCmd->add_option("--shading", renderShading, "gl, cpu or auto (the faster one here)")
-        ->default_val("auto")
-        ->check(CLI::IsMember({"gl", "cpu", "auto"}));
-    renderCmd->add_option("--samples", renderArgs.samples, "Samples per pixel: 1, 4, 9 or 16")->default_val(1);
-    renderCmd
-        ->add_option("--coverage-samples", renderArgs.coverageSamples,
-                     "Anti-aliased silhouettes: coverage samples per pixel for the edge over the background, "
-                     "shading stays one sample per pixel: 4 or 8 (where the OpenGL has 8), or 1 for hard edges")
-        ->default_val(4)
-        ->check(CLI::IsMember({1, 4, 8}));
-    auto* renderNoSmooth =
-        renderCmd->add_flag("--no-smooth", renderArgs.noSmooth,
-                            "Do not smooth hard steps and constant ramps over a pixel (on by default, as in shade)");
-    renderCmd->add_flag("--smooth", smoothAlias, "Accepted for compatibility: smoothing is on by default")
-        ->excludes(renderNoSmooth);
-    renderCmd->add_option("--aov-dir", renderArgs.aovDir,
-                          "Also write the AOVs (u and I per enabled layer) into this folder: layer<i>.u.pfm and "
-                          "layer<i>.I.pfm, or with --aov-format exr one aovs.exr");
-    renderCmd
-        ->add_option("--aov-format", renderArgs.aovFormat,
-                     "pfm (a file per layer and plane) or exr (one multilayer OpenEXR, channels layer<i>.u and "
-                     "layer<i>.I, for compositors)")
-        ->default_val("pfm")
-        ->check(CLI::IsMember({"pfm", "exr"}));
-    renderCmd->add_option("--gbuffer-out", renderArgs.gbufferOut,
-                          "Also write the G-buffer as OpenEXR, for shade: one sample per pixel at the output size "
-                          "(with --samples N, the pixel centres' sample), A the coverage of --coverage-samples");
-    auto* renderTime =
-        renderCmd->add_option("--time", renderArgs.time, "Time in seconds for time-driven curves and animated files")
-            ->default_val(0.0);
-    renderCmd->add_option(
-        "--frames", renderFrames,
-        "Render frames FIRST:LAST (inclusive) at time frame/fps; -o names a sequence with '#' for "
-        "the zero-padded frame number (out_####.png, .jpg, .exr, .pfm) or a video (.mp4, .gif, by ffmpeg)");
-    renderCmd->add_option("--fps", renderArgs.fps, "Frames per second of --frames")->default_val(24.0);
-    renderCmd
-        ->add_option("--turntable", renderArgs.turntable,
-                     "The camera orbits once about the up axis every SECONDS (from --camera's azimuth at time 0)")
-        ->check(CLI::PositiveNumber);
-    renderCmd->add_flag("--camera-from-file", renderArgs.cameraFromFile,
-                        "Look through the first mesh file's first camera (animated when the file animates it) "
-                        "instead of --camera");
-    renderCmd
-        ->add_option("--light-orbit", renderArgs.lightOrbit,
-                     "World-space lights turn once about the up axis every SECONDS")
-        ->check(CLI::PositiveNumber);
-    renderCmd->add_flag("-q,--quiet", renderArgs.quiet, "Print nothing on success (and no progress of --frames)");
-    renderCmd->add_flag("--timings", renderArgs.timings, "Print the time of each stage on stderr");
-    // Hidden (tests, measurements): samples per band; 0 renders the frame in one pass.
-    renderCmd->add_option("--max-band-pixels", renderArgs.maxBandPixels)->check(CLI::NonNegativeNumber)->group("");
+    RenderCli render;
+    CLI::App* renderCmd = addRenderCommand(app, render);
 
     primshade::cli::ValidateArgs validateArgs;
     CLI::App* validateCmd = app.add_subcommand("validate", "Check style files; prints ok or every error");
@@ -189,6 +266,32 @@ int main(int argc, char** argv) {
     plotCmd->add_option("--time", plotArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
     plotCmd->add_flag("-q,--quiet", plotArgs.quiet, "Print nothing on success");
 
+    primshade::cli::SubmitSlurmArgs slurmArgs;
+    std::vector<std::string> slurmCommand;
+    CLI::App* submitCmd =
+        app.add_subcommand("submit", "Render a sequence's frames on a cluster's scheduler (docs/farm.md)");
+    submitCmd->require_subcommand(1);
+    CLI::App* slurmCmd = submitCmd->add_subcommand(
+        "slurm",
+        "A Slurm job array, one task per chunk of --frames (--requeue; a log per frame range), and for a video a "
+        "job that encodes the frames once every task succeeded; submitted with sbatch");
+    slurmCmd
+        ->add_option("--chunk", slurmArgs.chunk,
+                     "Frames per task; must divide the frames (default: the largest "
+                     "divisor of their number up to 10)")
+        ->check(CLI::PositiveNumber);
+    slurmCmd->add_option("--partition", slurmArgs.partition, "sbatch --partition of every job");
+    slurmCmd->add_option("--time", slurmArgs.time, "sbatch --time limit of each task and of the encode job");
+    slurmCmd->add_option("--gpus-per-task", slurmArgs.gpusPerTask, "sbatch --gpus-per-task of the render tasks")
+        ->check(CLI::PositiveNumber);
+    slurmCmd
+        ->add_option("--sbatch-arg", slurmArgs.sbatchArgs,
+                     "One more sbatch option for every job, as --sbatch-arg=--mem=2G (repeatable; no spaces)")
+        ->allow_extra_args(false);
+    slurmCmd->add_flag("--dry-run", slurmArgs.dryRun, "Print the job scripts and the sbatch commands; submit nothing");
+    slurmCmd->add_option("command", slurmCommand, "-- render ARGS...: the render of --frames, as on one machine")
+        ->required();
+
     // "primshade help [COMMAND]" is "primshade [COMMAND] --help".
     std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "help") {
@@ -209,7 +312,6 @@ int main(int argc, char** argv) {
 
     shadeArgs.sizeGiven = shadeCmd->count("--size") > 0;
     shadeArgs.qualityGiven = shadeQuality->count() > 0;
-    renderArgs.qualityGiven = renderQuality->count() > 0;
     try {
         namespace cli = primshade::cli;
         if (*shadeCmd) {
@@ -217,20 +319,31 @@ int main(int argc, char** argv) {
             return cli::runShade(shadeArgs);
         }
         if (*renderCmd) {
-            renderArgs.timeGiven = renderTime->count() > 0;
-            renderArgs.size = cli::parseSize(renderSize);
-            renderArgs.camera = cli::parseCamera(renderCamera);
-            if (!renderPan.empty()) {
-                renderArgs.pan = cli::parsePan(renderPan);
+            return cli::runRender(renderArgsOf(render));
+        }
+        if (*slurmCmd) {
+            // The render command after "--", parsed by render's own table.
+            if (slurmCommand.empty() || slurmCommand.front() != "render") {
+                throw cli::UsageError(
+                    "submit slurm: give the render command after --: primshade submit slurm [OPTIONS] -- render "
+                    "MESH -o OUT_####.png --frames A:B ...");
             }
-            renderArgs.up = primshade::parseSceneUp(renderUp, "--up");  // CLI11 checked the value
-            renderArgs.shading = renderShading == "gl"    ? primshade::ShadingBackend::Gl
-                                 : renderShading == "cpu" ? primshade::ShadingBackend::Cpu
-                                                          : primshade::ShadingBackend::Auto;
-            if (!renderFrames.empty()) {
-                renderArgs.frames = cli::parseFrames(renderFrames);
+            CLI::App table{"primshade", "primshade"};
+            RenderCli taskRender;
+            CLI::App* taskCmd = addRenderCommand(table, taskRender);
+            table.require_subcommand(1);
+            std::vector<std::string> words(slurmCommand.rbegin(), slurmCommand.rend());
+            try {
+                table.parse(words);
+            } catch (const CLI::ParseError& e) {
+                throw cli::UsageError(
+                    std::string("submit slurm -- render: ") +
+                    (e.get_exit_code() == 0 ? "--help is render's own: primshade render --help" : e.what()));
             }
-            return cli::runRender(renderArgs);
+            slurmArgs.render = renderArgsOf(taskRender);
+            slurmArgs.words =
+                renderWords(*taskCmd, std::vector<std::string>(slurmCommand.begin() + 1, slurmCommand.end()));
+            return cli::runSubmitSlurm(slurmArgs);
         }
         if (*validateCmd) {
             return primshade::cli::runValidate(validateArgs);

@@ -22,8 +22,7 @@ namespace primshade::cli {
 
 namespace fs = std::filesystem;
 
-int runRender(const RenderArgs& args) {
-    StageClock clock;
+RenderSettings checkedRenderSettings(const RenderArgs& args) {
     const fs::path output = args.output;
     // An image (a still or a sequence's frames) of a known format, before any work; a
     // video's name is checkSequenceArgs'.
@@ -73,6 +72,18 @@ int runRender(const RenderArgs& args) {
     } catch (const SettingError& e) {
         throw usageError(e);
     }
+    return settings;
+}
+
+int runRender(const RenderArgs& args) {
+    StageClock clock;
+    const fs::path output = args.output;
+    RenderSettings settings = checkedRenderSettings(args);  // every usage check first
+    std::optional<ImageFormat> format;
+    if (!videoFormatFor(output)) {
+        format = outputFormat(output);
+    }
+    const AovFormat aovFormat = aovFormatArg(args.aovDir, args.aovFormat);
     const Style style = args.style.empty() ? loadStyleArg("builtin:default") : loadStyleArg(args.style);
     clock.mark("style");
     ImportOptions importOptions;

@@ -17,6 +17,10 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <string>
+#include <system_error>
+#include <unordered_set>
+#include <vector>
 
 #include "apps/cli/common.hpp"
 #include "apps/cli/render_outputs.hpp"
@@ -129,6 +133,36 @@ void writeFrame(FrameFileSpec spec, const RenderResult& result) {
     files.commit();
 }
 
+// Whether --skip-existing finds frame `path` done: a file (or a link to one) that is not
+// empty. Frames are renamed onto their names whole (OutputSet), so a file there is complete.
+bool frameIsThere(const fs::path& path) {
+    std::error_code ec;
+    return fs::is_regular_file(path, ec) && fs::file_size(path, ec) > 0 && !ec;
+}
+
+// Removes the temporaries that a killed run left of `frames` (hidden, never under a
+// frame's name; file_io.hpp's names): --skip-existing renders those frames again.
+void removeLeftoverTemporaries(const FramePattern& pattern, const std::vector<int>& frames) {
+    std::unordered_set<std::string> names;
+    for (const int frame : frames) {
+        names.insert(pattern.name(frame).filename().string());
+    }
+    const fs::path folder = pattern.name(frames.front()).parent_path();
+    std::error_code ec;
+    std::vector<fs::path> leftovers;
+    for (fs::directory_iterator it(folder.empty() ? fs::path(".") : folder, ec), end; !ec && it != end;
+         it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        const std::string final = finalNameOfTemporary(name);
+        if (!final.empty() && names.count(final) != 0) {
+            leftovers.push_back(it->path());
+        }
+    }
+    for (const fs::path& p : leftovers) {
+        fs::remove(p, ec);
+    }
+}
+
 }  // namespace
 
 ViewParams fileCamera(const SceneSource& input, double time, double aspect, UpAxis up) {
@@ -172,6 +206,10 @@ void checkSequenceArgs(const RenderArgs& args) {
         throw UsageError("--camera-from-file looks through the file's camera: no --turntable or --ortho with it");
     }
     if (!args.frames) {
+        if (args.shard || args.skipExisting) {
+            throw UsageError(std::string(args.shard ? "--shard" : "--skip-existing") +
+                             " is for sequences: give --frames FIRST:LAST");
+        }
         if (video) {
             throw UsageError(args.output + ": a video needs the frames to render: --frames FIRST:LAST (and --fps)");
         }
@@ -190,6 +228,19 @@ void checkSequenceArgs(const RenderArgs& args) {
     if (!args.aovDir.empty() || !args.gbufferOut.empty()) {
         throw UsageError("--aov-dir and --gbuffer-out write one frame; render them without --frames (at --time T)");
     }
+    if (video && (args.shard || args.skipExisting)) {
+        throw UsageError(args.output +
+                         ": a video is one file, written whole: " + (args.shard ? "--shard" : "--skip-existing") +
+                         " needs image frames (out_####.png); primshade submit slurm renders a video's frames on a " +
+                         "cluster and encodes them after");
+    }
+    if (args.shard) {
+        try {
+            (void)shardRange(*args.frames, *args.shard);
+        } catch (const Error& e) {
+            throw UsageError(e.what());
+        }
+    }
     if (!video) {
         if (!FramePattern::isPattern(output)) {
             throw UsageError(
@@ -206,9 +257,37 @@ void checkSequenceArgs(const RenderArgs& args) {
 }
 
 int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Style& style, const SceneSource& input) {
-    const FrameRange range = *args.frames;
+    // The frames of this run: the range or its shard (names are the whole range's, as a
+    // frame depends only on its number), less those already there with --skip-existing.
+    const FrameRange range = args.shard ? shardRange(*args.frames, *args.shard) : *args.frames;
     const fs::path output = args.output;
     const std::optional<VideoFormat> video = videoFormatFor(output);
+    std::optional<FramePattern> pattern;
+    if (!video) {
+        pattern.emplace(output);
+    }
+    std::vector<int> frames;
+    frames.reserve(static_cast<std::size_t>(range.count()));
+    for (int frame = range.first; frame <= range.last; ++frame) {
+        if (!(args.skipExisting && frameIsThere(pattern->name(frame)))) {
+            frames.push_back(frame);
+        }
+    }
+    const int skipped = range.count() - static_cast<int>(frames.size());
+    const auto rangeText = [&] {
+        return pattern->name(range.first).string() + " .. " + pattern->name(range.last).filename().string();
+    };
+    if (args.skipExisting && !frames.empty()) {
+        removeLeftoverTemporaries(*pattern, frames);
+    }
+    if (frames.empty()) {
+        if (!args.quiet) {
+            std::cout << "nothing to render: " << rangeText() << " ("
+                      << plural(static_cast<std::uint64_t>(skipped), "frame", "frames")
+                      << ") already there (--skip-existing)\n";
+        }
+        return 0;
+    }
     const OrbitParams baseCamera = settings.camera;
     settings.sequence = true;
     if (!args.maxBandPixels) {
@@ -219,13 +298,13 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
     gStopSignal = 0;
     SceneRenderer renderer;
     const bool moving = input.animated();
-    Mesh scene = input.meshAt(frameTime(range.first, args.fps));
+    Mesh scene = input.meshAt(frameTime(frames.front(), args.fps));
     renderer.setMesh(scene, input.framing());
     const double aspect = static_cast<double>(settings.width) / settings.height;
     std::unique_ptr<VideoWriter> writer;
     // A file's camera that sees nothing is an error before any frame (not blank frames).
     if (args.cameraFromFile) {
-        for (int frame = range.first; frame <= range.last; ++frame) {
+        for (const int frame : frames) {
             (void)fileCamera(input, frameTime(frame, args.fps), aspect, settings.up);
         }
     }
@@ -248,12 +327,8 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
         frameSpec.options.jpegQuality = args.quality;
         frameSpec.warnNoAlpha = false;
     }
-    std::optional<FramePattern> pattern;
-    if (!video) {
-        pattern.emplace(output);
-    }
 
-    Progress progress(range.count(), args.quiet);
+    Progress progress(static_cast<int>(frames.size()), args.quiet);
     const auto start = std::chrono::steady_clock::now();
     int written = 0;
     // Frame n is encoded and written on a second thread while frame n+1 renders. At most
@@ -295,7 +370,8 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
         progress.frameDone(inFlight->frame, inFlight->name, ms);
         inFlight.reset();
     };
-    for (int frame = range.first; frame <= range.last && gStopSignal == 0; ++frame) {
+    for (std::size_t k = 0; k < frames.size() && gStopSignal == 0; ++k) {
+        const int frame = frames[k];
         const auto t0 = std::chrono::steady_clock::now();
         const double time = frameTime(frame, args.fps);
         settings.time = time;
@@ -303,7 +379,7 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
             settings.camera = turntableCamera(baseCamera, time, args.turntable);
         }
         settings.lightTurnDeg = lightOrbitDegrees(time, args.lightOrbit);
-        if (moving && frame != range.first) {
+        if (moving && k != 0) {
             scene = input.meshAt(time);
             renderer.updateMesh(scene);
         }
@@ -344,19 +420,17 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
     if (gStopSignal != 0) {
         progress.interrupted();
         std::cerr << "primshade: interrupted after " << written << " of "
-                  << plural(static_cast<std::uint64_t>(range.count()), "frame", "frames")
+                  << plural(static_cast<std::uint64_t>(frames.size()), "frame", "frames")
                   << (writer && written > 0 ? "; " + output.string() + " holds them" : std::string()) << "\n";
         return 128 + static_cast<int>(gStopSignal);
     }
     if (!args.quiet) {
-        std::cout << "wrote "
-                  << (video ? output.string()
-                            : pattern->name(range.first).string() + " .. " +
-                                  pattern->name(range.last).filename().string())
-                  << " (" << plural(static_cast<std::uint64_t>(written), "frame", "frames") << " at " << args.fps
-                  << " fps, " << settings.width << "x" << settings.height << ", "
-                  << plural(scene.triangleCount(), "triangle", "triangles") << ", " << renderer.rendererName() << ", "
-                  << static_cast<int>(std::lround(totalMs / written)) << " ms per frame)\n";
+        std::cout << "wrote " << (video ? output.string() : rangeText()) << " ("
+                  << plural(static_cast<std::uint64_t>(written), "frame", "frames") << " at " << args.fps << " fps, "
+                  << (skipped > 0 ? std::to_string(skipped) + " already there, " : std::string()) << settings.width
+                  << "x" << settings.height << ", " << plural(scene.triangleCount(), "triangle", "triangles") << ", "
+                  << renderer.rendererName() << ", " << static_cast<int>(std::lround(totalMs / written))
+                  << " ms per frame)\n";
     }
     return 0;
 }

@@ -61,6 +61,29 @@ fs::path temporaryPathFor(const fs::path& finalPath) {
     return parent / name;
 }
 
+std::string finalNameOfTemporary(std::string_view fileName) {
+    constexpr std::string_view kMark = ".primshade-", kSuffix = ".tmp";
+    if (fileName.size() < 2 + kMark.size() + kSuffix.size() || fileName.front() != '.' ||
+        fileName.substr(fileName.size() - kSuffix.size()) != kSuffix) {
+        return {};
+    }
+    const std::size_t mark = fileName.rfind(kMark);
+    if (mark == std::string_view::npos || mark < 2) {
+        return {};
+    }
+    // PID-N between the mark and the suffix.
+    const std::string_view id =
+        fileName.substr(mark + kMark.size(), fileName.size() - kSuffix.size() - mark - kMark.size());
+    const std::size_t dash = id.find('-');
+    const auto digits = [](std::string_view s) {
+        return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+    };
+    if (dash == std::string_view::npos || !digits(id.substr(0, dash)) || !digits(id.substr(dash + 1))) {
+        return {};
+    }
+    return std::string(fileName.substr(1, mark - 1));
+}
+
 void writeFileAtomic(const fs::path& path, std::string_view bytes) {
     OutputSet set;
     set.write(path, [&](const fs::path& tmp) {

@@ -101,15 +101,28 @@ struct VideoWriter::Impl {
     }
 };
 
-namespace {
-
-std::string fpsText(double fps) {
+std::string videoRateText(double fps) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.6g", fps);
     return buf;
 }
 
-}  // namespace
+std::vector<std::string> videoEncoderArgs(VideoFormat format, const VideoOptions& options, bool straightAlpha) {
+    // Straight alpha over black is the colour times its alpha (what addFrame composites).
+    const std::string over = straightAlpha ? "premultiply=inplace=1," : "";
+    if (format == VideoFormat::Mp4) {
+        return {"-vf",       over + "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                "-c:v",      "libx264",
+                "-preset",   "medium",
+                "-crf",      std::to_string(options.crf),
+                "-pix_fmt",  "yuv420p",
+                "-movflags", "+faststart",
+                "-f",        "mp4"};
+    }
+    return {"-vf",   over + "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=none",
+            "-loop", "0",
+            "-f",    "gif"};
+}
 
 VideoWriter::VideoWriter(const fs::path& path, VideoFormat format, int width, int height, double fps,
                          const VideoOptions& options)
@@ -141,17 +154,11 @@ VideoWriter::VideoWriter(const fs::path& path, VideoFormat format, int width, in
     const char* program = std::getenv("PRIMSHADE_FFMPEG");
     const std::string ffmpeg = program != nullptr && *program != '\0' ? program : "ffmpeg";
     const std::string size = std::to_string(width) + "x" + std::to_string(height);
-    std::vector<std::string> args = {ffmpeg,       "-nostdin",   "-hide_banner", "-loglevel", "error", "-y",
-                                     "-f",         "rawvideo",   "-pix_fmt",     "rgb24",     "-s",    size,
-                                     "-framerate", fpsText(fps), "-i",           "pipe:0"};
-    if (format == VideoFormat::Mp4) {
-        args.insert(args.end(),
-                    {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset", "medium", "-crf",
-                     std::to_string(options.crf), "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"});
-    } else {
-        args.insert(args.end(), {"-vf", "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=none",
-                                 "-loop", "0", "-f", "gif"});
-    }
+    std::vector<std::string> args = {ffmpeg,       "-nostdin",         "-hide_banner", "-loglevel", "error", "-y",
+                                     "-f",         "rawvideo",         "-pix_fmt",     "rgb24",     "-s",    size,
+                                     "-framerate", videoRateText(fps), "-i",           "pipe:0"};
+    const std::vector<std::string> encoder = videoEncoderArgs(format, options);
+    args.insert(args.end(), encoder.begin(), encoder.end());
     args.push_back(d.temporary.string());
 
     int fds[2];

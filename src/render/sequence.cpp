@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 
 #include "primshade/core/error.hpp"
 
@@ -32,6 +33,33 @@ FrameRange parseFrameRange(std::string_view text) {
     if (r.first < 0 || r.last > kMaxFrame || r.first > r.last) {
         throw Error("--frames " + shown + ": need 0 <= FIRST <= LAST <= " + std::to_string(kMaxFrame));
     }
+    return r;
+}
+
+Shard parseShard(std::string_view text) {
+    const auto slash = text.find('/');
+    Shard s;
+    const std::string shown(text);
+    if (slash == std::string_view::npos || !parseInt(text.substr(0, slash), s.index) ||
+        !parseInt(text.substr(slash + 1), s.count)) {
+        throw Error("--shard \"" + shown + "\": expected I/N, the index (from 0) and the number of shards, e.g. 0/4");
+    }
+    if (s.count < 1 || s.count > kMaxFrame + 1 || s.index < 0 || s.index >= s.count) {
+        throw Error("--shard " + shown + ": need 0 <= I < N (I counts from 0, as $SLURM_ARRAY_TASK_ID does)");
+    }
+    return s;
+}
+
+FrameRange shardRange(const FrameRange& range, const Shard& shard) {
+    const std::int64_t c = range.count();
+    if (shard.count > c) {
+        throw Error("--shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) + ": " +
+                    std::to_string(shard.count) + " shards of " + std::to_string(c) + (c == 1 ? " frame" : " frames") +
+                    " would leave some empty; use at most " + std::to_string(c));
+    }
+    FrameRange r;
+    r.first = range.first + static_cast<int>(shard.index * c / shard.count);
+    r.last = range.first + static_cast<int>((shard.index + 1) * c / shard.count) - 1;
     return r;
 }
 

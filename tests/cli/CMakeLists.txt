@@ -11,8 +11,9 @@ primshade_test(cli_render_tests render SOURCES cli_render_test.cpp cli_render_ou
 target_include_directories(cli_render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(cli_render_tests primshade)
 
-# render --frames: sequences, videos (ffmpeg), interrupts.
-primshade_test(cli_sequence_tests render SOURCES cli_sequence_test.cpp)
+# render --frames: sequences, videos (ffmpeg), interrupts; shards, --skip-existing and submit slurm
+# without a cluster (cli_farm_test.cpp; the real cluster: tests/farm).
+primshade_test(cli_sequence_tests render SOURCES cli_sequence_test.cpp cli_farm_test.cpp)
 target_include_directories(cli_sequence_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(cli_sequence_tests primshade)
 

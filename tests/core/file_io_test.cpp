@@ -49,6 +49,17 @@ TEST_F(FileIo, ReadFileLimitedAtAndPastTheLimit) {
     }
 }
 
+TEST(FileIoNames, ATemporaryNamesTheFileItWasToBecome) {
+    const fs::path tmp = temporaryPathFor("out/f_0003.png");
+    EXPECT_EQ(tmp.parent_path(), fs::path("out"));
+    EXPECT_EQ(finalNameOfTemporary(tmp.filename().string()), "f_0003.png");
+    EXPECT_EQ(finalNameOfTemporary(".a.b.primshade-12-0.tmp"), "a.b");
+    for (const char* other : {"f_0003.png", ".f.primshade-12.tmp", ".f.primshade-x-0.tmp", ".f.primshade-1-2.tm",
+                              "f.primshade-1-2.tmp", "..primshade-1-2.tmp", ".f.primshade--2.tmp"}) {
+        EXPECT_EQ(finalNameOfTemporary(other), "") << other;
+    }
+}
+
 TEST_F(FileIo, UncommittedOutputSetRemovesItsTemporaries) {
     {
         OutputSet set;

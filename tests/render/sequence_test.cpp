@@ -25,6 +25,37 @@ TEST(FrameRange, ParsesRangesAndSingleFrames) {
     }
 }
 
+TEST(Shard, ChunksCoverTheRangeOnceInOrder) {
+    const Shard s = parseShard("2/4");
+    EXPECT_EQ(s.index, 2);
+    EXPECT_EQ(s.count, 4);
+    // 24 frames in 4 shards: 6 each, contiguous.
+    const FrameRange r{10, 33};
+    for (int i = 0; i < 4; ++i) {
+        const FrameRange c = shardRange(r, {i, 4});
+        EXPECT_EQ(c.first, 10 + 6 * i);
+        EXPECT_EQ(c.last, 15 + 6 * i);
+    }
+    // 10 frames in 4 shards: 2, 3, 2, 3 (sizes differ by one at most), no gap, no overlap.
+    int next = 0;
+    std::vector<int> sizes;
+    for (int i = 0; i < 4; ++i) {
+        const FrameRange c = shardRange({0, 9}, {i, 4});
+        EXPECT_EQ(c.first, next);
+        next = c.last + 1;
+        sizes.push_back(c.count());
+    }
+    EXPECT_EQ(next, 10);
+    EXPECT_EQ(sizes, (std::vector<int>{2, 3, 2, 3}));
+    // One shard is the whole range; as many shards as frames, a frame each.
+    EXPECT_EQ(shardRange({5, 9}, {0, 1}).count(), 5);
+    EXPECT_EQ(shardRange({5, 9}, {4, 5}).first, 9);
+    EXPECT_THROW((void)shardRange({5, 9}, {0, 6}), Error);  // an empty shard
+    for (const char* bad : {"", "/", "1", "4/4", "-1/4", "1/0", "a/b", "1/2/3", "0/10000001", " 0/1"}) {
+        EXPECT_THROW((void)parseShard(bad), Error) << bad;
+    }
+}
+
 TEST(FramePattern, EveryRunOfHashesIsTheZeroPaddedNumber) {
     EXPECT_EQ(FramePattern("out/f_####.png").name(7), std::filesystem::path("out/f_0007.png"));
     EXPECT_EQ(FramePattern("f#.exr").name(123), std::filesystem::path("f123.exr"));

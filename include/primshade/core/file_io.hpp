@@ -68,7 +68,13 @@ bool userMayWrite(const std::filesystem::path& path);
 // need not exist); the path itself when it is no link.
 std::filesystem::path resolveOutputPath(const std::filesystem::path& path);
 
-// A unique temporary name next to `finalPath` (same folder, hidden, ".tmp" suffix).
+// A unique temporary name next to `finalPath` (same folder, hidden, ".tmp" suffix):
+// ".NAME.primshade-PID-N.tmp".
 std::filesystem::path temporaryPathFor(const std::filesystem::path& finalPath);
+
+// The file name a temporary of temporaryPathFor's was to become ("f_0003.png" for
+// ".f_0003.png.primshade-812-0.tmp"), or empty for any other name. For removing what a
+// killed process left (`render --skip-existing`): a temporary never carries a final name.
+std::string finalNameOfTemporary(std::string_view fileName);
 
 }  // namespace primshade

@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "primshade/image/image.hpp"
 
@@ -28,6 +29,16 @@ std::optional<VideoFormat> videoFormatFor(const std::filesystem::path& path);
 struct VideoOptions {
     int crf = 18;  // MP4: libx264's constant rate factor, 0 (lossless) to 51 (smallest); 18 looks lossless
 };
+
+// The ffmpeg arguments after the input that encode frames as VideoWriter does: the filter,
+// the codec and its options, the container (-f); the output name comes after them.
+// `straightAlpha`: the input frames carry straight alpha (RGBA PNG frames), composited
+// over black first as addFrame composites them. For encoders of frames already on disk
+// (`primshade submit slurm`'s encode job).
+std::vector<std::string> videoEncoderArgs(VideoFormat format, const VideoOptions& options, bool straightAlpha = false);
+
+// A frame rate as ffmpeg's -framerate takes it ("24", "29.97").
+std::string videoRateText(double fps);
 
 class VideoWriter {
 public:

@@ -32,6 +32,21 @@ struct FrameRange {
 FrameRange parseFrameRange(std::string_view text);
 inline constexpr int kMaxFrame = 9'999'999;
 
+// Shard `index` of `count` (`--shard I/N`, 0 <= I < N): the I-th of N contiguous chunks
+// of a range, so that a scheduler's job array (one task per I) renders the whole range
+// once. Chunks differ in size by at most one frame (the first ones are the shorter).
+struct Shard {
+    int index = 0;
+    int count = 1;
+};
+
+// "I/N" with integers 0 <= I < N <= kMaxFrame + 1. Throws Error naming the text otherwise.
+Shard parseShard(std::string_view text);
+
+// The frames of `shard`: first + floor(I * C / N) to first + floor((I + 1) * C / N) - 1
+// of the C frames of `range`. Throws Error when N is more than C (a shard would be empty).
+FrameRange shardRange(const FrameRange& range, const Shard& shard);
+
 // An output name with runs of '#' in its file name (not in its folders): "out_####.png".
 class FramePattern {
 public:
