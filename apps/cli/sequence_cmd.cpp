@@ -3,7 +3,8 @@
 // (PNG, JPEG, EXR or PFM named by the '#' pattern) or into one video through ffmpeg. Progress on
 // stderr; SIGINT and SIGTERM stop after the frame being written, so only whole frames and
 // a finished video carry final names. Each frame's encode and write overlaps the next
-// frame's render (one frame in flight).
+// frame's render (one frame in flight). --shard renders one chunk of the range and
+// --skip-existing leaves out the frames already there (docs/farm.md).
 #include <unistd.h>
 
 #include <algorithm>

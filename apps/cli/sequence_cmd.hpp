@@ -18,11 +18,13 @@ ViewParams fileCamera(const SceneSource& input, double time, double aspect, UpAx
 
 // UsageError for a sequence's misuse: a video or '#' pattern without --frames, a bad
 // range or rate, --time with --frames, per-frame extras (--aov-dir, --gbuffer-out), a
-// sequence name without '#'. Nothing to check without --frames and a plain output name.
+// sequence name without '#', --shard or --skip-existing without image frames, a shard
+// that would be empty. Nothing to check without --frames and a plain output name.
 void checkSequenceArgs(const RenderArgs& args);
 
-// Renders frames A..B of args.frames with `settings` (time, turntable camera and light
-// orbit per frame). Returns the exit code: 0, or 128 + the signal after SIGINT/SIGTERM.
+// Renders frames A..B of args.frames (or of its --shard) with `settings` (time, turntable
+// camera and light orbit per frame), less the frames already there with --skip-existing.
+// Returns the exit code: 0, or 128 + the signal after SIGINT/SIGTERM.
 int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Style& style, const SceneSource& input);
 
 }  // namespace primshade::cli
