@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -152,8 +153,9 @@ std::pair<int, std::string> runProgram(const std::vector<std::string>& args) {
     posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
     posix_spawn_file_actions_addclose(&actions, fds[0]);
     posix_spawn_file_actions_addclose(&actions, fds[1]);
-    std::vector<char*> argv;
     std::vector<std::string> copy = args;
+    std::vector<char*> argv;
+    argv.reserve(copy.size() + 1);
     for (std::string& a : copy) {
         argv.push_back(a.data());
     }
@@ -205,7 +207,7 @@ std::string sbatch(const fs::path& program, const std::vector<std::string>& extr
         }
         pos = end + 1;
     }
-    const std::string id = last.substr(0, last.find(';'));
+    std::string id = last.substr(0, last.find(';'));
     const bool numeric = !id.empty() && std::all_of(id.begin(), id.end(), [](char c) { return c >= '0' && c <= '9'; });
     if (status != 0 || !numeric) {
         throw Error("sbatch refused " + what + ": " +
@@ -558,15 +560,30 @@ int runSubmitSlurm(const SubmitSlurmArgs& a) {
         }
         return 0;
     }
+    // Folders made here, deepest last: removed again (when empty) if nothing is submitted.
+    std::vector<fs::path> made;
+    for (fs::path f = p.jobFolder; !fs::exists(f, ec) && f != outFolder; f = f.parent_path()) {
+        made.insert(made.begin(), f);
+    }
     fs::create_directories(p.jobFolder, ec);
     if (ec) {
         throw Error(p.jobFolder.string() + ": cannot make the folder for the job scripts and logs: " + ec.message());
     }
-    writeFileAtomic(renderPath, render);
-    if (p.video) {
-        writeFileAtomic(encodePath, encode);
+    std::string renderJob;
+    try {
+        writeFileAtomic(renderPath, render);
+        if (p.video) {
+            writeFileAtomic(encodePath, encode);
+        }
+        renderJob = sbatch(sbatchProgram, {}, renderPath, "the render job " + renderPath.string());
+    } catch (const Error&) {
+        fs::remove(renderPath, ec);
+        fs::remove(encodePath, ec);
+        for (auto it = made.rbegin(); it != made.rend(); ++it) {
+            fs::remove(*it, ec);  // only when empty
+        }
+        throw;
     }
-    const std::string renderJob = sbatch(sbatchProgram, {}, renderPath, "the render job " + renderPath.string());
     std::string encodeJob;
     if (p.video) {
         try {

@@ -142,6 +142,50 @@ TEST_F(Cli, SubmitSlurmRefusesBeforeSubmitting) {
     EXPECT_EQ(listing(), std::vector<std::string>{"style.json"});
 }
 
+TEST_F(Cli, SubmitSlurmSubmitsTheArrayThenTheEncodeJobAfterIt) {
+    // A stand-in sbatch on PATH: records its arguments, answers job ids 41 then 42 (or, for
+    // the refusing one, sbatch's error).
+    fs::create_directories(path("bin"));
+    write("bin/sbatch", "#!/bin/sh\necho \"$*\" >>" + path("calls.txt").string() + "\nn=$(wc -l <" +
+                            path("calls.txt").string() + ")\necho $((40 + n))\n");
+    fs::create_directories(path("refusing"));
+    write("refusing/sbatch", "#!/bin/sh\necho 'sbatch: error: invalid partition specified: gpu' >&2\nexit 1\n");
+    fs::permissions(path("bin/sbatch"), fs::perms::owner_all);
+    fs::permissions(path("refusing/sbatch"), fs::perms::owner_all);
+    fs::create_directories(path("out"));
+    const std::string submit =
+        " " + std::string(PRIMSHADE_CLI) + " submit slurm --chunk 2 -- render --size 16x16 --frames 0:3 -o " +
+        path("out/v.gif").string() + " >" + path("stdout.txt").string() + " 2>" + path("stderr.txt").string();
+    const int refused = std::system(("PATH=" + path("refusing").string() + ":$PATH" + submit).c_str());
+    EXPECT_EQ(WEXITSTATUS(refused), 1);
+    std::string why = slurp(path("stderr.txt"));
+    if (why.rfind("primshade: warning: on local file systems", 0) == 0) {
+        why.erase(0, why.find('\n') + 1);  // /tmp is on no network file system
+    }
+    EXPECT_EQ(lineCount(why), 1) << why;
+    EXPECT_NE(why.find("sbatch refused the render job"), std::string::npos) << why;
+    EXPECT_NE(why.find("invalid partition specified: gpu"), std::string::npos) << why;
+    EXPECT_TRUE(fs::is_empty(path("out")));  // no scripts, no folders left
+    const int status = std::system(("PATH=" + path("bin").string() + ":$PATH" + submit).c_str());
+    const std::string out = slurp(path("stdout.txt"));
+    ASSERT_EQ(WEXITSTATUS(status), 0) << slurp(path("stderr.txt"));
+    const fs::path jobs = path("out/v.frames/slurm");
+    EXPECT_NE(out.find("submitted job 41: frames 0:3 of " + path("out/v.frames/v_####.png").string() +
+                       " in 2 tasks of 2 frames (array 0-1"),
+              std::string::npos)
+        << out;
+    EXPECT_NE(out.find("submitted job 42: encodes " + path("out/v.gif").string() + " once job 41 succeeded"),
+              std::string::npos)
+        << out;
+    EXPECT_NE(out.find("squeue -j 41,42"), std::string::npos) << out;
+    EXPECT_NE(out.find("sacct -j 41,42"), std::string::npos) << out;
+    EXPECT_EQ(slurp(path("calls.txt")), "--parsable " + (jobs / "render.sbatch").string() +
+                                            "\n--parsable --dependency=afterok:41 --kill-on-invalid-dep=yes " +
+                                            (jobs / "encode.sbatch").string() + "\n");
+    EXPECT_NE(slurp(jobs / "render.sbatch").find("#SBATCH --array=0-1\n"), std::string::npos);
+    EXPECT_NE(slurp(jobs / "encode.sbatch").find("palettegen"), std::string::npos);
+}
+
 // The dry run's scripts: "# PATH" then the script, up to the next blank line.
 std::string scriptAfter(const std::string& out, const std::string& header) {
     const std::size_t at = out.find("# " + header + "\n");
