@@ -266,6 +266,44 @@ int main(int argc, char** argv) {
     plotCmd->add_option("--time", plotArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
     plotCmd->add_flag("-q,--quiet", plotArgs.quiet, "Print nothing on success");
 
+    primshade::cli::ExportGlslArgs exportGlslArgs;
+    CLI::App* exportCmd = app.add_subcommand(
+        "export", "Export for other programs: glsl (a look as shader code), gltf (a scene with κ and tangents)");
+    exportCmd->allow_extras();  // an unknown format is named below, after the formats' subcommands
+    CLI::App* exportGlslCmd = exportCmd->add_subcommand(
+        "glsl", "The style as fragment-shader code: vec4 primshade_shade(position, normal, tangent, curvature, time)");
+    exportGlslCmd->add_option("style", exportGlslArgs.style, "Style file (.json) or builtin:<preset>")->required();
+    exportGlslCmd->add_option("-o,--output", exportGlslArgs.output, "Output GLSL (.glsl or .frag), no #version")
+        ->required();
+    exportGlslCmd->add_flag("--es", exportGlslArgs.es, "GLSL ES 3.00 (WebGL2) instead of GLSL 4.50 core");
+    auto* exportUniforms = exportGlslCmd->add_flag(
+        "--uniforms", exportGlslArgs.uniforms,
+        "The generic program: the frame's layers, stops and curves in uniform blocks the host fills, described by a "
+        "JSON file beside the output (default: the style's constants inlined)");
+    exportGlslCmd
+        ->add_option("--json", exportGlslArgs.json,
+                     "With --uniforms: the JSON's path (default: the output's name, .json)")
+        ->needs(exportUniforms);
+    exportGlslCmd->add_flag("--no-smooth", exportGlslArgs.noSmooth, "Without the edge smoothing of hard steps");
+    exportGlslCmd->add_flag("-q,--quiet", exportGlslArgs.quiet, "Print nothing on success");
+    primshade::cli::ExportGltfArgs gltfArgs;
+    std::string gltfUp;
+    CLI::App* gltfCmd = exportCmd->add_subcommand(
+        "gltf",
+        "Write the prepared scene as binary glTF (.glb) with κ and tangents per vertex (the web viewer's input)");
+    gltfCmd->add_option("meshes", gltfArgs.meshes, "Mesh files, as render takes them")->required();
+    gltfCmd->add_option("-o,--output", gltfArgs.output, "Output file (.glb)")->required();
+    gltfCmd->add_option("--up", gltfUp, "The files' up axis: auto, y or z (as render's --up)")
+        ->default_val("auto")
+        ->check(CLI::IsMember({"auto", "y", "z"}));
+    auto* gltfCrease = gltfCmd
+                           ->add_option("--crease-angle", gltfArgs.creaseAngle,
+                                        "Recompute every normal with hard edges above DEG degrees (as render's)")
+                           ->check(CLI::Range(0.0, 180.0));
+    gltfCmd->add_flag("--flat", gltfArgs.flat, "Every face its own normal (as render's --flat)")->excludes(gltfCrease);
+    gltfCmd->add_option("--time", gltfArgs.time, "Time in seconds: the pose of animated files")->default_val(0.0);
+    gltfCmd->add_flag("-q,--quiet", gltfArgs.quiet, "Print nothing on success");
+
     primshade::cli::SubmitSlurmArgs slurmArgs;
     std::vector<std::string> slurmCommand;
     CLI::App* submitCmd =
@@ -350,6 +388,19 @@ int main(int argc, char** argv) {
         }
         if (*presetsCmd) {
             return primshade::cli::runPresets(presetsArgs);
+        }
+        if (*exportGlslCmd) {
+            return primshade::cli::runExportGlsl(exportGlslArgs);
+        }
+        if (*gltfCmd) {
+            gltfArgs.up = primshade::parseSceneUp(gltfUp, "--up");  // CLI11 checked the value
+            return cli::runExportGltf(gltfArgs);
+        }
+        if (*exportCmd) {
+            const std::vector<std::string> rest = exportCmd->remaining();
+            throw cli::UsageError(rest.empty()
+                                      ? "export: which format? (export glsl, export gltf)"
+                                      : "export " + rest.front() + ": unknown format (export glsl, export gltf)");
         }
         if (*plotCmd) {
             plotArgs.size = cli::parseSize(plotSize);
