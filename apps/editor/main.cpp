@@ -188,20 +188,26 @@ int run(const Args& args) {
 
         editor_ui::EditorOptions options;
         options.keyCode = glfwKeyOf;
-        doc.timeline.setFps(args.fps);
+        int firstFrame = doc.timeline().firstFrame(), lastFrame = doc.timeline().lastFrame();
         if (!args.range.empty()) {
-            int a = 0, b = 0;
-            if (std::sscanf(args.range.c_str(), "%d:%d", &a, &b) != 2 || a < 0 || b < a) {
+            if (std::sscanf(args.range.c_str(), "%d:%d", &firstFrame, &lastFrame) != 2 || firstFrame < 0 ||
+                lastFrame < firstFrame) {
                 std::cerr << "primshade-editor: --range " << args.range << ": expected A:B with 0 <= A <= B\n";
                 status = 2;
             }
-            doc.timeline.setRange(a, b);
         }
-        doc.timeline.setTime(args.time);
-        if (args.play || (benchmark && args.benchmark == "play")) {
-            doc.timeline.play();
+        const bool play = args.play || (benchmark && args.benchmark == "play");
+        doc.changeTimeline([&](editor::Timeline& t) {
+            t.setFps(args.fps);
+            t.setRange(firstFrame, lastFrame);
+            t.setTime(args.time);
+            if (play) {
+                t.play();
+            }
+        });
+        if (play) {
             if (!args.screenshot.empty() || benchmark) {
-                options.playbackStep = 1.0 / doc.timeline.fps();
+                options.playbackStep = 1.0 / doc.timeline().fps();
             }
         }
         if (benchmark) {
@@ -258,6 +264,10 @@ int run(const Args& args) {
                 }
                 const bool orbit = args.benchmark == "orbit";
                 double sum = 0;
+                const bool edit = !orbit && args.benchmark != "play";
+                if (edit) {
+                    doc.beginInteraction("benchmark");  // one slider drag: previews, one undo step
+                }
                 for (int i = 0; i < args.benchmarkFrames; ++i) {
                     const auto t0 = std::chrono::steady_clock::now();
                     if (orbit) {
@@ -268,13 +278,14 @@ int run(const Args& args) {
                         const Layer& L = doc.style().layers.at(0);
                         const double c = L.cutoff.isConstant() ? L.cutoff.constant() : 90.0;
                         doc.setParam(editor::ParamId::Cutoff, (i % 2) != 0 ? c + 1.0 : c - 1.0, false,
-                                     editor::ModifyMode::Set, "benchmark");
+                                     editor::ModifyMode::Set);
                     }
                     frame();
                     glfwSwapBuffers(window);
                     glfwPollEvents();
                     sum += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
                 }
+                doc.commit();
                 const ViewFrameInfo& last = ui.lastViewFrame();
                 std::printf("last view frame: G-buffer %.1f ms, read-back %.1f ms, shading %.1f ms, display %.1f ms\n",
                             last.gbufferMs, last.readbackMs, last.shadeMs, last.displayMs);

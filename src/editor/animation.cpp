@@ -268,64 +268,56 @@ void addKey(Document& doc, int layer, ParamId id, double x, Driver driverIfConst
         insertKey(c, x, c.evaluate(x));
         p = std::move(c);
     });
-    doc.endEdit();
 }
 
-void setKeyValue(Document& doc, int layer, ParamId id, double x, double y, double tolerance, Driver driverIfConstant,
-                 const std::string& coalesceKey) {
+void setKeyValue(Document& doc, int layer, ParamId id, double x, double y, double tolerance, Driver driverIfConstant) {
     if (paramOf(doc.style(), layer, id) == nullptr || !std::isfinite(x) || !std::isfinite(y)) {
         return;
     }
     y = clampToDomain(id, y);
-    doc.edit(
-        keyLabel(id, "set"),
-        [&](Style& s) {
-            Param& p = paramRef(s, layer, id);
-            if (p.isConstant()) {
-                p = Curve{driverIfConstant, {CurveKey{x, y}}, Interpolation::Linear};
-                return;
-            }
-            Curve c = curveOf(p);
-            const int k = keyAt(c, x, tolerance);
-            if (k >= 0) {
-                c.keys[static_cast<std::size_t>(k)].y = y;
-            } else {
-                insertKey(c, x, y);
-            }
-            p = std::move(c);
-        },
-        coalesceKey);
+    doc.edit(keyLabel(id, "set"), [&](Style& s) {
+        Param& p = paramRef(s, layer, id);
+        if (p.isConstant()) {
+            p = Curve{driverIfConstant, {CurveKey{x, y}}, Interpolation::Linear};
+            return;
+        }
+        Curve c = curveOf(p);
+        const int k = keyAt(c, x, tolerance);
+        if (k >= 0) {
+            c.keys[static_cast<std::size_t>(k)].y = y;
+        } else {
+            insertKey(c, x, y);
+        }
+        p = std::move(c);
+    });
 }
 
-void moveKey(Document& doc, int layer, ParamId id, int key, double x, double y, const std::string& coalesceKey) {
+void moveKey(Document& doc, int layer, ParamId id, int key, double x, double y) {
     const Param* cur = paramOf(doc.style(), layer, id);
     if (cur == nullptr || cur->isConstant() || key < 0 || key >= static_cast<int>(cur->curve()->keys.size()) ||
         !std::isfinite(x) || !std::isfinite(y)) {
         return;
     }
     y = clampToDomain(id, y);
-    doc.edit(
-        keyLabel(id, "move key of"),
-        [&](Style& s) {
-            Param& p = paramRef(s, layer, id);
-            Curve c = curveOf(p);
-            const auto k = static_cast<std::size_t>(key);
-            if (k > 0) {
-                const double lo = c.keys[k - 1].x;
-                x = std::max(x, lo + keyGap(lo, x));
-            }
-            if (k + 1 < c.keys.size()) {
-                const double hi = c.keys[k + 1].x;
-                x = std::min(x, hi - keyGap(hi, x));
-            }
-            // Neighbours closer than two gaps: the key keeps its x.
-            if ((k > 0 && !(x > c.keys[k - 1].x)) || (k + 1 < c.keys.size() && !(x < c.keys[k + 1].x))) {
-                x = c.keys[k].x;
-            }
-            c.keys[k] = CurveKey{x, y};
-            p = std::move(c);
-        },
-        coalesceKey);
+    doc.edit(keyLabel(id, "move key of"), [&](Style& s) {
+        Param& p = paramRef(s, layer, id);
+        Curve c = curveOf(p);
+        const auto k = static_cast<std::size_t>(key);
+        if (k > 0) {
+            const double lo = c.keys[k - 1].x;
+            x = std::max(x, lo + keyGap(lo, x));
+        }
+        if (k + 1 < c.keys.size()) {
+            const double hi = c.keys[k + 1].x;
+            x = std::min(x, hi - keyGap(hi, x));
+        }
+        // Neighbours closer than two gaps: the key keeps its x.
+        if ((k > 0 && !(x > c.keys[k - 1].x)) || (k + 1 < c.keys.size() && !(x < c.keys[k + 1].x))) {
+            x = c.keys[k].x;
+        }
+        c.keys[k] = CurveKey{x, y};
+        p = std::move(c);
+    });
 }
 
 void deleteKey(Document& doc, int layer, ParamId id, int key) {
@@ -343,7 +335,6 @@ void deleteKey(Document& doc, int layer, ParamId id, int key) {
         c.keys.erase(c.keys.begin() + key);
         p = std::move(c);
     });
-    doc.endEdit();
 }
 
 void setDriver(Document& doc, int layer, ParamId id, Driver driver, std::pair<double, double> from,
@@ -378,7 +369,6 @@ void setDriver(Document& doc, int layer, ParamId id, Driver driver, std::pair<do
         }
         p = std::move(c);
     });
-    doc.endEdit();
 }
 
 void setKeyInterpolation(Document& doc, int layer, ParamId id, Interpolation interpolation) {
@@ -392,7 +382,6 @@ void setKeyInterpolation(Document& doc, int layer, ParamId id, Interpolation int
         c.interpolation = interpolation;
         p = std::move(c);
     });
-    doc.endEdit();
 }
 
 void removeAnimation(Document& doc, int layer, ParamId id, double x) {
@@ -404,7 +393,6 @@ void removeAnimation(Document& doc, int layer, ParamId id, double x) {
         Param& p = paramRef(s, layer, id);
         p = p.evaluate(x);
     });
-    doc.endEdit();
 }
 
 // --- pins -------------------------------------------------------------------------------
@@ -465,7 +453,6 @@ void addRampKey(Document& doc, int layer, double x, Driver driverIfPlain, double
         }
         rc.keys.insert(at, std::move(key));
     });
-    doc.endEdit();
 }
 
 void deleteRampKey(Document& doc, int layer, int key) {
@@ -486,7 +473,6 @@ void deleteRampKey(Document& doc, int layer, int key) {
         }
         curve.keys.erase(curve.keys.begin() + key);
     });
-    doc.endEdit();
 }
 
 namespace {
@@ -523,8 +509,8 @@ std::size_t firstDifference(const std::vector<RampStop>& a, const std::vector<Ra
 
 }  // namespace
 
-void editRampKey(Document& doc, int layer, int key, const std::string& label, const std::function<void(Ramp&)>& change,
-                 const std::string& coalesceKey) {
+void editRampKey(Document& doc, int layer, int key, const std::string& label,
+                 const std::function<void(Ramp&)>& change) {
     if (layer < 0 || layer >= static_cast<int>(doc.style().layers.size())) {
         return;
     }
@@ -532,43 +518,40 @@ void editRampKey(Document& doc, int layer, int key, const std::string& label, co
     if (rc == nullptr || key < 0 || key >= static_cast<int>(rc->keys.size())) {
         return;
     }
-    doc.edit(
-        label,
-        [&](Style& s) {
-            auto& curve = std::get<RampCurve>(s.layers[static_cast<std::size_t>(layer)].ramp);
-            const auto k = static_cast<std::size_t>(key);
-            const Ramp before = curve.keys[k].ramp;
-            Ramp after = before;
-            change(after);
-            if (after.stops.empty()) {
-                return;  // a ramp keeps at least one stop
+    doc.edit(label, [&](Style& s) {
+        auto& curve = std::get<RampCurve>(s.layers[static_cast<std::size_t>(layer)].ramp);
+        const auto k = static_cast<std::size_t>(key);
+        const Ramp before = curve.keys[k].ramp;
+        Ramp after = before;
+        change(after);
+        if (after.stops.empty()) {
+            return;  // a ramp keeps at least one stop
+        }
+        for (std::size_t j = 0; j < curve.keys.size(); ++j) {
+            Ramp& r = curve.keys[j].ramp;
+            if (j == k) {
+                r = after;
+                continue;
             }
-            for (std::size_t j = 0; j < curve.keys.size(); ++j) {
-                Ramp& r = curve.keys[j].ramp;
-                if (j == k) {
-                    r = after;
-                    continue;
+            if (after.stops.size() == before.stops.size() + 1) {
+                const std::size_t i = std::min(firstDifference(before.stops, after.stops), r.stops.size());
+                // At the same place in this key's order (its stops may sit elsewhere).
+                const double lo = i > 0 ? r.stops[i - 1].pos : 0.0;
+                const double hi = i < r.stops.size() ? r.stops[i].pos : 1.0;
+                const RampStop added = stopAt(r, std::clamp(after.stops[i].pos, lo, std::max(lo, hi)));
+                r.stops.insert(r.stops.begin() + static_cast<std::ptrdiff_t>(i), added);
+            } else if (after.stops.size() + 1 == before.stops.size()) {
+                const std::size_t i = firstDifference(after.stops, before.stops);
+                if (i < r.stops.size()) {
+                    r.stops.erase(r.stops.begin() + static_cast<std::ptrdiff_t>(i));
                 }
-                if (after.stops.size() == before.stops.size() + 1) {
-                    const std::size_t i = std::min(firstDifference(before.stops, after.stops), r.stops.size());
-                    // At the same place in this key's order (its stops may sit elsewhere).
-                    const double lo = i > 0 ? r.stops[i - 1].pos : 0.0;
-                    const double hi = i < r.stops.size() ? r.stops[i].pos : 1.0;
-                    const RampStop added = stopAt(r, std::clamp(after.stops[i].pos, lo, std::max(lo, hi)));
-                    r.stops.insert(r.stops.begin() + static_cast<std::ptrdiff_t>(i), added);
-                } else if (after.stops.size() + 1 == before.stops.size()) {
-                    const std::size_t i = firstDifference(after.stops, before.stops);
-                    if (i < r.stops.size()) {
-                        r.stops.erase(r.stops.begin() + static_cast<std::ptrdiff_t>(i));
-                    }
-                }
-                r.interpolation = after.interpolation;
-                r.domain = after.domain;
-                r.offset = after.offset;
-                r.slope = after.slope;
             }
-        },
-        coalesceKey);
+            r.interpolation = after.interpolation;
+            r.domain = after.domain;
+            r.offset = after.offset;
+            r.slope = after.slope;
+        }
+    });
 }
 
 }  // namespace primshade::editor

@@ -85,11 +85,8 @@ Command toggle(std::string id, std::string label, Key key, std::string help, boo
         c.shortcuts = {{key}};
     }
     c.help = std::move(help);
-    c.checked = [flag](const Document& doc) { return doc.view.*flag; };
-    c.run = [flag](Document& doc) {
-        doc.view.*flag = !(doc.view.*flag);
-        doc.touchView();
-    };
+    c.checked = [flag](const Document& doc) { return doc.view().*flag; };
+    c.run = [flag](Document& doc) { doc.changeView([flag](ViewSettings& v) { v.*flag = !(v.*flag); }); };
     return c;
 }
 
@@ -146,23 +143,21 @@ Commands documentCommands() {
     r.add(toggle("scene.z-up", "Z is up", Key::None, "", &ViewSettings::upZ));
     r.add(toggle("view.wireframe", "Wireframe", Key::W, "wireframe", &ViewSettings::wireframe));
     r.add(toggle("view.gizmos", "Light gizmos", Key::G, "light gizmos", &ViewSettings::lightGizmos));
-    Command badf =
-        toggle("view.badf", "Sphere grid (show badf)", Key::B, "sphere grid (show badf)", &ViewSettings::showBadf);
-    badf.run = [](Document& doc) { doc.view.showBadf = !doc.view.showBadf; };  // a window: the view is unchanged
-    r.add(std::move(badf));
+    r.add(toggle("view.badf", "Sphere grid (show badf)", Key::B, "sphere grid (show badf)", &ViewSettings::showBadf));
     r.add({.id = "view.sci",
            .label = "Next sci mode",
            .shortcuts = {{Key::I}},
            .help = "inspect (sci mode): n, κ, u, I, off",
            .run = [](Document& doc) {
-               doc.view.inspect = static_cast<InspectChannel>((static_cast<int>(doc.view.inspect) + 1) % 5);
-               doc.touchView();
+               doc.changeView([](ViewSettings& v) {
+                   v.inspect = static_cast<InspectChannel>((static_cast<int>(v.inspect) + 1) % 5);
+               });
            }});
     r.add({.id = "timeline.play",
            .label = "Play / pause",
            .shortcuts = {{Key::Space}},
            .help = "play, pause the timeline",
-           .run = [](Document& doc) { doc.timeline.toggle(); }});
+           .run = [](Document& doc) { doc.changeTimeline([](Timeline& t) { t.toggle(); }); }});
     return r;
 }
 

@@ -70,25 +70,21 @@ void Document::restore(Snapshot state) {
     changed();
 }
 
-void Document::edit(const std::string& label, const std::function<void(Style&)>& change,
-                    const std::string& coalesceKey) {
+void Document::edit(const std::string& label, const std::function<void(Style&)>& change) {
     Style next = style_;
     change(next);
     if (next == style_) {
         return;
     }
     if (!interaction_) {  // inside an interaction the edit is a preview: commit() records it
-        undo_.record(snapshot(), label, coalesceKey);
+        undo_.record(snapshot(), label);
     }
     style_ = std::move(next);
     changed();
 }
 
-void Document::endEdit() { undo_.closeCoalescing(); }
-
 void Document::beginInteraction(const std::string& label) {
     commit();
-    undo_.closeCoalescing();
     interaction_ = Interaction{snapshot(), label};
 }
 
@@ -103,8 +99,7 @@ void Document::commit() {
     Interaction done = std::move(*interaction_);
     interaction_.reset();
     if (done.before.style != style_) {
-        undo_.record(done.before, done.label, {});
-        undo_.closeCoalescing();
+        undo_.record(done.before, done.label);
     }
 }
 
@@ -137,7 +132,6 @@ bool Document::redo() {
 
 void Document::replaceStyle(const Style& style, const std::string& label) {
     edit(label, [&](Style& s) { s = style; });
-    undo_.closeCoalescing();
 }
 
 std::string Document::displayName() const {
@@ -156,37 +150,35 @@ void Document::becomeUntitled() {
 }
 
 void Document::newStyle() {
+    commit();
     Style fresh;
     fresh.name = "untitled";
     Layer layer;
     layer.name = "layer 1";
     layer.ramp = Ramp{{RampStop{0, kWhite, 1}}, Interpolation::Linear, RampDomain::Cutoff, 0, 1};
-    layer.light.direction = directionFromAngles(view.camera.azimuthDeg, view.camera.elevationDeg);
+    layer.light.direction = directionFromAngles(view_.camera.azimuthDeg, view_.camera.elevationDeg);
     fresh.layers.push_back(layer);
-    undo_.record(snapshot(), "new style", {});
-    undo_.closeCoalescing();
+    undo_.record(snapshot(), "new style");
     style_ = std::move(fresh);
     becomeUntitled();
     changed();
 }
 
 void Document::setStyleName(const std::string& name) {
-    edit(
-        "style name", [&](Style& s) { s.name = name; }, "style-name");
+    edit("style name", [&](Style& s) { s.name = name; });
 }
 
 void Document::setStyleDescription(const std::string& description) {
-    edit(
-        "style description", [&](Style& s) { s.description = description; }, "style-description");
+    edit("style description", [&](Style& s) { s.description = description; });
 }
 
 void Document::open(const fs::path& path) {
+    commit();
     const std::string text = path.string();
     if (text.starts_with(kPresetPrefix)) {
         Style preset = loadStyleOrPreset(text);  // throws: nothing changed
         // Never the open file's name: Ctrl+S would write the preset over the user's style.
-        undo_.record(snapshot(), "preset " + text.substr(kPresetPrefix.size()), {});
-        undo_.closeCoalescing();
+        undo_.record(snapshot(), "preset " + text.substr(kPresetPrefix.size()));
         style_ = std::move(preset);
         becomeUntitled();
         changed();
@@ -196,8 +188,7 @@ void Document::open(const fs::path& path) {
     std::error_code ec;
     const auto time = fs::last_write_time(path, ec);
     const auto size = fs::file_size(path, ec);
-    undo_.record(snapshot(), "open " + path.filename().string(), {});
-    undo_.closeCoalescing();
+    undo_.record(snapshot(), "open " + path.filename().string());
     style_ = std::move(loaded);
     savedStyle_ = style_;
     stylePath_ = path;
@@ -245,7 +236,6 @@ void Document::reload() {
     Style loaded = loadStyle(path);
     const int keep = selected_;
     edit("reload " + path.filename().string(), [&](Style& s) { s = loaded; });
-    undo_.closeCoalescing();
     savedStyle_ = style_;
     selected_ = keep;
     clampSelection();
@@ -302,6 +292,14 @@ std::vector<int> Document::selection() const {
     return out;
 }
 
+void Document::activate(int index) {
+    if (index >= 0 && index < static_cast<int>(style_.layers.size()) && index != selected_) {
+        selectedSet_[static_cast<std::size_t>(index)] = true;
+        selected_ = index;
+        ++viewRevision_;
+    }
+}
+
 void Document::selectAll() {
     selectedSet_.assign(style_.layers.size(), true);
     ++viewRevision_;
@@ -318,7 +316,7 @@ void Document::addLayer() {
         layer.ramp = Ramp{{RampStop{0, kWhite, 1}}, Interpolation::Linear, RampDomain::Cutoff, 0, 1};
         // Lit from where the camera looks now, and kept in the scene (world space).
         layer.light.space = LightSpace::World;
-        layer.light.direction = directionFromAngles(view.camera.azimuthDeg, view.camera.elevationDeg);
+        layer.light.direction = directionFromAngles(view_.camera.azimuthDeg, view_.camera.elevationDeg);
         if (at > 0) {
             // Over other layers: a brightening that lets them show (an opaque white `over`
             // layer hid everything below it where it was lit).
@@ -327,7 +325,6 @@ void Document::addLayer() {
         }
         s.layers.insert(s.layers.begin() + at, layer);
     });
-    undo_.closeCoalescing();
     selectedSet_.insert(
         selectedSet_.begin() + std::min<std::ptrdiff_t>(at, static_cast<std::ptrdiff_t>(selectedSet_.size())), false);
     select(at);
@@ -345,7 +342,6 @@ void Document::duplicateLayer(int index) {
         copy.name += " copy";
         s.layers.insert(s.layers.begin() + index + 1, copy);
     });
-    undo_.closeCoalescing();
     selectedSet_.insert(selectedSet_.begin() + index + 1, false);
     select(index + 1);
 }
@@ -355,7 +351,6 @@ void Document::deleteLayer(int index) {
         return;
     }
     edit("delete layer", [&](Style& s) { s.layers.erase(s.layers.begin() + index); });
-    undo_.closeCoalescing();
     selectedSet_.erase(selectedSet_.begin() + index);
     if (solo_ == index) {
         solo_ = -1;
@@ -373,9 +368,7 @@ void Document::renameLayer(int index, const std::string& name) {
     if (index < 0 || index >= static_cast<int>(style_.layers.size())) {
         return;
     }
-    edit(
-        "rename layer", [&](Style& s) { s.layers[static_cast<std::size_t>(index)].name = name; },
-        "rename:" + std::to_string(index));
+    edit("rename layer", [&](Style& s) { s.layers[static_cast<std::size_t>(index)].name = name; });
 }
 
 void Document::moveLayer(int from, int to) {
@@ -388,7 +381,6 @@ void Document::moveLayer(int from, int to) {
         s.layers.erase(s.layers.begin() + from);
         s.layers.insert(s.layers.begin() + to, std::move(moved));
     });
-    undo_.closeCoalescing();
     const bool sel = selectedSet_[static_cast<std::size_t>(from)];
     selectedSet_.erase(selectedSet_.begin() + from);
     selectedSet_.insert(selectedSet_.begin() + to, sel);
@@ -410,7 +402,27 @@ void Document::setLayerEnabled(int index, bool enabled) {
     }
     edit(enabled ? "enable layer" : "disable layer",
          [&](Style& s) { s.layers[static_cast<std::size_t>(index)].enabled = enabled; });
-    undo_.closeCoalescing();
+}
+
+void Document::setView(const ViewSettings& view) {
+    if (view != view_) {
+        view_ = view;
+        ++viewRevision_;
+    }
+}
+
+void Document::changeView(const std::function<void(ViewSettings&)>& change) {
+    ViewSettings next = view_;
+    change(next);
+    setView(next);
+}
+
+void Document::changeTimeline(const std::function<void(Timeline&)>& change) {
+    const double before = timeline_.time();
+    change(timeline_);
+    if (timeline_.time() != before && dependsOnTime(style_)) {
+        ++viewRevision_;
+    }
 }
 
 Style Document::viewStyle() const {
@@ -423,7 +435,7 @@ Style Document::viewStyle() const {
     return s;
 }
 
-void Document::setParam(ParamId id, double value, bool modifyAll, ModifyMode mode, const std::string& coalesceKey) {
+void Document::setParam(ParamId id, double value, bool modifyAll, ModifyMode mode) {
     if (selected_ < 0 || selected_ >= static_cast<int>(style_.layers.size())) {
         return;
     }
@@ -432,19 +444,16 @@ void Document::setParam(ParamId id, double value, bool modifyAll, ModifyMode mod
     const Param& current = layerParam(style_.layers[static_cast<std::size_t>(selected_)], id);
     const double delta = current.isConstant() ? value - current.constant() : 0.0;
     const std::vector<int> targets = modifyAll ? selection() : std::vector<int>{selected_};
-    edit(
-        std::string("set ") + info.label,
-        [&](Style& s) {
-            for (const int i : targets) {
-                Param& p = layerParam(s.layers[static_cast<std::size_t>(i)], id);
-                if (i == selected_ || mode == ModifyMode::Set) {
-                    p = value;
-                } else if (p.isConstant()) {
-                    p = std::clamp(p.constant() + delta, info.min, info.max);
-                }
+    edit(std::string("set ") + info.label, [&](Style& s) {
+        for (const int i : targets) {
+            Param& p = layerParam(s.layers[static_cast<std::size_t>(i)], id);
+            if (i == selected_ || mode == ModifyMode::Set) {
+                p = value;
+            } else if (p.isConstant()) {
+                p = std::clamp(p.constant() + delta, info.min, info.max);
             }
-        },
-        coalesceKey);
+        }
+    });
 }
 
 void Document::copyRamp() {
@@ -463,7 +472,6 @@ void Document::pasteRamp() {
             s.layers[static_cast<std::size_t>(i)].ramp = *copiedRamp_;
         }
     });
-    undo_.closeCoalescing();
 }
 
 void Document::toggleFixedLight(int index, const Mat4d& worldToCamera, const Mat4d& objectToWorld) {
@@ -483,7 +491,6 @@ void Document::toggleFixedLight(int index, const Mat4d& worldToCamera, const Mat
         l.direction = dir;
         l.anchor.reset();
     });
-    undo_.closeCoalescing();
 }
 
 RecentFiles::RecentFiles(fs::path file, std::size_t limit) : file_(std::move(file)), limit_(limit) {

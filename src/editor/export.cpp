@@ -14,12 +14,12 @@ RenderSettings renderSettingsFor(const Document& doc, int width, int height) {
     RenderSettings s;
     s.width = width;
     s.height = height;
-    s.camera = doc.view.camera;
-    s.up = doc.view.upZ ? UpAxis::Z : UpAxis::Y;
-    s.pan = doc.view.pan;
-    s.samples = doc.view.samples;
-    s.smooth = doc.view.smooth;
-    s.time = doc.timeline.time();
+    s.camera = doc.view().camera;
+    s.up = doc.view().upZ ? UpAxis::Z : UpAxis::Y;
+    s.pan = doc.view().pan;
+    s.samples = doc.view().samples;
+    s.smooth = doc.view().smooth;
+    s.time = doc.timeline().time();
     return s;
 }
 

@@ -45,20 +45,16 @@ Vec3d gizmoDirection(const GizmoFrame& frame, double x, double y, bool front) {
     return {dx, dy, front ? z : -z};
 }
 
-void setLightFromView(Document& doc, int index, const Vec3d& viewDir, const FrameContext& ctx,
-                      const std::string& coalesceKey) {
+void setLightFromView(Document& doc, int index, const Vec3d& viewDir, const FrameContext& ctx) {
     if (index < 0 || index >= static_cast<int>(doc.style().layers.size())) {
         return;
     }
     const Vec3d l = normalized(viewDir);
-    doc.edit(
-        "light direction (gizmo)",
-        [&](Style& s) {
-            Light& light = s.layers[static_cast<std::size_t>(index)].light;
-            setLightDirection(light, viewDirectionToLightSpace(l, light.space, ctx));
-            light.anchor.reset();
-        },
-        coalesceKey);
+    doc.edit("light direction (gizmo)", [&](Style& s) {
+        Light& light = s.layers[static_cast<std::size_t>(index)].light;
+        setLightDirection(light, viewDirectionToLightSpace(l, light.space, ctx));
+        light.anchor.reset();
+    });
 }
 
 }  // namespace primshade::editor

@@ -32,23 +32,23 @@ SceneSource loadScene(const std::vector<std::string>& sources) {
 
 void Document::openMeshes(const std::vector<std::string>& sources) {
     auto scene = std::make_shared<const SceneSource>(loadScene(sources));  // throws: nothing changed
-    mesh_ = std::make_shared<const Mesh>(scene->meshAt(timeline.time()));
-    posedTime_ = timeline.time();
+    mesh_ = std::make_shared<const Mesh>(scene->meshAt(timeline_.time()));
+    posedTime_ = timeline_.time();
     framing_ = scene->framing();
     scene_ = std::move(scene);
     meshSources_ = sources;
     ++meshRevision_;
-    view.upZ = scene_->up() == UpAxis::Z;
-    if (scene_->animated() && scene_->duration() > timeline.endTime()) {
-        timeline.setRange(timeline.firstFrame(), static_cast<int>(std::ceil(scene_->duration() * timeline.fps())));
+    view_.upZ = scene_->up() == UpAxis::Z;
+    if (scene_->animated() && scene_->duration() > timeline_.endTime()) {
+        timeline_.setRange(timeline_.firstFrame(), static_cast<int>(std::ceil(scene_->duration() * timeline_.fps())));
     }
-    touchView();
+    ++viewRevision_;
 }
 
 void Document::poseAtTimeline() const {
-    if (scene_ && scene_->animated() && timeline.time() != posedTime_) {
-        mesh_ = std::make_shared<const Mesh>(scene_->meshAt(timeline.time()));
-        posedTime_ = timeline.time();
+    if (scene_ && scene_->animated() && timeline_.time() != posedTime_) {
+        mesh_ = std::make_shared<const Mesh>(scene_->meshAt(timeline_.time()));
+        posedTime_ = timeline_.time();
         ++meshRevision_;
     }
 }

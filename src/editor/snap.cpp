@@ -32,7 +32,6 @@ SnapResult snapLayer(Document& doc, int index, const FrameContext& ctx, const Ve
         layer.light.anchor.reset();
     }
     doc.edit(keepAnchor ? "auto snap" : "snap", [&](Style& s) { s.layers[static_cast<std::size_t>(index)] = layer; });
-    doc.endEdit();
     return result;
 }
 
@@ -47,7 +46,6 @@ void releaseAnchor(Document& doc, int index, const FrameContext& ctx) {
     setLightDirection(layer.light, solvedDirection(layer, ctx));
     layer.light.anchor.reset();
     doc.edit("auto snap off", [&](Style& s) { s.layers[static_cast<std::size_t>(index)] = layer; });
-    doc.endEdit();
 }
 
 Style withAnchorsSolved(const Style& style, const FrameContext& ctx) {

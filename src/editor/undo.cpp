@@ -5,16 +5,12 @@
 
 namespace primshade::editor {
 
-void UndoStack::record(const Snapshot& before, const std::string& label, const std::string& coalesceKey) {
+void UndoStack::record(const Snapshot& before, const std::string& label) {
     redo_.clear();
-    if (!coalesceKey.empty() && coalesceKey == openKey_ && !undo_.empty()) {
-        return;  // the open entry already holds the state before the drag began
-    }
     undo_.push_back({before, label});
     if (undo_.size() > kLimit) {
         undo_.pop_front();
     }
-    openKey_ = coalesceKey;
 }
 
 Snapshot UndoStack::undo(const Snapshot& current) {
@@ -22,7 +18,6 @@ Snapshot UndoStack::undo(const Snapshot& current) {
     Entry e = std::move(undo_.back());
     undo_.pop_back();
     redo_.push_back({current, e.label});
-    openKey_.clear();
     return std::move(e.state);
 }
 
@@ -31,7 +26,6 @@ Snapshot UndoStack::redo(const Snapshot& current) {
     Entry e = std::move(redo_.back());
     redo_.pop_back();
     undo_.push_back({current, e.label});
-    openKey_.clear();
     return std::move(e.state);
 }
 

@@ -55,15 +55,13 @@ void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop
         return;
     }
     const int sel = doc.selected();
-    const auto edit = [&](const char* label, const std::function<void(Ramp&)>& change, const std::string& key = {}) {
+    // One edit of the ramp; a drag's edits are previews of its interaction (trackInteraction).
+    const auto edit = [&](const char* label, const std::function<void(Ramp&)>& change) {
         if (keyed != nullptr) {  // every key keeps the same stops (animation.hpp)
-            editor::editRampKey(doc, sel, rampKey, label, change,
-                                key.empty() ? std::string() : key + ":" + std::to_string(sel));
+            editor::editRampKey(doc, sel, rampKey, label, change);
             return;
         }
-        doc.edit(
-            label, [&](Style& s) { change(std::get<Ramp>(s.layers[static_cast<std::size_t>(sel)].ramp)); },
-            key.empty() ? std::string() : key + ":" + std::to_string(sel));
+        doc.edit(label, [&](Style& s) { change(std::get<Ramp>(s.layers[static_cast<std::size_t>(sel)].ramp)); });
     };
     selectedStop = std::clamp(selectedStop, 0, static_cast<int>(ramp->stops.size()) - 1);
 
@@ -105,7 +103,6 @@ void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop
             selectedStop = static_cast<int>(it - r.stops.begin());
             r.stops.insert(it, stop);
         });
-        doc.endEdit();
     }
     // Stop markers.
     const float my = p0.y + barH + 2;
@@ -124,16 +121,11 @@ void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop
         if (ImGui::IsItemActivated()) {
             selectedStop = i;
         }
-        if (ImGui::IsItemActive() && ImGui::GetIO().MouseDelta.x != 0.0f) {
+        trackInteraction(doc, "move ramp stop", ImGui::IsItemActive() && ImGui::GetIO().MouseDelta.x != 0.0f, [&] {
             const double pos =
                 std::clamp(static_cast<double>(ImGui::GetIO().MousePos.x - p0.x) / (width - 1), 0.0, 1.0);
-            edit(
-                "move ramp stop", [&](Ramp& r) { moveStop(r, static_cast<std::size_t>(i), pos); },
-                "stop" + std::to_string(i));
-        }
-        if (ImGui::IsItemDeactivated()) {
-            doc.endEdit();
-        }
+            edit("move ramp stop", [&](Ramp& r) { moveStop(r, static_cast<std::size_t>(i), pos); });
+        });
         ImGui::PopID();
     }
     ImGui::SetCursorScreenPos(ImVec2(p0.x, my + 18));
@@ -145,45 +137,34 @@ void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop
     if (ImGui::SmallButton("delete stop")) {
         const int at = selectedStop;
         edit("delete ramp stop", [&](Ramp& r) { r.stops.erase(r.stops.begin() + at); });
-        doc.endEdit();
         selectedStop = std::max(0, at - 1);
     }
     ImGui::EndDisabled();
     float rgba[4] = {static_cast<float>(stop.color.r), static_cast<float>(stop.color.g),
                      static_cast<float>(stop.color.b), static_cast<float>(stop.alpha)};
-    if (ImGui::ColorEdit4("colour", rgba, ImGuiColorEditFlags_AlphaBar | ImGuiColorEditFlags_AlphaPreviewHalf)) {
+    const bool recoloured =
+        ImGui::ColorEdit4("colour", rgba, ImGuiColorEditFlags_AlphaBar | ImGuiColorEditFlags_AlphaPreviewHalf);
+    trackInteraction(doc, "stop colour", recoloured, [&] {
         const int at = selectedStop;
-        edit(
-            "stop colour",
-            [&](Ramp& r) {
-                RampStop& s = r.stops[static_cast<std::size_t>(at)];
-                s.color = pickedColor(rgba[0], rgba[1], rgba[2]);  // "#rrggbb" stays so
-                s.alpha = std::clamp(pickedChannel(rgba[3]), 0.0, 1.0);
-            },
-            "stopcolor" + std::to_string(at));
-    }
-    if (ImGui::IsItemDeactivatedAfterEdit()) {
-        doc.endEdit();
-    }
+        edit("stop colour", [&](Ramp& r) {
+            RampStop& s = r.stops[static_cast<std::size_t>(at)];
+            s.color = pickedColor(rgba[0], rgba[1], rgba[2]);  // "#rrggbb" stays so
+            s.alpha = std::clamp(pickedChannel(rgba[3]), 0.0, 1.0);
+        });
+    });
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("The stop's colour (sRGB, as picked) and alpha (how much it covers what is below).");
     }
     double pos = stop.pos;
-    if (valueSlider("position", &pos, 0.0, 1.0, "%.3f")) {
-        const int at = selectedStop;
-        edit(
-            "move ramp stop", [&](Ramp& r) { moveStop(r, static_cast<std::size_t>(at), pos); },
-            "stoppos" + std::to_string(at));
-    }
-    if (ImGui::IsItemDeactivatedAfterEdit()) {
-        doc.endEdit();
-    }
+    const int at = selectedStop;
+    editSlider(doc, "move ramp stop", "position", &pos, 0.0, 1.0, "%.3f", 0, [&](double v) {
+        edit("move ramp stop", [&](Ramp& r) { moveStop(r, static_cast<std::size_t>(at), v); });
+    });
     sliderTooltip("Where the stop sits on the ramp, from 0 (the centre) to 1.");
     int interp = static_cast<int>(ramp->interpolation);
     static constexpr auto kInterpolations = enumLabels<Interpolation>();  // layer_schema.hpp
     if (ImGui::Combo("interpolation", &interp, kInterpolations.data(), static_cast<int>(kInterpolations.size()))) {
         edit("ramp interpolation", [&](Ramp& r) { r.interpolation = static_cast<Interpolation>(interp); });
-        doc.endEdit();
     }
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("Between stops: a linear blend, a smooth (eased) blend, or flat bands (toon steps).");
@@ -192,27 +173,16 @@ void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop
     static constexpr auto kDomains = enumLabels<RampDomain>();
     if (ImGui::Combo("domain", &domain, kDomains.data(), static_cast<int>(kDomains.size()))) {
         edit("ramp domain", [&](Ramp& r) { r.domain = static_cast<RampDomain>(domain); });
-        doc.endEdit();
     }
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("What the ramp spans: from the primitive's centre to its cut-off c, or to 180°.");
     }
     double offset = ramp->offset, slope = ramp->slope;
-    if (valueSlider("Offset", &offset, -10.0, 10.0, "%.3f")) {
-        edit(
-            "ramp offset", [&](Ramp& r) { r.offset = offset; }, "rampoffset");
-    }
-    if (ImGui::IsItemDeactivatedAfterEdit()) {
-        doc.endEdit();
-    }
+    editSlider(doc, "ramp offset", "Offset", &offset, -10.0, 10.0, "%.3f", 0,
+               [&](double v) { edit("ramp offset", [&](Ramp& r) { r.offset = v; }); });
     sliderTooltip("p = Offset + Slope * u / c: shifts where the ramp starts (positive: later colours at the centre).");
-    if (valueSlider("Slope", &slope, -10.0, 10.0, "%.3f")) {
-        edit(
-            "ramp slope", [&](Ramp& r) { r.slope = slope; }, "rampslope");
-    }
-    if (ImGui::IsItemDeactivatedAfterEdit()) {
-        doc.endEdit();
-    }
+    editSlider(doc, "ramp slope", "Slope", &slope, -10.0, 10.0, "%.3f", 0,
+               [&](double v) { edit("ramp slope", [&](Ramp& r) { r.slope = v; }); });
     sliderTooltip(
         "p = Offset + Slope * u / c: stretches (below 1) or squeezes (above 1) the ramp; negative reverses it.");
 }

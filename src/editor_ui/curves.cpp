@@ -69,8 +69,8 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
     if (ImGui::Combo("driver", &d, kDriverNames.data(), static_cast<int>(kDriverNames.size())) &&
         d != static_cast<int>(driver)) {
         const auto next = static_cast<Driver>(d);
-        editor::setDriver(doc, layer, id, next, editor::driverDomain(driver, doc.timeline, ctx, c),
-                          editor::driverDomain(next, doc.timeline, ctx, nullptr));
+        editor::setDriver(doc, layer, id, next, editor::driverDomain(driver, doc.timeline(), ctx, c),
+                          editor::driverDomain(next, doc.timeline(), ctx, nullptr));
         ui.selectedKey = -1;
         ImGui::End();  // the next frame plots the new driver
         return;
@@ -94,8 +94,8 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
     }
     const editor::DriverPositions positions = driverPositions(doc, ui);
     const std::optional<double> at = editor::driverPosition(doc.style(), layer, driver, positions, ctx);
-    const std::pair<double, double> domain = editor::driverDomain(driver, doc.timeline, ctx, c);
-    const double tolerance = editor::keyTolerance(driver, doc.timeline, domain);
+    const std::pair<double, double> domain = editor::driverDomain(driver, doc.timeline(), ctx, c);
+    const double tolerance = editor::keyTolerance(driver, doc.timeline(), domain);
     ImGui::SameLine();
     ImGui::BeginDisabled(!at);
     if (ImGui::Button("key")) {
@@ -195,23 +195,22 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
             hoveredKey = -1;
         }
     }
-    const std::string coalesce = std::string("curvekey:") + info.key + ":" + std::to_string(layer);
     if (ImGui::IsItemActivated() && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
         ui.selectedKey = hoveredKey;
         ui.dragging = hoveredKey >= 0;
     }
-    if (ui.dragging && ImGui::IsItemActive() && c != nullptr && ui.selectedKey >= 0 &&
-        (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)) {
+    // A key's drag is one interaction (one undo step; Escape puts the key back).
+    const bool moved = ui.dragging && ImGui::IsItemActive() && c != nullptr && ui.selectedKey >= 0 &&
+                       (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f);
+    const std::string undoLabel = std::string("move key of ") + info.label;
+    trackInteraction(doc, ui.dragging ? undoLabel.c_str() : nullptr, moved, [&] {
         double x = xAt(io.MousePos.x);
         if (driver == Driver::Time && !io.KeyShift) {
-            x = std::round(x * doc.timeline.fps()) / doc.timeline.fps();
+            x = std::round(x * doc.timeline().fps()) / doc.timeline().fps();
         }
-        editor::moveKey(doc, layer, id, ui.selectedKey, x, yAt(io.MousePos.y), coalesce);
-    }
+        editor::moveKey(doc, layer, id, ui.selectedKey, x, yAt(io.MousePos.y));
+    });
     if (ImGui::IsItemDeactivated()) {
-        if (ui.dragging) {
-            doc.endEdit();
-        }
         ui.dragging = false;
     }
     if (ImGui::IsItemClicked(ImGuiMouseButton_Right) && hoveredKey >= 0) {
@@ -221,10 +220,9 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
     } else if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && hoveredKey < 0) {
         double x = xAt(io.MousePos.x);
         if (driver == Driver::Time && !io.KeyShift) {
-            x = std::round(x * doc.timeline.fps()) / doc.timeline.fps();
+            x = std::round(x * doc.timeline().fps()) / doc.timeline().fps();
         }
         editor::setKeyValue(doc, layer, id, x, yAt(io.MousePos.y), tolerance, driver);
-        doc.endEdit();
     }
     p = editor::layerParam(doc.style().layers[static_cast<std::size_t>(layer)], id);
     c = p.curve();

@@ -4,6 +4,7 @@
 #include "primshade/editor_ui/editor_ui.hpp"
 
 #include <imgui.h>
+#include <imgui_internal.h>  // ImGui::ClearActiveID: Escape lets go of a drag
 
 #include <algorithm>
 #include <chrono>
@@ -24,14 +25,17 @@ ImTextureID textureId(unsigned texture) {
     return reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(texture));
 }
 
-bool editSlider(Document& doc, const char* undoLabel, const char* label, double* value, double lo, double hi,
-                const char* format, ImGuiSliderFlags flags, const std::function<void(double)>& apply) {
-    const bool changed = valueSlider(label, value, lo, hi, format, flags);
-    if (ImGui::IsItemActivated()) {
+bool trackInteraction(Document& doc, const char* undoLabel, bool changed, const std::function<void()>& apply) {
+    if (ImGui::IsItemActivated() && undoLabel != nullptr) {
         doc.beginInteraction(undoLabel);
     }
-    if (changed) {
-        apply(*value);
+    if (ImGui::IsItemActive() && doc.interacting() && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
+        doc.cancel();            // back to where the drag began
+        ImGui::ClearActiveID();  // the item lets go (its deactivation next frame commits nothing)
+        return false;
+    }
+    if (changed && apply) {
+        apply();
     }
     if (ImGui::IsItemDeactivated()) {
         doc.commit();
@@ -39,13 +43,10 @@ bool editSlider(Document& doc, const char* undoLabel, const char* label, double*
     return changed;
 }
 
-void trackInteraction(Document& doc, const char* undoLabel) {
-    if (ImGui::IsItemActivated()) {
-        doc.beginInteraction(undoLabel);
-    }
-    if (ImGui::IsItemDeactivated()) {
-        doc.commit();
-    }
+bool editSlider(Document& doc, const char* undoLabel, const char* label, double* value, double lo, double hi,
+                const char* format, ImGuiSliderFlags flags, const std::function<void(double)>& apply) {
+    const bool changed = valueSlider(label, value, lo, hi, format, flags);
+    return trackInteraction(doc, undoLabel, changed, [&] { apply(*value); });
 }
 
 FrameContext viewFrameContext(const Document& doc, const ViewRenderer& view) {
@@ -230,17 +231,15 @@ void Editor::show(const std::string& what) {
                 }
             }
         }
-    } else if (showTool(doc_, what)) {
-        doc_.touchView();
-    } else {
+    } else if (!showTool(doc_, what)) {
         ui_->layers.selectTab = what;
     }
     ui_->status.wantFrames();
 }
 
 void Editor::orbitBy(double degrees) {
-    doc_.view.camera.azimuthDeg = std::fmod(doc_.view.camera.azimuthDeg + degrees, 360.0);
-    doc_.touchView();
+    doc_.changeView(
+        [degrees](editor::ViewSettings& v) { v.camera.azimuthDeg = std::fmod(v.camera.azimuthDeg + degrees, 360.0); });
 }
 
 void Editor::draw() {
@@ -249,16 +248,16 @@ void Editor::draw() {
         --p.status.framesWanted;
     }
     // Playback: the timeline moves by the wall time since the last draw (or a fixed step).
-    if (doc_.timeline.playing()) {
+    if (doc_.timeline().playing()) {
         const auto now = std::chrono::steady_clock::now();
         if (!p.wasPlaying) {
             p.lastPlayTick = now;
         }
         const double dt = options_.playbackStep.value_or(std::chrono::duration<double>(now - p.lastPlayTick).count());
         p.lastPlayTick = now;
-        doc_.timeline.advance(std::min(dt, 0.5));
+        doc_.changeTimeline([&](editor::Timeline& t) { t.advance(std::min(dt, 0.5)); });
     }
-    p.wasPlaying = doc_.timeline.playing();
+    p.wasPlaying = doc_.timeline().playing();
     EditorContext ed = context();
     handleShortcuts(ed);
     drawMenuBar(ed);

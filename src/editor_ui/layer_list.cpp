@@ -125,8 +125,7 @@ void drawLayerList(EditorContext& ed, LayerPanelUi& ui) {
             ImGui::SetKeyboardFocusHere();
             if (ImGui::InputText("##rename", ui.renameBuf.data(), ui.renameBuf.size(),
                                  ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll)) {
-                doc.renameLayer(i, ui.renameBuf.data());
-                doc.endEdit();
+                doc.renameLayer(i, ui.renameBuf.data());  // one undo step
                 ui.renaming = -1;
             } else if (ImGui::IsItemDeactivated()) {
                 ui.renaming = -1;
@@ -166,7 +165,6 @@ void drawLayerList(EditorContext& ed, LayerPanelUi& ui) {
         if (ImGui::Combo("##blend", &blend, kBlendNames.data(), static_cast<int>(kBlendNames.size()))) {
             doc.edit("blend mode",
                      [&](Style& s) { s.layers[static_cast<std::size_t>(i)].blend = static_cast<BlendMode>(blend); });
-            doc.endEdit();
         }
         if (ImGui::IsItemHovered()) {
             ImGui::SetTooltip("How this layer's colour combines with the layers below.");
@@ -175,13 +173,17 @@ void drawLayerList(EditorContext& ed, LayerPanelUi& ui) {
         if (L.opacity.isConstant()) {
             double op = L.opacity.constant();
             ImGui::SetNextItemWidth(-1);
-            if (valueSlider("##opacity", &op, 0.0, 1.0, "%.2f")) {
-                doc.select(i, doc.isSelected(i) && ed.modify.all);
-                doc.setParam(ParamId::Opacity, op, ed.modify.all, ed.modify.mode, "opacity:" + std::to_string(i));
+            const bool changed = valueSlider("##opacity", &op, 0.0, 1.0, "%.2f");
+            if (ImGui::IsItemActivated() || (changed && doc.selected() != i)) {
+                // The row's layer is the one edited (with "Edit all selected": the others too).
+                if (ed.modify.all && doc.isSelected(i)) {
+                    doc.activate(i);  // the selection stays: every selected layer changes
+                } else {
+                    doc.select(i);
+                }
             }
-            if (ImGui::IsItemDeactivatedAfterEdit()) {
-                doc.endEdit();
-            }
+            trackInteraction(doc, "set opacity", changed,
+                             [&] { doc.setParam(ParamId::Opacity, op, ed.modify.all, ed.modify.mode); });
             sliderTooltip(editor::paramInfo(ParamId::Opacity).help);
         } else {
             ImGui::TextDisabled("opacity: curve");

@@ -26,17 +26,12 @@ void drawLightTab(EditorContext& ed, const Layer& layer) {
     const int sel = doc.selected();
     float col[3] = {static_cast<float>(layer.light.color.r), static_cast<float>(layer.light.color.g),
                     static_cast<float>(layer.light.color.b)};
-    if (ImGui::ColorEdit3("light colour", col)) {
-        doc.edit(
-            "light colour",
-            [&](Style& s) {
-                s.layers[static_cast<std::size_t>(sel)].light.color = pickedColor(col[0], col[1], col[2]);
-            },
-            "lightcol:" + std::to_string(sel));
-    }
-    if (ImGui::IsItemDeactivatedAfterEdit()) {
-        doc.endEdit();
-    }
+    const bool recoloured = ImGui::ColorEdit3("light colour", col);
+    trackInteraction(doc, "light colour", recoloured, [&] {
+        doc.edit("light colour", [&](Style& s) {
+            s.layers[static_cast<std::size_t>(sel)].light.color = pickedColor(col[0], col[1], col[2]);
+        });
+    });
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("\"light col\": the colour of this layer's light; it tints the whole colour profile.");
     }
@@ -58,7 +53,6 @@ void drawLightTab(EditorContext& ed, const Layer& layer) {
         doc.edit("light space", [&](Style& s) {
             s.layers[static_cast<std::size_t>(sel)].light.space = static_cast<LightSpace>(space);
         });
-        doc.endEdit();
     }
     // Direction as azimuth and elevation (the file keeps them as angles once edited here).
     double az = 0, el = 0;

@@ -140,14 +140,17 @@ struct EditorContext {
 // The frame context of the view as last drawn (with the scene's depth range once a mesh is set).
 FrameContext viewFrameContext(const editor::Document& doc, const ViewRenderer& view);
 
-// A value slider (widgets.hpp) as one document interaction (Document::beginInteraction):
-// activating it begins the interaction named `undoLabel`, each change calls apply(value)
-// (a live preview, no undo entry) and deactivating it commits one undo step (none when
-// nothing changed). Returns true when the value changed this frame.
+// The ImGui item just drawn (a slider, a colour edit, a text field, a dragged handle) as one
+// document interaction (Document::beginInteraction), the editor's only way to make a drag
+// one undo step: activating it begins the interaction named `undoLabel` (none when null),
+// apply() runs when `changed` (a live preview, no undo entry), deactivating it commits one
+// undo step (none when nothing changed). Escape while it is held cancels: the document goes
+// back to where the drag began and the item lets go. Returns `changed` (false once cancelled).
+bool trackInteraction(editor::Document& doc, const char* undoLabel, bool changed = false,
+                      const std::function<void()>& apply = {});
+// A value slider (widgets.hpp) as one interaction: each change calls apply(value).
 bool editSlider(editor::Document& doc, const char* undoLabel, const char* label, double* value, double lo, double hi,
                 const char* format, ImGuiSliderFlags flags, const std::function<void(double)>& apply);
-// The same for the ImGui item just drawn (a handle: an InvisibleButton dragged).
-void trackInteraction(editor::Document& doc, const char* undoLabel);
 
 // --- layer_list.cpp --------------------------------------------------------------------
 struct LayerPanelUi {
@@ -219,11 +222,10 @@ void drawBadfWindow(EditorContext& ed, ViewToolsUi& t);
 // What a view frame shows: the view is rendered again when the key changes.
 struct ViewKey {
     std::uint64_t revision = ~0ull;      // Document::revision
-    std::uint64_t viewRevision = ~0ull;  // Document::viewRevision
-    std::uint64_t mesh = ~0ull;          // Document::meshRevision
+    std::uint64_t viewRevision = ~0ull;  // Document::viewRevision: view settings, selection, solo, time
+    std::uint64_t mesh = ~0ull;          // Document::meshRevision (a new pose of an animated scene)
     int width = 0, height = 0;
-    std::optional<double> time;  // the timeline's time, for a style that changes with time
-    OrbitParams camera;
+    OrbitParams camera;  // also in viewRevision; kept to tell a camera move (hard edges while moving)
     Vec3d pan{0, 0, 0};
     bool operator==(const ViewKey&) const = default;
 };

@@ -77,11 +77,11 @@ void drawProfilePlot(EditorContext& ed, const Layer& layer) {
         if (ImGui::IsItemHovered() || ImGui::IsItemActive()) {
             ImGui::SetTooltip("%s: drag along u", m.label.c_str());
         }
-        trackInteraction(doc, param == ParamId::Cutoff ? "drag c" : "drag f");
-        if (ImGui::IsItemActive() && io.MouseDelta.x != 0.0f) {
-            const double v = std::clamp(static_cast<double>(io.MousePos.x - p0.x) / width * 180.0, 0.0, 180.0);
-            doc.setParam(param, v, ed.modify.all, ed.modify.mode);
-        }
+        trackInteraction(
+            doc, param == ParamId::Cutoff ? "drag c" : "drag f", ImGui::IsItemActive() && io.MouseDelta.x != 0.0f, [&] {
+                const double v = std::clamp(static_cast<double>(io.MousePos.x - p0.x) / width * 180.0, 0.0, 180.0);
+                doc.setParam(param, v, ed.modify.all, ed.modify.mode);
+            });
     };
     const ImVec2 after = ImGui::GetCursorScreenPos();
     handle("c", plot.cutoff, IM_COL32(230, 60, 60, 255), ParamId::Cutoff);

@@ -20,70 +20,53 @@ constexpr auto kCurvatureNames = enumLabels<CurvatureSource>();
 void drawStyleTab(EditorContext& ed) {
     editor::Document& doc = ed.doc;
     const Style& s = doc.style();
-    // The name and description: a run of typing is one undo step (closed when the field
-    // loses focus).
+    // The name and description: a run of typing is one undo step (the field's interaction,
+    // committed when it loses focus; Escape restores the text).
     std::array<char, 256> name{};
     std::snprintf(name.data(), name.size(), "%s", s.name.c_str());
-    if (ImGui::InputText("name", name.data(), name.size())) {
-        doc.setStyleName(name.data());
-    }
-    if (ImGui::IsItemDeactivated()) {
-        doc.endEdit();
-    }
+    const bool renamed = ImGui::InputText("name", name.data(), name.size());
+    trackInteraction(doc, "style name", renamed, [&] { doc.setStyleName(name.data()); });
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("The style's name (\"name\" in the file).");
     }
     std::array<char, 1024> description{};
     std::snprintf(description.data(), description.size(), "%s", s.description.c_str());
-    if (ImGui::InputText("description", description.data(), description.size())) {
-        doc.setStyleDescription(description.data());
-    }
-    if (ImGui::IsItemDeactivated()) {
-        doc.endEdit();
-    }
+    const bool described = ImGui::InputText("description", description.data(), description.size());
+    trackInteraction(doc, "style description", described, [&] { doc.setStyleDescription(description.data()); });
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("One line about the look, as primshade presets and the galleries show it.");
     }
     float bg[3] = {static_cast<float>(s.background.color.r), static_cast<float>(s.background.color.g),
                    static_cast<float>(s.background.color.b)};
-    if (ImGui::ColorEdit3("background", bg)) {
-        doc.edit(
-            "background colour", [&](Style& st) { st.background.color = pickedColor(bg[0], bg[1], bg[2]); }, "bgcol");
-    }
-    if (ImGui::IsItemDeactivatedAfterEdit()) {
-        doc.endEdit();
-    }
+    const bool bgChanged = ImGui::ColorEdit3("background", bg);
+    trackInteraction(doc, "background colour", bgChanged, [&] {
+        doc.edit("background colour", [&](Style& st) { st.background.color = pickedColor(bg[0], bg[1], bg[2]); });
+    });
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("\"bg col\": the colour behind the model.");
     }
     bool trans = s.background.transparent;
     if (ImGui::Checkbox("transparent background", &trans)) {
         doc.edit("transparent background", [&](Style& st) { st.background.transparent = trans; });
-        doc.endEdit();
     }
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("\"trans bg\": a transparent background, checkers in the view, an RGBA PNG when exported.");
     }
     float base[3] = {static_cast<float>(s.base.r), static_cast<float>(s.base.g), static_cast<float>(s.base.b)};
-    if (ImGui::ColorEdit3("base colour", base)) {
-        doc.edit(
-            "base colour", [&](Style& st) { st.base = pickedColor(base[0], base[1], base[2]); }, "basecol");
-    }
-    if (ImGui::IsItemDeactivatedAfterEdit()) {
-        doc.endEdit();
-    }
+    const bool baseChanged = ImGui::ColorEdit3("base colour", base);
+    trackInteraction(doc, "base colour", baseChanged, [&] {
+        doc.edit("base colour", [&](Style& st) { st.base = pickedColor(base[0], base[1], base[2]); });
+    });
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("The colour under the first layer.");
     }
     int space = static_cast<int>(s.blendSpace);
     if (ImGui::Combo("blend space", &space, kBlendSpaceNames.data(), static_cast<int>(kBlendSpaceNames.size()))) {
         doc.edit("blend space", [&](Style& st) { st.blendSpace = static_cast<BlendSpace>(space); });
-        doc.endEdit();
     }
     int source = static_cast<int>(s.curvature.source);
     if (ImGui::Combo("curvature", &source, kCurvatureNames.data(), static_cast<int>(kCurvatureNames.size()))) {
         doc.edit("curvature source", [&](Style& st) { st.curvature.source = static_cast<CurvatureSource>(source); });
-        doc.endEdit();
     }
     double scale = s.curvature.scale;
     editSlider(doc, "curvature scale", "curvature scale", &scale, 0.0, 10.0, "%.2f", 0,

@@ -32,7 +32,8 @@ KeyState keyState(const editor::Document& doc, const AnimationUi& ui, int layer,
     k.keyed = c != nullptr;
     k.driver = c != nullptr ? c->driver : Driver::Time;
     k.at = editor::driverPosition(doc.style(), layer, k.driver, driverPositions(doc, ui), ctx);
-    k.tolerance = editor::keyTolerance(k.driver, doc.timeline, editor::driverDomain(k.driver, doc.timeline, ctx, c));
+    k.tolerance =
+        editor::keyTolerance(k.driver, doc.timeline(), editor::driverDomain(k.driver, doc.timeline(), ctx, c));
     if (c != nullptr && k.at) {
         k.key = editor::keyAt(*c, *k.at, k.tolerance);
     }
@@ -62,13 +63,13 @@ void diamond(ImDrawList* dl, ImVec2 c, float r, ImU32 color, bool filled) {
 
 editor::DriverPositions driverPositions(const editor::Document& doc, const AnimationUi& ui) {
     editor::DriverPositions p;
-    p.time = doc.timeline.time();
+    p.time = doc.timeline().time();
     p.cursor = ui.cursor;
     return p;
 }
 
 void drawTimeline(editor::Document& doc, AnimationUi& ui, float width) {
-    editor::Timeline& t = doc.timeline;
+    editor::Timeline t = doc.timeline();  // the strip's edits, set at the end
     ImGui::PushID("timeline");
     if (ImGui::Button(t.playing() ? "pause" : "play", ImVec2(52, 0))) {
         t.toggle();
@@ -163,6 +164,7 @@ void drawTimeline(editor::Document& doc, AnimationUi& ui, float width) {
         ImGui::SetTooltip("The curve editor of the selected parameter (right-click a key button).");
     }
     ImGui::PopID();
+    doc.changeTimeline([&](editor::Timeline& now) { now = t; });
 }
 
 void drawKeyButton(editor::Document& doc, AnimationUi& ui, int layer, ParamId id, const FrameContext& ctx) {
@@ -213,7 +215,7 @@ int drawRampKeyButton(editor::Document& doc, AnimationUi& ui, int layer, const F
         driver = rc != nullptr ? rc->driver : Driver::Time;
         at = editor::driverPosition(doc.style(), layer, driver, driverPositions(doc, ui), ctx);
         tolerance =
-            editor::keyTolerance(driver, doc.timeline, editor::driverDomain(driver, doc.timeline, ctx, nullptr));
+            editor::keyTolerance(driver, doc.timeline(), editor::driverDomain(driver, doc.timeline(), ctx, nullptr));
         return rc != nullptr && at ? editor::rampKeyAt(*rc, *at, tolerance) : -1;
     };
     Driver driver = Driver::Time;
@@ -259,7 +261,8 @@ int drawRampKeyButton(editor::Document& doc, AnimationUi& ui, int layer, const F
             }
             const std::string label = std::to_string(i + 1);
             if (ImGui::SmallButton(label.c_str()) && driver == Driver::Time) {
-                doc.timeline.setTime(rc->keys[i].x);
+                const double x = rc->keys[i].x;
+                doc.changeTimeline([x](editor::Timeline& t) { t.setTime(x); });
             }
             if (here) {
                 ImGui::PopStyleColor();
@@ -286,13 +289,9 @@ void drawKeyedSlider(editor::Document& doc, AnimationUi& ui, int layer, ParamId 
     ImGui::SetNextItemWidth(width);
     ImGui::BeginDisabled(!k.at);
     const ImGuiSliderFlags flags = id == ParamId::Transition ? ImGuiSliderFlags_Logarithmic : 0;
-    if (valueSlider(label, &v, info.min, info.max, format.c_str(), flags) && k.at) {
-        editor::setKeyValue(doc, layer, id, *k.at, v, k.tolerance, k.driver,
-                            std::string("keyslider:") + info.key + ":" + std::to_string(layer));
-    }
-    if (ImGui::IsItemDeactivatedAfterEdit()) {
-        doc.endEdit();
-    }
+    const bool changed = valueSlider(label, &v, info.min, info.max, format.c_str(), flags) && k.at;
+    trackInteraction(doc, (std::string("set ") + info.label).c_str(), changed,
+                     [&] { editor::setKeyValue(doc, layer, id, *k.at, v, k.tolerance, k.driver); });
     ImGui::EndDisabled();
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
         if (k.at) {

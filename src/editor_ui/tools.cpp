@@ -29,14 +29,14 @@ ImU32 colourOf(const std::array<unsigned char, 3>& c, int alpha = 255) { return 
 
 }  // namespace
 
-bool inspecting(const editor::Document& doc) { return doc.view.inspect != InspectChannel::None; }
+bool inspecting(const editor::Document& doc) { return doc.view().inspect != InspectChannel::None; }
 
 bool inspectingAovs(const editor::Document& doc) {
-    return doc.view.inspect == InspectChannel::Angle || doc.view.inspect == InspectChannel::Intensity;
+    return doc.view().inspect == InspectChannel::Angle || doc.view().inspect == InspectChannel::Intensity;
 }
 
 bool showTool(editor::Document& doc, const std::string& what) {
-    auto& v = doc.view;
+    editor::ViewSettings v = doc.view();
     if (what == "badf" || what == "badf-fs") {
         v.showBadf = true;
         v.badfFullscreen = what == "badf-fs";
@@ -55,26 +55,28 @@ bool showTool(editor::Document& doc, const std::string& what) {
     } else {
         return false;
     }
+    doc.setView(v);
     return true;
 }
 
 void drawViewToolsMenu(EditorContext& ed) {
     editor::Document& doc = ed.doc;
     ImGui::Separator();
-    auto& v = doc.view;
+    const editor::ViewSettings& v = doc.view();
     commandItem(ed, "view.wireframe");
     commandItem(ed, "view.gizmos");
     commandItem(ed, "view.badf");
     if (ImGui::MenuItem("Sphere grid full window (badf fs)", nullptr, v.badfFullscreen)) {
-        v.badfFullscreen = !v.badfFullscreen;
-        v.showBadf = v.showBadf || v.badfFullscreen;
+        doc.changeView([](editor::ViewSettings& w) {
+            w.badfFullscreen = !w.badfFullscreen;
+            w.showBadf = w.showBadf || w.badfFullscreen;
+        });
     }
     if (ImGui::BeginMenu("Inspect (sci mode)")) {
         for (const InspectChannel c : {InspectChannel::None, InspectChannel::Normal, InspectChannel::Curvature,
                                        InspectChannel::Angle, InspectChannel::Intensity}) {
             if (ImGui::MenuItem(editor::inspectChannelName(c), nullptr, v.inspect == c)) {
-                v.inspect = c;
-                doc.touchView();
+                doc.changeView([c](editor::ViewSettings& w) { w.inspect = c; });
             }
         }
         ImGui::EndMenu();
@@ -84,7 +86,7 @@ void drawViewToolsMenu(EditorContext& ed) {
 namespace {
 
 void drawViewToolbar(editor::Document& doc, float x, float y) {
-    auto& v = doc.view;
+    editor::ViewSettings v = doc.view();  // the boxes' edits, set at the end
     // The items on channel 1, their backdrop (sized once they are laid out) on channel 0.
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->ChannelsSplit(2);
@@ -93,16 +95,12 @@ void drawViewToolbar(editor::Document& doc, float x, float y) {
     ImGui::BeginGroup();
     ImGui::PushStyleColor(ImGuiCol_FrameBg, ImVec4(0.32f, 0.32f, 0.38f, 1.0f));
     ImGui::PushStyleVar(ImGuiStyleVar_FramePadding, ImVec2(3, 2));
-    if (ImGui::Checkbox("wireframe", &v.wireframe)) {
-        doc.touchView();
-    }
+    ImGui::Checkbox("wireframe", &v.wireframe);
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("draw opt: the mesh's triangle edges over the view (W).");
     }
     ImGui::SameLine();
-    if (ImGui::Checkbox("gizmos", &v.lightGizmos)) {
-        doc.touchView();
-    }
+    ImGui::Checkbox("gizmos", &v.lightGizmos);
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip(
             "draw opt: each layer's light as a handle; drag a handle to turn that light (G).\n"
@@ -129,7 +127,6 @@ void drawViewToolbar(editor::Document& doc, float x, float y) {
     ImGui::SetNextItemWidth(190);
     if (ImGui::Combo("##sci", &channel, "off\0n (normal)\0κ (curvature)\0u (selected layer)\0I (selected layer)\0")) {
         v.inspect = static_cast<InspectChannel>(channel);
-        doc.touchView();
     }
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip(
@@ -144,6 +141,7 @@ void drawViewToolbar(editor::Document& doc, float x, float y) {
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
     dl->AddRectFilled(ImVec2(a.x - 5, a.y - 3), ImVec2(b.x + 5, b.y + 3), IM_COL32(22, 22, 26, 200), 4.0f);
     dl->ChannelsMerge();
+    doc.setView(v);  // the view revision moves only when a box changed
 }
 
 }  // namespace
@@ -157,16 +155,16 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
 
     // sci mode: the false-colour image over the shaded one.
     if (inspecting(doc) && ed.view.texture() != 0) {
-        if (t.inspectFrame != viewFrame || t.inspectChannel != doc.view.inspect || t.inspectLayer != sel) {
+        if (t.inspectFrame != viewFrame || t.inspectChannel != doc.view().inspect || t.inspectLayer != sel) {
             if (const GBuffer* g = ed.view.gbuffer()) {
-                t.inspection = editor::inspect(doc.view.inspect, *g, ed.view.shaded(), ed.view.frame(), sel);
+                t.inspection = editor::inspect(doc.view().inspect, *g, ed.view.shaded(), ed.view.frame(), sel);
                 if (!t.inspectTexture) {
                     t.inspectTexture = std::make_unique<gl::Texture>(ed.gl);
                 }
                 t.inspectTexture->upload(t.inspection.rgba.data(), t.inspection.width, t.inspection.height, false);
             }
             t.inspectFrame = viewFrame;
-            t.inspectChannel = doc.view.inspect;
+            t.inspectChannel = doc.view().inspect;
             t.inspectLayer = sel;
         }
         if (t.inspectTexture && t.inspectTexture->name() != 0) {
@@ -175,7 +173,7 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
     }
 
     // draw opt: the wireframe, rendered again when the camera, the size or the mesh changed.
-    if (doc.view.wireframe && doc.mesh() != nullptr && ed.view.texture() != 0) {
+    if (doc.view().wireframe && doc.mesh() != nullptr && ed.view.texture() != 0) {
         try {
             if (!t.wire) {
                 t.wire = std::make_unique<gl::WireframeOverlay>(ed.gl);
@@ -198,7 +196,7 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
             }
             dl->AddImage(textureId(t.wire->texture()), p0, p1, ImVec2(0, 1), ImVec2(1, 0));
         } catch (const Error& e) {
-            doc.view.wireframe = false;
+            doc.changeView([](editor::ViewSettings& v) { v.wireframe = false; });
             ed.status.error(e.what());
         }
     }
@@ -256,7 +254,7 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
     }
 
     // draw opt: the light gizmos (buttons before the view area, so they get the clicks).
-    if (doc.view.lightGizmos && ed.view.texture() != 0 && !inspecting(doc)) {
+    if (doc.view().lightGizmos && ed.view.texture() != 0 && !inspecting(doc)) {
         const editor::GizmoFrame f = editor::gizmoFrame(ed.view.camera(), ed.view.objectToWorld(),
                                                         ed.view.objectSphere(), ed.view.width(), ed.view.height());
         const auto toScreen = [&](double px, double py) {
@@ -319,19 +317,18 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
             if (ImGui::IsItemActivated()) {
                 t.dragging = i;
                 t.dragFront = front;
-                doc.select(i);
+                doc.select(i);  // before the interaction begins: undo keeps the handle's layer selected
             }
-            if (ImGui::IsItemActive() && t.dragging == i) {
-                const ImVec2 m = ImGui::GetIO().MousePos;
-                const Vec3d dir = editor::gizmoDirection(f, (m.x - x0) / scale, (m.y - y0) / scale, t.dragFront);
-                if (ImGui::GetIO().MouseDelta.x != 0.0f || ImGui::GetIO().MouseDelta.y != 0.0f) {
-                    const RenderSettings settings = editor::renderSettingsFor(doc, ed.view.width(), ed.view.height());
-                    editor::setLightFromView(doc, i, dir, sceneFrameContext(ed.view.camera(), settings),
-                                             "gizmo:" + std::to_string(i));
-                }
-            }
+            const ImGuiIO& io = ImGui::GetIO();
+            const bool moved =
+                ImGui::IsItemActive() && t.dragging == i && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0);
+            trackInteraction(doc, "light direction (gizmo)", moved, [&] {
+                const Vec3d dir =
+                    editor::gizmoDirection(f, (io.MousePos.x - x0) / scale, (io.MousePos.y - y0) / scale, t.dragFront);
+                const RenderSettings settings = editor::renderSettingsFor(doc, ed.view.width(), ed.view.height());
+                editor::setLightFromView(doc, i, dir, sceneFrameContext(ed.view.camera(), settings));
+            });
             if (ImGui::IsItemDeactivated() && t.dragging == i) {
-                doc.endEdit();
                 t.dragging = -1;
             }
             ImGui::PopID();
@@ -343,12 +340,11 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
 
 void drawBadfWindow(EditorContext& ed, ViewToolsUi& t) {
     editor::Document& doc = ed.doc;
-    auto& v = doc.view;
-    if (!v.showBadf) {
+    if (!doc.view().showBadf) {
         return;
     }
     const ImGuiViewport* vp = ImGui::GetMainViewport();
-    const bool fs = v.badfFullscreen;
+    const bool fs = doc.view().badfFullscreen;
     ImGuiWindowFlags flags = ImGuiWindowFlags_NoCollapse;
     if (fs) {
         ImGui::SetNextWindowPos(vp->WorkPos);
@@ -361,11 +357,13 @@ void drawBadfWindow(EditorContext& ed, ViewToolsUi& t) {
     }
     bool open = true;
     ImGui::Begin("sphere grid (BADF): the style over light and view directions", &open, flags);
-    if (!open) {
-        v.showBadf = false;
-        v.badfFullscreen = false;
+    bool full = fs;
+    if (ImGui::Checkbox("full window (badf fs)", &full) || !open) {
+        doc.changeView([&](editor::ViewSettings& v) {
+            v.badfFullscreen = open && full;
+            v.showBadf = open;
+        });
     }
-    ImGui::Checkbox("full window (badf fs)", &v.badfFullscreen);
     ImGui::SameLine();
     ImGui::TextDisabled("(?)");
     if (ImGui::IsItemHovered()) {

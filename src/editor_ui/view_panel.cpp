@@ -37,12 +37,10 @@ ViewKey currentKey(const editor::Document& doc, int w, int h) {
     key.mesh = doc.meshRevision();
     key.width = w;
     key.height = h;
-    // A new time redraws only a style that changes with time (playback of a static style draws nothing).
-    if (editor::dependsOnTime(doc.style())) {
-        key.time = doc.timeline.time();
-    }
-    key.camera = doc.view.camera;
-    key.pan = doc.view.pan;
+    // A new time moves viewRevision only for a style that changes with time (playback of a
+    // static style draws nothing; Document::changeTimeline).
+    key.camera = doc.view().camera;
+    key.pan = doc.view().pan;
     return key;
 }
 
@@ -168,7 +166,7 @@ void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& opti
         if (std::any_of(style.layers.begin(), style.layers.end(),
                         [](const Layer& L) { return L.enabled && L.light.anchor; })) {
             drawAnchorPins(style, ed.view.camera(), ed.view.objectToWorld(),
-                           doc.view.samples == 1 ? ed.view.gbuffer() : nullptr, ed.view.width(), ed.view.height(),
+                           doc.view().samples == 1 ? ed.view.gbuffer() : nullptr, ed.view.width(), ed.view.height(),
                            origin, scale, doc.selected());
         }
         drawViewTools(ed, ui.tools, origin.x, origin.y, scale, ui.frames);

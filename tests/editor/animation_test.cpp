@@ -119,8 +119,8 @@ TEST(EditorKeys, AKeyAtATimeResolvesToThatValueAndUndoRestoresTheStyle) {
     Document doc = oneLayer();
     const Style original = doc.style();
     EXPECT_FALSE(dependsOnTime(original));
-    doc.timeline.setTime(1.0);
-    addKey(doc, 0, ParamId::Cutoff, doc.timeline.time());
+    doc.changeTimeline([&](auto& t) { t.setTime(1.0); });
+    addKey(doc, 0, ParamId::Cutoff, doc.timeline().time());
     const Param& c = doc.style().layers[0].cutoff;
     ASSERT_FALSE(c.isConstant());
     EXPECT_EQ(curve(c).driver, Driver::Time);
@@ -135,7 +135,7 @@ TEST(EditorKeys, AKeyAtATimeResolvesToThatValueAndUndoRestoresTheStyle) {
     EXPECT_FLOAT_EQ(cutoffAt(doc.style(), 2.0), static_cast<float>(60.0 * kRad));
     EXPECT_FLOAT_EQ(cutoffAt(doc.style(), 1.5), static_cast<float>(45.0 * kRad));
     // The render settings of the view and the export take the timeline's time.
-    doc.timeline.setTime(2.0);
+    doc.changeTimeline([&](auto& t) { t.setTime(2.0); });
     EXPECT_DOUBLE_EQ(renderSettingsFor(doc, 64, 64).time, 2.0);
 
     // Setting the key that is there changes it (no third key); a value beyond the domain is clamped.
@@ -204,9 +204,10 @@ TEST(EditorKeys, MoveDeleteDriverInterpolationAndRemoveAreUndoable) {
 
     // A drag: one undo entry; x stays strictly between the neighbours, y in the domain.
     const std::size_t entries = doc.history().size();
-    moveKey(doc, 0, ParamId::Cutoff, 1, 1.5, 55.0, "drag");
-    moveKey(doc, 0, ParamId::Cutoff, 1, 5.0, -20.0, "drag");
-    doc.endEdit();
+    doc.beginInteraction("move key");
+    moveKey(doc, 0, ParamId::Cutoff, 1, 1.5, 55.0);
+    moveKey(doc, 0, ParamId::Cutoff, 1, 5.0, -20.0);
+    doc.commit();
     EXPECT_EQ(doc.history().size(), entries + 1);
     EXPECT_GT(keys()[1].x, 1.99);
     EXPECT_LT(keys()[1].x, 2.0);

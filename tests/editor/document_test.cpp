@@ -57,13 +57,16 @@ TEST(EditorDocument, SliderDragIsOneUndoEntry) {
     Document doc = twoLayers();
     doc.select(0);
     const std::size_t before = doc.history().size();
+    doc.beginInteraction("set cut-off");
     for (int i = 1; i <= 10; ++i) {
-        doc.setParam(ParamId::Cutoff, 30.0 + i, false, ModifyMode::Set, "drag");
+        doc.setParam(ParamId::Cutoff, 30.0 + i, false, ModifyMode::Set);
+        EXPECT_EQ(doc.history().size(), before);  // previews make no entry
     }
+    doc.commit();
     EXPECT_EQ(doc.history().size(), before + 1);
+    EXPECT_EQ(doc.history().undoLabel(), "set cut-off");
     EXPECT_DOUBLE_EQ(constant(doc.style().layers[0].cutoff), 40.0);
-    doc.endEdit();
-    doc.setParam(ParamId::Cutoff, 45.0, false, ModifyMode::Set, "drag");  // a new drag
+    doc.setParam(ParamId::Cutoff, 45.0, false, ModifyMode::Set);  // outside a drag: its own step
     EXPECT_EQ(doc.history().size(), before + 2);
     ASSERT_TRUE(doc.undo());
     EXPECT_DOUBLE_EQ(constant(doc.style().layers[0].cutoff), 40.0);

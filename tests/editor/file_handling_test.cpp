@@ -111,14 +111,14 @@ TEST(EditorFiles, StyleNameAndDescriptionAreUndoableEditsTypedAsOneStep) {
     Document doc;
     const std::string before = doc.style().name;
     const std::size_t entries = doc.history().size();
+    doc.beginInteraction("style name");  // the style tab's field, focused
     doc.setStyleName("m");
     doc.setStyleName("my");
     doc.setStyleName("my look");
-    doc.endEdit();
+    doc.commit();  // it lost focus
     EXPECT_EQ(doc.style().name, "my look");
     EXPECT_EQ(doc.history().size(), entries + 1);
     doc.setStyleDescription("A warm key and a cool rim.");
-    doc.endEdit();
     EXPECT_EQ(doc.style().description, "A warm key and a cool rim.");
     EXPECT_TRUE(doc.dirty());
     ASSERT_TRUE(doc.undo());
@@ -139,8 +139,8 @@ TEST(EditorFiles, ANewLayerLetsTheLayersBelowShowAndIsLitFromTheView) {
     s.layers = {below};
     Document doc;
     doc.replaceStyle(s, "test");
-    doc.view.camera.azimuthDeg = 0;  // BADF's reference camera: the new light points at it
-    doc.view.camera.elevationDeg = 0;
+    doc.changeView([&](auto& v) { v.camera.azimuthDeg = 0; });  // BADF's reference camera: the new light points at it
+    doc.changeView([&](auto& v) { v.camera.elevationDeg = 0; });
     doc.select(0);
     doc.addLayer();
     ASSERT_EQ(doc.style().layers.size(), 2u);
@@ -166,13 +166,13 @@ TEST(EditorFiles, ANewLayerLetsTheLayersBelowShowAndIsLitFromTheView) {
     EXPECT_GT(red[0], 0.8f);  // and it brightens: screen over 0.8 red
     // Lit from the view's camera: the direction toward the camera, in the scene (world).
     Document turned;
-    turned.view.camera.azimuthDeg = 70;
-    turned.view.camera.elevationDeg = 35;
+    turned.changeView([&](auto& v) { v.camera.azimuthDeg = 70; });
+    turned.changeView([&](auto& v) { v.camera.elevationDeg = 35; });
     turned.addLayer();
     const Layer& lit = turned.style().layers[static_cast<std::size_t>(turned.selected())];
     EXPECT_EQ(lit.light.space, LightSpace::World);
     RenderSettings rs;
-    rs.camera = turned.view.camera;
+    rs.camera = turned.view().camera;
     const Camera cam = sceneCamera(BoundingSphere{}, rs);
     const Vec3d toCamera = transformDirection(Vec3d{0, 0, 1}, affineInverse(cam.worldToCamera));
     const Vec3d d = std::get<Vec3d>(lit.light.direction);
@@ -283,13 +283,13 @@ TEST(EditorCommandLine, WritesTheRenderCommandOfTheView) {
 TEST(EditorCommandLine, TheDocumentsCameraPanUpTimeAndFiles) {
     const fs::path dir = tempDir("command");
     Document doc;
-    doc.view.camera.azimuthDeg = -35;
-    doc.view.camera.elevationDeg = 12.5;
-    doc.view.camera.distanceRadii = 2.0;
-    doc.view.pan = {0.25, 0, -0.5};
-    doc.view.upZ = true;
-    doc.view.samples = 4;
-    doc.timeline.setTime(0.5);
+    doc.changeView([&](auto& v) { v.camera.azimuthDeg = -35; });
+    doc.changeView([&](auto& v) { v.camera.elevationDeg = 12.5; });
+    doc.changeView([&](auto& v) { v.camera.distanceRadii = 2.0; });
+    doc.changeView([&](auto& v) { v.pan = {0.25, 0, -0.5}; });
+    doc.changeView([&](auto& v) { v.upZ = true; });
+    doc.changeView([&](auto& v) { v.samples = 4; });
+    doc.changeTimeline([&](auto& t) { t.setTime(0.5); });
     std::string warning;
     // The default style untouched is the default preset.
     RenderCommand c = renderCommandFor(doc, 800, 600, "shot.png", &warning);

@@ -156,11 +156,12 @@ TEST(EditorGizmo, ADragIsOneUndoableEditInTheLightsOwnSpace) {
     ctx.worldToCamera = m;
     ctx.objectToWorld = identityMatrix();
     const std::size_t before = doc.history().size();
+    doc.beginInteraction("light direction (gizmo)");
     for (int i = 0; i <= 10; ++i) {
         const double t = i / 10.0;
-        setLightFromView(doc, 0, {t, 0.0, 1.0}, ctx, "gizmo:0");
+        setLightFromView(doc, 0, {t, 0.0, 1.0}, ctx);
     }
-    doc.endEdit();
+    doc.commit();
     EXPECT_EQ(doc.history().size(), before + 1);
     // The final view direction (1, 0, 1)/√2 is the world direction (1, 0, -1)/√2 ... and the
     // light, as seen by this camera, is that view direction.

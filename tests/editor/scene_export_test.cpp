@@ -59,9 +59,9 @@ TEST(EditorExportScene, PosesTheFileAsRenderTimeDoes) {
     editor::Document doc;
     doc.openMeshes({file});
     SceneRenderer renderer;
-    doc.timeline.setTime(1.5);
+    doc.changeTimeline([&](auto& t) { t.setTime(1.5); });
     exportAt(renderer, doc, dir() / "arm_editor.png");
-    doc.timeline.setTime(0);
+    doc.changeTimeline([&](auto& t) { t.setTime(0); });
     exportAt(renderer, doc, dir() / "arm_rest.png");
     runCli(file + " --size 96x64 --time 1.5 -o " + (dir() / "arm_cli.png").string());
     const std::string editorPng = readBytes(dir() / "arm_editor.png");
@@ -75,7 +75,7 @@ TEST(EditorExportScene, TwoFilesGiveTheCliPixelsAndCurvature) {
     const std::string a = sphereObj("export_a.obj", 0, 1), b = sphereObj("export_b.obj", 3, 0.7);
     editor::Document doc;
     doc.openMeshes({a, b});
-    doc.view.camera.azimuthDeg = 40;
+    doc.changeView([&](auto& v) { v.camera.azimuthDeg = 40; });
     SceneRenderer renderer;
     exportAt(renderer, doc, dir() / "two_editor.png");
     const fs::path cliGBuffer = dir() / "two_cli.exr";
@@ -102,7 +102,7 @@ TEST(EditorExportScene, ChecksTheSettingsAsRenderDoes) {
     doc.openMeshes({"builtin:sphere"});
     SceneRenderer renderer;
     renderer.setMesh(*doc.mesh(), doc.framing());
-    doc.view.camera.fovYDeg = 175;
+    doc.changeView([&](auto& v) { v.camera.fovYDeg = 175; });
     const fs::path out = dir() / "refused.png";
     try {
         editor::exportPng(renderer, doc, out, 64, 48);
@@ -110,8 +110,8 @@ TEST(EditorExportScene, ChecksTheSettingsAsRenderDoes) {
     } catch (const Error& e) {
         EXPECT_EQ(std::string(e.what()), "export: fov 175: the field of view must be 1 to 170 degrees");
     }
-    doc.view.camera.fovYDeg = 30;
-    doc.view.camera.elevationDeg = 95;
+    doc.changeView([&](auto& v) { v.camera.fovYDeg = 30; });
+    doc.changeView([&](auto& v) { v.camera.elevationDeg = 95; });
     EXPECT_THROW(editor::exportPng(renderer, doc, out, 64, 48), Error);
     EXPECT_FALSE(fs::exists(out));
 }

@@ -47,13 +47,13 @@ TEST(EditorScene, PosesTheFilesAnimationAtTheTimelinesTime) {
     doc.openMeshes({file});
     ASSERT_NE(doc.scene(), nullptr);
     ASSERT_TRUE(doc.scene()->animated());
-    EXPECT_GE(doc.timeline.endTime() + 1e-9, doc.scene()->duration());  // the timeline holds the animation
+    EXPECT_GE(doc.timeline().endTime() + 1e-9, doc.scene()->duration());  // the timeline holds the animation
     const SceneSource reference({file});
     EXPECT_EQ(doc.mesh()->positions, reference.meshAt(0).positions);
     const std::uint64_t rest = doc.meshRevision();
     EXPECT_EQ(doc.meshRevision(), rest);  // nothing moved: no new pose
 
-    doc.timeline.setTime(1.5);
+    doc.changeTimeline([&](auto& t) { t.setTime(1.5); });
     const std::uint64_t bent = doc.meshRevision();
     EXPECT_NE(bent, rest);
     EXPECT_EQ(doc.mesh()->positions, reference.meshAt(1.5).positions);
@@ -69,7 +69,7 @@ TEST(EditorScene, AStillSceneIsNotPosedAgainWhenTheTimeMoves) {
     doc.openMeshes({"builtin:torus"});
     const Mesh* mesh = doc.mesh();
     const std::uint64_t revision = doc.meshRevision();
-    doc.timeline.setTime(2.0);
+    doc.changeTimeline([&](auto& t) { t.setTime(2.0); });
     EXPECT_EQ(doc.meshRevision(), revision);
     EXPECT_EQ(doc.mesh(), mesh);
     EXPECT_FALSE(doc.scene()->animated());
@@ -84,11 +84,11 @@ TEST(EditorScene, TakesEachFilesUpAxis) {
     const std::string obj = sphereObj("editor_up.obj", 0, 0.5);
     Document doc;
     doc.openMeshes({blend, obj});
-    EXPECT_TRUE(doc.view.upZ);
+    EXPECT_TRUE(doc.view().upZ);
     // The OBJ (Y up) is turned into the Blender file's Z-up space, as the CLI does.
     EXPECT_EQ(doc.mesh()->positions, SceneSource({blend, obj}).meshAt(0).positions);
     doc.openMeshes({obj});
-    EXPECT_FALSE(doc.view.upZ);
+    EXPECT_FALSE(doc.view().upZ);
 }
 
 // SPEC §5: κ of a two-file scene is normalised by the whole scene's radius, as in the CLI.

@@ -118,12 +118,12 @@ void addKey(Document& doc, int layer, ParamId id, double x, Driver driverIfConst
             double tolerance = 0);
 // The key within `tolerance` of x gets the value y (clamped to the parameter's domain);
 // without one, a key is added at x (a constant parameter becomes a curve over
-// `driverIfConstant`). Coalesces under `coalesceKey` (a slider drag).
+// `driverIfConstant`). A drag of the keyed slider is one Document interaction.
 void setKeyValue(Document& doc, int layer, ParamId id, double x, double y, double tolerance,
-                 Driver driverIfConstant = Driver::Time, const std::string& coalesceKey = {});
+                 Driver driverIfConstant = Driver::Time);
 // Moves key `key` of a curve to (x, y): x kept strictly between its neighbours, y in the
-// parameter's domain. Coalesces under `coalesceKey` (a drag in the curve editor).
-void moveKey(Document& doc, int layer, ParamId id, int key, double x, double y, const std::string& coalesceKey = {});
+// parameter's domain. A drag in the curve editor is one Document interaction.
+void moveKey(Document& doc, int layer, ParamId id, int key, double x, double y);
 // Deletes key `key`; the last key's removal leaves the parameter constant at its value.
 void deleteKey(Document& doc, int layer, ParamId id, int key);
 // Keys the parameter on another driver: the keys' x map linearly from `from` (the old
@@ -163,9 +163,7 @@ void deleteRampKey(Document& doc, int layer, int key);
 // Edits key `key` of a keyed ramp with `change` (the ramp editor's edits), keeping the
 // keyed ramp valid (SPEC §6): a stop added or deleted is added (with the colour and alpha
 // each key ramp has at that position) or deleted in every key; interpolation, domain,
-// offset and slope (the first key's are used) are set on every key. Coalesces under
-// `coalesceKey`.
-void editRampKey(Document& doc, int layer, int key, const std::string& label, const std::function<void(Ramp&)>& change,
-                 const std::string& coalesceKey = {});
+// offset and slope (the first key's are used) are set on every key.
+void editRampKey(Document& doc, int layer, int key, const std::string& label, const std::function<void(Ramp&)>& change);
 
 }  // namespace primshade::editor

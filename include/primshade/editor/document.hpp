@@ -55,6 +55,7 @@ struct ViewSettings {
     bool showBadf = false;
     bool badfFullscreen = false;
     InspectChannel inspect = InspectChannel::None;  // the inspection ("sci") mode
+    bool operator==(const ViewSettings&) const = default;
 };
 
 // A scene source: mesh files, or a built-in shape ("builtin:scene", "builtin:sphere",
@@ -74,17 +75,17 @@ public:
 
     // --- the style ------------------------------------------------------------------------
     const Style& style() const { return style_; }
-    // Applies `change` to the style as one undoable edit named `label`. Edits with the same
-    // non-empty `coalesceKey` in a row (a slider being dragged) make one undo entry, until
-    // endEdit(). No entry is made when the style did not change.
-    void edit(const std::string& label, const std::function<void(Style&)>& change, const std::string& coalesceKey = {});
-    void endEdit();  // the drag ended: the next edit starts a new undo entry
+    // Applies `change` to the style as one undoable edit named `label` (inside an
+    // interaction: a preview, see below). No entry is made when the style did not change.
+    void edit(const std::string& label, const std::function<void(Style&)>& change);
 
-    // An interaction (a slider or handle drag, Blender's modal confirm and cancel): between
-    // beginInteraction and commit, edits (preview, edit and the commands that edit) change
-    // the style live but make no undo entry; commit makes one entry named `label` (none
-    // when nothing changed), cancel returns to the state at beginInteraction. A new
-    // beginInteraction, undo and redo commit an open one first.
+    // An interaction (a slider or handle drag, a run of typing; Blender's modal confirm and
+    // cancel): between beginInteraction and commit, edits (preview, edit and the commands
+    // that edit) change the style live but make no undo entry; commit makes one entry named
+    // `label` (none when the style did not change), cancel returns to the state at
+    // beginInteraction (style, selection and solo). A new beginInteraction, undo, redo,
+    // newStyle and open commit an open one first. This is the only way several changes
+    // become one undo step.
     void beginInteraction(const std::string& label);
     void preview(const std::function<void(Style&)>& change);
     void commit();
@@ -104,8 +105,8 @@ public:
     // clean. Undoable: the style before comes back (with no file name, unsaved).
     void newStyle();
 
-    // The style's own name and description (style.name, style.description): undoable, a
-    // run of typing is one step.
+    // The style's own name and description (style.name, style.description): undoable (the
+    // style tab types inside an interaction: a run of typing is one step).
     void setStyleName(const std::string& name);
     void setStyleDescription(const std::string& description);
 
@@ -144,6 +145,9 @@ public:
     void select(int index, bool addToSelection = false);
     bool isSelected(int index) const;
     std::vector<int> selection() const;  // ascending
+    // Layer `index` becomes the active one (the one edited) and joins the selection; the
+    // other selected layers stay selected.
+    void activate(int index);
     void selectAll();
 
     // A new layer above the selected one (or on top), selected: a white light from the
@@ -166,9 +170,8 @@ public:
     Style viewStyle() const;
 
     // Sets parameter `id` of the selected layer to `value` (clamped to the domain). With
-    // modifyAll, the other selected layers change too, as `mode` says. Coalesces under
-    // `coalesceKey` (a slider drag).
-    void setParam(ParamId id, double value, bool modifyAll, ModifyMode mode, const std::string& coalesceKey = {});
+    // modifyAll, the other selected layers change too, as `mode` says.
+    void setParam(ParamId id, double value, bool modifyAll, ModifyMode mode);
 
     // copy col / paste: the selected layer's colour profile onto the selected layers.
     void copyRamp();
@@ -195,14 +198,23 @@ public:
     // the file's animation. On Error the current scene stays and the error is rethrown.
     void openMeshes(const std::vector<std::string>& sources);
 
-    ViewSettings view;
-    // Incremented by changes of view settings that the panels make (redraw).
-    void touchView() { ++viewRevision_; }
+    // --- the view and the timeline (not saved with the style) -------------------------------
+    const ViewSettings& view() const { return view_; }
+    // The only ways to change the view settings: the view revision moves when they changed
+    // (the view draws again), so no caller can forget to redraw.
+    void setView(const ViewSettings& view);
+    void changeView(const std::function<void(ViewSettings&)>& change);
+    // Incremented by every change of the view settings, the selection and solo, and by a
+    // new time while the style changes with time (dependsOnTime): the view's key.
     std::uint64_t viewRevision() const { return viewRevision_; }
 
-    // The time the view shows, play and pause, the frame range and fps (animation.hpp):
-    // not saved with the style; renderSettingsFor renders at timeline.time().
-    Timeline timeline;
+    // The time the view shows, play and pause, the frame range and fps (animation.hpp);
+    // renderSettingsFor renders at timeline().time().
+    const Timeline& timeline() const { return timeline_; }
+    // The only way to change the timeline: a new time moves the view revision when the
+    // style changes with time (a static style is not drawn again while playing; an
+    // animated scene is posed again through meshRevision).
+    void changeTimeline(const std::function<void(Timeline&)>& change);
 
 private:
     struct Interaction {
@@ -217,6 +229,8 @@ private:
 
     Style style_;
     Style savedStyle_;
+    ViewSettings view_;
+    Timeline timeline_;
     UndoStack undo_;
     std::optional<Interaction> interaction_;
     std::uint64_t revision_ = 0;

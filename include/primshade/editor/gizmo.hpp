@@ -34,9 +34,8 @@ std::array<double, 2> gizmoHandle(const GizmoFrame& frame, const Vec3d& viewDir)
 Vec3d gizmoDirection(const GizmoFrame& frame, double x, double y, bool front);
 
 // Sets layer `index`'s light so that it has view-space direction `viewDir` for the camera
-// of `ctx` (expressed in the light's own space; an anchor is dropped), as an edit
-// coalesced under `coalesceKey`: a drag is one undo entry, until Document::endEdit().
-void setLightFromView(Document& doc, int index, const Vec3d& viewDir, const FrameContext& ctx,
-                      const std::string& coalesceKey);
+// of `ctx` (expressed in the light's own space; an anchor is dropped), as one edit: the
+// gizmo's drag is one Document interaction (one undo step, Escape cancels).
+void setLightFromView(Document& doc, int index, const Vec3d& viewDir, const FrameContext& ctx);
 
 }  // namespace primshade::editor

@@ -20,10 +20,9 @@ struct Snapshot {
 
 class UndoStack {
 public:
-    // Records `before` as the state to return to. An edit whose coalesceKey equals the
-    // open entry's (non-empty) extends that entry instead (one entry per slider drag).
-    void record(const Snapshot& before, const std::string& label, const std::string& coalesceKey);
-    void closeCoalescing() { openKey_.clear(); }
+    // Records `before` as the state to return to (one undo step named `label`); the redo
+    // stack is cleared. A drag is one step: Document's interactions record once, at commit.
+    void record(const Snapshot& before, const std::string& label);
 
     bool canUndo() const { return !undo_.empty(); }
     bool canRedo() const { return !redo_.empty(); }
@@ -43,7 +42,6 @@ private:
     };
     std::deque<Entry> undo_;  // oldest first: the oldest is dropped past kLimit
     std::vector<Entry> redo_;
-    std::string openKey_;
 };
 
 }  // namespace primshade::editor

@@ -68,8 +68,8 @@ public:
     bool wantsFrames() const;
     // The timeline is playing: the host draws again after secondsToNextFrame() (a wait
     // with that timeout), and sleeps without a timeout's need otherwise.
-    bool playing() const { return doc_.timeline.playing(); }
-    double secondsToNextFrame() const { return doc_.timeline.secondsToNextFrame(); }
+    bool playing() const { return doc_.timeline().playing(); }
+    double secondsToNextFrame() const { return doc_.timeline().secondsToNextFrame(); }
 
     // The last view frame's timing and path (benchmarks, the status bar).
     const ViewFrameInfo& lastViewFrame() const;
