@@ -24,6 +24,12 @@ if(PRIMSHADE_XVFB_RUN AND PRIMSHADE_XDOTOOL AND TARGET primshade_editor_app)
             ${CMAKE_CURRENT_SOURCE_DIR}/editor_sliders.sh $<TARGET_FILE:primshade_editor_app>
             ${CMAKE_CURRENT_BINARY_DIR}/sliders)
   set_tests_properties(gui_editor_sliders PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
+  # A drag is one undo step; Escape during a drag cancels it and records nothing.
+  add_test(NAME gui_editor_drag
+    COMMAND ${PRIMSHADE_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset"
+            ${CMAKE_CURRENT_SOURCE_DIR}/editor_drag.sh $<TARGET_FILE:primshade_editor_app>
+            ${CMAKE_CURRENT_BINARY_DIR}/drag)
+  set_tests_properties(gui_editor_drag PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
   # The timeline: playing an animated style, Space to play and pause, no CPU while paused.
   find_program(PRIMSHADE_IM_COMPARE compare)
   find_program(PRIMSHADE_IM_IMPORT import)
