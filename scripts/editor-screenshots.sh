@@ -44,6 +44,21 @@ shot badf-fs.png --select 3 --show badf-fs
 shot draw-opt.png "$D" --select 2 --show wireframe
 shot sci-k.png "$D" --show sci-k
 shot sci-u.png "$D" --select 0 --show sci-u
+# The animation panels: sunset.json at 2 s with the curve editor, its keyed colour
+# profile at the first key; pins of two anchored lights (one behind the sphere).
+shot timeline.png -s "$root/styles/sunset.json" --select 0 --time 2 --show curves
+shot color-keyed.png -s "$root/styles/sunset.json" --select 0 --time 0 --show color
+/usr/bin/python3 - "$root/styles/default.json" "$work/anch.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s["layers"][1]["light"]["anchor"] = {"point": [0.5, 0.5, 0.707]}   # shape accent: in front
+s["layers"][3]["light"]["anchor"] = {"point": [-0.3, 0.55, -0.78]}  # highlight: behind the sphere
+json.dump(s, open(sys.argv[2], "w"), indent=2)
+PY
+shot pins.png builtin:sphere -s "$work/anch.json" --select 1 --show light --show no-gizmos
+small timeline.png "$out/timeline.png"
+small color-keyed.png "$out/color-keyed.png"
+small pins.png "$out/pins.png"
 small overview.png -resize 1200x "$out/overview.png"
 small overview.png -crop 430x250+0+0 +repage "$out/layers.png"
 small profile.png -crop 430x680+0+0 +repage "$out/profile.png"
@@ -59,14 +74,18 @@ small sci-u.png -crop 1170x922+430+20 +repage -resize 70% "$out/sci-u.png"
 # The walkthrough: a three-layer comic look on the duck, saved, reopened, exported.
 click() { xdotool mousemove --window "$wid" "$1" "$2"; sleep 0.3; xdotool mousedown 1; sleep 0.6; xdotool mouseup 1; sleep 1.5; }
 hold() { local k; for k in "$@"; do xdotool keydown "$k"; done; sleep 0.4; for k in "$@"; do xdotool keyup "$k"; done; sleep 0.8; }
+# Shorter than ImGui's key repeat delay (0.275 s): a held Delete deleted two layers.
+tap() { xdotool keydown "$1"; sleep 0.2; xdotool keyup "$1"; sleep 0.8; }
 grab() { xdotool mousemove --window "$wid" "${2:-1590}" "${3:-700}"; sleep 1.2; import -window root "$work/$1"; }
-start() { "$E" "$@" --recovery "$work/rec.json" >>"$work/log.txt" 2>&1 & pid=$!; sleep 4; wid=$(xdotool search --name "primshade editor" | head -n1); }
+# Started: the window found, then 5 s for its first frames (on a loaded machine a grab
+# came before the menu bar and the tabs were laid out).
+start() { "$E" "$@" --recovery "$work/rec.json" >>"$work/log.txt" 2>&1 & pid=$!; xdotool search --sync --name "primshade editor" >/dev/null; sleep 5; wid=$(xdotool search --name "primshade editor" | head -n1); }
 # Clear a text field and type (BackSpace held: Dear ImGui repeats it per frame).
 retype() { xdotool key End; sleep 0.5; xdotool keydown BackSpace; sleep 3; xdotool keyup BackSpace; sleep 0.5; xdotool type --delay 40 "$1"; sleep 0.3; }
 start "$D"
 grab 01-open.png
 click 115 168  # shape accent
-hold Delete    # three layers: key, cool rim, highlight; cool rim selected
+tap Delete     # three layers: key, cool rim, highlight; cool rim selected
 grab 02-three-layers.png
 # The rim: its fall-off handle (blue) dragged onto the cut-off (red): a hard edge.
 xdotool mousemove --window "$wid" 150 316 mousedown 1; sleep 0.3
@@ -92,10 +111,21 @@ start "$D" -s comic.json
 grab 07-reopened.png
 hold ctrl e
 sleep 0.5
+retype comic.png  # a held E can type into the focused field
 grab 08-export.png 900 600
 hold Return
 sleep 3
 grab 09-exported.png
+hold ctrl q
+sleep 2
+kill "$pid" 2>/dev/null || true
+# A depth-driven opacity in the curve editor, the cursor on the model (its depth there is
+# the red line).
+start -s "$root/styles/xtoon-depth.json" --select 1 --show curves
+xdotool mousemove --window "$wid" 1260 420
+sleep 2
+grab curves-depth.png 1270 430
+small curves-depth.png "$out/curves-depth.png"
 hold ctrl q
 sleep 2
 kill "$pid" 2>/dev/null || true
