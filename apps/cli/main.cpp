@@ -190,7 +190,8 @@ int main(int argc, char** argv) {
     plotCmd->add_flag("-q,--quiet", plotArgs.quiet, "Print nothing on success");
 
     primshade::cli::ExportGlslArgs exportGlslArgs;
-    CLI::App* exportCmd = app.add_subcommand("export", "Export a look for other programs (export glsl)");
+    CLI::App* exportCmd = app.add_subcommand(
+        "export", "Export for other programs: glsl (a look as shader code), gltf (a scene with κ and tangents)");
     exportCmd->allow_extras();  // an unknown format is named below, after the formats' subcommands
     CLI::App* exportGlslCmd = exportCmd->add_subcommand(
         "glsl", "The style as fragment-shader code: vec4 primshade_shade(position, normal, tangent, curvature, time)");
@@ -208,6 +209,23 @@ int main(int argc, char** argv) {
         ->needs(exportUniforms);
     exportGlslCmd->add_flag("--no-smooth", exportGlslArgs.noSmooth, "Without the edge smoothing of hard steps");
     exportGlslCmd->add_flag("-q,--quiet", exportGlslArgs.quiet, "Print nothing on success");
+    primshade::cli::ExportGltfArgs gltfArgs;
+    std::string gltfUp;
+    CLI::App* gltfCmd = exportCmd->add_subcommand(
+        "gltf",
+        "Write the prepared scene as binary glTF (.glb) with κ and tangents per vertex (the web viewer's input)");
+    gltfCmd->add_option("meshes", gltfArgs.meshes, "Mesh files, as render takes them")->required();
+    gltfCmd->add_option("-o,--output", gltfArgs.output, "Output file (.glb)")->required();
+    gltfCmd->add_option("--up", gltfUp, "The files' up axis: auto, y or z (as render's --up)")
+        ->default_val("auto")
+        ->check(CLI::IsMember({"auto", "y", "z"}));
+    auto* gltfCrease = gltfCmd
+                           ->add_option("--crease-angle", gltfArgs.creaseAngle,
+                                        "Recompute every normal with hard edges above DEG degrees (as render's)")
+                           ->check(CLI::Range(0.0, 180.0));
+    gltfCmd->add_flag("--flat", gltfArgs.flat, "Every face its own normal (as render's --flat)")->excludes(gltfCrease);
+    gltfCmd->add_option("--time", gltfArgs.time, "Time in seconds: the pose of animated files")->default_val(0.0);
+    gltfCmd->add_flag("-q,--quiet", gltfArgs.quiet, "Print nothing on success");
 
     // "primshade help [COMMAND]" is "primshade [COMMAND] --help".
     std::vector<std::string> args(argv + 1, argv + argc);
@@ -261,10 +279,15 @@ int main(int argc, char** argv) {
         if (*exportGlslCmd) {
             return primshade::cli::runExportGlsl(exportGlslArgs);
         }
+        if (*gltfCmd) {
+            gltfArgs.up = primshade::parseSceneUp(gltfUp, "--up");  // CLI11 checked the value
+            return cli::runExportGltf(gltfArgs);
+        }
         if (*exportCmd) {
             const std::vector<std::string> rest = exportCmd->remaining();
-            throw cli::UsageError(rest.empty() ? "export: which format? (export glsl)"
-                                               : "export " + rest.front() + ": unknown format (export glsl)");
+            throw cli::UsageError(rest.empty()
+                                      ? "export: which format? (export glsl, export gltf)"
+                                      : "export " + rest.front() + ": unknown format (export glsl, export gltf)");
         }
         if (*plotCmd) {
             plotArgs.size = cli::parseSize(plotSize);
