@@ -228,6 +228,7 @@ bool Document::changedOnDisk() const {
 }
 
 void Document::reload() {
+    commit();  // a grabbed slider's interaction is not the reload's
     const fs::path path = stylePath_;
     std::error_code ec;
     // The new time is taken first, so that a failed parse is not retried until the file changes again.

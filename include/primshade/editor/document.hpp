@@ -84,7 +84,7 @@ public:
     // that edit) change the style live but make no undo entry; commit makes one entry named
     // `label` (none when the style did not change), cancel returns to the state at
     // beginInteraction (style, selection and solo). A new beginInteraction, undo, redo,
-    // newStyle and open commit an open one first. This is the only way several changes
+    // newStyle, open and reload commit an open one first. This is the only way several changes
     // become one undo step.
     void beginInteraction(const std::string& label);
     void preview(const std::function<void(Style&)>& change);
