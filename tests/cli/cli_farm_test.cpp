@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <set>
 
@@ -259,6 +260,57 @@ TEST_F(Cli, SubmitSlurmTaskScriptRendersItsChunkFromAnyFolderName) {
                   .code,
               0);
     EXPECT_EQ(slurp(folder / "s_005.png"), slurp(path("one_005.png")));
+}
+
+// A video's frames as 8-bit RGB, decoded by ffmpeg; empty when it cannot.
+std::string decodedRgb(const fs::path& video) {
+    const fs::path out = video.string() + ".rgb";
+    const std::string cmd = "ffmpeg -v error -nostdin -y -i " + video.string() + " -f rawvideo -pix_fmt rgb24 " +
+                            out.string() + " 2>/dev/null";
+    const int status = std::system(cmd.c_str());
+    std::string bytes = WIFEXITED(status) && WEXITSTATUS(status) == 0 ? slurp(out) : std::string();
+    fs::remove(out);
+    return bytes;
+}
+
+TEST_F(Cli, SubmitSlurmEncodeJobMakesTheVideoOfOneMachine) {
+    // The tasks and the encode job run by bash as Slurm would run them, for a style with a
+    // transparent background: the encode composites the PNG frames' alpha over black, as
+    // `render -o v.mp4` does. Lossless H.264 (--crf 0): the two videos differ only where
+    // 8-bit colour and alpha were rounded before compositing, through the YUV 4:2:0
+    // conversion (measured: at most 4 of 255, mean 0.02); without the compositing the
+    // silhouettes differ by up to 189, mean 3.3.
+    fs::create_directories(path("farm/v.frames/slurm"));
+    const std::string render = "render --size 64x48 --frames 0:3 --turntable 2 -s builtin:wrapped --crf 0 -o ";
+    const std::string cmd = std::string(PRIMSHADE_CLI) + " submit slurm --dry-run --chunk 2 -- " + render +
+                            path("farm/v.mp4").string() + " >" + path("dry.txt").string() + " 2>/dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const std::string dry = slurp(path("dry.txt"));
+    const fs::path jobs = path("farm/v.frames/slurm");
+    write("render.sh", scriptAfter(dry, (jobs / "render.sbatch").string()));
+    write("encode.sh", scriptAfter(dry, (jobs / "encode.sbatch").string()));
+    for (const int task : {0, 1}) {
+        const std::string run =
+            "SLURM_ARRAY_TASK_ID=" + std::to_string(task) + " SLURM_ARRAY_JOB_ID=9 bash " + path("render.sh").string();
+        ASSERT_EQ(std::system(run.c_str()), 0) << task;
+    }
+    const std::string encode =
+        "SLURM_JOB_ID=10 bash " + path("encode.sh").string() + " >" + path("encode.txt").string() + " 2>&1";
+    ASSERT_EQ(std::system(encode.c_str()), 0) << slurp(path("encode.txt"));
+    ASSERT_EQ(run(render + path("one.mp4").string() + " -q").code, 0);
+    const std::string farm = decodedRgb(path("farm/v.mp4")), one = decodedRgb(path("one.mp4"));
+    ASSERT_EQ(farm.size(), 4u * 64 * 48 * 3);
+    ASSERT_EQ(one.size(), farm.size());
+    int worst = 0;
+    double sum = 0;
+    for (std::size_t i = 0; i < one.size(); ++i) {
+        const int d = std::abs(static_cast<unsigned char>(one[i]) - static_cast<unsigned char>(farm[i]));
+        worst = std::max(worst, d);
+        sum += d;
+    }
+    EXPECT_LE(worst, 8);
+    EXPECT_LE(sum / static_cast<double>(one.size()), 0.1);
+    EXPECT_FALSE(fs::exists(path("farm/.v.mp4.primshade-slurm.tmp")));
 }
 
 }  // namespace
