@@ -88,4 +88,12 @@ render::FrameRange parseFrames(const std::string& text) {
     }
 }
 
+render::Shard parseShardArg(const std::string& text) {
+    try {
+        return render::parseShard(text);
+    } catch (const Error& e) {
+        throw UsageError(e.what());
+    }
+}
+
 }  // namespace primshade::cli
