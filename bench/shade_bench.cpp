@@ -20,7 +20,7 @@ using namespace primshade;
 void run(benchmark::State& state, int threads, bool reference, bool smooth = false) {
     const int layers = static_cast<int>(state.range(0));
     const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(layers)), FrameContext{});
-    const GBuffer& g = bench::fullHdGBuffer();
+    const image::GBuffer& g = bench::fullHdGBuffer();
     cpu::ShadeOptions options;
     options.threads = threads;
     options.smooth = smooth;
@@ -46,7 +46,7 @@ void runDriven(benchmark::State& state, int threads, bool smooth = false) {
         L.opacity = Param(Curve{Driver::Depth, {{0, o}, {1, 0.3 * o}}, Interpolation::Smooth});
     }
     const FrameUniforms frame = resolveFrame(style, FrameContext{});
-    const GBuffer& g = bench::fullHdGBuffer();
+    const image::GBuffer& g = bench::fullHdGBuffer();
     cpu::ShadeOptions options;
     options.threads = threads;
     options.smooth = smooth;
@@ -70,7 +70,7 @@ void runAlbedo(benchmark::State& state, int threads, bool smooth, bool materials
     for (Layer& L : style.layers) {
         L.tint = 0.5;
     }
-    GBuffer g = bench::fullHdGBuffer();
+    image::GBuffer g = bench::fullHdGBuffer();
     const std::size_t n = g.pixelCount();
     g.cr.resize(n), g.cg.resize(n), g.cb.resize(n);
     for (std::size_t i = 0; i < n; ++i) {

@@ -39,7 +39,9 @@ OrbitParams parseCamera(const std::string& text);
 // "X,Y,Z" in world units (RenderSettings::pan).
 Vec3d parsePan(const std::string& text);
 // "A:B" or "N" (render's parseFrameRange) as misuse.
-FrameRange parseFrames(const std::string& text);
+render::FrameRange parseFrames(const std::string& text);
+// "I/N" (render's parseShard) as misuse.
+render::Shard parseShardArg(const std::string& text);
 
 struct ShadeArgs {
     std::string gbuffer;
@@ -66,14 +68,14 @@ struct RenderArgs {
     std::string style;
     std::string output;
     ImageSize size{1280, 720};
-    OrbitParams camera;                 // --camera AZ,EL[,D] (fov and ortho: below)
-    std::optional<Vec3d> pan;           // --pan X,Y,Z: world units added to the orbit centre (RenderSettings::pan)
-    SceneUp up = SceneUp::Auto;         // --up auto|y|z
-    std::optional<double> creaseAngle;  // --crease-angle DEG
-    bool flat = false;                  // --flat
+    OrbitParams camera;        // --camera AZ,EL[,D] (fov and ortho: below)
+    std::optional<Vec3d> pan;  // --pan X,Y,Z: world units added to the orbit centre (RenderSettings::pan)
+    render::SceneUp up = render::SceneUp::Auto;  // --up auto|y|z
+    std::optional<double> creaseAngle;           // --crease-angle DEG
+    bool flat = false;                           // --flat
     double fov = 30;
     bool ortho = false;
-    ShadingBackend shading = ShadingBackend::Auto;
+    render::ShadingBackend shading = render::ShadingBackend::Auto;
     int samples = 1;
     int coverageSamples = 4;  // --coverage-samples: 1 (hard edges), 4 or 8
     bool noSmooth = false;
@@ -88,12 +90,35 @@ struct RenderArgs {
     bool quiet = false;
     bool timings = false;
     // Sequences (sequence_cmd.hpp): --frames A:B at fps; one camera turn / light turn per period (0: none).
-    std::optional<FrameRange> frames;
+    std::optional<render::FrameRange> frames;
     double fps = 24;
     double turntable = 0;
     double lightOrbit = 0;
     bool cameraFromFile = false;                // the first file's (animated) camera instead of --camera
+    std::optional<render::Shard> shard;         // --shard I/N: only the I-th of N chunks of --frames
+    bool skipExisting = false;                  // --skip-existing: frames whose file is there are not rendered
     std::optional<std::int64_t> maxBandPixels;  // --max-band-pixels (hidden): RenderSettings::maxBandPixels
+};
+
+// One word of the render command line after `submit slurm --`, as the CLI table reads it
+// (main.cpp): an option's name, the value of an option, or a positional (a mesh). A value
+// written as --output=X or -oX comes as two words, the name and the value.
+struct RenderWord {
+    enum class Kind { Name, Value, Positional };
+    std::string text;
+    Kind kind = Kind::Positional;
+    std::string option;  // Name and Value: the option's first long name ("--output")
+};
+
+struct SubmitSlurmArgs {
+    std::optional<int> chunk;  // --chunk K: frames per array task; default: the largest divisor of the count <= 10
+    std::string partition;
+    std::string time;                     // --time: sbatch's time limit of each task (and of the encode job)
+    std::optional<int> gpusPerTask;       // --gpus-per-task G
+    std::vector<std::string> sbatchArgs;  // --sbatch-arg ARG: one more #SBATCH line each
+    bool dryRun = false;
+    RenderArgs render;              // the render command, parsed
+    std::vector<RenderWord> words;  // ... and as typed, without the word "render"
 };
 
 struct ValidateArgs {
@@ -104,11 +129,43 @@ struct PresetsArgs {
     std::string show;  // --show NAME: print the preset's style file
 };
 
+// `primshade export gltf`: the prepared scene as a GLB with κ and tangents (export_gltf_cmd.cpp).
+struct ExportGltfArgs {
+    std::vector<std::string> meshes;
+    std::string output;
+    render::SceneUp up = render::SceneUp::Auto;  // --up auto|y|z, as render's
+    std::optional<double> creaseAngle;           // --crease-angle DEG, as render's
+    bool flat = false;                           // --flat, as render's
+    double time = 0;                             // --time: the pose of animated files
+    bool quiet = false;
+};
+
 struct PlotArgs {
     std::string style;
     std::string output;
     int layer = -1;  // -1: every layer
     ImageSize size{480, 200};
+    double time = 0;
+    bool quiet = false;
+};
+
+// `export glsl STYLE -o look.glsl [--es] [--uniforms] [--json PATH] [--no-smooth]`.
+struct ExportGlslArgs {
+    std::string style;
+    std::string output;     // .glsl or .frag
+    std::string json;       // --uniforms: the JSON's path (default: output with .json)
+    bool es = false;        // GLSL ES 3.00
+    bool uniforms = false;  // the generic program and its JSON
+    bool noSmooth = false;
+    bool quiet = false;
+};
+
+// `bake xtoon STYLE -o lut.png --axis depth|facing [--size WxH] [--time T]`.
+struct BakeXtoonArgs {
+    std::string style;
+    std::string output;  // .png (display values) or .exr (linear)
+    std::string axis;    // "depth" or "facing" (CLI11 checked)
+    ImageSize size{256, 128};
     double time = 0;
     bool quiet = false;
 };

@@ -3,7 +3,8 @@
 // (PNG, JPEG, EXR or PFM named by the '#' pattern) or into one video through ffmpeg. Progress on
 // stderr; SIGINT and SIGTERM stop after the frame being written, so only whole frames and
 // a finished video carry final names. Each frame's encode and write overlaps the next
-// frame's render (one frame in flight).
+// frame's render (one frame in flight). --shard renders one chunk of the range and
+// --skip-existing leaves out the frames already there (docs/farm.md).
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +18,10 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <string>
+#include <system_error>
+#include <unordered_set>
+#include <vector>
 
 #include "apps/cli/common.hpp"
 #include "apps/cli/render_outputs.hpp"
@@ -119,8 +124,8 @@ private:
 
 // One frame's image, written as one band through the outputs of a still (atomic; errors
 // name the user's file).
-void writeFrame(FrameFileSpec spec, const RenderResult& result) {
-    RenderBand band;
+void writeFrame(FrameFileSpec spec, const render::RenderResult& result) {
+    render::RenderBand band;
     band.rows = result.image.color.height;
     band.frame = &result.frame;
     band.color = &result.image.color;
@@ -129,10 +134,40 @@ void writeFrame(FrameFileSpec spec, const RenderResult& result) {
     files.commit();
 }
 
+// Whether --skip-existing finds frame `path` done: a file (or a link to one) that is not
+// empty. Frames are renamed onto their names whole (OutputSet), so a file there is complete.
+bool frameIsThere(const fs::path& path) {
+    std::error_code ec;
+    return fs::is_regular_file(path, ec) && fs::file_size(path, ec) > 0 && !ec;
+}
+
+// Removes the temporaries that a killed run left of `frames` (hidden, never under a
+// frame's name; file_io.hpp's names): --skip-existing renders those frames again.
+void removeLeftoverTemporaries(const render::FramePattern& pattern, const std::vector<int>& frames) {
+    std::unordered_set<std::string> names;
+    for (const int frame : frames) {
+        names.insert(pattern.name(frame).filename().string());
+    }
+    const fs::path folder = pattern.name(frames.front()).parent_path();
+    std::error_code ec;
+    std::vector<fs::path> leftovers;
+    for (fs::directory_iterator it(folder.empty() ? fs::path(".") : folder, ec), end; !ec && it != end;
+         it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        const std::string final = finalNameOfTemporary(name);
+        if (!final.empty() && names.count(final) != 0) {
+            leftovers.push_back(it->path());
+        }
+    }
+    for (const fs::path& p : leftovers) {
+        fs::remove(p, ec);
+    }
+}
+
 }  // namespace
 
-ViewParams fileCamera(const SceneSource& input, double time, double aspect, UpAxis up) {
-    const Mat4d toWorld = upAxisTransform(up);
+ViewParams fileCamera(const render::SceneSource& input, double time, double aspect, render::UpAxis up) {
+    const Mat4d toWorld = render::upAxisTransform(up);
     const ViewParams v = input.cameraAt(time, aspect, toWorld);
     const BoundingSphere object = input.framing();
     const Vec3d centre = transformPoint(object.center, toWorld);
@@ -167,15 +202,19 @@ ViewParams fileCamera(const SceneSource& input, double time, double aspect, UpAx
 
 void checkSequenceArgs(const RenderArgs& args) {
     const fs::path output = args.output;
-    const bool video = videoFormatFor(output).has_value();
+    const bool video = image::videoFormatFor(output).has_value();
     if (args.cameraFromFile && (args.turntable > 0 || args.ortho)) {
         throw UsageError("--camera-from-file looks through the file's camera: no --turntable or --ortho with it");
     }
     if (!args.frames) {
+        if (args.shard || args.skipExisting) {
+            throw UsageError(std::string(args.shard ? "--shard" : "--skip-existing") +
+                             " is for sequences: give --frames FIRST:LAST");
+        }
         if (video) {
             throw UsageError(args.output + ": a video needs the frames to render: --frames FIRST:LAST (and --fps)");
         }
-        if (FramePattern::isPattern(output)) {
+        if (render::FramePattern::isPattern(output)) {
             throw UsageError(args.output + ": '#' in the output name is the frame number of a sequence; give " +
                              "--frames FIRST:LAST");
         }
@@ -190,8 +229,21 @@ void checkSequenceArgs(const RenderArgs& args) {
     if (!args.aovDir.empty() || !args.gbufferOut.empty()) {
         throw UsageError("--aov-dir and --gbuffer-out write one frame; render them without --frames (at --time T)");
     }
+    if (video && (args.shard || args.skipExisting)) {
+        throw UsageError(args.output +
+                         ": a video is one file, written whole: " + (args.shard ? "--shard" : "--skip-existing") +
+                         " needs image frames (out_####.png); primshade submit slurm renders a video's frames on a " +
+                         "cluster and encodes them after");
+    }
+    if (args.shard) {
+        try {
+            (void)render::shardRange(*args.frames, *args.shard);
+        } catch (const Error& e) {
+            throw UsageError(e.what());
+        }
+    }
     if (!video) {
-        if (!FramePattern::isPattern(output)) {
+        if (!render::FramePattern::isPattern(output)) {
             throw UsageError(
                 args.output + ": a sequence needs '#' in the file name for the frame number, e.g. " +
                 (output.parent_path() / (output.stem().string() + "_####" + output.extension().string())).string() +
@@ -200,60 +252,86 @@ void checkSequenceArgs(const RenderArgs& args) {
         if (args.output.find('#') < args.output.size() - output.filename().string().size()) {
             throw UsageError(args.output + ": '#' may only appear in the file name, not in its folders");
         }
-    } else if (FramePattern::isPattern(output)) {
+    } else if (render::FramePattern::isPattern(output)) {
         throw UsageError(args.output + ": a video is one file; '#' is for image sequences");
     }
 }
 
-int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Style& style, const SceneSource& input) {
-    const FrameRange range = *args.frames;
+int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, const Style& style,
+                      const render::SceneSource& input) {
+    // The frames of this run: the range or its shard (names are the whole range's, as a
+    // frame depends only on its number), less those already there with --skip-existing.
+    const render::FrameRange range = args.shard ? render::shardRange(*args.frames, *args.shard) : *args.frames;
     const fs::path output = args.output;
-    const std::optional<VideoFormat> video = videoFormatFor(output);
+    const std::optional<image::VideoFormat> video = image::videoFormatFor(output);
+    std::optional<render::FramePattern> pattern;
+    if (!video) {
+        pattern.emplace(output);
+    }
+    std::vector<int> frames;
+    frames.reserve(static_cast<std::size_t>(range.count()));
+    for (int frame = range.first; frame <= range.last; ++frame) {
+        if (!(args.skipExisting && frameIsThere(pattern->name(frame)))) {
+            frames.push_back(frame);
+        }
+    }
+    const int skipped = range.count() - static_cast<int>(frames.size());
+    const auto rangeText = [&] {
+        return pattern->name(range.first).string() + " .. " + pattern->name(range.last).filename().string();
+    };
+    if (args.skipExisting && !frames.empty()) {
+        removeLeftoverTemporaries(*pattern, frames);
+    }
+    if (frames.empty()) {
+        if (!args.quiet) {
+            std::cout << "nothing to render: " << rangeText() << " ("
+                      << plural(static_cast<std::uint64_t>(skipped), "frame", "frames")
+                      << ") already there (--skip-existing)\n";
+        }
+        return 0;
+    }
     const OrbitParams baseCamera = settings.camera;
     settings.sequence = true;
     if (!args.maxBandPixels) {
-        settings.maxBandPixels = kSequenceMaxBandPixels;
+        settings.maxBandPixels = render::kSequenceMaxBandPixels;
     }
 
     StopSignals signals;
     gStopSignal = 0;
-    SceneRenderer renderer;
+    render::SceneRenderer renderer;
     const bool moving = input.animated();
-    Mesh scene = input.meshAt(frameTime(range.first, args.fps));
+    geometry::Mesh scene = input.meshAt(render::frameTime(frames.front(), args.fps));
     renderer.setMesh(scene, input.framing());
     const double aspect = static_cast<double>(settings.width) / settings.height;
-    std::unique_ptr<VideoWriter> writer;
+    std::unique_ptr<image::VideoWriter> writer;
     // A file's camera that sees nothing is an error before any frame (not blank frames).
     if (args.cameraFromFile) {
-        for (int frame = range.first; frame <= range.last; ++frame) {
-            (void)fileCamera(input, frameTime(frame, args.fps), aspect, settings.up);
+        for (const int frame : frames) {
+            (void)fileCamera(input, render::frameTime(frame, args.fps), aspect, settings.up);
         }
     }
     if (video) {
-        VideoOptions videoOptions;
+        image::VideoOptions videoOptions;
         if (args.crf) {
             videoOptions.crf = *args.crf;
         }
-        writer = std::make_unique<VideoWriter>(output, *video, settings.width, settings.height, args.fps, videoOptions);
+        writer = std::make_unique<image::VideoWriter>(output, *video, settings.width, settings.height, args.fps,
+                                                      videoOptions);
     }
     // Alpha that the output cannot hold: said once, before the frames (as for a still).
     if (style.background.transparent) {
-        if (const std::string w = noAlphaWarning(output); !w.empty()) {
+        if (const std::string w = image::noAlphaWarning(output); !w.empty()) {
             std::cerr << "primshade: warning: " << w << "\n";
         }
     }
     FrameFileSpec frameSpec;
     if (!video) {
-        frameSpec.format = formatFor(output);
+        frameSpec.format = image::formatFor(output);
         frameSpec.options.jpegQuality = args.quality;
         frameSpec.warnNoAlpha = false;
     }
-    std::optional<FramePattern> pattern;
-    if (!video) {
-        pattern.emplace(output);
-    }
 
-    Progress progress(range.count(), args.quiet);
+    Progress progress(static_cast<int>(frames.size()), args.quiet);
     const auto start = std::chrono::steady_clock::now();
     int written = 0;
     // Frame n is encoded and written on a second thread while frame n+1 renders. At most
@@ -263,13 +341,13 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
     struct InFlight {
         int frame = 0;
         std::string name;
-        RenderTimings timings;
+        render::RenderTimings timings;
         std::chrono::steady_clock::time_point started;
         std::future<double> encodeMs;
     };
     // On every way out (an exception included) the frame in flight is finished: the
     // writer thread's destructor runs its last job, and it goes before `writer`.
-    SequenceWriter writerThread;
+    render::SequenceWriter writerThread;
     std::optional<InFlight> inFlight;
     std::chrono::steady_clock::time_point lastDone{};
     const auto complete = [&] {
@@ -284,7 +362,7 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
             std::chrono::duration<double, std::milli>(now - std::max(lastDone, inFlight->started)).count();
         lastDone = now;
         if (args.timings) {
-            const RenderTimings& t = inFlight->timings;
+            const render::RenderTimings& t = inFlight->timings;
             char buf[240];
             std::snprintf(buf, sizeof buf,
                           "timings: frame %d %.1f ms (G-buffer %.1f ms, shading %.1f ms, readback %.1f ms, resolve "
@@ -295,22 +373,23 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
         progress.frameDone(inFlight->frame, inFlight->name, ms);
         inFlight.reset();
     };
-    for (int frame = range.first; frame <= range.last && gStopSignal == 0; ++frame) {
+    for (std::size_t k = 0; k < frames.size() && gStopSignal == 0; ++k) {
+        const int frame = frames[k];
         const auto t0 = std::chrono::steady_clock::now();
-        const double time = frameTime(frame, args.fps);
+        const double time = render::frameTime(frame, args.fps);
         settings.time = time;
         if (args.turntable > 0) {
-            settings.camera = turntableCamera(baseCamera, time, args.turntable);
+            settings.camera = render::turntableCamera(baseCamera, time, args.turntable);
         }
-        settings.lightTurnDeg = lightOrbitDegrees(time, args.lightOrbit);
-        if (moving && frame != range.first) {
+        settings.lightTurnDeg = render::lightOrbitDegrees(time, args.lightOrbit);
+        if (moving && k != 0) {
             scene = input.meshAt(time);
             renderer.updateMesh(scene);
         }
         if (args.cameraFromFile) {
             settings.view = fileCamera(input, time, aspect, settings.up);
         }
-        auto result = std::make_shared<RenderResult>(renderer.render(style, settings));
+        auto result = std::make_shared<render::RenderResult>(renderer.render(style, settings));
         complete();  // the previous frame, written meanwhile
         InFlight next;
         next.frame = frame;
@@ -344,19 +423,17 @@ int runRenderSequence(const RenderArgs& args, RenderSettings settings, const Sty
     if (gStopSignal != 0) {
         progress.interrupted();
         std::cerr << "primshade: interrupted after " << written << " of "
-                  << plural(static_cast<std::uint64_t>(range.count()), "frame", "frames")
+                  << plural(static_cast<std::uint64_t>(frames.size()), "frame", "frames")
                   << (writer && written > 0 ? "; " + output.string() + " holds them" : std::string()) << "\n";
         return 128 + static_cast<int>(gStopSignal);
     }
     if (!args.quiet) {
-        std::cout << "wrote "
-                  << (video ? output.string()
-                            : pattern->name(range.first).string() + " .. " +
-                                  pattern->name(range.last).filename().string())
-                  << " (" << plural(static_cast<std::uint64_t>(written), "frame", "frames") << " at " << args.fps
-                  << " fps, " << settings.width << "x" << settings.height << ", "
-                  << plural(scene.triangleCount(), "triangle", "triangles") << ", " << renderer.rendererName() << ", "
-                  << static_cast<int>(std::lround(totalMs / written)) << " ms per frame)\n";
+        std::cout << "wrote " << (video ? output.string() : rangeText()) << " ("
+                  << plural(static_cast<std::uint64_t>(written), "frame", "frames") << " at " << args.fps << " fps, "
+                  << (skipped > 0 ? std::to_string(skipped) + " already there, " : std::string()) << settings.width
+                  << "x" << settings.height << ", " << plural(scene.triangleCount(), "triangle", "triangles") << ", "
+                  << renderer.rendererName() << ", " << static_cast<int>(std::lround(totalMs / written))
+                  << " ms per frame)\n";
     }
     return 0;
 }

@@ -43,12 +43,12 @@ void parallelPixels(std::size_t count, int threads, const Body& body, std::size_
 
 // Sizes an image to w x h x c, keeping its buffer (and its contents) when it holds as many
 // values: a frame loop's later frames allocate and clear nothing.
-void fit(ImageF& image, int w, int h, int c) {
+void fit(image::ImageF& image, int w, int h, int c) {
     image.width = w, image.height = h, image.channels = c;
     image.data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(c));
 }
 
-void fitOutputs(ShadedImage& out, const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+void fitOutputs(ShadedImage& out, const image::GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
     fit(out.color, g.width, g.height, 4);
     const std::size_t aovs = options.aovs ? frame.layers.size() : 0;
     out.u.resize(aovs);
@@ -59,7 +59,7 @@ void fitOutputs(ShadedImage& out, const GBuffer& g, const FrameUniforms& frame, 
     }
 }
 
-ShadedImage allocate(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+ShadedImage allocate(const image::GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
     ShadedImage out;
     fitOutputs(out, g, frame, options);
     return out;
@@ -112,7 +112,7 @@ namespace {
 // The precondition of every function taking a G-buffer (shade.hpp): the normal planes hold
 // width x height values, each optional plane none or as many. Unused where NDEBUG compiles
 // PRIMSHADE_EXPECTS out.
-[[maybe_unused]] bool planesFit(const GBuffer& g) {
+[[maybe_unused]] bool planesFit(const image::GBuffer& g) {
     const auto fits = [&](const std::vector<float>& plane, bool required) {
         return plane.size() == g.pixelCount() || (!required && plane.empty());
     };
@@ -136,7 +136,7 @@ namespace {
 
 }  // namespace
 
-void checkShadeable(const GBuffer& g, const FrameUniforms& frame) {
+void checkShadeable(const image::GBuffer& g, const FrameUniforms& frame) {
     PRIMSHADE_EXPECTS(planesFit(g),
                       "a G-buffer's normal planes hold width x height values and each optional "
                       "plane is empty or holds as many");
@@ -149,7 +149,7 @@ void checkShadeable(const GBuffer& g, const FrameUniforms& frame) {
     }
 }
 
-FrameContext frameContextFor(const GBuffer& g, double time) {
+FrameContext frameContextFor(const image::GBuffer& g, double time) {
     FrameContext ctx;
     ctx.time = time;
     if (g.worldToCamera) {
@@ -165,7 +165,7 @@ FrameContext frameContextFor(const GBuffer& g, double time) {
     } else if (g.hasPosition()) {
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
         for (std::size_t i = 0; i < g.pixelCount(); ++i) {
-            if (isCovered(g, i)) {
+            if (image::isCovered(g, i)) {
                 lo = std::min(lo, -static_cast<double>(g.pz[i]));
                 hi = std::max(hi, -static_cast<double>(g.pz[i]));
             }
@@ -181,7 +181,7 @@ FrameContext frameContextFor(const GBuffer& g, double time) {
             double best = std::numeric_limits<double>::infinity();
             std::size_t at = 0;
             for (std::size_t i = 0; i < g.pixelCount(); ++i) {
-                if (!isCovered(g, i)) {
+                if (!image::isCovered(g, i)) {
                     continue;
                 }
                 const double dx = g.px[i] - p[0], dy = g.py[i] - p[1], dz = g.pz[i] - p[2];
@@ -205,7 +205,7 @@ FrameContext frameContextFor(const GBuffer& g, double time) {
     return ctx;
 }
 
-std::vector<float> screenCurvature(const GBuffer& g) {
+std::vector<float> screenCurvature(const image::GBuffer& g) {
     const int W = g.width;
     const int H = g.height;
     const std::size_t count = g.pixelCount();
@@ -214,7 +214,7 @@ std::vector<float> screenCurvature(const GBuffer& g) {
     std::vector<unsigned char> valid(count);
     for (std::size_t i = 0; i < count; ++i) {
         const shading::Vec3f N{g.nx[i], g.ny[i], g.nz[i]};
-        const float A = coverageAt(g, i);
+        const float A = image::coverageAt(g, i);
         valid[i] = shading::isShaded(N, A) ? 1 : 0;
         if (valid[i] != 0) {
             const shading::Vec3f n = shading::normalize(N);
@@ -272,14 +272,14 @@ std::vector<float> screenCurvature(const GBuffer& g) {
     return kappa;
 }
 
-std::vector<float> curvatureFor(const GBuffer& g, CurvatureSource source) {
+std::vector<float> curvatureFor(const image::GBuffer& g, CurvatureSource source) {
     if (source == CurvatureSource::Screen) {
         return screenCurvature(g);
     }
     return g.hasCurvature() ? g.k : std::vector<float>(g.pixelCount(), 0.0f);
 }
 
-ShadedImage shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+ShadedImage shade(const image::GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
     ShadedImage out;
     shade(g, frame, options, out);
     return out;
@@ -289,7 +289,7 @@ namespace {
 
 // The kernel's input planes for `frame`; `screenKappa` holds the SPEC §5 screen estimate,
 // computed here the first time a frame asks for it.
-detail::KernelPlanes kernelPlanes(const GBuffer& g, const FrameUniforms& frame, std::vector<float>& screenKappa) {
+detail::KernelPlanes kernelPlanes(const image::GBuffer& g, const FrameUniforms& frame, std::vector<float>& screenKappa) {
     detail::KernelPlanes in;
     in.nx = g.nx.data();
     in.ny = g.ny.data();
@@ -323,7 +323,7 @@ detail::KernelPlanes kernelPlanes(const GBuffer& g, const FrameUniforms& frame, 
 
 // Runs the kernel for `frame` over the whole image, or (rows not null) over the rows
 // listed (ascending) with, when smoothing, the quad bands holding them.
-void runKernel(const GBuffer& g, const detail::KernelPlanes& in, const FrameUniforms& frame,
+void runKernel(const image::GBuffer& g, const detail::KernelPlanes& in, const FrameUniforms& frame,
                const detail::KernelOutputs& o, const ShadeOptions& options, const std::vector<std::size_t>* rows) {
     const auto W = static_cast<std::size_t>(g.width);
     if (options.smooth) {
@@ -361,7 +361,7 @@ void runKernel(const GBuffer& g, const detail::KernelPlanes& in, const FrameUnif
 
 // SPEC §4c: each covered pixel's style index in `set` (0 where not covered), and the rows
 // holding pixels of each style k > 0.
-std::vector<std::vector<std::size_t>> rowsOfStyles(const GBuffer& g, const FrameSet& set,
+std::vector<std::vector<std::size_t>> rowsOfStyles(const image::GBuffer& g, const FrameSet& set,
                                                    std::vector<std::uint16_t>& styleOf) {
     const std::size_t n = g.pixelCount();
     const auto W = static_cast<std::size_t>(g.width);
@@ -385,7 +385,7 @@ std::vector<std::vector<std::size_t>> rowsOfStyles(const GBuffer& g, const Frame
 
 // Copies the RGBA of the pixels of style k in rows `rows` from `from` into `to`.
 void keepStyle(const std::vector<std::uint16_t>& styleOf, std::size_t k, const std::vector<std::size_t>& rows,
-               std::size_t width, const ImageF& from, ImageF& to) {
+               std::size_t width, const image::ImageF& from, image::ImageF& to) {
     for (const std::size_t y : rows) {
         for (std::size_t i = y * width; i < (y + 1) * width; ++i) {
             if (styleOf[i] == k) {
@@ -397,7 +397,7 @@ void keepStyle(const std::vector<std::uint16_t>& styleOf, std::size_t k, const s
 
 }  // namespace
 
-void shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out) {
+void shade(const image::GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options, ShadedImage& out) {
     checkShadeable(g, frame);
     fitOutputs(out, g, frame, options);
     std::vector<float> screenKappa;
@@ -414,13 +414,13 @@ void shade(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& opt
     runKernel(g, in, frame, o, options, nullptr);
 }
 
-ShadedImage shade(const GBuffer& g, const FrameSet& set, const ShadeOptions& options) {
+ShadedImage shade(const image::GBuffer& g, const FrameSet& set, const ShadeOptions& options) {
     ShadedImage out;
     shade(g, set, options, out);
     return out;
 }
 
-void shade(const GBuffer& g, const FrameSet& set, const ShadeOptions& options, ShadedImage& out) {
+void shade(const image::GBuffer& g, const FrameSet& set, const ShadeOptions& options, ShadedImage& out) {
     PRIMSHADE_EXPECTS(!set.styles.empty(), "a FrameSet holds the top-level style");
     shade(g, set.styles[0], options, out);  // every pixel: the background, the AOVs
     if (set.single()) {
@@ -429,7 +429,7 @@ void shade(const GBuffer& g, const FrameSet& set, const ShadeOptions& options, S
     std::vector<std::uint16_t> styleOf;
     const std::vector<std::vector<std::size_t>> rows = rowsOfStyles(g, set, styleOf);
     std::vector<float> screenKappa;
-    ImageF scratch;
+    image::ImageF scratch;
     for (std::size_t k = 1; k < set.styles.size(); ++k) {
         if (rows[k].empty()) {
             continue;
@@ -445,7 +445,7 @@ void shade(const GBuffer& g, const FrameSet& set, const ShadeOptions& options, S
     }
 }
 
-ShadedImage shadeReference(const GBuffer& g, const FrameSet& set, const ShadeOptions& options) {
+ShadedImage shadeReference(const image::GBuffer& g, const FrameSet& set, const ShadeOptions& options) {
     PRIMSHADE_EXPECTS(!set.styles.empty(), "a FrameSet holds the top-level style");
     ShadedImage out = shadeReference(g, set.styles[0], options);
     if (set.single()) {
@@ -464,7 +464,7 @@ ShadedImage shadeReference(const GBuffer& g, const FrameSet& set, const ShadeOpt
     return out;
 }
 
-ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
+ShadedImage shadeReference(const image::GBuffer& g, const FrameUniforms& frame, const ShadeOptions& options) {
     using namespace shading;
     checkShadeable(g, frame);
     ShadedImage out = allocate(g, frame, options);
@@ -481,7 +481,7 @@ ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const S
     parallelPixels(count, options.threads, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
             const Vec3f N{g.nx[i], g.ny[i], g.nz[i]};
-            const float A = coverageAt(g, i);
+            const float A = image::coverageAt(g, i);
             const bool shaded = isShaded(N, A);
             cov[i] = shaded ? A : 0.0f;
             Surface s;
@@ -562,40 +562,40 @@ ShadedImage shadeReference(const GBuffer& g, const FrameUniforms& frame, const S
 
 namespace {
 
-void convert(const ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply, ImageF& out) {
+void convert(const image::ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply, image::ImageF& out) {
     fit(out, rgba.width, rgba.height, channels);
     parallelPixels(rgba.data.size() / 4, 0, [&](std::size_t b, std::size_t e) {
         detail::encodeSpan(rgba.data.data(), out.data.data(), channels, transfer, premultiply, b, e);
     });
 }
 
-ImageF convert(const ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply) {
-    ImageF out;
+image::ImageF convert(const image::ImageF& rgba, int channels, detail::Transfer transfer, bool premultiply) {
+    image::ImageF out;
     convert(rgba, channels, transfer, premultiply, out);
     return out;
 }
 
 }  // namespace
 
-ImageF encodeDisplay(const ShadedImage& image, const FrameUniforms& frame) {
+image::ImageF encodeDisplay(const ShadedImage& image, const FrameUniforms& frame) {
     const bool linear = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear;
     return convert(image.color, frame.transparent != 0 ? 4 : 3,
                    linear ? detail::Transfer::LinearToSrgb : detail::Transfer::None, false);
 }
 
-ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame, int channels) {
+image::ImageF encodeLinear(const ShadedImage& image, const FrameUniforms& frame, int channels) {
     const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
     return convert(image.color, channels, srgb ? detail::Transfer::SrgbToLinear : detail::Transfer::None,
                    frame.transparent != 0);
 }
 
-void encodeDisplay(const ImageF& color, const FrameUniforms& frame, ImageF& out) {
+void encodeDisplay(const image::ImageF& color, const FrameUniforms& frame, image::ImageF& out) {
     const bool linear = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear;
     convert(color, frame.transparent != 0 ? 4 : 3, linear ? detail::Transfer::LinearToSrgb : detail::Transfer::None,
             false, out);
 }
 
-void encodeLinear(const ImageF& color, const FrameUniforms& frame, int channels, ImageF& out) {
+void encodeLinear(const image::ImageF& color, const FrameUniforms& frame, int channels, image::ImageF& out) {
     const bool srgb = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb;
     convert(color, channels, srgb ? detail::Transfer::SrgbToLinear : detail::Transfer::None, frame.transparent != 0,
             out);

@@ -13,9 +13,9 @@ Vec3d solvedDirection(const Layer& layer, const FrameContext& ctx) {
     const Vec3d n = anchor.normal ? objectNormalToView(*anchor.normal, ctx) : Vec3d{0, 0, 1};
     const Vec3d t = anchor.tangent ? objectDirectionToView(*anchor.tangent, ctx) : Vec3d{0, 0, 0};
     const AnchorSurface at = anchorSurfaceAt(p, n, t, ctx.orthographic);
-    const double alpha = layer.specularity.isConstant() ? layer.specularity.constant() : 0.0;
-    const double lambda = layer.anisotropy.isConstant() ? layer.anisotropy.constant() : 0.0;
-    const AnchorSolution s = solveAnchorLight(at, alpha, lambda);
+    const double specularity = layer.specularity.isConstant() ? layer.specularity.constant() : 0.0;
+    const double anisotropy = layer.anisotropy.isConstant() ? layer.anisotropy.constant() : 0.0;
+    const AnchorSolution s = solveAnchorLight(at, specularity, anisotropy);
     return viewDirectionToLightSpace(s.light, layer.light.space, ctx);
 }
 
@@ -32,7 +32,6 @@ SnapResult snapLayer(Document& doc, int index, const FrameContext& ctx, const Ve
         layer.light.anchor.reset();
     }
     doc.edit(keepAnchor ? "auto snap" : "snap", [&](Style& s) { s.layers[static_cast<std::size_t>(index)] = layer; });
-    doc.endEdit();
     return result;
 }
 
@@ -47,7 +46,6 @@ void releaseAnchor(Document& doc, int index, const FrameContext& ctx) {
     setLightDirection(layer.light, solvedDirection(layer, ctx));
     layer.light.anchor.reset();
     doc.edit("auto snap off", [&](Style& s) { s.layers[static_cast<std::size_t>(index)] = layer; });
-    doc.endEdit();
 }
 
 Style withAnchorsSolved(const Style& style, const FrameContext& ctx) {

@@ -15,8 +15,8 @@ namespace {
 
 // 8 x 4, every pixel covered facing the camera (orthographic); columns 0-3 material 0
 // ("Skin"), 4-5 material 1 ("Cloth.001"), 6-7 material 5 (no name); the albedo a ramp.
-GBuffer twoMaterials() {
-    GBuffer g;
+image::GBuffer twoMaterials() {
+    image::GBuffer g;
     g.allocate(8, 4);
     g.px.clear(), g.py.clear(), g.pz.clear(), g.tx.clear(), g.ty.clear(), g.tz.clear();
     const std::size_t n = g.pixelCount();
@@ -35,8 +35,8 @@ GBuffer twoMaterials() {
 }
 
 TEST_F(Cli, ShadeAppliesTheAlbedoAndEachMaterialsStyle) {
-    const GBuffer g = twoMaterials();
-    writeGBufferPfm(path("gb"), g);
+    const image::GBuffer g = twoMaterials();
+    image::writeGBufferPfm(path("gb"), g);
     write("cloth.json", R"({"primshade_style": 1, "base": "#0000ff", "background": "#ff0000", "layers": []})");
     write("style.json", R"({"primshade_style": 1, "base": "material", "layers": [],
         "materials": {"Cloth*": "cloth.json", "Skin": {"base": "material", "layers": []}}})");
@@ -44,7 +44,7 @@ TEST_F(Cli, ShadeAppliesTheAlbedoAndEachMaterialsStyle) {
                          path("out.pfm").string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;
-    const PlanarImageF out = readPfmPlanar(path("out.pfm"));
+    const image::PlanarImageF out = image::readPfmPlanar(path("out.pfm"));
     ASSERT_EQ(out.planes.size(), 3u);
     for (std::size_t i = 0; i < g.pixelCount(); ++i) {
         const bool cloth = g.m[i] == 1.0f;

@@ -24,8 +24,8 @@ constexpr int kH = 36;
 
 // The analytic shapes with a linear albedo checker of 6-pixel cells: (0.8, 0.4, 0.1) and
 // (0.1, 0.5, 0.9).
-GBuffer checkerGBuffer() {
-    GBuffer g = cpu::analyticGBuffer(kW, kH);
+image::GBuffer checkerGBuffer() {
+    image::GBuffer g = cpu::analyticGBuffer(kW, kH);
     const std::size_t n = g.pixelCount();
     g.cr.resize(n), g.cg.resize(n), g.cb.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -58,15 +58,15 @@ cpu::ShadeOptions aovs(bool smooth = false) {
 // The checker times the band colour at each covered pixel (the band from the
 // implementation's own u, so a pixel on a band edge is judged by its own u), over the
 // black background by coverage: exactly what a multiply over "base": "material" gives.
-void expectCheckerTimesBands(const GBuffer& g, const FrameUniforms& frame, const cpu::ShadedImage& shaded,
+void expectCheckerTimesBands(const image::GBuffer& g, const FrameUniforms& frame, const cpu::ShadedImage& shaded,
                              float tolerance, const char* what) {
     using namespace shading;
     const LayerUniforms& L = frame.layers.at(0);
     int covered = 0, bands[3] = {0, 0, 0};
     for (std::size_t i = 0; i < g.pixelCount(); ++i) {
-        const float A = coverageAt(g, i);
+        const float A = image::coverageAt(g, i);
         const float* px = shaded.color.data.data() + 4 * i;
-        if (!isCovered(g, i)) {
+        if (!image::isCovered(g, i)) {
             EXPECT_EQ(px[0], 0.0f) << what << " pixel " << i;
             continue;
         }
@@ -87,7 +87,7 @@ void expectCheckerTimesBands(const GBuffer& g, const FrameUniforms& frame, const
 }
 
 TEST(Albedo, CheckerTimesBandsPixelForPixel) {
-    const GBuffer g = checkerGBuffer();
+    const image::GBuffer g = checkerGBuffer();
     for (const char* space : {"linear", "srgb"}) {
         const FrameUniforms frame = resolveFrame(bandsStyle(space), cpu::frameContextFor(g, 0));
         ASSERT_TRUE(frame.needsAlbedo);
@@ -102,7 +102,7 @@ TEST(Albedo, CheckerTimesBandsPixelForPixel) {
 // Pixels of the checker in the linear blend space with the file encodings: linear light is
 // C itself, the display encoding sRGB-encodes it.
 TEST(Albedo, KnownValueOfOnePixelInBothBlendSpaces) {
-    GBuffer g;
+    image::GBuffer g;
     g.allocate(1, 1);
     g.nz[0] = 1.0f;
     g.a[0] = 1.0f;
@@ -113,7 +113,7 @@ TEST(Albedo, KnownValueOfOnePixelInBothBlendSpaces) {
                                        space + R"(", "layers": []})");
         const FrameUniforms frame = resolveFrame(style, {});
         const cpu::ShadedImage shaded = cpu::shade(g, frame);
-        const ImageF lin = cpu::encodeLinear(shaded, frame, 3);
+        const image::ImageF lin = cpu::encodeLinear(shaded, frame, 3);
         EXPECT_NEAR(lin.data[0], 0.2f, 1e-6f) << space;
         EXPECT_NEAR(lin.data[1], 0.5f, 1e-6f) << space;
         EXPECT_NEAR(lin.data[2], 1.0f, 1e-6f) << space;
@@ -124,7 +124,7 @@ TEST(Albedo, KnownValueOfOnePixelInBothBlendSpaces) {
 
 // tint t: K becomes K ((1 - t) + t a), alpha unchanged.
 TEST(Albedo, TintMixesTheLayerColourWithTheAlbedo) {
-    GBuffer g;
+    image::GBuffer g;
     g.allocate(4, 1);
     for (std::size_t i = 0; i < 4; ++i) {
         g.nz[i] = 1.0f;
@@ -154,7 +154,7 @@ TEST(Albedo, TintMixesTheLayerColourWithTheAlbedo) {
 // A tint driven per pixel (facing) agrees between the engine and the reference, with and
 // without edge smoothing.
 TEST(Albedo, DrivenTintEngineMatchesReference) {
-    const GBuffer g = checkerGBuffer();
+    const image::GBuffer g = checkerGBuffer();
     const Style style = parseStyle(R"({"primshade_style": 1, "layers": [
         {"light": {"direction": [0.3, 0.5, 0.8], "space": "view"}, "cutoff": 100, "falloff": 50,
          "tint": {"driver": "facing", "keys": [[0.2, 1], [0.9, 0]]},
@@ -172,7 +172,7 @@ TEST(Albedo, DrivenTintEngineMatchesReference) {
     }
 }
 
-bool sameBits(const ImageF& a, const ImageF& b) {
+bool sameBits(const image::ImageF& a, const image::ImageF& b) {
     return a.data.size() == b.data.size() &&
            std::memcmp(a.data.data(), b.data.data(), a.data.size() * sizeof(float)) == 0;
 }
@@ -180,8 +180,8 @@ bool sameBits(const ImageF& a, const ImageF& b) {
 // Without base "material" and tints, an albedo in the G-buffer changes no bit; a tint of 0
 // written out is no tint.
 TEST(Albedo, StylesWithoutTheKeysIgnoreTheAlbedoBitForBit) {
-    const GBuffer withAlbedo = checkerGBuffer();
-    const GBuffer plain = cpu::analyticGBuffer(kW, kH);
+    const image::GBuffer withAlbedo = checkerGBuffer();
+    const image::GBuffer plain = cpu::analyticGBuffer(kW, kH);
     const Style style = parseStyle(R"({"primshade_style": 1, "base": "#203040", "layers": [
         {"light": {"direction": [0.3, 0.5, 0.8], "space": "view"}, "cutoff": 80, "falloff": 80,
          "ramp": {"stops": [{"pos": 0, "color": "#ffeedd"}, {"pos": 0.5, "color": "#4060a0"}]}},
@@ -198,7 +198,7 @@ TEST(Albedo, StylesWithoutTheKeysIgnoreTheAlbedoBitForBit) {
 
 // "base": "material" on a G-buffer without albedo starts from a = 1: a white base.
 TEST(Albedo, MissingAlbedoIsWhite) {
-    const GBuffer g = cpu::analyticGBuffer(kW, kH);
+    const image::GBuffer g = cpu::analyticGBuffer(kW, kH);
     const std::string layers = R"(, "layers": [{"blend": "multiply", "light": {"direction": [0.3, 0.5, 0.8]},
         "tint": 0.5, "ramp": {"stops": [{"pos": 0, "color": "#80c0ff"}]}}]})";
     const FrameUniforms material =
@@ -214,7 +214,7 @@ TEST(Albedo, MissingAlbedoIsWhite) {
 
 // Two materials (left and right of x = 20, and a third index with no name) with two styles.
 TEST(Materials, EachPixelTakesItsMaterialsStyle) {
-    GBuffer g = checkerGBuffer();
+    image::GBuffer g = checkerGBuffer();
     g.m.resize(g.pixelCount());
     for (std::size_t i = 0; i < g.pixelCount(); ++i) {
         const std::size_t x = i % kW;
@@ -245,7 +245,7 @@ TEST(Materials, EachPixelTakesItsMaterialsStyle) {
             const cpu::ShadedImage clothOnly = run(clothFrame);
             int clothPixels = 0;
             for (std::size_t i = 0; i < g.pixelCount(); ++i) {
-                const bool isCloth = isCovered(g, i) && g.m[i] == 1.0f;
+                const bool isCloth = image::isCovered(g, i) && g.m[i] == 1.0f;
                 clothPixels += isCloth ? 1 : 0;
                 const float* want = (isCloth ? clothOnly : top).color.data.data() + 4 * i;
                 ASSERT_EQ(std::memcmp(both.color.data.data() + 4 * i, want, 4 * sizeof(float)), 0)

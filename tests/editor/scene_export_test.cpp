@@ -30,7 +30,7 @@ void runCli(const std::string& args) {
 }
 
 std::string sphereObj(const std::string& name, double dx, double r) {
-    const Mesh m = makeSphere(r, 32, 16);
+    const geometry::Mesh m = geometry::makeSphere(r, 32, 16);
     const fs::path path = dir() / name;
     std::ofstream out(path);
     for (std::size_t v = 0; v < m.vertexCount(); ++v) {
@@ -43,7 +43,7 @@ std::string sphereObj(const std::string& name, double dx, double r) {
     return path.string();
 }
 
-void exportAt(SceneRenderer& renderer, const editor::Document& doc, const fs::path& path) {
+void exportAt(render::SceneRenderer& renderer, const editor::Document& doc, const fs::path& path) {
     renderer.setMesh(*doc.mesh(), doc.framing());
     editor::exportPng(renderer, doc, path, 96, 64);
 }
@@ -58,10 +58,10 @@ TEST(EditorExportScene, PosesTheFileAsRenderTimeDoes) {
     }
     editor::Document doc;
     doc.openMeshes({file});
-    SceneRenderer renderer;
-    doc.timeline.setTime(1.5);
+    render::SceneRenderer renderer;
+    doc.changeTimeline([&](auto& t) { t.setTime(1.5); });
     exportAt(renderer, doc, dir() / "arm_editor.png");
-    doc.timeline.setTime(0);
+    doc.changeTimeline([&](auto& t) { t.setTime(0); });
     exportAt(renderer, doc, dir() / "arm_rest.png");
     runCli(file + " --size 96x64 --time 1.5 -o " + (dir() / "arm_cli.png").string());
     const std::string editorPng = readBytes(dir() / "arm_editor.png");
@@ -75,19 +75,19 @@ TEST(EditorExportScene, TwoFilesGiveTheCliPixelsAndCurvature) {
     const std::string a = sphereObj("export_a.obj", 0, 1), b = sphereObj("export_b.obj", 3, 0.7);
     editor::Document doc;
     doc.openMeshes({a, b});
-    doc.view.camera.azimuthDeg = 40;
-    SceneRenderer renderer;
+    doc.changeView([&](auto& v) { v.camera.azimuthDeg = 40; });
+    render::SceneRenderer renderer;
     exportAt(renderer, doc, dir() / "two_editor.png");
     const fs::path cliGBuffer = dir() / "two_cli.exr";
     runCli(a + " " + b + " --size 96x64 --camera 40,20,auto -o " + (dir() / "two_cli.png").string() +
            " --gbuffer-out " + cliGBuffer.string());
     EXPECT_EQ(readBytes(dir() / "two_editor.png"), readBytes(dir() / "two_cli.png"));
 
-    RenderSettings settings = editor::renderSettingsFor(doc, 96, 64);
+    render::RenderSettings settings = editor::renderSettingsFor(doc, 96, 64);
     settings.keepGBuffer = true;
-    const RenderResult result = renderer.render(doc.style(), settings);
+    const render::RenderResult result = renderer.render(doc.style(), settings);
     ASSERT_TRUE(result.gbuffer.has_value());
-    const GBuffer cli = readGBuffer(cliGBuffer);
+    const image::GBuffer cli = image::readGBuffer(cliGBuffer);
     ASSERT_EQ(cli.k.size(), result.gbuffer->k.size());
     EXPECT_EQ(cli.k, result.gbuffer->k);
     float kMax = 0;
@@ -100,9 +100,9 @@ TEST(EditorExportScene, TwoFilesGiveTheCliPixelsAndCurvature) {
 TEST(EditorExportScene, ChecksTheSettingsAsRenderDoes) {
     editor::Document doc;
     doc.openMeshes({"builtin:sphere"});
-    SceneRenderer renderer;
+    render::SceneRenderer renderer;
     renderer.setMesh(*doc.mesh(), doc.framing());
-    doc.view.camera.fovYDeg = 175;
+    doc.changeView([&](auto& v) { v.camera.fovYDeg = 175; });
     const fs::path out = dir() / "refused.png";
     try {
         editor::exportPng(renderer, doc, out, 64, 48);
@@ -110,8 +110,8 @@ TEST(EditorExportScene, ChecksTheSettingsAsRenderDoes) {
     } catch (const Error& e) {
         EXPECT_EQ(std::string(e.what()), "export: fov 175: the field of view must be 1 to 170 degrees");
     }
-    doc.view.camera.fovYDeg = 30;
-    doc.view.camera.elevationDeg = 95;
+    doc.changeView([&](auto& v) { v.camera.fovYDeg = 30; });
+    doc.changeView([&](auto& v) { v.camera.elevationDeg = 95; });
     EXPECT_THROW(editor::exportPng(renderer, doc, out, 64, 48), Error);
     EXPECT_FALSE(fs::exists(out));
 }

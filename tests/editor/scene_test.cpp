@@ -22,7 +22,7 @@ const std::string kModels = "/usr/share/assimp/models";
 
 // A sphere of radius r at (dx, 0, 0) as an OBJ file under the test's temporary folder.
 std::string sphereObj(const std::string& name, double dx, double r) {
-    const Mesh m = makeSphere(r, 32, 16);
+    const geometry::Mesh m = geometry::makeSphere(r, 32, 16);
     const fs::path path = fs::path(testing::TempDir()) / name;
     std::ofstream out(path);
     for (std::size_t v = 0; v < m.vertexCount(); ++v) {
@@ -47,13 +47,13 @@ TEST(EditorScene, PosesTheFilesAnimationAtTheTimelinesTime) {
     doc.openMeshes({file});
     ASSERT_NE(doc.scene(), nullptr);
     ASSERT_TRUE(doc.scene()->animated());
-    EXPECT_GE(doc.timeline.endTime() + 1e-9, doc.scene()->duration());  // the timeline holds the animation
-    const SceneSource reference({file});
+    EXPECT_GE(doc.timeline().endTime() + 1e-9, doc.scene()->duration());  // the timeline holds the animation
+    const render::SceneSource reference({file});
     EXPECT_EQ(doc.mesh()->positions, reference.meshAt(0).positions);
     const std::uint64_t rest = doc.meshRevision();
     EXPECT_EQ(doc.meshRevision(), rest);  // nothing moved: no new pose
 
-    doc.timeline.setTime(1.5);
+    doc.changeTimeline([&](auto& t) { t.setTime(1.5); });
     const std::uint64_t bent = doc.meshRevision();
     EXPECT_NE(bent, rest);
     EXPECT_EQ(doc.mesh()->positions, reference.meshAt(1.5).positions);
@@ -67,9 +67,9 @@ TEST(EditorScene, PosesTheFilesAnimationAtTheTimelinesTime) {
 TEST(EditorScene, AStillSceneIsNotPosedAgainWhenTheTimeMoves) {
     Document doc;
     doc.openMeshes({"builtin:torus"});
-    const Mesh* mesh = doc.mesh();
+    const geometry::Mesh* mesh = doc.mesh();
     const std::uint64_t revision = doc.meshRevision();
-    doc.timeline.setTime(2.0);
+    doc.changeTimeline([&](auto& t) { t.setTime(2.0); });
     EXPECT_EQ(doc.meshRevision(), revision);
     EXPECT_EQ(doc.mesh(), mesh);
     EXPECT_FALSE(doc.scene()->animated());
@@ -84,11 +84,11 @@ TEST(EditorScene, TakesEachFilesUpAxis) {
     const std::string obj = sphereObj("editor_up.obj", 0, 0.5);
     Document doc;
     doc.openMeshes({blend, obj});
-    EXPECT_TRUE(doc.view.upZ);
+    EXPECT_TRUE(doc.view().upZ);
     // The OBJ (Y up) is turned into the Blender file's Z-up space, as the CLI does.
-    EXPECT_EQ(doc.mesh()->positions, SceneSource({blend, obj}).meshAt(0).positions);
+    EXPECT_EQ(doc.mesh()->positions, render::SceneSource({blend, obj}).meshAt(0).positions);
     doc.openMeshes({obj});
-    EXPECT_FALSE(doc.view.upZ);
+    EXPECT_FALSE(doc.view().upZ);
 }
 
 // SPEC §5: κ of a two-file scene is normalised by the whole scene's radius, as in the CLI.
@@ -96,7 +96,7 @@ TEST(EditorScene, TwoFilesHaveTheWholeScenesCurvature) {
     const std::string a = sphereObj("editor_a.obj", 0, 1), b = sphereObj("editor_b.obj", 3, 0.7);
     Document doc;
     doc.openMeshes({a, b});
-    const SceneSource cli({a, b});
+    const render::SceneSource cli({a, b});
     EXPECT_EQ(doc.mesh()->curvature, cli.meshAt(0).curvature);
     EXPECT_EQ(doc.mesh()->normals, cli.meshAt(0).normals);
     EXPECT_EQ(doc.framing().radius, cli.framing().radius);

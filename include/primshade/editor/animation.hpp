@@ -75,7 +75,8 @@ struct CursorSample {
 // The depth and facing at pixel (x, y) (row 0 at the top, as the view's G-buffer is read
 // back) of `g`, with the depth range of `style` or else `ctx` (SPEC §6). nullopt where the
 // pixel is outside or not covered.
-std::optional<CursorSample> sampleCursor(const GBuffer& g, int x, int y, const Style& style, const FrameContext& ctx);
+std::optional<CursorSample> sampleCursor(const image::GBuffer& g, int x, int y, const Style& style,
+                                         const FrameContext& ctx);
 
 // The driver values that key buttons key at: the timeline's time, the depth and facing
 // last seen under the cursor on the model.
@@ -118,12 +119,12 @@ void addKey(Document& doc, int layer, ParamId id, double x, Driver driverIfConst
             double tolerance = 0);
 // The key within `tolerance` of x gets the value y (clamped to the parameter's domain);
 // without one, a key is added at x (a constant parameter becomes a curve over
-// `driverIfConstant`). Coalesces under `coalesceKey` (a slider drag).
+// `driverIfConstant`). A drag of the keyed slider is one Document interaction.
 void setKeyValue(Document& doc, int layer, ParamId id, double x, double y, double tolerance,
-                 Driver driverIfConstant = Driver::Time, const std::string& coalesceKey = {});
+                 Driver driverIfConstant = Driver::Time);
 // Moves key `key` of a curve to (x, y): x kept strictly between its neighbours, y in the
-// parameter's domain. Coalesces under `coalesceKey` (a drag in the curve editor).
-void moveKey(Document& doc, int layer, ParamId id, int key, double x, double y, const std::string& coalesceKey = {});
+// parameter's domain. A drag in the curve editor is one Document interaction.
+void moveKey(Document& doc, int layer, ParamId id, int key, double x, double y);
 // Deletes key `key`; the last key's removal leaves the parameter constant at its value.
 void deleteKey(Document& doc, int layer, ParamId id, int key);
 // Keys the parameter on another driver: the keys' x map linearly from `from` (the old
@@ -148,7 +149,7 @@ std::optional<ViewPoint> projectToView(const Vec3d& p, const Camera& camera, con
                                        int height);
 // Whether the G-buffer's surface at the point's pixel (rows top first, the view's size)
 // is in front of it by more than 2% of its depth: the point is hidden by the model.
-bool hiddenBySurface(const GBuffer& g, const ViewPoint& p);
+bool hiddenBySurface(const image::GBuffer& g, const ViewPoint& p);
 
 // --- keyed ramps (the colour tab's key button) ------------------------------------------
 
@@ -163,9 +164,7 @@ void deleteRampKey(Document& doc, int layer, int key);
 // Edits key `key` of a keyed ramp with `change` (the ramp editor's edits), keeping the
 // keyed ramp valid (SPEC §6): a stop added or deleted is added (with the colour and alpha
 // each key ramp has at that position) or deleted in every key; interpolation, domain,
-// offset and slope (the first key's are used) are set on every key. Coalesces under
-// `coalesceKey`.
-void editRampKey(Document& doc, int layer, int key, const std::string& label, const std::function<void(Ramp&)>& change,
-                 const std::string& coalesceKey = {});
+// offset and slope (the first key's are used) are set on every key.
+void editRampKey(Document& doc, int layer, int key, const std::string& label, const std::function<void(Ramp&)>& change);
 
 }  // namespace primshade::editor
