@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <tbb/parallel_for.h>
 
@@ -275,6 +276,18 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
     const auto curvatureSource = static_cast<CurvatureSource>(result.frame.curvatureSource);
     FrameUniforms frame = result.frame;
     frame.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);
+    // SPEC §4c: the material styles, resolved once the read-back G-buffer names its materials
+    // (every band names the same), each with κ from the G-buffer's K like the top level.
+    std::optional<FrameSet> frames;
+    const auto framesFor = [&](const image::GBuffer& g) -> const FrameSet& {
+        if (!frames) {
+            frames = style.materials.empty() ? FrameSet{{frame}, {}} : resolveFrames(style, g.materials, context);
+            for (FrameUniforms& f : frames->styles) {
+                f.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);
+            }
+        }
+        return *frames;
+    };
 
     const bool useGl = settings.shading == ShadingBackend::Gl ||
                        (settings.shading == ShadingBackend::Auto && !context_->info().software);
@@ -361,7 +374,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
             result.timings.readbackMs += msSince(t);
             t = std::chrono::steady_clock::now();
             options.aovs = settings.aovs && k == 1;
-            cpu::shade(buf.gbuffer, frame, options, k == 1 ? buf.out : buf.shaded);
+            cpu::shade(buf.gbuffer, framesFor(buf.gbuffer), options, k == 1 ? buf.out : buf.shaded);
             result.timings.shadeMs += msSince(t);
         }
         if (k > 1) {

@@ -183,8 +183,10 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     // a turning camera, an edit) goes through the C++ engine instead, so no program is
     // compiled while the camera or a slider moves.
     const bool sameFrame = lastGlFrame_ && *lastGlFrame_ == frame;
-    const bool cpuPath =
-        options.forceCpu || k > 1 || options.aovs || (software && (!info.gbufferRendered || !sameFrame));
+    // SPEC §4c per-material styles go through the C++ engine (cpu::shade of a FrameSet).
+    const bool perMaterial = !style.materials.empty();
+    const bool cpuPath = options.forceCpu || k > 1 || options.aovs || perMaterial ||
+                         (software && (!info.gbufferRendered || !sameFrame));
     if (!cpuPath) {
         shaded_ = {};
         renderer_->setShadingProgram(software ? gl::ShadingProgram::Specialized : gl::ShadingProgram::Uniform);
@@ -208,11 +210,19 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     cpu::ShadeOptions shadeOptions;
     shadeOptions.smooth = settings.smooth;
     shadeOptions.aovs = options.aovs && k == 1;
+    // SPEC §4c: each material's style, by the read-back G-buffer's names, κ from its K.
+    FrameSet frames{{frame}, {}};
+    if (perMaterial) {
+        frames = resolveFrames(style, cpuGBuffer_->materials, sceneFrameContext(camera, settings, objectSphere_));
+        for (FrameUniforms& f : frames.styles) {
+            f.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);
+        }
+    }
     if (k > 1) {
-        shaded_ = cpu::shade(*cpuGBuffer_, frame, shadeOptions);
+        shaded_ = cpu::shade(*cpuGBuffer_, frames, shadeOptions);
         shaded_.color = resolveSupersampled(shaded_.color, k, frame);
     } else {
-        cpu::shade(*cpuGBuffer_, frame, shadeOptions, shaded_);  // into last frame's buffers
+        cpu::shade(*cpuGBuffer_, frames, shadeOptions, shaded_);  // into last frame's buffers
     }
     info.shadeMs = msSince(t);
     t = std::chrono::steady_clock::now();

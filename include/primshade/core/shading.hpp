@@ -27,9 +27,9 @@
 //                                                                              shadeLayerSmoothed
 // composite, output     compositeLayers,      ShadeSpan, shadeOneBand,         compositeLayers,
 //                       overBackground        storeOutputV (kernel_bands.cpp)  overBackground
-// §4c albedo a          albedoInBlendSpace    prepareChunk (linearToSrgbV)     (assets: GL side)
-// §4c base, tint        compositeStart,       startCompositeV, blendLayerV     (assets: GL side)
-//                       tintColor
+// §4c albedo a          albedoInBlendSpace    prepareAlbedo (linearToSrgbV)    the GLSL mirror of each
+// §4c base, tint        compositeStart,       startCompositeV, blendLayerV     (same formulas, same
+//                       tintColor             (TintedUniform)                  order)
 //
 // Where they may differ (the tests bound each difference):
 // (1) GLSL evaluates μ tanh(κχ) always; here and in the kernel μ = 0 skips it (it adds 0).
