@@ -55,6 +55,7 @@ if(PRIMSHADE_BUILD_EDITOR)
 endif()
 add_subdirectory(apps/cli)
 add_subdirectory(integrations/blender)
+add_subdirectory(integrations/web)
 
 if(PRIMSHADE_BUILD_TESTS)
   enable_testing()

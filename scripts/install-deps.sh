@@ -30,7 +30,13 @@ tests=(
   imagemagick  # scripts/make-gallery.sh (montage), tests/gui (compare, import)
   blender  # tests/blender: Blender renders the passes headless (docs/blender.md)
   slurm-wlm munge  # tests/farm: a one-node Slurm cluster for `primshade submit slurm` (docs/farm.md)
+  chromium  # tests/web: the web viewer in headless Chromium (software WebGL2; docs/web.md)
 )
+# The web viewer (integrations/web) is bundled with Node.js and npm (`npm ci` from its
+# package-lock.json): Debian's unless a node and npm are already on the PATH.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  demo+=(nodejs npm)
+fi
 
 case ${1:-} in
   --demo) packages=("${demo[@]}") ;;

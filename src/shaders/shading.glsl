@@ -426,7 +426,13 @@ vec3 compositeLayer(vec3 C, LayerUniforms L, Surface s, bool shaded, bool smooth
     if (L.curveCount > 0) {
         L = layerAtPixel(L, s);
     }
-    LayerSample ls = smoothed ? shadeLayerSmoothed(L, s, shaded, q) : shadeLayer(L, s);
+    // if/else, not ?: (WebGL's GLSL ES rejects the conditional operator on structs).
+    LayerSample ls;
+    if (smoothed) {
+        ls = shadeLayerSmoothed(L, s, shaded, q);
+    } else {
+        ls = shadeLayer(L, s);
+    }
     return blendChannel(L.blend, C, ls.color.rgb, ls.color.a);
 }
 
