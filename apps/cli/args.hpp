@@ -113,4 +113,21 @@ struct PlotArgs {
     bool quiet = false;
 };
 
+struct FitArgs {
+    std::string matcap;   // .png or .exr lit sphere
+    std::string output;   // style .json
+    std::string preview;  // --preview out.png (empty: none)
+    int layers = 6;       // --layers N: at most N
+    int size = 256;       // --size S: the working resolution
+    bool quiet = false;
+};
+
+struct BakeMatcapArgs {
+    std::string style;
+    std::string output;  // .png or .exr
+    int size = 256;
+    double time = 0;
+    bool quiet = false;
+};
+
 }  // namespace primshade::cli

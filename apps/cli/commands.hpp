@@ -12,5 +12,7 @@ int runRender(const RenderArgs& args);
 int runValidate(const ValidateArgs& args);
 int runPresets(const PresetsArgs& args);
 int runPlot(const PlotArgs& args);
+int runFit(const FitArgs& args);                // fit_cmd.cpp
+int runBakeMatcap(const BakeMatcapArgs& args);  // bake_cmd.cpp
 
 }  // namespace primshade::cli

@@ -189,6 +189,32 @@ int main(int argc, char** argv) {
     plotCmd->add_option("--time", plotArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
     plotCmd->add_flag("-q,--quiet", plotArgs.quiet, "Print nothing on success");
 
+    primshade::cli::FitArgs fitArgs;
+    CLI::App* fitCmd = app.add_subcommand(
+        "fit", "Fit a MatCap (a lit-sphere PNG or EXR) with a few shading primitives: a style to relight and edit");
+    fitCmd->add_option("matcap", fitArgs.matcap, "The MatCap: a square .png or .exr, the sphere inscribed")->required();
+    fitCmd->add_option("-o,--output", fitArgs.output, "The fitted style (.json)")->required();
+    fitCmd->add_option("--layers", fitArgs.layers, "At most N layers (fewer where more do not help), 1-8")
+        ->default_val(6);
+    fitCmd->add_option("--size", fitArgs.size, "Working resolution S (the MatCap is resampled to SxS), 32-1024")
+        ->default_val(256);
+    fitCmd->add_option("--preview", fitArgs.preview,
+                       "Also write a PNG: the MatCap, the fit, the difference, the fit relit by ±30° about X and Y");
+    fitCmd->add_flag("-q,--quiet", fitArgs.quiet, "No progress bar, print nothing on success");
+
+    CLI::App* bakeCmd = app.add_subcommand("bake", "Bake a style into a texture for single-texture engines");
+    bakeCmd->require_subcommand(1);
+    primshade::cli::BakeMatcapArgs bakeMatcapArgs;
+    CLI::App* bakeMatcapCmd = bakeCmd->add_subcommand(
+        "matcap", "The style on a view-space unit sphere: a MatCap (lit-sphere texture), orthographic, v = +Z");
+    bakeMatcapCmd->add_option("style", bakeMatcapArgs.style, "Style file (.json) or builtin:<preset>")->required();
+    bakeMatcapCmd->add_option("-o,--output", bakeMatcapArgs.output, "The MatCap: .png (sRGB 8-bit) or .exr (linear)")
+        ->required();
+    bakeMatcapCmd->add_option("--size", bakeMatcapArgs.size, "Side N of the square texture")->default_val(256);
+    bakeMatcapCmd->add_option("--time", bakeMatcapArgs.time, "Time in seconds for time-driven curves")
+        ->default_val(0.0);
+    bakeMatcapCmd->add_flag("-q,--quiet", bakeMatcapArgs.quiet, "Print nothing on success");
+
     // "primshade help [COMMAND]" is "primshade [COMMAND] --help".
     std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "help") {
@@ -237,6 +263,12 @@ int main(int argc, char** argv) {
         }
         if (*presetsCmd) {
             return primshade::cli::runPresets(presetsArgs);
+        }
+        if (*fitCmd) {
+            return primshade::cli::runFit(fitArgs);
+        }
+        if (*bakeMatcapCmd) {
+            return primshade::cli::runBakeMatcap(bakeMatcapArgs);
         }
         if (*plotCmd) {
             plotArgs.size = cli::parseSize(plotSize);

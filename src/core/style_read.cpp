@@ -36,12 +36,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::array<std::string_view, 9> kStyleKeys{"primshade_style", "name",        "description", "base",
                                                      "background",      "blend_space", "curvature",   "depth_range",
                                                      "layers"};
-// A layer's: name, enabled, blend, opacity (kLayerParams' rows that are no SPEC §2
+// A layer's: name, description, enabled, blend, opacity (kLayerParams' rows that are no SPEC §2
 // primitive), light, the SPEC §2 parameters, ramp.
-constexpr std::array<std::string_view, 5 + kLayerParamCount> kLayerKeys = [] {
-    std::array<std::string_view, 5 + kLayerParamCount> keys{};
+constexpr std::array<std::string_view, 6 + kLayerParamCount> kLayerKeys = [] {
+    std::array<std::string_view, 6 + kLayerParamCount> keys{};
     std::size_t n = 0;
-    for (const char* key : {"name", "enabled", "blend"}) {
+    for (const char* key : {"name", "description", "enabled", "blend"}) {
         keys[n++] = key;
     }
     for (const LayerParamInfo& p : kLayerParams) {
@@ -737,6 +737,9 @@ private:
         }
         if (const json* v = optionalMember(value, "name")) {
             readName(*v, memberPath(path, "name"), layer.name);
+        }
+        if (const json* v = optionalMember(value, "description")) {
+            readName(*v, memberPath(path, "description"), layer.description, "description");
         }
         if (const json* v = optionalMember(value, "enabled")) {
             layer.enabled = readBool(*v, memberPath(path, "enabled")).value_or(true);

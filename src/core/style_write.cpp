@@ -129,6 +129,9 @@ ordered lightJson(const Light& light) {
 ordered layerJson(const Layer& layer) {
     ordered out = ordered::object();
     out["name"] = layer.name;
+    if (!layer.description.empty()) {
+        out["description"] = layer.description;
+    }
     out["enabled"] = layer.enabled;
     out["blend"] = enumName(layer.blend);
     // kLayerParams in the reader's order: opacity before the light, SPEC §2's after it.

@@ -3,6 +3,7 @@ add_library(primshade_image
   pfm.cpp
   exr.cpp
   png.cpp
+  read_image.cpp
   jpeg.cpp
   format.cpp
   plot_raster.cpp

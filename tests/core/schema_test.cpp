@@ -38,7 +38,7 @@ constexpr const char* kTemplate = R"({
   "background": "#ffffff",
   "blend_space": "srgb", "curvature": {"source": "object", "scale": 1}, "depth_range": [0, 10],
   "layers": [
-    {"name": "a", "enabled": true, "blend": "over", "opacity": 1,
+    {"name": "a", "description": "the first layer", "enabled": true, "blend": "over", "opacity": 1,
      "light": {"direction": [0, 0, 1], "space": "world", "color": "#ffffff", "anchor": {"point": [0, 0, 0], "normal": [0, 1, 0], "tangent": [1, 0, 0]}},
      "specularity": 0, "extent": 0, "cutoff": 90, "falloff": 45, "anisotropy": 0, "enhancement": 0,
      "transition": 1,
@@ -205,9 +205,10 @@ std::string layerWith(const std::string& key, const std::string& value) {
 }
 
 TEST(LayerSchema, LayerKeysAreTheRowsInTheFilesOrder) {
-    const std::vector<std::string> expected{"name",        "enabled",    "blend",  "opacity", "light",
-                                            "specularity", "extent",     "cutoff", "falloff", "anisotropy",
-                                            "enhancement", "transition", "ramp"};
+    const std::vector<std::string> expected{"name",       "description", "enabled",    "blend",
+                                            "opacity",    "light",       "specularity", "extent",
+                                            "cutoff",     "falloff",     "anisotropy",  "enhancement",
+                                            "transition", "ramp"};
     const auto keys = schemaKeys(SchemaObject::Layer);
     EXPECT_EQ(std::vector<std::string>(keys.begin(), keys.end()), expected);
     Layer layer;

@@ -110,6 +110,7 @@ enum class BlendMode { Over, Add, Multiply, Screen, Lighten, Darken };
 
 struct Layer {
     std::string name;
+    std::string description;  // free text (e.g. how sure `primshade fit` is of the layer); may be empty
     bool enabled = true;
     BlendMode blend = BlendMode::Over;
     Param opacity{1};  // [0, 1]

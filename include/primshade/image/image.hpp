@@ -67,4 +67,15 @@ int exrThreadCount();  // the pool size in use (initialising it as above)
 // byte = floor(255 clamp(x,0,1) + 0.5), NaN -> 0, no dithering.
 void writePng(const std::filesystem::path& path, const ImageF& image);
 
+// A picture read back: always 4 channels (RGBA, straight alpha; 1 where the file has none).
+struct LoadedImage {
+    ImageF image;
+    bool linear = false;  // true: linear light (OpenEXR); false: display values (PNG, sRGB-encoded)
+};
+// Reads a .png (any bit depth and colour type, as 8-bit sRGB values in [0, 1]) or an .exr
+// (the first part's R G B or Y channels and A, HALF/FLOAT/UINT read as float; values are
+// not checked: NaN and Inf pass through). Sizes are checked against the limits before
+// pixels are allocated. Throws Error naming the file.
+LoadedImage readImage(const std::filesystem::path& path);
+
 }  // namespace primshade

@@ -1,0 +1,160 @@
+// `primshade fit MATCAP -o style.json`: a MatCap (PNG or EXR lit sphere) fitted with a few
+// shading primitives (primshade::fit, docs/fit.md). A progress bar on stderr; SIGINT and
+// SIGTERM stop the fit and nothing is written.
+#include <unistd.h>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "apps/cli/commands.hpp"
+#include "apps/cli/common.hpp"
+#include "primshade/core/error.hpp"
+#include "primshade/core/file_io.hpp"
+#include "primshade/core/style_io.hpp"
+#include "primshade/core/text.hpp"
+#include "primshade/fit/fit.hpp"
+#include "primshade/image/format.hpp"
+#include "primshade/image/image.hpp"
+
+namespace primshade::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::atomic<bool> gCancel{false};
+volatile std::sig_atomic_t gSignal = 0;
+
+extern "C" void onFitSignal(int sig) {
+    gSignal = sig;
+    gCancel.store(true);
+}
+
+class CancelOnSignals {
+public:
+    CancelOnSignals() {
+        struct sigaction sa {};
+        sa.sa_handler = onFitSignal;
+        ::sigemptyset(&sa.sa_mask);
+        sa.sa_flags = SA_RESTART;
+        ::sigaction(SIGINT, &sa, &oldInt_);
+        ::sigaction(SIGTERM, &sa, &oldTerm_);
+    }
+    ~CancelOnSignals() {
+        ::sigaction(SIGINT, &oldInt_, nullptr);
+        ::sigaction(SIGTERM, &oldTerm_, nullptr);
+    }
+    CancelOnSignals(const CancelOnSignals&) = delete;
+    CancelOnSignals& operator=(const CancelOnSignals&) = delete;
+
+private:
+    struct sigaction oldInt_ {};
+    struct sigaction oldTerm_ {};
+};
+
+// A one-line bar on stderr, redrawn in place on a terminal; elsewhere (a log) one line per
+// tenth.
+class ProgressBar {
+public:
+    explicit ProgressBar(bool enabled) : enabled_(enabled), tty_(::isatty(2) != 0) {}
+    void update(double f, const std::string& stage) {
+        if (!enabled_) {
+            return;
+        }
+        const int percent = static_cast<int>(f * 100 + 0.5);
+        if (!tty_) {
+            if (percent / 10 != last_ / 10 || percent == 100) {
+                std::fprintf(stderr, "fit: %3d%% %s\n", percent, stage.c_str());
+                last_ = percent;
+            }
+            return;
+        }
+        constexpr int kWidth = 30;
+        const int filled = static_cast<int>(f * kWidth + 0.5);
+        std::string bar(static_cast<std::size_t>(filled), '#');
+        bar.resize(kWidth, '.');
+        std::fprintf(stderr, "\rfit [%s] %3d%% %-36s", bar.c_str(), percent, stage.c_str());
+        std::fflush(stderr);
+        drawn_ = true;
+    }
+    void finish() {
+        if (drawn_) {
+            std::fprintf(stderr, "\n");
+            drawn_ = false;
+        }
+    }
+    ~ProgressBar() { finish(); }
+
+private:
+    bool enabled_;
+    bool tty_;
+    bool drawn_ = false;
+    int last_ = -10;
+};
+
+}  // namespace
+
+int runFit(const FitArgs& args) {
+    const fs::path output = args.output;
+    if (toLower(output.extension().string()) != ".json") {
+        throw UsageError(output.string() + ": fit writes a style file (.json)");
+    }
+    if (!args.preview.empty() && outputFormat(args.preview) != ImageFormat::Png) {
+        throw UsageError(args.preview + ": --preview writes a PNG image (.png)");
+    }
+    if (args.layers < 1 || args.layers > 8) {
+        throw UsageError("--layers " + std::to_string(args.layers) + ": 1 to 8");
+    }
+    if (args.size < 32 || args.size > 1024) {
+        throw UsageError("--size " + std::to_string(args.size) + ": 32 to 1024");
+    }
+    const LoadedImage image = readImage(args.matcap);
+    const fit::MatcapInput input = fit::prepareMatcap(image, args.size, args.matcap);
+    for (const std::string& w : input.warnings) {
+        std::cerr << "primshade: warning: " << w << "\n";
+    }
+    gCancel.store(false);
+    gSignal = 0;
+    CancelOnSignals signals;
+    ProgressBar bar(!args.quiet);
+    fit::FitOptions options;
+    options.maxLayers = args.layers;
+    options.size = args.size;
+    options.cancel = &gCancel;
+    options.progress = [&](double f, const std::string& stage) { bar.update(f, stage); };
+    fit::FitResult result;
+    try {
+        result = fit::fitMatcap(input, options);
+    } catch (const fit::Cancelled&) {
+        bar.finish();
+        std::cerr << "primshade: fit cancelled; nothing written\n";
+        return 128 + (gSignal != 0 ? static_cast<int>(gSignal) : SIGINT);
+    }
+    bar.finish();
+    OutputSet outputs;
+    if (!args.preview.empty()) {
+        const ImageF preview = fit::fitPreview(input, result.style);
+        outputs.write(args.preview, [&](const fs::path& tmp) { writePng(tmp, preview); });
+    }
+    const std::string text = serializeStyle(result.style);
+    outputs.write(output, [&](const fs::path& tmp) { writeFileAtomic(tmp, text); });
+    if (gCancel.load()) {
+        std::cerr << "primshade: fit cancelled; nothing written\n";
+        return 128 + static_cast<int>(gSignal);
+    }
+    outputs.commit();
+    if (!result.expressible) {
+        std::cerr << "primshade: warning: " << args.matcap << ": " << result.summary << "\n";
+    }
+    if (!args.quiet) {
+        std::cout << "wrote " << output.string() << ": " << result.summary.substr(0, result.summary.find(':')) << "\n";
+        for (const auto& layer : result.style.layers) {
+            std::cout << "  " << layer.name << ": " << layer.description << "\n";
+        }
+    }
+    return 0;
+}
+
+}  // namespace primshade::cli

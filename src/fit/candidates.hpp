@@ -1,0 +1,25 @@
+// Internal to primshade::fit: where a new layer may start (fit.hpp's initialisations).
+#pragma once
+
+#include <vector>
+
+#include "src/fit/model.hpp"
+
+namespace primshade::fit::detail {
+
+// The OKLab lightness (x 100) levels halfway between the centres of k colour clusters of
+// the target (k-means in OKLab, started at lightness quantiles), sorted.
+std::vector<float> clusterLevels(const Samples& s, int k);
+
+// Starting layers for the next greedy step, from the residual of the current model
+// (ws.residual: model - target) and the target's cluster levels:
+//  - band boundaries: the region brighter than each level fitted as a cap bounded by a
+//    plane in normal space (diffuse, α = 0) and in mirror space (specular, α = 1), hard;
+//    the darker side as a layer too (a shadow band);
+//  - the residual's brightest and darkest extrema, as caps around the region's mean
+//    direction in either space, hard and soft (specular highlights also as add);
+//  - rim rings: the residual near the silhouette, lit from behind.
+std::vector<LayerModel> candidateLayers(const Samples& s, const std::vector<float>& residual,
+                                        const std::vector<float>& levels);
+
+}  // namespace primshade::fit::detail

@@ -1,0 +1,569 @@
+// The MatCap fit (fit.hpp): input checks, the greedy search, the style it writes.
+#include "primshade/fit/fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numeric>
+#include <string>
+
+#include <tbb/parallel_for.h>
+
+#include "primshade/core/color.hpp"
+#include "primshade/fit/matcap.hpp"
+#include "src/fit/candidates.hpp"
+#include "src/fit/model.hpp"
+
+namespace primshade::fit {
+
+using namespace detail;
+
+namespace {
+
+constexpr double kRadToDeg = 57.29577951308232;
+constexpr double kExpressibleMean = 2.5;   // ΔE_OK: above it, a few primitives do not express the MatCap
+constexpr double kPruneBelow = 0.08;       // ΔE_OK: a layer whose removal (the rest re-fitted) costs less goes
+constexpr double kAmbiguous = 0.15;        // ΔE_OK: readings closer than this are decided by the prior
+constexpr double kHighlightRadius = 0.45;  // radians in normal space: larger spots are no highlight
+
+std::string fixed(double v, int digits = 1) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return buf;
+}
+
+struct Progress {
+    const FitOptions& o;
+    void operator()(double f, const std::string& stage) const {
+        throwIfCancelled(o.cancel);
+        if (o.progress) {
+            o.progress(std::clamp(f, 0.0, 1.0), stage);
+        }
+    }
+};
+
+// Optimises one new layer on top of `m` (the others fixed) through the smoothing schedule.
+double fitNewLayer(const Samples& s, Model& m, const std::atomic<bool>* cancel) {
+    RefineOptions o;
+    o.free = {static_cast<int>(m.layers.size()) - 1};
+    o.cancel = cancel;
+    double loss = 0;
+    for (double smooth : {0.12, 0.04, 0.0}) {
+        o.smooth = smooth;
+        o.iterations = 5;
+        loss = refine(s, m, o);
+    }
+    return loss;
+}
+
+double refineAll(const Samples& s, Model& m, int iterations, const std::atomic<bool>* cancel) {
+    RefineOptions o;
+    o.free.resize(m.layers.size());
+    std::iota(o.free.begin(), o.free.end(), 0);
+    o.cancel = cancel;
+    o.iterations = iterations;
+    o.smooth = 0.02;
+    refine(s, m, o);
+    o.smooth = 0;
+    return refine(s, m, o);
+}
+
+double meanOf(const Samples& s, Model& m) {
+    Workspace ws;
+    evaluate(s, m, ws, 0.0);
+    return meanError(s, ws);
+}
+
+// The other reading of a layer: α flipped, the centre carried over (a diffuse centre n
+// is the highlight whose mirror direction is reflect(-v, n); a highlight's centre is the
+// half vector), then re-fitted alone.
+LayerModel flipped(const LayerModel& L) {
+    LayerModel F = L;
+    F.specular = !L.specular;
+    const auto& l = L.l;
+    if (L.specular) {
+        const double hz = l[2] + 1;
+        const double len = std::sqrt(l[0] * l[0] + l[1] * l[1] + hz * hz);
+        F.l = len > 1e-9 ? std::array<double, 3>{l[0] / len, l[1] / len, hz / len} : std::array<double, 3>{0, 0, 1};
+        F.c = std::max(0.03, L.c / 2);
+        F.tau = L.tau / 2;
+    } else {
+        const double z = l[2];
+        F.l = {2 * z * l[0], 2 * z * l[1], 2 * z * z - 1};
+        F.c = std::min(3.1, L.c * 2);
+        F.tau = L.tau * 2;
+    }
+    return F;
+}
+
+double lightness(const std::array<double, 3>& c) {
+    return oklabFromDisplay(static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2])).L;
+}
+
+std::array<double, 3> midColor(const LayerModel& L) {
+    return {(L.k0[0] + L.k1[0]) / 2, (L.k0[1] + L.k1[1]) / 2, (L.k0[2] + L.k1[2]) / 2};
+}
+
+// Whether layer k is lighter than the colour it covers (the last over layer below, else the base).
+bool lighterThanBelow(const Model& m, std::size_t k) {
+    const LayerModel& L = m.layers[k];
+    if (L.add) {
+        return true;
+    }
+    std::array<double, 3> below = m.base;
+    for (std::size_t j = 0; j < k; ++j) {
+        if (!m.layers[j].add) {
+            below = midColor(m.layers[j]);
+        }
+    }
+    return lightness(midColor(L)) >= lightness(below);
+}
+
+// The prior between readings that reproduce alike: a small light spot is a highlight.
+bool prefersSpecular(const Model& m, std::size_t k) {
+    const LayerModel& L = m.layers[k];
+    const double radius = L.specular ? (L.c + std::max(0.0, L.tau)) / 2 : L.c + std::max(0.0, L.tau);
+    return radius < kHighlightRadius && lighterThanBelow(m, k);
+}
+
+// Names by what the layer is: a highlight (α = 1, lighter than what it covers), a rim
+// (lit from behind), the key (the first large diffuse layer), shadows and fills.
+std::vector<std::string> layerNames(const Model& m) {
+    std::vector<std::string> names;
+    bool key = false;
+    for (std::size_t k = 0; k < m.layers.size(); ++k) {
+        const LayerModel& L = m.layers[k];
+        const bool lighter = lighterThanBelow(m, k);
+        std::string n;
+        if (L.specular) {
+            n = lighter ? "highlight" : "dark reflection";
+        } else if (L.l[2] < -0.2 && std::acos(L.l[2]) > L.c + std::max(0.0, L.tau) + 0.1) {  // not over the centre
+            n = lighter ? "rim" : "dark rim";
+        } else if (!key && lighter) {
+            n = "key";
+            key = true;
+        } else {
+            n = lighter ? "fill" : "shadow";
+        }
+        int same = 0;
+        for (const std::string& e : names) {
+            same += e == n || e.rfind(n + " ", 0) == 0 ? 1 : 0;
+        }
+        names.push_back(same == 0 ? n : n + " " + std::to_string(same + 1));
+    }
+    return names;
+}
+
+// v with `digits` decimals, as the double nearest that decimal (the file shows it short).
+double roundTo(double v, int digits) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return std::strtod(buf, nullptr);
+}
+
+// An 8-bit colour (the file writes it "#rrggbb").
+Color byteColor(const std::array<double, 3>& c) {
+    const auto q = [](double v) { return std::lround(std::clamp(v, 0.0, 1.0) * 255) / 255.0; };
+    return Color{q(c[0]), q(c[1]), q(c[2])};
+}
+
+Style toStyle(const Model& m, const MatcapInput& input, const std::vector<std::string>& names,
+              const std::vector<std::string>& descriptions) {
+    Style st;
+    st.name = "fitted MatCap";
+    st.description = "fitted by primshade fit from a MatCap: view-space lights";
+    st.base = byteColor(m.base);
+    st.background.transparent = input.transparentBackground;
+    st.background.color = input.background;
+    for (std::size_t k = 0; k < m.layers.size(); ++k) {
+        const LayerModel& L = m.layers[k];
+        Layer layer;
+        layer.name = names[k];
+        layer.description = descriptions[k];
+        layer.blend = L.add ? BlendMode::Add : BlendMode::Over;
+        layer.light.space = LightSpace::View;
+        layer.light.direction = Vec3d{roundTo(L.l[0], 5), roundTo(L.l[1], 5), roundTo(L.l[2], 5)};
+        layer.specularity = Param{L.specular ? 1.0 : 0.0};
+        const Color k0 = byteColor(L.k0), k1 = byteColor(L.k1);
+        const bool oneStop = k0 == k1;
+        double tau = L.tau, cut = L.c;
+        if (oneStop && L.hard() && tau > 0 && tau + cut < M_PI) {
+            cut += tau;  // the same picture: a hard step of one colour ends at τ + c either way
+            tau = 0;
+        }
+        const double c = std::clamp(roundTo(cut * kRadToDeg, 3), 0.01, 180.0);
+        layer.cutoff = Param{c};
+        layer.extent = Param{std::clamp(roundTo(tau * kRadToDeg, 3), -180.0, 180.0)};
+        layer.falloff = Param{L.hard() ? c : std::clamp(roundTo(L.phi * L.c * kRadToDeg, 3), 0.0, c - 0.001)};
+        Ramp ramp;
+        if (oneStop) {
+            ramp.stops = {RampStop{0, k0, 1}};
+        } else {
+            ramp.stops = {RampStop{0, k0, 1}, RampStop{1, k1, 1}};
+        }
+        layer.ramp = ramp;
+        st.layers.push_back(std::move(layer));
+    }
+    return st;
+}
+
+}  // namespace
+
+MatcapInput prepareMatcap(const LoadedImage& loaded, int size, const std::string& name) {
+    const ImageF& img = loaded.image;
+    if (size < 32 || size > 1024) {
+        throw Error("--size " + std::to_string(size) + " is outside [32, 1024]");
+    }
+    if (img.width < 16 || img.height < 16) {
+        throw Error(name + ": " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                    " is too small for a MatCap (16x16 at least)");
+    }
+    if (std::abs(img.width - img.height) > std::max(1, std::max(img.width, img.height) / 100)) {
+        throw Error(name + ": " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                    " is not square; a MatCap is a square with the lit sphere inscribed");
+    }
+    MatcapInput out;
+    // Display values, NaN where a value is not finite.
+    ImageF disp(img.width, img.height, 4);
+    std::size_t bad = 0, outside = 0;
+    for (std::size_t i = 0; i < img.data.size(); i += 4) {
+        bool finite = true;
+        for (int c = 0; c < 4; ++c) {
+            finite = finite && std::isfinite(img.data[i + c]);
+        }
+        if (!finite) {
+            ++bad;
+        }
+        for (int c = 0; c < 3; ++c) {
+            float v = img.data[i + c];
+            if (loaded.linear && std::isfinite(v)) {
+                outside += (v < 0.0f || v > 1.0f) ? 1 : 0;
+                v = linearToSrgb(std::clamp(v, 0.0f, 1.0f));
+            }
+            disp.data[i + c] = finite ? v : std::numeric_limits<float>::quiet_NaN();
+        }
+        disp.data[i + 3] = finite ? img.data[i + 3] : std::numeric_limits<float>::quiet_NaN();
+    }
+    const std::size_t total = img.data.size() / 4;
+    if (bad == total) {
+        throw Error(name + ": no usable pixel (every value is NaN or infinite)");
+    }
+    if (bad > 0) {
+        out.warnings.push_back(name + ": " + std::to_string(bad) +
+                               " pixels hold NaN or infinite values; they are ignored");
+    }
+    if (outside > 0) {
+        out.warnings.push_back(name + ": " + std::to_string(outside) +
+                               " values outside [0, 1] (HDR) are clamped; a MatCap shader shows display values");
+    }
+    const ImageF work = resampleSquare(disp, size);
+    out.display = ImageF(size, size, 3);
+    for (std::size_t i = 0; i < static_cast<std::size_t>(size) * size; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            out.display.data[i * 3 + c] = work.data[i * 4 + c];
+        }
+    }
+    // The background: the corners' median; transparent where their alpha is.
+    std::vector<float> cr, cg, cb, ca, ring[3];
+    for (int j = 0; j < size; ++j) {
+        for (int i = 0; i < size; ++i) {
+            const double x = -1.0 + (i + 0.5) * 2.0 / size, y = 1.0 - (j + 0.5) * 2.0 / size;
+            const double r = std::sqrt(x * x + y * y);
+            const float* px = work.row(j) + static_cast<std::size_t>(i) * 4;
+            if (!std::isfinite(px[0] + px[1] + px[2] + px[3])) {
+                continue;
+            }
+            if (r > 1.08) {
+                cr.push_back(px[0]);
+                cg.push_back(px[1]);
+                cb.push_back(px[2]);
+                ca.push_back(px[3]);
+            }
+        }
+    }
+    const auto median = [](std::vector<float> v) {
+        if (v.empty()) {
+            return 1.0;
+        }
+        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+        return static_cast<double>(v[v.size() / 2]);
+    };
+    out.background = Color{median(cr), median(cg), median(cb)};
+    out.transparentBackground = median(ca) < 0.5;
+    // The disc: constant, black, or not a lit sphere?
+    const Samples s = makeSamples(out.display, std::min(size, 64));
+    if (s.count < 16) {
+        throw Error(name + ": too few usable pixels inside the disc");
+    }
+    double mean[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < s.count; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            mean[c] += s.lab[static_cast<std::size_t>(c)][i];
+        }
+    }
+    for (double& v : mean) {
+        v /= static_cast<double>(s.count);
+    }
+    double spread = 0;
+    for (std::size_t i = 0; i < s.count; ++i) {
+        const double d = std::hypot(s.lab[0][i] - mean[0], s.lab[1][i] - mean[1], s.lab[2][i] - mean[2]);
+        spread = std::max(spread, d);
+    }
+    if (spread < 1.0) {
+        throw Error(name + ": the disc is " + (mean[0] < 1.0 ? std::string("all black") : "one flat colour") +
+                    " (ΔE_OK spread " + fixed(spread, 2) + "): no lighting to fit");
+    }
+    if (!out.transparentBackground && cr.size() > 8) {
+        double cornerSpread = 0;
+        const Oklab bg = oklabFromDisplay(static_cast<float>(out.background.r), static_cast<float>(out.background.g),
+                                          static_cast<float>(out.background.b));
+        for (std::size_t i = 0; i < cr.size(); ++i) {
+            cornerSpread += deltaE(oklabFromDisplay(cr[i], cg[i], cb[i]), bg);
+        }
+        cornerSpread /= static_cast<double>(cr.size());
+        if (cornerSpread > 6.0) {
+            out.warnings.push_back(name +
+                                   ": does not look like a lit sphere: the corners outside the disc vary (mean ΔE_OK " +
+                                   fixed(cornerSpread) + " from their median); only the inscribed disc is fitted");
+        }
+    }
+    return out;
+}
+
+FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
+    const Progress progress{options};
+    const int maxLayers = std::clamp(options.maxLayers, 1, 8);
+    const std::atomic<bool>* cancel = options.cancel;
+    const int S = input.display.width;
+    progress(0.0, "sampling");
+    const Samples coarse = makeSamples(input.display, std::min(S, 48));
+    const Samples mid = makeSamples(input.display, std::min(S, 64));
+    const Samples fine = makeSamples(input.display, std::min(S, 128));
+    const std::vector<float> levels = clusterLevels(coarse, 5);
+
+    Model model;
+    double current = meanOf(coarse, model);
+    const double steps = maxLayers + 1.5;
+    for (int k = 0; k < maxLayers; ++k) {
+        progress((k + 0.05) / steps, "layer " + std::to_string(k + 1) + ": starting points");
+        Workspace ws;
+        evaluate(coarse, model, ws, 0.0);
+        std::vector<LayerModel> starts = candidateLayers(coarse, ws.residual, levels);
+        if (starts.empty()) {
+            break;
+        }
+        std::vector<Model> tried(starts.size(), model);
+        std::vector<double> loss(starts.size(), 0);
+        tbb::parallel_for(std::size_t{0}, starts.size(), [&](std::size_t c) {
+            tried[c].layers.push_back(starts[c]);
+            fitNewLayer(coarse, tried[c], cancel);
+            loss[c] = meanOf(coarse, tried[c]);
+        });
+        progress((k + 0.6) / steps, "layer " + std::to_string(k + 1) + ": refining");
+        std::vector<std::size_t> order(starts.size());
+        std::iota(order.begin(), order.end(), 0);
+        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return loss[a] < loss[b]; });
+        const std::size_t keep = std::min<std::size_t>(2, order.size());
+        std::vector<Model> joint(keep);
+        std::vector<double> jointLoss(keep);
+        tbb::parallel_for(std::size_t{0}, keep, [&](std::size_t q) {
+            joint[q] = tried[order[q]];
+            refineAll(mid, joint[q], 5, cancel);
+            jointLoss[q] = meanOf(mid, joint[q]);
+        });
+        const std::size_t best =
+            static_cast<std::size_t>(std::min_element(jointLoss.begin(), jointLoss.end()) - jointLoss.begin());
+        const double before = meanOf(mid, model);
+        const double gain = before - jointLoss[best];
+        if (gain < std::max(0.08, 0.04 * before)) {
+            break;
+        }
+        model = joint[best];
+        current = jointLoss[best];
+        if (current < 0.3) {
+            break;
+        }
+    }
+    progress((maxLayers + 0.1) / steps, "final refinement");
+    if (!model.layers.empty()) {
+        refineAll(fine, model, 6, cancel);
+        // Nearly hard steps become hard ones (smoothed over the pixel as render does).
+        for (LayerModel& L : model.layers) {
+            if (!L.hard() && L.phi > 0.96) {
+                const double was = meanOf(fine, model);
+                const double phi = L.phi;
+                L.phi = 1.0;
+                if (meanOf(fine, model) > was * 1.02 + 0.01) {
+                    L.phi = phi;
+                }
+            }
+        }
+    }
+    // Layers that hardly help go (the greedy steps kept them for a gain the others took over).
+    progress((maxLayers + 0.4) / steps, "checking each layer");
+    const auto removalCosts = [&](const Model& m) {
+        const double base = meanOf(fine, const_cast<Model&>(m));
+        std::vector<double> cost(m.layers.size());
+        tbb::parallel_for(std::size_t{0}, m.layers.size(), [&](std::size_t k) {
+            Model without = m;
+            without.layers.erase(without.layers.begin() + static_cast<std::ptrdiff_t>(k));
+            cost[k] = meanOf(fine, without) - base;
+        });
+        return cost;
+    };
+    // A layer goes when the others, re-fitted without it, reproduce about as well.
+    const auto prune = [&] {
+        while (model.layers.size() > 1) {
+            const double base = meanOf(fine, model);
+            std::vector<Model> without(model.layers.size(), model);
+            std::vector<double> cost(model.layers.size());
+            tbb::parallel_for(std::size_t{0}, model.layers.size(), [&](std::size_t k) {
+                without[k].layers.erase(without[k].layers.begin() + static_cast<std::ptrdiff_t>(k));
+                refineAll(mid, without[k], 3, cancel);
+                cost[k] = meanOf(fine, without[k]) - base;
+            });
+            const auto weakest = std::min_element(cost.begin(), cost.end());
+            if (*weakest >= kPruneBelow) {
+                break;
+            }
+            model = without[static_cast<std::size_t>(weakest - cost.begin())];
+        }
+    };
+    prune();
+    // The greedy steps add on top; a layer may belong below its neighbour (a highlight
+    // under a later shadow band): swap neighbours where that reproduces better.
+    for (std::size_t k = 0; k + 1 < model.layers.size(); ++k) {
+        Model swapped = model;
+        std::swap(swapped.layers[k], swapped.layers[k + 1]);
+        const double was = meanOf(mid, model);
+        refineAll(mid, swapped, 3, cancel);
+        if (meanOf(mid, swapped) < was - 0.02) {
+            model = std::move(swapped);
+        }
+    }
+    // Each layer's other reading (α flipped, re-fitted alone). Where both reproduce alike,
+    // the prior decides: a small spot lighter than what it covers is a highlight (specular),
+    // everything else diffuse.
+    std::vector<double> alternative;
+    std::vector<LayerModel> other;
+    const auto alternatives = [&] {
+        const std::size_t n = model.layers.size();
+        const double base = meanOf(fine, model);
+        alternative.assign(n, 0.0);
+        other.assign(n, LayerModel{});
+        tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
+            Model m = model;
+            m.layers[k] = flipped(model.layers[k]);
+            RefineOptions o;
+            o.free = {static_cast<int>(k)};
+            o.cancel = cancel;
+            o.iterations = 6;
+            for (double smooth : {0.06, 0.0}) {
+                o.smooth = smooth;
+                refine(mid, m, o);
+            }
+            other[k] = m.layers[k];
+            alternative[k] = meanOf(fine, m) - base;
+        });
+    };
+    alternatives();
+    bool changed = false;
+    for (std::size_t k = 0; k < model.layers.size(); ++k) {
+        if (alternative[k] < kAmbiguous && prefersSpecular(model, k) != model.layers[k].specular) {
+            model.layers[k] = other[k];
+            changed = true;
+        }
+    }
+    if (changed) {
+        refineAll(fine, model, 4, cancel);
+        prune();  // a flipped layer may leave another with nothing to do
+        alternatives();
+    }
+    const std::size_t L = model.layers.size();
+    std::vector<bool> byPrior(L);
+    for (std::size_t k = 0; k < L; ++k) {
+        byPrior[k] = alternative[k] < kAmbiguous;
+    }
+    const std::vector<double> removal = removalCosts(model);
+    const std::vector<std::string> names = layerNames(model);
+    std::vector<std::string> descriptions(L);
+    FitResult result;
+    for (std::size_t k = 0; k < L; ++k) {
+        const LayerModel& M = model.layers[k];
+        std::string d = M.specular ? "specular: moves with the view (α = 1)" : "diffuse: moves with the light (α = 0)";
+        const double alt = alternative[k];
+        if (byPrior[k]) {
+            d += "; unsure: the " + std::string(M.specular ? "diffuse" : "specular") + " reading reproduces as well (" +
+                 (alt >= 0 ? "+" : "") + fixed(alt, 2) + " ΔE_OK), so the prior chose (" +
+                 (M.specular ? "a small light spot is a highlight" : "a band or a large area is diffuse") +
+                 "): relight it and flip 'moves with the view' if it moves the wrong way";
+        } else if (alt > 1.0) {
+            d += "; sure: the " + std::string(M.specular ? "diffuse" : "specular") + " reading reproduces " +
+                 fixed(alt) + " ΔE_OK worse";
+        } else if (alt > 0.4) {
+            d += "; fairly sure: the " + std::string(M.specular ? "diffuse" : "specular") + " reading is " +
+                 fixed(alt, 2) + " ΔE_OK worse";
+        } else {
+            d += "; fairly sure: the " + std::string(M.specular ? "diffuse" : "specular") + " reading is " +
+                 fixed(alt, 2) + " ΔE_OK worse";
+        }
+        d += "; without it the error grows by " + fixed(removal[k], 2) + " ΔE_OK";
+        descriptions[k] = d;
+        result.layers.push_back({names[k], M.specular, removal[k], alt});
+    }
+    result.style = toStyle(model, input, names, descriptions);
+    progress((maxLayers + 1.2) / steps, "baking the fit");
+    const MatcapBake bake = bakeMatcap(result.style, S);
+    const DiscError err = discError(input.display, bake.display());
+    result.meanError = err.mean;
+    result.p95Error = err.p95;
+    result.expressible = err.mean <= kExpressibleMean;
+    result.summary = std::to_string(L) + (L == 1 ? " layer" : " layers") + ", reproduction ΔE_OK mean " +
+                     fixed(err.mean, 2) + ", p95 " + fixed(err.p95, 2);
+    if (!result.expressible) {
+        result.summary +=
+            ": a few shading primitives cannot express this MatCap (an environment reflection or a "
+            "texture?); the style is the closest found";
+    }
+    progress(1.0, "done");
+    return result;
+}
+
+ImageF fitPreview(const MatcapInput& input, const Style& fitted) {
+    const int S = input.display.width;
+    const int gap = 4;
+    const int tiles = 7;
+    ImageF out(tiles * S + (tiles - 1) * gap, S, 3);
+    std::fill(out.data.begin(), out.data.end(), 1.0f);
+    const auto put = [&](int t, const ImageF& img) {
+        for (int j = 0; j < S; ++j) {
+            for (int i = 0; i < S; ++i) {
+                const float* src = img.row(j) + static_cast<std::size_t>(i) * img.channels;
+                float* dst = out.row(j) + static_cast<std::size_t>(t * (S + gap) + i) * 3;
+                for (int c = 0; c < 3; ++c) {
+                    const float v = img.channels == 1 ? src[0] : src[c];
+                    dst[c] = std::isfinite(v) ? v : 0.0f;
+                }
+            }
+        }
+    };
+    put(0, input.display);
+    const ImageF fit = bakeMatcap(fitted, S).display();
+    put(1, fit);
+    ImageF map;
+    discError(input.display, fit, &map);
+    for (float& v : map.data) {
+        v = std::min(1.0f, v / 10.0f);
+    }
+    put(2, map);
+    int t = 3;
+    for (char axis : {'x', 'y'}) {
+        for (double deg : {30.0, -30.0}) {
+            put(t++, bakeMatcap(relight(fitted, axis, deg), S).display());
+        }
+    }
+    return out;
+}
+
+}  // namespace primshade::fit

@@ -1,0 +1,88 @@
+// Internal to primshade::fit: the fitted model on a sample grid of the MatCap's disc, its
+// evaluation with the ramp colours solved by linear least squares, and the bounded
+// Levenberg–Marquardt refinement. The model is SPEC §2 and §4 restricted to what the fit
+// writes: view-space lights, α in {0, 1}, λ = μ = 0, a two-stop linear ramp over the
+// cut-off domain, over or add, the sRGB blend space; with `smooth` = 0 it is what
+// cpu::shade computes (hard steps smoothed over the pixel footprint, SPEC §4b).
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <vector>
+
+#include "primshade/image/image.hpp"
+
+namespace primshade::fit::detail {
+
+// The disc's pixels at one resolution R: view-space normal n, mirror direction r =
+// reflect(-v, n), their change over one pixel along x and y, and the target.
+struct Samples {
+    int resolution = 0;
+    std::size_t count = 0;
+    std::array<std::vector<float>, 3> n, r;
+    std::array<std::vector<float>, 3> dnx, dny, drx, dry;
+    std::array<std::vector<float>, 3> rgb;  // display values
+    std::array<std::vector<float>, 3> lab;  // OKLab x 100
+};
+
+// `display` is square RGB (>= 3 channels), NaN where unusable; it is box-filtered to R x R.
+Samples makeSamples(const ImageF& display, int resolution);
+// The square image resampled to R x R (box filter of the footprint going down, bilinear
+// going up), NaN-aware: a pixel is NaN only where no finite input contributes.
+ImageF resampleSquare(const ImageF& image, int resolution);
+
+struct LayerModel {
+    std::array<double, 3> l{0, 0, 1};                // unit, view space
+    double tau = 0;                                  // τ, radians
+    double c = 1.0;                                  // cut-off, radians
+    double phi = 1.0;                                // f / c in (0, 1]; from kHardPhi on: a hard step (f = c)
+    bool specular = false;                           // α = 1
+    bool add = false;                                // blend add (else over)
+    std::array<double, 3> k0{1, 1, 1}, k1{1, 1, 1};  // ramp stops at p = 0 and 1 (solved)
+    static constexpr double kHardPhi = 0.995;        // above, γ is so small that the file would round it to a step
+    bool hard() const { return phi >= kHardPhi; }
+};
+
+struct Model {
+    std::array<double, 3> base{0, 0, 0};
+    std::vector<LayerModel> layers;  // bottom first
+};
+
+// Scratch of one evaluation chain (not shared between threads).
+struct Workspace {
+    std::vector<std::vector<float>> a, p;  // per layer: opacity and ramp position per sample
+    std::vector<float> tmpA, tmpP;
+    std::vector<double> cols;
+    std::vector<float> residual;  // 3 per sample: model - target, OKLab x 100
+};
+
+// Opacity and ramp position of one layer at every sample; `smooth` widens every edge by
+// that many radians (the smoothed model of the early iterations).
+void layerArrays(const Samples& s, const LayerModel& L, double smooth, std::vector<float>& a, std::vector<float>& p);
+
+// Solves base and ramp colours (least squares in display values, clamped to [0, 1]) given
+// the layers' arrays in `ws` (ws.a, ws.p sized to the layers), writes ws.residual and
+// returns the sum of squared residuals. `replace` >= 0 takes that layer's arrays from
+// ws.tmpA/tmpP instead.
+double solveColors(const Samples& s, Model& m, Workspace& ws, int replace = -1);
+
+// Fills ws for every layer and solves: the loss of `m` (sum of squared ΔE_OK).
+double evaluate(const Samples& s, Model& m, Workspace& ws, double smooth);
+// Mean ΔE_OK over the samples of the last residual in ws.
+double meanError(const Samples& s, const Workspace& ws);
+
+struct RefineOptions {
+    int iterations = 8;
+    double smooth = 0;
+    std::vector<int> free;  // layers whose parameters move (others stay)
+    const std::atomic<bool>* cancel = nullptr;
+};
+// Bounded Levenberg–Marquardt on the free layers' light (two tangent offsets, re-based
+// every step), c and f/c (τ stays as it is), the colours re-solved in every evaluation;
+// numeric forward differences. Returns the loss (sum of squared ΔE_OK).
+double refine(const Samples& s, Model& m, const RefineOptions& options);
+
+void throwIfCancelled(const std::atomic<bool>* cancel);
+
+}  // namespace primshade::fit::detail
