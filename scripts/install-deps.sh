@@ -14,6 +14,7 @@ demo=(
   build-essential cmake ninja-build pkg-config
   nlohmann-json3-dev libcli11-dev libopenexr-dev libimath-dev libstb-dev libpng-dev
   libtbb-dev libhwy-dev
+  libeigen3-dev  # primshade::fit (the MatCap fit's least squares and Levenberg–Marquardt)
   libegl-dev libgl-dev libepoxy-dev libegl-mesa0 libgl1-mesa-dri
   libassimp-dev
   libglfw3-dev libimgui-dev
