@@ -526,6 +526,7 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
             ": a few shading primitives cannot express this MatCap (an environment reflection or a "
             "texture?); the style is the closest found";
     }
+    result.style.description = "fitted by primshade fit from a MatCap (view-space lights): " + result.summary;
     progress(1.0, "done");
     return result;
 }

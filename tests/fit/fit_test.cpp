@@ -2,6 +2,7 @@
 // known answer (bake a random 2-4 layer style, fit it, relight both), and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -202,6 +203,34 @@ TEST_P(KnownAnswer, FitReproducesAndRelightsLikeTheStyle) {
 // splits it into a diffuse and a specular piece that reproduce it but relight wrong, p95 14)
 // is one of the known failures docs/fit.md counts over 40 seeds (scripts/fit-known-answers.sh).
 INSTANTIATE_TEST_SUITE_P(RandomStyles, KnownAnswer, ::testing::Values(1u, 2u, 3u, 5u, 6u));
+
+// Not run by CTest: the acceptance over many seeds, for docs/fit.md
+// (scripts/fit-known-answers.sh: PRIMSHADE_FIT_SEEDS=N, default 40).
+TEST(KnownAnswerSurvey, DISABLED_ManySeeds) {
+    const char* env = std::getenv("PRIMSHADE_FIT_SEEDS");
+    const unsigned seeds = env != nullptr ? static_cast<unsigned>(std::atoi(env)) : 40u;
+    int pass = 0;
+    for (unsigned seed = 1; seed <= seeds; ++seed) {
+        constexpr int kSize = 128;
+        const Style truth = randomStyle(seed);
+        FitOptions options;
+        options.size = kSize;
+        const FitResult fit = fitMatcap(inputOf(bakeMatcap(truth, kSize).display(), kSize), options);
+        double worst = 0;
+        for (char axis : {'x', 'y'}) {
+            for (double deg : {30.0, -30.0}) {
+                worst = std::max(worst, discError(bakeMatcap(relight(truth, axis, deg), kSize).display(),
+                                                  bakeMatcap(relight(fit.style, axis, deg), kSize).display())
+                                            .p95);
+            }
+        }
+        const bool ok = fit.meanError <= 1.0 && worst <= 3.0;
+        pass += ok ? 1 : 0;
+        std::printf("| %u | %zu | %zu | %.2f | %.2f | %s |\n", seed, truth.layers.size(), fit.style.layers.size(),
+                    fit.meanError, worst, ok ? "pass" : "FAIL");
+    }
+    std::printf("passed %d of %u\n", pass, seeds);
+}
 
 LoadedImage flat(int w, int h, float r, float g, float b) {
     LoadedImage img;

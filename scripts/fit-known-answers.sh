@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The fit's known-answer acceptance over many random styles (docs/fit.md): each seed bakes
+# a random 2-4 layer style as a 128² MatCap, fits it, and relights both by ±30° about the
+# view's X and Y axes. Prints a Markdown table: seed, true layers, fitted layers,
+# reproduction ΔE_OK mean, worst relit p95, pass (mean <= 1 and p95 <= 3).
+#
+#   scripts/fit-known-answers.sh BUILD_DIR [SEEDS]
+set -euo pipefail
+build=${1:?usage: scripts/fit-known-answers.sh BUILD_DIR [SEEDS]}
+echo "| seed | true layers | fitted layers | reproduction mean | worst relit p95 | |"
+echo "|---|---|---|---|---|---|"
+PRIMSHADE_FIT_SEEDS=${2:-40} "$build/tests/fit/fit_tests" --gtest_also_run_disabled_tests \
+  --gtest_filter='KnownAnswerSurvey.*' | grep -E '^\||^passed'

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Fits every MatCap Blender ships (Debian blender-data, CC0) with `primshade fit` and writes
+# the table and contact sheet of docs/fit.md: for each MatCap its layer count, reproduction
+# error (ΔE_OK mean and p95) and time; the sheet shows the MatCap, the fit, and the fit
+# relit by +30° about the view's X and Y axes.
+#
+#   scripts/fit-matcaps.sh BUILD_DIR OUT_DIR [MATCAP_DIR]
+set -euo pipefail
+build=${1:?usage: scripts/fit-matcaps.sh BUILD_DIR OUT_DIR [MATCAP_DIR]}
+out=${2:?usage: scripts/fit-matcaps.sh BUILD_DIR OUT_DIR [MATCAP_DIR]}
+dir=${3:-/usr/share/blender/datafiles/studiolights/matcap}
+primshade="$build/apps/cli/primshade"
+mkdir -p "$out"
+table="$out/table.md"
+echo "| MatCap | layers | ΔE_OK mean | ΔE_OK p95 | time (s) | verdict |" >"$table"
+echo "|---|---|---|---|---|---|" >>"$table"
+rows=()
+for f in "$dir"/*.exr; do
+  name=$(basename "$f" .exr)
+  start=$(date +%s.%N)
+  "$primshade" fit "$f" -o "$out/$name.json" --preview "$out/$name.preview.png" -q 2>"$out/$name.log" || true
+  end=$(date +%s.%N)
+  line=$("$primshade" validate "$out/$name.json" >/dev/null 2>&1 && python3 - "$out/$name.json" "$out/$name.log" <<'PY'
+import json, re, sys
+s = json.load(open(sys.argv[1]))
+log = open(sys.argv[2]).read()
+m = re.search(r"layers?, reproduction ΔE_OK mean ([0-9.]+), p95 ([0-9.]+)", s.get("description", "") + log)
+print(len(s["layers"]), m.group(1) if m else "", m.group(2) if m else "",
+      "not expressible" if "cannot express" in log else "fitted")
+PY
+) || line="- - - failed"
+  read -r layers mean p95 verdict <<<"$line"
+  printf "| %s | %s | %s | %s | %.1f | %s |\n" "$name" "$layers" "$mean" "$p95" "$(echo "$end - $start" | bc)" "$verdict" >>"$table"
+  # Tiles of the preview (MatCap, fit, difference, +X, -X, +Y, -Y; 256 px, 4 px apart):
+  # the MatCap, the fit, relit +30° about X and about Y, at 96 px.
+  convert "$out/$name.preview.png" \
+    \( -clone 0 -crop 256x256+0+0 \) \( -clone 0 -crop 256x256+260+0 \) \
+    \( -clone 0 -crop 256x256+780+0 \) \( -clone 0 -crop 256x256+1300+0 \) \
+    -delete 0 -resize 96x96 +append "$out/$name.row.png"
+  rows+=("$out/$name.row.png")
+done
+montage "${rows[@]}" -tile 2x -geometry +6+6 -background white "$out/contact_sheet.png"
+cat "$table"

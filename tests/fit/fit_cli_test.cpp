@@ -1,0 +1,122 @@
+// `primshade fit` and `primshade bake matcap` end to end: outputs, warnings, bad input,
+// Ctrl+C.
+#include <fcntl.h>
+
+#include <chrono>
+#include <csignal>
+#include <limits>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "primshade/core/style_io.hpp"
+#include "primshade/image/image.hpp"
+#include "tests/cli/cli_harness.hpp"
+
+namespace primshade::clitest {
+namespace {
+
+using FitCli = Cli;
+
+ImageF flatImage(int w, int h, float v) {
+    ImageF img(w, h, 3);
+    std::fill(img.data.begin(), img.data.end(), v);
+    return img;
+}
+
+TEST_F(FitCli, BakeWritesTheMatcapAndFitReadsItBack) {
+    Result r = run("bake matcap builtin:cel -o " + path("cel.png").string() + " --size 96");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const LoadedImage baked = readImage(path("cel.png"));
+    EXPECT_EQ(baked.image.width, 96);
+    EXPECT_EQ(baked.image.height, 96);
+    EXPECT_FALSE(baked.linear);
+    r = run("bake matcap builtin:cel -o " + path("cel.exr").string() + " --size 32 -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(readImage(path("cel.exr")).linear);
+
+    r = run("fit " + path("cel.png").string() + " -o " + path("cel.json").string() + " --size 96 --preview " +
+            path("preview.png").string() + " --layers 4");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("wrote "), std::string::npos);
+    EXPECT_NE(r.err.find("100%"), std::string::npos) << "the progress on stderr";
+    const Style st = loadStyle(path("cel.json"));
+    EXPECT_GE(st.layers.size(), 2u);
+    EXPECT_LE(st.layers.size(), 4u);
+    for (const Layer& L : st.layers) {
+        EXPECT_EQ(L.light.space, LightSpace::View);
+        EXPECT_FALSE(L.description.empty());
+    }
+    const LoadedImage preview = readImage(path("preview.png"));
+    EXPECT_EQ(preview.image.width, 7 * 96 + 6 * 4);
+    EXPECT_EQ(preview.image.height, 96);
+}
+
+TEST_F(FitCli, BakeWarnsPerLayerAboutWhatAMatcapLoses) {
+    write("s.json", R"({"primshade_style": 1, "layers": [
+        {"name": "key", "light": {"direction": [0, 1, 1], "space": "world"}},
+        {"name": "sheen", "light": {"direction": [0, 0, 1], "space": "view"}, "specularity": 1, "anisotropy": 0.5}]})");
+    const Result r = run("bake matcap " + path("s.json").string() + " -o " + path("m.png").string() + " --size 32");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("layers[0] 'key': the world-space light"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("layers[1] 'sheen': anisotropy"), std::string::npos) << r.err;
+}
+
+TEST_F(FitCli, BadInputIsOneLineAndNoOutput) {
+    writePng(path("wide.png"), flatImage(80, 60, 0.5f));
+    writePng(path("flat.png"), flatImage(64, 64, 0.4f));
+    writePng(path("black.png"), flatImage(64, 64, 0.0f));
+    writeExr(path("nan.exr"), flatImage(64, 64, std::numeric_limits<float>::quiet_NaN()));
+    write("not.png", "not a png");
+    struct Case {
+        std::string args;
+        int code;
+        std::string message;
+    };
+    const std::string out = " -o " + path("out.json").string();
+    for (const Case& c : std::vector<Case>{
+             {"fit " + path("wide.png").string() + out, 1, "not square"},
+             {"fit " + path("flat.png").string() + out, 1, "one flat colour"},
+             {"fit " + path("black.png").string() + out, 1, "all black"},
+             {"fit " + path("nan.exr").string() + out, 1, "no usable pixel"},
+             {"fit " + path("not.png").string() + out, 1, "cannot read PNG"},
+             {"fit " + path("missing.png").string() + out, 1, "no such file"},
+             {"fit " + path("flat.png").string() + " -o " + path("out.txt").string(), 2, ".json"},
+             {"fit " + path("flat.png").string() + out + " --layers 0", 2, "--layers"},
+             {"bake matcap builtin:cel -o " + path("m.jpg").string(), 2, ".png"},
+         }) {
+        const Result r = run(c.args);
+        EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << c.args << "\n" << r.err;
+        EXPECT_FALSE(fs::exists(path("out.json")));
+    }
+}
+
+TEST_F(FitCli, InterruptLeavesNoOutput) {
+    ASSERT_EQ(run("bake matcap builtin:default -o " + path("m.png").string() + " --size 256 -q").code, 0);
+    const std::string matcap = path("m.png").string(), style = path("fit.json").string(),
+                      preview = path("p.png").string();
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        const int devnull = ::open("/dev/null", O_WRONLY);
+        ::dup2(devnull, 2);
+        ::execl(PRIMSHADE_CLI, PRIMSHADE_CLI, "fit", matcap.c_str(), "-o", style.c_str(), "--preview", preview.c_str(),
+                static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    ::kill(pid, SIGINT);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
+    EXPECT_FALSE(fs::exists(style));
+    EXPECT_FALSE(fs::exists(preview));
+    EXPECT_EQ(listing(), std::vector<std::string>{"m.png"});
+}
+
+}  // namespace
+}  // namespace primshade::clitest
