@@ -14,5 +14,6 @@ int runPresets(const PresetsArgs& args);
 int runPlot(const PlotArgs& args);
 int runFit(const FitArgs& args);                // fit_cmd.cpp
 int runBakeMatcap(const BakeMatcapArgs& args);  // bake_cmd.cpp
+int runExportGlsl(const ExportGlslArgs& args);  // export_cmd.cpp
 
 }  // namespace primshade::cli
