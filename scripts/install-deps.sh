@@ -22,6 +22,7 @@ demo=(
 # module and its tests, lint, sanitizers and fuzzers, the GUI, Blender and Slurm tests.
 tests=(
   git python3 glslang-tools assimp-testmodels
+  libgles2  # the GLSL ES 3.00 export on an OpenGL ES context (tests/gl/export_harness_test.cpp)
   ffmpeg  # render --frames to .mp4/.gif (Cli.FramesToVideos)
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-numpy python3-pytest

@@ -153,39 +153,29 @@ std::string undefines(std::string_view text) {
 
 namespace {
 
-// ALU operations of one layer in the exported code, estimated from the SPIR-V that
-// glslangValidator makes of it (tests/gl/export_test.cpp holds the estimate to the count).
+// ALU operations of one layer in the exported code: the SPIR-V instructions (arithmetic,
+// logic, calls to GLSL.std.450, branches; not loads, constants or composites) that
+// glslangValidator -G -Os makes of the layer's unrolled code, measured per kind of layer
+// (tests/gl/export_test.cpp holds this estimate to the count within 15%).
 int layerOps(const Layer& layer, bool smooth) {
     const auto nonZero = [](const Param& p) { return !p.isConstant() || p.constant() != 0; };
-    int ops = 45;  // u from n.l (acos), the profile I(u) (sin, log, exp), p, the blend
+    int ops = smooth ? 123 : 84;  // u (acos), I(u) (sin, log, exp), the ramp, the blend; §4b footprints
+    const bool hardStep =
+        layer.cutoff.isConstant() && layer.falloff.isConstant() && layer.falloff.constant() >= layer.cutoff.constant();
+    if (hardStep) {
+        ops -= 9;  // γ = 0: no log or exp
+    }
     if (nonZero(layer.specularity)) {
-        ops += 25;  // the mirror direction, normalised
+        ops += 17;  // the mirror direction
         if (nonZero(layer.anisotropy)) {
-            ops += 45;  // the anisotropic half vector
+            ops += 12;  // the anisotropic half vector
         }
     }
-    if (nonZero(layer.enhancement)) {
-        ops += 12;  // tanh(κ χ)
-    }
-    std::size_t stops = 1;
-    if (const auto* ramp = std::get_if<Ramp>(&layer.ramp)) {
-        stops = ramp->stops.size();
-    } else {
-        const auto& keyed = std::get<RampCurve>(layer.ramp);
-        stops = keyed.keys.front().ramp.stops.size() * 2;
-        ops += 10 * static_cast<int>(keyed.keys.size());
-    }
-    ops += 10 * static_cast<int>(stops);
-    for (const LayerParamInfo& p : kLayerParams) {
-        if (const Curve* c = (layer.*p.member).curve()) {
-            ops += 12 + 6 * static_cast<int>(c->keys.size());
-            if (p.id == LayerParamId::Cutoff || p.id == LayerParamId::Falloff) {
-                ops += 25;  // γ and sin(c/2) again
-            }
-        }
-    }
-    if (smooth) {
-        ops += 30;  // the footprints of u and p (fine derivatives)
+    const bool driven = std::holds_alternative<RampCurve>(layer.ramp) ||
+                        std::any_of(kLayerParams.begin(), kLayerParams.end(),
+                                    [&](const LayerParamInfo& p) { return !(layer.*p.member).isConstant(); });
+    if (driven) {
+        ops += smooth ? 200 : 183;  // layerAtPixel: the curves' search, γ and sin(c/2) per pixel
     }
     return ops;
 }
@@ -251,7 +241,8 @@ std::string usageComment(const Style& style, const GlslExportOptions& options, c
     if (!any) {
         c += " position and normal only (no time, κ or tangents in this style).";
     }
-    c += "\n//\n// Cost, ALU operations per layer (estimated from the SPIR-V of this code):\n";
+    c += "\n//\n// Cost, ALU operations per layer (SPIR-V instructions of its unrolled code, glslang -Os;\n";
+    c += "// loops over ramp stops and curve keys run once per stop or key):\n";
     for (std::size_t i = 0; i < style.layers.size(); ++i) {
         const Layer& layer = style.layers[i];
         if (!layer.enabled) {
@@ -279,7 +270,7 @@ std::string usageComment(const Style& style, const GlslExportOptions& options, c
         }
         c += "\n";
     }
-    c += "//   plus ~40 per fragment (the surface frame, the sRGB decoding).\n";
+    c += "//   plus ~30 per fragment (the surface frame, the sRGB decoding).\n";
     for (const std::string& w : out.warnings) {
         c += "// WARNING " + w + "\n";
     }

@@ -5,13 +5,18 @@
 // need host inputs say so.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "primshade/core/frame.hpp"
 #include "primshade/core/presets.hpp"
@@ -72,6 +77,79 @@ TEST(GlslExport, EveryPresetValidatesWithGlslangInBothDialectsAndVariants) {
         }
     }
     EXPECT_GE(checked, 15 * 8);
+}
+
+// The SPIR-V instructions glslang makes of `exported` that the usage comment counts
+// (arithmetic, logic, GLSL.std.450 calls, branches; not loads, constants, composites).
+int spirvOps(const std::string& exported, const std::string& name) {
+    const std::filesystem::path dir = testing::TempDir();
+    const std::filesystem::path frag = dir / (name + ".frag"), spv = dir / (name + ".spv"), dis = dir / (name + ".txt");
+    std::ofstream(frag) << "#version 450 core\n"
+                        << exported
+                        << "layout(location = 0) in vec3 vP;\nlayout(location = 1) in vec3 vN;\n"
+                           "layout(location = 2) in vec3 vT;\nlayout(location = 3) in float vK;\n"
+                           "layout(location = 4) in float vTime;\nlayout(location = 0) out vec4 outColor;\n"
+                           "void main() { outColor = primshade_shade(vP, vN, vT, vK, vTime); }\n";
+    const std::string command = std::string(PRIMSHADE_GLSLANG_VALIDATOR) + " -G -Os -H -o " + spv.string() + " " +
+                                frag.string() + " > " + dis.string() + " 2>&1";
+    EXPECT_EQ(std::system(command.c_str()), 0) << name;
+    std::ifstream in(dis);
+    int ops = 0;
+    // glslang's -H lines: "  id: type(name) Op args" (or "id: Op args" for types).
+    const char* skipped[] = {"Load",       "AccessChain",      "Variable",           "Constant",      "Type", "Label",
+                             "Function",   "CompositeExtract", "CompositeConstruct", "VectorShuffle", "Phi",  "Undef",
+                             "CopyObject", "String",           "ExtInstImport"};
+    for (std::string line; std::getline(in, line);) {
+        std::istringstream words(line);
+        std::string id, first, second;
+        words >> id >> first >> second;
+        if (id.empty() || id.back() != ':' || id.find_first_not_of("0123456789:") != std::string::npos) {
+            continue;
+        }
+        const std::string& op = first.find('(') != std::string::npos ? second : first;
+        ops += std::none_of(std::begin(skipped), std::end(skipped), [&](const char* k) { return op.rfind(k, 0) == 0; })
+                   ? 1
+                   : 0;
+    }
+    return ops;
+}
+
+// The usage comment's "layers[0]...: ~N".
+int commentOps(const std::string& exported) {
+    const auto at = exported.find("//   layers[0]");
+    const auto tilde = exported.find('~', at);
+    return std::atoi(exported.c_str() + tilde + 1);
+}
+
+TEST(GlslExport, UsageCommentCountsTheOpsGlslangMakes) {
+    const std::string light = R"("light": {"direction": [0.4, 0.6, 0.7], "space": "view"})";
+    const std::vector<std::pair<std::string, std::string>> kinds{
+        {"diffuse", "{" + light + R"(, "cutoff": 90, "falloff": 60})"},
+        {"hard", "{" + light + R"(, "cutoff": 90, "falloff": 90})"},
+        {"highlight", "{" + light + R"(, "specularity": 1, "cutoff": 20, "falloff": 10})"},
+        {"anisotropic", "{" + light + R"(, "specularity": 1, "anisotropy": 0.6, "cutoff": 20, "falloff": 10})"},
+        {"facing", "{" + light + R"(, "cutoff": {"driver": "facing", "keys": [[0, 40], [1, 120]]}, "falloff": 60})"},
+    };
+    for (const auto& [kind, layer] : kinds) {
+        for (const bool smooth : {true, false}) {
+            GlslExportOptions o;
+            o.smooth = smooth;
+            const auto style = [&](int n) {
+                std::string layers = layer;
+                for (int i = 1; i < n; ++i) {
+                    layers += ", " + layer;
+                }
+                return parseStyle(R"({"primshade_style": 1, "layers": [)" + layers + "]}", kind);
+            };
+            const std::string one = gl::exportGlsl(style(1), o).glsl;
+            const std::string two = gl::exportGlsl(style(2), o).glsl;
+            const std::string tag = kind + (smooth ? "" : "_nosmooth");
+            const int measured = spirvOps(two, tag + "_2") - spirvOps(one, tag + "_1");
+            const int estimated = commentOps(two);
+            std::printf("%s: %d SPIR-V ops per layer, the comment says %d\n", tag.c_str(), measured, estimated);
+            EXPECT_NEAR(estimated, measured, 0.15 * measured) << tag;
+        }
+    }
 }
 
 TEST(GlslExport, OrthographicHostDefineValidates) {
