@@ -38,3 +38,8 @@ add_test(NAME web.frame_time
   COMMAND ${_compare} --out ${CMAKE_CURRENT_BINARY_DIR}/frame_time
           --model ${_models}/2CylinderEngine-glTF-Binary/2CylinderEngine.glb --frame-time default)
 set_tests_properties(web.frame_time PROPERTIES LABELS web TIMEOUT 900 PASS_REGULAR_EXPRESSION "frame time at 1280x720")
+# MatCap: three.js's MeshMatcapMaterial with `primshade bake matcap` of a view-space-light
+# style on a sphere against `primshade render` of that sphere (orthographic; compare.mjs --matcap).
+add_test(NAME web.matcap_matches_render COMMAND ${_compare} --out ${CMAKE_CURRENT_BINARY_DIR}/matcap
+  --matcap plastic --size 320x320)
+set_tests_properties(web.matcap_matches_render PROPERTIES LABELS web TIMEOUT 900 FAIL_REGULAR_EXPRESSION "FAIL ")
