@@ -817,6 +817,9 @@ private:
         if (const json* v = optionalMember(value, "name")) {
             readName(*v, memberPath(path, "name"), layer.name);
         }
+        if (const json* v = optionalMember(value, "description")) {
+            readName(*v, memberPath(path, "description"), layer.description, "description");
+        }
         if (const json* v = optionalMember(value, "enabled")) {
             layer.enabled = readBool(*v, memberPath(path, "enabled")).value_or(true);
         }

@@ -21,12 +21,12 @@ constexpr std::array<std::string_view, 10> kStyleKeys{"primshade_style", "name",
 // top level's) and materials (no nesting); primshade_style is optional there.
 constexpr std::array<std::string_view, 7> kMaterialStyleKeys{"primshade_style", "name",        "description", "base",
                                                              "curvature",       "depth_range", "layers"};
-// A layer's: name, enabled, blend, opacity (kLayerParams' rows that are no SPEC §2
+// A layer's: name, description, enabled, blend, opacity (kLayerParams' rows that are no SPEC §2
 // primitive), light, the SPEC §2 parameters, ramp.
-constexpr std::array<std::string_view, 5 + kLayerParamCount> kLayerKeys = [] {
-    std::array<std::string_view, 5 + kLayerParamCount> keys{};
+constexpr std::array<std::string_view, 6 + kLayerParamCount> kLayerKeys = [] {
+    std::array<std::string_view, 6 + kLayerParamCount> keys{};
     std::size_t n = 0;
-    for (const char* key : {"name", "enabled", "blend"}) {
+    for (const char* key : {"name", "description", "enabled", "blend"}) {
         keys[n++] = key;
     }
     for (const LayerParamInfo& p : kLayerParams) {
