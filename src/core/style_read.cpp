@@ -52,7 +52,6 @@ struct StyleSource {
     std::vector<std::string> materialsOrder;  // the keys of "materials" in file order
     bool referenced = false;                  // a material's style file: no "materials" of its own
 };
-
 Style parseStyleFrom(std::string_view text, const std::string& sourceName, const std::filesystem::path& folder,
                      bool referenced);
 
@@ -176,22 +175,21 @@ private:
         }
     }
 
-    // A material's style file, relative to this style's folder.
     bool readMaterialFile(const std::string& file, const std::string& path, MaterialStyle& entry) {
         if (file.empty()) {
             error(path, "an empty file name (give a style file path relative to this style, or a style object)");
             return false;
         }
         if (file.size() > limits::kMaxNameLength) {
-            error(path, "the file name is " + std::to_string(file.size()) + " bytes long, more than the limit of " +
+            error(path, "the file name is " + std::to_string(file.size()) + " bytes, over " +
                             std::to_string(limits::kMaxNameLength));
             return false;
         }
-        entry.path = file;
+        entry.path = file;  // relative to the folder of this style
         const std::filesystem::path full = source_.folder / std::filesystem::path(file);
         try {
-            const std::string bytes = readFileLimited(full, limits::kMaxStyleFileBytes);
-            entry.style = parseStyleFrom(bytes, full.string(), full.parent_path(), true);
+            entry.style = parseStyleFrom(readFileLimited(full, limits::kMaxStyleFileBytes), full.string(),
+                                         full.parent_path(), true);
         } catch (const StyleError& e) {  // what(): "FILE: first; second; ..."
             error(path, "in " + jsonQuoted(file) + ": " + std::string(e.what()).substr(e.file().size() + 2));
             return false;
