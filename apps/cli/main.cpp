@@ -266,6 +266,19 @@ int main(int argc, char** argv) {
     plotCmd->add_option("--time", plotArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
     plotCmd->add_flag("-q,--quiet", plotArgs.quiet, "Print nothing on success");
 
+    primshade::cli::FitArgs fitArgs;
+    CLI::App* fitCmd = app.add_subcommand(
+        "fit", "Fit a MatCap (a lit-sphere PNG or EXR) with a few shading primitives: a style to relight and edit");
+    fitCmd->add_option("matcap", fitArgs.matcap, "The MatCap: a square .png or .exr, the sphere inscribed")->required();
+    fitCmd->add_option("-o,--output", fitArgs.output, "The fitted style (.json)")->required();
+    fitCmd->add_option("--layers", fitArgs.layers, "At most N layers (fewer where more do not help), 1-8")
+        ->default_val(6);
+    fitCmd->add_option("--size", fitArgs.size, "Working resolution S (the MatCap is resampled to SxS), 32-1024")
+        ->default_val(256);
+    fitCmd->add_option("--preview", fitArgs.preview,
+                       "Also write a PNG: the MatCap, the fit, the difference, the fit relit by ±30° about X and Y");
+    fitCmd->add_flag("-q,--quiet", fitArgs.quiet, "No progress bar, print nothing on success");
+
     primshade::cli::ExportGlslArgs exportGlslArgs;
     CLI::App* exportCmd = app.add_subcommand(
         "export", "Export for other programs: glsl (a look as shader code), gltf (a scene with κ and tangents)");
@@ -307,7 +320,7 @@ int main(int argc, char** argv) {
     primshade::cli::BakeXtoonArgs bakeXtoonArgs;
     std::string bakeXtoonSize;
     CLI::App* bakeCmd =
-        app.add_subcommand("bake", "Bake a look into a texture for single-texture engines (bake xtoon)");
+        app.add_subcommand("bake", "Bake a look into a texture for single-texture engines (bake matcap, bake xtoon)");
     bakeCmd->allow_extras();  // an unknown bake is named below
     CLI::App* bakeXtoonCmd =
         bakeCmd->add_subcommand("xtoon", "An X-Toon 2D lookup texture: the style by n.l across and depth or facing up");
@@ -321,6 +334,16 @@ int main(int argc, char** argv) {
     bakeXtoonCmd->add_option("--size", bakeXtoonSize, "Size WxH, at most 4096x4096")->default_val("256x128");
     bakeXtoonCmd->add_option("--time", bakeXtoonArgs.time, "Time in seconds for time-driven curves")->default_val(0.0);
     bakeXtoonCmd->add_flag("-q,--quiet", bakeXtoonArgs.quiet, "Print nothing on success (warnings still)");
+    primshade::cli::BakeMatcapArgs bakeMatcapArgs;
+    CLI::App* bakeMatcapCmd = bakeCmd->add_subcommand(
+        "matcap", "The style on a view-space unit sphere: a MatCap (lit-sphere texture), orthographic, v = +Z");
+    bakeMatcapCmd->add_option("style", bakeMatcapArgs.style, "Style file (.json) or builtin:<preset>")->required();
+    bakeMatcapCmd->add_option("-o,--output", bakeMatcapArgs.output, "The MatCap: .png (sRGB 8-bit) or .exr (linear)")
+        ->required();
+    bakeMatcapCmd->add_option("--size", bakeMatcapArgs.size, "Side N of the square texture")->default_val(256);
+    bakeMatcapCmd->add_option("--time", bakeMatcapArgs.time, "Time in seconds for time-driven curves")
+        ->default_val(0.0);
+    bakeMatcapCmd->add_flag("-q,--quiet", bakeMatcapArgs.quiet, "Print nothing on success");
 
     primshade::cli::SubmitSlurmArgs slurmArgs;
     std::vector<std::string> slurmCommand;
@@ -407,6 +430,12 @@ int main(int argc, char** argv) {
         if (*presetsCmd) {
             return primshade::cli::runPresets(presetsArgs);
         }
+        if (*fitCmd) {
+            return primshade::cli::runFit(fitArgs);
+        }
+        if (*bakeMatcapCmd) {
+            return primshade::cli::runBakeMatcap(bakeMatcapArgs);
+        }
         if (*exportGlslCmd) {
             return primshade::cli::runExportGlsl(exportGlslArgs);
         }
@@ -420,8 +449,8 @@ int main(int argc, char** argv) {
         }
         if (*bakeCmd) {
             const std::vector<std::string> rest = bakeCmd->remaining();
-            throw cli::UsageError(rest.empty() ? "bake: which texture? (bake xtoon)"
-                                               : "bake " + rest.front() + ": unknown bake (bake xtoon)");
+            throw cli::UsageError(rest.empty() ? "bake: which texture? (bake matcap, bake xtoon)"
+                                               : "bake " + rest.front() + ": unknown bake (bake matcap, bake xtoon)");
         }
         if (*exportCmd) {
             const std::vector<std::string> rest = exportCmd->remaining();
