@@ -6,7 +6,6 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <ctime>
 #include <memory>
@@ -14,6 +13,7 @@
 
 #include "bench/bench_common.hpp"
 #include "primshade/core/frame.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/core/style_io.hpp"
 #include "primshade/gl/context.hpp"
 #include "primshade/gl/renderer.hpp"
@@ -163,9 +163,9 @@ void glCompile(benchmark::State& state, gl::ShadingProgram kind) {
         compileMs = r.lastTimings().compileMs;
         r.setGBuffer(g);
         r.setShadingProgram(kind);
-        const auto t0 = std::chrono::steady_clock::now();
+        const auto t0 = SteadyClock::now();
         r.renderShading(frame, true, true);
-        firstPassMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        firstPassMs = msSince(t0);
         shadeCompileMs = r.lastTimings().shadeCompileMs;
     }
     state.counters["compile_ms"] = compileMs;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "apps/cli/args.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/core/style.hpp"
 #include "primshade/image/format.hpp"
 #include "primshade/render/validate.hpp"
@@ -45,13 +46,11 @@ UsageError usageError(const render::SettingError& e);
 class StageClock {
 public:
     void mark(const char* stage) {
-        const auto now = std::chrono::steady_clock::now();
+        const auto now = SteadyClock::now();
         stages_.emplace_back(stage, std::chrono::duration<double, std::milli>(now - last_).count());
         last_ = now;
     }
-    double totalMs() const {
-        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
-    }
+    double totalMs() const { return msSince(start_); }
     std::string report() const {
         std::string s;
         char buf[64];
@@ -63,8 +62,8 @@ public:
     }
 
 private:
-    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-    std::chrono::steady_clock::time_point last_ = start_;
+    SteadyClock::time_point start_ = SteadyClock::now();
+    SteadyClock::time_point last_ = start_;
     std::vector<std::pair<const char*, double>> stages_;
 };
 

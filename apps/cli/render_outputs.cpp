@@ -1,22 +1,14 @@
 #include "apps/cli/render_outputs.hpp"
 
-#include <chrono>
 #include <iostream>
 
 #include "primshade/core/error.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/cpu/shade.hpp"
 
 namespace primshade::cli {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-double msSince(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
 
 void encodeFor(image::ImageFormat format, const image::ImageF& color, const FrameUniforms& frame, image::ImageF& out) {
     if (image::storesDisplayValues(format)) {
@@ -82,7 +74,7 @@ void FrameFiles::open(const FrameUniforms& frame) {
 }
 
 void FrameFiles::band(const render::RenderBand& b) {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = SteadyClock::now();
     try {
         const FrameUniforms& frame = *b.frame;
         if (!image_) {
@@ -133,7 +125,7 @@ void FrameFiles::band(const render::RenderBand& b) {
 }
 
 void FrameFiles::commit() {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = SteadyClock::now();
     try {
         if (!image_) {
             throw Error(spec_.output.string() + ": no rows were rendered");

@@ -29,6 +29,7 @@
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/core/text.hpp"
 #include "primshade/cpu/shade.hpp"
 #include "primshade/image/format.hpp"
@@ -400,7 +401,7 @@ int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, c
             next.encodeMs = writerThread.submit([&writer, result] {
                 const auto t = std::chrono::steady_clock::now();
                 writer->addFrame(cpu::encodeDisplay(result->image, result->frame));
-                return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+                return msSince(t);
             });
         } else {
             const fs::path path = pattern->name(frame);
@@ -410,7 +411,7 @@ int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, c
             next.encodeMs = writerThread.submit([spec = std::move(spec), result] {
                 const auto t = std::chrono::steady_clock::now();
                 writeFrame(spec, *result);
-                return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+                return msSince(t);
             });
         }
         inFlight = std::move(next);
@@ -419,7 +420,7 @@ int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, c
     if (writer && written > 0) {
         writer->finish();  // also when interrupted: the frames so far, playable
     }
-    const double totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double totalMs = msSince(start);
     if (gStopSignal != 0) {
         progress.interrupted();
         std::cerr << "primshade: interrupted after " << written << " of "

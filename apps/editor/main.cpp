@@ -20,6 +20,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
 #include "primshade/core/memory.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/core/style_io.hpp"
 #include "primshade/editor/document.hpp"
 #include "primshade/editor_ui/editor_ui.hpp"
@@ -269,7 +270,7 @@ int run(const Args& args) {
                     doc.beginInteraction("benchmark");  // one slider drag: previews, one undo step
                 }
                 for (int i = 0; i < args.benchmarkFrames; ++i) {
-                    const auto t0 = std::chrono::steady_clock::now();
+                    const auto t0 = SteadyClock::now();
                     if (orbit) {
                         ui.orbitBy(2.0);
                     } else if (args.benchmark == "play") {
@@ -283,7 +284,7 @@ int run(const Args& args) {
                     frame();
                     glfwSwapBuffers(window);
                     glfwPollEvents();
-                    sum += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+                    sum += msSince(t0);
                 }
                 doc.commit();
                 const render::ViewFrameInfo& last = ui.lastViewFrame();
@@ -326,7 +327,7 @@ int run(const Args& args) {
             } else {
                 // The title changes once the first frames are on screen (the GUI test waits for it).
                 std::string title = "primshade editor";
-                auto lastTick = std::chrono::steady_clock::now();
+                auto lastTick = SteadyClock::now();
                 while (!ui.shouldQuit()) {
                     frame();
                     glfwSwapBuffers(window);
@@ -339,7 +340,7 @@ int run(const Args& args) {
                     } else if (ui.playing()) {
                         // Playing: woken for the timeline's next frame (or an input before it).
                         glfwWaitEventsTimeout(std::max(ui.secondsToNextFrame(), 0.001));
-                        const auto now = std::chrono::steady_clock::now();
+                        const auto now = SteadyClock::now();
                         if (now - lastTick > std::chrono::seconds(1)) {
                             ui.tick();
                             lastTick = now;

@@ -10,7 +10,6 @@
 // Threads: shade and render release the GIL. A GBuffer is read-locked while it is shaded
 // and write-locked while it is changed; a Renderer is used by one thread at a time.
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -34,6 +33,7 @@
 #include "primshade/core/layer_schema.hpp"
 #include "primshade/core/limits.hpp"
 #include "primshade/core/presets.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/core/style_io.hpp"
 #include "primshade/cpu/analytic_gbuffer.hpp"
 #include "primshade/cpu/shade.hpp"
@@ -322,12 +322,6 @@ image::ImageF encode(cpu::ShadedImage& shaded, const FrameUniforms& frame, Encod
 
 // What shade and render hand to Python: the image, whether the background is transparent,
 // u and I per enabled layer and their indices in Style::layers.
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
 // `color` is the encoded image (encode, run without the GIL); the AOVs move out of `shaded`.
 py::dict shadedResult(image::ImageF&& color, cpu::ShadedImage&& shaded, const FrameUniforms& frame) {
     py::dict out;
@@ -366,20 +360,20 @@ py::dict shadeGBuffer(const GBufferPtr& gbuffer, const std::string& styleJson, d
     double frameMs = 0, shadeMs = 0, encodeMs = 0;
     {
         py::gil_scoped_release release;
-        auto t = Clock::now();
+        auto t = SteadyClock::now();
         const Style style = parseStyle(styleJson);
         const std::shared_lock lock(gbuffer->mutex);
         frame = resolveFrame(style, cpu::frameContextFor(gbuffer->g, time));
         cpu::checkShadeable(gbuffer->g, frame);
         frameMs = msSince(t);
-        t = Clock::now();
+        t = SteadyClock::now();
         cpu::ShadeOptions options;
         options.aovs = aovs;
         options.threads = threads;
         options.smooth = smooth;
         shaded = reference ? cpu::shadeReference(gbuffer->g, frame, options) : cpu::shade(gbuffer->g, frame, options);
         shadeMs = msSince(t);
-        t = Clock::now();
+        t = SteadyClock::now();
         color = encode(shaded, frame, encoding);
         encodeMs = msSince(t);
     }

@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
-#include <chrono>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "prelude.hpp"
 #include "primshade/core/error.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "shader_sources.hpp"
 
 namespace primshade::gl::detail {
@@ -104,7 +104,7 @@ void ensurePrograms(ProgramCache& cache) {
     if (cache.compiled) {
         return;
     }
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = SteadyClock::now();
     const GLuint gbuffer = linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl");
     GLuint curvature = 0;
     try {
@@ -118,7 +118,7 @@ void ensurePrograms(ProgramCache& cache) {
     cache.gbuffer = gbuffer;
     cache.screenCurvature = curvature;
     cache.uniformBlocksFit = maxBlock >= 65536;
-    cache.compileMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    cache.compileMs = msSince(start);
     cache.compiled = true;
 }
 
@@ -198,10 +198,10 @@ std::string specializedDefines(const FrameUniforms& frame, bool smooth) {
 
 GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniforms& frame, bool smooth,
                     double* compileMs) {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = SteadyClock::now();
     const auto addTime = [&] {
         if (compileMs) {
-            *compileMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+            *compileMs += msSince(start);
         }
     };
     if (kind != ShadingProgram::Specialized) {

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -16,18 +15,13 @@
 
 #include "packing.hpp"
 #include "primshade/core/error.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/gl/context.hpp"
 #include "programs.hpp"
 
 namespace primshade::gl {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // A Mat4d's 16 numbers in row-major order: GL's column-major storage (math.hpp).
 std::array<float, 16> glMatrix(const Mat4d& m) {
@@ -474,7 +468,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     m.hasGBuffer = false;
     m.ensureTargets(width, rows.count, rows.capacity);
     m.frameHeight = height;
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
 
     const Mat4d objectToView = multiply(objectToWorld, camera.worldToCamera);
     // The normal matrix. Row-vector linear part L (p' = p L) is the column-vector matrix
@@ -591,7 +585,7 @@ void Renderer::readBackGBuffer(image::GBuffer& into) {
         throw Error("readBackGBuffer: no G-buffer was rendered or set");
     }
     m.context.makeCurrent();
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
     const int W = m.width, H = m.height;
     std::vector<float>& t0 = m.readBuffers[0];
     std::vector<float>& t1 = m.readBuffers[1];
@@ -718,7 +712,7 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
         throw Error("shade: no G-buffer was rendered or set");
     }
     m.context.makeCurrent();
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
     const bool screen = static_cast<CurvatureSource>(frame.curvatureSource) == CurvatureSource::Screen;
     if (screen && !m.screenReady) {
         m.computeScreenCurvature();
@@ -790,7 +784,7 @@ void Renderer::readShading(image::ImageF& into) {
     image::ImageF& out = into;
     Impl& m = *impl_;
     m.context.makeCurrent();
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
     readTexture(m.shadeTarget, m.width, m.height, m.readBuffers[0]);
     const std::vector<float>& data = m.readBuffers[0];
     out.width = m.width, out.height = m.height, out.channels = 4;

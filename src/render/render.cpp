@@ -2,7 +2,6 @@
 #include "primshade/render/render.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include <tbb/parallel_for.h>
@@ -11,16 +10,13 @@
 #include "primshade/core/assert.hpp"
 #include "primshade/core/color.hpp"
 #include "primshade/core/error.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/gl/context.hpp"
 #include "primshade/gl/renderer.hpp"
 
 namespace primshade::render {
 
 namespace {
-
-double msSince(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
 
 // The orbit sphere in world space: the up-axis transform, then the pan.
 BoundingSphere worldSphere(const BoundingSphere& objectSphere, const RenderSettings& settings) {
@@ -337,18 +333,18 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
     for (const BandRows& b : bands) {
         const BandRows m = withMargin(b);
         const gl::Renderer::FrameRows rows{k * m.bottom, k * m.count, k * capacity};
-        auto t = std::chrono::steady_clock::now();
+        auto t = SteadyClock::now();
         renderer_->renderGBuffer(camera, objectToWorld, W * k, H * k, rows, curvatureSource, settings.coverageSamples);
         result.timings.gbufferMs += msSince(t);
         image::ImageF& color = k == 1 ? buf.out.color : buf.shaded.color;
         if (useGl) {
-            t = std::chrono::steady_clock::now();
+            t = SteadyClock::now();
             renderer_->renderShading(frame, settings.smooth, true);
             renderer_->readShading(color);
             result.timings.shadeMs += msSince(t);
             result.timings.shadeCompileMs += renderer_->lastTimings().shadeCompileMs;
             if (k == 1 && exactPass) {
-                t = std::chrono::steady_clock::now();
+                t = SteadyClock::now();
                 renderer_->readBackGBuffer(buf.gbuffer);
                 result.timings.readbackMs += msSince(t);
                 if (settings.aovs) {
@@ -356,16 +352,16 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
                 }
             }
         } else {
-            t = std::chrono::steady_clock::now();
+            t = SteadyClock::now();
             renderer_->readBackGBuffer(buf.gbuffer);
             result.timings.readbackMs += msSince(t);
-            t = std::chrono::steady_clock::now();
+            t = SteadyClock::now();
             options.aovs = settings.aovs && k == 1;
             cpu::shade(buf.gbuffer, frame, options, k == 1 ? buf.out : buf.shaded);
             result.timings.shadeMs += msSince(t);
         }
         if (k > 1) {
-            t = std::chrono::steady_clock::now();
+            t = SteadyClock::now();
             resolveSupersampled(buf.shaded.color, k, frame, buf.out.color);
             result.timings.resolveMs += msSince(t);
         }

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <iterator>
@@ -14,16 +13,13 @@
 
 #include "primshade/core/color.hpp"
 #include "primshade/core/error.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/gl/context.hpp"
 #include "primshade/gl/renderer.hpp"
 
 namespace primshade::render {
 
 namespace {
-
-double msSince(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
 
 // The linear values at which the sRGB byte steps up: byte(x) = number of thresholds <= x,
 // the same byte as floor(255 linearToSrgb(x) + 0.5) up to float rounding at the steps.
@@ -163,7 +159,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     key.mesh = meshGeneration_;
     const int W = settings.width * k, H = settings.height * k;
     if (!key_ || !(*key_ == key)) {
-        auto t = std::chrono::steady_clock::now();
+        auto t = SteadyClock::now();
         renderer_->renderGBuffer(camera, objectToWorld, W, H, curvatureSource, settings.coverageSamples);
         info.gbufferMs = msSince(t);
         info.gbufferRendered = true;
@@ -188,7 +184,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     if (!cpuPath) {
         shaded_ = {};
         renderer_->setShadingProgram(software ? gl::ShadingProgram::Specialized : gl::ShadingProgram::Uniform);
-        auto t = std::chrono::steady_clock::now();
+        auto t = SteadyClock::now();
         renderer_->renderShading(frame, settings.smooth, false);
         renderer_->displayShading(static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear,
                                   options.checkerboard);
@@ -200,11 +196,11 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     info.path = cpuGBuffer_ ? "cpu (cached G-buffer)" : "cpu";
     lastGlFrame_ = frame;  // the next frame with a new G-buffer and this frame may use GLSL
     if (!cpuGBuffer_) {
-        auto t = std::chrono::steady_clock::now();
+        auto t = SteadyClock::now();
         cpuGBuffer_ = renderer_->readBackGBuffer();
         info.readbackMs = msSince(t);
     }
-    auto t = std::chrono::steady_clock::now();
+    auto t = SteadyClock::now();
     cpu::ShadeOptions shadeOptions;
     shadeOptions.smooth = settings.smooth;
     shadeOptions.aovs = options.aovs && k == 1;
@@ -215,7 +211,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
         cpu::shade(*cpuGBuffer_, frame, shadeOptions, shaded_);  // into last frame's buffers
     }
     info.shadeMs = msSince(t);
-    t = std::chrono::steady_clock::now();
+    t = SteadyClock::now();
     displayBytes(shaded_.color, frame, options.checkerboard, true, bytes_);
     renderer_->uploadDisplay(bytes_.data(), settings.width, settings.height);
     info.displayMs = msSince(t);
