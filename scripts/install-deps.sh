@@ -29,7 +29,7 @@ tests=(
   pybind11-dev python3-dev python3-numpy python3-pytest
   clang libclang-rt-14-dev clang-tidy clang-format
   xvfb xauth xdotool fonts-dejavu-core
-  imagemagick  # scripts/make-gallery.sh (montage), tests/gui (compare, import)
+  imagemagick  # tools/docs/make-gallery.sh (montage), tests/gui (compare, import)
   blender  # tests/blender: Blender renders the passes headless (docs/blender.md)
   slurm-wlm munge  # tests/farm: a one-node Slurm cluster for `primshade submit slurm` (docs/farm.md)
   chromium  # tests/web: the web viewer in headless Chromium (software WebGL2; docs/web.md)

@@ -92,9 +92,9 @@ done
 
 if [[ ${PRIMSHADE_SKIP_LINT:-0} != 1 ]]; then
     stage "clang-format"
-    ./scripts/check-format.sh
+    ./tools/lint/check-format.sh
     stage "clang-tidy (build/compile_commands.json)"
-    ./scripts/run-clang-tidy.sh
+    ./tools/lint/run-clang-tidy.sh
 fi
 
 if [[ ${PRIMSHADE_SKIP_ASAN:-0} != 1 ]]; then

@@ -20,7 +20,7 @@ SKIP_DIRS = {".git", "node_modules", "__pycache__", ".cache"}
 CODE_EXT = (".cpp", ".hpp", ".h", ".glsl", ".py", ".pyi", ".sh", ".cmake", ".txt", ".json")
 # Top-level folders whose paths documents and comments may name.
 TOP = ("src", "include", "apps", "tests", "docs", "scripts", "python", "styles", "bench",
-       "examples", "integrations", "fuzz", "cmake", ".ci")
+       "examples", "integrations", "fuzz", "cmake", ".ci", "tools")
 
 
 def repo_files():

@@ -203,11 +203,11 @@ TEST_P(KnownAnswer, FitReproducesAndRelightsLikeTheStyle) {
 
 // Seeds 1-3 and 5-6 of the generator. Seed 4 (a band whose cap the silhouette cuts: the fit
 // splits it into a diffuse and a specular piece that reproduce it but relight wrong, p95 14)
-// is one of the known failures docs/fit.md counts over 40 seeds (scripts/fit-known-answers.sh).
+// is one of the known failures docs/fit.md counts over 40 seeds (tools/docs/fit-known-answers.sh).
 INSTANTIATE_TEST_SUITE_P(RandomStyles, KnownAnswer, ::testing::Values(1u, 2u, 3u, 5u, 6u));
 
 // Not run by CTest: the acceptance over many seeds, for docs/fit.md
-// (scripts/fit-known-answers.sh: PRIMSHADE_FIT_SEEDS=N, default 40).
+// (tools/docs/fit-known-answers.sh: PRIMSHADE_FIT_SEEDS=N, default 40).
 TEST(KnownAnswerSurvey, DISABLED_ManySeeds) {
     const char* env = std::getenv("PRIMSHADE_FIT_SEEDS");
     const unsigned seeds = env != nullptr ? static_cast<unsigned>(std::atoi(env)) : 40u;

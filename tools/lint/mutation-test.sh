@@ -5,7 +5,7 @@
 # passed), or invalid (the line is not in the file, or the mutant does not compile).
 # Not in CI: each mutation costs a rebuild of the files that depend on it.
 #
-# Usage: scripts/mutation-test.sh [--list] [ID_REGEX]
+# Usage: tools/lint/mutation-test.sh [--list] [ID_REGEX]
 #   --list      print the mutations and check that each applies, build nothing
 #   ID_REGEX    run only the mutations whose id matches (grep -E), e.g. 'color|png'
 # Environment:
@@ -22,7 +22,7 @@ set -euo pipefail
 # Everything runs from main(), so that bash has read the whole script before it starts
 # (editing the script during a run cannot then change the run).
 main() {
-root=$(cd "$(dirname "$0")/.." && pwd)
+root=$(cd "$(dirname "$0")/../.." && pwd)
 work=${PRIMSHADE_MUTATION_DIR:-/tmp/primshade-mutation}
 jobs=${PRIMSHADE_MUTATION_JOBS:-2}
 timeout=${PRIMSHADE_MUTATION_TIMEOUT:-300}

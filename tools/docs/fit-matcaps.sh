@@ -4,10 +4,10 @@
 # error (ΔE_OK mean and p95) and time; the sheet shows the MatCap, the fit, and the fit
 # relit by +30° about the view's X and Y axes.
 #
-#   scripts/fit-matcaps.sh BUILD_DIR OUT_DIR [MATCAP_DIR]
+#   tools/docs/fit-matcaps.sh BUILD_DIR OUT_DIR [MATCAP_DIR]
 set -euo pipefail
-build=${1:?usage: scripts/fit-matcaps.sh BUILD_DIR OUT_DIR [MATCAP_DIR]}
-out=${2:?usage: scripts/fit-matcaps.sh BUILD_DIR OUT_DIR [MATCAP_DIR]}
+build=${1:?usage: tools/docs/fit-matcaps.sh BUILD_DIR OUT_DIR [MATCAP_DIR]}
+out=${2:?usage: tools/docs/fit-matcaps.sh BUILD_DIR OUT_DIR [MATCAP_DIR]}
 dir=${3:-/usr/share/blender/datafiles/studiolights/matcap}
 primshade="$build/apps/cli/primshade"
 mkdir -p "$out"

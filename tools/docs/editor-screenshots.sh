@@ -4,14 +4,14 @@
 # Needs a build (build/apps/editor/primshade-editor), xvfb-run, xdotool, ImageMagick and
 # Debian's assimp-testmodels (the Collada duck). Look at every image afterwards.
 #
-#   scripts/editor-screenshots.sh [EDITOR]
+#   tools/docs/editor-screenshots.sh [EDITOR]
 #
 # Run it under a virtual screen of the default window's size:
-#   xvfb-run -a -s '-screen 0 1600x1000x24' scripts/editor-screenshots.sh
+#   xvfb-run -a -s '-screen 0 1600x1000x24' tools/docs/editor-screenshots.sh
 # The walkthrough's clicks are at the default layout's coordinates (a 1600x1000 window,
 # the panel 430 pixels wide): a change of the layout moves them.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 root=$(pwd)
 E=${1:-$root/build/apps/editor/primshade-editor}
 D=/usr/share/assimp/models/Collada/duck.dae

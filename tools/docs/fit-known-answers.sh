@@ -4,9 +4,9 @@
 # view's X and Y axes. Prints a Markdown table: seed, true layers, fitted layers,
 # reproduction ΔE_OK mean, worst relit p95, pass (mean <= 1 and p95 <= 3).
 #
-#   scripts/fit-known-answers.sh BUILD_DIR [SEEDS]
+#   tools/docs/fit-known-answers.sh BUILD_DIR [SEEDS]
 set -euo pipefail
-build=${1:?usage: scripts/fit-known-answers.sh BUILD_DIR [SEEDS]}
+build=${1:?usage: tools/docs/fit-known-answers.sh BUILD_DIR [SEEDS]}
 echo "| seed | true layers | fitted layers | reproduction mean | worst relit p95 | |"
 echo "|---|---|---|---|---|---|"
 PRIMSHADE_FIT_SEEDS=${2:-40} "$build/tests/fit/fit_tests" --gtest_also_run_disabled_tests \

@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
 # clang-tidy (.clang-tidy) over every project source in a compile database, zero findings.
 #
-#   scripts/run-clang-tidy.sh [REGEX...]     default: every project file in the database
+#   tools/lint/run-clang-tidy.sh [REGEX...]     default: every project file in the database
 #
 # Environment:
 #   PRIMSHADE_TIDY_BUILD  build folder holding compile_commands.json (default build, the
 #                         Release build scripts/build.sh makes)
 #   PRIMSHADE_TIDY_JOBS   parallel clang-tidy processes (default: nproc)
-#   PRIMSHADE_TIDY_CACHE  0: analyse every file, ignoring scripts/tidy-cache.txt (default 1)
-#   PRIMSHADE_TIDY_UPDATE_CACHE  1: a run that passes updates scripts/tidy-cache.txt
+#   PRIMSHADE_TIDY_CACHE  0: analyse every file, ignoring tools/lint/tidy-cache.txt (default 1)
+#   PRIMSHADE_TIDY_UPDATE_CACHE  1: a run that passes updates tools/lint/tidy-cache.txt
 #
 # Exit 1 on any finding.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 root=$(pwd)
 build=${PRIMSHADE_TIDY_BUILD:-build}
 jobs=${PRIMSHADE_TIDY_JOBS:-$(nproc 2>/dev/null || echo 2)}
@@ -60,13 +60,13 @@ start=$(date +%s)
 status=0
 log="$build/clang-tidy.log"
 
-# The cache of clean files (scripts/tidy-cache.txt, "KEY FILE" lines): a strict file whose
-# key (scripts/tidy-cache.py: its preprocessed translation unit, compile command,
+# The cache of clean files (tools/lint/tidy-cache.txt, "KEY FILE" lines): a strict file whose
+# key (tools/lint/tidy-cache.py: its preprocessed translation unit, compile command,
 # .clang-tidy files and clang-tidy's version) is listed was analysed with zero findings on
 # exactly this input, and is not analysed again. A run that passes writes the cache with
 # its files' keys to $build/tidy-cache.txt (and, with PRIMSHADE_TIDY_UPDATE_CACHE=1, to
-# scripts/tidy-cache.txt). PRIMSHADE_TIDY_CACHE=0 analyses everything.
-cache=scripts/tidy-cache.txt
+# tools/lint/tidy-cache.txt). PRIMSHADE_TIDY_CACHE=0 analyses everything.
+cache=tools/lint/tidy-cache.txt
 declare -A cached=() keyOf=()
 checked=("${strict[@]}")
 hits=0
@@ -78,7 +78,7 @@ if [[ ${PRIMSHADE_TIDY_CACHE:-1} == 1 ]] && ((${#strict[@]})); then
     fi
     while read -r k f; do
         keyOf["$f"]=$k
-    done < <(python3 scripts/tidy-cache.py keys "$db" "$root" "${strict[@]}")
+    done < <(python3 tools/lint/tidy-cache.py keys "$db" "$root" "${strict[@]}")
     checked=()
     for f in "${strict[@]}"; do
         k=${keyOf["$f"]:-}
@@ -101,7 +101,7 @@ fi
 if ((status == 0 && ${#keyOf[@]})); then
     # This run's strict files with their keys, and the cache's other entries as they were.
     {
-        echo "# clang-tidy cache (scripts/run-clang-tidy.sh): files analysed with zero findings, by input key"
+        echo "# clang-tidy cache (tools/lint/run-clang-tidy.sh): files analysed with zero findings, by input key"
         {
             for entry in "${!cached[@]}"; do
                 [[ -z ${keyOf["${entry#* }"]:-} ]] && echo "$entry"

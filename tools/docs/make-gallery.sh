@@ -3,12 +3,12 @@
 # models, its profile plot, frame strips of the dynamic ones, the contact sheet the
 # README opens with) and docs/images/model/ (the parameter pictures of docs/MODEL.md).
 #
-#   scripts/make-gallery.sh [BUILD_DIR]      (default: build; needs BUILD_DIR/apps/cli/primshade)
+#   tools/docs/make-gallery.sh [BUILD_DIR]      (default: build; needs BUILD_DIR/apps/cli/primshade)
 #
 # Needs ImageMagick (montage, convert) and the Debian package assimp-testmodels.
 set -euo pipefail
 
-root=$(cd "$(dirname "$0")/.." && pwd)
+root=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "${1:-$root/build}" && pwd)
 P="$build/apps/cli/primshade"
 M=/usr/share/assimp/models
@@ -141,7 +141,7 @@ echo "make-gallery: model pictures"
   echo "\`--samples 4\`, with the intensity profile of each layer (\`primshade plot\`: the curve"
   echo "I(u) over u in [0°, 180°] on the colours of the layer's ramp, f in blue, c in red, the"
   echo "part beyond c washed out because the layer adds nothing there). Dynamic presets also show"
-  echo "a strip of frames. Regenerate everything with \`scripts/make-gallery.sh\` after a build."
+  echo "a strip of frames. Regenerate everything with \`tools/docs/make-gallery.sh\` after a build."
   echo
   echo "![Contact sheet](images/gallery/contact.png)"
   echo

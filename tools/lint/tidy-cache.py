@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Keys of clang-tidy's inputs, for scripts/run-clang-tidy.sh's cache of clean files.
+"""Keys of clang-tidy's inputs, for tools/lint/run-clang-tidy.sh's cache of clean files.
 
     tidy-cache.py keys DB ROOT FILE...   prints "KEY FILE" for every FILE it could key
 

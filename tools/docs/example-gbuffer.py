@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # Writes a G-buffer folder (docs/GBUFFER.md) of an orthographic unit sphere with numpy:
-#   scripts/example-gbuffer.py OUT_DIR && primshade shade OUT_DIR -s builtin:comic -o sphere.png
+#   tools/docs/example-gbuffer.py OUT_DIR && primshade shade OUT_DIR -s builtin:comic -o sphere.png
 import numpy as np, sys, os
 def write_pfm(path, img):
     img = np.asarray(img, dtype='<f4')
