@@ -10,7 +10,6 @@
 // Threads: shade and render release the GIL. A GBuffer is read-locked while it is shaded
 // and write-locked while it is changed; a Renderer is used by one thread at a time.
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -34,6 +33,7 @@
 #include "primshade/core/layer_schema.hpp"
 #include "primshade/core/limits.hpp"
 #include "primshade/core/presets.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/core/style_io.hpp"
 #include "primshade/cpu/analytic_gbuffer.hpp"
 #include "primshade/cpu/shade.hpp"
@@ -353,12 +353,6 @@ image::ImageF encode(cpu::ShadedImage& shaded, const FrameUniforms& frame, Encod
 
 // What shade and render hand to Python: the image, whether the background is transparent,
 // u and I per enabled layer and their indices in Style::layers.
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
 // `color` is the encoded image (encode, run without the GIL); the AOVs move out of `shaded`.
 py::dict shadedResult(image::ImageF&& color, cpu::ShadedImage&& shaded, const FrameUniforms& frame) {
     py::dict out;
@@ -397,7 +391,7 @@ py::dict shadeGBuffer(const GBufferPtr& gbuffer, const std::string& styleJson, d
     double frameMs = 0, shadeMs = 0, encodeMs = 0;
     {
         py::gil_scoped_release release;
-        auto t = Clock::now();
+        auto t = SteadyClock::now();
         const Style style = parseStyleOf(styleJson, styleSource);
         const std::shared_lock lock(gbuffer->mutex);
         // SPEC §4c: each material's style, by the G-buffer's material names.
@@ -407,14 +401,14 @@ py::dict shadeGBuffer(const GBufferPtr& gbuffer, const std::string& styleJson, d
             cpu::checkShadeable(gbuffer->g, f);
         }
         frameMs = msSince(t);
-        t = Clock::now();
+        t = SteadyClock::now();
         cpu::ShadeOptions options;
         options.aovs = aovs;
         options.threads = threads;
         options.smooth = smooth;
         shaded = reference ? cpu::shadeReference(gbuffer->g, frames, options) : cpu::shade(gbuffer->g, frames, options);
         shadeMs = msSince(t);
-        t = Clock::now();
+        t = SteadyClock::now();
         color = encode(shaded, frame, encoding);
         encodeMs = msSince(t);
     }

@@ -23,7 +23,7 @@
 #include "src/image/detail.hpp"
 #include "src/image/exr_header_check.hpp"
 
-namespace primshade {
+namespace primshade::image {
 
 namespace fs = std::filesystem;
 
@@ -145,4 +145,4 @@ LoadedImage readImage(const fs::path& path) {
     throw Error(path.string() + ": cannot read images of this kind; use .png or .exr");
 }
 
-}  // namespace primshade
+}  // namespace primshade::image
