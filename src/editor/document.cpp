@@ -405,6 +405,22 @@ void Document::setLayerEnabled(int index, bool enabled) {
          [&](Style& s) { s.layers[static_cast<std::size_t>(index)].enabled = enabled; });
 }
 
+void Document::setMovesWithView(int index, bool withView) {
+    if (index < 0 || index >= static_cast<int>(style_.layers.size())) {
+        return;
+    }
+    edit(withView ? "layer moves with the view" : "layer moves with the light",
+         [&](Style& s) { s.layers[static_cast<std::size_t>(index)].specularity = Param{withView ? 1.0 : 0.0}; });
+}
+
+bool Document::movesWithView(int index) const {
+    if (index < 0 || index >= static_cast<int>(style_.layers.size())) {
+        return false;
+    }
+    const Param& a = style_.layers[static_cast<std::size_t>(index)].specularity;
+    return a.isConstant() && a.constant() >= 0.5;
+}
+
 void Document::setView(const ViewSettings& view) {
     if (view != view_) {
         view_ = view;

@@ -106,6 +106,15 @@ void drawLayerList(EditorContext& ed, LayerPanelUi& ui) {
             ImGui::SetTooltip("Show or hide this layer.");
         }
         ImGui::SameLine();
+        bool withView = doc.movesWithView(i);
+        if (ImGui::Checkbox("##view", &withView)) {
+            doc.setMovesWithView(i, withView);
+        }
+        if (ImGui::IsItemHovered()) {
+            ImGui::SetTooltip("Moves with the view (specularity 1: a highlight) or, off, with the light (0).%s%s",
+                              L.description.empty() ? "" : "\n", L.description.c_str());
+        }
+        ImGui::SameLine();
         const bool solo = doc.solo() == i;
         if (solo) {
             ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.8f, 0.55f, 0.1f, 1.0f));

@@ -161,6 +161,22 @@ TEST(EditorDocument, LayerCommands) {
     EXPECT_EQ(doc.style().layers[1].name, "b");
 }
 
+TEST(EditorDocument, MovesWithViewIsOneClickAndOneUndoStep) {
+    Document doc = twoLayers();
+    EXPECT_FALSE(doc.movesWithView(0));
+    doc.setMovesWithView(0, true);
+    EXPECT_TRUE(doc.movesWithView(0));
+    EXPECT_EQ(doc.style().layers[0].specularity, Param{1.0});
+    doc.setMovesWithView(0, false);
+    EXPECT_EQ(doc.style().layers[0].specularity, Param{0.0});
+    ASSERT_TRUE(doc.undo());
+    EXPECT_TRUE(doc.movesWithView(0));
+    ASSERT_TRUE(doc.undo());
+    EXPECT_FALSE(doc.movesWithView(0));
+    EXPECT_FALSE(doc.movesWithView(7));  // out of range: no layer, nothing happens
+    doc.setMovesWithView(7, true);
+}
+
 TEST(EditorDocument, SoloShowsOneLayerWithoutChangingTheStyle) {
     Document doc = twoLayers();
     doc.setSolo(1);

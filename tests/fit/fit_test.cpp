@@ -226,8 +226,17 @@ TEST(KnownAnswerSurvey, DISABLED_ManySeeds) {
         }
         const bool ok = fit.meanError <= 1.0 && worst <= 3.0;
         pass += ok ? 1 : 0;
-        std::printf("| %u | %zu | %zu | %.2f | %.2f | %s |\n", seed, truth.layers.size(), fit.style.layers.size(),
-                    fit.meanError, worst, ok ? "pass" : "FAIL");
+        // How visible the truth's least visible layer is in the MatCap: where removing it
+        // hardly changes the picture, no fit of the picture can know it.
+        const ImageF full = bakeMatcap(truth, kSize).display();
+        double hidden = 1e9;
+        for (std::size_t k = 0; k < truth.layers.size(); ++k) {
+            Style without = truth;
+            without.layers.erase(without.layers.begin() + static_cast<std::ptrdiff_t>(k));
+            hidden = std::min(hidden, discError(full, bakeMatcap(without, kSize).display()).mean);
+        }
+        std::printf("| %u | %zu | %zu | %.2f | %.2f | %.2f | %s |\n", seed, truth.layers.size(),
+                    fit.style.layers.size(), fit.meanError, worst, hidden, ok ? "pass" : "FAIL");
     }
     std::printf("passed %d of %u\n", pass, seeds);
 }

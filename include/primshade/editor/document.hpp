@@ -159,6 +159,12 @@ public:
     void renameLayer(int index, const std::string& name);
     void moveLayer(int from, int to);  // drag and drop in the list (to: the new index)
     void setLayerEnabled(int index, bool enabled);
+    // "Moves with the view": specularity (α) 1, centred on the mirror direction, or 0,
+    // centred on the normal (moves with the light): one click, one undo step. What
+    // `primshade fit` leaves to the user where one image could not tell (docs/fit.md).
+    void setMovesWithView(int index, bool withView);
+    // Whether the layer's specularity is a number of at least 0.5 (a curve: false).
+    bool movesWithView(int index) const;
 
     // Solo: the view shows only this layer (a view setting, not saved). -1: off.
     int solo() const { return solo_; }
