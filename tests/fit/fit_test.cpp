@@ -199,9 +199,9 @@ TEST_P(KnownAnswer, FitReproducesAndRelightsLikeTheStyle) {
     }
 }
 
-// Seeds 1-3 and 5-6 of the generator. Seed 4 (a band whose cap the silhouette cuts: the fit
-// splits it into a diffuse and a specular piece that reproduce it but relight wrong, p95 14)
-// is one of the known failures docs/fit.md counts over 40 seeds (scripts/fit-known-answers.sh).
+// Seeds 1-3 and 5-6 of the generator: a regression check. Seed 4 fails (its truth has a layer
+// the MatCap hardly shows, so relit it differs, p95 14); docs/fit.md gives the pass rate over
+// 24 seeds (scripts/fit-known-answers.sh): 14 of 24.
 INSTANTIATE_TEST_SUITE_P(RandomStyles, KnownAnswer, ::testing::Values(1u, 2u, 3u, 5u, 6u));
 
 // Not run by CTest: the acceptance over many seeds, for docs/fit.md
