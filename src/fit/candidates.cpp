@@ -163,6 +163,7 @@ std::vector<float> clusterLevels(const Samples& s, int k) {
         }
     }
     std::vector<double> Ls;
+    Ls.reserve(centre.size());
     for (const auto& c : centre) {
         Ls.push_back(c[0]);
     }
@@ -246,6 +247,7 @@ std::vector<LayerModel> candidateLayers(const Samples& s, const std::vector<floa
             const double lateral = std::sqrt(mx * mx + my * my);
             const V3 l = lateral < 0.25 ? V3{0, 0, -1} : unit({mx / lateral * 0.6, my / lateral * 0.6, -0.8});
             std::vector<double> ang;
+            ang.reserve(rim.size());
             for (std::size_t i : rim) {
                 ang.push_back(std::acos(std::clamp(dotAt(s.n, i, l), -1.0, 1.0)));
             }

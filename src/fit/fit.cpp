@@ -210,8 +210,8 @@ Style toStyle(const Model& m, const MatcapInput& input, const std::vector<std::s
 
 }  // namespace
 
-MatcapInput prepareMatcap(const LoadedImage& loaded, int size, const std::string& name) {
-    const ImageF& img = loaded.image;
+MatcapInput prepareMatcap(const LoadedImage& image, int size, const std::string& name) {
+    const ImageF& img = image.image;
     if (size < 32 || size > 1024) {
         throw Error("--size " + std::to_string(size) + " is outside [32, 1024]");
     }
@@ -237,7 +237,7 @@ MatcapInput prepareMatcap(const LoadedImage& loaded, int size, const std::string
         }
         for (int c = 0; c < 3; ++c) {
             float v = img.data[i + c];
-            if (loaded.linear && std::isfinite(v)) {
+            if (image.linear && std::isfinite(v)) {
                 outside += (v < 0.0f || v > 1.0f) ? 1 : 0;
                 v = linearToSrgb(std::clamp(v, 0.0f, 1.0f));
             }
@@ -343,7 +343,6 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     const std::vector<float> levels = clusterLevels(coarse, 5);
 
     Model model;
-    double current = meanOf(coarse, model);
     const double steps = maxLayers + 1.5;
     for (int k = 0; k < maxLayers; ++k) {
         progress((k + 0.05) / steps, "layer " + std::to_string(k + 1) + ": starting points");
@@ -380,8 +379,7 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
             break;
         }
         model = joint[best];
-        current = jointLoss[best];
-        if (current < 0.3) {
+        if (jointLoss[best] < 0.3) {
             break;
         }
     }
@@ -501,9 +499,6 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
         } else if (alt > 1.0) {
             d += "; sure: the " + std::string(M.specular ? "diffuse" : "specular") + " reading reproduces " +
                  fixed(alt) + " ΔE_OK worse";
-        } else if (alt > 0.4) {
-            d += "; fairly sure: the " + std::string(M.specular ? "diffuse" : "specular") + " reading is " +
-                 fixed(alt, 2) + " ΔE_OK worse";
         } else {
             d += "; fairly sure: the " + std::string(M.specular ? "diffuse" : "specular") + " reading is " +
                  fixed(alt, 2) + " ΔE_OK worse";

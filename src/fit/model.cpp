@@ -220,8 +220,9 @@ double solveColors(const Samples& s, Model& m, Workspace& ws, int replace) {
             const float ak = rep ? ws.tmpA[i] : ws.a[static_cast<std::size_t>(k)][i];
             const float pk = rep ? ws.tmpP[i] : ws.p[static_cast<std::size_t>(k)][i];
             const double w = ak * T;
-            col[static_cast<std::size_t>(1 + 2 * k)] = w * (1.0 - pk);
-            col[static_cast<std::size_t>(2 + 2 * k)] = w * pk;
+            const std::size_t at = 1 + 2 * static_cast<std::size_t>(k);
+            col[at] = w * (1.0 - pk);
+            col[at + 1] = w * pk;
             if (!m.layers[static_cast<std::size_t>(k)].add) {
                 T *= 1.0 - ak;
             }
