@@ -80,17 +80,17 @@ Vec3d parsePan(const std::string& text) {
     return {(*v)[0], (*v)[1], (*v)[2]};
 }
 
-FrameRange parseFrames(const std::string& text) {
+render::FrameRange parseFrames(const std::string& text) {
     try {
-        return parseFrameRange(text);
+        return render::parseFrameRange(text);
     } catch (const Error& e) {
         throw UsageError(e.what());
     }
 }
 
-Shard parseShardArg(const std::string& text) {
+render::Shard parseShardArg(const std::string& text) {
     try {
-        return parseShard(text);
+        return render::parseShard(text);
     } catch (const Error& e) {
         throw UsageError(e.what());
     }

@@ -17,8 +17,8 @@ namespace fs = std::filesystem;
 
 int runBakeMatcap(const BakeMatcapArgs& args) {
     const fs::path output = args.output;
-    const ImageFormat format = outputFormat(output);
-    if (format != ImageFormat::Png && format != ImageFormat::Exr) {
+    const image::ImageFormat format = outputFormat(output);
+    if (format != image::ImageFormat::Png && format != image::ImageFormat::Exr) {
         throw UsageError(output.string() + ": a MatCap bake writes .png (sRGB 8-bit) or .exr (linear)");
     }
     if (args.size < 8 || args.size > 16384) {
@@ -30,9 +30,9 @@ int runBakeMatcap(const BakeMatcapArgs& args) {
         std::cerr << "primshade: warning: " << args.style << ": " << w << "\n";
     }
     const fit::MatcapBake bake = fit::bakeMatcap(style, args.size, args.time);
-    const ImageF image = format == ImageFormat::Png ? bake.display() : bake.linear();
+    const image::ImageF image = format == image::ImageFormat::Png ? bake.display() : bake.linear();
     OutputSet outputs;
-    outputs.write(output, [&](const fs::path& tmp) { writeImage(tmp, image, format); });
+    outputs.write(output, [&](const fs::path& tmp) { image::writeImage(tmp, image, format); });
     outputs.commit();
     if (!args.quiet) {
         std::cout << "wrote " << output.string() << " (" << args.size << "x" << args.size << " MatCap)\n";

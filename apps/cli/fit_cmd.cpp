@@ -101,7 +101,7 @@ int runFit(const FitArgs& args) {
     if (toLower(output.extension().string()) != ".json") {
         throw UsageError(output.string() + ": fit writes a style file (.json)");
     }
-    if (!args.preview.empty() && outputFormat(args.preview) != ImageFormat::Png) {
+    if (!args.preview.empty() && outputFormat(args.preview) != image::ImageFormat::Png) {
         throw UsageError(args.preview + ": --preview writes a PNG image (.png)");
     }
     if (args.layers < 1 || args.layers > 8) {
@@ -110,7 +110,7 @@ int runFit(const FitArgs& args) {
     if (args.size < 32 || args.size > 1024) {
         throw UsageError("--size " + std::to_string(args.size) + ": 32 to 1024");
     }
-    const LoadedImage image = readImage(args.matcap);
+    const image::LoadedImage image = image::readImage(args.matcap);
     const fit::MatcapInput input = fit::prepareMatcap(image, args.size, args.matcap);
     for (const std::string& w : input.warnings) {
         std::cerr << "primshade: warning: " << w << "\n";
@@ -135,8 +135,8 @@ int runFit(const FitArgs& args) {
     bar.finish();
     OutputSet outputs;
     if (!args.preview.empty()) {
-        const ImageF preview = fit::fitPreview(input, result.style);
-        outputs.write(args.preview, [&](const fs::path& tmp) { writePng(tmp, preview); });
+        const image::ImageF preview = fit::fitPreview(input, result.style);
+        outputs.write(args.preview, [&](const fs::path& tmp) { image::writePng(tmp, preview); });
     }
     const std::string text = serializeStyle(result.style);
     outputs.write(output, [&](const fs::path& tmp) { writeFileAtomic(tmp, text); });

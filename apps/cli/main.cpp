@@ -124,10 +124,10 @@ primshade::cli::RenderArgs renderArgsOf(RenderCli& r) {
     if (!r.pan.empty()) {
         r.args.pan = cli::parsePan(r.pan);
     }
-    r.args.up = primshade::parseSceneUp(r.up, "--up");  // CLI11 checked the value
-    r.args.shading = r.shading == "gl"    ? primshade::ShadingBackend::Gl
-                     : r.shading == "cpu" ? primshade::ShadingBackend::Cpu
-                                          : primshade::ShadingBackend::Auto;
+    r.args.up = primshade::render::parseSceneUp(r.up, "--up");  // CLI11 checked the value
+    r.args.shading = r.shading == "gl"    ? primshade::render::ShadingBackend::Gl
+                     : r.shading == "cpu" ? primshade::render::ShadingBackend::Cpu
+                                          : primshade::render::ShadingBackend::Auto;
     if (!r.frames.empty()) {
         r.args.frames = cli::parseFrames(r.frames);
     }
@@ -440,7 +440,7 @@ int main(int argc, char** argv) {
             return primshade::cli::runExportGlsl(exportGlslArgs);
         }
         if (*gltfCmd) {
-            gltfArgs.up = primshade::parseSceneUp(gltfUp, "--up");  // CLI11 checked the value
+            gltfArgs.up = primshade::render::parseSceneUp(gltfUp, "--up");  // CLI11 checked the value
             return cli::runExportGltf(gltfArgs);
         }
         if (*bakeXtoonCmd) {

@@ -20,6 +20,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
 #include "primshade/core/memory.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/core/style_io.hpp"
 #include "primshade/editor/document.hpp"
 #include "primshade/editor_ui/editor_ui.hpp"
@@ -269,7 +270,7 @@ int run(const Args& args) {
                     doc.beginInteraction("benchmark");  // one slider drag: previews, one undo step
                 }
                 for (int i = 0; i < args.benchmarkFrames; ++i) {
-                    const auto t0 = std::chrono::steady_clock::now();
+                    const auto t0 = SteadyClock::now();
                     if (orbit) {
                         ui.orbitBy(2.0);
                     } else if (args.benchmark == "play") {
@@ -283,10 +284,10 @@ int run(const Args& args) {
                     frame();
                     glfwSwapBuffers(window);
                     glfwPollEvents();
-                    sum += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+                    sum += msSince(t0);
                 }
                 doc.commit();
-                const ViewFrameInfo& last = ui.lastViewFrame();
+                const render::ViewFrameInfo& last = ui.lastViewFrame();
                 std::printf("last view frame: G-buffer %.1f ms, read-back %.1f ms, shading %.1f ms, display %.1f ms\n",
                             last.gbufferMs, last.readbackMs, last.shadeMs, last.displayMs);
                 std::printf("view %dx%d, %s, %s, last frame path: %s\n", ui.view().width(), ui.view().height(),
@@ -306,7 +307,7 @@ int run(const Args& args) {
                 int fbW = 0, fbH = 0;
                 glfwGetFramebufferSize(window, &fbW, &fbH);
                 const std::vector<unsigned char> px = gl::readWindowPixels(fbW, fbH);
-                ImageF img(fbW, fbH, 3);
+                image::ImageF img(fbW, fbH, 3);
                 for (std::size_t i = 0, n = static_cast<std::size_t>(fbW) * static_cast<std::size_t>(fbH); i < n; ++i) {
                     for (std::size_t c = 0; c < 3; ++c) {
                         img.data[3 * i + c] = static_cast<float>(px[4 * i + c]) / 255.0f;
@@ -314,7 +315,7 @@ int run(const Args& args) {
                 }
                 try {
                     OutputSet out;
-                    writePng(out.add(args.screenshot), img);
+                    image::writePng(out.add(args.screenshot), img);
                     out.commit();
                 } catch (const Error& e) {
                     std::cerr << "primshade-editor: " << e.what() << "\n";
@@ -326,7 +327,7 @@ int run(const Args& args) {
             } else {
                 // The title changes once the first frames are on screen (the GUI test waits for it).
                 std::string title = "primshade editor";
-                auto lastTick = std::chrono::steady_clock::now();
+                auto lastTick = SteadyClock::now();
                 while (!ui.shouldQuit()) {
                     frame();
                     glfwSwapBuffers(window);
@@ -339,7 +340,7 @@ int run(const Args& args) {
                     } else if (ui.playing()) {
                         // Playing: woken for the timeline's next frame (or an input before it).
                         glfwWaitEventsTimeout(std::max(ui.secondsToNextFrame(), 0.001));
-                        const auto now = std::chrono::steady_clock::now();
+                        const auto now = SteadyClock::now();
                         if (now - lastTick > std::chrono::seconds(1)) {
                             ui.tick();
                             lastTick = now;

@@ -114,7 +114,7 @@ XtoonBake bakeXtoon(const Style& input, XtoonAxis axis, int width, int height, d
     for (const LayerUniforms& L : frame.layers) {
         viewLights.push_back(isViewLight(L));
     }
-    out.image = ImageF(width, height, 3);
+    out.image = image::ImageF(width, height, 3);
     for (int j = 0; j < height; ++j) {
         const float d = (static_cast<float>(j) + 0.5f) / static_cast<float>(height);  // j = 0: the bottom row
         float* row = out.image.row(height - 1 - j);

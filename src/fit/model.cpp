@@ -72,11 +72,11 @@ void throwIfCancelled(const std::atomic<bool>* cancel) {
     }
 }
 
-ImageF resampleSquare(const ImageF& image, int resolution) {
+image::ImageF resampleSquare(const image::ImageF& image, int resolution) {
     const int S = image.width;
     const int R = resolution;
     const int C = image.channels;
-    ImageF out(R, R, C);
+    image::ImageF out(R, R, C);
     // Weights of input index k for output index o: box overlap going down, tent going up.
     struct Tap {
         int k;
@@ -125,8 +125,8 @@ ImageF resampleSquare(const ImageF& image, int resolution) {
     return out;
 }
 
-Samples makeSamples(const ImageF& display, int resolution) {
-    const ImageF img = display.width == resolution ? display : resampleSquare(display, resolution);
+Samples makeSamples(const image::ImageF& display, int resolution) {
+    const image::ImageF img = display.width == resolution ? display : resampleSquare(display, resolution);
     Samples s;
     s.resolution = resolution;
     const double h = 2.0 / resolution;

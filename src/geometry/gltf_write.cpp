@@ -13,7 +13,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/geometry/gltf.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 namespace {
 
@@ -197,4 +197,4 @@ std::string encodeGlb(const Mesh& mesh, const GltfSceneInfo& info) {
     return out;
 }
 
-}  // namespace primshade
+}  // namespace primshade::geometry

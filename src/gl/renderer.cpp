@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -16,18 +15,13 @@
 
 #include "packing.hpp"
 #include "primshade/core/error.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/gl/context.hpp"
 #include "programs.hpp"
 
 namespace primshade::gl {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // A Mat4d's 16 numbers in row-major order: GL's column-major storage (math.hpp).
 std::array<float, 16> glMatrix(const Mat4d& m) {
@@ -127,7 +121,7 @@ struct Renderer::Impl {
     bool hasGBuffer = false;
     int kTexture = 0;          // which tangentCover holds the G-buffer's K
     bool screenReady = false;  // tangentCover[1] holds κ_s of the current normals
-    GBuffer header;            // header attributes for readBackGBuffer
+    image::GBuffer header;     // header attributes for readBackGBuffer
     bool rendered = false;     // header came from renderGBuffer
     ShadingProgram shadingProgram = ShadingProgram::Specialized;
 
@@ -404,7 +398,7 @@ Renderer::~Renderer() = default;
 
 const Renderer::Timings& Renderer::lastTimings() const { return impl_->timings; }
 
-void Renderer::setMesh(const Mesh& mesh) {
+void Renderer::setMesh(const geometry::Mesh& mesh) {
     Impl& m = *impl_;
     m.context.makeCurrent();
     const std::size_t n = mesh.vertexCount();
@@ -474,7 +468,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     m.hasGBuffer = false;
     m.ensureTargets(width, rows.count, rows.capacity);
     m.frameHeight = height;
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
 
     const Mat4d objectToView = multiply(objectToWorld, camera.worldToCamera);
     // The normal matrix. Row-vector linear part L (p' = p L) is the column-vector matrix
@@ -571,27 +565,27 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     glFinish();
     m.timings.gbufferMs = msSince(start);
 
-    m.header = GBuffer{};
+    m.header = image::GBuffer{};
     m.header.worldToCamera = camera.worldToCamera;
     m.header.objectToWorld = objectToWorld;
     m.header.projection = camera.projection;
     m.rendered = true;
 }
 
-GBuffer Renderer::readBackGBuffer() {
-    GBuffer g;
+image::GBuffer Renderer::readBackGBuffer() {
+    image::GBuffer g;
     readBackGBuffer(g);
     return g;
 }
 
-void Renderer::readBackGBuffer(GBuffer& into) {
-    GBuffer& g = into;
+void Renderer::readBackGBuffer(image::GBuffer& into) {
+    image::GBuffer& g = into;
     Impl& m = *impl_;
     if (!m.hasGBuffer) {
         throw Error("readBackGBuffer: no G-buffer was rendered or set");
     }
     m.context.makeCurrent();
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
     const int W = m.width, H = m.height;
     std::vector<float>& t0 = m.readBuffers[0];
     std::vector<float>& t1 = m.readBuffers[1];
@@ -644,7 +638,7 @@ void Renderer::readBackGBuffer(GBuffer& into) {
     m.timings.readbackMs = msSince(start);
 }
 
-void Renderer::setGBuffer(const GBuffer& g) {
+void Renderer::setGBuffer(const image::GBuffer& g) {
     Impl& m = *impl_;
     const std::size_t n = g.pixelCount();
     const bool perspective = g.isPerspective();
@@ -668,7 +662,7 @@ void Renderer::setGBuffer(const GBuffer& g) {
             const std::size_t i =
                 static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
             const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
-            const bool shaded = isCovered(g, i);
+            const bool shaded = image::isCovered(g, i);
             detail::Oct on{0, 0}, ov{0, 0}, ot{detail::kNoTangent, detail::kNoTangent};
             if (shaded) {
                 const float nl = std::sqrt(g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i]);
@@ -690,7 +684,7 @@ void Renderer::setGBuffer(const GBuffer& g) {
             }
             t0[s] = on.x, t0[s + 1] = on.y, t0[s + 2] = ov.x, t0[s + 3] = ov.y;
             t1[s] = ot.x, t1[s + 1] = ot.y;
-            t1[s + 2] = shaded ? coverageAt(g, i) : 0.0f;
+            t1[s + 2] = shaded ? image::coverageAt(g, i) : 0.0f;
             t1[s + 3] = shaded && g.hasCurvature() ? g.k[i] : 0.0f;
             if (shaded && g.hasPosition()) {
                 tp[s] = g.px[i], tp[s + 1] = g.py[i], tp[s + 2] = g.pz[i], tp[s + 3] = 1.0f;
@@ -704,7 +698,7 @@ void Renderer::setGBuffer(const GBuffer& g) {
     m.hasGBuffer = true;
     m.kTexture = 0;
     m.screenReady = false;
-    m.header = GBuffer{};
+    m.header = image::GBuffer{};
     m.header.worldToCamera = g.worldToCamera;
     m.header.objectToWorld = g.objectToWorld;
     m.header.projection = g.projection;
@@ -718,7 +712,7 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
         throw Error("shade: no G-buffer was rendered or set");
     }
     m.context.makeCurrent();
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
     const bool screen = static_cast<CurvatureSource>(frame.curvatureSource) == CurvatureSource::Screen;
     if (screen && !m.screenReady) {
         m.computeScreenCurvature();
@@ -780,17 +774,17 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
     m.timings.shadeMs = msSince(start);
 }
 
-ImageF Renderer::readShading() {
-    ImageF out;
+image::ImageF Renderer::readShading() {
+    image::ImageF out;
     readShading(out);
     return out;
 }
 
-void Renderer::readShading(ImageF& into) {
-    ImageF& out = into;
+void Renderer::readShading(image::ImageF& into) {
+    image::ImageF& out = into;
     Impl& m = *impl_;
     m.context.makeCurrent();
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
     readTexture(m.shadeTarget, m.width, m.height, m.readBuffers[0]);
     const std::vector<float>& data = m.readBuffers[0];
     out.width = m.width, out.height = m.height, out.channels = 4;
@@ -833,7 +827,7 @@ unsigned Renderer::displayTexture() const { return impl_->displayTarget; }
 
 void Renderer::setShadingProgram(ShadingProgram kind) { impl_->shadingProgram = kind; }
 
-ImageF Renderer::shade(const FrameUniforms& frame, bool smooth) {
+image::ImageF Renderer::shade(const FrameUniforms& frame, bool smooth) {
     renderShading(frame, smooth, true);
     return readShading();
 }

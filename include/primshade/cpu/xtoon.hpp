@@ -30,7 +30,7 @@ namespace primshade::cpu {
 enum class XtoonAxis { Depth, Facing };
 
 struct XtoonBake {
-    ImageF image;  // RGB, row 0 at the top (D = 1), in the style's blend space
+    image::ImageF image;  // RGB, row 0 at the top (D = 1), in the style's blend space
     std::vector<std::string> warnings;
 };
 

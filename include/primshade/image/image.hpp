@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <vector>
 
-namespace primshade {
+namespace primshade::image {
 
 struct ImageF {
     int width = 0;
@@ -78,4 +78,4 @@ struct LoadedImage {
 // pixels are allocated. Throws Error naming the file.
 LoadedImage readImage(const std::filesystem::path& path);
 
-}  // namespace primshade
+}  // namespace primshade::image
