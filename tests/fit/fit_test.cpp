@@ -230,7 +230,7 @@ TEST(KnownAnswerSurvey, DISABLED_ManySeeds) {
         pass += ok ? 1 : 0;
         // How visible the truth's least visible layer is in the MatCap: where removing it
         // hardly changes the picture, no fit of the picture can know it.
-        const ImageF full = bakeMatcap(truth, kSize).display();
+        const image::ImageF full = bakeMatcap(truth, kSize).display();
         double hidden = 1e9;
         for (std::size_t k = 0; k < truth.layers.size(); ++k) {
             Style without = truth;
