@@ -78,10 +78,35 @@ ExportNeeds needsOf(const Style& style) {
 
 // One layer's light for the frame, in GLSL: empty where the constant layer's light is the
 // frame's (a view-space light of fixed direction).
-std::string frameLayerFunction(const Style& style, FrameUniforms& frame, std::size_t i) {
+// The GLSL vec3 of v.
+std::string vec3Text(const Vec3d& v) {
+    return "vec3(" + floatText(v[0]) + ", " + floatText(v[1]) + ", " + floatText(v[2]) + ")";
+}
+
+// An anchor with its own normal, solved per fragment at the point moved to view space.
+std::string anchorFunction(const LightAnchor& anchor, std::size_t i) {
+    const std::string n = std::to_string(i);
+    std::string f = "LayerUniforms primshade_frameLayer" + n + "(float time, float distance) {\n";
+    f += "    LayerUniforms L = layers[" + n + "];\n";
+    f += "    // SPEC §3 anchor: the object-space point " + vec3Text(anchor.point) + " and its normal.\n";
+    f += "    vec3 p = (primshade_objectToView * vec4(" + vec3Text(anchor.point) + ", 1.0)).xyz;\n";
+    f += "    mat3 m = mat3(primshade_objectToView);\n";
+    f += "    vec3 n = transpose(inverse(m)) * " + vec3Text(*anchor.normal) + ";\n";
+    const bool tangent = anchor.tangent && dot(*anchor.tangent, *anchor.tangent) > 0;
+    f += "    vec3 t = " + (tangent ? "m * " + vec3Text(*anchor.tangent) : std::string("vec3(0.0)")) + ";\n";
+    f += "    L.light.xyz = primshade_anchorLight(L, normalize(n), primshade_viewAt(p), t);\n";
+    f += "    return L;\n}\n";
+    return f;
+}
+
+std::string frameLayerFunction(const Style& style, const Style& input, FrameUniforms& frame, std::size_t i) {
     const LayerUniforms& u = frame.layers[i];
     const Layer& layer = style.layers[static_cast<std::size_t>(u.sourceIndex)];
     const Light& light = layer.light;
+    if (const auto& anchor = input.layers[static_cast<std::size_t>(u.sourceIndex)].light.anchor;
+        anchor && anchor->normal) {
+        return anchorFunction(*anchor, i);
+    }
     const auto* angles = std::get_if<AzimuthElevation>(&light.direction);
     const bool drivenAngles = angles != nullptr && (!angles->azimuth.isConstant() || !angles->elevation.isConstant());
     if (light.space == LightSpace::View && !drivenAngles) {
@@ -139,9 +164,26 @@ GlslExport exportGlsl(const Style& input, const GlslExportOptions& options) {
     for (std::size_t i = 0; i < style.layers.size(); ++i) {
         Layer& layer = style.layers[i];
         if (layer.enabled && layer.light.anchor) {
-            out.warnings.push_back(layerWhere(style, i) +
-                                   ": the anchored light is exported as written (its last snap); re-solving it per "
-                                   "frame needs the mesh, which a pasted function does not have");
+            const bool solved = !options.uniforms && layer.light.anchor->normal;
+            if (!solved) {
+                out.warnings.push_back(
+                    layerWhere(style, i) +
+                    (options.uniforms
+                         ? ": the anchored light is the host's: resolveFrame solves it per frame (the JSON's frame "
+                           "holds it as written)"
+                         : ": the anchor has no normal: the light is exported as written (its last snap); solving "
+                           "it per frame needs the mesh's surface at the point (snap writes the normal)"));
+            } else if (const auto& t = layer.light.anchor->tangent;
+                       (!t || !(dot(*t, *t) > 0)) &&
+                       (!layer.anisotropy.isConstant() || layer.anisotropy.constant() != 0)) {
+                out.warnings.push_back(layerWhere(style, i) +
+                                       ": the anisotropic anchor has no tangent: it is solved with SPEC §1's fallback "
+                                       "tangent (render takes the mesh's at the point)");
+            } else if (!layer.specularity.isConstant() || !layer.anisotropy.isConstant()) {
+                out.warnings.push_back(layerWhere(style, i) +
+                                       ": the anchor is solved with the first keys of its driven specularity or "
+                                       "anisotropy (render evaluates them at the point)");
+            }
         }
         layer.light.anchor.reset();
     }
@@ -170,7 +212,7 @@ GlslExport exportGlsl(const Style& input, const GlslExportOptions& options) {
         FrameUniforms frame = resolveFrame(style, ctx);
         std::vector<std::string> functions(frame.layers.size());
         for (std::size_t i = 0; i < frame.layers.size(); ++i) {
-            functions[i] = frameLayerFunction(style, frame, i);
+            functions[i] = frameLayerFunction(style, input, frame, i);
         }
         std::string decl = detail::specializedConstants(frame, "\n");
         std::string layersLine;
@@ -217,6 +259,12 @@ GlslExport exportGlsl(const Style& input, const GlslExportOptions& options) {
             frameText += "uniform mat3 primshade_viewFromWorld;   // host: world to view, rotation part\n";
             addHostUniform(out, "primshade_viewFromWorld", "mat3",
                            "world to view directions (mat3 of the view matrix) for world-space lights");
+        }
+        if (std::any_of(input.layers.begin(), input.layers.end(),
+                        [](const Layer& l) { return l.enabled && l.light.anchor && l.light.anchor->normal; })) {
+            frameText += "uniform mat4 primshade_objectToView;  // host: the model-view matrix (anchored lights)\n";
+            addHostUniform(out, "primshade_objectToView", "mat4",
+                           "object to view (the model-view matrix) for anchored lights (SPEC §3)");
         }
         if (needs.viewFromObject) {
             frameText += "uniform mat3 primshade_viewFromObject;  // host: object to view, rotation part\n";

@@ -21,6 +21,44 @@ vec3 primshade_lightFromAngles(float azimuthDeg, float elevationDeg) {
     return vec3(sin(az) * cos(el), sin(el), cos(az) * cos(el));
 }
 
+// SPEC §3 anchors, as core's solveAnchorLight (anchor.cpp): the light that puts the layer's
+// centre on a view-space point with normal n, view v and tangent t: l = d with λ = 0, then
+// up to 60 damped steps l <- normalize(l + d(l)) with the real λ until the angle between
+// d(l) and l is below 1e-4 (the best l seen).
+float primshade_angleBetween(vec3 a, vec3 b) { return atan(length(cross(a, b)), dot(a, b)); }
+
+vec3 primshade_anchorLight(LayerUniforms L, vec3 n, vec3 v, vec3 t) {
+    Surface s = makeSurface(n, v, t, 0.0);
+    float lambda = L.anisotropy;
+    L.anisotropy = 0.0;
+    vec3 l = centreDirection(L, s, s.n);
+    L.anisotropy = lambda;
+    vec3 best = l;
+    float bestAngle = primshade_angleBetween(centreDirection(L, s, l), l);
+    for (int step = 1; step <= 60 && !(bestAngle < 1e-4); ++step) {
+        vec3 sum = l + centreDirection(L, s, l);
+        if (!(length(sum) > 1e-12)) {
+            break;  // d = -l: no damped step exists
+        }
+        l = normalize(sum);
+        float angle = primshade_angleBetween(centreDirection(L, s, l), l);
+        if (angle < bestAngle) {
+            best = l;
+            bestAngle = angle;
+        }
+    }
+    return best;
+}
+
+// The view-space view vector at a view-space point.
+vec3 primshade_viewAt(vec3 p) {
+#ifdef PRIMSHADE_ORTHOGRAPHIC
+    return vec3(0.0, 0.0, 1.0);
+#else
+    return normalize(-p);
+#endif
+}
+
 // The sRGB decoding of color.hpp (IEC 61966-2-1, the same formula above 1).
 float primshade_srgbToLinear(float e) {
     return e <= 0.04045 ? e / 12.92 : pow((e + 0.055) / 1.055, 2.4);

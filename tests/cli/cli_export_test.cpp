@@ -46,11 +46,11 @@ TEST_F(Cli, ExportGlslNamesTheHostsUniforms) {
 
 TEST_F(Cli, ExportGlslWarnsForAnAnchoredLight) {
     write("a.json", R"({"primshade_style": 1, "layers": [{"name": "pin",
-      "light": {"direction": [0, 0, 1], "space": "view", "anchor": {"point": [0, 0, 0], "normal": [0, 0, 1]}}}]})");
+      "light": {"direction": [0, 0, 1], "space": "view", "anchor": {"point": [0, 0, 0]}}}]})");
     const Result r = run("export glsl " + path("a.json").string() + " -q -o " + path("a.glsl").string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(lineCount(r.err), 1);
-    EXPECT_EQ(r.err.rfind("primshade: warning: layers[0] (pin): the anchored light", 0), 0u) << r.err;
+    EXPECT_EQ(r.err.rfind("primshade: warning: layers[0] (pin): the anchor has no normal", 0), 0u) << r.err;
 }
 
 TEST_F(Cli, ExportGlslErrorsAreOneLineAndLeaveNoFile) {

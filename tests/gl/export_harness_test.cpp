@@ -38,6 +38,7 @@
 #include "primshade/core/color.hpp"
 #include "primshade/core/frame.hpp"
 #include "primshade/core/presets.hpp"
+#include "primshade/core/style_io.hpp"
 #include "primshade/cpu/shade.hpp"
 #include "primshade/gl/export.hpp"
 #include "primshade/image/gbuffer.hpp"
@@ -88,9 +89,9 @@ fs::path workDir() {
 }
 
 // `primshade render` of mesh with preset at time t: the image (linear, PFM) and G-buffer.
-bool renderWithPrimshade(const std::string& mesh, const std::string& preset, double time, const fs::path& image,
+bool renderWithPrimshade(const std::string& mesh, const std::string& style, double time, const fs::path& image,
                          const fs::path& gbuffer) {
-    const std::string cmd = std::string(PRIMSHADE_CLI) + " render " + mesh + " -s builtin:" + preset + " --size " +
+    const std::string cmd = std::string(PRIMSHADE_CLI) + " render " + mesh + " -s " + style + " --size " +
                             std::to_string(kWidth) + "x" + std::to_string(kHeight) + " --time " + std::to_string(time) +
                             " -q -o " + image.string() + " --gbuffer-out " + gbuffer.string();
     return std::system(cmd.c_str()) == 0;
@@ -276,6 +277,14 @@ ImageF drawExported(const gl::GlslExport& exported, bool es, bool uniforms, cons
     } else {
         // The uniforms the export names (GlslExport::hostUniforms), from the G-buffer header.
         if (g.worldToCamera) {
+            const Mat4d objectToView = g.objectToWorld ? product(*g.objectToWorld, *g.worldToCamera) : *g.worldToCamera;
+            if (const GLint at = glGetUniformLocation(program, "primshade_objectToView"); at >= 0) {
+                float v[16];  // row vectors (p' = p M) as GL's column-major matrix of the same map
+                for (std::size_t k = 0; k < 16; ++k) {
+                    v[k] = static_cast<float>(objectToView[k / 4][k % 4]);
+                }
+                glUniformMatrix4fv(at, 1, GL_FALSE, v);
+            }
             setMat3(program, "primshade_viewFromWorld", *g.worldToCamera);
             setMat3(program, "primshade_viewFromObject",
                     g.objectToWorld ? product(*g.objectToWorld, *g.worldToCamera) : *g.worldToCamera);
@@ -412,9 +421,23 @@ private:
 // ---- the cases ------------------------------------------------------------------------
 
 struct Case {
-    std::string preset;
+    std::string preset;  // a preset's name, or "anchored" (anchoredStyle)
     double time;
 };
+
+// hair-sheen with anchored lights (SPEC §3, each with its normal; the exported code solves
+// them per fragment): a diffuse anchor (l = n), a mixed one (0 < α < 1 and λ: the damped
+// steps) and an anisotropic highlight, the anisotropic ones with their tangents (without,
+// render takes the mesh's at the point, which the export does not have: it warns).
+Style anchoredStyle() {
+    Style s = loadStyleOrPreset("builtin:hair-sheen");
+    s.name = "anchored";
+    s.layers[0].light.anchor = LightAnchor{{0, 0, 0}, Vec3d{0.1, 1, 0.3}, std::nullopt};
+    s.layers[1].specularity = 0.7;
+    s.layers[1].light.anchor = LightAnchor{{0.1, 0.2, 0}, Vec3d{0.2, 0.9, 0.4}, Vec3d{0, 0.3, 1}};
+    s.layers[2].light.anchor = LightAnchor{{0, 0, 0.1}, Vec3d{0.5, 0.5, 0.7}, Vec3d{1, 0, 0}};
+    return s;
+}
 
 std::vector<Case> cases() {
     std::vector<Case> out;
@@ -424,6 +447,7 @@ std::vector<Case> cases() {
     // Time-driven presets later in their animation (time curves evaluated by the code).
     out.push_back({"sunset", 5.5});
     out.push_back({"light-sweep", 2.7});
+    out.push_back({"anchored", 0.0});
     return out;
 }
 
@@ -431,7 +455,12 @@ void runHarness(bool es, bool uniforms) {
     const fs::path dir = workDir();
     double worstMean = 0, worstFraction = 0;
     for (const Case& c : cases()) {
-        const Style style = loadStyleOrPreset("builtin:" + c.preset);
+        const bool anchored = c.preset == "anchored";
+        const Style style = anchored ? anchoredStyle() : loadStyleOrPreset("builtin:" + c.preset);
+        const fs::path styleFile = dir / "anchored.json";
+        if (anchored) {
+            saveStyle(style, styleFile);
+        }
         gl::GlslExportOptions options;
         options.dialect = es ? gl::GlslDialect::Es300 : gl::GlslDialect::Core450;
         options.uniforms = uniforms;
@@ -440,7 +469,8 @@ void runHarness(bool es, bool uniforms) {
             const fs::path gfile = dir / (c.preset + "_" + m.name + "_" + std::to_string(c.time) + ".exr");
             const fs::path imageT = dir / (c.preset + "_" + m.name + "_" + std::to_string(c.time) + ".pfm");
             if (!fs::exists(gfile)) {
-                ASSERT_TRUE(renderWithPrimshade(std::string(kModels) + "/" + m.path, c.preset, c.time, imageT, gfile))
+                const std::string styleArg = anchored ? styleFile.string() : "builtin:" + c.preset;
+                ASSERT_TRUE(renderWithPrimshade(std::string(kModels) + "/" + m.path, styleArg, c.time, imageT, gfile))
                     << c.preset << " " << m.name;
             }
             const GBuffer g = readGBuffer(gfile);

@@ -58,8 +58,13 @@ std::string glslangErrors(const std::string& text, const std::string& name) {
 
 TEST(GlslExport, EveryPresetValidatesWithGlslangInBothDialectsAndVariants) {
     int checked = 0;
-    for (const std::string& name : presetStyleNames()) {
-        const Style style = loadStyleOrPreset("builtin:" + name);
+    std::vector<std::string> names = presetStyleNames();
+    names.emplace_back("anchored");  // comic with an anchored light (solved in the code)
+    for (const std::string& name : names) {
+        Style style = loadStyleOrPreset(name == "anchored" ? "builtin:comic" : "builtin:" + name);
+        if (name == "anchored") {
+            style.layers[2].light.anchor = LightAnchor{{0.1, 0.2, 0.3}, Vec3d{0, 0.6, 0.8}, Vec3d{1, 0, 0}};
+        }
         for (const GlslDialect dialect : {GlslDialect::Core450, GlslDialect::Es300}) {
             for (const bool uniforms : {false, true}) {
                 for (const bool smooth : {true, false}) {
@@ -213,14 +218,24 @@ TEST(GlslExport, InlinedStyleNamesWhatTheHostGives) {
     EXPECT_NE(comic.glsl.find("ALU operations per layer"), std::string::npos);
 }
 
-TEST(GlslExport, AnchoredLightIsAWarningNamingTheLayer) {
+TEST(GlslExport, AnchoredLightsAreSolvedInTheCodeOrNamed) {
     Style style = loadStyleOrPreset("builtin:comic");
     style.layers[1].name = "pinned";
     style.layers[1].light.anchor = LightAnchor{{0.1, 0.2, 0.3}, Vec3d{0, 0, 1}, std::nullopt};
+    // With its normal: solved per fragment at the point the host's model-view matrix moves.
+    const gl::GlslExport solved = gl::exportGlsl(style);
+    EXPECT_TRUE(solved.warnings.empty());
+    ASSERT_EQ(solved.hostUniforms.size(), 1u);
+    EXPECT_EQ(solved.hostUniforms[0].name, "primshade_objectToView");
+    EXPECT_NE(solved.glsl.find("L.light.xyz = primshade_anchorLight(L, normalize(n), primshade_viewAt(p), t);"),
+              std::string::npos);
+    // Without: as written, with a warning naming the layer.
+    style.layers[1].light.anchor->normal.reset();
     const gl::GlslExport e = gl::exportGlsl(style);
     ASSERT_EQ(e.warnings.size(), 1u);
-    EXPECT_EQ(e.warnings[0].rfind("layers[1] (pinned): the anchored light", 0), 0u) << e.warnings[0];
+    EXPECT_EQ(e.warnings[0].rfind("layers[1] (pinned): the anchor has no normal", 0), 0u) << e.warnings[0];
     EXPECT_NE(e.glsl.find("// WARNING layers[1] (pinned)"), std::string::npos);
+    EXPECT_TRUE(e.hostUniforms.empty());
 }
 
 TEST(GlslExport, LightDrivenPerPixelIsAnError) {

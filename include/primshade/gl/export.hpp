@@ -48,8 +48,9 @@ struct GlslExport {
     // without a camera (layer by layer, naming the style's layer). Empty otherwise.
     std::string json;
     std::vector<HostUniform> hostUniforms;  // inlined code: what the host must set
-    // "layers[2] (rim): ..." for what the exported code cannot carry (an anchored light is
-    // kept where it was written: the per-frame snap needs the mesh).
+    // "layers[2] (rim): ..." for what the exported code cannot carry: an anchor without a
+    // normal (kept as written: its surface needs the mesh), an anisotropic anchor without a
+    // tangent, an anchor with driven α or λ; anchors in the generic variant (the host's).
     std::vector<std::string> warnings;
 };
 
