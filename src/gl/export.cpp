@@ -283,6 +283,11 @@ GlslExport exportGlsl(const Style& input, const GlslExportOptions& options) {
     if (es) {
         body = detail::withoutBindings(body);
     }
+    // export.glsl's opening comment is about the exporter; the usage comment replaces it.
+    while (body.rfind("//", 0) == 0) {
+        const auto eol = body.find('\n');
+        body.erase(0, eol == std::string::npos ? body.size() : eol + 1);
+    }
     out.glsl = detail::usageComment(input, options, out, needs) +
                (es ? "precision highp float;\nprecision highp int;\n" : "") + body + detail::undefines(body);
     return out;
