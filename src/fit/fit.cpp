@@ -210,8 +210,8 @@ Style toStyle(const Model& m, const MatcapInput& input, const std::vector<std::s
 
 }  // namespace
 
-MatcapInput prepareMatcap(const LoadedImage& loaded, int size, const std::string& name) {
-    const ImageF& img = loaded.image;
+MatcapInput prepareMatcap(const image::LoadedImage& loaded, int size, const std::string& name) {
+    const image::ImageF& img = loaded.image;
     if (size < 32 || size > 1024) {
         throw Error("--size " + std::to_string(size) + " is outside [32, 1024]");
     }
@@ -225,7 +225,7 @@ MatcapInput prepareMatcap(const LoadedImage& loaded, int size, const std::string
     }
     MatcapInput out;
     // Display values, NaN where a value is not finite.
-    ImageF disp(img.width, img.height, 4);
+    image::ImageF disp(img.width, img.height, 4);
     std::size_t bad = 0, outside = 0;
     for (std::size_t i = 0; i < img.data.size(); i += 4) {
         bool finite = true;
@@ -257,8 +257,8 @@ MatcapInput prepareMatcap(const LoadedImage& loaded, int size, const std::string
         out.warnings.push_back(name + ": " + std::to_string(outside) +
                                " values outside [0, 1] (HDR) are clamped; a MatCap shader shows display values");
     }
-    const ImageF work = resampleSquare(disp, size);
-    out.display = ImageF(size, size, 3);
+    const image::ImageF work = resampleSquare(disp, size);
+    out.display = image::ImageF(size, size, 3);
     for (std::size_t i = 0; i < static_cast<std::size_t>(size) * size; ++i) {
         for (int c = 0; c < 3; ++c) {
             out.display.data[i * 3 + c] = work.data[i * 4 + c];
@@ -531,13 +531,13 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     return result;
 }
 
-ImageF fitPreview(const MatcapInput& input, const Style& fitted) {
+image::ImageF fitPreview(const MatcapInput& input, const Style& fitted) {
     const int S = input.display.width;
     const int gap = 4;
     const int tiles = 7;
-    ImageF out(tiles * S + (tiles - 1) * gap, S, 3);
+    image::ImageF out(tiles * S + (tiles - 1) * gap, S, 3);
     std::fill(out.data.begin(), out.data.end(), 1.0f);
-    const auto put = [&](int t, const ImageF& img) {
+    const auto put = [&](int t, const image::ImageF& img) {
         for (int j = 0; j < S; ++j) {
             for (int i = 0; i < S; ++i) {
                 const float* src = img.row(j) + static_cast<std::size_t>(i) * img.channels;
@@ -550,9 +550,9 @@ ImageF fitPreview(const MatcapInput& input, const Style& fitted) {
         }
     };
     put(0, input.display);
-    const ImageF fit = bakeMatcap(fitted, S).display();
+    const image::ImageF fit = bakeMatcap(fitted, S).display();
     put(1, fit);
-    ImageF map;
+    image::ImageF map;
     discError(input.display, fit, &map);
     for (float& v : map.data) {
         v = std::min(1.0f, v / 10.0f);

@@ -59,17 +59,17 @@ std::vector<float> floats(const Glb& g, int index) {
     return out;
 }
 
-Mesh sphere() {
-    Mesh m = makeSphere(2.0, 24, 12);
-    prepareMesh(m);
+geometry::Mesh sphere() {
+    geometry::Mesh m = geometry::makeSphere(2.0, 24, 12);
+    geometry::prepareMesh(m);
     return m;
 }
 
 TEST(Gltf, AttributesAreTheMeshAsPrepared) {
-    const Mesh m = sphere();
-    GltfSceneInfo info;
-    info.framing = boundingSphere(m);
-    const Glb g = parse(encodeGlb(m, info));
+    const geometry::Mesh m = sphere();
+    geometry::GltfSceneInfo info;
+    info.framing = geometry::boundingSphere(m);
+    const Glb g = parse(geometry::encodeGlb(m, info));
     EXPECT_EQ(g.json["asset"]["version"], "2.0");
     const auto& prim = g.json["meshes"][0]["primitives"][0];
     EXPECT_EQ(prim["mode"], 4);
@@ -106,8 +106,8 @@ TEST(Gltf, AttributesAreTheMeshAsPrepared) {
 }
 
 TEST(Gltf, FramingAndUpAxisInTheScene) {
-    const Mesh m = sphere();
-    GltfSceneInfo info;
+    const geometry::Mesh m = sphere();
+    geometry::GltfSceneInfo info;
     info.framing.center = {1.5, -2.25, 0.125};
     info.framing.radius = 3.5;
     info.zUp = true;
@@ -117,7 +117,7 @@ TEST(Gltf, FramingAndUpAxisInTheScene) {
     info.objectToWorld[2][1] = 1;
     info.objectToWorld[2][2] = 0;
     info.generator = "primshade \"test\"";
-    const Glb g = parse(encodeGlb(m, info));
+    const Glb g = parse(geometry::encodeGlb(m, info));
     const auto& extras = g.json["scenes"][0]["extras"]["primshade"];
     EXPECT_EQ(extras["format"], 1);
     EXPECT_EQ(extras["up"], "z");
@@ -135,27 +135,29 @@ TEST(Gltf, FramingAndUpAxisInTheScene) {
 }
 
 TEST(Gltf, ImporterReadsTheSameTriangles) {
-    const Mesh m = sphere();
-    GltfSceneInfo info;
-    info.framing = boundingSphere(m);
+    const geometry::Mesh m = sphere();
+    geometry::GltfSceneInfo info;
+    info.framing = geometry::boundingSphere(m);
     const auto dir = std::filesystem::temp_directory_path() / ("primshade_gltf_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     const auto file = dir / "sphere.glb";
     {
-        const std::string bytes = encodeGlb(m, info);
+        const std::string bytes = geometry::encodeGlb(m, info);
         std::ofstream(file, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     }
-    const Mesh back = importMesh(file);
+    const geometry::Mesh back = geometry::importMesh(file);
     std::filesystem::remove_all(dir);
     EXPECT_EQ(back.triangleCount(), m.triangleCount());
-    const BoundingSphere a = boundingSphere(m), b = boundingSphere(back);
+    const BoundingSphere a = geometry::boundingSphere(m), b = geometry::boundingSphere(back);
     EXPECT_NEAR(a.radius, b.radius, 1e-6);
     for (int c = 0; c < 3; ++c) {
         EXPECT_NEAR(a.center[c], b.center[c], 1e-6);
     }
 }
 
-TEST(Gltf, EmptyMeshIsAnError) { EXPECT_THROW(encodeGlb(Mesh{}, GltfSceneInfo{}), Error); }
+TEST(Gltf, EmptyMeshIsAnError) {
+    EXPECT_THROW(geometry::encodeGlb(geometry::Mesh{}, geometry::GltfSceneInfo{}), Error);
+}
 
 }  // namespace
 }  // namespace primshade

@@ -154,7 +154,7 @@ GLuint hostProgram(const std::string& exported, bool es) {
 }
 
 // A plane set of the G-buffer as an RGBA32F texture, GL's row 0 the image's bottom row.
-GLuint planeTexture(const GBuffer& g, const std::vector<const std::vector<float>*>& planes) {
+GLuint planeTexture(const image::GBuffer& g, const std::vector<const std::vector<float>*>& planes) {
     std::vector<float> texels(g.pixelCount() * 4, 0.0f);
     for (int y = 0; y < g.height; ++y) {
         for (int x = 0; x < g.width; ++x) {
@@ -248,8 +248,8 @@ void uploadFrame(GLuint program, const FrameUniforms& f, std::vector<GLuint>& bu
 
 // Draws the exported code on the G-buffer; returns what primshade_shade returned (linear
 // RGBA), top row first.
-ImageF drawExported(const gl::GlslExport& exported, bool es, bool uniforms, const Style& style, const GBuffer& g,
-                    double time) {
+image::ImageF drawExported(const gl::GlslExport& exported, bool es, bool uniforms, const Style& style,
+                           const image::GBuffer& g, double time) {
     // The target first: texture unit 0 is bound to it only until the G-buffer's planes are.
     GLuint target = 0, fbo = 0, vao = 0;
     glActiveTexture(GL_TEXTURE0);
@@ -301,7 +301,7 @@ ImageF drawExported(const gl::GlslExport& exported, bool es, bool uniforms, cons
     std::vector<float> pixels(g.pixelCount() * 4);
     glReadPixels(0, 0, g.width, g.height, GL_RGBA, GL_FLOAT, pixels.data());
     EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
-    ImageF out(g.width, g.height, 4);
+    image::ImageF out(g.width, g.height, 4);
     for (int y = 0; y < g.height; ++y) {
         std::memcpy(out.row(g.height - 1 - y), pixels.data() + static_cast<std::size_t>(y) * g.width * 4,
                     sizeof(float) * 4 * static_cast<std::size_t>(g.width));
@@ -319,14 +319,14 @@ ImageF drawExported(const gl::GlslExport& exported, bool es, bool uniforms, cons
 
 // The host's composite with coverage A, in the style's blend space (render's rule), as the
 // linear RGB of a PFM: premultiplied over nothing when the background is transparent.
-ImageF composite(const ImageF& shaded, const Style& style, const GBuffer& g) {
+image::ImageF composite(const image::ImageF& shaded, const Style& style, const image::GBuffer& g) {
     const bool srgb = style.blendSpace == BlendSpace::Srgb;
     const auto toBlend = [&](float x) { return srgb ? linearToSrgb(x) : x; };
     const auto fromBlend = [&](float x) { return srgb ? srgbToLinear(x) : x; };
     const Color& bgFile = style.background.color;
     const float bg[3] = {srgbToLinear(static_cast<float>(bgFile.r)), srgbToLinear(static_cast<float>(bgFile.g)),
                          srgbToLinear(static_cast<float>(bgFile.b))};
-    ImageF out(g.width, g.height, 3);
+    image::ImageF out(g.width, g.height, 3);
     for (std::size_t i = 0; i < g.pixelCount(); ++i) {
         const float A = g.a.empty() ? 1.0f : g.a[i];
         for (std::size_t c = 0; c < 3; ++c) {
@@ -346,7 +346,7 @@ struct Difference {
 };
 
 // On display values (sRGB-encoded, clamped), as a PNG of each would hold them.
-Difference difference(const ImageF& a, const ImageF& b) {
+Difference difference(const image::ImageF& a, const image::ImageF& b) {
     Difference d;
     std::size_t over = 0;
     double sum = 0;
@@ -473,10 +473,10 @@ void runHarness(bool es, bool uniforms) {
                 ASSERT_TRUE(renderWithPrimshade(std::string(kModels) + "/" + m.path, styleArg, c.time, imageT, gfile))
                     << c.preset << " " << m.name;
             }
-            const GBuffer g = readGBuffer(gfile);
-            const ImageF rendered = readPfm(imageT);
-            const ImageF shaded = drawExported(exported, es, uniforms, style, g, c.time);
-            const ImageF mine = composite(shaded, style, g);
+            const image::GBuffer g = image::readGBuffer(gfile);
+            const image::ImageF rendered = image::readPfm(imageT);
+            const image::ImageF shaded = drawExported(exported, es, uniforms, style, g, c.time);
+            const image::ImageF mine = composite(shaded, style, g);
             const Difference d = difference(mine, rendered);
             std::printf("%s %s%s t=%.1f on %s: mean %.3f/255, max %.1f/255, over 8/255 %.3f%%\n", c.preset.c_str(),
                         es ? "ES 3.00" : "GLSL 4.50", uniforms ? " --uniforms" : "", c.time, m.name, d.mean * 255,
@@ -489,14 +489,15 @@ void runHarness(bool es, bool uniforms) {
             if (const char* images = std::getenv("PRIMSHADE_EXPORT_HARNESS_IMAGES")) {
                 const std::string base = std::string(images) + "/" + c.preset + "_" + m.name +
                                          (c.time > 0 ? "_t" + std::to_string(static_cast<int>(c.time)) : "");
-                const auto display = [](ImageF im) {
+                const auto display = [](image::ImageF im) {
                     for (float& x : im.data) {
                         x = linearToSrgb(std::max(x, 0.0f));
                     }
                     return im;
                 };
-                writePng(base + (es ? "_es" : "") + (uniforms ? "_uniforms" : "") + "_export.png", display(mine));
-                writePng(base + "_render.png", display(rendered));
+                image::writePng(base + (es ? "_es" : "") + (uniforms ? "_uniforms" : "") + "_export.png",
+                                display(mine));
+                image::writePng(base + "_render.png", display(rendered));
             }
             if (d.mean > kMeanBar || d.fractionOver > kOverFraction) {
                 test::writeDiffImages(c.preset + "_" + m.name + (es ? "_es" : "") + (uniforms ? "_u" : ""), mine,
