@@ -4,7 +4,8 @@
 // 2/255 and 99% of pixels within 8/255. The page loads the model as `primshade export
 // gltf` writes it (κ and tangents per vertex); render reads the original file.
 // Silhouettes (the outline and every depth jump inside it, from the page's own depth
-// pass) and a 2-pixel band around them are left out; their share is printed.
+// pass) and a 2-pixel band around them are left out; their share is printed. A pixel that
+// is background in one image only, outside that band, counts as a difference.
 //   node compare.mjs --primshade BIN --dist DIR --node-modules DIR --out DIR
 //        --styles DIR --model FILE... --style NAME... [--camera AZ,EL,D]... [--size WxH]
 //        [--frame-time STYLE] [--chromium PATH]
@@ -121,14 +122,16 @@ async function comparePage(renderPng) {
         m = Math.max(m, d);
         s += d;
       }
-      const e = edge[i] || isBg(act.data, i) !== isBg(ref.data, i);
+      const e = edge[i];
       diff.data[4 * i + 3] = 255;
       if (e) {
         ++edges;
         diff.data[4 * i + 2] = 90;
         continue;
       }
-      if (isBg(ref.data, i)) continue;  // the background matches by construction: not counted
+      // Background in both images: not counted (it matches by construction). Background in
+      // one only, away from the silhouettes, counts as a difference (a wrong outline).
+      if (isBg(ref.data, i) && isBg(act.data, i)) continue;
       ++fg;
       diff.data[4 * i] = Math.min(255, m * 16);
       diff.data[4 * i + 1] = Math.min(255, m * 16);
