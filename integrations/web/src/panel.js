@@ -71,8 +71,11 @@ function layerSection(ui, layer, index) {
     }
     const range = p.max - p.min;
     const step = range > 100 ? 0.1 : range > 2 ? 0.01 : 0.001;
-    box.append(slider(label, v, p.min, p.max, step, (x) => {
-      layer[p.key] = x;
+    // The slider on the step's grid (cut-off's 0.01° minimum would shift every value), the
+    // value clamped into the domain.
+    const lo = Math.floor(p.min / step) * step;
+    box.append(slider(label, v, lo, p.max, step, (x) => {
+      layer[p.key] = Math.min(p.max, Math.max(p.min, x));
       changed();
     }));
   }
