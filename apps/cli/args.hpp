@@ -39,9 +39,9 @@ OrbitParams parseCamera(const std::string& text);
 // "X,Y,Z" in world units (RenderSettings::pan).
 Vec3d parsePan(const std::string& text);
 // "A:B" or "N" (render's parseFrameRange) as misuse.
-FrameRange parseFrames(const std::string& text);
+render::FrameRange parseFrames(const std::string& text);
 // "I/N" (render's parseShard) as misuse.
-Shard parseShardArg(const std::string& text);
+render::Shard parseShardArg(const std::string& text);
 
 struct ShadeArgs {
     std::string gbuffer;
@@ -68,14 +68,14 @@ struct RenderArgs {
     std::string style;
     std::string output;
     ImageSize size{1280, 720};
-    OrbitParams camera;                 // --camera AZ,EL[,D] (fov and ortho: below)
-    std::optional<Vec3d> pan;           // --pan X,Y,Z: world units added to the orbit centre (RenderSettings::pan)
-    SceneUp up = SceneUp::Auto;         // --up auto|y|z
-    std::optional<double> creaseAngle;  // --crease-angle DEG
-    bool flat = false;                  // --flat
+    OrbitParams camera;        // --camera AZ,EL[,D] (fov and ortho: below)
+    std::optional<Vec3d> pan;  // --pan X,Y,Z: world units added to the orbit centre (RenderSettings::pan)
+    render::SceneUp up = render::SceneUp::Auto;  // --up auto|y|z
+    std::optional<double> creaseAngle;           // --crease-angle DEG
+    bool flat = false;                           // --flat
     double fov = 30;
     bool ortho = false;
-    ShadingBackend shading = ShadingBackend::Auto;
+    render::ShadingBackend shading = render::ShadingBackend::Auto;
     int samples = 1;
     int coverageSamples = 4;  // --coverage-samples: 1 (hard edges), 4 or 8
     bool noSmooth = false;
@@ -90,12 +90,12 @@ struct RenderArgs {
     bool quiet = false;
     bool timings = false;
     // Sequences (sequence_cmd.hpp): --frames A:B at fps; one camera turn / light turn per period (0: none).
-    std::optional<FrameRange> frames;
+    std::optional<render::FrameRange> frames;
     double fps = 24;
     double turntable = 0;
     double lightOrbit = 0;
     bool cameraFromFile = false;                // the first file's (animated) camera instead of --camera
-    std::optional<Shard> shard;                 // --shard I/N: only the I-th of N chunks of --frames
+    std::optional<render::Shard> shard;         // --shard I/N: only the I-th of N chunks of --frames
     bool skipExisting = false;                  // --skip-existing: frames whose file is there are not rendered
     std::optional<std::int64_t> maxBandPixels;  // --max-band-pixels (hidden): RenderSettings::maxBandPixels
 };
@@ -133,10 +133,10 @@ struct PresetsArgs {
 struct ExportGltfArgs {
     std::vector<std::string> meshes;
     std::string output;
-    SceneUp up = SceneUp::Auto;         // --up auto|y|z, as render's
-    std::optional<double> creaseAngle;  // --crease-angle DEG, as render's
-    bool flat = false;                  // --flat, as render's
-    double time = 0;                    // --time: the pose of animated files
+    render::SceneUp up = render::SceneUp::Auto;  // --up auto|y|z, as render's
+    std::optional<double> creaseAngle;           // --crease-angle DEG, as render's
+    bool flat = false;                           // --flat, as render's
+    double time = 0;                             // --time: the pose of animated files
     bool quiet = false;
 };
 

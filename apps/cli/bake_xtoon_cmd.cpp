@@ -21,8 +21,8 @@ constexpr int kMaxXtoonSide = 4096;
 
 int runBakeXtoon(const BakeXtoonArgs& args) {
     const fs::path output = args.output;
-    const ImageFormat format = outputFormat(output);
-    if (format != ImageFormat::Png && format != ImageFormat::Exr) {
+    const image::ImageFormat format = outputFormat(output);
+    if (format != image::ImageFormat::Png && format != image::ImageFormat::Exr) {
         throw UsageError(output.string() + ": an X-Toon LUT is a .png (sRGB 8-bit) or .exr (linear) image");
     }
     if (args.size.width > kMaxXtoonSide || args.size.height > kMaxXtoonSide) {
@@ -38,16 +38,16 @@ int runBakeXtoon(const BakeXtoonArgs& args) {
     // The composite is in the blend space: PNG holds display values, EXR linear light.
     const bool linearBlend = style.blendSpace == BlendSpace::Linear;
     for (float& x : bake.image.data) {
-        if (format == ImageFormat::Png) {
+        if (format == image::ImageFormat::Png) {
             x = linearBlend ? linearToSrgb(x) : x;
         } else {
             x = linearBlend ? x : srgbToLinear(x);
         }
     }
-    if (format == ImageFormat::Png) {
-        writePng(temporary, bake.image);
+    if (format == image::ImageFormat::Png) {
+        image::writePng(temporary, bake.image);
     } else {
-        writeExr(temporary, bake.image);
+        image::writeExr(temporary, bake.image);
     }
     outputs.commit();
     for (const std::string& w : bake.warnings) {

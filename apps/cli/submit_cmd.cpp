@@ -244,7 +244,7 @@ int digits(int n) { return static_cast<int>(std::to_string(n).size()); }
 
 // What the scripts are made of.
 struct Plan {
-    FrameRange range;
+    render::FrameRange range;
     int chunk = 1;
     int tasks = 1;
     fs::path program;  // this primshade, absolute
@@ -257,7 +257,7 @@ struct Plan {
     std::vector<std::string> taskWords;  // the tasks' render arguments, absolute paths, no --shard
     std::vector<fs::path> inputs;        // what each node must read
     bool userSkips = false;              // --skip-existing in the render command
-    VideoOptions videoOptions;
+    image::VideoOptions videoOptions;
     bool straightAlpha = false;  // the frames carry alpha (a transparent background)
     double fps = 24;
 };
@@ -360,15 +360,15 @@ std::string encodeScript(const SubmitSlurmArgs& a, const Plan& p) {
                                        "error",
                                        "-y",
                                        "-framerate",
-                                       videoRateText(p.fps),
+                                       image::videoRateText(p.fps),
                                        "-start_number",
                                        std::to_string(p.range.first),
                                        "-i",
                                        frame,
                                        "-frames:v",
                                        std::to_string(p.range.count())};
-    const VideoFormat format = *videoFormatFor(p.output);
-    for (const std::string& arg : videoEncoderArgs(format, p.videoOptions, p.straightAlpha)) {
+    const image::VideoFormat format = *image::videoFormatFor(p.output);
+    for (const std::string& arg : image::videoEncoderArgs(format, p.videoOptions, p.straightAlpha)) {
         ffmpeg.push_back(arg);
     }
     s += "\"$ffmpeg\"";
@@ -428,7 +428,7 @@ int runSubmitSlurm(const SubmitSlurmArgs& a) {
         throw UsageError(
             "submit slurm: each task renders its own --shard I/N: leave --shard out of the render command");
     }
-    const FrameRange range = *r.frames;
+    const render::FrameRange range = *r.frames;
     const int count = range.count();
     const int chunk = a.chunk ? *a.chunk : defaultChunk(count);
     if (chunk > count || count % chunk != 0) {
@@ -457,7 +457,7 @@ int runSubmitSlurm(const SubmitSlurmArgs& a) {
     p.tasks = count / chunk;
     p.fps = r.fps;
     p.output = absolutePath(r.output);
-    p.video = videoFormatFor(p.output).has_value();
+    p.video = image::videoFormatFor(p.output).has_value();
     if (p.video) {
         std::string stem = p.output.stem().string();
         p.framesFolder = p.output.parent_path() / (stem + ".frames");
@@ -473,7 +473,7 @@ int runSubmitSlurm(const SubmitSlurmArgs& a) {
     RenderArgs asTask = r;
     asTask.output = p.framesPattern.string();
     asTask.crf.reset();
-    asTask.shard = Shard{0, p.tasks};
+    asTask.shard = render::Shard{0, p.tasks};
     (void)checkedRenderSettings(asTask);
     std::string name = p.output.stem().string();
     name.erase(std::remove(name.begin(), name.end(), '#'), name.end());

@@ -27,10 +27,10 @@ struct Samples {
 };
 
 // `display` is square RGB (>= 3 channels), NaN where unusable; it is box-filtered to R x R.
-Samples makeSamples(const ImageF& display, int resolution);
+Samples makeSamples(const image::ImageF& display, int resolution);
 // The square image resampled to R x R (box filter of the footprint going down, bilinear
 // going up), NaN-aware: a pixel is NaN only where no finite input contributes.
-ImageF resampleSquare(const ImageF& image, int resolution);
+image::ImageF resampleSquare(const image::ImageF& image, int resolution);
 
 struct LayerModel {
     std::array<double, 3> l{0, 0, 1};                // unit, view space

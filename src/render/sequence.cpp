@@ -6,7 +6,7 @@
 
 #include "primshade/core/error.hpp"
 
-namespace primshade {
+namespace primshade::render {
 
 namespace {
 
@@ -156,4 +156,4 @@ void SequenceWriter::loop() {
     }
 }
 
-}  // namespace primshade
+}  // namespace primshade::render

@@ -40,7 +40,7 @@ struct FitOptions {
 // A MatCap prepared for the fit: display (sRGB-encoded) RGB at the working size and what
 // the input checks found.
 struct MatcapInput {
-    ImageF display;                     // size x size x 3, sRGB-encoded, NaN where unusable
+    image::ImageF display;              // size x size x 3, sRGB-encoded, NaN where unusable
     std::vector<std::string> warnings;  // one line each
     Color background = kWhite;          // outside the disc (the corners' median)
     bool transparentBackground = false;
@@ -52,7 +52,7 @@ struct MatcapInput {
 // nothing lit to fit); warnings for some non-finite pixels (ignored), values outside
 // [0, 1] in an EXR (clamped), and an image that does not look like a lit sphere (the
 // corners busy, or the disc's rim unlike its neighbours inside).
-MatcapInput prepareMatcap(const LoadedImage& image, int size, const std::string& name);
+MatcapInput prepareMatcap(const image::LoadedImage& image, int size, const std::string& name);
 
 struct LayerFit {
     std::string name;
@@ -75,6 +75,6 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options = {});
 // One picture, tiles of the working size side by side: the MatCap, the fit, the ΔE_OK
 // difference (black 0, white 10 and more), and the fit relit by +30° and -30° about the
 // view's X axis and Y axis. Display values, RGB.
-ImageF fitPreview(const MatcapInput& input, const Style& fitted);
+image::ImageF fitPreview(const MatcapInput& input, const Style& fitted);
 
 }  // namespace primshade::fit
