@@ -201,9 +201,9 @@ TEST_P(KnownAnswer, FitReproducesAndRelightsLikeTheStyle) {
     }
 }
 
-// Seeds 1-3 and 5-6 of the generator. Seed 4 (a band whose cap the silhouette cuts: the fit
-// splits it into a diffuse and a specular piece that reproduce it but relight wrong, p95 14)
-// is one of the known failures docs/fit.md counts over 40 seeds (tools/docs/fit-known-answers.sh).
+// Seeds 1-3 and 5-6 of the generator: a regression check. Seed 4 fails (its truth has a layer
+// the MatCap hardly shows, so relit it differs, p95 14); docs/fit.md gives the pass rate over
+// 24 seeds (tools/docs/fit-known-answers.sh): 14 of 24.
 INSTANTIATE_TEST_SUITE_P(RandomStyles, KnownAnswer, ::testing::Values(1u, 2u, 3u, 5u, 6u));
 
 // Not run by CTest: the acceptance over many seeds, for docs/fit.md
@@ -228,8 +228,17 @@ TEST(KnownAnswerSurvey, DISABLED_ManySeeds) {
         }
         const bool ok = fit.meanError <= 1.0 && worst <= 3.0;
         pass += ok ? 1 : 0;
-        std::printf("| %u | %zu | %zu | %.2f | %.2f | %s |\n", seed, truth.layers.size(), fit.style.layers.size(),
-                    fit.meanError, worst, ok ? "pass" : "FAIL");
+        // How visible the truth's least visible layer is in the MatCap: where removing it
+        // hardly changes the picture, no fit of the picture can know it.
+        const image::ImageF full = bakeMatcap(truth, kSize).display();
+        double hidden = 1e9;
+        for (std::size_t k = 0; k < truth.layers.size(); ++k) {
+            Style without = truth;
+            without.layers.erase(without.layers.begin() + static_cast<std::ptrdiff_t>(k));
+            hidden = std::min(hidden, discError(full, bakeMatcap(without, kSize).display()).mean);
+        }
+        std::printf("| %u | %zu | %zu | %.2f | %.2f | %.2f | %s |\n", seed, truth.layers.size(),
+                    fit.style.layers.size(), fit.meanError, worst, hidden, ok ? "pass" : "FAIL");
     }
     std::printf("passed %d of %u\n", pass, seeds);
 }
