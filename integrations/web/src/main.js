@@ -17,7 +17,7 @@ import defaultStyle from '../../../styles/default.json';
 
 // The schema's rows as the export wrote them (layer_schema.hpp): keys, fields, domains,
 // scales and curve targets; the labels are the page's own.
-if (Array.isArray(lookDesc.params) && lookDesc.params.length) setLayerParams(lookDesc.params);
+if (Array.isArray(lookDesc.params) && lookDesc.params.length) setLayerParams(lookDesc.params, lookDesc.constants);
 
 const params = new URLSearchParams(location.search);
 

@@ -29,12 +29,16 @@ export let LAYER_PARAMS = [
   { key: 'enhancement', symbol: 'μ', label: 'enhancement', unit: '°', min: -180, max: 180, toUniform: kDeg, target: 5, field: 'enhancement', def: 0 },
   { key: 'transition', symbol: 'χ', label: 'transition', unit: '', min: -1000, max: 1000, toUniform: 1, target: 6, field: 'transition', def: 1 },
   { key: 'opacity', symbol: '', label: 'opacity', unit: '', min: 0, max: 1, toUniform: 1, target: 7, field: 'opacity', def: 1 },
+  { key: 'tint', symbol: 't', label: 'tint', unit: '', min: 0, max: 1, toUniform: 1, target: 8, field: 'tint', def: 0 },
 ];
-export const TARGET_RAMP = 8;
+// CurveTarget::Ramp (after every parameter's target); replaced by the export JSON's
+// kTargetRamp when it has one, so a new schema row cannot shift it under the page.
+export let TARGET_RAMP = 9;
 
 // The export JSON's `params` rows ({key, field, symbol, unit: "deg" or "", domain,
 // toUniform, target}); labels and defaults from the table above, by key.
-export function setLayerParams(rows) {
+export function setLayerParams(rows, constants) {
+  if (constants && Number.isInteger(constants.kTargetRamp)) TARGET_RAMP = constants.kTargetRamp;
   const known = Object.fromEntries(LAYER_PARAMS.map((p) => [p.key, p]));
   LAYER_PARAMS = rows.map((r) => {
     const k = known[r.key] || {};
