@@ -289,7 +289,8 @@ namespace {
 
 // The kernel's input planes for `frame`; `screenKappa` holds the SPEC §5 screen estimate,
 // computed here the first time a frame asks for it.
-detail::KernelPlanes kernelPlanes(const image::GBuffer& g, const FrameUniforms& frame, std::vector<float>& screenKappa) {
+detail::KernelPlanes kernelPlanes(const image::GBuffer& g, const FrameUniforms& frame,
+                                  std::vector<float>& screenKappa) {
     detail::KernelPlanes in;
     in.nx = g.nx.data();
     in.ny = g.ny.data();

@@ -181,8 +181,8 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     const bool sameFrame = lastGlFrame_ && *lastGlFrame_ == frame;
     // SPEC §4c per-material styles go through the C++ engine (cpu::shade of a FrameSet).
     const bool perMaterial = !style.materials.empty();
-    const bool cpuPath = options.forceCpu || k > 1 || options.aovs || perMaterial ||
-                         (software && (!info.gbufferRendered || !sameFrame));
+    const bool cpuPath =
+        options.forceCpu || k > 1 || options.aovs || perMaterial || (software && (!info.gbufferRendered || !sameFrame));
     if (!cpuPath) {
         shaded_ = {};
         renderer_->setShadingProgram(software ? gl::ShadingProgram::Specialized : gl::ShadingProgram::Uniform);

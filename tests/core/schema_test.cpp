@@ -211,10 +211,9 @@ std::string layerWith(const std::string& key, const std::string& value) {
 }
 
 TEST(LayerSchema, LayerKeysAreTheRowsInTheFilesOrder) {
-    const std::vector<std::string> expected{"name",       "description", "enabled",    "blend",
-                                            "opacity",    "tint",        "light",      "specularity",
-                                            "extent",     "cutoff",      "falloff",    "anisotropy",
-                                            "enhancement", "transition", "ramp"};
+    const std::vector<std::string> expected{"name",    "description", "enabled",     "blend",      "opacity",
+                                            "tint",    "light",       "specularity", "extent",     "cutoff",
+                                            "falloff", "anisotropy",  "enhancement", "transition", "ramp"};
     const auto keys = schemaKeys(SchemaObject::Layer);
     EXPECT_EQ(std::vector<std::string>(keys.begin(), keys.end()), expected);
     Layer layer;
