@@ -65,9 +65,9 @@ ShadedImage shadeReference(const image::GBuffer& gbuffer, const FrameUniforms& f
 // (FrameSet::styleFor of its M, materialAt), evaluated as if the whole image had that style
 // (so SPEC §4b footprints reach across material edges); the background and the AOVs are
 // the top-level style's (styles[0]), at every pixel. One style: shade(gbuffer, styles[0]).
-ShadedImage shade(const image::GBuffer& gbuffer, const FrameSet& frames, const ShadeOptions& options = {});
-void shade(const image::GBuffer& gbuffer, const FrameSet& frames, const ShadeOptions& options, ShadedImage& out);
-ShadedImage shadeReference(const image::GBuffer& gbuffer, const FrameSet& frames, const ShadeOptions& options = {});
+ShadedImage shade(const image::GBuffer& gbuffer, const FrameSet& set, const ShadeOptions& options = {});
+void shade(const image::GBuffer& gbuffer, const FrameSet& set, const ShadeOptions& options, ShadedImage& out);
+ShadedImage shadeReference(const image::GBuffer& gbuffer, const FrameSet& set, const ShadeOptions& options = {});
 
 // Encodings for files (SPEC §4 "Files"). Display: sRGB-encoded, straight alpha; RGB over
 // an opaque background, RGBA over a transparent one (PNG). Linear: linear light,
