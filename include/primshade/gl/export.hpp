@@ -56,6 +56,6 @@ struct GlslExport {
 
 // Throws Error for what the style cannot evaluate without a camera per frame as core's
 // resolveFrame would (a light driven by a per-pixel or light_facing driver).
-GlslExport exportGlsl(const Style& style, const GlslExportOptions& options = {});
+GlslExport exportGlsl(const Style& input, const GlslExportOptions& options = {});
 
 }  // namespace primshade::gl
