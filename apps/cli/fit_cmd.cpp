@@ -3,6 +3,7 @@
 // SIGTERM stop the fit and nothing is written.
 #include <unistd.h>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -59,11 +60,15 @@ private:
 class ProgressBar {
 public:
     explicit ProgressBar(bool enabled) : enabled_(enabled), tty_(::isatty(2) != 0) {}
+    ProgressBar(const ProgressBar&) = delete;
+    ProgressBar& operator=(const ProgressBar&) = delete;
+    ProgressBar(ProgressBar&&) = delete;
+    ProgressBar& operator=(ProgressBar&&) = delete;
     void update(double f, const std::string& stage) {
         if (!enabled_) {
             return;
         }
-        const int percent = static_cast<int>(f * 100 + 0.5);
+        const int percent = static_cast<int>(std::lround(f * 100));
         if (!tty_) {
             if (percent / 10 != last_ / 10 || percent == 100) {
                 std::fprintf(stderr, "fit: %3d%% %s\n", percent, stage.c_str());
@@ -72,7 +77,7 @@ public:
             return;
         }
         constexpr int kWidth = 30;
-        const int filled = static_cast<int>(f * kWidth + 0.5);
+        const int filled = static_cast<int>(std::lround(f * kWidth));
         std::string bar(static_cast<std::size_t>(filled), '#');
         bar.resize(kWidth, '.');
         std::fprintf(stderr, "\rfit [%s] %3d%% %-36s", bar.c_str(), percent, stage.c_str());

@@ -248,8 +248,11 @@ TEST(Materials, EachPixelTakesItsMaterialsStyle) {
                 const bool isCloth = image::isCovered(g, i) && g.m[i] == 1.0f;
                 clothPixels += isCloth ? 1 : 0;
                 const float* want = (isCloth ? clothOnly : top).color.data.data() + 4 * i;
-                ASSERT_EQ(std::memcmp(both.color.data.data() + 4 * i, want, 4 * sizeof(float)), 0)
-                    << "pixel " << i << " smooth " << smooth << " reference " << reference;
+                const float* got = both.color.data.data() + 4 * i;
+                for (int c = 0; c < 4; ++c) {
+                    ASSERT_EQ(got[c], want[c])  // bit-exact (the same arithmetic), NaN-free
+                        << "pixel " << i << " channel " << c << " smooth " << smooth << " reference " << reference;
+                }
             }
             EXPECT_GT(clothPixels, 100);
             // AOVs are the top-level style's, everywhere.

@@ -139,7 +139,7 @@ TEST(GlslExport, UsageCommentCountsTheOpsGlslangMakes) {
         for (const bool smooth : {true, false}) {
             GlslExportOptions o;
             o.smooth = smooth;
-            const auto style = [&](int n) {
+            const auto style = [&, &layer = layer, &kind = kind](int n) {
                 std::string layers = layer;
                 for (int i = 1; i < n; ++i) {
                     layers += ", " + layer;

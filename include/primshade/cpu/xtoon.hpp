@@ -36,6 +36,6 @@ struct XtoonBake {
 
 // Throws Error for what resolveFrame rejects (a distance driver, an anchored light).
 // Preconditions: width, height >= 1.
-XtoonBake bakeXtoon(const Style& style, XtoonAxis axis, int width, int height, double time = 0);
+XtoonBake bakeXtoon(const Style& input, XtoonAxis axis, int width, int height, double time = 0);
 
 }  // namespace primshade::cpu
