@@ -222,7 +222,9 @@ void uploadFrame(GLuint program, const FrameUniforms& f, std::vector<GLuint>& bu
         GLint size = 0;
         glGetActiveUniformBlockiv(program, index, GL_UNIFORM_BLOCK_DATA_SIZE, &size);
         std::vector<unsigned char> bytes(static_cast<std::size_t>(size), 0);
-        std::memcpy(bytes.data(), b.data, std::min(b.bytes, bytes.size()));
+        if (b.bytes > 0) {  // an empty vector's data() may be null, which memcpy forbids
+            std::memcpy(bytes.data(), b.data, std::min(b.bytes, bytes.size()));
+        }
         GLuint buffer = 0;
         glGenBuffers(1, &buffer);
         glBindBuffer(GL_UNIFORM_BUFFER, buffer);
