@@ -290,8 +290,9 @@ int run(const Args& args) {
                 const render::ViewFrameInfo& last = ui.lastViewFrame();
                 std::printf("last view frame: G-buffer %.1f ms, read-back %.1f ms, shading %.1f ms, display %.1f ms\n",
                             last.gbufferMs, last.readbackMs, last.shadeMs, last.displayMs);
-                std::printf("view %dx%d, %s, %s, last frame path: %s\n", ui.view().width(), ui.view().height(),
-                            args.benchmark.c_str(), ui.view().rendererName().c_str(), ui.lastViewFrame().path.c_str());
+                std::printf("view %dx%d, %s, %s, last frame path: %s\n", ui.viewport().width(), ui.viewport().height(),
+                            args.benchmark.c_str(), ui.viewport().rendererName().c_str(),
+                            ui.lastViewFrame().path.c_str());
                 if (!ui.message().empty()) {
                     std::printf("message: %s\n", ui.message().c_str());
                 }

@@ -77,7 +77,7 @@ bool hasSelection(const Document& doc) {
 }
 
 // A view setting toggled by a command (the view draws again).
-Command toggle(std::string id, std::string label, Key key, std::string help, bool ViewSettings::*flag) {
+Command toggle(std::string id, std::string label, Key key, std::string help, bool ViewportSettings::*flag) {
     Command c;
     c.id = std::move(id);
     c.label = std::move(label);
@@ -85,8 +85,8 @@ Command toggle(std::string id, std::string label, Key key, std::string help, boo
         c.shortcuts = {{key}};
     }
     c.help = std::move(help);
-    c.checked = [flag](const Document& doc) { return doc.view().*flag; };
-    c.run = [flag](Document& doc) { doc.changeView([flag](ViewSettings& v) { v.*flag = !(v.*flag); }); };
+    c.checked = [flag](const Document& doc) { return doc.viewport().*flag; };
+    c.run = [flag](Document& doc) { doc.changeViewport([flag](ViewportSettings& v) { v.*flag = !(v.*flag); }); };
     return c;
 }
 
@@ -139,17 +139,18 @@ Commands documentCommands() {
            .shortcuts = {{Key::F}},
            .help = "frame all (or double-click the view)",
            .run = frameAll});
-    r.add(toggle("view.smooth", "Smoothing", Key::None, "", &ViewSettings::smooth));
-    r.add(toggle("scene.z-up", "Z is up", Key::None, "", &ViewSettings::upZ));
-    r.add(toggle("view.wireframe", "Wireframe", Key::W, "wireframe", &ViewSettings::wireframe));
-    r.add(toggle("view.gizmos", "Light gizmos", Key::G, "light gizmos", &ViewSettings::lightGizmos));
-    r.add(toggle("view.badf", "Sphere grid (show badf)", Key::B, "sphere grid (show badf)", &ViewSettings::showBadf));
+    r.add(toggle("view.smooth", "Smoothing", Key::None, "", &ViewportSettings::smooth));
+    r.add(toggle("scene.z-up", "Z is up", Key::None, "", &ViewportSettings::upZ));
+    r.add(toggle("view.wireframe", "Wireframe", Key::W, "wireframe", &ViewportSettings::wireframe));
+    r.add(toggle("view.gizmos", "Light gizmos", Key::G, "light gizmos", &ViewportSettings::lightGizmos));
+    r.add(
+        toggle("view.badf", "Sphere grid (show badf)", Key::B, "sphere grid (show badf)", &ViewportSettings::showBadf));
     r.add({.id = "view.sci",
            .label = "Next sci mode",
            .shortcuts = {{Key::I}},
            .help = "inspect (sci mode): n, κ, u, I, off",
            .run = [](Document& doc) {
-               doc.changeView([](ViewSettings& v) {
+               doc.changeViewport([](ViewportSettings& v) {
                    v.inspect = static_cast<InspectChannel>((static_cast<int>(v.inspect) + 1) % 5);
                });
            }});

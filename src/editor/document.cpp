@@ -421,17 +421,17 @@ bool Document::movesWithView(int index) const {
     return a.isConstant() && a.constant() >= 0.5;
 }
 
-void Document::setView(const ViewSettings& view) {
+void Document::setViewport(const ViewportSettings& view) {
     if (view != view_) {
         view_ = view;
         ++viewRevision_;
     }
 }
 
-void Document::changeView(const std::function<void(ViewSettings&)>& change) {
-    ViewSettings next = view_;
+void Document::changeViewport(const std::function<void(ViewportSettings&)>& change) {
+    ViewportSettings next = view_;
     change(next);
-    setView(next);
+    setViewport(next);
 }
 
 void Document::changeTimeline(const std::function<void(Timeline&)>& change) {

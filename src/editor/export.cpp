@@ -14,11 +14,11 @@ render::RenderSettings renderSettingsFor(const Document& doc, int width, int hei
     render::RenderSettings s;
     s.width = width;
     s.height = height;
-    s.camera = doc.view().camera;
-    s.up = doc.view().upZ ? render::UpAxis::Z : render::UpAxis::Y;
-    s.pan = doc.view().pan;
-    s.samples = doc.view().samples;
-    s.smooth = doc.view().smooth;
+    s.camera = doc.viewport().camera;
+    s.up = doc.viewport().upZ ? render::UpAxis::Z : render::UpAxis::Y;
+    s.pan = doc.viewport().pan;
+    s.samples = doc.viewport().samples;
+    s.smooth = doc.viewport().smooth;
     s.time = doc.timeline().time();
     return s;
 }

@@ -19,7 +19,7 @@ namespace {
 // The camera's distance in bounding-sphere radii as the view has it (also while it fits).
 double viewDistanceRadii(const EditorContext& ed) {
     const double radius = std::max(ed.view.objectSphere().radius, 1e-9);
-    return ed.doc.view().camera.distanceRadii.value_or(ed.view.camera().distance / radius);
+    return ed.doc.viewport().camera.distanceRadii.value_or(ed.view.camera().distance / radius);
 }
 
 // The output name of the command: the export dialog's, else the style's name as PNG.
@@ -33,8 +33,8 @@ std::string commandOutput(const EditorContext& ed) {
 }  // namespace
 
 std::string cameraSummary(const EditorContext& ed) {
-    const OrbitParams& cam = ed.doc.view().camera;
-    const Vec3d& pan = ed.doc.view().pan;
+    const OrbitParams& cam = ed.doc.viewport().camera;
+    const Vec3d& pan = ed.doc.viewport().pan;
     char buf[160];
     std::snprintf(buf, sizeof buf, "camera %.1f°, %.1f°, %.2f R%s, pan %.3g, %.3g, %.3g", cam.azimuthDeg,
                   cam.elevationDeg, viewDistanceRadii(ed), cam.distanceRadii ? "" : " (fit)", pan[0], pan[1], pan[2]);
@@ -66,7 +66,7 @@ void drawCameraWindow(EditorContext& ed) {
         ImGui::End();
         return;
     }
-    editor::ViewSettings view = doc.view();  // the edits below, set at the end
+    editor::ViewportSettings view = doc.viewport();  // the edits below, set at the end
     OrbitParams& cam = view.camera;
     bool moved = false;
     ImGui::SetNextItemWidth(200);
@@ -95,7 +95,7 @@ void drawCameraWindow(EditorContext& ed) {
     }
     sliderTooltip("World units added to the orbit centre (right drag in the view pans).");
     if (moved) {
-        doc.setView(view);
+        doc.setViewport(view);
     }
     ImGui::Separator();
     std::string warning;

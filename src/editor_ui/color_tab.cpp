@@ -57,7 +57,7 @@ void drawRampEditor(editor::Document& doc, const Layer& layer, int& selectedStop
     const int sel = doc.selected();
     // One edit of the ramp; a drag's edits are previews of its interaction (trackInteraction).
     const auto edit = [&](const char* label, const std::function<void(Ramp&)>& change) {
-        if (keyed != nullptr) {  // every key keeps the same stops (animation.hpp)
+        if (keyed != nullptr) {  // every key keeps the same stops (keys.hpp)
             editor::editRampKey(doc, sel, rampKey, label, change);
             return;
         }

@@ -238,8 +238,9 @@ void Editor::show(const std::string& what) {
 }
 
 void Editor::orbitBy(double degrees) {
-    doc_.changeView(
-        [degrees](editor::ViewSettings& v) { v.camera.azimuthDeg = std::fmod(v.camera.azimuthDeg + degrees, 360.0); });
+    doc_.changeViewport([degrees](editor::ViewportSettings& v) {
+        v.camera.azimuthDeg = std::fmod(v.camera.azimuthDeg + degrees, 360.0);
+    });
 }
 
 void Editor::draw() {

@@ -150,8 +150,8 @@ void drawMenuBar(EditorContext& ed) {
         if (ImGui::BeginMenu("Supersampling")) {
             for (const int s : {1, 4, 9, 16}) {
                 const std::string label = std::to_string(s) + (s == 1 ? " sample" : " samples") + " per pixel";
-                if (ImGui::MenuItem(label.c_str(), nullptr, doc.view().samples == s)) {
-                    doc.changeView([s](editor::ViewSettings& v) { v.samples = s; });
+                if (ImGui::MenuItem(label.c_str(), nullptr, doc.viewport().samples == s)) {
+                    doc.changeViewport([s](editor::ViewportSettings& v) { v.samples = s; });
                 }
             }
             ImGui::EndMenu();

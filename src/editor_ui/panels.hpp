@@ -30,12 +30,12 @@
 
 #include "primshade/core/camera.hpp"
 #include "primshade/core/frame.hpp"
-#include "primshade/editor/animation.hpp"
 #include "primshade/editor/badf.hpp"
 #include "primshade/editor/commands.hpp"
 #include "primshade/editor/document.hpp"
 #include "primshade/editor/folder.hpp"
 #include "primshade/editor/inspect.hpp"
+#include "primshade/editor/keys.hpp"
 #include "primshade/editor/shape_info.hpp"
 #include "primshade/editor_ui/editor_ui.hpp"
 #include "primshade/gl/overlay.hpp"

@@ -29,14 +29,14 @@ ImU32 colourOf(const std::array<unsigned char, 3>& c, int alpha = 255) { return 
 
 }  // namespace
 
-bool inspecting(const editor::Document& doc) { return doc.view().inspect != InspectChannel::None; }
+bool inspecting(const editor::Document& doc) { return doc.viewport().inspect != InspectChannel::None; }
 
 bool inspectingAovs(const editor::Document& doc) {
-    return doc.view().inspect == InspectChannel::Angle || doc.view().inspect == InspectChannel::Intensity;
+    return doc.viewport().inspect == InspectChannel::Angle || doc.viewport().inspect == InspectChannel::Intensity;
 }
 
 bool showTool(editor::Document& doc, const std::string& what) {
-    editor::ViewSettings v = doc.view();
+    editor::ViewportSettings v = doc.viewport();
     if (what == "badf" || what == "badf-fs") {
         v.showBadf = true;
         v.badfFullscreen = what == "badf-fs";
@@ -55,19 +55,19 @@ bool showTool(editor::Document& doc, const std::string& what) {
     } else {
         return false;
     }
-    doc.setView(v);
+    doc.setViewport(v);
     return true;
 }
 
 void drawViewToolsMenu(EditorContext& ed) {
     editor::Document& doc = ed.doc;
     ImGui::Separator();
-    const editor::ViewSettings& v = doc.view();
+    const editor::ViewportSettings& v = doc.viewport();
     commandItem(ed, "view.wireframe");
     commandItem(ed, "view.gizmos");
     commandItem(ed, "view.badf");
     if (ImGui::MenuItem("Sphere grid full window (badf fs)", nullptr, v.badfFullscreen)) {
-        doc.changeView([](editor::ViewSettings& w) {
+        doc.changeViewport([](editor::ViewportSettings& w) {
             w.badfFullscreen = !w.badfFullscreen;
             w.showBadf = w.showBadf || w.badfFullscreen;
         });
@@ -76,7 +76,7 @@ void drawViewToolsMenu(EditorContext& ed) {
         for (const InspectChannel c : {InspectChannel::None, InspectChannel::Normal, InspectChannel::Curvature,
                                        InspectChannel::Angle, InspectChannel::Intensity}) {
             if (ImGui::MenuItem(editor::inspectChannelName(c), nullptr, v.inspect == c)) {
-                doc.changeView([c](editor::ViewSettings& w) { w.inspect = c; });
+                doc.changeViewport([c](editor::ViewportSettings& w) { w.inspect = c; });
             }
         }
         ImGui::EndMenu();
@@ -86,7 +86,7 @@ void drawViewToolsMenu(EditorContext& ed) {
 namespace {
 
 void drawViewToolbar(editor::Document& doc, float x, float y) {
-    editor::ViewSettings v = doc.view();  // the boxes' edits, set at the end
+    editor::ViewportSettings v = doc.viewport();  // the boxes' edits, set at the end
     // The items on channel 1, their backdrop (sized once they are laid out) on channel 0.
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->ChannelsSplit(2);
@@ -141,7 +141,7 @@ void drawViewToolbar(editor::Document& doc, float x, float y) {
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
     dl->AddRectFilled(ImVec2(a.x - 5, a.y - 3), ImVec2(b.x + 5, b.y + 3), IM_COL32(22, 22, 26, 200), 4.0f);
     dl->ChannelsMerge();
-    doc.setView(v);  // the view revision moves only when a box changed
+    doc.setViewport(v);  // the view revision moves only when a box changed
 }
 
 }  // namespace
@@ -155,16 +155,16 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
 
     // sci mode: the false-colour image over the shaded one.
     if (inspecting(doc) && ed.view.texture() != 0) {
-        if (t.inspectFrame != viewFrame || t.inspectChannel != doc.view().inspect || t.inspectLayer != sel) {
+        if (t.inspectFrame != viewFrame || t.inspectChannel != doc.viewport().inspect || t.inspectLayer != sel) {
             if (const image::GBuffer* g = ed.view.gbuffer()) {
-                t.inspection = editor::inspect(doc.view().inspect, *g, ed.view.shaded(), ed.view.frame(), sel);
+                t.inspection = editor::inspect(doc.viewport().inspect, *g, ed.view.shaded(), ed.view.frame(), sel);
                 if (!t.inspectTexture) {
                     t.inspectTexture = std::make_unique<gl::Texture>(ed.gl);
                 }
                 t.inspectTexture->upload(t.inspection.rgba.data(), t.inspection.width, t.inspection.height, false);
             }
             t.inspectFrame = viewFrame;
-            t.inspectChannel = doc.view().inspect;
+            t.inspectChannel = doc.viewport().inspect;
             t.inspectLayer = sel;
         }
         if (t.inspectTexture && t.inspectTexture->name() != 0) {
@@ -173,7 +173,7 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
     }
 
     // draw opt: the wireframe, rendered again when the camera, the size or the mesh changed.
-    if (doc.view().wireframe && doc.mesh() != nullptr && ed.view.texture() != 0) {
+    if (doc.viewport().wireframe && doc.mesh() != nullptr && ed.view.texture() != 0) {
         try {
             if (!t.wire) {
                 t.wire = std::make_unique<gl::WireframeOverlay>(ed.gl);
@@ -196,7 +196,7 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
             }
             dl->AddImage(textureId(t.wire->texture()), p0, p1, ImVec2(0, 1), ImVec2(1, 0));
         } catch (const Error& e) {
-            doc.changeView([](editor::ViewSettings& v) { v.wireframe = false; });
+            doc.changeViewport([](editor::ViewportSettings& v) { v.wireframe = false; });
             ed.status.error(e.what());
         }
     }
@@ -254,7 +254,7 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
     }
 
     // draw opt: the light gizmos (buttons before the view area, so they get the clicks).
-    if (doc.view().lightGizmos && ed.view.texture() != 0 && !inspecting(doc)) {
+    if (doc.viewport().lightGizmos && ed.view.texture() != 0 && !inspecting(doc)) {
         const editor::GizmoFrame f = editor::gizmoFrame(ed.view.camera(), ed.view.objectToWorld(),
                                                         ed.view.objectSphere(), ed.view.width(), ed.view.height());
         const auto toScreen = [&](double px, double py) {
@@ -341,11 +341,11 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
 
 void drawBadfWindow(EditorContext& ed, ViewToolsUi& t) {
     editor::Document& doc = ed.doc;
-    if (!doc.view().showBadf) {
+    if (!doc.viewport().showBadf) {
         return;
     }
     const ImGuiViewport* vp = ImGui::GetMainViewport();
-    const bool fs = doc.view().badfFullscreen;
+    const bool fs = doc.viewport().badfFullscreen;
     ImGuiWindowFlags flags = ImGuiWindowFlags_NoCollapse;
     if (fs) {
         ImGui::SetNextWindowPos(vp->WorkPos);
@@ -360,7 +360,7 @@ void drawBadfWindow(EditorContext& ed, ViewToolsUi& t) {
     ImGui::Begin("sphere grid (BADF): the style over light and view directions", &open, flags);
     bool full = fs;
     if (ImGui::Checkbox("full window (badf fs)", &full) || !open) {
-        doc.changeView([&](editor::ViewSettings& v) {
+        doc.changeViewport([&](editor::ViewportSettings& v) {
             v.badfFullscreen = open && full;
             v.showBadf = open;
         });

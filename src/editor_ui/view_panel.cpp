@@ -39,8 +39,8 @@ ViewKey currentKey(const editor::Document& doc, int w, int h) {
     key.height = h;
     // A new time moves viewRevision only for a style that changes with time (playback of a
     // static style draws nothing; Document::changeTimeline).
-    key.camera = doc.view().camera;
-    key.pan = doc.view().pan;
+    key.camera = doc.viewport().camera;
+    key.pan = doc.viewport().pan;
     return key;
 }
 
@@ -167,7 +167,7 @@ void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& opti
         if (std::any_of(style.layers.begin(), style.layers.end(),
                         [](const Layer& L) { return L.enabled && L.light.anchor; })) {
             drawAnchorPins(style, ed.view.camera(), ed.view.objectToWorld(),
-                           doc.view().samples == 1 ? ed.view.gbuffer() : nullptr, ed.view.width(), ed.view.height(),
+                           doc.viewport().samples == 1 ? ed.view.gbuffer() : nullptr, ed.view.width(), ed.view.height(),
                            origin, scale, doc.selected());
         }
         drawViewTools(ed, ui.tools, origin.x, origin.y, scale, ui.frames);
@@ -184,7 +184,7 @@ void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& opti
         "view area", size,
         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight | ImGuiButtonFlags_MouseButtonMiddle);
     const ImGuiIO& io = ImGui::GetIO();
-    // The depth and facing under the cursor, for keys on those drivers (animation.hpp).
+    // The depth and facing under the cursor, for keys on those drivers (timeline.hpp).
     const int sel = doc.selected();
     const bool perPixel = sel >= 0 && sel < static_cast<int>(doc.style().layers.size()) &&
                           (keyedPerPixel(doc.style().layers[static_cast<std::size_t>(sel)]) || ed.anim.showCurves);

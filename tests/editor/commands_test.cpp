@@ -89,12 +89,12 @@ TEST(EditorCommands, EachShortcutRunsOneCommandAndFrameAllResetsTheCamera) {
     EXPECT_EQ(commands.forShortcut({Key::F, false, true}), commands.find("view.frame-all"));  // Shift+F
     EXPECT_EQ(commands.forShortcut({Key::F, true}), nullptr);
     Document doc;
-    doc.changeView([&](auto& v) { v.camera.distanceRadii = 7.0; });
-    doc.changeView([&](auto& v) { v.pan = {1, 2, 3}; });
+    doc.changeViewport([&](auto& v) { v.camera.distanceRadii = 7.0; });
+    doc.changeViewport([&](auto& v) { v.pan = {1, 2, 3}; });
     const auto view = doc.viewRevision();
     EXPECT_TRUE(commands.runShortcut({Key::F}, doc));
-    EXPECT_FALSE(doc.view().camera.distanceRadii.has_value());
-    EXPECT_EQ(doc.view().pan, (Vec3d{0, 0, 0}));
+    EXPECT_FALSE(doc.viewport().camera.distanceRadii.has_value());
+    EXPECT_EQ(doc.viewport().pan, (Vec3d{0, 0, 0}));
     EXPECT_GT(doc.viewRevision(), view);
     EXPECT_EQ(shortcutText({Key::Z, true, true}), "Ctrl+Shift+Z");
     EXPECT_EQ(shortcutText({Key::Delete}), "Delete");

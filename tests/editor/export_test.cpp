@@ -30,9 +30,9 @@ TEST(EditorExport, SamePixelsAsTheCli) {
     editor::Document doc;
     doc.replaceStyle(parseStyle(*presetStyleJson("comic"), "builtin:comic"), "comic");
     doc.openMeshes({"builtin:scene"});
-    doc.changeView([&](auto& v) { v.camera.azimuthDeg = 75; });
-    doc.changeView([&](auto& v) { v.camera.elevationDeg = -10; });
-    doc.changeView([&](auto& v) { v.camera.distanceRadii = 3.5; });
+    doc.changeViewport([&](auto& v) { v.camera.azimuthDeg = 75; });
+    doc.changeViewport([&](auto& v) { v.camera.elevationDeg = -10; });
+    doc.changeViewport([&](auto& v) { v.camera.distanceRadii = 3.5; });
     doc.save(dir / "comic.json");
 
     render::SceneRenderer renderer;
@@ -56,11 +56,11 @@ TEST(EditorExport, TheCopiedRenderCommandWritesTheSamePixels) {
     editor::Document doc;
     doc.open("builtin:sunset");
     doc.openMeshes({"builtin:scene"});
-    doc.changeView([&](auto& v) { v.camera.azimuthDeg = 41.3; });
-    doc.changeView([&](auto& v) { v.camera.elevationDeg = -12.7; });
-    doc.changeView([&](auto& v) { v.camera.distanceRadii = 2.0 * std::pow(0.9, 3); });
-    doc.changeView([&](auto& v) { v.camera.fovYDeg = 40; });
-    doc.changeView([&](auto& v) { v.pan = {0.13, -0.05, 1.0 / 3.0}; });
+    doc.changeViewport([&](auto& v) { v.camera.azimuthDeg = 41.3; });
+    doc.changeViewport([&](auto& v) { v.camera.elevationDeg = -12.7; });
+    doc.changeViewport([&](auto& v) { v.camera.distanceRadii = 2.0 * std::pow(0.9, 3); });
+    doc.changeViewport([&](auto& v) { v.camera.fovYDeg = 40; });
+    doc.changeViewport([&](auto& v) { v.pan = {0.13, -0.05, 1.0 / 3.0}; });
     doc.changeTimeline([&](auto& t) { t.setTime(0.75); });
 
     render::SceneRenderer renderer;

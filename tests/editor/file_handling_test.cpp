@@ -139,8 +139,9 @@ TEST(EditorFiles, ANewLayerLetsTheLayersBelowShowAndIsLitFromTheView) {
     s.layers = {below};
     Document doc;
     doc.replaceStyle(s, "test");
-    doc.changeView([&](auto& v) { v.camera.azimuthDeg = 0; });  // BADF's reference camera: the new light points at it
-    doc.changeView([&](auto& v) { v.camera.elevationDeg = 0; });
+    doc.changeViewport(
+        [&](auto& v) { v.camera.azimuthDeg = 0; });  // BADF's reference camera: the new light points at it
+    doc.changeViewport([&](auto& v) { v.camera.elevationDeg = 0; });
     doc.select(0);
     doc.addLayer();
     ASSERT_EQ(doc.style().layers.size(), 2u);
@@ -166,13 +167,13 @@ TEST(EditorFiles, ANewLayerLetsTheLayersBelowShowAndIsLitFromTheView) {
     EXPECT_GT(red[0], 0.8f);  // and it brightens: screen over 0.8 red
     // Lit from the view's camera: the direction toward the camera, in the scene (world).
     Document turned;
-    turned.changeView([&](auto& v) { v.camera.azimuthDeg = 70; });
-    turned.changeView([&](auto& v) { v.camera.elevationDeg = 35; });
+    turned.changeViewport([&](auto& v) { v.camera.azimuthDeg = 70; });
+    turned.changeViewport([&](auto& v) { v.camera.elevationDeg = 35; });
     turned.addLayer();
     const Layer& lit = turned.style().layers[static_cast<std::size_t>(turned.selected())];
     EXPECT_EQ(lit.light.space, LightSpace::World);
     render::RenderSettings rs;
-    rs.camera = turned.view().camera;
+    rs.camera = turned.viewport().camera;
     const Camera cam = render::sceneCamera(BoundingSphere{}, rs);
     const Vec3d toCamera = transformDirection(Vec3d{0, 0, 1}, affineInverse(cam.worldToCamera));
     const Vec3d d = std::get<Vec3d>(lit.light.direction);
@@ -283,12 +284,12 @@ TEST(EditorCommandLine, WritesTheRenderCommandOfTheView) {
 TEST(EditorCommandLine, TheDocumentsCameraPanUpTimeAndFiles) {
     const fs::path dir = tempDir("command");
     Document doc;
-    doc.changeView([&](auto& v) { v.camera.azimuthDeg = -35; });
-    doc.changeView([&](auto& v) { v.camera.elevationDeg = 12.5; });
-    doc.changeView([&](auto& v) { v.camera.distanceRadii = 2.0; });
-    doc.changeView([&](auto& v) { v.pan = {0.25, 0, -0.5}; });
-    doc.changeView([&](auto& v) { v.upZ = true; });
-    doc.changeView([&](auto& v) { v.samples = 4; });
+    doc.changeViewport([&](auto& v) { v.camera.azimuthDeg = -35; });
+    doc.changeViewport([&](auto& v) { v.camera.elevationDeg = 12.5; });
+    doc.changeViewport([&](auto& v) { v.camera.distanceRadii = 2.0; });
+    doc.changeViewport([&](auto& v) { v.pan = {0.25, 0, -0.5}; });
+    doc.changeViewport([&](auto& v) { v.upZ = true; });
+    doc.changeViewport([&](auto& v) { v.samples = 4; });
     doc.changeTimeline([&](auto& t) { t.setTime(0.5); });
     std::string warning;
     // The default style untouched is the default preset.

@@ -3,10 +3,10 @@
 // through the registry and the document, without a window.
 #include <gtest/gtest.h>
 
-#include "primshade/editor/animation.hpp"
 #include "primshade/editor/camera_control.hpp"
 #include "primshade/editor/commands.hpp"
 #include "primshade/editor/document.hpp"
+#include "primshade/editor/keys.hpp"
 
 using namespace primshade;
 using namespace primshade::editor;
@@ -147,15 +147,15 @@ TEST(EditorViewSetters, EveryChangeOfTheViewMovesTheViewKeyAndNoChangeDoesNot) {
         key = doc.viewRevision();
         return m;
     };
-    doc.changeView([](ViewSettings& v) { v.samples = 4; });
+    doc.changeViewport([](ViewportSettings& v) { v.samples = 4; });
     EXPECT_TRUE(moved());
-    doc.changeView([](ViewSettings& v) { v.samples = 4; });  // the same: no redraw
+    doc.changeViewport([](ViewportSettings& v) { v.samples = 4; });  // the same: no redraw
     EXPECT_FALSE(moved());
-    ViewSettings v = doc.view();
+    ViewportSettings v = doc.viewport();
     v.inspect = InspectChannel::Curvature;
-    doc.setView(v);
+    doc.setViewport(v);
     EXPECT_TRUE(moved());
-    doc.setView(v);
+    doc.setViewport(v);
     EXPECT_FALSE(moved());
     orbit(doc, 10, 0);  // camera_control.hpp
     EXPECT_TRUE(moved());
@@ -167,12 +167,12 @@ TEST(EditorViewSetters, EveryChangeOfTheViewMovesTheViewKeyAndNoChangeDoesNot) {
         ASSERT_TRUE(commands.run(id, doc)) << id;
         EXPECT_TRUE(moved()) << id;
     }
-    EXPECT_FALSE(doc.view().smooth);
-    EXPECT_TRUE(doc.view().upZ);
-    EXPECT_TRUE(doc.view().wireframe);
-    EXPECT_FALSE(doc.view().lightGizmos);
-    EXPECT_TRUE(doc.view().showBadf);
-    EXPECT_EQ(doc.view().inspect, InspectChannel::Angle);  // the next after Curvature
+    EXPECT_FALSE(doc.viewport().smooth);
+    EXPECT_TRUE(doc.viewport().upZ);
+    EXPECT_TRUE(doc.viewport().wireframe);
+    EXPECT_FALSE(doc.viewport().lightGizmos);
+    EXPECT_TRUE(doc.viewport().showBadf);
+    EXPECT_EQ(doc.viewport().inspect, InspectChannel::Angle);  // the next after Curvature
     doc.select(0);
     EXPECT_TRUE(moved());
 }

@@ -75,7 +75,7 @@ TEST(EditorExportScene, TwoFilesGiveTheCliPixelsAndCurvature) {
     const std::string a = sphereObj("export_a.obj", 0, 1), b = sphereObj("export_b.obj", 3, 0.7);
     editor::Document doc;
     doc.openMeshes({a, b});
-    doc.changeView([&](auto& v) { v.camera.azimuthDeg = 40; });
+    doc.changeViewport([&](auto& v) { v.camera.azimuthDeg = 40; });
     render::SceneRenderer renderer;
     exportAt(renderer, doc, dir() / "two_editor.png");
     const fs::path cliGBuffer = dir() / "two_cli.exr";
@@ -102,7 +102,7 @@ TEST(EditorExportScene, ChecksTheSettingsAsRenderDoes) {
     doc.openMeshes({"builtin:sphere"});
     render::SceneRenderer renderer;
     renderer.setMesh(*doc.mesh(), doc.framing());
-    doc.changeView([&](auto& v) { v.camera.fovYDeg = 175; });
+    doc.changeViewport([&](auto& v) { v.camera.fovYDeg = 175; });
     const fs::path out = dir() / "refused.png";
     try {
         editor::exportPng(renderer, doc, out, 64, 48);
@@ -110,8 +110,8 @@ TEST(EditorExportScene, ChecksTheSettingsAsRenderDoes) {
     } catch (const Error& e) {
         EXPECT_EQ(std::string(e.what()), "export: fov 175: the field of view must be 1 to 170 degrees");
     }
-    doc.changeView([&](auto& v) { v.camera.fovYDeg = 30; });
-    doc.changeView([&](auto& v) { v.camera.elevationDeg = 95; });
+    doc.changeViewport([&](auto& v) { v.camera.fovYDeg = 30; });
+    doc.changeViewport([&](auto& v) { v.camera.elevationDeg = 95; });
     EXPECT_THROW(editor::exportPng(renderer, doc, out, 64, 48), Error);
     EXPECT_FALSE(fs::exists(out));
 }

@@ -84,11 +84,11 @@ TEST(EditorScene, TakesEachFilesUpAxis) {
     const std::string obj = sphereObj("editor_up.obj", 0, 0.5);
     Document doc;
     doc.openMeshes({blend, obj});
-    EXPECT_TRUE(doc.view().upZ);
+    EXPECT_TRUE(doc.viewport().upZ);
     // The OBJ (Y up) is turned into the Blender file's Z-up space, as the CLI does.
     EXPECT_EQ(doc.mesh()->positions, render::SceneSource({blend, obj}).meshAt(0).positions);
     doc.openMeshes({obj});
-    EXPECT_FALSE(doc.view().upZ);
+    EXPECT_FALSE(doc.viewport().upZ);
 }
 
 // SPEC §5: κ of a two-file scene is normalised by the whole scene's radius, as in the CLI.

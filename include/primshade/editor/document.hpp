@@ -19,7 +19,7 @@
 #include "primshade/core/camera.hpp"
 #include "primshade/core/layer_schema.hpp"
 #include "primshade/core/style.hpp"
-#include "primshade/editor/animation.hpp"
+#include "primshade/editor/timeline.hpp"
 #include "primshade/editor/undo.hpp"
 #include "primshade/geometry/mesh.hpp"
 #include "primshade/render/scene_source.hpp"
@@ -44,7 +44,7 @@ enum class ModifyMode {
 // What the view shows beside the shaded picture.
 enum class InspectChannel { None, Normal, Curvature, Angle, Intensity };
 
-struct ViewSettings {
+struct ViewportSettings {
     OrbitParams camera;      // azimuth, elevation, distance (absent: fit), fov
     Vec3d pan{0, 0, 0};      // world units
     bool upZ = false;        // the scene's up axis is Z (set by openMeshes from the files, as `render --up auto`)
@@ -55,7 +55,7 @@ struct ViewSettings {
     bool showBadf = false;
     bool badfFullscreen = false;
     InspectChannel inspect = InspectChannel::None;  // the inspection ("sci") mode
-    bool operator==(const ViewSettings&) const = default;
+    bool operator==(const ViewportSettings&) const = default;
 };
 
 // A scene source: mesh files, or a built-in shape ("builtin:scene", "builtin:sphere",
@@ -205,16 +205,16 @@ public:
     void openMeshes(const std::vector<std::string>& sources);
 
     // --- the view and the timeline (not saved with the style) -------------------------------
-    const ViewSettings& view() const { return view_; }
+    const ViewportSettings& viewport() const { return view_; }
     // The only ways to change the view settings: the view revision moves when they changed
     // (the view draws again), so no caller can forget to redraw.
-    void setView(const ViewSettings& view);
-    void changeView(const std::function<void(ViewSettings&)>& change);
+    void setViewport(const ViewportSettings& view);
+    void changeViewport(const std::function<void(ViewportSettings&)>& change);
     // Incremented by every change of the view settings, the selection and solo, and by a
     // new time while the style changes with time (dependsOnTime): the view's key.
     std::uint64_t viewRevision() const { return viewRevision_; }
 
-    // The time the view shows, play and pause, the frame range and fps (animation.hpp);
+    // The time the view shows, play and pause, the frame range and fps (timeline.hpp);
     // renderSettingsFor renders at timeline().time().
     const Timeline& timeline() const { return timeline_; }
     // The only way to change the timeline: a new time moves the view revision when the
@@ -235,7 +235,7 @@ private:
 
     Style style_;
     Style savedStyle_;
-    ViewSettings view_;
+    ViewportSettings view_;
     Timeline timeline_;
     UndoStack undo_;
     std::optional<Interaction> interaction_;

@@ -77,7 +77,7 @@ public:
 
     std::string windowTitle() const;
     editor::Document& document() { return doc_; }
-    render::ViewRenderer& view() { return *view_; }
+    render::ViewRenderer& viewport() { return *view_; }
     const std::string& message() const;
 
     // Shows a panel: "profile", "color", "light", "style" (the layer tabs), "help", "shape",

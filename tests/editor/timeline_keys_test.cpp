@@ -7,9 +7,9 @@
 
 #include "primshade/core/frame.hpp"
 #include "primshade/core/shading.hpp"
-#include "primshade/editor/animation.hpp"
 #include "primshade/editor/document.hpp"
 #include "primshade/editor/export.hpp"
+#include "primshade/editor/keys.hpp"
 #include "primshade/render/render.hpp"
 
 using namespace primshade;

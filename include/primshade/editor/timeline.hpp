@@ -1,12 +1,9 @@
-// The editor's animation half, without any window code: the timeline (time, play and
-// pause, frame range, fps), the driver values under the cursor, and the commands that
-// key a layer's parameters on a curve (SPEC §6). Every command is one undoable edit of
-// the document's style.
+// The editor's clock and where things are in its view, without any window code: the
+// timeline (time, play and pause, frame range, fps), the driver values under the cursor
+// (SPEC §6) and the view's pins of anchored lights. The key commands are in keys.hpp.
 #pragma once
 
-#include <functional>
 #include <optional>
-#include <string>
 #include <utility>
 
 #include "primshade/core/camera.hpp"
@@ -17,7 +14,6 @@
 
 namespace primshade::editor {
 
-class Document;
 using ParamId = LayerParamId;  // layer_schema.hpp
 
 // The clock of the editor's view: the time the view shows (seconds), the frame range
@@ -101,40 +97,11 @@ std::pair<double, double> driverDomain(Driver driver, const Timeline& timeline, 
 // of the domain otherwise.
 double keyTolerance(Driver driver, const Timeline& timeline, std::pair<double, double> domain);
 
-// The index of the key of `curve` within `tolerance` of x (the nearest), or -1.
-int keyAt(const Curve& curve, double x, double tolerance);
-
 const char* driverName(Driver driver);  // the style file's name ("light_facing")
 
 // Whether the enabled layers of `style` change with time (a time curve on a parameter, a
 // light angle or a keyed ramp): playback redraws the view only then.
 bool dependsOnTime(const Style& style);
-
-// --- commands (undoable; `layer` out of range or nothing to change: no edit) -----------
-
-// A key at x with the value the parameter has there (the look does not change): a constant
-// parameter becomes a curve over `driverIfConstant` with this one key; a curve gets a key
-// (none when one is already within `tolerance`).
-void addKey(Document& doc, int layer, ParamId id, double x, Driver driverIfConstant = Driver::Time,
-            double tolerance = 0);
-// The key within `tolerance` of x gets the value y (clamped to the parameter's domain);
-// without one, a key is added at x (a constant parameter becomes a curve over
-// `driverIfConstant`). A drag of the keyed slider is one Document interaction.
-void setKeyValue(Document& doc, int layer, ParamId id, double x, double y, double tolerance,
-                 Driver driverIfConstant = Driver::Time);
-// Moves key `key` of a curve to (x, y): x kept strictly between its neighbours, y in the
-// parameter's domain. A drag in the curve editor is one Document interaction.
-void moveKey(Document& doc, int layer, ParamId id, int key, double x, double y);
-// Deletes key `key`; the last key's removal leaves the parameter constant at its value.
-void deleteKey(Document& doc, int layer, ParamId id, int key);
-// Keys the parameter on another driver: the keys' x map linearly from `from` (the old
-// driver's domain) to `to`. A constant parameter becomes a curve with one key at to.first.
-void setDriver(Document& doc, int layer, ParamId id, Driver driver, std::pair<double, double> from,
-               std::pair<double, double> to);
-// The interpolation between the curve's keys.
-void setKeyInterpolation(Document& doc, int layer, ParamId id, Interpolation interpolation);
-// The parameter becomes constant at its value for driver value x (no more keys).
-void removeAnimation(Document& doc, int layer, ParamId id, double x);
 
 // --- pins of anchored lights ------------------------------------------------------------
 
@@ -150,21 +117,5 @@ std::optional<ViewPoint> projectToView(const Vec3d& p, const Camera& camera, con
 // Whether the G-buffer's surface at the point's pixel (rows top first, the view's size)
 // is in front of it by more than 2% of its depth: the point is hidden by the model.
 bool hiddenBySurface(const image::GBuffer& g, const ViewPoint& p);
-
-// --- keyed ramps (the colour tab's key button) ------------------------------------------
-
-// The index of the key of `ramp` within `tolerance` of x (the nearest), or -1.
-int rampKeyAt(const RampCurve& ramp, double x, double tolerance);
-// A key at x holding the ramp as it is there (evaluateRamp): a plain ramp becomes a ramp
-// keyed on `driverIfPlain` with this one key; a keyed ramp gets a key (none when one is
-// within `tolerance`).
-void addRampKey(Document& doc, int layer, double x, Driver driverIfPlain = Driver::Time, double tolerance = 0);
-// Deletes key `key` of a keyed ramp; the last key's removal leaves its ramp, plain.
-void deleteRampKey(Document& doc, int layer, int key);
-// Edits key `key` of a keyed ramp with `change` (the ramp editor's edits), keeping the
-// keyed ramp valid (SPEC §6): a stop added or deleted is added (with the colour and alpha
-// each key ramp has at that position) or deleted in every key; interpolation, domain,
-// offset and slope (the first key's are used) are set on every key.
-void editRampKey(Document& doc, int layer, int key, const std::string& label, const std::function<void(Ramp&)>& change);
 
 }  // namespace primshade::editor
