@@ -9,6 +9,8 @@
 #
 #   editor_drag.sh EDITOR WORKDIR
 set -euo pipefail
+# shellcheck source=tests/gui/lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 editor=$1
 work=$2
 rm -rf "$work"
@@ -22,22 +24,7 @@ fail() { echo "editor_drag: $*" >&2; exit 1; }
   >"$work/editor.log" 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null || true' EXIT
-xdotool search --sync --name "primshade editor" >/dev/null
-wid=$(xdotool search --name "primshade editor" | head -n1)
-title_is() {
-  for _ in $(seq 100); do
-    [[ $(xdotool getwindowname "$wid" 2>/dev/null) == $1 ]] && return 0
-    sleep 0.1
-  done
-  return 1
-}
-title() { xdotool getwindowname "$wid"; }
-hold() {
-  local k
-  for k in "$@"; do xdotool keydown "$k"; done
-  sleep 0.4
-  for k in "$@"; do xdotool keyup "$k"; done
-}
+find_editor_window
 # Press on the cut-off slider and move right 100 pixels in steps (c: 95° to about 173°).
 press_and_drag() {
   xdotool mousemove --window "$wid" 40 524

@@ -9,6 +9,8 @@
 #
 #   editor_play.sh EDITOR STYLE WORKDIR
 set -euo pipefail
+# shellcheck source=tests/gui/lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 editor=$1
 style=$2
 work=$3
@@ -54,18 +56,8 @@ differ played_view.png at0_view.png || fail "the view at 0.8 s is the view at 0 
 "$editor" builtin:sphere -s "$style" --size 1600x1000 --recovery "$work/recovery.json" >"$work/live.log" 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null || true' EXIT
-xdotool search --sync --name "primshade editor" >/dev/null
-wid=$(xdotool search --name "primshade editor" | head -n1)
-for _ in $(seq 300); do
-  [[ $(xdotool getwindowname "$wid" 2>/dev/null) == *.json* ]] && break
-  sleep 0.1
-done
-hold() {
-  local k
-  for k in "$@"; do xdotool keydown "$k"; done
-  sleep 0.4
-  for k in "$@"; do xdotool keyup "$k"; done
-}
+find_editor_window
+title_is "*.json*" 300 || true
 sleep 1
 xdotool mousemove --window "$wid" 1000 400
 import -window "$wid" before.png
@@ -102,15 +94,7 @@ cp "$style" "$work/keys.json"
   >"$work/keys.log" 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null || true' EXIT
-xdotool search --sync --name "primshade editor" >/dev/null
-wid=$(xdotool search --name "primshade editor" | head -n1)
-title_is() {
-  for _ in $(seq 100); do
-    [[ $(xdotool getwindowname "$wid" 2>/dev/null) == $1 ]] && return 0
-    sleep 0.1
-  done
-  return 1
-}
+find_editor_window
 title_is "keys.json - *" || fail "keys: the window title is '$(xdotool getwindowname "$wid")'"
 click() { xdotool mousemove --window "$wid" "$1" "$2"; sleep 0.3; xdotool mousedown 1; sleep 0.4; xdotool mouseup 1; sleep 0.5; }
 xdotool mousemove --window "$wid" 800 400

@@ -7,6 +7,8 @@
 #
 #   editor_sliders.sh EDITOR WORKDIR
 set -euo pipefail
+# shellcheck source=tests/gui/lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 editor=$1
 work=$2
 rm -rf "$work"
@@ -20,21 +22,7 @@ fail() { echo "editor_sliders: $*" >&2; exit 1; }
   >"$work/editor.log" 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null || true' EXIT
-xdotool search --sync --name "primshade editor" >/dev/null
-wid=$(xdotool search --name "primshade editor" | head -n1)
-title_is() {
-  for _ in $(seq 100); do
-    [[ $(xdotool getwindowname "$wid" 2>/dev/null) == $1 ]] && return 0
-    sleep 0.1
-  done
-  return 1
-}
-hold() {
-  local k
-  for k in "$@"; do xdotool keydown "$k"; done
-  sleep 0.4
-  for k in "$@"; do xdotool keyup "$k"; done
-}
+find_editor_window
 title_is "untitled - *" || fail "the window title is '$(xdotool getwindowname "$wid")'"
 # A plain click near the left end of the cut-off slider (the key layer's c is 95°, past the
 # middle): SliderScalar set c to about 20° there.

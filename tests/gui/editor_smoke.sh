@@ -7,6 +7,8 @@
 #
 #   editor_smoke.sh EDITOR MESH WORKDIR
 set -euo pipefail
+# shellcheck source=tests/gui/lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 editor=$1
 mesh=$2
 work=$3
@@ -20,25 +22,12 @@ fail() { echo "editor_smoke: $*" >&2; exit 1; }
 "$editor" "$mesh" --size 1600x1000 --show light --recovery "$work/recovery.json" >"$work/editor.log" 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null || true' EXIT
-xdotool search --sync --name "primshade editor" >/dev/null
-wid=$(xdotool search --name "primshade editor" | head -n1)
+find_editor_window
 # wait_title PATTERN: until the window title matches (the editor draws slowly on a loaded machine).
-wait_title() {
-  for _ in $(seq 300); do
-    [[ $(xdotool getwindowname "$wid" 2>/dev/null) == $1 ]] && return 0
-    sleep 0.1
-  done
-  fail "the window title never matched '$1' (it is '$(xdotool getwindowname "$wid")')"
-}
+wait_title() { title_is "$1" 300 || fail "the window title never matched '$1' (it is '$(xdotool getwindowname "$wid")')"; }
 # hold KEYS...: press the keys, hold them over a few editor frames, release them. Dear ImGui
 # 1.86 reads key state once per frame, so a press and release inside one frame (what
 # `xdotool key` sends) can be missed on a busy machine.
-hold() {
-  local k
-  for k in "$@"; do xdotool keydown "$k"; done
-  sleep 0.4
-  for k in "$@"; do xdotool keyup "$k"; done
-}
 wait_title "untitled - *"
 # The "add" button of the layer panel (top left, below the menu bar): the style is then dirty.
 xdotool mousemove --window "$wid" 24 55 mousedown 1; sleep 0.4; xdotool mouseup 1
