@@ -88,6 +88,9 @@ CLI::App* addRenderCommand(CLI::App& app, RenderCli& r) {
     cmd->add_option("--gbuffer-out", r.args.gbufferOut,
                     "Also write the G-buffer as OpenEXR, for shade: one sample per pixel at the output size "
                     "(with --samples N, the pixel centres' sample), A the coverage of --coverage-samples");
+    cmd->add_option("--lines-svg", r.args.linesSvg,
+                    "Also write the style's visible ink lines (its \"lines\") as SVG paths in image coordinates, "
+                    "for print and vector work; with --frames a name with '#' for the frame number (lines_####.svg)");
     r.time = cmd->add_option("--time", r.args.time, "Time in seconds for time-driven curves and animated files")
                  ->default_val(0.0);
     cmd->add_option("--frames", r.frames,

@@ -3,6 +3,7 @@
 // runRenderSequence (sequence_cmd.hpp).
 #include <cmath>
 #include <cstdio>
+#include <system_error>
 #include <iostream>
 
 #include "apps/cli/commands.hpp"
@@ -13,6 +14,7 @@
 #include "primshade/core/text.hpp"
 #include "primshade/geometry/import.hpp"
 #include "primshade/image/video.hpp"
+#include "primshade/lines/lines.hpp"
 #include "primshade/render/render.hpp"
 #include "primshade/render/scene_source.hpp"
 #include "primshade/render/sequence.hpp"
@@ -41,6 +43,25 @@ render::RenderSettings checkedRenderSettings(const RenderArgs& args) {
     }
     const image::AovFormat aovFormat = aovFormatArg(args.aovDir, args.aovFormat);
     checkDistinctOutputs(output, args.gbufferOut, args.aovDir, aovFormat);
+    if (!args.linesSvg.empty()) {
+        const fs::path svg = args.linesSvg;
+        if (toLower(svg.extension().string()) != ".svg") {
+            throw UsageError("--lines-svg " + args.linesSvg + ": the lines are written as SVG (.svg)");
+        }
+        if (render::FramePattern::isPattern(svg) != args.frames.has_value()) {
+            throw UsageError("--lines-svg " + args.linesSvg +
+                             (args.frames ? ": a sequence writes one SVG per frame: put '#' for the frame number in "
+                                            "the name (lines_####.svg)"
+                                          : ": '#' is the frame number of a sequence; give --frames FIRST:LAST"));
+        }
+        if (image::videoFormatFor(output)) {
+            throw UsageError("--lines-svg writes a file per frame: give image frames (out_####.png), not a video");
+        }
+        std::error_code ec1, ec2;
+        if (fs::weakly_canonical(svg, ec1) == fs::weakly_canonical(output, ec2) && !ec1 && !ec2) {
+            throw UsageError("-o and --lines-svg name the same file " + args.linesSvg);
+        }
+    }
     render::RenderSettings settings;
     settings.width = args.size.width;
     settings.height = args.size.height;
@@ -120,6 +141,11 @@ int runRender(const RenderArgs& args) {
     spec.aovDir = args.aovDir;
     spec.aovFormat = aovFormat;
     spec.gbufferOut = args.gbufferOut;
+    spec.lineAov = lines::hasLines(style);
+    spec.linesSvg = args.linesSvg;
+    for (const std::string& w : renderer.lineWarnings(style)) {
+        std::cerr << "primshade: warning: " << w << "\n";
+    }
     const render::RenderResult result = renderToFiles(renderer, style, settings, spec, writeMs);
     clock.mark("render+write");
 
@@ -128,12 +154,12 @@ int runRender(const RenderArgs& args) {
         if (result.backend == "gl") {
             std::snprintf(compile, sizeof compile, " incl. program compile %.1f ms", result.timings.shadeCompileMs);
         }
-        char buf[224];
+        char buf[256];
         std::snprintf(buf, sizeof buf,
-                      " (render: G-buffer %.1f ms, shading %.1f ms%s, readback %.1f ms, resolve %.1f ms; "
+                      " (render: G-buffer %.1f ms, shading %.1f ms%s, readback %.1f ms, resolve %.1f ms, lines %.1f ms; "
                       "encode+write %.1f ms)",
                       result.timings.gbufferMs, result.timings.shadeMs, compile, result.timings.readbackMs,
-                      result.timings.resolveMs, writeMs);
+                      result.timings.resolveMs, result.timings.linesMs, writeMs);
         std::cerr << "timings: " << clock.report() << buf << "\n";
     }
     if (!args.quiet) {

@@ -1,10 +1,12 @@
 #include "apps/cli/render_outputs.hpp"
 
+#include <fstream>
 #include <iostream>
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/stopwatch.hpp"
 #include "primshade/cpu/shade.hpp"
+#include "primshade/lines/lines.hpp"
 
 namespace primshade::cli {
 
@@ -55,11 +57,17 @@ void FrameFiles::open(const FrameUniforms& frame) {
                     height_, 1));
             }
         }
-    } else if (!spec_.aovDir.empty() && !frame.layers.empty()) {
+        if (spec_.lineAov) {
+            linePfm_ = image::openPfmRows(add(fs::path(spec_.aovDir) / lines::kLineAovPfmName, true), width_, height_, 1);
+        }
+    } else if (!spec_.aovDir.empty() && (!frame.layers.empty() || spec_.lineAov)) {
         std::vector<std::string> channels;
         for (const LayerUniforms& layer : frame.layers) {
             channels.push_back(image::aovChannelName(layer.sourceIndex, image::AovPlane::U));
             channels.push_back(image::aovChannelName(layer.sourceIndex, image::AovPlane::Intensity));
+        }
+        if (spec_.lineAov) {
+            channels.emplace_back(lines::kLineAovChannel);
         }
         aovExr_ =
             image::openExrRows(add(fs::path(spec_.aovDir) / image::kAovExrFileName, true), width_, height_, channels);
@@ -86,9 +94,13 @@ void FrameFiles::band(const render::RenderBand& b) {
                 aovPfm_[2 * i]->write((*b.u)[i], b.first, b.rows);
                 aovPfm_[2 * i + 1]->write((*b.intensity)[i], b.first, b.rows);
             }
-            if (aovExr_ && layers > 0) {
-                // Interleaved: layer<i>.u, layer<i>.I, ... in the order the writer was opened with.
-                const int ch = static_cast<int>(2 * layers);
+            const bool lineChannel = spec_.lineAov && b.lines != nullptr;
+            if (linePfm_ && lineChannel) {
+                linePfm_->write(*b.lines, b.first, b.rows);
+            }
+            if (aovExr_ && (layers > 0 || lineChannel)) {
+                // Interleaved: layer<i>.u, layer<i>.I, ..., lines, in the order the writer was opened with.
+                const int ch = static_cast<int>(2 * layers) + (lineChannel ? 1 : 0);
                 if (aovBand_.width != width_ || aovBand_.height != b.rows || aovBand_.channels != ch) {
                     aovBand_ = image::ImageF(width_, b.rows, ch);
                 }
@@ -100,6 +112,12 @@ void FrameFiles::band(const render::RenderBand& b) {
                         for (int x = 0; x < width_; ++x) {
                             dst[static_cast<std::size_t>(x) * ch + 2 * i] = u[x];
                             dst[static_cast<std::size_t>(x) * ch + 2 * i + 1] = in[x];
+                        }
+                    }
+                    if (lineChannel) {
+                        const float* l = b.lines->row(b.first + y);
+                        for (int x = 0; x < width_; ++x) {
+                            dst[static_cast<std::size_t>(x) * ch + 2 * layers] = l[x];
                         }
                     }
                 }
@@ -124,6 +142,23 @@ void FrameFiles::band(const render::RenderBand& b) {
     writeMs_ += msSince(start);
 }
 
+void FrameFiles::addFile(const fs::path& path, const std::string& bytes) {
+    const auto start = SteadyClock::now();
+    try {
+        outputs_.write(path, [&](const fs::path& tmp) {
+            std::ofstream out(tmp, std::ios::binary);
+            out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+            out.close();
+            if (!out) {
+                throw Error(tmp.string() + ": cannot write");
+            }
+        });
+    } catch (const Error& e) {
+        rethrowWithUserNames(e);
+    }
+    writeMs_ += msSince(start);
+}
+
 void FrameFiles::commit() {
     const auto start = SteadyClock::now();
     try {
@@ -135,6 +170,9 @@ void FrameFiles::commit() {
         }
         if (aovExr_) {
             aovExr_->finish();
+        }
+        if (linePfm_) {
+            linePfm_->finish();
         }
         if (gbuffer_) {
             gbuffer_->finish();
@@ -152,6 +190,9 @@ render::RenderResult renderToFiles(render::SceneRenderer& renderer, const Style&
     FrameFiles files(spec, settings.width, settings.height);
     render::RenderResult result =
         renderer.renderBands(style, settings, [&](const render::RenderBand& b) { files.band(b); });
+    if (!spec.linesSvg.empty()) {
+        files.addFile(spec.linesSvg, lines::strokesSvg(result.strokes, style, settings.width, settings.height));
+    }
     files.commit();
     writeMs = files.writeMs();
     return result;

@@ -25,6 +25,9 @@ struct FrameFileSpec {
     std::string aovDir;  // not empty: the AOVs of every enabled layer into this folder
     image::AovFormat aovFormat = image::AovFormat::Pfm;
     std::string gbufferOut;   // not empty: the G-buffer as OpenEXR
+    bool lineAov = false;     // with aovDir: also the lines' alpha (lines.pfm, or channel "lines" of aovs.exr)
+    std::filesystem::path linesSvg;  // not empty: the frame's strokes as SVG (render --lines-svg)
+    std::string linesSvgText;        // for writeFrame (sequences): the SVG, made when the frame was rendered
     bool warnNoAlpha = true;  // print noAlphaWarning for a transparent frame in a format without alpha
 };
 
@@ -39,6 +42,8 @@ public:
 
     // A band of the frame (its rows in order); the first one registers and opens the files.
     void band(const render::RenderBand& band);
+    // A whole file of the frame (the SVG of its strokes), renamed with the others.
+    void addFile(const std::filesystem::path& path, const std::string& bytes);
     // Completes every file and renames them onto their names.
     void commit();
     double writeMs() const { return writeMs_; }
@@ -55,6 +60,7 @@ private:
     std::vector<std::pair<std::string, std::string>> names_;  // temporary, the user's name
     std::vector<std::unique_ptr<image::RowWriter>> aovPfm_;   // u, I per layer (AovFormat::Pfm)
     std::unique_ptr<image::RowWriter> aovExr_;                // every layer's u and I (AovFormat::Exr)
+    std::unique_ptr<image::RowWriter> linePfm_;               // the line AOV (AovFormat::Pfm)
     std::filesystem::path gbufferTemporary_;
     std::unique_ptr<image::GBufferRowWriter> gbuffer_;
     std::unique_ptr<image::RowWriter> image_;

@@ -35,6 +35,7 @@
 #include "primshade/image/format.hpp"
 #include "primshade/image/image.hpp"
 #include "primshade/image/video.hpp"
+#include "primshade/lines/lines.hpp"
 #include "primshade/render/sequence.hpp"
 
 namespace primshade::cli {
@@ -130,8 +131,13 @@ void writeFrame(FrameFileSpec spec, const render::RenderResult& result) {
     band.rows = result.image.color.height;
     band.frame = &result.frame;
     band.color = &result.image.color;
+    const std::filesystem::path svg = spec.linesSvg;
+    const std::string svgText = std::move(spec.linesSvgText);
     FrameFiles files(std::move(spec), result.image.color.width, result.image.color.height);
     files.band(band);
+    if (!svg.empty()) {
+        files.addFile(svg, svgText);
+    }
     files.commit();
 }
 
@@ -325,6 +331,11 @@ int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, c
             std::cerr << "primshade: warning: " << w << "\n";
         }
     }
+    if (!args.quiet) {
+        for (const std::string& w : renderer.lineWarnings(style)) {
+            std::cerr << "primshade: warning: " << w << "\n";
+        }
+    }
     FrameFileSpec frameSpec;
     if (!video) {
         frameSpec.format = image::formatFor(output);
@@ -408,6 +419,10 @@ int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, c
             next.name = path.string();
             FrameFileSpec spec = frameSpec;
             spec.output = path;
+            if (!args.linesSvg.empty()) {
+                spec.linesSvg = render::FramePattern(args.linesSvg).name(frame);
+                spec.linesSvgText = lines::strokesSvg(result->strokes, style, settings.width, settings.height);
+            }
             next.encodeMs = writerThread.submit([spec = std::move(spec), result] {
                 const auto t = std::chrono::steady_clock::now();
                 writeFrame(spec, *result);

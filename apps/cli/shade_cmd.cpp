@@ -100,6 +100,10 @@ int runShade(const ShadeArgs& args) {
     checkTime(args.time);
     checkDistinctOutputs(output, "", args.aovDir, spec.aovFormat);
     const Style style = loadStyleArg(args.style.empty() ? "builtin:default" : args.style);
+    if (std::any_of(style.lines.begin(), style.lines.end(), [](const LineSet& l) { return l.enabled; })) {
+        std::cerr << "primshade: warning: the style's lines are drawn by render (they are found on the mesh); "
+                     "shade of a G-buffer draws none\n";
+    }
     clock.mark("style");
     const image::GBuffer gbuffer = loadGBufferArg(args);
     clock.mark("read G-buffer");

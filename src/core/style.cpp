@@ -1,5 +1,6 @@
 #include "primshade/core/style.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -56,6 +57,8 @@ double pickedChannel(float picked) {
 }
 
 Color pickedColor(float r, float g, float b) { return {pickedChannel(r), pickedChannel(g), pickedChannel(b)}; }
+
+bool LineSet::has(LineKind kind) const { return std::find(kinds.begin(), kinds.end(), kind) != kinds.end(); }
 
 bool materialGlobMatch(std::string_view pattern, std::string_view name) {
     // Iterative wildcard matching with one backtrack point (the last `*`): O(|p| |n|).

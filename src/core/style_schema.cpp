@@ -14,9 +14,9 @@ namespace primshade {
 namespace {
 
 // Known keys, in the order the writer uses (SPEC §8).
-constexpr std::array<std::string_view, 10> kStyleKeys{"primshade_style", "name",        "description", "base",
+constexpr std::array<std::string_view, 11> kStyleKeys{"primshade_style", "name",        "description", "base",
                                                       "background",      "blend_space", "curvature",   "depth_range",
-                                                      "layers",          "materials"};
+                                                      "layers",          "materials",   "lines"};
 // An inline material style (SPEC §4c): the style's keys but background, blend_space (the
 // top level's) and materials (no nesting); primshade_style is optional there.
 constexpr std::array<std::string_view, 7> kMaterialStyleKeys{"primshade_style", "name",        "description", "base",
@@ -49,6 +49,9 @@ constexpr std::array<std::string_view, 2> kCurvatureKeys{"source", "scale"};
 constexpr std::array<std::string_view, 3> kCurveKeys{"driver", "keys", "interpolation"};
 constexpr std::array<std::string_view, 5> kRampKeys{"stops", "interpolation", "domain", "offset", "slope"};
 constexpr std::array<std::string_view, 3> kStopKeys{"pos", "color", "alpha"};
+// A line set (SPEC §6b): line_schema.hpp's rows among its other keys.
+constexpr std::array<std::string_view, 10> kLineSetKeys{"name",        "enabled", "kinds", "crease_angle", "width",
+                                                        "width_space", "color",   "opacity", "taper",     "blend"};
 
 struct SchemaEntry {
     SchemaObject object;
@@ -67,6 +70,7 @@ constexpr std::array<SchemaEntry, kSchemaObjectCount> kSchema{{
     {SchemaObject::KeyedRamp, "keyed ramp", kCurveKeys},
     {SchemaObject::Stop, "stop", kStopKeys},
     {SchemaObject::MaterialStyle, "material style", kMaterialStyleKeys},
+    {SchemaObject::LineSet, "line set", kLineSetKeys},
 }};
 static_assert([] {
     for (std::size_t i = 0; i < kSchema.size(); ++i) {

@@ -13,6 +13,7 @@
 
 #include "primshade/core/file_io.hpp"
 #include "primshade/core/layer_schema.hpp"
+#include "primshade/core/line_schema.hpp"
 #include "primshade/core/style_io.hpp"
 
 namespace primshade {
@@ -149,6 +150,26 @@ ordered layerJson(const Layer& layer) {
     return out;
 }
 
+// A line set (SPEC §6b), every key, in the schema's order.
+ordered lineSetJson(const LineSet& set) {
+    ordered out = ordered::object();
+    out["name"] = set.name;
+    out["enabled"] = set.enabled;
+    ordered kinds = ordered::array();
+    for (const LineKind kind : set.kinds) {
+        kinds.push_back(enumName(kind));
+    }
+    out["kinds"] = std::move(kinds);
+    out["crease_angle"] = paramJson(set.creaseAngle);
+    out["width"] = paramJson(set.width);
+    out["width_space"] = enumName(set.widthSpace);
+    out["color"] = colorJson(set.color);
+    out["opacity"] = paramJson(set.opacity);
+    out["taper"] = paramJson(set.taper);
+    out["blend"] = enumName(set.blend);
+    return out;
+}
+
 // The style's keys; `inlineMaterial`: a material's inline style (SPEC §4c), without the
 // version, background, blend_space and materials.
 ordered styleJson(const Style& style, bool inlineMaterial = false) {
@@ -183,6 +204,13 @@ ordered styleJson(const Style& style, bool inlineMaterial = false) {
             materials[m.pattern] = m.path.empty() ? styleJson(m.style, true) : ordered(m.path);
         }
         out["materials"] = std::move(materials);
+    }
+    if (!inlineMaterial && !style.lines.empty()) {  // as "materials": only when there are some
+        ordered lines = ordered::array();
+        for (const LineSet& set : style.lines) {
+            lines.push_back(lineSetJson(set));
+        }
+        out["lines"] = std::move(lines);
     }
     return out;
 }

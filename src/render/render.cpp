@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include <tbb/parallel_for.h>
@@ -91,6 +92,7 @@ void SceneRenderer::setMesh(const geometry::Mesh& mesh, const BoundingSphere& fr
     renderer_->setMesh(mesh);
     objectSphere_ = framing;
     keepSurface(mesh);
+    edges_.reset();
     hasMesh_ = true;
 }
 
@@ -108,6 +110,17 @@ void SceneRenderer::updateMesh(const geometry::Mesh& mesh) {
     }
     renderer_->setMesh(mesh);
     keepSurface(mesh);  // a deforming mesh: anchors follow it
+    edges_.reset();     // and lines
+}
+
+std::vector<std::string> SceneRenderer::lineWarnings(const Style& style) {
+    if (!lines::hasLines(style) || !hasMesh_) {
+        return {};
+    }
+    if (!edges_) {
+        edges_ = lines::buildEdgeMesh(mesh_);
+    }
+    return lines::lineWarnings(style, *edges_);
 }
 
 std::string SceneRenderer::rendererName() const { return context_->info().renderer; }
@@ -154,6 +167,20 @@ void resizeImage(image::ImageF& image, int w, int h, int c) {
     image.data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(c));
 }
 
+// The view depth -P.z of rows [first, first + rows) of `g` into rows [top, top + rows) of
+// `depth` where the pixel is covered (SPEC §4: A > 0 and |N| > 0), for SPEC §6b visibility.
+void copyDepth(const image::GBuffer& g, int first, int rows, int top, lines::DepthImage& depth) {
+    const auto w = static_cast<std::size_t>(g.width);
+    for (int r = 0; r < rows; ++r) {
+        for (std::size_t x = 0; x < w; ++x) {
+            const std::size_t i = static_cast<std::size_t>(first + r) * w + x;
+            if (g.a[i] > 0 && g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i] > 1e-12f) {
+                depth.depth[static_cast<std::size_t>(top + r) * w + x] = -g.pz[i];
+            }
+        }
+    }
+}
+
 // Copies rows [first, first + rows) of `band` to rows [top, top + rows) of `image`.
 void copyRows(const image::ImageF& band, int first, int rows, int top, image::ImageF& image) {
     const std::size_t rowFloats = static_cast<std::size_t>(band.width) * static_cast<std::size_t>(band.channels);
@@ -166,9 +193,33 @@ void copyRows(const image::ImageF& band, int first, int rows, int top, image::Im
 // memory cost more than the work on this machine (docs/PERFORMANCE.md).
 struct SceneRenderer::BandBuffers {
     image::GBuffer gbuffer;   // the band's G-buffer as read back
+    image::ImageF lines;      // the band's line AOV (SPEC §6b)
     cpu::ShadedImage shaded;  // the engine's band at the sample resolution, or the exact AOV pass
     cpu::ShadedImage out;     // the band at the output size: colour, u, I
 };
+
+lines::DepthImage SceneRenderer::lineDepth(const Camera& camera, const Mat4d& objectToWorld,
+                                            const RenderSettings& settings) {
+    const int W = settings.width, H = settings.height;
+    lines::DepthImage depth;
+    depth.width = W;
+    depth.height = H;
+    depth.depth.assign(static_cast<std::size_t>(W) * static_cast<std::size_t>(H),
+                       std::numeric_limits<float>::infinity());
+    const std::vector<BandRows> bands = frameBands(W, H, 1, settings.maxBandPixels);
+    int capacity = 0;
+    for (const BandRows& b : bands) {
+        capacity = bands.size() == 1 ? 0 : std::max(capacity, b.count);
+    }
+    image::GBuffer& g = bands_->gbuffer;
+    for (const BandRows& b : bands) {
+        renderer_->renderGBuffer(camera, objectToWorld, W, H, gl::Renderer::FrameRows{b.bottom, b.count, capacity},
+                                 CurvatureSource::Object, settings.coverageSamples);
+        renderer_->readBackGBuffer(g);
+        copyDepth(g, 0, b.count, H - (b.bottom + b.count), depth);
+    }
+    return depth;
+}
 
 RenderResult SceneRenderer::render(const Style& style, const RenderSettings& settings) {
     const int W = settings.width, H = settings.height;
@@ -300,6 +351,38 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
     }
     BandBuffers& buf = *bands_;
     const int W = settings.width, H = settings.height;
+    // SPEC §6b: the strokes, from the mesh's edges and the frame's depth, before any band
+    // draws them. The depth is a pass of its own, but for a one-band, one-sample frame
+    // shaded by the C++ engine, whose read-back G-buffer is that pass.
+    const bool drawLines = lines::hasLines(style);
+    const bool depthFromBand = drawLines && !useGl && k == 1 &&
+                               frameBands(settings.width, settings.height, 1, settings.maxBandPixels).size() == 1;
+    lines::LineView view;
+    const auto extractStrokes = [&](const lines::DepthImage& depth) {
+        const auto t = SteadyClock::now();
+        result.strokes = lines::extractStrokes(style, *edges_, view, depth);
+        result.timings.linesMs += msSince(t);
+    };
+    if (drawLines) {
+        const auto t = SteadyClock::now();
+        if (!edges_) {
+            edges_ = lines::buildEdgeMesh(mesh_);
+        }
+        view.objectToView = multiply(objectToWorld, camera.worldToCamera);
+        view.camera = camera;
+        view.width = W;
+        view.height = H;
+        view.time = settings.time;
+        view.distance = camera.distance;
+        const auto range = style.depthRange ? std::array<double, 2>{style.depthRange->near, style.depthRange->far}
+                                            : *context.depthRange;
+        view.depthNear = range[0];
+        view.depthFar = range[1];
+        result.timings.linesMs += msSince(t);
+        if (!depthFromBand) {
+            extractStrokes(lineDepth(camera, objectToWorld, settings));
+        }
+    }
     const std::vector<BandRows> bands = frameBands(W, H, k, settings.maxBandPixels);
     const bool single = bands.size() == 1;
     // The targets' height: the tallest band with its margins, so that every band reuses them.
@@ -332,6 +415,12 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
         if (exact && settings.keepGBuffer) {
             buf.gbuffer.depthRange = std::array<double, 2>{depthRange[0], depthRange[1]};
             band.gbuffer = &buf.gbuffer;
+        }
+        if (exact && settings.aovs && drawLines) {
+            const auto t = SteadyClock::now();
+            lines::lineCoverage(result.strokes, style, W, m.count, H - (m.bottom + m.count), buf.lines);
+            band.lines = &buf.lines;
+            result.timings.linesMs += msSince(t);
         }
         sink(band);
     };
@@ -372,11 +461,25 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
             options.aovs = settings.aovs && k == 1;
             cpu::shade(buf.gbuffer, framesFor(buf.gbuffer), options, k == 1 ? buf.out : buf.shaded);
             result.timings.shadeMs += msSince(t);
+            if (depthFromBand) {
+                lines::DepthImage depth;
+                depth.width = W;
+                depth.height = H;
+                depth.depth.assign(static_cast<std::size_t>(W) * static_cast<std::size_t>(H),
+                                   std::numeric_limits<float>::infinity());
+                copyDepth(buf.gbuffer, 0, H, 0, depth);
+                extractStrokes(depth);
+            }
         }
         if (k > 1) {
             t = SteadyClock::now();
             resolveSupersampled(buf.shaded.color, k, frame, buf.out.color);
             result.timings.resolveMs += msSince(t);
+        }
+        if (drawLines) {  // over the final pixels of the band, GL and CPU shading alike
+            t = SteadyClock::now();
+            lines::drawStrokes(result.strokes, style, result.frame, buf.out.color, H - (m.bottom + m.count));
+            result.timings.linesMs += msSince(t);
         }
         handOver(b, m, true, k == 1);
     }

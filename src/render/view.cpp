@@ -1,12 +1,14 @@
 // The editor's interactive view (include/primshade/render/view.hpp).
 #include "primshade/render/view.hpp"
 
+#include <limits>
 #include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <iterator>
+#include <limits>
 #include <vector>
 
 #include <tbb/parallel_for.h>
@@ -123,6 +125,9 @@ void ViewRenderer::setMesh(const geometry::Mesh& mesh, const BoundingSphere& fra
     objectSphere_ = framing;
     hasMesh_ = true;
     ++meshGeneration_;
+    lineMesh_.positions = mesh.positions;
+    lineMesh_.indices = mesh.indices;
+    edges_.reset();
     key_.reset();
     cpuGBuffer_.reset();
     viewGBuffer_.reset();
@@ -181,8 +186,10 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     const bool sameFrame = lastGlFrame_ && *lastGlFrame_ == frame;
     // SPEC §4c per-material styles go through the C++ engine (cpu::shade of a FrameSet).
     const bool perMaterial = !style.materials.empty();
-    const bool cpuPath =
-        options.forceCpu || k > 1 || options.aovs || perMaterial || (software && (!info.gbufferRendered || !sameFrame));
+    // SPEC §6b lines are drawn over the C++ engine's pixels, from the read-back depth.
+    const bool drawLines = lines::hasLines(style);
+    const bool cpuPath = options.forceCpu || k > 1 || options.aovs || perMaterial || drawLines ||
+                         (software && (!info.gbufferRendered || !sameFrame));
     if (!cpuPath) {
         shaded_ = {};
         renderer_->setShadingProgram(software ? gl::ShadingProgram::Specialized : gl::ShadingProgram::Uniform);
@@ -219,6 +226,41 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
         shaded_.color = resolveSupersampled(shaded_.color, k, frame);
     } else {
         cpu::shade(*cpuGBuffer_, frames, shadeOptions, shaded_);  // into last frame's buffers
+    }
+    if (drawLines) {
+        if (!edges_) {
+            edges_ = lines::buildEdgeMesh(lineMesh_);
+        }
+        // The view-size depth: the nearest of each k x k block of the G-buffer's samples.
+        const image::GBuffer& g = *cpuGBuffer_;
+        lines::DepthImage depth;
+        depth.width = settings.width;
+        depth.height = settings.height;
+        depth.depth.assign(static_cast<std::size_t>(depth.width) * static_cast<std::size_t>(depth.height),
+                           std::numeric_limits<float>::infinity());
+        for (int y = 0; y < H; ++y) {
+            for (int x = 0; x < W; ++x) {
+                const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
+                if (g.a[i] > 0 && g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i] > 1e-12f) {
+                    float& d = depth.depth[static_cast<std::size_t>(y / k) * static_cast<std::size_t>(depth.width) +
+                                           static_cast<std::size_t>(x / k)];
+                    d = std::min(d, -g.pz[i]);
+                }
+            }
+        }
+        lines::LineView view;
+        view.objectToView = multiply(objectToWorld, camera.worldToCamera);
+        view.camera = camera;
+        view.width = settings.width;
+        view.height = settings.height;
+        view.time = settings.time;
+        view.distance = camera.distance;
+        const FrameContext context = sceneFrameContext(camera, settings, objectSphere_);
+        const auto range = style.depthRange ? std::array<double, 2>{style.depthRange->near, style.depthRange->far}
+                                            : context.depthRange.value_or(std::array<double, 2>{0, 1});
+        view.depthNear = range[0];
+        view.depthFar = range[1];
+        lines::drawStrokes(lines::extractStrokes(style, *edges_, view, depth), style, frame, shaded_.color, 0);
     }
     info.shadeMs = msSince(t);
     t = SteadyClock::now();

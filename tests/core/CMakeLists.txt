@@ -1,4 +1,5 @@
 primshade_test(core_style_tests unit SOURCES style_read_test.cpp style_write_test.cpp style_errors_test.cpp curve_test.cpp
+  style_lines_test.cpp
   style_materials_test.cpp LIBS primshade::core)
 primshade_test(core_model_tests unit SOURCES shading_test.cpp anchor_test.cpp profile_plot_test.cpp look_at_camera_test.cpp
   camera_test.cpp LIBS primshade::core)

@@ -53,7 +53,12 @@ constexpr const char* kTemplate = R"({
     "Hair*": {"primshade_style": 1, "name": "hair", "description": "per material", "base": "material",
               "curvature": {"source": "object", "scale": 1}, "depth_range": [0, 10],
               "layers": [{"light": {"direction": [0, 1, 0]}, "tint": 1}]}
-  }
+  },
+  "lines": [
+    {"name": "ink", "enabled": true, "kinds": ["silhouette", "crease"], "crease_angle": 60,
+     "width": {"driver": "depth", "keys": [[0, 3], [1, 1]]}, "width_space": "pixels", "color": "#000000",
+     "opacity": 1, "taper": 0.2, "blend": "over"}
+  ]
 })";
 
 // Where each schema object occurs in the template (JSON pointers).
@@ -69,6 +74,7 @@ const std::map<SchemaObject, std::vector<std::string>>& instances() {
         {SchemaObject::KeyedRamp, {"/layers/1/ramp"}},
         {SchemaObject::Stop, {"/layers/0/ramp/stops/0", "/layers/1/ramp/keys/0/1/stops/0"}},
         {SchemaObject::MaterialStyle, {"/materials/Hair*"}},
+        {SchemaObject::LineSet, {"/lines/0"}},
     };
     return map;
 }

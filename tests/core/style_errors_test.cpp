@@ -205,7 +205,7 @@ TEST(StyleErrors, UnknownKeySuggestsTheClosest) {
 TEST(StyleErrors, UnknownKeyFarFromAnyKnownListsThem) {
     EXPECT_ONLY_ERROR(topStyle(R"("zzzzzz": 1)"),
                       "$: unknown key \"zzzzzz\" (known keys: primshade_style, name, description, base, background, "
-                      "blend_space, curvature, depth_range, layers, materials)");
+                      "blend_space, curvature, depth_range, layers, materials, lines)");
     EXPECT_STYLE_ERROR(layerStyle(R"("light": {"direction": [0, 0, 1], "anchor": {"pt": [0, 0, 0]}})"),
                        "layers[0].light.anchor: unknown key \"pt\" (known keys: point, normal, tangent)");
 }

@@ -6,3 +6,6 @@ primshade_test(sequence_tests unit SOURCES sequence_test.cpp LIBS primshade::ren
 primshade_test(preset_golden_tests render SOURCES preset_golden_test.cpp LIBS primshade::render primshade::geometry primshade::cpu PkgConfig::STB)
 # render::SceneSource, the scene loader of every front-end (no GL context).
 primshade_test(scene_source_tests unit SOURCES scene_source_test.cpp LIBS primshade::render primshade::geometry)
+# Ink lines (SPEC §6b) through the pipeline: the cube's visible and hidden edges, GL and CPU
+# shading, bands, the line AOV, the duck turntable's flicker.
+primshade_test(lines_render_tests render SOURCES lines_render_test.cpp LIBS primshade::render primshade::geometry primshade::cpu)

@@ -16,6 +16,7 @@ inline constexpr std::size_t kMaxCurveKeys = 4096;                      // per c
 inline constexpr std::size_t kMaxJsonDepth = 64;                        // nesting of a style file
 inline constexpr std::size_t kMaxNameLength = 4096;                     // bytes, style and layer names
 inline constexpr std::size_t kMaxMaterials = 4096;                      // names of a G-buffer; a style's "materials"
+inline constexpr std::size_t kMaxLineSets = 64;                         // a style's "lines" (SPEC §6b)
 
 // Meshes (primshade::geometry; docs/LIMITS.md "Meshes"). At the limits a prepared mesh
 // takes about 2^25 x 48 bytes (vertices) + 2^25 x 12 bytes (indices) = 1.9 GiB.

@@ -131,6 +131,40 @@ struct Layer {
     bool operator==(const Layer&) const = default;
 };
 
+// SPEC §6b: which edges of the mesh a line set draws.
+enum class LineKind {
+    Silhouette,    // between a front- and a back-facing triangle
+    Crease,        // the normals of its two triangles differ by more than crease_angle
+    Border,        // an edge of one triangle (an open mesh's boundary)
+    Material,      // between triangles of different materials
+    Intersection,  // where two triangles cross
+    Contour,       // suggestive contours (DeCarlo et al. 2003): radial curvature 0
+};
+
+enum class WidthSpace {
+    Pixels,  // width in output pixels
+    World,   // width in scene units, so strokes thin with distance
+};
+
+// A line set (SPEC §6b): strokes along edges of the mesh, drawn over the composite in
+// order. The numeric parameters are line_schema.hpp's rows and take curves (SPEC §6:
+// time, depth, facing, distance; no light_facing, a line set has no light).
+struct LineSet {
+    std::string name;
+    bool enabled = true;
+    std::vector<LineKind> kinds{LineKind::Silhouette};  // distinct, at least one
+    Param creaseAngle{60};  // degrees, [0, 180]: the angle between the faces' normals
+    Param width{2};         // full width in pixels (or scene units with WidthSpace::World)
+    WidthSpace widthSpace = WidthSpace::Pixels;
+    Color color = kBlack;
+    Param opacity{1};  // [0, 1]
+    Param taper{0};    // [0, 1]: the fraction of a stroke's length over which its ends narrow to 0
+    BlendMode blend = BlendMode::Over;
+    bool operator==(const LineSet&) const = default;
+
+    bool has(LineKind kind) const;
+};
+
 enum class BlendSpace {
     Srgb,    // colours blended as the sRGB-encoded values picked
     Linear,  // decoded to linear light, blended, encoded for display
@@ -177,6 +211,9 @@ struct Style {
     // material's name wins; unmatched materials use this style). At most
     // limits::kMaxMaterials; empty in a material's own style.
     std::vector<MaterialStyle> materials;
+    // SPEC §6b line sets, drawn over the composite in order (top level only; at most
+    // limits::kMaxLineSets).
+    std::vector<LineSet> lines;
     bool operator==(const Style&) const = default;
 };
 

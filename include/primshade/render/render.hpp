@@ -17,6 +17,7 @@
 #include "primshade/cpu/shade.hpp"
 #include "primshade/geometry/mesh.hpp"
 #include "primshade/image/gbuffer.hpp"
+#include "primshade/lines/lines.hpp"
 
 namespace primshade::gl {
 class Context;
@@ -74,6 +75,7 @@ struct RenderTimings {
     double shadeCompileMs = 0;  // GL: compiling the frame's shading program (0 when cached), part of shadeMs
     double readbackMs = 0;
     double resolveMs = 0;  // supersampling resolve
+    double linesMs = 0;    // SPEC §6b: the depth pass, edges and strokes, their drawing (0 without lines)
 };
 
 struct RenderResult {
@@ -82,6 +84,7 @@ struct RenderResult {
     std::optional<image::GBuffer> gbuffer;  // output size, samples 1, with header attributes
     std::string backend;                    // "gl" or "cpu"
     RenderTimings timings;
+    std::vector<lines::Stroke> strokes;  // SPEC §6b: the visible strokes drawn over the image (render --lines-svg)
 };
 
 // One band of a render (SceneRenderer::renderBands): output rows [top, top + rows), which
@@ -98,6 +101,7 @@ struct RenderBand {
     const std::vector<image::ImageF>* u = nullptr;          // settings.aovs: u per enabled layer
     const std::vector<image::ImageF>* intensity = nullptr;  // settings.aovs: I per enabled layer
     const image::GBuffer* gbuffer = nullptr;                // settings.keepGBuffer, with header attributes
+    const image::ImageF* lines = nullptr;  // settings.aovs and a style with lines: their alpha (1 channel, rows as color's)
 };
 using BandSink = std::function<void(const RenderBand&)>;
 
@@ -143,6 +147,9 @@ public:
     // (summed over bands), no image. The band's buffers are reused for the next band.
     RenderResult renderBands(const Style& style, const RenderSettings& settings, const BandSink& sink);
 
+    // What the style's lines cannot draw on this mesh (lines::lineWarnings), one line each.
+    std::vector<std::string> lineWarnings(const Style& style);
+
     // "llvmpipe (LLVM 15.0.6, 256 bits)" and whether it is a software rasteriser.
     std::string rendererName() const;
     bool isSoftware() const;
@@ -157,6 +164,9 @@ private:
     bool hasMesh_ = false;
     struct BandBuffers;
     std::unique_ptr<BandBuffers> bands_;  // memory of the last band, reused
+    std::optional<lines::EdgeMesh> edges_;  // the mesh's edges, built when a style first has lines
+    // The view depth of every output pixel (SPEC §6b visibility), rasterised band by band.
+    lines::DepthImage lineDepth(const Camera& camera, const Mat4d& objectToWorld, const RenderSettings& settings);
 };
 
 // Box-filters a k x k supersampled image to its output size, averaging linear light

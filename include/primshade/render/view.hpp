@@ -102,6 +102,9 @@ private:
     std::optional<FrameUniforms> lastGlFrame_;  // the last frame shaded (its program may be compiled)
     cpu::ShadedImage shaded_;
     std::vector<unsigned char> bytes_;
+    // SPEC §6b: the mesh's edges (built when a style first has lines) and its surface for them.
+    geometry::Mesh lineMesh_;
+    std::optional<lines::EdgeMesh> edges_;
     int width_ = 0, height_ = 0;
 };
 

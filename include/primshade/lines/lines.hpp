@@ -1,0 +1,107 @@
+// primshade::lines: ink lines (SPEC §6b). Edges found on the mesh (silhouettes, creases,
+// borders, material boundaries), kept where the G-buffer's depth shows them, chained into
+// strokes whose width, opacity and taper follow the stroke, and drawn with analytic
+// coverage over the composite (the same strokes for GL and CPU shading), or written as SVG.
+//
+// Image coordinates here are the output image's: x right, y down, origin at the top-left
+// corner of the top-left pixel, pixel (i, j) covering [i, i+1] x [j, j+1].
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "primshade/core/camera.hpp"
+#include "primshade/core/frame.hpp"
+#include "primshade/core/style.hpp"
+#include "primshade/geometry/mesh.hpp"
+#include "primshade/image/image.hpp"
+
+namespace primshade::lines {
+
+// The view-independent part of a mesh's edges: vertices welded by position (so that hard
+// edges and UV seams, where the mesh splits its vertices, are edges between two faces),
+// each edge with its one or two faces. Built once per mesh (or pose).
+struct EdgeMesh {
+    std::vector<Vec3d> positions;               // welded vertices, object space
+    std::vector<std::uint32_t> triangles;       // welded ids, 3 per triangle, mesh order
+    std::vector<Vec3d> faceNormals;             // unit, from the counter-clockwise winding; 0 if degenerate
+    std::vector<std::int32_t> faceMaterial;     // per triangle, or empty (no material ids)
+    struct Edge {
+        std::uint32_t v[2];   // welded ids, v[0] < v[1]
+        std::int32_t f[2];    // faces; f[1] = -1 on a border; an edge of more than two faces keeps two
+        bool manifold = true; // false: more than two faces share it (drawn as a border)
+    };
+    std::vector<Edge> edges;
+};
+
+// `faceMaterial`: a material index per triangle, or empty.
+EdgeMesh buildEdgeMesh(const geometry::Mesh& mesh, const std::vector<std::int32_t>& faceMaterial = {});
+
+// The camera and frame of the strokes.
+struct LineView {
+    Mat4d objectToView = identityMatrix();  // row vectors: p_view = p_object * M
+    Camera camera;                          // its projection (aspect = width / height)
+    int width = 0;                          // output pixels
+    int height = 0;
+    double time = 0;                        // seconds (time curves)
+    std::optional<double> distance;         // camera to scene centre (distance curves)
+    double depthNear = 0;                   // the SPEC §6 depth driver's range
+    double depthFar = 1;
+};
+
+// The visibility reference: view depth (-P.z, scene units) per output pixel, row 0 at the
+// top; +infinity where no surface covers the pixel.
+struct DepthImage {
+    int width = 0;
+    int height = 0;
+    std::vector<float> depth;
+    float at(int x, int y) const { return depth[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)]; }
+};
+
+struct StrokePoint {
+    double x = 0, y = 0;  // image coordinates, pixels
+    double width = 0;     // full width in pixels, taper applied
+    double opacity = 1;   // [0, 1]
+};
+
+// One stroke: a polyline through visible edge pieces chained at shared vertices.
+struct Stroke {
+    std::size_t lineSet = 0;  // index in Style::lines
+    bool closed = false;      // a loop (no ends, so no taper); the first point is not repeated
+    std::vector<StrokePoint> points;
+};
+
+// Why a line set draws less than its kinds ask for (a warning each, for the CLI).
+std::vector<std::string> lineWarnings(const Style& style, const EdgeMesh& edges);
+
+// The visible strokes of every enabled line set of `style`, in line-set order. Throws Error
+// for what the frame cannot evaluate (a distance curve without a distance).
+std::vector<Stroke> extractStrokes(const Style& style, const EdgeMesh& edges, const LineView& view,
+                                   const DepthImage& depth);
+
+// Composites the strokes of every line set over `color` (RGBA in the frame's blend space,
+// as cpu::ShadedImage: straight colour, alpha = coverage over a transparent background),
+// whose row r is output row r + rowOffset (a band of the frame).
+void drawStrokes(const std::vector<Stroke>& strokes, const Style& style, const FrameUniforms& frame,
+                 image::ImageF& color, int rowOffset);
+
+// The line AOV: the combined alpha of every line set, 1 - prod(1 - a_set), per pixel of a
+// width x height band whose row r is output row r + rowOffset; 0 where no stroke is.
+void lineCoverage(const std::vector<Stroke>& strokes, const Style& style, int width, int height, int rowOffset,
+                  image::ImageF& out);
+
+// The line AOV's file in an AOV folder (PFM) and its channel (the AOV EXR).
+inline constexpr const char* kLineAovPfmName = "lines.pfm";
+inline constexpr const char* kLineAovChannel = "lines";
+
+// The strokes as an SVG document of width x height pixels (one filled <path> per stroke,
+// its outline, in image coordinates; colours and opacities as the line sets').
+std::string strokesSvg(const std::vector<Stroke>& strokes, const Style& style, int width, int height);
+
+// True when `style` draws lines (an enabled line set).
+bool hasLines(const Style& style);
+
+}  // namespace primshade::lines

@@ -1,0 +1,878 @@
+// Internal to primshade::core: pass 2 of the style reader (style_read.cpp), shared by the
+// files that read parts of the format (style_read_lines.cpp: SPEC §6b "lines"). Every
+// problem is collected as "path: message"; docs/STYLE_FORMAT.md documents every key.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <initializer_list>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "primshade/core/error.hpp"
+#include "primshade/core/file_io.hpp"
+#include "primshade/core/layer_schema.hpp"
+#include "primshade/core/limits.hpp"
+#include "primshade/core/style_io.hpp"
+#include "src/core/strict_json.hpp"
+
+namespace primshade::style_json {
+
+using json = nlohmann::json;
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A parameter's domain in file units, inclusive.
+struct Domain {
+    double lo;
+    double hi;
+};
+
+inline constexpr Domain kUnit{0, 1};
+inline constexpr Domain kAnyFinite{-kInf, kInf};
+
+// ---------------------------------------------------------------------------------------
+// Pass 2: the style
+
+// Where a style's text came from, for its "materials" file references.
+struct StyleSource {
+    std::filesystem::path folder;             // references are relative to it
+    std::vector<std::string> materialsOrder;  // the keys of "materials" in file order
+    bool referenced = false;                  // a material's style file: no "materials" of its own
+};
+Style parseStyleFrom(std::string_view text, const std::string& sourceName, const std::filesystem::path& folder,
+                     bool referenced);
+
+class StyleReader {
+public:
+    StyleReader(ErrorList errors, StyleSource source) : errors_(std::move(errors)), source_(std::move(source)) {}
+    ErrorList& errors() { return errors_; }
+
+    // The root. Stops early only on a newer format version (its keys are unknown here).
+    Style readStyle(const json& root) {
+        Style style;
+        if (!root.is_object()) {
+            typeError(root, "", "an object");
+            return style;
+        }
+        // The version first: a newer file's keys may be unknown here, so that is the only error.
+        if (const json* version = require(root, "", "primshade_style")) {
+            if (!readVersion(*version, "primshade_style")) {
+                return style;
+            }
+        }
+        checkObject(root, "", SchemaObject::Style);
+        readStyleMembers(root, "", style);
+        if (const json* v = optionalMember(root, "background")) {
+            readBackground(*v, "background", style.background);
+        }
+        if (const json* v = optionalMember(root, "blend_space")) {
+            if (auto e = readEnum<BlendSpace>(*v, "blend_space")) {
+                style.blendSpace = *e;
+            }
+        }
+        if (const json* v = optionalMember(root, "materials")) {
+            if (source_.referenced) {
+                error("materials", "a material's style file cannot have per-material styles of its own");
+            } else {
+                readMaterials(*v, "materials", style.materials);
+            }
+        }
+        if (const json* v = optionalMember(root, "lines")) {
+            if (source_.referenced) {
+                error("lines", "a material's style file has no lines (the top-level style's are drawn over it)");
+            } else {
+                readLineSets(*v, "lines", style.lines);
+            }
+        }
+        return style;
+    }
+
+private:
+    // SPEC §6b "lines" (style_read_lines.cpp).
+    void readLineSets(const json& value, const std::string& path, std::vector<LineSet>& out);
+    void readLineSet(const json& value, const std::string& path, LineSet& set);
+
+    // The members a material's inline style shares with the root (all but the version,
+    // background, blend_space and materials).
+    void readStyleMembers(const json& object, const std::string& path, Style& style) {
+        if (const json* v = optionalMember(object, "name")) {
+            readName(*v, memberPath(path, "name"), style.name);
+        }
+        if (const json* v = optionalMember(object, "description")) {
+            readName(*v, memberPath(path, "description"), style.description, "description");
+        }
+        if (const json* v = optionalMember(object, "base")) {
+            const std::string basePath = memberPath(path, "base");
+            if (v->is_string() && v->get_ref<const std::string&>() == "material") {
+                style.baseFromMaterial = true;
+            } else if (auto c = readColor(*v, basePath, "\"material\"")) {
+                style.base = *c;
+            }
+        }
+        if (const json* v = optionalMember(object, "curvature")) {
+            readCurvature(*v, memberPath(path, "curvature"), style.curvature);
+        }
+        if (const json* v = optionalMember(object, "depth_range")) {
+            style.depthRange = readDepthRange(*v, memberPath(path, "depth_range"));
+        }
+        if (const json* layers = require(object, path, "layers")) {
+            readLayers(*layers, memberPath(path, "layers"), style.layers);
+        }
+    }
+
+    // SPEC §4c "materials": {"GLOB": STYLE_OR_PATH, ...}, in the file's order.
+    void readMaterials(const json& value, const std::string& path, std::vector<MaterialStyle>& out) {
+        if (!value.is_object()) {
+            typeError(value, path, "an object {\"GLOB\": a style or a style file, ...}");
+            return;
+        }
+        if (value.size() > limits::kMaxMaterials) {
+            error(path, "has " + std::to_string(value.size()) + " entries, more than the limit of " +
+                            std::to_string(limits::kMaxMaterials));
+            return;
+        }
+        std::vector<std::string> order = source_.materialsOrder;
+        if (order.size() != value.size()) {  // not read by readStrictJson (a caller's json): its own order
+            order.clear();
+            for (const auto& item : value.items()) {
+                order.push_back(item.key());
+            }
+        }
+        for (const std::string& pattern : order) {
+            const auto it = value.find(pattern);
+            if (it == value.end()) {
+                continue;
+            }
+            const std::string entryPath = memberPath(path, pattern);
+            MaterialStyle entry;
+            entry.pattern = pattern;
+            if (pattern.empty()) {
+                error(entryPath, "an empty glob matches no material name (use \"*\" for every material)");
+                continue;
+            }
+            if (pattern.size() > limits::kMaxNameLength) {
+                error(entryPath, "the glob is " + std::to_string(pattern.size()) +
+                                     " bytes long, more than the limit of " + std::to_string(limits::kMaxNameLength));
+                continue;
+            }
+            if (it->is_string()) {
+                if (!readMaterialFile(it->get_ref<const std::string&>(), entryPath, entry)) {
+                    continue;
+                }
+            } else if (it->is_object()) {
+                const std::size_t before = errors_.total();
+                readInlineStyle(*it, entryPath, entry.style);
+                if (errors_.total() != before) {
+                    continue;
+                }
+            } else {
+                typeError(*it, entryPath, "a style object or a style file path (a string)");
+                continue;
+            }
+            out.push_back(std::move(entry));
+        }
+    }
+
+    bool readMaterialFile(const std::string& file, const std::string& path, MaterialStyle& entry) {
+        if (file.empty()) {
+            error(path, "an empty file name (give a style file path relative to this style, or a style object)");
+            return false;
+        }
+        if (file.size() > limits::kMaxNameLength) {
+            error(path, "the file name is " + std::to_string(file.size()) + " bytes, over " +
+                            std::to_string(limits::kMaxNameLength));
+            return false;
+        }
+        entry.path = file;  // relative to the folder of this style
+        const std::filesystem::path full = source_.folder / std::filesystem::path(file);
+        try {
+            entry.style = parseStyleFrom(readFileLimited(full, limits::kMaxStyleFileBytes), full.string(),
+                                         full.parent_path(), true);
+        } catch (const StyleError& e) {  // what(): "FILE: first; second; ..."
+            error(path, "in " + jsonQuoted(file) + ": " + std::string(e.what()).substr(e.file().size() + 2));
+            return false;
+        } catch (const Error& e) {
+            error(path, e.what());
+            return false;
+        }
+        return true;
+    }
+
+    void readInlineStyle(const json& value, const std::string& path, Style& style) {
+        if (!value.is_object()) {
+            typeError(value, path, "a style object");
+            return;
+        }
+        for (const char* key : {"background", "blend_space"}) {
+            if (value.contains(key)) {
+                error(memberPath(path, key),
+                      "a material's style takes the top-level style's background and blend_space (remove it here)");
+            }
+        }
+        if (value.contains("materials")) {
+            error(memberPath(path, "materials"), "a material's style cannot have per-material styles of its own");
+        }
+        if (const json* version = optionalMember(value, "primshade_style")) {
+            if (!readVersion(*version, memberPath(path, "primshade_style"))) {
+                return;
+            }
+        }
+        checkObject(value, path, SchemaObject::MaterialStyle, {"background", "blend_space", "materials"});
+        readStyleMembers(value, path, style);
+    }
+
+    void error(const std::string& path, const std::string& message) { errors_.add(displayPath(path) + ": " + message); }
+
+    void typeError(const json& value, const std::string& path, std::string_view expected) {
+        error(path, "expected " + std::string(expected) + ", got " + describeType(value));
+    }
+
+    static const json* optionalMember(const json& object, std::string_view key) {
+        const auto it = object.find(key);
+        return it == object.end() ? nullptr : &*it;
+    }
+
+    const json* require(const json& object, const std::string& path, std::string_view key) {
+        const json* member = optionalMember(object, key);
+        if (member == nullptr) {
+            error(path, "missing required key " + jsonQuoted(key));
+        }
+        return member;
+    }
+
+    // True when `value` is an object; reports every unknown key.
+    // `reported`: keys already reported by the caller (not repeated as unknown).
+    bool checkObject(const json& value, const std::string& path, SchemaObject object,
+                     std::initializer_list<std::string_view> reported = {}) {
+        const std::span<const std::string_view> known = schemaKeys(object);
+        if (!value.is_object()) {
+            typeError(value, path, "an object");
+            return false;
+        }
+        for (const auto& item : value.items()) {
+            const std::string& key = item.key();
+            if (std::find(known.begin(), known.end(), key) != known.end() ||
+                std::find(reported.begin(), reported.end(), key) != reported.end()) {
+                continue;
+            }
+            const std::string suggestion = closestMatch(key, known);
+            if (!suggestion.empty()) {
+                error(path, "unknown key " + jsonQuoted(key) + " (did you mean " + jsonQuoted(suggestion) + "?)");
+            } else {
+                error(path, "unknown key " + jsonQuoted(key) + " (known keys: " + joinNames(known) + ")");
+            }
+        }
+        return true;
+    }
+
+    bool readVersion(const json& value, const std::string& path) {
+        if (!value.is_number()) {
+            typeError(value, path, "the format version 1 (a number)");
+            return true;
+        }
+        if (!value.is_number_integer()) {
+            // As written: 1.0 is read as a float; print it with its point.
+            const double v = value.get<double>();
+            std::string text = formatNumber(v);
+            if (std::isfinite(v) && std::floor(v) == v && text.find_first_of(".e") == std::string::npos) {
+                text += ".0";
+            }
+            error(path, text + " must be the integer " + std::to_string(kStyleFormatVersion) +
+                            " (the format version, without a decimal point)");
+            return true;
+        }
+        const bool negative = value.is_number_integer() && !value.is_number_unsigned() && value.get<std::int64_t>() < 0;
+        const std::string text = value.dump();
+        if (!negative && value.get<std::uint64_t>() > static_cast<std::uint64_t>(kStyleFormatVersion)) {
+            error(path, "format version " + text + " was written by a newer primshade (this one reads version " +
+                            std::to_string(kStyleFormatVersion) + ")");
+            return false;
+        }
+        if (negative || value.get<std::uint64_t>() < 1) {
+            error(path, text + " is not a format version (expected " + std::to_string(kStyleFormatVersion) + ")");
+        }
+        return true;
+    }
+
+    void readName(const json& value, const std::string& path, std::string& out, const char* what = "name") {
+        if (!value.is_string()) {
+            typeError(value, path, "a string");
+            return;
+        }
+        const auto& text = value.get_ref<const std::string&>();
+        if (text.size() > limits::kMaxNameLength) {
+            error(path, std::string("the ") + what + " is " + std::to_string(text.size()) +
+                            " bytes long, more than the limit of " + std::to_string(limits::kMaxNameLength));
+            return;
+        }
+        out = text;
+    }
+
+    std::optional<bool> readBool(const json& value, const std::string& path) {
+        if (!value.is_boolean()) {
+            typeError(value, path, "a boolean (true or false)");
+            return std::nullopt;
+        }
+        return value.get<bool>();
+    }
+
+    std::optional<double> readNumber(const json& value, const std::string& path, Domain domain = kAnyFinite) {
+        if (!value.is_number()) {
+            typeError(value, path, "a number");
+            return std::nullopt;
+        }
+        const double x = value.get<double>();
+        if (!std::isfinite(x)) {  // not produced by the strict reader; kept as a guard
+            error(path, "expected a finite number");
+            return std::nullopt;
+        }
+        if (x < domain.lo && domain.hi == kInf) {
+            error(path, formatNumber(x) + " is less than " + formatNumber(domain.lo));
+            return std::nullopt;
+        }
+        if (x < domain.lo || x > domain.hi) {
+            error(path,
+                  formatNumber(x) + " is outside [" + formatNumber(domain.lo) + ", " + formatNumber(domain.hi) + "]");
+            return std::nullopt;
+        }
+        return x;
+    }
+
+    // One of enumNames<E>()' file names.
+    template <typename E>
+    std::optional<E> readEnum(const json& value, const std::string& path) {
+        constexpr auto table = enumNames<E>();
+        std::array<std::string_view, EnumNameTable<E>::names.size()> names{};
+        for (std::size_t i = 0; i < names.size(); ++i) {
+            names[i] = table[i].name;
+        }
+        if (!value.is_string()) {
+            typeError(value, path, "a string (one of " + joinNames(names) + ")");
+            return std::nullopt;
+        }
+        const auto& text = value.get_ref<const std::string&>();
+        for (const auto& entry : table) {
+            if (entry.name == text) {
+                return entry.value;
+            }
+        }
+        std::string message = jsonQuoted(text) + " is not one of " + joinNames(names);
+        const std::string suggestion = closestMatch(text, names);
+        if (!suggestion.empty()) {
+            message += " (did you mean " + jsonQuoted(suggestion) + "?)";
+        }
+        error(path, message);
+        return std::nullopt;
+    }
+
+    // "#rrggbb" (either case) or [r, g, b] in [0, 1]. `orElse`: the other value the key takes
+    // (named in the messages).
+    std::optional<Color> readColor(const json& value, const std::string& path, const char* orElse = nullptr) {
+        const std::string alternatives =
+            orElse == nullptr ? "\"#rrggbb\" or [r, g, b]" : "\"#rrggbb\", [r, g, b] or " + std::string(orElse);
+        const std::string inUnit = orElse == nullptr ? "\"#rrggbb\" or [r, g, b] in [0, 1]"
+                                                     : "\"#rrggbb\", [r, g, b] in [0, 1] or " + std::string(orElse);
+        if (value.is_string()) {
+            const auto& text = value.get_ref<const std::string&>();
+            std::array<int, 3> channels{};
+            bool ok = text.size() == 7 && text[0] == '#';
+            for (std::size_t i = 0; ok && i < 3; ++i) {
+                const char* first = text.data() + 1 + 2 * i;
+                const auto result = std::from_chars(first, first + 2, channels[i], 16);
+                ok = result.ec == std::errc() && result.ptr == first + 2 && first[0] != '-' && first[0] != '+';
+            }
+            if (!ok) {
+                error(path, jsonQuoted(text) + " is not a colour (expected " + inUnit + ")");
+                return std::nullopt;
+            }
+            return Color{channels[0] / 255.0, channels[1] / 255.0, channels[2] / 255.0};
+        }
+        if (value.is_array()) {
+            if (value.size() != 3) {
+                error(path, "expected [r, g, b], got an array of " + std::to_string(value.size()) + " elements");
+                return std::nullopt;
+            }
+            const auto r = readNumber(value[0], elementPath(path, 0), kUnit);
+            const auto g = readNumber(value[1], elementPath(path, 1), kUnit);
+            const auto b = readNumber(value[2], elementPath(path, 2), kUnit);
+            if (!r || !g || !b) {
+                return std::nullopt;
+            }
+            return Color{*r, *g, *b};
+        }
+        typeError(value, path, "a colour (" + alternatives + ")");
+        return std::nullopt;
+    }
+
+    void readBackground(const json& value, const std::string& path, Background& out) {
+        if (value.is_string() && value.get_ref<const std::string&>() == "transparent") {
+            out = Background{true, kWhite};
+            return;
+        }
+        if (value.is_string() && !value.get_ref<const std::string&>().starts_with("#")) {
+            error(path, jsonQuoted(value.get_ref<const std::string&>()) +
+                            " is not a colour (expected \"#rrggbb\", [r, g, b] in [0, 1] or \"transparent\")");
+            return;
+        }
+        if (auto c = readColor(value, path)) {
+            out = Background{false, *c};
+        }
+    }
+
+    // [x, y, z] of finite numbers.
+    std::optional<Vec3d> readVec3(const json& value, const std::string& path) {
+        if (!value.is_array()) {
+            typeError(value, path, "an array [x, y, z]");
+            return std::nullopt;
+        }
+        if (value.size() != 3) {
+            error(path, "expected [x, y, z], got an array of " + std::to_string(value.size()) + " elements");
+            return std::nullopt;
+        }
+        Vec3d out{};
+        bool ok = true;
+        for (std::size_t i = 0; i < 3; ++i) {
+            const auto x = readNumber(value[i], elementPath(path, i));
+            ok = ok && x.has_value();
+            out[i] = x.value_or(0);
+        }
+        return ok ? std::optional<Vec3d>(out) : std::nullopt;
+    }
+
+    void readCurvature(const json& value, const std::string& path, CurvatureSettings& out) {
+        if (!checkObject(value, path, SchemaObject::Curvature)) {
+            return;
+        }
+        if (const json* v = optionalMember(value, "source")) {
+            if (auto e = readEnum<CurvatureSource>(*v, memberPath(path, "source"))) {
+                out.source = *e;
+            }
+        }
+        if (const json* v = optionalMember(value, "scale")) {
+            if (auto x = readNumber(*v, memberPath(path, "scale"))) {
+                out.scale = *x;
+            }
+        }
+    }
+
+    std::optional<DepthRange> readDepthRange(const json& value, const std::string& path) {
+        if (!value.is_array()) {
+            typeError(value, path, "an array [near, far]");
+            return std::nullopt;
+        }
+        if (value.size() != 2) {
+            error(path, "expected [near, far], got an array of " + std::to_string(value.size()) + " elements");
+            return std::nullopt;
+        }
+        const auto nearValue = readNumber(value[0], elementPath(path, 0), {0, kInf});
+        const auto farValue = readNumber(value[1], elementPath(path, 1), {0, kInf});
+        if (!nearValue || !farValue) {
+            return std::nullopt;
+        }
+        if (!(*nearValue < *farValue)) {
+            error(path,
+                  "near (" + formatNumber(*nearValue) + ") must be less than far (" + formatNumber(*farValue) + ")");
+            return std::nullopt;
+        }
+        return DepthRange{*nearValue, *farValue};
+    }
+
+    // The keys of a curve or keyed ramp: [[x, value], ...], 1..kMaxCurveKeys, x strictly
+    // increasing. Calls readValue(index, x, value, path) for each well-formed key.
+    template <typename ReadValue>
+    void readKeys(const json& value, const std::string& path, std::string_view valueName, ReadValue&& readValue) {
+        if (!value.is_array()) {
+            typeError(value, path, "an array of [x, " + std::string(valueName) + "] keys");
+            return;
+        }
+        if (value.empty()) {
+            error(path, "needs at least one key");
+            return;
+        }
+        if (value.size() > limits::kMaxCurveKeys) {
+            error(path, "has " + std::to_string(value.size()) + " keys, more than the limit of " +
+                            std::to_string(limits::kMaxCurveKeys));
+            return;
+        }
+        double previous = 0;
+        bool hasPrevious = false;
+        for (std::size_t i = 0; i < value.size(); ++i) {
+            const std::string keyPath = elementPath(path, i);
+            const json& key = value[i];
+            if (!key.is_array() || key.size() != 2) {
+                if (key.is_array()) {
+                    error(keyPath, "expected [x, " + std::string(valueName) + "], got an array of " +
+                                       std::to_string(key.size()) + " elements");
+                } else {
+                    typeError(key, keyPath, "a key [x, " + std::string(valueName) + "]");
+                }
+                hasPrevious = false;
+                continue;
+            }
+            const auto x = readNumber(key[0], elementPath(keyPath, 0));
+            if (x && hasPrevious && !(*x > previous)) {
+                error(elementPath(keyPath, 0), formatNumber(*x) + " is not greater than the previous key's x (" +
+                                                   formatNumber(previous) + "); key x must strictly increase");
+            }
+            if (x) {
+                previous = *x;
+                hasPrevious = true;
+            }
+            readValue(i, x.value_or(0), key[1], elementPath(keyPath, 1));
+        }
+    }
+
+    // A number or a curve object; y values checked against `domain`.
+    std::optional<Param> readParam(const json& value, const std::string& path, Domain domain,
+                                   bool allowLightFacing = true) {
+        if (value.is_number()) {
+            if (auto x = readNumber(value, path, domain)) {
+                return Param(*x);
+            }
+            return std::nullopt;
+        }
+        if (!value.is_object()) {
+            typeError(value, path, "a number or a curve object");
+            return std::nullopt;
+        }
+        const std::size_t before = errors_.total();
+        checkObject(value, path, SchemaObject::Curve);
+        Curve curve;
+        if (const json* v = require(value, path, "driver")) {
+            if (auto d = readEnum<Driver>(*v, memberPath(path, "driver"))) {
+                curve.driver = *d;
+                if (*d == Driver::LightFacing && !allowLightFacing) {
+                    error(memberPath(path, "driver"),
+                          "\"light_facing\" cannot drive a light's own azimuth or elevation (it depends on them)");
+                }
+            }
+        }
+        if (const json* v = optionalMember(value, "interpolation")) {
+            if (auto e = readEnum<Interpolation>(*v, memberPath(path, "interpolation"))) {
+                curve.interpolation = *e;
+            }
+        }
+        if (const json* v = require(value, path, "keys")) {
+            readKeys(*v, memberPath(path, "keys"), "y",
+                     [&](std::size_t /*index*/, double x, const json& y, const std::string& yPath) {
+                         if (auto yValue = readNumber(y, yPath, domain)) {
+                             curve.keys.push_back({x, *yValue});
+                         }
+                     });
+        }
+        if (errors_.total() != before) {
+            return std::nullopt;
+        }
+        return Param(std::move(curve));
+    }
+
+    std::optional<Ramp> readRamp(const json& value, const std::string& path) {
+        const std::size_t before = errors_.total();
+        if (!checkObject(value, path, SchemaObject::Ramp)) {
+            return std::nullopt;
+        }
+        Ramp ramp;
+        ramp.stops.clear();
+        if (const json* stops = require(value, path, "stops")) {
+            readStops(*stops, memberPath(path, "stops"), ramp.stops);
+        }
+        if (const json* v = optionalMember(value, "interpolation")) {
+            if (auto e = readEnum<Interpolation>(*v, memberPath(path, "interpolation"))) {
+                ramp.interpolation = *e;
+            }
+        }
+        if (const json* v = optionalMember(value, "domain")) {
+            if (auto e = readEnum<RampDomain>(*v, memberPath(path, "domain"))) {
+                ramp.domain = *e;
+            }
+        }
+        if (const json* v = optionalMember(value, "offset")) {
+            ramp.offset = readNumber(*v, memberPath(path, "offset")).value_or(0);
+        }
+        if (const json* v = optionalMember(value, "slope")) {
+            ramp.slope = readNumber(*v, memberPath(path, "slope")).value_or(1);
+        }
+        if (errors_.total() != before) {
+            return std::nullopt;
+        }
+        return ramp;
+    }
+
+    void readStops(const json& value, const std::string& path, std::vector<RampStop>& out) {
+        if (!value.is_array()) {
+            typeError(value, path, "an array of stops");
+            return;
+        }
+        if (value.empty()) {
+            error(path, "a ramp needs at least one stop");
+            return;
+        }
+        if (value.size() > limits::kMaxRampStops) {
+            error(path, "has " + std::to_string(value.size()) + " stops, more than the limit of " +
+                            std::to_string(limits::kMaxRampStops));
+            return;
+        }
+        std::optional<double> previous;
+        for (std::size_t i = 0; i < value.size(); ++i) {
+            const std::string stopPath = elementPath(path, i);
+            const json& stop = value[i];
+            if (!checkObject(stop, stopPath, SchemaObject::Stop)) {
+                continue;
+            }
+            RampStop out1;
+            if (const json* v = require(stop, stopPath, "pos")) {
+                const std::string posPath = memberPath(stopPath, "pos");
+                if (auto pos = readNumber(*v, posPath, kUnit)) {
+                    if (previous && *pos < *previous) {
+                        error(posPath, formatNumber(*pos) + " is less than the previous stop's pos (" +
+                                           formatNumber(*previous) + "); stop positions must not decrease");
+                    }
+                    previous = pos;
+                    out1.pos = *pos;
+                }
+            }
+            if (const json* v = require(stop, stopPath, "color")) {
+                if (auto c = readColor(*v, memberPath(stopPath, "color"))) {
+                    out1.color = *c;
+                }
+            }
+            if (const json* v = optionalMember(stop, "alpha")) {
+                out1.alpha = readNumber(*v, memberPath(stopPath, "alpha"), kUnit).value_or(1);
+            }
+            out.push_back(out1);
+        }
+    }
+
+    // A Ramp ({"stops": ...}) or a keyed ramp ({"driver": ..., "keys": [[x, ramp], ...]}).
+    std::optional<RampParam> readRampParam(const json& value, const std::string& path) {
+        if (!value.is_object()) {
+            typeError(value, path, "a ramp object");
+            return std::nullopt;
+        }
+        const bool keyed = value.contains("driver") || value.contains("keys");
+        if (!keyed) {
+            if (auto ramp = readRamp(value, path)) {
+                return RampParam(std::move(*ramp));
+            }
+            return std::nullopt;
+        }
+        if (value.contains("stops")) {
+            error(path, "a ramp has either \"stops\" or \"driver\" and \"keys\" (a keyed ramp), not both");
+            return std::nullopt;
+        }
+        const std::size_t before = errors_.total();
+        checkObject(value, path, SchemaObject::KeyedRamp);
+        RampCurve curve;
+        if (const json* v = require(value, path, "driver")) {
+            if (auto d = readEnum<Driver>(*v, memberPath(path, "driver"))) {
+                curve.driver = *d;
+            }
+        }
+        if (const json* v = optionalMember(value, "interpolation")) {
+            if (auto e = readEnum<Interpolation>(*v, memberPath(path, "interpolation"))) {
+                curve.interpolation = *e;
+            }
+        }
+        if (const json* v = require(value, path, "keys")) {
+            std::optional<std::size_t> firstCount;
+            readKeys(*v, memberPath(path, "keys"), "ramp",
+                     [&](std::size_t keyIndex, double x, const json& rampValue, const std::string& rampPath) {
+                         auto ramp = readRamp(rampValue, rampPath);
+                         if (!ramp) {
+                             return;
+                         }
+                         if (!firstCount) {
+                             firstCount = ramp->stops.size();
+                         } else if (ramp->stops.size() != *firstCount) {
+                             error(memberPath(rampPath, "stops"),
+                                   "key " + std::to_string(keyIndex) + " has " + std::to_string(ramp->stops.size()) +
+                                       " stops, the first key has " + std::to_string(*firstCount) +
+                                       " (every key ramp needs the same stop count)");
+                         }
+                         curve.keys.push_back({x, std::move(*ramp)});
+                     });
+        }
+        if (errors_.total() != before) {
+            return std::nullopt;
+        }
+        return RampParam(std::move(curve));
+    }
+
+    std::optional<Light> readLight(const json& value, const std::string& path) {
+        const std::size_t before = errors_.total();
+        if (!checkObject(value, path, SchemaObject::Light)) {
+            return std::nullopt;
+        }
+        Light light;
+        const json* direction = optionalMember(value, "direction");
+        const json* azimuth = optionalMember(value, "azimuth");
+        const json* elevation = optionalMember(value, "elevation");
+        if (direction != nullptr && (azimuth != nullptr || elevation != nullptr)) {
+            error(path, "give either \"direction\" or \"azimuth\" and \"elevation\", not both");
+        } else if (direction != nullptr) {
+            const std::string directionPath = memberPath(path, "direction");
+            if (auto d = readVec3(*direction, directionPath)) {
+                if ((*d)[0] == 0 && (*d)[1] == 0 && (*d)[2] == 0) {
+                    error(directionPath, "[0, 0, 0] is not a direction (give a non-zero vector)");
+                } else {
+                    light.direction = *d;
+                }
+            }
+        } else if (azimuth != nullptr || elevation != nullptr) {
+            if (azimuth == nullptr) {
+                error(path, "\"elevation\" needs \"azimuth\" too");
+            }
+            if (elevation == nullptr) {
+                error(path, "\"azimuth\" needs \"elevation\" too");
+            }
+            AzimuthElevation angles;
+            if (azimuth != nullptr) {
+                if (auto p = readParam(*azimuth, memberPath(path, "azimuth"), kAnyFinite, false)) {
+                    angles.azimuth = std::move(*p);
+                }
+            }
+            if (elevation != nullptr) {
+                if (auto p = readParam(*elevation, memberPath(path, "elevation"), {-90, 90}, false)) {
+                    angles.elevation = std::move(*p);
+                }
+            }
+            light.direction = std::move(angles);
+        } else {
+            error(path, "missing \"direction\" (or \"azimuth\" and \"elevation\")");
+        }
+        if (const json* v = optionalMember(value, "space")) {
+            if (auto e = readEnum<LightSpace>(*v, memberPath(path, "space"))) {
+                light.space = *e;
+            }
+        }
+        if (const json* v = optionalMember(value, "color")) {
+            if (auto c = readColor(*v, memberPath(path, "color"))) {
+                light.color = *c;
+            }
+        }
+        if (const json* v = optionalMember(value, "anchor")) {
+            const std::string anchorPath = memberPath(path, "anchor");
+            if (checkObject(*v, anchorPath, SchemaObject::Anchor)) {
+                LightAnchor anchor;
+                bool ok = false;
+                if (const json* point = require(*v, anchorPath, "point")) {
+                    if (auto p = readVec3(*point, memberPath(anchorPath, "point"))) {
+                        anchor.point = *p;
+                        ok = true;
+                    }
+                }
+                if (const json* normal = optionalMember(*v, "normal")) {
+                    const std::string normalPath = memberPath(anchorPath, "normal");
+                    if (auto n = readVec3(*normal, normalPath)) {
+                        if ((*n)[0] == 0 && (*n)[1] == 0 && (*n)[2] == 0) {
+                            error(normalPath, "[0, 0, 0] is not a normal (give a non-zero vector)");
+                            ok = false;
+                        } else {
+                            anchor.normal = *n;
+                        }
+                    } else {
+                        ok = false;
+                    }
+                }
+                if (const json* tangent = optionalMember(*v, "tangent")) {
+                    const std::string tangentPath = memberPath(anchorPath, "tangent");
+                    if (auto t = readVec3(*tangent, tangentPath)) {
+                        if (optionalMember(*v, "normal") == nullptr) {
+                            error(tangentPath, "a tangent needs the anchor's \"normal\"");
+                            ok = false;
+                        } else {
+                            anchor.tangent = *t;
+                        }
+                    } else {
+                        ok = false;
+                    }
+                }
+                if (ok) {
+                    light.anchor = anchor;
+                }
+            }
+        }
+        if (errors_.total() != before) {
+            return std::nullopt;
+        }
+        return light;
+    }
+
+    void readLayerParam(const json& layer, const std::string& path, std::string_view key, Domain domain, Param& out) {
+        if (const json* v = optionalMember(layer, key)) {
+            if (auto p = readParam(*v, memberPath(path, key), domain)) {
+                out = std::move(*p);
+            }
+        }
+    }
+
+    void readLayer(const json& value, const std::string& path, Layer& layer) {
+        if (!checkObject(value, path, SchemaObject::Layer)) {
+            return;
+        }
+        if (const json* v = optionalMember(value, "name")) {
+            readName(*v, memberPath(path, "name"), layer.name);
+        }
+        if (const json* v = optionalMember(value, "description")) {
+            readName(*v, memberPath(path, "description"), layer.description, "description");
+        }
+        if (const json* v = optionalMember(value, "enabled")) {
+            layer.enabled = readBool(*v, memberPath(path, "enabled")).value_or(true);
+        }
+        if (const json* v = optionalMember(value, "blend")) {
+            layer.blend = readEnum<BlendMode>(*v, memberPath(path, "blend")).value_or(BlendMode::Over);
+        }
+        // kLayerParams in the file's order: opacity before the light, SPEC §2's after it.
+        const auto readParams = [&](bool primitive) {
+            for (const LayerParamInfo& p : kLayerParams) {
+                if (p.primitive == primitive) {
+                    readLayerParam(value, path, p.key, {p.min, p.max}, layer.*p.member);
+                }
+            }
+        };
+        readParams(false);
+        if (const json* v = require(value, path, "light")) {
+            if (auto light = readLight(*v, memberPath(path, "light"))) {
+                layer.light = std::move(*light);
+            }
+        }
+        readParams(true);
+        if (const json* v = optionalMember(value, "ramp")) {
+            if (auto ramp = readRampParam(*v, memberPath(path, "ramp"))) {
+                layer.ramp = std::move(*ramp);
+            }
+        }
+    }
+
+    void readLayers(const json& value, const std::string& path, std::vector<Layer>& out) {
+        if (!value.is_array()) {
+            typeError(value, path, "an array of layers");
+            return;
+        }
+        if (value.size() > limits::kMaxLayers) {
+            error(path, "has " + std::to_string(value.size()) + " layers, more than the limit of " +
+                            std::to_string(limits::kMaxLayers));
+            return;
+        }
+        out.resize(value.size());
+        for (std::size_t i = 0; i < value.size(); ++i) {
+            readLayer(value[i], elementPath(path, i), out[i]);
+        }
+    }
+
+    ErrorList errors_;
+    StyleSource source_;
+};
+
+}  // namespace primshade::style_json

@@ -1,0 +1,425 @@
+// primshade::lines without GL: known answers on meshes whose depth image is ray cast here
+// (the G-buffer's depth, exactly): a cube's visible silhouette and creases and nothing of
+// its hidden edges, a sphere's silhouette circle, width and taper measured on the drawn
+// image, the SVG read back, and the mesh's edges.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "primshade/core/camera.hpp"
+#include "primshade/core/error.hpp"
+#include "primshade/core/style_io.hpp"
+#include "primshade/geometry/preprocess.hpp"
+#include "primshade/geometry/shapes.hpp"
+#include "primshade/lines/lines.hpp"
+
+namespace primshade {
+namespace {
+
+using lines::Stroke;
+
+// A cube [-1, 1]^3 with a vertex per face corner (flat normals, as an importer splits it).
+geometry::Mesh cube() {
+    geometry::Mesh m;
+    const int faces[6][4][3] = {
+        {{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}},      {{-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, -1}},
+        {{-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, {-1, 1, -1}},      {{-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}},
+        {{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}},      {{1, -1, -1}, {-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}},
+    };
+    for (const auto& f : faces) {
+        const auto base = static_cast<std::uint32_t>(m.positions.size() / 3);
+        for (const auto& c : f) {
+            for (int i = 0; i < 3; ++i) {
+                m.positions.push_back(static_cast<float>(c[i]));
+            }
+        }
+        for (const std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) {
+            m.indices.push_back(base + i);
+        }
+    }
+    geometry::prepareMesh(m);
+    return m;
+}
+
+struct Scene {
+    Camera camera;
+    int width = 0, height = 0;
+    lines::LineView view() const {
+        lines::LineView v;
+        v.objectToView = camera.worldToCamera;
+        v.camera = camera;
+        v.width = width;
+        v.height = height;
+        v.depthNear = camera.near;
+        v.depthFar = camera.far;
+        v.distance = camera.distance;
+        return v;
+    }
+    // Image coordinates of an object-space point.
+    std::array<double, 2> project(const Vec3d& p) const {
+        const Vec3d v = transformPoint(p, camera.worldToCamera);
+        const Mat4d m = camera.projectionMatrix();
+        double c[4];
+        for (int j = 0; j < 4; ++j) {
+            c[j] = v[0] * m[0][j] + v[1] * m[1][j] + v[2] * m[2][j] + m[3][j];
+        }
+        return {(c[0] / c[3] + 1) * 0.5 * width, (1 - c[1] / c[3]) * 0.5 * height};
+    }
+};
+
+Scene sceneFor(const geometry::Mesh& mesh, double az, double el, int w, int h) {
+    Scene s;
+    s.width = w;
+    s.height = h;
+    OrbitParams orbit;
+    orbit.azimuthDeg = az;
+    orbit.elevationDeg = el;
+    s.camera = orbitCamera(geometry::boundingSphere(mesh), orbit, static_cast<double>(w) / h);
+    return s;
+}
+
+// The depth image by ray casting every pixel centre (Möller–Trumbore), perspective.
+lines::DepthImage rayCastDepth(const geometry::Mesh& mesh, const Scene& s) {
+    lines::DepthImage d;
+    d.width = s.width;
+    d.height = s.height;
+    d.depth.assign(static_cast<std::size_t>(s.width) * s.height, std::numeric_limits<float>::infinity());
+    std::vector<Vec3d> p(mesh.vertexCount());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        p[i] = transformPoint({mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]},
+                              s.camera.worldToCamera);
+    }
+    const double ty = std::tan(s.camera.fovY / 2), tx = ty * s.camera.aspect;
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+        const Vec3d& a = p[mesh.indices[3 * t]];
+        const Vec3d& b = p[mesh.indices[3 * t + 1]];
+        const Vec3d& c = p[mesh.indices[3 * t + 2]];
+        // The pixels of the triangle's projected bounding box (the mesh is in front of the eye).
+        double x0 = 1e30, x1 = -1e30, y0 = 1e30, y1 = -1e30;
+        for (const Vec3d* v : {&a, &b, &c}) {
+            const double px = ((*v)[0] / -(*v)[2] / tx + 1) * 0.5 * s.width;
+            const double py = (1 - (*v)[1] / -(*v)[2] / ty) * 0.5 * s.height;
+            x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
+        }
+        const Vec3d e1{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        for (int y = std::max(0, static_cast<int>(y0) - 1); y <= std::min(s.height - 1, static_cast<int>(y1) + 1); ++y) {
+            for (int x = std::max(0, static_cast<int>(x0) - 1); x <= std::min(s.width - 1, static_cast<int>(x1) + 1); ++x) {
+                // Möller–Trumbore from the eye through the pixel centre.
+                const Vec3d dir{((x + 0.5) / s.width * 2 - 1) * tx, (1 - (y + 0.5) / s.height * 2) * ty, -1};
+                const Vec3d q = cross(dir, e2);
+                const double det = dot(e1, q);
+                if (std::fabs(det) < 1e-14) {
+                    continue;
+                }
+                const Vec3d o{-a[0], -a[1], -a[2]};
+                const double u = dot(o, q) / det;
+                const Vec3d r = cross(o, e1);
+                const double v = dot(dir, r) / det;
+                const double tt = dot(e2, r) / det;
+                float& out = d.depth[static_cast<std::size_t>(y) * s.width + x];
+                if (u >= 0 && v >= 0 && u + v <= 1 && tt > 0 && tt < out) {
+                    out = static_cast<float>(tt);  // dir.z = -1: t is the view depth
+                }
+            }
+        }
+    }
+    return d;
+}
+
+Style styleWithLines(const std::string& lineSet) {
+    return parseStyle(R"({"primshade_style": 1, "layers": [], "lines": [)" + lineSet + "]}");
+}
+
+double distanceToSegment(double px, double py, std::array<double, 2> a, std::array<double, 2> b) {
+    const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+    const double t = l2 > 0 ? std::clamp(((px - a[0]) * dx + (py - a[1]) * dy) / l2, 0.0, 1.0) : 0.0;
+    return std::hypot(px - (a[0] + t * dx), py - (a[1] + t * dy));
+}
+
+double distanceToStrokes(const std::vector<Stroke>& strokes, double x, double y) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Stroke& s : strokes) {
+        const std::size_t n = s.points.size() + (s.closed ? 1 : 0);
+        for (std::size_t i = 0; i + 1 < n; ++i) {
+            const auto& p = s.points[i];
+            const auto& q = s.points[(i + 1) % s.points.size()];
+            best = std::min(best, distanceToSegment(x, y, {p.x, p.y}, {q.x, q.y}));
+        }
+    }
+    return best;
+}
+
+struct CubeEdge {
+    Vec3d a, b;
+    bool visible;  // from az 30, el 20: the faces +x, +y, +z are seen
+    bool outline;  // on the silhouette
+};
+
+std::vector<CubeEdge> cubeEdges() {
+    std::vector<CubeEdge> edges;
+    for (int axis = 0; axis < 3; ++axis) {
+        for (int s1 : {-1, 1}) {
+            for (int s2 : {-1, 1}) {
+                Vec3d a{}, b{};
+                const int o1 = (axis + 1) % 3, o2 = (axis + 2) % 3;
+                a[axis] = -1, b[axis] = 1;
+                a[o1] = b[o1] = s1;
+                a[o2] = b[o2] = s2;
+                // An edge is seen when one of its two faces (+o1 side s1, +o2 side s2) is seen.
+                const int seen = (s1 > 0 ? 1 : 0) + (s2 > 0 ? 1 : 0);
+                edges.push_back({a, b, seen >= 1, seen == 1});
+            }
+        }
+    }
+    return edges;
+}
+
+TEST(LineEdges, ACubeHasEighteenEdgesAndTwelveCreases) {
+    const geometry::Mesh m = cube();
+    const lines::EdgeMesh e = lines::buildEdgeMesh(m);
+    EXPECT_EQ(e.positions.size(), 8u);  // welded across the faces' split corners
+    EXPECT_EQ(e.edges.size(), 18u);     // 12 cube edges + 6 face diagonals
+    int creases = 0;
+    for (const auto& edge : e.edges) {
+        ASSERT_GE(edge.f[1], 0) << "a closed cube has no border";
+        const double c = dot(e.faceNormals[static_cast<std::size_t>(edge.f[0])],
+                             e.faceNormals[static_cast<std::size_t>(edge.f[1])]);
+        creases += std::fabs(c) < 1e-9 ? 1 : 0;
+        EXPECT_TRUE(std::fabs(c) < 1e-9 || std::fabs(c - 1) < 1e-9);
+    }
+    EXPECT_EQ(creases, 12);
+}
+
+// Every visible cube edge is drawn within 1 px of its projection, every stroke point lies
+// within 1 px of a visible edge, and the three hidden edges are absent.
+void expectCubeLines(const std::string& kinds, bool outlineOnly) {
+    const geometry::Mesh m = cube();
+    const Scene s = sceneFor(m, 30, 20, 240, 180);
+    const lines::DepthImage depth = rayCastDepth(m, s);
+    const Style style = styleWithLines(R"({"kinds": )" + kinds + R"(, "width": 2})");
+    const std::vector<Stroke> strokes = lines::extractStrokes(style, lines::buildEdgeMesh(m), s.view(), depth);
+    ASSERT_FALSE(strokes.empty());
+    int checkedVisible = 0, checkedHidden = 0;
+    for (const CubeEdge& edge : cubeEdges()) {
+        const auto a = s.project(edge.a), b = s.project(edge.b);
+        const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
+        const bool drawn = edge.visible && (!outlineOnly || edge.outline);
+        for (double d = 3; d <= length - 3; d += 1) {
+            const double t = d / length;
+            const double x = a[0] + t * (b[0] - a[0]), y = a[1] + t * (b[1] - a[1]);
+            if (drawn) {
+                EXPECT_LE(distanceToStrokes(strokes, x, y), 1.0) << "visible edge missing at " << x << "," << y;
+                ++checkedVisible;
+            } else if (!edge.visible) {
+                // Away from the drawn edges it crosses in the image, nothing is near it.
+                bool nearDrawn = false;
+                for (const CubeEdge& other : cubeEdges()) {
+                    if (other.visible && (!outlineOnly || other.outline) &&
+                        distanceToSegment(x, y, s.project(other.a), s.project(other.b)) < 4) {
+                        nearDrawn = true;
+                    }
+                }
+                if (!nearDrawn) {
+                    EXPECT_GT(distanceToStrokes(strokes, x, y), 3.0) << "hidden edge drawn at " << x << "," << y;
+                    ++checkedHidden;
+                }
+            }
+        }
+    }
+    EXPECT_GT(checkedVisible, 300);
+    EXPECT_GT(checkedHidden, 60);
+    for (const Stroke& stroke : strokes) {
+        for (const auto& p : stroke.points) {
+            double best = std::numeric_limits<double>::infinity();
+            for (const CubeEdge& edge : cubeEdges()) {
+                if (edge.visible && (!outlineOnly || edge.outline)) {
+                    best = std::min(best, distanceToSegment(p.x, p.y, s.project(edge.a), s.project(edge.b)));
+                }
+            }
+            EXPECT_LE(best, 1.0) << "a stroke point off every visible edge: " << p.x << "," << p.y;
+        }
+    }
+}
+
+TEST(Lines, CubeDrawsItsVisibleCreasesAndNoHiddenEdge) { expectCubeLines(R"(["silhouette", "crease"])", false); }
+
+TEST(Lines, CubeSilhouetteIsItsOutline) { expectCubeLines(R"(["silhouette"])", true); }
+
+TEST(Lines, SphereSilhouetteIsACircleOfTheProjectedRadius) {
+    geometry::Mesh m = geometry::makeSphere(1.0, 96, 48);
+    const Scene s = sceneFor(m, 10, 15, 200, 200);
+    const lines::DepthImage depth = rayCastDepth(m, s);
+    const Style style = styleWithLines(R"({"kinds": ["silhouette"], "width": 2})");
+    const std::vector<Stroke> strokes = lines::extractStrokes(style, lines::buildEdgeMesh(m), s.view(), depth);
+    ASSERT_FALSE(strokes.empty());
+    // A sphere of radius R seen from distance D: a cone of half-angle asin(R / D).
+    const double radius = std::tan(std::asin(1.0 / s.camera.distance)) / std::tan(s.camera.fovY / 2) * 100;
+    const auto c = s.project({0, 0, 0});
+    std::size_t points = 0;
+    for (const Stroke& stroke : strokes) {
+        for (const auto& p : stroke.points) {
+            EXPECT_NEAR(std::hypot(p.x - c[0], p.y - c[1]), radius, 1.0);
+            ++points;
+        }
+    }
+    EXPECT_GT(points, 100u);
+    for (int degree = 0; degree < 360; ++degree) {  // drawn all round
+        const double a = degree * std::numbers::pi / 180;
+        EXPECT_LE(distanceToStrokes(strokes, c[0] + radius * std::cos(a), c[1] + radius * std::sin(a)), 1.0) << degree;
+    }
+    // It chains into few strokes (one closed loop, ideally).
+    EXPECT_LE(strokes.size(), 3u);
+}
+
+// A crease seen square on: one straight horizontal stroke.
+geometry::Mesh ridge() {
+    geometry::Mesh m;
+    m.positions = {-1, 0, 0, 1, 0, 0, 0, -0.6f, 1, 0, -0.6f, -1};
+    m.indices = {0, 1, 2, 1, 0, 3};
+    geometry::prepareMesh(m);
+    return m;
+}
+
+image::ImageF whiteImage(int w, int h) {
+    image::ImageF img(w, h, 4);
+    std::fill(img.data.begin(), img.data.end(), 1.0f);
+    return img;
+}
+
+// The ink across column x: the sum over rows of (1 - red), i.e. the stroke's width there.
+double inkAcross(const image::ImageF& img, int x) {
+    double sum = 0;
+    for (int y = 0; y < img.height; ++y) {
+        sum += 1.0 - img.row(y)[4 * x];
+    }
+    return sum;
+}
+
+TEST(Lines, WidthAndTaperMeasuredOnTheImage) {
+    const geometry::Mesh m = ridge();
+    const Scene s = sceneFor(m, 0, 35, 300, 200);
+    const lines::DepthImage depth = rayCastDepth(m, s);
+    const lines::EdgeMesh edges = lines::buildEdgeMesh(m);
+    FrameUniforms frame;  // sRGB, opaque
+    frame.blendSpace = static_cast<std::int32_t>(BlendSpace::Srgb);
+    frame.transparent = 0;
+    const auto a = s.project({-1, 0, 0}), b = s.project({1, 0, 0});
+    ASSERT_NEAR(a[1], b[1], 1e-6) << "the ridge is horizontal in the image";
+    const double length = b[0] - a[0];
+    const int mid = static_cast<int>((a[0] + b[0]) / 2);
+    {
+        const Style style = styleWithLines(R"({"kinds": ["crease"], "width": 6, "color": "#000000"})");
+        const auto strokes = lines::extractStrokes(style, edges, s.view(), depth);
+        ASSERT_EQ(strokes.size(), 1u);
+        image::ImageF img = whiteImage(300, 200);
+        lines::drawStrokes(strokes, style, frame, img, 0);
+        EXPECT_NEAR(inkAcross(img, mid), 6.0, 0.05);
+        EXPECT_NEAR(inkAcross(img, static_cast<int>(a[0] + 20)), 6.0, 0.05);
+    }
+    {
+        // taper 0.5: each end narrows over a quarter of the length, linearly.
+        const Style style = styleWithLines(R"({"kinds": ["crease"], "width": 8, "taper": 0.5})");
+        const auto strokes = lines::extractStrokes(style, edges, s.view(), depth);
+        ASSERT_EQ(strokes.size(), 1u);
+        image::ImageF img = whiteImage(300, 200);
+        lines::drawStrokes(strokes, style, frame, img, 0);
+        EXPECT_NEAR(inkAcross(img, mid), 8.0, 0.1);
+        const double eighth = a[0] + length / 8;  // half-way up the ramp: width 4
+        const double measured = inkAcross(img, static_cast<int>(std::floor(eighth)));
+        const double expected = 8.0 * (std::floor(eighth) + 0.5 - a[0]) / (length / 4);
+        EXPECT_NEAR(measured, expected, 0.3);
+        EXPECT_LT(inkAcross(img, static_cast<int>(a[0]) + 1), 1.0);
+    }
+    {
+        // Opacity and blend: a grey multiply at half opacity darkens white to 1 - 0.5 (1 - k).
+        const Style style = styleWithLines(
+            R"({"kinds": ["crease"], "width": 10, "color": [0.5, 0.5, 0.5], "opacity": 0.5, "blend": "multiply"})");
+        const auto strokes = lines::extractStrokes(style, edges, s.view(), depth);
+        image::ImageF img = whiteImage(300, 200);
+        lines::drawStrokes(strokes, style, frame, img, 0);
+        const int y = static_cast<int>(a[1]);
+        EXPECT_NEAR(img.row(y)[4 * mid], 0.75f, 1e-4);
+    }
+}
+
+TEST(Lines, DepthCurvesThinDistantStrokes) {
+    const geometry::Mesh m = cube();
+    const Scene s = sceneFor(m, 30, 20, 240, 180);
+    const lines::DepthImage depth = rayCastDepth(m, s);
+    const Style style = styleWithLines(
+        R"({"kinds": ["crease"], "width": {"driver": "depth", "keys": [[0, 6], [1, 0]]}})");
+    auto view = s.view();
+    view.depthNear = s.camera.distance - 2;  // the cube's depths span [near, far]
+    view.depthFar = s.camera.distance + 2;
+    const auto strokes = lines::extractStrokes(style, lines::buildEdgeMesh(m), view, depth);
+    // The nearest corner (1, 1, 1) gets wider strokes than the far end of an edge from it.
+    const auto near = s.project({1, 1, 1}), far = s.project({-1, 1, 1});
+    double wNear = 0, wFar = 0, dNear = 1e9, dFar = 1e9;
+    for (const Stroke& st : strokes) {
+        for (const auto& p : st.points) {
+            const double dn = std::hypot(p.x - near[0], p.y - near[1]), df = std::hypot(p.x - far[0], p.y - far[1]);
+            if (dn < dNear) {
+                dNear = dn, wNear = p.width;
+            }
+            if (df < dFar) {
+                dFar = df, wFar = p.width;
+            }
+        }
+    }
+    EXPECT_GT(wNear, wFar + 0.5);
+}
+
+TEST(Lines, SvgHoldsTheStrokesOutlines) {
+    const geometry::Mesh m = ridge();
+    const Scene s = sceneFor(m, 0, 35, 300, 200);
+    const Style style = styleWithLines(R"({"kinds": ["crease"], "width": 6, "color": "#ff0000", "opacity": 0.5})");
+    const auto strokes = lines::extractStrokes(style, lines::buildEdgeMesh(m), s.view(), rayCastDepth(m, s));
+    ASSERT_EQ(strokes.size(), 1u);
+    const std::string svg = lines::strokesSvg(strokes, style, 300, 200);
+    EXPECT_NE(svg.find("width=\"300\" height=\"200\""), std::string::npos);
+    EXPECT_NE(svg.find("fill=\"#ff0000\""), std::string::npos);
+    EXPECT_NE(svg.find("fill-opacity=\"0.5\""), std::string::npos);
+    const std::regex pathRe("<path d=\"([^\"]*)\"");
+    int paths = 0;
+    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), pathRe); it != std::sregex_iterator(); ++it) {
+        ++paths;
+        const std::string d = (*it)[1];
+        // Every coordinate pair after M, L (and an arc's end point) lies on the outline:
+        // within half the width (plus rounding) of the stroke's centre line.
+        const std::regex pairRe("([ML]|A[-0-9.]+ [-0-9.]+ 0 0 1 )(-?[0-9.]+) (-?[0-9.]+)");
+        int pairs = 0;
+        for (auto p = std::sregex_iterator(d.begin(), d.end(), pairRe); p != std::sregex_iterator(); ++p) {
+            const double x = std::stod((*p)[2]), y = std::stod((*p)[3]);
+            EXPECT_LE(distanceToStrokes(strokes, x, y), 3.0 + 2e-3);
+            EXPECT_GE(distanceToStrokes(strokes, x, y), 0.0);
+            ++pairs;
+        }
+        EXPECT_GE(pairs, 2 * static_cast<int>(strokes[0].points.size()));
+    }
+    EXPECT_EQ(paths, 1);
+}
+
+TEST(Lines, WarnsAboutKindsItCannotDraw) {
+    const Style style = styleWithLines(R"({"kinds": ["silhouette", "intersection", "material"]})");
+    const auto warnings = lines::lineWarnings(style, lines::buildEdgeMesh(cube()));
+    ASSERT_EQ(warnings.size(), 2u);
+    EXPECT_NE(warnings[0].find("lines[0]: intersection"), std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[1].find("no material ids"), std::string::npos) << warnings[1];
+}
+
+TEST(Lines, NoLineSetNoStrokes) {
+    const geometry::Mesh m = cube();
+    const Scene s = sceneFor(m, 30, 20, 64, 48);
+    const Style style = parseStyle(R"({"primshade_style": 1, "layers": []})");
+    EXPECT_FALSE(lines::hasLines(style));
+    EXPECT_TRUE(lines::extractStrokes(style, lines::buildEdgeMesh(m), s.view(), rayCastDepth(m, s)).empty());
+}
+
+}  // namespace
+}  // namespace primshade
