@@ -77,6 +77,7 @@ struct RenderArgs {
     int samples = 1;
     int coverageSamples = 4;  // --coverage-samples: 1 (hard edges), 4 or 8
     bool noSmooth = false;
+    bool noNormalMaps = false;  // SPEC §4c: the materials' normal maps unless --no-normal-maps
     std::string aovDir;
     std::string aovFormat = "pfm";  // --aov-format
     std::string gbufferOut;

@@ -133,6 +133,8 @@ int main(int argc, char** argv) {
                             "Do not smooth hard steps and constant ramps over a pixel (on by default, as in shade)");
     renderCmd->add_flag("--smooth", smoothAlias, "Accepted for compatibility: smoothing is on by default")
         ->excludes(renderNoSmooth);
+    renderCmd->add_flag("--no-normal-maps", renderArgs.noNormalMaps,
+                        "Ignore the materials' normal maps: shade with the mesh's own normals");
     renderCmd->add_option("--aov-dir", renderArgs.aovDir,
                           "Also write the AOVs (u and I per enabled layer) into this folder: layer<i>.u.pfm and "
                           "layer<i>.I.pfm, or with --aov-format exr one aovs.exr");

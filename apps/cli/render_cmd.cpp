@@ -58,6 +58,7 @@ int runRender(const RenderArgs& args) {
     settings.samples = args.samples;
     settings.coverageSamples = args.coverageSamples;
     settings.smooth = !args.noSmooth;
+    settings.normalMaps = !args.noNormalMaps;
     settings.time = args.time;
     if (args.turntable > 0) {
         settings.camera = turntableCamera(settings.camera, args.time, args.turntable);

@@ -203,7 +203,7 @@ def render(scene: Any = None, style: Any = "builtin:default", size: Sequence[int
            camera: Sequence[float | None] = (30.0, 20.0), fov: float = 30.0, ortho: bool = False, up: str = "auto",
            samples: int = 1, time: float = 0.0, smooth: bool = True, shading: str = "auto", light_turn: float = 0.0,
            aovs: bool = False, gbuffer: bool = False, encoding: str = "linear", coverage_samples: int = 4,
-           renderer: Renderer | None = None) -> Image | Result:
+           normal_maps: bool = True, renderer: Renderer | None = None) -> Image | Result:
     """Renders a scene with a style through the headless renderer (``primshade render``).
 
     scene: None (the built-in scene), a Mesh, a Scene (``load_scene``), mesh file path(s) or
@@ -215,7 +215,8 @@ def render(scene: Any = None, style: Any = "builtin:default", size: Sequence[int
     seconds, for time curves and the files' own animation (bones, morphs, node tracks:
     posed as ``render --time``). shading: "gl", "cpu" or "auto" (the faster one here).
     light_turn: degrees that world-space lights turn about world +Y (one frame of
-    --light-orbit). encoding: as in ``shade``. Settings outside their domain raise
+    --light-orbit). normal_maps: False ignores the materials' normal maps (as
+    ``--no-normal-maps``). encoding: as in ``shade``. Settings outside their domain raise
     SettingError (a ValueError and an Error), with the rules of the CLI.
 
     Returns an Image; with aovs=True or gbuffer=True a Result, whose ``gbuffer`` (output
@@ -235,6 +236,7 @@ def render(scene: Any = None, style: Any = "builtin:default", size: Sequence[int
     options.samples = int(samples)
     options.coverage_samples = int(coverage_samples)
     options.smooth = bool(smooth)
+    options.normal_maps = bool(normal_maps)
     options.time = float(time)
     options.light_turn = float(light_turn)
     options.aovs = bool(aovs)

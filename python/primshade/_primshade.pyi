@@ -114,6 +114,7 @@ class RenderOptions:
     samples: int
     coverage_samples: int
     smooth: bool
+    normal_maps: bool
     time: float
     light_turn: float
     aovs: bool

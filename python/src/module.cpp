@@ -405,6 +405,7 @@ struct RenderOptions {
     int samples = 1;
     int coverageSamples = 4;
     bool smooth = true;
+    bool normalMaps = true;  // SPEC §4c (render --no-normal-maps)
     double time = 0;
     double lightTurn = 0;
     bool aovs = false;
@@ -440,6 +441,7 @@ struct RenderOptions {
         s.samples = samples;
         s.coverageSamples = coverageSamples;
         s.smooth = smooth;
+        s.normalMaps = normalMaps;
         s.time = time;
         s.lightTurnDeg = lightTurn;
         s.aovs = aovs;
@@ -742,6 +744,7 @@ to change a plane (checked again; a rejected plane leaves the G-buffer unchanged
         .def_readwrite("samples", &RenderOptions::samples)
         .def_readwrite("coverage_samples", &RenderOptions::coverageSamples)
         .def_readwrite("smooth", &RenderOptions::smooth)
+        .def_readwrite("normal_maps", &RenderOptions::normalMaps)
         .def_readwrite("time", &RenderOptions::time)
         .def_readwrite("light_turn", &RenderOptions::lightTurn)
         .def_readwrite("aovs", &RenderOptions::aovs)

@@ -72,6 +72,9 @@ std::string renderCommandLine(const RenderCommand& c) {
     if (!c.smooth) {
         words.emplace_back("--no-smooth");
     }
+    if (!c.normalMaps) {
+        words.emplace_back("--no-normal-maps");
+    }
     if (c.time != 0.0) {
         words.insert(words.end(), {"--time", shortestNumber(c.time)});
     }
@@ -102,6 +105,7 @@ RenderCommand renderCommandFor(const Document& doc, int width, int height, const
     }
     c.samples = s.samples;
     c.smooth = s.smooth;
+    c.normalMaps = s.normalMaps;
     c.time = s.time;
     c.output = output;
     std::string note;

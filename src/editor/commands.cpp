@@ -143,6 +143,8 @@ Commands documentCommands() {
            .help = "frame all (or double-click the view)",
            .run = frameAll});
     r.add(toggle("view.smooth", "Smoothing", Key::None, "", &ViewSettings::smooth));
+    r.add(toggle("view.normal_maps", "Normal maps", Key::None, "the materials' normal maps perturb the normals",
+                 &ViewSettings::normalMaps));
     r.add(toggle("scene.z-up", "Z is up", Key::None, "", &ViewSettings::upZ));
     r.add(toggle("view.wireframe", "Wireframe", Key::W, "wireframe", &ViewSettings::wireframe));
     r.add(toggle("view.gizmos", "Light gizmos", Key::G, "light gizmos", &ViewSettings::lightGizmos));

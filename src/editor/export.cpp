@@ -19,6 +19,7 @@ RenderSettings renderSettingsFor(const Document& doc, int width, int height) {
     s.pan = doc.view.pan;
     s.samples = doc.view.samples;
     s.smooth = doc.view.smooth;
+    s.normalMaps = doc.view.normalMaps;
     s.time = doc.timeline.time();
     return s;
 }

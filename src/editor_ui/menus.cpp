@@ -147,6 +147,7 @@ void drawMenuBar(EditorContext& ed) {
     if (ImGui::BeginMenu("View")) {
         commandItem(ed, "view.frame-all");
         commandItem(ed, "view.smooth");
+        commandItem(ed, "view.normal_maps");
         if (ImGui::BeginMenu("Supersampling")) {
             for (const int s : {1, 4, 9, 16}) {
                 const std::string label = std::to_string(s) + (s == 1 ? " sample" : " samples") + " per pixel";

@@ -281,6 +281,10 @@ Mesh poseMesh(const AnimatedScene& scene, double time) {
     Mesh out;
     pose(scene, time, true, out);
     out.uvs = scene.bindMesh.uvs;
+    out.colors = scene.bindMesh.colors;
+    out.materialIds = scene.bindMesh.materialIds;
+    out.materials = scene.bindMesh.materials;
+    out.textures = scene.bindMesh.textures;
     out.indices = scene.bindMesh.indices;
     const std::vector<Mat4d> globals = nodeTransformsAt(scene, time);
     for (const ScenePart& part : scene.parts) {

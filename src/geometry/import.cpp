@@ -28,6 +28,7 @@
 
 #include "header_check.hpp"
 #include "isolate.hpp"
+#include "materials.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/limits.hpp"
 #include "primshade/core/text.hpp"
@@ -139,11 +140,16 @@ bool finiteNonZero(const aiVector3D& v) {
 }
 
 // Merges the instances into one mesh; `authored[v]` tells whether v got a usable normal.
-Mesh mergeInstances(const std::vector<Instance>& instances, std::vector<char>& authored, const std::string& what) {
+// Vertex colours (the first set) and material ids (compactOf: scene material index to the
+// mesh's, empty: none) go with the vertices.
+Mesh mergeInstances(const std::vector<Instance>& instances, std::vector<char>& authored,
+                    const std::vector<std::uint32_t>& compactOf, const std::string& what) {
     Mesh mesh;
-    bool anyUv = false;
-    for (const Instance& in : instances)
+    bool anyUv = false, anyColor = false;
+    for (const Instance& in : instances) {
         anyUv = anyUv || (in.mesh->HasTextureCoords(0) && in.mesh->mNumUVComponents[0] >= 2);
+        anyColor = anyColor || in.mesh->HasVertexColors(0);
+    }
     for (const Instance& in : instances) {
         const aiMesh& m = *in.mesh;
         if (!m.mVertices)
@@ -152,6 +158,7 @@ Mesh mergeInstances(const std::vector<Instance>& instances, std::vector<char>& a
         aiMatrix3x3 normalMatrix(in.transform);
         const bool mirrored = normalMatrix.Determinant() < 0;
         normalMatrix.Inverse().Transpose();
+        const std::uint32_t material = m.mMaterialIndex < compactOf.size() ? compactOf[m.mMaterialIndex] : 0;
         for (unsigned v = 0; v < m.mNumVertices; ++v) {
             const aiVector3D p = in.transform * m.mVertices[v];
             mesh.positions.insert(mesh.positions.end(), {p.x, p.y, p.z});
@@ -167,6 +174,15 @@ Mesh mergeInstances(const std::vector<Instance>& instances, std::vector<char>& a
                 const bool has = m.HasTextureCoords(0) && m.mNumUVComponents[0] >= 2;
                 const aiVector3D uv = has ? m.mTextureCoords[0][v] : aiVector3D(0, 0, 0);
                 mesh.uvs.insert(mesh.uvs.end(), {uv.x, uv.y});
+            }
+            if (anyColor) {
+                const aiColor4D c = m.HasVertexColors(0) ? m.mColors[0][v] : aiColor4D(1, 1, 1, 1);
+                for (const float x : {c.r, c.g, c.b, c.a}) {
+                    mesh.colors.push_back(std::isfinite(x) ? std::max(x, 0.0f) : 1.0f);
+                }
+            }
+            if (!compactOf.empty()) {
+                mesh.materialIds.push_back(material);
             }
         }
         for (unsigned f = 0; f < m.mNumFaces; ++f) {
@@ -194,6 +210,8 @@ Mesh mergeInstances(const std::vector<Instance>& instances, std::vector<char>& a
 void weldPositions(Mesh& mesh) {
     const detail::Topology topo = detail::buildTopology(mesh);
     Mesh out;
+    out.materials = std::move(mesh.materials);
+    out.textures = std::move(mesh.textures);
     out.positions.resize(3 * topo.weldedCount());
     for (std::size_t w = 0; w < topo.weldedCount(); ++w)
         detail::store3(out.positions, w, topo.position(mesh, static_cast<std::uint32_t>(w)));
@@ -228,8 +246,10 @@ void removeDegenerateTriangles(Mesh& mesh, const std::string& what) {
 struct RawImport {
     Mesh mesh;
     std::vector<char> authored;
-    std::vector<char> facts;  // [0]: FileUpAxis; [1..]: the first out-of-range message (text)
-    std::vector<char> scene;  // serializeAnimatedScene's bytes, when asked for
+    std::vector<char> facts;      // [0]: FileUpAxis; [1..]: the first out-of-range message (text)
+    std::vector<char> scene;      // serializeAnimatedScene's bytes, when asked for
+    std::vector<char> materials;  // serializeMaterials' bytes
+    std::vector<char> notes;      // warnings of the material import, one a line
 };
 
 // Collects what Assimp's loaders log about indices out of range (they clamp or drop
@@ -358,7 +378,26 @@ RawImport readWithAssimp(const std::filesystem::path& path, const std::string& e
     }
 
     RawImport raw;
-    raw.mesh = mergeInstances(collectInstances(*scene, what), raw.authored, what);
+    const std::vector<Instance> instances = collectInstances(*scene, what);
+    std::vector<char> used(scene->mNumMaterials, 0);
+    for (const Instance& in : instances) {
+        if (in.mesh->mMaterialIndex < scene->mNumMaterials) {
+            used[in.mesh->mMaterialIndex] = 1;
+        }
+    }
+    detail::MaterialImport materials = detail::extractMaterials(*scene, used, path, what);
+    // One material: its name and colour, no per-vertex ids (all 0).
+    const std::vector<std::uint32_t> noIds;
+    raw.mesh =
+        mergeInstances(instances, raw.authored, materials.materials.size() > 1 ? materials.compactOf : noIds, what);
+    {
+        const std::string bytes = detail::serializeMaterials(materials.materials, materials.textures);
+        raw.materials.assign(bytes.begin(), bytes.end());
+        for (const std::string& w : materials.warnings) {
+            raw.notes.insert(raw.notes.end(), w.begin(), w.end());
+            raw.notes.push_back('\n');
+        }
+    }
     raw.facts.push_back(static_cast<char>(declaredUpAxis(*scene, ext)));
     if (logger.log->count() > 0) {
         const std::string note = logger.log->first() + " (" + std::to_string(logger.log->count()) +
@@ -366,7 +405,8 @@ RawImport readWithAssimp(const std::filesystem::path& path, const std::string& e
         raw.facts.insert(raw.facts.end(), note.begin(), note.end());
     }
     if (withScene) {
-        const std::string bytes = detail::serializeAnimatedScene(detail::extractAnimatedScene(*scene, what));
+        const std::string bytes = detail::serializeAnimatedScene(
+            detail::extractAnimatedScene(*scene, what, materials.materials.size() > 1 ? materials.compactOf : noIds));
         raw.scene.assign(bytes.begin(), bytes.end());
     }
     return raw;
@@ -408,9 +448,13 @@ std::string serialize(const RawImport& raw) {
     put(out, raw.mesh.normals);
     put(out, raw.mesh.uvs);
     put(out, raw.mesh.indices);
+    put(out, raw.mesh.colors);
+    put(out, raw.mesh.materialIds);
     put(out, raw.authored);
     put(out, raw.facts);
     put(out, raw.scene);
+    put(out, raw.materials);
+    put(out, raw.notes);
     return out;
 }
 
@@ -421,21 +465,36 @@ RawImport deserialize(const std::string& bytes, const std::string& what) {
     take(in, raw.mesh.normals, what);
     take(in, raw.mesh.uvs, what);
     take(in, raw.mesh.indices, what);
+    take(in, raw.mesh.colors, what);
+    take(in, raw.mesh.materialIds, what);
     take(in, raw.authored, what);
     take(in, raw.facts, what);
     take(in, raw.scene, what);
+    take(in, raw.materials, what);
+    take(in, raw.notes, what);
+    const std::size_t n = raw.mesh.positions.size() / 3;
     if (!in.empty() || raw.mesh.positions.size() % 3 != 0 || raw.mesh.normals.size() != raw.mesh.positions.size() ||
-        raw.authored.size() != raw.mesh.positions.size() / 3 ||
-        (!raw.mesh.uvs.empty() && raw.mesh.uvs.size() != raw.mesh.positions.size() / 3 * 2)) {
+        raw.authored.size() != n || (!raw.mesh.uvs.empty() && raw.mesh.uvs.size() != n * 2) ||
+        (!raw.mesh.colors.empty() && raw.mesh.colors.size() != n * 4) ||
+        (!raw.mesh.materialIds.empty() && raw.mesh.materialIds.size() != n)) {
         throw Error(what + ": the importer's answer is inconsistent");
+    }
+    detail::deserializeMaterials(std::string_view(raw.materials.data(), raw.materials.size()), raw.mesh.materials,
+                                 raw.mesh.textures, what);
+    for (const std::uint32_t id : raw.mesh.materialIds) {
+        if (id >= raw.mesh.materials.size()) {
+            throw Error(what + ": the importer's answer is inconsistent");
+        }
     }
     return raw;
 }
 
-// The largest answer a mesh within the limits gives (positions, normals, uvs, authored
-// per vertex; indices per triangle), with room for the counts.
-constexpr std::size_t kMaxAnswerBytes =
-    limits::kMaxMeshVertices * (3 * 4 + 3 * 4 + 2 * 4 + 1) + limits::kMaxMeshTriangles * 3 * 4 + 16384;
+// The largest answer a mesh within the limits gives (positions, normals, uvs, colours,
+// material ids, authored per vertex; indices per triangle; the decoded textures), with
+// room for the counts and the material names.
+constexpr std::size_t kMaxAnswerBytes = limits::kMaxMeshVertices * (3 * 4 + 3 * 4 + 2 * 4 + 4 * 4 + 4 + 1) +
+                                        limits::kMaxMeshTriangles * 3 * 4 + limits::kMaxTextureBytes +
+                                        limits::kMaxMaterials * (limits::kMaxNameLength + 64) + 16384;
 
 }  // namespace
 
@@ -517,14 +576,24 @@ Mesh importImpl(const std::filesystem::path& path, const ImportOptions& options,
                                        "the reader: " + std::string(raw.facts.begin() + 1, raw.facts.end()));
         }
     }
+    if (report != nullptr) {
+        std::string line;
+        for (const char c : raw.notes) {
+            if (c == '\n') {
+                report->warnings.push_back(line);
+                line.clear();
+            } else {
+                line += c;
+            }
+        }
+    }
 
     const bool allAuthored = std::all_of(authored.begin(), authored.end(), [](char a) { return a != 0; });
     const bool noneAuthored = std::none_of(authored.begin(), authored.end(), [](char a) { return a != 0; });
     if (options.creaseAngleDeg || ext == ".stl" || noneAuthored) {
         // Normals from the geometry: position-welded (the file's split vertices and STL's
         // facet normals carry no smoothing groups), hard edges beyond the crease angle.
-        const std::vector<float> uvs = mesh.uvs;
-        if (uvs.empty()) {
+        if (mesh.uvs.empty() && mesh.colors.empty() && mesh.materialIds.empty()) {
             weldPositions(mesh);
         } else {
             mesh.normals.clear();
@@ -552,6 +621,8 @@ SceneImport importScene(const std::filesystem::path& path, const ImportOptions& 
     SceneImport out;
     out.mesh = importImpl(path, options, &out.scene, report);
     if (out.scene.animated() && !out.scene.bindMesh.indices.empty()) {
+        out.scene.bindMesh.materials = out.mesh.materials;  // every pose shows them (poseMesh)
+        out.scene.bindMesh.textures = out.mesh.textures;
         validateMesh(out.scene.bindMesh, path.string());
     }
     return out;

@@ -166,6 +166,52 @@ void validateMesh(const Mesh& mesh, const std::string& what) {
         if (!std::isfinite(f))
             fail("texture coordinates contain NaN or infinity");
     }
+    checkSize(mesh.colors, 4, "colors");
+    for (float f : mesh.colors) {
+        if (!std::isfinite(f))
+            fail("vertex colours contain NaN or infinity");
+    }
+    if (!mesh.materialIds.empty() && mesh.materialIds.size() != n)
+        fail("materialIds has " + std::to_string(mesh.materialIds.size()) + " values, expected " + std::to_string(n));
+    const std::size_t materials = std::max<std::size_t>(mesh.materials.size(), 1);
+    for (std::uint32_t id : mesh.materialIds) {
+        if (id >= materials)
+            fail("a vertex names material " + std::to_string(id) + ", but the mesh has " +
+                 plural(materials, "material", "materials"));
+    }
+    const auto textureOk = [&](std::int32_t t) {
+        return t >= -1 && t < static_cast<std::int32_t>(mesh.textures.size());
+    };
+    for (const MeshMaterial& m : mesh.materials) {
+        if (!textureOk(m.baseColorTexture) || !textureOk(m.normalTexture))
+            fail("material \"" + m.name + "\" names a missing texture");
+        for (float f : m.baseColor) {
+            if (!std::isfinite(f))
+                fail("material \"" + m.name + "\" has a non-finite base colour");
+        }
+    }
+    for (const MeshTexture& t : mesh.textures) {
+        if (t.width <= 0 || t.height <= 0 || t.width > limits::kMaxTextureSide || t.height > limits::kMaxTextureSide ||
+            t.rgba.size() != std::size_t{4} * static_cast<std::size_t>(t.width) * static_cast<std::size_t>(t.height))
+            fail("texture " + t.source + " has an unusable size");
+    }
+}
+
+bool Mesh::hasAppearance() const {
+    if (materials.size() > 1 || !colors.empty() || !textures.empty()) {
+        // colours that are all white and textures no material uses change nothing, but a
+        // file that carries them is shown with them (the G-buffer says what it holds).
+        return true;
+    }
+    for (const MeshMaterial& m : materials) {
+        for (float f : m.baseColor) {
+            if (f != 1.0f)
+                return true;
+        }
+        if (m.baseColorTexture >= 0 || m.normalTexture >= 0)
+            return true;
+    }
+    return false;
 }
 
 }  // namespace primshade

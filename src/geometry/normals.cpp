@@ -126,6 +126,8 @@ void computeNormalsWithCreases(Mesh& mesh, double creaseAngleDeg) {
     const bool hasUv = mesh.uvs.size() == 2 * mesh.vertexCount();
     const bool hasCurv = mesh.curvature.size() == mesh.vertexCount();
     const bool hasTan = mesh.tangents.size() == mesh.positions.size();
+    const bool hasColor = mesh.colors.size() == 4 * mesh.vertexCount();
+    const bool hasMaterial = mesh.materialIds.size() == mesh.vertexCount();
     std::vector<std::uint32_t> indices(3 * tris);
     for (std::size_t k = 0; k < 3 * tris; ++k) {
         const std::uint32_t v = mesh.indices[k];
@@ -142,10 +144,16 @@ void computeNormalsWithCreases(Mesh& mesh, double creaseAngleDeg) {
                 out.curvature.push_back(mesh.curvature[v]);
             if (hasTan)
                 out.tangents.insert(out.tangents.end(), &mesh.tangents[3 * v], &mesh.tangents[3 * v] + 3);
+            if (hasColor)
+                out.colors.insert(out.colors.end(), &mesh.colors[4 * v], &mesh.colors[4 * v] + 4);
+            if (hasMaterial)
+                out.materialIds.push_back(mesh.materialIds[v]);
         }
         indices[k] = it->second;
     }
     out.indices = std::move(indices);
+    out.materials = std::move(mesh.materials);
+    out.textures = std::move(mesh.textures);
     mesh = std::move(out);
 }
 

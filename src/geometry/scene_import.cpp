@@ -41,7 +41,8 @@ bool finiteNonZero(const aiVector3D& v) {
 
 }  // namespace
 
-AnimatedScene extractAnimatedScene(const aiScene& scene, const std::string& what) {
+AnimatedScene extractAnimatedScene(const aiScene& scene, const std::string& what,
+                                   const std::vector<std::uint32_t>& compactOf) {
     AnimatedScene out;
     if (scene.mRootNode == nullptr) {
         return out;
@@ -75,7 +76,7 @@ AnimatedScene extractAnimatedScene(const aiScene& scene, const std::string& what
     };
 
     // Parts: every (node, triangle mesh) in the mesh's own space.
-    bool anyUv = false, allNormals = true;
+    bool anyUv = false, anyColor = false, allNormals = true;
     for (const aiNode* node : nodes) {
         for (unsigned i = 0; i < node->mNumMeshes; ++i) {
             const unsigned id = node->mMeshes[i];
@@ -84,6 +85,7 @@ AnimatedScene extractAnimatedScene(const aiScene& scene, const std::string& what
             }
             const aiMesh& m = *scene.mMeshes[id];
             anyUv = anyUv || (m.HasTextureCoords(0) && m.mNumUVComponents[0] >= 2);
+            anyColor = anyColor || m.HasVertexColors(0);
         }
     }
     Mesh& bind = out.bindMesh;
@@ -114,6 +116,15 @@ AnimatedScene extractAnimatedScene(const aiScene& scene, const std::string& what
                 if (anyUv) {
                     const aiVector3D uv = hasUv ? m.mTextureCoords[0][v] : aiVector3D(0, 0, 0);
                     bind.uvs.insert(bind.uvs.end(), {uv.x, uv.y});
+                }
+                if (anyColor) {
+                    const aiColor4D c = m.HasVertexColors(0) ? m.mColors[0][v] : aiColor4D(1, 1, 1, 1);
+                    for (const float x : {c.r, c.g, c.b, c.a}) {
+                        bind.colors.push_back(std::isfinite(x) ? std::max(x, 0.0f) : 1.0f);
+                    }
+                }
+                if (!compactOf.empty()) {
+                    bind.materialIds.push_back(m.mMaterialIndex < compactOf.size() ? compactOf[m.mMaterialIndex] : 0);
                 }
             }
             for (unsigned f = 0; f < m.mNumFaces; ++f) {
@@ -386,6 +397,8 @@ std::string serializeAnimatedScene(const AnimatedScene& s) {
     w.list(s.bindMesh.normals);
     w.list(s.bindMesh.uvs);
     w.list(s.bindMesh.indices);
+    w.list(s.bindMesh.colors);
+    w.list(s.bindMesh.materialIds);
     w.list(s.nodes);
     w.pod(static_cast<std::uint64_t>(s.parts.size()));
     for (const ScenePart& p : s.parts) {
@@ -427,12 +440,16 @@ AnimatedScene deserializeAnimatedScene(std::string_view bytes, const std::string
     s.bindMesh.normals = r.list<float>();
     s.bindMesh.uvs = r.list<float>();
     s.bindMesh.indices = r.list<std::uint32_t>();
+    s.bindMesh.colors = r.list<float>();
+    s.bindMesh.materialIds = r.list<std::uint32_t>();
     s.nodes = r.list<SceneNode>();
     const std::size_t vertices = s.bindMesh.positions.size() / 3;
     const auto nodeOk = [&](std::int32_t n) { return n >= 0 && static_cast<std::size_t>(n) < s.nodes.size(); };
     if (s.bindMesh.positions.size() % 3 != 0 ||
         (!s.bindMesh.normals.empty() && s.bindMesh.normals.size() != s.bindMesh.positions.size()) ||
-        (!s.bindMesh.uvs.empty() && s.bindMesh.uvs.size() != vertices * 2) || s.bindMesh.indices.size() % 3 != 0) {
+        (!s.bindMesh.uvs.empty() && s.bindMesh.uvs.size() != vertices * 2) || s.bindMesh.indices.size() % 3 != 0 ||
+        (!s.bindMesh.colors.empty() && s.bindMesh.colors.size() != vertices * 4) ||
+        (!s.bindMesh.materialIds.empty() && s.bindMesh.materialIds.size() != vertices)) {
         r.fail("inconsistent (mesh sizes)");
     }
     for (std::size_t i = 0; i < s.nodes.size(); ++i) {

@@ -2,8 +2,10 @@
 // scene in the importer's child process, sent back as bytes, checked in the parent.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "primshade/geometry/animation.hpp"
 
@@ -13,7 +15,9 @@ namespace primshade::detail {
 
 // Nodes, mesh parts in their own spaces (bones, weights, morph targets), the first
 // animation's tracks and morph tracks, and the cameras. Throws Error beyond the limits.
-AnimatedScene extractAnimatedScene(const aiScene& scene, const std::string& what);
+// compactOf: scene material index to the mesh's material ids (empty: no ids).
+AnimatedScene extractAnimatedScene(const aiScene& scene, const std::string& what,
+                                   const std::vector<std::uint32_t>& compactOf = {});
 
 std::string serializeAnimatedScene(const AnimatedScene& scene);
 // Throws Error("<what>: the importer's answer is ...") when the bytes are truncated or

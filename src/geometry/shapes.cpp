@@ -170,6 +170,34 @@ void appendMesh(Mesh& a, const Mesh& b) {
     join(a.tangents, b.tangents);
     join(a.uvs, b.uvs);
     join(a.curvature, b.curvature);
+    // Appearance (SPEC §4c): a part without colours is white, a part without materials has
+    // its one default material; material and texture indices of b move past a's.
+    if (!a.colors.empty() || !b.colors.empty()) {
+        a.colors.resize(4 * static_cast<std::size_t>(base), 1.0f);
+        if (b.colors.empty())
+            a.colors.resize(4 * a.vertexCount(), 1.0f);
+        else
+            a.colors.insert(a.colors.end(), b.colors.begin(), b.colors.end());
+    }
+    if (!a.materials.empty() || !b.materials.empty() || !a.materialIds.empty() || !b.materialIds.empty()) {
+        const auto materialsOf = [](const Mesh& m) {
+            return m.materials.empty() ? std::vector<MeshMaterial>{MeshMaterial{"default"}} : m.materials;
+        };
+        std::vector<MeshMaterial> am = materialsOf(a), bm = materialsOf(b);
+        const auto firstMaterial = static_cast<std::uint32_t>(am.size());
+        const auto firstTexture = static_cast<std::int32_t>(a.textures.size());
+        for (MeshMaterial& m : bm) {
+            m.baseColorTexture = m.baseColorTexture >= 0 ? m.baseColorTexture + firstTexture : -1;
+            m.normalTexture = m.normalTexture >= 0 ? m.normalTexture + firstTexture : -1;
+            am.push_back(m);
+        }
+        a.materials = std::move(am);
+        a.textures.insert(a.textures.end(), b.textures.begin(), b.textures.end());
+        a.materialIds.resize(base, 0);
+        const std::size_t bn = b.vertexCount();
+        for (std::size_t v = 0; v < bn; ++v)
+            a.materialIds.push_back(firstMaterial + (b.materialIds.empty() ? 0 : b.materialIds[v]));
+    }
     for (std::uint32_t i : b.indices)
         a.indices.push_back(base + i);
 }

@@ -36,6 +36,7 @@ add_library(primshade_gl
   programs.cpp
   prelude.cpp
   renderer.cpp
+  appearance.cpp
   window.cpp
   overlay.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders_embedded.cpp

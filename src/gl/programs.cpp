@@ -141,6 +141,24 @@ void ensureCoveragePrograms(ProgramCache& cache) {
     }
 }
 
+void ensureAlbedoPrograms(ProgramCache& cache, bool coverage) {
+    const char* albedo = "#define PRIMSHADE_ALBEDO 1\n";
+    if (cache.gbufferAlbedo[0] == 0) {
+        cache.gbufferAlbedo[0] = linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", albedo);
+    }
+    if (!coverage) {
+        return;
+    }
+    ensureCoveragePrograms(cache);
+    if (cache.gbufferAlbedo[1] == 0) {
+        cache.gbufferAlbedo[1] = linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl",
+                                             "#define PRIMSHADE_ALBEDO 1\n#define PRIMSHADE_COVERAGE 1\n");
+    }
+    if (cache.coverageFillAlbedo == 0) {
+        cache.coverageFillAlbedo = linkProgram("fullscreen.vert.glsl", "coverage_fill.frag.glsl", albedo);
+    }
+}
+
 bool canSpecialize(const FrameUniforms& frame) {
     return frame.layers.size() <= kMaxSpecializedLayers && frame.stops.size() <= kMaxSpecializedStops &&
            frame.keys.size() <= kMaxSpecializedKeys;

@@ -40,6 +40,10 @@ struct ProgramCache {
     GLuint coverage = 0;
     GLuint gbufferCoverage = 0;
     GLuint coverageFill = 0;
+    // The same with PRIMSHADE_ALBEDO (a mesh with an appearance, SPEC §4c: the albedo and
+    // material target), on first use: G-buffer [without, with coverage] and the rim fill.
+    GLuint gbufferAlbedo[2] = {0, 0};
+    GLuint coverageFillAlbedo = 0;
 };
 
 // Specialized programs kept per context.
@@ -72,6 +76,10 @@ GLuint displayProgram(ProgramCache& cache);
 // The coverage and coverage-resolve programs (ProgramCache::coverage, ::coverageFill),
 // compiled on first use.
 void ensureCoveragePrograms(ProgramCache& cache);
+
+// The G-buffer programs with PRIMSHADE_ALBEDO (ProgramCache::gbufferAlbedo; with
+// `coverage` also the coverage programs and coverageFillAlbedo), compiled on first use.
+void ensureAlbedoPrograms(ProgramCache& cache, bool coverage);
 
 bool canSpecialize(const FrameUniforms& frame);
 

@@ -14,12 +14,20 @@
 
 #include <tbb/parallel_for.h>
 
+#include "appearance.hpp"
+#include "gl_objects.hpp"
 #include "packing.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/gl/context.hpp"
 #include "programs.hpp"
 
 namespace primshade::gl {
+
+using detail::deleteBuffer;
+using detail::deleteFramebuffer;
+using detail::deleteTexture;
+using detail::makeTexture;
+using detail::readTexture;
 
 namespace {
 
@@ -40,47 +48,6 @@ std::array<float, 16> glMatrix(const Mat4d& m) {
     return out;
 }
 
-GLuint makeTexture(GLenum format, int w, int h) {
-    GLuint t = 0;
-    glCreateTextures(GL_TEXTURE_2D, 1, &t);
-    glTextureStorage2D(t, 1, format, w, h);
-    glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTextureParameteri(t, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTextureParameteri(t, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    return t;
-}
-
-void deleteTexture(GLuint& t) {
-    if (t != 0) {
-        glDeleteTextures(1, &t);
-        t = 0;
-    }
-}
-
-void deleteBuffer(GLuint& b) {
-    if (b != 0) {
-        glDeleteBuffers(1, &b);
-        b = 0;
-    }
-}
-
-void deleteFramebuffer(GLuint& f) {
-    if (f != 0) {
-        glDeleteFramebuffers(1, &f);
-        f = 0;
-    }
-}
-
-// RGBA float image of the lower-left w x h texels of texture `t`, GL rows (row 0 bottom),
-// into `data` (resized; its memory is reused from call to call).
-void readTexture(GLuint t, int w, int h, std::vector<float>& data) {
-    data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
-    glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glGetTextureSubImage(t, 0, 0, 0, 0, w, h, 1, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(data.size() * sizeof(float)),
-                         data.data());
-}
-
 }  // namespace
 
 struct Renderer::Impl {
@@ -92,6 +59,8 @@ struct Renderer::Impl {
     GLuint vao = 0;
     GLuint buffers[5] = {0, 0, 0, 0, 0};  // positions, normals, tangents, curvature, indices
     GLsizei indexCount = 0;
+    detail::MeshAppearance appearance;  // SPEC §4c: colours, UVs, materials, textures
+    bool normalMaps = true;
     float boundsMin[3] = {0, 0, 0}, boundsMax[3] = {0, 0, 0};  // object-space box of the positions
     GLuint emptyVao = 0;                                       // full-screen triangle
 
@@ -105,9 +74,11 @@ struct Renderer::Impl {
     GLuint tangentCover[2] = {0, 0};  // texel 1: oct t, A, κ; [1] holds κ_s
     GLuint position = 0;              // view-space P
     GLuint depth = 0;                 // depth texture (the coverage resolve reads it)
+    GLuint albedo = 0;                // albedo rgb, material index (SPEC §4c), on first use
+    bool hasAlbedo = false;           // the current G-buffer has albedo (rendered or set)
     // Read-back staging (GL rows), kept between frames so a sequence or the editor's view
     // allocates and clears nothing per read.
-    std::vector<float> readBuffers[3];
+    std::vector<float> readBuffers[4];
     GLuint gbufferFbo = 0;
     GLuint fillFbo = 0;         // the three G-buffer textures, no depth (coverage resolve)
     GLuint coverageTarget = 0;  // multisampled R8 of the coverage pass
@@ -146,6 +117,7 @@ struct Renderer::Impl {
         for (GLuint& b : buffers) {
             deleteBuffer(b);
         }
+        appearance.release();
         if (emptyVao != 0) {
             glDeleteVertexArrays(1, &emptyVao);
         }
@@ -171,7 +143,26 @@ struct Renderer::Impl {
         displayWidth = w, displayHeight = h;
     }
 
+    // The albedo target of the targets' size, attached as the fourth colour target of the
+    // G-buffer and rim-fill framebuffers.
+    void ensureAlbedoTarget() {
+        if (albedo != 0) {
+            return;
+        }
+        albedo = makeTexture(GL_RGBA32F, targetWidth, targetHeight);
+        glNamedFramebufferTexture(gbufferFbo, GL_COLOR_ATTACHMENT3, albedo, 0);
+        glNamedFramebufferTexture(fillFbo, GL_COLOR_ATTACHMENT3, albedo, 0);
+    }
+
+    // The G-buffer and rim-fill framebuffers write 3 targets, or 4 with the albedo.
+    void setGBufferTargets(bool withAlbedo) {
+        const GLenum draw[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
+        glNamedFramebufferDrawBuffers(gbufferFbo, withAlbedo ? 4 : 3, draw);
+        glNamedFramebufferDrawBuffers(fillFbo, withAlbedo ? 4 : 3, draw);
+    }
+
     void releaseTargets() {
+        deleteTexture(albedo);
         deleteTexture(normalView);
         deleteTexture(tangentCover[0]);
         deleteTexture(tangentCover[1]);
@@ -368,9 +359,12 @@ struct Renderer::Impl {
         glBindTextureUnit(2, position);
         glBindTextureUnit(3, depth);
         glBindTextureUnit(4, coverageTarget);
+        if (appearance.active()) {
+            glBindTextureUnit(5, albedo);
+        }
         glEnable(GL_SCISSOR_TEST);
         glScissor(rect[0], rect[1], rect[2], rect[3]);
-        drawFullscreen(programs.coverageFill, fillFbo);
+        drawFullscreen(appearance.active() ? programs.coverageFillAlbedo : programs.coverageFill, fillFbo);
         glDisable(GL_SCISSOR_TEST);
         glTextureBarrier();
         glBindTextureUnit(3, 0);
@@ -437,6 +431,7 @@ void Renderer::setMesh(const Mesh& mesh) {
     }
     glVertexArrayElementBuffer(m.vao, m.buffers[4]);
     m.indexCount = static_cast<GLsizei>(mesh.indices.size());
+    m.appearance.set(mesh, m.vao, m.buffers[4]);
     for (std::size_t c = 0; c < 3; ++c) {
         m.boundsMin[c] = std::numeric_limits<float>::infinity();
         m.boundsMax[c] = -std::numeric_limits<float>::infinity();
@@ -514,7 +509,14 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
         m.drawCoverage(toView.data(), normalMatrix, projection.data(), rows.bottom, width, height, rows.count);
     }
 
-    const GLuint program = coverage ? m.programs.gbufferCoverage : m.programs.gbuffer;
+    const bool albedo = m.appearance.active();
+    if (albedo) {
+        detail::ensureAlbedoPrograms(m.programs, coverage);
+        m.ensureAlbedoTarget();
+    }
+    m.setGBufferTargets(albedo);
+    const GLuint program = albedo ? m.programs.gbufferAlbedo[coverage ? 1 : 0]
+                                  : (coverage ? m.programs.gbufferCoverage : m.programs.gbuffer);
     glUseProgram(program);
     glUniformMatrix4fv(glGetUniformLocation(program, "uObjectToView"), 1, GL_FALSE, toView.data());
     glUniformMatrix3fv(glGetUniformLocation(program, "uNormalMatrix"), 1, GL_FALSE, normalMatrix);
@@ -526,6 +528,9 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 0, zero);
     glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 1, noTangent);
     glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 2, zero);
+    if (albedo) {
+        glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 3, zero);
+    }
     const float one = 1.0f;
     glClearNamedFramebufferfv(m.gbufferFbo, GL_DEPTH, 0, &one);
 
@@ -550,7 +555,11 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
         if (coverage) {
             glBindTextureUnit(4, m.coverageTarget);
         }
-        glDrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
+        if (albedo) {
+            m.appearance.draw(program, m.normalMaps);
+        } else {
+            glDrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
+        }
     }
     glFrontFace(GL_CCW);
     glDisable(GL_DEPTH_TEST);
@@ -562,6 +571,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     }
 
     m.hasGBuffer = true;
+    m.hasAlbedo = albedo;
     m.kTexture = 0;
     m.screenReady = false;
     if (source == CurvatureSource::Screen) {
@@ -599,12 +609,25 @@ void Renderer::readBackGBuffer(GBuffer& into) {
     readTexture(m.normalView, W, H, t0);
     readTexture(m.tangentCover[m.kTexture], W, H, t1);
     readTexture(m.position, W, H, tp);
+    std::vector<float>& ta = m.readBuffers[3];
+    if (m.hasAlbedo) {
+        readTexture(m.albedo, W, H, ta);
+    }
 
     g.worldToCamera = m.header.worldToCamera;
     g.objectToWorld = m.header.objectToWorld;
     g.projection = m.header.projection;
     g.depthRange = m.header.depthRange;
     g.allocate(W, H);
+    for (std::vector<float>* plane : {&g.cr, &g.cg, &g.cb, &g.m}) {
+        if (m.hasAlbedo) {
+            plane->assign(g.pixelCount(), 0.0f);
+        } else {
+            plane->clear();
+        }
+    }
+    g.materials =
+        m.hasAlbedo ? (m.rendered ? m.appearance.materialNames() : m.header.materials) : std::vector<std::string>{};
     // Unpacked in parallel, one row per task; the depth range reduces per row (min and
     // max are exact, so the result does not depend on the partition).
     std::vector<float> rowMin(static_cast<std::size_t>(H), std::numeric_limits<float>::infinity());
@@ -630,6 +653,9 @@ void Renderer::readBackGBuffer(GBuffer& into) {
             g.a[i] = A;
             g.k[i] = t1[s + 3];
             g.px[i] = tp[s], g.py[i] = tp[s + 1], g.pz[i] = tp[s + 2];
+            if (m.hasAlbedo) {
+                g.cr[i] = ta[s], g.cg[i] = ta[s + 1], g.cb[i] = ta[s + 2], g.m[i] = ta[s + 3];
+            }
             lo = std::min(lo, -tp[s + 2]);
             hi = std::max(hi, -tp[s + 2]);
         }
@@ -653,7 +679,8 @@ void Renderer::setGBuffer(const GBuffer& g) {
     }
     const auto sized = [n](const std::vector<float>& p) { return p.empty() || p.size() == n; };
     if (g.nx.size() != n || g.ny.size() != n || g.nz.size() != n || !sized(g.px) || !sized(g.py) || !sized(g.pz) ||
-        !sized(g.tx) || !sized(g.ty) || !sized(g.tz) || !sized(g.k) || !sized(g.a)) {
+        !sized(g.tx) || !sized(g.ty) || !sized(g.tz) || !sized(g.k) || !sized(g.a) || !sized(g.cr) ||
+        g.cg.size() != g.cr.size() || g.cb.size() != g.cr.size() || !sized(g.m)) {
         throw Error("setGBuffer: the planes do not match the G-buffer size");
     }
     m.context.makeCurrent();
@@ -662,6 +689,9 @@ void Renderer::setGBuffer(const GBuffer& g) {
     m.frameHeight = g.height;
     const int W = g.width, H = g.height;
     std::vector<float> t0(4 * n), t1(4 * n), tp(4 * n, 0.0f);
+    // SPEC §4c: albedo (1 where absent) and material index (0 where absent).
+    const bool withAlbedo = g.hasAlbedo() || g.hasMaterial();
+    std::vector<float> ta(withAlbedo ? 4 * n : 0, 0.0f);
     for (int y = 0; y < H; ++y) {
         const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
         for (int x = 0; x < W; ++x) {
@@ -695,12 +725,23 @@ void Renderer::setGBuffer(const GBuffer& g) {
             if (shaded && g.hasPosition()) {
                 tp[s] = g.px[i], tp[s + 1] = g.py[i], tp[s + 2] = g.pz[i], tp[s + 3] = 1.0f;
             }
+            if (shaded && withAlbedo) {
+                ta[s] = g.hasAlbedo() ? g.cr[i] : 1.0f;
+                ta[s + 1] = g.hasAlbedo() ? g.cg[i] : 1.0f;
+                ta[s + 2] = g.hasAlbedo() ? g.cb[i] : 1.0f;
+                ta[s + 3] = g.hasMaterial() ? g.m[i] : 0.0f;
+            }
         }
     }
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     glTextureSubImage2D(m.normalView, 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, t0.data());
     glTextureSubImage2D(m.tangentCover[0], 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, t1.data());
     glTextureSubImage2D(m.position, 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, tp.data());
+    if (withAlbedo) {
+        m.ensureAlbedoTarget();
+        glTextureSubImage2D(m.albedo, 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, ta.data());
+    }
+    m.hasAlbedo = withAlbedo;
     m.hasGBuffer = true;
     m.kTexture = 0;
     m.screenReady = false;
@@ -709,6 +750,7 @@ void Renderer::setGBuffer(const GBuffer& g) {
     m.header.objectToWorld = g.objectToWorld;
     m.header.projection = g.projection;
     m.header.depthRange = g.depthRange;
+    m.header.materials = g.materials;
     m.rendered = false;
 }
 
@@ -832,6 +874,8 @@ void Renderer::uploadDisplay(const unsigned char* rgba, int width, int height) {
 unsigned Renderer::displayTexture() const { return impl_->displayTarget; }
 
 void Renderer::setShadingProgram(ShadingProgram kind) { impl_->shadingProgram = kind; }
+
+void Renderer::setNormalMaps(bool on) { impl_->normalMaps = on; }
 
 ImageF Renderer::shade(const FrameUniforms& frame, bool smooth) {
     renderShading(frame, smooth, true);

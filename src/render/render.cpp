@@ -213,8 +213,10 @@ RenderResult SceneRenderer::render(const Style& style, const RenderSettings& set
                 gbuffer->projection = g.projection;
                 gbuffer->depthRange = g.depthRange;
             }
+            gbuffer->materials = g.materials;
             for (auto plane : {&GBuffer::nx, &GBuffer::ny, &GBuffer::nz, &GBuffer::px, &GBuffer::py, &GBuffer::pz,
-                               &GBuffer::tx, &GBuffer::ty, &GBuffer::tz, &GBuffer::k, &GBuffer::a}) {
+                               &GBuffer::tx, &GBuffer::ty, &GBuffer::tz, &GBuffer::k, &GBuffer::a, &GBuffer::cr,
+                               &GBuffer::cg, &GBuffer::cb, &GBuffer::m}) {
                 const std::vector<float>& from = g.*plane;
                 std::vector<float>& to = *gbuffer.*plane;
                 if (from.empty()) {
@@ -281,6 +283,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
     if (useGl) {
         renderer_->setShadingProgram(settings.sequence ? gl::ShadingProgram::Uniform : gl::ShadingProgram::Specialized);
     }
+    renderer_->setNormalMaps(settings.normalMaps);
     // The depth range a render's depth drivers use (SPEC §6), for --gbuffer-out.
     const auto depthRange = sphereDepthRange(camera, sphere);
     const bool exactPass = settings.keepGBuffer || settings.aovs;  // one sample per pixel

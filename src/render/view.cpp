@@ -160,9 +160,11 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     key.k = k;
     key.curvatureSource = static_cast<int>(curvatureSource);
     key.coverageSamples = settings.coverageSamples;
+    key.normalMaps = settings.normalMaps;
     key.mesh = meshGeneration_;
     const int W = settings.width * k, H = settings.height * k;
     if (!key_ || !(*key_ == key)) {
+        renderer_->setNormalMaps(settings.normalMaps);
         auto t = std::chrono::steady_clock::now();
         renderer_->renderGBuffer(camera, objectToWorld, W, H, curvatureSource, settings.coverageSamples);
         info.gbufferMs = msSince(t);

@@ -3,7 +3,7 @@
 // of the anti-aliased coverage (gbuffer.frag with PRIMSHADE_COVERAGE wrote A where the
 // pixel centre is covered). A pixel whose centre the mesh missed while some of its coverage
 // samples hit it (the outer rim of a silhouette) takes every attribute (n, v, t, κ, P) of
-// its nearest covered pixel: an edge neighbour first (left, right, below, above), else a
+// its nearest covered pixel (and its albedo and material with PRIMSHADE_ALBEDO): an edge neighbour first (left, right, below, above), else a
 // corner neighbour, the nearest to the camera among equals; with A = the mean of its
 // samples. With no covered pixel in the 3 x 3 neighbourhood it stays background (A = 0).
 //
@@ -14,6 +14,11 @@ layout(binding = 1) uniform sampler2D uTangentCover;  // texel 1
 layout(binding = 2) uniform sampler2D uPosition;      // view-space P
 layout(binding = 3) uniform sampler2D uDepth;         // the G-buffer pass's depth: < 1 where covered
 layout(binding = 4) uniform sampler2DMS uCoverage;    // the coverage pass (coverage.frag)
+
+#ifdef PRIMSHADE_ALBEDO
+layout(binding = 5) uniform sampler2D uAlbedo;  // the G-buffer pass's fourth target
+layout(location = 3) out vec4 outAlbedo;
+#endif
 
 layout(location = 0) out vec4 outNormalView;
 layout(location = 1) out vec4 outTangentCover;
@@ -58,4 +63,7 @@ void main() {
     outNormalView = texelFetch(uNormalView, best, 0);
     outTangentCover = vec4(t1.xy, hits / float(n), t1.w);
     outPosition = texelFetch(uPosition, best, 0);
+#ifdef PRIMSHADE_ALBEDO
+    outAlbedo = texelFetch(uAlbedo, best, 0);
+#endif
 }

@@ -1,5 +1,6 @@
 primshade_test(geometry_tests unit SOURCES preprocess_test.cpp shapes_test.cpp import_test.cpp isolate_test.cpp
-  LIBS primshade::geometry)
+  appearance_test.cpp
+  LIBS primshade::geometry PkgConfig::STB)
 target_compile_definitions(geometry_tests PRIVATE PRIMSHADE_ASSIMP_MODELS="/usr/share/assimp/models")
 target_include_directories(geometry_tests PRIVATE ${PROJECT_SOURCE_DIR})
 

@@ -1,8 +1,8 @@
 # GL module tests (label "gl"): Mesa's llvmpipe through EGL, no GPU needed.
 primshade_test(gl_tests gl
   SOURCES asan_options.cpp gl_test_support.cpp context_test.cpp gbuffer_test.cpp programs_test.cpp shading_test.cpp
-          overlay_test.cpp
-  LIBS primshade::gl primshade::cpu primshade::image PkgConfig::EPOXY)
+          overlay_test.cpp appearance_test.cpp
+  LIBS primshade::gl primshade::cpu primshade::image primshade::geometry PkgConfig::EPOXY PkgConfig::STB)
 target_include_directories(gl_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 # The GLSL each program compiles (includes expanded, the generated prelude and defines

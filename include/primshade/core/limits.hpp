@@ -24,5 +24,12 @@ inline constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t{1} << 30;  //
 // Assimp reads a mesh in a child process (importMesh) within these.
 inline constexpr double kMaxImportSeconds = 300;                             // wall time
 inline constexpr std::size_t kMaxImportMemoryBytes = std::size_t{16} << 30;  // 16 GiB mapped
+// Textures of a mesh's materials (SPEC §4c; docs/LIMITS.md "Textures"): beyond these a
+// texture is skipped with a warning (never an import failure).
+inline constexpr int kMaxTextureSide = 16384;                                    // pixels, width or height
+inline constexpr std::int64_t kMaxTexturePixels = std::int64_t{1} << 26;         // one texture
+inline constexpr std::size_t kMaxTextureBytes = std::size_t{1} << 30;            // all decoded RGBA8 texels of a mesh
+inline constexpr std::uintmax_t kMaxTextureFileBytes = std::uintmax_t{1} << 28;  // 256 MiB, one texture file
+inline constexpr std::size_t kMaxMaterials = 1024;                               // materials of a mesh
 
 }  // namespace primshade::limits

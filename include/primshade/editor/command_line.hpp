@@ -3,7 +3,7 @@
 // samples, smoothing and the timeline's time):
 //
 //   primshade render MESH... -s STYLE --size WxH --camera AZ,EL,D --pan X,Y,Z
-//       [--fov F | --ortho] [--up y|z] [--samples N] [--no-smooth] [--time T] -o OUT
+//       [--fov F | --ortho] [--up y|z] [--samples N] [--no-smooth] [--no-normal-maps] [--time T] -o OUT
 //
 // D is in bounding-sphere radii, or `auto` while the view frames the scene (the same fit
 // at the same --size). Numbers are written with the fewest digits that read back as the
@@ -24,12 +24,13 @@ struct RenderCommand {
     std::vector<std::string> meshes;  // mesh files; empty: the built-in scene
     std::string style;                // a style file or builtin:<preset>
     int width = 1280, height = 720;
-    OrbitParams camera;  // distanceRadii absent: auto
-    Vec3d pan{0, 0, 0};  // world units added to the orbit centre
-    std::string up;      // "y", "z", or empty (the CLI's default)
-    int samples = 1;     // --samples when not 1
-    bool smooth = true;  // --no-smooth when off
-    double time = 0;     // --time when not 0
+    OrbitParams camera;      // distanceRadii absent: auto
+    Vec3d pan{0, 0, 0};      // world units added to the orbit centre
+    std::string up;          // "y", "z", or empty (the CLI's default)
+    int samples = 1;         // --samples when not 1
+    bool smooth = true;      // --no-smooth when off
+    bool normalMaps = true;  // --no-normal-maps when off
+    double time = 0;         // --time when not 0
     std::string output = "out.png";
 };
 

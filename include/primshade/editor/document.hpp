@@ -50,6 +50,7 @@ struct ViewSettings {
     bool upZ = false;        // the scene's up axis is Z (set by openMeshes from the files, as `render --up auto`)
     int samples = 1;         // viewport supersampling: 1, 4, 9, 16
     bool smooth = true;      // SPEC §4b edge smoothing
+    bool normalMaps = true;  // SPEC §4c: the materials' normal maps (off: render --no-normal-maps)
     bool wireframe = false;  // wireframe overlay
     bool lightGizmos = true;
     bool showBadf = false;

@@ -16,6 +16,27 @@
 
 namespace primshade {
 
+// An image a material samples (SPEC §4c): 8-bit RGBA, row 0 at the top of the image, as
+// decoded from the file (base colour: sRGB-encoded; normal map: linear, xyz = 2 rgb - 1).
+struct MeshTexture {
+    int width = 0;
+    int height = 0;
+    std::vector<std::uint8_t> rgba;  // width * height * 4
+    std::string source;              // the file (or "embedded #N") it came from, for messages
+    bool operator==(const MeshTexture&) const = default;
+};
+
+// A material of the file (SPEC §4c): the albedo of a point is baseColor × the base-colour
+// texture at its UV (sRGB-decoded) × its vertex colour; a normal map (tangent space, +Y
+// up in UV space as glTF) perturbs the normal. Texture indices are into Mesh::textures.
+struct MeshMaterial {
+    std::string name;
+    float baseColor[4] = {1, 1, 1, 1};   // linear RGBA factor
+    std::int32_t baseColorTexture = -1;  // -1: none
+    std::int32_t normalTexture = -1;     // -1: none
+    bool operator==(const MeshMaterial&) const = default;
+};
+
 struct Mesh {
     std::vector<float> positions;        // xyz per vertex, object space
     std::vector<float> normals;          // xyz per vertex, unit length
@@ -23,9 +44,19 @@ struct Mesh {
     std::vector<float> uvs;              // uv per vertex, or empty
     std::vector<float> curvature;        // κ per vertex: signed mean curvature × R (SPEC §5)
     std::vector<std::uint32_t> indices;  // 3 per triangle, counter-clockwise front faces
+    // SPEC §4c. colors: linear RGBA per vertex, or empty (white). materialIds: an index into
+    // materials per vertex, or empty (all 0; the vertices of a triangle share it). materials
+    // empty: one unnamed material, factor 1, no texture.
+    std::vector<float> colors;
+    std::vector<std::uint32_t> materialIds;
+    std::vector<MeshMaterial> materials;
+    std::vector<MeshTexture> textures;
 
     std::size_t vertexCount() const { return positions.size() / 3; }
     std::size_t triangleCount() const { return indices.size() / 3; }
+    // Whether the albedo differs from 1 anywhere or there are several materials: the
+    // G-buffer then carries albedo and material index (SPEC §4c, §7).
+    bool hasAppearance() const;
 };
 
 // The SPEC §5 normalisation radius R and the framing sphere: centre of the axis-aligned

@@ -51,8 +51,14 @@ public:
     Renderer& operator=(const Renderer&) = delete;
 
     // The one mesh-upload bridge: positions, normals, tangents (zeros when absent) and
-    // curvature (zeros when absent) of `mesh` into GPU buffers, replacing the last mesh.
+    // curvature (zeros when absent) of `mesh` into GPU buffers, replacing the last mesh;
+    // with Mesh::hasAppearance (SPEC §4c) also its colours, UVs, materials and textures
+    // (mipmapped; a texture beyond GL_MAX_TEXTURE_SIZE is left out).
     void setMesh(const Mesh& mesh);
+
+    // Whether the materials' normal maps perturb the G-buffer's normals (default on;
+    // `render --no-normal-maps` turns them off).
+    void setNormalMaps(bool on);
 
     // G-buffer pass of the current mesh, width x height pixels: view-space N (back faces
     // flip it), P, T, object κ at each pixel centre, and coverage A. coverageSamples 1: A = 1
@@ -61,6 +67,9 @@ public:
     // pixel, the shading attributes staying one sample per pixel; a pixel of the outer rim
     // (samples covered, centre not) takes the attributes of its nearest covered neighbour
     // (coverage_fill.frag.glsl). Throws Error where the context has fewer than N samples.
+    // A mesh with an appearance (SPEC §4c) also gives the albedo (material factor x
+    // base-colour texture, sampled mipmapped trilinear and sRGB-decoded, x vertex colour)
+    // and material index of each pixel, and its normal maps perturb N (not T or κ).
     // Then, when source == Screen, the screen-curvature pass writes κ_s (SPEC §5) into K.
     // The G-buffer keeps `camera`'s matrices for readBackGBuffer's header attributes.
     void renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height, CurvatureSource source,
@@ -84,10 +93,11 @@ public:
     void renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height, FrameRows rows,
                        CurvatureSource source, int coverageSamples = 1);
 
-    // The current G-buffer as SPEC §7 planes, row 0 at the top; every plane present.
-    // Uncovered pixels hold N = P = T = 0, K = 0, A = 0. After renderGBuffer the header
-    // has worldToCamera, objectToWorld, projection and depthRange (the covered pixels'
-    // view depths; absent when none is covered).
+    // The current G-buffer as SPEC §7 planes, row 0 at the top; every plane present, and
+    // the albedo and material planes and names where the mesh (or the G-buffer set) has
+    // them (else they are empty). Uncovered pixels hold N = P = T = 0, K = 0, A = 0, C = M = 0. After renderGBuffer the
+    // header has worldToCamera, objectToWorld, projection and depthRange (the covered pixels' view depths; absent when
+    // none is covered).
     GBuffer readBackGBuffer();
     // The same into `into`, reusing its planes' memory (a band loop allocates nothing).
     void readBackGBuffer(GBuffer& into);

@@ -30,6 +30,11 @@ struct GBuffer {
     std::vector<float> tx, ty, tz;  // tangent, any length, 0 = unknown (optional)
     std::vector<float> k;           // curvature κ, normalised (optional, 0)
     std::vector<float> a;           // coverage in [0, 1] (optional)
+    // SPEC §4c (optional): albedo, linear RGB (C.R C.G C.B), and the material index M (an
+    // integer as a float) into `materials` (the header's primshade:materials).
+    std::vector<float> cr, cg, cb;
+    std::vector<float> m;
+    std::vector<std::string> materials;
 
     // Header attributes (EXR only).
     std::optional<Mat4d> worldToCamera;
@@ -53,6 +58,8 @@ struct GBuffer {
     bool hasTangent() const { return !tx.empty(); }
     bool hasCurvature() const { return !k.empty(); }
     bool hasCoverage() const { return !a.empty(); }
+    bool hasAlbedo() const { return !cr.empty(); }
+    bool hasMaterial() const { return !m.empty(); }
     // Perspective unless the header says otherwise or there is no position.
     bool isPerspective() const { return projection ? *projection == Projection::Perspective : hasPosition(); }
 };

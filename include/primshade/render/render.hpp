@@ -54,6 +54,7 @@ struct RenderSettings {
     int samples = 1;                 // per pixel: 1, 4, 9 or 16 (a k x k grid)
     int coverageSamples = 4;         // coverage A per G-buffer pixel: 1 = hard edges (gl::Renderer::renderGBuffer)
     bool smooth = true;              // SPEC §4b
+    bool normalMaps = true;          // SPEC §4c: the materials' normal maps perturb n (--no-normal-maps)
     double time = 0;                 // seconds
     bool aovs = false;               // u and I per enabled layer at the output size
     bool keepGBuffer = false;        // return the output-size G-buffer (for --gbuffer-out)

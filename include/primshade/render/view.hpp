@@ -82,6 +82,7 @@ private:
         int width = 0, height = 0, k = 1;
         int curvatureSource = 0;
         int coverageSamples = 1;
+        bool normalMaps = true;
         std::uint64_t mesh = 0;
         bool operator==(const GeometryKey&) const = default;
     };
