@@ -1,7 +1,8 @@
 // The GL module on this machine's context (llvmpipe here): the GLSL shading pass at
 // 1920x1080 for 1, 4, 8 and 16 layers (bench/styles/*_layers.json) on an uploaded
 // full-coverage random G-buffer, smoothed and not, with each ShadingProgram; the G-buffer pass of a ~250k-triangle
-// sphere, with and without the anti-aliased coverage pass; the read-backs; program compilation. glFinish is inside
+// sphere, with and without the anti-aliased coverage pass, with and without an appearance (SPEC §4c); the read-backs;
+// program compilation. glFinish is inside
 // every timed region. Results: docs/PERFORMANCE.md.
 #include <benchmark/benchmark.h>
 
@@ -138,6 +139,41 @@ void BM_GlGBufferCoverage(benchmark::State& state) {
     state.counters["triangles"] = static_cast<double>(mesh.triangleCount());
 }
 
+// The G-buffer pass at 1920x1080 of a ~37k-triangle sphere without (0) and with (1) an
+// appearance (SPEC §4c): UVs, vertex colours and one material with a 1024x1024 base-colour
+// texture (mipmapped, trilinear), so the albedo variant with its fourth target runs.
+void BM_GlGBufferAlbedo(benchmark::State& state) {
+    gl::Renderer& r = renderer();
+    Mesh mesh = sphere(192, 96);
+    if (state.range(0) != 0) {
+        const std::size_t n = mesh.vertexCount();
+        for (std::size_t v = 0; v < n; ++v) {
+            const float y = mesh.positions[3 * v + 1], x = mesh.positions[3 * v], z = mesh.positions[3 * v + 2];
+            mesh.uvs.insert(mesh.uvs.end(), {0.5f + std::atan2(x, z) / (2 * std::numbers::pi_v<float>),
+                                             0.5f + std::asin(std::clamp(y, -1.0f, 1.0f)) / std::numbers::pi_v<float>});
+            mesh.colors.insert(mesh.colors.end(), {0.9f, 0.8f, 0.7f, 1.0f});
+        }
+        MeshTexture t;
+        t.width = t.height = 1024;
+        t.rgba.resize(std::size_t{4} * 1024 * 1024);
+        for (std::size_t i = 0; i < t.rgba.size(); ++i) {
+            t.rgba[i] = static_cast<std::uint8_t>((i * 2654435761u) >> 24);
+        }
+        mesh.textures.push_back(std::move(t));
+        MeshMaterial m;
+        m.name = "textured";
+        m.baseColorTexture = 0;
+        mesh.materials.push_back(m);
+    }
+    r.setMesh(mesh);
+    const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, 1.0}, OrbitParams{}, 1920.0 / 1080.0);
+    r.renderGBuffer(cam, identityMatrix(), 1920, 1080, CurvatureSource::Object, 1);
+    for (auto _ : state) {
+        r.renderGBuffer(cam, identityMatrix(), 1920, 1080, CurvatureSource::Object, 1);  // glFinish inside
+    }
+    state.counters["triangles"] = static_cast<double>(mesh.triangleCount());
+}
+
 void BM_GlGBufferReadback(benchmark::State& state) {
     gl::Renderer& r = renderer();
     static const Mesh mesh = sphere(500, 250);
@@ -185,6 +221,7 @@ BENCHMARK(BM_GlShadeSmooth)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime(
 BENCHMARK(BM_GlShadeReadback)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlGBufferPass)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();  // 0 object, 1 screen κ
 BENCHMARK(BM_GlGBufferCoverage)->ArgsProduct({{1, 4}, {192, 500}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GlGBufferAlbedo)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();  // 1: appearance
 BENCHMARK(BM_GlGBufferReadback)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlCompile)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlCompileUniform)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();

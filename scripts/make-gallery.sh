@@ -87,6 +87,26 @@ for n in "${names[@]}"; do
   echo "  $n"
 done
 
+# Foreign assets (SPEC §4c): textures, vertex colours, several materials, each with the
+# default style (its palette alone, as before) and two presets that use the albedo.
+asset_files=("$M/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb" "$M/Collada/duck.dae"
+  "$M/OBJ/cube_with_vertexcolors.obj" "$M/OBJ/spider.obj")
+asset_cameras=("30,25,auto" "-40,15,auto" "35,25,auto" "20,30,auto")
+asset_styles=(default albedo-cel tinted-shadows)
+for i in "${!asset_files[@]}"; do
+  f=${asset_files[$i]}
+  [[ -f $f ]] || { echo "make-gallery: $f missing (apt-get install assimp-testmodels)" >&2; exit 1; }
+  a=$(basename "$f")
+  row=()
+  for st in "${asset_styles[@]}"; do
+    "$P" render "$f" -s "builtin:$st" -o "$tmp/asset.$a.$st.png" --size "$tile" --samples 4 \
+      --camera "${asset_cameras[$i]}" -q
+    row+=(-label "$st" "$tmp/asset.$a.$st.png")
+  done
+  montage "${font[@]}" "${row[@]}" -tile 3x1 -geometry +1+2 "$out/asset-${a%.*}.png"
+done
+echo "make-gallery: assets"
+
 # The contact sheet: every preset on the built-in shapes, labelled.
 sheet=()
 for n in "${names[@]}"; do
@@ -165,6 +185,23 @@ echo "make-gallery: model pictures"
       echo
     fi
     echo "![$n profiles](images/gallery/$n.profile.png)"
+    echo
+  done
+  echo "## Assets"
+  echo
+  echo "Models as they come (SPEC §4c): their materials' base colours and textures, vertex"
+  echo "colours and several materials, from Debian's \`assimp-testmodels\`, each with"
+  echo "\`builtin:default\` (a style without \`base\`/\`tint\`: its own palette alone, as before)"
+  echo "and two presets that use the albedo, \`albedo-cel\` (\`\"base\": \"material\"\` and"
+  echo "multiplied bands) and \`tinted-shadows\` (layers tinted by the albedo)."
+  echo
+  for f in "${asset_files[@]}"; do
+    a=$(basename "$f")
+    echo "### $a"
+    echo
+    echo "\`${f#"$M/"}\`"
+    echo
+    echo "![$a with three styles](images/gallery/asset-${a%.*}.png)"
     echo
   done
   pending=("$root"/styles/pending/*.json)

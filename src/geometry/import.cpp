@@ -386,6 +386,11 @@ RawImport readWithAssimp(const std::filesystem::path& path, const std::string& e
         }
     }
     detail::MaterialImport materials = detail::extractMaterials(*scene, used, path, what);
+    // Assimp's stand-in for a file without materials names nothing of the file's.
+    if (materials.materials.size() == 1 && materials.materials[0].name == AI_DEFAULT_MATERIAL_NAME &&
+        materials.materials[0].baseColorTexture < 0 && materials.materials[0].normalTexture < 0) {
+        materials.materials.clear();
+    }
     // One material: its name and colour, no per-vertex ids (all 0).
     const std::vector<std::uint32_t> noIds;
     raw.mesh =

@@ -197,21 +197,4 @@ void validateMesh(const Mesh& mesh, const std::string& what) {
     }
 }
 
-bool Mesh::hasAppearance() const {
-    if (materials.size() > 1 || !colors.empty() || !textures.empty()) {
-        // colours that are all white and textures no material uses change nothing, but a
-        // file that carries them is shown with them (the G-buffer says what it holds).
-        return true;
-    }
-    for (const MeshMaterial& m : materials) {
-        for (float f : m.baseColor) {
-            if (f != 1.0f)
-                return true;
-        }
-        if (m.baseColorTexture >= 0 || m.normalTexture >= 0)
-            return true;
-    }
-    return false;
-}
-
 }  // namespace primshade

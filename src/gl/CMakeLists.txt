@@ -37,6 +37,7 @@ add_library(primshade_gl
   prelude.cpp
   renderer.cpp
   appearance.cpp
+  gbuffer_pack.cpp
   window.cpp
   overlay.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders_embedded.cpp

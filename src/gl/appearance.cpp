@@ -25,6 +25,9 @@ void MeshAppearance::set(const Mesh& mesh, GLuint vao, GLuint indexBuffer) {
     for (GLuint i = 4; i < 6; ++i) {
         glDisableVertexArrayAttrib(vao, i);
     }
+    for (const MeshMaterial& mat : mesh.materials) {
+        names_.push_back(mat.name);  // the G-buffer names them with or without an appearance
+    }
     if (!active_) {
         return;
     }
@@ -81,10 +84,6 @@ void MeshAppearance::set(const Mesh& mesh, GLuint vao, GLuint indexBuffer) {
         std::copy(std::begin(mat.baseColor), std::end(mat.baseColor), materials_[i].baseColor);
         materials_[i].baseTexture = textured ? texture(mat.baseColorTexture, true) : 0;
         materials_[i].normalTexture = textured ? texture(mat.normalTexture, false) : 0;
-        names_.push_back(mat.name);
-    }
-    if (mesh.materials.empty()) {
-        names_.emplace_back();
     }
     // Triangles grouped by material (stable: each material's triangles in mesh order).
     const std::size_t tris = mesh.triangleCount();

@@ -27,7 +27,8 @@ public:
     // texture beyond GL_MAX_TEXTURE_SIZE is left out.
     void set(const Mesh& mesh, GLuint vao, GLuint indexBuffer);
     bool active() const { return active_; }
-    // The materials' names (one "" for a mesh without materials).
+    // The mesh's material names (Mesh::materials; empty without materials), with or
+    // without an appearance.
     const std::vector<std::string>& materialNames() const { return names_; }
 
     // The G-buffer pass's draws with `program` (gbuffer.frag with PRIMSHADE_ALBEDO) and

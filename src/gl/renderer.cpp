@@ -15,6 +15,7 @@
 #include <tbb/parallel_for.h>
 
 #include "appearance.hpp"
+#include "gbuffer_pack.hpp"
 #include "gl_objects.hpp"
 #include "packing.hpp"
 #include "primshade/core/error.hpp"
@@ -626,8 +627,7 @@ void Renderer::readBackGBuffer(GBuffer& into) {
             plane->clear();
         }
     }
-    g.materials =
-        m.hasAlbedo ? (m.rendered ? m.appearance.materialNames() : m.header.materials) : std::vector<std::string>{};
+    g.materials = m.rendered ? m.appearance.materialNames() : m.header.materials;
     // Unpacked in parallel, one row per task; the depth range reduces per row (min and
     // max are exact, so the result does not depend on the partition).
     std::vector<float> rowMin(static_cast<std::size_t>(H), std::numeric_limits<float>::infinity());
@@ -672,67 +672,14 @@ void Renderer::readBackGBuffer(GBuffer& into) {
 
 void Renderer::setGBuffer(const GBuffer& g) {
     Impl& m = *impl_;
-    const std::size_t n = g.pixelCount();
-    const bool perspective = g.isPerspective();
-    if (perspective && !g.hasPosition()) {
-        throw Error("setGBuffer: a perspective G-buffer needs positions (P)");
-    }
-    const auto sized = [n](const std::vector<float>& p) { return p.empty() || p.size() == n; };
-    if (g.nx.size() != n || g.ny.size() != n || g.nz.size() != n || !sized(g.px) || !sized(g.py) || !sized(g.pz) ||
-        !sized(g.tx) || !sized(g.ty) || !sized(g.tz) || !sized(g.k) || !sized(g.a) || !sized(g.cr) ||
-        g.cg.size() != g.cr.size() || g.cb.size() != g.cr.size() || !sized(g.m)) {
-        throw Error("setGBuffer: the planes do not match the G-buffer size");
-    }
-    m.context.makeCurrent();
     m.hasGBuffer = false;
+    const detail::PackedGBuffer packed = detail::packGBuffer(g);  // checks the planes first
+    m.context.makeCurrent();
     m.ensureTargets(g.width, g.height);
     m.frameHeight = g.height;
     const int W = g.width, H = g.height;
-    std::vector<float> t0(4 * n), t1(4 * n), tp(4 * n, 0.0f);
-    // SPEC §4c: albedo (1 where absent) and material index (0 where absent).
-    const bool withAlbedo = g.hasAlbedo() || g.hasMaterial();
-    std::vector<float> ta(withAlbedo ? 4 * n : 0, 0.0f);
-    for (int y = 0; y < H; ++y) {
-        const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
-        for (int x = 0; x < W; ++x) {
-            const std::size_t i =
-                static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
-            const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
-            const bool shaded = isCovered(g, i);
-            detail::Oct on{0, 0}, ov{0, 0}, ot{detail::kNoTangent, detail::kNoTangent};
-            if (shaded) {
-                const float nl = std::sqrt(g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i]);
-                on = detail::octEncode(g.nx[i] / nl, g.ny[i] / nl, g.nz[i] / nl);
-                if (perspective) {
-                    const float pl = std::sqrt(g.px[i] * g.px[i] + g.py[i] * g.py[i] + g.pz[i] * g.pz[i]);
-                    if (!(pl >= 1e-12f)) {
-                        throw Error("setGBuffer: covered pixel (" + std::to_string(x) + ", " + std::to_string(y) +
-                                    ") has |P| < 1e-12 in a perspective G-buffer");
-                    }
-                    ov = detail::octEncode(-g.px[i] / pl, -g.py[i] / pl, -g.pz[i] / pl);
-                }
-                if (g.hasTangent()) {
-                    const float tl = std::sqrt(g.tx[i] * g.tx[i] + g.ty[i] * g.ty[i] + g.tz[i] * g.tz[i]);
-                    if (tl > 0.0f) {
-                        ot = detail::octEncode(g.tx[i] / tl, g.ty[i] / tl, g.tz[i] / tl);
-                    }
-                }
-            }
-            t0[s] = on.x, t0[s + 1] = on.y, t0[s + 2] = ov.x, t0[s + 3] = ov.y;
-            t1[s] = ot.x, t1[s + 1] = ot.y;
-            t1[s + 2] = shaded ? coverageAt(g, i) : 0.0f;
-            t1[s + 3] = shaded && g.hasCurvature() ? g.k[i] : 0.0f;
-            if (shaded && g.hasPosition()) {
-                tp[s] = g.px[i], tp[s + 1] = g.py[i], tp[s + 2] = g.pz[i], tp[s + 3] = 1.0f;
-            }
-            if (shaded && withAlbedo) {
-                ta[s] = g.hasAlbedo() ? g.cr[i] : 1.0f;
-                ta[s + 1] = g.hasAlbedo() ? g.cg[i] : 1.0f;
-                ta[s + 2] = g.hasAlbedo() ? g.cb[i] : 1.0f;
-                ta[s + 3] = g.hasMaterial() ? g.m[i] : 0.0f;
-            }
-        }
-    }
+    const std::vector<float>&t0 = packed.t0, &t1 = packed.t1, &tp = packed.position, &ta = packed.albedo;
+    const bool withAlbedo = !ta.empty();
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     glTextureSubImage2D(m.normalView, 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, t0.data());
     glTextureSubImage2D(m.tangentCover[0], 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, t1.data());

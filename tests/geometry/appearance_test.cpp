@@ -194,7 +194,8 @@ TEST(ImportAppearance, ObjWithoutMaterialsHasNoAppearance) {
     test::TempDir dir;
     const auto p = dir.write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     const Mesh m = importMesh(p);
-    EXPECT_FALSE(m.hasAppearance());  // Assimp's stand-in material has no colour of the file's
+    EXPECT_FALSE(m.hasAppearance());   // Assimp's stand-in material has no colour of the file's
+    EXPECT_TRUE(m.materials.empty());  // nor a name
 }
 
 TEST(ImportAppearance, AppendMeshKeepsMaterialsApart) {

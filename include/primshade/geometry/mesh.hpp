@@ -56,7 +56,22 @@ struct Mesh {
     std::size_t triangleCount() const { return indices.size() / 3; }
     // Whether the albedo differs from 1 anywhere or there are several materials: the
     // G-buffer then carries albedo and material index (SPEC §4c, §7).
-    bool hasAppearance() const;
+    bool hasAppearance() const {
+        if (materials.size() > 1 || !colors.empty() || !textures.empty()) {
+            return true;
+        }
+        for (const MeshMaterial& m : materials) {
+            for (const float f : m.baseColor) {
+                if (f != 1.0f) {
+                    return true;
+                }
+            }
+            if (m.baseColorTexture >= 0 || m.normalTexture >= 0) {
+                return true;
+            }
+        }
+        return false;
+    }
 };
 
 // The SPEC §5 normalisation radius R and the framing sphere: centre of the axis-aligned

@@ -93,9 +93,9 @@ public:
     void renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height, FrameRows rows,
                        CurvatureSource source, int coverageSamples = 1);
 
-    // The current G-buffer as SPEC §7 planes, row 0 at the top; every plane present, and
-    // the albedo and material planes and names where the mesh (or the G-buffer set) has
-    // them (else they are empty). Uncovered pixels hold N = P = T = 0, K = 0, A = 0, C = M = 0. After renderGBuffer the
+    // The current G-buffer as SPEC §7 planes, row 0 at the top; every plane present, the
+    // albedo and material planes where the mesh has an appearance (or the G-buffer set
+    // has them; else they are empty), and the mesh's material names. Uncovered pixels hold N = P = T = 0, K = 0, A = 0, C = M = 0. After renderGBuffer the
     // header has worldToCamera, objectToWorld, projection and depthRange (the covered pixels' view depths; absent when
     // none is covered).
     GBuffer readBackGBuffer();

@@ -25,9 +25,9 @@ from bpy.props import BoolProperty, EnumProperty, PointerProperty, StringPropert
 from . import pipeline
 
 _FALLBACK_PRESETS = (
-    "brushed-metal", "cel", "chalk", "comic", "default", "facing-rim",
+    "albedo-cel", "brushed-metal", "cel", "chalk", "comic", "default", "facing-rim",
     "hair-sheen", "light-sweep", "plastic", "scientific", "sculpture", "sunset",
-    "two-tone", "wrapped", "xtoon-depth",
+    "tinted-shadows", "two-tone", "wrapped", "xtoon-depth",
 )
 _preset_items = []
 

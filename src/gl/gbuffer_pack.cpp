@@ -1,0 +1,77 @@
+// A G-buffer of SPEC §7 packed into the shading pass's textures (gbuffer_pack.hpp).
+#include "gbuffer_pack.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "packing.hpp"
+#include "primshade/core/error.hpp"
+
+namespace primshade::gl::detail {
+
+PackedGBuffer packGBuffer(const GBuffer& g) {
+    const std::size_t n = g.pixelCount();
+    const bool perspective = g.isPerspective();
+    if (perspective && !g.hasPosition()) {
+        throw Error("setGBuffer: a perspective G-buffer needs positions (P)");
+    }
+    const auto sized = [n](const std::vector<float>& p) { return p.empty() || p.size() == n; };
+    if (g.nx.size() != n || g.ny.size() != n || g.nz.size() != n || !sized(g.px) || !sized(g.py) || !sized(g.pz) ||
+        !sized(g.tx) || !sized(g.ty) || !sized(g.tz) || !sized(g.k) || !sized(g.a) || !sized(g.cr) ||
+        g.cg.size() != g.cr.size() || g.cb.size() != g.cr.size() || !sized(g.m)) {
+        throw Error("setGBuffer: the planes do not match the G-buffer size");
+    }
+    const int W = g.width, H = g.height;
+    PackedGBuffer out;
+    std::vector<float>&t0 = out.t0, &t1 = out.t1, &tp = out.position, &ta = out.albedo;
+    t0.resize(4 * n);
+    t1.resize(4 * n);
+    tp.assign(4 * n, 0.0f);
+    // SPEC §4c: albedo (1 where absent) and material index (0 where absent).
+    const bool withAlbedo = g.hasAlbedo() || g.hasMaterial();
+    ta.assign(withAlbedo ? 4 * n : 0, 0.0f);
+    for (int y = 0; y < H; ++y) {
+        const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
+        for (int x = 0; x < W; ++x) {
+            const std::size_t i =
+                static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
+            const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
+            const bool shaded = isCovered(g, i);
+            Oct on{0, 0}, ov{0, 0}, ot{kNoTangent, kNoTangent};
+            if (shaded) {
+                const float nl = std::sqrt(g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i]);
+                on = octEncode(g.nx[i] / nl, g.ny[i] / nl, g.nz[i] / nl);
+                if (perspective) {
+                    const float pl = std::sqrt(g.px[i] * g.px[i] + g.py[i] * g.py[i] + g.pz[i] * g.pz[i]);
+                    if (!(pl >= 1e-12f)) {
+                        throw Error("setGBuffer: covered pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                                    ") has |P| < 1e-12 in a perspective G-buffer");
+                    }
+                    ov = octEncode(-g.px[i] / pl, -g.py[i] / pl, -g.pz[i] / pl);
+                }
+                if (g.hasTangent()) {
+                    const float tl = std::sqrt(g.tx[i] * g.tx[i] + g.ty[i] * g.ty[i] + g.tz[i] * g.tz[i]);
+                    if (tl > 0.0f) {
+                        ot = octEncode(g.tx[i] / tl, g.ty[i] / tl, g.tz[i] / tl);
+                    }
+                }
+            }
+            t0[s] = on.x, t0[s + 1] = on.y, t0[s + 2] = ov.x, t0[s + 3] = ov.y;
+            t1[s] = ot.x, t1[s + 1] = ot.y;
+            t1[s + 2] = shaded ? coverageAt(g, i) : 0.0f;
+            t1[s + 3] = shaded && g.hasCurvature() ? g.k[i] : 0.0f;
+            if (shaded && g.hasPosition()) {
+                tp[s] = g.px[i], tp[s + 1] = g.py[i], tp[s + 2] = g.pz[i], tp[s + 3] = 1.0f;
+            }
+            if (shaded && withAlbedo) {
+                ta[s] = g.hasAlbedo() ? g.cr[i] : 1.0f;
+                ta[s + 1] = g.hasAlbedo() ? g.cg[i] : 1.0f;
+                ta[s + 2] = g.hasAlbedo() ? g.cb[i] : 1.0f;
+                ta[s + 3] = g.hasMaterial() ? g.m[i] : 0.0f;
+            }
+        }
+    }
+    return out;
+}
+
+}  // namespace primshade::gl::detail

@@ -1,0 +1,22 @@
+// A G-buffer of SPEC §7 packed into the textures the shading pass reads (internal to
+// primshade::gl; packing.glsl): GL rows (row 0 at the bottom), RGBA32F texels.
+#pragma once
+
+#include <vector>
+
+#include "primshade/image/gbuffer.hpp"
+
+namespace primshade::gl::detail {
+
+struct PackedGBuffer {
+    std::vector<float> t0;        // oct n, oct v
+    std::vector<float> t1;        // oct t (or kNoTangent), A, κ
+    std::vector<float> position;  // view-space P, w = 1 (0 where uncovered or absent)
+    std::vector<float> albedo;    // SPEC §4c: rgb (1 where absent), material index; empty without C and M
+};
+
+// Throws Error("setGBuffer: ...") where a plane's size differs from the G-buffer's, a
+// perspective G-buffer has no positions, or a covered pixel has |P| < 1e-12 there.
+PackedGBuffer packGBuffer(const GBuffer& gbuffer);
+
+}  // namespace primshade::gl::detail
