@@ -105,12 +105,34 @@ struct PresetsArgs {
     std::string show;  // --show NAME: print the preset's style file
 };
 
+// `primshade export gltf`: the prepared scene as a GLB with κ and tangents (export_gltf_cmd.cpp).
+struct ExportGltfArgs {
+    std::vector<std::string> meshes;
+    std::string output;
+    SceneUp up = SceneUp::Auto;         // --up auto|y|z, as render's
+    std::optional<double> creaseAngle;  // --crease-angle DEG, as render's
+    bool flat = false;                  // --flat, as render's
+    double time = 0;                    // --time: the pose of animated files
+    bool quiet = false;
+};
+
 struct PlotArgs {
     std::string style;
     std::string output;
     int layer = -1;  // -1: every layer
     ImageSize size{480, 200};
     double time = 0;
+    bool quiet = false;
+};
+
+// `export glsl STYLE -o look.glsl [--es] [--uniforms] [--json PATH] [--no-smooth]`.
+struct ExportGlslArgs {
+    std::string style;
+    std::string output;     // .glsl or .frag
+    std::string json;       // --uniforms: the JSON's path (default: output with .json)
+    bool es = false;        // GLSL ES 3.00
+    bool uniforms = false;  // the generic program and its JSON
+    bool noSmooth = false;
     bool quiet = false;
 };
 

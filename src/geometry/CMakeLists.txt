@@ -15,6 +15,7 @@ add_library(primshade_geometry
   animation.cpp
   scene_import.cpp
   materials.cpp
+  gltf_write.cpp
 )
 add_library(primshade::geometry ALIAS primshade_geometry)
 set_target_properties(primshade_geometry PROPERTIES EXPORT_NAME geometry OUTPUT_NAME primshade_geometry
