@@ -52,7 +52,7 @@ constexpr std::array kLayerFields{
     GlslField{T::Int, "rampDomain", offsetof(LayerUniforms, rampDomain), "kRampDomain*"},
     GlslField{T::Int, "rampKeyNext", offsetof(LayerUniforms, pad), "GLSL scratch: 0"},
     GlslField{T::Float, "rampKeyWeight", offsetof(LayerUniforms, pad) + 4, "GLSL scratch: 0"},
-    GlslField{T::Int, "pad0", offsetof(LayerUniforms, pad) + 8},
+    GlslField{T::Float, "tint", offsetof(LayerUniforms, tint), "t tint of SPEC §4c, [0, 1] (0: K as it is)"},
 };
 
 constexpr std::array kStopFields{
