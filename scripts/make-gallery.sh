@@ -88,7 +88,8 @@ for n in "${names[@]}"; do
 done
 
 # Foreign assets (SPEC §4c): textures, vertex colours, several materials, each with the
-# default style (its palette alone, as before) and two presets that use the albedo.
+# default style (its palette alone, as before) and the two styles of examples/assets that
+# use the albedo.
 asset_files=("$M/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb" "$M/Collada/duck.dae"
   "$M/OBJ/cube_with_vertexcolors.obj" "$M/OBJ/spider.obj")
 asset_cameras=("30,25,auto" "-40,15,auto" "35,25,auto" "20,30,auto")
@@ -99,7 +100,9 @@ for i in "${!asset_files[@]}"; do
   a=$(basename "$f")
   row=()
   for st in "${asset_styles[@]}"; do
-    "$P" render "$f" -s "builtin:$st" -o "$tmp/asset.$a.$st.png" --size "$tile" --samples 4 \
+    st_file=builtin:$st
+    [[ -f $root/examples/assets/$st.json ]] && st_file=$root/examples/assets/$st.json
+    "$P" render "$f" -s "$st_file" -o "$tmp/asset.$a.$st.png" --size "$tile" --samples 4 \
       --camera "${asset_cameras[$i]}" -q
     row+=(-label "$st" "$tmp/asset.$a.$st.png")
   done
@@ -192,8 +195,9 @@ echo "make-gallery: model pictures"
   echo "Models as they come (SPEC §4c): their materials' base colours and textures, vertex"
   echo "colours and several materials, from Debian's \`assimp-testmodels\`, each with"
   echo "\`builtin:default\` (a style without \`base\`/\`tint\`: its own palette alone, as before)"
-  echo "and two presets that use the albedo, \`albedo-cel\` (\`\"base\": \"material\"\` and"
-  echo "multiplied bands) and \`tinted-shadows\` (layers tinted by the albedo)."
+  echo "and the two styles of \`examples/assets/\` that use the albedo: \`albedo-cel.json\`"
+  echo "(\`\"base\": \"material\"\` and multiplied cel bands) and \`tinted-shadows.json\` (shadows"
+  echo "and a highlight tinted by the albedo, \`\"tint\"\`)."
   echo
   for f in "${asset_files[@]}"; do
     a=$(basename "$f")

@@ -76,6 +76,7 @@ struct Renderer::Impl {
     GLuint position = 0;              // view-space P
     GLuint depth = 0;                 // depth texture (the coverage resolve reads it)
     GLuint albedo = 0;                // albedo rgb, material index (SPEC §4c), on first use
+    GLuint styleTable = 0;            // R32I, material index -> style (renderShading of a FrameSet)
     bool hasAlbedo = false;           // the current G-buffer has albedo (rendered or set)
     // Read-back staging (GL rows), kept between frames so a sequence or the editor's view
     // allocates and clears nothing per read.
@@ -128,6 +129,7 @@ struct Renderer::Impl {
         deleteBuffer(keyBuffer);
         deleteTexture(displayTarget);
         deleteFramebuffer(displayFbo);
+        deleteTexture(styleTable);
     }
 
     void ensureDisplay(int w, int h) {
@@ -370,6 +372,70 @@ struct Renderer::Impl {
         glTextureBarrier();
         glBindTextureUnit(3, 0);
         glBindTextureUnit(4, 0);
+    }
+
+    // One shading pass of `frame` into the shade target (renderShading): every pixel, or
+    // (style >= 0, a FrameSet) the pixels of that style (shade.frag.glsl).
+    void shadingPass(const FrameUniforms& frame, bool smooth, bool screen, int style) {
+        const ShadingProgram kind = detail::usableProgram(programs, shadingProgram, frame);
+        const GLuint program = detail::shadeProgram(programs, kind, frame, smooth, &timings.shadeCompileMs);
+        timings.shadingProgram = kind;
+        glUseProgram(program);
+        if (kind != ShadingProgram::Specialized) {
+            // FrameUniforms::layers and ::stops as they are (std430 bytes; std140 reads them
+            // the same); the uniform blocks are always uploaded whole.
+            const bool storage = kind == ShadingProgram::Storage;
+            const GLenum target = storage ? GL_SHADER_STORAGE_BUFFER : GL_UNIFORM_BUFFER;
+            const std::size_t layerBytes =
+                (storage ? std::max<std::size_t>(frame.layers.size(), 1) : detail::kMaxUniformLayers) *
+                sizeof(LayerUniforms);
+            const std::size_t stopBytes =
+                (storage ? std::max<std::size_t>(frame.stops.size(), 1) : detail::kMaxUniformStops) *
+                sizeof(RampStopUniform);
+            glNamedBufferData(layerBuffer, static_cast<GLsizeiptr>(layerBytes), nullptr, GL_STREAM_DRAW);
+            glNamedBufferSubData(layerBuffer, 0, static_cast<GLsizeiptr>(frame.layers.size() * sizeof(LayerUniforms)),
+                                 frame.layers.data());
+            glNamedBufferData(stopBuffer, static_cast<GLsizeiptr>(stopBytes), nullptr, GL_STREAM_DRAW);
+            glNamedBufferSubData(stopBuffer, 0, static_cast<GLsizeiptr>(frame.stops.size() * sizeof(RampStopUniform)),
+                                 frame.stops.data());
+            // Per-pixel curves and keys (SPEC §6), bound even when empty (the blocks are declared).
+            const std::size_t curveBytes =
+                (storage ? std::max<std::size_t>(frame.curves.size(), 1) : detail::kMaxUniformCurves) *
+                sizeof(CurveUniform);
+            const std::size_t keyBytes =
+                (storage ? std::max<std::size_t>(frame.keys.size(), 1) : detail::kMaxUniformKeys) *
+                sizeof(CurveKeyUniform);
+            glNamedBufferData(curveBuffer, static_cast<GLsizeiptr>(curveBytes), nullptr, GL_STREAM_DRAW);
+            glNamedBufferSubData(curveBuffer, 0, static_cast<GLsizeiptr>(frame.curves.size() * sizeof(CurveUniform)),
+                                 frame.curves.data());
+            glNamedBufferData(keyBuffer, static_cast<GLsizeiptr>(keyBytes), nullptr, GL_STREAM_DRAW);
+            glNamedBufferSubData(keyBuffer, 0, static_cast<GLsizeiptr>(frame.keys.size() * sizeof(CurveKeyUniform)),
+                                 frame.keys.data());
+            glBindBufferBase(target, 0, layerBuffer);
+            glBindBufferBase(target, 1, stopBuffer);
+            glBindBufferBase(target, 2, curveBuffer);
+            glBindBufferBase(target, 3, keyBuffer);
+            glUniform1i(glGetUniformLocation(program, "uLayerCount"), static_cast<GLint>(frame.layers.size()));
+        }
+        glUniform4fv(glGetUniformLocation(program, "uBase"), 1, frame.base);
+        glUniform4fv(glGetUniformLocation(program, "uBackground"), 1, frame.background);
+        glUniform1i(glGetUniformLocation(program, "uTransparent"), frame.transparent != 0 ? 1 : 0);
+        glUniform1f(glGetUniformLocation(program, "uCurvatureScale"), frame.curvatureScale);
+        glUniform1i(glGetUniformLocation(program, "uNeedsDepth"), frame.needsDepth ? 1 : 0);
+        glUniform1f(glGetUniformLocation(program, "uDepthNear"), frame.depthNear);
+        glUniform1f(glGetUniformLocation(program, "uDepthScale"), frame.depthScale);
+        // SPEC §4c: the albedo and material planes, the style's use of them, this pass's style.
+        glUniform1i(glGetUniformLocation(program, "uHasAlbedo"), hasAlbedo ? 1 : 0);
+        glUniform1i(glGetUniformLocation(program, "uBaseFromAlbedo"), frame.baseFromAlbedo != 0 ? 1 : 0);
+        glUniform1i(glGetUniformLocation(program, "uAlbedoSrgb"),
+                    static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb ? 1 : 0);
+        glUniform1i(glGetUniformLocation(program, "uStyle"), style);
+        glBindTextureUnit(3, hasAlbedo ? albedo : 0);
+        glBindTextureUnit(7, style >= 0 ? styleTable : 0);
+        glBindTextureUnit(0, normalView);
+        glBindTextureUnit(1, tangentCover[screen ? 1 : kTexture]);
+        glBindTextureUnit(2, position);
+        drawFullscreen(program, shadeFbo);
     }
 
     void computeScreenCurvature() {
@@ -712,61 +778,62 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
     if (screen && !m.screenReady) {
         m.computeScreenCurvature();
     }
-    const ShadingProgram kind = detail::usableProgram(m.programs, m.shadingProgram, frame);
     m.timings.shadeCompileMs = 0;
-    const GLuint program = detail::shadeProgram(m.programs, kind, frame, smooth, &m.timings.shadeCompileMs);
-    m.timings.shadingProgram = kind;
-    glUseProgram(program);
-    if (kind != ShadingProgram::Specialized) {
-        // FrameUniforms::layers and ::stops as they are (std430 bytes; std140 reads them
-        // the same); the uniform blocks are always uploaded whole.
-        const bool storage = kind == ShadingProgram::Storage;
-        const GLenum target = storage ? GL_SHADER_STORAGE_BUFFER : GL_UNIFORM_BUFFER;
-        const std::size_t layerBytes =
-            (storage ? std::max<std::size_t>(frame.layers.size(), 1) : detail::kMaxUniformLayers) *
-            sizeof(LayerUniforms);
-        const std::size_t stopBytes =
-            (storage ? std::max<std::size_t>(frame.stops.size(), 1) : detail::kMaxUniformStops) *
-            sizeof(RampStopUniform);
-        glNamedBufferData(m.layerBuffer, static_cast<GLsizeiptr>(layerBytes), nullptr, GL_STREAM_DRAW);
-        glNamedBufferSubData(m.layerBuffer, 0, static_cast<GLsizeiptr>(frame.layers.size() * sizeof(LayerUniforms)),
-                             frame.layers.data());
-        glNamedBufferData(m.stopBuffer, static_cast<GLsizeiptr>(stopBytes), nullptr, GL_STREAM_DRAW);
-        glNamedBufferSubData(m.stopBuffer, 0, static_cast<GLsizeiptr>(frame.stops.size() * sizeof(RampStopUniform)),
-                             frame.stops.data());
-        // Per-pixel curves and keys (SPEC §6), bound even when empty (the blocks are declared).
-        const std::size_t curveBytes =
-            (storage ? std::max<std::size_t>(frame.curves.size(), 1) : detail::kMaxUniformCurves) *
-            sizeof(CurveUniform);
-        const std::size_t keyBytes =
-            (storage ? std::max<std::size_t>(frame.keys.size(), 1) : detail::kMaxUniformKeys) * sizeof(CurveKeyUniform);
-        glNamedBufferData(m.curveBuffer, static_cast<GLsizeiptr>(curveBytes), nullptr, GL_STREAM_DRAW);
-        glNamedBufferSubData(m.curveBuffer, 0, static_cast<GLsizeiptr>(frame.curves.size() * sizeof(CurveUniform)),
-                             frame.curves.data());
-        glNamedBufferData(m.keyBuffer, static_cast<GLsizeiptr>(keyBytes), nullptr, GL_STREAM_DRAW);
-        glNamedBufferSubData(m.keyBuffer, 0, static_cast<GLsizeiptr>(frame.keys.size() * sizeof(CurveKeyUniform)),
-                             frame.keys.data());
-        glBindBufferBase(target, 0, m.layerBuffer);
-        glBindBufferBase(target, 1, m.stopBuffer);
-        glBindBufferBase(target, 2, m.curveBuffer);
-        glBindBufferBase(target, 3, m.keyBuffer);
-        glUniform1i(glGetUniformLocation(program, "uLayerCount"), static_cast<GLint>(frame.layers.size()));
-    }
-    glUniform4fv(glGetUniformLocation(program, "uBase"), 1, frame.base);
-    glUniform4fv(glGetUniformLocation(program, "uBackground"), 1, frame.background);
-    glUniform1i(glGetUniformLocation(program, "uTransparent"), frame.transparent != 0 ? 1 : 0);
-    glUniform1f(glGetUniformLocation(program, "uCurvatureScale"), frame.curvatureScale);
-    glUniform1i(glGetUniformLocation(program, "uNeedsDepth"), frame.needsDepth ? 1 : 0);
-    glUniform1f(glGetUniformLocation(program, "uDepthNear"), frame.depthNear);
-    glUniform1f(glGetUniformLocation(program, "uDepthScale"), frame.depthScale);
-    glBindTextureUnit(0, m.normalView);
-    glBindTextureUnit(1, m.tangentCover[screen ? 1 : m.kTexture]);
-    glBindTextureUnit(2, m.position);
-    m.drawFullscreen(program, m.shadeFbo);
+    m.shadingPass(frame, smooth, screen, -1);
     if (finish) {
         glFinish();
     }
     m.timings.shadeMs = msSince(start);
+}
+
+void Renderer::renderShading(const FrameSet& frames, bool smooth, bool finish) {
+    Impl& m = *impl_;
+    if (frames.styles.empty()) {
+        throw Error("shade: a frame set without styles");
+    }
+    if (frames.single() || !m.hasAlbedo) {
+        // One style, or no material plane: every pixel is material 0 (SPEC §4c).
+        renderShading(frames.styles[frames.single() ? 0 : frames.styleFor(0)], smooth, finish);
+        return;
+    }
+    if (!m.hasGBuffer) {
+        throw Error("shade: no G-buffer was rendered or set");
+    }
+    m.context.makeCurrent();
+    const auto start = Clock::now();
+    const FrameUniforms& top = frames.styles[0];
+    const bool screen = static_cast<CurvatureSource>(top.curvatureSource) == CurvatureSource::Screen;
+    if (screen && !m.screenReady) {
+        m.computeScreenCurvature();
+    }
+    // The material -> style table, one texel a material.
+    std::vector<std::int32_t> table(frames.styleOfMaterial.begin(), frames.styleOfMaterial.end());
+    if (table.empty()) {
+        table.push_back(0);
+    }
+    if (m.styleTable != 0) {
+        glDeleteTextures(1, &m.styleTable);
+    }
+    glCreateTextures(GL_TEXTURE_2D, 1, &m.styleTable);
+    glTextureStorage2D(m.styleTable, 1, GL_R32I, static_cast<GLsizei>(table.size()), 1);
+    glTextureParameteri(m.styleTable, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // integer: complete without mipmaps
+    glTextureParameteri(m.styleTable, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage2D(m.styleTable, 0, 0, 0, static_cast<GLsizei>(table.size()), 1, GL_RED_INTEGER, GL_INT,
+                        table.data());
+    m.timings.shadeCompileMs = 0;
+    for (std::size_t k = 0; k < frames.styles.size(); ++k) {
+        m.shadingPass(frames.styles[k], smooth, screen, static_cast<int>(k));
+    }
+    if (finish) {
+        glFinish();
+    }
+    m.timings.shadeMs = msSince(start);
+}
+
+ImageF Renderer::shade(const FrameSet& frames, bool smooth) {
+    renderShading(frames, smooth, true);
+    return readShading();
 }
 
 ImageF Renderer::readShading() {

@@ -102,6 +102,10 @@ void SceneRenderer::keepSurface(const Mesh& mesh) {
     mesh_.normals = mesh.normals;
     mesh_.tangents = mesh.tangents;
     mesh_.indices = mesh.indices;
+    materialNames_.clear();  // SPEC §4c: the G-buffer's names, for the style's "materials"
+    for (const auto& m : mesh.materials) {
+        materialNames_.push_back(m.name);
+    }
 }
 
 void SceneRenderer::updateMesh(const Mesh& mesh) {
@@ -271,11 +275,16 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
         }
         return sample;
     };
-    result.frame = resolveFrame(style, context);
+    // SPEC §4c: each material's style, matched against the mesh's material names (the
+    // names the G-buffer's read-back carries, so its material indices are these).
+    FrameSet frames = resolveFrames(style, materialNames_, context);
+    result.frame = frames.styles[0];
     // The screen-curvature pass stores κ_s in the G-buffer's K: every consumer reads K.
     const auto curvatureSource = static_cast<CurvatureSource>(result.frame.curvatureSource);
-    FrameUniforms frame = result.frame;
-    frame.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);
+    for (FrameUniforms& f : frames.styles) {
+        f.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);
+    }
+    const FrameUniforms& frame = frames.styles[0];
 
     const bool useGl = settings.shading == ShadingBackend::Gl ||
                        (settings.shading == ShadingBackend::Auto && !context_->info().software);
@@ -345,7 +354,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
         ImageF& color = k == 1 ? buf.out.color : buf.shaded.color;
         if (useGl) {
             t = std::chrono::steady_clock::now();
-            renderer_->renderShading(frame, settings.smooth, true);
+            renderer_->renderShading(frames, settings.smooth, true);
             renderer_->readShading(color);
             result.timings.shadeMs += msSince(t);
             result.timings.shadeCompileMs += renderer_->lastTimings().shadeCompileMs;
@@ -363,7 +372,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
             result.timings.readbackMs += msSince(t);
             t = std::chrono::steady_clock::now();
             options.aovs = settings.aovs && k == 1;
-            cpu::shade(buf.gbuffer, frame, options, k == 1 ? buf.out : buf.shaded);
+            cpu::shade(buf.gbuffer, frames, options, k == 1 ? buf.out : buf.shaded);
             result.timings.shadeMs += msSince(t);
         }
         if (k > 1) {

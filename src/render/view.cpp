@@ -125,6 +125,10 @@ void ViewRenderer::setMesh(const Mesh& mesh) { setMesh(mesh, boundingSphere(mesh
 void ViewRenderer::setMesh(const Mesh& mesh, const BoundingSphere& framing) {
     renderer_->setMesh(mesh);
     objectSphere_ = framing;
+    materialNames_.clear();
+    for (const auto& m : mesh.materials) {
+        materialNames_.push_back(m.name);
+    }
     hasMesh_ = true;
     ++meshGeneration_;
     key_.reset();
@@ -145,11 +149,14 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     const int k = supersamplingGrid(settings.samples);
     const Camera camera = sceneCamera(objectSphere_, settings);
     const Mat4d objectToWorld = upAxisTransform(settings.up);
-    FrameUniforms resolved = resolveFrame(style, sceneFrameContext(camera, settings, objectSphere_));
+    FrameSet frames = resolveFrames(style, materialNames_, sceneFrameContext(camera, settings, objectSphere_));
+    const FrameUniforms resolved = frames.styles[0];
     const auto curvatureSource = static_cast<CurvatureSource>(resolved.curvatureSource);
     // The screen-curvature pass stores κ_s in the G-buffer's K (as SceneRenderer::render).
-    FrameUniforms frame = resolved;
-    frame.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);
+    for (FrameUniforms& f : frames.styles) {
+        f.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);
+    }
+    const FrameUniforms& frame = frames.styles[0];
 
     ViewFrameInfo info;
     GeometryKey key;
@@ -184,14 +191,14 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     // in (lights included): a new G-buffer whose frame is also new (a world light seen from
     // a turning camera, an edit) goes through the C++ engine instead, so no program is
     // compiled while the camera or a slider moves.
-    const bool sameFrame = lastGlFrame_ && *lastGlFrame_ == frame;
+    const bool sameFrame = lastGlFrame_ && *lastGlFrame_ == frame && frames.single();
     const bool cpuPath =
         options.forceCpu || k > 1 || options.aovs || (software && (!info.gbufferRendered || !sameFrame));
     if (!cpuPath) {
         shaded_ = {};
         renderer_->setShadingProgram(software ? gl::ShadingProgram::Specialized : gl::ShadingProgram::Uniform);
         auto t = std::chrono::steady_clock::now();
-        renderer_->renderShading(frame, settings.smooth, false);
+        renderer_->renderShading(frames, settings.smooth, false);
         renderer_->displayShading(static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear,
                                   options.checkerboard);
         info.shadeMs = msSince(t);
@@ -211,10 +218,10 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     shadeOptions.smooth = settings.smooth;
     shadeOptions.aovs = options.aovs && k == 1;
     if (k > 1) {
-        shaded_ = cpu::shade(*cpuGBuffer_, frame, shadeOptions);
+        shaded_ = cpu::shade(*cpuGBuffer_, frames, shadeOptions);
         shaded_.color = resolveSupersampled(shaded_.color, k, frame);
     } else {
-        cpu::shade(*cpuGBuffer_, frame, shadeOptions, shaded_);  // into last frame's buffers
+        cpu::shade(*cpuGBuffer_, frames, shadeOptions, shaded_);  // into last frame's buffers
     }
     info.shadeMs = msSince(t);
     t = std::chrono::steady_clock::now();

@@ -12,6 +12,20 @@ uniform int uNeedsDepth;   // FrameUniforms::needsDepth
 uniform float uDepthNear;  // FrameUniforms::depthNear
 uniform float uDepthScale; // FrameUniforms::depthScale
 
+// SPEC §4c: albedo (linear rgb) and material index of the G-buffer, the style's use of it,
+// and the per-material passes (renderer.cpp, Renderer::renderShading of a FrameSet): the
+// pass of style uStyle writes the pixels whose material's style is uStyle (uncovered ones
+// and materials beyond the table: style 0); uStyle < 0, one style: every pixel.
+layout(binding = 3) uniform sampler2D uAlbedo;   // rgb albedo, w material index
+layout(binding = 7) uniform isampler2D uStyleOf;  // row 0: material index -> style
+uniform int uHasAlbedo;       // 1: the G-buffer has albedo and material planes
+uniform int uBaseFromAlbedo;  // FrameUniforms::baseFromAlbedo
+uniform int uAlbedoSrgb;      // 1: the blend space is sRGB (a is encoded before use)
+uniform int uStyle;           // this pass's style, or -1
+
+// linearToSrgb of core/color.hpp.
+float albedoToSrgb(float x) { return x <= 0.0031308 ? x * 12.92 : 1.055 * pow(x, 1.0 / 2.4) - 0.055; }
+
 uniform vec4 uBase;        // rgb in blend space
 uniform vec4 uBackground;  // rgba in blend space
 uniform int uTransparent;  // 1: transparent background
@@ -32,10 +46,42 @@ void main() {
     if (uNeedsDepth != 0) {
         s.depth = clamp((-texelFetch(uPosition, q, 0).z - uDepthNear) * uDepthScale, 0.0, 1.0);
     }
+    vec4 albedo = uHasAlbedo != 0 ? texelFetch(uAlbedo, q, 0) : vec4(1.0, 1.0, 1.0, 0.0);
+    if (uAlbedoSrgb != 0) {
+        s.albedo = vec3(albedoToSrgb(albedo.r), albedoToSrgb(albedo.g), albedoToSrgb(albedo.b));
+    } else {
+        s.albedo = albedo.rgb;
+    }
+    bool mine = true;
+    if (uStyle >= 0) {
+        int m = int(albedo.w);
+        int style = 0;
+        if (shaded && m >= 0 && m < textureSize(uStyleOf, 0).x) {
+            style = texelFetch(uStyleOf, ivec2(m, 0), 0).r;
+        }
+        mine = style == uStyle;
 #ifdef PRIMSHADE_SMOOTH
-    vec3 C = compositeLayers(uBase.rgb, s, shaded, true, inImage);
+        // A quad with none of this style's pixels leaves as a whole (its derivatives are
+        // its own); the others shade every pixel and keep this style's.
+        float c = mine ? 1.0 : 0.0;
+        float cx = dFdxFine(c);
+        if (c + abs(cx) + abs(dFdyFine(c)) + abs(dFdyFine(cx)) == 0.0) {
+            discard;
+        }
 #else
-    vec3 C = compositeLayers(uBase.rgb, s, shaded, false, inImage);
+        if (!mine) {
+            discard;
+        }
+#endif
+    }
+    vec3 base = uBaseFromAlbedo != 0 ? s.albedo : uBase.rgb;
+#ifdef PRIMSHADE_SMOOTH
+    vec3 C = compositeLayers(base, s, shaded, true, inImage);
+    if (!mine) {
+        discard;
+    }
+#else
+    vec3 C = compositeLayers(base, s, shaded, false, inImage);
 #endif
     outColor = shaded ? overBackground(uBackground, uTransparent != 0, C, A)
                       : overBackground(uBackground, uTransparent != 0, vec3(0.0), 0.0);

@@ -66,6 +66,7 @@ struct Surface {
     float depth;     // SPEC §6 depth driver value
     float time;      // seconds; drives kDriverTime curves (exported code only, gl/export.hpp)
     float distance;  // camera to scene centre; drives kDriverDistance curves (exported code only)
+    vec3 albedo;     // SPEC §4c: a in the blend space (1 without albedo; shade.frag sets it)
 };
 
 Surface makeSurface(vec3 n, vec3 v, vec3 t, float kappa) {
@@ -78,6 +79,7 @@ Surface makeSurface(vec3 n, vec3 v, vec3 t, float kappa) {
     s.depth = 0.0;
     s.time = 0.0;
     s.distance = 0.0;
+    s.albedo = vec3(1.0);
     return s;
 }
 
@@ -310,6 +312,8 @@ LayerUniforms layerAtPixel(LayerUniforms L, Surface s) {
             L.transition = y;
         } else if (c.target == kTargetOpacity) {
             L.opacity = y;
+        } else if (c.target == kTargetTint) {
+            L.tint = y;
         }
     }
     if (profile) {
@@ -422,12 +426,23 @@ LayerSample shadeLayerSmoothed(LayerUniforms L, Surface s, bool shaded, Quad q) 
 
 // One layer of SPEC §4's loop: its sample blended over C (the loop body of shading.hpp's
 // compositeLayers, a function here so that the specialized program can unroll the loop).
+// SPEC §4c tint: K(u) (x the light colour) times (1 - t) + t a, a the pixel's albedo in the
+// blend space; t = 0 leaves K as it is (the specialized program folds the test away).
 vec3 compositeLayer(vec3 C, LayerUniforms L, Surface s, bool shaded, bool smoothed, Quad q) {
     if (L.curveCount > 0) {
         L = layerAtPixel(L, s);
     }
-    LayerSample ls = smoothed ? shadeLayerSmoothed(L, s, shaded, q) : shadeLayer(L, s);
-    return blendChannel(L.blend, C, ls.color.rgb, ls.color.a);
+    LayerSample ls;
+    if (smoothed) {
+        ls = shadeLayerSmoothed(L, s, shaded, q);
+    } else {
+        ls = shadeLayer(L, s);
+    }
+    vec3 K = ls.color.rgb;
+    if (L.tint != 0.0) {
+        K *= (1.0 - L.tint) + L.tint * s.albedo;
+    }
+    return blendChannel(L.blend, C, K, ls.color.a);
 }
 
 // The composite C of SPEC §4 in the blend space.

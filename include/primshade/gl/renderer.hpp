@@ -95,9 +95,9 @@ public:
 
     // The current G-buffer as SPEC §7 planes, row 0 at the top; every plane present, the
     // albedo and material planes where the mesh has an appearance (or the G-buffer set
-    // has them; else they are empty), and the mesh's material names. Uncovered pixels hold N = P = T = 0, K = 0, A = 0, C = M = 0. After renderGBuffer the
-    // header has worldToCamera, objectToWorld, projection and depthRange (the covered pixels' view depths; absent when
-    // none is covered).
+    // has them; else they are empty), and the mesh's material names. Uncovered pixels hold N = P = T = 0, K = 0, A = 0,
+    // C = M = 0. After renderGBuffer the header has worldToCamera, objectToWorld, projection and depthRange (the
+    // covered pixels' view depths; absent when none is covered).
     GBuffer readBackGBuffer();
     // The same into `into`, reusing its planes' memory (a band loop allocates nothing).
     void readBackGBuffer(GBuffer& into);
@@ -113,6 +113,13 @@ public:
     // screen-curvature pass on its normals. smooth: SPEC §4b edge smoothing.
     // Precondition: a G-buffer was rendered or set.
     ImageF shade(const FrameUniforms& frame, bool smooth);
+
+    // SPEC §4c per-material styles: each pixel shaded with frames.styleFor(its material)
+    // (uncovered pixels and a G-buffer without materials: styles[0]), each style's pass
+    // evaluated as if the whole image had that style (§4b footprints included), as
+    // cpu::shade of a FrameSet. One pass per style.
+    ImageF shade(const FrameSet& frames, bool smooth);
+    void renderShading(const FrameSet& frames, bool smooth, bool finish = true);
 
     // shade() split in two: the pass alone (result kept on the GPU; waits for the GPU
     // when `finish`), and the read-back of its last result.

@@ -155,6 +155,7 @@ private:
     BoundingSphere objectSphere_;
     void keepSurface(const Mesh& mesh);
     Mesh mesh_;  // positions, normals, tangents and indices: the surface of anchored lights
+    std::vector<std::string> materialNames_;  // the mesh's materials (SPEC §4c "materials")
     bool hasMesh_ = false;
     struct BandBuffers;
     std::unique_ptr<BandBuffers> bands_;  // memory of the last band, reused

@@ -92,6 +92,7 @@ private:
     gl::Context* context_ = nullptr;
     std::unique_ptr<gl::Renderer> renderer_;
     BoundingSphere objectSphere_;
+    std::vector<std::string> materialNames_;  // the mesh's (SPEC §4c "materials")
     bool hasMesh_ = false;
     std::uint64_t meshGeneration_ = 0;
     std::optional<GeometryKey> key_;

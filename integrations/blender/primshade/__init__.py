@@ -25,9 +25,9 @@ from bpy.props import BoolProperty, EnumProperty, PointerProperty, StringPropert
 from . import pipeline
 
 _FALLBACK_PRESETS = (
-    "albedo-cel", "brushed-metal", "cel", "chalk", "comic", "default", "facing-rim",
+    "brushed-metal", "cel", "chalk", "comic", "default", "facing-rim",
     "hair-sheen", "light-sweep", "plastic", "scientific", "sculpture", "sunset",
-    "tinted-shadows", "two-tone", "wrapped", "xtoon-depth",
+    "two-tone", "wrapped", "xtoon-depth",
 )
 _preset_items = []
 
