@@ -14,6 +14,7 @@ demo=(
   build-essential cmake ninja-build pkg-config
   nlohmann-json3-dev libcli11-dev libopenexr-dev libimath-dev libstb-dev libpng-dev
   libtbb-dev libhwy-dev
+  libeigen3-dev  # primshade::fit (the MatCap fit's least squares and Levenberg–Marquardt)
   libegl-dev libgl-dev libepoxy-dev libegl-mesa0 libgl1-mesa-dri
   libassimp-dev
   libglfw3-dev libimgui-dev
@@ -22,6 +23,7 @@ demo=(
 # module and its tests, lint, sanitizers and fuzzers, the GUI, Blender and Slurm tests.
 tests=(
   git python3 glslang-tools assimp-testmodels
+  libgles2  # the GLSL ES 3.00 export on an OpenGL ES context (tests/gl/export_harness_test.cpp)
   ffmpeg  # render --frames to .mp4/.gif (Cli.FramesToVideos)
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
@@ -30,7 +32,13 @@ tests=(
   imagemagick  # scripts/make-gallery.sh (montage), tests/gui (compare, import)
   blender  # tests/blender: Blender renders the passes headless (docs/blender.md)
   slurm-wlm munge  # tests/farm: a one-node Slurm cluster for `primshade submit slurm` (docs/farm.md)
+  chromium  # tests/web: the web viewer in headless Chromium (software WebGL2; docs/web.md)
 )
+# The web viewer (integrations/web) is bundled with Node.js and npm (`npm ci` from its
+# package-lock.json): Debian's unless a node and npm are already on the PATH.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  demo+=(nodejs npm)
+fi
 
 case ${1:-} in
   --demo) packages=("${demo[@]}") ;;

@@ -150,6 +150,23 @@ struct PlotArgs {
     bool quiet = false;
 };
 
+struct FitArgs {
+    std::string matcap;   // .png or .exr lit sphere
+    std::string output;   // style .json
+    std::string preview;  // --preview out.png (empty: none)
+    int layers = 6;       // --layers N: at most N
+    int size = 256;       // --size S: the working resolution
+    bool quiet = false;
+};
+
+struct BakeMatcapArgs {
+    std::string style;
+    std::string output;  // .png or .exr
+    int size = 256;
+    double time = 0;
+    bool quiet = false;
+};
+
 // `export glsl STYLE -o look.glsl [--es] [--uniforms] [--json PATH] [--no-smooth]`.
 struct ExportGlslArgs {
     std::string style;
@@ -158,6 +175,16 @@ struct ExportGlslArgs {
     bool es = false;        // GLSL ES 3.00
     bool uniforms = false;  // the generic program and its JSON
     bool noSmooth = false;
+    bool quiet = false;
+};
+
+// `bake xtoon STYLE -o lut.png --axis depth|facing [--size WxH] [--time T]`.
+struct BakeXtoonArgs {
+    std::string style;
+    std::string output;  // .png (display values) or .exr (linear)
+    std::string axis;    // "depth" or "facing" (CLI11 checked)
+    ImageSize size{256, 128};
+    double time = 0;
     bool quiet = false;
 };
 

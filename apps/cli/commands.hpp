@@ -16,7 +16,10 @@ int runSubmitSlurm(const SubmitSlurmArgs& args);
 int runValidate(const ValidateArgs& args);
 int runPresets(const PresetsArgs& args);
 int runPlot(const PlotArgs& args);
+int runFit(const FitArgs& args);                // fit_cmd.cpp
+int runBakeMatcap(const BakeMatcapArgs& args);  // bake_cmd.cpp
 int runExportGlsl(const ExportGlslArgs& args);  // export_cmd.cpp
 int runExportGltf(const ExportGltfArgs& args);
+int runBakeXtoon(const BakeXtoonArgs& args);  // bake_xtoon_cmd.cpp
 
 }  // namespace primshade::cli

@@ -432,6 +432,7 @@ vec3 compositeLayer(vec3 C, LayerUniforms L, Surface s, bool shaded, bool smooth
     if (L.curveCount > 0) {
         L = layerAtPixel(L, s);
     }
+    // if/else, not ?: (WebGL's GLSL ES rejects the conditional operator on structs).
     LayerSample ls;
     if (smoothed) {
         ls = shadeLayerSmoothed(L, s, shaded, q);
