@@ -215,7 +215,8 @@ std::string specializedDefines(const FrameUniforms& frame, bool smooth) {
 }
 
 GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniforms& frame, bool smooth,
-                    double* compileMs) {
+                    double* compileMs, bool materialStyles) {
+    const std::string styles = materialStyles ? "#define PRIMSHADE_MATERIAL_STYLES 1\n" : "";
     const auto start = std::chrono::steady_clock::now();
     const auto addTime = [&] {
         if (compileMs) {
@@ -224,16 +225,17 @@ GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniform
     };
     if (kind != ShadingProgram::Specialized) {
         const int storage = kind == ShadingProgram::Storage ? 1 : 0;
-        GLuint& program = cache.shade[storage][smooth ? 1 : 0];
+        GLuint& program = cache.shade[storage][smooth ? 1 : 0][materialStyles ? 1 : 0];
         if (program == 0) {
             std::string defines = storage != 0 ? "#define PRIMSHADE_STORAGE_BUFFERS 1\n" : "";
             defines += smooth ? "#define PRIMSHADE_SMOOTH 1\n" : "";
+            defines += styles;
             program = linkProgram("fullscreen.vert.glsl", "shade.frag.glsl", defines);
             addTime();
         }
         return program;
     }
-    std::string defines = specializedDefines(frame, smooth);
+    std::string defines = specializedDefines(frame, smooth) + styles;
     ++cache.useClock;
     for (ProgramCache::Specialized& s : cache.specialized) {
         if (s.defines == defines) {

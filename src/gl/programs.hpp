@@ -23,7 +23,7 @@ struct ProgramCache {
     // fullscreen.vert + shade.frag for any frame, compiled on first use: [storage][smooth],
     // storage = PRIMSHADE_STORAGE_BUFFERS (layers and stops in shader storage buffers;
     // else uniform blocks), smooth = PRIMSHADE_SMOOTH (SPEC §4b).
-    GLuint shade[2][2] = {{0, 0}, {0, 0}};
+    GLuint shade[2][2][2] = {};  // [storage][smooth][PRIMSHADE_MATERIAL_STYLES: a pass of a FrameSet]
     // Specialized programs (one frame's layers and stops compiled in), by their defines;
     // the least recently used one is deleted beyond kMaxSpecializedPrograms.
     struct Specialized {
@@ -67,8 +67,10 @@ void ensurePrograms(ProgramCache& cache);
 
 // The shading program of `kind` for `frame`, compiled on first use (the wall time of any
 // compilation is added to *compileMs). `kind` must be usableProgram's for the frame.
+// materialStyles: the variant for one style's pass of a FrameSet (PRIMSHADE_MATERIAL_STYLES:
+// the material-to-style test and its discards, which cost llvmpipe 2x even when unused).
 GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniforms& frame, bool smooth,
-                    double* compileMs);
+                    double* compileMs, bool materialStyles = false);
 
 // The display program (fullscreen.vert + display.frag), compiled on first use.
 GLuint displayProgram(ProgramCache& cache);

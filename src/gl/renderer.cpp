@@ -378,7 +378,7 @@ struct Renderer::Impl {
     // (style >= 0, a FrameSet) the pixels of that style (shade.frag.glsl).
     void shadingPass(const FrameUniforms& frame, bool smooth, bool screen, int style) {
         const ShadingProgram kind = detail::usableProgram(programs, shadingProgram, frame);
-        const GLuint program = detail::shadeProgram(programs, kind, frame, smooth, &timings.shadeCompileMs);
+        const GLuint program = detail::shadeProgram(programs, kind, frame, smooth, &timings.shadeCompileMs, style >= 0);
         timings.shadingProgram = kind;
         glUseProgram(program);
         if (kind != ShadingProgram::Specialized) {
@@ -427,6 +427,7 @@ struct Renderer::Impl {
         // SPEC §4c: the albedo and material planes, the style's use of them, this pass's style.
         glUniform1i(glGetUniformLocation(program, "uHasAlbedo"), hasAlbedo ? 1 : 0);
         glUniform1i(glGetUniformLocation(program, "uBaseFromAlbedo"), frame.baseFromAlbedo != 0 ? 1 : 0);
+        glUniform1i(glGetUniformLocation(program, "uNeedsAlbedo"), frame.needsAlbedo ? 1 : 0);
         glUniform1i(glGetUniformLocation(program, "uAlbedoSrgb"),
                     static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb ? 1 : 0);
         glUniform1i(glGetUniformLocation(program, "uStyle"), style);

@@ -15,12 +15,13 @@ uniform float uDepthScale; // FrameUniforms::depthScale
 // SPEC §4c: albedo (linear rgb) and material index of the G-buffer, the style's use of it,
 // and the per-material passes (renderer.cpp, Renderer::renderShading of a FrameSet): the
 // pass of style uStyle writes the pixels whose material's style is uStyle (uncovered ones
-// and materials beyond the table: style 0); uStyle < 0, one style: every pixel.
+// and materials beyond the table: style 0), in the PRIMSHADE_MATERIAL_STYLES variant only.
 layout(binding = 3) uniform sampler2D uAlbedo;   // rgb albedo, w material index
 layout(binding = 7) uniform isampler2D uStyleOf;  // row 0: material index -> style
 uniform int uHasAlbedo;       // 1: the G-buffer has albedo and material planes
 uniform int uBaseFromAlbedo;  // FrameUniforms::baseFromAlbedo
 uniform int uAlbedoSrgb;      // 1: the blend space is sRGB (a is encoded before use)
+uniform int uNeedsAlbedo;     // FrameUniforms::needsAlbedo (base = material, or a layer's tint)
 uniform int uStyle;           // this pass's style, or -1
 
 // linearToSrgb of core/color.hpp.
@@ -46,13 +47,19 @@ void main() {
     if (uNeedsDepth != 0) {
         s.depth = clamp((-texelFetch(uPosition, q, 0).z - uDepthNear) * uDepthScale, 0.0, 1.0);
     }
-    vec4 albedo = uHasAlbedo != 0 ? texelFetch(uAlbedo, q, 0) : vec4(1.0, 1.0, 1.0, 0.0);
-    if (uAlbedoSrgb != 0) {
-        s.albedo = vec3(albedoToSrgb(albedo.r), albedoToSrgb(albedo.g), albedoToSrgb(albedo.b));
-    } else {
-        s.albedo = albedo.rgb;
+    // A style without base = material or tint reads nothing (s.albedo stays 1, unused) and
+    // costs what it did before SPEC §4c; the material index is read for per-material passes.
+    vec4 albedo = uHasAlbedo != 0 && (uNeedsAlbedo != 0 || uStyle >= 0) ? texelFetch(uAlbedo, q, 0)
+                                                                         : vec4(1.0, 1.0, 1.0, 0.0);
+    if (uNeedsAlbedo != 0) {
+        if (uAlbedoSrgb != 0) {
+            s.albedo = vec3(albedoToSrgb(albedo.r), albedoToSrgb(albedo.g), albedoToSrgb(albedo.b));
+        } else {
+            s.albedo = albedo.rgb;
+        }
     }
     bool mine = true;
+#ifdef PRIMSHADE_MATERIAL_STYLES
     if (uStyle >= 0) {
         int m = int(albedo.w);
         int style = 0;
@@ -74,12 +81,15 @@ void main() {
         }
 #endif
     }
+#endif
     vec3 base = uBaseFromAlbedo != 0 ? s.albedo : uBase.rgb;
 #ifdef PRIMSHADE_SMOOTH
     vec3 C = compositeLayers(base, s, shaded, true, inImage);
+#ifdef PRIMSHADE_MATERIAL_STYLES
     if (!mine) {
         discard;
     }
+#endif
 #else
     vec3 C = compositeLayers(base, s, shaded, false, inImage);
 #endif
