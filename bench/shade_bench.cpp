@@ -20,7 +20,7 @@ using namespace primshade;
 void run(benchmark::State& state, int threads, bool reference, bool smooth = false) {
     const int layers = static_cast<int>(state.range(0));
     const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(layers)), FrameContext{});
-    const GBuffer& g = bench::fullHdGBuffer();
+    const image::GBuffer& g = bench::fullHdGBuffer();
     cpu::ShadeOptions options;
     options.threads = threads;
     options.smooth = smooth;
@@ -46,7 +46,7 @@ void runDriven(benchmark::State& state, int threads, bool smooth = false) {
         L.opacity = Param(Curve{Driver::Depth, {{0, o}, {1, 0.3 * o}}, Interpolation::Smooth});
     }
     const FrameUniforms frame = resolveFrame(style, FrameContext{});
-    const GBuffer& g = bench::fullHdGBuffer();
+    const image::GBuffer& g = bench::fullHdGBuffer();
     cpu::ShadeOptions options;
     options.threads = threads;
     options.smooth = smooth;
@@ -70,7 +70,7 @@ void runAlbedo(benchmark::State& state, int threads, bool smooth, bool materials
     for (Layer& L : style.layers) {
         L.tint = 0.5;
     }
-    GBuffer g = bench::fullHdGBuffer();
+    image::GBuffer g = bench::fullHdGBuffer();
     const std::size_t n = g.pixelCount();
     g.cr.resize(n), g.cg.resize(n), g.cb.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -107,7 +107,9 @@ void runAlbedo(benchmark::State& state, int threads, bool smooth, bool materials
 void BM_ShadeSimd(benchmark::State& state) { run(state, 0, false); }
 void BM_ShadeSimdAlbedo(benchmark::State& state) { runAlbedo(state, 0, false, false); }
 void BM_ShadeSimdAlbedoSmoothOneThread(benchmark::State& state) { runAlbedo(state, 1, true, false); }
+void BM_ShadeSimdAlbedoOneThread(benchmark::State& state) { runAlbedo(state, 1, false, false); }
 void BM_ShadeSimdTwoMaterials(benchmark::State& state) { runAlbedo(state, 0, false, true); }
+void BM_ShadeSimdTwoMaterialsOneThread(benchmark::State& state) { runAlbedo(state, 1, false, true); }
 void BM_ShadeSimdDriven(benchmark::State& state) { runDriven(state, 0); }
 void BM_ShadeSimdDrivenOneThread(benchmark::State& state) { runDriven(state, 1); }
 void BM_ShadeSimdOneThread(benchmark::State& state) { run(state, 1, false); }
@@ -119,7 +121,9 @@ void BM_ShadeSimdDrivenSmoothOneThread(benchmark::State& state) { runDriven(stat
 BENCHMARK(BM_ShadeSimd)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdAlbedo)->Arg(1)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdAlbedoSmoothOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeSimdAlbedoOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdTwoMaterials)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeSimdTwoMaterialsOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdOneThread)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdDriven)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdDrivenOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -11,7 +11,7 @@ int runShade(const ShadeArgs& args);
 int runRender(const RenderArgs& args);
 // The settings of a render command line with every check of its options done (UsageError
 // for misuse): what runRender starts from and what `submit slurm` checks before submitting.
-RenderSettings checkedRenderSettings(const RenderArgs& args);
+render::RenderSettings checkedRenderSettings(const RenderArgs& args);
 int runSubmitSlurm(const SubmitSlurmArgs& args);
 int runValidate(const ValidateArgs& args);
 int runPresets(const PresetsArgs& args);

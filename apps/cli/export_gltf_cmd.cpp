@@ -24,21 +24,21 @@ int runExportGltf(const ExportGltfArgs& args) {
         throw UsageError("-o " + args.output + ": export gltf writes binary glTF: give a .glb name");
     }
     checkTime(args.time);
-    ImportOptions importOptions;
+    geometry::ImportOptions importOptions;
     if (args.flat) {
         importOptions.creaseAngleDeg = 0.0;
     } else if (args.creaseAngle) {
         importOptions.creaseAngleDeg = *args.creaseAngle;
     }
-    const SceneSource input(args.meshes, importOptions, args.up,
-                            [](const std::string& w) { std::cerr << "primshade: warning: " << w << "\n"; });
-    const Mesh scene = input.meshAt(args.time);
-    GltfSceneInfo info;
+    const render::SceneSource input(args.meshes, importOptions, args.up,
+                                    [](const std::string& w) { std::cerr << "primshade: warning: " << w << "\n"; });
+    const geometry::Mesh scene = input.meshAt(args.time);
+    geometry::GltfSceneInfo info;
     info.framing = input.framing();
-    info.objectToWorld = upAxisTransform(input.up());
-    info.zUp = input.up() == UpAxis::Z;
+    info.objectToWorld = render::upAxisTransform(input.up());
+    info.zUp = input.up() == render::UpAxis::Z;
     info.generator = "primshade " PRIMSHADE_VERSION;
-    const std::string bytes = encodeGlb(scene, info);
+    const std::string bytes = geometry::encodeGlb(scene, info);
     OutputSet outputs;
     outputs.write(output, [&](const fs::path& temporary) { writeFileAtomic(temporary, bytes); });
     outputs.commit();

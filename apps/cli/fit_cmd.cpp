@@ -3,6 +3,7 @@
 // SIGTERM stop the fit and nothing is written.
 #include <unistd.h>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -59,11 +60,15 @@ private:
 class ProgressBar {
 public:
     explicit ProgressBar(bool enabled) : enabled_(enabled), tty_(::isatty(2) != 0) {}
+    ProgressBar(const ProgressBar&) = delete;
+    ProgressBar& operator=(const ProgressBar&) = delete;
+    ProgressBar(ProgressBar&&) = delete;
+    ProgressBar& operator=(ProgressBar&&) = delete;
     void update(double f, const std::string& stage) {
         if (!enabled_) {
             return;
         }
-        const int percent = static_cast<int>(f * 100 + 0.5);
+        const int percent = static_cast<int>(std::lround(f * 100));
         if (!tty_) {
             if (percent / 10 != last_ / 10 || percent == 100) {
                 std::fprintf(stderr, "fit: %3d%% %s\n", percent, stage.c_str());
@@ -72,7 +77,7 @@ public:
             return;
         }
         constexpr int kWidth = 30;
-        const int filled = static_cast<int>(f * kWidth + 0.5);
+        const int filled = static_cast<int>(std::lround(f * kWidth));
         std::string bar(static_cast<std::size_t>(filled), '#');
         bar.resize(kWidth, '.');
         std::fprintf(stderr, "\rfit [%s] %3d%% %-36s", bar.c_str(), percent, stage.c_str());
@@ -101,7 +106,7 @@ int runFit(const FitArgs& args) {
     if (toLower(output.extension().string()) != ".json") {
         throw UsageError(output.string() + ": fit writes a style file (.json)");
     }
-    if (!args.preview.empty() && outputFormat(args.preview) != ImageFormat::Png) {
+    if (!args.preview.empty() && outputFormat(args.preview) != image::ImageFormat::Png) {
         throw UsageError(args.preview + ": --preview writes a PNG image (.png)");
     }
     if (args.layers < 1 || args.layers > 8) {
@@ -110,7 +115,7 @@ int runFit(const FitArgs& args) {
     if (args.size < 32 || args.size > 1024) {
         throw UsageError("--size " + std::to_string(args.size) + ": 32 to 1024");
     }
-    const LoadedImage image = readImage(args.matcap);
+    const image::LoadedImage image = image::readImage(args.matcap);
     const fit::MatcapInput input = fit::prepareMatcap(image, args.size, args.matcap);
     for (const std::string& w : input.warnings) {
         std::cerr << "primshade: warning: " << w << "\n";
@@ -135,8 +140,8 @@ int runFit(const FitArgs& args) {
     bar.finish();
     OutputSet outputs;
     if (!args.preview.empty()) {
-        const ImageF preview = fit::fitPreview(input, result.style);
-        outputs.write(args.preview, [&](const fs::path& tmp) { writePng(tmp, preview); });
+        const image::ImageF preview = fit::fitPreview(input, result.style);
+        outputs.write(args.preview, [&](const fs::path& tmp) { image::writePng(tmp, preview); });
     }
     const std::string text = serializeStyle(result.style);
     outputs.write(output, [&](const fs::path& tmp) { writeFileAtomic(tmp, text); });

@@ -35,12 +35,12 @@ Vec3d lightDirection(const Light& light) {
 
 }  // namespace
 
-GBuffer matcapGBuffer(int size) {
+image::GBuffer matcapGBuffer(int size) {
     if (size < 8 || size > limits::kMaxImageSide) {
         throw Error("MatCap size " + std::to_string(size) + " is outside [8, " + std::to_string(limits::kMaxImageSide) +
                     "]");
     }
-    GBuffer g;
+    image::GBuffer g;
     g.allocate(size, size);
     g.tx.clear();
     g.ty.clear();
@@ -119,11 +119,11 @@ Style bakeableStyle(const Style& style) {
     return s;
 }
 
-ImageF MatcapBake::display() const { return cpu::encodeDisplay(shaded, frame); }
-ImageF MatcapBake::linear() const { return cpu::encodeLinear(shaded, frame, 4); }
+image::ImageF MatcapBake::display() const { return cpu::encodeDisplay(shaded, frame); }
+image::ImageF MatcapBake::linear() const { return cpu::encodeLinear(shaded, frame, 4); }
 
 MatcapBake bakeMatcap(const Style& style, int size, double time) {
-    const GBuffer g = matcapGBuffer(size);
+    const image::GBuffer g = matcapGBuffer(size);
     FrameContext ctx = cpu::frameContextFor(g, time);
     MatcapBake out;
     out.frame = resolveFrame(bakeableStyle(style), ctx);
@@ -166,7 +166,7 @@ Oklab oklabFromDisplay(float r, float g, float b) {
     return oklabFromLinear(lin(r), lin(g), lin(b));
 }
 
-DiscError discError(const ImageF& a, const ImageF& b, ImageF* map) {
+DiscError discError(const image::ImageF& a, const image::ImageF& b, image::ImageF* map) {
     if (a.width != b.width || a.height != b.height || a.width != a.height || a.channels < 3 || b.channels < 3) {
         throw Error("discError: the images differ in size or are not square RGB");
     }
@@ -174,7 +174,7 @@ DiscError discError(const ImageF& a, const ImageF& b, ImageF* map) {
     std::vector<float> e;
     e.reserve(static_cast<std::size_t>(n) * n);
     if (map != nullptr) {
-        *map = ImageF(n, n, 1);
+        *map = image::ImageF(n, n, 1);
     }
     const double limit = 1.0 - 1.5 * 2.0 / n;
     for (int j = 0; j < n; ++j) {

@@ -72,11 +72,11 @@ void throwIfCancelled(const std::atomic<bool>* cancel) {
     }
 }
 
-ImageF resampleSquare(const ImageF& image, int resolution) {
+image::ImageF resampleSquare(const image::ImageF& image, int resolution) {
     const int S = image.width;
     const int R = resolution;
     const int C = image.channels;
-    ImageF out(R, R, C);
+    image::ImageF out(R, R, C);
     // Weights of input index k for output index o: box overlap going down, tent going up.
     struct Tap {
         int k;
@@ -125,8 +125,8 @@ ImageF resampleSquare(const ImageF& image, int resolution) {
     return out;
 }
 
-Samples makeSamples(const ImageF& display, int resolution) {
-    const ImageF img = display.width == resolution ? display : resampleSquare(display, resolution);
+Samples makeSamples(const image::ImageF& display, int resolution) {
+    const image::ImageF img = display.width == resolution ? display : resampleSquare(display, resolution);
     Samples s;
     s.resolution = resolution;
     const double h = 2.0 / resolution;
@@ -220,8 +220,9 @@ double solveColors(const Samples& s, Model& m, Workspace& ws, int replace) {
             const float ak = rep ? ws.tmpA[i] : ws.a[static_cast<std::size_t>(k)][i];
             const float pk = rep ? ws.tmpP[i] : ws.p[static_cast<std::size_t>(k)][i];
             const double w = ak * T;
-            col[static_cast<std::size_t>(1 + 2 * k)] = w * (1.0 - pk);
-            col[static_cast<std::size_t>(2 + 2 * k)] = w * pk;
+            const std::size_t at = 1 + 2 * static_cast<std::size_t>(k);
+            col[at] = w * (1.0 - pk);
+            col[at + 1] = w * pk;
             if (!m.layers[static_cast<std::size_t>(k)].add) {
                 T *= 1.0 - ak;
             }

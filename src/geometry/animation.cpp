@@ -9,7 +9,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/geometry/preprocess.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 namespace {
 
@@ -353,4 +353,4 @@ ViewParams sceneCameraAt(const AnimatedScene& scene, std::size_t index, double t
     return view;
 }
 
-}  // namespace primshade
+}  // namespace primshade::geometry

@@ -36,7 +36,7 @@
 #include "scene_import.hpp"
 #include "topology.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 namespace {
 
@@ -633,4 +633,4 @@ SceneImport importScene(const std::filesystem::path& path, const ImportOptions& 
     return out;
 }
 
-}  // namespace primshade
+}  // namespace primshade::geometry

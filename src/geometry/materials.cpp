@@ -22,7 +22,7 @@
 #include "primshade/core/error.hpp"
 #include "primshade/core/limits.hpp"
 
-namespace primshade::detail {
+namespace primshade::geometry::detail {
 
 namespace {
 
@@ -364,4 +364,4 @@ void deserializeMaterials(std::string_view bytes, std::vector<MeshMaterial>& mat
     }
 }
 
-}  // namespace primshade::detail
+}  // namespace primshade::geometry::detail

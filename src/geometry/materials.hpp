@@ -13,7 +13,7 @@
 
 struct aiScene;
 
-namespace primshade::detail {
+namespace primshade::geometry::detail {
 
 struct MaterialImport {
     std::vector<MeshMaterial> materials;   // the materials the triangle meshes use, by scene index
@@ -35,4 +35,4 @@ std::string serializeMaterials(const std::vector<MeshMaterial>& materials, const
 void deserializeMaterials(std::string_view bytes, std::vector<MeshMaterial>& materials,
                           std::vector<MeshTexture>& textures, const std::string& what);
 
-}  // namespace primshade::detail
+}  // namespace primshade::geometry::detail

@@ -19,13 +19,13 @@ void upload(GLuint buffer, const void* data, std::size_t bytes) {
 
 }  // namespace
 
-void MeshAppearance::set(const Mesh& mesh, GLuint vao, GLuint indexBuffer) {
+void MeshAppearance::set(const geometry::Mesh& mesh, GLuint vao, GLuint indexBuffer) {
     release();
     active_ = mesh.hasAppearance();
     for (GLuint i = 4; i < 6; ++i) {
         glDisableVertexArrayAttrib(vao, i);
     }
-    for (const MeshMaterial& mat : mesh.materials) {
+    for (const geometry::MeshMaterial& mat : mesh.materials) {
         names_.push_back(mat.name);  // the G-buffer names them with or without an appearance
     }
     if (!active_) {
@@ -59,7 +59,7 @@ void MeshAppearance::set(const Mesh& mesh, GLuint vao, GLuint indexBuffer) {
             return 0;
         }
         GLuint& t = (isSrgb ? srgb : linear)[static_cast<std::size_t>(index)];
-        const MeshTexture& img = mesh.textures[static_cast<std::size_t>(index)];
+        const geometry::MeshTexture& img = mesh.textures[static_cast<std::size_t>(index)];
         if (t != 0 || img.width > maxSize || img.height > maxSize) {
             return t;  // beyond this context's textures: shown without it
         }
@@ -80,7 +80,7 @@ void MeshAppearance::set(const Mesh& mesh, GLuint vao, GLuint indexBuffer) {
     const std::size_t count = std::max<std::size_t>(mesh.materials.size(), 1);
     materials_.resize(count);
     for (std::size_t i = 0; i < mesh.materials.size(); ++i) {
-        const MeshMaterial& mat = mesh.materials[i];
+        const geometry::MeshMaterial& mat = mesh.materials[i];
         std::copy(std::begin(mat.baseColor), std::end(mat.baseColor), materials_[i].baseColor);
         materials_[i].baseTexture = textured ? texture(mat.baseColorTexture, true) : 0;
         materials_[i].normalTexture = textured ? texture(mat.normalTexture, false) : 0;

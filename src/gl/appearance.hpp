@@ -25,7 +25,7 @@ public:
     // indices, already bound to `vao`) sorted by material; a texture object per texture
     // and role (sRGB base colour, linear normal map), mipmapped, trilinear, repeating; a
     // texture beyond GL_MAX_TEXTURE_SIZE is left out.
-    void set(const Mesh& mesh, GLuint vao, GLuint indexBuffer);
+    void set(const geometry::Mesh& mesh, GLuint vao, GLuint indexBuffer);
     bool active() const { return active_; }
     // The mesh's material names (Mesh::materials; empty without materials), with or
     // without an appearance.

@@ -9,7 +9,7 @@
 
 namespace primshade::gl::detail {
 
-PackedGBuffer packGBuffer(const GBuffer& g) {
+PackedGBuffer packGBuffer(const image::GBuffer& g) {
     const std::size_t n = g.pixelCount();
     const bool perspective = g.isPerspective();
     if (perspective && !g.hasPosition()) {
@@ -36,7 +36,7 @@ PackedGBuffer packGBuffer(const GBuffer& g) {
             const std::size_t i =
                 static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
             const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
-            const bool shaded = isCovered(g, i);
+            const bool shaded = image::isCovered(g, i);
             Oct on{0, 0}, ov{0, 0}, ot{kNoTangent, kNoTangent};
             if (shaded) {
                 const float nl = std::sqrt(g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i]);
@@ -58,7 +58,7 @@ PackedGBuffer packGBuffer(const GBuffer& g) {
             }
             t0[s] = on.x, t0[s + 1] = on.y, t0[s + 2] = ov.x, t0[s + 3] = ov.y;
             t1[s] = ot.x, t1[s + 1] = ot.y;
-            t1[s + 2] = shaded ? coverageAt(g, i) : 0.0f;
+            t1[s + 2] = shaded ? image::coverageAt(g, i) : 0.0f;
             t1[s + 3] = shaded && g.hasCurvature() ? g.k[i] : 0.0f;
             if (shaded && g.hasPosition()) {
                 tp[s] = g.px[i], tp[s + 1] = g.py[i], tp[s + 2] = g.pz[i], tp[s + 3] = 1.0f;

@@ -17,6 +17,6 @@ struct PackedGBuffer {
 
 // Throws Error("setGBuffer: ...") where a plane's size differs from the G-buffer's, a
 // perspective G-buffer has no positions, or a covered pixel has |P| < 1e-12 there.
-PackedGBuffer packGBuffer(const GBuffer& gbuffer);
+PackedGBuffer packGBuffer(const image::GBuffer& gbuffer);
 
 }  // namespace primshade::gl::detail

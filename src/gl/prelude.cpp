@@ -27,7 +27,7 @@ constexpr std::array kLayerFields{
     GlslField{T::Vec4, "light", offsetof(LayerUniforms, light), "l: unit vector, view space (xyz; w unused)"},
     GlslField{T::Vec4, "lightColor", offsetof(LayerUniforms, lightColor),
               "light colour, rgb in the blend space (w unused)"},
-    GlslField{T::Float, "alpha", offsetof(LayerUniforms, alpha), "α specularity, [0, 1] (style key specularity)"},
+    GlslField{T::Float, "alpha", offsetof(LayerUniforms, specularity), "α specularity, [0, 1] (style key specularity)"},
     GlslField{T::Float, "extent", offsetof(LayerUniforms, extent), "τ extent, radians"},
     GlslField{T::Float, "cutoff", offsetof(LayerUniforms, cutoff), "c cut-off, radians"},
     GlslField{T::Float, "gamma", offsetof(LayerUniforms, gamma), "γ of SPEC §2 from f and c (0: hard step at c)"},
@@ -52,7 +52,7 @@ constexpr std::array kLayerFields{
     GlslField{T::Int, "rampDomain", offsetof(LayerUniforms, rampDomain), "kRampDomain*"},
     GlslField{T::Int, "rampKeyNext", offsetof(LayerUniforms, pad), "GLSL scratch: 0"},
     GlslField{T::Float, "rampKeyWeight", offsetof(LayerUniforms, pad) + 4, "GLSL scratch: 0"},
-    GlslField{T::Float, "tint", offsetof(LayerUniforms, tint), "t tint of SPEC §4c, [0, 1] (0: K as it is)"},
+    GlslField{T::Float, "tint", offsetof(LayerUniforms, tint), "t tint of SPEC §4c, [0, 1] (0: untinted)"},
 };
 
 constexpr std::array kStopFields{

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -19,6 +18,7 @@
 #include "gl_objects.hpp"
 #include "packing.hpp"
 #include "primshade/core/error.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/gl/context.hpp"
 #include "programs.hpp"
 
@@ -31,12 +31,6 @@ using detail::makeTexture;
 using detail::readTexture;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // A Mat4d's 16 numbers in row-major order: GL's column-major storage (math.hpp).
 std::array<float, 16> glMatrix(const Mat4d& m) {
@@ -100,7 +94,7 @@ struct Renderer::Impl {
     bool hasGBuffer = false;
     int kTexture = 0;          // which tangentCover holds the G-buffer's K
     bool screenReady = false;  // tangentCover[1] holds κ_s of the current normals
-    GBuffer header;            // header attributes for readBackGBuffer
+    image::GBuffer header;     // header attributes for readBackGBuffer
     bool rendered = false;     // header came from renderGBuffer
     ShadingProgram shadingProgram = ShadingProgram::Specialized;
 
@@ -466,7 +460,7 @@ Renderer::~Renderer() = default;
 
 const Renderer::Timings& Renderer::lastTimings() const { return impl_->timings; }
 
-void Renderer::setMesh(const Mesh& mesh) {
+void Renderer::setMesh(const geometry::Mesh& mesh) {
     Impl& m = *impl_;
     m.context.makeCurrent();
     const std::size_t n = mesh.vertexCount();
@@ -537,7 +531,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     m.hasGBuffer = false;
     m.ensureTargets(width, rows.count, rows.capacity);
     m.frameHeight = height;
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
 
     const Mat4d objectToView = multiply(objectToWorld, camera.worldToCamera);
     // The normal matrix. Row-vector linear part L (p' = p L) is the column-vector matrix
@@ -649,27 +643,27 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     glFinish();
     m.timings.gbufferMs = msSince(start);
 
-    m.header = GBuffer{};
+    m.header = image::GBuffer{};
     m.header.worldToCamera = camera.worldToCamera;
     m.header.objectToWorld = objectToWorld;
     m.header.projection = camera.projection;
     m.rendered = true;
 }
 
-GBuffer Renderer::readBackGBuffer() {
-    GBuffer g;
+image::GBuffer Renderer::readBackGBuffer() {
+    image::GBuffer g;
     readBackGBuffer(g);
     return g;
 }
 
-void Renderer::readBackGBuffer(GBuffer& into) {
-    GBuffer& g = into;
+void Renderer::readBackGBuffer(image::GBuffer& into) {
+    image::GBuffer& g = into;
     Impl& m = *impl_;
     if (!m.hasGBuffer) {
         throw Error("readBackGBuffer: no G-buffer was rendered or set");
     }
     m.context.makeCurrent();
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
     const int W = m.width, H = m.height;
     std::vector<float>& t0 = m.readBuffers[0];
     std::vector<float>& t1 = m.readBuffers[1];
@@ -737,7 +731,7 @@ void Renderer::readBackGBuffer(GBuffer& into) {
     m.timings.readbackMs = msSince(start);
 }
 
-void Renderer::setGBuffer(const GBuffer& g) {
+void Renderer::setGBuffer(const image::GBuffer& g) {
     Impl& m = *impl_;
     m.hasGBuffer = false;
     const detail::PackedGBuffer packed = detail::packGBuffer(g);  // checks the planes first
@@ -759,7 +753,7 @@ void Renderer::setGBuffer(const GBuffer& g) {
     m.hasGBuffer = true;
     m.kTexture = 0;
     m.screenReady = false;
-    m.header = GBuffer{};
+    m.header = image::GBuffer{};
     m.header.worldToCamera = g.worldToCamera;
     m.header.objectToWorld = g.objectToWorld;
     m.header.projection = g.projection;
@@ -774,7 +768,7 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
         throw Error("shade: no G-buffer was rendered or set");
     }
     m.context.makeCurrent();
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
     const bool screen = static_cast<CurvatureSource>(frame.curvatureSource) == CurvatureSource::Screen;
     if (screen && !m.screenReady) {
         m.computeScreenCurvature();
@@ -801,7 +795,7 @@ void Renderer::renderShading(const FrameSet& frames, bool smooth, bool finish) {
         throw Error("shade: no G-buffer was rendered or set");
     }
     m.context.makeCurrent();
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
     const FrameUniforms& top = frames.styles[0];
     const bool screen = static_cast<CurvatureSource>(top.curvatureSource) == CurvatureSource::Screen;
     if (screen && !m.screenReady) {
@@ -832,22 +826,22 @@ void Renderer::renderShading(const FrameSet& frames, bool smooth, bool finish) {
     m.timings.shadeMs = msSince(start);
 }
 
-ImageF Renderer::shade(const FrameSet& frames, bool smooth) {
+image::ImageF Renderer::shade(const FrameSet& frames, bool smooth) {
     renderShading(frames, smooth, true);
     return readShading();
 }
 
-ImageF Renderer::readShading() {
-    ImageF out;
+image::ImageF Renderer::readShading() {
+    image::ImageF out;
     readShading(out);
     return out;
 }
 
-void Renderer::readShading(ImageF& into) {
-    ImageF& out = into;
+void Renderer::readShading(image::ImageF& into) {
+    image::ImageF& out = into;
     Impl& m = *impl_;
     m.context.makeCurrent();
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
     readTexture(m.shadeTarget, m.width, m.height, m.readBuffers[0]);
     const std::vector<float>& data = m.readBuffers[0];
     out.width = m.width, out.height = m.height, out.channels = 4;
@@ -892,7 +886,7 @@ void Renderer::setShadingProgram(ShadingProgram kind) { impl_->shadingProgram = 
 
 void Renderer::setNormalMaps(bool on) { impl_->normalMaps = on; }
 
-ImageF Renderer::shade(const FrameUniforms& frame, bool smooth) {
+image::ImageF Renderer::shade(const FrameUniforms& frame, bool smooth) {
     renderShading(frame, smooth, true);
     return readShading();
 }

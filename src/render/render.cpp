@@ -2,8 +2,8 @@
 #include "primshade/render/render.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <tbb/parallel_for.h>
 
@@ -11,16 +11,13 @@
 #include "primshade/core/assert.hpp"
 #include "primshade/core/color.hpp"
 #include "primshade/core/error.hpp"
+#include "primshade/core/stopwatch.hpp"
 #include "primshade/gl/context.hpp"
 #include "primshade/gl/renderer.hpp"
 
-namespace primshade {
+namespace primshade::render {
 
 namespace {
-
-double msSince(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
 
 // The orbit sphere in world space: the up-axis transform, then the pan.
 BoundingSphere worldSphere(const BoundingSphere& objectSphere, const RenderSettings& settings) {
@@ -88,16 +85,16 @@ SceneRenderer::SceneRenderer(gl::Context& context) : context_(&context) {
 
 SceneRenderer::~SceneRenderer() = default;
 
-void SceneRenderer::setMesh(const Mesh& mesh) { setMesh(mesh, boundingSphere(mesh)); }
+void SceneRenderer::setMesh(const geometry::Mesh& mesh) { setMesh(mesh, geometry::boundingSphere(mesh)); }
 
-void SceneRenderer::setMesh(const Mesh& mesh, const BoundingSphere& framing) {
+void SceneRenderer::setMesh(const geometry::Mesh& mesh, const BoundingSphere& framing) {
     renderer_->setMesh(mesh);
     objectSphere_ = framing;
     keepSurface(mesh);
     hasMesh_ = true;
 }
 
-void SceneRenderer::keepSurface(const Mesh& mesh) {
+void SceneRenderer::keepSurface(const geometry::Mesh& mesh) {
     mesh_.positions = mesh.positions;  // for anchored lights (closestSurfacePoint)
     mesh_.normals = mesh.normals;
     mesh_.tangents = mesh.tangents;
@@ -108,7 +105,7 @@ void SceneRenderer::keepSurface(const Mesh& mesh) {
     }
 }
 
-void SceneRenderer::updateMesh(const Mesh& mesh) {
+void SceneRenderer::updateMesh(const geometry::Mesh& mesh) {
     if (!hasMesh_) {
         setMesh(mesh);
         return;
@@ -156,13 +153,13 @@ std::vector<BandRows> frameBands(int width, int height, int k, std::int64_t maxP
     return bands;
 }
 
-void resizeImage(ImageF& image, int w, int h, int c) {
+void resizeImage(image::ImageF& image, int w, int h, int c) {
     image.width = w, image.height = h, image.channels = c;
     image.data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(c));
 }
 
 // Copies rows [first, first + rows) of `band` to rows [top, top + rows) of `image`.
-void copyRows(const ImageF& band, int first, int rows, int top, ImageF& image) {
+void copyRows(const image::ImageF& band, int first, int rows, int top, image::ImageF& image) {
     const std::size_t rowFloats = static_cast<std::size_t>(band.width) * static_cast<std::size_t>(band.channels);
     std::copy_n(band.row(first), rowFloats * static_cast<std::size_t>(rows), image.row(top));
 }
@@ -172,7 +169,7 @@ void copyRows(const ImageF& band, int first, int rows, int top, ImageF& image) {
 // The memory of one band, kept from band to band and frame to frame: page faults on fresh
 // memory cost more than the work on this machine (docs/PERFORMANCE.md).
 struct SceneRenderer::BandBuffers {
-    GBuffer gbuffer;          // the band's G-buffer as read back
+    image::GBuffer gbuffer;   // the band's G-buffer as read back
     cpu::ShadedImage shaded;  // the engine's band at the sample resolution, or the exact AOV pass
     cpu::ShadedImage out;     // the band at the output size: colour, u, I
 };
@@ -181,7 +178,7 @@ RenderResult SceneRenderer::render(const Style& style, const RenderSettings& set
     const int W = settings.width, H = settings.height;
     bool whole = false;  // one band: its buffers become the result, without a copy
     cpu::ShadedImage image;
-    std::optional<GBuffer> gbuffer;
+    std::optional<image::GBuffer> gbuffer;
     RenderResult result = renderBands(style, settings, [&](const RenderBand& band) {
         if (band.top == 0 && band.rows == H) {
             whole = true;
@@ -208,9 +205,9 @@ RenderResult SceneRenderer::render(const Style& style, const RenderSettings& set
             }
         }
         if (band.gbuffer != nullptr) {
-            const GBuffer& g = *band.gbuffer;
+            const image::GBuffer& g = *band.gbuffer;
             if (!gbuffer) {
-                gbuffer = GBuffer{};
+                gbuffer = image::GBuffer{};
                 gbuffer->width = W, gbuffer->height = H;
                 gbuffer->worldToCamera = g.worldToCamera;
                 gbuffer->objectToWorld = g.objectToWorld;
@@ -218,6 +215,7 @@ RenderResult SceneRenderer::render(const Style& style, const RenderSettings& set
                 gbuffer->depthRange = g.depthRange;
             }
             gbuffer->materials = g.materials;
+            using image::GBuffer;
             for (auto plane : {&GBuffer::nx, &GBuffer::ny, &GBuffer::nz, &GBuffer::px, &GBuffer::py, &GBuffer::pz,
                                &GBuffer::tx, &GBuffer::ty, &GBuffer::tz, &GBuffer::k, &GBuffer::a, &GBuffer::cr,
                                &GBuffer::cg, &GBuffer::cb, &GBuffer::m}) {
@@ -264,7 +262,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
     // Anchors without a normal: the closest mesh point's normal and tangent (SPEC §3).
     context.anchorSurface = [this, &context](const Vec3d& objectPoint,
                                              const Vec3d& /*viewPoint*/) -> std::optional<AnchorSample> {
-        const std::optional<SurfacePoint> sp = closestSurfacePoint(mesh_, objectPoint);
+        const std::optional<geometry::SurfacePoint> sp = geometry::closestSurfacePoint(mesh_, objectPoint);
         if (!sp || !(dot(sp->normal, sp->normal) > 0)) {
             return std::nullopt;
         }
@@ -348,18 +346,18 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
     for (const BandRows& b : bands) {
         const BandRows m = withMargin(b);
         const gl::Renderer::FrameRows rows{k * m.bottom, k * m.count, k * capacity};
-        auto t = std::chrono::steady_clock::now();
+        auto t = SteadyClock::now();
         renderer_->renderGBuffer(camera, objectToWorld, W * k, H * k, rows, curvatureSource, settings.coverageSamples);
         result.timings.gbufferMs += msSince(t);
-        ImageF& color = k == 1 ? buf.out.color : buf.shaded.color;
+        image::ImageF& color = k == 1 ? buf.out.color : buf.shaded.color;
         if (useGl) {
-            t = std::chrono::steady_clock::now();
+            t = SteadyClock::now();
             renderer_->renderShading(frames, settings.smooth, true);
             renderer_->readShading(color);
             result.timings.shadeMs += msSince(t);
             result.timings.shadeCompileMs += renderer_->lastTimings().shadeCompileMs;
             if (k == 1 && exactPass) {
-                t = std::chrono::steady_clock::now();
+                t = SteadyClock::now();
                 renderer_->readBackGBuffer(buf.gbuffer);
                 result.timings.readbackMs += msSince(t);
                 if (settings.aovs) {
@@ -367,16 +365,16 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
                 }
             }
         } else {
-            t = std::chrono::steady_clock::now();
+            t = SteadyClock::now();
             renderer_->readBackGBuffer(buf.gbuffer);
             result.timings.readbackMs += msSince(t);
-            t = std::chrono::steady_clock::now();
+            t = SteadyClock::now();
             options.aovs = settings.aovs && k == 1;
             cpu::shade(buf.gbuffer, frames, options, k == 1 ? buf.out : buf.shaded);
             result.timings.shadeMs += msSince(t);
         }
         if (k > 1) {
-            t = std::chrono::steady_clock::now();
+            t = SteadyClock::now();
             resolveSupersampled(buf.shaded.color, k, frame, buf.out.color);
             result.timings.resolveMs += msSince(t);
         }
@@ -398,13 +396,13 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
     return result;
 }
 
-ImageF resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame) {
-    ImageF out;
+image::ImageF resolveSupersampled(const image::ImageF& color, int k, const FrameUniforms& frame) {
+    image::ImageF out;
     resolveSupersampled(color, k, frame, out);
     return out;
 }
 
-void resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame, ImageF& out) {
+void resolveSupersampled(const image::ImageF& color, int k, const FrameUniforms& frame, image::ImageF& out) {
     PRIMSHADE_EXPECTS(k >= 1 && color.width % k == 0 && color.height % k == 0 && color.channels == 4,
                       "a supersampled RGBA image is k x k samples per output pixel");
     const int w = color.width / k, h = color.height / k;
@@ -440,4 +438,4 @@ void resolveSupersampled(const ImageF& color, int k, const FrameUniforms& frame,
     });
 }
 
-}  // namespace primshade
+}  // namespace primshade::render

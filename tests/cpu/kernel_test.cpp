@@ -30,7 +30,7 @@ FrameUniforms throughLanes(const FrameUniforms& frame) {
     out.keys.clear();
     for (LayerUniforms& L : out.layers) {
         const std::pair<CurveTarget, float> fields[] = {
-            {CurveTarget::Specularity, L.alpha},
+            {CurveTarget::Specularity, L.specularity},
             {CurveTarget::Extent, L.extent},
             {CurveTarget::Anisotropy, L.anisotropy},
             {CurveTarget::Enhancement, L.enhancement},
@@ -85,7 +85,7 @@ TEST(Kernel, UniformAndLanesAgreeBitForBitOnStaticLayers) {
         for (std::uint32_t seed = 1; seed <= 24; ++seed) {
             const bool perspective = seed % 3 != 0;
             // odd sizes: vector tails, a lone top band
-            const GBuffer g = test::randomGBuffer(61, 37, seed, perspective, seed % 4 != 0);
+            const image::GBuffer g = test::randomGBuffer(61, 37, seed, perspective, seed % 4 != 0);
             const FrameUniforms frame =
                 resolveFrame(test::randomStyle(7000 + seed, 1 + static_cast<int>(seed % 8)), {});
             const FrameUniforms lanes = throughLanes(frame);

@@ -36,7 +36,7 @@ Style diffuseStyle(Driver driver) {
 // A G-buffer whose pixel (i, j) has n.l and the driver of texel (i, j) of a W x H LUT, with
 // normals turned about l by an angle that changes from pixel to pixel (X-Toon needs only
 // n.l) and the view along -P.
-GBuffer texelGBuffer(const Style& style, XtoonAxis axis, int w, int h) {
+image::GBuffer texelGBuffer(const Style& style, XtoonAxis axis, int w, int h) {
     const FrameUniforms f = resolveFrame(style, FrameContext{});
     const double l[3] = {f.layers[0].light[0], f.layers[0].light[1], f.layers[0].light[2]};
     // e1, e2: an orthonormal basis of the plane orthogonal to l.
@@ -46,7 +46,7 @@ GBuffer texelGBuffer(const Style& style, XtoonAxis axis, int w, int h) {
         x /= n1;
     }
     const double e2[3] = {l[1] * e1[2] - l[2] * e1[1], l[2] * e1[0] - l[0] * e1[2], l[0] * e1[1] - l[1] * e1[0]};
-    GBuffer g;
+    image::GBuffer g;
     g.allocate(w, h);
     for (int row = 0; row < h; ++row) {
         const int j = h - 1 - row;  // LUT row j counts from the bottom
@@ -105,7 +105,7 @@ TEST(Xtoon, ExactForDiffuseLayersWithTheAxisDriver) {
         ASSERT_EQ(bake.image.width, w);
         ASSERT_EQ(bake.image.height, h);
         // Texels whose v points away from the eye (v.z <= 0) have no pixel (A = 0).
-        const GBuffer g = texelGBuffer(style, axis, w, h);
+        const image::GBuffer g = texelGBuffer(style, axis, w, h);
         const cpu::ShadedImage shaded = cpu::shadeReference(g, resolveFrame(style, cpu::frameContextFor(g, 0)));
         double worst = 0;
         int compared = 0;

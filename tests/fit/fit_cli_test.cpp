@@ -19,8 +19,8 @@ namespace {
 
 using FitCli = Cli;
 
-ImageF flatImage(int w, int h, float v) {
-    ImageF img(w, h, 3);
+image::ImageF flatImage(int w, int h, float v) {
+    image::ImageF img(w, h, 3);
     std::fill(img.data.begin(), img.data.end(), v);
     return img;
 }
@@ -28,13 +28,13 @@ ImageF flatImage(int w, int h, float v) {
 TEST_F(FitCli, BakeWritesTheMatcapAndFitReadsItBack) {
     Result r = run("bake matcap builtin:cel -o " + path("cel.png").string() + " --size 96");
     ASSERT_EQ(r.code, 0) << r.err;
-    const LoadedImage baked = readImage(path("cel.png"));
+    const image::LoadedImage baked = image::readImage(path("cel.png"));
     EXPECT_EQ(baked.image.width, 96);
     EXPECT_EQ(baked.image.height, 96);
     EXPECT_FALSE(baked.linear);
     r = run("bake matcap builtin:cel -o " + path("cel.exr").string() + " --size 32 -q");
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_TRUE(readImage(path("cel.exr")).linear);
+    EXPECT_TRUE(image::readImage(path("cel.exr")).linear);
 
     r = run("fit " + path("cel.png").string() + " -o " + path("cel.json").string() + " --size 96 --preview " +
             path("preview.png").string() + " --layers 4");
@@ -48,7 +48,7 @@ TEST_F(FitCli, BakeWritesTheMatcapAndFitReadsItBack) {
         EXPECT_EQ(L.light.space, LightSpace::View);
         EXPECT_FALSE(L.description.empty());
     }
-    const LoadedImage preview = readImage(path("preview.png"));
+    const image::LoadedImage preview = image::readImage(path("preview.png"));
     EXPECT_EQ(preview.image.width, 7 * 96 + 6 * 4);
     EXPECT_EQ(preview.image.height, 96);
 }
@@ -64,10 +64,10 @@ TEST_F(FitCli, BakeWarnsPerLayerAboutWhatAMatcapLoses) {
 }
 
 TEST_F(FitCli, BadInputIsOneLineAndNoOutput) {
-    writePng(path("wide.png"), flatImage(80, 60, 0.5f));
-    writePng(path("flat.png"), flatImage(64, 64, 0.4f));
-    writePng(path("black.png"), flatImage(64, 64, 0.0f));
-    writeExr(path("nan.exr"), flatImage(64, 64, std::numeric_limits<float>::quiet_NaN()));
+    image::writePng(path("wide.png"), flatImage(80, 60, 0.5f));
+    image::writePng(path("flat.png"), flatImage(64, 64, 0.4f));
+    image::writePng(path("black.png"), flatImage(64, 64, 0.0f));
+    image::writeExr(path("nan.exr"), flatImage(64, 64, std::numeric_limits<float>::quiet_NaN()));
     write("not.png", "not a png");
     struct Case {
         std::string args;

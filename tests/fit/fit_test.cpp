@@ -31,10 +31,12 @@ Layer layerOf(Vec3d l, double alpha, double c, double f, Color color, BlendMode 
     return L;
 }
 
-const float* pixel(const ImageF& img, int x, int y) { return img.row(y) + static_cast<std::size_t>(x) * img.channels; }
+const float* pixel(const image::ImageF& img, int x, int y) {
+    return img.row(y) + static_cast<std::size_t>(x) * img.channels;
+}
 
 TEST(MatcapBake, SphereGBufferIsTheViewSpaceUnitSphere) {
-    const GBuffer g = matcapGBuffer(64);
+    const image::GBuffer g = matcapGBuffer(64);
     ASSERT_EQ(g.width, 64);
     EXPECT_EQ(*g.projection, Projection::Orthographic);
     // Pixel (32, 31): centre at x = 0.5/32, y = 0.5/32, n = (x, y, sqrt(1 - x² - y²)).
@@ -54,7 +56,7 @@ TEST(MatcapBake, LambertLayerGivesNDotL) {
     st.base = kBlack;
     st.background.color = Color{0, 0, 1};
     st.layers.push_back(layerOf({0, 0, 1}, 0, 90, 60, kWhite));
-    const ImageF img = bakeMatcap(st, 64).display();
+    const image::ImageF img = bakeMatcap(st, 64).display();
     ASSERT_EQ(img.channels, 3);
     for (int x : {32, 40, 50, 58}) {
         const double nx = -1.0 + (x + 0.5) / 32.0, ny = 1.0 - (31 + 0.5) / 32.0;
@@ -155,9 +157,9 @@ Style randomStyle(unsigned seed) {
     return st;
 }
 
-MatcapInput inputOf(const ImageF& display, int size) {
-    LoadedImage img;
-    img.image = ImageF(display.width, display.height, 4);
+MatcapInput inputOf(const image::ImageF& display, int size) {
+    image::LoadedImage img;
+    img.image = image::ImageF(display.width, display.height, 4);
     for (std::size_t i = 0; i < static_cast<std::size_t>(display.width) * display.height; ++i) {
         for (int c = 0; c < 3; ++c) {
             img.image.data[i * 4 + c] = display.data[i * display.channels + c];
@@ -172,7 +174,7 @@ class KnownAnswer : public ::testing::TestWithParam<unsigned> {};
 TEST_P(KnownAnswer, FitReproducesAndRelightsLikeTheStyle) {
     constexpr int kSize = 128;
     const Style truth = randomStyle(GetParam());
-    const ImageF target = bakeMatcap(truth, kSize).display();
+    const image::ImageF target = bakeMatcap(truth, kSize).display();
     FitOptions options;
     options.size = kSize;
     const FitResult fit = fitMatcap(inputOf(target, kSize), options);
@@ -199,13 +201,13 @@ TEST_P(KnownAnswer, FitReproducesAndRelightsLikeTheStyle) {
     }
 }
 
-// Seeds 1-3 and 5-6 of the generator. Seed 4 (a band whose cap the silhouette cuts: the fit
-// splits it into a diffuse and a specular piece that reproduce it but relight wrong, p95 14)
-// is one of the known failures docs/fit.md counts over 40 seeds (scripts/fit-known-answers.sh).
+// Seeds 1-3 and 5-6 of the generator: a regression check. Seed 4 fails (its truth has a layer
+// the MatCap hardly shows, so relit it differs, p95 14); docs/fit.md gives the pass rate over
+// 24 seeds (tools/docs/fit-known-answers.sh): 14 of 24.
 INSTANTIATE_TEST_SUITE_P(RandomStyles, KnownAnswer, ::testing::Values(1u, 2u, 3u, 5u, 6u));
 
 // Not run by CTest: the acceptance over many seeds, for docs/fit.md
-// (scripts/fit-known-answers.sh: PRIMSHADE_FIT_SEEDS=N, default 40).
+// (tools/docs/fit-known-answers.sh: PRIMSHADE_FIT_SEEDS=N, default 40).
 TEST(KnownAnswerSurvey, DISABLED_ManySeeds) {
     const char* env = std::getenv("PRIMSHADE_FIT_SEEDS");
     const unsigned seeds = env != nullptr ? static_cast<unsigned>(std::atoi(env)) : 40u;
@@ -226,15 +228,24 @@ TEST(KnownAnswerSurvey, DISABLED_ManySeeds) {
         }
         const bool ok = fit.meanError <= 1.0 && worst <= 3.0;
         pass += ok ? 1 : 0;
-        std::printf("| %u | %zu | %zu | %.2f | %.2f | %s |\n", seed, truth.layers.size(), fit.style.layers.size(),
-                    fit.meanError, worst, ok ? "pass" : "FAIL");
+        // How visible the truth's least visible layer is in the MatCap: where removing it
+        // hardly changes the picture, no fit of the picture can know it.
+        const image::ImageF full = bakeMatcap(truth, kSize).display();
+        double hidden = 1e9;
+        for (std::size_t k = 0; k < truth.layers.size(); ++k) {
+            Style without = truth;
+            without.layers.erase(without.layers.begin() + static_cast<std::ptrdiff_t>(k));
+            hidden = std::min(hidden, discError(full, bakeMatcap(without, kSize).display()).mean);
+        }
+        std::printf("| %u | %zu | %zu | %.2f | %.2f | %.2f | %s |\n", seed, truth.layers.size(),
+                    fit.style.layers.size(), fit.meanError, worst, hidden, ok ? "pass" : "FAIL");
     }
     std::printf("passed %d of %u\n", pass, seeds);
 }
 
-LoadedImage flat(int w, int h, float r, float g, float b) {
-    LoadedImage img;
-    img.image = ImageF(w, h, 4);
+image::LoadedImage flat(int w, int h, float r, float g, float b) {
+    image::LoadedImage img;
+    img.image = image::ImageF(w, h, 4);
     for (std::size_t i = 0; i < img.image.data.size(); i += 4) {
         img.image.data[i] = r;
         img.image.data[i + 1] = g;
@@ -244,7 +255,7 @@ LoadedImage flat(int w, int h, float r, float g, float b) {
     return img;
 }
 
-std::string errorOf(const LoadedImage& img) {
+std::string errorOf(const image::LoadedImage& img) {
     try {
         prepareMatcap(img, 64, "in.exr");
     } catch (const Error& e) {
@@ -265,8 +276,8 @@ TEST(FitInput, BadInputIsAClearError) {
 TEST(FitInput, SomeNonFinitePixelsAreIgnoredWithAWarning) {
     Style st;
     st.layers.push_back(layerOf({0.3, 0.5, 0.8}, 0, 90, 60, Color{1, 0.8, 0.5}));
-    const ImageF lin = bakeMatcap(st, 64).linear();
-    LoadedImage img;
+    const image::ImageF lin = bakeMatcap(st, 64).linear();
+    image::LoadedImage img;
     img.linear = true;
     img.image = lin;
     img.image.data[(32 * 64 + 20) * 4] = std::numeric_limits<float>::infinity();
@@ -281,7 +292,7 @@ TEST(FitInput, SomeNonFinitePixelsAreIgnoredWithAWarning) {
 }
 
 TEST(FitInput, BusyCornersWarnThatItIsNoLitSphere) {
-    LoadedImage img = flat(64, 64, 0.5f, 0.5f, 0.5f);
+    image::LoadedImage img = flat(64, 64, 0.5f, 0.5f, 0.5f);
     std::mt19937 rng(3);
     for (float& v : img.image.data) {
         v = static_cast<float>(rng() % 1000) / 1000.0f;

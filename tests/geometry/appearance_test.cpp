@@ -12,7 +12,7 @@
 #include "test_util.hpp"
 #include "tests/support/test_assets.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 namespace {
 
 namespace fs = std::filesystem;
@@ -248,4 +248,4 @@ TEST(ImportAppearance, ObjCubeWithVertexColours) {
 }
 
 }  // namespace
-}  // namespace primshade
+}  // namespace primshade::geometry

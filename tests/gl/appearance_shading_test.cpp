@@ -39,19 +39,19 @@ Camera frontCamera(double radius) {
 }
 
 // The textured quad of the known answers (the checker, a factor) and a G-buffer of it.
-GBuffer checkerGBuffer(gl::Renderer& r, const test::TempDir& dir, std::array<float, 4> factor) {
+image::GBuffer checkerGBuffer(gl::Renderer& r, const test::TempDir& dir, std::array<float, 4> factor) {
     test::writePng(dir.path() / "checker.png", test::asymmetricChecker(64));
     test::GltfQuad q;
     q.baseColorImage = "checker.png";
     q.factor = factor;
     q.vertexColors = false;
     test::writeGltfQuad(dir.path() / "quad.gltf", q);
-    r.setMesh(importMesh(dir.path() / "quad.gltf"));
+    r.setMesh(geometry::importMesh(dir.path() / "quad.gltf"));
     r.renderGBuffer(frontCamera(1.5), identityMatrix(), kSize, kSize, CurvatureSource::Object);
     return r.readBackGBuffer();
 }
 
-void expectParity(const ImageF& gl, const ImageF& cpu, const std::string& name) {
+void expectParity(const image::ImageF& gl, const image::ImageF& cpu, const std::string& name) {
     const test::ImageDiff d = test::compareImages(gl, cpu, kOverBar);
     EXPECT_LE(d.meanAbs, kMeanBar) << name;
     EXPECT_LE(d.fractionOver, kFractionBar) << name << " (max " << d.maxAbs * 255 << "/255)";
@@ -83,7 +83,7 @@ Style texturedStyle(const std::string& blendSpace) {
 TEST(GlAppearanceShading, BaseMaterialAndTintMatchCpuOnTexturedQuad) {
     test::TempDir dir;
     gl::Renderer r(test::glContext());
-    const GBuffer g = checkerGBuffer(r, dir, {0.9f, 0.8f, 1.0f, 1.0f});
+    const image::GBuffer g = checkerGBuffer(r, dir, {0.9f, 0.8f, 1.0f, 1.0f});
     ASSERT_TRUE(g.hasAlbedo());
     for (const char* space : {"srgb", "linear"}) {
         const FrameUniforms frame = resolveFrame(texturedStyle(space), FrameContext{});
@@ -92,7 +92,7 @@ TEST(GlAppearanceShading, BaseMaterialAndTintMatchCpuOnTexturedQuad) {
              {gl::ShadingProgram::Specialized, gl::ShadingProgram::Uniform, gl::ShadingProgram::Storage}) {
             for (const bool smooth : {false, true}) {
                 r.setShadingProgram(kind);
-                const ImageF gl = r.shade(frame, smooth);
+                const image::ImageF gl = r.shade(frame, smooth);
                 cpu::ShadeOptions options;
                 options.smooth = smooth;
                 const cpu::ShadedImage cpu = cpu::shade(g, frame, options);
@@ -109,13 +109,13 @@ TEST(GlAppearanceShading, BaseMaterialAndTintMatchCpuOnTexturedQuad) {
 TEST(GlAppearanceShading, CheckerTimesTheBandColourPixelForPixel) {
     test::TempDir dir;
     gl::Renderer r(test::glContext());
-    const GBuffer g = checkerGBuffer(r, dir, {1, 1, 1, 1});
+    const image::GBuffer g = checkerGBuffer(r, dir, {1, 1, 1, 1});
     const Style style = parseStyle(R"({"primshade_style": 1, "base": "material", "background": "#000000",
         "layers": [{"blend": "multiply", "light": {"direction": [0, 0, 1], "space": "view"}, "cutoff": 180,
                     "falloff": 180, "ramp": {"stops": [{"pos": 0, "color": "#80c0ff"}]}}]})");
     const FrameUniforms frame = resolveFrame(style, FrameContext{});
     const float K[3] = {128.0f / 255, 192.0f / 255, 1.0f};
-    const ImageF gl = r.shade(frame, false);
+    const image::ImageF gl = r.shade(frame, false);
     const cpu::ShadedImage cpu = cpu::shade(g, frame, {});
     int checked = 0;
     for (std::size_t i = 0; i < g.pixelCount(); ++i) {
@@ -145,9 +145,9 @@ TEST(GlAppearanceShading, VertexColoursMatchCpu) {
     q.vertexColors = true;
     test::writeGltfQuad(dir.path() / "quad.gltf", q);
     gl::Renderer r(test::glContext());
-    r.setMesh(importMesh(dir.path() / "quad.gltf"));
+    r.setMesh(geometry::importMesh(dir.path() / "quad.gltf"));
     r.renderGBuffer(frontCamera(1.5), identityMatrix(), kSize, kSize, CurvatureSource::Object);
-    const GBuffer g = r.readBackGBuffer();
+    const image::GBuffer g = r.readBackGBuffer();
     const FrameUniforms frame = resolveFrame(texturedStyle("srgb"), FrameContext{});
     r.setShadingProgram(gl::ShadingProgram::Specialized);
     expectParity(r.shade(frame, true), cpu::shade(g, frame, cpu::ShadeOptions{.smooth = true}).color, "colours");
@@ -158,9 +158,9 @@ TEST(GlAppearanceShading, TwoMaterialsTwoStyles) {
     test::TempDir dir;
     test::writeTwoMaterialObj(dir.path() / "two.obj", "", {0.3f, 0.3f, 0.3f}, {0.8f, 0.1f, 0.2f});
     gl::Renderer r(test::glContext());
-    r.setMesh(importMesh(dir.path() / "two.obj"));
+    r.setMesh(geometry::importMesh(dir.path() / "two.obj"));
     r.renderGBuffer(frontCamera(2.5), identityMatrix(), kSize, kSize, CurvatureSource::Object);
-    const GBuffer g = r.readBackGBuffer();
+    const image::GBuffer g = r.readBackGBuffer();
     ASSERT_EQ(g.materials.size(), 2u);
     const Style style = parseStyle(R"({"primshade_style": 1, "base": "#204080", "background": "#000000",
         "layers": [{"light": {"direction": [0, 0, 1], "space": "view"}, "cutoff": 180, "falloff": 180,
@@ -171,7 +171,7 @@ TEST(GlAppearanceShading, TwoMaterialsTwoStyles) {
     const FrameSet frames = resolveFrames(style, g.materials, FrameContext{});
     ASSERT_EQ(frames.styles.size(), 2u);
     for (const bool smooth : {false, true}) {
-        const ImageF gl = r.shade(frames, smooth);
+        const image::ImageF gl = r.shade(frames, smooth);
         cpu::ShadedImage cpu;
         cpu::ShadeOptions options;
         options.smooth = smooth;

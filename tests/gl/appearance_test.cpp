@@ -35,7 +35,7 @@ Camera frontCamera(double radius = 1.5) {
     return orbitCamera(BoundingSphere{{0, 0, 0}, radius}, p, 1.0);
 }
 
-GBuffer renderMesh(const Mesh& mesh, const Camera& camera, bool normalMaps = true, int size = kSize) {
+image::GBuffer renderMesh(const geometry::Mesh& mesh, const Camera& camera, bool normalMaps = true, int size = kSize) {
     gl::Renderer r(test::glContext());
     r.setNormalMaps(normalMaps);
     r.setMesh(mesh);
@@ -52,7 +52,7 @@ TEST(GlAppearance, CheckerLandsWhereTheImagePutsIt) {
     q.baseColorImage = "checker.png";
     q.factor = {0.5f, 1.0f, 0.75f, 1.0f};
     test::writeGltfQuad(dir.path() / "quad.gltf", q);
-    const GBuffer g = renderMesh(importMesh(dir.path() / "quad.gltf"), frontCamera());
+    const image::GBuffer g = renderMesh(geometry::importMesh(dir.path() / "quad.gltf"), frontCamera());
     ASSERT_TRUE(g.hasAlbedo());
     ASSERT_TRUE(g.hasMaterial());
     ASSERT_EQ(g.materials, (std::vector<std::string>{"Checker"}));
@@ -82,7 +82,7 @@ TEST(GlAppearance, CheckerLandsWhereTheImagePutsIt) {
 }
 
 TEST(GlAppearance, MeshWithoutAppearanceHasNoAlbedoPlanes) {
-    const GBuffer g = renderMesh(test::uvSphere(1, {0, 0, 0}, 32, 16), frontCamera());
+    const image::GBuffer g = renderMesh(test::uvSphere(1, {0, 0, 0}, 32, 16), frontCamera());
     EXPECT_FALSE(g.hasAlbedo());
     EXPECT_FALSE(g.hasMaterial());
     EXPECT_TRUE(g.materials.empty());
@@ -129,13 +129,13 @@ void writeColouredCube(const std::filesystem::path& path) {
 TEST(GlAppearance, VertexColouredCubeShowsEachFaceColour) {
     test::TempDir dir;
     writeColouredCube(dir.path() / "cube.obj");
-    const Mesh mesh = importMesh(dir.path() / "cube.obj");
+    const geometry::Mesh mesh = geometry::importMesh(dir.path() / "cube.obj");
     ASSERT_EQ(mesh.colors.size(), 4 * mesh.vertexCount());
     OrbitParams p;
     p.azimuthDeg = 35;
     p.elevationDeg = 25;
-    const Camera camera = orbitCamera(boundingSphere(mesh), p, 1.0);
-    const GBuffer g = renderMesh(mesh, camera);
+    const Camera camera = orbitCamera(geometry::boundingSphere(mesh), p, 1.0);
+    const image::GBuffer g = renderMesh(mesh, camera);
     ASSERT_TRUE(g.hasAlbedo());
     // Each covered pixel: its face from the view normal, that face's colour.
     const std::array<std::pair<Vec3d, Vec3d>, 6> faces{{{{1, 0, 0}, {1, 0, 0}},
@@ -169,8 +169,8 @@ TEST(GlAppearance, TwoMaterialsKeepTheirIndexAndColour) {
     test::TempDir dir;
     test::writePng(dir.path() / "left.png", test::asymmetricChecker(32));
     test::writeTwoMaterialObj(dir.path() / "two.obj", "left.png", {0.3f, 0.3f, 0.3f}, {0.8f, 0.1f, 0.2f});
-    const Mesh mesh = importMesh(dir.path() / "two.obj");
-    const GBuffer g = renderMesh(mesh, frontCamera(2.5));
+    const geometry::Mesh mesh = geometry::importMesh(dir.path() / "two.obj");
+    const image::GBuffer g = renderMesh(mesh, frontCamera(2.5));
     ASSERT_EQ(g.materials.size(), 2u);
     int left = 0, right = 0;
     for (std::size_t i = 0; i < g.pixelCount(); ++i) {
@@ -202,9 +202,9 @@ TEST(GlAppearance, NormalMapTiltsTheNormalAndTheBandFollows) {
     test::GltfQuad q;
     q.normalImage = "normal.png";
     test::writeGltfQuad(dir.path() / "quad.gltf", q);
-    const Mesh mesh = importMesh(dir.path() / "quad.gltf");
-    const GBuffer g = renderMesh(mesh, frontCamera());
-    const GBuffer flat = renderMesh(mesh, frontCamera(), false);
+    const geometry::Mesh mesh = geometry::importMesh(dir.path() / "quad.gltf");
+    const image::GBuffer g = renderMesh(mesh, frontCamera());
+    const image::GBuffer flat = renderMesh(mesh, frontCamera(), false);
     const double t = kTilt * 3.14159265358979 / 180;
     const double cosTol = std::cos(1.5 * 3.14159265358979 / 180);
     int tilted = 0, straight = 0;

@@ -38,6 +38,7 @@
 #include "primshade/core/color.hpp"
 #include "primshade/core/frame.hpp"
 #include "primshade/core/presets.hpp"
+#include "primshade/core/style_io.hpp"
 #include "primshade/cpu/shade.hpp"
 #include "primshade/gl/export.hpp"
 #include "primshade/image/gbuffer.hpp"
@@ -88,9 +89,9 @@ fs::path workDir() {
 }
 
 // `primshade render` of mesh with preset at time t: the image (linear, PFM) and G-buffer.
-bool renderWithPrimshade(const std::string& mesh, const std::string& preset, double time, const fs::path& image,
+bool renderWithPrimshade(const std::string& mesh, const std::string& style, double time, const fs::path& image,
                          const fs::path& gbuffer) {
-    const std::string cmd = std::string(PRIMSHADE_CLI) + " render " + mesh + " -s builtin:" + preset + " --size " +
+    const std::string cmd = std::string(PRIMSHADE_CLI) + " render " + mesh + " -s " + style + " --size " +
                             std::to_string(kWidth) + "x" + std::to_string(kHeight) + " --time " + std::to_string(time) +
                             " -q -o " + image.string() + " --gbuffer-out " + gbuffer.string();
     return std::system(cmd.c_str()) == 0;
@@ -153,7 +154,7 @@ GLuint hostProgram(const std::string& exported, bool es) {
 }
 
 // A plane set of the G-buffer as an RGBA32F texture, GL's row 0 the image's bottom row.
-GLuint planeTexture(const GBuffer& g, const std::vector<const std::vector<float>*>& planes) {
+GLuint planeTexture(const image::GBuffer& g, const std::vector<const std::vector<float>*>& planes) {
     std::vector<float> texels(g.pixelCount() * 4, 0.0f);
     for (int y = 0; y < g.height; ++y) {
         for (int x = 0; x < g.width; ++x) {
@@ -221,7 +222,9 @@ void uploadFrame(GLuint program, const FrameUniforms& f, std::vector<GLuint>& bu
         GLint size = 0;
         glGetActiveUniformBlockiv(program, index, GL_UNIFORM_BLOCK_DATA_SIZE, &size);
         std::vector<unsigned char> bytes(static_cast<std::size_t>(size), 0);
-        std::memcpy(bytes.data(), b.data, std::min(b.bytes, bytes.size()));
+        if (b.bytes > 0) {  // an empty vector's data() may be null, which memcpy forbids
+            std::memcpy(bytes.data(), b.data, std::min(b.bytes, bytes.size()));
+        }
         GLuint buffer = 0;
         glGenBuffers(1, &buffer);
         glBindBuffer(GL_UNIFORM_BUFFER, buffer);
@@ -247,8 +250,8 @@ void uploadFrame(GLuint program, const FrameUniforms& f, std::vector<GLuint>& bu
 
 // Draws the exported code on the G-buffer; returns what primshade_shade returned (linear
 // RGBA), top row first.
-ImageF drawExported(const gl::GlslExport& exported, bool es, bool uniforms, const Style& style, const GBuffer& g,
-                    double time) {
+image::ImageF drawExported(const gl::GlslExport& exported, bool es, bool uniforms, const Style& style,
+                           const image::GBuffer& g, double time) {
     // The target first: texture unit 0 is bound to it only until the G-buffer's planes are.
     GLuint target = 0, fbo = 0, vao = 0;
     glActiveTexture(GL_TEXTURE0);
@@ -276,6 +279,14 @@ ImageF drawExported(const gl::GlslExport& exported, bool es, bool uniforms, cons
     } else {
         // The uniforms the export names (GlslExport::hostUniforms), from the G-buffer header.
         if (g.worldToCamera) {
+            const Mat4d objectToView = g.objectToWorld ? product(*g.objectToWorld, *g.worldToCamera) : *g.worldToCamera;
+            if (const GLint at = glGetUniformLocation(program, "primshade_objectToView"); at >= 0) {
+                float v[16];  // row vectors (p' = p M) as GL's column-major matrix of the same map
+                for (std::size_t k = 0; k < 16; ++k) {
+                    v[k] = static_cast<float>(objectToView[k / 4][k % 4]);
+                }
+                glUniformMatrix4fv(at, 1, GL_FALSE, v);
+            }
             setMat3(program, "primshade_viewFromWorld", *g.worldToCamera);
             setMat3(program, "primshade_viewFromObject",
                     g.objectToWorld ? product(*g.objectToWorld, *g.worldToCamera) : *g.worldToCamera);
@@ -292,7 +303,7 @@ ImageF drawExported(const gl::GlslExport& exported, bool es, bool uniforms, cons
     std::vector<float> pixels(g.pixelCount() * 4);
     glReadPixels(0, 0, g.width, g.height, GL_RGBA, GL_FLOAT, pixels.data());
     EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
-    ImageF out(g.width, g.height, 4);
+    image::ImageF out(g.width, g.height, 4);
     for (int y = 0; y < g.height; ++y) {
         std::memcpy(out.row(g.height - 1 - y), pixels.data() + static_cast<std::size_t>(y) * g.width * 4,
                     sizeof(float) * 4 * static_cast<std::size_t>(g.width));
@@ -310,14 +321,14 @@ ImageF drawExported(const gl::GlslExport& exported, bool es, bool uniforms, cons
 
 // The host's composite with coverage A, in the style's blend space (render's rule), as the
 // linear RGB of a PFM: premultiplied over nothing when the background is transparent.
-ImageF composite(const ImageF& shaded, const Style& style, const GBuffer& g) {
+image::ImageF composite(const image::ImageF& shaded, const Style& style, const image::GBuffer& g) {
     const bool srgb = style.blendSpace == BlendSpace::Srgb;
     const auto toBlend = [&](float x) { return srgb ? linearToSrgb(x) : x; };
     const auto fromBlend = [&](float x) { return srgb ? srgbToLinear(x) : x; };
     const Color& bgFile = style.background.color;
     const float bg[3] = {srgbToLinear(static_cast<float>(bgFile.r)), srgbToLinear(static_cast<float>(bgFile.g)),
                          srgbToLinear(static_cast<float>(bgFile.b))};
-    ImageF out(g.width, g.height, 3);
+    image::ImageF out(g.width, g.height, 3);
     for (std::size_t i = 0; i < g.pixelCount(); ++i) {
         const float A = g.a.empty() ? 1.0f : g.a[i];
         for (std::size_t c = 0; c < 3; ++c) {
@@ -337,7 +348,7 @@ struct Difference {
 };
 
 // On display values (sRGB-encoded, clamped), as a PNG of each would hold them.
-Difference difference(const ImageF& a, const ImageF& b) {
+Difference difference(const image::ImageF& a, const image::ImageF& b) {
     Difference d;
     std::size_t over = 0;
     double sum = 0;
@@ -412,9 +423,23 @@ private:
 // ---- the cases ------------------------------------------------------------------------
 
 struct Case {
-    std::string preset;
+    std::string preset;  // a preset's name, or "anchored" (anchoredStyle)
     double time;
 };
+
+// hair-sheen with anchored lights (SPEC §3, each with its normal; the exported code solves
+// them per fragment): a diffuse anchor (l = n), a mixed one (0 < α < 1 and λ: the damped
+// steps) and an anisotropic highlight, the anisotropic ones with their tangents (without,
+// render takes the mesh's at the point, which the export does not have: it warns).
+Style anchoredStyle() {
+    Style s = loadStyleOrPreset("builtin:hair-sheen");
+    s.name = "anchored";
+    s.layers[0].light.anchor = LightAnchor{{0, 0, 0}, Vec3d{0.1, 1, 0.3}, std::nullopt};
+    s.layers[1].specularity = 0.7;
+    s.layers[1].light.anchor = LightAnchor{{0.1, 0.2, 0}, Vec3d{0.2, 0.9, 0.4}, Vec3d{0, 0.3, 1}};
+    s.layers[2].light.anchor = LightAnchor{{0, 0, 0.1}, Vec3d{0.5, 0.5, 0.7}, Vec3d{1, 0, 0}};
+    return s;
+}
 
 std::vector<Case> cases() {
     std::vector<Case> out;
@@ -424,6 +449,7 @@ std::vector<Case> cases() {
     // Time-driven presets later in their animation (time curves evaluated by the code).
     out.push_back({"sunset", 5.5});
     out.push_back({"light-sweep", 2.7});
+    out.push_back({"anchored", 0.0});
     return out;
 }
 
@@ -431,7 +457,12 @@ void runHarness(bool es, bool uniforms) {
     const fs::path dir = workDir();
     double worstMean = 0, worstFraction = 0;
     for (const Case& c : cases()) {
-        const Style style = loadStyleOrPreset("builtin:" + c.preset);
+        const bool anchored = c.preset == "anchored";
+        const Style style = anchored ? anchoredStyle() : loadStyleOrPreset("builtin:" + c.preset);
+        const fs::path styleFile = dir / "anchored.json";
+        if (anchored) {
+            saveStyle(style, styleFile);
+        }
         gl::GlslExportOptions options;
         options.dialect = es ? gl::GlslDialect::Es300 : gl::GlslDialect::Core450;
         options.uniforms = uniforms;
@@ -440,13 +471,14 @@ void runHarness(bool es, bool uniforms) {
             const fs::path gfile = dir / (c.preset + "_" + m.name + "_" + std::to_string(c.time) + ".exr");
             const fs::path imageT = dir / (c.preset + "_" + m.name + "_" + std::to_string(c.time) + ".pfm");
             if (!fs::exists(gfile)) {
-                ASSERT_TRUE(renderWithPrimshade(std::string(kModels) + "/" + m.path, c.preset, c.time, imageT, gfile))
+                const std::string styleArg = anchored ? styleFile.string() : "builtin:" + c.preset;
+                ASSERT_TRUE(renderWithPrimshade(std::string(kModels) + "/" + m.path, styleArg, c.time, imageT, gfile))
                     << c.preset << " " << m.name;
             }
-            const GBuffer g = readGBuffer(gfile);
-            const ImageF rendered = readPfm(imageT);
-            const ImageF shaded = drawExported(exported, es, uniforms, style, g, c.time);
-            const ImageF mine = composite(shaded, style, g);
+            const image::GBuffer g = image::readGBuffer(gfile);
+            const image::ImageF rendered = image::readPfm(imageT);
+            const image::ImageF shaded = drawExported(exported, es, uniforms, style, g, c.time);
+            const image::ImageF mine = composite(shaded, style, g);
             const Difference d = difference(mine, rendered);
             std::printf("%s %s%s t=%.1f on %s: mean %.3f/255, max %.1f/255, over 8/255 %.3f%%\n", c.preset.c_str(),
                         es ? "ES 3.00" : "GLSL 4.50", uniforms ? " --uniforms" : "", c.time, m.name, d.mean * 255,
@@ -459,14 +491,15 @@ void runHarness(bool es, bool uniforms) {
             if (const char* images = std::getenv("PRIMSHADE_EXPORT_HARNESS_IMAGES")) {
                 const std::string base = std::string(images) + "/" + c.preset + "_" + m.name +
                                          (c.time > 0 ? "_t" + std::to_string(static_cast<int>(c.time)) : "");
-                const auto display = [](ImageF im) {
+                const auto display = [](image::ImageF im) {
                     for (float& x : im.data) {
                         x = linearToSrgb(std::max(x, 0.0f));
                     }
                     return im;
                 };
-                writePng(base + (es ? "_es" : "") + (uniforms ? "_uniforms" : "") + "_export.png", display(mine));
-                writePng(base + "_render.png", display(rendered));
+                image::writePng(base + (es ? "_es" : "") + (uniforms ? "_uniforms" : "") + "_export.png",
+                                display(mine));
+                image::writePng(base + "_render.png", display(rendered));
             }
             if (d.mean > kMeanBar || d.fractionOver > kOverFraction) {
                 test::writeDiffImages(c.preset + "_" + m.name + (es ? "_es" : "") + (uniforms ? "_u" : ""), mine,

@@ -31,8 +31,8 @@ using test::writeBytes;
 
 // A w x h G-buffer, every pixel covered, with an albedo ramp and materials 0, 1, 2 in
 // vertical stripes (values exact in half precision too).
-GBuffer albedoGBuffer(int w, int h) {
-    GBuffer g;
+image::GBuffer albedoGBuffer(int w, int h) {
+    image::GBuffer g;
     g.allocate(w, h);
     g.px.clear(), g.py.clear(), g.pz.clear();  // orthographic
     const std::size_t n = g.pixelCount();
@@ -50,7 +50,7 @@ GBuffer albedoGBuffer(int w, int h) {
     return g;
 }
 
-void expectSameMaterialPlanes(const GBuffer& a, const GBuffer& b) {
+void expectSameMaterialPlanes(const image::GBuffer& a, const image::GBuffer& b) {
     EXPECT_EQ(a.cr, b.cr);
     EXPECT_EQ(a.cg, b.cg);
     EXPECT_EQ(a.cb, b.cb);
@@ -60,7 +60,7 @@ void expectSameMaterialPlanes(const GBuffer& a, const GBuffer& b) {
 }
 
 TEST(GBufferAlbedo, AllocateLeavesAlbedoAndMaterialAbsent) {
-    GBuffer g;
+    image::GBuffer g;
     g.allocate(3, 2);
     EXPECT_EQ(g.nx.size(), 6u);
     EXPECT_FALSE(g.hasAlbedo());
@@ -68,30 +68,30 @@ TEST(GBufferAlbedo, AllocateLeavesAlbedoAndMaterialAbsent) {
     EXPECT_EQ(g.planes().size(), 15u);
     EXPECT_EQ(g.planes()[11], &g.cr);
     EXPECT_EQ(g.planes()[14], &g.m);
-    EXPECT_EQ(materialAt(g, 0), 0);  // absent M: material 0 everywhere
+    EXPECT_EQ(image::materialAt(g, 0), 0);  // absent M: material 0 everywhere
 }
 
 TEST(GBufferAlbedo, ExrRoundTrip) {
     TempDir dir;
-    const GBuffer g = albedoGBuffer(9, 4);
-    writeGBufferExr(dir / "g.exr", g);
-    const GBuffer back = readGBuffer(dir / "g.exr");
+    const image::GBuffer g = albedoGBuffer(9, 4);
+    image::writeGBufferExr(dir / "g.exr", g);
+    const image::GBuffer back = image::readGBuffer(dir / "g.exr");
     expectSameMaterialPlanes(back, g);
-    EXPECT_EQ(materialAt(back, 2), 2);
+    EXPECT_EQ(image::materialAt(back, 2), 2);
     EXPECT_EQ(back.materials[1], "Hair.001");
 
     // Names without an M plane (a one-material mesh) and M without names both stay so.
-    GBuffer namesOnly = g;
+    image::GBuffer namesOnly = g;
     namesOnly.m.clear();
-    writeGBufferExr(dir / "names.exr", namesOnly);
-    const GBuffer namesBack = readGBuffer(dir / "names.exr");
+    image::writeGBufferExr(dir / "names.exr", namesOnly);
+    const image::GBuffer namesBack = image::readGBuffer(dir / "names.exr");
     EXPECT_FALSE(namesBack.hasMaterial());
     EXPECT_EQ(namesBack.materials, g.materials);
-    GBuffer indexOnly = g;
+    image::GBuffer indexOnly = g;
     indexOnly.materials.clear();
     indexOnly.cr.clear(), indexOnly.cg.clear(), indexOnly.cb.clear();
-    writeGBufferExr(dir / "index.exr", indexOnly);
-    const GBuffer indexBack = readGBuffer(dir / "index.exr");
+    image::writeGBufferExr(dir / "index.exr", indexOnly);
+    const image::GBuffer indexBack = image::readGBuffer(dir / "index.exr");
     EXPECT_TRUE(indexBack.materials.empty());
     EXPECT_FALSE(indexBack.hasAlbedo());
     EXPECT_EQ(indexBack.m, g.m);
@@ -99,63 +99,63 @@ TEST(GBufferAlbedo, ExrRoundTrip) {
 
 TEST(GBufferAlbedo, PfmFolderRoundTripAndStaleFiles) {
     TempDir dir;
-    const GBuffer g = albedoGBuffer(7, 5);
-    writeGBufferPfm(dir / "gb", g);
+    const image::GBuffer g = albedoGBuffer(7, 5);
+    image::writeGBufferPfm(dir / "gb", g);
     EXPECT_EQ(readBytes(dir / "gb" / "albedo.pfm").substr(0, 2), "PF");
     EXPECT_EQ(readBytes(dir / "gb" / "material.pfm").substr(0, 2), "Pf");
     EXPECT_EQ(readBytes(dir / "gb" / "materials.json"), "[\"Skin\",\"Hair.001\",\"ü-Cloth \\\"best\\\"\"]\n");
-    expectSameMaterialPlanes(readGBuffer(dir / "gb"), g);
+    expectSameMaterialPlanes(image::readGBuffer(dir / "gb"), g);
 
-    GBuffer plain = g;
+    image::GBuffer plain = g;
     plain.cr.clear(), plain.cg.clear(), plain.cb.clear(), plain.m.clear(), plain.materials.clear();
-    writeGBufferPfm(dir / "gb", plain);
+    image::writeGBufferPfm(dir / "gb", plain);
     for (const char* f : {"albedo.pfm", "material.pfm", "materials.json"}) {
         EXPECT_FALSE(fs::exists(dir / "gb" / f)) << f;
     }
-    const GBuffer back = readGBuffer(dir / "gb");
+    const image::GBuffer back = image::readGBuffer(dir / "gb");
     EXPECT_FALSE(back.hasAlbedo() || back.hasMaterial() || !back.materials.empty());
 }
 
 TEST(GBufferAlbedo, BadValuesInCoveredPixelsAreErrors) {
     TempDir dir;
-    GBuffer g = albedoGBuffer(6, 3);
+    image::GBuffer g = albedoGBuffer(6, 3);
     g.m[7] = 1.5f;
-    writeGBufferPfm(dir / "half", g);
-    EXPECT_EQ(errorOf([&] { readGBuffer(dir / "half"); }),
+    image::writeGBufferPfm(dir / "half", g);
+    EXPECT_EQ(errorOf([&] { image::readGBuffer(dir / "half"); }),
               (dir / "half").string() +
                   ": pixel (1, 1): material index M = 1.5 is not an integer (|M| <= 2^24) in a covered pixel");
     g = albedoGBuffer(6, 3);
     g.cg[8] = std::numeric_limits<float>::infinity();
-    writeGBufferExr(dir / "inf.exr", g);
+    image::writeGBufferExr(dir / "inf.exr", g);
     EXPECT_EQ(
-        errorOf([&] { readGBuffer(dir / "inf.exr"); }),
+        errorOf([&] { image::readGBuffer(dir / "inf.exr"); }),
         (dir / "inf.exr").string() + ": pixel (2, 1): albedo C = (0.25, inf, 0) is not finite in a covered pixel");
     // Uncovered pixels may hold anything; materialAt gives -1 for garbage there.
     g = albedoGBuffer(6, 3);
     g.a[8] = 0.0f;
     g.m[8] = std::numeric_limits<float>::quiet_NaN();
     g.cr[8] = std::numeric_limits<float>::quiet_NaN();
-    writeGBufferExr(dir / "uncovered.exr", g);
-    EXPECT_EQ(materialAt(readGBuffer(dir / "uncovered.exr"), 8), -1);
+    image::writeGBufferExr(dir / "uncovered.exr", g);
+    EXPECT_EQ(image::materialAt(image::readGBuffer(dir / "uncovered.exr"), 8), -1);
     // validateGBuffer (Python's arrays) checks the same, and a partial albedo.
     g = albedoGBuffer(6, 3);
     g.cb.clear();
-    EXPECT_EQ(errorOf([&] { validateGBuffer(g, "arrays"); }),
+    EXPECT_EQ(errorOf([&] { image::validateGBuffer(g, "arrays"); }),
               "arrays: G-buffer has a partial position, tangent or albedo (all three planes or none)");
 }
 
 TEST(GBufferAlbedo, BadFilesAreErrors) {
     TempDir dir;
-    const GBuffer g = albedoGBuffer(4, 2);
-    writeGBufferPfm(dir / "gb", g);
+    const image::GBuffer g = albedoGBuffer(4, 2);
+    image::writeGBufferPfm(dir / "gb", g);
     writeBytes(dir / "gb" / "materials.json", "{\"Skin\": 0}");
-    EXPECT_EQ(errorOf([&] { readGBuffer(dir / "gb"); }),
+    EXPECT_EQ(errorOf([&] { image::readGBuffer(dir / "gb"); }),
               (dir / "gb" / "materials.json").string() + ": expected a JSON array of material names (strings)");
     writeBytes(dir / "gb" / "materials.json", "[\"Skin\", 3]");
-    EXPECT_EQ(errorOf([&] { readGBuffer(dir / "gb"); }),
+    EXPECT_EQ(errorOf([&] { image::readGBuffer(dir / "gb"); }),
               (dir / "gb" / "materials.json").string() + ": element 1 is not a string (material names are strings)");
     writeBytes(dir / "gb" / "materials.json", "[\"Skin\",");
-    EXPECT_NE(errorOf([&] { readGBuffer(dir / "gb"); }).find("materials.json: not JSON: "), std::string::npos);
+    EXPECT_NE(errorOf([&] { image::readGBuffer(dir / "gb"); }).find("materials.json: not JSON: "), std::string::npos);
 
     // An EXR with only C.R, and one whose primshade:materials is a string.
     Imf::Header header(4, 2);
@@ -171,7 +171,7 @@ TEST(GBufferAlbedo, BadFilesAreErrors) {
         out.setFrameBuffer(fb);
         out.writePixels(2);
     }
-    EXPECT_EQ(errorOf([&] { readGBuffer(dir / "partial.exr"); }),
+    EXPECT_EQ(errorOf([&] { image::readGBuffer(dir / "partial.exr"); }),
               (dir / "partial.exr").string() + ": partial albedo: has C.R, needs C.R C.G C.B or none");
     header.channels() = Imf::ChannelList();
     header.insert("primshade:materials", Imf::StringAttribute("Skin"));
@@ -186,7 +186,7 @@ TEST(GBufferAlbedo, BadFilesAreErrors) {
         out.setFrameBuffer(fb2);
         out.writePixels(2);
     }
-    EXPECT_EQ(errorOf([&] { readGBuffer(dir / "string.exr"); }),
+    EXPECT_EQ(errorOf([&] { image::readGBuffer(dir / "string.exr"); }),
               (dir / "string.exr").string() + ": attribute primshade:materials has type string, expected stringvector");
 }
 
@@ -217,7 +217,7 @@ TEST(GBufferAlbedo, BlenderDiffColAndIndexMA) {
         out.setFrameBuffer(fb);
         out.writePixels(H);
     }
-    const GBuffer g = readGBuffer(dir / "blender.exr");
+    const image::GBuffer g = image::readGBuffer(dir / "blender.exr");
     ASSERT_TRUE(g.hasAlbedo());
     EXPECT_EQ(g.cr, (std::vector<float>{0.5f, 0.5f}));
     EXPECT_EQ(g.cg, (std::vector<float>{0.25f, 0.25f}));
@@ -226,14 +226,14 @@ TEST(GBufferAlbedo, BlenderDiffColAndIndexMA) {
     EXPECT_EQ(g.materials, (std::vector<std::string>{"Body", "Eyes", "Teeth"}));
 
     // --channel albedo=... material=... name other passes; a missing one is an error.
-    GBufferReadOptions options;
+    image::GBufferReadOptions options;
     options.channels = {{"albedo", "ViewLayer.Base"}, {"material", "ViewLayer.Slot"}};
-    const GBuffer mapped = readGBuffer(dir / "blender.exr", options);
+    const image::GBuffer mapped = image::readGBuffer(dir / "blender.exr", options);
     EXPECT_EQ(mapped.cr, (std::vector<float>{0.5f, 1.0f}));  // divided by A
     EXPECT_EQ(mapped.cg, (std::vector<float>{0.75f, 0.75f}));
     EXPECT_EQ(mapped.m, (std::vector<float>{3.0f, -1.0f}));  // the nearest integers
     options.channels = {{"albedo", "ViewLayer.Albedo"}};
-    EXPECT_EQ(errorOf([&] { readGBuffer(dir / "blender.exr", options); }),
+    EXPECT_EQ(errorOf([&] { image::readGBuffer(dir / "blender.exr", options); }),
               (dir / "blender.exr").string() + ": no albedo channels ViewLayer.Albedo.X .Y .Z (or .R .G .B)");
 }
 

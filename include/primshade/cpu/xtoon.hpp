@@ -30,12 +30,12 @@ namespace primshade::cpu {
 enum class XtoonAxis { Depth, Facing };
 
 struct XtoonBake {
-    ImageF image;  // RGB, row 0 at the top (D = 1), in the style's blend space
+    image::ImageF image;  // RGB, row 0 at the top (D = 1), in the style's blend space
     std::vector<std::string> warnings;
 };
 
 // Throws Error for what resolveFrame rejects (a distance driver, an anchored light).
 // Preconditions: width, height >= 1.
-XtoonBake bakeXtoon(const Style& style, XtoonAxis axis, int width, int height, double time = 0);
+XtoonBake bakeXtoon(const Style& input, XtoonAxis axis, int width, int height, double time = 0);
 
 }  // namespace primshade::cpu

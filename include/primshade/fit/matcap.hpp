@@ -20,7 +20,7 @@ namespace primshade::fit {
 // pixels whose centre is outside but some of whose area is inside with the normal of the
 // nearest disc point; A the covered fraction (4x4 samples); P on a unit sphere centred at
 // z = -2 (orthographic header, depth range [1, 3]); κ = 1 (SPEC §5: a sphere's); no tangents.
-GBuffer matcapGBuffer(int size);
+image::GBuffer matcapGBuffer(int size);
 
 // What a MatCap cannot carry, one line per layer and feature, naming the layer (`layers[i]
 // 'name': ...`): world- and object-space lights (baked fixed to the view), anchored lights
@@ -36,8 +36,8 @@ struct MatcapBake {
     cpu::ShadedImage shaded;  // RGBA in the style's blend space
     FrameUniforms frame;
     // The file encodings (cpu::encodeDisplay / encodeLinear).
-    ImageF display() const;  // sRGB-encoded, RGB (RGBA over a transparent background)
-    ImageF linear() const;   // linear light, RGBA
+    image::ImageF display() const;  // sRGB-encoded, RGB (RGBA over a transparent background)
+    image::ImageF linear() const;   // linear light, RGBA
 };
 
 // Bakes `style` (through bakeableStyle) as an N x N MatCap with the SIMD engine, SPEC §4b
@@ -70,6 +70,6 @@ struct DiscError {
 // the pixels whose centre is inside the disc by more than 1.5 pixels (the anti-aliased rim
 // is left out) and finite in both. `map`, when given, receives ΔE per pixel (1 channel,
 // 0 outside the disc).
-DiscError discError(const ImageF& a, const ImageF& b, ImageF* map = nullptr);
+DiscError discError(const image::ImageF& a, const image::ImageF& b, image::ImageF* map = nullptr);
 
 }  // namespace primshade::fit

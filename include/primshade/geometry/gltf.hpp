@@ -19,7 +19,7 @@
 #include "primshade/core/math.hpp"
 #include "primshade/geometry/mesh.hpp"
 
-namespace primshade {
+namespace primshade::geometry {
 
 struct GltfSceneInfo {
     BoundingSphere framing;                  // object space (SceneSource::framing)
@@ -33,4 +33,4 @@ struct GltfSceneInfo {
 // 32-bit byte lengths.
 std::string encodeGlb(const Mesh& mesh, const GltfSceneInfo& info);
 
-}  // namespace primshade
+}  // namespace primshade::geometry

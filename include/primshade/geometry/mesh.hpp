@@ -14,7 +14,7 @@
 
 #include "primshade/core/camera.hpp"  // BoundingSphere
 
-namespace primshade {
+namespace primshade::geometry {
 
 // An image a material samples (SPEC §4c): 8-bit RGBA, row 0 at the top of the image, as
 // decoded from the file (base colour: sRGB-encoded; normal map: linear, xyz = 2 rgb - 1).
@@ -92,4 +92,4 @@ std::optional<SurfacePoint> closestSurfacePoint(const Mesh& mesh, const Vec3d& p
 // positions, normals and tangents (a rotation: κ and UVs are unchanged).
 void turnZUpToYUp(Mesh& mesh, bool inverse = false);
 
-}  // namespace primshade
+}  // namespace primshade::geometry

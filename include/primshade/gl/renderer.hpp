@@ -54,7 +54,7 @@ public:
     // curvature (zeros when absent) of `mesh` into GPU buffers, replacing the last mesh;
     // with Mesh::hasAppearance (SPEC §4c) also its colours, UVs, materials and textures
     // (mipmapped; a texture beyond GL_MAX_TEXTURE_SIZE is left out).
-    void setMesh(const Mesh& mesh);
+    void setMesh(const geometry::Mesh& mesh);
 
     // Whether the materials' normal maps perturb the G-buffer's normals (default on;
     // `render --no-normal-maps` turns them off).
@@ -98,13 +98,13 @@ public:
     // has them; else they are empty), and the mesh's material names. Uncovered pixels hold N = P = T = 0, K = 0, A = 0,
     // C = M = 0. After renderGBuffer the header has worldToCamera, objectToWorld, projection and depthRange (the
     // covered pixels' view depths; absent when none is covered).
-    GBuffer readBackGBuffer();
+    image::GBuffer readBackGBuffer();
     // The same into `into`, reusing its planes' memory (a band loop allocates nothing).
-    void readBackGBuffer(GBuffer& into);
+    void readBackGBuffer(image::GBuffer& into);
 
     // Uploads an external G-buffer (what `primshade shade` reads). Throws Error where a
     // perspective G-buffer has no positions.
-    void setGBuffer(const GBuffer& gbuffer);
+    void setGBuffer(const image::GBuffer& gbuffer);
 
     // The shading pass on the current G-buffer, read back: RGBA in the style's blend
     // space, exactly what cpu::shade's ShadedImage::color holds (opaque: over the
@@ -112,20 +112,20 @@ public:
     // frame.curvatureSource as in cpu::shade: Object uses the G-buffer's K, Screen the
     // screen-curvature pass on its normals. smooth: SPEC §4b edge smoothing.
     // Precondition: a G-buffer was rendered or set.
-    ImageF shade(const FrameUniforms& frame, bool smooth);
+    image::ImageF shade(const FrameUniforms& frame, bool smooth);
 
     // SPEC §4c per-material styles: each pixel shaded with frames.styleFor(its material)
     // (uncovered pixels and a G-buffer without materials: styles[0]), each style's pass
     // evaluated as if the whole image had that style (§4b footprints included), as
     // cpu::shade of a FrameSet. One pass per style.
-    ImageF shade(const FrameSet& frames, bool smooth);
+    image::ImageF shade(const FrameSet& frames, bool smooth);
     void renderShading(const FrameSet& frames, bool smooth, bool finish = true);
 
     // shade() split in two: the pass alone (result kept on the GPU; waits for the GPU
     // when `finish`), and the read-back of its last result.
     void renderShading(const FrameUniforms& frame, bool smooth, bool finish = true);
-    ImageF readShading();
-    void readShading(ImageF& into);  // reusing into's memory
+    image::ImageF readShading();
+    void readShading(image::ImageF& into);  // reusing into's memory
 
     // The interactive view (the editor): an RGBA8 texture of the G-buffer's size holding
     // display values (sRGB-encoded, opaque), GL rows (row 0 at the bottom), for a host to
