@@ -2,15 +2,14 @@
 // shading primitives (primshade::fit, docs/fit.md). A progress bar on stderr; SIGINT and
 // SIGTERM stop the fit and nothing is written.
 #include <unistd.h>
-#include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <string>
 
 #include "apps/cli/commands.hpp"
 #include "apps/cli/common.hpp"
+#include "apps/cli/stop_signals.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
 #include "primshade/core/style_io.hpp"
@@ -24,36 +23,6 @@ namespace primshade::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::atomic<bool> gCancel{false};
-volatile std::sig_atomic_t gSignal = 0;
-
-extern "C" void onFitSignal(int sig) {
-    gSignal = sig;
-    gCancel.store(true);
-}
-
-class CancelOnSignals {
-public:
-    CancelOnSignals() {
-        struct sigaction sa {};
-        sa.sa_handler = onFitSignal;
-        ::sigemptyset(&sa.sa_mask);
-        sa.sa_flags = SA_RESTART;
-        ::sigaction(SIGINT, &sa, &oldInt_);
-        ::sigaction(SIGTERM, &sa, &oldTerm_);
-    }
-    ~CancelOnSignals() {
-        ::sigaction(SIGINT, &oldInt_, nullptr);
-        ::sigaction(SIGTERM, &oldTerm_, nullptr);
-    }
-    CancelOnSignals(const CancelOnSignals&) = delete;
-    CancelOnSignals& operator=(const CancelOnSignals&) = delete;
-
-private:
-    struct sigaction oldInt_ {};
-    struct sigaction oldTerm_ {};
-};
 
 // A one-line bar on stderr, redrawn in place on a terminal; elsewhere (a log) one line per
 // tenth.
@@ -120,14 +89,12 @@ int runFit(const FitArgs& args) {
     for (const std::string& w : input.warnings) {
         std::cerr << "primshade: warning: " << w << "\n";
     }
-    gCancel.store(false);
-    gSignal = 0;
-    CancelOnSignals signals;
+    StopSignals signals;
     ProgressBar bar(!args.quiet);
     fit::FitOptions options;
     options.maxLayers = args.layers;
     options.size = args.size;
-    options.cancel = &gCancel;
+    options.cancel = &StopSignals::requested();
     options.progress = [&](double f, const std::string& stage) { bar.update(f, stage); };
     fit::FitResult result;
     try {
@@ -135,7 +102,7 @@ int runFit(const FitArgs& args) {
     } catch (const fit::Cancelled&) {
         bar.finish();
         std::cerr << "primshade: fit cancelled; nothing written\n";
-        return 128 + (gSignal != 0 ? static_cast<int>(gSignal) : SIGINT);
+        return StopSignals::exitCode();
     }
     bar.finish();
     OutputSet outputs;
@@ -145,9 +112,9 @@ int runFit(const FitArgs& args) {
     }
     const std::string text = serializeStyle(result.style);
     outputs.write(output, [&](const fs::path& tmp) { writeFileAtomic(tmp, text); });
-    if (gCancel.load()) {
+    if (StopSignals::stopped()) {
         std::cerr << "primshade: fit cancelled; nothing written\n";
-        return 128 + static_cast<int>(gSignal);
+        return StopSignals::exitCode();
     }
     outputs.commit();
     if (!result.expressible) {

@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <future>
@@ -26,6 +25,7 @@
 #include "apps/cli/common.hpp"
 #include "apps/cli/render_outputs.hpp"
 #include "apps/cli/sequence_cmd.hpp"
+#include "apps/cli/stop_signals.hpp"
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/file_io.hpp"
@@ -42,33 +42,6 @@ namespace primshade::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-volatile std::sig_atomic_t gStopSignal = 0;
-
-extern "C" void onStopSignal(int sig) { gStopSignal = sig; }
-
-// Installs the stop handlers for its lifetime (and puts the old ones back).
-class StopSignals {
-public:
-    StopSignals() {
-        struct sigaction sa {};
-        sa.sa_handler = onStopSignal;
-        ::sigemptyset(&sa.sa_mask);
-        sa.sa_flags = SA_RESTART;
-        ::sigaction(SIGINT, &sa, &oldInt_);
-        ::sigaction(SIGTERM, &sa, &oldTerm_);
-    }
-    ~StopSignals() {
-        ::sigaction(SIGINT, &oldInt_, nullptr);
-        ::sigaction(SIGTERM, &oldTerm_, nullptr);
-    }
-    StopSignals(const StopSignals&) = delete;
-    StopSignals& operator=(const StopSignals&) = delete;
-
-private:
-    struct sigaction oldInt_ {};
-    struct sigaction oldTerm_ {};
-};
 
 std::string clockText(double seconds) {
     const auto s = static_cast<long long>(std::lround(std::max(0.0, seconds)));
@@ -298,7 +271,6 @@ int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, c
     }
 
     StopSignals signals;
-    gStopSignal = 0;
     render::SceneRenderer renderer;
     const bool moving = input.animated();
     geometry::Mesh scene = input.meshAt(render::frameTime(frames.front(), args.fps));
@@ -374,7 +346,7 @@ int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, c
         progress.frameDone(inFlight->frame, inFlight->name, ms);
         inFlight.reset();
     };
-    for (std::size_t k = 0; k < frames.size() && gStopSignal == 0; ++k) {
+    for (std::size_t k = 0; k < frames.size() && !StopSignals::stopped(); ++k) {
         const int frame = frames[k];
         const auto t0 = std::chrono::steady_clock::now();
         const double time = render::frameTime(frame, args.fps);
@@ -421,12 +393,12 @@ int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, c
         writer->finish();  // also when interrupted: the frames so far, playable
     }
     const double totalMs = msSince(start);
-    if (gStopSignal != 0) {
+    if (StopSignals::stopped()) {
         progress.interrupted();
         std::cerr << "primshade: interrupted after " << written << " of "
                   << plural(static_cast<std::uint64_t>(frames.size()), "frame", "frames")
                   << (writer && written > 0 ? "; " + output.string() + " holds them" : std::string()) << "\n";
-        return 128 + static_cast<int>(gStopSignal);
+        return StopSignals::exitCode();
     }
     if (!args.quiet) {
         std::cout << "wrote " << (video ? output.string() : rangeText()) << " ("
