@@ -156,6 +156,22 @@ async function comparePage(renderPng) {
 }
 
 let failed = 0;
+// Loads the page with query q, compares it with the render, keeps the diff and the page's
+// picture as NAME.diff.png and NAME.page.png; ok when the mean is at most 2/255, 99% of the
+// pixels within 8/255, over at least 2000 pixels (enough of the model to mean something).
+async function checkPage(name, q, renderPng) {
+  await page.goto(`${base}/index.html?${q}`);
+  const ready = await page.evaluate(() => window.primshade.ready.then((r) => r, (e) => ({ error: String(e) })));
+  if (ready.error) throw new Error(`${name}: the page failed: ${ready.error}\n${consoleLines.join('\n')}`);
+  const r = await comparePage(readFileSync(renderPng));
+  if (r.error) throw new Error(`${name}: ${r.error}`);
+  writeFileSync(path.join(args.out, `${name}.diff.png`), Buffer.from(r.diff, 'base64'));
+  writeFileSync(path.join(args.out, `${name}.page.png`), Buffer.from(r.page, 'base64'));
+  const ok = r.mean <= 2 && r.within >= 0.99 && r.compared >= 2000;
+  if (!ok) ++failed;
+  return { r, ok };
+}
+
 const [W, H] = args.size.split('x').map(Number);
 try {
   for (const model of args.model) {
@@ -172,15 +188,7 @@ try {
         const renderPng = path.join(args.out, `${name}.render.png`);
         run(args.primshade, ['render', model, '-s', styleFile, '--camera', cam, '--size', args.size, '-o', renderPng, '-q']);
         const q = new URLSearchParams({ model: `/data/${mname}.glb`, style: `/data/${styleName}.json`, camera: cam, size: args.size, ui: '0' });
-        await page.goto(`${base}/index.html?${q}`);
-        const ready = await page.evaluate(() => window.primshade.ready.then((r) => r, (e) => ({ error: String(e) })));
-        if (ready.error) throw new Error(`${name}: the page failed: ${ready.error}\n${consoleLines.join('\n')}`);
-        const r = await comparePage(readFileSync(renderPng));
-        if (r.error) throw new Error(`${name}: ${r.error}`);
-        writeFileSync(path.join(args.out, `${name}.diff.png`), Buffer.from(r.diff, 'base64'));
-        writeFileSync(path.join(args.out, `${name}.page.png`), Buffer.from(r.page, 'base64'));
-        const ok = r.mean <= 2 && r.within >= 0.99 && r.compared >= 2000;  // and enough of the model to mean something
-        if (!ok) ++failed;
+        const { r, ok } = await checkPage(name, q, renderPng);
         console.log(`${ok ? 'ok  ' : 'FAIL'} ${name}: mean ${(r.mean).toFixed(3)}/255, ${(100 * r.within).toFixed(2)}% within 8/255, ` +
           `max ${r.max}/255 over the model's ${r.compared} pixels away from silhouettes (${(100 * r.edges / r.total).toFixed(1)}% of the image in the silhouette band)`);
       }
@@ -216,15 +224,7 @@ try {
       run(args.primshade, ['render', sphere, '-s', styleFile, '--ortho', '--camera', '0,0,1000', '--size', `${side}x${side}`, '-o', renderPng, '-q']);
       const q = new URLSearchParams({ model: '/data/sphere.glb', style: `/data/${styleName}.json`, matcap: `/data/${name}.png`,
         ortho: '1', camera: '0,0,1000', size: `${side}x${side}`, ui: '0' });
-      await page.goto(`${base}/index.html?${q}`);
-      const ready = await page.evaluate(() => window.primshade.ready.then((r) => r, (e) => ({ error: String(e) })));
-      if (ready.error) throw new Error(`${name}: the page failed: ${ready.error}\n${consoleLines.join('\n')}`);
-      const r = await comparePage(readFileSync(renderPng));
-      if (r.error) throw new Error(`${name}: ${r.error}`);
-      writeFileSync(path.join(args.out, `${name}.diff.png`), Buffer.from(r.diff, 'base64'));
-      writeFileSync(path.join(args.out, `${name}.page.png`), Buffer.from(r.page, 'base64'));
-      const ok = r.mean <= 2 && r.within >= 0.99 && r.compared >= 2000;
-      if (!ok) ++failed;
+      const { r, ok } = await checkPage(name, q, renderPng);
       console.log(`${ok ? 'ok  ' : 'FAIL'} ${name} (MeshMatcapMaterial with bake matcap vs render): mean ${r.mean.toFixed(3)}/255, ` +
         `${(100 * r.within).toFixed(2)}% within 8/255, max ${r.max}/255 over ${r.compared} pixels away from the outline`);
     }
