@@ -145,7 +145,8 @@ Commands documentCommands() {
     r.add(toggle("scene.z-up", "Z is up", Key::None, "", &ViewportSettings::upZ));
     r.add(toggle("view.wireframe", "Wireframe", Key::W, "wireframe", &ViewportSettings::wireframe));
     r.add(toggle("view.gizmos", "Light gizmos", Key::G, "light gizmos", &ViewportSettings::lightGizmos));
-    r.add(toggle("view.badf", "Sphere grid (show badf)", Key::B, "sphere grid (show badf)", &ViewportSettings::showBadf));
+    r.add(
+        toggle("view.badf", "Sphere grid (show badf)", Key::B, "sphere grid (show badf)", &ViewportSettings::showBadf));
     r.add({.id = "view.sci",
            .label = "Next sci mode",
            .shortcuts = {{Key::I}},
