@@ -77,6 +77,8 @@ CLI::App* addRenderCommand(CLI::App& app, RenderCli& r) {
                       "Do not smooth hard steps and constant ramps over a pixel (on by default, as in shade)");
     cmd->add_flag("--smooth", r.smoothAlias, "Accepted for compatibility: smoothing is on by default")
         ->excludes(noSmooth);
+    cmd->add_flag("--no-normal-maps", r.args.noNormalMaps,
+                  "Ignore the materials' normal maps: shade with the mesh's own normals");
     cmd->add_option("--aov-dir", r.args.aovDir,
                     "Also write the AOVs (u and I per enabled layer) into this folder: layer<i>.u.pfm and "
                     "layer<i>.I.pfm, or with --aov-format exr one aovs.exr");

@@ -37,6 +37,8 @@ add_library(primshade_gl
   programs.cpp
   prelude.cpp
   renderer.cpp
+  appearance.cpp
+  gbuffer_pack.cpp
   window.cpp
   overlay.cpp
   export.cpp

@@ -35,7 +35,7 @@ struct PositionHash {
 
 }  // namespace
 
-EdgeMesh buildEdgeMesh(const geometry::Mesh& mesh, const std::vector<std::int32_t>& faceMaterial) {
+EdgeMesh buildEdgeMesh(const geometry::Mesh& mesh) {
     EdgeMesh out;
     const std::size_t n = mesh.vertexCount();
     std::vector<std::uint32_t> weldOf(n);
@@ -53,8 +53,11 @@ EdgeMesh buildEdgeMesh(const geometry::Mesh& mesh, const std::vector<std::int32_
     const std::size_t tris = mesh.triangleCount();
     out.triangles.resize(3 * tris);
     out.faceNormals.resize(tris);
-    if (faceMaterial.size() == tris) {
-        out.faceMaterial = faceMaterial;
+    if (mesh.materialIds.size() == n && n > 0) {
+        out.faceMaterial.resize(tris);
+        for (std::size_t t = 0; t < tris; ++t) {
+            out.faceMaterial[t] = static_cast<std::int32_t>(mesh.materialIds[mesh.indices[3 * t]]);
+        }
     }
     std::unordered_map<std::uint64_t, std::uint32_t> edgeOf;
     edgeOf.reserve(3 * tris / 2 + 1);

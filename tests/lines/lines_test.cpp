@@ -196,6 +196,25 @@ TEST(LineEdges, ACubeHasEighteenEdgesAndTwelveCreases) {
     EXPECT_EQ(creases, 12);
 }
 
+TEST(LineEdges, MaterialIdsMarkTheEdgesBetweenMaterials) {
+    geometry::Mesh m = cube();
+    m.materialIds.assign(m.vertexCount(), 0);
+    for (int i = 0; i < 4; ++i) {
+        m.materialIds[static_cast<std::size_t>(i)] = 1;  // the +x face
+    }
+    const lines::EdgeMesh e = lines::buildEdgeMesh(m);
+    ASSERT_EQ(e.faceMaterial.size(), 12u);
+    int between = 0;
+    for (const auto& edge : e.edges) {
+        between += e.faceMaterial[static_cast<std::size_t>(edge.f[0])] !=
+                           e.faceMaterial[static_cast<std::size_t>(edge.f[1])]
+                       ? 1
+                       : 0;
+    }
+    EXPECT_EQ(between, 4);  // the +x face's rim
+    EXPECT_TRUE(lines::buildEdgeMesh(cube()).faceMaterial.empty());
+}
+
 // Every visible cube edge is drawn within 1 px of its projection, every stroke point lies
 // within 1 px of a visible edge, and the three hidden edges are absent.
 void expectCubeLines(const std::string& kinds, bool outlineOnly) {

@@ -37,8 +37,9 @@ struct EdgeMesh {
     std::vector<Edge> edges;
 };
 
-// `faceMaterial`: a material index per triangle, or empty.
-EdgeMesh buildEdgeMesh(const geometry::Mesh& mesh, const std::vector<std::int32_t>& faceMaterial = {});
+// Material ids per triangle come from the mesh's `materialIds` (its first corner's; none
+// without them).
+EdgeMesh buildEdgeMesh(const geometry::Mesh& mesh);
 
 // The camera and frame of the strokes.
 struct LineView {
