@@ -31,3 +31,7 @@ target_link_libraries(primshade_sequence_bench PRIVATE primshade::render primsha
 # The editor's view tools: BADF grids and the sci mode's inspection image.
 add_executable(primshade_editor_bench editor_bench.cpp)
 target_link_libraries(primshade_editor_bench PRIVATE primshade::editor benchmark::benchmark)
+
+# Ink lines at 1080p on the duck: a style without lines against one with (docs/PERFORMANCE.md, "Ink lines").
+add_executable(primshade_lines_bench lines_bench.cpp)
+target_link_libraries(primshade_lines_bench PRIVATE primshade::render primshade::geometry benchmark::benchmark)

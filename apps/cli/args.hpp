@@ -84,7 +84,7 @@ struct RenderArgs {
     std::string aovFormat = "pfm";  // --aov-format
     std::string gbufferOut;
     std::string linesSvg;  // --lines-svg: the visible strokes as SVG (a '#' name per frame with --frames)
-    int quality = 90;  // --quality: JPEG stills and frames, 1-100
+    int quality = 90;      // --quality: JPEG stills and frames, 1-100
     bool qualityGiven = false;
     std::optional<int> crf;  // --crf: MP4 videos (libx264), 0-51
     double time = 0;

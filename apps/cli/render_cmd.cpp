@@ -3,8 +3,8 @@
 // runRenderSequence (sequence_cmd.hpp).
 #include <cmath>
 #include <cstdio>
-#include <system_error>
 #include <iostream>
+#include <system_error>
 
 #include "apps/cli/commands.hpp"
 #include "apps/cli/common.hpp"
@@ -156,11 +156,12 @@ int runRender(const RenderArgs& args) {
             std::snprintf(compile, sizeof compile, " incl. program compile %.1f ms", result.timings.shadeCompileMs);
         }
         char buf[256];
-        std::snprintf(buf, sizeof buf,
-                      " (render: G-buffer %.1f ms, shading %.1f ms%s, readback %.1f ms, resolve %.1f ms, lines %.1f ms; "
-                      "encode+write %.1f ms)",
-                      result.timings.gbufferMs, result.timings.shadeMs, compile, result.timings.readbackMs,
-                      result.timings.resolveMs, result.timings.linesMs, writeMs);
+        std::snprintf(
+            buf, sizeof buf,
+            " (render: G-buffer %.1f ms, shading %.1f ms%s, readback %.1f ms, resolve %.1f ms, lines %.1f ms; "
+            "encode+write %.1f ms)",
+            result.timings.gbufferMs, result.timings.shadeMs, compile, result.timings.readbackMs,
+            result.timings.resolveMs, result.timings.linesMs, writeMs);
         std::cerr << "timings: " << clock.report() << buf << "\n";
     }
     if (!args.quiet) {

@@ -58,7 +58,8 @@ void FrameFiles::open(const FrameUniforms& frame) {
             }
         }
         if (spec_.lineAov) {
-            linePfm_ = image::openPfmRows(add(fs::path(spec_.aovDir) / lines::kLineAovPfmName, true), width_, height_, 1);
+            linePfm_ =
+                image::openPfmRows(add(fs::path(spec_.aovDir) / lines::kLineAovPfmName, true), width_, height_, 1);
         }
     } else if (!spec_.aovDir.empty() && (!frame.layers.empty() || spec_.lineAov)) {
         std::vector<std::string> channels;

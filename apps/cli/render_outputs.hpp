@@ -24,11 +24,11 @@ struct FrameFileSpec {
     image::ImageWriteOptions options;
     std::string aovDir;  // not empty: the AOVs of every enabled layer into this folder
     image::AovFormat aovFormat = image::AovFormat::Pfm;
-    std::string gbufferOut;   // not empty: the G-buffer as OpenEXR
-    bool lineAov = false;     // with aovDir: also the lines' alpha (lines.pfm, or channel "lines" of aovs.exr)
+    std::string gbufferOut;          // not empty: the G-buffer as OpenEXR
+    bool lineAov = false;            // with aovDir: also the lines' alpha (lines.pfm, or channel "lines" of aovs.exr)
     std::filesystem::path linesSvg;  // not empty: the frame's strokes as SVG (render --lines-svg)
     std::string linesSvgText;        // for writeFrame (sequences): the SVG, made when the frame was rendered
-    bool warnNoAlpha = true;  // print noAlphaWarning for a transparent frame in a format without alpha
+    bool warnNoAlpha = true;         // print noAlphaWarning for a transparent frame in a format without alpha
 };
 
 // Each file is written to a temporary and renamed by commit(), the image last; a failure

@@ -41,7 +41,8 @@ void StyleReader::readLineSet(const json& value, const std::string& path, LineSe
         if (!v->is_array()) {
             typeError(*v, kindsPath, "an array of edge kinds (\"silhouette\", \"crease\", ...)");
         } else if (v->empty()) {
-            error(kindsPath, "needs at least one edge kind (silhouette, crease, border, material, intersection, contour)");
+            error(kindsPath,
+                  "needs at least one edge kind (silhouette, crease, border, material, intersection, contour)");
         } else {
             std::vector<LineKind> kinds;
             for (std::size_t k = 0; k < v->size(); ++k) {

@@ -50,8 +50,8 @@ constexpr std::array<std::string_view, 3> kCurveKeys{"driver", "keys", "interpol
 constexpr std::array<std::string_view, 5> kRampKeys{"stops", "interpolation", "domain", "offset", "slope"};
 constexpr std::array<std::string_view, 3> kStopKeys{"pos", "color", "alpha"};
 // A line set (SPEC §6b): line_schema.hpp's rows among its other keys.
-constexpr std::array<std::string_view, 10> kLineSetKeys{"name",        "enabled", "kinds", "crease_angle", "width",
-                                                        "width_space", "color",   "opacity", "taper",     "blend"};
+constexpr std::array<std::string_view, 10> kLineSetKeys{"name",        "enabled", "kinds",   "crease_angle", "width",
+                                                        "width_space", "color",   "opacity", "taper",        "blend"};
 
 struct SchemaEntry {
     SchemaObject object;

@@ -237,12 +237,19 @@ void drawLayerPanel(EditorContext& ed, LayerPanelUi& ui) {
                 drawStyleTab(ed);
                 ImGui::EndTabItem();
             }
+            if (tab("lines")) {
+                drawLinesTab(ed, ui.selectedLineSet);
+                ImGui::EndTabItem();
+            }
             ui.selectTab.clear();
             ImGui::EndTabBar();
         }
     } else {
         ImGui::TextWrapped("No layer: press \"add\" to make one.");
         drawStyleTab(ed);
+        if (ImGui::CollapsingHeader("lines")) {
+            drawLinesTab(ed, ui.selectedLineSet);
+        }
     }
     ImGui::End();
 }

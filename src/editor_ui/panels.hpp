@@ -156,8 +156,9 @@ bool editSlider(editor::Document& doc, const char* undoLabel, const char* label,
 struct LayerPanelUi {
     int renaming = -1;  // the layer whose name is being typed
     std::array<char, 256> renameBuf{};
-    std::string selectTab;  // a tab to bring to the front on the next frame
-    int selectedStop = 0;   // the colour tab's ramp stop
+    std::string selectTab;    // a tab to bring to the front on the next frame
+    int selectedStop = 0;     // the colour tab's ramp stop
+    int selectedLineSet = 0;  // the lines tab's line set
 };
 // The "shading layers" window: the layer list and the selected layer's tabs.
 void drawLayerPanel(EditorContext& ed, LayerPanelUi& ui);
@@ -167,6 +168,8 @@ void drawProfileTab(EditorContext& ed, const Layer& layer);
 void drawColorTab(EditorContext& ed, int& selectedStop);
 void drawLightTab(EditorContext& ed, const Layer& layer);
 void drawStyleTab(EditorContext& ed);
+// The lines tab (lines_tab.cpp): the style's ink line sets (SPEC §6b).
+void drawLinesTab(EditorContext& ed, int& selectedLineSet);
 
 // The profile plot: I(u) over u in [0°, 180°] on the ramp's colours K(u), with the
 // fall-off f and the cut-off c as handles that can be dragged.

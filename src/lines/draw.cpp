@@ -17,26 +17,18 @@ namespace {
 
 float blendChannel(BlendMode mode, float c, float k, float a) {
     switch (mode) {
-        case BlendMode::Over:
-            return c * (1 - a) + k * a;
-        case BlendMode::Add:
-            return c + k * a;
-        case BlendMode::Multiply:
-            return c * (1 - a + a * k);
-        case BlendMode::Screen:
-            return c + a * (k - c * k);
-        case BlendMode::Lighten:
-            return c + a * (std::max(c, k) - c);
-        case BlendMode::Darken:
-            return c + a * (std::min(c, k) - c);
+        case BlendMode::Over: return c * (1 - a) + k * a;
+        case BlendMode::Add: return c + k * a;
+        case BlendMode::Multiply: return c * (1 - a + a * k);
+        case BlendMode::Screen: return c + a * (k - c * k);
+        case BlendMode::Lighten: return c + a * (std::max(c, k) - c);
+        case BlendMode::Darken: return c + a * (std::min(c, k) - c);
     }
     return c;
 }
 
 // The pixel's covered fraction across a stroke of half-width r at distance d.
-double coverageAcross(double d, double r) {
-    return std::clamp(std::min(d + 0.5, r) - std::max(d - 0.5, -r), 0.0, 1.0);
-}
+double coverageAcross(double d, double r) { return std::clamp(std::min(d + 0.5, r) - std::max(d - 0.5, -r), 0.0, 1.0); }
 
 // The largest alpha (coverage x opacity) of a set's strokes per pixel, over the rows
 // [row0, row1) of the output; `alpha` is width x (row1 - row0). Returns false when no
@@ -106,7 +98,8 @@ void drawStrokes(const std::vector<Stroke>& strokes, const Style& style, const F
         if (!setAlpha(strokes, s, width, row0, row1, alpha)) {
             continue;
         }
-        float k[3] = {static_cast<float>(set.color.r), static_cast<float>(set.color.g), static_cast<float>(set.color.b)};
+        float k[3] = {static_cast<float>(set.color.r), static_cast<float>(set.color.g),
+                      static_cast<float>(set.color.b)};
         if (linear) {
             for (float& c : k) {
                 c = srgbToLinear(c);

@@ -127,21 +127,19 @@ bool visibleAt(const DepthImage& image, double x, double y, double d, double fac
 
 double driverValue(Driver driver, const LineView& view, double depth, double facing, std::size_t set) {
     switch (driver) {
-        case Driver::Time:
-            return view.time;
+        case Driver::Time: return view.time;
         case Driver::Distance:
             if (!view.distance) {
-                throw Error("lines[" + std::to_string(set) + "]: a distance curve needs a camera distance (renders only)");
+                throw Error("lines[" + std::to_string(set) +
+                            "]: a distance curve needs a camera distance (renders only)");
             }
             return *view.distance;
         case Driver::Depth: {
             const double range = view.depthFar - view.depthNear;
             return range > 1e-6 ? std::clamp((depth - view.depthNear) / range, 0.0, 1.0) : 0.0;
         }
-        case Driver::Facing:
-            return facing;
-        case Driver::LightFacing:
-            break;
+        case Driver::Facing: return facing;
+        case Driver::LightFacing: break;
     }
     return 0;
 }
@@ -170,10 +168,11 @@ std::vector<Piece> visiblePieces(const LineSet& set, std::size_t setIndex, const
         const Vec3d& a0 = viewPos[e.v[0]];
         const Vec3d& b0 = viewPos[e.v[1]];
         const Vec3d mid = lerp(a0, b0, 0.5);
-        const Vec3d edgeNormal = two ? unitOr({viewNormal[f0][0] + viewNormal[f1][0], viewNormal[f0][1] + viewNormal[f1][1],
-                                               viewNormal[f0][2] + viewNormal[f1][2]},
-                                              viewNormal[f0])
-                                     : viewNormal[f0];
+        const Vec3d edgeNormal =
+            two ? unitOr({viewNormal[f0][0] + viewNormal[f1][0], viewNormal[f0][1] + viewNormal[f1][1],
+                          viewNormal[f0][2] + viewNormal[f1][2]},
+                         viewNormal[f0])
+                : viewNormal[f0];
         bool take = false;
         if (two && silhouette && front[f0] != 0 && front[f1] != 0 && front[f0] != front[f1]) {
             take = true;
@@ -336,7 +335,8 @@ std::vector<Chain> chainPieces(std::vector<Piece>& pieces) {
         std::int64_t beginVertex = startVertex;
         while (!closed && beginVertex >= 0) {
             const RawPoint& first = backward.empty() ? forward.front() : backward.back();
-            const RawPoint& second = backward.empty() ? forward[1] : (backward.size() > 1 ? backward[backward.size() - 2] : forward.front());
+            const RawPoint& second =
+                backward.empty() ? forward[1] : (backward.size() > 1 ? backward[backward.size() - 2] : forward.front());
             const auto n = next(beginVertex, first.x - second.x, first.y - second.y);
             if (!n) {
                 break;
@@ -379,7 +379,8 @@ Stroke styleChain(const Chain& chain, const LineSet& set, std::size_t setIndex, 
         if (set.widthSpace == WidthSpace::World) {
             w *= proj.pixelsPerUnit(pts[i].depth);
         }
-        styled.push_back({pts[i].x, pts[i].y, w, std::clamp(evaluate(set.opacity, view, pts[i], setIndex), 0.0, 1.0), s});
+        styled.push_back(
+            {pts[i].x, pts[i].y, w, std::clamp(evaluate(set.opacity, view, pts[i], setIndex), 0.0, 1.0), s});
     }
     const double length = s;
     // Taper: evaluated at the point halfway along the stroke.
@@ -437,7 +438,8 @@ std::vector<std::string> lineWarnings(const Style& style, const EdgeMesh& edges)
         const std::string at = "lines[" + std::to_string(i) + "]";
         for (const LineKind kind : {LineKind::Intersection, LineKind::Contour}) {
             if (set.has(kind)) {
-                out.push_back(at + ": " + enumName(kind) + " lines are not drawn by this version (its other kinds are)");
+                out.push_back(at + ": " + enumName(kind) +
+                              " lines are not drawn by this version (its other kinds are)");
             }
         }
         if (set.has(LineKind::Material) && edges.faceMaterial.empty()) {

@@ -34,18 +34,12 @@ std::string hexColor(const Color& c) {
 
 const char* cssBlend(BlendMode mode) {
     switch (mode) {
-        case BlendMode::Over:
-            return "normal";
-        case BlendMode::Add:
-            return "plus-lighter";
-        case BlendMode::Multiply:
-            return "multiply";
-        case BlendMode::Screen:
-            return "screen";
-        case BlendMode::Lighten:
-            return "lighten";
-        case BlendMode::Darken:
-            return "darken";
+        case BlendMode::Over: return "normal";
+        case BlendMode::Add: return "plus-lighter";
+        case BlendMode::Multiply: return "multiply";
+        case BlendMode::Screen: return "screen";
+        case BlendMode::Lighten: return "lighten";
+        case BlendMode::Darken: return "darken";
     }
     return "normal";
 }
@@ -111,7 +105,8 @@ std::string outline(const Stroke& s) {
 std::string strokesSvg(const std::vector<Stroke>& strokes, const Style& style, int width, int height) {
     std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
     out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(width) + "\" height=\"" +
-           std::to_string(height) + "\" viewBox=\"0 0 " + std::to_string(width) + " " + std::to_string(height) + "\">\n";
+           std::to_string(height) + "\" viewBox=\"0 0 " + std::to_string(width) + " " + std::to_string(height) +
+           "\">\n";
     for (std::size_t s = 0; s < style.lines.size(); ++s) {
         const LineSet& set = style.lines[s];
         if (!set.enabled) {

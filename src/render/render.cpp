@@ -102,7 +102,7 @@ void SceneRenderer::keepSurface(const geometry::Mesh& mesh) {
     mesh_.tangents = mesh.tangents;
     mesh_.indices = mesh.indices;
     mesh_.materialIds = mesh.materialIds;  // material lines (SPEC §6b)
-    materialNames_.clear();  // SPEC §4c: the G-buffer's names, for the style's "materials"
+    materialNames_.clear();                // SPEC §4c: the G-buffer's names, for the style's "materials"
     for (const auto& m : mesh.materials) {
         materialNames_.push_back(m.name);
     }
@@ -204,7 +204,7 @@ struct SceneRenderer::BandBuffers {
 };
 
 lines::DepthImage SceneRenderer::lineDepth(const Camera& camera, const Mat4d& objectToWorld,
-                                            const RenderSettings& settings) {
+                                           const RenderSettings& settings) {
     const int W = settings.width, H = settings.height;
     lines::DepthImage depth;
     depth.width = W;

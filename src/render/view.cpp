@@ -1,7 +1,6 @@
 // The editor's interactive view (include/primshade/render/view.hpp).
 #include "primshade/render/view.hpp"
 
-#include <limits>
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -196,8 +195,8 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     const bool sameFrame = lastGlFrame_ && *lastGlFrame_ == frame && frames.single();
     // SPEC §6b lines are drawn over the C++ engine's pixels, from the read-back depth.
     const bool drawLines = lines::hasLines(style);
-    const bool cpuPath = options.forceCpu || k > 1 || options.aovs || drawLines ||
-                         (software && (!info.gbufferRendered || !sameFrame));
+    const bool cpuPath =
+        options.forceCpu || k > 1 || options.aovs || drawLines || (software && (!info.gbufferRendered || !sameFrame));
     if (!cpuPath) {
         shaded_ = {};
         renderer_->setShadingProgram(software ? gl::ShadingProgram::Specialized : gl::ShadingProgram::Uniform);
@@ -240,7 +239,8 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
                            std::numeric_limits<float>::infinity());
         for (int y = 0; y < H; ++y) {
             for (int x = 0; x < W; ++x) {
-                const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
+                const std::size_t i =
+                    static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
                 if (g.a[i] > 0 && g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i] > 1e-12f) {
                     float& d = depth.depth[static_cast<std::size_t>(y / k) * static_cast<std::size_t>(depth.width) +
                                            static_cast<std::size_t>(x / k)];

@@ -10,6 +10,9 @@
 namespace primshade {
 namespace {
 
+namespace fs = std::filesystem;
+using namespace clitest;
+
 constexpr const char* kInk =
     R"({"primshade_style": 1, "base": "#ffffff", "layers": [], "lines": [{"kinds": ["silhouette"], "width": 3}]})";
 
@@ -69,8 +72,7 @@ TEST_F(Cli, MalformedLinesKeyIsOneLineAndExitOne) {
 }
 
 TEST_F(Cli, KindsNotDrawnAreWarnedAndShadeSaysItDrawsNoLines) {
-    write("k.json",
-          R"({"primshade_style": 1, "layers": [], "lines": [{"kinds": ["silhouette", "intersection"]}]})");
+    write("k.json", R"({"primshade_style": 1, "layers": [], "lines": [{"kinds": ["silhouette", "intersection"]}]})");
     Result r = run("render -s " + path("k.json").string() + " --size 32x32 -o " + path("x.png").string() +
                    " --gbuffer-out " + path("g.exr").string());
     ASSERT_EQ(r.code, 0) << r.err;

@@ -105,8 +105,7 @@ TEST(StyleLines, SchemaRowsAreTheReadersDomains) {
     for (const LineParamInfo& p : kLineParams) {
         const std::string key = p.key;
         EXPECT_NO_THROW((void)parseStyle(withLines("[{\"" + key + "\": " + std::to_string(p.max) + "}]"))) << key;
-        EXPECT_THROW((void)parseStyle(withLines("[{\"" + key + "\": " + std::to_string(p.max + 1) + "}]")),
-                     StyleError)
+        EXPECT_THROW((void)parseStyle(withLines("[{\"" + key + "\": " + std::to_string(p.max + 1) + "}]")), StyleError)
             << key;
         LineSet set;
         EXPECT_EQ(&lineParam(set, p.id), &(set.*p.member));

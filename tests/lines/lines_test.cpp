@@ -28,9 +28,9 @@ using lines::Stroke;
 geometry::Mesh cube() {
     geometry::Mesh m;
     const int faces[6][4][3] = {
-        {{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}},      {{-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, -1}},
-        {{-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, {-1, 1, -1}},      {{-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}},
-        {{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}},      {{1, -1, -1}, {-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}},
+        {{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}}, {{-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, -1}},
+        {{-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, {-1, 1, -1}}, {{-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}},
+        {{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}, {{1, -1, -1}, {-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}},
     };
     for (const auto& f : faces) {
         const auto base = static_cast<std::uint32_t>(m.positions.size() / 3);
@@ -108,8 +108,10 @@ lines::DepthImage rayCastDepth(const geometry::Mesh& mesh, const Scene& s) {
             x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
         }
         const Vec3d e1{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-        for (int y = std::max(0, static_cast<int>(y0) - 1); y <= std::min(s.height - 1, static_cast<int>(y1) + 1); ++y) {
-            for (int x = std::max(0, static_cast<int>(x0) - 1); x <= std::min(s.width - 1, static_cast<int>(x1) + 1); ++x) {
+        for (int y = std::max(0, static_cast<int>(y0) - 1); y <= std::min(s.height - 1, static_cast<int>(y1) + 1);
+             ++y) {
+            for (int x = std::max(0, static_cast<int>(x0) - 1); x <= std::min(s.width - 1, static_cast<int>(x1) + 1);
+                 ++x) {
                 // Möller–Trumbore from the eye through the pixel centre.
                 const Vec3d dir{((x + 0.5) / s.width * 2 - 1) * tx, (1 - (y + 0.5) / s.height * 2) * ty, -1};
                 const Vec3d q = cross(dir, e2);
@@ -188,8 +190,8 @@ TEST(LineEdges, ACubeHasEighteenEdgesAndTwelveCreases) {
     int creases = 0;
     for (const auto& edge : e.edges) {
         ASSERT_GE(edge.f[1], 0) << "a closed cube has no border";
-        const double c = dot(e.faceNormals[static_cast<std::size_t>(edge.f[0])],
-                             e.faceNormals[static_cast<std::size_t>(edge.f[1])]);
+        const double c =
+            dot(e.faceNormals[static_cast<std::size_t>(edge.f[0])], e.faceNormals[static_cast<std::size_t>(edge.f[1])]);
         creases += std::fabs(c) < 1e-9 ? 1 : 0;
         EXPECT_TRUE(std::fabs(c) < 1e-9 || std::fabs(c - 1) < 1e-9);
     }
@@ -206,10 +208,10 @@ TEST(LineEdges, MaterialIdsMarkTheEdgesBetweenMaterials) {
     ASSERT_EQ(e.faceMaterial.size(), 12u);
     int between = 0;
     for (const auto& edge : e.edges) {
-        between += e.faceMaterial[static_cast<std::size_t>(edge.f[0])] !=
-                           e.faceMaterial[static_cast<std::size_t>(edge.f[1])]
-                       ? 1
-                       : 0;
+        between +=
+            e.faceMaterial[static_cast<std::size_t>(edge.f[0])] != e.faceMaterial[static_cast<std::size_t>(edge.f[1])]
+                ? 1
+                : 0;
     }
     EXPECT_EQ(between, 4);  // the +x face's rim
     EXPECT_TRUE(lines::buildEdgeMesh(cube()).faceMaterial.empty());
@@ -371,8 +373,8 @@ TEST(Lines, DepthCurvesThinDistantStrokes) {
     const geometry::Mesh m = cube();
     const Scene s = sceneFor(m, 30, 20, 240, 180);
     const lines::DepthImage depth = rayCastDepth(m, s);
-    const Style style = styleWithLines(
-        R"({"kinds": ["crease"], "width": {"driver": "depth", "keys": [[0, 6], [1, 0]]}})");
+    const Style style =
+        styleWithLines(R"({"kinds": ["crease"], "width": {"driver": "depth", "keys": [[0, 6], [1, 0]]}})");
     auto view = s.view();
     view.depthNear = s.camera.distance - 2;  // the cube's depths span [near, far]
     view.depthFar = s.camera.distance + 2;

@@ -33,9 +33,9 @@ render::SceneRenderer& renderer() {
 geometry::Mesh cube() {
     geometry::Mesh m;
     const int faces[6][4][3] = {
-        {{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}},      {{-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, -1}},
-        {{-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, {-1, 1, -1}},      {{-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}},
-        {{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}},      {{1, -1, -1}, {-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}},
+        {{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}}, {{-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, -1}},
+        {{-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, {-1, 1, -1}}, {{-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}},
+        {{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}, {{1, -1, -1}, {-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}},
     };
     for (const auto& f : faces) {
         const auto base = static_cast<std::uint32_t>(m.positions.size() / 3);
@@ -302,13 +302,15 @@ TEST(LinesRender, DuckTurntableFlickerIsBounded) {
         worst = std::max(worst, flicker);
         mean += flicker / static_cast<double>(frames.size() - 1);
     }
-    std::printf("duck turntable, 1 deg/frame, 320x240: flicker (stroke length appearing or vanishing between "
-                "frames) mean %.2f%%, worst %.2f%%\n",
-                100 * mean, 100 * worst);
+    std::printf(
+        "duck turntable, 1 deg/frame, 320x240: flicker (stroke length appearing or vanishing between "
+        "frames) mean %.2f%%, worst %.2f%%\n",
+        100 * mean, 100 * worst);
     RecordProperty("flicker_mean_percent", std::to_string(100 * mean));
     RecordProperty("flicker_worst_percent", std::to_string(100 * worst));
-    EXPECT_LT(worst, 0.10);
-    EXPECT_LT(mean, 0.05);
+    // Measured (llvmpipe, 24 frames): mean 0.53%, worst 2.69% (docs/PERFORMANCE.md, "Ink lines").
+    EXPECT_LT(worst, 0.06);
+    EXPECT_LT(mean, 0.02);
 }
 
 }  // namespace

@@ -153,8 +153,8 @@ struct LineSet {
     std::string name;
     bool enabled = true;
     std::vector<LineKind> kinds{LineKind::Silhouette};  // distinct, at least one
-    Param creaseAngle{60};  // degrees, [0, 180]: the angle between the faces' normals
-    Param width{2};         // full width in pixels (or scene units with WidthSpace::World)
+    Param creaseAngle{60};                              // degrees, [0, 180]: the angle between the faces' normals
+    Param width{2};                                     // full width in pixels (or scene units with WidthSpace::World)
     WidthSpace widthSpace = WidthSpace::Pixels;
     Color color = kBlack;
     Param opacity{1};  // [0, 1]

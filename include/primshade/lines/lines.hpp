@@ -25,14 +25,14 @@ namespace primshade::lines {
 // edges and UV seams, where the mesh splits its vertices, are edges between two faces),
 // each edge with its one or two faces. Built once per mesh (or pose).
 struct EdgeMesh {
-    std::vector<Vec3d> positions;               // welded vertices, object space
-    std::vector<std::uint32_t> triangles;       // welded ids, 3 per triangle, mesh order
-    std::vector<Vec3d> faceNormals;             // unit, from the counter-clockwise winding; 0 if degenerate
-    std::vector<std::int32_t> faceMaterial;     // per triangle, or empty (no material ids)
+    std::vector<Vec3d> positions;            // welded vertices, object space
+    std::vector<std::uint32_t> triangles;    // welded ids, 3 per triangle, mesh order
+    std::vector<Vec3d> faceNormals;          // unit, from the counter-clockwise winding; 0 if degenerate
+    std::vector<std::int32_t> faceMaterial;  // per triangle, or empty (no material ids)
     struct Edge {
-        std::uint32_t v[2];   // welded ids, v[0] < v[1]
-        std::int32_t f[2];    // faces; f[1] = -1 on a border; an edge of more than two faces keeps two
-        bool manifold = true; // false: more than two faces share it (drawn as a border)
+        std::uint32_t v[2];    // welded ids, v[0] < v[1]
+        std::int32_t f[2];     // faces; f[1] = -1 on a border; an edge of more than two faces keeps two
+        bool manifold = true;  // false: more than two faces share it (drawn as a border)
     };
     std::vector<Edge> edges;
 };
@@ -47,9 +47,9 @@ struct LineView {
     Camera camera;                          // its projection (aspect = width / height)
     int width = 0;                          // output pixels
     int height = 0;
-    double time = 0;                        // seconds (time curves)
-    std::optional<double> distance;         // camera to scene centre (distance curves)
-    double depthNear = 0;                   // the SPEC §6 depth driver's range
+    double time = 0;                 // seconds (time curves)
+    std::optional<double> distance;  // camera to scene centre (distance curves)
+    double depthNear = 0;            // the SPEC §6 depth driver's range
     double depthFar = 1;
 };
 
@@ -59,7 +59,9 @@ struct DepthImage {
     int width = 0;
     int height = 0;
     std::vector<float> depth;
-    float at(int x, int y) const { return depth[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)]; }
+    float at(int x, int y) const {
+        return depth[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)];
+    }
 };
 
 struct StrokePoint {

@@ -102,7 +102,8 @@ struct RenderBand {
     const std::vector<image::ImageF>* u = nullptr;          // settings.aovs: u per enabled layer
     const std::vector<image::ImageF>* intensity = nullptr;  // settings.aovs: I per enabled layer
     const image::GBuffer* gbuffer = nullptr;                // settings.keepGBuffer, with header attributes
-    const image::ImageF* lines = nullptr;  // settings.aovs and a style with lines: their alpha (1 channel, rows as color's)
+    const image::ImageF* lines =
+        nullptr;  // settings.aovs and a style with lines: their alpha (1 channel, rows as color's)
 };
 using BandSink = std::function<void(const RenderBand&)>;
 
@@ -165,7 +166,7 @@ private:
     std::vector<std::string> materialNames_;  // the mesh's materials (SPEC §4c "materials")
     bool hasMesh_ = false;
     struct BandBuffers;
-    std::unique_ptr<BandBuffers> bands_;  // memory of the last band, reused
+    std::unique_ptr<BandBuffers> bands_;    // memory of the last band, reused
     std::optional<lines::EdgeMesh> edges_;  // the mesh's edges, built when a style first has lines
     // The view depth of every output pixel (SPEC §6b visibility), rasterised band by band.
     lines::DepthImage lineDepth(const Camera& camera, const Mat4d& objectToWorld, const RenderSettings& settings);

@@ -26,7 +26,7 @@ from . import pipeline
 
 _FALLBACK_PRESETS = (
     "brushed-metal", "cel", "chalk", "comic", "default", "facing-rim",
-    "hair-sheen", "light-sweep", "plastic", "scientific", "sculpture", "sunset",
+    "hair-sheen", "ink", "light-sweep", "plastic", "scientific", "sculpture", "sunset",
     "two-tone", "wrapped", "xtoon-depth",
 )
 _preset_items = []
