@@ -218,8 +218,10 @@ lines::DepthImage SceneRenderer::lineDepth(const Camera& camera, const Mat4d& ob
     }
     image::GBuffer& g = bands_->gbuffer;
     for (const BandRows& b : bands) {
+        // Pixel centres only (one coverage sample): a rim pixel whose centre misses is
+        // background here, and visibility looks at the 3 x 3 pixels around a sample anyway.
         renderer_->renderGBuffer(camera, objectToWorld, W, H, gl::Renderer::FrameRows{b.bottom, b.count, capacity},
-                                 CurvatureSource::Object, settings.coverageSamples);
+                                 CurvatureSource::Object, 1);
         renderer_->readBackGBuffer(g);
         copyDepth(g, 0, b.count, H - (b.bottom + b.count), depth);
     }
@@ -381,7 +383,10 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
         view.depthFar = range[1];
         result.timings.linesMs += msSince(t);
         if (!depthFromBand) {
-            extractStrokes(lineDepth(camera, objectToWorld, settings));
+            const auto d = SteadyClock::now();
+            const lines::DepthImage depth = lineDepth(camera, objectToWorld, settings);
+            result.timings.linesMs += msSince(d);
+            extractStrokes(depth);
         }
     }
     const std::vector<BandRows> bands = frameBands(W, H, k, settings.maxBandPixels);
