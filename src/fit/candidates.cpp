@@ -211,7 +211,7 @@ std::vector<LayerModel> candidateLayers(const Samples& s, const std::vector<floa
     for (int sign : {1, -1}) {
         double peak = 0;
         for (std::size_t i = 0; i < N; ++i) {
-            peak = std::max(peak, -sign * static_cast<double>(residual[3 * i]));
+            peak = std::max(peak, -sign * static_cast<double>(residual[i]));
         }
         if (peak < 1.0) {
             continue;
@@ -219,7 +219,7 @@ std::vector<LayerModel> candidateLayers(const Samples& s, const std::vector<floa
         std::vector<std::size_t> region;
         std::vector<double> weight;
         for (std::size_t i = 0; i < N; ++i) {
-            const double v = -sign * static_cast<double>(residual[3 * i]);
+            const double v = -sign * static_cast<double>(residual[i]);
             if (v > 0.5 * peak) {
                 region.push_back(i);
                 weight.push_back(v);

@@ -12,7 +12,7 @@ namespace primshade::fit::detail {
 std::vector<float> clusterLevels(const Samples& s, int k);
 
 // Starting layers for the next greedy step, from the residual of the current model
-// (ws.residual: model - target) and the target's cluster levels:
+// (Workspace::residual(): model - target, lightness first) and the target's cluster levels:
 //  - band boundaries: the region brighter than each level fitted as a cap bounded by a
 //    plane in normal space (diffuse, α = 0) and in mirror space (specular, α = 1), hard;
 //    the darker side as a layer too (a shadow band);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <numeric>
+#include <optional>
 #include <string>
 
 #include <tbb/parallel_for.h>
@@ -22,10 +23,13 @@ using namespace detail;
 namespace {
 
 constexpr double kRadToDeg = 57.29577951308232;
-constexpr double kExpressibleMean = 2.5;   // ΔE_OK: above it, a few primitives do not express the MatCap
-constexpr double kPruneBelow = 0.08;       // ΔE_OK: a layer whose removal (the rest re-fitted) costs less goes
-constexpr double kAmbiguous = 0.15;        // ΔE_OK: readings closer than this are decided by the prior
-constexpr double kHighlightRadius = 0.45;  // radians in normal space: larger spots are no highlight
+constexpr double kExpressibleMean = 2.5;  // ΔE_OK: above it, a few primitives do not express the MatCap
+constexpr double kPruneBelow = 0.08;      // ΔE_OK: a layer whose removal (the rest re-fitted) costs less goes
+constexpr double kAmbiguous = 0.15;       // ΔE_OK: readings closer than this are decided by the prior
+constexpr double kHighlightRadius = 0.45;
+constexpr double kBehind = -0.3;        // a specular layer's mirror direction below this z reflects what is behind
+constexpr double kRestartAbove = 0.25;  // ΔE_OK: a stack reproducing worse is searched again, layer by layer  //
+                                        // radians in normal space: larger spots are no highlight
 
 std::string fixed(double v, int digits = 1) {
     char buf[32];
@@ -75,6 +79,43 @@ double meanOf(const Samples& s, Model& m) {
     return meanError(s, ws);
 }
 
+// One greedy step: every starting layer (candidates.hpp) refined alone on top of `model` at
+// the coarse samples, the two best refined jointly with the rest at the mid ones; the
+// better of those (none without a starting layer). `refining` is called between the two.
+std::optional<Model> greedyStep(const Samples& coarse, const Samples& mid, const Model& model,
+                                const std::vector<float>& levels, const std::atomic<bool>* cancel,
+                                const std::function<void()>& refining) {
+    Workspace ws;
+    evaluate(coarse, const_cast<Model&>(model), ws, 0.0);
+    const std::vector<LayerModel> starts = candidateLayers(coarse, ws.residual(), levels);
+    if (starts.empty()) {
+        return std::nullopt;
+    }
+    std::vector<Model> tried(starts.size(), model);
+    std::vector<double> loss(starts.size(), 0);
+    tbb::parallel_for(std::size_t{0}, starts.size(), [&](std::size_t c) {
+        tried[c].layers.push_back(starts[c]);
+        fitNewLayer(coarse, tried[c], cancel);
+        loss[c] = meanOf(coarse, tried[c]);
+    });
+    if (refining) {
+        refining();
+    }
+    std::vector<std::size_t> order(starts.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return loss[a] < loss[b]; });
+    const std::size_t keep = std::min<std::size_t>(2, order.size());
+    std::vector<Model> joint(keep);
+    std::vector<double> jointLoss(keep);
+    tbb::parallel_for(std::size_t{0}, keep, [&](std::size_t q) {
+        joint[q] = tried[order[q]];
+        refineAll(mid, joint[q], 5, cancel);
+        jointLoss[q] = meanOf(mid, joint[q]);
+    });
+    const auto best = std::min_element(jointLoss.begin(), jointLoss.end()) - jointLoss.begin();
+    return std::move(joint[static_cast<std::size_t>(best)]);
+}
+
 // The other reading of a layer: α flipped, the centre carried over (a diffuse centre n
 // is the highlight whose mirror direction is reflect(-v, n); a highlight's centre is the
 // half vector), then re-fitted alone.
@@ -85,9 +126,19 @@ LayerModel flipped(const LayerModel& L) {
     if (L.specular) {
         const double hz = l[2] + 1;
         const double len = std::sqrt(l[0] * l[0] + l[1] * l[1] + hz * hz);
-        F.l = len > 1e-9 ? std::array<double, 3>{l[0] / len, l[1] / len, hz / len} : std::array<double, 3>{0, 0, 1};
-        F.c = std::max(0.03, L.c / 2);
-        F.tau = L.tau / 2;
+        const std::array<double, 3> half =
+            len > 1e-9 ? std::array<double, 3>{l[0] / len, l[1] / len, hz / len} : std::array<double, 3>{0, 0, 1};
+        if (l[2] < kBehind) {
+            // A reflection from behind lights a crescent at the silhouette: as diffuse, a rim
+            // light from that direction whose cap reaches the crescent's normals.
+            const double toHalf = std::acos(std::clamp(l[0] * half[0] + l[1] * half[1] + l[2] * half[2], -1.0, 1.0));
+            F.c = std::min(3.1, toHalf + L.c / 2);
+            F.tau = 0;
+        } else {
+            F.l = half;
+            F.c = std::max(0.03, L.c / 2);
+            F.tau = L.tau / 2;
+        }
     } else {
         const double z = l[2];
         F.l = {2 * z * l[0], 2 * z * l[1], 2 * z * z - 1};
@@ -120,9 +171,13 @@ bool lighterThanBelow(const Model& m, std::size_t k) {
     return lightness(midColor(L)) >= lightness(below);
 }
 
-// The prior between readings that reproduce alike: a small light spot is a highlight.
+// The prior between readings that reproduce alike: a small light spot is a highlight,
+// unless it reflects something behind the sphere (a crescent at the silhouette: a rim light).
 bool prefersSpecular(const Model& m, std::size_t k) {
     const LayerModel& L = m.layers[k];
+    if (L.specular && L.l[2] < kBehind) {
+        return false;
+    }
     const double radius = L.specular ? (L.c + std::max(0.0, L.tau)) / 2 : L.c + std::max(0.0, L.tau);
     return radius < kHighlightRadius && lighterThanBelow(m, k);
 }
@@ -337,49 +392,29 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     const std::atomic<bool>* cancel = options.cancel;
     const int S = input.display.width;
     progress(0.0, "sampling");
-    const Samples coarse = makeSamples(input.display, std::min(S, 48));
-    const Samples mid = makeSamples(input.display, std::min(S, 64));
-    const Samples fine = makeSamples(input.display, std::min(S, 128));
+    const Samples coarse = makeSamples(input.display, std::min(S, 48), 96);
+    const Samples mid = makeSamples(input.display, std::min(S, 64), 128);
+    const Samples fine = makeSamples(input.display, std::min(S, 128), 256);
     const std::vector<float> levels = clusterLevels(coarse, 5);
 
     Model model;
     const double steps = maxLayers + 1.5;
     for (int k = 0; k < maxLayers; ++k) {
         progress((k + 0.05) / steps, "layer " + std::to_string(k + 1) + ": starting points");
-        Workspace ws;
-        evaluate(coarse, model, ws, 0.0);
-        std::vector<LayerModel> starts = candidateLayers(coarse, ws.residual, levels);
-        if (starts.empty()) {
+        std::optional<Model> next = greedyStep(coarse, mid, model, levels, cancel, [&] {
+            progress((k + 0.6) / steps, "layer " + std::to_string(k + 1) + ": refining");
+        });
+        if (!next) {
             break;
         }
-        std::vector<Model> tried(starts.size(), model);
-        std::vector<double> loss(starts.size(), 0);
-        tbb::parallel_for(std::size_t{0}, starts.size(), [&](std::size_t c) {
-            tried[c].layers.push_back(starts[c]);
-            fitNewLayer(coarse, tried[c], cancel);
-            loss[c] = meanOf(coarse, tried[c]);
-        });
-        progress((k + 0.6) / steps, "layer " + std::to_string(k + 1) + ": refining");
-        std::vector<std::size_t> order(starts.size());
-        std::iota(order.begin(), order.end(), 0);
-        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return loss[a] < loss[b]; });
-        const std::size_t keep = std::min<std::size_t>(2, order.size());
-        std::vector<Model> joint(keep);
-        std::vector<double> jointLoss(keep);
-        tbb::parallel_for(std::size_t{0}, keep, [&](std::size_t q) {
-            joint[q] = tried[order[q]];
-            refineAll(mid, joint[q], 5, cancel);
-            jointLoss[q] = meanOf(mid, joint[q]);
-        });
-        const std::size_t best =
-            static_cast<std::size_t>(std::min_element(jointLoss.begin(), jointLoss.end()) - jointLoss.begin());
+        const double nextLoss = meanOf(mid, *next);
         const double before = meanOf(mid, model);
-        const double gain = before - jointLoss[best];
+        const double gain = before - nextLoss;
         if (gain < std::max(0.08, 0.04 * before)) {
             break;
         }
-        model = joint[best];
-        if (jointLoss[best] < 0.3) {
+        model = std::move(*next);
+        if (nextLoss < 0.3) {
             break;
         }
     }
@@ -429,6 +464,27 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
         }
     };
     prune();
+    // Restarts: each layer in turn taken out and the best starting layer put in its place
+    // (an early greedy step may have spent a layer on what later ones cover), while the
+    // stack reproduces worse than kRestartAbove.
+    for (std::size_t k = 0; k < model.layers.size() && model.layers.size() > 1; ++k) {
+        const double current = meanOf(fine, model);
+        if (current < kRestartAbove) {
+            break;
+        }
+        Model without = model;
+        without.layers.erase(without.layers.begin() + static_cast<std::ptrdiff_t>(k));
+        refineAll(mid, without, 3, cancel);
+        std::optional<Model> again = greedyStep(coarse, mid, without, levels, cancel, {});
+        if (!again) {
+            continue;
+        }
+        refineAll(fine, *again, 3, cancel);
+        if (meanOf(fine, *again) < current - std::max(0.03, 0.05 * current)) {
+            model = std::move(*again);
+            // (the next layer is the one that took its place: k goes on)
+        }
+    }
     // The greedy steps add on top; a layer may belong below its neighbour (a highlight
     // under a later shadow band): swap neighbours where that reproduces better.
     for (std::size_t k = 0; k + 1 < model.layers.size(); ++k) {

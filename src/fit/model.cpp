@@ -3,7 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+
+#include <tbb/parallel_for.h>
 
 #include <Eigen/Dense>
 
@@ -125,43 +129,64 @@ image::ImageF resampleSquare(const image::ImageF& image, int resolution) {
     return out;
 }
 
-Samples makeSamples(const image::ImageF& display, int resolution) {
-    const image::ImageF img = display.width == resolution ? display : resampleSquare(display, resolution);
+Samples makeSamples(const image::ImageF& display, int resolution, int ringResolution) {
     Samples s;
     s.resolution = resolution;
-    const double h = 2.0 / resolution;
-    const double limit = 1.0 - 1.5 * h;
-    for (int j = 0; j < resolution; ++j) {
-        for (int i = 0; i < resolution; ++i) {
-            const double x = -1.0 + (i + 0.5) * h, y = 1.0 - (j + 0.5) * h;
-            if (std::sqrt(x * x + y * y) > limit) {
-                continue;
+    const double limitR = 1.0 - 1.5 * 2.0 / resolution;
+    // One resolution's pixels whose centre radius is in (inner, outer limit], weight w.
+    const auto addPixels = [&](int R, double inner, double weight) {
+        const image::ImageF img = display.width == R ? display : resampleSquare(display, R);
+        const double h = 2.0 / R;
+        const double limit = 1.0 - 1.5 * h;
+        for (int j = 0; j < R; ++j) {
+            for (int i = 0; i < R; ++i) {
+                const double x = -1.0 + (i + 0.5) * h, y = 1.0 - (j + 0.5) * h;
+                const double rad = std::sqrt(x * x + y * y);
+                if (rad > limit || rad <= inner) {
+                    continue;
+                }
+                const float* px = img.row(j) + static_cast<std::size_t>(i) * img.channels;
+                if (!std::isfinite(px[0] + px[1] + px[2])) {
+                    continue;
+                }
+                const double z = std::sqrt(std::max(0.0, 1.0 - x * x - y * y));
+                const double zc = std::max(z, 0.05);
+                const auto push = [](std::array<std::vector<float>, 3>& v, double a, double b, double c) {
+                    v[0].push_back(static_cast<float>(a));
+                    v[1].push_back(static_cast<float>(b));
+                    v[2].push_back(static_cast<float>(c));
+                };
+                push(s.n, x, y, z);
+                push(s.r, 2 * z * x, 2 * z * y, 2 * z * z - 1);
+                push(s.dnx, h, 0, -x / zc * h);
+                push(s.dny, 0, h, -y / zc * h);
+                push(s.drx, (2 * z - 2 * x * x / zc) * h, -2 * x * y / zc * h, -4 * x * h);
+                push(s.dry, -2 * x * y / zc * h, (2 * z - 2 * y * y / zc) * h, -4 * y * h);
+                const float r = std::clamp(px[0], 0.0f, 1.0f), g = std::clamp(px[1], 0.0f, 1.0f),
+                            b = std::clamp(px[2], 0.0f, 1.0f);
+                push(s.rgb, r, g, b);
+                const Oklab lab = labOf(r, g, b);
+                push(s.lab, 100.0 * lab.L, 100.0 * lab.a, 100.0 * lab.b);
+                s.weight.push_back(static_cast<float>(weight));
             }
-            const float* px = img.row(j) + static_cast<std::size_t>(i) * img.channels;
-            if (!std::isfinite(px[0] + px[1] + px[2])) {
-                continue;
-            }
-            const double z = std::sqrt(std::max(0.0, 1.0 - x * x - y * y));
-            const double zc = std::max(z, 0.05);
-            const auto push = [](std::array<std::vector<float>, 3>& v, double a, double b, double c) {
-                v[0].push_back(static_cast<float>(a));
-                v[1].push_back(static_cast<float>(b));
-                v[2].push_back(static_cast<float>(c));
-            };
-            push(s.n, x, y, z);
-            push(s.r, 2 * z * x, 2 * z * y, 2 * z * z - 1);
-            push(s.dnx, h, 0, -x / zc * h);
-            push(s.dny, 0, h, -y / zc * h);
-            push(s.drx, (2 * z - 2 * x * x / zc) * h, -2 * x * y / zc * h, -4 * x * h);
-            push(s.dry, -2 * x * y / zc * h, (2 * z - 2 * y * y / zc) * h, -4 * y * h);
-            const float r = std::clamp(px[0], 0.0f, 1.0f), g = std::clamp(px[1], 0.0f, 1.0f),
-                        b = std::clamp(px[2], 0.0f, 1.0f);
-            push(s.rgb, r, g, b);
-            const Oklab lab = labOf(r, g, b);
-            push(s.lab, 100.0 * lab.L, 100.0 * lab.a, 100.0 * lab.b);
         }
+    };
+    addPixels(resolution, -1.0, 1.0);
+    const int Q = std::min(display.width, ringResolution);
+    if (Q > resolution) {  // the rim the coarse pixels leave out, from a finer resolution
+        addPixels(Q, limitR, static_cast<double>(resolution) * resolution / (static_cast<double>(Q) * Q));
     }
     s.count = s.n[0].size();
+    s.sqrtWeight.resize(s.count);
+    s.totalWeight = 0;
+    s.target.resize(static_cast<Eigen::Index>(s.count), 3);
+    for (std::size_t i = 0; i < s.count; ++i) {
+        s.sqrtWeight[i] = std::sqrt(static_cast<double>(s.weight[i]));
+        s.totalWeight += s.weight[i];
+        for (int c = 0; c < 3; ++c) {
+            s.target(static_cast<Eigen::Index>(i), c) = s.rgb[static_cast<std::size_t>(c)][i] * s.sqrtWeight[i];
+        }
+    }
     return s;
 }
 
@@ -175,7 +200,12 @@ void layerArrays(const Samples& s, const LayerModel& L, double smooth, std::vect
     const bool hard = L.hard();
     const double gamma = hard ? 0.0 : intensityExponent(L.phi * c, c);
     const double sinHalfC = std::sin(c / 2);
+    // With τ = 0 (what the fit writes), sin²(u/2) / sin²(c/2) = (1 - cos u) / (1 - cos c):
+    // no sine per sample.
+    const bool tau0 = L.tau == 0.0;
+    const double inv1mCosC = 1.0 / std::max(1e-12, 2.0 * sinHalfC * sinHalfC);
     const float lx = static_cast<float>(L.l[0]), ly = static_cast<float>(L.l[1]), lz = static_cast<float>(L.l[2]);
+    const auto profile = [&](double sr2) { return sr2 < 1 ? std::exp(gamma * std::log1p(-sr2)) : 0.0; };
     for (std::size_t i = 0; i < s.count; ++i) {
         const float cosang = std::clamp(d[0][i] * lx + d[1][i] * ly + d[2][i] * lz, -1.0f, 1.0f);
         const double ang = std::acos(static_cast<double>(cosang));
@@ -187,68 +217,100 @@ void layerArrays(const Samples& s, const LayerModel& L, double smooth, std::vect
             const double gy = dy[0][i] * lx + dy[1][i] * ly + dy[2][i] * lz;
             w += (std::abs(gx) + std::abs(gy)) / sinang;
         }
-        double I;
+        double I = 0;
         if (w > 0) {
-            const double uc = std::max(0.0, std::min(u, c - w / 2));
-            double q = 1.0;
-            if (!hard) {
-                const double sr = std::sin(uc / 2) / sinHalfC;
-                q = sr < 1 ? std::exp(gamma * std::log1p(-sr * sr)) : 0.0;
+            const double edge = std::clamp((c - u) / w + 0.5, 0.0, 1.0);
+            if (edge > 0) {
+                double q = 1.0;
+                if (!hard) {
+                    const double uc = std::max(0.0, std::min(u, c - w / 2));
+                    double sr2;
+                    if (tau0 && uc == u) {
+                        sr2 = (1.0 - static_cast<double>(cosang)) * inv1mCosC;
+                    } else {
+                        const double sr = std::sin(uc / 2) / sinHalfC;
+                        sr2 = sr * sr;
+                    }
+                    q = profile(sr2);
+                }
+                I = q * edge;
             }
-            I = q * std::clamp((c - u) / w + 0.5, 0.0, 1.0);
-        } else {
-            const double sr = std::sin(u / 2) / sinHalfC;
-            I = sr < 1 ? std::exp(gamma * std::log1p(-sr * sr)) : 0.0;
+        } else if (u < c) {
+            double sr2;
+            if (tau0) {
+                sr2 = (1.0 - static_cast<double>(cosang)) * inv1mCosC;
+            } else {
+                const double sr = std::sin(u / 2) / sinHalfC;
+                sr2 = sr * sr;
+            }
+            I = profile(sr2);
         }
         a[i] = static_cast<float>(I);
         p[i] = static_cast<float>(std::clamp(u / c, 0.0, 1.0));
     }
 }
 
-double solveColors(const Samples& s, Model& m, Workspace& ws, int replace) {
+namespace {
+
+// x^(1/3) for x >= 0 to float precision: a bit-level first guess and three Newton steps
+// (libm's cbrtf was a fifth of the fit's time).
+inline float cbrtFast(float v) {
+    const float x = std::max(v, 1e-30f);  // branch-free (the loop vectorises); cbrt(1e-30) is 1e-10
+    std::uint32_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    bits = bits / 3 + 709921077u;
+    float y;
+    std::memcpy(&y, &bits, sizeof y);
+    y = (2.0f * y + x / (y * y)) * (1.0f / 3.0f);
+    y = (2.0f * y + x / (y * y)) * (1.0f / 3.0f);
+    y = (2.0f * y + x / (y * y)) * (1.0f / 3.0f);
+    return y;
+}
+
+}  // namespace
+
+double solveColors(const Samples& s, Model& m, const std::vector<std::vector<float>>& a,
+                   const std::vector<std::vector<float>>& p, SolveScratch& out, int replace,
+                   const std::vector<float>* ra, const std::vector<float>* rp) {
     const int L = static_cast<int>(m.layers.size());
     const int nc = 1 + 2 * L;
     const std::size_t N = s.count;
-    ws.cols.resize(N * static_cast<std::size_t>(nc));
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nc, nc);
-    Eigen::MatrixXd B = Eigen::MatrixXd::Zero(nc, 3);
-    std::vector<double> col(static_cast<std::size_t>(nc));
+    const auto n = static_cast<Eigen::Index>(N);
+    Eigen::MatrixXd& C = out.cols;
+    C.resize(n, nc);
+    std::vector<const float*> as(static_cast<std::size_t>(L)), ps(static_cast<std::size_t>(L));
+    std::vector<char> isAdd(static_cast<std::size_t>(L));
+    for (int k = 0; k < L; ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        as[uk] = k == replace ? ra->data() : a[uk].data();
+        ps[uk] = k == replace ? rp->data() : p[uk].data();
+        isAdd[uk] = m.layers[uk].add ? 1 : 0;
+    }
     for (std::size_t i = 0; i < N; ++i) {
+        const auto ii = static_cast<Eigen::Index>(i);
         double T = 1.0;
         for (int k = L - 1; k >= 0; --k) {
-            const bool rep = k == replace;
-            const float ak = rep ? ws.tmpA[i] : ws.a[static_cast<std::size_t>(k)][i];
-            const float pk = rep ? ws.tmpP[i] : ws.p[static_cast<std::size_t>(k)][i];
+            const auto uk = static_cast<std::size_t>(k);
+            const double ak = as[uk][i];
+            const double pk = ps[uk][i];
             const double w = ak * T;
-            const std::size_t at = 1 + 2 * static_cast<std::size_t>(k);
-            col[at] = w * (1.0 - pk);
-            col[at + 1] = w * pk;
-            if (!m.layers[static_cast<std::size_t>(k)].add) {
+            C(ii, 1 + 2 * k) = w * (1.0 - pk);
+            C(ii, 2 + 2 * k) = w * pk;
+            if (isAdd[uk] == 0) {
                 T *= 1.0 - ak;
             }
         }
-        col[0] = T;
-        double* dst = ws.cols.data() + i * static_cast<std::size_t>(nc);
-        for (int x = 0; x < nc; ++x) {
-            const double cx = col[static_cast<std::size_t>(x)];
-            dst[x] = cx;
-            if (cx == 0.0) {
-                continue;
-            }
-            for (int y = x; y < nc; ++y) {
-                A(x, y) += cx * col[static_cast<std::size_t>(y)];
-            }
-            B(x, 0) += cx * s.rgb[0][i];
-            B(x, 1) += cx * s.rgb[1][i];
-            B(x, 2) += cx * s.rgb[2][i];
-        }
+        C(ii, 0) = T;
+        C.row(ii) *= s.sqrtWeight[i];
     }
-    const double ridge = 1e-6 * static_cast<double>(N) + 1e-9;
-    const double couple = 1e-3 * static_cast<double>(N);
+    Eigen::MatrixXd A(nc, nc);
+    A.setZero();
+    A.selfadjointView<Eigen::Lower>().rankUpdate(C.transpose());
+    A.triangularView<Eigen::StrictlyUpper>() = A.transpose();
+    Eigen::MatrixXd B = C.transpose() * s.target;
+    const double ridge = 1e-6 * s.totalWeight + 1e-9;
+    const double couple = 1e-3 * s.totalWeight;
     for (int x = 0; x < nc; ++x) {
-        for (int y = 0; y < x; ++y) {
-            A(x, y) = A(y, x);
-        }
         A(x, x) += ridge;
         B(x, 0) += ridge * 0.5;
         B(x, 1) += ridge * 0.5;
@@ -261,45 +323,56 @@ double solveColors(const Samples& s, Model& m, Workspace& ws, int replace) {
         A(i0, i1) -= couple;
         A(i1, i0) -= couple;
     }
-    const Eigen::MatrixXd X = A.ldlt().solve(B);
-    std::vector<double> x(static_cast<std::size_t>(nc) * 3);
-    for (int v = 0; v < nc; ++v) {
+    Eigen::MatrixXd X = A.ldlt().solve(B);
+    for (Eigen::Index v = 0; v < nc; ++v) {
         for (int c = 0; c < 3; ++c) {
             const double val = X(v, c);
-            x[static_cast<std::size_t>(v) * 3 + c] = std::isfinite(val) ? std::clamp(val, 0.0, 1.0) : 0.5;
+            X(v, c) = std::isfinite(val) ? std::clamp(val, 0.0, 1.0) : 0.5;
         }
     }
     for (int c = 0; c < 3; ++c) {
-        m.base[static_cast<std::size_t>(c)] = x[static_cast<std::size_t>(c)];
+        m.base[static_cast<std::size_t>(c)] = X(0, c);
     }
     for (int k = 0; k < L; ++k) {
         for (int c = 0; c < 3; ++c) {
-            m.layers[static_cast<std::size_t>(k)].k0[static_cast<std::size_t>(c)] =
-                x[static_cast<std::size_t>(1 + 2 * k) * 3 + c];
-            m.layers[static_cast<std::size_t>(k)].k1[static_cast<std::size_t>(c)] =
-                x[static_cast<std::size_t>(2 + 2 * k) * 3 + c];
+            m.layers[static_cast<std::size_t>(k)].k0[static_cast<std::size_t>(c)] = X(1 + 2 * k, c);
+            m.layers[static_cast<std::size_t>(k)].k1[static_cast<std::size_t>(c)] = X(2 + 2 * k, c);
         }
     }
-    ws.residual.resize(3 * N);
+    out.predicted.noalias() = C * X;
+    const Eigen::MatrixXd& P = out.predicted;
+    out.residual.resize(3 * N);
+    const SrgbTable& table = srgbTable();
+    for (int c = 0; c < 3; ++c) {
+        std::vector<float>& lin = out.linear[static_cast<std::size_t>(c)];
+        lin.resize(N);
+        for (std::size_t i = 0; i < N; ++i) {
+            lin[i] = table(static_cast<float>(P(static_cast<Eigen::Index>(i), c) / s.sqrtWeight[i]));
+        }
+    }
+    // OKLab of the prediction minus the target's, in one loop the compiler vectorises.
+    const float* lr = out.linear[0].data();
+    const float* lg = out.linear[1].data();
+    const float* lb = out.linear[2].data();
+    const float* t0 = s.lab[0].data();
+    const float* t1 = s.lab[1].data();
+    const float* t2 = s.lab[2].data();
+    float* o0 = out.residual.data();
+    float* o1 = o0 + N;
+    float* o2 = o1 + N;
+    for (std::size_t i = 0; i < N; ++i) {
+        const float r = lr[i], g = lg[i], b = lb[i];
+        const float l_ = cbrtFast(0.4122214708f * r + 0.5363325363f * g + 0.0514459929f * b);
+        const float m_ = cbrtFast(0.2119034982f * r + 0.6806995451f * g + 0.1073969566f * b);
+        const float s_ = cbrtFast(0.0883024619f * r + 0.2817188376f * g + 0.6299787005f * b);
+        o0[i] = 100.0f * (0.2104542553f * l_ + 0.7936177850f * m_ - 0.0040720468f * s_) - t0[i];
+        o1[i] = 100.0f * (1.9779984951f * l_ - 2.4285922050f * m_ + 0.4505937099f * s_) - t1[i];
+        o2[i] = 100.0f * (0.0259040371f * l_ + 0.7827717662f * m_ - 0.8086757660f * s_) - t2[i];
+    }
     double loss = 0;
     for (std::size_t i = 0; i < N; ++i) {
-        const double* ci = ws.cols.data() + i * static_cast<std::size_t>(nc);
-        double rgb[3] = {0, 0, 0};
-        for (int v = 0; v < nc; ++v) {
-            if (ci[v] != 0.0) {
-                for (int c = 0; c < 3; ++c) {
-                    rgb[c] += ci[v] * x[static_cast<std::size_t>(v) * 3 + c];
-                }
-            }
-        }
-        const Oklab lab = labOf(static_cast<float>(rgb[0]), static_cast<float>(rgb[1]), static_cast<float>(rgb[2]));
-        const float r0 = 100.0f * lab.L - s.lab[0][i];
-        const float r1 = 100.0f * lab.a - s.lab[1][i];
-        const float r2 = 100.0f * lab.b - s.lab[2][i];
-        ws.residual[3 * i] = r0;
-        ws.residual[3 * i + 1] = r1;
-        ws.residual[3 * i + 2] = r2;
-        loss += static_cast<double>(r0) * r0 + static_cast<double>(r1) * r1 + static_cast<double>(r2) * r2;
+        loss += s.weight[i] * (static_cast<double>(o0[i]) * o0[i] + static_cast<double>(o1[i]) * o1[i] +
+                               static_cast<double>(o2[i]) * o2[i]);
     }
     return loss;
 }
@@ -310,17 +383,18 @@ double evaluate(const Samples& s, Model& m, Workspace& ws, double smooth) {
     for (std::size_t k = 0; k < m.layers.size(); ++k) {
         layerArrays(s, m.layers[k], smooth, ws.a[k], ws.p[k]);
     }
-    return solveColors(s, m, ws);
+    return solveColors(s, m, ws.a, ws.p, ws.solve);
 }
 
 double meanError(const Samples& s, const Workspace& ws) {
     double sum = 0;
-    for (std::size_t i = 0; i < s.count; ++i) {
-        const float* r = ws.residual.data() + 3 * i;
-        sum += std::sqrt(static_cast<double>(r[0]) * r[0] + static_cast<double>(r[1]) * r[1] +
-                         static_cast<double>(r[2]) * r[2]);
+    const std::vector<float>& res = ws.residual();
+    const std::size_t N = s.count;
+    for (std::size_t i = 0; i < N; ++i) {
+        const double r0 = res[i], r1 = res[N + i], r2 = res[2 * N + i];
+        sum += s.weight[i] * std::sqrt(r0 * r0 + r1 * r1 + r2 * r2);
     }
-    return s.count > 0 ? sum / static_cast<double>(s.count) : 0.0;
+    return s.totalWeight > 0 ? sum / s.totalWeight : 0.0;
 }
 
 namespace {
@@ -363,7 +437,7 @@ double refine(const Samples& s, Model& m, const RefineOptions& o) {
         throwIfCancelled(o.cancel);
         // Current residual.
         for (std::size_t i = 0; i < 3 * N; ++i) {
-            r0(static_cast<Eigen::Index>(i)) = ws.residual[i];
+            r0(static_cast<Eigen::Index>(i)) = ws.residual()[i] * s.sqrtWeight[i % N];
         }
         std::vector<LayerParams> lps(F.size());
         std::vector<double> x0(static_cast<std::size_t>(P));
@@ -377,33 +451,34 @@ double refine(const Samples& s, Model& m, const RefineOptions& o) {
             x[2] = L.c;
             x[3] = L.phi;
         }
-        // Jacobian by forward differences, one layer's arrays recomputed per column.
-        for (std::size_t q = 0; q < F.size(); ++q) {
+        // Jacobian by forward differences, one layer's arrays recomputed per column (the
+        // columns in parallel, each with its own scratch).
+        tbb::parallel_for(0, P, [&](int col) {
+            const std::size_t q = static_cast<std::size_t>(col / kParamsPerLayer);
+            const int j = col % kParamsPerLayer;
             const int layer = F[q];
-            for (int j = 0; j < kParamsPerLayer; ++j) {
-                std::vector<double> x(x0.begin() + static_cast<std::ptrdiff_t>(q * kParamsPerLayer),
-                                      x0.begin() + static_cast<std::ptrdiff_t>((q + 1) * kParamsPerLayer));
-                double h = j == 3 ? 4e-3 : 2e-3;
-                if (j >= 2) {
-                    const double hi = j == 2 ? kCMax : kPhiMax;
-                    if (x[static_cast<std::size_t>(j)] + h > hi) {
-                        h = -h;
-                    }
+            std::vector<double> x(x0.begin() + static_cast<std::ptrdiff_t>(q * kParamsPerLayer),
+                                  x0.begin() + static_cast<std::ptrdiff_t>((q + 1) * kParamsPerLayer));
+            double h = j == 3 ? 4e-3 : 2e-3;
+            if (j >= 2) {
+                const double hi = j == 2 ? kCMax : kPhiMax;
+                if (x[static_cast<std::size_t>(j)] + h > hi) {
+                    h = -h;
                 }
-                x[static_cast<std::size_t>(j)] += h;
-                Model mm = m;
-                mm.layers[static_cast<std::size_t>(layer)] =
-                    applied(m.layers[static_cast<std::size_t>(layer)], lps[q], x.data());
-                layerArrays(s, mm.layers[static_cast<std::size_t>(layer)], o.smooth, ws.tmpA, ws.tmpP);
-                std::vector<float> keep = ws.residual;
-                solveColors(s, mm, ws, layer);
-                const Eigen::Index col = static_cast<Eigen::Index>(q * kParamsPerLayer + static_cast<std::size_t>(j));
-                for (std::size_t i = 0; i < 3 * N; ++i) {
-                    J(static_cast<Eigen::Index>(i), col) = (ws.residual[i] - keep[i]) / h;
-                }
-                ws.residual = std::move(keep);
             }
-        }
+            x[static_cast<std::size_t>(j)] += h;
+            Model mm = m;
+            mm.layers[static_cast<std::size_t>(layer)] =
+                applied(m.layers[static_cast<std::size_t>(layer)], lps[q], x.data());
+            std::vector<float> ta, tp;
+            layerArrays(s, mm.layers[static_cast<std::size_t>(layer)], o.smooth, ta, tp);
+            SolveScratch scratch;
+            solveColors(s, mm, ws.a, ws.p, scratch, layer, &ta, &tp);
+            const std::vector<float>& base = ws.residual();
+            for (std::size_t i = 0; i < 3 * N; ++i) {
+                J(static_cast<Eigen::Index>(i), col) = (scratch.residual[i] - base[i]) * s.sqrtWeight[i % N] / h;
+            }
+        });
         const Eigen::MatrixXd JtJ = J.transpose() * J;
         const Eigen::VectorXd g = J.transpose() * r0;
         bool accepted = false;

@@ -11,12 +11,15 @@
 #include <cstddef>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "primshade/image/image.hpp"
 
 namespace primshade::fit::detail {
 
 // The disc's pixels at one resolution R: view-space normal n, mirror direction r =
-// reflect(-v, n), their change over one pixel along x and y, and the target.
+// reflect(-v, n), their change over one pixel along x and y, the target, and the weight
+// of each in the loss (its area in R's pixels: the rim ring comes from a finer resolution).
 struct Samples {
     int resolution = 0;
     std::size_t count = 0;
@@ -24,10 +27,17 @@ struct Samples {
     std::array<std::vector<float>, 3> dnx, dny, drx, dry;
     std::array<std::vector<float>, 3> rgb;  // display values
     std::array<std::vector<float>, 3> lab;  // OKLab x 100
+    std::vector<float> weight;
+    std::vector<double> sqrtWeight;
+    double totalWeight = 0;
+    Eigen::MatrixXd target;  // rgb x sqrt(weight), N x 3 (the colour solve's right-hand side)
 };
 
 // `display` is square RGB (>= 3 channels), NaN where unusable; it is box-filtered to R x R.
-Samples makeSamples(const image::ImageF& display, int resolution);
+// R's pixels within 1.5 pixels of the silhouette are left out (the MatCap anti-aliases its
+// rim); with ringResolution above R the ring they leave is sampled at that resolution (at
+// most the display's), each sample weighted by its area, so that a thin rim light counts.
+Samples makeSamples(const image::ImageF& display, int resolution, int ringResolution = 0);
 // The square image resampled to R x R (box filter of the footprint going down, bilinear
 // going up), NaN-aware: a pixel is NaN only where no finite input contributes.
 image::ImageF resampleSquare(const image::ImageF& image, int resolution);
@@ -49,12 +59,22 @@ struct Model {
     std::vector<LayerModel> layers;  // bottom first
 };
 
+// What one colour solve writes: the N x (1 + 2L) design matrix (base, then each layer's
+// two stops), the colours it predicts, and the residual model - target in OKLab x 100,
+// planar: N lightness values, then N a, then N b.
+struct SolveScratch {
+    Eigen::MatrixXd cols;
+    Eigen::MatrixXd predicted;
+    std::vector<float> residual;
+    std::array<std::vector<float>, 3> linear;  // the prediction in linear light
+};
+
 // Scratch of one evaluation chain (not shared between threads).
 struct Workspace {
     std::vector<std::vector<float>> a, p;  // per layer: opacity and ramp position per sample
-    std::vector<float> tmpA, tmpP;
-    std::vector<double> cols;
-    std::vector<float> residual;  // 3 per sample: model - target, OKLab x 100
+    SolveScratch solve;
+    std::vector<float>& residual() { return solve.residual; }
+    const std::vector<float>& residual() const { return solve.residual; }
 };
 
 // Opacity and ramp position of one layer at every sample; `smooth` widens every edge by
@@ -62,10 +82,11 @@ struct Workspace {
 void layerArrays(const Samples& s, const LayerModel& L, double smooth, std::vector<float>& a, std::vector<float>& p);
 
 // Solves base and ramp colours (least squares in display values, clamped to [0, 1]) given
-// the layers' arrays in `ws` (ws.a, ws.p sized to the layers), writes ws.residual and
-// returns the sum of squared residuals. `replace` >= 0 takes that layer's arrays from
-// ws.tmpA/tmpP instead.
-double solveColors(const Samples& s, Model& m, Workspace& ws, int replace = -1);
+// every layer's arrays `a`, `p` (layer `replace`, when >= 0, from `ra`, `rp` instead),
+// writes out.residual and returns the sum of squared residuals.
+double solveColors(const Samples& s, Model& m, const std::vector<std::vector<float>>& a,
+                   const std::vector<std::vector<float>>& p, SolveScratch& out, int replace = -1,
+                   const std::vector<float>* ra = nullptr, const std::vector<float>* rp = nullptr);
 
 // Fills ws for every layer and solves: the loss of `m` (sum of squared ΔE_OK).
 double evaluate(const Samples& s, Model& m, Workspace& ws, double smooth);
