@@ -346,6 +346,9 @@ int run(const Args& args) {
                             ui.tick();
                             lastTick = now;
                         }
+                    } else if (ui.busy()) {
+                        // A background fit: its progress bar is drawn again ten times a second.
+                        glfwWaitEventsTimeout(editor_ui::Editor::kBusyFrameSeconds);
                     } else {
                         // Idle: sleep until an input, waking once a second for autosave and
                         // the style file changing on disk.

@@ -200,6 +200,15 @@ void Document::open(const fs::path& path) {
     changed();
 }
 
+void Document::openUnsaved(Style style, const std::string& label) {
+    commit();
+    undo_.record(snapshot(), label);
+    style_ = std::move(style);
+    becomeUntitled();
+    savedStyle_.reset();
+    changed();
+}
+
 void Document::save(const fs::path& path) {
     const fs::path target = path.empty() ? stylePath_ : path;
     if (target.empty()) {

@@ -185,6 +185,8 @@ void continueAfter(EditorContext& ed, Dialogs& st) {
         applyNew(ed);
     } else if (after == Dialogs::After::Preset) {
         applyPreset(ed, st.afterPath);
+    } else if (after == Dialogs::After::ImportMatcap) {
+        st.show(Dialogs::Kind::ImportMatcap);
     }
 }
 
@@ -196,6 +198,8 @@ void drawDialogs(EditorContext& ed) {
     const char* title = nullptr;
     switch (st.shown) {
         case Dialogs::Kind::None: return;
+        case Dialogs::Kind::ImportMatcap:
+        case Dialogs::Kind::FitProgress: drawMatcapDialogs(ed); return;
         case Dialogs::Kind::OpenStyle: title = "Open style"; break;
         case Dialogs::Kind::SaveAs: title = "Save style as"; break;
         case Dialogs::Kind::OpenMesh: title = "Open mesh"; break;

@@ -67,6 +67,7 @@ struct Editor::Panels {
     LayerPanelUi layers;
     ViewPanelUi view;
     ShapeInfoUi shape;
+    MatcapImportUi matcap;
     bool externalChangePending = false;
     // The playback clock.
     bool wasPlaying = false;
@@ -91,19 +92,8 @@ Editor::~Editor() = default;
 
 EditorContext Editor::context() {
     Panels& p = *ui_;
-    return EditorContext{doc_,
-                         *view_,
-                         context_,
-                         commands_,
-                         options_,
-                         p.status,
-                         *p.recent,
-                         p.dialogs,
-                         p.windows,
-                         p.anim,
-                         p.modify,
-                         p.snap,
-                         viewFrameContext(doc_, *view_)};
+    return EditorContext{doc_,      *view_,    context_, commands_, options_, p.status, *p.recent,
+                         p.dialogs, p.windows, p.anim,   p.modify,  p.snap,   p.matcap, viewFrameContext(doc_, *view_)};
 }
 
 void Editor::addCommands() {
@@ -134,6 +124,12 @@ void Editor::addCommands() {
     commands_.add({.id = "file.open-mesh", .label = "Open mesh...", .run = ui([](EditorContext& ed) {
                                                                         ed.dialogs.show(Dialogs::Kind::OpenMesh);
                                                                     })});
+    commands_.add({.id = "file.import-matcap",
+                   .label = "Import MatCap...",
+                   .shortcuts = {{Key::M, true}},
+                   .help = "import a MatCap (fitted as shading layers)",
+                   .poll = [this](const Document&) { return !ui_->matcap.job.running(); },
+                   .run = ui(importMatcap)});
     commands_.add({.id = "file.export",
                    .label = "Export PNG...",
                    .shortcuts = {{Key::E, true}},
@@ -157,6 +153,7 @@ void Editor::addCommands() {
 
 bool Editor::shouldQuit() const { return ui_->status.quit; }
 bool Editor::wantsFrames() const { return ui_->status.framesWanted > 0; }
+bool Editor::busy() const { return ui_->matcap.job.state() != editor::MatcapImport::State::Idle; }
 const render::ViewFrameInfo& Editor::lastViewFrame() const { return ui_->view.lastFrame; }
 int Editor::viewFramesRendered() const { return ui_->view.frames; }
 const std::string& Editor::message() const { return ui_->status.message; }

@@ -109,6 +109,10 @@ void drawMenuBar(EditorContext& ed) {
         commandItem(ed, "file.save-as");
         ImGui::Separator();
         commandItem(ed, "file.open-mesh");
+        commandItem(ed, "file.import-matcap");
+        if (ImGui::IsItemHovered()) {
+            ImGui::SetTooltip("Fit a lit-sphere image (PNG, EXR) with shading layers and open them as a new style.");
+        }
         commandItem(ed, "file.export");
         ImGui::Separator();
         commandItem(ed, "file.quit");

@@ -14,6 +14,7 @@
 //   menus.cpp        the menu bar, the shortcuts and the help window
 //   dialogs.cpp      the modal dialogs (open, save as, export, unsaved changes) and the
 //                    file actions behind them
+//   import_matcap.cpp  File > Import MatCap: its dialog and the fit's progress bar
 //   shape_info.cpp   the shape info window
 #pragma once
 
@@ -36,6 +37,7 @@
 #include "primshade/editor/folder.hpp"
 #include "primshade/editor/inspect.hpp"
 #include "primshade/editor/keys.hpp"
+#include "primshade/editor/matcap_import.hpp"
 #include "primshade/editor/shape_info.hpp"
 #include "primshade/editor_ui/editor_ui.hpp"
 #include "primshade/gl/overlay.hpp"
@@ -96,8 +98,8 @@ struct Windows {
 
 // The modal dialog shown (one at a time) and what happens after "Unsaved changes".
 struct Dialogs {
-    enum class Kind { None, OpenStyle, SaveAs, OpenMesh, Export, Unsaved };
-    enum class After { Nothing, Quit, OpenStyle, New, Preset };
+    enum class Kind { None, OpenStyle, SaveAs, OpenMesh, Export, Unsaved, ImportMatcap, FitProgress };
+    enum class After { Nothing, Quit, OpenStyle, New, Preset, ImportMatcap };
     Kind shown = Kind::None;
     bool opened = false;  // ImGui::OpenPopup was called for it
     After after = After::Nothing;
@@ -118,6 +120,15 @@ struct Dialogs {
     }
 };
 
+// File > Import MatCap (import_matcap.cpp): the file and settings the dialog shows, and the
+// fit running in the background.
+struct MatcapImportUi {
+    editor::MatcapImport job;
+    std::array<char, 1024> path{};
+    int layers = 6;
+    int size = 256;
+};
+
 // What the panels share for one frame, built once per frame by Editor (editor_ui.cpp).
 struct EditorContext {
     editor::Document& doc;
@@ -132,6 +143,7 @@ struct EditorContext {
     AnimationUi& anim;
     ModifyOptions& modify;
     SnapArm& snap;
+    MatcapImportUi& matcap;
     // The frame the view shows (its camera, the time, the depth range of its scene): the
     // profile plot, the key buttons, the curve editor and the cursor sample all use it.
     FrameContext frame;
@@ -303,6 +315,15 @@ void exportImage(EditorContext& ed);
 // File > New and a preset: an untitled document (asking first when there are unsaved changes).
 void newStyle(EditorContext& ed);
 void openPreset(EditorContext& ed, const std::string& name);
+
+// --- import_matcap.cpp ---------------------------------------------------------------------
+// File > Import MatCap: asks about unsaved changes first (the fit opens as a new document),
+// then shows the dialog (a PNG or EXR, the layers and the working size).
+void importMatcap(EditorContext& ed);
+// The dialog, then the progress bar while the fit runs (the window keeps drawing; Cancel or
+// Escape stops it); when it ends the result opens (editor::MatcapImport::apply) and the
+// status bar says how well it reproduces. Called by drawDialogs for its two kinds.
+void drawMatcapDialogs(EditorContext& ed);
 
 // --- camera_window.cpp -----------------------------------------------------------------------
 // View > Camera: the view's camera (editable) and its `primshade render` command line.

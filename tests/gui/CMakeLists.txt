@@ -30,6 +30,18 @@ if(PRIMSHADE_XVFB_RUN AND PRIMSHADE_XDOTOOL AND TARGET primshade_editor_app)
             ${CMAKE_CURRENT_SOURCE_DIR}/editor_drag.sh $<TARGET_FILE:primshade_editor_app>
             ${CMAKE_CURRENT_BINARY_DIR}/drag)
   set_tests_properties(gui_editor_drag PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
+  # File > Import MatCap: the fit in the background with a progress bar, the result opened
+  # and saved, a cancelled import changing nothing (ImageMagick's import and compare).
+  find_program(PRIMSHADE_IM_CONVERT convert)
+  find_program(PRIMSHADE_IM_COMPARE2 compare)
+  find_program(PRIMSHADE_IM_IMPORT2 import)
+  if(PRIMSHADE_IM_CONVERT AND PRIMSHADE_IM_COMPARE2 AND PRIMSHADE_IM_IMPORT2)
+    add_test(NAME gui_editor_matcap
+      COMMAND ${PRIMSHADE_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset"
+              ${CMAKE_CURRENT_SOURCE_DIR}/editor_matcap.sh $<TARGET_FILE:primshade_editor_app>
+              $<TARGET_FILE:primshade> ${CMAKE_CURRENT_BINARY_DIR}/matcap)
+    set_tests_properties(gui_editor_matcap PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
+  endif()
   # The timeline: playing an animated style, Space to play and pause, no CPU while paused.
   find_program(PRIMSHADE_IM_COMPARE compare)
   find_program(PRIMSHADE_IM_IMPORT import)

@@ -117,7 +117,7 @@ public:
     // The file Save writes; empty for an untitled document (a preset, File > New).
     const std::filesystem::path& stylePath() const { return stylePath_; }
     bool untitled() const { return stylePath_.empty(); }
-    bool dirty() const { return style_ != savedStyle_; }
+    bool dirty() const { return !savedStyle_ || style_ != *savedStyle_; }
     // What Save would write, as the window title shows it: the file's name, or "untitled".
     std::string displayName() const;
     // Loads a style file (the document's file from then on), or a preset as
@@ -125,6 +125,10 @@ public:
     // overwrites the file that was open), clean until edited. Both are undoable (the
     // style comes back, not the file name). The document is unchanged when it throws Error.
     void open(const std::filesystem::path& path);
+    // A style made in the editor (File → Import MatCap's fit) as a new untitled document
+    // with unsaved changes (Save asks for a file name; quitting asks first). One undo step,
+    // `label`: the style before comes back (with no file name, unsaved).
+    void openUnsaved(Style style, const std::string& label);
     // Saves atomically to `path` (or the current file); the document is then clean.
     // An untitled document without `path` throws Error (the editor asks for a name).
     void save(const std::filesystem::path& path = {});
@@ -234,7 +238,7 @@ private:
     void becomeUntitled();  // a new document: no file, clean, no selection carried over
 
     Style style_;
-    Style savedStyle_;
+    std::optional<Style> savedStyle_;  // what the file holds; none: never saved (openUnsaved)
     ViewportSettings view_;
     Timeline timeline_;
     UndoStack undo_;

@@ -66,6 +66,10 @@ public:
 
     // True while the UI needs more frames (an animation, a frame after an input).
     bool wantsFrames() const;
+    // True while a background job runs (File > Import MatCap's fit): the host draws again
+    // within kBusyFrameSeconds (its progress bar) even without input.
+    bool busy() const;
+    static constexpr double kBusyFrameSeconds = 0.1;
     // The timeline is playing: the host draws again after secondsToNextFrame() (a wait
     // with that timeout), and sleeps without a timeout's need otherwise.
     bool playing() const { return doc_.timeline().playing(); }
