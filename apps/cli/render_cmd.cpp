@@ -57,6 +57,7 @@ render::RenderSettings checkedRenderSettings(const RenderArgs& args) {
     settings.samples = args.samples;
     settings.coverageSamples = args.coverageSamples;
     settings.smooth = !args.noSmooth;
+    settings.normalMaps = !args.noNormalMaps;
     settings.time = args.time;
     if (args.turntable > 0) {
         settings.camera = render::turntableCamera(settings.camera, args.time, args.turntable);

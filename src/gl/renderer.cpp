@@ -13,6 +13,9 @@
 
 #include <tbb/parallel_for.h>
 
+#include "appearance.hpp"
+#include "gbuffer_pack.hpp"
+#include "gl_objects.hpp"
 #include "packing.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/stopwatch.hpp"
@@ -20,6 +23,12 @@
 #include "programs.hpp"
 
 namespace primshade::gl {
+
+using detail::deleteBuffer;
+using detail::deleteFramebuffer;
+using detail::deleteTexture;
+using detail::makeTexture;
+using detail::readTexture;
 
 namespace {
 
@@ -34,47 +43,6 @@ std::array<float, 16> glMatrix(const Mat4d& m) {
     return out;
 }
 
-GLuint makeTexture(GLenum format, int w, int h) {
-    GLuint t = 0;
-    glCreateTextures(GL_TEXTURE_2D, 1, &t);
-    glTextureStorage2D(t, 1, format, w, h);
-    glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTextureParameteri(t, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTextureParameteri(t, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    return t;
-}
-
-void deleteTexture(GLuint& t) {
-    if (t != 0) {
-        glDeleteTextures(1, &t);
-        t = 0;
-    }
-}
-
-void deleteBuffer(GLuint& b) {
-    if (b != 0) {
-        glDeleteBuffers(1, &b);
-        b = 0;
-    }
-}
-
-void deleteFramebuffer(GLuint& f) {
-    if (f != 0) {
-        glDeleteFramebuffers(1, &f);
-        f = 0;
-    }
-}
-
-// RGBA float image of the lower-left w x h texels of texture `t`, GL rows (row 0 bottom),
-// into `data` (resized; its memory is reused from call to call).
-void readTexture(GLuint t, int w, int h, std::vector<float>& data) {
-    data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
-    glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glGetTextureSubImage(t, 0, 0, 0, 0, w, h, 1, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(data.size() * sizeof(float)),
-                         data.data());
-}
-
 }  // namespace
 
 struct Renderer::Impl {
@@ -86,6 +54,8 @@ struct Renderer::Impl {
     GLuint vao = 0;
     GLuint buffers[5] = {0, 0, 0, 0, 0};  // positions, normals, tangents, curvature, indices
     GLsizei indexCount = 0;
+    detail::MeshAppearance appearance;  // SPEC §4c: colours, UVs, materials, textures
+    bool normalMaps = true;
     float boundsMin[3] = {0, 0, 0}, boundsMax[3] = {0, 0, 0};  // object-space box of the positions
     GLuint emptyVao = 0;                                       // full-screen triangle
 
@@ -99,9 +69,12 @@ struct Renderer::Impl {
     GLuint tangentCover[2] = {0, 0};  // texel 1: oct t, A, κ; [1] holds κ_s
     GLuint position = 0;              // view-space P
     GLuint depth = 0;                 // depth texture (the coverage resolve reads it)
+    GLuint albedo = 0;                // albedo rgb, material index (SPEC §4c), on first use
+    GLuint styleTable = 0;            // R32I, material index -> style (renderShading of a FrameSet)
+    bool hasAlbedo = false;           // the current G-buffer has albedo (rendered or set)
     // Read-back staging (GL rows), kept between frames so a sequence or the editor's view
     // allocates and clears nothing per read.
-    std::vector<float> readBuffers[3];
+    std::vector<float> readBuffers[4];
     GLuint gbufferFbo = 0;
     GLuint fillFbo = 0;         // the three G-buffer textures, no depth (coverage resolve)
     GLuint coverageTarget = 0;  // multisampled R8 of the coverage pass
@@ -140,6 +113,7 @@ struct Renderer::Impl {
         for (GLuint& b : buffers) {
             deleteBuffer(b);
         }
+        appearance.release();
         if (emptyVao != 0) {
             glDeleteVertexArrays(1, &emptyVao);
         }
@@ -149,6 +123,7 @@ struct Renderer::Impl {
         deleteBuffer(keyBuffer);
         deleteTexture(displayTarget);
         deleteFramebuffer(displayFbo);
+        deleteTexture(styleTable);
     }
 
     void ensureDisplay(int w, int h) {
@@ -165,7 +140,26 @@ struct Renderer::Impl {
         displayWidth = w, displayHeight = h;
     }
 
+    // The albedo target of the targets' size, attached as the fourth colour target of the
+    // G-buffer and rim-fill framebuffers.
+    void ensureAlbedoTarget() {
+        if (albedo != 0) {
+            return;
+        }
+        albedo = makeTexture(GL_RGBA32F, targetWidth, targetHeight);
+        glNamedFramebufferTexture(gbufferFbo, GL_COLOR_ATTACHMENT3, albedo, 0);
+        glNamedFramebufferTexture(fillFbo, GL_COLOR_ATTACHMENT3, albedo, 0);
+    }
+
+    // The G-buffer and rim-fill framebuffers write 3 targets, or 4 with the albedo.
+    void setGBufferTargets(bool withAlbedo) {
+        const GLenum draw[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
+        glNamedFramebufferDrawBuffers(gbufferFbo, withAlbedo ? 4 : 3, draw);
+        glNamedFramebufferDrawBuffers(fillFbo, withAlbedo ? 4 : 3, draw);
+    }
+
     void releaseTargets() {
+        deleteTexture(albedo);
         deleteTexture(normalView);
         deleteTexture(tangentCover[0]);
         deleteTexture(tangentCover[1]);
@@ -362,13 +356,81 @@ struct Renderer::Impl {
         glBindTextureUnit(2, position);
         glBindTextureUnit(3, depth);
         glBindTextureUnit(4, coverageTarget);
+        if (appearance.active()) {
+            glBindTextureUnit(5, albedo);
+        }
         glEnable(GL_SCISSOR_TEST);
         glScissor(rect[0], rect[1], rect[2], rect[3]);
-        drawFullscreen(programs.coverageFill, fillFbo);
+        drawFullscreen(appearance.active() ? programs.coverageFillAlbedo : programs.coverageFill, fillFbo);
         glDisable(GL_SCISSOR_TEST);
         glTextureBarrier();
         glBindTextureUnit(3, 0);
         glBindTextureUnit(4, 0);
+    }
+
+    // One shading pass of `frame` into the shade target (renderShading): every pixel, or
+    // (style >= 0, a FrameSet) the pixels of that style (shade.frag.glsl).
+    void shadingPass(const FrameUniforms& frame, bool smooth, bool screen, int style) {
+        const ShadingProgram kind = detail::usableProgram(programs, shadingProgram, frame);
+        const GLuint program = detail::shadeProgram(programs, kind, frame, smooth, &timings.shadeCompileMs, style >= 0);
+        timings.shadingProgram = kind;
+        glUseProgram(program);
+        if (kind != ShadingProgram::Specialized) {
+            // FrameUniforms::layers and ::stops as they are (std430 bytes; std140 reads them
+            // the same); the uniform blocks are always uploaded whole.
+            const bool storage = kind == ShadingProgram::Storage;
+            const GLenum target = storage ? GL_SHADER_STORAGE_BUFFER : GL_UNIFORM_BUFFER;
+            const std::size_t layerBytes =
+                (storage ? std::max<std::size_t>(frame.layers.size(), 1) : detail::kMaxUniformLayers) *
+                sizeof(LayerUniforms);
+            const std::size_t stopBytes =
+                (storage ? std::max<std::size_t>(frame.stops.size(), 1) : detail::kMaxUniformStops) *
+                sizeof(RampStopUniform);
+            glNamedBufferData(layerBuffer, static_cast<GLsizeiptr>(layerBytes), nullptr, GL_STREAM_DRAW);
+            glNamedBufferSubData(layerBuffer, 0, static_cast<GLsizeiptr>(frame.layers.size() * sizeof(LayerUniforms)),
+                                 frame.layers.data());
+            glNamedBufferData(stopBuffer, static_cast<GLsizeiptr>(stopBytes), nullptr, GL_STREAM_DRAW);
+            glNamedBufferSubData(stopBuffer, 0, static_cast<GLsizeiptr>(frame.stops.size() * sizeof(RampStopUniform)),
+                                 frame.stops.data());
+            // Per-pixel curves and keys (SPEC §6), bound even when empty (the blocks are declared).
+            const std::size_t curveBytes =
+                (storage ? std::max<std::size_t>(frame.curves.size(), 1) : detail::kMaxUniformCurves) *
+                sizeof(CurveUniform);
+            const std::size_t keyBytes =
+                (storage ? std::max<std::size_t>(frame.keys.size(), 1) : detail::kMaxUniformKeys) *
+                sizeof(CurveKeyUniform);
+            glNamedBufferData(curveBuffer, static_cast<GLsizeiptr>(curveBytes), nullptr, GL_STREAM_DRAW);
+            glNamedBufferSubData(curveBuffer, 0, static_cast<GLsizeiptr>(frame.curves.size() * sizeof(CurveUniform)),
+                                 frame.curves.data());
+            glNamedBufferData(keyBuffer, static_cast<GLsizeiptr>(keyBytes), nullptr, GL_STREAM_DRAW);
+            glNamedBufferSubData(keyBuffer, 0, static_cast<GLsizeiptr>(frame.keys.size() * sizeof(CurveKeyUniform)),
+                                 frame.keys.data());
+            glBindBufferBase(target, 0, layerBuffer);
+            glBindBufferBase(target, 1, stopBuffer);
+            glBindBufferBase(target, 2, curveBuffer);
+            glBindBufferBase(target, 3, keyBuffer);
+            glUniform1i(glGetUniformLocation(program, "uLayerCount"), static_cast<GLint>(frame.layers.size()));
+        }
+        glUniform4fv(glGetUniformLocation(program, "uBase"), 1, frame.base);
+        glUniform4fv(glGetUniformLocation(program, "uBackground"), 1, frame.background);
+        glUniform1i(glGetUniformLocation(program, "uTransparent"), frame.transparent != 0 ? 1 : 0);
+        glUniform1f(glGetUniformLocation(program, "uCurvatureScale"), frame.curvatureScale);
+        glUniform1i(glGetUniformLocation(program, "uNeedsDepth"), frame.needsDepth ? 1 : 0);
+        glUniform1f(glGetUniformLocation(program, "uDepthNear"), frame.depthNear);
+        glUniform1f(glGetUniformLocation(program, "uDepthScale"), frame.depthScale);
+        // SPEC §4c: the albedo and material planes, the style's use of them, this pass's style.
+        glUniform1i(glGetUniformLocation(program, "uHasAlbedo"), hasAlbedo ? 1 : 0);
+        glUniform1i(glGetUniformLocation(program, "uBaseFromAlbedo"), frame.baseFromAlbedo != 0 ? 1 : 0);
+        glUniform1i(glGetUniformLocation(program, "uNeedsAlbedo"), frame.needsAlbedo ? 1 : 0);
+        glUniform1i(glGetUniformLocation(program, "uAlbedoSrgb"),
+                    static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Srgb ? 1 : 0);
+        glUniform1i(glGetUniformLocation(program, "uStyle"), style);
+        glBindTextureUnit(3, hasAlbedo ? albedo : 0);
+        glBindTextureUnit(7, style >= 0 ? styleTable : 0);
+        glBindTextureUnit(0, normalView);
+        glBindTextureUnit(1, tangentCover[screen ? 1 : kTexture]);
+        glBindTextureUnit(2, position);
+        drawFullscreen(program, shadeFbo);
     }
 
     void computeScreenCurvature() {
@@ -431,6 +493,7 @@ void Renderer::setMesh(const geometry::Mesh& mesh) {
     }
     glVertexArrayElementBuffer(m.vao, m.buffers[4]);
     m.indexCount = static_cast<GLsizei>(mesh.indices.size());
+    m.appearance.set(mesh, m.vao, m.buffers[4]);
     for (std::size_t c = 0; c < 3; ++c) {
         m.boundsMin[c] = std::numeric_limits<float>::infinity();
         m.boundsMax[c] = -std::numeric_limits<float>::infinity();
@@ -508,7 +571,14 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
         m.drawCoverage(toView.data(), normalMatrix, projection.data(), rows.bottom, width, height, rows.count);
     }
 
-    const GLuint program = coverage ? m.programs.gbufferCoverage : m.programs.gbuffer;
+    const bool albedo = m.appearance.active();
+    if (albedo) {
+        detail::ensureAlbedoPrograms(m.programs, coverage);
+        m.ensureAlbedoTarget();
+    }
+    m.setGBufferTargets(albedo);
+    const GLuint program = albedo ? m.programs.gbufferAlbedo[coverage ? 1 : 0]
+                                  : (coverage ? m.programs.gbufferCoverage : m.programs.gbuffer);
     glUseProgram(program);
     glUniformMatrix4fv(glGetUniformLocation(program, "uObjectToView"), 1, GL_FALSE, toView.data());
     glUniformMatrix3fv(glGetUniformLocation(program, "uNormalMatrix"), 1, GL_FALSE, normalMatrix);
@@ -520,6 +590,9 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 0, zero);
     glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 1, noTangent);
     glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 2, zero);
+    if (albedo) {
+        glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 3, zero);
+    }
     const float one = 1.0f;
     glClearNamedFramebufferfv(m.gbufferFbo, GL_DEPTH, 0, &one);
 
@@ -544,7 +617,11 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
         if (coverage) {
             glBindTextureUnit(4, m.coverageTarget);
         }
-        glDrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
+        if (albedo) {
+            m.appearance.draw(program, m.normalMaps);
+        } else {
+            glDrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
+        }
     }
     glFrontFace(GL_CCW);
     glDisable(GL_DEPTH_TEST);
@@ -556,6 +633,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     }
 
     m.hasGBuffer = true;
+    m.hasAlbedo = albedo;
     m.kTexture = 0;
     m.screenReady = false;
     if (source == CurvatureSource::Screen) {
@@ -593,12 +671,24 @@ void Renderer::readBackGBuffer(image::GBuffer& into) {
     readTexture(m.normalView, W, H, t0);
     readTexture(m.tangentCover[m.kTexture], W, H, t1);
     readTexture(m.position, W, H, tp);
+    std::vector<float>& ta = m.readBuffers[3];
+    if (m.hasAlbedo) {
+        readTexture(m.albedo, W, H, ta);
+    }
 
     g.worldToCamera = m.header.worldToCamera;
     g.objectToWorld = m.header.objectToWorld;
     g.projection = m.header.projection;
     g.depthRange = m.header.depthRange;
     g.allocate(W, H);
+    for (std::vector<float>* plane : {&g.cr, &g.cg, &g.cb, &g.m}) {
+        if (m.hasAlbedo) {
+            plane->assign(g.pixelCount(), 0.0f);
+        } else {
+            plane->clear();
+        }
+    }
+    g.materials = m.rendered ? m.appearance.materialNames() : m.header.materials;
     // Unpacked in parallel, one row per task; the depth range reduces per row (min and
     // max are exact, so the result does not depend on the partition).
     std::vector<float> rowMin(static_cast<std::size_t>(H), std::numeric_limits<float>::infinity());
@@ -624,6 +714,9 @@ void Renderer::readBackGBuffer(image::GBuffer& into) {
             g.a[i] = A;
             g.k[i] = t1[s + 3];
             g.px[i] = tp[s], g.py[i] = tp[s + 1], g.pz[i] = tp[s + 2];
+            if (m.hasAlbedo) {
+                g.cr[i] = ta[s], g.cg[i] = ta[s + 1], g.cb[i] = ta[s + 2], g.m[i] = ta[s + 3];
+            }
             lo = std::min(lo, -tp[s + 2]);
             hi = std::max(hi, -tp[s + 2]);
         }
@@ -640,61 +733,23 @@ void Renderer::readBackGBuffer(image::GBuffer& into) {
 
 void Renderer::setGBuffer(const image::GBuffer& g) {
     Impl& m = *impl_;
-    const std::size_t n = g.pixelCount();
-    const bool perspective = g.isPerspective();
-    if (perspective && !g.hasPosition()) {
-        throw Error("setGBuffer: a perspective G-buffer needs positions (P)");
-    }
-    const auto sized = [n](const std::vector<float>& p) { return p.empty() || p.size() == n; };
-    if (g.nx.size() != n || g.ny.size() != n || g.nz.size() != n || !sized(g.px) || !sized(g.py) || !sized(g.pz) ||
-        !sized(g.tx) || !sized(g.ty) || !sized(g.tz) || !sized(g.k) || !sized(g.a)) {
-        throw Error("setGBuffer: the planes do not match the G-buffer size");
-    }
-    m.context.makeCurrent();
     m.hasGBuffer = false;
+    const detail::PackedGBuffer packed = detail::packGBuffer(g);  // checks the planes first
+    m.context.makeCurrent();
     m.ensureTargets(g.width, g.height);
     m.frameHeight = g.height;
     const int W = g.width, H = g.height;
-    std::vector<float> t0(4 * n), t1(4 * n), tp(4 * n, 0.0f);
-    for (int y = 0; y < H; ++y) {
-        const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
-        for (int x = 0; x < W; ++x) {
-            const std::size_t i =
-                static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
-            const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
-            const bool shaded = image::isCovered(g, i);
-            detail::Oct on{0, 0}, ov{0, 0}, ot{detail::kNoTangent, detail::kNoTangent};
-            if (shaded) {
-                const float nl = std::sqrt(g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i]);
-                on = detail::octEncode(g.nx[i] / nl, g.ny[i] / nl, g.nz[i] / nl);
-                if (perspective) {
-                    const float pl = std::sqrt(g.px[i] * g.px[i] + g.py[i] * g.py[i] + g.pz[i] * g.pz[i]);
-                    if (!(pl >= 1e-12f)) {
-                        throw Error("setGBuffer: covered pixel (" + std::to_string(x) + ", " + std::to_string(y) +
-                                    ") has |P| < 1e-12 in a perspective G-buffer");
-                    }
-                    ov = detail::octEncode(-g.px[i] / pl, -g.py[i] / pl, -g.pz[i] / pl);
-                }
-                if (g.hasTangent()) {
-                    const float tl = std::sqrt(g.tx[i] * g.tx[i] + g.ty[i] * g.ty[i] + g.tz[i] * g.tz[i]);
-                    if (tl > 0.0f) {
-                        ot = detail::octEncode(g.tx[i] / tl, g.ty[i] / tl, g.tz[i] / tl);
-                    }
-                }
-            }
-            t0[s] = on.x, t0[s + 1] = on.y, t0[s + 2] = ov.x, t0[s + 3] = ov.y;
-            t1[s] = ot.x, t1[s + 1] = ot.y;
-            t1[s + 2] = shaded ? image::coverageAt(g, i) : 0.0f;
-            t1[s + 3] = shaded && g.hasCurvature() ? g.k[i] : 0.0f;
-            if (shaded && g.hasPosition()) {
-                tp[s] = g.px[i], tp[s + 1] = g.py[i], tp[s + 2] = g.pz[i], tp[s + 3] = 1.0f;
-            }
-        }
-    }
+    const std::vector<float>&t0 = packed.t0, &t1 = packed.t1, &tp = packed.position, &ta = packed.albedo;
+    const bool withAlbedo = !ta.empty();
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     glTextureSubImage2D(m.normalView, 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, t0.data());
     glTextureSubImage2D(m.tangentCover[0], 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, t1.data());
     glTextureSubImage2D(m.position, 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, tp.data());
+    if (withAlbedo) {
+        m.ensureAlbedoTarget();
+        glTextureSubImage2D(m.albedo, 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, ta.data());
+    }
+    m.hasAlbedo = withAlbedo;
     m.hasGBuffer = true;
     m.kTexture = 0;
     m.screenReady = false;
@@ -703,6 +758,7 @@ void Renderer::setGBuffer(const image::GBuffer& g) {
     m.header.objectToWorld = g.objectToWorld;
     m.header.projection = g.projection;
     m.header.depthRange = g.depthRange;
+    m.header.materials = g.materials;
     m.rendered = false;
 }
 
@@ -717,61 +773,62 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
     if (screen && !m.screenReady) {
         m.computeScreenCurvature();
     }
-    const ShadingProgram kind = detail::usableProgram(m.programs, m.shadingProgram, frame);
     m.timings.shadeCompileMs = 0;
-    const GLuint program = detail::shadeProgram(m.programs, kind, frame, smooth, &m.timings.shadeCompileMs);
-    m.timings.shadingProgram = kind;
-    glUseProgram(program);
-    if (kind != ShadingProgram::Specialized) {
-        // FrameUniforms::layers and ::stops as they are (std430 bytes; std140 reads them
-        // the same); the uniform blocks are always uploaded whole.
-        const bool storage = kind == ShadingProgram::Storage;
-        const GLenum target = storage ? GL_SHADER_STORAGE_BUFFER : GL_UNIFORM_BUFFER;
-        const std::size_t layerBytes =
-            (storage ? std::max<std::size_t>(frame.layers.size(), 1) : detail::kMaxUniformLayers) *
-            sizeof(LayerUniforms);
-        const std::size_t stopBytes =
-            (storage ? std::max<std::size_t>(frame.stops.size(), 1) : detail::kMaxUniformStops) *
-            sizeof(RampStopUniform);
-        glNamedBufferData(m.layerBuffer, static_cast<GLsizeiptr>(layerBytes), nullptr, GL_STREAM_DRAW);
-        glNamedBufferSubData(m.layerBuffer, 0, static_cast<GLsizeiptr>(frame.layers.size() * sizeof(LayerUniforms)),
-                             frame.layers.data());
-        glNamedBufferData(m.stopBuffer, static_cast<GLsizeiptr>(stopBytes), nullptr, GL_STREAM_DRAW);
-        glNamedBufferSubData(m.stopBuffer, 0, static_cast<GLsizeiptr>(frame.stops.size() * sizeof(RampStopUniform)),
-                             frame.stops.data());
-        // Per-pixel curves and keys (SPEC §6), bound even when empty (the blocks are declared).
-        const std::size_t curveBytes =
-            (storage ? std::max<std::size_t>(frame.curves.size(), 1) : detail::kMaxUniformCurves) *
-            sizeof(CurveUniform);
-        const std::size_t keyBytes =
-            (storage ? std::max<std::size_t>(frame.keys.size(), 1) : detail::kMaxUniformKeys) * sizeof(CurveKeyUniform);
-        glNamedBufferData(m.curveBuffer, static_cast<GLsizeiptr>(curveBytes), nullptr, GL_STREAM_DRAW);
-        glNamedBufferSubData(m.curveBuffer, 0, static_cast<GLsizeiptr>(frame.curves.size() * sizeof(CurveUniform)),
-                             frame.curves.data());
-        glNamedBufferData(m.keyBuffer, static_cast<GLsizeiptr>(keyBytes), nullptr, GL_STREAM_DRAW);
-        glNamedBufferSubData(m.keyBuffer, 0, static_cast<GLsizeiptr>(frame.keys.size() * sizeof(CurveKeyUniform)),
-                             frame.keys.data());
-        glBindBufferBase(target, 0, m.layerBuffer);
-        glBindBufferBase(target, 1, m.stopBuffer);
-        glBindBufferBase(target, 2, m.curveBuffer);
-        glBindBufferBase(target, 3, m.keyBuffer);
-        glUniform1i(glGetUniformLocation(program, "uLayerCount"), static_cast<GLint>(frame.layers.size()));
-    }
-    glUniform4fv(glGetUniformLocation(program, "uBase"), 1, frame.base);
-    glUniform4fv(glGetUniformLocation(program, "uBackground"), 1, frame.background);
-    glUniform1i(glGetUniformLocation(program, "uTransparent"), frame.transparent != 0 ? 1 : 0);
-    glUniform1f(glGetUniformLocation(program, "uCurvatureScale"), frame.curvatureScale);
-    glUniform1i(glGetUniformLocation(program, "uNeedsDepth"), frame.needsDepth ? 1 : 0);
-    glUniform1f(glGetUniformLocation(program, "uDepthNear"), frame.depthNear);
-    glUniform1f(glGetUniformLocation(program, "uDepthScale"), frame.depthScale);
-    glBindTextureUnit(0, m.normalView);
-    glBindTextureUnit(1, m.tangentCover[screen ? 1 : m.kTexture]);
-    glBindTextureUnit(2, m.position);
-    m.drawFullscreen(program, m.shadeFbo);
+    m.shadingPass(frame, smooth, screen, -1);
     if (finish) {
         glFinish();
     }
     m.timings.shadeMs = msSince(start);
+}
+
+void Renderer::renderShading(const FrameSet& frames, bool smooth, bool finish) {
+    Impl& m = *impl_;
+    if (frames.styles.empty()) {
+        throw Error("shade: a frame set without styles");
+    }
+    if (frames.single() || !m.hasAlbedo) {
+        // One style, or no material plane: every pixel is material 0 (SPEC §4c).
+        renderShading(frames.styles[frames.single() ? 0 : frames.styleFor(0)], smooth, finish);
+        return;
+    }
+    if (!m.hasGBuffer) {
+        throw Error("shade: no G-buffer was rendered or set");
+    }
+    m.context.makeCurrent();
+    const auto start = SteadyClock::now();
+    const FrameUniforms& top = frames.styles[0];
+    const bool screen = static_cast<CurvatureSource>(top.curvatureSource) == CurvatureSource::Screen;
+    if (screen && !m.screenReady) {
+        m.computeScreenCurvature();
+    }
+    // The material -> style table, one texel a material.
+    std::vector<std::int32_t> table(frames.styleOfMaterial.begin(), frames.styleOfMaterial.end());
+    if (table.empty()) {
+        table.push_back(0);
+    }
+    if (m.styleTable != 0) {
+        glDeleteTextures(1, &m.styleTable);
+    }
+    glCreateTextures(GL_TEXTURE_2D, 1, &m.styleTable);
+    glTextureStorage2D(m.styleTable, 1, GL_R32I, static_cast<GLsizei>(table.size()), 1);
+    glTextureParameteri(m.styleTable, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // integer: complete without mipmaps
+    glTextureParameteri(m.styleTable, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage2D(m.styleTable, 0, 0, 0, static_cast<GLsizei>(table.size()), 1, GL_RED_INTEGER, GL_INT,
+                        table.data());
+    m.timings.shadeCompileMs = 0;
+    for (std::size_t k = 0; k < frames.styles.size(); ++k) {
+        m.shadingPass(frames.styles[k], smooth, screen, static_cast<int>(k));
+    }
+    if (finish) {
+        glFinish();
+    }
+    m.timings.shadeMs = msSince(start);
+}
+
+image::ImageF Renderer::shade(const FrameSet& frames, bool smooth) {
+    renderShading(frames, smooth, true);
+    return readShading();
 }
 
 image::ImageF Renderer::readShading() {
@@ -826,6 +883,8 @@ void Renderer::uploadDisplay(const unsigned char* rgba, int width, int height) {
 unsigned Renderer::displayTexture() const { return impl_->displayTarget; }
 
 void Renderer::setShadingProgram(ShadingProgram kind) { impl_->shadingProgram = kind; }
+
+void Renderer::setNormalMaps(bool on) { impl_->normalMaps = on; }
 
 image::ImageF Renderer::shade(const FrameUniforms& frame, bool smooth) {
     renderShading(frame, smooth, true);

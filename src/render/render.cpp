@@ -99,6 +99,10 @@ void SceneRenderer::keepSurface(const geometry::Mesh& mesh) {
     mesh_.normals = mesh.normals;
     mesh_.tangents = mesh.tangents;
     mesh_.indices = mesh.indices;
+    materialNames_.clear();  // SPEC §4c: the G-buffer's names, for the style's "materials"
+    for (const auto& m : mesh.materials) {
+        materialNames_.push_back(m.name);
+    }
 }
 
 void SceneRenderer::updateMesh(const geometry::Mesh& mesh) {
@@ -210,9 +214,11 @@ RenderResult SceneRenderer::render(const Style& style, const RenderSettings& set
                 gbuffer->projection = g.projection;
                 gbuffer->depthRange = g.depthRange;
             }
-            for (auto plane : {&image::GBuffer::nx, &image::GBuffer::ny, &image::GBuffer::nz, &image::GBuffer::px,
-                               &image::GBuffer::py, &image::GBuffer::pz, &image::GBuffer::tx, &image::GBuffer::ty,
-                               &image::GBuffer::tz, &image::GBuffer::k, &image::GBuffer::a}) {
+            gbuffer->materials = g.materials;
+            using image::GBuffer;
+            for (auto plane : {&GBuffer::nx, &GBuffer::ny, &GBuffer::nz, &GBuffer::px, &GBuffer::py, &GBuffer::pz,
+                               &GBuffer::tx, &GBuffer::ty, &GBuffer::tz, &GBuffer::k, &GBuffer::a, &GBuffer::cr,
+                               &GBuffer::cg, &GBuffer::cb, &GBuffer::m}) {
                 const std::vector<float>& from = g.*plane;
                 std::vector<float>& to = *gbuffer.*plane;
                 if (from.empty()) {
@@ -267,23 +273,16 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
         }
         return sample;
     };
-    result.frame = resolveFrame(style, context);
+    // SPEC §4c: each material's style, matched against the mesh's material names (the
+    // names the G-buffer's read-back carries, so its material indices are these).
+    FrameSet frames = resolveFrames(style, materialNames_, context);
+    result.frame = frames.styles[0];
     // The screen-curvature pass stores κ_s in the G-buffer's K: every consumer reads K.
     const auto curvatureSource = static_cast<CurvatureSource>(result.frame.curvatureSource);
-    FrameUniforms frame = result.frame;
-    frame.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);
-    // SPEC §4c: the material styles, resolved once the read-back G-buffer names its materials
-    // (every band names the same), each with κ from the G-buffer's K like the top level.
-    std::optional<FrameSet> frames;
-    const auto framesFor = [&](const image::GBuffer& g) -> const FrameSet& {
-        if (!frames) {
-            frames = style.materials.empty() ? FrameSet{{frame}, {}} : resolveFrames(style, g.materials, context);
-            for (FrameUniforms& f : frames->styles) {
-                f.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);
-            }
-        }
-        return *frames;
-    };
+    for (FrameUniforms& f : frames.styles) {
+        f.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);
+    }
+    const FrameUniforms& frame = frames.styles[0];
 
     const bool useGl = settings.shading == ShadingBackend::Gl ||
                        (settings.shading == ShadingBackend::Auto && !context_->info().software);
@@ -291,6 +290,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
     if (useGl) {
         renderer_->setShadingProgram(settings.sequence ? gl::ShadingProgram::Uniform : gl::ShadingProgram::Specialized);
     }
+    renderer_->setNormalMaps(settings.normalMaps);
     // The depth range a render's depth drivers use (SPEC §6), for --gbuffer-out.
     const auto depthRange = sphereDepthRange(camera, sphere);
     const bool exactPass = settings.keepGBuffer || settings.aovs;  // one sample per pixel
@@ -352,7 +352,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
         image::ImageF& color = k == 1 ? buf.out.color : buf.shaded.color;
         if (useGl) {
             t = SteadyClock::now();
-            renderer_->renderShading(frame, settings.smooth, true);
+            renderer_->renderShading(frames, settings.smooth, true);
             renderer_->readShading(color);
             result.timings.shadeMs += msSince(t);
             result.timings.shadeCompileMs += renderer_->lastTimings().shadeCompileMs;
@@ -370,7 +370,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
             result.timings.readbackMs += msSince(t);
             t = SteadyClock::now();
             options.aovs = settings.aovs && k == 1;
-            cpu::shade(buf.gbuffer, framesFor(buf.gbuffer), options, k == 1 ? buf.out : buf.shaded);
+            cpu::shade(buf.gbuffer, frames, options, k == 1 ? buf.out : buf.shaded);
             result.timings.shadeMs += msSince(t);
         }
         if (k > 1) {

@@ -82,6 +82,7 @@ private:
         int width = 0, height = 0, k = 1;
         int curvatureSource = 0;
         int coverageSamples = 1;
+        bool normalMaps = true;
         std::uint64_t mesh = 0;
         bool operator==(const GeometryKey&) const = default;
     };
@@ -91,6 +92,7 @@ private:
     gl::Context* context_ = nullptr;
     std::unique_ptr<gl::Renderer> renderer_;
     BoundingSphere objectSphere_;
+    std::vector<std::string> materialNames_;  // the mesh's (SPEC §4c "materials")
     bool hasMesh_ = false;
     std::uint64_t meshGeneration_ = 0;
     std::optional<GeometryKey> key_;
