@@ -144,7 +144,7 @@ void BM_GlGBufferCoverage(benchmark::State& state) {
 // texture (mipmapped, trilinear), so the albedo variant with its fourth target runs.
 void BM_GlGBufferAlbedo(benchmark::State& state) {
     gl::Renderer& r = renderer();
-    Mesh mesh = sphere(192, 96);
+    geometry::Mesh mesh = sphere(192, 96);
     if (state.range(0) != 0) {
         const std::size_t n = mesh.vertexCount();
         for (std::size_t v = 0; v < n; ++v) {
@@ -153,14 +153,14 @@ void BM_GlGBufferAlbedo(benchmark::State& state) {
                                              0.5f + std::asin(std::clamp(y, -1.0f, 1.0f)) / std::numbers::pi_v<float>});
             mesh.colors.insert(mesh.colors.end(), {0.9f, 0.8f, 0.7f, 1.0f});
         }
-        MeshTexture t;
+        geometry::MeshTexture t;
         t.width = t.height = 1024;
         t.rgba.resize(std::size_t{4} * 1024 * 1024);
         for (std::size_t i = 0; i < t.rgba.size(); ++i) {
             t.rgba[i] = static_cast<std::uint8_t>((i * 2654435761u) >> 24);
         }
         mesh.textures.push_back(std::move(t));
-        MeshMaterial m;
+        geometry::MeshMaterial m;
         m.name = "textured";
         m.baseColorTexture = 0;
         mesh.materials.push_back(m);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <system_error>
 
 #include "primshade/core/error.hpp"
@@ -66,6 +67,18 @@ void checkDistinctOutputs(const fs::path& output, const std::string& gbufferOut,
     if (!gbufferOut.empty()) {
         check(gbufferOut, "--gbuffer-out");
     }
+}
+
+render::SceneSource openScene(const std::vector<std::string>& meshes, render::SceneUp up,
+                              std::optional<double> creaseAngle, bool flat) {
+    geometry::ImportOptions options;
+    if (flat) {
+        options.creaseAngleDeg = 0.0;
+    } else if (creaseAngle) {
+        options.creaseAngleDeg = *creaseAngle;
+    }
+    return render::SceneSource(meshes, options, up,
+                               [](const std::string& w) { std::cerr << "primshade: warning: " << w << "\n"; });
 }
 
 void checkTime(double time) {

@@ -14,6 +14,7 @@
 #include "primshade/core/stopwatch.hpp"
 #include "primshade/core/style.hpp"
 #include "primshade/image/format.hpp"
+#include "primshade/render/scene_source.hpp"
 #include "primshade/render/validate.hpp"
 
 namespace primshade::cli {
@@ -34,6 +35,11 @@ void checkQuality(bool given, std::optional<image::ImageFormat> format);
 // one would silently replace the other. Paths are compared after following links.
 void checkDistinctOutputs(const std::filesystem::path& output, const std::string& gbufferOut, const std::string& aovDir,
                           image::AovFormat aovFormat);
+
+// The scene of the mesh arguments of `render` and `export gltf`: --flat or --crease-angle
+// for the normals, --up for the axis, the import's warnings on stderr.
+render::SceneSource openScene(const std::vector<std::string>& meshes, render::SceneUp up,
+                              std::optional<double> creaseAngle, bool flat);
 
 // --time: a finite number of seconds.
 void checkTime(double time);

@@ -24,14 +24,7 @@ int runExportGltf(const ExportGltfArgs& args) {
         throw UsageError("-o " + args.output + ": export gltf writes binary glTF: give a .glb name");
     }
     checkTime(args.time);
-    geometry::ImportOptions importOptions;
-    if (args.flat) {
-        importOptions.creaseAngleDeg = 0.0;
-    } else if (args.creaseAngle) {
-        importOptions.creaseAngleDeg = *args.creaseAngle;
-    }
-    const render::SceneSource input(args.meshes, importOptions, args.up,
-                                    [](const std::string& w) { std::cerr << "primshade: warning: " << w << "\n"; });
+    const render::SceneSource input = openScene(args.meshes, args.up, args.creaseAngle, args.flat);
     const geometry::Mesh scene = input.meshAt(args.time);
     geometry::GltfSceneInfo info;
     info.framing = input.framing();

@@ -87,14 +87,7 @@ int runRender(const RenderArgs& args) {
     const image::AovFormat aovFormat = aovFormatArg(args.aovDir, args.aovFormat);
     const Style style = args.style.empty() ? loadStyleArg("builtin:default") : loadStyleArg(args.style);
     clock.mark("style");
-    geometry::ImportOptions importOptions;
-    if (args.flat) {
-        importOptions.creaseAngleDeg = 0.0;
-    } else if (args.creaseAngle) {
-        importOptions.creaseAngleDeg = *args.creaseAngle;
-    }
-    const render::SceneSource input(args.meshes, importOptions, args.up,
-                                    [](const std::string& w) { std::cerr << "primshade: warning: " << w << "\n"; });
+    const render::SceneSource input = openScene(args.meshes, args.up, args.creaseAngle, args.flat);
     settings.up = input.up();
     if (args.cameraFromFile && !input.hasCamera()) {
         throw Error(input.name() + ": --camera-from-file: the file has no camera");
