@@ -20,6 +20,10 @@ inline const char* styleFile(int layers) {
     }
 }
 
+// bench/styles/sixteen_anisotropic.json: the worst case of issue 25, 16 layers that are all
+// anisotropic highlights (α > 0, λ != 0) with curvature enhancement (μ != 0).
+inline const char* worstStyleFile() { return PRIMSHADE_SOURCE_DIR "/bench/styles/sixteen_anisotropic.json"; }
+
 inline FrameUniforms benchFrame(int layers) { return resolveFrame(loadStyle(styleFile(layers)), FrameContext{}); }
 
 // A fully covered random 1920x1080 G-buffer (perspective, tangents, curvature).

@@ -17,9 +17,10 @@ namespace {
 
 using namespace primshade;
 
-void run(benchmark::State& state, int threads, bool reference, bool smooth = false) {
+void run(benchmark::State& state, int threads, bool reference, bool smooth = false, bool worst = false) {
     const int layers = static_cast<int>(state.range(0));
-    const FrameUniforms frame = resolveFrame(loadStyle(bench::styleFile(layers)), FrameContext{});
+    const FrameUniforms frame =
+        resolveFrame(loadStyle(worst ? bench::worstStyleFile() : bench::styleFile(layers)), FrameContext{});
     const image::GBuffer& g = bench::fullHdGBuffer();
     cpu::ShadeOptions options;
     options.threads = threads;
@@ -114,6 +115,11 @@ void BM_ShadeSimdDriven(benchmark::State& state) { runDriven(state, 0); }
 void BM_ShadeSimdDrivenOneThread(benchmark::State& state) { runDriven(state, 1); }
 void BM_ShadeSimdOneThread(benchmark::State& state) { run(state, 1, false); }
 void BM_ShadeReferenceOneThread(benchmark::State& state) { run(state, 1, true); }
+// The worst case (bench/styles/sixteen_anisotropic.json, 16 layers), exact and smoothed
+// (the `shade` command's default), and the scalar reference on it.
+void BM_ShadeSimdWorst(benchmark::State& state) { run(state, 0, false, false, true); }
+void BM_ShadeSimdWorstSmooth(benchmark::State& state) { run(state, 0, false, true, true); }
+void BM_ShadeReferenceWorstOneThread(benchmark::State& state) { run(state, 1, true, false, true); }
 // With SPEC §4b edge smoothing (shadeBands: the u/p pass, footprints, the composite pass).
 void BM_ShadeSimdSmoothOneThread(benchmark::State& state) { run(state, 1, false, true); }
 void BM_ShadeSimdDrivenSmoothOneThread(benchmark::State& state) { runDriven(state, 1, true); }
@@ -127,7 +133,13 @@ BENCHMARK(BM_ShadeSimdTwoMaterialsOneThread)->Arg(8)->Unit(benchmark::kMilliseco
 BENCHMARK(BM_ShadeSimdOneThread)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdDriven)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdDrivenOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ShadeReferenceOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+// The scalar reference (core's shading.hpp, std::acos, std::sin, std::log1p, std::exp per
+// pixel and layer: the paper's listing transcribed) on one thread: the engine's ratios
+// (docs/PERFORMANCE.md) divide these by BM_ShadeSimd of the same run.
+BENCHMARK(BM_ShadeReferenceOneThread)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeSimdWorst)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeSimdWorstSmooth)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeReferenceWorstOneThread)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdSmoothOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeSimdDrivenSmoothOneThread)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -215,6 +215,26 @@ void IntensityExponents(const float* falloff, const float* cutoff, float* gamma,
     }
 }
 
+void KernelFunctionV(KernelFunction function, const float* x, float* y, std::size_t count) {
+    const D d;
+    const std::size_t N = hn::Lanes(d);
+    for (std::size_t i = 0; i < count; i += N) {
+        const std::size_t rem = std::min(N, count - i);
+        const V v = loadPart(d, x + i, rem, 0.0f);
+        V r = v;
+        switch (function) {
+            case KernelFunction::Acos: r = acosV(d, v); break;
+            case KernelFunction::Log1pNeg: r = log1pNegV(d, v); break;
+            case KernelFunction::ExpNeg: r = expNegV(d, v); break;
+            case KernelFunction::Tanh: r = tanhV(d, v); break;
+            case KernelFunction::Rsqrt:
+                r = rsqrtV(d, hn::IfThenElse(hn::Gt(v, hn::Zero(d)), v, hn::Set(d, 1.0f)));
+                break;
+        }
+        storePart(d, r, y + i, rem);
+    }
+}
+
 }  // namespace primshade::cpu::detail::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -224,6 +244,7 @@ namespace primshade::cpu::detail {
 HWY_EXPORT(ShadeSpan);
 HWY_EXPORT(ShadeBands);
 HWY_EXPORT(IntensityExponents);
+HWY_EXPORT(KernelFunctionV);
 
 void shadeBands(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, const Band* bands,
                 std::size_t bandCount, std::size_t width) {
@@ -237,6 +258,10 @@ void shadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelO
 
 void intensityExponents(const float* falloff, const float* cutoff, float* gamma, std::size_t count) {
     HWY_DYNAMIC_DISPATCH(IntensityExponents)(falloff, cutoff, gamma, count);
+}
+
+void kernelFunction(KernelFunction function, const float* x, float* y, std::size_t count) {
+    HWY_DYNAMIC_DISPATCH(KernelFunctionV)(function, x, y, count);
 }
 
 }  // namespace primshade::cpu::detail

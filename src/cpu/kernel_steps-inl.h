@@ -16,6 +16,7 @@
 // (prepareChunk) and kernel_bands.cpp (the passes), through their foreach_target.h.
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <numbers>
@@ -37,71 +38,13 @@
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
 
+#include "src/cpu/kernel_math-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace primshade::cpu::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 inline constexpr std::size_t kChunk = 256;  // pixels per block; a multiple of every lane count
-
-using D = hn::ScalableTag<float>;
-using V = hn::Vec<D>;
-using M = hn::Mask<D>;
-
-// ---------------------------------------------------------------------------------------
-// Vector helpers.
-
-// Loads `count` (<= Lanes) floats; lanes beyond count read `fill`.
-HWY_INLINE V loadPart(D d, const float* p, std::size_t count, float fill) {
-    if (count == hn::Lanes(d)) {
-        return hn::LoadU(d, p);
-    }
-    HWY_ALIGN float tmp[hn::MaxLanes(D())];
-    for (std::size_t i = 0; i < hn::Lanes(d); ++i) {
-        tmp[i] = i < count ? p[i] : fill;
-    }
-    return hn::Load(d, tmp);
-}
-
-HWY_INLINE void storePart(D d, V v, float* p, std::size_t count) {
-    if (count == hn::Lanes(d)) {
-        hn::StoreU(v, d, p);
-        return;
-    }
-    HWY_ALIGN float tmp[hn::MaxLanes(D())];
-    hn::Store(v, d, tmp);
-    std::memcpy(p, tmp, count * sizeof(float));
-}
-
-HWY_INLINE V dot3(V ax, V ay, V az, V bx, V by, V bz) {
-    return hn::MulAdd(ax, bx, hn::MulAdd(ay, by, hn::Mul(az, bz)));
-}
-
-HWY_INLINE V clampV(V x, V lo, V hi) { return hn::Min(hn::Max(x, lo), hi); }
-
-// linearToSrgb of core/color.cpp (IEC 61966-2-1), vectorised: pow(x, 1/2.4) as
-// exp(log(x) / 2.4), within a few float ulps of std::pow (kernel_encode.cpp's transfer).
-HWY_INLINE V linearToSrgbV(D d, V x) {
-    const V curve =
-        hn::MulSub(hn::Set(d, 1.055f), hn::Exp(d, hn::Mul(hn::Log(d, x), hn::Set(d, 1.0f / 2.4f))), hn::Set(d, 0.055f));
-    return hn::IfThenElse(hn::Le(x, hn::Set(d, 0.0031308f)), hn::Mul(x, hn::Set(d, 12.92f)), curve);
-}
-
-HWY_INLINE V smoothstepV(D d, V t) {
-    return hn::Mul(hn::Mul(t, t), hn::NegMulAdd(hn::Set(d, 2.0f), t, hn::Set(d, 3.0f)));
-}
-
-// sin(u / 2) for u in [0, π]: the Taylor series of sin to x^11 on [0, π/2] (absolute error
-// below 6e-8, relative error far smaller near 0), cheaper than a range-reducing sin.
-HWY_INLINE V sinHalf(D d, V u) {
-    const V x = hn::Mul(hn::Set(d, 0.5f), u);
-    const V x2 = hn::Mul(x, x);
-    V p = hn::Set(d, -1.0f / 39916800.0f);
-    p = hn::MulAdd(p, x2, hn::Set(d, 1.0f / 362880.0f));
-    p = hn::MulAdd(p, x2, hn::Set(d, -1.0f / 5040.0f));
-    p = hn::MulAdd(p, x2, hn::Set(d, 1.0f / 120.0f));
-    p = hn::MulAdd(p, x2, hn::Set(d, -1.0f / 6.0f));
-    return hn::MulAdd(hn::Mul(p, x2), x, x);
-}
 
 // ---------------------------------------------------------------------------------------
 // Branches. A policy field is a float (Uniform) or a V (Lanes); a branch of the reference is
@@ -202,6 +145,10 @@ struct LayerPlan {
     std::vector<RampSegment> segments;  // stopCount - 1 of them
     float first[4];                     // the first stop's colour and alpha
     DrivenFlags may;
+    // Where cos θ <= cosOutside, u >= c for every κ, so I = 0 (-2: nowhere known):
+    // θ >= c + τ + |μ| >= c + τκ with the highest c, τ and |μ| the layer's curves reach, and
+    // 1e-5 of cos θ to spare against the rounding of cos θ, acos and the tanh.
+    float cosOutside = -2.0f;
 };
 
 inline LayerPlan planLayer(const FrameUniforms& frame, const LayerUniforms& L) {
@@ -224,6 +171,29 @@ inline LayerPlan planLayer(const FrameUniforms& frame, const LayerUniforms& L) {
         plan.segments.push_back(s);
     }
     plan.may = drivenFlags(frame, L);
+    // A driven value lies between its curve's lowest and highest keys (every interpolation
+    // is a weighted mean of neighbouring keys, constant beyond the ends).
+    const auto highest = [&](CurveTarget target, float value, bool magnitude) {
+        double most = magnitude ? std::abs(value) : value;
+        for (int i = 0; i < L.curveCount; ++i) {
+            const CurveUniform& c = frame.curves[static_cast<std::size_t>(L.curveOffset) + static_cast<std::size_t>(i)];
+            if (static_cast<CurveTarget>(c.target) != target) {
+                continue;
+            }
+            most = magnitude ? 0.0 : -1e30;
+            for (int k = 0; k < c.keyCount; ++k) {
+                const float y = frame.keys[static_cast<std::size_t>(c.keyOffset) + static_cast<std::size_t>(k)].y;
+                most = std::max(most, magnitude ? std::abs(static_cast<double>(y)) : static_cast<double>(y));
+            }
+        }
+        return most;
+    };
+    const double reach =
+        std::max(0.0, highest(CurveTarget::Cutoff, L.cutoff, false) + highest(CurveTarget::Extent, L.extent, false) +
+                          highest(CurveTarget::Enhancement, L.enhancement, true));
+    if (reach < std::numbers::pi) {
+        plan.cosOutside = static_cast<float>(std::cos(reach) - 1e-5);
+    }
     return plan;
 }
 
@@ -272,11 +242,22 @@ void prepareAlbedo(const KernelPlanes& in, const FrameUniforms& frame, std::size
 // ---------------------------------------------------------------------------------------
 // The parameter policies.
 
+// γ within 1e-6 of 1, 2, 3 or 4 (q^γ then differs from q^n by under 4e-7): that n, else 0.
+inline int integerGammaOf(float gamma) {
+    for (int n = 1; n <= 4; ++n) {
+        if (std::abs(gamma - static_cast<float>(n)) <= 1e-6f) {
+            return n;
+        }
+    }
+    return 0;
+}
+
 // A static layer (passed by value, so that its fields live in registers).
 struct Uniform {
     static constexpr bool kDriven = false;
     float specularity, extent, cutoff, gamma, anisotropy, enhancement, transition, opacity, tint;
     float invSinHalfCutoff;  // 1 / sin(c/2)
+    float halfInvSin2;       // 1 / (2 sin²(c/2)): s² = (1 - cos θ) halfInvSin2 where τκ = 0
     float rampScale;
 
     explicit Uniform(const LayerUniforms& L)
@@ -290,6 +271,7 @@ struct Uniform {
           opacity(L.opacity),
           tint(L.tint),
           invSinHalfCutoff(1.0f / L.sinHalfCutoff),
+          halfInvSin2(0.5f * invSinHalfCutoff * invSinHalfCutoff),
           rampScale(L.rampScale) {}
 
     bool specular() const { return specularity > 0.0f; }
@@ -297,6 +279,8 @@ struct Uniform {
     bool elongated() const { return anisotropy >= 0.0f; }
     bool enhanced() const { return enhancement != 0.0f; }
     bool hardStep() const { return gamma == 0.0f; }
+    bool centred() const { return extent == 0.0f && enhancement == 0.0f; }  // τκ = 0
+    int integerGamma() const { return integerGammaOf(gamma); }
     // SPEC §4c: an untinted static layer (t = 0) compiles without the tint; TintedUniform
     // is the same policy with it.
     static constexpr bool tinted() { return false; }
@@ -347,8 +331,9 @@ HWY_INLINE V curveValueV(D d, const CurveUniform& c, const CurveKeyUniform* k, V
 HWY_INLINE V intensityExponentV(D d, V falloff, V cutoff, V sinHalfCutoff) {
     const V fEff = hn::Max(falloff, hn::Set(d, 0.01f * std::numbers::pi_v<float> / 180.0f));
     const V sf = hn::Div(sinHalf(d, fEff), sinHalfCutoff);
-    const V g = hn::Div(hn::Set(d, -0.69314718055994531f), hn::Log1p(d, hn::Neg(hn::Mul(sf, sf))));
-    return hn::IfThenZeroElse(hn::Ge(fEff, cutoff), g);
+    const M soft = hn::Lt(fEff, cutoff);  // else γ = 0; keeps -sf² in the domain of log1pNegV
+    const V x = hn::IfThenElse(soft, hn::Neg(hn::Mul(sf, sf)), hn::Set(d, -0.5f));
+    return hn::IfThenElseZero(soft, hn::Div(hn::Set(d, -0.69314718055994531f), log1pNegV(d, x)));
 }
 
 // A layer with per-pixel curves: evaluate() fills the fields for one vector of pixels
@@ -360,7 +345,9 @@ struct Lanes {
     DrivenFlags may;
     V specularity, extent, cutoff, falloff, gamma, anisotropy, enhancement, transition, opacity, tint;
     V invSinHalfCutoff;
+    V halfInvSin2;  // where centredLanes
     V rampScale;
+    bool centredLanes = false;
     V pos[limits::kMaxRampStops];  // a driven ramp's stops at each lane
     V col[limits::kMaxRampStops][4];
 
@@ -409,6 +396,15 @@ struct Lanes {
                 case CurveTarget::Ramp: break;
             }
         }
+        const V zero = hn::Zero(d);
+        centredLanes = hn::AllTrue(d, hn::And(hn::Eq(extent, zero), hn::Eq(enhancement, zero)));
+    }
+
+    // The rest of the profile where c or f is driven: γ, 1 / sin(c/2) and the cut-off ramp's
+    // 1/c per lane (after evaluate(); Pass::Exact calls it only for a vector with a pixel
+    // inside the cut-off, the costly part of a driven layer).
+    HWY_INLINE void evaluateProfile(D d) {
+        const LayerUniforms& L = *layer;
         if (may.profile) {
             const V sinHalfC = sinHalf(d, cutoff);
             invSinHalfCutoff = hn::Div(hn::Set(d, 1.0f), sinHalfC);
@@ -416,6 +412,9 @@ struct Lanes {
             if (static_cast<RampDomain>(L.rampDomain) == RampDomain::Cutoff) {
                 rampScale = hn::Div(hn::Set(d, 1.0f), cutoff);
             }
+        }
+        if (centredLanes) {
+            halfInvSin2 = hn::Mul(hn::Mul(hn::Set(d, 0.5f), invSinHalfCutoff), invSinHalfCutoff);
         }
     }
 
@@ -451,6 +450,9 @@ struct Lanes {
     bool enhanced() const { return may.enhanced; }  // μ = 0 lanes add 0 · tanh: no mask needed
     bool tinted() const { return may.tinted; }      // t = 0 lanes multiply by exactly 1
     LaneBranch hardStep() const { return {may.hardStep.some, may.hardStep.all, hn::Eq(gamma, hn::Zero(D()))}; }
+    // As Uniform's where c and f are not driven (γ is the layer's own), else 0.
+    int integerGamma() const { return may.profile ? 0 : integerGammaOf(layer->gamma); }
+    bool centred() const { return centredLanes; }  // τκ = 0 on every lane of the vector
 
     template <class F>
     HWY_INLINE void withRamp(const LayerPlan& plan, const F& f) const;
@@ -489,26 +491,26 @@ HWY_INLINE void Lanes::withRamp(const LayerPlan& plan, const F& f) const {
 // The steps (the names of shading.hpp with a V suffix).
 
 // v' = reflect(-l, h') = 2 (h'.l) h' - l with h' = normalize(S (h.t) t + (1/S) (h.b) b + (h.n) n),
-// for the lanes where `ok`; (px, py, pz) holds v on entry and keeps it elsewhere.
-HWY_INLINE void anisotropicViewV(D d, V S, V hx, V hy, V hz, const Chunk& ch, std::size_t o, V nx, V ny, V nz, V lx,
-                                 V ly, V lz, M ok, V& px, V& py, V& pz) {
-    const V one = hn::Set(d, 1.0f);
+// for the lanes where `ok`; (px, py, pz) holds v on entry and keeps it elsewhere. h' is the
+// same for any positive multiple of h and of the sum, so it is formed without a division
+// from g = l + v (h = g / |g|) and the weights (wt, wb, wn) = (S², 1, S) or (1, W², W) with
+// W = 1/S: q = wt (g.t) t + wb (g.b) b + wn (g.n) n; then v' = 2 (q.l) q / |q|² - l.
+HWY_INLINE void anisotropicViewV(D d, V wt, V wb, V wn, V gx, V gy, V gz, const Chunk& ch, std::size_t o, V nx, V ny,
+                                 V nz, V lx, V ly, V lz, M ok, V& px, V& py, V& pz) {
     const V tx = hn::Load(d, ch.t[0] + o), ty = hn::Load(d, ch.t[1] + o), tz = hn::Load(d, ch.t[2] + o);
     const V bx = hn::Load(d, ch.b[0] + o), by = hn::Load(d, ch.b[1] + o), bz = hn::Load(d, ch.b[2] + o);
-    const V ht = hn::Mul(S, dot3(hx, hy, hz, tx, ty, tz));
-    const V hb = hn::Div(dot3(hx, hy, hz, bx, by, bz), S);
-    const V hn_ = dot3(hx, hy, hz, nx, ny, nz);
-    V qx = hn::MulAdd(ht, tx, hn::MulAdd(hb, bx, hn::Mul(hn_, nx)));
-    V qy = hn::MulAdd(ht, ty, hn::MulAdd(hb, by, hn::Mul(hn_, ny)));
-    V qz = hn::MulAdd(ht, tz, hn::MulAdd(hb, bz, hn::Mul(hn_, nz)));
-    const V qinv = hn::Div(one, hn::Sqrt(dot3(qx, qy, qz, qx, qy, qz)));
-    qx = hn::Mul(qx, qinv);
-    qy = hn::Mul(qy, qinv);
-    qz = hn::Mul(qz, qinv);
-    const V twoQl = hn::Mul(hn::Set(d, 2.0f), dot3(qx, qy, qz, lx, ly, lz));
-    px = hn::IfThenElse(ok, hn::MulSub(twoQl, qx, lx), px);
-    py = hn::IfThenElse(ok, hn::MulSub(twoQl, qy, ly), py);
-    pz = hn::IfThenElse(ok, hn::MulSub(twoQl, qz, lz), pz);
+    const V gt = hn::Mul(wt, dot3(gx, gy, gz, tx, ty, tz));
+    const V gb = hn::Mul(wb, dot3(gx, gy, gz, bx, by, bz));
+    const V gn = hn::Mul(wn, dot3(gx, gy, gz, nx, ny, nz));
+    const V qx = hn::MulAdd(gt, tx, hn::MulAdd(gb, bx, hn::Mul(gn, nx)));
+    const V qy = hn::MulAdd(gt, ty, hn::MulAdd(gb, by, hn::Mul(gn, ny)));
+    const V qz = hn::MulAdd(gt, tz, hn::MulAdd(gb, bz, hn::Mul(gn, nz)));
+    const V qq = dot3(qx, qy, qz, qx, qy, qz);
+    const V k =
+        hn::Div(hn::Mul(hn::Set(d, 2.0f), dot3(qx, qy, qz, lx, ly, lz)), hn::IfThenElse(ok, qq, hn::Set(d, 1.0f)));
+    px = hn::IfThenElse(ok, hn::MulSub(k, qx, lx), px);
+    py = hn::IfThenElse(ok, hn::MulSub(k, qy, ly), py);
+    pz = hn::IfThenElse(ok, hn::MulSub(k, qz, lz), pz);
 }
 
 // The centre direction d of SPEC §2 into (dx, dy, dz): n where α <= 0; else the mirror
@@ -528,18 +530,19 @@ HWY_INLINE void centreDirectionV(D d, const P& L, const Chunk& ch, std::size_t o
     V px = vx, py = vy, pz = vz;  // v'
     const auto anisotropic = L.anisotropic();
     if (some(anisotropic)) {  // λ = 0 leaves h, hence v' = v, unchanged
-        const V lvx = hn::Add(lx, vx), lvy = hn::Add(ly, vy), lvz = hn::Add(lz, vz);
-        const V lvLen = hn::Sqrt(dot3(lvx, lvy, lvz, lvx, lvy, lvz));
-        const M ok = within(anisotropic, hn::Ge(lvLen, hn::Set(d, 1e-6f)));
-        const V inv = hn::Div(one, hn::IfThenElse(ok, lvLen, one));
-        const V hx = hn::Mul(lvx, inv), hy = hn::Mul(lvy, inv), hz = hn::Mul(lvz, inv);
+        const V gx = hn::Add(lx, vx), gy = hn::Add(ly, vy), gz = hn::Add(lz, vz);                    // g = l + v
+        const M ok = within(anisotropic, hn::Ge(dot3(gx, gy, gz, gx, gy, gz), hn::Set(d, 1e-12f)));  // |g| >= 1e-6
         const V eta = hn::MulAdd(hn::Set(d, 0.5f), dot3(lx, ly, lz, vx, vy, vz), hn::Set(d, 0.5f));
-        const V rest = hn::Sub(one, eta);
         const V lambda = vec(d, L.anisotropy);
-        const V S = choose(
-            L.elongated(), [&] { return hn::Add(hn::Div(eta, hn::Sub(one, lambda)), rest); },
-            [&] { return hn::Div(one, hn::Add(hn::Div(eta, hn::Add(one, lambda)), rest)); });
-        anisotropicViewV(d, S, hx, hy, hz, ch, o, nx, ny, nz, lx, ly, lz, ok, px, py, pz);
+        // S = 1 + eta (1/(1-λ) - 1) where λ >= 0, else W = 1/S = 1 + eta (1/(1+λ) - 1)
+        const V slope = choose(
+            L.elongated(), [&] { return hn::Sub(hn::Div(one, hn::Sub(one, lambda)), one); },
+            [&] { return hn::Sub(hn::Div(one, hn::Add(one, lambda)), one); });
+        const V SorW = hn::MulAdd(eta, slope, one);
+        const V sq = hn::Mul(SorW, SorW);
+        const V wt = select(L.elongated(), sq, one);
+        const V wb = select(L.elongated(), one, sq);
+        anisotropicViewV(d, wt, wb, SorW, gx, gy, gz, ch, o, nx, ny, nz, lx, ly, lz, ok, px, py, pz);
     }
     // r = reflect(-v', n) = 2 (n.v') n - v'
     const V twoNv = hn::Mul(hn::Set(d, 2.0f), dot3(nx, ny, nz, px, py, pz));
@@ -549,9 +552,9 @@ HWY_INLINE void centreDirectionV(D d, const P& L, const Chunk& ch, std::size_t o
     const V ex = hn::MulAdd(oneMinusA, nx, hn::Mul(a, rx));
     const V ey = hn::MulAdd(oneMinusA, ny, hn::Mul(a, ry));
     const V ez = hn::MulAdd(oneMinusA, nz, hn::Mul(a, rz));
-    const V eLen = hn::Sqrt(dot3(ex, ey, ez, ex, ey, ez));
-    const M ok = within(specular, hn::Ge(eLen, hn::Set(d, 1e-6f)));
-    const V einv = hn::Div(one, hn::IfThenElse(ok, eLen, one));
+    const V ee = dot3(ex, ey, ez, ex, ey, ez);
+    const M ok = within(specular, hn::Ge(ee, hn::Set(d, 1e-12f)));  // |e| >= 1e-6
+    const V einv = rsqrtV(d, hn::IfThenElse(ok, ee, one));
     dx = hn::IfThenElse(ok, hn::Mul(ex, einv), nx);
     dy = hn::IfThenElse(ok, hn::Mul(ey, einv), ny);
     dz = hn::IfThenElse(ok, hn::Mul(ez, einv), nz);
@@ -559,8 +562,7 @@ HWY_INLINE void centreDirectionV(D d, const P& L, const Chunk& ch, std::size_t o
 
 // u of SPEC §2 at offset o of the chunk: the angle from the centre minus τκ = τ + μ tanh(κ χ).
 template <class P>
-HWY_INLINE V angleFromCentreV(D d, const P& L, const LayerUniforms& U, const Chunk& ch, std::size_t o) {
-    const V one = hn::Set(d, 1.0f);
+HWY_INLINE V cosFromCentreV(D d, const P& L, const LayerUniforms& U, const Chunk& ch, std::size_t o) {
     const V lx = hn::Set(d, U.light[0]);
     const V ly = hn::Set(d, U.light[1]);
     const V lz = hn::Set(d, U.light[2]);
@@ -569,31 +571,66 @@ HWY_INLINE V angleFromCentreV(D d, const P& L, const LayerUniforms& U, const Chu
     const V nz = hn::Load(d, ch.n[2] + o);
     V dx, dy, dz;
     centreDirectionV(d, L, ch, o, lx, ly, lz, nx, ny, nz, dx, dy, dz);
+    return clampV(dot3(dx, dy, dz, lx, ly, lz), hn::Set(d, -1.0f), hn::Set(d, 1.0f));
+}
+
+// u = clamp(acos(cos θ) - τκ, 0, π).
+template <class P>
+HWY_INLINE V angleFromCosV(D d, const P& L, const Chunk& ch, std::size_t o, V cosTheta) {
     V tauKappa = vec(d, L.extent);
     if (some(L.enhanced())) {  // μ = 0 skips the tanh
         const V kappa = hn::Load(d, ch.kappa + o);
-        tauKappa = hn::MulAdd(vec(d, L.enhancement), hn::Tanh(d, hn::Mul(kappa, vec(d, L.transition))), tauKappa);
+        tauKappa = hn::MulAdd(vec(d, L.enhancement), tanhV(d, hn::Mul(kappa, vec(d, L.transition))), tauKappa);
     }
-    const V cosTheta = clampV(dot3(dx, dy, dz, lx, ly, lz), hn::Set(d, -1.0f), one);
-    return clampV(hn::Sub(hn::Acos(d, cosTheta), tauKappa), hn::Zero(d), hn::Set(d, std::numbers::pi_v<float>));
+    return clampV(hn::Sub(acosV(d, cosTheta), tauKappa), hn::Zero(d), hn::Set(d, std::numbers::pi_v<float>));
 }
 
-// I(u) of SPEC §2: exp(γ log1p(-s²)) where s = sin(u/2) / sin(c/2) < 1 and u < c, else 0;
-// 1 inside for γ = 0. s² is not clamped, as in the reference and the SPEC: s < 1 in float
-// gives s² <= 1 - 2^-23, and lanes with s >= 1 (log1p of -1 or less) are masked out.
 template <class P>
-HWY_INLINE V intensityV(D d, const P& L, V u) {
+HWY_INLINE V angleFromCentreV(D d, const P& L, const LayerUniforms& U, const Chunk& ch, std::size_t o) {
+    return angleFromCosV(d, L, ch, o, cosFromCentreV(d, L, U, ch, o));
+}
+
+// I(u) of SPEC §2 from u and s² = (sin(u/2) / sin(c/2))²: exp(γ log1p(-s²)) where s < 1
+// and u < c, else 0; 1 inside for γ = 0. s² is not clamped, as in the reference and the
+// SPEC: s < 1 in float gives s² <= 1 - 2^-23, and lanes with s >= 1 (log1p of -1 or less)
+// are masked out.
+template <class P>
+HWY_INLINE V intensityFromV(D d, const P& L, V u, V s2) {
     const V one = hn::Set(d, 1.0f);
-    const V s = hn::Mul(sinHalf(d, u), vec(d, L.invSinHalfCutoff));
-    const M inside = hn::And(hn::Lt(s, one), hn::Lt(u, vec(d, L.cutoff)));
+    const M inside = hn::And(hn::Lt(s2, one), hn::Lt(u, vec(d, L.cutoff)));
     return choose(
         L.hardStep(), [&] { return hn::IfThenElseZero(inside, one); },
         [&] {
-            // exp underflows to 0 below about -87.3; keep Exp's argument in its range.
-            const V x = hn::Mul(vec(d, L.gamma), hn::Log1p(d, hn::Neg(hn::Mul(s, s))));
+            const int n = L.integerGamma();
+            if (n > 0) {  // q^γ as products: γ = 1 (a wrapped or Lambert profile), 2, 3, 4
+                const V q = hn::Sub(one, s2);
+                V I = q;
+                for (int k = 1; k < n; ++k) {
+                    I = hn::Mul(I, q);
+                }
+                return hn::IfThenElseZero(inside, I);
+            }
+            // exp underflows to 0 below about -87.3; keep exp's argument in its range.
+            const V x = hn::Mul(vec(d, L.gamma), log1pNegV(d, hn::Neg(s2)));
             const V lowest = hn::Set(d, -87.0f);
-            return hn::IfThenElseZero(hn::And(inside, hn::Gt(x, lowest)), hn::Exp(d, hn::Max(x, lowest)));
+            return hn::IfThenElseZero(hn::And(inside, hn::Gt(x, lowest)), expNegV(d, hn::Max(x, lowest)));
         });
+}
+
+template <class P>
+HWY_INLINE V intensityV(D d, const P& L, V u) {
+    const V s = hn::Mul(sinHalf(d, u), vec(d, L.invSinHalfCutoff));
+    return intensityFromV(d, L, u, hn::Mul(s, s));
+}
+
+// I(u) where u = θ = acos(cos θ) (τκ = 0: no extent, no enhancement): s² from the
+// half-angle identity sin²(θ/2) = (1 - cos θ) / 2, without the sine.
+template <class P>
+HWY_INLINE V intensityV(D d, const P& L, V u, V cosTheta) {
+    if (L.centred()) {
+        return intensityFromV(d, L, u, hn::Mul(hn::Sub(hn::Set(d, 1.0f), cosTheta), vec(d, L.halfInvSin2)));
+    }
+    return intensityV(d, L, u);
 }
 
 // SPEC §4b: a hard step spread over the footprint w_u of u.
@@ -761,9 +798,17 @@ inline void shadeLayerV(P L, const LayerUniforms& U, const LayerPlan& plan, Chun
         const std::size_t rem = std::min(N, count - o);
         if constexpr (std::remove_reference_t<P>::kDriven) {
             L.evaluate(d, driverLanes(d, io.depth, o), driverLanes(d, io.facing, o));
+            if (kPass != Pass::Exact) {
+                L.evaluateProfile(d);
+            }
         }
         if constexpr (kPass == Pass::Composite) {
             const V u = loadPart(d, io.u + o, rem, std::numbers::pi_v<float>);
+            // Away from hard steps I is the exact one, 0 wherever u >= c: as in Pass::Exact,
+            // such a vector adds nothing.
+            if (!some(L.hardStep()) && hn::AllFalse(d, hn::Lt(u, vec(d, L.cutoff)))) {
+                continue;
+            }
             const V p = loadPart(d, io.p + o, rem, 0.0f);
             const V I = intensitySmoothedV(d, L, u, [&] { return loadPart(d, io.wu + o, rem, 0.0f); });
             V K[4];
@@ -784,8 +829,22 @@ inline void shadeLayerV(P L, const LayerUniforms& U, const LayerPlan& plan, Chun
                 storePart(d, hn::IfThenElseZero(shaded, intensityV(d, L, u)), io.aovI + o, rem);
             }
         } else {
-            const V u = angleFromCentreV(d, L, U, ch, o);
-            const V I = intensityV(d, L, u);
+            // I = 0 wherever u >= c (SPEC §2), and a = 0 leaves C as it is in every blend
+            // mode: a vector with no lane inside the cut-off adds nothing but its AOVs. The
+            // bound on cos θ skips it before the acos and the tanh, u itself after them.
+            const V cosTheta = cosFromCentreV(d, L, U, ch, o);
+            const bool skip = io.aovU == nullptr;
+            if (skip && hn::AllTrue(d, hn::Le(cosTheta, hn::Set(d, plan.cosOutside)))) {
+                continue;
+            }
+            const V u = angleFromCosV(d, L, ch, o, cosTheta);
+            if (skip && hn::AllFalse(d, hn::Lt(u, vec(d, L.cutoff)))) {
+                continue;
+            }
+            if constexpr (std::remove_reference_t<P>::kDriven) {
+                L.evaluateProfile(d);
+            }
+            const V I = intensityV(d, L, u, cosTheta);
             V K[4];
             const V p = rampPositionV(d, L, U, u);
             L.withRamp(plan, [&](const auto& ramp) { rampColorV(d, interp, ramp, p, K); });

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <tuple>
 #include <vector>
 
 #include "primshade/core/frame.hpp"
@@ -156,6 +157,146 @@ TEST(Kernel, PerLaneGammaMatchesTheDoubleOne) {
         std::printf("%s per-lane γ: relative error %.2e where 1 - s(f)^2 >= 0.01, %.2e everywhere; |I(f) - 1/2| %.2e\n",
                     hwy::TargetName(hwy::SupportedTargets() & -hwy::SupportedTargets()), worstWellConditioned,
                     worstRelative, worstHalf);
+    });
+}
+
+// γ = 1 exactly (c = 90°, f = 60°: Lambert; c = 180°, f = 90°: the wrapped (1 + n.l)/2) takes
+// the kernel's product path, q itself: the SPEC's checks in closed form per pixel, on every
+// target, within 3e-7 (measured 1.8e-7; the general path's exp and log are not involved).
+TEST(Kernel, GammaOneIsTheClosedForm) {
+    const image::GBuffer g = test::randomGBuffer(64, 33, 5, false, false);
+    for (const auto& [c, f, wrapped] : {std::tuple{90.0, 60.0, false}, std::tuple{180.0, 90.0, true}}) {
+        Style style;
+        Layer L;
+        L.light.space = LightSpace::View;
+        L.light.direction = Vec3d{0.3, 0.5, 0.8};
+        L.cutoff = c;
+        L.falloff = f;
+        style.layers.push_back(L);
+        const FrameUniforms frame = resolveFrame(style, {});
+        ASSERT_EQ(frame.layers[0].gamma, 1.0f);
+        const double ln = std::sqrt(0.3 * 0.3 + 0.5 * 0.5 + 0.8 * 0.8);
+        forEachTarget([&] {
+            cpu::ShadeOptions options;
+            options.aovs = true;
+            const cpu::ShadedImage out = cpu::shade(g, frame, options);
+            double worst = 0;
+            for (std::size_t i = 0; i < g.pixelCount(); ++i) {
+                if (g.a[i] <= 0.0f) {
+                    continue;
+                }
+                const double nl = std::sqrt(1.0 / (g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i])) *
+                                  (0.3 * g.nx[i] + 0.5 * g.ny[i] + 0.8 * g.nz[i]) / ln;
+                const double expected = wrapped ? (1 + nl) / 2 : std::max(nl, 0.0);
+                worst = std::max(worst, std::abs(out.intensity[0].data[i] - expected));
+            }
+            EXPECT_LE(worst, 3e-7) << "c " << c << " f " << f;
+            std::printf("gamma = 1, c %g: |I - closed form| %.2e\n", c, worst);
+        });
+    }
+}
+
+// The kernel's own elementary functions (kernel_steps-inl.h) against libm in double, densely
+// over their domains, on every target: known answers exactly where the model needs them
+// (acos(1) = 0 at a highlight's centre, acos(-1) = π, ln 1 = 0, exp 0 = 1, tanh 0 = 0), and
+// their error bounds, far below the engine's bars against the SPEC oracle (1e-3 on u and I)
+// and the scalar reference (1e-4). Measured on every target (the printed figures): acos
+// within 4.2e-7 absolute; ln(1 + x) within 1.2e-7 relative; exp within 8.3e-8 relative;
+// tanh within 3.3e-7 absolute and relative; 1/sqrt within 2.0e-7 relative.
+TEST(Kernel, ElementaryFunctionsStayWithinTheirBounds) {
+    using cpu::detail::KernelFunction;
+    const auto apply = [](KernelFunction f, const std::vector<float>& x) {
+        std::vector<float> y(x.size());
+        cpu::detail::kernelFunction(f, x.data(), y.data(), x.size());
+        return y;
+    };
+    const auto grid = [](double lo, double hi, int n) {
+        std::vector<float> x;
+        for (int i = 0; i <= n; ++i) {
+            x.push_back(static_cast<float>(lo + (hi - lo) * i / n));
+        }
+        return x;
+    };
+    forEachTarget([&] {
+        // acos on [-1, 1], and within 1e-3 of ±1 where the argument of the sqrt is small.
+        std::vector<float> x = grid(-1, 1, 400000);
+        for (const float e : grid(0, 1e-3, 20000)) {
+            x.push_back(1.0f - e);
+            x.push_back(-1.0f + e);
+        }
+        std::vector<float> y = apply(KernelFunction::Acos, x);
+        double acosWorst = 0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            acosWorst = std::max(acosWorst, std::abs(y[i] - std::acos(static_cast<double>(x[i]))));
+        }
+        EXPECT_LE(acosWorst, 5e-7);
+        const std::vector<float> known = apply(KernelFunction::Acos, {1.0f, -1.0f, 0.0f});
+        EXPECT_EQ(known[0], 0.0f);
+        EXPECT_EQ(known[1], std::numbers::pi_v<float>);
+        EXPECT_NEAR(known[2], std::numbers::pi / 2, 2e-7);
+
+        // ln(1 + x) on (-1, 0]: relative, also for tiny x (s² near a highlight's centre).
+        x = grid(-1 + 1.0 / 4096, 0, 400000);
+        for (double e = 1e-30; e < 1; e *= 1.01) {
+            x.push_back(static_cast<float>(-e));
+        }
+        y = apply(KernelFunction::Log1pNeg, x);
+        double logWorst = 0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            const double expected = std::log1p(static_cast<double>(x[i]));
+            if (expected != 0.0) {
+                logWorst = std::max(logWorst, std::abs(y[i] / expected - 1));
+            } else {
+                EXPECT_EQ(y[i], 0.0f);
+            }
+        }
+        EXPECT_LE(logWorst, 2e-7);
+
+        // exp on [-87, 0].
+        x = grid(-87, 0, 400000);
+        y = apply(KernelFunction::ExpNeg, x);
+        double expWorst = 0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            expWorst = std::max(expWorst, std::abs(y[i] / std::exp(static_cast<double>(x[i])) - 1));
+        }
+        EXPECT_LE(expWorst, 3e-7);
+        EXPECT_EQ(apply(KernelFunction::ExpNeg, {0.0f})[0], 1.0f);
+
+        // tanh over κχ: absolute and relative (small arguments), saturating to ±1.
+        x = grid(-20, 20, 400000);
+        for (double e = 1e-20; e < 1; e *= 1.01) {
+            x.push_back(static_cast<float>(e));
+        }
+        y = apply(KernelFunction::Tanh, x);
+        double tanhAbs = 0, tanhRel = 0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            const double expected = std::tanh(static_cast<double>(x[i]));
+            tanhAbs = std::max(tanhAbs, std::abs(y[i] - expected));
+            if (expected != 0.0) {
+                tanhRel = std::max(tanhRel, std::abs(y[i] / expected - 1));
+            }
+        }
+        EXPECT_LE(tanhAbs, 4e-7);
+        EXPECT_LE(tanhRel, 4e-7);
+        const std::vector<float> t = apply(KernelFunction::Tanh, {0.0f, 30.0f, -30.0f});
+        EXPECT_EQ(t[0], 0.0f);
+        EXPECT_NEAR(t[1], 1.0f, 3e-7);  // tanh(7.905) beyond the clamp
+        EXPECT_EQ(t[2], -t[1]);
+
+        // 1/sqrt of squared lengths, 1e-12 to 4.
+        x.clear();
+        for (double e = 1e-12; e < 4; e *= 1.0001) {
+            x.push_back(static_cast<float>(e));
+        }
+        y = apply(KernelFunction::Rsqrt, x);
+        double rsqrtWorst = 0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            rsqrtWorst = std::max(rsqrtWorst, std::abs(y[i] * std::sqrt(static_cast<double>(x[i])) - 1));
+        }
+        EXPECT_LE(rsqrtWorst, 3e-7);
+        std::printf("%s: acos %.2e abs; ln(1+x) %.2e rel; exp %.2e rel; tanh %.2e abs, %.2e rel; 1/sqrt %.2e rel\n",
+                    hwy::TargetName(hwy::SupportedTargets() & -hwy::SupportedTargets()), acosWorst, logWorst, expWorst,
+                    tanhAbs, tanhRel, rsqrtWorst);
     });
 }
 

@@ -34,15 +34,23 @@
 // Where they may differ (the tests bound each difference):
 // (1) GLSL evaluates μ tanh(κχ) always; here and in the kernel μ = 0 skips it (it adds 0).
 // (2) sin(u/2): std::sin here, a Taylor polynomial on [0, π/2] in the kernel (sinHalf), GLSL's
-//     sin; the kernel multiplies by 1 / sin(c/2) where this divides.
-// (3) log1p(-s²): std::log1p here, Highway's Log1p in the kernel.
+//     sin; the kernel multiplies by 1 / sin(c/2) where this divides, and where τκ = 0 (no
+//     extent, no enhancement: u = θ) takes s² = (1 - cos θ) / (2 sin²(c/2)), the half-angle
+//     identity, without the acos-then-sine round trip.
+// (3) log1p(-s²) and exp: std::log1p and std::exp here, the kernel's own division-free ones
+//     (log1pNegV, expNegV); where γ is within 1e-6 of 1, 2, 3 or 4 the kernel takes q^γ as
+//     products of q = 1 - s² (a Lambert or wrapped profile: γ = 1).
 // (4) GLSL has no log1p: SPEC §2's form, log1pNeg in shading.glsl.
 // (5) The ramp is found by a search here, by a selection over every segment (kernel) or stop
 //     (GLSL), so that every pixel of a vector or shader invocation reads the same stops.
 // (6) The kernel sums every segment's weighted step (the curve in closed form), no search.
 // (7) γ of a driven c or f is computed per pixel in float (kernel, GLSL), once per frame in
 //     double for a static layer (and here); tests/cpu/kernel_test.cpp bounds the float one.
-// Acos, tanh, exp and log are each implementation's own (libm, Highway, the GLSL driver).
+// Acos, tanh, exp and log are each implementation's own (libm; the kernel's polynomials and
+// rational functions in src/cpu/kernel_math-inl.h, whose error bounds are tests; the GLSL
+// driver's). The kernel also skips a vector of pixels for a layer where no pixel is inside
+// the cut-off (I = 0 adds nothing in any blend mode), before the acos where a bound on
+// cos θ shows it.
 //
 // Paper: Vanderhaeghe, Vergne, Barla, Baxter, "Dynamic Stylized Shading Primitives",
 // NPAR 2011. Symbols: α specularity, τ extent, c cut-off, f fall-off, λ anisotropy,
