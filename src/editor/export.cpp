@@ -19,6 +19,7 @@ render::RenderSettings renderSettingsFor(const Document& doc, int width, int hei
     s.pan = doc.viewport().pan;
     s.samples = doc.viewport().samples;
     s.smooth = doc.viewport().smooth;
+    s.normalMaps = doc.viewport().normalMaps;
     s.time = doc.timeline().time();
     return s;
 }
