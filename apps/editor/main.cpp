@@ -126,7 +126,8 @@ struct Args {
     std::string recovery;
     std::vector<std::string> show;
     int select = -1;
-    bool play = false;  // start playing the timeline (screenshots: one timeline frame per drawn frame)
+    std::string material;  // --material: the material list's selection at start (SPEC §4c)
+    bool play = false;     // start playing the timeline (screenshots: one timeline frame per drawn frame)
     double time = 0;
     double fps = 24;
     std::string range;  // A:B
@@ -235,6 +236,9 @@ int run(const Args& args) {
             if (benchmark) {
                 // The benchmark style's first layer: the edited one.
                 doc.select(0);
+            }
+            if (!args.material.empty()) {
+                doc.selectMaterial(args.material);
             }
             if (args.select >= 0) {
                 doc.select(args.select);
@@ -385,14 +389,16 @@ int main(int argc, char** argv) {
     app.add_option("--size", args.size, "window size WxH (default 1600x1000)");
     app.add_option("--show", args.show,
                    "panels to show: profile, color, light, style, help, shape, curves, camera; tools: badf, badf-fs, "
-                   "wireframe, no-gizmos, sci-n, sci-k, sci-u, sci-i (screenshots)")
+                   "wireframe, no-gizmos, sci-n, sci-k, sci-u, sci-i, sci-a (screenshots)")
         ->check(CLI::IsMember({"profile", "color", "light", "style", "help", "shape", "curves", "camera", "badf",
-                               "badf-fs", "wireframe", "no-gizmos", "sci-n", "sci-k", "sci-u", "sci-i"}));
+                               "badf-fs", "wireframe", "no-gizmos", "sci-n", "sci-k", "sci-u", "sci-i", "sci-a"}));
     app.add_flag("--play", args.play, "start playing the timeline (with --screenshot: one frame per drawn frame)");
     app.add_option("--time", args.time, "the timeline's time at start, seconds (default 0)");
     app.add_option("--fps", args.fps, "the timeline's frames per second (default 24)")->check(CLI::Range(1.0, 240.0));
     app.add_option("--range", args.range, "the timeline's frame range A:B (default 0:96)");
     app.add_option("--select", args.select, "select layer N (0 = bottom) at start");
+    app.add_option("--material", args.material,
+                   "select the material NAME in the material list at start: the layers shown are its style's");
     app.add_option("--recovery", args.recovery, "the autosaved recovery file (default in ~/.config/primshade)");
     try {
         app.parse(argc, argv);

@@ -60,3 +60,26 @@ def test_tint_mixes_the_albedo_into_a_layer():
     layer.tint = 0
     image = ps.shade(gb, ps.Style(blend_space="linear", layers=[layer]), encoding="blend")
     assert np.allclose(image[..., :3], 1.0)
+
+
+def test_render_of_a_textured_asset_returns_its_albedo_and_materials():
+    """render(..., gbuffer=True) of a foreign asset (assimp-testmodels): the Result's G-buffer
+    carries the albedo and material planes and names the read-back filled, "base":
+    "material" shows the texture, and materials= restyles the asset's material by name."""
+    box = "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"
+    flat = ps.Style(base="material", blend_space="linear", layers=[])
+    result = ps.render(box, flat, size=(64, 48), gbuffer=True, shading="cpu", encoding="blend")
+    gb = result.gbuffer
+    assert gb.materials == ["Texture"]
+    covered = gb.coverage > 0.999
+    assert covered.sum() > 200
+    assert gb.albedo is not None and gb.albedo.shape == (48, 64, 3)
+    # The texture is orange and white: the albedo varies over the box, in [0, 1].
+    albedo = gb.albedo[covered]
+    assert albedo.min() >= 0 and albedo.max() <= 1 and albedo.std(axis=0).max() > 0.05
+    # With "base": "material" and no layer the picture is the albedo (linear blend space).
+    assert np.allclose(np.asarray(result.image)[covered][:, :3], albedo, atol=1e-5)
+    # The material by its name: a blue base instead.
+    blue = ps.render(box, flat, size=(64, 48), shading="cpu", encoding="blend",
+                     materials={"Tex*": {"base": "#0000ff", "layers": []}})
+    assert np.allclose(np.asarray(blue)[covered][:, :3], [0, 0, 1])

@@ -5,6 +5,7 @@
 
 #include "primshade/core/error.hpp"
 #include "primshade/editor/camera_control.hpp"
+#include "primshade/editor/materials.hpp"
 
 namespace primshade::editor {
 
@@ -73,7 +74,7 @@ bool Commands::runShortcut(const Shortcut& pressed, Document& doc) const {
 namespace {
 
 bool hasSelection(const Document& doc) {
-    return doc.selected() >= 0 && doc.selected() < static_cast<int>(doc.style().layers.size());
+    return doc.selected() >= 0 && doc.selected() < static_cast<int>(doc.layerStyle().layers.size());
 }
 
 // A view setting toggled by a command (the view draws again).
@@ -153,7 +154,7 @@ Commands documentCommands() {
            .help = "inspect (sci mode): n, κ, u, I, off",
            .run = [](Document& doc) {
                doc.changeViewport([](ViewportSettings& v) {
-                   v.inspect = static_cast<InspectChannel>((static_cast<int>(v.inspect) + 1) % 5);
+                   v.inspect = static_cast<InspectChannel>((static_cast<int>(v.inspect) + 1) % 6);
                });
            }});
     r.add({.id = "timeline.play",
@@ -161,6 +162,7 @@ Commands documentCommands() {
            .shortcuts = {{Key::Space}},
            .help = "play, pause the timeline",
            .run = [](Document& doc) { doc.changeTimeline([](Timeline& t) { t.toggle(); }); }});
+    addMaterialCommands(r);
     return r;
 }
 

@@ -34,13 +34,22 @@ Document::Document() : style_(parseStyle(*presetStyleJson("default"), "builtin:d
     clampSelection();
 }
 
+const Style& Document::layerStyle() const {
+    return material_ >= 0 && material_ < static_cast<int>(style_.materials.size())
+               ? style_.materials[static_cast<std::size_t>(material_)].style
+               : style_;
+}
+
 void Document::changed() {
     ++revision_;
     clampSelection();
 }
 
 void Document::clampSelection() {
-    const int n = static_cast<int>(style_.layers.size());
+    if (material_ >= static_cast<int>(style_.materials.size())) {
+        material_ = -1;
+    }
+    const int n = static_cast<int>(layerStyle().layers.size());
     selectedSet_.resize(static_cast<std::size_t>(n), false);
     if (selected_ >= n) {
         selected_ = n - 1;
@@ -56,7 +65,7 @@ void Document::clampSelection() {
     }
 }
 
-Snapshot Document::snapshot() const { return Snapshot{style_, selected_, selectedSet_, solo_}; }
+Snapshot Document::snapshot() const { return Snapshot{style_, selected_, selectedSet_, solo_, material_}; }
 
 void Document::restore(Snapshot state) {
     const bool soloChanged = state.solo != solo_;
@@ -64,6 +73,7 @@ void Document::restore(Snapshot state) {
     selected_ = state.selected;
     selectedSet_ = std::move(state.selectedSet);
     solo_ = state.solo;
+    material_ = state.material;
     if (soloChanged) {
         ++viewRevision_;
     }
@@ -71,6 +81,24 @@ void Document::restore(Snapshot state) {
 }
 
 void Document::edit(const std::string& label, const std::function<void(Style&)>& change) {
+    if (material_ < 0) {
+        editWhole(label, change);
+        return;
+    }
+    // SPEC §4c: the edited material's style. An entry read from a file becomes inline once
+    // edited (Save writes it into this style; the file stays as it was).
+    editWhole(label, [&](Style& s) {
+        MaterialStyle& entry = s.materials[static_cast<std::size_t>(material_)];
+        const Style before = entry.style;
+        change(entry.style);
+        entry.style.materials.clear();  // a material style has no materials of its own
+        if (entry.style != before) {
+            entry.path.clear();
+        }
+    });
+}
+
+void Document::editWhole(const std::string& label, const std::function<void(Style&)>& change) {
     Style next = style_;
     change(next);
     if (next == style_) {
@@ -131,7 +159,7 @@ bool Document::redo() {
 }
 
 void Document::replaceStyle(const Style& style, const std::string& label) {
-    edit(label, [&](Style& s) { s = style; });
+    editWhole(label, [&](Style& s) { s = style; });
 }
 
 std::string Document::displayName() const {
@@ -139,11 +167,12 @@ std::string Document::displayName() const {
 }
 
 void Document::becomeUntitled() {
+    material_ = -1;
     savedStyle_ = style_;
     stylePath_.clear();
     diskTime_.reset();
     diskSize_ = 0;
-    selectedSet_.assign(style_.layers.size(), false);
+    selectedSet_.assign(layerStyle().layers.size(), false);
     selected_ = -1;
     solo_ = -1;
     clampSelection();
@@ -165,11 +194,11 @@ void Document::newStyle() {
 }
 
 void Document::setStyleName(const std::string& name) {
-    edit("style name", [&](Style& s) { s.name = name; });
+    editWhole("style name", [&](Style& s) { s.name = name; });
 }
 
 void Document::setStyleDescription(const std::string& description) {
-    edit("style description", [&](Style& s) { s.description = description; });
+    editWhole("style description", [&](Style& s) { s.description = description; });
 }
 
 void Document::open(const fs::path& path) {
@@ -194,7 +223,8 @@ void Document::open(const fs::path& path) {
     stylePath_ = path;
     diskTime_ = time;
     diskSize_ = ec ? 0 : size;
-    selectedSet_.assign(style_.layers.size(), false);
+    material_ = -1;
+    selectedSet_.assign(layerStyle().layers.size(), false);
     selected_ = -1;
     solo_ = -1;
     changed();
@@ -236,7 +266,7 @@ void Document::reload() {
     diskSize_ = fs::file_size(path, ec);
     Style loaded = loadStyle(path);
     const int keep = selected_;
-    edit("reload " + path.filename().string(), [&](Style& s) { s = loaded; });
+    editWhole("reload " + path.filename().string(), [&](Style& s) { s = loaded; });
     savedStyle_ = style_;
     selected_ = keep;
     clampSelection();
@@ -262,7 +292,7 @@ void Document::removeRecovery() {
 }
 
 void Document::select(int index, bool addToSelection) {
-    const int n = static_cast<int>(style_.layers.size());
+    const int n = static_cast<int>(layerStyle().layers.size());
     if (index < 0 || index >= n) {
         return;
     }
@@ -294,7 +324,7 @@ std::vector<int> Document::selection() const {
 }
 
 void Document::activate(int index) {
-    if (index >= 0 && index < static_cast<int>(style_.layers.size()) && index != selected_) {
+    if (index >= 0 && index < static_cast<int>(layerStyle().layers.size()) && index != selected_) {
         selectedSet_[static_cast<std::size_t>(index)] = true;
         selected_ = index;
         ++viewRevision_;
@@ -302,15 +332,15 @@ void Document::activate(int index) {
 }
 
 void Document::selectAll() {
-    selectedSet_.assign(style_.layers.size(), true);
+    selectedSet_.assign(layerStyle().layers.size(), true);
     ++viewRevision_;
 }
 
 void Document::addLayer() {
-    if (style_.layers.size() >= limits::kMaxLayers) {
+    if (layerStyle().layers.size() >= limits::kMaxLayers) {
         throw Error("a style has at most " + std::to_string(limits::kMaxLayers) + " layers");
     }
-    const int at = selected_ < 0 ? static_cast<int>(style_.layers.size()) : selected_ + 1;
+    const int at = selected_ < 0 ? static_cast<int>(layerStyle().layers.size()) : selected_ + 1;
     edit("add layer", [&](Style& s) {
         Layer layer;
         layer.name = "layer " + std::to_string(s.layers.size() + 1);
@@ -332,10 +362,10 @@ void Document::addLayer() {
 }
 
 void Document::duplicateLayer(int index) {
-    if (index < 0 || index >= static_cast<int>(style_.layers.size())) {
+    if (index < 0 || index >= static_cast<int>(layerStyle().layers.size())) {
         return;
     }
-    if (style_.layers.size() >= limits::kMaxLayers) {
+    if (layerStyle().layers.size() >= limits::kMaxLayers) {
         throw Error("a style has at most " + std::to_string(limits::kMaxLayers) + " layers");
     }
     edit("duplicate layer", [&](Style& s) {
@@ -348,7 +378,7 @@ void Document::duplicateLayer(int index) {
 }
 
 void Document::deleteLayer(int index) {
-    if (index < 0 || index >= static_cast<int>(style_.layers.size())) {
+    if (index < 0 || index >= static_cast<int>(layerStyle().layers.size())) {
         return;
     }
     edit("delete layer", [&](Style& s) { s.layers.erase(s.layers.begin() + index); });
@@ -358,7 +388,7 @@ void Document::deleteLayer(int index) {
     } else if (solo_ > index) {
         --solo_;
     }
-    selected_ = std::min(index, static_cast<int>(style_.layers.size()) - 1);
+    selected_ = std::min(index, static_cast<int>(layerStyle().layers.size()) - 1);
     if (selected_ >= 0) {
         select(selected_);
     }
@@ -366,14 +396,14 @@ void Document::deleteLayer(int index) {
 }
 
 void Document::renameLayer(int index, const std::string& name) {
-    if (index < 0 || index >= static_cast<int>(style_.layers.size())) {
+    if (index < 0 || index >= static_cast<int>(layerStyle().layers.size())) {
         return;
     }
     edit("rename layer", [&](Style& s) { s.layers[static_cast<std::size_t>(index)].name = name; });
 }
 
 void Document::moveLayer(int from, int to) {
-    const int n = static_cast<int>(style_.layers.size());
+    const int n = static_cast<int>(layerStyle().layers.size());
     if (from < 0 || from >= n || to < 0 || to >= n || from == to) {
         return;
     }
@@ -398,7 +428,7 @@ void Document::moveLayer(int from, int to) {
 }
 
 void Document::setLayerEnabled(int index, bool enabled) {
-    if (index < 0 || index >= static_cast<int>(style_.layers.size())) {
+    if (index < 0 || index >= static_cast<int>(layerStyle().layers.size())) {
         return;
     }
     edit(enabled ? "enable layer" : "disable layer",
@@ -406,7 +436,7 @@ void Document::setLayerEnabled(int index, bool enabled) {
 }
 
 void Document::setMovesWithView(int index, bool withView) {
-    if (index < 0 || index >= static_cast<int>(style_.layers.size())) {
+    if (index < 0 || index >= static_cast<int>(layerStyle().layers.size())) {
         return;
     }
     edit(withView ? "layer moves with the view" : "layer moves with the light",
@@ -414,10 +444,10 @@ void Document::setMovesWithView(int index, bool withView) {
 }
 
 bool Document::movesWithView(int index) const {
-    if (index < 0 || index >= static_cast<int>(style_.layers.size())) {
+    if (index < 0 || index >= static_cast<int>(layerStyle().layers.size())) {
         return false;
     }
-    const Param& a = style_.layers[static_cast<std::size_t>(index)].specularity;
+    const Param& a = layerStyle().layers[static_cast<std::size_t>(index)].specularity;
     return a.isConstant() && a.constant() >= 0.5;
 }
 
@@ -444,21 +474,23 @@ void Document::changeTimeline(const std::function<void(Timeline&)>& change) {
 
 Style Document::viewStyle() const {
     Style s = style_;
-    if (solo_ >= 0 && solo_ < static_cast<int>(s.layers.size())) {
-        for (std::size_t i = 0; i < s.layers.size(); ++i) {
-            s.layers[i].enabled = static_cast<int>(i) == solo_;
+    std::vector<Layer>& layers =
+        material_ < 0 ? s.layers : s.materials[static_cast<std::size_t>(material_)].style.layers;
+    if (solo_ >= 0 && solo_ < static_cast<int>(layers.size())) {
+        for (std::size_t i = 0; i < layers.size(); ++i) {
+            layers[i].enabled = static_cast<int>(i) == solo_;
         }
     }
     return s;
 }
 
 void Document::setParam(ParamId id, double value, bool modifyAll, ModifyMode mode) {
-    if (selected_ < 0 || selected_ >= static_cast<int>(style_.layers.size())) {
+    if (selected_ < 0 || selected_ >= static_cast<int>(layerStyle().layers.size())) {
         return;
     }
     const ParamInfo& info = paramInfo(id);
     value = std::clamp(value, info.min, info.max);
-    const Param& current = layerParam(style_.layers[static_cast<std::size_t>(selected_)], id);
+    const Param& current = layerParam(layerStyle().layers[static_cast<std::size_t>(selected_)], id);
     const double delta = current.isConstant() ? value - current.constant() : 0.0;
     const std::vector<int> targets = modifyAll ? selection() : std::vector<int>{selected_};
     edit(std::string("set ") + info.label, [&](Style& s) {
@@ -474,8 +506,8 @@ void Document::setParam(ParamId id, double value, bool modifyAll, ModifyMode mod
 }
 
 void Document::copyRamp() {
-    if (selected_ >= 0 && selected_ < static_cast<int>(style_.layers.size())) {
-        copiedRamp_ = style_.layers[static_cast<std::size_t>(selected_)].ramp;
+    if (selected_ >= 0 && selected_ < static_cast<int>(layerStyle().layers.size())) {
+        copiedRamp_ = layerStyle().layers[static_cast<std::size_t>(selected_)].ramp;
     }
 }
 
@@ -492,10 +524,10 @@ void Document::pasteRamp() {
 }
 
 void Document::toggleFixedLight(int index, const Mat4d& worldToCamera, const Mat4d& objectToWorld) {
-    if (index < 0 || index >= static_cast<int>(style_.layers.size())) {
+    if (index < 0 || index >= static_cast<int>(layerStyle().layers.size())) {
         return;
     }
-    const Light& light = style_.layers[static_cast<std::size_t>(index)].light;
+    const Light& light = layerStyle().layers[static_cast<std::size_t>(index)].light;
     FrameContext ctx;
     ctx.worldToCamera = worldToCamera;
     ctx.objectToWorld = objectToWorld;

@@ -46,7 +46,7 @@ Vec3d gizmoDirection(const GizmoFrame& frame, double x, double y, bool front) {
 }
 
 void setLightFromView(Document& doc, int index, const Vec3d& viewDir, const FrameContext& ctx) {
-    if (index < 0 || index >= static_cast<int>(doc.style().layers.size())) {
+    if (index < 0 || index >= static_cast<int>(doc.layerStyle().layers.size())) {
         return;
     }
     const Vec3d l = normalized(viewDir);

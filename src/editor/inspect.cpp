@@ -7,6 +7,8 @@
 #include <limits>
 #include <numbers>
 
+#include "primshade/core/color.hpp"
+
 namespace primshade::editor {
 
 namespace {
@@ -57,6 +59,7 @@ const char* inspectChannelName(InspectChannel channel) {
         case InspectChannel::Curvature: return "κ (curvature)";
         case InspectChannel::Angle: return "u (angle from the centre)";
         case InspectChannel::Intensity: return "I (intensity)";
+        case InspectChannel::Albedo: return "a (albedo: textures, vertex colours)";
     }
     return "";
 }
@@ -68,7 +71,7 @@ Inspection inspect(InspectChannel channel, const image::GBuffer& gbuffer, const 
     out.width = gbuffer.width;
     out.height = gbuffer.height;
     const std::size_t n = gbuffer.pixelCount();
-    out.components = channel == InspectChannel::Normal ? 3 : 1;
+    out.components = channel == InspectChannel::Normal || channel == InspectChannel::Albedo ? 3 : 1;
     out.values.assign(n * static_cast<std::size_t>(out.components), std::numeric_limits<float>::quiet_NaN());
     out.rgba.assign(n * 4, 255);
     for (std::size_t i = 0; i < n; ++i) {
@@ -93,13 +96,24 @@ Inspection inspect(InspectChannel channel, const image::GBuffer& gbuffer, const 
         case InspectChannel::Curvature: out.bar = {Colormap::Diverging, -1, 1, "κ", ""}; break;
         case InspectChannel::Angle: out.bar = {Colormap::Sequential, 0, 180, "u", "°"}; break;
         case InspectChannel::Intensity: out.bar = {Colormap::Sequential, 0, 1, "I", ""}; break;
+        case InspectChannel::Albedo:
+            out.bar = {Colormap::Normal, 0, 1, "a", ""};
+            if (!gbuffer.hasAlbedo()) {
+                out.note = "the model has no albedo (no textures, vertex colours or base colours): a = 1";
+            }
+            break;
     }
     std::vector<float> magnitudes;
     for (std::size_t i = 0; i < n; ++i) {
         if (!image::isCovered(gbuffer, i)) {
             continue;
         }
-        if (channel == InspectChannel::Normal) {
+        if (channel == InspectChannel::Albedo) {
+            const bool has = gbuffer.hasAlbedo();
+            out.values[3 * i] = has ? gbuffer.cr[i] : 1.0f;
+            out.values[3 * i + 1] = has ? gbuffer.cg[i] : 1.0f;
+            out.values[3 * i + 2] = has ? gbuffer.cb[i] : 1.0f;
+        } else if (channel == InspectChannel::Normal) {
             const double x = gbuffer.nx[i], y = gbuffer.ny[i], z = gbuffer.nz[i];
             const double len = std::sqrt(x * x + y * y + z * z);
             out.values[3 * i] = static_cast<float>(x / len);
@@ -131,7 +145,11 @@ Inspection inspect(InspectChannel channel, const image::GBuffer& gbuffer, const 
             continue;
         }
         std::array<unsigned char, 3> c{};
-        if (channel == InspectChannel::Normal) {
+        if (channel == InspectChannel::Albedo) {
+            for (std::size_t k = 0; k < 3; ++k) {  // linear albedo shown as sRGB, as the picture is
+                c[k] = falseColour(Colormap::Normal, linearToSrgb(out.values[3 * i + k]))[0];
+            }
+        } else if (channel == InspectChannel::Normal) {
             for (std::size_t k = 0; k < 3; ++k) {
                 c[k] = falseColour(Colormap::Normal, 0.5 * out.values[3 * i + k] + 0.5)[0];
             }
@@ -155,7 +173,11 @@ std::string valueAt(const Inspection& inspection, int x, int y) {
         return {};
     }
     char buf[96];
-    if (inspection.channel == InspectChannel::Normal) {
+    if (inspection.channel == InspectChannel::Albedo) {
+        std::snprintf(buf, sizeof buf, "a = (%.3f, %.3f, %.3f) linear", static_cast<double>(v),
+                      static_cast<double>(inspection.values[comps * i + 1]),
+                      static_cast<double>(inspection.values[comps * i + 2]));
+    } else if (inspection.channel == InspectChannel::Normal) {
         std::snprintf(buf, sizeof buf, "n = (%.3f, %.3f, %.3f)", static_cast<double>(v),
                       static_cast<double>(inspection.values[comps * i + 1]),
                       static_cast<double>(inspection.values[comps * i + 2]));

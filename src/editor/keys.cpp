@@ -78,7 +78,7 @@ std::size_t insertKey(Curve& c, double x, double y) {
 }  // namespace
 
 void addKey(Document& doc, int layer, ParamId id, double x, Driver driverIfConstant, double tolerance) {
-    if (paramOf(doc.style(), layer, id) == nullptr || !std::isfinite(x)) {
+    if (paramOf(doc.layerStyle(), layer, id) == nullptr || !std::isfinite(x)) {
         return;
     }
     doc.edit(keyLabel(id, "key"), [&](Style& s) {
@@ -97,7 +97,7 @@ void addKey(Document& doc, int layer, ParamId id, double x, Driver driverIfConst
 }
 
 void setKeyValue(Document& doc, int layer, ParamId id, double x, double y, double tolerance, Driver driverIfConstant) {
-    if (paramOf(doc.style(), layer, id) == nullptr || !std::isfinite(x) || !std::isfinite(y)) {
+    if (paramOf(doc.layerStyle(), layer, id) == nullptr || !std::isfinite(x) || !std::isfinite(y)) {
         return;
     }
     y = clampToDomain(id, y);
@@ -119,7 +119,7 @@ void setKeyValue(Document& doc, int layer, ParamId id, double x, double y, doubl
 }
 
 void moveKey(Document& doc, int layer, ParamId id, int key, double x, double y) {
-    const Param* cur = paramOf(doc.style(), layer, id);
+    const Param* cur = paramOf(doc.layerStyle(), layer, id);
     if (cur == nullptr || cur->isConstant() || key < 0 || key >= static_cast<int>(cur->curve()->keys.size()) ||
         !std::isfinite(x) || !std::isfinite(y)) {
         return;
@@ -147,7 +147,7 @@ void moveKey(Document& doc, int layer, ParamId id, int key, double x, double y) 
 }
 
 void deleteKey(Document& doc, int layer, ParamId id, int key) {
-    const Param* cur = paramOf(doc.style(), layer, id);
+    const Param* cur = paramOf(doc.layerStyle(), layer, id);
     if (cur == nullptr || cur->isConstant() || key < 0 || key >= static_cast<int>(cur->curve()->keys.size())) {
         return;
     }
@@ -165,7 +165,7 @@ void deleteKey(Document& doc, int layer, ParamId id, int key) {
 
 void setDriver(Document& doc, int layer, ParamId id, Driver driver, std::pair<double, double> from,
                std::pair<double, double> to) {
-    const Param* cur = paramOf(doc.style(), layer, id);
+    const Param* cur = paramOf(doc.layerStyle(), layer, id);
     if (cur == nullptr || !std::isfinite(to.first) || !std::isfinite(to.second)) {
         return;
     }
@@ -198,7 +198,7 @@ void setDriver(Document& doc, int layer, ParamId id, Driver driver, std::pair<do
 }
 
 void setKeyInterpolation(Document& doc, int layer, ParamId id, Interpolation interpolation) {
-    const Param* cur = paramOf(doc.style(), layer, id);
+    const Param* cur = paramOf(doc.layerStyle(), layer, id);
     if (cur == nullptr || cur->isConstant()) {
         return;
     }
@@ -211,7 +211,7 @@ void setKeyInterpolation(Document& doc, int layer, ParamId id, Interpolation int
 }
 
 void removeAnimation(Document& doc, int layer, ParamId id, double x) {
-    const Param* cur = paramOf(doc.style(), layer, id);
+    const Param* cur = paramOf(doc.layerStyle(), layer, id);
     if (cur == nullptr || cur->isConstant()) {
         return;
     }
@@ -225,7 +225,7 @@ void removeAnimation(Document& doc, int layer, ParamId id, double x) {
 int rampKeyAt(const RampCurve& ramp, double x, double tolerance) { return nearestKey(ramp.keys, x, tolerance); }
 
 void addRampKey(Document& doc, int layer, double x, Driver driverIfPlain, double tolerance) {
-    if (layer < 0 || layer >= static_cast<int>(doc.style().layers.size()) || !std::isfinite(x)) {
+    if (layer < 0 || layer >= static_cast<int>(doc.layerStyle().layers.size()) || !std::isfinite(x)) {
         return;
     }
     doc.edit("key colour profile", [&](Style& s) {
@@ -249,10 +249,10 @@ void addRampKey(Document& doc, int layer, double x, Driver driverIfPlain, double
 }
 
 void deleteRampKey(Document& doc, int layer, int key) {
-    if (layer < 0 || layer >= static_cast<int>(doc.style().layers.size())) {
+    if (layer < 0 || layer >= static_cast<int>(doc.layerStyle().layers.size())) {
         return;
     }
-    const auto* rc = std::get_if<RampCurve>(&doc.style().layers[static_cast<std::size_t>(layer)].ramp);
+    const auto* rc = std::get_if<RampCurve>(&doc.layerStyle().layers[static_cast<std::size_t>(layer)].ramp);
     if (rc == nullptr || key < 0 || key >= static_cast<int>(rc->keys.size())) {
         return;
     }
@@ -304,10 +304,10 @@ std::size_t firstDifference(const std::vector<RampStop>& a, const std::vector<Ra
 
 void editRampKey(Document& doc, int layer, int key, const std::string& label,
                  const std::function<void(Ramp&)>& change) {
-    if (layer < 0 || layer >= static_cast<int>(doc.style().layers.size())) {
+    if (layer < 0 || layer >= static_cast<int>(doc.layerStyle().layers.size())) {
         return;
     }
-    const auto* rc = std::get_if<RampCurve>(&doc.style().layers[static_cast<std::size_t>(layer)].ramp);
+    const auto* rc = std::get_if<RampCurve>(&doc.layerStyle().layers[static_cast<std::size_t>(layer)].ramp);
     if (rc == nullptr || key < 0 || key >= static_cast<int>(rc->keys.size())) {
         return;
     }

@@ -23,10 +23,10 @@ Vec3d solvedDirection(const Layer& layer, const FrameContext& ctx) {
 
 SnapResult snapLayer(Document& doc, int index, const FrameContext& ctx, const Vec3d& viewPoint, const Vec3d& viewNormal,
                      const Vec3d& viewTangent, bool keepAnchor) {
-    if (index < 0 || index >= static_cast<int>(doc.style().layers.size())) {
+    if (index < 0 || index >= static_cast<int>(doc.layerStyle().layers.size())) {
         throw Error("snap: no layer selected");
     }
-    Layer layer = doc.style().layers[static_cast<std::size_t>(index)];
+    Layer layer = doc.layerStyle().layers[static_cast<std::size_t>(index)];
     SnapResult result = snapLight(layer, ctx, viewPoint, viewNormal, viewTangent);
     if (!keepAnchor) {
         layer.light.anchor.reset();
@@ -36,10 +36,10 @@ SnapResult snapLayer(Document& doc, int index, const FrameContext& ctx, const Ve
 }
 
 void releaseAnchor(Document& doc, int index, const FrameContext& ctx) {
-    if (index < 0 || index >= static_cast<int>(doc.style().layers.size())) {
+    if (index < 0 || index >= static_cast<int>(doc.layerStyle().layers.size())) {
         return;
     }
-    Layer layer = doc.style().layers[static_cast<std::size_t>(index)];
+    Layer layer = doc.layerStyle().layers[static_cast<std::size_t>(index)];
     if (!layer.light.anchor) {
         return;
     }

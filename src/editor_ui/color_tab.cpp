@@ -191,7 +191,7 @@ void drawColorTab(EditorContext& ed, int& selectedStop) {
     // The key button of the ramp (timeline.cpp); a keyed ramp is edited at the key there.
     const int key = drawRampKeyButton(ed.doc, ed.anim, ed.doc.selected(), ed.frame);
     // A copy read again: the key button may have changed the layer, the editor changes it.
-    const Layer layer = ed.doc.style().layers[static_cast<std::size_t>(ed.doc.selected())];
+    const Layer layer = ed.doc.layerStyle().layers[static_cast<std::size_t>(ed.doc.selected())];
     drawRampEditor(ed.doc, layer, selectedStop, key);
 }
 

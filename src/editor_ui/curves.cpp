@@ -31,13 +31,13 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
         return;
     }
     const int layer = doc.selected();
-    if (layer < 0 || layer >= static_cast<int>(doc.style().layers.size())) {
+    if (layer < 0 || layer >= static_cast<int>(doc.layerStyle().layers.size())) {
         ImGui::TextDisabled("No layer selected.");
         ImGui::End();
         return;
     }
     // Copies: the edits below replace the document's style.
-    const Layer L = doc.style().layers[static_cast<std::size_t>(layer)];
+    const Layer L = doc.layerStyle().layers[static_cast<std::size_t>(layer)];
     const ParamId id = ui.curveParam;
     const editor::ParamInfo& info = editor::paramInfo(id);
     Param p = editor::layerParam(L, id);
@@ -93,7 +93,7 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
         }
     }
     const editor::DriverPositions positions = driverPositions(doc, ui);
-    const std::optional<double> at = editor::driverPosition(doc.style(), layer, driver, positions, ctx);
+    const std::optional<double> at = editor::driverPosition(doc.layerStyle(), layer, driver, positions, ctx);
     const std::pair<double, double> domain = editor::driverDomain(driver, doc.timeline(), ctx, c);
     const double tolerance = editor::keyTolerance(driver, doc.timeline(), domain);
     ImGui::SameLine();
@@ -120,7 +120,7 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
                               editor::driverName(driver));
         }
     }
-    p = editor::layerParam(doc.style().layers[static_cast<std::size_t>(layer)], id);  // after the edits
+    p = editor::layerParam(doc.layerStyle().layers[static_cast<std::size_t>(layer)], id);  // after the edits
     c = p.curve();
 
     // The plot: the curve over the driver's domain, the keys, the current driver value.
@@ -224,7 +224,7 @@ void drawCurveEditor(editor::Document& doc, AnimationUi& ui, const FrameContext&
         }
         editor::setKeyValue(doc, layer, id, x, yAt(io.MousePos.y), tolerance, driver);
     }
-    p = editor::layerParam(doc.style().layers[static_cast<std::size_t>(layer)], id);
+    p = editor::layerParam(doc.layerStyle().layers[static_cast<std::size_t>(layer)], id);
     c = p.curve();
     if (c != nullptr) {
         for (std::size_t i = 0; i < c->keys.size(); ++i) {

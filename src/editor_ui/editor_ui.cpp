@@ -223,9 +223,10 @@ void Editor::show(const std::string& what) {
     } else if (what == "curves") {
         ui_->anim.showCurves = true;
         const int sel = doc_.selected();
-        if (sel >= 0 && sel < static_cast<int>(doc_.style().layers.size())) {
+        if (sel >= 0 && sel < static_cast<int>(doc_.layerStyle().layers.size())) {
             for (const editor::ParamInfo& info : editor::paramInfos()) {
-                if (!editor::layerParam(doc_.style().layers[static_cast<std::size_t>(sel)], info.id).isConstant()) {
+                if (!editor::layerParam(doc_.layerStyle().layers[static_cast<std::size_t>(sel)], info.id)
+                         .isConstant()) {
                     ui_->anim.curveParam = info.id;
                     break;
                 }

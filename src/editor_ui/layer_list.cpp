@@ -25,11 +25,11 @@ constexpr auto kBlendNames = enumLabels<BlendMode>();  // layer_schema.hpp
 
 void drawLayerList(EditorContext& ed, LayerPanelUi& ui) {
     editor::Document& doc = ed.doc;
-    const auto& layers = doc.style().layers;
+    const auto& layers = doc.layerStyle().layers;
     if (ImGui::Button("add")) {
         try {
             doc.addLayer();
-            ed.status.info("added " + doc.style().layers[static_cast<std::size_t>(doc.selected())].name + ": " +
+            ed.status.info("added " + doc.layerStyle().layers[static_cast<std::size_t>(doc.selected())].name + ": " +
                            editor::newLayerDescription());
         } catch (const Error& e) {
             ed.status.error(e.what());
@@ -57,7 +57,7 @@ void drawLayerList(EditorContext& ed, LayerPanelUi& ui) {
     if (ImGui::Button("copy colours") && doc.selected() >= 0) {
         doc.copyRamp();
         ed.status.info("copied the colour profile of " +
-                       doc.style().layers[static_cast<std::size_t>(doc.selected())].name);
+                       doc.layerStyle().layers[static_cast<std::size_t>(doc.selected())].name);
     }
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("Copy the selected layer's colour profile (ramp, offset, slope): \"copy col\".");
@@ -210,12 +210,13 @@ void drawLayerPanel(EditorContext& ed, LayerPanelUi& ui) {
     ImGui::SetNextWindowSize(ImVec2(kPanelWidth, vp->WorkSize.y));
     ImGui::Begin("shading layers", nullptr,
                  ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    drawMaterialList(ed, ui.materials);
     drawLayerList(ed, ui);
     ImGui::Separator();
     const int sel = ed.doc.selected();
-    if (sel >= 0 && sel < static_cast<int>(ed.doc.style().layers.size())) {
+    if (sel >= 0 && sel < static_cast<int>(ed.doc.layerStyle().layers.size())) {
         // A copy: the tabs' edits change the document while they draw.
-        const Layer layer = ed.doc.style().layers[static_cast<std::size_t>(sel)];
+        const Layer layer = ed.doc.layerStyle().layers[static_cast<std::size_t>(sel)];
         if (ImGui::BeginTabBar("layer tabs")) {
             const auto tab = [&](const char* name) {
                 const bool select = ui.selectTab == name;

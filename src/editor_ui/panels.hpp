@@ -3,6 +3,7 @@
 // ShowExampleApp*; they share one per-frame EditorContext that Editor::draw builds:
 //
 //   layer_list.cpp   the "shading layers" window: the layer list and the tabs
+//   material_list.cpp the scene's materials and the style each uses (SPEC §4c)
 //   profile_tab.cpp  the profile plot and the parameter sliders
 //   color_tab.cpp    the ramp editor
 //   light_tab.cpp    the light's colour, space, direction and snap
@@ -152,8 +153,19 @@ bool trackInteraction(editor::Document& doc, const char* undoLabel, bool changed
 bool editSlider(editor::Document& doc, const char* undoLabel, const char* label, double* value, double lo, double hi,
                 const char* format, ImGuiSliderFlags flags, const std::function<void(double)>& apply);
 
+// --- material_list.cpp -----------------------------------------------------------------
+struct MaterialListUi {
+    std::uint64_t mesh = ~0ull;                  // the mesh revision the swatches are of
+    std::vector<std::array<float, 3>> swatches;  // editor::materialSwatches
+};
+// The scene's materials (SPEC §4c) at the top of the layer panel: nothing when the mesh has
+// no named material, or one plain material and the style no "materials". Selecting one makes the layers below those of
+// the style it uses.
+void drawMaterialList(EditorContext& ed, MaterialListUi& ui);
+
 // --- layer_list.cpp --------------------------------------------------------------------
 struct LayerPanelUi {
+    MaterialListUi materials;
     int renaming = -1;  // the layer whose name is being typed
     std::array<char, 256> renameBuf{};
     std::string selectTab;  // a tab to bring to the front on the next frame

@@ -27,8 +27,8 @@ void drawProfilePlot(EditorContext& ed, const Layer& layer) {
     // The shared plot geometry (core/profile_plot.hpp, as `primshade plot` draws it).
     ProfilePlot plot;
     try {
-        plot =
-            buildProfilePlot(doc.style(), static_cast<std::size_t>(doc.selected()), ed.frame, static_cast<int>(width));
+        plot = buildProfilePlot(doc.layerStyle(), static_cast<std::size_t>(doc.selected()), ed.frame,
+                                static_cast<int>(width));
     } catch (const Error& e) {
         dl->AddRectFilled(p0, p1, IM_COL32(40, 40, 40, 255));
         dl->AddText(ImVec2(p0.x + 6, p0.y + 6), IM_COL32(255, 120, 100, 255), e.what());

@@ -15,10 +15,47 @@ namespace primshade::editor_ui {
 namespace {
 constexpr auto kBlendSpaceNames = enumLabels<BlendSpace>();  // layer_schema.hpp
 constexpr auto kCurvatureNames = enumLabels<CurvatureSource>();
+
+// The base: a colour, or the model's own albedo (SPEC §4c "base": "material").
+void drawBase(editor::Document& doc, const Style& s) {
+    bool fromMaterial = s.baseFromMaterial;
+    if (ImGui::Checkbox("base from the model's colours", &fromMaterial)) {
+        doc.edit(fromMaterial ? "base from material" : "base colour", [&](Style& st) {
+            st.baseFromMaterial = fromMaterial;
+            st.base = kBlack;  // what a file with "base": "material" reads back as
+        });
+    }
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip(
+            "\"base\": \"material\": the layers are composited over the model's own colours (its textures,\n"
+            "vertex colours and base colours) instead of one colour: multiply layers then darken the texture.");
+    }
+    if (s.baseFromMaterial) {
+        return;
+    }
+    float base[3] = {static_cast<float>(s.base.r), static_cast<float>(s.base.g), static_cast<float>(s.base.b)};
+    const bool baseChanged = ImGui::ColorEdit3("base colour", base);
+    trackInteraction(doc, "base colour", baseChanged, [&] {
+        doc.edit("base colour", [&](Style& st) { st.base = pickedColor(base[0], base[1], base[2]); });
+    });
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("The colour under the first layer.");
+    }
+}
+
 }  // namespace
 
 void drawStyleTab(EditorContext& ed) {
     editor::Document& doc = ed.doc;
+    if (doc.editedMaterial() >= 0) {
+        // A material's style (SPEC §4c): its layers and base; the background, blend space and
+        // curvature are the default style's.
+        const MaterialStyle& m = doc.style().materials[static_cast<std::size_t>(doc.editedMaterial())];
+        ImGui::Text("The style of the materials matching %s", m.pattern.c_str());
+        ImGui::TextDisabled("Background, blend space and curvature: the default style's.");
+        drawBase(doc, doc.layerStyle());
+        return;
+    }
     const Style& s = doc.style();
     // The name and description: a run of typing is one undo step (the field's interaction,
     // committed when it loses focus; Escape restores the text).
@@ -52,14 +89,7 @@ void drawStyleTab(EditorContext& ed) {
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("\"trans bg\": a transparent background, checkers in the view, an RGBA PNG when exported.");
     }
-    float base[3] = {static_cast<float>(s.base.r), static_cast<float>(s.base.g), static_cast<float>(s.base.b)};
-    const bool baseChanged = ImGui::ColorEdit3("base colour", base);
-    trackInteraction(doc, "base colour", baseChanged, [&] {
-        doc.edit("base colour", [&](Style& st) { st.base = pickedColor(base[0], base[1], base[2]); });
-    });
-    if (ImGui::IsItemHovered()) {
-        ImGui::SetTooltip("The colour under the first layer.");
-    }
+    drawBase(doc, s);
     int space = static_cast<int>(s.blendSpace);
     if (ImGui::Combo("blend space", &space, kBlendSpaceNames.data(), static_cast<int>(kBlendSpaceNames.size()))) {
         doc.edit("blend space", [&](Style& st) { st.blendSpace = static_cast<BlendSpace>(space); });

@@ -27,11 +27,11 @@ struct KeyState {
 
 KeyState keyState(const editor::Document& doc, const AnimationUi& ui, int layer, ParamId id, const FrameContext& ctx) {
     KeyState k;
-    const Param& p = editor::layerParam(doc.style().layers[static_cast<std::size_t>(layer)], id);
+    const Param& p = editor::layerParam(doc.layerStyle().layers[static_cast<std::size_t>(layer)], id);
     const Curve* c = p.curve();
     k.keyed = c != nullptr;
     k.driver = c != nullptr ? c->driver : Driver::Time;
-    k.at = editor::driverPosition(doc.style(), layer, k.driver, driverPositions(doc, ui), ctx);
+    k.at = editor::driverPosition(doc.layerStyle(), layer, k.driver, driverPositions(doc, ui), ctx);
     k.tolerance =
         editor::keyTolerance(k.driver, doc.timeline(), editor::driverDomain(k.driver, doc.timeline(), ctx, c));
     if (c != nullptr && k.at) {
@@ -99,10 +99,10 @@ void drawTimeline(editor::Document& doc, AnimationUi& ui, float width) {
     // The selected layer's time keys, as ticks on the slider.
     const ImVec2 r0 = ImGui::GetItemRectMin(), r1 = ImGui::GetItemRectMax();
     const int sel = doc.selected();
-    if (sel >= 0 && sel < static_cast<int>(doc.style().layers.size()) && t.lastFrame() > t.firstFrame()) {
+    if (sel >= 0 && sel < static_cast<int>(doc.layerStyle().layers.size()) && t.lastFrame() > t.firstFrame()) {
         ImDrawList* dl = ImGui::GetWindowDrawList();
         const float grab = ImGui::GetStyle().GrabMinSize;
-        const Layer& L = doc.style().layers[static_cast<std::size_t>(sel)];
+        const Layer& L = doc.layerStyle().layers[static_cast<std::size_t>(sel)];
         const auto tick = [&](double seconds) {
             const double f = (seconds * t.fps() - t.firstFrame()) / (t.lastFrame() - t.firstFrame());
             if (f >= -1e-9 && f <= 1 + 1e-9) {
@@ -211,9 +211,9 @@ void drawKeyButton(editor::Document& doc, AnimationUi& ui, int layer, ParamId id
 
 int drawRampKeyButton(editor::Document& doc, AnimationUi& ui, int layer, const FrameContext& ctx) {
     const auto keyAtNow = [&](Driver& driver, std::optional<double>& at, double& tolerance) {
-        const auto* rc = std::get_if<RampCurve>(&doc.style().layers[static_cast<std::size_t>(layer)].ramp);
+        const auto* rc = std::get_if<RampCurve>(&doc.layerStyle().layers[static_cast<std::size_t>(layer)].ramp);
         driver = rc != nullptr ? rc->driver : Driver::Time;
-        at = editor::driverPosition(doc.style(), layer, driver, driverPositions(doc, ui), ctx);
+        at = editor::driverPosition(doc.layerStyle(), layer, driver, driverPositions(doc, ui), ctx);
         tolerance =
             editor::keyTolerance(driver, doc.timeline(), editor::driverDomain(driver, doc.timeline(), ctx, nullptr));
         return rc != nullptr && at ? editor::rampKeyAt(*rc, *at, tolerance) : -1;
@@ -222,7 +222,7 @@ int drawRampKeyButton(editor::Document& doc, AnimationUi& ui, int layer, const F
     std::optional<double> at;
     double tolerance = 0;
     const int key = keyAtNow(driver, at, tolerance);
-    const bool keyed = std::holds_alternative<RampCurve>(doc.style().layers[static_cast<std::size_t>(layer)].ramp);
+    const bool keyed = std::holds_alternative<RampCurve>(doc.layerStyle().layers[static_cast<std::size_t>(layer)].ramp);
     const float size = ImGui::GetFrameHeight();
     const ImVec2 p = ImGui::GetCursorScreenPos();
     ImGui::InvisibleButton("rampkey", ImVec2(size * 0.8f, size));
@@ -247,7 +247,7 @@ int drawRampKeyButton(editor::Document& doc, AnimationUi& ui, int layer, const F
         }
     }
     ImGui::SameLine();
-    const auto* rc = std::get_if<RampCurve>(&doc.style().layers[static_cast<std::size_t>(layer)].ramp);
+    const auto* rc = std::get_if<RampCurve>(&doc.layerStyle().layers[static_cast<std::size_t>(layer)].ramp);
     if (rc == nullptr) {
         ImGui::TextDisabled("K: not keyed");
     } else {
@@ -280,7 +280,7 @@ int drawRampKeyButton(editor::Document& doc, AnimationUi& ui, int layer, const F
 void drawKeyedSlider(editor::Document& doc, AnimationUi& ui, int layer, ParamId id, const char* label,
                      const FrameContext& ctx, float width) {
     const KeyState k = keyState(doc, ui, layer, id, ctx);
-    const Param& p = editor::layerParam(doc.style().layers[static_cast<std::size_t>(layer)], id);
+    const Param& p = editor::layerParam(doc.layerStyle().layers[static_cast<std::size_t>(layer)], id);
     const Curve* c = p.curve();
     const editor::ParamInfo& info = editor::paramInfo(id);
     double v = c == nullptr ? p.evaluate(0) : c->evaluate(k.at.value_or(c->keys.front().x));

@@ -52,6 +52,8 @@ bool showTool(editor::Document& doc, const std::string& what) {
         v.inspect = InspectChannel::Angle;
     } else if (what == "sci-i") {
         v.inspect = InspectChannel::Intensity;
+    } else if (what == "sci-a") {
+        v.inspect = InspectChannel::Albedo;
     } else {
         return false;
     }
@@ -74,7 +76,7 @@ void drawViewToolsMenu(EditorContext& ed) {
     }
     if (ImGui::BeginMenu("Inspect (sci mode)")) {
         for (const InspectChannel c : {InspectChannel::None, InspectChannel::Normal, InspectChannel::Curvature,
-                                       InspectChannel::Angle, InspectChannel::Intensity}) {
+                                       InspectChannel::Angle, InspectChannel::Intensity, InspectChannel::Albedo}) {
             if (ImGui::MenuItem(editor::inspectChannelName(c), nullptr, v.inspect == c)) {
                 doc.changeViewport([c](editor::ViewportSettings& w) { w.inspect = c; });
             }
@@ -125,14 +127,15 @@ void drawViewToolbar(editor::Document& doc, float x, float y) {
     ImGui::SameLine();
     int channel = static_cast<int>(v.inspect);
     ImGui::SetNextItemWidth(190);
-    if (ImGui::Combo("##sci", &channel, "off\0n (normal)\0κ (curvature)\0u (selected layer)\0I (selected layer)\0")) {
+    if (ImGui::Combo("##sci", &channel,
+                     "off\0n (normal)\0κ (curvature)\0u (selected layer)\0I (selected layer)\0a (albedo)\0")) {
         v.inspect = static_cast<InspectChannel>(channel);
     }
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip(
             "\"sci mode\": the view in false colour, with a colour bar and the value under the cursor (I).\n"
             "n: the normal as RGB; κ: the curvature the layers see; u and I: the selected layer's\n"
-            "angle from its centre and its intensity.");
+            "angle from its centre and its intensity; a: the model's own colour (textures, vertex colours).");
     }
     ImGui::PopStyleVar();
     ImGui::PopStyleColor();
@@ -157,7 +160,13 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
     if (inspecting(doc) && ed.view.texture() != 0) {
         if (t.inspectFrame != viewFrame || t.inspectChannel != doc.viewport().inspect || t.inspectLayer != sel) {
             if (const image::GBuffer* g = ed.view.gbuffer()) {
-                t.inspection = editor::inspect(doc.viewport().inspect, *g, ed.view.shaded(), ed.view.frame(), sel);
+                // u and I are the top-level style's AOVs (SPEC §4c): none while a material style is edited.
+                const bool topLevel = doc.editedMaterial() < 0;
+                t.inspection =
+                    editor::inspect(doc.viewport().inspect, *g, ed.view.shaded(), ed.view.frame(), topLevel ? sel : -1);
+                if (!topLevel && inspectingAovs(doc)) {
+                    t.inspection.note = "u and I show the default style's layers: select no material to inspect them";
+                }
                 if (!t.inspectTexture) {
                     t.inspectTexture = std::make_unique<gl::Texture>(ed.gl);
                 }
@@ -207,7 +216,10 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
         const ImVec2 box0(p1.x - 250, p1.y - 78), box1(p1.x - 10, p1.y - 10);
         dl->AddRectFilled(box0, box1, IM_COL32(20, 20, 24, 220), 4.0f);
         const float bx0 = box0.x + 10, bx1 = box1.x - 10, by0 = box0.y + 24, by1 = box0.y + 40;
-        if (in.bar.map == editor::Colormap::Normal) {
+        if (in.channel == InspectChannel::Albedo) {
+            dl->AddText(ImVec2(bx0, box0.y + 6), IM_COL32(230, 230, 230, 255), "a: the model's own colour");
+            dl->AddText(ImVec2(bx0, by0), IM_COL32(200, 200, 200, 255), "linear RGB, shown sRGB-encoded");
+        } else if (in.bar.map == editor::Colormap::Normal) {
             dl->AddText(ImVec2(bx0, box0.y + 6), IM_COL32(230, 230, 230, 255), "n: x y z in [-1, 1] as R G B");
             const ImU32 cols[3] = {IM_COL32(255, 128, 128, 255), IM_COL32(128, 255, 128, 255),
                                    IM_COL32(128, 128, 255, 255)};
@@ -268,7 +280,7 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
         std::vector<ImVec2> labelled;  // handles already labelled: labels of coinciding ones stack
         for (const LayerUniforms& L : layers) {
             const int i = L.sourceIndex;
-            if (i < 0 || i >= static_cast<int>(doc.style().layers.size())) {
+            if (i < 0 || i >= static_cast<int>(doc.layerStyle().layers.size())) {
                 continue;
             }
             const Vec3d l{L.light[0], L.light[1], L.light[2]};
@@ -277,7 +289,7 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
             const bool front = l[2] >= 0;
             const bool selected = i == sel;
             const float hr = selected ? 8.0f : 6.0f;
-            const Color& lc = doc.style().layers[static_cast<std::size_t>(i)].light.color;
+            const Color& lc = doc.layerStyle().layers[static_cast<std::size_t>(i)].light.color;
             const auto byte = [](double v) { return static_cast<int>(std::lround(255.0 * std::clamp(v, 0.0, 1.0))); };
             const ImU32 fill = IM_COL32(byte(lc.r), byte(lc.g), byte(lc.b), 255);
             // The light's rays: a short arrow from the handle toward the model.
@@ -296,7 +308,7 @@ void drawViewTools(EditorContext& ed, ViewToolsUi& t, float x0, float y0, float 
             }
             dl->AddCircle(hpos, hr, selected ? IM_COL32(255, 200, 40, 255) : IM_COL32(0, 0, 0, 220), 0,
                           selected ? 2.5f : 1.5f);
-            const std::string& name = doc.style().layers[static_cast<std::size_t>(i)].name;
+            const std::string& name = doc.layerStyle().layers[static_cast<std::size_t>(i)].name;
             float labelY = hpos.y - hr - 10;
             for (const ImVec2& o : labelled) {
                 if (std::abs(o.x - hpos.x) < 40 && std::abs(o.y - hpos.y) < 10) {
@@ -394,8 +406,8 @@ void drawBadfWindow(EditorContext& ed, ViewToolsUi& t) {
         cache.settings = settings;
         cache.error.clear();
         try {
-            if (layer == -1 || (layer >= 0 && layer < static_cast<int>(doc.style().layers.size()))) {
-                cache.grid = editor::computeBadf(doc.style(), settings, layer);
+            if (layer == -1 || (layer >= 0 && layer < static_cast<int>(doc.layerStyle().layers.size()))) {
+                cache.grid = editor::computeBadf(doc.layerStyle(), settings, layer);
                 ++t.badfComputations;
                 render::displayBytes(cache.grid.color, cache.grid.frame, true, false, t.bytes);
                 if (!cache.texture) {
@@ -447,8 +459,8 @@ void drawBadfWindow(EditorContext& ed, ViewToolsUi& t) {
     drawGrid(t.whole, "the whole style");
     ImGui::SameLine(0, gap);
     const std::string layerName =
-        sel >= 0 && sel < static_cast<int>(doc.style().layers.size())
-            ? "the selected layer alone: " + doc.style().layers[static_cast<std::size_t>(sel)].name
+        sel >= 0 && sel < static_cast<int>(doc.layerStyle().layers.size())
+            ? "the selected layer alone: " + doc.layerStyle().layers[static_cast<std::size_t>(sel)].name
             : std::string("the selected layer alone");
     drawGrid(t.layer, layerName);
     ImGui::End();

@@ -163,7 +163,7 @@ void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& opti
         draw->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
         ImGui::SetCursorScreenPos(origin);
         // Anchored lights as pins (curves.cpp); hidden ones hollow where the G-buffer is at hand.
-        const Style& style = doc.style();
+        const Style& style = doc.layerStyle();
         if (std::any_of(style.layers.begin(), style.layers.end(),
                         [](const Layer& L) { return L.enabled && L.light.anchor; })) {
             drawAnchorPins(style, ed.view.camera(), ed.view.objectToWorld(),
@@ -186,8 +186,8 @@ void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& opti
     const ImGuiIO& io = ImGui::GetIO();
     // The depth and facing under the cursor, for keys on those drivers (timeline.hpp).
     const int sel = doc.selected();
-    const bool perPixel = sel >= 0 && sel < static_cast<int>(doc.style().layers.size()) &&
-                          (keyedPerPixel(doc.style().layers[static_cast<std::size_t>(sel)]) || ed.anim.showCurves);
+    const bool perPixel = sel >= 0 && sel < static_cast<int>(doc.layerStyle().layers.size()) &&
+                          (keyedPerPixel(doc.layerStyle().layers[static_cast<std::size_t>(sel)]) || ed.anim.showCurves);
     if (perPixel && ImGui::IsItemHovered() && !ImGui::IsItemActive() &&
         (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)) {
         const float s = options.fixedViewSize ? std::min(std::min(size.x / static_cast<float>(ed.view.width()),

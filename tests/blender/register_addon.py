@@ -28,6 +28,7 @@ assert bpy.ops.primshade.enable_passes() == {"FINISHED"}
 assert pipeline.missing_passes(scene, bpy.context.view_layer) == []
 layer = bpy.context.view_layer
 assert layer.use_pass_normal and layer.use_pass_position and scene.render.film_transparent
+assert layer.use_pass_diffuse_color and layer.use_pass_material_index  # SPEC §4c: C and M
 assert "Tangent" in layer.aovs and "Curvature" in layer.aovs
 
 # An error of primshade's is a Blender error report.

@@ -63,12 +63,29 @@ sphere.location.x += 0.5
 sphere.keyframe_insert("location", frame=2)
 settings.write_aovs = False
 settings.output_format = "PNG"
+# SPEC §4c: two materials; the add-on numbers them for the render (Pass Index 1, 2 in name
+# order: IndexMA is the material index M) and names them in the passes' header.
+materials = {"Skin": bpy.data.materials.new("Skin"), "Cloth": bpy.data.materials.new("Cloth")}
+for o in scene.objects:
+    if o.type == "MESH":
+        o.data.materials.clear()
+        o.data.materials.append(materials["Skin" if o.name == "Sphere" else "Cloth"])
+materials["Cloth"].pass_index = 7
 assert bpy.ops.primshade.render(animation=True) == {"FINISHED"}
+assert materials["Cloth"].pass_index == 7 and materials["Skin"].pass_index == 0, "pass indices restored"
 ranges = []
 for frame in (1, 2):
     stem = os.path.join(out, "blender", "%04d" % frame)
     assert os.path.isfile(stem + "_primshade.png"), stem
-    kind, raw, _ = exr_header.read_header(stem + "_passes.exr")[0]["primshade:depthRange"]
+    header = exr_header.read_header(stem + "_passes.exr")[0]
+    kind, raw, _ = header["primshade:depthRange"]
     ranges.append(struct.unpack("<2f", raw))
+    kind, raw, _ = header["primshade:materials"]
+    names, pos = [], 0
+    while pos < len(raw):
+        (n,) = struct.unpack_from("<i", raw, pos)
+        names.append(raw[pos + 4:pos + 4 + n].decode())
+        pos += 4 + n
+    assert kind == "stringvector" and names == ["", "Cloth", "Skin"], (kind, names)
 assert ranges[0] == ranges[1], ranges
 print("render_with_addon: ok, depth range %.4f..%.4f over both frames" % ranges[0])

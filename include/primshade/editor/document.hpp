@@ -42,7 +42,8 @@ enum class ModifyMode {
 };
 
 // What the view shows beside the shaded picture.
-enum class InspectChannel { None, Normal, Curvature, Angle, Intensity };
+// Albedo: the G-buffer's albedo a of SPEC §4c (the textures and vertex colours), as sRGB.
+enum class InspectChannel { None, Normal, Curvature, Angle, Intensity, Albedo };
 
 struct ViewportSettings {
     OrbitParams camera;      // azimuth, elevation, distance (absent: fit), fov
@@ -110,6 +111,14 @@ public:
     // style tab types inside an interaction: a run of typing is one step).
     void setStyleName(const std::string& name);
     void setStyleDescription(const std::string& description);
+
+    // SPEC §4c: the style whose layers the layer commands below and the panels edit: the
+    // top level, or the material style style().materials[editedMaterial()] (editor/materials.hpp
+    // chooses it from the scene's material list). edit() and preview() apply `change` to it
+    // (an entry read from a file becomes inline once edited); editWhole() to the whole style.
+    const Style& layerStyle() const;
+    int editedMaterial() const { return material_; }  // -1: the top level
+    void editWhole(const std::string& label, const std::function<void(Style&)>& change);
 
     // Incremented by every change of the style: the view redraws when it moved.
     std::uint64_t revision() const { return revision_; }
@@ -205,6 +214,24 @@ public:
     // the file's animation. On Error the current scene stays and the error is rethrown.
     void openMeshes(const std::vector<std::string>& sources);
 
+    // --- materials (SPEC §4c; editor/materials.hpp) ----------------------------------------
+    // The scene material selected in the material list ("": none). Selecting one edits the
+    // style it uses (its "materials" entry, or the top level when it uses the default);
+    // selectMaterial("") edits the top level.
+    const std::string& selectedMaterial() const { return selectedMaterial_; }
+    void selectMaterial(const std::string& name);
+    bool selectedMaterialUsesDefault() const;  // a material is selected and no entry matches it
+    // The layer panel edits entry `entry` of style().materials from now on (-1: the top
+    // level); the layer selection and solo start again. Throws Error out of range.
+    void editMaterialStyle(int entry);
+    // The selected material (using the default) gets its own inline style, a copy of the top
+    // level's, matched by its name, and is then edited: one undo step. Throws Error without
+    // a selected material or when it has a style already.
+    void giveMaterialItsOwnStyle();
+    // Removes the entry the selected material uses (every material it matched goes to the
+    // next match or the default): one undo step. Throws Error when it uses the default.
+    void useDefaultStyle();
+
     // --- the view and the timeline (not saved with the style) -------------------------------
     const ViewportSettings& viewport() const { return view_; }
     // The only ways to change the view settings: the view revision moves when they changed
@@ -250,6 +277,8 @@ private:
     int selected_ = -1;
     std::vector<bool> selectedSet_;
     int solo_ = -1;
+    int material_ = -1;  // editedMaterial()
+    std::string selectedMaterial_;
     std::optional<RampParam> copiedRamp_;
     void poseAtTimeline() const;
 

@@ -7,6 +7,8 @@
 //   percentile of |κ| in the view (so a few extreme vertices do not wash it out);
 // - u: the selected layer's angle from its primitive's centre (SPEC §2), 0° to 180°;
 // - I: the selected layer's intensity I(u), 0 to 1.
+// - a: the albedo of SPEC §4c (the G-buffer's C: textures, vertex colours, base-colour
+//   factors), linear RGB shown sRGB-encoded; 1 (white) where the model has none.
 // u and I are the engine's AOVs (cpu::ShadeOptions::aovs); uncovered pixels are grey.
 #pragma once
 

@@ -16,6 +16,7 @@ struct Snapshot {
     int selected = -1;              // the active layer (-1: none)
     std::vector<bool> selectedSet;  // the selected layers, one flag per layer
     int solo = -1;                  // the soloed layer (-1: off)
+    int material = -1;              // the material style the layers are of (Document::editedMaterial)
 };
 
 class UndoStack {

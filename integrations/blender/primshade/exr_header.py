@@ -84,6 +84,15 @@ def string(text):
     return ("string", text.encode("utf-8"))
 
 
+def string_vector(texts):
+    """A stringvector attribute value: each string as its int32 byte count and its bytes."""
+    data = b""
+    for text in texts:
+        raw = text.encode("utf-8")
+        data += struct.pack("<i", len(raw)) + raw
+    return ("stringvector", data)
+
+
 def add_attributes(path, new_attributes):
     """Inserts (or replaces) attributes {name: (type, bytes)} in the single-part scanline
     OpenEXR file at `path`, rewriting it through a temporary file renamed over it."""

@@ -37,13 +37,17 @@ def find_primshade(configured):
 
 def enable_passes(scene, view_layer):
     """Turns on what `shade` reads: Cycles, a transparent film (coverage in Combined.A), the
-    Normal, Position and Depth passes, and the Tangent and Curvature shader AOVs (materials
-    fill them with AOV Output nodes; left empty they read as unknown tangent and κ = 0)."""
+    Normal, Position and Depth passes, the Diffuse Color and Material Index passes (the
+    albedo C and material index M of SPEC §4c), and the Tangent and Curvature shader AOVs
+    (materials fill them with AOV Output nodes; left empty they read as unknown tangent and
+    κ = 0)."""
     scene.render.engine = "CYCLES"
     scene.render.film_transparent = True
     view_layer.use_pass_normal = True
     view_layer.use_pass_position = True
     view_layer.use_pass_z = True
+    view_layer.use_pass_diffuse_color = True
+    view_layer.use_pass_material_index = True
     for name, kind in AOV_NAMES:
         if name not in view_layer.aovs:
             aov = view_layer.aovs.add()
@@ -106,6 +110,38 @@ def depth_range(scene, view_layer, frames):
     finally:
         scene.frame_set(current)
     return (near, far) if near is not None and far - near > 1e-6 else None
+
+
+def scene_materials(scene, view_layer):
+    """The materials of the visible objects, by name: what `numbered_materials` numbers."""
+    found = {}
+    for o in _render_objects(scene, view_layer):
+        for slot in getattr(o, "material_slots", ()):
+            if slot.material is not None:
+                found[slot.material.name] = slot.material
+    return [found[name] for name in sorted(found)]
+
+
+class numbered_materials:
+    """For the render only, material i of scene_materials gets Pass Index i + 1 (index 0:
+    no material), so the IndexMA pass is SPEC §4c's material index M and `names` (the
+    `primshade:materials` header, "" first) names them; the Pass Indices are restored after."""
+
+    def __init__(self, scene, view_layer):
+        self.materials = scene_materials(scene, view_layer)
+        self.names = [""] + [m.name for m in self.materials]
+        self.saved = []
+
+    def __enter__(self):
+        self.saved = [m.pass_index for m in self.materials]
+        for i, m in enumerate(self.materials):
+            m.pass_index = i + 1
+        return self
+
+    def __exit__(self, *exc):
+        for m, index in zip(self.materials, self.saved):
+            m.pass_index = index
+        return False
 
 
 def frame_stem(scene, frame):
@@ -197,7 +233,10 @@ def render_with_primshade(scene, view_layer, executable, style, frames, output_f
         exr_path = stem + "_passes.exr"
         output = stem + "_primshade" + extension
         t0 = time.monotonic()
-        render_passes(scene, view_layer, frame, exr_path, attributes)
+        with numbered_materials(scene, view_layer) as numbered:
+            if view_layer.use_pass_material_index and len(numbered.names) > 1:
+                attributes["primshade:materials"] = exr_header.string_vector(numbered.names)
+            render_passes(scene, view_layer, frame, exr_path, attributes)
         t1 = time.monotonic()
         run_shade(executable, exr_path, style, output, style_time(scene, frame), smooth,
                   aov_dir=(stem + "_aov") if write_aovs else None, extra=extra)
