@@ -10,7 +10,7 @@ namespace primshade::editor {
 
 std::size_t addLineSet(Document& doc) {
     const std::size_t index = doc.style().lines.size();
-    doc.edit("add line set", [&](Style& s) {
+    doc.editWhole("add line set", [&](Style& s) {
         LineSet set;
         set.name = "lines " + std::to_string(index + 1);
         set.kinds = {LineKind::Silhouette, LineKind::Crease, LineKind::Border};
@@ -23,7 +23,8 @@ bool removeLineSet(Document& doc, std::size_t index) {
     if (index >= doc.style().lines.size()) {
         return false;
     }
-    doc.edit("remove line set", [&](Style& s) { s.lines.erase(s.lines.begin() + static_cast<std::ptrdiff_t>(index)); });
+    doc.editWhole("remove line set",
+                  [&](Style& s) { s.lines.erase(s.lines.begin() + static_cast<std::ptrdiff_t>(index)); });
     return true;
 }
 
@@ -38,7 +39,7 @@ bool setLineKind(Document& doc, std::size_t index, LineKind kind, bool on) {
     if (!on && set.kinds.size() == 1) {
         return false;
     }
-    doc.edit(std::string(on ? "draw " : "no ") + enumName(kind) + " lines", [&](Style& s) {
+    doc.editWhole(std::string(on ? "draw " : "no ") + enumName(kind) + " lines", [&](Style& s) {
         std::vector<LineKind> kinds;
         for (const auto& entry : enumNames<LineKind>()) {
             const bool keep = entry.value == kind ? on : s.lines[index].has(entry.value);

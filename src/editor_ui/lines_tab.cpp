@@ -62,10 +62,10 @@ void drawLinesTab(EditorContext& ed, int& selected) {
     std::snprintf(name.data(), name.size(), "%s", set.name.c_str());
     const bool renamed = ImGui::InputText("name##lines", name.data(), name.size());
     trackInteraction(doc, "line set name", renamed,
-                     [&] { doc.preview([&](Style& s) { s.lines[index].name = name.data(); }); });
+                     [&] { doc.editWhole("line set", [&](Style& s) { s.lines[index].name = name.data(); }); });
     bool enabled = set.enabled;
     if (ImGui::Checkbox("enabled##lines", &enabled)) {
-        doc.edit(enabled ? "draw line set" : "hide line set", [&](Style& s) { s.lines[index].enabled = enabled; });
+        doc.editWhole(enabled ? "draw line set" : "hide line set", [&](Style& s) { s.lines[index].enabled = enabled; });
     }
     ImGui::TextUnformatted("kinds");
     for (const auto& entry : enumNames<LineKind>()) {
@@ -85,23 +85,25 @@ void drawLinesTab(EditorContext& ed, int& selected) {
         double value = param.constant();
         const std::string format = std::string("%.2f") + (std::string(p.unit).empty() ? "" : " ") + p.unit;
         const std::string label = std::string(p.label) + "##lines";
-        editSlider(doc, p.label, label.c_str(), &value, p.min, sliderMax(p), format.c_str(), 0,
-                   [&](double v) { doc.preview([&](Style& s) { s.lines[index].*p.member = Param(v); }); });
+        editSlider(doc, p.label, label.c_str(), &value, p.min, sliderMax(p), format.c_str(), 0, [&](double v) {
+            doc.editWhole("line set", [&](Style& s) { s.lines[index].*p.member = Param(v); });
+        });
         sliderTooltip(p.help);
     }
     int space = static_cast<int>(set.widthSpace);
     if (ImGui::Combo("width space", &space, kWidthSpaceNames.data(), static_cast<int>(kWidthSpaceNames.size()))) {
-        doc.edit("line width space", [&](Style& s) { s.lines[index].widthSpace = static_cast<WidthSpace>(space); });
+        doc.editWhole("line width space",
+                      [&](Style& s) { s.lines[index].widthSpace = static_cast<WidthSpace>(space); });
     }
     float color[3] = {static_cast<float>(set.color.r), static_cast<float>(set.color.g),
                       static_cast<float>(set.color.b)};
     const bool recoloured = ImGui::ColorEdit3("colour##lines", color);
     trackInteraction(doc, "line colour", recoloured, [&] {
-        doc.preview([&](Style& s) { s.lines[index].color = pickedColor(color[0], color[1], color[2]); });
+        doc.editWhole("line set", [&](Style& s) { s.lines[index].color = pickedColor(color[0], color[1], color[2]); });
     });
     int blend = static_cast<int>(set.blend);
     if (ImGui::Combo("blend##lines", &blend, kBlendNames.data(), static_cast<int>(kBlendNames.size()))) {
-        doc.edit("line blend", [&](Style& s) { s.lines[index].blend = static_cast<BlendMode>(blend); });
+        doc.editWhole("line blend", [&](Style& s) { s.lines[index].blend = static_cast<BlendMode>(blend); });
     }
 }
 

@@ -1,6 +1,6 @@
 // The editor's line-set commands (SPEC §6b; the Lines tab, src/editor_ui/lines_tab.cpp):
-// each is one undo step of the document. Values of a line set are edited with
-// Document::edit / preview like any other part of the style.
+// each is one undo step of the document. Lines belong to the top-level style (SPEC §6b), so
+// they edit it with Document::editWhole whichever material's style the panels edit.
 #pragma once
 
 #include <cstddef>
