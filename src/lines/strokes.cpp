@@ -1,4 +1,5 @@
-// Visible strokes (SPEC §6b): candidate edges of each line set for this view, sampled
+// Visible strokes (SPEC §6b; the line drawing of mesh edges as in Freestyle and Blender's
+// Line Art): candidate edges of each line set for this view, sampled
 // along their projection, kept where the G-buffer's depth shows them (a tolerance of one
 // pixel's depth footprint), chained at shared vertices, then given their width, opacity
 // and taper along the stroke.
@@ -6,7 +7,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <string>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "primshade/core/error.hpp"
 #include "primshade/core/line_schema.hpp"

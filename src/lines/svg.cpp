@@ -1,9 +1,12 @@
 // Strokes as SVG (render --lines-svg): one filled <path> per stroke, its outline (the
 // centre line offset by half the width on each side, round ends where the width is not 0),
 // in image coordinates, so that a vector program gets the strokes as drawn.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "primshade/core/layer_schema.hpp"
 #include "primshade/lines/lines.hpp"

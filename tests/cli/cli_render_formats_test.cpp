@@ -82,7 +82,8 @@ TEST_F(CliRenderFormats, CrfSetsTheVideoQuality) {
 }
 
 // render --aov-dir D --aov-format exr: one aovs.exr whose channels layer<i>.u and
-// layer<i>.I hold exactly the values of the PFM AOVs, the image unchanged.
+// layer<i>.I (and comic's line AOV, "lines") hold exactly the values of the PFM AOVs, the
+// image unchanged.
 TEST_F(CliRenderFormats, RenderAovsAsOneMultilayerExr) {
     const std::string base = "render --size 48x32 -q -s builtin:comic --max-band-pixels 700 ";
     const Result r = run(base + "--aov-dir " + path("aov").string() + " --aov-format exr -o " + path("a.png").string());
@@ -103,7 +104,7 @@ TEST_F(CliRenderFormats, RenderAovsAsOneMultilayerExr) {
     for (auto it = in.header().channels().begin(); it != in.header().channels().end(); ++it) {
         channels.emplace_back(it.name(), std::vector<float>(static_cast<std::size_t>(w) * h));
     }
-    ASSERT_EQ(channels.size(), 8u);
+    ASSERT_EQ(channels.size(), 7u);  // comic: 3 layers' u and I, and its lines
     Imf::FrameBuffer fb;
     for (auto& [name, values] : channels) {
         fb.insert(name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(values.data()), sizeof(float),

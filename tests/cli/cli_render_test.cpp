@@ -49,7 +49,11 @@ TEST_F(Cli, RenderGBufferOutThenShadeReproducesTheRender) {
 // --gbuffer-out gives the render's pixels: byte for byte with the C++ engine, within the
 // GL-versus-C++ parity bar with the GLSL pass. --no-smooth turns it off in both.
 TEST_F(Cli, RoundTripReproducesTheRenderWithDefaultsAndNoSmooth) {
-    const std::string g = path("g.exr").string(), style = " -s builtin:comic";
+    // comic's shading without its ink lines, which only render draws (shade has no mesh).
+    const std::string comic = slurp(fs::path(PRIMSHADE_SOURCE_DIR) / "styles/comic.json");
+    ASSERT_NE(comic.find(",\n  \"lines\""), std::string::npos);
+    write("comic.json", comic.substr(0, comic.find(",\n  \"lines\"")) + "\n}\n");
+    const std::string g = path("g.exr").string(), style = " -s " + path("comic.json").string();
     ASSERT_EQ(
         run("render --size 160x96 -q --shading cpu" + style + " -o " + path("r.png").string() + " --gbuffer-out " + g)
             .code,

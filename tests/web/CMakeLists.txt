@@ -26,14 +26,15 @@ function(primshade_web_test name model)
     FAIL_REGULAR_EXPRESSION "FAIL ")
 endfunction()
 # A CAD engine (fins, creases, coplanar parts): object κ, hard bands, depth and facing drivers, anisotropy.
+# Presets without ink lines (cel, comic and ink have them; render draws them, the page does not: docs/web.md).
 primshade_web_test(engine 2CylinderEngine-glTF-Binary/2CylinderEngine.glb
-  --style default --style cel --style xtoon-depth --style brushed-metal --size 400x300)
+  --style default --style two-tone --style xtoon-depth --style brushed-metal --size 400x300)
 # Spheres and labels: per-pixel facing, time curves with a world light, the linear blend space.
 primshade_web_test(clearcoat ClearCoat-glTF/ClearCoatTest.gltf
   --style facing-rim --style sunset --style wrapped --size 400x300)
 # A textured box from two cameras (flat faces: the framing and light spaces).
 primshade_web_test(box BoxTextured-glTF-Binary/BoxTextured.glb
-  --style plastic --style comic --camera 30,20,auto --camera -120,35,3.5 --size 320x240)
+  --style plastic --style chalk --camera 30,20,auto --camera -120,35,3.5 --size 320x240)
 add_test(NAME web.frame_time
   COMMAND ${_compare} --out ${CMAKE_CURRENT_BINARY_DIR}/frame_time
           --model ${_models}/2CylinderEngine-glTF-Binary/2CylinderEngine.glb --frame-time default)
