@@ -237,7 +237,8 @@ TEST(Coverage, GlAndCpuAgreeOnTheAntiAliasedSilhouette) {
 // pixel's colour depends on its own attributes only).
 TEST(Coverage, SilhouetteIsTheStraightColourOverTheBackgroundByA) {
     renderer().setMesh(defaultScene());
-    const Style style = preset("comic");
+    Style style = preset("comic");
+    style.lines.clear();  // the shading alone: cpu::shade of the G-buffer draws no ink lines
     render::RenderSettings s = small(render::ShadingBackend::Cpu, 4);
     s.smooth = false;
     const render::RenderResult r = renderer().render(style, s);

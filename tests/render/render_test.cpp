@@ -173,8 +173,12 @@ TEST(Render, SupersamplingSoftensEdgesAndKeepsTheSize) {
     render::RenderSettings four = one;
     four.samples = 4;
     four.aovs = true;
-    const render::RenderResult a = renderer().render(preset("comic"), one);
-    const render::RenderResult b = renderer().render(preset("comic"), four);
+    // comic's shading without its ink lines, which are drawn at the output size after the
+    // resolve (so not the 2x2 filter of a render at twice the size).
+    Style comic = preset("comic");
+    comic.lines.clear();
+    const render::RenderResult a = renderer().render(comic, one);
+    const render::RenderResult b = renderer().render(comic, four);
     EXPECT_EQ(b.image.color.width, 320);
     EXPECT_EQ(b.image.color.height, 180);
     ASSERT_EQ(b.image.u.size(), b.frame.layers.size());
@@ -184,7 +188,7 @@ TEST(Render, SupersamplingSoftensEdgesAndKeepsTheSize) {
     render::RenderSettings twice = one;
     twice.width = 640;
     twice.height = 360;
-    const render::RenderResult big = renderer().render(preset("comic"), twice);
+    const render::RenderResult big = renderer().render(comic, twice);
     ASSERT_EQ(b.frame.blendSpace, static_cast<std::int32_t>(BlendSpace::Srgb));
     const auto decode = [](double x) { return x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4); };
     const auto encode = [](double x) { return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1 / 2.4) - 0.055; };
