@@ -10,6 +10,7 @@
 #include <ctime>
 #include <memory>
 #include <numbers>
+#include <string>
 
 #include "bench/bench_common.hpp"
 #include "primshade/core/frame.hpp"
@@ -138,6 +139,37 @@ void BM_GlGBufferCoverage(benchmark::State& state) {
     state.counters["triangles"] = static_cast<double>(mesh.triangleCount());
 }
 
+// SPEC §3b cast shadows at 1920x1080 on the 35k-triangle sphere, after a G-buffer pass each
+// iteration (timed with it): range(0) 0: a style without casting layers (renderShadows does
+// nothing: the G-buffer pass alone); 1: one casting hard layer whose light moves every
+// iteration (its 2048² depth map drawn again, then the amounts resolved); 2: the same light
+// every iteration (the map kept, only the amounts); 3: as 1 with softness 10° (PCSS).
+void BM_GlShadows(benchmark::State& state) {
+    gl::Renderer& r = renderer();
+    static const geometry::Mesh mesh = sphere(192, 96);
+    r.setMesh(mesh);
+    const Camera cam = orbitCamera(BoundingSphere{{0, 0, 0}, 1.0}, OrbitParams{}, 1920.0 / 1080.0);
+    const auto mode = state.range(0);
+    const auto frameFor = [&](int i) {
+        const std::string shadows = mode == 0   ? ""
+                                    : mode == 3 ? R"(, "shadows": {"softness": 10})"
+                                                : R"(, "shadows": {"softness": 0})";
+        const double x = mode == 2 ? 0.4 : 0.4 + 0.01 * (i % 2);
+        return resolveFrame(parseStyle(R"({"primshade_style": 1, "layers": [{"light": {"direction": [)" +
+                                       std::to_string(x) + R"(, 0.6, 0.7], "space": "view")" + shadows + "}}]}"),
+                            FrameContext{});
+    };
+    const FrameUniforms frames[2] = {frameFor(0), frameFor(1)};
+    r.renderGBuffer(cam, identityMatrix(), 1920, 1080, CurvatureSource::Object, 4);
+    r.renderShadows(frames[0]);  // warm-up: compiles the shadow programs
+    int i = 0;
+    for (auto _ : state) {
+        r.renderGBuffer(cam, identityMatrix(), 1920, 1080, CurvatureSource::Object, 4);  // glFinish inside
+        r.renderShadows(frames[++i % 2]);                                               // glFinish inside
+    }
+    state.counters["shadow_ms"] = r.lastTimings().shadowMs;
+}
+
 void BM_GlGBufferReadback(benchmark::State& state) {
     gl::Renderer& r = renderer();
     static const geometry::Mesh mesh = sphere(500, 250);
@@ -186,6 +218,7 @@ BENCHMARK(BM_GlShadeReadback)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlGBufferPass)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();  // 0 object, 1 screen κ
 BENCHMARK(BM_GlGBufferCoverage)->ArgsProduct({{1, 4}, {192, 500}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlGBufferReadback)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GlShadows)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlCompile)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GlCompileUniform)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cmath>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "apps/cli/commands.hpp"
 #include "apps/cli/common.hpp"
@@ -110,6 +112,24 @@ int runShade(const ShadeArgs& args) {
         std::any_of(frames.styles.begin(), frames.styles.end(), [](const FrameUniforms& f) { return f.needsAlbedo; })) {
         std::cerr << "primshade: warning: " << args.gbuffer
                   << " has no albedo (C.R C.G C.B): \"base\": \"material\" and tints use an albedo of 1\n";
+    }
+    // SPEC §3b: a casting layer without its shadow channel is fully lit, with one warning line.
+    std::vector<int> unlit;
+    for (const FrameUniforms& f : frames.styles) {
+        for (const std::size_t l : f.shadowLayers()) {
+            const int i = f.layers[l].sourceIndex;
+            if (gbuffer.shadow(i) == nullptr && std::find(unlit.begin(), unlit.end(), i) == unlit.end()) {
+                unlit.push_back(i);
+            }
+        }
+    }
+    if (!unlit.empty()) {
+        std::string names;
+        for (const int i : unlit) {
+            names += (names.empty() ? "S" : ", S") + std::to_string(i);
+        }
+        std::cerr << "primshade: warning: " << args.gbuffer << " has no shadow channel " << names
+                  << ": those casting layers are shaded fully lit (s = 0)\n";
     }
 
     cpu::ShadeOptions options;

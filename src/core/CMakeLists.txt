@@ -7,6 +7,7 @@ add_library(primshade_core
   style.cpp
   strict_json.cpp
   style_read.cpp
+  style_read_light.cpp
   style_schema.cpp
   style_write.cpp
   frame.cpp

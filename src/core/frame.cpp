@@ -362,6 +362,12 @@ FrameUniforms resolveFrame(const Style& style, const FrameContext& ctx) {
         u.sinHalfCutoff = static_cast<float>(std::sin(cutoff / 2));
         u.blend = static_cast<std::int32_t>(layer.blend);
         u.sourceIndex = static_cast<std::int32_t>(i);
+        u.shadowSlot = -1;
+        if (const auto& shadows = layer.light.shadows) {
+            u.shadowSlot = static_cast<std::int32_t>(frame.shadowLayers().size());
+            u.shadowStrength = static_cast<float>(shadows->strength);
+            u.shadowSoftness = static_cast<float>(shadows->softness * kDegreesToRadians);
+        }
 
         // Ramp colours in the blend space: keyed ramps interpolate there, stop by stop.
         Ramp ramp;

@@ -24,27 +24,13 @@
 #include "primshade/core/limits.hpp"
 #include "primshade/core/style_io.hpp"
 #include "src/core/strict_json.hpp"
+#include "src/core/style_read_values.hpp"
 
 namespace primshade {
 
 namespace {
 
-using nlohmann::json;
-using namespace style_json;
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// A parameter's domain in file units, inclusive.
-struct Domain {
-    double lo;
-    double hi;
-};
-
-constexpr Domain kUnit{0, 1};
-constexpr Domain kAnyFinite{-kInf, kInf};
-
-// ---------------------------------------------------------------------------------------
-// Pass 2: the style
+using namespace style_read;
 
 // Where a style's text came from, for its "materials" file references.
 struct StyleSource {
@@ -55,10 +41,9 @@ struct StyleSource {
 Style parseStyleFrom(std::string_view text, const std::string& sourceName, const std::filesystem::path& folder,
                      bool referenced);
 
-class StyleReader {
+class StyleReader : public ValueReader {
 public:
-    StyleReader(ErrorList errors, StyleSource source) : errors_(std::move(errors)), source_(std::move(source)) {}
-    ErrorList& errors() { return errors_; }
+    StyleReader(ErrorList errors, StyleSource source) : ValueReader(std::move(errors)), source_(std::move(source)) {}
 
     // The root. Stops early only on a newer format version (its keys are unknown here).
     Style readStyle(const json& root) {
@@ -223,50 +208,6 @@ private:
         readStyleMembers(value, path, style);
     }
 
-    void error(const std::string& path, const std::string& message) { errors_.add(displayPath(path) + ": " + message); }
-
-    void typeError(const json& value, const std::string& path, std::string_view expected) {
-        error(path, "expected " + std::string(expected) + ", got " + describeType(value));
-    }
-
-    static const json* optionalMember(const json& object, std::string_view key) {
-        const auto it = object.find(key);
-        return it == object.end() ? nullptr : &*it;
-    }
-
-    const json* require(const json& object, const std::string& path, std::string_view key) {
-        const json* member = optionalMember(object, key);
-        if (member == nullptr) {
-            error(path, "missing required key " + jsonQuoted(key));
-        }
-        return member;
-    }
-
-    // True when `value` is an object; reports every unknown key.
-    // `reported`: keys already reported by the caller (not repeated as unknown).
-    bool checkObject(const json& value, const std::string& path, SchemaObject object,
-                     std::initializer_list<std::string_view> reported = {}) {
-        const std::span<const std::string_view> known = schemaKeys(object);
-        if (!value.is_object()) {
-            typeError(value, path, "an object");
-            return false;
-        }
-        for (const auto& item : value.items()) {
-            const std::string& key = item.key();
-            if (std::find(known.begin(), known.end(), key) != known.end() ||
-                std::find(reported.begin(), reported.end(), key) != reported.end()) {
-                continue;
-            }
-            const std::string suggestion = closestMatch(key, known);
-            if (!suggestion.empty()) {
-                error(path, "unknown key " + jsonQuoted(key) + " (did you mean " + jsonQuoted(suggestion) + "?)");
-            } else {
-                error(path, "unknown key " + jsonQuoted(key) + " (known keys: " + joinNames(known) + ")");
-            }
-        }
-        return true;
-    }
-
     bool readVersion(const json& value, const std::string& path) {
         if (!value.is_number()) {
             typeError(value, path, "the format version 1 (a number)");
@@ -310,102 +251,6 @@ private:
         out = text;
     }
 
-    std::optional<bool> readBool(const json& value, const std::string& path) {
-        if (!value.is_boolean()) {
-            typeError(value, path, "a boolean (true or false)");
-            return std::nullopt;
-        }
-        return value.get<bool>();
-    }
-
-    std::optional<double> readNumber(const json& value, const std::string& path, Domain domain = kAnyFinite) {
-        if (!value.is_number()) {
-            typeError(value, path, "a number");
-            return std::nullopt;
-        }
-        const double x = value.get<double>();
-        if (!std::isfinite(x)) {  // not produced by the strict reader; kept as a guard
-            error(path, "expected a finite number");
-            return std::nullopt;
-        }
-        if (x < domain.lo && domain.hi == kInf) {
-            error(path, formatNumber(x) + " is less than " + formatNumber(domain.lo));
-            return std::nullopt;
-        }
-        if (x < domain.lo || x > domain.hi) {
-            error(path,
-                  formatNumber(x) + " is outside [" + formatNumber(domain.lo) + ", " + formatNumber(domain.hi) + "]");
-            return std::nullopt;
-        }
-        return x;
-    }
-
-    // One of enumNames<E>()' file names.
-    template <typename E>
-    std::optional<E> readEnum(const json& value, const std::string& path) {
-        constexpr auto table = enumNames<E>();
-        std::array<std::string_view, EnumNameTable<E>::names.size()> names{};
-        for (std::size_t i = 0; i < names.size(); ++i) {
-            names[i] = table[i].name;
-        }
-        if (!value.is_string()) {
-            typeError(value, path, "a string (one of " + joinNames(names) + ")");
-            return std::nullopt;
-        }
-        const auto& text = value.get_ref<const std::string&>();
-        for (const auto& entry : table) {
-            if (entry.name == text) {
-                return entry.value;
-            }
-        }
-        std::string message = jsonQuoted(text) + " is not one of " + joinNames(names);
-        const std::string suggestion = closestMatch(text, names);
-        if (!suggestion.empty()) {
-            message += " (did you mean " + jsonQuoted(suggestion) + "?)";
-        }
-        error(path, message);
-        return std::nullopt;
-    }
-
-    // "#rrggbb" (either case) or [r, g, b] in [0, 1]. `orElse`: the other value the key takes
-    // (named in the messages).
-    std::optional<Color> readColor(const json& value, const std::string& path, const char* orElse = nullptr) {
-        const std::string alternatives =
-            orElse == nullptr ? "\"#rrggbb\" or [r, g, b]" : "\"#rrggbb\", [r, g, b] or " + std::string(orElse);
-        const std::string inUnit = orElse == nullptr ? "\"#rrggbb\" or [r, g, b] in [0, 1]"
-                                                     : "\"#rrggbb\", [r, g, b] in [0, 1] or " + std::string(orElse);
-        if (value.is_string()) {
-            const auto& text = value.get_ref<const std::string&>();
-            std::array<int, 3> channels{};
-            bool ok = text.size() == 7 && text[0] == '#';
-            for (std::size_t i = 0; ok && i < 3; ++i) {
-                const char* first = text.data() + 1 + 2 * i;
-                const auto result = std::from_chars(first, first + 2, channels[i], 16);
-                ok = result.ec == std::errc() && result.ptr == first + 2 && first[0] != '-' && first[0] != '+';
-            }
-            if (!ok) {
-                error(path, jsonQuoted(text) + " is not a colour (expected " + inUnit + ")");
-                return std::nullopt;
-            }
-            return Color{channels[0] / 255.0, channels[1] / 255.0, channels[2] / 255.0};
-        }
-        if (value.is_array()) {
-            if (value.size() != 3) {
-                error(path, "expected [r, g, b], got an array of " + std::to_string(value.size()) + " elements");
-                return std::nullopt;
-            }
-            const auto r = readNumber(value[0], elementPath(path, 0), kUnit);
-            const auto g = readNumber(value[1], elementPath(path, 1), kUnit);
-            const auto b = readNumber(value[2], elementPath(path, 2), kUnit);
-            if (!r || !g || !b) {
-                return std::nullopt;
-            }
-            return Color{*r, *g, *b};
-        }
-        typeError(value, path, "a colour (" + alternatives + ")");
-        return std::nullopt;
-    }
-
     void readBackground(const json& value, const std::string& path, Background& out) {
         if (value.is_string() && value.get_ref<const std::string&>() == "transparent") {
             out = Background{true, kWhite};
@@ -419,26 +264,6 @@ private:
         if (auto c = readColor(value, path)) {
             out = Background{false, *c};
         }
-    }
-
-    // [x, y, z] of finite numbers.
-    std::optional<Vec3d> readVec3(const json& value, const std::string& path) {
-        if (!value.is_array()) {
-            typeError(value, path, "an array [x, y, z]");
-            return std::nullopt;
-        }
-        if (value.size() != 3) {
-            error(path, "expected [x, y, z], got an array of " + std::to_string(value.size()) + " elements");
-            return std::nullopt;
-        }
-        Vec3d out{};
-        bool ok = true;
-        for (std::size_t i = 0; i < 3; ++i) {
-            const auto x = readNumber(value[i], elementPath(path, i));
-            ok = ok && x.has_value();
-            out[i] = x.value_or(0);
-        }
-        return ok ? std::optional<Vec3d>(out) : std::nullopt;
     }
 
     void readCurvature(const json& value, const std::string& path, CurvatureSettings& out) {
@@ -477,95 +302,6 @@ private:
             return std::nullopt;
         }
         return DepthRange{*nearValue, *farValue};
-    }
-
-    // The keys of a curve or keyed ramp: [[x, value], ...], 1..kMaxCurveKeys, x strictly
-    // increasing. Calls readValue(index, x, value, path) for each well-formed key.
-    template <typename ReadValue>
-    void readKeys(const json& value, const std::string& path, std::string_view valueName, ReadValue&& readValue) {
-        if (!value.is_array()) {
-            typeError(value, path, "an array of [x, " + std::string(valueName) + "] keys");
-            return;
-        }
-        if (value.empty()) {
-            error(path, "needs at least one key");
-            return;
-        }
-        if (value.size() > limits::kMaxCurveKeys) {
-            error(path, "has " + std::to_string(value.size()) + " keys, more than the limit of " +
-                            std::to_string(limits::kMaxCurveKeys));
-            return;
-        }
-        double previous = 0;
-        bool hasPrevious = false;
-        for (std::size_t i = 0; i < value.size(); ++i) {
-            const std::string keyPath = elementPath(path, i);
-            const json& key = value[i];
-            if (!key.is_array() || key.size() != 2) {
-                if (key.is_array()) {
-                    error(keyPath, "expected [x, " + std::string(valueName) + "], got an array of " +
-                                       std::to_string(key.size()) + " elements");
-                } else {
-                    typeError(key, keyPath, "a key [x, " + std::string(valueName) + "]");
-                }
-                hasPrevious = false;
-                continue;
-            }
-            const auto x = readNumber(key[0], elementPath(keyPath, 0));
-            if (x && hasPrevious && !(*x > previous)) {
-                error(elementPath(keyPath, 0), formatNumber(*x) + " is not greater than the previous key's x (" +
-                                                   formatNumber(previous) + "); key x must strictly increase");
-            }
-            if (x) {
-                previous = *x;
-                hasPrevious = true;
-            }
-            readValue(i, x.value_or(0), key[1], elementPath(keyPath, 1));
-        }
-    }
-
-    // A number or a curve object; y values checked against `domain`.
-    std::optional<Param> readParam(const json& value, const std::string& path, Domain domain,
-                                   bool allowLightFacing = true) {
-        if (value.is_number()) {
-            if (auto x = readNumber(value, path, domain)) {
-                return Param(*x);
-            }
-            return std::nullopt;
-        }
-        if (!value.is_object()) {
-            typeError(value, path, "a number or a curve object");
-            return std::nullopt;
-        }
-        const std::size_t before = errors_.total();
-        checkObject(value, path, SchemaObject::Curve);
-        Curve curve;
-        if (const json* v = require(value, path, "driver")) {
-            if (auto d = readEnum<Driver>(*v, memberPath(path, "driver"))) {
-                curve.driver = *d;
-                if (*d == Driver::LightFacing && !allowLightFacing) {
-                    error(memberPath(path, "driver"),
-                          "\"light_facing\" cannot drive a light's own azimuth or elevation (it depends on them)");
-                }
-            }
-        }
-        if (const json* v = optionalMember(value, "interpolation")) {
-            if (auto e = readEnum<Interpolation>(*v, memberPath(path, "interpolation"))) {
-                curve.interpolation = *e;
-            }
-        }
-        if (const json* v = require(value, path, "keys")) {
-            readKeys(*v, memberPath(path, "keys"), "y",
-                     [&](std::size_t /*index*/, double x, const json& y, const std::string& yPath) {
-                         if (auto yValue = readNumber(y, yPath, domain)) {
-                             curve.keys.push_back({x, *yValue});
-                         }
-                     });
-        }
-        if (errors_.total() != before) {
-            return std::nullopt;
-        }
-        return Param(std::move(curve));
     }
 
     std::optional<Ramp> readRamp(const json& value, const std::string& path) {
@@ -700,106 +436,6 @@ private:
         return RampParam(std::move(curve));
     }
 
-    std::optional<Light> readLight(const json& value, const std::string& path) {
-        const std::size_t before = errors_.total();
-        if (!checkObject(value, path, SchemaObject::Light)) {
-            return std::nullopt;
-        }
-        Light light;
-        const json* direction = optionalMember(value, "direction");
-        const json* azimuth = optionalMember(value, "azimuth");
-        const json* elevation = optionalMember(value, "elevation");
-        if (direction != nullptr && (azimuth != nullptr || elevation != nullptr)) {
-            error(path, "give either \"direction\" or \"azimuth\" and \"elevation\", not both");
-        } else if (direction != nullptr) {
-            const std::string directionPath = memberPath(path, "direction");
-            if (auto d = readVec3(*direction, directionPath)) {
-                if ((*d)[0] == 0 && (*d)[1] == 0 && (*d)[2] == 0) {
-                    error(directionPath, "[0, 0, 0] is not a direction (give a non-zero vector)");
-                } else {
-                    light.direction = *d;
-                }
-            }
-        } else if (azimuth != nullptr || elevation != nullptr) {
-            if (azimuth == nullptr) {
-                error(path, "\"elevation\" needs \"azimuth\" too");
-            }
-            if (elevation == nullptr) {
-                error(path, "\"azimuth\" needs \"elevation\" too");
-            }
-            AzimuthElevation angles;
-            if (azimuth != nullptr) {
-                if (auto p = readParam(*azimuth, memberPath(path, "azimuth"), kAnyFinite, false)) {
-                    angles.azimuth = std::move(*p);
-                }
-            }
-            if (elevation != nullptr) {
-                if (auto p = readParam(*elevation, memberPath(path, "elevation"), {-90, 90}, false)) {
-                    angles.elevation = std::move(*p);
-                }
-            }
-            light.direction = std::move(angles);
-        } else {
-            error(path, "missing \"direction\" (or \"azimuth\" and \"elevation\")");
-        }
-        if (const json* v = optionalMember(value, "space")) {
-            if (auto e = readEnum<LightSpace>(*v, memberPath(path, "space"))) {
-                light.space = *e;
-            }
-        }
-        if (const json* v = optionalMember(value, "color")) {
-            if (auto c = readColor(*v, memberPath(path, "color"))) {
-                light.color = *c;
-            }
-        }
-        if (const json* v = optionalMember(value, "anchor")) {
-            const std::string anchorPath = memberPath(path, "anchor");
-            if (checkObject(*v, anchorPath, SchemaObject::Anchor)) {
-                LightAnchor anchor;
-                bool ok = false;
-                if (const json* point = require(*v, anchorPath, "point")) {
-                    if (auto p = readVec3(*point, memberPath(anchorPath, "point"))) {
-                        anchor.point = *p;
-                        ok = true;
-                    }
-                }
-                if (const json* normal = optionalMember(*v, "normal")) {
-                    const std::string normalPath = memberPath(anchorPath, "normal");
-                    if (auto n = readVec3(*normal, normalPath)) {
-                        if ((*n)[0] == 0 && (*n)[1] == 0 && (*n)[2] == 0) {
-                            error(normalPath, "[0, 0, 0] is not a normal (give a non-zero vector)");
-                            ok = false;
-                        } else {
-                            anchor.normal = *n;
-                        }
-                    } else {
-                        ok = false;
-                    }
-                }
-                if (const json* tangent = optionalMember(*v, "tangent")) {
-                    const std::string tangentPath = memberPath(anchorPath, "tangent");
-                    if (auto t = readVec3(*tangent, tangentPath)) {
-                        if (optionalMember(*v, "normal") == nullptr) {
-                            error(tangentPath, "a tangent needs the anchor's \"normal\"");
-                            ok = false;
-                        } else {
-                            anchor.tangent = *t;
-                        }
-                    } else {
-                        ok = false;
-                    }
-                }
-                if (ok) {
-                    light.anchor = anchor;
-                }
-            }
-        }
-        if (errors_.total() != before) {
-            return std::nullopt;
-        }
-        return light;
-    }
-
     void readLayerParam(const json& layer, const std::string& path, std::string_view key, Domain domain, Param& out) {
         if (const json* v = optionalMember(layer, key)) {
             if (auto p = readParam(*v, memberPath(path, key), domain)) {
@@ -834,7 +470,7 @@ private:
         };
         readParams(false);
         if (const json* v = require(value, path, "light")) {
-            if (auto light = readLight(*v, memberPath(path, "light"))) {
+            if (auto light = readLight(*this, *v, memberPath(path, "light"))) {
                 layer.light = std::move(*light);
             }
         }
@@ -862,7 +498,6 @@ private:
         }
     }
 
-    ErrorList errors_;
     StyleSource source_;
 };
 

@@ -43,7 +43,9 @@ constexpr std::array<std::string_view, 6 + kLayerParamCount> kLayerKeys = [] {
     keys[n++] = "ramp";
     return keys;
 }();
-constexpr std::array<std::string_view, 6> kLightKeys{"direction", "azimuth", "elevation", "space", "color", "anchor"};
+constexpr std::array<std::string_view, 7> kLightKeys{"direction", "azimuth", "elevation", "space",
+                                                     "color",     "anchor",  "shadows"};
+constexpr std::array<std::string_view, 2> kShadowsKeys{"softness", "strength"};
 constexpr std::array<std::string_view, 3> kAnchorKeys{"point", "normal", "tangent"};
 constexpr std::array<std::string_view, 2> kCurvatureKeys{"source", "scale"};
 constexpr std::array<std::string_view, 3> kCurveKeys{"driver", "keys", "interpolation"};
@@ -67,6 +69,7 @@ constexpr std::array<SchemaEntry, kSchemaObjectCount> kSchema{{
     {SchemaObject::KeyedRamp, "keyed ramp", kCurveKeys},
     {SchemaObject::Stop, "stop", kStopKeys},
     {SchemaObject::MaterialStyle, "material style", kMaterialStyleKeys},
+    {SchemaObject::Shadows, "shadows", kShadowsKeys},
 }};
 static_assert([] {
     for (std::size_t i = 0; i < kSchema.size(); ++i) {

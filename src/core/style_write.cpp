@@ -123,6 +123,10 @@ ordered lightJson(const Light& light) {
         }
         out["anchor"] = std::move(anchor);
     }
+    if (light.shadows) {
+        out["shadows"] = ordered::object(
+            {{"softness", numberJson(light.shadows->softness)}, {"strength", numberJson(light.shadows->strength)}});
+    }
     return out;
 }
 

@@ -27,6 +27,9 @@ struct KernelPlanes {
     const float* cr = nullptr;        // SPEC §4c albedo, linear RGB (read where FrameUniforms::needsAlbedo);
     const float* cg = nullptr;        // null: 1
     const float* cb = nullptr;
+    // SPEC §3b: per shadow slot (LayerUniforms::shadowSlot) the shadow amount s, or null
+    // (s = 0); the array itself null where the frame has no casting layer.
+    const float* const* shadow = nullptr;
 };
 
 struct KernelOutputs {

@@ -73,6 +73,15 @@ HWY_INLINE void storeOutputV(D d, const FrameUniforms& frame, const Chunk& ch, s
     }
 }
 
+// SPEC §3b: the shadow plane of layer L from pixel `start`, or null (no step).
+const float* shadowOf(const KernelPlanes& in, const LayerUniforms& L, std::size_t start) {
+    if (in.shadow == nullptr || L.shadowSlot < 0 || L.shadowStrength == 0.0f) {
+        return nullptr;
+    }
+    const float* plane = in.shadow[L.shadowSlot];
+    return plane != nullptr ? plane + start : nullptr;
+}
+
 std::vector<LayerPlan> planLayers(const FrameUniforms& frame, bool& needTangents) {
     std::vector<LayerPlan> plans;
     plans.reserve(frame.layers.size());
@@ -111,6 +120,7 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
             io.facing = frame.needsFacing ? ch.facing : nullptr;
             io.u = scratch.u.data() + l * pixels + local;
             io.p = scratch.p.data() + l * pixels + local;
+            io.shadow = shadowOf(in, frame.layers[l], begin + local);
             if (out.u != nullptr) {
                 io.aovU = out.u[l] + begin + local;
                 io.aovI = out.intensity[l] + begin + local;
@@ -189,6 +199,7 @@ void ShadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelO
             LayerIo io;
             io.depth = frame.needsDepth ? ch.depth : nullptr;
             io.facing = frame.needsFacing ? ch.facing : nullptr;
+            io.shadow = shadowOf(in, frame.layers[l], start);
             if (out.u != nullptr) {
                 io.aovU = out.u[l] + start;
             }

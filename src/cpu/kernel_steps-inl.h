@@ -581,6 +581,20 @@ HWY_INLINE V angleFromCentreV(D d, const P& L, const LayerUniforms& U, const Chu
 // I(u) of SPEC §2: exp(γ log1p(-s²)) where s = sin(u/2) / sin(c/2) < 1 and u < c, else 0;
 // 1 inside for γ = 0. s² is not clamped, as in the reference and the SPEC: s < 1 in float
 // gives s² <= 1 - 2^-23, and lanes with s >= 1 (log1p of -1 or less) are masked out.
+// SPEC §3b: u' = u + strength s (π - u) (shadowedAngle of shading.hpp, the same operations
+// unfused) from the shadow plane at offset o; s counts only where shaded (uncovered pixels
+// may hold anything). No plane (the layer casts none, or the G-buffer lacks it): u.
+HWY_INLINE V shadowedAngleV(D d, const LayerUniforms& U, const float* shadow, const Chunk& ch, std::size_t o,
+                            std::size_t rem, V u) {
+    if (shadow == nullptr || U.shadowStrength == 0.0f) {
+        return u;
+    }
+    const M shaded = hn::Gt(hn::Load(d, ch.cov + o), hn::Zero(d));
+    const V s = hn::IfThenElseZero(shaded, loadPart(d, shadow + o, rem, 0.0f));
+    const V toPi = hn::Sub(hn::Set(d, std::numbers::pi_v<float>), u);
+    return hn::Add(u, hn::Mul(hn::Mul(hn::Set(d, U.shadowStrength), s), toPi));
+}
+
 template <class P>
 HWY_INLINE V intensityV(D d, const P& L, V u) {
     const V one = hn::Set(d, 1.0f);
@@ -734,6 +748,7 @@ enum class Pass {
 struct LayerIo {
     const float* depth = nullptr;   // the drivers' values (null: not needed, 0)
     const float* facing = nullptr;  // (readable for whole vectors past count)
+    const float* shadow = nullptr;  // Exact, Angles: SPEC §3b s of the layer's shadow slot, or null
     float* aovU = nullptr;          // Exact, Angles: AOVs or null
     float* aovI = nullptr;
     float* u = nullptr;  // Angles: written; Composite: read
@@ -776,7 +791,8 @@ inline void shadeLayerV(P L, const LayerUniforms& U, const LayerPlan& plan, Chun
             blendLayerV(d, L, U, K, I, ch, o);
         } else if constexpr (kPass == Pass::Angles) {
             const M shaded = hn::Gt(hn::Load(d, ch.cov + o), zero);
-            const V u = hn::IfThenElse(shaded, angleFromCentreV(d, L, U, ch, o), pi);
+            const V u = hn::IfThenElse(
+                shaded, shadowedAngleV(d, U, io.shadow, ch, o, rem, angleFromCentreV(d, L, U, ch, o)), pi);
             storePart(d, u, io.u + o, rem);
             storePart(d, rampPositionV(d, L, U, u), io.p + o, rem);
             if (io.aovU != nullptr) {
@@ -784,7 +800,7 @@ inline void shadeLayerV(P L, const LayerUniforms& U, const LayerPlan& plan, Chun
                 storePart(d, hn::IfThenElseZero(shaded, intensityV(d, L, u)), io.aovI + o, rem);
             }
         } else {
-            const V u = angleFromCentreV(d, L, U, ch, o);
+            const V u = shadowedAngleV(d, U, io.shadow, ch, o, rem, angleFromCentreV(d, L, U, ch, o));
             const V I = intensityV(d, L, u);
             V K[4];
             const V p = rampPositionV(d, L, U, u);

@@ -119,7 +119,8 @@ namespace {
     return g.width >= 0 && g.height >= 0 && fits(g.nx, true) && fits(g.ny, true) && fits(g.nz, true) &&
            fits(g.px, false) && fits(g.py, false) && fits(g.pz, false) && fits(g.tx, false) && fits(g.ty, false) &&
            fits(g.tz, false) && fits(g.k, false) && fits(g.a, false) && fits(g.cr, false) && fits(g.cg, false) &&
-           fits(g.cb, false) && fits(g.m, false) && g.cr.size() == g.cg.size() && g.cr.size() == g.cb.size();
+           fits(g.cb, false) && fits(g.m, false) && g.cr.size() == g.cg.size() && g.cr.size() == g.cb.size() &&
+           std::all_of(g.shadows.begin(), g.shadows.end(), [&](const auto& s) { return fits(s.second, true); });
 }
 
 // FrameUniforms::needsAlbedo is set wherever the albedo is read (resolveFrame sets it so).
@@ -287,11 +288,23 @@ ShadedImage shade(const image::GBuffer& g, const FrameUniforms& frame, const Sha
 
 namespace {
 
+// SPEC §3b: the G-buffer's shadow plane of each shadow slot of `frame` (null: none, s = 0).
+std::vector<const float*> shadowPlanes(const image::GBuffer& g, const FrameUniforms& frame) {
+    std::vector<const float*> planes;
+    for (const std::size_t l : frame.shadowLayers()) {
+        const std::vector<float>* plane = g.shadow(frame.layers[l].sourceIndex);
+        planes.push_back(plane != nullptr ? plane->data() : nullptr);
+    }
+    return planes;
+}
+
 // The kernel's input planes for `frame`; `screenKappa` holds the SPEC §5 screen estimate,
-// computed here the first time a frame asks for it.
-detail::KernelPlanes kernelPlanes(const image::GBuffer& g, const FrameUniforms& frame,
-                                  std::vector<float>& screenKappa) {
+// computed here the first time a frame asks for it; `shadows` the shadow planes by slot.
+detail::KernelPlanes kernelPlanes(const image::GBuffer& g, const FrameUniforms& frame, std::vector<float>& screenKappa,
+                                  std::vector<const float*>& shadows) {
     detail::KernelPlanes in;
+    shadows = shadowPlanes(g, frame);
+    in.shadow = shadows.empty() ? nullptr : shadows.data();
     in.nx = g.nx.data();
     in.ny = g.ny.data();
     in.nz = g.nz.data();
@@ -402,7 +415,8 @@ void shade(const image::GBuffer& g, const FrameUniforms& frame, const ShadeOptio
     checkShadeable(g, frame);
     fitOutputs(out, g, frame, options);
     std::vector<float> screenKappa;
-    const detail::KernelPlanes in = kernelPlanes(g, frame, screenKappa);
+    std::vector<const float*> shadows;
+    const detail::KernelPlanes in = kernelPlanes(g, frame, screenKappa, shadows);
     std::vector<float*> u, I;
     for (std::size_t i = 0; i < out.u.size(); ++i) {
         u.push_back(out.u[i].data.data());
@@ -438,7 +452,8 @@ void shade(const image::GBuffer& g, const FrameSet& set, const ShadeOptions& opt
         const FrameUniforms& frame = set.styles[k];
         checkShadeable(g, frame);
         fit(scratch, g.width, g.height, 4);
-        const detail::KernelPlanes in = kernelPlanes(g, frame, screenKappa);
+        std::vector<const float*> shadows;
+        const detail::KernelPlanes in = kernelPlanes(g, frame, screenKappa, shadows);
         detail::KernelOutputs o;
         o.rgba = scratch.data.data();
         runKernel(g, in, frame, o, options, &rows[k]);
@@ -479,6 +494,7 @@ ShadedImage shadeReference(const image::GBuffer& g, const FrameUniforms& frame, 
     // Per-pixel layers are evaluated again below, and the albedo is read there.
     const bool keepSurfaces = driven || frame.needsAlbedo;
     std::vector<Surface> surfaces(keepSurfaces ? count : 0);
+    const std::vector<const float*> shadows = shadowPlanes(g, frame);
     parallelPixels(count, options.threads, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
             const Vec3f N{g.nx[i], g.ny[i], g.nz[i]};
@@ -503,7 +519,10 @@ ShadedImage shadeReference(const image::GBuffer& g, const FrameUniforms& frame, 
             PixelLayer px;
             for (std::size_t l = 0; l < layers; ++l) {
                 const LayerUniforms& L = layerAtPixel(frame, frame.layers[l], s, px);
-                const float ul = shaded ? angleFromCentre(L, s, Vec3f{L.light[0], L.light[1], L.light[2]}) : kPi;
+                float ul = shaded ? angleFromCentre(L, s, Vec3f{L.light[0], L.light[1], L.light[2]}) : kPi;
+                if (shaded && L.shadowSlot >= 0 && shadows[static_cast<std::size_t>(L.shadowSlot)] != nullptr) {
+                    ul = shadowedAngle(L, ul, shadows[static_cast<std::size_t>(L.shadowSlot)][i]);
+                }
                 u[l * count + i] = ul;
                 p[l * count + i] = rampPosition(L, ul);
                 if (!out.u.empty()) {

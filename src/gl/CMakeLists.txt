@@ -13,6 +13,9 @@ set(PRIMSHADE_SHADERS
   coverage.frag.glsl
   coverage_fill.frag.glsl
   export.glsl
+  shadow_depth.vert.glsl
+  shadow_depth.frag.glsl
+  shadow_resolve.frag.glsl
 )
 set(PRIMSHADE_SHADER_INCLUDES packing.glsl shading.glsl)
 set(PRIMSHADE_EXPANDED_SHADER_DIR ${CMAKE_CURRENT_BINARY_DIR}/shaders CACHE INTERNAL
@@ -37,6 +40,7 @@ add_library(primshade_gl
   programs.cpp
   prelude.cpp
   renderer.cpp
+  shadow_pass.cpp
   window.cpp
   overlay.cpp
   export.cpp

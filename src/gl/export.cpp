@@ -186,6 +186,12 @@ GlslExport exportGlsl(const Style& input, const GlslExportOptions& options) {
             }
         }
         layer.light.anchor.reset();
+        if (layer.enabled && layer.light.shadows) {
+            out.warnings.push_back(layerWhere(style, i) +
+                                   ": the light's cast shadows are not exported (the function has no shadow maps): "
+                                   "the layer is shaded fully lit");
+        }
+        layer.light.shadows.reset();
     }
     const ExportNeeds needs = needsOf(style);
 

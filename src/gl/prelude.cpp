@@ -53,6 +53,13 @@ constexpr std::array kLayerFields{
     GlslField{T::Int, "rampKeyNext", offsetof(LayerUniforms, pad), "GLSL scratch: 0"},
     GlslField{T::Float, "rampKeyWeight", offsetof(LayerUniforms, pad) + 4, "GLSL scratch: 0"},
     GlslField{T::Float, "tint", offsetof(LayerUniforms, tint), "t tint of SPEC §4c, [0, 1] (0: untinted)"},
+    GlslField{T::Float, "shadowStrength", offsetof(LayerUniforms, shadowStrength),
+              "SPEC §3b strength, [0, 1] (0: no shadow step)"},
+    GlslField{T::Int, "shadowSlot", offsetof(LayerUniforms, shadowSlot),
+              "-1, or the casting layer's slot (shadowAt's argument)"},
+    GlslField{T::Float, "shadowSoftness", offsetof(LayerUniforms, shadowSoftness),
+              "the light's angular diameter, radians"},
+    GlslField{T::Int, "shadowPad", offsetof(LayerUniforms, shadowPad), "unused"},
 };
 
 constexpr std::array kStopFields{

@@ -141,6 +141,20 @@ void ensureCoveragePrograms(ProgramCache& cache) {
     }
 }
 
+void ensureShadowPrograms(ProgramCache& cache) {
+    if (cache.shadowDepth == 0) {
+        cache.shadowDepth = linkProgram("shadow_depth.vert.glsl", "shadow_depth.frag.glsl");
+    }
+    if (cache.shadowResolve == 0) {
+        cache.shadowResolve = linkProgram("fullscreen.vert.glsl", "shadow_resolve.frag.glsl");
+    }
+}
+
+bool castsShadows(const FrameUniforms& frame) {
+    return std::any_of(frame.layers.begin(), frame.layers.end(),
+                       [](const LayerUniforms& L) { return L.shadowSlot >= 0 && L.shadowStrength != 0.0f; });
+}
+
 bool canSpecialize(const FrameUniforms& frame) {
     return frame.layers.size() <= kMaxSpecializedLayers && frame.stops.size() <= kMaxSpecializedStops &&
            frame.keys.size() <= kMaxSpecializedKeys;
@@ -193,6 +207,9 @@ std::string specializedDefines(const FrameUniforms& frame, bool smooth) {
     if (smooth) {
         d += "#define PRIMSHADE_SMOOTH 1\n";
     }
+    if (castsShadows(frame)) {
+        d += "#define PRIMSHADE_SHADOWS 1\n";
+    }
     return d;
 }
 
@@ -206,10 +223,12 @@ GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniform
     };
     if (kind != ShadingProgram::Specialized) {
         const int storage = kind == ShadingProgram::Storage ? 1 : 0;
-        GLuint& program = cache.shade[storage][smooth ? 1 : 0];
+        const bool shadows = castsShadows(frame);
+        GLuint& program = (shadows ? cache.shadeShadows : cache.shade)[storage][smooth ? 1 : 0];
         if (program == 0) {
             std::string defines = storage != 0 ? "#define PRIMSHADE_STORAGE_BUFFERS 1\n" : "";
             defines += smooth ? "#define PRIMSHADE_SMOOTH 1\n" : "";
+            defines += shadows ? "#define PRIMSHADE_SHADOWS 1\n" : "";
             program = linkProgram("fullscreen.vert.glsl", "shade.frag.glsl", defines);
             addTime();
         }

@@ -24,6 +24,9 @@ struct ProgramCache {
     // storage = PRIMSHADE_STORAGE_BUFFERS (layers and stops in shader storage buffers;
     // else uniform blocks), smooth = PRIMSHADE_SMOOTH (SPEC §4b).
     GLuint shade[2][2] = {{0, 0}, {0, 0}};
+    // The same with PRIMSHADE_SHADOWS (SPEC §3b: s per casting layer from the shadow pass),
+    // for frames with a casting layer only: a frame without keeps the programs above.
+    GLuint shadeShadows[2][2] = {{0, 0}, {0, 0}};
     // Specialized programs (one frame's layers and stops compiled in), by their defines;
     // the least recently used one is deleted beyond kMaxSpecializedPrograms.
     struct Specialized {
@@ -40,6 +43,10 @@ struct ProgramCache {
     GLuint coverage = 0;
     GLuint gbufferCoverage = 0;
     GLuint coverageFill = 0;
+    // SPEC §3b shadow pass (shadow_pass.cpp), on first use: shadow_depth.vert + .frag (the
+    // maps) and fullscreen.vert + shadow_resolve.frag (s per pixel).
+    GLuint shadowDepth = 0;
+    GLuint shadowResolve = 0;
 };
 
 // Specialized programs kept per context.
@@ -73,6 +80,12 @@ GLuint displayProgram(ProgramCache& cache);
 // compiled on first use.
 void ensureCoveragePrograms(ProgramCache& cache);
 
+// The shadow pass's programs (ProgramCache::shadowDepth, ::shadowResolve), compiled on first use.
+void ensureShadowPrograms(ProgramCache& cache);
+
+// Whether some layer of `frame` casts shadows (its shading program reads them).
+bool castsShadows(const FrameUniforms& frame);
+
 bool canSpecialize(const FrameUniforms& frame);
 
 // The kind `asked` where the frame and context allow it: Specialized where canSpecialize,
@@ -81,7 +94,8 @@ ShadingProgram usableProgram(const ProgramCache& cache, ShadingProgram asked, co
 
 // The #define lines of frame's specialized program: PRIMSHADE_SPECIALIZED (the layers
 // and stops as GLSL constants, every float written with 9 significant digits, so it reads
-// back as the same float) and PRIMSHADE_LAYERS, plus PRIMSHADE_SMOOTH when `smooth`.
+// back as the same float) and PRIMSHADE_LAYERS, plus PRIMSHADE_SMOOTH when `smooth` and
+// PRIMSHADE_SHADOWS where a layer casts shadows.
 std::string specializedDefines(const FrameUniforms& frame, bool smooth);
 
 // The declarations that PRIMSHADE_SPECIALIZED stands for: `const int uLayerCount` and the

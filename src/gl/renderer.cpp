@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,7 @@
 #include "primshade/core/stopwatch.hpp"
 #include "primshade/gl/context.hpp"
 #include "programs.hpp"
+#include "shadow_pass.hpp"
 
 namespace primshade::gl {
 
@@ -125,6 +128,13 @@ struct Renderer::Impl {
     bool rendered = false;     // header came from renderGBuffer
     ShadingProgram shadingProgram = ShadingProgram::Specialized;
 
+    // SPEC §3b (shadow_pass.hpp): the amounts of the current G-buffer; an external
+    // G-buffer's own planes (setGBuffer).
+    detail::ShadowPass shadows;
+    std::map<int, std::vector<float>> externalShadows;
+    Mat4d shadowObjectToView = identityMatrix();  // of the rendered G-buffer (the shadow pass)
+    std::uint64_t meshGeneration = 0;
+
     Impl(Context& c) : context(c), programs(c.programCache()) {}
 
     Impl(const Impl&) = delete;
@@ -149,6 +159,13 @@ struct Renderer::Impl {
         deleteBuffer(keyBuffer);
         deleteTexture(displayTarget);
         deleteFramebuffer(displayFbo);
+        shadows.release();
+    }
+
+    // A new G-buffer: no shadow amounts for it yet.
+    void forgetShadows() {
+        shadows.invalidate();
+        externalShadows.clear();
     }
 
     void ensureDisplay(int w, int h) {
@@ -401,6 +418,7 @@ const Renderer::Timings& Renderer::lastTimings() const { return impl_->timings; 
 void Renderer::setMesh(const geometry::Mesh& mesh) {
     Impl& m = *impl_;
     m.context.makeCurrent();
+    ++m.meshGeneration;
     const std::size_t n = mesh.vertexCount();
     if (mesh.indices.size() > static_cast<std::size_t>(std::numeric_limits<GLsizei>::max())) {
         throw Error("mesh has too many indices for GL: " + std::to_string(mesh.indices.size()));
@@ -570,6 +588,8 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     m.header.objectToWorld = objectToWorld;
     m.header.projection = camera.projection;
     m.rendered = true;
+    m.forgetShadows();
+    m.shadowObjectToView = objectToView;
 }
 
 image::GBuffer Renderer::readBackGBuffer() {
@@ -634,6 +654,11 @@ void Renderer::readBackGBuffer(image::GBuffer& into) {
     const float zMax = *std::max_element(rowMax.begin(), rowMax.end());
     if (m.rendered && zMin <= zMax) {
         g.depthRange = std::array<double, 2>{std::max(0.0, static_cast<double>(zMin)), static_cast<double>(zMax)};
+    }
+    if (m.shadows.empty()) {  // SPEC §3b S<i>: those of the last renderShadows
+        g.shadows.clear();
+    } else {
+        m.shadows.readBack(g.shadows, W, H);
     }
     m.timings.readbackMs = msSince(start);
 }
@@ -704,6 +729,34 @@ void Renderer::setGBuffer(const image::GBuffer& g) {
     m.header.projection = g.projection;
     m.header.depthRange = g.depthRange;
     m.rendered = false;
+    m.forgetShadows();
+    m.externalShadows = g.shadows;
+}
+
+void Renderer::renderShadows(const FrameUniforms& frame) {
+    Impl& m = *impl_;
+    if (!m.hasGBuffer) {
+        throw Error("renderShadows: no G-buffer was rendered or set");
+    }
+    if (frame.shadowLayers().empty() || m.shadows.holds(frame)) {
+        return;
+    }
+    m.context.makeCurrent();
+    const auto start = SteadyClock::now();
+    if (m.rendered) {
+        detail::ShadowScene s;
+        s.vao = m.vao, s.indexCount = m.indexCount, s.meshGeneration = m.meshGeneration;
+        std::copy_n(m.boundsMin, 3, s.boundsMin.begin()), std::copy_n(m.boundsMax, 3, s.boundsMax.begin());
+        s.objectToView = m.shadowObjectToView;
+        s.normalView = m.normalView, s.tangentCover = m.tangentCover[0], s.position = m.position;
+        s.width = m.width, s.height = m.height, s.targetWidth = m.targetWidth, s.targetHeight = m.targetHeight;
+        s.emptyVao = m.emptyVao;
+        m.shadows.render(m.programs, frame, s);
+    } else {
+        m.shadows.upload(frame, m.externalShadows, m.width, m.height, m.targetWidth, m.targetHeight);
+    }
+    glFinish();
+    m.timings.shadowMs = msSince(start);
 }
 
 void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finish) {
@@ -716,6 +769,10 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
     const bool screen = static_cast<CurvatureSource>(frame.curvatureSource) == CurvatureSource::Screen;
     if (screen && !m.screenReady) {
         m.computeScreenCurvature();
+    }
+    const bool shadowed = detail::castsShadows(frame);
+    if (shadowed) {
+        renderShadows(frame);
     }
     const ShadingProgram kind = detail::usableProgram(m.programs, m.shadingProgram, frame);
     m.timings.shadeCompileMs = 0;
@@ -767,6 +824,9 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
     glBindTextureUnit(0, m.normalView);
     glBindTextureUnit(1, m.tangentCover[screen ? 1 : m.kTexture]);
     glBindTextureUnit(2, m.position);
+    if (shadowed) {
+        glBindTextureUnit(3, m.shadows.amounts());
+    }
     m.drawFullscreen(program, m.shadeFbo);
     if (finish) {
         glFinish();

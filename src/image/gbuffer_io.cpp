@@ -39,6 +39,7 @@
 #include "primshade/image/row_writer.hpp"
 #include "src/image/detail.hpp"
 #include "src/image/exr_header_check.hpp"
+#include "src/image/gbuffer_shadows.hpp"
 #include "src/image/layered_gbuffer.hpp"
 
 namespace primshade::image {
@@ -163,7 +164,18 @@ void checkPlausibleSize(const Imf::Header& h, std::int64_t w, std::int64_t hh, s
 
 // ---- validation -----------------------------------------------------------------------
 
-enum class Problem { None, CoverageRange, NonFiniteN, NonFiniteP, NonFiniteT, NonFiniteK, ZeroP, NonFiniteC, BadM };
+enum class Problem {
+    None,
+    CoverageRange,
+    NonFiniteN,
+    NonFiniteP,
+    NonFiniteT,
+    NonFiniteK,
+    ZeroP,
+    NonFiniteC,
+    BadM,
+    ShadowRange
+};
 
 // A material index: an integer as a float, exactly representable (|M| <= 2^24).
 bool integralIndex(float m) { return std::isfinite(m) && std::trunc(m) == m && std::abs(m) <= 16777216.0f; }
@@ -220,6 +232,10 @@ Problem checkPixel(const GBuffer& g, std::size_t i, bool perspective) {
     }
     if (g.hasMaterial() && !integralIndex(g.m[i])) {
         return Problem::BadM;
+    }
+    int layer = 0;
+    if (!detail::shadowsUsable(g, i, layer)) {
+        return Problem::ShadowRange;
     }
     return Problem::None;
 }
@@ -282,6 +298,12 @@ void validate(const GBuffer& g, const std::string& name) {
         case Problem::BadM:
             throw Error(where + "material index M = " + num(g.m[first]) +
                         " is not an integer (|M| <= 2^24) in a covered pixel");
+        case Problem::ShadowRange: {
+            int layer = 0;
+            detail::shadowsUsable(g, first, layer);
+            throw Error(where + "shadow " + detail::shadowChannelName(layer) + " = " + num(g.shadows.at(layer)[first]) +
+                        " is outside [0, 1] in a covered pixel");
+        }
         case Problem::ZeroP:
             throw Error(where + "position P = " + vec(g.px, g.py, g.pz) +
                         " is at the camera (|P| < 1e-12) in a perspective G-buffer");
@@ -389,6 +411,7 @@ GBuffer readPfmFolder(const fs::path& folder) {
         }
     }
     g.materials = readMaterialNames(folder / kMaterialsFile);
+    detail::readShadowFiles(folder, g);
     validate(g, name);
     return g;
 }
@@ -559,6 +582,22 @@ GBuffer readExrGBuffer(const fs::path& path, const GBufferReadOptions& options) 
             // Slice::Make offsets the base pointer by the data window origin safely.
             fb.insert(kPlanes[p].exrName, Imf::Slice::Make(Imf::FLOAT, plane.data(), dw));
         }
+        for (auto c = channels.begin(); c != channels.end(); ++c) {  // SPEC §3b S<i>
+            const std::optional<int> layer = detail::shadowChannelLayer(c.name());
+            if (!layer) {
+                continue;
+            }
+            if (c.channel().type != Imf::HALF && c.channel().type != Imf::FLOAT) {
+                throw Error(name + ": channel " + c.name() + " is UINT, expected HALF or FLOAT");
+            }
+            if (c.channel().xSampling != 1 || c.channel().ySampling != 1) {
+                throw Error(name + ": channel " + c.name() +
+                            " is subsampled, G-buffer channels need one sample a pixel");
+            }
+            std::vector<float>& plane = g.shadows[*layer];
+            plane.resize(count);
+            fb.insert(c.name(), Imf::Slice::Make(Imf::FLOAT, plane.data(), dw));
+        }
         Imf::InputPart part(file, 0);
         part.setFrameBuffer(fb);
         part.readPixels(dw.min.y, dw.max.y);
@@ -591,6 +630,7 @@ void checkWritable(const GBuffer& g, const std::string& name) {
             throw Error(name + ": G-buffer has a partial position, tangent or albedo (all three planes or none)");
         }
     }
+    detail::checkShadowPlanes(g, name);
 }
 
 }  // namespace
@@ -638,6 +678,9 @@ Imf::Header gbufferHeader(const GBuffer& g, int width, int height, const ExrWrit
             header.channels().insert(p.exrName, Imf::Channel(Imf::FLOAT));
         }
     }
+    for (const auto& shadow : g.shadows) {
+        header.channels().insert(detail::shadowChannelName(shadow.first), Imf::Channel(Imf::FLOAT));
+    }
     if (g.worldToCamera) {
         Imf::addWorldToCamera(header, toM44f(*g.worldToCamera));
     }
@@ -672,6 +715,11 @@ Imf::FrameBuffer gbufferSlices(const GBuffer& g, int first, int count, int y) {
         fb.insert(p.exrName,
                   Imf::Slice::Make(Imf::FLOAT, at, Imath::V2i(0, y), g.width, count, sizeof(float), yStride));
     }
+    for (const auto& [layer, plane] : g.shadows) {
+        const float* at = plane.data() + static_cast<std::size_t>(first) * static_cast<std::size_t>(g.width);
+        fb.insert(detail::shadowChannelName(layer),
+                  Imf::Slice::Make(Imf::FLOAT, at, Imath::V2i(0, y), g.width, count, sizeof(float), yStride));
+    }
     return fb;
 }
 
@@ -682,6 +730,9 @@ public:
         : name_(path.string()), width_(width), height_(height) {
         for (std::size_t p = 0; p < kPlanes.size(); ++p) {
             present_[p] = !(layout.*(kPlanes[p].member)).empty();
+        }
+        for (const auto& shadow : layout.shadows) {
+            shadowLayers_.push_back(shadow.first);
         }
         if (width <= 0 || height <= 0 || !present_[0] || !present_[1] || !present_[2]) {
             throw Error(name_ + ": cannot write an empty G-buffer or one without normals");
@@ -694,6 +745,11 @@ public:
         for (std::size_t p = 0; p < kPlanes.size() && fits; ++p) {
             const std::vector<float>& plane = band.*(kPlanes[p].member);
             fits = present_[p] ? plane.size() == band.pixelCount() : plane.empty();
+        }
+        fits = fits && band.shadows.size() == shadowLayers_.size();
+        for (const int layer : shadowLayers_) {
+            const std::vector<float>* plane = band.shadow(layer);
+            fits = fits && plane != nullptr && plane->size() == band.pixelCount();
         }
         if (!fits) {
             throw Error(name_ + ": rows that do not fit the " + sizeText(width_, height_) + " G-buffer");
@@ -710,6 +766,7 @@ private:
     std::string name_;
     int width_, height_;
     std::array<bool, kPlanes.size()> present_{};
+    std::vector<int> shadowLayers_;
     std::optional<detail::ExrScanlines> file_;
 };
 
@@ -754,6 +811,11 @@ void writeGBufferPfm(const fs::path& folder, const GBuffer& g) {
         const fs::path names = outputs.add(folder / kMaterialsFile);
         writeFileAtomic(names, materialNamesJson(g.materials));
     }
+    for (const auto& [layer, plane] : g.shadows) {  // SPEC §3b shadow<i>.pfm
+        ImageF img(g.width, g.height, 1);
+        img.data = plane;
+        writePfm(outputs.add(folder / detail::shadowFileName(layer)), img);
+    }
     std::array<std::exception_ptr, kPfmFiles.size()> errors;
     tbb::parallel_for(std::size_t{0}, kPfmFiles.size(), [&](std::size_t f) {
         if (temporaries[f].empty()) {
@@ -791,6 +853,7 @@ void writeGBufferPfm(const fs::path& folder, const GBuffer& g) {
     if (g.materials.empty()) {
         fs::remove(folder / kMaterialsFile, ec);
     }
+    detail::removeStaleShadowFiles(folder, g);
 }
 
 }  // namespace primshade::image

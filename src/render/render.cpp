@@ -348,6 +348,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
         const gl::Renderer::FrameRows rows{k * m.bottom, k * m.count, k * capacity};
         auto t = SteadyClock::now();
         renderer_->renderGBuffer(camera, objectToWorld, W * k, H * k, rows, curvatureSource, settings.coverageSamples);
+        renderer_->renderShadows(frame);  // SPEC §3b: nothing unless a layer casts
         result.timings.gbufferMs += msSince(t);
         image::ImageF& color = k == 1 ? buf.out.color : buf.shaded.color;
         if (useGl) {
@@ -386,6 +387,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
             const BandRows m = withMargin(b);
             renderer_->renderGBuffer(camera, objectToWorld, W, H, gl::Renderer::FrameRows{m.bottom, m.count, capacity},
                                      curvatureSource, settings.coverageSamples);
+            renderer_->renderShadows(frame);
             renderer_->readBackGBuffer(buf.gbuffer);
             if (settings.aovs) {
                 exactAovs();

@@ -167,6 +167,19 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
         cpuGBuffer_.reset();
         viewGBuffer_.reset();
     }
+    // SPEC §3b: the shadow amounts follow the casting lights (a moved light reads the cached
+    // G-buffer back again); a style without casting layers does nothing here.
+    std::vector<float> shadowLights;
+    for (const std::size_t l : frame.shadowLayers()) {
+        const LayerUniforms& L = frame.layers[l];
+        shadowLights.insert(shadowLights.end(),
+                            {L.light[0], L.light[1], L.light[2], L.shadowSoftness, static_cast<float>(L.sourceIndex)});
+    }
+    if (!shadowLights.empty() && (info.gbufferRendered || shadowLights != shadowLights_)) {
+        renderer_->renderShadows(frame);
+        cpuGBuffer_.reset();
+    }
+    shadowLights_ = std::move(shadowLights);
     camera_ = camera;
     objectToWorld_ = objectToWorld;
     frame_ = resolved;

@@ -3,6 +3,16 @@
 // Output: RGBA in the style's blend space (what cpu::shade's ShadedImage::color holds).
 // Defining PRIMSHADE_SMOOTH selects the SPEC §4b edge-smoothed variant.
 #include "packing.glsl"
+
+#ifdef PRIMSHADE_SHADOWS
+// SPEC §3b: s per casting layer at this pixel (shadow_resolve.frag, or an external
+// G-buffer's S<i>), array layer = the layer's shadow slot.
+layout(binding = 3) uniform sampler2DArray uShadows;
+float shadowAt(int slot) {
+    return texelFetch(uShadows, ivec3(min(ivec2(gl_FragCoord.xy), textureSize(uShadows, 0).xy - 1), slot), 0).r;
+}
+#endif
+
 #include "shading.glsl"
 
 layout(binding = 0) uniform sampler2D uNormalView;    // texel 0

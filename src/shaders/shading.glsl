@@ -115,6 +115,18 @@ float angleFromCentre(LayerUniforms L, Surface s, vec3 l) {
 
 // log1p(-x) as SPEC §2 allows where no log1p exists (the C++ reference uses std::log1p,
 // the SIMD kernel Highway's Log1p).
+// SPEC §3b: u moved toward π by the shadow amount: u' = u + strength s (π - u). The host
+// defines PRIMSHADE_SHADOWS and `float shadowAt(int slot)` (s at this pixel for the casting
+// layer of that slot) before including this file; without them every layer is fully lit.
+float shadowedAngle(LayerUniforms L, float u) {
+#ifdef PRIMSHADE_SHADOWS
+    if (L.shadowStrength != 0.0 && L.shadowSlot >= 0) {
+        return u + L.shadowStrength * shadowAt(L.shadowSlot) * (kPi - u);
+    }
+#endif
+    return u;
+}
+
 float log1pNeg(float x) { return x < 1e-4 ? -x * (1.0 + 0.5 * x) : log(1.0 - x); }
 
 // I(u) of SPEC §2, exactly 0 at and beyond c.
@@ -356,7 +368,7 @@ struct LayerSample {
 LayerSample shadeLayer(LayerUniforms L, Surface s) {
     vec3 l = L.light.xyz;
     LayerSample o;
-    o.u = angleFromCentre(L, s, l);
+    o.u = shadowedAngle(L, angleFromCentre(L, s, l));
     o.intensity = intensity(L, o.u);
     o.rampPos = rampPosition(L, o.u);
     vec4 k = rampColor(L, o.rampPos);
@@ -410,7 +422,7 @@ float quadFootprint(float f, Quad q) {
 LayerSample shadeLayerSmoothed(LayerUniforms L, Surface s, bool shaded, Quad q) {
     vec3 l = L.light.xyz;
     LayerSample o;
-    o.u = shaded ? angleFromCentre(L, s, l) : kPi;
+    o.u = shaded ? shadowedAngle(L, angleFromCentre(L, s, l)) : kPi;
     o.rampPos = rampPosition(L, o.u);
     float wu = quadFootprint(o.u, q);
     float wp = quadFootprint(o.rampPos, q);

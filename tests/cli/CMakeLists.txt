@@ -7,7 +7,7 @@ add_dependencies(cli_tests primshade)
 # render needs a GL context: its own program with the render label (ASan runs it with
 # detect_leaks=0, as Mesa leaks at unload).
 primshade_test(cli_render_tests render SOURCES cli_render_test.cpp cli_render_output_test.cpp cli_band_test.cpp
-  cli_messages_test.cpp cli_render_formats_test.cpp
+  cli_messages_test.cpp cli_render_formats_test.cpp cli_shadows_test.cpp
   LIBS primshade::image OpenEXR::OpenEXR)
 target_include_directories(cli_render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(cli_render_tests primshade)

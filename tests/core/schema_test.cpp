@@ -39,7 +39,8 @@ constexpr const char* kTemplate = R"({
   "blend_space": "srgb", "curvature": {"source": "object", "scale": 1}, "depth_range": [0, 10],
   "layers": [
     {"name": "a", "description": "the first layer", "enabled": true, "blend": "over", "opacity": 1, "tint": 0,
-     "light": {"direction": [0, 0, 1], "space": "world", "color": "#ffffff", "anchor": {"point": [0, 0, 0], "normal": [0, 1, 0], "tangent": [1, 0, 0]}},
+     "light": {"direction": [0, 0, 1], "space": "world", "color": "#ffffff", "anchor": {"point": [0, 0, 0], "normal": [0, 1, 0], "tangent": [1, 0, 0]},
+               "shadows": {"softness": 2, "strength": 0.8}},
      "specularity": 0, "extent": 0, "cutoff": 90, "falloff": 45, "anisotropy": 0, "enhancement": 0,
      "transition": 1,
      "ramp": {"stops": [{"pos": 0, "color": "#ffffff", "alpha": 1}], "interpolation": "linear",
@@ -69,6 +70,7 @@ const std::map<SchemaObject, std::vector<std::string>>& instances() {
         {SchemaObject::KeyedRamp, {"/layers/1/ramp"}},
         {SchemaObject::Stop, {"/layers/0/ramp/stops/0", "/layers/1/ramp/keys/0/1/stops/0"}},
         {SchemaObject::MaterialStyle, {"/materials/Hair*"}},
+        {SchemaObject::Shadows, {"/layers/0/light/shadows"}},
     };
     return map;
 }

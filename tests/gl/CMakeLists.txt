@@ -1,7 +1,7 @@
 # GL module tests (label "gl"): Mesa's llvmpipe through EGL, no GPU needed.
 primshade_test(gl_tests gl
   SOURCES asan_options.cpp gl_test_support.cpp context_test.cpp gbuffer_test.cpp programs_test.cpp shading_test.cpp
-          overlay_test.cpp export_test.cpp
+          overlay_test.cpp export_test.cpp shadow_test.cpp
   LIBS primshade::gl primshade::cpu primshade::image PkgConfig::EPOXY nlohmann_json::nlohmann_json)
 target_include_directories(gl_tests PRIVATE ${PROJECT_SOURCE_DIR})
 

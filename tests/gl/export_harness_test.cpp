@@ -444,7 +444,13 @@ Style anchoredStyle() {
 std::vector<Case> cases() {
     std::vector<Case> out;
     for (const std::string& p : presetStyleNames()) {
-        out.push_back({p, 0.0});
+        // Cast shadows (SPEC §3b) are not exported (exportGlsl warns): the presets whose
+        // lights cast are not compared with render.
+        const Style style = loadStyleOrPreset("builtin:" + p);
+        if (std::none_of(style.layers.begin(), style.layers.end(),
+                         [](const Layer& layer) { return layer.light.shadows.has_value(); })) {
+            out.push_back({p, 0.0});
+        }
     }
     // Time-driven presets later in their animation (time curves evaluated by the code).
     out.push_back({"sunset", 5.5});

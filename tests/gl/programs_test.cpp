@@ -207,6 +207,13 @@ TEST(GlPrograms, EveryProgramSourceValidatesWithGlslang) {
         {"shade.frag.glsl", "frag", "#define PRIMSHADE_STORAGE_BUFFERS 1\n", "_storage"},
         {"shade.frag.glsl", "frag", "#define PRIMSHADE_STORAGE_BUFFERS 1\n#define PRIMSHADE_SMOOTH 1\n",
          "_storage_smooth"},
+        // SPEC §3b: the shadow pass and the shading pass that reads its amounts.
+        {"shadow_depth.vert.glsl", "vert", "", ""},
+        {"shadow_depth.frag.glsl", "frag", "", ""},
+        {"shadow_resolve.frag.glsl", "frag", "", ""},
+        {"shade.frag.glsl", "frag", "#define PRIMSHADE_SHADOWS 1\n#define PRIMSHADE_SMOOTH 1\n", "_shadows_smooth"},
+        {"shade.frag.glsl", "frag", "#define PRIMSHADE_STORAGE_BUFFERS 1\n#define PRIMSHADE_SHADOWS 1\n",
+         "_storage_shadows"},
     };
     for (const Case& c : cases) {
         const std::string text = gl::detail::shaderText(c.name, c.defines);

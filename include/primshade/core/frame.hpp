@@ -60,9 +60,16 @@ struct LayerUniforms {
     std::int32_t rampDomain;  // RampDomain (per-pixel 1/c where c is driven)
     std::int32_t pad[2];      // the GLSL prelude keeps its per-pixel scratch here
     float tint;               // t of SPEC §4c, [0, 1]: K.rgb *= (1 - t) + t a; 0 = untinted
+    // SPEC §3b cast shadows: u' = u + shadowStrength s (π - u), s the shadow amount of slot
+    // shadowSlot at the pixel. A layer whose light casts none has shadowSlot -1 and strength
+    // 0; every engine skips the step where shadowStrength is 0 (so zeroed uniforms cast none).
+    float shadowStrength;        // [0, 1]
+    std::int32_t shadowSlot;     // -1, or this frame's k-th casting layer (in layers' order)
+    float shadowSoftness;        // the light's angular diameter, radians (the renderer's filter width)
+    std::int32_t shadowPad = 0;  // unused
     bool operator==(const LayerUniforms&) const = default;
 };
-static_assert(sizeof(LayerUniforms) == 128);
+static_assert(sizeof(LayerUniforms) == 144);
 static_assert(offsetof(LayerUniforms, tint) == 124);
 
 // The per-pixel drivers of SPEC §6 (CurveUniform::driver). Time, LightFacing and Distance
@@ -113,6 +120,17 @@ struct FrameUniforms {
     std::vector<CurveKeyUniform> keys;   // every curve's keys, concatenated
 
     bool hasPixelDrivers() const { return !curves.empty(); }
+    // SPEC §3b: the layers whose light casts shadows (shadowSlot k is shadowLayers()[k]), and
+    // their style index (LayerUniforms::sourceIndex), which names the G-buffer's S<i>.
+    std::vector<std::size_t> shadowLayers() const {
+        std::vector<std::size_t> out;
+        for (std::size_t i = 0; i < layers.size(); ++i) {
+            if (layers[i].shadowSlot >= 0) {
+                out.push_back(i);
+            }
+        }
+        return out;
+    }
     // Every field (a field added later is compared too): the view's "same frame as the
     // last GL frame" test.
     bool operator==(const FrameUniforms&) const = default;

@@ -11,6 +11,7 @@
 // centre direction d    centreDirection       centreDirectionV,                centreDirection
 //                                             anisotropicViewV
 // u                     angleFromCentre       angleFromCentreV                 angleFromCentre (1)
+// §3b u' in shadow      shadowedAngle         shadowedAngleV                   shadowedAngle
 // I(u)                  intensity             intensityV (2)(3)                intensity (2)(4)
 // p                     rampPosition          rampPositionV                    rampPosition
 // K(p)                  rampColor             rampColorV (5)                   rampColor (5)
@@ -102,6 +103,9 @@ struct Surface {
     float kappa = 0;
     float depth = 0;                 // SPEC §6 depth driver value in [0, 1] (set where FrameUniforms::needsDepth)
     Vec3f albedo{1.0f, 1.0f, 1.0f};  // SPEC §4c a, in the blend space (albedoInBlendSpace)
+    // SPEC §3b: the shadow amount s per shadow slot (LayerUniforms::shadowSlot) at this point,
+    // owned by the caller; null: s = 0 for every layer (fully lit).
+    const float* shadow = nullptr;
 };
 
 // SPEC §4c: the albedo a (linear RGB, as the G-buffer holds it) in the frame's blend space:
@@ -160,6 +164,21 @@ inline float angleFromCentre(const LayerUniforms& L, const Surface& s, Vec3f l) 
     }
     const float theta = std::acos(std::clamp(dot(d, l), -1.0f, 1.0f));
     return std::clamp(theta - tauKappa, 0.0f, kPi);
+}
+
+// SPEC §3b: u moved toward π (the unlit end) by the shadow amount s ∈ [0, 1]:
+// u' = u + strength s (π - u). Layers whose light casts no shadow (strength 0) keep u
+// exactly, and so does s = 0 (u + 0): a fully lit point equals the layer without shadows.
+inline float shadowedAngle(const LayerUniforms& L, float u, float s) {
+    if (L.shadowStrength == 0.0f) {
+        return u;
+    }
+    return u + L.shadowStrength * s * (kPi - u);
+}
+
+// s of the layer at a surface point (0 where the layer casts none or the point has no shadows).
+inline float shadowAmount(const LayerUniforms& L, const Surface& s) {
+    return s.shadow != nullptr && L.shadowSlot >= 0 ? s.shadow[L.shadowSlot] : 0.0f;
 }
 
 // I(u) of SPEC §2: q(u)^γ with q = 1 - s(u)^2, s(x) = sin(x/2) / sin(c/2); exactly 0 at
@@ -412,7 +431,7 @@ inline LayerSample shadeLayer(const FrameUniforms& F, const LayerUniforms& layer
     const LayerUniforms& L = layerAtPixel(F, layer, s, px);
     const Vec3f l{L.light[0], L.light[1], L.light[2]};
     LayerSample out;
-    out.u = angleFromCentre(L, s, l);
+    out.u = shadowedAngle(L, angleFromCentre(L, s, l), shadowAmount(L, s));
     out.intensity = intensity(L, out.u);
     out.rampPos = rampPosition(L, out.u);
     const Rgba k = rampColor(px.stops, L, out.rampPos);

@@ -97,6 +97,15 @@ struct LightAnchor {
     bool operator==(const LightAnchor&) const = default;
 };
 
+// SPEC §3b: the layer's light casts shadows. softness: the light's angular diameter seen
+// from the surface, degrees, [0, 45] (0: a direction, hard shadows); strength: [0, 1], how far
+// the shadow moves u toward π (u' = u + strength s (π - u), s the shadow amount).
+struct LightShadows {
+    double softness = 0;
+    double strength = 1;
+    bool operator==(const LightShadows&) const = default;
+};
+
 struct Light {
     // As written in the file: a direction (finite, not all 0; normalised where used, see
     // resolveLightDirection in frame.hpp) or angles.
@@ -104,6 +113,7 @@ struct Light {
     LightSpace space = LightSpace::World;
     Color color = kWhite;
     std::optional<LightAnchor> anchor;
+    std::optional<LightShadows> shadows;  // absent: no shadows (today's pixels exactly)
     bool operator==(const Light&) const = default;
 };
 

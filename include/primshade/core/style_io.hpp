@@ -51,8 +51,9 @@ enum class SchemaObject {
     KeyedRamp,      // a layer's "ramp" with "driver" and "keys"
     Stop,           // an element of a ramp's "stops"
     MaterialStyle,  // an inline style of "materials" (SPEC §4c)
+    Shadows,        // a light's "shadows" (SPEC §3b)
 };
-inline constexpr std::size_t kSchemaObjectCount = 10;
+inline constexpr std::size_t kSchemaObjectCount = 11;
 
 // A short name ("layer", "keyed ramp") and the accepted keys, in the writer's order.
 std::string_view schemaObjectName(SchemaObject object);

@@ -96,6 +96,15 @@ public:
     // perspective G-buffer has no positions.
     void setGBuffer(const image::GBuffer& gbuffer);
 
+    // SPEC §3b: the shadow amounts of frame's casting layers for the current G-buffer: after
+    // renderGBuffer, a shadow map per casting layer (gl/shadow_pass.hpp) and s per pixel;
+    // after setGBuffer, the G-buffer's own S<i> planes (a missing one: s = 0). Kept until
+    // the next G-buffer (a repeated call for the same lights does nothing); readBackGBuffer
+    // then returns them as the planes S<i>. The shading pass calls it for a frame that casts;
+    // call it before readBackGBuffer where no GL shading pass runs (the CPU engine). A frame
+    // without casting layers costs nothing here.
+    void renderShadows(const FrameUniforms& frame);
+
     // The shading pass on the current G-buffer, read back: RGBA in the style's blend
     // space, exactly what cpu::shade's ShadedImage::color holds (opaque: over the
     // background, alpha 1; transparent: straight colour, alpha = coverage). κ follows
@@ -128,6 +137,7 @@ public:
         double compileMs = 0;       // program compilation for this context (0 when cached)
         double gbufferMs = 0;       // last renderGBuffer (incl. screen curvature), GPU finished
         double shadeMs = 0;         // last shading pass, GPU finished
+        double shadowMs = 0;        // last renderShadows that did work (maps and amounts), GPU finished
         double readbackMs = 0;      // last readBackGBuffer or readShading
         double shadeCompileMs = 0;  // compilation in the last shading pass (0: the program was cached)
         ShadingProgram shadingProgram = ShadingProgram::Specialized;  // what the last shading pass used

@@ -34,6 +34,10 @@ struct GBuffer {
     // an integer as a float (absent: 0 everywhere), naming materials[index].
     std::vector<float> cr, cg, cb;
     std::vector<float> m;
+    // SPEC §3b (optional): the shadow amount s in [0, 1] of each casting layer, keyed by the
+    // layer's index in the style (EXR channel S<i>, PFM shadow<i>.pfm). A casting layer
+    // without its plane is fully lit (s = 0).
+    std::map<int, std::vector<float>> shadows;
 
     // Header attributes (EXR only).
     std::optional<Mat4d> worldToCamera;
@@ -68,6 +72,11 @@ struct GBuffer {
     bool hasCoverage() const { return !a.empty(); }
     bool hasAlbedo() const { return !cr.empty(); }
     bool hasMaterial() const { return !m.empty(); }
+    // The shadow plane of the style's layer `layerIndex`, or nullptr.
+    const std::vector<float>* shadow(int layerIndex) const {
+        const auto it = shadows.find(layerIndex);
+        return it == shadows.end() ? nullptr : &it->second;
+    }
     // Perspective unless the header says otherwise or there is no position.
     bool isPerspective() const { return projection ? *projection == Projection::Perspective : hasPosition(); }
 };

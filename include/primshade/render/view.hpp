@@ -100,6 +100,7 @@ private:
     Mat4d objectToWorld_ = identityMatrix();
     FrameUniforms frame_;
     std::optional<FrameUniforms> lastGlFrame_;  // the last frame shaded (its program may be compiled)
+    std::vector<float> shadowLights_;           // SPEC §3b: the casting lights the G-buffer's S<i> are for
     cpu::ShadedImage shaded_;
     std::vector<unsigned char> bytes_;
     int width_ = 0, height_ = 0;

@@ -25,7 +25,7 @@ from bpy.props import BoolProperty, EnumProperty, PointerProperty, StringPropert
 from . import pipeline
 
 _FALLBACK_PRESETS = (
-    "brushed-metal", "cel", "chalk", "comic", "default", "facing-rim",
+    "brushed-metal", "cel", "chalk", "comic", "comic-shadows", "default", "facing-rim",
     "hair-sheen", "light-sweep", "plastic", "scientific", "sculpture", "sunset",
     "two-tone", "wrapped", "xtoon-depth",
 )
