@@ -109,6 +109,10 @@ void drawMenuBar(EditorContext& ed) {
         commandItem(ed, "file.save-as");
         ImGui::Separator();
         commandItem(ed, "file.open-mesh");
+        commandItem(ed, "file.import-matcap");
+        if (ImGui::IsItemHovered()) {
+            ImGui::SetTooltip("Fit a lit-sphere image (PNG, EXR) with shading layers and open them as a new style.");
+        }
         commandItem(ed, "file.export");
         ImGui::Separator();
         commandItem(ed, "file.quit");
@@ -147,6 +151,7 @@ void drawMenuBar(EditorContext& ed) {
     if (ImGui::BeginMenu("View")) {
         commandItem(ed, "view.frame-all");
         commandItem(ed, "view.smooth");
+        commandItem(ed, "view.normal_maps");
         if (ImGui::BeginMenu("Supersampling")) {
             for (const int s : {1, 4, 9, 16}) {
                 const std::string label = std::to_string(s) + (s == 1 ? " sample" : " samples") + " per pixel";

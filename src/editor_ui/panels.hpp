@@ -3,6 +3,7 @@
 // ShowExampleApp*; they share one per-frame EditorContext that Editor::draw builds:
 //
 //   layer_list.cpp   the "shading layers" window: the layer list and the tabs
+//   material_list.cpp the scene's materials and the style each uses (SPEC §4c)
 //   profile_tab.cpp  the profile plot and the parameter sliders
 //   color_tab.cpp    the ramp editor
 //   light_tab.cpp    the light's colour, space, direction and snap
@@ -14,6 +15,7 @@
 //   menus.cpp        the menu bar, the shortcuts and the help window
 //   dialogs.cpp      the modal dialogs (open, save as, export, unsaved changes) and the
 //                    file actions behind them
+//   import_matcap.cpp  File > Import MatCap: its dialog and the fit's progress bar
 //   shape_info.cpp   the shape info window
 #pragma once
 
@@ -36,6 +38,7 @@
 #include "primshade/editor/folder.hpp"
 #include "primshade/editor/inspect.hpp"
 #include "primshade/editor/keys.hpp"
+#include "primshade/editor/matcap_import.hpp"
 #include "primshade/editor/shape_info.hpp"
 #include "primshade/editor_ui/editor_ui.hpp"
 #include "primshade/gl/overlay.hpp"
@@ -96,8 +99,8 @@ struct Windows {
 
 // The modal dialog shown (one at a time) and what happens after "Unsaved changes".
 struct Dialogs {
-    enum class Kind { None, OpenStyle, SaveAs, OpenMesh, Export, Unsaved };
-    enum class After { Nothing, Quit, OpenStyle, New, Preset };
+    enum class Kind { None, OpenStyle, SaveAs, OpenMesh, Export, Unsaved, ImportMatcap, FitProgress };
+    enum class After { Nothing, Quit, OpenStyle, New, Preset, ImportMatcap };
     Kind shown = Kind::None;
     bool opened = false;  // ImGui::OpenPopup was called for it
     After after = After::Nothing;
@@ -118,6 +121,15 @@ struct Dialogs {
     }
 };
 
+// File > Import MatCap (import_matcap.cpp): the file and settings the dialog shows, and the
+// fit running in the background.
+struct MatcapImportUi {
+    editor::MatcapImport job;
+    std::array<char, 1024> path{};
+    int layers = 6;
+    int size = 256;
+};
+
 // What the panels share for one frame, built once per frame by Editor (editor_ui.cpp).
 struct EditorContext {
     editor::Document& doc;
@@ -132,6 +144,7 @@ struct EditorContext {
     AnimationUi& anim;
     ModifyOptions& modify;
     SnapArm& snap;
+    MatcapImportUi& matcap;
     // The frame the view shows (its camera, the time, the depth range of its scene): the
     // profile plot, the key buttons, the curve editor and the cursor sample all use it.
     FrameContext frame;
@@ -152,8 +165,19 @@ bool trackInteraction(editor::Document& doc, const char* undoLabel, bool changed
 bool editSlider(editor::Document& doc, const char* undoLabel, const char* label, double* value, double lo, double hi,
                 const char* format, ImGuiSliderFlags flags, const std::function<void(double)>& apply);
 
+// --- material_list.cpp -----------------------------------------------------------------
+struct MaterialListUi {
+    std::uint64_t mesh = ~0ull;                  // the mesh revision the swatches are of
+    std::vector<std::array<float, 3>> swatches;  // editor::materialSwatches
+};
+// The scene's materials (SPEC §4c) at the top of the layer panel: nothing when the mesh has
+// no named material, or one plain material and the style no "materials". Selecting one makes the layers below those of
+// the style it uses.
+void drawMaterialList(EditorContext& ed, MaterialListUi& ui);
+
 // --- layer_list.cpp --------------------------------------------------------------------
 struct LayerPanelUi {
+    MaterialListUi materials;
     int renaming = -1;  // the layer whose name is being typed
     std::array<char, 256> renameBuf{};
     std::string selectTab;  // a tab to bring to the front on the next frame
@@ -303,6 +327,15 @@ void exportImage(EditorContext& ed);
 // File > New and a preset: an untitled document (asking first when there are unsaved changes).
 void newStyle(EditorContext& ed);
 void openPreset(EditorContext& ed, const std::string& name);
+
+// --- import_matcap.cpp ---------------------------------------------------------------------
+// File > Import MatCap: asks about unsaved changes first (the fit opens as a new document),
+// then shows the dialog (a PNG or EXR, the layers and the working size).
+void importMatcap(EditorContext& ed);
+// The dialog, then the progress bar while the fit runs (the window keeps drawing; Cancel or
+// Escape stops it); when it ends the result opens (editor::MatcapImport::apply) and the
+// status bar says how well it reproduces. Called by drawDialogs for its two kinds.
+void drawMatcapDialogs(EditorContext& ed);
 
 // --- camera_window.cpp -----------------------------------------------------------------------
 // View > Camera: the view's camera (editable) and its `primshade render` command line.

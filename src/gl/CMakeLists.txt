@@ -40,6 +40,8 @@ add_library(primshade_gl
   programs.cpp
   prelude.cpp
   renderer.cpp
+  appearance.cpp
+  gbuffer_pack.cpp
   shadow_pass.cpp
   window.cpp
   overlay.cpp

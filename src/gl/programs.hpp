@@ -23,10 +23,8 @@ struct ProgramCache {
     // fullscreen.vert + shade.frag for any frame, compiled on first use: [storage][smooth],
     // storage = PRIMSHADE_STORAGE_BUFFERS (layers and stops in shader storage buffers;
     // else uniform blocks), smooth = PRIMSHADE_SMOOTH (SPEC §4b).
-    GLuint shade[2][2] = {{0, 0}, {0, 0}};
-    // The same with PRIMSHADE_SHADOWS (SPEC §3b: s per casting layer from the shadow pass),
-    // for frames with a casting layer only: a frame without keeps the programs above.
-    GLuint shadeShadows[2][2] = {{0, 0}, {0, 0}};
+    GLuint shade[2][2][2][2] = {};  // [storage][smooth][PRIMSHADE_MATERIAL_STYLES: a pass of a FrameSet]
+                                    // [PRIMSHADE_SHADOWS: SPEC §3b, a frame with a casting layer]
     // Specialized programs (one frame's layers and stops compiled in), by their defines;
     // the least recently used one is deleted beyond kMaxSpecializedPrograms.
     struct Specialized {
@@ -43,6 +41,10 @@ struct ProgramCache {
     GLuint coverage = 0;
     GLuint gbufferCoverage = 0;
     GLuint coverageFill = 0;
+    // The same with PRIMSHADE_ALBEDO (a mesh with an appearance, SPEC §4c: the albedo and
+    // material target), on first use: G-buffer [without, with coverage] and the rim fill.
+    GLuint gbufferAlbedo[2] = {0, 0};
+    GLuint coverageFillAlbedo = 0;
     // SPEC §3b shadow pass (shadow_pass.cpp), on first use: shadow_depth.vert + .frag (the
     // maps) and fullscreen.vert + shadow_resolve.frag (s per pixel).
     GLuint shadowDepth = 0;
@@ -70,8 +72,10 @@ void ensurePrograms(ProgramCache& cache);
 
 // The shading program of `kind` for `frame`, compiled on first use (the wall time of any
 // compilation is added to *compileMs). `kind` must be usableProgram's for the frame.
+// materialStyles: the variant for one style's pass of a FrameSet (PRIMSHADE_MATERIAL_STYLES:
+// the material-to-style test and its discards, which cost llvmpipe 2x even when unused).
 GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniforms& frame, bool smooth,
-                    double* compileMs);
+                    double* compileMs, bool materialStyles = false);
 
 // The display program (fullscreen.vert + display.frag), compiled on first use.
 GLuint displayProgram(ProgramCache& cache);
@@ -80,6 +84,9 @@ GLuint displayProgram(ProgramCache& cache);
 // compiled on first use.
 void ensureCoveragePrograms(ProgramCache& cache);
 
+// The G-buffer programs with PRIMSHADE_ALBEDO (ProgramCache::gbufferAlbedo; with
+// `coverage` also the coverage programs and coverageFillAlbedo), compiled on first use.
+void ensureAlbedoPrograms(ProgramCache& cache, bool coverage);
 // The shadow pass's programs (ProgramCache::shadowDepth, ::shadowResolve), compiled on first use.
 void ensureShadowPrograms(ProgramCache& cache);
 

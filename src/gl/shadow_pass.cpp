@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "gl_objects.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/stopwatch.hpp"
 
@@ -13,16 +14,6 @@ namespace primshade::gl::detail {
 namespace {
 
 constexpr int kMapSize = 2048;  // texels a side of every shadow map
-
-std::array<float, 16> glMatrix(const Mat4d& m) {
-    std::array<float, 16> out{};
-    for (std::size_t r = 0; r < 4; ++r) {
-        for (std::size_t c = 0; c < 4; ++c) {
-            out[4 * r + c] = static_cast<float>(m[r][c]);  // row-vector storage = GL's column-major
-        }
-    }
-    return out;
-}
 
 // The map of a light with object-space direction l (unit, toward the light) over the
 // sphere (centre, radius): p_map = p_object * M with u, v in [0, 1] across the sphere and
@@ -48,6 +39,21 @@ Mat4d objectToMap(const Vec3d& l, const Vec3d& centre, double radius) {
 GLint location(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
 
 }  // namespace
+
+FrameUniforms withShadowSlotsOf(const FrameUniforms& material, const FrameUniforms& top) {
+    FrameUniforms out = material;
+    for (LayerUniforms& L : out.layers) {
+        if (L.shadowSlot < 0) {
+            continue;
+        }
+        const auto it = std::find_if(top.layers.begin(), top.layers.end(), [&](const LayerUniforms& T) {
+            return T.shadowSlot >= 0 && T.sourceIndex == L.sourceIndex;
+        });
+        L.shadowSlot = it != top.layers.end() ? it->shadowSlot : -1;
+        L.shadowStrength = it != top.layers.end() ? L.shadowStrength : 0.0f;
+    }
+    return out;
+}
 
 std::vector<float> ShadowPass::lightsKey(const FrameUniforms& frame) {
     std::vector<float> key;

@@ -37,6 +37,11 @@ struct ShadowScene {
     GLuint emptyVao = 0;                                    // the full-screen triangle's
 };
 
+// A per-material style's frame (SPEC §4c) on the top level's amounts: each casting layer
+// reads the top-level casting layer of its own index in the style (shadowSlot remapped;
+// none there: the layer is shaded fully lit), as cpu::shade reads the G-buffer's S<i>.
+FrameUniforms withShadowSlotsOf(const FrameUniforms& material, const FrameUniforms& top);
+
 class ShadowPass {
 public:
     ShadowPass() = default;

@@ -121,6 +121,10 @@ void ViewRenderer::setMesh(const geometry::Mesh& mesh) { setMesh(mesh, geometry:
 void ViewRenderer::setMesh(const geometry::Mesh& mesh, const BoundingSphere& framing) {
     renderer_->setMesh(mesh);
     objectSphere_ = framing;
+    materialNames_.clear();
+    for (const auto& m : mesh.materials) {
+        materialNames_.push_back(m.name);
+    }
     hasMesh_ = true;
     ++meshGeneration_;
     key_.reset();
@@ -141,11 +145,14 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     const int k = supersamplingGrid(settings.samples);
     const Camera camera = sceneCamera(objectSphere_, settings);
     const Mat4d objectToWorld = upAxisTransform(settings.up);
-    FrameUniforms resolved = resolveFrame(style, sceneFrameContext(camera, settings, objectSphere_));
+    FrameSet frames = resolveFrames(style, materialNames_, sceneFrameContext(camera, settings, objectSphere_));
+    const FrameUniforms resolved = frames.styles[0];
     const auto curvatureSource = static_cast<CurvatureSource>(resolved.curvatureSource);
     // The screen-curvature pass stores κ_s in the G-buffer's K (as SceneRenderer::render).
-    FrameUniforms frame = resolved;
-    frame.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);
+    for (FrameUniforms& f : frames.styles) {
+        f.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);
+    }
+    const FrameUniforms& frame = frames.styles[0];
 
     ViewFrameInfo info;
     GeometryKey key;
@@ -156,9 +163,11 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     key.k = k;
     key.curvatureSource = static_cast<int>(curvatureSource);
     key.coverageSamples = settings.coverageSamples;
+    key.normalMaps = settings.normalMaps;
     key.mesh = meshGeneration_;
     const int W = settings.width * k, H = settings.height * k;
     if (!key_ || !(*key_ == key)) {
+        renderer_->setNormalMaps(settings.normalMaps);
         auto t = SteadyClock::now();
         renderer_->renderGBuffer(camera, objectToWorld, W, H, curvatureSource, settings.coverageSamples);
         info.gbufferMs = msSince(t);
@@ -191,16 +200,14 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     // in (lights included): a new G-buffer whose frame is also new (a world light seen from
     // a turning camera, an edit) goes through the C++ engine instead, so no program is
     // compiled while the camera or a slider moves.
-    const bool sameFrame = lastGlFrame_ && *lastGlFrame_ == frame;
-    // SPEC §4c per-material styles go through the C++ engine (cpu::shade of a FrameSet).
-    const bool perMaterial = !style.materials.empty();
+    const bool sameFrame = lastGlFrame_ && *lastGlFrame_ == frame && frames.single();
     const bool cpuPath =
-        options.forceCpu || k > 1 || options.aovs || perMaterial || (software && (!info.gbufferRendered || !sameFrame));
+        options.forceCpu || k > 1 || options.aovs || (software && (!info.gbufferRendered || !sameFrame));
     if (!cpuPath) {
         shaded_ = {};
         renderer_->setShadingProgram(software ? gl::ShadingProgram::Specialized : gl::ShadingProgram::Uniform);
         auto t = SteadyClock::now();
-        renderer_->renderShading(frame, settings.smooth, false);
+        renderer_->renderShading(frames, settings.smooth, false);
         renderer_->displayShading(static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear,
                                   options.checkerboard);
         info.shadeMs = msSince(t);
@@ -219,14 +226,6 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     cpu::ShadeOptions shadeOptions;
     shadeOptions.smooth = settings.smooth;
     shadeOptions.aovs = options.aovs && k == 1;
-    // SPEC §4c: each material's style, by the read-back G-buffer's names, κ from its K.
-    FrameSet frames{{frame}, {}};
-    if (perMaterial) {
-        frames = resolveFrames(style, cpuGBuffer_->materials, sceneFrameContext(camera, settings, objectSphere_));
-        for (FrameUniforms& f : frames.styles) {
-            f.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);
-        }
-    }
     if (k > 1) {
         shaded_ = cpu::shade(*cpuGBuffer_, frames, shadeOptions);
         shaded_.color = resolveSupersampled(shaded_.color, k, frame);

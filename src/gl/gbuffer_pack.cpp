@@ -1,0 +1,131 @@
+// A G-buffer of SPEC §7 packed into the shading pass's textures (gbuffer_pack.hpp).
+#include "gbuffer_pack.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <tbb/parallel_for.h>
+
+#include "packing.hpp"
+#include "primshade/core/error.hpp"
+
+namespace primshade::gl::detail {
+
+PackedGBuffer packGBuffer(const image::GBuffer& g) {
+    const std::size_t n = g.pixelCount();
+    const bool perspective = g.isPerspective();
+    if (perspective && !g.hasPosition()) {
+        throw Error("setGBuffer: a perspective G-buffer needs positions (P)");
+    }
+    const auto sized = [n](const std::vector<float>& p) { return p.empty() || p.size() == n; };
+    if (g.nx.size() != n || g.ny.size() != n || g.nz.size() != n || !sized(g.px) || !sized(g.py) || !sized(g.pz) ||
+        !sized(g.tx) || !sized(g.ty) || !sized(g.tz) || !sized(g.k) || !sized(g.a) || !sized(g.cr) ||
+        g.cg.size() != g.cr.size() || g.cb.size() != g.cr.size() || !sized(g.m)) {
+        throw Error("setGBuffer: the planes do not match the G-buffer size");
+    }
+    const int W = g.width, H = g.height;
+    PackedGBuffer out;
+    std::vector<float>&t0 = out.t0, &t1 = out.t1, &tp = out.position, &ta = out.albedo;
+    t0.resize(4 * n);
+    t1.resize(4 * n);
+    tp.assign(4 * n, 0.0f);
+    // SPEC §4c: albedo (1 where absent) and material index (0 where absent).
+    const bool withAlbedo = g.hasAlbedo() || g.hasMaterial();
+    ta.assign(withAlbedo ? 4 * n : 0, 0.0f);
+    for (int y = 0; y < H; ++y) {
+        const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
+        for (int x = 0; x < W; ++x) {
+            const std::size_t i =
+                static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
+            const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
+            const bool shaded = image::isCovered(g, i);
+            Oct on{0, 0}, ov{0, 0}, ot{kNoTangent, kNoTangent};
+            if (shaded) {
+                const float nl = std::sqrt(g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i]);
+                on = octEncode(g.nx[i] / nl, g.ny[i] / nl, g.nz[i] / nl);
+                if (perspective) {
+                    const float pl = std::sqrt(g.px[i] * g.px[i] + g.py[i] * g.py[i] + g.pz[i] * g.pz[i]);
+                    if (!(pl >= 1e-12f)) {
+                        throw Error("setGBuffer: covered pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                                    ") has |P| < 1e-12 in a perspective G-buffer");
+                    }
+                    ov = octEncode(-g.px[i] / pl, -g.py[i] / pl, -g.pz[i] / pl);
+                }
+                if (g.hasTangent()) {
+                    const float tl = std::sqrt(g.tx[i] * g.tx[i] + g.ty[i] * g.ty[i] + g.tz[i] * g.tz[i]);
+                    if (tl > 0.0f) {
+                        ot = octEncode(g.tx[i] / tl, g.ty[i] / tl, g.tz[i] / tl);
+                    }
+                }
+            }
+            t0[s] = on.x, t0[s + 1] = on.y, t0[s + 2] = ov.x, t0[s + 3] = ov.y;
+            t1[s] = ot.x, t1[s + 1] = ot.y;
+            t1[s + 2] = shaded ? image::coverageAt(g, i) : 0.0f;
+            t1[s + 3] = shaded && g.hasCurvature() ? g.k[i] : 0.0f;
+            if (shaded && g.hasPosition()) {
+                tp[s] = g.px[i], tp[s + 1] = g.py[i], tp[s + 2] = g.pz[i], tp[s + 3] = 1.0f;
+            }
+            if (shaded && withAlbedo) {
+                ta[s] = g.hasAlbedo() ? g.cr[i] : 1.0f;
+                ta[s + 1] = g.hasAlbedo() ? g.cg[i] : 1.0f;
+                ta[s + 2] = g.hasAlbedo() ? g.cb[i] : 1.0f;
+                ta[s + 3] = g.hasMaterial() ? g.m[i] : 0.0f;
+            }
+        }
+    }
+    return out;
+}
+
+}  // namespace primshade::gl::detail
+
+namespace primshade::gl::detail {
+
+std::optional<std::array<double, 2>> unpackGBuffer(const std::vector<float>& t0, const std::vector<float>& t1,
+                                                   const std::vector<float>& tp, const std::vector<float>* albedo,
+                                                   int W, int H, image::GBuffer& g) {
+    // Unpacked in parallel, one row per task; the depth range reduces per row (min and
+    // max are exact, so the result does not depend on the partition).
+    std::vector<float> rowMin(static_cast<std::size_t>(H), std::numeric_limits<float>::infinity());
+    std::vector<float> rowMax(static_cast<std::size_t>(H), -std::numeric_limits<float>::infinity());
+    tbb::parallel_for(0, H, [&](int y) {
+        const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (int x = 0; x < W; ++x) {
+            const std::size_t i =
+                static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
+            const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
+            const float A = t1[s + 2];
+            if (!(A > 0.0f)) {
+                continue;
+            }
+            float v[3];
+            octDecode(t0[s], t0[s + 1], v);
+            g.nx[i] = v[0], g.ny[i] = v[1], g.nz[i] = v[2];
+            if (t1[s] < 2.0f) {
+                octDecode(t1[s], t1[s + 1], v);
+                g.tx[i] = v[0], g.ty[i] = v[1], g.tz[i] = v[2];
+            }
+            g.a[i] = A;
+            g.k[i] = t1[s + 3];
+            g.px[i] = tp[s], g.py[i] = tp[s + 1], g.pz[i] = tp[s + 2];
+            if (albedo != nullptr) {
+                const std::vector<float>& ta = *albedo;
+                g.cr[i] = ta[s], g.cg[i] = ta[s + 1], g.cb[i] = ta[s + 2], g.m[i] = ta[s + 3];
+            }
+            lo = std::min(lo, -tp[s + 2]);
+            hi = std::max(hi, -tp[s + 2]);
+        }
+        rowMin[static_cast<std::size_t>(y)] = lo;
+        rowMax[static_cast<std::size_t>(y)] = hi;
+    });
+    const float zMin = *std::min_element(rowMin.begin(), rowMin.end());
+    const float zMax = *std::max_element(rowMax.begin(), rowMax.end());
+    if (!(zMin <= zMax)) {
+        return std::nullopt;
+    }
+    return std::array<double, 2>{std::max(0.0, static_cast<double>(zMin)), static_cast<double>(zMax)};
+}
+
+}  // namespace primshade::gl::detail
