@@ -186,7 +186,8 @@ try {
       for (const cam of args.camera) {
         const name = `${mname}-${styleName}-${cam.replace(/,/g, '_')}`;
         const renderPng = path.join(args.out, `${name}.render.png`);
-        run(args.primshade, ['render', model, '-s', styleFile, '--camera', cam, '--size', args.size, '-o', renderPng, '-q']);
+        // --no-normal-maps: the page shades the mesh's own normals (docs/web.md: no textures on the web yet).
+        run(args.primshade, ['render', model, '-s', styleFile, '--camera', cam, '--size', args.size, '--no-normal-maps', '-o', renderPng, '-q']);
         const q = new URLSearchParams({ model: `/data/${mname}.glb`, style: `/data/${styleName}.json`, camera: cam, size: args.size, ui: '0' });
         const { r, ok } = await checkPage(name, q, renderPng);
         console.log(`${ok ? 'ok  ' : 'FAIL'} ${name}: mean ${(r.mean).toFixed(3)}/255, ${(100 * r.within).toFixed(2)}% within 8/255, ` +
