@@ -42,7 +42,8 @@ enum class ModifyMode {
 };
 
 // What the view shows beside the shaded picture.
-enum class InspectChannel { None, Normal, Curvature, Angle, Intensity };
+// Albedo: the G-buffer's albedo a of SPEC §4c (the textures and vertex colours), as sRGB.
+enum class InspectChannel { None, Normal, Curvature, Angle, Intensity, Albedo };
 
 struct ViewportSettings {
     OrbitParams camera;      // azimuth, elevation, distance (absent: fit), fov
@@ -111,6 +112,14 @@ public:
     void setStyleName(const std::string& name);
     void setStyleDescription(const std::string& description);
 
+    // SPEC §4c: the style whose layers the layer commands below and the panels edit: the
+    // top level, or the material style style().materials[editedMaterial()] (editor/materials.hpp
+    // chooses it from the scene's material list). edit() and preview() apply `change` to it
+    // (an entry read from a file becomes inline once edited); editWhole() to the whole style.
+    const Style& layerStyle() const;
+    int editedMaterial() const { return material_; }  // -1: the top level
+    void editWhole(const std::string& label, const std::function<void(Style&)>& change);
+
     // Incremented by every change of the style: the view redraws when it moved.
     std::uint64_t revision() const { return revision_; }
 
@@ -118,7 +127,7 @@ public:
     // The file Save writes; empty for an untitled document (a preset, File > New).
     const std::filesystem::path& stylePath() const { return stylePath_; }
     bool untitled() const { return stylePath_.empty(); }
-    bool dirty() const { return style_ != savedStyle_; }
+    bool dirty() const { return !savedStyle_ || style_ != *savedStyle_; }
     // What Save would write, as the window title shows it: the file's name, or "untitled".
     std::string displayName() const;
     // Loads a style file (the document's file from then on), or a preset as
@@ -126,6 +135,10 @@ public:
     // overwrites the file that was open), clean until edited. Both are undoable (the
     // style comes back, not the file name). The document is unchanged when it throws Error.
     void open(const std::filesystem::path& path);
+    // A style made in the editor (File → Import MatCap's fit) as a new untitled document
+    // with unsaved changes (Save asks for a file name; quitting asks first). One undo step,
+    // `label`: the style before comes back (with no file name, unsaved).
+    void openUnsaved(Style style, const std::string& label);
     // Saves atomically to `path` (or the current file); the document is then clean.
     // An untitled document without `path` throws Error (the editor asks for a name).
     void save(const std::filesystem::path& path = {});
@@ -205,6 +218,24 @@ public:
     // the file's animation. On Error the current scene stays and the error is rethrown.
     void openMeshes(const std::vector<std::string>& sources);
 
+    // --- materials (SPEC §4c; editor/materials.hpp) ----------------------------------------
+    // The scene material selected in the material list ("": none). Selecting one edits the
+    // style it uses (its "materials" entry, or the top level when it uses the default);
+    // selectMaterial("") edits the top level.
+    const std::string& selectedMaterial() const { return selectedMaterial_; }
+    void selectMaterial(const std::string& name);
+    bool selectedMaterialUsesDefault() const;  // a material is selected and no entry matches it
+    // The layer panel edits entry `entry` of style().materials from now on (-1: the top
+    // level); the layer selection and solo start again. Throws Error out of range.
+    void editMaterialStyle(int entry);
+    // The selected material (using the default) gets its own inline style, a copy of the top
+    // level's, matched by its name, and is then edited: one undo step. Throws Error without
+    // a selected material or when it has a style already.
+    void giveMaterialItsOwnStyle();
+    // Removes the entry the selected material uses (every material it matched goes to the
+    // next match or the default): one undo step. Throws Error when it uses the default.
+    void useDefaultStyle();
+
     // --- the view and the timeline (not saved with the style) -------------------------------
     const ViewportSettings& viewport() const { return view_; }
     // The only ways to change the view settings: the view revision moves when they changed
@@ -235,7 +266,7 @@ private:
     void becomeUntitled();  // a new document: no file, clean, no selection carried over
 
     Style style_;
-    Style savedStyle_;
+    std::optional<Style> savedStyle_;  // what the file holds; none: never saved (openUnsaved)
     ViewportSettings view_;
     Timeline timeline_;
     UndoStack undo_;
@@ -250,6 +281,8 @@ private:
     int selected_ = -1;
     std::vector<bool> selectedSet_;
     int solo_ = -1;
+    int material_ = -1;  // editedMaterial()
+    std::string selectedMaterial_;
     std::optional<RampParam> copiedRamp_;
     void poseAtTimeline() const;
 
