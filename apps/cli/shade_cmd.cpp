@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <future>
 #include <iostream>
 
 #include "apps/cli/commands.hpp"
@@ -85,6 +87,88 @@ image::GBuffer loadGBufferArg(const ShadeArgs& args) {
     return image::readGBuffer(args.gbuffer, options);
 }
 
+// The whole image as one band (render writes many).
+render::RenderBand wholeBand(const cpu::ShadedImage& shaded, const FrameUniforms& frame, int rows) {
+    render::RenderBand band;
+    band.rows = rows;
+    band.frame = &frame;
+    band.color = &shaded.color;
+    band.u = &shaded.u;
+    band.intensity = &shaded.intensity;
+    return band;
+}
+
+// Rows [top, top + rows) of every plane of `g` into `band` (whose buffers are reused).
+void sliceRows(const image::GBuffer& g, int top, int rows, image::GBuffer& band) {
+    band.width = g.width;
+    band.height = rows;
+    band.worldToCamera = g.worldToCamera;
+    band.objectToWorld = g.objectToWorld;
+    band.projection = g.projection;
+    band.depthRange = g.depthRange;
+    band.materials = g.materials;
+    const std::array<const std::vector<float>*, 15> src = {&g.nx, &g.ny, &g.nz, &g.px, &g.py, &g.pz, &g.tx, &g.ty,
+                                                           &g.tz, &g.k,  &g.a,  &g.cr, &g.cg, &g.cb, &g.m};
+    const auto dst = band.planes();
+    const auto begin = static_cast<std::ptrdiff_t>(top) * g.width;
+    const auto count = static_cast<std::ptrdiff_t>(rows) * g.width;
+    for (std::size_t i = 0; i < src.size(); ++i) {
+        if (src[i]->empty()) {
+            dst[i]->clear();
+        } else {
+            dst[i]->assign(src[i]->begin() + begin, src[i]->begin() + begin + count);
+        }
+    }
+}
+
+// Shades `g` in bands of rows, top first, each band written while the next one shades (one
+// band in flight, two shaded buffers in turn). The pixels are the whole image's: every band
+// but the first has an even number of rows and the first one the parity of the height, so
+// the quad bands of SPEC §4b smoothing (pairs counted from the bottom) are the whole image's;
+// the frames were resolved on the whole G-buffer (depth range, anchors). The screen-space
+// curvature estimate reads neighbouring rows: a frame that uses it is shaded in one band.
+// Returns the time spent shading.
+double shadeAndWriteInBands(const image::GBuffer& g, const FrameSet& frames, const cpu::ShadeOptions& options,
+                            FrameFiles& files) {
+    const bool screenKappa = std::any_of(frames.styles.begin(), frames.styles.end(), [](const FrameUniforms& f) {
+        return static_cast<CurvatureSource>(f.curvatureSource) == CurvatureSource::Screen;
+    });
+    constexpr int kBands = 8;
+    int rows = std::max(2, (g.height / kBands + 1) / 2 * 2);  // even
+    if (screenKappa || rows >= g.height) {
+        rows = g.height;
+    }
+    image::GBuffer slice;
+    cpu::ShadedImage shaded[2];
+    std::future<void> writing;
+    double shadeMs = 0;
+    for (int top = 0, index = 0; top < g.height; ++index) {
+        int count = std::min(rows, g.height - top);
+        if (top == 0 && count < g.height && g.height % 2 == 1) {
+            ++count;  // an odd height: the lone top row (a quad band of its own) and pairs after it
+        }
+        const auto start = SteadyClock::now();
+        cpu::ShadedImage& out = shaded[index % 2];
+        if (count == g.height) {
+            cpu::shade(g, frames, options, out);
+        } else {
+            sliceRows(g, top, count, slice);
+            cpu::shade(slice, frames, options, out);
+        }
+        shadeMs += msSince(start);
+        if (writing.valid()) {
+            writing.get();  // the band before (the other buffer) is written
+        }
+        writing = std::async(std::launch::async,
+                             [&files, band = wholeBand(out, frames.styles.front(), count)] { files.band(band); });
+        top += count;
+    }
+    if (writing.valid()) {
+        writing.get();
+    }
+    return shadeMs;
+}
+
 }  // namespace
 
 int runShade(const ShadeArgs& args) {
@@ -116,23 +200,27 @@ int runShade(const ShadeArgs& args) {
     options.aovs = !args.aovDir.empty();
     options.threads = args.threads;
     options.smooth = !args.noSmooth;
-    const cpu::ShadedImage shaded =
-        args.reference ? cpu::shadeReference(gbuffer, frames, options) : cpu::shade(gbuffer, frames, options);
-    clock.mark("shade");
-    // The whole image as one band (render writes many).
-    render::RenderBand band;
-    band.rows = gbuffer.height;
-    band.frame = &frame;
-    band.color = &shaded.color;
-    band.u = &shaded.u;
-    band.intensity = &shaded.intensity;
     FrameFiles files(spec, gbuffer.width, gbuffer.height);
-    files.band(band);
+    double shadeMs = 0;
+    if (args.reference) {
+        const cpu::ShadedImage shaded = cpu::shadeReference(gbuffer, frames, options);
+        clock.mark("shade");
+        files.band(wholeBand(shaded, frame, gbuffer.height));
+    } else {
+        shadeMs = shadeAndWriteInBands(gbuffer, frames, options, files);
+        clock.mark("shade + encode + write, overlapped");
+    }
     files.commit();
-    clock.mark("encode+write");
+    clock.mark(args.reference ? "encode+write" : "commit");
 
     if (args.timings) {
-        std::cerr << "timings: " << clock.report() << "\n";
+        std::cerr << "timings: " << clock.report();
+        if (!args.reference) {
+            char split[96];
+            std::snprintf(split, sizeof split, " (shading %.1f ms, encode+write %.1f ms)", shadeMs, files.writeMs());
+            std::cerr << split;
+        }
+        std::cerr << "\n";
     }
     if (!args.quiet) {
         std::cout << "wrote " << output.string() << " (" << gbuffer.width << "x" << gbuffer.height << ", "
