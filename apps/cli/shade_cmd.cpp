@@ -138,6 +138,12 @@ double shadeAndWriteInBands(const image::GBuffer& g, const FrameSet& frames, con
     if (screenKappa || rows >= g.height) {
         rows = g.height;
     }
+    if (g.height == 0) {  // an empty image still opens (and commits) its files
+        cpu::ShadedImage empty;
+        cpu::shade(g, frames, options, empty);
+        files.band(wholeBand(empty, frames.styles.front(), 0));
+        return 0;
+    }
     image::GBuffer slice;
     cpu::ShadedImage shaded[2];
     std::future<void> writing;
