@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
-#include <tuple>
 #include <vector>
 
 #include "primshade/core/frame.hpp"
@@ -165,7 +164,13 @@ TEST(Kernel, PerLaneGammaMatchesTheDoubleOne) {
 // target, within 3e-7 (measured 1.8e-7; the general path's exp and log are not involved).
 TEST(Kernel, GammaOneIsTheClosedForm) {
     const image::GBuffer g = test::randomGBuffer(64, 33, 5, false, false);
-    for (const auto& [c, f, wrapped] : {std::tuple{90.0, 60.0, false}, std::tuple{180.0, 90.0, true}}) {
+    struct Profile {
+        double c, f;
+        bool wrapped;
+    };
+    for (const Profile& profile : {Profile{90.0, 60.0, false}, Profile{180.0, 90.0, true}}) {
+        const double c = profile.c, f = profile.f;  // variables, not structured bindings, which clang 14 cannot capture
+        const bool wrapped = profile.wrapped;
         Style style;
         Layer L;
         L.light.space = LightSpace::View;
