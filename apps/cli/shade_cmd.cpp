@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <future>
 #include <iostream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -120,6 +121,12 @@ void sliceRows(const image::GBuffer& g, int top, int rows, image::GBuffer& band)
         } else {
             dst[i]->assign(src[i]->begin() + begin, src[i]->begin() + begin + count);
         }
+    }
+    for (auto it = band.shadows.begin(); it != band.shadows.end();) {  // SPEC §3b S<i>
+        it = g.shadows.contains(it->first) ? std::next(it) : band.shadows.erase(it);
+    }
+    for (const auto& [layer, plane] : g.shadows) {
+        band.shadows[layer].assign(plane.begin() + begin, plane.begin() + begin + count);
     }
 }
 
