@@ -13,6 +13,8 @@ namespace {
 
 using V3 = std::array<double, 3>;
 
+constexpr float kInside = 0.4f;  // n_z: the disc inside the silhouette's band
+
 V3 unit(V3 v) {
     const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     return len > 1e-12 ? V3{v[0] / len, v[1] / len, v[2] / len} : V3{0, 0, 1};
@@ -40,8 +42,9 @@ LayerModel hardLayer(const V3& l, double c, bool specular) {
     return L;
 }
 
-// A cap bounded by a plane X.l = t fitted to a region (inside[i]) in space X: the
-// direction by least squares of ±1 on X, the threshold by the best agreement.
+// A cap bounded by a plane X.l = t fitted to a region (inside[i]) in space X:
+// the direction by least squares of ±1 on X, the threshold by the best
+// agreement.
 struct PlaneFit {
     V3 l{0, 0, 1};
     double t = 0;
@@ -69,7 +72,8 @@ PlaneFit fitPlane(const std::array<std::vector<float>, 3>& X, const std::vector<
     std::vector<std::size_t> order(N);
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t c) { return proj[a] < proj[c]; });
-    // Agreement of "proj > t" for t between sorted projections: count inside above plus outside below.
+    // Agreement of "proj > t" for t between sorted projections: count inside
+    // above plus outside below.
     std::size_t insideTotal = 0;
     for (char c : inside) {
         insideTotal += c ? 1 : 0;
@@ -92,7 +96,8 @@ PlaneFit fitPlane(const std::array<std::vector<float>, 3>& X, const std::vector<
     return out;
 }
 
-// A cap around the weighted mean direction of a region in space X, hard and soft.
+// A cap around the weighted mean direction of a region in space X, hard and
+// soft.
 void capsAround(const std::array<std::vector<float>, 3>& X, const std::vector<std::size_t>& region,
                 const std::vector<double>& weight, bool specular, bool alsoAdd, std::vector<LayerModel>& out) {
     V3 m{0, 0, 0};
@@ -203,58 +208,76 @@ std::vector<LayerModel> candidateLayers(const Samples& s, const std::vector<floa
             const double c = std::acos(p->t);
             out.push_back(hardLayer(p->l, c, spec));  // the bright side
             if (p->agreement + 0.01 >= other.agreement) {
-                out.push_back(hardLayer({-p->l[0], -p->l[1], -p->l[2]}, M_PI - c, spec));  // the dark side
+                out.push_back(hardLayer({-p->l[0], -p->l[1], -p->l[2]}, M_PI - c,
+                                        spec));  // the dark side
             }
         }
     }
-    // Residual extrema: where the model must get brighter (sign +1) or darker (-1).
+    // Residual extrema: where the model must get brighter (sign +1) or darker
+    // (-1), over the whole disc and over its inside alone (a silhouette's line or
+    // glow, which the extrema of the whole disc then are, must not hide what the
+    // inside needs).
     for (int sign : {1, -1}) {
-        double peak = 0;
-        for (std::size_t i = 0; i < N; ++i) {
-            peak = std::max(peak, -sign * static_cast<double>(residual[i]));
-        }
-        if (peak < 1.0) {
-            continue;
-        }
-        std::vector<std::size_t> region;
-        std::vector<double> weight;
-        for (std::size_t i = 0; i < N; ++i) {
-            const double v = -sign * static_cast<double>(residual[i]);
-            if (v > 0.5 * peak) {
-                region.push_back(i);
-                weight.push_back(v);
+        for (const bool inside : {false, true}) {
+            double peak = 0;
+            bool peakInside = true;
+            for (std::size_t i = 0; i < N; ++i) {
+                if (inside && s.n[2][i] < kInside) {
+                    continue;
+                }
+                const double v = -sign * static_cast<double>(residual[i]);
+                if (v > peak) {
+                    peak = v;
+                    peakInside = s.n[2][i] >= kInside;
+                }
             }
-        }
-        capsAround(s.n, region, weight, false, false, out);
-        capsAround(s.r, region, weight, true, sign > 0, out);
-        // Rim rings: that part of the residual near the silhouette, lit from behind.
-        std::vector<std::size_t> rim;
-        std::vector<double> rimWeight;
-        double mx = 0, my = 0, wsum = 0;
-        for (std::size_t k = 0; k < region.size(); ++k) {
-            const std::size_t i = region[k];
-            if (s.n[2][i] < 0.45f) {
-                rim.push_back(i);
-                rimWeight.push_back(weight[k]);
-                mx += weight[k] * s.n[0][i];
-                my += weight[k] * s.n[1][i];
-                wsum += weight[k];
+            if (peak < 1.0 || (inside && !peakInside)) {
+                continue;
             }
-        }
-        if (rim.size() >= 8 && wsum > 0) {
-            mx /= wsum;
-            my /= wsum;
-            const double lateral = std::sqrt(mx * mx + my * my);
-            const V3 l = lateral < 0.25 ? V3{0, 0, -1} : unit({mx / lateral * 0.6, my / lateral * 0.6, -0.8});
-            std::vector<double> ang;
-            ang.reserve(rim.size());
-            for (std::size_t i : rim) {
-                ang.push_back(std::acos(std::clamp(dotAt(s.n, i, l), -1.0, 1.0)));
+            std::vector<std::size_t> region;
+            std::vector<double> weight;
+            for (std::size_t i = 0; i < N; ++i) {
+                const double v = -sign * static_cast<double>(residual[i]);
+                if (v > 0.5 * peak && !(inside && s.n[2][i] < kInside)) {
+                    region.push_back(i);
+                    weight.push_back(v);
+                }
             }
-            out.push_back(hardLayer(l, std::max(0.1, percentile(ang, 0.9)), false));
-            LayerModel soft = hardLayer(l, std::min(3.1, percentile(ang, 0.9) + 0.3), false);
-            soft.phi = 0.7;
-            out.push_back(soft);
+            capsAround(s.n, region, weight, false, false, out);
+            capsAround(s.r, region, weight, true, sign > 0, out);
+            if (inside) {
+                continue;
+            }
+            // Rim rings: that part of the residual near the silhouette, lit from
+            // behind.
+            std::vector<std::size_t> rim;
+            std::vector<double> rimWeight;
+            double mx = 0, my = 0, wsum = 0;
+            for (std::size_t k = 0; k < region.size(); ++k) {
+                const std::size_t i = region[k];
+                if (s.n[2][i] < 0.45f) {
+                    rim.push_back(i);
+                    rimWeight.push_back(weight[k]);
+                    mx += weight[k] * s.n[0][i];
+                    my += weight[k] * s.n[1][i];
+                    wsum += weight[k];
+                }
+            }
+            if (rim.size() >= 8 && wsum > 0) {
+                mx /= wsum;
+                my /= wsum;
+                const double lateral = std::sqrt(mx * mx + my * my);
+                const V3 l = lateral < 0.25 ? V3{0, 0, -1} : unit({mx / lateral * 0.6, my / lateral * 0.6, -0.8});
+                std::vector<double> ang;
+                ang.reserve(rim.size());
+                for (std::size_t i : rim) {
+                    ang.push_back(std::acos(std::clamp(dotAt(s.n, i, l), -1.0, 1.0)));
+                }
+                out.push_back(hardLayer(l, std::max(0.1, percentile(ang, 0.9)), false));
+                LayerModel soft = hardLayer(l, std::min(3.1, percentile(ang, 0.9) + 0.3), false);
+                soft.phi = 0.7;
+                out.push_back(soft);
+            }
         }
     }
     return out;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -23,13 +24,14 @@ using namespace detail;
 namespace {
 
 constexpr double kRadToDeg = 57.29577951308232;
-constexpr double kExpressibleMean = 2.5;  // ΔE_OK: above it, a few primitives do not express the MatCap
-constexpr double kPruneBelow = 0.08;      // ΔE_OK: a layer whose removal (the rest re-fitted) costs less goes
-constexpr double kAmbiguous = 0.15;       // ΔE_OK: readings closer than this are decided by the prior
-constexpr double kHighlightRadius = 0.45;
-constexpr double kBehind = -0.3;        // a specular layer's mirror direction below this z reflects what is behind
-constexpr double kRestartAbove = 0.25;  // ΔE_OK: a stack reproducing worse is searched again, layer by layer  //
-                                        // radians in normal space: larger spots are no highlight
+constexpr double kExpressibleMean = 2.5;   // ΔE_OK: above it, a few primitives do not express the MatCap
+constexpr double kPruneBelow = 0.05;       // ΔE_OK: a layer whose removal (the rest re-fitted) costs less goes
+constexpr double kAddAbove = 0.05;         // ΔE_OK: a greedy step that gains less adds no layer
+constexpr double kAmbiguous = 0.15;        // ΔE_OK: readings closer than this are decided by the prior
+constexpr double kHighlightRadius = 0.45;  // radians in normal space: larger spots are no highlight
+constexpr double kBehind = -0.3;           // a specular layer's mirror direction below this z reflects what is behind
+constexpr std::size_t kScreened = 6;       // a restart's starting layers refined past the first smoothed stage
+constexpr double kRestartAbove = 0.25;     // ΔE_OK: a stack reproducing worse is searched again, layer by layer
 
 std::string fixed(double v, int digits = 1) {
     char buf[32];
@@ -47,14 +49,16 @@ struct Progress {
     }
 };
 
-// Optimises one new layer on top of `m` (the others fixed) through the smoothing schedule.
-double fitNewLayer(const Samples& s, Model& m, const std::atomic<bool>* cancel) {
+// Optimises one new layer on top of `m` (the others fixed) through stages [first, last) of
+// the smoothing schedule.
+double fitNewLayer(const Samples& s, Model& m, const std::atomic<bool>* cancel, int first, int last) {
+    constexpr double kSchedule[] = {0.12, 0.04, 0.0};
     RefineOptions o;
     o.free = {static_cast<int>(m.layers.size()) - 1};
     o.cancel = cancel;
     double loss = 0;
-    for (double smooth : {0.12, 0.04, 0.0}) {
-        o.smooth = smooth;
+    for (int stage = first; stage < last; ++stage) {
+        o.smooth = kSchedule[stage];
         o.iterations = 5;
         loss = refine(s, m, o);
     }
@@ -84,25 +88,32 @@ double meanOf(const Samples& s, Model& m) {
 // better of those (none without a starting layer). `refining` is called between the two.
 std::optional<Model> greedyStep(const Samples& coarse, const Samples& mid, const Model& model,
                                 const std::vector<float>& levels, const std::atomic<bool>* cancel,
-                                const std::function<void()>& refining) {
+                                const std::function<void()>& refining, std::size_t screened) {
     Workspace ws;
     evaluate(coarse, const_cast<Model&>(model), ws, 0.0);
     const std::vector<LayerModel> starts = candidateLayers(coarse, ws.residual(), levels);
     if (starts.empty()) {
         return std::nullopt;
     }
+    // Every start through the first, most smoothed stage; the best kScreened on through the rest.
     std::vector<Model> tried(starts.size(), model);
     std::vector<double> loss(starts.size(), 0);
     tbb::parallel_for(std::size_t{0}, starts.size(), [&](std::size_t c) {
         tried[c].layers.push_back(starts[c]);
-        fitNewLayer(coarse, tried[c], cancel);
+        loss[c] = fitNewLayer(coarse, tried[c], cancel, 0, 1);
+    });
+    std::vector<std::size_t> order(starts.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return loss[a] < loss[b]; });
+    order.resize(std::min(order.size(), screened));
+    tbb::parallel_for(std::size_t{0}, order.size(), [&](std::size_t q) {
+        const std::size_t c = order[q];
+        fitNewLayer(coarse, tried[c], cancel, 1, 3);
         loss[c] = meanOf(coarse, tried[c]);
     });
     if (refining) {
         refining();
     }
-    std::vector<std::size_t> order(starts.size());
-    std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return loss[a] < loss[b]; });
     const std::size_t keep = std::min<std::size_t>(2, order.size());
     std::vector<Model> joint(keep);
@@ -114,6 +125,19 @@ std::optional<Model> greedyStep(const Samples& coarse, const Samples& mid, const
     });
     const auto best = std::min_element(jointLoss.begin(), jointLoss.end()) - jointLoss.begin();
     return std::move(joint[static_cast<std::size_t>(best)]);
+}
+
+// Whether two layers both show at some sample (their order then matters).
+bool overlap(const Samples& s, const LayerModel& a, const LayerModel& b) {
+    std::vector<float> aa, ap, ba, bp;
+    layerArrays(s, a, 0.0, aa, ap);
+    layerArrays(s, b, 0.0, ba, bp);
+    for (std::size_t i = 0; i < s.count; ++i) {
+        if (aa[i] > 0.01f && ba[i] > 0.01f) {
+            return true;
+        }
+    }
+    return false;
 }
 
 // The other reading of a layer: α flipped, the centre carried over (a diffuse centre n
@@ -131,7 +155,8 @@ LayerModel flipped(const LayerModel& L) {
         if (l[2] < kBehind) {
             // A reflection from behind lights a crescent at the silhouette: as diffuse, a rim
             // light from that direction whose cap reaches the crescent's normals.
-            const double toHalf = std::acos(std::clamp(l[0] * half[0] + l[1] * half[1] + l[2] * half[2], -1.0, 1.0));
+            // (the half vector is halfway from v to l: also for l = -v, a ring around the silhouette)
+            const double toHalf = std::acos(std::clamp(l[2], -1.0, 1.0)) / 2;
             F.c = std::min(3.1, toHalf + L.c / 2);
             F.tau = 0;
         } else {
@@ -394,23 +419,24 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     progress(0.0, "sampling");
     const Samples coarse = makeSamples(input.display, std::min(S, 48), 96);
     const Samples mid = makeSamples(input.display, std::min(S, 64), 128);
-    const Samples fine = makeSamples(input.display, std::min(S, 128), 256);
+    const Samples fine = makeSamples(input.display, std::min(S, 128));
     const std::vector<float> levels = clusterLevels(coarse, 5);
 
     Model model;
     const double steps = maxLayers + 1.5;
     for (int k = 0; k < maxLayers; ++k) {
         progress((k + 0.05) / steps, "layer " + std::to_string(k + 1) + ": starting points");
-        std::optional<Model> next = greedyStep(coarse, mid, model, levels, cancel, [&] {
-            progress((k + 0.6) / steps, "layer " + std::to_string(k + 1) + ": refining");
-        });
+        std::optional<Model> next = greedyStep(
+            coarse, mid, model, levels, cancel,
+            [&] { progress((k + 0.6) / steps, "layer " + std::to_string(k + 1) + ": refining"); },
+            std::numeric_limits<std::size_t>::max());
         if (!next) {
             break;
         }
         const double nextLoss = meanOf(mid, *next);
         const double before = meanOf(mid, model);
         const double gain = before - nextLoss;
-        if (gain < std::max(0.08, 0.04 * before)) {
+        if (gain < std::max(kAddAbove, 0.04 * before)) {
             break;
         }
         model = std::move(*next);
@@ -475,12 +501,16 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
         Model without = model;
         without.layers.erase(without.layers.begin() + static_cast<std::ptrdiff_t>(k));
         refineAll(mid, without, 3, cancel);
-        std::optional<Model> again = greedyStep(coarse, mid, without, levels, cancel, {});
+        std::optional<Model> again = greedyStep(coarse, mid, without, levels, cancel, {}, kScreened);
         if (!again) {
             continue;
         }
-        refineAll(fine, *again, 3, cancel);
-        if (meanOf(fine, *again) < current - std::max(0.03, 0.05 * current)) {
+        const double midNow = meanOf(mid, model);
+        if (meanOf(mid, *again) < midNow - std::max(0.03, 0.05 * midNow)) {
+            refineAll(fine, *again, 2, cancel);
+            if (meanOf(fine, *again) >= current) {
+                continue;
+            }
             model = std::move(*again);
             // (the next layer is the one that took its place: k goes on)
         }
@@ -488,6 +518,9 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     // The greedy steps add on top; a layer may belong below its neighbour (a highlight
     // under a later shadow band): swap neighbours where that reproduces better.
     for (std::size_t k = 0; k + 1 < model.layers.size(); ++k) {
+        if (!overlap(mid, model.layers[k], model.layers[k + 1])) {
+            continue;  // neither covers the other: the order changes nothing
+        }
         Model swapped = model;
         std::swap(swapped.layers[k], swapped.layers[k + 1]);
         const double was = meanOf(mid, model);

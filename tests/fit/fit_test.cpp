@@ -201,10 +201,11 @@ TEST_P(KnownAnswer, FitReproducesAndRelightsLikeTheStyle) {
     }
 }
 
-// Seeds 1-3 and 5-6 of the generator: a regression check. Seed 4 fails (its truth has a layer
-// the MatCap hardly shows, so relit it differs, p95 14); docs/fit.md gives the pass rate over
-// 24 seeds (tools/docs/fit-known-answers.sh): 14 of 24.
-INSTANTIATE_TEST_SUITE_P(RandomStyles, KnownAnswer, ::testing::Values(1u, 2u, 3u, 5u, 6u));
+// Seeds 1-6 of the generator, and 11 and 17: a regression check. 11 holds a rim that a
+// specular reading from behind reproduces as well (the prior reads it as a rim light), 17 a
+// rim visible only near the silhouette (the ring sampled at twice the resolution finds
+// it). docs/fit.md gives the pass rate over 24 seeds (tools/docs/fit-known-answers.sh): 20 of 24.
+INSTANTIATE_TEST_SUITE_P(RandomStyles, KnownAnswer, ::testing::Values(1u, 2u, 3u, 4u, 5u, 6u, 11u, 17u));
 
 // Not run by CTest: the acceptance over many seeds, for docs/fit.md
 // (tools/docs/fit-known-answers.sh: PRIMSHADE_FIT_SEEDS=N, default 40).
