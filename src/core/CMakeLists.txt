@@ -8,6 +8,7 @@ add_library(primshade_core
   strict_json.cpp
   style_read.cpp
   style_read_lines.cpp
+  style_read_light.cpp
   style_schema.cpp
   style_write.cpp
   frame.cpp

@@ -43,6 +43,23 @@ HWY_INLINE V loadPart(D d, const float* p, std::size_t count, float fill) {
     return hn::Load(d, tmp);
 }
 
+// SPEC §3b (a model step, kept here beside loadPart): u' = u + strength s (π - u), the
+// operations of shading.hpp's shadowedAngle unfused, s from `shadow` at offset o (`rem`
+// lanes), 0 where the coverage cov[o] is 0 (uncovered pixels may hold anything); no plane: u.
+// *moved: the lanes with s > 0, where u' may differ from u.
+HWY_INLINE V shadowedAngleV(D d, float strength, const float* shadow, const float* cov, std::size_t o, std::size_t rem,
+                            V u, M* moved = nullptr) {
+    if (shadow == nullptr || strength == 0.0f) {
+        return u;
+    }
+    const V s = hn::IfThenElseZero(hn::Gt(hn::Load(d, cov + o), hn::Zero(d)), loadPart(d, shadow + o, rem, 0.0f));
+    if (moved != nullptr) {
+        *moved = hn::Gt(s, hn::Zero(d));
+    }
+    const V toPi = hn::Sub(hn::Set(d, std::numbers::pi_v<float>), u);
+    return hn::Add(u, hn::Mul(hn::Mul(hn::Set(d, strength), s), toPi));
+}
+
 HWY_INLINE void storePart(D d, V v, float* p, std::size_t count) {
     if (count == hn::Lanes(d)) {
         hn::StoreU(v, d, p);

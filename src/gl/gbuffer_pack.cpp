@@ -1,8 +1,12 @@
 // A G-buffer of SPEC §7 packed into the shading pass's textures (gbuffer_pack.hpp).
 #include "gbuffer_pack.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
+
+#include <tbb/parallel_for.h>
 
 #include "packing.hpp"
 #include "primshade/core/error.hpp"
@@ -72,6 +76,56 @@ PackedGBuffer packGBuffer(const image::GBuffer& g) {
         }
     }
     return out;
+}
+
+}  // namespace primshade::gl::detail
+
+namespace primshade::gl::detail {
+
+std::optional<std::array<double, 2>> unpackGBuffer(const std::vector<float>& t0, const std::vector<float>& t1,
+                                                   const std::vector<float>& tp, const std::vector<float>* albedo,
+                                                   int W, int H, image::GBuffer& g) {
+    // Unpacked in parallel, one row per task; the depth range reduces per row (min and
+    // max are exact, so the result does not depend on the partition).
+    std::vector<float> rowMin(static_cast<std::size_t>(H), std::numeric_limits<float>::infinity());
+    std::vector<float> rowMax(static_cast<std::size_t>(H), -std::numeric_limits<float>::infinity());
+    tbb::parallel_for(0, H, [&](int y) {
+        const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (int x = 0; x < W; ++x) {
+            const std::size_t i =
+                static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
+            const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
+            const float A = t1[s + 2];
+            if (!(A > 0.0f)) {
+                continue;
+            }
+            float v[3];
+            octDecode(t0[s], t0[s + 1], v);
+            g.nx[i] = v[0], g.ny[i] = v[1], g.nz[i] = v[2];
+            if (t1[s] < 2.0f) {
+                octDecode(t1[s], t1[s + 1], v);
+                g.tx[i] = v[0], g.ty[i] = v[1], g.tz[i] = v[2];
+            }
+            g.a[i] = A;
+            g.k[i] = t1[s + 3];
+            g.px[i] = tp[s], g.py[i] = tp[s + 1], g.pz[i] = tp[s + 2];
+            if (albedo != nullptr) {
+                const std::vector<float>& ta = *albedo;
+                g.cr[i] = ta[s], g.cg[i] = ta[s + 1], g.cb[i] = ta[s + 2], g.m[i] = ta[s + 3];
+            }
+            lo = std::min(lo, -tp[s + 2]);
+            hi = std::max(hi, -tp[s + 2]);
+        }
+        rowMin[static_cast<std::size_t>(y)] = lo;
+        rowMax[static_cast<std::size_t>(y)] = hi;
+    });
+    const float zMin = *std::min_element(rowMin.begin(), rowMin.end());
+    const float zMax = *std::max_element(rowMax.begin(), rowMax.end());
+    if (!(zMin <= zMax)) {
+        return std::nullopt;
+    }
+    return std::array<double, 2>{std::max(0.0, static_cast<double>(zMin)), static_cast<double>(zMax)};
 }
 
 }  // namespace primshade::gl::detail

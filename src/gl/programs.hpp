@@ -23,7 +23,8 @@ struct ProgramCache {
     // fullscreen.vert + shade.frag for any frame, compiled on first use: [storage][smooth],
     // storage = PRIMSHADE_STORAGE_BUFFERS (layers and stops in shader storage buffers;
     // else uniform blocks), smooth = PRIMSHADE_SMOOTH (SPEC §4b).
-    GLuint shade[2][2][2] = {};  // [storage][smooth][PRIMSHADE_MATERIAL_STYLES: a pass of a FrameSet]
+    GLuint shade[2][2][2][2] = {};  // [storage][smooth][PRIMSHADE_MATERIAL_STYLES: a pass of a FrameSet]
+                                    // [PRIMSHADE_SHADOWS: SPEC §3b, a frame with a casting layer]
     // Specialized programs (one frame's layers and stops compiled in), by their defines;
     // the least recently used one is deleted beyond kMaxSpecializedPrograms.
     struct Specialized {
@@ -44,6 +45,10 @@ struct ProgramCache {
     // material target), on first use: G-buffer [without, with coverage] and the rim fill.
     GLuint gbufferAlbedo[2] = {0, 0};
     GLuint coverageFillAlbedo = 0;
+    // SPEC §3b shadow pass (shadow_pass.cpp), on first use: shadow_depth.vert + .frag (the
+    // maps) and fullscreen.vert + shadow_resolve.frag (s per pixel).
+    GLuint shadowDepth = 0;
+    GLuint shadowResolve = 0;
 };
 
 // Specialized programs kept per context.
@@ -82,6 +87,11 @@ void ensureCoveragePrograms(ProgramCache& cache);
 // The G-buffer programs with PRIMSHADE_ALBEDO (ProgramCache::gbufferAlbedo; with
 // `coverage` also the coverage programs and coverageFillAlbedo), compiled on first use.
 void ensureAlbedoPrograms(ProgramCache& cache, bool coverage);
+// The shadow pass's programs (ProgramCache::shadowDepth, ::shadowResolve), compiled on first use.
+void ensureShadowPrograms(ProgramCache& cache);
+
+// Whether some layer of `frame` casts shadows (its shading program reads them).
+bool castsShadows(const FrameUniforms& frame);
 
 bool canSpecialize(const FrameUniforms& frame);
 
@@ -91,7 +101,8 @@ ShadingProgram usableProgram(const ProgramCache& cache, ShadingProgram asked, co
 
 // The #define lines of frame's specialized program: PRIMSHADE_SPECIALIZED (the layers
 // and stops as GLSL constants, every float written with 9 significant digits, so it reads
-// back as the same float) and PRIMSHADE_LAYERS, plus PRIMSHADE_SMOOTH when `smooth`.
+// back as the same float) and PRIMSHADE_LAYERS, plus PRIMSHADE_SMOOTH when `smooth` and
+// PRIMSHADE_SHADOWS where a layer casts shadows.
 std::string specializedDefines(const FrameUniforms& frame, bool smooth);
 
 // The declarations that PRIMSHADE_SPECIALIZED stands for: `const int uLayerCount` and the

@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,29 +24,16 @@
 #include "primshade/core/stopwatch.hpp"
 #include "primshade/gl/context.hpp"
 #include "programs.hpp"
+#include "shadow_pass.hpp"
 
 namespace primshade::gl {
 
 using detail::deleteBuffer;
 using detail::deleteFramebuffer;
 using detail::deleteTexture;
+using detail::glMatrix;
 using detail::makeTexture;
 using detail::readTexture;
-
-namespace {
-
-// A Mat4d's 16 numbers in row-major order: GL's column-major storage (math.hpp).
-std::array<float, 16> glMatrix(const Mat4d& m) {
-    std::array<float, 16> out{};
-    for (std::size_t r = 0; r < 4; ++r) {
-        for (std::size_t c = 0; c < 4; ++c) {
-            out[4 * r + c] = static_cast<float>(m[r][c]);
-        }
-    }
-    return out;
-}
-
-}  // namespace
 
 struct Renderer::Impl {
     Context& context;
@@ -72,6 +62,12 @@ struct Renderer::Impl {
     GLuint albedo = 0;                // albedo rgb, material index (SPEC §4c), on first use
     GLuint styleTable = 0;            // R32I, material index -> style (renderShading of a FrameSet)
     bool hasAlbedo = false;           // the current G-buffer has albedo (rendered or set)
+    // SPEC §3b (shadow_pass.hpp): the amounts of the current G-buffer, an external one's
+    // planes (setGBuffer), the rendered one's object-to-view and the mesh's generation.
+    detail::ShadowPass shadows;
+    std::map<int, std::vector<float>> externalShadows;
+    Mat4d shadowObjectToView = identityMatrix();
+    std::uint64_t meshGeneration = 0;
     // Read-back staging (GL rows), kept between frames so a sequence or the editor's view
     // allocates and clears nothing per read.
     std::vector<float> readBuffers[4];
@@ -124,6 +120,7 @@ struct Renderer::Impl {
         deleteTexture(displayTarget);
         deleteFramebuffer(displayFbo);
         deleteTexture(styleTable);
+        shadows.release();
     }
 
     void ensureDisplay(int w, int h) {
@@ -427,6 +424,7 @@ struct Renderer::Impl {
         glUniform1i(glGetUniformLocation(program, "uStyle"), style);
         glBindTextureUnit(3, hasAlbedo ? albedo : 0);
         glBindTextureUnit(7, style >= 0 ? styleTable : 0);
+        glBindTextureUnit(6, detail::castsShadows(frame) ? shadows.amounts() : 0);  // SPEC §3b
         glBindTextureUnit(0, normalView);
         glBindTextureUnit(1, tangentCover[screen ? 1 : kTexture]);
         glBindTextureUnit(2, position);
@@ -463,6 +461,7 @@ const Renderer::Timings& Renderer::lastTimings() const { return impl_->timings; 
 void Renderer::setMesh(const geometry::Mesh& mesh) {
     Impl& m = *impl_;
     m.context.makeCurrent();
+    ++m.meshGeneration;
     const std::size_t n = mesh.vertexCount();
     if (mesh.indices.size() > static_cast<std::size_t>(std::numeric_limits<GLsizei>::max())) {
         throw Error("mesh has too many indices for GL: " + std::to_string(mesh.indices.size()));
@@ -648,6 +647,8 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     m.header.objectToWorld = objectToWorld;
     m.header.projection = camera.projection;
     m.rendered = true;
+    m.shadows.invalidate(), m.externalShadows.clear();
+    m.shadowObjectToView = objectToView;
 }
 
 image::GBuffer Renderer::readBackGBuffer() {
@@ -689,44 +690,14 @@ void Renderer::readBackGBuffer(image::GBuffer& into) {
         }
     }
     g.materials = m.rendered ? m.appearance.materialNames() : m.header.materials;
-    // Unpacked in parallel, one row per task; the depth range reduces per row (min and
-    // max are exact, so the result does not depend on the partition).
-    std::vector<float> rowMin(static_cast<std::size_t>(H), std::numeric_limits<float>::infinity());
-    std::vector<float> rowMax(static_cast<std::size_t>(H), -std::numeric_limits<float>::infinity());
-    tbb::parallel_for(0, H, [&](int y) {
-        const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
-        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-        for (int x = 0; x < W; ++x) {
-            const std::size_t i =
-                static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
-            const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
-            const float A = t1[s + 2];
-            if (!(A > 0.0f)) {
-                continue;
-            }
-            float v[3];
-            detail::octDecode(t0[s], t0[s + 1], v);
-            g.nx[i] = v[0], g.ny[i] = v[1], g.nz[i] = v[2];
-            if (t1[s] < 2.0f) {
-                detail::octDecode(t1[s], t1[s + 1], v);
-                g.tx[i] = v[0], g.ty[i] = v[1], g.tz[i] = v[2];
-            }
-            g.a[i] = A;
-            g.k[i] = t1[s + 3];
-            g.px[i] = tp[s], g.py[i] = tp[s + 1], g.pz[i] = tp[s + 2];
-            if (m.hasAlbedo) {
-                g.cr[i] = ta[s], g.cg[i] = ta[s + 1], g.cb[i] = ta[s + 2], g.m[i] = ta[s + 3];
-            }
-            lo = std::min(lo, -tp[s + 2]);
-            hi = std::max(hi, -tp[s + 2]);
-        }
-        rowMin[static_cast<std::size_t>(y)] = lo;
-        rowMax[static_cast<std::size_t>(y)] = hi;
-    });
-    const float zMin = *std::min_element(rowMin.begin(), rowMin.end());
-    const float zMax = *std::max_element(rowMax.begin(), rowMax.end());
-    if (m.rendered && zMin <= zMax) {
-        g.depthRange = std::array<double, 2>{std::max(0.0, static_cast<double>(zMin)), static_cast<double>(zMax)};
+    const std::optional<std::array<double, 2>> range =
+        detail::unpackGBuffer(t0, t1, tp, m.hasAlbedo ? &ta : nullptr, W, H, g);
+    if (m.rendered && range) {
+        g.depthRange = range;
+    }
+    g.shadows.clear();  // SPEC §3b S<i>: those of the last renderShadows
+    if (!m.shadows.empty()) {
+        m.shadows.readBack(g.shadows, W, H);
     }
     m.timings.readbackMs = msSince(start);
 }
@@ -760,6 +731,33 @@ void Renderer::setGBuffer(const image::GBuffer& g) {
     m.header.depthRange = g.depthRange;
     m.header.materials = g.materials;
     m.rendered = false;
+    m.shadows.invalidate(), m.externalShadows = g.shadows;
+}
+
+void Renderer::renderShadows(const FrameUniforms& frame) {
+    Impl& m = *impl_;
+    if (!m.hasGBuffer) {
+        throw Error("renderShadows: no G-buffer was rendered or set");
+    }
+    if (frame.shadowLayers().empty() || m.shadows.holds(frame)) {
+        return;
+    }
+    m.context.makeCurrent();
+    const auto start = SteadyClock::now();
+    if (m.rendered) {
+        detail::ShadowScene s;
+        s.vao = m.vao, s.indexCount = m.indexCount, s.meshGeneration = m.meshGeneration;
+        std::copy_n(m.boundsMin, 3, s.boundsMin.begin()), std::copy_n(m.boundsMax, 3, s.boundsMax.begin());
+        s.objectToView = m.shadowObjectToView;
+        s.normalView = m.normalView, s.tangentCover = m.tangentCover[0], s.position = m.position;
+        s.width = m.width, s.height = m.height, s.targetWidth = m.targetWidth, s.targetHeight = m.targetHeight;
+        s.emptyVao = m.emptyVao;
+        m.shadows.render(m.programs, frame, s);
+    } else {
+        m.shadows.upload(frame, m.externalShadows, m.width, m.height, m.targetWidth, m.targetHeight);
+    }
+    glFinish();
+    m.timings.shadowMs = msSince(start);
 }
 
 void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finish) {
@@ -772,6 +770,9 @@ void Renderer::renderShading(const FrameUniforms& frame, bool smooth, bool finis
     const bool screen = static_cast<CurvatureSource>(frame.curvatureSource) == CurvatureSource::Screen;
     if (screen && !m.screenReady) {
         m.computeScreenCurvature();
+    }
+    if (detail::castsShadows(frame)) {
+        renderShadows(frame);
     }
     m.timings.shadeCompileMs = 0;
     m.shadingPass(frame, smooth, screen, -1);
@@ -816,9 +817,11 @@ void Renderer::renderShading(const FrameSet& frames, bool smooth, bool finish) {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     glTextureSubImage2D(m.styleTable, 0, 0, 0, static_cast<GLsizei>(table.size()), 1, GL_RED_INTEGER, GL_INT,
                         table.data());
+    renderShadows(top);  // SPEC §3b: the top level's casting layers; material styles read them by layer index
     m.timings.shadeCompileMs = 0;
     for (std::size_t k = 0; k < frames.styles.size(); ++k) {
-        m.shadingPass(frames.styles[k], smooth, screen, static_cast<int>(k));
+        m.shadingPass(k == 0 ? top : detail::withShadowSlotsOf(frames.styles[k], top), smooth, screen,
+                      static_cast<int>(k));
     }
     if (finish) {
         glFinish();

@@ -51,9 +51,10 @@ enum class SchemaObject {
     KeyedRamp,      // a layer's "ramp" with "driver" and "keys"
     Stop,           // an element of a ramp's "stops"
     MaterialStyle,  // an inline style of "materials" (SPEC §4c)
+    Shadows,        // a light's "shadows" (SPEC §3b)
     LineSet,        // an element of "lines" (SPEC §6b)
 };
-inline constexpr std::size_t kSchemaObjectCount = 11;
+inline constexpr std::size_t kSchemaObjectCount = 12;
 
 // A short name ("layer", "keyed ramp") and the accepted keys, in the writer's order.
 std::string_view schemaObjectName(SchemaObject object);
