@@ -23,7 +23,7 @@ void readLineSets(ValueReader& r, const json& value, const std::string& path, st
     }
     if (value.size() > limits::kMaxLineSets) {
         r.error(path, "has " + std::to_string(value.size()) + " line sets, more than the limit of " +
-                        std::to_string(limits::kMaxLineSets));
+                          std::to_string(limits::kMaxLineSets));
         return;
     }
     out.resize(value.size());
@@ -58,7 +58,7 @@ void readLineSet(ValueReader& r, const json& value, const std::string& path, Lin
             r.typeError(*v, kindsPath, "an array of edge kinds (\"silhouette\", \"crease\", ...)");
         } else if (v->empty()) {
             r.error(kindsPath,
-                  "needs at least one edge kind (silhouette, crease, border, material, intersection, contour)");
+                    "needs at least one edge kind (silhouette, crease, border, material, intersection, contour)");
         } else {
             std::vector<LineKind> kinds;
             for (std::size_t k = 0; k < v->size(); ++k) {
@@ -82,8 +82,9 @@ void readLineSet(ValueReader& r, const json& value, const std::string& path, Lin
         const std::string paramPath = memberPath(path, p.key);
         if (auto param = r.readParam(*v, paramPath, {p.min, p.max})) {
             if (const Curve* curve = param->curve(); curve != nullptr && curve->driver == Driver::LightFacing) {
-                r.error(memberPath(paramPath, "driver"),
-                      "\"light_facing\" needs a light, and a line set has none (use depth, facing, time or distance)");
+                r.error(
+                    memberPath(paramPath, "driver"),
+                    "\"light_facing\" needs a light, and a line set has none (use depth, facing, time or distance)");
             } else {
                 set.*p.member = std::move(*param);
             }
