@@ -50,8 +50,8 @@ try:
 except ImportError as _error:
     raise _explain_failed_import(_error) from _error
 from ._images import Image, Result, linear_to_srgb, srgb_to_linear
-from ._style import (Anchor, Curvature, Curve, Layer, LayerList, Light, Ramp, RampCurve, Stop, StopList, Style,
-                     StyleError, as_style, presets)
+from ._style import (Anchor, Curvature, Curve, Layer, LayerList, Light, Ramp, RampCurve, Shadows, Stop, StopList,
+                     Style, StyleError, as_style, presets)
 
 if _typing.TYPE_CHECKING:
     from typing import Any, Iterable, Sequence
@@ -66,7 +66,7 @@ Renderer = _primshade.Renderer
 
 __all__ = [
     "Error", "StyleError", "SettingError", "Style", "Layer", "Light", "Ramp", "Stop", "Curve", "RampCurve",
-    "Curvature", "Anchor", "LayerList", "StopList", "GBuffer", "Mesh", "Scene", "Renderer", "Image", "Result",
+    "Curvature", "Anchor", "Shadows", "LayerList", "StopList", "GBuffer", "Mesh", "Scene", "Renderer", "Image", "Result",
     "shade", "render", "contact_sheet", "read_gbuffer", "analytic_gbuffer", "load_mesh", "load_scene",
     "default_scene", "presets", "srgb_to_linear", "linear_to_srgb", "as_style", "as_gbuffer", "as_mesh",
 ]

@@ -77,6 +77,10 @@ class RampCurve(_Node):
 class Anchor(_Node):
     point: tuple[float, float, float]
 
+class Shadows(_Node):
+    softness: float  # degrees, [0, 45]
+    strength: float  # [0, 1]
+
 class Light(_Node):
     direction: tuple[float, float, float] | None
     azimuth: _Param | None
@@ -84,9 +88,10 @@ class Light(_Node):
     space: str  # "view" | "world" | "object"
     color: _Colour
     anchor: Anchor | None
+    shadows: Shadows | None
     def __init__(self, direction: Sequence[float] | None = None, azimuth: _Param | None = None,
                  elevation: _Param | None = None, space: str | None = None, color: _Colour | None = None,
-                 anchor: dict[str, Any] | None = None) -> None: ...
+                 anchor: dict[str, Any] | None = None, shadows: dict[str, float] | None = None) -> None: ...
 
 class Layer(_Node):
     name: str

@@ -51,6 +51,7 @@ class GBuffer:
     albedo: npt.NDArray[np.float32] | None
     material: npt.NDArray[np.float32] | None
     materials: list[str]
+    shadows: dict[int, npt.NDArray[np.float32]]
     world_to_camera: npt.NDArray[np.float64] | None
     object_to_world: npt.NDArray[np.float64] | None
     projection: str | None

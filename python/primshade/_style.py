@@ -446,24 +446,31 @@ class Anchor(_Node):
     __slots__ = ()
 
 
+class Shadows(_Node):
+    """``{"softness": degrees, "strength": s}``: the light casts shadows (SPEC §3b)."""
+
+    __slots__ = ()
+
+
 class Light(_Node):
     """A layer's light (SPEC §3): ``Light(direction=(0.4, 0.6, 0.7), space="view")`` or
     ``Light(azimuth=30, elevation=45)`` (degrees; params, so curves too); space "view",
     "world" (default) or "object"; colour multiplies the ramp colour; anchor
-    ``{"point": (x, y, z)}`` snaps the primitive's centre to an object-space point."""
+    ``{"point": (x, y, z)}`` snaps the primitive's centre to an object-space point; shadows
+    ``{"softness": 0, "strength": 1}`` makes it cast shadows (SPEC §3b)."""
 
     __slots__ = ()
-    _children = {"azimuth": _param, "elevation": _param, "anchor": Anchor}
-    _optional = ("direction", "azimuth", "elevation", "anchor")
+    _children = {"azimuth": _param, "elevation": _param, "anchor": Anchor, "shadows": Shadows}
+    _optional = ("direction", "azimuth", "elevation", "anchor", "shadows")
 
     def __init__(self, direction: Any = None, azimuth: Any = None, elevation: Any = None, space: str | None = None,
-                 color: Any = None, anchor: Any = None) -> None:
+                 color: Any = None, anchor: Any = None, shadows: Any = None) -> None:
         if direction is None and azimuth is None and elevation is None:
             direction = (0, 0, 1)
         layer = {"light": None}
         other = _detached(Light, "light", _minimal_style(layer), ("layers", 0, "light"),
                           {"direction": direction, "azimuth": azimuth, "elevation": elevation, "space": space,
-                           "color": color, "anchor": anchor})
+                           "color": color, "anchor": anchor, "shadows": shadows})
         self._adopt(other)
 
 

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -259,6 +260,45 @@ py::object getScalar(GBufferHandle& h, ScalarPlane which) {
     }
     std::vector<float> copy = plane;
     return toArray(std::move(copy), h.g.width, h.g.height);
+}
+
+// SPEC §3b: the shadow planes as {layer index: H x W array}.
+py::dict getShadows(const GBufferHandle& h) {
+    const std::shared_lock lock(h.mutex);
+    py::dict out;
+    for (const auto& [layer, plane] : h.g.shadows) {
+        std::vector<float> copy = plane;
+        out[py::int_(layer)] = toArray(std::move(copy), h.g.width, h.g.height);
+    }
+    return out;
+}
+
+void setShadows(GBufferHandle& h, const py::object& value) {
+    std::map<int, std::vector<float>> planes;
+    if (!value.is_none()) {
+        if (!py::isinstance<py::dict>(value)) {
+            throw py::type_error("shadows: expected a dict {layer index: array of shape (H, W)} or None");
+        }
+        for (const auto& [key, array] : value.cast<py::dict>()) {
+            const int layer = key.cast<int>();
+            const auto a = FloatArray::ensure(array);
+            const std::string what = "shadows[" + std::to_string(layer) + "]";
+            if (!a) {
+                throw py::type_error(what + ": expected an array of shape (H, W)");
+            }
+            copyPlane(a, h.g.width, h.g.height, what.c_str(), planes[layer]);
+        }
+    }
+    const WriteLock lock(h);
+    std::map<int, std::vector<float>> old = std::move(h.g.shadows);
+    h.g.shadows = std::move(planes);
+    try {
+        py::gil_scoped_release release;
+        image::validateGBuffer(h.g, "GBuffer");
+    } catch (const Error&) {
+        h.g.shadows = std::move(old);
+        throw;
+    }
 }
 
 GBufferPtr makeGBuffer(const py::object& normal, const py::object& position, const py::object& tangent,
@@ -675,6 +715,9 @@ to change a plane (checked again; a rejected plane leaves the G-buffer unchanged
         .def_property(
             "material", [](GBufferHandle& h) { return getScalar(h, ScalarPlane::Material); },
             [](GBufferHandle& h, const py::object& v) { setScalar(h, ScalarPlane::Material, v); })
+        .def_property("shadows", &getShadows, &setShadows,
+                      "SPEC §3b: the shadow amount s in [0, 1] of each casting layer, {layer index: H x W "
+                      "array} (G-buffer channels S<i>); assign a dict (checked) or None")
         .def_property(
             "materials",
             [](const GBufferHandle& h) {

@@ -2,6 +2,7 @@
 #include "primshade/editor/commands.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "primshade/core/error.hpp"
 #include "primshade/editor/camera_control.hpp"
@@ -122,6 +123,25 @@ Commands documentCommands() {
            .help = "delete the layer",
            .poll = hasSelection,
            .run = [](Document& doc) { doc.deleteLayer(doc.selected()); }});
+    // SPEC §3b: the selected layer's light casts shadows (softness 0, strength 1 when
+    // switched on; off drops the light's "shadows").
+    r.add({.id = "layer.casts-shadows",
+           .label = "Casts shadows",
+           .help = "",
+           .poll = hasSelection,
+           .run =
+               [](Document& doc) {
+                   const auto i = static_cast<std::size_t>(doc.selected());
+                   doc.edit("casts shadows", [i](Style& s) {
+                       std::optional<LightShadows>& shadows = s.layers[i].light.shadows;
+                       shadows = shadows ? std::nullopt : std::optional<LightShadows>(LightShadows{});
+                   });
+               },
+           .checked =
+               [](const Document& doc) {
+                   return doc.selected() >= 0 &&
+                          doc.style().layers[static_cast<std::size_t>(doc.selected())].light.shadows.has_value();
+               }});
     r.add({.id = "edit.copy-ramp",
            .label = "Copy colour profile",
            .shortcuts = {{Key::C, true}},

@@ -1,5 +1,6 @@
 // The light tab (panels.hpp): the light's colour and space, fixed light, its direction
-// as azimuth and elevation, snap and auto snap (the next click in the view, view_panel.cpp).
+// as azimuth and elevation, snap and auto snap (the next click in the view, view_panel.cpp),
+// and its cast shadows (SPEC §3b: the "casts shadows" command, softness and strength).
 #include <imgui.h>
 
 #include <algorithm>
@@ -118,6 +119,37 @@ void drawLightTab(EditorContext& ed, const Layer& layer) {
         ImGui::Text("anchored at (%.3f, %.3f, %.3f)", layer.light.anchor->point[0], layer.light.anchor->point[1],
                     layer.light.anchor->point[2]);
     }
+    drawShadowControls(ed, layer);
+}
+
+void drawShadowControls(EditorContext& ed, const Layer& layer) {
+    editor::Document& doc = ed.doc;
+    const int sel = doc.selected();
+    ImGui::Separator();
+    bool casts = layer.light.shadows.has_value();
+    if (ImGui::Checkbox("casts shadows", &casts)) {
+        if (const editor::Command* c = ed.commands.find("layer.casts-shadows")) {
+            runCommand(ed, *c);
+        }
+    }
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip(
+            "The model casts shadows from this layer's light: in shadow the layer turns\n"
+            "toward its own unlit end, with the edge its profile gives (crisp or soft).");
+    }
+    if (!layer.light.shadows) {
+        return;
+    }
+    double softness = layer.light.shadows->softness, strength = layer.light.shadows->strength;
+    const auto set = [&](double) {
+        doc.preview([&](Style& s) {
+            s.layers[static_cast<std::size_t>(sel)].light.shadows = LightShadows{softness, strength};
+        });
+    };
+    editSlider(doc, "shadow softness", "softness", &softness, 0.0, 45.0, "%.1f°", 0, set);
+    sliderTooltip("The light's size: 0° gives hard shadows, larger values soft edges that widen away from the caster.");
+    editSlider(doc, "shadow strength", "strength", &strength, 0.0, 1.0, "%.2f", 0, set);
+    sliderTooltip("How dark the shadow is: 1 turns the layer to its unlit end, 0.5 only halfway.");
 }
 
 }  // namespace primshade::editor_ui

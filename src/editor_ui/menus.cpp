@@ -125,6 +125,8 @@ void drawMenuBar(EditorContext& ed) {
         commandItem(ed, "edit.copy-ramp");
         commandItem(ed, "edit.paste-ramp");
         commandItem(ed, "edit.select-all");
+        ImGui::Separator();
+        commandItem(ed, "layer.casts-shadows");
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Scene")) {

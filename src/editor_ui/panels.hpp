@@ -190,6 +190,8 @@ void drawLayerPanel(EditorContext& ed, LayerPanelUi& ui);
 void drawProfileTab(EditorContext& ed, const Layer& layer);
 void drawColorTab(EditorContext& ed, int& selectedStop);
 void drawLightTab(EditorContext& ed, const Layer& layer);
+// Its cast shadows (SPEC §3b): the "casts shadows" toggle, softness and strength.
+void drawShadowControls(EditorContext& ed, const Layer& layer);
 void drawStyleTab(EditorContext& ed);
 
 // The profile plot: I(u) over u in [0°, 180°] on the ramp's colours K(u), with the

@@ -145,3 +145,27 @@ TEST(EditorCommands, CancelRestoresTheStateBeforeTheInteraction) {
     EXPECT_EQ(doc.selected(), 2);
     EXPECT_FALSE(doc.interacting());
 }
+
+// SPEC §3b: "Casts shadows" toggles the selected layer's light shadows (the defaults when
+// switched on), is checked where they are, is one undo step, and needs a selection.
+TEST(EditorCommands, CastsShadowsTogglesTheSelectedLayersShadows) {
+    Document doc = threeLayers();
+    const Commands commands = documentCommands();
+    const Command* c = commands.find("layer.casts-shadows");
+    ASSERT_NE(c, nullptr);
+    doc.select(1);
+    EXPECT_FALSE(c->checked(doc));
+    ASSERT_TRUE(commands.run("layer.casts-shadows", doc));
+    ASSERT_TRUE(doc.style().layers[1].light.shadows.has_value());
+    EXPECT_EQ(*doc.style().layers[1].light.shadows, LightShadows{});
+    EXPECT_FALSE(doc.style().layers[0].light.shadows.has_value());
+    EXPECT_TRUE(c->checked(doc));
+    ASSERT_TRUE(commands.run("edit.undo", doc));
+    EXPECT_FALSE(doc.style().layers[1].light.shadows.has_value());
+    ASSERT_TRUE(commands.run("edit.redo", doc));
+    ASSERT_TRUE(commands.run("layer.casts-shadows", doc));  // off again
+    EXPECT_FALSE(doc.style().layers[1].light.shadows.has_value());
+    Document none;
+    none.replaceStyle(Style{}, "no layers");
+    EXPECT_FALSE(commands.run("layer.casts-shadows", none));  // no selection: disabled
+}
