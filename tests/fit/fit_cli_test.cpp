@@ -1,11 +1,8 @@
 // `primshade fit` and `primshade bake matcap` end to end: outputs, warnings, bad input,
 // Ctrl+C.
-#include <fcntl.h>
 
-#include <chrono>
 #include <csignal>
 #include <limits>
-#include <thread>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -98,19 +95,35 @@ TEST_F(FitCli, InterruptLeavesNoOutput) {
     ASSERT_EQ(run("bake matcap builtin:default -o " + path("m.png").string() + " --size 256 -q").code, 0);
     const std::string matcap = path("m.png").string(), style = path("fit.json").string(),
                       preview = path("p.png").string();
+    // stderr through a pipe: the interrupt goes once the progress bar's first line shows
+    // that the fit runs (a fixed delay raced the process start on a loaded machine, where
+    // SIGINT then arrived before the handler and killed it).
+    int err[2];
+    ASSERT_EQ(::pipe(err), 0);
     const pid_t pid = ::fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
-        const int devnull = ::open("/dev/null", O_WRONLY);
-        ::dup2(devnull, 2);
+        ::close(err[0]);
+        ::dup2(err[1], 2);
         ::execl(PRIMSHADE_CLI, PRIMSHADE_CLI, "fit", matcap.c_str(), "-o", style.c_str(), "--preview", preview.c_str(),
                 static_cast<char*>(nullptr));
         ::_exit(127);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    ::close(err[1]);
+    std::string seen;
+    char buf[256];
+    while (seen.find("fit:") == std::string::npos) {
+        const ssize_t n = ::read(err[0], buf, sizeof buf);
+        if (n <= 0) {
+            break;  // the child ended (or failed to start): the checks below say how
+        }
+        seen.append(buf, static_cast<std::size_t>(n));
+    }
     ::kill(pid, SIGINT);
     int status = 0;
     ::waitpid(pid, &status, 0);
+    ::close(err[0]);
+    ASSERT_NE(seen.find("fit:"), std::string::npos) << seen;
     ASSERT_TRUE(WIFEXITED(status));
     EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
     EXPECT_FALSE(fs::exists(style));
