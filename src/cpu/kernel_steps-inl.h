@@ -771,6 +771,7 @@ enum class Pass {
 struct LayerIo {
     const float* depth = nullptr;   // the drivers' values (null: not needed, 0)
     const float* facing = nullptr;  // (readable for whole vectors past count)
+    const float* shadow = nullptr;  // Exact, Angles: SPEC §3b s of the layer's shadow slot, or null
     float* aovU = nullptr;          // Exact, Angles: AOVs or null
     float* aovI = nullptr;
     float* u = nullptr;  // Angles: written; Composite: read
@@ -821,7 +822,9 @@ inline void shadeLayerV(P L, const LayerUniforms& U, const LayerPlan& plan, Chun
             blendLayerV(d, L, U, K, I, ch, o);
         } else if constexpr (kPass == Pass::Angles) {
             const M shaded = hn::Gt(hn::Load(d, ch.cov + o), zero);
-            const V u = hn::IfThenElse(shaded, angleFromCentreV(d, L, U, ch, o), pi);
+            const V u = hn::IfThenElse(
+                shaded,
+                shadowedAngleV(d, U.shadowStrength, io.shadow, ch.cov, o, rem, angleFromCentreV(d, L, U, ch, o)), pi);
             storePart(d, u, io.u + o, rem);
             storePart(d, rampPositionV(d, L, U, u), io.p + o, rem);
             if (io.aovU != nullptr) {
@@ -831,20 +834,27 @@ inline void shadeLayerV(P L, const LayerUniforms& U, const LayerPlan& plan, Chun
         } else {
             // I = 0 wherever u >= c (SPEC §2), and a = 0 leaves C as it is in every blend
             // mode: a vector with no lane inside the cut-off adds nothing but its AOVs. The
-            // bound on cos θ skips it before the acos and the tanh, u itself after them.
+            // bound on cos θ skips it before the acos and the tanh, u itself after them
+            // (a shadow only moves u toward π, SPEC §3b, so the skips hold for u' too).
             const V cosTheta = cosFromCentreV(d, L, U, ch, o);
             const bool skip = io.aovU == nullptr;
             if (skip && hn::AllTrue(d, hn::Le(cosTheta, hn::Set(d, plan.cosOutside)))) {
                 continue;
             }
-            const V u = angleFromCosV(d, L, ch, o, cosTheta);
+            M moved = hn::FirstN(d, 0);
+            const V u = shadowedAngleV(d, U.shadowStrength, io.shadow, ch.cov, o, rem,
+                                       angleFromCosV(d, L, ch, o, cosTheta), &moved);
             if (skip && hn::AllFalse(d, hn::Lt(u, vec(d, L.cutoff)))) {
                 continue;
             }
             if constexpr (std::remove_reference_t<P>::kDriven) {
                 L.evaluateProfile(d);
             }
-            const V I = intensityV(d, L, u, cosTheta);
+            // Where a shadow moved u, I from u' (cos θ is u's); elsewhere the unshadowed bits.
+            V I = intensityV(d, L, u, cosTheta);
+            if (!hn::AllFalse(d, moved)) {
+                I = hn::IfThenElse(moved, intensityV(d, L, u), I);
+            }
             V K[4];
             const V p = rampPositionV(d, L, U, u);
             L.withRamp(plan, [&](const auto& ramp) { rampColorV(d, interp, ramp, p, K); });

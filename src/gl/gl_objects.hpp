@@ -3,10 +3,24 @@
 
 #include <epoxy/gl.h>
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
+#include "primshade/core/math.hpp"
+
 namespace primshade::gl::detail {
+
+// A Mat4d's 16 numbers in row-major order: GL's column-major storage (math.hpp).
+inline std::array<float, 16> glMatrix(const Mat4d& m) {
+    std::array<float, 16> out{};
+    for (std::size_t r = 0; r < 4; ++r) {
+        for (std::size_t c = 0; c < 4; ++c) {
+            out[4 * r + c] = static_cast<float>(m[r][c]);
+        }
+    }
+    return out;
+}
 
 // A single-level w x h texture of `format`, nearest filtering, clamped.
 inline GLuint makeTexture(GLenum format, int w, int h) {
