@@ -191,6 +191,8 @@ void drawLayerPanel(EditorContext& ed, LayerPanelUi& ui);
 void drawProfileTab(EditorContext& ed, const Layer& layer);
 void drawColorTab(EditorContext& ed, int& selectedStop);
 void drawLightTab(EditorContext& ed, const Layer& layer);
+// Its cast shadows (SPEC §3b): the "casts shadows" toggle, softness and strength.
+void drawShadowControls(EditorContext& ed, const Layer& layer);
 void drawStyleTab(EditorContext& ed);
 // The lines tab (lines_tab.cpp): the style's ink line sets (SPEC §6b).
 void drawLinesTab(EditorContext& ed, int& selectedLineSet);
