@@ -183,7 +183,9 @@ TEST(Render, ABandedRenderIsItsGBufferShadedWhole) {
                 s.aovs = true;
                 s.keepGBuffer = true;
                 s.maxBandPixels = 67 * bandRows;
-                const render::RenderResult r = bandRenderer().render(bandPreset(name), s);
+                Style style = bandPreset(name);
+                style.lines.clear();  // the G-buffer's shading alone: cpu::shade draws no ink lines
+                const render::RenderResult r = bandRenderer().render(style, s);
                 ASSERT_TRUE(r.gbuffer.has_value());
                 FrameUniforms frame = r.frame;
                 frame.curvatureSource = static_cast<std::int32_t>(CurvatureSource::Object);  // κ is in K

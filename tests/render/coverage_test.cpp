@@ -193,6 +193,7 @@ TEST(Coverage, GlAndCpuAgreeOnTheAntiAliasedSilhouette) {
     renderer().setMesh(defaultScene());
     for (const bool transparent : {false, true}) {
         Style style = preset("comic");
+        style.lines.clear();  // the silhouette's coverage alone (strokes would cover it)
         if (transparent) {
             style.background.transparent = true;
         }
