@@ -14,10 +14,10 @@ def scene():
 def test_render_matches_the_cli_and_returns_its_gbuffer(tmp_path, scene, cli):
     from conftest import read_pfm
 
-    result = ps.render(scene, "builtin:comic", size=(96, 64), gbuffer=True, aovs=True, shading="cpu")
+    result = ps.render(scene, "builtin:two-tone", size=(96, 64), gbuffer=True, aovs=True, shading="cpu")
     image = result.image
     assert image.shape == (64, 96, 4) and image.dtype == np.float32 and result.backend == "cpu"
-    cli("render", "-s", "builtin:comic", "-o", tmp_path / "r.pfm", "--size", "96x64", "--shading", "cpu", "-q",
+    cli("render", "-s", "builtin:two-tone", "-o", tmp_path / "r.pfm", "--size", "96x64", "--shading", "cpu", "-q",
         "--gbuffer-out", tmp_path / "g.exr")
     assert np.array_equal(np.asarray(image)[..., :3], read_pfm(tmp_path / "r.pfm"))
     gb = result.gbuffer
@@ -26,11 +26,11 @@ def test_render_matches_the_cli_and_returns_its_gbuffer(tmp_path, scene, cli):
     file_gb = ps.read_gbuffer(tmp_path / "g.exr")
     assert np.array_equal(gb.normal, file_gb.normal) and np.array_equal(gb.curvature, file_gb.curvature)
     # render -> shade reproduces the render's pixels (SPEC §4b), and the AOVs.
-    again = ps.shade(gb, "builtin:comic", aovs=True)
+    again = ps.shade(gb, "builtin:two-tone", aovs=True)
     assert np.array_equal(np.asarray(again.image), np.asarray(image))
     for a, b in zip(again.u, result.u):
         assert np.array_equal(a, b)
-    style = ps.Style.preset("comic")
+    style = ps.Style.preset("two-tone")
     assert result.layers == [i for i, layer in enumerate(style.layers) if layer.enabled]
     assert set(result.timings) >= {"gbuffer_ms", "shade_ms"}
 
