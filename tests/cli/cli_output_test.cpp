@@ -175,7 +175,7 @@ std::string joined(const std::vector<std::string>& names) {
 // output is an existing folder, which fails only once its turn comes.
 TEST_F(CliOutputs, MainOutputFailingAfterTheAovsLeavesNoFile) {
     fs::create_directories(path("taken.png"));
-    const Result r = run("shade builtin:shapes --size 48x32 -s builtin:comic --aov-dir " + path("aovs").string() +
+    const Result r = run("shade builtin:shapes --size 48x32 -s builtin:two-tone --aov-dir " + path("aovs").string() +
                          " -o " + path("taken.png").string());
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_EQ(lineCount(r.err), 1) << r.err;
@@ -191,7 +191,7 @@ TEST_F(CliOutputs, MainOutputWriteErrorAfterTheAovsLeavesNoFile) {
     // with /bin/sh's 512-byte blocks, 30 KiB with 1024-byte ones) lets every AOV through
     // and stops the main output. SIGXFSZ is ignored so that write() fails with EFBIG.
     const std::string cmd = "ulimit -f 30; trap '' XFSZ; exec " + std::string(PRIMSHADE_CLI) +
-                            " shade builtin:shapes --size 64x48 -s builtin:comic --aov-dir " + path("aovs").string() +
+                            " shade builtin:shapes --size 64x48 -s builtin:two-tone --aov-dir " + path("aovs").string() +
                             " -o " + path("out.pfm").string() + " 2>" + path("err.txt").string();
     const int status = std::system(cmd.c_str());
     const std::string err = slurp(path("err.txt"));
