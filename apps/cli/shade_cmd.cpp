@@ -199,13 +199,14 @@ int runShade(const ShadeArgs& args) {
     checkTime(args.time);
     checkDistinctOutputs(output, "", args.aovDir, spec.aovFormat);
     const Style style = loadStyleArg(args.style.empty() ? "builtin:default" : args.style);
+    clock.mark("style");
+    const image::GBuffer gbuffer = loadGBufferArg(args);
+    clock.mark("read G-buffer");
+    // Warnings only once the inputs are good: a bad G-buffer is one error line.
     if (std::any_of(style.lines.begin(), style.lines.end(), [](const LineSet& l) { return l.enabled; })) {
         std::cerr << "primshade: warning: the style's lines are drawn by render (they are found on the mesh); "
                      "shade of a G-buffer draws none\n";
     }
-    clock.mark("style");
-    const image::GBuffer gbuffer = loadGBufferArg(args);
-    clock.mark("read G-buffer");
     // SPEC §4c: each material's style (by the G-buffer's names) and the albedo.
     const FrameSet frames = resolveFrames(style, gbuffer.materials, cpu::frameContextFor(gbuffer, args.time));
     const FrameUniforms& frame = frames.styles.front();

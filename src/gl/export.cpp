@@ -193,6 +193,13 @@ GlslExport exportGlsl(const Style& input, const GlslExportOptions& options) {
         }
         layer.light.shadows.reset();
     }
+    if (!style.lines.empty()) {
+        out.warnings.push_back("lines: the style's " + std::to_string(style.lines.size()) +
+                               (style.lines.size() == 1 ? " line set is" : " line sets are") +
+                               " not exported (render draws lines as strokes found on the mesh, SPEC §6b; the "
+                               "function shades pixels)");
+        style.lines.clear();
+    }
     const ExportNeeds needs = needsOf(style);
 
     std::set<std::string> defined;

@@ -464,9 +464,14 @@ void runHarness(bool es, bool uniforms) {
     double worstMean = 0, worstFraction = 0;
     for (const Case& c : cases()) {
         const bool anchored = c.preset == "anchored";
-        const Style style = anchored ? anchoredStyle() : loadStyleOrPreset("builtin:" + c.preset);
-        const fs::path styleFile = dir / "anchored.json";
-        if (anchored) {
+        Style style = anchored ? anchoredStyle() : loadStyleOrPreset("builtin:" + c.preset);
+        // Lines (SPEC §6b) are strokes render draws from the mesh over the shading, not part
+        // of the exported per-pixel function (exportGlsl warns): render draws the style
+        // without them here, so the shading is what is compared.
+        const bool withoutLines = !style.lines.empty();
+        style.lines.clear();
+        const fs::path styleFile = dir / (c.preset + ".json");
+        if (anchored || withoutLines) {
             saveStyle(style, styleFile);
         }
         gl::GlslExportOptions options;
@@ -477,7 +482,7 @@ void runHarness(bool es, bool uniforms) {
             const fs::path gfile = dir / (c.preset + "_" + m.name + "_" + std::to_string(c.time) + ".exr");
             const fs::path imageT = dir / (c.preset + "_" + m.name + "_" + std::to_string(c.time) + ".pfm");
             if (!fs::exists(gfile)) {
-                const std::string styleArg = anchored ? styleFile.string() : "builtin:" + c.preset;
+                const std::string styleArg = anchored || withoutLines ? styleFile.string() : "builtin:" + c.preset;
                 ASSERT_TRUE(renderWithPrimshade(std::string(kModels) + "/" + m.path, styleArg, c.time, imageT, gfile))
                     << c.preset << " " << m.name;
             }

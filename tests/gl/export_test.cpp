@@ -213,13 +213,16 @@ TEST(GlslExport, InlinedStyleNamesWhatTheHostGives) {
     // A view-space style needs nothing.
     const gl::GlslExport comic = gl::exportGlsl(loadStyleOrPreset("builtin:comic"));
     EXPECT_TRUE(comic.hostUniforms.empty());
-    EXPECT_TRUE(comic.warnings.empty());
-    EXPECT_NE(comic.glsl.find("const int uLayerCount = 4;"), std::string::npos);
+    // Its ink line set is not exported: one warning says so (render draws lines from the mesh).
+    ASSERT_EQ(comic.warnings.size(), 1u);
+    EXPECT_EQ(comic.warnings[0].rfind("lines: the style's 1 line set is not exported", 0), 0u) << comic.warnings[0];
+    EXPECT_NE(comic.glsl.find("const int uLayerCount = 3;"), std::string::npos);
     EXPECT_NE(comic.glsl.find("ALU operations per layer"), std::string::npos);
 }
 
 TEST(GlslExport, AnchoredLightsAreSolvedInTheCodeOrNamed) {
     Style style = loadStyleOrPreset("builtin:comic");
+    style.lines.clear();  // not exported, with a warning of their own (above)
     style.layers[1].name = "pinned";
     style.layers[1].light.anchor = LightAnchor{{0.1, 0.2, 0.3}, Vec3d{0, 0, 1}, std::nullopt};
     // With its normal: solved per fragment at the point the host's model-view matrix moves.
