@@ -1,5 +1,6 @@
 // `primshade export glsl`: the files it writes, what it prints, and its errors (one line,
 // exit 2 for misuse, 1 for input and I/O errors, no file left behind).
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <string>
@@ -18,7 +19,9 @@ TEST_F(Cli, ExportGlslWritesTheInlinedCode) {
     const Result r = run("export glsl builtin:comic -o " + path("look.glsl").string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(r.out, "wrote " + path("look.glsl").string() + " (GLSL 4.50, inlined)\n");
-    EXPECT_EQ(r.err, "");
+    // comic's ink line set is not part of the per-pixel function: one warning line says so.
+    EXPECT_EQ(r.err.rfind("primshade: warning: lines: the style's 1 line set is not exported", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     const std::string text = slurp(path("look.glsl"));
     EXPECT_EQ(text.rfind("// primshade look \"comic\" (the style inlined), GLSL 4.50 core.", 0), 0u);
     EXPECT_NE(text.find("vec4 primshade_shade("), std::string::npos);

@@ -57,23 +57,10 @@ title_is "\* untitled - *" || fail "Ctrl+Shift+Z did not redo the first drag (ti
 xdotool mousemove --window "$wid" 900 500
 hold ctrl s
 sleep 1
-xdotool key End
-sleep 0.3
-xdotool keydown BackSpace; sleep 3; xdotool keyup BackSpace
-sleep 0.3
-xdotool type --delay 40 drag.json
-sleep 0.3
+retype drag.json
 hold Return
 title_is "drag.json - *" || fail "Save as did not save (title '$(title)')"
-hold ctrl q
-for i in $(seq 300); do
-  kill -0 $pid 2>/dev/null || break
-  ((i % 100 == 0)) && hold ctrl q
-  sleep 0.1
-done
-kill -0 $pid 2>/dev/null && fail "the editor did not quit on Ctrl+Q"
-wait $pid || fail "the editor exited with status $?"
-trap - EXIT
+quit_editor
 /usr/bin/python3 - "$work/drag.json" <<'PY'
 import json, sys
 layer = json.load(open(sys.argv[1]))["layers"][0]

@@ -68,14 +68,7 @@ sleep 1
 import -window "$wid" "$work/imported.png"
 hold ctrl s
 sleep 1
-xdotool key End
-sleep 0.3
-xdotool keydown BackSpace
-sleep 3
-xdotool keyup BackSpace
-sleep 0.3
-xdotool type --delay 40 fitted.json
-sleep 0.3
+retype fitted.json
 hold Return
 title_is "fitted.json - *" || fail "Save as did not save (title '$(title)')"
 cp fitted.json fitted_before_cancel.json
@@ -87,15 +80,7 @@ sleep 0.2
 hold Escape
 sleep 2
 title_is "fitted.json - *" 30 || fail "a cancelled import changed the document (title '$(title)')"
-hold ctrl q
-for i in $(seq 300); do
-  kill -0 $pid 2>/dev/null || break
-  ((i % 100 == 0)) && hold ctrl q
-  sleep 0.1
-done
-kill -0 $pid 2>/dev/null && fail "the editor did not quit on Ctrl+Q"
-wait $pid || fail "the editor exited with status $?"
-trap - EXIT
+quit_editor
 cmp -s fitted.json fitted_before_cancel.json || fail "fitted.json changed"
 /usr/bin/python3 - "$work/fitted.json" <<'PY'
 import json, sys

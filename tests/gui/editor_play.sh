@@ -76,15 +76,7 @@ sleep 3
 c1=$(cpu)
 ticks=$(getconf CLK_TCK)
 ((c1 - c0 < ticks / 2)) || fail "paused, the editor used $((c1 - c0)) clock ticks of CPU in 3 s (redrawing while idle?)"
-hold ctrl q
-for i in $(seq 300); do
-  kill -0 $pid 2>/dev/null || break
-  ((i % 100 == 0)) && hold ctrl q
-  sleep 0.1
-done
-kill -0 $pid 2>/dev/null && fail "the editor did not quit on Ctrl+Q"
-wait $pid || fail "the editor exited with status $?"
-trap - EXIT
+quit_editor
 
 # Keys: on a copy of the style, the specularity's key button at frame 0 (a constant: it
 # becomes a time curve with a key at 0 s), a click in the middle of the frame slider
@@ -117,15 +109,7 @@ for _ in 1 2 3; do
   title_is "keys.json - *" && break
 done
 title_is "keys.json - *" || fail "keys: Ctrl+S did not save"
-hold ctrl q
-for i in $(seq 300); do
-  kill -0 $pid 2>/dev/null || break
-  ((i % 100 == 0)) && hold ctrl q
-  sleep 0.1
-done
-kill -0 $pid 2>/dev/null && fail "keys: the editor did not quit on Ctrl+Q"
-wait $pid || fail "keys: the editor exited with status $?"
-trap - EXIT
+quit_editor "keys: "
 /usr/bin/python3 - "$work/keys.json" <<'PY'
 import json, sys
 spec = json.load(open(sys.argv[1]))["layers"][0]["specularity"]

@@ -57,15 +57,7 @@ sleep 0.5
 hold Return
 wait_title "style.json - *"
 [[ -f $work/style.json ]] || fail "style.json was not saved ($(cat "$work/editor.log"))"
-hold ctrl q
-for i in $(seq 300); do
-  kill -0 $pid 2>/dev/null || break
-  ((i % 100 == 0)) && hold ctrl q  # once more if the first press was lost
-  sleep 0.1
-done
-kill -0 $pid 2>/dev/null && fail "the editor did not quit on Ctrl+Q after saving"
-wait $pid || fail "the editor exited with status $?"
-trap - EXIT
+quit_editor
 
 # The saved style: the default preset's layers plus the added one, on top of the selected.
 /usr/bin/python3 - "$work/style.json" <<'PY'

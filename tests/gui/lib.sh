@@ -26,3 +26,32 @@ hold() {
   sleep 0.4
   for k in "$@"; do xdotool keyup "$k"; done
 }
+
+# retype TEXT: replaces the focused text field's contents with TEXT (End, a held
+# BackSpace, then typed: a held key may also arrive as a character in the field).
+retype() {
+  xdotool key End
+  sleep 0.3
+  xdotool keydown BackSpace
+  sleep 3
+  xdotool keyup BackSpace
+  sleep 0.3
+  xdotool type --delay 40 "$1"
+  sleep 0.3
+}
+
+# quit_editor [PREFIX]: Ctrl+Q (again every 10 s if a press was lost), then waits for the
+# editor ($pid) to exit with status 0, or fails (the script's `fail`) with PREFIX before the
+# reason; drops the EXIT trap that would kill it.
+quit_editor() {
+  local prefix=${1:-} i
+  hold ctrl q
+  for i in $(seq 300); do
+    kill -0 "$pid" 2>/dev/null || break
+    ((i % 100 == 0)) && hold ctrl q
+    sleep 0.1
+  done
+  kill -0 "$pid" 2>/dev/null && fail "${prefix}the editor did not quit on Ctrl+Q"
+  wait "$pid" || fail "${prefix}the editor exited with status $?"
+  trap - EXIT
+}
