@@ -1,7 +1,7 @@
 // `primshade export glsl`: the files it writes, what it prints, and its errors (one line,
 // exit 2 for misuse, 1 for input and I/O errors, no file left behind).
-#include <algorithm>
 #include <gtest/gtest.h>
+#include <algorithm>
 
 #include <string>
 #include <vector>

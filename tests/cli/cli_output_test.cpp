@@ -191,8 +191,9 @@ TEST_F(CliOutputs, MainOutputWriteErrorAfterTheAovsLeavesNoFile) {
     // with /bin/sh's 512-byte blocks, 30 KiB with 1024-byte ones) lets every AOV through
     // and stops the main output. SIGXFSZ is ignored so that write() fails with EFBIG.
     const std::string cmd = "ulimit -f 30; trap '' XFSZ; exec " + std::string(PRIMSHADE_CLI) +
-                            " shade builtin:shapes --size 64x48 -s builtin:two-tone --aov-dir " + path("aovs").string() +
-                            " -o " + path("out.pfm").string() + " 2>" + path("err.txt").string();
+                            " shade builtin:shapes --size 64x48 -s builtin:two-tone --aov-dir " +
+                            path("aovs").string() + " -o " + path("out.pfm").string() + " 2>" +
+                            path("err.txt").string();
     const int status = std::system(cmd.c_str());
     const std::string err = slurp(path("err.txt"));
     fs::remove(path("err.txt"));
