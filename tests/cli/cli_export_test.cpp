@@ -1,8 +1,8 @@
 // `primshade export glsl`: the files it writes, what it prints, and its errors (one line,
 // exit 2 for misuse, 1 for input and I/O errors, no file left behind).
 #include <gtest/gtest.h>
-#include <algorithm>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
