@@ -18,10 +18,10 @@ std::optional<LightShadows> readShadows(ValueReader& r, const json& value, const
     }
     const std::size_t before = r.errors().total();
     LightShadows shadows;
-    if (const json* v = r.optionalMember(value, "softness")) {
+    if (const json* v = ValueReader::optionalMember(value, "softness")) {
         shadows.softness = r.readNumber(*v, memberPath(path, "softness"), {0, 45}).value_or(0);
     }
-    if (const json* v = r.optionalMember(value, "strength")) {
+    if (const json* v = ValueReader::optionalMember(value, "strength")) {
         shadows.strength = r.readNumber(*v, memberPath(path, "strength"), kUnit).value_or(1);
     }
     if (r.errors().total() != before) {
@@ -38,9 +38,9 @@ std::optional<Light> readLight(ValueReader& r, const json& value, const std::str
         return std::nullopt;
     }
     Light light;
-    const json* direction = r.optionalMember(value, "direction");
-    const json* azimuth = r.optionalMember(value, "azimuth");
-    const json* elevation = r.optionalMember(value, "elevation");
+    const json* direction = ValueReader::optionalMember(value, "direction");
+    const json* azimuth = ValueReader::optionalMember(value, "azimuth");
+    const json* elevation = ValueReader::optionalMember(value, "elevation");
     if (direction != nullptr && (azimuth != nullptr || elevation != nullptr)) {
         r.error(path, "give either \"direction\" or \"azimuth\" and \"elevation\", not both");
     } else if (direction != nullptr) {
@@ -74,17 +74,17 @@ std::optional<Light> readLight(ValueReader& r, const json& value, const std::str
     } else {
         r.error(path, "missing \"direction\" (or \"azimuth\" and \"elevation\")");
     }
-    if (const json* v = r.optionalMember(value, "space")) {
+    if (const json* v = ValueReader::optionalMember(value, "space")) {
         if (auto e = r.readEnum<LightSpace>(*v, memberPath(path, "space"))) {
             light.space = *e;
         }
     }
-    if (const json* v = r.optionalMember(value, "color")) {
+    if (const json* v = ValueReader::optionalMember(value, "color")) {
         if (auto c = r.readColor(*v, memberPath(path, "color"))) {
             light.color = *c;
         }
     }
-    if (const json* v = r.optionalMember(value, "anchor")) {
+    if (const json* v = ValueReader::optionalMember(value, "anchor")) {
         const std::string anchorPath = memberPath(path, "anchor");
         if (r.checkObject(*v, anchorPath, SchemaObject::Anchor)) {
             LightAnchor anchor;
@@ -95,7 +95,7 @@ std::optional<Light> readLight(ValueReader& r, const json& value, const std::str
                     ok = true;
                 }
             }
-            if (const json* normal = r.optionalMember(*v, "normal")) {
+            if (const json* normal = ValueReader::optionalMember(*v, "normal")) {
                 const std::string normalPath = memberPath(anchorPath, "normal");
                 if (auto n = r.readVec3(*normal, normalPath)) {
                     if ((*n)[0] == 0 && (*n)[1] == 0 && (*n)[2] == 0) {
@@ -108,10 +108,10 @@ std::optional<Light> readLight(ValueReader& r, const json& value, const std::str
                     ok = false;
                 }
             }
-            if (const json* tangent = r.optionalMember(*v, "tangent")) {
+            if (const json* tangent = ValueReader::optionalMember(*v, "tangent")) {
                 const std::string tangentPath = memberPath(anchorPath, "tangent");
                 if (auto t = r.readVec3(*tangent, tangentPath)) {
-                    if (r.optionalMember(*v, "normal") == nullptr) {
+                    if (ValueReader::optionalMember(*v, "normal") == nullptr) {
                         r.error(tangentPath, "a tangent needs the anchor's \"normal\"");
                         ok = false;
                     } else {
@@ -126,7 +126,7 @@ std::optional<Light> readLight(ValueReader& r, const json& value, const std::str
             }
         }
     }
-    if (const json* v = r.optionalMember(value, "shadows")) {
+    if (const json* v = ValueReader::optionalMember(value, "shadows")) {
         if (auto shadows = readShadows(r, *v, memberPath(path, "shadows"))) {
             light.shadows = *shadows;
         }

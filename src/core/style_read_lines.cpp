@@ -38,7 +38,7 @@ void readLineSet(ValueReader& r, const json& value, const std::string& path, Lin
     if (!r.checkObject(value, path, SchemaObject::LineSet)) {
         return;
     }
-    if (const json* v = r.optionalMember(value, "name")) {
+    if (const json* v = ValueReader::optionalMember(value, "name")) {
         if (!v->is_string()) {
             r.typeError(*v, memberPath(path, "name"), "a string");
         } else if (v->get_ref<const std::string&>().size() > limits::kMaxNameLength) {
@@ -49,10 +49,10 @@ void readLineSet(ValueReader& r, const json& value, const std::string& path, Lin
             set.name = v->get_ref<const std::string&>();
         }
     }
-    if (const json* v = r.optionalMember(value, "enabled")) {
+    if (const json* v = ValueReader::optionalMember(value, "enabled")) {
         set.enabled = r.readBool(*v, memberPath(path, "enabled")).value_or(true);
     }
-    if (const json* v = r.optionalMember(value, "kinds")) {
+    if (const json* v = ValueReader::optionalMember(value, "kinds")) {
         const std::string kindsPath = memberPath(path, "kinds");
         if (!v->is_array()) {
             r.typeError(*v, kindsPath, "an array of edge kinds (\"silhouette\", \"crease\", ...)");
@@ -75,7 +75,7 @@ void readLineSet(ValueReader& r, const json& value, const std::string& path, Lin
         }
     }
     for (const LineParamInfo& p : kLineParams) {
-        const json* v = r.optionalMember(value, p.key);
+        const json* v = ValueReader::optionalMember(value, p.key);
         if (v == nullptr) {
             continue;
         }
@@ -90,17 +90,17 @@ void readLineSet(ValueReader& r, const json& value, const std::string& path, Lin
             }
         }
     }
-    if (const json* v = r.optionalMember(value, "width_space")) {
+    if (const json* v = ValueReader::optionalMember(value, "width_space")) {
         if (auto e = r.readEnum<WidthSpace>(*v, memberPath(path, "width_space"))) {
             set.widthSpace = *e;
         }
     }
-    if (const json* v = r.optionalMember(value, "color")) {
+    if (const json* v = ValueReader::optionalMember(value, "color")) {
         if (auto c = r.readColor(*v, memberPath(path, "color"))) {
             set.color = *c;
         }
     }
-    if (const json* v = r.optionalMember(value, "blend")) {
+    if (const json* v = ValueReader::optionalMember(value, "blend")) {
         set.blend = r.readEnum<BlendMode>(*v, memberPath(path, "blend")).value_or(BlendMode::Over);
     }
 }

@@ -4,6 +4,7 @@
 // the fit and nothing changes; when it ends the fitted style opens as a new untitled
 // document and the status bar gives its reproduction error.
 #include <imgui.h>
+#include <cmath>
 
 #include <algorithm>
 #include <cstdio>
@@ -141,7 +142,7 @@ void drawProgress(EditorContext& ed) {
     ImGui::Text("%s: finding shading primitives that reproduce it", job.path().filename().string().c_str());
     char overlay[96];
     const double f = job.progress();
-    std::snprintf(overlay, sizeof overlay, "%d%%  %s", static_cast<int>(f * 100.0 + 0.5), job.stage().c_str());
+    std::snprintf(overlay, sizeof overlay, "%d%%  %s", static_cast<int>(std::lround(f * 100.0)), job.stage().c_str());
     ImGui::ProgressBar(static_cast<float>(f), ImVec2(460, 0), overlay);
     if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
         job.cancel();  // it stops within milliseconds; the next frames apply "cancelled"

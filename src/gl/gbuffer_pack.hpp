@@ -25,7 +25,7 @@ PackedGBuffer packGBuffer(const image::GBuffer& gbuffer);
 // GL rows, into g's planes (allocated; covered pixels only, in parallel by rows). Returns the
 // covered pixels' view-depth range [max(0, min -P.z), max -P.z], nullopt where none is covered.
 std::optional<std::array<double, 2>> unpackGBuffer(const std::vector<float>& t0, const std::vector<float>& t1,
-                                                   const std::vector<float>& position, const std::vector<float>* albedo,
-                                                   int width, int height, image::GBuffer& g);
+                                                   const std::vector<float>& tp, const std::vector<float>* albedo,
+                                                   int W, int H, image::GBuffer& g);
 
 }  // namespace primshade::gl::detail

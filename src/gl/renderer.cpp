@@ -149,7 +149,7 @@ struct Renderer::Impl {
     }
 
     // The G-buffer and rim-fill framebuffers write 3 targets, or 4 with the albedo.
-    void setGBufferTargets(bool withAlbedo) {
+    void setGBufferTargets(bool withAlbedo) {  // NOLINT(readability-make-member-function-const): changes GL state
         const GLenum draw[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
         glNamedFramebufferDrawBuffers(gbufferFbo, withAlbedo ? 4 : 3, draw);
         glNamedFramebufferDrawBuffers(fillFbo, withAlbedo ? 4 : 3, draw);

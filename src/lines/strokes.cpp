@@ -246,7 +246,7 @@ std::vector<Piece> visiblePieces(const LineSet& set, std::size_t setIndex, const
                 continue;
             }
             int j = i;
-            while (j + 1 <= n && vis[static_cast<std::size_t>(j + 1)] != 0) {
+            while (j + 1 <= n && vis[static_cast<std::size_t>(j) + 1] != 0) {
                 ++j;
             }
             if (j > i) {

@@ -40,6 +40,6 @@ std::string materialStyleLabel(const Style& style, int entry);
 // The material commands (documentCommands registers them): material.edit_default (the
 // layer panel edits the top-level style), material.own_style (Document::giveMaterialItsOwnStyle),
 // material.use_default (Document::useDefaultStyle).
-void addMaterialCommands(Commands& commands);
+void addMaterialCommands(Commands& r);
 
 }  // namespace primshade::editor

@@ -82,7 +82,7 @@ std::vector<std::string> lineWarnings(const Style& style, const EdgeMesh& edges)
 
 // The visible strokes of every enabled line set of `style`, in line-set order. Throws Error
 // for what the frame cannot evaluate (a distance curve without a distance).
-std::vector<Stroke> extractStrokes(const Style& style, const EdgeMesh& edges, const LineView& view,
+std::vector<Stroke> extractStrokes(const Style& style, const EdgeMesh& mesh, const LineView& view,
                                    const DepthImage& depth);
 
 // Composites the strokes of every line set over `color` (RGBA in the frame's blend space,
