@@ -390,11 +390,13 @@ int main(int argc, char** argv) {
                    "edit: a parameter changes every frame; orbit: the camera turns; play: the timeline plays")
         ->check(CLI::IsMember({"edit", "orbit", "play"}));
     app.add_option("--size", args.size, "window size WxH (default 1600x1000)");
-    app.add_option("--show", args.show,
-                   "panels to show: profile, color, light, style, help, shape, curves, camera; tools: badf, badf-fs, "
-                   "wireframe, no-gizmos, sci-n, sci-k, sci-u, sci-i, sci-a (screenshots)")
-        ->check(CLI::IsMember({"profile", "color", "light", "style", "help", "shape", "curves", "camera", "badf",
-                               "badf-fs", "wireframe", "no-gizmos", "sci-n", "sci-k", "sci-u", "sci-i", "sci-a"}));
+    app.add_option(
+           "--show", args.show,
+           "panels to show: profile, color, light, style, lines, help, shape, curves, camera; tools: badf, badf-fs, "
+           "wireframe, no-gizmos, sci-n, sci-k, sci-u, sci-i, sci-a (screenshots)")
+        ->check(
+            CLI::IsMember({"profile", "color", "light", "style", "lines", "help", "shape", "curves", "camera", "badf",
+                           "badf-fs", "wireframe", "no-gizmos", "sci-n", "sci-k", "sci-u", "sci-i", "sci-a"}));
     app.add_flag("--play", args.play, "start playing the timeline (with --screenshot: one frame per drawn frame)");
     app.add_option("--time", args.time, "the timeline's time at start, seconds (default 0)");
     app.add_option("--fps", args.fps, "the timeline's frames per second (default 24)")->check(CLI::Range(1.0, 240.0));

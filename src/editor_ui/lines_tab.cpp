@@ -68,9 +68,15 @@ void drawLinesTab(EditorContext& ed, int& selected) {
         doc.editWhole(enabled ? "draw line set" : "hide line set", [&](Style& s) { s.lines[index].enabled = enabled; });
     }
     ImGui::TextUnformatted("kinds");
+    // The checkboxes wrap onto more rows where the panel is too narrow for all six.
+    const ImGuiStyle& look = ImGui::GetStyle();
+    const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
     for (const auto& entry : enumNames<LineKind>()) {
         bool on = set.has(entry.value);
-        ImGui::SameLine();
+        const float width = ImGui::GetFrameHeight() + look.ItemInnerSpacing.x + ImGui::CalcTextSize(entry.label).x;
+        if (ImGui::GetItemRectMax().x + look.ItemSpacing.x + width <= right) {
+            ImGui::SameLine();
+        }
         if (ImGui::Checkbox(entry.label, &on)) {
             editor::setLineKind(doc, index, entry.value, on);
         }

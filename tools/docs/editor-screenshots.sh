@@ -55,6 +55,9 @@ s["layers"][1]["light"]["anchor"] = {"point": [0.5, 0.5, 0.707]}   # shape accen
 s["layers"][3]["light"]["anchor"] = {"point": [-0.3, 0.55, -0.78]}  # highlight: behind the sphere
 json.dump(s, open(sys.argv[2], "w"), indent=2)
 PY
+# The lines tab (comic's ink lines on the duck); the light tab of a layer that casts shadows.
+shot lines.png "$D" -s builtin:comic --select 0 --show lines
+shot light-shadows.png "$D" -s builtin:comic-shadows --select 1 --show light
 shot pins.png builtin:sphere -s "$work/anch.json" --select 1 --show light --show no-gizmos
 small timeline.png "$out/timeline.png"
 small color-keyed.png "$out/color-keyed.png"
@@ -64,6 +67,8 @@ small overview.png -crop 430x250+0+0 +repage "$out/layers.png"
 small profile.png -crop 430x680+0+0 +repage "$out/profile.png"
 small color.png -crop 430x650+0+0 +repage "$out/color.png"
 small light.png -crop 430x560+0+0 +repage "$out/light.png"
+small lines.png -resize 1200x "$out/lines.png"
+small light-shadows.png -resize 1200x "$out/light-shadows.png"
 small help.png -resize 1200x "$out/help.png"
 small badf.png -crop 1170x620+430+20 +repage -resize 1000x "$out/badf.png"
 small badf-fs.png -resize 1200x "$out/badf-fs.png"

@@ -51,6 +51,15 @@ strip_kind() {
   esac
 }
 
+# Presets a docs page explains: the link after the description.
+doc_link() {
+  case $1 in
+    comic-shadows) echo " ([shadows.md](shadows.md))" ;;
+    comic | cel | ink) echo " ([lines.md](lines.md))" ;;
+    *) echo "" ;;
+  esac
+}
+
 names=()
 descriptions=()
 while IFS= read -r line; do
@@ -172,7 +181,7 @@ echo "make-gallery: model pictures"
     n=${names[$idx]}
     echo "## $n"
     echo
-    echo "${descriptions[$idx]}. \`styles/$n.json\`"
+    echo "${descriptions[$idx]}. \`styles/$n.json\`$(doc_link "$n")"
     echo
     echo "![$n on three models](images/gallery/$n.png)"
     echo
