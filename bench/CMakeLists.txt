@@ -34,4 +34,4 @@ target_link_libraries(primshade_editor_bench PRIVATE primshade::editor benchmark
 
 # Ink lines at 1080p on the duck: a style without lines against one with (docs/PERFORMANCE.md, "Ink lines").
 add_executable(primshade_lines_bench lines_bench.cpp)
-target_link_libraries(primshade_lines_bench PRIVATE primshade::render primshade::geometry benchmark::benchmark)
+target_link_libraries(primshade_lines_bench PRIVATE primshade::render primshade::lines primshade::geometry benchmark::benchmark)

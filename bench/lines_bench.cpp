@@ -4,11 +4,15 @@
 //   BM_DuckFrame/2: the same with GL shading (the depth is a pass of its own)
 // The counter lines_ms is RenderTimings::linesMs (depth pass, edges, visibility, chaining,
 // drawing).
+//   BM_EdgeMesh/0,1: the view-independent edges of the duck, of 2CylinderEngine
+//   BM_FindIntersections/0,1: their intersection segments (SPEC §6b `intersection`),
+//   found once per mesh (or pose); the counter segments is how many.
 // Results: docs/PERFORMANCE.md ("Ink lines").
 #include <benchmark/benchmark.h>
 
 #include "primshade/core/presets.hpp"
 #include "primshade/core/style_io.hpp"
+#include "primshade/lines/lines.hpp"
 #include "primshade/render/render.hpp"
 #include "primshade/render/scene_source.hpp"
 
@@ -62,6 +66,36 @@ void BM_DuckFrame(benchmark::State& state) {
     state.counters["strokes"] = static_cast<double>(strokes);
 }
 BENCHMARK(BM_DuckFrame)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+constexpr const char* kEngine = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+
+const geometry::Mesh& foreignMesh(std::int64_t which) {
+    static const geometry::Mesh engine = render::SceneSource(std::vector<std::string>{kEngine}).meshAt(0);
+    return which == 0 ? duck().mesh : engine;
+}
+
+void BM_EdgeMesh(benchmark::State& state) {
+    const geometry::Mesh& mesh = foreignMesh(state.range(0));
+    for (auto _ : state) {
+        lines::EdgeMesh e = lines::buildEdgeMesh(mesh);
+        benchmark::DoNotOptimize(e.edges.data());
+    }
+    state.counters["triangles"] = static_cast<double>(mesh.triangleCount());
+}
+BENCHMARK(BM_EdgeMesh)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FindIntersections(benchmark::State& state) {
+    const lines::EdgeMesh base = lines::buildEdgeMesh(foreignMesh(state.range(0)));
+    std::size_t segments = 0;
+    for (auto _ : state) {
+        lines::EdgeMesh e = base;
+        lines::findIntersections(e);
+        segments = e.intersections.size();
+        benchmark::DoNotOptimize(e.crossings.data());
+    }
+    state.counters["segments"] = static_cast<double>(segments);
+}
+BENCHMARK(BM_FindIntersections)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

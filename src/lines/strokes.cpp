@@ -23,6 +23,10 @@ namespace {
 
 constexpr double kSampleSpacing = 0.5;  // pixels between visibility samples along an edge
 constexpr double kMaxSegment = 2.0;     // pixels: strokes are subdivided so width and taper follow them
+// Pixels beyond the image's sides where edges are still sampled (what a stroke's width
+// can bring into the image); farther, an edge is cut (an edge close to the camera can
+// project to millions of pixels).
+constexpr double kScreenMargin = 16.0;
 // A visible run shorter than this (pixels) that ends inside its edge is the tolerance's
 // noise where an edge goes behind a surface at a corner: dropped.
 constexpr double kMinPartialRun = 2.0;
@@ -42,7 +46,6 @@ struct Piece {
     bool used = false;
 };
 
-Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 Vec3d lerp(const Vec3d& a, const Vec3d& b, double t) {
     return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
 }
@@ -59,12 +62,40 @@ public:
     // Image coordinates of a view-space point in front of the near plane.
     void project(const Vec3d& p, double& x, double& y) const {
         double clip[4];
-        for (int j = 0; j < 4; ++j) {
-            clip[j] = p[0] * m_[0][j] + p[1] * m_[1][j] + p[2] * m_[2][j] + m_[3][j];
-        }
+        toClip(p, clip);
         const double w = clip[3] != 0 ? clip[3] : 1e-300;
         x = (clip[0] / w + 1) * 0.5 * view_.width;
         y = (1 - clip[1] / w) * 0.5 * view_.height;
+    }
+    void toClip(const Vec3d& p, double clip[4]) const {
+        for (int j = 0; j < 4; ++j) {
+            clip[j] = p[0] * m_[0][j] + p[1] * m_[1][j] + p[2] * m_[2][j] + m_[3][j];
+        }
+    }
+    // The part [t0, t1] of the segment a-b (view space, in front of the near plane) whose
+    // projection lies within kScreenMargin pixels of the image: false if none. The clip
+    // coordinates are affine along the segment, so each side of the frustum cuts it at one t.
+    bool clipToScreen(const Vec3d& a, const Vec3d& b, double& t0, double& t1) const {
+        double ca[4], cb[4];
+        toClip(a, ca);
+        toClip(b, cb);
+        const double mx = 1 + 2 * kScreenMargin / view_.width, my = 1 + 2 * kScreenMargin / view_.height;
+        t0 = 0, t1 = 1;
+        for (int side = 0; side < 4; ++side) {
+            const int axis = side / 2;
+            const double sign = side % 2 == 0 ? 1 : -1, m = axis == 0 ? mx : my;
+            // Inside where m w - sign c_axis >= 0.
+            const double ga = m * ca[3] - sign * ca[axis], gb = m * cb[3] - sign * cb[axis];
+            if (ga < 0 && gb < 0) {
+                return false;
+            }
+            if (ga < 0) {
+                t0 = std::max(t0, ga / (ga - gb));
+            } else if (gb < 0) {
+                t1 = std::min(t1, ga / (ga - gb));
+            }
+        }
+        return t0 < t1;
     }
     // The unit vector toward the eye at a view-space point.
     Vec3d toEye(const Vec3d& p) const { return ortho_ ? Vec3d{0, 0, 1} : unitOr({-p[0], -p[1], -p[2]}, {0, 0, 1}); }
@@ -156,28 +187,128 @@ double evaluate(const Param& p, const LineView& view, const RawPoint& at, std::s
     return p.curve()->evaluate(driverValue(p.curve()->driver, view, at.depth, at.facing, set));
 }
 
-// The candidate edges of one line set, sampled; visible runs become pieces.
-std::vector<Piece> visiblePieces(const LineSet& set, std::size_t setIndex, const EdgeMesh& mesh,
-                                 const std::vector<Vec3d>& viewPos, const std::vector<Vec3d>& viewNormal,
-                                 const std::vector<signed char>& front, const LineView& view, const Projector& proj,
-                                 const DepthImage& depth) {
+// What visiblePieces needs of the frame.
+struct ViewMesh {
+    const EdgeMesh& mesh;
+    const std::vector<Vec3d>& viewPos;     // welded vertices, view space
+    const std::vector<Vec3d>& viewNormal;  // per triangle, view space
+    const std::vector<signed char>& front;
+    const LineView& view;
+    const Projector& proj;
+    const DepthImage& depth;
+};
+
+// The line a0-b0 (view space, between the faces f0 and f1, the same on a border), clipped
+// to the near plane and sampled; its visible runs become pieces. v0, v1: the chaining ids
+// of its ends.
+void addVisibleRuns(const ViewMesh& m, const Vec3d& a0, const Vec3d& b0, std::int64_t v0, std::int64_t v1,
+                    std::size_t f0, std::size_t f1, bool two, const Vec3d& lineNormal, std::vector<Piece>& pieces) {
+    const double nearZ = m.view.camera.near;
+    // Clip to the near plane (view z = -near), then to the screen.
+    Vec3d a = a0, b = b0;
+    bool startsAtV0 = true, endsAtV1 = true;  // its ends are v0's and v1's (not cut)
+    const bool aIn = -a[2] >= nearZ, bIn = -b[2] >= nearZ;
+    if (!aIn && !bIn) {
+        return;
+    }
+    if (!aIn || !bIn) {
+        const double t = (-nearZ - a0[2]) / (b0[2] - a0[2]);
+        if (!aIn) {
+            startsAtV0 = false;
+            a = lerp(a0, b0, t);
+        } else {
+            endsAtV1 = false;
+            b = lerp(a0, b0, t);
+        }
+    }
+    double c0 = 0, c1 = 1;
+    if (!m.proj.clipToScreen(a, b, c0, c1)) {
+        return;
+    }
+    if (c0 > 0 || c1 < 1) {
+        const Vec3d a1 = lerp(a, b, c0), b1 = lerp(a, b, c1);
+        a = a1, b = b1;
+        startsAtV0 = startsAtV0 && !(c0 > 0);  // an end cut off: no vertex to chain at
+        endsAtV1 = endsAtV1 && !(c1 < 1);
+    }
+    double ax, ay, bx, by;
+    m.proj.project(a, ax, ay);
+    m.proj.project(b, bx, by);
+    const double length = std::hypot(bx - ax, by - ay);
+    if (!std::isfinite(length)) {
+        return;
+    }
+    const int n = std::max(1, static_cast<int>(std::ceil(length / kSampleSpacing)));
+    std::vector<RawPoint> samples(static_cast<std::size_t>(n) + 1);
+    std::vector<char> vis(static_cast<std::size_t>(n) + 1, 0);
+    const std::vector<signed char>& front = m.front;
+    for (int i = 0; i <= n; ++i) {
+        const Vec3d p = lerp(a, b, static_cast<double>(i) / n);
+        RawPoint& s = samples[static_cast<std::size_t>(i)];
+        m.proj.project(p, s.x, s.y);
+        s.depth = -p[2];
+        s.facing = dot(lineNormal, m.proj.toEye(p));
+        // The footprint of the faces that can be seen (both where neither faces the
+        // camera, or a border's one face).
+        double footprint = 0;
+        for (const std::size_t f : {f0, f1}) {
+            if (front[f] > 0 || !two || (front[f0] <= 0 && front[f1] <= 0)) {
+                footprint = std::max(footprint, m.proj.planeFootprint(m.viewNormal[f], p));
+            }
+        }
+        vis[static_cast<std::size_t>(i)] = visibleAt(m.depth, s.x, s.y, s.depth, footprint) ? 1 : 0;
+    }
+    for (int i = 0; i <= n;) {
+        if (vis[static_cast<std::size_t>(i)] == 0) {
+            ++i;
+            continue;
+        }
+        int j = i;
+        while (j + 1 <= n && vis[static_cast<std::size_t>(j) + 1] != 0) {
+            ++j;
+        }
+        if (j > i) {
+            Piece piece;
+            piece.a = samples[static_cast<std::size_t>(i)];
+            piece.b = samples[static_cast<std::size_t>(j)];
+            if (i == 0 && startsAtV0) {
+                piece.vertex[0] = v0;
+            }
+            if (j == n && endsAtV1) {
+                piece.vertex[1] = v1;
+            }
+            const bool partial = piece.vertex[0] < 0 || piece.vertex[1] < 0;
+            if (!partial || std::hypot(piece.b.x - piece.a.x, piece.b.y - piece.a.y) >= kMinPartialRun) {
+                pieces.push_back(piece);
+            }
+        }
+        i = j + 1;
+    }
+}
+
+Vec3d meanNormal(const std::vector<Vec3d>& viewNormal, std::size_t f0, std::size_t f1) {
+    return unitOr({viewNormal[f0][0] + viewNormal[f1][0], viewNormal[f0][1] + viewNormal[f1][1],
+                   viewNormal[f0][2] + viewNormal[f1][2]},
+                  viewNormal[f0]);
+}
+
+// The candidate edges (and intersections) of one line set, sampled; visible runs become
+// pieces. Intersection points chain under ids after the welded vertices'.
+std::vector<Piece> visiblePieces(const LineSet& set, std::size_t setIndex, const ViewMesh& m) {
     std::vector<Piece> pieces;
+    const EdgeMesh& mesh = m.mesh;
+    const std::vector<Vec3d>& viewPos = m.viewPos;
+    const std::vector<Vec3d>& viewNormal = m.viewNormal;
+    const std::vector<signed char>& front = m.front;
     const bool silhouette = set.has(LineKind::Silhouette), crease = set.has(LineKind::Crease),
                border = set.has(LineKind::Border), material = set.has(LineKind::Material) && !mesh.faceMaterial.empty();
-    const double nearZ = view.camera.near;
-    std::vector<char> vis;
     for (const EdgeMesh::Edge& e : mesh.edges) {
         const bool two = e.f[1] >= 0;
         const std::size_t f0 = static_cast<std::size_t>(e.f[0]);
         const std::size_t f1 = two ? static_cast<std::size_t>(e.f[1]) : f0;
         const Vec3d& a0 = viewPos[e.v[0]];
         const Vec3d& b0 = viewPos[e.v[1]];
-        const Vec3d mid = lerp(a0, b0, 0.5);
-        const Vec3d edgeNormal =
-            two ? unitOr({viewNormal[f0][0] + viewNormal[f1][0], viewNormal[f0][1] + viewNormal[f1][1],
-                          viewNormal[f0][2] + viewNormal[f1][2]},
-                         viewNormal[f0])
-                : viewNormal[f0];
+        const Vec3d edgeNormal = two ? meanNormal(viewNormal, f0, f1) : viewNormal[f0];
         bool take = false;
         if (two && silhouette && front[f0] != 0 && front[f1] != 0 && front[f0] != front[f1]) {
             take = true;
@@ -189,82 +320,26 @@ std::vector<Piece> visiblePieces(const LineSet& set, std::size_t setIndex, const
             take = true;
         }
         if (!take && two && crease) {
-            RawPoint at{0, 0, -mid[2], dot(edgeNormal, proj.toEye(mid))};
-            const double threshold = evaluate(set.creaseAngle, view, at, setIndex);
+            const Vec3d mid = lerp(a0, b0, 0.5);
+            RawPoint at{0, 0, -mid[2], dot(edgeNormal, m.proj.toEye(mid))};
+            const double threshold = evaluate(set.creaseAngle, m.view, at, setIndex);
             const double c = std::clamp(dot(viewNormal[f0], viewNormal[f1]), -1.0, 1.0);
             take = std::acos(c) * 180.0 / std::numbers::pi > threshold;
         }
-        if (!take) {
-            continue;
+        if (take) {
+            addVisibleRuns(m, a0, b0, e.v[0], e.v[1], f0, f1, two, edgeNormal, pieces);
         }
-        // Clip to the near plane (view z = -near).
-        Vec3d a = a0, b = b0;
-        double ta = 0, tb = 1;
-        const bool aIn = -a[2] >= nearZ, bIn = -b[2] >= nearZ;
-        if (!aIn && !bIn) {
-            continue;
+    }
+    if (set.has(LineKind::Intersection)) {
+        std::vector<Vec3d> crossing(mesh.crossings.size());
+        for (std::size_t i = 0; i < crossing.size(); ++i) {
+            crossing[i] = transformPoint(mesh.crossings[i], m.view.objectToView);
         }
-        if (!aIn || !bIn) {
-            const double t = (-nearZ - a0[2]) / (b0[2] - a0[2]);
-            if (!aIn) {
-                ta = t;
-                a = lerp(a0, b0, t);
-            } else {
-                tb = t;
-                b = lerp(a0, b0, t);
-            }
-        }
-        double ax, ay, bx, by;
-        proj.project(a, ax, ay);
-        proj.project(b, bx, by);
-        const double length = std::hypot(bx - ax, by - ay);
-        if (!std::isfinite(length)) {
-            continue;
-        }
-        const int n = std::max(1, static_cast<int>(std::ceil(length / kSampleSpacing)));
-        std::vector<RawPoint> samples(static_cast<std::size_t>(n) + 1);
-        vis.assign(static_cast<std::size_t>(n) + 1, 0);
-        for (int i = 0; i <= n; ++i) {
-            const Vec3d p = lerp(a, b, static_cast<double>(i) / n);
-            RawPoint& s = samples[static_cast<std::size_t>(i)];
-            proj.project(p, s.x, s.y);
-            s.depth = -p[2];
-            s.facing = dot(edgeNormal, proj.toEye(p));
-            // The footprint of the edge's faces that can be seen (both where neither faces
-            // the camera or a border's one face).
-            double footprint = 0;
-            for (const std::size_t f : {f0, f1}) {
-                if (front[f] > 0 || !two || (front[f0] <= 0 && front[f1] <= 0)) {
-                    footprint = std::max(footprint, proj.planeFootprint(viewNormal[f], p));
-                }
-            }
-            vis[static_cast<std::size_t>(i)] = visibleAt(depth, s.x, s.y, s.depth, footprint) ? 1 : 0;
-        }
-        for (int i = 0; i <= n;) {
-            if (vis[static_cast<std::size_t>(i)] == 0) {
-                ++i;
-                continue;
-            }
-            int j = i;
-            while (j + 1 <= n && vis[static_cast<std::size_t>(j) + 1] != 0) {
-                ++j;
-            }
-            if (j > i) {
-                Piece piece;
-                piece.a = samples[static_cast<std::size_t>(i)];
-                piece.b = samples[static_cast<std::size_t>(j)];
-                if (i == 0 && ta == 0) {
-                    piece.vertex[0] = e.v[0];
-                }
-                if (j == n && tb == 1) {
-                    piece.vertex[1] = e.v[1];
-                }
-                const bool partial = piece.vertex[0] < 0 || piece.vertex[1] < 0;
-                if (!partial || std::hypot(piece.b.x - piece.a.x, piece.b.y - piece.a.y) >= kMinPartialRun) {
-                    pieces.push_back(piece);
-                }
-            }
-            i = j + 1;
+        const auto base = static_cast<std::int64_t>(mesh.positions.size());
+        for (const EdgeMesh::Intersection& x : mesh.intersections) {
+            const auto f0 = static_cast<std::size_t>(x.f[0]), f1 = static_cast<std::size_t>(x.f[1]);
+            addVisibleRuns(m, crossing[x.p[0]], crossing[x.p[1]], base + x.p[0], base + x.p[1], f0, f1, true,
+                           meanNormal(viewNormal, f0, f1), pieces);
         }
     }
     return pieces;
@@ -441,11 +516,9 @@ std::vector<std::string> lineWarnings(const Style& style, const EdgeMesh& edges)
             continue;
         }
         const std::string at = "lines[" + std::to_string(i) + "]";
-        for (const LineKind kind : {LineKind::Intersection, LineKind::Contour}) {
-            if (set.has(kind)) {
-                out.push_back(at + ": " + enumName(kind) +
-                              " lines are not drawn by this version (its other kinds are)");
-            }
+        if (set.has(LineKind::Contour)) {
+            out.push_back(at + ": " + enumName(LineKind::Contour) +
+                          " lines are not drawn by this version (its other kinds are)");
         }
         if (set.has(LineKind::Material) && edges.faceMaterial.empty()) {
             out.push_back(at + ": the mesh has no material ids, so it has no material lines");
@@ -479,12 +552,13 @@ std::vector<Stroke> extractStrokes(const Style& style, const EdgeMesh& mesh, con
         const double facing = proj.orthographic() ? viewNormal[t][2] : -dot(viewNormal[t], p);
         front[t] = facing > 0 ? 1 : (facing < 0 ? -1 : 0);
     }
+    const ViewMesh viewMesh{mesh, viewPos, viewNormal, front, view, proj, depth};
     for (std::size_t i = 0; i < style.lines.size(); ++i) {
         const LineSet& set = style.lines[i];
         if (!set.enabled) {
             continue;
         }
-        std::vector<Piece> pieces = visiblePieces(set, i, mesh, viewPos, viewNormal, front, view, proj, depth);
+        std::vector<Piece> pieces = visiblePieces(set, i, viewMesh);
         for (const Chain& chain : chainPieces(pieces)) {
             Stroke stroke = styleChain(chain, set, i, view, proj);
             if (stroke.points.size() >= 2) {

@@ -122,9 +122,7 @@ std::vector<std::string> SceneRenderer::lineWarnings(const Style& style) {
     if (!lines::hasLines(style) || !hasMesh_) {
         return {};
     }
-    if (!edges_) {
-        edges_ = lines::buildEdgeMesh(mesh_);
-    }
+    lines::prepareEdges(edges_, mesh_, style);
     return lines::lineWarnings(style, *edges_);
 }
 
@@ -368,9 +366,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
     };
     if (drawLines) {
         const auto t = SteadyClock::now();
-        if (!edges_) {
-            edges_ = lines::buildEdgeMesh(mesh_);
-        }
+        lines::prepareEdges(edges_, mesh_, style);
         view.objectToView = multiply(objectToWorld, camera.worldToCamera);
         view.camera = camera;
         view.width = W;

@@ -240,9 +240,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
         cpu::shade(*cpuGBuffer_, frames, shadeOptions, shaded_);  // into last frame's buffers
     }
     if (drawLines) {
-        if (!edges_) {
-            edges_ = lines::buildEdgeMesh(lineMesh_);
-        }
+        lines::prepareEdges(edges_, lineMesh_, style);
         // The view-size depth: the nearest of each k x k block of the G-buffer's samples.
         const image::GBuffer& g = *cpuGBuffer_;
         lines::DepthImage depth;

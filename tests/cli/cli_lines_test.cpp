@@ -72,11 +72,11 @@ TEST_F(Cli, MalformedLinesKeyIsOneLineAndExitOne) {
 }
 
 TEST_F(Cli, KindsNotDrawnAreWarnedAndShadeSaysItDrawsNoLines) {
-    write("k.json", R"({"primshade_style": 1, "layers": [], "lines": [{"kinds": ["silhouette", "intersection"]}]})");
+    write("k.json", R"({"primshade_style": 1, "layers": [], "lines": [{"kinds": ["silhouette", "contour"]}]})");
     Result r = run("render -s " + path("k.json").string() + " --size 32x32 -o " + path("x.png").string() +
                    " --gbuffer-out " + path("g.exr").string());
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.err.find("warning: lines[0]: intersection lines are not drawn"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("warning: lines[0]: contour lines are not drawn"), std::string::npos) << r.err;
     r = run("shade " + path("g.exr").string() + " -s " + path("k.json").string() + " -o " + path("y.png").string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("shade of a G-buffer draws none"), std::string::npos) << r.err;

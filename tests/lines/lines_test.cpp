@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "lines_support.hpp"
 #include "primshade/core/camera.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/style_io.hpp"
@@ -23,139 +24,7 @@ namespace primshade {
 namespace {
 
 using lines::Stroke;
-
-// A cube [-1, 1]^3 with a vertex per face corner (flat normals, as an importer splits it).
-geometry::Mesh cube() {
-    geometry::Mesh m;
-    const int faces[6][4][3] = {
-        {{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}}, {{-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, -1}},
-        {{-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, {-1, 1, -1}}, {{-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}},
-        {{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}, {{1, -1, -1}, {-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}},
-    };
-    for (const auto& f : faces) {
-        const auto base = static_cast<std::uint32_t>(m.positions.size() / 3);
-        for (const auto& c : f) {
-            for (int i = 0; i < 3; ++i) {
-                m.positions.push_back(static_cast<float>(c[i]));
-            }
-        }
-        for (const std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) {
-            m.indices.push_back(base + i);
-        }
-    }
-    geometry::prepareMesh(m);
-    return m;
-}
-
-struct Scene {
-    Camera camera;
-    int width = 0, height = 0;
-    lines::LineView view() const {
-        lines::LineView v;
-        v.objectToView = camera.worldToCamera;
-        v.camera = camera;
-        v.width = width;
-        v.height = height;
-        v.depthNear = camera.near;
-        v.depthFar = camera.far;
-        v.distance = camera.distance;
-        return v;
-    }
-    // Image coordinates of an object-space point.
-    std::array<double, 2> project(const Vec3d& p) const {
-        const Vec3d v = transformPoint(p, camera.worldToCamera);
-        const Mat4d m = camera.projectionMatrix();
-        double c[4];
-        for (int j = 0; j < 4; ++j) {
-            c[j] = v[0] * m[0][j] + v[1] * m[1][j] + v[2] * m[2][j] + m[3][j];
-        }
-        return {(c[0] / c[3] + 1) * 0.5 * width, (1 - c[1] / c[3]) * 0.5 * height};
-    }
-};
-
-Scene sceneFor(const geometry::Mesh& mesh, double az, double el, int w, int h) {
-    Scene s;
-    s.width = w;
-    s.height = h;
-    OrbitParams orbit;
-    orbit.azimuthDeg = az;
-    orbit.elevationDeg = el;
-    s.camera = orbitCamera(geometry::boundingSphere(mesh), orbit, static_cast<double>(w) / h);
-    return s;
-}
-
-// The depth image by ray casting every pixel centre (Möller–Trumbore), perspective.
-lines::DepthImage rayCastDepth(const geometry::Mesh& mesh, const Scene& s) {
-    lines::DepthImage d;
-    d.width = s.width;
-    d.height = s.height;
-    d.depth.assign(static_cast<std::size_t>(s.width) * s.height, std::numeric_limits<float>::infinity());
-    std::vector<Vec3d> p(mesh.vertexCount());
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        p[i] = transformPoint({mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]},
-                              s.camera.worldToCamera);
-    }
-    const double ty = std::tan(s.camera.fovY / 2), tx = ty * s.camera.aspect;
-    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-        const Vec3d& a = p[mesh.indices[3 * t]];
-        const Vec3d& b = p[mesh.indices[3 * t + 1]];
-        const Vec3d& c = p[mesh.indices[3 * t + 2]];
-        // The pixels of the triangle's projected bounding box (the mesh is in front of the eye).
-        double x0 = 1e30, x1 = -1e30, y0 = 1e30, y1 = -1e30;
-        for (const Vec3d* v : {&a, &b, &c}) {
-            const double px = ((*v)[0] / -(*v)[2] / tx + 1) * 0.5 * s.width;
-            const double py = (1 - (*v)[1] / -(*v)[2] / ty) * 0.5 * s.height;
-            x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
-        }
-        const Vec3d e1{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-        for (int y = std::max(0, static_cast<int>(y0) - 1); y <= std::min(s.height - 1, static_cast<int>(y1) + 1);
-             ++y) {
-            for (int x = std::max(0, static_cast<int>(x0) - 1); x <= std::min(s.width - 1, static_cast<int>(x1) + 1);
-                 ++x) {
-                // Möller–Trumbore from the eye through the pixel centre.
-                const Vec3d dir{((x + 0.5) / s.width * 2 - 1) * tx, (1 - (y + 0.5) / s.height * 2) * ty, -1};
-                const Vec3d q = cross(dir, e2);
-                const double det = dot(e1, q);
-                if (std::fabs(det) < 1e-14) {
-                    continue;
-                }
-                const Vec3d o{-a[0], -a[1], -a[2]};
-                const double u = dot(o, q) / det;
-                const Vec3d r = cross(o, e1);
-                const double v = dot(dir, r) / det;
-                const double tt = dot(e2, r) / det;
-                float& out = d.depth[static_cast<std::size_t>(y) * s.width + x];
-                if (u >= 0 && v >= 0 && u + v <= 1 && tt > 0 && tt < out) {
-                    out = static_cast<float>(tt);  // dir.z = -1: t is the view depth
-                }
-            }
-        }
-    }
-    return d;
-}
-
-Style styleWithLines(const std::string& lineSet) {
-    return parseStyle(R"({"primshade_style": 1, "layers": [], "lines": [)" + lineSet + "]}");
-}
-
-double distanceToSegment(double px, double py, std::array<double, 2> a, std::array<double, 2> b) {
-    const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
-    const double t = l2 > 0 ? std::clamp(((px - a[0]) * dx + (py - a[1]) * dy) / l2, 0.0, 1.0) : 0.0;
-    return std::hypot(px - (a[0] + t * dx), py - (a[1] + t * dy));
-}
-
-double distanceToStrokes(const std::vector<Stroke>& strokes, double x, double y) {
-    double best = std::numeric_limits<double>::infinity();
-    for (const Stroke& s : strokes) {
-        const std::size_t n = s.points.size() + (s.closed ? 1 : 0);
-        for (std::size_t i = 0; i + 1 < n; ++i) {
-            const auto& p = s.points[i];
-            const auto& q = s.points[(i + 1) % s.points.size()];
-            best = std::min(best, distanceToSegment(x, y, {p.x, p.y}, {q.x, q.y}));
-        }
-    }
-    return best;
-}
+using namespace linetest;  // NOLINT(google-build-using-namespace): the test helpers
 
 struct CubeEdge {
     Vec3d a, b;
@@ -369,6 +238,32 @@ TEST(Lines, WidthAndTaperMeasuredOnTheImage) {
     }
 }
 
+// An edge from behind the eye into the distance, beside it: past a near plane of 1e-6 its
+// projection runs some 10^8 pixels off the image. Only the part within the image's margin
+// is sampled (the whole would take gigabytes and minutes); what is drawn lies there.
+TEST(Lines, EdgesNearTheEyeAreCutAtTheImage) {
+    geometry::Mesh m;
+    m.positions = {1, 0, 1, 1, 0, -5, 1.5f, 0.5f, -2, 1.5f, -0.5f, -2};
+    m.indices = {0, 1, 2, 1, 0, 3};
+    geometry::prepareMesh(m);
+    lines::LineView view;
+    view.camera.near = 1e-6;
+    view.camera.aspect = 4.0 / 3.0;
+    view.width = 320;
+    view.height = 240;
+    lines::DepthImage depth;  // nothing hides anything
+    depth.width = 320;
+    depth.height = 240;
+    depth.depth.assign(320u * 240u, std::numeric_limits<float>::infinity());
+    const Style style = styleWithLines(R"({"kinds": ["crease"], "crease_angle": 10, "width": 2})");
+    const auto strokes = lines::extractStrokes(style, lines::buildEdgeMesh(m), view, depth);
+    ASSERT_EQ(strokes.size(), 1u);
+    for (const auto& p : strokes[0].points) {
+        EXPECT_TRUE(p.x >= -17 && p.x <= 337 && p.y >= -17 && p.y <= 257) << p.x << "," << p.y;
+    }
+    EXPECT_LT(strokes[0].points.size(), 400u);
+}
+
 TEST(Lines, DepthCurvesThinDistantStrokes) {
     const geometry::Mesh m = cube();
     const Scene s = sceneFor(m, 30, 20, 240, 180);
@@ -427,10 +322,10 @@ TEST(Lines, SvgHoldsTheStrokesOutlines) {
 }
 
 TEST(Lines, WarnsAboutKindsItCannotDraw) {
-    const Style style = styleWithLines(R"({"kinds": ["silhouette", "intersection", "material"]})");
+    const Style style = styleWithLines(R"({"kinds": ["silhouette", "intersection", "contour", "material"]})");
     const auto warnings = lines::lineWarnings(style, lines::buildEdgeMesh(cube()));
     ASSERT_EQ(warnings.size(), 2u);
-    EXPECT_NE(warnings[0].find("lines[0]: intersection"), std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[0].find("lines[0]: contour"), std::string::npos) << warnings[0];
     EXPECT_NE(warnings[1].find("no material ids"), std::string::npos) << warnings[1];
 }
 

@@ -17,8 +17,10 @@
 #include "primshade/core/style_io.hpp"
 #include "primshade/cpu/shade.hpp"
 #include "primshade/geometry/preprocess.hpp"
+#include "primshade/geometry/shapes.hpp"
 #include "primshade/render/render.hpp"
 #include "primshade/render/scene_source.hpp"
+#include "../lines/lines_support.hpp"
 
 namespace primshade {
 namespace {
@@ -169,6 +171,59 @@ void expectCube(render::ShadingBackend backend) {
 
 TEST(LinesRender, CubeVisibleEdgesInkedHiddenEdgesNotGl) { expectCube(render::ShadingBackend::Gl); }
 TEST(LinesRender, CubeVisibleEdgesInkedHiddenEdgesNotCpu) { expectCube(render::ShadingBackend::Cpu); }
+
+// Intersection lines through the G-buffer's depth: box B pokes out of the cube's face
+// x = 1 in the rectangle y in [-0.45, 0.55], z in [-0.35, 0.4]; its sides y = 0.55 and
+// z = 0.4 are seen (inked, every stroke point within 1 px of them), the other two are
+// behind box B (paper).
+TEST(LinesRender, IntersectionOfTwoBoxesInkedWhereSeen) {
+    geometry::Mesh m = cube();
+    geometry::appendMesh(m, linetest::box({0.4, -0.45, -0.35}, {1.6, 0.55, 0.4}));
+    renderer().setMesh(m);
+    const render::RenderSettings settings = settingsFor(render::ShadingBackend::Gl, 320, 240);
+    const Style style = paperWith(R"([{"kinds": ["intersection"], "width": 2, "color": "#000000"}])");
+    const render::RenderResult r = renderer().render(style, settings);
+    EXPECT_TRUE(renderer().lineWarnings(style).empty());
+    const image::ImageF display = cpu::encodeDisplay(r.image, r.frame);
+    const Camera camera = render::sceneCamera(geometry::boundingSphere(m), settings);
+    const auto at = [&](double y, double z) { return project(camera, {1, y, z}, 320, 240); };
+    const std::vector<Edge> sides{{at(0.55, -0.35), at(0.55, 0.4), true},
+                                  {at(-0.45, 0.4), at(0.55, 0.4), true},
+                                  {at(-0.45, -0.35), at(-0.45, 0.4), false},
+                                  {at(-0.45, -0.35), at(0.55, -0.35), false}};
+    ASSERT_FALSE(r.strokes.empty());
+    for (const lines::Stroke& s : r.strokes) {
+        for (const auto& p : s.points) {
+            EXPECT_LE(std::min(distanceToSegment(p.x, p.y, sides[0].a, sides[0].b),
+                               distanceToSegment(p.x, p.y, sides[1].a, sides[1].b)),
+                      1.0)
+                << p.x << "," << p.y;
+        }
+    }
+    int inked = 0, paper = 0;
+    for (const Edge& e : sides) {
+        const double length = std::hypot(e.b[0] - e.a[0], e.b[1] - e.a[1]);
+        for (double d = 2; d <= length - 2; d += 1) {
+            const double x = e.a[0] + d / length * (e.b[0] - e.a[0]), y = e.a[1] + d / length * (e.b[1] - e.a[1]);
+            double darkest = 0;
+            for (int j = static_cast<int>(y) - 1; j <= static_cast<int>(y) + 1; ++j) {
+                for (int i = static_cast<int>(x) - 1; i <= static_cast<int>(x) + 1; ++i) {
+                    darkest = std::max(darkest, ink(display, i, j));
+                }
+            }
+            if (e.visible) {
+                EXPECT_GT(darkest, 0.6) << "seen side not inked at " << x << "," << y;
+                ++inked;
+            } else if (distanceToSegment(x, y, sides[0].a, sides[0].b) > 5 &&
+                       distanceToSegment(x, y, sides[1].a, sides[1].b) > 5) {
+                EXPECT_LT(darkest, 1.0 / 255) << "hidden side inked at " << x << "," << y;
+                ++paper;
+            }
+        }
+    }
+    EXPECT_GT(inked, 50);
+    EXPECT_GT(paper, 20);
+}
 
 // The same strokes over either shading: the images differ by the shading's parity alone.
 TEST(LinesRender, GlAndCpuShadingGetTheSameStrokes) {

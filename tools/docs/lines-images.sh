@@ -13,3 +13,6 @@ $B render $M/PLY/Wuson.ply -s builtin:cel --size 640x480 -o $O/wuson_cel.png -q
 $B render $M/Collada/duck.dae -s builtin:comic --size 640x480 -o $O/duck_comic.png -q
 git show 2a36904:styles/comic.json > /tmp/comic_before.json  # the preset before lines
 $B render $M/Collada/duck.dae -s /tmp/comic_before.json --size 640x480 -o $O/duck_comic_before.png -q
+# Intersection lines (red): three boxes, and the parts of 2CylinderEngine where they cross.
+$B render tests/data/lines/boxes.obj -s tests/data/lines/ink_intersections.json --size 480x360 -o $O/boxes_intersections.png -q
+$B render $M/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb -s tests/data/lines/ink_intersections.json --size 960x640 --camera 60,25,1.6 -o $O/engine_intersections.png -q

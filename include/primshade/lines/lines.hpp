@@ -35,11 +35,35 @@ struct EdgeMesh {
         bool manifold = true;  // false: more than two faces share it (drawn as a border)
     };
     std::vector<Edge> edges;
+    // SPEC §6b `intersection`: where two of its triangles cross (pairs sharing a welded
+    // vertex are not tested), as segments between the points of `crossings`; a point is
+    // shared by the segments that meet there (where an edge or vertex of one triangle
+    // pierces another), so they chain. Filled by findIntersections, not buildEdgeMesh.
+    struct Intersection {
+        std::uint32_t p[2];  // indices into crossings
+        std::int32_t f[2];   // the two triangles
+    };
+    std::vector<Vec3d> crossings;
+    std::vector<Intersection> intersections;
+    bool intersectionsFound = false;
 };
 
 // Material ids per triangle come from the mesh's `materialIds` (its first corner's; none
 // without them).
 EdgeMesh buildEdgeMesh(const geometry::Mesh& mesh);
+
+// Fills `mesh.intersections` (once: it is view-independent; again only if the mesh
+// deforms): triangle pairs from a uniform grid over the triangles' bounding boxes, each
+// pair that shares no welded vertex tested exactly (coplanar and touching pairs give
+// nothing). Sets intersectionsFound.
+void findIntersections(EdgeMesh& mesh);
+
+// Whether an enabled line set of `style` draws intersections.
+bool needsIntersections(const Style& style);
+
+// `edges` built from `mesh` if empty, with its intersections if `style` needs them: what
+// a renderer calls before extractStrokes.
+void prepareEdges(std::optional<EdgeMesh>& edges, const geometry::Mesh& mesh, const Style& style);
 
 // The camera and frame of the strokes.
 struct LineView {
