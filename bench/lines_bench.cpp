@@ -7,6 +7,8 @@
 //   BM_EdgeMesh/0,1: the view-independent edges of the duck, of 2CylinderEngine
 //   BM_FindIntersections/0,1: their intersection segments (SPEC §6b `intersection`),
 //   found once per mesh (or pose); the counter segments is how many.
+//   BM_FindCurvature/0,1: the shape operators of suggestive contours (`contour`), once
+//   per mesh (or pose).
 // Results: docs/PERFORMANCE.md ("Ink lines").
 #include <benchmark/benchmark.h>
 
@@ -96,6 +98,17 @@ void BM_FindIntersections(benchmark::State& state) {
     state.counters["segments"] = static_cast<double>(segments);
 }
 BENCHMARK(BM_FindIntersections)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FindCurvature(benchmark::State& state) {
+    const geometry::Mesh& mesh = foreignMesh(state.range(0));
+    const lines::EdgeMesh base = lines::buildEdgeMesh(mesh);
+    for (auto _ : state) {
+        lines::EdgeMesh e = base;
+        lines::findCurvature(e, mesh);
+        benchmark::DoNotOptimize(e.shape.data());
+    }
+}
+BENCHMARK(BM_FindCurvature)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

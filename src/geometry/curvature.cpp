@@ -229,4 +229,21 @@ std::vector<Sym3> shapeOperators(const Mesh& mesh, const Topology& topo, const s
 }
 
 }  // namespace detail
+ShapeOperators shapeOperators(const Mesh& mesh) {
+    const detail::Topology topo = detail::buildTopology(mesh);
+    const std::vector<V3> normals = detail::weldedNormals(mesh, topo);
+    const std::vector<detail::Sym3> shape = detail::shapeOperators(mesh, topo, normals);
+    ShapeOperators out;
+    out.shape.resize(mesh.vertexCount());
+    out.normal.resize(mesh.vertexCount());
+    for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
+        const std::uint32_t w = topo.weldOf[i];
+        for (int m = 0; m < 6; ++m) {
+            out.shape[i][static_cast<std::size_t>(m)] = shape[w].m[m];
+        }
+        out.normal[i] = {normals[w].x, normals[w].y, normals[w].z};
+    }
+    return out;
+}
+
 }  // namespace primshade::geometry

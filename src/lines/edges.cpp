@@ -47,6 +47,7 @@ EdgeMesh buildEdgeMesh(const geometry::Mesh& mesh) {
         const auto [it, inserted] = welded.try_emplace(key, static_cast<std::uint32_t>(out.positions.size()));
         if (inserted) {
             out.positions.push_back({p[0], p[1], p[2]});
+            out.firstVertex.push_back(static_cast<std::uint32_t>(i));
         }
         weldOf[i] = it->second;
     }

@@ -338,6 +338,9 @@ void prepareEdges(std::optional<EdgeMesh>& edges, const geometry::Mesh& mesh, co
     if (needsIntersections(style) && !edges->intersectionsFound) {
         findIntersections(*edges);
     }
+    if (needsCurvature(style) && !edges->curvatureFound) {
+        findCurvature(*edges, mesh);
+    }
 }
 
 }  // namespace primshade::lines

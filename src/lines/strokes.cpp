@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "contours.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/line_schema.hpp"
 #include "primshade/lines/lines.hpp"
@@ -196,6 +197,7 @@ struct ViewMesh {
     const LineView& view;
     const Projector& proj;
     const DepthImage& depth;
+    const std::vector<detail::ContourSegment>& contours;  // this view's, when a set draws them
 };
 
 // The line a0-b0 (view space, between the faces f0 and f1, the same on a border), clipped
@@ -340,6 +342,13 @@ std::vector<Piece> visiblePieces(const LineSet& set, std::size_t setIndex, const
             const auto f0 = static_cast<std::size_t>(x.f[0]), f1 = static_cast<std::size_t>(x.f[1]);
             addVisibleRuns(m, crossing[x.p[0]], crossing[x.p[1]], base + x.p[0], base + x.p[1], f0, f1, true,
                            meanNormal(viewNormal, f0, f1), pieces);
+        }
+    }
+    if (set.has(LineKind::Contour)) {
+        const auto base = static_cast<std::int64_t>(mesh.positions.size() + mesh.crossings.size());
+        for (const detail::ContourSegment& c : m.contours) {
+            addVisibleRuns(m, transformPoint(c.a, m.view.objectToView), transformPoint(c.b, m.view.objectToView),
+                           base + c.id[0], base + c.id[1], c.face, c.face, false, viewNormal[c.face], pieces);
         }
     }
     return pieces;
@@ -516,10 +525,6 @@ std::vector<std::string> lineWarnings(const Style& style, const EdgeMesh& edges)
             continue;
         }
         const std::string at = "lines[" + std::to_string(i) + "]";
-        if (set.has(LineKind::Contour)) {
-            out.push_back(at + ": " + enumName(LineKind::Contour) +
-                          " lines are not drawn by this version (its other kinds are)");
-        }
         if (set.has(LineKind::Material) && edges.faceMaterial.empty()) {
             out.push_back(at + ": the mesh has no material ids, so it has no material lines");
         }
@@ -552,7 +557,14 @@ std::vector<Stroke> extractStrokes(const Style& style, const EdgeMesh& mesh, con
         const double facing = proj.orthographic() ? viewNormal[t][2] : -dot(viewNormal[t], p);
         front[t] = facing > 0 ? 1 : (facing < 0 ? -1 : 0);
     }
-    const ViewMesh viewMesh{mesh, viewPos, viewNormal, front, view, proj, depth};
+    std::vector<detail::ContourSegment> contours;
+    if (needsCurvature(style)) {
+        const Mat4d viewToObject = affineInverse(view.objectToView);
+        const Vec3d eye = proj.orthographic() ? normalized(transformDirection({0, 0, 1}, viewToObject))
+                                              : transformPoint({0, 0, 0}, viewToObject);
+        contours = detail::suggestiveContours(mesh, eye, proj.orthographic(), front);
+    }
+    const ViewMesh viewMesh{mesh, viewPos, viewNormal, front, view, proj, depth, contours};
     for (std::size_t i = 0; i < style.lines.size(); ++i) {
         const LineSet& set = style.lines[i];
         if (!set.enabled) {

@@ -76,7 +76,7 @@ TEST_F(Cli, KindsNotDrawnAreWarnedAndShadeSaysItDrawsNoLines) {
     Result r = run("render -s " + path("k.json").string() + " --size 32x32 -o " + path("x.png").string() +
                    " --gbuffer-out " + path("g.exr").string());
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.err.find("warning: lines[0]: contour lines are not drawn"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("not drawn"), std::string::npos) << r.err;  // every kind is drawn
     r = run("shade " + path("g.exr").string() + " -s " + path("k.json").string() + " -o " + path("y.png").string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("shade of a G-buffer draws none"), std::string::npos) << r.err;

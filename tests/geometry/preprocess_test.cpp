@@ -128,6 +128,37 @@ TEST(Curvature, TorusMatchesAnalyticMeanCurvature) {
     }
 }
 
+// The shape operator on a torus (axis y, major R, minor r): along the tube the normal
+// curvature is 1/r, along the parallels cos θ / (R + r cos θ) (θ = 0 outside), positive
+// where convex; tolerance: mean error under 2% of 1/r, worst under 6%.
+TEST(Curvature, ShapeOperatorsMatchTheTorusPrincipalCurvatures) {
+    const double major = 2.0, minor = 0.5;
+    const geometry::Mesh m = geometry::makeTorus(major, minor, 192, 96);
+    const geometry::ShapeOperators ops = geometry::shapeOperators(m);
+    ASSERT_EQ(ops.shape.size(), m.vertexCount());
+    const auto normal = [](const std::array<double, 6>& s, double x, double y, double z) {
+        return s[0] * x * x + s[3] * y * y + s[5] * z * z + 2 * (s[1] * x * y + s[2] * x * z + s[4] * y * z);
+    };
+    double err = 0, worst = 0;
+    for (std::size_t i = 0; i < m.vertexCount(); ++i) {
+        const V p = at(m.positions, i);
+        const double phi = std::atan2(p[2], p[0]), rho = std::hypot(p[0], p[2]);
+        const double cx = major * std::cos(phi), cz = major * std::sin(phi);
+        const double nx = (p[0] - cx) / minor, ny = p[1] / minor, nz = (p[2] - cz) / minor;  // the outward normal
+        const double ex = -std::sin(phi), ez = std::cos(phi);                                // along the parallel
+        // Along the tube: n x e.
+        const double tx = ny * ez, ty = nz * ex - nx * ez, tz = -ny * ex;
+        const double cosTheta = (rho - major) / minor;
+        const double kParallel = cosTheta / (major + minor * cosTheta), kTube = 1 / minor;
+        const double e1 = std::abs(normal(ops.shape[i], ex, 0, ez) - kParallel);
+        const double e2 = std::abs(normal(ops.shape[i], tx, ty, tz) - kTube);
+        err += e1 + e2;
+        worst = std::max({worst, e1, e2});
+    }
+    EXPECT_LT(err / (2.0 * static_cast<double>(m.vertexCount())), 0.02 / minor);
+    EXPECT_LT(worst, 0.06 / minor);
+}
+
 TEST(Curvature, SplitVerticesShareTheWeldedValue) {
     // The UV seam duplicates positions; both copies get the same κ.
     const geometry::Mesh m = geometry::makeTorus(1.0, 0.3, 32, 16);

@@ -322,11 +322,11 @@ TEST(Lines, SvgHoldsTheStrokesOutlines) {
 }
 
 TEST(Lines, WarnsAboutKindsItCannotDraw) {
+    // Every kind is drawn; material lines need material ids.
     const Style style = styleWithLines(R"({"kinds": ["silhouette", "intersection", "contour", "material"]})");
     const auto warnings = lines::lineWarnings(style, lines::buildEdgeMesh(cube()));
-    ASSERT_EQ(warnings.size(), 2u);
-    EXPECT_NE(warnings[0].find("lines[0]: contour"), std::string::npos) << warnings[0];
-    EXPECT_NE(warnings[1].find("no material ids"), std::string::npos) << warnings[1];
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("lines[0]: the mesh has no material ids"), std::string::npos) << warnings[0];
 }
 
 TEST(Lines, NoLineSetNoStrokes) {

@@ -16,3 +16,5 @@ $B render $M/Collada/duck.dae -s /tmp/comic_before.json --size 640x480 -o $O/duc
 # Intersection lines (red): three boxes, and the parts of 2CylinderEngine where they cross.
 $B render tests/data/lines/boxes.obj -s tests/data/lines/ink_intersections.json --size 480x360 -o $O/boxes_intersections.png -q
 $B render $M/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb -s tests/data/lines/ink_intersections.json --size 960x640 --camera 60,25,1.6 -o $O/engine_intersections.png -q
+# Suggestive contours (blue) on the duck.
+$B render $M/Collada/duck.dae -s tests/data/lines/ink_contours.json --size 640x480 -o $O/duck_contours.png -q

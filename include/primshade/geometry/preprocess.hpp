@@ -1,7 +1,9 @@
 // Mesh preprocessing: normals, tangent frames and curvature (SPEC §5).
 #pragma once
 
+#include <array>
 #include <string>
+#include <vector>
 
 #include "primshade/geometry/mesh.hpp"
 
@@ -33,6 +35,18 @@ void computeCurvature(Mesh& mesh);  // SPEC §5 object curvature
 // minimum principal curvature direction, blended (smoothstep of (k1 - k2) R over
 // [0.1, 0.4]) toward the parallels normalize(Y x n), with x - (x.n) n at the poles of Y.
 void computeTangents(Mesh& mesh);
+
+// The surface's second fundamental form per vertex, for view-dependent curvature (the
+// suggestive contours of primshade::lines): the shape operator S of the position-welded
+// mesh (the fit computeTangents uses), symmetric, object space, stored xx, xy, xz, yy, yz,
+// zz, with dn = S e for a tangent step e (so a sphere of radius r has S = I / r in its
+// tangent plane: positive where convex), and the welded angle-weighted normal it is
+// tangent to. Vertices at one position get the same values.
+struct ShapeOperators {
+    std::vector<std::array<double, 6>> shape;   // per vertex
+    std::vector<std::array<double, 3>> normal;  // per vertex, unit
+};
+ShapeOperators shapeOperators(const Mesh& mesh);
 
 // Throws Error if the mesh is unusable: no triangles, NaN/inf positions or UVs, indices out
 // of range, attribute arrays of the wrong size, more vertices or triangles than the limits

@@ -7,6 +7,7 @@
 // corner of the top-left pixel, pixel (i, j) covering [i, i+1] x [j, j+1].
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -46,6 +47,15 @@ struct EdgeMesh {
     std::vector<Vec3d> crossings;
     std::vector<Intersection> intersections;
     bool intersectionsFound = false;
+    // SPEC §6b `contour` (suggestive contours): the shape operator per welded vertex
+    // (geometry::shapeOperators: xx, xy, xz, yy, yz, zz, object space, positive where
+    // convex), its unit normal, and the mesh's bounding radius R (curvatures are compared
+    // in units of 1/R). Filled by findCurvature, not buildEdgeMesh.
+    std::vector<std::array<double, 6>> shape;
+    std::vector<Vec3d> vertexNormals;
+    double radius = 1;
+    bool curvatureFound = false;
+    std::vector<std::uint32_t> firstVertex;  // welded id -> a mesh vertex there
 };
 
 // Material ids per triangle come from the mesh's `materialIds` (its first corner's; none
@@ -61,7 +71,15 @@ void findIntersections(EdgeMesh& mesh);
 // Whether an enabled line set of `style` draws intersections.
 bool needsIntersections(const Style& style);
 
-// `edges` built from `mesh` if empty, with its intersections if `style` needs them: what
+// Fills the curvature of `edges` (shape, vertexNormals, radius) from `mesh`, the mesh it
+// was built from; sets curvatureFound.
+void findCurvature(EdgeMesh& edges, const geometry::Mesh& mesh);
+
+// Whether an enabled line set of `style` draws suggestive contours.
+bool needsCurvature(const Style& style);
+
+// `edges` built from `mesh` if empty, with its intersections and curvature if `style`
+// needs them: what
 // a renderer calls before extractStrokes.
 void prepareEdges(std::optional<EdgeMesh>& edges, const geometry::Mesh& mesh, const Style& style);
 
