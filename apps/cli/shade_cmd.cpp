@@ -20,6 +20,7 @@
 #include "primshade/cpu/analytic_gbuffer.hpp"
 #include "primshade/cpu/shade.hpp"
 #include "primshade/image/gbuffer.hpp"
+#include "primshade/lines/lines.hpp"
 
 namespace primshade::cli {
 
@@ -101,6 +102,28 @@ render::RenderBand wholeBand(const cpu::ShadedImage& shaded, const FrameUniforms
     return band;
 }
 
+// The style's image-space lines (SPEC §6b, no mesh), drawn over each band as it is shaded,
+// and their AOV.
+struct ShadeLines {
+    const Style* style = nullptr;
+    std::vector<lines::Stroke> strokes;
+    bool aov = false;
+    image::ImageF coverage[2];  // per shaded buffer
+
+    // Draws the strokes over `shaded` (output rows [top, top + rows)) and points `band` at the AOV.
+    void draw(cpu::ShadedImage& shaded, const FrameUniforms& frame, int top, int index, render::RenderBand& band) {
+        if (strokes.empty() && !aov) {
+            return;
+        }
+        lines::drawStrokes(strokes, *style, frame, shaded.color, top);
+        if (aov) {
+            image::ImageF& c = coverage[index % 2];
+            lines::lineCoverage(strokes, *style, shaded.color.width, shaded.color.height, top, c);
+            band.lines = &c;
+        }
+    }
+};
+
 // Rows [top, top + rows) of every plane of `g` into `band` (whose buffers are reused).
 void sliceRows(const image::GBuffer& g, int top, int rows, image::GBuffer& band) {
     band.width = g.width;
@@ -138,7 +161,7 @@ void sliceRows(const image::GBuffer& g, int top, int rows, image::GBuffer& band)
 // curvature estimate reads neighbouring rows: a frame that uses it is shaded in one band.
 // Returns the time spent shading.
 double shadeAndWriteInBands(const image::GBuffer& g, const FrameSet& frames, const cpu::ShadeOptions& options,
-                            FrameFiles& files) {
+                            FrameFiles& files, ShadeLines& lineSets) {
     const bool screenKappa = std::any_of(frames.styles.begin(), frames.styles.end(), [](const FrameUniforms& f) {
         return static_cast<CurvatureSource>(f.curvatureSource) == CurvatureSource::Screen;
     });
@@ -174,8 +197,9 @@ double shadeAndWriteInBands(const image::GBuffer& g, const FrameSet& frames, con
         if (writing.valid()) {
             writing.get();  // the band before (the other buffer) is written
         }
-        writing = std::async(std::launch::async,
-                             [&files, band = wholeBand(out, frames.styles.front(), count)] { files.band(band); });
+        render::RenderBand band = wholeBand(out, frames.styles.front(), count);
+        lineSets.draw(out, frames.styles.front(), top, index, band);
+        writing = std::async(std::launch::async, [&files, band] { files.band(band); });
         top += count;
     }
     if (writing.valid()) {
@@ -203,12 +227,31 @@ int runShade(const ShadeArgs& args) {
     const image::GBuffer gbuffer = loadGBufferArg(args);
     clock.mark("read G-buffer");
     // Warnings only once the inputs are good: a bad G-buffer is one error line.
-    if (std::any_of(style.lines.begin(), style.lines.end(), [](const LineSet& l) { return l.enabled; })) {
-        std::cerr << "primshade: warning: the style's lines are drawn by render (they are found on the mesh); "
-                     "shade of a G-buffer draws none\n";
+    if (const std::string w = lines::imageLineWarning(style, gbuffer); !w.empty()) {
+        std::cerr << "primshade: warning: " << w << "\n";
     }
     // SPEC §4c: each material's style (by the G-buffer's names) and the albedo.
-    const FrameSet frames = resolveFrames(style, gbuffer.materials, cpu::frameContextFor(gbuffer, args.time));
+    const FrameContext context = cpu::frameContextFor(gbuffer, args.time);
+    const FrameSet frames = resolveFrames(style, gbuffer.materials, context);
+    // SPEC §6b: image-space lines from the G-buffer's discontinuities.
+    ShadeLines lineSets;
+    lineSets.style = &style;
+    lineSets.aov = !args.aovDir.empty() && lines::hasLines(style);
+    spec.lineAov = lineSets.aov;
+    if (lines::hasLines(style)) {
+        lines::LineView view;
+        view.width = gbuffer.width;
+        view.height = gbuffer.height;
+        view.time = args.time;
+        view.distance = context.distance;
+        view.camera.projection = context.orthographic ? Projection::Orthographic : Projection::Perspective;
+        const auto range = style.depthRange ? std::array<double, 2>{style.depthRange->near, style.depthRange->far}
+                                            : context.depthRange.value_or(std::array<double, 2>{0, 1});
+        view.depthNear = range[0];
+        view.depthFar = range[1];
+        lineSets.strokes = lines::imageStrokes(style, gbuffer, view);
+        clock.mark("lines");
+    }
     const FrameUniforms& frame = frames.styles.front();
     if (!gbuffer.hasAlbedo() &&
         std::any_of(frames.styles.begin(), frames.styles.end(), [](const FrameUniforms& f) { return f.needsAlbedo; })) {
@@ -241,11 +284,13 @@ int runShade(const ShadeArgs& args) {
     FrameFiles files(spec, gbuffer.width, gbuffer.height);
     double shadeMs = 0;
     if (args.reference) {
-        const cpu::ShadedImage shaded = cpu::shadeReference(gbuffer, frames, options);
+        cpu::ShadedImage shaded = cpu::shadeReference(gbuffer, frames, options);
         clock.mark("shade");
-        files.band(wholeBand(shaded, frame, gbuffer.height));
+        render::RenderBand band = wholeBand(shaded, frame, gbuffer.height);
+        lineSets.draw(shaded, frame, 0, 0, band);
+        files.band(band);
     } else {
-        shadeMs = shadeAndWriteInBands(gbuffer, frames, options, files);
+        shadeMs = shadeAndWriteInBands(gbuffer, frames, options, files, lineSets);
         clock.mark("shade + encode + write, overlapped");
     }
     files.commit();

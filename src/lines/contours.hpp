@@ -1,4 +1,4 @@
-// Internal to primshade::lines: suggestive contours (SPEC §6b `contour`; DeCarlo,
+// Internal to primshade::lines: what its files share; suggestive contours (SPEC §6b `contour`; DeCarlo,
 // Finkelstein, Rusinkiewicz and Santella 2003, "Suggestive Contours for Conveying Shape").
 #pragma once
 
@@ -25,5 +25,10 @@ std::vector<ContourSegment> suggestiveContours(const EdgeMesh& mesh, const Vec3d
                                                const std::vector<signed char>& front);
 
 inline constexpr double kContourThreshold = 0.05;
+
+// A line set's parameter at a point of depth `depth` (view, scene units) and facing n.v
+// (strokes.cpp; image_lines.cpp shares it). Throws Error for a distance curve without a
+// distance.
+double evaluateParam(const Param& p, const LineView& view, double depth, double facing, std::size_t set);
 
 }  // namespace primshade::lines::detail

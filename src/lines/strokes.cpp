@@ -188,6 +188,14 @@ double evaluate(const Param& p, const LineView& view, const RawPoint& at, std::s
     return p.curve()->evaluate(driverValue(p.curve()->driver, view, at.depth, at.facing, set));
 }
 
+}  // namespace
+
+double detail::evaluateParam(const Param& p, const LineView& view, double depth, double facing, std::size_t set) {
+    return evaluate(p, view, RawPoint{0, 0, depth, facing}, set);
+}
+
+namespace {
+
 // What visiblePieces needs of the frame.
 struct ViewMesh {
     const EdgeMesh& mesh;

@@ -2,6 +2,9 @@
 // line AOV, the warnings, and a malformed "lines" key as one clear line (exit 1).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <regex>
 
 #include "primshade/image/image.hpp"
@@ -71,15 +74,74 @@ TEST_F(Cli, MalformedLinesKeyIsOneLineAndExitOne) {
     EXPECT_FALSE(fs::exists(path("x.png")));
 }
 
-TEST_F(Cli, KindsNotDrawnAreWarnedAndShadeSaysItDrawsNoLines) {
-    write("k.json", R"({"primshade_style": 1, "layers": [], "lines": [{"kinds": ["silhouette", "contour"]}]})");
+TEST_F(Cli, EveryKindIsDrawnAndShadeSaysWhatItCannotDraw) {
+    write("k.json", R"({"primshade_style": 1, "layers": [], "lines": [{"kinds": ["silhouette", "contour"]},
+        {"kinds": ["border", "intersection", "material"]}]})");
     Result r = run("render -s " + path("k.json").string() + " --size 32x32 -o " + path("x.png").string() +
                    " --gbuffer-out " + path("g.exr").string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(r.err.find("not drawn"), std::string::npos) << r.err;  // every kind is drawn
     r = run("shade " + path("g.exr").string() + " -s " + path("k.json").string() + " -o " + path("y.png").string());
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.err.find("shade of a G-buffer draws none"), std::string::npos) << r.err;
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("warning: shade draws the style's lines from the G-buffer's pixels (no mesh): silhouette "
+                         "and crease approximated from depth and normal jumps; material not drawn (no M); contour, "
+                         "border, intersection not drawn (render draws them from the mesh); taper is not applied"),
+              std::string::npos)
+        << r.err;
+}
+
+// The largest distance (pixels, searched up to 6) from a pixel where `a` > 0.5 to one where
+// `b` > 0.5.
+double farthestInk(const image::ImageF& a, const image::ImageF& b) {
+    double worst = 0;
+    for (int y = 0; y < a.height; ++y) {
+        for (int x = 0; x < a.width; ++x) {
+            if (a.row(y)[x] <= 0.5f) {
+                continue;
+            }
+            double best = 7;
+            for (int j = std::max(0, y - 6); j <= std::min(b.height - 1, y + 6); ++j) {
+                for (int i = std::max(0, x - 6); i <= std::min(b.width - 1, x + 6); ++i) {
+                    if (b.row(j)[i] > 0.5f) {
+                        best = std::min(best, std::hypot(i - x, j - y));
+                    }
+                }
+            }
+            worst = std::max(worst, best);
+        }
+    }
+    return worst;
+}
+
+// shade of render's own G-buffer draws the cube's silhouette where render drew it: the
+// line AOVs (alpha) of both, compared. Measured (docs/lines.md): every inked pixel of
+// either within 1.0 px of an inked pixel of the other, total ink 2.5% more in shade;
+// bounded at 1 px and 6%.
+TEST_F(Cli, ShadeOfRendersGBufferRedrawsItsSilhouette) {
+    write("sil.json", R"({"primshade_style": 1, "base": "#ffffff", "layers": [],
+        "lines": [{"kinds": ["silhouette"], "width": 2.5, "color": "#000000"}]})");
+    const std::string cube = PRIMSHADE_SOURCE_DIR "/tests/data/lines/cube.obj";
+    Result r =
+        run("render " + cube + " --flat -s " + path("sil.json").string() + " --size 320x240 -o " +
+            path("r.png").string() + " --gbuffer-out " + path("g.exr").string() + " --aov-dir " + path("ra").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = run("shade " + path("g.exr").string() + " -s " + path("sil.json").string() + " -o " + path("s.png").string() +
+            " --aov-dir " + path("sa").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const image::ImageF rendered = image::readPfm(path("ra/lines.pfm"));
+    const image::ImageF shaded = image::readPfm(path("sa/lines.pfm"));
+    ASSERT_EQ(rendered.width, shaded.width);
+    double inkR = 0, inkS = 0;
+    for (std::size_t i = 0; i < rendered.data.size(); ++i) {
+        inkR += rendered.data[i];
+        inkS += shaded.data[i];
+    }
+    ASSERT_GT(inkR, 500.0);
+    const double ratio = inkS / inkR, there = farthestInk(rendered, shaded), back = farthestInk(shaded, rendered);
+    EXPECT_NEAR(ratio, 1.0, 0.06);
+    EXPECT_LE(there, 1.0) << "a rendered stroke pixel not redrawn by shade";
+    EXPECT_LE(back, 1.0) << "a shade stroke pixel away from render's";
 }
 
 }  // namespace

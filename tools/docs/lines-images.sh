@@ -18,3 +18,6 @@ $B render tests/data/lines/boxes.obj -s tests/data/lines/ink_intersections.json 
 $B render $M/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb -s tests/data/lines/ink_intersections.json --size 960x640 --camera 60,25,1.6 -o $O/engine_intersections.png -q
 # Suggestive contours (blue) on the duck.
 $B render $M/Collada/duck.dae -s tests/data/lines/ink_contours.json --size 640x480 -o $O/duck_contours.png -q
+# shade of render's G-buffer: image-space lines.
+$B render $M/Collada/duck.dae -s builtin:ink --size 480x360 -o $O/duck_ink_render.png --gbuffer-out /tmp/duck_g.exr -q
+$B shade /tmp/duck_g.exr -s builtin:ink -o $O/duck_ink_shade.png -q

@@ -18,6 +18,7 @@
 #include "primshade/core/frame.hpp"
 #include "primshade/core/style.hpp"
 #include "primshade/geometry/mesh.hpp"
+#include "primshade/image/gbuffer.hpp"
 #include "primshade/image/image.hpp"
 
 namespace primshade::lines {
@@ -145,6 +146,19 @@ inline constexpr const char* kLineAovChannel = "lines";
 // The strokes as an SVG document of width x height pixels (one filled <path> per stroke,
 // its outline, in image coordinates; colours and opacities as the line sets').
 std::string strokesSvg(const std::vector<Stroke>& strokes, const Style& style, int width, int height);
+
+// Image-space lines of a G-buffer, for `shade`, which has no mesh (docs/lines.md, "shade"):
+// silhouettes where coverage or depth jumps, creases where the normal turns by more than
+// crease_angle, material lines where M changes, between neighbouring pixels, as short
+// strokes (no taper) in image coordinates of the G-buffer, for drawStrokes. `view` gives
+// the size, time, distance, depth range and (camera.projection) whether the G-buffer is
+// orthographic; the rest of its camera is not used. Border, intersection and contour
+// need the mesh: not drawn.
+std::vector<Stroke> imageStrokes(const Style& style, const image::GBuffer& gbuffer, const LineView& view);
+
+// The one warning line of imageStrokes for `style` and `gbuffer`: what it draws, what it
+// approximates and what it cannot (empty when the style has no enabled line set).
+std::string imageLineWarning(const Style& style, const image::GBuffer& gbuffer);
 
 // True when `style` draws lines (an enabled line set).
 bool hasLines(const Style& style);
