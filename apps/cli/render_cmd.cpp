@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <system_error>
 
 #include "apps/cli/commands.hpp"
 #include "apps/cli/common.hpp"
+#include "apps/cli/gl_startup.hpp"
 #include "apps/cli/render_outputs.hpp"
 #include "apps/cli/sequence_cmd.hpp"
 #include "primshade/core/error.hpp"
@@ -108,13 +110,21 @@ int runRender(const RenderArgs& args) {
     const image::AovFormat aovFormat = aovFormatArg(args.aovDir, args.aovFormat);
     const Style style = args.style.empty() ? loadStyleArg("builtin:default") : loadStyleArg(args.style);
     clock.mark("style");
+    if (args.frames) {
+        const render::SceneSource input = openScene(args.meshes, args.up, args.creaseAngle, args.flat);
+        settings.up = input.up();
+        if (args.cameraFromFile && !input.hasCamera()) {
+            throw Error(input.name() + ": --camera-from-file: the file has no camera");
+        }
+        return runRenderSequence(args, settings, style, input);
+    }
+    // The GL context and the frame's first draws on a thread while the scene loads.
+    GlStartup gl(style, settings);
     const render::SceneSource input = openScene(args.meshes, args.up, args.creaseAngle, args.flat);
+    gl.sceneLoaded();
     settings.up = input.up();
     if (args.cameraFromFile && !input.hasCamera()) {
         throw Error(input.name() + ": --camera-from-file: the file has no camera");
-    }
-    if (args.frames) {
-        return runRenderSequence(args, settings, style, input);
     }
     const geometry::Mesh scene = input.meshAt(args.time);
     clock.mark("load+preprocess");
@@ -122,8 +132,9 @@ int runRender(const RenderArgs& args) {
         settings.view =
             fileCamera(input, args.time, static_cast<double>(settings.width) / settings.height, settings.up);
     }
-    render::SceneRenderer renderer;
-    clock.mark("GL context");
+    const std::unique_ptr<render::SceneRenderer> started = gl.take();
+    render::SceneRenderer& renderer = *started;
+    clock.mark("GL wait");
     renderer.setMesh(scene, input.framing());
     clock.mark("upload");
     // Band by band into the files (RenderSettings::maxBandPixels): an 8K frame is never held whole.
@@ -155,7 +166,10 @@ int runRender(const RenderArgs& args) {
             "encode+write %.1f ms)",
             result.timings.gbufferMs, result.timings.shadeMs, compile, result.timings.readbackMs,
             result.timings.resolveMs, result.timings.linesMs, writeMs);
-        std::cerr << "timings: " << clock.report() << buf << "\n";
+        char thread[128];
+        std::snprintf(thread, sizeof thread, " (GL thread beside the load: context %.1f ms, first draws %.1f ms)",
+                      gl.contextMs(), gl.warmMs());
+        std::cerr << "timings: " << clock.report() << thread << buf << "\n";
     }
     if (!args.quiet) {
         std::cout << "wrote " << output.string() << " (" << settings.width << "x" << settings.height << ", "

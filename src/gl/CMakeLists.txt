@@ -12,6 +12,7 @@ set(PRIMSHADE_SHADERS
   display.frag.glsl
   coverage.frag.glsl
   coverage_fill.frag.glsl
+  view_depth.frag.glsl
   export.glsl
   shadow_depth.vert.glsl
   shadow_depth.frag.glsl
@@ -43,6 +44,8 @@ add_library(primshade_gl
   appearance.cpp
   gbuffer_pack.cpp
   shadow_pass.cpp
+  view_math.cpp
+  depth_pass.cpp
   window.cpp
   overlay.cpp
   export.cpp

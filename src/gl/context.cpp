@@ -96,6 +96,12 @@ public:
         }
     }
 
+    void releaseCurrent() override {
+        if (eglGetCurrentContext() == context_) {
+            eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        }
+    }
+
 private:
     EGLDisplay display_;
     EGLContext context_;

@@ -82,46 +82,56 @@ PackedGBuffer packGBuffer(const image::GBuffer& g) {
 
 namespace primshade::gl::detail {
 
-std::optional<std::array<double, 2>> unpackGBuffer(const std::vector<float>& t0, const std::vector<float>& t1,
-                                                   const std::vector<float>& tp, const std::vector<float>* albedo,
-                                                   int W, int H, image::GBuffer& g) {
+void unpackGBufferRows(const float* t0, const float* t1, const float* tp, const float* albedo, int W, int H,
+                       int glFirst, int rows, image::GBuffer& g, float& zMin, float& zMax) {
     // Unpacked in parallel, one row per task; the depth range reduces per row (min and
     // max are exact, so the result does not depend on the partition).
-    std::vector<float> rowMin(static_cast<std::size_t>(H), std::numeric_limits<float>::infinity());
-    std::vector<float> rowMax(static_cast<std::size_t>(H), -std::numeric_limits<float>::infinity());
-    tbb::parallel_for(0, H, [&](int y) {
-        const std::size_t glRow = static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W);
+    std::vector<float> rowMin(static_cast<std::size_t>(rows), std::numeric_limits<float>::infinity());
+    std::vector<float> rowMax(static_cast<std::size_t>(rows), -std::numeric_limits<float>::infinity());
+    tbb::parallel_for(0, rows, [&](int r) {
+        const int y = H - 1 - (glFirst + r);  // the G-buffer's row (row 0 at the top)
+        const std::size_t stagingRow = static_cast<std::size_t>(r) * static_cast<std::size_t>(W);
         float lo = std::numeric_limits<float>::infinity(), hi = -lo;
         for (int x = 0; x < W; ++x) {
             const std::size_t i =
                 static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
-            const std::size_t s = 4 * (glRow + static_cast<std::size_t>(x));
+            const std::size_t s = 4 * (stagingRow + static_cast<std::size_t>(x));
             const float A = t1[s + 2];
-            if (!(A > 0.0f)) {
+            if (!(A > 0.0f)) {  // every plane 0 (SPEC §7 read-back), written here, not cleared first
+                g.nx[i] = g.ny[i] = g.nz[i] = 0.0f;
+                g.px[i] = g.py[i] = g.pz[i] = 0.0f;
+                g.tx[i] = g.ty[i] = g.tz[i] = 0.0f;
+                g.k[i] = g.a[i] = 0.0f;
+                if (albedo != nullptr) {
+                    g.cr[i] = g.cg[i] = g.cb[i] = g.m[i] = 0.0f;
+                }
                 continue;
             }
             float v[3];
             octDecode(t0[s], t0[s + 1], v);
             g.nx[i] = v[0], g.ny[i] = v[1], g.nz[i] = v[2];
+            v[0] = v[1] = v[2] = 0.0f;
             if (t1[s] < 2.0f) {
                 octDecode(t1[s], t1[s + 1], v);
-                g.tx[i] = v[0], g.ty[i] = v[1], g.tz[i] = v[2];
             }
+            g.tx[i] = v[0], g.ty[i] = v[1], g.tz[i] = v[2];
             g.a[i] = A;
             g.k[i] = t1[s + 3];
             g.px[i] = tp[s], g.py[i] = tp[s + 1], g.pz[i] = tp[s + 2];
             if (albedo != nullptr) {
-                const std::vector<float>& ta = *albedo;
-                g.cr[i] = ta[s], g.cg[i] = ta[s + 1], g.cb[i] = ta[s + 2], g.m[i] = ta[s + 3];
+                g.cr[i] = albedo[s], g.cg[i] = albedo[s + 1], g.cb[i] = albedo[s + 2], g.m[i] = albedo[s + 3];
             }
             lo = std::min(lo, -tp[s + 2]);
             hi = std::max(hi, -tp[s + 2]);
         }
-        rowMin[static_cast<std::size_t>(y)] = lo;
-        rowMax[static_cast<std::size_t>(y)] = hi;
+        rowMin[static_cast<std::size_t>(r)] = lo;
+        rowMax[static_cast<std::size_t>(r)] = hi;
     });
-    const float zMin = *std::min_element(rowMin.begin(), rowMin.end());
-    const float zMax = *std::max_element(rowMax.begin(), rowMax.end());
+    zMin = std::min(zMin, *std::min_element(rowMin.begin(), rowMin.end()));
+    zMax = std::max(zMax, *std::max_element(rowMax.begin(), rowMax.end()));
+}
+
+std::optional<std::array<double, 2>> depthRangeOf(float zMin, float zMax) {
     if (!(zMin <= zMax)) {
         return std::nullopt;
     }

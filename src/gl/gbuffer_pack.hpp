@@ -21,11 +21,14 @@ struct PackedGBuffer {
 // perspective G-buffer has no positions, or a covered pixel has |P| < 1e-12 there.
 PackedGBuffer packGBuffer(const image::GBuffer& gbuffer);
 
-// The inverse for a read-back: the textures t0, t1, P and (when not null) albedo, W x H in
-// GL rows, into g's planes (allocated; covered pixels only, in parallel by rows). Returns the
-// covered pixels' view-depth range [max(0, min -P.z), max -P.z], nullopt where none is covered.
-std::optional<std::array<double, 2>> unpackGBuffer(const std::vector<float>& t0, const std::vector<float>& t1,
-                                                   const std::vector<float>& tp, const std::vector<float>* albedo,
-                                                   int W, int H, image::GBuffer& g);
+// The inverse for a read-back, GL rows [glFirst, glFirst + rows) of the W x H textures t0,
+// t1, P and albedo (null: none), held from their first row (a read-back in chunks of rows),
+// into g's planes (sized W x H; every pixel of every plane written, 0 where uncovered, so the
+// planes need no clearing first; in parallel by rows). The covered pixels'
+// -P.z range is accumulated into zMin, zMax; depthRangeOf gives [max(0, zMin), zMax], nullopt
+// where no pixel was covered.
+void unpackGBufferRows(const float* t0, const float* t1, const float* tp, const float* albedo, int W, int H,
+                       int glFirst, int rows, image::GBuffer& g, float& zMin, float& zMax);
+std::optional<std::array<double, 2>> depthRangeOf(float zMin, float zMax);
 
 }  // namespace primshade::gl::detail

@@ -104,22 +104,40 @@ void ensurePrograms(ProgramCache& cache) {
     if (cache.compiled) {
         return;
     }
-    const auto start = SteadyClock::now();
-    const GLuint gbuffer = linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl");
-    GLuint curvature = 0;
-    try {
-        curvature = linkProgram("fullscreen.vert.glsl", "screen_curvature.frag.glsl");
-    } catch (...) {
-        glDeleteProgram(gbuffer);
-        throw;
-    }
+    // Only what every pass needs to know; each program compiles on its first use (a frame
+    // compiles what it draws: a CPU-shaded frame with anti-aliased silhouettes never builds
+    // the one-sample G-buffer or the screen-curvature program).
     GLint maxBlock = 0;
     glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &maxBlock);
-    cache.gbuffer = gbuffer;
-    cache.screenCurvature = curvature;
     cache.uniformBlocksFit = maxBlock >= 65536;
-    cache.compileMs = msSince(start);
     cache.compiled = true;
+}
+
+GLuint gbufferProgram(ProgramCache& cache) {
+    if (cache.gbuffer == 0) {
+        const auto start = SteadyClock::now();
+        cache.gbuffer = linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl");
+        cache.compileMs += msSince(start);
+    }
+    return cache.gbuffer;
+}
+
+GLuint screenCurvatureProgram(ProgramCache& cache) {
+    if (cache.screenCurvature == 0) {
+        const auto start = SteadyClock::now();
+        cache.screenCurvature = linkProgram("fullscreen.vert.glsl", "screen_curvature.frag.glsl");
+        cache.compileMs += msSince(start);
+    }
+    return cache.screenCurvature;
+}
+
+GLuint depthProgram(ProgramCache& cache) {
+    if (cache.viewDepth == 0) {
+        const auto start = SteadyClock::now();
+        cache.viewDepth = linkProgram("gbuffer.vert.glsl", "view_depth.frag.glsl");
+        cache.compileMs += msSince(start);
+    }
+    return cache.viewDepth;
 }
 
 GLuint displayProgram(ProgramCache& cache) {

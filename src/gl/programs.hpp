@@ -16,9 +16,10 @@ namespace primshade::gl::detail {
 
 struct ProgramCache {
     bool compiled = false;
-    GLuint gbuffer = 0;             // gbuffer.vert + gbuffer.frag
-    GLuint screenCurvature = 0;     // fullscreen.vert + screen_curvature.frag
-    double compileMs = 0;           // wall time of those two, milliseconds
+    GLuint gbuffer = 0;             // gbuffer.vert + gbuffer.frag, on first use (gbufferProgram)
+    GLuint screenCurvature = 0;     // fullscreen.vert + screen_curvature.frag, on first use
+    GLuint viewDepth = 0;           // gbuffer.vert + view_depth.frag, on first use (depthProgram)
+    double compileMs = 0;           // wall time of those three, milliseconds
     bool uniformBlocksFit = false;  // GL_MAX_UNIFORM_BLOCK_SIZE >= 64 KiB
     // fullscreen.vert + shade.frag for any frame, compiled on first use: [storage][smooth],
     // storage = PRIMSHADE_STORAGE_BUFFERS (layers and stops in shader storage buffers;
@@ -65,10 +66,15 @@ inline constexpr std::size_t kMaxUniformStops = 2048;
 inline constexpr std::size_t kMaxUniformCurves = 576;  // kMaxUniformCurves of shading.glsl
 inline constexpr std::size_t kMaxUniformKeys = 4096;   // kMaxUniformKeys of shading.glsl: 64 KiB
 
-// Compiles and links the G-buffer and screen-curvature programs into `cache` unless it
-// already holds them. Needs the cache's context current. Throws primshade::Error naming the
-// shader and the first line of the info log.
+// Prepares `cache` for its context (the limits the programs depend on); every program is
+// compiled on first use. Needs the cache's context current.
 void ensurePrograms(ProgramCache& cache);
+// The G-buffer, screen-curvature and view-depth programs, compiled on first use (their
+// wall time added to ProgramCache::compileMs). Throw primshade::Error naming the shader
+// and the first line of the info log.
+GLuint gbufferProgram(ProgramCache& cache);
+GLuint screenCurvatureProgram(ProgramCache& cache);
+GLuint depthProgram(ProgramCache& cache);
 
 // The shading program of `kind` for `frame`, compiled on first use (the wall time of any
 // compilation is added to *compileMs). `kind` must be usableProgram's for the frame.

@@ -17,6 +17,7 @@
 #include <tbb/parallel_for.h>
 
 #include "appearance.hpp"
+#include "depth_pass.hpp"
 #include "gbuffer_pack.hpp"
 #include "gl_objects.hpp"
 #include "packing.hpp"
@@ -25,6 +26,7 @@
 #include "primshade/gl/context.hpp"
 #include "programs.hpp"
 #include "shadow_pass.hpp"
+#include "view_math.hpp"
 
 namespace primshade::gl {
 
@@ -65,6 +67,7 @@ struct Renderer::Impl {
     // SPEC §3b (shadow_pass.hpp): the amounts of the current G-buffer, an external one's
     // planes (setGBuffer), the rendered one's object-to-view and the mesh's generation.
     detail::ShadowPass shadows;
+    detail::ViewDepthPass viewDepth;  // SPEC §6b line visibility (depth_pass.hpp)
     std::map<int, std::vector<float>> externalShadows;
     Mat4d shadowObjectToView = identityMatrix();
     std::uint64_t meshGeneration = 0;
@@ -121,6 +124,7 @@ struct Renderer::Impl {
         deleteFramebuffer(displayFbo);
         deleteTexture(styleTable);
         shadows.release();
+        viewDepth.release();
     }
 
     void ensureDisplay(int w, int h) {
@@ -194,9 +198,7 @@ struct Renderer::Impl {
         h = rows;
         normalView = makeTexture(GL_RGBA32F, w, h);
         tangentCover[0] = makeTexture(GL_RGBA32F, w, h);
-        tangentCover[1] = makeTexture(GL_RGBA32F, w, h);
         position = makeTexture(GL_RGBA32F, w, h);
-        shadeTarget = makeTexture(GL_RGBA32F, w, h);
         depth = makeTexture(GL_DEPTH_COMPONENT32F, w, h);
 
         glCreateFramebuffers(1, &gbufferFbo);
@@ -211,17 +213,39 @@ struct Renderer::Impl {
         glNamedFramebufferTexture(fillFbo, GL_COLOR_ATTACHMENT1, tangentCover[0], 0);
         glNamedFramebufferTexture(fillFbo, GL_COLOR_ATTACHMENT2, position, 0);
         glNamedFramebufferDrawBuffers(fillFbo, 3, draw3);
+        for (GLuint fbo : {gbufferFbo, fillFbo}) {
+            checkComplete(fbo);
+        }
+    }
 
+    void checkComplete(GLuint fbo) {
+        if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+            const std::string size = std::to_string(targetWidth) + "x" + std::to_string(targetHeight);
+            releaseTargets();
+            throw Error("GL framebuffer of " + size + " is incomplete");
+        }
+    }
+
+    // The κ_s target (tangentCover[1]) and the shading pass's target, of the targets' size,
+    // made on first use: a frame that needs neither (object κ, the C++ engine) touches no
+    // memory for them (fresh pages cost more than the work on them on llvmpipe).
+    void ensureCurvatureTarget() {
+        if (curvatureFbo != 0) {
+            return;
+        }
+        tangentCover[1] = makeTexture(GL_RGBA32F, targetWidth, targetHeight);
         glCreateFramebuffers(1, &curvatureFbo);
         glNamedFramebufferTexture(curvatureFbo, GL_COLOR_ATTACHMENT0, tangentCover[1], 0);
+        checkComplete(curvatureFbo);
+    }
+    void ensureShadeTarget() {
+        if (shadeFbo != 0) {
+            return;
+        }
+        shadeTarget = makeTexture(GL_RGBA32F, targetWidth, targetHeight);
         glCreateFramebuffers(1, &shadeFbo);
         glNamedFramebufferTexture(shadeFbo, GL_COLOR_ATTACHMENT0, shadeTarget, 0);
-        for (GLuint fbo : {gbufferFbo, fillFbo, curvatureFbo, shadeFbo}) {
-            if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-                releaseTargets();
-                throw Error("GL framebuffer of " + std::to_string(w) + "x" + std::to_string(h) + " is incomplete");
-            }
-        }
+        checkComplete(shadeFbo);
     }
 
     // A full-screen pass: one triangle (0,0), (2W,0), (0,2H) in window pixels, inside a
@@ -300,44 +324,11 @@ struct Renderer::Impl {
         }
     }
 
-    // The window rectangle {x, y, w, h} that holds the mesh: its object-space box projected
-    // (the convex hull of the corners' images when all are in front of the eye), 2 pixels
-    // of margin; the whole image where a corner is not in front of the eye. In the frame's
-    // frameWidth x frameHeight window, then moved down by `bottom` and kept to the current
-    // G-buffer's rows (a band of the frame: renderGBuffer's FrameRows).
+    // The window rectangle that holds the mesh in the current G-buffer (view_math.hpp).
     std::array<int, 4> meshRect(const Mat4d& objectToView, const Mat4d& projection, int frameWidth, int frameHeight,
                                 int bottom) const {
-        const std::array<int, 4> whole{0, 0, width, height};
-        double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
-        for (int corner = 0; corner < 8; ++corner) {
-            const double p[4] = {(corner & 1) != 0 ? boundsMax[0] : boundsMin[0],
-                                 (corner & 2) != 0 ? boundsMax[1] : boundsMin[1],
-                                 (corner & 4) != 0 ? boundsMax[2] : boundsMin[2], 1.0};
-            double view[4] = {0, 0, 0, 0}, clip[4] = {0, 0, 0, 0};
-            for (std::size_t c = 0; c < 4; ++c) {
-                for (std::size_t r = 0; r < 4; ++r) {
-                    view[c] += p[r] * objectToView[r][c];  // row vectors (math.hpp)
-                }
-            }
-            for (std::size_t c = 0; c < 4; ++c) {
-                for (std::size_t r = 0; r < 4; ++r) {
-                    clip[c] += view[r] * projection[r][c];
-                }
-            }
-            if (!(clip[3] > 1e-9)) {
-                return whole;
-            }
-            const double wx = (clip[0] / clip[3] * 0.5 + 0.5) * frameWidth;
-            const double wy = (clip[1] / clip[3] * 0.5 + 0.5) * frameHeight - bottom;
-            lo[0] = std::min(lo[0], wx), hi[0] = std::max(hi[0], wx);
-            lo[1] = std::min(lo[1], wy), hi[1] = std::max(hi[1], wy);
-        }
-        const auto clampTo = [](double v, int n) {
-            return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(n)));
-        };
-        const int x0 = clampTo(std::floor(lo[0]) - 2, width), x1 = clampTo(std::ceil(hi[0]) + 2, width);
-        const int y0 = clampTo(std::floor(lo[1]) - 2, height), y1 = clampTo(std::ceil(hi[1]) + 2, height);
-        return {x0, y0, x1 - x0, y1 - y0};
+        return detail::meshRect(boundsMin, boundsMax, objectToView, projection, frameWidth, frameHeight, bottom, width,
+                                height);
     }
 
     // The rim pixels of the anti-aliased coverage (coverage_fill.frag.glsl), in place in
@@ -428,16 +419,19 @@ struct Renderer::Impl {
         glBindTextureUnit(0, normalView);
         glBindTextureUnit(1, tangentCover[screen ? 1 : kTexture]);
         glBindTextureUnit(2, position);
+        ensureShadeTarget();
         drawFullscreen(program, shadeFbo);
     }
 
     void computeScreenCurvature() {
-        glProgramUniform1f(programs.screenCurvature, glGetUniformLocation(programs.screenCurvature, "uHalfHeight"),
+        const GLuint program = detail::screenCurvatureProgram(programs);
+        ensureCurvatureTarget();
+        glProgramUniform1f(program, glGetUniformLocation(program, "uHalfHeight"),
                            0.5f * static_cast<float>(frameHeight));
         glBindTextureUnit(0, normalView);
         glBindTextureUnit(1, tangentCover[0]);
         glBindTextureUnit(2, position);
-        drawFullscreen(programs.screenCurvature, curvatureFbo);
+        drawFullscreen(program, curvatureFbo);
         screenReady = true;
     }
 };
@@ -533,32 +527,9 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     const auto start = SteadyClock::now();
 
     const Mat4d objectToView = multiply(objectToWorld, camera.worldToCamera);
-    // The normal matrix. Row-vector linear part L (p' = p L) is the column-vector matrix
-    // A = Lᵀ, whose normal matrix (A⁻¹)ᵀ is L⁻¹.
-    double L[3][3];
-    for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) {
-            L[r][c] = objectToView[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)];
-        }
-    }
-    const double det = L[0][0] * (L[1][1] * L[2][2] - L[1][2] * L[2][1]) -
-                       L[0][1] * (L[1][0] * L[2][2] - L[1][2] * L[2][0]) +
-                       L[0][2] * (L[1][0] * L[2][1] - L[1][1] * L[2][0]);
-    // inv = L⁻¹ (adjugate / det), row-major.
-    double inv[3][3];
-    for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) {
-            const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
-            inv[r][c] = (L[r1][c1] * L[r2][c2] - L[r1][c2] * L[r2][c1]) / det;
-        }
-    }
-    // GL takes columns: column c of L⁻¹ is inv[0..2][c].
-    float normalMatrix[9];
-    for (int c = 0; c < 3; ++c) {
-        for (int r = 0; r < 3; ++r) {
-            normalMatrix[3 * c + r] = static_cast<float>(inv[r][c]);
-        }
-    }
+    const detail::NormalMatrix normals = detail::normalMatrix(objectToView);
+    const float* normalMatrix = normals.m;
+    const double det = normals.det;
     const std::array<float, 16> toView = glMatrix(objectToView);
     const std::array<float, 16> projection = glMatrix(camera.projectionMatrix());
 
@@ -577,7 +548,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     }
     m.setGBufferTargets(albedo);
     const GLuint program = albedo ? m.programs.gbufferAlbedo[coverage ? 1 : 0]
-                                  : (coverage ? m.programs.gbufferCoverage : m.programs.gbuffer);
+                                  : (coverage ? m.programs.gbufferCoverage : detail::gbufferProgram(m.programs));
     glUseProgram(program);
     glUniformMatrix4fv(glGetUniformLocation(program, "uObjectToView"), 1, GL_FALSE, toView.data());
     glUniformMatrix3fv(glGetUniformLocation(program, "uNormalMatrix"), 1, GL_FALSE, normalMatrix);
@@ -651,6 +622,21 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     m.shadowObjectToView = objectToView;
 }
 
+void Renderer::renderViewDepth(const Camera& camera, const Mat4d& objectToWorld, int width, int height, FrameRows rows,
+                               float* into) {
+    Impl& m = *impl_;
+    if (rows.bottom < 0 || rows.count < 1 || rows.bottom + rows.count > height || rows.capacity < 0) {
+        throw Error("renderViewDepth: rows " + std::to_string(rows.bottom) + " to " +
+                    std::to_string(rows.bottom + rows.count) + " are not inside the frame's " + std::to_string(height));
+    }
+    m.context.makeCurrent();
+    detail::DepthScene scene;
+    scene.vao = m.vao, scene.indexCount = m.indexCount;
+    scene.objectToView = multiply(objectToWorld, camera.worldToCamera);
+    scene.projection = camera.projectionMatrix();
+    m.viewDepth.render(m.programs, scene, width, height, rows.bottom, rows.count, rows.capacity, into);
+}
+
 image::GBuffer Renderer::readBackGBuffer() {
     image::GBuffer g;
     readBackGBuffer(g);
@@ -666,32 +652,41 @@ void Renderer::readBackGBuffer(image::GBuffer& into) {
     m.context.makeCurrent();
     const auto start = SteadyClock::now();
     const int W = m.width, H = m.height;
-    std::vector<float>& t0 = m.readBuffers[0];
-    std::vector<float>& t1 = m.readBuffers[1];
-    std::vector<float>& tp = m.readBuffers[2];
-    readTexture(m.normalView, W, H, t0);
-    readTexture(m.tangentCover[m.kTexture], W, H, t1);
-    readTexture(m.position, W, H, tp);
-    std::vector<float>& ta = m.readBuffers[3];
-    if (m.hasAlbedo) {
-        readTexture(m.albedo, W, H, ta);
-    }
-
     g.worldToCamera = m.header.worldToCamera;
     g.objectToWorld = m.header.objectToWorld;
     g.projection = m.header.projection;
     g.depthRange = m.header.depthRange;
-    g.allocate(W, H);
-    for (std::vector<float>* plane : {&g.cr, &g.cg, &g.cb, &g.m}) {
-        if (m.hasAlbedo) {
-            plane->assign(g.pixelCount(), 0.0f);
+    // Sized only: the unpack writes every pixel of every plane (a cleared frame of planes
+    // first would write them twice).
+    g.width = W, g.height = H;
+    const auto planes = g.planes();
+    for (std::size_t p = 0; p < planes.size(); ++p) {
+        if (p < image::GBuffer::kGeometryPlanes || m.hasAlbedo) {
+            planes[p]->resize(g.pixelCount());
         } else {
-            plane->clear();
+            planes[p]->clear();
         }
     }
     g.materials = m.rendered ? m.appearance.materialNames() : m.header.materials;
-    const std::optional<std::array<double, 2>> range =
-        detail::unpackGBuffer(t0, t1, tp, m.hasAlbedo ? &ta : nullptr, W, H, g);
+    // In chunks of rows (about 1 MB of staging each), each unpacked while it is in cache:
+    // the staging memory stays small (no fresh pages for a whole frame's texels).
+    const int chunk = std::max(1, std::min(H, (1 << 16) / std::max(W, 1)));
+    const GLuint textures[4] = {m.normalView, m.tangentCover[m.kTexture], m.position, m.albedo};
+    const int staged = m.hasAlbedo ? 4 : 3;
+    float zMin = std::numeric_limits<float>::infinity(), zMax = -zMin;
+    for (int first = 0; first < H; first += chunk) {
+        const int rows = std::min(chunk, H - first);
+        for (int t = 0; t < staged; ++t) {
+            std::vector<float>& staging = m.readBuffers[t];
+            staging.resize(static_cast<std::size_t>(W) * static_cast<std::size_t>(rows) * 4);
+            glPixelStorei(GL_PACK_ALIGNMENT, 4);
+            glGetTextureSubImage(textures[t], 0, 0, first, 0, W, rows, 1, GL_RGBA, GL_FLOAT,
+                                 static_cast<GLsizei>(staging.size() * sizeof(float)), staging.data());
+        }
+        detail::unpackGBufferRows(m.readBuffers[0].data(), m.readBuffers[1].data(), m.readBuffers[2].data(),
+                                  m.hasAlbedo ? m.readBuffers[3].data() : nullptr, W, H, first, rows, g, zMin, zMax);
+    }
+    const std::optional<std::array<double, 2>> range = detail::depthRangeOf(zMin, zMax);
     if (m.rendered && range) {
         g.depthRange = range;
     }
@@ -845,6 +840,7 @@ void Renderer::readShading(image::ImageF& into) {
     Impl& m = *impl_;
     m.context.makeCurrent();
     const auto start = SteadyClock::now();
+    m.ensureShadeTarget();
     readTexture(m.shadeTarget, m.width, m.height, m.readBuffers[0]);
     const std::vector<float>& data = m.readBuffers[0];
     out.width = m.width, out.height = m.height, out.channels = 4;
@@ -869,6 +865,7 @@ void Renderer::displayShading(bool encodeSrgb, bool checkerboard) {
     glUniform1i(glGetUniformLocation(program, "uEncodeSrgb"), encodeSrgb ? 1 : 0);
     glUniform1i(glGetUniformLocation(program, "uCheckerboard"), checkerboard ? 1 : 0);
     glUniform1f(glGetUniformLocation(program, "uCheckerSize"), 8.0f);
+    m.ensureShadeTarget();
     glBindTextureUnit(0, m.shadeTarget);
     m.drawFullscreen(program, m.displayFbo);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);

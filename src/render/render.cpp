@@ -128,6 +128,8 @@ std::vector<std::string> SceneRenderer::lineWarnings(const Style& style) {
     return lines::lineWarnings(style, *edges_);
 }
 
+void SceneRenderer::releaseContext() { context_->releaseCurrent(); }
+
 std::string SceneRenderer::rendererName() const { return context_->info().renderer; }
 
 bool SceneRenderer::isSoftware() const { return context_->info().software; }
@@ -139,6 +141,10 @@ struct BandRows {
     int bottom = 0;
     int count = 0;
 };
+
+// The view-depth pass's bands (SceneRenderer::lineDepth) hold this many times the samples
+// of a G-buffer band: 8 x 256 Ki samples, about 24 MB.
+constexpr std::int64_t kDepthBandFactor = 8;
 
 // Rows computed around a band for what reads neighbours (SPEC §5 κ_s: one row each side);
 // even, so that the SPEC §4b quads of the band's targets are the frame's.
@@ -203,27 +209,74 @@ struct SceneRenderer::BandBuffers {
     cpu::ShadedImage out;     // the band at the output size: colour, u, I
 };
 
+void SceneRenderer::warmUp(const Style& style, const RenderSettings& settings) {
+    if (hasMesh_) {
+        return;
+    }
+    geometry::Mesh triangle;  // the vertex layout of every mesh without an appearance
+    triangle.positions = {-0.5f, -0.5f, 0.0f, 0.5f, -0.5f, 0.0f, 0.0f, 0.5f, 0.0f};
+    triangle.normals = {0, 0, 1, 0, 0, 1, 0, 0, 1};
+    triangle.tangents = {1, 0, 0, 1, 0, 0, 1, 0, 0};
+    triangle.curvature = {0, 0, 0};
+    triangle.indices = {0, 1, 2};
+    const int k = supersamplingGrid(std::max(settings.samples, 1));
+    RenderSettings small = settings;
+    const BoundingSphere sphere = geometry::boundingSphere(triangle);
+    CurvatureSource source = CurvatureSource::Object;
+    try {
+        const Camera camera = sceneCamera(sphere, small);
+        source = static_cast<CurvatureSource>(
+            resolveFrames(style, {}, sceneFrameContext(camera, small, sphere)).styles[0].curvatureSource);
+    } catch (const Error&) {
+        return;  // render reports it
+    }
+    // The code llvmpipe compiles depends on the targets' formats and states, and on
+    // whether their sides are powers of two (not on their size): stand-in targets alike.
+    const std::vector<BandRows> bands = frameBands(settings.width, settings.height, k, settings.maxBandPixels);
+    int rows = settings.height * k;
+    if (bands.size() > 1) {
+        rows = 0;
+        for (const BandRows& b : bands) {
+            rows = std::max(rows, k * (b.count + 2 * kBandMargin));
+        }
+    }
+    const auto alike = [](int n) { return (n & (n - 1)) == 0 ? 16 : 24; };
+    const int w = alike(settings.width * k), h = alike(rows);
+    small.width = w, small.height = h;
+    const Camera camera = sceneCamera(sphere, small);
+    const Mat4d objectToWorld = upAxisTransform(settings.up);
+    renderer_->setMesh(triangle);
+    renderer_->renderGBuffer(camera, objectToWorld, w, h,
+                             gl::Renderer::FrameRows{0, bands.size() > 1 ? h - 2 : h, bands.size() > 1 ? h : 0}, source,
+                             settings.coverageSamples);
+    if (lines::hasLines(style)) {
+        std::vector<float> depth(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+        renderer_->renderViewDepth(camera, objectToWorld, w, h, gl::Renderer::FrameRows{0, h, 0}, depth.data());
+    }
+}
+
 lines::DepthImage SceneRenderer::lineDepth(const Camera& camera, const Mat4d& objectToWorld,
                                            const RenderSettings& settings) {
     const int W = settings.width, H = settings.height;
     lines::DepthImage depth;
     depth.width = W;
     depth.height = H;
-    depth.depth.assign(static_cast<std::size_t>(W) * static_cast<std::size_t>(H),
-                       std::numeric_limits<float>::infinity());
-    const std::vector<BandRows> bands = frameBands(W, H, 1, settings.maxBandPixels);
+    depth.depth.resize(static_cast<std::size_t>(W) * static_cast<std::size_t>(H));
+    // The view-depth pass holds 12 bytes a sample (R32F, its depth buffer, the read-back),
+    // a tenth of a G-buffer band's: bands of kDepthBandFactor x the samples (one band up
+    // to 1920x1080 by default).
+    const std::vector<BandRows> bands = frameBands(
+        W, H, 1, settings.maxBandPixels > 0 ? settings.maxBandPixels * kDepthBandFactor : settings.maxBandPixels);
     int capacity = 0;
     for (const BandRows& b : bands) {
         capacity = bands.size() == 1 ? 0 : std::max(capacity, b.count);
     }
-    image::GBuffer& g = bands_->gbuffer;
     for (const BandRows& b : bands) {
         // Pixel centres only (one coverage sample): a rim pixel whose centre misses is
         // background here, and visibility looks at the 3 x 3 pixels around a sample anyway.
-        renderer_->renderGBuffer(camera, objectToWorld, W, H, gl::Renderer::FrameRows{b.bottom, b.count, capacity},
-                                 CurvatureSource::Object, 1);
-        renderer_->readBackGBuffer(g);
-        copyDepth(g, 0, b.count, H - (b.bottom + b.count), depth);
+        const std::size_t top = static_cast<std::size_t>(H - (b.bottom + b.count));
+        renderer_->renderViewDepth(camera, objectToWorld, W, H, gl::Renderer::FrameRows{b.bottom, b.count, capacity},
+                                   depth.depth.data() + top * static_cast<std::size_t>(W));
     }
     return depth;
 }

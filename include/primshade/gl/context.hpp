@@ -38,6 +38,9 @@ public:
     virtual const ContextInfo& info() const = 0;
     // Makes this context current on the calling thread (cheap when it already is).
     virtual void makeCurrent() = 0;
+    // Makes it current on no thread, if it is the calling thread's: a context set up on one
+    // thread (while the scene loads on another) is then made current by its next user.
+    virtual void releaseCurrent() {}
 
     // The programs compiled on this context, shared by every Renderer made with it
     // (compiled once per context; freed with the context). Internal to primshade::gl.

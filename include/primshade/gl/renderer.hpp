@@ -93,6 +93,15 @@ public:
     void renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height, FrameRows rows,
                        CurvatureSource source, int coverageSamples = 1);
 
+    // The view depth -P.z of the nearest surface at each pixel centre of rows `rows` of the
+    // width x height frame (what renderGBuffer with one coverage sample gives there, bit for
+    // bit: the same vertex stage, depth test and interpolation), +infinity where no surface
+    // is (or its normal does not normalise: background in the G-buffer): width x rows.count
+    // floats into `into`, row 0 the band's top. A pass of its own (one R32F target, 4
+    // bytes a pixel read back), for SPEC §6b line visibility; the G-buffer is left as it is.
+    void renderViewDepth(const Camera& camera, const Mat4d& objectToWorld, int width, int height, FrameRows rows,
+                         float* into);
+
     // The current G-buffer as SPEC §7 planes, row 0 at the top; every plane present, the
     // albedo and material planes where the mesh has an appearance (or the G-buffer set
     // has them; else they are empty), and the mesh's material names. Uncovered pixels hold N = P = T = 0, K = 0, A = 0,

@@ -149,6 +149,17 @@ public:
     // (summed over bands), no image. The band's buffers are reused for the next band.
     RenderResult renderBands(const Style& style, const RenderSettings& settings, const BandSink& sink);
 
+    // Compiles and first-draws what a frame of `style` with `settings` draws through the GL
+    // (the G-buffer pass with its coverage samples, the view-depth pass of the style's
+    // lines), on a one-triangle stand-in at a small size: llvmpipe JIT-compiles (or loads
+    // from Mesa's shader cache) each program's code on its first draw, so the frame drawn
+    // next pays none of it. Before the first setMesh only (else it does nothing); errors in
+    // the style are left to render. For a renderer built while the scene loads.
+    void warmUp(const Style& style, const RenderSettings& settings);
+    // Makes the GL context current on no thread (after construction and warmUp on another
+    // thread); the next call on any thread makes it current there.
+    void releaseContext();
+
     // What the style's lines cannot draw on this mesh (lines::lineWarnings), one line each.
     std::vector<std::string> lineWarnings(const Style& style);
 
