@@ -84,6 +84,9 @@ int runFit(const FitArgs& args) {
     if (args.size < 32 || args.size > 1024) {
         throw UsageError("--size " + std::to_string(args.size) + ": 32 to 1024");
     }
+    if (!(args.budget >= 0) || !std::isfinite(args.budget)) {
+        throw UsageError("--budget: seconds, 0 or more (0: no limit)");
+    }
     const image::LoadedImage image = image::readImage(args.matcap);
     const fit::MatcapInput input = fit::prepareMatcap(image, args.size, args.matcap);
     for (const std::string& w : input.warnings) {
@@ -94,6 +97,7 @@ int runFit(const FitArgs& args) {
     fit::FitOptions options;
     options.maxLayers = args.layers;
     options.size = args.size;
+    options.budgetSeconds = args.budget;
     options.cancel = &StopSignals::requested();
     options.progress = [&](double f, const std::string& stage) { bar.update(f, stage); };
     fit::FitResult result;

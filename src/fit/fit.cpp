@@ -2,6 +2,7 @@
 #include "primshade/fit/fit.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -86,7 +87,7 @@ double meanOf(const Samples& s, Model& m) {
 // One greedy step: every starting layer (candidates.hpp) refined alone on top of `model` at
 // the coarse samples, the two best refined jointly with the rest at the mid ones; the
 // better of those (none without a starting layer). `refining` is called between the two.
-std::optional<Model> greedyStep(const Samples& coarse, const Samples& mid, const Model& model,
+std::optional<Model> greedyStep(const Samples& rough, const Samples& coarse, const Samples& mid, const Model& model,
                                 const std::vector<float>& levels, const std::atomic<bool>* cancel,
                                 const std::function<void()>& refining, std::size_t screened) {
     Workspace ws;
@@ -95,12 +96,13 @@ std::optional<Model> greedyStep(const Samples& coarse, const Samples& mid, const
     if (starts.empty()) {
         return std::nullopt;
     }
-    // Every start through the first, most smoothed stage; the best kScreened on through the rest.
+    // Every start through the first, most smoothed stage (at the rough samples: the model is
+    // smoothed by more than their pixel); the best `screened` on through the rest.
     std::vector<Model> tried(starts.size(), model);
     std::vector<double> loss(starts.size(), 0);
     tbb::parallel_for(std::size_t{0}, starts.size(), [&](std::size_t c) {
         tried[c].layers.push_back(starts[c]);
-        loss[c] = fitNewLayer(coarse, tried[c], cancel, 0, 1);
+        loss[c] = fitNewLayer(rough, tried[c], cancel, 0, 1);
     });
     std::vector<std::size_t> order(starts.size());
     std::iota(order.begin(), order.end(), 0);
@@ -181,40 +183,67 @@ std::array<double, 3> midColor(const LayerModel& L) {
     return {(L.k0[0] + L.k1[0]) / 2, (L.k0[1] + L.k1[1]) / 2, (L.k0[2] + L.k1[2]) / 2};
 }
 
-// Whether layer k is lighter than the colour it covers (the last over layer below, else the base).
-bool lighterThanBelow(const Model& m, std::size_t k) {
+// Whether layer k is lighter than the colour it covers: the stack below it (base and the
+// layers under k, composited) where k shows, weighted by k's opacity (the last over layer
+// below may lie elsewhere on the sphere: two highlights side by side cover the base).
+bool lighterThanBelow(const Samples& s, const Model& m, std::size_t k) {
     const LayerModel& L = m.layers[k];
     if (L.add) {
         return true;
     }
-    std::array<double, 3> below = m.base;
+    std::vector<float> ak, pk, a, p;
+    layerArrays(s, L, 0.0, ak, pk);
+    std::array<std::vector<double>, 3> below;
+    for (std::size_t c = 0; c < 3; ++c) {
+        below[c].assign(s.count, m.base[c]);
+    }
     for (std::size_t j = 0; j < k; ++j) {
-        if (!m.layers[j].add) {
-            below = midColor(m.layers[j]);
+        const LayerModel& B = m.layers[j];
+        layerArrays(s, B, 0.0, a, p);
+        for (std::size_t i = 0; i < s.count; ++i) {
+            for (std::size_t c = 0; c < 3; ++c) {
+                const double colour = B.k0[c] + (B.k1[c] - B.k0[c]) * p[i];
+                below[c][i] = B.add ? below[c][i] + a[i] * colour : below[c][i] + a[i] * (colour - below[c][i]);
+            }
         }
     }
-    return lightness(midColor(L)) >= lightness(below);
+    std::array<double, 3> mean{0, 0, 0};
+    double wsum = 0;
+    for (std::size_t i = 0; i < s.count; ++i) {
+        const double w = ak[i] * s.weight[i];
+        wsum += w;
+        for (std::size_t c = 0; c < 3; ++c) {
+            mean[c] += w * std::clamp(below[c][i], 0.0, 1.0);
+        }
+    }
+    if (!(wsum > 0)) {
+        return true;  // shows nowhere: nothing to be darker than
+    }
+    for (double& v : mean) {
+        v /= wsum;
+    }
+    return lightness(midColor(L)) >= lightness(mean);
 }
 
 // The prior between readings that reproduce alike: a small light spot is a highlight,
 // unless it reflects something behind the sphere (a crescent at the silhouette: a rim light).
-bool prefersSpecular(const Model& m, std::size_t k) {
+bool prefersSpecular(const Samples& s, const Model& m, std::size_t k) {
     const LayerModel& L = m.layers[k];
     if (L.specular && L.l[2] < kBehind) {
         return false;
     }
     const double radius = L.specular ? (L.c + std::max(0.0, L.tau)) / 2 : L.c + std::max(0.0, L.tau);
-    return radius < kHighlightRadius && lighterThanBelow(m, k);
+    return radius < kHighlightRadius && lighterThanBelow(s, m, k);
 }
 
 // Names by what the layer is: a highlight (α = 1, lighter than what it covers), a rim
 // (lit from behind), the key (the first large diffuse layer), shadows and fills.
-std::vector<std::string> layerNames(const Model& m) {
+std::vector<std::string> layerNames(const Samples& s, const Model& m) {
     std::vector<std::string> names;
     bool key = false;
     for (std::size_t k = 0; k < m.layers.size(); ++k) {
         const LayerModel& L = m.layers[k];
-        const bool lighter = lighterThanBelow(m, k);
+        const bool lighter = lighterThanBelow(s, m, k);
         std::string n;
         if (L.specular) {
             n = lighter ? "highlight" : "dark reflection";
@@ -413,10 +442,18 @@ MatcapInput prepareMatcap(const image::LoadedImage& image, int size, const std::
 
 FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     const Progress progress{options};
+    const auto started = std::chrono::steady_clock::now();
+    // The optional searches (restarts, layer order) start nothing new once the budget is spent.
+    const auto overBudget = [&] {
+        return options.budgetSeconds > 0 &&
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() >
+                   options.budgetSeconds;
+    };
     const int maxLayers = std::clamp(options.maxLayers, 1, 8);
     const std::atomic<bool>* cancel = options.cancel;
     const int S = input.display.width;
     progress(0.0, "sampling");
+    const Samples rough = makeSamples(input.display, std::min(S, 32), 64);
     const Samples coarse = makeSamples(input.display, std::min(S, 48), 96);
     const Samples mid = makeSamples(input.display, std::min(S, 64), 128);
     const Samples fine = makeSamples(input.display, std::min(S, 128));
@@ -427,7 +464,7 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     for (int k = 0; k < maxLayers; ++k) {
         progress((k + 0.05) / steps, "layer " + std::to_string(k + 1) + ": starting points");
         std::optional<Model> next = greedyStep(
-            coarse, mid, model, levels, cancel,
+            rough, coarse, mid, model, levels, cancel,
             [&] { progress((k + 0.6) / steps, "layer " + std::to_string(k + 1) + ": refining"); },
             std::numeric_limits<std::size_t>::max());
         if (!next) {
@@ -493,15 +530,18 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     // Restarts: each layer in turn taken out and the best starting layer put in its place
     // (an early greedy step may have spent a layer on what later ones cover), while the
     // stack reproduces worse than kRestartAbove.
+    // With a budget (FitOptions::budgetSeconds) they stop once it is spent, keeping the best.
     for (std::size_t k = 0; k < model.layers.size() && model.layers.size() > 1; ++k) {
         const double current = meanOf(fine, model);
-        if (current < kRestartAbove) {
+        if (current < kRestartAbove || overBudget()) {
             break;
         }
+        progress((maxLayers + 0.5 + 0.3 * static_cast<double>(k) / static_cast<double>(model.layers.size())) / steps,
+                 "restarts: layer " + std::to_string(k + 1));
         Model without = model;
         without.layers.erase(without.layers.begin() + static_cast<std::ptrdiff_t>(k));
         refineAll(mid, without, 3, cancel);
-        std::optional<Model> again = greedyStep(coarse, mid, without, levels, cancel, {}, kScreened);
+        std::optional<Model> again = greedyStep(rough, coarse, mid, without, levels, cancel, {}, kScreened);
         if (!again) {
             continue;
         }
@@ -517,7 +557,8 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     }
     // The greedy steps add on top; a layer may belong below its neighbour (a highlight
     // under a later shadow band): swap neighbours where that reproduces better.
-    for (std::size_t k = 0; k + 1 < model.layers.size(); ++k) {
+    progress((maxLayers + 0.8) / steps, "layer order");
+    for (std::size_t k = 0; k + 1 < model.layers.size() && !overBudget(); ++k) {
         if (!overlap(mid, model.layers[k], model.layers[k + 1])) {
             continue;  // neither covers the other: the order changes nothing
         }
@@ -554,10 +595,11 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
             alternative[k] = meanOf(fine, m) - base;
         });
     };
+    progress((maxLayers + 0.9) / steps, "diffuse or specular");
     alternatives();
     bool changed = false;
     for (std::size_t k = 0; k < model.layers.size(); ++k) {
-        if (alternative[k] < kAmbiguous && prefersSpecular(model, k) != model.layers[k].specular) {
+        if (alternative[k] < kAmbiguous && prefersSpecular(fine, model, k) != model.layers[k].specular) {
             model.layers[k] = other[k];
             changed = true;
         }
@@ -573,7 +615,7 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
         byPrior[k] = alternative[k] < kAmbiguous;
     }
     const std::vector<double> removal = removalCosts(model);
-    const std::vector<std::string> names = layerNames(model);
+    const std::vector<std::string> names = layerNames(fine, model);
     std::vector<std::string> descriptions(L);
     FitResult result;
     for (std::size_t k = 0; k < L; ++k) {

@@ -2,6 +2,7 @@
 #include "src/fit/model.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -62,6 +63,20 @@ void tangentBasis(const std::array<double, 3>& l, std::array<double, 3>& e1, std
         std::abs(l[0]) < 0.9 ? std::array<double, 3>{1, 0, 0} : std::array<double, 3>{0, 1, 0};
     e1 = normalize3({l[1] * a[2] - l[2] * a[1], l[2] * a[0] - l[0] * a[2], l[0] * a[1] - l[1] * a[0]});
     e2 = {l[1] * e1[2] - l[2] * e1[1], l[2] * e1[0] - l[0] * e1[2], l[0] * e1[1] - l[1] * e1[0]};
+}
+
+// acos to about 1e-7 radians (Abramowitz and Stegun 4.4.46; libm's was a tenth of the
+// fit's time): the argument is a float, whose own rounding near ±1 is larger.
+inline double acosFast(float x) {
+    const float ax = std::abs(x);
+    const float poly =
+        1.5707963050f +
+        ax * (-0.2145988016f +
+              ax * (0.0889789874f +
+                    ax * (-0.0501743046f +
+                          ax * (0.0308918810f + ax * (-0.0170881256f + ax * (0.0066700901f + ax * -0.0012624911f))))));
+    const float r = std::sqrt(std::max(0.0f, 1.0f - ax)) * poly;
+    return x >= 0 ? r : static_cast<float>(kPi) - r;
 }
 
 constexpr int kParamsPerLayer = 4;  // tangent offsets s, t; c; f/c (τ stays 0: c and f shape the plateau)
@@ -208,7 +223,7 @@ void layerArrays(const Samples& s, const LayerModel& L, double smooth, std::vect
     const auto profile = [&](double sr2) { return sr2 < 1 ? std::exp(gamma * std::log1p(-sr2)) : 0.0; };
     for (std::size_t i = 0; i < s.count; ++i) {
         const float cosang = std::clamp(d[0][i] * lx + d[1][i] * ly + d[2][i] * lz, -1.0f, 1.0f);
-        const double ang = std::acos(static_cast<double>(cosang));
+        const double ang = acosFast(cosang);
         const double u = std::clamp(ang - L.tau, 0.0, kPi);
         double w = smooth;
         if (hard) {
@@ -255,16 +270,34 @@ namespace {
 // x^(1/3) for x >= 0 to float precision: a bit-level first guess and three Newton steps
 // (libm's cbrtf was a fifth of the fit's time).
 inline float cbrtFast(float v) {
-    const float x = std::max(v, 1e-30f);  // branch-free (the loop vectorises); cbrt(1e-30) is 1e-10
-    std::uint32_t bits;
-    std::memcpy(&bits, &x, sizeof bits);
-    bits = bits / 3 + 709921077u;
-    float y;
-    std::memcpy(&y, &bits, sizeof y);
+    // v >= 0 here (linear light through a positive matrix); + 1e-30 keeps 0 off the guess
+    // without a branch, which would stop the loop's vectorisation (cbrt(1e-30) is 1e-10).
+    const float x = v + 1e-30f;
+    const auto bits = std::bit_cast<std::uint32_t>(x);
+    float y = std::bit_cast<float>(bits / 3u + 709921077u);
     y = (2.0f * y + x / (y * y)) * (1.0f / 3.0f);
     y = (2.0f * y + x / (y * y)) * (1.0f / 3.0f);
     y = (2.0f * y + x / (y * y)) * (1.0f / 3.0f);
     return y;
+}
+
+// OKLab x 100 of linear rgb minus the target's, planar out (N lightness, N a, N b): a loop
+// the compiler vectorises (restrict: nothing aliases).
+void oklabResidual(const float* __restrict lr, const float* __restrict lg, const float* __restrict lb,
+                   const float* __restrict t0, const float* __restrict t1, const float* __restrict t2,
+                   float* __restrict out, std::size_t N) {
+    float* __restrict o0 = out;
+    float* __restrict o1 = out + N;
+    float* __restrict o2 = out + 2 * N;
+    for (std::size_t i = 0; i < N; ++i) {
+        const float r = lr[i], g = lg[i], b = lb[i];
+        const float l_ = cbrtFast(0.4122214708f * r + 0.5363325363f * g + 0.0514459929f * b);
+        const float m_ = cbrtFast(0.2119034982f * r + 0.6806995451f * g + 0.1073969566f * b);
+        const float s_ = cbrtFast(0.0883024619f * r + 0.2817188376f * g + 0.6299787005f * b);
+        o0[i] = 100.0f * (0.2104542553f * l_ + 0.7936177850f * m_ - 0.0040720468f * s_) - t0[i];
+        o1[i] = 100.0f * (1.9779984951f * l_ - 2.4285922050f * m_ + 0.4505937099f * s_) - t1[i];
+        o2[i] = 100.0f * (0.0259040371f * l_ + 0.7827717662f * m_ - 0.8086757660f * s_) - t2[i];
+    }
 }
 
 }  // namespace
@@ -276,7 +309,7 @@ double solveColors(const Samples& s, Model& m, const std::vector<std::vector<flo
     const int nc = 1 + 2 * L;
     const std::size_t N = s.count;
     const auto n = static_cast<Eigen::Index>(N);
-    Eigen::MatrixXd& C = out.cols;
+    auto& C = out.cols;
     C.resize(n, nc);
     std::vector<const float*> as(static_cast<std::size_t>(L)), ps(static_cast<std::size_t>(L));
     std::vector<char> isAdd(static_cast<std::size_t>(L));
@@ -287,27 +320,55 @@ double solveColors(const Samples& s, Model& m, const std::vector<std::vector<flo
         isAdd[uk] = m.layers[uk].add ? 1 : 0;
     }
     for (std::size_t i = 0; i < N; ++i) {
-        const auto ii = static_cast<Eigen::Index>(i);
-        double T = 1.0;
+        double* row = C.row(static_cast<Eigen::Index>(i)).data();
+        const double sw = s.sqrtWeight[i];
+        double T = sw;
         for (int k = L - 1; k >= 0; --k) {
             const auto uk = static_cast<std::size_t>(k);
             const double ak = as[uk][i];
             const double pk = ps[uk][i];
             const double w = ak * T;
-            C(ii, 1 + 2 * k) = w * (1.0 - pk);
-            C(ii, 2 + 2 * k) = w * pk;
+            row[1 + 2 * k] = w * (1.0 - pk);
+            row[2 + 2 * k] = w * pk;
             if (isAdd[uk] == 0) {
                 T *= 1.0 - ak;
             }
         }
-        C(ii, 0) = T;
-        C.row(ii) *= s.sqrtWeight[i];
+        row[0] = T;
+    }
+    // The normal equations C^T C and C^T target by hand: for these few columns Eigen's
+    // blocked products spent more time packing than multiplying.
+    const auto unc = static_cast<std::size_t>(nc);
+    std::vector<double> acc(unc * unc + 3 * unc, 0.0);  // lower triangle row by row, then C^T target
+    double* lower = acc.data();
+    double* rhs = acc.data() + unc * unc;
+    const double* t0 = s.target.col(0).data();
+    const double* t1 = s.target.col(1).data();
+    const double* t2 = s.target.col(2).data();
+    for (std::size_t i = 0; i < N; ++i) {
+        const double* row = C.row(static_cast<Eigen::Index>(i)).data();
+        for (std::size_t x = 0; x < unc; ++x) {
+            const double rx = row[x];
+            double* ax = lower + x * unc;
+            for (std::size_t y = 0; y <= x; ++y) {
+                ax[y] += rx * row[y];
+            }
+            rhs[3 * x] += rx * t0[i];
+            rhs[3 * x + 1] += rx * t1[i];
+            rhs[3 * x + 2] += rx * t2[i];
+        }
     }
     Eigen::MatrixXd A(nc, nc);
-    A.setZero();
-    A.selfadjointView<Eigen::Lower>().rankUpdate(C.transpose());
-    A.triangularView<Eigen::StrictlyUpper>() = A.transpose();
-    Eigen::MatrixXd B = C.transpose() * s.target;
+    Eigen::MatrixXd B(nc, 3);
+    for (std::size_t x = 0; x < unc; ++x) {
+        for (std::size_t y = 0; y <= x; ++y) {
+            A(static_cast<Eigen::Index>(x), static_cast<Eigen::Index>(y)) = lower[x * unc + y];
+            A(static_cast<Eigen::Index>(y), static_cast<Eigen::Index>(x)) = lower[x * unc + y];
+        }
+        for (int c = 0; c < 3; ++c) {
+            B(static_cast<Eigen::Index>(x), c) = rhs[3 * x + static_cast<std::size_t>(c)];
+        }
+    }
     const double ridge = 1e-6 * s.totalWeight + 1e-9;
     const double couple = 1e-3 * s.totalWeight;
     for (int x = 0; x < nc; ++x) {
@@ -339,36 +400,36 @@ double solveColors(const Samples& s, Model& m, const std::vector<std::vector<flo
             m.layers[static_cast<std::size_t>(k)].k1[static_cast<std::size_t>(c)] = X(2 + 2 * k, c);
         }
     }
-    out.predicted.noalias() = C * X;
-    const Eigen::MatrixXd& P = out.predicted;
+    // The prediction C X (per sample, divided by its weight's root), decoded to linear light.
     out.residual.resize(3 * N);
     const SrgbTable& table = srgbTable();
-    for (int c = 0; c < 3; ++c) {
-        std::vector<float>& lin = out.linear[static_cast<std::size_t>(c)];
-        lin.resize(N);
-        for (std::size_t i = 0; i < N; ++i) {
-            lin[i] = table(static_cast<float>(P(static_cast<Eigen::Index>(i), c) / s.sqrtWeight[i]));
+    for (std::size_t c = 0; c < 3; ++c) {
+        out.linear[c].resize(N);
+    }
+    std::vector<double> xs(3 * unc);  // X row by row
+    for (std::size_t x = 0; x < unc; ++x) {
+        for (int c = 0; c < 3; ++c) {
+            xs[3 * x + static_cast<std::size_t>(c)] = X(static_cast<Eigen::Index>(x), c);
         }
     }
-    // OKLab of the prediction minus the target's, in one loop the compiler vectorises.
-    const float* lr = out.linear[0].data();
-    const float* lg = out.linear[1].data();
-    const float* lb = out.linear[2].data();
-    const float* t0 = s.lab[0].data();
-    const float* t1 = s.lab[1].data();
-    const float* t2 = s.lab[2].data();
-    float* o0 = out.residual.data();
-    float* o1 = o0 + N;
-    float* o2 = o1 + N;
     for (std::size_t i = 0; i < N; ++i) {
-        const float r = lr[i], g = lg[i], b = lb[i];
-        const float l_ = cbrtFast(0.4122214708f * r + 0.5363325363f * g + 0.0514459929f * b);
-        const float m_ = cbrtFast(0.2119034982f * r + 0.6806995451f * g + 0.1073969566f * b);
-        const float s_ = cbrtFast(0.0883024619f * r + 0.2817188376f * g + 0.6299787005f * b);
-        o0[i] = 100.0f * (0.2104542553f * l_ + 0.7936177850f * m_ - 0.0040720468f * s_) - t0[i];
-        o1[i] = 100.0f * (1.9779984951f * l_ - 2.4285922050f * m_ + 0.4505937099f * s_) - t1[i];
-        o2[i] = 100.0f * (0.0259040371f * l_ + 0.7827717662f * m_ - 0.8086757660f * s_) - t2[i];
+        const double* row = C.row(static_cast<Eigen::Index>(i)).data();
+        double p0 = 0, p1 = 0, p2 = 0;
+        for (std::size_t x = 0; x < unc; ++x) {
+            p0 += row[x] * xs[3 * x];
+            p1 += row[x] * xs[3 * x + 1];
+            p2 += row[x] * xs[3 * x + 2];
+        }
+        const double inv = 1.0 / s.sqrtWeight[i];
+        out.linear[0][i] = table(static_cast<float>(p0 * inv));
+        out.linear[1][i] = table(static_cast<float>(p1 * inv));
+        out.linear[2][i] = table(static_cast<float>(p2 * inv));
     }
+    float* o0 = out.residual.data();
+    const float* o1 = o0 + N;
+    const float* o2 = o1 + N;
+    oklabResidual(out.linear[0].data(), out.linear[1].data(), out.linear[2].data(), s.lab[0].data(), s.lab[1].data(),
+                  s.lab[2].data(), o0, N);
     double loss = 0;
     for (std::size_t i = 0; i < N; ++i) {
         loss += s.weight[i] * (static_cast<double>(o0[i]) * o0[i] + static_cast<double>(o1[i]) * o1[i] +
@@ -436,8 +497,10 @@ double refine(const Samples& s, Model& m, const RefineOptions& o) {
     for (int it = 0; it < o.iterations; ++it) {
         throwIfCancelled(o.cancel);
         // Current residual.
-        for (std::size_t i = 0; i < 3 * N; ++i) {
-            r0(static_cast<Eigen::Index>(i)) = ws.residual()[i] * s.sqrtWeight[i % N];
+        for (std::size_t c = 0; c < 3; ++c) {
+            for (std::size_t i = 0; i < N; ++i) {
+                r0(static_cast<Eigen::Index>(c * N + i)) = ws.residual()[c * N + i] * s.sqrtWeight[i];
+            }
         }
         std::vector<LayerParams> lps(F.size());
         std::vector<double> x0(static_cast<std::size_t>(P));
@@ -475,8 +538,12 @@ double refine(const Samples& s, Model& m, const RefineOptions& o) {
             SolveScratch scratch;
             solveColors(s, mm, ws.a, ws.p, scratch, layer, &ta, &tp);
             const std::vector<float>& base = ws.residual();
-            for (std::size_t i = 0; i < 3 * N; ++i) {
-                J(static_cast<Eigen::Index>(i), col) = (scratch.residual[i] - base[i]) * s.sqrtWeight[i % N] / h;
+            double* Jc = J.col(col).data();
+            const double inv = 1.0 / h;
+            for (std::size_t c = 0; c < 3; ++c) {
+                for (std::size_t i = 0; i < N; ++i) {
+                    Jc[c * N + i] = (scratch.residual[c * N + i] - base[c * N + i]) * s.sqrtWeight[i] * inv;
+                }
             }
         });
         const Eigen::MatrixXd JtJ = J.transpose() * J;

@@ -60,11 +60,10 @@ struct Model {
 };
 
 // What one colour solve writes: the N x (1 + 2L) design matrix (base, then each layer's
-// two stops), the colours it predicts, and the residual model - target in OKLab x 100,
+// two stops), the colours it predicts in linear light, and the residual model - target in OKLab x 100,
 // planar: N lightness values, then N a, then N b.
 struct SolveScratch {
-    Eigen::MatrixXd cols;
-    Eigen::MatrixXd predicted;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> cols;  // a sample's row contiguous
     std::vector<float> residual;
     std::array<std::vector<float>, 3> linear;  // the prediction in linear light
 };

@@ -81,6 +81,7 @@ TEST_F(FitCli, BadInputIsOneLineAndNoOutput) {
              {"fit " + path("missing.png").string() + out, 1, "no such file"},
              {"fit " + path("flat.png").string() + " -o " + path("out.txt").string(), 2, ".json"},
              {"fit " + path("flat.png").string() + out + " --layers 0", 2, "--layers"},
+             {"fit " + path("flat.png").string() + out + " --budget -1", 2, "--budget"},
              {"bake matcap builtin:cel -o " + path("m.jpg").string(), 2, ".png"},
          }) {
         const Result r = run(c.args);

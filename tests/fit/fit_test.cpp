@@ -9,6 +9,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "primshade/core/color.hpp"
 #include "primshade/core/error.hpp"
@@ -210,10 +211,25 @@ INSTANTIATE_TEST_SUITE_P(RandomStyles, KnownAnswer, ::testing::Values(1u, 2u, 3u
 // Not run by CTest: the acceptance over many seeds, for docs/fit.md
 // (tools/docs/fit-known-answers.sh: PRIMSHADE_FIT_SEEDS=N, default 40).
 TEST(KnownAnswerSurvey, DISABLED_ManySeeds) {
+    // PRIMSHADE_FIT_SEEDS: N (seeds 1 to N) or a comma-separated list of seeds.
     const char* env = std::getenv("PRIMSHADE_FIT_SEEDS");
-    const unsigned seeds = env != nullptr ? static_cast<unsigned>(std::atoi(env)) : 40u;
+    std::vector<unsigned> list;
+    const std::string spec = env != nullptr ? env : "40";
+    if (spec.find(',') == std::string::npos) {
+        for (unsigned seed = 1; seed <= static_cast<unsigned>(std::stoul(spec)); ++seed) {
+            list.push_back(seed);
+        }
+    } else {
+        for (std::size_t at = 0; at < spec.size();) {
+            const std::size_t end = std::min(spec.find(',', at), spec.size());
+            list.push_back(static_cast<unsigned>(std::stoul(spec.substr(at, end - at))));
+            at = end + 1;
+        }
+    }
+    const auto seeds = static_cast<unsigned>(list.size());
+    const char* dump = std::getenv("PRIMSHADE_FIT_TEST_DUMP");
     int pass = 0;
-    for (unsigned seed = 1; seed <= seeds; ++seed) {
+    for (const unsigned seed : list) {
         constexpr int kSize = 128;
         const Style truth = randomStyle(seed);
         FitOptions options;
@@ -226,6 +242,10 @@ TEST(KnownAnswerSurvey, DISABLED_ManySeeds) {
                                                   bakeMatcap(relight(fit.style, axis, deg), kSize).display())
                                             .p95);
             }
+        }
+        if (dump != nullptr) {
+            saveStyle(truth, std::string(dump) + "/truth" + std::to_string(seed) + ".json");
+            saveStyle(fit.style, std::string(dump) + "/fit" + std::to_string(seed) + ".json");
         }
         const bool ok = fit.meanError <= 1.0 && worst <= 3.0;
         pass += ok ? 1 : 0;
@@ -324,6 +344,37 @@ TEST(Fit, CancelThrowsAndProgressReachesOne) {
         }
     };
     EXPECT_THROW(fitMatcap(in, options), Cancelled);
+}
+
+// A picture no two primitives reproduce well (a colour gradient across the disc) gets the
+// restarts; a budget spent before them skips them and the fit is still complete.
+TEST(Fit, BudgetStopsTheRestartsAndKeepsTheBestFound) {
+    image::ImageF grad(64, 64, 3);
+    for (int j = 0; j < 64; ++j) {
+        for (int i = 0; i < 64; ++i) {
+            float* px = grad.row(j) + static_cast<std::size_t>(i) * 3;
+            px[0] = 0.5f + 0.4f * (static_cast<float>(i) / 63.0f - 0.5f);
+            px[1] = 0.5f - 0.4f * (static_cast<float>(j) / 63.0f - 0.5f);
+            px[2] = 0.3f + 0.4f * static_cast<float>(i + j) / 126.0f;
+        }
+    }
+    const MatcapInput in = inputOf(grad, 64);
+    FitOptions options;
+    options.maxLayers = 2;
+    bool restarted = false;
+    options.progress = [&](double, const std::string& stage) {
+        restarted = restarted || stage.rfind("restarts", 0) == 0;
+    };
+    const FitResult full = fitMatcap(in, options);
+    EXPECT_TRUE(restarted) << full.summary;
+    restarted = false;
+    options.budgetSeconds = 1e-9;
+    const FitResult quick = fitMatcap(in, options);
+    EXPECT_FALSE(restarted);
+    EXPECT_FALSE(quick.style.layers.empty());
+    EXPECT_EQ(quick.layers.size(), quick.style.layers.size());
+    EXPECT_TRUE(std::isfinite(quick.meanError));
+    EXPECT_LE(full.meanError, quick.meanError + 0.05) << full.summary << " / " << quick.summary;
 }
 
 }  // namespace
