@@ -35,3 +35,7 @@ target_link_libraries(primshade_editor_bench PRIVATE primshade::editor benchmark
 # Ink lines at 1080p on the duck: a style without lines against one with (docs/PERFORMANCE.md, "Ink lines").
 add_executable(primshade_lines_bench lines_bench.cpp)
 target_link_libraries(primshade_lines_bench PRIVATE primshade::render primshade::geometry benchmark::benchmark)
+
+# Cast shadows at 1080p: frames without and with 1, 2 and 3 casting layers, interleaved (docs/PERFORMANCE.md, "Cast shadows").
+add_executable(primshade_shadow_bench shadow_bench.cpp)
+target_link_libraries(primshade_shadow_bench PRIVATE primshade::render primshade::gl primshade::geometry benchmark::benchmark)

@@ -143,8 +143,9 @@ void BM_GlGBufferCoverage(benchmark::State& state) {
 // SPEC §3b cast shadows at 1920x1080 on the 35k-triangle sphere, after a G-buffer pass each
 // iteration (timed with it): range(0) 0: a style without casting layers (renderShadows does
 // nothing: the G-buffer pass alone); 1: one casting hard layer whose light moves every
-// iteration (its 2048² depth map drawn again, then the amounts resolved); 2: the same light
-// every iteration (the map kept, only the amounts); 3: as 1 with softness 10° (PCSS).
+// iteration (its depth map drawn again; the shading pass, not timed here, looks s up); 2: the
+// same light every iteration (the map kept: nothing to do); 3: as 1 with softness 10° (a
+// smaller map). The whole frame's cost: primshade_shadow_bench.
 void BM_GlShadows(benchmark::State& state) {
     gl::Renderer& r = renderer();
     static const geometry::Mesh mesh = sphere(192, 96);

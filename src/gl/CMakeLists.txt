@@ -17,7 +17,7 @@ set(PRIMSHADE_SHADERS
   shadow_depth.frag.glsl
   shadow_resolve.frag.glsl
 )
-set(PRIMSHADE_SHADER_INCLUDES packing.glsl shading.glsl)
+set(PRIMSHADE_SHADER_INCLUDES packing.glsl shading.glsl shadow_lookup.glsl)
 set(PRIMSHADE_EXPANDED_SHADER_DIR ${CMAKE_CURRENT_BINARY_DIR}/shaders CACHE INTERNAL
   "Expanded GLSL sources (what the programs compile), for glslangValidator")
 

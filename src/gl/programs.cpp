@@ -145,10 +145,45 @@ void ensureShadowPrograms(ProgramCache& cache) {
     if (cache.shadowDepth == 0) {
         cache.shadowDepth = linkProgram("shadow_depth.vert.glsl", "shadow_depth.frag.glsl");
     }
-    if (cache.shadowResolve == 0) {
-        cache.shadowResolve = linkProgram("fullscreen.vert.glsl", "shadow_resolve.frag.glsl");
-    }
 }
+
+GLuint shadowResolveProgram(ProgramCache& cache, int channels, unsigned softChannels) {
+    GLuint& program = cache.shadowResolve[channels * 16 + static_cast<int>(softChannels & 15u)];
+    if (program == 0) {
+        program = linkProgram("fullscreen.vert.glsl", "shadow_resolve.frag.glsl",
+                              "#define PRIMSHADE_SHADOW_CHANNELS " + std::to_string(channels) +
+                                  "\n#define PRIMSHADE_SHADOW_SOFT " + std::to_string(softChannels & 15u) + "\n");
+    }
+    return program;
+}
+
+int shadowProgramIndex(const FrameUniforms& frame, ShadowSource shadows) {
+    if (!castsShadows(frame)) {
+        return 0;
+    }
+    if (shadows.kind == ShadowSource::Kind::Amounts) {
+        return 1;
+    }
+    return shadows.softSlots == 0 ? 2 : 3;
+}
+
+namespace {
+
+// The #define lines of a frame's shadows (shadowProgramIndex's variant); softSlots as a
+// constant (the specialized program) or the uniform uShadowSoftSlots.
+std::string shadowDefines(const FrameUniforms& frame, ShadowSource shadows, bool constantSoftSlots) {
+    const int index = shadowProgramIndex(frame, shadows);
+    std::string d = index > 0 ? "#define PRIMSHADE_SHADOWS 1\n" : "";
+    if (index >= 2) {
+        d += "#define PRIMSHADE_SHADOW_MAPS 1\n";
+        if (index == 2 || constantSoftSlots) {
+            d += "#define PRIMSHADE_SHADOW_SOFT_SLOTS " + std::to_string(shadows.softSlots) + "u\n";
+        }
+    }
+    return d;
+}
+
+}  // namespace
 
 bool castsShadows(const FrameUniforms& frame) {
     return std::any_of(frame.layers.begin(), frame.layers.end(),
@@ -216,7 +251,7 @@ std::string specializedConstants(const FrameUniforms& frame, std::string_view se
     return d;
 }
 
-std::string specializedDefines(const FrameUniforms& frame, bool smooth) {
+std::string specializedDefines(const FrameUniforms& frame, bool smooth, ShadowSource shadows) {
     std::string d = "#define PRIMSHADE_SPECIALIZED " + specializedConstants(frame, " ") + "\n#define PRIMSHADE_LAYERS";
     for (std::size_t i = 0; i < frame.layers.size(); ++i) {
         d += " PRIMSHADE_LAYER(" + std::to_string(i) + ")";
@@ -225,14 +260,12 @@ std::string specializedDefines(const FrameUniforms& frame, bool smooth) {
     if (smooth) {
         d += "#define PRIMSHADE_SMOOTH 1\n";
     }
-    if (castsShadows(frame)) {
-        d += "#define PRIMSHADE_SHADOWS 1\n";
-    }
+    d += shadowDefines(frame, shadows, true);
     return d;
 }
 
 GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniforms& frame, bool smooth,
-                    double* compileMs, bool materialStyles) {
+                    double* compileMs, bool materialStyles, ShadowSource shadows) {
     const std::string styles = materialStyles ? "#define PRIMSHADE_MATERIAL_STYLES 1\n" : "";
     const auto start = SteadyClock::now();
     const auto addTime = [&] {
@@ -242,19 +275,21 @@ GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniform
     };
     if (kind != ShadingProgram::Specialized) {
         const int storage = kind == ShadingProgram::Storage ? 1 : 0;
-        const bool shadows = castsShadows(frame);
-        GLuint& program = cache.shade[storage][smooth ? 1 : 0][materialStyles ? 1 : 0][shadows ? 1 : 0];
+        const int shadowIndex = shadowProgramIndex(frame, shadows);
+        GLuint& program = cache.shade[storage][smooth ? 1 : 0][materialStyles ? 1 : 0][shadowIndex];
         if (program == 0) {
             std::string defines = storage != 0 ? "#define PRIMSHADE_STORAGE_BUFFERS 1\n" : "";
             defines += smooth ? "#define PRIMSHADE_SMOOTH 1\n" : "";
             defines += styles;
-            defines += shadows ? "#define PRIMSHADE_SHADOWS 1\n" : "";
+            // maps, hard only: softSlots 0 as a constant; with soft lights: the uniform.
+            defines +=
+                shadowDefines(frame, shadowIndex == 2 ? ShadowSource{ShadowSource::Kind::Maps, 0} : shadows, false);
             program = linkProgram("fullscreen.vert.glsl", "shade.frag.glsl", defines);
             addTime();
         }
         return program;
     }
-    std::string defines = specializedDefines(frame, smooth) + styles;
+    std::string defines = specializedDefines(frame, smooth, shadows) + styles;
     ++cache.useClock;
     for (ProgramCache::Specialized& s : cache.specialized) {
         if (s.defines == defines) {

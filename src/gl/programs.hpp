@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,8 +24,8 @@ struct ProgramCache {
     // fullscreen.vert + shade.frag for any frame, compiled on first use: [storage][smooth],
     // storage = PRIMSHADE_STORAGE_BUFFERS (layers and stops in shader storage buffers;
     // else uniform blocks), smooth = PRIMSHADE_SMOOTH (SPEC §4b).
-    GLuint shade[2][2][2][2] = {};  // [storage][smooth][PRIMSHADE_MATERIAL_STYLES: a pass of a FrameSet]
-                                    // [PRIMSHADE_SHADOWS: SPEC §3b, a frame with a casting layer]
+    GLuint shade[2][2][2][4] = {};  // [storage][smooth][PRIMSHADE_MATERIAL_STYLES: a pass of a FrameSet]
+                                    // [SPEC §3b shadowProgramIndex: none, amounts, maps hard, maps]
     // Specialized programs (one frame's layers and stops compiled in), by their defines;
     // the least recently used one is deleted beyond kMaxSpecializedPrograms.
     struct Specialized {
@@ -46,10 +47,25 @@ struct ProgramCache {
     GLuint gbufferAlbedo[2] = {0, 0};
     GLuint coverageFillAlbedo = 0;
     // SPEC §3b shadow pass (shadow_pass.cpp), on first use: shadow_depth.vert + .frag (the
-    // maps) and fullscreen.vert + shadow_resolve.frag (s per pixel).
+    // maps) and fullscreen.vert + shadow_resolve.frag (S<i> for a read-back), by its
+    // channels (1 to 4) times 16 plus its soft channels' bits.
     GLuint shadowDepth = 0;
-    GLuint shadowResolve = 0;
+    std::map<int, GLuint> shadowResolve;
 };
+
+// SPEC §3b: where the shading pass takes each casting layer's shadow amount s from.
+struct ShadowSource {
+    enum class Kind { Amounts, Maps };
+    // Amounts: the amounts texture (binding 6: an external G-buffer's S<i>, or resolved
+    // first). Maps: looked up in the shading pass itself (shadow_lookup.glsl).
+    Kind kind = Kind::Amounts;
+    std::uint32_t softSlots = 0;  // Maps: bit k set where slot k's light is soft
+};
+// The most casting layers the shading pass looks up itself (kMaxShadowSlots of
+// shadow_lookup.glsl); a frame with more reads resolved amounts.
+inline constexpr std::size_t kMaxShadowMapSlots = 16;
+// The index of ProgramCache::shade's last dimension for a frame (0 where nothing casts).
+int shadowProgramIndex(const FrameUniforms& frame, ShadowSource shadows);
 
 // Specialized programs kept per context.
 inline constexpr std::size_t kMaxSpecializedPrograms = 16;
@@ -74,8 +90,9 @@ void ensurePrograms(ProgramCache& cache);
 // compilation is added to *compileMs). `kind` must be usableProgram's for the frame.
 // materialStyles: the variant for one style's pass of a FrameSet (PRIMSHADE_MATERIAL_STYLES:
 // the material-to-style test and its discards, which cost llvmpipe 2x even when unused).
+// shadows: where a casting frame's program takes s from (a frame that casts nothing: ignored).
 GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniforms& frame, bool smooth,
-                    double* compileMs, bool materialStyles = false);
+                    double* compileMs, bool materialStyles = false, ShadowSource shadows = {});
 
 // The display program (fullscreen.vert + display.frag), compiled on first use.
 GLuint displayProgram(ProgramCache& cache);
@@ -87,8 +104,11 @@ void ensureCoveragePrograms(ProgramCache& cache);
 // The G-buffer programs with PRIMSHADE_ALBEDO (ProgramCache::gbufferAlbedo; with
 // `coverage` also the coverage programs and coverageFillAlbedo), compiled on first use.
 void ensureAlbedoPrograms(ProgramCache& cache, bool coverage);
-// The shadow pass's programs (ProgramCache::shadowDepth, ::shadowResolve), compiled on first use.
+// The shadow pass's depth program (ProgramCache::shadowDepth), compiled on first use.
 void ensureShadowPrograms(ProgramCache& cache);
+// The resolve program for `channels` slots (1 to 4), bit c of softChannels set where channel
+// c's light is soft (ProgramCache::shadowResolve), compiled on first use.
+GLuint shadowResolveProgram(ProgramCache& cache, int channels, unsigned softChannels);
 
 // Whether some layer of `frame` casts shadows (its shading program reads them).
 bool castsShadows(const FrameUniforms& frame);
@@ -102,8 +122,9 @@ ShadingProgram usableProgram(const ProgramCache& cache, ShadingProgram asked, co
 // The #define lines of frame's specialized program: PRIMSHADE_SPECIALIZED (the layers
 // and stops as GLSL constants, every float written with 9 significant digits, so it reads
 // back as the same float) and PRIMSHADE_LAYERS, plus PRIMSHADE_SMOOTH when `smooth` and
-// PRIMSHADE_SHADOWS where a layer casts shadows.
-std::string specializedDefines(const FrameUniforms& frame, bool smooth);
+// PRIMSHADE_SHADOWS where a layer casts shadows (with PRIMSHADE_SHADOW_MAPS and
+// PRIMSHADE_SHADOW_SOFT_SLOTS for shadows of Kind::Maps).
+std::string specializedDefines(const FrameUniforms& frame, bool smooth, ShadowSource shadows = {});
 
 // The declarations that PRIMSHADE_SPECIALIZED stands for: `const int uLayerCount` and the
 // const arrays layers[], stops[], curves[] and keys[] (one zero entry where empty), each

@@ -67,6 +67,7 @@ struct Renderer::Impl {
     detail::ShadowPass shadows;
     std::map<int, std::vector<float>> externalShadows;
     Mat4d shadowObjectToView = identityMatrix();
+    double shadowPixelsPerUnit = 0;  // frame pixels per view-space unit at the mesh's nearest depth
     std::uint64_t meshGeneration = 0;
     // Read-back staging (GL rows), kept between frames so a sequence or the editor's view
     // allocates and clears nothing per read.
@@ -369,7 +370,8 @@ struct Renderer::Impl {
     // (style >= 0, a FrameSet) the pixels of that style (shade.frag.glsl).
     void shadingPass(const FrameUniforms& frame, bool smooth, bool screen, int style) {
         const ShadingProgram kind = detail::usableProgram(programs, shadingProgram, frame);
-        const GLuint program = detail::shadeProgram(programs, kind, frame, smooth, &timings.shadeCompileMs, style >= 0);
+        const GLuint program =
+            detail::shadeProgram(programs, kind, frame, smooth, &timings.shadeCompileMs, style >= 0, shadows.source());
         timings.shadingProgram = kind;
         glUseProgram(program);
         if (kind != ShadingProgram::Specialized) {
@@ -424,11 +426,12 @@ struct Renderer::Impl {
         glUniform1i(glGetUniformLocation(program, "uStyle"), style);
         glBindTextureUnit(3, hasAlbedo ? albedo : 0);
         glBindTextureUnit(7, style >= 0 ? styleTable : 0);
-        glBindTextureUnit(6, detail::castsShadows(frame) ? shadows.amounts() : 0);  // SPEC §3b
+        shadows.bind(program, detail::castsShadows(frame));  // SPEC §3b: the maps and their lookup, or the amounts
         glBindTextureUnit(0, normalView);
         glBindTextureUnit(1, tangentCover[screen ? 1 : kTexture]);
         glBindTextureUnit(2, position);
         drawFullscreen(program, shadeFbo);
+        shadows.unbind();
     }
 
     void computeScreenCurvature() {
@@ -649,6 +652,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     m.rendered = true;
     m.shadows.invalidate(), m.externalShadows.clear();
     m.shadowObjectToView = objectToView;
+    m.shadowPixelsPerUnit = detail::shadowPixelsPerUnit(m.boundsMin, m.boundsMax, objectToView, camera, height);
 }
 
 image::GBuffer Renderer::readBackGBuffer() {
@@ -695,10 +699,8 @@ void Renderer::readBackGBuffer(image::GBuffer& into) {
     if (m.rendered && range) {
         g.depthRange = range;
     }
-    g.shadows.clear();  // SPEC §3b S<i>: those of the last renderShadows
-    if (!m.shadows.empty()) {
-        m.shadows.readBack(g.shadows, W, H);
-    }
+    g.shadows.clear();                                // SPEC §3b S<i>: those of the last renderShadows
+    m.shadows.readBack(m.programs, g.shadows, W, H);  // resolved from the maps here
     m.timings.readbackMs = msSince(start);
 }
 
@@ -746,12 +748,13 @@ void Renderer::renderShadows(const FrameUniforms& frame) {
     const auto start = SteadyClock::now();
     if (m.rendered) {
         detail::ShadowScene s;
-        s.vao = m.vao, s.indexCount = m.indexCount, s.meshGeneration = m.meshGeneration;
+        s.positions = m.buffers[0], s.indices = m.buffers[4], s.indexCount = m.indexCount;
+        s.meshGeneration = m.meshGeneration;
         std::copy_n(m.boundsMin, 3, s.boundsMin.begin()), std::copy_n(m.boundsMax, 3, s.boundsMax.begin());
         s.objectToView = m.shadowObjectToView;
         s.normalView = m.normalView, s.tangentCover = m.tangentCover[0], s.position = m.position;
         s.width = m.width, s.height = m.height, s.targetWidth = m.targetWidth, s.targetHeight = m.targetHeight;
-        s.emptyVao = m.emptyVao;
+        s.emptyVao = m.emptyVao, s.pixelsPerUnit = m.shadowPixelsPerUnit;
         m.shadows.render(m.programs, frame, s);
     } else {
         m.shadows.upload(frame, m.externalShadows, m.width, m.height, m.targetWidth, m.targetHeight);

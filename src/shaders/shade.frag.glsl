@@ -4,12 +4,31 @@
 // Defining PRIMSHADE_SMOOTH selects the SPEC §4b edge-smoothed variant.
 #include "packing.glsl"
 
-#ifdef PRIMSHADE_SHADOWS
-// SPEC §3b: s per casting layer at this pixel (shadow_resolve.frag, or an external
-// G-buffer's S<i>), array layer = the layer's shadow slot.
+#if defined(PRIMSHADE_SHADOWS) && defined(PRIMSHADE_SHADOW_MAPS)
+// SPEC §3b: s per casting layer looked up here, in the shading pass, from the layer's shadow
+// map at this pixel's point (no pass of its own). PRIMSHADE_SHADOW_SOFT_SLOTS: bit k set where
+// slot k's light is soft (a constant in the specialized program and in the program for
+// frames whose lights are all hard, so that only the code a light needs is run).
+#include "shadow_lookup.glsl"
+#ifndef PRIMSHADE_SHADOW_SOFT_SLOTS
+uniform uint uShadowSoftSlots;
+#define PRIMSHADE_SHADOW_SOFT_SLOTS uShadowSoftSlots
+#endif
+vec3 gShadowPoint = vec3(0.0);   // this pixel's view-space P and n, and whether it is covered (set in main)
+vec3 gShadowNormal = vec3(0.0, 0.0, 1.0);
+bool gShadowCovered = false;
+float shadowAt(int slot) {
+    bool soft = ((PRIMSHADE_SHADOW_SOFT_SLOTS >> uint(slot)) & 1u) != 0u;
+    return shadowAmount(slot, gShadowPoint, gShadowNormal, soft, gShadowCovered);
+}
+#elif defined(PRIMSHADE_SHADOWS)
+// SPEC §3b: s per casting layer at this pixel from the amounts texture (an external
+// G-buffer's S<i>, or shadow_resolve.frag's for frames of more casting layers than the
+// lookup takes), slot k in channel k % 4 of array layer k / 4.
 layout(binding = 6) uniform sampler2DArray uShadows;
 float shadowAt(int slot) {
-    return texelFetch(uShadows, ivec3(min(ivec2(gl_FragCoord.xy), textureSize(uShadows, 0).xy - 1), slot), 0).r;
+    ivec2 q = min(ivec2(gl_FragCoord.xy), textureSize(uShadows, 0).xy - 1);
+    return texelFetch(uShadows, ivec3(q, slot / 4), 0)[slot % 4];
 }
 #endif
 
@@ -54,6 +73,11 @@ void main() {
     bool shaded = A > 0.0;
     vec3 T = t1.x > 2.0 ? vec3(0.0) : octDecode(t1.xy);
     Surface s = makeSurface(octDecode(t0.xy), octDecode(t0.zw), T, t1.w * uCurvatureScale);
+#if defined(PRIMSHADE_SHADOWS) && defined(PRIMSHADE_SHADOW_MAPS)
+    gShadowPoint = texelFetch(uPosition, q, 0).xyz;
+    gShadowNormal = octDecode(t0.xy);
+    gShadowCovered = shaded;
+#endif
     if (uNeedsDepth != 0) {
         s.depth = clamp((-texelFetch(uPosition, q, 0).z - uDepthNear) * uDepthScale, 0.0, 1.0);
     }

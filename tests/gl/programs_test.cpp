@@ -207,10 +207,20 @@ TEST(GlPrograms, EveryProgramSourceValidatesWithGlslang) {
         {"shade.frag.glsl", "frag", "#define PRIMSHADE_STORAGE_BUFFERS 1\n", "_storage"},
         {"shade.frag.glsl", "frag", "#define PRIMSHADE_STORAGE_BUFFERS 1\n#define PRIMSHADE_SMOOTH 1\n",
          "_storage_smooth"},
-        // SPEC §3b: the shadow pass and the shading pass that reads its amounts.
+        // SPEC §3b: the shadow pass, its resolve and the shading pass that reads the amounts.
         {"shadow_depth.vert.glsl", "vert", "", ""},
         {"shadow_depth.frag.glsl", "frag", "", ""},
         {"shadow_resolve.frag.glsl", "frag", "", ""},
+        {"shadow_resolve.frag.glsl", "frag", "#define PRIMSHADE_SHADOW_CHANNELS 4\n#define PRIMSHADE_SHADOW_SOFT 5\n",
+         "_four"},
+        // The shading pass that looks s up in the maps itself (soft slots a uniform, or a constant).
+        {"shade.frag.glsl", "frag",
+         "#define PRIMSHADE_SHADOWS 1\n#define PRIMSHADE_SHADOW_MAPS 1\n#define PRIMSHADE_SMOOTH 1\n",
+         "_shadow_maps_smooth"},
+        {"shade.frag.glsl", "frag",
+         "#define PRIMSHADE_STORAGE_BUFFERS 1\n#define PRIMSHADE_SHADOWS 1\n#define PRIMSHADE_SHADOW_MAPS 1\n"
+         "#define PRIMSHADE_SHADOW_SOFT_SLOTS 1u\n",
+         "_storage_shadow_maps"},
         {"shade.frag.glsl", "frag", "#define PRIMSHADE_SHADOWS 1\n#define PRIMSHADE_SMOOTH 1\n", "_shadows_smooth"},
         {"shade.frag.glsl", "frag", "#define PRIMSHADE_STORAGE_BUFFERS 1\n#define PRIMSHADE_SHADOWS 1\n",
          "_storage_shadows"},

@@ -304,16 +304,29 @@ Mesh facetedScene() {
     return scene;
 }
 
+// The faceted scene's camera: elevation 40° at `azimuthDeg`, square images.
+Camera facetedCamera(double azimuthDeg) {
+    OrbitParams p;
+    p.azimuthDeg = azimuthDeg, p.elevationDeg = 40;
+    return orbitCamera(BoundingSphere{{0, 0.3, 0}, 2.3}, p, 1.0);
+}
+
+// The faceted scene in a renderer of its own, seen from azimuth 20°.
+struct FacetedView {
+    Mesh scene = facetedScene();
+    gl::Renderer renderer{test::glContext()};
+    Camera camera = facetedCamera(20);
+    FacetedView() { renderer.setMesh(scene); }
+};
+
 // GL's hard shadows of a faceted scene against the exact ray cast: every covered pixel
 // agrees except within 1.5 pixels of an edge of the ray-cast shadow (SPEC §3b).
 TEST(GlShadows, FacetedSceneAgreesWithARayCast) {
     constexpr int kSize = 200;
-    const Mesh scene = facetedScene();
-    gl::Renderer r(test::glContext());
-    r.setMesh(scene);
-    OrbitParams p;
-    p.azimuthDeg = 20, p.elevationDeg = 40;
-    const Camera camera = orbitCamera(BoundingSphere{{0, 0.3, 0}, 2.3}, p, 1.0);
+    FacetedView view;
+    gl::Renderer& r = view.renderer;
+    const Mesh& scene = view.scene;
+    const Camera& camera = view.camera;
     const Style style = oneLayer(R"("direction": [-0.6, 0.8, 0.4], "space": "world")", R"({"softness": 0})");
     const FrameUniforms frame = resolveFrame(style, contextOf(camera));
     r.renderGBuffer(camera, identityMatrix(), kSize, kSize, CurvatureSource::Object, 1);
@@ -351,9 +364,9 @@ TEST(GlShadows, FacetedSceneAgreesWithARayCast) {
 // or popping edges would make GL's change larger than the exact one.
 TEST(GlShadows, TurntableFlickerStaysAtTheRayCastsChange) {
     constexpr int kSize = 160, kFrames = 12;
-    const Mesh scene = facetedScene();
-    gl::Renderer r(test::glContext());
-    r.setMesh(scene);
+    FacetedView view;  // its camera turned per frame below
+    gl::Renderer& r = view.renderer;
+    const Mesh& scene = view.scene;
     for (const char* light :
          {R"("direction": [-0.6, 0.8, 0.4], "space": "world")", R"("direction": [-0.5, 0.6, 0.6], "space": "view")"}) {
         const Style style = oneLayer(light, R"({"softness": 0})");
@@ -361,9 +374,7 @@ TEST(GlShadows, TurntableFlickerStaysAtTheRayCastsChange) {
         std::vector<float> prevGl, prevExact;
         std::vector<bool> prevCovered;
         for (int f = 0; f < kFrames; ++f) {
-            OrbitParams p;
-            p.azimuthDeg = 20 + 1.5 * f, p.elevationDeg = 40;
-            const Camera camera = orbitCamera(BoundingSphere{{0, 0.3, 0}, 2.3}, p, 1.0);
+            const Camera camera = facetedCamera(20 + 1.5 * f);
             const FrameUniforms frame = resolveFrame(style, contextOf(camera));
             r.renderGBuffer(camera, identityMatrix(), kSize, kSize, CurvatureSource::Object, 1);
             r.renderShadows(frame);
@@ -401,12 +412,9 @@ TEST(GlShadows, TurntableFlickerStaysAtTheRayCastsChange) {
 // within the parity tolerance of tests/gl/shading_test.cpp.
 TEST(GlShadows, GlMatchesCppOnTheSameGBuffer) {
     constexpr int kSize = 200;
-    const Mesh scene = facetedScene();
-    gl::Renderer r(test::glContext());
-    r.setMesh(scene);
-    OrbitParams p;
-    p.azimuthDeg = 20, p.elevationDeg = 40;
-    const Camera camera = orbitCamera(BoundingSphere{{0, 0.3, 0}, 2.3}, p, 1.0);
+    FacetedView view;
+    gl::Renderer& r = view.renderer;
+    const Camera& camera = view.camera;
     const Style style = parseStyle(R"({"primshade_style": 1, "base": "#203040", "layers": [
         {"light": {"direction": [-0.6, 0.8, 0.4], "space": "world", "shadows": {"softness": 0}},
          "cutoff": 90, "falloff": 90, "ramp": {"stops": [{"pos": 0, "color": "#ffd080"}, {"pos": 0.5, "color": "#c08040"}],
