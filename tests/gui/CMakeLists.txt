@@ -52,6 +52,15 @@ if(PRIMSHADE_XVFB_RUN AND PRIMSHADE_XDOTOOL AND TARGET primshade_editor_app)
               ${PROJECT_SOURCE_DIR}/styles/sunset.json ${CMAKE_CURRENT_BINARY_DIR}/play)
     set_tests_properties(gui_editor_play PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
   endif()
+  # The lines tab: add a line set (dirty, lines in the view), widen it, save (ImageMagick's
+  # import and convert count the view's dark pixels).
+  if(PRIMSHADE_IM_CONVERT AND PRIMSHADE_IM_IMPORT2)
+    add_test(NAME gui_editor_lines
+      COMMAND ${PRIMSHADE_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset"
+              ${CMAKE_CURRENT_SOURCE_DIR}/editor_lines.sh $<TARGET_FILE:primshade_editor_app>
+              ${CMAKE_CURRENT_BINARY_DIR}/lines)
+    set_tests_properties(gui_editor_lines PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
+  endif()
 else()
   message(STATUS "xvfb-run, xdotool or the editor missing: the GUI smoke test is not added")
 endif()
