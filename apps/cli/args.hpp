@@ -157,7 +157,7 @@ struct FitArgs {
     std::string preview;  // --preview out.png (empty: none)
     int layers = 6;       // --layers N: at most N
     int size = 256;       // --size S: the working resolution
-    double budget = 7;    // --budget SECONDS: wall time after which the optional searches stop (0: none)
+    double budget = 9;    // --budget SECONDS: wall time the optional searches keep the fit within (0: none)
     bool quiet = false;
 };
 

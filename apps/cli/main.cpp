@@ -282,9 +282,10 @@ int main(int argc, char** argv) {
         ->default_val(256);
     fitCmd
         ->add_option("--budget", fitArgs.budget,
-                     "Seconds (wall clock) after which the restarts and the layer-order search start nothing new, "
-                     "keeping the best found; 0: no limit (the result then does not depend on the machine's load)")
-        ->default_val(7.0);
+                     "Seconds (wall clock): the restarts and the layer-order search start nothing that might not "
+                     "end within them, keeping the best found; 0: no limit (the result then does not depend on the "
+                     "machine's load)")
+        ->default_val(9.0);
     fitCmd->add_option("--preview", fitArgs.preview,
                        "Also write a PNG: the MatCap, the fit, the difference, the fit relit by ±30° about X and Y");
     fitCmd->add_flag("-q,--quiet", fitArgs.quiet, "No progress bar, print nothing on success");

@@ -443,11 +443,16 @@ MatcapInput prepareMatcap(const image::LoadedImage& image, int size, const std::
 FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     const Progress progress{options};
     const auto started = std::chrono::steady_clock::now();
-    // The optional searches (restarts, layer order) start nothing new once the budget is spent.
-    const auto overBudget = [&] {
-        return options.budgetSeconds > 0 &&
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() >
-                   options.budgetSeconds;
+    const auto elapsed = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    };
+    // The budget: the optional searches (restarts, layer order) start nothing new that might
+    // not end, with what must still run after them (the α readings and the bake, about one
+    // greedy step's work), within it. Their costs are measured as the fit goes (the load
+    // of the machine included).
+    double lastStep = 0;  // seconds: the last greedy step
+    const auto overBudget = [&](double next) {
+        return options.budgetSeconds > 0 && elapsed() + next + lastStep > options.budgetSeconds;
     };
     const int maxLayers = std::clamp(options.maxLayers, 1, 8);
     const std::atomic<bool>* cancel = options.cancel;
@@ -463,10 +468,12 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     const double steps = maxLayers + 1.5;
     for (int k = 0; k < maxLayers; ++k) {
         progress((k + 0.05) / steps, "layer " + std::to_string(k + 1) + ": starting points");
+        const double stepStart = elapsed();
         std::optional<Model> next = greedyStep(
             rough, coarse, mid, model, levels, cancel,
             [&] { progress((k + 0.6) / steps, "layer " + std::to_string(k + 1) + ": refining"); },
             std::numeric_limits<std::size_t>::max());
+        lastStep = elapsed() - stepStart;
         if (!next) {
             break;
         }
@@ -531,17 +538,20 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     // (an early greedy step may have spent a layer on what later ones cover), while the
     // stack reproduces worse than kRestartAbove.
     // With a budget (FitOptions::budgetSeconds) they stop once it is spent, keeping the best.
+    double restartCost = 0.7 * lastStep;  // a restart's search is screened: about 0.7 greedy steps
     for (std::size_t k = 0; k < model.layers.size() && model.layers.size() > 1; ++k) {
         const double current = meanOf(fine, model);
-        if (current < kRestartAbove || overBudget()) {
+        if (current < kRestartAbove || overBudget(restartCost)) {
             break;
         }
+        const double restartStart = elapsed();
         progress((maxLayers + 0.5 + 0.3 * static_cast<double>(k) / static_cast<double>(model.layers.size())) / steps,
                  "restarts: layer " + std::to_string(k + 1));
         Model without = model;
         without.layers.erase(without.layers.begin() + static_cast<std::ptrdiff_t>(k));
         refineAll(mid, without, 3, cancel);
         std::optional<Model> again = greedyStep(rough, coarse, mid, without, levels, cancel, {}, kScreened);
+        restartCost = elapsed() - restartStart;
         if (!again) {
             continue;
         }
@@ -558,7 +568,7 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     // The greedy steps add on top; a layer may belong below its neighbour (a highlight
     // under a later shadow band): swap neighbours where that reproduces better.
     progress((maxLayers + 0.8) / steps, "layer order");
-    for (std::size_t k = 0; k + 1 < model.layers.size() && !overBudget(); ++k) {
+    for (std::size_t k = 0; k + 1 < model.layers.size() && !overBudget(0.0); ++k) {
         if (!overlap(mid, model.layers[k], model.layers[k + 1])) {
             continue;  // neither covers the other: the order changes nothing
         }

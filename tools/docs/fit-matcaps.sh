@@ -5,6 +5,8 @@
 # relit by +30° about the view's X and Y axes.
 #
 #   tools/docs/fit-matcaps.sh BUILD_DIR OUT_DIR [MATCAP_DIR]
+# FIT_ARGS: more options for every fit (e.g. "--budget 0" for a result that does not
+# depend on the machine's load).
 set -euo pipefail
 build=${1:?usage: tools/docs/fit-matcaps.sh BUILD_DIR OUT_DIR [MATCAP_DIR]}
 out=${2:?usage: tools/docs/fit-matcaps.sh BUILD_DIR OUT_DIR [MATCAP_DIR]}
@@ -12,14 +14,16 @@ dir=${3:-/usr/share/blender/datafiles/studiolights/matcap}
 primshade="$build/apps/cli/primshade"
 mkdir -p "$out"
 table="$out/table.md"
-echo "| MatCap | layers | ΔE_OK mean | ΔE_OK p95 | time (s) | verdict |" >"$table"
-echo "|---|---|---|---|---|---|" >>"$table"
+echo "| MatCap | layers | ΔE_OK mean | ΔE_OK p95 | wall (s) | CPU (s) | verdict |" >"$table"
+echo "|---|---|---|---|---|---|---|" >>"$table"
 rows=()
 for f in "$dir"/*.exr; do
   name=$(basename "$f" .exr)
-  start=$(date +%s.%N)
-  "$primshade" fit "$f" -o "$out/$name.json" --preview "$out/$name.preview.png" -q 2>"$out/$name.log" || true
-  end=$(date +%s.%N)
+  # Wall and CPU time (user + sys) of the whole command (the preview's bakes take milliseconds).
+  # shellcheck disable=SC2086
+  /usr/bin/time -f "%e %U %S" -o "$out/$name.time" "$primshade" fit "$f" -o "$out/$name.json" \
+    --preview "$out/$name.preview.png" -q ${FIT_ARGS:-} 2>"$out/$name.log" || true
+  read -r wall user sys <"$out/$name.time"
   line=$("$primshade" validate "$out/$name.json" >/dev/null 2>&1 && python3 - "$out/$name.json" "$out/$name.log" <<'PY'
 import json, re, sys
 s = json.load(open(sys.argv[1]))
@@ -30,7 +34,8 @@ print(len(s["layers"]), m.group(1) if m else "", m.group(2) if m else "",
 PY
 ) || line="- - - failed"
   read -r layers mean p95 verdict <<<"$line"
-  printf "| %s | %s | %s | %s | %.1f | %s |\n" "$name" "$layers" "$mean" "$p95" "$(echo "$end - $start" | bc)" "$verdict" >>"$table"
+  printf "| %s | %s | %s | %s | %.1f | %.1f | %s |\n" "$name" "$layers" "$mean" "$p95" "$wall" \
+    "$(echo "$user + $sys" | bc)" "$verdict" >>"$table"
   # Tiles of the preview (MatCap, fit, difference, +X, -X, +Y, -Y; 256 px, 4 px apart):
   # the MatCap, the fit, relit +30° about X and about Y, at 96 px.
   convert "$out/$name.preview.png" \

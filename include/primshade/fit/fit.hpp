@@ -35,9 +35,11 @@ struct FitOptions {
     // Progress in [0, 1] with what runs now; called from the calling thread.
     std::function<void(double fraction, const std::string& stage)> progress;
     const std::atomic<bool>* cancel = nullptr;  // checked often; set: throws Cancelled
-    // Wall-clock seconds after which the optional searches (the restarts, the layer-order
-    // swaps) start nothing new, keeping the best stack found; the α readings and the bake
-    // still run. 0: no limit (the result then does not depend on the machine's load).
+    // Wall-clock seconds the fit aims to end within: the optional searches (the restarts,
+    // the layer-order swaps) start nothing that, with what must still follow (the α
+    // readings and the bake, estimated by the last greedy step's time), might not end by
+    // then, keeping the best stack found. The greedy steps themselves always run. 0: no
+    // limit (the result then does not depend on the machine's load).
     double budgetSeconds = 0;
 };
 
