@@ -120,6 +120,9 @@ int runRender(const RenderArgs& args) {
     }
     // The GL context and the frame's first draws on a thread while the scene loads.
     GlStartup gl(style, settings);
+    if (args.meshes.empty()) {
+        gl.sceneLoaded();  // the built-in scene: no importer is forked, the thread may start now
+    }
     const render::SceneSource input = openScene(args.meshes, args.up, args.creaseAngle, args.flat);
     gl.sceneLoaded();
     settings.up = input.up();
