@@ -2,8 +2,8 @@
 // answers: the analytic outline of a sphere's shadow on a plane (within one pixel at 512²),
 // a faceted model against an exact ray cast (except within 1.5 pixels of an edge), a fully
 // lit faceted cube bit for bit equal to no shadows (no acne), GL against the C++ engine on
-// the same G-buffer, and a turntable's frame-to-frame change of the shadow mask against
-// the ray cast's (flicker).
+// the same G-buffer, a turntable's frame-to-frame change of the shadow mask against the ray
+// cast's (flicker), and many casting layers' lookup against their read-back channels.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -447,6 +447,49 @@ TEST(GlShadows, GlMatchesCppOnTheSameGBuffer) {
                                                 contextOf(camera));
     const test::ImageDiff change = test::compareImages(cpu::shade(g, litFrame, {false, 0, true}).color, cpu, 8.0 / 255);
     EXPECT_GT(change.fractionOver, 0.05);
+}
+
+// A style of `count` casting layers over the faceted scene, each its own light (every third
+// one soft) but layers 2k and 2k + 1 sharing a direction (one map): the shading pass's own
+// lookup (up to 16 casting layers), the amounts resolved first (more), and the S<i> read back
+// four to an RGBA target all give the same pixels as shading those S<i> as an external
+// G-buffer's.
+FrameUniforms manyCastingLayers(int count, const Camera& camera) {
+    std::string layers;
+    for (int i = 0; i < count; ++i) {
+        const double a = 0.6 * (i / 2);
+        layers += std::string(i == 0 ? "" : ",") + R"({"blend": "add", "opacity": 0.1, "light": {"direction": [)" +
+                  std::to_string(std::cos(a)) + ", 0.8, " + std::to_string(std::sin(a)) +
+                  R"(], "space": "world", "shadows": {"softness": )" + (i % 3 == 2 ? "8" : "0") +
+                  R"(}}, "ramp": {"stops": [{"pos": 0, "color": "#ffffff"}]}})";
+    }
+    return resolveFrame(parseStyle(R"({"primshade_style": 1, "base": "#000000", "layers": [)" + layers + "]}"),
+                        contextOf(camera));
+}
+
+TEST(GlShadows, ManyCastingLayersLookUpAsTheirReadBackChannelsShade) {
+    constexpr int kSize = 96;
+    FacetedView view;
+    gl::Renderer& r = view.renderer;
+    for (const int count : {6, 17}) {
+        SCOPED_TRACE(count);
+        const FrameUniforms frame = manyCastingLayers(count, view.camera);
+        r.renderGBuffer(view.camera, identityMatrix(), kSize, kSize, CurvatureSource::Object, 1);
+        const image::ImageF looked = r.shade(frame, false);
+        const image::GBuffer g = r.readBackGBuffer();
+        ASSERT_EQ(g.shadows.size(), static_cast<std::size_t>(count));
+        double sum = 0;
+        for (const float v : *g.shadow(0)) {
+            sum += v;
+        }
+        EXPECT_GT(sum, 100.0);                  // the scene shadows itself
+        EXPECT_EQ(*g.shadow(0), *g.shadow(1));  // one light, one map, the same s
+        EXPECT_NE(*g.shadow(0), *g.shadow(2));
+        r.setGBuffer(g);
+        const image::ImageF read = r.shade(frame, false);
+        const test::ImageDiff d = test::compareImages(looked, read, 1.0 / 255);
+        EXPECT_LE(d.maxAbs, 1e-5) << "mean " << d.meanAbs;
+    }
 }
 
 }  // namespace
