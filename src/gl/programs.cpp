@@ -187,8 +187,9 @@ int shadowProgramIndex(const FrameUniforms& frame, ShadowSource shadows) {
 
 namespace {
 
-// The #define lines of a frame's shadows (shadowProgramIndex's variant); softSlots as a
-// constant (the specialized program) or the uniform uShadowSoftSlots.
+// The #define lines of a frame's shadows (shadowProgramIndex's variant); softSlots and the
+// slots' lookup entries as constants (the specialized program) or the uniforms
+// uShadowSoftSlots and uShadowEntry.
 std::string shadowDefines(const FrameUniforms& frame, ShadowSource shadows, bool constantSoftSlots) {
     const int index = shadowProgramIndex(frame, shadows);
     std::string d = index > 0 ? "#define PRIMSHADE_SHADOWS 1\n" : "";
@@ -196,6 +197,9 @@ std::string shadowDefines(const FrameUniforms& frame, ShadowSource shadows, bool
         d += "#define PRIMSHADE_SHADOW_MAPS 1\n";
         if (index == 2 || constantSoftSlots) {
             d += "#define PRIMSHADE_SHADOW_SOFT_SLOTS " + std::to_string(shadows.softSlots) + "u\n";
+        }
+        if (constantSoftSlots && !shadows.entries.empty()) {
+            d += "#define PRIMSHADE_SHADOW_ENTRIES " + shadows.entries + "\n";
         }
     }
     return d;
@@ -301,7 +305,7 @@ GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniform
             defines += styles;
             // maps, hard only: softSlots 0 as a constant; with soft lights: the uniform.
             defines +=
-                shadowDefines(frame, shadowIndex == 2 ? ShadowSource{ShadowSource::Kind::Maps, 0} : shadows, false);
+                shadowDefines(frame, shadowIndex == 2 ? ShadowSource{ShadowSource::Kind::Maps, 0, {}} : shadows, false);
             program = linkProgram("fullscreen.vert.glsl", "shade.frag.glsl", defines);
             addTime();
         }

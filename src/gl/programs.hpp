@@ -61,6 +61,9 @@ struct ShadowSource {
     // first). Maps: looked up in the shading pass itself (shadow_lookup.glsl).
     Kind kind = Kind::Amounts;
     std::uint32_t softSlots = 0;  // Maps: bit k set where slot k's light is soft
+    // Maps: slot k's lookup as "e0,e1,...": the first slot of the same light and softness
+    // (a key light and its highlight), so that the specialized program looks it up once.
+    std::string entries;
 };
 // The most casting layers the shading pass looks up itself (kMaxShadowSlots of
 // shadow_lookup.glsl); a frame with more reads resolved amounts.

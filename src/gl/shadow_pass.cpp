@@ -281,6 +281,17 @@ void ShadowPass::render(ProgramCache& programs, const FrameUniforms& frame, cons
         lightUniforms_.push_back({L.light[0], L.light[1], L.light[2], std::tan(0.5f * L.shadowSoftness)});
         layers_.push_back(L.sourceIndex);
     }
+    entries_.clear();  // per slot: the first slot of the same light, softness and map
+    std::string entries;
+    for (std::size_t k = 0; k < casting.size(); ++k) {
+        std::size_t j = 0;
+        while (lightUniforms_[j] != lightUniforms_[k] || mapLayer_[j] != mapLayer_[k]) {
+            ++j;
+        }
+        entries_.push_back(static_cast<GLint>(j));
+        entries += (k == 0 ? "" : ",") + std::to_string(j);
+    }
+    entriesText_ = entries;
     texel_ = static_cast<float>(2.0 * radius / size * viewScale);
     depthTexel_ = 1.0f / static_cast<float>(size);
     depthToView_ = static_cast<float>(2.0 * radius * viewScale);
@@ -308,9 +319,9 @@ void ShadowPass::bindDepthVao(const ShadowScene& scene) {
 
 ShadowSource ShadowPass::source() const {
     if (fromMaps_ && layers_.size() <= kMaxShadowMapSlots) {
-        return {ShadowSource::Kind::Maps, softSlots_};
+        return {ShadowSource::Kind::Maps, softSlots_, entriesText_};
     }
-    return {ShadowSource::Kind::Amounts, 0};
+    return {ShadowSource::Kind::Amounts, 0, {}};
 }
 
 void ShadowPass::setLookupUniforms(GLuint program, std::size_t first, int count) const {
@@ -342,6 +353,8 @@ void ShadowPass::bind(GLuint program, bool casts) const {
     }
     setLookupUniforms(program, 0, static_cast<int>(layers_.size()));
     glProgramUniform1ui(program, location(program, "uShadowSoftSlots"), softSlots_);
+    glProgramUniform1iv(program, location(program, "uShadowEntry"), static_cast<GLsizei>(entries_.size()),
+                        entries_.data());
     bindMaps();
 }
 

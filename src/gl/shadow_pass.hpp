@@ -19,6 +19,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <string>
 #include <vector>
 
 #include "primshade/core/camera.hpp"
@@ -112,6 +113,8 @@ private:
     std::vector<std::array<float, 16>> viewToMap_;
     std::vector<std::array<float, 4>> lightUniforms_;
     std::vector<GLint> mapLayer_;  // per slot: its map's array layer (one map per light direction)
+    std::vector<GLint> entries_;   // per slot: ShadowSource::entries
+    std::string entriesText_;
     float texel_ = 0, depthTexel_ = 0, depthToView_ = 0;
     std::uint32_t softSlots_ = 0;
     bool fromMaps_ = false;         // the last render's (true) or upload's (false) amounts

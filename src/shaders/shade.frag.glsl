@@ -14,12 +14,19 @@
 uniform uint uShadowSoftSlots;
 #define PRIMSHADE_SHADOW_SOFT_SLOTS uShadowSoftSlots
 #endif
+#ifdef PRIMSHADE_SHADOW_ENTRIES
+const int kShadowEntry[] = int[](PRIMSHADE_SHADOW_ENTRIES);  // slots of one light look it up once
+#define PRIMSHADE_SHADOW_ENTRY(slot) kShadowEntry[slot]
+#else
+uniform int uShadowEntry[kMaxShadowSlots];
+#define PRIMSHADE_SHADOW_ENTRY(slot) uShadowEntry[slot]
+#endif
 vec3 gShadowPoint = vec3(0.0);   // this pixel's view-space P and n, and whether it is covered (set in main)
 vec3 gShadowNormal = vec3(0.0, 0.0, 1.0);
 bool gShadowCovered = false;
 float shadowAt(int slot) {
     bool soft = ((PRIMSHADE_SHADOW_SOFT_SLOTS >> uint(slot)) & 1u) != 0u;
-    return shadowAmount(slot, gShadowPoint, gShadowNormal, soft, gShadowCovered);
+    return shadowAmount(PRIMSHADE_SHADOW_ENTRY(slot), gShadowPoint, gShadowNormal, soft, gShadowCovered);
 }
 #elif defined(PRIMSHADE_SHADOWS)
 // SPEC §3b: s per casting layer at this pixel from the amounts texture (an external

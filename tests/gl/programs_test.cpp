@@ -221,6 +221,10 @@ TEST(GlPrograms, EveryProgramSourceValidatesWithGlslang) {
          "#define PRIMSHADE_STORAGE_BUFFERS 1\n#define PRIMSHADE_SHADOWS 1\n#define PRIMSHADE_SHADOW_MAPS 1\n"
          "#define PRIMSHADE_SHADOW_SOFT_SLOTS 1u\n",
          "_storage_shadow_maps"},
+        {"shade.frag.glsl", "frag",
+         "#define PRIMSHADE_SHADOWS 1\n#define PRIMSHADE_SHADOW_MAPS 1\n#define PRIMSHADE_SHADOW_SOFT_SLOTS 0u\n"
+         "#define PRIMSHADE_SHADOW_ENTRIES 0,0\n",
+         "_shadow_maps_entries"},
         {"shade.frag.glsl", "frag", "#define PRIMSHADE_SHADOWS 1\n#define PRIMSHADE_SMOOTH 1\n", "_shadows_smooth"},
         {"shade.frag.glsl", "frag", "#define PRIMSHADE_STORAGE_BUFFERS 1\n#define PRIMSHADE_SHADOWS 1\n",
          "_storage_shadows"},
