@@ -182,10 +182,11 @@ double driverValue(Driver driver, const LineView& view, double depth, double fac
 }
 
 double evaluate(const Param& p, const LineView& view, const RawPoint& at, std::size_t set) {
-    if (p.isConstant()) {
+    const Curve* curve = p.curve();
+    if (curve == nullptr) {
         return p.constant();
     }
-    return p.curve()->evaluate(driverValue(p.curve()->driver, view, at.depth, at.facing, set));
+    return curve->evaluate(driverValue(curve->driver, view, at.depth, at.facing, set));
 }
 
 }  // namespace
