@@ -21,3 +21,5 @@ $B render $M/Collada/duck.dae -s tests/data/lines/ink_contours.json --size 640x4
 # shade of render's G-buffer: image-space lines.
 $B render $M/Collada/duck.dae -s builtin:ink --size 480x360 -o $O/duck_ink_render.png --gbuffer-out /tmp/duck_g.exr -q
 $B shade /tmp/duck_g.exr -s builtin:ink -o $O/duck_ink_shade.png -q
+# shade on Blender's passes (after `ctest -R blender.parity_renders`).
+$B shade build/tests/blender/parity/blender/0001_passes.exr -s builtin:ink -o $O/blender_passes_ink.png -q
