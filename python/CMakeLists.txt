@@ -50,7 +50,7 @@ set_target_properties(primshade_python PROPERTIES
   CXX_VISIBILITY_PRESET hidden)
 target_include_directories(primshade_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(primshade_python PRIVATE PRIMSHADE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(primshade_python PRIVATE primshade::core primshade::image primshade::geometry primshade::cpu
+target_link_libraries(primshade_python PRIVATE primshade::core primshade::image primshade::geometry primshade::cpu primshade::lines
   primshade::render TBB::tbb)
 primshade_warnings(primshade_python)
 # The installed module finds the installed libraries relative to itself.

@@ -239,17 +239,7 @@ int runShade(const ShadeArgs& args) {
     lineSets.aov = !args.aovDir.empty() && lines::hasLines(style);
     spec.lineAov = lineSets.aov;
     if (lines::hasLines(style)) {
-        lines::LineView view;
-        view.width = gbuffer.width;
-        view.height = gbuffer.height;
-        view.time = args.time;
-        view.distance = context.distance;
-        view.camera.projection = context.orthographic ? Projection::Orthographic : Projection::Perspective;
-        const auto range = style.depthRange ? std::array<double, 2>{style.depthRange->near, style.depthRange->far}
-                                            : context.depthRange.value_or(std::array<double, 2>{0, 1});
-        view.depthNear = range[0];
-        view.depthFar = range[1];
-        lineSets.strokes = lines::imageStrokes(style, gbuffer, view);
+        lineSets.strokes = lines::imageStrokes(style, gbuffer, lines::imageLineView(style, gbuffer, context));
         clock.mark("lines");
     }
     const FrameUniforms& frame = frames.styles.front();

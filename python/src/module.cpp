@@ -44,6 +44,7 @@
 #include "primshade/image/format.hpp"
 #include "primshade/image/gbuffer.hpp"
 #include "primshade/image/image.hpp"
+#include "primshade/lines/lines.hpp"
 #include "primshade/render/render.hpp"
 #include "primshade/render/scene_source.hpp"
 #include "primshade/render/validate.hpp"
@@ -435,7 +436,8 @@ py::dict shadeGBuffer(const GBufferPtr& gbuffer, const std::string& styleJson, d
         const Style style = parseStyleOf(styleJson, styleSource);
         const std::shared_lock lock(gbuffer->mutex);
         // SPEC §4c: each material's style, by the G-buffer's material names.
-        const FrameSet frames = resolveFrames(style, gbuffer->g.materials, cpu::frameContextFor(gbuffer->g, time));
+        const FrameContext context = cpu::frameContextFor(gbuffer->g, time);
+        const FrameSet frames = resolveFrames(style, gbuffer->g.materials, context);
         frame = frames.styles.front();
         for (const FrameUniforms& f : frames.styles) {
             cpu::checkShadeable(gbuffer->g, f);
@@ -447,6 +449,10 @@ py::dict shadeGBuffer(const GBufferPtr& gbuffer, const std::string& styleJson, d
         options.threads = threads;
         options.smooth = smooth;
         shaded = reference ? cpu::shadeReference(gbuffer->g, frames, options) : cpu::shade(gbuffer->g, frames, options);
+        if (lines::hasLines(style)) {  // SPEC §6b: image-space lines, as `primshade shade` draws them
+            lines::drawStrokes(lines::imageStrokes(style, gbuffer->g, lines::imageLineView(style, gbuffer->g, context)),
+                               style, frame, shaded.color, 0);
+        }
         shadeMs = msSince(t);
         t = SteadyClock::now();
         color = encode(shaded, frame, encoding);

@@ -63,12 +63,14 @@ def test_same_pixels_as_the_cli(tmp_path, cli):
     for i, layer in enumerate(result.layers):
         assert np.array_equal(result.u[i], read_pfm(tmp_path / "aov" / f"layer{layer}.u.pfm")[..., 0])
         assert np.array_equal(result.intensity[i], read_pfm(tmp_path / "aov" / f"layer{layer}.I.pfm")[..., 0])
-    # The G-buffer read back from the file and the in-memory one shade alike.
-    assert np.array_equal(np.asarray(ps.shade(gb, "builtin:comic")), mine)
+    # The G-buffer read back from the file and the in-memory one shade alike (comic's ink
+    # lines thin with depth: the file's depth range is a float header attribute, the
+    # in-memory one a double, so their widths may differ in the 7th digit).
+    np.testing.assert_allclose(np.asarray(ps.shade(gb, "builtin:comic")), mine, rtol=0, atol=1e-6)
     # Without smoothing, as `primshade shade --no-smooth`.
     cli("shade", tmp_path / "g.exr", "-s", "builtin:comic", "-o", tmp_path / "hard.pfm", "-q", "--no-smooth")
     hard = ps.shade(gb, "builtin:comic", smooth=False)
-    assert np.array_equal(np.asarray(hard)[..., :3], read_pfm(tmp_path / "hard.pfm"))
+    np.testing.assert_allclose(np.asarray(hard)[..., :3], read_pfm(tmp_path / "hard.pfm"), rtol=0, atol=1e-6)
 
 
 def test_gbuffer_from_arrays_round_trips_and_matches_the_dict_form(tmp_path):

@@ -135,6 +135,20 @@ std::string imageLineWarning(const Style& style, const image::GBuffer& g) {
     return out;
 }
 
+LineView imageLineView(const Style& style, const image::GBuffer& gbuffer, const FrameContext& context) {
+    LineView view;
+    view.width = gbuffer.width;
+    view.height = gbuffer.height;
+    view.time = context.time;
+    view.distance = context.distance;
+    view.camera.projection = context.orthographic ? Projection::Orthographic : Projection::Perspective;
+    const auto range = style.depthRange ? std::array<double, 2>{style.depthRange->near, style.depthRange->far}
+                                        : context.depthRange.value_or(std::array<double, 2>{0, 1});
+    view.depthNear = range[0];
+    view.depthFar = range[1];
+    return view;
+}
+
 std::vector<Stroke> imageStrokes(const Style& style, const image::GBuffer& g, const LineView& view) {
     std::vector<Stroke> strokes;
     const int W = g.width, H = g.height;

@@ -156,6 +156,11 @@ std::string strokesSvg(const std::vector<Stroke>& strokes, const Style& style, i
 // need the mesh: not drawn.
 std::vector<Stroke> imageStrokes(const Style& style, const image::GBuffer& gbuffer, const LineView& view);
 
+// The view of imageStrokes for `gbuffer` shaded in `context` (cpu::frameContextFor's):
+// its size, the context's time, distance and projection, the style's depth range or the
+// context's.
+LineView imageLineView(const Style& style, const image::GBuffer& gbuffer, const FrameContext& context);
+
 // The one warning line of imageStrokes for `style` and `gbuffer`: what it draws, what it
 // approximates and what it cannot (empty when the style has no enabled line set).
 std::string imageLineWarning(const Style& style, const image::GBuffer& gbuffer);
