@@ -7,6 +7,7 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
 
+#include <sys/resource.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -109,6 +110,16 @@ void releaseHeldKeys(GLFWwindow* window) {
         ImGui_ImplGlfw_KeyCallback(window, e.key, e.scancode, GLFW_RELEASE, e.mods);
     }
     g_heldReleases.clear();
+}
+
+// User and system CPU time of the whole process (every thread), ms.
+double processCpuMs() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    const auto ms = [](const timeval& t) {
+        return 1e3 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_usec);
+    };
+    return ms(u.ru_utime) + ms(u.ru_stime);
 }
 
 void onGlfwError(int code, const char* text) {
@@ -269,6 +280,9 @@ int run(const Args& args) {
                 }
                 const bool orbit = args.benchmark == "orbit";
                 double sum = 0;
+                render::ViewFrameInfo parts;  // summed over the frames
+                int viewFrames = 0;
+                const double cpu0 = processCpuMs();
                 const bool edit = !orbit && args.benchmark != "play";
                 if (edit) {
                     doc.beginInteraction("benchmark");  // one slider drag: previews, one undo step
@@ -280,16 +294,28 @@ int run(const Args& args) {
                     } else if (args.benchmark == "play") {
                         // The timeline moves one frame per drawn frame (EditorOptions::playbackStep).
                     } else {
-                        const Layer& L = doc.style().layers.at(0);
+                        // The selected layer's cut-off (the first layer unless --select).
+                        const Layer& L = doc.style().layers.at(static_cast<std::size_t>(std::max(doc.selected(), 0)));
                         const double c = L.cutoff.isConstant() ? L.cutoff.constant() : 90.0;
                         doc.setParam(editor::ParamId::Cutoff, (i % 2) != 0 ? c + 1.0 : c - 1.0, false,
                                      editor::ModifyMode::Set);
                     }
+                    const int drawnBefore = ui.viewFramesRendered();
                     frame();
                     glfwSwapBuffers(window);
                     glfwPollEvents();
                     sum += msSince(t0);
+                    if (ui.viewFramesRendered() != drawnBefore) {
+                        const render::ViewFrameInfo& f = ui.lastViewFrame();
+                        parts.gbufferMs += f.gbufferMs;
+                        parts.readbackMs += f.readbackMs;
+                        parts.shadeMs += f.shadeMs;
+                        parts.displayMs += f.displayMs;
+                        parts.layersComputed += f.layersComputed;
+                        ++viewFrames;
+                    }
                 }
+                const double cpuPerFrame = (processCpuMs() - cpu0) / args.benchmarkFrames;
                 doc.commit();
                 const render::ViewFrameInfo& last = ui.lastViewFrame();
                 std::printf("last view frame: G-buffer %.1f ms, read-back %.1f ms, shading %.1f ms, display %.1f ms\n",
@@ -300,6 +326,18 @@ int run(const Args& args) {
                 if (!ui.message().empty()) {
                     std::printf("message: %s\n", ui.message().c_str());
                 }
+                // The means over the frames that drew the view, and the rest of the window frame
+                // (the panels, ImGui's draw, the swap) over every frame.
+                const double n = std::max(viewFrames, 1);
+                const double view = (parts.gbufferMs + parts.readbackMs + parts.shadeMs + parts.displayMs) / n;
+                std::printf(
+                    "mean view frame (%d of %d frames): G-buffer %.1f ms, read-back %.1f ms, shading %.1f ms "
+                    "(%.1f layers' first pass), display %.1f ms; the rest of the window frame %.1f ms\n",
+                    viewFrames, args.benchmarkFrames, parts.gbufferMs / n, parts.readbackMs / n, parts.shadeMs / n,
+                    parts.layersComputed / n, parts.displayMs / n,
+                    sum / args.benchmarkFrames - view * viewFrames / args.benchmarkFrames);
+                std::printf("process CPU time per frame: %.1f ms (every thread; the X server's not counted)\n",
+                            cpuPerFrame);
                 std::printf("mean frame time: %.2f ms\n", sum / args.benchmarkFrames);
             } else if (!args.screenshot.empty()) {
                 for (int i = 0; i < std::max(args.frames, 1); ++i) {

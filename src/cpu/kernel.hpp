@@ -62,6 +62,24 @@ void quadFootprints(const float* f, const float* cov, std::size_t rows, std::siz
 void shadeBands(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, const Band* bands,
                 std::size_t bandCount, std::size_t width);
 
+// shadeBands' pass 1 (u and p per layer, and the coverage and driver values it reads) kept
+// for the whole image between calls, pixel-indexed; depth and facing hold kChunk readable
+// values past the last pixel (LayerIo: whole vectors).
+inline constexpr std::size_t kCachePad = 256;  // >= the kernel's chunk (kernel_steps-inl.h kChunk)
+struct AngleCache {
+    std::vector<float> cov, depth, facing;
+    std::vector<std::vector<float>> u, p;  // per layer of the frame
+};
+
+// shadeBands with pass 1 run only for the layers l with recompute[l] != 0 (their u and p
+// written to the cache), and for none when `geometry` is false (cov, depth and facing read
+// from the cache too; with `geometry` true they are written). The planes must hold the
+// image's pixels (depth, facing: plus kChunk, where the frame needs them). No AOVs
+// (out.u null). The same values as shadeBands: passes 2 and 3 are its own.
+void shadeBandsCached(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, const Band* bands,
+                      std::size_t bandCount, std::size_t width, AngleCache& cache, const std::vector<char>& recompute,
+                      bool geometry);
+
 // γ of SPEC §2 as a driven layer evaluates it per pixel, in float (intensityExponent of
 // frame.hpp is the double one): gamma[i] for falloff[i] and cutoff[i] in radians.
 void intensityExponents(const float* falloff, const float* cutoff, float* gamma, std::size_t count);

@@ -28,6 +28,8 @@ namespace primshade::cpu::detail::HWY_NAMESPACE {
 
 namespace {
 
+static_assert(kChunk <= kCachePad, "AngleCache pads its driver planes by one chunk");
+
 // Scratch of one band: per layer u and p (then their footprints), coverage, and the
 // per-pixel driver values of SPEC §6.
 struct BandScratch {
@@ -93,33 +95,66 @@ std::vector<LayerPlan> planLayers(const FrameUniforms& frame, bool& needTangents
     return plans;
 }
 
+// Where one band's pass 1 writes and passes 2 and 3 read: the band's scratch, or the
+// whole image's AngleCache at the band's first pixel; which layers pass 1 computes.
+struct BandPlanes {
+    float* cov = nullptr;
+    float* depth = nullptr;
+    float* facing = nullptr;
+    std::vector<float*> u, p;
+    const std::vector<char>* recompute = nullptr;  // null: every layer
+    bool geometry = true;                          // pass 1 writes cov, depth and facing
+};
+
+BandPlanes scratchPlanes(BandScratch& scratch, std::size_t layers, std::size_t pixels) {
+    BandPlanes b;
+    b.cov = scratch.cov.data();
+    b.depth = scratch.depth.data();
+    b.facing = scratch.facing.data();
+    for (std::size_t l = 0; l < layers; ++l) {
+        b.u.push_back(scratch.u.data() + l * pixels);
+        b.p.push_back(scratch.p.data() + l * pixels);
+    }
+    return b;
+}
+
 void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out,
                   const std::vector<LayerPlan>& plans, bool needTangents, const Band& band, std::size_t width,
-                  BandScratch& scratch, Chunk& ch, Lanes& lanes) {
+                  BandScratch& scratch, const BandPlanes& at, Chunk& ch, Lanes& lanes) {
     const D d;
     const std::size_t N = hn::Lanes(d);
     const std::size_t layers = frame.layers.size();
     const std::size_t rows = band.rows;
     const std::size_t pixels = rows * width;
     const std::size_t begin = band.firstRow * width;
+    const auto computes = [&](std::size_t l) { return at.recompute == nullptr || (*at.recompute)[l] != 0; };
+    bool anyLayer = false;
+    for (std::size_t l = 0; l < layers; ++l) {
+        anyLayer = anyLayer || computes(l);
+    }
 
     // Pass 1: exact u and p per layer (u = π, p = p(π) where not shaded), AOVs.
-    for (std::size_t local = 0; local < pixels; local += kChunk) {
+    for (std::size_t local = 0; local < pixels && (anyLayer || at.geometry); local += kChunk) {
         const std::size_t count = std::min(kChunk, pixels - local);
         prepareChunk(in, frame, needTangents, begin + local, count, ch);
-        std::memcpy(scratch.cov.data() + local, ch.cov, count * sizeof(float));
-        if (frame.needsDepth) {
-            std::memcpy(scratch.depth.data() + local, ch.depth, kChunk * sizeof(float));
-        }
-        if (frame.needsFacing) {
-            std::memcpy(scratch.facing.data() + local, ch.facing, kChunk * sizeof(float));
+        if (at.geometry) {
+            std::memcpy(at.cov + local, ch.cov, count * sizeof(float));
+            if (frame.needsDepth) {
+                std::memcpy(at.depth + local, ch.depth, kChunk * sizeof(float));
+            }
+            if (frame.needsFacing) {
+                std::memcpy(at.facing + local, ch.facing, kChunk * sizeof(float));
+            }
         }
         for (std::size_t l = 0; l < layers; ++l) {
+            if (!computes(l)) {
+                continue;
+            }
             LayerIo io;
             io.depth = frame.needsDepth ? ch.depth : nullptr;
             io.facing = frame.needsFacing ? ch.facing : nullptr;
-            io.u = scratch.u.data() + l * pixels + local;
-            io.p = scratch.p.data() + l * pixels + local;
+            io.u = at.u[l] + local;
+            io.p = at.p[l] + local;
             io.shadow = shadowOf(in, frame.layers[l], begin + local);
             if (out.u != nullptr) {
                 io.aovU = out.u[l] + begin + local;
@@ -133,32 +168,30 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
     for (std::size_t l = 0; l < layers; ++l) {
         const LayerUniforms& L = frame.layers[l];
         if (plans[l].may.hardStep.some) {
-            detail::quadFootprints(scratch.u.data() + l * pixels, scratch.cov.data(), rows, width,
-                                   scratch.wu.data() + l * pixels);
+            detail::quadFootprints(at.u[l], at.cov, rows, width, scratch.wu.data() + l * pixels);
         }
         if (static_cast<Interpolation>(L.rampInterpolation) == Interpolation::Constant) {
-            detail::quadFootprints(scratch.p.data() + l * pixels, scratch.cov.data(), rows, width,
-                                   scratch.wp.data() + l * pixels);
+            detail::quadFootprints(at.p[l], at.cov, rows, width, scratch.wp.data() + l * pixels);
         }
     }
     // Pass 3: composite with smoothed hard steps and constant ramps.
     for (std::size_t local = 0; local < pixels; local += kChunk) {
         const std::size_t count = std::min(kChunk, pixels - local);
         std::fill_n(ch.cov, kChunk, 0.0f);
-        std::memcpy(ch.cov, scratch.cov.data() + local, count * sizeof(float));
+        std::memcpy(ch.cov, at.cov + local, count * sizeof(float));
         if (frame.needsAlbedo) {  // read again (pass 1's chunk is gone)
             prepareAlbedo(in, frame, begin + local, count, ch);
         }
         startCompositeV(frame, ch);
         for (std::size_t l = 0; l < layers; ++l) {
-            const std::size_t at = l * pixels + local;
+            const std::size_t w = l * pixels + local;
             LayerIo io;
-            io.depth = frame.needsDepth ? scratch.depth.data() + local : nullptr;
-            io.facing = frame.needsFacing ? scratch.facing.data() + local : nullptr;
-            io.u = scratch.u.data() + at;
-            io.p = scratch.p.data() + at;
-            io.wu = scratch.wu.data() + at;
-            io.wp = scratch.wp.data() + at;
+            io.depth = frame.needsDepth ? at.depth + local : nullptr;
+            io.facing = frame.needsFacing ? at.facing + local : nullptr;
+            io.u = at.u[l] + local;
+            io.p = at.p[l] + local;
+            io.wu = scratch.wu.data() + w;
+            io.wp = scratch.wp.data() + w;
             shadeLayer<Pass::Composite>(frame, frame.layers[l], plans[l], lanes, ch, count, io);
         }
         for (std::size_t o = 0; o < count; o += N) {
@@ -177,8 +210,37 @@ void ShadeBands(const KernelPlanes& in, const FrameUniforms& frame, const Kernel
     scratch.resize(frame.layers.size(), 2 * width);
     auto chunk = std::make_unique<Chunk>();
     const auto lanes = std::make_unique<Lanes>();
+    const BandPlanes at = scratchPlanes(scratch, frame.layers.size(), 2 * width);
     for (std::size_t i = 0; i < bandCount; ++i) {
-        shadeOneBand(in, frame, out, plans, needTangents, bands[i], width, scratch, *chunk, *lanes);
+        shadeOneBand(in, frame, out, plans, needTangents, bands[i], width, scratch, at, *chunk, *lanes);
+    }
+}
+
+void ShadeBandsCached(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, const Band* bands,
+                      std::size_t bandCount, std::size_t width, AngleCache& cache, const std::vector<char>& recompute,
+                      bool geometry) {
+    bool needTangents = false;
+    const std::vector<LayerPlan> plans = planLayers(frame, needTangents);
+    BandScratch scratch;  // the footprints
+    scratch.resize(frame.layers.size(), 2 * width);
+    auto chunk = std::make_unique<Chunk>();
+    const auto lanes = std::make_unique<Lanes>();
+    const std::size_t layers = frame.layers.size();
+    BandPlanes at;
+    at.recompute = &recompute;
+    at.geometry = geometry;
+    at.u.assign(layers, nullptr);
+    at.p.assign(layers, nullptr);
+    for (std::size_t i = 0; i < bandCount; ++i) {
+        const std::size_t begin = bands[i].firstRow * width;
+        at.cov = cache.cov.data() + begin;
+        at.depth = frame.needsDepth ? cache.depth.data() + begin : nullptr;
+        at.facing = frame.needsFacing ? cache.facing.data() + begin : nullptr;
+        for (std::size_t l = 0; l < layers; ++l) {
+            at.u[l] = cache.u[l].data() + begin;
+            at.p[l] = cache.p[l].data() + begin;
+        }
+        shadeOneBand(in, frame, out, plans, needTangents, bands[i], width, scratch, at, *chunk, *lanes);
     }
 }
 
@@ -254,12 +316,19 @@ namespace primshade::cpu::detail {
 
 HWY_EXPORT(ShadeSpan);
 HWY_EXPORT(ShadeBands);
+HWY_EXPORT(ShadeBandsCached);
 HWY_EXPORT(IntensityExponents);
 HWY_EXPORT(KernelFunctionV);
 
 void shadeBands(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, const Band* bands,
                 std::size_t bandCount, std::size_t width) {
     HWY_DYNAMIC_DISPATCH(ShadeBands)(in, frame, out, bands, bandCount, width);
+}
+
+void shadeBandsCached(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, const Band* bands,
+                      std::size_t bandCount, std::size_t width, AngleCache& cache, const std::vector<char>& recompute,
+                      bool geometry) {
+    HWY_DYNAMIC_DISPATCH(ShadeBandsCached)(in, frame, out, bands, bandCount, width, cache, recompute, geometry);
 }
 
 void shadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelOutputs& out, std::size_t begin,

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -459,6 +460,130 @@ void shade(const image::GBuffer& g, const FrameSet& set, const ShadeOptions& opt
         runKernel(g, in, frame, o, options, &rows[k]);
         keepStyle(styleOf, k, rows[k], static_cast<std::size_t>(g.width), scratch, out.color);
     }
+}
+
+namespace {
+
+// A layer as pass 1 sees it: its uniforms without the offsets into the frame's arrays, and
+// the stops, curves (key offsets made relative) and keys it refers to.
+struct LayerKey {
+    LayerUniforms layer{};
+    std::vector<RampStopUniform> stops;
+    std::vector<CurveUniform> curves;
+    std::vector<CurveKeyUniform> keys;
+    bool operator==(const LayerKey&) const = default;
+};
+
+LayerKey layerKey(const FrameUniforms& frame, const LayerUniforms& L) {
+    LayerKey k;
+    k.layer = L;
+    k.layer.stopOffset = 0;
+    k.layer.curveOffset = 0;
+    const auto stops = frame.stops.begin() + L.stopOffset;
+    k.stops.assign(stops, stops + L.stopCount);
+    for (std::int32_t c = 0; c < L.curveCount; ++c) {
+        CurveUniform curve = frame.curves[static_cast<std::size_t>(L.curveOffset + c)];
+        const auto keys = frame.keys.begin() + curve.keyOffset;
+        curve.keyOffset = static_cast<std::int32_t>(k.keys.size());
+        k.keys.insert(k.keys.end(), keys, keys + curve.keyCount);
+        k.curves.push_back(curve);
+    }
+    return k;
+}
+
+// The frame without its layers (what every layer's pass 1 shares).
+FrameUniforms frameKey(const FrameUniforms& frame) {
+    FrameUniforms k = frame;
+    k.layers.clear();
+    k.stops.clear();
+    k.curves.clear();
+    k.keys.clear();
+    return k;
+}
+
+}  // namespace
+
+struct ShadeCache::Impl {
+    detail::AngleCache planes;
+    std::optional<FrameUniforms> frame;  // frameKey of the cached values
+    std::vector<LayerKey> layers;
+    std::vector<const float*> gbufferPlanes;  // the G-buffer's planes and size they were computed on
+    int width = 0, height = 0;
+    std::size_t computed = 0;
+};
+
+ShadeCache::ShadeCache() : impl_(std::make_unique<Impl>()) {}
+ShadeCache::~ShadeCache() = default;
+ShadeCache::ShadeCache(ShadeCache&&) noexcept = default;
+ShadeCache& ShadeCache::operator=(ShadeCache&&) noexcept = default;
+
+void ShadeCache::clear() {
+    impl_->frame.reset();
+    impl_->layers.clear();
+}
+
+std::size_t ShadeCache::layersComputed() const { return impl_->computed; }
+
+void shade(const image::GBuffer& g, const FrameSet& set, const ShadeOptions& options, ShadedImage& out,
+           ShadeCache& cache) {
+    PRIMSHADE_EXPECTS(!set.styles.empty(), "a FrameSet holds the top-level style");
+    ShadeCache::Impl& c = *cache.impl_;
+    if (!options.smooth || options.aovs || !set.single()) {
+        cache.clear();
+        c.computed = set.styles[0].layers.size();
+        shade(g, set, options, out);
+        return;
+    }
+    const FrameUniforms& frame = set.styles[0];
+    checkShadeable(g, frame);
+    fitOutputs(out, g, frame, options);
+    std::vector<float> screenKappa;
+    std::vector<const float*> shadows;
+    const detail::KernelPlanes in = kernelPlanes(g, frame, screenKappa, shadows);
+    std::vector<const float*> planes = {in.nx, in.ny, in.nz,    in.px,       in.py, in.pz, in.tx,
+                                        in.ty, in.tz, in.kappa, in.coverage, in.cr, in.cg, in.cb};
+    planes.insert(planes.end(), shadows.begin(), shadows.end());
+    FrameUniforms key = frameKey(frame);
+    const std::size_t layers = frame.layers.size();
+    const bool geometry = !c.frame || !(*c.frame == key) || c.gbufferPlanes != planes || c.width != g.width ||
+                          c.height != g.height || c.layers.size() != layers ||
+                          static_cast<CurvatureSource>(frame.curvatureSource) == CurvatureSource::Screen;
+    std::vector<char> recompute(layers, 1);
+    std::vector<LayerKey> keys;
+    keys.reserve(layers);
+    for (std::size_t l = 0; l < layers; ++l) {
+        keys.push_back(layerKey(frame, frame.layers[l]));
+        recompute[l] = geometry || !(keys[l] == c.layers[l]) ? 1 : 0;
+    }
+    const std::size_t n = g.pixelCount();
+    detail::AngleCache& a = c.planes;
+    a.cov.resize(n);
+    a.depth.resize(frame.needsDepth ? n + detail::kCachePad : 0);
+    a.facing.resize(frame.needsFacing ? n + detail::kCachePad : 0);
+    a.u.resize(layers);
+    a.p.resize(layers);
+    for (std::size_t l = 0; l < layers; ++l) {
+        a.u[l].resize(n);
+        a.p[l].resize(n);
+    }
+    // The cache is consistent only once the kernel has run: an exception leaves it cleared.
+    cache.clear();
+    detail::KernelOutputs o;
+    o.rgba = out.color.data.data();
+    const std::vector<detail::Band> bands = detail::quadBands(static_cast<std::size_t>(g.height));
+    parallelPixels(
+        bands.size(), options.threads,
+        [&](std::size_t b, std::size_t e) {
+            detail::shadeBandsCached(in, frame, o, bands.data() + b, e - b, static_cast<std::size_t>(g.width), a,
+                                     recompute, geometry);
+        },
+        4);
+    c.frame = std::move(key);
+    c.layers = std::move(keys);
+    c.gbufferPlanes = std::move(planes);
+    c.width = g.width;
+    c.height = g.height;
+    c.computed = static_cast<std::size_t>(std::count(recompute.begin(), recompute.end(), 1));
 }
 
 ShadedImage shadeReference(const image::GBuffer& g, const FrameSet& set, const ShadeOptions& options) {

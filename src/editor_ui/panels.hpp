@@ -259,6 +259,13 @@ struct ViewKey {
     bool operator==(const ViewKey&) const = default;
 };
 
+// The view image's copy into the window (the draw callback's data: it runs after the panels).
+struct ViewBlit {
+    unsigned texture = 0;
+    int width = 0, height = 0;
+    int x = 0, y = 0;  // top left, ImGui's screen pixels
+};
+
 struct ViewPanelUi {
     ViewKey drawn;  // revision ~0: draw again
     std::uint64_t meshOnGpu = ~0ull;
@@ -268,6 +275,7 @@ struct ViewPanelUi {
     render::ViewFrameInfo lastFrame;
     int frames = 0;
     ViewToolsUi tools;
+    ViewBlit blit;
 };
 void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& options);
 

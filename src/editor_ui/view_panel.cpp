@@ -13,6 +13,7 @@
 #include "primshade/editor/camera_control.hpp"
 #include "primshade/editor/snap.hpp"
 #include "primshade/gl/context.hpp"
+#include "primshade/gl/window.hpp"
 
 namespace primshade::editor_ui {
 
@@ -156,10 +157,34 @@ void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& opti
         // drawn without blending, on a window without a background of its own, so that a
         // software rasteriser fills those pixels once and reads none back.
         ImDrawList* draw = ImGui::GetWindowDrawList();
-        draw->AddCallback([](const ImDrawList*, const ImDrawCmd*) { gl::setBlending(false); }, nullptr);
-        ImGui::Image(textureId(ed.view.texture()),
-                     ImVec2(static_cast<float>(ed.view.width()) * scale, static_cast<float>(ed.view.height()) * scale),
-                     ImVec2(0, 1), ImVec2(1, 0));
+        const ImVec2 fbScale = ImGui::GetIO().DisplayFramebufferScale;
+        if (scale == 1.0f && fbScale.x == 1.0f && fbScale.y == 1.0f && origin.x == std::floor(origin.x) &&
+            origin.y == std::floor(origin.y)) {
+            // One texel per pixel: copied into the window (gl::blitTextureToWindow), the same
+            // pixels as the textured quad below without a fragment program for each of them.
+            ui.blit = {ed.view.texture(), ed.view.width(), ed.view.height(), static_cast<int>(origin.x),
+                       static_cast<int>(origin.y)};
+            draw->AddCallback(
+                [](const ImDrawList*, const ImDrawCmd* cmd) {
+                    const auto& b = *static_cast<const ViewBlit*>(cmd->UserCallbackData);
+                    const ImDrawData* data = ImGui::GetDrawData();
+                    const float top = data->DisplayPos.y + data->DisplaySize.y;  // GL's y runs up
+                    const ImVec4 c = cmd->ClipRect;
+                    const int cx0 = static_cast<int>(c.x - data->DisplayPos.x);
+                    const int cy0 = static_cast<int>(top - c.w);
+                    gl::blitTextureToWindow(b.texture, b.width, b.height, b.x - static_cast<int>(data->DisplayPos.x),
+                                            static_cast<int>(top) - b.y - b.height, cx0, cy0,
+                                            static_cast<int>(c.z - c.x), static_cast<int>(c.w - c.y));
+                },
+                &ui.blit);
+            ImGui::Dummy(ImVec2(static_cast<float>(ed.view.width()), static_cast<float>(ed.view.height())));
+        } else {
+            draw->AddCallback([](const ImDrawList*, const ImDrawCmd*) { gl::setBlending(false); }, nullptr);
+            ImGui::Image(
+                textureId(ed.view.texture()),
+                ImVec2(static_cast<float>(ed.view.width()) * scale, static_cast<float>(ed.view.height()) * scale),
+                ImVec2(0, 1), ImVec2(1, 0));
+        }
         draw->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
         ImGui::SetCursorScreenPos(origin);
         // Anchored lights as pins (curves.cpp); hidden ones hollow where the G-buffer is at hand.

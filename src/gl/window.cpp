@@ -3,6 +3,7 @@
 
 #include <epoxy/gl.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "primshade/core/error.hpp"
@@ -40,6 +41,25 @@ void beginWindowFrame(int width, int height, float r, float g, float b) {
     glDisable(GL_SCISSOR_TEST);
     glClearColor(r, g, b, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
+}
+
+void blitTextureToWindow(unsigned texture, int width, int height, int x, int y, int clipX, int clipY, int clipW,
+                         int clipH) {
+    static GLuint fbo = 0;
+    if (fbo == 0) {
+        glCreateFramebuffers(1, &fbo);
+    }
+    const int x0 = std::max(x, clipX), y0 = std::max(y, clipY);
+    const int x1 = std::min(x + width, clipX + clipW), y1 = std::min(y + height, clipY + clipH);
+    if (x1 > x0 && y1 > y0) {
+        glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, texture, 0);
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+        glDisable(GL_SCISSOR_TEST);
+        glBlitFramebuffer(x0 - x, y0 - y, x1 - x, y1 - y, x0, y0, x1, y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glEnable(GL_SCISSOR_TEST);
 }
 
 std::vector<unsigned char> readWindowPixels(int width, int height) {

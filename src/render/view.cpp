@@ -42,7 +42,11 @@ float quantiseSrgb(float x) {
     return std::min(x, 1.0f);
 }
 
-unsigned char byteOf(float srgb) { return static_cast<unsigned char>(std::floor(255.0f * quantiseSrgb(srgb) + 0.5f)); }
+// floor(255 x + 0.5) of x clamped to [0, 1] (NaN: 0): truncation is the floor of that
+// positive value, and the loops over it vectorise.
+unsigned char byteOf(float srgb) {
+    return static_cast<unsigned char>(static_cast<int>(255.0f * quantiseSrgb(srgb) + 0.5f));
+}
 
 // For x in (0, 1], the byte of the smallest float whose top 16 bits are those of x: the
 // search for x's byte starts there and steps over the thresholds in between (at most one:
@@ -61,7 +65,8 @@ const std::vector<unsigned char>& linearByteBuckets() {
     return table;
 }
 
-unsigned char byteOfLinear(float linear) {
+// The tables passed in: the loop over a row looks them up once, not per channel.
+unsigned char byteOfLinear(float linear, const float* thresholds, const unsigned char* buckets) {
     if (!(linear > 0.0f)) {
         return 0;
     }
@@ -69,12 +74,34 @@ unsigned char byteOfLinear(float linear) {
     if (bits >= kOneBits) {
         return 255;
     }
-    const auto& t = linearByteThresholds();
-    unsigned b = linearByteBuckets()[bits >> 16];
-    while (b < t.size() && linear >= t[b]) {
+    unsigned b = buckets[bits >> 16];
+    while (b < 255 && linear >= thresholds[b]) {
         ++b;
     }
     return static_cast<unsigned char>(b);
+}
+
+// SPEC §6b's visibility reference at the view's size: the nearest of each k x k block of
+// the G-buffer's samples.
+lines::DepthImage viewDepth(const image::GBuffer& g, int k, const RenderSettings& settings) {
+    const int W = settings.width * k, H = settings.height * k;
+    lines::DepthImage depth;
+    depth.width = settings.width;
+    depth.height = settings.height;
+    depth.depth.assign(static_cast<std::size_t>(depth.width) * static_cast<std::size_t>(depth.height),
+                       std::numeric_limits<float>::infinity());
+    for (int y = 0; y < H; ++y) {
+        for (int x = 0; x < W; ++x) {
+            const std::size_t i =
+                static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
+            if (g.a[i] > 0 && g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i] > 1e-12f) {
+                float& d = depth.depth[static_cast<std::size_t>(y / k) * static_cast<std::size_t>(depth.width) +
+                                       static_cast<std::size_t>(x / k)];
+                d = std::min(d, -g.pz[i]);
+            }
+        }
+    }
+    return depth;
 }
 
 }  // namespace
@@ -85,6 +112,8 @@ void displayBytes(const image::ImageF& color, const FrameUniforms& frame, bool c
     out.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
     const bool linear = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear;
     const bool checker = checkerboard && frame.transparent != 0;
+    const float* thresholds = linearByteThresholds().data();
+    const unsigned char* buckets = linearByteBuckets().data();
     tbb::parallel_for(0, h, [&](int y) {
         const int outRow = bottomUp ? h - 1 - y : y;
         const float* src = color.row(y);
@@ -101,9 +130,13 @@ void displayBytes(const image::ImageF& color, const FrameUniforms& frame, bool c
                     const float s = linear ? linearToSrgb(std::clamp(p[c], 0.0f, 1.0f)) : quantiseSrgb(p[c]);
                     q[c] = byteOf(s * a + g * (1.0f - a));
                 }
+            } else if (linear) {
+                for (int c = 0; c < 3; ++c) {
+                    q[c] = byteOfLinear(p[c], thresholds, buckets);
+                }
             } else {
                 for (int c = 0; c < 3; ++c) {
-                    q[c] = linear ? byteOfLinear(p[c]) : byteOf(p[c]);
+                    q[c] = byteOf(p[c]);
                 }
             }
             q[3] = 255;
@@ -132,6 +165,7 @@ void ViewRenderer::setMesh(const geometry::Mesh& mesh, const BoundingSphere& fra
     lineMesh_.indices = mesh.indices;
     lineMesh_.materialIds = mesh.materialIds;
     edges_.reset();
+    strokeKey_.reset();
     key_.reset();
     cpuGBuffer_.reset();
     viewGBuffer_.reset();
@@ -227,6 +261,8 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     if (!cpuGBuffer_) {
         auto t = SteadyClock::now();
         cpuGBuffer_ = renderer_->readBackGBuffer();
+        shadeCache_.clear();
+        ++readBacks_;
         info.readbackMs = msSince(t);
     }
     auto t = SteadyClock::now();
@@ -237,29 +273,13 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
         shaded_ = cpu::shade(*cpuGBuffer_, frames, shadeOptions);
         shaded_.color = resolveSupersampled(shaded_.color, k, frame);
     } else {
-        cpu::shade(*cpuGBuffer_, frames, shadeOptions, shaded_);  // into last frame's buffers
+        // Into the last frame's buffers; only the changed layers' first pass (ShadeCache).
+        cpu::shade(*cpuGBuffer_, frames, shadeOptions, shaded_, shadeCache_);
+        info.layersComputed = static_cast<int>(shadeCache_.layersComputed());
     }
     if (drawLines) {
         if (!edges_) {
             edges_ = lines::buildEdgeMesh(lineMesh_);
-        }
-        // The view-size depth: the nearest of each k x k block of the G-buffer's samples.
-        const image::GBuffer& g = *cpuGBuffer_;
-        lines::DepthImage depth;
-        depth.width = settings.width;
-        depth.height = settings.height;
-        depth.depth.assign(static_cast<std::size_t>(depth.width) * static_cast<std::size_t>(depth.height),
-                           std::numeric_limits<float>::infinity());
-        for (int y = 0; y < H; ++y) {
-            for (int x = 0; x < W; ++x) {
-                const std::size_t i =
-                    static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
-                if (g.a[i] > 0 && g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i] > 1e-12f) {
-                    float& d = depth.depth[static_cast<std::size_t>(y / k) * static_cast<std::size_t>(depth.width) +
-                                           static_cast<std::size_t>(x / k)];
-                    d = std::min(d, -g.pz[i]);
-                }
-            }
         }
         lines::LineView view;
         view.objectToView = multiply(objectToWorld, camera.worldToCamera);
@@ -273,7 +293,16 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
                                             : context.depthRange.value_or(std::array<double, 2>{0, 1});
         view.depthNear = range[0];
         view.depthFar = range[1];
-        lines::drawStrokes(lines::extractStrokes(style, *edges_, view, depth), style, frame, shaded_.color, 0);
+        StrokeKey strokeKey{style.lines,   view.objectToView, camera.projectionMatrix(),
+                            view.width,    view.height,       view.time,
+                            view.distance, view.depthNear,    view.depthFar,
+                            readBacks_};
+        if (!strokeKey_ || !(*strokeKey_ == strokeKey)) {
+            strokeKey_.reset();
+            strokes_ = lines::extractStrokes(style, *edges_, view, viewDepth(*cpuGBuffer_, k, settings));
+            strokeKey_ = std::move(strokeKey);
+        }
+        lines::drawStrokes(strokes_, style, frame, shaded_.color, 0);
     }
     info.shadeMs = msSince(t);
     t = SteadyClock::now();

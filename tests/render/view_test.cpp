@@ -121,5 +121,42 @@ TEST(ViewRenderer, PixelsAreTheRendersPixels) {
     }
 }
 
+TEST(ViewRenderer, EditFramesHaveTheRendersPixels) {
+    // Frame after frame on one G-buffer (the editor while a slider moves): the changed
+    // layer's first pass only (cpu::ShadeCache), the ink lines extracted once and drawn
+    // again; each frame the same colour floats as a fresh render of the edited style.
+    const std::unique_ptr<gl::Context> context = gl::Context::createHeadless();
+    render::SceneRenderer scene(*context);
+    render::ViewRenderer view(*context);
+    const geometry::Mesh mesh = geometry::makeDefaultScene();
+    scene.setMesh(mesh);
+    view.setMesh(mesh);
+    render::RenderSettings settings;
+    settings.width = 96;
+    settings.height = 64;
+    settings.shading = render::ShadingBackend::Cpu;
+    render::ViewOptions options;
+    options.forceCpu = true;
+    options.checkerboard = false;
+    Style style = preset("comic");  // three layers and a line set
+    ASSERT_EQ(style.layers.size(), 3u);
+    ASSERT_FALSE(style.lines.empty());
+    const auto expectRenders = [&](int layersComputed, const char* what) {
+        SCOPED_TRACE(what);
+        const render::ViewFrameInfo info = view.render(style, settings, options);
+        EXPECT_EQ(info.layersComputed, layersComputed);
+        EXPECT_EQ(view.shaded().color.data, scene.render(style, settings).image.color.data);
+    };
+    expectRenders(3, "first frame");
+    style.layers[1].cutoff = Param(60.0);
+    expectRenders(1, "layer 1's cut-off");
+    style.layers[1].cutoff = Param(64.0);
+    expectRenders(1, "layer 1's cut-off again");
+    style.lines[0].width = Param(5.0);
+    expectRenders(0, "the line set's width (no layer changed)");
+    style.layers[0].opacity = Param(0.5);
+    expectRenders(1, "layer 0's opacity");
+}
+
 }  // namespace
 }  // namespace primshade

@@ -7,6 +7,8 @@
 // computed independently of the partition.
 #pragma once
 
+#include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "primshade/core/frame.hpp"
@@ -68,6 +70,34 @@ ShadedImage shadeReference(const image::GBuffer& gbuffer, const FrameUniforms& f
 ShadedImage shade(const image::GBuffer& gbuffer, const FrameSet& set, const ShadeOptions& options = {});
 void shade(const image::GBuffer& gbuffer, const FrameSet& set, const ShadeOptions& options, ShadedImage& out);
 ShadedImage shadeReference(const image::GBuffer& gbuffer, const FrameSet& set, const ShadeOptions& options = {});
+
+// What the engine keeps between calls on one G-buffer (the editor's view while a parameter
+// changes): the per-pixel values of SPEC §4b's first pass (u and the ramp position of every
+// layer, coverage, the per-pixel drivers). shade(..., cache) computes them again only for
+// the layers whose uniforms changed (their stops, curves and keys included), for every
+// layer when anything else in the frame or the G-buffer's planes or size changed, then
+// composites every layer: the same values as shade(). It is used with smoothing, without
+// AOVs and with one style (FrameSet::single); other calls shade as shade() and clear it.
+// Memory: 4 (2 layers + 3) bytes a pixel. It cannot see a G-buffer's contents: call clear()
+// whenever they may have changed (a new read-back can land in the same memory).
+class ShadeCache {
+public:
+    ShadeCache();
+    ~ShadeCache();
+    ShadeCache(ShadeCache&&) noexcept;
+    ShadeCache& operator=(ShadeCache&&) noexcept;
+    void clear();
+    // Layers whose first pass the last call computed (its frame's layer count when it
+    // kept nothing): the tests' and benchmarks' view of what it saved.
+    std::size_t layersComputed() const;
+    struct Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+    friend void shade(const image::GBuffer&, const FrameSet&, const ShadeOptions&, ShadedImage&, ShadeCache&);
+};
+void shade(const image::GBuffer& gbuffer, const FrameSet& set, const ShadeOptions& options, ShadedImage& out,
+           ShadeCache& cache);
 
 // Encodings for files (SPEC §4 "Files"). Display: sRGB-encoded, straight alpha; RGB over
 // an opaque background, RGBA over a transparent one (PNG). Linear: linear light,

@@ -34,6 +34,7 @@ struct ViewFrameInfo {
     std::string path;              // "cpu (cached G-buffer)", "cpu", "gl specialized", "gl uniform"
     bool gbufferRendered = false;  // the G-buffer was rasterised for this frame
     double gbufferMs = 0, readbackMs = 0, shadeMs = 0, displayMs = 0;
+    int layersComputed = 0;  // C++ engine: the layers whose first pass ran (cpu::ShadeCache)
 };
 
 class ViewRenderer {
@@ -104,10 +105,29 @@ private:
     std::optional<FrameUniforms> lastGlFrame_;  // the last frame shaded (its program may be compiled)
     std::vector<float> shadowLights_;           // SPEC §3b: the casting lights the G-buffer's S<i> are for
     cpu::ShadedImage shaded_;
+    // The engine's first-pass values on cpuGBuffer_: a frame that changed some layers'
+    // parameters computes only theirs again (cleared with each read-back).
+    cpu::ShadeCache shadeCache_;
+    std::uint64_t readBacks_ = 0;  // cpuGBuffer_'s generation
     std::vector<unsigned char> bytes_;
     // SPEC §6b: the mesh's edges (built when a style first has lines) and its surface for them.
     geometry::Mesh lineMesh_;
     std::optional<lines::EdgeMesh> edges_;
+    // The last frame's strokes and what they were extracted for (the line sets, the view and
+    // the G-buffer's generation): an edit of the layers draws them again without extracting.
+    struct StrokeKey {
+        std::vector<LineSet> lines;
+        Mat4d objectToView{};
+        Mat4d projection{};
+        int width = 0, height = 0;
+        double time = 0;
+        std::optional<double> distance;
+        double depthNear = 0, depthFar = 1;
+        std::uint64_t readBack = 0;
+        bool operator==(const StrokeKey&) const = default;
+    };
+    std::optional<StrokeKey> strokeKey_;
+    std::vector<lines::Stroke> strokes_;
     int width_ = 0, height_ = 0;
 };
 
