@@ -260,9 +260,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     lastGlFrame_ = frame;  // the next frame with a new G-buffer and this frame may use GLSL
     if (!cpuGBuffer_) {
         auto t = SteadyClock::now();
-        cpuGBuffer_ = renderer_->readBackGBuffer();
-        shadeCache_.clear();
-        ++readBacks_;
+        readBack();
         info.readbackMs = msSince(t);
     }
     auto t = SteadyClock::now();
@@ -278,9 +276,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
         info.layersComputed = static_cast<int>(shadeCache_.layersComputed());
     }
     if (drawLines) {
-        if (!edges_) {
-            edges_ = lines::buildEdgeMesh(lineMesh_);
-        }
+        lines::prepareEdges(edges_, lineMesh_, style);
         lines::LineView view;
         view.objectToView = multiply(objectToWorld, camera.worldToCamera);
         view.camera = camera;
@@ -312,13 +308,19 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     return info;
 }
 
+void ViewRenderer::readBack() {
+    cpuGBuffer_ = renderer_->readBackGBuffer();
+    shadeCache_.clear();  // its values were of the G-buffer before
+    ++readBacks_;
+}
+
 const image::GBuffer* ViewRenderer::gbuffer() {
     if (!key_) {
         return nullptr;
     }
     if (key_->k == 1) {
         if (!cpuGBuffer_) {
-            cpuGBuffer_ = renderer_->readBackGBuffer();
+            readBack();
         }
         return &*cpuGBuffer_;
     }

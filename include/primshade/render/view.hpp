@@ -88,6 +88,8 @@ private:
         bool operator==(const GeometryKey&) const = default;
     };
 
+    // cpuGBuffer_ read back (a new generation: the shade cache and the strokes are stale).
+    void readBack();
     void uploadCpuImage(const image::ImageF& color, const FrameUniforms& frame, bool checkerboard);
 
     gl::Context* context_ = nullptr;
