@@ -277,6 +277,17 @@ std::vector<LayerModel> candidateLayers(const Samples& s, const std::vector<floa
                 LayerModel soft = hardLayer(l, std::min(3.1, percentile(ang, 0.9) + 0.3), false);
                 soft.phi = 0.7;
                 out.push_back(soft);
+                // A thin rim brightest at the silhouette whose inner edge fades: the profile
+                // moved out by τ to the ring's nearest angle, so that its whole fall-off lies
+                // on the visible ring (with τ = 0 only the profile's tail would).
+                const double nearest = percentile(ang, 0.02);
+                const double width = percentile(ang, 0.95) - nearest;
+                if (nearest > 0.5 && width > 0.02) {
+                    LayerModel ring = hardLayer(l, std::min(3.1 - nearest, width + 0.05), false);
+                    ring.tau = nearest - 0.02;
+                    ring.phi = 0.3;
+                    out.push_back(ring);
+                }
             }
         }
     }

@@ -346,6 +346,25 @@ TEST(Fit, CancelThrowsAndProgressReachesOne) {
     EXPECT_THROW(fitMatcap(in, options), Cancelled);
 }
 
+// A thin rim brightest at the silhouette with a soft inner edge (Blender's check_rim_light
+// has one), drawn with τ = 88°: τ moves the profile out to the ring (with τ = 0 only its
+// tail shows there); among the rim starts is one with τ (candidates.cpp).
+TEST(Fit, SoftSilhouetteRimReproduces) {
+    Style st;
+    st.base = Color{0.05, 0.05, 0.06};
+    st.background.color = kWhite;
+    st.layers.push_back(layerOf({0, 0.3, 1}, 0, 60, 20, Color{0.35, 0.35, 0.4}));
+    Layer rim = layerOf({0, 0, -1}, 0, 30, 10, Color{0.95, 0.95, 0.95});
+    rim.extent = Param{88.0};
+    st.layers.push_back(rim);
+    const MatcapInput in = inputOf(bakeMatcap(st, 128).display(), 128);
+    FitOptions options;
+    options.size = 128;
+    const FitResult fit = fitMatcap(in, options);
+    EXPECT_LE(fit.meanError, 1.0) << fit.summary << "\n" << serializeStyle(fit.style);
+    // (Relit, the fit's rim need not be the truth's: τ and c trade off on so thin a ring.)
+}
+
 // A picture no two primitives reproduce well (a colour gradient across the disc) gets the
 // restarts; a budget spent before them skips them and the fit is still complete.
 TEST(Fit, BudgetStopsTheRestartsAndKeepsTheBestFound) {
