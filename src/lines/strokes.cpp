@@ -182,11 +182,20 @@ double driverValue(Driver driver, const LineView& view, double depth, double fac
 }
 
 double evaluate(const Param& p, const LineView& view, const RawPoint& at, std::size_t set) {
-    if (p.isConstant()) {
+    const Curve* curve = p.curve();
+    if (curve == nullptr) {
         return p.constant();
     }
-    return p.curve()->evaluate(driverValue(p.curve()->driver, view, at.depth, at.facing, set));
+    return curve->evaluate(driverValue(curve->driver, view, at.depth, at.facing, set));
 }
+
+}  // namespace
+
+double detail::evaluateParam(const Param& p, const LineView& view, double depth, double facing, std::size_t set) {
+    return evaluate(p, view, RawPoint{0, 0, depth, facing}, set);
+}
+
+namespace {
 
 // What visiblePieces needs of the frame.
 struct ViewMesh {
