@@ -157,6 +157,7 @@ struct FitArgs {
     std::string preview;  // --preview out.png (empty: none)
     int layers = 6;       // --layers N: at most N
     int size = 256;       // --size S: the working resolution
+    double budget = 9;    // --budget SECONDS: wall time the optional searches keep the fit within (0: none)
     bool quiet = false;
 };
 

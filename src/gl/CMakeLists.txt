@@ -12,12 +12,13 @@ set(PRIMSHADE_SHADERS
   display.frag.glsl
   coverage.frag.glsl
   coverage_fill.frag.glsl
+  view_depth.frag.glsl
   export.glsl
   shadow_depth.vert.glsl
   shadow_depth.frag.glsl
   shadow_resolve.frag.glsl
 )
-set(PRIMSHADE_SHADER_INCLUDES packing.glsl shading.glsl)
+set(PRIMSHADE_SHADER_INCLUDES packing.glsl shading.glsl shadow_lookup.glsl)
 set(PRIMSHADE_EXPANDED_SHADER_DIR ${CMAKE_CURRENT_BINARY_DIR}/shaders CACHE INTERNAL
   "Expanded GLSL sources (what the programs compile), for glslangValidator")
 
@@ -43,6 +44,8 @@ add_library(primshade_gl
   appearance.cpp
   gbuffer_pack.cpp
   shadow_pass.cpp
+  view_math.cpp
+  depth_pass.cpp
   window.cpp
   overlay.cpp
   export.cpp

@@ -7,6 +7,7 @@
 // corner of the top-left pixel, pixel (i, j) covering [i, i+1] x [j, j+1].
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -17,6 +18,7 @@
 #include "primshade/core/frame.hpp"
 #include "primshade/core/style.hpp"
 #include "primshade/geometry/mesh.hpp"
+#include "primshade/image/gbuffer.hpp"
 #include "primshade/image/image.hpp"
 
 namespace primshade::lines {
@@ -35,11 +37,52 @@ struct EdgeMesh {
         bool manifold = true;  // false: more than two faces share it (drawn as a border)
     };
     std::vector<Edge> edges;
+    // SPEC §6b `intersection`: where two of its triangles cross (pairs sharing a welded
+    // vertex are not tested), as segments between the points of `crossings`; a point is
+    // shared by the segments that meet there (where an edge or vertex of one triangle
+    // pierces another), so they chain. Filled by findIntersections, not buildEdgeMesh.
+    struct Intersection {
+        std::uint32_t p[2];  // indices into crossings
+        std::int32_t f[2];   // the two triangles
+    };
+    std::vector<Vec3d> crossings;
+    std::vector<Intersection> intersections;
+    bool intersectionsFound = false;
+    // SPEC §6b `contour` (suggestive contours): the shape operator per welded vertex
+    // (geometry::shapeOperators: xx, xy, xz, yy, yz, zz, object space, positive where
+    // convex), its unit normal, and the mesh's bounding radius R (curvatures are compared
+    // in units of 1/R). Filled by findCurvature, not buildEdgeMesh.
+    std::vector<std::array<double, 6>> shape;
+    std::vector<Vec3d> vertexNormals;
+    double radius = 1;
+    bool curvatureFound = false;
+    std::vector<std::uint32_t> firstVertex;  // welded id -> a mesh vertex there
 };
 
 // Material ids per triangle come from the mesh's `materialIds` (its first corner's; none
 // without them).
 EdgeMesh buildEdgeMesh(const geometry::Mesh& mesh);
+
+// Fills `mesh.intersections` (once: it is view-independent; again only if the mesh
+// deforms): triangle pairs from a uniform grid over the triangles' bounding boxes, each
+// pair that shares no welded vertex tested exactly (coplanar and touching pairs give
+// nothing). Sets intersectionsFound.
+void findIntersections(EdgeMesh& mesh);
+
+// Whether an enabled line set of `style` draws intersections.
+bool needsIntersections(const Style& style);
+
+// Fills the curvature of `edges` (shape, vertexNormals, radius) from `mesh`, the mesh it
+// was built from; sets curvatureFound.
+void findCurvature(EdgeMesh& edges, const geometry::Mesh& mesh);
+
+// Whether an enabled line set of `style` draws suggestive contours.
+bool needsCurvature(const Style& style);
+
+// `edges` built from `mesh` if empty, with its intersections and curvature if `style`
+// needs them: what
+// a renderer calls before extractStrokes.
+void prepareEdges(std::optional<EdgeMesh>& edges, const geometry::Mesh& mesh, const Style& style);
 
 // The camera and frame of the strokes.
 struct LineView {
@@ -103,6 +146,24 @@ inline constexpr const char* kLineAovChannel = "lines";
 // The strokes as an SVG document of width x height pixels (one filled <path> per stroke,
 // its outline, in image coordinates; colours and opacities as the line sets').
 std::string strokesSvg(const std::vector<Stroke>& strokes, const Style& style, int width, int height);
+
+// Image-space lines of a G-buffer, for `shade`, which has no mesh (docs/lines.md, "shade"):
+// silhouettes where coverage or depth jumps, creases where the normal turns by more than
+// crease_angle, material lines where M changes, between neighbouring pixels, as short
+// strokes (no taper) in image coordinates of the G-buffer, for drawStrokes. `view` gives
+// the size, time, distance, depth range and (camera.projection) whether the G-buffer is
+// orthographic; the rest of its camera is not used. Border, intersection and contour
+// need the mesh: not drawn.
+std::vector<Stroke> imageStrokes(const Style& style, const image::GBuffer& gbuffer, const LineView& view);
+
+// The view of imageStrokes for `gbuffer` shaded in `context` (cpu::frameContextFor's):
+// its size, the context's time, distance and projection, the style's depth range or the
+// context's.
+LineView imageLineView(const Style& style, const image::GBuffer& gbuffer, const FrameContext& context);
+
+// The one warning line of imageStrokes for `style` and `gbuffer`: what it draws, what it
+// approximates and what it cannot (empty when the style has no enabled line set).
+std::string imageLineWarning(const Style& style, const image::GBuffer& gbuffer);
 
 // True when `style` draws lines (an enabled line set).
 bool hasLines(const Style& style);
