@@ -218,11 +218,11 @@ std::vector<LayerModel> candidateLayers(const Samples& s, const std::vector<floa
     // glow, which the extrema of the whole disc then are, must not hide what the
     // inside needs).
     for (int sign : {1, -1}) {
-        for (const bool inside : {false, true}) {
+        for (const bool discInside : {false, true}) {
             double peak = 0;
             bool peakInside = true;
             for (std::size_t i = 0; i < N; ++i) {
-                if (inside && s.n[2][i] < kInside) {
+                if (discInside && s.n[2][i] < kInside) {
                     continue;
                 }
                 const double v = -sign * static_cast<double>(residual[i]);
@@ -231,21 +231,21 @@ std::vector<LayerModel> candidateLayers(const Samples& s, const std::vector<floa
                     peakInside = s.n[2][i] >= kInside;
                 }
             }
-            if (peak < 1.0 || (inside && !peakInside)) {
+            if (peak < 1.0 || (discInside && !peakInside)) {
                 continue;
             }
             std::vector<std::size_t> region;
             std::vector<double> weight;
             for (std::size_t i = 0; i < N; ++i) {
                 const double v = -sign * static_cast<double>(residual[i]);
-                if (v > 0.5 * peak && !(inside && s.n[2][i] < kInside)) {
+                if (v > 0.5 * peak && !(discInside && s.n[2][i] < kInside)) {
                     region.push_back(i);
                     weight.push_back(v);
                 }
             }
             capsAround(s.n, region, weight, false, false, out);
             capsAround(s.r, region, weight, true, sign > 0, out);
-            if (inside) {
+            if (discInside) {
                 continue;
             }
             // Rim rings: that part of the residual near the silhouette, lit from

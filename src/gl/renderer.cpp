@@ -300,7 +300,7 @@ struct Renderer::Impl {
     // viewport of renderGBuffer (the frame's, moved down by a band's bottom row), drawing
     // the band's `rows` only.
     void drawCoverage(const float* toView, const float* normalMatrix, const float* projection, int bottom,
-                      int frameWidth, int frameHeight, int rows) const {
+                      int fullWidth, int fullHeight, int rows) const {
         const GLuint program = programs.coverage;
         glUseProgram(program);
         glUniformMatrix4fv(glGetUniformLocation(program, "uObjectToView"), 1, GL_FALSE, toView);
@@ -309,11 +309,11 @@ struct Renderer::Impl {
         const float zero[4] = {0, 0, 0, 0};
         glClearNamedFramebufferfv(coverageFbo, GL_COLOR, 0, zero);
         glBindFramebuffer(GL_FRAMEBUFFER, coverageFbo);
-        glViewport(0, -bottom, frameWidth, frameHeight);
+        glViewport(0, -bottom, fullWidth, fullHeight);
         const bool scissor = targetHeight > rows;
         if (scissor) {
             glEnable(GL_SCISSOR_TEST);  // after the clear: the rows above stay uncovered
-            glScissor(0, 0, frameWidth, rows);
+            glScissor(0, 0, fullWidth, rows);
         }
         glDisable(GL_DEPTH_TEST);
         glDisable(GL_BLEND);
@@ -326,9 +326,9 @@ struct Renderer::Impl {
     }
 
     // The window rectangle that holds the mesh in the current G-buffer (view_math.hpp).
-    std::array<int, 4> meshRect(const Mat4d& objectToView, const Mat4d& projection, int frameWidth, int frameHeight,
+    std::array<int, 4> meshRect(const Mat4d& objectToView, const Mat4d& projection, int fullWidth, int fullHeight,
                                 int bottom) const {
-        return detail::meshRect(boundsMin, boundsMax, objectToView, projection, frameWidth, frameHeight, bottom, width,
+        return detail::meshRect(boundsMin, boundsMax, objectToView, projection, fullWidth, fullHeight, bottom, width,
                                 height);
     }
 
