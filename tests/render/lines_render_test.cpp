@@ -14,13 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "../lines/lines_support.hpp"
 #include "primshade/core/style_io.hpp"
 #include "primshade/cpu/shade.hpp"
 #include "primshade/geometry/preprocess.hpp"
 #include "primshade/geometry/shapes.hpp"
 #include "primshade/render/render.hpp"
 #include "primshade/render/scene_source.hpp"
-#include "../lines/lines_support.hpp"
 
 namespace primshade {
 namespace {
