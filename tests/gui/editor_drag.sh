@@ -13,10 +13,7 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 editor=$1
 work=$2
-rm -rf "$work"
-mkdir -p "$work"
-cd "$work"
-export XDG_CONFIG_HOME=$work/config
+enter_workdir "$work"
 
 fail() { echo "editor_drag: $*" >&2; exit 1; }
 

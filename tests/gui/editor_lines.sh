@@ -12,10 +12,7 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 editor=$1
 work=$2
-rm -rf "$work"
-mkdir -p "$work"
-cd "$work"
-export XDG_CONFIG_HOME=$work/config
+enter_workdir "$work"
 
 fail() { echo "editor_lines: $*" >&2; exit 1; }
 trap 'echo "editor_lines: line $LINENO failed: $BASH_COMMAND" >&2' ERR

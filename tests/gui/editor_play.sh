@@ -14,10 +14,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 editor=$1
 style=$2
 work=$3
-rm -rf "$work"
-mkdir -p "$work"
-cd "$work"
-export XDG_CONFIG_HOME=$work/config
+enter_workdir "$work"
 
 fail() { echo "editor_play: $*" >&2; exit 1; }
 trap 'echo "editor_play: line $LINENO failed: $BASH_COMMAND" >&2' ERR

@@ -12,10 +12,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 editor=$1
 mesh=$2
 work=$3
-rm -rf "$work"
-mkdir -p "$work"
-cd "$work"
-export XDG_CONFIG_HOME=$work/config
+enter_workdir "$work"
 
 fail() { echo "editor_smoke: $*" >&2; exit 1; }
 

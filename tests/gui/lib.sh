@@ -1,6 +1,15 @@
 # What the GUI tests share (sourced by tests/gui/editor_*.sh): the editor's window, its
 # title, and key presses, with xdotool on the virtual X server xvfb-run started.
 
+# enter_workdir DIR: starts DIR afresh, makes it the current folder and the editor's
+# settings folder (XDG_CONFIG_HOME), so no test reads or writes the user's settings.
+enter_workdir() {
+  rm -rf "$1"
+  mkdir -p "$1"
+  cd "$1"
+  export XDG_CONFIG_HOME=$1/config
+}
+
 # Waits for the editor's window to be mapped and sets wid to it.
 find_editor_window() {
   xdotool search --sync --name "primshade editor" >/dev/null

@@ -32,27 +32,7 @@ render::SceneRenderer& renderer() {
     return r;
 }
 
-geometry::Mesh cube() {
-    geometry::Mesh m;
-    const int faces[6][4][3] = {
-        {{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}}, {{-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, -1}},
-        {{-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, {-1, 1, -1}}, {{-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}},
-        {{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}, {{1, -1, -1}, {-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}},
-    };
-    for (const auto& f : faces) {
-        const auto base = static_cast<std::uint32_t>(m.positions.size() / 3);
-        for (const auto& c : f) {
-            for (int i = 0; i < 3; ++i) {
-                m.positions.push_back(static_cast<float>(c[i]));
-            }
-        }
-        for (const std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) {
-            m.indices.push_back(base + i);
-        }
-    }
-    geometry::prepareMesh(m);
-    return m;
-}
+using linetest::cube;
 
 // White paper, a white base and no layers: only the lines are dark.
 Style paperWith(const std::string& lineSets) {
