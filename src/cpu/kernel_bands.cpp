@@ -138,12 +138,16 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
         const std::size_t count = std::min(kChunk, pixels - local);
         prepareChunk(in, frame, needTangents, begin + local, count, ch);
         if (at.geometry) {
+            // The chunk's `count` values only: in the AngleCache the next pixels are another
+            // band's, which another thread may have written already. The lanes past `count`
+            // that pass 3 loads (whole vectors, read from the planes' padding or the next
+            // pixels) are computed and never stored.
             std::memcpy(at.cov + local, ch.cov, count * sizeof(float));
             if (frame.needsDepth) {
-                std::memcpy(at.depth + local, ch.depth, kChunk * sizeof(float));
+                std::memcpy(at.depth + local, ch.depth, count * sizeof(float));
             }
             if (frame.needsFacing) {
-                std::memcpy(at.facing + local, ch.facing, kChunk * sizeof(float));
+                std::memcpy(at.facing + local, ch.facing, count * sizeof(float));
             }
         }
         for (std::size_t l = 0; l < layers; ++l) {
