@@ -482,7 +482,7 @@ LayerKey layerKey(const FrameUniforms& frame, const LayerUniforms& L) {
     const auto stops = frame.stops.begin() + L.stopOffset;
     k.stops.assign(stops, stops + L.stopCount);
     for (std::int32_t c = 0; c < L.curveCount; ++c) {
-        CurveUniform curve = frame.curves[static_cast<std::size_t>(L.curveOffset + c)];
+        CurveUniform curve = frame.curves[static_cast<std::size_t>(L.curveOffset) + static_cast<std::size_t>(c)];
         const auto keys = frame.keys.begin() + curve.keyOffset;
         curve.keyOffset = static_cast<std::int32_t>(k.keys.size());
         k.keys.insert(k.keys.end(), keys, keys + curve.keyCount);

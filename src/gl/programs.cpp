@@ -175,7 +175,7 @@ GLuint shadowResolveProgram(ProgramCache& cache, int channels, unsigned softChan
     return program;
 }
 
-int shadowProgramIndex(const FrameUniforms& frame, ShadowSource shadows) {
+int shadowProgramIndex(const FrameUniforms& frame, const ShadowSource& shadows) {
     if (!castsShadows(frame)) {
         return 0;
     }
@@ -190,7 +190,7 @@ namespace {
 // The #define lines of a frame's shadows (shadowProgramIndex's variant); softSlots and the
 // slots' lookup entries as constants (the specialized program) or the uniforms
 // uShadowSoftSlots and uShadowEntry.
-std::string shadowDefines(const FrameUniforms& frame, ShadowSource shadows, bool constantSoftSlots) {
+std::string shadowDefines(const FrameUniforms& frame, const ShadowSource& shadows, bool constantSoftSlots) {
     const int index = shadowProgramIndex(frame, shadows);
     std::string d = index > 0 ? "#define PRIMSHADE_SHADOWS 1\n" : "";
     if (index >= 2) {
@@ -273,7 +273,7 @@ std::string specializedConstants(const FrameUniforms& frame, std::string_view se
     return d;
 }
 
-std::string specializedDefines(const FrameUniforms& frame, bool smooth, ShadowSource shadows) {
+std::string specializedDefines(const FrameUniforms& frame, bool smooth, const ShadowSource& shadows) {
     std::string d = "#define PRIMSHADE_SPECIALIZED " + specializedConstants(frame, " ") + "\n#define PRIMSHADE_LAYERS";
     for (std::size_t i = 0; i < frame.layers.size(); ++i) {
         d += " PRIMSHADE_LAYER(" + std::to_string(i) + ")";
@@ -287,7 +287,7 @@ std::string specializedDefines(const FrameUniforms& frame, bool smooth, ShadowSo
 }
 
 GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniforms& frame, bool smooth,
-                    double* compileMs, bool materialStyles, ShadowSource shadows) {
+                    double* compileMs, bool materialStyles, const ShadowSource& shadows) {
     const std::string styles = materialStyles ? "#define PRIMSHADE_MATERIAL_STYLES 1\n" : "";
     const auto start = SteadyClock::now();
     const auto addTime = [&] {

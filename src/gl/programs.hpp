@@ -69,7 +69,7 @@ struct ShadowSource {
 // shadow_lookup.glsl); a frame with more reads resolved amounts.
 inline constexpr std::size_t kMaxShadowMapSlots = 16;
 // The index of ProgramCache::shade's last dimension for a frame (0 where nothing casts).
-int shadowProgramIndex(const FrameUniforms& frame, ShadowSource shadows);
+int shadowProgramIndex(const FrameUniforms& frame, const ShadowSource& shadows);
 
 // Specialized programs kept per context.
 inline constexpr std::size_t kMaxSpecializedPrograms = 16;
@@ -101,7 +101,7 @@ GLuint depthProgram(ProgramCache& cache);
 // the material-to-style test and its discards, which cost llvmpipe 2x even when unused).
 // shadows: where a casting frame's program takes s from (a frame that casts nothing: ignored).
 GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniforms& frame, bool smooth,
-                    double* compileMs, bool materialStyles = false, ShadowSource shadows = {});
+                    double* compileMs, bool materialStyles = false, const ShadowSource& shadows = {});
 
 // The display program (fullscreen.vert + display.frag), compiled on first use.
 GLuint displayProgram(ProgramCache& cache);
@@ -133,7 +133,7 @@ ShadingProgram usableProgram(const ProgramCache& cache, ShadingProgram asked, co
 // back as the same float) and PRIMSHADE_LAYERS, plus PRIMSHADE_SMOOTH when `smooth` and
 // PRIMSHADE_SHADOWS where a layer casts shadows (with PRIMSHADE_SHADOW_MAPS and
 // PRIMSHADE_SHADOW_SOFT_SLOTS for shadows of Kind::Maps).
-std::string specializedDefines(const FrameUniforms& frame, bool smooth, ShadowSource shadows = {});
+std::string specializedDefines(const FrameUniforms& frame, bool smooth, const ShadowSource& shadows = {});
 
 // The declarations that PRIMSHADE_SPECIALIZED stands for: `const int uLayerCount` and the
 // const arrays layers[], stops[], curves[] and keys[] (one zero entry where empty), each

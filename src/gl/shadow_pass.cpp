@@ -412,7 +412,8 @@ void ShadowPass::upload(const FrameUniforms& frame, const std::map<int, std::vec
     for (int first = 0; first < slots; first += 4) {  // four slots a layer, slot k in channel k % 4
         std::fill(texels.begin(), texels.end(), 0.0f);
         for (int c = 0; c < 4 && first + c < slots; ++c) {
-            const int layer = frame.layers[casting[static_cast<std::size_t>(first + c)]].sourceIndex;
+            const int layer =
+                frame.layers[casting[static_cast<std::size_t>(first) + static_cast<std::size_t>(c)]].sourceIndex;
             layers_.push_back(layer);
             const auto it = planes.find(layer);
             if (it == planes.end() || it->second.size() != n) {

@@ -45,6 +45,7 @@ float quantiseSrgb(float x) {
 // floor(255 x + 0.5) of x clamped to [0, 1] (NaN: 0): truncation is the floor of that
 // positive value, and the loops over it vectorise.
 unsigned char byteOf(float srgb) {
+    // NOLINTNEXTLINE(bugprone-incorrect-roundings): the value is >= 0.5, where this is lround
     return static_cast<unsigned char>(static_cast<int>(255.0f * quantiseSrgb(srgb) + 0.5f));
 }
 

@@ -84,6 +84,8 @@ class ShadeCache {
 public:
     ShadeCache();
     ~ShadeCache();
+    ShadeCache(const ShadeCache&) = delete;
+    ShadeCache& operator=(const ShadeCache&) = delete;
     ShadeCache(ShadeCache&&) noexcept;
     ShadeCache& operator=(ShadeCache&&) noexcept;
     void clear();
