@@ -30,10 +30,28 @@ void open(bool cancel) {
     gOpen.notify_all();
 }
 
+// Under AddressSanitizer a fork takes the sanitizer's allocator lock before the prepare
+// handlers run, so a fork waiting for the GL thread would wait for a thread that waits for
+// that lock (an import hung in asan-gl): there the thread begins only once the scene is
+// loaded, after the import's forks. glibc's own fork locks malloc after the handlers.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kStartAfterFork = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kStartAfterFork = false;
+#else
+constexpr bool kStartAfterFork = true;
+#endif
+#else
+constexpr bool kStartAfterFork = true;
+#endif
+
 void beforeFork() { gStartingDriver.lock(); }
 void afterForkInParent() {
     gStartingDriver.unlock();
-    open(false);
+    if (kStartAfterFork) {
+        open(false);
+    }
 }
 void afterForkInChild() { gStartingDriver.unlock(); }  // the forking thread's own lock
 
