@@ -30,10 +30,10 @@ void open(bool cancel) {
     gOpen.notify_all();
 }
 
-// Under AddressSanitizer a fork takes the sanitizer's allocator lock before the prepare
-// handlers run, so a fork waiting for the GL thread would wait for a thread that waits for
-// that lock (an import hung in asan-gl): there the thread begins only once the scene is
-// loaded, after the import's forks. glibc's own fork locks malloc after the handlers.
+// Under GCC 12's AddressSanitizer a fork does not take the sanitizer's allocator lock, so a
+// thread created just before it (its allocator cache being set up) can leave the child
+// with that lock held: the import's child hung in asan-gl. There the thread is created
+// only once the scene is loaded, after the import's forks.
 #if defined(__SANITIZE_ADDRESS__)
 constexpr bool kStartAfterFork = false;
 #elif defined(__has_feature)
@@ -49,15 +49,13 @@ constexpr bool kStartAfterFork = true;
 void beforeFork() { gStartingDriver.lock(); }
 void afterForkInParent() {
     gStartingDriver.unlock();
-    if (kStartAfterFork) {
-        open(false);
-    }
+    open(false);
 }
 void afterForkInChild() { gStartingDriver.unlock(); }  // the forking thread's own lock
 
 }  // namespace
 
-GlStartup::GlStartup(const Style& style, const render::RenderSettings& settings) {
+GlStartup::GlStartup(const Style& style, const render::RenderSettings& settings) : style_(style), settings_(settings) {
     static std::once_flag registered;
     std::call_once(registered, [] { pthread_atfork(beforeFork, afterForkInParent, afterForkInChild); });
     {
@@ -65,7 +63,16 @@ GlStartup::GlStartup(const Style& style, const render::RenderSettings& settings)
         gMayStart = false;
         gCancelled = false;
     }
-    thread_ = std::thread([this, style, settings] {
+    if (kStartAfterFork) {
+        start();
+    }
+}
+
+void GlStartup::start() {
+    if (thread_.joinable()) {
+        return;
+    }
+    thread_ = std::thread([this, style = style_, settings = settings_] {
         {
             std::unique_lock<std::mutex> lock(gGate);
             gOpen.wait(lock, [] { return gMayStart; });
@@ -100,9 +107,13 @@ GlStartup::~GlStartup() {
     }
 }
 
-void GlStartup::sceneLoaded() { open(false); }
+void GlStartup::sceneLoaded() {
+    start();
+    open(false);
+}
 
 std::unique_ptr<render::SceneRenderer> GlStartup::take() {
+    start();
     if (thread_.joinable()) {
         open(false);
         thread_.join();

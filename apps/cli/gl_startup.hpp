@@ -38,6 +38,9 @@ public:
     double warmMs() const { return warmMs_; }        // its warmUp
 
 private:
+    void start();  // the thread, once
+    Style style_;
+    render::RenderSettings settings_;
     std::unique_ptr<render::SceneRenderer> renderer_;
     std::exception_ptr error_;
     double contextMs_ = 0, warmMs_ = 0;
