@@ -113,31 +113,30 @@ void ensurePrograms(ProgramCache& cache) {
     cache.compiled = true;
 }
 
-GLuint gbufferProgram(ProgramCache& cache) {
-    if (cache.gbuffer == 0) {
+namespace {
+
+// `slot`'s program, linked on first use; the link time goes to cache.compileMs.
+GLuint linkedOnFirstUse(ProgramCache& cache, GLuint& slot, const char* vertex, const char* fragment) {
+    if (slot == 0) {
         const auto start = SteadyClock::now();
-        cache.gbuffer = linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl");
+        slot = linkProgram(vertex, fragment);
         cache.compileMs += msSince(start);
     }
-    return cache.gbuffer;
+    return slot;
+}
+
+}  // namespace
+
+GLuint gbufferProgram(ProgramCache& cache) {
+    return linkedOnFirstUse(cache, cache.gbuffer, "gbuffer.vert.glsl", "gbuffer.frag.glsl");
 }
 
 GLuint screenCurvatureProgram(ProgramCache& cache) {
-    if (cache.screenCurvature == 0) {
-        const auto start = SteadyClock::now();
-        cache.screenCurvature = linkProgram("fullscreen.vert.glsl", "screen_curvature.frag.glsl");
-        cache.compileMs += msSince(start);
-    }
-    return cache.screenCurvature;
+    return linkedOnFirstUse(cache, cache.screenCurvature, "fullscreen.vert.glsl", "screen_curvature.frag.glsl");
 }
 
 GLuint depthProgram(ProgramCache& cache) {
-    if (cache.viewDepth == 0) {
-        const auto start = SteadyClock::now();
-        cache.viewDepth = linkProgram("gbuffer.vert.glsl", "view_depth.frag.glsl");
-        cache.compileMs += msSince(start);
-    }
-    return cache.viewDepth;
+    return linkedOnFirstUse(cache, cache.viewDepth, "gbuffer.vert.glsl", "view_depth.frag.glsl");
 }
 
 GLuint displayProgram(ProgramCache& cache) {
