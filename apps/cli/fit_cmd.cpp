@@ -2,6 +2,7 @@
 // shading primitives (primshade::fit, docs/fit.md). A progress bar on stderr; SIGINT and
 // SIGTERM stop the fit and nothing is written.
 #include <unistd.h>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -71,6 +72,7 @@ private:
 }  // namespace
 
 int runFit(const FitArgs& args) {
+    const auto started = std::chrono::steady_clock::now();  // the budget counts the reading too
     const fs::path output = args.output;
     if (toLower(output.extension().string()) != ".json") {
         throw UsageError(output.string() + ": fit writes a style file (.json)");
@@ -98,6 +100,7 @@ int runFit(const FitArgs& args) {
     options.maxLayers = args.layers;
     options.size = args.size;
     options.budgetSeconds = args.budget;
+    options.started = started;
     options.cancel = &StopSignals::requested();
     options.progress = [&](double f, const std::string& stage) { bar.update(f, stage); };
     fit::FitResult result;
@@ -121,6 +124,9 @@ int runFit(const FitArgs& args) {
         return StopSignals::exitCode();
     }
     outputs.commit();
+    if (!result.budgetNote.empty()) {
+        std::cerr << "primshade: warning: " << args.matcap << ": " << result.budgetNote << "\n";
+    }
     if (!result.expressible) {
         std::cerr << "primshade: warning: " << args.matcap << ": " << result.summary << "\n";
     }

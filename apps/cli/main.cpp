@@ -321,9 +321,9 @@ int main(int argc, char** argv) {
         ->default_val(256);
     fitCmd
         ->add_option("--budget", fitArgs.budget,
-                     "Seconds (wall clock): the restarts and the layer-order search start nothing that might not "
-                     "end within them, keeping the best found; 0: no limit (the result then does not depend on the "
-                     "machine's load)")
+                     "Seconds (wall clock) the fit aims to end within: later layers, restarts and the layer-order "
+                     "search start nothing that might not end in time, keeping the best found (a warning says what "
+                     "was cut); 0: no limit (the result then does not depend on the machine's load)")
         ->default_val(9.0);
     fitCmd->add_option("--preview", fitArgs.preview,
                        "Also write a PNG: the MatCap, the fit, the difference, the fit relit by ±30° about X and Y");

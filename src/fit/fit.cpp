@@ -33,11 +33,47 @@ constexpr double kHighlightRadius = 0.45;  // radians in normal space: larger sp
 constexpr double kBehind = -0.3;           // a specular layer's mirror direction below this z reflects what is behind
 constexpr std::size_t kScreened = 6;       // a restart's starting layers refined past the first smoothed stage
 constexpr double kRestartAbove = 0.25;     // ΔE_OK: a stack reproducing worse is searched again, layer by layer
+constexpr double kScreenedShare = 0.7;     // a step with screened starts costs about this share of a full one
+// The budget's estimates, in units of the last greedy step's measured time, per layer of
+// the stack: the clean-up, the α readings and the bake after the greedy steps (measured:
+// 0.5 steps per layer at 1 layer, 0.4-0.5 at 5), and the α readings and the bake alone.
+constexpr double kTailPerLayer = 0.6;
+constexpr double kAlphaPerLayer = 0.4;
 
 std::string fixed(double v, int digits = 1) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.*f", digits, v);
     return buf;
+}
+
+// What the budget cut (FitOptions::budgetSeconds), for the note that says so.
+struct BudgetCuts {
+    bool layers = false;    // greedy steps not run
+    bool starts = false;    // a greedy step's starts screened
+    bool restarts = false;  // restarts not run
+    bool order = false;     // layer-order swaps not tried
+    bool any() const { return layers || starts || restarts || order; }
+};
+
+std::string budgetNote(const BudgetCuts& cuts, double budget, std::size_t layers, int maxLayers) {
+    std::vector<std::string> what;
+    if (cuts.layers) {
+        what.push_back("stopped at " + std::to_string(layers) + " of up to " + std::to_string(maxLayers) + " layers");
+    }
+    if (cuts.starts) {
+        what.push_back("searched fewer starting layers");
+    }
+    if (cuts.restarts) {
+        what.push_back("skipped restarts");
+    }
+    if (cuts.order) {
+        what.push_back("skipped layer-order swaps");
+    }
+    std::string out = "the time budget (" + fixed(budget, budget < 1 ? 3 : 1) + " s) cut the fit short: ";
+    for (std::size_t i = 0; i < what.size(); ++i) {
+        out += (i > 0 ? ", " : "") + what[i];
+    }
+    return out + " (--budget 0: no limit)";
 }
 
 struct Progress {
@@ -68,7 +104,7 @@ double fitNewLayer(const Samples& s, Model& m, const std::atomic<bool>* cancel, 
 
 double refineAll(const Samples& s, Model& m, int iterations, const std::atomic<bool>* cancel) {
     RefineOptions o;
-    o.free.resize(m.layers.size());
+    o.free = std::vector<int>(m.layers.size());
     std::iota(o.free.begin(), o.free.end(), 0);
     o.cancel = cancel;
     o.iterations = iterations;
@@ -442,18 +478,23 @@ MatcapInput prepareMatcap(const image::LoadedImage& image, int size, const std::
 
 FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     const Progress progress{options};
-    const auto started = std::chrono::steady_clock::now();
+    const auto started = options.started.value_or(std::chrono::steady_clock::now());
     const auto elapsed = [&] {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     };
-    // The budget: the optional searches (restarts, layer order) start nothing new that might
-    // not end, with what must still run after them (the α readings and the bake, about one
-    // greedy step's work), within it. Their costs are measured as the fit goes (the load
-    // of the machine included).
+    // The budget (FitOptions::budgetSeconds): nothing optional starts that, with what must
+    // still follow it, might not end within it. The first greedy step, the final
+    // refinement, the pruning and the α readings always run (a valid, described style);
+    // the later greedy steps, their starts, the restarts and the layer-order swaps are
+    // cut. Every cost is estimated from the last greedy step's measured time, so the
+    // estimates follow the machine's load.
+    const bool budgeted = options.budgetSeconds > 0;
     double lastStep = 0;  // seconds: the last greedy step
-    const auto overBudget = [&](double next) {
-        return options.budgetSeconds > 0 && elapsed() + next + lastStep > options.budgetSeconds;
+    const auto fits = [&](double work) { return !budgeted || elapsed() + work <= options.budgetSeconds; };
+    const auto overBudget = [&](double next, std::size_t layers) {
+        return !fits(next + kAlphaPerLayer * static_cast<double>(layers) * lastStep);
     };
+    BudgetCuts cuts;
     const int maxLayers = std::clamp(options.maxLayers, 1, 8);
     const std::atomic<bool>* cancel = options.cancel;
     const int S = input.display.width;
@@ -467,13 +508,30 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     Model model;
     const double steps = maxLayers + 1.5;
     for (int k = 0; k < maxLayers; ++k) {
+        std::size_t screened = std::numeric_limits<std::size_t>::max();
+        if (k > 0) {
+            // The next step costs about (k + 1) / k of the last (one more layer to evaluate;
+            // measured: 1.2-1.5 times the first); after it, the clean-up and the α readings
+            // about kTailPerLayer steps per layer.
+            const double full = lastStep * std::min(1.5, (k + 1.0) / k);
+            const double tail = kTailPerLayer * (k + 1) * full;
+            if (!fits(full + tail)) {
+                if (!fits(kScreenedShare * full + tail)) {
+                    cuts.layers = true;
+                    break;
+                }
+                screened = kScreened;  // a step with its starts screened after the first stage
+                cuts.starts = true;
+            }
+        }
         progress((k + 0.05) / steps, "layer " + std::to_string(k + 1) + ": starting points");
         const double stepStart = elapsed();
         std::optional<Model> next = greedyStep(
             rough, coarse, mid, model, levels, cancel,
-            [&] { progress((k + 0.6) / steps, "layer " + std::to_string(k + 1) + ": refining"); },
-            std::numeric_limits<std::size_t>::max());
-        lastStep = elapsed() - stepStart;
+            [&] { progress((k + 0.6) / steps, "layer " + std::to_string(k + 1) + ": refining"); }, screened);
+        if (screened == std::numeric_limits<std::size_t>::max()) {
+            lastStep = elapsed() - stepStart;  // (a screened step's time is no full step's)
+        }
         if (!next) {
             break;
         }
@@ -538,10 +596,14 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     // (an early greedy step may have spent a layer on what later ones cover), while the
     // stack reproduces worse than kRestartAbove.
     // With a budget (FitOptions::budgetSeconds) they stop once it is spent, keeping the best.
-    double restartCost = 0.7 * lastStep;  // a restart's search is screened: about 0.7 greedy steps
+    double restartCost = kScreenedShare * lastStep;  // a restart's search is screened
     for (std::size_t k = 0; k < model.layers.size() && model.layers.size() > 1; ++k) {
         const double current = meanOf(fine, model);
-        if (current < kRestartAbove || overBudget(restartCost)) {
+        if (current < kRestartAbove) {
+            break;
+        }
+        if (overBudget(restartCost, model.layers.size())) {
+            cuts.restarts = true;
             break;
         }
         const double restartStart = elapsed();
@@ -568,10 +630,16 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     // The greedy steps add on top; a layer may belong below its neighbour (a highlight
     // under a later shadow band): swap neighbours where that reproduces better.
     progress((maxLayers + 0.8) / steps, "layer order");
-    for (std::size_t k = 0; k + 1 < model.layers.size() && !overBudget(0.0); ++k) {
+    double swapCost = 0.25 * lastStep;
+    for (std::size_t k = 0; k + 1 < model.layers.size(); ++k) {
         if (!overlap(mid, model.layers[k], model.layers[k + 1])) {
             continue;  // neither covers the other: the order changes nothing
         }
+        if (overBudget(swapCost, model.layers.size())) {
+            cuts.order = true;
+            break;
+        }
+        const double swapStart = elapsed();
         Model swapped = model;
         std::swap(swapped.layers[k], swapped.layers[k + 1]);
         const double was = meanOf(mid, model);
@@ -579,6 +647,7 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
         if (meanOf(mid, swapped) < was - 0.02) {
             model = std::move(swapped);
         }
+        swapCost = elapsed() - swapStart;
     }
     // Each layer's other reading (α flipped, re-fitted alone). Where both reproduce alike,
     // the prior decides: a small spot lighter than what it covers is a highlight (specular),
@@ -663,6 +732,10 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
             "texture?); the style is the closest found";
     }
     result.style.description = "fitted by primshade fit from a MatCap (view-space lights): " + result.summary;
+    if (cuts.any()) {
+        result.budgetNote = budgetNote(cuts, options.budgetSeconds, L, maxLayers);
+        result.style.description += "; " + result.budgetNote;
+    }
     progress(1.0, "done");
     return result;
 }

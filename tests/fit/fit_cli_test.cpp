@@ -92,6 +92,18 @@ TEST_F(FitCli, BadInputIsOneLineAndNoOutput) {
     }
 }
 
+// A budget spent at once: a valid one-layer style and a warning that says the budget cut it.
+TEST_F(FitCli, BudgetCutIsAWarningAndTheStyleIsWritten) {
+    ASSERT_EQ(run("bake matcap builtin:cel -o " + path("cel.png").string() + " --size 64 -q").code, 0);
+    const Result r =
+        run("fit " + path("cel.png").string() + " -o " + path("cel.json").string() + " --size 64 --budget 1e-6 -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("warning: " + path("cel.png").string() + ": the time budget"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("cut the fit short: stopped at 1 of up to 6 layers"), std::string::npos) << r.err;
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_EQ(loadStyle(path("cel.json")).layers.size(), 1u);
+}
+
 TEST_F(FitCli, InterruptLeavesNoOutput) {
     ASSERT_EQ(run("bake matcap builtin:default -o " + path("m.png").string() + " --size 256 -q").code, 0);
     const std::string matcap = path("m.png").string(), style = path("fit.json").string(),

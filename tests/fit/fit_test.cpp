@@ -366,7 +366,8 @@ TEST(Fit, SoftSilhouetteRimReproduces) {
 }
 
 // A picture no two primitives reproduce well (a colour gradient across the disc) gets the
-// restarts; a budget spent before them skips them and the fit is still complete.
+// restarts; a budget spent before them skips them (and the later greedy steps) and the fit
+// is still complete.
 TEST(Fit, BudgetStopsTheRestartsAndKeepsTheBestFound) {
     image::ImageF grad(64, 64, 3);
     for (int j = 0; j < 64; ++j) {
@@ -394,6 +395,35 @@ TEST(Fit, BudgetStopsTheRestartsAndKeepsTheBestFound) {
     EXPECT_EQ(quick.layers.size(), quick.style.layers.size());
     EXPECT_TRUE(std::isfinite(quick.meanError));
     EXPECT_LE(full.meanError, quick.meanError + 0.05) << full.summary << " / " << quick.summary;
+}
+
+// The budget holds the whole fit, the greedy steps too: a budget spent at once leaves the
+// first layer's search (and the clean-up, the α readings) and says what it cut; a budget
+// that is never reached changes nothing (no timing is asserted: both ends are
+// deterministic).
+TEST(Fit, BudgetCutsTheGreedyStepsAndSaysSo) {
+    const MatcapInput in = inputOf(bakeMatcap(randomStyle(1), 64).display(), 64);
+    FitOptions options;
+    options.size = 64;
+    options.maxLayers = 3;
+    const FitResult unlimited = fitMatcap(in, options);
+    ASSERT_GE(unlimited.style.layers.size(), 2u) << unlimited.summary;
+    EXPECT_TRUE(unlimited.budgetNote.empty()) << unlimited.budgetNote;
+    options.budgetSeconds = 1e9;
+    const FitResult ample = fitMatcap(in, options);
+    EXPECT_EQ(serializeStyle(ample.style), serializeStyle(unlimited.style));
+    EXPECT_TRUE(ample.budgetNote.empty()) << ample.budgetNote;
+    options.budgetSeconds = 1e-9;
+    const FitResult cut = fitMatcap(in, options);
+    ASSERT_EQ(cut.style.layers.size(), 1u) << cut.summary;
+    EXPECT_EQ(cut.layers.size(), 1u);
+    EXPECT_NE(cut.budgetNote.find("cut the fit short: stopped at 1 of up to 3 layers"), std::string::npos)
+        << cut.budgetNote;
+    EXPECT_NE(cut.style.description.find(cut.budgetNote), std::string::npos);
+    EXPECT_NE(cut.style.layers[0].description.find("moves with the"), std::string::npos);
+    EXPECT_EQ(parseStyle(serializeStyle(cut.style)), cut.style);
+    EXPECT_TRUE(std::isfinite(cut.meanError));
+    EXPECT_GT(cut.meanError, unlimited.meanError);
 }
 
 }  // namespace

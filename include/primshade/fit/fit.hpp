@@ -13,7 +13,9 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,12 +37,17 @@ struct FitOptions {
     // Progress in [0, 1] with what runs now; called from the calling thread.
     std::function<void(double fraction, const std::string& stage)> progress;
     const std::atomic<bool>* cancel = nullptr;  // checked often; set: throws Cancelled
-    // Wall-clock seconds the fit aims to end within: the optional searches (the restarts,
-    // the layer-order swaps) start nothing that, with what must still follow (the α
-    // readings and the bake, estimated by the last greedy step's time), might not end by
-    // then, keeping the best stack found. The greedy steps themselves always run. 0: no
-    // limit (the result then does not depend on the machine's load).
+    // Wall-clock seconds the fit aims to end within: nothing optional starts that, with what
+    // must still follow it, might not end by then (costs estimated from the greedy steps'
+    // measured times): the greedy steps after the first stop adding layers (or the last one
+    // screens its starts), the restarts and the layer-order swaps are skipped, keeping the
+    // best stack found. The first layer's search, the final refinement, the pruning and the
+    // α readings always run, so the style is complete and described; FitResult::budgetNote
+    // says what was cut. 0: no limit (the result then does not depend on the machine's load).
     double budgetSeconds = 0;
+    // When the budget's clock started (the CLI: when the command began, reading included);
+    // unset: when fitMatcap is called.
+    std::optional<std::chrono::steady_clock::time_point> started;
 };
 
 // A MatCap prepared for the fit: display (sRGB-encoded) RGB at the working size and what
@@ -74,6 +81,7 @@ struct FitResult {
     double p95Error = 0;
     bool expressible = true;  // false: a few primitives cannot express this MatCap (see summary)
     std::string summary;      // one line: layers, error, and the verdict
+    std::string budgetNote;   // one line when the budget cut the search short (what it cut), else empty
 };
 
 FitResult fitMatcap(const MatcapInput& input, const FitOptions& options = {});
