@@ -34,7 +34,9 @@ static_assert(kChunk <= kCachePad, "AngleCache pads its driver planes by one chu
 // per-pixel driver values of SPEC §6.
 struct BandScratch {
     std::vector<float> u, p, wu, wp, cov, depth, facing;
+    std::vector<float> ragged;  // pass 3's last chunk where it ends inside a vector (raggedCopy)
     void resize(std::size_t layers, std::size_t pixels) {
+        ragged.resize((4 * layers + 2) * kChunk);
         u.resize(layers * pixels);
         p.resize(layers * pixels);
         wu.resize(layers * pixels);
@@ -186,16 +188,34 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
         if (frame.needsAlbedo) {  // read again (pass 1's chunk is gone)
             prepareAlbedo(in, frame, begin + local, count, ch);
         }
+        // A chunk that ends inside a vector: the layers load whole vectors, and past the
+        // band's last pixel lie the end of the scratch planes or, in an AngleCache, the next
+        // band's pixels, which another thread may be writing. Its values are read from a copy
+        // padded with zeros (the lanes past `count` are computed and never stored).
+        const bool ragged = count % N != 0;
+        float* spare = scratch.ragged.data();
+        const auto readable = [&](float* plane) -> float* {
+            if (plane == nullptr || !ragged) {
+                return plane;
+            }
+            float* copy = spare;
+            spare += kChunk;
+            std::memcpy(copy, plane, count * sizeof(float));
+            std::fill(copy + count, copy + kChunk, 0.0f);
+            return copy;
+        };
+        const float* depth = readable(frame.needsDepth ? at.depth + local : nullptr);
+        const float* facing = readable(frame.needsFacing ? at.facing + local : nullptr);
         startCompositeV(frame, ch);
         for (std::size_t l = 0; l < layers; ++l) {
             const std::size_t w = l * pixels + local;
             LayerIo io;
-            io.depth = frame.needsDepth ? at.depth + local : nullptr;
-            io.facing = frame.needsFacing ? at.facing + local : nullptr;
-            io.u = at.u[l] + local;
-            io.p = at.p[l] + local;
-            io.wu = scratch.wu.data() + w;
-            io.wp = scratch.wp.data() + w;
+            io.depth = depth;
+            io.facing = facing;
+            io.u = readable(at.u[l] + local);
+            io.p = readable(at.p[l] + local);
+            io.wu = readable(scratch.wu.data() + w);
+            io.wp = readable(scratch.wp.data() + w);
             shadeLayer<Pass::Composite>(frame, frame.layers[l], plans[l], lanes, ch, count, io);
         }
         for (std::size_t o = 0; o < count; o += N) {
