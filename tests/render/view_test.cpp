@@ -74,20 +74,28 @@ TEST(DisplayBytes, LinearBytesAreTheCountOfSrgbStepsBelow) {
     }
 }
 
-TEST(ViewRenderer, PixelsAreTheRendersPixels) {
+// The view and a SceneRenderer on one headless context, the default scene in both, and
+// the settings of a small frame shaded by the C++ engine.
+class ViewRenderer : public ::testing::Test {
+protected:
+    ViewRenderer() {
+        const geometry::Mesh mesh = geometry::makeDefaultScene();
+        scene.setMesh(mesh);
+        view.setMesh(mesh);
+        settings.width = 96;
+        settings.height = 64;
+        settings.shading = render::ShadingBackend::Cpu;
+    }
+    std::unique_ptr<gl::Context> context = gl::Context::createHeadless();
+    render::SceneRenderer scene{*context};
+    render::ViewRenderer view{*context};
+    render::RenderSettings settings;
+};
+
+TEST_F(ViewRenderer, PixelsAreTheRendersPixels) {
     // The view on the default scene, shaded by the C++ engine, against SceneRenderer::render
     // with the same settings and style: the same colour floats, and display bytes equal
     // to the PNG `render` writes (rows bottom first, as GL's texture).
-    const std::unique_ptr<gl::Context> context = gl::Context::createHeadless();
-    render::SceneRenderer scene(*context);
-    render::ViewRenderer view(*context);
-    const geometry::Mesh mesh = geometry::makeDefaultScene();
-    scene.setMesh(mesh);
-    view.setMesh(mesh);
-    render::RenderSettings settings;
-    settings.width = 96;
-    settings.height = 64;
-    settings.shading = render::ShadingBackend::Cpu;
     for (const char* name : {"comic", "wrapped"}) {
         SCOPED_TRACE(name);
         const Style style = preset(name);
@@ -121,20 +129,10 @@ TEST(ViewRenderer, PixelsAreTheRendersPixels) {
     }
 }
 
-TEST(ViewRenderer, EditFramesHaveTheRendersPixels) {
+TEST_F(ViewRenderer, EditFramesHaveTheRendersPixels) {
     // Frame after frame on one G-buffer (the editor while a slider moves): the changed
     // layer's first pass only (cpu::ShadeCache), the ink lines extracted once and drawn
     // again; each frame the same colour floats as a fresh render of the edited style.
-    const std::unique_ptr<gl::Context> context = gl::Context::createHeadless();
-    render::SceneRenderer scene(*context);
-    render::ViewRenderer view(*context);
-    const geometry::Mesh mesh = geometry::makeDefaultScene();
-    scene.setMesh(mesh);
-    view.setMesh(mesh);
-    render::RenderSettings settings;
-    settings.width = 96;
-    settings.height = 64;
-    settings.shading = render::ShadingBackend::Cpu;
     render::ViewOptions options;
     options.forceCpu = true;
     options.checkerboard = false;
