@@ -23,16 +23,9 @@ TEST_F(Cli, RenderWritesTheDefaultSceneAndIsRepeatable) {
     EXPECT_EQ(pngColorType(path("a.png")), 2);
 }
 
-TEST_F(Cli, RenderGBufferOutThenShadeReproducesTheRender) {
-    const std::string g = path("g.exr").string();
-    ASSERT_EQ(run("render --size 200x120 -q --shading cpu -o " + path("r.pfm").string() + " --gbuffer-out " + g +
-                  " --aov-dir " + path("aov").string())
-                  .code,
-              0);
-    EXPECT_TRUE(fs::exists(path("aov") / "layer0.u.pfm"));
-    ASSERT_EQ(run("shade " + g + " -q -s builtin:default -o " + path("s.pfm").string()).code, 0);
-    const image::ImageF r = image::readPfm(path("r.pfm"));
-    const image::ImageF s = image::readPfm(path("s.pfm"));
+// The GL-versus-C++ parity bar: mean difference at most 1/255, over 8/255 on at most 0.5%
+// of the values.
+void expectWithinParityBar(const image::ImageF& r, const image::ImageF& s) {
     ASSERT_EQ(r.data.size(), s.data.size());
     std::size_t over = 0;
     double sum = 0;
@@ -43,6 +36,19 @@ TEST_F(Cli, RenderGBufferOutThenShadeReproducesTheRender) {
     }
     EXPECT_LE(sum / static_cast<double>(r.data.size()), 1.0 / 255);
     EXPECT_LE(static_cast<double>(over), 0.005 * static_cast<double>(r.data.size()));
+}
+
+TEST_F(Cli, RenderGBufferOutThenShadeReproducesTheRender) {
+    const std::string g = path("g.exr").string();
+    ASSERT_EQ(run("render --size 200x120 -q --shading cpu -o " + path("r.pfm").string() + " --gbuffer-out " + g +
+                  " --aov-dir " + path("aov").string())
+                  .code,
+              0);
+    EXPECT_TRUE(fs::exists(path("aov") / "layer0.u.pfm"));
+    ASSERT_EQ(run("shade " + g + " -q -s builtin:default -o " + path("s.pfm").string()).code, 0);
+    const image::ImageF r = image::readPfm(path("r.pfm"));
+    const image::ImageF s = image::readPfm(path("s.pfm"));
+    expectWithinParityBar(r, s);
 }
 
 // SPEC §4b: smoothing is on by default in render and shade, so the round trip through
@@ -78,16 +84,7 @@ TEST_F(Cli, RoundTripReproducesTheRenderWithDefaultsAndNoSmooth) {
     ASSERT_EQ(run("shade " + g + " -q" + style + " -o " + path("sg.pfm").string()).code, 0);
     const image::ImageF r = image::readPfm(path("rg.pfm"));
     const image::ImageF s = image::readPfm(path("sg.pfm"));
-    ASSERT_EQ(r.data.size(), s.data.size());
-    std::size_t over = 0;
-    double sum = 0;
-    for (std::size_t i = 0; i < r.data.size(); ++i) {
-        const double d = std::abs(r.data[i] - s.data[i]);
-        sum += d;
-        over += d > 8.0 / 255 ? 1 : 0;
-    }
-    EXPECT_LE(sum / static_cast<double>(r.data.size()), 1.0 / 255);
-    EXPECT_LE(static_cast<double>(over), 0.005 * static_cast<double>(r.data.size()));
+    expectWithinParityBar(r, s);
     // --smooth with --no-smooth is misuse.
     EXPECT_EQ(run("shade " + g + " --smooth --no-smooth" + style + " -o " + path("x.png").string()).code, 2);
 }
