@@ -33,6 +33,22 @@ struct Agreement {
     double fraction() const { return total == 0 ? 0 : static_cast<double>(over) / static_cast<double>(total); }
 };
 
+// The engine against the scalar reference on one G-buffer: colour and every layer's u
+// within 1e-4.
+void engineAgainstReference(const image::GBuffer& g, const FrameUniforms& frame, const cpu::ShadeOptions& options,
+                            Agreement& color, Agreement& u) {
+    const auto a = cpu::shade(g, frame, options);
+    const auto b = cpu::shadeReference(g, frame, options);
+    for (std::size_t i = 0; i < a.color.data.size(); ++i) {
+        color.add(a.color.data[i], b.color.data[i], 1e-4);
+    }
+    for (std::size_t l = 0; l < a.u.size(); ++l) {
+        for (std::size_t i = 0; i < g.pixelCount(); ++i) {
+            u.add(a.u[l].data[i], b.u[l].data[i], 1e-4);
+        }
+    }
+}
+
 oracle::D3 at(const std::vector<float>& x, const std::vector<float>& y, const std::vector<float>& z, std::size_t i) {
     return {x[i], y[i], z[i]};
 }
@@ -140,17 +156,8 @@ TEST(Engine, AgreesWithTheScalarReference) {
         const FrameUniforms frame = resolveFrame(style, {});
         cpu::ShadeOptions options;
         options.aovs = true;
-        const auto a = cpu::shade(g, frame, options);
-        const auto b = cpu::shadeReference(g, frame, options);
         Agreement color, u;
-        for (std::size_t i = 0; i < a.color.data.size(); ++i) {
-            color.add(a.color.data[i], b.color.data[i], 1e-4);
-        }
-        for (std::size_t l = 0; l < a.u.size(); ++l) {
-            for (std::size_t i = 0; i < g.pixelCount(); ++i) {
-                u.add(a.u[l].data[i], b.u[l].data[i], 1e-4);
-            }
-        }
+        engineAgainstReference(g, frame, options, color, u);
         EXPECT_LE(color.fraction(), 0.002) << "seed " << seed << " worst " << color.worst;
         EXPECT_LE(u.fraction(), 0.002) << "seed " << seed << " worst " << u.worst;
     }
@@ -186,17 +193,8 @@ TEST(Drivers, EngineAgreesWithTheReference) {
             cpu::ShadeOptions options;
             options.aovs = true;
             options.smooth = smooth;
-            const auto a = cpu::shade(g, frame, options);
-            const auto b = cpu::shadeReference(g, frame, options);
             Agreement color, u;
-            for (std::size_t i = 0; i < a.color.data.size(); ++i) {
-                color.add(a.color.data[i], b.color.data[i], 1e-4);
-            }
-            for (std::size_t l = 0; l < a.u.size(); ++l) {
-                for (std::size_t i = 0; i < g.pixelCount(); ++i) {
-                    u.add(a.u[l].data[i], b.u[l].data[i], 1e-4);
-                }
-            }
+            engineAgainstReference(g, frame, options, color, u);
             EXPECT_LE(color.fraction(), 0.002) << "seed " << seed << " smooth " << smooth << " worst " << color.worst;
             EXPECT_LE(u.fraction(), 0.002) << "seed " << seed << " smooth " << smooth << " worst " << u.worst;
         }
