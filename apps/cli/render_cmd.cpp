@@ -111,14 +111,12 @@ int runRender(const RenderArgs& args) {
     const Style style = args.style.empty() ? loadStyleArg("builtin:default") : loadStyleArg(args.style);
     clock.mark("style");
     if (args.frames) {
-        const render::SceneSource input = openScene(args.meshes, args.up, args.creaseAngle, args.flat);
-        settings.up = input.up();
-        if (args.cameraFromFile && !input.hasCamera()) {
-            throw Error(input.name() + ": --camera-from-file: the file has no camera");
+        settings.sequence = true;
+        if (!args.maxBandPixels) {
+            settings.maxBandPixels = render::kSequenceMaxBandPixels;
         }
-        return runRenderSequence(args, settings, style, input);
     }
-    // The GL context and the frame's first draws on a thread while the scene loads.
+    // The GL context and the (first) frame's first draws on a thread while the scene loads.
     GlStartup gl(style, settings);
     if (args.meshes.empty()) {
         gl.sceneLoaded();  // the built-in scene: no importer is forked, the thread may start now
@@ -128,6 +126,9 @@ int runRender(const RenderArgs& args) {
     settings.up = input.up();
     if (args.cameraFromFile && !input.hasCamera()) {
         throw Error(input.name() + ": --camera-from-file: the file has no camera");
+    }
+    if (args.frames) {
+        return runRenderSequence(args, settings, style, input, gl);
     }
     const geometry::Mesh scene = input.meshAt(args.time);
     clock.mark("load+preprocess");

@@ -238,7 +238,7 @@ void checkSequenceArgs(const RenderArgs& args) {
 }
 
 int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, const Style& style,
-                      const render::SceneSource& input) {
+                      const render::SceneSource& input, GlStartup& gl) {
     // The frames of this run: the range or its shard (names are the whole range's, as a
     // frame depends only on its number), less those already there with --skip-existing.
     const render::FrameRange range = args.shard ? render::shardRange(*args.frames, *args.shard) : *args.frames;
@@ -271,13 +271,10 @@ int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, c
         return 0;
     }
     const OrbitParams baseCamera = settings.camera;
-    settings.sequence = true;
-    if (!args.maxBandPixels) {
-        settings.maxBandPixels = render::kSequenceMaxBandPixels;
-    }
 
     StopSignals signals;
-    render::SceneRenderer renderer;
+    const std::unique_ptr<render::SceneRenderer> started = gl.take();
+    render::SceneRenderer& renderer = *started;
     const bool moving = input.animated();
     geometry::Mesh scene = input.meshAt(render::frameTime(frames.front(), args.fps));
     renderer.setMesh(scene, input.framing());

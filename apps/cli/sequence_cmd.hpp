@@ -1,8 +1,10 @@
 // `primshade render --frames A:B`: frame sequences and videos (sequence_cmd.cpp), called
-// by render_cmd.cpp. Includes only the leaf args.hpp: no circle between the commands.
+// by render_cmd.cpp. Includes only the leaf args.hpp and gl_startup.hpp: no circle between
+// the commands.
 #pragma once
 
 #include "apps/cli/args.hpp"
+#include "apps/cli/gl_startup.hpp"
 
 #include "primshade/core/style.hpp"
 #include "primshade/render/render.hpp"
@@ -22,10 +24,11 @@ ViewParams fileCamera(const render::SceneSource& input, double time, double aspe
 // that would be empty. Nothing to check without --frames and a plain output name.
 void checkSequenceArgs(const RenderArgs& args);
 
-// Renders frames A..B of args.frames (or of its --shard) with `settings` (time, turntable
-// camera and light orbit per frame), less the frames already there with --skip-existing.
-// Returns the exit code: 0, or 128 + the signal after SIGINT/SIGTERM.
+// Renders frames A..B of args.frames (or of its --shard) with `settings` (a sequence's:
+// RenderSettings::sequence, its band size; time, turntable camera and light orbit per
+// frame) and the renderer `gl` started beside the import, less the frames already there
+// with --skip-existing. Returns the exit code: 0, or 128 + the signal after SIGINT/SIGTERM.
 int runRenderSequence(const RenderArgs& args, render::RenderSettings settings, const Style& style,
-                      const render::SceneSource& input);
+                      const render::SceneSource& input, GlStartup& gl);
 
 }  // namespace primshade::cli

@@ -171,6 +171,18 @@ std::vector<BandRows> frameBands(int width, int height, int k, std::int64_t maxP
     return bands;
 }
 
+// Whether a frame's shading is the GLSL pass (else the C++ engine on the read-back).
+bool shadesWithGl(const RenderSettings& settings, const gl::ContextInfo& context) {
+    return settings.shading == ShadingBackend::Gl || (settings.shading == ShadingBackend::Auto && !context.software);
+}
+
+// SPEC §6b: whether a frame's ink lines take their depth from the read-back G-buffer of
+// its one band (one sample per pixel, shaded by the C++ engine) instead of a view-depth
+// pass of their own.
+bool linesDepthFromBand(const RenderSettings& settings, int k, bool useGl) {
+    return !useGl && k == 1 && frameBands(settings.width, settings.height, 1, settings.maxBandPixels).size() == 1;
+}
+
 void resizeImage(image::ImageF& image, int w, int h, int c) {
     image.width = w, image.height = h, image.channels = c;
     image.data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(c));
@@ -247,7 +259,7 @@ void SceneRenderer::warmUp(const Style& style, const RenderSettings& settings) {
     renderer_->renderGBuffer(camera, objectToWorld, w, h,
                              gl::Renderer::FrameRows{0, bands.size() > 1 ? h - 2 : h, bands.size() > 1 ? h : 0}, source,
                              settings.coverageSamples);
-    if (lines::hasLines(style)) {
+    if (lines::hasLines(style) && !linesDepthFromBand(settings, k, shadesWithGl(settings, context_->info()))) {
         std::vector<float> depth(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
         renderer_->renderViewDepth(camera, objectToWorld, w, h, gl::Renderer::FrameRows{0, h, 0}, depth.data());
     }
@@ -389,8 +401,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
     }
     const FrameUniforms& frame = frames.styles[0];
 
-    const bool useGl = settings.shading == ShadingBackend::Gl ||
-                       (settings.shading == ShadingBackend::Auto && !context_->info().software);
+    const bool useGl = shadesWithGl(settings, context_->info());
     result.backend = useGl ? "gl" : "cpu";
     if (useGl) {
         renderer_->setShadingProgram(settings.sequence ? gl::ShadingProgram::Uniform : gl::ShadingProgram::Specialized);
@@ -409,8 +420,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
     // draws them. The depth is a pass of its own, but for a one-band, one-sample frame
     // shaded by the C++ engine, whose read-back G-buffer is that pass.
     const bool drawLines = lines::hasLines(style);
-    const bool depthFromBand = drawLines && !useGl && k == 1 &&
-                               frameBands(settings.width, settings.height, 1, settings.maxBandPixels).size() == 1;
+    const bool depthFromBand = drawLines && linesDepthFromBand(settings, k, useGl);
     lines::LineView view;
     const auto extractStrokes = [&](const lines::DepthImage& depth) {
         const auto t = SteadyClock::now();
