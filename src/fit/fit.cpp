@@ -10,6 +10,7 @@
 #include <numeric>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include <tbb/parallel_for.h>
 
@@ -33,7 +34,14 @@ constexpr double kHighlightRadius = 0.45;  // radians in normal space: larger sp
 constexpr double kBehind = -0.3;           // a specular layer's mirror direction below this z reflects what is behind
 constexpr std::size_t kScreened = 6;       // a restart's starting layers refined past the first smoothed stage
 constexpr double kRestartAbove = 0.25;     // ΔE_OK: a stack reproducing worse is searched again, layer by layer
-constexpr double kScreenedShare = 0.7;     // a step with screened starts costs about this share of a full one
+constexpr double kSplitAbove = 0.15;       // ΔE_OK: a stack reproducing worse gets its rims tried as two each
+constexpr std::size_t kSplitDepth = 2;     // the halves are tried in the rim's place and up to this many layers lower
+// A rim split in two: its halves' turns about the view axis (radians; the first below):
+// apart symmetrically, or one half kept where it is (the rim found lies nearer one of two).
+constexpr std::pair<double, double> kSplitTurns[] = {{0.3, -0.3}, {-0.3, 0.3}, {0.5, -0.5}, {-0.5, 0.5},
+                                                     {0, 0.6},    {0.6, 0},    {0, -0.6},   {-0.6, 0},
+                                                     {0, 1.0},    {1.0, 0},    {0, -1.0},   {-1.0, 0}};
+constexpr double kScreenedShare = 0.7;  // a step with screened starts costs about this share of a full one
 // The budget's estimates, in units of the last greedy step's measured time, per layer of
 // the stack: the clean-up, the α readings and the bake after the greedy steps (measured:
 // 0.5 steps per layer at 1 layer, 0.4-0.5 at 5), and the α readings and the bake alone.
@@ -163,6 +171,23 @@ std::optional<Model> greedyStep(const Samples& rough, const Samples& coarse, con
     });
     const auto best = std::min_element(jointLoss.begin(), jointLoss.end()) - jointLoss.begin();
     return std::move(joint[static_cast<std::size_t>(best)]);
+}
+
+// A diffuse layer lit from behind that does not reach the centre, or a specular one that
+// reflects what is behind (step 5 reads it as a rim light): a rim.
+bool isRimLight(const LayerModel& L) {
+    if (L.specular) {
+        return L.l[2] < kBehind;
+    }
+    return L.l[2] < -0.2 && std::acos(L.l[2]) > L.c + std::max(0.0, L.tau) + 0.1;
+}
+
+// The layer with its light turned by `angle` radians about the view axis.
+LayerModel turnedAboutView(const LayerModel& L, double angle) {
+    LayerModel T = L;
+    const double c = std::cos(angle), s = std::sin(angle);
+    T.l = {c * L.l[0] - s * L.l[1], s * L.l[0] + c * L.l[1], L.l[2]};
+    return T;
 }
 
 // Whether two layers both show at some sample (their order then matters).
@@ -502,7 +527,7 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     const Samples rough = makeSamples(input.display, std::min(S, 32), 64);
     const Samples coarse = makeSamples(input.display, std::min(S, 48), 96);
     const Samples mid = makeSamples(input.display, std::min(S, 64), 128);
-    const Samples fine = makeSamples(input.display, std::min(S, 128));
+    const Samples fine = makeSamples(input.display, std::min(S, 128), S);
     const std::vector<float> levels = clusterLevels(coarse, 5);
 
     Model model;
@@ -597,6 +622,7 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
     // stack reproduces worse than kRestartAbove.
     // With a budget (FitOptions::budgetSeconds) they stop once it is spent, keeping the best.
     double restartCost = kScreenedShare * lastStep;  // a restart's search is screened
+    double splitCost = 0.15 * lastStep;              // per start of a split (measured: 0.09-0.14 greedy steps)
     for (std::size_t k = 0; k < model.layers.size() && model.layers.size() > 1; ++k) {
         const double current = meanOf(fine, model);
         if (current < kRestartAbove) {
@@ -625,6 +651,55 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
             }
             model = std::move(*again);
             // (the next layer is the one that took its place: k goes on)
+        }
+    }
+    // Splits: two rim lights whose slivers at the silhouette meet look, to the greedy
+    // steps, like one rim between them (its colour half of each); while there is room for a
+    // layer, each rim is tried as two, turned apart about the view axis, kept where that
+    // reproduces better (as a restart is).
+    for (std::size_t k = 0; k < model.layers.size() && static_cast<int>(model.layers.size()) < maxLayers; ++k) {
+        if (!isRimLight(model.layers[k])) {
+            continue;
+        }
+        const double current = meanOf(fine, model);
+        if (current < kSplitAbove) {
+            break;
+        }
+        const std::size_t lowest = k >= kSplitDepth ? k - kSplitDepth : 0;
+        const std::size_t starts = std::size(kSplitTurns) * (k - lowest + 1);
+        if (overBudget(splitCost * static_cast<double>(starts), model.layers.size() + 1)) {
+            cuts.restarts = true;
+            break;
+        }
+        const double splitStart = elapsed();
+        progress((maxLayers + 0.78) / steps, "splitting rim " + std::to_string(k + 1));
+        // Each turn, the halves in place or lower in the stack (under what the greedy steps
+        // put on the single rim since: a rim may belong under a later band).
+        std::vector<Model> tried;
+        for (const auto& [first, second] : kSplitTurns) {
+            for (std::size_t q = lowest; q <= k; ++q) {
+                Model m = model;
+                const LayerModel L = m.layers[k];
+                m.layers.erase(m.layers.begin() + static_cast<std::ptrdiff_t>(k));
+                const auto at = m.layers.begin() + static_cast<std::ptrdiff_t>(q);
+                m.layers.insert(at, {turnedAboutView(L, first), turnedAboutView(L, second)});
+                tried.push_back(std::move(m));
+            }
+        }
+        std::vector<double> loss(tried.size());
+        tbb::parallel_for(std::size_t{0}, tried.size(), [&](std::size_t t) {
+            refineAll(mid, tried[t], 5, cancel);
+            loss[t] = meanOf(mid, tried[t]);
+        });
+        splitCost = (elapsed() - splitStart) / static_cast<double>(starts);
+        const std::size_t best = static_cast<std::size_t>(std::min_element(loss.begin(), loss.end()) - loss.begin());
+        const double midNow = meanOf(mid, model);
+        if (loss[best] < midNow - std::max(0.03, 0.05 * midNow)) {
+            refineAll(fine, tried[best], 2, cancel);
+            if (meanOf(fine, tried[best]) < current) {
+                model = std::move(tried[best]);
+                ++k;  // (both halves are done; the halves moved lower leave k on a layer already seen or one after)
+            }
         }
     }
     // The greedy steps add on top; a layer may belong below its neighbour (a highlight

@@ -202,11 +202,13 @@ TEST_P(KnownAnswer, FitReproducesAndRelightsLikeTheStyle) {
     }
 }
 
-// Seeds 1-6 of the generator, and 11 and 17: a regression check. 11 holds a rim that a
-// specular reading from behind reproduces as well (the prior reads it as a rim light), 17 a
-// rim visible only near the silhouette (the ring sampled at twice the resolution finds
-// it). docs/fit.md gives the pass rate over 24 seeds (tools/docs/fit-known-answers.sh): 20 of 24.
-INSTANTIATE_TEST_SUITE_P(RandomStyles, KnownAnswer, ::testing::Values(1u, 2u, 3u, 4u, 5u, 6u, 11u, 17u));
+// Seeds 1-7 of the generator, and 11 and 17: a regression check. 7 holds two rims whose
+// slivers meet (the greedy steps find one between them; splitting it in two finds both), 11
+// a rim that a specular reading from behind reproduces as well (the prior reads it as a rim
+// light), 17 a rim visible only near the silhouette (the ring sampled at twice the
+// resolution finds it). docs/fit.md gives the pass rate over 24 seeds
+// (tools/docs/fit-known-answers.sh): 22 of 24.
+INSTANTIATE_TEST_SUITE_P(RandomStyles, KnownAnswer, ::testing::Values(1u, 2u, 3u, 4u, 5u, 6u, 7u, 11u, 17u));
 
 // Not run by CTest: the acceptance over many seeds, for docs/fit.md
 // (tools/docs/fit-known-answers.sh: PRIMSHADE_FIT_SEEDS=N, default 40).
