@@ -46,6 +46,7 @@ add_library(primshade_gl
   shadow_pass.cpp
   view_math.cpp
   depth_pass.cpp
+  coverage_pass.cpp
   window.cpp
   overlay.cpp
   export.cpp

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include <epoxy/gl.h>
 #include <tbb/parallel_for.h>
 
 #include "packing.hpp"
@@ -83,26 +84,29 @@ PackedGBuffer packGBuffer(const image::GBuffer& g) {
 namespace primshade::gl::detail {
 
 void unpackGBufferRows(const float* t0, const float* t1, const float* tp, const float* albedo, int W, int H,
-                       int glFirst, int rows, image::GBuffer& g, float& zMin, float& zMax) {
+                       int glFirst, int rows, StagedColumns columns, image::GBuffer& g, float& zMin, float& zMax) {
     // Unpacked in parallel, one row per task; the depth range reduces per row (min and
     // max are exact, so the result does not depend on the partition).
     std::vector<float> rowMin(static_cast<std::size_t>(rows), std::numeric_limits<float>::infinity());
     std::vector<float> rowMax(static_cast<std::size_t>(rows), -std::numeric_limits<float>::infinity());
+    const bool withAlbedo = albedo != nullptr || (t1 == nullptr && !g.cr.empty());
     tbb::parallel_for(0, rows, [&](int r) {
         const int y = H - 1 - (glFirst + r);  // the G-buffer's row (row 0 at the top)
-        const std::size_t stagingRow = static_cast<std::size_t>(r) * static_cast<std::size_t>(W);
+        const std::size_t stagingRow = static_cast<std::size_t>(r) * static_cast<std::size_t>(columns.count);
         float lo = std::numeric_limits<float>::infinity(), hi = -lo;
         for (int x = 0; x < W; ++x) {
             const std::size_t i =
                 static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
-            const std::size_t s = 4 * (stagingRow + static_cast<std::size_t>(x));
-            const float A = t1[s + 2];
+            const int column = x - columns.x0;
+            const bool staged = t1 != nullptr && column >= 0 && column < columns.count;
+            const std::size_t s = staged ? 4 * (stagingRow + static_cast<std::size_t>(column)) : 0;
+            const float A = staged ? t1[s + 2] : 0.0f;  // not staged: cleared, uncovered
             if (!(A > 0.0f)) {  // every plane 0 (SPEC §7 read-back), written here, not cleared first
                 g.nx[i] = g.ny[i] = g.nz[i] = 0.0f;
                 g.px[i] = g.py[i] = g.pz[i] = 0.0f;
                 g.tx[i] = g.ty[i] = g.tz[i] = 0.0f;
                 g.k[i] = g.a[i] = 0.0f;
-                if (albedo != nullptr) {
+                if (withAlbedo) {
                     g.cr[i] = g.cg[i] = g.cb[i] = g.m[i] = 0.0f;
                 }
                 continue;
@@ -118,7 +122,7 @@ void unpackGBufferRows(const float* t0, const float* t1, const float* tp, const 
             g.a[i] = A;
             g.k[i] = t1[s + 3];
             g.px[i] = tp[s], g.py[i] = tp[s + 1], g.pz[i] = tp[s + 2];
-            if (albedo != nullptr) {
+            if (withAlbedo) {
                 g.cr[i] = albedo[s], g.cg[i] = albedo[s + 1], g.cb[i] = albedo[s + 2], g.m[i] = albedo[s + 3];
             }
             lo = std::min(lo, -tp[s + 2]);
@@ -129,6 +133,27 @@ void unpackGBufferRows(const float* t0, const float* t1, const float* tp, const 
     });
     zMin = std::min(zMin, *std::min_element(rowMin.begin(), rowMin.end()));
     zMax = std::max(zMax, *std::max_element(rowMax.begin(), rowMax.end()));
+}
+
+void readBackRect(const GLuint* textures, int staged, const PixelRect& rect, std::vector<float>* staging,
+                  image::GBuffer& g, float& zMin, float& zMax) {
+    const int W = g.width, H = g.height;
+    const PixelRect& r = rect;
+    const StagedColumns columns{r[0], r[2]};
+    const int chunk = std::max(1, std::min(H, (1 << 16) / std::max(columns.count, 1)));
+    for (int first = 0, rows = 0; first < H; first += rows) {
+        // A chunk of rows, cut at the rectangle's bottom and top rows.
+        const bool inRect = first >= r[1] && first < r[1] + r[3];
+        rows = std::min(std::min(chunk, H - first), (inRect ? r[1] + r[3] : (first < r[1] ? r[1] : H)) - first);
+        for (int t = 0; inRect && t < staged; ++t) {
+            staging[t].resize(static_cast<std::size_t>(columns.count) * static_cast<std::size_t>(rows) * 4);
+            glPixelStorei(GL_PACK_ALIGNMENT, 4);
+            glGetTextureSubImage(textures[t], 0, columns.x0, first, 0, columns.count, rows, 1, GL_RGBA, GL_FLOAT,
+                                 static_cast<GLsizei>(staging[t].size() * sizeof(float)), staging[t].data());
+        }
+        const auto at = [&](int t) { return inRect && t < staged ? staging[t].data() : nullptr; };
+        unpackGBufferRows(at(0), at(1), at(2), at(3), W, H, first, rows, columns, g, zMin, zMax);
+    }
 }
 
 std::optional<std::array<double, 2>> depthRangeOf(float zMin, float zMax) {

@@ -17,6 +17,7 @@
 #include <tbb/parallel_for.h>
 
 #include "appearance.hpp"
+#include "coverage_pass.hpp"
 #include "depth_pass.hpp"
 #include "gbuffer_pack.hpp"
 #include "gl_objects.hpp"
@@ -29,7 +30,6 @@
 #include "view_math.hpp"
 
 namespace primshade::gl {
-
 using detail::deleteBuffer;
 using detail::deleteFramebuffer;
 using detail::deleteTexture;
@@ -64,6 +64,12 @@ struct Renderer::Impl {
     GLuint albedo = 0;                // albedo rgb, material index (SPEC §4c), on first use
     GLuint styleTable = 0;            // R32I, material index -> style (renderShading of a FrameSet)
     bool hasAlbedo = false;           // the current G-buffer has albedo (rendered or set)
+    // The rectangles (x, y, w, h, GL rows of the targets) of the colour and depth targets and
+    // of the albedo target that may hold other values than their clear values (the last
+    // G-buffer pass's meshRect, the whole targets when fresh or uploaded): a G-buffer pass
+    // clears only those, a read-back reads only the first (every pixel outside it is
+    // uncovered), and every pass reading the targets still sees cleared pixels everywhere else.
+    detail::PixelRect written{}, albedoWritten{};
     // SPEC §3b (shadow_pass.hpp): the amounts of the current G-buffer, an external one's
     // planes (setGBuffer), the rendered one's object-to-view and the mesh's generation.
     detail::ShadowPass shadows;
@@ -76,12 +82,15 @@ struct Renderer::Impl {
     // allocates and clears nothing per read.
     std::vector<float> readBuffers[4];
     GLuint gbufferFbo = 0;
-    GLuint fillFbo = 0;         // the three G-buffer textures, no depth (coverage resolve)
-    GLuint coverageTarget = 0;  // multisampled R8 of the coverage pass
-    GLuint coverageFbo = 0;
-    int coverageTargetSamples = 0;  // as asked (0: none allocated)
+    GLuint fillFbo = 0;             // the three G-buffer textures, no depth (coverage resolve)
+    detail::CoveragePass coverage;  // the multisampled coverage target (coverage_pass.hpp)
     GLuint curvatureFbo = 0;
     GLuint shadeTarget = 0;
+    // The shade target holds shadeBackground outside shadeWritten (shadeInside), unless
+    // shadeSpecial (fresh, or written by a FrameSet's passes).
+    bool shadeSpecial = true;
+    std::array<float, 4> shadeBackground{};
+    detail::PixelRect shadeWritten{};
     GLuint shadeFbo = 0;
     GLuint layerBuffer = 0;
     GLuint stopBuffer = 0;
@@ -149,6 +158,7 @@ struct Renderer::Impl {
             return;
         }
         albedo = makeTexture(GL_RGBA32F, targetWidth, targetHeight);
+        albedoWritten = {0, 0, targetWidth, targetHeight};
         glNamedFramebufferTexture(gbufferFbo, GL_COLOR_ATTACHMENT3, albedo, 0);
         glNamedFramebufferTexture(fillFbo, GL_COLOR_ATTACHMENT3, albedo, 0);
     }
@@ -170,9 +180,7 @@ struct Renderer::Impl {
         deleteTexture(depth);
         deleteFramebuffer(gbufferFbo);
         deleteFramebuffer(fillFbo);
-        deleteTexture(coverageTarget);
-        deleteFramebuffer(coverageFbo);
-        coverageTargetSamples = 0;
+        coverage.release();
         deleteFramebuffer(curvatureFbo);
         deleteFramebuffer(shadeFbo);
         width = height = 0;
@@ -201,6 +209,7 @@ struct Renderer::Impl {
         tangentCover[0] = makeTexture(GL_RGBA32F, w, h);
         position = makeTexture(GL_RGBA32F, w, h);
         depth = makeTexture(GL_DEPTH_COMPONENT32F, w, h);
+        written = {0, 0, w, h};
 
         glCreateFramebuffers(1, &gbufferFbo);
         glNamedFramebufferTexture(gbufferFbo, GL_COLOR_ATTACHMENT0, normalView, 0);
@@ -227,6 +236,39 @@ struct Renderer::Impl {
         }
     }
 
+    // The G-buffer pass's clears (the SPEC §7 read-back's uncovered texels: 0, no tangent,
+    // depth 1), inside the written rectangles only: outside them the targets hold these
+    // values already. A scissored clear is a draw on llvmpipe; the whole targets clear faster.
+    void clearWritten(bool withAlbedo) {
+        const float zero[4] = {0, 0, 0, 0};
+        const float noTangent[4] = {detail::kNoTangent, detail::kNoTangent, 0, 0};
+        const float one = 1.0f;
+        glBindFramebuffer(GL_FRAMEBUFFER, gbufferFbo);  // the G-buffer pass draws into it next
+        const auto inside = [this](const detail::PixelRect& r, const auto& clear) {
+            if (r[2] <= 0 || r[3] <= 0) {
+                return;
+            }
+            const bool whole = r == detail::PixelRect{0, 0, targetWidth, targetHeight};
+            if (!whole) {
+                glEnable(GL_SCISSOR_TEST);
+                glScissor(r[0], r[1], r[2], r[3]);
+            }
+            clear();
+            glDisable(GL_SCISSOR_TEST);
+        };
+        inside(written, [&] {
+            glClearNamedFramebufferfv(gbufferFbo, GL_COLOR, 0, zero);
+            glClearNamedFramebufferfv(gbufferFbo, GL_COLOR, 1, noTangent);
+            glClearNamedFramebufferfv(gbufferFbo, GL_COLOR, 2, zero);
+            glClearNamedFramebufferfv(gbufferFbo, GL_DEPTH, 0, &one);
+        });
+        written = {};
+        if (withAlbedo) {  // the fourth draw buffer (setGBufferTargets)
+            inside(albedoWritten, [&] { glClearNamedFramebufferfv(gbufferFbo, GL_COLOR, 3, zero); });
+            albedoWritten = {};
+        }
+    }
+
     // The κ_s target (tangentCover[1]) and the shading pass's target, of the targets' size,
     // made on first use: a frame that needs neither (object κ, the C++ engine) touches no
     // memory for them (fresh pages cost more than the work on them on llvmpipe).
@@ -244,6 +286,7 @@ struct Renderer::Impl {
             return;
         }
         shadeTarget = makeTexture(GL_RGBA32F, targetWidth, targetHeight);
+        shadeSpecial = true;
         glCreateFramebuffers(1, &shadeFbo);
         glNamedFramebufferTexture(shadeFbo, GL_COLOR_ATTACHMENT0, shadeTarget, 0);
         checkComplete(shadeFbo);
@@ -266,68 +309,9 @@ struct Renderer::Impl {
         glDrawArrays(GL_TRIANGLES, 0, 3);
     }
 
-    // The multisampled coverage target of the targets' size with `samples` samples.
-    void ensureCoverageTarget(int samples) {
-        if (coverageTargetSamples == samples && coverageTarget != 0) {
-            return;
-        }
-        deleteTexture(coverageTarget);
-        deleteFramebuffer(coverageFbo);
-        coverageTargetSamples = 0;
-        GLint maxSamples = 0, maxColorSamples = 0;
-        glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
-        glGetIntegerv(GL_MAX_COLOR_TEXTURE_SAMPLES, &maxColorSamples);
-        const int most = std::min(maxSamples, maxColorSamples);
-        if (samples > most) {
-            throw Error("coverage samples " + std::to_string(samples) + ": this OpenGL (" + context.info().renderer +
-                        ") supports at most " + std::to_string(most));
-        }
-        glCreateTextures(GL_TEXTURE_2D_MULTISAMPLE, 1, &coverageTarget);
-        glTextureStorage2DMultisample(coverageTarget, samples, GL_R8, targetWidth, targetHeight, GL_TRUE);
-        glCreateFramebuffers(1, &coverageFbo);
-        glNamedFramebufferTexture(coverageFbo, GL_COLOR_ATTACHMENT0, coverageTarget, 0);
-        if (glCheckNamedFramebufferStatus(coverageFbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-            deleteTexture(coverageTarget);
-            deleteFramebuffer(coverageFbo);
-            throw Error("GL coverage framebuffer of " + std::to_string(targetWidth) + "x" +
-                        std::to_string(targetHeight) + " with " + std::to_string(samples) + " samples is incomplete");
-        }
-        coverageTargetSamples = samples;
-    }
-
-    // The coverage pass (coverage.frag.glsl): the mesh into the multisampled coverage
-    // target with the G-buffer pass's vertex stage and uniforms, no depth test; in the
-    // viewport of renderGBuffer (the frame's, moved down by a band's bottom row), drawing
-    // the band's `rows` only.
-    void drawCoverage(const float* toView, const float* normalMatrix, const float* projection, int bottom,
-                      int fullWidth, int fullHeight, int rows) const {
-        const GLuint program = programs.coverage;
-        glUseProgram(program);
-        glUniformMatrix4fv(glGetUniformLocation(program, "uObjectToView"), 1, GL_FALSE, toView);
-        glUniformMatrix3fv(glGetUniformLocation(program, "uNormalMatrix"), 1, GL_FALSE, normalMatrix);
-        glUniformMatrix4fv(glGetUniformLocation(program, "uProjection"), 1, GL_FALSE, projection);
-        const float zero[4] = {0, 0, 0, 0};
-        glClearNamedFramebufferfv(coverageFbo, GL_COLOR, 0, zero);
-        glBindFramebuffer(GL_FRAMEBUFFER, coverageFbo);
-        glViewport(0, -bottom, fullWidth, fullHeight);
-        const bool scissor = targetHeight > rows;
-        if (scissor) {
-            glEnable(GL_SCISSOR_TEST);  // after the clear: the rows above stay uncovered
-            glScissor(0, 0, fullWidth, rows);
-        }
-        glDisable(GL_DEPTH_TEST);
-        glDisable(GL_BLEND);
-        glEnable(GL_MULTISAMPLE);
-        glBindVertexArray(vao);
-        glDrawElements(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr);
-        if (scissor) {
-            glDisable(GL_SCISSOR_TEST);
-        }
-    }
-
     // The window rectangle that holds the mesh in the current G-buffer (view_math.hpp).
-    std::array<int, 4> meshRect(const Mat4d& objectToView, const Mat4d& projection, int fullWidth, int fullHeight,
-                                int bottom) const {
+    detail::PixelRect meshRect(const Mat4d& objectToView, const Mat4d& projection, int fullWidth, int fullHeight,
+                               int bottom) const {
         return detail::meshRect(boundsMin, boundsMax, objectToView, projection, fullWidth, fullHeight, bottom, width,
                                 height);
     }
@@ -335,7 +319,7 @@ struct Renderer::Impl {
     // The rim pixels of the anti-aliased coverage (coverage_fill.frag.glsl), in place in
     // the G-buffer textures after the G-buffer pass, inside `rect` (meshRect: no pixel
     // outside it has a covered sample).
-    void fillCoverageRim(const std::array<int, 4>& rect) {
+    void fillCoverageRim(const detail::PixelRect& rect) {
         if (rect[2] <= 0 || rect[3] <= 0) {
             return;
         }
@@ -344,13 +328,14 @@ struct Renderer::Impl {
         glBindTextureUnit(1, tangentCover[0]);
         glBindTextureUnit(2, position);
         glBindTextureUnit(3, depth);
-        glBindTextureUnit(4, coverageTarget);
+        glBindTextureUnit(4, coverage.target());
         if (appearance.active()) {
             glBindTextureUnit(5, albedo);
         }
+        const GLuint program = appearance.active() ? programs.coverageFillAlbedo : programs.coverageFill;
         glEnable(GL_SCISSOR_TEST);
         glScissor(rect[0], rect[1], rect[2], rect[3]);
-        drawFullscreen(appearance.active() ? programs.coverageFillAlbedo : programs.coverageFill, fillFbo);
+        drawFullscreen(program, fillFbo);
         glDisable(GL_SCISSOR_TEST);
         glTextureBarrier();
         glBindTextureUnit(3, 0);
@@ -422,8 +407,40 @@ struct Renderer::Impl {
         glBindTextureUnit(1, tangentCover[screen ? 1 : kTexture]);
         glBindTextureUnit(2, position);
         ensureShadeTarget();
-        drawFullscreen(program, shadeFbo);
+        if (style < 0) {
+            shadeInside(frame, program);
+        } else {
+            shadeSpecial = true;  // a FrameSet's passes write every pixel of their style
+            drawFullscreen(program, shadeFbo);
+        }
         shadows.unbind();
+    }
+
+    // One style's shading pass inside the written rectangle only: every pixel outside it is
+    // uncovered (A = 0), which shade.frag writes as overBackground(background, transparent,
+    // 0, 0): the background's rgb with alpha 1, or 0 where transparent. The shade target
+    // holds that value outside shadeWritten; a frame with another value clears it whole.
+    void shadeInside(const FrameUniforms& frame, GLuint program) {
+        const bool transparent = frame.transparent != 0;
+        const std::array<float, 4> background =
+            transparent ? std::array<float, 4>{0, 0, 0, 0}
+                        : std::array<float, 4>{frame.background[0], frame.background[1], frame.background[2], 1.0f};
+        const detail::PixelRect inside = detail::intersect(written, {0, 0, width, height});
+        glDisable(GL_SCISSOR_TEST);
+        if (shadeSpecial || background != shadeBackground) {
+            glClearNamedFramebufferfv(shadeFbo, GL_COLOR, 0, background.data());
+        } else if (detail::intersect(shadeWritten, inside) != shadeWritten) {  // not inside this frame's
+            glEnable(GL_SCISSOR_TEST);
+            glScissor(shadeWritten[0], shadeWritten[1], shadeWritten[2], shadeWritten[3]);
+            glClearNamedFramebufferfv(shadeFbo, GL_COLOR, 0, background.data());
+        }
+        shadeSpecial = false, shadeBackground = background, shadeWritten = inside;
+        if (inside[2] > 0 && inside[3] > 0) {
+            glEnable(GL_SCISSOR_TEST);
+            glScissor(inside[0], inside[1], inside[2], inside[3]);
+            drawFullscreen(program, shadeFbo);
+        }
+        glDisable(GL_SCISSOR_TEST);
     }
 
     void computeScreenCurvature() {
@@ -538,10 +555,16 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
 
     // Anti-aliased silhouettes: the coverage pass first, which the G-buffer pass reads.
     const bool coverage = coverageSamples > 1 && m.vao != 0 && m.indexCount > 0;
+    // The window rectangle of the mesh (no covered sample outside it).
+    const detail::PixelRect rect = m.meshRect(objectToView, camera.projectionMatrix(), width, height, rows.bottom);
     if (coverage) {
         detail::ensureCoveragePrograms(m.programs);
-        m.ensureCoverageTarget(coverageSamples);
-        m.drawCoverage(toView.data(), normalMatrix, projection.data(), rows.bottom, width, height, rows.count);
+        m.coverage.ensure(m.context.info().renderer, coverageSamples, m.targetWidth, m.targetHeight);
+        detail::CoverageDraw draw;
+        draw.program = m.programs.coverage, draw.vao = m.vao, draw.indexCount = m.indexCount;
+        draw.objectToView = toView.data(), draw.normalMatrix = normalMatrix, draw.projection = projection.data();
+        draw.bottom = rows.bottom, draw.frameWidth = width, draw.frameHeight = height;
+        m.coverage.draw(draw, rect);
     }
 
     const bool albedo = m.appearance.active();
@@ -557,28 +580,16 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     glUniformMatrix3fv(glGetUniformLocation(program, "uNormalMatrix"), 1, GL_FALSE, normalMatrix);
     glUniformMatrix4fv(glGetUniformLocation(program, "uProjection"), 1, GL_FALSE, projection.data());
     glUniform1i(glGetUniformLocation(program, "uPerspective"), camera.projection == Projection::Perspective ? 1 : 0);
-
-    const float zero[4] = {0, 0, 0, 0};
-    const float noTangent[4] = {detail::kNoTangent, detail::kNoTangent, 0, 0};
-    glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 0, zero);
-    glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 1, noTangent);
-    glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 2, zero);
-    if (albedo) {
-        glClearNamedFramebufferfv(m.gbufferFbo, GL_COLOR, 3, zero);
-    }
-    const float one = 1.0f;
-    glClearNamedFramebufferfv(m.gbufferFbo, GL_DEPTH, 0, &one);
+    m.clearWritten(albedo);
 
     glBindFramebuffer(GL_FRAMEBUFFER, m.gbufferFbo);
     // The frame's viewport, moved down so that the band's rows land on rows 0..count-1:
     // each pixel sees what it sees in the whole frame. Taller targets: draw the band only
-    // (the rows above it stay cleared, uncovered, as beyond the frame's edge).
+    // (the rows above it stay cleared, uncovered, as beyond the frame's edge). The mesh's
+    // rectangle holds every fragment: the scissor makes it the bound of what is written.
     glViewport(0, -rows.bottom, width, height);
-    const bool scissor = m.targetHeight > rows.count;
-    if (scissor) {
-        glEnable(GL_SCISSOR_TEST);
-        glScissor(0, 0, width, rows.count);
-    }
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(rect[0], rect[1], rect[2], rect[3]);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDepthMask(GL_TRUE);
@@ -588,7 +599,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     if (m.vao != 0 && m.indexCount > 0) {
         glBindVertexArray(m.vao);
         if (coverage) {
-            glBindTextureUnit(4, m.coverageTarget);
+            glBindTextureUnit(4, m.coverage.target());
         }
         if (albedo) {
             m.appearance.draw(program, m.normalMaps);
@@ -598,11 +609,13 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     }
     glFrontFace(GL_CCW);
     glDisable(GL_DEPTH_TEST);
-    if (scissor) {
-        glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_SCISSOR_TEST);
+    m.written = rect;
+    if (albedo) {
+        m.albedoWritten = rect;
     }
     if (coverage) {
-        m.fillCoverageRim(m.meshRect(objectToView, camera.projectionMatrix(), width, height, rows.bottom));
+        m.fillCoverageRim(rect);
     }
 
     m.hasGBuffer = true;
@@ -672,24 +685,11 @@ void Renderer::readBackGBuffer(image::GBuffer& into) {
         }
     }
     g.materials = m.rendered ? m.appearance.materialNames() : m.header.materials;
-    // In chunks of rows (about 1 MB of staging each), each unpacked while it is in cache:
-    // the staging memory stays small (no fresh pages for a whole frame's texels).
-    const int chunk = std::max(1, std::min(H, (1 << 16) / std::max(W, 1)));
+    // Only the texels of the written rectangle are read; the rest is uncovered (zeros).
     const GLuint textures[4] = {m.normalView, m.tangentCover[m.kTexture], m.position, m.albedo};
-    const int staged = m.hasAlbedo ? 4 : 3;
     float zMin = std::numeric_limits<float>::infinity(), zMax = -zMin;
-    for (int first = 0; first < H; first += chunk) {
-        const int rows = std::min(chunk, H - first);
-        for (int t = 0; t < staged; ++t) {
-            std::vector<float>& staging = m.readBuffers[t];
-            staging.resize(static_cast<std::size_t>(W) * static_cast<std::size_t>(rows) * 4);
-            glPixelStorei(GL_PACK_ALIGNMENT, 4);
-            glGetTextureSubImage(textures[t], 0, 0, first, 0, W, rows, 1, GL_RGBA, GL_FLOAT,
-                                 static_cast<GLsizei>(staging.size() * sizeof(float)), staging.data());
-        }
-        detail::unpackGBufferRows(m.readBuffers[0].data(), m.readBuffers[1].data(), m.readBuffers[2].data(),
-                                  m.hasAlbedo ? m.readBuffers[3].data() : nullptr, W, H, first, rows, g, zMin, zMax);
-    }
+    detail::readBackRect(textures, m.hasAlbedo ? 4 : 3, detail::intersect(m.written, {0, 0, W, H}), m.readBuffers, g,
+                         zMin, zMax);
     const std::optional<std::array<double, 2>> range = detail::depthRangeOf(zMin, zMax);
     if (m.rendered && range) {
         g.depthRange = range;
@@ -713,9 +713,11 @@ void Renderer::setGBuffer(const image::GBuffer& g) {
     glTextureSubImage2D(m.normalView, 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, t0.data());
     glTextureSubImage2D(m.tangentCover[0], 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, t1.data());
     glTextureSubImage2D(m.position, 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, tp.data());
+    m.written = {0, 0, W, H};  // the depth target keeps what it held: only the G-buffer pass reads it
     if (withAlbedo) {
         m.ensureAlbedoTarget();
         glTextureSubImage2D(m.albedo, 0, 0, 0, W, H, GL_RGBA, GL_FLOAT, ta.data());
+        m.albedoWritten = {0, 0, W, H};
     }
     m.hasAlbedo = withAlbedo;
     m.hasGBuffer = true;

@@ -36,9 +36,17 @@ NormalMatrix normalMatrix(const Mat4d& objectToView) {
     return out;
 }
 
-std::array<int, 4> meshRect(const float* boundsMin, const float* boundsMax, const Mat4d& objectToView,
-                            const Mat4d& projection, int frameWidth, int frameHeight, int bottom, int width,
-                            int height) {
+PixelRect intersect(const PixelRect& a, const PixelRect& b) {
+    const int x0 = std::max(a[0], b[0]), y0 = std::max(a[1], b[1]);
+    const int x1 = std::min(a[0] + a[2], b[0] + b[2]), y1 = std::min(a[1] + a[3], b[1] + b[3]);
+    if (x1 <= x0 || y1 <= y0) {
+        return {0, 0, 0, 0};
+    }
+    return {x0, y0, x1 - x0, y1 - y0};
+}
+
+PixelRect meshRect(const float* boundsMin, const float* boundsMax, const Mat4d& objectToView, const Mat4d& projection,
+                   int frameWidth, int frameHeight, int bottom, int width, int height) {
     const std::array<int, 4> whole{0, 0, width, height};
     double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
     for (int corner = 0; corner < 8; ++corner) {

@@ -1,0 +1,66 @@
+// The coverage pass (coverage_pass.hpp).
+#include "coverage_pass.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "gl_objects.hpp"
+#include "primshade/core/error.hpp"
+
+namespace primshade::gl::detail {
+
+void CoveragePass::ensure(const std::string& renderer, int samples, int width, int height) {
+    if (samples == samples_ && width == width_ && height == height_ && target_ != 0) {
+        return;
+    }
+    release();
+    GLint maxSamples = 0, maxColorSamples = 0;
+    glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
+    glGetIntegerv(GL_MAX_COLOR_TEXTURE_SAMPLES, &maxColorSamples);
+    const int most = std::min(maxSamples, maxColorSamples);
+    if (samples > most) {
+        throw Error("coverage samples " + std::to_string(samples) + ": this OpenGL (" + renderer +
+                    ") supports at most " + std::to_string(most));
+    }
+    glCreateTextures(GL_TEXTURE_2D_MULTISAMPLE, 1, &target_);
+    glTextureStorage2DMultisample(target_, samples, GL_R8, width, height, GL_TRUE);
+    glCreateFramebuffers(1, &fbo_);
+    glNamedFramebufferTexture(fbo_, GL_COLOR_ATTACHMENT0, target_, 0);
+    if (glCheckNamedFramebufferStatus(fbo_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        release();
+        throw Error("GL coverage framebuffer of " + std::to_string(width) + "x" + std::to_string(height) + " with " +
+                    std::to_string(samples) + " samples is incomplete");
+    }
+    samples_ = samples, width_ = width, height_ = height;
+}
+
+void CoveragePass::draw(const CoverageDraw& d, const PixelRect& rect) const {
+    const float zero[4] = {0, 0, 0, 0};
+    glClearNamedFramebufferfv(fbo_, GL_COLOR, 0, zero);
+    if (rect[2] <= 0 || rect[3] <= 0) {
+        return;
+    }
+    glUseProgram(d.program);
+    glUniformMatrix4fv(glGetUniformLocation(d.program, "uObjectToView"), 1, GL_FALSE, d.objectToView);
+    glUniformMatrix3fv(glGetUniformLocation(d.program, "uNormalMatrix"), 1, GL_FALSE, d.normalMatrix);
+    glUniformMatrix4fv(glGetUniformLocation(d.program, "uProjection"), 1, GL_FALSE, d.projection);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    glViewport(0, -d.bottom, d.frameWidth, d.frameHeight);
+    glEnable(GL_SCISSOR_TEST);  // after the clear; rows of a taller target above a band stay uncovered
+    glScissor(rect[0], rect[1], rect[2], rect[3]);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_MULTISAMPLE);
+    glBindVertexArray(d.vao);
+    glDrawElements(GL_TRIANGLES, d.indexCount, GL_UNSIGNED_INT, nullptr);
+    glDisable(GL_SCISSOR_TEST);
+}
+
+void CoveragePass::release() {
+    deleteTexture(target_);
+    deleteFramebuffer(fbo_);
+    samples_ = width_ = height_ = 0;
+}
+
+}  // namespace primshade::gl::detail

@@ -1,0 +1,49 @@
+// The coverage pass of gl::Renderer (internal): SPEC §4/§7 anti-aliased silhouettes. The
+// mesh drawn with `samples` samples per pixel, no depth test, into a multisampled R8 target
+// (1 in every sample a triangle covers), which the G-buffer and rim passes read.
+#pragma once
+
+#include <epoxy/gl.h>
+
+#include <array>
+#include <string>
+
+#include "view_math.hpp"
+
+namespace primshade::gl::detail {
+
+struct CoverageDraw {
+    GLuint program = 0;  // gbuffer.vert + coverage.frag
+    GLuint vao = 0;
+    GLsizei indexCount = 0;
+    const float* objectToView = nullptr;  // GL matrices of the G-buffer pass
+    const float* normalMatrix = nullptr;
+    const float* projection = nullptr;
+    int bottom = 0;  // the band's bottom row in the frame (GL rows)
+    int frameWidth = 0, frameHeight = 0;
+};
+
+class CoveragePass {
+public:
+    CoveragePass() = default;
+    ~CoveragePass() = default;  // release() with the context current
+    CoveragePass(const CoveragePass&) = delete;
+    CoveragePass& operator=(const CoveragePass&) = delete;
+
+    // The target for targets of width x height and `samples` samples per pixel; throws
+    // primshade::Error naming `renderer` where the context has fewer samples.
+    void ensure(const std::string& renderer, int samples, int width, int height);
+    // The mesh's coverage, drawn inside `rect` (x, y, w, h in the targets' GL rows: meshRect,
+    // no covered sample outside it; a band's rows only).
+    void draw(const CoverageDraw& d, const PixelRect& rect) const;
+    // The multisampled target, for a sampler2DMS.
+    GLuint target() const { return target_; }
+    int samples() const { return samples_; }
+    void release();
+
+private:
+    GLuint target_ = 0, fbo_ = 0;
+    int samples_ = 0, width_ = 0, height_ = 0;
+};
+
+}  // namespace primshade::gl::detail

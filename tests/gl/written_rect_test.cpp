@@ -1,0 +1,130 @@
+// The G-buffer and shading passes of a renderer reused from frame to frame (a sequence, the
+// editor's orbit) against a fresh renderer's: the passes clear, draw, shade and read back
+// only the mesh's rectangle of the targets (what earlier frames wrote elsewhere is cleared
+// first), so every plane and every shaded value must be the fresh one's, bit for bit.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "gl_test_support.hpp"
+#include "primshade/core/style_io.hpp"
+#include "primshade/cpu/shade.hpp"
+#include "primshade/gl/renderer.hpp"
+
+namespace primshade {
+namespace {
+
+constexpr int kW = 150, kH = 96;
+
+// Camera on +Z; the sphere moved by (x, y) and scaled by `scale` in the frame.
+Mat4d placed(double x, double y, double scale) {
+    Mat4d m = identityMatrix();
+    m[0][0] = m[1][1] = m[2][2] = scale;
+    m[3][0] = x, m[3][1] = y;
+    return m;
+}
+
+Camera frontCamera() {
+    OrbitParams p;
+    p.azimuthDeg = 0, p.elevationDeg = 0, p.fovYDeg = 40;
+    return orbitCamera(BoundingSphere{{0, 0, 0}, 1.5}, p, static_cast<double>(kW) / kH);
+}
+
+bool samePlane(const std::vector<float>& a, const std::vector<float>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+}
+
+void expectSameGBuffer(image::GBuffer a, image::GBuffer b, const std::string& what) {
+    ASSERT_EQ(a.width, b.width) << what;
+    ASSERT_EQ(a.height, b.height) << what;
+    const auto pa = a.planes();
+    const auto pb = b.planes();
+    for (std::size_t p = 0; p < pa.size(); ++p) {
+        EXPECT_TRUE(samePlane(*pa[p], *pb[p])) << what << ": plane " << p;
+    }
+    EXPECT_EQ(a.depthRange, b.depthRange) << what;
+}
+
+struct Frame {
+    Mat4d objectToWorld;
+    bool transparent = false;
+    Color background = kWhite;
+    int samples = 4;
+};
+
+TEST(GlWrittenRect, ReusedRendererGivesTheFreshRenderersBits) {
+    const geometry::Mesh sphere = test::uvSphere(0.5, {0, 0, 0}, 48, 24);
+    Style style = loadStyle(PRIMSHADE_SOURCE_DIR "/bench/styles/eight_layers.json");
+    // Large and left, small and right (the first frame's rim left behind), off the frame,
+    // back with another background, transparent, one coverage sample, large again.
+    const std::vector<Frame> frames = {
+        {placed(-0.6, 0.1, 1.6), false, kWhite, 4},         {placed(0.9, -0.4, 0.5), false, kWhite, 4},
+        {placed(6.0, 0.0, 1.0), false, kWhite, 4},          {placed(0.2, 0.3, 0.8), false, {0.2, 0.4, 0.6}, 4},
+        {placed(-0.3, -0.2, 1.1), true, kWhite, 4},         {placed(0.5, 0.5, 0.7), false, {0.2, 0.4, 0.6}, 1},
+        {placed(0.0, 0.0, 2.2), false, {0.9, 0.1, 0.1}, 4},
+    };
+    gl::Renderer reused(test::glContext());
+    reused.setMesh(sphere);
+    const Camera camera = frontCamera();
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        const Frame& f = frames[i];
+        style.background.transparent = f.transparent;
+        style.background.color = f.background;
+        const FrameUniforms frame = resolveFrame(style, FrameContext{});
+        gl::Renderer fresh(test::glContext());
+        fresh.setMesh(sphere);
+        for (gl::Renderer* r : {&reused, &fresh}) {
+            r->renderGBuffer(camera, f.objectToWorld, kW, kH, CurvatureSource::Object, f.samples);
+        }
+        const std::string what = "frame " + std::to_string(i);
+        const image::GBuffer g = reused.readBackGBuffer();
+        expectSameGBuffer(g, fresh.readBackGBuffer(), what);
+        const image::ImageF a = reused.shade(frame, true), b = fresh.shade(frame, true);
+        ASSERT_EQ(a.data.size(), b.data.size());
+        EXPECT_TRUE(samePlane(a.data, b.data)) << what << ": shaded";
+        // Uncovered pixels (most of them outside the shaded rectangle): the background as
+        // the C++ engine writes it.
+        const image::ImageF cpu = cpu::shade(g, frame).color;
+        int uncovered = 0, different = 0;
+        for (std::size_t p = 0; p < g.pixelCount(); ++p) {
+            if (g.a[p] == 0.0f) {
+                ++uncovered;
+                different += std::memcmp(&a.data[4 * p], &cpu.data[4 * p], 4 * sizeof(float)) != 0 ? 1 : 0;
+            }
+        }
+        EXPECT_GT(uncovered, kW * kH / 4) << what;
+        EXPECT_EQ(different, 0) << what << ": uncovered pixels unlike the background";
+    }
+}
+
+// Bands of one frame into taller targets, one renderer for every band, against a fresh
+// renderer per band.
+TEST(GlWrittenRect, BandsOfAFrameGiveTheFreshRenderersBits) {
+    const geometry::Mesh sphere = test::uvSphere(0.5, {0, 0, 0}, 48, 24);
+    const FrameUniforms frame =
+        resolveFrame(loadStyle(PRIMSHADE_SOURCE_DIR "/bench/styles/eight_layers.json"), FrameContext{});
+    const Camera camera = frontCamera();
+    const Mat4d objectToWorld = placed(0.3, -0.35, 1.2);
+    gl::Renderer reused(test::glContext());
+    reused.setMesh(sphere);
+    constexpr int kBand = 28;
+    for (int top = kH; top > 0; top -= kBand) {
+        const int bottom = std::max(0, top - kBand);
+        const gl::Renderer::FrameRows rows{bottom, top - bottom, kBand};
+        gl::Renderer fresh(test::glContext());
+        fresh.setMesh(sphere);
+        for (gl::Renderer* r : {&reused, &fresh}) {
+            r->renderGBuffer(camera, objectToWorld, kW, kH, rows, CurvatureSource::Object, 4);
+        }
+        const std::string what = "band from row " + std::to_string(bottom);
+        expectSameGBuffer(reused.readBackGBuffer(), fresh.readBackGBuffer(), what);
+        const image::ImageF a = reused.shade(frame, false), b = fresh.shade(frame, false);
+        EXPECT_TRUE(samePlane(a.data, b.data)) << what << ": shaded";
+    }
+}
+
+}  // namespace
+}  // namespace primshade
