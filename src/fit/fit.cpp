@@ -31,9 +31,10 @@ constexpr double kPruneBelow = 0.05;       // ΔE_OK: a layer whose removal (the
 constexpr double kAddAbove = 0.05;         // ΔE_OK: a greedy step that gains less adds no layer
 constexpr double kAmbiguous = 0.15;        // ΔE_OK: readings closer than this are decided by the prior
 constexpr double kHighlightRadius = 0.45;  // radians in normal space: larger spots are no highlight
-constexpr double kBehind = -0.3;           // a specular layer's mirror direction below this z reflects what is behind
 constexpr std::size_t kScreened = 6;       // a restart's starting layers refined past the first smoothed stage
 constexpr double kRestartAbove = 0.25;     // ΔE_OK: a stack reproducing worse is searched again, layer by layer
+constexpr double kStopsGain = 0.05;        // ΔE_OK: a ramp gets more stops where that gains this much
+constexpr double kStopsAbove = 0.5;        // ΔE_OK: only a stack reproducing worse tries more ramp stops
 constexpr double kSplitAbove = 0.15;       // ΔE_OK: a stack reproducing worse gets its rims tried as two each
 constexpr std::size_t kSplitDepth = 2;     // the halves are tried in the rim's place and up to this many layers lower
 // A rim split in two: its halves' turns about the view axis (radians; the first below):
@@ -60,7 +61,8 @@ struct BudgetCuts {
     bool starts = false;    // a greedy step's starts screened
     bool restarts = false;  // restarts not run
     bool order = false;     // layer-order swaps not tried
-    bool any() const { return layers || starts || restarts || order; }
+    bool stops = false;     // more ramp stops not tried
+    bool any() const { return layers || starts || restarts || order || stops; }
 };
 
 std::string budgetNote(const BudgetCuts& cuts, double budget, std::size_t layers, int maxLayers) {
@@ -76,6 +78,9 @@ std::string budgetNote(const BudgetCuts& cuts, double budget, std::size_t layers
     }
     if (cuts.order) {
         what.push_back("skipped layer-order swaps");
+    }
+    if (cuts.stops) {
+        what.push_back("skipped more ramp stops");
     }
     std::string out = "the time budget (" + fixed(budget, budget < 1 ? 3 : 1) + " s) cut the fit short: ";
     for (std::size_t i = 0; i < what.size(); ++i) {
@@ -173,23 +178,6 @@ std::optional<Model> greedyStep(const Samples& rough, const Samples& coarse, con
     return std::move(joint[static_cast<std::size_t>(best)]);
 }
 
-// A diffuse layer lit from behind that does not reach the centre, or a specular one that
-// reflects what is behind (step 5 reads it as a rim light): a rim.
-bool isRimLight(const LayerModel& L) {
-    if (L.specular) {
-        return L.l[2] < kBehind;
-    }
-    return L.l[2] < -0.2 && std::acos(L.l[2]) > L.c + std::max(0.0, L.tau) + 0.1;
-}
-
-// The layer with its light turned by `angle` radians about the view axis.
-LayerModel turnedAboutView(const LayerModel& L, double angle) {
-    LayerModel T = L;
-    const double c = std::cos(angle), s = std::sin(angle);
-    T.l = {c * L.l[0] - s * L.l[1], s * L.l[0] + c * L.l[1], L.l[2]};
-    return T;
-}
-
 // Whether two layers both show at some sample (their order then matters).
 bool overlap(const Samples& s, const LayerModel& a, const LayerModel& b) {
     std::vector<float> aa, ap, ba, bp;
@@ -241,7 +229,7 @@ double lightness(const std::array<double, 3>& c) {
 }
 
 std::array<double, 3> midColor(const LayerModel& L) {
-    return {(L.k0[0] + L.k1[0]) / 2, (L.k0[1] + L.k1[1]) / 2, (L.k0[2] + L.k1[2]) / 2};
+    return {L.colourAt(0.5, 0), L.colourAt(0.5, 1), L.colourAt(0.5, 2)};
 }
 
 // Whether layer k is lighter than the colour it covers: the stack below it (base and the
@@ -263,7 +251,7 @@ bool lighterThanBelow(const Samples& s, const Model& m, std::size_t k) {
         layerArrays(s, B, 0.0, a, p);
         for (std::size_t i = 0; i < s.count; ++i) {
             for (std::size_t c = 0; c < 3; ++c) {
-                const double colour = B.k0[c] + (B.k1[c] - B.k0[c]) * p[i];
+                const double colour = B.colourAt(p[i], c);
                 below[c][i] = B.add ? below[c][i] + a[i] * colour : below[c][i] + a[i] * (colour - below[c][i]);
             }
         }
@@ -355,8 +343,12 @@ Style toStyle(const Model& m, const MatcapInput& input, const std::vector<std::s
         layer.light.space = LightSpace::View;
         layer.light.direction = Vec3d{roundTo(L.l[0], 5), roundTo(L.l[1], 5), roundTo(L.l[2], 5)};
         layer.specularity = Param{L.specular ? 1.0 : 0.0};
-        const Color k0 = byteColor(L.k0), k1 = byteColor(L.k1);
-        const bool oneStop = k0 == k1;
+        std::vector<Color> colours;
+        for (int j = 0; j < L.stops; ++j) {
+            colours.push_back(byteColor(L.stop(j)));
+        }
+        const Color k0 = byteColor(L.k0);
+        const bool oneStop = std::all_of(colours.begin(), colours.end(), [&](const Color& c) { return c == k0; });
         double tau = L.tau, cut = L.c;
         if (oneStop && L.hard() && tau > 0 && tau + cut < M_PI) {
             cut += tau;  // the same picture: a hard step of one colour ends at τ + c either way
@@ -370,7 +362,11 @@ Style toStyle(const Model& m, const MatcapInput& input, const std::vector<std::s
         if (oneStop) {
             ramp.stops = {RampStop{0, k0, 1}};
         } else {
-            ramp.stops = {RampStop{0, k0, 1}, RampStop{1, k1, 1}};
+            ramp.stops.clear();
+            for (int j = 0; j < L.stops; ++j) {
+                ramp.stops.push_back(
+                    RampStop{static_cast<double>(j) / (L.stops - 1), colours[static_cast<std::size_t>(j)], 1});
+            }
         }
         layer.ramp = ramp;
         st.layers.push_back(std::move(layer));
@@ -723,6 +719,46 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
             model = std::move(swapped);
         }
         swapCost = elapsed() - swapStart;
+    }
+    // Ramp stops: a layer's ramp given 3 evenly spaced stops, then 5 (a profile that one
+    // primitive's fall-off does not follow, such as a glow), one layer at a time, the one
+    // that gains most, while it gains at least kStopsGain and the stack reproduces worse than
+    // kStopsAbove (below, what is left is seldom a profile).
+    double stopsCost = 0.3 * lastStep;
+    while (true) {
+        std::vector<std::size_t> open;
+        for (std::size_t k = 0; k < model.layers.size(); ++k) {
+            if (model.layers[k].stops < LayerModel::kMaxStops) {
+                open.push_back(k);
+            }
+        }
+        if (open.empty()) {
+            break;
+        }
+        const double current = meanOf(fine, model);
+        if (current < kStopsAbove) {
+            break;
+        }
+        if (overBudget(stopsCost, model.layers.size())) {
+            cuts.stops = true;
+            break;
+        }
+        const double stopsStart = elapsed();
+        progress((maxLayers + 0.85) / steps, "ramp stops");
+        std::vector<Model> tried(open.size(), model);
+        std::vector<double> loss(open.size());
+        tbb::parallel_for(std::size_t{0}, open.size(), [&](std::size_t q) {
+            LayerModel& layer = tried[q].layers[open[q]];
+            layer.stops = layer.stops == 2 ? 3 : LayerModel::kMaxStops;  // 3 stops, then 5 (the colours are solved)
+            refineAll(fine, tried[q], 2, cancel);
+            loss[q] = meanOf(fine, tried[q]);
+        });
+        stopsCost = elapsed() - stopsStart;
+        const auto best = static_cast<std::size_t>(std::min_element(loss.begin(), loss.end()) - loss.begin());
+        if (loss[best] > current - kStopsGain) {
+            break;
+        }
+        model = std::move(tried[best]);
     }
     // Each layer's other reading (α flipped, re-fitted alone). Where both reproduce alike,
     // the prior decides: a small spot lighter than what it covers is a highlight (specular),

@@ -306,18 +306,28 @@ double solveColors(const Samples& s, Model& m, const std::vector<std::vector<flo
                    const std::vector<std::vector<float>>& p, SolveScratch& out, int replace,
                    const std::vector<float>* ra, const std::vector<float>* rp) {
     const int L = static_cast<int>(m.layers.size());
-    const int nc = 1 + 2 * L;
+    // Each layer's first colour column: the base is column 0, then one per ramp stop.
+    std::vector<int> first;
+    first.reserve(static_cast<std::size_t>(L) + 1);
+    int nc = 1;
+    for (const LayerModel& layer : m.layers) {
+        first.push_back(nc);
+        nc += layer.stops;
+    }
+    first.push_back(nc);
     const std::size_t N = s.count;
     const auto n = static_cast<Eigen::Index>(N);
     auto& C = out.cols;
     C.resize(n, nc);
     std::vector<const float*> as(static_cast<std::size_t>(L)), ps(static_cast<std::size_t>(L));
     std::vector<char> isAdd(static_cast<std::size_t>(L));
+    std::vector<int> segments(static_cast<std::size_t>(L));
     for (int k = 0; k < L; ++k) {
         const auto uk = static_cast<std::size_t>(k);
         as[uk] = k == replace ? ra->data() : a[uk].data();
         ps[uk] = k == replace ? rp->data() : p[uk].data();
         isAdd[uk] = m.layers[uk].add ? 1 : 0;
+        segments[uk] = m.layers[uk].stops - 1;
     }
     for (std::size_t i = 0; i < N; ++i) {
         double* row = C.row(static_cast<Eigen::Index>(i)).data();
@@ -328,8 +338,19 @@ double solveColors(const Samples& s, Model& m, const std::vector<std::vector<flo
             const double ak = as[uk][i];
             const double pk = ps[uk][i];
             const double w = ak * T;
-            row[1 + 2 * k] = w * (1.0 - pk);
-            row[2 + 2 * k] = w * pk;
+            double* col = row + first[uk];
+            if (segments[uk] == 1) {
+                col[0] = w * (1.0 - pk);
+                col[1] = w * pk;
+            } else {  // hat functions of evenly spaced stops
+                const int sg = segments[uk];
+                const double seg = std::clamp(pk, 0.0, 1.0) * sg;
+                const int j = std::min(static_cast<int>(seg), sg - 1);
+                const double t = seg - j;
+                std::fill(col, col + sg + 1, 0.0);
+                col[j] = w * (1.0 - t);
+                col[j + 1] = w * t;
+            }
             if (isAdd[uk] == 0) {
                 T *= 1.0 - ak;
             }
@@ -377,12 +398,15 @@ double solveColors(const Samples& s, Model& m, const std::vector<std::vector<flo
         B(x, 1) += ridge * 0.5;
         B(x, 2) += ridge * 0.5;
     }
-    for (int k = 0; k < L; ++k) {  // the two stops alike unless the image says otherwise
-        const int i0 = 1 + 2 * k, i1 = 2 + 2 * k;
-        A(i0, i0) += couple;
-        A(i1, i1) += couple;
-        A(i0, i1) -= couple;
-        A(i1, i0) -= couple;
+    for (int k = 0; k < L; ++k) {  // neighbouring stops alike unless the image says otherwise
+        const auto uk = static_cast<std::size_t>(k);
+        for (int i0 = first[uk]; i0 + 1 < first[uk + 1]; ++i0) {
+            const int i1 = i0 + 1;
+            A(i0, i0) += couple;
+            A(i1, i1) += couple;
+            A(i0, i1) -= couple;
+            A(i1, i0) -= couple;
+        }
     }
     Eigen::MatrixXd X = A.ldlt().solve(B);
     for (Eigen::Index v = 0; v < nc; ++v) {
@@ -395,9 +419,16 @@ double solveColors(const Samples& s, Model& m, const std::vector<std::vector<flo
         m.base[static_cast<std::size_t>(c)] = X(0, c);
     }
     for (int k = 0; k < L; ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        LayerModel& layer = m.layers[uk];
+        const int i0 = first[uk];
         for (int c = 0; c < 3; ++c) {
-            m.layers[static_cast<std::size_t>(k)].k0[static_cast<std::size_t>(c)] = X(1 + 2 * k, c);
-            m.layers[static_cast<std::size_t>(k)].k1[static_cast<std::size_t>(c)] = X(2 + 2 * k, c);
+            const auto uc = static_cast<std::size_t>(c);
+            layer.k0[uc] = X(i0, c);
+            for (int j = 1; j + 1 < layer.stops; ++j) {
+                layer.inner[static_cast<std::size_t>(j - 1)][uc] = X(i0 + j, c);
+            }
+            layer.k1[uc] = X(i0 + layer.stops - 1, c);
         }
     }
     // The prediction C X (per sample, divided by its weight's root), decoded to linear light.

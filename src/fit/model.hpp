@@ -1,13 +1,15 @@
 // Internal to primshade::fit: the fitted model on a sample grid of the MatCap's disc, its
 // evaluation with the ramp colours solved by linear least squares, and the bounded
 // Levenberg–Marquardt refinement. The model is SPEC §2 and §4 restricted to what the fit
-// writes: view-space lights, α in {0, 1}, λ = μ = 0, a two-stop linear ramp over the
+// writes: view-space lights, α in {0, 1}, λ = μ = 0, a linear ramp of evenly spaced stops over the
 // cut-off domain, over or add, the sRGB blend space; with `smooth` = 0 it is what
 // cpu::shade computes (hard steps smoothed over the pixel footprint, SPEC §4b).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -50,9 +52,41 @@ struct LayerModel {
     bool specular = false;                           // α = 1
     bool add = false;                                // blend add (else over)
     std::array<double, 3> k0{1, 1, 1}, k1{1, 1, 1};  // ramp stops at p = 0 and 1 (solved)
-    static constexpr double kHardPhi = 0.995;        // above, γ is so small that the file would round it to a step
+    static constexpr int kMaxStops = 5;
+    int stops = 2;  // 2 to kMaxStops, evenly spaced at p = j / (stops - 1): k0, inner..., k1
+    std::array<std::array<double, 3>, kMaxStops - 2> inner{};  // the stops between (solved)
+    const std::array<double, 3>& stop(int j) const {
+        return j == 0 ? k0 : (j == stops - 1 ? k1 : inner[static_cast<std::size_t>(j - 1)]);
+    }
+    // The ramp's colour channel ch at p (piecewise linear between the stops).
+    double colourAt(double p, std::size_t ch) const {
+        const double seg = std::clamp(p, 0.0, 1.0) * (stops - 1);
+        const int j = std::min(static_cast<int>(seg), stops - 2);
+        const double t = seg - j;
+        return stop(j)[ch] * (1 - t) + stop(j + 1)[ch] * t;
+    }
+    static constexpr double kHardPhi = 0.995;  // above, γ is so small that the file would round it to a step
     bool hard() const { return phi >= kHardPhi; }
 };
+
+constexpr double kBehind = -0.3;  // a specular layer's mirror direction below this z reflects what is behind
+
+// A diffuse layer lit from behind that does not reach the centre, or a specular one that
+// reflects what is behind (step 5 reads it as a rim light): a rim.
+inline bool isRimLight(const LayerModel& L) {
+    if (L.specular) {
+        return L.l[2] < kBehind;
+    }
+    return L.l[2] < -0.2 && std::acos(L.l[2]) > L.c + std::max(0.0, L.tau) + 0.1;
+}
+
+// The layer with its light turned by `angle` radians about the view axis.
+inline LayerModel turnedAboutView(const LayerModel& L, double angle) {
+    LayerModel T = L;
+    const double c = std::cos(angle), s = std::sin(angle);
+    T.l = {c * L.l[0] - s * L.l[1], s * L.l[0] + c * L.l[1], L.l[2]};
+    return T;
+}
 
 struct Model {
     std::array<double, 3> base{0, 0, 0};

@@ -367,6 +367,31 @@ TEST(Fit, SoftSilhouetteRimReproduces) {
     // (Relit, the fit's rim need not be the truth's: τ and c trade off on so thin a ring.)
 }
 
+// A glow whose profile no one primitive follows: a soft layer over the view axis whose ramp
+// goes light, dark, light across its cut-off (3 stops). The fit gives a ramp more stops
+// where that reproduces better (a stack worse than mean 0.5 tries them): with two stops the
+// one layer reproduces at mean 3.0 ("cannot express"), with five at 1.75 (its cut-off stays
+// where the two-stop search put it, 56° for the truth's 90°).
+TEST(Fit, ThreeStopGlowGetsARampOfMoreStops) {
+    Style st;
+    st.base = Color{0.02, 0.02, 0.03};
+    st.background.color = kWhite;
+    Layer glow = layerOf({0, 0, 1}, 0, 90, 90, kWhite);
+    glow.ramp = Ramp{{RampStop{0, Color{0.7, 0.7, 0.75}, 1}, RampStop{0.5, Color{0.08, 0.08, 0.1}, 1},
+                      RampStop{1, Color{0.6, 0.6, 0.6}, 1}}};
+    st.layers.push_back(glow);
+    const MatcapInput in = inputOf(bakeMatcap(st, 64).display(), 64);
+    FitOptions options;
+    options.size = 64;
+    options.maxLayers = 1;
+    const FitResult fit = fitMatcap(in, options);
+    ASSERT_EQ(fit.style.layers.size(), 1u) << fit.summary;
+    EXPECT_GE(std::get<Ramp>(fit.style.layers[0].ramp).stops.size(), 3u) << serializeStyle(fit.style);
+    EXPECT_LE(fit.meanError, 2.0) << fit.summary << "\n" << serializeStyle(fit.style);
+    EXPECT_TRUE(fit.expressible);
+    EXPECT_EQ(parseStyle(serializeStyle(fit.style)), fit.style);
+}
+
 // A picture no two primitives reproduce well (a colour gradient across the disc) gets the
 // restarts; a budget spent before them skips them (and the later greedy steps) and the fit
 // is still complete.
