@@ -4,7 +4,7 @@
 add_library(primshade_lines edges.cpp intersections.cpp contours.cpp strokes.cpp image_lines.cpp draw.cpp svg.cpp)
 add_library(primshade::lines ALIAS primshade_lines)
 set_target_properties(primshade_lines PROPERTIES EXPORT_NAME lines OUTPUT_NAME primshade_lines POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(primshade_lines PUBLIC primshade_core primshade_geometry primshade_image)
+target_link_libraries(primshade_lines PUBLIC primshade_core primshade_geometry primshade_image PRIVATE TBB::tbb)
 primshade_warnings(primshade_lines)
 install(TARGETS primshade_lines EXPORT primshadeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -18,6 +18,10 @@
 #include <utility>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
 #include "primshade/lines/lines.hpp"
 
 namespace primshade::lines {
@@ -273,7 +277,7 @@ void findIntersections(EdgeMesh& mesh) {
             }
         }
     }
-    std::sort(entries.begin(), entries.end());
+    tbb::parallel_sort(entries.begin(), entries.end());  // (cell, triangle) pairs are unique: one order
     std::unordered_map<PointKey, std::uint32_t, PointKeyHash> pointOf;
     const auto pointIndex = [&](const PlanePoint& p, std::uint32_t tri) {
         const auto [it, inserted] =
@@ -283,11 +287,23 @@ void findIntersections(EdgeMesh& mesh) {
         }
         return it->second;
     };
-    for (std::size_t begin = 0; begin < entries.size();) {
-        std::size_t end = begin + 1;
-        while (end < entries.size() && entries[end].first == entries[begin].first) {
-            ++end;
+    // The cells' runs of entries; their pairs are tested on all threads, each run's hits in
+    // its own list, then numbered in the runs' order: the same points and segments, in the
+    // same order, as one thread finds them.
+    std::vector<std::size_t> runs;  // the first entry of each cell's run, and entries.size()
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        if (i == 0 || entries[i].first != entries[i - 1].first) {
+            runs.push_back(i);
         }
+    }
+    runs.push_back(entries.size());
+    struct Hit {
+        std::uint32_t s, t;
+        Found found;
+    };
+    std::vector<std::vector<Hit>> hits(runs.size() - 1);
+    const auto testRun = [&](std::size_t r) {
+        const std::size_t begin = runs[r], end = runs[r + 1];
         for (std::size_t i = begin; i < end; ++i) {
             const std::uint32_t s = entries[i].second;
             const Box& bs = boxes[s];
@@ -307,21 +323,30 @@ void findIntersections(EdgeMesh& mesh) {
                     continue;
                 }
                 Found found;
-                if (!crossSegment(mesh, s, t, eps, found)) {
-                    continue;
-                }
-                EdgeMesh::Intersection seg{};
-                for (int e = 0; e < 2; ++e) {
-                    seg.p[e] = pointIndex(found.p[e], found.pierced[e]);
-                }
-                if (seg.p[0] != seg.p[1]) {
-                    seg.f[0] = static_cast<std::int32_t>(s);
-                    seg.f[1] = static_cast<std::int32_t>(t);
-                    mesh.intersections.push_back(seg);
+                if (crossSegment(mesh, s, t, eps, found)) {
+                    hits[r].push_back({s, t, found});
                 }
             }
         }
-        begin = end;
+    };
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, hits.size(), 64),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t r = range.begin(); r != range.end(); ++r) {
+                              testRun(r);
+                          }
+                      });
+    for (const std::vector<Hit>& run : hits) {
+        for (const Hit& h : run) {
+            EdgeMesh::Intersection seg{};
+            for (int e = 0; e < 2; ++e) {
+                seg.p[e] = pointIndex(h.found.p[e], h.found.pierced[e]);
+            }
+            if (seg.p[0] != seg.p[1]) {
+                seg.f[0] = static_cast<std::int32_t>(h.s);
+                seg.f[1] = static_cast<std::int32_t>(h.t);
+                mesh.intersections.push_back(seg);
+            }
+        }
     }
     weldCrossings(mesh, eps);
 }

@@ -11,6 +11,8 @@
 #include <numbers>
 #include <vector>
 
+#include <tbb/global_control.h>
+
 #include "lines_support.hpp"
 #include "primshade/geometry/shapes.hpp"
 #include "primshade/lines/lines.hpp"
@@ -101,6 +103,34 @@ TEST(LineIntersections, TwoSpheresMeetInACircle) {
         }
         EXPECT_NEAR(length, 2 * std::numbers::pi * r, 0.02 * 2 * std::numbers::pi * r) << segments;
         expectClosedLoops(e);
+    }
+}
+
+// The pairs are tested on all threads: the points and segments, and their order, are those
+// one thread finds.
+TEST(LineIntersections, AllThreadsFindWhatOneThreadFinds) {
+    geometry::Mesh m = geometry::makeSphere(1.0, 96, 48);
+    geometry::Mesh b = geometry::makeTorus(0.9, 0.3, 96, 32);
+    geometry::appendMesh(m, b);
+    const auto find = [&](std::size_t threads) {
+        const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+        lines::EdgeMesh e = lines::buildEdgeMesh(m);
+        lines::findIntersections(e);
+        return e;
+    };
+    const lines::EdgeMesh one = find(1);
+    const lines::EdgeMesh all = find(4);
+    ASSERT_GT(one.intersections.size(), 100u);
+    ASSERT_EQ(all.intersections.size(), one.intersections.size());
+    ASSERT_EQ(all.crossings.size(), one.crossings.size());
+    for (std::size_t i = 0; i < one.crossings.size(); ++i) {
+        EXPECT_EQ(all.crossings[i], one.crossings[i]) << i;
+    }
+    for (std::size_t i = 0; i < one.intersections.size(); ++i) {
+        for (int e = 0; e < 2; ++e) {
+            EXPECT_EQ(all.intersections[i].p[e], one.intersections[i].p[e]) << i;
+            EXPECT_EQ(all.intersections[i].f[e], one.intersections[i].f[e]) << i;
+        }
     }
 }
 
