@@ -229,6 +229,39 @@ void ensureAlbedoPrograms(ProgramCache& cache, bool coverage) {
     }
 }
 
+void uploadFrameBlocks(ShadingProgram kind, const FrameUniforms& frame, GLuint program, const GLuint* buffers) {
+    // FrameUniforms::layers and ::stops as they are (std430 bytes; std140 reads them
+    // the same); the uniform blocks are always uploaded whole.
+    const bool storage = kind == ShadingProgram::Storage;
+    const GLenum target = storage ? GL_SHADER_STORAGE_BUFFER : GL_UNIFORM_BUFFER;
+    const std::size_t layerBytes =
+        (storage ? std::max<std::size_t>(frame.layers.size(), 1) : kMaxUniformLayers) * sizeof(LayerUniforms);
+    const std::size_t stopBytes =
+        (storage ? std::max<std::size_t>(frame.stops.size(), 1) : kMaxUniformStops) * sizeof(RampStopUniform);
+    glNamedBufferData(buffers[0], static_cast<GLsizeiptr>(layerBytes), nullptr, GL_STREAM_DRAW);
+    glNamedBufferSubData(buffers[0], 0, static_cast<GLsizeiptr>(frame.layers.size() * sizeof(LayerUniforms)),
+                         frame.layers.data());
+    glNamedBufferData(buffers[1], static_cast<GLsizeiptr>(stopBytes), nullptr, GL_STREAM_DRAW);
+    glNamedBufferSubData(buffers[1], 0, static_cast<GLsizeiptr>(frame.stops.size() * sizeof(RampStopUniform)),
+                         frame.stops.data());
+    // Per-pixel curves and keys (SPEC §6), bound even when empty (the blocks are declared).
+    const std::size_t curveBytes =
+        (storage ? std::max<std::size_t>(frame.curves.size(), 1) : kMaxUniformCurves) * sizeof(CurveUniform);
+    const std::size_t keyBytes =
+        (storage ? std::max<std::size_t>(frame.keys.size(), 1) : kMaxUniformKeys) * sizeof(CurveKeyUniform);
+    glNamedBufferData(buffers[2], static_cast<GLsizeiptr>(curveBytes), nullptr, GL_STREAM_DRAW);
+    glNamedBufferSubData(buffers[2], 0, static_cast<GLsizeiptr>(frame.curves.size() * sizeof(CurveUniform)),
+                         frame.curves.data());
+    glNamedBufferData(buffers[3], static_cast<GLsizeiptr>(keyBytes), nullptr, GL_STREAM_DRAW);
+    glNamedBufferSubData(buffers[3], 0, static_cast<GLsizeiptr>(frame.keys.size() * sizeof(CurveKeyUniform)),
+                         frame.keys.data());
+    glBindBufferBase(target, 0, buffers[0]);
+    glBindBufferBase(target, 1, buffers[1]);
+    glBindBufferBase(target, 2, buffers[2]);
+    glBindBufferBase(target, 3, buffers[3]);
+    glUniform1i(glGetUniformLocation(program, "uLayerCount"), static_cast<GLint>(frame.layers.size()));
+}
+
 bool canSpecialize(const FrameUniforms& frame) {
     return frame.layers.size() <= kMaxSpecializedLayers && frame.stops.size() <= kMaxSpecializedStops &&
            frame.keys.size() <= kMaxSpecializedKeys;

@@ -119,6 +119,12 @@ void ensureShadowPrograms(ProgramCache& cache);
 // c's light is soft (ProgramCache::shadowResolve), compiled on first use.
 GLuint shadowResolveProgram(ProgramCache& cache, int channels, unsigned softChannels);
 
+// The Uniform and Storage programs' inputs (kind other than Specialized): the frame's
+// layers, stops, curves and keys uploaded into buffers[0..3] and bound at bindings 0 to 3
+// as uniform blocks (uploaded whole) or storage buffers, and uLayerCount of `program`
+// (which must be current).
+void uploadFrameBlocks(ShadingProgram kind, const FrameUniforms& frame, GLuint program, const GLuint* buffers);
+
 // Whether some layer of `frame` casts shadows (its shading program reads them).
 bool castsShadows(const FrameUniforms& frame);
 

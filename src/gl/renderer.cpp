@@ -351,40 +351,8 @@ struct Renderer::Impl {
         timings.shadingProgram = kind;
         glUseProgram(program);
         if (kind != ShadingProgram::Specialized) {
-            // FrameUniforms::layers and ::stops as they are (std430 bytes; std140 reads them
-            // the same); the uniform blocks are always uploaded whole.
-            const bool storage = kind == ShadingProgram::Storage;
-            const GLenum target = storage ? GL_SHADER_STORAGE_BUFFER : GL_UNIFORM_BUFFER;
-            const std::size_t layerBytes =
-                (storage ? std::max<std::size_t>(frame.layers.size(), 1) : detail::kMaxUniformLayers) *
-                sizeof(LayerUniforms);
-            const std::size_t stopBytes =
-                (storage ? std::max<std::size_t>(frame.stops.size(), 1) : detail::kMaxUniformStops) *
-                sizeof(RampStopUniform);
-            glNamedBufferData(layerBuffer, static_cast<GLsizeiptr>(layerBytes), nullptr, GL_STREAM_DRAW);
-            glNamedBufferSubData(layerBuffer, 0, static_cast<GLsizeiptr>(frame.layers.size() * sizeof(LayerUniforms)),
-                                 frame.layers.data());
-            glNamedBufferData(stopBuffer, static_cast<GLsizeiptr>(stopBytes), nullptr, GL_STREAM_DRAW);
-            glNamedBufferSubData(stopBuffer, 0, static_cast<GLsizeiptr>(frame.stops.size() * sizeof(RampStopUniform)),
-                                 frame.stops.data());
-            // Per-pixel curves and keys (SPEC §6), bound even when empty (the blocks are declared).
-            const std::size_t curveBytes =
-                (storage ? std::max<std::size_t>(frame.curves.size(), 1) : detail::kMaxUniformCurves) *
-                sizeof(CurveUniform);
-            const std::size_t keyBytes =
-                (storage ? std::max<std::size_t>(frame.keys.size(), 1) : detail::kMaxUniformKeys) *
-                sizeof(CurveKeyUniform);
-            glNamedBufferData(curveBuffer, static_cast<GLsizeiptr>(curveBytes), nullptr, GL_STREAM_DRAW);
-            glNamedBufferSubData(curveBuffer, 0, static_cast<GLsizeiptr>(frame.curves.size() * sizeof(CurveUniform)),
-                                 frame.curves.data());
-            glNamedBufferData(keyBuffer, static_cast<GLsizeiptr>(keyBytes), nullptr, GL_STREAM_DRAW);
-            glNamedBufferSubData(keyBuffer, 0, static_cast<GLsizeiptr>(frame.keys.size() * sizeof(CurveKeyUniform)),
-                                 frame.keys.data());
-            glBindBufferBase(target, 0, layerBuffer);
-            glBindBufferBase(target, 1, stopBuffer);
-            glBindBufferBase(target, 2, curveBuffer);
-            glBindBufferBase(target, 3, keyBuffer);
-            glUniform1i(glGetUniformLocation(program, "uLayerCount"), static_cast<GLint>(frame.layers.size()));
+            const GLuint blocks[4] = {layerBuffer, stopBuffer, curveBuffer, keyBuffer};
+            detail::uploadFrameBlocks(kind, frame, program, blocks);
         }
         glUniform4fv(glGetUniformLocation(program, "uBase"), 1, frame.base);
         glUniform4fv(glGetUniformLocation(program, "uBackground"), 1, frame.background);

@@ -1,10 +1,14 @@
 // The G-buffer and shading passes of a renderer reused from frame to frame (a sequence, the
 // editor's orbit) against a fresh renderer's: the passes clear, draw, shade and read back
 // only the mesh's rectangle of the targets (what earlier frames wrote elsewhere is cleared
-// first), so every plane and every shaded value must be the fresh one's, bit for bit.
+// first), so every plane, every shaded value and every displayed byte must be the fresh
+// one's, bit for bit.
 #include <gtest/gtest.h>
 
+#include <epoxy/gl.h>
+
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -59,12 +63,12 @@ TEST(GlWrittenRect, ReusedRendererGivesTheFreshRenderersBits) {
     const geometry::Mesh sphere = test::uvSphere(0.5, {0, 0, 0}, 48, 24);
     Style style = loadStyle(PRIMSHADE_SOURCE_DIR "/bench/styles/eight_layers.json");
     // Large and left, small and right (the first frame's rim left behind), off the frame,
-    // back with another background, transparent, one coverage sample, large again.
+    // back with another background, transparent, one coverage sample, large again, moved.
     const std::vector<Frame> frames = {
         {placed(-0.6, 0.1, 1.6), false, kWhite, 4},         {placed(0.9, -0.4, 0.5), false, kWhite, 4},
         {placed(6.0, 0.0, 1.0), false, kWhite, 4},          {placed(0.2, 0.3, 0.8), false, {0.2, 0.4, 0.6}, 4},
         {placed(-0.3, -0.2, 1.1), true, kWhite, 4},         {placed(0.5, 0.5, 0.7), false, {0.2, 0.4, 0.6}, 1},
-        {placed(0.0, 0.0, 2.2), false, {0.9, 0.1, 0.1}, 4},
+        {placed(0.0, 0.0, 2.2), false, {0.9, 0.1, 0.1}, 4}, {placed(-0.8, 0.2, 0.9), false, {0.9, 0.1, 0.1}, 4},
     };
     gl::Renderer reused(test::glContext());
     reused.setMesh(sphere);
@@ -85,6 +89,17 @@ TEST(GlWrittenRect, ReusedRendererGivesTheFreshRenderersBits) {
         const image::ImageF a = reused.shade(frame, true), b = fresh.shade(frame, true);
         ASSERT_EQ(a.data.size(), b.data.size());
         EXPECT_TRUE(samePlane(a.data, b.data)) << what << ": shaded";
+        // The display pass (the editor's view): drawn again only where this frame or the
+        // last one shaded; sRGB-encoded or not, a checkerboard under the transparent frame.
+        std::vector<std::uint8_t> shown[2];
+        for (int k = 0; k < 2; ++k) {
+            gl::Renderer& r = k == 0 ? reused : fresh;
+            r.displayShading(i != 5, f.transparent);
+            shown[k].resize(static_cast<std::size_t>(kW) * kH * 4);
+            glGetTextureImage(r.displayTexture(), 0, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(shown[k].size()),
+                              shown[k].data());
+        }
+        EXPECT_TRUE(shown[0] == shown[1]) << what << ": displayed";
         // Uncovered pixels (most of them outside the shaded rectangle): the background as
         // the C++ engine writes it.
         const image::ImageF cpu = cpu::shade(g, frame).color;
