@@ -234,27 +234,18 @@ void uploadFrameBlocks(ShadingProgram kind, const FrameUniforms& frame, GLuint p
     // the same); the uniform blocks are always uploaded whole.
     const bool storage = kind == ShadingProgram::Storage;
     const GLenum target = storage ? GL_SHADER_STORAGE_BUFFER : GL_UNIFORM_BUFFER;
-    const std::size_t layerBytes =
-        (storage ? std::max<std::size_t>(frame.layers.size(), 1) : kMaxUniformLayers) * sizeof(LayerUniforms);
-    const std::size_t stopBytes =
-        (storage ? std::max<std::size_t>(frame.stops.size(), 1) : kMaxUniformStops) * sizeof(RampStopUniform);
-    glNamedBufferData(buffers[0], static_cast<GLsizeiptr>(layerBytes), nullptr, GL_STREAM_DRAW);
-    glNamedBufferSubData(buffers[0], 0, static_cast<GLsizeiptr>(frame.layers.size() * sizeof(LayerUniforms)),
-                         frame.layers.data());
-    glNamedBufferData(buffers[1], static_cast<GLsizeiptr>(stopBytes), nullptr, GL_STREAM_DRAW);
-    glNamedBufferSubData(buffers[1], 0, static_cast<GLsizeiptr>(frame.stops.size() * sizeof(RampStopUniform)),
-                         frame.stops.data());
+    // A block of `uniformCount` entries (at least one in a storage buffer), `values` first.
+    const auto upload = [storage](GLuint buffer, const auto& values, std::size_t uniformCount) {
+        const std::size_t entry = sizeof(values[0]);
+        const std::size_t bytes = (storage ? std::max<std::size_t>(values.size(), 1) : uniformCount) * entry;
+        glNamedBufferData(buffer, static_cast<GLsizeiptr>(bytes), nullptr, GL_STREAM_DRAW);
+        glNamedBufferSubData(buffer, 0, static_cast<GLsizeiptr>(values.size() * entry), values.data());
+    };
+    upload(buffers[0], frame.layers, kMaxUniformLayers);
+    upload(buffers[1], frame.stops, kMaxUniformStops);
     // Per-pixel curves and keys (SPEC §6), bound even when empty (the blocks are declared).
-    const std::size_t curveBytes =
-        (storage ? std::max<std::size_t>(frame.curves.size(), 1) : kMaxUniformCurves) * sizeof(CurveUniform);
-    const std::size_t keyBytes =
-        (storage ? std::max<std::size_t>(frame.keys.size(), 1) : kMaxUniformKeys) * sizeof(CurveKeyUniform);
-    glNamedBufferData(buffers[2], static_cast<GLsizeiptr>(curveBytes), nullptr, GL_STREAM_DRAW);
-    glNamedBufferSubData(buffers[2], 0, static_cast<GLsizeiptr>(frame.curves.size() * sizeof(CurveUniform)),
-                         frame.curves.data());
-    glNamedBufferData(buffers[3], static_cast<GLsizeiptr>(keyBytes), nullptr, GL_STREAM_DRAW);
-    glNamedBufferSubData(buffers[3], 0, static_cast<GLsizeiptr>(frame.keys.size() * sizeof(CurveKeyUniform)),
-                         frame.keys.data());
+    upload(buffers[2], frame.curves, kMaxUniformCurves);
+    upload(buffers[3], frame.keys, kMaxUniformKeys);
     glBindBufferBase(target, 0, buffers[0]);
     glBindBufferBase(target, 1, buffers[1]);
     glBindBufferBase(target, 2, buffers[2]);
