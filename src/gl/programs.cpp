@@ -229,6 +229,30 @@ void ensureAlbedoPrograms(ProgramCache& cache, bool coverage) {
     }
 }
 
+void uploadFrameBlocks(ShadingProgram kind, const FrameUniforms& frame, GLuint program, const GLuint* buffers) {
+    // FrameUniforms::layers and ::stops as they are (std430 bytes; std140 reads them
+    // the same); the uniform blocks are always uploaded whole.
+    const bool storage = kind == ShadingProgram::Storage;
+    const GLenum target = storage ? GL_SHADER_STORAGE_BUFFER : GL_UNIFORM_BUFFER;
+    // A block of `uniformCount` entries (at least one in a storage buffer), `values` first.
+    const auto upload = [storage](GLuint buffer, const auto& values, std::size_t uniformCount) {
+        const std::size_t entry = sizeof(values[0]);
+        const std::size_t bytes = (storage ? std::max<std::size_t>(values.size(), 1) : uniformCount) * entry;
+        glNamedBufferData(buffer, static_cast<GLsizeiptr>(bytes), nullptr, GL_STREAM_DRAW);
+        glNamedBufferSubData(buffer, 0, static_cast<GLsizeiptr>(values.size() * entry), values.data());
+    };
+    upload(buffers[0], frame.layers, kMaxUniformLayers);
+    upload(buffers[1], frame.stops, kMaxUniformStops);
+    // Per-pixel curves and keys (SPEC §6), bound even when empty (the blocks are declared).
+    upload(buffers[2], frame.curves, kMaxUniformCurves);
+    upload(buffers[3], frame.keys, kMaxUniformKeys);
+    glBindBufferBase(target, 0, buffers[0]);
+    glBindBufferBase(target, 1, buffers[1]);
+    glBindBufferBase(target, 2, buffers[2]);
+    glBindBufferBase(target, 3, buffers[3]);
+    glUniform1i(glGetUniformLocation(program, "uLayerCount"), static_cast<GLint>(frame.layers.size()));
+}
+
 bool canSpecialize(const FrameUniforms& frame) {
     return frame.layers.size() <= kMaxSpecializedLayers && frame.stops.size() <= kMaxSpecializedStops &&
            frame.keys.size() <= kMaxSpecializedKeys;
