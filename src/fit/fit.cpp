@@ -33,7 +33,7 @@ constexpr double kAmbiguous = 0.15;        // ΔE_OK: readings closer than this 
 constexpr double kHighlightRadius = 0.45;  // radians in normal space: larger spots are no highlight
 constexpr std::size_t kScreened = 6;       // a restart's starting layers refined past the first smoothed stage
 constexpr double kRestartAbove = 0.25;     // ΔE_OK: a stack reproducing worse is searched again, layer by layer
-constexpr double kStopsGain = 0.05;        // ΔE_OK: a ramp gets more stops where that gains this much
+constexpr double kStopsGain = 0.01;        // ΔE_OK: a ramp gets more stops where that gains this much
 constexpr double kStopsAbove = 0.5;        // ΔE_OK: only a stack reproducing worse tries more ramp stops
 constexpr double kSplitAbove = 0.15;       // ΔE_OK: a stack reproducing worse gets its rims tried as two each
 constexpr std::size_t kSplitDepth = 2;     // the halves are tried in the rim's place and up to this many layers lower
@@ -749,7 +749,7 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
         std::vector<double> loss(open.size());
         tbb::parallel_for(std::size_t{0}, open.size(), [&](std::size_t q) {
             LayerModel& layer = tried[q].layers[open[q]];
-            layer.stops = layer.stops == 2 ? 3 : LayerModel::kMaxStops;  // 3 stops, then 5 (the colours are solved)
+            layer.stops = 2 * layer.stops - 1;  // 3 stops, then 5, 9 (the old ones kept; the colours are solved)
             refineAll(fine, tried[q], 2, cancel);
             loss[q] = meanOf(fine, tried[q]);
         });

@@ -52,7 +52,7 @@ struct LayerModel {
     bool specular = false;                           // α = 1
     bool add = false;                                // blend add (else over)
     std::array<double, 3> k0{1, 1, 1}, k1{1, 1, 1};  // ramp stops at p = 0 and 1 (solved)
-    static constexpr int kMaxStops = 5;
+    static constexpr int kMaxStops = 9;
     int stops = 2;  // 2 to kMaxStops, evenly spaced at p = j / (stops - 1): k0, inner..., k1
     std::array<std::array<double, 3>, kMaxStops - 2> inner{};  // the stops between (solved)
     const std::array<double, 3>& stop(int j) const {

@@ -370,8 +370,8 @@ TEST(Fit, SoftSilhouetteRimReproduces) {
 // A glow whose profile no one primitive follows: a soft layer over the view axis whose ramp
 // goes light, dark, light across its cut-off (3 stops). The fit gives a ramp more stops
 // where that reproduces better (a stack worse than mean 0.5 tries them): with two stops the
-// one layer reproduces at mean 3.0 ("cannot express"), with five at 1.75 (its cut-off stays
-// where the two-stop search put it, 56° for the truth's 90°).
+// one layer reproduces at mean 3.0 ("cannot express"), with nine at 0.72 (its cut-off stays
+// where the two-stop search put it, 56° for the truth's 90°: the stops follow the profile).
 TEST(Fit, ThreeStopGlowGetsARampOfMoreStops) {
     Style st;
     st.base = Color{0.02, 0.02, 0.03};
@@ -385,9 +385,10 @@ TEST(Fit, ThreeStopGlowGetsARampOfMoreStops) {
     options.size = 64;
     options.maxLayers = 1;
     const FitResult fit = fitMatcap(in, options);
+    std::printf("%s, %zu ramp stops\n", fit.summary.c_str(), std::get<Ramp>(fit.style.layers.at(0).ramp).stops.size());
     ASSERT_EQ(fit.style.layers.size(), 1u) << fit.summary;
-    EXPECT_GE(std::get<Ramp>(fit.style.layers[0].ramp).stops.size(), 3u) << serializeStyle(fit.style);
-    EXPECT_LE(fit.meanError, 2.0) << fit.summary << "\n" << serializeStyle(fit.style);
+    EXPECT_GE(std::get<Ramp>(fit.style.layers[0].ramp).stops.size(), 5u) << serializeStyle(fit.style);
+    EXPECT_LE(fit.meanError, 1.0) << fit.summary << "\n" << serializeStyle(fit.style);
     EXPECT_TRUE(fit.expressible);
     EXPECT_EQ(parseStyle(serializeStyle(fit.style)), fit.style);
 }
