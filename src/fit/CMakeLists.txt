@@ -4,6 +4,7 @@ add_library(primshade_fit
   matcap.cpp
   model.cpp
   candidates.cpp
+  readings.cpp
   fit.cpp
 )
 add_library(primshade::fit ALIAS primshade_fit)
