@@ -70,16 +70,16 @@ std::string budgetNote(const BudgetCuts& cuts, double budget, std::size_t layers
         what.push_back("stopped at " + std::to_string(layers) + " of up to " + std::to_string(maxLayers) + " layers");
     }
     if (cuts.starts) {
-        what.push_back("searched fewer starting layers");
+        what.emplace_back("searched fewer starting layers");
     }
     if (cuts.restarts) {
-        what.push_back("skipped restarts");
+        what.emplace_back("skipped restarts");
     }
     if (cuts.order) {
-        what.push_back("skipped layer-order swaps");
+        what.emplace_back("skipped layer-order swaps");
     }
     if (cuts.stops) {
-        what.push_back("skipped more ramp stops");
+        what.emplace_back("skipped more ramp stops");
     }
     std::string out = "the time budget (" + fixed(budget, budget < 1 ? 3 : 1) + " s) cut the fit short: ";
     for (std::size_t i = 0; i < what.size(); ++i) {

@@ -191,6 +191,7 @@ Style toStyle(const Model& m, const MatcapInput& input, const std::vector<std::s
         layer.light.direction = Vec3d{roundTo(L.l[0], 5), roundTo(L.l[1], 5), roundTo(L.l[2], 5)};
         layer.specularity = Param{L.specular ? 1.0 : 0.0};
         std::vector<Color> colours;
+        colours.reserve(static_cast<std::size_t>(L.stops));
         for (int j = 0; j < L.stops; ++j) {
             colours.push_back(byteColor(L.stop(j)));
         }
