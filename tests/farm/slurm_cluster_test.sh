@@ -221,7 +221,10 @@ echo "farm: 4 tasks took $task_sum s together against $one_machine s on one mach
 # --- 2. Tasks cancelled mid-frame, then resumed with --skip-existing.
 cut=$work/cut
 mkdir -p "$cut" "$work/one2"
-heavy=(--size 320x240 --samples 9 --frames 0:11)
+# Heavy enough that a task is still rendering when the cancel reaches it (Slurm's signal
+# takes a few tenths of a second): about 0.25 s a frame on the 2-core VM, 1.3 s left of a
+# task after its first frame.
+heavy=(--size 640x480 --samples 16 --frames 0:11)
 "$primshade" submit slurm --chunk 6 -- "${render[@]}" "${heavy[@]}" -o "$cut/c_####.png" >"$work/submit2.txt" 2>/dev/null ||
     fail "submit 2"
 job=$(submitted_ids "$work/submit2.txt")
