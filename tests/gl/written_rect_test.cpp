@@ -8,6 +8,7 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -107,7 +108,12 @@ TEST(GlWrittenRect, ReusedRendererGivesTheFreshRenderersBits) {
         for (std::size_t p = 0; p < g.pixelCount(); ++p) {
             if (g.a[p] == 0.0f) {
                 ++uncovered;
-                different += std::memcmp(&a.data[4 * p], &cpu.data[4 * p], 4 * sizeof(float)) != 0 ? 1 : 0;
+                bool same = true;  // bit for bit
+                for (std::size_t c = 0; c < 4; ++c) {
+                    same = same && std::bit_cast<std::uint32_t>(a.data[4 * p + c]) ==
+                                       std::bit_cast<std::uint32_t>(cpu.data[4 * p + c]);
+                }
+                different += same ? 0 : 1;
             }
         }
         EXPECT_GT(uncovered, kW * kH / 4) << what;
