@@ -142,9 +142,10 @@ void readBackRect(const GLuint* textures, int staged, const PixelRect& rect, std
     const StagedColumns columns{r[0], r[2]};
     const int chunk = std::max(1, std::min(H, (1 << 16) / std::max(columns.count, 1)));
     for (int first = 0, rows = 0; first < H; first += rows) {
-        // A chunk of rows, cut at the rectangle's bottom and top rows.
+        // A chunk of rows, cut where the rectangle's rows begin or end.
         const bool inRect = first >= r[1] && first < r[1] + r[3];
-        rows = std::min(std::min(chunk, H - first), (inRect ? r[1] + r[3] : (first < r[1] ? r[1] : H)) - first);
+        const int cut = inRect ? r[1] + r[3] : (first < r[1] ? r[1] : H);
+        rows = std::min({chunk, H - first, cut - first});
         for (int t = 0; inRect && t < staged; ++t) {
             staging[t].resize(static_cast<std::size_t>(columns.count) * static_cast<std::size_t>(rows) * 4);
             glPixelStorei(GL_PACK_ALIGNMENT, 4);

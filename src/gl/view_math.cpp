@@ -47,7 +47,7 @@ PixelRect intersect(const PixelRect& a, const PixelRect& b) {
 
 PixelRect meshRect(const float* boundsMin, const float* boundsMax, const Mat4d& objectToView, const Mat4d& projection,
                    int frameWidth, int frameHeight, int bottom, int width, int height) {
-    const std::array<int, 4> whole{0, 0, width, height};
+    const PixelRect whole{0, 0, width, height};
     double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
     for (int corner = 0; corner < 8; ++corner) {
         const double p[4] = {(corner & 1) != 0 ? boundsMax[0] : boundsMin[0],
