@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -25,6 +26,7 @@
 #include "primshade/core/style_io.hpp"
 #include "primshade/editor/document.hpp"
 #include "primshade/editor_ui/editor_ui.hpp"
+#include "primshade/editor_ui/window_painter.hpp"
 #include "primshade/gl/context.hpp"
 #include "primshade/gl/window.hpp"
 #include "primshade/image/image.hpp"
@@ -258,6 +260,11 @@ int run(const Args& args) {
                 ui.show(panel);
             }
 
+            // The panels are kept as pixels while only the view changes (window_painter.hpp);
+            // PRIMSHADE_EDITOR_REDRAW_PANELS=1 draws them every frame (the same pixels).
+            editor_ui::WindowPainter painter;
+            const char* redraw = std::getenv("PRIMSHADE_EDITOR_REDRAW_PANELS");
+            painter.redrawPanels = redraw != nullptr && std::string(redraw) == "1";
             const auto frame = [&] {
                 ImGui_ImplOpenGL3_NewFrame();
                 ImGui_ImplGlfw_NewFrame();
@@ -266,8 +273,7 @@ int run(const Args& args) {
                 ImGui::Render();
                 int fbW = 0, fbH = 0;
                 glfwGetFramebufferSize(window, &fbW, &fbH);
-                gl::beginWindowFrame(fbW, fbH, 0.1f, 0.1f, 0.11f);
-                ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+                painter.paint(*ImGui::GetDrawData(), fbW, fbH, {0.1f, 0.1f, 0.11f});
                 releaseHeldKeys(window);
             };
 
@@ -282,6 +288,7 @@ int run(const Args& args) {
                 double sum = 0;
                 render::ViewFrameInfo parts;  // summed over the frames
                 int viewFrames = 0;
+                const std::size_t reused0 = painter.framesReused();
                 const double cpu0 = processCpuMs();
                 const bool edit = !orbit && args.benchmark != "play";
                 if (edit) {
@@ -338,6 +345,8 @@ int run(const Args& args) {
                     sum / args.benchmarkFrames - view * viewFrames / args.benchmarkFrames);
                 std::printf("process CPU time per frame: %.1f ms (every thread; the X server's not counted)\n",
                             cpuPerFrame);
+                std::printf("panels kept as pixels in %zu of %d frames\n", painter.framesReused() - reused0,
+                            args.benchmarkFrames);
                 std::printf("mean frame time: %.2f ms\n", sum / args.benchmarkFrames);
             } else if (!args.screenshot.empty()) {
                 for (int i = 0; i < std::max(args.frames, 1); ++i) {
@@ -360,6 +369,8 @@ int run(const Args& args) {
                     OutputSet out;
                     image::writePng(out.add(args.screenshot), img);
                     out.commit();
+                    std::printf("wrote %s: %dx%d after %d frames, the panels kept as pixels in %zu\n",
+                                args.screenshot.c_str(), fbW, fbH, std::max(args.frames, 1), painter.framesReused());
                 } catch (const Error& e) {
                     std::cerr << "primshade-editor: " << e.what() << "\n";
                     status = 1;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string>
 
 #include "primshade/core/error.hpp"
 
@@ -60,6 +61,51 @@ void blitTextureToWindow(unsigned texture, int width, int height, int x, int y, 
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glEnable(GL_SCISSOR_TEST);
+}
+
+WindowLayer::~WindowLayer() {
+    if (framebuffer_ != 0) {
+        glDeleteFramebuffers(1, &framebuffer_);
+    }
+    if (texture_ != 0) {
+        glDeleteTextures(1, &texture_);
+    }
+}
+
+void WindowLayer::beginDrawing(int width, int height, float r, float g, float b) {
+    if (width <= 0 || height <= 0) {
+        throw Error("window layer: size " + std::to_string(width) + "x" + std::to_string(height));
+    }
+    if (framebuffer_ == 0) {
+        glCreateFramebuffers(1, &framebuffer_);
+    }
+    if (texture_ == 0 || width != width_ || height != height_) {
+        if (texture_ != 0) {
+            glDeleteTextures(1, &texture_);
+        }
+        glCreateTextures(GL_TEXTURE_2D, 1, &texture_);
+        glTextureStorage2D(texture_, 1, GL_RGBA8, width, height);
+        glNamedFramebufferTexture(framebuffer_, GL_COLOR_ATTACHMENT0, texture_, 0);
+        width_ = width;
+        height_ = height;
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    glViewport(0, 0, width, height);
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(r, g, b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+}
+
+void WindowLayer::copyToWindow(int x, int top, int width, int height) const {
+    const int x0 = std::max(x, 0), y0 = std::max(top, 0);
+    const int x1 = std::min(x + width, width_), y1 = std::min(top + height, height_);
+    if (texture_ == 0 || x1 <= x0 || y1 <= y0) {
+        return;
+    }
+    glDisable(GL_SCISSOR_TEST);  // a blit is scissored too
+    // GL's rows run up: the box's rows from the top are GL's rows height - y1 to height - y0.
+    glBlitNamedFramebuffer(framebuffer_, 0, x0, height_ - y1, x1, height_ - y0, x0, height_ - y1, x1, height_ - y0,
+                           GL_COLOR_BUFFER_BIT, GL_NEAREST);
 }
 
 std::vector<unsigned char> readWindowPixels(int width, int height) {

@@ -28,6 +28,36 @@ void beginWindowFrame(int width, int height, float r, float g, float b);
 void blitTextureToWindow(unsigned texture, int width, int height, int x, int y, int clipX, int clipY, int clipW,
                          int clipH);
 
+// An RGBA8 picture of the window kept between frames: what the host draws into it once
+// (the editor's panels while only its view changes) is copied into the window's
+// framebuffer in later frames instead of being drawn again. Drawn into as into the window
+// (the same viewport, GL's rows from the bottom), it holds the window's pixels but for
+// anti-aliased edges through a pixel's centre: a rasteriser that stores a window's rows
+// from the top (llvmpipe) breaks such ties the other way in a texture, so a few edge pixels
+// may be one level apart. Make, use and destroy it with the window's context current.
+class WindowLayer {
+public:
+    WindowLayer() = default;
+    ~WindowLayer();
+    WindowLayer(const WindowLayer&) = delete;
+    WindowLayer& operator=(const WindowLayer&) = delete;
+
+    // Makes the layer width x height (a new texture where the size changed), binds it for
+    // drawing, sets the viewport to it and clears it to (r, g, b, 1): what beginWindowFrame
+    // does to the window, so that what is drawn next gives the window's pixels.
+    void beginDrawing(int width, int height, float r, float g, float b);
+    // Copies the box (x, top, width, height; pixels from the window's top left) of the
+    // layer, texel for pixel, into the same box of the window's framebuffer (bound for
+    // drawing). Does nothing before beginDrawing; the box is clipped to the layer.
+    void copyToWindow(int x, int top, int width, int height) const;
+
+private:
+    unsigned framebuffer_ = 0;
+    unsigned texture_ = 0;
+    int width_ = 0;
+    int height_ = 0;
+};
+
 // The window's framebuffer (the back buffer, after drawing and before swapping) as
 // 8-bit RGBA, width x height, row 0 at the top.
 std::vector<unsigned char> readWindowPixels(int width, int height);

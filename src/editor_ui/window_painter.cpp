@@ -1,0 +1,173 @@
+// Drawing the window with its panels kept as pixels
+// (include/primshade/editor_ui/window_painter.hpp).
+#include "primshade/editor_ui/window_painter.hpp"
+
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+#include <imgui_internal.h>  // ImGuiWindow: which draw lists are the view's
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <optional>
+#include <unordered_set>
+
+namespace primshade::editor_ui {
+
+namespace {
+
+// The pixels a draw list may touch: the box of its vertices inside the union of its
+// commands' clip rectangles, in whole pixels [x0, x1) x [y0, y1) (empty when x0 >= x1).
+struct PixelBox {
+    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool empty() const { return x0 >= x1 || y0 >= y1; }
+    bool overlaps(const PixelBox& o) const {
+        return !empty() && !o.empty() && x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1;
+    }
+};
+
+PixelBox pixelsOf(const ImDrawList& list) {
+    if (list.VtxBuffer.Size == 0 || list.CmdBuffer.Size == 0) {
+        return {};
+    }
+    ImVec2 lo = list.VtxBuffer[0].pos, hi = lo;
+    for (const ImDrawVert& v : list.VtxBuffer) {
+        lo = ImVec2(std::min(lo.x, v.pos.x), std::min(lo.y, v.pos.y));
+        hi = ImVec2(std::max(hi.x, v.pos.x), std::max(hi.y, v.pos.y));
+    }
+    ImVec4 clip = list.CmdBuffer[0].ClipRect;
+    for (const ImDrawCmd& c : list.CmdBuffer) {
+        clip = ImVec4(std::min(clip.x, c.ClipRect.x), std::min(clip.y, c.ClipRect.y), std::max(clip.z, c.ClipRect.z),
+                      std::max(clip.w, c.ClipRect.w));
+    }
+    // Pixel i is drawn only where a triangle covers its centre i + 0.5, inside the scissor
+    // box that the backend makes of the clip rectangle (allowing for rounding in both).
+    constexpr float e = 1e-3f;
+    return {std::max(std::ceil(lo.x - 0.5f - e), std::floor(clip.x)),
+            std::max(std::ceil(lo.y - 0.5f - e), std::floor(clip.y)),
+            std::min(std::floor(hi.x - 0.5f + e) + 1, std::ceil(clip.z)),
+            std::min(std::floor(hi.y - 0.5f + e) + 1, std::ceil(clip.w))};
+}
+
+template <typename T>
+void append(std::vector<unsigned char>& out, const T& value) {
+    const auto* p = reinterpret_cast<const unsigned char*>(&value);
+    out.insert(out.end(), p, p + sizeof(T));
+}
+
+void appendBytes(std::vector<unsigned char>& out, const void* data, std::size_t size) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    out.insert(out.end(), p, p + size);
+}
+
+// The panels' draw lists as bytes (everything that decides their pixels), or nothing when
+// they cannot be kept as pixels: a callback, a texture other than the font atlas, or a
+// list that overlaps one of the view's.
+std::optional<std::vector<unsigned char>> panelBytes(const ImDrawData& data, const std::vector<ImDrawList*>& panels,
+                                                     const std::vector<ImDrawList*>& view, int width, int height,
+                                                     const std::array<float, 3>& clear, std::vector<PixelBox>& boxes) {
+    boxes.clear();
+    const ImTextureID font = ImGui::GetIO().Fonts->TexID;
+    std::vector<PixelBox> viewBoxes;
+    viewBoxes.reserve(view.size());
+    for (const ImDrawList* list : view) {
+        viewBoxes.push_back(pixelsOf(*list));
+    }
+    std::vector<unsigned char> out;
+    append(out, width);
+    append(out, height);
+    append(out, data.DisplayPos);
+    append(out, data.DisplaySize);
+    append(out, data.FramebufferScale);
+    append(out, clear);
+    append(out, panels.size());
+    for (const ImDrawList* list : panels) {
+        const PixelBox box = pixelsOf(*list);
+        boxes.push_back(box);
+        if (std::any_of(viewBoxes.begin(), viewBoxes.end(), [&](const PixelBox& v) { return v.overlaps(box); })) {
+            return std::nullopt;
+        }
+        append(out, list->VtxBuffer.Size);
+        append(out, list->IdxBuffer.Size);
+        append(out, list->CmdBuffer.Size);
+        for (const ImDrawCmd& c : list->CmdBuffer) {
+            if (c.UserCallback != nullptr || c.TextureId != font) {
+                return std::nullopt;
+            }
+            append(out, c.ClipRect);
+            append(out, c.VtxOffset);
+            append(out, c.IdxOffset);
+            append(out, c.ElemCount);
+        }
+        appendBytes(out, list->VtxBuffer.Data, sizeof(ImDrawVert) * static_cast<std::size_t>(list->VtxBuffer.Size));
+        appendBytes(out, list->IdxBuffer.Data, sizeof(ImDrawIdx) * static_cast<std::size_t>(list->IdxBuffer.Size));
+    }
+    return out;
+}
+
+// ImGui_ImplOpenGL3_RenderDrawData on some of `data`'s lists (in their order).
+void drawLists(const ImDrawData& data, std::vector<ImDrawList*>& lists) {
+    ImDrawData part = data;
+    part.CmdLists = lists.data();
+    part.CmdListsCount = static_cast<int>(lists.size());
+    part.TotalVtxCount = 0;
+    part.TotalIdxCount = 0;
+    for (const ImDrawList* list : lists) {
+        part.TotalVtxCount += list->VtxBuffer.Size;
+        part.TotalIdxCount += list->IdxBuffer.Size;
+    }
+    ImGui_ImplOpenGL3_RenderDrawData(&part);
+}
+
+}  // namespace
+
+void WindowPainter::paint(ImDrawData& data, int width, int height, std::array<float, 3> clear) {
+    ++frames_;
+    // The view window and its children (anchor pins, tools and overlays draw into them).
+    std::unordered_set<const ImDrawList*> viewLists;
+    if (ImGuiWindow* view = ImGui::FindWindowByName("view"); view != nullptr) {
+        for (ImGuiWindow* w : ImGui::GetCurrentContext()->Windows) {
+            if (w->RootWindow == view && w->DrawList != nullptr) {
+                viewLists.insert(w->DrawList);
+            }
+        }
+    }
+    std::vector<ImDrawList*> panels, view;
+    for (int i = 0; i < data.CmdListsCount; ++i) {
+        (viewLists.count(data.CmdLists[i]) != 0 ? view : panels).push_back(data.CmdLists[i]);
+    }
+    std::optional<std::vector<unsigned char>> bytes;
+    std::vector<PixelBox> boxes;
+    if (!redrawPanels && width > 0 && height > 0 && !view.empty()) {
+        bytes = panelBytes(data, panels, view, width, height, clear, boxes);
+    }
+    if (bytes && *bytes == panels_) {
+        if (!layerHoldsPanels_) {
+            // The same panels two frames running: drawn once more, into the layer.
+            layer_.beginDrawing(width, height, clear[0], clear[1], clear[2]);
+            drawLists(data, panels);
+            layerHoldsPanels_ = true;
+        } else {
+            ++reused_;
+        }
+        // The window cleared, the panels' pixels copied into it: what drawing them gives.
+        gl::beginWindowFrame(width, height, clear[0], clear[1], clear[2]);
+        for (const PixelBox& b : boxes) {
+            const int x0 = static_cast<int>(b.x0), x1 = static_cast<int>(b.x1);
+            const int y0 = static_cast<int>(b.y0), y1 = static_cast<int>(b.y1);
+            layer_.copyToWindow(x0, y0, x1 - x0, y1 - y0);
+        }
+        drawLists(data, view);
+        return;
+    }
+    if (bytes) {
+        panels_ = std::move(*bytes);
+    } else {
+        panels_.clear();
+    }
+    layerHoldsPanels_ = false;
+    gl::beginWindowFrame(width, height, clear[0], clear[1], clear[2]);
+    ImGui_ImplOpenGL3_RenderDrawData(&data);
+}
+
+}  // namespace primshade::editor_ui
