@@ -73,7 +73,7 @@ endif()
 # The Python module (python/CMakeLists.txt: PRIMSHADE_BUILD_PYTHON, on when pybind11 is found).
 add_subdirectory(python)
 
-# Installation: bin/primshade, the libraries, public headers and a CMake package.
+# Installation: bin/primshade (and the tool it starts, bin/primshade-cli), the libraries, public headers and a CMake package.
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/primshade DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT primshadeTargets NAMESPACE primshade:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/primshade)

@@ -202,7 +202,8 @@ namespace {
 // itself once more with it set. A frame touches about 100 MB of fresh memory (GL targets,
 // read-back, planes, images), and on a VM a page fault costs more than the work on the
 // page: one 2 MiB fault instead of 512 takes a third of a 720p render's CPU time
-// (docs/PERFORMANCE.md). Not where GLIBC_TUNABLES already names the tunable, nor with
+// (docs/PERFORMANCE.md). Not where GLIBC_TUNABLES already names the tunable (as `primshade`,
+// launcher.cpp, sets it before it starts this tool: then there is no restart), nor with
 // PRIMSHADE_NO_HUGE_PAGES set; where exec fails, the process goes on as it is. Only for
 // the commands that make frames (render, shade): the restart costs the others their start.
 void restartWithHugePages(int argc, char** argv) {

@@ -237,12 +237,14 @@ wait_file() {
         sleep 0.02
     done
 }
+tool=$(dirname "$(readlink -f "$primshade")")/primshade-cli
 # SIGKILL to a task's primshade, as when its node dies (Slurm's own cancel is SIGTERM first).
 hard_kill() {
     local id pid killed=0
     id=$(squeue -h -j "$1" -o %A)
     for pid in $(scontrol listpids "$id" | awk 'NR > 1 {print $1}'); do
-        if [[ $(readlink -f "/proc/$pid/exe" 2>/dev/null) == "$primshade" ]]; then
+        # `primshade` starts the tool, primshade-cli beside it, in its place (exec).
+        if [[ $(readlink -f "/proc/$pid/exe" 2>/dev/null) == "$tool" ]]; then
             kill -9 "$pid" && killed=1
         fi
     done
