@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include <Eigen/Dense>
 
@@ -292,6 +293,41 @@ std::vector<LayerModel> candidateLayers(const Samples& s, const std::vector<floa
         }
     }
     return out;
+}
+
+std::optional<LayerModel> lobeLayer(const Samples& s, const std::vector<float>& residual) {
+    const std::size_t N = s.count;
+    double peak = 0;  // the most the target's lightness exceeds the model's
+    for (std::size_t i = 0; i < N; ++i) {
+        peak = std::max(peak, -static_cast<double>(residual[i]));
+    }
+    if (peak < 1.0) {
+        return std::nullopt;
+    }
+    V3 m{0, 0, 0};
+    std::vector<std::size_t> region;
+    for (std::size_t i = 0; i < N; ++i) {
+        const double v = -static_cast<double>(residual[i]);
+        if (v > 0.25 * peak) {
+            region.push_back(i);
+            for (std::size_t c = 0; c < 3; ++c) {
+                m[c] += v * s.n[c][i];
+            }
+        }
+    }
+    if (region.size() < 8) {
+        return std::nullopt;
+    }
+    const V3 l = unit(m);
+    std::vector<double> ang;
+    ang.reserve(region.size());
+    for (std::size_t i : region) {
+        ang.push_back(std::acos(std::clamp(dotAt(s.n, i, l), -1.0, 1.0)));
+    }
+    LayerModel broad = hardLayer(l, std::min(3.1, 2.0 * std::max(0.1, percentile(ang, 0.8))), false);
+    broad.phi = 0.1;
+    broad.add = true;
+    return broad;
 }
 
 }  // namespace primshade::fit::detail

@@ -1,6 +1,7 @@
 // Internal to primshade::fit: where a new layer may start (fit.hpp's initialisations).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "src/fit/model.hpp"
@@ -21,5 +22,13 @@ std::vector<float> clusterLevels(const Samples& s, int k);
 //  - rim rings: the residual near the silhouette, lit from behind.
 std::vector<LayerModel> candidateLayers(const Samples& s, const std::vector<float>& residual,
                                         const std::vector<float>& levels);
+
+// A broad, low-contrast start for what a stack's radial profiles leave over (a glow
+// brighter on one side): where the target is lighter than the model by more than a quarter
+// of the most it is (the residual's brightest lobe), a fully soft, add-blended diffuse cap
+// (a glow that lightens what it covers) around the lobe's mean normal weighted by that
+// excess, as wide as twice the lobe's 80th percentile angle from it; none where the excess
+// is under 1 ΔE_OK or the lobe under 8 samples.
+std::optional<LayerModel> lobeLayer(const Samples& s, const std::vector<float>& residual);
 
 }  // namespace primshade::fit::detail

@@ -34,8 +34,13 @@ constexpr std::size_t kScreened = 6;      // a restart's starting layers refined
 constexpr double kRestartAbove = 0.25;    // ΔE_OK: a stack reproducing worse is searched again, layer by layer
 constexpr double kStopsGain = 0.01;       // ΔE_OK: a ramp gets more stops where that gains this much
 constexpr double kStopsAbove = 0.5;       // ΔE_OK: only a stack reproducing worse tries more ramp stops
-constexpr double kSplitAbove = 0.15;      // ΔE_OK: a stack reproducing worse gets its rims tried as two each
-constexpr std::size_t kSplitDepth = 2;    // the halves are tried in the rim's place and up to this many layers lower
+constexpr std::size_t kStopsRetried = 2;  // a later round of ramp stops tries the last winner and this many more
+constexpr double kLobesAbove = 0.75;      // ΔE_OK: a stack reproducing worse tries broad starts at its residual's lobe
+constexpr double kLobeReplaceBelow = 3.0;  // a lobe is tried in place of a layer costing less than this x the error
+constexpr std::size_t kLobeRefined = 2;    // a lobe round's starts refined with the rest of the stack
+constexpr int kLobeRounds = 3;             // rounds of lobes (each adds one or replaces one layer)
+constexpr double kSplitAbove = 0.15;       // ΔE_OK: a stack reproducing worse gets its rims tried as two each
+constexpr std::size_t kSplitDepth = 2;     // the halves are tried in the rim's place and up to this many layers lower
 // A rim split in two: its halves' turns about the view axis (radians; the first below):
 // apart symmetrically, or one half kept where it is (the rim found lies nearer one of two).
 constexpr std::pair<double, double> kSplitTurns[] = {{0.3, -0.3}, {-0.3, 0.3}, {0.5, -0.5}, {-0.5, 0.5},
@@ -61,7 +66,8 @@ struct BudgetCuts {
     bool restarts = false;  // restarts not run
     bool order = false;     // layer-order swaps not tried
     bool stops = false;     // more ramp stops not tried
-    bool any() const { return layers || starts || restarts || order || stops; }
+    bool lobes = false;     // glow lobes not tried
+    bool any() const { return layers || starts || restarts || order || stops || lobes; }
 };
 
 std::string budgetNote(const BudgetCuts& cuts, double budget, std::size_t layers, int maxLayers) {
@@ -80,6 +86,9 @@ std::string budgetNote(const BudgetCuts& cuts, double budget, std::size_t layers
     }
     if (cuts.stops) {
         what.emplace_back("skipped more ramp stops");
+    }
+    if (cuts.lobes) {
+        what.emplace_back("skipped glow lobes");
     }
     std::string out = "the time budget (" + fixed(budget, budget < 1 ? 3 : 1) + " s) cut the fit short: ";
     for (std::size_t i = 0; i < what.size(); ++i) {
@@ -523,45 +532,131 @@ FitResult fitMatcap(const MatcapInput& input, const FitOptions& options) {
         }
         swapCost = elapsed() - swapStart;
     }
-    // Ramp stops: a layer's ramp given 3 evenly spaced stops, then 5 (a profile that one
+    // Ramp stops: a layer's ramp given 3 evenly spaced stops, then 5, 9 (a profile that one
     // primitive's fall-off does not follow, such as a glow), one layer at a time, the one
     // that gains most, while it gains at least kStopsGain and the stack reproduces worse than
-    // kStopsAbove (below, what is left is seldom a profile).
-    double stopsCost = 0.3 * lastStep;
-    while (true) {
-        std::vector<std::size_t> open;
-        for (std::size_t k = 0; k < model.layers.size(); ++k) {
-            if (model.layers[k].stops < LayerModel::kMaxStops) {
-                open.push_back(k);
+    // kStopsAbove (below, what is left is seldom a profile). The first round tries every
+    // layer; each later one only the last round's winner and the kStopsRetried layers that
+    // gained most after it (measured on Blender's MatCaps with --budget 0: the same fits as
+    // trying every layer in every round, all but metal_carpaint's, for half the rounds' CPU).
+    double stopsCost = 0.17 * lastStep;  // per layer tried (measured: 0.15-0.2 greedy steps)
+    const auto moreStops = [&] {
+        std::vector<double> lastLoss(model.layers.size(), 0.0);  // 0: not tried yet
+        std::optional<std::size_t> winner;
+        while (true) {
+            std::vector<std::size_t> open;
+            for (std::size_t k = 0; k < model.layers.size(); ++k) {
+                if (model.layers[k].stops < LayerModel::kMaxStops) {
+                    open.push_back(k);
+                }
+            }
+            if (winner) {
+                std::stable_sort(open.begin(), open.end(), [&](std::size_t a, std::size_t b) {
+                    return (a == *winner ? -1.0 : lastLoss[a]) < (b == *winner ? -1.0 : lastLoss[b]);
+                });
+                const bool winnerOpen = model.layers[*winner].stops < LayerModel::kMaxStops;
+                open.resize(std::min(open.size(), kStopsRetried + (winnerOpen ? 1 : 0)));
+            }
+            if (open.empty()) {
+                break;
+            }
+            const double current = meanOf(fine, model);
+            if (current < kStopsAbove) {
+                break;
+            }
+            if (overBudget(stopsCost * static_cast<double>(open.size()), model.layers.size())) {
+                cuts.stops = true;
+                break;
+            }
+            const double stopsStart = elapsed();
+            progress((maxLayers + 0.85) / steps, "ramp stops");
+            std::vector<Model> tried(open.size(), model);
+            std::vector<double> loss(open.size());
+            tbb::parallel_for(std::size_t{0}, open.size(), [&](std::size_t q) {
+                LayerModel& layer = tried[q].layers[open[q]];
+                layer.stops = 2 * layer.stops - 1;  // 3 stops, then 5, 9 (the old ones kept; the colours are solved)
+                refineAll(fine, tried[q], 2, cancel);
+                loss[q] = meanOf(fine, tried[q]);
+            });
+            stopsCost = (elapsed() - stopsStart) / static_cast<double>(open.size());
+            for (std::size_t q = 0; q < open.size(); ++q) {
+                lastLoss[open[q]] = loss[q];
+            }
+            const auto best = static_cast<std::size_t>(std::min_element(loss.begin(), loss.end()) - loss.begin());
+            if (loss[best] > current - kStopsGain) {
+                break;
+            }
+            model = std::move(tried[best]);
+            winner = open[best];
+        }
+    };
+    moreStops();
+    // Lobes: what the ramp stops leave is not radial (a glow brighter on one side, a line
+    // that varies around the rim). While the stack reproduces worse than kLobesAbove, a broad
+    // add-blended start aimed at the residual's brightest lobe (candidates.hpp: lobeLayer) is
+    // tried on top (while there is room for a layer) and in place of each layer whose removal
+    // costs less than kLobeReplaceBelow times the stack's error (what matters more, one broad
+    // glow does not take over): each refined alone, the kLobeRefined best then with the rest;
+    // kept where that gains kStopsGain; then the next round, up to kLobeRounds.
+    double lobeCost = 0.2 * lastStep;  // per start (measured: 0.2 greedy steps)
+    bool lobesAdded = false;
+    for (int round = 0; round < kLobeRounds && !model.layers.empty(); ++round) {
+        const double current = meanOf(fine, model);
+        if (current < kLobesAbove) {
+            break;
+        }
+        std::vector<Model> bases;
+        if (static_cast<int>(model.layers.size()) < maxLayers) {
+            bases.push_back(model);
+        }
+        const std::vector<double> cost = removalCosts(model);
+        for (std::size_t k = 0; k < cost.size() && model.layers.size() > 1; ++k) {
+            if (cost[k] < kLobeReplaceBelow * current) {
+                Model without = model;
+                without.layers.erase(without.layers.begin() + static_cast<std::ptrdiff_t>(k));
+                bases.push_back(std::move(without));
             }
         }
-        if (open.empty()) {
+        std::vector<Model> tried;
+        for (Model& b : bases) {
+            Workspace ws;
+            evaluate(fine, b, ws, 0.0);
+            if (const std::optional<LayerModel> start = lobeLayer(fine, ws.residual())) {
+                tried.push_back(std::move(b));
+                tried.back().layers.push_back(*start);
+            }
+        }
+        if (tried.empty()) {
             break;
         }
-        const double current = meanOf(fine, model);
-        if (current < kStopsAbove) {
+        if (overBudget(lobeCost * static_cast<double>(tried.size()), model.layers.size())) {
+            cuts.lobes = true;
             break;
         }
-        if (overBudget(stopsCost, model.layers.size())) {
-            cuts.stops = true;
-            break;
-        }
-        const double stopsStart = elapsed();
-        progress((maxLayers + 0.85) / steps, "ramp stops");
-        std::vector<Model> tried(open.size(), model);
-        std::vector<double> loss(open.size());
-        tbb::parallel_for(std::size_t{0}, open.size(), [&](std::size_t q) {
-            LayerModel& layer = tried[q].layers[open[q]];
-            layer.stops = 2 * layer.stops - 1;  // 3 stops, then 5, 9 (the old ones kept; the colours are solved)
-            refineAll(fine, tried[q], 2, cancel);
-            loss[q] = meanOf(fine, tried[q]);
+        progress((maxLayers + 0.87) / steps, "glow lobes");
+        const double lobeStart = elapsed();
+        std::vector<double> loss(tried.size());
+        tbb::parallel_for(std::size_t{0}, tried.size(),
+                          [&](std::size_t t) { loss[t] = fitNewLayer(fine, tried[t], cancel, 1, 3); });
+        std::vector<std::size_t> order(tried.size());
+        std::iota(order.begin(), order.end(), 0);
+        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return loss[a] < loss[b]; });
+        order.resize(std::min(order.size(), kLobeRefined));
+        std::vector<double> joint(order.size());
+        tbb::parallel_for(std::size_t{0}, order.size(), [&](std::size_t q) {
+            refineAll(fine, tried[order[q]], 3, cancel);
+            joint[q] = meanOf(fine, tried[order[q]]);
         });
-        stopsCost = elapsed() - stopsStart;
-        const auto best = static_cast<std::size_t>(std::min_element(loss.begin(), loss.end()) - loss.begin());
-        if (loss[best] > current - kStopsGain) {
+        lobeCost = (elapsed() - lobeStart) / static_cast<double>(tried.size());
+        const auto best = static_cast<std::size_t>(std::min_element(joint.begin(), joint.end()) - joint.begin());
+        if (joint[best] > current - kStopsGain) {
             break;
         }
-        model = std::move(tried[best]);
+        model = std::move(tried[order[best]]);
+        lobesAdded = true;
+    }
+    if (lobesAdded) {
+        moreStops();  // (a lobe's ramp has two stops)
     }
     // Each layer's other reading (α flipped, re-fitted alone). Where both reproduce alike,
     // the prior decides: a small spot lighter than what it covers is a highlight (specular),

@@ -316,9 +316,12 @@ double solveColors(const Samples& s, Model& m, const std::vector<std::vector<flo
     }
     first.push_back(nc);
     const std::size_t N = s.count;
-    const auto n = static_cast<Eigen::Index>(N);
-    auto& C = out.cols;
-    C.resize(n, nc);
+    // A sample's row of the design matrix has at most K = 1 + 2L non-zero entries (the base,
+    // then each layer's two stops around its ramp position): kept as K (column, value)
+    // pairs, in ascending column order, zero values included.
+    const std::size_t K = 1 + 2 * static_cast<std::size_t>(L);
+    out.index.resize(N * K);
+    out.value.resize(N * K);
     std::vector<const float*> as(static_cast<std::size_t>(L)), ps(static_cast<std::size_t>(L));
     std::vector<char> isAdd(static_cast<std::size_t>(L));
     std::vector<int> segments(static_cast<std::size_t>(L));
@@ -330,7 +333,8 @@ double solveColors(const Samples& s, Model& m, const std::vector<std::vector<flo
         segments[uk] = m.layers[uk].stops - 1;
     }
     for (std::size_t i = 0; i < N; ++i) {
-        double* row = C.row(static_cast<Eigen::Index>(i)).data();
+        int* idx = out.index.data() + i * K;
+        double* val = out.value.data() + i * K;
         const double sw = s.sqrtWeight[i];
         double T = sw;
         for (int k = L - 1; k >= 0; --k) {
@@ -338,27 +342,31 @@ double solveColors(const Samples& s, Model& m, const std::vector<std::vector<flo
             const double ak = as[uk][i];
             const double pk = ps[uk][i];
             const double w = ak * T;
-            double* col = row + first[uk];
+            const std::size_t slot = 1 + 2 * uk;
             if (segments[uk] == 1) {
-                col[0] = w * (1.0 - pk);
-                col[1] = w * pk;
+                idx[slot] = first[uk];
+                idx[slot + 1] = first[uk] + 1;
+                val[slot] = w * (1.0 - pk);
+                val[slot + 1] = w * pk;
             } else {  // hat functions of evenly spaced stops
                 const int sg = segments[uk];
                 const double seg = std::clamp(pk, 0.0, 1.0) * sg;
                 const int j = std::min(static_cast<int>(seg), sg - 1);
                 const double t = seg - j;
-                std::fill(col, col + sg + 1, 0.0);
-                col[j] = w * (1.0 - t);
-                col[j + 1] = w * t;
+                idx[slot] = first[uk] + j;
+                idx[slot + 1] = first[uk] + j + 1;
+                val[slot] = w * (1.0 - t);
+                val[slot + 1] = w * t;
             }
             if (isAdd[uk] == 0) {
                 T *= 1.0 - ak;
             }
         }
-        row[0] = T;
+        idx[0] = 0;
+        val[0] = T;
     }
-    // The normal equations C^T C and C^T target by hand: for these few columns Eigen's
-    // blocked products spent more time packing than multiplying.
+    // The normal equations C^T C and C^T target by hand, over each row's non-zero entries
+    // (the zeros a dense row holds add nothing: the same sums, in the same order).
     const auto unc = static_cast<std::size_t>(nc);
     std::vector<double> acc(unc * unc + 3 * unc, 0.0);  // lower triangle row by row, then C^T target
     double* lower = acc.data();
@@ -366,13 +374,26 @@ double solveColors(const Samples& s, Model& m, const std::vector<std::vector<flo
     const double* t0 = s.target.col(0).data();
     const double* t1 = s.target.col(1).data();
     const double* t2 = s.target.col(2).data();
+    // With two stops per layer the K entries are the columns 0 .. K - 1 themselves.
+    const bool dense = unc == K;
     for (std::size_t i = 0; i < N; ++i) {
-        const double* row = C.row(static_cast<Eigen::Index>(i)).data();
-        for (std::size_t x = 0; x < unc; ++x) {
-            const double rx = row[x];
+        const int* idx = out.index.data() + i * K;
+        const double* val = out.value.data() + i * K;
+        for (std::size_t e = 0; e < K; ++e) {
+            const double rx = val[e];
+            if (rx == 0.0) {
+                continue;
+            }
+            const auto x = static_cast<std::size_t>(idx[e]);
             double* ax = lower + x * unc;
-            for (std::size_t y = 0; y <= x; ++y) {
-                ax[y] += rx * row[y];
+            if (dense) {
+                for (std::size_t f = 0; f <= e; ++f) {
+                    ax[f] += rx * val[f];
+                }
+            } else {
+                for (std::size_t f = 0; f <= e; ++f) {
+                    ax[idx[f]] += rx * val[f];
+                }
             }
             rhs[3 * x] += rx * t0[i];
             rhs[3 * x + 1] += rx * t1[i];
@@ -444,12 +465,14 @@ double solveColors(const Samples& s, Model& m, const std::vector<std::vector<flo
         }
     }
     for (std::size_t i = 0; i < N; ++i) {
-        const double* row = C.row(static_cast<Eigen::Index>(i)).data();
+        const int* idx = out.index.data() + i * K;
+        const double* val = out.value.data() + i * K;
         double p0 = 0, p1 = 0, p2 = 0;
-        for (std::size_t x = 0; x < unc; ++x) {
-            p0 += row[x] * xs[3 * x];
-            p1 += row[x] * xs[3 * x + 1];
-            p2 += row[x] * xs[3 * x + 2];
+        for (std::size_t e = 0; e < K; ++e) {
+            const auto x = static_cast<std::size_t>(idx[e]);
+            p0 += val[e] * xs[3 * x];
+            p1 += val[e] * xs[3 * x + 1];
+            p2 += val[e] * xs[3 * x + 2];
         }
         const double inv = 1.0 / s.sqrtWeight[i];
         out.linear[0][i] = table(static_cast<float>(p0 * inv));

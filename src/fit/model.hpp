@@ -93,11 +93,13 @@ struct Model {
     std::vector<LayerModel> layers;  // bottom first
 };
 
-// What one colour solve writes: the N x (1 + 2L) design matrix (base, then each layer's
-// two stops), the colours it predicts in linear light, and the residual model - target in OKLab x 100,
-// planar: N lightness values, then N a, then N b.
+// What one colour solve writes: the design matrix (base, then each layer's ramp stops; a
+// sample's row non-zero only at the base and the two stops around each layer's ramp
+// position, so held as those 1 + 2L entries), the colours it predicts in linear light, and the residual model - target
+// in OKLab x 100, planar: N lightness values, then N a, then N b.
 struct SolveScratch {
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> cols;  // a sample's row contiguous
+    std::vector<int> index;     // per sample, 1 + 2L columns of the design matrix (ascending)
+    std::vector<double> value;  // and their values (the row's other entries are 0)
     std::vector<float> residual;
     std::array<std::vector<float>, 3> linear;  // the prediction in linear light
 };

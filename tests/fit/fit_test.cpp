@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -16,6 +18,8 @@
 #include "primshade/core/style_io.hpp"
 #include "primshade/fit/fit.hpp"
 #include "primshade/fit/matcap.hpp"
+#include "src/fit/candidates.hpp"
+#include "src/fit/model.hpp"
 
 namespace primshade::fit {
 namespace {
@@ -365,6 +369,48 @@ TEST(Fit, SoftSilhouetteRimReproduces) {
     const FitResult fit = fitMatcap(in, options);
     EXPECT_LE(fit.meanError, 1.0) << fit.summary << "\n" << serializeStyle(fit.style);
     // (Relit, the fit's rim need not be the truth's: τ and c trade off on so thin a ring.)
+}
+
+// The glow lobe's start (candidates.hpp: lobeLayer), a known answer: where the target is
+// lighter than the model in a lobe around one direction (the residual model - target
+// negative there), the start is a soft, add-blended diffuse cap lit from that direction; a
+// residual lighter nowhere by 1 ΔE_OK gives none.
+TEST(FitLobe, StartPointsAtTheResidualsBrightestLobe) {
+    image::ImageF grey(64, 64, 3);
+    std::fill(grey.data.begin(), grey.data.end(), 0.3f);
+    const detail::Samples s = detail::makeSamples(grey, 64);
+    ASSERT_GT(s.count, 1000u);
+    const std::array<double, 3> d = [] {
+        const double x = 0.45, y = -0.2, z = 0.85, n = std::sqrt(x * x + y * y + z * z);
+        return std::array<double, 3>{x / n, y / n, z / n};
+    }();
+    std::vector<float> residual(3 * s.count, 0.0f);
+    for (std::size_t i = 0; i < s.count; ++i) {
+        const double cosang = s.n[0][i] * d[0] + s.n[1][i] * d[1] + s.n[2][i] * d[2];
+        residual[i] = static_cast<float>(-6.0 * std::max(0.0, cosang - 0.6));  // lightness: the target lighter
+        residual[s.count + i] = 0.5f;                                          // a and b do not steer it
+    }
+    const std::optional<detail::LayerModel> lobe = detail::lobeLayer(s, residual);
+    ASSERT_TRUE(lobe.has_value());
+    EXPECT_TRUE(lobe->add);
+    EXPECT_FALSE(lobe->specular);
+    EXPECT_LT(lobe->phi, 0.5);  // soft
+    // Within 6° of d, and if off, toward the viewer: the disc's samples are evenly spaced in
+    // the image, so denser (per solid angle) where the sphere faces the viewer (measured 4.8°).
+    const double cosToD = lobe->l[0] * d[0] + lobe->l[1] * d[1] + lobe->l[2] * d[2];
+    EXPECT_GT(cosToD, std::cos(6.0 * std::acos(-1.0) / 180.0)) << lobe->l[0] << " " << lobe->l[1] << " " << lobe->l[2];
+    EXPECT_GE(lobe->l[2], d[2] - 1e-6);
+    // The lobe reaches 53° from d (cos 0.6), the part above a quarter of its peak 46°: a cap
+    // about twice as wide.
+    EXPECT_GT(lobe->c, 1.2);
+    EXPECT_LT(lobe->c, 2.0);
+    std::vector<float> darker(3 * s.count, 0.0f);
+    for (std::size_t i = 0; i < s.count; ++i) {
+        darker[i] = std::abs(residual[i]) + 0.1f;  // the model lighter everywhere
+    }
+    EXPECT_FALSE(detail::lobeLayer(s, darker).has_value());
+    std::vector<float> faint(3 * s.count, -0.9f);  // lighter by under 1 ΔE_OK
+    EXPECT_FALSE(detail::lobeLayer(s, faint).has_value());
 }
 
 // A glow whose profile no one primitive follows: a soft layer over the view axis whose ramp
