@@ -255,6 +255,13 @@ hard_kill "${job}_0"
 wait_file "$cut/c_0006.png"
 scancel "${job}_1"
 wait_jobs "$job" 60
+# SIGTERM reaches the task's shell too, which ends at once: Slurm's proctrack/linuxproc then
+# loses the tool (reparented) while it finishes its frame. Wait for it to have written it.
+deadline=$(($(date +%s) + 60))
+while pgrep -f -- "-o $cut/c_####.png" >/dev/null; do
+    (($(date +%s) < deadline)) || fail "a stopped task's primshade still runs after 60 s"
+    sleep 0.1
+done
 job_states "$job" | tee "$work/states2.txt"
 grep -q ' COMPLETED ' "$work/states2.txt" && fail "a task completed before it was stopped: make the frames heavier"
 before=()
