@@ -17,13 +17,6 @@ enter_workdir "$work"
 
 fail() { echo "editor_panels: $*" >&2; exit 1; }
 
-# count A B FUZZ: the pixels of A and B farther apart than FUZZ (ImageMagick's compare).
-count() {
-  local n
-  n=$(compare -fuzz "$3" -metric AE "$1" "$2" null: 2>&1 || true)
-  awk -v n="$n" 'BEGIN { if (n ~ /^[0-9.e+]+$/) printf "%d\n", n + 0; else { print "compare: " n > "/dev/stderr"; print 999999999 } }'
-}
-
 # same NAME MIN_KEPT ARGS...: one screenshot with the panels kept, one with them redrawn;
 # the windows must agree (above), and the first must have kept them in at least MIN_KEPT frames.
 same() {
@@ -41,8 +34,8 @@ same() {
   # Bit for bit but at anti-aliased edges through a pixel's centre, which llvmpipe may fill
   # the other way in a texture than in the window (window.hpp): one level at a few pixels.
   local differ near
-  differ=$(count "$name.png" "${name}_redrawn.png" 0)
-  near=$(count "$name.png" "${name}_redrawn.png" 0.5%)
+  differ=$(pixels_apart "$name.png" "${name}_redrawn.png" 0)
+  near=$(pixels_apart "$name.png" "${name}_redrawn.png" 0.5%)
   ((near == 0)) || fail "$name: $near pixels differ by more than one level when the panels are kept as pixels"
   ((differ <= 100)) || fail "$name: $differ pixels differ when the panels are kept as pixels (at most 100)"
   echo "editor_panels: $name: the panels kept in $kept frames; $differ pixels one level apart"

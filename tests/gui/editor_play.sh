@@ -24,12 +24,7 @@ trap 'echo "editor_play: line $LINENO failed: $BASH_COMMAND" >&2' ERR
 view() { convert "$1" -crop 1100x860+440+30 +repage "$2"; }
 # Pixels that differ by more than 2% (the view's GLSL and C++ paths may round a channel
 # one step apart); "differ" means more than 1000 of them.
-changed() {
-  local n
-  n=$(compare -fuzz 2% -metric AE "$1" "$2" null: 2>&1 || true)
-  # ImageMagick may print the count as %g (1.2e+06): an integer for the shell.
-  awk -v n="$n" 'BEGIN { if (n ~ /^[0-9.e+]+$/) printf "%d\n", n + 0; else { print "compare: " n > "/dev/stderr"; print 999999999 } }'
-}
+changed() { pixels_apart "$1" "$2" 2%; }
 differ() { (($(changed "$1" "$2") > 1000)); }
 
 shot() {

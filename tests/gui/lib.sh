@@ -64,3 +64,12 @@ quit_editor() {
   wait "$pid" || fail "${prefix}the editor exited with status $?"
   trap - EXIT
 }
+
+# pixels_apart A B FUZZ: how many pixels of the images A and B differ by more than FUZZ
+# (ImageMagick's compare, e.g. 2% or 0), as an integer; 999999999 when compare fails.
+pixels_apart() {
+  local n
+  n=$(compare -fuzz "$3" -metric AE "$1" "$2" null: 2>&1 || true)
+  # ImageMagick may print the count as %g (1.2e+06): an integer for the shell.
+  awk -v n="$n" 'BEGIN { if (n ~ /^[0-9.e+]+$/) printf "%d\n", n + 0; else { print "compare: " n > "/dev/stderr"; print 999999999 } }'
+}
