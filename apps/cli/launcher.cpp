@@ -30,14 +30,19 @@ bool makesFrames(const char* command) {
 
 int main(int argc, char** argv) {
     std::array<char, 4096> path{};
-    const ssize_t n = ::readlink("/proc/self/exe", path.data(), path.size() - kTool.size() - 1);
+    const std::size_t room = path.size() - kTool.size() - 1;  // for the tool's name and the NUL
+    ssize_t n = ::readlink("/proc/self/exe", path.data(), room);
+    if (n <= 0 && argc > 0 && argv[0] != nullptr && std::strchr(argv[0], '/') != nullptr) {
+        // No /proc (a bare container): the folder of the path it was started by.
+        n = static_cast<ssize_t>(std::snprintf(path.data(), room, "%s", argv[0]));
+    }
     const std::string_view self(path.data(), n > 0 ? static_cast<std::size_t>(n) : 0);
     const std::size_t slash = self.rfind('/');
-    if (n <= 0 || static_cast<std::size_t>(n) >= path.size() - kTool.size() - 1 || slash == std::string_view::npos) {
+    if (n <= 0 || static_cast<std::size_t>(n) >= room || slash == std::string_view::npos) {
         std::fprintf(stderr, "primshade: cannot find its own folder (/proc/self/exe): %s\n", std::strerror(errno));
         return 1;
     }
-    // The folder's path, then the tool's name (readlink left room for it and the NUL).
+    // The folder's path, then the tool's name.
     kTool.copy(path.data() + slash + 1, kTool.size());
     path[slash + 1 + kTool.size()] = '\0';
 

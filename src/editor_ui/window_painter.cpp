@@ -26,7 +26,9 @@ struct PixelBox {
     }
 };
 
-PixelBox pixelsOf(const ImDrawList& list) {
+// In the framebuffer's pixels: ImGui's coordinates less DisplayPos, times FramebufferScale
+// (what the backend's projection and scissor do).
+PixelBox pixelsOf(const ImDrawList& list, const ImDrawData& data) {
     if (list.VtxBuffer.Size == 0 || list.CmdBuffer.Size == 0) {
         return {};
     }
@@ -42,6 +44,10 @@ PixelBox pixelsOf(const ImDrawList& list) {
     }
     // Pixel i is drawn only where a triangle covers its centre i + 0.5, inside the scissor
     // box that the backend makes of the clip rectangle (allowing for rounding in both).
+    const ImVec2 o = data.DisplayPos, k = data.FramebufferScale;
+    lo = ImVec2((lo.x - o.x) * k.x, (lo.y - o.y) * k.y);
+    hi = ImVec2((hi.x - o.x) * k.x, (hi.y - o.y) * k.y);
+    clip = ImVec4((clip.x - o.x) * k.x, (clip.y - o.y) * k.y, (clip.z - o.x) * k.x, (clip.w - o.y) * k.y);
     constexpr float e = 1e-3f;
     return {std::max(std::ceil(lo.x - 0.5f - e), std::floor(clip.x)),
             std::max(std::ceil(lo.y - 0.5f - e), std::floor(clip.y)),
@@ -71,7 +77,7 @@ std::optional<std::vector<unsigned char>> panelBytes(const ImDrawData& data, con
     std::vector<PixelBox> viewBoxes;
     viewBoxes.reserve(view.size());
     for (const ImDrawList* list : view) {
-        viewBoxes.push_back(pixelsOf(*list));
+        viewBoxes.push_back(pixelsOf(*list, data));
     }
     std::vector<unsigned char> out;
     append(out, width);
@@ -82,7 +88,7 @@ std::optional<std::vector<unsigned char>> panelBytes(const ImDrawData& data, con
     append(out, clear);
     append(out, panels.size());
     for (const ImDrawList* list : panels) {
-        const PixelBox box = pixelsOf(*list);
+        const PixelBox box = pixelsOf(*list, data);
         boxes.push_back(box);
         if (std::any_of(viewBoxes.begin(), viewBoxes.end(), [&](const PixelBox& v) { return v.overlaps(box); })) {
             return std::nullopt;
