@@ -502,6 +502,12 @@ int runSubmitSlurm(const SubmitSlurmArgs& a) {
         throw Error("submit slurm: cannot find this primshade program's path: " + ec.message());
     }
     p.inputs.push_back(p.program);
+    // Started by the launcher beside it (launcher.cpp): the tasks run the launcher too.
+    if (const fs::path launcher = p.program.parent_path() / "primshade";
+        p.program.filename() == "primshade-cli" && ::access(launcher.c_str(), X_OK) == 0) {
+        p.program = launcher;
+        p.inputs.push_back(p.program);
+    }
     const Style style = loadStyleArg(r.style.empty() ? "builtin:default" : r.style);
     p.straightAlpha = style.background.transparent;
     if (!r.style.empty() && r.style.rfind(std::string(kBuiltin), 0) != 0) {
