@@ -1,5 +1,5 @@
 # The primshade command-line tool (primshade-cli): thin; the work is in the libraries. Users
-# run `primshade`, a launcher that starts it in its place (launcher.c: glibc's huge pages for
+# run `primshade`, a launcher that starts it in its place (launcher.cpp: glibc's huge pages for
 # the frame-making commands without the tool starting twice). Target primshade is the
 # launcher and builds the tool too.
 add_executable(primshade_cli main.cpp args.cpp common.cpp shade_cmd.cpp render_cmd.cpp sequence_cmd.cpp plot_cmd.cpp

@@ -3,9 +3,9 @@
 // commands that make frames (render, shade) with glibc's malloc asking the kernel for
 // transparent huge pages (GLIBC_TUNABLES glibc.malloc.hugetlb=1, which glibc reads only when
 // a process starts). A frame touches about 100 MB of fresh memory, and on a VM one 2 MiB
-// page fault costs far less than 512 small ones (docs/PERFORMANCE.md). primshade-cli run
-// directly starts itself a second time for that, loading its 28 libraries twice; this
-// program loads only the C library. PRIMSHADE_NO_HUGE_PAGES set, or GLIBC_TUNABLES naming
+// page fault costs far less than 512 small ones (docs/PERFORMANCE.md). The tool used to
+// start itself a second time for that, loading its 28 libraries twice; this program loads
+// only the C library (run directly, the tool has no huge pages). PRIMSHADE_NO_HUGE_PAGES set, or GLIBC_TUNABLES naming
 // the tunable already: the environment is left as it is. Only C library calls, so that
 // it links no C++ runtime (--as-needed, apps/cli/CMakeLists.txt).
 #include <unistd.h>

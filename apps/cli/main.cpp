@@ -1,9 +1,6 @@
 // primshade: the command-line tool. Thin: parses arguments, calls the libraries, maps
 // errors to exit codes (0 ok, 1 runtime or input error, 2 usage) and one line on stderr.
-#include <unistd.h>
-
 #include <algorithm>
-#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <new>
@@ -195,44 +192,9 @@ std::vector<primshade::cli::RenderWord> renderWords(const CLI::App& table, const
 
 }  // namespace
 
-namespace {
-
-// Transparent huge pages for the heap: glibc's malloc asks for them (madvise) when its
-// tunable glibc.malloc.hugetlb is 1, which it reads only at start-up, so the process starts
-// itself once more with it set. A frame touches about 100 MB of fresh memory (GL targets,
-// read-back, planes, images), and on a VM a page fault costs more than the work on the
-// page: one 2 MiB fault instead of 512 takes a third of a 720p render's CPU time
-// (docs/PERFORMANCE.md). Not where GLIBC_TUNABLES already names the tunable (as `primshade`,
-// launcher.cpp, sets it before it starts this tool: then there is no restart), nor with
-// PRIMSHADE_NO_HUGE_PAGES set; where exec fails, the process goes on as it is. Only for
-// the commands that make frames (render, shade): the restart costs the others their start.
-void restartWithHugePages(int argc, char** argv) {
-    const std::string command = argc > 1 ? argv[1] : "";
-    if ((command != "render" && command != "shade") || std::getenv("PRIMSHADE_NO_HUGE_PAGES") != nullptr) {
-        return;
-    }
-    const char* given = std::getenv("GLIBC_TUNABLES");
-    std::string tunables = given != nullptr ? given : "";
-    if (tunables.find("glibc.malloc.hugetlb") != std::string::npos) {
-        return;
-    }
-    tunables += (tunables.empty() ? "" : ":") + std::string("glibc.malloc.hugetlb=1");
-    if (::setenv("GLIBC_TUNABLES", tunables.c_str(), 1) != 0) {
-        return;
-    }
-    ::execv("/proc/self/exe", argv);
-    // exec failed: as before, without the tunable
-    if (given != nullptr) {
-        ::setenv("GLIBC_TUNABLES", given, 1);
-    } else {
-        ::unsetenv("GLIBC_TUNABLES");
-    }
-}
-
-}  // namespace
-
+// Users run `primshade` (launcher.cpp), which starts this tool with glibc's huge pages for
+// render and shade; run directly, it runs with the environment it was given.
 int main(int argc, char** argv) {
-    restartWithHugePages(argc, argv);
     // A sequence frees and allocates the same frame buffers every frame: keep them.
     primshade::retainFreedMemory();
     CLI::App app{"primshade: dynamic stylized shading primitives (NPAR 2011) for 3D models and G-buffers", "primshade"};

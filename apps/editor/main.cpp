@@ -261,7 +261,7 @@ int run(const Args& args) {
             }
 
             // The panels are kept as pixels while only the view changes (window_painter.hpp);
-            // PRIMSHADE_EDITOR_REDRAW_PANELS=1 draws them every frame (the same pixels).
+            // PRIMSHADE_EDITOR_REDRAW_PANELS=1 draws them every frame.
             editor_ui::WindowPainter painter;
             const char* redraw = std::getenv("PRIMSHADE_EDITOR_REDRAW_PANELS");
             painter.redrawPanels = redraw != nullptr && std::string(redraw) == "1";

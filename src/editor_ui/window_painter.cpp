@@ -8,9 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <optional>
 #include <unordered_set>
+#include <utility>
 
 namespace primshade::editor_ui {
 
@@ -66,12 +65,13 @@ void appendBytes(std::vector<unsigned char>& out, const void* data, std::size_t 
     out.insert(out.end(), p, p + size);
 }
 
-// The panels' draw lists as bytes (everything that decides their pixels), or nothing when
-// they cannot be kept as pixels: a callback, a texture other than the font atlas, or a
-// list that overlaps one of the view's.
-std::optional<std::vector<unsigned char>> panelBytes(const ImDrawData& data, const std::vector<ImDrawList*>& panels,
-                                                     const std::vector<ImDrawList*>& view, int width, int height,
-                                                     const std::array<float, 3>& clear, std::vector<PixelBox>& boxes) {
+// The panels' draw lists as bytes into `out` (everything that decides their pixels) and
+// their boxes; false when they cannot be kept as pixels: a callback, a texture other than
+// the font atlas, or a list that overlaps one of the view's.
+bool panelBytes(const ImDrawData& data, const std::vector<ImDrawList*>& panels, const std::vector<ImDrawList*>& view,
+                int width, int height, const std::array<float, 3>& clear, std::vector<unsigned char>& out,
+                std::vector<PixelBox>& boxes) {
+    out.clear();
     boxes.clear();
     const ImTextureID font = ImGui::GetIO().Fonts->TexID;
     std::vector<PixelBox> viewBoxes;
@@ -79,7 +79,6 @@ std::optional<std::vector<unsigned char>> panelBytes(const ImDrawData& data, con
     for (const ImDrawList* list : view) {
         viewBoxes.push_back(pixelsOf(*list, data));
     }
-    std::vector<unsigned char> out;
     append(out, width);
     append(out, height);
     append(out, data.DisplayPos);
@@ -91,14 +90,14 @@ std::optional<std::vector<unsigned char>> panelBytes(const ImDrawData& data, con
         const PixelBox box = pixelsOf(*list, data);
         boxes.push_back(box);
         if (std::any_of(viewBoxes.begin(), viewBoxes.end(), [&](const PixelBox& v) { return v.overlaps(box); })) {
-            return std::nullopt;
+            return false;
         }
         append(out, list->VtxBuffer.Size);
         append(out, list->IdxBuffer.Size);
         append(out, list->CmdBuffer.Size);
         for (const ImDrawCmd& c : list->CmdBuffer) {
             if (c.UserCallback != nullptr || c.TextureId != font) {
-                return std::nullopt;
+                return false;
             }
             append(out, c.ClipRect);
             append(out, c.VtxOffset);
@@ -108,7 +107,7 @@ std::optional<std::vector<unsigned char>> panelBytes(const ImDrawData& data, con
         appendBytes(out, list->VtxBuffer.Data, sizeof(ImDrawVert) * static_cast<std::size_t>(list->VtxBuffer.Size));
         appendBytes(out, list->IdxBuffer.Data, sizeof(ImDrawIdx) * static_cast<std::size_t>(list->IdxBuffer.Size));
     }
-    return out;
+    return true;
 }
 
 // ImGui_ImplOpenGL3_RenderDrawData on some of `data`'s lists (in their order).
@@ -128,7 +127,6 @@ void drawLists(const ImDrawData& data, std::vector<ImDrawList*>& lists) {
 }  // namespace
 
 void WindowPainter::paint(ImDrawData& data, int width, int height, std::array<float, 3> clear) {
-    ++frames_;
     // The view window and its children (anchor pins, tools and overlays draw into them).
     std::unordered_set<const ImDrawList*> viewLists;
     if (ImGuiWindow* view = ImGui::FindWindowByName("view"); view != nullptr) {
@@ -142,12 +140,10 @@ void WindowPainter::paint(ImDrawData& data, int width, int height, std::array<fl
     for (int i = 0; i < data.CmdListsCount; ++i) {
         (viewLists.count(data.CmdLists[i]) != 0 ? view : panels).push_back(data.CmdLists[i]);
     }
-    std::optional<std::vector<unsigned char>> bytes;
     std::vector<PixelBox> boxes;
-    if (!redrawPanels && width > 0 && height > 0 && !view.empty()) {
-        bytes = panelBytes(data, panels, view, width, height, clear, boxes);
-    }
-    if (bytes && *bytes == panels_) {
+    const bool keepable = !redrawPanels && width > 0 && height > 0 && !view.empty() &&
+                          panelBytes(data, panels, view, width, height, clear, bytes_, boxes);
+    if (keepable && bytes_ == panels_) {
         if (!layerHoldsPanels_) {
             // The same panels two frames running: drawn once more, into the layer.
             layer_.beginDrawing(width, height, clear[0], clear[1], clear[2]);
@@ -166,8 +162,8 @@ void WindowPainter::paint(ImDrawData& data, int width, int height, std::array<fl
         drawLists(data, view);
         return;
     }
-    if (bytes) {
-        panels_ = std::move(*bytes);
+    if (keepable) {
+        std::swap(panels_, bytes_);
     } else {
         panels_.clear();
     }

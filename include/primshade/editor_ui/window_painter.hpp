@@ -17,8 +17,9 @@ namespace primshade::editor_ui {
 class WindowPainter {
 public:
     // Draws `data` into the window's framebuffer (width x height pixels) over the colour
-    // `clear`: the pixels of gl::beginWindowFrame and ImGui_ImplOpenGL3_RenderDrawData,
-    // bit for bit. The draw lists of the windows other than the view ("view" and its
+    // `clear`: the pixels of gl::beginWindowFrame and ImGui_ImplOpenGL3_RenderDrawData (but
+    // for a few anti-aliased edge pixels of kept panels, one level apart on llvmpipe:
+    // gl::WindowLayer). The draw lists of the windows other than the view ("view" and its
     // children) are the panels. When they are the same as the last frame's for the second
     // frame running, they are drawn once into a gl::WindowLayer and that layer is copied
     // into the window in the frames after, while they stay the same, before the view's lists
@@ -29,15 +30,14 @@ public:
     void paint(ImDrawData& data, int width, int height, std::array<float, 3> clear);
 
     bool redrawPanels = false;
-    // Frames drawn so far and those that copied the panels from the layer.
-    std::size_t frames() const { return frames_; }
+    // The frames so far that copied the panels from the layer.
     std::size_t framesReused() const { return reused_; }
 
 private:
     std::vector<unsigned char> panels_;  // the last frame's panel draw lists, as bytes
+    std::vector<unsigned char> bytes_;   // this frame's (the memory kept between frames)
     bool layerHoldsPanels_ = false;      // layer_ holds panels_' pixels
     gl::WindowLayer layer_;
-    std::size_t frames_ = 0;
     std::size_t reused_ = 0;
 };
 

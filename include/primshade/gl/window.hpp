@@ -47,8 +47,8 @@ public:
     // does to the window, so that what is drawn next gives the window's pixels.
     void beginDrawing(int width, int height, float r, float g, float b);
     // Copies the box (x, top, width, height; pixels from the window's top left) of the
-    // layer, texel for pixel, into the same box of the window's framebuffer (bound for
-    // drawing). Does nothing before beginDrawing; the box is clipped to the layer.
+    // layer, texel for pixel, into the same box of the window's framebuffer. Does nothing
+    // before beginDrawing; the box is clipped to the layer.
     void copyToWindow(int x, int top, int width, int height) const;
 
 private:
