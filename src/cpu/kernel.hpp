@@ -86,8 +86,8 @@ void intensityExponents(const float* falloff, const float* cutoff, float* gamma,
 
 // The kernel's own elementary functions (kernel_steps-inl.h) over arrays, for the tests of
 // their error bounds: acos on [-1, 1], ln(1 + x) on (-1, 0], exp on [-87, 0], tanh, 1/sqrt
-// on x > 0.
-enum class KernelFunction { Acos, Log1pNeg, ExpNeg, Tanh, Rsqrt };
+// on x > 0, 1/x on x != 0.
+enum class KernelFunction { Acos, Log1pNeg, ExpNeg, Tanh, Rsqrt, Reciprocal };
 void kernelFunction(KernelFunction function, const float* x, float* y, std::size_t count);
 
 // Colour transfer of an encoding pass.

@@ -139,6 +139,7 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
     for (std::size_t local = 0; local < pixels && (anyLayer || at.geometry); local += kChunk) {
         const std::size_t count = std::min(kChunk, pixels - local);
         prepareChunk(in, frame, needTangents, begin + local, count, ch);
+        lanes.newChunk();
         if (at.geometry) {
             // The chunk's `count` values only: in the AngleCache the next pixels are another
             // band's, which another thread may have written already. The lanes past `count`
@@ -207,6 +208,7 @@ void shadeOneBand(const KernelPlanes& in, const FrameUniforms& frame, const Kern
         const float* depth = readable(frame.needsDepth ? at.depth + local : nullptr);
         const float* facing = readable(frame.needsFacing ? at.facing + local : nullptr);
         startCompositeV(frame, ch);
+        lanes.newChunk();
         for (std::size_t l = 0; l < layers; ++l) {
             const std::size_t w = l * pixels + local;
             LayerIo io;
@@ -281,6 +283,7 @@ void ShadeSpan(const KernelPlanes& in, const FrameUniforms& frame, const KernelO
         const std::size_t count = std::min(kChunk, end - start);
         prepareChunk(in, frame, needTangents, start, count, ch);
         startCompositeV(frame, ch);
+        lanes->newChunk();
         for (std::size_t l = 0; l < frame.layers.size(); ++l) {
             LayerIo io;
             io.depth = frame.needsDepth ? ch.depth : nullptr;
@@ -308,7 +311,10 @@ void IntensityExponents(const float* falloff, const float* cutoff, float* gamma,
         const std::size_t rem = std::min(N, count - i);
         const V f = loadPart(d, falloff + i, rem, 1.0f);
         const V c = loadPart(d, cutoff + i, rem, 1.0f);
-        storePart(d, intensityExponentV(d, f, c, sinHalf(d, c)), gamma + i, rem);
+        const V fEff = effectiveFalloffV(d, f);
+        const V sinHalfC = sinHalf(d, c);
+        storePart(d, intensityExponentV(d, fEff, sinHalf(d, fEff), c, sinHalfC, reciprocalV(d, sinHalfC)), gamma + i,
+                  rem);
     }
 }
 
@@ -326,6 +332,9 @@ void KernelFunctionV(KernelFunction function, const float* x, float* y, std::siz
             case KernelFunction::Tanh: r = tanhV(d, v); break;
             case KernelFunction::Rsqrt:
                 r = rsqrtV(d, hn::IfThenElse(hn::Gt(v, hn::Zero(d)), v, hn::Set(d, 1.0f)));
+                break;
+            case KernelFunction::Reciprocal:
+                r = reciprocalV(d, hn::IfThenElse(hn::Eq(v, hn::Zero(d)), hn::Set(d, 1.0f), v));
                 break;
         }
         storePart(d, r, y + i, rem);

@@ -2,8 +2,8 @@
 // target, included by kernel_steps-inl.h): loads and stores of partial vectors, dot
 // products, the sRGB transfer, smoothstep, and the approximations the model's steps use in
 // place of libm or Highway's contrib/math where they are cheaper at the same accuracy
-// (acos, sin(u/2), ln(1 + x) on (-1, 0], exp on [-87, 0], tanh, 1/sqrt). Their error bounds
-// are tests (tests/cpu/kernel_test.cpp, ElementaryFunctionsStayWithinTheirBounds).
+// (acos, sin(u/2), ln(1 + x) on (-1, 0], exp on [-87, 0], tanh, 1/sqrt, 1/x). Their error
+// bounds are tests (tests/cpu/kernel_test.cpp, ElementaryFunctionsStayWithinTheirBounds).
 
 #include <cstddef>
 #include <cstring>
@@ -198,6 +198,25 @@ HWY_INLINE V rsqrtV(D d, V x) {
     const V y = hn::ApproximateReciprocalSqrt(x);
     // y (3 - x y^2) / 2
     return hn::Mul(hn::Mul(hn::Set(d, 0.5f), y), hn::NegMulAdd(hn::Mul(x, y), y, hn::Set(d, 3.0f)));
+}
+
+// 1 / x for finite x != 0 with |x| >= 2^-126, without a division: the hardware estimate
+// and one Newton step (within 2 ulp of 1 / x with the 14-bit estimate of AVX-512 and the
+// 12-bit one of SSE/AVX2).
+HWY_INLINE V reciprocalV(D d, V x) {
+#if HWY_TARGET == HWY_SCALAR || HWY_TARGET == HWY_EMU128
+    return hn::Div(hn::Set(d, 1.0f), x);
+#else
+    const V y = hn::ApproximateReciprocal(x);
+    return hn::Mul(y, hn::NegMulAdd(x, y, hn::Set(d, 2.0f)));  // y (2 - x y)
+#endif
+}
+
+// a / b from r = reciprocalV(b) without a division: q = a r corrected by its residual,
+// q + r (a - q b) (about the division's rounding; q alone may be 2 ulp off).
+HWY_INLINE V quotientV(V a, V b, V r) {
+    const V q = hn::Mul(a, r);
+    return hn::MulAdd(hn::NegMulAdd(q, b, a), r, q);
 }
 
 }  // namespace primshade::cpu::detail::HWY_NAMESPACE

@@ -38,6 +38,7 @@
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
 
+#include "src/cpu/kernel_curves-inl.h"
 #include "src/cpu/kernel_math-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -81,53 +82,6 @@ HWY_INLINE V choose(const B& b, const Yes& yes, const No& no) {
     }
     return select(b, yes(), no());
 }
-
-// Whether some or every pixel of a layer takes a branch: its static value, unless a curve
-// drives the field it depends on.
-struct Branch {
-    bool some = false;
-    bool all = false;
-};
-inline Branch branchOf(bool staticValue, bool driven) { return {staticValue || driven, staticValue && !driven}; }
-
-inline bool drives(const FrameUniforms& frame, const LayerUniforms& L, CurveTarget target) {
-    for (int i = 0; i < L.curveCount; ++i) {
-        if (static_cast<CurveTarget>(
-                frame.curves[static_cast<std::size_t>(L.curveOffset) + static_cast<std::size_t>(i)].target) == target) {
-            return true;
-        }
-    }
-    return false;
-}
-
-// The "may" bits of a layer's branches (exact for a static layer).
-struct DrivenFlags {
-    Branch specular;          // α > 0 (centreDirection's mirror-centred path)
-    Branch anisotropic;       // λ != 0
-    Branch elongated;         // λ >= 0 (which form of S)
-    Branch hardStep;          // γ = 0
-    bool enhanced = false;    // μ != 0 somewhere (the tanh)
-    bool tinted = false;      // t != 0 somewhere (SPEC §4c tint)
-    bool profile = false;     // c or f driven: γ, sin(c/2) and 1/c per pixel
-    bool rampDriven = false;  // a keyed ramp
-};
-
-inline DrivenFlags drivenFlags(const FrameUniforms& frame, const LayerUniforms& L) {
-    DrivenFlags f;
-    const bool anisotropyDriven = drives(frame, L, CurveTarget::Anisotropy);
-    f.profile = drives(frame, L, CurveTarget::Cutoff) || drives(frame, L, CurveTarget::Falloff);
-    f.specular = branchOf(L.specularity > 0.0f, drives(frame, L, CurveTarget::Specularity));
-    f.anisotropic = branchOf(L.anisotropy != 0.0f, anisotropyDriven);
-    f.elongated = branchOf(L.anisotropy >= 0.0f, anisotropyDriven);
-    f.hardStep = branchOf(L.gamma == 0.0f, f.profile);
-    f.enhanced = L.enhancement != 0.0f || drives(frame, L, CurveTarget::Enhancement);
-    f.tinted = L.tint != 0.0f || drives(frame, L, CurveTarget::Tint);
-    f.rampDriven = drives(frame, L, CurveTarget::Ramp);
-    return f;
-}
-
-// Whether some pixel of the layer may take the anisotropic path (needs t and b).
-inline bool mayBeAnisotropic(const DrivenFlags& f) { return f.specular.some && f.anisotropic.some; }
 
 // ---------------------------------------------------------------------------------------
 // Per-layer constants: the static ramp as segments, and the layer's flags.
@@ -295,70 +249,61 @@ struct TintedUniform : Uniform {
     static constexpr bool tinted() { return true; }
 };
 
-// The weight t_j toward key j + 1 of segment j, per lane: the curve is
-// y_0 + sum_j (y_{j+1} - y_j) t_j(x) (curveSegment of shading.hpp in closed form).
-HWY_INLINE V segmentWeightV(D d, const CurveKeyUniform* k, int j, Interpolation interp, V x) {
-    const V one = hn::Set(d, 1.0f);
-    const V x1 = hn::Set(d, k[j + 1].x);
-    if (interp == Interpolation::Constant) {
-        return hn::IfThenElseZero(hn::Ge(x, x1), one);
-    }
-    const float inv = 1.0f / (k[j + 1].x - k[j].x);
-    V t = clampV(hn::Mul(hn::Sub(x, hn::Set(d, k[j].x)), hn::Set(d, inv)), hn::Zero(d), one);
-    // At and beyond the next key exactly 1 (the reference returns y_{j+1} there).
-    t = hn::IfThenElse(hn::Ge(x, x1), one, t);
-    if (interp == Interpolation::Smooth) {
-        t = smoothstepV(d, t);
-    }
-    return t;
-}
-
-// curveValue of shading.hpp per lane.
-HWY_INLINE V curveValueV(D d, const CurveUniform& c, const CurveKeyUniform* k, V x) {
-    V y = hn::Set(d, k[0].y);
-    const auto interp = static_cast<Interpolation>(c.interpolation);
-    for (int j = 0; j + 1 < c.keyCount; ++j) {
-        const float dy = k[j + 1].y - k[j].y;
-        if (dy != 0.0f) {
-            y = hn::MulAdd(hn::Set(d, dy), segmentWeightV(d, k, j, interp, x), y);
-        }
-    }
-    return y;
-}
-
-// γ = ln(1/2) / log1p(-s(f_eff)^2), 0 where f_eff >= c: intensityExponent of frame.cpp per
-// lane, in float (tests/cpu/kernel_test.cpp bounds it against the double one).
-HWY_INLINE V intensityExponentV(D d, V falloff, V cutoff, V sinHalfCutoff) {
-    const V fEff = hn::Max(falloff, hn::Set(d, 0.01f * std::numbers::pi_v<float> / 180.0f));
-    const V sf = hn::Div(sinHalf(d, fEff), sinHalfCutoff);
-    const M soft = hn::Lt(fEff, cutoff);  // else γ = 0; keeps -sf² in the domain of log1pNegV
-    const V x = hn::IfThenElse(soft, hn::Neg(hn::Mul(sf, sf)), hn::Set(d, -0.5f));
-    return hn::IfThenElseZero(soft, hn::Div(hn::Set(d, -0.69314718055994531f), log1pNegV(d, x)));
-}
-
-// A layer with per-pixel curves: evaluate() fills the fields for one vector of pixels
-// (layerAtPixel of shading.hpp, per lane).
+// A layer with per-pixel curves (layerAtPixel of shading.hpp, per lane): bind() computes
+// its curves over a chunk, evaluate() loads them for one vector of pixels, and
+// evaluateProfile() adds what follows from c and f where some pixel of it needs them.
 struct Lanes {
     static constexpr bool kDriven = true;
     const FrameUniforms* frame = nullptr;
     const LayerUniforms* layer = nullptr;
     DrivenFlags may;
     V specularity, extent, cutoff, falloff, gamma, anisotropy, enhancement, transition, opacity, tint;
+    V fEff, sinHalfFalloff;  // f_eff and sin(f_eff/2) (where c or f is driven)
     V invSinHalfCutoff;
     V halfInvSin2;  // where centredLanes
     V rampScale;
     bool centredLanes = false;
     V pos[limits::kMaxRampStops];  // a driven ramp's stops at each lane
     V col[limits::kMaxRampStops][4];
+    // The chunk's segment weights, shared by its layers (newChunk() clears them), and the
+    // bound layer's driven fields over the chunk (bind() computes them, evaluate() loads
+    // them): a plane per curve target, and which field each fills.
+    CurveWeights<kChunk> weights;
+    static constexpr int kTargets = static_cast<int>(CurveTarget::Ramp);
+    HWY_ALIGN float values[kTargets][kChunk];
+    V* drivenField[kTargets];
+    int drivenCount = 0;
 
-    void bind(const FrameUniforms& F, const LayerUniforms& L, const LayerPlan& p) {
+    void newChunk() { weights.clear(); }
+
+    // The field a curve target drives.
+    V& fieldOf(CurveTarget target) {
+        switch (target) {
+            case CurveTarget::Specularity: return specularity;
+            case CurveTarget::Extent: return extent;
+            case CurveTarget::Cutoff: return cutoff;
+            case CurveTarget::Falloff: return falloff;
+            case CurveTarget::Anisotropy: return anisotropy;
+            case CurveTarget::Enhancement: return enhancement;
+            case CurveTarget::Transition: return transition;
+            case CurveTarget::Opacity: return opacity;
+            case CurveTarget::Tint:
+            case CurveTarget::Ramp: break;
+        }
+        return tint;
+    }
+
+    // The layer's own values for the fields no curve drives (evaluate() overwrites the
+    // driven ones per vector, evaluateProfile() γ, 1 / sin(c/2) and 1/c), and its curves'
+    // values (curveValue of shading.hpp) over the chunk's first `count` pixels (whole
+    // vectors) from the drivers' values there (null: 0), in one pass per curve and segment.
+    void bind(const FrameUniforms& F, const LayerUniforms& L, const LayerPlan& p, const float* depth,
+              const float* facing, std::size_t count) {
         frame = &F;
         layer = &L;
         may = p.may;
-    }
-
-    HWY_INLINE void evaluate(D d, V depth, V facing) {
-        const LayerUniforms& L = *layer;
+        const D d;
+        const std::size_t N = hn::Lanes(d);
         specularity = hn::Set(d, L.specularity);
         extent = hn::Set(d, L.extent);
         cutoff = hn::Set(d, L.cutoff);
@@ -371,29 +316,59 @@ struct Lanes {
         tint = hn::Set(d, L.tint);
         invSinHalfCutoff = hn::Set(d, 1.0f / L.sinHalfCutoff);
         rampScale = hn::Set(d, L.rampScale);
-        const RampStopUniform* stops = frame->stops.data() + L.stopOffset;
+        fEff = effectiveFalloffV(d, falloff);
+        sinHalfFalloff = sinHalf(d, fEff);
+        drivenCount = 0;
         for (int i = 0; i < L.curveCount; ++i) {
-            const CurveUniform& c =
-                frame->curves[static_cast<std::size_t>(L.curveOffset) + static_cast<std::size_t>(i)];
-            const V x = static_cast<PixelDriver>(c.driver) == PixelDriver::Depth ? depth : facing;
-            const CurveKeyUniform* k = frame->keys.data() + c.keyOffset;
+            const CurveUniform& c = F.curves[static_cast<std::size_t>(L.curveOffset) + static_cast<std::size_t>(i)];
             const auto target = static_cast<CurveTarget>(c.target);
-            if (target == CurveTarget::Ramp) {
-                evaluateRamp(d, c, k, stops, x);
+            if (target == CurveTarget::Ramp) {  // evaluateRamp(), per vector
                 continue;
             }
-            const V y = curveValueV(d, c, k, x);
-            switch (target) {
-                case CurveTarget::Specularity: specularity = y; break;
-                case CurveTarget::Extent: extent = y; break;
-                case CurveTarget::Cutoff: cutoff = y; break;
-                case CurveTarget::Falloff: falloff = y; break;
-                case CurveTarget::Anisotropy: anisotropy = y; break;
-                case CurveTarget::Enhancement: enhancement = y; break;
-                case CurveTarget::Transition: transition = y; break;
-                case CurveTarget::Opacity: opacity = y; break;
-                case CurveTarget::Tint: tint = y; break;
-                case CurveTarget::Ramp: break;
+            const CurveKeyUniform* k = F.keys.data() + c.keyOffset;
+            const float* x = static_cast<PixelDriver>(c.driver) == PixelDriver::Depth ? depth : facing;
+            const auto interp = static_cast<Interpolation>(c.interpolation);
+            int slot = 0;  // one plane per target (a later curve of the same target replaces it)
+            while (slot < drivenCount && drivenField[slot] != &fieldOf(target)) {
+                ++slot;
+            }
+            if (slot == drivenCount) {
+                drivenField[drivenCount++] = &fieldOf(target);
+            }
+            float* y = values[slot];
+            for (std::size_t o = 0; o < count; o += N) {
+                hn::Store(hn::Set(d, k[0].y), d, y + o);
+            }
+            for (int j = 0; j + 1 < c.keyCount; ++j) {
+                const float dy = k[j + 1].y - k[j].y;
+                if (dy == 0.0f) {
+                    continue;
+                }
+                const float* w = weights.weights(d, c, k, j, x, count);
+                for (std::size_t o = 0; o < count; o += N) {
+                    const V t =
+                        w != nullptr ? hn::Load(d, w + o) : segmentWeightV(d, k, j, interp, driverLanes(d, x, o));
+                    hn::Store(hn::MulAdd(hn::Set(d, dy), t, hn::Load(d, y + o)), d, y + o);
+                }
+            }
+        }
+    }
+
+    // The driven fields of the vector at offset o of the chunk, whose drivers' values are
+    // depth and facing.
+    HWY_INLINE void evaluate(D d, std::size_t o, V depth, V facing) {
+        const LayerUniforms& L = *layer;
+        for (int i = 0; i < drivenCount; ++i) {
+            *drivenField[i] = hn::Load(d, values[i] + o);
+        }
+        if (may.rampDriven) {
+            for (int i = 0; i < L.curveCount; ++i) {
+                const CurveUniform& c =
+                    frame->curves[static_cast<std::size_t>(L.curveOffset) + static_cast<std::size_t>(i)];
+                if (static_cast<CurveTarget>(c.target) == CurveTarget::Ramp) {
+                    const V x = static_cast<PixelDriver>(c.driver) == PixelDriver::Depth ? depth : facing;
+                    evaluateRamp(d, c, frame->keys.data() + c.keyOffset, frame->stops.data() + L.stopOffset, x);
+                }
             }
         }
         const V zero = hn::Zero(d);
@@ -406,11 +381,15 @@ struct Lanes {
     HWY_INLINE void evaluateProfile(D d) {
         const LayerUniforms& L = *layer;
         if (may.profile) {
+            if (may.falloffDriven) {  // else bind()'s
+                fEff = effectiveFalloffV(d, falloff);
+                sinHalfFalloff = sinHalf(d, fEff);
+            }
             const V sinHalfC = sinHalf(d, cutoff);
-            invSinHalfCutoff = hn::Div(hn::Set(d, 1.0f), sinHalfC);
-            gamma = intensityExponentV(d, falloff, cutoff, sinHalfC);
+            invSinHalfCutoff = reciprocalV(d, sinHalfC);
+            gamma = intensityExponentV(d, fEff, sinHalfFalloff, cutoff, sinHalfC, invSinHalfCutoff);
             if (static_cast<RampDomain>(L.rampDomain) == RampDomain::Cutoff) {
-                rampScale = hn::Div(hn::Set(d, 1.0f), cutoff);
+                rampScale = reciprocalV(d, cutoff);
             }
         }
         if (centredLanes) {
@@ -600,7 +579,9 @@ HWY_INLINE V intensityFromV(D d, const P& L, V u, V s2) {
     const M inside = hn::And(hn::Lt(s2, one), hn::Lt(u, vec(d, L.cutoff)));
     return choose(
         L.hardStep(), [&] { return hn::IfThenElseZero(inside, one); },
-        [&] {
+        // always inlined: out of line (GCC's choice for a driven layer) every live vector
+        // register is spilled around the call
+        [&]() __attribute__((always_inline)) {
             const int n = L.integerGamma();
             if (n > 0) {  // q^γ as products: γ = 1 (a wrapped or Lambert profile), 2, 3, 4
                 const V q = hn::Sub(one, s2);
@@ -780,10 +761,6 @@ struct LayerIo {
     const float* wp = nullptr;
 };
 
-HWY_INLINE V driverLanes(D d, const float* values, std::size_t o) {
-    return values != nullptr ? hn::LoadU(d, values + o) : hn::Zero(d);
-}
-
 // shadeLayer of shading.hpp (with SPEC §4b in the Composite pass) for both policies: P is
 // Uniform (by value) or Lanes&. U holds the fields no curve drives (light, ramp mapping,
 // blend), `plan` the static ramp.
@@ -798,7 +775,7 @@ inline void shadeLayerV(P L, const LayerUniforms& U, const LayerPlan& plan, Chun
     for (std::size_t o = 0; o < count; o += N) {
         const std::size_t rem = std::min(N, count - o);
         if constexpr (std::remove_reference_t<P>::kDriven) {
-            L.evaluate(d, driverLanes(d, io.depth, o), driverLanes(d, io.facing, o));
+            L.evaluate(d, o, driverLanes(d, io.depth, o), driverLanes(d, io.facing, o));
             if (kPass != Pass::Exact) {
                 L.evaluateProfile(d);
             }
@@ -881,7 +858,7 @@ template <Pass kPass>
 inline void shadeLayer(const FrameUniforms& frame, const LayerUniforms& layer, const LayerPlan& plan, Lanes& lanes,
                        Chunk& ch, std::size_t count, const LayerIo& io) {
     if (layer.curveCount > 0) {
-        lanes.bind(frame, layer, plan);
+        lanes.bind(frame, layer, plan, io.depth, io.facing, count);
         shadeLayerV<kPass, Lanes&>(lanes, layer, plan, ch, count, io);
     } else if (layer.tint != 0.0f) {
         shadeTintedLayer<kPass>(layer, plan, ch, count, io);

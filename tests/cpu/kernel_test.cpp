@@ -299,9 +299,24 @@ TEST(Kernel, ElementaryFunctionsStayWithinTheirBounds) {
             rsqrtWorst = std::max(rsqrtWorst, std::abs(y[i] * std::sqrt(static_cast<double>(x[i])) - 1));
         }
         EXPECT_LE(rsqrtWorst, 3e-7);
-        std::printf("%s: acos %.2e abs; ln(1+x) %.2e rel; exp %.2e rel; tanh %.2e abs, %.2e rel; 1/sqrt %.2e rel\n",
-                    hwy::TargetName(hwy::SupportedTargets() & -hwy::SupportedTargets()), acosWorst, logWorst, expWorst,
-                    tanhAbs, tanhRel, rsqrtWorst);
+
+        // 1/x of a driven layer's sin(c/2), c and ln(1 - s(f)^2): magnitudes 1e-30 to 1e4, both signs.
+        x.clear();
+        for (double e = 1e-30; e < 1e4; e *= 1.0001) {
+            x.push_back(static_cast<float>(e));
+            x.push_back(static_cast<float>(-e));
+        }
+        y = apply(KernelFunction::Reciprocal, x);
+        double reciprocalWorst = 0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            reciprocalWorst = std::max(reciprocalWorst, std::abs(y[i] * static_cast<double>(x[i]) - 1));
+        }
+        EXPECT_LE(reciprocalWorst, 2.5e-7);
+        std::printf(
+            "%s: acos %.2e abs; ln(1+x) %.2e rel; exp %.2e rel; tanh %.2e abs, %.2e rel; 1/sqrt %.2e rel; 1/x %.2e "
+            "rel\n",
+            hwy::TargetName(hwy::SupportedTargets() & -hwy::SupportedTargets()), acosWorst, logWorst, expWorst, tanhAbs,
+            tanhRel, rsqrtWorst, reciprocalWorst);
     });
 }
 
