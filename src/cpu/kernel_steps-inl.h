@@ -579,9 +579,7 @@ HWY_INLINE V intensityFromV(D d, const P& L, V u, V s2) {
     const M inside = hn::And(hn::Lt(s2, one), hn::Lt(u, vec(d, L.cutoff)));
     return choose(
         L.hardStep(), [&] { return hn::IfThenElseZero(inside, one); },
-        // always inlined: out of line (GCC's choice for a driven layer) every live vector
-        // register is spilled around the call
-        [&]() __attribute__((always_inline)) {
+        [&] {
             const int n = L.integerGamma();
             if (n > 0) {  // q^γ as products: γ = 1 (a wrapped or Lambert profile), 2, 3, 4
                 const V q = hn::Sub(one, s2);
