@@ -47,6 +47,7 @@ add_library(primshade_gl
   view_math.cpp
   depth_pass.cpp
   coverage_pass.cpp
+  software_coverage.cpp
   window.cpp
   overlay.cpp
   export.cpp
@@ -61,3 +62,6 @@ target_link_libraries(primshade_gl PUBLIC primshade_core primshade_image PRIVATE
 primshade_warnings(primshade_gl)
 install(TARGETS primshade_gl EXPORT primshadeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# The CPU coverage reproduces llvmpipe's float window positions operation by operation:
+# no fused multiply-adds there.
+set_source_files_properties(software_coverage.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -146,15 +146,23 @@ GLuint displayProgram(ProgramCache& cache) {
     return cache.display;
 }
 
-void ensureCoveragePrograms(ProgramCache& cache) {
-    if (cache.coverage == 0) {
+void ensureCoveragePrograms(ProgramCache& cache, CoverageSource source) {
+    if (source == CoverageSource::None) {
+        return;
+    }
+    const bool counts = source == CoverageSource::Counts;
+    const std::string countsDefine = counts ? "#define PRIMSHADE_COVERAGE_COUNTS 1\n" : "";
+    if (!counts && cache.coverage == 0) {
         cache.coverage = linkProgram("gbuffer.vert.glsl", "coverage.frag.glsl");
     }
-    if (cache.gbufferCoverage == 0) {
-        cache.gbufferCoverage = linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", "#define PRIMSHADE_COVERAGE 1\n");
+    GLuint& gbuffer = cache.gbufferCoverage[counts ? 1 : 0];
+    if (gbuffer == 0) {
+        gbuffer =
+            linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", "#define PRIMSHADE_COVERAGE 1\n" + countsDefine);
     }
-    if (cache.coverageFill == 0) {
-        cache.coverageFill = linkProgram("fullscreen.vert.glsl", "coverage_fill.frag.glsl");
+    GLuint& fill = cache.coverageFill[counts ? 1 : 0];
+    if (fill == 0) {
+        fill = linkProgram("fullscreen.vert.glsl", "coverage_fill.frag.glsl", countsDefine);
     }
 }
 
@@ -211,21 +219,25 @@ bool castsShadows(const FrameUniforms& frame) {
                        [](const LayerUniforms& L) { return L.shadowSlot >= 0 && L.shadowStrength != 0.0f; });
 }
 
-void ensureAlbedoPrograms(ProgramCache& cache, bool coverage) {
-    const char* albedo = "#define PRIMSHADE_ALBEDO 1\n";
+void ensureAlbedoPrograms(ProgramCache& cache, CoverageSource source) {
+    const std::string albedo = "#define PRIMSHADE_ALBEDO 1\n";
     if (cache.gbufferAlbedo[0] == 0) {
         cache.gbufferAlbedo[0] = linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", albedo);
     }
-    if (!coverage) {
+    if (source == CoverageSource::None) {
         return;
     }
-    ensureCoveragePrograms(cache);
-    if (cache.gbufferAlbedo[1] == 0) {
-        cache.gbufferAlbedo[1] = linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl",
-                                             "#define PRIMSHADE_ALBEDO 1\n#define PRIMSHADE_COVERAGE 1\n");
+    ensureCoveragePrograms(cache, source);
+    const bool counts = source == CoverageSource::Counts;
+    const std::string countsDefine = counts ? "#define PRIMSHADE_COVERAGE_COUNTS 1\n" : "";
+    GLuint& gbuffer = cache.gbufferAlbedo[static_cast<int>(source)];
+    if (gbuffer == 0) {
+        gbuffer = linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl",
+                              albedo + "#define PRIMSHADE_COVERAGE 1\n" + countsDefine);
     }
-    if (cache.coverageFillAlbedo == 0) {
-        cache.coverageFillAlbedo = linkProgram("fullscreen.vert.glsl", "coverage_fill.frag.glsl", albedo);
+    GLuint& fill = cache.coverageFillAlbedo[counts ? 1 : 0];
+    if (fill == 0) {
+        fill = linkProgram("fullscreen.vert.glsl", "coverage_fill.frag.glsl", albedo + countsDefine);
     }
 }
 

@@ -39,14 +39,16 @@ struct ProgramCache {
     GLuint display = 0;  // fullscreen.vert + display.frag (interactive views), on first use
     // The anti-aliased coverage of renderGBuffer, on first use: gbuffer.vert + coverage.frag
     // (the multisampled pass), the G-buffer program with PRIMSHADE_COVERAGE (A from it) and
-    // fullscreen.vert + coverage_fill.frag (the rim pixels).
+    // fullscreen.vert + coverage_fill.frag (the rim pixels); each [from the multisampled
+    // target, from the CPU's counts (PRIMSHADE_COVERAGE_COUNTS, software_coverage.hpp)].
     GLuint coverage = 0;
-    GLuint gbufferCoverage = 0;
-    GLuint coverageFill = 0;
+    GLuint gbufferCoverage[2] = {0, 0};
+    GLuint coverageFill[2] = {0, 0};
     // The same with PRIMSHADE_ALBEDO (a mesh with an appearance, SPEC §4c: the albedo and
-    // material target), on first use: G-buffer [without, with coverage] and the rim fill.
-    GLuint gbufferAlbedo[2] = {0, 0};
-    GLuint coverageFillAlbedo = 0;
+    // material target), on first use: G-buffer [without coverage, with the multisampled
+    // coverage, with the counts] and the rim fill [multisampled, counts].
+    GLuint gbufferAlbedo[3] = {0, 0, 0};
+    GLuint coverageFillAlbedo[2] = {0, 0};
     // SPEC §3b shadow pass (shadow_pass.cpp), on first use: shadow_depth.vert + .frag (the
     // maps) and fullscreen.vert + shadow_resolve.frag (S<i> for a read-back), by its
     // channels (1 to 4) times 16 plus its soft channels' bits.
@@ -106,13 +108,17 @@ GLuint shadeProgram(ProgramCache& cache, ShadingProgram kind, const FrameUniform
 // The display program (fullscreen.vert + display.frag), compiled on first use.
 GLuint displayProgram(ProgramCache& cache);
 
-// The coverage and coverage-resolve programs (ProgramCache::coverage, ::coverageFill),
-// compiled on first use.
-void ensureCoveragePrograms(ProgramCache& cache);
+// How a G-buffer pass takes its coverage A (renderGBuffer): none (one sample), the
+// multisampled coverage pass, or the CPU's counts of covered samples.
+enum class CoverageSource { None = 0, Multisampled = 1, Counts = 2 };
 
-// The G-buffer programs with PRIMSHADE_ALBEDO (ProgramCache::gbufferAlbedo; with
-// `coverage` also the coverage programs and coverageFillAlbedo), compiled on first use.
-void ensureAlbedoPrograms(ProgramCache& cache, bool coverage);
+// The coverage programs of `source` (ProgramCache::coverage for the multisampled pass,
+// ::gbufferCoverage and ::coverageFill), compiled on first use.
+void ensureCoveragePrograms(ProgramCache& cache, CoverageSource source);
+
+// The G-buffer programs with PRIMSHADE_ALBEDO (ProgramCache::gbufferAlbedo; with a
+// coverage source also its coverage programs and coverageFillAlbedo), compiled on first use.
+void ensureAlbedoPrograms(ProgramCache& cache, CoverageSource source);
 // The shadow pass's depth program (ProgramCache::shadowDepth), compiled on first use.
 void ensureShadowPrograms(ProgramCache& cache);
 // The resolve program for `channels` slots (1 to 4), bit c of softChannels set where channel

@@ -27,6 +27,7 @@
 #include "primshade/gl/context.hpp"
 #include "programs.hpp"
 #include "shadow_pass.hpp"
+#include "software_coverage.hpp"
 #include "view_math.hpp"
 
 namespace primshade::gl {
@@ -82,8 +83,9 @@ struct Renderer::Impl {
     // allocates and clears nothing per read.
     std::vector<float> readBuffers[4];
     GLuint gbufferFbo = 0;
-    GLuint fillFbo = 0;             // the three G-buffer textures, no depth (coverage resolve)
-    detail::CoveragePass coverage;  // the multisampled coverage target (coverage_pass.hpp)
+    GLuint fillFbo = 0;                             // the three G-buffer textures, no depth (coverage resolve)
+    detail::CoveragePass coverage;                  // the multisampled coverage target (coverage_pass.hpp)
+    detail::SoftwareCoveragePass softwareCoverage;  // the same on the CPU, for llvmpipe
     GLuint curvatureFbo = 0;
     GLuint shadeTarget = 0;
     // The shade target holds shadeBackground outside shadeWritten (shadeInside), unless
@@ -181,6 +183,7 @@ struct Renderer::Impl {
         deleteFramebuffer(gbufferFbo);
         deleteFramebuffer(fillFbo);
         coverage.release();
+        softwareCoverage.release();
         deleteFramebuffer(curvatureFbo);
         deleteFramebuffer(shadeFbo);
         width = height = 0;
@@ -319,7 +322,7 @@ struct Renderer::Impl {
     // The rim pixels of the anti-aliased coverage (coverage_fill.frag.glsl), in place in
     // the G-buffer textures after the G-buffer pass, inside `rect` (meshRect: no pixel
     // outside it has a covered sample).
-    void fillCoverageRim(const detail::PixelRect& rect) {
+    void fillCoverageRim(const detail::PixelRect& rect, detail::CoverageSource source) {
         if (rect[2] <= 0 || rect[3] <= 0) {
             return;
         }
@@ -328,11 +331,13 @@ struct Renderer::Impl {
         glBindTextureUnit(1, tangentCover[0]);
         glBindTextureUnit(2, position);
         glBindTextureUnit(3, depth);
-        glBindTextureUnit(4, coverage.target());
+        const int counts = source == detail::CoverageSource::Counts ? 1 : 0;
+        glBindTextureUnit(4, counts != 0 ? softwareCoverage.texture() : coverage.target());
         if (appearance.active()) {
             glBindTextureUnit(5, albedo);
         }
-        const GLuint program = appearance.active() ? programs.coverageFillAlbedo : programs.coverageFill;
+        const GLuint program =
+            appearance.active() ? programs.coverageFillAlbedo[counts] : programs.coverageFill[counts];
         glEnable(GL_SCISSOR_TEST);
         glScissor(rect[0], rect[1], rect[2], rect[3]);
         drawFullscreen(program, fillFbo);
@@ -475,6 +480,7 @@ void Renderer::setMesh(const geometry::Mesh& mesh) {
     glVertexArrayElementBuffer(m.vao, m.buffers[4]);
     m.indexCount = static_cast<GLsizei>(mesh.indices.size());
     m.appearance.set(mesh, m.vao, m.buffers[4]);
+    m.softwareCoverage.setMesh(mesh.positions, mesh.indices);
     for (std::size_t c = 0; c < 3; ++c) {
         m.boundsMin[c] = std::numeric_limits<float>::infinity();
         m.boundsMax[c] = -std::numeric_limits<float>::infinity();
@@ -525,8 +531,18 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     const bool coverage = coverageSamples > 1 && m.vao != 0 && m.indexCount > 0;
     // The window rectangle of the mesh (no covered sample outside it).
     const detail::PixelRect rect = m.meshRect(objectToView, camera.projectionMatrix(), width, height, rows.bottom);
-    if (coverage) {
-        detail::ensureCoveragePrograms(m.programs);
+    using detail::CoverageSource;
+    CoverageSource coverageFrom = coverage ? CoverageSource::Multisampled : CoverageSource::None;
+    if (coverage && detail::SoftwareCoveragePass::applies(m.context.info().renderer, coverageSamples)) {
+        detail::SoftwareCoverageInput in;
+        in.objectToView = toView.data(), in.projection = projection.data();
+        in.frameWidth = width, in.frameHeight = height, in.bottom = rows.bottom;
+        if (m.softwareCoverage.draw(in, rect, m.targetWidth, m.targetHeight)) {
+            coverageFrom = CoverageSource::Counts;
+        }
+    }
+    detail::ensureCoveragePrograms(m.programs, coverageFrom);
+    if (coverageFrom == CoverageSource::Multisampled) {
         m.coverage.ensure(m.context.info().renderer, coverageSamples, m.targetWidth, m.targetHeight);
         detail::CoverageDraw draw;
         draw.program = m.programs.coverage, draw.vao = m.vao, draw.indexCount = m.indexCount;
@@ -537,12 +553,14 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
 
     const bool albedo = m.appearance.active();
     if (albedo) {
-        detail::ensureAlbedoPrograms(m.programs, coverage);
+        detail::ensureAlbedoPrograms(m.programs, coverageFrom);
         m.ensureAlbedoTarget();
     }
     m.setGBufferTargets(albedo);
-    const GLuint program = albedo ? m.programs.gbufferAlbedo[coverage ? 1 : 0]
-                                  : (coverage ? m.programs.gbufferCoverage : detail::gbufferProgram(m.programs));
+    const int counts = coverageFrom == CoverageSource::Counts ? 1 : 0;
+    const GLuint program = albedo
+                               ? m.programs.gbufferAlbedo[static_cast<int>(coverageFrom)]
+                               : (coverage ? m.programs.gbufferCoverage[counts] : detail::gbufferProgram(m.programs));
     glUseProgram(program);
     glUniformMatrix4fv(glGetUniformLocation(program, "uObjectToView"), 1, GL_FALSE, toView.data());
     glUniformMatrix3fv(glGetUniformLocation(program, "uNormalMatrix"), 1, GL_FALSE, normalMatrix);
@@ -567,7 +585,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     if (m.vao != 0 && m.indexCount > 0) {
         glBindVertexArray(m.vao);
         if (coverage) {
-            glBindTextureUnit(4, m.coverage.target());
+            glBindTextureUnit(4, counts != 0 ? m.softwareCoverage.texture() : m.coverage.target());
         }
         if (albedo) {
             m.appearance.draw(program, m.normalMaps);
@@ -583,7 +601,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
         m.albedoWritten = rect;
     }
     if (coverage) {
-        m.fillCoverageRim(rect);
+        m.fillCoverageRim(rect, coverageFrom);
     }
 
     m.hasGBuffer = true;

@@ -13,7 +13,11 @@ layout(binding = 0) uniform sampler2D uNormalView;    // texel 0
 layout(binding = 1) uniform sampler2D uTangentCover;  // texel 1
 layout(binding = 2) uniform sampler2D uPosition;      // view-space P
 layout(binding = 3) uniform sampler2D uDepth;         // the G-buffer pass's depth: < 1 where covered
+#ifdef PRIMSHADE_COVERAGE_COUNTS
+layout(binding = 4) uniform usampler2D uCoverageCounts;  // covered samples of 4 (software_coverage.hpp)
+#else
 layout(binding = 4) uniform sampler2DMS uCoverage;    // the coverage pass (coverage.frag)
+#endif
 
 #ifdef PRIMSHADE_ALBEDO
 layout(binding = 5) uniform sampler2D uAlbedo;  // the G-buffer pass's fourth target
@@ -30,11 +34,16 @@ void main() {
     if (any(greaterThanEqual(c, size)) || texelFetch(uDepth, c, 0).r < 1.0) {
         discard;  // beyond the image (the full-screen triangle), or a covered centre
     }
+#ifdef PRIMSHADE_COVERAGE_COUNTS
+    int n = 4;
+    float hits = float(texelFetch(uCoverageCounts, c, 0).r);
+#else
     int n = textureSamples(uCoverage);
     float hits = 0.0;
     for (int i = 0; i < n; ++i) {
         hits += texelFetch(uCoverage, c, i).r;
     }
+#endif
     if (!(hits > 0.0)) {
         discard;
     }

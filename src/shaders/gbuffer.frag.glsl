@@ -3,7 +3,8 @@
 // position. Back faces flip their normal (gl_FrontFacing), so n always faces the eye side
 // of the surface it belongs to. With PRIMSHADE_COVERAGE (anti-aliased silhouettes,
 // renderer.cpp) A is the covered fraction of the pixel's samples in the coverage pass
-// (coverage.frag), at least one sample's worth (the centre is covered).
+// (coverage.frag), at least one sample's worth (the centre is covered); with
+// PRIMSHADE_COVERAGE_COUNTS as well, from the CPU's count of covered samples instead.
 //
 // With PRIMSHADE_ALBEDO (a mesh with colours, textures or several materials; SPEC §4c) a
 // fourth target holds the albedo (linear rgb: the material's factor x its base-colour
@@ -13,7 +14,16 @@
 // no tangents are stored for it; κ and T stay the mesh's.
 #include "packing.glsl"
 
-#ifdef PRIMSHADE_COVERAGE
+#if defined(PRIMSHADE_COVERAGE) && defined(PRIMSHADE_COVERAGE_COUNTS)
+// The coverage pass computed on the CPU for a software rasteriser (software_coverage.hpp):
+// the number of the pixel's 4 samples a triangle covers, the sum below exactly.
+layout(binding = 4) uniform usampler2D uCoverageCounts;
+
+float coverage() {
+    float hits = float(texelFetch(uCoverageCounts, ivec2(gl_FragCoord.xy), 0).r);
+    return max(hits, 1.0) / 4.0;
+}
+#elif defined(PRIMSHADE_COVERAGE)
 layout(binding = 4) uniform sampler2DMS uCoverage;
 
 float coverage() {

@@ -1,0 +1,282 @@
+// The coverage pass on the CPU (software_coverage.hpp).
+#include "software_coverage.hpp"
+
+#include "gl_objects.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace primshade::gl::detail {
+
+namespace {
+
+constexpr int kFixedOrder = 8;  // llvmpipe's FIXED_ORDER: 1/256 pixel
+constexpr std::int64_t kFixedOne = 1 << kFixedOrder;
+// The 4 standard sample positions (llvmpipe's lp_sample_pos_4x) in 1/256 pixel.
+constexpr std::array<std::array<std::int64_t, 2>, 4> kSamples{{{96, 32}, {224, 96}, {32, 160}, {160, 224}}};
+constexpr int kStripeRows = 16;
+constexpr std::array<std::uint8_t, 16> kBitCount{0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+
+// m (column-major) times (x, y, z, w), as the GLSL `m * v` on llvmpipe.
+std::array<float, 4> transform(const float* m, float x, float y, float z, float w) {
+    std::array<float, 4> r{};
+    for (int row = 0; row < 4; ++row) {
+        const float a = m[0 * 4 + row], b = m[1 * 4 + row], c = m[2 * 4 + row], d = m[3 * 4 + row];
+        r[row] = ((a * x + b * y) + c * z) + d * w;
+    }
+    return r;
+}
+
+// The samples of rows [ya, yb] that `tri` covers, ORed into mask (pixel (x, y) at
+// mask[y * stride + x]). Pixels whose 4 samples are covered already are skipped. The edge
+// values of a row are stepped pixel by pixel in 32 bits where they fit (llvmpipe's 32-bit
+// rasteriser does the same), else in 64 bits.
+void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* mask, int stride) {
+    const int width = tri.x1 - tri.x0 + 1;
+    // Bound of |E| over the box: the value at a corner plus the steps across it.
+    const std::int64_t X0 = std::int64_t{tri.x0} * kFixedOne, Y0 = std::int64_t{ya} * kFixedOne;
+    bool narrow = true;
+    for (int i = 0; i < 3 && narrow; ++i) {
+        const std::int64_t e0 = tri.c[i] + tri.dcdy[i] * Y0 - tri.dcdx[i] * X0;
+        const std::int64_t span =
+            (std::abs(tri.dcdx[i]) * (width + 1) + std::abs(tri.dcdy[i]) * (yb - ya + 2)) * kFixedOne;
+        narrow = std::abs(e0) + span < (std::int64_t{1} << 30);
+    }
+    for (int py = ya; py <= yb; ++py) {
+        std::uint8_t* row = mask + static_cast<std::ptrdiff_t>(py) * stride;
+        if (narrow) {
+            alignas(16) std::int32_t e[3][4], step[3][4];
+            for (int i = 0; i < 3; ++i) {
+                for (std::size_t k = 0; k < 4; ++k) {
+                    const std::int64_t X = X0 + kSamples[k][0], Y = std::int64_t{py} * kFixedOne + kSamples[k][1];
+                    e[i][k] = static_cast<std::int32_t>(tri.c[i] + tri.dcdy[i] * Y - tri.dcdx[i] * X);
+                    step[i][k] = static_cast<std::int32_t>(tri.dcdx[i] * kFixedOne);
+                }
+            }
+#if defined(__SSE2__)
+            const __m128i zero = _mm_setzero_si128();
+            __m128i e0 = _mm_load_si128(reinterpret_cast<const __m128i*>(e[0]));
+            __m128i e1 = _mm_load_si128(reinterpret_cast<const __m128i*>(e[1]));
+            __m128i e2 = _mm_load_si128(reinterpret_cast<const __m128i*>(e[2]));
+            const __m128i s0 = _mm_load_si128(reinterpret_cast<const __m128i*>(step[0]));
+            const __m128i s1 = _mm_load_si128(reinterpret_cast<const __m128i*>(step[1]));
+            const __m128i s2 = _mm_load_si128(reinterpret_cast<const __m128i*>(step[2]));
+            for (int px = tri.x0; px <= tri.x1; ++px) {
+                if (row[px] != 15) {
+                    const __m128i in = _mm_and_si128(
+                        _mm_and_si128(_mm_cmpgt_epi32(e0, zero), _mm_cmpgt_epi32(e1, zero)), _mm_cmpgt_epi32(e2, zero));
+                    row[px] |= static_cast<std::uint8_t>(_mm_movemask_ps(_mm_castsi128_ps(in)));
+                }
+                e0 = _mm_sub_epi32(e0, s0);
+                e1 = _mm_sub_epi32(e1, s1);
+                e2 = _mm_sub_epi32(e2, s2);
+            }
+#else
+            for (int px = tri.x0; px <= tri.x1; ++px) {
+                if (row[px] != 15) {
+                    unsigned bits = 0;
+                    for (std::size_t k = 0; k < 4; ++k) {
+                        bits |= static_cast<unsigned>((e[0][k] > 0) & (e[1][k] > 0) & (e[2][k] > 0)) << k;
+                    }
+                    row[px] |= static_cast<std::uint8_t>(bits);
+                }
+                for (int i = 0; i < 3; ++i) {
+                    for (std::size_t k = 0; k < 4; ++k) {
+                        e[i][k] -= step[i][k];
+                    }
+                }
+            }
+#endif
+            continue;
+        }
+        for (int px = tri.x0; px <= tri.x1; ++px) {
+            unsigned bits = 0;
+            for (std::size_t k = 0; k < kSamples.size(); ++k) {
+                const std::int64_t X = std::int64_t{px} * kFixedOne + kSamples[k][0];
+                const std::int64_t Y = std::int64_t{py} * kFixedOne + kSamples[k][1];
+                bool in3 = true;
+                for (int i = 0; i < 3; ++i) {
+                    in3 = in3 && tri.c[i] + tri.dcdy[i] * Y - tri.dcdx[i] * X > 0;
+                }
+                bits |= in3 ? 1u << k : 0u;
+            }
+            row[px] |= static_cast<std::uint8_t>(bits);
+        }
+    }
+}
+
+}  // namespace
+
+bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, int targetWidth,
+                      std::vector<std::uint8_t>& counts, SoftwareCoverageWork& work) {
+    if (rect[2] <= 0 || rect[3] <= 0) {
+        return true;
+    }
+    // Window positions in 1/256 pixel (llvmpipe: the viewport transform x / w * scale +
+    // translate in float, then a round to nearest even of x * 256).
+    std::vector<std::int32_t>& fx = work.x;
+    std::vector<std::int32_t>& fy = work.y;
+    fx.resize(in.vertexCount);
+    fy.resize(in.vertexCount);
+    const float sx = static_cast<float>(in.frameWidth) * 0.5f, tx = sx;
+    const float sy = static_cast<float>(in.frameHeight) * 0.5f, ty = sy - static_cast<float>(in.bottom);
+    bool inside = true;
+    for (std::size_t v = 0; v < in.vertexCount && inside; ++v) {
+        const float* p = in.positions + 3 * v;
+        const std::array<float, 4> view = transform(in.objectToView, p[0], p[1], p[2], 1.0f);
+        const std::array<float, 4> clip = transform(in.projection, view[0], view[1], view[2], view[3]);
+        const float w = clip[3];
+        if (!(w > 0.0f) || !(std::fabs(clip[0]) <= w) || !(std::fabs(clip[1]) <= w) || !(std::fabs(clip[2]) <= w)) {
+            inside = false;
+            break;
+        }
+        const float rw = 1.0f / w;
+        const float x = clip[0] * rw * sx + tx;
+        const float y = clip[1] * rw * sy + ty;
+        fx[v] = static_cast<std::int32_t>(std::nearbyint(x * static_cast<float>(kFixedOne)));
+        fy[v] = static_cast<std::int32_t>(std::nearbyint(y * static_cast<float>(kFixedOne)));
+    }
+    if (!inside) {
+        return false;
+    }
+
+    // Triangle set-up (lp_setup_tri.c: do_triangle_ccw), binned into stripes of rows.
+    const int rx0 = rect[0], ry0 = rect[1], rx1 = rect[0] + rect[2] - 1, ry1 = rect[1] + rect[3] - 1;
+    const int stripes = (rect[3] + kStripeRows - 1) / kStripeRows;
+    std::vector<CoverageTriangle>& triangles = work.triangles;
+    triangles.clear();
+    std::vector<std::uint32_t>& binEnd = work.binEnd;
+    binEnd.assign(static_cast<std::size_t>(stripes) + 1, 0);
+    for (std::size_t t = 0; t + 2 < in.indexCount; t += 3) {
+        std::int64_t x[3], y[3];
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t i = in.indices[t + static_cast<std::size_t>(k)];
+            x[k] = fx[i], y[k] = fy[i];
+        }
+        const std::int64_t area = (x[0] - x[1]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[0] - y[1]);
+        if (area == 0) {
+            continue;
+        }
+        if (area < 0) {  // made counter-clockwise (rotate_fixed_position_01)
+            std::swap(x[0], x[1]);
+            std::swap(y[0], y[1]);
+        }
+        CoverageTriangle tri{};
+        for (int i = 0; i < 3; ++i) {
+            const int j = (i + 1) % 3;
+            const std::int64_t dcdx = y[i] - y[j], dcdy = x[i] - x[j];
+            std::int64_t c = dcdx * x[i] - dcdy * y[i];
+            if (dcdx < 0 || (dcdx == 0 && dcdy > 0)) {
+                ++c;  // the fill convention: left edges, and horizontal edges of one side
+            }
+            tri.c[i] = c, tri.dcdx[i] = dcdx, tri.dcdy[i] = dcdy;
+        }
+        const std::int64_t minX = std::min({x[0], x[1], x[2]}), maxX = std::max({x[0], x[1], x[2]});
+        const std::int64_t minY = std::min({y[0], y[1], y[2]}), maxY = std::max({y[0], y[1], y[2]});
+        // The pixels with a sample inside the triangle's box (sample offsets 32 to 224).
+        tri.x0 = static_cast<int>(std::max<std::int64_t>(rx0, (minX + 31) >> kFixedOrder));
+        tri.x1 = static_cast<int>(std::min<std::int64_t>(rx1, (maxX - 32) >> kFixedOrder));
+        tri.y0 = static_cast<int>(std::max<std::int64_t>(ry0, (minY + 31) >> kFixedOrder));
+        tri.y1 = static_cast<int>(std::min<std::int64_t>(ry1, (maxY - 32) >> kFixedOrder));
+        if (tri.x0 > tri.x1 || tri.y0 > tri.y1) {
+            continue;
+        }
+        triangles.push_back(tri);
+        for (int s = (tri.y0 - ry0) / kStripeRows; s <= (tri.y1 - ry0) / kStripeRows; ++s) {
+            ++binEnd[static_cast<std::size_t>(s) + 1];
+        }
+    }
+    // A counting sort of the triangles into their stripes, in drawing order within each.
+    for (std::size_t s = 1; s < binEnd.size(); ++s) {
+        binEnd[s] += binEnd[s - 1];
+    }
+    std::vector<std::uint32_t>& binned = work.binned;
+    std::vector<std::uint32_t>& fill = work.fill;
+    binned.resize(binEnd.back());
+    fill.assign(binEnd.begin(), binEnd.end() - 1);
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        const CoverageTriangle& tri = triangles[t];
+        for (int s = (tri.y0 - ry0) / kStripeRows; s <= (tri.y1 - ry0) / kStripeRows; ++s) {
+            binned[fill[static_cast<std::size_t>(s)]++] = static_cast<std::uint32_t>(t);
+        }
+    }
+
+    // Each stripe's pixels: the samples some triangle covers (E > 0 for its three edges).
+    tbb::parallel_for(0, stripes, [&](int s) {
+        const int sy0 = ry0 + s * kStripeRows, sy1 = std::min(ry1, sy0 + kStripeRows - 1);
+        const int w = rect[2];
+        std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * static_cast<std::size_t>(sy1 - sy0 + 1), 0);
+        for (std::uint32_t b = binEnd[static_cast<std::size_t>(s)]; b < binEnd[static_cast<std::size_t>(s) + 1]; ++b) {
+            const std::uint32_t index = binned[b];
+            coverTriangle(triangles[index], std::max(triangles[index].y0, sy0), std::min(triangles[index].y1, sy1),
+                          mask.data() - static_cast<std::ptrdiff_t>(sy0) * w - rx0, w);
+        }
+        for (int py = sy0; py <= sy1; ++py) {
+            const std::uint8_t* row = mask.data() + static_cast<std::size_t>(py - sy0) * static_cast<std::size_t>(w);
+            std::uint8_t* out = counts.data() + static_cast<std::size_t>(py) * static_cast<std::size_t>(targetWidth) +
+                                static_cast<std::size_t>(rx0);
+            for (int x = 0; x < w; ++x) {
+                out[x] = kBitCount[row[x] & 15];
+            }
+        }
+    });
+    return true;
+}
+
+bool SoftwareCoveragePass::applies(const std::string& renderer, int samples) {
+    if (samples != 4 || renderer.find("llvmpipe") == std::string::npos) {
+        return false;
+    }
+    const char* choice = std::getenv("PRIMSHADE_GL_COVERAGE");
+    return choice == nullptr || std::string(choice) != "multisample";
+}
+
+void SoftwareCoveragePass::setMesh(const std::vector<float>& positions, const std::vector<std::uint32_t>& indices) {
+    positions_ = positions;
+    indices_ = indices;
+}
+
+bool SoftwareCoveragePass::draw(SoftwareCoverageInput in, const PixelRect& rect, int targetWidth, int targetHeight) {
+    in.positions = positions_.data();
+    in.vertexCount = positions_.size() / 3;
+    in.indices = indices_.data();
+    in.indexCount = indices_.size();
+    counts_.resize(static_cast<std::size_t>(targetWidth) * static_cast<std::size_t>(targetHeight));
+    if (!softwareCoverage(in, rect, targetWidth, counts_, work_)) {
+        return false;
+    }
+    if (texture_ == 0 || width_ != targetWidth || height_ != targetHeight) {
+        release();
+        glCreateTextures(GL_TEXTURE_2D, 1, &texture_);
+        glTextureStorage2D(texture_, 1, GL_R8UI, targetWidth, targetHeight);
+        glTextureParameteri(texture_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTextureParameteri(texture_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        width_ = targetWidth, height_ = targetHeight;
+    }
+    if (rect[2] > 0 && rect[3] > 0) {  // the passes read the counts inside rect only
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        glPixelStorei(GL_UNPACK_ROW_LENGTH, targetWidth);
+        glTextureSubImage2D(texture_, 0, rect[0], rect[1], rect[2], rect[3], GL_RED_INTEGER, GL_UNSIGNED_BYTE,
+                            counts_.data() + static_cast<std::size_t>(rect[1]) * static_cast<std::size_t>(targetWidth) +
+                                static_cast<std::size_t>(rect[0]));
+        glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    }
+    return true;
+}
+
+void SoftwareCoveragePass::release() {
+    deleteTexture(texture_);
+    width_ = height_ = 0;
+}
+
+}  // namespace primshade::gl::detail

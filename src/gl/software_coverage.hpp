@@ -1,0 +1,89 @@
+// The coverage pass of SPEC §4 (anti-aliased silhouettes) computed on the CPU for a software
+// rasteriser (internal to primshade::gl). On llvmpipe the multisampled coverage pass
+// (coverage_pass.hpp) is the most expensive pass of a frame: every triangle rasterised at 4
+// samples a pixel with no depth test. A sample's coverage is a pure function of the
+// triangles' window positions, so the C++ here decides it as llvmpipe's rasteriser does
+// (Mesa 22.3, lp_setup_tri.c): vertices snapped to 1/256 pixel (round to nearest even),
+// edge functions in 64-bit integers, its fill convention, the 4 standard sample positions.
+// The G-buffer and rim passes then read the number of covered samples of each pixel from a
+// one-sample texture instead of the multisampled target (tests/gl/software_coverage_test.cpp
+// holds the two to the same counts).
+#pragma once
+
+#include <epoxy/gl.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "view_math.hpp"
+
+namespace primshade::gl::detail {
+
+struct SoftwareCoverageInput {
+    const float* positions = nullptr;  // object space, xyz per vertex
+    std::size_t vertexCount = 0;
+    const std::uint32_t* indices = nullptr;  // triangles
+    std::size_t indexCount = 0;
+    const float* objectToView = nullptr;  // GL column-major 4x4 (the G-buffer pass's uniforms)
+    const float* projection = nullptr;
+    int frameWidth = 0, frameHeight = 0;  // the viewport: (0, -bottom, frameWidth, frameHeight)
+    int bottom = 0;
+};
+
+// A triangle set up as llvmpipe does (lp_setup_tri.c: do_triangle_ccw): counter-clockwise,
+// a sample at (X, Y) in 1/256 pixel is inside where c[i] + dcdy[i] Y - dcdx[i] X > 0 for
+// its three edges (the fill convention is in c).
+struct CoverageTriangle {
+    std::int64_t c[3];
+    std::int64_t dcdx[3], dcdy[3];
+    int x0, x1, y0, y1;  // pixels that may hold a covered sample, inclusive, inside the rectangle
+};
+
+// Buffers of softwareCoverage kept between frames (a sequence allocates nothing per frame).
+struct SoftwareCoverageWork {
+    std::vector<std::int32_t> x, y;  // window positions, 1/256 pixel
+    std::vector<CoverageTriangle> triangles;
+    std::vector<std::uint32_t> binEnd, binned, fill;
+};
+
+// The count (0 to 4) of the 4 standard sample positions each pixel of rect (x, y, w, h in
+// the target's GL rows) has covered by some triangle, into `counts` (row-major from GL row
+// 0, `targetWidth` a row; pixels outside rect are left as they are). Returns false, writing
+// nothing, where some vertex lies outside the clip volume (llvmpipe would clip such
+// triangles, which this does not reproduce): the caller draws the GL pass instead.
+bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, int targetWidth,
+                      std::vector<std::uint8_t>& counts, SoftwareCoverageWork& work);
+
+// The coverage of renderGBuffer through softwareCoverage: the mesh's positions and
+// triangles kept on the CPU, the counts uploaded into an R8UI texture the G-buffer and rim
+// passes read (PRIMSHADE_COVERAGE_COUNTS). Used on llvmpipe at 4 samples only; elsewhere,
+// or with PRIMSHADE_GL_COVERAGE=multisample in the environment, the multisampled pass.
+class SoftwareCoveragePass {
+public:
+    SoftwareCoveragePass() = default;
+    ~SoftwareCoveragePass() = default;  // release() with the context current
+    SoftwareCoveragePass(const SoftwareCoveragePass&) = delete;
+    SoftwareCoveragePass& operator=(const SoftwareCoveragePass&) = delete;
+
+    // Whether this pass stands in for the multisampled one on the renderer `renderer`
+    // (GL_RENDERER) at `samples` coverage samples.
+    static bool applies(const std::string& renderer, int samples);
+    void setMesh(const std::vector<float>& positions, const std::vector<std::uint32_t>& indices);
+    // The counts inside `rect` of targets of targetWidth x targetHeight, uploaded; false
+    // (nothing done) where the frame needs the multisampled pass (softwareCoverage).
+    bool draw(SoftwareCoverageInput in, const PixelRect& rect, int targetWidth, int targetHeight);
+    GLuint texture() const { return texture_; }
+    void release();
+
+private:
+    std::vector<float> positions_;
+    std::vector<std::uint32_t> indices_;
+    std::vector<std::uint8_t> counts_;
+    SoftwareCoverageWork work_;
+    GLuint texture_ = 0;
+    int width_ = 0, height_ = 0;
+};
+
+}  // namespace primshade::gl::detail
