@@ -3,10 +3,12 @@
 
 #include "gl_objects.hpp"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -114,6 +116,47 @@ void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* ma
     }
 }
 
+// The triangle of indices i[0..2] set up as llvmpipe does (lp_setup_tri.c: do_triangle_ccw),
+// its pixel box kept to the rectangle; an empty box (x0 > x1) where it covers no sample
+// there or has no area.
+CoverageTriangle setUp(const std::uint32_t* i, const std::int32_t* fx, const std::int32_t* fy, int rx0, int ry0,
+                       int rx1, int ry1) {
+    CoverageTriangle tri{};
+    tri.x0 = 1, tri.x1 = 0;
+    std::int64_t x[3], y[3];
+    for (int k = 0; k < 3; ++k) {
+        x[k] = fx[i[k]], y[k] = fy[i[k]];
+    }
+    const std::int64_t area = (x[0] - x[1]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[0] - y[1]);
+    if (area == 0) {
+        return tri;
+    }
+    if (area < 0) {  // made counter-clockwise (rotate_fixed_position_01)
+        std::swap(x[0], x[1]);
+        std::swap(y[0], y[1]);
+    }
+    for (int e = 0; e < 3; ++e) {
+        const int f = (e + 1) % 3;
+        const std::int64_t dcdx = y[e] - y[f], dcdy = x[e] - x[f];
+        std::int64_t c = dcdx * x[e] - dcdy * y[e];
+        if (dcdx < 0 || (dcdx == 0 && dcdy > 0)) {
+            ++c;  // the top-left fill convention: left edges, and top edges
+        }
+        tri.c[e] = c, tri.dcdx[e] = dcdx, tri.dcdy[e] = dcdy;
+    }
+    const std::int64_t minX = std::min({x[0], x[1], x[2]}), maxX = std::max({x[0], x[1], x[2]});
+    const std::int64_t minY = std::min({y[0], y[1], y[2]}), maxY = std::max({y[0], y[1], y[2]});
+    // The pixels with a sample inside the triangle's box (sample offsets 32 to 224).
+    tri.x0 = static_cast<int>(std::max<std::int64_t>(rx0, (minX + 31) >> kFixedOrder));
+    tri.x1 = static_cast<int>(std::min<std::int64_t>(rx1, (maxX - 32) >> kFixedOrder));
+    tri.y0 = static_cast<int>(std::max<std::int64_t>(ry0, (minY + 31) >> kFixedOrder));
+    tri.y1 = static_cast<int>(std::min<std::int64_t>(ry1, (maxY - 32) >> kFixedOrder));
+    if (tri.y0 > tri.y1) {
+        tri.x0 = 1, tri.x1 = 0;
+    }
+    return tri;
+}
+
 }  // namespace
 
 bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, int targetWidth,
@@ -129,69 +172,50 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
     fy.resize(in.vertexCount);
     const float sx = static_cast<float>(in.frameWidth) * 0.5f, tx = sx;
     const float sy = static_cast<float>(in.frameHeight) * 0.5f, ty = sy - static_cast<float>(in.bottom);
-    bool inside = true;
-    for (std::size_t v = 0; v < in.vertexCount && inside; ++v) {
-        const float* p = in.positions + 3 * v;
-        const std::array<float, 4> view = transform(in.objectToView, p[0], p[1], p[2], 1.0f);
-        const std::array<float, 4> clip = transform(in.projection, view[0], view[1], view[2], view[3]);
-        const float w = clip[3];
-        if (!(w > 0.0f) || !(std::fabs(clip[0]) <= w) || !(std::fabs(clip[1]) <= w) || !(std::fabs(clip[2]) <= w)) {
-            inside = false;
-            break;
-        }
-        const float rw = 1.0f / w;
-        const float x = clip[0] * rw * sx + tx;
-        const float y = clip[1] * rw * sy + ty;
-        fx[v] = static_cast<std::int32_t>(std::nearbyint(x * static_cast<float>(kFixedOne)));
-        fy[v] = static_cast<std::int32_t>(std::nearbyint(y * static_cast<float>(kFixedOne)));
-    }
+    std::atomic<bool> inside = true;
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, in.vertexCount, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+            for (std::size_t v = range.begin(); v < range.end(); ++v) {
+                const float* p = in.positions + 3 * v;
+                const std::array<float, 4> view = transform(in.objectToView, p[0], p[1], p[2], 1.0f);
+                const std::array<float, 4> clip = transform(in.projection, view[0], view[1], view[2], view[3]);
+                const float w = clip[3];
+                if (!(w > 0.0f) || !(std::fabs(clip[0]) <= w) || !(std::fabs(clip[1]) <= w) ||
+                    !(std::fabs(clip[2]) <= w)) {
+                    inside = false;
+                    return;
+                }
+                const float rw = 1.0f / w;
+                const float x = clip[0] * rw * sx + tx;
+                const float y = clip[1] * rw * sy + ty;
+                fx[v] = static_cast<std::int32_t>(std::nearbyint(x * static_cast<float>(kFixedOne)));
+                fy[v] = static_cast<std::int32_t>(std::nearbyint(y * static_cast<float>(kFixedOne)));
+            }
+        });
     if (!inside) {
         return false;
+    }
+    for (std::size_t t = 0; t < in.indexCount; ++t) {
+        if (in.indices[t] >= in.vertexCount) {
+            return false;  // as GL would not draw it either
+        }
     }
 
     // Triangle set-up (lp_setup_tri.c: do_triangle_ccw), binned into stripes of rows.
     const int rx0 = rect[0], ry0 = rect[1], rx1 = rect[0] + rect[2] - 1, ry1 = rect[1] + rect[3] - 1;
     const int stripes = (rect[3] + kStripeRows - 1) / kStripeRows;
     std::vector<CoverageTriangle>& triangles = work.triangles;
-    triangles.clear();
+    triangles.resize(in.indexCount / 3);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 2048),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t t = range.begin(); t < range.end(); ++t) {
+                              triangles[t] = setUp(in.indices + 3 * t, fx.data(), fy.data(), rx0, ry0, rx1, ry1);
+                          }
+                      });
     std::vector<std::uint32_t>& binEnd = work.binEnd;
     binEnd.assign(static_cast<std::size_t>(stripes) + 1, 0);
-    for (std::size_t t = 0; t + 2 < in.indexCount; t += 3) {
-        std::int64_t x[3], y[3];
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t i = in.indices[t + static_cast<std::size_t>(k)];
-            x[k] = fx[i], y[k] = fy[i];
-        }
-        const std::int64_t area = (x[0] - x[1]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[0] - y[1]);
-        if (area == 0) {
-            continue;
-        }
-        if (area < 0) {  // made counter-clockwise (rotate_fixed_position_01)
-            std::swap(x[0], x[1]);
-            std::swap(y[0], y[1]);
-        }
-        CoverageTriangle tri{};
-        for (int i = 0; i < 3; ++i) {
-            const int j = (i + 1) % 3;
-            const std::int64_t dcdx = y[i] - y[j], dcdy = x[i] - x[j];
-            std::int64_t c = dcdx * x[i] - dcdy * y[i];
-            if (dcdx < 0 || (dcdx == 0 && dcdy > 0)) {
-                ++c;  // the fill convention: left edges, and horizontal edges of one side
-            }
-            tri.c[i] = c, tri.dcdx[i] = dcdx, tri.dcdy[i] = dcdy;
-        }
-        const std::int64_t minX = std::min({x[0], x[1], x[2]}), maxX = std::max({x[0], x[1], x[2]});
-        const std::int64_t minY = std::min({y[0], y[1], y[2]}), maxY = std::max({y[0], y[1], y[2]});
-        // The pixels with a sample inside the triangle's box (sample offsets 32 to 224).
-        tri.x0 = static_cast<int>(std::max<std::int64_t>(rx0, (minX + 31) >> kFixedOrder));
-        tri.x1 = static_cast<int>(std::min<std::int64_t>(rx1, (maxX - 32) >> kFixedOrder));
-        tri.y0 = static_cast<int>(std::max<std::int64_t>(ry0, (minY + 31) >> kFixedOrder));
-        tri.y1 = static_cast<int>(std::min<std::int64_t>(ry1, (maxY - 32) >> kFixedOrder));
-        if (tri.x0 > tri.x1 || tri.y0 > tri.y1) {
-            continue;
-        }
-        triangles.push_back(tri);
-        for (int s = (tri.y0 - ry0) / kStripeRows; s <= (tri.y1 - ry0) / kStripeRows; ++s) {
+    for (const CoverageTriangle& tri : triangles) {
+        for (int s = (tri.y0 - ry0) / kStripeRows; tri.x0 <= tri.x1 && s <= (tri.y1 - ry0) / kStripeRows; ++s) {
             ++binEnd[static_cast<std::size_t>(s) + 1];
         }
     }
@@ -205,7 +229,7 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
     fill.assign(binEnd.begin(), binEnd.end() - 1);
     for (std::size_t t = 0; t < triangles.size(); ++t) {
         const CoverageTriangle& tri = triangles[t];
-        for (int s = (tri.y0 - ry0) / kStripeRows; s <= (tri.y1 - ry0) / kStripeRows; ++s) {
+        for (int s = (tri.y0 - ry0) / kStripeRows; tri.x0 <= tri.x1 && s <= (tri.y1 - ry0) / kStripeRows; ++s) {
             binned[fill[static_cast<std::size_t>(s)]++] = static_cast<std::uint32_t>(t);
         }
     }
