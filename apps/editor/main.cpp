@@ -135,7 +135,7 @@ struct Args {
     int frames = 3;
     int benchmarkFrames = 0;
     std::string benchmark = "edit";
-    std::string size = "1600x1000";
+    std::string size;  // empty: 1600x1000; the benchmarks: the window the view fits 1:1
     std::string recovery;
     std::vector<std::string> show;
     int select = -1;
@@ -148,8 +148,8 @@ struct Args {
 
 int run(const Args& args) {
     int winW = 1600, winH = 1000;
-    if (std::sscanf(args.size.c_str(), "%dx%d", &winW, &winH) != 2 || winW < 320 || winH < 240 || winW > 16384 ||
-        winH > 16384) {
+    if (!args.size.empty() && (std::sscanf(args.size.c_str(), "%dx%d", &winW, &winH) != 2 || winW < 320 || winH < 240 ||
+                               winW > 16384 || winH > 16384)) {
         std::cerr << "primshade-editor: --size " << args.size << ": expected WxH, at least 320x240\n";
         return 2;
     }
@@ -279,10 +279,23 @@ int run(const Args& args) {
 
             if (benchmark) {
                 // Warm-up: the first frames build the G-buffer, compile the programs, lay out.
-                for (int i = 0; i < 3; ++i) {
+                // Without --size the window is laid out so that its view panel is the
+                // 1280x720 view's size: shown 1:1 (blitted), as a view at its panel's size
+                // always is (a smaller --size shows it scaled into its panel).
+                for (int i = 0, fitted = 0; i < 3 || (args.size.empty() && fitted < 2 && i < 8); ++i) {
                     frame();
                     glfwSwapBuffers(window);
                     glfwPollEvents();
+                    const auto [pw, ph] = ui.viewPanelSize();
+                    const auto [vw, vh] = *options.fixedViewSize;
+                    if (!args.size.empty() || (pw == vw && ph == vh)) {
+                        ++fitted;  // two frames running at that size
+                    } else {
+                        int w = 0, h = 0;
+                        glfwGetWindowSize(window, &w, &h);
+                        glfwSetWindowSize(window, w + vw - pw, h + vh - ph);
+                        fitted = 0;
+                    }
                 }
                 const bool orbit = args.benchmark == "orbit";
                 double sum = 0;
@@ -330,6 +343,12 @@ int run(const Args& args) {
                 std::printf("view %dx%d, %s, %s, last frame path: %s\n", ui.viewport().width(), ui.viewport().height(),
                             args.benchmark.c_str(), ui.viewport().rendererName().c_str(),
                             ui.lastViewFrame().path.c_str());
+                int fbW = 0, fbH = 0;
+                glfwGetFramebufferSize(window, &fbW, &fbH);
+                const auto [pw, ph] = ui.viewPanelSize();
+                std::printf("window %dx%d, the view %s\n", fbW, fbH,
+                            pw >= ui.viewport().width() && ph >= ui.viewport().height() ? "shown 1:1"
+                                                                                        : "scaled into its panel");
                 if (!ui.message().empty()) {
                     std::printf("message: %s\n", ui.message().c_str());
                 }
@@ -438,7 +457,8 @@ int main(int argc, char** argv) {
     app.add_option("--benchmark", args.benchmark,
                    "edit: a parameter changes every frame; orbit: the camera turns; play: the timeline plays")
         ->check(CLI::IsMember({"edit", "orbit", "play"}));
-    app.add_option("--size", args.size, "window size WxH (default 1600x1000)");
+    app.add_option("--size", args.size,
+                   "window size WxH (default 1600x1000; --benchmark: the window whose view panel is 1280x720)");
     app.add_option(
            "--show", args.show,
            "panels to show: profile, color, light, style, lines, help, shape, curves, camera; tools: badf, badf-fs, "

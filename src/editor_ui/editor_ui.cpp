@@ -156,6 +156,7 @@ bool Editor::wantsFrames() const { return ui_->status.framesWanted > 0; }
 bool Editor::busy() const { return ui_->matcap.job.state() != editor::MatcapImport::State::Idle; }
 const render::ViewFrameInfo& Editor::lastViewFrame() const { return ui_->view.lastFrame; }
 int Editor::viewFramesRendered() const { return ui_->view.frames; }
+std::pair<int, int> Editor::viewPanelSize() const { return {ui_->view.panelWidth, ui_->view.panelHeight}; }
 const std::string& Editor::message() const { return ui_->status.message; }
 int Editor::badfComputations() const { return ui_->view.tools.badfComputations; }
 

@@ -274,6 +274,7 @@ struct ViewPanelUi {
     bool edgesPending = false;
     render::ViewFrameInfo lastFrame;
     int frames = 0;
+    int panelWidth = 0, panelHeight = 0;  // the view's space in the last frame
     ViewToolsUi tools;
     ViewBlit blit;
 };

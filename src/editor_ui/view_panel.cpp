@@ -145,6 +145,7 @@ void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& opti
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const float statusHeight = ImGui::GetTextLineHeightWithSpacing() + 4;
     const int w = static_cast<int>(avail.x), h = static_cast<int>(avail.y - statusHeight - kTimelineHeight);
+    ui.panelWidth = w, ui.panelHeight = h;
     renderViewIfNeeded(ed, ui, options, w, h);
     const ImVec2 origin = ImGui::GetCursorScreenPos();
     const ImVec2 size(static_cast<float>(std::max(w, 1)), static_cast<float>(std::max(h, 1)));

@@ -83,21 +83,22 @@ PackedGBuffer packGBuffer(const image::GBuffer& g) {
 
 namespace primshade::gl::detail {
 
-void unpackGBufferRows(const float* t0, const float* t1, const float* tp, const float* albedo, int W, int H,
+void unpackGBufferRows(const float* t0, const float* t1, const float* tp, const float* albedo, const PixelRect& window,
                        int glFirst, int rows, StagedColumns columns, image::GBuffer& g, float& zMin, float& zMax) {
     // Unpacked in parallel, one row per task; the depth range reduces per row (min and
     // max are exact, so the result does not depend on the partition).
     std::vector<float> rowMin(static_cast<std::size_t>(rows), std::numeric_limits<float>::infinity());
     std::vector<float> rowMax(static_cast<std::size_t>(rows), -std::numeric_limits<float>::infinity());
     const bool withAlbedo = albedo != nullptr || (t1 == nullptr && !g.cr.empty());
+    const int W = window[2];
     tbb::parallel_for(0, rows, [&](int r) {
-        const int y = H - 1 - (glFirst + r);  // the G-buffer's row (row 0 at the top)
+        const int y = window[1] + window[3] - 1 - (glFirst + r);  // g's row (row 0 at the window's top)
         const std::size_t stagingRow = static_cast<std::size_t>(r) * static_cast<std::size_t>(columns.count);
         float lo = std::numeric_limits<float>::infinity(), hi = -lo;
         for (int x = 0; x < W; ++x) {
             const std::size_t i =
                 static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
-            const int column = x - columns.x0;
+            const int column = window[0] + x - columns.x0;
             const bool staged = t1 != nullptr && column >= 0 && column < columns.count;
             const std::size_t s = staged ? 4 * (stagingRow + static_cast<std::size_t>(column)) : 0;
             const float A = staged ? t1[s + 2] : 0.0f;  // not staged: cleared, uncovered
@@ -135,17 +136,17 @@ void unpackGBufferRows(const float* t0, const float* t1, const float* tp, const 
     zMax = std::max(zMax, *std::max_element(rowMax.begin(), rowMax.end()));
 }
 
-void readBackRect(const GLuint* textures, int staged, const PixelRect& rect, std::vector<float>* staging,
-                  image::GBuffer& g, float& zMin, float& zMax) {
-    const int W = g.width, H = g.height;
-    const PixelRect& r = rect;
+void readBackRect(const GLuint* textures, int staged, const PixelRect& rect, const PixelRect& window,
+                  std::vector<float>* staging, image::GBuffer& g, float& zMin, float& zMax) {
+    const PixelRect r = intersect(rect, window);
     const StagedColumns columns{r[0], r[2]};
-    const int chunk = std::max(1, std::min(H, (1 << 16) / std::max(columns.count, 1)));
-    for (int first = 0, rows = 0; first < H; first += rows) {
+    const int chunk = std::max(1, std::min(window[3], (1 << 16) / std::max(columns.count, 1)));
+    const int end = window[1] + window[3];
+    for (int first = window[1], rows = 0; first < end; first += rows) {
         // A chunk of rows, cut where the rectangle's rows begin or end.
         const bool inRect = first >= r[1] && first < r[1] + r[3];
-        const int cut = inRect ? r[1] + r[3] : (first < r[1] ? r[1] : H);
-        rows = std::min({chunk, H - first, cut - first});
+        const int cut = inRect ? r[1] + r[3] : (first < r[1] ? r[1] : end);
+        rows = std::min({chunk, end - first, cut - first});
         for (int t = 0; inRect && t < staged; ++t) {
             staging[t].resize(static_cast<std::size_t>(columns.count) * static_cast<std::size_t>(rows) * 4);
             glPixelStorei(GL_PACK_ALIGNMENT, 4);
@@ -153,7 +154,7 @@ void readBackRect(const GLuint* textures, int staged, const PixelRect& rect, std
                                  static_cast<GLsizei>(staging[t].size() * sizeof(float)), staging[t].data());
         }
         const auto at = [&](int t) { return inRect && t < staged ? staging[t].data() : nullptr; };
-        unpackGBufferRows(at(0), at(1), at(2), at(3), W, H, first, rows, columns, g, zMin, zMax);
+        unpackGBufferRows(at(0), at(1), at(2), at(3), window, first, rows, columns, g, zMin, zMax);
     }
 }
 

@@ -629,21 +629,38 @@ image::GBuffer Renderer::readBackGBuffer() {
 }
 
 void Renderer::readBackGBuffer(image::GBuffer& into) {
+    if (!impl_->hasGBuffer) {
+        throw Error("readBackGBuffer: no G-buffer was rendered or set");
+    }
+    readBackGBuffer(into, {0, 0, impl_->width, impl_->height});
+}
+
+std::array<int, 4> Renderer::coveredRect() const {
+    return impl_->hasGBuffer ? detail::intersect(impl_->written, {0, 0, impl_->width, impl_->height})
+                             : std::array<int, 4>{};
+}
+
+void Renderer::readBackGBuffer(image::GBuffer& into, const std::array<int, 4>& window) {
     image::GBuffer& g = into;
     Impl& m = *impl_;
     if (!m.hasGBuffer) {
         throw Error("readBackGBuffer: no G-buffer was rendered or set");
     }
+    const int W = m.width, H = m.height;
+    if (window[0] < 0 || window[1] < 0 || window[2] < 0 || window[3] < 0 || window[0] + window[2] > W ||
+        window[1] + window[3] > H) {
+        throw Error("readBackGBuffer: the rectangle is not inside the " + std::to_string(W) + "x" + std::to_string(H) +
+                    " G-buffer");
+    }
     m.context.makeCurrent();
     const auto start = SteadyClock::now();
-    const int W = m.width, H = m.height;
     g.worldToCamera = m.header.worldToCamera;
     g.objectToWorld = m.header.objectToWorld;
     g.projection = m.header.projection;
     g.depthRange = m.header.depthRange;
     // Sized only: the unpack writes every pixel of every plane (a cleared frame of planes
     // first would write them twice).
-    g.width = W, g.height = H;
+    g.width = window[2], g.height = window[3];
     const auto planes = g.planes();
     for (std::size_t p = 0; p < planes.size(); ++p) {
         if (p < image::GBuffer::kGeometryPlanes || m.hasAlbedo) {
@@ -656,14 +673,14 @@ void Renderer::readBackGBuffer(image::GBuffer& into) {
     // Only the texels of the written rectangle are read; the rest is uncovered (zeros).
     const GLuint textures[4] = {m.normalView, m.tangentCover[m.kTexture], m.position, m.albedo};
     float zMin = std::numeric_limits<float>::infinity(), zMax = -zMin;
-    detail::readBackRect(textures, m.hasAlbedo ? 4 : 3, detail::intersect(m.written, {0, 0, W, H}), m.readBuffers, g,
-                         zMin, zMax);
+    detail::readBackRect(textures, m.hasAlbedo ? 4 : 3, detail::intersect(m.written, {0, 0, W, H}), window,
+                         m.readBuffers, g, zMin, zMax);
     const std::optional<std::array<double, 2>> range = detail::depthRangeOf(zMin, zMax);
     if (m.rendered && range) {
         g.depthRange = range;
     }
-    g.shadows.clear();                                // SPEC §3b S<i>: those of the last renderShadows
-    m.shadows.readBack(m.programs, g.shadows, W, H);  // resolved from the maps here
+    g.shadows.clear();                                  // SPEC §3b S<i>: those of the last renderShadows
+    m.shadows.readBack(m.programs, g.shadows, window);  // resolved from the maps here
     m.timings.readbackMs = msSince(start);
 }
 
@@ -845,12 +862,24 @@ void Renderer::displayShading(bool encodeSrgb, bool checkerboard) {
 }
 
 void Renderer::uploadDisplay(const unsigned char* rgba, int width, int height) {
+    uploadDisplay(rgba, width, height, {0, 0, width, height});
+}
+
+void Renderer::uploadDisplay(const unsigned char* rgba, int width, int height, const std::array<int, 4>& rect) {
     Impl& m = *impl_;
     m.context.makeCurrent();
     m.ensureDisplay(width, height);
+    const detail::PixelRect r = detail::intersect(rect, {0, 0, width, height});
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glPixelStorei(GL_UNPACK_ROW_LENGTH, width);
+    glPixelStorei(GL_UNPACK_SKIP_PIXELS, r[0]);
+    glPixelStorei(GL_UNPACK_SKIP_ROWS, r[1]);
+    if (r[2] > 0) {
+        glTextureSubImage2D(m.displayTarget, 0, r[0], r[1], r[2], r[3], GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+    }
     glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
-    glTextureSubImage2D(m.displayTarget, 0, 0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+    glPixelStorei(GL_UNPACK_SKIP_PIXELS, 0);
+    glPixelStorei(GL_UNPACK_SKIP_ROWS, 0);
 }
 
 unsigned Renderer::displayTexture() const { return impl_->displayTarget; }

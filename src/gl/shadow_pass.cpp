@@ -432,7 +432,8 @@ void ShadowPass::upload(const FrameUniforms& frame, const std::map<int, std::vec
     lightsKey_ = lightsKey(frame);
 }
 
-void ShadowPass::readBack(ProgramCache& programs, std::map<int, std::vector<float>>& into, int width, int height) {
+void ShadowPass::readBack(ProgramCache& programs, std::map<int, std::vector<float>>& into,
+                          const std::array<int, 4>& window) {
     into.clear();
     if (layers_.empty()) {
         return;
@@ -440,12 +441,15 @@ void ShadowPass::readBack(ProgramCache& programs, std::map<int, std::vector<floa
     if (fromMaps_ && !resolved_) {
         resolve(programs);
     }
-    const std::size_t w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height), n = w * h;
+    const std::size_t w = static_cast<std::size_t>(window[2]), h = static_cast<std::size_t>(window[3]), n = w * h;
     std::vector<float> texels(4 * n);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     for (std::size_t first = 0; first < layers_.size(); first += 4) {  // one read-back per four slots
-        glGetTextureSubImage(amounts_, 0, 0, 0, static_cast<GLint>(first / 4), width, height, 1, GL_RGBA, GL_FLOAT,
-                             static_cast<GLsizei>(texels.size() * sizeof(float)), texels.data());
+        if (n > 0) {
+            glGetTextureSubImage(amounts_, 0, window[0], window[1], static_cast<GLint>(first / 4), window[2], window[3],
+                                 1, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(texels.size() * sizeof(float)),
+                                 texels.data());
+        }
         for (std::size_t c = 0; c < 4 && first + c < layers_.size(); ++c) {
             std::vector<float>& plane = into[layers_[first + c]];
             plane.resize(n);

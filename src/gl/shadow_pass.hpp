@@ -71,9 +71,10 @@ public:
     void upload(const FrameUniforms& frame, const std::map<int, std::vector<float>>& planes, int width, int height,
                 int targetWidth, int targetHeight);
     // The amounts of the last render or upload as G-buffer planes keyed by layer index
-    // (row 0 at the top), width x height each; resolved from the maps first where the last
-    // render did not (the time goes to the caller's read-back).
-    void readBack(ProgramCache& programs, std::map<int, std::vector<float>>& into, int width, int height);
+    // (row 0 at the top), of the targets' texels in `window` ({x, y, w, h}, GL rows: w x h
+    // values each); resolved from the maps first where the last render did not (the time
+    // goes to the caller's read-back).
+    void readBack(ProgramCache& programs, std::map<int, std::vector<float>>& into, const std::array<int, 4>& window);
 
     // What the shading program of a casting frame reads (shadeProgram's `shadows`).
     ShadowSource source() const;

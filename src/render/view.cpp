@@ -107,41 +107,87 @@ lines::DepthImage viewDepth(const image::GBuffer& g, int k, const RenderSettings
 
 }  // namespace
 
+namespace {
+
+// How display bytes are made from colour values (displayBytes).
+struct DisplayConversion {
+    bool linear = false;   // the frame's blend space is linear: sRGB-encoded here
+    bool checker = false;  // a transparent background over grey checkers
+    const float* thresholds = linearByteThresholds().data();
+    const unsigned char* buckets = linearByteBuckets().data();
+};
+
+// Display bytes of `count` pixels of output row `outRow` from column x0 on, into dst (4
+// bytes a pixel): the colour values from src, 4 floats a pixel, `step` floats apart (0: one
+// colour for every pixel).
+void displayRow(const float* src, std::size_t step, int x0, int count, int outRow, const DisplayConversion& conv,
+                unsigned char* dst) {
+    for (int i = 0; i < count; ++i) {
+        const int x = x0 + i;
+        const float* p = src + step * static_cast<std::size_t>(i);
+        unsigned char* q = dst + static_cast<std::size_t>(4 * i);
+        if (conv.checker) {
+            // Display values (sRGB-encoded straight colour) over grey checkers (as display.frag).
+            const float a = std::clamp(p[3], 0.0f, 1.0f);
+            const bool light = (((x / 8) + (outRow / 8)) & 1) == 0;
+            const float g = light ? 0.8f : 0.6f;
+            for (int c = 0; c < 3; ++c) {
+                const float s = conv.linear ? linearToSrgb(std::clamp(p[c], 0.0f, 1.0f)) : quantiseSrgb(p[c]);
+                q[c] = byteOf(s * a + g * (1.0f - a));
+            }
+        } else if (conv.linear) {
+            for (int c = 0; c < 3; ++c) {
+                q[c] = byteOfLinear(p[c], conv.thresholds, conv.buckets);
+            }
+        } else {
+            for (int c = 0; c < 3; ++c) {
+                q[c] = byteOf(p[c]);
+            }
+        }
+        q[3] = 255;
+    }
+}
+
+DisplayConversion conversionFor(const FrameUniforms& frame, bool checkerboard) {
+    DisplayConversion conv;
+    conv.linear = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear;
+    conv.checker = checkerboard && frame.transparent != 0;
+    return conv;
+}
+
+// The engine's quads (cpu::shade, SPEC §4b): pairs of columns from x = 0 and pairs of rows
+// from the bottom. The rectangle (GL rows) grown to whole quads, kept inside the frame.
+std::array<int, 4> quadAligned(const std::array<int, 4>& r, int width, int height) {
+    if (r[2] <= 0 || r[3] <= 0) {
+        return {0, 0, 0, 0};
+    }
+    const int x0 = r[0] & ~1, y0 = r[1] & ~1;
+    const int x1 = std::min(width, (r[0] + r[2] + 1) & ~1), y1 = std::min(height, (r[1] + r[3] + 1) & ~1);
+    return {x0, y0, x1 - x0, y1 - y0};
+}
+
+// The smallest rectangle holding a and b (empty ones ignored).
+std::array<int, 4> bounding(const std::array<int, 4>& a, const std::array<int, 4>& b) {
+    const bool ea = a[2] <= 0 || a[3] <= 0, eb = b[2] <= 0 || b[3] <= 0;
+    if (ea || eb) {
+        return ea ? b : a;
+    }
+    const int x0 = std::min(a[0], b[0]), y0 = std::min(a[1], b[1]);
+    const int x1 = std::max(a[0] + a[2], b[0] + b[2]), y1 = std::max(a[1] + a[3], b[1] + b[3]);
+    return {x0, y0, x1 - x0, y1 - y0};
+}
+
+}  // namespace
+
 void displayBytes(const image::ImageF& color, const FrameUniforms& frame, bool checkerboard, bool bottomUp,
                   std::vector<unsigned char>& out) {
     const int w = color.width, h = color.height;
     out.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
-    const bool linear = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear;
-    const bool checker = checkerboard && frame.transparent != 0;
-    const float* thresholds = linearByteThresholds().data();
-    const unsigned char* buckets = linearByteBuckets().data();
+    const DisplayConversion conv = conversionFor(frame, checkerboard);
     tbb::parallel_for(0, h, [&](int y) {
         const int outRow = bottomUp ? h - 1 - y : y;
-        const float* src = color.row(y);
-        unsigned char* dst = out.data() + static_cast<std::size_t>(outRow) * static_cast<std::size_t>(w) * 4;
-        for (int x = 0; x < w; ++x) {
-            const float* p = src + static_cast<std::size_t>(4 * x);
-            unsigned char* q = dst + static_cast<std::size_t>(4 * x);
-            if (checker) {
-                // Display values (sRGB-encoded straight colour) over grey checkers (as display.frag).
-                const float a = std::clamp(p[3], 0.0f, 1.0f);
-                const bool light = (((x / 8) + (outRow / 8)) & 1) == 0;
-                const float g = light ? 0.8f : 0.6f;
-                for (int c = 0; c < 3; ++c) {
-                    const float s = linear ? linearToSrgb(std::clamp(p[c], 0.0f, 1.0f)) : quantiseSrgb(p[c]);
-                    q[c] = byteOf(s * a + g * (1.0f - a));
-                }
-            } else if (linear) {
-                for (int c = 0; c < 3; ++c) {
-                    q[c] = byteOfLinear(p[c], thresholds, buckets);
-                }
-            } else {
-                for (int c = 0; c < 3; ++c) {
-                    q[c] = byteOf(p[c]);
-                }
-            }
-            q[3] = 255;
-        }
+        displayRow(color.row(y), 4, 0, w, outRow, conv,
+                   out.data() + static_cast<std::size_t>(outRow) * static_cast<std::size_t>(w) * 4);
     });
 }
 
@@ -168,7 +214,7 @@ void ViewRenderer::setMesh(const geometry::Mesh& mesh, const BoundingSphere& fra
     edges_.reset();
     strokeKey_.reset();
     key_.reset();
-    cpuGBuffer_.reset();
+    newGBuffer();
     viewGBuffer_.reset();
 }
 
@@ -213,7 +259,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
         info.gbufferMs = msSince(t);
         info.gbufferRendered = true;
         key_ = key;
-        cpuGBuffer_.reset();
+        newGBuffer();
         viewGBuffer_.reset();
     }
     // SPEC §3b: the shadow amounts follow the casting lights (a moved light reads the cached
@@ -226,7 +272,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     }
     if (!shadowLights.empty() && (info.gbufferRendered || shadowLights != shadowLights_)) {
         renderer_->renderShadows(frame);
-        cpuGBuffer_.reset();
+        newGBuffer();
     }
     shadowLights_ = std::move(shadowLights);
     camera_ = camera;
@@ -235,46 +281,61 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     width_ = settings.width;
     height_ = settings.height;
 
-    const bool software = context_->info().software;
-    // On llvmpipe the specialized program is the fast GLSL path, but it compiles the frame
-    // in (lights included): a new G-buffer whose frame is also new (a world light seen from
-    // a turning camera, an edit) goes through the C++ engine instead, so no program is
-    // compiled while the camera or a slider moves.
-    const bool sameFrame = lastGlFrame_ && *lastGlFrame_ == frame && frames.single();
-    // SPEC §6b lines are drawn over the C++ engine's pixels, from the read-back depth.
+    // On a software rasteriser (llvmpipe) every frame goes through the C++ engine: on the
+    // mesh's rectangle of a one-sample frame it costs less than the specialized GLSL pass
+    // (docs/PERFORMANCE.md, the orbit) and compiles no program while a slider or the camera
+    // moves. SPEC §6b lines are drawn over the C++ engine's pixels, from the read-back depth.
     const bool drawLines = lines::hasLines(style);
-    const bool cpuPath =
-        options.forceCpu || k > 1 || options.aovs || drawLines || (software && (!info.gbufferRendered || !sameFrame));
+    const bool cpuPath = options.forceCpu || k > 1 || options.aovs || drawLines || context_->info().software;
     if (!cpuPath) {
         shaded_ = {};
-        renderer_->setShadingProgram(software ? gl::ShadingProgram::Specialized : gl::ShadingProgram::Uniform);
+        shadedCropped_ = false;
+        renderer_->setShadingProgram(gl::ShadingProgram::Uniform);
         auto t = SteadyClock::now();
         renderer_->renderShading(frames, settings.smooth, false);
         renderer_->displayShading(static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear,
                                   options.checkerboard);
         info.shadeMs = msSince(t);
-        info.path = software ? "gl specialized" : "gl uniform";
-        lastGlFrame_ = frame;
+        info.path = "gl uniform";
+        displayKey_.reset();  // the display texture is the GL pass's, not bytes_
         return info;
     }
-    info.path = cpuGBuffer_ ? "cpu (cached G-buffer)" : "cpu";
-    lastGlFrame_ = frame;  // the next frame with a new G-buffer and this frame may use GLSL
-    if (!cpuGBuffer_) {
-        auto t = SteadyClock::now();
-        readBack();
-        info.readbackMs = msSince(t);
-    }
-    auto t = SteadyClock::now();
     cpu::ShadeOptions shadeOptions;
     shadeOptions.smooth = settings.smooth;
     shadeOptions.aovs = options.aovs && k == 1;
+    // A frame of one sample per pixel, without AOVs or lines, shades only the mesh's
+    // rectangle of the G-buffer: every pixel outside it is background.
+    if (k == 1 && !options.aovs && !drawLines) {
+        info.path = cropValid_ ? "cpu (cached G-buffer)" : "cpu";
+        if (!cropValid_) {
+            auto t = SteadyClock::now();
+            cropRect_ = quadAligned(renderer_->coveredRect(), W, H);
+            renderer_->readBackGBuffer(crop_, cropRect_);
+            cropValid_ = true;
+            info.readbackMs = msSince(t);
+        }
+        auto t = SteadyClock::now();
+        shadeCropped(frames, shadeOptions, info);
+        info.shadeMs = msSince(t);
+        t = SteadyClock::now();
+        displayCropped(frame, options.checkerboard);
+        info.displayMs = msSince(t);
+        return info;
+    }
+    info.path = fullValid_ ? "cpu (cached G-buffer)" : "cpu";
+    if (!fullValid_) {
+        auto t = SteadyClock::now();
+        readBackFull();
+        info.readbackMs = msSince(t);
+    }
+    auto t = SteadyClock::now();
+    shadedCropped_ = false;
     if (k > 1) {
-        shaded_ = cpu::shade(*cpuGBuffer_, frames, shadeOptions);
+        shaded_ = cpu::shade(full_, frames, shadeOptions);
         shaded_.color = resolveSupersampled(shaded_.color, k, frame);
     } else {
         // Into the last frame's buffers; only the changed layers' first pass (ShadeCache).
-        cpu::shade(*cpuGBuffer_, frames, shadeOptions, shaded_, shadeCache_);
-        info.layersComputed = static_cast<int>(shadeCache_.layersComputed());
+        shadeInto(full_, frames, shadeOptions, shaded_, info);
     }
     if (drawLines) {
         lines::prepareEdges(edges_, lineMesh_, style);
@@ -293,10 +354,10 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
         StrokeKey strokeKey{style.lines,   view.objectToView, camera.projectionMatrix(),
                             view.width,    view.height,       view.time,
                             view.distance, view.depthNear,    view.depthFar,
-                            readBacks_};
+                            generation_};
         if (!strokeKey_ || !(*strokeKey_ == strokeKey)) {
             strokeKey_.reset();
-            strokes_ = lines::extractStrokes(style, *edges_, view, viewDepth(*cpuGBuffer_, k, settings));
+            strokes_ = lines::extractStrokes(style, *edges_, view, viewDepth(full_, k, settings));
             strokeKey_ = std::move(strokeKey);
         }
         lines::drawStrokes(strokes_, style, frame, shaded_.color, 0);
@@ -305,14 +366,103 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
     t = SteadyClock::now();
     displayBytes(shaded_.color, frame, options.checkerboard, true, bytes_);
     renderer_->uploadDisplay(bytes_.data(), settings.width, settings.height);
+    displayKey_.reset();  // not the background outside a rectangle: the next cropped frame writes every byte
     info.displayMs = msSince(t);
     return info;
 }
 
-void ViewRenderer::readBack() {
-    cpuGBuffer_ = renderer_->readBackGBuffer();
-    shadeCache_.clear();  // its values were of the G-buffer before
-    ++readBacks_;
+void ViewRenderer::newGBuffer() {
+    ++generation_;
+    fullValid_ = cropValid_ = false;
+}
+
+void ViewRenderer::readBackFull() {
+    renderer_->readBackGBuffer(full_);
+    fullValid_ = true;
+}
+
+void ViewRenderer::shadeInto(const image::GBuffer& g, const FrameSet& frames, const cpu::ShadeOptions& shadeOptions,
+                             cpu::ShadedImage& out, ViewFrameInfo& info) {
+    // The cache holds the first pass of one G-buffer: cleared for another one. While the
+    // camera turns (a new G-buffer this frame and the last) it is not filled (its planes
+    // cost memory traffic of their own); the edit after it fills it.
+    const bool same = cacheOn_ == &g && cacheGeneration_ == generation_;
+    if (!same) {
+        shadeCache_.clear();
+        cacheOn_ = nullptr;
+    }
+    const bool turning = info.gbufferRendered && lastFresh_;
+    lastFresh_ = info.gbufferRendered;
+    if (turning && !same) {
+        cpu::shade(g, frames, shadeOptions, out);
+        info.layersComputed = static_cast<int>(frames.styles[0].layers.size());
+        return;
+    }
+    cpu::shade(g, frames, shadeOptions, out, shadeCache_);
+    cacheOn_ = &g;
+    cacheGeneration_ = generation_;
+    info.layersComputed = static_cast<int>(shadeCache_.layersComputed());
+}
+
+void ViewRenderer::shadeCropped(const FrameSet& frames, const cpu::ShadeOptions& shadeOptions, ViewFrameInfo& info) {
+    if (crop_.width > 0 && crop_.height > 0) {
+        shadeInto(crop_, frames, shadeOptions, cropShaded_, info);
+    }
+    // What the engine writes where a pixel is uncovered (cpu::ShadedImage::color): the
+    // background's colour with alpha 1, or 0 where it is transparent.
+    const FrameUniforms& f = frames.styles[0];
+    background_ = f.transparent != 0 ? std::array<float, 4>{0, 0, 0, 0}
+                                     : std::array<float, 4>{f.background[0], f.background[1], f.background[2], 1};
+    shadedCropped_ = true;
+}
+
+void ViewRenderer::displayCropped(const FrameUniforms& frame, bool checkerboard) {
+    const int W = width_, H = height_;
+    const DisplayConversion conv = conversionFor(frame, checkerboard);
+    const DisplayKey key{background_, conv.linear, conv.checker, W, H};
+    // bytes_ and the display texture hold the background outside displayRect_: the bytes
+    // of that rectangle and of this frame's are made and uploaded again, no others.
+    const std::array<int, 4> region =
+        displayKey_ && *displayKey_ == key ? bounding(displayRect_, cropRect_) : std::array<int, 4>{0, 0, W, H};
+    bytes_.resize(static_cast<std::size_t>(W) * static_cast<std::size_t>(H) * 4);
+    const std::array<int, 4>& c = cropRect_;
+    tbb::parallel_for(region[1], region[1] + region[3], [&](int row) {  // GL rows: bytes_'s rows
+        unsigned char* out = bytes_.data() + 4 * static_cast<std::size_t>(row) * static_cast<std::size_t>(W);
+        const int x0 = region[0], x1 = region[0] + region[2];
+        if (row < c[1] || row >= c[1] + c[3] || c[2] <= 0) {
+            displayRow(background_.data(), 0, x0, x1 - x0, row, conv, out + 4 * x0);
+            return;
+        }
+        const int cx0 = std::max(x0, c[0]), cx1 = std::min(x1, c[0] + c[2]);
+        displayRow(background_.data(), 0, x0, cx0 - x0, row, conv, out + 4 * x0);
+        const float* src = cropShaded_.color.row(c[1] + c[3] - 1 - row) + static_cast<std::size_t>(4 * (cx0 - c[0]));
+        displayRow(src, 4, cx0, cx1 - cx0, row, conv, out + 4 * cx0);
+        displayRow(background_.data(), 0, cx1, x1 - cx1, row, conv, out + 4 * cx1);
+    });
+    renderer_->uploadDisplay(bytes_.data(), W, H, region);
+    displayKey_ = key;
+    displayRect_ = cropRect_;
+}
+
+const cpu::ShadedImage& ViewRenderer::shaded() {
+    if (shadedCropped_) {
+        // The whole frame: the background, the shaded rectangle over it.
+        const int W = width_, H = height_;
+        shaded_.u.clear();
+        shaded_.intensity.clear();
+        shaded_.color = image::ImageF(W, H, 4);
+        for (std::size_t i = 0, n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H); i < n; ++i) {
+            std::copy(background_.begin(), background_.end(),
+                      shaded_.color.data.begin() + static_cast<std::ptrdiff_t>(4 * i));
+        }
+        const std::array<int, 4>& c = cropRect_;
+        for (int r = 0; r < c[3] && c[2] > 0; ++r) {
+            const float* from = cropShaded_.color.row(r);
+            std::copy(from, from + 4 * c[2], shaded_.color.row(H - c[1] - c[3] + r) + 4 * c[0]);
+        }
+        shadedCropped_ = false;
+    }
+    return shaded_;
 }
 
 const image::GBuffer* ViewRenderer::gbuffer() {
@@ -320,10 +470,10 @@ const image::GBuffer* ViewRenderer::gbuffer() {
         return nullptr;
     }
     if (key_->k == 1) {
-        if (!cpuGBuffer_) {
-            readBack();
+        if (!fullValid_) {
+            readBackFull();
         }
-        return &*cpuGBuffer_;
+        return &full_;
     }
     if (!viewGBuffer_) {
         // Supersampled view: the picking G-buffer at the view's own size, then the

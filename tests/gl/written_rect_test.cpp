@@ -8,6 +8,7 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "gl_test_support.hpp"
+#include "primshade/core/error.hpp"
 #include "primshade/core/style_io.hpp"
 #include "primshade/cpu/shade.hpp"
 #include "primshade/gl/renderer.hpp"
@@ -145,6 +147,72 @@ TEST(GlWrittenRect, BandsOfAFrameGiveTheFreshRenderersBits) {
         const image::ImageF a = reused.shade(frame, false), b = fresh.shade(frame, false);
         EXPECT_TRUE(samePlane(a.data, b.data)) << what << ": shaded";
     }
+}
+
+// A read-back of a window of the targets (the editor's view reads the mesh's rectangle
+// only): each pixel, the shadow amounts included, is the whole read-back's there, and the
+// covered rectangle holds every covered pixel.
+TEST(GlWrittenRect, AWindowsReadBackIsTheWholeReadBacksPixels) {
+    const geometry::Mesh sphere = test::uvSphere(0.5, {0, 0, 0}, 48, 24);
+    Style style = loadStyle(PRIMSHADE_SOURCE_DIR "/bench/styles/eight_lines_shadows.json");
+    style.lines.clear();
+    const FrameUniforms frame = resolveFrame(style, FrameContext{});
+    ASSERT_FALSE(frame.shadowLayers().empty());
+    gl::Renderer r(test::glContext());
+    r.setMesh(sphere);
+    EXPECT_EQ(r.coveredRect(), (std::array<int, 4>{0, 0, 0, 0}));
+    r.renderGBuffer(frontCamera(), placed(0.3, -0.2, 1.1), kW, kH, CurvatureSource::Object, 4);
+    r.renderShadows(frame);
+    const image::GBuffer whole = r.readBackGBuffer();
+    ASSERT_FALSE(whole.shadows.empty());
+    const std::array<int, 4> covered = r.coveredRect();
+    EXPECT_GT(covered[2], 0);
+    EXPECT_LT(covered[2] * covered[3], kW * kH / 2);
+    for (const std::array<int, 4>& w : {covered, std::array<int, 4>{3, 5, 70, 40}, std::array<int, 4>{0, 0, kW, kH},
+                                        std::array<int, 4>{140, 90, 10, 6}, std::array<int, 4>{20, 20, 0, 0}}) {
+        const std::string what = "window " + std::to_string(w[0]) + "," + std::to_string(w[1]) + " " +
+                                 std::to_string(w[2]) + "x" + std::to_string(w[3]);
+        image::GBuffer part;
+        r.readBackGBuffer(part, w);
+        ASSERT_EQ(part.width, w[2]) << what;
+        ASSERT_EQ(part.height, w[3]) << what;
+        EXPECT_EQ(part.shadows.size(), whole.shadows.size()) << what;
+        image::GBuffer a = whole;
+        const auto pw = a.planes();
+        const auto pp = part.planes();
+        int different = 0, coveredPixels = 0;
+        for (int y = 0; y < w[3]; ++y) {
+            for (int x = 0; x < w[2]; ++x) {
+                // The window's row 0 is its top: GL row w[1] + w[3] - 1.
+                const std::size_t i = static_cast<std::size_t>(kH - w[1] - w[3] + y) * kW + (w[0] + x);
+                const std::size_t j = static_cast<std::size_t>(y) * static_cast<std::size_t>(w[2]) + x;
+                for (std::size_t p = 0; p < pw.size(); ++p) {
+                    if (!pw[p]->empty() &&
+                        std::bit_cast<std::uint32_t>((*pw[p])[i]) != std::bit_cast<std::uint32_t>((*pp[p])[j])) {
+                        ++different;
+                    }
+                }
+                for (const auto& [layer, plane] : whole.shadows) {
+                    if (std::bit_cast<std::uint32_t>(plane[i]) !=
+                        std::bit_cast<std::uint32_t>(part.shadows.at(layer)[j])) {
+                        ++different;
+                    }
+                }
+                coveredPixels += whole.a[i] > 0.0f ? 1 : 0;
+            }
+        }
+        EXPECT_EQ(different, 0) << what;
+        if (w == covered) {
+            int all = 0;
+            for (const float A : whole.a) {
+                all += A > 0.0f ? 1 : 0;
+            }
+            EXPECT_EQ(coveredPixels, all) << what << ": every covered pixel inside the covered rectangle";
+            EXPECT_EQ(part.depthRange, whole.depthRange) << what;
+        }
+    }
+    image::GBuffer part;
+    EXPECT_THROW(r.readBackGBuffer(part, {kW - 4, 0, 8, 8}), Error);
 }
 
 }  // namespace

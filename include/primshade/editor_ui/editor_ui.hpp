@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "primshade/editor/commands.hpp"
@@ -78,6 +79,9 @@ public:
     // The last view frame's timing and path (benchmarks, the status bar).
     const render::ViewFrameInfo& lastViewFrame() const;
     int viewFramesRendered() const;
+    // The pixels the view panel had for the view in the last frame (the view's size where
+    // EditorOptions::fixedViewSize is absent): the benchmarks lay their window out by it.
+    std::pair<int, int> viewPanelSize() const;
 
     std::string windowTitle() const;
     editor::Document& document() { return doc_; }

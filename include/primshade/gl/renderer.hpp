@@ -11,6 +11,7 @@
 // program it compiles for its frame (ShadingProgram) does not compile.
 #pragma once
 
+#include <array>
 #include <memory>
 
 #include "primshade/core/camera.hpp"
@@ -110,6 +111,16 @@ public:
     image::GBuffer readBackGBuffer();
     // The same into `into`, reusing its planes' memory (a band loop allocates nothing).
     void readBackGBuffer(image::GBuffer& into);
+    // The rectangle {x, y, w, h} (GL rows, row 0 at the bottom) of the current G-buffer
+    // outside which every pixel is uncovered: the last G-buffer pass's mesh rectangle (the
+    // whole G-buffer after setGBuffer; {0, 0, 0, 0} before any).
+    std::array<int, 4> coveredRect() const;
+    // readBackGBuffer of the pixels of `window` ({x, y, w, h}, GL rows) only, into a
+    // G-buffer of the window's w x h pixels (row 0 the window's top), each the whole
+    // read-back's pixel there; the depth range is that of the covered pixels in the window
+    // (the whole read-back's where the window holds coveredRect()). Throws Error where the
+    // window is not inside the G-buffer.
+    void readBackGBuffer(image::GBuffer& into, const std::array<int, 4>& window);
 
     // Uploads an external G-buffer (what `primshade shade` reads). Throws Error where a
     // perspective G-buffer has no positions.
@@ -153,6 +164,10 @@ public:
     // made on the CPU (width x height x 4 bytes, bottom row first).
     void displayShading(bool encodeSrgb, bool checkerboard);
     void uploadDisplay(const unsigned char* rgba, int width, int height);
+    // The same for the texels of `rect` ({x, y, w, h}, GL rows) only, from the whole image's
+    // bytes: the rest of the texture keeps what it held (undefined where the texture was
+    // made anew for another size).
+    void uploadDisplay(const unsigned char* rgba, int width, int height, const std::array<int, 4>& rect);
     // The display texture's GL name (0 before the first displayShading or uploadDisplay).
     unsigned displayTexture() const;
 

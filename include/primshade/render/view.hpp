@@ -4,16 +4,17 @@
 // organised for frames that change a little each time:
 // - the G-buffer is rasterised only when the camera, the size, the mesh or the curvature
 //   source changed; a frame where only the style changed re-shades the G-buffer it has;
-// - on a software rasteriser (llvmpipe) a style-only frame runs the C++ engine
-//   (cpu::shade) on the G-buffer read back once and kept (no GL program is compiled while
-//   a slider moves); a frame with a new G-buffer and the previous frame's uniforms (a
-//   camera turning around view-space lights) shades in GLSL with the specialized program
-//   (no read-back); a new G-buffer with new uniforms (world lights under a turning
-//   camera) reads it back for the C++ engine rather than compile a program per frame;
+// - on a software rasteriser (llvmpipe) every frame runs the C++ engine (cpu::shade: the
+//   view's pixels are the engine's) on the G-buffer read back once and kept (no GL program
+//   is compiled while a slider or the camera moves); a one-sample frame without AOVs or
+//   lines reads back, shades and converts only the mesh's rectangle (the renderer's
+//   coveredRect grown to the engine's quads: every pixel outside it is background) and
+//   uploads only where this frame's or the last frame's rectangle lie;
 //   on a GPU every frame shades in GLSL with the Uniform program (no compilation per change);
 // - the result stays in an RGBA8 display texture of the view's size for the host to draw.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -31,7 +32,7 @@ struct ViewOptions {
 };
 
 struct ViewFrameInfo {
-    std::string path;              // "cpu (cached G-buffer)", "cpu", "gl specialized", "gl uniform"
+    std::string path;              // "cpu (cached G-buffer)", "cpu", "gl uniform"
     bool gbufferRendered = false;  // the G-buffer was rasterised for this frame
     double gbufferMs = 0, readbackMs = 0, shadeMs = 0, displayMs = 0;
     int layersComputed = 0;  // C++ engine: the layers whose first pass ran (cpu::ShadeCache)
@@ -70,8 +71,10 @@ public:
     // The view's G-buffer on the CPU at the view's size (read back on first use after it
     // was rasterised; nullptr before any frame): picking and the inspection mode.
     const image::GBuffer* gbuffer();
-    // u and I of the last frame shaded with ViewOptions::aovs (else empty).
-    const cpu::ShadedImage& shaded() const { return shaded_; }
+    // The last frame shaded by the C++ engine: its colour (made whole here where the frame
+    // shaded only the mesh's rectangle), u and I where it was shaded with ViewOptions::aovs
+    // (else empty).
+    const cpu::ShadedImage& shaded();
 
     std::string rendererName() const;
     bool isSoftware() const;
@@ -88,10 +91,18 @@ private:
         bool operator==(const GeometryKey&) const = default;
     };
 
-    // cpuGBuffer_ read back (a new generation: the shade cache and the strokes are stale).
-    void readBack();
-    void uploadCpuImage(const image::ImageF& color, const FrameUniforms& frame, bool checkerboard);
-
+    // A new G-buffer on the GL side (a G-buffer pass, shadow amounts): the CPU copies are stale.
+    void newGBuffer();
+    void readBackFull();
+    // cpu::shade of g into out, through shadeCache_ where it holds g's first pass or the
+    // G-buffer is not new this frame.
+    void shadeInto(const image::GBuffer& g, const FrameSet& frames, const cpu::ShadeOptions& shadeOptions,
+                   cpu::ShadedImage& out, ViewFrameInfo& info);
+    // The engine on crop_ into cropShaded_; background_ set.
+    void shadeCropped(const FrameSet& frames, const cpu::ShadeOptions& shadeOptions, ViewFrameInfo& info);
+    // bytes_ and the display texture made again where this frame or the last one differ
+    // from the background (cropRect_ and displayRect_), every byte where displayKey_ changed.
+    void displayCropped(const FrameUniforms& frame, bool checkerboard);
     gl::Context* context_ = nullptr;
     std::unique_ptr<gl::Renderer> renderer_;
     BoundingSphere objectSphere_;
@@ -99,19 +110,39 @@ private:
     bool hasMesh_ = false;
     std::uint64_t meshGeneration_ = 0;
     std::optional<GeometryKey> key_;
-    std::optional<image::GBuffer> cpuGBuffer_;   // read back at k x the view size
-    std::optional<image::GBuffer> viewGBuffer_;  // at the view size (k == 1: the same as cpuGBuffer_)
+    // The G-buffer on the CPU, read back on first use: full_ whole (k x the view size), crop_
+    // the pixels of cropRect_ (GL rows: the renderer's coveredRect grown to whole quads of
+    // the engine; every pixel outside it is uncovered) only, what a one-sample frame shades.
+    image::GBuffer full_, crop_;
+    bool fullValid_ = false, cropValid_ = false;
+    std::array<int, 4> cropRect_{};
+    std::uint64_t generation_ = 0;               // of the GL G-buffer (newGBuffer)
+    std::optional<image::GBuffer> viewGBuffer_;  // at the view size (k == 1: full_)
     Camera camera_;
     Mat4d objectToWorld_ = identityMatrix();
     FrameUniforms frame_;
-    std::optional<FrameUniforms> lastGlFrame_;  // the last frame shaded (its program may be compiled)
-    std::vector<float> shadowLights_;           // SPEC §3b: the casting lights the G-buffer's S<i> are for
+    std::vector<float> shadowLights_;  // SPEC §3b: the casting lights the G-buffer's S<i> are for
     cpu::ShadedImage shaded_;
-    // The engine's first-pass values on cpuGBuffer_: a frame that changed some layers'
-    // parameters computes only theirs again (cleared with each read-back).
+    cpu::ShadedImage cropShaded_;        // crop_ shaded
+    bool shadedCropped_ = false;         // the last frame shaded crop_ only: shaded_ is made on demand
+    std::array<float, 4> background_{};  // the engine's colour of an uncovered pixel in that frame
+    // The engine's first-pass values on one G-buffer (cacheOn_ of generation cacheGeneration_):
+    // a frame that changed some layers' parameters computes only theirs again.
     cpu::ShadeCache shadeCache_;
-    std::uint64_t readBacks_ = 0;  // cpuGBuffer_'s generation
+    const image::GBuffer* cacheOn_ = nullptr;
+    std::uint64_t cacheGeneration_ = 0;
+    bool lastFresh_ = false;  // the last frame shaded by the engine had a new G-buffer
+    // The display bytes (GL rows), the same as the display texture and the background outside
+    // displayRect_ where displayKey_ (what the background's bytes depend on) is set.
     std::vector<unsigned char> bytes_;
+    struct DisplayKey {
+        std::array<float, 4> background{};
+        bool linear = false, checker = false;
+        int width = 0, height = 0;
+        bool operator==(const DisplayKey&) const = default;
+    };
+    std::optional<DisplayKey> displayKey_;
+    std::array<int, 4> displayRect_{};
     // SPEC §6b: the mesh's edges (built when a style first has lines) and its surface for them.
     geometry::Mesh lineMesh_;
     std::optional<lines::EdgeMesh> edges_;
@@ -125,7 +156,7 @@ private:
         double time = 0;
         std::optional<double> distance;
         double depthNear = 0, depthFar = 1;
-        std::uint64_t readBack = 0;
+        std::uint64_t generation = 0;
         bool operator==(const StrokeKey&) const = default;
     };
     std::optional<StrokeKey> strokeKey_;
