@@ -63,4 +63,35 @@ void CoveragePass::release() {
     samples_ = width_ = height_ = 0;
 }
 
+void fillCoverageRim(const RimFill& f, const PixelRect& rect) {
+    if (rect[2] <= 0 || rect[3] <= 0) {
+        return;
+    }
+    glTextureBarrier();  // the G-buffer pass's writes, read below through samplers
+    glBindTextureUnit(0, f.normalView);
+    glBindTextureUnit(1, f.tangentCover);
+    glBindTextureUnit(2, f.position);
+    glBindTextureUnit(3, f.depth);
+    glBindTextureUnit(4, f.coverage);
+    if (f.albedo != 0) {
+        glBindTextureUnit(5, f.albedo);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, f.fbo);
+    GLint maxViewport[2] = {0, 0};
+    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
+    glViewport(0, 0, std::min(2 * f.width, maxViewport[0]), std::min(2 * f.height, maxViewport[1]));
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(rect[0], rect[1], rect[2], rect[3]);
+    glUseProgram(f.program);
+    glBindVertexArray(f.emptyVao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDisable(GL_SCISSOR_TEST);
+    glTextureBarrier();
+    glBindTextureUnit(3, 0);
+    glBindTextureUnit(4, 0);
+}
+
 }  // namespace primshade::gl::detail

@@ -46,4 +46,17 @@ private:
     int samples_ = 0, width_ = 0, height_ = 0;
 };
 
+// The rim pass of the coverage (coverage_fill.frag.glsl): after the G-buffer pass, in place
+// in its targets, inside `rect` (meshRect: no pixel outside it has a covered sample).
+struct RimFill {
+    GLuint normalView = 0, tangentCover = 0, position = 0, depth = 0;
+    GLuint albedo = 0;          // the albedo target, 0 where the mesh has none
+    GLuint coverage = 0;        // the multisampled target or the CPU's counts (software_coverage.hpp)
+    GLuint program = 0;         // coverage_fill.frag's variant for those
+    GLuint fbo = 0;             // the targets without depth
+    GLuint emptyVao = 0;        // for the full-screen triangle
+    int width = 0, height = 0;  // the G-buffer's
+};
+void fillCoverageRim(const RimFill& f, const PixelRect& rect);
+
 }  // namespace primshade::gl::detail

@@ -319,34 +319,6 @@ struct Renderer::Impl {
                                 height);
     }
 
-    // The rim pixels of the anti-aliased coverage (coverage_fill.frag.glsl), in place in
-    // the G-buffer textures after the G-buffer pass, inside `rect` (meshRect: no pixel
-    // outside it has a covered sample).
-    void fillCoverageRim(const detail::PixelRect& rect, detail::CoverageSource source) {
-        if (rect[2] <= 0 || rect[3] <= 0) {
-            return;
-        }
-        glTextureBarrier();  // the G-buffer pass's writes, read below through samplers
-        glBindTextureUnit(0, normalView);
-        glBindTextureUnit(1, tangentCover[0]);
-        glBindTextureUnit(2, position);
-        glBindTextureUnit(3, depth);
-        const int counts = source == detail::CoverageSource::Counts ? 1 : 0;
-        glBindTextureUnit(4, counts != 0 ? softwareCoverage.texture() : coverage.target());
-        if (appearance.active()) {
-            glBindTextureUnit(5, albedo);
-        }
-        const GLuint program =
-            appearance.active() ? programs.coverageFillAlbedo[counts] : programs.coverageFill[counts];
-        glEnable(GL_SCISSOR_TEST);
-        glScissor(rect[0], rect[1], rect[2], rect[3]);
-        drawFullscreen(program, fillFbo);
-        glDisable(GL_SCISSOR_TEST);
-        glTextureBarrier();
-        glBindTextureUnit(3, 0);
-        glBindTextureUnit(4, 0);
-    }
-
     // One shading pass of `frame` into the shade target (renderShading): every pixel, or
     // (style >= 0, a FrameSet) the pixels of that style (shade.frag.glsl).
     void shadingPass(const FrameUniforms& frame, bool smooth, bool screen, int style) {
@@ -532,23 +504,14 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     // The window rectangle of the mesh (no covered sample outside it).
     const detail::PixelRect rect = m.meshRect(objectToView, camera.projectionMatrix(), width, height, rows.bottom);
     using detail::CoverageSource;
-    CoverageSource coverageFrom = coverage ? CoverageSource::Multisampled : CoverageSource::None;
-    if (coverage && detail::SoftwareCoveragePass::applies(m.context.info().renderer, coverageSamples)) {
-        detail::SoftwareCoverageInput in;
-        in.objectToView = toView.data(), in.projection = projection.data();
-        in.frameWidth = width, in.frameHeight = height, in.bottom = rows.bottom;
-        if (m.softwareCoverage.draw(in, rect, m.targetWidth, m.targetHeight)) {
-            coverageFrom = CoverageSource::Counts;
-        }
-    }
-    detail::ensureCoveragePrograms(m.programs, coverageFrom);
-    if (coverageFrom == CoverageSource::Multisampled) {
-        m.coverage.ensure(m.context.info().renderer, coverageSamples, m.targetWidth, m.targetHeight);
+    CoverageSource coverageFrom = CoverageSource::None;
+    if (coverage) {
         detail::CoverageDraw draw;
-        draw.program = m.programs.coverage, draw.vao = m.vao, draw.indexCount = m.indexCount;
+        draw.vao = m.vao, draw.indexCount = m.indexCount;
         draw.objectToView = toView.data(), draw.normalMatrix = normalMatrix, draw.projection = projection.data();
         draw.bottom = rows.bottom, draw.frameWidth = width, draw.frameHeight = height;
-        m.coverage.draw(draw, rect);
+        coverageFrom = detail::drawCoverage(draw, m.coverage, m.softwareCoverage, m.programs, m.context.info().renderer,
+                                            coverageSamples, rect, m.targetWidth, m.targetHeight);
     }
 
     const bool albedo = m.appearance.active();
@@ -601,7 +564,13 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
         m.albedoWritten = rect;
     }
     if (coverage) {
-        m.fillCoverageRim(rect, coverageFrom);
+        const int counts = coverageFrom == CoverageSource::Counts ? 1 : 0;
+        const bool withAlbedo = m.appearance.active();
+        detail::fillCoverageRim({m.normalView, m.tangentCover[0], m.position, m.depth, withAlbedo ? m.albedo : 0u,
+                                 counts != 0 ? m.softwareCoverage.texture() : m.coverage.target(),
+                                 withAlbedo ? m.programs.coverageFillAlbedo[counts] : m.programs.coverageFill[counts],
+                                 m.fillFbo, m.emptyVao, m.width, m.height},
+                                rect);
     }
 
     m.hasGBuffer = true;

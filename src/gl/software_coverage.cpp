@@ -303,4 +303,23 @@ void SoftwareCoveragePass::release() {
     width_ = height_ = 0;
 }
 
+CoverageSource drawCoverage(CoverageDraw draw, CoveragePass& multisampled, SoftwareCoveragePass& counts,
+                            ProgramCache& programs, const std::string& renderer, int samples, const PixelRect& rect,
+                            int targetWidth, int targetHeight) {
+    if (SoftwareCoveragePass::applies(renderer, samples)) {
+        SoftwareCoverageInput in;
+        in.objectToView = draw.objectToView, in.projection = draw.projection;
+        in.frameWidth = draw.frameWidth, in.frameHeight = draw.frameHeight, in.bottom = draw.bottom;
+        if (counts.draw(in, rect, targetWidth, targetHeight)) {
+            ensureCoveragePrograms(programs, CoverageSource::Counts);
+            return CoverageSource::Counts;
+        }
+    }
+    ensureCoveragePrograms(programs, CoverageSource::Multisampled);
+    multisampled.ensure(renderer, samples, targetWidth, targetHeight);
+    draw.program = programs.coverage;
+    multisampled.draw(draw, rect);
+    return CoverageSource::Multisampled;
+}
+
 }  // namespace primshade::gl::detail

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "coverage_pass.hpp"
+#include "programs.hpp"
 #include "view_math.hpp"
 
 namespace primshade::gl::detail {
@@ -85,5 +87,13 @@ private:
     GLuint texture_ = 0;
     int width_ = 0, height_ = 0;
 };
+
+// The coverage of a G-buffer pass at `samples` samples per pixel inside `rect`: the CPU's
+// counts where SoftwareCoveragePass applies and the frame allows, else the multisampled pass
+// drawn (`draw` without its program: the cache's); the programs of the source used
+// compiled. Returns that source (Counts or Multisampled).
+CoverageSource drawCoverage(CoverageDraw draw, CoveragePass& multisampled, SoftwareCoveragePass& counts,
+                            ProgramCache& programs, const std::string& renderer, int samples, const PixelRect& rect,
+                            int targetWidth, int targetHeight);
 
 }  // namespace primshade::gl::detail
