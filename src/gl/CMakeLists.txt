@@ -12,6 +12,7 @@ set(PRIMSHADE_SHADERS
   display.frag.glsl
   coverage.frag.glsl
   coverage_fill.frag.glsl
+  rim_points.vert.glsl
   view_depth.frag.glsl
   export.glsl
   shadow_depth.vert.glsl

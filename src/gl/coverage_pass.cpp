@@ -77,17 +77,28 @@ void fillCoverageRim(const RimFill& f, const PixelRect& rect) {
         glBindTextureUnit(5, f.albedo);
     }
     glBindFramebuffer(GL_FRAMEBUFFER, f.fbo);
-    GLint maxViewport[2] = {0, 0};
-    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
-    glViewport(0, 0, std::min(2 * f.width, maxViewport[0]), std::min(2 * f.height, maxViewport[1]));
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
     glDisable(GL_CULL_FACE);
     glEnable(GL_SCISSOR_TEST);
     glScissor(rect[0], rect[1], rect[2], rect[3]);
     glUseProgram(f.program);
-    glBindVertexArray(f.emptyVao);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
+    if (f.pointsVao != 0) {
+        // One-pixel points at the pixel centres: each of their pixels, no other.
+        glViewport(0, 0, f.width, f.height);
+        glUniform2f(glGetUniformLocation(f.program, "uSize"), static_cast<float>(f.width),
+                    static_cast<float>(f.height));
+        glBindVertexArray(f.pointsVao);
+        if (f.points > 0) {
+            glDrawArrays(GL_POINTS, 0, f.points);
+        }
+    } else {
+        GLint maxViewport[2] = {0, 0};
+        glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
+        glViewport(0, 0, std::min(2 * f.width, maxViewport[0]), std::min(2 * f.height, maxViewport[1]));
+        glBindVertexArray(f.emptyVao);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
     glDisable(GL_SCISSOR_TEST);
     glTextureBarrier();
     glBindTextureUnit(3, 0);

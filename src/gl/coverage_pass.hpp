@@ -56,6 +56,10 @@ struct RimFill {
     GLuint fbo = 0;             // the targets without depth
     GLuint emptyVao = 0;        // for the full-screen triangle
     int width = 0, height = 0;  // the G-buffer's
+    // The rim pixels as points instead (software_coverage.hpp: known on the CPU), with
+    // rim_points.vert.glsl in `program`; 0: the full-screen triangle over rect.
+    GLuint pointsVao = 0;
+    GLsizei points = 0;
 };
 void fillCoverageRim(const RimFill& f, const PixelRect& rect);
 

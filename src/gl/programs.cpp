@@ -161,8 +161,9 @@ void ensureCoveragePrograms(ProgramCache& cache, CoverageSource source) {
             linkProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", "#define PRIMSHADE_COVERAGE 1\n" + countsDefine);
     }
     GLuint& fill = cache.coverageFill[counts ? 1 : 0];
-    if (fill == 0) {
-        fill = linkProgram("fullscreen.vert.glsl", "coverage_fill.frag.glsl", countsDefine);
+    if (fill == 0) {  // the counts' rim pass draws the rim pixels as points
+        fill = linkProgram(counts ? "rim_points.vert.glsl" : "fullscreen.vert.glsl", "coverage_fill.frag.glsl",
+                           countsDefine);
     }
 }
 
@@ -237,7 +238,8 @@ void ensureAlbedoPrograms(ProgramCache& cache, CoverageSource source) {
     }
     GLuint& fill = cache.coverageFillAlbedo[counts ? 1 : 0];
     if (fill == 0) {
-        fill = linkProgram("fullscreen.vert.glsl", "coverage_fill.frag.glsl", albedo + countsDefine);
+        fill = linkProgram(counts ? "rim_points.vert.glsl" : "fullscreen.vert.glsl", "coverage_fill.frag.glsl",
+                           albedo + countsDefine);
     }
 }
 

@@ -40,7 +40,8 @@ struct ProgramCache {
     // The anti-aliased coverage of renderGBuffer, on first use: gbuffer.vert + coverage.frag
     // (the multisampled pass), the G-buffer program with PRIMSHADE_COVERAGE (A from it) and
     // fullscreen.vert + coverage_fill.frag (the rim pixels); each [from the multisampled
-    // target, from the CPU's counts (PRIMSHADE_COVERAGE_COUNTS, software_coverage.hpp)].
+    // target, from the CPU's counts (PRIMSHADE_COVERAGE_COUNTS, software_coverage.hpp; the rim
+    // fill drawn as points at the rim pixels, rim_points.vert.glsl)].
     GLuint coverage = 0;
     GLuint gbufferCoverage[2] = {0, 0};
     GLuint coverageFill[2] = {0, 0};

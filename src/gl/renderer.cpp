@@ -569,7 +569,8 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
         detail::fillCoverageRim({m.normalView, m.tangentCover[0], m.position, m.depth, withAlbedo ? m.albedo : 0u,
                                  counts != 0 ? m.softwareCoverage.texture() : m.coverage.target(),
                                  withAlbedo ? m.programs.coverageFillAlbedo[counts] : m.programs.coverageFill[counts],
-                                 m.fillFbo, m.emptyVao, m.width, m.height},
+                                 m.fillFbo, m.emptyVao, m.width, m.height,
+                                 counts != 0 ? m.softwareCoverage.rimVao() : 0u, m.softwareCoverage.rimPoints()},
                                 rect);
     }
 

@@ -51,19 +51,35 @@ void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* ma
         const std::int64_t e0 = tri.c[i] + tri.dcdy[i] * Y0 - tri.dcdx[i] * X0;
         const std::int64_t span =
             (std::abs(tri.dcdx[i]) * (width + 1) + std::abs(tri.dcdy[i]) * (yb - ya + 2)) * kFixedOne;
-        narrow = std::abs(e0) + span < (std::int64_t{1} << 30);
+        const std::int64_t c0 = tri.centreC[i] + tri.centreDcdy[i] * Y0 - tri.centreDcdx[i] * X0;
+        const std::int64_t centreSpan =
+            (std::abs(tri.centreDcdx[i]) * (width + 1) + std::abs(tri.centreDcdy[i]) * (yb - ya + 2)) * kFixedOne;
+        narrow = std::abs(e0) + span < (std::int64_t{1} << 30) && std::abs(c0) + centreSpan < (std::int64_t{1} << 30);
     }
+    // The centre's edge values at (x, y) (bit 4 of the mask; 0 without a centre triangle).
+    const auto centreAt = [&](std::int64_t X, std::int64_t Y) {
+        bool in3 = tri.centre;
+        for (int i = 0; i < 3; ++i) {
+            in3 = in3 && tri.centreC[i] + tri.centreDcdy[i] * Y - tri.centreDcdx[i] * X > 0;
+        }
+        return in3 ? 16u : 0u;
+    };
     for (int py = ya; py <= yb; ++py) {
         std::uint8_t* row = mask + static_cast<std::ptrdiff_t>(py) * stride;
         if (narrow) {
             alignas(16) std::int32_t e[3][4], step[3][4];
+            std::int32_t ec[3], centreStep[3];
             for (int i = 0; i < 3; ++i) {
                 for (std::size_t k = 0; k < 4; ++k) {
                     const std::int64_t X = X0 + kSamples[k][0], Y = std::int64_t{py} * kFixedOne + kSamples[k][1];
                     e[i][k] = static_cast<std::int32_t>(tri.c[i] + tri.dcdy[i] * Y - tri.dcdx[i] * X);
                     step[i][k] = static_cast<std::int32_t>(tri.dcdx[i] * kFixedOne);
                 }
+                const std::int64_t Y = std::int64_t{py} * kFixedOne;
+                ec[i] = static_cast<std::int32_t>(tri.centreC[i] + tri.centreDcdy[i] * Y - tri.centreDcdx[i] * X0);
+                centreStep[i] = static_cast<std::int32_t>(tri.centreDcdx[i] * kFixedOne);
             }
+            const std::int32_t centreOn = tri.centre ? 1 : 0;
 #if defined(__SSE2__)
             const __m128i zero = _mm_setzero_si128();
             __m128i e0 = _mm_load_si128(reinterpret_cast<const __m128i*>(e[0]));
@@ -73,28 +89,32 @@ void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* ma
             const __m128i s1 = _mm_load_si128(reinterpret_cast<const __m128i*>(step[1]));
             const __m128i s2 = _mm_load_si128(reinterpret_cast<const __m128i*>(step[2]));
             for (int px = tri.x0; px <= tri.x1; ++px) {
-                if (row[px] != 15) {
+                if (row[px] != 31) {
                     const __m128i in = _mm_and_si128(
                         _mm_and_si128(_mm_cmpgt_epi32(e0, zero), _mm_cmpgt_epi32(e1, zero)), _mm_cmpgt_epi32(e2, zero));
-                    row[px] |= static_cast<std::uint8_t>(_mm_movemask_ps(_mm_castsi128_ps(in)));
+                    const std::int32_t centre = centreOn & (ec[0] > 0) & (ec[1] > 0) & (ec[2] > 0);
+                    row[px] |= static_cast<std::uint8_t>(_mm_movemask_ps(_mm_castsi128_ps(in)) | (centre << 4));
                 }
                 e0 = _mm_sub_epi32(e0, s0);
                 e1 = _mm_sub_epi32(e1, s1);
                 e2 = _mm_sub_epi32(e2, s2);
+                ec[0] -= centreStep[0], ec[1] -= centreStep[1], ec[2] -= centreStep[2];
             }
 #else
             for (int px = tri.x0; px <= tri.x1; ++px) {
-                if (row[px] != 15) {
+                if (row[px] != 31) {
                     unsigned bits = 0;
                     for (std::size_t k = 0; k < 4; ++k) {
                         bits |= static_cast<unsigned>((e[0][k] > 0) & (e[1][k] > 0) & (e[2][k] > 0)) << k;
                     }
+                    bits |= static_cast<unsigned>(centreOn & (ec[0] > 0) & (ec[1] > 0) & (ec[2] > 0)) << 4;
                     row[px] |= static_cast<std::uint8_t>(bits);
                 }
                 for (int i = 0; i < 3; ++i) {
                     for (std::size_t k = 0; k < 4; ++k) {
                         e[i][k] -= step[i][k];
                     }
+                    ec[i] -= centreStep[i];
                 }
             }
 #endif
@@ -111,25 +131,18 @@ void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* ma
                 }
                 bits |= in3 ? 1u << k : 0u;
             }
+            bits |= centreAt(std::int64_t{px} * kFixedOne, std::int64_t{py} * kFixedOne);
             row[px] |= static_cast<std::uint8_t>(bits);
         }
     }
 }
 
-// The triangle of indices i[0..2] set up as llvmpipe does (lp_setup_tri.c: do_triangle_ccw),
-// its pixel box kept to the rectangle; an empty box (x0 > x1) where it covers no sample
-// there or has no area.
-CoverageTriangle setUp(const std::uint32_t* i, const std::int32_t* fx, const std::int32_t* fy, int rx0, int ry0,
-                       int rx1, int ry1) {
-    CoverageTriangle tri{};
-    tri.x0 = 1, tri.x1 = 0;
-    std::int64_t x[3], y[3];
-    for (int k = 0; k < 3; ++k) {
-        x[k] = fx[i[k]], y[k] = fy[i[k]];
-    }
+// The edge planes of the triangle (x, y) as llvmpipe sets them up (lp_setup_tri.c:
+// do_triangle_ccw, after triangle_both made it counter-clockwise); false where it has no area.
+bool setUpPlanes(std::int64_t x[3], std::int64_t y[3], std::int64_t* c, std::int64_t* dcdx, std::int64_t* dcdy) {
     const std::int64_t area = (x[0] - x[1]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[0] - y[1]);
     if (area == 0) {
-        return tri;
+        return false;
     }
     if (area < 0) {  // made counter-clockwise (rotate_fixed_position_01)
         std::swap(x[0], x[1]);
@@ -137,16 +150,33 @@ CoverageTriangle setUp(const std::uint32_t* i, const std::int32_t* fx, const std
     }
     for (int e = 0; e < 3; ++e) {
         const int f = (e + 1) % 3;
-        const std::int64_t dcdx = y[e] - y[f], dcdy = x[e] - x[f];
-        std::int64_t c = dcdx * x[e] - dcdy * y[e];
-        if (dcdx < 0 || (dcdx == 0 && dcdy > 0)) {
-            ++c;  // the top-left fill convention: left edges, and top edges
+        dcdx[e] = y[e] - y[f], dcdy[e] = x[e] - x[f];
+        c[e] = dcdx[e] * x[e] - dcdy[e] * y[e];
+        if (dcdx[e] < 0 || (dcdx[e] == 0 && dcdy[e] > 0)) {
+            ++c[e];  // the top-left fill convention: left edges, and top edges
         }
-        tri.c[e] = c, tri.dcdx[e] = dcdx, tri.dcdy[e] = dcdy;
+    }
+    return true;
+}
+
+// The triangle of indices i[0..2] set up for the 4 samples and for the centre, its pixel box
+// kept to the rectangle; an empty box (x0 > x1) where it covers no sample there.
+CoverageTriangle setUp(const std::uint32_t* i, const SoftwareCoverageWork& work, int rx0, int ry0, int rx1, int ry1) {
+    CoverageTriangle tri{};
+    tri.x0 = 1, tri.x1 = 0;
+    std::int64_t x[3], y[3], cx[3], cy[3];
+    for (int k = 0; k < 3; ++k) {
+        x[k] = work.x[i[k]], y[k] = work.y[i[k]];
+        cx[k] = work.centreX[i[k]], cy[k] = work.centreY[i[k]];
+    }
+    tri.centre = setUpPlanes(cx, cy, tri.centreC, tri.centreDcdx, tri.centreDcdy);
+    if (!setUpPlanes(x, y, tri.c, tri.dcdx, tri.dcdy)) {
+        return tri;  // no sample covered; a centre of a triangle of no area here is none either
     }
     const std::int64_t minX = std::min({x[0], x[1], x[2]}), maxX = std::max({x[0], x[1], x[2]});
     const std::int64_t minY = std::min({y[0], y[1], y[2]}), maxY = std::max({y[0], y[1], y[2]});
-    // The pixels with a sample inside the triangle's box (sample offsets 32 to 224).
+    // The pixels with a sample inside the triangle's box (sample offsets 32 to 224; the
+    // centre, 128, within a unit of its own snapping).
     tri.x0 = static_cast<int>(std::max<std::int64_t>(rx0, (minX + 31) >> kFixedOrder));
     tri.x1 = static_cast<int>(std::min<std::int64_t>(rx1, (maxX - 32) >> kFixedOrder));
     tri.y0 = static_cast<int>(std::max<std::int64_t>(ry0, (minY + 31) >> kFixedOrder));
@@ -170,6 +200,8 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
     std::vector<std::int32_t>& fy = work.y;
     fx.resize(in.vertexCount);
     fy.resize(in.vertexCount);
+    work.centreX.resize(in.vertexCount);
+    work.centreY.resize(in.vertexCount);
     const float sx = static_cast<float>(in.frameWidth) * 0.5f, tx = sx;
     const float sy = static_cast<float>(in.frameHeight) * 0.5f, ty = sy - static_cast<float>(in.bottom);
     std::atomic<bool> inside = true;
@@ -181,7 +213,7 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
                 const std::array<float, 4> clip = transform(in.projection, view[0], view[1], view[2], view[3]);
                 const float w = clip[3];
                 if (!(w > 0.0f) || !(std::fabs(clip[0]) <= w) || !(std::fabs(clip[1]) <= w) ||
-                    !(std::fabs(clip[2]) <= w)) {
+                    !(std::fabs(clip[2]) < w)) {
                     inside = false;
                     return;
                 }
@@ -190,6 +222,9 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
                 const float y = clip[1] * rw * sy + ty;
                 fx[v] = static_cast<std::int32_t>(std::nearbyint(x * static_cast<float>(kFixedOne)));
                 fy[v] = static_cast<std::int32_t>(std::nearbyint(y * static_cast<float>(kFixedOne)));
+                // One sample a pixel: llvmpipe's pixel_offset of 0.5, subtracted in float.
+                work.centreX[v] = static_cast<std::int32_t>(std::nearbyint((x - 0.5f) * static_cast<float>(kFixedOne)));
+                work.centreY[v] = static_cast<std::int32_t>(std::nearbyint((y - 0.5f) * static_cast<float>(kFixedOne)));
             }
         });
     if (!inside) {
@@ -209,7 +244,7 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 2048),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                           for (std::size_t t = range.begin(); t < range.end(); ++t) {
-                              triangles[t] = setUp(in.indices + 3 * t, fx.data(), fy.data(), rx0, ry0, rx1, ry1);
+                              triangles[t] = setUp(in.indices + 3 * t, work, rx0, ry0, rx1, ry1);
                           }
                       });
     std::vector<std::uint32_t>& binEnd = work.binEnd;
@@ -234,8 +269,12 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
         }
     }
 
-    // Each stripe's pixels: the samples some triangle covers (E > 0 for its three edges).
+    // Each stripe's pixels: the samples some triangle covers (E > 0 for its three edges),
+    // and the rim pixels.
+    work.stripeRim.resize(static_cast<std::size_t>(stripes));
     tbb::parallel_for(0, stripes, [&](int s) {
+        std::vector<std::int32_t>& rim = work.stripeRim[static_cast<std::size_t>(s)];
+        rim.clear();
         const int sy0 = ry0 + s * kStripeRows, sy1 = std::min(ry1, sy0 + kStripeRows - 1);
         const int w = rect[2];
         std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * static_cast<std::size_t>(sy1 - sy0 + 1), 0);
@@ -250,9 +289,17 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
                                 static_cast<std::size_t>(rx0);
             for (int x = 0; x < w; ++x) {
                 out[x] = kBitCount[row[x] & 15];
+                if ((row[x] & 15) != 0 && (row[x] & 16) == 0) {
+                    rim.insert(rim.end(), {rx0 + x, py});
+                }
             }
         }
     });
+    work.rim.clear();
+    for (int s = 0; s < stripes; ++s) {
+        const std::vector<std::int32_t>& r = work.stripeRim[static_cast<std::size_t>(s)];
+        work.rim.insert(work.rim.end(), r.begin(), r.end());
+    }
     return true;
 }
 
@@ -295,12 +342,38 @@ bool SoftwareCoveragePass::draw(SoftwareCoverageInput in, const PixelRect& rect,
         glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
         glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     }
+    // The rim pixels as points for the rim pass (rim_points.vert.glsl).
+    if (rimVao_ == 0) {
+        glCreateVertexArrays(1, &rimVao_);
+        glCreateBuffers(1, &rimBuffer_);
+        glVertexArrayVertexBuffer(rimVao_, 0, rimBuffer_, 0, 2 * sizeof(std::int32_t));
+        glVertexArrayAttribIFormat(rimVao_, 0, 2, GL_INT, 0);
+        glVertexArrayAttribBinding(rimVao_, 0, 0);
+        glEnableVertexArrayAttrib(rimVao_, 0);
+    }
+    rimPoints_ = static_cast<GLsizei>(work_.rim.size() / 2);
+    const std::size_t bytes = std::max<std::size_t>(work_.rim.size() * sizeof(std::int32_t), 8);
+    if (bytes > rimCapacity_) {
+        glNamedBufferData(rimBuffer_, static_cast<GLsizeiptr>(bytes), nullptr, GL_STREAM_DRAW);
+        rimCapacity_ = bytes;
+    }
+    if (rimPoints_ > 0) {
+        glNamedBufferSubData(rimBuffer_, 0, static_cast<GLsizeiptr>(work_.rim.size() * sizeof(std::int32_t)),
+                             work_.rim.data());
+    }
     return true;
 }
 
 void SoftwareCoveragePass::release() {
     deleteTexture(texture_);
     width_ = height_ = 0;
+    if (rimVao_ != 0) {
+        glDeleteVertexArrays(1, &rimVao_);
+        rimVao_ = 0;
+    }
+    deleteBuffer(rimBuffer_);
+    rimCapacity_ = 0;
+    rimPoints_ = 0;
 }
 
 CoverageSource drawCoverage(CoverageDraw draw, CoveragePass& multisampled, SoftwareCoveragePass& counts,

@@ -40,14 +40,25 @@ struct SoftwareCoverageInput {
 struct CoverageTriangle {
     std::int64_t c[3];
     std::int64_t dcdx[3], dcdy[3];
+    // The same for the one-sample G-buffer pass, which llvmpipe sets up from the positions
+    // moved by half a pixel before snapping and tests at the pixel's corner (its centre):
+    // almost always the planes above evaluated 128 further, not always (rounding).
+    std::int64_t centreC[3];
+    std::int64_t centreDcdx[3], centreDcdy[3];
+    bool centre;         // false: no area at one sample
     int x0, x1, y0, y1;  // pixels that may hold a covered sample, inclusive, inside the rectangle
 };
 
 // Buffers of softwareCoverage kept between frames (a sequence allocates nothing per frame).
 struct SoftwareCoverageWork {
-    std::vector<std::int32_t> x, y;  // window positions, 1/256 pixel
+    std::vector<std::int32_t> x, y;              // window positions, 1/256 pixel
+    std::vector<std::int32_t> centreX, centreY;  // the same less half a pixel (one sample)
     std::vector<CoverageTriangle> triangles;
     std::vector<std::uint32_t> binEnd, binned, fill;
+    std::vector<std::vector<std::int32_t>> stripeRim;
+    // Output: the rim pixels (x, y pairs, GL rows of the targets): their centre is covered by no
+    // triangle while some sample is, the pixels the rim pass writes.
+    std::vector<std::int32_t> rim;
 };
 
 // The count (0 to 4) of the 4 standard sample positions each pixel of rect (x, y, w, h in
@@ -77,6 +88,10 @@ public:
     // (nothing done) where the frame needs the multisampled pass (softwareCoverage).
     bool draw(SoftwareCoverageInput in, const PixelRect& rect, int targetWidth, int targetHeight);
     GLuint texture() const { return texture_; }
+    // The last draw's rim pixels (SoftwareCoverageWork::rim) as GL_POINTS: an ivec2 at
+    // attribute 0 of this vertex array, rimPoints() of them.
+    GLuint rimVao() const { return rimVao_; }
+    GLsizei rimPoints() const { return rimPoints_; }
     void release();
 
 private:
@@ -86,6 +101,9 @@ private:
     SoftwareCoverageWork work_;
     GLuint texture_ = 0;
     int width_ = 0, height_ = 0;
+    GLuint rimVao_ = 0, rimBuffer_ = 0;
+    std::size_t rimCapacity_ = 0;
+    GLsizei rimPoints_ = 0;
 };
 
 // The coverage of a G-buffer pass at `samples` samples per pixel inside `rect`: the CPU's

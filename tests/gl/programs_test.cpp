@@ -203,6 +203,11 @@ TEST(GlPrograms, EveryProgramSourceValidatesWithGlslang) {
         {"coverage.frag.glsl", "frag", "", ""},
         {"coverage_fill.frag.glsl", "frag", "", ""},
         {"gbuffer.frag.glsl", "frag", "#define PRIMSHADE_COVERAGE 1\n", "_coverage"},
+        // The coverage counted on the CPU (software_coverage.hpp) and its rim pass as points.
+        {"gbuffer.frag.glsl", "frag", "#define PRIMSHADE_COVERAGE 1\n#define PRIMSHADE_COVERAGE_COUNTS 1\n",
+         "_coverage_counts"},
+        {"coverage_fill.frag.glsl", "frag", "#define PRIMSHADE_COVERAGE_COUNTS 1\n", "_counts"},
+        {"rim_points.vert.glsl", "vert", "", ""},
         {"shade.frag.glsl", "frag", "#define PRIMSHADE_SMOOTH 1\n", "_smooth"},
         {"shade.frag.glsl", "frag", "#define PRIMSHADE_STORAGE_BUFFERS 1\n", "_storage"},
         {"shade.frag.glsl", "frag", "#define PRIMSHADE_STORAGE_BUFFERS 1\n#define PRIMSHADE_SMOOTH 1\n",
