@@ -27,6 +27,7 @@
 #include "primshade/gl/context.hpp"
 #include "programs.hpp"
 #include "shadow_pass.hpp"
+#include "software_coverage.hpp"
 #include "view_math.hpp"
 
 namespace primshade::gl {
@@ -82,8 +83,9 @@ struct Renderer::Impl {
     // allocates and clears nothing per read.
     std::vector<float> readBuffers[4];
     GLuint gbufferFbo = 0;
-    GLuint fillFbo = 0;             // the three G-buffer textures, no depth (coverage resolve)
-    detail::CoveragePass coverage;  // the multisampled coverage target (coverage_pass.hpp)
+    GLuint fillFbo = 0;                             // the three G-buffer textures, no depth (coverage resolve)
+    detail::CoveragePass coverage;                  // the multisampled coverage target (coverage_pass.hpp)
+    detail::SoftwareCoveragePass softwareCoverage;  // the same on the CPU, for llvmpipe
     GLuint curvatureFbo = 0;
     GLuint shadeTarget = 0;
     // The shade target holds shadeBackground outside shadeWritten (shadeInside), unless
@@ -181,6 +183,7 @@ struct Renderer::Impl {
         deleteFramebuffer(gbufferFbo);
         deleteFramebuffer(fillFbo);
         coverage.release();
+        softwareCoverage.release();
         deleteFramebuffer(curvatureFbo);
         deleteFramebuffer(shadeFbo);
         width = height = 0;
@@ -316,32 +319,6 @@ struct Renderer::Impl {
                                 height);
     }
 
-    // The rim pixels of the anti-aliased coverage (coverage_fill.frag.glsl), in place in
-    // the G-buffer textures after the G-buffer pass, inside `rect` (meshRect: no pixel
-    // outside it has a covered sample).
-    void fillCoverageRim(const detail::PixelRect& rect) {
-        if (rect[2] <= 0 || rect[3] <= 0) {
-            return;
-        }
-        glTextureBarrier();  // the G-buffer pass's writes, read below through samplers
-        glBindTextureUnit(0, normalView);
-        glBindTextureUnit(1, tangentCover[0]);
-        glBindTextureUnit(2, position);
-        glBindTextureUnit(3, depth);
-        glBindTextureUnit(4, coverage.target());
-        if (appearance.active()) {
-            glBindTextureUnit(5, albedo);
-        }
-        const GLuint program = appearance.active() ? programs.coverageFillAlbedo : programs.coverageFill;
-        glEnable(GL_SCISSOR_TEST);
-        glScissor(rect[0], rect[1], rect[2], rect[3]);
-        drawFullscreen(program, fillFbo);
-        glDisable(GL_SCISSOR_TEST);
-        glTextureBarrier();
-        glBindTextureUnit(3, 0);
-        glBindTextureUnit(4, 0);
-    }
-
     // One shading pass of `frame` into the shade target (renderShading): every pixel, or
     // (style >= 0, a FrameSet) the pixels of that style (shade.frag.glsl).
     void shadingPass(const FrameUniforms& frame, bool smooth, bool screen, int style) {
@@ -475,6 +452,7 @@ void Renderer::setMesh(const geometry::Mesh& mesh) {
     glVertexArrayElementBuffer(m.vao, m.buffers[4]);
     m.indexCount = static_cast<GLsizei>(mesh.indices.size());
     m.appearance.set(mesh, m.vao, m.buffers[4]);
+    m.softwareCoverage.setMesh(mesh.positions, mesh.indices);
     for (std::size_t c = 0; c < 3; ++c) {
         m.boundsMin[c] = std::numeric_limits<float>::infinity();
         m.boundsMax[c] = -std::numeric_limits<float>::infinity();
@@ -525,24 +503,27 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     const bool coverage = coverageSamples > 1 && m.vao != 0 && m.indexCount > 0;
     // The window rectangle of the mesh (no covered sample outside it).
     const detail::PixelRect rect = m.meshRect(objectToView, camera.projectionMatrix(), width, height, rows.bottom);
+    using detail::CoverageSource;
+    CoverageSource coverageFrom = CoverageSource::None;
     if (coverage) {
-        detail::ensureCoveragePrograms(m.programs);
-        m.coverage.ensure(m.context.info().renderer, coverageSamples, m.targetWidth, m.targetHeight);
         detail::CoverageDraw draw;
-        draw.program = m.programs.coverage, draw.vao = m.vao, draw.indexCount = m.indexCount;
+        draw.vao = m.vao, draw.indexCount = m.indexCount;
         draw.objectToView = toView.data(), draw.normalMatrix = normalMatrix, draw.projection = projection.data();
         draw.bottom = rows.bottom, draw.frameWidth = width, draw.frameHeight = height;
-        m.coverage.draw(draw, rect);
+        coverageFrom = detail::drawCoverage(draw, m.coverage, m.softwareCoverage, m.programs, m.context.info().renderer,
+                                            coverageSamples, rect, m.targetWidth, m.targetHeight);
     }
 
     const bool albedo = m.appearance.active();
     if (albedo) {
-        detail::ensureAlbedoPrograms(m.programs, coverage);
+        detail::ensureAlbedoPrograms(m.programs, coverageFrom);
         m.ensureAlbedoTarget();
     }
     m.setGBufferTargets(albedo);
-    const GLuint program = albedo ? m.programs.gbufferAlbedo[coverage ? 1 : 0]
-                                  : (coverage ? m.programs.gbufferCoverage : detail::gbufferProgram(m.programs));
+    const int counts = coverageFrom == CoverageSource::Counts ? 1 : 0;
+    const GLuint program = albedo
+                               ? m.programs.gbufferAlbedo[static_cast<int>(coverageFrom)]
+                               : (coverage ? m.programs.gbufferCoverage[counts] : detail::gbufferProgram(m.programs));
     glUseProgram(program);
     glUniformMatrix4fv(glGetUniformLocation(program, "uObjectToView"), 1, GL_FALSE, toView.data());
     glUniformMatrix3fv(glGetUniformLocation(program, "uNormalMatrix"), 1, GL_FALSE, normalMatrix);
@@ -567,7 +548,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     if (m.vao != 0 && m.indexCount > 0) {
         glBindVertexArray(m.vao);
         if (coverage) {
-            glBindTextureUnit(4, m.coverage.target());
+            glBindTextureUnit(4, counts != 0 ? m.softwareCoverage.texture() : m.coverage.target());
         }
         if (albedo) {
             m.appearance.draw(program, m.normalMaps);
@@ -583,7 +564,13 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
         m.albedoWritten = rect;
     }
     if (coverage) {
-        m.fillCoverageRim(rect);
+        const int counts = coverageFrom == CoverageSource::Counts ? 1 : 0;
+        const bool withAlbedo = m.appearance.active();
+        detail::fillCoverageRim({m.normalView, m.tangentCover[0], m.position, m.depth, withAlbedo ? m.albedo : 0u,
+                                 counts != 0 ? m.softwareCoverage.texture() : m.coverage.target(),
+                                 withAlbedo ? m.programs.coverageFillAlbedo[counts] : m.programs.coverageFill[counts],
+                                 m.fillFbo, m.emptyVao, m.width, m.height},
+                                rect);
     }
 
     m.hasGBuffer = true;
