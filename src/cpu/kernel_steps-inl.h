@@ -379,7 +379,6 @@ struct Lanes {
     // 1/c per lane (after evaluate(); Pass::Exact calls it only for a vector with a pixel
     // inside the cut-off, the costly part of a driven layer).
     HWY_INLINE void evaluateProfile(D d) {
-        const LayerUniforms& L = *layer;
         if (may.profile) {
             if (may.falloffDriven) {  // else bind()'s
                 fEff = effectiveFalloffV(d, falloff);
@@ -388,12 +387,17 @@ struct Lanes {
             const V sinHalfC = sinHalf(d, cutoff);
             invSinHalfCutoff = reciprocalV(d, sinHalfC);
             gamma = intensityExponentV(d, fEff, sinHalfFalloff, cutoff, sinHalfC, invSinHalfCutoff);
-            if (static_cast<RampDomain>(L.rampDomain) == RampDomain::Cutoff) {
-                rampScale = reciprocalV(d, cutoff);
-            }
         }
+        evaluateRampScale(d);
         if (centredLanes) {
             halfInvSin2 = hn::Mul(hn::Mul(hn::Set(d, 0.5f), invSinHalfCutoff), invSinHalfCutoff);
+        }
+    }
+
+    // Of the profile, the cut-off ramp's 1/c only (all that Pass::Angles needs for p).
+    HWY_INLINE void evaluateRampScale(D d) {
+        if (may.profile && static_cast<RampDomain>(layer->rampDomain) == RampDomain::Cutoff) {
+            rampScale = reciprocalV(d, cutoff);
         }
     }
 
@@ -774,8 +778,12 @@ inline void shadeLayerV(P L, const LayerUniforms& U, const LayerPlan& plan, Chun
         const std::size_t rem = std::min(N, count - o);
         if constexpr (std::remove_reference_t<P>::kDriven) {
             L.evaluate(d, o, driverLanes(d, io.depth, o), driverLanes(d, io.facing, o));
-            if (kPass != Pass::Exact) {
-                L.evaluateProfile(d);
+            if (kPass == Pass::Angles) {  // I only for the AOVs
+                if (io.aovU != nullptr) {
+                    L.evaluateProfile(d);
+                } else {
+                    L.evaluateRampScale(d);
+                }
             }
         }
         if constexpr (kPass == Pass::Composite) {
@@ -784,6 +792,18 @@ inline void shadeLayerV(P L, const LayerUniforms& U, const LayerPlan& plan, Chun
             // such a vector adds nothing.
             if (!some(L.hardStep()) && hn::AllFalse(d, hn::Lt(u, vec(d, L.cutoff)))) {
                 continue;
+            }
+            if constexpr (std::remove_reference_t<P>::kDriven) {
+                // Nor where also every lane's smoothed step (γ = 0 lanes) is 0: then I = 0 on
+                // every lane whatever its γ, so a driven layer skips the profile too.
+                if (hn::AllFalse(d, hn::Lt(u, L.cutoff))) {
+                    const V wu = loadPart(d, io.wu + o, rem, 0.0f);
+                    const V inv = hn::Div(hn::Set(d, 1.0f), hn::Max(wu, hn::Set(d, 1e-6f)));
+                    if (hn::AllTrue(d, hn::Le(hn::MulAdd(hn::Sub(L.cutoff, u), inv, hn::Set(d, 0.5f)), zero))) {
+                        continue;
+                    }
+                }
+                L.evaluateProfile(d);
             }
             const V p = loadPart(d, io.p + o, rem, 0.0f);
             const V I = intensitySmoothedV(d, L, u, [&] { return loadPart(d, io.wu + o, rem, 0.0f); });
