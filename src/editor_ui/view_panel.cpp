@@ -76,11 +76,13 @@ void renderViewIfNeeded(EditorContext& ed, ViewPanelUi& ui, const EditorOptions&
     ui.drawn = key;
     try {
         render::RenderSettings settings = editor::renderSettingsFor(doc, w, h);
-        // While the camera moves (a drag, a wheel turn, the orbit benchmark) the G-buffer is
-        // rasterised with one coverage sample: the coverage pass costs as much again as the
-        // G-buffer on a software rasteriser. The first frame after it stops draws the
-        // anti-aliased silhouettes of `render` (the same pixels as an export).
-        ui.edgesPending = cameraMoved && settings.coverageSamples > 1;
+        // Where the coverage pass is expensive (a CPU rasteriser that does not count it on the
+        // CPU: gl::Renderer::coverageIsCheap), the G-buffer is rasterised with one coverage
+        // sample while the camera moves (a drag, a wheel turn, the orbit benchmark), and the
+        // first frame after it stops draws the anti-aliased silhouettes of `render` (the
+        // same pixels as an export). Elsewhere every frame is anti-aliased.
+        ui.edgesPending =
+            cameraMoved && settings.coverageSamples > 1 && !ed.view.coverageIsCheap(settings.coverageSamples);
         if (ui.edgesPending) {
             settings.coverageSamples = 1;
             ed.status.wantFrames();

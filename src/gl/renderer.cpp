@@ -623,6 +623,11 @@ void Renderer::readBackGBuffer(image::GBuffer& into) {
     readBackGBuffer(into, {0, 0, impl_->width, impl_->height});
 }
 
+bool Renderer::coverageIsCheap(int samples) const {
+    const ContextInfo& info = impl_->context.info();
+    return samples <= 1 || !info.software || detail::SoftwareCoveragePass::applies(info.renderer, samples);
+}
+
 std::array<int, 4> Renderer::coveredRect() const {
     return impl_->hasGBuffer ? detail::intersect(impl_->written, {0, 0, impl_->width, impl_->height})
                              : std::array<int, 4>{};

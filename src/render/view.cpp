@@ -224,6 +224,8 @@ std::string ViewRenderer::rendererName() const { return context_->info().rendere
 
 bool ViewRenderer::isSoftware() const { return context_->info().software; }
 
+bool ViewRenderer::coverageIsCheap(int samples) const { return renderer_->coverageIsCheap(samples); }
+
 ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& settings, const ViewOptions& options) {
     if (!hasMesh_) {
         throw Error("view: no mesh");

@@ -111,6 +111,16 @@ TEST(SoftwareCoverage, AppliesToLlvmpipeAtFourSamples) {
     EXPECT_FALSE(gl::detail::SoftwareCoveragePass::applies("llvmpipe (LLVM 15.0.6, 256 bits)", 4));
 }
 
+TEST(SoftwareCoverage, MakesTheCoverageCheapOnLlvmpipe) {
+    const gl::Renderer r(test::glContext());
+    const gl::ContextInfo& info = test::glContext().info();
+    const bool llvmpipe = info.renderer.find("llvmpipe") != std::string::npos;
+    EXPECT_TRUE(r.coverageIsCheap(1));
+    EXPECT_EQ(r.coverageIsCheap(4), llvmpipe || !info.software);
+    const CoverageChoice multisample("multisample");
+    EXPECT_EQ(r.coverageIsCheap(4), !info.software);
+}
+
 TEST(SoftwareCoverage, GivesTheMultisampledPassesGBuffer) {
     if (!test::glContext().info().software) {
         GTEST_SKIP() << "the CPU coverage stands in for llvmpipe's only";

@@ -115,6 +115,10 @@ public:
     // outside which every pixel is uncovered: the last G-buffer pass's mesh rectangle (the
     // whole G-buffer after setGBuffer; {0, 0, 0, 0} before any).
     std::array<int, 4> coveredRect() const;
+    // Whether the anti-aliased coverage of `samples` samples per pixel costs little next to
+    // the G-buffer pass itself: on a GPU, and on llvmpipe at 4 samples, where it is counted
+    // on the CPU (unless PRIMSHADE_GL_COVERAGE=multisample), not on another CPU rasteriser.
+    bool coverageIsCheap(int samples) const;
     // readBackGBuffer of the pixels of `window` ({x, y, w, h}, GL rows) only, into a
     // G-buffer of the window's w x h pixels (row 0 the window's top), each the whole
     // read-back's pixel there; the depth range is that of the covered pixels in the window

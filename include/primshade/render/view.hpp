@@ -78,6 +78,8 @@ public:
 
     std::string rendererName() const;
     bool isSoftware() const;
+    // gl::Renderer::coverageIsCheap: whether moving frames can keep anti-aliased silhouettes.
+    bool coverageIsCheap(int samples) const;
 
 private:
     struct GeometryKey {
