@@ -564,7 +564,6 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
         m.albedoWritten = rect;
     }
     if (coverage) {
-        const int counts = coverageFrom == CoverageSource::Counts ? 1 : 0;
         const bool withAlbedo = m.appearance.active();
         detail::fillCoverageRim({m.normalView, m.tangentCover[0], m.position, m.depth, withAlbedo ? m.albedo : 0u,
                                  counts != 0 ? m.softwareCoverage.texture() : m.coverage.target(),

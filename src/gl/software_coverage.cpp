@@ -39,7 +39,8 @@ std::array<float, 4> transform(const float* m, float x, float y, float z, float 
 }
 
 // The samples of rows [ya, yb] that `tri` covers, ORed into mask (pixel (x, y) at
-// mask[y * stride + x]). Pixels whose 4 samples are covered already are skipped. The edge
+// mask[y * stride + x]: bits 0-3 the samples, bit 4 the centre). Pixels whose samples and
+// centre are all covered already are skipped. The edge
 // values of a row are stepped pixel by pixel in 32 bits where they fit (llvmpipe's 32-bit
 // rasteriser does the same), else in 64 bits.
 void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* mask, int stride) {
@@ -247,10 +248,15 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
                               triangles[t] = setUp(in.indices + 3 * t, work, rx0, ry0, rx1, ry1);
                           }
                       });
+    // The stripes a triangle touches, [first, last] (last < first for an empty box).
+    const auto firstStripe = [&](const CoverageTriangle& tri) { return (tri.y0 - ry0) / kStripeRows; };
+    const auto lastStripe = [&](const CoverageTriangle& tri) {
+        return tri.x0 <= tri.x1 ? (tri.y1 - ry0) / kStripeRows : firstStripe(tri) - 1;
+    };
     std::vector<std::uint32_t>& binEnd = work.binEnd;
     binEnd.assign(static_cast<std::size_t>(stripes) + 1, 0);
     for (const CoverageTriangle& tri : triangles) {
-        for (int s = (tri.y0 - ry0) / kStripeRows; tri.x0 <= tri.x1 && s <= (tri.y1 - ry0) / kStripeRows; ++s) {
+        for (int s = firstStripe(tri); s <= lastStripe(tri); ++s) {
             ++binEnd[static_cast<std::size_t>(s) + 1];
         }
     }
@@ -264,7 +270,7 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
     fill.assign(binEnd.begin(), binEnd.end() - 1);
     for (std::size_t t = 0; t < triangles.size(); ++t) {
         const CoverageTriangle& tri = triangles[t];
-        for (int s = (tri.y0 - ry0) / kStripeRows; tri.x0 <= tri.x1 && s <= (tri.y1 - ry0) / kStripeRows; ++s) {
+        for (int s = firstStripe(tri); s <= lastStripe(tri); ++s) {
             binned[fill[static_cast<std::size_t>(s)]++] = static_cast<std::uint32_t>(t);
         }
     }
@@ -326,7 +332,7 @@ bool SoftwareCoveragePass::draw(SoftwareCoverageInput in, const PixelRect& rect,
         return false;
     }
     if (texture_ == 0 || width_ != targetWidth || height_ != targetHeight) {
-        release();
+        deleteTexture(texture_);
         glCreateTextures(GL_TEXTURE_2D, 1, &texture_);
         glTextureStorage2D(texture_, 1, GL_R8UI, targetWidth, targetHeight);
         glTextureParameteri(texture_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);

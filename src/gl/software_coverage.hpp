@@ -6,8 +6,10 @@
 // (Mesa 22.3, lp_setup_tri.c): vertices snapped to 1/256 pixel (round to nearest even),
 // edge functions in 64-bit integers, its fill convention, the 4 standard sample positions.
 // The G-buffer and rim passes then read the number of covered samples of each pixel from a
-// one-sample texture instead of the multisampled target (tests/gl/software_coverage_test.cpp
-// holds the two to the same counts).
+// one-sample texture instead of the multisampled target. The pixel centres are decided too,
+// as the one-sample G-buffer pass decides them, so the rim pixels (a sample covered, the
+// centre not) are known and the rim pass runs at those only, as points
+// (tests/gl/software_coverage_test.cpp holds both passes to the same G-buffer).
 #pragma once
 
 #include <epoxy/gl.h>
