@@ -9,7 +9,8 @@
 # Run it under a virtual screen of the default window's size:
 #   xvfb-run -a -s '-screen 0 1600x1000x24' tools/docs/editor-screenshots.sh
 # The walkthrough's clicks are at the default layout's coordinates (a 1600x1000 window,
-# the panel 430 pixels wide): a change of the layout moves them.
+# the panel 430 pixels wide; the duck's materials section above the layers, 96 pixels):
+# a change of the layout moves them.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$(pwd)
@@ -89,17 +90,17 @@ start() { "$E" "$@" --recovery "$work/rec.json" >>"$work/log.txt" 2>&1 & pid=$!;
 retype() { xdotool key End; sleep 0.5; xdotool keydown BackSpace; sleep 3; xdotool keyup BackSpace; sleep 0.5; xdotool type --delay 40 "$1"; sleep 0.3; }
 start "$D"
 grab 01-open.png
-click 115 168  # shape accent
+click 115 264  # shape accent
 tap Delete     # three layers: key, cool rim, highlight; cool rim selected
 grab 02-three-layers.png
 # The rim: its fall-off handle (blue) dragged onto the cut-off (red): a hard edge.
-xdotool mousemove --window "$wid" 150 316 mousedown 1; sleep 0.3
-for x in 156 162 168 174 180 183; do xdotool mousemove --window "$wid" $x 316; sleep 0.15; done
+xdotool mousemove --window "$wid" 150 412 mousedown 1; sleep 0.3
+for x in 156 162 168 174 180 183; do xdotool mousemove --window "$wid" $x 412; sleep 0.15; done
 sleep 0.3; xdotool mouseup 1; sleep 0.8
 grab 03-hard-rim.png
-click 115 117   # highlight
-click 124 228   # the light tab
-click 26 401    # snap
+click 115 213   # highlight
+click 124 324   # the light tab
+click 26 497    # snap
 click 1090 262  # on the duck's forehead
 grab 04-snapped-highlight.png
 xdotool mousemove --window "$wid" 900 600
