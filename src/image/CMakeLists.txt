@@ -8,6 +8,7 @@ add_library(primshade_image
   format.cpp
   plot_raster.cpp
   gbuffer_io.cpp
+  gbuffer_read.cpp
   gbuffer_shadows.cpp
   exr_header_check.cpp
   video.cpp

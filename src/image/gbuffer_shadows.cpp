@@ -1,6 +1,7 @@
 // The SPEC §3b shadow channels of G-buffer files (gbuffer_shadows.hpp).
 #include "src/image/gbuffer_shadows.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <system_error>
@@ -59,7 +60,9 @@ std::optional<int> shadowFileLayer(std::string_view file) {
     return decimalIndex(file.substr(kPrefix.size(), file.size() - kPrefix.size() - kSuffix.size()));
 }
 
-void readShadowFiles(const fs::path& folder, GBuffer& g) {
+std::vector<std::pair<int, std::unique_ptr<PfmFileRows>>> openShadowFiles(const fs::path& folder, int width,
+                                                                          int height) {
+    std::vector<std::pair<int, std::unique_ptr<PfmFileRows>>> files;
     std::error_code ec;
     for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
         const std::optional<int> layer = shadowFileLayer(entry.path().filename().string());
@@ -67,18 +70,20 @@ void readShadowFiles(const fs::path& folder, GBuffer& g) {
             continue;
         }
         const std::string file = entry.path().string();
-        PlanarImageF img = readPfmPlanar(entry.path());
-        if (img.planes.size() != 1) {
-            throw Error(file + ": has " + std::to_string(img.planes.size()) +
+        auto img = std::make_unique<PfmFileRows>(entry.path());
+        if (img->channels() != 1) {
+            throw Error(file + ": has " + std::to_string(img->channels()) +
                         " channels (PF), expected 1 (Pf): a shadow amount per pixel");
         }
-        if (img.width != g.width || img.height != g.height) {
-            throw Error(folder.string() + ": " + entry.path().filename().string() + " is " + std::to_string(img.width) +
-                        "x" + std::to_string(img.height) + " but normal.pfm is " + std::to_string(g.width) + "x" +
-                        std::to_string(g.height) + " (all files need one size)");
+        if (img->width() != width || img->height() != height) {
+            throw Error(folder.string() + ": " + entry.path().filename().string() + " is " +
+                        std::to_string(img->width()) + "x" + std::to_string(img->height()) + " but normal.pfm is " +
+                        std::to_string(width) + "x" + std::to_string(height) + " (all files need one size)");
         }
-        g.shadows[*layer] = std::move(img.planes[0]);
+        files.emplace_back(*layer, std::move(img));
     }
+    std::sort(files.begin(), files.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    return files;
 }
 
 void removeStaleShadowFiles(const fs::path& folder, const GBuffer& g) {

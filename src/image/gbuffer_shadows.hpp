@@ -4,11 +4,15 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "primshade/image/gbuffer.hpp"
+#include "src/image/pfm_rows.hpp"
 
 namespace primshade::image::detail {
 
@@ -19,8 +23,10 @@ std::string shadowFileName(int layer);     // "shadow3.pfm"
 std::optional<int> shadowChannelLayer(std::string_view channel);
 std::optional<int> shadowFileLayer(std::string_view file);
 
-// Reads every shadow<i>.pfm of `folder` into g.shadows (one channel, g's size); errors name the file.
-void readShadowFiles(const std::filesystem::path& folder, GBuffer& g);
+// Opens every shadow<i>.pfm of `folder` and checks its header (one channel, width x height):
+// (i, the file) by i; errors name the file.
+std::vector<std::pair<int, std::unique_ptr<PfmFileRows>>> openShadowFiles(const std::filesystem::path& folder,
+                                                                          int width, int height);
 // The shadow<i>.pfm files of `folder` with no plane in g (stale, from an older G-buffer).
 void removeStaleShadowFiles(const std::filesystem::path& folder, const GBuffer& g);
 

@@ -35,6 +35,7 @@
 #include "primshade/image/image.hpp"
 #include "primshade/image/row_writer.hpp"
 #include "src/image/detail.hpp"
+#include "src/image/pfm_rows.hpp"
 
 namespace primshade::image {
 
@@ -57,6 +58,11 @@ public:
         }
     }
     int get() const { return fd_; }
+    int release() {
+        const int fd = fd_;
+        fd_ = -1;
+        return fd;
+    }
     // Closes now, reporting failure (delayed write errors show up here).
     bool close() {
         const int fd = fd_;
@@ -210,10 +216,28 @@ PfmHeader parseHeader(const char* buf, std::size_t n, std::uint64_t fileSize, co
     return h;
 }
 
+float loadFloat(const char* p, bool swap) {
+    std::uint32_t u;
+    std::memcpy(&u, p, 4);
+    if (swap) {
+        u = __builtin_bswap32(u);
+    }
+    return std::bit_cast<float>(u);
+}
+
+}  // namespace
+
+namespace detail {
+
 // Allocates `v` as `n` zeros, asking Linux for transparent huge pages first: on this kind
 // of VM faulting in 4 KiB pages dominates reading a 1080p G-buffer (~50 ms for 91 MB, ~20
 // ms with 2 MiB pages). Only a hint; without THP it is a plain resize.
 void allocatePlane(std::vector<float>& v, std::size_t n) {
+    reservePlane(v, n);
+    v.resize(n);
+}
+
+void reservePlane(std::vector<float>& v, std::size_t n) {
     v.clear();
     v.reserve(n);
 #ifdef MADV_HUGEPAGE
@@ -227,23 +251,9 @@ void allocatePlane(std::vector<float>& v, std::size_t n) {
         ::madvise(base + lead, (bytes - lead) & ~(kHuge - 1), MADV_HUGEPAGE);
     }
 #endif
-    v.resize(n);
 }
 
-float loadFloat(const char* p, bool swap) {
-    std::uint32_t u;
-    std::memcpy(&u, p, 4);
-    if (swap) {
-        u = __builtin_bswap32(u);
-    }
-    return std::bit_cast<float>(u);
-}
-
-// Opens `path`, parses and checks the header, then calls rowFn(memoryRow, fileRowBytes,
-// swap) for every row, in parallel, with memoryRow 0 = the top of the image = the last
-// row in the file. `swap` is true when the file's byte order differs from the host's.
-template <class RowFn>
-PfmHeader readPfmRows(const fs::path& path, const std::function<void(const PfmHeader&)>& allocate, RowFn rowFn) {
+PfmFileRows::PfmFileRows(const fs::path& path) : path_(path) {
     const std::string name = path.string();
     const int raw = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (raw < 0) {
@@ -264,12 +274,32 @@ PfmHeader readPfmRows(const fs::path& path, const std::function<void(const PfmHe
     char probe[kHeaderProbeBytes];
     const std::size_t got = preadFull(fd.get(), probe, sizeof probe, 0, path);
     const PfmHeader h = parseHeader(probe, got, fileSize, path);
-    allocate(h);
+    width_ = h.width;
+    height_ = h.height;
+    channels_ = h.channels;
+    swap_ = h.littleEndian != (std::endian::native == std::endian::little);
+    dataOffset_ = h.dataOffset;
+    fd_ = fd.release();
+}
 
-    const bool swap = h.littleEndian != (std::endian::native == std::endian::little);
-    const std::size_t rowBytes = h.rowBytes();
+PfmFileRows::~PfmFileRows() {
+    if (fd_ >= 0) {
+        ::close(fd_);
+    }
+}
+
+// Calls rowFn(memoryRow, fileRowBytes) for every image row in [top, top + count), in
+// parallel, with memoryRow 0 = the top of the image = the last row in the file.
+template <class RowFn>
+void PfmFileRows::forRows(int top, int count, RowFn rowFn) const {
+    const std::string name = path_.string();
+    if (top < 0 || count < 0 || top + count > height_) {
+        throw Error(name + ": rows " + std::to_string(top) + " to " + std::to_string(top + count) +
+                    " are outside the image's " + std::to_string(height_));
+    }
+    const std::size_t rowBytes = static_cast<std::size_t>(width_) * static_cast<std::size_t>(channels_) * 4;
     tbb::enumerable_thread_specific<std::vector<char>> buffers;
-    tbb::parallel_for(tbb::blocked_range<int>(0, h.height, kRowsPerBlock), [&](const tbb::blocked_range<int>& r) {
+    tbb::parallel_for(tbb::blocked_range<int>(top, top + count, kRowsPerBlock), [&](const tbb::blocked_range<int>& r) {
         // Memory rows [y0, y1) are file rows [height - y1, height - y0), contiguous.
         const int y0 = r.begin();
         const int y1 = r.end();
@@ -278,87 +308,93 @@ PfmHeader readPfmRows(const fs::path& path, const std::function<void(const PfmHe
         if (buf.size() < bytes) {
             buf.resize(bytes);
         }
-        const std::uint64_t offset = h.dataOffset + rowBytes * static_cast<std::uint64_t>(h.height - y1);
-        if (preadFull(fd.get(), buf.data(), bytes, offset, path) != bytes) {
+        const std::uint64_t offset = dataOffset_ + rowBytes * static_cast<std::uint64_t>(height_ - y1);
+        if (preadFull(fd_, buf.data(), bytes, offset, path_) != bytes) {
             throw Error(name + ": truncated while reading (the file changed?)");
         }
         for (int y = y0; y < y1; ++y) {
-            rowFn(y, buf.data() + rowBytes * static_cast<std::size_t>(y1 - 1 - y), swap);
+            rowFn(y, buf.data() + rowBytes * static_cast<std::size_t>(y1 - 1 - y));
         }
     });
-    return h;
 }
 
-}  // namespace
-
-ImageF readPfm(const fs::path& path) {
-    ImageF img;
-    readPfmRows(
-        path,
-        [&](const PfmHeader& h) {
-            img.width = h.width;
-            img.height = h.height;
-            img.channels = h.channels;
-            allocatePlane(img.data, static_cast<std::size_t>(h.width) * static_cast<std::size_t>(h.height) *
-                                        static_cast<std::size_t>(h.channels));
-        },
-        [&](int y, const char* src, bool swap) {
-            float* dst = img.row(y);
-            const std::size_t n = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.channels);
+void PfmFileRows::readPlanar(int top, int count, const std::array<float*, 3>& planes) const {
+    const std::size_t w = static_cast<std::size_t>(width_);
+    const bool swap = swap_;
+    forRows(top, count, [&](int y, const char* src) {
+        const std::size_t base = static_cast<std::size_t>(y - top) * w;
+        if (channels_ == 1) {
+            float* dst = planes[0] + base;
             if (!swap) {
-                std::memcpy(dst, src, n * 4);
+                std::memcpy(dst, src, w * 4);
             } else {
-                for (std::size_t i = 0; i < n; ++i) {
-                    dst[i] = loadFloat(src + 4 * i, true);
+                for (std::size_t x = 0; x < w; ++x) {
+                    dst[x] = loadFloat(src + 4 * x, true);
                 }
             }
-        });
+            return;
+        }
+        float* d0 = planes[0] + base;
+        float* d1 = planes[1] + base;
+        float* d2 = planes[2] + base;
+        if (!swap) {
+            for (std::size_t x = 0; x < w; ++x) {
+                d0[x] = loadFloat(src + 12 * x, false);
+                d1[x] = loadFloat(src + 12 * x + 4, false);
+                d2[x] = loadFloat(src + 12 * x + 8, false);
+            }
+        } else {
+            for (std::size_t x = 0; x < w; ++x) {
+                d0[x] = loadFloat(src + 12 * x, true);
+                d1[x] = loadFloat(src + 12 * x + 4, true);
+                d2[x] = loadFloat(src + 12 * x + 8, true);
+            }
+        }
+    });
+}
+
+void PfmFileRows::readInterleaved(int top, int count, float* out) const {
+    const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(channels_);
+    const bool swap = swap_;
+    forRows(top, count, [&](int y, const char* src) {
+        float* dst = out + static_cast<std::size_t>(y - top) * n;
+        if (!swap) {
+            std::memcpy(dst, src, n * 4);
+        } else {
+            for (std::size_t i = 0; i < n; ++i) {
+                dst[i] = loadFloat(src + 4 * i, true);
+            }
+        }
+    });
+}
+
+}  // namespace detail
+
+ImageF readPfm(const fs::path& path) {
+    const detail::PfmFileRows file(path);
+    ImageF img;
+    img.width = file.width();
+    img.height = file.height();
+    img.channels = file.channels();
+    detail::allocatePlane(img.data, static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) *
+                                        static_cast<std::size_t>(img.channels));
+    file.readInterleaved(0, img.height, img.data.data());
     return img;
 }
 
 PlanarImageF readPfmPlanar(const fs::path& path) {
+    const detail::PfmFileRows file(path);
     PlanarImageF img;
-    readPfmRows(
-        path,
-        [&](const PfmHeader& h) {
-            img.width = h.width;
-            img.height = h.height;
-            img.planes.resize(static_cast<std::size_t>(h.channels));
-            for (std::vector<float>& plane : img.planes) {
-                allocatePlane(plane, static_cast<std::size_t>(h.width) * static_cast<std::size_t>(h.height));
-            }
-        },
-        [&](int y, const char* src, bool swap) {
-            const std::size_t w = static_cast<std::size_t>(img.width);
-            const std::size_t base = static_cast<std::size_t>(y) * w;
-            if (img.planes.size() == 1) {
-                float* dst = img.planes[0].data() + base;
-                if (!swap) {
-                    std::memcpy(dst, src, w * 4);
-                } else {
-                    for (std::size_t x = 0; x < w; ++x) {
-                        dst[x] = loadFloat(src + 4 * x, true);
-                    }
-                }
-                return;
-            }
-            float* d0 = img.planes[0].data() + base;
-            float* d1 = img.planes[1].data() + base;
-            float* d2 = img.planes[2].data() + base;
-            if (!swap) {
-                for (std::size_t x = 0; x < w; ++x) {
-                    d0[x] = loadFloat(src + 12 * x, false);
-                    d1[x] = loadFloat(src + 12 * x + 4, false);
-                    d2[x] = loadFloat(src + 12 * x + 8, false);
-                }
-            } else {
-                for (std::size_t x = 0; x < w; ++x) {
-                    d0[x] = loadFloat(src + 12 * x, true);
-                    d1[x] = loadFloat(src + 12 * x + 4, true);
-                    d2[x] = loadFloat(src + 12 * x + 8, true);
-                }
-            }
-        });
+    img.width = file.width();
+    img.height = file.height();
+    img.planes.resize(static_cast<std::size_t>(file.channels()));
+    std::array<float*, 3> planes{};
+    for (std::size_t c = 0; c < img.planes.size(); ++c) {
+        detail::allocatePlane(img.planes[c],
+                              static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height));
+        planes[c] = img.planes[c].data();
+    }
+    file.readPlanar(0, img.height, planes);
     return img;
 }
 

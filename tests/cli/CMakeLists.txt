@@ -1,5 +1,6 @@
 primshade_test(cli_tests cli SOURCES cli_test.cpp cli_plot_test.cpp cli_output_test.cpp cli_formats_test.cpp
-  cli_export_test.cpp cli_export_gltf_test.cpp cli_materials_test.cpp cli_shade_bands_test.cpp cli_launcher_test.cpp
+  cli_export_test.cpp cli_export_gltf_test.cpp cli_materials_test.cpp cli_shade_bands_test.cpp cli_shade_read_test.cpp
+  cli_launcher_test.cpp
   LIBS primshade::core primshade::image primshade::cpu OpenEXR::OpenEXR PkgConfig::STB)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(cli_tests primshade)

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -147,6 +148,48 @@ inline constexpr std::array<const char*, 8> kGBufferChannelKeys{"layer",    "nor
 // silhouette taken from the nearest covered neighbour (docs/blender.md). A file of
 // primshade's own channels (N.X ...) with non-empty options is an error.
 GBuffer readGBuffer(const std::filesystem::path& path, const GBufferReadOptions& options);
+
+// A G-buffer file opened to be read in bands of rows (`shade` shades each band as soon as
+// its rows are in, while the next ones are read). openGBufferRows reads and checks every
+// header (the files' sizes and lengths, channels, attributes, material names): the errors of
+// readGBuffer that need no pixel, with the same messages. read() reads rows and checks
+// their values as readGBuffer does; the error names the first bad pixel of those rows by its
+// place in the whole image, so that bands read top first give readGBuffer's error.
+class GBufferRows {
+public:
+    virtual ~GBufferRows() = default;
+    GBufferRows(const GBufferRows&) = delete;
+    GBufferRows& operator=(const GBufferRows&) = delete;
+    int width() const { return header_.width; }
+    int height() const { return header_.height; }
+    // The size, header attributes and material names (no planes).
+    const GBuffer& header() const { return header_; }
+    // Makes `g` a width() x rows G-buffer with the header and a plane of zeros for every
+    // plane the file has (read() fills them): the whole image (rows = height()) or a band.
+    void allocate(GBuffer& g, int rows) const;
+    // The same with the planes' room reserved but no values: read() then gives them their
+    // rows as it reads them, in that room (the planes' data() stays where it is).
+    void reserve(GBuffer& g, int rows) const;
+    // Reads image rows [top, top + count) of every plane into rows [at, at + count) of `g`
+    // (allocate()d or reserve()d; planes shorter than at + count rows grow to that, the rows
+    // between given zeros) and checks them. Only those rows of g are written: another thread
+    // may read g's other rows meanwhile through pointers it took before (not through g's
+    // vectors, which grow). Throws Error with one line.
+    virtual void read(int top, int count, GBuffer& g, int at) = 0;
+
+protected:
+    GBufferRows() = default;
+    // Gives g's planes (of this file) at least `rows` rows: zeros where they grow.
+    void grow(GBuffer& g, int rows);
+    GBuffer header_;
+    std::array<bool, 15> present_{};  // GBuffer::planes() order
+    std::vector<int> shadowLayers_;   // SPEC §3b S<i>: the i
+};
+
+// Opens a G-buffer file for reading in bands: a PFM folder or a scanline OpenEXR file of
+// primshade's own channels. nullptr for a file read whole only (a tiled OpenEXR file, a layered
+// one: readGBuffer). Throws readGBuffer's errors for what the headers show.
+std::unique_ptr<GBufferRows> openGBufferRows(const std::filesystem::path& path, const GBufferReadOptions& options);
 
 // The checks readGBuffer makes, for a G-buffer built in memory (the Python module's
 // arrays): the size within the limits, every present plane width * height values
