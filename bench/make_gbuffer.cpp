@@ -1,7 +1,8 @@
 // Writes the benchmark G-buffer: a fully covered random 1920x1080 (or WxH) PFM folder
-// with normal, position, tangent, curvature and coverage.
+// with normal, position, tangent, curvature and coverage; OUT ending in .exr: the same as
+// an uncompressed scanline OpenEXR file.
 //
-//   primshade_make_gbuffer OUT_DIR [WxH]
+//   primshade_make_gbuffer OUT_DIR|OUT.exr [WxH]
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -11,7 +12,7 @@
 
 int main(int argc, char** argv) {
     if (argc < 2 || argc > 3) {
-        std::cerr << "usage: primshade_make_gbuffer OUT_DIR [WxH]\n";
+        std::cerr << "usage: primshade_make_gbuffer OUT_DIR|OUT.exr [WxH]\n";
         return 2;
     }
     int w = 1920, h = 1080;
@@ -22,6 +23,11 @@ int main(int argc, char** argv) {
     primshade::image::GBuffer g = primshade::test::randomGBuffer(w, h, 42);
     std::fill(g.a.begin(), g.a.end(), 1.0f);
     g.projection.reset();
-    primshade::image::writeGBufferPfm(argv[1], g);
+    const std::string out = argv[1];
+    if (out.size() > 4 && out.substr(out.size() - 4) == ".exr") {
+        primshade::image::writeGBufferExr(out, g);
+    } else {
+        primshade::image::writeGBufferPfm(out, g);
+    }
     return 0;
 }

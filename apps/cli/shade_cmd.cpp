@@ -15,6 +15,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -228,40 +229,45 @@ struct BandTimes {
     double waitMs = 0;   // waiting for a band's G-buffer rows
 };
 
-// Shades `bands` in order, each written on a second thread while the next one shades (one
-// band in flight, two shaded buffers in turn). rowsOf(k): band k's G-buffer rows (it may
-// wait for them); beforeWrite: run on the writer thread before the first band is written
-// (it may wait, or throw to write nothing). The frames were resolved on the whole G-buffer
-// (depth range, anchors): the pixels are the whole image's, bit for bit.
+// Shades `bands` in order, each written on another thread while the next ones shade (the
+// writes in order, one at a time; `buffers` shaded buffers in turn, at most 2 with lines:
+// ShadeLines keeps two). rowsOf(k): band k's G-buffer rows (it may wait for them);
+// beforeWrite: run on the writer thread before the first band is written (it may wait, or
+// throw to write nothing). The frames were resolved on the whole G-buffer (depth range,
+// anchors): the pixels are the whole image's, bit for bit.
 BandTimes shadeAndWriteInBands(const std::vector<Band>& bands,
                                const std::function<const image::GBuffer&(std::size_t)>& rowsOf,
-                               const std::function<void()>& beforeWrite, const FrameSet& frames,
+                               const std::function<void()>& beforeWrite, std::size_t buffers, const FrameSet& frames,
                                const cpu::ShadeOptions& options, FrameFiles& files, ShadeLines& lineSets) {
     BandTimes times;
-    cpu::ShadedImage shaded[2];
-    std::future<void> writing;
+    std::vector<cpu::ShadedImage> shaded(std::max<std::size_t>(buffers, 1));
+    std::vector<std::shared_future<void>> written(bands.size());  // each waits for the one before
     for (std::size_t k = 0; k < bands.size(); ++k) {
         const auto wait = SteadyClock::now();
         const image::GBuffer& rows = rowsOf(k);
         times.waitMs += msSince(wait);
+        if (k >= shaded.size()) {
+            written[k - shaded.size()].get();  // the buffer's band before is written
+        }
         const auto start = SteadyClock::now();
-        cpu::ShadedImage& out = shaded[k % 2];
+        cpu::ShadedImage& out = shaded[k % shaded.size()];
         cpu::shade(rows, frames, options, out);
         times.shadeMs += msSince(start);
-        if (writing.valid()) {
-            writing.get();  // the band before (the other buffer) is written
-        }
         render::RenderBand band = wholeBand(out, frames.styles.front(), bands[k].count);
         lineSets.draw(out, frames.styles.front(), bands[k].top, static_cast<int>(k), band);
-        writing = std::async(std::launch::async, [&files, &beforeWrite, band, first = k == 0] {
-            if (first && beforeWrite) {
-                beforeWrite();
-            }
-            files.band(band);
-        });
+        const std::shared_future<void> before = k > 0 ? written[k - 1] : std::shared_future<void>();
+        written[k] = std::async(std::launch::async, [&files, &beforeWrite, band, before, first = k == 0] {
+                         if (before.valid()) {
+                             before.get();  // in order; the first failure stops every later band
+                         }
+                         if (first && beforeWrite) {
+                             beforeWrite();
+                         }
+                         files.band(band);
+                     }).share();
     }
-    if (writing.valid()) {
-        writing.get();
+    if (!written.empty()) {
+        written.back().get();
     }
     return times;
 }
@@ -287,7 +293,15 @@ BandTimes shadeWholeInBands(const image::GBuffer& g, const FrameSet& frames, con
             sliceRows(planes, bands[k].top, bands[k].count, slice);
             return slice;
         },
-        {}, frames, options, files, lineSets);
+        {}, 2, frames, options, files, lineSets);
+}
+
+// How many shaded bands shadeWhileReading keeps: as many as shade while the read is still
+// going (4), where a band is at most 4 MiB of colour (with AOVs, 2: the memory of shading
+// without the read overlapped).
+std::size_t shadedBuffers(const cpu::ShadeOptions& options, int width, int rows) {
+    const double bytes = 16.0 * width * rows;
+    return !options.aovs && bytes <= 4.5 * (1 << 20) ? 4 : 2;
 }
 
 // Reads a file's bands on its own thread, top first, into one G-buffer of the whole image
@@ -508,7 +522,8 @@ ShadeRun shadeWhileReading(const ShadeArgs& args, image::GBufferRows& rows, cons
                 reader.finish();
                 std::cerr << gbufferWarnings(firstRow, frames, args.gbuffer);
             },
-            frames, options, files, noLines);
+            shadedBuffers(options, rows.width(), rows.height() / static_cast<int>(bands.size()) + 2), frames, options,
+            files, noLines);
         reader.finish();
     } catch (...) {
         reader.finish();  // the read's error comes first, as it did when the read came first
@@ -543,13 +558,16 @@ int runShade(const ShadeArgs& args) {
     options.aovs = !args.aovDir.empty();
     options.threads = args.threads;
     options.smooth = !args.noSmooth;
-    // A file's bands are read while earlier ones shade where nothing needs the whole
-    // G-buffer first (framesBeforePixels); lines and the reference read it whole.
+    // PRIMSHADE_SHADE_READ=bands: a file's bands are read while earlier ones shade, where
+    // nothing needs the whole G-buffer first (framesBeforePixels; lines and the reference read
+    // it whole). Not the default: on the 2-core machine the overlapped read was 20-30 ms
+    // slower, with the files in the page cache or not (docs/PERFORMANCE.md).
+    const char* readMode = std::getenv("PRIMSHADE_SHADE_READ");
     std::unique_ptr<image::GBufferRows> rows;
     std::optional<FrameSet> frames;
     image::GBuffer firstRow;
-    if (!args.reference && !args.sizeGiven && !args.gbuffer.starts_with(kBuiltin) && !lines::hasLines(style) &&
-        std::getenv("PRIMSHADE_SHADE_READ_WHOLE") == nullptr) {
+    if (readMode != nullptr && std::string_view(readMode) == "bands" && !args.reference && !args.sizeGiven &&
+        !args.gbuffer.starts_with(kBuiltin) && !lines::hasLines(style)) {
         rows = image::openGBufferRows(args.gbuffer, gbufferReadOptions(args));
         if (rows) {
             frames = framesBeforePixels(style, *rows, args.time, firstRow);

@@ -1,5 +1,6 @@
 // `primshade shade` reads a G-buffer file's bands while earlier bands shade (apps/cli/shade_cmd.cpp,
-// shadeWhileReading): the files are those of the whole read first (PRIMSHADE_SHADE_READ_WHOLE=1),
+// shadeWhileReading, with PRIMSHADE_SHADE_READ=bands): the files are those of the whole read first
+// (the default; PRIMSHADE_SHADE_READ=whole here),
 // byte for byte, for PFM folders and scanline OpenEXR files of odd, even and one-row heights;
 // a bad G-buffer is still one error line, exit 1, no file written and none clobbered.
 #include <gtest/gtest.h>
@@ -24,11 +25,19 @@ const std::string kStyles[] = {PRIMSHADE_SOURCE_DIR "/bench/styles/sixteen_aniso
 
 class ShadeRead : public Cli {
 protected:
+    void SetUp() override {
+        Cli::SetUp();
+        ::setenv("PRIMSHADE_SHADE_READ", "bands", 1);
+    }
+    void TearDown() override {
+        ::unsetenv("PRIMSHADE_SHADE_READ");
+        Cli::TearDown();
+    }
     // Runs `args` with the G-buffer read whole before shading (the path every file took before).
     Result whole(const std::string& args) const {
-        ::setenv("PRIMSHADE_SHADE_READ_WHOLE", "1", 1);
+        ::setenv("PRIMSHADE_SHADE_READ", "whole", 1);
         Result r = run(args);
-        ::unsetenv("PRIMSHADE_SHADE_READ_WHOLE");
+        ::setenv("PRIMSHADE_SHADE_READ", "bands", 1);
         return r;
     }
 
