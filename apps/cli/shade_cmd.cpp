@@ -1,5 +1,6 @@
 // `primshade shade`: a G-buffer (a file or builtin:shapes) shaded with a style by the C++
-// engine, written with its AOVs through FrameFiles (one band).
+// engine in bands of rows, each written with its AOVs through FrameFiles while the next one
+// shades; with PRIMSHADE_SHADE_READ=bands a file's bands are also read while earlier ones shade.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -411,10 +412,6 @@ std::optional<FrameSet> framesBeforePixels(const Style& style, image::GBufferRow
         return std::nullopt;
     }
 }
-
-}  // namespace
-
-namespace {
 
 // The warnings a G-buffer's planes give with its frames ("primshade: warning: ..." lines):
 // no albedo where a style reads it; no shadow plane for a casting layer (SPEC §3b: fully
