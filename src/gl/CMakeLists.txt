@@ -42,6 +42,7 @@ add_library(primshade_gl
   programs.cpp
   prelude.cpp
   renderer.cpp
+  renderer_shading.cpp
   appearance.cpp
   gbuffer_pack.cpp
   shadow_pass.cpp
@@ -49,6 +50,7 @@ add_library(primshade_gl
   depth_pass.cpp
   coverage_pass.cpp
   software_coverage.cpp
+  software_gbuffer.cpp
   window.cpp
   overlay.cpp
   export.cpp
@@ -63,6 +65,6 @@ target_link_libraries(primshade_gl PUBLIC primshade_core primshade_image PRIVATE
 primshade_warnings(primshade_gl)
 install(TARGETS primshade_gl EXPORT primshadeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-# The CPU coverage reproduces llvmpipe's float window positions operation by operation:
-# no fused multiply-adds there.
-set_source_files_properties(software_coverage.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# The CPU coverage and G-buffer reproduce llvmpipe's float vertex stage and window positions
+# operation by operation: no fused multiply-adds there.
+set_source_files_properties(software_coverage.cpp software_gbuffer.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -19,6 +19,15 @@
 
 namespace primshade::gl::detail {
 
+std::array<float, 4> glslTransform(const float* m, float x, float y, float z, float w) {
+    std::array<float, 4> r{};
+    for (int row = 0; row < 4; ++row) {
+        const float a = m[0 * 4 + row], b = m[1 * 4 + row], c = m[2 * 4 + row], d = m[3 * 4 + row];
+        r[row] = ((a * x + b * y) + c * z) + d * w;
+    }
+    return r;
+}
+
 namespace {
 
 constexpr int kFixedOrder = 8;  // llvmpipe's FIXED_ORDER: 1/256 pixel
@@ -28,22 +37,15 @@ constexpr std::array<std::array<std::int64_t, 2>, 4> kSamples{{{96, 32}, {224, 9
 constexpr int kStripeRows = 16;
 constexpr std::array<std::uint8_t, 16> kBitCount{0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
 
-// m (column-major) times (x, y, z, w), as the GLSL `m * v` on llvmpipe.
-std::array<float, 4> transform(const float* m, float x, float y, float z, float w) {
-    std::array<float, 4> r{};
-    for (int row = 0; row < 4; ++row) {
-        const float a = m[0 * 4 + row], b = m[1 * 4 + row], c = m[2 * 4 + row], d = m[3 * 4 + row];
-        r[row] = ((a * x + b * y) + c * z) + d * w;
-    }
-    return r;
-}
-
 // The samples of rows [ya, yb] that `tri` covers, ORed into mask (pixel (x, y) at
 // mask[y * stride + x]: bits 0-3 the samples, bit 4 the centre). Pixels whose samples and
-// centre are all covered already are skipped. The edge
+// centre are all covered already are skipped (unless kEveryCentre). The edge
 // values of a row are stepped pixel by pixel in 32 bits where they fit (llvmpipe's 32-bit
 // rasteriser does the same), else in 64 bits.
-void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* mask, int stride) {
+// With kEveryCentre (the G-buffer's visibility, softwareVisibility), no pixel is skipped and
+// onCentre(px, py) is called at each pixel whose centre the triangle covers.
+template <bool kEveryCentre, class OnCentre>
+void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* mask, int stride, OnCentre onCentre) {
     const int width = tri.x1 - tri.x0 + 1;
     // Bound of |E| over the box: the value at a corner plus the steps across it.
     const std::int64_t X0 = std::int64_t{tri.x0} * kFixedOne, Y0 = std::int64_t{ya} * kFixedOne;
@@ -90,11 +92,16 @@ void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* ma
             const __m128i s1 = _mm_load_si128(reinterpret_cast<const __m128i*>(step[1]));
             const __m128i s2 = _mm_load_si128(reinterpret_cast<const __m128i*>(step[2]));
             for (int px = tri.x0; px <= tri.x1; ++px) {
-                if (row[px] != 31) {
+                if (kEveryCentre || row[px] != 31) {
                     const __m128i in = _mm_and_si128(
                         _mm_and_si128(_mm_cmpgt_epi32(e0, zero), _mm_cmpgt_epi32(e1, zero)), _mm_cmpgt_epi32(e2, zero));
                     const std::int32_t centre = centreOn & (ec[0] > 0) & (ec[1] > 0) & (ec[2] > 0);
                     row[px] |= static_cast<std::uint8_t>(_mm_movemask_ps(_mm_castsi128_ps(in)) | (centre << 4));
+                    if constexpr (kEveryCentre) {
+                        if (centre != 0) {
+                            onCentre(px, py);
+                        }
+                    }
                 }
                 e0 = _mm_sub_epi32(e0, s0);
                 e1 = _mm_sub_epi32(e1, s1);
@@ -103,13 +110,18 @@ void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* ma
             }
 #else
             for (int px = tri.x0; px <= tri.x1; ++px) {
-                if (row[px] != 31) {
+                if (kEveryCentre || row[px] != 31) {
                     unsigned bits = 0;
                     for (std::size_t k = 0; k < 4; ++k) {
                         bits |= static_cast<unsigned>((e[0][k] > 0) & (e[1][k] > 0) & (e[2][k] > 0)) << k;
                     }
-                    bits |= static_cast<unsigned>(centreOn & (ec[0] > 0) & (ec[1] > 0) & (ec[2] > 0)) << 4;
-                    row[px] |= static_cast<std::uint8_t>(bits);
+                    const unsigned centre = static_cast<unsigned>(centreOn & (ec[0] > 0) & (ec[1] > 0) & (ec[2] > 0));
+                    row[px] |= static_cast<std::uint8_t>(bits | (centre << 4));
+                    if constexpr (kEveryCentre) {
+                        if (centre != 0) {
+                            onCentre(px, py);
+                        }
+                    }
                 }
                 for (int i = 0; i < 3; ++i) {
                     for (std::size_t k = 0; k < 4; ++k) {
@@ -132,8 +144,13 @@ void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* ma
                 }
                 bits |= in3 ? 1u << k : 0u;
             }
-            bits |= centreAt(std::int64_t{px} * kFixedOne, std::int64_t{py} * kFixedOne);
-            row[px] |= static_cast<std::uint8_t>(bits);
+            const unsigned centre = centreAt(std::int64_t{px} * kFixedOne, std::int64_t{py} * kFixedOne);
+            row[px] |= static_cast<std::uint8_t>(bits | centre);
+            if constexpr (kEveryCentre) {
+                if (centre != 0) {
+                    onCentre(px, py);
+                }
+            }
         }
     }
 }
@@ -188,13 +205,12 @@ CoverageTriangle setUp(const std::uint32_t* i, const SoftwareCoverageWork& work,
     return tri;
 }
 
-}  // namespace
+int stripeCount(const PixelRect& rect) { return (rect[3] + kStripeRows - 1) / kStripeRows; }
 
-bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, int targetWidth,
-                      std::vector<std::uint8_t>& counts, SoftwareCoverageWork& work) {
-    if (rect[2] <= 0 || rect[3] <= 0) {
-        return true;
-    }
+// The first half of softwareCoverage and softwareVisibility: the window positions, the
+// triangles set up and binned into stripes (work.binEnd, work.binned); false where some
+// vertex lies outside the clip volume or an index outside the vertices.
+bool prepare(const SoftwareCoverageInput& in, const PixelRect& rect, SoftwareCoverageWork& work) {
     // Window positions in 1/256 pixel (llvmpipe: the viewport transform x / w * scale +
     // translate in float, then a round to nearest even of x * 256).
     std::vector<std::int32_t>& fx = work.x;
@@ -203,6 +219,10 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
     fy.resize(in.vertexCount);
     work.centreX.resize(in.vertexCount);
     work.centreY.resize(in.vertexCount);
+    if (in.keepWindow) {
+        work.windowX.resize(in.vertexCount), work.windowY.resize(in.vertexCount);
+        work.windowZ.resize(in.vertexCount), work.inverseW.resize(in.vertexCount);
+    }
     const float sx = static_cast<float>(in.frameWidth) * 0.5f, tx = sx;
     const float sy = static_cast<float>(in.frameHeight) * 0.5f, ty = sy - static_cast<float>(in.bottom);
     std::atomic<bool> inside = true;
@@ -210,8 +230,8 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
         tbb::blocked_range<std::size_t>(0, in.vertexCount, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
             for (std::size_t v = range.begin(); v < range.end(); ++v) {
                 const float* p = in.positions + 3 * v;
-                const std::array<float, 4> view = transform(in.objectToView, p[0], p[1], p[2], 1.0f);
-                const std::array<float, 4> clip = transform(in.projection, view[0], view[1], view[2], view[3]);
+                const std::array<float, 4> view = glslTransform(in.objectToView, p[0], p[1], p[2], 1.0f);
+                const std::array<float, 4> clip = glslTransform(in.projection, view[0], view[1], view[2], view[3]);
                 const float w = clip[3];
                 if (!(w > 0.0f) || !(std::fabs(clip[0]) <= w) || !(std::fabs(clip[1]) <= w) ||
                     !(std::fabs(clip[2]) < w)) {
@@ -221,6 +241,10 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
                 const float rw = 1.0f / w;
                 const float x = clip[0] * rw * sx + tx;
                 const float y = clip[1] * rw * sy + ty;
+                if (in.keepWindow) {  // the depth range's default [0, 1]: z / w * 0.5 + 0.5
+                    work.windowX[v] = x, work.windowY[v] = y;
+                    work.windowZ[v] = clip[2] * rw * 0.5f + 0.5f, work.inverseW[v] = rw;
+                }
                 fx[v] = static_cast<std::int32_t>(std::nearbyint(x * static_cast<float>(kFixedOne)));
                 fy[v] = static_cast<std::int32_t>(std::nearbyint(y * static_cast<float>(kFixedOne)));
                 // One sample a pixel: llvmpipe's pixel_offset of 0.5, subtracted in float.
@@ -239,7 +263,7 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
 
     // Triangle set-up (lp_setup_tri.c: do_triangle_ccw), binned into stripes of rows.
     const int rx0 = rect[0], ry0 = rect[1], rx1 = rect[0] + rect[2] - 1, ry1 = rect[1] + rect[3] - 1;
-    const int stripes = (rect[3] + kStripeRows - 1) / kStripeRows;
+    const int stripes = stripeCount(rect);
     std::vector<CoverageTriangle>& triangles = work.triangles;
     triangles.resize(in.indexCount / 3);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 2048),
@@ -274,7 +298,24 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
             binned[fill[static_cast<std::size_t>(s)]++] = static_cast<std::uint32_t>(t);
         }
     }
+    return true;
+}
 
+}  // namespace
+
+bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, int targetWidth,
+                      std::vector<std::uint8_t>& counts, SoftwareCoverageWork& work) {
+    if (rect[2] <= 0 || rect[3] <= 0) {
+        return true;
+    }
+    if (!prepare(in, rect, work)) {
+        return false;
+    }
+    const int rx0 = rect[0], ry0 = rect[1], ry1 = rect[1] + rect[3] - 1;
+    const int stripes = stripeCount(rect);
+    const std::vector<CoverageTriangle>& triangles = work.triangles;
+    const std::vector<std::uint32_t>& binEnd = work.binEnd;
+    const std::vector<std::uint32_t>& binned = work.binned;
     // Each stripe's pixels: the samples some triangle covers (E > 0 for its three edges),
     // and the rim pixels.
     work.stripeRim.resize(static_cast<std::size_t>(stripes));
@@ -286,8 +327,9 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
         std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * static_cast<std::size_t>(sy1 - sy0 + 1), 0);
         for (std::uint32_t b = binEnd[static_cast<std::size_t>(s)]; b < binEnd[static_cast<std::size_t>(s) + 1]; ++b) {
             const std::uint32_t index = binned[b];
-            coverTriangle(triangles[index], std::max(triangles[index].y0, sy0), std::min(triangles[index].y1, sy1),
-                          mask.data() - static_cast<std::ptrdiff_t>(sy0) * w - rx0, w);
+            coverTriangle<false>(triangles[index], std::max(triangles[index].y0, sy0),
+                                 std::min(triangles[index].y1, sy1),
+                                 mask.data() - static_cast<std::ptrdiff_t>(sy0) * w - rx0, w, [](int, int) {});
         }
         for (int py = sy0; py <= sy1; ++py) {
             const std::uint8_t* row = mask.data() + static_cast<std::size_t>(py - sy0) * static_cast<std::size_t>(w);
@@ -302,6 +344,73 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
         }
     });
     work.rim.clear();
+    for (int s = 0; s < stripes; ++s) {
+        const std::vector<std::int32_t>& r = work.stripeRim[static_cast<std::size_t>(s)];
+        work.rim.insert(work.rim.end(), r.begin(), r.end());
+    }
+    return true;
+}
+
+bool softwareVisibility(SoftwareCoverageInput in, const PixelRect& rect, SoftwareVisibility& out,
+                        SoftwareCoverageWork& work) {
+    const int w = std::max(rect[2], 0), h = std::max(rect[3], 0);
+    out.width = w, out.height = h;
+    const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+    out.triangle.resize(n), out.depth.resize(n), out.samples.resize(n);
+    work.rim.clear();
+    if (n == 0) {
+        return true;
+    }
+    in.keepWindow = true;
+    if (!prepare(in, rect, work)) {
+        return false;
+    }
+    const int rx0 = rect[0], ry0 = rect[1], ry1 = rect[1] + rect[3] - 1;
+    const int stripes = stripeCount(rect);
+    work.stripeRim.resize(static_cast<std::size_t>(stripes));
+    tbb::parallel_for(0, stripes, [&](int s) {
+        const int sy0 = ry0 + s * kStripeRows, sy1 = std::min(ry1, sy0 + kStripeRows - 1);
+        const std::size_t first = static_cast<std::size_t>(sy0 - ry0) * static_cast<std::size_t>(w);
+        const std::size_t count = static_cast<std::size_t>(sy1 - sy0 + 1) * static_cast<std::size_t>(w);
+        std::fill_n(out.triangle.begin() + static_cast<std::ptrdiff_t>(first), count, SoftwareVisibility::kNone);
+        std::fill_n(out.depth.begin() + static_cast<std::ptrdiff_t>(first), count, 1.0f);
+        std::fill_n(out.samples.begin() + static_cast<std::ptrdiff_t>(first), count, std::uint8_t{0});
+        // Pixel (px, py) of the targets at [py * w + px] of these (the rectangle's origin off).
+        const std::ptrdiff_t origin = -static_cast<std::ptrdiff_t>(ry0) * w - rx0;
+        std::uint32_t* ids = out.triangle.data();
+        float* depth = out.depth.data();
+        for (std::uint32_t b = work.binEnd[static_cast<std::size_t>(s)];
+             b < work.binEnd[static_cast<std::size_t>(s) + 1]; ++b) {
+            const std::uint32_t t = work.binned[b];
+            const CoverageTriangle& tri = work.triangles[t];
+            // The depth plane through the three vertices' window positions.
+            const std::uint32_t* v = in.indices + 3 * static_cast<std::size_t>(t);
+            const double x0 = work.windowX[v[0]], y0 = work.windowY[v[0]], z0 = work.windowZ[v[0]];
+            const double ax = work.windowX[v[1]] - x0, ay = work.windowY[v[1]] - y0, az = work.windowZ[v[1]] - z0;
+            const double bx = work.windowX[v[2]] - x0, by = work.windowY[v[2]] - y0, bz = work.windowZ[v[2]] - z0;
+            const double area = ax * by - bx * ay;
+            const double dzdx = area != 0.0 ? (az * by - bz * ay) / area : 0.0;
+            const double dzdy = area != 0.0 ? (ax * bz - bx * az) / area : 0.0;
+            const auto onCentre = [&](int px, int py) {
+                const std::ptrdiff_t i = static_cast<std::ptrdiff_t>(py) * w + px + origin;
+                const float z = static_cast<float>(z0 + dzdx * (px + 0.5 - x0) + dzdy * (py + 0.5 - y0));
+                if (z < depth[i]) {
+                    depth[i] = z, ids[i] = t;
+                }
+            };
+            coverTriangle<true>(tri, std::max(tri.y0, sy0), std::min(tri.y1, sy1), out.samples.data() + origin, w,
+                                onCentre);
+        }
+        std::vector<std::int32_t>& rim = work.stripeRim[static_cast<std::size_t>(s)];
+        rim.clear();
+        for (std::size_t i = first; i < first + count; ++i) {
+            if ((out.samples[i] & 15) != 0 && out.triangle[i] == SoftwareVisibility::kNone) {
+                const auto x = static_cast<std::int32_t>(i % static_cast<std::size_t>(w));
+                const auto y = static_cast<std::int32_t>(i / static_cast<std::size_t>(w));
+                rim.insert(rim.end(), {rx0 + x, ry0 + y});
+            }
+        }
+    });
     for (int s = 0; s < stripes; ++s) {
         const std::vector<std::int32_t>& r = work.stripeRim[static_cast<std::size_t>(s)];
         work.rim.insert(work.rim.end(), r.begin(), r.end());

@@ -34,7 +34,12 @@ struct SoftwareCoverageInput {
     const float* projection = nullptr;
     int frameWidth = 0, frameHeight = 0;  // the viewport: (0, -bottom, frameWidth, frameHeight)
     int bottom = 0;
+    bool keepWindow = false;  // keep the float window positions (SoftwareCoverageWork::windowX...)
 };
+
+// m (GL column-major 4x4) times (x, y, z, w) as the GLSL `m * v` on llvmpipe, in float with
+// no fused multiply-adds (software_coverage.cpp is compiled with -ffp-contract=off).
+std::array<float, 4> glslTransform(const float* m, float x, float y, float z, float w);
 
 // A triangle set up as llvmpipe does (lp_setup_tri.c: do_triangle_ccw): counter-clockwise,
 // a sample at (X, Y) in 1/256 pixel is inside where c[i] + dcdy[i] Y - dcdx[i] X > 0 for
@@ -55,6 +60,9 @@ struct CoverageTriangle {
 struct SoftwareCoverageWork {
     std::vector<std::int32_t> x, y;              // window positions, 1/256 pixel
     std::vector<std::int32_t> centreX, centreY;  // the same less half a pixel (one sample)
+    // With SoftwareCoverageInput::keepWindow: the window position before snapping (x, y in
+    // pixels of the band's rows, z in [0, 1]) and 1 / w_clip of each vertex.
+    std::vector<float> windowX, windowY, windowZ, inverseW;
     std::vector<CoverageTriangle> triangles;
     std::vector<std::uint32_t> binEnd, binned, fill;
     std::vector<std::vector<std::int32_t>> stripeRim;
@@ -70,6 +78,25 @@ struct SoftwareCoverageWork {
 // triangles, which this does not reproduce): the caller draws the GL pass instead.
 bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, int targetWidth,
                       std::vector<std::uint8_t>& counts, SoftwareCoverageWork& work);
+
+// What the G-buffer pass's depth test keeps at each pixel of a rectangle, for the G-buffer
+// computed on the CPU (software_gbuffer.hpp). Planes of rect's w x h pixels, row-major from
+// the rectangle's first GL row.
+struct SoftwareVisibility {
+    static constexpr std::uint32_t kNone = 0xffffffffu;
+    int width = 0, height = 0;
+    std::vector<std::uint32_t> triangle;  // the nearest triangle whose centre is covered, or kNone
+    std::vector<float> depth;             // its window depth (as GL_LESS against a float target), 1 where none
+    std::vector<std::uint8_t> samples;    // bits 0-3: the 4 samples some triangle covers; bit 4: a centre
+};
+
+// softwareCoverage's samples, and at each covered pixel centre the triangle a depth test
+// GL_LESS keeps (the first drawn of equal depths): depth from the plane of the vertices'
+// float window positions at the pixel centre, in double, stored as float. in.keepWindow
+// is set here. The rim pixels (samples covered, no triangle kept) in work.rim. False as
+// softwareCoverage (a vertex outside the clip volume).
+bool softwareVisibility(SoftwareCoverageInput in, const PixelRect& rect, SoftwareVisibility& out,
+                        SoftwareCoverageWork& work);
 
 // The coverage of renderGBuffer through softwareCoverage: the mesh's positions and
 // triangles kept on the CPU, the counts uploaded into an R8UI texture the G-buffer and rim

@@ -3,6 +3,7 @@ primshade_test(gl_tests gl
   SOURCES asan_options.cpp gl_test_support.cpp context_test.cpp gbuffer_test.cpp programs_test.cpp shading_test.cpp
           overlay_test.cpp export_test.cpp appearance_test.cpp appearance_shading_test.cpp shadow_test.cpp
           depth_pass_test.cpp written_rect_test.cpp software_coverage_test.cpp
+          software_gbuffer_test.cpp
   LIBS primshade::gl primshade::cpu primshade::image primshade::geometry PkgConfig::EPOXY PkgConfig::STB
        nlohmann_json::nlohmann_json)
 target_include_directories(gl_tests PRIVATE ${PROJECT_SOURCE_DIR})

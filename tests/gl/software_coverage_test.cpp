@@ -1,7 +1,7 @@
 // The coverage pass computed on the CPU (src/gl/software_coverage.hpp) against llvmpipe's
 // multisampled coverage pass (PRIMSHADE_GL_COVERAGE=multisample): the same meshes, views and
 // bands give the same G-buffer, every plane bit for bit (A, and the rim pixels that take a
-// neighbour's attributes where some sample is covered).
+// neighbour's attributes where some sample is covered), both drawn by the GL G-buffer pass.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -22,7 +22,9 @@
 namespace primshade {
 namespace {
 
-// PRIMSHADE_GL_COVERAGE for the scope of one object.
+// PRIMSHADE_GL_COVERAGE for the scope of one object, with the G-buffer pass drawn by GL
+// (PRIMSHADE_GL_GBUFFER=gl: these tests compare two GL passes; software_gbuffer_test.cpp
+// the G-buffer computed on the CPU with them).
 class CoverageChoice {
 public:
     explicit CoverageChoice(const char* value) {
@@ -31,8 +33,12 @@ public:
         } else {
             unsetenv("PRIMSHADE_GL_COVERAGE");
         }
+        setenv("PRIMSHADE_GL_GBUFFER", "gl", 1);
     }
-    ~CoverageChoice() { unsetenv("PRIMSHADE_GL_COVERAGE"); }
+    ~CoverageChoice() {
+        unsetenv("PRIMSHADE_GL_COVERAGE");
+        unsetenv("PRIMSHADE_GL_GBUFFER");
+    }
     CoverageChoice(const CoverageChoice&) = delete;
     CoverageChoice& operator=(const CoverageChoice&) = delete;
 };

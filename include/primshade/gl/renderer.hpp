@@ -181,6 +181,7 @@ public:
     struct Timings {
         double compileMs = 0;       // program compilation for this context (0 when cached)
         double gbufferMs = 0;       // last renderGBuffer (incl. screen curvature), GPU finished
+        bool gbufferOnCpu = false;  // the last renderGBuffer was computed on the CPU (llvmpipe, 4 samples)
         double shadeMs = 0;         // last shading pass, GPU finished
         double shadowMs = 0;        // last renderShadows that did work (maps and amounts), GPU finished
         double readbackMs = 0;      // last readBackGBuffer or readShading

@@ -1,0 +1,229 @@
+// The G-buffer pass computed on the CPU (src/gl/software_gbuffer.hpp) against llvmpipe's GL
+// G-buffer pass (PRIMSHADE_GL_GBUFFER=gl) on the same meshes, views and bands: the same
+// covered pixels and coverage A bit for bit (the same rasterisation rules), and the
+// attributes within float rounding of llvmpipe's interpolation, except at the few pixels
+// where two surfaces meet at nearly the same depth (an intersection) and the depth tests
+// may keep different triangles.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "gl_test_support.hpp"
+#include "primshade/core/presets.hpp"
+#include "primshade/core/shading.hpp"
+#include "primshade/geometry/import.hpp"
+#include "primshade/geometry/mesh.hpp"
+#include "primshade/geometry/preprocess.hpp"
+#include "primshade/geometry/shapes.hpp"
+#include "primshade/gl/renderer.hpp"
+#include "src/gl/software_gbuffer.hpp"
+
+namespace primshade {
+namespace {
+
+// PRIMSHADE_GL_GBUFFER=gl for the scope of one object (or unset).
+class GBufferChoice {
+public:
+    explicit GBufferChoice(bool gl) {
+        if (gl) {
+            setenv("PRIMSHADE_GL_GBUFFER", "gl", 1);
+        } else {
+            unsetenv("PRIMSHADE_GL_GBUFFER");
+        }
+    }
+    ~GBufferChoice() { unsetenv("PRIMSHADE_GL_GBUFFER"); }
+    GBufferChoice(const GBufferChoice&) = delete;
+    GBufferChoice& operator=(const GBufferChoice&) = delete;
+};
+
+struct View {
+    double azimuth = 30, elevation = 20, fov = 30;
+    int width = 640, height = 360;
+    int bandRows = 0;  // 0: the whole frame at once
+    bool orthographic = false;
+    Mat4d objectToWorld = identityMatrix();
+};
+
+// Every band of `view` read back, through the GL pass (gl) or the CPU's.
+std::vector<image::GBuffer> gbuffers(gl::Renderer& r, const geometry::Mesh& mesh, const View& view, bool gl) {
+    const GBufferChoice scoped(gl);
+    OrbitParams p;
+    p.azimuthDeg = view.azimuth, p.elevationDeg = view.elevation, p.fovYDeg = view.fov;
+    Camera camera = orbitCamera(geometry::boundingSphere(mesh), p, static_cast<double>(view.width) / view.height);
+    if (view.orthographic) {
+        camera.projection = Projection::Orthographic;
+        camera.orthoHeight = 2.4 * geometry::boundingSphere(mesh).radius;
+    }
+    const int rows = view.bandRows > 0 ? view.bandRows : view.height;
+    std::vector<image::GBuffer> out;
+    for (int bottom = 0; bottom < view.height; bottom += rows) {
+        const gl::Renderer::FrameRows band{bottom, std::min(rows, view.height - bottom), rows};
+        r.renderGBuffer(camera, view.objectToWorld, view.width, view.height, band, CurvatureSource::Object, 4);
+        EXPECT_EQ(r.lastTimings().gbufferOnCpu, !gl) << "the pass asked for";
+        out.push_back(r.readBackGBuffer());
+    }
+    return out;
+}
+
+struct Comparison {
+    std::size_t covered = 0;                                      // pixels with A > 0 in both
+    std::size_t coverDiffer = 0;                                  // pixels whose A differs in some bit
+    std::size_t otherSurface = 0;                                 // covered pixels whose n or P differs beyond rounding
+    double normal = 0, position = 0, tangent = 0, curvature = 0;  // the largest differences of the others
+};
+
+double length3(float x, float y, float z) { return std::sqrt(double{x} * x + double{y} * y + double{z} * z); }
+
+Comparison compare(const image::GBuffer& gl, const image::GBuffer& cpu) {
+    EXPECT_EQ(gl.width, cpu.width);
+    EXPECT_EQ(gl.height, cpu.height);
+    Comparison c;
+    for (std::size_t i = 0; i < gl.pixelCount(); ++i) {
+        if (std::bit_cast<std::uint32_t>(gl.a[i]) != std::bit_cast<std::uint32_t>(cpu.a[i])) {
+            ++c.coverDiffer;
+            continue;
+        }
+        if (!(gl.a[i] > 0.0f)) {
+            continue;
+        }
+        ++c.covered;
+        const double dn = length3(gl.nx[i] - cpu.nx[i], gl.ny[i] - cpu.ny[i], gl.nz[i] - cpu.nz[i]);
+        const double dp = length3(gl.px[i] - cpu.px[i], gl.py[i] - cpu.py[i], gl.pz[i] - cpu.pz[i]) /
+                          length3(gl.px[i], gl.py[i], gl.pz[i]);
+        if (dn > 1e-2 || dp > 1e-3) {
+            ++c.otherSurface;
+            continue;
+        }
+        c.normal = std::max(c.normal, dn);
+        c.position = std::max(c.position, dp);
+        c.tangent = std::max(c.tangent, length3(gl.tx[i] - cpu.tx[i], gl.ty[i] - cpu.ty[i], gl.tz[i] - cpu.tz[i]));
+        c.curvature = std::max(c.curvature, static_cast<double>(std::abs(gl.k[i] - cpu.k[i])) /
+                                                std::max(1.0, static_cast<double>(std::abs(gl.k[i]))));
+    }
+    return c;
+}
+
+// The tolerances. Measured when this test was written (Mesa 22.3 llvmpipe): the largest
+// differences of a view were normals 1.3e-4 (the torus knot's thin triangles; 1.4e-6 for
+// Wuson), positions 1.5e-5 relative, tangents 4e-5, κ 6e-5 relative; no covered pixel on
+// another surface. llvmpipe sets up its attribute planes in float, so on a thin triangle
+// its value at a pixel centre is off by up to about 1e-4 of the attribute's range (the CPU
+// interpolates in double). Held to: the covered pixels and A bit for bit, the attributes
+// within 5e-4 (normals, tangents, κ relative) and 1e-4 (positions, relative), at most
+// 0.02% of the covered pixels on another surface (a depth tie at an intersection).
+void expectSameAsGl(const geometry::Mesh& mesh, const View& view, const std::string& what) {
+    gl::Renderer r(test::glContext());
+    r.setMesh(mesh);
+    const std::vector<image::GBuffer> glPass = gbuffers(r, mesh, view, true);
+    const std::vector<image::GBuffer> cpuPass = gbuffers(r, mesh, view, false);
+    ASSERT_EQ(glPass.size(), cpuPass.size());
+    Comparison all;
+    for (std::size_t b = 0; b < glPass.size(); ++b) {
+        const Comparison c = compare(glPass[b], cpuPass[b]);
+        all.covered += c.covered, all.coverDiffer += c.coverDiffer, all.otherSurface += c.otherSurface;
+        all.normal = std::max(all.normal, c.normal), all.position = std::max(all.position, c.position);
+        all.tangent = std::max(all.tangent, c.tangent), all.curvature = std::max(all.curvature, c.curvature);
+        EXPECT_EQ(glPass[b].depthRange.has_value(), cpuPass[b].depthRange.has_value()) << what;
+    }
+    std::cout << what << ": " << all.covered << " covered, A differs at " << all.coverDiffer << ", other surface at "
+              << all.otherSurface << ", largest differences n " << all.normal << " P " << all.position << " t "
+              << all.tangent << " k " << all.curvature << "\n";
+    EXPECT_GT(all.covered, 1000U) << what;
+    EXPECT_EQ(all.coverDiffer, 0U) << what;
+    EXPECT_LE(static_cast<double>(all.otherSurface), 2e-4 * static_cast<double>(all.covered)) << what;
+    EXPECT_LE(all.normal, 5e-4) << what;
+    EXPECT_LE(all.position, 1e-4) << what;
+    EXPECT_LE(all.tangent, 5e-4) << what;
+    EXPECT_LE(all.curvature, 5e-4) << what;
+}
+
+bool llvmpipe() { return test::glContext().info().renderer.find("llvmpipe") != std::string::npos; }
+
+TEST(SoftwareGBuffer, AppliesOnLlvmpipeAtOneAndFourSamplesUnlessAskedForGl) {
+    EXPECT_TRUE(gl::detail::SoftwareGBufferPass::applies("llvmpipe (LLVM 15.0.6, 256 bits)", 4));
+    EXPECT_TRUE(gl::detail::SoftwareGBufferPass::applies("llvmpipe (LLVM 15.0.6, 256 bits)", 1));
+    EXPECT_FALSE(gl::detail::SoftwareGBufferPass::applies("llvmpipe (LLVM 15.0.6, 256 bits)", 8));
+    EXPECT_FALSE(gl::detail::SoftwareGBufferPass::applies("NVIDIA H100/PCIe/SSE2", 4));
+    const GBufferChoice gl(true);
+    EXPECT_FALSE(gl::detail::SoftwareGBufferPass::applies("llvmpipe (LLVM 15.0.6, 256 bits)", 4));
+}
+
+TEST(SoftwareGBuffer, GivesTheGlPassesGBuffer) {
+    if (!llvmpipe()) {
+        GTEST_SKIP() << "the CPU G-buffer stands in for llvmpipe's only";
+    }
+    const geometry::Mesh scene = geometry::makeDefaultScene();
+    expectSameAsGl(scene, View{30, 20, 30, 1280, 720}, "default scene");
+    expectSameAsGl(scene, View{75, -10, 40, 1280, 720}, "default scene, low");
+    expectSameAsGl(scene, View{200, 45, 40, 801, 333, 50}, "default scene in bands");
+    expectSameAsGl(scene, View{120, 10, 30, 640, 360, 0, true}, "default scene, orthographic");
+    View mirrored{30, 20, 30, 640, 360};
+    mirrored.objectToWorld[0][0] = -1.0;  // x mirrored: the winding flips
+    expectSameAsGl(scene, mirrored, "default scene, mirrored");
+    expectSameAsGl(geometry::makeTorusKnot(2, 3, 1.0, 0.25, 256, 24), View{10, 60, 25, 720, 405}, "torus knot");
+    expectSameAsGl(geometry::makeSphere(1.0, 48, 24), View{0, 0, 60, 333, 211}, "sphere");
+}
+
+TEST(SoftwareGBuffer, GivesTheGlPassesGBufferOnFileMeshes) {
+    const std::filesystem::path wuson = "/usr/share/assimp/models/PLY/Wuson.ply";  // assimp-testmodels
+    if (!llvmpipe() || !std::filesystem::exists(wuson)) {
+        GTEST_SKIP() << "needs llvmpipe and assimp-testmodels";
+    }
+    expectSameAsGl(geometry::importMesh(wuson), View{30, 20, 30, 1280, 720, 68}, "Wuson in bands of 68 rows");
+}
+
+TEST(SoftwareGBuffer, ShowsBackFacesFlippedAsTheGlPass) {
+    if (!llvmpipe()) {
+        GTEST_SKIP() << "the CPU G-buffer stands in for llvmpipe's only";
+    }
+    // An open hemisphere-like bowl: half a sphere's triangles, seen from inside and outside.
+    geometry::Mesh sphere = geometry::makeSphere(1.0, 48, 24);
+    geometry::Mesh bowl = sphere;
+    bowl.indices.clear();
+    for (std::size_t t = 0; t + 2 < sphere.indices.size(); t += 3) {
+        const std::uint32_t* v = &sphere.indices[t];
+        if (sphere.positions[3 * v[0] + 1] + sphere.positions[3 * v[1] + 1] + sphere.positions[3 * v[2] + 1] < 0.0f) {
+            bowl.indices.insert(bowl.indices.end(), {v[0], v[1], v[2]});
+        }
+    }
+    geometry::computeTangents(bowl);
+    expectSameAsGl(bowl, View{30, 50, 40, 400, 300}, "bowl from above (inside)");
+    expectSameAsGl(bowl, View{30, -50, 40, 400, 300}, "bowl from below (outside)");
+}
+
+TEST(SoftwareGBuffer, FeedsTheGlPassesThatReadTheTargets) {
+    if (!llvmpipe()) {
+        GTEST_SKIP() << "the CPU G-buffer stands in for llvmpipe's only";
+    }
+    // The GLSL shading pass reads the G-buffer targets: after the CPU's G-buffer it shades
+    // what it shades after the GL pass's, within the float rounding above.
+    const geometry::Mesh scene = geometry::makeDefaultScene();
+    gl::Renderer r(test::glContext());
+    r.setMesh(scene);
+    OrbitParams p;
+    const Camera camera = orbitCamera(geometry::boundingSphere(scene), p, 16.0 / 9.0);
+    const FrameUniforms frame = resolveFrame(loadStyleOrPreset("builtin:comic"), FrameContext{});
+    image::ImageF shaded[2];
+    for (int k = 0; k < 2; ++k) {
+        const GBufferChoice scoped(k == 0);
+        r.renderGBuffer(camera, identityMatrix(), 320, 180, CurvatureSource::Object, 4);
+        shaded[k] = r.shade(frame, true);
+    }
+    ASSERT_EQ(shaded[0].data.size(), shaded[1].data.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < shaded[0].data.size(); ++i) {
+        differ += std::abs(shaded[0].data[i] - shaded[1].data[i]) > 2.0f / 255.0f ? 1 : 0;
+    }
+    EXPECT_LE(differ, shaded[0].data.size() / 2000) << "channels more than 2/255 apart";
+}
+
+}  // namespace
+}  // namespace primshade
