@@ -8,6 +8,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "crop.hpp"
 #include "primshade/core/anchor.hpp"
 #include "primshade/core/assert.hpp"
 #include "primshade/core/color.hpp"
@@ -213,7 +214,11 @@ void copyRows(const image::ImageF& band, int first, int rows, int top, image::Im
 // The memory of one band, kept from band to band and frame to frame: page faults on fresh
 // memory cost more than the work on this machine (docs/PERFORMANCE.md).
 struct SceneRenderer::BandBuffers {
-    image::GBuffer gbuffer;   // the band's G-buffer as read back
+    image::GBuffer gbuffer;  // the band's G-buffer as read back
+    // A one-band frame shaded by the engine on the mesh's rectangle only (crop.hpp): that
+    // rectangle's G-buffer and colour.
+    image::GBuffer crop;
+    cpu::ShadedImage cropShaded;
     image::ImageF lines;      // the band's line AOV (SPEC §6b)
     cpu::ShadedImage shaded;  // the engine's band at the sample resolution, or the exact AOV pass
     cpu::ShadedImage out;     // the band at the output size: colour, u, I
@@ -519,6 +524,20 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
                     exactAovs();
                 }
             }
+        } else if (single && k == 1 && !exactPass && !depthFromBand) {
+            // The mesh's rectangle only: every pixel outside it is the engine's uncovered one.
+            t = SteadyClock::now();
+            const std::array<int, 4> rect = detail::quadAligned(renderer_->coveredRect(), W, H);
+            renderer_->readBackGBuffer(buf.crop, rect);
+            result.timings.readbackMs += msSince(t);
+            t = SteadyClock::now();
+            options.aovs = false;
+            if (rect[2] > 0 && rect[3] > 0) {
+                cpu::shade(buf.crop, frames, options, buf.cropShaded);
+            }
+            detail::composeCropped(buf.cropShaded.color, rect, detail::uncoveredColor(frame), W, H, buf.out.color);
+            buf.out.u.clear(), buf.out.intensity.clear();
+            result.timings.shadeMs += msSince(t);
         } else {
             t = SteadyClock::now();
             renderer_->readBackGBuffer(buf.gbuffer);

@@ -12,6 +12,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "crop.hpp"
 #include "primshade/core/color.hpp"
 #include "primshade/core/error.hpp"
 #include "primshade/core/stopwatch.hpp"
@@ -153,17 +154,6 @@ DisplayConversion conversionFor(const FrameUniforms& frame, bool checkerboard) {
     conv.linear = static_cast<BlendSpace>(frame.blendSpace) == BlendSpace::Linear;
     conv.checker = checkerboard && frame.transparent != 0;
     return conv;
-}
-
-// The engine's quads (cpu::shade, SPEC §4b): pairs of columns from x = 0 and pairs of rows
-// from the bottom. The rectangle (GL rows) grown to whole quads, kept inside the frame.
-std::array<int, 4> quadAligned(const std::array<int, 4>& r, int width, int height) {
-    if (r[2] <= 0 || r[3] <= 0) {
-        return {0, 0, 0, 0};
-    }
-    const int x0 = r[0] & ~1, y0 = r[1] & ~1;
-    const int x1 = std::min(width, (r[0] + r[2] + 1) & ~1), y1 = std::min(height, (r[1] + r[3] + 1) & ~1);
-    return {x0, y0, x1 - x0, y1 - y0};
 }
 
 // The smallest rectangle holding a and b (empty ones ignored).
@@ -311,7 +301,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
         info.path = cropValid_ ? "cpu (cached G-buffer)" : "cpu";
         if (!cropValid_) {
             auto t = SteadyClock::now();
-            cropRect_ = quadAligned(renderer_->coveredRect(), W, H);
+            cropRect_ = detail::quadAligned(renderer_->coveredRect(), W, H);
             renderer_->readBackGBuffer(crop_, cropRect_);
             cropValid_ = true;
             info.readbackMs = msSince(t);
@@ -410,11 +400,7 @@ void ViewRenderer::shadeCropped(const FrameSet& frames, const cpu::ShadeOptions&
     if (crop_.width > 0 && crop_.height > 0) {
         shadeInto(crop_, frames, shadeOptions, cropShaded_, info);
     }
-    // What the engine writes where a pixel is uncovered (cpu::ShadedImage::color): the
-    // background's colour with alpha 1, or 0 where it is transparent.
-    const FrameUniforms& f = frames.styles[0];
-    background_ = f.transparent != 0 ? std::array<float, 4>{0, 0, 0, 0}
-                                     : std::array<float, 4>{f.background[0], f.background[1], f.background[2], 1};
+    background_ = detail::uncoveredColor(frames.styles[0]);  // the engine's uncovered pixels
     shadedCropped_ = true;
 }
 
@@ -449,19 +435,9 @@ void ViewRenderer::displayCropped(const FrameUniforms& frame, bool checkerboard)
 const cpu::ShadedImage& ViewRenderer::shaded() {
     if (shadedCropped_) {
         // The whole frame: the background, the shaded rectangle over it.
-        const int W = width_, H = height_;
         shaded_.u.clear();
         shaded_.intensity.clear();
-        shaded_.color = image::ImageF(W, H, 4);
-        for (std::size_t i = 0, n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H); i < n; ++i) {
-            std::copy(background_.begin(), background_.end(),
-                      shaded_.color.data.begin() + static_cast<std::ptrdiff_t>(4 * i));
-        }
-        const std::array<int, 4>& c = cropRect_;
-        for (int r = 0; r < c[3] && c[2] > 0; ++r) {
-            const float* from = cropShaded_.color.row(r);
-            std::copy(from, from + 4 * c[2], shaded_.color.row(H - c[1] - c[3] + r) + 4 * c[0]);
-        }
+        detail::composeCropped(cropShaded_.color, cropRect_, background_, width_, height_, shaded_.color);
         shadedCropped_ = false;
     }
     return shaded_;

@@ -1,4 +1,5 @@
 primshade_test(render_tests render SOURCES render_test.cpp golden_test.cpp view_test.cpp view_orbit_test.cpp coverage_test.cpp
+  crop_test.cpp
   band_test.cpp LIBS primshade::render primshade::geometry primshade::gl PkgConfig::STB PkgConfig::EPOXY)
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 primshade_test(sequence_tests unit SOURCES sequence_test.cpp LIBS primshade::render)
