@@ -126,7 +126,7 @@ void Renderer::renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, i
     const detail::PixelRect rect = m.meshRect(objectToView, camera.projectionMatrix(), width, height, rows.bottom);
     // On llvmpipe, the frames that software_gbuffer.hpp reproduces are computed on the CPU.
     m.cpuGBuffer = false;
-    if (m.vao != 0 && m.indexCount > 0 && !m.appearance.active() && source == CurvatureSource::Object &&
+    if (m.vao != 0 && m.indexCount > 0 && m.softwareGBuffer.reproducesMesh() && source == CurvatureSource::Object &&
         detail::SoftwareGBufferPass::applies(m.context.info().renderer, coverageSamples)) {
         detail::SoftwareGBufferInput in;
         in.coverage.objectToView = toView.data(), in.coverage.projection = projection.data();

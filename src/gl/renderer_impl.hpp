@@ -274,9 +274,16 @@ struct Renderer::Impl {
         if (!cpuGBuffer || cpuUploaded) {
             return;
         }
-        clearWritten(false);
-        softwareGBuffer.upload(normalView, tangentCover[0], position);
+        if (hasAlbedo) {  // SPEC §4c: the fourth target
+            ensureAlbedoTarget();
+        }
+        setGBufferTargets(hasAlbedo);
+        clearWritten(hasAlbedo);
+        softwareGBuffer.upload(normalView, tangentCover[0], position, hasAlbedo ? albedo : 0u);
         gpuWritten = softwareGBuffer.rect();
+        if (hasAlbedo) {
+            albedoWritten = softwareGBuffer.rect();
+        }
         cpuUploaded = true;
     }
 

@@ -391,9 +391,16 @@ bool softwareVisibility(SoftwareCoverageInput in, const PixelRect& rect, Softwar
             const double area = ax * by - bx * ay;
             const double dzdx = area != 0.0 ? (az * by - bz * ay) / area : 0.0;
             const double dzdy = area != 0.0 ? (ax * bz - bx * az) / area : 0.0;
+            // z at the centre of (px, py): zRow(py) + dzdx px, the row's part once per row.
+            int lastRow = -1;
+            double zRow = 0;
             const auto onCentre = [&](int px, int py) {
+                if (py != lastRow) {
+                    lastRow = py;
+                    zRow = z0 + dzdx * (0.5 - x0) + dzdy * (py + 0.5 - y0);
+                }
                 const std::ptrdiff_t i = static_cast<std::ptrdiff_t>(py) * w + px + origin;
-                const float z = static_cast<float>(z0 + dzdx * (px + 0.5 - x0) + dzdy * (py + 0.5 - y0));
+                const auto z = static_cast<float>(zRow + dzdx * px);
                 if (z < depth[i]) {
                     depth[i] = z, ids[i] = t;
                 }

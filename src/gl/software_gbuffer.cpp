@@ -59,7 +59,50 @@ void SoftwareGBufferPass::setMesh(const geometry::Mesh& mesh) {
     normals_ = mesh.normals.size() == 3 * n ? mesh.normals : std::vector<float>(3 * n, 0.0f);
     tangents_ = mesh.tangents.size() == 3 * n ? mesh.tangents : std::vector<float>(3 * n, 0.0f);
     curvature_ = mesh.curvature.size() == n ? mesh.curvature : std::vector<float>(n, 0.0f);
+    // SPEC §4c, as MeshAppearance::set uploads it: textures (reproduced only by the GL pass)
+    // where the mesh has UVs and a material names one; the triangles sorted by material.
+    appearance_ = mesh.hasAppearance();
+    textured_ = false;
+    const bool uvs = mesh.uvs.size() == 2 * n;
+    const auto valid = [&](std::int32_t t) { return t >= 0 && static_cast<std::size_t>(t) < mesh.textures.size(); };
+    for (const geometry::MeshMaterial& m : mesh.materials) {
+        textured_ = textured_ || (uvs && (valid(m.baseColorTexture) || valid(m.normalTexture)));
+    }
     indices_ = mesh.indices;
+    colors_.clear(), baseColors_.clear(), triangleMaterial_.clear();
+    if (!appearance_) {
+        return;
+    }
+    colors_.assign(3 * n, 1.0f);
+    if (mesh.colors.size() == 4 * n) {
+        for (std::size_t v = 0; v < n; ++v) {
+            std::copy_n(mesh.colors.data() + 4 * v, 3, colors_.data() + 3 * v);
+        }
+    }
+    const std::size_t count = std::max<std::size_t>(mesh.materials.size(), 1);
+    baseColors_.assign(3 * count, 1.0f);
+    for (std::size_t m = 0; m < mesh.materials.size(); ++m) {
+        std::copy_n(mesh.materials[m].baseColor, 3, baseColors_.data() + 3 * m);
+    }
+    const std::size_t triangles = mesh.triangleCount();
+    std::vector<std::uint32_t> material(triangles, 0);
+    if (mesh.materialIds.size() == n) {
+        for (std::size_t t = 0; t < triangles; ++t) {
+            material[t] =
+                std::min<std::uint32_t>(mesh.materialIds[mesh.indices[3 * t]], static_cast<std::uint32_t>(count - 1));
+        }
+    }
+    std::vector<std::uint32_t> order(triangles);
+    for (std::size_t t = 0; t < triangles; ++t) {
+        order[t] = static_cast<std::uint32_t>(t);
+    }
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return material[a] < material[b]; });
+    triangleMaterial_.resize(triangles);
+    for (std::size_t t = 0; t < triangles; ++t) {
+        std::copy_n(mesh.indices.data() + 3 * static_cast<std::size_t>(order[t]), 3, indices_.data() + 3 * t);
+        triangleMaterial_[t] = material[order[t]];
+    }
 }
 
 bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, int width, int height) {
@@ -104,8 +147,14 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
     g.width = w, g.height = h;
     g.projection = in.perspective ? Projection::Perspective : Projection::Orthographic;
     const auto planes = g.planes();
-    for (std::size_t p = 0; p < image::GBuffer::kGeometryPlanes; ++p) {
-        planes[p]->resize(pixels);
+    // The geometry planes, and SPEC §4c's albedo and material with an appearance.
+    const std::size_t planeCount = appearance_ ? planes.size() : image::GBuffer::kGeometryPlanes;
+    for (std::size_t p = 0; p < planes.size(); ++p) {
+        if (p < planeCount) {
+            planes[p]->resize(pixels);
+        } else {
+            planes[p]->clear();
+        }
     }
     const std::vector<float>&wx = work_.windowX, &wy = work_.windowY, &iw = work_.inverseW;
     // A triangle's perspective-correct barycentric weights before their normalisation, as
@@ -148,7 +197,7 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
             const std::size_t vi = visibilityRow + static_cast<std::size_t>(x);
             const std::uint32_t tri = visibility_.triangle[vi];
             if (tri == SoftwareVisibility::kNone) {  // uncovered: every plane 0 (SPEC §7 read-back)
-                for (std::size_t p = 0; p < image::GBuffer::kGeometryPlanes; ++p) {
+                for (std::size_t p = 0; p < planeCount; ++p) {
                     (*planes[p])[i] = 0.0f;
                 }
                 continue;
@@ -162,14 +211,17 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
                 b[k] = planes3.q[k][0] + planes3.q[k][1] * X + planes3.q[k][2] * Y;
             }
             const double inverse = 1.0 / (b[0] + b[1] + b[2]);
-            b[0] *= inverse, b[1] *= inverse, b[2] *= inverse;
+            // The weights in float from here (as the GPU interpolates; the sum of three
+            // products rounds within the measured bounds of software_gbuffer_test.cpp).
+            const auto b0 = static_cast<float>(b[0] * inverse), b1 = static_cast<float>(b[1] * inverse),
+                       b2 = static_cast<float>(b[2] * inverse);
             const std::uint32_t* v = planes3.v;
             const float* a0 = view_.data() + kViewFloats * v[0];
             const float* a1 = view_.data() + kViewFloats * v[1];
             const float* a2 = view_.data() + kViewFloats * v[2];
             std::array<float, kViewFloats> a{};
             for (std::size_t k = 0; k < kViewFloats; ++k) {
-                a[k] = static_cast<float>(b[0] * a0[k] + b[1] * a1[k] + b[2] * a2[k]);
+                a[k] = b0 * a0[k] + b1 * a1[k] + b2 * a2[k];
             }
             const double area = planes3.area;
             // Counter-clockwise in GL window coordinates (y up) is a positive area.
@@ -184,8 +236,18 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
             g.nx[i] = n[0], g.ny[i] = n[1], g.nz[i] = n[2];
             g.px[i] = a[0], g.py[i] = a[1], g.pz[i] = a[2];
             g.tx[i] = a[6] * tScale, g.ty[i] = a[7] * tScale, g.tz[i] = a[8] * tScale;
-            g.k[i] = static_cast<float>(b[0] * curvature_[v[0]] + b[1] * curvature_[v[1]] + b[2] * curvature_[v[2]]);
+            g.k[i] = b0 * curvature_[v[0]] + b1 * curvature_[v[1]] + b2 * curvature_[v[2]];
             g.a[i] = static_cast<float>(std::max(hits, 1)) / 4.0f;
+            if (appearance_) {  // uBaseColor.rgb x vColor.rgb, the material index
+                const std::uint32_t material = triangleMaterial_[tri];
+                float* albedo[3] = {&g.cr[i], &g.cg[i], &g.cb[i]};
+                for (std::size_t c = 0; c < 3; ++c) {
+                    const float vertex =
+                        b0 * colors_[3 * v[0] + c] + b1 * colors_[3 * v[1] + c] + b2 * colors_[3 * v[2] + c];
+                    *albedo[c] = baseColors_[3 * material + c] * vertex;
+                }
+                g.m[i] = static_cast<float>(material);
+            }
         }
     });
     if (in.samples == 1) {
@@ -231,7 +293,7 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
                     continue;
                 }
                 const std::size_t i = planeIndex(px, py), q = planeIndex(bestX, bestY);
-                for (std::size_t p = 0; p < image::GBuffer::kGeometryPlanes; ++p) {
+                for (std::size_t p = 0; p < planeCount; ++p) {
                     (*planes[p])[i] = (*planes[p])[q];
                 }
                 const int hits = sampleCount(visibility_.samples[visibilityIndex(px, py)]);
@@ -249,9 +311,12 @@ void SoftwareGBufferPass::readBack(const PixelRect& window, image::GBuffer& g, f
     // uncovered (0). The depth range reduces per row (min and max are exact).
     const PixelRect r = intersect(rect_, window);
     const auto to = g.planes();
-    const std::array<const std::vector<float>*, image::GBuffer::kGeometryPlanes> from{
-        &local_.nx, &local_.ny, &local_.nz, &local_.px, &local_.py, &local_.pz,
-        &local_.tx, &local_.ty, &local_.tz, &local_.k,  &local_.a};
+    const std::array<const std::vector<float>*, 15> from{&local_.nx, &local_.ny, &local_.nz, &local_.px, &local_.py,
+                                                         &local_.pz, &local_.tx, &local_.ty, &local_.tz, &local_.k,
+                                                         &local_.a,  &local_.cr, &local_.cg, &local_.cb, &local_.m};
+    // The albedo and material planes where both have them (the renderer sizes g's as
+    // this G-buffer's).
+    const std::size_t planeCount = !local_.cr.empty() && !g.cr.empty() ? from.size() : image::GBuffer::kGeometryPlanes;
     std::vector<float> rowMin(static_cast<std::size_t>(window[3]), std::numeric_limits<float>::infinity());
     std::vector<float> rowMax(static_cast<std::size_t>(window[3]), -std::numeric_limits<float>::infinity());
     const std::size_t W = static_cast<std::size_t>(window[2]);
@@ -266,7 +331,7 @@ void SoftwareGBufferPass::readBack(const PixelRect& window, image::GBuffer& g, f
             inside ? static_cast<std::size_t>(rect_[1] + rect_[3] - 1 - glRow) * static_cast<std::size_t>(rect_[2]) +
                          static_cast<std::size_t>(r[0] - rect_[0])
                    : 0;
-        for (std::size_t p = 0; p < image::GBuffer::kGeometryPlanes; ++p) {
+        for (std::size_t p = 0; p < planeCount; ++p) {
             float* dst = to[p]->data() + out;
             std::fill(dst, dst + c0, 0.0f);
             if (inside) {
@@ -288,7 +353,7 @@ void SoftwareGBufferPass::readBack(const PixelRect& window, image::GBuffer& g, f
     zMax = std::max(zMax, *std::max_element(rowMax.begin(), rowMax.end()));
 }
 
-void SoftwareGBufferPass::upload(GLuint t0, GLuint t1, GLuint position) const {
+void SoftwareGBufferPass::upload(GLuint t0, GLuint t1, GLuint position, GLuint albedo) const {
     if (rect_[2] <= 0 || rect_[3] <= 0) {
         return;
     }
@@ -299,6 +364,9 @@ void SoftwareGBufferPass::upload(GLuint t0, GLuint t1, GLuint position) const {
     glTextureSubImage2D(t0, 0, rect_[0], rect_[1], rect_[2], rect_[3], GL_RGBA, GL_FLOAT, packed.t0.data());
     glTextureSubImage2D(t1, 0, rect_[0], rect_[1], rect_[2], rect_[3], GL_RGBA, GL_FLOAT, packed.t1.data());
     glTextureSubImage2D(position, 0, rect_[0], rect_[1], rect_[2], rect_[3], GL_RGBA, GL_FLOAT, packed.position.data());
+    if (albedo != 0 && !packed.albedo.empty()) {
+        glTextureSubImage2D(albedo, 0, rect_[0], rect_[1], rect_[2], rect_[3], GL_RGBA, GL_FLOAT, packed.albedo.data());
+    }
 }
 
 }  // namespace primshade::gl::detail

@@ -17,9 +17,12 @@
 //   these attributes are its values to within a few units in the last place, not bit for bit
 //   (tests/gl/software_gbuffer_test.cpp measures the difference; docs/PERFORMANCE.md).
 //
-// Only the frames it reproduces come here: a mesh without an appearance (SPEC §4c: no
-// albedo, textures or normal maps), object κ, every vertex inside the clip volume, and not
-// PRIMSHADE_GL_GBUFFER=gl in the environment; the others take the GL pass.
+// Only the frames it reproduces come here: a mesh without textures (SPEC §4c: vertex
+// colours, material factors and several materials are reproduced, the albedo
+// uBaseColor.rgb x vColor.rgb and the material index of gbuffer.frag.glsl, the triangles in
+// the GL pass's order, sorted by material; base-colour textures and normal maps are not),
+// object κ, every vertex inside the clip volume, and not PRIMSHADE_GL_GBUFFER=gl in the
+// environment; the others take the GL pass.
 #pragma once
 
 #include <epoxy/gl.h>
@@ -50,6 +53,8 @@ public:
     // unless PRIMSHADE_GL_GBUFFER=gl.
     static bool applies(const std::string& renderer, int samples);
     void setMesh(const geometry::Mesh& mesh);
+    // Whether the mesh's G-buffer is reproduced here (it has no textures).
+    bool reproducesMesh() const { return !textured_; }
     // The G-buffer of the pixels of `rect` (GL rows of the band's targets; no covered sample
     // outside it), with width x height the G-buffer's size (the rim reads no neighbour past
     // it). False, with nothing done, where the frame needs the GL pass (a vertex outside the
@@ -60,13 +65,19 @@ public:
     // The pixels of `window` (GL rows) into g's planes (sized here, as readBackGBuffer), the
     // covered pixels' -P.z range accumulated into zMin, zMax (unpackGBufferRows).
     void readBack(const PixelRect& window, image::GBuffer& g, float& zMin, float& zMax) const;
-    // The texels of rect() into the G-buffer targets (t0, t1, P): what the GL pass would have
-    // drawn there, for a GL pass that reads them (the shading pass, shadows, κ_s).
-    void upload(GLuint t0, GLuint t1, GLuint position) const;
+    // The texels of rect() into the G-buffer targets (t0, t1, P, and the albedo target where
+    // the mesh has an appearance): what the GL pass would have drawn there, for a GL pass
+    // that reads them (the shading pass, shadows, κ_s).
+    void upload(GLuint t0, GLuint t1, GLuint position, GLuint albedo) const;
 
 private:
     std::vector<float> positions_, normals_, tangents_, curvature_;
-    std::vector<std::uint32_t> indices_;
+    std::vector<std::uint32_t> indices_;  // sorted by material, as MeshAppearance draws them
+    // SPEC §4c: with an appearance, each vertex's rgb (1 where the mesh has none), each
+    // triangle's material, the materials' factors (rgb).
+    bool appearance_ = false, textured_ = false;
+    std::vector<float> colors_, baseColors_;
+    std::vector<std::uint32_t> triangleMaterial_;
     std::vector<float> view_;  // per vertex: view-space P, N, T (9 floats)
     SoftwareCoverageWork work_;
     SoftwareVisibility visibility_;
