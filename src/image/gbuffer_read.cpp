@@ -182,7 +182,7 @@ public:
                             " (all files need one size)");
             }
             for (int c = 0; c < channels; ++c) {
-                present_[static_cast<std::size_t>(kPfmFiles[f].firstPlane + c)] = true;
+                present_[static_cast<std::size_t>(kPfmFiles[f].firstPlane) + static_cast<std::size_t>(c)] = true;
             }
         }
         header_.materials = readMaterialNames(folder / kMaterialsFile);
@@ -208,7 +208,8 @@ public:
                 std::array<float*, 3> dst{};
                 for (int c = 0; c < kPfmFiles[f].channels; ++c) {
                     dst[static_cast<std::size_t>(c)] =
-                        rowOf(*planes[static_cast<std::size_t>(kPfmFiles[f].firstPlane + c)], at, g.width);
+                        rowOf(*planes[static_cast<std::size_t>(kPfmFiles[f].firstPlane) + static_cast<std::size_t>(c)],
+                              at, g.width);
                 }
                 tasks.run([this, &errors, f, dst, top, count] {
                     try {
