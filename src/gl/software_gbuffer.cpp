@@ -156,6 +156,14 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
             planes[p]->clear();
         }
     }
+    // The planes' memory (pointers held once: the stores below need no reload of a vector).
+    std::array<float*, 15> out{};
+    for (std::size_t p = 0; p < planeCount; ++p) {
+        out[p] = planes[p]->data();
+    }
+    float *outNx = out[0], *outNy = out[1], *outNz = out[2], *outPx = out[3], *outPy = out[4], *outPz = out[5];
+    float *outTx = out[6], *outTy = out[7], *outTz = out[8], *outK = out[9], *outA = out[10];
+    float *outCr = out[11], *outCg = out[12], *outCb = out[13], *outM = out[14];
     const std::vector<float>&wx = work_.windowX, &wy = work_.windowY, &iw = work_.inverseW;
     // A triangle's perspective-correct barycentric weights before their normalisation, as
     // planes in window x, y: q_i = λ_i / w_i (λ the screen-space barycentrics).
@@ -198,7 +206,7 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
             const std::uint32_t tri = visibility_.triangle[vi];
             if (tri == SoftwareVisibility::kNone) {  // uncovered: every plane 0 (SPEC §7 read-back)
                 for (std::size_t p = 0; p < planeCount; ++p) {
-                    (*planes[p])[i] = 0.0f;
+                    out[p][i] = 0.0f;
                 }
                 continue;
             }
@@ -233,20 +241,20 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
             const float tLength = std::sqrt(a[6] * a[6] + a[7] * a[7] + a[8] * a[8]);
             const float tScale = tLength > 0.0f ? 1.0f / tLength : 0.0f;  // T = 0: no tangent
             const int hits = in.samples == 1 ? 4 : sampleCount(visibility_.samples[vi]);
-            g.nx[i] = n[0], g.ny[i] = n[1], g.nz[i] = n[2];
-            g.px[i] = a[0], g.py[i] = a[1], g.pz[i] = a[2];
-            g.tx[i] = a[6] * tScale, g.ty[i] = a[7] * tScale, g.tz[i] = a[8] * tScale;
-            g.k[i] = b0 * curvature_[v[0]] + b1 * curvature_[v[1]] + b2 * curvature_[v[2]];
-            g.a[i] = static_cast<float>(std::max(hits, 1)) / 4.0f;
+            outNx[i] = n[0], outNy[i] = n[1], outNz[i] = n[2];
+            outPx[i] = a[0], outPy[i] = a[1], outPz[i] = a[2];
+            outTx[i] = a[6] * tScale, outTy[i] = a[7] * tScale, outTz[i] = a[8] * tScale;
+            outK[i] = b0 * curvature_[v[0]] + b1 * curvature_[v[1]] + b2 * curvature_[v[2]];
+            outA[i] = static_cast<float>(std::max(hits, 1)) / 4.0f;
             if (appearance_) {  // uBaseColor.rgb x vColor.rgb, the material index
                 const std::uint32_t material = triangleMaterial_[tri];
-                float* albedo[3] = {&g.cr[i], &g.cg[i], &g.cb[i]};
-                for (std::size_t c = 0; c < 3; ++c) {
+                float* albedo[3] = {&outCr[i], &outCg[i], &outCb[i]};
+                for (std::size_t ch = 0; ch < 3; ++ch) {
                     const float vertex =
-                        b0 * colors_[3 * v[0] + c] + b1 * colors_[3 * v[1] + c] + b2 * colors_[3 * v[2] + c];
-                    *albedo[c] = baseColors_[3 * material + c] * vertex;
+                        b0 * colors_[3 * v[0] + ch] + b1 * colors_[3 * v[1] + ch] + b2 * colors_[3 * v[2] + ch];
+                    *albedo[ch] = baseColors_[3 * material + ch] * vertex;
                 }
-                g.m[i] = static_cast<float>(material);
+                outM[i] = static_cast<float>(material);
             }
         }
     });
@@ -294,10 +302,10 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
                 }
                 const std::size_t i = planeIndex(px, py), q = planeIndex(bestX, bestY);
                 for (std::size_t p = 0; p < planeCount; ++p) {
-                    (*planes[p])[i] = (*planes[p])[q];
+                    out[p][i] = out[p][q];
                 }
                 const int hits = sampleCount(visibility_.samples[visibilityIndex(px, py)]);
-                g.a[i] = static_cast<float>(hits) / 4.0f;
+                outA[i] = static_cast<float>(hits) / 4.0f;
             }
         });
     return true;
