@@ -164,11 +164,7 @@ void sliceRows(const PlaneRows& g, int top, int rows, image::GBuffer& band) {
     const image::GBuffer& h = *g.header;
     band.width = h.width;
     band.height = rows;
-    band.worldToCamera = h.worldToCamera;
-    band.objectToWorld = h.objectToWorld;
-    band.projection = h.projection;
-    band.depthRange = h.depthRange;
-    band.materials = h.materials;
+    image::copyHeader(h, band);
     const auto dst = band.planes();
     const auto begin = static_cast<std::ptrdiff_t>(top) * h.width;
     const auto count = static_cast<std::ptrdiff_t>(rows) * h.width;

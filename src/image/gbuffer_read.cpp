@@ -516,11 +516,7 @@ void shape(const GBuffer& header, const std::array<bool, 15>& present, const std
     g = GBuffer{};
     g.width = header.width;
     g.height = rows;
-    g.worldToCamera = header.worldToCamera;
-    g.objectToWorld = header.objectToWorld;
-    g.projection = header.projection;
-    g.depthRange = header.depthRange;
-    g.materials = header.materials;
+    copyHeader(header, g);
     std::vector<std::vector<float>*> planes;
     const auto all = g.planes();
     for (std::size_t p = 0; p < all.size(); ++p) {

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
 #include <numbers>
 
@@ -199,7 +198,7 @@ TEST(GlGBuffer, ScreenCurvatureMatchesCpu) {
     // Both G-buffers from the GL pass (a screen-κ frame always is; the object-κ one would be
     // computed on the CPU on llvmpipe, software_gbuffer.hpp, whose normals differ from the
     // GL pass's in the last digits, which κ_s's differences amplify beyond this bar).
-    setenv("PRIMSHADE_GL_GBUFFER", "gl", 1);
+    const test::ScopedEnv glPass("PRIMSHADE_GL_GBUFFER", "gl");
     gl::Renderer r(test::glContext());
     for (bool ortho : {false, true}) {
         const Scene s = makeScene(ortho);
@@ -226,7 +225,6 @@ TEST(GlGBuffer, ScreenCurvatureMatchesCpu) {
         EXPECT_EQ(bad, 0) << (ortho ? "orthographic" : "perspective");
         EXPECT_GT(sum / covered, 0.1);  // a sphere is convex
     }
-    unsetenv("PRIMSHADE_GL_GBUFFER");
 }
 
 // Anti-aliased coverage (renderGBuffer with 4 coverage samples) on a square whose edges and

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <numbers>
+#include <utility>
 
 #include "primshade/image/image.hpp"
 
@@ -96,5 +98,15 @@ void writeDiffImages(const std::string& name, const image::ImageF& actual, const
     image::writePng(name + "_expected.png", rgb(expected));
     image::writePng(name + "_diff.png", diff);
 }
+
+ScopedEnv::ScopedEnv(std::string name, const char* value) : name_(std::move(name)) {
+    if (value != nullptr) {
+        setenv(name_.c_str(), value, 1);
+    } else {
+        unsetenv(name_.c_str());
+    }
+}
+
+ScopedEnv::~ScopedEnv() { unsetenv(name_.c_str()); }
 
 }  // namespace primshade::test

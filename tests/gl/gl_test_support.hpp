@@ -28,4 +28,20 @@ struct ImageDiff {
 ImageDiff compareImages(const image::ImageF& a, const image::ImageF& b, double over);
 void writeDiffImages(const std::string& name, const image::ImageF& actual, const image::ImageF& expected);
 
+// The environment variable `name` set to `value` (unset where value is null) for the scope
+// of one object, unset after it (the renderer's choices: PRIMSHADE_GL_COVERAGE,
+// PRIMSHADE_GL_GBUFFER).
+class ScopedEnv {
+public:
+    ScopedEnv(std::string name, const char* value);
+    ~ScopedEnv();
+    ScopedEnv(const ScopedEnv&) = delete;
+    ScopedEnv& operator=(const ScopedEnv&) = delete;
+    ScopedEnv(ScopedEnv&&) = delete;
+    ScopedEnv& operator=(ScopedEnv&&) = delete;
+
+private:
+    std::string name_;
+};
+
 }  // namespace primshade::test

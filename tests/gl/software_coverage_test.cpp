@@ -27,20 +27,11 @@ namespace {
 // the G-buffer computed on the CPU with them).
 class CoverageChoice {
 public:
-    explicit CoverageChoice(const char* value) {
-        if (value != nullptr) {
-            setenv("PRIMSHADE_GL_COVERAGE", value, 1);
-        } else {
-            unsetenv("PRIMSHADE_GL_COVERAGE");
-        }
-        setenv("PRIMSHADE_GL_GBUFFER", "gl", 1);
-    }
-    ~CoverageChoice() {
-        unsetenv("PRIMSHADE_GL_COVERAGE");
-        unsetenv("PRIMSHADE_GL_GBUFFER");
-    }
-    CoverageChoice(const CoverageChoice&) = delete;
-    CoverageChoice& operator=(const CoverageChoice&) = delete;
+    explicit CoverageChoice(const char* value)
+        : coverage_("PRIMSHADE_GL_COVERAGE", value), gbuffer_("PRIMSHADE_GL_GBUFFER", "gl") {}
+
+private:
+    test::ScopedEnv coverage_, gbuffer_;
 };
 
 struct View {

@@ -29,19 +29,13 @@
 namespace primshade {
 namespace {
 
-// PRIMSHADE_GL_GBUFFER=gl for the scope of one object (or unset).
+// PRIMSHADE_GL_GBUFFER=gl (the GL pass) or unset (the CPU's) for the scope of one object.
 class GBufferChoice {
 public:
-    explicit GBufferChoice(bool gl) {
-        if (gl) {
-            setenv("PRIMSHADE_GL_GBUFFER", "gl", 1);
-        } else {
-            unsetenv("PRIMSHADE_GL_GBUFFER");
-        }
-    }
-    ~GBufferChoice() { unsetenv("PRIMSHADE_GL_GBUFFER"); }
-    GBufferChoice(const GBufferChoice&) = delete;
-    GBufferChoice& operator=(const GBufferChoice&) = delete;
+    explicit GBufferChoice(bool gl) : env_("PRIMSHADE_GL_GBUFFER", gl ? "gl" : nullptr) {}
+
+private:
+    test::ScopedEnv env_;
 };
 
 struct View {

@@ -108,6 +108,16 @@ inline bool isCovered(const GBuffer& g, std::size_t i) {
     return coverageAt(g, i) > 0.0f && n2 > 1e-12f;
 }
 
+// `to` takes `from`'s header attributes (worldToCamera, objectToWorld, projection,
+// depthRange, materials); its size and planes are left as they are.
+inline void copyHeader(const GBuffer& from, GBuffer& to) {
+    to.worldToCamera = from.worldToCamera;
+    to.objectToWorld = from.objectToWorld;
+    to.projection = from.projection;
+    to.depthRange = from.depthRange;
+    to.materials = from.materials;
+}
+
 // Reads a G-buffer: a multi-channel OpenEXR file (channels N.X N.Y N.Z, P.*, T.*, K, A,
 // C.R C.G C.B, M; HALF or FLOAT; scanline or tiled; one part; material names in the
 // stringvector attribute primshade:materials) or a folder of PFM files (normal.pfm,
