@@ -72,6 +72,10 @@ public:
     // base-colour texture, sampled mipmapped trilinear and sRGB-decoded, x vertex colour)
     // and material index of each pixel, and its normal maps perturb N (not T or κ).
     // Then, when source == Screen, the screen-curvature pass writes κ_s (SPEC §5) into K.
+    // On llvmpipe at 1 or 4 samples the G-buffer of a mesh without textures is computed on
+    // the CPU instead (software_gbuffer.hpp: the same covered pixels and A, the attributes
+    // within llvmpipe's float rounding; PRIMSHADE_GL_GBUFFER=gl keeps the GL pass);
+    // lastTimings().gbufferOnCpu says which ran.
     // The G-buffer keeps `camera`'s matrices for readBackGBuffer's header attributes.
     void renderGBuffer(const Camera& camera, const Mat4d& objectToWorld, int width, int height, CurvatureSource source,
                        int coverageSamples = 1);
@@ -95,8 +99,9 @@ public:
                        CurvatureSource source, int coverageSamples = 1);
 
     // The view depth -P.z of the nearest surface at each pixel centre of rows `rows` of the
-    // width x height frame (what renderGBuffer with one coverage sample gives there, bit for
-    // bit: the same vertex stage, depth test and interpolation), +infinity where no surface
+    // width x height frame (what the GL G-buffer pass with one coverage sample gives there,
+    // bit for bit: the same vertex stage, depth test and interpolation; the G-buffer computed
+    // on the CPU on llvmpipe, software_gbuffer.hpp, within float rounding), +infinity where no surface
     // is (or its normal does not normalise: background in the G-buffer): width x rows.count
     // floats into `into`, row 0 the band's top. A pass of its own (one R32F target, 4
     // bytes a pixel read back), for SPEC §6b line visibility; the G-buffer is left as it is.
