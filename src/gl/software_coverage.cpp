@@ -233,14 +233,20 @@ bool prepare(const SoftwareCoverageInput& in, const PixelRect& rect, SoftwareCov
                 const std::array<float, 4> view = glslTransform(in.objectToView, p[0], p[1], p[2], 1.0f);
                 const std::array<float, 4> clip = glslTransform(in.projection, view[0], view[1], view[2], view[3]);
                 const float w = clip[3];
-                if (!(w > 0.0f) || !(std::fabs(clip[0]) <= w) || !(std::fabs(clip[1]) <= w) ||
-                    !(std::fabs(clip[2]) < w)) {
+                const bool sides = in.unclippedSides || (std::fabs(clip[0]) <= w && std::fabs(clip[1]) <= w);
+                if (!(w > 0.0f) || !sides || !(std::fabs(clip[2]) < w)) {
                     inside = false;
                     return;
                 }
                 const float rw = 1.0f / w;
                 const float x = clip[0] * rw * sx + tx;
                 const float y = clip[1] * rw * sy + ty;
+                // Unclipped: kept where the 64-bit edge functions cannot overflow.
+                constexpr float kFar = 32768.0f;
+                if (!(std::fabs(x) <= kFar) || !(std::fabs(y) <= kFar)) {
+                    inside = false;
+                    return;
+                }
                 if (in.keepWindow) {  // the depth range's default [0, 1]: z / w * 0.5 + 0.5
                     work.windowX[v] = x, work.windowY[v] = y;
                     work.windowZ[v] = clip[2] * rw * 0.5f + 0.5f, work.inverseW[v] = rw;

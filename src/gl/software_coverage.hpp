@@ -35,6 +35,13 @@ struct SoftwareCoverageInput {
     int frameWidth = 0, frameHeight = 0;  // the viewport: (0, -bottom, frameWidth, frameHeight)
     int bottom = 0;
     bool keepWindow = false;  // keep the float window positions (SoftwareCoverageWork::windowX...)
+    // Accept vertices beyond the view's sides (not behind its near or far plane, nor further
+    // than 32768 pixels from the frame): their triangles are covered unclipped, where llvmpipe
+    // clips them against the sides (no guard band) and re-snaps the cut edges, so a sample
+    // near a cut edge can differ from llvmpipe's. For the G-buffer on the CPU, whose
+    // attributes are llvmpipe's within rounding anyway; false for the counts the GL pass
+    // reads (exact).
+    bool unclippedSides = false;
 };
 
 // m (GL column-major 4x4) times (x, y, z, w) as the GLSL `m * v` on llvmpipe, in float with

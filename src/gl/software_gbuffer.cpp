@@ -111,6 +111,7 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
     c.vertexCount = positions_.size() / 3;
     c.indices = indices_.data();
     c.indexCount = indices_.size() - indices_.size() % 3;
+    c.unclippedSides = true;  // close-ups too (software_coverage.hpp: a sample near a cut edge may differ)
     if (!softwareVisibility(c, rect, visibility_, work_)) {
         return false;
     }

@@ -6,7 +6,7 @@
 //
 // - which pixel centres and samples are covered: llvmpipe's own rules, exactly
 //   (softwareVisibility), so the covered pixels, the coverage A and the rim pixels are the
-//   GL pass's;
+//   GL pass's (but for a sample along an edge that llvmpipe's clipper cut at the view's sides);
 // - which triangle a centre shows: a depth test GL_LESS in draw order on float depths from
 //   the vertices' window positions (as the GL pass on its GL_DEPTH_COMPONENT32F target);
 // - what it holds: the vertex stage of gbuffer.vert.glsl in float, attributes interpolated
@@ -21,7 +21,8 @@
 // colours, material factors and several materials are reproduced, the albedo
 // uBaseColor.rgb x vColor.rgb and the material index of gbuffer.frag.glsl, the triangles in
 // the GL pass's order, sorted by material; base-colour textures and normal maps are not),
-// object κ, every vertex inside the clip volume, and not PRIMSHADE_GL_GBUFFER=gl in the
+// object κ, no vertex behind the near plane or beyond the far one (vertices beyond the
+// view's sides are fine: SoftwareCoverageInput::unclippedSides), and not PRIMSHADE_GL_GBUFFER=gl in the
 // environment; the others take the GL pass.
 #pragma once
 
@@ -57,8 +58,8 @@ public:
     bool reproducesMesh() const { return !textured_; }
     // The G-buffer of the pixels of `rect` (GL rows of the band's targets; no covered sample
     // outside it), with width x height the G-buffer's size (the rim reads no neighbour past
-    // it). False, with nothing done, where the frame needs the GL pass (a vertex outside the
-    // clip volume).
+    // it). False, with nothing done, where the frame needs the GL pass (a vertex behind the
+    // near plane or beyond the far one, or 32768 pixels off the frame).
     bool draw(SoftwareGBufferInput in, const PixelRect& rect, int width, int height);
     // The rectangle of the last draw: every pixel outside it is uncovered.
     const PixelRect& rect() const { return rect_; }

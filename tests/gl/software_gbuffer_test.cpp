@@ -127,7 +127,10 @@ Comparison compare(const image::GBuffer& gl, const image::GBuffer& cpu) {
 // A and the material index bit for bit; at most 0.1% of the covered pixels with an
 // attribute more than 5e-4 apart; positions within 1e-4 relative, tangents 0.2, albedo 5e-4;
 // at most 0.02% of the covered pixels on another surface (a depth tie at an intersection).
-void expectSameAsGl(const geometry::Mesh& mesh, const View& view, const std::string& what) {
+// coverTolerance: the fraction of covered pixels whose A may differ (0: bit for bit; a
+// close-up's triangles cut by the frame's sides, which llvmpipe clips and the CPU does not).
+void expectSameAsGl(const geometry::Mesh& mesh, const View& view, const std::string& what,
+                    double coverTolerance = 0.0) {
     gl::Renderer r(test::glContext());
     r.setMesh(mesh);
     const std::vector<image::GBuffer> glPass = gbuffers(r, mesh, view, true);
@@ -148,7 +151,7 @@ void expectSameAsGl(const geometry::Mesh& mesh, const View& view, const std::str
               << all.tangent << " k " << all.curvature << " albedo " << all.albedo << "; " << all.loose
               << " pixels over 5e-4\n";
     EXPECT_GT(all.covered, 1000U) << what;
-    EXPECT_EQ(all.coverDiffer, 0U) << what;
+    EXPECT_LE(static_cast<double>(all.coverDiffer), coverTolerance * static_cast<double>(all.covered)) << what;
     EXPECT_LE(static_cast<double>(all.otherSurface), 2e-4 * static_cast<double>(all.covered)) << what;
     EXPECT_LE(static_cast<double>(all.loose), 1e-3 * static_cast<double>(all.covered)) << what;
     EXPECT_LE(all.position, 1e-4) << what;
@@ -190,6 +193,27 @@ TEST(SoftwareGBuffer, GivesTheGlPassesGBufferOnFileMeshes) {
         GTEST_SKIP() << "needs llvmpipe and assimp-testmodels";
     }
     expectSameAsGl(geometry::importMesh(wuson), View{30, 20, 30, 1280, 720, 68}, "Wuson in bands of 68 rows");
+}
+
+TEST(SoftwareGBuffer, GivesTheGlPassesGBufferInCloseUps) {
+    if (!llvmpipe()) {
+        GTEST_SKIP() << "the CPU G-buffer stands in for llvmpipe's only";
+    }
+    // The mesh cut by the frame's sides (narrow fields of view): llvmpipe clips the cut
+    // triangles against the sides and snaps the new vertices again, the CPU covers them
+    // unclipped, so A may differ at a few pixels along cut edges (measured when written: no
+    // A differs in these views; one pixel shows another surface in a 2-degree view, a
+    // depth tie along an intersection; the coverage counts alone differed at 1 pixel of a
+    // 2-degree view at 250 degrees, where the counts were tried unclipped).
+    const geometry::Mesh scene = geometry::makeDefaultScene();
+    for (const double fov : {12.0, 5.0, 2.0}) {
+        for (const double azimuth : {10.0, 160.0, 250.0}) {
+            expectSameAsGl(scene, View{azimuth, 25, fov, 640, 360},
+                           "default scene, " + std::to_string(fov) + " degrees at " + std::to_string(azimuth), 1e-3);
+        }
+    }
+    expectSameAsGl(geometry::makeTorusKnot(2, 3, 1.0, 0.25, 256, 24), View{10, 60, 6, 720, 405, 60},
+                   "torus knot, close, bands", 1e-3);
 }
 
 TEST(SoftwareGBuffer, GivesTheGlPassesAlbedoAndMaterials) {
