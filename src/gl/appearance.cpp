@@ -19,6 +19,32 @@ void upload(GLuint buffer, const void* data, std::size_t bytes) {
 
 }  // namespace
 
+MaterialOrder materialOrder(const geometry::Mesh& mesh) {
+    const std::size_t n = mesh.vertexCount();
+    const std::size_t count = std::max<std::size_t>(mesh.materials.size(), 1);
+    const std::size_t tris = mesh.triangleCount();
+    const auto materialOf = [&](std::size_t t) {
+        return mesh.materialIds.size() == n ? std::min<std::uint32_t>(mesh.materialIds[mesh.indices[3 * t]],
+                                                                      static_cast<std::uint32_t>(count - 1))
+                                            : 0u;
+    };
+    MaterialOrder order;
+    order.first.assign(count + 1, 0);
+    for (std::size_t t = 0; t < tris; ++t) {
+        ++order.first[materialOf(t) + 1];
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+        order.first[i + 1] += order.first[i];
+    }
+    order.indices.resize(3 * tris);
+    std::vector<std::size_t> next(order.first.begin(), order.first.end() - 1);
+    for (std::size_t t = 0; t < tris; ++t) {
+        const std::size_t at = 3 * next[materialOf(t)]++;
+        std::copy_n(&mesh.indices[3 * t], 3, &order.indices[at]);
+    }
+    return order;
+}
+
 void MeshAppearance::set(const geometry::Mesh& mesh, GLuint vao, GLuint indexBuffer) {
     release();
     active_ = mesh.hasAppearance();
@@ -85,27 +111,9 @@ void MeshAppearance::set(const geometry::Mesh& mesh, GLuint vao, GLuint indexBuf
         materials_[i].baseTexture = textured ? texture(mat.baseColorTexture, true) : 0;
         materials_[i].normalTexture = textured ? texture(mat.normalTexture, false) : 0;
     }
-    // Triangles grouped by material (stable: each material's triangles in mesh order).
-    const std::size_t tris = mesh.triangleCount();
-    const auto materialOf = [&](std::size_t t) {
-        return mesh.materialIds.size() == n ? std::min<std::uint32_t>(mesh.materialIds[mesh.indices[3 * t]],
-                                                                      static_cast<std::uint32_t>(count - 1))
-                                            : 0u;
-    };
-    std::vector<std::size_t> perMaterial(count + 1, 0);
-    for (std::size_t t = 0; t < tris; ++t) {
-        ++perMaterial[materialOf(t) + 1];
-    }
-    for (std::size_t i = 0; i < count; ++i) {
-        perMaterial[i + 1] += perMaterial[i];
-    }
-    std::vector<std::uint32_t> sorted(mesh.indices.size());
-    std::vector<std::size_t> next(perMaterial.begin(), perMaterial.end() - 1);
-    for (std::size_t t = 0; t < tris; ++t) {
-        const std::size_t at = 3 * next[materialOf(t)]++;
-        std::copy_n(&mesh.indices[3 * t], 3, &sorted[at]);
-    }
-    upload(indexBuffer, sorted.data(), sorted.size() * sizeof(std::uint32_t));
+    const MaterialOrder order = materialOrder(mesh);
+    const std::vector<std::size_t>& perMaterial = order.first;
+    upload(indexBuffer, order.indices.data(), order.indices.size() * sizeof(std::uint32_t));
     for (std::size_t i = 0; i < count; ++i) {
         if (perMaterial[i + 1] > perMaterial[i]) {
             runs_.push_back({static_cast<std::uint32_t>(i), static_cast<GLsizei>(3 * perMaterial[i]),

@@ -13,6 +13,16 @@
 
 namespace primshade::gl::detail {
 
+// The mesh's triangles grouped by material, as the G-buffer pass draws them (stable: each
+// material's triangles in mesh order; materialIds of a triangle's first vertex, clamped to
+// the materials, 0 without them): the sorted indices, and material m's triangles
+// [first[m], first[m + 1]) of them (max(materials, 1) + 1 entries).
+struct MaterialOrder {
+    std::vector<std::uint32_t> indices;
+    std::vector<std::size_t> first;
+};
+MaterialOrder materialOrder(const geometry::Mesh& mesh);
+
 class MeshAppearance {
 public:
     MeshAppearance() = default;

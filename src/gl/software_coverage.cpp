@@ -35,7 +35,6 @@ constexpr std::int64_t kFixedOne = 1 << kFixedOrder;
 // The 4 standard sample positions (llvmpipe's lp_sample_pos_4x) in 1/256 pixel.
 constexpr std::array<std::array<std::int64_t, 2>, 4> kSamples{{{96, 32}, {224, 96}, {32, 160}, {160, 224}}};
 constexpr int kStripeRows = 16;
-constexpr std::array<std::uint8_t, 16> kBitCount{0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
 
 // The samples of rows [ya, yb] that `tri` covers, ORed into mask (pixel (x, y) at
 // mask[y * stride + x]: bits 0-3 the samples, bit 4 the centre). Pixels whose samples and
@@ -342,7 +341,7 @@ bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, in
             std::uint8_t* out = counts.data() + static_cast<std::size_t>(py) * static_cast<std::size_t>(targetWidth) +
                                 static_cast<std::size_t>(rx0);
             for (int x = 0; x < w; ++x) {
-                out[x] = kBitCount[row[x] & 15];
+                out[x] = static_cast<std::uint8_t>(coveredSamples(row[x]));
                 if ((row[x] & 15) != 0 && (row[x] & 16) == 0) {
                     rim.insert(rim.end(), {rx0 + x, py});
                 }

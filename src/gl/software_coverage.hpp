@@ -86,6 +86,13 @@ struct SoftwareCoverageWork {
 bool softwareCoverage(const SoftwareCoverageInput& in, const PixelRect& rect, int targetWidth,
                       std::vector<std::uint8_t>& counts, SoftwareCoverageWork& work);
 
+// The covered samples (0 to 4) of a pixel's mask: bits 0-3 (a table: no popcnt instruction
+// assumed).
+inline int coveredSamples(std::uint8_t mask) {
+    constexpr std::array<std::uint8_t, 16> kBits{0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+    return kBits[mask & 15u];
+}
+
 // What the G-buffer pass's depth test keeps at each pixel of a rectangle, for the G-buffer
 // computed on the CPU (software_gbuffer.hpp). Planes of rect's w x h pixels, row-major from
 // the rectangle's first GL row.

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <limits>
 
+#include "appearance.hpp"
 #include "gbuffer_pack.hpp"
 #include "packing.hpp"
 
@@ -34,12 +35,6 @@ std::array<float, 3> normalized(float x, float y, float z) {
 }
 
 constexpr std::size_t kViewFloats = 9;  // P, N, T of a vertex in view space
-
-// The covered samples of a pixel's mask (bits 0-3; a table: no popcnt instruction assumed).
-int sampleCount(std::uint8_t mask) {
-    static constexpr std::array<std::uint8_t, 16> kBits{0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
-    return kBits[mask & 15u];
-}
 
 }  // namespace
 
@@ -84,24 +79,13 @@ void SoftwareGBufferPass::setMesh(const geometry::Mesh& mesh) {
     for (std::size_t m = 0; m < mesh.materials.size(); ++m) {
         std::copy_n(mesh.materials[m].baseColor, 3, baseColors_.data() + 3 * m);
     }
-    const std::size_t triangles = mesh.triangleCount();
-    std::vector<std::uint32_t> material(triangles, 0);
-    if (mesh.materialIds.size() == n) {
-        for (std::size_t t = 0; t < triangles; ++t) {
-            material[t] =
-                std::min<std::uint32_t>(mesh.materialIds[mesh.indices[3 * t]], static_cast<std::uint32_t>(count - 1));
-        }
-    }
-    std::vector<std::uint32_t> order(triangles);
-    for (std::size_t t = 0; t < triangles; ++t) {
-        order[t] = static_cast<std::uint32_t>(t);
-    }
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return material[a] < material[b]; });
-    triangleMaterial_.resize(triangles);
-    for (std::size_t t = 0; t < triangles; ++t) {
-        std::copy_n(mesh.indices.data() + 3 * static_cast<std::size_t>(order[t]), 3, indices_.data() + 3 * t);
-        triangleMaterial_[t] = material[order[t]];
+    MaterialOrder order = materialOrder(mesh);  // MeshAppearance's drawing order
+    indices_ = std::move(order.indices);
+    triangleMaterial_.resize(indices_.size() / 3);
+    for (std::size_t m = 0; m + 1 < order.first.size(); ++m) {
+        std::fill(triangleMaterial_.begin() + static_cast<std::ptrdiff_t>(order.first[m]),
+                  triangleMaterial_.begin() + static_cast<std::ptrdiff_t>(order.first[m + 1]),
+                  static_cast<std::uint32_t>(m));
     }
 }
 
@@ -241,7 +225,7 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
             }
             const float tLength = std::sqrt(a[6] * a[6] + a[7] * a[7] + a[8] * a[8]);
             const float tScale = tLength > 0.0f ? 1.0f / tLength : 0.0f;  // T = 0: no tangent
-            const int hits = in.samples == 1 ? 4 : sampleCount(visibility_.samples[vi]);
+            const int hits = in.samples == 1 ? 4 : coveredSamples(visibility_.samples[vi]);
             outNx[i] = n[0], outNy[i] = n[1], outNz[i] = n[2];
             outPx[i] = a[0], outPy[i] = a[1], outPz[i] = a[2];
             outTx[i] = a[6] * tScale, outTy[i] = a[7] * tScale, outTz[i] = a[8] * tScale;
@@ -305,7 +289,7 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
                 for (std::size_t p = 0; p < planeCount; ++p) {
                     out[p][i] = out[p][q];
                 }
-                const int hits = sampleCount(visibility_.samples[visibilityIndex(px, py)]);
+                const int hits = coveredSamples(visibility_.samples[visibilityIndex(px, py)]);
                 outA[i] = static_cast<float>(hits) / 4.0f;
             }
         });
