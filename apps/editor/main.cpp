@@ -64,6 +64,15 @@ void onDrop(GLFWwindow* /*window*/, int count, const char** paths) {
     g_editor->dropFiles(files);
 }
 
+editor_ui::WindowPainter* g_painter = nullptr;
+
+// Part of the window was exposed: what it showed is gone, the next frame is presented whole.
+void onRefresh(GLFWwindow* /*window*/) {
+    if (g_painter != nullptr) {
+        g_painter->invalidatePresented();
+    }
+}
+
 void onClose(GLFWwindow* window) {
     if (g_editor != nullptr) {
         glfwSetWindowShouldClose(window, GLFW_FALSE);
@@ -265,6 +274,24 @@ int run(const Args& args) {
             editor_ui::WindowPainter painter;
             const char* redraw = std::getenv("PRIMSHADE_EDITOR_REDRAW_PANELS");
             painter.redrawPanels = redraw != nullptr && std::string(redraw) == "1";
+            // On a software rasteriser under X11, a frame that changes only the view puts the
+            // view window's box on screen alone (WindowPainter::presentRegions);
+            // PRIMSHADE_EDITOR_PRESENT_WHOLE=1 swaps whole frames. A screenshot reads the back
+            // buffer: whole frames there.
+            const char* whole = std::getenv("PRIMSHADE_EDITOR_PRESENT_WHOLE");
+            painter.presentRegions = args.screenshot.empty() && (whole == nullptr || std::string(whole) != "1") &&
+                                     context->info().software && gl::canPresentRegion();
+            g_painter = &painter;
+            glfwSetWindowRefreshCallback(window, onRefresh);
+            const auto present = [&] {
+                if (const auto& boxes = painter.presentBoxes()) {
+                    for (const std::array<int, 4>& b : *boxes) {
+                        gl::presentRegion(b[0], b[1], b[2], b[3]);
+                    }
+                } else {
+                    glfwSwapBuffers(window);
+                }
+            };
             const auto frame = [&] {
                 ImGui_ImplOpenGL3_NewFrame();
                 ImGui_ImplGlfw_NewFrame();
@@ -273,7 +300,7 @@ int run(const Args& args) {
                 ImGui::Render();
                 int fbW = 0, fbH = 0;
                 glfwGetFramebufferSize(window, &fbW, &fbH);
-                painter.paint(*ImGui::GetDrawData(), fbW, fbH, {0.1f, 0.1f, 0.11f});
+                painter.paint(*ImGui::GetDrawData(), fbW, fbH, {0.1f, 0.1f, 0.11f}, ui.viewPictureBox());
                 releaseHeldKeys(window);
             };
 
@@ -284,7 +311,7 @@ int run(const Args& args) {
                 // always is (a smaller --size shows it scaled into its panel).
                 for (int i = 0, fitted = 0; i < 3 || (args.size.empty() && fitted < 2 && i < 8); ++i) {
                     frame();
-                    glfwSwapBuffers(window);
+                    present();
                     glfwPollEvents();
                     const auto [pw, ph] = ui.viewPanelSize();
                     const auto [vw, vh] = *options.fixedViewSize;
@@ -302,6 +329,7 @@ int run(const Args& args) {
                 render::ViewFrameInfo parts;  // summed over the frames
                 int viewFrames = 0;
                 const std::size_t reused0 = painter.framesReused();
+                const std::size_t partial0 = painter.framesPresentedInPart();
                 const double cpu0 = processCpuMs();
                 const bool edit = !orbit && args.benchmark != "play";
                 if (edit) {
@@ -322,7 +350,7 @@ int run(const Args& args) {
                     }
                     const int drawnBefore = ui.viewFramesRendered();
                     frame();
-                    glfwSwapBuffers(window);
+                    present();
                     glfwPollEvents();
                     sum += msSince(t0);
                     if (ui.viewFramesRendered() != drawnBefore) {
@@ -364,8 +392,9 @@ int run(const Args& args) {
                     sum / args.benchmarkFrames - view * viewFrames / args.benchmarkFrames);
                 std::printf("process CPU time per frame: %.1f ms (every thread; the X server's not counted)\n",
                             cpuPerFrame);
-                std::printf("panels kept as pixels in %zu of %d frames\n", painter.framesReused() - reused0,
-                            args.benchmarkFrames);
+                std::printf("panels kept as pixels in %zu of %d frames, the view window presented alone in %zu\n",
+                            painter.framesReused() - reused0, args.benchmarkFrames,
+                            painter.framesPresentedInPart() - partial0);
                 std::printf("mean frame time: %.2f ms\n", sum / args.benchmarkFrames);
             } else if (!args.screenshot.empty()) {
                 for (int i = 0; i < std::max(args.frames, 1); ++i) {
@@ -403,7 +432,7 @@ int run(const Args& args) {
                 auto lastTick = SteadyClock::now();
                 while (!ui.shouldQuit()) {
                     frame();
-                    glfwSwapBuffers(window);
+                    present();
                     if (ui.windowTitle() != title) {
                         title = ui.windowTitle();
                         glfwSetWindowTitle(window, title.c_str());

@@ -157,6 +157,15 @@ bool Editor::busy() const { return ui_->matcap.job.state() != editor::MatcapImpo
 const render::ViewFrameInfo& Editor::lastViewFrame() const { return ui_->view.lastFrame; }
 int Editor::viewFramesRendered() const { return ui_->view.frames; }
 std::pair<int, int> Editor::viewPanelSize() const { return {ui_->view.panelWidth, ui_->view.panelHeight}; }
+
+std::optional<std::array<float, 4>> Editor::viewPictureBox() const {
+    const ViewBlit& b = ui_->view.blit;
+    if (b.texture == 0 || b.width <= 0 || b.height <= 0) {
+        return std::nullopt;
+    }
+    return std::array<float, 4>{static_cast<float>(b.x), static_cast<float>(b.y), static_cast<float>(b.x + b.width),
+                                static_cast<float>(b.y + b.height)};
+}
 const std::string& Editor::message() const { return ui_->status.message; }
 int Editor::badfComputations() const { return ui_->view.tools.badfComputations; }
 

@@ -151,6 +151,7 @@ void drawViewPanel(EditorContext& ed, ViewPanelUi& ui, const EditorOptions& opti
     renderViewIfNeeded(ed, ui, options, w, h);
     const ImVec2 origin = ImGui::GetCursorScreenPos();
     const ImVec2 size(static_cast<float>(std::max(w, 1)), static_cast<float>(std::max(h, 1)));
+    ui.blit = {};  // this frame's, if any
     if (ed.view.texture() != 0) {
         // Shown at the size rendered (the benchmarks' fixed size may differ from the panel).
         const float sx =

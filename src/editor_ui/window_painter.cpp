@@ -54,6 +54,10 @@ PixelBox pixelsOf(const ImDrawList& list, const ImDrawData& data) {
             std::min(std::floor(hi.y - 0.5f + e) + 1, std::ceil(clip.w))};
 }
 
+PixelBox unite(const PixelBox& a, const PixelBox& b) {
+    return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+}
+
 template <typename T>
 void append(std::vector<unsigned char>& out, const T& value) {
     const auto* p = reinterpret_cast<const unsigned char*>(&value);
@@ -126,7 +130,9 @@ void drawLists(const ImDrawData& data, std::vector<ImDrawList*>& lists) {
 
 }  // namespace
 
-void WindowPainter::paint(ImDrawData& data, int width, int height, std::array<float, 3> clear) {
+void WindowPainter::paint(ImDrawData& data, int width, int height, std::array<float, 3> clear,
+                          std::optional<std::array<float, 4>> opaque) {
+    presentBoxes_.reset();
     // The view window and its children (anchor pins, tools and overlays draw into them).
     std::unordered_set<const ImDrawList*> viewLists;
     if (ImGuiWindow* view = ImGui::FindWindowByName("view"); view != nullptr) {
@@ -144,6 +150,86 @@ void WindowPainter::paint(ImDrawData& data, int width, int height, std::array<fl
     const bool keepable = !redrawPanels && width > 0 && height > 0 && !view.empty() &&
                           panelBytes(data, panels, view, width, height, clear, bytes_, boxes);
     if (keepable && bytes_ == panels_) {
+        // The boxes to present alone: the pixels the view's lists may touch this frame and
+        // the last (what they drew there is drawn over) and the view's picture.
+        std::vector<PixelBox> lists;
+        for (const ImDrawList* list : view) {
+            if (const PixelBox b = pixelsOf(*list, data); !b.empty()) {
+                lists.push_back(b);
+            }
+        }
+        std::vector<PixelBox> regions = lists;
+        for (const std::array<float, 4>& b : lastViewLists_) {
+            const PixelBox last{b[0], b[1], b[2], b[3]};
+            if (std::none_of(lists.begin(), lists.end(), [&](const PixelBox& r) {
+                    return r.x0 <= last.x0 && r.y0 <= last.y0 && r.x1 >= last.x1 && r.y1 >= last.y1;
+                })) {
+                regions.push_back(last);  // not inside a box of this frame's
+            }
+        }
+        // The view's picture (drawn by a callback: no vertices), in the framebuffer's pixels.
+        PixelBox picture;
+        if (opaque) {
+            const ImVec2 o = data.DisplayPos, k = data.FramebufferScale;
+            picture = {((*opaque)[0] - o.x) * k.x, ((*opaque)[1] - o.y) * k.y, ((*opaque)[2] - o.x) * k.x,
+                       ((*opaque)[3] - o.y) * k.y};
+        }
+        // Each region but the picture, as up to four strips to clear (the picture's copy
+        // covers it, and a box cleared in part costs a software rasteriser about as much as
+        // drawing it), none of them reaching a panel's pixels.
+        std::vector<PixelBox> strips;
+        for (PixelBox r : regions) {
+            r = {std::max(r.x0, 0.0f), std::max(r.y0, 0.0f), std::min(r.x1, static_cast<float>(width)),
+                 std::min(r.y1, static_cast<float>(height))};
+            if (r.empty()) {
+                continue;
+            }
+            if (!r.overlaps(picture)) {
+                strips.push_back(r);
+                continue;
+            }
+            const PixelBox p{std::max(picture.x0, r.x0), std::max(picture.y0, r.y0), std::min(picture.x1, r.x1),
+                             std::min(picture.y1, r.y1)};
+            for (const PixelBox& strip : {PixelBox{r.x0, r.y0, r.x1, p.y0}, PixelBox{r.x0, p.y1, r.x1, r.y1},
+                                          PixelBox{r.x0, p.y0, p.x0, p.y1}, PixelBox{p.x1, p.y0, r.x1, p.y1}}) {
+                if (!strip.empty()) {
+                    strips.push_back(strip);
+                }
+            }
+        }
+        const bool partial = presentRegions && shown_ && layerHoldsPanels_ &&
+                             std::none_of(boxes.begin(), boxes.end(), [&](const PixelBox& b) {
+                                 return std::any_of(strips.begin(), strips.end(),
+                                                    [&](const PixelBox& strip) { return b.overlaps(strip); });
+                             });
+        lastViewLists_.clear();
+        for (const PixelBox& b : lists) {
+            lastViewLists_.push_back({b.x0, b.y0, b.x1, b.y1});
+        }
+        shown_ = presentRegions;
+        if (partial) {
+            // The panels on screen already: these boxes as a whole frame draws them.
+            ++reused_, ++partial_;
+            const auto glBox = [&](const PixelBox& b) {
+                return std::array<int, 4>{static_cast<int>(b.x0), height - static_cast<int>(b.y1),
+                                          static_cast<int>(b.x1 - b.x0), static_cast<int>(b.y1 - b.y0)};
+            };
+            std::vector<std::array<int, 4>> present;
+            for (const PixelBox& strip : strips) {
+                const std::array<int, 4> b = glBox(strip);
+                gl::clearWindowBox(width, height, b[0], b[1], b[2], b[3], clear[0], clear[1], clear[2]);
+                present.push_back(b);
+            }
+            if (!picture.empty()) {
+                present.push_back(glBox({std::max(picture.x0, 0.0f), std::max(picture.y0, 0.0f),
+                                         std::min(picture.x1, static_cast<float>(width)),
+                                         std::min(picture.y1, static_cast<float>(height))}));
+            }
+            gl::bindWindowFramebuffer(width, height);
+            drawLists(data, view);
+            presentBoxes_ = std::move(present);
+            return;
+        }
         if (!layerHoldsPanels_) {
             // The same panels two frames running: drawn once more, into the layer.
             layer_.beginDrawing(width, height, clear[0], clear[1], clear[2]);
@@ -168,6 +254,13 @@ void WindowPainter::paint(ImDrawData& data, int width, int height, std::array<fl
         panels_.clear();
     }
     layerHoldsPanels_ = false;
+    shown_ = presentRegions && keepable;  // the window shows panels_ once presented whole
+    lastViewLists_.clear();
+    for (const ImDrawList* list : view) {
+        if (const PixelBox b = pixelsOf(*list, data); !b.empty()) {
+            lastViewLists_.push_back({b.x0, b.y0, b.x1, b.y1});
+        }
+    }
     gl::beginWindowFrame(width, height, clear[0], clear[1], clear[2]);
     ImGui_ImplOpenGL3_RenderDrawData(&data);
 }

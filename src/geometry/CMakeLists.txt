@@ -4,6 +4,7 @@
 add_library(primshade_geometry
   mesh.cpp
   topology.cpp
+  closed.cpp
   normals.cpp
   curvature.cpp
   tangents.cpp

@@ -52,6 +52,7 @@ add_library(primshade_gl
   software_coverage.cpp
   software_gbuffer.cpp
   window.cpp
+  window_present.cpp
   overlay.cpp
   export.cpp
   export_json.cpp
@@ -61,7 +62,7 @@ add_library(primshade_gl
 add_library(primshade::gl ALIAS primshade_gl)
 set_target_properties(primshade_gl PROPERTIES EXPORT_NAME gl OUTPUT_NAME primshade_gl POSITION_INDEPENDENT_CODE ON)
 target_include_directories(primshade_gl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(primshade_gl PUBLIC primshade_core primshade_image PRIVATE PkgConfig::EPOXY OpenGL::EGL TBB::tbb nlohmann_json::nlohmann_json)
+target_link_libraries(primshade_gl PUBLIC primshade_core primshade_image primshade_geometry PRIVATE PkgConfig::EPOXY OpenGL::EGL TBB::tbb nlohmann_json::nlohmann_json)
 primshade_warnings(primshade_gl)
 install(TARGETS primshade_gl EXPORT primshadeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -178,13 +178,26 @@ bool setUpPlanes(std::int64_t x[3], std::int64_t y[3], std::int64_t* c, std::int
 
 // The triangle of indices i[0..2] set up for the 4 samples and for the centre, its pixel box
 // kept to the rectangle; an empty box (x0 > x1) where it covers no sample there.
-CoverageTriangle setUp(const std::uint32_t* i, const SoftwareCoverageWork& work, int rx0, int ry0, int rx1, int ry1) {
+CoverageTriangle setUp(const std::uint32_t* i, const SoftwareCoverageWork& work, int rx0, int ry0, int rx1, int ry1,
+                       std::int8_t closed, bool frontIsClockwise) {
     CoverageTriangle tri{};
     tri.x0 = 1, tri.x1 = 0;
     std::int64_t x[3], y[3], cx[3], cy[3];
     for (int k = 0; k < 3; ++k) {
         x[k] = work.x[i[k]], y[k] = work.y[i[k]];
         cx[k] = work.centreX[i[k]], cy[k] = work.centreY[i[k]];
+    }
+    if (closed != 0) {
+        // Skipped (SoftwareCoverageInput::closed) where both snappings turn it away.
+        const auto away = [&](const std::int64_t* px, const std::int64_t* py) {
+            const std::int64_t area = (px[1] - px[0]) * (py[2] - py[0]) - (px[2] - px[0]) * (py[1] - py[0]);
+            const bool towardViewer = (area > 0) != frontIsClockwise;  // counter-clockwise: y up
+            return area == 0 || towardViewer != (closed > 0);
+        };
+        if (away(x, y) && away(cx, cy)) {
+            tri.centre = false;
+            return tri;
+        }
     }
     tri.centre = setUpPlanes(cx, cy, tri.centreC, tri.centreDcdx, tri.centreDcdy);
     if (!setUpPlanes(x, y, tri.c, tri.dcdx, tri.dcdy)) {
@@ -271,12 +284,13 @@ bool prepare(const SoftwareCoverageInput& in, const PixelRect& rect, SoftwareCov
     const int stripes = stripeCount(rect);
     std::vector<CoverageTriangle>& triangles = work.triangles;
     triangles.resize(in.indexCount / 3);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 2048),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-                          for (std::size_t t = range.begin(); t < range.end(); ++t) {
-                              triangles[t] = setUp(in.indices + 3 * t, work, rx0, ry0, rx1, ry1);
-                          }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, triangles.size(), 2048), [&](const tbb::blocked_range<std::size_t>& range) {
+            for (std::size_t t = range.begin(); t < range.end(); ++t) {
+                triangles[t] = setUp(in.indices + 3 * t, work, rx0, ry0, rx1, ry1,
+                                     in.closed != nullptr ? in.closed[t] : std::int8_t{0}, in.frontIsClockwise);
+            }
+        });
     // The stripes a triangle touches, [first, last] (last < first for an empty box).
     const auto firstStripe = [&](const CoverageTriangle& tri) { return (tri.y0 - ry0) / kStripeRows; };
     const auto lastStripe = [&](const CoverageTriangle& tri) {

@@ -42,6 +42,16 @@ struct SoftwareCoverageInput {
     // attributes are llvmpipe's within rounding anyway; false for the counts the GL pass
     // reads (exact).
     bool unclippedSides = false;
+    // For softwareVisibility: per triangle, geometry::closedOrientation of the mesh (null:
+    // none), and whether a clockwise triangle in window coordinates faces the viewer (a
+    // mirroring transform). A triangle of a closed part whose window positions, snapped for
+    // the samples and for the centre alike, turn it away from the viewer is skipped: the
+    // covered samples and centres are the same without it (each is covered by a triangle of
+    // its part turned toward the viewer too, which is nearer wherever the part does not
+    // cross itself), only which triangle a centre shows can change where a depth test
+    // between a part's two sides was decided by rounding.
+    const std::int8_t* closed = nullptr;
+    bool frontIsClockwise = false;
 };
 
 // m (GL column-major 4x4) times (x, y, z, w) as the GLSL `m * v` on llvmpipe, in float with

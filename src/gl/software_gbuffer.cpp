@@ -66,6 +66,7 @@ void SoftwareGBufferPass::setMesh(const geometry::Mesh& mesh) {
     indices_ = mesh.indices;
     colors_.clear(), baseColors_.clear(), triangleMaterial_.clear();
     if (!appearance_) {
+        closed_ = geometry::closedOrientation(positions_, indices_);
         return;
     }
     colors_.assign(3 * n, 1.0f);
@@ -87,6 +88,7 @@ void SoftwareGBufferPass::setMesh(const geometry::Mesh& mesh) {
                   triangleMaterial_.begin() + static_cast<std::ptrdiff_t>(order.first[m + 1]),
                   static_cast<std::uint32_t>(m));
     }
+    closed_ = geometry::closedOrientation(positions_, indices_);
 }
 
 bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, int width, int height) {
@@ -96,6 +98,12 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
     c.indices = indices_.data();
     c.indexCount = indices_.size() - indices_.size() % 3;
     c.unclippedSides = true;  // close-ups too (software_coverage.hpp: a sample near a cut edge may differ)
+    // The faces of closed parts turned away from the viewer skipped (software_coverage.hpp);
+    // PRIMSHADE_GL_GBUFFER_CULL=0 draws them (for comparisons).
+    const char* cull = std::getenv("PRIMSHADE_GL_GBUFFER_CULL");
+    c.closed =
+        closed_.size() == c.indexCount / 3 && (cull == nullptr || std::string(cull) != "0") ? closed_.data() : nullptr;
+    c.frontIsClockwise = in.frontIsClockwise;
     if (!softwareVisibility(c, rect, visibility_, work_)) {
         return false;
     }

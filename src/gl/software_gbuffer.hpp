@@ -74,6 +74,7 @@ public:
 private:
     std::vector<float> positions_, normals_, tangents_, curvature_;
     std::vector<std::uint32_t> indices_;  // sorted by material, as MeshAppearance draws them
+    std::vector<std::int8_t> closed_;     // geometry::closedOrientation of (positions_, indices_)
     // SPEC §4c: with an appearance, each vertex's rgb (1 where the mesh has none), each
     // triangle's material, the materials' factors (rgb).
     bool appearance_ = false, textured_ = false;

@@ -44,6 +44,22 @@ void beginWindowFrame(int width, int height, float r, float g, float b) {
     glClear(GL_COLOR_BUFFER_BIT);
 }
 
+void bindWindowFramebuffer(int width, int height) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, width, height);
+    glDisable(GL_SCISSOR_TEST);
+}
+
+void clearWindowBox(int windowWidth, int windowHeight, int x, int y, int width, int height, float r, float g, float b) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, windowWidth, windowHeight);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(x, y, width, height);
+    glClearColor(r, g, b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
+}
+
 void blitTextureToWindow(unsigned texture, int width, int height, int x, int y, int clipX, int clipY, int clipW,
                          int clipH) {
     static GLuint fbo = 0;

@@ -6,6 +6,7 @@
 // render::ViewRenderer on the host's context. No window-system code lives here.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -82,6 +83,10 @@ public:
     // The pixels the view panel had for the view in the last frame (the view's size where
     // EditorOptions::fixedViewSize is absent): the benchmarks lay their window out by it.
     std::pair<int, int> viewPanelSize() const;
+    // The box (x0, y0, x1, y1, ImGui's screen pixels) that this frame's view picture covers
+    // opaquely, copied texel for pixel into the window (WindowPainter::paint's `opaque`);
+    // empty where it is drawn otherwise (scaled) or not at all.
+    std::optional<std::array<float, 4>> viewPictureBox() const;
 
     std::string windowTitle() const;
     editor::Document& document() { return doc_; }

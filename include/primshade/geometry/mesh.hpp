@@ -78,6 +78,18 @@ struct Mesh {
 // bounding box, radius the largest distance from it to a vertex. Precondition: non-empty.
 BoundingSphere boundingSphere(const Mesh& mesh);
 
+// Per triangle of (positions, indices), which way its part of the surface faces where that
+// part is closed: +1 where the connected part it belongs to (triangles joined by edges whose
+// ends have bitwise-equal positions) is closed, every edge of it shared by exactly two of
+// its triangles that run it in opposite directions, and encloses a positive volume (its
+// counter-clockwise faces look outward); -1 where such a part encloses a negative volume
+// (its faces look inward); 0 elsewhere (an open, non-manifold or inconsistently wound part,
+// or one of no volume). Triangles whose corners share positions have no area and are
+// ignored (0). Seen from outside every closed part, each part's faces turned away from the
+// viewer are hidden behind its faces turned toward it (the CPU G-buffer skips them).
+std::vector<std::int8_t> closedOrientation(const std::vector<float>& positions,
+                                           const std::vector<std::uint32_t>& indices);
+
 // The mesh point closest to `point` (object space): its position and the normal and
 // tangent interpolated over its triangle (barycentric; not re-normalised, 0 when the mesh
 // has none). Anchored lights without a normal use it (SPEC §3). nullopt without triangles.

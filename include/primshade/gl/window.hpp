@@ -28,6 +28,26 @@ void beginWindowFrame(int width, int height, float r, float g, float b);
 void blitTextureToWindow(unsigned texture, int width, int height, int x, int y, int clipX, int clipY, int clipW,
                          int clipH);
 
+// Binds the window's framebuffer and sets the viewport to width x height, the scissor
+// test off: beginWindowFrame without the clear.
+void bindWindowFramebuffer(int width, int height);
+
+// Clears the box (x, y from the window's bottom left, GL's rows; width x height) of the
+// window's framebuffer to (r, g, b, 1), the rest untouched. Leaves the window's framebuffer
+// bound, the viewport width x height of the whole window (windowWidth x windowHeight) and
+// the scissor test off.
+void clearWindowBox(int windowWidth, int windowHeight, int x, int y, int width, int height, float r, float g, float b);
+
+// Whether the window of the current context can put one rectangle of its back buffer on
+// screen, the rest of the window showing what it showed (GLX_MESA_copy_sub_buffer: Mesa's
+// software rasterisers under X11, where a whole swap is a copy of every pixel anyway).
+// False for other window systems (EGL, Wayland) and GLX without the extension.
+bool canPresentRegion();
+// Puts the box (x, y from the window's bottom left, GL's rows; width x height) of the back
+// buffer on screen: a present of that part only, where canPresentRegion. The back buffer
+// keeps its pixels.
+void presentRegion(int x, int y, int width, int height);
+
 // An RGBA8 picture of the window kept between frames: what the host draws into it once
 // (the editor's panels while only its view changes) is copied into the window's
 // framebuffer in later frames instead of being drawn again. Drawn into as into the window
