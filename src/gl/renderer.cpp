@@ -321,6 +321,28 @@ void Renderer::readBackGBuffer(image::GBuffer& into, const std::array<int, 4>& w
     m.timings.readbackMs = msSince(start);
 }
 
+const image::GBuffer* Renderer::lendGBuffer(const std::array<int, 4>& window) {
+    Impl& m = *impl_;
+    if (!m.hasGBuffer || !m.cpuGBuffer || !m.shadows.empty() || window != m.softwareGBuffer.rect() || window[2] <= 0 ||
+        window[3] <= 0) {
+        return nullptr;
+    }
+    // The header readBackGBuffer sets, on the pass's own planes.
+    float zMin = std::numeric_limits<float>::infinity(), zMax = -zMin;
+    image::GBuffer& g = m.softwareGBuffer.lend(zMin, zMax);
+    g.worldToCamera = m.header.worldToCamera;
+    g.objectToWorld = m.header.objectToWorld;
+    g.projection = m.header.projection;
+    g.depthRange = m.header.depthRange;
+    g.materials = m.rendered ? m.appearance.materialNames() : m.header.materials;
+    const std::optional<std::array<double, 2>> range = detail::depthRangeOf(zMin, zMax);
+    if (m.rendered && range) {
+        g.depthRange = range;
+    }
+    g.shadows.clear();
+    return &g;
+}
+
 void Renderer::setGBuffer(const image::GBuffer& g) {
     Impl& m = *impl_;
     m.hasGBuffer = false;

@@ -3,6 +3,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <array>
@@ -91,7 +92,10 @@ void SoftwareGBufferPass::setMesh(const geometry::Mesh& mesh) {
     closed_ = geometry::closedOrientation(positions_, indices_);
 }
 
-bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, int width, int height) {
+bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& meshRect, int width, int height) {
+    // Widened to whole 2x2 quads of the targets (the rectangle a viewer of the mesh's pixels
+    // shades, render/crop.hpp: quadAligned), so that lend() serves it as it is.
+    const PixelRect rect = quadAligned(meshRect, width, height);
     SoftwareCoverageInput& c = in.coverage;
     c.positions = positions_.data();
     c.vertexCount = positions_.size() / 3;
@@ -302,6 +306,37 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& rect, i
             }
         });
     return true;
+}
+
+PixelRect quadAligned(const PixelRect& r, int width, int height) {
+    if (r[2] <= 0 || r[3] <= 0) {
+        return {0, 0, 0, 0};
+    }
+    const int x0 = r[0] & ~1, y0 = r[1] & ~1;
+    const int x1 = std::min(width, (r[0] + r[2] + 1) & ~1), y1 = std::min(height, (r[1] + r[3] + 1) & ~1);
+    return {x0, y0, x1 - x0, y1 - y0};
+}
+
+image::GBuffer& SoftwareGBufferPass::lend(float& zMin, float& zMax) {
+    const std::size_t n = local_.pixelCount();
+    const auto range = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, n, 16384),
+        std::array<float, 2>{std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()},
+        [&](const tbb::blocked_range<std::size_t>& r, std::array<float, 2> acc) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                if (local_.a[i] > 0.0f) {
+                    acc[0] = std::min(acc[0], -local_.pz[i]);
+                    acc[1] = std::max(acc[1], -local_.pz[i]);
+                }
+            }
+            return acc;
+        },
+        [](const std::array<float, 2>& a, const std::array<float, 2>& b) {
+            return std::array<float, 2>{std::min(a[0], b[0]), std::max(a[1], b[1])};
+        });
+    zMin = std::min(zMin, range[0]);
+    zMax = std::max(zMax, range[1]);
+    return local_;
 }
 
 void SoftwareGBufferPass::readBack(const PixelRect& window, image::GBuffer& g, float& zMin, float& zMax) const {

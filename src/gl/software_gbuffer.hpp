@@ -39,6 +39,10 @@
 
 namespace primshade::gl::detail {
 
+// r ({x, y, w, h}) widened to whole 2x2 quads of a width x height target (even x and y,
+// clamped to the target): render/crop.hpp's quadAligned.
+PixelRect quadAligned(const PixelRect& r, int width, int height);
+
 struct SoftwareGBufferInput {
     SoftwareCoverageInput coverage;       // positions, indices and matrices: set by draw from the mesh
     const float* normalMatrix = nullptr;  // GL column-major 3x3 (uNormalMatrix)
@@ -61,8 +65,12 @@ public:
     // it). False, with nothing done, where the frame needs the GL pass (a vertex behind the
     // near plane or beyond the far one, or 32768 pixels off the frame).
     bool draw(SoftwareGBufferInput in, const PixelRect& rect, int width, int height);
-    // The rectangle of the last draw: every pixel outside it is uncovered.
+    // The rectangle of the last draw (the mesh's rectangle widened to whole 2x2 quads):
+    // every pixel outside it is uncovered.
     const PixelRect& rect() const { return rect_; }
+    // The planes of rect() themselves (what readBack of that window copies), the covered
+    // pixels' -P.z range accumulated into zMin, zMax: valid until the next draw or setMesh.
+    image::GBuffer& lend(float& zMin, float& zMax);
     // The pixels of `window` (GL rows) into g's planes (sized here, as readBackGBuffer), the
     // covered pixels' -P.z range accumulated into zMin, zMax (unpackGBufferRows).
     void readBack(const PixelRect& window, image::GBuffer& g, float& zMin, float& zMax) const;

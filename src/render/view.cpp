@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <iterator>
 #include <limits>
 #include <vector>
@@ -121,31 +122,58 @@ struct DisplayConversion {
 // Display bytes of `count` pixels of output row `outRow` from column x0 on, into dst (4
 // bytes a pixel): the colour values from src, 4 floats a pixel, `step` floats apart (0: one
 // colour for every pixel).
+// One pixel's display bytes from colour p, over a light (0.8) or dark (0.6) checker where
+// conv.checker.
+void displayPixel(const float* p, bool light, const DisplayConversion& conv, unsigned char* q) {
+    if (conv.checker) {
+        // Display values (sRGB-encoded straight colour) over grey checkers (as display.frag).
+        const float a = std::clamp(p[3], 0.0f, 1.0f);
+        const float g = light ? 0.8f : 0.6f;
+        for (int c = 0; c < 3; ++c) {
+            const float s = conv.linear ? linearToSrgb(std::clamp(p[c], 0.0f, 1.0f)) : quantiseSrgb(p[c]);
+            q[c] = byteOf(s * a + g * (1.0f - a));
+        }
+    } else if (conv.linear) {
+        for (int c = 0; c < 3; ++c) {
+            q[c] = byteOfLinear(p[c], conv.thresholds, conv.buckets);
+        }
+    } else {
+        for (int c = 0; c < 3; ++c) {
+            q[c] = byteOf(p[c]);
+        }
+    }
+    q[3] = 255;
+}
+
 void displayRow(const float* src, std::size_t step, int x0, int count, int outRow, const DisplayConversion& conv,
                 unsigned char* dst) {
+    const auto lightAt = [&](int x) { return (((x / 8) + (outRow / 8)) & 1) == 0; };
+    if (step == 0) {
+        // One colour for every pixel (the background): its bytes made once (once a checker).
+        unsigned char bytes[2][4];
+        displayPixel(src, true, conv, bytes[0]);
+        displayPixel(src, false, conv, bytes[1]);
+        for (int i = 0; i < count; ++i) {
+            std::memcpy(dst + static_cast<std::size_t>(4 * i), bytes[conv.checker && !lightAt(x0 + i) ? 1 : 0], 4);
+        }
+        return;
+    }
     for (int i = 0; i < count; ++i) {
-        const int x = x0 + i;
         const float* p = src + step * static_cast<std::size_t>(i);
         unsigned char* q = dst + static_cast<std::size_t>(4 * i);
         if (conv.checker) {
-            // Display values (sRGB-encoded straight colour) over grey checkers (as display.frag).
-            const float a = std::clamp(p[3], 0.0f, 1.0f);
-            const bool light = (((x / 8) + (outRow / 8)) & 1) == 0;
-            const float g = light ? 0.8f : 0.6f;
-            for (int c = 0; c < 3; ++c) {
-                const float s = conv.linear ? linearToSrgb(std::clamp(p[c], 0.0f, 1.0f)) : quantiseSrgb(p[c]);
-                q[c] = byteOf(s * a + g * (1.0f - a));
-            }
+            displayPixel(p, lightAt(x0 + i), conv, q);
         } else if (conv.linear) {
             for (int c = 0; c < 3; ++c) {
                 q[c] = byteOfLinear(p[c], conv.thresholds, conv.buckets);
             }
+            q[3] = 255;
         } else {
             for (int c = 0; c < 3; ++c) {
                 q[c] = byteOf(p[c]);
             }
+            q[3] = 255;
         }
-        q[3] = 255;
     }
 }
 
@@ -302,7 +330,11 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
         if (!cropValid_) {
             auto t = SteadyClock::now();
             cropRect_ = detail::quadAligned(renderer_->coveredRect(), W, H);
-            renderer_->readBackGBuffer(crop_, cropRect_);
+            // The CPU's G-buffer of that rectangle as it is, where the renderer has one.
+            lentCrop_ = renderer_->lendGBuffer(cropRect_);
+            if (lentCrop_ == nullptr) {
+                renderer_->readBackGBuffer(crop_, cropRect_);
+            }
             cropValid_ = true;
             info.readbackMs = msSince(t);
         }
@@ -366,6 +398,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
 void ViewRenderer::newGBuffer() {
     ++generation_;
     fullValid_ = cropValid_ = false;
+    lentCrop_ = nullptr;
 }
 
 void ViewRenderer::readBackFull() {
@@ -397,8 +430,9 @@ void ViewRenderer::shadeInto(const image::GBuffer& g, const FrameSet& frames, co
 }
 
 void ViewRenderer::shadeCropped(const FrameSet& frames, const cpu::ShadeOptions& shadeOptions, ViewFrameInfo& info) {
-    if (crop_.width > 0 && crop_.height > 0) {
-        shadeInto(crop_, frames, shadeOptions, cropShaded_, info);
+    const image::GBuffer& crop = lentCrop_ != nullptr ? *lentCrop_ : crop_;
+    if (crop.width > 0 && crop.height > 0) {
+        shadeInto(crop, frames, shadeOptions, cropShaded_, info);
     }
     background_ = detail::uncoveredColor(frames.styles[0]);  // the engine's uncovered pixels
     shadedCropped_ = true;

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -126,7 +127,9 @@ Comparison compare(const image::GBuffer& gl, const image::GBuffer& cpu) {
 // and a normalised tangent that nearly cancels amplifies that. Held to: the covered pixels,
 // A and the material index bit for bit; at most 0.1% of the covered pixels with an
 // attribute more than 5e-4 apart; positions within 1e-4 relative, tangents 0.2, albedo 5e-4;
-// at most 0.02% of the covered pixels on another surface (a depth tie at an intersection).
+// at most 0.02% of the covered pixels on another surface (a depth tie at an intersection,
+// or at a silhouette where the GL pass's depth test kept a closed part's far side by
+// rounding and the CPU skips that side: 0 to 2 pixels a view, the normals opposite).
 // coverTolerance: the fraction of covered pixels whose A may differ (0: bit for bit; a
 // close-up's triangles cut by the frame's sides, which llvmpipe clips and the CPU does not).
 void expectSameAsGl(const geometry::Mesh& mesh, const View& view, const std::string& what,
@@ -185,6 +188,75 @@ TEST(SoftwareGBuffer, GivesTheGlPassesGBuffer) {
     expectSameAsGl(scene, mirrored, "default scene, mirrored");
     expectSameAsGl(geometry::makeTorusKnot(2, 3, 1.0, 0.25, 256, 24), View{10, 60, 25, 720, 405}, "torus knot");
     expectSameAsGl(geometry::makeSphere(1.0, 48, 24), View{0, 0, 60, 333, 211}, "sphere");
+}
+
+TEST(SoftwareGBuffer, LendsWhatTheReadBackOfItsRectangleCopies) {
+    if (!llvmpipe()) {
+        GTEST_SKIP() << "the CPU G-buffer stands in for llvmpipe's only";
+    }
+    // gl::Renderer::lendGBuffer: the planes of the CPU's G-buffer of its rectangle (the mesh's,
+    // widened to whole quads) as they are, the same bits as readBackGBuffer of that window.
+    const geometry::Mesh scene = geometry::makeDefaultScene();
+    gl::Renderer r(test::glContext());
+    r.setMesh(scene);
+    OrbitParams p;
+    const Camera camera = orbitCamera(geometry::boundingSphere(scene), p, 16.0 / 9.0);
+    for (const bool gl : {false, true}) {
+        const GBufferChoice scoped(gl);
+        r.renderGBuffer(camera, identityMatrix(), 641, 361, CurvatureSource::Object, 4);
+        const std::array<int, 4> window = gl::detail::quadAligned(r.coveredRect(), 641, 361);
+        const image::GBuffer* lent = r.lendGBuffer(window);
+        if (gl) {
+            EXPECT_EQ(lent, nullptr) << "the GL pass's G-buffer is read back";
+            continue;
+        }
+        ASSERT_NE(lent, nullptr);
+        EXPECT_EQ(r.lendGBuffer({window[0], window[1], window[2] - 2, window[3]}), nullptr) << "another window";
+        image::GBuffer copy;
+        r.readBackGBuffer(copy, window);
+        ASSERT_EQ(lent->width, copy.width);
+        ASSERT_EQ(lent->height, copy.height);
+        EXPECT_EQ(lent->depthRange, copy.depthRange);
+        EXPECT_EQ(lent->projection, copy.projection);
+        EXPECT_EQ(lent->materials, copy.materials);
+        image::GBuffer held = *lent;  // planes() is a non-const accessor
+        const auto a = held.planes();
+        const auto b = copy.planes();
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            ASSERT_EQ(a[k]->size(), b[k]->size()) << "plane " << k;
+            EXPECT_EQ(std::memcmp(a[k]->data(), b[k]->data(), a[k]->size() * sizeof(float)), 0) << "plane " << k;
+        }
+    }
+}
+
+TEST(SoftwareGBuffer, SkipsTheHiddenFacesOfClosedPartsOnly) {
+    if (!llvmpipe()) {
+        GTEST_SKIP() << "the CPU G-buffer stands in for llvmpipe's only";
+    }
+    // The CPU G-buffer skips the faces of closed parts turned away from the viewer
+    // (software_coverage.hpp): the default scene's parts are closed and face outward; wound
+    // the other way they face inward (the faces skipped are the others), mirrored too; cut
+    // open (a part missing a triangle) nothing of it is skipped. Each still the GL pass's
+    // G-buffer: the same covered pixels and A, the same surfaces but at a silhouette tie.
+    const geometry::Mesh scene = geometry::makeDefaultScene();
+    const std::vector<std::int8_t> outward = geometry::closedOrientation(scene.positions, scene.indices);
+    EXPECT_EQ(std::count(outward.begin(), outward.end(), std::int8_t{1}),
+              static_cast<std::ptrdiff_t>(scene.triangleCount()))
+        << "the default scene's parts are closed";
+    geometry::Mesh inward = scene;
+    for (std::size_t t = 0; t + 2 < inward.indices.size(); t += 3) {
+        std::swap(inward.indices[t + 1], inward.indices[t + 2]);
+    }
+    const std::vector<std::int8_t> flipped = geometry::closedOrientation(inward.positions, inward.indices);
+    EXPECT_EQ(std::count(flipped.begin(), flipped.end(), std::int8_t{-1}),
+              static_cast<std::ptrdiff_t>(scene.triangleCount()));
+    expectSameAsGl(inward, View{30, 20, 30, 960, 540}, "default scene wound inward");
+    View mirrored{150, -20, 30, 640, 360};
+    mirrored.objectToWorld[1][1] = -1.0;
+    expectSameAsGl(inward, mirrored, "default scene wound inward, mirrored");
+    geometry::Mesh open = scene;
+    open.indices.resize(open.indices.size() - 3);
+    expectSameAsGl(open, View{30, 20, 30, 960, 540}, "default scene with a triangle missing");
 }
 
 TEST(SoftwareGBuffer, GivesTheGlPassesGBufferOnFileMeshes) {

@@ -116,6 +116,9 @@ private:
     // the pixels of cropRect_ (GL rows: the renderer's coveredRect grown to whole quads of
     // the engine; every pixel outside it is uncovered) only, what a one-sample frame shades.
     image::GBuffer full_, crop_;
+    // crop_'s pixels without a copy where the renderer lends them (gl::Renderer::lendGBuffer),
+    // else null; valid while cropValid_.
+    const image::GBuffer* lentCrop_ = nullptr;
     bool fullValid_ = false, cropValid_ = false;
     std::array<int, 4> cropRect_{};
     std::uint64_t generation_ = 0;               // of the GL G-buffer (newGBuffer)
