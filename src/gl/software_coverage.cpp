@@ -66,20 +66,35 @@ void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* ma
         }
         return in3 ? 16u : 0u;
     };
+    // The narrow path's edge values at the first pixel of row ya, stepped down a row (+dcdy)
+    // and along it (-dcdx) in 32 bits: exact, every value inside the box being below 2^30.
+    alignas(16) std::int32_t rowE[3][4] = {}, step[3][4] = {}, rowStep[3][4] = {};
+    std::int32_t rowEc[3] = {}, centreStep[3] = {}, centreRowStep[3] = {};
+    if (narrow) {
+        for (int i = 0; i < 3; ++i) {
+            for (std::size_t k = 0; k < 4; ++k) {
+                const std::int64_t X = X0 + kSamples[k][0], Y = Y0 + kSamples[k][1];
+                rowE[i][k] = static_cast<std::int32_t>(tri.c[i] + tri.dcdy[i] * Y - tri.dcdx[i] * X);
+                step[i][k] = static_cast<std::int32_t>(tri.dcdx[i] * kFixedOne);
+                rowStep[i][k] = static_cast<std::int32_t>(tri.dcdy[i] * kFixedOne);
+            }
+            rowEc[i] = static_cast<std::int32_t>(tri.centreC[i] + tri.centreDcdy[i] * Y0 - tri.centreDcdx[i] * X0);
+            centreStep[i] = static_cast<std::int32_t>(tri.centreDcdx[i] * kFixedOne);
+            centreRowStep[i] = static_cast<std::int32_t>(tri.centreDcdy[i] * kFixedOne);
+        }
+    }
     for (int py = ya; py <= yb; ++py) {
         std::uint8_t* row = mask + static_cast<std::ptrdiff_t>(py) * stride;
         if (narrow) {
-            alignas(16) std::int32_t e[3][4], step[3][4];
-            std::int32_t ec[3], centreStep[3];
+            alignas(16) std::int32_t e[3][4];
+            std::int32_t ec[3];
             for (int i = 0; i < 3; ++i) {
                 for (std::size_t k = 0; k < 4; ++k) {
-                    const std::int64_t X = X0 + kSamples[k][0], Y = std::int64_t{py} * kFixedOne + kSamples[k][1];
-                    e[i][k] = static_cast<std::int32_t>(tri.c[i] + tri.dcdy[i] * Y - tri.dcdx[i] * X);
-                    step[i][k] = static_cast<std::int32_t>(tri.dcdx[i] * kFixedOne);
+                    e[i][k] = rowE[i][k];
+                    rowE[i][k] += rowStep[i][k];
                 }
-                const std::int64_t Y = std::int64_t{py} * kFixedOne;
-                ec[i] = static_cast<std::int32_t>(tri.centreC[i] + tri.centreDcdy[i] * Y - tri.centreDcdx[i] * X0);
-                centreStep[i] = static_cast<std::int32_t>(tri.centreDcdx[i] * kFixedOne);
+                ec[i] = rowEc[i];
+                rowEc[i] += centreRowStep[i];
             }
             const std::int32_t centreOn = tri.centre ? 1 : 0;
 #if defined(__SSE2__)
@@ -90,11 +105,15 @@ void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* ma
             const __m128i s0 = _mm_load_si128(reinterpret_cast<const __m128i*>(step[0]));
             const __m128i s1 = _mm_load_si128(reinterpret_cast<const __m128i*>(step[1]));
             const __m128i s2 = _mm_load_si128(reinterpret_cast<const __m128i*>(step[2]));
+            // The centre's values in locals, not the array: the mask's byte stores may alias
+            // an array, which would keep them in memory.
+            std::int32_t c0 = ec[0], c1 = ec[1], c2 = ec[2];
+            const std::int32_t cs0 = centreStep[0], cs1 = centreStep[1], cs2 = centreStep[2];
             for (int px = tri.x0; px <= tri.x1; ++px) {
                 if (kEveryCentre || row[px] != 31) {
                     const __m128i in = _mm_and_si128(
                         _mm_and_si128(_mm_cmpgt_epi32(e0, zero), _mm_cmpgt_epi32(e1, zero)), _mm_cmpgt_epi32(e2, zero));
-                    const std::int32_t centre = centreOn & (ec[0] > 0) & (ec[1] > 0) & (ec[2] > 0);
+                    const std::int32_t centre = centreOn & (c0 > 0) & (c1 > 0) & (c2 > 0);
                     row[px] |= static_cast<std::uint8_t>(_mm_movemask_ps(_mm_castsi128_ps(in)) | (centre << 4));
                     if constexpr (kEveryCentre) {
                         if (centre != 0) {
@@ -105,7 +124,7 @@ void coverTriangle(const CoverageTriangle& tri, int ya, int yb, std::uint8_t* ma
                 e0 = _mm_sub_epi32(e0, s0);
                 e1 = _mm_sub_epi32(e1, s1);
                 e2 = _mm_sub_epi32(e2, s2);
-                ec[0] -= centreStep[0], ec[1] -= centreStep[1], ec[2] -= centreStep[2];
+                c0 -= cs0, c1 -= cs1, c2 -= cs2;
             }
 #else
             for (int px = tri.x0; px <= tri.x1; ++px) {
@@ -284,22 +303,31 @@ bool prepare(const SoftwareCoverageInput& in, const PixelRect& rect, SoftwareCov
     const int stripes = stripeCount(rect);
     std::vector<CoverageTriangle>& triangles = work.triangles;
     triangles.resize(in.indexCount / 3);
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, triangles.size(), 2048), [&](const tbb::blocked_range<std::size_t>& range) {
-            for (std::size_t t = range.begin(); t < range.end(); ++t) {
-                triangles[t] = setUp(in.indices + 3 * t, work, rx0, ry0, rx1, ry1,
-                                     in.closed != nullptr ? in.closed[t] : std::int8_t{0}, in.frontIsClockwise);
-            }
-        });
+    // Each triangle's box (x0, x1, y0, y1) on its own, for the binning; the set-up triangle
+    // stored only where the box is not empty (the rasteriser reads the binned ones only).
+    std::vector<std::array<int, 4>>& boxes = work.boxes;
+    boxes.resize(triangles.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 2048),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t t = range.begin(); t < range.end(); ++t) {
+                              const CoverageTriangle tri =
+                                  setUp(in.indices + 3 * t, work, rx0, ry0, rx1, ry1,
+                                        in.closed != nullptr ? in.closed[t] : std::int8_t{0}, in.frontIsClockwise);
+                              boxes[t] = {tri.x0, tri.x1, tri.y0, tri.y1};
+                              if (tri.x0 <= tri.x1) {
+                                  triangles[t] = tri;
+                              }
+                          }
+                      });
     // The stripes a triangle touches, [first, last] (last < first for an empty box).
-    const auto firstStripe = [&](const CoverageTriangle& tri) { return (tri.y0 - ry0) / kStripeRows; };
-    const auto lastStripe = [&](const CoverageTriangle& tri) {
-        return tri.x0 <= tri.x1 ? (tri.y1 - ry0) / kStripeRows : firstStripe(tri) - 1;
+    const auto firstStripe = [&](const std::array<int, 4>& box) { return (box[2] - ry0) / kStripeRows; };
+    const auto lastStripe = [&](const std::array<int, 4>& box) {
+        return box[0] <= box[1] ? (box[3] - ry0) / kStripeRows : firstStripe(box) - 1;
     };
     std::vector<std::uint32_t>& binEnd = work.binEnd;
     binEnd.assign(static_cast<std::size_t>(stripes) + 1, 0);
-    for (const CoverageTriangle& tri : triangles) {
-        for (int s = firstStripe(tri); s <= lastStripe(tri); ++s) {
+    for (const std::array<int, 4>& box : boxes) {
+        for (int s = firstStripe(box); s <= lastStripe(box); ++s) {
             ++binEnd[static_cast<std::size_t>(s) + 1];
         }
     }
@@ -311,9 +339,9 @@ bool prepare(const SoftwareCoverageInput& in, const PixelRect& rect, SoftwareCov
     std::vector<std::uint32_t>& fill = work.fill;
     binned.resize(binEnd.back());
     fill.assign(binEnd.begin(), binEnd.end() - 1);
-    for (std::size_t t = 0; t < triangles.size(); ++t) {
-        const CoverageTriangle& tri = triangles[t];
-        for (int s = firstStripe(tri); s <= lastStripe(tri); ++s) {
+    for (std::size_t t = 0; t < boxes.size(); ++t) {
+        const std::array<int, 4>& box = boxes[t];
+        for (int s = firstStripe(box); s <= lastStripe(box); ++s) {
             binned[fill[static_cast<std::size_t>(s)]++] = static_cast<std::uint32_t>(t);
         }
     }

@@ -80,7 +80,8 @@ struct SoftwareCoverageWork {
     // With SoftwareCoverageInput::keepWindow: the window position before snapping (x, y in
     // pixels of the band's rows, z in [0, 1]) and 1 / w_clip of each vertex.
     std::vector<float> windowX, windowY, windowZ, inverseW;
-    std::vector<CoverageTriangle> triangles;
+    std::vector<CoverageTriangle> triangles;  // set up where boxes[t] is not empty
+    std::vector<std::array<int, 4>> boxes;    // x0, x1, y0, y1 of each (x0 > x1: none)
     std::vector<std::uint32_t> binEnd, binned, fill;
     std::vector<std::vector<std::int32_t>> stripeRim;
     // Output: the rim pixels (x, y pairs, GL rows of the targets): their centre is covered by no
