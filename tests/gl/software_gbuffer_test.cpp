@@ -165,6 +165,14 @@ void expectSameAsGl(const geometry::Mesh& mesh, const View& view, const std::str
 
 bool llvmpipe() { return test::glContext().info().renderer.find("llvmpipe") != std::string::npos; }
 
+// The default scene on a renderer, and the default orbit's camera at 16:9.
+struct DefaultSceneView {
+    geometry::Mesh scene = geometry::makeDefaultScene();
+    gl::Renderer renderer{test::glContext()};
+    Camera camera = orbitCamera(geometry::boundingSphere(scene), OrbitParams{}, 16.0 / 9.0);
+    DefaultSceneView() { renderer.setMesh(scene); }
+};
+
 TEST(SoftwareGBuffer, AppliesOnLlvmpipeAtOneAndFourSamplesUnlessAskedForGl) {
     EXPECT_TRUE(gl::detail::SoftwareGBufferPass::applies("llvmpipe (LLVM 15.0.6, 256 bits)", 4));
     EXPECT_TRUE(gl::detail::SoftwareGBufferPass::applies("llvmpipe (LLVM 15.0.6, 256 bits)", 1));
@@ -196,11 +204,9 @@ TEST(SoftwareGBuffer, LendsWhatTheReadBackOfItsRectangleCopies) {
     }
     // gl::Renderer::lendGBuffer: the planes of the CPU's G-buffer of its rectangle (the mesh's,
     // widened to whole quads) as they are, the same bits as readBackGBuffer of that window.
-    const geometry::Mesh scene = geometry::makeDefaultScene();
-    gl::Renderer r(test::glContext());
-    r.setMesh(scene);
-    OrbitParams p;
-    const Camera camera = orbitCamera(geometry::boundingSphere(scene), p, 16.0 / 9.0);
+    DefaultSceneView view;
+    gl::Renderer& r = view.renderer;
+    const Camera& camera = view.camera;
     for (const bool gl : {false, true}) {
         const GBufferChoice scoped(gl);
         r.renderGBuffer(camera, identityMatrix(), 641, 361, CurvatureSource::Object, 4);
@@ -350,11 +356,9 @@ TEST(SoftwareGBuffer, FeedsTheGlPassesThatReadTheTargets) {
     }
     // The GLSL shading pass reads the G-buffer targets: after the CPU's G-buffer it shades
     // what it shades after the GL pass's, within the float rounding above.
-    const geometry::Mesh scene = geometry::makeDefaultScene();
-    gl::Renderer r(test::glContext());
-    r.setMesh(scene);
-    OrbitParams p;
-    const Camera camera = orbitCamera(geometry::boundingSphere(scene), p, 16.0 / 9.0);
+    DefaultSceneView view;
+    gl::Renderer& r = view.renderer;
+    const Camera& camera = view.camera;
     const FrameUniforms frame = resolveFrame(loadStyleOrPreset("builtin:comic"), FrameContext{});
     image::ImageF shaded[2];
     for (int k = 0; k < 2; ++k) {
