@@ -57,6 +57,12 @@ if(PRIMSHADE_XVFB_RUN AND PRIMSHADE_XDOTOOL AND TARGET primshade_editor_app)
               ${CMAKE_CURRENT_SOURCE_DIR}/editor_panels.sh $<TARGET_FILE:primshade_editor_app>
               ${PROJECT_SOURCE_DIR}/styles/sunset.json ${CMAKE_CURRENT_BINARY_DIR}/panels)
     set_tests_properties(gui_editor_panels PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
+    # Only the view put on screen while the panels stay: the screen as presented whole.
+    add_test(NAME gui_editor_present
+      COMMAND ${PRIMSHADE_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset"
+              ${CMAKE_CURRENT_SOURCE_DIR}/editor_present.sh $<TARGET_FILE:primshade_editor_app>
+              ${CMAKE_CURRENT_BINARY_DIR}/present)
+    set_tests_properties(gui_editor_present PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
   endif()
   # The lines tab: add a line set (dirty, lines in the view), widen it, save (ImageMagick's
   # import and convert count the view's dark pixels).
