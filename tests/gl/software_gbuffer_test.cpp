@@ -230,7 +230,9 @@ TEST(SoftwareGBuffer, LendsWhatTheReadBackOfItsRectangleCopies) {
         const auto b = copy.planes();
         for (std::size_t k = 0; k < a.size(); ++k) {
             ASSERT_EQ(a[k]->size(), b[k]->size()) << "plane " << k;
-            EXPECT_EQ(std::memcmp(a[k]->data(), b[k]->data(), a[k]->size() * sizeof(float)), 0) << "plane " << k;
+            if (!a[k]->empty()) {  // an absent plane's data() may be null, which memcmp may not take
+                EXPECT_EQ(std::memcmp(a[k]->data(), b[k]->data(), a[k]->size() * sizeof(float)), 0) << "plane " << k;
+            }
         }
     }
 }

@@ -2,7 +2,7 @@
 # GUI test of presenting only the view (run by CTest under xvfb-run, label "gui"): on a
 # software rasteriser under X11 a frame whose panels are those on screen puts only the
 # view's boxes on screen (editor_ui::WindowPainter::presentRegions, GLX_MESA_copy_sub_buffer).
-# The orbit benchmark takes that path in its frames, and after an orbit drag the window on
+# The orbit benchmark takes that path in its frames, and after a zoom of the view the window on
 # the X server (ImageMagick's import: the screen, not the back buffer) is the one that
 # presenting every frame whole gives (PRIMSHADE_EDITOR_PRESENT_WHOLE=1), bit for bit.
 #
@@ -21,7 +21,9 @@ fail() { echo "editor_present: $*" >&2; exit 1; }
 grep -q "the view window presented alone in 10" bench.log ||
   fail "the orbit's frames were not presented in part: $(grep 'kept as pixels' bench.log || cat bench.log)"
 
-# shot NAME [ENV...]: the window after an orbit drag over the view, once the view is still.
+# shot NAME [ENV...]: the window after the view zoomed in three wheel steps (the camera and
+# the mesh's rectangle change, the panels stay: what ImGui sums, so the same camera however
+# slowly the frames come), once the view is still.
 shot() {
   local name=$1
   shift
@@ -31,18 +33,20 @@ shot() {
   find_editor_window
   title_is "untitled - *" || fail "$name: the window title is '$(title)'"
   sleep 1
-  xdotool mousemove --window "$wid" 1000 400
-  sleep 0.3
-  xdotool mousedown 1
-  sleep 0.3
-  for x in $(seq 1000 15 1150); do
-    xdotool mousemove --window "$wid" "$x" 420
-    sleep 0.08
+  xdotool mousemove --window "$wid" 1000 420
+  sleep 0.5
+  xdotool click --repeat 3 --delay 300 4
+  # The window once it is still (two captures half a second apart agree; a slow build
+  # draws the last, anti-aliased frame later).
+  local i
+  for i in $(seq 20); do
+    sleep 0.5
+    import -window "$wid" "$name.png"
+    sleep 0.5
+    import -window "$wid" "${name}_again.png"
+    (($(pixels_apart "$name.png" "${name}_again.png" 0) == 0)) && break
   done
-  xdotool mouseup 1
-  xdotool mousemove --window "$wid" 1000 420  # the pointer where no hover changes a panel
-  sleep 2
-  import -window "$wid" "$name.png"
+  ((i < 20)) || fail "$name: the window never stood still"
   quit_editor "$name: "
 }
 shot part PRIMSHADE_EDITOR_PRESENT_WHOLE=0
