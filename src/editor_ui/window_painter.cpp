@@ -54,8 +54,37 @@ PixelBox pixelsOf(const ImDrawList& list, const ImDrawData& data) {
             std::min(std::floor(hi.y - 0.5f + e) + 1, std::ceil(clip.w))};
 }
 
-PixelBox unite(const PixelBox& a, const PixelBox& b) {
-    return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+// b inside the width x height framebuffer.
+PixelBox clampTo(const PixelBox& b, int width, int height) {
+    return {std::max(b.x0, 0.0f), std::max(b.y0, 0.0f), std::min(b.x1, static_cast<float>(width)),
+            std::min(b.y1, static_cast<float>(height))};
+}
+
+// The boxes of `regions` but `picture`, as up to four strips each (inside the framebuffer):
+// what a frame presented in part clears, the picture's copy covering the rest (a box
+// cleared in part costs a software rasteriser about as much as drawing it).
+std::vector<PixelBox> stripsAround(const std::vector<PixelBox>& regions, const PixelBox& picture, int width,
+                                   int height) {
+    std::vector<PixelBox> strips;
+    for (const PixelBox& region : regions) {
+        const PixelBox r = clampTo(region, width, height);
+        if (r.empty()) {
+            continue;
+        }
+        if (!r.overlaps(picture)) {
+            strips.push_back(r);
+            continue;
+        }
+        const PixelBox p{std::max(picture.x0, r.x0), std::max(picture.y0, r.y0), std::min(picture.x1, r.x1),
+                         std::min(picture.y1, r.y1)};
+        for (const PixelBox& strip : {PixelBox{r.x0, r.y0, r.x1, p.y0}, PixelBox{r.x0, p.y1, r.x1, r.y1},
+                                      PixelBox{r.x0, p.y0, p.x0, p.y1}, PixelBox{p.x1, p.y0, r.x1, p.y1}}) {
+            if (!strip.empty()) {
+                strips.push_back(strip);
+            }
+        }
+    }
+    return strips;
 }
 
 template <typename T>
@@ -146,90 +175,68 @@ void WindowPainter::paint(ImDrawData& data, int width, int height, std::array<fl
     for (int i = 0; i < data.CmdListsCount; ++i) {
         (viewLists.count(data.CmdLists[i]) != 0 ? view : panels).push_back(data.CmdLists[i]);
     }
+    // The pixels the view's lists may touch, this frame's and (kept for the next) the last's.
+    std::vector<PixelBox> lists;
+    for (const ImDrawList* list : view) {
+        if (const PixelBox b = pixelsOf(*list, data); !b.empty()) {
+            lists.push_back(b);
+        }
+    }
+    std::vector<std::array<float, 4>> lastLists = std::move(lastViewLists_);
+    lastViewLists_.clear();
+    for (const PixelBox& b : lists) {
+        lastViewLists_.push_back({b.x0, b.y0, b.x1, b.y1});
+    }
     std::vector<PixelBox> boxes;
     const bool keepable = !redrawPanels && width > 0 && height > 0 && !view.empty() &&
                           panelBytes(data, panels, view, width, height, clear, bytes_, boxes);
     if (keepable && bytes_ == panels_) {
-        // The boxes to present alone: the pixels the view's lists may touch this frame and
-        // the last (what they drew there is drawn over) and the view's picture.
-        std::vector<PixelBox> lists;
-        for (const ImDrawList* list : view) {
-            if (const PixelBox b = pixelsOf(*list, data); !b.empty()) {
-                lists.push_back(b);
-            }
-        }
-        std::vector<PixelBox> regions = lists;
-        for (const std::array<float, 4>& b : lastViewLists_) {
-            const PixelBox last{b[0], b[1], b[2], b[3]};
-            if (std::none_of(lists.begin(), lists.end(), [&](const PixelBox& r) {
-                    return r.x0 <= last.x0 && r.y0 <= last.y0 && r.x1 >= last.x1 && r.y1 >= last.y1;
-                })) {
-                regions.push_back(last);  // not inside a box of this frame's
-            }
-        }
-        // The view's picture (drawn by a callback: no vertices), in the framebuffer's pixels.
-        PixelBox picture;
-        if (opaque) {
-            const ImVec2 o = data.DisplayPos, k = data.FramebufferScale;
-            picture = {((*opaque)[0] - o.x) * k.x, ((*opaque)[1] - o.y) * k.y, ((*opaque)[2] - o.x) * k.x,
-                       ((*opaque)[3] - o.y) * k.y};
-        }
-        // Each region but the picture, as up to four strips to clear (the picture's copy
-        // covers it, and a box cleared in part costs a software rasteriser about as much as
-        // drawing it), none of them reaching a panel's pixels.
-        std::vector<PixelBox> strips;
-        for (PixelBox r : regions) {
-            r = {std::max(r.x0, 0.0f), std::max(r.y0, 0.0f), std::min(r.x1, static_cast<float>(width)),
-                 std::min(r.y1, static_cast<float>(height))};
-            if (r.empty()) {
-                continue;
-            }
-            if (!r.overlaps(picture)) {
-                strips.push_back(r);
-                continue;
-            }
-            const PixelBox p{std::max(picture.x0, r.x0), std::max(picture.y0, r.y0), std::min(picture.x1, r.x1),
-                             std::min(picture.y1, r.y1)};
-            for (const PixelBox& strip : {PixelBox{r.x0, r.y0, r.x1, p.y0}, PixelBox{r.x0, p.y1, r.x1, r.y1},
-                                          PixelBox{r.x0, p.y0, p.x0, p.y1}, PixelBox{p.x1, p.y0, r.x1, p.y1}}) {
-                if (!strip.empty()) {
-                    strips.push_back(strip);
+        if (presentRegions && shown_ && layerHoldsPanels_) {
+            // The boxes to draw and present alone: the view's lists' of this frame and of the
+            // last (what they drew there is drawn over) and the view's picture (drawn by a
+            // callback: no vertices), where no panel reaches into what is cleared.
+            std::vector<PixelBox> regions = lists;
+            for (const std::array<float, 4>& b : lastLists) {
+                const PixelBox last{b[0], b[1], b[2], b[3]};
+                if (std::none_of(lists.begin(), lists.end(), [&](const PixelBox& r) {
+                        return r.x0 <= last.x0 && r.y0 <= last.y0 && r.x1 >= last.x1 && r.y1 >= last.y1;
+                    })) {
+                    regions.push_back(last);  // not inside a box of this frame's
                 }
             }
-        }
-        const bool partial = presentRegions && shown_ && layerHoldsPanels_ &&
-                             std::none_of(boxes.begin(), boxes.end(), [&](const PixelBox& b) {
-                                 return std::any_of(strips.begin(), strips.end(),
-                                                    [&](const PixelBox& strip) { return b.overlaps(strip); });
-                             });
-        lastViewLists_.clear();
-        for (const PixelBox& b : lists) {
-            lastViewLists_.push_back({b.x0, b.y0, b.x1, b.y1});
-        }
-        shown_ = presentRegions;
-        if (partial) {
-            // The panels on screen already: these boxes as a whole frame draws them.
-            ++reused_, ++partial_;
-            const auto glBox = [&](const PixelBox& b) {
-                return std::array<int, 4>{static_cast<int>(b.x0), height - static_cast<int>(b.y1),
-                                          static_cast<int>(b.x1 - b.x0), static_cast<int>(b.y1 - b.y0)};
-            };
-            std::vector<std::array<int, 4>> present;
-            for (const PixelBox& strip : strips) {
-                const std::array<int, 4> b = glBox(strip);
-                gl::clearWindowBox(width, height, b[0], b[1], b[2], b[3], clear[0], clear[1], clear[2]);
-                present.push_back(b);
+            PixelBox picture;
+            if (opaque) {
+                const ImVec2 o = data.DisplayPos, k = data.FramebufferScale;
+                picture = {((*opaque)[0] - o.x) * k.x, ((*opaque)[1] - o.y) * k.y, ((*opaque)[2] - o.x) * k.x,
+                           ((*opaque)[3] - o.y) * k.y};
             }
-            if (!picture.empty()) {
-                present.push_back(glBox({std::max(picture.x0, 0.0f), std::max(picture.y0, 0.0f),
-                                         std::min(picture.x1, static_cast<float>(width)),
-                                         std::min(picture.y1, static_cast<float>(height))}));
+            const std::vector<PixelBox> strips = stripsAround(regions, picture, width, height);
+            if (std::none_of(boxes.begin(), boxes.end(), [&](const PixelBox& b) {
+                    return std::any_of(strips.begin(), strips.end(),
+                                       [&](const PixelBox& strip) { return b.overlaps(strip); });
+                })) {
+                // The panels on screen already: these boxes as a whole frame draws them.
+                ++reused_, ++partial_;
+                const auto glBox = [&](const PixelBox& b) {
+                    return std::array<int, 4>{static_cast<int>(b.x0), height - static_cast<int>(b.y1),
+                                              static_cast<int>(b.x1 - b.x0), static_cast<int>(b.y1 - b.y0)};
+                };
+                std::vector<std::array<int, 4>> present;
+                for (const PixelBox& strip : strips) {
+                    const std::array<int, 4> b = glBox(strip);
+                    gl::clearWindowBox(width, height, b[0], b[1], b[2], b[3], clear[0], clear[1], clear[2]);
+                    present.push_back(b);
+                }
+                if (!picture.empty()) {
+                    present.push_back(glBox(clampTo(picture, width, height)));
+                }
+                gl::bindWindowFramebuffer(width, height);
+                drawLists(data, view);
+                presentBoxes_ = std::move(present);
+                return;
             }
-            gl::bindWindowFramebuffer(width, height);
-            drawLists(data, view);
-            presentBoxes_ = std::move(present);
-            return;
         }
+        shown_ = presentRegions;  // presented whole below: the window shows panels_
         if (!layerHoldsPanels_) {
             // The same panels two frames running: drawn once more, into the layer.
             layer_.beginDrawing(width, height, clear[0], clear[1], clear[2]);
@@ -255,12 +262,6 @@ void WindowPainter::paint(ImDrawData& data, int width, int height, std::array<fl
     }
     layerHoldsPanels_ = false;
     shown_ = presentRegions && keepable;  // the window shows panels_ once presented whole
-    lastViewLists_.clear();
-    for (const ImDrawList* list : view) {
-        if (const PixelBox b = pixelsOf(*list, data); !b.empty()) {
-            lastViewLists_.push_back({b.x0, b.y0, b.x1, b.y1});
-        }
-    }
     gl::beginWindowFrame(width, height, clear[0], clear[1], clear[2]);
     ImGui_ImplOpenGL3_RenderDrawData(&data);
 }

@@ -94,8 +94,8 @@ void SoftwareGBufferPass::setMesh(const geometry::Mesh& mesh) {
 
 bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& meshRect, int width, int height) {
     // Widened to whole 2x2 quads of the targets (the rectangle a viewer of the mesh's pixels
-    // shades, render/crop.hpp: quadAligned), so that lend() serves it as it is.
-    const PixelRect rect = quadAligned(meshRect, width, height);
+    // shades), so that lend() serves it as it is.
+    const PixelRect rect = image::quadAligned(meshRect, width, height);
     SoftwareCoverageInput& c = in.coverage;
     c.positions = positions_.data();
     c.vertexCount = positions_.size() / 3;
@@ -306,15 +306,6 @@ bool SoftwareGBufferPass::draw(SoftwareGBufferInput in, const PixelRect& meshRec
             }
         });
     return true;
-}
-
-PixelRect quadAligned(const PixelRect& r, int width, int height) {
-    if (r[2] <= 0 || r[3] <= 0) {
-        return {0, 0, 0, 0};
-    }
-    const int x0 = r[0] & ~1, y0 = r[1] & ~1;
-    const int x1 = std::min(width, (r[0] + r[2] + 1) & ~1), y1 = std::min(height, (r[1] + r[3] + 1) & ~1);
-    return {x0, y0, x1 - x0, y1 - y0};
 }
 
 image::GBuffer& SoftwareGBufferPass::lend(float& zMin, float& zMax) {

@@ -39,10 +39,6 @@
 
 namespace primshade::gl::detail {
 
-// r ({x, y, w, h}) widened to whole 2x2 quads of a width x height target (even x and y,
-// clamped to the target): render/crop.hpp's quadAligned.
-PixelRect quadAligned(const PixelRect& r, int width, int height);
-
 struct SoftwareGBufferInput {
     SoftwareCoverageInput coverage;       // positions, indices and matrices: set by draw from the mesh
     const float* normalMatrix = nullptr;  // GL column-major 3x3 (uNormalMatrix)

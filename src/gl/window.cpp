@@ -36,23 +36,20 @@ ContextInfo describeCurrentContext(const std::string& platform) {
     return info;
 }
 
-void beginWindowFrame(int width, int height, float r, float g, float b) {
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glViewport(0, 0, width, height);
-    glDisable(GL_SCISSOR_TEST);
-    glClearColor(r, g, b, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
-}
-
 void bindWindowFramebuffer(int width, int height) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, width, height);
     glDisable(GL_SCISSOR_TEST);
 }
 
+void beginWindowFrame(int width, int height, float r, float g, float b) {
+    bindWindowFramebuffer(width, height);
+    glClearColor(r, g, b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+}
+
 void clearWindowBox(int windowWidth, int windowHeight, int x, int y, int width, int height, float r, float g, float b) {
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glViewport(0, 0, windowWidth, windowHeight);
+    bindWindowFramebuffer(windowWidth, windowHeight);
     glEnable(GL_SCISSOR_TEST);
     glScissor(x, y, width, height);
     glClearColor(r, g, b, 1.0f);

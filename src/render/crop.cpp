@@ -8,15 +8,6 @@
 
 namespace primshade::render::detail {
 
-std::array<int, 4> quadAligned(const std::array<int, 4>& r, int width, int height) {
-    if (r[2] <= 0 || r[3] <= 0) {
-        return {0, 0, 0, 0};
-    }
-    const int x0 = r[0] & ~1, y0 = r[1] & ~1;
-    const int x1 = std::min(width, (r[0] + r[2] + 1) & ~1), y1 = std::min(height, (r[1] + r[3] + 1) & ~1);
-    return {x0, y0, x1 - x0, y1 - y0};
-}
-
 std::array<float, 4> uncoveredColor(const FrameUniforms& frame) {
     return frame.transparent != 0
                ? std::array<float, 4>{0, 0, 0, 0}

@@ -2,7 +2,8 @@
 // outside gl::Renderer::coveredRect() is uncovered, and the C++ engine writes the same value
 // at every uncovered pixel, so a frame can read back and shade that rectangle alone and be
 // the whole frame's pixels, bit for bit (the SPEC §4b quads kept: the rectangle grown to
-// them). SceneRenderer's one-band frames and the editor's view (ViewRenderer) do.
+// them: image::quadAligned). SceneRenderer's one-band frames and the editor's view
+// (ViewRenderer) do.
 #pragma once
 
 #include <array>
@@ -11,11 +12,6 @@
 #include "primshade/image/image.hpp"
 
 namespace primshade::render::detail {
-
-// The engine's quads (cpu::shade, SPEC §4b): pairs of columns from x = 0 and pairs of rows
-// from the bottom. The rectangle r ({x, y, w, h}, GL rows) grown to whole quads, kept inside
-// the width x height frame; {0, 0, 0, 0} where r is empty.
-std::array<int, 4> quadAligned(const std::array<int, 4>& r, int width, int height);
 
 // What the engine writes where a pixel is uncovered (cpu::ShadedImage::color): the
 // background's colour with alpha 1, or 0 where it is transparent.

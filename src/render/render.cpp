@@ -527,7 +527,7 @@ RenderResult SceneRenderer::renderBands(const Style& style, const RenderSettings
         } else if (single && k == 1 && !exactPass && !depthFromBand) {
             // The mesh's rectangle only: every pixel outside it is the engine's uncovered one.
             t = SteadyClock::now();
-            const std::array<int, 4> rect = detail::quadAligned(renderer_->coveredRect(), W, H);
+            const std::array<int, 4> rect = image::quadAligned(renderer_->coveredRect(), W, H);
             renderer_->readBackGBuffer(buf.crop, rect);
             result.timings.readbackMs += msSince(t);
             t = SteadyClock::now();

@@ -159,21 +159,8 @@ void displayRow(const float* src, std::size_t step, int x0, int count, int outRo
         return;
     }
     for (int i = 0; i < count; ++i) {
-        const float* p = src + step * static_cast<std::size_t>(i);
-        unsigned char* q = dst + static_cast<std::size_t>(4 * i);
-        if (conv.checker) {
-            displayPixel(p, lightAt(x0 + i), conv, q);
-        } else if (conv.linear) {
-            for (int c = 0; c < 3; ++c) {
-                q[c] = byteOfLinear(p[c], conv.thresholds, conv.buckets);
-            }
-            q[3] = 255;
-        } else {
-            for (int c = 0; c < 3; ++c) {
-                q[c] = byteOf(p[c]);
-            }
-            q[3] = 255;
-        }
+        displayPixel(src + step * static_cast<std::size_t>(i), conv.checker && lightAt(x0 + i), conv,
+                     dst + static_cast<std::size_t>(4 * i));
     }
 }
 
@@ -329,7 +316,7 @@ ViewFrameInfo ViewRenderer::render(const Style& style, const RenderSettings& set
         info.path = cropValid_ ? "cpu (cached G-buffer)" : "cpu";
         if (!cropValid_) {
             auto t = SteadyClock::now();
-            cropRect_ = detail::quadAligned(renderer_->coveredRect(), W, H);
+            cropRect_ = image::quadAligned(renderer_->coveredRect(), W, H);
             // The CPU's G-buffer of that rectangle as it is, where the renderer has one.
             lentCrop_ = renderer_->lendGBuffer(cropRect_);
             if (lentCrop_ == nullptr) {

@@ -210,7 +210,7 @@ TEST(SoftwareGBuffer, LendsWhatTheReadBackOfItsRectangleCopies) {
     for (const bool gl : {false, true}) {
         const GBufferChoice scoped(gl);
         r.renderGBuffer(camera, identityMatrix(), 641, 361, CurvatureSource::Object, 4);
-        const std::array<int, 4> window = gl::detail::quadAligned(r.coveredRect(), 641, 361);
+        const std::array<int, 4> window = image::quadAligned(r.coveredRect(), 641, 361);
         const image::GBuffer* lent = r.lendGBuffer(window);
         if (gl) {
             EXPECT_EQ(lent, nullptr) << "the GL pass's G-buffer is read back";

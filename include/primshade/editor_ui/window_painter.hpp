@@ -52,7 +52,7 @@ public:
     const std::optional<std::vector<std::array<int, 4>>>& presentBoxes() const { return presentBoxes_; }
     // The window's pixels on screen were lost (an expose): the next frame is presented whole.
     void invalidatePresented() { shown_ = false; }
-    // The frames so far that were presented in part (presentBox()).
+    // The frames so far that were presented in part (presentBoxes()).
     std::size_t framesPresentedInPart() const { return partial_; }
 
 private:

@@ -132,9 +132,9 @@ public:
     void readBackGBuffer(image::GBuffer& into, const std::array<int, 4>& window);
     // What readBackGBuffer(into, window) would give, without the copy, where the current
     // G-buffer was computed on the CPU (Timings::gbufferOnCpu), `window` is the rectangle it
-    // was computed for (coveredRect() widened to whole 2x2 quads, as render/crop.hpp's
-    // quadAligned makes it) and no cast shadows are held: the renderer's own planes, valid
-    // until the next renderGBuffer, setGBuffer or setMesh. Null otherwise (read back instead).
+    // was computed for (image::quadAligned of coveredRect()) and no cast shadows are held:
+    // the renderer's own planes, valid until the next renderGBuffer, setGBuffer or setMesh.
+    // Null otherwise (read back instead).
     const image::GBuffer* lendGBuffer(const std::array<int, 4>& window);
 
     // Uploads an external G-buffer (what `primshade shade` reads). Throws Error where a

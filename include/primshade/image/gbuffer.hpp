@@ -5,6 +5,7 @@
 // width * height floats each. Optional planes are empty when absent.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -106,6 +107,19 @@ inline int materialAt(const GBuffer& g, std::size_t i) {
 inline bool isCovered(const GBuffer& g, std::size_t i) {
     const float n2 = g.nx[i] * g.nx[i] + g.ny[i] * g.ny[i] + g.nz[i] * g.nz[i];
     return coverageAt(g, i) > 0.0f && n2 > 1e-12f;
+}
+
+// The shading engine's quads (cpu::shade, SPEC §4b: pairs of columns from x = 0 and pairs
+// of rows from the bottom): the rectangle r ({x, y, w, h}, GL rows) of a width x height
+// G-buffer grown to whole quads, kept inside it; {0, 0, 0, 0} where r is empty. A window
+// of a G-buffer shaded on its own must be such a rectangle to give the whole's pixels.
+inline std::array<int, 4> quadAligned(const std::array<int, 4>& r, int width, int height) {
+    if (r[2] <= 0 || r[3] <= 0) {
+        return {0, 0, 0, 0};
+    }
+    const int x0 = r[0] & ~1, y0 = r[1] & ~1;
+    const int x1 = std::min(width, (r[0] + r[2] + 1) & ~1), y1 = std::min(height, (r[1] + r[3] + 1) & ~1);
+    return {x0, y0, x1 - x0, y1 - y0};
 }
 
 // `to` takes `from`'s header attributes (worldToCamera, objectToWorld, projection,
